@@ -1,0 +1,731 @@
+//! Finite-dimensional Lie algebras given by structure constants.
+//!
+//! A [`LieAlgebra`] has a basis `a_1..a_n` with names and structure
+//! constants `c_ij^k`, `[a_i, a_j] = sum_k c_ij^k a_k`. Construction
+//! validates the two axioms: antisymmetry `c_ij^k = -c_ji^k` and the Jacobi
+//! identity `[a_i,[a_j,a_k]] + [a_j,[a_k,a_i]] + [a_k,[a_i,a_j]] = 0` on
+//! every triple; an invalid table is an [`Error`] that names the pair or
+//! triple and the non-zero result.
+//!
+//! Following the design's conventions, `ad(a_i)` is the matrix whose column
+//! `j` holds the coefficients of `[a_i, a_j]`, and the bracket extends
+//! bilinearly to coefficient vectors over any [`Coefficient`] ring: exact
+//! [`Rational`]s, `f64`, or [`Poly`] (for the symbolic elements
+//! `sum_i x_i a_i` of group laws and of the Wei–Norman expression
+//! `eq_met_WN`).
+//!
+//! # Method index
+//!
+//! - construction: [`LieAlgebra::builder`] (brackets as expressions in the
+//!   basis names), [`LieAlgebra::from_brackets`],
+//!   [`LieAlgebra::from_structure_constants`];
+//! - the table: [`LieAlgebra::dim`], [`LieAlgebra::basis`],
+//!   [`LieAlgebra::structure_constant`], [`LieAlgebra::bracket_basis`],
+//!   [`LieAlgebra::nonzero_brackets`];
+//! - brackets of vectors: [`LieAlgebra::bracket`] (generic);
+//! - matrices: [`LieAlgebra::ad`], [`LieAlgebra::ad_of`],
+//!   [`LieAlgebra::killing_form`];
+//! - structure theory (module [`crate::series`]): series, centre,
+//!   nilpotency, solvability, step; (module [`crate::quotient`]):
+//!   subalgebras, ideals, quotients.
+//!
+//! # Examples
+//!
+//! The algebra `g_4` of the planar rigid body with two oscillators,
+//! (comm_lie_alg_rb_two_osc):
+//!
+//! ```
+//! use lie_core::{LieAlgebra, Rational};
+//!
+//! let g4 = LieAlgebra::builder("g4", &["a1", "a2", "a3", "a4"])
+//!     .bracket("a1", "a2", "a3")
+//!     .bracket("a1", "a3", "a4")
+//!     .bracket("a2", "a3", "a4")
+//!     .build()
+//!     .unwrap();
+//! assert_eq!(g4.dim(), 4);
+//! assert_eq!(g4.format_element(&g4.bracket_basis(2, 1)), "-a4");
+//! assert!(g4.is_nilpotent());
+//! assert_eq!(g4.step(), Some(3));
+//!
+//! // The Jacobi identity is checked:
+//! let bad = LieAlgebra::builder("bad", &["x", "y", "z"])
+//!     .bracket("x", "y", "z")
+//!     .bracket("y", "z", "x")
+//!     .bracket("z", "x", "z")
+//!     .build()
+//!     .unwrap_err();
+//! assert!(bad.to_string().contains("Jacobi"));
+//! ```
+
+use std::collections::HashMap;
+
+use crate::error::Error;
+use crate::poly::Poly;
+use crate::rational::Rational;
+use crate::var::{Var, is_identifier};
+
+/// A ring of coefficients for elements `sum_i x_i a_i` of a Lie algebra.
+///
+/// Implemented for [`Rational`] (exact), `f64` (numeric) and [`Poly`]
+/// (symbolic).
+pub trait Coefficient: Clone {
+    /// Zero.
+    fn zero() -> Self;
+    /// Whether this is zero (exactly, for `f64` too).
+    fn is_zero(&self) -> bool;
+    /// `self * other`.
+    fn mul(&self, other: &Self) -> Self;
+    /// `self - other`.
+    fn sub(&self, other: &Self) -> Self;
+    /// `self += c * t`; `cf` is `c` as `f64`, so numeric rings need not
+    /// convert.
+    fn add_scaled(&mut self, c: &Rational, cf: f64, t: &Self);
+}
+
+impl Coefficient for Rational {
+    fn zero() -> Self {
+        Rational::ZERO
+    }
+    fn is_zero(&self) -> bool {
+        Rational::is_zero(self)
+    }
+    fn mul(&self, other: &Self) -> Self {
+        self * other
+    }
+    fn sub(&self, other: &Self) -> Self {
+        self - other
+    }
+    fn add_scaled(&mut self, c: &Rational, _cf: f64, t: &Self) {
+        *self = &*self + &(c * t);
+    }
+}
+
+impl Coefficient for f64 {
+    fn zero() -> Self {
+        0.0
+    }
+    fn is_zero(&self) -> bool {
+        *self == 0.0
+    }
+    fn mul(&self, other: &Self) -> Self {
+        self * other
+    }
+    fn sub(&self, other: &Self) -> Self {
+        self - other
+    }
+    fn add_scaled(&mut self, _c: &Rational, cf: f64, t: &Self) {
+        *self += cf * t;
+    }
+}
+
+impl Coefficient for Poly {
+    fn zero() -> Self {
+        Poly::zero()
+    }
+    fn is_zero(&self) -> bool {
+        Poly::is_zero(self)
+    }
+    fn mul(&self, other: &Self) -> Self {
+        self * other
+    }
+    fn sub(&self, other: &Self) -> Self {
+        self - other
+    }
+    fn add_scaled(&mut self, c: &Rational, _cf: f64, t: &Self) {
+        Poly::add_scaled(self, c, t);
+    }
+}
+
+/// A validated finite-dimensional Lie algebra over Q (see the module docs).
+#[derive(Clone, Debug)]
+pub struct LieAlgebra {
+    name: String,
+    basis: Vec<String>,
+    vars: Vec<Var>,
+    /// For every ordered pair: the non-zero `(k, c_ij^k, c_ij^k as f64)`,
+    /// sorted by `k`, at `i*n + j`. Sparse, so large graded algebras
+    /// (free nilpotent ones) stay small.
+    table: Vec<Vec<(usize, Rational, f64)>>,
+}
+
+/// Upper-triangle brackets: at `i*n + j` (`i < j`) the non-zero
+/// `(k, c_ij^k)`.
+type Upper = Vec<Vec<(usize, Rational)>>;
+
+impl PartialEq for LieAlgebra {
+    /// Equal basis names and structure constants (the display name is not
+    /// compared).
+    fn eq(&self, other: &Self) -> bool {
+        self.basis == other.basis && self.table == other.table
+    }
+}
+
+fn sparse(v: &[Rational]) -> Vec<(usize, Rational)> {
+    v.iter()
+        .enumerate()
+        .filter(|(_, c)| !c.is_zero())
+        .map(|(k, c)| (k, c.clone()))
+        .collect()
+}
+
+fn check_basis(basis: &[String]) -> Result<(), Error> {
+    if basis.is_empty() {
+        return Err(Error::EmptyBasis);
+    }
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    for (i, b) in basis.iter().enumerate() {
+        if !is_identifier(b) {
+            return Err(Error::InvalidBasisName { name: b.clone() });
+        }
+        if let Some(&first) = seen.get(b.as_str()) {
+            return Err(Error::DuplicateBasisName {
+                name: b.clone(),
+                first: first + 1,
+                second: i + 1,
+            });
+        }
+        seen.insert(b, i);
+    }
+    Ok(())
+}
+
+impl LieAlgebra {
+    /// Builds from the full table `c[i][j][k] = c_ij^k`, checking shape,
+    /// antisymmetry and the Jacobi identity.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyBasis`], [`Error::DuplicateBasisName`],
+    /// [`Error::InvalidBasisName`], [`Error::Shape`],
+    /// [`Error::NotAntisymmetric`], [`Error::Jacobi`].
+    pub fn from_structure_constants(
+        name: &str,
+        basis: &[&str],
+        c: &[Vec<Vec<Rational>>],
+    ) -> Result<LieAlgebra, Error> {
+        let basis: Vec<String> = basis.iter().map(|s| s.to_string()).collect();
+        check_basis(&basis)?;
+        let n = basis.len();
+        if c.len() != n || c.iter().any(|r| r.len() != n || r.iter().any(|v| v.len() != n)) {
+            return Err(Error::Shape {
+                detail: format!("expected an {n} x {n} x {n} table for a basis of {n} elements"),
+            });
+        }
+        let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
+        let mut upper: Upper = vec![Vec::new(); n * n];
+        for i in 0..n {
+            for j in i..n {
+                let (ij, ji) = (&c[i][j], &c[j][i]);
+                if ij.iter().zip(ji).any(|(a, b)| !(a + b).is_zero()) {
+                    return Err(Error::NotAntisymmetric {
+                        left: basis[i].clone(),
+                        right: basis[j].clone(),
+                        value: Poly::linear_form(ij, &vars).to_string(),
+                        opposite: Poly::linear_form(ji, &vars).to_string(),
+                    });
+                }
+                if i < j {
+                    upper[i * n + j] = sparse(ij);
+                }
+            }
+        }
+        Self::finish(name, basis, upper)
+    }
+
+    /// Builds from the brackets `[a_i, a_j] = value` of the listed pairs
+    /// (indices into `basis`); unlisted brackets are zero and antisymmetry is
+    /// implied. A pair may be listed in both orders only with opposite
+    /// values; `[a_i, a_i]` may only be listed as zero.
+    ///
+    /// # Errors
+    ///
+    /// As [`LieAlgebra::from_structure_constants`], plus
+    /// [`Error::InconsistentBracket`] and [`Error::Dimension`].
+    pub fn from_brackets(
+        name: &str,
+        basis: &[&str],
+        brackets: &[(usize, usize, Vec<Rational>)],
+    ) -> Result<LieAlgebra, Error> {
+        let basis: Vec<String> = basis.iter().map(|s| s.to_string()).collect();
+        check_basis(&basis)?;
+        let n = basis.len();
+        let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
+        let fmt = |v: &[Rational]| Poly::linear_form(v, &vars).to_string();
+        let mut given: HashMap<(usize, usize), (usize, usize, Vec<Rational>)> = HashMap::new();
+        for (i, j, v) in brackets {
+            let (i, j) = (*i, *j);
+            if i >= n || j >= n {
+                return Err(Error::Shape {
+                    detail: format!("bracket index ({i}, {j}) out of range for dimension {n}"),
+                });
+            }
+            if v.len() != n {
+                return Err(Error::Dimension {
+                    expected: n,
+                    got: v.len(),
+                });
+            }
+            if i == j && v.iter().any(|c| !c.is_zero()) {
+                return Err(Error::NotAntisymmetric {
+                    left: basis[i].clone(),
+                    right: basis[i].clone(),
+                    value: fmt(v),
+                    opposite: format!("-({})", fmt(v)),
+                });
+            }
+            let (key, oriented): ((usize, usize), Vec<Rational>) = if i < j {
+                ((i, j), v.clone())
+            } else {
+                ((j, i), v.iter().map(|c| -c).collect())
+            };
+            if let Some((pi, pj, pv)) = given.get(&key) {
+                let prev: Vec<Rational> = if pi < pj {
+                    pv.clone()
+                } else {
+                    pv.iter().map(|c| -c).collect()
+                };
+                if prev != oriented {
+                    return Err(Error::InconsistentBracket {
+                        left: basis[*pi].clone(),
+                        right: basis[*pj].clone(),
+                        value: fmt(pv),
+                        left2: basis[i].clone(),
+                        right2: basis[j].clone(),
+                        other: fmt(v),
+                    });
+                }
+            }
+            given.insert(key, (i, j, v.clone()));
+        }
+        let mut upper: Upper = vec![Vec::new(); n * n];
+        for (&(i, j), (pi, pj, v)) in &given {
+            if i == j {
+                continue;
+            }
+            let sign = if pi < pj { Rational::ONE } else { -Rational::ONE };
+            upper[i * n + j] = sparse(&v.iter().map(|c| &sign * c).collect::<Vec<_>>());
+        }
+        Self::finish(name, basis, upper)
+    }
+
+    /// Starts a [`Builder`] for an algebra with the given basis names, whose
+    /// brackets are given as expressions in those names.
+    pub fn builder(name: &str, basis: &[&str]) -> Builder {
+        Builder {
+            name: name.to_string(),
+            basis: basis.iter().map(|s| s.to_string()).collect(),
+            brackets: Vec::new(),
+            error: None,
+        }
+    }
+
+    fn finish(name: &str, basis: Vec<String>, upper: Upper) -> Result<LieAlgebra, Error> {
+        let n = basis.len();
+        let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
+        let mut table = vec![Vec::new(); n * n];
+        for i in 0..n {
+            for j in i + 1..n {
+                for (k, c) in &upper[i * n + j] {
+                    table[i * n + j].push((*k, c.clone(), c.to_f64()));
+                    let m = -c;
+                    let mf = m.to_f64();
+                    table[j * n + i].push((*k, m, mf));
+                }
+            }
+        }
+        let alg = LieAlgebra {
+            name: name.to_string(),
+            basis,
+            vars,
+            table,
+        };
+        alg.check_jacobi()?;
+        Ok(alg)
+    }
+
+    fn check_jacobi(&self) -> Result<(), Error> {
+        let n = self.dim();
+        for i in 0..n {
+            for j in i + 1..n {
+                for k in j + 1..n {
+                    let (jk, ki, ij) = (
+                        &self.table[j * n + k],
+                        &self.table[k * n + i],
+                        &self.table[i * n + j],
+                    );
+                    if jk.is_empty() && ki.is_empty() && ij.is_empty() {
+                        continue;
+                    }
+                    let mut s = vec![Rational::ZERO; n];
+                    for (x, inner) in [(i, jk), (j, ki), (k, ij)] {
+                        for (m, c, _) in inner {
+                            for (l, d, _) in &self.table[x * n + m] {
+                                s[*l] = &s[*l] + &(c * d);
+                            }
+                        }
+                    }
+                    if s.iter().any(|c| !c.is_zero()) {
+                        return Err(Error::Jacobi {
+                            a: self.basis[i].clone(),
+                            b: self.basis[j].clone(),
+                            c: self.basis[k].clone(),
+                            value: self.format_element(&s),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The display name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The same algebra under another display name.
+    pub fn renamed(mut self, name: &str) -> LieAlgebra {
+        self.name = name.to_string();
+        self
+    }
+
+    /// The dimension `n`.
+    pub fn dim(&self) -> usize {
+        self.basis.len()
+    }
+
+    /// The basis names.
+    pub fn basis(&self) -> &[String] {
+        &self.basis
+    }
+
+    /// The basis names as polynomial variables.
+    pub fn basis_vars(&self) -> &[Var] {
+        &self.vars
+    }
+
+    /// The position of the basis element called `name`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownBasisName`].
+    pub fn index_of(&self, name: &str) -> Result<usize, Error> {
+        self.basis
+            .iter()
+            .position(|b| b == name)
+            .ok_or_else(|| Error::UnknownBasisName {
+                name: name.to_string(),
+                basis: self.basis.clone(),
+            })
+    }
+
+    /// `c_ij^k`.
+    pub fn structure_constant(&self, i: usize, j: usize, k: usize) -> Rational {
+        let n = self.dim();
+        self.table[i * n + j]
+            .iter()
+            .find(|e| e.0 == k)
+            .map_or(Rational::ZERO, |e| e.1.clone())
+    }
+
+    /// The non-zero `(k, c_ij^k, c_ij^k as f64)` of `[a_i, a_j]`, sorted by
+    /// `k`.
+    pub fn bracket_entries(&self, i: usize, j: usize) -> &[(usize, Rational, f64)] {
+        &self.table[i * self.dim() + j]
+    }
+
+    /// The coefficients of `[a_i, a_j]`.
+    pub fn bracket_basis(&self, i: usize, j: usize) -> Vec<Rational> {
+        let mut v = vec![Rational::ZERO; self.dim()];
+        for (k, c, _) in self.bracket_entries(i, j) {
+            v[*k] = c.clone();
+        }
+        v
+    }
+
+    /// The non-zero brackets `[a_i, a_j]`, `i < j`, with their coefficients.
+    pub fn nonzero_brackets(&self) -> Vec<(usize, usize, Vec<Rational>)> {
+        let n = self.dim();
+        let mut out = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                if !self.table[i * n + j].is_empty() {
+                    out.push((i, j, self.bracket_basis(i, j)));
+                }
+            }
+        }
+        out
+    }
+
+    /// The bracket `[x, y]` of coefficient vectors over any
+    /// [`Coefficient`] ring.
+    ///
+    /// # Panics
+    ///
+    /// If `x` or `y` does not have length [`LieAlgebra::dim`].
+    pub fn bracket<T: Coefficient>(&self, x: &[T], y: &[T]) -> Vec<T> {
+        let n = self.dim();
+        assert!(x.len() == n && y.len() == n, "bracket: vectors of length {n} expected");
+        let mut out = vec![T::zero(); n];
+        for i in 0..n {
+            for j in i + 1..n {
+                let entries = &self.table[i * n + j];
+                if entries.is_empty() {
+                    continue;
+                }
+                let (xi, xj, yi, yj) = (&x[i], &x[j], &y[i], &y[j]);
+                let t = match (xi.is_zero() || yj.is_zero(), xj.is_zero() || yi.is_zero()) {
+                    (true, true) => continue,
+                    (false, true) => xi.mul(yj),
+                    (true, false) => T::zero().sub(&xj.mul(yi)),
+                    (false, false) => xi.mul(yj).sub(&xj.mul(yi)),
+                };
+                if t.is_zero() {
+                    continue;
+                }
+                for (k, c, cf) in entries {
+                    out[*k].add_scaled(c, *cf, &t);
+                }
+            }
+        }
+        out
+    }
+
+    /// The bracket `[x, y]` with checked lengths.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Dimension`] if a vector has the wrong length.
+    pub fn try_bracket<T: Coefficient>(&self, x: &[T], y: &[T]) -> Result<Vec<T>, Error> {
+        for v in [x.len(), y.len()] {
+            if v != self.dim() {
+                return Err(Error::Dimension {
+                    expected: self.dim(),
+                    got: v,
+                });
+            }
+        }
+        Ok(self.bracket(x, y))
+    }
+
+    /// The matrix of `ad(a_i)`: entry `[k][j]` is `c_ij^k` (column `j` holds
+    /// `[a_i, a_j]`).
+    pub fn ad(&self, i: usize) -> Vec<Vec<Rational>> {
+        let n = self.dim();
+        let mut m = vec![vec![Rational::ZERO; n]; n];
+        for j in 0..n {
+            for (k, c, _) in self.bracket_entries(i, j) {
+                m[*k][j] = c.clone();
+            }
+        }
+        m
+    }
+
+    /// The matrix of `ad(x)` for `x = sum_i x_i a_i`.
+    pub fn ad_of<T: Coefficient>(&self, x: &[T]) -> Vec<Vec<T>> {
+        let n = self.dim();
+        let mut m = vec![vec![T::zero(); n]; n];
+        for (i, xi) in x.iter().enumerate() {
+            if xi.is_zero() {
+                continue;
+            }
+            for j in 0..n {
+                for (k, c, cf) in self.bracket_entries(i, j) {
+                    m[*k][j].add_scaled(c, *cf, xi);
+                }
+            }
+        }
+        m
+    }
+
+    /// The Killing form `B_ij = tr(ad(a_i) ad(a_j))`.
+    pub fn killing_form(&self) -> Vec<Vec<Rational>> {
+        let n = self.dim();
+        let ads: Vec<_> = (0..n).map(|i| self.ad(i)).collect();
+        let mut b = vec![vec![Rational::ZERO; n]; n];
+        for i in 0..n {
+            for j in i..n {
+                let mut tr = Rational::ZERO;
+                for k in 0..n {
+                    for l in 0..n {
+                        let (p, q) = (&ads[i][k][l], &ads[j][l][k]);
+                        if !p.is_zero() && !q.is_zero() {
+                            tr = &tr + &(p * q);
+                        }
+                    }
+                }
+                b[j][i] = tr.clone();
+                b[i][j] = tr;
+            }
+        }
+        b
+    }
+
+    /// An element `sum_i v_i a_i` in the expression syntax, e.g.
+    /// `2*a1 - a3/2` (`0` for zero).
+    pub fn format_element(&self, v: &[Rational]) -> String {
+        Poly::linear_form(v, &self.vars).to_string()
+    }
+
+    /// Parses a linear combination of basis names, e.g. `2*a1 - a3/2`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Parse`] (with the column) or [`Error::NotLinear`].
+    pub fn parse_element(&self, text: &str) -> Result<Vec<Rational>, Error> {
+        let p = crate::parse::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
+            context: format!("element of {}", self.name),
+            source,
+        })?;
+        p.linear_coefficients(&self.vars)
+    }
+}
+
+/// Builds a [`LieAlgebra`] from brackets written as expressions in the basis
+/// names; see [`LieAlgebra::builder`].
+#[derive(Clone, Debug)]
+pub struct Builder {
+    name: String,
+    basis: Vec<String>,
+    brackets: Vec<(String, String, String)>,
+    error: Option<Error>,
+}
+
+impl Builder {
+    /// Declares `[left, right] = value`, `value` a linear combination of
+    /// basis names (e.g. `"2*a3 - a1"`).
+    pub fn bracket(mut self, left: &str, right: &str, value: &str) -> Builder {
+        self.brackets
+            .push((left.to_string(), right.to_string(), value.to_string()));
+        self
+    }
+
+    /// Validates and builds.
+    ///
+    /// # Errors
+    ///
+    /// As [`LieAlgebra::from_brackets`], plus [`Error::UnknownBasisName`],
+    /// [`Error::Parse`] and [`Error::NotLinear`] for bad entries.
+    pub fn build(self) -> Result<LieAlgebra, Error> {
+        if let Some(e) = self.error {
+            return Err(e);
+        }
+        check_basis(&self.basis)?;
+        let vars: Vec<Var> = self.basis.iter().map(|b| Var::new(b)).collect();
+        let idx = |s: &str| {
+            self.basis
+                .iter()
+                .position(|b| b == s)
+                .ok_or_else(|| Error::UnknownBasisName {
+                    name: s.to_string(),
+                    basis: self.basis.clone(),
+                })
+        };
+        let mut list = Vec::new();
+        for (l, r, v) in &self.brackets {
+            let (i, j) = (idx(l)?, idx(r)?);
+            let p = crate::parse::parse_poly(v, Some(&vars)).map_err(|source| Error::Parse {
+                context: format!("bracket [{l},{r}]"),
+                source,
+            })?;
+            list.push((i, j, p.linear_coefficients(&vars)?));
+        }
+        let basis: Vec<&str> = self.basis.iter().map(String::as_str).collect();
+        LieAlgebra::from_brackets(&self.name, &basis, &list)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn heis() -> LieAlgebra {
+        LieAlgebra::builder("h3", &["p", "q", "z"])
+            .bracket("p", "q", "z")
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn brackets_over_three_rings_agree() {
+        let h = heis();
+        let q = |n: i64| Rational::from(n);
+        let exact = h.bracket(&[q(1), q(2), q(3)], &[q(4), q(5), q(6)]);
+        assert_eq!(exact, vec![q(0), q(0), q(-3)]);
+        let num = h.bracket(&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]);
+        assert_eq!(num, vec![0.0, 0.0, -3.0]);
+        let x: Vec<Poly> = ["x1", "x2", "x3"].iter().map(|s| Poly::named(s)).collect();
+        let y: Vec<Poly> = ["y1", "y2", "y3"].iter().map(|s| Poly::named(s)).collect();
+        let sym = h.bracket(&x, &y);
+        assert_eq!(sym[2].to_string(), "x1*y2 - x2*y1");
+    }
+
+    #[test]
+    fn ad_columns_are_brackets() {
+        let h = heis();
+        let ad = h.ad(0);
+        assert_eq!(ad[2][1], Rational::ONE);
+        assert!(h.killing_form().iter().flatten().all(Rational::is_zero));
+    }
+
+    #[test]
+    fn bad_tables_are_rejected_with_names() {
+        let e = LieAlgebra::builder("x", &[]).build().unwrap_err();
+        assert_eq!(e, Error::EmptyBasis);
+        let e = LieAlgebra::builder("x", &["a", "b", "a"]).build().unwrap_err();
+        assert!(matches!(e, Error::DuplicateBasisName { first: 1, second: 3, .. }), "{e}");
+        let e = LieAlgebra::builder("x", &["a", "b"])
+            .bracket("a", "c", "b")
+            .build()
+            .unwrap_err();
+        assert!(e.to_string().contains("'c'"), "{e}");
+        let e = LieAlgebra::builder("x", &["a", "b"])
+            .bracket("a", "b", "b")
+            .bracket("b", "a", "b")
+            .build()
+            .unwrap_err();
+        assert!(e.to_string().contains("inconsistent"), "{e}");
+        let e = LieAlgebra::builder("x", &["a", "b"])
+            .bracket("a", "a", "b")
+            .build()
+            .unwrap_err();
+        assert!(matches!(e, Error::NotAntisymmetric { .. }), "{e}");
+        let e = LieAlgebra::builder("x", &["a", "b"])
+            .bracket("a", "b", "a*b")
+            .build()
+            .unwrap_err();
+        assert!(matches!(e, Error::NotLinear { .. }), "{e}");
+        let e = LieAlgebra::builder("x", &["a", "b"])
+            .bracket("a", "b", "a +")
+            .build()
+            .unwrap_err();
+        assert!(e.to_string().contains("bracket [a,b]") && e.to_string().contains("column 4"), "{e}");
+        let e = LieAlgebra::builder("x", &["1a"]).build().unwrap_err();
+        assert!(matches!(e, Error::InvalidBasisName { .. }));
+    }
+
+    #[test]
+    fn consistent_duplicates_are_accepted() {
+        let h = LieAlgebra::builder("h3", &["p", "q", "z"])
+            .bracket("p", "q", "z")
+            .bracket("q", "p", "-z")
+            .build()
+            .unwrap();
+        assert_eq!(h, heis());
+    }
+
+    #[test]
+    fn raw_table_antisymmetry() {
+        let z = Rational::ZERO;
+        let o = Rational::ONE;
+        let c = vec![
+            vec![vec![z.clone(), z.clone()], vec![z.clone(), o.clone()]],
+            vec![vec![z.clone(), o.clone()], vec![z.clone(), z.clone()]],
+        ];
+        let e = LieAlgebra::from_structure_constants("x", &["a", "b"], &c).unwrap_err();
+        assert!(matches!(e, Error::NotAntisymmetric { .. }), "{e}");
+        let e = LieAlgebra::from_structure_constants("x", &["a"], &c).unwrap_err();
+        assert!(matches!(e, Error::Shape { .. }), "{e}");
+    }
+}

@@ -1,0 +1,183 @@
+//! The error type of `lie-core`.
+//!
+//! Every variant carries what a person needs to fix the input: the names
+//! involved, the offending text, and for files the line and column.
+
+use crate::parse::ParseError;
+
+/// Errors of `lie-core`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Error {
+    /// An expression could not be parsed.
+    #[error("{context}: {source}")]
+    Parse {
+        /// Where the expression came from (e.g. `bracket [a1,a2]`).
+        context: String,
+        /// The syntax error, with its column.
+        source: ParseError,
+    },
+    /// A polynomial used a variable that has no value / is not an input.
+    #[error("the expression '{expression}' uses the variable '{name}', which has no value here")]
+    MissingVariable {
+        /// The variable.
+        name: String,
+        /// The expression that used it.
+        expression: String,
+    },
+    /// An expression that should be a linear combination of given names is
+    /// not.
+    #[error(
+        "'{expression}' is not a linear combination of {allowed:?}: the term '{term}' is not a multiple of one of them"
+    )]
+    NotLinear {
+        /// The whole expression.
+        expression: String,
+        /// The first offending term.
+        term: String,
+        /// The names allowed.
+        allowed: Vec<String>,
+    },
+    /// The basis is empty.
+    #[error("the basis is empty: a Lie algebra needs at least one basis element")]
+    EmptyBasis,
+    /// A basis name appears twice.
+    #[error("the basis name '{name}' appears twice (positions {first} and {second})")]
+    DuplicateBasisName {
+        /// The name.
+        name: String,
+        /// 1-based position of the first occurrence.
+        first: usize,
+        /// 1-based position of the second occurrence.
+        second: usize,
+    },
+    /// A basis name is not an identifier of the expression syntax.
+    #[error("the basis name '{name}' is not a name ([A-Za-z_][A-Za-z0-9_]*)")]
+    InvalidBasisName {
+        /// The name.
+        name: String,
+    },
+    /// A name that is not in the basis.
+    #[error("'{name}' is not a basis element (basis: {basis:?})")]
+    UnknownBasisName {
+        /// The name.
+        name: String,
+        /// The basis.
+        basis: Vec<String>,
+    },
+    /// Structure constants of the wrong shape.
+    #[error("structure constants have the wrong shape: {detail}")]
+    Shape {
+        /// What was wrong.
+        detail: String,
+    },
+    /// `[a_i, a_j] != -[a_j, a_i]` (or `[a_i, a_i] != 0`).
+    #[error("not antisymmetric: [{left},{right}] = {value} but [{right},{left}] = {opposite}")]
+    NotAntisymmetric {
+        /// First element.
+        left: String,
+        /// Second element.
+        right: String,
+        /// `[left, right]`.
+        value: String,
+        /// `[right, left]`.
+        opposite: String,
+    },
+    /// Two entries give the same bracket inconsistent values.
+    #[error(
+        "inconsistent brackets: [{left},{right}] = {value} but also given [{left2},{right2}] = {other}"
+    )]
+    InconsistentBracket {
+        /// First element of the first entry.
+        left: String,
+        /// Second element of the first entry.
+        right: String,
+        /// Value of the first entry.
+        value: String,
+        /// First element of the second entry.
+        left2: String,
+        /// Second element of the second entry.
+        right2: String,
+        /// Value of the second entry.
+        other: String,
+    },
+    /// The Jacobi identity fails on a triple.
+    #[error(
+        "the Jacobi identity fails for ({a}, {b}, {c}): [{a},[{b},{c}]] + [{b},[{c},{a}]] + [{c},[{a},{b}]] = {value}, not 0"
+    )]
+    Jacobi {
+        /// First element.
+        a: String,
+        /// Second element.
+        b: String,
+        /// Third element.
+        c: String,
+        /// The non-zero Jacobiator, in basis names.
+        value: String,
+    },
+    /// A vector of the wrong length.
+    #[error("expected a vector of length {expected}, got {got}")]
+    Dimension {
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// The subspace is not an ideal.
+    #[error("not an ideal: [{element}, {member}] = {value} leaves the subspace")]
+    NotIdeal {
+        /// A basis element of the algebra.
+        element: String,
+        /// An element of the subspace.
+        member: String,
+        /// Their bracket.
+        value: String,
+    },
+    /// The subspace is not a subalgebra.
+    #[error("not a subalgebra: [{left}, {right}] = {value} leaves the subspace")]
+    NotSubalgebra {
+        /// An element of the subspace.
+        left: String,
+        /// Another element of the subspace.
+        right: String,
+        /// Their bracket.
+        value: String,
+    },
+    /// An unknown built-in algebra.
+    #[error("unknown algebra '{name}': not a built-in name ({known}) and no such file")]
+    UnknownAlgebra {
+        /// The name given.
+        name: String,
+        /// The built-in names.
+        known: String,
+    },
+    /// A bad parameter of a parametrised catalogue algebra.
+    #[error("'{name}': {detail}")]
+    CatalogueParameter {
+        /// The name given.
+        name: String,
+        /// What is wrong.
+        detail: String,
+    },
+    /// An error in a spec file, located by line and column.
+    #[error("{file}:{line}:{column}: {message}{}", if text.is_empty() { String::new() } else { format!(" (at '{text}')") })]
+    Spec {
+        /// The file (or `<string>`).
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The offending text.
+        text: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read '{file}': {reason}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+}

@@ -1,0 +1,161 @@
+//! Subalgebras, ideals and quotient algebras.
+//!
+//! A subspace `h ⊂ g` is a *subalgebra* when `[h, h] ⊂ h` and an *ideal*
+//! when `[g, h] ⊂ h`. For an ideal `i`, the quotient `g / i` has as basis
+//! the classes of the basis elements of `g` that complete an echelon basis
+//! of `i` (the non-pivot elements, in basis order, keeping their names),
+//! and `[x + i, y + i] = [x, y] + i`. The paper uses the quotient by the
+//! centre in both examples: `g_4 / z ≅ h(3)` and `\bar g_4 / z ≅ h(3)`
+//! (Section 4), which is how the reduction to a Brockett system on `H(3)`
+//! arises.
+//!
+//! # Examples
+//!
+//! ```
+//! use lie_core::catalogue;
+//!
+//! let g4 = catalogue::rigid_body();
+//! let h3 = g4.quotient(&g4.center()).unwrap();
+//! assert_eq!(h3.basis(), ["a1", "a2", "a3"]);
+//! assert_eq!(h3.format_element(&h3.bracket_basis(0, 1)), "a3");
+//! assert!(h3.nonzero_brackets().len() == 1);
+//! ```
+
+use crate::algebra::LieAlgebra;
+use crate::error::Error;
+use crate::linalg::{Subspace, unit};
+use crate::rational::Rational;
+
+impl LieAlgebra {
+    /// The span of the given elements, as a subspace of the algebra.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Dimension`] if a vector has the wrong length.
+    pub fn subspace(&self, elements: &[Vec<Rational>]) -> Result<Subspace, Error> {
+        if let Some(v) = elements.iter().find(|v| v.len() != self.dim()) {
+            return Err(Error::Dimension {
+                expected: self.dim(),
+                got: v.len(),
+            });
+        }
+        Ok(Subspace::span(self.dim(), elements))
+    }
+
+    /// The span of the named basis elements.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownBasisName`].
+    pub fn span_of_names(&self, names: &[&str]) -> Result<Subspace, Error> {
+        let idx = names
+            .iter()
+            .map(|n| self.index_of(n))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Subspace::coordinate(self.dim(), &idx))
+    }
+
+    /// Checks `[h, h] ⊂ h`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotSubalgebra`] naming a bracket that leaves `h`.
+    pub fn check_subalgebra(&self, h: &Subspace) -> Result<(), Error> {
+        let b = h.basis();
+        for (i, u) in b.iter().enumerate() {
+            for w in &b[i + 1..] {
+                let br = self.bracket(u, w);
+                if !h.contains(&br) {
+                    return Err(Error::NotSubalgebra {
+                        left: self.format_element(u),
+                        right: self.format_element(w),
+                        value: self.format_element(&br),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `h` is a subalgebra.
+    pub fn is_subalgebra(&self, h: &Subspace) -> bool {
+        self.check_subalgebra(h).is_ok()
+    }
+
+    /// Checks `[g, h] ⊂ h`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotIdeal`] naming a bracket that leaves `h`.
+    pub fn check_ideal(&self, h: &Subspace) -> Result<(), Error> {
+        for i in 0..self.dim() {
+            let e = unit(self.dim(), i);
+            for w in h.basis() {
+                let br = self.bracket(&e, w);
+                if !h.contains(&br) {
+                    return Err(Error::NotIdeal {
+                        element: self.basis()[i].clone(),
+                        member: self.format_element(w),
+                        value: self.format_element(&br),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `h` is an ideal.
+    pub fn is_ideal(&self, h: &Subspace) -> bool {
+        self.check_ideal(h).is_ok()
+    }
+
+    /// The quotient algebra `g / ideal` (see the module docs for its basis).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotIdeal`] if `ideal` is not an ideal; [`Error::EmptyBasis`]
+    /// if it is the whole algebra.
+    pub fn quotient(&self, ideal: &Subspace) -> Result<LieAlgebra, Error> {
+        self.check_ideal(ideal)?;
+        let keep = ideal.complement_indices();
+        if keep.is_empty() {
+            return Err(Error::EmptyBasis);
+        }
+        let names: Vec<&str> = keep.iter().map(|&i| self.basis()[i].as_str()).collect();
+        let mut brackets = Vec::new();
+        for (p, &i) in keep.iter().enumerate() {
+            for (q, &j) in keep.iter().enumerate().skip(p + 1) {
+                // [a_i, a_j] modulo the ideal: the echelon remainder vanishes
+                // on pivot columns, so its complement coordinates are exact.
+                let r = ideal.reduce(&self.bracket_basis(i, j));
+                let v: Vec<Rational> = keep.iter().map(|&k| r[k].clone()).collect();
+                if v.iter().any(|c| !c.is_zero()) {
+                    brackets.push((p, q, v));
+                }
+            }
+        }
+        LieAlgebra::from_brackets(&format!("{} / ideal", self.name()), &names, &brackets)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::catalogue;
+
+    #[test]
+    fn ideals_and_subalgebras() {
+        let g4 = catalogue::rigid_body();
+        let a4 = g4.span_of_names(&["a4"]).unwrap();
+        assert!(g4.is_ideal(&a4));
+        let a1 = g4.span_of_names(&["a1"]).unwrap();
+        assert!(g4.is_subalgebra(&a1));
+        assert!(!g4.is_ideal(&a1));
+        let a12 = g4.span_of_names(&["a1", "a2"]).unwrap();
+        let e = g4.check_subalgebra(&a12).unwrap_err();
+        assert!(e.to_string().contains("a3"), "{e}");
+        let e = g4.quotient(&a1).unwrap_err();
+        assert!(e.to_string().contains("not an ideal"), "{e}");
+        assert!(g4.quotient(&g4.full()).is_err());
+        assert!(g4.span_of_names(&["b"]).is_err());
+    }
+}

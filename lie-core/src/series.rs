@@ -1,0 +1,158 @@
+//! Structure theory: derived, lower and upper central series, centre,
+//! nilpotency, solvability and step.
+//!
+//! With `g^(0) = g`, `g^(k+1) = [g^(k), g^(k)]` (derived series) and
+//! `g_1 = g`, `g_(k+1) = [g, g_k]` (lower central series), `g` is
+//! *solvable* when the derived series reaches `0` and *nilpotent* when the
+//! lower central series does; the *step* is the `s` with `g_s != 0 =
+//! g_(s+1)`. The upper central series is `z_0 = 0`, `z_(k+1) = {x : [x, g]
+//! ⊂ z_k}`; `z_1` is the centre. The paper's examples `g_4` and
+//! `\bar g_4` are nilpotent of step 3 with one-dimensional centre `<a_4>`
+//! (Section 4).
+//!
+//! Each series is returned up to the first term that repeats (which is
+//! not repeated): `h(3)` has derived series `[3, 1, 0]`, `sl(2)` has `[3]`.
+//!
+//! # Examples
+//!
+//! ```
+//! use lie_core::catalogue;
+//!
+//! let g = catalogue::chained(5).unwrap();
+//! assert_eq!(g.lower_central_series().iter().map(|s| s.dim()).collect::<Vec<_>>(), vec![5, 3, 2, 1, 0]);
+//! assert_eq!(g.step(), Some(4));
+//! assert_eq!(g.center().dim(), 1);
+//! ```
+
+use crate::algebra::LieAlgebra;
+use crate::linalg::{Subspace, kernel};
+use crate::rational::Rational;
+
+impl LieAlgebra {
+    /// The span of all brackets `[u, w]`, `u` in `a`, `w` in `b`.
+    pub fn bracket_span(&self, a: &Subspace, b: &Subspace) -> Subspace {
+        let mut v = Vec::new();
+        for u in a.basis() {
+            for w in b.basis() {
+                let br = self.bracket(u, w);
+                if br.iter().any(|c| !c.is_zero()) {
+                    v.push(br);
+                }
+            }
+        }
+        Subspace::span(self.dim(), &v)
+    }
+
+    /// The whole algebra as a subspace.
+    pub fn full(&self) -> Subspace {
+        Subspace::full(self.dim())
+    }
+
+    /// The derived series `g ⊃ [g,g] ⊃ ...`, up to the first repeat.
+    pub fn derived_series(&self) -> Vec<Subspace> {
+        iterate(self.full(), |s| self.bracket_span(s, s))
+    }
+
+    /// The lower central series `g ⊃ [g,g] ⊃ [g,[g,g]] ⊃ ...`, up to the
+    /// first repeat.
+    pub fn lower_central_series(&self) -> Vec<Subspace> {
+        let g = self.full();
+        iterate(g.clone(), |s| self.bracket_span(&g, s))
+    }
+
+    /// The upper central series `0 ⊂ z(g) ⊂ ...`, up to the first repeat.
+    pub fn upper_central_series(&self) -> Vec<Subspace> {
+        iterate(Subspace::zero(self.dim()), |z| self.centralizer_modulo(z))
+    }
+
+    /// `{x : [x, a_j] ∈ z for all j}`.
+    fn centralizer_modulo(&self, z: &Subspace) -> Subspace {
+        let n = self.dim();
+        // The linear map x -> (z.reduce([x, a_j]))_j, as rows over x.
+        let mut rows = Vec::new();
+        for j in 0..n {
+            // Column i of this block is z.reduce([a_i, a_j]).
+            let cols: Vec<Vec<Rational>> = (0..n).map(|i| z.reduce(&self.bracket_basis(i, j))).collect();
+            for k in 0..n {
+                let row: Vec<Rational> = (0..n).map(|i| cols[i][k].clone()).collect();
+                if row.iter().any(|c| !c.is_zero()) {
+                    rows.push(row);
+                }
+            }
+        }
+        Subspace::span(n, &kernel(&rows, n))
+    }
+
+    /// The centre `{x : [x, g] = 0}`.
+    pub fn center(&self) -> Subspace {
+        self.centralizer_modulo(&Subspace::zero(self.dim()))
+    }
+
+    /// Whether the lower central series reaches `0`.
+    pub fn is_nilpotent(&self) -> bool {
+        self.lower_central_series().last().is_some_and(|s| s.dim() == 0)
+    }
+
+    /// Whether the derived series reaches `0`.
+    pub fn is_solvable(&self) -> bool {
+        self.derived_series().last().is_some_and(|s| s.dim() == 0)
+    }
+
+    /// Whether all brackets vanish.
+    pub fn is_abelian(&self) -> bool {
+        self.nonzero_brackets().is_empty()
+    }
+
+    /// The nilpotency step `s` (`g_s != 0 = g_(s+1)`), or `None` if the
+    /// algebra is not nilpotent. Abelian algebras have step 1.
+    pub fn step(&self) -> Option<usize> {
+        let lcs = self.lower_central_series();
+        if lcs.last().is_some_and(|s| s.dim() == 0) {
+            Some(lcs.len() - 1)
+        } else {
+            None
+        }
+    }
+}
+
+fn iterate(start: Subspace, next: impl Fn(&Subspace) -> Subspace) -> Vec<Subspace> {
+    let mut out = vec![start];
+    loop {
+        let s = next(out.last().expect("non-empty"));
+        if &s == out.last().expect("non-empty") {
+            return out;
+        }
+        out.push(s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::catalogue;
+
+    fn dims(v: &[crate::Subspace]) -> Vec<usize> {
+        v.iter().map(|s| s.dim()).collect()
+    }
+
+    #[test]
+    fn heisenberg() {
+        let h = catalogue::heisenberg();
+        assert_eq!(dims(&h.derived_series()), vec![3, 1, 0]);
+        assert_eq!(dims(&h.lower_central_series()), vec![3, 1, 0]);
+        assert_eq!(dims(&h.upper_central_series()), vec![0, 1, 3]);
+        assert_eq!(h.step(), Some(2));
+    }
+
+    #[test]
+    fn semisimple_and_solvable() {
+        let sl2 = catalogue::sl2();
+        assert_eq!(dims(&sl2.derived_series()), vec![3]);
+        assert!(!sl2.is_solvable() && !sl2.is_nilpotent());
+        assert_eq!(sl2.center().dim(), 0);
+        let se2 = catalogue::se2();
+        assert_eq!(dims(&se2.derived_series()), vec![3, 2, 0]);
+        assert_eq!(dims(&se2.lower_central_series()), vec![3, 2]);
+        assert!(se2.is_solvable() && !se2.is_nilpotent());
+        assert_eq!(se2.step(), None);
+    }
+}
