@@ -56,6 +56,7 @@ pub mod error;
 pub mod free_nilpotent;
 pub mod linalg;
 pub mod named;
+pub mod ode;
 pub mod parse;
 pub mod poly;
 pub mod quotient;
