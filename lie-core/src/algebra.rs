@@ -207,7 +207,10 @@ impl LieAlgebra {
         let basis: Vec<String> = basis.iter().map(|s| s.to_string()).collect();
         check_basis(&basis)?;
         let n = basis.len();
-        if c.len() != n || c.iter().any(|r| r.len() != n || r.iter().any(|v| v.len() != n)) {
+        if c.len() != n
+            || c.iter()
+                .any(|r| r.len() != n || r.iter().any(|v| v.len() != n))
+        {
             return Err(Error::Shape {
                 detail: format!("expected an {n} x {n} x {n} table for a basis of {n} elements"),
             });
@@ -287,12 +290,9 @@ impl LieAlgebra {
                 };
                 if prev != oriented {
                     return Err(Error::InconsistentBracket {
-                        left: basis[*pi].clone(),
-                        right: basis[*pj].clone(),
-                        value: fmt(pv),
-                        left2: basis[i].clone(),
-                        right2: basis[j].clone(),
-                        other: fmt(v),
+                        first: format!("[{},{}] = {}", basis[*pi], basis[*pj], fmt(pv)),
+                        second: format!("[{},{}] = {}", basis[i], basis[j], fmt(v)),
+                        pair: (i, j),
                     });
                 }
             }
@@ -303,7 +303,11 @@ impl LieAlgebra {
             if i == j {
                 continue;
             }
-            let sign = if pi < pj { Rational::ONE } else { -Rational::ONE };
+            let sign = if pi < pj {
+                Rational::ONE
+            } else {
+                -Rational::ONE
+            };
             upper[i * n + j] = sparse(&v.iter().map(|c| &sign * c).collect::<Vec<_>>());
         }
         Self::finish(name, basis, upper)
@@ -466,7 +470,10 @@ impl LieAlgebra {
     /// If `x` or `y` does not have length [`LieAlgebra::dim`].
     pub fn bracket<T: Coefficient>(&self, x: &[T], y: &[T]) -> Vec<T> {
         let n = self.dim();
-        assert!(x.len() == n && y.len() == n, "bracket: vectors of length {n} expected");
+        assert!(
+            x.len() == n && y.len() == n,
+            "bracket: vectors of length {n} expected"
+        );
         let mut out = vec![T::zero(); n];
         for i in 0..n {
             for j in i + 1..n {
@@ -562,6 +569,59 @@ impl LieAlgebra {
         b
     }
 
+    /// The same algebra in the basis `b_p = sum_i new_basis[p][i] a_i`,
+    /// with names `names`: `[b_p, b_q] = sum_r d_pq^r b_r`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Dimension`] for vectors of the wrong length or a wrong number
+    /// of names, [`Error::Shape`] if the vectors are not a basis, and the
+    /// basis-name errors of [`LieAlgebra::from_brackets`].
+    pub fn change_basis(
+        &self,
+        new_basis: &[Vec<Rational>],
+        names: &[&str],
+    ) -> Result<LieAlgebra, Error> {
+        let n = self.dim();
+        if new_basis.len() != n || names.len() != n {
+            return Err(Error::Dimension {
+                expected: n,
+                got: new_basis.len().min(names.len()),
+            });
+        }
+        if let Some(v) = new_basis.iter().find(|v| v.len() != n) {
+            return Err(Error::Dimension {
+                expected: n,
+                got: v.len(),
+            });
+        }
+        if crate::linalg::rank(new_basis, n) != n {
+            return Err(Error::Shape {
+                detail: "the new basis vectors are linearly dependent".into(),
+            });
+        }
+        // Coordinates in the new basis: solve B^T c = v, B^T having the new
+        // basis vectors as columns.
+        let columns: Vec<Vec<Rational>> = (0..n)
+            .map(|i| new_basis.iter().map(|b| b[i].clone()).collect())
+            .collect();
+        let inverse = crate::linalg::inverse(&columns).expect("rank checked");
+        let mut brackets = Vec::new();
+        for p in 0..n {
+            for q in p + 1..n {
+                let v = self.bracket(&new_basis[p], &new_basis[q]);
+                let c: Vec<Rational> = inverse
+                    .iter()
+                    .map(|row| row.iter().zip(&v).map(|(a, b)| a * b).sum())
+                    .collect();
+                if c.iter().any(|x| !x.is_zero()) {
+                    brackets.push((p, q, c));
+                }
+            }
+        }
+        LieAlgebra::from_brackets(&self.name, names, &brackets)
+    }
+
     /// An element `sum_i v_i a_i` in the expression syntax, e.g.
     /// `2*a1 - a3/2` (`0` for zero).
     pub fn format_element(&self, v: &[Rational]) -> String {
@@ -574,10 +634,11 @@ impl LieAlgebra {
     ///
     /// [`Error::Parse`] (with the column) or [`Error::NotLinear`].
     pub fn parse_element(&self, text: &str) -> Result<Vec<Rational>, Error> {
-        let p = crate::parse::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
-            context: format!("element of {}", self.name),
-            source,
-        })?;
+        let p =
+            crate::parse::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
+                context: format!("element of {}", self.name),
+                source,
+            })?;
         p.linear_coefficients(&self.vars)
     }
 }
@@ -673,8 +734,20 @@ mod tests {
     fn bad_tables_are_rejected_with_names() {
         let e = LieAlgebra::builder("x", &[]).build().unwrap_err();
         assert_eq!(e, Error::EmptyBasis);
-        let e = LieAlgebra::builder("x", &["a", "b", "a"]).build().unwrap_err();
-        assert!(matches!(e, Error::DuplicateBasisName { first: 1, second: 3, .. }), "{e}");
+        let e = LieAlgebra::builder("x", &["a", "b", "a"])
+            .build()
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::DuplicateBasisName {
+                    first: 1,
+                    second: 3,
+                    ..
+                }
+            ),
+            "{e}"
+        );
         let e = LieAlgebra::builder("x", &["a", "b"])
             .bracket("a", "c", "b")
             .build()
@@ -700,9 +773,36 @@ mod tests {
             .bracket("a", "b", "a +")
             .build()
             .unwrap_err();
-        assert!(e.to_string().contains("bracket [a,b]") && e.to_string().contains("column 4"), "{e}");
+        assert!(
+            e.to_string().contains("bracket [a,b]") && e.to_string().contains("column 4"),
+            "{e}"
+        );
         let e = LieAlgebra::builder("x", &["1a"]).build().unwrap_err();
         assert!(matches!(e, Error::InvalidBasisName { .. }));
+    }
+
+    #[test]
+    fn change_of_basis() {
+        // g4 of the rigid body in the basis a1, a2 - a1, a3, a4 is the
+        // chained-form algebra of the car: [b2, b3] = a4 - a4 = 0.
+        let g4 = crate::catalogue::rigid_body();
+        let q = |n: i64| Rational::from(n);
+        let (o, z) = (q(1), q(0));
+        let b = vec![
+            vec![o.clone(), z.clone(), z.clone(), z.clone()],
+            vec![q(-1), o.clone(), z.clone(), z.clone()],
+            vec![z.clone(), z.clone(), o.clone(), z.clone()],
+            vec![z.clone(), z.clone(), z.clone(), o.clone()],
+        ];
+        let h = g4.change_basis(&b, &["a1", "a2", "a3", "a4"]).unwrap();
+        assert_eq!(h, crate::catalogue::kinematic_car());
+        let mut singular = b.clone();
+        singular[1] = singular[0].clone();
+        assert!(matches!(
+            g4.change_basis(&singular, &["a1", "a2", "a3", "a4"]),
+            Err(Error::Shape { .. })
+        ));
+        assert!(g4.change_basis(&b[..3], &["a1", "a2", "a3"]).is_err());
     }
 
     #[test]

@@ -87,7 +87,12 @@ impl Analysis {
             nilpotent,
             solvable: derived.last() == Some(&0),
             step: nilpotent.then(|| lcs.len() - 1),
-            center: g.center().basis().iter().map(|v| g.format_element(v)).collect(),
+            center: g
+                .center()
+                .basis()
+                .iter()
+                .map(|v| g.format_element(v))
+                .collect(),
             derived_series: derived,
             lower_central_series: lcs,
             upper_central_series: dims(g.upper_central_series()),
@@ -117,19 +122,38 @@ impl std::fmt::Display for Analysis {
             f,
             "  nilpotent: {}{}",
             if self.nilpotent { "yes" } else { "no" },
-            self.step.map(|s| format!(" (step {s})")).unwrap_or_default()
+            self.step
+                .map(|s| format!(" (step {s})"))
+                .unwrap_or_default()
         )?;
-        writeln!(f, "  solvable: {}", if self.solvable { "yes" } else { "no" })?;
+        writeln!(
+            f,
+            "  solvable: {}",
+            if self.solvable { "yes" } else { "no" }
+        )?;
         let c = if self.center.is_empty() {
             "0".to_string()
         } else {
             format!("<{}>", self.center.join(", "))
         };
         writeln!(f, "  center: {c}")?;
-        let fmt = |v: &[usize]| v.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" > ");
+        let fmt = |v: &[usize]| {
+            v.iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(" > ")
+        };
         writeln!(f, "  derived series dims: {}", fmt(&self.derived_series))?;
-        writeln!(f, "  lower central series dims: {}", fmt(&self.lower_central_series))?;
-        writeln!(f, "  upper central series dims: {}", fmt(&self.upper_central_series).replace('>', "<"))?;
+        writeln!(
+            f,
+            "  lower central series dims: {}",
+            fmt(&self.lower_central_series)
+        )?;
+        writeln!(
+            f,
+            "  upper central series dims: {}",
+            fmt(&self.upper_central_series).replace('>', "<")
+        )?;
         Ok(())
     }
 }

@@ -72,9 +72,7 @@ pub fn rigid_body() -> LieAlgebra {
 /// `\bar g_4` of the kinematic car after feedback,
 /// (comm_lie_alg_kin_car_feed); equal to `chained:4`.
 pub fn kinematic_car() -> LieAlgebra {
-    chained(4)
-        .expect("N = 4 is valid")
-        .renamed("kinematic-car")
+    chained(4).expect("N = 4 is valid").renamed("kinematic-car")
 }
 
 /// The algebra of the chained form in `R^N`: `[a1,a2] = a3`,
@@ -194,7 +192,9 @@ pub fn by_name(name: &str) -> Result<LieAlgebra, Error> {
 
 /// Whether `name` is (syntactically) a built-in name, parametrised or not.
 pub fn is_builtin_name(name: &str) -> bool {
-    FIXED_NAMES.contains(&name) || name.starts_with("chained:") || name.starts_with("free-nilpotent:")
+    FIXED_NAMES.contains(&name)
+        || name.starts_with("chained:")
+        || name.starts_with("free-nilpotent:")
 }
 
 #[cfg(test)]

@@ -83,22 +83,14 @@ pub enum Error {
         opposite: String,
     },
     /// Two entries give the same bracket inconsistent values.
-    #[error(
-        "inconsistent brackets: [{left},{right}] = {value} but also given [{left2},{right2}] = {other}"
-    )]
+    #[error("inconsistent brackets: {first} but also given {second}")]
     InconsistentBracket {
-        /// First element of the first entry.
-        left: String,
-        /// Second element of the first entry.
-        right: String,
-        /// Value of the first entry.
-        value: String,
-        /// First element of the second entry.
-        left2: String,
-        /// Second element of the second entry.
-        right2: String,
-        /// Value of the second entry.
-        other: String,
+        /// The first entry, e.g. `[a1,a2] = a3`.
+        first: String,
+        /// The entry that disagrees, e.g. `[a2,a1] = a3`.
+        second: String,
+        /// The two basis elements of the second entry, in its order.
+        pair: (usize, usize),
     },
     /// The Jacobi identity fails on a triple.
     #[error(

@@ -266,15 +266,28 @@ mod tests {
         for g in 1..=3 {
             let w = lyndon_words(g, 6);
             for d in 1..=6 {
-                assert_eq!(w.iter().filter(|x| x.len() == d).count(), witt_dimension(g, d));
+                assert_eq!(
+                    w.iter().filter(|x| x.len() == d).count(),
+                    witt_dimension(g, d)
+                );
             }
         }
     }
 
     #[test]
     fn bad_parameters() {
-        assert!(free_nilpotent(0, 3).unwrap_err().to_string().contains("at least one generator"));
+        assert!(
+            free_nilpotent(0, 3)
+                .unwrap_err()
+                .to_string()
+                .contains("at least one generator")
+        );
         assert!(free_nilpotent(2, 0).is_err());
-        assert!(free_nilpotent(3, 12).unwrap_err().to_string().contains("exceeds"));
+        assert!(
+            free_nilpotent(3, 12)
+                .unwrap_err()
+                .to_string()
+                .contains("exceeds")
+        );
     }
 }

@@ -100,6 +100,25 @@ pub fn mat_mul(a: &[Vec<Rational>], b: &[Vec<Rational>]) -> Vec<Vec<Rational>> {
         .collect()
 }
 
+/// The inverse of a square matrix, or `None` if it is singular.
+pub fn inverse(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
+    let n = a.len();
+    let rows: Vec<Vec<Rational>> = a
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let mut row = r.clone();
+            row.extend(unit(n, i));
+            row
+        })
+        .collect();
+    let (red, pivots) = rref(rows, 2 * n);
+    if pivots.len() < n || pivots[n - 1] != n - 1 {
+        return None;
+    }
+    Some(red.into_iter().map(|r| r[n..].to_vec()).collect())
+}
+
 /// A linear subspace of `Q^n`, kept as the reduced row echelon basis.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Subspace {
@@ -216,10 +235,8 @@ impl Subspace {
             .map(|i| images.iter().map(|img| img[i].clone()).collect())
             .collect();
         let ker = kernel(&matrix, k);
-        let vectors: Vec<Vec<Rational>> = ker
-            .iter()
-            .map(|c| combine(c, &self.rows, self.n))
-            .collect();
+        let vectors: Vec<Vec<Rational>> =
+            ker.iter().map(|c| combine(c, &self.rows, self.n)).collect();
         Subspace::span(self.n, &vectors)
     }
 
@@ -271,6 +288,14 @@ mod tests {
             let s = &(&(&a[0][0] * &x[0]) + &(&a[0][1] * &x[1])) + &(&a[0][2] * &x[2]);
             assert!(s.is_zero());
         }
+    }
+
+    #[test]
+    fn inverse_of_invertible_and_singular() {
+        let a = vec![vec![q(2), q(1)], vec![q(1), q(1)]];
+        let inv = inverse(&a).unwrap();
+        assert_eq!(mat_mul(&a, &inv), vec![vec![q(1), q(0)], vec![q(0), q(1)]]);
+        assert!(inverse(&[vec![q(1), q(2)], vec![q(2), q(4)]]).is_none());
     }
 
     #[test]

@@ -95,8 +95,9 @@ fn lex(text: &str) -> Result<Lexer, ParseError> {
                 text: text.to_string(),
                 column: col,
                 found: format!("'{c}'"),
-                message: "unexpected character (expected a number, a name, + - * / ^ or parentheses)"
-                    .into(),
+                message:
+                    "unexpected character (expected a number, a name, + - * / ^ or parentheses)"
+                        .into(),
             });
         }
     }
@@ -217,14 +218,15 @@ impl<'a> Parser<'a> {
             self.bump();
             match self.peek().clone() {
                 Tok::Num(s) => {
-                    let e: u32 = s.parse().ok().filter(|&e| e <= 1000).ok_or_else(|| {
-                        self.err_here("exponent too large (at most 1000)")
-                    })?;
+                    let e: u32 = s
+                        .parse()
+                        .ok()
+                        .filter(|&e| e <= 1000)
+                        .ok_or_else(|| self.err_here("exponent too large (at most 1000)"))?;
                     self.bump();
                     if let Tok::Op('^') = self.peek() {
-                        return Err(self.err_here(
-                            "ambiguous repeated power: write (a^b)^c with parentheses",
-                        ));
+                        return Err(self
+                            .err_here("ambiguous repeated power: write (a^b)^c with parentheses"));
                     }
                     Ok(base.pow(e))
                 }

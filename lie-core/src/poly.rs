@@ -76,10 +76,7 @@ impl Monomial {
 
     /// The exponent of `v`.
     pub fn exponent(&self, v: Var) -> u32 {
-        self.0
-            .iter()
-            .find(|&&(w, _)| w == v)
-            .map_or(0, |&(_, e)| e)
+        self.0.iter().find(|&&(w, _)| w == v).map_or(0, |&(_, e)| e)
     }
 
     /// Whether this is `1`.
@@ -259,7 +256,7 @@ impl Poly {
     }
 
     /// The number of terms.
-    pub fn len(&self) -> usize {
+    pub fn n_terms(&self) -> usize {
         self.terms.len()
     }
 
@@ -569,7 +566,7 @@ impl From<Var> for Poly {
 impl Add for &Poly {
     type Output = Poly;
     fn add(self, rhs: &Poly) -> Poly {
-        let (big, small) = if self.len() >= rhs.len() {
+        let (big, small) = if self.n_terms() >= rhs.n_terms() {
             (self, rhs)
         } else {
             (rhs, self)
@@ -665,7 +662,10 @@ mod tests {
     #[test]
     fn printing_is_expanded_and_ordered() {
         assert_eq!(p("(x+1)^2").to_string(), "x^2 + 2*x + 1");
-        assert_eq!(p("-3*x^2*y/2 + x10 - x2").to_string(), "-3*x^2*y/2 - x2 + x10");
+        assert_eq!(
+            p("-3*x^2*y/2 + x10 - x2").to_string(),
+            "-3*x^2*y/2 - x2 + x10"
+        );
         assert_eq!(p("0*x").to_string(), "0");
         assert_eq!(p("1/2 - y/3").to_string(), "-y/3 + 1/2");
     }

@@ -160,7 +160,11 @@ impl Rational {
 
     /// The absolute value.
     pub fn abs(&self) -> Rational {
-        if self.is_negative() { -self } else { self.clone() }
+        if self.is_negative() {
+            -self
+        } else {
+            self.clone()
+        }
     }
 
     /// The numerator (sign included) and the positive denominator, as big
@@ -508,9 +512,20 @@ mod tests {
 
     #[test]
     fn ordering_is_numeric() {
-        let mut v = vec![Rational::new(1, 2), Rational::new(-7, 3), Rational::new(1, 3)];
+        let mut v = vec![
+            Rational::new(1, 2),
+            Rational::new(-7, 3),
+            Rational::new(1, 3),
+        ];
         v.sort();
-        assert_eq!(v, vec![Rational::new(-7, 3), Rational::new(1, 3), Rational::new(1, 2)]);
+        assert_eq!(
+            v,
+            vec![
+                Rational::new(-7, 3),
+                Rational::new(1, 3),
+                Rational::new(1, 2)
+            ]
+        );
         let big = &Rational::from(i64::MAX) * &Rational::from(4);
         assert!(big > Rational::from(i64::MAX));
     }

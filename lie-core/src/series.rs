@@ -72,7 +72,9 @@ impl LieAlgebra {
         let mut rows = Vec::new();
         for j in 0..n {
             // Column i of this block is z.reduce([a_i, a_j]).
-            let cols: Vec<Vec<Rational>> = (0..n).map(|i| z.reduce(&self.bracket_basis(i, j))).collect();
+            let cols: Vec<Vec<Rational>> = (0..n)
+                .map(|i| z.reduce(&self.bracket_basis(i, j)))
+                .collect();
             for k in 0..n {
                 let row: Vec<Rational> = (0..n).map(|i| cols[i][k].clone()).collect();
                 if row.iter().any(|c| !c.is_zero()) {
@@ -90,7 +92,9 @@ impl LieAlgebra {
 
     /// Whether the lower central series reaches `0`.
     pub fn is_nilpotent(&self) -> bool {
-        self.lower_central_series().last().is_some_and(|s| s.dim() == 0)
+        self.lower_central_series()
+            .last()
+            .is_some_and(|s| s.dim() == 0)
     }
 
     /// Whether the derived series reaches `0`.

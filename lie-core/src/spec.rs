@@ -99,12 +99,11 @@ impl Source<'_> {
         // Skip the opening quote, then `col - 1` characters.
         let start = span.start;
         let inner = self.text.get(start..span.end).unwrap_or("");
-        let skip: usize = inner
-            .chars()
-            .take(col)
-            .map(char::len_utf8)
-            .sum::<usize>();
-        self.err(start + skip..span.end.saturating_sub(1).max(start + skip), message)
+        let skip: usize = inner.chars().take(col).map(char::len_utf8).sum::<usize>();
+        self.err(
+            start + skip..span.end.saturating_sub(1).max(start + skip),
+            message,
+        )
     }
 
     fn string<'v>(&self, v: &'v Spanned<DeValue<'_>>, what: &str) -> Result<&'v str, Error> {
@@ -133,7 +132,9 @@ impl Source<'_> {
             if !is_identifier(s) {
                 return Err(self.err(
                     item.span(),
-                    format!("'{s}' is not a valid name in {what} (expected [A-Za-z_][A-Za-z0-9_]*)"),
+                    format!(
+                        "'{s}' is not a valid name in {what} (expected [A-Za-z_][A-Za-z0-9_]*)"
+                    ),
                 ));
             }
             if out.iter().any(|o| o == s) {
@@ -142,7 +143,10 @@ impl Source<'_> {
             out.push(s.to_string());
         }
         if out.is_empty() {
-            return Err(self.err(v.span(), format!("{what} is empty (expected at least one name)")));
+            return Err(self.err(
+                v.span(),
+                format!("{what} is empty (expected at least one name)"),
+            ));
         }
         Ok(out)
     }
@@ -199,9 +203,7 @@ impl Spec {
                 other => {
                     return Err(src.err(
                         k.span(),
-                        format!(
-                            "unknown key '{other}' (expected name, basis, brackets or system)"
-                        ),
+                        format!("unknown key '{other}' (expected name, basis, brackets or system)"),
                     ));
                 }
             }
@@ -261,20 +263,26 @@ fn parse_algebra(
             };
             let (i, j) = (idx(l)?, idx(r)?);
             let text = src.string(val, &format!("the value of {ks}"))?;
-            let p = parse_poly(text, Some(&vars))
-                .map_err(|e| src.err_in_string(val.span(), e.column, format!("in {ks}: {}", e.message)))?;
-            let coeffs = p.linear_coefficients(&vars).map_err(|e| src.err(val.span(), format!("in {ks}: {e}")))?;
+            let p = parse_poly(text, Some(&vars)).map_err(|e| {
+                src.err_in_string(val.span(), e.column, format!("in {ks}: {}", e.message))
+            })?;
+            let coeffs = p
+                .linear_coefficients(&vars)
+                .map_err(|e| src.err(val.span(), format!("in {ks}: {e}")))?;
             list.push((i, j, coeffs, key.span()));
         }
     }
     let refs: Vec<&str> = basis.iter().map(String::as_str).collect();
-    let table: Vec<_> = list.iter().map(|(i, j, c, _)| (*i, *j, c.clone())).collect();
+    let table: Vec<_> = list
+        .iter()
+        .map(|(i, j, c, _)| (*i, *j, c.clone()))
+        .collect();
     LieAlgebra::from_brackets(name, &refs, &table).map_err(|e| {
         // Point at the entry the error is about when we can tell.
         let span = match &e {
-            Error::InconsistentBracket { left2, right2, .. } => list
+            Error::InconsistentBracket { pair, .. } => list
                 .iter()
-                .find(|(i, j, _, _)| &basis[*i] == left2 && &basis[*j] == right2)
+                .find(|(i, j, _, _)| (*i, *j) == *pair)
                 .map(|t| t.3.clone()),
             Error::NotAntisymmetric { left, right, .. } => list
                 .iter()
@@ -329,14 +337,22 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
         let mut field = Vec::new();
         for c in comps {
             let text = src.string(c, "each field component")?;
-            let p = parse_poly(text, Some(&vars))
-                .map_err(|e| src.err_in_string(c.span(), e.column, format!("in field {}: {}", a + 1, e.message)))?;
+            let p = parse_poly(text, Some(&vars)).map_err(|e| {
+                src.err_in_string(
+                    c.span(),
+                    e.column,
+                    format!("in field {}: {}", a + 1, e.message),
+                )
+            })?;
             field.push(p);
         }
         fields.push(field);
     }
     if fields.is_empty() {
-        return Err(src.err(fields_v.span(), "fields is empty (expected at least one field)"));
+        return Err(src.err(
+            fields_v.span(),
+            "fields is empty (expected at least one field)",
+        ));
     }
     Ok(SystemSpec { state, fields })
 }
@@ -375,7 +391,10 @@ fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
         let e = err("basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a +* b\"\n");
         assert!(e.starts_with("f.toml:3:15:"), "{e}");
         let e = err("basis = [\"a\", \"b\"]\n[brackets]\n\"[a b]\" = \"a\"\n");
-        assert!(e.starts_with("f.toml:3:1:") && e.contains("malformed bracket"), "{e}");
+        assert!(
+            e.starts_with("f.toml:3:1:") && e.contains("malformed bracket"),
+            "{e}"
+        );
         let e = err("basis = [\"a\", \"a\"]\n");
         assert!(e.starts_with("f.toml:1:15:") && e.contains("twice"), "{e}");
         let e = err("basis = []\n");
@@ -385,8 +404,13 @@ fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
         let e = err("basiz = [\"a\"]\n");
         assert!(e.contains("unknown key 'basiz'"), "{e}");
         let e = err("basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a\"\n\"[b,a]\" = \"a\"\n");
-        assert!(e.starts_with("f.toml:4:1:") && e.contains("inconsistent"), "{e}");
-        let e = err("basis = [\"x\", \"y\", \"z\"]\n[brackets]\n\"[x,y]\" = \"z\"\n\"[y,z]\" = \"x\"\n\"[z,x]\" = \"z\"\n");
+        assert!(
+            e.starts_with("f.toml:4:1:") && e.contains("inconsistent"),
+            "{e}"
+        );
+        let e = err(
+            "basis = [\"x\", \"y\", \"z\"]\n[brackets]\n\"[x,y]\" = \"z\"\n\"[y,z]\" = \"x\"\n\"[z,x]\" = \"z\"\n",
+        );
         assert!(e.contains("Jacobi") && e.contains("(x, y, z)"), "{e}");
         let e = err("basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a*b\"\n");
         assert!(e.contains("not a linear combination"), "{e}");
@@ -401,9 +425,15 @@ fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
     #[test]
     fn system_errors() {
         let e = err("[system]\nstate = [\"x\", \"y\"]\nfields = [[\"1\", \"0\"], [\"0\"]]\n");
-        assert!(e.starts_with("f.toml:3:23:") && e.contains("field 2 has 1 components"), "{e}");
+        assert!(
+            e.starts_with("f.toml:3:23:") && e.contains("field 2 has 1 components"),
+            "{e}"
+        );
         let e = err("[system]\nstate = [\"x\", \"y\"]\nfields = [[\"1\", \"z\"]]\n");
-        assert!(e.starts_with("f.toml:3:18:") && e.contains("unknown name"), "{e}");
+        assert!(
+            e.starts_with("f.toml:3:18:") && e.contains("unknown name"),
+            "{e}"
+        );
         let e = err("[system]\nfields = [[\"1\"]]\n");
         assert!(e.contains("needs state"), "{e}");
     }
