@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 
 mod algebra_cmd;
 mod demo;
+mod group_cmd;
 mod resolve;
 
 /// Lie systems and geometric control: algebras, groups, Wei–Norman,
@@ -28,6 +29,9 @@ enum Command {
     /// Analyse a Lie algebra: brackets, nilpotency, solvability, step,
     /// centre, derived and central series.
     Algebra(algebra_cmd::Args),
+    /// Exact group laws of a nilpotent algebra in coordinates of the first or
+    /// second kind: product, inverse, Ad, trivialised derivatives.
+    Group(group_cmd::Args),
     /// Run the main job: the paper's two examples end to end, checked.
     Demo(demo::Args),
 }
@@ -35,9 +39,15 @@ enum Command {
 /// An error of a command: printed to stderr, exit status 1.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// An error of the library.
+    /// An error of the algebra layer.
     #[error(transparent)]
     Core(#[from] lie_core::Error),
+    /// An error of the group layer.
+    #[error(transparent)]
+    Group(#[from] lie_groups::GroupError),
+    /// Arguments that do not fit together.
+    #[error("{0}")]
+    Usage(String),
     /// Output could not be written or serialised.
     #[error("cannot write output: {0}")]
     Output(String),
@@ -53,6 +63,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Algebra(a) => algebra_cmd::run(&a),
+        Command::Group(a) => group_cmd::run(&a),
         Command::Demo(a) => demo::run(&a),
     };
     match result {

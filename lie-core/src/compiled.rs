@@ -27,6 +27,9 @@ use std::collections::HashMap;
 use crate::poly::{Monomial, Poly};
 use crate::var::Var;
 
+/// The largest scratch [`CompiledPolys::eval_to`] keeps on the stack.
+pub const STACK_SCRATCH: usize = 256;
+
 /// A compiled polynomial map `R^n -> R^m` (see the module docs).
 #[derive(Clone, Debug)]
 pub struct CompiledPolys {
@@ -138,6 +141,20 @@ impl CompiledPolys {
                 s += c * scratch[r as usize];
             }
             *o = s;
+        }
+    }
+
+    /// Evaluates at `x` into `out` with a scratch buffer on the stack when
+    /// [`CompiledPolys::scratch_len`] is at most [`STACK_SCRATCH`] (no
+    /// allocation), on the heap otherwise.
+    #[inline]
+    pub fn eval_to(&self, x: &[f64], out: &mut [f64]) {
+        if self.registers <= STACK_SCRATCH {
+            let mut scratch = [0.0f64; STACK_SCRATCH];
+            self.eval_into(x, &mut scratch, out);
+        } else {
+            let mut scratch = vec![0.0; self.registers];
+            self.eval_into(x, &mut scratch, out);
         }
     }
 

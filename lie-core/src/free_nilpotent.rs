@@ -116,31 +116,144 @@ pub fn lyndon_words(g: usize, s: usize) -> Vec<Vec<u8>> {
     }
 }
 
-type NcPoly = BTreeMap<Vec<u8>, Rational>;
+/// A non-commutative polynomial: words (as letter indices) with rational
+/// coefficients, no zero coefficients.
+pub type NcPoly = BTreeMap<Vec<u8>, Rational>;
 
-fn commutator(a: &NcPoly, b: &NcPoly) -> NcPoly {
+/// `a b` in the free associative algebra, dropping words longer than
+/// `max_len`.
+pub fn nc_mul(a: &NcPoly, b: &NcPoly, max_len: usize) -> NcPoly {
+    let mut out = NcPoly::new();
+    for (u, c) in a {
+        for (v, d) in b {
+            if u.len() + v.len() > max_len {
+                continue;
+            }
+            let mut uv = u.clone();
+            uv.extend_from_slice(v);
+            nc_add(&mut out, uv, c * d);
+        }
+    }
+    out.retain(|_, c| !c.is_zero());
+    out
+}
+
+/// `p += c w`.
+pub fn nc_add(p: &mut NcPoly, w: Vec<u8>, c: Rational) {
+    let e = p.entry(w).or_insert(Rational::ZERO);
+    *e = &*e + &c;
+}
+
+/// `a b - b a`.
+pub fn commutator(a: &NcPoly, b: &NcPoly) -> NcPoly {
     let mut out = NcPoly::new();
     for (u, c) in a {
         for (v, d) in b {
             let cd = c * d;
             let mut uv = u.clone();
             uv.extend_from_slice(v);
-            add(&mut out, uv, cd.clone());
+            nc_add(&mut out, uv, cd.clone());
             let mut vu = v.clone();
             vu.extend_from_slice(u);
-            add(&mut out, vu, -cd);
+            nc_add(&mut out, vu, -cd);
         }
     }
+    out.retain(|_, c| !c.is_zero());
     out
 }
 
-fn add(p: &mut NcPoly, w: Vec<u8>, c: Rational) {
-    let e = p.entry(w).or_insert(Rational::ZERO);
-    *e = &*e + &c;
+/// The Lyndon basis of the free Lie algebra on `g` letters, up to degree
+/// `s`: the words, their standard factorisations and their expansions in
+/// the free associative algebra.
+#[derive(Clone, Debug)]
+pub struct LyndonBasis {
+    /// The Lyndon words, by degree then lexicographically.
+    pub words: Vec<Vec<u8>>,
+    /// For words of length > 1, the indices of the standard factorisation
+    /// `w = u v`, so that `P(w) = [P(u), P(v)]`.
+    pub split: Vec<Option<(usize, usize)>>,
+    /// `P(w)` expanded in the free associative algebra.
+    pub expansions: Vec<NcPoly>,
+    index: HashMap<Vec<u8>, usize>,
 }
 
-fn prune(p: &mut NcPoly) {
-    p.retain(|_, c| !c.is_zero());
+impl LyndonBasis {
+    /// The basis on `g` letters up to degree `s`.
+    pub fn new(g: usize, s: usize) -> LyndonBasis {
+        let mut words = lyndon_words(g, s);
+        words.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
+        let index: HashMap<Vec<u8>, usize> = words
+            .iter()
+            .enumerate()
+            .map(|(i, w)| (w.clone(), i))
+            .collect();
+        let mut expansions: Vec<NcPoly> = Vec::with_capacity(words.len());
+        let mut split = Vec::with_capacity(words.len());
+        for w in &words {
+            if w.len() == 1 {
+                let mut p = NcPoly::new();
+                p.insert(w.clone(), Rational::ONE);
+                expansions.push(p);
+                split.push(None);
+                continue;
+            }
+            let (u, v) = (1..w.len())
+                .map(|k| (&w[..k], &w[k..]))
+                .find(|(_, v)| index.contains_key(*v))
+                .expect("a Lyndon word of length > 1 has a proper Lyndon suffix");
+            let (iu, iv) = (index[u], index[v]);
+            expansions.push(commutator(&expansions[iu], &expansions[iv]));
+            split.push(Some((iu, iv)));
+        }
+        LyndonBasis {
+            words,
+            split,
+            expansions,
+            index,
+        }
+    }
+
+    /// The number of basis elements.
+    pub fn len(&self) -> usize {
+        self.words.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.words.is_empty()
+    }
+
+    /// The coefficients of a Lie polynomial (all of whose words have length
+    /// at most the basis degree) in the basis, by the triangularity
+    /// `P(w) = w + (greater words)`; `None` if `p` is not a Lie polynomial.
+    pub fn decompose(&self, p: &NcPoly) -> Option<Vec<Rational>> {
+        let mut p = p.clone();
+        p.retain(|_, c| !c.is_zero());
+        let mut v = vec![Rational::ZERO; self.len()];
+        while let Some((w, c)) = p.iter().next().map(|(w, c)| (w.clone(), c.clone())) {
+            let k = *self.index.get(&w)?;
+            for (u, d) in &self.expansions[k] {
+                nc_add(&mut p, u.clone(), -(&c * d));
+            }
+            p.retain(|_, c| !c.is_zero());
+            v[k] = c;
+        }
+        Some(v)
+    }
+
+    /// Each basis element as a bracket of letters named `names[letter]`,
+    /// e.g. `[a1,[a1,a2]]`.
+    pub fn bracket_strings(&self, names: &[String]) -> Vec<String> {
+        let mut out: Vec<String> = Vec::with_capacity(self.len());
+        for (w, sp) in self.words.iter().zip(&self.split) {
+            let s = match sp {
+                None => names[w[0] as usize].clone(),
+                Some((u, v)) => format!("[{},{}]", out[*u], out[*v]),
+            };
+            out.push(s);
+        }
+        out
+    }
 }
 
 /// Builds `f(g, s)` (see the module docs).
@@ -181,69 +294,31 @@ pub fn free_nilpotent(g: usize, s: usize) -> Result<FreeNilpotent, Error> {
             });
         }
     }
-    let mut words = lyndon_words(g, s);
-    words.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
-    let index: HashMap<Vec<u8>, usize> = words
-        .iter()
-        .enumerate()
-        .map(|(i, w)| (w.clone(), i))
-        .collect();
-    // Standard factorisation and expansion, in order of length.
-    let mut expansions: Vec<NcPoly> = Vec::with_capacity(words.len());
-    let mut brackets: Vec<String> = Vec::with_capacity(words.len());
-    let mut split: Vec<Option<(usize, usize)>> = Vec::with_capacity(words.len());
-    for w in &words {
-        if w.len() == 1 {
-            let mut p = NcPoly::new();
-            p.insert(w.clone(), Rational::ONE);
-            expansions.push(p);
-            brackets.push(format!("a{}", w[0] + 1));
-            split.push(None);
-            continue;
-        }
-        let (u, v) = (1..w.len())
-            .map(|k| (&w[..k], &w[k..]))
-            .find(|(_, v)| index.contains_key(*v))
-            .expect("a Lyndon word of length > 1 has a proper Lyndon suffix");
-        let (iu, iv) = (index[u], index[v]);
-        let mut p = commutator(&expansions[iu], &expansions[iv]);
-        prune(&mut p);
-        expansions.push(p);
-        brackets.push(format!("[{},{}]", brackets[iu], brackets[iv]));
-        split.push(Some((iu, iv)));
-    }
-    let n = words.len();
+    let basis = LyndonBasis::new(g, s);
+    let n = basis.len();
     let names: Vec<String> = (1..=n).map(|i| format!("a{i}")).collect();
     let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
     let mut table = Vec::new();
     for i in 0..n {
         for j in i + 1..n {
-            if words[i].len() + words[j].len() > s {
+            if basis.words[i].len() + basis.words[j].len() > s {
                 continue;
             }
-            let mut p = commutator(&expansions[i], &expansions[j]);
-            prune(&mut p);
-            let mut v = vec![Rational::ZERO; n];
-            while let Some((w, c)) = p.iter().next().map(|(w, c)| (w.clone(), c.clone())) {
-                let k = *index
-                    .get(&w)
-                    .expect("the least word of a Lie polynomial is a Lyndon word");
-                for (u, d) in &expansions[k] {
-                    add(&mut p, u.clone(), -(&c * d));
-                }
-                prune(&mut p);
-                v[k] = c;
-            }
+            let p = commutator(&basis.expansions[i], &basis.expansions[j]);
+            let v = basis
+                .decompose(&p)
+                .expect("the bracket of Lie polynomials is a Lie polynomial");
             if v.iter().any(|c| !c.is_zero()) {
                 table.push((i, j, v));
             }
         }
     }
     let algebra = LieAlgebra::from_brackets(&name, &name_refs, &table)?;
-    let degrees = words.iter().map(Vec::len).collect();
+    let degrees = basis.words.iter().map(Vec::len).collect();
+    let brackets = basis.bracket_strings(&names[..g]);
     Ok(FreeNilpotent {
         algebra,
-        words,
+        words: basis.words,
         brackets,
         degrees,
     })

@@ -55,6 +55,7 @@ pub mod compiled;
 pub mod error;
 pub mod free_nilpotent;
 pub mod linalg;
+pub mod malcev;
 pub mod named;
 pub mod ode;
 pub mod parse;
