@@ -60,6 +60,7 @@ pub mod named;
 pub mod ode;
 pub mod parse;
 pub mod poly;
+pub mod poly_map;
 pub mod quotient;
 pub mod rational;
 pub mod series;

@@ -100,6 +100,30 @@ pub fn mat_mul(a: &[Vec<Rational>], b: &[Vec<Rational>]) -> Vec<Vec<Rational>> {
         .collect()
 }
 
+/// Coefficients `c` with `sum_k c_k vectors[k] = target`, or `None` if
+/// `target` is not in the span (free coefficients are set to zero, so the
+/// answer is unique when the vectors are independent).
+pub fn solve_combination(vectors: &[Vec<Rational>], target: &[Rational]) -> Option<Vec<Rational>> {
+    let k = vectors.len();
+    let m = target.len();
+    let rows: Vec<Vec<Rational>> = (0..m)
+        .map(|i| {
+            let mut row: Vec<Rational> = vectors.iter().map(|v| v[i].clone()).collect();
+            row.push(target[i].clone());
+            row
+        })
+        .collect();
+    let (red, pivots) = rref(rows, k + 1);
+    if pivots.contains(&k) {
+        return None;
+    }
+    let mut c = vec![Rational::ZERO; k];
+    for (row, &p) in red.iter().zip(&pivots) {
+        c[p] = row[k].clone();
+    }
+    Some(c)
+}
+
 /// The inverse of a square matrix, or `None` if it is singular.
 pub fn inverse(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
     let n = a.len();
@@ -288,6 +312,14 @@ mod tests {
             let s = &(&(&a[0][0] * &x[0]) + &(&a[0][1] * &x[1])) + &(&a[0][2] * &x[2]);
             assert!(s.is_zero());
         }
+    }
+
+    #[test]
+    fn combinations() {
+        let v = vec![vec![q(1), q(0), q(1)], vec![q(0), q(1), q(1)]];
+        assert_eq!(solve_combination(&v, &[q(2), q(3), q(5)]), Some(vec![q(2), q(3)]));
+        assert_eq!(solve_combination(&v, &[q(2), q(3), q(4)]), None);
+        assert_eq!(solve_combination(&[], &[q(0)]), Some(vec![]));
     }
 
     #[test]

@@ -49,6 +49,7 @@
 
 use std::collections::HashMap;
 
+use lie_core::poly_map::{invert_near_identity, substitute_all};
 use lie_core::{CompiledPolys, LieAlgebra, Poly, Rational, Var};
 
 use crate::bch::{BchSeries, ad_series, inv_factorial};
@@ -112,7 +113,7 @@ impl ExactGroup {
             }
             Coordinates::Second { order } => {
                 let tau = second_to_first(g, &bch, order, &xs);
-                let sigma = invert_triangular(&tau, &x, step).ok_or_else(|| {
+                let sigma = invert_near_identity(&tau, &x, step).ok_or_else(|| {
                     GroupError::NonPolynomialChart {
                         order: order_names(g, order),
                         suggestion: match g.malcev_order() {
@@ -351,12 +352,6 @@ fn eval_all(polys: &[Poly], map: &HashMap<Var, Rational>) -> Vec<Rational> {
         .collect()
 }
 
-/// Substitutes `values[i]` for `vars[i]` in every polynomial.
-fn substitute_all(polys: &[Poly], vars: &[Var], values: &[Poly]) -> Vec<Poly> {
-    let map: HashMap<Var, Poly> = vars.iter().copied().zip(values.iter().cloned()).collect();
-    polys.iter().map(|p| p.substitute(&map)).collect()
-}
-
 /// First-kind coordinates of `prod_k exp(x_(p_k) a_(p_k))`.
 fn second_to_first(g: &LieAlgebra, bch: &BchSeries, order: &[usize], xs: &[Poly]) -> Vec<Poly> {
     let n = g.dim();
@@ -370,72 +365,6 @@ fn second_to_first(g: &LieAlgebra, bch: &BchSeries, order: &[usize], xs: &[Poly]
         w = bch.eval(g, &single(p), &w);
     }
     w
-}
-
-/// Solves `z = tau(x)` for `x` as polynomials in `z` (written in the same
-/// variables `vars`), where `tau(x) = x + N(x)` with `N` of degree >= 2:
-/// repeatedly solves an equation whose nonlinear part only involves solved
-/// unknowns; if none is left, tries the fixed-point iteration `x = z -
-/// N(x)` for a bounded number of rounds. Returns `None` when neither gives
-/// a verified polynomial inverse.
-fn invert_triangular(tau: &[Poly], vars: &[Var], step: usize) -> Option<Vec<Poly>> {
-    let n = vars.len();
-    let nonlinear: Vec<Poly> = tau
-        .iter()
-        .zip(vars)
-        .map(|(t, &v)| t - &Poly::var(v))
-        .collect();
-    // z-variables: fresh names so that substitutions do not collide.
-    let z: Vec<Var> = (1..=n).map(|i| Var::new(&format!("__sigma_z{i}"))).collect();
-    let mut solved: HashMap<Var, Poly> = HashMap::new();
-    let mut pending: Vec<usize> = (0..n).collect();
-    while !pending.is_empty() {
-        let pos = pending.iter().position(|&i| {
-            nonlinear[i]
-                .variables()
-                .iter()
-                .all(|v| solved.contains_key(v))
-        });
-        match pos {
-            Some(k) => {
-                let i = pending.remove(k);
-                let sol = &Poly::var(z[i]) - &nonlinear[i].substitute(&solved);
-                solved.insert(vars[i], sol);
-            }
-            None => return fixed_point(&nonlinear, vars, &z, step),
-        }
-    }
-    let back: HashMap<Var, Var> = z.iter().copied().zip(vars.iter().copied()).collect();
-    Some(vars.iter().map(|v| solved[v].rename(&back)).collect())
-}
-
-fn fixed_point(nonlinear: &[Poly], vars: &[Var], z: &[Var], step: usize) -> Option<Vec<Poly>> {
-    let n = vars.len();
-    let mut x: Vec<Poly> = z.iter().map(|&v| Poly::var(v)).collect();
-    let bound = (step as u32) * (n as u32) + 1;
-    for _ in 0..=bound {
-        let map: HashMap<Var, Poly> = vars.iter().copied().zip(x.iter().cloned()).collect();
-        let next: Vec<Poly> = (0..n)
-            .map(|i| &Poly::var(z[i]) - &nonlinear[i].substitute(&map))
-            .collect();
-        if next.iter().any(|p| p.degree().unwrap_or(0) > bound) {
-            return None;
-        }
-        if next == x {
-            // Verify tau(sigma(z)) = z exactly.
-            let ok = (0..n).all(|i| {
-                let t = &Poly::var(vars[i]) + &nonlinear[i];
-                t.substitute(&map) == Poly::var(z[i])
-            });
-            if !ok {
-                return None;
-            }
-            let back: HashMap<Var, Var> = z.iter().copied().zip(vars.iter().copied()).collect();
-            return Some(x.iter().map(|p| p.rename(&back)).collect());
-        }
-        x = next;
-    }
-    None
 }
 
 #[cfg(test)]

@@ -1,0 +1,106 @@
+//! The error type of `lie-homogeneous`.
+
+/// Errors of `lie-homogeneous`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HomogeneousError {
+    /// An error of the algebra layer.
+    #[error(transparent)]
+    Core(#[from] lie_core::Error),
+    /// An error of the group layer.
+    #[error(transparent)]
+    Group(#[from] lie_groups::GroupError),
+    /// A field with the wrong number of components.
+    #[error("field {index} has {got} components but the state has {expected} ({state})")]
+    FieldLength {
+        /// 1-based index of the field.
+        index: usize,
+        /// Number of state coordinates.
+        expected: usize,
+        /// Number of components given.
+        got: usize,
+        /// The state names.
+        state: String,
+    },
+    /// A component uses a name that is not a state coordinate.
+    #[error("field {index}, component {component}: '{name}' is not a state coordinate ({state})")]
+    UnknownName {
+        /// 1-based index of the field.
+        index: usize,
+        /// 1-based index of the component.
+        component: usize,
+        /// The name.
+        name: String,
+        /// The state names.
+        state: String,
+    },
+    /// Fields on different state spaces were combined.
+    #[error("the fields live on different state spaces ({left} and {right})")]
+    StateMismatch {
+        /// One state.
+        left: String,
+        /// The other state.
+        right: String,
+    },
+    /// The Lie closure does not close within the bound.
+    #[error(
+        "the fields do not close on a Lie algebra of dimension <= {bound}: the bracket {bracket} = {field} is independent of the {dim} fields found so far"
+    )]
+    NotClosed {
+        /// The bound on the dimension.
+        bound: usize,
+        /// The bracket that left the span, e.g. `[X1,X3]`.
+        bracket: String,
+        /// That bracket as a vector field.
+        field: String,
+        /// How many independent fields had been found.
+        dim: usize,
+    },
+    /// The input fields are linearly dependent (with constant coefficients).
+    #[error("input field {index} is a constant-coefficient combination of the previous ones: {combination}")]
+    DependentInputs {
+        /// 1-based index of the dependent field.
+        index: usize,
+        /// The combination.
+        combination: String,
+    },
+    /// No input fields.
+    #[error("no input fields given")]
+    NoFields,
+    /// The flow of a field is not polynomial.
+    #[error("the flow of {field} is not polynomial (Picard iteration did not terminate): actions from flows need triangular, nilpotent fields")]
+    FlowNotPolynomial {
+        /// The field.
+        field: String,
+    },
+    /// An action fails an axiom.
+    #[error("the action fails the axiom {axiom}: {detail}")]
+    ActionAxiom {
+        /// Which axiom (`Phi(e, x) = x` or `Phi(g, Phi(h, x)) = Phi(gh, x)`).
+        axiom: String,
+        /// The offending component or point.
+        detail: String,
+    },
+    /// Fundamental fields do not satisfy `[X_a, X_b] = X_[a_a, a_b]`.
+    #[error("the fundamental fields fail [X_{a}, X_{b}] = X_[a_{a}, a_{b}]: {detail}")]
+    BracketRelation {
+        /// First index (1-based).
+        a: usize,
+        /// Second index (1-based).
+        b: usize,
+        /// The difference.
+        detail: String,
+    },
+    /// A vector or list of the wrong length.
+    #[error("expected {what} of length {expected}, got {got}")]
+    Dimension {
+        /// What.
+        what: String,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// The quotient factorisation has no polynomial inverse.
+    #[error("the factorisation g = g1(y) h(z) has no polynomial inverse in these coordinates")]
+    Factorisation,
+}

@@ -1,0 +1,303 @@
+//! Polynomial vector fields and their bracket.
+//!
+//! A [`VectorField`] `X = sum_i X^i(x) d/dx^i` has polynomial components
+//! over named state coordinates. The bracket is the design's (and the
+//! paper's) `[X, Y]^i = X^j d_j Y^i - Y^j d_j X^i`; with the fundamental
+//! fields `X_a(x) = d/dt Phi(exp(-t a_a), x)` it gives
+//! `[X_a, X_b] = X_[a_a, a_b]`.
+//!
+//! # Examples
+//!
+//! The input fields of the planar rigid body with two oscillators,
+//! (vf_1st_real_pl_rb_2osc), and their bracket `X_3 = 2 (x1 + x2) d_theta`:
+//!
+//! ```
+//! use lie_homogeneous::VectorField;
+//!
+//! let state = ["x1", "x2", "theta"];
+//! let x1 = VectorField::parse(&state, &["1", "0", "-x2^2"]).unwrap();
+//! let x2 = VectorField::parse(&state, &["0", "1", "x1^2"]).unwrap();
+//! let x3 = x1.bracket(&x2).unwrap();
+//! assert_eq!(x3.to_string(), "(2*x1 + 2*x2)*d_theta");
+//! assert_eq!(x3.eval(&[1.0, 2.0, 0.5]).unwrap(), vec![0.0, 0.0, 6.0]);
+//! ```
+
+use std::fmt;
+
+use lie_core::{Poly, Rational, Var};
+
+use crate::error::HomogeneousError;
+
+/// A vector field with polynomial components (see the module docs).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct VectorField {
+    state: Vec<Var>,
+    components: Vec<Poly>,
+}
+
+impl VectorField {
+    /// The field with the given components along the state coordinates.
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::FieldLength`] for the wrong number of components,
+    /// [`HomogeneousError::UnknownName`] for a variable that is not a state
+    /// coordinate.
+    pub fn new(state: &[Var], components: Vec<Poly>) -> Result<VectorField, HomogeneousError> {
+        let names = || state.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ");
+        if components.len() != state.len() {
+            return Err(HomogeneousError::FieldLength {
+                index: 1,
+                expected: state.len(),
+                got: components.len(),
+                state: names(),
+            });
+        }
+        for (k, c) in components.iter().enumerate() {
+            if let Some(v) = c.variables().into_iter().find(|v| !state.contains(v)) {
+                return Err(HomogeneousError::UnknownName {
+                    index: 1,
+                    component: k + 1,
+                    name: v.name().to_string(),
+                    state: names(),
+                });
+            }
+        }
+        Ok(VectorField {
+            state: state.to_vec(),
+            components,
+        })
+    }
+
+    /// Parses components in the expression syntax.
+    ///
+    /// # Errors
+    ///
+    /// As [`VectorField::new`], and [`lie_core::Error::Parse`] with the
+    /// column.
+    pub fn parse(state: &[&str], components: &[&str]) -> Result<VectorField, HomogeneousError> {
+        let vars: Vec<Var> = state.iter().map(|s| Var::new(s)).collect();
+        if components.len() != vars.len() {
+            return Err(HomogeneousError::FieldLength {
+                index: 1,
+                expected: vars.len(),
+                got: components.len(),
+                state: state.join(", "),
+            });
+        }
+        let mut comps = Vec::with_capacity(components.len());
+        for (k, c) in components.iter().enumerate() {
+            let p = lie_core::parse::parse_poly(c, Some(&vars)).map_err(|source| {
+                lie_core::Error::Parse {
+                    context: format!("component {} ({})", k + 1, state[k]),
+                    source,
+                }
+            })?;
+            comps.push(p);
+        }
+        VectorField::new(&vars, comps)
+    }
+
+    /// The zero field on `state`.
+    pub fn zero(state: &[Var]) -> VectorField {
+        VectorField {
+            state: state.to_vec(),
+            components: vec![Poly::zero(); state.len()],
+        }
+    }
+
+    /// The state coordinates.
+    pub fn state(&self) -> &[Var] {
+        &self.state
+    }
+
+    /// The components `X^i`.
+    pub fn components(&self) -> &[Poly] {
+        &self.components
+    }
+
+    /// Whether this is the zero field.
+    pub fn is_zero(&self) -> bool {
+        self.components.iter().all(Poly::is_zero)
+    }
+
+    fn same_state(&self, other: &VectorField) -> Result<(), HomogeneousError> {
+        if self.state == other.state {
+            Ok(())
+        } else {
+            let names = |s: &[Var]| s.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ");
+            Err(HomogeneousError::StateMismatch {
+                left: names(&self.state),
+                right: names(&other.state),
+            })
+        }
+    }
+
+    /// The Lie derivative `X(f) = X^j d_j f` of a function.
+    pub fn apply(&self, f: &Poly) -> Poly {
+        let mut out = Poly::zero();
+        for (c, &v) in self.components.iter().zip(&self.state) {
+            if !c.is_zero() {
+                out = &out + &(c * &f.derivative(v));
+            }
+        }
+        out
+    }
+
+    /// The bracket `[X, Y]^i = X(Y^i) - Y(X^i)`.
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::StateMismatch`] for fields on different states.
+    pub fn bracket(&self, other: &VectorField) -> Result<VectorField, HomogeneousError> {
+        self.same_state(other)?;
+        let components = self
+            .components
+            .iter()
+            .zip(&other.components)
+            .map(|(xi, yi)| &self.apply(yi) - &other.apply(xi))
+            .collect();
+        Ok(VectorField {
+            state: self.state.clone(),
+            components,
+        })
+    }
+
+    /// `c X`.
+    pub fn scale(&self, c: &Rational) -> VectorField {
+        VectorField {
+            state: self.state.clone(),
+            components: self.components.iter().map(|p| p.scale(c)).collect(),
+        }
+    }
+
+    /// `X + Y`.
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::StateMismatch`].
+    pub fn add(&self, other: &VectorField) -> Result<VectorField, HomogeneousError> {
+        self.same_state(other)?;
+        Ok(VectorField {
+            state: self.state.clone(),
+            components: self
+                .components
+                .iter()
+                .zip(&other.components)
+                .map(|(a, b)| a + b)
+                .collect(),
+        })
+    }
+
+    /// `sum_k c_k X_k` (all on `state`).
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::StateMismatch`].
+    pub fn combination(
+        state: &[Var],
+        coeffs: &[Rational],
+        fields: &[VectorField],
+    ) -> Result<VectorField, HomogeneousError> {
+        let mut out = VectorField::zero(state);
+        for (c, f) in coeffs.iter().zip(fields) {
+            if !c.is_zero() {
+                out = out.add(&f.scale(c))?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// The value at a point.
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::Dimension`] for a point of the wrong length.
+    pub fn eval(&self, x: &[f64]) -> Result<Vec<f64>, HomogeneousError> {
+        if x.len() != self.state.len() {
+            return Err(HomogeneousError::Dimension {
+                what: "point".into(),
+                expected: self.state.len(),
+                got: x.len(),
+            });
+        }
+        Ok(self
+            .components
+            .iter()
+            .map(|c| {
+                c.eval_with(|v| {
+                    let i = self.state.iter().position(|&w| w == v).expect("checked");
+                    x[i]
+                })
+            })
+            .collect())
+    }
+
+    /// The components as strings in the expression syntax.
+    pub fn component_strings(&self) -> Vec<String> {
+        self.components.iter().map(|c| c.to_string()).collect()
+    }
+}
+
+impl fmt::Display for VectorField {
+    /// `X^1*d_x1 + ...`, e.g. `d_x1 - x2^2*d_theta`; `0` for zero.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut first = true;
+        for (c, v) in self.components.iter().zip(&self.state) {
+            if c.is_zero() {
+                continue;
+            }
+            let s = c.to_string();
+            let (sign, body) = match s.strip_prefix('-') {
+                Some(rest) if c.n_terms() == 1 => ("-", rest.to_string()),
+                _ => ("+", s.clone()),
+            };
+            if first {
+                if sign == "-" {
+                    f.write_str("-")?;
+                }
+            } else {
+                write!(f, " {sign} ")?;
+            }
+            first = false;
+            if body == "1" {
+                write!(f, "d_{v}")?;
+            } else if c.n_terms() == 1 {
+                write!(f, "{body}*d_{v}")?;
+            } else {
+                write!(f, "({body})*d_{v}")?;
+            }
+        }
+        if first {
+            f.write_str("0")?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_fields() {
+        let e = VectorField::parse(&["x", "y"], &["1"]).unwrap_err();
+        assert!(matches!(e, HomogeneousError::FieldLength { .. }), "{e}");
+        let e = VectorField::parse(&["x", "y"], &["1", "z"]).unwrap_err();
+        assert!(e.to_string().contains("'z'") || e.to_string().contains("unknown name"), "{e}");
+        let a = VectorField::parse(&["x"], &["1"]).unwrap();
+        let b = VectorField::parse(&["y"], &["1"]).unwrap();
+        assert!(matches!(a.bracket(&b), Err(HomogeneousError::StateMismatch { .. })));
+        assert!(a.eval(&[1.0, 2.0]).is_err());
+    }
+
+    #[test]
+    fn display() {
+        let f = VectorField::parse(&["x1", "x2", "theta"], &["1", "0", "-x2^2"]).unwrap();
+        assert_eq!(f.to_string(), "d_x1 - x2^2*d_theta");
+        let g = VectorField::parse(&["x"], &["0"]).unwrap();
+        assert_eq!(g.to_string(), "0");
+        let h = VectorField::parse(&["x", "y"], &["-1", "-y"]).unwrap();
+        assert_eq!(h.to_string(), "-d_x - y*d_y");
+    }
+}
