@@ -14,7 +14,9 @@ mod algebra_cmd;
 mod closure_cmd;
 mod demo;
 mod group_cmd;
+mod reduce_cmd;
 mod resolve;
+mod wei_norman_cmd;
 
 /// Lie systems and geometric control: algebras, groups, Wei–Norman,
 /// reduction.
@@ -36,6 +38,11 @@ enum Command {
     /// Exact group laws of a nilpotent algebra in coordinates of the first or
     /// second kind: product, inverse, Ad, trivialised derivatives.
     Group(group_cmd::Args),
+    /// The Wei-Norman system of a nilpotent algebra in an order, with its
+    /// closed-form solution.
+    WeiNorman(wei_norman_cmd::Args),
+    /// The reduction theorem: the Lie systems on G/H and on H.
+    Reduce(reduce_cmd::Args),
     /// Run the main job: the paper's two examples end to end, checked.
     Demo(demo::Args),
 }
@@ -52,6 +59,9 @@ pub enum CliError {
     /// An error of the homogeneous-space layer.
     #[error(transparent)]
     Homogeneous(#[from] lie_homogeneous::HomogeneousError),
+    /// An error of the reduction layer.
+    #[error(transparent)]
+    Reduction(#[from] lie_reduction::ReductionError),
     /// Arguments that do not fit together.
     #[error("{0}")]
     Usage(String),
@@ -72,6 +82,8 @@ fn main() -> ExitCode {
         Command::Algebra(a) => algebra_cmd::run(&a),
         Command::Group(a) => group_cmd::run(&a),
         Command::Closure(a) => closure_cmd::run(&a),
+        Command::WeiNorman(a) => wei_norman_cmd::run(&a),
+        Command::Reduce(a) => reduce_cmd::run(&a),
         Command::Demo(a) => demo::run(&a),
     };
     match result {

@@ -1,0 +1,105 @@
+//! `lie wei-norman ALGEBRA [--order ...] [--inputs ...] [--json]`.
+
+use serde::Serialize;
+
+use lie_reduction::{Propagator, WeiNorman, indices_of};
+
+use crate::{CliError, emit, print_json, resolve};
+
+/// Arguments of `lie wei-norman`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A built-in algebra name or a TOML spec file (nilpotent).
+    pub algebra: String,
+    /// The order of the factorisation g = prod exp(-v_a a_a), as basis
+    /// names (default: basis order; `auto` for an adapted order).
+    #[arg(long, value_delimiter = ',')]
+    pub order: Option<Vec<String>>,
+    /// The basis elements with non-zero controls b_a (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub inputs: Option<Vec<String>>,
+    /// Print JSON: order, equations, quadratures (and solution: the closed
+    /// form for piecewise-constant controls).
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct Output {
+    algebra: String,
+    order: Vec<String>,
+    inputs: Vec<String>,
+    equations: Vec<String>,
+    quadratures: bool,
+    integration_order: Option<Vec<String>>,
+    /// `v(s)` over a segment of constant controls `c<a>_0` from `v = w`.
+    solution: Option<Vec<String>>,
+}
+
+/// Parses a comma list of basis names into indices (or `None`).
+pub fn index_list(
+    g: &lie_core::LieAlgebra,
+    what: &str,
+    list: &Option<Vec<String>>,
+) -> Result<Option<Vec<usize>>, CliError> {
+    match list {
+        None => Ok(None),
+        Some(names) => {
+            let refs: Vec<&str> = names.iter().map(|s| s.trim()).collect();
+            Ok(Some(indices_of(g, what, &refs)?))
+        }
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let g = resolve::algebra(&args.algebra)?;
+    let inputs = index_list(&g, "inputs", &args.inputs)?;
+    let wn = match &args.order {
+        Some(o) if o.len() == 1 && o[0] == "auto" => WeiNorman::auto(&g, inputs.as_deref())?,
+        _ => {
+            let order = index_list(&g, "order", &args.order)?;
+            WeiNorman::new(&g, order.as_deref(), inputs.as_deref())?
+        }
+    };
+    let names = |idx: &[usize]| idx.iter().map(|&i| g.basis()[i].clone()).collect::<Vec<_>>();
+    let solution = Propagator::new(&wn, 0)
+        .ok()
+        .map(|p| p.closed_form().iter().map(|q| q.to_string()).collect());
+    let out = Output {
+        algebra: g.name().to_string(),
+        order: names(wn.order()),
+        inputs: names(wn.inputs()),
+        equations: wn.equations().iter().map(|p| p.to_string()).collect(),
+        quadratures: wn.quadratures(),
+        integration_order: wn.integration_order().map(|o| names(&o)),
+        solution,
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    let mut s = format!(
+        "Wei-Norman system of {}: g(t) = {}, v(0) = 0\n",
+        out.algebra,
+        wn.order()
+            .iter()
+            .map(|&i| format!("exp(-v{}*{})", i + 1, g.basis()[i]))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    s += &format!("controls b_a on: {}\n", out.inputs.join(", "));
+    for (k, e) in out.equations.iter().enumerate() {
+        s += &format!("  v{}' = {e}\n", k + 1);
+    }
+    s += &format!(
+        "integrable by quadratures in this order: {}\n",
+        if out.quadratures { "yes" } else { "no" }
+    );
+    if let Some(sol) = &out.solution {
+        s += "closed form over a segment of constant controls c<a>_0, from v = w, local time s:\n";
+        for (k, e) in sol.iter().enumerate() {
+            s += &format!("  v{}(s) = {e}\n", k + 1);
+        }
+    }
+    emit(&s)
+}

@@ -1,0 +1,92 @@
+//! The error type of `lie-reduction`.
+
+/// Errors of `lie-reduction`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReductionError {
+    /// An error of the algebra layer.
+    #[error(transparent)]
+    Core(#[from] lie_core::Error),
+    /// An error of the group layer.
+    #[error(transparent)]
+    Group(#[from] lie_groups::GroupError),
+    /// An error of the homogeneous-space layer.
+    #[error(transparent)]
+    Homogeneous(#[from] lie_homogeneous::HomogeneousError),
+    /// An error of the ODE integrator.
+    #[error("numeric integration failed: {0}")]
+    Ode(String),
+    /// An order or input list that is not valid.
+    #[error("{what} [{given}] is not valid for the basis ({basis}): {reason}")]
+    BadList {
+        /// `order` or `inputs`.
+        what: String,
+        /// As given.
+        given: String,
+        /// The basis.
+        basis: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The Wei–Norman system in this order is not polynomial.
+    #[error(
+        "the Wei-Norman system of {algebra} in the order [{order}] is not polynomial{hint}; the numeric right-hand side v' = M(v)^-1 b is available for any algebra"
+    )]
+    NotPolynomial {
+        /// The algebra.
+        algebra: String,
+        /// The order.
+        order: String,
+        /// A suggestion (an order that works), possibly empty.
+        hint: String,
+    },
+    /// The system cannot be integrated by quadratures in this order.
+    #[error(
+        "the Wei-Norman system in the order [{order}] is not integrable by quadratures (v{var}' depends on v{depends}, which is not determined before it){hint}"
+    )]
+    NotByQuadratures {
+        /// The order.
+        order: String,
+        /// 1-based variable.
+        var: usize,
+        /// 1-based variable it depends on.
+        depends: usize,
+        /// A suggestion.
+        hint: String,
+    },
+    /// Controls that do not fit.
+    #[error("controls, segment {segment}: {detail}")]
+    Controls {
+        /// 1-based segment (0 for the whole document).
+        segment: usize,
+        /// What is wrong.
+        detail: String,
+    },
+    /// The second-kind chart becomes singular.
+    #[error(
+        "the Wei-Norman chart becomes singular at t = {t} (det M(v) = {det:.3e}); enable re-centring to continue past it"
+    )]
+    ChartSingularity {
+        /// The time.
+        t: f64,
+        /// `det M(v)` there.
+        det: f64,
+    },
+    /// A vector of the wrong length.
+    #[error("expected {what} of length {expected}, got {got}")]
+    Dimension {
+        /// What.
+        what: String,
+        /// Expected.
+        expected: usize,
+        /// Got.
+        got: usize,
+    },
+    /// The reduced equation left the subalgebra (a bug or an invalid section).
+    #[error("the reduced equation is not in the subalgebra h: component {component} is {value}")]
+    NotInSubalgebra {
+        /// The basis element outside h.
+        component: String,
+        /// Its coefficient.
+        value: String,
+    },
+}

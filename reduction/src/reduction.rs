@@ -1,0 +1,281 @@
+//! The reduction theorem (Theorem 1 of the paper, teor_reduccion).
+//!
+//! Every solution of (tdepvfG) on `G` factorises as `g(t) = g_1(t) h(t)`
+//! where `g_1(t) = g_1(y(t))` is the section over a solution `y(t)` of the
+//! Lie system on `G/H`,
+//!
+//! ```text
+//! y' = sum_a b_a(t) X^H_a(y),   y(0) = 0,
+//! ```
+//!
+//! and `h(t)` solves a Lie system on the subgroup `H`,
+//!
+//! ```text
+//! h' h^-1 = -Ad(g_1^-1) ( sum_a b_a a_a + g_1' g_1^-1 )  in  T_e H.    (eq:--5)
+//! ```
+//!
+//! [`Reduction`] derives both systems exactly for nilpotent algebras:
+//! `X^H_a` from [`lie_homogeneous::Quotient`], `g_1' g_1^-1 = R(y~) y~'`
+//! with the right-trivialised derivative of the group, `Ad(g_1^-1)` from
+//! the exact `Ad` at the inverse of the section, and `z'` from
+//! `R_H(z) z' = h' h^-1`. That the right-hand side lies in `h` is checked,
+//! not assumed. [`Reduction::reconstruct`] gives `g = g_1(y) h(z)`.
+//! For any algebra with a matrix representation, [`reduced_generator`]
+//! evaluates (eq:--5) numerically from a given `g_1(t)` and `g_1'(t)`.
+//!
+//! # Examples
+//!
+//! The rigid body reduced by the centre, in coordinates of the first kind
+//! (Section 4.1): the system on `G_4/H` is (Lie_sys_H3_hom_sp1).
+//!
+//! ```
+//! use lie_reduction::Reduction;
+//! use lie_groups::Coordinates;
+//! use lie_core::{catalogue, Poly};
+//!
+//! let r = Reduction::new(&catalogue::rigid_body(), &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+//! let p = |s: &str| Poly::parse(s).unwrap();
+//! assert_eq!(r.quotient_system()[0], p("-b1"));
+//! assert_eq!(r.quotient_system()[2], p("(b2*y1 - b1*y2)/2"));
+//! ```
+
+use std::collections::HashMap;
+
+use nalgebra::DMatrix;
+
+use lie_core::poly_map::substitute_all;
+use lie_core::{LieAlgebra, Poly, Var};
+use lie_groups::{Coordinates, MatrixRepresentation};
+use lie_homogeneous::Quotient;
+
+use crate::error::ReductionError;
+use crate::wei_norman::{check_inputs, solve_unipotent};
+
+/// The reduction of the Lie system of `G` to `G/H` and `H` (see the module
+/// docs).
+#[derive(Clone, Debug)]
+pub struct Reduction {
+    quotient: Quotient,
+    inputs: Vec<usize>,
+    b: Vec<Var>,
+    quotient_system: Vec<Poly>,
+    subgroup_system: Vec<Poly>,
+}
+
+impl Reduction {
+    /// Reduces the system of the nilpotent algebra `g` with controls on
+    /// `inputs` (all if `None`) by the subgroup spanned by the basis
+    /// elements `subgroup`, in the given coordinates.
+    ///
+    /// # Errors
+    ///
+    /// The errors of [`Quotient::new`] (not a subalgebra, not nilpotent),
+    /// [`ReductionError::BadList`] for bad inputs,
+    /// [`ReductionError::NotInSubalgebra`] if the reduced right-hand side
+    /// leaves `h`, [`ReductionError::NotPolynomial`] if `z'` is not
+    /// polynomial.
+    pub fn new(
+        g: &LieAlgebra,
+        subgroup: &[usize],
+        coords: Coordinates,
+        inputs: Option<&[usize]>,
+    ) -> Result<Reduction, ReductionError> {
+        let n = g.dim();
+        let inputs: Vec<usize> = inputs.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
+        check_inputs(g, &inputs)?;
+        let quotient = Quotient::new(g, subgroup, coords)?;
+        let group = quotient.action().group().clone();
+        let b = Var::indexed("b", n);
+        let y = quotient.quotient_vars().to_vec();
+        let z = quotient.subgroup_vars().to_vec();
+        let x = group.x_vars().to_vec();
+        // y' = sum_a b_a X^H_a(y).
+        let fields = quotient.action().fundamental_fields();
+        let mut quotient_system = vec![Poly::zero(); y.len()];
+        for &a in &inputs {
+            for (q, c) in quotient_system.iter_mut().zip(fields[a].components()) {
+                *q = &*q + &(&Poly::var(b[a]) * c);
+            }
+        }
+        // g1' g1^-1 = R(y~) y~', y~' the quotient system placed.
+        let section = quotient.section();
+        let mut ydot_placed = vec![Poly::zero(); n];
+        for (k, &i) in quotient.complement().iter().enumerate() {
+            ydot_placed[i] = quotient_system[k].clone();
+        }
+        let r_at_section: Vec<Vec<Poly>> = group
+            .right_trivialized()
+            .iter()
+            .map(|row| substitute_all(row, &x, &section))
+            .collect();
+        let mut w: Vec<Poly> = (0..n)
+            .map(|i| {
+                let mut s = if inputs.contains(&i) { Poly::var(b[i]) } else { Poly::zero() };
+                for (j, yd) in ydot_placed.iter().enumerate() {
+                    if !yd.is_zero() && !r_at_section[i][j].is_zero() {
+                        s = &s + &(&r_at_section[i][j] * yd);
+                    }
+                }
+                s
+            })
+            .collect();
+        // -Ad(g1^-1) W.
+        let g1_inv = substitute_all(group.inverse(), &x, &section);
+        let ad_inv: Vec<Vec<Poly>> = group.adjoint().iter().map(|row| substitute_all(row, &x, &g1_inv)).collect();
+        let v: Vec<Poly> = (0..n)
+            .map(|i| {
+                let mut s = Poly::zero();
+                for (j, wj) in w.iter().enumerate() {
+                    if !wj.is_zero() && !ad_inv[i][j].is_zero() {
+                        s = &s - &(&ad_inv[i][j] * wj);
+                    }
+                }
+                s
+            })
+            .collect();
+        w.clear();
+        for i in 0..n {
+            if !quotient.subgroup().contains(&i) && !v[i].is_zero() {
+                return Err(ReductionError::NotInSubalgebra {
+                    component: g.basis()[i].clone(),
+                    value: v[i].to_string(),
+                });
+            }
+        }
+        // R_H(z) z' = v_h, R_H the h-block of R at h(z).
+        let hz = quotient.subgroup_element();
+        let sub = quotient.subgroup().to_vec();
+        let r_at_h: Vec<Vec<Poly>> = sub
+            .iter()
+            .map(|&i| sub.iter().map(|&j| substitute_all(&[group.right_trivialized()[i][j].clone()], &x, &hz).remove(0)).collect())
+            .collect();
+        let rhs: Vec<Poly> = sub.iter().map(|&i| v[i].clone()).collect();
+        let sub_order: Vec<usize> = {
+            let full = group.coordinates().order(n);
+            full.iter().filter_map(|i| sub.iter().position(|j| j == i)).collect()
+        };
+        let subgroup_system =
+            solve_unipotent(&r_at_h, &sub_order, &rhs).ok_or_else(|| ReductionError::NotPolynomial {
+                algebra: g.name().to_string(),
+                order: sub.iter().map(|&i| g.basis()[i].as_str()).collect::<Vec<_>>().join(","),
+                hint: " (the reduced system on H)".into(),
+            })?;
+        let _ = z;
+        Ok(Reduction {
+            quotient,
+            inputs,
+            b,
+            quotient_system,
+            subgroup_system,
+        })
+    }
+
+    /// The homogeneous space `G/H` (section, factorisation, action).
+    pub fn quotient(&self) -> &Quotient {
+        &self.quotient
+    }
+
+    /// The inputs.
+    pub fn inputs(&self) -> &[usize] {
+        &self.inputs
+    }
+
+    /// The controls `b1..bn`.
+    pub fn b_vars(&self) -> &[Var] {
+        &self.b
+    }
+
+    /// `y'` as polynomials in `y` and `b`: the Lie system on `G/H`.
+    pub fn quotient_system(&self) -> &[Poly] {
+        &self.quotient_system
+    }
+
+    /// `z'` as polynomials in `y`, `z` and `b`: the Lie system on `H`.
+    pub fn subgroup_system(&self) -> &[Poly] {
+        &self.subgroup_system
+    }
+
+    /// The coordinates on `G` of `g_1(y) h(z)`.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::Dimension`] for vectors of the wrong length.
+    pub fn reconstruct(&self, y: &[f64], z: &[f64]) -> Result<Vec<f64>, ReductionError> {
+        let q = &self.quotient;
+        if y.len() != q.complement().len() || z.len() != q.subgroup().len() {
+            return Err(ReductionError::Dimension {
+                what: "(y, z)".into(),
+                expected: q.complement().len() + q.subgroup().len(),
+                got: y.len() + z.len(),
+            });
+        }
+        let group = q.action().group();
+        let n = group.dim();
+        let mut input = vec![0.0; 2 * n];
+        for (k, &i) in q.complement().iter().enumerate() {
+            input[i] = y[k];
+        }
+        for (k, &i) in q.subgroup().iter().enumerate() {
+            input[n + i] = z[k];
+        }
+        Ok(group.compiled_product().eval(&input))
+    }
+
+    /// Substitutes the closed forms of `y` (polynomials in other
+    /// variables, e.g. of time) into the subgroup system.
+    pub fn subgroup_system_along(&self, y: &[Poly]) -> Vec<Poly> {
+        let map: HashMap<Var, Poly> = self
+            .quotient
+            .quotient_vars()
+            .iter()
+            .copied()
+            .zip(y.iter().cloned())
+            .collect();
+        self.subgroup_system.iter().map(|p| p.substitute(&map)).collect()
+    }
+}
+
+/// (eq:--5) numerically, for any algebra with a matrix representation: the
+/// coordinates of `h' h^-1 = -g_1^-1 (B + g_1' g_1^-1) g_1` with
+/// `B = sum_a b_a A_a`, and the largest coefficient outside `h` (which is
+/// zero when `g_1` projects onto a solution on `G/H`).
+///
+/// # Errors
+///
+/// [`ReductionError::Dimension`] for sizes that do not fit,
+/// [`ReductionError::NotInSubalgebra`] for a singular `g_1`.
+pub fn reduced_generator(
+    rep: &MatrixRepresentation,
+    subgroup: &[usize],
+    g1: &DMatrix<f64>,
+    g1_dot: &DMatrix<f64>,
+    b: &[f64],
+) -> Result<(Vec<f64>, f64), ReductionError> {
+    let n = rep.algebra().dim();
+    if b.len() != n {
+        return Err(ReductionError::Dimension {
+            what: "b".into(),
+            expected: n,
+            got: b.len(),
+        });
+    }
+    let m = rep.size();
+    if g1.nrows() != m || g1.ncols() != m || g1_dot.nrows() != m || g1_dot.ncols() != m {
+        return Err(ReductionError::Dimension {
+            what: "g1 and g1' (matrix size)".into(),
+            expected: m,
+            got: g1.nrows(),
+        });
+    }
+    let inv = g1.clone().try_inverse().ok_or_else(|| ReductionError::NotInSubalgebra {
+        component: "g1".into(),
+        value: "singular matrix".into(),
+    })?;
+    let big_b = rep.element(b);
+    let generator = -(&inv * (big_b + g1_dot * &inv) * g1);
+    let (c, _) = rep.coordinates(&generator);
+    let outside = (0..n)
+        .filter(|i| !subgroup.contains(i))
+        .fold(0.0f64, |a, i| a.max(c[i].abs()));
+    Ok((c, outside))
+}

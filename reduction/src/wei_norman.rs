@@ -1,0 +1,425 @@
+//! The Wei–Norman method.
+//!
+//! The solution of `g' g^-1 = -sum_a b_a(t) a_a` (eqingr) from the identity
+//! is written `g(t) = prod_(a in order) exp(-v_a(t) a_a)`, `v(0) = 0`, with
+//! `v_a` indexed by the basis position of `a_a` whatever its place in the
+//! product. Substituting gives the fundamental expression (eq_met_WN),
+//!
+//! ```text
+//! sum_a v_a' ( prod_(b before a) exp(-v_b ad(a_b)) ) a_a = sum_a b_a a_a,
+//! ```
+//!
+//! a linear system `M(v) v' = b` whose column `a` is
+//! `prod_(b before a) exp(-v_b ad(a_b)) a_a`. [`WeiNorman`] derives it
+//! exactly: `M(v)` by finite series of `ad` (nilpotent algebras), and
+//! `v' = M(v)^-1 b` by forward substitution when `M` is unitriangular in the
+//! product order (every adapted order) or by the finite Neumann series of a
+//! nilpotent `M - I` otherwise. [`WeiNorman::quadratures`] tells whether
+//! `v_k'` depends only on earlier `v`s in the order, so that the system is
+//! integrable by quadratures; [`WeiNorman::auto`] picks an adapted
+//! (Malcev-type) order, which always is. For any algebra,
+//! [`NumericWeiNorman`] evaluates `M(v)` by matrix exponentials of `ad`,
+//! with `det M(v)` exposed (it vanishes where the chart is singular).
+//!
+//! # Examples
+//!
+//! The rigid body with two oscillators, (sist_vs_rb_two_oscil):
+//!
+//! ```
+//! use lie_reduction::WeiNorman;
+//! use lie_core::{catalogue, Poly};
+//!
+//! let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+//! let p = |s: &str| Poly::parse(s).unwrap();
+//! assert_eq!(wn.equations()[2], p("b2*v1"));
+//! assert_eq!(wn.equations()[3], p("b2*v1*(v1/2 + v2)"));
+//! assert!(wn.quadratures());
+//! ```
+
+use nalgebra::{DMatrix, DVector};
+
+use lie_core::{LieAlgebra, Poly, Var};
+use lie_groups::bch::{ad_series, inv_factorial};
+
+use crate::error::ReductionError;
+
+/// The exact Wei–Norman system (see the module docs).
+#[derive(Clone, Debug)]
+pub struct WeiNorman {
+    algebra: LieAlgebra,
+    order: Vec<usize>,
+    inputs: Vec<usize>,
+    v: Vec<Var>,
+    b: Vec<Var>,
+    matrix: Vec<Vec<Poly>>,
+    equations: Vec<Poly>,
+}
+
+fn names(g: &LieAlgebra, idx: &[usize]) -> String {
+    idx.iter()
+        .map(|&i| g.basis().get(i).map_or("?", String::as_str))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Checks that `order` is a permutation of the basis.
+pub fn check_order(g: &LieAlgebra, order: &[usize]) -> Result<(), ReductionError> {
+    lie_groups::Coordinates::second_with_order(g, order)?;
+    Ok(())
+}
+
+/// Checks that `inputs` are distinct basis indices.
+pub fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), ReductionError> {
+    let bad = |reason: String| ReductionError::BadList {
+        what: "inputs".into(),
+        given: names(g, inputs),
+        basis: g.basis().join(","),
+        reason,
+    };
+    for (k, &i) in inputs.iter().enumerate() {
+        if i >= g.dim() {
+            return Err(bad(format!("index {i} is out of range")));
+        }
+        if inputs[..k].contains(&i) {
+            return Err(bad(format!("{} appears twice", g.basis()[i])));
+        }
+    }
+    if inputs.is_empty() {
+        return Err(bad("at least one input is needed".into()));
+    }
+    Ok(())
+}
+
+/// Basis indices from names.
+///
+/// # Errors
+///
+/// [`ReductionError::BadList`] for an unknown name.
+pub fn indices_of(g: &LieAlgebra, what: &str, list: &[&str]) -> Result<Vec<usize>, ReductionError> {
+    list.iter()
+        .map(|n| {
+            g.basis().iter().position(|b| b == n).ok_or_else(|| ReductionError::BadList {
+                what: what.to_string(),
+                given: list.join(","),
+                basis: g.basis().join(","),
+                reason: format!("'{n}' is not a basis element"),
+            })
+        })
+        .collect()
+}
+
+impl WeiNorman {
+    /// Derives the system of the nilpotent algebra `g` in `order` (basis
+    /// order if `None`), with controls `b_a` for `a` in `inputs` (all if
+    /// `None`; the others are zero).
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::BadList`] for a bad order or inputs,
+    /// [`ReductionError::NotPolynomial`] if `g` is not nilpotent or the
+    /// system in this order is not polynomial (the message names an order
+    /// that works).
+    pub fn new(g: &LieAlgebra, order: Option<&[usize]>, inputs: Option<&[usize]>) -> Result<WeiNorman, ReductionError> {
+        let n = g.dim();
+        let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
+        check_order(g, &order)?;
+        let inputs: Vec<usize> = inputs.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
+        check_inputs(g, &inputs)?;
+        let not_poly = |hint: String| ReductionError::NotPolynomial {
+            algebra: g.name().to_string(),
+            order: names(g, &order),
+            hint,
+        };
+        let Some(step) = g.step() else {
+            return Err(not_poly(" (the algebra is not nilpotent)".into()));
+        };
+        let v = Var::indexed("v", n);
+        let b = Var::indexed("b", n);
+        // Column order[k] of M: exp(-v_(o1) ad a_(o1)) ... exp(-v_(o(k-1)) ad a_(o(k-1))) a_(ok).
+        let mut cols: Vec<Vec<Poly>> = vec![Vec::new(); n];
+        for (k, &p) in order.iter().enumerate() {
+            let mut col = vec![Poly::zero(); n];
+            col[p] = Poly::one();
+            for &q in order[..k].iter().rev() {
+                let mut e = vec![Poly::zero(); n];
+                e[q] = -&Poly::var(v[q]);
+                col = ad_series(g, &e, &col, inv_factorial, step);
+            }
+            cols[p] = col;
+        }
+        let matrix: Vec<Vec<Poly>> = (0..n).map(|i| (0..n).map(|j| cols[j][i].clone()).collect()).collect();
+        let mut rhs = vec![Poly::zero(); n];
+        for &i in &inputs {
+            rhs[i] = Poly::var(b[i]);
+        }
+        let hint = g
+            .malcev_order()
+            .map(|o| format!(" (an adapted order that works: [{}])", names(g, &o)))
+            .unwrap_or_default();
+        let equations = solve_unipotent(&matrix, &order, &rhs).ok_or_else(|| not_poly(hint))?;
+        Ok(WeiNorman {
+            algebra: g.clone(),
+            order,
+            inputs,
+            v,
+            b,
+            matrix,
+            equations,
+        })
+    }
+
+    /// The system in an adapted (Malcev-type) order, which is integrable by
+    /// quadratures.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::NotPolynomial`] if `g` has no adapted order of its
+    /// basis (in particular if it is not nilpotent).
+    pub fn auto(g: &LieAlgebra, inputs: Option<&[usize]>) -> Result<WeiNorman, ReductionError> {
+        let order = g.malcev_order().ok_or_else(|| ReductionError::NotPolynomial {
+            algebra: g.name().to_string(),
+            order: "automatic".into(),
+            hint: " (no adapted order of this basis exists)".into(),
+        })?;
+        WeiNorman::new(g, Some(&order), inputs)
+    }
+
+    /// The algebra.
+    pub fn algebra(&self) -> &LieAlgebra {
+        &self.algebra
+    }
+
+    /// The product order (basis indices).
+    pub fn order(&self) -> &[usize] {
+        &self.order
+    }
+
+    /// The inputs (basis indices with non-zero controls).
+    pub fn inputs(&self) -> &[usize] {
+        &self.inputs
+    }
+
+    /// The unknowns `v1..vn`.
+    pub fn v_vars(&self) -> &[Var] {
+        &self.v
+    }
+
+    /// The controls `b1..bn`.
+    pub fn b_vars(&self) -> &[Var] {
+        &self.b
+    }
+
+    /// `M(v)`: entry `[i][j]` is the coefficient of `a_i` in column `j`.
+    pub fn matrix(&self) -> &[Vec<Poly>] {
+        &self.matrix
+    }
+
+    /// `v_1' .. v_n'` as polynomials in `v` and the input `b`s.
+    pub fn equations(&self) -> &[Poly] {
+        &self.equations
+    }
+
+    /// Whether each `v_k'` depends only on the `v`s before `k` in the order.
+    pub fn quadratures(&self) -> bool {
+        self.first_violation(&self.order).is_none()
+    }
+
+    /// The first `(k, j)` (basis indices) such that `v_k'` depends on `v_j`
+    /// with `j` not before `k` in `sequence`.
+    pub fn first_violation(&self, sequence: &[usize]) -> Option<(usize, usize)> {
+        for (pos, &k) in sequence.iter().enumerate() {
+            for (j, &vj) in self.v.iter().enumerate() {
+                if self.equations[k].contains_var(vj) && !sequence[..pos].contains(&j) {
+                    return Some((k, j));
+                }
+            }
+        }
+        None
+    }
+
+    /// An order in which the `v`s can be found one quadrature at a time
+    /// (each `v_k'` depending only on earlier ones), if any: the product
+    /// order when [`WeiNorman::quadratures`] holds, else a topological order
+    /// of the dependencies.
+    pub fn integration_order(&self) -> Option<Vec<usize>> {
+        if self.quadratures() {
+            return Some(self.order.clone());
+        }
+        let n = self.v.len();
+        let mut done: Vec<usize> = Vec::with_capacity(n);
+        while done.len() < n {
+            let next = (0..n).find(|k| {
+                !done.contains(k)
+                    && self
+                        .v
+                        .iter()
+                        .enumerate()
+                        .all(|(j, &vj)| !self.equations[*k].contains_var(vj) || done.contains(&j))
+            })?;
+            done.push(next);
+        }
+        Some(done)
+    }
+
+    /// The equations with the control of input `a` renamed `names[a]`
+    /// (for printing in other variables).
+    pub fn order_names(&self) -> Vec<String> {
+        self.order.iter().map(|&i| self.algebra.basis()[i].clone()).collect()
+    }
+}
+
+/// Solves `M w = rhs` for a polynomial `M` that is unitriangular in the
+/// given order (forward substitution), or whose `M - I` is nilpotent
+/// (finite Neumann series); `None` otherwise.
+pub fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) -> Option<Vec<Poly>> {
+    let n = rhs.len();
+    let unitriangular = order.iter().enumerate().all(|(k, &p)| {
+        m[p][p] == Poly::one() && order[k + 1..].iter().all(|&q| m[p][q].is_zero())
+    });
+    if unitriangular {
+        // Row p (position k): w_p = rhs_p - sum_(q before p) M[p][q] w_q.
+        let mut w = vec![Poly::zero(); n];
+        for (k, &p) in order.iter().enumerate() {
+            let mut s = rhs[p].clone();
+            for &q in &order[..k] {
+                if !m[p][q].is_zero() && !w[q].is_zero() {
+                    s = &s - &(&m[p][q] * &w[q]);
+                }
+            }
+            w[p] = s;
+        }
+        return Some(w);
+    }
+    // Neumann series: w = sum_k (-N)^k rhs with N = M - I nilpotent.
+    let mut w = rhs.to_vec();
+    let mut term = rhs.to_vec();
+    for _ in 0..=n {
+        let next: Vec<Poly> = (0..n)
+            .map(|i| {
+                let mut s = Poly::zero();
+                for j in 0..n {
+                    let nij = if i == j { &m[i][j] - &Poly::one() } else { m[i][j].clone() };
+                    if !nij.is_zero() && !term[j].is_zero() {
+                        s = &s - &(&nij * &term[j]);
+                    }
+                }
+                s
+            })
+            .collect();
+        if next.iter().all(Poly::is_zero) {
+            return Some(w);
+        }
+        for (a, b) in w.iter_mut().zip(&next) {
+            *a = &*a + b;
+        }
+        term = next;
+    }
+    None
+}
+
+/// The numeric Wei–Norman right-hand side for any algebra.
+#[derive(Clone, Debug)]
+pub struct NumericWeiNorman {
+    ad: Vec<DMatrix<f64>>,
+    order: Vec<usize>,
+}
+
+impl NumericWeiNorman {
+    /// For `g` in `order` (basis order if `None`).
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::BadList`] for a bad order.
+    pub fn new(g: &LieAlgebra, order: Option<&[usize]>) -> Result<NumericWeiNorman, ReductionError> {
+        let n = g.dim();
+        let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
+        check_order(g, &order)?;
+        let ad = (0..n)
+            .map(|i| {
+                let a = g.ad(i);
+                DMatrix::from_fn(n, n, |r, c| a[r][c].to_f64())
+            })
+            .collect();
+        Ok(NumericWeiNorman { ad, order })
+    }
+
+    /// The dimension.
+    pub fn dim(&self) -> usize {
+        self.ad.len()
+    }
+
+    /// The product order.
+    pub fn order(&self) -> &[usize] {
+        &self.order
+    }
+
+    /// `M(v)` (column `a`: `prod_(b before a) exp(-v_b ad a_b) a_a`).
+    pub fn matrix(&self, v: &[f64]) -> DMatrix<f64> {
+        let n = self.dim();
+        let mut m = DMatrix::zeros(n, n);
+        let mut p = DMatrix::<f64>::identity(n, n);
+        for &k in &self.order {
+            m.set_column(k, &p.column(k));
+            if v[k] != 0.0 {
+                p *= (&self.ad[k] * -v[k]).exp();
+            }
+        }
+        m
+    }
+
+    /// `det M(v)`.
+    pub fn det(&self, v: &[f64]) -> f64 {
+        self.matrix(v).determinant()
+    }
+
+    /// `v' = M(v)^-1 b` into `out`; `None` when `M(v)` is singular.
+    pub fn rhs(&self, v: &[f64], b: &[f64]) -> Option<Vec<f64>> {
+        let m = self.matrix(v);
+        let x = m.lu().solve(&DVector::from_column_slice(b))?;
+        Some(x.iter().copied().collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lie_core::catalogue;
+
+    fn p(s: &str) -> Poly {
+        Poly::parse(s).unwrap()
+    }
+
+    #[test]
+    fn car_in_basis_order() {
+        let wn = WeiNorman::new(&catalogue::kinematic_car(), None, Some(&[0, 1])).unwrap();
+        assert_eq!(wn.equations()[2], p("b2*v1"));
+        assert_eq!(wn.equations()[3], p("b2*v1^2/2"));
+    }
+
+    #[test]
+    fn numeric_agrees_with_exact() {
+        let g = catalogue::rigid_body();
+        let wn = WeiNorman::new(&g, Some(&[2, 0, 3, 1]), None).unwrap();
+        let num = NumericWeiNorman::new(&g, Some(&[2, 0, 3, 1])).unwrap();
+        let v = [0.3, -1.2, 0.7, 2.0];
+        let b = [0.5, -0.25, 1.5, 0.75];
+        let vars: Vec<Var> = wn.v_vars().iter().chain(wn.b_vars()).copied().collect();
+        let vals: Vec<f64> = v.iter().chain(&b).copied().collect();
+        let rhs = num.rhs(&v, &b).unwrap();
+        for (k, e) in wn.equations().iter().enumerate() {
+            assert!((e.eval_f64(&vars, &vals).unwrap() - rhs[k]).abs() < 1e-12);
+        }
+        assert!((num.det(&v) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_orders_and_inputs() {
+        let g = catalogue::rigid_body();
+        assert!(WeiNorman::new(&g, Some(&[0, 0, 1, 2]), None).is_err());
+        assert!(WeiNorman::new(&g, None, Some(&[0, 0])).is_err());
+        assert!(WeiNorman::new(&g, None, Some(&[7])).is_err());
+        let e = WeiNorman::new(&catalogue::sl2(), None, None).unwrap_err();
+        assert!(e.to_string().contains("numeric right-hand side"), "{e}");
+        assert!(indices_of(&g, "inputs", &["a1", "b"]).is_err());
+    }
+}
