@@ -1,11 +1,17 @@
 //! `lie demo`: the main job, the paper's two examples end to end.
 //!
 //! Each stage the workspace implements is run on the planar rigid body with
-//! two oscillators and on the kinematic car, and each result is checked
-//! against what the paper states; a failed check is an error (non-zero
-//! exit status).
+//! two oscillators (Section 4.1) and on the kinematic car in chained form
+//! (Section 4.2): the Lie algebra, the Lie closure of the input fields, the
+//! group laws, the action recovered from the flows, the Wei–Norman system
+//! with its closed-form solution, and the reduction by the centre. Every
+//! result is derived by the library and then compared with the formula the
+//! paper prints; a failed check is an error (non-zero exit status).
 
-use lie_core::{Analysis, LieAlgebra, catalogue};
+use lie_core::{Analysis, LieAlgebra, Poly, Var, catalogue};
+use lie_groups::{Coordinates, ExactGroup};
+use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
+use lie_reduction::{Propagator, Reduction, WeiNorman, general_solution};
 
 use crate::{CliError, say};
 
@@ -22,46 +28,160 @@ fn check(ok: bool, what: &str) -> Result<(), CliError> {
     }
 }
 
-fn example(title: &str, g: &LieAlgebra, label: &str) -> Result<(), CliError> {
-    say!("== {title} ==");
-    say!("Lie algebra ({label}):");
+fn p(s: &str) -> Poly {
+    Poly::parse(s).expect("the demo's expected formulas parse")
+}
+
+/// Renames variables in expected formulas written with the paper's letters.
+fn rename(polys: &[Poly], from: &[&str], to: &[Var]) -> Vec<Poly> {
+    let map = from.iter().map(|f| Var::new(f)).zip(to.iter().copied()).collect();
+    polys.iter().map(|q| q.rename(&map)).collect()
+}
+
+/// What the paper prints for one example (the expected values).
+struct Printed {
+    title: &'static str,
+    algebra: LieAlgebra,
+    label: &'static str,
+    state: &'static [&'static str],
+    fields: &'static [&'static [&'static str]],
+    /// Brackets X3 = [X1,X2], X4 = [X1,X3] as printed.
+    x3: &'static [&'static str],
+    x4: &'static [&'static str],
+    /// The second-kind composition law, (a,b,c,d)(a',b',c',d').
+    law: [&'static str; 4],
+    /// The action, in (a,b,c,d).
+    action: &'static [&'static str],
+    /// The Wei-Norman system v' in v, b.
+    wei_norman: [&'static str; 4],
+    /// The reduced equation for d in y, b.
+    d_equation: &'static str,
+}
+
+fn example(e: &Printed) -> Result<(), CliError> {
+    let g = &e.algebra;
+    say!("== {} ==", e.title);
+    say!("-- Lie algebra ({}):", e.label);
     crate::emit(&Analysis::of(g).to_string())?;
     let z = g.center();
-    check(
-        z.dim() == 1 && g.format_element(&z.basis()[0]) == "a4",
-        "the centre is <a4>",
-    )?;
-    check(g.step() == Some(3), "nilpotent of step 3")?;
+    check(z.dim() == 1 && g.format_element(&z.basis()[0]) == "a4", "the centre is <a4>")?;
     let q = g.quotient(&z)?;
-    say!("quotient by the centre:");
-    for (i, j, v) in q.nonzero_brackets() {
-        say!(
-            "    [{},{}] = {}",
-            q.basis()[i],
-            q.basis()[j],
-            q.format_element(&v)
-        );
+    check(q == catalogue::heisenberg(), "g / z is the Heisenberg algebra h(3)")?;
+
+    say!("-- Lie closure of the input fields:");
+    let fields = e
+        .fields
+        .iter()
+        .map(|f| VectorField::parse(e.state, f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let closure = lie_closure(&fields, 16)?;
+    for (k, f) in closure.fields.iter().enumerate() {
+        say!("  X{} = {f}", k + 1);
     }
     check(
-        q == catalogue::heisenberg(),
-        "g / z is the Heisenberg algebra h(3) ([a1,a2] = a3)",
+        closure.fields[2] == VectorField::parse(e.state, e.x3)?
+            && closure.fields[3] == VectorField::parse(e.state, e.x4)?,
+        "X3 = [X1,X2] and X4 = [X1,X3] as printed",
     )?;
+    check(
+        closure.algebra.change_basis(&identity(4), &["a1", "a2", "a3", "a4"])? == *g,
+        "the fields close on the algebra of the example, X_i <-> a_i",
+    )?;
+
+    say!("-- Group law, coordinates of the second kind g = exp(a a1) exp(b a2) exp(c a3) exp(d a4):");
+    let group = ExactGroup::new(g, Coordinates::second(4))?;
+    let (x, y) = (group.x_vars().to_vec(), group.y_vars().to_vec());
+    for (k, c) in group.product().iter().enumerate() {
+        say!("  (x*y)_{} = {c}", k + 1);
+    }
+    let letters = ["a", "b", "c", "d", "a_", "b_", "c_", "d_"];
+    let xy: Vec<Var> = x.iter().chain(&y).copied().collect();
+    let printed_law = rename(&e.law.map(p), &letters, &xy);
+    check(group.product() == printed_law.as_slice(), "the composition law as printed")?;
+
+    say!("-- Action from the flows of X1..X4 (second kind):");
+    let phi = action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4))?;
+    for (k, f) in phi.formulas().iter().enumerate() {
+        say!("  Phi_{} = {f}", k + 1);
+    }
+    let printed_action = rename(&e.action.iter().map(|s| p(s)).collect::<Vec<_>>(), &letters[..4], phi.group_vars());
+    check(phi.formulas() == printed_action.as_slice(), "the action as printed (axioms checked exactly)")?;
+
+    say!("-- Wei-Norman system, g(t) = exp(-v1 a1) exp(-v2 a2) exp(-v3 a3) exp(-v4 a4):");
+    let wn = WeiNorman::new(g, None, Some(&[0, 1]))?;
+    for (k, eq) in wn.equations().iter().enumerate() {
+        say!("  v{}' = {eq}", k + 1);
+    }
+    check(wn.equations() == e.wei_norman.map(p).as_slice(), "the Wei-Norman system as printed")?;
+    check(wn.quadratures(), "integrable by quadratures")?;
+    let prop = Propagator::new(&wn, 0)?;
+    say!("  closed form over a segment of constant controls (c1_0, c2_0), from v = w:");
+    for (k, c) in prop.closed_form().iter().enumerate() {
+        say!("    v{}(s) = {c}", k + 1);
+    }
+    let sol = general_solution(&phi, &wn)?;
+    say!("  general solution x(t) = Phi(g(t), x0) = Phi(-v(t), x0):");
+    for (k, c) in sol.iter().enumerate() {
+        say!("    {}(t) = {c}", e.state[k]);
+    }
+
+    say!("-- Reduction by the centre H = exp<a4>, coordinates of the first kind:");
+    let r = Reduction::new(g, &[3], Coordinates::First, Some(&[0, 1]))?;
+    for (k, c) in r.quotient_system().iter().enumerate() {
+        say!("  y{}' = {c}", k + 1);
+    }
+    say!("  d' = {}", r.subgroup_system()[0]);
+    check(
+        r.quotient_system() == [p("-b1"), p("-b2"), p("(b2*y1 - b1*y2)/2")].as_slice(),
+        "the system on G/H is (Lie_sys_H3_hom_sp1), of Brockett type",
+    )?;
+    check(r.subgroup_system()[0] == p(e.d_equation), "the equation for d as printed")?;
     say!();
     Ok(())
 }
 
+fn identity(n: usize) -> Vec<Vec<lie_core::Rational>> {
+    (0..n).map(|i| lie_core::linalg::unit(n, i)).collect()
+}
+
 /// Runs the demo.
 pub fn run(_args: &Args) -> Result<(), CliError> {
-    example(
-        "Planar rigid body with two oscillators (Section 4.1)",
-        &catalogue::rigid_body(),
-        "comm_lie_alg_rb_two_osc",
-    )?;
-    example(
-        "Front-wheel driven kinematic car, chained form (Section 4.2)",
-        &catalogue::kinematic_car(),
-        "comm_lie_alg_kin_car_feed",
-    )?;
+    example(&Printed {
+        title: "Planar rigid body with two oscillators (Section 4.1)",
+        algebra: catalogue::rigid_body(),
+        label: "comm_lie_alg_rb_two_osc",
+        state: &["x1", "x2", "theta"],
+        fields: &[&["1", "0", "-x2^2"], &["0", "1", "x1^2"]],
+        x3: &["0", "0", "2*(x1 + x2)"],
+        x4: &["0", "0", "2"],
+        law: [
+            "a + a_",
+            "b + b_",
+            "c + c_ - b*a_",
+            "d + d_ - c*(a_ + b_) + b*a_*(b + 2*b_ + a_)/2",
+        ],
+        action: &["x1 - a", "x2 - b", "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d"],
+        wei_norman: ["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"],
+        d_equation: "((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12",
+    })?;
+    example(&Printed {
+        title: "Front-wheel driven kinematic car, chained form (Section 4.2)",
+        algebra: catalogue::kinematic_car(),
+        label: "comm_lie_alg_kin_car_feed",
+        state: &["x1", "x2", "x3", "x4"],
+        fields: &[&["1", "0", "x2", "x3"], &["0", "1", "0", "0"]],
+        x3: &["0", "0", "-1", "0"],
+        x4: &["0", "0", "0", "1"],
+        law: ["a + a_", "b + b_", "c + c_ - b*a_", "d + d_ - c*a_ + b*a_^2/2"],
+        action: &[
+            "x1 - a",
+            "x2 - b",
+            "x3 - a*x2 + a*b + c",
+            "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
+        ],
+        wei_norman: ["b1", "b2", "b2*v1", "b2*v1^2/2"],
+        d_equation: "b1/2*(y1*y2/6 - y3) - b2*y1^2/12",
+    })?;
     // Both are central extensions of h(3) by R. The paper notes that the
     // extensions are not equivalent: with g/z identified with h(3) by the
     // basis, the cocycles [.,.] -> coefficient of a4 differ by
@@ -70,21 +190,14 @@ pub fn run(_args: &Args) -> Result<(), CliError> {
     // b2 = a2 - a1, and the library finds it exactly.
     let (g4, car) = (catalogue::rigid_body(), catalogue::kinematic_car());
     let q = |n: i64| lie_core::Rational::from(n);
-    let new_basis = vec![
-        vec![q(1), q(0), q(0), q(0)],
-        vec![q(-1), q(1), q(0), q(0)],
-        vec![q(0), q(0), q(1), q(0)],
-        vec![q(0), q(0), q(0), q(1)],
-    ];
+    let mut new_basis = identity(4);
+    new_basis[1][0] = q(-1);
     say!("== The two extensions of h(3) ==");
     let changed = g4.change_basis(&new_basis, &["a1", "a2", "a3", "a4"])?;
     check(
         changed == car,
         "g4 in the basis a1, a2 - a1, a3, a4 has the car's brackets (isomorphic algebras)",
     )?;
-    // The extension cocycles of a central extension by <a4>: the a4-part of
-    // [a_i, a_j] for i < j <= 3; a coboundary is f([a_i, a_j]) for a linear
-    // f on h(3), i.e. supported on the pair (a1, a2) only.
     let cocycle = |g: &LieAlgebra| {
         [(0, 1), (0, 2), (1, 2)]
             .map(|(i, j)| g.structure_constant(i, j, 3))
