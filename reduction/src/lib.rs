@@ -41,12 +41,13 @@ pub mod numeric;
 pub mod quadrature;
 pub mod reduction;
 pub mod solution;
+pub mod upoly;
 pub mod wei_norman;
 
 pub use controls::{PiecewisePolynomial, Segment};
 pub use error::ReductionError;
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
-pub use quadrature::{ExactSolution, Propagator};
+pub use quadrature::{ExactSolution, Propagator, quadrature_segment};
 pub use reduction::{Reduction, reduced_generator};
 pub use solution::{general_solution, solve_on_space};
 pub use wei_norman::{NumericWeiNorman, WeiNorman, indices_of};

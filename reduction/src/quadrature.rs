@@ -245,6 +245,58 @@ impl Propagator {
     }
 }
 
+/// Solves the Wei–Norman system of `wn` over one segment by numeric
+/// polynomial quadratures ([`crate::upoly`]): from `v0`, with input `k`
+/// equal to the polynomial `controls[k]` in the local time, returns `v(s)`
+/// as polynomials in `s`.
+///
+/// # Errors
+///
+/// [`ReductionError::NotByQuadratures`] without an integration order,
+/// [`ReductionError::Dimension`] / [`ReductionError::Controls`] for sizes
+/// that do not fit.
+pub fn quadrature_segment(
+    wn: &WeiNorman,
+    v0: &[f64],
+    controls: &[crate::upoly::UPoly],
+) -> Result<Vec<crate::upoly::UPoly>, ReductionError> {
+    use crate::upoly::{UPoly, eval_at};
+    let n = wn.v_vars().len();
+    if v0.len() != n {
+        return Err(ReductionError::Dimension {
+            what: "v0".into(),
+            expected: n,
+            got: v0.len(),
+        });
+    }
+    if controls.len() != wn.inputs().len() {
+        return Err(ReductionError::Controls {
+            segment: 0,
+            detail: format!("{} inputs given, the system has {}", controls.len(), wn.inputs().len()),
+        });
+    }
+    let seq = wn.integration_order().ok_or_else(|| {
+        let (k, j) = wn.first_violation(wn.order()).unwrap_or((0, 0));
+        ReductionError::NotByQuadratures {
+            order: wn.order_names().join(","),
+            var: k + 1,
+            depends: j + 1,
+            hint: String::new(),
+        }
+    })?;
+    let vars: Vec<Var> = wn.v_vars().iter().chain(wn.b_vars()).copied().collect();
+    let mut values = vec![UPoly::default(); 2 * n];
+    for (idx, &k) in wn.inputs().iter().enumerate() {
+        values[n + k] = controls[idx].clone();
+    }
+    for &k in &seq {
+        let rate = eval_at(&wn.equations()[k], &vars, &values);
+        values[k] = UPoly::constant(v0[k]).add(&rate.integrate());
+    }
+    values.truncate(n);
+    Ok(values)
+}
+
 /// The exact Wei–Norman solution for given controls: `v(t)` at any time.
 #[derive(Clone, Debug)]
 pub struct ExactSolution {
@@ -275,5 +327,26 @@ impl ExactSolution {
     /// The controls.
     pub fn controls(&self) -> &PiecewisePolynomial {
         &self.controls
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::upoly::UPoly;
+    use lie_core::catalogue;
+
+    #[test]
+    fn numeric_quadratures_agree_with_the_compiled_closed_form() {
+        let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+        let prop = Propagator::new(&wn, 2).unwrap();
+        let v0 = [0.25, -0.5, 1.0, 2.0];
+        let c = [vec![1.0, -0.5, 0.25], vec![-0.75, 0.5, 1.5]];
+        let exact = prop.propagate(&v0, &c, 0.8).unwrap();
+        let polys = quadrature_segment(&wn, &v0, &[UPoly::new(c[0].clone()), UPoly::new(c[1].clone())]).unwrap();
+        for (e, p) in exact.iter().zip(&polys) {
+            assert!((e - p.eval(0.8)).abs() < 1e-14, "{e} vs {}", p.eval(0.8));
+        }
+        assert!(quadrature_segment(&wn, &v0, &[UPoly::new(vec![1.0])]).is_err());
     }
 }
