@@ -1,10 +1,88 @@
 //! # lie-systems: concrete controllable systems
 //!
-//! **Status: not implemented yet** (issues "Concrete controllable systems"
-//! and "Exact steering"). This crate will hold the Brockett integrator, the
-//! planar rigid body with two oscillators, the front-wheel kinematic car
-//! with its feedback and chained coordinates, the chained form in `R^N` and
-//! the unicycle, with controls, simulation, exact steering and motion
-//! planning.
+//! Section 4 of the paper and the systems a user of it reaches for next,
+//! each composed from the algebra, group and action layers of the
+//! workspace:
 //!
-//! Nothing in it works yet; it has no public items.
+//! - [`Brockett`]: the nonholonomic integrator;
+//! - [`RigidBody`]: the planar rigid body with two oscillators on
+//!   `R^2 x S^1`;
+//! - [`KinematicCar`]: the front-wheel driven car in physical coordinates,
+//!   with the feedback and coordinates that make it the chained form, and
+//!   their inverses;
+//! - [`Chained`]: the chained form in `R^N`;
+//! - [`Unicycle`]: the unicycle on `SE(2)`.
+//!
+//! [`LieSystem`] builds the whole chain (closure, action from flows,
+//! Wei–Norman, exact solution) from polynomial input fields;
+//! [`Controls`] reads the controls document (piecewise constant,
+//! polynomial and Fourier inputs); [`simulate`] runs a system exactly or by
+//! direct integration; [`plot_states`] and [`plot_car_path`] draw SVGs.
+//!
+//! # Examples
+//!
+//! The car driven through the feedback equals the chained-form solution
+//! mapped back:
+//!
+//! ```
+//! use lie_systems::{Controls, KinematicCar, Method, SimOptions, simulate};
+//!
+//! let car = KinematicCar::new(1.0).unwrap();
+//! let u = Controls::from_json(r#"{"inputs": "chained", "segments": [{"duration": 1.0, "u": [0.5, {"poly": [0.2, -0.4]}]}]}"#).unwrap();
+//! let x0 = [0.0, 0.0, 0.1, 0.0];
+//! let exact = simulate(&car, &x0, &u, &SimOptions::new(Method::Exact)).unwrap();
+//! let direct = simulate(&car, &x0, &u, &SimOptions::new(Method::Direct)).unwrap();
+//! for (a, b) in exact.final_state().iter().zip(direct.final_state()) {
+//!     assert!((a - b).abs() < 1e-9);
+//! }
+//! ```
+
+pub mod brockett;
+pub mod car;
+pub mod chained;
+pub mod controls;
+pub mod error;
+pub mod lie_system;
+pub mod plot;
+pub mod rigid_body;
+pub mod system;
+pub mod unicycle;
+
+pub use brockett::Brockett;
+pub use car::{CarGeometry, KinematicCar, chained_coordinates, new_input_fields};
+pub use chained::Chained;
+pub use controls::{ControlSegment, Controls, Input, InputKind};
+pub use error::SystemError;
+pub use lie_system::LieSystem;
+pub use plot::{plot_car_path, plot_states};
+pub use rigid_body::{RigidBody, wrap_angle};
+pub use system::{ControlSystem, Feedback, Method, SimOptions, Trajectory, sample_times, simulate};
+pub use unicycle::Unicycle;
+
+/// The system with a command-line name: `brockett`, `rigid-body`,
+/// `kinematic-car` (with wheelbase `l`), `chained:N`, `unicycle`.
+///
+/// # Errors
+///
+/// [`SystemError::Unsupported`] for an unknown name or bad parameter.
+pub fn system_by_name(name: &str, wheelbase: f64) -> Result<Box<dyn ControlSystem>, SystemError> {
+    Ok(match name {
+        "brockett" => Box::new(Brockett::new()),
+        "rigid-body" => Box::new(RigidBody::new()),
+        "kinematic-car" => Box::new(KinematicCar::new(wheelbase)?),
+        "unicycle" => Box::new(Unicycle),
+        other => match other.strip_prefix("chained:") {
+            Some(n) => {
+                let n: usize = n.parse().map_err(|_| {
+                    SystemError::Unsupported(format!("'{other}': N must be an integer"))
+                })?;
+                Box::new(Chained::new(n)?)
+            }
+            None => {
+                return Err(SystemError::Unsupported(format!(
+                    "unknown system '{other}' (known: brockett, rigid-body, kinematic-car, chained:N, unicycle)"
+                )));
+            }
+        },
+    })
+}

@@ -1,0 +1,257 @@
+//! A Lie system built from its input fields: closure, action, Wei–Norman,
+//! exact solution.
+//!
+//! [`LieSystem::new`] takes polynomial input fields `X_1..X_k` on a state
+//! space and composes the whole chain of the workspace: the Lie closure
+//! (the algebra, basis `X1..Xd` with the inputs first), the action of the
+//! group recovered from the flows in coordinates of the second kind, and
+//! the Wei–Norman system with controls on the inputs. Its exact solution
+//! is `x(t) = Phi(g(t), x0)` with `g(t) = prod exp(-v_a(t) a_a)`, that is
+//! `x(t) = Phi(-v(t), x0)`: for piecewise-polynomial controls `v` comes
+//! from the compiled closed form ([`lie_reduction::Propagator`]); Fourier
+//! inputs are expanded in Taylor polynomials on subsegments short enough
+//! (`omega h <= 0.1`, degree 14: truncation below `1e-16` relative) and
+//! integrated by polynomial quadratures.
+//!
+//! # Examples
+//!
+//! ```
+//! use lie_systems::{Controls, LieSystem};
+//!
+//! let brockett = LieSystem::new(&["x", "y", "z"], &[&["1", "0", "-y"], &["0", "1", "x"]]).unwrap();
+//! assert_eq!(brockett.algebra().dim(), 3);
+//! let u = Controls::constant(&[(1.0, vec![1.0, 0.0]), (1.0, vec![0.0, 1.0])]).unwrap();
+//! let x = brockett.solve(&[0.0, 0.0, 0.0], &u, &[2.0]).unwrap();
+//! // x' = u1, y' = u2, z' = x u2 - y u1: z(2) = int_1^2 1 dt = 1.
+//! assert!((x[0][2] - 1.0).abs() < 1e-15);
+//! ```
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use lie_core::{CompiledPolys, LieAlgebra, Var};
+use lie_groups::Coordinates;
+use lie_homogeneous::{Closure, PolynomialAction, VectorField, action_from_fields, lie_closure};
+use lie_reduction::upoly::UPoly;
+use lie_reduction::{Propagator, WeiNorman, quadrature_segment};
+
+use crate::controls::{Controls, Input};
+use crate::error::SystemError;
+
+/// A Lie system from polynomial input fields (see the module docs).
+#[derive(Debug)]
+pub struct LieSystem {
+    state: Vec<Var>,
+    inputs: usize,
+    closure: Closure,
+    action: PolynomialAction,
+    wn: WeiNorman,
+    fields: CompiledPolys,
+    propagators: Mutex<HashMap<usize, Arc<Propagator>>>,
+}
+
+impl Clone for LieSystem {
+    fn clone(&self) -> Self {
+        LieSystem {
+            state: self.state.clone(),
+            inputs: self.inputs,
+            closure: self.closure.clone(),
+            action: self.action.clone(),
+            wn: self.wn.clone(),
+            fields: self.fields.clone(),
+            propagators: Mutex::new(HashMap::new()),
+        }
+    }
+}
+
+/// The largest Taylor degree used for Fourier inputs.
+const TAYLOR_DEGREE: usize = 14;
+
+impl LieSystem {
+    /// Builds the chain from the input fields (components as expressions in
+    /// the state names).
+    ///
+    /// # Errors
+    ///
+    /// Field errors (lengths, names), [`lie_homogeneous::HomogeneousError::NotClosed`]
+    /// when the fields do not close within dimension 64, and the errors of
+    /// the action and Wei–Norman derivations (the algebra must be nilpotent).
+    pub fn new(state: &[&str], fields: &[&[&str]]) -> Result<LieSystem, SystemError> {
+        let fields: Vec<VectorField> = fields
+            .iter()
+            .map(|f| VectorField::parse(state, f))
+            .collect::<Result<_, _>>()?;
+        LieSystem::from_fields(&fields)
+    }
+
+    /// As [`LieSystem::new`], from fields already built.
+    ///
+    /// # Errors
+    ///
+    /// As [`LieSystem::new`].
+    pub fn from_fields(fields: &[VectorField]) -> Result<LieSystem, SystemError> {
+        let closure = lie_closure(fields, 64)?;
+        let d = closure.algebra.dim();
+        let action = action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(d))?;
+        let inputs: Vec<usize> = (0..fields.len()).collect();
+        let wn = WeiNorman::new(&closure.algebra, None, Some(&inputs))?;
+        let state = fields[0].state().to_vec();
+        let comps: Vec<_> = fields.iter().flat_map(|f| f.components().iter().cloned()).collect();
+        let compiled = CompiledPolys::new(&comps, &state)?;
+        Ok(LieSystem {
+            state,
+            inputs: fields.len(),
+            closure,
+            action,
+            wn,
+            fields: compiled,
+            propagators: Mutex::new(HashMap::new()),
+        })
+    }
+
+    /// The state coordinates.
+    pub fn state(&self) -> &[Var] {
+        &self.state
+    }
+
+    /// The number of inputs.
+    pub fn n_inputs(&self) -> usize {
+        self.inputs
+    }
+
+    /// The Lie algebra of the closure (basis `X1..Xd`).
+    pub fn algebra(&self) -> &LieAlgebra {
+        &self.closure.algebra
+    }
+
+    /// The closure: basis fields and origins.
+    pub fn closure(&self) -> &Closure {
+        &self.closure
+    }
+
+    /// The action in coordinates of the second kind (basis order).
+    pub fn action(&self) -> &PolynomialAction {
+        &self.action
+    }
+
+    /// The Wei–Norman system (basis order, controls on the inputs).
+    pub fn wei_norman(&self) -> &WeiNorman {
+        &self.wn
+    }
+
+    /// `x' = sum_a u_a X_a(x)` into `dx`.
+    pub fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let n = self.state.len();
+        let mut vals = vec![0.0; n * self.inputs];
+        self.fields.eval_to(x, &mut vals);
+        for (i, d) in dx.iter_mut().enumerate().take(n) {
+            *d = (0..self.inputs).map(|a| u[a] * vals[a * n + i]).sum();
+        }
+    }
+
+    /// The compiled propagator for controls of degree `degree`, derived on
+    /// first use.
+    ///
+    /// # Errors
+    ///
+    /// As [`Propagator::new`].
+    pub fn propagator(&self, degree: usize) -> Result<Arc<Propagator>, SystemError> {
+        let mut map = self.propagators.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = map.get(&degree) {
+            return Ok(p.clone());
+        }
+        let p = Arc::new(Propagator::new(&self.wn, degree)?);
+        map.insert(degree, p.clone());
+        Ok(p)
+    }
+
+    /// `x = Phi(-v, x0)`.
+    pub fn point(&self, v: &[f64], x0: &[f64]) -> Vec<f64> {
+        let g: Vec<f64> = v.iter().map(|a| -a).collect();
+        self.action
+            .act_f64(&g, x0)
+            .expect("v and x0 have the sizes of the system")
+    }
+
+    /// The Wei–Norman `v` at the (sorted, within `[0, T]`) `times`.
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Controls`] for the wrong arity, and the errors of the
+    /// propagators.
+    pub fn solve_v(&self, controls: &Controls, times: &[f64]) -> Result<Vec<Vec<f64>>, SystemError> {
+        controls.check_arity(self.inputs)?;
+        let d = self.algebra().dim();
+        let mut out = Vec::with_capacity(times.len());
+        let mut v = vec![0.0; d];
+        let mut start = 0.0;
+        let mut ti = 0;
+        let total = controls.total_time();
+        for (j, seg) in controls.segments.iter().enumerate() {
+            let last = j + 1 == controls.segments.len();
+            let end = start + seg.duration;
+            let in_seg = |t: f64| t <= end || last;
+            if seg.u.iter().all(|u| matches!(u, Input::Poly(_))) {
+                let coeffs: Vec<Vec<f64>> = seg
+                    .u
+                    .iter()
+                    .map(|u| match u {
+                        Input::Poly(c) => c.clone(),
+                        Input::Fourier { .. } => unreachable!("checked above"),
+                    })
+                    .collect();
+                let degree = coeffs.iter().map(|c| c.len() - 1).max().unwrap_or(0);
+                let prop = self.propagator(degree)?;
+                while ti < times.len() && in_seg(times[ti]) {
+                    let s = (times[ti].min(total) - start).clamp(0.0, seg.duration);
+                    out.push(prop.propagate(&v, &coeffs, s)?);
+                    ti += 1;
+                }
+                v = prop.propagate(&v, &coeffs, seg.duration)?;
+            } else {
+                // Fourier: Taylor-expanded subsegments.
+                let w = seg.u.iter().fold(0.0f64, |m, u| m.max(u.max_frequency()));
+                let pieces = ((w * seg.duration / 0.1).ceil() as usize).max(1);
+                let h = seg.duration / pieces as f64;
+                for k in 0..pieces {
+                    let s0 = k as f64 * h;
+                    let b: Vec<UPoly> = seg.u.iter().map(|u| UPoly::new(u.taylor(s0, TAYLOR_DEGREE))).collect();
+                    let vs = quadrature_segment(&self.wn, &v, &b)?;
+                    let sub_end = start + s0 + h;
+                    while ti < times.len() && (times[ti] <= sub_end || (last && k + 1 == pieces)) {
+                        let sigma = (times[ti].min(total) - start - s0).clamp(0.0, h);
+                        out.push(vs.iter().map(|p| p.eval(sigma)).collect());
+                        ti += 1;
+                    }
+                    v = vs.iter().map(|p| p.eval(h)).collect();
+                }
+            }
+            start = end;
+        }
+        while out.len() < times.len() {
+            out.push(v.clone());
+        }
+        Ok(out)
+    }
+
+    /// The exact states `x(t) = Phi(-v(t), x0)` at `times`.
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Dimension`] for a wrong `x0`, and those of
+    /// [`LieSystem::solve_v`].
+    pub fn solve(&self, x0: &[f64], controls: &Controls, times: &[f64]) -> Result<Vec<Vec<f64>>, SystemError> {
+        if x0.len() != self.state.len() {
+            return Err(SystemError::Dimension {
+                what: "x0".into(),
+                expected: self.state.len(),
+                got: x0.len(),
+            });
+        }
+        Ok(self
+            .solve_v(controls, times)?
+            .iter()
+            .map(|v| self.point(v, x0))
+            .collect())
+    }
+}

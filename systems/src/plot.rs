@@ -1,0 +1,171 @@
+//! SVG plots of trajectories (plotters, SVG backend).
+//!
+//! [`plot_states`] draws every state component over time;
+//! [`plot_car_path`] draws the path of the rear axle in the plane with the
+//! car's outline at regular intervals, on equal axes.
+//!
+//! # Examples
+//!
+//! ```
+//! use lie_systems::{plot_states, Trajectory};
+//!
+//! let t = Trajectory { t: vec![0.0, 1.0], states: vec![vec![0.0, 1.0], vec![1.0, 0.5]] };
+//! let path = std::env::temp_dir().join("lie-systems-doc-plot.svg");
+//! plot_states(&path, "example", &t, &["a".to_string(), "b".to_string()]).unwrap();
+//! assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
+//! ```
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::car::CarGeometry;
+use crate::error::SystemError;
+use crate::system::Trajectory;
+
+fn err<E: std::fmt::Display>(e: E) -> SystemError {
+    SystemError::Plot(e.to_string())
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        if v.is_finite() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-3);
+    (lo - pad, hi + pad)
+}
+
+/// Plots every state component of `traj` over time to an SVG file.
+///
+/// # Errors
+///
+/// [`SystemError::Plot`] if the file cannot be written.
+pub fn plot_states(path: &Path, title: &str, traj: &Trajectory, names: &[String]) -> Result<(), SystemError> {
+    let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (t0, t1) = range(traj.t.iter().copied());
+    let (y0, y1) = range(traj.states.iter().flatten().copied());
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(32)
+        .y_label_area_size(48)
+        .build_cartesian_2d(t0..t1, y0..y1)
+        .map_err(err)?;
+    chart.configure_mesh().x_desc("t").draw().map_err(err)?;
+    for (k, name) in names.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(
+                traj.t.iter().zip(&traj.states).map(|(t, x)| (*t, x[k])),
+                color.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// Plots the car's path `(x, y)` with its outline at `outlines` equally
+/// spaced samples (and at both ends), plus extra polygons (obstacles), on
+/// equal axes.
+///
+/// # Errors
+///
+/// [`SystemError::Plot`] if the file cannot be written.
+pub fn plot_car_path(
+    path: &Path,
+    title: &str,
+    traj: &Trajectory,
+    geometry: &CarGeometry,
+    outlines: usize,
+    obstacles: &[Vec<(f64, f64)>],
+) -> Result<(), SystemError> {
+    let root = SVGBackend::new(path, (900, 720)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut xs: Vec<f64> = Vec::new();
+    let mut ys: Vec<f64> = Vec::new();
+    for s in &traj.states {
+        for (cx, cy) in geometry.corners(s[0], s[1], s[2]) {
+            xs.push(cx);
+            ys.push(cy);
+        }
+    }
+    for o in obstacles {
+        for &(a, b) in o {
+            xs.push(a);
+            ys.push(b);
+        }
+    }
+    let (mut x0, mut x1) = range(xs.into_iter());
+    let (mut y0, mut y1) = range(ys.into_iter());
+    // Equal axes for a 900 x 720 canvas (plot area about 840 x 640).
+    let aspect = 640.0 / 840.0;
+    let (w, h) = (x1 - x0, y1 - y0);
+    if h / w > aspect {
+        let nw = h / aspect;
+        x0 -= (nw - w) / 2.0;
+        x1 += (nw - w) / 2.0;
+    } else {
+        let nh = w * aspect;
+        y0 -= (nh - h) / 2.0;
+        y1 += (nh - h) / 2.0;
+    }
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(32)
+        .y_label_area_size(48)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart.configure_mesh().x_desc("x").y_desc("y").draw().map_err(err)?;
+    for o in obstacles {
+        chart
+            .draw_series(std::iter::once(Polygon::new(o.clone(), RGBColor(120, 120, 120).mix(0.5).filled())))
+            .map_err(err)?;
+    }
+    let n = traj.states.len();
+    let step = (n / outlines.max(1)).max(1);
+    let mut picks: Vec<usize> = (0..n).step_by(step).collect();
+    if n > 0 && picks.last() != Some(&(n - 1)) {
+        picks.push(n - 1);
+    }
+    for &i in &picks {
+        let s = &traj.states[i];
+        let mut c = geometry.corners(s[0], s[1], s[2]).to_vec();
+        c.push(c[0]);
+        chart
+            .draw_series(std::iter::once(PathElement::new(c, PALETTE[0].mix(0.6))))
+            .map_err(err)?;
+    }
+    chart
+        .draw_series(LineSeries::new(
+            traj.states.iter().map(|s| (s[0], s[1])),
+            PALETTE[3].stroke_width(2),
+        ))
+        .map_err(err)?;
+    root.present().map_err(err)
+}
