@@ -12,12 +12,20 @@ use lie_core::{Analysis, LieAlgebra, Poly, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
 use lie_reduction::{Propagator, Reduction, WeiNorman, general_solution};
+use lie_systems::{
+    CarGeometry, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions, Trajectory, plot_car_path,
+    plot_states, simulate,
+};
 
 use crate::{CliError, say};
 
 /// Arguments of `lie demo`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Where to write the SVG plots.
+    #[arg(long, default_value = "lie-demo")]
+    pub out: std::path::PathBuf,
+}
 
 fn check(ok: bool, what: &str) -> Result<(), CliError> {
     if ok {
@@ -144,8 +152,67 @@ fn identity(n: usize) -> Vec<Vec<lie_core::Rational>> {
     (0..n).map(|i| lie_core::linalg::unit(n, i)).collect()
 }
 
+/// Simulates exactly and directly, prints both ends and the difference,
+/// checks it, and returns the exact trajectory.
+fn compare(system: &dyn ControlSystem, x0: &[f64], controls: &Controls) -> Result<Trajectory, CliError> {
+    let mut opts = SimOptions::new(Method::Exact);
+    opts.samples = 400;
+    let exact = simulate(system, x0, controls, &opts)?;
+    opts.method = Method::Direct;
+    let direct = simulate(system, x0, controls, &opts)?;
+    let diff = exact
+        .states
+        .iter()
+        .zip(&direct.states)
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(p, q)| (p - q).abs()))
+        .fold(0.0f64, f64::max);
+    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.10}")).collect::<Vec<_>>().join(", ");
+    say!("  x(0)          = ({})", fmt(x0));
+    say!("  x(T), exact   = ({})", fmt(exact.final_state()));
+    say!("  x(T), direct  = ({})  (Dormand-Prince 8(5,3), rtol 1e-12)", fmt(direct.final_state()));
+    say!("  largest difference over {} samples: {diff:.2e}", exact.t.len());
+    check(diff < 1e-8, "exact and direct solutions agree")?;
+    Ok(exact)
+}
+
+fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Output(format!("cannot create {}: {e}", dir.display())))?;
+    say!("== Simulations (exact: Wei-Norman by quadratures plus the action; direct: numeric) ==");
+    let rb = RigidBody::new();
+    let controls = Controls::from_json(
+        r#"{"segments": [
+            {"duration": 1.0, "u": [1.0, -0.5]},
+            {"duration": 1.0, "u": [{"poly": [-0.5, 1.0]}, 1.0]},
+            {"duration": 2.0, "u": [{"fourier": {"c0": 0.0, "terms": [[3.14159, 1.0, 0.0]]}}, {"fourier": {"c0": 0.0, "terms": [[3.14159, 0.0, 1.0]]}}]}
+        ]}"#,
+    )?;
+    say!("-- planar rigid body with two oscillators:");
+    let t = compare(&rb, &[0.2, -0.1, 0.0], &controls)?;
+    let p = dir.join("rigid-body.svg");
+    plot_states(&p, "planar rigid body with two oscillators", &t, &rb.state_names())?;
+    say!("  plot: {}", p.display());
+    let car = KinematicCar::new(1.0)?;
+    let controls = Controls::from_json(
+        r#"{"inputs": "chained", "segments": [
+            {"duration": 1.5, "u": [1.0, 0.6]},
+            {"duration": 1.5, "u": [1.0, -0.6]},
+            {"duration": 2.0, "u": [{"poly": [1.0, -0.25]}, {"fourier": {"c0": 0.0, "terms": [[3.14159, 0.4, 0.0]]}}]}
+        ]}"#,
+    )?;
+    say!("-- kinematic car driven through the feedback (chained inputs):");
+    let t = compare(&car, &[0.0, 0.0, 0.0, 0.0], &controls)?;
+    let p = dir.join("kinematic-car.svg");
+    plot_car_path(&p, "kinematic car (path of the rear axle)", &t, &CarGeometry::for_wheelbase(1.0), 12, &[])?;
+    say!("  plot: {}", p.display());
+    let p = dir.join("kinematic-car-states.svg");
+    plot_states(&p, "kinematic car", &t, &car.state_names())?;
+    say!("  plot: {}", p.display());
+    Ok(())
+}
+
 /// Runs the demo.
-pub fn run(_args: &Args) -> Result<(), CliError> {
+pub fn run(args: &Args) -> Result<(), CliError> {
     example(&Printed {
         title: "Planar rigid body with two oscillators (Section 4.1)",
         algebra: catalogue::rigid_body(),
@@ -213,5 +280,6 @@ pub fn run(_args: &Args) -> Result<(), CliError> {
         !coboundaries.contains(&difference),
         "as central extensions of h(3) by R they are not equivalent (cocycles differ by a non-coboundary)",
     )?;
-    Ok(())
+    say!();
+    write_plots(&args.out)
 }

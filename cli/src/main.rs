@@ -16,6 +16,7 @@ mod demo;
 mod group_cmd;
 mod reduce_cmd;
 mod resolve;
+mod simulate_cmd;
 mod wei_norman_cmd;
 
 /// Lie systems and geometric control: algebras, groups, Wei–Norman,
@@ -43,6 +44,8 @@ enum Command {
     WeiNorman(wei_norman_cmd::Args),
     /// The reduction theorem: the Lie systems on G/H and on H.
     Reduce(reduce_cmd::Args),
+    /// Simulate a control system, exactly or by direct integration.
+    Simulate(simulate_cmd::Args),
     /// Run the main job: the paper's two examples end to end, checked.
     Demo(demo::Args),
 }
@@ -62,6 +65,9 @@ pub enum CliError {
     /// An error of the reduction layer.
     #[error(transparent)]
     Reduction(#[from] lie_reduction::ReductionError),
+    /// An error of the systems layer.
+    #[error(transparent)]
+    System(#[from] lie_systems::SystemError),
     /// Arguments that do not fit together.
     #[error("{0}")]
     Usage(String),
@@ -84,6 +90,7 @@ fn main() -> ExitCode {
         Command::Closure(a) => closure_cmd::run(&a),
         Command::WeiNorman(a) => wei_norman_cmd::run(&a),
         Command::Reduce(a) => reduce_cmd::run(&a),
+        Command::Simulate(a) => simulate_cmd::run(&a),
         Command::Demo(a) => demo::run(&a),
     };
     match result {

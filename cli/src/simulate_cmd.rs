@@ -1,0 +1,133 @@
+//! `lie simulate SYSTEM --x0 .. --controls FILE [--method exact|direct]
+//! [--inputs chained|physical] [--samples N] [--svg FILE] [--json]`.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use lie_systems::{CarGeometry, Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, simulate, system_by_name};
+
+use crate::{CliError, emit, print_json};
+
+/// Arguments of `lie simulate`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// brockett, rigid-body, kinematic-car, chained:N or unicycle.
+    pub system: String,
+    /// The initial state, comma separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+    pub x0: Vec<f64>,
+    /// The controls document (JSON).
+    #[arg(long)]
+    pub controls: PathBuf,
+    /// exact: Wei-Norman by quadratures plus the action; direct: adaptive
+    /// Dormand-Prince on the original equations.
+    #[arg(long, value_enum, default_value = "exact")]
+    pub method: MethodArg,
+    /// Which inputs the controls give (the car: chained, through the
+    /// feedback, or physical).
+    #[arg(long, value_enum)]
+    pub inputs: Option<InputsArg>,
+    /// Number of output intervals (samples + 1 states).
+    #[arg(long, default_value_t = 100)]
+    pub samples: usize,
+    /// Relative tolerance of the direct method.
+    #[arg(long, default_value_t = 1e-12)]
+    pub rtol: f64,
+    /// The car's wheelbase.
+    #[arg(long, default_value_t = 1.0)]
+    pub wheelbase: f64,
+    /// Write an SVG plot of the trajectory.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print JSON: final, t, states.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `--method`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Exact.
+    Exact,
+    /// Direct numeric integration.
+    Direct,
+}
+
+/// `--inputs`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputsArg {
+    /// Chained-form inputs.
+    Chained,
+    /// Physical inputs.
+    Physical,
+}
+
+#[derive(Serialize)]
+struct Output {
+    system: String,
+    method: &'static str,
+    state_names: Vec<String>,
+    #[serde(rename = "final")]
+    final_state: Vec<f64>,
+    t: Vec<f64>,
+    states: Vec<Vec<f64>>,
+}
+
+/// Runs the command.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let system = system_by_name(&args.system, args.wheelbase)?;
+    let text = std::fs::read_to_string(&args.controls).map_err(|e| {
+        CliError::Usage(format!("cannot read the controls file '{}': {e}", args.controls.display()))
+    })?;
+    let controls = Controls::from_json(&text)?;
+    if !(args.rtol.is_finite() && args.rtol > 0.0) {
+        return Err(CliError::Usage(format!("--rtol must be positive (got {})", args.rtol)));
+    }
+    let mut opts = SimOptions::new(match args.method {
+        MethodArg::Exact => Method::Exact,
+        MethodArg::Direct => Method::Direct,
+    });
+    opts.samples = args.samples;
+    opts.rtol = args.rtol;
+    opts.atol = args.rtol * 1e-2;
+    opts.inputs = args.inputs.map(|k| match k {
+        InputsArg::Chained => InputKind::Chained,
+        InputsArg::Physical => InputKind::Physical,
+    });
+    let traj = simulate(system.as_ref(), &args.x0, &controls, &opts)?;
+    let names = system.state_names();
+    if let Some(path) = &args.svg {
+        let title = format!("{} ({})", system.name(), if opts.method == Method::Exact { "exact" } else { "direct" });
+        if system.name() == "kinematic-car" {
+            plot_car_path(path, &title, &traj, &CarGeometry::for_wheelbase(args.wheelbase), 12, &[])?;
+        } else {
+            plot_states(path, &title, &traj, &names)?;
+        }
+    }
+    let out = Output {
+        system: system.name(),
+        method: if opts.method == Method::Exact { "exact" } else { "direct" },
+        state_names: names.clone(),
+        final_state: traj.final_state().to_vec(),
+        t: traj.t.clone(),
+        states: traj.states.clone(),
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.12}")).collect::<Vec<_>>().join(", ");
+    let mut s = format!(
+        "{} simulated ({}) over t in [0, {}]\n  state ({}):\n  x(0) = ({})\n  x(T) = ({})\n",
+        out.system,
+        out.method,
+        traj.t.last().copied().unwrap_or(0.0),
+        names.join(", "),
+        fmt(&args.x0),
+        fmt(&out.final_state)
+    );
+    if let Some(p) = &args.svg {
+        s += &format!("  plot written to {}\n", p.display());
+    }
+    emit(&s)
+}
