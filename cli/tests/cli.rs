@@ -114,8 +114,136 @@ fn human_output_names_the_structure() {
 
 #[test]
 fn demo_runs_and_checks() {
-    let (code, out, err) = lie(&["demo"]);
+    let dir = std::env::temp_dir().join(format!("lie-cli-demo-{}", std::process::id()));
+    let (code, out, err) = lie(&["demo", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.matches("... ok").count() >= 8, "{out}");
     assert!(!out.contains("failed"), "{out}");
+    for f in ["rigid-body.svg", "kinematic-car.svg"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn example(name: &str) -> String {
+    format!("{}/../examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn group_json_has_the_contract_fields() {
+    let v = json(&["group", "rigid-body", "--coords", "second", "--json"]);
+    let product = v["product"].as_array().unwrap();
+    assert_eq!(product.len(), 4);
+    // The paper's law c + c' - b a' (Section 4.1), derived.
+    assert_eq!(product[2], "-x2*y1 + x3 + y3");
+    assert_eq!(v["inverse"].as_array().unwrap().len(), 4);
+    assert_eq!(v["adjoint"].as_array().unwrap().len(), 4);
+    assert_eq!(v["right_trivialized"][3].as_array().unwrap().len(), 4);
+    let v = json(&["group", "heisenberg", "--coords", "second", "--order", "a3,a2,a1", "--json"]);
+    assert_eq!(v["order"], serde_json::json!(["a3", "a2", "a1"]));
+}
+
+#[test]
+fn group_errors() {
+    for (args, msg) in [
+        (vec!["group", "sl2"], "numeric laws are available"),
+        (vec!["group", "rigid-body", "--coords", "second", "--order", "a1,a1,a2,a3"], "appears twice"),
+        (vec!["group", "rigid-body", "--coords", "second", "--order", "a1,a2,a3"], "missing a4"),
+        (vec!["group", "rigid-body", "--coords", "second", "--order", "a1,a2,a3,b"], "'b' is not a basis element"),
+        (vec!["group", "rigid-body", "--order", "a1,a2,a3,a4"], "--order only applies"),
+    ] {
+        let (code, _, err) = lie(&args);
+        assert_eq!(code, 1, "{args:?}");
+        assert!(err.contains(msg), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn closure_of_the_paper_fields() {
+    let v = json(&["closure", &example("rigid-body.toml"), "--json"]);
+    assert_eq!(v["dim"], 4);
+    assert_eq!(v["fields"][2], serde_json::json!(["0", "0", "2*x1 + 2*x2"]));
+    assert_eq!(v["fields"][3], serde_json::json!(["0", "0", "2"]));
+    assert_eq!(v["brackets"].as_array().unwrap().len(), 3);
+    assert_eq!(v["step"], 3);
+    let v = json(&["closure", &example("chained-form.toml"), "--json"]);
+    assert_eq!(v["fields"][2], serde_json::json!(["0", "0", "-1", "0"]));
+    let (code, _, err) = lie(&["closure", &example("not-closing.toml"), "--max-dim", "8"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("do not close") && err.contains("[X"), "{err}");
+}
+
+#[test]
+fn wei_norman_and_reduce() {
+    let v = json(&["wei-norman", "rigid-body", "--inputs", "a1,a2", "--json"]);
+    assert_eq!(v["order"], serde_json::json!(["a1", "a2", "a3", "a4"]));
+    assert_eq!(v["equations"][3], "b2*v1^2/2 + b2*v1*v2");
+    assert_eq!(v["quadratures"], true);
+    let v = json(&["wei-norman", "rigid-body", "--order", "a4,a3,a2,a1", "--inputs", "a1,a2", "--json"]);
+    assert_eq!(v["quadratures"], false);
+    let v = json(&["reduce", "kinematic-car", "--subgroup", "a4", "--inputs", "a1,a2", "--json"]);
+    assert_eq!(v["quotient_coordinates"], serde_json::json!(["y1", "y2", "y3"]));
+    assert_eq!(v["subgroup_coordinates"], serde_json::json!(["z1"]));
+    assert_eq!(v["quotient_system"][0], "-b1");
+    assert_eq!(v["fundamental_fields"].as_array().unwrap().len(), 4);
+    let (code, _, err) = lie(&["reduce", "rigid-body", "--subgroup", "a1,a2"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not a subalgebra"), "{err}");
+    let (code, _, err) = lie(&["wei-norman", "sl2"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("numeric right-hand side"), "{err}");
+}
+
+#[test]
+fn simulate_exact_and_direct_agree() {
+    let controls = example("controls-rigid-body.json");
+    let a = json(&["simulate", "rigid-body", "--x0", "0.1,0.2,0.3", "--controls", &controls, "--json"]);
+    let b = json(&[
+        "simulate", "rigid-body", "--x0", "0.1,0.2,0.3", "--controls", &controls, "--method", "direct", "--json",
+    ]);
+    let fa = a["final"].as_array().unwrap();
+    let fb = b["final"].as_array().unwrap();
+    for (x, y) in fa.iter().zip(fb) {
+        assert!((x.as_f64().unwrap() - y.as_f64().unwrap()).abs() < 1e-9);
+    }
+    assert_eq!(a["t"].as_array().unwrap().len(), 101);
+    assert_eq!(a["states"].as_array().unwrap().len(), 101);
+}
+
+#[test]
+fn simulate_errors() {
+    let car = example("controls-car.json");
+    let (code, _, err) = lie(&["simulate", "kinematic-car", "--x0", "0,0,1.7,0", "--controls", &car]);
+    assert_eq!(code, 1);
+    assert!(err.contains("|theta| < pi/2"), "{err}");
+    let (code, _, err) = lie(&["simulate", "brockett", "--x0", "0,0", "--controls", &car]);
+    assert_eq!(code, 1);
+    assert!(err.contains("expected the initial state"), "{err}");
+    let (code, _, err) = lie(&["simulate", "car", "--x0", "0,0", "--controls", &car]);
+    assert_eq!(code, 1);
+    assert!(err.contains("unknown system"), "{err}");
+    let (code, _, err) = lie(&["simulate", "brockett", "--x0", "0,0,0", "--controls", "/no/such.json"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read the controls file"), "{err}");
+}
+
+#[test]
+fn simulate_writes_svg() {
+    let dir = std::env::temp_dir().join(format!("lie-cli-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("car.svg");
+    let (code, _, err) = lie(&[
+        "simulate",
+        "kinematic-car",
+        "--x0",
+        "0,0,0,0",
+        "--controls",
+        &example("controls-car.json"),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("<polyline"), "{}", &text[..200.min(text.len())]);
+    std::fs::remove_dir_all(&dir).ok();
 }
