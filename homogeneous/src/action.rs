@@ -133,7 +133,9 @@ pub fn check_axioms_at<A: Action>(
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
 }
 
 /// Evaluates a polynomial over a dual-number type.
@@ -142,7 +144,10 @@ pub fn eval_poly<D: DualNum<Primitive = f64>>(p: &Poly, vars: &[Var], values: &[
     for (m, c) in p.terms() {
         let mut t = D::from(c.to_f64());
         for &(v, e) in m.pairs() {
-            let i = vars.iter().position(|&w| w == v).expect("variable has a value");
+            let i = vars
+                .iter()
+                .position(|&w| w == v)
+                .expect("variable has a value");
             t *= values[i].powi(e as i32);
         }
         sum += t;
@@ -191,12 +196,14 @@ impl PolynomialAction {
                 got: formulas.len(),
             });
         }
-        let names = state.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ");
+        let names = state
+            .iter()
+            .map(|v| v.name())
+            .collect::<Vec<_>>()
+            .join(", ");
         if let Some(v) = group_vars.iter().find(|v| state.contains(v)) {
-            return Err(HomogeneousError::UnknownName {
-                index: 0,
-                component: 0,
-                name: format!("{v} (used both as a group coordinate and a state coordinate)"),
+            return Err(HomogeneousError::NameClash {
+                name: v.name().to_string(),
                 state: names,
             });
         }
@@ -243,9 +250,11 @@ impl PolynomialAction {
         let all: Vec<Var> = sv.iter().chain(&gv).copied().collect();
         let mut polys = Vec::new();
         for (i, f) in formulas.iter().enumerate() {
-            let p = lie_core::parse::parse_poly(f, Some(&all)).map_err(|source| lie_core::Error::Parse {
-                context: format!("action component {}", i + 1),
-                source,
+            let p = lie_core::parse::parse_poly(f, Some(&all)).map_err(|source| {
+                lie_core::Error::Parse {
+                    context: format!("action component {}", i + 1),
+                    source,
+                }
             })?;
             polys.push(p);
         }
@@ -308,16 +317,34 @@ impl PolynomialAction {
             }
         }
         // h-coordinates: fresh names.
-        let h: Vec<Var> = (1..=n).map(|i| Var::new(&format!("__action_h{i}"))).collect();
-        let g_to_h: HashMap<Var, Var> = self.group_vars.iter().copied().zip(h.iter().copied()).collect();
+        let h: Vec<Var> = (1..=n)
+            .map(|i| Var::new(&format!("__action_h{i}")))
+            .collect();
+        let g_to_h: HashMap<Var, Var> = self
+            .group_vars
+            .iter()
+            .copied()
+            .zip(h.iter().copied())
+            .collect();
         let phi_h: Vec<Poly> = self.formulas.iter().map(|f| f.rename(&g_to_h)).collect();
         let left = substitute_all(&self.formulas, &self.state, &phi_h);
         let mut rename: HashMap<Var, Var> = HashMap::new();
-        for (k, (&x, &y)) in self.group.x_vars().iter().zip(self.group.y_vars()).enumerate() {
+        for (k, (&x, &y)) in self
+            .group
+            .x_vars()
+            .iter()
+            .zip(self.group.y_vars())
+            .enumerate()
+        {
             rename.insert(x, self.group_vars[k]);
             rename.insert(y, h[k]);
         }
-        let gh: Vec<Poly> = self.group.product().iter().map(|p| p.rename(&rename)).collect();
+        let gh: Vec<Poly> = self
+            .group
+            .product()
+            .iter()
+            .map(|p| p.rename(&rename))
+            .collect();
         let right = substitute_all(&self.formulas, &self.group_vars, &gh);
         for (i, (l, r)) in left.iter().zip(&right).enumerate() {
             if l != r {
@@ -327,7 +354,11 @@ impl PolynomialAction {
                         "component {} differs by {} (g = {}, h = the __action_h variables)",
                         i + 1,
                         l - r,
-                        self.group_vars.iter().map(|v| v.name()).collect::<Vec<_>>().join(",")
+                        self.group_vars
+                            .iter()
+                            .map(|v| v.name())
+                            .collect::<Vec<_>>()
+                            .join(",")
                     ),
                 });
             }
@@ -390,7 +421,10 @@ impl Action for PolynomialAction {
     fn act<D: DualNum<Primitive = f64>>(&self, g: &[D], x: &[D]) -> Vec<D> {
         let vars: Vec<Var> = self.group_vars.iter().chain(&self.state).copied().collect();
         let values: Vec<D> = g.iter().chain(x).cloned().collect();
-        self.formulas.iter().map(|f| eval_poly(f, &vars, &values)).collect()
+        self.formulas
+            .iter()
+            .map(|f| eval_poly(f, &vars, &values))
+            .collect()
     }
 }
 
@@ -404,10 +438,21 @@ mod tests {
     fn a_wrong_action_is_rejected() {
         let group = ExactGroup::new(&catalogue::heisenberg(), Coordinates::First).unwrap();
         // Translations by (a, b) plus a wrong third component.
-        let e = PolynomialAction::parse(group.clone(), &["x", "y", "z"], &["a", "b", "c"], &["x - a", "y - b", "z - c + a*y"])
-            .unwrap_err();
+        let e = PolynomialAction::parse(
+            group.clone(),
+            &["x", "y", "z"],
+            &["a", "b", "c"],
+            &["x - a", "y - b", "z - c + a*y"],
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("Phi(g, Phi(h, x))"), "{e}");
-        let e = PolynomialAction::parse(group.clone(), &["x", "y", "z"], &["a", "b", "c"], &["x + 1", "y", "z"]).unwrap_err();
+        let e = PolynomialAction::parse(
+            group.clone(),
+            &["x", "y", "z"],
+            &["a", "b", "c"],
+            &["x + 1", "y", "z"],
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("Phi(e, x) = x"), "{e}");
         let e = PolynomialAction::parse(group, &["x", "y"], &["a", "b", "c"], &["x"]).unwrap_err();
         assert!(matches!(e, HomogeneousError::Dimension { .. }), "{e}");
@@ -420,7 +465,11 @@ mod tests {
             group,
             &["x1", "x2", "theta"],
             &["a", "b", "c", "d"],
-            &["x1 - a", "x2 - b", "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d"],
+            &[
+                "x1 - a",
+                "x2 - b",
+                "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
+            ],
         )
         .unwrap();
         let x = [0.3, -0.7, 1.1];

@@ -86,11 +86,9 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
         origin.push(None);
     }
     if span.fields().len() > bound {
-        return Err(HomogeneousError::NotClosed {
+        return Err(HomogeneousError::TooManyInputs {
+            inputs: span.fields().len(),
             bound,
-            bracket: "(the inputs)".into(),
-            field: format!("{} input fields", span.fields().len()),
-            dim: bound,
         });
     }
     // brackets[(i, k)] = coefficients of [X_i, X_k], filled as we go.
@@ -140,7 +138,11 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
 }
 
 fn names(state: &[Var]) -> String {
-    state.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ")
+    state
+        .iter()
+        .map(|v| v.name())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn combination_string(c: &[Rational]) -> String {
@@ -160,8 +162,14 @@ mod tests {
         let e = lie_closure(&[a.clone(), b], 8).unwrap_err();
         assert!(e.to_string().contains("X2 = 3*X1"), "{e}");
         let c = VectorField::parse(&["z"], &["1"]).unwrap();
-        assert!(matches!(lie_closure(&[a, c], 8), Err(HomogeneousError::StateMismatch { .. })));
-        assert!(matches!(lie_closure(&[], 8), Err(HomogeneousError::NoFields)));
+        assert!(matches!(
+            lie_closure(&[a, c], 8),
+            Err(HomogeneousError::StateMismatch { .. })
+        ));
+        assert!(matches!(
+            lie_closure(&[], 8),
+            Err(HomogeneousError::NoFields)
+        ));
     }
 
     #[test]

@@ -21,6 +21,24 @@ pub enum HomogeneousError {
         /// The state names.
         state: String,
     },
+    /// A state coordinate name appears twice.
+    #[error("the state coordinate '{name}' appears twice (position {position} of {state})")]
+    RepeatedState {
+        /// The name.
+        name: String,
+        /// 1-based position of the repetition.
+        position: usize,
+        /// The state names.
+        state: String,
+    },
+    /// A name is used both for a group coordinate and a state coordinate.
+    #[error("'{name}' is used both as a group coordinate and as a state coordinate ({state})")]
+    NameClash {
+        /// The name.
+        name: String,
+        /// The state names.
+        state: String,
+    },
     /// A component uses a name that is not a state coordinate.
     #[error("field {index}, component {component}: '{name}' is not a state coordinate ({state})")]
     UnknownName {
@@ -41,6 +59,14 @@ pub enum HomogeneousError {
         /// The other state.
         right: String,
     },
+    /// More input fields than the closure's bound.
+    #[error("{inputs} input fields already exceed the bound of {bound} on the dimension")]
+    TooManyInputs {
+        /// Number of input fields.
+        inputs: usize,
+        /// The bound.
+        bound: usize,
+    },
     /// The Lie closure does not close within the bound.
     #[error(
         "the fields do not close on a Lie algebra of dimension <= {bound}: the bracket {bracket} = {field} is independent of the {dim} fields found so far"
@@ -56,7 +82,9 @@ pub enum HomogeneousError {
         dim: usize,
     },
     /// The input fields are linearly dependent (with constant coefficients).
-    #[error("input field {index} is a constant-coefficient combination of the previous ones: {combination}")]
+    #[error(
+        "input field {index} is a constant-coefficient combination of the previous ones: {combination}"
+    )]
     DependentInputs {
         /// 1-based index of the dependent field.
         index: usize,
@@ -67,7 +95,9 @@ pub enum HomogeneousError {
     #[error("no input fields given")]
     NoFields,
     /// The flow of a field is not polynomial.
-    #[error("the flow of {field} is not polynomial (Picard iteration did not terminate): actions from flows need triangular, nilpotent fields")]
+    #[error(
+        "the flow of {field} is not polynomial (Picard iteration did not terminate): actions from flows need triangular, nilpotent fields"
+    )]
     FlowNotPolynomial {
         /// The field.
         field: String,

@@ -70,10 +70,9 @@ pub fn flow(components: &[Poly], state: &[Var], t: Var) -> Result<Vec<Poly>, Hom
         }
         x = next;
     }
-    let field = VectorField::new(state, components.to_vec())
-        .map(|f| f.to_string())
-        .unwrap_or_else(|_| format!("{components:?}"));
-    Err(HomogeneousError::FlowNotPolynomial { field })
+    Err(HomogeneousError::FlowNotPolynomial {
+        field: crate::vector_field::format_field(components, state),
+    })
 }
 
 /// Names for group coordinates that do not clash with the state: `g1..gn`,
@@ -148,7 +147,10 @@ pub fn action_from_fields(
             return Err(HomogeneousError::BracketRelation {
                 a: a + 1,
                 b: a + 1,
-                detail: format!("the fundamental field of a_{} is {got}, not the input {want}", a + 1),
+                detail: format!(
+                    "the fundamental field of a_{} is {got}, not the input {want}",
+                    a + 1
+                ),
             });
         }
     }

@@ -64,7 +64,11 @@ impl Quotient {
     /// subgroup, the errors of [`ExactGroup::new`], and
     /// [`HomogeneousError::Factorisation`] if the factorisation is not
     /// polynomial.
-    pub fn new(g: &LieAlgebra, subgroup: &[usize], coords: Coordinates) -> Result<Quotient, HomogeneousError> {
+    pub fn new(
+        g: &LieAlgebra,
+        subgroup: &[usize],
+        coords: Coordinates,
+    ) -> Result<Quotient, HomogeneousError> {
         let n = g.dim();
         let mut sub: Vec<usize> = subgroup.to_vec();
         sub.sort_unstable();
@@ -100,7 +104,8 @@ impl Quotient {
             .chain(sub.iter().enumerate().map(|(m, &i)| (z[m], x[i])))
             .collect();
         let fw: Vec<Poly> = f.iter().map(|p| p.rename(&to_w)).collect();
-        let inv = invert_near_identity(&fw, &x, group.step()).ok_or(HomogeneousError::Factorisation)?;
+        let inv =
+            invert_near_identity(&fw, &x, group.step()).ok_or(HomogeneousError::Factorisation)?;
         let factor_y: Vec<Poly> = complement.iter().map(|&i| inv[i].clone()).collect();
         let factor_z: Vec<Poly> = sub.iter().map(|&i| inv[i].clone()).collect();
         // The action: y(x * g1(y)).

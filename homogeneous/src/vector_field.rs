@@ -44,7 +44,24 @@ impl VectorField {
     /// [`HomogeneousError::UnknownName`] for a variable that is not a state
     /// coordinate.
     pub fn new(state: &[Var], components: Vec<Poly>) -> Result<VectorField, HomogeneousError> {
-        let names = || state.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ");
+        let names = || {
+            state
+                .iter()
+                .map(|v| v.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        if let Some((k, v)) = state
+            .iter()
+            .enumerate()
+            .find(|(k, v)| state[..*k].contains(v))
+        {
+            return Err(HomogeneousError::RepeatedState {
+                name: v.name().to_string(),
+                position: k + 1,
+                state: names(),
+            });
+        }
         if components.len() != state.len() {
             return Err(HomogeneousError::FieldLength {
                 index: 1,
@@ -77,6 +94,7 @@ impl VectorField {
     /// column.
     pub fn parse(state: &[&str], components: &[&str]) -> Result<VectorField, HomogeneousError> {
         let vars: Vec<Var> = state.iter().map(|s| Var::new(s)).collect();
+        VectorField::new(&vars, vec![Poly::zero(); vars.len()])?;
         if components.len() != vars.len() {
             return Err(HomogeneousError::FieldLength {
                 index: 1,
@@ -239,39 +257,44 @@ impl VectorField {
     }
 }
 
+/// Writes `sum_i c_i d_(v_i)` in the field notation of [`VectorField`]'s
+/// `Display` (components may involve other variables, e.g. parameters).
+pub fn format_field(components: &[Poly], state: &[Var]) -> String {
+    let mut out = String::new();
+    for (c, v) in components.iter().zip(state) {
+        if c.is_zero() {
+            continue;
+        }
+        let s = c.to_string();
+        let (sign, body) = match s.strip_prefix('-') {
+            Some(rest) if c.n_terms() == 1 => ("-", rest.to_string()),
+            _ => ("+", s.clone()),
+        };
+        if out.is_empty() {
+            if sign == "-" {
+                out.push('-');
+            }
+        } else {
+            out += &format!(" {sign} ");
+        }
+        if body == "1" {
+            out += &format!("d_{v}");
+        } else if c.n_terms() == 1 {
+            out += &format!("{body}*d_{v}");
+        } else {
+            out += &format!("({body})*d_{v}");
+        }
+    }
+    if out.is_empty() {
+        out.push('0');
+    }
+    out
+}
+
 impl fmt::Display for VectorField {
     /// `X^1*d_x1 + ...`, e.g. `d_x1 - x2^2*d_theta`; `0` for zero.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mut first = true;
-        for (c, v) in self.components.iter().zip(&self.state) {
-            if c.is_zero() {
-                continue;
-            }
-            let s = c.to_string();
-            let (sign, body) = match s.strip_prefix('-') {
-                Some(rest) if c.n_terms() == 1 => ("-", rest.to_string()),
-                _ => ("+", s.clone()),
-            };
-            if first {
-                if sign == "-" {
-                    f.write_str("-")?;
-                }
-            } else {
-                write!(f, " {sign} ")?;
-            }
-            first = false;
-            if body == "1" {
-                write!(f, "d_{v}")?;
-            } else if c.n_terms() == 1 {
-                write!(f, "{body}*d_{v}")?;
-            } else {
-                write!(f, "({body})*d_{v}")?;
-            }
-        }
-        if first {
-            f.write_str("0")?;
-        }
-        Ok(())
+        f.write_str(&format_field(&self.components, &self.state))
     }
 }
 
@@ -284,10 +307,21 @@ mod tests {
         let e = VectorField::parse(&["x", "y"], &["1"]).unwrap_err();
         assert!(matches!(e, HomogeneousError::FieldLength { .. }), "{e}");
         let e = VectorField::parse(&["x", "y"], &["1", "z"]).unwrap_err();
-        assert!(e.to_string().contains("'z'") || e.to_string().contains("unknown name"), "{e}");
+        assert!(
+            e.to_string().contains("'z'") || e.to_string().contains("unknown name"),
+            "{e}"
+        );
         let a = VectorField::parse(&["x"], &["1"]).unwrap();
         let b = VectorField::parse(&["y"], &["1"]).unwrap();
-        assert!(matches!(a.bracket(&b), Err(HomogeneousError::StateMismatch { .. })));
+        let e = VectorField::parse(&["x", "x"], &["1", "x"]).unwrap_err();
+        assert!(
+            matches!(e, HomogeneousError::RepeatedState { position: 2, .. }),
+            "{e}"
+        );
+        assert!(matches!(
+            a.bracket(&b),
+            Err(HomogeneousError::StateMismatch { .. })
+        ));
         assert!(a.eval(&[1.0, 2.0]).is_err());
     }
 

@@ -42,7 +42,9 @@ pub enum GroupError {
         detail: String,
     },
     /// No built-in representation for the algebra.
-    #[error("no built-in matrix representation for '{algebra}' (built in: se2, so3, sl2, aff1, heisenberg, rigid-body, kinematic-car, chained:N); supply one")]
+    #[error(
+        "no built-in matrix representation for '{algebra}' (built in: se2, so3, sl2, aff1, heisenberg, rigid-body, kinematic-car, chained:N); supply one"
+    )]
     NoRepresentation {
         /// The algebra's name.
         algebra: String,

@@ -123,7 +123,8 @@ impl ExactGroup {
                     }
                 })?;
                 let tau_y: Vec<Poly> = {
-                    let rename: HashMap<Var, Var> = x.iter().copied().zip(y.iter().copied()).collect();
+                    let rename: HashMap<Var, Var> =
+                        x.iter().copied().zip(y.iter().copied()).collect();
                     tau.iter().map(|p| p.rename(&rename)).collect()
                 };
                 let z = bch.eval(g, &tau, &tau_y);
@@ -295,7 +296,11 @@ impl ExactGroup {
     /// # Errors
     ///
     /// [`GroupError::Dimension`] for vectors of the wrong length.
-    pub fn compose_exact(&self, x: &[Rational], y: &[Rational]) -> Result<Vec<Rational>, GroupError> {
+    pub fn compose_exact(
+        &self,
+        x: &[Rational],
+        y: &[Rational],
+    ) -> Result<Vec<Rational>, GroupError> {
         self.check_len("x", x.len())?;
         self.check_len("y", y.len())?;
         let mut map: HashMap<Var, Rational> = HashMap::new();

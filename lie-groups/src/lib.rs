@@ -2,9 +2,10 @@
 //!
 //! Section 2 of the paper works on a Lie group `G` with Lie algebra `g`;
 //! Section 4 writes the groups `G_4` and `\bar G_4` of its examples in
-//! canonical coordinates of the first kind, `g = exp(a a_1 + b a_2 + c a_3
-//! + d a_4)`, and of the second kind, `g = exp(a a_1) exp(b a_2) exp(c a_3)
-//! exp(d a_4)`. This crate derives those coordinates for any algebra:
+//! canonical coordinates of the first kind,
+//! `g = exp(a a_1 + b a_2 + c a_3 + d a_4)`, and of the second kind,
+//! `g = exp(a a_1) exp(b a_2) exp(c a_3) exp(d a_4)`. This crate derives
+//! those coordinates for any algebra:
 //!
 //! - [`ExactGroup`]: for every nilpotent algebra, the exact polynomial
 //!   composition law, inverse, `Ad(g)`, the right- and left-trivialised

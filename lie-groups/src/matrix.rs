@@ -177,15 +177,24 @@ impl MatrixRepresentation {
     /// [`GroupError::BadRepresentation`] if the matrices are not square of
     /// one size, are linearly dependent, or miss a bracket (named, with the
     /// defect).
-    pub fn exact(g: &LieAlgebra, generators: &[QMatrix]) -> Result<MatrixRepresentation, GroupError> {
+    pub fn exact(
+        g: &LieAlgebra,
+        generators: &[QMatrix],
+    ) -> Result<MatrixRepresentation, GroupError> {
         let n = g.dim();
         if generators.len() != n {
             return Err(GroupError::BadRepresentation {
-                detail: format!("{} matrices for an algebra of dimension {n}", generators.len()),
+                detail: format!(
+                    "{} matrices for an algebra of dimension {n}",
+                    generators.len()
+                ),
             });
         }
         let m = generators[0].len();
-        if generators.iter().any(|a| a.len() != m || a.iter().any(|r| r.len() != m)) {
+        if generators
+            .iter()
+            .any(|a| a.len() != m || a.iter().any(|r| r.len() != m))
+        {
             return Err(GroupError::BadRepresentation {
                 detail: format!("all matrices must be square of the same size ({m} x {m})"),
             });
@@ -217,10 +226,14 @@ impl MatrixRepresentation {
                 }
             }
         }
-        let flat: Vec<Vec<Rational>> = generators.iter().map(|a| a.iter().flatten().cloned().collect()).collect();
+        let flat: Vec<Vec<Rational>> = generators
+            .iter()
+            .map(|a| a.iter().flatten().cloned().collect())
+            .collect();
         if lie_core::linalg::rank(&flat, m * m) < n {
             return Err(GroupError::BadRepresentation {
-                detail: "the matrices are linearly dependent (the representation is not faithful)".into(),
+                detail: "the matrices are linearly dependent (the representation is not faithful)"
+                    .into(),
             });
         }
         Ok(Self::finish(g, generators.iter().map(to_f64).collect()))
@@ -240,7 +253,10 @@ impl MatrixRepresentation {
         let n = g.dim();
         if generators.len() != n {
             return Err(GroupError::BadRepresentation {
-                detail: format!("{} matrices for an algebra of dimension {n}", generators.len()),
+                detail: format!(
+                    "{} matrices for an algebra of dimension {n}",
+                    generators.len()
+                ),
             });
         }
         let m = generators[0].nrows();
@@ -279,7 +295,8 @@ impl MatrixRepresentation {
         let flat = rep.flat_generators();
         if flat.rank(1e-10) < n {
             return Err(GroupError::BadRepresentation {
-                detail: "the matrices are linearly dependent (the representation is not faithful)".into(),
+                detail: "the matrices are linearly dependent (the representation is not faithful)"
+                    .into(),
             });
         }
         Ok(rep)
@@ -375,9 +392,11 @@ pub fn log_matrix(m: &DMatrix<f64>) -> Result<DMatrix<f64>, GroupError> {
     }
     // log(A) = 2 atanh(T), T = (A - I)(A + I)^-1.
     let t = (&a - &id)
-        * (&a + &id).try_inverse().ok_or_else(|| GroupError::LogDomain {
-            detail: "A + I is singular".into(),
-        })?;
+        * (&a + &id)
+            .try_inverse()
+            .ok_or_else(|| GroupError::LogDomain {
+                detail: "A + I is singular".into(),
+            })?;
     let t2 = &t * &t;
     let mut term = t.clone();
     let mut sum = t.clone();
@@ -458,7 +477,9 @@ impl NumericGroup {
             });
         }
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(GroupError::NotFinite { what: what.to_string() });
+            return Err(GroupError::NotFinite {
+                what: what.to_string(),
+            });
         }
         Ok(())
     }
@@ -514,12 +535,20 @@ impl NumericGroup {
         Ok(x)
     }
 
-    fn second_kind_of(&self, m: &DMatrix<f64>, order: &[usize], start: Vec<f64>) -> Result<Vec<f64>, GroupError> {
+    fn second_kind_of(
+        &self,
+        m: &DMatrix<f64>,
+        order: &[usize],
+        start: Vec<f64>,
+    ) -> Result<Vec<f64>, GroupError> {
         let n = self.dim();
         let mut x = start;
-        let minv = m.clone().try_inverse().ok_or_else(|| GroupError::LogDomain {
-            detail: "the matrix is singular".into(),
-        })?;
+        let minv = m
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| GroupError::LogDomain {
+                detail: "the matrix is singular".into(),
+            })?;
         let mut last = f64::INFINITY;
         for _ in 0..60 {
             let gx = self.matrix(&x)?;
@@ -531,10 +560,14 @@ impl NumericGroup {
             }
             let l = self.left_trivialized(&x)?;
             let rhs = nalgebra::DVector::from_vec(err);
-            let dx = l.lu().solve(&rhs).ok_or_else(|| GroupError::SecondKindNotFound {
-                order: order_string(&self.rep.algebra, order),
-                detail: "the chart is singular here (det of the trivialised derivative is 0)".into(),
-            })?;
+            let dx = l
+                .lu()
+                .solve(&rhs)
+                .ok_or_else(|| GroupError::SecondKindNotFound {
+                    order: order_string(&self.rep.algebra, order),
+                    detail: "the chart is singular here (det of the trivialised derivative is 0)"
+                        .into(),
+                })?;
             for i in 0..n {
                 x[i] -= dx[i];
             }
@@ -570,9 +603,12 @@ impl NumericGroup {
                 Ok(x.iter().map(|v| -v).collect())
             }
             Coordinates::Second { .. } => {
-                let m = self.matrix(x)?.try_inverse().ok_or_else(|| GroupError::LogDomain {
-                    detail: "the matrix is singular".into(),
-                })?;
+                let m = self
+                    .matrix(x)?
+                    .try_inverse()
+                    .ok_or_else(|| GroupError::LogDomain {
+                        detail: "the matrix is singular".into(),
+                    })?;
                 self.coordinates_of(&m)
             }
         }
@@ -585,9 +621,12 @@ impl NumericGroup {
     /// As [`NumericGroup::matrix`].
     pub fn adjoint(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
         let g = self.matrix(x)?;
-        let gi = g.clone().try_inverse().ok_or_else(|| GroupError::LogDomain {
-            detail: "the matrix is singular".into(),
-        })?;
+        let gi = g
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| GroupError::LogDomain {
+                detail: "the matrix is singular".into(),
+            })?;
         Ok(self.conjugation_matrix(&g, &gi))
     }
 
@@ -663,7 +702,10 @@ impl NumericGroup {
                         let t = if right { x[q] } else { -x[q] };
                         h *= (&self.rep.generators[q] * t).exp();
                     }
-                    let hi = h.clone().try_inverse().expect("exponentials are invertible");
+                    let hi = h
+                        .clone()
+                        .try_inverse()
+                        .expect("exponentials are invertible");
                     let (c, _) = self.rep.coordinates(&(&h * &self.rep.generators[p] * hi));
                     for i in 0..n {
                         out[(i, p)] = c[i];
@@ -676,7 +718,11 @@ impl NumericGroup {
 }
 
 fn order_string(g: &LieAlgebra, order: &[usize]) -> String {
-    order.iter().map(|&i| g.basis()[i].as_str()).collect::<Vec<_>>().join(",")
+    order
+        .iter()
+        .map(|&i| g.basis()[i].as_str())
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 #[cfg(test)]
@@ -685,7 +731,16 @@ mod tests {
 
     #[test]
     fn every_builtin_representation_is_valid() {
-        for name in ["se2", "so3", "sl2", "aff1", "heisenberg", "kinematic-car", "rigid-body", "chained:6"] {
+        for name in [
+            "se2",
+            "so3",
+            "sl2",
+            "aff1",
+            "heisenberg",
+            "kinematic-car",
+            "rigid-body",
+            "chained:6",
+        ] {
             let r = MatrixRepresentation::builtin(name).unwrap();
             assert_eq!(r.generators().len(), r.algebra().dim(), "{name}");
         }
@@ -700,15 +755,22 @@ mod tests {
         assert!(err.to_string().contains("[a1,a2]"), "{err}");
         let dependent = vec![e(3, 0, 1), e(3, 1, 2), zero_q(3)];
         let err = MatrixRepresentation::exact(&g, &dependent).unwrap_err();
-        assert!(err.to_string().contains("[a1,a2]") || err.to_string().contains("dependent"), "{err}");
-        let err = MatrixRepresentation::numeric(&g, vec![DMatrix::zeros(3, 3); 2], 1e-12).unwrap_err();
+        assert!(
+            err.to_string().contains("[a1,a2]") || err.to_string().contains("dependent"),
+            "{err}"
+        );
+        let err =
+            MatrixRepresentation::numeric(&g, vec![DMatrix::zeros(3, 3); 2], 1e-12).unwrap_err();
         assert!(err.to_string().contains("2 matrices"), "{err}");
     }
 
     #[test]
     fn log_outside_its_domain() {
         let rot_pi = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -1.0]);
-        assert!(matches!(log_matrix(&rot_pi), Err(GroupError::LogDomain { .. })));
+        assert!(matches!(
+            log_matrix(&rot_pi),
+            Err(GroupError::LogDomain { .. })
+        ));
         let nan = DMatrix::from_element(2, 2, f64::NAN);
         assert!(log_matrix(&nan).is_err());
         let m = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 0.0, 3.0]);

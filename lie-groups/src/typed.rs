@@ -57,7 +57,11 @@ pub trait LieGroup<const N: usize> {
     /// # Errors
     ///
     /// Numeric groups: when the product leaves the chart.
-    fn compose(&self, x: &SVector<f64, N>, y: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError>;
+    fn compose(
+        &self,
+        x: &SVector<f64, N>,
+        y: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, GroupError>;
     /// The inverse `x^-1`.
     ///
     /// # Errors
@@ -159,8 +163,17 @@ impl<A: NamedAlgebra, K: Kind> Group<A, K> {
 
     /// `x y`, infallibly (the exact law).
     #[inline]
-    pub fn product<const N: usize>(&self, x: &SVector<f64, N>, y: &SVector<f64, N>) -> SVector<f64, N> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+    pub fn product<const N: usize>(
+        &self,
+        x: &SVector<f64, N>,
+        y: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         let mut input = [0.0f64; 128];
         let mut out = SVector::<f64, N>::zeros();
         if 2 * N <= input.len() {
@@ -175,7 +188,12 @@ impl<A: NamedAlgebra, K: Kind> Group<A, K> {
     }
 
     fn map<const N: usize>(&self, c: &CompiledPolys, x: &SVector<f64, N>) -> SVector<f64, N> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         let mut out = SVector::<f64, N>::zeros();
         c.eval_to(x.as_slice(), out.as_mut_slice());
         out
@@ -186,7 +204,11 @@ impl<A: NamedAlgebra, K: Kind, const N: usize> LieGroup<N> for Group<A, K> {
     fn identity(&self) -> SVector<f64, N> {
         SVector::zeros()
     }
-    fn compose(&self, x: &SVector<f64, N>, y: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError> {
+    fn compose(
+        &self,
+        x: &SVector<f64, N>,
+        y: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, GroupError> {
         Ok(self.product(x, y))
     }
     fn inverse(&self, x: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError> {
@@ -199,7 +221,12 @@ impl<A: NamedAlgebra, K: Kind, const N: usize> LieGroup<N> for Group<A, K> {
         Ok(self.map(&self.log, x))
     }
     fn adjoint(&self, x: &SVector<f64, N>) -> Result<SMatrix<f64, N, N>, GroupError> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         let flat = self.adjoint.eval(x.as_slice());
         // Row-major flattening of entries [i][j].
         Ok(SMatrix::<f64, N, N>::from_fn(|i, j| flat[i * N + j]))
@@ -244,28 +271,59 @@ impl<A: NamedAlgebra, K: Kind, const N: usize> LieGroup<N> for MatrixGroup<A, K>
     fn identity(&self) -> SVector<f64, N> {
         SVector::zeros()
     }
-    fn compose(&self, x: &SVector<f64, N>, y: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
-        self.group.compose(x.as_slice(), y.as_slice()).map(to_svector)
+    fn compose(
+        &self,
+        x: &SVector<f64, N>,
+        y: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, GroupError> {
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
+        self.group
+            .compose(x.as_slice(), y.as_slice())
+            .map(to_svector)
     }
     fn inverse(&self, x: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         self.group.inverse(x.as_slice()).map(to_svector)
     }
     fn exp(&self, v: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         let m = self.group.representation().element(v.as_slice()).exp();
         self.group.coordinates_of(&m).map(to_svector)
     }
     fn log(&self, x: &SVector<f64, N>) -> Result<SVector<f64, N>, GroupError> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         let m = self.group.matrix(x.as_slice())?;
         let l = crate::matrix::log_matrix(&m)?;
         let (v, _) = self.group.representation().coordinates(&l);
         Ok(to_svector(v))
     }
     fn adjoint(&self, x: &SVector<f64, N>) -> Result<SMatrix<f64, N, N>, GroupError> {
-        const { assert!(N == A::DIM, "the vector size must be the dimension of the algebra") };
+        const {
+            assert!(
+                N == A::DIM,
+                "the vector size must be the dimension of the algebra"
+            )
+        };
         let a = self.group.adjoint(x.as_slice())?;
         Ok(SMatrix::<f64, N, N>::from_fn(|i, j| a[(i, j)]))
     }

@@ -156,7 +156,9 @@ fn domain_check(x: &[f64]) -> Result<(), String> {
 
 impl Feedback for KinematicCar {
     fn lie_system(&self) -> &LieSystem {
-        self.chained.lie_system().expect("the chained form is a Lie system")
+        self.chained
+            .lie_system()
+            .expect("the chained form is a Lie system")
     }
     fn to_new(&self, x: &[f64]) -> Result<Vec<f64>, SystemError> {
         domain_check(x).map_err(|constraint| SystemError::Domain {

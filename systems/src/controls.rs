@@ -157,7 +157,11 @@ fn num(v: &Value, segment: usize, input: usize, what: &str) -> Result<f64, Syste
 }
 
 fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, SystemError> {
-    let bad = |detail: String| SystemError::Controls { segment, input, detail };
+    let bad = |detail: String| SystemError::Controls {
+        segment,
+        input,
+        detail,
+    };
     if v.is_number() {
         return Ok(Input::Poly(vec![num(v, segment, input, "the value")?]));
     }
@@ -167,7 +171,9 @@ fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, SystemE
         )));
     };
     if let Some(p) = obj.get("poly") {
-        let arr = p.as_array().ok_or_else(|| bad("\"poly\" must be an array of coefficients".into()))?;
+        let arr = p
+            .as_array()
+            .ok_or_else(|| bad("\"poly\" must be an array of coefficients".into()))?;
         if arr.is_empty() {
             return Err(bad("\"poly\" needs at least one coefficient".into()));
         }
@@ -189,7 +195,9 @@ fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, SystemE
         let mut out = Vec::new();
         for t in terms {
             let tri = t.as_array().filter(|a| a.len() == 3).ok_or_else(|| {
-                bad(format!("each Fourier term must be [omega, a, b], found {t}"))
+                bad(format!(
+                    "each Fourier term must be [omega, a, b], found {t}"
+                ))
             })?;
             out.push((
                 num(&tri[0], segment, input, "omega")?,
@@ -237,7 +245,9 @@ impl Controls {
             Some(Value::String(s)) if s == "chained" => Some(InputKind::Chained),
             Some(Value::String(s)) if s == "physical" => Some(InputKind::Physical),
             Some(other) => {
-                return Err(doc(format!("\"inputs\" must be \"chained\" or \"physical\", found {other}")));
+                return Err(doc(format!(
+                    "\"inputs\" must be \"chained\" or \"physical\", found {other}"
+                )));
             }
         };
         let segs = v
@@ -256,11 +266,14 @@ impl Controls {
                 detail: "missing \"duration\"".into(),
             })?;
             let duration = num(d, seg, 0, "the duration")?;
-            let u = s.get("u").and_then(Value::as_array).ok_or_else(|| SystemError::Controls {
-                segment: seg,
-                input: 0,
-                detail: "missing \"u\": [...]".into(),
-            })?;
+            let u = s
+                .get("u")
+                .and_then(Value::as_array)
+                .ok_or_else(|| SystemError::Controls {
+                    segment: seg,
+                    input: 0,
+                    detail: "missing \"u\": [...]".into(),
+                })?;
             let u = u
                 .iter()
                 .enumerate()
@@ -327,7 +340,10 @@ impl Controls {
                 let finite = match u {
                     Input::Poly(c) => !c.is_empty() && c.iter().all(|x| x.is_finite()),
                     Input::Fourier { c0, terms } => {
-                        c0.is_finite() && terms.iter().all(|t| t.0.is_finite() && t.1.is_finite() && t.2.is_finite())
+                        c0.is_finite()
+                            && terms
+                                .iter()
+                                .all(|t| t.0.is_finite() && t.1.is_finite() && t.2.is_finite())
                     }
                 };
                 if !finite {
@@ -394,14 +410,13 @@ impl Controls {
             .segments
             .iter()
             .map(|s| {
-                let coefficients: Option<Vec<Vec<f64>>> = s
-                    .u
-                    .iter()
-                    .map(|u| match u {
-                        Input::Poly(c) => Some(c.clone()),
-                        Input::Fourier { .. } => None,
-                    })
-                    .collect();
+                let coefficients: Option<Vec<Vec<f64>>> =
+                    s.u.iter()
+                        .map(|u| match u {
+                            Input::Poly(c) => Some(c.clone()),
+                            Input::Fourier { .. } => None,
+                        })
+                        .collect();
                 Some(Segment {
                     duration: s.duration,
                     coefficients: coefficients?,
@@ -440,11 +455,19 @@ mod tests {
             terms: vec![(3.0, 0.7, -0.2)],
         };
         let t = f.taylor(0.4, 14);
-        let approx: f64 = t.iter().enumerate().map(|(m, c)| c * 0.05f64.powi(m as i32)).sum();
+        let approx: f64 = t
+            .iter()
+            .enumerate()
+            .map(|(m, c)| c * 0.05f64.powi(m as i32))
+            .sum();
         assert!((approx - f.eval(0.45)).abs() < 1e-15);
         let p = Input::Poly(vec![1.0, -2.0, 3.0]);
         let t = p.taylor(0.5, 0);
-        let shifted: f64 = t.iter().enumerate().map(|(m, c)| c * 0.25f64.powi(m as i32)).sum();
+        let shifted: f64 = t
+            .iter()
+            .enumerate()
+            .map(|(m, c)| c * 0.25f64.powi(m as i32))
+            .sum();
         assert!((shifted - p.eval(0.75)).abs() < 1e-15);
     }
 
@@ -453,13 +476,31 @@ mod tests {
         let cases = [
             ("not json", "not valid JSON"),
             (r#"{"segments": []}"#, "no segments"),
-            (r#"{"segments": [{"u": [1]}]}"#, "segment 1: missing \"duration\""),
+            (
+                r#"{"segments": [{"u": [1]}]}"#,
+                "segment 1: missing \"duration\"",
+            ),
             (r#"{"segments": [{"duration": 0, "u": [1]}]}"#, "positive"),
-            (r#"{"segments": [{"duration": 1, "u": [1]}, {"duration": 1, "u": [1, 2]}]}"#, "segment 2"),
-            (r#"{"segments": [{"duration": 1, "u": ["x"]}]}"#, "segment 1, input 1"),
-            (r#"{"segments": [{"duration": 1, "u": [{"poly": []}]}]}"#, "at least one"),
-            (r#"{"segments": [{"duration": 1, "u": [{"fourier": {"terms": [[1, 2]]}}]}]}"#, "[omega, a, b]"),
-            (r#"{"inputs": "x", "segments": [{"duration": 1, "u": [1]}]}"#, "\"inputs\""),
+            (
+                r#"{"segments": [{"duration": 1, "u": [1]}, {"duration": 1, "u": [1, 2]}]}"#,
+                "segment 2",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": ["x"]}]}"#,
+                "segment 1, input 1",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": [{"poly": []}]}]}"#,
+                "at least one",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": [{"fourier": {"terms": [[1, 2]]}}]}]}"#,
+                "[omega, a, b]",
+            ),
+            (
+                r#"{"inputs": "x", "segments": [{"duration": 1, "u": [1]}]}"#,
+                "\"inputs\"",
+            ),
         ];
         for (text, msg) in cases {
             let e = Controls::from_json(text).unwrap_err().to_string();

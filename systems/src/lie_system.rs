@@ -96,7 +96,10 @@ impl LieSystem {
         let inputs: Vec<usize> = (0..fields.len()).collect();
         let wn = WeiNorman::new(&closure.algebra, None, Some(&inputs))?;
         let state = fields[0].state().to_vec();
-        let comps: Vec<_> = fields.iter().flat_map(|f| f.components().iter().cloned()).collect();
+        let comps: Vec<_> = fields
+            .iter()
+            .flat_map(|f| f.components().iter().cloned())
+            .collect();
         let compiled = CompiledPolys::new(&comps, &state)?;
         Ok(LieSystem {
             state,
@@ -179,7 +182,11 @@ impl LieSystem {
     ///
     /// [`SystemError::Controls`] for the wrong arity, and the errors of the
     /// propagators.
-    pub fn solve_v(&self, controls: &Controls, times: &[f64]) -> Result<Vec<Vec<f64>>, SystemError> {
+    pub fn solve_v(
+        &self,
+        controls: &Controls,
+        times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, SystemError> {
         controls.check_arity(self.inputs)?;
         let d = self.algebra().dim();
         let mut out = Vec::with_capacity(times.len());
@@ -215,7 +222,11 @@ impl LieSystem {
                 let h = seg.duration / pieces as f64;
                 for k in 0..pieces {
                     let s0 = k as f64 * h;
-                    let b: Vec<UPoly> = seg.u.iter().map(|u| UPoly::new(u.taylor(s0, TAYLOR_DEGREE))).collect();
+                    let b: Vec<UPoly> = seg
+                        .u
+                        .iter()
+                        .map(|u| UPoly::new(u.taylor(s0, TAYLOR_DEGREE)))
+                        .collect();
                     let vs = quadrature_segment(&self.wn, &v, &b)?;
                     let sub_end = start + s0 + h;
                     while ti < times.len() && (times[ti] <= sub_end || (last && k + 1 == pieces)) {
@@ -240,7 +251,12 @@ impl LieSystem {
     ///
     /// [`SystemError::Dimension`] for a wrong `x0`, and those of
     /// [`LieSystem::solve_v`].
-    pub fn solve(&self, x0: &[f64], controls: &Controls, times: &[f64]) -> Result<Vec<Vec<f64>>, SystemError> {
+    pub fn solve(
+        &self,
+        x0: &[f64],
+        controls: &Controls,
+        times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, SystemError> {
         if x0.len() != self.state.len() {
             return Err(SystemError::Dimension {
                 what: "x0".into(),

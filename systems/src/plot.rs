@@ -56,7 +56,12 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// # Errors
 ///
 /// [`SystemError::Plot`] if the file cannot be written.
-pub fn plot_states(path: &Path, title: &str, traj: &Trajectory, names: &[String]) -> Result<(), SystemError> {
+pub fn plot_states(
+    path: &Path,
+    title: &str,
+    traj: &Trajectory,
+    names: &[String],
+) -> Result<(), SystemError> {
     let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (t0, t1) = range(traj.t.iter().copied());
@@ -78,7 +83,9 @@ pub fn plot_states(path: &Path, title: &str, traj: &Trajectory, names: &[String]
             ))
             .map_err(err)?
             .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
     }
     chart
         .configure_series_labels()
@@ -141,10 +148,18 @@ pub fn plot_car_path(
         .y_label_area_size(48)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
-    chart.configure_mesh().x_desc("x").y_desc("y").draw().map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("x")
+        .y_desc("y")
+        .draw()
+        .map_err(err)?;
     for o in obstacles {
         chart
-            .draw_series(std::iter::once(Polygon::new(o.clone(), RGBColor(120, 120, 120).mix(0.5).filled())))
+            .draw_series(std::iter::once(Polygon::new(
+                o.clone(),
+                RGBColor(120, 120, 120).mix(0.5).filled(),
+            )))
             .map_err(err)?;
     }
     let n = traj.states.len();

@@ -53,8 +53,11 @@ impl RigidBody {
     /// The system, its closure and exact solution derived.
     pub fn new() -> RigidBody {
         RigidBody {
-            lie: LieSystem::new(&["x1", "x2", "theta"], &[&["1", "0", "-x2^2"], &["0", "1", "x1^2"]])
-                .expect("the rigid body fields close on g4"),
+            lie: LieSystem::new(
+                &["x1", "x2", "theta"],
+                &[&["1", "0", "-x2^2"], &["0", "1", "x1^2"]],
+            )
+            .expect("the rigid body fields close on g4"),
         }
     }
 }

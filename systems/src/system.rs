@@ -47,6 +47,7 @@ pub trait Feedback: Send + Sync {
     /// [`SystemError::Domain`] outside the domain of the change.
     fn to_new(&self, x: &[f64]) -> Result<Vec<f64>, SystemError>;
     /// The physical state of new coordinates (the inverse change).
+    #[allow(clippy::wrong_self_convention)] // "from the new coordinates", not a constructor
     fn from_new(&self, z: &[f64]) -> Vec<f64>;
     /// The physical inputs `c = F(x) b` for new inputs `b` at state `x`.
     fn physical_inputs(&self, x: &[f64], b: &[f64]) -> Vec<f64>;
@@ -92,7 +93,12 @@ pub trait ControlSystem: Send + Sync {
     /// # Errors
     ///
     /// [`SystemError::Unsupported`] when there is none for these controls.
-    fn exact_states(&self, _x0: &[f64], _controls: &Controls, _times: &[f64]) -> Result<Vec<Vec<f64>>, SystemError> {
+    fn exact_states(
+        &self,
+        _x0: &[f64],
+        _controls: &Controls,
+        _times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, SystemError> {
         Err(SystemError::Unsupported(format!(
             "{} has no exact solution for these controls; use --method direct",
             self.name()
@@ -190,16 +196,21 @@ pub fn simulate(
             constraint: format!("every coordinate must be finite (found {x})"),
         });
     }
-    system.check_state(x0).map_err(|constraint| SystemError::Domain {
-        what: "initial state".into(),
-        state: x0.to_vec(),
-        constraint,
-    })?;
-    let kind = opts.inputs.or(controls.inputs).unwrap_or(if system.feedback().is_some() {
-        InputKind::Chained
-    } else {
-        InputKind::Physical
-    });
+    system
+        .check_state(x0)
+        .map_err(|constraint| SystemError::Domain {
+            what: "initial state".into(),
+            state: x0.to_vec(),
+            constraint,
+        })?;
+    let kind = opts
+        .inputs
+        .or(controls.inputs)
+        .unwrap_or(if system.feedback().is_some() {
+            InputKind::Chained
+        } else {
+            InputKind::Physical
+        });
     if kind == InputKind::Chained && system.feedback().is_none() && system.lie_system().is_none() {
         return Err(SystemError::Unsupported(format!(
             "{} has no chained form; give physical inputs",
@@ -284,7 +295,10 @@ fn direct(
             system.rhs(y, &u, dy)
         };
         let sol = ode::integrate(rhs, start, &x, end, &ode_opts).map_err(|e| match e {
-            ode::OdeError::Rhs { t, message } => SystemError::LeftDomain { t, constraint: message },
+            ode::OdeError::Rhs { t, message } => SystemError::LeftDomain {
+                t,
+                constraint: message,
+            },
             other => SystemError::Integration(other.to_string()),
         })?;
         while ti < times.len() && (times[ti] <= end || last) {

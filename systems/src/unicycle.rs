@@ -29,7 +29,11 @@ use crate::system::ControlSystem;
 pub struct Unicycle;
 
 fn sinc(a: f64) -> f64 {
-    if a.abs() < 1e-4 { 1.0 - a * a / 6.0 } else { a.sin() / a }
+    if a.abs() < 1e-4 {
+        1.0 - a * a / 6.0
+    } else {
+        a.sin() / a
+    }
 }
 
 /// The state after local time `s` under constant `(v, omega)` from `x`.
@@ -64,7 +68,12 @@ impl ControlSystem for Unicycle {
     fn normalize(&self, x: &mut [f64]) {
         x[2] = wrap_angle(x[2]);
     }
-    fn exact_states(&self, x0: &[f64], controls: &Controls, times: &[f64]) -> Result<Vec<Vec<f64>>, SystemError> {
+    fn exact_states(
+        &self,
+        x0: &[f64],
+        controls: &Controls,
+        times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, SystemError> {
         controls.check_arity(2)?;
         let mut consts = Vec::new();
         for (j, s) in controls.segments.iter().enumerate() {
