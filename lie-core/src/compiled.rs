@@ -132,6 +132,47 @@ impl CompiledPolys {
     #[inline]
     pub fn eval_into(&self, x: &[f64], scratch: &mut [f64], out: &mut [f64]) {
         scratch[..self.n_inputs].copy_from_slice(&x[..self.n_inputs]);
+        self.run_program(scratch, out);
+    }
+
+    /// Evaluates at `x` into `out` with a scratch buffer on the stack when
+    /// [`CompiledPolys::scratch_len`] is at most [`STACK_SCRATCH`] (no
+    /// allocation), on the heap otherwise.
+    #[inline]
+    pub fn eval_to(&self, x: &[f64], out: &mut [f64]) {
+        self.eval_parts_to(&[x], out);
+    }
+
+    /// As [`CompiledPolys::eval_to`], with the inputs given in consecutive
+    /// parts (e.g. the two arguments of a group law), copied straight into
+    /// the registers. Small programs use a small stack buffer, so a call
+    /// costs little more than its arithmetic.
+    #[inline]
+    pub fn eval_parts_to(&self, parts: &[&[f64]], out: &mut [f64]) {
+        #[inline(always)]
+        fn run(c: &CompiledPolys, parts: &[&[f64]], scratch: &mut [f64], out: &mut [f64]) {
+            let mut pos = 0;
+            for p in parts {
+                scratch[pos..pos + p.len()].copy_from_slice(p);
+                pos += p.len();
+            }
+            c.run_program(scratch, out);
+        }
+        if self.registers <= 32 {
+            let mut scratch = [0.0f64; 32];
+            run(self, parts, &mut scratch, out);
+        } else if self.registers <= STACK_SCRATCH {
+            let mut scratch = [0.0f64; STACK_SCRATCH];
+            run(self, parts, &mut scratch, out);
+        } else {
+            let mut scratch = vec![0.0; self.registers];
+            run(self, parts, &mut scratch, out);
+        }
+    }
+
+    /// The program on registers whose first `n_inputs` hold the inputs.
+    #[inline(always)]
+    fn run_program(&self, scratch: &mut [f64], out: &mut [f64]) {
         for &(d, a, b) in &self.products {
             scratch[d as usize] = scratch[a as usize] * scratch[b as usize];
         }
@@ -141,20 +182,6 @@ impl CompiledPolys {
                 s += c * scratch[r as usize];
             }
             *o = s;
-        }
-    }
-
-    /// Evaluates at `x` into `out` with a scratch buffer on the stack when
-    /// [`CompiledPolys::scratch_len`] is at most [`STACK_SCRATCH`] (no
-    /// allocation), on the heap otherwise.
-    #[inline]
-    pub fn eval_to(&self, x: &[f64], out: &mut [f64]) {
-        if self.registers <= STACK_SCRATCH {
-            let mut scratch = [0.0f64; STACK_SCRATCH];
-            self.eval_into(x, &mut scratch, out);
-        } else {
-            let mut scratch = vec![0.0; self.registers];
-            self.eval_into(x, &mut scratch, out);
         }
     }
 

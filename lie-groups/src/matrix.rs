@@ -469,6 +469,9 @@ impl NumericGroup {
     }
 
     fn check(&self, what: &str, x: &[f64]) -> Result<(), GroupError> {
+        if let Coordinates::Second { order } = &self.coords {
+            Coordinates::second_with_order(&self.rep.algebra, order)?;
+        }
         if x.len() != self.dim() {
             return Err(GroupError::Dimension {
                 what: what.to_string(),
@@ -550,9 +553,20 @@ impl NumericGroup {
                 detail: "the matrix is singular".into(),
             })?;
         let mut last = f64::INFINITY;
+        let not_found = |detail: String| GroupError::SecondKindNotFound {
+            order: order_string(&self.rep.algebra, order),
+            detail,
+        };
         for _ in 0..60 {
             let gx = self.matrix(&x)?;
-            let err = self.first_kind_of(&(&minv * &gx))?;
+            // Once Newton has moved, a residual outside the logarithm's
+            // domain means the iteration left the chart.
+            let err = self.first_kind_of(&(&minv * &gx)).map_err(|e| match e {
+                GroupError::LogDomain { detail } => not_found(format!(
+                    "Newton's method left the chart (the residual has no logarithm: {detail}); the element may have no coordinates of the second kind"
+                )),
+                other => other,
+            })?;
             let size = err.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             last = size;
             if size < 1e-14 {
@@ -575,10 +589,7 @@ impl NumericGroup {
         if last < 1e-11 {
             return Ok(x);
         }
-        Err(GroupError::SecondKindNotFound {
-            order: order_string(&self.rep.algebra, order),
-            detail: format!("Newton's method stalled at residual {last:.2e}"),
-        })
+        Err(not_found(format!("Newton's method stalled at residual {last:.2e}")))
     }
 
     /// `x * y`.

@@ -174,16 +174,9 @@ impl<A: NamedAlgebra, K: Kind> Group<A, K> {
                 "the vector size must be the dimension of the algebra"
             )
         };
-        let mut input = [0.0f64; 128];
         let mut out = SVector::<f64, N>::zeros();
-        if 2 * N <= input.len() {
-            input[..N].copy_from_slice(x.as_slice());
-            input[N..2 * N].copy_from_slice(y.as_slice());
-            self.product.eval_to(&input[..2 * N], out.as_mut_slice());
-        } else {
-            let v: Vec<f64> = x.iter().chain(y.iter()).copied().collect();
-            self.product.eval_to(&v, out.as_mut_slice());
-        }
+        self.product
+            .eval_parts_to(&[x.as_slice(), y.as_slice()], out.as_mut_slice());
         out
     }
 
