@@ -65,7 +65,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let out = Output {
         dim: a.dim,
         state: system.state.clone(),
-        fields: closure.fields.iter().map(|f| f.component_strings()).collect(),
+        fields: closure
+            .fields
+            .iter()
+            .map(|f| f.component_strings())
+            .collect(),
         field_strings: closure.fields.iter().map(|f| f.to_string()).collect(),
         origin: closure
             .origin
@@ -96,6 +100,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .unwrap_or_else(|| "   (input)".into());
         s += &format!("  X{} = {f}{from}\n", k + 1);
     }
-    s += &a.to_string().replacen("algebra closure", "algebra of the closure", 1);
+    s += &a
+        .to_string()
+        .replacen("algebra closure", "algebra of the closure", 1);
     emit(&s)
 }

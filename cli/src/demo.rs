@@ -13,8 +13,8 @@ use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
 use lie_reduction::{Propagator, Reduction, WeiNorman, general_solution};
 use lie_systems::{
-    CarGeometry, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions, Trajectory, plot_car_path,
-    plot_states, simulate,
+    CarGeometry, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions, Trajectory,
+    plot_car_path, plot_states, simulate,
 };
 
 use crate::{CliError, say};
@@ -42,7 +42,11 @@ fn p(s: &str) -> Poly {
 
 /// Renames variables in expected formulas written with the paper's letters.
 fn rename(polys: &[Poly], from: &[&str], to: &[Var]) -> Vec<Poly> {
-    let map = from.iter().map(|f| Var::new(f)).zip(to.iter().copied()).collect();
+    let map = from
+        .iter()
+        .map(|f| Var::new(f))
+        .zip(to.iter().copied())
+        .collect();
     polys.iter().map(|q| q.rename(&map)).collect()
 }
 
@@ -72,9 +76,15 @@ fn example(e: &Printed) -> Result<(), CliError> {
     say!("-- Lie algebra ({}):", e.label);
     crate::emit(&Analysis::of(g).to_string())?;
     let z = g.center();
-    check(z.dim() == 1 && g.format_element(&z.basis()[0]) == "a4", "the centre is <a4>")?;
+    check(
+        z.dim() == 1 && g.format_element(&z.basis()[0]) == "a4",
+        "the centre is <a4>",
+    )?;
     let q = g.quotient(&z)?;
-    check(q == catalogue::heisenberg(), "g / z is the Heisenberg algebra h(3)")?;
+    check(
+        q == catalogue::heisenberg(),
+        "g / z is the Heisenberg algebra h(3)",
+    )?;
 
     say!("-- Lie closure of the input fields:");
     let fields = e
@@ -92,11 +102,16 @@ fn example(e: &Printed) -> Result<(), CliError> {
         "X3 = [X1,X2] and X4 = [X1,X3] as printed",
     )?;
     check(
-        closure.algebra.change_basis(&identity(4), &["a1", "a2", "a3", "a4"])? == *g,
+        closure
+            .algebra
+            .change_basis(&identity(4), &["a1", "a2", "a3", "a4"])?
+            == *g,
         "the fields close on the algebra of the example, X_i <-> a_i",
     )?;
 
-    say!("-- Group law, coordinates of the second kind g = exp(a a1) exp(b a2) exp(c a3) exp(d a4):");
+    say!(
+        "-- Group law, coordinates of the second kind g = exp(a a1) exp(b a2) exp(c a3) exp(d a4):"
+    );
     let group = ExactGroup::new(g, Coordinates::second(4))?;
     let (x, y) = (group.x_vars().to_vec(), group.y_vars().to_vec());
     for (k, c) in group.product().iter().enumerate() {
@@ -105,22 +120,35 @@ fn example(e: &Printed) -> Result<(), CliError> {
     let letters = ["a", "b", "c", "d", "a_", "b_", "c_", "d_"];
     let xy: Vec<Var> = x.iter().chain(&y).copied().collect();
     let printed_law = rename(&e.law.map(p), &letters, &xy);
-    check(group.product() == printed_law.as_slice(), "the composition law as printed")?;
+    check(
+        group.product() == printed_law.as_slice(),
+        "the composition law as printed",
+    )?;
 
     say!("-- Action from the flows of X1..X4 (second kind):");
     let phi = action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4))?;
     for (k, f) in phi.formulas().iter().enumerate() {
         say!("  Phi_{} = {f}", k + 1);
     }
-    let printed_action = rename(&e.action.iter().map(|s| p(s)).collect::<Vec<_>>(), &letters[..4], phi.group_vars());
-    check(phi.formulas() == printed_action.as_slice(), "the action as printed (axioms checked exactly)")?;
+    let printed_action = rename(
+        &e.action.iter().map(|s| p(s)).collect::<Vec<_>>(),
+        &letters[..4],
+        phi.group_vars(),
+    );
+    check(
+        phi.formulas() == printed_action.as_slice(),
+        "the action as printed (axioms checked exactly)",
+    )?;
 
     say!("-- Wei-Norman system, g(t) = exp(-v1 a1) exp(-v2 a2) exp(-v3 a3) exp(-v4 a4):");
     let wn = WeiNorman::new(g, None, Some(&[0, 1]))?;
     for (k, eq) in wn.equations().iter().enumerate() {
         say!("  v{}' = {eq}", k + 1);
     }
-    check(wn.equations() == e.wei_norman.map(p).as_slice(), "the Wei-Norman system as printed")?;
+    check(
+        wn.equations() == e.wei_norman.map(p).as_slice(),
+        "the Wei-Norman system as printed",
+    )?;
     check(wn.quadratures(), "integrable by quadratures")?;
     let prop = Propagator::new(&wn, 0)?;
     say!("  closed form over a segment of constant controls (c1_0, c2_0), from v = w:");
@@ -143,7 +171,10 @@ fn example(e: &Printed) -> Result<(), CliError> {
         r.quotient_system() == [p("-b1"), p("-b2"), p("(b2*y1 - b1*y2)/2")].as_slice(),
         "the system on G/H is (Lie_sys_H3_hom_sp1), of Brockett type",
     )?;
-    check(r.subgroup_system()[0] == p(e.d_equation), "the equation for d as printed")?;
+    check(
+        r.subgroup_system()[0] == p(e.d_equation),
+        "the equation for d as printed",
+    )?;
     say!();
     Ok(())
 }
@@ -154,7 +185,11 @@ fn identity(n: usize) -> Vec<Vec<lie_core::Rational>> {
 
 /// Simulates exactly and directly, prints both ends and the difference,
 /// checks it, and returns the exact trajectory.
-fn compare(system: &dyn ControlSystem, x0: &[f64], controls: &Controls) -> Result<Trajectory, CliError> {
+fn compare(
+    system: &dyn ControlSystem,
+    x0: &[f64],
+    controls: &Controls,
+) -> Result<Trajectory, CliError> {
     let mut opts = SimOptions::new(Method::Exact);
     opts.samples = 400;
     let exact = simulate(system, x0, controls, &opts)?;
@@ -166,11 +201,22 @@ fn compare(system: &dyn ControlSystem, x0: &[f64], controls: &Controls) -> Resul
         .zip(&direct.states)
         .flat_map(|(a, b)| a.iter().zip(b).map(|(p, q)| (p - q).abs()))
         .fold(0.0f64, f64::max);
-    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.10}")).collect::<Vec<_>>().join(", ");
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.10}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     say!("  x(0)          = ({})", fmt(x0));
     say!("  x(T), exact   = ({})", fmt(exact.final_state()));
-    say!("  x(T), direct  = ({})  (Dormand-Prince 8(5,3), rtol 1e-12)", fmt(direct.final_state()));
-    say!("  largest difference over {} samples: {diff:.2e}", exact.t.len());
+    say!(
+        "  x(T), direct  = ({})  (Dormand-Prince 8(5,3), rtol 1e-12)",
+        fmt(direct.final_state())
+    );
+    say!(
+        "  largest difference over {} samples: {diff:.2e}",
+        exact.t.len()
+    );
     check(diff < 1e-8, "exact and direct solutions agree")?;
     Ok(exact)
 }
@@ -190,7 +236,12 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     say!("-- planar rigid body with two oscillators:");
     let t = compare(&rb, &[0.2, -0.1, 0.0], &controls)?;
     let p = dir.join("rigid-body.svg");
-    plot_states(&p, "planar rigid body with two oscillators", &t, &rb.state_names())?;
+    plot_states(
+        &p,
+        "planar rigid body with two oscillators",
+        &t,
+        &rb.state_names(),
+    )?;
     say!("  plot: {}", p.display());
     let car = KinematicCar::new(1.0)?;
     let controls = Controls::from_json(
@@ -203,7 +254,14 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     say!("-- kinematic car driven through the feedback (chained inputs):");
     let t = compare(&car, &[0.0, 0.0, 0.0, 0.0], &controls)?;
     let p = dir.join("kinematic-car.svg");
-    plot_car_path(&p, "kinematic car (path of the rear axle)", &t, &CarGeometry::for_wheelbase(1.0), 12, &[])?;
+    plot_car_path(
+        &p,
+        "kinematic car (path of the rear axle)",
+        &t,
+        &CarGeometry::for_wheelbase(1.0),
+        12,
+        &[],
+    )?;
     say!("  plot: {}", p.display());
     let p = dir.join("kinematic-car-states.svg");
     plot_states(&p, "kinematic car", &t, &car.state_names())?;
@@ -227,7 +285,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "c + c_ - b*a_",
             "d + d_ - c*(a_ + b_) + b*a_*(b + 2*b_ + a_)/2",
         ],
-        action: &["x1 - a", "x2 - b", "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d"],
+        action: &[
+            "x1 - a",
+            "x2 - b",
+            "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
+        ],
         wei_norman: ["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"],
         d_equation: "((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12",
     })?;
@@ -239,7 +301,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         fields: &[&["1", "0", "x2", "x3"], &["0", "1", "0", "0"]],
         x3: &["0", "0", "-1", "0"],
         x4: &["0", "0", "0", "1"],
-        law: ["a + a_", "b + b_", "c + c_ - b*a_", "d + d_ - c*a_ + b*a_^2/2"],
+        law: [
+            "a + a_",
+            "b + b_",
+            "c + c_ - b*a_",
+            "d + d_ - c*a_ + b*a_^2/2",
+        ],
         action: &[
             "x1 - a",
             "x2 - b",

@@ -130,7 +130,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     };
     show("Ad(x) (column j = Ad(x) a_j)", &out.adjoint, &mut s);
-    show("right-trivialised derivative R(x), g' g^-1 = R(x) x'", &out.right_trivialized, &mut s);
-    show("left-trivialised derivative L(x), g^-1 g' = L(x) x'", &out.left_trivialized, &mut s);
+    show(
+        "right-trivialised derivative R(x), g' g^-1 = R(x) x'",
+        &out.right_trivialized,
+        &mut s,
+    );
+    show(
+        "left-trivialised derivative L(x), g^-1 g' = L(x) x'",
+        &out.left_trivialized,
+        &mut s,
+    );
     emit(&s)
 }

@@ -17,6 +17,7 @@ mod group_cmd;
 mod reduce_cmd;
 mod resolve;
 mod simulate_cmd;
+mod steer_cmd;
 mod wei_norman_cmd;
 
 /// Lie systems and geometric control: algebras, groups, Wei–Norman,
@@ -46,6 +47,8 @@ enum Command {
     Reduce(reduce_cmd::Args),
     /// Simulate a control system, exactly or by direct integration.
     Simulate(simulate_cmd::Args),
+    /// Exact steering of a nilpotent system from one state to another.
+    Steer(steer_cmd::Args),
     /// Run the main job: the paper's two examples end to end, checked.
     Demo(demo::Args),
 }
@@ -91,6 +94,7 @@ fn main() -> ExitCode {
         Command::WeiNorman(a) => wei_norman_cmd::run(&a),
         Command::Reduce(a) => reduce_cmd::run(&a),
         Command::Simulate(a) => simulate_cmd::run(&a),
+        Command::Steer(a) => steer_cmd::run(&a),
         Command::Demo(a) => demo::run(&a),
     };
     match result {

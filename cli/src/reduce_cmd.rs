@@ -68,10 +68,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         algebra: g.name().to_string(),
         coords: coords.kind_name(),
         subgroup: q.subgroup().iter().map(|&i| g.basis()[i].clone()).collect(),
-        complement: q.complement().iter().map(|&i| g.basis()[i].clone()).collect(),
+        complement: q
+            .complement()
+            .iter()
+            .map(|&i| g.basis()[i].clone())
+            .collect(),
         quotient_coordinates: vars(q.quotient_vars()),
         action: strings(q.action().formulas()),
-        fundamental_fields: q.action().fundamental_fields().iter().map(|f| f.component_strings()).collect(),
+        fundamental_fields: q
+            .action()
+            .fundamental_fields()
+            .iter()
+            .map(|f| f.component_strings())
+            .collect(),
         quotient_system: strings(r.quotient_system()),
         subgroup_coordinates: vars(q.subgroup_vars()),
         subgroup_system: strings(r.subgroup_system()),

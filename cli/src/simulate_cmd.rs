@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use lie_systems::{CarGeometry, Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, simulate, system_by_name};
+use lie_systems::{
+    CarGeometry, Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, simulate,
+    system_by_name,
+};
 
 use crate::{CliError, emit, print_json};
 
@@ -15,7 +18,12 @@ pub struct Args {
     /// brockett, rigid-body, kinematic-car, chained:N or unicycle.
     pub system: String,
     /// The initial state, comma separated.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
     pub x0: Vec<f64>,
     /// The controls document (JSON).
     #[arg(long)]
@@ -78,11 +86,17 @@ struct Output {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let system = system_by_name(&args.system, args.wheelbase)?;
     let text = std::fs::read_to_string(&args.controls).map_err(|e| {
-        CliError::Usage(format!("cannot read the controls file '{}': {e}", args.controls.display()))
+        CliError::Usage(format!(
+            "cannot read the controls file '{}': {e}",
+            args.controls.display()
+        ))
     })?;
     let controls = Controls::from_json(&text)?;
     if !(args.rtol.is_finite() && args.rtol > 0.0) {
-        return Err(CliError::Usage(format!("--rtol must be positive (got {})", args.rtol)));
+        return Err(CliError::Usage(format!(
+            "--rtol must be positive (got {})",
+            args.rtol
+        )));
     }
     let mut opts = SimOptions::new(match args.method {
         MethodArg::Exact => Method::Exact,
@@ -98,16 +112,35 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let traj = simulate(system.as_ref(), &args.x0, &controls, &opts)?;
     let names = system.state_names();
     if let Some(path) = &args.svg {
-        let title = format!("{} ({})", system.name(), if opts.method == Method::Exact { "exact" } else { "direct" });
+        let title = format!(
+            "{} ({})",
+            system.name(),
+            if opts.method == Method::Exact {
+                "exact"
+            } else {
+                "direct"
+            }
+        );
         if system.name() == "kinematic-car" {
-            plot_car_path(path, &title, &traj, &CarGeometry::for_wheelbase(args.wheelbase), 12, &[])?;
+            plot_car_path(
+                path,
+                &title,
+                &traj,
+                &CarGeometry::for_wheelbase(args.wheelbase),
+                12,
+                &[],
+            )?;
         } else {
             plot_states(path, &title, &traj, &names)?;
         }
     }
     let out = Output {
         system: system.name(),
-        method: if opts.method == Method::Exact { "exact" } else { "direct" },
+        method: if opts.method == Method::Exact {
+            "exact"
+        } else {
+            "direct"
+        },
         state_names: names.clone(),
         final_state: traj.final_state().to_vec(),
         t: traj.t.clone(),
@@ -116,7 +149,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.json {
         return print_json(&out);
     }
-    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.12}")).collect::<Vec<_>>().join(", ");
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.12}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let mut s = format!(
         "{} simulated ({}) over t in [0, {}]\n  state ({}):\n  x(0) = ({})\n  x(T) = ({})\n",
         out.system,

@@ -62,7 +62,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             WeiNorman::new(&g, order.as_deref(), inputs.as_deref())?
         }
     };
-    let names = |idx: &[usize]| idx.iter().map(|&i| g.basis()[i].clone()).collect::<Vec<_>>();
+    let names = |idx: &[usize]| {
+        idx.iter()
+            .map(|&i| g.basis()[i].clone())
+            .collect::<Vec<_>>()
+    };
     let solution = Propagator::new(&wn, 0)
         .ok()
         .map(|p| p.closed_form().iter().map(|q| q.to_string()).collect());

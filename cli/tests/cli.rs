@@ -139,7 +139,15 @@ fn group_json_has_the_contract_fields() {
     assert_eq!(v["inverse"].as_array().unwrap().len(), 4);
     assert_eq!(v["adjoint"].as_array().unwrap().len(), 4);
     assert_eq!(v["right_trivialized"][3].as_array().unwrap().len(), 4);
-    let v = json(&["group", "heisenberg", "--coords", "second", "--order", "a3,a2,a1", "--json"]);
+    let v = json(&[
+        "group",
+        "heisenberg",
+        "--coords",
+        "second",
+        "--order",
+        "a3,a2,a1",
+        "--json",
+    ]);
     assert_eq!(v["order"], serde_json::json!(["a3", "a2", "a1"]));
 }
 
@@ -147,10 +155,43 @@ fn group_json_has_the_contract_fields() {
 fn group_errors() {
     for (args, msg) in [
         (vec!["group", "sl2"], "numeric laws are available"),
-        (vec!["group", "rigid-body", "--coords", "second", "--order", "a1,a1,a2,a3"], "appears twice"),
-        (vec!["group", "rigid-body", "--coords", "second", "--order", "a1,a2,a3"], "missing a4"),
-        (vec!["group", "rigid-body", "--coords", "second", "--order", "a1,a2,a3,b"], "'b' is not a basis element"),
-        (vec!["group", "rigid-body", "--order", "a1,a2,a3,a4"], "--order only applies"),
+        (
+            vec![
+                "group",
+                "rigid-body",
+                "--coords",
+                "second",
+                "--order",
+                "a1,a1,a2,a3",
+            ],
+            "appears twice",
+        ),
+        (
+            vec![
+                "group",
+                "rigid-body",
+                "--coords",
+                "second",
+                "--order",
+                "a1,a2,a3",
+            ],
+            "missing a4",
+        ),
+        (
+            vec![
+                "group",
+                "rigid-body",
+                "--coords",
+                "second",
+                "--order",
+                "a1,a2,a3,b",
+            ],
+            "'b' is not a basis element",
+        ),
+        (
+            vec!["group", "rigid-body", "--order", "a1,a2,a3,a4"],
+            "--order only applies",
+        ),
     ] {
         let (code, _, err) = lie(&args);
         assert_eq!(code, 1, "{args:?}");
@@ -179,10 +220,29 @@ fn wei_norman_and_reduce() {
     assert_eq!(v["order"], serde_json::json!(["a1", "a2", "a3", "a4"]));
     assert_eq!(v["equations"][3], "b2*v1^2/2 + b2*v1*v2");
     assert_eq!(v["quadratures"], true);
-    let v = json(&["wei-norman", "rigid-body", "--order", "a4,a3,a2,a1", "--inputs", "a1,a2", "--json"]);
+    let v = json(&[
+        "wei-norman",
+        "rigid-body",
+        "--order",
+        "a4,a3,a2,a1",
+        "--inputs",
+        "a1,a2",
+        "--json",
+    ]);
     assert_eq!(v["quadratures"], false);
-    let v = json(&["reduce", "kinematic-car", "--subgroup", "a4", "--inputs", "a1,a2", "--json"]);
-    assert_eq!(v["quotient_coordinates"], serde_json::json!(["y1", "y2", "y3"]));
+    let v = json(&[
+        "reduce",
+        "kinematic-car",
+        "--subgroup",
+        "a4",
+        "--inputs",
+        "a1,a2",
+        "--json",
+    ]);
+    assert_eq!(
+        v["quotient_coordinates"],
+        serde_json::json!(["y1", "y2", "y3"])
+    );
     assert_eq!(v["subgroup_coordinates"], serde_json::json!(["z1"]));
     assert_eq!(v["quotient_system"][0], "-b1");
     assert_eq!(v["fundamental_fields"].as_array().unwrap().len(), 4);
@@ -197,9 +257,25 @@ fn wei_norman_and_reduce() {
 #[test]
 fn simulate_exact_and_direct_agree() {
     let controls = example("controls-rigid-body.json");
-    let a = json(&["simulate", "rigid-body", "--x0", "0.1,0.2,0.3", "--controls", &controls, "--json"]);
+    let a = json(&[
+        "simulate",
+        "rigid-body",
+        "--x0",
+        "0.1,0.2,0.3",
+        "--controls",
+        &controls,
+        "--json",
+    ]);
     let b = json(&[
-        "simulate", "rigid-body", "--x0", "0.1,0.2,0.3", "--controls", &controls, "--method", "direct", "--json",
+        "simulate",
+        "rigid-body",
+        "--x0",
+        "0.1,0.2,0.3",
+        "--controls",
+        &controls,
+        "--method",
+        "direct",
+        "--json",
     ]);
     let fa = a["final"].as_array().unwrap();
     let fb = b["final"].as_array().unwrap();
@@ -213,7 +289,14 @@ fn simulate_exact_and_direct_agree() {
 #[test]
 fn simulate_errors() {
     let car = example("controls-car.json");
-    let (code, _, err) = lie(&["simulate", "kinematic-car", "--x0", "0,0,1.7,0", "--controls", &car]);
+    let (code, _, err) = lie(&[
+        "simulate",
+        "kinematic-car",
+        "--x0",
+        "0,0,1.7,0",
+        "--controls",
+        &car,
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("|theta| < pi/2"), "{err}");
     let (code, _, err) = lie(&["simulate", "brockett", "--x0", "0,0", "--controls", &car]);
@@ -222,7 +305,14 @@ fn simulate_errors() {
     let (code, _, err) = lie(&["simulate", "car", "--x0", "0,0", "--controls", &car]);
     assert_eq!(code, 1);
     assert!(err.contains("unknown system"), "{err}");
-    let (code, _, err) = lie(&["simulate", "brockett", "--x0", "0,0,0", "--controls", "/no/such.json"]);
+    let (code, _, err) = lie(&[
+        "simulate",
+        "brockett",
+        "--x0",
+        "0,0,0",
+        "--controls",
+        "/no/such.json",
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("cannot read the controls file"), "{err}");
 }
@@ -244,6 +334,10 @@ fn simulate_writes_svg() {
     ]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.starts_with("<svg") && text.contains("<polyline"), "{}", &text[..200.min(text.len())]);
+    assert!(
+        text.starts_with("<svg") && text.contains("<polyline"),
+        "{}",
+        &text[..200.min(text.len())]
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -45,7 +45,10 @@ impl PiecewisePolynomial {
     /// [`ReductionError::Controls`] naming the segment: no segments, a
     /// non-positive or non-finite duration, a wrong number of inputs, a
     /// non-finite coefficient.
-    pub fn new(segments: Vec<Segment>, inputs: usize) -> Result<PiecewisePolynomial, ReductionError> {
+    pub fn new(
+        segments: Vec<Segment>,
+        inputs: usize,
+    ) -> Result<PiecewisePolynomial, ReductionError> {
         if segments.is_empty() {
             return Err(ReductionError::Controls {
                 segment: 0,
@@ -58,7 +61,10 @@ impl PiecewisePolynomial {
                 detail,
             };
             if !(s.duration.is_finite() && s.duration > 0.0) {
-                return Err(bad(format!("the duration {} is not positive and finite", s.duration)));
+                return Err(bad(format!(
+                    "the duration {} is not positive and finite",
+                    s.duration
+                )));
             }
             if s.coefficients.len() != inputs {
                 return Err(bad(format!(
@@ -68,7 +74,10 @@ impl PiecewisePolynomial {
             }
             for (k, c) in s.coefficients.iter().enumerate() {
                 if let Some(x) = c.iter().find(|x| !x.is_finite()) {
-                    return Err(bad(format!("input {} has the non-finite coefficient {x}", k + 1)));
+                    return Err(bad(format!(
+                        "input {} has the non-finite coefficient {x}",
+                        k + 1
+                    )));
                 }
             }
         }
@@ -80,7 +89,10 @@ impl PiecewisePolynomial {
     /// # Errors
     ///
     /// As [`PiecewisePolynomial::new`].
-    pub fn constant(pieces: &[(f64, Vec<f64>)], inputs: usize) -> Result<PiecewisePolynomial, ReductionError> {
+    pub fn constant(
+        pieces: &[(f64, Vec<f64>)],
+        inputs: usize,
+    ) -> Result<PiecewisePolynomial, ReductionError> {
         let segments = pieces
             .iter()
             .map(|(d, u)| Segment {

@@ -128,11 +128,18 @@ pub fn integrate_numeric(
             )));
         }
         let mut last = (t0, vec![0.0; n]);
+        let mut prev = (t0, vec![0.0; n], wn.det(&vec![0.0; n]));
         let mut degraded: Option<f64> = None;
+        // Set when det M changed sign within the last step: the step jumped
+        // over a singularity, so the piece ends at the step before.
+        let mut crossed: Option<(f64, Vec<f64>)> = None;
         let rhs = |t: f64, v: &[f64], dv: &mut [f64]| -> Result<(), String> {
             let b = controls(t);
             if b.len() != n {
-                return Err(format!("controls gave {} values, the algebra has dimension {n}", b.len()));
+                return Err(format!(
+                    "controls gave {} values, the algebra has dimension {n}",
+                    b.len()
+                ));
             }
             if let Some(x) = b.iter().find(|x| !x.is_finite()) {
                 return Err(format!("non-finite control value {x}"));
@@ -149,6 +156,12 @@ pub fn integrate_numeric(
             last = (t, v.to_vec());
             let det = wn.det(v);
             let big = v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            if det.signum() != prev.2.signum() {
+                degraded = Some(det);
+                crossed = Some((prev.0, prev.1.clone()));
+                return Control::Stop;
+            }
+            prev = (t, v.to_vec(), det);
             if det.abs() < opts.det_threshold || big > opts.max_norm {
                 degraded = Some(det);
                 Control::Stop
@@ -160,21 +173,18 @@ pub fn integrate_numeric(
         match result {
             Ok(sol) => {
                 evaluations += sol.evaluations;
-                if sol.stopped && sol.t < t_end {
+                let (t1, v1) = match &crossed {
+                    Some((tp, vp)) => (*tp, vp.clone()),
+                    None => (sol.t, sol.y.clone()),
+                };
+                if crossed.is_some() || (sol.stopped && sol.t < t_end) {
                     let det = degraded.unwrap_or(0.0);
-                    if !opts.recentre {
-                        return Err(ReductionError::ChartSingularity { t: sol.t, det });
-                    }
-                    if sol.t <= t0 {
+                    if !opts.recentre || t1 <= t0 {
                         return Err(ReductionError::ChartSingularity { t: sol.t, det });
                     }
                 }
-                pieces.push(Piece {
-                    t0,
-                    t1: sol.t,
-                    v: sol.y.clone(),
-                });
-                t0 = sol.t;
+                pieces.push(Piece { t0, t1, v: v1 });
+                t0 = t1;
             }
             Err(e) => {
                 let (t_fail, message) = match &e {
@@ -183,7 +193,8 @@ pub fn integrate_numeric(
                     OdeError::NonFiniteDerivative { t, .. } => (*t, e.to_string()),
                     other => return Err(ReductionError::Ode(other.to_string())),
                 };
-                if message.starts_with("controls gave") || message.starts_with("non-finite control") {
+                if message.starts_with("controls gave") || message.starts_with("non-finite control")
+                {
                     return Err(ReductionError::Controls {
                         segment: 0,
                         detail: format!("at t = {t_fail}: {message}"),
@@ -208,5 +219,8 @@ pub fn integrate_numeric(
             v: vec![0.0; n],
         });
     }
-    Ok(NumericSolution { pieces, evaluations })
+    Ok(NumericSolution {
+        pieces,
+        evaluations,
+    })
 }

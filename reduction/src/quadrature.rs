@@ -73,7 +73,10 @@ impl Propagator {
                     .map(|o| {
                         format!(
                             "; the adapted order [{}] is",
-                            o.iter().map(|&i| wn.algebra().basis()[i].as_str()).collect::<Vec<_>>().join(",")
+                            o.iter()
+                                .map(|&i| wn.algebra().basis()[i].as_str())
+                                .collect::<Vec<_>>()
+                                .join(",")
                         )
                     })
                     .unwrap_or_default(),
@@ -84,7 +87,11 @@ impl Propagator {
         let inputs = wn.inputs().to_vec();
         let c: Vec<Vec<Var>> = inputs
             .iter()
-            .map(|&k| (0..=degree).map(|d| Var::new(&format!("__prop_c{k}_{d}"))).collect())
+            .map(|&k| {
+                (0..=degree)
+                    .map(|d| Var::new(&format!("__prop_c{k}_{d}")))
+                    .collect()
+            })
             .collect();
         // b_k(s) as polynomials in (c, s).
         let mut subs: HashMap<Var, Poly> = HashMap::new();
@@ -102,7 +109,12 @@ impl Propagator {
             subs.insert(wn.v_vars()[k], vk.clone());
             solution[k] = vk;
         }
-        let inputs_vars: Vec<Var> = w.iter().chain(c.iter().flatten()).chain(std::iter::once(&s)).copied().collect();
+        let inputs_vars: Vec<Var> = w
+            .iter()
+            .chain(c.iter().flatten())
+            .chain(std::iter::once(&s))
+            .copied()
+            .collect();
         let compiled = CompiledPolys::new(&solution, &inputs_vars)?;
         Ok(Propagator {
             degree,
@@ -152,7 +164,14 @@ impl Propagator {
     /// If a slice is too short (use [`Propagator::propagate`] for checked
     /// input).
     #[inline]
-    pub fn propagate_into(&self, v0: &[f64], coefficients: &[Vec<f64>], s: f64, input: &mut [f64], out: &mut [f64]) {
+    pub fn propagate_into(
+        &self,
+        v0: &[f64],
+        coefficients: &[Vec<f64>],
+        s: f64,
+        input: &mut [f64],
+        out: &mut [f64],
+    ) {
         input[..self.n].copy_from_slice(&v0[..self.n]);
         let mut pos = self.n;
         for c in coefficients {
@@ -176,7 +195,12 @@ impl Propagator {
     ///
     /// [`ReductionError::Dimension`] / [`ReductionError::Controls`] for
     /// wrong sizes, too high a degree or non-finite values.
-    pub fn propagate(&self, v0: &[f64], coefficients: &[Vec<f64>], s: f64) -> Result<Vec<f64>, ReductionError> {
+    pub fn propagate(
+        &self,
+        v0: &[f64],
+        coefficients: &[Vec<f64>],
+        s: f64,
+    ) -> Result<Vec<f64>, ReductionError> {
         if v0.len() != self.n {
             return Err(ReductionError::Dimension {
                 what: "v0".into(),
@@ -187,7 +211,11 @@ impl Propagator {
         if coefficients.len() != self.inputs.len() {
             return Err(ReductionError::Controls {
                 segment: 0,
-                detail: format!("{} inputs given, the system has {}", coefficients.len(), self.inputs.len()),
+                detail: format!(
+                    "{} inputs given, the system has {}",
+                    coefficients.len(),
+                    self.inputs.len()
+                ),
             });
         }
         if coefficients.iter().any(|c| c.len() > self.degree + 1) {
@@ -196,7 +224,12 @@ impl Propagator {
                 detail: format!("a control has degree above {}", self.degree),
             });
         }
-        if !s.is_finite() || v0.iter().chain(coefficients.iter().flatten()).any(|x| !x.is_finite()) {
+        if !s.is_finite()
+            || v0
+                .iter()
+                .chain(coefficients.iter().flatten())
+                .any(|x| !x.is_finite())
+        {
             return Err(ReductionError::Controls {
                 segment: 0,
                 detail: "non-finite value".into(),
@@ -214,17 +247,28 @@ impl Propagator {
     ///
     /// [`ReductionError::Controls`] if the controls have the wrong arity or
     /// a degree above the propagator's.
-    pub fn integrate(&self, controls: &PiecewisePolynomial) -> Result<ExactSolution, ReductionError> {
+    pub fn integrate(
+        &self,
+        controls: &PiecewisePolynomial,
+    ) -> Result<ExactSolution, ReductionError> {
         if controls.inputs() != self.inputs.len() {
             return Err(ReductionError::Controls {
                 segment: 0,
-                detail: format!("{} inputs given, the system has {}", controls.inputs(), self.inputs.len()),
+                detail: format!(
+                    "{} inputs given, the system has {}",
+                    controls.inputs(),
+                    self.inputs.len()
+                ),
             });
         }
         if controls.degree() > self.degree {
             return Err(ReductionError::Controls {
                 segment: 0,
-                detail: format!("degree {} above the propagator's {}", controls.degree(), self.degree),
+                detail: format!(
+                    "degree {} above the propagator's {}",
+                    controls.degree(),
+                    self.degree
+                ),
             });
         }
         let mut input = vec![0.0; self.input_len()];
@@ -272,7 +316,11 @@ pub fn quadrature_segment(
     if controls.len() != wn.inputs().len() {
         return Err(ReductionError::Controls {
             segment: 0,
-            detail: format!("{} inputs given, the system has {}", controls.len(), wn.inputs().len()),
+            detail: format!(
+                "{} inputs given, the system has {}",
+                controls.len(),
+                wn.inputs().len()
+            ),
         });
     }
     let seq = wn.integration_order().ok_or_else(|| {
@@ -321,7 +369,9 @@ impl ExactSolution {
     pub fn eval(&self, t: f64) -> Option<Vec<f64>> {
         let (j, s) = self.controls.locate(t)?;
         let seg = &self.controls.segments()[j];
-        self.propagator.propagate(&self.starts[j], &seg.coefficients, s).ok()
+        self.propagator
+            .propagate(&self.starts[j], &seg.coefficients, s)
+            .ok()
     }
 
     /// The controls.
@@ -343,7 +393,12 @@ mod tests {
         let v0 = [0.25, -0.5, 1.0, 2.0];
         let c = [vec![1.0, -0.5, 0.25], vec![-0.75, 0.5, 1.5]];
         let exact = prop.propagate(&v0, &c, 0.8).unwrap();
-        let polys = quadrature_segment(&wn, &v0, &[UPoly::new(c[0].clone()), UPoly::new(c[1].clone())]).unwrap();
+        let polys = quadrature_segment(
+            &wn,
+            &v0,
+            &[UPoly::new(c[0].clone()), UPoly::new(c[1].clone())],
+        )
+        .unwrap();
         for (e, p) in exact.iter().zip(&polys) {
             assert!((e - p.eval(0.8)).abs() < 1e-14, "{e} vs {}", p.eval(0.8));
         }

@@ -110,7 +110,11 @@ impl Reduction {
             .collect();
         let mut w: Vec<Poly> = (0..n)
             .map(|i| {
-                let mut s = if inputs.contains(&i) { Poly::var(b[i]) } else { Poly::zero() };
+                let mut s = if inputs.contains(&i) {
+                    Poly::var(b[i])
+                } else {
+                    Poly::zero()
+                };
                 for (j, yd) in ydot_placed.iter().enumerate() {
                     if !yd.is_zero() && !r_at_section[i][j].is_zero() {
                         s = &s + &(&r_at_section[i][j] * yd);
@@ -121,7 +125,11 @@ impl Reduction {
             .collect();
         // -Ad(g1^-1) W.
         let g1_inv = substitute_all(group.inverse(), &x, &section);
-        let ad_inv: Vec<Vec<Poly>> = group.adjoint().iter().map(|row| substitute_all(row, &x, &g1_inv)).collect();
+        let ad_inv: Vec<Vec<Poly>> = group
+            .adjoint()
+            .iter()
+            .map(|row| substitute_all(row, &x, &g1_inv))
+            .collect();
         let v: Vec<Poly> = (0..n)
             .map(|i| {
                 let mut s = Poly::zero();
@@ -147,19 +155,33 @@ impl Reduction {
         let sub = quotient.subgroup().to_vec();
         let r_at_h: Vec<Vec<Poly>> = sub
             .iter()
-            .map(|&i| sub.iter().map(|&j| substitute_all(&[group.right_trivialized()[i][j].clone()], &x, &hz).remove(0)).collect())
+            .map(|&i| {
+                sub.iter()
+                    .map(|&j| {
+                        substitute_all(&[group.right_trivialized()[i][j].clone()], &x, &hz)
+                            .remove(0)
+                    })
+                    .collect()
+            })
             .collect();
         let rhs: Vec<Poly> = sub.iter().map(|&i| v[i].clone()).collect();
         let sub_order: Vec<usize> = {
             let full = group.coordinates().order(n);
-            full.iter().filter_map(|i| sub.iter().position(|j| j == i)).collect()
+            full.iter()
+                .filter_map(|i| sub.iter().position(|j| j == i))
+                .collect()
         };
-        let subgroup_system =
-            solve_unipotent(&r_at_h, &sub_order, &rhs).ok_or_else(|| ReductionError::NotPolynomial {
+        let subgroup_system = solve_unipotent(&r_at_h, &sub_order, &rhs).ok_or_else(|| {
+            ReductionError::NotPolynomial {
                 algebra: g.name().to_string(),
-                order: sub.iter().map(|&i| g.basis()[i].as_str()).collect::<Vec<_>>().join(","),
+                order: sub
+                    .iter()
+                    .map(|&i| g.basis()[i].as_str())
+                    .collect::<Vec<_>>()
+                    .join(","),
                 hint: " (the reduced system on H)".into(),
-            })?;
+            }
+        })?;
         let _ = z;
         Ok(Reduction {
             quotient,
@@ -231,7 +253,10 @@ impl Reduction {
             .copied()
             .zip(y.iter().cloned())
             .collect();
-        self.subgroup_system.iter().map(|p| p.substitute(&map)).collect()
+        self.subgroup_system
+            .iter()
+            .map(|p| p.substitute(&map))
+            .collect()
     }
 }
 
@@ -267,10 +292,13 @@ pub fn reduced_generator(
             got: g1.nrows(),
         });
     }
-    let inv = g1.clone().try_inverse().ok_or_else(|| ReductionError::NotInSubalgebra {
-        component: "g1".into(),
-        value: "singular matrix".into(),
-    })?;
+    let inv = g1
+        .clone()
+        .try_inverse()
+        .ok_or_else(|| ReductionError::NotInSubalgebra {
+            component: "g1".into(),
+            value: "singular matrix".into(),
+        })?;
     let big_b = rep.element(b);
     let generator = -(&inv * (big_b + g1_dot * &inv) * g1);
     let (c, _) = rep.coordinates(&generator);

@@ -27,8 +27,8 @@
 //! assert_eq!(sol[0].to_string(), "v1 + x");
 //! ```
 
-use lie_core::poly_map::substitute_all;
 use lie_core::Poly;
+use lie_core::poly_map::substitute_all;
 use lie_groups::Coordinates;
 use lie_homogeneous::{Action, PolynomialAction};
 
@@ -42,7 +42,10 @@ use crate::wei_norman::WeiNorman;
 ///
 /// [`ReductionError::BadList`] if the action is not written in coordinates
 /// of the second kind in the Wei–Norman order.
-pub fn general_solution(action: &PolynomialAction, wn: &WeiNorman) -> Result<Vec<Poly>, ReductionError> {
+pub fn general_solution(
+    action: &PolynomialAction,
+    wn: &WeiNorman,
+) -> Result<Vec<Poly>, ReductionError> {
     let want = Coordinates::Second {
         order: wn.order().to_vec(),
     };
@@ -51,11 +54,16 @@ pub fn general_solution(action: &PolynomialAction, wn: &WeiNorman) -> Result<Vec
             what: "action coordinates".into(),
             given: format!("{:?}", action.group().coordinates()),
             basis: wn.algebra().basis().join(","),
-            reason: "the action must be in coordinates of the second kind in the Wei-Norman order".into(),
+            reason: "the action must be in coordinates of the second kind in the Wei-Norman order"
+                .into(),
         });
     }
     let minus_v: Vec<Poly> = wn.v_vars().iter().map(|&v| -&Poly::var(v)).collect();
-    Ok(substitute_all(action.formulas(), action.group_vars(), &minus_v))
+    Ok(substitute_all(
+        action.formulas(),
+        action.group_vars(),
+        &minus_v,
+    ))
 }
 
 /// `Phi(g(v_m) ... g(v_1), x0) = Phi(g(v_m), ... Phi(g(v_1), x0))` for an

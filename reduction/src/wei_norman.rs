@@ -98,12 +98,15 @@ pub fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), ReductionErr
 pub fn indices_of(g: &LieAlgebra, what: &str, list: &[&str]) -> Result<Vec<usize>, ReductionError> {
     list.iter()
         .map(|n| {
-            g.basis().iter().position(|b| b == n).ok_or_else(|| ReductionError::BadList {
-                what: what.to_string(),
-                given: list.join(","),
-                basis: g.basis().join(","),
-                reason: format!("'{n}' is not a basis element"),
-            })
+            g.basis()
+                .iter()
+                .position(|b| b == n)
+                .ok_or_else(|| ReductionError::BadList {
+                    what: what.to_string(),
+                    given: list.join(","),
+                    basis: g.basis().join(","),
+                    reason: format!("'{n}' is not a basis element"),
+                })
         })
         .collect()
 }
@@ -119,7 +122,11 @@ impl WeiNorman {
     /// [`ReductionError::NotPolynomial`] if `g` is not nilpotent or the
     /// system in this order is not polynomial (the message names an order
     /// that works).
-    pub fn new(g: &LieAlgebra, order: Option<&[usize]>, inputs: Option<&[usize]>) -> Result<WeiNorman, ReductionError> {
+    pub fn new(
+        g: &LieAlgebra,
+        order: Option<&[usize]>,
+        inputs: Option<&[usize]>,
+    ) -> Result<WeiNorman, ReductionError> {
         let n = g.dim();
         let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_order(g, &order)?;
@@ -147,7 +154,9 @@ impl WeiNorman {
             }
             cols[p] = col;
         }
-        let matrix: Vec<Vec<Poly>> = (0..n).map(|i| (0..n).map(|j| cols[j][i].clone()).collect()).collect();
+        let matrix: Vec<Vec<Poly>> = (0..n)
+            .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
+            .collect();
         let mut rhs = vec![Poly::zero(); n];
         for &i in &inputs {
             rhs[i] = Poly::var(b[i]);
@@ -176,11 +185,13 @@ impl WeiNorman {
     /// [`ReductionError::NotPolynomial`] if `g` has no adapted order of its
     /// basis (in particular if it is not nilpotent).
     pub fn auto(g: &LieAlgebra, inputs: Option<&[usize]>) -> Result<WeiNorman, ReductionError> {
-        let order = g.malcev_order().ok_or_else(|| ReductionError::NotPolynomial {
-            algebra: g.name().to_string(),
-            order: "automatic".into(),
-            hint: " (no adapted order of this basis exists)".into(),
-        })?;
+        let order = g
+            .malcev_order()
+            .ok_or_else(|| ReductionError::NotPolynomial {
+                algebra: g.name().to_string(),
+                order: "automatic".into(),
+                hint: " (no adapted order of this basis exists)".into(),
+            })?;
         WeiNorman::new(g, Some(&order), inputs)
     }
 
@@ -248,14 +259,13 @@ impl WeiNorman {
         let n = self.v.len();
         let mut done: Vec<usize> = Vec::with_capacity(n);
         while done.len() < n {
-            let next = (0..n).find(|k| {
-                !done.contains(k)
-                    && self
-                        .v
-                        .iter()
-                        .enumerate()
-                        .all(|(j, &vj)| !self.equations[*k].contains_var(vj) || done.contains(&j))
-            })?;
+            let next =
+                (0..n).find(|k| {
+                    !done.contains(k)
+                        && self.v.iter().enumerate().all(|(j, &vj)| {
+                            !self.equations[*k].contains_var(vj) || done.contains(&j)
+                        })
+                })?;
             done.push(next);
         }
         Some(done)
@@ -264,7 +274,10 @@ impl WeiNorman {
     /// The equations with the control of input `a` renamed `names[a]`
     /// (for printing in other variables).
     pub fn order_names(&self) -> Vec<String> {
-        self.order.iter().map(|&i| self.algebra.basis()[i].clone()).collect()
+        self.order
+            .iter()
+            .map(|&i| self.algebra.basis()[i].clone())
+            .collect()
     }
 }
 
@@ -273,9 +286,10 @@ impl WeiNorman {
 /// (finite Neumann series); `None` otherwise.
 pub fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) -> Option<Vec<Poly>> {
     let n = rhs.len();
-    let unitriangular = order.iter().enumerate().all(|(k, &p)| {
-        m[p][p] == Poly::one() && order[k + 1..].iter().all(|&q| m[p][q].is_zero())
-    });
+    let unitriangular = order
+        .iter()
+        .enumerate()
+        .all(|(k, &p)| m[p][p] == Poly::one() && order[k + 1..].iter().all(|&q| m[p][q].is_zero()));
     if unitriangular {
         // Row p (position k): w_p = rhs_p - sum_(q before p) M[p][q] w_q.
         let mut w = vec![Poly::zero(); n];
@@ -298,7 +312,11 @@ pub fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) -> Option
             .map(|i| {
                 let mut s = Poly::zero();
                 for j in 0..n {
-                    let nij = if i == j { &m[i][j] - &Poly::one() } else { m[i][j].clone() };
+                    let nij = if i == j {
+                        &m[i][j] - &Poly::one()
+                    } else {
+                        m[i][j].clone()
+                    };
                     if !nij.is_zero() && !term[j].is_zero() {
                         s = &s - &(&nij * &term[j]);
                     }
@@ -330,7 +348,10 @@ impl NumericWeiNorman {
     /// # Errors
     ///
     /// [`ReductionError::BadList`] for a bad order.
-    pub fn new(g: &LieAlgebra, order: Option<&[usize]>) -> Result<NumericWeiNorman, ReductionError> {
+    pub fn new(
+        g: &LieAlgebra,
+        order: Option<&[usize]>,
+    ) -> Result<NumericWeiNorman, ReductionError> {
         let n = g.dim();
         let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_order(g, &order)?;

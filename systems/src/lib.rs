@@ -45,6 +45,7 @@ pub mod error;
 pub mod lie_system;
 pub mod plot;
 pub mod rigid_body;
+pub mod steering;
 pub mod system;
 pub mod unicycle;
 
@@ -56,6 +57,7 @@ pub use error::SystemError;
 pub use lie_system::LieSystem;
 pub use plot::{plot_car_path, plot_states};
 pub use rigid_body::{RigidBody, wrap_angle};
+pub use steering::{SteerOptions, SteerResult, Steerer, SystemSteerer};
 pub use system::{ControlSystem, Feedback, Method, SimOptions, Trajectory, sample_times, simulate};
 pub use unicycle::Unicycle;
 

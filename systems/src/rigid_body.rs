@@ -84,6 +84,9 @@ impl ControlSystem for RigidBody {
         dx[2] = x[0] * x[0] * u[1] - x[1] * x[1] * u[0];
         Ok(())
     }
+    fn periodic_coordinates(&self) -> Vec<usize> {
+        vec![2]
+    }
     fn normalize(&self, x: &mut [f64]) {
         x[2] = wrap_angle(x[2]);
     }

@@ -77,6 +77,10 @@ pub trait ControlSystem: Send + Sync {
     ///
     /// The violated constraint when `x` is outside the domain.
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String>;
+    /// The state coordinates that are angles on `S^1`.
+    fn periodic_coordinates(&self) -> Vec<usize> {
+        Vec::new()
+    }
     /// Normalises a state for output (e.g. wraps angles on `S^1`).
     fn normalize(&self, _x: &mut [f64]) {}
     /// The Lie system, when the system is one in its own coordinates.

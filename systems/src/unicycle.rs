@@ -65,6 +65,9 @@ impl ControlSystem for Unicycle {
         dx[2] = u[1];
         Ok(())
     }
+    fn periodic_coordinates(&self) -> Vec<usize> {
+        vec![2]
+    }
     fn normalize(&self, x: &mut [f64]) {
         x[2] = wrap_angle(x[2]);
     }

@@ -1,0 +1,540 @@
+//! Exact steering of nilpotent Lie systems.
+//!
+//! To go from `x0` to `x1`, the controls are polynomials of degree `d` in
+//! time on one segment, `b_k(s) = sum_j c_(k,j) s^j`, `s in [0, 1]`. For a
+//! nilpotent system the endpoint is an exact polynomial map of the
+//! coefficients: the Wei–Norman closed form gives `v(1) = V(c)` (the
+//! compiled [`lie_reduction::Propagator`] with `v(0) = 0`), and the action
+//! gives `x(1) = Phi(-V(c), x0)`. Its Jacobian is derived symbolically too,
+//! `dx/dc = -(dPhi/dg)(-V(c), x0) dV/dc`, so the endpoint equation
+//! `x(1; c) = x1` is solved by Newton's method with exact derivatives
+//! (Levenberg–Marquardt damping, minimum-norm steps since there are more
+//! coefficients than states, deterministic restarts). The residual is the
+//! exact endpoint, so the method stops at rounding level. The degree is the
+//! smallest with `2(d + 1) > n`.
+//!
+//! Input bounds are met exactly by time scaling: a drift-free system under
+//! `b(t / T) / T` on `[0, T]` follows the same path, and
+//! `|b_k(s)| <= sum_j |c_(k,j)|` on `[0, 1]`.
+//!
+//! # Examples
+//!
+//! ```
+//! use lie_systems::{Steerer, SteerOptions, RigidBody, ControlSystem};
+//!
+//! let rb = RigidBody::new();
+//! let steer = Steerer::new(rb.lie_system().unwrap(), &[2]).unwrap();
+//! let r = steer.steer(&[0.1, -0.2, 0.3], &[0.5, 0.4, -1.0], &SteerOptions::default()).unwrap();
+//! assert!(r.error < 1e-12, "{}", r.error);
+//! ```
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, DVector};
+
+use lie_core::{CompiledPolys, Poly, Rational, Var};
+
+use crate::controls::{ControlSegment, Controls, Input, InputKind};
+use crate::error::SystemError;
+use crate::lie_system::LieSystem;
+use crate::system::ControlSystem;
+
+/// A solution is accepted when its endpoint error is below `tol` times this
+/// (the rounding floor of evaluating high-degree endpoint maps).
+const ACCEPT_FACTOR: f64 = 1e3;
+
+/// Options of [`Steerer::steer`].
+#[derive(Clone, Debug)]
+pub struct SteerOptions {
+    /// A bound on `|b_k(t)|` for every input (met by time scaling).
+    pub bound: Option<f64>,
+    /// Newton iterations per start.
+    pub max_iterations: usize,
+    /// Starts (the first from the straight-line guess, then deterministic
+    /// pseudo-random ones).
+    pub restarts: usize,
+    /// Stop when the largest endpoint error is below `tol * (1 + |x1|)`.
+    pub tol: f64,
+}
+
+impl Default for SteerOptions {
+    fn default() -> Self {
+        SteerOptions {
+            bound: None,
+            max_iterations: 60,
+            restarts: 24,
+            tol: 1e-13,
+        }
+    }
+}
+
+/// The result of steering.
+#[derive(Clone, Debug)]
+pub struct SteerResult {
+    /// The controls (one polynomial segment, or a time-scaled one).
+    pub controls: Controls,
+    /// The exact endpoint of the controls from `x0`.
+    pub final_state: Vec<f64>,
+    /// The max-norm distance of `final_state` to the goal (angles modulo
+    /// `2 pi`).
+    pub error: f64,
+    /// Newton iterations used (over all starts).
+    pub iterations: usize,
+}
+
+/// An exact steering method for one Lie system (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Steerer {
+    chained: bool,
+    n: usize,
+    ng: usize,
+    inputs: usize,
+    degree: usize,
+    periodic: Vec<usize>,
+    /// `V(c)` and `dV/dc` (row-major), inputs `c`.
+    v: CompiledPolys,
+    dv: CompiledPolys,
+    /// `Phi(g, x0)` and `dPhi/dg` (row-major), inputs `(g, x0)`.
+    phi: CompiledPolys,
+    dphi: CompiledPolys,
+}
+
+impl Steerer {
+    /// Derives the endpoint map of `system`; `periodic` lists the state
+    /// coordinates that are angles (compared modulo `2 pi`).
+    ///
+    /// # Errors
+    ///
+    /// The errors of the propagator derivation.
+    pub fn new(system: &LieSystem, periodic: &[usize]) -> Result<Steerer, SystemError> {
+        let n = system.state().len();
+        let k = system.n_inputs();
+        let mut degree = 0;
+        while k * (degree + 1) < n + 3 {
+            degree += 1;
+        }
+        Steerer::build(system, periodic, degree, false)
+    }
+
+    /// The steering method for the chained form in `R^N`
+    /// (`x1' = b1, x2' = b2, x_k' = b1 x_(k-1)`): with `b1 = a` constant the
+    /// endpoint is affine in the coefficients of `b2` (degree `N - 2`), so
+    /// Newton's method solves it in one step. When `x1` must move little,
+    /// a second segment with `b2 = 0` and `b1 = dx1 - a` brings `x1` back
+    /// (the first segment then aims at the preimage of the goal under it).
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Unsupported`] if the system does not have two inputs
+    /// and at least three states; the errors of the propagator derivation.
+    pub fn new_chained(system: &LieSystem) -> Result<Steerer, SystemError> {
+        let n = system.state().len();
+        if system.n_inputs() != 2 || n < 3 {
+            return Err(SystemError::Unsupported(
+                "the chained steering method needs two inputs and at least three states".into(),
+            ));
+        }
+        Steerer::build(system, &[], n - 2, true)
+    }
+
+    fn build(system: &LieSystem, periodic: &[usize], degree: usize, chained: bool) -> Result<Steerer, SystemError> {
+        let n = system.state().len();
+        let k = system.n_inputs();
+        let prop = system.propagator(degree)?;
+        let closed = prop.closed_form();
+        let ng = closed.len();
+        // V(c): w = 0, s = 1.
+        let mut at: HashMap<Var, Poly> = HashMap::new();
+        for i in 1..=ng {
+            at.insert(Var::new(&format!("w{i}")), Poly::zero());
+        }
+        at.insert(Var::new("s"), Poly::constant(Rational::ONE));
+        let v: Vec<Poly> = closed.iter().map(|p| p.substitute(&at)).collect();
+        let inputs = system.wei_norman().inputs().to_vec();
+        let c: Vec<Var> = inputs
+            .iter()
+            .flat_map(|&a| (0..=degree).map(move |j| Var::new(&format!("c{}_{j}", a + 1))))
+            .collect();
+        let dv: Vec<Poly> = v.iter().flat_map(|p| c.iter().map(move |&cv| p.derivative(cv))).collect();
+        let action = system.action();
+        let gv = action.group_vars().to_vec();
+        let state = action.state().to_vec();
+        let dphi: Vec<Poly> = action
+            .formulas()
+            .iter()
+            .flat_map(|f| gv.iter().map(move |&g| f.derivative(g)))
+            .collect();
+        let gx: Vec<Var> = gv.iter().chain(&state).copied().collect();
+        Ok(Steerer {
+            chained,
+            n,
+            ng,
+            inputs: k,
+            degree,
+            periodic: periodic.to_vec(),
+            v: CompiledPolys::new(&v, &c)?,
+            dv: CompiledPolys::new(&dv, &c)?,
+            phi: CompiledPolys::new(action.formulas(), &gx)?,
+            dphi: CompiledPolys::new(&dphi, &gx)?,
+        })
+    }
+
+    /// The control degree used.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The number of coefficients.
+    pub fn parameters(&self) -> usize {
+        self.inputs * (self.degree + 1)
+    }
+
+    fn endpoint(&self, c: &[f64], x0: &[f64], jac: Option<&mut DMatrix<f64>>) -> Vec<f64> {
+        let mut v = vec![0.0; self.ng];
+        self.v.eval_to(c, &mut v);
+        let mut gx: Vec<f64> = v.iter().map(|a| -a).collect();
+        gx.extend_from_slice(x0);
+        let mut x = vec![0.0; self.n];
+        self.phi.eval_to(&gx, &mut x);
+        if let Some(j) = jac {
+            let p = self.parameters();
+            let mut dv = vec![0.0; self.ng * p];
+            self.dv.eval_to(c, &mut dv);
+            let mut dphi = vec![0.0; self.n * self.ng];
+            self.dphi.eval_to(&gx, &mut dphi);
+            for r in 0..self.n {
+                for q in 0..p {
+                    let mut s = 0.0;
+                    for k in 0..self.ng {
+                        s -= dphi[r * self.ng + k] * dv[k * p + q];
+                    }
+                    j[(r, q)] = s;
+                }
+            }
+        }
+        x
+    }
+
+    fn residual(&self, x: &[f64], goal: &[f64]) -> Vec<f64> {
+        x.iter()
+            .zip(goal)
+            .enumerate()
+            .map(|(i, (a, b))| {
+                let d = a - b;
+                if self.periodic.contains(&i) {
+                    d - 2.0 * PI * (d / (2.0 * PI)).round()
+                } else {
+                    d
+                }
+            })
+            .collect()
+    }
+
+    /// Newton's method (Levenberg–Marquardt, minimum-norm steps) on the
+    /// coefficients marked `free`, from `c`; returns the best coefficients,
+    /// their endpoint error and the iterations used.
+    fn solve(
+        &self,
+        x0: &[f64],
+        x1: &[f64],
+        c_init: &[f64],
+        free: &[bool],
+        opts: &SteerOptions,
+    ) -> (Vec<f64>, f64, usize) {
+        let p = self.parameters();
+        let idx: Vec<usize> = (0..p).filter(|&q| free[q]).collect();
+        let m = idx.len();
+        let scale = 1.0 + x1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let tol = opts.tol * scale;
+        let accept = tol * ACCEPT_FACTOR;
+        let mut jac = DMatrix::zeros(self.n, p);
+        let mut best = (f64::INFINITY, c_init.to_vec());
+        let mut iterations = 0;
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let span = x1.iter().zip(x0).fold(0.0f64, |a, (p, q)| a.max((p - q).abs())).max(0.5);
+        for start in 0..opts.restarts.max(1) {
+            let mut c = c_init.to_vec();
+            if start > 0 {
+                for &q in &idx {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+                    c[q] += (2.0 * u - 1.0) * span * (1.0 + start as f64 / 4.0);
+                }
+            }
+            let mut lambda = 0.0;
+            let mut stalls = 0;
+            let x = self.endpoint(&c, x0, Some(&mut jac));
+            let mut r = self.residual(&x, x1);
+            let mut err = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for _ in 0..opts.max_iterations {
+                if err < tol {
+                    break;
+                }
+                iterations += 1;
+                // Damped minimum-norm step by the SVD of the Jacobian (no
+                // normal equations, so the conditioning is not squared):
+                // step = V diag(s / (s^2 + lambda s_max^2)) U^T r.
+                let jf = DMatrix::from_fn(self.n, m, |i, j| jac[(i, idx[j])]);
+                let svd = jf.svd(true, true);
+                let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+                    break;
+                };
+                let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
+                let ur = u.transpose() * DVector::from_vec(r.clone());
+                let scaled = DVector::from_iterator(
+                    ur.len(),
+                    ur.iter().zip(svd.singular_values.iter()).map(|(x, &sv)| {
+                        let den = sv * sv + lambda * smax * smax;
+                        if den > 0.0 && sv > 1e-14 * smax { x * sv / den } else { 0.0 }
+                    }),
+                );
+                let step = vt.transpose() * scaled;
+                let mut trial = c.clone();
+                for (j, &q) in idx.iter().enumerate() {
+                    trial[q] -= step[j];
+                }
+                let mut tjac = DMatrix::zeros(self.n, p);
+                let tx = self.endpoint(&trial, x0, Some(&mut tjac));
+                let tr = self.residual(&tx, x1);
+                let terr = tr.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                if terr.is_finite() && terr < err {
+                    c = trial;
+                    r = tr;
+                    err = terr;
+                    jac = tjac;
+                    lambda *= 0.1;
+                } else {
+                    // Near the solution a failed step means rounding has
+                    // been reached: stop instead of damping further.
+                    if err < accept {
+                        stalls += 1;
+                        if stalls > 3 {
+                            break;
+                        }
+                    }
+                    lambda = lambda.max(1e-12) * 10.0;
+                    if lambda > 1e6 {
+                        break;
+                    }
+                }
+            }
+            if err < best.0 {
+                best = (err, c.clone());
+            }
+            if err < accept {
+                break;
+            }
+        }
+        (best.1, best.0, iterations)
+    }
+
+    /// Controls from `x0` to `x1` (see the module docs).
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Dimension`] for wrong sizes, [`SystemError::Domain`]
+    /// for non-finite states or bounds, [`SystemError::Unsupported`] if no
+    /// start converged (with the best error reached).
+    pub fn steer(&self, x0: &[f64], x1: &[f64], opts: &SteerOptions) -> Result<SteerResult, SystemError> {
+        for (what, x) in [("start", x0), ("goal", x1)] {
+            if x.len() != self.n {
+                return Err(SystemError::Dimension {
+                    what: what.into(),
+                    expected: self.n,
+                    got: x.len(),
+                });
+            }
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(SystemError::Domain {
+                    what: what.into(),
+                    state: x.to_vec(),
+                    constraint: "every coordinate must be finite".into(),
+                });
+            }
+        }
+        if let Some(b) = opts.bound {
+            if !(b.is_finite() && b > 0.0) {
+                return Err(SystemError::Unsupported(format!("the input bound must be positive (got {b})")));
+            }
+        }
+        let p = self.parameters();
+        let d = self.degree;
+        let scale = 1.0 + x1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Segments: (coefficients of every input, duration 1).
+        let (segments, err, iterations) = if self.chained {
+            let dx1 = x1[0] - x0[0];
+            // |a| >= 1 keeps the affine system well conditioned.
+            let a = if dx1.abs() >= 1.0 { dx1 } else if dx1 >= 0.0 { 1.0 } else { -1.0 };
+            let beta = dx1 - a;
+            // Aim at the preimage of the goal under the second segment.
+            let mut back = vec![0.0; p];
+            back[0] = -beta;
+            let aim = if beta == 0.0 { x1.to_vec() } else { self.endpoint(&back, x1, None) };
+            let mut c = vec![0.0; p];
+            c[0] = a;
+            let free: Vec<bool> = (0..p).map(|q| q > d).collect();
+            let (c, err, it) = self.solve(x0, &aim, &c, &free, opts);
+            let mut segs = vec![c];
+            if beta != 0.0 {
+                let mut second = vec![0.0; p];
+                second[0] = beta;
+                segs.push(second);
+            }
+            (segs, err, it)
+        } else {
+            let mut c = vec![0.0; p];
+            for k in 0..self.inputs.min(self.n) {
+                c[k * (d + 1)] = x1[k] - x0[k];
+            }
+            let (c, err, it) = self.solve(x0, x1, &c, &vec![true; p], opts);
+            (vec![c], err, it)
+        };
+        if err.is_nan() || err >= opts.tol * scale * ACCEPT_FACTOR {
+            return Err(SystemError::Unsupported(format!(
+                "steering did not converge (best endpoint error {err:.3e} after {iterations} Newton iterations)"
+            )));
+        }
+        // Time scaling for the bound (one factor for all segments).
+        let per_segment: Vec<Vec<Vec<f64>>> = segments
+            .iter()
+            .map(|c| (0..self.inputs).map(|k| c[k * (d + 1)..(k + 1) * (d + 1)].to_vec()).collect())
+            .collect();
+        let peak = per_segment
+            .iter()
+            .flatten()
+            .map(|q| q.iter().map(|a| a.abs()).sum::<f64>())
+            .fold(0.0f64, f64::max);
+        let t = match opts.bound {
+            Some(b) if peak > b => peak / b,
+            _ => 1.0,
+        };
+        let controls = Controls {
+            segments: per_segment
+                .iter()
+                .map(|coeffs| ControlSegment {
+                    duration: t,
+                    u: coeffs
+                        .iter()
+                        .map(|q| {
+                            let mut q: Vec<f64> = q.iter().enumerate().map(|(j, a)| a / t.powi(j as i32 + 1)).collect();
+                            while q.len() > 1 && q.last() == Some(&0.0) {
+                                q.pop();
+                            }
+                            Input::Poly(q)
+                        })
+                        .collect(),
+                })
+                .collect(),
+            inputs: Some(InputKind::Chained),
+        };
+        let mut final_state = x0.to_vec();
+        for c in &segments {
+            final_state = self.endpoint(c, &final_state, None);
+        }
+        let error = self
+            .residual(&final_state, x1)
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        Ok(SteerResult {
+            controls,
+            final_state,
+            error,
+            iterations,
+        })
+    }
+}
+
+/// Exact steering for a [`ControlSystem`]: the chained method for the
+/// chained form and, through its feedback and coordinates, for the car;
+/// Newton's method on the endpoint map for the other Lie systems.
+pub struct SystemSteerer<'a> {
+    system: &'a dyn ControlSystem,
+    steerer: Steerer,
+}
+
+impl<'a> SystemSteerer<'a> {
+    /// Derives the steering method of `system` (do it once and keep it).
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Unsupported`] for systems that are not nilpotent Lie
+    /// systems (in their own or in chained coordinates).
+    pub fn new(system: &'a dyn ControlSystem) -> Result<SystemSteerer<'a>, SystemError> {
+        let steerer = if let Some(fb) = system.feedback() {
+            Steerer::new_chained(fb.lie_system())?
+        } else if let Some(ls) = system.lie_system() {
+            if system.name().starts_with("chained:") {
+                Steerer::new_chained(ls)?
+            } else {
+                Steerer::new(ls, &system.periodic_coordinates())?
+            }
+        } else {
+            return Err(SystemError::Unsupported(format!(
+                "{} is not a nilpotent Lie system: exact steering is not available",
+                system.name()
+            )));
+        };
+        Ok(SystemSteerer { system, steerer })
+    }
+
+    /// The underlying method.
+    pub fn steerer(&self) -> &Steerer {
+        &self.steerer
+    }
+
+    /// Controls from `x0` to `x1` (chained inputs for the car); `final_state`
+    /// and `error` are in the system's own coordinates.
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Domain`] for a start or goal outside the domain, and
+    /// the errors of [`Steerer::steer`].
+    pub fn steer(&self, x0: &[f64], x1: &[f64], opts: &SteerOptions) -> Result<SteerResult, SystemError> {
+        let n = self.system.state_names().len();
+        for (what, x) in [("start", x0), ("goal", x1)] {
+            if x.len() != n {
+                return Err(SystemError::Dimension {
+                    what: what.into(),
+                    expected: n,
+                    got: x.len(),
+                });
+            }
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(SystemError::Domain {
+                    what: what.into(),
+                    state: x.to_vec(),
+                    constraint: "every coordinate must be finite".into(),
+                });
+            }
+            self.system.check_state(x).map_err(|constraint| SystemError::Domain {
+                what: what.into(),
+                state: x.to_vec(),
+                constraint,
+            })?;
+        }
+        match self.system.feedback() {
+            Some(fb) => {
+                let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
+                let mut r = self.steerer.steer(&z0, &z1, opts)?;
+                r.final_state = fb.from_new(&r.final_state);
+                r.error = r
+                    .final_state
+                    .iter()
+                    .zip(x1)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                Ok(r)
+            }
+            None => {
+                let mut r = self.steerer.steer(x0, x1, opts)?;
+                if self.system.feedback().is_none() && self.system.lie_system().is_some() {
+                    r.controls.inputs = None;
+                }
+                self.system.normalize(&mut r.final_state);
+                Ok(r)
+            }
+        }
+    }
+}

@@ -1,0 +1,532 @@
+//! Sections 3 and 4 of the paper, the Wei–Norman method and the reduction
+//! theorem: every formula the paper prints for its two examples (the planar
+//! rigid body with two oscillators, Section 4.1, and the kinematic car in
+//! chained form, Section 4.2) is derived by `lie-reduction` and compared
+//! with the printed formula.
+//!
+//! The printed formula is always the *expected* value, parsed with
+//! [`Poly::parse`]; the *actual* value is derived by the library (the
+//! Wei–Norman system from the structure constants, the closed-form
+//! propagator, the general solution from the action recovered from the
+//! input fields, the reduced systems of Theorem 1). Where a printed formula
+//! can be checked independently of the code that derived it, it is: the
+//! quadratures (sol_vs__rb_two_oscil) are computed here with
+//! [`Poly::integrate`]; the general solutions are shown to solve the
+//! control systems; the reduced systems are checked against the Wei–Norman
+//! solution converted to coordinates of the first kind. Every formula
+//! checked here is printed correctly in the paper (each was also re-derived
+//! by hand), so no test carries a misprint comment.
+
+use std::collections::HashMap;
+
+use lie_core::{LieAlgebra, Poly, Rational, Var, catalogue};
+use lie_groups::{Coordinates, ExactGroup};
+use lie_homogeneous::{Closure, VectorField, action_from_fields, lie_closure};
+use lie_reduction::{
+    PiecewisePolynomial, Propagator, Reduction, Segment, WeiNorman, general_solution,
+};
+
+const RB_STATE: [&str; 3] = ["x1", "x2", "theta"];
+const CAR_STATE: [&str; 4] = ["x1", "x2", "x3", "x4"];
+
+fn p(s: &str) -> Poly {
+    Poly::parse(s).unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+fn ps(list: &[&str]) -> Vec<Poly> {
+    list.iter().map(|s| p(s)).collect()
+}
+
+fn var(name: &str) -> Var {
+    Var::new(name)
+}
+
+fn q(n: i64, d: i64) -> Rational {
+    Rational::new(n, d)
+}
+
+fn shown(polys: &[Poly]) -> Vec<String> {
+    polys.iter().map(Poly::to_string).collect()
+}
+
+/// Substitutes `vars[i] -> values[i]` simultaneously.
+fn subst(poly: &Poly, vars: &[Var], values: &[Poly]) -> Poly {
+    let map: HashMap<Var, Poly> = vars.iter().copied().zip(values.iter().cloned()).collect();
+    poly.substitute(&map)
+}
+
+fn assert_same_structure(got: &LieAlgebra, want: &LieAlgebra) {
+    assert_eq!(got.dim(), want.dim());
+    for i in 0..got.dim() {
+        for j in 0..got.dim() {
+            assert_eq!(
+                got.bracket_basis(i, j),
+                want.bracket_basis(i, j),
+                "[{}, {}]",
+                got.basis()[i],
+                got.basis()[j]
+            );
+        }
+    }
+}
+
+/// (vf_1st_real_pl_rb_2osc) and its Lie closure, (comm_camp_vec_rb_two_osc).
+fn rigid_body_closure() -> Closure {
+    let x1 = VectorField::parse(&RB_STATE, &["1", "0", "-x2^2"]).unwrap();
+    let x2 = VectorField::parse(&RB_STATE, &["0", "1", "x1^2"]).unwrap();
+    lie_closure(&[x1, x2], 8).unwrap()
+}
+
+/// (inp_vf_kin_car_with_feedb_new_cor) and its Lie closure,
+/// (comm_rels_Murr_Sas_lin).
+fn car_closure() -> Closure {
+    let x1 = VectorField::parse(&CAR_STATE, &["1", "0", "x2", "x3"]).unwrap();
+    let x2 = VectorField::parse(&CAR_STATE, &["0", "1", "0", "0"]).unwrap();
+    lie_closure(&[x1, x2], 8).unwrap()
+}
+
+/// Controls `b1 = p0 + p1 t + p2 t^2`, `b2 = q0 + q1 t + q2 t^2` with
+/// symbolic coefficients.
+fn symbolic_controls() -> (Poly, Poly) {
+    (p("p0 + p1*t + p2*t^2"), p("q0 + q1*t + q2*t^2"))
+}
+
+/// (sol_vs__rb_two_oscil), computed here by quadratures with
+/// `Poly::integrate` (antiderivatives vanishing at `t = 0`): `v1 = B1`,
+/// `v2 = B2`, `v3 = int b2 B1`, `v4 = int b2 (B1^2/2 + B1 B2)`.
+fn rigid_body_paper_solution(b1: &Poly, b2: &Poly, t: Var) -> Vec<Poly> {
+    let big_b1 = b1.integrate(t);
+    let big_b2 = b2.integrate(t);
+    let v3 = (b2 * &big_b1).integrate(t);
+    let inner = &big_b1.pow(2).scale(&q(1, 2)) + &(&big_b1 * &big_b2);
+    let v4 = (b2 * &inner).integrate(t);
+    vec![big_b1, big_b2, v3, v4]
+}
+
+/// The quadratures of (sist_vs_Murr_Sas): `v1 = B1`, `v2 = B2`,
+/// `v3 = int b2 v1`, `v4 = int b2 v1^2 / 2` (the paper says "easily
+/// integrable by quadratures" and does not print them).
+fn car_paper_solution(b1: &Poly, b2: &Poly, t: Var) -> Vec<Poly> {
+    let v1 = b1.integrate(t);
+    let v2 = b2.integrate(t);
+    let v3 = (b2 * &v1).integrate(t);
+    let v4 = (b2 * &v1.pow(2).scale(&q(1, 2))).integrate(t);
+    vec![v1, v2, v3, v4]
+}
+
+/// The closed form of a degree-2 propagator from `v = 0`, in the names of
+/// [`symbolic_controls`]: `w_i -> 0`, `c1_d -> p_d`, `c2_d -> q_d`,
+/// `s -> t`.
+fn propagator_from_zero(wn: &WeiNorman) -> Vec<Poly> {
+    let prop = Propagator::new(wn, 2).unwrap();
+    let mut map: HashMap<Var, Poly> = HashMap::new();
+    for i in 1..=wn.v_vars().len() {
+        map.insert(var(&format!("w{i}")), Poly::zero());
+    }
+    for d in 0..=2 {
+        map.insert(var(&format!("c1_{d}")), p(&format!("p{d}")));
+        map.insert(var(&format!("c2_{d}")), p(&format!("q{d}")));
+    }
+    map.insert(var("s"), p("t"));
+    prop.closed_form()
+        .iter()
+        .map(|f| f.substitute(&map))
+        .collect()
+}
+
+/// Asserts that `sol` (polynomials in `v` and the initial point, named by
+/// the state variables) solves `x' = b1 X1(x) + b2 X2(x)` when `v` solves
+/// the Wei–Norman system: `d/dt sol = sum_k (d sol / d v_k) v_k'` equals
+/// the fields at `sol`, identically in `v`, `b` and `x0`.
+fn assert_solves_system(sol: &[Poly], wn: &WeiNorman, fields: &[VectorField]) {
+    let state = fields[0].state().to_vec();
+    let b = wn.b_vars();
+    for (i, si) in sol.iter().enumerate() {
+        let mut lhs = Poly::zero();
+        for (k, &vk) in wn.v_vars().iter().enumerate() {
+            lhs = &lhs + &(&si.derivative(vk) * &wn.equations()[k]);
+        }
+        let mut rhs = Poly::zero();
+        for (a, f) in fields.iter().enumerate() {
+            let comp = subst(&f.components()[i], &state, sol);
+            rhs = &rhs + &(&Poly::var(b[a]) * &comp);
+        }
+        assert_eq!(lhs, rhs, "component {} of the general solution", i + 1);
+    }
+}
+
+/// The independent check of a reduction by the centre in coordinates of the
+/// first kind: with `v(t)` the Wei–Norman solution for the controls `b(t)`,
+/// the first-kind coordinates `(a, b, c, d)(t)` of `g(t)` (second-kind
+/// coordinates `-v(t)`) factor as `(a, b, c, 0)(0, 0, 0, d)` (the centre),
+/// so `y = (a, b, c)` must solve `quotient_rhs` and `d` must solve
+/// `subgroup_rhs`, identically in the control coefficients and `t`.
+fn assert_reduction_along_solution(
+    g: &LieAlgebra,
+    v_of_t: &[Poly],
+    controls: (&Poly, &Poly),
+    quotient_rhs: &[Poly],
+    subgroup_rhs: &Poly,
+) {
+    let t = var("t");
+    let second = ExactGroup::new(g, Coordinates::second(4)).unwrap();
+    let minus_v: Vec<Poly> = v_of_t.iter().map(|f| -f).collect();
+    let first: Vec<Poly> = second
+        .to_first_kind()
+        .iter()
+        .map(|f| subst(f, second.x_vars(), &minus_v))
+        .collect();
+    let y = [var("y1"), var("y2"), var("y3")];
+    let b = [var("b1"), var("b2")];
+    let mut values: Vec<Poly> = first[..3].to_vec();
+    values.extend([controls.0.clone(), controls.1.clone()]);
+    let names: Vec<Var> = y.iter().chain(&b).copied().collect();
+    for k in 0..3 {
+        let want = subst(&quotient_rhs[k], &names, &values);
+        assert_eq!(
+            first[k].derivative(t),
+            want,
+            "y{}' along the solution",
+            k + 1
+        );
+    }
+    let want = subst(subgroup_rhs, &names, &values);
+    assert_eq!(first[3].derivative(t), want, "d' along the solution");
+}
+
+// ---------------------------------------------------------------------------
+// Section 4.1: the planar rigid body with two oscillators
+// ---------------------------------------------------------------------------
+
+/// (sist_vs_rb_two_oscil), derived from the structure constants of g4, both
+/// from the catalogue (comm_lie_alg_rb_two_osc) and from the Lie closure of
+/// the input fields (comm_camp_vec_rb_two_osc); integrable by quadratures in
+/// the order of (fact_WN_1_rb_two_oscil).
+#[test]
+fn rigid_body_wei_norman_system() {
+    let expected = ps(&["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"]);
+    let closure = rigid_body_closure();
+    assert_same_structure(&closure.algebra, &catalogue::rigid_body());
+    for g in [catalogue::rigid_body(), closure.algebra] {
+        let wn = WeiNorman::new(&g, None, Some(&[0, 1])).unwrap();
+        assert_eq!(wn.order(), &[0, 1, 2, 3]);
+        assert_eq!(
+            wn.equations(),
+            expected.as_slice(),
+            "{}",
+            shown(wn.equations()).join(", ")
+        );
+        assert!(wn.quadratures());
+    }
+}
+
+/// (sol_vs__rb_two_oscil) for polynomial controls with symbolic
+/// coefficients: the library's closed-form propagator from `v = 0` equals
+/// the paper's quadratures, computed here independently.
+#[test]
+fn rigid_body_solution_for_symbolic_polynomial_controls() {
+    let t = var("t");
+    let (b1, b2) = symbolic_controls();
+    let expected = rigid_body_paper_solution(&b1, &b2, t);
+    let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    let got = propagator_from_zero(&wn);
+    for k in 0..4 {
+        assert_eq!(got[k], expected[k], "v{}", k + 1);
+    }
+    // The printed form of v4 for constant controls b = (p0, q0):
+    // int_0^t q0 (p0^2 s^2 / 2 + p0 q0 s^2) ds.
+    let constant: HashMap<Var, Poly> = ["p1", "p2", "q1", "q2"]
+        .iter()
+        .map(|n| (var(n), Poly::zero()))
+        .collect();
+    assert_eq!(got[3].substitute(&constant), p("q0*(p0^2/2 + p0*q0)*t^3/3"));
+}
+
+/// Deterministic pseudo-random rationals (a linear congruential generator),
+/// so that the paper's formulas can be evaluated exactly.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> u64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        self.0 >> 33
+    }
+    /// A rational `k/4` with `k` in `[-8, 8]`.
+    fn coefficient(&mut self) -> Rational {
+        q((self.next() % 17) as i64 - 8, 4)
+    }
+    /// A duration `k/4` with `k` in `[1, 4]`.
+    fn duration(&mut self) -> Rational {
+        q((self.next() % 4) as i64 + 1, 4)
+    }
+    fn below(&mut self, n: u64) -> usize {
+        (self.next() % n) as usize
+    }
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + b.abs())
+}
+
+/// (sol_vs__rb_two_oscil) for several random piecewise-polynomial controls:
+/// the exact Wei–Norman solution (Propagator / ExactSolution, in `f64`)
+/// equals the paper's quadratures evaluated exactly in rationals, segment
+/// by segment, at the segment ends and at mid-segment times.
+#[test]
+fn rigid_body_solution_for_piecewise_polynomial_controls() {
+    let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    let prop = Propagator::new(&wn, 2).unwrap();
+    let s = var("s");
+    let mut rng = Lcg(20240531);
+    for case in 0..12 {
+        let n_segments = 1 + rng.below(4);
+        let degree = rng.below(3);
+        let mut segments = Vec::new();
+        // Exact state (B1, B2, v3, v4) at the start of the segment.
+        let mut state = vec![Rational::from(0); 4];
+        let mut start = Rational::from(0);
+        // (time, exact v) to check.
+        let mut checks: Vec<(f64, Vec<Rational>)> = Vec::new();
+        for _ in 0..n_segments {
+            let duration = rng.duration();
+            let c1: Vec<Rational> = (0..=degree).map(|_| rng.coefficient()).collect();
+            let c2: Vec<Rational> = (0..=degree).map(|_| rng.coefficient()).collect();
+            let poly_of = |c: &[Rational]| {
+                c.iter().enumerate().fold(Poly::zero(), |acc, (d, x)| {
+                    &acc + &Poly::var(s).pow(d as u32).scale(x)
+                })
+            };
+            let (b1, b2) = (poly_of(&c1), poly_of(&c2));
+            // The paper's quadratures continued from the segment start.
+            let big_b1 = &Poly::constant(state[0].clone()) + &b1.integrate(s);
+            let big_b2 = &Poly::constant(state[1].clone()) + &b2.integrate(s);
+            let v3 = &Poly::constant(state[2].clone()) + &(&b2 * &big_b1).integrate(s);
+            let inner = &big_b1.pow(2).scale(&q(1, 2)) + &(&big_b1 * &big_b2);
+            let v4 = &Poly::constant(state[3].clone()) + &(&b2 * &inner).integrate(s);
+            let at = |local: &Rational| -> Vec<Rational> {
+                [&big_b1, &big_b2, &v3, &v4]
+                    .iter()
+                    .map(|f| {
+                        f.substitute_one(s, &Poly::constant(local.clone()))
+                            .as_constant()
+                            .unwrap()
+                    })
+                    .collect()
+            };
+            let half = &duration * &q(1, 2);
+            checks.push(((&start + &half).to_f64(), at(&half)));
+            state = at(&duration);
+            start = &start + &duration;
+            checks.push((start.to_f64(), state.clone()));
+            segments.push(Segment {
+                duration: duration.to_f64(),
+                coefficients: vec![
+                    c1.iter().map(Rational::to_f64).collect(),
+                    c2.iter().map(Rational::to_f64).collect(),
+                ],
+            });
+        }
+        let controls = PiecewisePolynomial::new(segments, 2).unwrap();
+        let sol = prop.integrate(&controls).unwrap();
+        for (k, x) in state.iter().enumerate() {
+            let got = sol.final_v()[k];
+            assert!(
+                close(got, x.to_f64(), 1e-12),
+                "case {case}: final v{} = {got}, paper {x}",
+                k + 1
+            );
+        }
+        for (time, want) in &checks {
+            let got = sol.eval(*time).unwrap();
+            for k in 0..4 {
+                assert!(
+                    close(got[k], want[k].to_f64(), 1e-12),
+                    "case {case}, t = {time}: v{} = {}, paper {}",
+                    k + 1,
+                    got[k],
+                    want[k]
+                );
+            }
+        }
+    }
+}
+
+/// The general solution of (syst_plan_rb_two_oscil) printed after
+/// (accion_rb_two_oscil_coord_can_2nd_class), `Phi((-v1,-v2,-v3,-v4),
+/// (x10, x20, theta0))`, from the action recovered from the input fields in
+/// coordinates of the second kind; it solves the system.
+#[test]
+fn rigid_body_general_solution() {
+    let closure = rigid_body_closure();
+    let phi =
+        action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4)).unwrap();
+    let wn = WeiNorman::new(&closure.algebra, None, Some(&[0, 1])).unwrap();
+    let sol = general_solution(&phi, &wn).unwrap();
+    // (x1, x2, theta) stand for (x10, x20, theta0).
+    let expected = ps(&[
+        "x1 + v1",
+        "x2 + v2",
+        "theta - v1*x2^2 + v2*x1^2 - 2*(v1*v2 - v3)*x2 + 2*v3*x1 - v1*v2^2 + 2*v4",
+    ]);
+    assert_eq!(sol, expected, "{}", shown(&sol).join(", "));
+    // The same from the printed action with (a, b, c, d) = -v.
+    let printed_action = ps(&[
+        "x1 - a",
+        "x2 - b",
+        "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
+    ]);
+    let abcd = [var("a"), var("b"), var("c"), var("d")];
+    let minus_v = ps(&["-v1", "-v2", "-v3", "-v4"]);
+    for (k, f) in printed_action.iter().enumerate() {
+        assert_eq!(subst(f, &abcd, &minus_v), expected[k]);
+    }
+    assert_solves_system(&sol, &wn, &closure.fields[..2]);
+}
+
+/// (Lie_sys_H3_hom_sp1) and the equation for `d` printed after it, from
+/// the reduction of g4 by its centre in coordinates of the first kind.
+#[test]
+fn rigid_body_reduction_by_the_centre() {
+    let g = catalogue::rigid_body();
+    let r = Reduction::new(&g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+    let quotient = ps(&["-b1", "-b2", "(b2*y1 - b1*y2)/2"]);
+    let d = p("((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12");
+    assert_eq!(
+        r.quotient_system(),
+        quotient.as_slice(),
+        "{}",
+        shown(r.quotient_system()).join(", ")
+    );
+    assert_eq!(
+        r.subgroup_system(),
+        std::slice::from_ref(&d),
+        "{}",
+        r.subgroup_system()[0]
+    );
+    // Independently: along the Wei–Norman solution (sol_vs__rb_two_oscil)
+    // converted to coordinates of the first kind.
+    let (b1, b2) = symbolic_controls();
+    let v = rigid_body_paper_solution(&b1, &b2, var("t"));
+    assert_reduction_along_solution(&g, &v, (&b1, &b2), &quotient, &d);
+}
+
+/// The change of coordinates `x = -y1, y = -y2, z = -2 y3` takes
+/// (Lie_sys_H3_hom_sp1), as derived by the reduction, into the Brockett
+/// system `x' = b1, y' = b2, z' = x b2 - y b1`.
+#[test]
+fn reduced_system_is_brockett() {
+    let r = Reduction::new(
+        &catalogue::rigid_body(),
+        &[3],
+        Coordinates::First,
+        Some(&[0, 1]),
+    )
+    .unwrap();
+    let yv = r.quotient().quotient_vars().to_vec();
+    let ydot = r.quotient_system();
+    let change = ps(&["-y1", "-y2", "-2*y3"]);
+    let inverse = ps(&["-x", "-y", "-z/2"]);
+    let xyz = [var("x"), var("y"), var("z")];
+    // The inverse is one: change(inverse(x)) = x and inverse(change(y)) = y.
+    for k in 0..3 {
+        assert_eq!(subst(&change[k], &yv, &inverse), Poly::var(xyz[k]));
+        assert_eq!(subst(&inverse[k], &xyz, &change), Poly::var(yv[k]));
+    }
+    let brockett = ps(&["b1", "b2", "x*b2 - y*b1"]);
+    for k in 0..3 {
+        // d/dt change_k(y) = sum_j d change_k / d y_j * y_j', in (x, y, z).
+        let mut d = Poly::zero();
+        for (j, &yj) in yv.iter().enumerate() {
+            d = &d + &(&change[k].derivative(yj) * &ydot[j]);
+        }
+        assert_eq!(subst(&d, &yv, &inverse), brockett[k], "component {}", k + 1);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Section 4.2: the front-wheel driven kinematic car in chained form
+// ---------------------------------------------------------------------------
+
+/// (sist_vs_Murr_Sas), from (comm_lie_alg_kin_car_feed) and from the Lie
+/// closure of the chained-form fields (comm_rels_Murr_Sas_lin); its
+/// closed-form solution for symbolic polynomial controls equals the
+/// quadratures computed here.
+#[test]
+fn car_wei_norman_system() {
+    let expected = ps(&["b1", "b2", "b2*v1", "b2*v1^2/2"]);
+    let closure = car_closure();
+    assert_same_structure(&closure.algebra, &catalogue::kinematic_car());
+    for g in [catalogue::kinematic_car(), closure.algebra] {
+        let wn = WeiNorman::new(&g, None, Some(&[0, 1])).unwrap();
+        assert_eq!(
+            wn.equations(),
+            expected.as_slice(),
+            "{}",
+            shown(wn.equations()).join(", ")
+        );
+        assert!(wn.quadratures());
+        let (b1, b2) = symbolic_controls();
+        let want = car_paper_solution(&b1, &b2, var("t"));
+        assert_eq!(propagator_from_zero(&wn), want);
+    }
+}
+
+/// The general solution of (chain_form) printed in Section 4.2,
+/// `Phi((-v1,-v2,-v3,-v4), (x10, x20, x30, x40))`; it solves the system.
+#[test]
+fn chain_form_general_solution() {
+    let closure = car_closure();
+    let phi =
+        action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4)).unwrap();
+    let wn = WeiNorman::new(&closure.algebra, None, Some(&[0, 1])).unwrap();
+    let sol = general_solution(&phi, &wn).unwrap();
+    let expected = ps(&[
+        "x1 + v1",
+        "x2 + v2",
+        "x3 + v1*x2 + v1*v2 - v3",
+        "x4 + v1*x3 + v1^2*x2/2 + v1^2*v2/2 - v1*v3 + v4",
+    ]);
+    assert_eq!(sol, expected, "{}", shown(&sol).join(", "));
+    // The same from the printed action (x̄1..x̄4) with (a, b, c, d) = -v.
+    let printed_action = ps(&[
+        "x1 - a",
+        "x2 - b",
+        "x3 - a*x2 + a*b + c",
+        "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
+    ]);
+    let abcd = [var("a"), var("b"), var("c"), var("d")];
+    let minus_v = ps(&["-v1", "-v2", "-v3", "-v4"]);
+    for (k, f) in printed_action.iter().enumerate() {
+        assert_eq!(subst(f, &abcd, &minus_v), expected[k]);
+    }
+    assert_solves_system(&sol, &wn, &closure.fields[..2]);
+}
+
+/// (Lie_syst_ideal_red_kin_car_feed): reducing by the centre in coordinates
+/// of the first kind, the system on the quotient is again
+/// (Lie_sys_H3_hom_sp1), and `d` solves the printed equation.
+#[test]
+fn car_reduction_by_the_centre() {
+    let g = catalogue::kinematic_car();
+    let r = Reduction::new(&g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+    let quotient = ps(&["-b1", "-b2", "(b2*y1 - b1*y2)/2"]);
+    let d = p("b1/2*(y1*y2/6 - y3) - b2*y1^2/12");
+    assert_eq!(
+        r.quotient_system(),
+        quotient.as_slice(),
+        "{}",
+        shown(r.quotient_system()).join(", ")
+    );
+    assert_eq!(
+        r.subgroup_system(),
+        std::slice::from_ref(&d),
+        "{}",
+        r.subgroup_system()[0]
+    );
+    let (b1, b2) = symbolic_controls();
+    let v = car_paper_solution(&b1, &b2, var("t"));
+    assert_reduction_along_solution(&g, &v, (&b1, &b2), &quotient, &d);
+}
