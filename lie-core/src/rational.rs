@@ -89,12 +89,13 @@ impl Rational {
         let (un, ud) = (n.unsigned_abs(), d.unsigned_abs());
         let g = gcd_u128(un, ud);
         let (un, ud) = (un / g, ud / g);
-        if un <= i64::MAX as u128 && ud <= i64::MAX as u128 {
-            let n = un as i64;
-            return Rational(Repr::Small {
-                n: if neg { -n } else { n },
-                d: ud as i64,
-            });
+        // i64::MIN (numerator 2^63 with a minus sign) fits too: every value
+        // that fits must be stored inline, so that equality and hashing are
+        // structural.
+        let fits_n = un <= i64::MAX as u128 || (neg && un == 1u128 << 63);
+        if fits_n && ud <= i64::MAX as u128 {
+            let n = if neg { (-(un as i128)) as i64 } else { un as i64 };
+            return Rational(Repr::Small { n, d: ud as i64 });
         }
         let mut bn = BigInt::from(un);
         if neg {

@@ -37,6 +37,7 @@
 
 pub mod controls;
 pub mod error;
+pub mod integrators;
 pub mod numeric;
 pub mod quadrature;
 pub mod reduction;
