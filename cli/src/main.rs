@@ -11,6 +11,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod algebra_cmd;
+mod bench_cmd;
 mod closure_cmd;
 mod demo;
 mod group_cmd;
@@ -49,6 +50,8 @@ enum Command {
     Simulate(simulate_cmd::Args),
     /// Exact steering of a nilpotent system from one state to another.
     Steer(steer_cmd::Args),
+    /// Our methods beside their baselines: times, ratios and errors.
+    Bench(bench_cmd::Args),
     /// Run the main job: the paper's two examples end to end, checked.
     Demo(demo::Args),
 }
@@ -95,6 +98,7 @@ fn main() -> ExitCode {
         Command::Reduce(a) => reduce_cmd::run(&a),
         Command::Simulate(a) => simulate_cmd::run(&a),
         Command::Steer(a) => steer_cmd::run(&a),
+        Command::Bench(a) => bench_cmd::run(&a),
         Command::Demo(a) => demo::run(&a),
     };
     match result {

@@ -37,6 +37,8 @@
 //! }
 //! ```
 
+pub mod batch;
+pub mod benchmark;
 pub mod brockett;
 pub mod car;
 pub mod chained;

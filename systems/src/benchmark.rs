@@ -1,0 +1,423 @@
+//! The benchmark suite behind `lie bench`: each of our methods beside a
+//! baseline, in one process, on the same inputs.
+//!
+//! Every row reports our figure, the baseline's, their ratio and, where it
+//! applies, the numerical error of each side. Times are medians over
+//! repeated runs, with the spread (median absolute deviation) of each side
+//! recorded too, because machines here are shared and one absolute time
+//! means little. The rows:
+//!
+//! - exact propagation per piecewise-constant segment (compiled
+//!   Wei–Norman closed form plus the action) vs the in-house Dormand–Prince
+//!   8(5,3) at rtol 1e-10, for the rigid body and `chained:4`; errors
+//!   against an exact rational reference on rational controls;
+//! - exact propagation vs its compiled operation count at one operation
+//!   per nanosecond;
+//! - Wei–Norman derivation vs group-law derivation for `chained:N` and
+//!   `free-nilpotent:2,S` over a range of sizes, and the fitted growth
+//!   exponents in the dimension;
+//! - steering time per solve vs one exact simulation of its controls;
+//! - batch propagation on 2 threads vs 1.
+//!
+//! # Examples
+//!
+//! ```no_run
+//! let rows = lie_systems::benchmark::run(true).unwrap();
+//! for r in &rows {
+//!     println!("{}: {} vs {} {} (ratio {})", r.task, r.ours, r.baseline, r.unit, r.ratio);
+//! }
+//! ```
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use lie_core::{Poly, Rational, Var, catalogue};
+use lie_groups::{Coordinates, ExactGroup};
+use lie_reduction::WeiNorman;
+
+use crate::batch;
+use crate::chained::Chained;
+use crate::controls::Controls;
+use crate::error::SystemError;
+use crate::lie_system::LieSystem;
+use crate::rigid_body::RigidBody;
+use crate::steering::{SteerOptions, SystemSteerer};
+use crate::system::{ControlSystem, Method, SimOptions, simulate};
+
+/// One row of the table.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRow {
+    /// What is measured.
+    pub task: String,
+    /// Our figure.
+    pub ours: f64,
+    /// The baseline's figure, same inputs, same process.
+    pub baseline: f64,
+    /// The unit of both figures.
+    pub unit: String,
+    /// `ours / baseline` (below 1: we are faster or smaller).
+    pub ratio: f64,
+    /// Our numerical error, where it applies.
+    pub our_error: Option<f64>,
+    /// The baseline's numerical error, where it applies.
+    pub baseline_error: Option<f64>,
+    /// Spread (median absolute deviation) of our timing, same unit.
+    pub ours_spread: Option<f64>,
+    /// Spread of the baseline's timing.
+    pub baseline_spread: Option<f64>,
+}
+
+/// Median and median absolute deviation of `runs` timings of `f`, each
+/// divided by `per` (seconds per unit).
+fn time<F: FnMut()>(mut f: F, runs: usize, per: f64) -> (f64, f64) {
+    let mut t: Vec<f64> = (0..runs.max(1))
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64() / per
+        })
+        .collect();
+    t.sort_by(|a, b| a.total_cmp(b));
+    let med = t[t.len() / 2];
+    let mut dev: Vec<f64> = t.iter().map(|x| (x - med).abs()).collect();
+    dev.sort_by(|a, b| a.total_cmp(b));
+    (med, dev[dev.len() / 2])
+}
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// A multiple of `1/q` in `[lo, hi]`.
+    fn grid(&mut self, lo: f64, hi: f64, q: f64) -> f64 {
+        ((lo + (hi - lo) * self.next()) * q).round() / q
+    }
+}
+
+/// Piecewise-quadratic controls on longer segments: trajectories of high
+/// degree in time, which no fixed-order Runge-Kutta method integrates
+/// exactly.
+fn random_quadratic_controls(rng: &mut Rng, segments: usize) -> Result<Controls, SystemError> {
+    let segs = (0..segments)
+        .map(|_| crate::controls::ControlSegment {
+            duration: rng.grid(0.5, 1.0, 16.0),
+            u: (0..2)
+                .map(|_| crate::controls::Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect()))
+                .collect(),
+        })
+        .collect();
+    let c = Controls { segments: segs, inputs: None };
+    c.check()?;
+    Ok(c)
+}
+
+fn random_controls(rng: &mut Rng, segments: usize) -> Result<Controls, SystemError> {
+    let pieces: Vec<(f64, Vec<f64>)> = (0..segments)
+        .map(|_| {
+            (
+                rng.grid(0.0625, 0.25, 16.0),
+                vec![rng.grid(-1.0, 1.0, 8.0), rng.grid(-1.0, 1.0, 8.0)],
+            )
+        })
+        .collect();
+    Controls::constant(&pieces)
+}
+
+/// The exact final state in rational arithmetic (controls and `x0` must
+/// be dyadic, as those of [`random_controls`] are).
+fn exact_reference(ls: &LieSystem, x0: &[f64], controls: &Controls) -> Result<Vec<f64>, SystemError> {
+    let degree = controls
+        .piecewise_polynomial()
+        .map(|p| p.degree())
+        .ok_or_else(|| SystemError::Unsupported("the reference needs polynomial controls".into()))?;
+    let prop = ls.propagator(degree)?;
+    let closed = prop.closed_form();
+    let d = closed.len();
+    let q = |x: f64| -> Rational {
+        let scaled = (x * 1024.0).round() as i64;
+        Rational::new(scaled, 1024)
+    };
+    let mut v: Vec<Rational> = vec![Rational::ZERO; d];
+    let inputs = ls.wei_norman().inputs().to_vec();
+    for seg in &controls.segments {
+        let mut map: HashMap<Var, Rational> = HashMap::new();
+        for (i, vi) in v.iter().enumerate() {
+            map.insert(Var::new(&format!("w{}", i + 1)), vi.clone());
+        }
+        for (k, &a) in inputs.iter().enumerate() {
+            let coeffs = match &seg.u[k] {
+                crate::controls::Input::Poly(c) => c.clone(),
+                crate::controls::Input::Fourier { .. } => Vec::new(),
+            };
+            for j in 0..=degree {
+                map.insert(Var::new(&format!("c{}_{j}", a + 1)), q(coeffs.get(j).copied().unwrap_or(0.0)));
+            }
+        }
+        map.insert(Var::new("s"), q(seg.duration));
+        v = closed
+            .iter()
+            .map(|p| p.eval_exact(&map).as_constant().expect("all variables set"))
+            .collect();
+    }
+    let action = ls.action();
+    let mut map: HashMap<Var, Rational> = HashMap::new();
+    for (g, vi) in action.group_vars().iter().zip(&v) {
+        map.insert(*g, -vi);
+    }
+    for (s, x) in action.state().iter().zip(x0) {
+        map.insert(*s, q(*x));
+    }
+    Ok(action
+        .formulas()
+        .iter()
+        .map(|p: &Poly| p.eval_exact(&map).as_constant().expect("all variables set").to_f64())
+        .collect())
+}
+
+fn max_diff(system: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
+    let periodic = system.periodic_coordinates();
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .map(|(i, (x, y))| {
+            let d = x - y;
+            if periodic.contains(&i) {
+                (d - 2.0 * std::f64::consts::PI * (d / (2.0 * std::f64::consts::PI)).round()).abs()
+            } else {
+                d.abs()
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+fn propagation_rows(system: &dyn ControlSystem, quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+    let ls = system.lie_system().expect("a Lie system");
+    let n = system.state_names().len();
+    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let segments = if quick { 1000 } else { 10_000 };
+    let controls = random_quadratic_controls(&mut rng, segments)?;
+    let x0: Vec<f64> = (0..n).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect();
+    let mut direct_opts = SimOptions::new(Method::Direct);
+    direct_opts.samples = 1;
+    direct_opts.rtol = 1e-10;
+    direct_opts.atol = 1e-12;
+    let runs = if quick { 5 } else { 11 };
+    let (ours, ours_sd) = time(|| {
+        std::hint::black_box(batch::final_state(ls, &x0, &controls).expect("valid"));
+    }, runs, segments as f64);
+    let (base, base_sd) = time(|| {
+        std::hint::black_box(simulate(system, &x0, &controls, &direct_opts).expect("valid"));
+    }, runs.min(5), segments as f64);
+    // Errors on a shorter run against exact rational arithmetic.
+    let short = random_quadratic_controls(&mut rng, 50)?;
+    let reference = exact_reference(ls, &x0, &short)?;
+    let mut exact = batch::final_state(ls, &x0, &short)?;
+    system.normalize(&mut exact);
+    let direct = simulate(system, &x0, &short, &direct_opts)?;
+    let mut reference_n = reference.clone();
+    system.normalize(&mut reference_n);
+    let our_error = max_diff(system, &exact, &reference_n);
+    let base_error = max_diff(system, direct.final_state(), &reference_n);
+    rows.push(BenchRow {
+        task: format!("{}: propagation per piecewise-quadratic segment, exact vs DOP853 rtol 1e-10", system.name()),
+        ours: ours * 1e9,
+        baseline: base * 1e9,
+        unit: "ns/segment".into(),
+        ratio: ours / base,
+        our_error: Some(our_error),
+        baseline_error: Some(base_error),
+        ours_spread: Some(ours_sd * 1e9),
+        baseline_spread: Some(base_sd * 1e9),
+    });
+    let ops = ls.propagator(2)?.compiled().operation_count() as f64;
+    rows.push(BenchRow {
+        task: format!("{}: exact propagation vs its operation count at 1 op/ns", system.name()),
+        ours: ours * 1e9,
+        baseline: ops,
+        unit: "ns/segment".into(),
+        ratio: ours * 1e9 / ops,
+        our_error: None,
+        baseline_error: None,
+        ours_spread: Some(ours_sd * 1e9),
+        baseline_spread: None,
+    });
+    Ok(())
+}
+
+/// Least-squares slope of `log y` against `log x`.
+fn growth_exponent(points: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.max(1e-12).ln())).collect();
+    let n = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let (num, den) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + (x - mx) * (y - my), b + (x - mx) * (x - mx)));
+    if den > 0.0 { num / den } else { 0.0 }
+}
+
+fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+    let families: Vec<(&str, Vec<String>)> = vec![
+        ("chained:N", (if quick { vec![4, 8, 12] } else { vec![4, 6, 8, 10, 12] }).into_iter().map(|n| format!("chained:{n}")).collect()),
+        ("free-nilpotent:2,S", (if quick { vec![3, 4, 5] } else { vec![2, 3, 4, 5] }).into_iter().map(|s| format!("free-nilpotent:2,{s}")).collect()),
+    ];
+    let runs = if quick { 3 } else { 7 };
+    for (family, names) in families {
+        let mut wn_pts = Vec::new();
+        let mut gl_pts = Vec::new();
+        for name in &names {
+            let g = catalogue::by_name(name)?;
+            let (wn, wn_sd) = time(|| {
+                std::hint::black_box(WeiNorman::auto(&g, None).expect("nilpotent"));
+            }, runs, 1.0);
+            let (gl, gl_sd) = time(|| {
+                std::hint::black_box(ExactGroup::new(&g, Coordinates::second(g.dim())).expect("nilpotent"));
+            }, runs, 1.0);
+            wn_pts.push((g.dim() as f64, wn));
+            gl_pts.push((g.dim() as f64, gl));
+            rows.push(BenchRow {
+                task: format!("{name} (dim {}): Wei-Norman derivation vs group-law derivation", g.dim()),
+                ours: wn * 1e3,
+                baseline: gl * 1e3,
+                unit: "ms".into(),
+                ratio: wn / gl,
+                our_error: None,
+                baseline_error: None,
+                ours_spread: Some(wn_sd * 1e3),
+                baseline_spread: Some(gl_sd * 1e3),
+            });
+        }
+        let (a, b) = (growth_exponent(&wn_pts), growth_exponent(&gl_pts));
+        rows.push(BenchRow {
+            task: format!("{family}: fitted growth exponent in the dimension, Wei-Norman vs group law"),
+            ours: a,
+            baseline: b,
+            unit: "exponent".into(),
+            ratio: a / b,
+            our_error: None,
+            baseline_error: None,
+            ours_spread: None,
+            baseline_spread: None,
+        });
+    }
+    Ok(())
+}
+
+fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+    let systems: Vec<Box<dyn ControlSystem>> = vec![Box::new(RigidBody::new()), Box::new(Chained::new(4)?), Box::new(Chained::new(6)?)];
+    let pairs = if quick { 50 } else { 300 };
+    for system in &systems {
+        let steerer = SystemSteerer::new(system.as_ref())?;
+        let n = system.state_names().len();
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let jobs: Vec<(Vec<f64>, Vec<f64>)> = (0..pairs)
+            .map(|_| ((0..n).map(|_| 2.0 * rng.next() - 1.0).collect(), (0..n).map(|_| 2.0 * rng.next() - 1.0).collect()))
+            .collect();
+        let mut solve_times = Vec::new();
+        let mut sim_times = Vec::new();
+        let mut worst: f64 = 0.0;
+        let mut opts = SimOptions::new(Method::Exact);
+        opts.samples = 1;
+        for (x0, x1) in &jobs {
+            let s = Instant::now();
+            let r = steerer.steer(x0, x1, &SteerOptions::default())?;
+            solve_times.push(s.elapsed().as_secs_f64());
+            worst = worst.max(r.error);
+            let s = Instant::now();
+            std::hint::black_box(simulate(system.as_ref(), x0, &r.controls, &opts)?);
+            sim_times.push(s.elapsed().as_secs_f64());
+        }
+        solve_times.sort_by(|a, b| a.total_cmp(b));
+        sim_times.sort_by(|a, b| a.total_cmp(b));
+        let (ours, base) = (solve_times[pairs / 2], sim_times[pairs / 2]);
+        rows.push(BenchRow {
+            task: format!("{}: exact steering per solve (median of {pairs}) vs one exact simulation of its controls", system.name()),
+            ours: ours * 1e6,
+            baseline: base * 1e6,
+            unit: "us".into(),
+            ratio: ours / base,
+            our_error: Some(worst),
+            baseline_error: None,
+            ours_spread: None,
+            baseline_spread: None,
+        });
+    }
+    Ok(())
+}
+
+fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+    let rb = RigidBody::new();
+    let ls = rb.lie_system().expect("a Lie system");
+    let mut rng = Rng(77);
+    let count = if quick { 400 } else { 2000 };
+    let jobs: Vec<(Vec<f64>, Controls)> = (0..count)
+        .map(|_| Ok(((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect(), random_controls(&mut rng, 100)?)))
+        .collect::<Result<_, SystemError>>()?;
+    let runs = if quick { 3 } else { 7 };
+    let (p1, p2) = (batch::pool(1)?, batch::pool(2)?);
+    let (two, two_sd) = time(|| {
+        std::hint::black_box(batch::final_states_in(&p2, ls, &jobs));
+    }, runs, count as f64);
+    let (one, one_sd) = time(|| {
+        std::hint::black_box(batch::final_states_in(&p1, ls, &jobs));
+    }, runs, count as f64);
+    rows.push(BenchRow {
+        task: format!("rigid-body: batch propagation of {count} trajectories x 100 segments, 2 threads vs 1 (ratio < 1: speed-up {:.2}x)", one / two),
+        ours: two * 1e6,
+        baseline: one * 1e6,
+        unit: "us/trajectory".into(),
+        ratio: two / one,
+        our_error: None,
+        baseline_error: None,
+        ours_spread: Some(two_sd * 1e6),
+        baseline_spread: Some(one_sd * 1e6),
+    });
+    Ok(())
+}
+
+/// Runs the whole suite (`quick`: smaller sizes, for tests and CI).
+///
+/// # Errors
+///
+/// Any error of the methods measured (none are expected).
+pub fn run(quick: bool) -> Result<Vec<BenchRow>, SystemError> {
+    let mut rows = Vec::new();
+    propagation_rows(&RigidBody::new(), quick, &mut rows)?;
+    propagation_rows(&Chained::new(4)?, quick, &mut rows)?;
+    derivation_rows(quick, &mut rows)?;
+    steering_rows(quick, &mut rows)?;
+    batch_rows(quick, &mut rows)?;
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn growth_exponent_of_a_power_law() {
+        let pts: Vec<(f64, f64)> = [2.0f64, 4.0, 8.0].iter().map(|&x| (x, 3.0 * x.powf(2.5))).collect();
+        assert!((growth_exponent(&pts) - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_rational_reference_agrees_with_the_compiled_closed_form() {
+        let rb = RigidBody::new();
+        let ls = rb.lie_system().unwrap();
+        let mut rng = Rng(5);
+        let c = random_controls(&mut rng, 20).unwrap();
+        let x0 = [0.5, -0.25, 0.125];
+        let exact = batch::final_state(ls, &x0, &c).unwrap();
+        let reference = exact_reference(ls, &x0, &c).unwrap();
+        for (a, b) in exact.iter().zip(&reference) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+    }
+}
