@@ -200,6 +200,19 @@ impl ControlSystem for KinematicCar {
     fn check_state(&self, x: &[f64]) -> Result<(), String> {
         domain_check(x)
     }
+    fn nearest_constraint(&self, x: &[f64]) -> Option<String> {
+        Some(if x[2].abs() >= x[3].abs() {
+            format!(
+                "|theta| < pi/2 (theta reaches {} as the solution escapes)",
+                x[2]
+            )
+        } else {
+            format!(
+                "|phi| < pi/2 (phi reaches {} as the solution escapes)",
+                x[3]
+            )
+        })
+    }
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String> {
         domain_check(x)?;
         let (th, ph) = (x[2], x[3]);

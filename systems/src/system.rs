@@ -77,6 +77,12 @@ pub trait ControlSystem: Send + Sync {
     ///
     /// The violated constraint when `x` is outside the domain.
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String>;
+    /// The domain constraint nearest to failing at `x` (used to name the
+    /// constraint when a solution escapes towards the boundary), if the
+    /// domain has one.
+    fn nearest_constraint(&self, _x: &[f64]) -> Option<String> {
+        None
+    }
     /// The state coordinates that are angles on `S^1`.
     fn periodic_coordinates(&self) -> Vec<usize> {
         Vec::new()
@@ -298,13 +304,47 @@ fn direct(
             };
             system.rhs(y, &u, dy)
         };
-        let sol = ode::integrate(rhs, start, &x, end, &ode_opts).map_err(|e| match e {
-            ode::OdeError::Rhs { t, message } => SystemError::LeftDomain {
-                t,
-                constraint: message,
-            },
-            other => SystemError::Integration(other.to_string()),
-        })?;
+        let mut last_step = (start, x.clone());
+        let result = ode::integrate_with(&rhs, start, &x, end, &ode_opts, |t, y| {
+            last_step = (t, y.to_vec());
+            ode::Control::Continue
+        });
+        let sol = match result {
+            Ok(sol) => sol,
+            Err(e) => {
+                let (t_fail, message) = match &e {
+                    ode::OdeError::Rhs { t, message } => (*t, Some(message.clone())),
+                    ode::OdeError::StepSizeUnderflow { t, .. } => (*t, None),
+                    other => return Err(SystemError::Integration(other.to_string())),
+                };
+                // Locate where the solution leaves the domain (or escapes to
+                // its boundary) by bisection between the last accepted step
+                // and the failure.
+                let (t_last, y_last) = last_step.clone();
+                let (mut lo, mut hi) = (t_last, t_fail.max(t_last));
+                let mut y_lo = y_last.clone();
+                for _ in 0..60 {
+                    if hi - lo <= 1e-12 * (1.0 + hi.abs()) {
+                        break;
+                    }
+                    let mid = 0.5 * (lo + hi);
+                    match ode::integrate(&rhs, t_last, &y_last, mid, &ode_opts) {
+                        Ok(s) if system.check_state(&s.y).is_ok() => {
+                            lo = mid;
+                            y_lo = s.y;
+                        }
+                        _ => hi = mid,
+                    }
+                }
+                let constraint = message
+                    .filter(|m| !m.is_empty())
+                    .or_else(|| system.nearest_constraint(&y_lo))
+                    .unwrap_or_else(|| {
+                        format!("the solution escapes (domain {})", system.domain())
+                    });
+                return Err(SystemError::LeftDomain { t: hi, constraint });
+            }
+        };
         while ti < times.len() && (times[ti] <= end || last) {
             let t = times[ti].clamp(start, end);
             out.push(sol.eval(t).unwrap_or_else(|| sol.y.clone()));
