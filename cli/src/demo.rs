@@ -13,8 +13,8 @@ use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
 use lie_reduction::{Propagator, Reduction, WeiNorman, general_solution};
 use lie_systems::{
-    CarGeometry, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions, Trajectory,
-    plot_car_path, plot_states, simulate,
+    CarGeometry, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions,
+    SteerOptions, SystemSteerer, Trajectory, plot_car_path, plot_states, simulate,
 };
 
 use crate::{CliError, say};
@@ -266,6 +266,46 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     let p = dir.join("kinematic-car-states.svg");
     plot_states(&p, "kinematic car", &t, &car.state_names())?;
     say!("  plot: {}", p.display());
+    say!();
+    say!("== Exact steering (Newton on the exact endpoint map; chained method for the car) ==");
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.6}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let cases: [(&dyn ControlSystem, [f64; 4], [f64; 4], usize); 2] = [
+        (&rb, [0.2, -0.1, 0.0, 0.0], [-0.5, 0.4, 2.0, 0.0], 3),
+        (&car, [0.0, 0.0, 0.0, 0.0], [2.0, 1.0, 0.3, -0.2], 4),
+    ];
+    for (system, from, to, n) in cases {
+        let steerer = SystemSteerer::new(system)?;
+        let r = steerer.steer(&from[..n], &to[..n], &SteerOptions::default())?;
+        let mut opts = SimOptions::new(Method::Direct);
+        opts.rtol = 1e-13;
+        opts.atol = 1e-15;
+        let direct = simulate(system, &from[..n], &r.controls, &opts)?;
+        let direct_error = direct
+            .final_state()
+            .iter()
+            .zip(&to[..n])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f64, f64::max);
+        say!(
+            "-- {}: from ({}) to ({})",
+            system.name(),
+            fmt(&from[..n]),
+            fmt(&to[..n])
+        );
+        say!(
+            "  exact endpoint error {:.2e}; re-simulated directly (rtol 1e-13): {direct_error:.2e}",
+            r.error
+        );
+        check(
+            r.error < 1e-10 && direct_error < 1e-8,
+            "the steering controls reach the goal",
+        )?;
+    }
     Ok(())
 }
 

@@ -12,10 +12,20 @@ pub struct Args {
     /// brockett, rigid-body, kinematic-car, chained:N.
     pub system: String,
     /// The start state, comma separated.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
     pub from: Vec<f64>,
     /// The goal state, comma separated.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
     pub to: Vec<f64>,
     /// The car's wheelbase.
     #[arg(long, default_value_t = 1.0)]
@@ -55,7 +65,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.json {
         return print_json(&out);
     }
-    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.12}")).collect::<Vec<_>>().join(", ");
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.12}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let s = format!(
         "{} steered exactly from ({}) to ({})\n  final ({}), error {:.2e}\n  controls: {}\n",
         out.system,

@@ -344,15 +344,42 @@ fn simulate_writes_svg() {
 
 #[test]
 fn steer_reaches_the_goal_exactly() {
-    let v = json(&["steer", "kinematic-car", "--from", "0,0,0,0", "--to", "1,0.5,0.2,0.1", "--wheelbase", "2.7", "--json"]);
+    let v = json(&[
+        "steer",
+        "kinematic-car",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "1,0.5,0.2,0.1",
+        "--wheelbase",
+        "2.7",
+        "--json",
+    ]);
     assert!(v["error"].as_f64().unwrap() < 1e-10, "{v}");
     assert_eq!(v["controls"]["inputs"], "chained");
-    let v = json(&["steer", "rigid-body", "--from", "0,0,0", "--to", "0,0,1", "--bound", "0.5", "--json"]);
+    let v = json(&[
+        "steer",
+        "rigid-body",
+        "--from",
+        "0,0,0",
+        "--to",
+        "0,0,1",
+        "--bound",
+        "0.5",
+        "--json",
+    ]);
     assert!(v["error"].as_f64().unwrap() < 1e-10, "{v}");
     let (code, _, err) = lie(&["steer", "unicycle", "--from", "0,0,0", "--to", "1,1,1"]);
     assert_eq!(code, 1);
     assert!(err.contains("not a nilpotent Lie system"), "{err}");
-    let (code, _, err) = lie(&["steer", "kinematic-car", "--from", "0,0,0,0", "--to", "1,1,1.6,0"]);
+    let (code, _, err) = lie(&[
+        "steer",
+        "kinematic-car",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "1,1,1.6,0",
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("|theta| < pi/2"), "{err}");
 }
@@ -363,12 +390,26 @@ fn bench_rows_have_the_contract_fields() {
     let rows = v["rows"].as_array().unwrap();
     assert!(rows.len() >= 10);
     for r in rows {
-        for f in ["task", "ours", "baseline", "unit", "ratio", "our_error", "baseline_error"] {
+        for f in [
+            "task",
+            "ours",
+            "baseline",
+            "unit",
+            "ratio",
+            "our_error",
+            "baseline_error",
+        ] {
             assert!(r.get(f).is_some(), "missing {f} in {r}");
         }
-        assert!(r["ours"].as_f64().unwrap() > 0.0 && r["baseline"].as_f64().unwrap() > 0.0, "{r}");
+        assert!(
+            r["ours"].as_f64().unwrap() > 0.0 && r["baseline"].as_f64().unwrap() > 0.0,
+            "{r}"
+        );
     }
     // The exact propagation is exact: its error is far below the baseline's.
     let prop = &rows[0];
-    assert!(prop["our_error"].as_f64().unwrap() * 100.0 < prop["baseline_error"].as_f64().unwrap(), "{prop}");
+    assert!(
+        prop["our_error"].as_f64().unwrap() * 100.0 < prop["baseline_error"].as_f64().unwrap(),
+        "{prop}"
+    );
 }
