@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use lie_reduction::{Propagator, WeiNorman, indices_of};
+use lie_reduction::{ClosedFormWeiNorman, Propagator, WeiNorman, indices_of};
 
 use crate::{CliError, emit, print_json, resolve};
 
@@ -55,6 +55,9 @@ pub fn index_list(
 pub fn run(args: &Args) -> Result<(), CliError> {
     let g = resolve::algebra(&args.algebra)?;
     let inputs = index_list(&g, "inputs", &args.inputs)?;
+    if !g.is_nilpotent() {
+        return closed_form(args, &g, inputs.as_deref());
+    }
     let wn = match &args.order {
         Some(o) if o.len() == 1 && o[0] == "auto" => WeiNorman::auto(&g, inputs.as_deref())?,
         _ => {
@@ -105,5 +108,62 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             s += &format!("  v{}(s) = {e}\n", k + 1);
         }
     }
+    emit(&s)
+}
+
+#[derive(Serialize)]
+struct ClosedOutput {
+    algebra: String,
+    order: Vec<String>,
+    inputs: Vec<String>,
+    equations: Vec<String>,
+    quadratures: bool,
+    /// `det M(v)`: the chart is singular where it vanishes (`1` if never).
+    denominator: String,
+}
+
+/// The closed-form system of a non-nilpotent algebra (exp, sin, cos).
+fn closed_form(
+    args: &Args,
+    g: &lie_core::LieAlgebra,
+    inputs: Option<&[usize]>,
+) -> Result<(), CliError> {
+    let order = index_list(g, "order", &args.order)?;
+    let wn = ClosedFormWeiNorman::new(g, order.as_deref(), inputs)?;
+    let names = |idx: &[usize]| {
+        idx.iter()
+            .map(|&i| g.basis()[i].clone())
+            .collect::<Vec<_>>()
+    };
+    let out = ClosedOutput {
+        algebra: g.name().to_string(),
+        order: names(wn.order()),
+        inputs: names(wn.inputs()),
+        equations: wn.equation_strings(),
+        quadratures: wn.quadratures(),
+        denominator: wn.denominator().to_string(),
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    let mut s = format!(
+        "Wei-Norman system of {} (closed form): g(t) = {}, v(0) = 0\n",
+        out.algebra,
+        wn.order()
+            .iter()
+            .map(|&i| format!("exp(-v{}*{})", i + 1, g.basis()[i]))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    for (k, e) in out.equations.iter().enumerate() {
+        s += &format!("  v{}' = {e}\n", k + 1);
+    }
+    if out.denominator != "1" {
+        s += &format!("  the chart is singular where {} = 0\n", out.denominator);
+    }
+    s += &format!(
+        "integrable by quadratures in this order: {}\n",
+        if out.quadratures { "yes" } else { "no" }
+    );
     emit(&s)
 }

@@ -413,3 +413,18 @@ fn bench_rows_have_the_contract_fields() {
         "{prop}"
     );
 }
+
+#[test]
+fn wei_norman_closed_forms_beyond_nilpotent() {
+    let v = json(&["wei-norman", "so3", "--json"]);
+    assert_eq!(v["denominator"], "cos(v2)");
+    assert!(
+        v["equations"][2].as_str().unwrap().ends_with("/(cos(v2))"),
+        "{v}"
+    );
+    let v = json(&["wei-norman", "se2", "--json"]);
+    assert_eq!(v["equations"][1], "b2*cos(v1) - b3*sin(v1)");
+    assert_eq!(v["quadratures"], true);
+    let v = json(&["wei-norman", "sl2", "--json"]);
+    assert_eq!(v["equations"][0], "b3*v1^2 + b2*v1 + b1");
+}

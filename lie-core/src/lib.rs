@@ -65,6 +65,7 @@ pub mod quotient;
 pub mod rational;
 pub mod series;
 pub mod spec;
+pub mod transcendental;
 pub mod var;
 
 pub use algebra::{Builder, Coefficient, LieAlgebra};

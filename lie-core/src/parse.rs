@@ -9,6 +9,8 @@
 //! name    := [A-Za-z_][A-Za-z0-9_]*
 //! ```
 //!
+//! `exp`, `sin` and `cos` of a name or of its negative are atoms (see
+//! [`crate::transcendental`]): `exp(v)`, `exp(-v)`, `sin(-v) = -sin(v)`.
 //! Rational numbers are written `p/q` (a division of integers); division is
 //! allowed by non-zero constants only, since the result must be a
 //! polynomial. `^` binds tighter than unary minus (`-x^2 = -(x^2)`).
@@ -244,6 +246,47 @@ impl<'a> Parser<'a> {
                 self.bump();
                 Ok(Poly::constant(c))
             }
+            Tok::Name(s)
+                if matches!(s.as_str(), "exp" | "sin" | "cos")
+                    && self.toks[self.pos + 1].0 == Tok::Op('(') =>
+            {
+                self.bump();
+                self.bump();
+                let neg = if self.peek() == &Tok::Op('-') {
+                    self.bump();
+                    true
+                } else {
+                    false
+                };
+                let Tok::Name(x) = self.peek().clone() else {
+                    return Err(self.err_here(format!("{s}(...) takes a variable or its negative")));
+                };
+                if let Some(allowed) = self.allowed {
+                    if !allowed.contains(&Var::new(&x)) {
+                        let names: Vec<&str> = allowed.iter().map(|v| v.name()).collect();
+                        return Err(self.err_here(format!(
+                            "unknown name (expected one of: {})",
+                            names.join(", ")
+                        )));
+                    }
+                }
+                self.bump();
+                if self.peek() != &Tok::Op(')') {
+                    return Err(self.err_here(format!(
+                        "{s}(...) takes a variable or its negative; expected ')'"
+                    )));
+                }
+                self.bump();
+                use crate::transcendental::{Atom, atom};
+                let v = Var::new(&x);
+                Ok(match (s.as_str(), neg) {
+                    ("exp", false) => Poly::var(atom(Atom::Exp, v)),
+                    ("exp", true) => Poly::var(atom(Atom::ExpNeg, v)),
+                    ("sin", false) => Poly::var(atom(Atom::Sin, v)),
+                    ("sin", true) => -Poly::var(atom(Atom::Sin, v)),
+                    _ => Poly::var(atom(Atom::Cos, v)),
+                })
+            }
             Tok::Name(s) => {
                 let v = Var::new(&s);
                 if let Some(allowed) = self.allowed {
@@ -330,6 +373,8 @@ mod tests {
             ("0.5*x", 2, "decimal"),
             ("", 1, "empty"),
             ("x^2^3", 4, "ambiguous"),
+            ("sin(x + 1)", 7, "takes a variable"),
+            ("exp(2)", 5, "takes a variable"),
         ];
         for (text, col, msg) in cases {
             let e = parse_poly(text, None).unwrap_err();

@@ -35,6 +35,7 @@
 //! assert_eq!(r.subgroup_system()[0], d);
 //! ```
 
+pub mod closed_form;
 pub mod controls;
 pub mod error;
 pub mod integrators;
@@ -45,6 +46,7 @@ pub mod solution;
 pub mod upoly;
 pub mod wei_norman;
 
+pub use closed_form::ClosedFormWeiNorman;
 pub use controls::{PiecewisePolynomial, Segment};
 pub use error::ReductionError;
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
