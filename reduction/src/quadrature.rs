@@ -35,6 +35,29 @@ use crate::controls::PiecewisePolynomial;
 use crate::error::ReductionError;
 use crate::wei_norman::WeiNorman;
 
+/// The order in which `wn` is integrated one quadrature at a time, or the
+/// error naming the first dependency that prevents it (and an adapted order
+/// that works, when there is one).
+fn integration_order(wn: &WeiNorman) -> Result<Vec<usize>, ReductionError> {
+    wn.integration_order().ok_or_else(|| {
+        let (k, j) = wn.first_violation(wn.order()).unwrap_or((0, 0));
+        let basis = wn.algebra().basis();
+        ReductionError::NotByQuadratures {
+            order: wn.order_names().join(","),
+            var: k + 1,
+            depends: j + 1,
+            hint: wn
+                .algebra()
+                .malcev_order()
+                .map(|o| {
+                    let names: Vec<&str> = o.iter().map(|&i| basis[i].as_str()).collect();
+                    format!("; the adapted order [{}] is", names.join(","))
+                })
+                .unwrap_or_default(),
+        }
+    })
+}
+
 /// The compiled exact solution over one segment of polynomial controls of
 /// a fixed degree (see the module docs).
 #[derive(Clone, Debug)]
@@ -61,27 +84,7 @@ impl Propagator {
     /// exists.
     pub fn new(wn: &WeiNorman, degree: usize) -> Result<Propagator, ReductionError> {
         let n = wn.v_vars().len();
-        let seq = wn.integration_order().ok_or_else(|| {
-            let (k, j) = wn.first_violation(wn.order()).unwrap_or((0, 0));
-            ReductionError::NotByQuadratures {
-                order: wn.order_names().join(","),
-                var: k + 1,
-                depends: j + 1,
-                hint: wn
-                    .algebra()
-                    .malcev_order()
-                    .map(|o| {
-                        format!(
-                            "; the adapted order [{}] is",
-                            o.iter()
-                                .map(|&i| wn.algebra().basis()[i].as_str())
-                                .collect::<Vec<_>>()
-                                .join(",")
-                        )
-                    })
-                    .unwrap_or_default(),
-            }
-        })?;
+        let seq = integration_order(wn)?;
         let w = Var::indexed("__prop_w", n);
         let s = Var::new("__prop_s");
         let inputs = wn.inputs().to_vec();
@@ -323,15 +326,7 @@ pub fn quadrature_segment(
             ),
         });
     }
-    let seq = wn.integration_order().ok_or_else(|| {
-        let (k, j) = wn.first_violation(wn.order()).unwrap_or((0, 0));
-        ReductionError::NotByQuadratures {
-            order: wn.order_names().join(","),
-            var: k + 1,
-            depends: j + 1,
-            hint: String::new(),
-        }
-    })?;
+    let seq = integration_order(wn)?;
     let vars: Vec<Var> = wn.v_vars().iter().chain(wn.b_vars()).copied().collect();
     let mut values = vec![UPoly::default(); 2 * n];
     for (idx, &k) in wn.inputs().iter().enumerate() {

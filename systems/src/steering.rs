@@ -83,6 +83,27 @@ pub struct SteerResult {
     pub iterations: usize,
 }
 
+/// Checks the sizes and finiteness of a start and a goal.
+fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), SystemError> {
+    for (what, x) in [("start", x0), ("goal", x1)] {
+        if x.len() != n {
+            return Err(SystemError::Dimension {
+                what: what.into(),
+                expected: n,
+                got: x.len(),
+            });
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(SystemError::Domain {
+                what: what.into(),
+                state: x.to_vec(),
+                constraint: "every coordinate must be finite".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// An exact steering method for one Lie system (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Steerer {
@@ -138,7 +159,12 @@ impl Steerer {
         Steerer::build(system, &[], n - 2, true)
     }
 
-    fn build(system: &LieSystem, periodic: &[usize], degree: usize, chained: bool) -> Result<Steerer, SystemError> {
+    fn build(
+        system: &LieSystem,
+        periodic: &[usize],
+        degree: usize,
+        chained: bool,
+    ) -> Result<Steerer, SystemError> {
         let n = system.state().len();
         let k = system.n_inputs();
         let prop = system.propagator(degree)?;
@@ -156,7 +182,10 @@ impl Steerer {
             .iter()
             .flat_map(|&a| (0..=degree).map(move |j| Var::new(&format!("c{}_{j}", a + 1))))
             .collect();
-        let dv: Vec<Poly> = v.iter().flat_map(|p| c.iter().map(move |&cv| p.derivative(cv))).collect();
+        let dv: Vec<Poly> = v
+            .iter()
+            .flat_map(|p| c.iter().map(move |&cv| p.derivative(cv)))
+            .collect();
         let action = system.action();
         let gv = action.group_vars().to_vec();
         let state = action.state().to_vec();
@@ -252,7 +281,11 @@ impl Steerer {
         let mut best = (f64::INFINITY, c_init.to_vec());
         let mut iterations = 0;
         let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
-        let span = x1.iter().zip(x0).fold(0.0f64, |a, (p, q)| a.max((p - q).abs())).max(0.5);
+        let span = x1
+            .iter()
+            .zip(x0)
+            .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
+            .max(0.5);
         for start in 0..opts.restarts.max(1) {
             let mut c = c_init.to_vec();
             if start > 0 {
@@ -288,7 +321,11 @@ impl Steerer {
                     ur.len(),
                     ur.iter().zip(svd.singular_values.iter()).map(|(x, &sv)| {
                         let den = sv * sv + lambda * smax * smax;
-                        if den > 0.0 && sv > 1e-14 * smax { x * sv / den } else { 0.0 }
+                        if den > 0.0 && sv > 1e-14 * smax {
+                            x * sv / den
+                        } else {
+                            0.0
+                        }
                     }),
                 );
                 let step = vt.transpose() * scaled;
@@ -338,26 +375,18 @@ impl Steerer {
     /// [`SystemError::Dimension`] for wrong sizes, [`SystemError::Domain`]
     /// for non-finite states or bounds, [`SystemError::Unsupported`] if no
     /// start converged (with the best error reached).
-    pub fn steer(&self, x0: &[f64], x1: &[f64], opts: &SteerOptions) -> Result<SteerResult, SystemError> {
-        for (what, x) in [("start", x0), ("goal", x1)] {
-            if x.len() != self.n {
-                return Err(SystemError::Dimension {
-                    what: what.into(),
-                    expected: self.n,
-                    got: x.len(),
-                });
-            }
-            if x.iter().any(|v| !v.is_finite()) {
-                return Err(SystemError::Domain {
-                    what: what.into(),
-                    state: x.to_vec(),
-                    constraint: "every coordinate must be finite".into(),
-                });
-            }
-        }
+    pub fn steer(
+        &self,
+        x0: &[f64],
+        x1: &[f64],
+        opts: &SteerOptions,
+    ) -> Result<SteerResult, SystemError> {
+        check_points(self.n, x0, x1)?;
         if let Some(b) = opts.bound {
             if !(b.is_finite() && b > 0.0) {
-                return Err(SystemError::Unsupported(format!("the input bound must be positive (got {b})")));
+                return Err(SystemError::Unsupported(format!(
+                    "the input bound must be positive (got {b})"
+                )));
             }
         }
         let p = self.parameters();
@@ -367,12 +396,22 @@ impl Steerer {
         let (segments, err, iterations) = if self.chained {
             let dx1 = x1[0] - x0[0];
             // |a| >= 1 keeps the affine system well conditioned.
-            let a = if dx1.abs() >= 1.0 { dx1 } else if dx1 >= 0.0 { 1.0 } else { -1.0 };
+            let a = if dx1.abs() >= 1.0 {
+                dx1
+            } else if dx1 >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            };
             let beta = dx1 - a;
             // Aim at the preimage of the goal under the second segment.
             let mut back = vec![0.0; p];
             back[0] = -beta;
-            let aim = if beta == 0.0 { x1.to_vec() } else { self.endpoint(&back, x1, None) };
+            let aim = if beta == 0.0 {
+                x1.to_vec()
+            } else {
+                self.endpoint(&back, x1, None)
+            };
             let mut c = vec![0.0; p];
             c[0] = a;
             let free: Vec<bool> = (0..p).map(|q| q > d).collect();
@@ -400,7 +439,11 @@ impl Steerer {
         // Time scaling for the bound (one factor for all segments).
         let per_segment: Vec<Vec<Vec<f64>>> = segments
             .iter()
-            .map(|c| (0..self.inputs).map(|k| c[k * (d + 1)..(k + 1) * (d + 1)].to_vec()).collect())
+            .map(|c| {
+                (0..self.inputs)
+                    .map(|k| c[k * (d + 1)..(k + 1) * (d + 1)].to_vec())
+                    .collect()
+            })
             .collect();
         let peak = per_segment
             .iter()
@@ -419,7 +462,11 @@ impl Steerer {
                     u: coeffs
                         .iter()
                         .map(|q| {
-                            let mut q: Vec<f64> = q.iter().enumerate().map(|(j, a)| a / t.powi(j as i32 + 1)).collect();
+                            let mut q: Vec<f64> = q
+                                .iter()
+                                .enumerate()
+                                .map(|(j, a)| a / t.powi(j as i32 + 1))
+                                .collect();
                             while q.len() > 1 && q.last() == Some(&0.0) {
                                 q.pop();
                             }
@@ -492,28 +539,21 @@ impl<'a> SystemSteerer<'a> {
     ///
     /// [`SystemError::Domain`] for a start or goal outside the domain, and
     /// the errors of [`Steerer::steer`].
-    pub fn steer(&self, x0: &[f64], x1: &[f64], opts: &SteerOptions) -> Result<SteerResult, SystemError> {
-        let n = self.system.state_names().len();
+    pub fn steer(
+        &self,
+        x0: &[f64],
+        x1: &[f64],
+        opts: &SteerOptions,
+    ) -> Result<SteerResult, SystemError> {
+        check_points(self.system.state_names().len(), x0, x1)?;
         for (what, x) in [("start", x0), ("goal", x1)] {
-            if x.len() != n {
-                return Err(SystemError::Dimension {
-                    what: what.into(),
-                    expected: n,
-                    got: x.len(),
-                });
-            }
-            if x.iter().any(|v| !v.is_finite()) {
-                return Err(SystemError::Domain {
+            self.system
+                .check_state(x)
+                .map_err(|constraint| SystemError::Domain {
                     what: what.into(),
                     state: x.to_vec(),
-                    constraint: "every coordinate must be finite".into(),
-                });
-            }
-            self.system.check_state(x).map_err(|constraint| SystemError::Domain {
-                what: what.into(),
-                state: x.to_vec(),
-                constraint,
-            })?;
+                    constraint,
+                })?;
         }
         match self.system.feedback() {
             Some(fb) => {
