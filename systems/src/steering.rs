@@ -44,6 +44,13 @@ use crate::system::ControlSystem;
 /// (the rounding floor of evaluating high-degree endpoint maps).
 const ACCEPT_FACTOR: f64 = 1e3;
 
+/// Coefficient size (relative to the displacement) above which more starts
+/// are tried in search of better-conditioned controls.
+const SMALL_FACTOR: f64 = 25.0;
+
+/// How many starts may be spent looking for smaller controls.
+const SMALL_RESTARTS: usize = 8;
+
 /// Options of [`Steerer::steer`].
 #[derive(Clone, Debug)]
 pub struct SteerOptions {
@@ -286,6 +293,14 @@ impl Steerer {
             .zip(x0)
             .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
             .max(0.5);
+        // Controls whose coefficients sum to more than this are accepted
+        // only after SMALL_RESTARTS starts found nothing smaller.
+        // (The chained method's affine solve has one solution: no search.)
+        let small = if self.chained {
+            f64::INFINITY
+        } else {
+            SMALL_FACTOR * (1.0 + span) * (1.0 + scale)
+        };
         for start in 0..opts.restarts.max(1) {
             let mut c = c_init.to_vec();
             if start > 0 {
@@ -358,10 +373,22 @@ impl Steerer {
                     }
                 }
             }
-            if err < best.0 {
+            // Among converged solutions prefer small controls: large
+            // coefficients make the endpoint ill-conditioned (terms that
+            // cancel), so keep searching a little when the first is large.
+            let norm = |c: &[f64]| c.iter().map(|x| x.abs()).sum::<f64>();
+            let converged = err < accept;
+            let best_converged = best.0 < accept;
+            let better = match (converged, best_converged) {
+                (true, false) => true,
+                (true, true) => norm(&c) < norm(&best.1),
+                (false, false) => err < best.0,
+                (false, true) => false,
+            };
+            if better {
                 best = (err, c.clone());
             }
-            if err < accept {
+            if best.0 < accept && (norm(&best.1) <= small || start >= SMALL_RESTARTS) {
                 break;
             }
         }
@@ -450,8 +477,9 @@ impl Steerer {
             .flatten()
             .map(|q| q.iter().map(|a| a.abs()).sum::<f64>())
             .fold(0.0f64, f64::max);
+        // A hair above peak / b, so that rounding cannot overshoot the bound.
         let t = match opts.bound {
-            Some(b) if peak > b => peak / b,
+            Some(b) if peak > b => peak / b * (1.0 + 1e-12),
             _ => 1.0,
         };
         let controls = Controls {
