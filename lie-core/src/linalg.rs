@@ -317,7 +317,10 @@ mod tests {
     #[test]
     fn combinations() {
         let v = vec![vec![q(1), q(0), q(1)], vec![q(0), q(1), q(1)]];
-        assert_eq!(solve_combination(&v, &[q(2), q(3), q(5)]), Some(vec![q(2), q(3)]));
+        assert_eq!(
+            solve_combination(&v, &[q(2), q(3), q(5)]),
+            Some(vec![q(2), q(3)])
+        );
         assert_eq!(solve_combination(&v, &[q(2), q(3), q(4)]), None);
         assert_eq!(solve_combination(&[], &[q(0)]), Some(vec![]));
     }

@@ -69,14 +69,24 @@ mod tests {
 
     #[test]
     fn catalogue_bases_are_adapted_or_not_nilpotent() {
-        for name in ["heisenberg", "rigid-body", "kinematic-car", "chained:7", "free-nilpotent:2,5"] {
+        for name in [
+            "heisenberg",
+            "rigid-body",
+            "kinematic-car",
+            "chained:7",
+            "free-nilpotent:2,5",
+        ] {
             let g = catalogue::by_name(name).unwrap();
             let o = g.malcev_order().unwrap();
             assert!(g.is_adapted_order(&o), "{name}");
             assert_eq!(o, (0..g.dim()).collect::<Vec<_>>(), "{name}");
         }
         for name in ["se2", "so3", "sl2", "aff1"] {
-            assert_eq!(catalogue::by_name(name).unwrap().malcev_order(), None, "{name}");
+            assert_eq!(
+                catalogue::by_name(name).unwrap().malcev_order(),
+                None,
+                "{name}"
+            );
         }
     }
 }

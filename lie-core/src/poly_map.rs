@@ -55,7 +55,9 @@ pub fn invert_near_identity(f: &[Poly], vars: &[Var], degree_hint: usize) -> Opt
         .map(|(t, &v)| t - &Poly::var(v))
         .collect();
     // Fresh names for the new unknowns, so substitutions cannot collide.
-    let z: Vec<Var> = (1..=n).map(|i| Var::new(&format!("__inverse_z{i}"))).collect();
+    let z: Vec<Var> = (1..=n)
+        .map(|i| Var::new(&format!("__inverse_z{i}")))
+        .collect();
     let back: HashMap<Var, Var> = z.iter().copied().zip(vars.iter().copied()).collect();
     let mut solved: HashMap<Var, Poly> = HashMap::new();
     let mut pending: Vec<usize> = (0..n).collect();

@@ -94,7 +94,11 @@ impl Rational {
         // structural.
         let fits_n = un <= i64::MAX as u128 || (neg && un == 1u128 << 63);
         if fits_n && ud <= i64::MAX as u128 {
-            let n = if neg { (-(un as i128)) as i64 } else { un as i64 };
+            let n = if neg {
+                (-(un as i128)) as i64
+            } else {
+                un as i64
+            };
             return Rational(Repr::Small { n, d: ud as i64 });
         }
         let mut bn = BigInt::from(un);

@@ -35,7 +35,11 @@ use crate::lie_system::LieSystem;
 /// # Errors
 ///
 /// As [`LieSystem::solve`].
-pub fn final_state(system: &LieSystem, x0: &[f64], controls: &Controls) -> Result<Vec<f64>, SystemError> {
+pub fn final_state(
+    system: &LieSystem,
+    x0: &[f64],
+    controls: &Controls,
+) -> Result<Vec<f64>, SystemError> {
     controls.check_arity(system.n_inputs())?;
     if x0.len() != system.state().len() {
         return Err(SystemError::Dimension {

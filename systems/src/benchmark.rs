@@ -109,11 +109,16 @@ fn random_quadratic_controls(rng: &mut Rng, segments: usize) -> Result<Controls,
         .map(|_| crate::controls::ControlSegment {
             duration: rng.grid(0.5, 1.0, 16.0),
             u: (0..2)
-                .map(|_| crate::controls::Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect()))
+                .map(|_| {
+                    crate::controls::Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect())
+                })
                 .collect(),
         })
         .collect();
-    let c = Controls { segments: segs, inputs: None };
+    let c = Controls {
+        segments: segs,
+        inputs: None,
+    };
     c.check()?;
     Ok(c)
 }
@@ -132,11 +137,17 @@ fn random_controls(rng: &mut Rng, segments: usize) -> Result<Controls, SystemErr
 
 /// The exact final state in rational arithmetic (controls and `x0` must
 /// be dyadic, as those of [`random_controls`] are).
-fn exact_reference(ls: &LieSystem, x0: &[f64], controls: &Controls) -> Result<Vec<f64>, SystemError> {
+fn exact_reference(
+    ls: &LieSystem,
+    x0: &[f64],
+    controls: &Controls,
+) -> Result<Vec<f64>, SystemError> {
     let degree = controls
         .piecewise_polynomial()
         .map(|p| p.degree())
-        .ok_or_else(|| SystemError::Unsupported("the reference needs polynomial controls".into()))?;
+        .ok_or_else(|| {
+            SystemError::Unsupported("the reference needs polynomial controls".into())
+        })?;
     let prop = ls.propagator(degree)?;
     let closed = prop.closed_form();
     let d = closed.len();
@@ -157,7 +168,10 @@ fn exact_reference(ls: &LieSystem, x0: &[f64], controls: &Controls) -> Result<Ve
                 crate::controls::Input::Fourier { .. } => Vec::new(),
             };
             for j in 0..=degree {
-                map.insert(Var::new(&format!("c{}_{j}", a + 1)), q(coeffs.get(j).copied().unwrap_or(0.0)));
+                map.insert(
+                    Var::new(&format!("c{}_{j}", a + 1)),
+                    q(coeffs.get(j).copied().unwrap_or(0.0)),
+                );
             }
         }
         map.insert(Var::new("s"), q(seg.duration));
@@ -177,7 +191,12 @@ fn exact_reference(ls: &LieSystem, x0: &[f64], controls: &Controls) -> Result<Ve
     Ok(action
         .formulas()
         .iter()
-        .map(|p: &Poly| p.eval_exact(&map).as_constant().expect("all variables set").to_f64())
+        .map(|p: &Poly| {
+            p.eval_exact(&map)
+                .as_constant()
+                .expect("all variables set")
+                .to_f64()
+        })
         .collect())
 }
 
@@ -197,7 +216,11 @@ fn max_diff(system: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn propagation_rows(system: &dyn ControlSystem, quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+fn propagation_rows(
+    system: &dyn ControlSystem,
+    quick: bool,
+    rows: &mut Vec<BenchRow>,
+) -> Result<(), SystemError> {
     let ls = system.lie_system().expect("a Lie system");
     let n = system.state_names().len();
     let mut rng = Rng(0x2545_F491_4F6C_DD1D);
@@ -209,12 +232,20 @@ fn propagation_rows(system: &dyn ControlSystem, quick: bool, rows: &mut Vec<Benc
     direct_opts.rtol = 1e-10;
     direct_opts.atol = 1e-12;
     let runs = if quick { 5 } else { 11 };
-    let (ours, ours_sd) = time(|| {
-        std::hint::black_box(batch::final_state(ls, &x0, &controls).expect("valid"));
-    }, runs, segments as f64);
-    let (base, base_sd) = time(|| {
-        std::hint::black_box(simulate(system, &x0, &controls, &direct_opts).expect("valid"));
-    }, runs.min(5), segments as f64);
+    let (ours, ours_sd) = time(
+        || {
+            std::hint::black_box(batch::final_state(ls, &x0, &controls).expect("valid"));
+        },
+        runs,
+        segments as f64,
+    );
+    let (base, base_sd) = time(
+        || {
+            std::hint::black_box(simulate(system, &x0, &controls, &direct_opts).expect("valid"));
+        },
+        runs.min(5),
+        segments as f64,
+    );
     // Errors on a shorter run against exact rational arithmetic.
     let short = random_quadratic_controls(&mut rng, 50)?;
     let reference = exact_reference(ls, &x0, &short)?;
@@ -226,7 +257,10 @@ fn propagation_rows(system: &dyn ControlSystem, quick: bool, rows: &mut Vec<Benc
     let our_error = max_diff(system, &exact, &reference_n);
     let base_error = max_diff(system, direct.final_state(), &reference_n);
     rows.push(BenchRow {
-        task: format!("{}: propagation per piecewise-quadratic segment, exact vs DOP853 rtol 1e-10", system.name()),
+        task: format!(
+            "{}: propagation per piecewise-quadratic segment, exact vs DOP853 rtol 1e-10",
+            system.name()
+        ),
         ours: ours * 1e9,
         baseline: base * 1e9,
         unit: "ns/segment".into(),
@@ -238,7 +272,10 @@ fn propagation_rows(system: &dyn ControlSystem, quick: bool, rows: &mut Vec<Benc
     });
     let ops = ls.propagator(2)?.compiled().operation_count() as f64;
     rows.push(BenchRow {
-        task: format!("{}: exact propagation vs its operation count at 1 op/ns", system.name()),
+        task: format!(
+            "{}: exact propagation vs its operation count at 1 op/ns",
+            system.name()
+        ),
         ours: ours * 1e9,
         baseline: ops,
         unit: "ns/segment".into(),
@@ -253,20 +290,43 @@ fn propagation_rows(system: &dyn ControlSystem, quick: bool, rows: &mut Vec<Benc
 
 /// Least-squares slope of `log y` against `log x`.
 fn growth_exponent(points: &[(f64, f64)]) -> f64 {
-    let pts: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.max(1e-12).ln())).collect();
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .map(|(x, y)| (x.ln(), y.max(1e-12).ln()))
+        .collect();
     let n = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
     let (mx, my) = (sx / n, sy / n);
-    let (num, den) = pts
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + (x - mx) * (y - my), b + (x - mx) * (x - mx)));
+    let (num, den) = pts.iter().fold((0.0, 0.0), |(a, b), (x, y)| {
+        (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
+    });
     if den > 0.0 { num / den } else { 0.0 }
 }
 
 fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
     let families: Vec<(&str, Vec<String>)> = vec![
-        ("chained:N", (if quick { vec![4, 8, 12] } else { vec![4, 6, 8, 10, 12] }).into_iter().map(|n| format!("chained:{n}")).collect()),
-        ("free-nilpotent:2,S", (if quick { vec![3, 4, 5] } else { vec![2, 3, 4, 5] }).into_iter().map(|s| format!("free-nilpotent:2,{s}")).collect()),
+        (
+            "chained:N",
+            (if quick {
+                vec![4, 8, 12]
+            } else {
+                vec![4, 6, 8, 10, 12]
+            })
+            .into_iter()
+            .map(|n| format!("chained:{n}"))
+            .collect(),
+        ),
+        (
+            "free-nilpotent:2,S",
+            (if quick {
+                vec![3, 4, 5]
+            } else {
+                vec![2, 3, 4, 5]
+            })
+            .into_iter()
+            .map(|s| format!("free-nilpotent:2,{s}"))
+            .collect(),
+        ),
     ];
     let runs = if quick { 3 } else { 7 };
     for (family, names) in families {
@@ -274,16 +334,29 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemEr
         let mut gl_pts = Vec::new();
         for name in &names {
             let g = catalogue::by_name(name)?;
-            let (wn, wn_sd) = time(|| {
-                std::hint::black_box(WeiNorman::auto(&g, None).expect("nilpotent"));
-            }, runs, 1.0);
-            let (gl, gl_sd) = time(|| {
-                std::hint::black_box(ExactGroup::new(&g, Coordinates::second(g.dim())).expect("nilpotent"));
-            }, runs, 1.0);
+            let (wn, wn_sd) = time(
+                || {
+                    std::hint::black_box(WeiNorman::auto(&g, None).expect("nilpotent"));
+                },
+                runs,
+                1.0,
+            );
+            let (gl, gl_sd) = time(
+                || {
+                    std::hint::black_box(
+                        ExactGroup::new(&g, Coordinates::second(g.dim())).expect("nilpotent"),
+                    );
+                },
+                runs,
+                1.0,
+            );
             wn_pts.push((g.dim() as f64, wn));
             gl_pts.push((g.dim() as f64, gl));
             rows.push(BenchRow {
-                task: format!("{name} (dim {}): Wei-Norman derivation vs group-law derivation", g.dim()),
+                task: format!(
+                    "{name} (dim {}): Wei-Norman derivation vs group-law derivation",
+                    g.dim()
+                ),
                 ours: wn * 1e3,
                 baseline: gl * 1e3,
                 unit: "ms".into(),
@@ -296,7 +369,9 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemEr
         }
         let (a, b) = (growth_exponent(&wn_pts), growth_exponent(&gl_pts));
         rows.push(BenchRow {
-            task: format!("{family}: fitted growth exponent in the dimension, Wei-Norman vs group law"),
+            task: format!(
+                "{family}: fitted growth exponent in the dimension, Wei-Norman vs group law"
+            ),
             ours: a,
             baseline: b,
             unit: "exponent".into(),
@@ -311,14 +386,23 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemEr
 }
 
 fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
-    let systems: Vec<Box<dyn ControlSystem>> = vec![Box::new(RigidBody::new()), Box::new(Chained::new(4)?), Box::new(Chained::new(6)?)];
+    let systems: Vec<Box<dyn ControlSystem>> = vec![
+        Box::new(RigidBody::new()),
+        Box::new(Chained::new(4)?),
+        Box::new(Chained::new(6)?),
+    ];
     let pairs = if quick { 50 } else { 300 };
     for system in &systems {
         let steerer = SystemSteerer::new(system.as_ref())?;
         let n = system.state_names().len();
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         let jobs: Vec<(Vec<f64>, Vec<f64>)> = (0..pairs)
-            .map(|_| ((0..n).map(|_| 2.0 * rng.next() - 1.0).collect(), (0..n).map(|_| 2.0 * rng.next() - 1.0).collect()))
+            .map(|_| {
+                (
+                    (0..n).map(|_| 2.0 * rng.next() - 1.0).collect(),
+                    (0..n).map(|_| 2.0 * rng.next() - 1.0).collect(),
+                )
+            })
             .collect();
         let mut solve_times = Vec::new();
         let mut sim_times = Vec::new();
@@ -358,16 +442,29 @@ fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> 
     let mut rng = Rng(77);
     let count = if quick { 400 } else { 2000 };
     let jobs: Vec<(Vec<f64>, Controls)> = (0..count)
-        .map(|_| Ok(((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect(), random_controls(&mut rng, 100)?)))
+        .map(|_| {
+            Ok((
+                (0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect(),
+                random_controls(&mut rng, 100)?,
+            ))
+        })
         .collect::<Result<_, SystemError>>()?;
     let runs = if quick { 3 } else { 7 };
     let (p1, p2) = (batch::pool(1)?, batch::pool(2)?);
-    let (two, two_sd) = time(|| {
-        std::hint::black_box(batch::final_states_in(&p2, ls, &jobs));
-    }, runs, count as f64);
-    let (one, one_sd) = time(|| {
-        std::hint::black_box(batch::final_states_in(&p1, ls, &jobs));
-    }, runs, count as f64);
+    let (two, two_sd) = time(
+        || {
+            std::hint::black_box(batch::final_states_in(&p2, ls, &jobs));
+        },
+        runs,
+        count as f64,
+    );
+    let (one, one_sd) = time(
+        || {
+            std::hint::black_box(batch::final_states_in(&p1, ls, &jobs));
+        },
+        runs,
+        count as f64,
+    );
     rows.push(BenchRow {
         task: format!("rigid-body: batch propagation of {count} trajectories x 100 segments, 2 threads vs 1 (ratio < 1: speed-up {:.2}x)", one / two),
         ours: two * 1e6,
@@ -403,7 +500,10 @@ mod tests {
 
     #[test]
     fn growth_exponent_of_a_power_law() {
-        let pts: Vec<(f64, f64)> = [2.0f64, 4.0, 8.0].iter().map(|&x| (x, 3.0 * x.powf(2.5))).collect();
+        let pts: Vec<(f64, f64)> = [2.0f64, 4.0, 8.0]
+            .iter()
+            .map(|&x| (x, 3.0 * x.powf(2.5)))
+            .collect();
         assert!((growth_exponent(&pts) - 2.5).abs() < 1e-12);
     }
 
