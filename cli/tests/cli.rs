@@ -253,10 +253,17 @@ fn wei_norman_and_reduce() {
     let dir = std::env::temp_dir().join(format!("lie-cli-wn-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let spec = dir.join("aff2.toml");
-    std::fs::write(&spec, "basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"2*a\"\n").unwrap();
+    std::fs::write(
+        &spec,
+        "basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"2*a\"\n",
+    )
+    .unwrap();
     let (code, _, err) = lie(&["wei-norman", spec.to_str().unwrap()]);
     assert_eq!(code, 1);
-    assert!(err.contains("numeric right-hand side") && err.contains("ad(b)"), "{err}");
+    assert!(
+        err.contains("numeric right-hand side") && err.contains("ad(b)"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

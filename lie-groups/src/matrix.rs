@@ -589,7 +589,9 @@ impl NumericGroup {
         if last < 1e-11 {
             return Ok(x);
         }
-        Err(not_found(format!("Newton's method stalled at residual {last:.2e}")))
+        Err(not_found(format!(
+            "Newton's method stalled at residual {last:.2e}"
+        )))
     }
 
     /// `x * y`.
