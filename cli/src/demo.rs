@@ -306,6 +306,23 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
             "the steering controls reach the goal",
         )?;
     }
+    say!();
+    say!("== Parallel parking (RRT-Connect over exact steering, collisions by parry) ==");
+    let scene = lie_systems::planning::Scene::parallel_parking();
+    let planner = lie_systems::Planner::new(scene)?;
+    let plan = planner.plan(&lie_systems::PlanOptions::default(), &mut |_| {})?;
+    check(plan.found, "a collision-free path into the slot was found")?;
+    say!(
+        "  {} control segments, final pose error {:.2e}, min clearance {:.3} m, max |phi| {:.3}",
+        plan.controls.segments.len(),
+        plan.final_error,
+        plan.min_clearance,
+        plan.max_phi
+    );
+    check(plan.final_error < 1e-6, "the car ends at the goal pose")?;
+    let p = dir.join("parallel-parking.svg");
+    planner.plot(&p, "parallel parking", &plan, 40)?;
+    say!("  plot: {}", p.display());
     Ok(())
 }
 

@@ -15,6 +15,7 @@ mod bench_cmd;
 mod closure_cmd;
 mod demo;
 mod group_cmd;
+mod plan_cmd;
 mod reduce_cmd;
 mod resolve;
 mod simulate_cmd;
@@ -50,6 +51,8 @@ enum Command {
     Simulate(simulate_cmd::Args),
     /// Exact steering of a nilpotent system from one state to another.
     Steer(steer_cmd::Args),
+    /// Motion planning for the kinematic car among obstacles (RRT-Connect over exact steering).
+    Plan(plan_cmd::Args),
     /// Our methods beside their baselines: times, ratios and errors.
     Bench(bench_cmd::Args),
     /// Run the main job: the paper's two examples end to end, checked.
@@ -74,6 +77,9 @@ pub enum CliError {
     /// An error of the systems layer.
     #[error(transparent)]
     System(#[from] lie_systems::SystemError),
+    /// An error of the motion planner (scene, poses, options).
+    #[error(transparent)]
+    Plan(#[from] lie_systems::planning::PlanError),
     /// Arguments that do not fit together.
     #[error("{0}")]
     Usage(String),
@@ -98,6 +104,7 @@ fn main() -> ExitCode {
         Command::Reduce(a) => reduce_cmd::run(&a),
         Command::Simulate(a) => simulate_cmd::run(&a),
         Command::Steer(a) => steer_cmd::run(&a),
+        Command::Plan(a) => plan_cmd::run(&a),
         Command::Bench(a) => bench_cmd::run(&a),
         Command::Demo(a) => demo::run(&a),
     };

@@ -194,27 +194,42 @@ impl LieSystem {
         let mut start = 0.0;
         let mut ti = 0;
         let total = controls.total_time();
+        // Propagators and buffers are fetched and allocated once, not per
+        // segment: the loop over polynomial segments does no allocation.
+        let mut props: HashMap<usize, Arc<Propagator>> = HashMap::new();
+        let mut coeffs: Vec<Vec<f64>> = vec![Vec::new(); self.inputs];
+        let mut input: Vec<f64> = Vec::new();
+        let mut next = vec![0.0; d];
         for (j, seg) in controls.segments.iter().enumerate() {
             let last = j + 1 == controls.segments.len();
             let end = start + seg.duration;
             let in_seg = |t: f64| t <= end || last;
             if seg.u.iter().all(|u| matches!(u, Input::Poly(_))) {
-                let coeffs: Vec<Vec<f64>> = seg
-                    .u
-                    .iter()
-                    .map(|u| match u {
-                        Input::Poly(c) => c.clone(),
-                        Input::Fourier { .. } => unreachable!("checked above"),
-                    })
-                    .collect();
-                let degree = coeffs.iter().map(|c| c.len() - 1).max().unwrap_or(0);
-                let prop = self.propagator(degree)?;
+                let mut degree = 0;
+                for (c, u) in coeffs.iter_mut().zip(&seg.u) {
+                    if let Input::Poly(p) = u {
+                        c.clone_from(p);
+                        degree = degree.max(p.len() - 1);
+                    }
+                }
+                let prop = match props.get(&degree) {
+                    Some(p) => p.clone(),
+                    None => {
+                        let p = self.propagator(degree)?;
+                        props.insert(degree, p.clone());
+                        p
+                    }
+                };
+                input.resize(prop.input_len(), 0.0);
                 while ti < times.len() && in_seg(times[ti]) {
                     let s = (times[ti].min(total) - start).clamp(0.0, seg.duration);
-                    out.push(prop.propagate(&v, &coeffs, s)?);
+                    let mut o = vec![0.0; d];
+                    prop.propagate_into(&v, &coeffs, s, &mut input, &mut o);
+                    out.push(o);
                     ti += 1;
                 }
-                v = prop.propagate(&v, &coeffs, seg.duration)?;
+                prop.propagate_into(&v, &coeffs, seg.duration, &mut input, &mut next);
+                std::mem::swap(&mut v, &mut next);
             } else {
                 // Fourier: Taylor-expanded subsegments.
                 let w = seg.u.iter().fold(0.0f64, |m, u| m.max(u.max_frequency()));

@@ -1,0 +1,256 @@
+//! Motion planning for the kinematic car (issue 7, item 2): scenes parse,
+//! bad scenes are rejected with errors that name the field, a start in
+//! collision is refused, a blocked workspace reports failure after its
+//! budget, and the parallel-parking scene is solved for many seeds with
+//! paths re-checked at 1 mm spacing by parry's intersection test.
+
+use std::time::{Duration, Instant};
+
+use lie_systems::planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
+
+fn parking_scene() -> Scene {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/parallel-parking.json"
+    ))
+    .expect("examples/parallel-parking.json");
+    Scene::from_json(&text).expect("the example scene parses")
+}
+
+fn check_parking(planner: &Planner, r: &PlanResult, seed: u64) {
+    assert!(r.found, "seed {seed}: not found, {:?}", r.stats);
+    assert!(
+        r.final_error < 1e-6,
+        "seed {seed}: final error {}",
+        r.final_error
+    );
+    assert!(r.max_phi <= 0.6 + 1e-12, "seed {seed}: |phi| {}", r.max_phi);
+    assert!(
+        r.path.states.iter().all(|s| s[3].abs() <= 0.6 + 1e-9),
+        "seed {seed}: phi along the path"
+    );
+    assert!(r.min_clearance > 0.0 && r.certified_clearance > 0.0);
+    let end = planner.endpoint(&r.controls).unwrap();
+    let goal = planner.scene().goal;
+    assert!(
+        end.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 1e-6),
+        "seed {seed}: {end:?}"
+    );
+    match planner.recheck(&r.controls, 1e-3).unwrap() {
+        Ok(n) => assert!(n > 1000, "seed {seed}: only {n} poses re-checked"),
+        Err(x) => panic!("seed {seed}: the path intersects an obstacle at {x:?}"),
+    }
+}
+
+/// The parking scene over many seeds: at least 99 % find a path, and every
+/// path found passes the 1 mm re-check (`check_parking`). An optimised
+/// build runs the 100 seeds of the issue; a debug build (CI) runs the first
+/// 20, which must all succeed. Times per plan are reported by `lie plan`
+/// and the figures in the notes, not asserted here.
+#[test]
+fn parallel_parking_over_seeds() {
+    let planner = Planner::new(parking_scene()).unwrap();
+    let seeds: u64 = if cfg!(debug_assertions) { 20 } else { 100 };
+    let mut times = Vec::new();
+    let mut ok = 0;
+    let (mut min_clear, mut max_err) = (f64::INFINITY, 0.0f64);
+    for seed in 0..seeds {
+        let opts = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let t = Instant::now();
+        let r = planner.plan(&opts, &mut |_| {}).unwrap();
+        times.push(t.elapsed());
+        if r.found {
+            check_parking(&planner, &r, seed);
+            ok += 1;
+            min_clear = min_clear.min(r.min_clearance);
+            max_err = max_err.max(r.final_error);
+        }
+    }
+    times.sort();
+    println!(
+        "success {ok}/{seeds}, median {:.3} s, max {:.3} s, min clearance {min_clear:.4}, max final error {max_err:.2e}",
+        times[times.len() / 2].as_secs_f64(),
+        times[times.len() - 1].as_secs_f64()
+    );
+    assert!(ok * 100 >= 99 * seeds, "{ok} of {seeds} seeds found a path");
+    assert!(max_err < 1e-6, "final pose error {max_err:e}");
+}
+
+#[test]
+fn the_example_scene_equals_the_built_in_one_and_round_trips() {
+    let a = parking_scene();
+    let b = Scene::parallel_parking();
+    assert_eq!(a.to_json(), b.to_json());
+    let c = Scene::from_json(&a.to_json().to_string()).unwrap();
+    assert_eq!(c.to_json(), a.to_json());
+    assert_eq!(a.obstacles.len(), 3);
+    // The slot is 1.2 car lengths.
+    let slot = (12.15 - 2.25) - (2.25 + 2.25);
+    assert!((slot - 1.2 * a.car.length).abs() < 1e-12);
+}
+
+const GOOD: &str = r#"{
+  "car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+  "start": [0, 0, 0, 0], "goal": [12, 3, 0, 0],
+  "bounds": {"min": [-2, -4], "max": [20, 8]},
+  "limits": {"phi_max": 0.6, "theta_max": 1.2},
+  "obstacles": [{"cuboid": {"center": [8, -2], "half_extents": [1, 1], "angle": 0.3}},
+                {"ball": {"center": [8, 4], "radius": 0.5}},
+                {"polygon": {"points": [[14, -3], [16, -3], [15, -1]]}}]
+}"#;
+
+#[test]
+fn scenes_parse_with_every_obstacle_kind() {
+    let s = Scene::from_json(GOOD).unwrap();
+    assert_eq!(s.obstacles.len(), 3);
+    assert_eq!(s.start, [0.0; 4]);
+    assert_eq!(s.limits.phi_max, 0.6);
+    let planner = Planner::new(s).unwrap();
+    let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+    assert!(r.found);
+    assert!(r.final_error < 1e-9);
+    assert!(planner.recheck(&r.controls, 1e-3).unwrap().is_ok());
+}
+
+fn bad(edit: (&str, &str)) -> String {
+    assert!(GOOD.contains(edit.0), "{}", edit.0);
+    match Scene::from_json(&GOOD.replace(edit.0, edit.1)) {
+        Ok(_) => panic!("accepted: {} -> {}", edit.0, edit.1),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_scenes_are_rejected_naming_the_field() {
+    let e = Scene::from_json("{\"car\": ").unwrap_err();
+    assert!(matches!(e, PlanError::Json { line: 1, .. }), "{e}");
+    assert!(
+        Scene::from_json("[1, 2]")
+            .unwrap_err()
+            .to_string()
+            .contains("object")
+    );
+    let cases: &[((&str, &str), &str)] = &[
+        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing"),
+        (("[0, 0, 0, 0]", "[0, 0, 0]"), "`start`: expected 4 numbers"),
+        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`"),
+        (
+            ("\"length\": 4.5", "\"length\": -4.5"),
+            "`car.length`: must be positive",
+        ),
+        (("\"wheelbase\": 2.7, ", ""), "`car.wheelbase`: missing"),
+        (
+            ("\"rear_overhang\": 0.9", "\"rear_overhang\": 5"),
+            "`car.rear_overhang`",
+        ),
+        (("\"max\": [20, 8]", "\"max\": [-3, 8]"), "`bounds`"),
+        (("\"phi_max\": 0.6", "\"phi_max\": 1.6"), "`limits.phi_max`"),
+        (
+            ("\"theta_max\": 1.2", "\"theta_max\": 0"),
+            "`limits.theta_max`",
+        ),
+        (
+            ("\"half_extents\": [1, 1]", "\"half_extents\": [1, 0]"),
+            "obstacles[0].cuboid",
+        ),
+        (
+            ("\"radius\": 0.5", "\"radius\": -1"),
+            "obstacles[1].ball.radius",
+        ),
+        (
+            ("[[14, -3], [16, -3], [15, -1]]", "[[14, -3], [16, -3]]"),
+            "at least 3 points",
+        ),
+        (
+            (
+                "[[14, -3], [16, -3], [15, -1]]",
+                "[[14, -3], [16, -3], [18, -3]]",
+            ),
+            "degenerate",
+        ),
+        (
+            (
+                "[[14, -3], [16, -3], [15, -1]]",
+                "[[14, -3], [18, -3], [16, -2], [18, -1], [14, -1]]",
+            ),
+            "not convex",
+        ),
+        (("{\"ball\"", "{\"disc\""), "unknown obstacle"),
+        (("\"limits\"", "\"limit\""), "`limit`: unknown field"),
+        (
+            ("\"angle\": 0.3", "\"angle\": 0.3, \"spin\": 1"),
+            "obstacles[0].cuboid.spin",
+        ),
+    ];
+    for (edit, want) in cases {
+        let msg = bad(*edit);
+        assert!(msg.contains(want), "{edit:?}: {msg}");
+    }
+}
+
+#[test]
+fn a_start_or_goal_in_collision_or_outside_is_refused() {
+    let s =
+        Scene::from_json(&GOOD.replace("\"start\": [0, 0, 0, 0]", "\"start\": [6.5, -2, 0, 0]"))
+            .unwrap();
+    let e = Planner::new(s).unwrap_err();
+    assert!(matches!(e, PlanError::Pose { .. }), "{e}");
+    assert!(e.to_string().contains("collision with obstacle 0"), "{e}");
+    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[18, 3, 0, 0]")).unwrap();
+    let e = Planner::new(s).unwrap_err().to_string();
+    assert!(
+        e.contains("goal") && e.contains("outside the bounds"),
+        "{e}"
+    );
+    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 0, 0.7]")).unwrap();
+    let e = Planner::new(s).unwrap_err().to_string();
+    assert!(e.contains("phi_max"), "{e}");
+    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 1.3, 0]")).unwrap();
+    assert!(
+        Planner::new(s)
+            .unwrap_err()
+            .to_string()
+            .contains("theta_max")
+    );
+}
+
+#[test]
+fn a_blocked_workspace_reports_failure_with_what_was_explored() {
+    // A wall across the whole workspace between start and goal.
+    let text = GOOD.replace(
+        "\"obstacles\": [",
+        "\"obstacles\": [{\"cuboid\": {\"center\": [6, 2], \"half_extents\": [0.3, 7]}},",
+    );
+    let planner = Planner::new(Scene::from_json(&text).unwrap()).unwrap();
+    let mut calls = 0;
+    let opts = PlanOptions {
+        max_iterations: 3000,
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&opts, &mut |_| calls += 1).unwrap();
+    assert!(!r.found);
+    assert!(r.controls.segments.is_empty() && r.path.states.is_empty());
+    assert_eq!(r.stats.iterations, 3000);
+    assert!(
+        r.stats.nodes[0] > 10 && r.stats.nodes[1] > 10,
+        "{:?}",
+        r.stats
+    );
+    // The start tree stays left of the wall, the goal tree right of it.
+    assert!(r.stats.explored[0][0] < 0.0 && r.stats.explored[1][0] > 12.0);
+    assert!(calls >= 2);
+    let j = r.to_json();
+    assert_eq!(j["found"], false);
+    assert!(j["stats"]["nodes"][0].as_u64().unwrap() > 10);
+    // A time budget stops it too.
+    let opts = PlanOptions {
+        max_time: Some(Duration::from_millis(50)),
+        ..PlanOptions::default()
+    };
+    let t = Instant::now();
+    assert!(!planner.plan(&opts, &mut |_| {}).unwrap().found);
+    assert!(t.elapsed() < Duration::from_secs(5));
+}
