@@ -274,11 +274,12 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let cases: [(&dyn ControlSystem, [f64; 4], [f64; 4], usize); 2] = [
-        (&rb, [0.2, -0.1, 0.0, 0.0], [-0.5, 0.4, 2.0, 0.0], 3),
-        (&car, [0.0, 0.0, 0.0, 0.0], [2.0, 1.0, 0.3, -0.2], 4),
+    let cases: [(&dyn ControlSystem, &[f64], &[f64]); 2] = [
+        (&rb, &[0.2, -0.1, 0.0], &[-0.5, 0.4, 2.0]),
+        (&car, &[0.0, 0.0, 0.0, 0.0], &[2.0, 1.0, 0.3, -0.2]),
     ];
-    for (system, from, to, n) in cases {
+    for (system, from, to) in cases {
+        let n = from.len();
         let steerer = SystemSteerer::new(system)?;
         let r = steerer.steer(&from[..n], &to[..n], &SteerOptions::default())?;
         let mut opts = SimOptions::new(Method::Direct);
