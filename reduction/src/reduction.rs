@@ -307,3 +307,78 @@ pub fn reduced_generator(
         .fold(0.0f64, |a, i| a.max(c[i].abs()));
     Ok((c, outside))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lie_core::catalogue;
+
+    #[test]
+    fn numeric_generator_is_the_theorem_formula() {
+        // For g = exp(-t B) and g1 = exp(t C), h = g1^-1 g satisfies
+        // h' h^-1 = -(C + g1^-1 B g1) = -Ad(g1^-1)(B + g1' g1^-1).
+        let rep = MatrixRepresentation::builtin("so3").unwrap();
+        let (b, c) = ([0.3, -0.7, 1.1], [0.5, 0.2, -0.4]);
+        let t = 0.8;
+        let cm = rep.element(&c);
+        let g1 = (&cm * t).exp();
+        let g1_dot = &cm * &g1;
+        let (coords, _) = reduced_generator(&rep, &[0, 1, 2], &g1, &g1_dot, &b).unwrap();
+        let inv = g1.clone().try_inverse().unwrap();
+        let expected = -(&cm + &inv * rep.element(&b) * &g1);
+        let (want, _) = rep.coordinates(&expected);
+        for (x, y) in coords.iter().zip(&want) {
+            assert!((x - y).abs() < 1e-12, "{coords:?} vs {want:?}");
+        }
+        // Against the subgroup <a3> this generator has components outside.
+        let (_, outside) = reduced_generator(&rep, &[2], &g1, &g1_dot, &b).unwrap();
+        assert!(outside > 1e-3);
+        assert!(reduced_generator(&rep, &[2], &g1, &g1_dot, &b[..2]).is_err());
+    }
+
+    #[test]
+    fn exact_and_numeric_reductions_agree() {
+        // The rigid body by its centre, first kind: along the section over
+        // y, the exact subgroup system equals the numeric generator.
+        let g = catalogue::rigid_body();
+        let r = Reduction::new(&g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+        let rep = MatrixRepresentation::builtin("rigid-body").unwrap();
+        let group = lie_groups::NumericGroup::new(rep.clone(), Coordinates::First);
+        let y = [0.3, -0.2, 0.5];
+        let bvals = [0.7, -0.4, 0.0, 0.0];
+        // y' from the exact quotient system.
+        let yvars = r.quotient().quotient_vars().to_vec();
+        let vars: Vec<Var> = yvars.iter().chain(r.b_vars()).copied().collect();
+        let vals: Vec<f64> = y.iter().chain(&bvals).copied().collect();
+        let ydot: Vec<f64> = r
+            .quotient_system()
+            .iter()
+            .map(|p| p.eval_f64(&vars, &vals).unwrap())
+            .collect();
+        // g1(y) = exp(y1 a1 + y2 a2 + y3 a3), g1' by a central difference.
+        let h = 1e-6;
+        let at = |s: f64| {
+            let x = [
+                y[0] + s * ydot[0],
+                y[1] + s * ydot[1],
+                y[2] + s * ydot[2],
+                0.0,
+            ];
+            group.matrix(&x).unwrap()
+        };
+        let g1 = at(0.0);
+        let g1_dot = (at(h) - at(-h)) / (2.0 * h);
+        let (coords, outside) = reduced_generator(&rep, &[3], &g1, &g1_dot, &bvals).unwrap();
+        assert!(outside < 1e-8, "{coords:?}");
+        // h' h^-1 = z' a4 for the centre (R_H = 1).
+        let zvars: Vec<Var> = yvars
+            .iter()
+            .chain(r.quotient().subgroup_vars())
+            .chain(r.b_vars())
+            .copied()
+            .collect();
+        let zvals: Vec<f64> = y.iter().chain(&[0.0]).chain(&bvals).copied().collect();
+        let zdot = r.subgroup_system()[0].eval_f64(&zvars, &zvals).unwrap();
+        assert!((coords[3] - zdot).abs() < 1e-8, "{} vs {zdot}", coords[3]);
+    }
+}
