@@ -57,7 +57,7 @@ struct Printed {
     label: &'static str,
     state: &'static [&'static str],
     fields: &'static [&'static [&'static str]],
-    /// Brackets X3 = [X1,X2], X4 = [X1,X3] as printed.
+    /// Brackets `X3 = [X1,X2]`, `X4 = [X1,X3]` as printed.
     x3: &'static [&'static str],
     x4: &'static [&'static str],
     /// The second-kind composition law, (a,b,c,d)(a',b',c',d').
