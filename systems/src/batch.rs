@@ -124,7 +124,7 @@ pub fn final_states_in(
     }
     pool.install(|| {
         jobs.par_iter()
-            .with_min_len(8)
+            .with_min_len(64)
             .map(|(x0, c)| final_state(system, x0, c))
             .collect()
     })
