@@ -36,6 +36,15 @@ struct Output {
     solution: Option<Vec<String>>,
 }
 
+/// `exp(-v1*a1) exp(-v2*a2) ...` in the product order.
+fn factorisation(g: &lie_core::LieAlgebra, order: &[usize]) -> String {
+    order
+        .iter()
+        .map(|&i| format!("exp(-v{}*{})", i + 1, g.basis()[i]))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Parses a comma list of basis names into indices (or `None`).
 pub fn index_list(
     g: &lie_core::LieAlgebra,
@@ -88,11 +97,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut s = format!(
         "Wei-Norman system of {}: g(t) = {}, v(0) = 0\n",
         out.algebra,
-        wn.order()
-            .iter()
-            .map(|&i| format!("exp(-v{}*{})", i + 1, g.basis()[i]))
-            .collect::<Vec<_>>()
-            .join(" ")
+        factorisation(&g, wn.order())
     );
     s += &format!("controls b_a on: {}\n", out.inputs.join(", "));
     for (k, e) in out.equations.iter().enumerate() {
@@ -149,11 +154,7 @@ fn closed_form(
     let mut s = format!(
         "Wei-Norman system of {} (closed form): g(t) = {}, v(0) = 0\n",
         out.algebra,
-        wn.order()
-            .iter()
-            .map(|&i| format!("exp(-v{}*{})", i + 1, g.basis()[i]))
-            .collect::<Vec<_>>()
-            .join(" ")
+        factorisation(g, wn.order())
     );
     for (k, e) in out.equations.iter().enumerate() {
         s += &format!("  v{}' = {e}\n", k + 1);

@@ -157,6 +157,22 @@ fn chained_generators(n: usize) -> Vec<QMatrix> {
     gens
 }
 
+/// Checks that there are `n` square matrices of one size; returns the size.
+fn check_shapes(n: usize, shapes: &[(usize, usize)]) -> Result<usize, GroupError> {
+    if shapes.len() != n {
+        return Err(GroupError::BadRepresentation {
+            detail: format!("{} matrices for an algebra of dimension {n}", shapes.len()),
+        });
+    }
+    let m = shapes.first().map_or(0, |s| s.0);
+    if m == 0 || shapes.iter().any(|&(r, c)| r != m || c != m) {
+        return Err(GroupError::BadRepresentation {
+            detail: format!("all matrices must be square of the same size ({m} x {m})"),
+        });
+    }
+    Ok(m)
+}
+
 impl MatrixRepresentation {
     /// The built-in representation of a catalogue algebra.
     ///
@@ -182,23 +198,21 @@ impl MatrixRepresentation {
         generators: &[QMatrix],
     ) -> Result<MatrixRepresentation, GroupError> {
         let n = g.dim();
-        if generators.len() != n {
-            return Err(GroupError::BadRepresentation {
-                detail: format!(
-                    "{} matrices for an algebra of dimension {n}",
-                    generators.len()
-                ),
-            });
-        }
-        let m = generators[0].len();
-        if generators
+        let shapes: Vec<(usize, usize)> = generators
             .iter()
-            .any(|a| a.len() != m || a.iter().any(|r| r.len() != m))
-        {
-            return Err(GroupError::BadRepresentation {
-                detail: format!("all matrices must be square of the same size ({m} x {m})"),
-            });
-        }
+            .map(|a| {
+                let cols = a.first().map_or(0, Vec::len);
+                (
+                    a.len(),
+                    if a.iter().all(|r| r.len() == cols) {
+                        cols
+                    } else {
+                        usize::MAX
+                    },
+                )
+            })
+            .collect();
+        let m = check_shapes(n, &shapes)?;
         for i in 0..n {
             for j in i + 1..n {
                 let ab = q_mul(&generators[i], &generators[j]);
@@ -251,20 +265,9 @@ impl MatrixRepresentation {
         tol: f64,
     ) -> Result<MatrixRepresentation, GroupError> {
         let n = g.dim();
-        if generators.len() != n {
-            return Err(GroupError::BadRepresentation {
-                detail: format!(
-                    "{} matrices for an algebra of dimension {n}",
-                    generators.len()
-                ),
-            });
-        }
-        let m = generators[0].nrows();
-        if generators.iter().any(|a| a.nrows() != m || a.ncols() != m) {
-            return Err(GroupError::BadRepresentation {
-                detail: format!("all matrices must be square of the same size ({m} x {m})"),
-            });
-        }
+        let shapes: Vec<(usize, usize)> =
+            generators.iter().map(|a| (a.nrows(), a.ncols())).collect();
+        check_shapes(n, &shapes)?;
         if generators.iter().any(|a| a.iter().any(|x| !x.is_finite())) {
             return Err(GroupError::NotFinite {
                 what: "a representation matrix".into(),
