@@ -1,0 +1,71 @@
+//! Criterion benches of batch propagation (issue 9: two threads give at
+//! least 1.7x one thread) and of the derivations' growth with the
+//! dimension (Wei–Norman vs group law for `chained:N`).
+//!
+//! - `batch/<threads>`: the exact final states of 500 rigid-body
+//!   trajectories of 100 piecewise-constant segments each, on a reusable
+//!   rayon pool of 1 or 2 threads ([`batch::final_states_in`]); the ratio of
+//!   the two is the speed-up.
+//! - `derive/wei-norman/chained:N` and `derive/group-law/chained:N`,
+//!   `N = 4, 8, 12`: [`WeiNorman::auto`] beside [`ExactGroup::new`] in
+//!   coordinates of the second kind, on the same algebra.
+//!
+//! `cargo bench -p lie-systems --bench batch -- --warm-up-time 1 --measurement-time 3`
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_main};
+use lie_core::catalogue;
+use lie_groups::{Coordinates, ExactGroup};
+use lie_reduction::WeiNorman;
+use lie_systems::{ControlSystem, Controls, RigidBody, batch};
+
+/// Deterministic pseudo-random values in `[-1, 1]`.
+struct XorShift(u64);
+
+impl XorShift {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    let rb = RigidBody::new();
+    let ls = rb.lie_system().expect("a Lie system");
+    let mut rng = XorShift(0x1234_5678_9ABC_DEF1);
+    let jobs: Vec<(Vec<f64>, Controls)> = (0..500)
+        .map(|_| {
+            let pieces: Vec<(f64, Vec<f64>)> = (0..100)
+                .map(|_| (0.1 + 0.05 * rng.next(), vec![rng.next(), rng.next()]))
+                .collect();
+            let x0 = vec![rng.next(), rng.next(), rng.next()];
+            (x0, Controls::constant(&pieces).expect("valid controls"))
+        })
+        .collect();
+    for threads in [1, 2] {
+        let pool = batch::pool(threads).expect("a thread pool");
+        c.bench_function(&format!("batch/{threads}"), |b| {
+            b.iter(|| batch::final_states_in(&pool, ls, black_box(&jobs)))
+        });
+    }
+    for n in [4, 8, 12] {
+        let g = catalogue::chained(n).expect("N >= 3");
+        c.bench_function(&format!("derive/wei-norman/chained:{n}"), |b| {
+            b.iter(|| WeiNorman::auto(black_box(&g), None).expect("nilpotent"))
+        });
+        c.bench_function(&format!("derive/group-law/chained:{n}"), |b| {
+            b.iter(|| ExactGroup::new(black_box(&g), Coordinates::second(n)).expect("nilpotent"))
+        });
+    }
+}
+
+/// The group lives in a private module: `criterion_group!` defines a `pub fn`
+/// without documentation, which the workspace's `missing_docs` would reject.
+mod group {
+    criterion::criterion_group!(benches, super::benches);
+}
+
+criterion_main!(group::benches);
