@@ -9,7 +9,7 @@ use crate::{CliError, emit, print_json};
 /// Arguments of `lie steer`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// brockett, rigid-body, kinematic-car, chained:N.
+    /// brockett, rigid-body, kinematic-car, chained:N, unicycle.
     pub system: String,
     /// The start state, comma separated.
     #[arg(

@@ -123,6 +123,9 @@ struct ClosedOutput {
     inputs: Vec<String>,
     equations: Vec<String>,
     quadratures: bool,
+    /// The variables in the order the quadratures find them (empty if the
+    /// system is not integrable by quadratures).
+    quadrature_sequence: Vec<String>,
     /// `det M(v)`: the chart is singular where it vanishes (`1` if never).
     denominator: String,
 }
@@ -146,6 +149,10 @@ fn closed_form(
         inputs: names(wn.inputs()),
         equations: wn.equation_strings(),
         quadratures: wn.quadratures(),
+        quadrature_sequence: wn
+            .quadrature_sequence()
+            .map(|seq| seq.iter().map(|k| format!("v{}", k + 1)).collect())
+            .unwrap_or_default(),
         denominator: wn.denominator().to_string(),
     };
     if args.json {
@@ -162,9 +169,21 @@ fn closed_form(
     if out.denominator != "1" {
         s += &format!("  the chart is singular where {} = 0\n", out.denominator);
     }
-    s += &format!(
-        "integrable by quadratures in this order: {}\n",
-        if out.quadratures { "yes" } else { "no" }
-    );
+    s += &match wn.quadrature_sequence() {
+        Ok(_) => format!(
+            "integrable by quadratures in this order: yes ({}; each v_k' = alpha v_k + beta in the ones before it); for constant controls the solution is an exponential polynomial in t\n",
+            out.quadrature_sequence.join(", then ")
+        ),
+        Err((k, j)) if k == j => format!(
+            "integrable by quadratures in this order: no (v{}' is not linear in v{} or has it in an atom)\n",
+            k + 1,
+            k + 1
+        ),
+        Err((k, j)) => format!(
+            "integrable by quadratures in this order: no (v{}' depends on v{}, which no quadrature finds before it)\n",
+            k + 1,
+            j + 1
+        ),
+    };
     emit(&s)
 }

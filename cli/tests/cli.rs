@@ -382,9 +382,20 @@ fn steer_reaches_the_goal_exactly() {
         "--json",
     ]);
     assert!(v["error"].as_f64().unwrap() < 1e-10, "{v}");
-    let (code, _, err) = lie(&["steer", "unicycle", "--from", "0,0,0", "--to", "1,1,1"]);
+    let (code, out, err) = lie(&[
+        "steer", "unicycle", "--from", "0,0,0", "--to", "1,1,1", "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["error"].as_f64().unwrap() < 1e-13, "{v}");
+    assert_eq!(
+        v["controls"]["segments"].as_array().unwrap().len(),
+        3,
+        "{v}"
+    );
+    let (code, _, err) = lie(&["steer", "unicycle", "--from", "0,0", "--to", "1,1,1"]);
     assert_eq!(code, 1);
-    assert!(err.contains("not a nilpotent Lie system"), "{err}");
+    assert!(err.contains("start"), "{err}");
     let (code, _, err) = lie(&[
         "steer",
         "kinematic-car",

@@ -33,6 +33,7 @@ use lie_core::transcendental::{Atom, atom, eval_atoms, simplify};
 use lie_core::{LieAlgebra, Poly, Rational, Var};
 
 use crate::error::ReductionError;
+use crate::exp_poly::ExpPoly;
 use crate::wei_norman::{check_inputs, check_order};
 
 /// A closed-form Wei–Norman system (see the module docs).
@@ -342,21 +343,277 @@ impl ClosedFormWeiNorman {
             .collect()
     }
 
-    /// Whether `v_k'` depends only on the `v`s before `k` in the order
-    /// (through any atom of them).
+    /// The basis indices of the `v`s that `p` depends on, directly or
+    /// through an atom; `atoms` only through an atom.
+    fn dependencies(&self, p: &Poly) -> (Vec<usize>, Vec<usize>) {
+        let (mut all, mut atoms) = (Vec::new(), Vec::new());
+        for x in p.variables() {
+            if let Some(j) = self.v.iter().position(|&y| y == x) {
+                all.push(j);
+            } else if let Some((_, y)) = lie_core::transcendental::parse_atom(x) {
+                if let Some(j) = self.v.iter().position(|&z| z == y) {
+                    all.push(j);
+                    atoms.push(j);
+                }
+            }
+        }
+        all.sort_unstable();
+        all.dedup();
+        (all, atoms)
+    }
+
+    /// The sequence of quadratures that solves the system: each `v_k` in
+    /// turn satisfies `v_k' = alpha v_k + beta` with `alpha`, `beta`
+    /// functions of time and of the `v`s found before it (`alpha = 0`: one
+    /// quadrature; otherwise an integrating factor). Preference goes to the
+    /// factorisation order. `Err((k, j))` names the first `v_k` (basis
+    /// index) that cannot be reached and a `v_j` it depends on.
+    pub fn quadrature_sequence(&self) -> Result<Vec<usize>, (usize, usize)> {
+        let n = self.v.len();
+        let (den_deps, _) = self.dependencies(&self.denominator);
+        let mut done: Vec<usize> = Vec::with_capacity(n);
+        while done.len() < n {
+            let mut stuck = None;
+            let next = self.order.iter().copied().find(|&k| {
+                if done.contains(&k) {
+                    return false;
+                }
+                let num = &self.numerators[k];
+                let (mut deps, atoms) = self.dependencies(num);
+                deps.extend(&den_deps);
+                let blocker = deps.iter().copied().find(|&j| !done.contains(&j) && j != k);
+                let self_ok = !atoms.contains(&k)
+                    && !den_deps.contains(&k)
+                    && num.degree_in(self.v[k]) <= 1
+                    && self
+                        .dependencies(&num.derivative(self.v[k]))
+                        .0
+                        .iter()
+                        .all(|j| done.contains(j));
+                match blocker {
+                    Some(j) => {
+                        stuck.get_or_insert((k, j));
+                        false
+                    }
+                    None if !self_ok => {
+                        stuck.get_or_insert((k, k));
+                        false
+                    }
+                    None => true,
+                }
+            });
+            match next {
+                Some(k) => done.push(k),
+                None => return Err(stuck.expect("some equation is left")),
+            }
+        }
+        Ok(done)
+    }
+
+    /// Whether the system is integrable by quadratures (see
+    /// [`ClosedFormWeiNorman::quadrature_sequence`]).
     pub fn quadratures(&self) -> bool {
-        let depends = |p: &Poly, j: usize| {
-            p.variables().iter().any(|&x| {
-                x == self.v[j]
-                    || lie_core::transcendental::parse_atom(x).is_some_and(|(_, y)| y == self.v[j])
-            })
-        };
-        self.order.iter().enumerate().all(|(pos, &k)| {
-            (0..self.v.len()).all(|j| {
-                self.order[..pos].contains(&j)
-                    || !(depends(&self.numerators[k], j) || depends(&self.denominator, j))
-            })
-        })
+        self.quadrature_sequence().is_ok()
+    }
+
+    /// Integrates the system by quadratures on one segment `[0, horizon]`
+    /// from `v(0) = v0`, with controls `b` (basis-indexed, length `dim`;
+    /// entries of non-inputs are ignored) given as exponential polynomials
+    /// of the local time. Returns each `v_k(t)` as an exponential
+    /// polynomial, exact up to rounding on the segment.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::Dimension`] for bad lengths;
+    /// [`ReductionError::Controls`] for a non-finite `v0` or horizon;
+    /// [`ReductionError::NotByQuadratures`] when no sequence of quadratures
+    /// exists; [`ReductionError::NotElementary`] when an atom's argument is
+    /// not affine in time (e.g. `cos(v1)` under a non-constant `b1`) or an
+    /// integrating factor is not `e^(at)`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::catalogue;
+    /// use lie_reduction::{ClosedFormWeiNorman, exp_poly::ExpPoly};
+    ///
+    /// // se(2): rotation rate 1, forward speed 1 for time pi: half a turn.
+    /// let wn = ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1])).unwrap();
+    /// let b = [ExpPoly::constant(1.0), ExpPoly::constant(1.0), ExpPoly::zero()];
+    /// let v = wn.solve_by_quadratures(&[0.0; 3], &b, 4.0).unwrap();
+    /// let pi = std::f64::consts::PI;
+    /// assert!((v[1].eval(pi) - 0.0).abs() < 1e-15); // ∫ cos
+    /// assert!((v[2].eval(pi) - 2.0).abs() < 1e-15); // ∫ sin
+    /// ```
+    pub fn solve_by_quadratures(
+        &self,
+        v0: &[f64],
+        b: &[ExpPoly],
+        horizon: f64,
+    ) -> Result<Vec<ExpPoly>, ReductionError> {
+        let n = self.v.len();
+        for (what, got) in [("v0", v0.len()), ("b", b.len())] {
+            if got != n {
+                return Err(ReductionError::Dimension {
+                    what: what.into(),
+                    expected: n,
+                    got,
+                });
+            }
+        }
+        if !horizon.is_finite() || horizon < 0.0 || v0.iter().any(|x| !x.is_finite()) {
+            return Err(ReductionError::Controls {
+                segment: 0,
+                detail: format!(
+                    "the start v0 = {v0:?} and the duration {horizon} must be finite (duration >= 0)"
+                ),
+            });
+        }
+        let order = self.order_string();
+        let seq =
+            self.quadrature_sequence()
+                .map_err(|(k, j)| ReductionError::NotByQuadratures {
+                    order: order.clone(),
+                    var: k + 1,
+                    depends: j + 1,
+                    hint: if j == k {
+                        " (it enters its own equation non-linearly or through an atom)".into()
+                    } else {
+                        String::new()
+                    },
+                })?;
+        let den = self
+            .denominator
+            .as_constant()
+            .map(|c| c.to_f64())
+            .ok_or_else(|| ReductionError::NotElementary {
+                var: seq[0] + 1,
+                detail: format!("the denominator {} is not constant", self.denominator),
+            })?;
+        let mut sol: Vec<Option<ExpPoly>> = vec![None; n];
+        for &k in &seq {
+            let num = &self.numerators[k];
+            let alpha = num.derivative(self.v[k]);
+            let beta = num.substitute_one(self.v[k], &Poly::zero());
+            let a = self
+                .substitute(&alpha, &sol, b, horizon, k)?
+                .scale(1.0 / den);
+            let beta = self
+                .substitute(&beta, &sol, b, horizon, k)?
+                .scale(1.0 / den);
+            let vk = if a.is_zero() {
+                ExpPoly::constant(v0[k]).add(&beta.integral(horizon))
+            } else {
+                let (a0, a1) = a.as_affine().filter(|c| c.1 == 0.0).ok_or_else(|| {
+                    ReductionError::NotElementary {
+                        var: k + 1,
+                        detail: format!(
+                            "the coefficient of v{} in its own equation, {alpha}, is not constant in time",
+                            k + 1
+                        ),
+                    }
+                })?;
+                debug_assert_eq!(a1, 0.0);
+                let up = ExpPoly::exp_affine(0.0, a0, horizon);
+                let down = ExpPoly::exp_affine(0.0, -a0, horizon);
+                up.mul(&ExpPoly::constant(v0[k]).add(&down.mul(&beta).integral(horizon)))
+            };
+            sol[k] = Some(vk);
+        }
+        Ok(sol
+            .into_iter()
+            .map(|s| s.expect("every v solved"))
+            .collect())
+    }
+
+    /// `v(s)` from `v(0) = v0` under constant controls `b` (basis-indexed),
+    /// by [`ClosedFormWeiNorman::solve_by_quadratures`].
+    ///
+    /// # Errors
+    ///
+    /// As [`ClosedFormWeiNorman::solve_by_quadratures`], and
+    /// [`ReductionError::Controls`] for non-finite controls.
+    pub fn propagate_constant(
+        &self,
+        v0: &[f64],
+        b: &[f64],
+        s: f64,
+    ) -> Result<Vec<f64>, ReductionError> {
+        if let Some(i) = b.iter().position(|x| !x.is_finite()) {
+            return Err(ReductionError::Controls {
+                segment: 0,
+                detail: format!("b{} = {} is not finite", i + 1, b[i]),
+            });
+        }
+        let bp: Vec<ExpPoly> = b.iter().map(|&x| ExpPoly::constant(x)).collect();
+        Ok(self
+            .solve_by_quadratures(v0, &bp, s)?
+            .iter()
+            .map(|f| f.eval(s))
+            .collect())
+    }
+
+    fn order_string(&self) -> String {
+        self.order
+            .iter()
+            .map(|&i| format!("a{}", i + 1))
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    /// `p` with the solved `v`s, their atoms and the controls substituted.
+    fn substitute(
+        &self,
+        p: &Poly,
+        sol: &[Option<ExpPoly>],
+        b: &[ExpPoly],
+        horizon: f64,
+        k: usize,
+    ) -> Result<ExpPoly, ReductionError> {
+        use lie_core::transcendental::parse_atom;
+        let mut out = ExpPoly::zero();
+        for (m, c) in p.terms() {
+            let mut f = ExpPoly::constant(c.to_f64());
+            for &(x, e) in m.pairs() {
+                let base = if let Some(j) = self.v.iter().position(|&y| y == x) {
+                    sol[j].clone().expect("scheduled after its dependencies")
+                } else if let Some(j) = self.b.iter().position(|&y| y == x) {
+                    if self.inputs.contains(&j) {
+                        b[j].clone()
+                    } else {
+                        ExpPoly::zero()
+                    }
+                } else if let Some((kind, y)) = parse_atom(x) {
+                    let j = self
+                        .v
+                        .iter()
+                        .position(|&z| z == y)
+                        .expect("atoms are of the v's");
+                    let vj = sol[j].as_ref().expect("scheduled after its dependencies");
+                    let (c0, c1) = vj.as_affine().ok_or_else(|| ReductionError::NotElementary {
+                        var: k + 1,
+                        detail: format!(
+                            "its equation has {x}, and v{}(t) is not affine in time (non-constant controls)",
+                            j + 1
+                        ),
+                    })?;
+                    match kind {
+                        Atom::Exp => ExpPoly::exp_affine(c0, c1, horizon),
+                        Atom::ExpNeg => ExpPoly::exp_affine(-c0, -c1, horizon),
+                        Atom::Sin => ExpPoly::sin_affine(c0, c1, horizon),
+                        Atom::Cos => ExpPoly::cos_affine(c0, c1, horizon),
+                    }
+                } else {
+                    return Err(ReductionError::NotElementary {
+                        var: k + 1,
+                        detail: format!("its equation has the unknown variable {x}"),
+                    });
+                };
+                f = f.mul(&base.pow(e));
+            }
+            out = out.add(&f);
+        }
+        Ok(out)
     }
 
     /// `v'` at `(v, b)`, or `None` where `det M(v)` vanishes.
@@ -456,5 +713,145 @@ mod tests {
         );
         assert_eq!(sl2.numerators()[2], Poly::parse("b3*exp(v2)").unwrap());
         assert!(!sl2.quadratures());
+    }
+
+    /// `v(h)` by DOP853 on the closed-form right-hand side (rtol 1e-13).
+    fn numeric(cf: &ClosedFormWeiNorman, v0: &[f64], b: &[ExpPoly], h: f64) -> Vec<f64> {
+        let opts = lie_core::ode::Options {
+            rtol: 1e-13,
+            atol: 1e-15,
+            ..Default::default()
+        };
+        lie_core::ode::integrate(
+            |t, v, dv| {
+                let bt: Vec<f64> = b.iter().map(|f| f.eval(t)).collect();
+                dv.copy_from_slice(&cf.eval(v, &bt).ok_or("singular")?);
+                Ok(())
+            },
+            0.0,
+            v0,
+            h,
+            &opts,
+        )
+        .unwrap()
+        .y
+    }
+
+    #[test]
+    fn quadratures_agree_with_numeric_integration() {
+        let cases: Vec<(&str, Vec<usize>)> = vec![
+            ("se2", vec![0, 1, 2]),
+            ("se2", vec![0, 2, 1]),
+            ("aff1", vec![0, 1]),
+            ("aff1", vec![1, 0]),
+            ("heisenberg", vec![0, 1, 2]),
+            ("rigid-body", vec![0, 1, 2, 3]),
+        ];
+        for (name, order) in cases {
+            let g = catalogue::by_name(name).unwrap();
+            let n = g.dim();
+            let cf = ClosedFormWeiNorman::new(&g, Some(&order), None).unwrap();
+            assert!(cf.quadratures(), "{name} {order:?}");
+            for k in 0..6 {
+                let kf = k as f64;
+                // Constant controls, including a vanishing rate (k = 0).
+                let mut b: Vec<ExpPoly> = (0..n)
+                    .map(|i| ExpPoly::constant(0.7 - 0.3 * i as f64 + 0.25 * kf))
+                    .collect();
+                if k == 0 {
+                    b[0] = ExpPoly::zero();
+                }
+                let v0: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.05 * kf).collect();
+                let h = 0.5 + 0.4 * kf;
+                let v = cf.solve_by_quadratures(&v0, &b, h).unwrap();
+                let e = numeric(&cf, &v0, &b, h);
+                for i in 0..n {
+                    assert!(
+                        (v[i].eval(h) - e[i]).abs() < 1e-11 * (1.0 + e[i].abs()),
+                        "{name} {order:?} k={k}: v{} {} vs {}",
+                        i + 1,
+                        v[i].eval(h),
+                        e[i]
+                    );
+                    assert!((v[i].eval(0.0) - v0[i]).abs() < 1e-14);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn polynomial_controls_where_they_stay_out_of_the_atoms() {
+        // se2 with a constant rotation rate and polynomial translations.
+        let cf = ClosedFormWeiNorman::new(&catalogue::se2(), None, None).unwrap();
+        let b = [
+            ExpPoly::constant(1.3),
+            ExpPoly::polynomial(&[0.5, -1.0, 0.25]),
+            ExpPoly::polynomial(&[0.0, 2.0]),
+        ];
+        let v0 = [0.2, -0.1, 0.4];
+        let v = cf.solve_by_quadratures(&v0, &b, 2.0).unwrap();
+        let e = numeric(&cf, &v0, &b, 2.0);
+        for i in 0..3 {
+            assert!((v[i].eval(2.0) - e[i]).abs() < 1e-11, "{i}");
+        }
+        // A non-constant rotation rate puts a non-affine v1 in cos(v1).
+        let b = [
+            ExpPoly::polynomial(&[1.0, 1.0]),
+            ExpPoly::constant(1.0),
+            ExpPoly::zero(),
+        ];
+        let err = cf.solve_by_quadratures(&v0, &b, 1.0).unwrap_err();
+        assert!(
+            matches!(err, ReductionError::NotElementary { var: 2, .. }),
+            "{err}"
+        );
+        assert!(err.to_string().contains("cos(v1)"), "{err}");
+    }
+
+    #[test]
+    fn quadrature_sequences_and_their_failures() {
+        let se2 = ClosedFormWeiNorman::new(&catalogue::se2(), None, None).unwrap();
+        assert_eq!(se2.quadrature_sequence(), Ok(vec![0, 1, 2]));
+        // aff1 in basis order: v1' = b2 v1 + b1 needs v2's equation only
+        // through the constant b2: an integrating factor.
+        let aff = ClosedFormWeiNorman::new(&catalogue::aff1(), None, None).unwrap();
+        assert_eq!(aff.quadrature_sequence(), Ok(vec![0, 1]));
+        // se2 with the rotation last: v2 and v3 are coupled.
+        let rot_last = ClosedFormWeiNorman::new(&catalogue::se2(), Some(&[1, 2, 0]), None).unwrap();
+        assert_eq!(rot_last.quadrature_sequence(), Err((1, 2)));
+        let b = [ExpPoly::constant(1.0), ExpPoly::zero(), ExpPoly::zero()];
+        let err = rot_last
+            .solve_by_quadratures(&[0.0; 3], &b, 1.0)
+            .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                ReductionError::NotByQuadratures {
+                    var: 2,
+                    depends: 3,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        // sl2: the Riccati equation v1' = b3 v1^2 + ... is not linear in v1.
+        let sl2 = ClosedFormWeiNorman::new(&catalogue::sl2(), None, None).unwrap();
+        assert_eq!(sl2.quadrature_sequence(), Err((0, 0)));
+        // so3: the denominator cos(v2) couples everything.
+        let so3 = ClosedFormWeiNorman::new(&catalogue::so3(), None, None).unwrap();
+        assert!(so3.quadrature_sequence().is_err());
+        // Bad input.
+        let err = se2
+            .propagate_constant(&[0.0; 3], &[f64::NAN, 0.0, 0.0], 1.0)
+            .unwrap_err();
+        assert!(err.to_string().contains("b1 = NaN is not finite"), "{err}");
+        let err = se2
+            .propagate_constant(&[0.0; 3], &[0.0; 3], f64::INFINITY)
+            .unwrap_err();
+        assert!(matches!(err, ReductionError::Controls { .. }), "{err}");
+        let err = se2
+            .propagate_constant(&[0.0; 2], &[0.0; 3], 1.0)
+            .unwrap_err();
+        assert!(matches!(err, ReductionError::Dimension { .. }), "{err}");
     }
 }

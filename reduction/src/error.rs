@@ -53,6 +53,16 @@ pub enum ReductionError {
         /// A suggestion.
         hint: String,
     },
+    /// A quadrature whose integrand leaves the exponential polynomials.
+    #[error(
+        "v{var}: {detail}; the quadrature has no elementary closed form (integrate numerically with integrate_numeric)"
+    )]
+    NotElementary {
+        /// 1-based variable.
+        var: usize,
+        /// What is wrong.
+        detail: String,
+    },
     /// Controls that do not fit.
     #[error("controls, segment {segment}: {detail}")]
     Controls {

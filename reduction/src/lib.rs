@@ -38,6 +38,7 @@
 pub mod closed_form;
 pub mod controls;
 pub mod error;
+pub mod exp_poly;
 pub mod integrators;
 pub mod numeric;
 pub mod quadrature;
@@ -49,6 +50,7 @@ pub mod wei_norman;
 pub use closed_form::ClosedFormWeiNorman;
 pub use controls::{PiecewisePolynomial, Segment};
 pub use error::ReductionError;
+pub use exp_poly::ExpPoly;
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
 pub use quadrature::{ExactSolution, Propagator, quadrature_segment};
 pub use reduction::{Reduction, reduced_generator};

@@ -63,8 +63,11 @@ pub use planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
 pub use plot::{plot_car_path, plot_states};
 pub use rigid_body::{RigidBody, wrap_angle};
 pub use steering::{SteerOptions, SteerResult, Steerer, SystemSteerer};
-pub use system::{ControlSystem, Feedback, Method, SimOptions, Trajectory, sample_times, simulate};
-pub use unicycle::Unicycle;
+pub use system::{
+    ClosedFormSteering, ControlSystem, Feedback, Method, SimOptions, Trajectory, sample_times,
+    simulate,
+};
+pub use unicycle::{Unicycle, UnicycleAction};
 
 /// The system with a command-line name: `brockett`, `rigid-body`,
 /// `kinematic-car` (with wheelbase `l`), `chained:N`, `unicycle`.

@@ -38,6 +38,7 @@ use lie_core::{CompiledPolys, Poly, Rational, Var};
 use crate::controls::{ControlSegment, Controls, Input, InputKind};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
+use crate::rigid_body::wrap_angle;
 use crate::system::ControlSystem;
 
 /// A solution is accepted when its endpoint error is below `tol` times this
@@ -524,10 +525,17 @@ impl Steerer {
 
 /// Exact steering for a [`ControlSystem`]: the chained method for the
 /// chained form and, through its feedback and coordinates, for the car;
-/// Newton's method on the endpoint map for the other Lie systems.
+/// Newton's method on the endpoint map for the other nilpotent Lie systems;
+/// the system's own closed form where it has one (the unicycle,
+/// [`ControlSystem::closed_form_steering`]).
 pub struct SystemSteerer<'a> {
     system: &'a dyn ControlSystem,
-    steerer: Steerer,
+    method: SteeringMethod,
+}
+
+enum SteeringMethod {
+    Polynomial(Box<Steerer>),
+    ClosedForm(crate::system::ClosedFormSteering),
 }
 
 impl<'a> SystemSteerer<'a> {
@@ -538,6 +546,12 @@ impl<'a> SystemSteerer<'a> {
     /// [`SystemError::Unsupported`] for systems that are not nilpotent Lie
     /// systems (in their own or in chained coordinates).
     pub fn new(system: &'a dyn ControlSystem) -> Result<SystemSteerer<'a>, SystemError> {
+        if let Some(f) = system.closed_form_steering() {
+            return Ok(SystemSteerer {
+                system,
+                method: SteeringMethod::ClosedForm(f),
+            });
+        }
         let steerer = if let Some(fb) = system.feedback() {
             Steerer::new_chained(fb.lie_system())?
         } else if let Some(ls) = system.lie_system() {
@@ -548,16 +562,22 @@ impl<'a> SystemSteerer<'a> {
             }
         } else {
             return Err(SystemError::Unsupported(format!(
-                "{} is not a nilpotent Lie system: exact steering is not available",
+                "{} is not a nilpotent Lie system and has no closed-form steering: exact steering is not available",
                 system.name()
             )));
         };
-        Ok(SystemSteerer { system, steerer })
+        Ok(SystemSteerer {
+            system,
+            method: SteeringMethod::Polynomial(Box::new(steerer)),
+        })
     }
 
-    /// The underlying method.
-    pub fn steerer(&self) -> &Steerer {
-        &self.steerer
+    /// The polynomial method, unless the system steers in closed form.
+    pub fn steerer(&self) -> Option<&Steerer> {
+        match &self.method {
+            SteeringMethod::Polynomial(s) => Some(s),
+            SteeringMethod::ClosedForm(_) => None,
+        }
     }
 
     /// Controls from `x0` to `x1` (chained inputs for the car); `final_state`
@@ -583,10 +603,38 @@ impl<'a> SystemSteerer<'a> {
                     constraint,
                 })?;
         }
+        let steerer = match &self.method {
+            SteeringMethod::Polynomial(s) => s,
+            SteeringMethod::ClosedForm(f) => {
+                let controls = f(x0, x1, opts.bound)?;
+                let t = controls.total_time();
+                let mut final_state = self.system.exact_states(x0, &controls, &[t])?.remove(0);
+                self.system.normalize(&mut final_state);
+                let periodic = self.system.periodic_coordinates();
+                let error = final_state
+                    .iter()
+                    .zip(x1)
+                    .enumerate()
+                    .map(|(i, (a, b))| {
+                        if periodic.contains(&i) {
+                            wrap_angle(a - b).abs()
+                        } else {
+                            (a - b).abs()
+                        }
+                    })
+                    .fold(0.0f64, f64::max);
+                return Ok(SteerResult {
+                    controls,
+                    final_state,
+                    error,
+                    iterations: 0,
+                });
+            }
+        };
         match self.system.feedback() {
             Some(fb) => {
                 let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
-                let mut r = self.steerer.steer(&z0, &z1, opts)?;
+                let mut r = steerer.steer(&z0, &z1, opts)?;
                 r.final_state = fb.from_new(&r.final_state);
                 r.error = r
                     .final_state
@@ -596,7 +644,7 @@ impl<'a> SystemSteerer<'a> {
                 Ok(r)
             }
             None => {
-                let mut r = self.steerer.steer(x0, x1, opts)?;
+                let mut r = steerer.steer(x0, x1, opts)?;
                 if self.system.feedback().is_none() && self.system.lie_system().is_some() {
                     r.controls.inputs = None;
                 }

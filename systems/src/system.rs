@@ -97,6 +97,12 @@ pub trait ControlSystem: Send + Sync {
     fn feedback(&self) -> Option<&dyn Feedback> {
         None
     }
+    /// A closed-form steering method not given by
+    /// [`ControlSystem::lie_system`] (the unicycle's turn–drive–turn): a
+    /// function `(x0, x1, bound) -> controls`.
+    fn closed_form_steering(&self) -> Option<ClosedFormSteering> {
+        None
+    }
     /// An exact solution not given by [`ControlSystem::lie_system`] (e.g.
     /// the unicycle's arcs), at `times`.
     ///
@@ -115,6 +121,10 @@ pub trait ControlSystem: Send + Sync {
         )))
     }
 }
+
+/// A closed-form steering method: controls from `x0` to `x1`, with every
+/// `|input|` at most the bound if one is given.
+pub type ClosedFormSteering = fn(&[f64], &[f64], Option<f64>) -> Result<Controls, SystemError>;
 
 /// How to simulate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

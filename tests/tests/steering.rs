@@ -36,7 +36,8 @@
 //! `|phi| >= pi/2`) is [`SystemError::Domain`]; starts and goals of the
 //! wrong length are [`SystemError::Dimension`]; non-finite coordinates are
 //! [`SystemError::Domain`]; a non-positive or non-finite bound is an error;
-//! the unicycle (not nilpotent) is [`SystemError::Unsupported`].
+//! the unicycle (not nilpotent) steers by its closed form (turn, drive,
+//! turn), checked on random pairs with and without a bound.
 //!
 //! Two regression tests pin bugs of the steering found here (both fixed):
 //! bounded controls that overshot the bound by one ulp, and ill-conditioned
@@ -48,6 +49,8 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::LazyLock;
 use std::time::Instant;
+
+use proptest::prelude::*;
 
 use lie_systems::{
     Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, Method, RigidBody, SimOptions,
@@ -118,7 +121,7 @@ static CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
                 Some(fb) => fb.lie_system(),
                 None => system.lie_system().unwrap(),
             };
-            for d in 0..=steerer.steerer().degree() {
+            for d in 0..=steerer.steerer().expect("polynomial steering").degree() {
                 lie.propagator(d).unwrap();
             }
             Case {
@@ -670,16 +673,67 @@ fn non_positive_or_non_finite_bounds_are_errors() {
     }
 }
 
-#[test]
-fn the_unicycle_is_not_supported() {
-    match SystemSteerer::new(&Unicycle) {
-        Err(SystemError::Unsupported(msg)) => {
-            assert!(
-                msg.contains("unicycle") && msg.contains("nilpotent"),
-                "{msg}"
-            );
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The unicycle steers in closed form (turn, drive, turn): the exact
+    /// Wei–Norman solution of its controls reaches the goal to rounding,
+    /// direct integration agrees, and a bound is met.
+    #[test]
+    fn the_unicycle_steers_in_closed_form(
+        x0 in proptest::collection::vec(-2.0f64..2.0, 3),
+        x1 in proptest::collection::vec(-2.0f64..2.0, 3),
+        bound in proptest::option::of(0.1f64..3.0),
+    ) {
+        let steerer = SystemSteerer::new(&Unicycle).unwrap();
+        prop_assert!(steerer.steerer().is_none());
+        let opts = SteerOptions { bound, ..SteerOptions::default() };
+        let r = steerer.steer(&x0, &x1, &opts).unwrap();
+        prop_assert!(r.error < 1e-13, "error {}", r.error);
+        if let Some(b) = bound {
+            for seg in &r.controls.segments {
+                for u in &seg.u {
+                    if let Input::Poly(c) = u {
+                        prop_assert!(c[0].abs() <= b * (1.0 + 1e-12), "{c:?} over {b}");
+                    }
+                }
+            }
         }
-        Err(other) => panic!("expected Unsupported, got {other:?}"),
-        Ok(_) => panic!("the unicycle must not be steerable exactly"),
+        let mut o = SimOptions::new(Method::Direct);
+        o.rtol = 1e-12;
+        o.atol = 1e-13;
+        let d = simulate(&Unicycle, &x0, &r.controls, &o).unwrap();
+        let f = d.final_state();
+        for i in 0..3 {
+            let e = if i == 2 { wrap_angle(f[i] - x1[i]) } else { f[i] - x1[i] };
+            prop_assert!(e.abs() < 1e-9, "direct: {f:?} vs {x1:?}");
+        }
     }
+}
+
+#[test]
+fn unicycle_steering_rejects_bad_input() {
+    let steerer = SystemSteerer::new(&Unicycle).unwrap();
+    let opts = SteerOptions::default();
+    for (x0, x1) in [
+        (vec![0.0, f64::NAN, 0.0], vec![1.0, 1.0, 1.0]),
+        (vec![0.0, 0.0], vec![1.0, 1.0, 1.0]),
+    ] {
+        assert!(steerer.steer(&x0, &x1, &opts).is_err(), "{x0:?}");
+    }
+    for b in [0.0, -1.0, f64::INFINITY] {
+        let o = SteerOptions {
+            bound: Some(b),
+            ..SteerOptions::default()
+        };
+        match steerer.steer(&[0.0; 3], &[1.0, 1.0, 1.0], &o) {
+            Err(SystemError::Domain { constraint, .. }) => {
+                assert!(constraint.contains("bound"), "{constraint}")
+            }
+            other => panic!("bound {b}: {other:?}"),
+        }
+    }
+    // Start = goal: a rest segment, error zero.
+    let r = steerer.steer(&[0.5; 3], &[0.5; 3], &opts).unwrap();
+    assert_eq!(r.error, 0.0);
 }

@@ -703,19 +703,29 @@ fn exact_car_with_physical_inputs_is_unsupported() {
 }
 
 #[test]
-fn exact_unicycle_with_non_constant_inputs_is_unsupported() {
+fn exact_unicycle_needs_a_constant_turn_rate() {
     for text in [
-        r#"{"segments": [{"duration": 0.5, "u": [1, 0]}, {"duration": 0.5, "u": [{"poly": [1, 2]}, 0]}]}"#,
+        r#"{"segments": [{"duration": 0.5, "u": [1, 0]}, {"duration": 0.5, "u": [1, {"poly": [1, 2]}]}]}"#,
         r#"{"segments": [{"duration": 0.5, "u": [1, {"fourier": {"c0": 0, "terms": [[1, 1, 0]]}}]}]}"#,
     ] {
         let u = Controls::from_json(text).unwrap();
         match simulate(&Unicycle, &[0.0; 3], &u, &opts(Method::Exact)) {
-            Err(SystemError::Unsupported(m)) => assert!(m.contains("constant"), "{m}"),
+            Err(SystemError::Unsupported(m)) => {
+                assert!(m.contains("segment 2") || m.contains("Fourier"), "{m}")
+            }
             other => panic!("{text}: {other:?}"),
         }
         // The direct method handles them.
         assert!(simulate(&Unicycle, &[0.0; 3], &u, &opts(Method::Direct)).is_ok());
     }
+    // A polynomial speed under a constant turn rate is solved exactly
+    // (the quadratures are exponential polynomials).
+    let u = Controls::from_json(
+        r#"{"segments": [{"duration": 1.5, "u": [{"poly": [1, -2, 0.5]}, 0.7]}, {"duration": 0.5, "u": [{"poly": [0, 3]}, 0]}]}"#,
+    )
+    .unwrap();
+    let d = exact_vs_direct(&Unicycle, &[0.3, -0.2, 1.0], &u, &[2]).unwrap();
+    assert!(d < 1e-9, "{d}");
     // And the unicycle has no chained form.
     let u = Controls::constant(&[(0.5, vec![1.0, 0.0])]).unwrap();
     let o = SimOptions {
