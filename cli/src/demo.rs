@@ -406,5 +406,55 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "as central extensions of h(3) by R they are not equivalent (cocycles differ by a non-coboundary)",
     )?;
     say!();
+    beyond_nilpotent()?;
     write_plots(&args.out)
+}
+
+/// The unicycle on SE(2): a solvable group, Wei–Norman in closed form
+/// (exp, sin, cos), integrated by quadratures, and steered in closed form.
+fn beyond_nilpotent() -> Result<(), CliError> {
+    use lie_reduction::ClosedFormWeiNorman;
+    use lie_systems::Unicycle;
+    say!("== Beyond nilpotent: the unicycle on SE(2) ==");
+    let wn = ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1]))?;
+    for (k, e) in wn.equation_strings().iter().enumerate() {
+        say!("  v{}' = {e}", k + 1);
+    }
+    check(
+        wn.numerators()[1] == p("b2*cos(v1)") && wn.numerators()[2] == p("b2*sin(v1)"),
+        "se(2) Wei-Norman system derived in closed form: v2' = b2 cos(v1), v3' = b2 sin(v1)",
+    )?;
+    check(
+        wn.quadrature_sequence().is_ok(),
+        "integrable by quadratures (v1, then v2, v3)",
+    )?;
+    // Half a turn of radius 1 at unit speed: exactly (0, 2), heading pi.
+    let pi = std::f64::consts::PI;
+    let u = Controls::constant(&[(pi, vec![1.0, 1.0])])?;
+    let t = simulate(&Unicycle, &[0.0; 3], &u, &SimOptions::new(Method::Exact))?;
+    let x = t.final_state();
+    say!(
+        "  half turn, exact by quadratures: ({:.3e}, {:.15}, {:.15})",
+        x[0],
+        x[1],
+        x[2]
+    );
+    check(
+        x[0].abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15 && (x[2] - pi).abs() < 1e-15,
+        "the exact solution ends at (0, 2, pi) to rounding",
+    )?;
+    let steerer = SystemSteerer::new(&Unicycle)?;
+    let goal = [1.0, 2.0, -0.5];
+    let r = steerer.steer(&[0.0; 3], &goal, &SteerOptions::default())?;
+    say!(
+        "  steering (turn, drive, turn) to (1, 2, -0.5): error {:.1e}, controls {}",
+        r.error,
+        r.controls.to_json()
+    );
+    check(
+        r.error < 1e-13,
+        "the unicycle is steered in closed form to rounding",
+    )?;
+    say!();
+    Ok(())
 }
