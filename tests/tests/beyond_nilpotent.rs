@@ -49,6 +49,38 @@ fn wn_matches_expm(name: &str, order: &[usize], b: &[f64], t: f64) -> Result<(),
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
+    /// Every closed form against the numeric right-hand side
+    /// `M(v)^-1 b` (matrix exponentials of `ad`) at random points, in the
+    /// basis order and its reverse.
+    #[test]
+    fn closed_forms_equal_the_numeric_right_hand_side(
+        v in proptest::collection::vec(-1.2f64..1.2, 3),
+        b in proptest::collection::vec(-2.0f64..2.0, 3),
+    ) {
+        for name in ["se2", "so3", "sl2", "aff1"] {
+            let g = catalogue::by_name(name).unwrap();
+            let n = g.dim();
+            for order in [(0..n).collect::<Vec<_>>(), (0..n).rev().collect()] {
+                let cf = ClosedFormWeiNorman::new(&g, Some(&order), None).unwrap();
+                let num = lie_reduction::NumericWeiNorman::new(&g, Some(&order)).unwrap();
+                let (v, b) = (&v[..n], &b[..n]);
+                match (cf.eval(v, b), num.rhs(v, b)) {
+                    (Some(a), Some(e)) => {
+                        for (x, y) in a.iter().zip(&e) {
+                            prop_assert!(
+                                (x - y).abs() < 1e-10 * (1.0 + y.abs()),
+                                "{name} {order:?} at v = {v:?}: {a:?} vs {e:?}"
+                            );
+                        }
+                    }
+                    // Both see the chart's singularity.
+                    (None, None) => {}
+                    (a, e) => prop_assert!(false, "{name} {order:?} at {v:?}: {a:?} vs {e:?}"),
+                }
+            }
+        }
+    }
+
     #[test]
     fn se2_wei_norman_equals_the_matrix_exponential(
         b in proptest::collection::vec(-2.0f64..2.0, 3),
