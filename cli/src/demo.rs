@@ -456,5 +456,18 @@ fn beyond_nilpotent() -> Result<(), CliError> {
         "the unicycle is steered in closed form to rounding",
     )?;
     say!();
+    say!("== Beyond nilpotent: the Riccati equation, SL(2) on the projective line ==");
+    say!("  x' = 1 + x^2 from x(0) = 0 on [0, 3]: x = tan t has a pole at pi/2");
+    for k in 1..=3 {
+        let r = lie_systems::riccati::pole_example(k)?;
+        say!("  {r}");
+        check(
+            r.passed(1e-10),
+            &format!(
+                "reduction from {k} particular solution(s) agrees with direct integration through the pole"
+            ),
+        )?;
+    }
+    say!();
     Ok(())
 }

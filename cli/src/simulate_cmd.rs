@@ -15,7 +15,7 @@ use crate::{CliError, emit, print_json};
 /// Arguments of `lie simulate`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// brockett, rigid-body, kinematic-car, chained:N or unicycle.
+    /// brockett, rigid-body, kinematic-car, chained:N, unicycle or riccati.
     pub system: String,
     /// The initial state, comma separated.
     #[arg(

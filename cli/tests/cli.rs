@@ -452,3 +452,35 @@ fn wei_norman_closed_forms_beyond_nilpotent() {
     let v = json(&["wei-norman", "sl2", "--json"]);
     assert_eq!(v["equations"][0], "b3*v1^2 + b2*v1 + b1");
 }
+
+#[test]
+fn simulate_riccati_through_a_pole() {
+    // x' = 1 + x^2 from 0: x = tan t, a pole at pi/2, finite again at t = 3.
+    let controls = example("controls-riccati.json");
+    let v = json(&[
+        "simulate",
+        "riccati",
+        "--x0",
+        "0",
+        "--controls",
+        &controls,
+        "--samples",
+        "4",
+        "--json",
+    ]);
+    let x = v["final"][0].as_f64().unwrap();
+    assert!((x - 3f64.tan()).abs() < 1e-12, "{v}");
+    let (code, _, err) = lie(&[
+        "simulate",
+        "riccati",
+        "--x0",
+        "0",
+        "--controls",
+        &controls,
+        "--method",
+        "direct",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("leaves the domain at t = 1.5707"), "{err}");
+    assert!(err.contains("pole"), "{err}");
+}

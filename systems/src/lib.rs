@@ -11,7 +11,11 @@
 //!   with the feedback and coordinates that make it the chained form, and
 //!   their inverses;
 //! - [`Chained`]: the chained form in `R^N`;
-//! - [`Unicycle`]: the unicycle on `SE(2)`.
+//! - [`Unicycle`]: the unicycle on `SE(2)`, solved by Wei–Norman quadratures
+//!   and steered in closed form;
+//! - [`Riccati`]: the Riccati equation as the Lie system of `sl(2, R)` on the
+//!   projective line, and its integration by reduction from one, two or
+//!   three particular solutions ([`riccati`]).
 //!
 //! [`LieSystem`] builds the whole chain (closure, action from flows,
 //! Wei–Norman, exact solution) from polynomial input fields;
@@ -48,6 +52,7 @@ pub mod error;
 pub mod lie_system;
 pub mod planning;
 pub mod plot;
+pub mod riccati;
 pub mod rigid_body;
 pub mod steering;
 pub mod system;
@@ -61,6 +66,7 @@ pub use error::SystemError;
 pub use lie_system::LieSystem;
 pub use planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
 pub use plot::{plot_car_path, plot_states};
+pub use riccati::Riccati;
 pub use rigid_body::{RigidBody, wrap_angle};
 pub use steering::{SteerOptions, SteerResult, Steerer, SystemSteerer};
 pub use system::{
@@ -70,7 +76,7 @@ pub use system::{
 pub use unicycle::{Unicycle, UnicycleAction};
 
 /// The system with a command-line name: `brockett`, `rigid-body`,
-/// `kinematic-car` (with wheelbase `l`), `chained:N`, `unicycle`.
+/// `kinematic-car` (with wheelbase `l`), `chained:N`, `unicycle`, `riccati`.
 ///
 /// # Errors
 ///
@@ -81,6 +87,7 @@ pub fn system_by_name(name: &str, wheelbase: f64) -> Result<Box<dyn ControlSyste
         "rigid-body" => Box::new(RigidBody::new()),
         "kinematic-car" => Box::new(KinematicCar::new(wheelbase)?),
         "unicycle" => Box::new(Unicycle),
+        "riccati" => Box::new(Riccati),
         other => match other.strip_prefix("chained:") {
             Some(n) => {
                 let n: usize = n.parse().map_err(|_| {
@@ -90,7 +97,7 @@ pub fn system_by_name(name: &str, wheelbase: f64) -> Result<Box<dyn ControlSyste
             }
             None => {
                 return Err(SystemError::Unsupported(format!(
-                    "unknown system '{other}' (known: brockett, rigid-body, kinematic-car, chained:N, unicycle)"
+                    "unknown system '{other}' (known: brockett, rigid-body, kinematic-car, chained:N, unicycle, riccati)"
                 )));
             }
         },

@@ -223,6 +223,9 @@ pub fn simulate(
             state: x0.to_vec(),
             constraint,
         })?;
+    // Controls built in code (not parsed) are validated here too: non-finite
+    // coefficients or durations are a `Controls` error naming the segment.
+    controls.check()?;
     let kind = opts
         .inputs
         .or(controls.inputs)
