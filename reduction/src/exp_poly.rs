@@ -134,6 +134,11 @@ impl ExpPoly {
 
     /// `c f`.
     pub fn scale(&self, c: f64) -> ExpPoly {
+        self.times(C::new(c, 0.0))
+    }
+
+    /// Every coefficient times the complex `c`.
+    fn times(&self, c: C) -> ExpPoly {
         ExpPoly::from_terms(
             self.terms
                 .iter()
@@ -221,18 +226,7 @@ impl ExpPoly {
         // sin x = Re(-i e^(ix)), and the conjugate term makes it real.
         let p = ExpPoly::exp_complex(C::new(0.0, c0), C::new(0.0, c1), horizon);
         let m = ExpPoly::exp_complex(C::new(0.0, -c0), C::new(0.0, -c1), horizon);
-        let rot = |f: &ExpPoly, c: C| {
-            ExpPoly::from_terms(
-                f.terms
-                    .iter()
-                    .map(|t| Term {
-                        coef: t.coef * c,
-                        ..*t
-                    })
-                    .collect(),
-            )
-        };
-        rot(&p, C::new(0.0, -0.5)).add(&rot(&m, C::new(0.0, 0.5)))
+        p.times(C::new(0.0, -0.5)).add(&m.times(C::new(0.0, 0.5)))
     }
 
     /// The antiderivative vanishing at `0`, accurate on `[0, horizon]`.

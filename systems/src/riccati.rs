@@ -1623,11 +1623,30 @@ impl GeneralSolution {
         times: &[f64],
         opts: &ReductionOptions,
     ) -> Result<GeneralSolution, SystemError> {
+        GeneralSolution::by_reduction(
+            b,
+            vec![(x1 as &dyn ParticularSolution, "x1")],
+            t0,
+            times,
+            opts,
+        )
+    }
+
+    /// The reduction to the stabiliser of the `known` solutions (one or
+    /// two), marched over `times`.
+    fn by_reduction(
+        b: &Coefficients<'_>,
+        known: Vec<(&dyn ParticularSolution, &'static str)>,
+        t0: f64,
+        times: &[f64],
+        opts: &ReductionOptions,
+    ) -> Result<GeneralSolution, SystemError> {
         check_times(t0, times)?;
         check_options(opts)?;
+        let n = known.len();
         let mut m = Marcher {
             b,
-            known: vec![(x1 as &dyn ParticularSolution, "x1")],
+            known,
             opts,
             panels: 0,
         };
@@ -1636,7 +1655,7 @@ impl GeneralSolution {
             t0,
             times: times.to_vec(),
             maps,
-            known: 1,
+            known: n,
             panels: m.panels,
         })
     }
@@ -1656,25 +1675,8 @@ impl GeneralSolution {
         times: &[f64],
         opts: &ReductionOptions,
     ) -> Result<GeneralSolution, SystemError> {
-        check_times(t0, times)?;
-        check_options(opts)?;
-        let mut m = Marcher {
-            b,
-            known: vec![
-                (x1 as &dyn ParticularSolution, "x1"),
-                (x2 as &dyn ParticularSolution, "x2"),
-            ],
-            opts,
-            panels: 0,
-        };
-        let maps = m.run(t0, times)?;
-        Ok(GeneralSolution {
-            t0,
-            times: times.to_vec(),
-            maps,
-            known: 2,
-            panels: m.panels,
-        })
+        let known: Vec<(&dyn ParticularSolution, &str)> = vec![(x1, "x1"), (x2, "x2")];
+        GeneralSolution::by_reduction(b, known, t0, times, opts)
     }
 
     /// The general solution from three particular solutions, with no

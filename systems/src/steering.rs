@@ -29,7 +29,6 @@
 //! ```
 
 use std::collections::HashMap;
-use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 
@@ -38,8 +37,7 @@ use lie_core::{CompiledPolys, Poly, Rational, Var};
 use crate::controls::{ControlSegment, Controls, Input, InputKind};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
-use crate::rigid_body::wrap_angle;
-use crate::system::ControlSystem;
+use crate::system::{ControlSystem, state_difference, state_distance};
 
 /// A solution is accepted when its endpoint error is below `tol` times this
 /// (the rounding floor of evaluating high-degree endpoint maps).
@@ -92,7 +90,7 @@ pub struct SteerResult {
 }
 
 /// Checks the sizes and finiteness of a start and a goal.
-fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), SystemError> {
+pub(crate) fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), SystemError> {
     for (what, x) in [("start", x0), ("goal", x1)] {
         if x.len() != n {
             return Err(SystemError::Dimension {
@@ -254,18 +252,7 @@ impl Steerer {
     }
 
     fn residual(&self, x: &[f64], goal: &[f64]) -> Vec<f64> {
-        x.iter()
-            .zip(goal)
-            .enumerate()
-            .map(|(i, (a, b))| {
-                let d = a - b;
-                if self.periodic.contains(&i) {
-                    d - 2.0 * PI * (d / (2.0 * PI)).round()
-                } else {
-                    d
-                }
-            })
-            .collect()
+        state_difference(&self.periodic, x, goal)
     }
 
     /// Newton's method (Levenberg–Marquardt, minimum-norm steps) on the
@@ -610,19 +597,7 @@ impl<'a> SystemSteerer<'a> {
                 let t = controls.total_time();
                 let mut final_state = self.system.exact_states(x0, &controls, &[t])?.remove(0);
                 self.system.normalize(&mut final_state);
-                let periodic = self.system.periodic_coordinates();
-                let error = final_state
-                    .iter()
-                    .zip(x1)
-                    .enumerate()
-                    .map(|(i, (a, b))| {
-                        if periodic.contains(&i) {
-                            wrap_angle(a - b).abs()
-                        } else {
-                            (a - b).abs()
-                        }
-                    })
-                    .fold(0.0f64, f64::max);
+                let error = state_distance(&self.system.periodic_coordinates(), &final_state, x1);
                 return Ok(SteerResult {
                     controls,
                     final_state,

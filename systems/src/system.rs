@@ -122,6 +122,39 @@ pub trait ControlSystem: Send + Sync {
     }
 }
 
+/// `a - b` coordinate by coordinate, the coordinates in `periodic` (angles)
+/// reduced modulo `2 pi` to `[-pi, pi]`.
+///
+/// # Examples
+///
+/// ```
+/// let d = lie_systems::system::state_difference(&[1], &[1.0, 3.0], &[0.5, -3.0]);
+/// assert_eq!(d[0], 0.5);
+/// assert!((d[1] - (6.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
+pub fn state_difference(periodic: &[usize], a: &[f64], b: &[f64]) -> Vec<f64> {
+    use std::f64::consts::TAU;
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .map(|(i, (x, y))| {
+            let d = x - y;
+            if periodic.contains(&i) {
+                d - TAU * (d / TAU).round()
+            } else {
+                d
+            }
+        })
+        .collect()
+}
+
+/// The largest `|component|` of [`state_difference`].
+pub fn state_distance(periodic: &[usize], a: &[f64], b: &[f64]) -> f64 {
+    state_difference(periodic, a, b)
+        .iter()
+        .fold(0.0f64, |m, d| m.max(d.abs()))
+}
+
 /// A closed-form steering method: controls from `x0` to `x1`, with every
 /// `|input|` at most the bound if one is given.
 pub type ClosedFormSteering = fn(&[f64], &[f64], Option<f64>) -> Result<Controls, SystemError>;

@@ -137,22 +137,7 @@ fn act(v: &[f64; 3], x: &[f64]) -> [f64; 3] {
 /// assert!((x[0] - 1.0).abs() < 1e-14 && (x[1] - 2.0).abs() < 1e-14 && (x[2] + 0.5).abs() < 1e-14);
 /// ```
 pub fn steer(x0: &[f64], x1: &[f64], bound: Option<f64>) -> Result<Controls, SystemError> {
-    for (what, x) in [("start", x0), ("goal", x1)] {
-        if x.len() != 3 {
-            return Err(SystemError::Dimension {
-                what: what.into(),
-                expected: 3,
-                got: x.len(),
-            });
-        }
-        if x.iter().any(|c| !c.is_finite()) {
-            return Err(SystemError::Domain {
-                what: what.into(),
-                state: x.to_vec(),
-                constraint: "every coordinate must be finite".into(),
-            });
-        }
-    }
+    crate::steering::check_points(3, x0, x1)?;
     if let Some(b) = bound {
         if !(b.is_finite() && b > 0.0) {
             return Err(SystemError::Domain {
