@@ -1,12 +1,47 @@
 //! Compiled `f64` evaluation of polynomial maps for hot loops.
 //!
-//! [`CompiledPolys`] turns a list of polynomials `p_1..p_m` in variables
-//! `x_1..x_n` into a straight-line program: every monomial that occurs in
-//! any output is computed once, each as one multiplication of a shorter,
-//! already computed monomial by a variable (so `x^2 y`, `x y` and `x^3 y`
-//! share work), then each output is a dot product of coefficients with
-//! monomials. Evaluation walks a flat instruction list with a caller-owned
-//! scratch buffer: no allocation and no tree walk per call.
+//! [`CompiledPolys`] compiles a list of polynomials `p_1..p_m` in variables
+//! `x_1..x_n`, once and exactly, into two straight-line forms:
+//!
+//! - **The factored program**, for many points at once
+//!   ([`CompiledPolys::eval_lanes`]):
+//!   - *Horner factoring.* Each polynomial is split on a variable,
+//!     `p = x q + r` with `q = (terms of p containing x) / x`, recursively
+//!     (multivariate Horner); the split variable is the one occurring in the
+//!     most terms. A dense form `sum_ij a_ij x_i y_j` then costs about one
+//!     multiply-add per coefficient instead of a product, a scaling and an
+//!     addition per term. The program is also derived for other orders of
+//!     preference and unfactored, as sums of shared monomials (better when
+//!     many outputs share powers, as `c_j s^(j+1)`), and the shortest kept.
+//!   - *Common subexpressions.* Every sub-polynomial met while factoring is
+//!     remembered, across all outputs, so equal pieces (a linear form shared
+//!     by two outputs, a power) are computed once; equal operations on equal
+//!     operands are merged too, and monomials are built from shorter ones.
+//!   - *Fused instructions* (`a * b`, `c + a * b`, `c + k a`, `k a`,
+//!     `a + b`, ...), each leaving its value in an accumulator that the next
+//!     can read without a load (Horner chains are such runs); only values
+//!     used later are stored, in registers allocated by a linear scan.
+//!   - *Lanes.* The program runs on `L` points side by side (each register
+//!     an `[f64; L]`), so reading an instruction is shared by `L`
+//!     evaluations and the lane-wise arithmetic vectorises;
+//!     [`CompiledPolys::eval_lanes_in`] chains programs without copies.
+//!     [`CompiledPolys::lane_operation_count`] is what it executes per
+//!     point.
+//! - **The expanded form**, for one point at a time
+//!   ([`CompiledPolys::eval_into`] and the other scalar entry points): every
+//!   monomial once, as a product of a shorter monomial by a variable, then
+//!   each output a dot product of coefficients with monomials. Its two
+//!   branch-free loops beat the factored program on a single point
+//!   (measured: up to 2x on Jacobians of closed forms, whose factored
+//!   instructions must be dispatched one by one and whose Horner chains are
+//!   sequential), although they execute more operations
+//!   ([`CompiledPolys::operation_count`]). It is the form, and gives the
+//!   values, this evaluator always had.
+//!
+//! Both run with a caller-owned scratch buffer (or a stack buffer): no
+//! allocation and no tree walk per call. They round differently, but
+//! nothing is approximated: each computes the exact polynomials in exact
+//! arithmetic.
 //!
 //! # Examples
 //!
@@ -23,22 +58,328 @@
 //! ```
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::poly::{Monomial, Poly};
+use crate::rational::Rational;
 use crate::var::Var;
+
+/// A fast non-cryptographic hasher for the compiler's tables (the
+/// multiply-rotate scheme of rustc's `FxHasher`): compiling is dominated by
+/// hashing sub-polynomials, and SipHash's resistance to crafted keys is not
+/// needed for them.
+#[derive(Default)]
+struct FastHasher(u64);
+
+impl Hasher for FastHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            let mut w = [0u8; 8];
+            w.copy_from_slice(c);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+        for &b in chunks.remainder() {
+            self.write_u64(u64::from(b));
+        }
+    }
+    #[inline]
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    #[inline]
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(u64::from(i));
+    }
+    #[inline]
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
+    #[inline]
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<FastHasher>>;
 
 /// The largest scratch [`CompiledPolys::eval_to`] keeps on the stack.
 pub const STACK_SCRATCH: usize = 256;
+
+/// One instruction. Every instruction leaves its value in an accumulator
+/// (a local of the evaluation loop, so in machine registers); the `Acc*`
+/// forms read it back as an operand instead of loading a register. Only
+/// values used later than by the next instruction are stored, by
+/// [`Instr::store`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Op {
+    /// `a * b`
+    Mul(u32, u32),
+    /// `k * a`
+    Scale(u32, f64),
+    /// `a + b`
+    Add(u32, u32),
+    /// `a - b`
+    Sub(u32, u32),
+    /// `-a`
+    Neg(u32),
+    /// `a + k`
+    AddConst(u32, f64),
+    /// `c + a * b`
+    MulAdd(u32, u32, u32),
+    /// `c + k * a`
+    ScaleAdd(u32, u32, f64),
+    /// `acc * b`
+    AccMul(u32),
+    /// `k * acc`
+    AccScale(f64),
+    /// `acc + b`
+    AccAdd(u32),
+    /// `acc - b`
+    AccSub(u32),
+    /// `a - acc`
+    AccSubFrom(u32),
+    /// `-acc`
+    AccNeg,
+    /// `acc + k`
+    AccAddConst(f64),
+    /// `acc + a * b`
+    AccMulAdd(u32, u32),
+    /// `c + acc * b`
+    MulAccAdd(u32, u32),
+    /// `acc + k * a`
+    AccScaleAdd(u32, f64),
+    /// `c + k * acc`
+    ScaleAccAdd(u32, f64),
+}
+
+/// An instruction and the register its value is stored in (`NO_STORE`:
+/// only the next instruction uses it, through the accumulator).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Instr {
+    op: Op,
+    store: u32,
+}
+
+const NO_STORE: u32 = u32::MAX;
+
+/// Where an output comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Out {
+    Reg(u32),
+    Const(f64),
+}
 
 /// A compiled polynomial map `R^n -> R^m` (see the module docs).
 #[derive(Clone, Debug)]
 pub struct CompiledPolys {
     n_inputs: usize,
-    /// `scratch[dst] = scratch[a] * scratch[b]`, in order.
+    /// The factored program (lanes).
+    program: Vec<Instr>,
+    outputs: Vec<Out>,
+    registers: usize,
+    flops: usize,
+    /// The expanded form (one point at a time).
+    sums: Sums,
+    terms: usize,
+}
+
+/// The expanded form, for one point at a time: every monomial once, as one
+/// product of a shorter monomial by a variable, then each output a dot
+/// product of coefficients with monomials. Two branch-free loops: for a
+/// single point they run faster than the factored program, whose
+/// instructions must be dispatched one by one and whose Horner chains are
+/// sequential, although they execute more operations.
+#[derive(Clone, Debug)]
+struct Sums {
+    /// `r[dst] = r[a] * r[b]`, in order.
     products: Vec<(u32, u32, u32)>,
     /// Per output: constant term and `(coefficient, register)` pairs.
     outputs: Vec<(f64, Vec<(f64, u32)>)>,
     registers: usize,
+    ops: usize,
+}
+
+impl Sums {
+    /// Monomials in the order of the terms, each `m = m' * v` for its
+    /// variable of largest exponent (the last such in storage order), so
+    /// powers and shorter monomials are reused. (This is the evaluator the
+    /// workspace had before the factored one; its values are unchanged.)
+    fn new(polys: &[Poly], index: &FastMap<Var, usize>, n: usize) -> Sums {
+        fn register(
+            m: &Monomial,
+            index: &FastMap<Var, usize>,
+            regs: &mut u32,
+            monos: &mut FastMap<Monomial, u32>,
+            products: &mut Vec<(u32, u32, u32)>,
+        ) -> u32 {
+            if let [(v, 1)] = m.pairs() {
+                return index[v] as u32;
+            }
+            if let Some(&r) = monos.get(m) {
+                return r;
+            }
+            let &(v, _) = m
+                .pairs()
+                .iter()
+                .max_by_key(|&&(_, e)| e)
+                .expect("non-constant monomial");
+            let rest = m.shift(v, -1).expect("positive exponent");
+            let a = register(&rest, index, regs, monos, products);
+            let r = *regs;
+            *regs += 1;
+            products.push((r, a, index[&v] as u32));
+            monos.insert(m.clone(), r);
+            r
+        }
+        let mut regs = n as u32;
+        let mut monos: FastMap<Monomial, u32> = FastMap::default();
+        let mut products = Vec::new();
+        let mut outputs = Vec::with_capacity(polys.len());
+        let mut ops = 0;
+        for p in polys {
+            let mut constant = 0.0;
+            let mut terms = Vec::new();
+            for (m, c) in p.terms() {
+                if m.is_one() {
+                    constant = c.to_f64();
+                } else {
+                    let r = register(m, index, &mut regs, &mut monos, &mut products);
+                    terms.push((c.to_f64(), r));
+                }
+            }
+            for (k, (c, _)) in terms.iter().enumerate() {
+                ops += usize::from(c.abs() != 1.0) + usize::from(k > 0);
+            }
+            ops += usize::from(constant != 0.0 && !terms.is_empty());
+            outputs.push((constant, terms));
+        }
+        ops += products.len();
+        Sums {
+            products,
+            outputs,
+            registers: regs as usize,
+            ops,
+        }
+    }
+
+    /// On registers whose first inputs hold the inputs.
+    #[inline(always)]
+    fn run(&self, r: &mut [f64], out: &mut [f64]) {
+        let r = &mut r[..self.registers];
+        for &(d, a, b) in &self.products {
+            r[d as usize] = r[a as usize] * r[b as usize];
+        }
+        for (o, (c0, terms)) in out.iter_mut().zip(&self.outputs) {
+            let mut s = *c0;
+            for &(c, i) in terms {
+                s += c * r[i as usize];
+            }
+            *o = s;
+        }
+    }
+}
+
+/// A value a register (or a lane array of registers) can hold.
+trait Lane: Copy {
+    fn splat(k: f64) -> Self;
+    fn mul(self, o: Self) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn neg(self) -> Self;
+    fn scale(self, k: f64) -> Self;
+    fn add_const(self, k: f64) -> Self;
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    fn scale_add(self, a: Self, k: f64) -> Self;
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(k: f64) -> Self {
+        k
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        self * o
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self + o
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self - o
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        -self
+    }
+    #[inline(always)]
+    fn scale(self, k: f64) -> Self {
+        k * self
+    }
+    #[inline(always)]
+    fn add_const(self, k: f64) -> Self {
+        self + k
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self + a * b
+    }
+    #[inline(always)]
+    fn scale_add(self, a: Self, k: f64) -> Self {
+        self + k * a
+    }
+}
+
+macro_rules! lanewise {
+    ($self:ident, |$i:ident| $e:expr) => {{
+        let mut r = $self;
+        for $i in 0..L {
+            r[$i] = $e;
+        }
+        r
+    }};
+}
+
+impl<const L: usize> Lane for [f64; L] {
+    #[inline(always)]
+    fn splat(k: f64) -> Self {
+        [k; L]
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        lanewise!(self, |i| self[i] * o[i])
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        lanewise!(self, |i| self[i] + o[i])
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        lanewise!(self, |i| self[i] - o[i])
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        lanewise!(self, |i| -self[i])
+    }
+    #[inline(always)]
+    fn scale(self, k: f64) -> Self {
+        lanewise!(self, |i| k * self[i])
+    }
+    #[inline(always)]
+    fn add_const(self, k: f64) -> Self {
+        lanewise!(self, |i| self[i] + k)
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        lanewise!(self, |i| self[i] + a[i] * b[i])
+    }
+    #[inline(always)]
+    fn scale_add(self, a: Self, k: f64) -> Self {
+        lanewise!(self, |i| self[i] + k * a[i])
+    }
 }
 
 impl CompiledPolys {
@@ -49,42 +390,51 @@ impl CompiledPolys {
     /// [`crate::Error::MissingVariable`] if a polynomial uses a variable not
     /// in `vars`.
     pub fn new(polys: &[Poly], vars: &[Var]) -> Result<CompiledPolys, crate::Error> {
-        let index: HashMap<Var, u32> = vars
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| (v, i as u32))
-            .collect();
-        let mut b = Builder {
-            regs: vars.len() as u32,
-            monos: HashMap::new(),
-            products: Vec::new(),
-            index: &index,
-        };
-        let mut outputs = Vec::with_capacity(polys.len());
+        let index: FastMap<Var, usize> = vars.iter().enumerate().map(|(i, &v)| (v, i)).collect();
+        let n = vars.len();
+        let mut dense: Vec<Terms> = Vec::with_capacity(polys.len());
+        let mut terms = 0;
         for p in polys {
-            if let Some(v) = p.variables().into_iter().find(|v| !index.contains_key(v)) {
-                return Err(crate::Error::MissingVariable {
-                    name: v.name().to_string(),
-                    expression: p.to_string(),
-                });
-            }
-            let mut constant = 0.0;
-            let mut terms = Vec::new();
+            terms += p.n_terms();
+            let mut t: Terms = Vec::with_capacity(p.n_terms());
             for (m, c) in p.terms() {
-                if m.is_one() {
-                    constant = c.to_f64();
-                } else {
-                    terms.push((c.to_f64(), b.register(m)));
+                let mut e = vec![0u32; n];
+                for &(v, k) in m.pairs() {
+                    match index.get(&v) {
+                        Some(&i) => e[i] = k,
+                        None => {
+                            return Err(crate::Error::MissingVariable {
+                                name: v.name().to_string(),
+                                expression: p.to_string(),
+                            });
+                        }
+                    }
                 }
+                t.push((e, c.clone()));
             }
-            outputs.push((constant, terms));
+            t.sort();
+            dense.push(t);
         }
-        Ok(CompiledPolys {
-            n_inputs: vars.len(),
-            registers: b.regs as usize,
-            products: b.products,
-            outputs,
+        let best = [
+            Choice::MostFrequent,
+            Choice::MostFrequentLast,
+            Choice::First,
+            Choice::Expanded,
+        ]
+        .into_iter()
+        .map(|choice| {
+            let mut b = Builder::new(n, choice);
+            let outs: Vec<Val> = dense.iter().map(|t| b.horner(t.clone())).collect();
+            let flops = b.flops(&outs);
+            (flops, b, outs)
         })
+        .min_by_key(|(flops, _, _)| *flops)
+        .expect("four strategies");
+        let (_, b, outs) = best;
+        let mut c = b.finish(&outs);
+        c.sums = Sums::new(polys, &index, n);
+        c.terms = terms;
+        Ok(c)
     }
 
     /// The number of inputs.
@@ -97,30 +447,39 @@ impl CompiledPolys {
         self.outputs.len()
     }
 
-    /// The length of the scratch buffer [`CompiledPolys::eval_into`] needs.
+    /// The length of the scratch buffer [`CompiledPolys::eval_into`] and
+    /// [`CompiledPolys::eval_lanes`] need (inputs included).
     pub fn scratch_len(&self) -> usize {
-        self.registers
+        self.registers.max(self.sums.registers)
     }
 
-    /// The number of floating-point operations (multiplications and
-    /// additions) one evaluation performs; multiplications by `±1` are not
-    /// counted.
+    /// The floating-point operations (multiplications, additions,
+    /// negations; multiplications by `±1` are not counted) one evaluation at
+    /// a single point ([`CompiledPolys::eval_into`] and the other scalar
+    /// entry points) executes: those of the expanded form (see the module
+    /// docs).
     pub fn operation_count(&self) -> usize {
-        let mut ops = self.products.len();
-        for (c0, terms) in &self.outputs {
-            for (k, (c, _)) in terms.iter().enumerate() {
-                if c.abs() != 1.0 {
-                    ops += 1;
-                }
-                if k > 0 {
-                    ops += 1;
-                }
-            }
-            if *c0 != 0.0 && !terms.is_empty() {
-                ops += 1;
-            }
-        }
-        ops
+        self.sums.ops
+    }
+
+    /// The floating-point operations the factored program executes per
+    /// point in [`CompiledPolys::eval_lanes`] (a fused `c + a * b` counting
+    /// two).
+    pub fn lane_operation_count(&self) -> usize {
+        self.flops
+    }
+
+    /// The number of instructions of the factored program (a fused
+    /// multiply-add is one instruction).
+    pub fn instruction_count(&self) -> usize {
+        self.program.len()
+    }
+
+    /// The number of terms of the polynomials compiled, for comparison with
+    /// [`CompiledPolys::operation_count`]: term-by-term evaluation costs
+    /// about two operations per term plus the monomials.
+    pub fn term_count(&self) -> usize {
+        self.terms
     }
 
     /// Evaluates at `x` into `out`, using `scratch` (of length at least
@@ -132,7 +491,37 @@ impl CompiledPolys {
     #[inline]
     pub fn eval_into(&self, x: &[f64], scratch: &mut [f64], out: &mut [f64]) {
         scratch[..self.n_inputs].copy_from_slice(&x[..self.n_inputs]);
-        self.run_program(scratch, out);
+        self.sums.run(scratch, out);
+    }
+
+    /// As [`CompiledPolys::eval_into`], with the inputs given in consecutive
+    /// parts (e.g. the two arguments of a group law) copied straight into
+    /// the registers.
+    ///
+    /// # Panics
+    ///
+    /// If a slice is shorter than required.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{CompiledPolys, Poly, Var};
+    ///
+    /// let vars = Var::indexed("x", 2);
+    /// let c = CompiledPolys::new(&[Poly::parse("x1 - x2").unwrap()], &vars).unwrap();
+    /// let mut scratch = vec![0.0; c.scratch_len()];
+    /// let mut out = [0.0];
+    /// c.eval_parts_into(&[&[5.0], &[2.0]], &mut scratch, &mut out);
+    /// assert_eq!(out, [3.0]);
+    /// ```
+    #[inline]
+    pub fn eval_parts_into(&self, parts: &[&[f64]], scratch: &mut [f64], out: &mut [f64]) {
+        let mut pos = 0;
+        for p in parts {
+            scratch[pos..pos + p.len()].copy_from_slice(p);
+            pos += p.len();
+        }
+        self.sums.run(scratch, out);
     }
 
     /// Evaluates at `x` into `out` with a scratch buffer on the stack when
@@ -149,82 +538,554 @@ impl CompiledPolys {
     /// costs little more than its arithmetic.
     #[inline]
     pub fn eval_parts_to(&self, parts: &[&[f64]], out: &mut [f64]) {
-        #[inline(always)]
-        fn run(c: &CompiledPolys, parts: &[&[f64]], scratch: &mut [f64], out: &mut [f64]) {
-            let mut pos = 0;
-            for p in parts {
-                scratch[pos..pos + p.len()].copy_from_slice(p);
-                pos += p.len();
-            }
-            c.run_program(scratch, out);
-        }
-        if self.registers <= 32 {
+        let registers = self.sums.registers;
+        if registers <= 16 {
+            let mut scratch = [0.0f64; 16];
+            self.eval_parts_into(parts, &mut scratch, out);
+        } else if registers <= 32 {
             let mut scratch = [0.0f64; 32];
-            run(self, parts, &mut scratch, out);
-        } else if self.registers <= STACK_SCRATCH {
+            self.eval_parts_into(parts, &mut scratch, out);
+        } else if registers <= 64 {
+            let mut scratch = [0.0f64; 64];
+            self.eval_parts_into(parts, &mut scratch, out);
+        } else if registers <= STACK_SCRATCH {
             let mut scratch = [0.0f64; STACK_SCRATCH];
-            run(self, parts, &mut scratch, out);
+            self.eval_parts_into(parts, &mut scratch, out);
         } else {
-            let mut scratch = vec![0.0; self.registers];
-            run(self, parts, &mut scratch, out);
+            let mut scratch = vec![0.0; registers];
+            self.eval_parts_into(parts, &mut scratch, out);
         }
     }
 
-    /// The program on registers whose first `n_inputs` hold the inputs.
+    /// Evaluates at `L` points at once: lane `l` of `x[i]` is input `i` of
+    /// point `l`, and lane `l` of `out[j]` receives output `j` there.
+    /// `scratch` needs [`CompiledPolys::scratch_len`] entries. The lanes run
+    /// the factored program (the same polynomials as
+    /// [`CompiledPolys::eval_into`], with fewer operations and so other
+    /// roundings); its instructions are read once for all lanes, and the
+    /// lane-wise arithmetic vectorises.
+    ///
+    /// # Panics
+    ///
+    /// If a slice is shorter than required.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{CompiledPolys, Poly, Var};
+    ///
+    /// let vars = Var::indexed("x", 2);
+    /// let c = CompiledPolys::new(&[Poly::parse("x1^2*x2 + 1").unwrap()], &vars).unwrap();
+    /// let mut scratch = vec![[0.0; 4]; c.scratch_len()];
+    /// let x = [[1.0, 2.0, 3.0, 4.0], [1.0, 1.0, 2.0, 0.5]];
+    /// let mut out = [[0.0; 4]];
+    /// c.eval_lanes(&x, &mut scratch, &mut out);
+    /// assert_eq!(out, [[2.0, 5.0, 19.0, 9.0]]);
+    /// ```
+    #[inline]
+    pub fn eval_lanes<const L: usize>(
+        &self,
+        x: &[[f64; L]],
+        scratch: &mut [[f64; L]],
+        out: &mut [[f64; L]],
+    ) {
+        scratch[..self.n_inputs].copy_from_slice(&x[..self.n_inputs]);
+        self.run(scratch, out);
+    }
+
+    /// As [`CompiledPolys::eval_lanes`], with the inputs already in
+    /// `registers[..n_inputs]` (they are overwritten): no copy in, so the
+    /// outputs of one program can be written straight into the input
+    /// registers of the next. `registers` needs
+    /// [`CompiledPolys::scratch_len`] entries.
+    ///
+    /// # Panics
+    ///
+    /// If a slice is shorter than required.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{CompiledPolys, Poly, Var};
+    ///
+    /// let x = Var::indexed("x", 2);
+    /// let square = CompiledPolys::new(&[Poly::parse("x1^2 - x2").unwrap()], &x).unwrap();
+    /// let halve = CompiledPolys::new(&[Poly::parse("x1/2").unwrap()], &x[..1]).unwrap();
+    /// let mut r1 = vec![[0.0; 2]; square.scratch_len()];
+    /// let mut r2 = vec![[0.0; 2]; halve.scratch_len()];
+    /// r1[0] = [3.0, 4.0];
+    /// r1[1] = [1.0, 2.0];
+    /// square.eval_lanes_in(&mut r1, &mut r2[..1]);
+    /// let mut out = [[0.0; 2]];
+    /// halve.eval_lanes_in(&mut r2, &mut out);
+    /// assert_eq!(out, [[4.0, 7.0]]);
+    /// ```
+    #[inline]
+    pub fn eval_lanes_in<const L: usize>(&self, registers: &mut [[f64; L]], out: &mut [[f64; L]]) {
+        self.run(registers, out);
+    }
+
+    /// The factored program on registers whose first `n_inputs` hold the
+    /// inputs.
     #[inline(always)]
-    fn run_program(&self, scratch: &mut [f64], out: &mut [f64]) {
-        for &(d, a, b) in &self.products {
-            scratch[d as usize] = scratch[a as usize] * scratch[b as usize];
-        }
-        for (o, (c0, terms)) in out.iter_mut().zip(&self.outputs) {
-            let mut s = *c0;
-            for &(c, r) in terms {
-                s += c * scratch[r as usize];
+    fn run<T: Lane>(&self, r: &mut [T], out: &mut [T]) {
+        let r = &mut r[..self.registers];
+        let mut acc = T::splat(0.0);
+        for ins in &self.program {
+            let g = |i: u32| r[i as usize];
+            acc = match ins.op {
+                Op::Mul(a, b) => g(a).mul(g(b)),
+                Op::Scale(a, k) => g(a).scale(k),
+                Op::Add(a, b) => g(a).add(g(b)),
+                Op::Sub(a, b) => g(a).sub(g(b)),
+                Op::Neg(a) => g(a).neg(),
+                Op::AddConst(a, k) => g(a).add_const(k),
+                Op::MulAdd(c, a, b) => g(c).mul_add(g(a), g(b)),
+                Op::ScaleAdd(c, a, k) => g(c).scale_add(g(a), k),
+                Op::AccMul(b) => acc.mul(g(b)),
+                Op::AccScale(k) => acc.scale(k),
+                Op::AccAdd(b) => acc.add(g(b)),
+                Op::AccSub(b) => acc.sub(g(b)),
+                Op::AccSubFrom(a) => g(a).sub(acc),
+                Op::AccNeg => acc.neg(),
+                Op::AccAddConst(k) => acc.add_const(k),
+                Op::AccMulAdd(a, b) => acc.mul_add(g(a), g(b)),
+                Op::MulAccAdd(c, b) => g(c).mul_add(acc, g(b)),
+                Op::AccScaleAdd(a, k) => acc.scale_add(g(a), k),
+                Op::ScaleAccAdd(c, k) => g(c).scale_add(acc, k),
+            };
+            if ins.store != NO_STORE {
+                r[ins.store as usize] = acc;
             }
-            *o = s;
+        }
+        for (o, w) in out.iter_mut().zip(&self.outputs) {
+            *o = match *w {
+                Out::Reg(i) => r[i as usize],
+                Out::Const(k) => T::splat(k),
+            };
         }
     }
 
     /// Evaluates at `x`, allocating the scratch and the result (convenient,
     /// not for hot loops).
     pub fn eval(&self, x: &[f64]) -> Vec<f64> {
-        let mut scratch = vec![0.0; self.registers];
+        let mut scratch = vec![0.0; self.sums.registers];
         let mut out = vec![0.0; self.outputs.len()];
         self.eval_into(x, &mut scratch, &mut out);
         out
     }
 }
 
-struct Builder<'a> {
-    regs: u32,
-    monos: HashMap<Monomial, u32>,
-    products: Vec<(u32, u32, u32)>,
-    index: &'a HashMap<Var, u32>,
+/// A polynomial as sorted `(exponents by input position, coefficient)`.
+type Terms = Vec<(Vec<u32>, Rational)>;
+
+/// Which variable a Horner split prefers.
+#[derive(Clone, Copy, Debug)]
+enum Choice {
+    /// The one in the most terms, the first such on ties.
+    MostFrequent,
+    /// The one in the most terms, the last such on ties.
+    MostFrequentLast,
+    /// The first that occurs.
+    First,
+    /// No factoring: a sum of coefficients times shared monomials (best
+    /// when many outputs share powers, as `c_j s^(j+1)`).
+    Expanded,
 }
 
-impl Builder<'_> {
-    fn register(&mut self, m: &Monomial) -> u32 {
-        if let [(v, 1)] = m.pairs() {
-            return self.index[v];
+/// A node of the expression DAG; operands are node ids, constants `f64`
+/// bits (so nodes hash).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Node {
+    Input,
+    Mul(u32, u32),
+    Scale(u32, u64),
+    Add(u32, u32),
+    Sub(u32, u32),
+    Neg(u32),
+    AddConst(u32, u64),
+    MulAdd(u32, u32, u32),
+    ScaleAdd(u32, u32, u64),
+}
+
+impl Node {
+    fn operands(&self) -> ([u32; 3], usize) {
+        match *self {
+            Node::Input => ([0; 3], 0),
+            Node::Scale(a, _) | Node::Neg(a) | Node::AddConst(a, _) => ([a, 0, 0], 1),
+            Node::Mul(a, b) | Node::Add(a, b) | Node::Sub(a, b) | Node::ScaleAdd(a, b, _) => {
+                ([a, b, 0], 2)
+            }
+            Node::MulAdd(c, a, b) => ([c, a, b], 3),
         }
-        if let Some(&r) = self.monos.get(m) {
-            return r;
+    }
+
+    fn flops(&self) -> usize {
+        match self {
+            Node::Input => 0,
+            Node::MulAdd(..) | Node::ScaleAdd(..) => 2,
+            _ => 1,
         }
-        // m = m' * v for the variable with the largest exponent: reuses
-        // powers and shorter monomials.
-        let &(v, _) = m
-            .pairs()
+    }
+}
+
+/// The value of a sub-polynomial: zero, a constant, or a node.
+#[derive(Clone, Debug)]
+enum Val {
+    Zero,
+    Const(Rational),
+    Node(u32),
+}
+
+struct Builder {
+    n: usize,
+    choice: Choice,
+    nodes: Vec<Node>,
+    dedup: FastMap<Node, u32>,
+    polys: FastMap<Terms, Val>,
+    monomials: FastMap<Vec<u32>, u32>,
+}
+
+impl Builder {
+    fn new(n: usize, choice: Choice) -> Builder {
+        Builder {
+            n,
+            choice,
+            nodes: vec![Node::Input; n],
+            dedup: FastMap::default(),
+            polys: FastMap::default(),
+            monomials: FastMap::default(),
+        }
+    }
+
+    fn node(&mut self, node: Node) -> u32 {
+        // Commutative operations in a canonical operand order.
+        let node = match node {
+            Node::Mul(a, b) if a > b => Node::Mul(b, a),
+            Node::Add(a, b) if a > b => Node::Add(b, a),
+            Node::MulAdd(c, a, b) if a > b => Node::MulAdd(c, b, a),
+            other => other,
+        };
+        if let Some(&id) = self.dedup.get(&node) {
+            return id;
+        }
+        let id = self.nodes.len() as u32;
+        self.nodes.push(node);
+        self.dedup.insert(node, id);
+        id
+    }
+
+    /// `k * a`.
+    fn scaled(&mut self, a: u32, k: &Rational) -> u32 {
+        if k.is_one() {
+            a
+        } else if (-k).is_one() {
+            self.node(Node::Neg(a))
+        } else {
+            self.node(Node::Scale(a, k.to_f64().to_bits()))
+        }
+    }
+
+    /// `r + t`.
+    fn plus(&mut self, r: Val, t: u32) -> u32 {
+        match r {
+            Val::Zero => t,
+            Val::Const(c) => self.node(Node::AddConst(t, c.to_f64().to_bits())),
+            Val::Node(rn) => self.node(Node::Add(rn, t)),
+        }
+    }
+
+    /// The monomial with exponents `e` (not all zero), sharing shorter
+    /// monomials: `m = m' * x` with `m'` already built if there is one,
+    /// else splitting off the variable of smallest exponent (so that the
+    /// powers of the others, `s^3` in `c s^3`, are built once and shared).
+    fn monomial(&mut self, e: &[u32]) -> u32 {
+        if let Some(&id) = self.monomials.get(e) {
+            return id;
+        }
+        let used: Vec<usize> = (0..e.len()).filter(|&i| e[i] > 0).collect();
+        if let [v] = used[..] {
+            if e[v] == 1 {
+                return v as u32;
+            }
+        }
+        let less = |v: usize| {
+            let mut rest = e.to_vec();
+            rest[v] -= 1;
+            rest
+        };
+        let available = |b: &Builder, rest: &[u32]| {
+            b.monomials.contains_key(rest) || (rest.iter().sum::<u32>() == 1)
+        };
+        let v = used
             .iter()
-            .max_by_key(|&&(_, e)| e)
-            .expect("non-constant monomial");
-        let rest = m.shift(v, -1).expect("positive exponent");
-        let a = self.register(&rest);
-        let b = self.index[&v];
-        let r = self.regs;
-        self.regs += 1;
-        self.products.push((r, a, b));
-        self.monos.insert(m.clone(), r);
-        r
+            .copied()
+            .find(|&v| available(self, &less(v)))
+            .unwrap_or_else(|| *used.iter().min_by_key(|&&i| (e[i], i)).expect("non-empty"));
+        let m = self.monomial(&less(v));
+        let id = self.node(Node::Mul(m, v as u32));
+        self.monomials.insert(e.to_vec(), id);
+        id
+    }
+
+    /// The split variable of `terms` (some term is not constant).
+    fn split_variable(&self, terms: &Terms) -> usize {
+        let mut count = vec![0usize; self.n];
+        for (e, _) in terms {
+            for (i, &k) in e.iter().enumerate() {
+                if k > 0 {
+                    count[i] += 1;
+                }
+            }
+        }
+        let used = (0..self.n).filter(|&i| count[i] > 0);
+        match self.choice {
+            Choice::MostFrequent => used.max_by_key(|&i| (count[i], std::cmp::Reverse(i))),
+            Choice::MostFrequentLast => used.max_by_key(|&i| (count[i], i)),
+            Choice::First | Choice::Expanded => used.min(),
+        }
+        .expect("a non-constant term")
+    }
+
+    /// The value of the polynomial `terms` (sorted), factored.
+    fn horner(&mut self, terms: Terms) -> Val {
+        if terms.is_empty() {
+            return Val::Zero;
+        }
+        if let Some(v) = self.polys.get(&terms) {
+            return v.clone();
+        }
+        let constant = terms
+            .iter()
+            .find(|(e, _)| e.iter().all(|&k| k == 0))
+            .map(|(_, c)| c.clone());
+        let non_constant = terms.len() - usize::from(constant.is_some());
+        let val = if non_constant > 1 && matches!(self.choice, Choice::Expanded) {
+            let mut acc = constant.map_or(Val::Zero, Val::Const);
+            for (e, c) in terms.iter().filter(|(e, _)| e.iter().any(|&k| k > 0)) {
+                let m = self.monomial(e);
+                acc = Val::Node(match acc {
+                    Val::Node(r) if c.is_one() => self.node(Node::Add(r, m)),
+                    Val::Node(r) if (-c).is_one() => self.node(Node::Sub(r, m)),
+                    Val::Node(r) => self.node(Node::ScaleAdd(r, m, c.to_f64().to_bits())),
+                    other => {
+                        let t = self.scaled(m, c);
+                        self.plus(other, t)
+                    }
+                });
+            }
+            acc
+        } else if non_constant == 0 {
+            Val::Const(constant.expect("a constant term"))
+        } else if non_constant == 1 {
+            let (e, c) = terms
+                .iter()
+                .find(|(e, _)| e.iter().any(|&k| k > 0))
+                .expect("one term");
+            let m = self.monomial(e);
+            let t = self.scaled(m, c);
+            Val::Node(self.plus(constant.map_or(Val::Zero, Val::Const), t))
+        } else {
+            let x = self.split_variable(&terms);
+            let mut q: Terms = Vec::new();
+            let mut r: Terms = Vec::new();
+            for (mut e, c) in terms.iter().cloned() {
+                if e[x] > 0 {
+                    e[x] -= 1;
+                    q.push((e, c));
+                } else {
+                    r.push((e, c));
+                }
+            }
+            // Decrementing one exponent keeps the order of the terms.
+            let qv = self.horner(q);
+            let rv = self.horner(r);
+            let x = x as u32;
+            Val::Node(match (qv, rv) {
+                (Val::Node(qn), Val::Node(rn)) => self.node(Node::MulAdd(rn, x, qn)),
+                (Val::Node(qn), r) => {
+                    let t = self.node(Node::Mul(x, qn));
+                    self.plus(r, t)
+                }
+                (Val::Const(k), Val::Node(rn)) => {
+                    if k.is_one() {
+                        self.node(Node::Add(rn, x))
+                    } else if (-&k).is_one() {
+                        self.node(Node::Sub(rn, x))
+                    } else {
+                        self.node(Node::ScaleAdd(rn, x, k.to_f64().to_bits()))
+                    }
+                }
+                (Val::Const(k), r) => {
+                    let t = self.scaled(x, &k);
+                    self.plus(r, t)
+                }
+                (Val::Zero, _) => unreachable!("q has terms with non-zero coefficients"),
+            })
+        };
+        self.polys.insert(terms, val.clone());
+        val
+    }
+
+    /// Nodes reachable from the outputs.
+    fn live(&self, outs: &[Val]) -> Vec<bool> {
+        let mut live = vec![false; self.nodes.len()];
+        let mut stack: Vec<u32> = outs
+            .iter()
+            .filter_map(|v| match v {
+                Val::Node(id) => Some(*id),
+                _ => None,
+            })
+            .collect();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut live[id as usize], true) {
+                continue;
+            }
+            let (ops, k) = self.nodes[id as usize].operands();
+            stack.extend_from_slice(&ops[..k]);
+        }
+        live
+    }
+
+    fn flops(&self, outs: &[Val]) -> usize {
+        let live = self.live(outs);
+        self.nodes
+            .iter()
+            .zip(&live)
+            .filter(|(_, l)| **l)
+            .map(|(n, _)| n.flops())
+            .sum()
+    }
+
+    /// Dead code removed, the accumulator forwarded, registers allocated
+    /// by a linear scan (nodes are created children first, so creation
+    /// order is an evaluation order).
+    fn finish(self, outs: &[Val]) -> CompiledPolys {
+        let live = self.live(outs);
+        let order: Vec<u32> = (self.n as u32..self.nodes.len() as u32)
+            .filter(|&i| live[i as usize])
+            .collect();
+        // Which operand slot of each instruction reads the accumulator (the
+        // previous instruction's value), if any: the one slot holding it.
+        let mut from_acc: Vec<Option<usize>> = vec![None; order.len()];
+        for p in 1..order.len() {
+            let (ops, k) = self.nodes[order[p] as usize].operands();
+            let mut slots = (0..k).filter(|&j| ops[j] == order[p - 1]);
+            if let (Some(j), None) = (slots.next(), slots.next()) {
+                from_acc[p] = Some(j);
+            }
+        }
+        let mut uses = vec![0usize; self.nodes.len()];
+        for &i in &order {
+            let (ops, k) = self.nodes[i as usize].operands();
+            for &o in &ops[..k] {
+                uses[o as usize] += 1;
+            }
+        }
+        let mut is_output = vec![false; self.nodes.len()];
+        for o in outs {
+            if let Val::Node(id) = o {
+                is_output[*id as usize] = true;
+            }
+        }
+        // A value is stored unless its one use is the next instruction's,
+        // through the accumulator.
+        let stored: Vec<bool> = (0..order.len())
+            .map(|p| {
+                let i = order[p] as usize;
+                let via_acc = from_acc.get(p + 1).is_some_and(Option::is_some);
+                is_output[i] || !(via_acc && uses[i] == 1)
+            })
+            .collect();
+        // The last register read of each value.
+        let mut last_read = vec![0usize; self.nodes.len()];
+        for (p, &i) in order.iter().enumerate() {
+            let (ops, k) = self.nodes[i as usize].operands();
+            for j in (0..k).filter(|&j| from_acc[p] != Some(j)) {
+                last_read[ops[j] as usize] = p;
+            }
+        }
+        for (o, &out) in is_output.iter().enumerate() {
+            if out {
+                last_read[o] = usize::MAX;
+            }
+        }
+        let mut reg: Vec<u32> = (0..self.nodes.len() as u32).collect();
+        let mut registers = self.n as u32;
+        let mut free: Vec<u32> = Vec::new();
+        let mut program = Vec::with_capacity(order.len());
+        let mut flops = 0;
+        for (p, &i) in order.iter().enumerate() {
+            let node = self.nodes[i as usize];
+            flops += node.flops();
+            let (ops, k) = node.operands();
+            for j in 0..k {
+                let o = ops[j];
+                if from_acc[p] != Some(j) && last_read[o as usize] == p && !ops[..j].contains(&o) {
+                    free.push(reg[o as usize]);
+                }
+            }
+            let store = if stored[p] {
+                let d = free.pop().unwrap_or_else(|| {
+                    registers += 1;
+                    registers - 1
+                });
+                reg[i as usize] = d;
+                d
+            } else {
+                NO_STORE
+            };
+            let r = |o: u32| reg[o as usize];
+            let f = f64::from_bits;
+            let op = match (node, from_acc[p]) {
+                (Node::Input, _) => unreachable!("inputs come first"),
+                (Node::Mul(a, b), None) => Op::Mul(r(a), r(b)),
+                (Node::Mul(_, b), Some(0)) => Op::AccMul(r(b)),
+                (Node::Mul(a, _), Some(_)) => Op::AccMul(r(a)),
+                (Node::Scale(a, k), None) => Op::Scale(r(a), f(k)),
+                (Node::Scale(_, k), Some(_)) => Op::AccScale(f(k)),
+                (Node::Add(a, b), None) => Op::Add(r(a), r(b)),
+                (Node::Add(_, b), Some(0)) => Op::AccAdd(r(b)),
+                (Node::Add(a, _), Some(_)) => Op::AccAdd(r(a)),
+                (Node::Sub(a, b), None) => Op::Sub(r(a), r(b)),
+                (Node::Sub(_, b), Some(0)) => Op::AccSub(r(b)),
+                (Node::Sub(a, _), Some(_)) => Op::AccSubFrom(r(a)),
+                (Node::Neg(a), None) => Op::Neg(r(a)),
+                (Node::Neg(_), Some(_)) => Op::AccNeg,
+                (Node::AddConst(a, k), None) => Op::AddConst(r(a), f(k)),
+                (Node::AddConst(_, k), Some(_)) => Op::AccAddConst(f(k)),
+                (Node::MulAdd(c, a, b), None) => Op::MulAdd(r(c), r(a), r(b)),
+                (Node::MulAdd(_, a, b), Some(0)) => Op::AccMulAdd(r(a), r(b)),
+                (Node::MulAdd(c, _, b), Some(1)) => Op::MulAccAdd(r(c), r(b)),
+                (Node::MulAdd(c, a, _), Some(_)) => Op::MulAccAdd(r(c), r(a)),
+                (Node::ScaleAdd(c, a, k), None) => Op::ScaleAdd(r(c), r(a), f(k)),
+                (Node::ScaleAdd(_, a, k), Some(0)) => Op::AccScaleAdd(r(a), f(k)),
+                (Node::ScaleAdd(c, _, k), Some(_)) => Op::ScaleAccAdd(r(c), f(k)),
+            };
+            program.push(Instr { op, store });
+        }
+        let outputs = outs
+            .iter()
+            .map(|v| match v {
+                Val::Zero => Out::Const(0.0),
+                Val::Const(c) => Out::Const(c.to_f64()),
+                Val::Node(id) => Out::Reg(reg[*id as usize]),
+            })
+            .collect();
+        CompiledPolys {
+            n_inputs: self.n,
+            program,
+            outputs,
+            registers: (registers as usize).max(self.n),
+            flops,
+            sums: Sums {
+                products: Vec::new(),
+                outputs: Vec::new(),
+                registers: 0,
+                ops: 0,
+            },
+            terms: 0,
+        }
     }
 }
 
@@ -233,13 +1094,81 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shares_monomials_and_counts_operations() {
+    fn horner_factors_and_counts_operations() {
         let vars = Var::indexed("x", 2);
         let p = [Poly::parse("x1^3 + x1^2 + x1").unwrap()];
         let c = CompiledPolys::new(&p, &vars).unwrap();
-        // x1^2 = x1*x1, x1^3 = x1^2*x1: two products, two additions.
+        // x1 (x1 (x1 + 1) + 1): two additions of a constant, two products;
+        // expanded: x1^2, x1^3 and two additions.
+        assert_eq!(c.lane_operation_count(), 4);
         assert_eq!(c.operation_count(), 4);
         assert_eq!(c.eval(&[2.0, 0.0]), vec![14.0]);
+    }
+
+    #[test]
+    fn a_bilinear_form_costs_a_multiply_add_per_coefficient() {
+        let vars = Var::indexed("x", 4);
+        let p = [Poly::parse("x1*x3/2 + x1*x4/3 + x2*x3/5 + x2*x4/7").unwrap()];
+        let c = CompiledPolys::new(&p, &vars).unwrap();
+        // x1 (x3/2 + x4/3) + x2 (x3/5 + x4/7): 4 scalings (2 fused), 2
+        // products (1 fused): 9 operations instead of 4 products, 4 scalings
+        // and 3 additions.
+        assert_eq!(c.lane_operation_count(), 9);
+        assert_eq!(c.operation_count(), 11);
+        let x = [0.5, -1.5, 2.0, 3.0];
+        let want = p[0].eval_f64(&vars, &x).unwrap();
+        assert!((c.eval(&x)[0] - want).abs() < 1e-15);
+    }
+
+    #[test]
+    fn shared_pieces_are_computed_once_and_registers_reused() {
+        let vars = Var::indexed("x", 3);
+        let l = "(x2 + 2*x3)";
+        let p = [
+            Poly::parse(&format!("x1*{l}")).unwrap(),
+            Poly::parse(&format!("x1^2*{l} + 1")).unwrap(),
+        ];
+        let c = CompiledPolys::new(&p, &vars).unwrap();
+        let x = [1.5, -0.25, 0.75];
+        let got = c.eval(&x);
+        for (g, q) in got.iter().zip(&p) {
+            assert!((g - q.eval_f64(&vars, &x).unwrap()).abs() < 1e-15);
+        }
+        // x2 + 2 x3 once (1 fused op), times x1, times x1 again plus 1.
+        assert!(
+            c.lane_operation_count() <= 5,
+            "{}",
+            c.lane_operation_count()
+        );
+        assert!(c.instruction_count() <= 5, "{}", c.instruction_count());
+    }
+
+    #[test]
+    fn lanes_agree_with_scalar_evaluation() {
+        let vars = Var::indexed("x", 3);
+        let p = [
+            Poly::parse("x1^2*x2 - 3*x3 + x1*x2*x3/7 - 2").unwrap(),
+            Poly::parse("-x1").unwrap(),
+            Poly::zero(),
+            Poly::parse("5/3").unwrap(),
+        ];
+        let c = CompiledPolys::new(&p, &vars).unwrap();
+        let pts = [[0.5, 1.0, -2.0], [3.0, -0.125, 0.25], [1e3, 2.0, 1e-3]];
+        let mut x = [[0.0; 3]; 3];
+        for (l, pt) in pts.iter().enumerate() {
+            for i in 0..3 {
+                x[i][l] = pt[i];
+            }
+        }
+        let mut scratch = vec![[0.0; 3]; c.scratch_len()];
+        let mut out = [[0.0; 3]; 4];
+        c.eval_lanes(&x, &mut scratch, &mut out);
+        for (l, pt) in pts.iter().enumerate() {
+            let s = c.eval(pt);
+            for j in 0..4 {
+                assert!((out[j][l] - s[j]).abs() <= 1e-15 * s[j].abs().max(1.0));
+            }
+        }
     }
 
     #[test]

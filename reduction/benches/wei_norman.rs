@@ -14,18 +14,26 @@
 //!   integration of the same Wei–Norman system through the same segment
 //!   at `rtol = 1e-12`.
 //!
+//! - `propagate_segments/rigid-body/degree-2`: `10^3` piecewise-quadratic
+//!   segments through [`Propagator::propagate_segments`] (the factored form,
+//!   16 segments side by side), beside
+//!   `propagate_segments/rigid-body/degree-2-one-by-one`, the same segments
+//!   through [`Propagator::propagate_into`] one after the other; throughput
+//!   in segments.
+//!
 //! Before the benches run, the operation count of the compiled rigid-body
-//! propagator and the error of each propagation method on the benched
-//! segment (against the paper's closed form (sol_vs__rb_two_oscil)) are
-//! printed.
+//! propagator (factored, as executed, and the closed form compiled whole)
+//! and the error of each propagation method on the benched segment
+//! (against the paper's closed form (sol_vs__rb_two_oscil)) are printed.
 //!
 //! `cargo bench -p lie-reduction --bench wei_norman -- --warm-up-time 1 --measurement-time 3`.
 
 use std::hint::black_box;
 
-use criterion::Criterion;
+use criterion::{Criterion, Throughput};
 use lie_core::ode::{self, Options};
 use lie_core::{CompiledPolys, LieAlgebra, catalogue};
+use lie_reduction::quadrature::PropagationScratch;
 use lie_reduction::{Propagator, WeiNorman};
 
 /// The benched segment: `b = (B1, B2)` for a duration `S`.
@@ -99,11 +107,15 @@ fn max_error(a: &[f64], b: &[f64]) -> f64 {
 
 fn report() {
     let (_, wn) = rigid_body();
-    for degree in [0, 1] {
+    for degree in [0, 1, 2] {
         let prop = Propagator::new(&wn, degree).expect("propagator");
         println!(
-            "rigid-body propagator, degree {degree}: {} floating-point operations per segment",
-            prop.compiled().operation_count()
+            "rigid-body propagator, degree {degree}: {} floating-point operations per segment \
+             (factored: {}; the closed form compiled whole: {}, {} terms)",
+            prop.operation_count(),
+            prop.is_factored(),
+            prop.compiled().operation_count(),
+            prop.compiled().term_count(),
         );
     }
     let prop = Propagator::new(&wn, 0).expect("propagator");
@@ -169,6 +181,63 @@ fn propagate(c: &mut Criterion) {
     });
 }
 
+fn propagate_segments(c: &mut Criterion) {
+    const COUNT: usize = 1000;
+    let (_, wn) = rigid_body();
+    let prop = Propagator::new(&wn, 2).expect("propagator");
+    // Fixed pseudo-random segments: length in [1/2, 1], coefficients in [-1, 1].
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let segments: Vec<(f64, Vec<Vec<f64>>)> = (0..COUNT)
+        .map(|_| {
+            let s = 0.5 + 0.5 * next();
+            let c = (0..2)
+                .map(|_| (0..3).map(|_| 2.0 * next() - 1.0).collect())
+                .collect();
+            (s, c)
+        })
+        .collect();
+    let mut group = c.benchmark_group("propagate_segments");
+    group.throughput(Throughput::Elements(COUNT as u64));
+    let mut work = PropagationScratch::default();
+    let mut out = [0.0; 4];
+    group.bench_function("rigid-body/degree-2", |b| {
+        b.iter(|| {
+            prop.propagate_segments(
+                black_box(&V0),
+                COUNT,
+                |j, c| {
+                    let (s, coefficients) = &segments[j];
+                    for (chunk, p) in c.chunks_exact_mut(3).zip(coefficients) {
+                        chunk.copy_from_slice(p);
+                    }
+                    *s
+                },
+                &mut work,
+                &mut out,
+            );
+            black_box(out[3])
+        })
+    });
+    let mut input = vec![0.0; prop.input_len()];
+    group.bench_function("rigid-body/degree-2-one-by-one", |b| {
+        b.iter(|| {
+            let (mut v, mut next) = (V0, [0.0; 4]);
+            for (s, coefficients) in &segments {
+                prop.propagate_into(&v, coefficients, *s, &mut input, &mut next);
+                std::mem::swap(&mut v, &mut next);
+            }
+            black_box(v[3])
+        })
+    });
+    group.finish();
+}
+
 /// The group lives in a private module: `criterion_group!` defines a `pub fn`
 /// without documentation, which the workspace's `missing_docs` would reject.
 mod group {
@@ -176,7 +245,8 @@ mod group {
         benches,
         super::derive_wei_norman,
         super::derive_propagator,
-        super::propagate
+        super::propagate,
+        super::propagate_segments
     );
 }
 

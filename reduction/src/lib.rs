@@ -52,7 +52,9 @@ pub use controls::{PiecewisePolynomial, Segment};
 pub use error::ReductionError;
 pub use exp_poly::ExpPoly;
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
-pub use quadrature::{ExactSolution, Propagator, quadrature_segment};
+pub use quadrature::{
+    ExactSolution, FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment,
+};
 pub use reduction::{Reduction, reduced_generator};
 pub use solution::{general_solution, solve_on_space};
 pub use wei_norman::{NumericWeiNorman, WeiNorman, indices_of};

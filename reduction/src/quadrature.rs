@@ -4,12 +4,52 @@
 //! always gives this), the system is solved one integral at a time, and for
 //! controls that are polynomial on a segment every integral is a
 //! polynomial: with `v(s) = v0 + int_0^s v'(σ) dσ` on a segment of local
-//! time `s`, the solution is a polynomial in `v0`, the control
-//! coefficients and `s`. [`Propagator`] derives that polynomial once per
-//! control degree, symbolically and exactly, and compiles it; propagating
-//! through a segment is then one evaluation of a straight-line program,
-//! with no step size and no error beyond rounding. This is the closed form
-//! (sol_vs__rb_two_oscil) of the paper, for every nilpotent system.
+//! time `s`, the solution is a polynomial `P(v0, c, s)` in `v0`, the
+//! control coefficients and `s`. [`Propagator`] derives that polynomial
+//! once per control degree, symbolically and exactly; this is the closed
+//! form (sol_vs__rb_two_oscil) of the paper, for every nilpotent system
+//! ([`Propagator::closed_form`]).
+//!
+//! It does not evaluate `P` whole. Three exact facts factor it:
+//!
+//! - *Through the group.* The solution of `g' g^-1 = -B(t)` from `g(t0)` is
+//!   `g(t0 + s) = U(s) g(t0)`, with `U` the solution from the identity
+//!   under the same controls (right translates of solutions are solutions:
+//!   `(g h)' (g h)^-1 = g' g^-1`). In Wei–Norman coordinates,
+//!   `g = G(v) = prod exp(-v_a a_a)`, so `v(t0 + s) = Q(P(0, c, s), v(t0))`
+//!   with `Q` the group product, `G(u) G(w) = G(Q(u, w))`, taken from the
+//!   exact group law ([`lie_groups::ExactGroup`] in second-kind coordinates,
+//!   `Q(u, w) = -(x * y)` at `x = -u`, `y = -w`). `P(0, c, s)` has far fewer
+//!   terms than `P(v0, c, s)`, and `Q` is small.
+//! - *Weighted homogeneity.* The coefficient `c_(k,j)` of `s^j` in input `k`
+//!   enters every iterated integral with `s^(j+1)`, so `P(0, c, s) =
+//!   U(a)`, `U = P(0, ., 1)`, at the coefficients `a_(k,j) = c_(k,j)
+//!   s^(j+1)` of the rescaled input `s b_k(s tau)`, `tau` in `[0, 1]`: the
+//!   time leaves the increment.
+//! - *A better basis.* Written in the shifted Legendre basis of the rescaled
+//!   input, `U` has a third fewer terms again (their orthogonality on
+//!   `[0, 1]` cancels many of the iterated integrals); the coordinates are
+//!   linear in the `c_(k,j) s^(j+1)`. The basis whose programs are shorter is
+//!   used ([`FactoredForm::legendre`]).
+//!
+//! The three pieces, `a(c, s)`, `U(a)` and `Q(u, w)`, are compiled by
+//! [`CompiledPolys`] (Horner factoring, shared subexpressions); their
+//! exact polynomials are [`Propagator::factored_form`], and substituting
+//! them into one another gives [`Propagator::closed_form`] exactly.
+//! Propagating through a segment, [`Propagator::propagate_into`], is then
+//! three short straight-line programs, with no step size and no error
+//! beyond rounding. For many consecutive segments
+//! [`Propagator::propagate_segments`] uses associativity as well: it
+//! propagates [`LANES`] runs of segments side by side from the identity,
+//! one lane each ([`CompiledPolys::eval_lanes`]), and composes the runs at
+//! the end; [`Propagator::operation_count`] is what it executes per segment.
+//! For the rigid body at control degree 2 that is 107 operations (18 for
+//! `a`, 73 for `U`, 16 for `Q`), against 535 for the closed form compiled
+//! whole and expanded, 189 factored by Horner.
+//!
+//! When the group has no polynomial law in the Wei–Norman order (a
+//! second-kind chart without polynomial inverse), the closed form is
+//! compiled and evaluated whole instead ([`Propagator::is_factored`]).
 //!
 //! # Examples
 //!
@@ -28,8 +68,10 @@
 //! ```
 
 use std::collections::HashMap;
+use std::sync::OnceLock;
 
-use lie_core::{CompiledPolys, Poly, Var};
+use lie_core::{CompiledPolys, Poly, Rational, Var};
+use lie_groups::{Coordinates, ExactGroup};
 
 use crate::controls::PiecewisePolynomial;
 use crate::error::ReductionError;
@@ -58,6 +100,14 @@ fn integration_order(wn: &WeiNorman) -> Result<Vec<usize>, ReductionError> {
     })
 }
 
+/// How many segments [`Propagator::propagate_segments`] evaluates side by
+/// side (the lanes of [`CompiledPolys::eval_lanes`]; a power of two).
+pub const LANES: usize = 16;
+
+/// Segments [`Propagator::propagate_segments`] gathers at a time (then
+/// propagates in [`LANES`] runs): small enough to stay in cache.
+const BLOCK: usize = 64 * LANES;
+
 /// The compiled exact solution over one segment of polynomial controls of
 /// a fixed degree (see the module docs).
 #[derive(Clone, Debug)]
@@ -71,7 +121,182 @@ pub struct Propagator {
     w: Vec<Var>,
     c: Vec<Vec<Var>>,
     s: Var,
-    compiled: CompiledPolys,
+    /// The factored form, when the group has polynomial laws in the
+    /// Wei–Norman order.
+    factored: Option<Factored>,
+    /// `solution` compiled as one map `(w, c, s) -> v`, on first use.
+    monolithic: OnceLock<CompiledPolys>,
+}
+
+/// The exact factored closed form of a [`Propagator`] (see the module
+/// docs), from [`Propagator::factored_form`]: `v(t0 + s) = Q(U(a(c, s)),
+/// v(t0))`. Variables: `c<k>_<d>` and `s` as in
+/// [`Propagator::closed_form`], `a<k>_<i>` the coordinates of the rescaled
+/// input `s b_k(s tau)`, `tau` in `[0, 1]`, `u1..un` and `w1..wn` the two
+/// arguments of the product.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FactoredForm {
+    /// Whether `a<k>_<i>` are coordinates in the shifted Legendre basis
+    /// (`a<k>_<i>` the coefficient of `P_i(tau) / binomial(2i, i)`, so that
+    /// `a<k>_<d> = c<k>_<d> s^(d+1)` at the top degree); otherwise in the
+    /// monomial basis, `a<k>_<i> = c<k>_<i> s^(i+1)`. The propagator uses
+    /// the one whose compiled programs are shorter.
+    pub legendre: bool,
+    /// `a<k>_<i>` as polynomials in `c<k>_<d>` and `s` (input-major order).
+    pub coefficients: Vec<Poly>,
+    /// The increment `U = v(s)` from `v(0) = 0`, in the `a<k>_<i>` alone
+    /// (the time is scaled out: weighted homogeneity).
+    pub increment: Vec<Poly>,
+    /// The group product in Wei–Norman coordinates, in `u1..un`, `w1..wn`:
+    /// `G(u) G(w) = G(Q(u, w))` for `G(v) = prod exp(-v_a a_a)`, product in
+    /// the Wei–Norman order.
+    pub product: Vec<Poly>,
+}
+
+/// `v(t0 + s) = Q(U(a(c, s)), v(t0))` (see the module docs), compiled.
+#[derive(Clone, Debug)]
+struct Factored {
+    legendre: bool,
+    /// `a` in `(c, s)`, `U` in `a`, `Q` in `(u, w)`.
+    coefficients: Vec<Poly>,
+    increment: Vec<Poly>,
+    product: Vec<Poly>,
+    a: Vec<Var>,
+    u: Vec<Var>,
+    pre: CompiledPolys,
+    inc: CompiledPolys,
+    prod: CompiledPolys,
+}
+
+/// The coefficient of `tau^k` in the shifted Legendre polynomial `P_i`:
+/// `(-1)^(i+k) binomial(i, k) binomial(i+k, k)`.
+fn legendre_coefficient(i: usize, k: usize) -> Rational {
+    if k > i {
+        return Rational::ZERO;
+    }
+    let binomial = |n: usize, r: usize| -> i64 {
+        (0..r).fold(1i64, |acc, j| acc * (n - j) as i64 / (j + 1) as i64)
+    };
+    let sign = if (i + k) % 2 == 0 { 1 } else { -1 };
+    Rational::from_integer(sign * binomial(i, k) * binomial(i + k, k))
+}
+
+impl Factored {
+    /// `None` when the group has no polynomial law in this order.
+    fn new(wn: &WeiNorman, solution: &[Poly], w: &[Var], c: &[Vec<Var>], s: Var) -> Option<Self> {
+        let g = wn.algebra();
+        let coords = Coordinates::second_with_order(g, wn.order()).ok()?;
+        let group = ExactGroup::new(g, coords).ok()?;
+        let n = w.len();
+        let u = Var::indexed("__prop_u", n);
+        // G(v) = E(-v) with E the second-kind chart of the group, so
+        // G(u) G(w) = E(-u) E(-w) = E(x * y at x = -u, y = -w).
+        let mut map: HashMap<Var, Poly> = HashMap::new();
+        for i in 0..n {
+            map.insert(group.x_vars()[i], -Poly::var(u[i]));
+            map.insert(group.y_vars()[i], -Poly::var(w[i]));
+        }
+        let product: Vec<Poly> = group
+            .product()
+            .iter()
+            .map(|p| -p.substitute(&map))
+            .collect();
+        let uw: Vec<Var> = u.iter().chain(w).copied().collect();
+        let prod = CompiledPolys::new(&product, &uw).ok()?;
+        // The increment from the identity, U = P(0, c, 1): by weighted
+        // homogeneity (c_(k,j) carries s^(j+1)), P(0, c, s) is U at the
+        // coefficients of s b_k(s tau), tau in [0, 1].
+        let mut at: HashMap<Var, Poly> = w.iter().map(|&v| (v, Poly::zero())).collect();
+        at.insert(s, Poly::one());
+        let increment: Vec<Poly> = solution.iter().map(|p| p.substitute(&at)).collect();
+        let degree = c.first().map_or(0, |ck| ck.len() - 1);
+        let a: Vec<Var> = (0..c.len())
+            .flat_map(|k| (0..=degree).map(move |i| Var::new(&format!("__prop_a{k}_{i}"))))
+            .collect();
+        let mut pre_vars: Vec<Var> = c.iter().flatten().copied().collect();
+        pre_vars.push(s);
+        let sp = Poly::var(s);
+        let compile =
+            |legendre: bool| -> Option<(Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys)> {
+                let mut coefficients = Vec::new();
+                let mut back: HashMap<Var, Poly> = HashMap::new();
+                for (k, ck) in c.iter().enumerate() {
+                    let scaled: Vec<Poly> = ck
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &v)| &Poly::var(v) * &sp.pow(j as u32 + 1))
+                        .collect();
+                    for i in 0..=degree {
+                        if legendre {
+                            // a_i = binomial(2i, i) (2i + 1) int_0^1 beta P_i, with
+                            // beta = sum_j c'_j tau^j: the coefficient of
+                            // P_i / binomial(2i, i) in beta.
+                            let lead = legendre_coefficient(i, i);
+                            let mut p = Poly::zero();
+                            for (j, cj) in scaled.iter().enumerate() {
+                                let mut moment = Rational::ZERO;
+                                for m in 0..=i {
+                                    moment = &moment
+                                        + &(&legendre_coefficient(i, m)
+                                            / &Rational::from_integer((j + m + 1) as i64));
+                                }
+                                let f =
+                                    &(&lead * &Rational::from_integer(2 * i as i64 + 1)) * &moment;
+                                p.add_scaled(&f, cj);
+                            }
+                            coefficients.push(p);
+                        } else {
+                            coefficients.push(scaled[i].clone());
+                        }
+                    }
+                    // c'_j in terms of a: c'_j = sum_i L_(j,i) / L_(i,i) a_i.
+                    for (j, &cv) in ck.iter().enumerate() {
+                        let p = if legendre {
+                            let mut p = Poly::zero();
+                            for i in j..=degree {
+                                let f = &legendre_coefficient(i, j) / &legendre_coefficient(i, i);
+                                p.add_scaled(&f, &Poly::var(a[k * (degree + 1) + i]));
+                            }
+                            p
+                        } else {
+                            Poly::var(a[k * (degree + 1) + j])
+                        };
+                        back.insert(cv, p);
+                    }
+                }
+                let inc_polys: Vec<Poly> = increment.iter().map(|p| p.substitute(&back)).collect();
+                let pre = CompiledPolys::new(&coefficients, &pre_vars).ok()?;
+                let inc = CompiledPolys::new(&inc_polys, &a).ok()?;
+                Some((coefficients, inc_polys, pre, inc))
+            };
+        let mono = compile(false)?;
+        let ops = |v: &(Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys)| {
+            v.2.lane_operation_count() + v.3.lane_operation_count()
+        };
+        let (legendre, (coefficients, increment, pre, inc)) = match compile(true) {
+            Some(leg) if degree > 0 && ops(&leg) < ops(&mono) => (true, leg),
+            _ => (false, mono),
+        };
+        Some(Factored {
+            legendre,
+            coefficients,
+            increment,
+            product,
+            a,
+            u,
+            pre,
+            inc,
+            prod,
+        })
+    }
+
+    /// Registers the lane evaluation needs.
+    fn registers(&self) -> usize {
+        self.pre
+            .scratch_len()
+            .max(self.inc.scratch_len())
+            .max(self.prod.scratch_len())
+    }
 }
 
 impl Propagator {
@@ -112,14 +337,8 @@ impl Propagator {
             subs.insert(wn.v_vars()[k], vk.clone());
             solution[k] = vk;
         }
-        let inputs_vars: Vec<Var> = w
-            .iter()
-            .chain(c.iter().flatten())
-            .chain(std::iter::once(&s))
-            .copied()
-            .collect();
-        let compiled = CompiledPolys::new(&solution, &inputs_vars)?;
-        Ok(Propagator {
+        let factored = Factored::new(wn, &solution, &w, &c, s);
+        let prop = Propagator {
             degree,
             n,
             inputs,
@@ -127,8 +346,13 @@ impl Propagator {
             w,
             c,
             s,
-            compiled,
-        })
+            factored,
+            monolithic: OnceLock::new(),
+        };
+        if prop.factored.is_none() {
+            prop.monolithic();
+        }
+        Ok(prop)
     }
 
     /// The control degree it was derived for.
@@ -136,15 +360,72 @@ impl Propagator {
         self.degree
     }
 
-    /// The compiled closed form (to report its operation count).
+    /// The closed form compiled as one map `(v0, c, s) -> v(s)` (the
+    /// unfactored form; propagation uses it only when
+    /// [`Propagator::is_factored`] is false), derived on first use.
     pub fn compiled(&self) -> &CompiledPolys {
-        &self.compiled
+        self.monolithic()
     }
 
-    /// The closed form `v(s)` in the start values `w`, the coefficients and
-    /// `s`, with the variables renamed `w1..wn`, `c<k>_<d>` (input `k`,
-    /// 1-based basis index, power `d`) and `s`.
-    pub fn closed_form(&self) -> Vec<Poly> {
+    fn monolithic(&self) -> &CompiledPolys {
+        self.monolithic.get_or_init(|| {
+            let vars: Vec<Var> = self
+                .w
+                .iter()
+                .chain(self.c.iter().flatten())
+                .chain(std::iter::once(&self.s))
+                .copied()
+                .collect();
+            CompiledPolys::new(&self.solution, &vars)
+                .expect("the closed form is a polynomial in (w, c, s)")
+        })
+    }
+
+    /// Whether propagation goes through the group (`v(t0 + s) = Q(U,
+    /// v(t0))`, see the module docs); false when the group has no
+    /// polynomial law in the Wei–Norman order, and the closed form is
+    /// evaluated whole.
+    pub fn is_factored(&self) -> bool {
+        self.factored.is_some()
+    }
+
+    /// The floating-point operations one segment costs in
+    /// [`Propagator::propagate_segments`] (the path of long runs and
+    /// batches): the rescaled coefficients `a(c, s)`, the increment `U(a)`
+    /// and the group product, each as the factored program the lanes
+    /// execute ([`CompiledPolys::lane_operation_count`]); or the whole
+    /// closed form when it is not factored. (The composition of the runs
+    /// adds `LANES` products per block of up to 1024 segments.)
+    /// [`Propagator::propagate_into`] evaluates the same three pieces at one
+    /// point, in their expanded forms ([`CompiledPolys::operation_count`]).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_reduction::{Propagator, WeiNorman};
+    /// use lie_core::catalogue;
+    ///
+    /// let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    /// let prop = Propagator::new(&wn, 2).unwrap();
+    /// assert!(prop.is_factored());
+    /// assert!(prop.operation_count() < prop.compiled().operation_count());
+    /// ```
+    pub fn operation_count(&self) -> usize {
+        match &self.factored {
+            Some(f) => {
+                f.pre.lane_operation_count()
+                    + f.inc.lane_operation_count()
+                    + f.prod.lane_operation_count()
+            }
+            None => self.monolithic().operation_count(),
+        }
+    }
+
+    fn coefficient_len(&self) -> usize {
+        self.inputs.len() * (self.degree + 1)
+    }
+
+    fn rename_map(&self) -> HashMap<Var, Var> {
         let mut map = HashMap::new();
         for (i, &w) in self.w.iter().enumerate() {
             map.insert(w, Var::new(&format!("w{}", i + 1)));
@@ -155,12 +436,62 @@ impl Propagator {
             }
         }
         map.insert(self.s, Var::new("s"));
+        if let Some(f) = &self.factored {
+            for (i, &u) in f.u.iter().enumerate() {
+                map.insert(u, Var::new(&format!("u{}", i + 1)));
+            }
+            let d1 = self.degree + 1;
+            for (j, &a) in f.a.iter().enumerate() {
+                let k = self.inputs[j / d1];
+                map.insert(a, Var::new(&format!("a{}_{}", k + 1, j % d1)));
+            }
+        }
+        map
+    }
+
+    /// The closed form `v(s)` in the start values `w`, the coefficients and
+    /// `s`, with the variables renamed `w1..wn`, `c<k>_<d>` (input `k`,
+    /// 1-based basis index, power `d`) and `s`.
+    pub fn closed_form(&self) -> Vec<Poly> {
+        let map = self.rename_map();
         self.solution.iter().map(|p| p.rename(&map)).collect()
+    }
+
+    /// The factored closed form that propagation evaluates, exactly (`None`
+    /// when not factored): substituting `coefficients` into `increment`
+    /// gives the closed form from `w = 0`, and that into `product` (for
+    /// `u`) the closed form.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_reduction::{Propagator, WeiNorman};
+    /// use lie_core::{catalogue, Poly};
+    ///
+    /// let wn = WeiNorman::new(&catalogue::heisenberg(), None, Some(&[0, 1])).unwrap();
+    /// let f = Propagator::new(&wn, 0).unwrap().factored_form().unwrap();
+    /// let p = |s: &str| Poly::parse(s).unwrap();
+    /// // Constant controls: a<k>_0 = c<k>_0 s, U3 = a1_0 a2_0 / 2.
+    /// assert_eq!(f.coefficients[0], p("c1_0*s"));
+    /// assert_eq!(f.increment[2], p("a1_0*a2_0/2"));
+    /// // exp(-u1 a1) exp(-u2 a2) exp(-u3 a3) exp(-w1 a1) ..., [a1, a2] = a3.
+    /// assert_eq!(f.product[2], p("u3 + w3 + u2*w1"));
+    /// ```
+    pub fn factored_form(&self) -> Option<FactoredForm> {
+        let map = self.rename_map();
+        let f = self.factored.as_ref()?;
+        let rename = |ps: &[Poly]| ps.iter().map(|p| p.rename(&map)).collect();
+        Some(FactoredForm {
+            legendre: f.legendre,
+            coefficients: rename(&f.coefficients),
+            increment: rename(&f.increment),
+            product: rename(&f.product),
+        })
     }
 
     /// `v` after local time `s` from `v0`, with `coefficients[k]` the
     /// polynomial of input `k` (at most `degree + 1` entries), into `out`;
-    /// `scratch` must hold [`Propagator::input_len`] values.
+    /// `input` is a work buffer of [`Propagator::input_len`] values.
     ///
     /// # Panics
     ///
@@ -175,21 +506,207 @@ impl Propagator {
         input: &mut [f64],
         out: &mut [f64],
     ) {
-        input[..self.n].copy_from_slice(&v0[..self.n]);
-        let mut pos = self.n;
-        for c in coefficients {
-            for d in 0..=self.degree {
-                input[pos] = c.get(d).copied().unwrap_or(0.0);
-                pos += 1;
+        let d1 = self.degree + 1;
+        let area = self.coefficient_area(input);
+        for (k, chunk) in area.chunks_exact_mut(d1).enumerate() {
+            let c = coefficients.get(k).map_or(&[][..], Vec::as_slice);
+            for (j, x) in chunk.iter_mut().enumerate() {
+                *x = c.get(j).copied().unwrap_or(0.0);
             }
         }
-        input[pos] = s;
-        self.compiled.eval_to(&input[..pos + 1], out);
+        self.step(v0, s, input, out);
     }
 
-    /// The length of the input buffer of [`Propagator::propagate_into`].
+    /// Where [`Propagator::step`] expects the coefficients in `input`.
+    #[inline(always)]
+    fn coefficient_area<'a>(&self, input: &'a mut [f64]) -> &'a mut [f64] {
+        let m = self.coefficient_len();
+        match self.factored {
+            Some(_) => &mut input[..m],
+            None => &mut input[self.n..self.n + m],
+        }
+    }
+
+    /// One segment from `v0` with the coefficients already in
+    /// [`Propagator::coefficient_area`]. Layout of `input`: factored,
+    /// `[c, s | a | u | registers]`; else `[v0, c, s | registers]`.
+    #[inline(always)]
+    fn step(&self, v0: &[f64], s: f64, input: &mut [f64], out: &mut [f64]) {
+        let (n, m) = (self.n, self.coefficient_len());
+        match &self.factored {
+            Some(f) => {
+                let (cs, rest) = input.split_at_mut(m + 1);
+                let (a, rest) = rest.split_at_mut(m);
+                let (u, scratch) = rest.split_at_mut(n);
+                cs[m] = s;
+                f.pre.eval_into(cs, scratch, a);
+                f.inc.eval_into(a, scratch, u);
+                f.prod.eval_parts_into(&[u, &v0[..n]], scratch, out);
+            }
+            None => {
+                let (x, scratch) = input.split_at_mut(n + m + 1);
+                x[..n].copy_from_slice(&v0[..n]);
+                x[n + m] = s;
+                self.monolithic().eval_into(x, scratch, out);
+            }
+        }
+    }
+
+    /// The length of the work buffer of [`Propagator::propagate_into`].
     pub fn input_len(&self) -> usize {
-        self.n + self.inputs.len() * (self.degree + 1) + 1
+        let m = self.coefficient_len();
+        match &self.factored {
+            Some(f) => 2 * m + 1 + self.n + f.registers(),
+            None => self.n + m + 1 + self.monolithic().scratch_len(),
+        }
+    }
+
+    /// `v` after `count` consecutive segments from `v0`, into `out`:
+    /// `segment(j, c)` writes the coefficients of segment `j` into `c`
+    /// (every entry; `c[k * (degree + 1) + d]`: input `k`, power `d`, zero
+    /// above the degree of that input) and returns its duration.
+    ///
+    /// Equal to [`Propagator::propagate_into`] segment after segment, up to
+    /// rounding, but faster: the segments are read in order, in blocks of
+    /// up to 1024; each block is split into [`LANES`] consecutive runs, each
+    /// run propagated from the identity in its own lane
+    /// ([`CompiledPolys::eval_lanes`]: the programs are read once for all
+    /// lanes, and the arithmetic vectorises), and the runs are composed
+    /// pairwise (in lanes too), then onto `v`, by the group product, which
+    /// is associative. Blocks of fewer
+    /// than `2 LANES` segments, and propagators without a factored form, go
+    /// segment after segment. No allocation once `work` has grown to this
+    /// propagator.
+    ///
+    /// # Panics
+    ///
+    /// If `v0` or `out` is shorter than the dimension.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_reduction::quadrature::PropagationScratch;
+    /// use lie_reduction::{Propagator, WeiNorman};
+    /// use lie_core::catalogue;
+    ///
+    /// let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    /// let prop = Propagator::new(&wn, 1).unwrap();
+    /// // 40 segments of length 1/4 with b1 = 1 - s, b2 = s/2.
+    /// let mut work = PropagationScratch::default();
+    /// let mut v = [0.0; 4];
+    /// prop.propagate_segments(&[0.0; 4], 40, |_, c| {
+    ///     c.copy_from_slice(&[1.0, -1.0, 0.0, 0.5]);
+    ///     0.25
+    /// }, &mut work, &mut v);
+    /// // One segment at a time gives the same, up to rounding.
+    /// let (mut w, mut next) = (vec![0.0; 4], vec![0.0; 4]);
+    /// let mut input = vec![0.0; prop.input_len()];
+    /// for _ in 0..40 {
+    ///     prop.propagate_into(&w, &[vec![1.0, -1.0], vec![0.0, 0.5]], 0.25, &mut input, &mut next);
+    ///     std::mem::swap(&mut w, &mut next);
+    /// }
+    /// for (a, b) in v.iter().zip(&w) {
+    ///     assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0));
+    /// }
+    /// ```
+    pub fn propagate_segments<F>(
+        &self,
+        v0: &[f64],
+        count: usize,
+        mut segment: F,
+        work: &mut PropagationScratch,
+        out: &mut [f64],
+    ) where
+        F: FnMut(usize, &mut [f64]) -> f64,
+    {
+        let (n, m) = (self.n, self.coefficient_len());
+        work.fit(self, count);
+        let PropagationScratch {
+            block,
+            input,
+            v,
+            next,
+            lane_pre,
+            lane_inc,
+            lane_prod,
+            lane_acc,
+        } = work;
+        // A gathered segment: its coefficients, then its duration.
+        let width = m + 1;
+        v.copy_from_slice(&v0[..n]);
+        let mut start = 0;
+        while start < count {
+            let len = (count - start).min(BLOCK);
+            // Gather the block in order (reading the caller's segments
+            // sequentially), then propagate it.
+            for (j, g) in block.chunks_exact_mut(width).take(len).enumerate() {
+                g[m] = segment(start + j, &mut g[..m]);
+            }
+            let block = &block[..len * width];
+            match &self.factored {
+                Some(f) if len >= 2 * LANES => {
+                    let steps = len.div_ceil(LANES);
+                    for a in lane_acc.iter_mut() {
+                        *a = [0.0; LANES];
+                    }
+                    for t in 0..steps {
+                        // (c, s) of one segment per lane into the
+                        // registers of the first program; each program
+                        // writes into the input registers of the next.
+                        for l in 0..LANES {
+                            let j = l * steps + t;
+                            match block.get(j * width..(j + 1) * width) {
+                                Some(g) => {
+                                    for (c, &x) in lane_pre.iter_mut().zip(g) {
+                                        c[l] = x;
+                                    }
+                                }
+                                // Past the end of the last run: the identity.
+                                None => {
+                                    for c in lane_pre[..width].iter_mut() {
+                                        c[l] = 0.0;
+                                    }
+                                }
+                            }
+                        }
+                        f.pre.eval_lanes_in(lane_pre, &mut lane_inc[..m]);
+                        f.inc.eval_lanes_in(lane_inc, &mut lane_prod[..n]);
+                        lane_prod[n..2 * n].copy_from_slice(lane_acc);
+                        f.prod.eval_lanes_in(lane_prod, lane_acc);
+                    }
+                    // Compose the runs, R = R_(L-1) ... R_1 R_0, pairwise in
+                    // lanes (R_(2i+1) R_(2i) into lane i, and so on), then
+                    // v <- R v.
+                    let mut runs = LANES;
+                    while runs > 1 {
+                        runs /= 2;
+                        for (x, a) in lane_prod[..n].iter_mut().zip(lane_acc.iter()) {
+                            *x = std::array::from_fn(|l| if l < runs { a[2 * l + 1] } else { 0.0 });
+                        }
+                        for (x, a) in lane_prod[n..2 * n].iter_mut().zip(lane_acc.iter()) {
+                            *x = std::array::from_fn(|l| if l < runs { a[2 * l] } else { 0.0 });
+                        }
+                        f.prod.eval_lanes_in(lane_prod, lane_acc);
+                    }
+                    let (u, scratch) = input.split_at_mut(n);
+                    for (ui, r) in u.iter_mut().zip(lane_acc.iter()) {
+                        *ui = r[0];
+                    }
+                    f.prod.eval_parts_into(&[u, v], scratch, next);
+                    std::mem::swap(v, next);
+                }
+                _ => {
+                    // One segment at a time.
+                    for g in block.chunks_exact(width) {
+                        self.coefficient_area(input).copy_from_slice(&g[..m]);
+                        self.step(v, g[m], input, next);
+                        std::mem::swap(v, next);
+                    }
+                }
+            }
+            start += len;
+        }
+        out[..n].copy_from_slice(v);
     }
 
     /// `v` after local time `s` from `v0` (checked).
@@ -292,6 +809,48 @@ impl Propagator {
     }
 }
 
+/// Reusable buffers of [`Propagator::propagate_segments`]: they grow to the
+/// largest propagator they serve and are reused without allocation after.
+#[derive(Clone, Debug, Default)]
+pub struct PropagationScratch {
+    block: Vec<f64>,
+    input: Vec<f64>,
+    v: Vec<f64>,
+    next: Vec<f64>,
+    /// The registers of the three programs (inputs first) and the lane
+    /// accumulators.
+    lane_pre: Vec<[f64; LANES]>,
+    lane_inc: Vec<[f64; LANES]>,
+    lane_prod: Vec<[f64; LANES]>,
+    lane_acc: Vec<[f64; LANES]>,
+}
+
+impl PropagationScratch {
+    /// Sizes the buffers for `count` segments through `p` (no allocation
+    /// when they are big enough already).
+    fn fit(&mut self, p: &Propagator, count: usize) {
+        let (n, m) = (p.n, p.coefficient_len());
+        let len = (m + 1) * count.min(BLOCK);
+        if self.block.len() < len {
+            self.block.resize(len, 0.0);
+        }
+        self.input.resize(p.input_len(), 0.0);
+        self.v.resize(n, 0.0);
+        self.next.resize(n, 0.0);
+        let (pre, inc, prod) = p.factored.as_ref().map_or((0, 0, 0), |f| {
+            (
+                f.pre.scratch_len(),
+                f.inc.scratch_len(),
+                f.prod.scratch_len(),
+            )
+        });
+        self.lane_pre.resize(pre.max(m + 1), [0.0; LANES]);
+        self.lane_inc.resize(inc.max(m), [0.0; LANES]);
+        self.lane_prod.resize(prod.max(2 * n), [0.0; LANES]);
+        self.lane_acc.resize(n, [0.0; LANES]);
+    }
+}
+
 /// Solves the Wei–Norman system of `wn` over one segment by numeric
 /// polynomial quadratures ([`crate::upoly`]): from `v0`, with input `k`
 /// equal to the polynomial `controls[k]` in the local time, returns `v(s)`
@@ -380,6 +939,23 @@ mod tests {
     use super::*;
     use crate::upoly::UPoly;
     use lie_core::catalogue;
+
+    #[test]
+    fn operation_counts_of_the_module_docs() {
+        let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+        let prop = Propagator::new(&wn, 2).unwrap();
+        let f = prop.factored.as_ref().unwrap();
+        let counts = [
+            f.pre.lane_operation_count(),
+            f.inc.lane_operation_count(),
+            f.prod.lane_operation_count(),
+        ];
+        assert_eq!(counts, [18, 73, 16]);
+        assert_eq!(prop.operation_count(), 107);
+        assert!(f.legendre);
+        assert_eq!(prop.compiled().operation_count(), 535);
+        assert_eq!(prop.compiled().lane_operation_count(), 189);
+    }
 
     #[test]
     fn numeric_quadratures_agree_with_the_compiled_closed_form() {

@@ -4,8 +4,10 @@
 //!
 //! - `batch/<threads>`: the exact final states of 500 rigid-body
 //!   trajectories of 100 piecewise-constant segments each, on a reusable
-//!   rayon pool of 1 or 2 threads ([`batch::final_states_in`]); the ratio of
-//!   the two is the speed-up.
+//!   rayon pool of 1 or 2 threads ([`batch::final_states_in`]: per-thread
+//!   buffers, the propagator lent to the workers, no lock per job); the
+//!   ratio of the two is the speed-up. On a shared machine compare it with
+//!   the "machine reference" row of `lie bench`, measured in the same rounds.
 //! - `derive/wei-norman/chained:N` and `derive/group-law/chained:N`,
 //!   `N = 4, 8, 12`: [`WeiNorman::auto`] beside [`ExactGroup::new`] in
 //!   coordinates of the second kind, on the same algebra.

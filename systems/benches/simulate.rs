@@ -21,12 +21,26 @@
 //! The issue's target is the exact simulation under 2 ms:
 //! `cargo bench -p lie-systems --bench simulate -- --warm-up-time 1 --measurement-time 5`.
 //!
+//! Issue 9's row "propagation per piecewise-quadratic segment" (`lie bench`,
+//! [`lie_systems::benchmark`]) has its benches here too, on the same kind of
+//! inputs (`10^3` segments of length in `[1/2, 1]`, coefficients multiples of
+//! `1/8` in `[-1, 1]`), with throughput in segments:
+//!
+//! - `quadratic/<system>/exact`: [`batch::final_state`] (the factored
+//!   closed form, 16 segments side by side), for `rigid-body` and
+//!   `chained:4`; target: at least 100x faster per segment than
+//! - `quadratic/<system>/dop853`: [`simulate`] with [`Method::Direct`] at
+//!   `rtol = 1e-10`, `atol = 1e-12` (the baseline, unchanged).
+//!
 //! [`LieSystem`]: lie_systems::LieSystem
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_main};
-use lie_systems::{ControlSystem, Controls, Method, RigidBody, SimOptions, simulate, wrap_angle};
+use criterion::{Criterion, Throughput, criterion_main};
+use lie_systems::{
+    Chained, ControlSegment, ControlSystem, Controls, Input, Method, RigidBody, SimOptions, batch,
+    simulate, wrap_angle,
+};
 
 const SEGMENTS: usize = 10_000;
 const X0: [f64; 3] = [0.3, -0.2, 0.1];
@@ -160,10 +174,66 @@ fn rigid_body(c: &mut Criterion) {
     });
 }
 
+/// Piecewise-quadratic controls: `count` segments of length in `[1/2, 1]`,
+/// coefficients multiples of `1/8` in `[-1, 1]` (as in `lie bench`).
+fn quadratic_controls(count: usize) -> Controls {
+    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut grid = |lo: f64, hi: f64, q: f64| ((lo + (hi - lo) * rng.next()) * q).round() / q;
+    let segments = (0..count)
+        .map(|_| ControlSegment {
+            duration: grid(0.5, 1.0, 16.0),
+            u: (0..2)
+                .map(|_| Input::Poly((0..3).map(|_| grid(-1.0, 1.0, 8.0)).collect()))
+                .collect(),
+        })
+        .collect();
+    Controls {
+        segments,
+        inputs: None,
+    }
+}
+
+fn quadratic(c: &mut Criterion) {
+    const COUNT: usize = 1000;
+    let u = quadratic_controls(COUNT);
+    let systems: Vec<Box<dyn ControlSystem>> = vec![
+        Box::new(RigidBody::new()),
+        Box::new(Chained::new(4).expect("N >= 3")),
+    ];
+    let direct_opts = SimOptions {
+        samples: 1,
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..SimOptions::new(Method::Direct)
+    };
+    let mut group = c.benchmark_group("quadratic");
+    group.throughput(Throughput::Elements(COUNT as u64));
+    for system in &systems {
+        let ls = system.lie_system().expect("a Lie system");
+        let x0: Vec<f64> = X0
+            .iter()
+            .chain(&[0.4])
+            .take(system.state_names().len())
+            .copied()
+            .collect();
+        let name = system.name();
+        group.bench_function(format!("{name}/exact"), |b| {
+            b.iter(|| batch::final_state(ls, black_box(&x0), black_box(&u)).expect("valid"))
+        });
+        group.bench_function(format!("{name}/dop853"), |b| {
+            b.iter(|| {
+                simulate(system.as_ref(), black_box(&x0), black_box(&u), &direct_opts)
+                    .expect("valid")
+            })
+        });
+    }
+    group.finish();
+}
+
 /// The group lives in a private module: `criterion_group!` defines a `pub fn`
 /// without documentation, which the workspace's `missing_docs` would reject.
 mod group {
-    criterion::criterion_group!(benches, super::rigid_body);
+    criterion::criterion_group!(benches, super::rigid_body, super::quadratic);
 }
 
 criterion_main!(group::benches);

@@ -3,10 +3,19 @@
 //! Monte Carlo studies and planners propagate many initial states under
 //! many controls. [`final_states`] computes the exact final state of each
 //! `(x0, controls)` pair with the compiled closed forms of a
-//! [`LieSystem`] (no sampling, no allocation inside a segment), in
-//! parallel over a rayon pool of the requested size; results come back in
-//! input order, one `Result` each, so one bad input does not spoil the
-//! batch.
+//! [`LieSystem`] (no sampling), in parallel over a rayon pool of the
+//! requested size; results come back in input order, one `Result` each,
+//! so one bad input does not spoil the batch.
+//!
+//! Each trajectory goes through
+//! [`Propagator::propagate_segments`](lie_reduction::Propagator::propagate_segments)
+//! (the factored closed form, 16 segments side by side) in one pass over
+//! its controls: the control degree is read from the first segment and
+//! checked on the way (a trajectory whose later segments have a higher
+//! degree is redone at that degree). The buffers live per thread and are
+//! reused from job to job and call to call; the batch's propagator is
+//! fetched once and lent to the workers, so jobs take no lock and share
+//! nothing mutable.
 //!
 //! # Examples
 //!
@@ -22,6 +31,11 @@
 //! assert!((out[0].as_ref().unwrap()[0] - 1.0).abs() < 1e-15);
 //! ```
 
+use std::cell::RefCell;
+use std::sync::Arc;
+
+use lie_reduction::Propagator;
+use lie_reduction::quadrature::PropagationScratch;
 use rayon::prelude::*;
 
 use crate::controls::{Controls, Input};
@@ -40,48 +54,171 @@ pub fn final_state(
     x0: &[f64],
     controls: &Controls,
 ) -> Result<Vec<f64>, SystemError> {
-    controls.check_arity(system.n_inputs())?;
-    if x0.len() != system.state().len() {
-        return Err(SystemError::Dimension {
-            what: "x0".into(),
-            expected: system.state().len(),
-            got: x0.len(),
-        });
+    Worker::new(None).final_state(system, x0, controls)
+}
+
+thread_local! {
+    /// The buffers of this thread's last worker, kept for the next one (so
+    /// repeated calls and rayon's many small pieces do not allocate).
+    static SCRATCH: RefCell<(PropagationScratch, Vec<f64>)> = RefCell::default();
+}
+
+/// The buffers and propagators of one worker, reused from job to job.
+struct Worker<'a> {
+    /// The propagator shared by the batch, and its degree.
+    preset: Option<(usize, &'a Propagator)>,
+    /// Other propagators by degree, fetched from the system on first use.
+    props: Vec<Option<Arc<Propagator>>>,
+    scratch: PropagationScratch,
+    /// The Wei–Norman `v` of the last job.
+    v: Vec<f64>,
+}
+
+impl Drop for Worker<'_> {
+    fn drop(&mut self) {
+        let buffers = (
+            std::mem::take(&mut self.scratch),
+            std::mem::take(&mut self.v),
+        );
+        // (Not during thread teardown, when the slot may be gone.)
+        let _ = SCRATCH.try_with(|s| *s.borrow_mut() = buffers);
     }
-    let polynomial = controls
-        .segments
-        .iter()
-        .all(|s| s.u.iter().all(|u| matches!(u, Input::Poly(_))));
-    if !polynomial {
-        let t = controls.total_time();
-        return Ok(system.solve(x0, controls, &[t])?.remove(0));
+}
+
+impl<'a> Worker<'a> {
+    fn new(preset: Option<(usize, &'a Propagator)>) -> Worker<'a> {
+        let (scratch, v) = SCRATCH
+            .try_with(|s| std::mem::take(&mut *s.borrow_mut()))
+            .unwrap_or_default();
+        Worker {
+            preset,
+            props: Vec::new(),
+            scratch,
+            v,
+        }
     }
-    let degree = controls
-        .segments
-        .iter()
-        .flat_map(|s| s.u.iter())
-        .map(|u| match u {
-            Input::Poly(c) => c.len() - 1,
-            Input::Fourier { .. } => 0,
-        })
-        .max()
-        .unwrap_or(0);
-    let prop = system.propagator(degree)?;
-    let d = system.algebra().dim();
-    let mut v = vec![0.0; d];
-    let mut next = vec![0.0; d];
-    let mut input = vec![0.0; prop.input_len()];
-    let mut coeffs: Vec<Vec<f64>> = vec![Vec::new(); system.n_inputs()];
-    for seg in &controls.segments {
-        for (c, u) in coeffs.iter_mut().zip(&seg.u) {
-            if let Input::Poly(p) = u {
-                c.clone_from(p);
+
+    /// Makes sure the propagator of `degree` is at hand.
+    fn fetch(&mut self, system: &LieSystem, degree: usize) -> Result<(), SystemError> {
+        if matches!(self.preset, Some((d, _)) if d == degree) {
+            return Ok(());
+        }
+        if self.props.len() <= degree {
+            self.props.resize(degree + 1, None);
+        }
+        if self.props[degree].is_none() {
+            self.props[degree] = Some(system.propagator(degree)?);
+        }
+        Ok(())
+    }
+
+    /// Propagates through the fetched propagator of `degree`; false if a
+    /// segment does not fit it.
+    fn run(&mut self, system: &LieSystem, degree: usize, controls: &Controls) -> bool {
+        let prop = match self.preset {
+            Some((d, p)) if d == degree => p,
+            _ => self.props[degree].as_deref().expect("fetched"),
+        };
+        propagate(system, prop, controls, &mut self.scratch, &mut self.v)
+    }
+
+    /// [`final_state`]. The control degree is taken from the first segment
+    /// and checked while propagating (one pass over the controls); only if
+    /// a later segment does not fit is the whole sequence scanned and the
+    /// job redone.
+    fn final_state(
+        &mut self,
+        system: &LieSystem,
+        x0: &[f64],
+        controls: &Controls,
+    ) -> Result<Vec<f64>, SystemError> {
+        controls.check_arity(system.n_inputs())?;
+        if x0.len() != system.state().len() {
+            return Err(SystemError::Dimension {
+                what: "x0".into(),
+                expected: system.state().len(),
+                got: x0.len(),
+            });
+        }
+        if let Some(d) = controls.segments.first().map_or(Some(0), |s| degree(&s.u)) {
+            self.fetch(system, d)?;
+            if self.run(system, d, controls) {
+                return Ok(system.point(&self.v, x0));
             }
         }
-        prop.propagate_into(&v, &coeffs, seg.duration, &mut input, &mut next);
-        std::mem::swap(&mut v, &mut next);
+        let all: Option<Vec<usize>> = controls.segments.iter().map(|s| degree(&s.u)).collect();
+        match all.map(|d| d.into_iter().max().unwrap_or(0)) {
+            Some(d) => {
+                self.fetch(system, d)?;
+                let fits = self.run(system, d, controls);
+                debug_assert!(fits, "the degree covers every segment");
+                Ok(system.point(&self.v, x0))
+            }
+            None => {
+                let t = controls.total_time();
+                Ok(system.solve(x0, controls, &[t])?.remove(0))
+            }
+        }
     }
-    Ok(system.point(&v, x0))
+}
+
+/// The degree of one segment's inputs, `None` if one is not a polynomial.
+fn degree(u: &[Input]) -> Option<usize> {
+    u.iter().try_fold(0, |d, u| match u {
+        Input::Poly(c) => Some(d.max(c.len().saturating_sub(1))),
+        Input::Fourier { .. } => None,
+    })
+}
+
+/// The Wei–Norman `v` at the end of `controls` through `prop`, into `v`;
+/// false if a segment has an input of higher degree or not a polynomial.
+fn propagate(
+    system: &LieSystem,
+    prop: &Propagator,
+    controls: &Controls,
+    work: &mut PropagationScratch,
+    v: &mut Vec<f64>,
+) -> bool {
+    let d = system.algebra().dim();
+    let (d1, k) = (prop.degree() + 1, system.n_inputs());
+    const ZEROS: [f64; 64] = [0.0; 64];
+    let origin: Vec<f64>;
+    let v0 = if d <= ZEROS.len() {
+        &ZEROS[..d]
+    } else {
+        origin = vec![0.0; d];
+        &origin
+    };
+    v.resize(d, 0.0);
+    let mut fits = true;
+    prop.propagate_segments(
+        v0,
+        controls.segments.len(),
+        |j, c| {
+            let seg = &controls.segments[j];
+            for i in 0..k {
+                let chunk = &mut c[i * d1..(i + 1) * d1];
+                match seg.u.get(i) {
+                    Some(Input::Poly(p)) if p.len() <= d1 => {
+                        // (Element by element: a few values, for which
+                        // `copy_from_slice` would call `memcpy`.)
+                        let padded = p.iter().chain(std::iter::repeat(&0.0));
+                        for (x, y) in chunk.iter_mut().zip(padded) {
+                            *x = *y;
+                        }
+                    }
+                    _ => {
+                        fits = false;
+                        chunk.iter_mut().for_each(|x| *x = 0.0);
+                    }
+                }
+            }
+            seg.duration
+        },
+        work,
+        v,
+    );
+    fits
 }
 
 /// [`final_state`] for every `(x0, controls)` job, on `threads` threads
@@ -113,19 +250,32 @@ pub fn pool(threads: usize) -> Result<rayon::ThreadPool, SystemError> {
 }
 
 /// [`final_states`] on an existing pool.
+///
+/// The propagator of the first job's degree is derived once, before the
+/// parallel section, and lent to every worker; each worker keeps its
+/// buffers (from one call to the next, per thread) and any other
+/// propagator it needs, so the jobs share nothing mutable, take no lock
+/// and allocate only their results.
 pub fn final_states_in(
     pool: &rayon::ThreadPool,
     system: &LieSystem,
     jobs: &[(Vec<f64>, Controls)],
 ) -> Vec<Result<Vec<f64>, SystemError>> {
-    // Derive the propagators once, outside the parallel section.
-    if let Some((x0, c)) = jobs.first() {
-        let _ = final_state(system, x0, c);
-    }
+    // The first job's propagator, derived (or fetched) here, once, and
+    // lent to every worker: no lock and no reference count per job.
+    let shared = jobs
+        .first()
+        .and_then(|(_, c)| c.segments.first())
+        .and_then(|s| degree(&s.u))
+        .and_then(|d| Some((d, system.propagator(d).ok()?)));
+    let preset = shared.as_ref().map(|(d, p)| (*d, &**p));
     pool.install(|| {
         jobs.par_iter()
-            .with_min_len(64)
-            .map(|(x0, c)| final_state(system, x0, c))
+            .with_min_len(4)
+            .map_init(
+                || Worker::new(preset),
+                |worker, (x0, c)| worker.final_state(system, x0, c),
+            )
             .collect()
     })
 }

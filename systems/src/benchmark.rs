@@ -7,17 +7,34 @@
 //! recorded too, because machines here are shared and one absolute time
 //! means little. The rows:
 //!
-//! - exact propagation per piecewise-constant segment (compiled
-//!   Wei–Norman closed form plus the action) vs the in-house Dormand–Prince
-//!   8(5,3) at rtol 1e-10, for the rigid body and `chained:4`; errors
-//!   against an exact rational reference on rational controls;
-//! - exact propagation vs its compiled operation count at one operation
-//!   per nanosecond;
+//! - exact propagation per piecewise-quadratic segment (segments of length
+//!   1/2 to 1, coefficients multiples of 1/8 in `[-1, 1]`; 10^4 segments,
+//!   10^3 with `quick`) vs the in-house Dormand–Prince 8(5,3) at rtol
+//!   1e-10 on the same controls, for the rigid body and `chained:4`; ours is
+//!   [`batch::final_state`]: the Wei–Norman closed form factored through
+//!   the group, `v(t0 + s) = Q(U(a(c, s)), v(t0))`, compiled (Horner,
+//!   shared subexpressions) and evaluated 16 segments side by side, see
+//!   [`lie_reduction::Propagator::propagate_segments`], then the action.
+//!   Errors against an exact rational reference (the unfactored closed
+//!   form in rationals, segment by segment) on a 50-segment run;
+//! - exact propagation vs its compiled operation count
+//!   ([`lie_reduction::Propagator::operation_count`]: what one segment
+//!   executes) at one operation per nanosecond;
 //! - Wei–Norman derivation vs group-law derivation for `chained:N` and
 //!   `free-nilpotent:2,S` over a range of sizes, and the fitted growth
 //!   exponents in the dimension;
 //! - steering time per solve vs one exact simulation of its controls;
-//! - batch propagation on 2 threads vs 1.
+//! - batch propagation ([`batch::final_states_in`], piecewise-constant
+//!   controls) on 2 threads vs 1, the samples of the two alternating;
+//! - beside it, the machine's own ceiling for that figure: the same number
+//!   of jobs of pure arithmetic (no memory traffic, nothing shared) on the
+//!   same two pools, measured in the same rounds, so that a speed-up below
+//!   2x can be told apart from a machine that cannot give 2x at the time
+//!   (others' work on a shared machine).
+//!
+//! Where the two sides of a row are timed, their samples alternate, so
+//! that a load passing on the machine meets both, and each timed run
+//! follows an untimed run of the same side.
 //!
 //! # Examples
 //!
@@ -36,6 +53,8 @@ use serde::Serialize;
 use lie_core::{Poly, Rational, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
 use lie_reduction::WeiNorman;
+
+use rayon::prelude::*;
 
 use crate::batch;
 use crate::chained::Chained;
@@ -72,13 +91,19 @@ pub struct BenchRow {
 /// Median and median absolute deviation of `runs` timings of `f`, each
 /// divided by `per` (seconds per unit).
 fn time<F: FnMut()>(mut f: F, runs: usize, per: f64) -> (f64, f64) {
-    let mut t: Vec<f64> = (0..runs.max(1))
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64() / per
-        })
-        .collect();
+    median_mad(
+        (0..runs.max(1))
+            .map(|_| {
+                let s = Instant::now();
+                f();
+                s.elapsed().as_secs_f64() / per
+            })
+            .collect(),
+    )
+}
+
+/// Median and median absolute deviation (of a non-empty sample).
+fn median_mad(mut t: Vec<f64>) -> (f64, f64) {
     t.sort_by(|a, b| a.total_cmp(b));
     let med = t[t.len() / 2];
     let mut dev: Vec<f64> = t.iter().map(|x| (x - med).abs()).collect();
@@ -201,19 +226,7 @@ fn exact_reference(
 }
 
 fn max_diff(system: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
-    let periodic = system.periodic_coordinates();
-    a.iter()
-        .zip(b)
-        .enumerate()
-        .map(|(i, (x, y))| {
-            let d = x - y;
-            if periodic.contains(&i) {
-                (d - 2.0 * std::f64::consts::PI * (d / (2.0 * std::f64::consts::PI)).round()).abs()
-            } else {
-                d.abs()
-            }
-        })
-        .fold(0.0, f64::max)
+    crate::system::state_distance(&system.periodic_coordinates(), a, b)
 }
 
 fn propagation_rows(
@@ -232,20 +245,26 @@ fn propagation_rows(
     direct_opts.rtol = 1e-10;
     direct_opts.atol = 1e-12;
     let runs = if quick { 5 } else { 11 };
-    let (ours, ours_sd) = time(
-        || {
-            std::hint::black_box(batch::final_state(ls, &x0, &controls).expect("valid"));
-        },
-        runs,
-        segments as f64,
-    );
-    let (base, base_sd) = time(
-        || {
-            std::hint::black_box(simulate(system, &x0, &controls, &direct_opts).expect("valid"));
-        },
-        runs.min(5),
-        segments as f64,
-    );
+    // The two sides alternate (the baseline on the first five rounds), so
+    // that a passing load on the shared machine meets both; each timed run
+    // follows an untimed one of the same side, so that neither is timed
+    // with caches the other has just filled.
+    let (mut ours_t, mut base_t) = (Vec::new(), Vec::new());
+    let mut ours_run = || {
+        std::hint::black_box(batch::final_state(ls, &x0, &controls).expect("valid"));
+    };
+    let mut base_run = || {
+        std::hint::black_box(simulate(system, &x0, &controls, &direct_opts).expect("valid"));
+    };
+    for r in 0..runs {
+        ours_run();
+        ours_t.push(time(&mut ours_run, 1, segments as f64).0);
+        if r < 5 {
+            base_run();
+            base_t.push(time(&mut base_run, 1, segments as f64).0);
+        }
+    }
+    let ((ours, ours_sd), (base, base_sd)) = (median_mad(ours_t), median_mad(base_t));
     // Errors on a shorter run against exact rational arithmetic.
     let short = random_quadratic_controls(&mut rng, 50)?;
     let reference = exact_reference(ls, &x0, &short)?;
@@ -270,7 +289,9 @@ fn propagation_rows(
         ours_spread: Some(ours_sd * 1e9),
         baseline_spread: Some(base_sd * 1e9),
     });
-    let ops = ls.propagator(2)?.compiled().operation_count() as f64;
+    // What one segment executes: the rescaled coefficients, the increment
+    // and the group product (`Propagator::operation_count`).
+    let ops = ls.propagator(2)?.operation_count() as f64;
     rows.push(BenchRow {
         task: format!(
             "{}: exact propagation vs its operation count at 1 op/ns",
@@ -449,22 +470,54 @@ fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> 
             ))
         })
         .collect::<Result<_, SystemError>>()?;
-    let runs = if quick { 3 } else { 7 };
+    let runs = if quick { 5 } else { 9 };
+    // Each sample repeats the batch so that it lasts a few milliseconds
+    // (thread wake-up is then negligible), and the one- and two-thread
+    // samples alternate, so that both see the same machine: it is shared,
+    // and a load that comes and goes would otherwise favour one side.
+    let reps = if quick { 4 } else { 2 };
     let (p1, p2) = (batch::pool(1)?, batch::pool(2)?);
-    let (two, two_sd) = time(
-        || {
-            std::hint::black_box(batch::final_states_in(&p2, ls, &jobs));
-        },
-        runs,
-        count as f64,
-    );
-    let (one, one_sd) = time(
-        || {
-            std::hint::black_box(batch::final_states_in(&p1, ls, &jobs));
-        },
-        runs,
-        count as f64,
-    );
+    let mut samples: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    // The machine's own ceiling, measured alongside: the same split of a
+    // pure arithmetic loop (no memory traffic, nothing shared) into jobs.
+    let arithmetic = |job: u64| {
+        let mut x = [job as f64, 1.0, 2.0, 3.0];
+        for _ in 0..20_000 {
+            for v in x.iter_mut() {
+                *v = *v * 0.999_999 + 1e-7;
+            }
+        }
+        x.iter().sum::<f64>()
+    };
+    let mut reference: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    for _ in 0..runs {
+        for (k, p) in [&p1, &p2].into_iter().enumerate() {
+            let run = || {
+                for _ in 0..reps {
+                    std::hint::black_box(batch::final_states_in(p, ls, &jobs));
+                }
+            };
+            run();
+            samples[k].push(time(run, 1, (count * reps) as f64).0);
+            let run = || {
+                p.install(|| {
+                    std::hint::black_box(
+                        (0..count)
+                            .into_par_iter()
+                            .with_min_len(32)
+                            .map(|j| arithmetic(j as u64))
+                            .sum::<f64>(),
+                    )
+                });
+            };
+            run();
+            reference[k].push(time(run, 1, count as f64).0);
+        }
+    }
+    let [one, two] = samples;
+    let ((one, one_sd), (two, two_sd)) = (median_mad(one), median_mad(two));
+    let [r_one, r_two] = reference;
+    let ((r_one, r_one_sd), (r_two, r_two_sd)) = (median_mad(r_one), median_mad(r_two));
     rows.push(BenchRow {
         task: format!("rigid-body: batch propagation of {count} trajectories x 100 segments, 2 threads vs 1 (ratio < 1: speed-up {:.2}x)", one / two),
         ours: two * 1e6,
@@ -475,6 +528,17 @@ fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> 
         baseline_error: None,
         ours_spread: Some(two_sd * 1e6),
         baseline_spread: Some(one_sd * 1e6),
+    });
+    rows.push(BenchRow {
+        task: format!("machine reference: {count} jobs of pure arithmetic, 2 threads vs 1, alongside the batch (ratio < 1: speed-up {:.2}x)", r_one / r_two),
+        ours: r_two * 1e6,
+        baseline: r_one * 1e6,
+        unit: "us/job".into(),
+        ratio: r_two / r_one,
+        our_error: None,
+        baseline_error: None,
+        ours_spread: Some(r_two_sd * 1e6),
+        baseline_spread: Some(r_one_sd * 1e6),
     });
     Ok(())
 }
