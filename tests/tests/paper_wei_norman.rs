@@ -354,46 +354,32 @@ fn rigid_body_solution_for_piecewise_polynomial_controls() {
     }
 }
 
-/// The general solution of (syst_plan_rb_two_oscil) printed after
-/// (accion_rb_two_oscil_coord_can_2nd_class), `Phi((-v1,-v2,-v3,-v4),
-/// (x10, x20, theta0))`, from the action recovered from the input fields in
-/// coordinates of the second kind; it solves the system.
-#[test]
-fn rigid_body_general_solution() {
-    let closure = rigid_body_closure();
+/// The general solution `Phi(-v, x0)` from the action recovered from the
+/// input fields in coordinates of the second kind equals `expected`, the
+/// printed action with `(a, b, c, d) = -v` gives the same, and it solves
+/// the system.
+fn check_general_solution(closure: &Closure, expected: &[&str], printed_action: &[&str]) {
     let phi =
         action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4)).unwrap();
     let wn = WeiNorman::new(&closure.algebra, None, Some(&[0, 1])).unwrap();
     let sol = general_solution(&phi, &wn).unwrap();
-    // (x1, x2, theta) stand for (x10, x20, theta0).
-    let expected = ps(&[
-        "x1 + v1",
-        "x2 + v2",
-        "theta - v1*x2^2 + v2*x1^2 - 2*(v1*v2 - v3)*x2 + 2*v3*x1 - v1*v2^2 + 2*v4",
-    ]);
+    let expected = ps(expected);
     assert_eq!(sol, expected, "{}", shown(&sol).join(", "));
-    // The same from the printed action with (a, b, c, d) = -v.
-    let printed_action = ps(&[
-        "x1 - a",
-        "x2 - b",
-        "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
-    ]);
     let abcd = [var("a"), var("b"), var("c"), var("d")];
     let minus_v = ps(&["-v1", "-v2", "-v3", "-v4"]);
-    for (k, f) in printed_action.iter().enumerate() {
+    for (k, f) in ps(printed_action).iter().enumerate() {
         assert_eq!(subst(f, &abcd, &minus_v), expected[k]);
     }
     assert_solves_system(&sol, &wn, &closure.fields[..2]);
 }
 
-/// (Lie_sys_H3_hom_sp1) and the equation for `d` printed after it, from
-/// the reduction of g4 by its centre in coordinates of the first kind.
-#[test]
-fn rigid_body_reduction_by_the_centre() {
-    let g = catalogue::rigid_body();
-    let r = Reduction::new(&g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+/// Reducing `g` by its centre `a4` in coordinates of the first kind gives
+/// (Lie_sys_H3_hom_sp1) on the quotient and the printed equation `d` on
+/// the centre, also along the Wei–Norman solution `v`.
+fn check_centre_reduction(g: &LieAlgebra, d: &str, v: &[Poly], b: (&Poly, &Poly)) {
+    let r = Reduction::new(g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
     let quotient = ps(&["-b1", "-b2", "(b2*y1 - b1*y2)/2"]);
-    let d = p("((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12");
+    let d = p(d);
     assert_eq!(
         r.quotient_system(),
         quotient.as_slice(),
@@ -406,11 +392,45 @@ fn rigid_body_reduction_by_the_centre() {
         "{}",
         r.subgroup_system()[0]
     );
+    assert_reduction_along_solution(g, v, b, &quotient, &d);
+}
+
+/// The general solution of (syst_plan_rb_two_oscil) printed after
+/// (accion_rb_two_oscil_coord_can_2nd_class), `Phi((-v1,-v2,-v3,-v4),
+/// (x10, x20, theta0))`, from the action recovered from the input fields in
+/// coordinates of the second kind; it solves the system.
+#[test]
+fn rigid_body_general_solution() {
+    // (x1, x2, theta) stand for (x10, x20, theta0).
+    check_general_solution(
+        &rigid_body_closure(),
+        &[
+            "x1 + v1",
+            "x2 + v2",
+            "theta - v1*x2^2 + v2*x1^2 - 2*(v1*v2 - v3)*x2 + 2*v3*x1 - v1*v2^2 + 2*v4",
+        ],
+        &[
+            "x1 - a",
+            "x2 - b",
+            "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
+        ],
+    );
+}
+
+/// (Lie_sys_H3_hom_sp1) and the equation for `d` printed after it, from
+/// the reduction of g4 by its centre in coordinates of the first kind.
+#[test]
+fn rigid_body_reduction_by_the_centre() {
+    let (b1, b2) = symbolic_controls();
     // Independently: along the Wei–Norman solution (sol_vs__rb_two_oscil)
     // converted to coordinates of the first kind.
-    let (b1, b2) = symbolic_controls();
     let v = rigid_body_paper_solution(&b1, &b2, var("t"));
-    assert_reduction_along_solution(&g, &v, (&b1, &b2), &quotient, &d);
+    check_centre_reduction(
+        &catalogue::rigid_body(),
+        "((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12",
+        &v,
+        (&b1, &b2),
+    );
 }
 
 /// The change of coordinates `x = -y1, y = -y2, z = -2 y3` takes
@@ -478,31 +498,22 @@ fn car_wei_norman_system() {
 /// `Phi((-v1,-v2,-v3,-v4), (x10, x20, x30, x40))`; it solves the system.
 #[test]
 fn chain_form_general_solution() {
-    let closure = car_closure();
-    let phi =
-        action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4)).unwrap();
-    let wn = WeiNorman::new(&closure.algebra, None, Some(&[0, 1])).unwrap();
-    let sol = general_solution(&phi, &wn).unwrap();
-    let expected = ps(&[
-        "x1 + v1",
-        "x2 + v2",
-        "x3 + v1*x2 + v1*v2 - v3",
-        "x4 + v1*x3 + v1^2*x2/2 + v1^2*v2/2 - v1*v3 + v4",
-    ]);
-    assert_eq!(sol, expected, "{}", shown(&sol).join(", "));
-    // The same from the printed action (x̄1..x̄4) with (a, b, c, d) = -v.
-    let printed_action = ps(&[
-        "x1 - a",
-        "x2 - b",
-        "x3 - a*x2 + a*b + c",
-        "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
-    ]);
-    let abcd = [var("a"), var("b"), var("c"), var("d")];
-    let minus_v = ps(&["-v1", "-v2", "-v3", "-v4"]);
-    for (k, f) in printed_action.iter().enumerate() {
-        assert_eq!(subst(f, &abcd, &minus_v), expected[k]);
-    }
-    assert_solves_system(&sol, &wn, &closure.fields[..2]);
+    // The printed action (x̄1..x̄4) with (a, b, c, d) = -v.
+    check_general_solution(
+        &car_closure(),
+        &[
+            "x1 + v1",
+            "x2 + v2",
+            "x3 + v1*x2 + v1*v2 - v3",
+            "x4 + v1*x3 + v1^2*x2/2 + v1^2*v2/2 - v1*v3 + v4",
+        ],
+        &[
+            "x1 - a",
+            "x2 - b",
+            "x3 - a*x2 + a*b + c",
+            "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
+        ],
+    );
 }
 
 /// (Lie_syst_ideal_red_kin_car_feed): reducing by the centre in coordinates
@@ -510,23 +521,12 @@ fn chain_form_general_solution() {
 /// (Lie_sys_H3_hom_sp1), and `d` solves the printed equation.
 #[test]
 fn car_reduction_by_the_centre() {
-    let g = catalogue::kinematic_car();
-    let r = Reduction::new(&g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
-    let quotient = ps(&["-b1", "-b2", "(b2*y1 - b1*y2)/2"]);
-    let d = p("b1/2*(y1*y2/6 - y3) - b2*y1^2/12");
-    assert_eq!(
-        r.quotient_system(),
-        quotient.as_slice(),
-        "{}",
-        shown(r.quotient_system()).join(", ")
-    );
-    assert_eq!(
-        r.subgroup_system(),
-        std::slice::from_ref(&d),
-        "{}",
-        r.subgroup_system()[0]
-    );
     let (b1, b2) = symbolic_controls();
     let v = car_paper_solution(&b1, &b2, var("t"));
-    assert_reduction_along_solution(&g, &v, (&b1, &b2), &quotient, &d);
+    check_centre_reduction(
+        &catalogue::kinematic_car(),
+        "b1/2*(y1*y2/6 - y3) - b2*y1^2/12",
+        &v,
+        (&b1, &b2),
+    );
 }
