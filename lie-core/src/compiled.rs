@@ -268,6 +268,7 @@ impl Sums {
     #[inline(always)]
     fn run(&self, r: &mut [f64], out: &mut [f64]) {
         let r = &mut r[..self.registers];
+        let out = &mut out[..self.outputs.len()];
         for &(d, a, b) in &self.products {
             r[d as usize] = r[a as usize] * r[b as usize];
         }
@@ -292,45 +293,6 @@ trait Lane: Copy {
     fn add_const(self, k: f64) -> Self;
     fn mul_add(self, a: Self, b: Self) -> Self;
     fn scale_add(self, a: Self, k: f64) -> Self;
-}
-
-impl Lane for f64 {
-    #[inline(always)]
-    fn splat(k: f64) -> Self {
-        k
-    }
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        self * o
-    }
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        self + o
-    }
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        self - o
-    }
-    #[inline(always)]
-    fn neg(self) -> Self {
-        -self
-    }
-    #[inline(always)]
-    fn scale(self, k: f64) -> Self {
-        k * self
-    }
-    #[inline(always)]
-    fn add_const(self, k: f64) -> Self {
-        self + k
-    }
-    #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        self + a * b
-    }
-    #[inline(always)]
-    fn scale_add(self, a: Self, k: f64) -> Self {
-        self + k * a
-    }
 }
 
 macro_rules! lanewise {
@@ -521,6 +483,7 @@ impl CompiledPolys {
             scratch[pos..pos + p.len()].copy_from_slice(p);
             pos += p.len();
         }
+        assert_eq!(pos, self.n_inputs, "the parts must hold every input");
         self.sums.run(scratch, out);
     }
 
@@ -658,6 +621,7 @@ impl CompiledPolys {
                 r[ins.store as usize] = acc;
             }
         }
+        let out = &mut out[..self.outputs.len()];
         for (o, w) in out.iter_mut().zip(&self.outputs) {
             *o = match *w {
                 Out::Reg(i) => r[i as usize],

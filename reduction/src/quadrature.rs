@@ -174,11 +174,14 @@ fn legendre_coefficient(i: usize, k: usize) -> Rational {
     if k > i {
         return Rational::ZERO;
     }
-    let binomial = |n: usize, r: usize| -> i64 {
-        (0..r).fold(1i64, |acc, j| acc * (n - j) as i64 / (j + 1) as i64)
+    // Exact at any degree (the binomials leave i64 near degree 28).
+    let binomial = |n: usize, r: usize| -> Rational {
+        (0..r).fold(Rational::ONE, |acc, j| {
+            &(&acc * &Rational::from((n - j) as i64)) / &Rational::from((j + 1) as i64)
+        })
     };
-    let sign = if (i + k) % 2 == 0 { 1 } else { -1 };
-    Rational::from_integer(sign * binomial(i, k) * binomial(i + k, k))
+    let b = &binomial(i, k) * &binomial(i + k, k);
+    if (i + k) % 2 == 0 { b } else { -b }
 }
 
 impl Factored {
@@ -202,7 +205,8 @@ impl Factored {
             .map(|p| -p.substitute(&map))
             .collect();
         let uw: Vec<Var> = u.iter().chain(w).copied().collect();
-        let prod = CompiledPolys::new(&product, &uw).ok()?;
+        let prod = CompiledPolys::new(&product, &uw)
+            .expect("the group law is a polynomial in both arguments");
         // The increment from the identity, U = P(0, c, 1): by weighted
         // homogeneity (c_(k,j) carries s^(j+1)), P(0, c, s) is U at the
         // coefficients of s b_k(s tau), tau in [0, 1].
@@ -216,65 +220,71 @@ impl Factored {
         let mut pre_vars: Vec<Var> = c.iter().flatten().copied().collect();
         pre_vars.push(s);
         let sp = Poly::var(s);
-        let compile =
-            |legendre: bool| -> Option<(Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys)> {
-                let mut coefficients = Vec::new();
-                let mut back: HashMap<Var, Poly> = HashMap::new();
-                for (k, ck) in c.iter().enumerate() {
-                    let scaled: Vec<Poly> = ck
-                        .iter()
-                        .enumerate()
-                        .map(|(j, &v)| &Poly::var(v) * &sp.pow(j as u32 + 1))
-                        .collect();
-                    for i in 0..=degree {
-                        if legendre {
-                            // a_i = binomial(2i, i) (2i + 1) int_0^1 beta P_i, with
-                            // beta = sum_j c'_j tau^j: the coefficient of
-                            // P_i / binomial(2i, i) in beta.
-                            let lead = legendre_coefficient(i, i);
-                            let mut p = Poly::zero();
-                            for (j, cj) in scaled.iter().enumerate() {
-                                let mut moment = Rational::ZERO;
-                                for m in 0..=i {
-                                    moment = &moment
-                                        + &(&legendre_coefficient(i, m)
-                                            / &Rational::from_integer((j + m + 1) as i64));
-                                }
-                                let f =
-                                    &(&lead * &Rational::from_integer(2 * i as i64 + 1)) * &moment;
-                                p.add_scaled(&f, cj);
+        let compile = |legendre: bool| -> (Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys) {
+            let mut coefficients = Vec::new();
+            let mut back: HashMap<Var, Poly> = HashMap::new();
+            for (k, ck) in c.iter().enumerate() {
+                let scaled: Vec<Poly> = ck
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &v)| &Poly::var(v) * &sp.pow(j as u32 + 1))
+                    .collect();
+                for i in 0..=degree {
+                    if legendre {
+                        // a_i = binomial(2i, i) (2i + 1) int_0^1 beta P_i, with
+                        // beta = sum_j c'_j tau^j: the coefficient of
+                        // P_i / binomial(2i, i) in beta.
+                        let lead = legendre_coefficient(i, i);
+                        let mut p = Poly::zero();
+                        for (j, cj) in scaled.iter().enumerate() {
+                            let mut moment = Rational::ZERO;
+                            for m in 0..=i {
+                                moment = &moment
+                                    + &(&legendre_coefficient(i, m)
+                                        / &Rational::from_integer((j + m + 1) as i64));
                             }
-                            coefficients.push(p);
-                        } else {
-                            coefficients.push(scaled[i].clone());
+                            let f = &(&lead * &Rational::from_integer(2 * i as i64 + 1)) * &moment;
+                            p.add_scaled(&f, cj);
                         }
-                    }
-                    // c'_j in terms of a: c'_j = sum_i L_(j,i) / L_(i,i) a_i.
-                    for (j, &cv) in ck.iter().enumerate() {
-                        let p = if legendre {
-                            let mut p = Poly::zero();
-                            for i in j..=degree {
-                                let f = &legendre_coefficient(i, j) / &legendre_coefficient(i, i);
-                                p.add_scaled(&f, &Poly::var(a[k * (degree + 1) + i]));
-                            }
-                            p
-                        } else {
-                            Poly::var(a[k * (degree + 1) + j])
-                        };
-                        back.insert(cv, p);
+                        coefficients.push(p);
+                    } else {
+                        coefficients.push(scaled[i].clone());
                     }
                 }
-                let inc_polys: Vec<Poly> = increment.iter().map(|p| p.substitute(&back)).collect();
-                let pre = CompiledPolys::new(&coefficients, &pre_vars).ok()?;
-                let inc = CompiledPolys::new(&inc_polys, &a).ok()?;
-                Some((coefficients, inc_polys, pre, inc))
-            };
-        let mono = compile(false)?;
+                // c'_j in terms of a: c'_j = sum_i L_(j,i) / L_(i,i) a_i.
+                for (j, &cv) in ck.iter().enumerate() {
+                    let p = if legendre {
+                        let mut p = Poly::zero();
+                        for i in j..=degree {
+                            let f = &legendre_coefficient(i, j) / &legendre_coefficient(i, i);
+                            p.add_scaled(&f, &Poly::var(a[k * (degree + 1) + i]));
+                        }
+                        p
+                    } else {
+                        Poly::var(a[k * (degree + 1) + j])
+                    };
+                    back.insert(cv, p);
+                }
+            }
+            let inc_polys: Vec<Poly> = increment.iter().map(|p| p.substitute(&back)).collect();
+            let pre = CompiledPolys::new(&coefficients, &pre_vars)
+                .expect("the rescaled coefficients are polynomials in their variables");
+            let inc = CompiledPolys::new(&inc_polys, &a)
+                .expect("the increment is a polynomial in the coefficients");
+            (coefficients, inc_polys, pre, inc)
+        };
+        let mono = compile(false);
         let ops = |v: &(Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys)| {
             v.2.lane_operation_count() + v.3.lane_operation_count()
         };
-        let (legendre, (coefficients, increment, pre, inc)) = match compile(true) {
-            Some(leg) if degree > 0 && ops(&leg) < ops(&mono) => (true, leg),
+        // At degree 0 the Legendre basis is the monomial one.
+        let leg = if degree > 0 {
+            Some(compile(true))
+        } else {
+            None
+        };
+        let (legendre, (coefficients, increment, pre, inc)) = match leg {
+            Some(leg) if ops(&leg) < ops(&mono) => (true, leg),
             _ => (false, mono),
         };
         Some(Factored {

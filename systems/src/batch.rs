@@ -60,7 +60,7 @@ pub fn final_state(
 thread_local! {
     /// The buffers of this thread's last worker, kept for the next one (so
     /// repeated calls and rayon's many small pieces do not allocate).
-    static SCRATCH: RefCell<(PropagationScratch, Vec<f64>)> = RefCell::default();
+    static SCRATCH: RefCell<(PropagationScratch, Vec<f64>, Vec<f64>)> = RefCell::default();
 }
 
 /// The buffers and propagators of one worker, reused from job to job.
@@ -72,6 +72,8 @@ struct Worker<'a> {
     scratch: PropagationScratch,
     /// The Wei–Norman `v` of the last job.
     v: Vec<f64>,
+    /// `v = 0`, the start of every job.
+    origin: Vec<f64>,
 }
 
 impl Drop for Worker<'_> {
@@ -79,6 +81,7 @@ impl Drop for Worker<'_> {
         let buffers = (
             std::mem::take(&mut self.scratch),
             std::mem::take(&mut self.v),
+            std::mem::take(&mut self.origin),
         );
         // (Not during thread teardown, when the slot may be gone.)
         let _ = SCRATCH.try_with(|s| *s.borrow_mut() = buffers);
@@ -87,7 +90,7 @@ impl Drop for Worker<'_> {
 
 impl<'a> Worker<'a> {
     fn new(preset: Option<(usize, &'a Propagator)>) -> Worker<'a> {
-        let (scratch, v) = SCRATCH
+        let (scratch, v, origin) = SCRATCH
             .try_with(|s| std::mem::take(&mut *s.borrow_mut()))
             .unwrap_or_default();
         Worker {
@@ -95,6 +98,7 @@ impl<'a> Worker<'a> {
             props: Vec::new(),
             scratch,
             v,
+            origin,
         }
     }
 
@@ -112,20 +116,24 @@ impl<'a> Worker<'a> {
         Ok(())
     }
 
-    /// Propagates through the fetched propagator of `degree`; false if a
-    /// segment does not fit it.
-    fn run(&mut self, system: &LieSystem, degree: usize, controls: &Controls) -> bool {
+    /// Propagates through the fetched propagator of `degree`.
+    fn run(&mut self, system: &LieSystem, degree: usize, controls: &Controls) {
         let prop = match self.preset {
             Some((d, p)) if d == degree => p,
             _ => self.props[degree].as_deref().expect("fetched"),
         };
-        propagate(system, prop, controls, &mut self.scratch, &mut self.v)
+        propagate(
+            system,
+            prop,
+            controls,
+            &mut self.scratch,
+            &mut self.origin,
+            &mut self.v,
+        );
     }
 
-    /// [`final_state`]. The control degree is taken from the first segment
-    /// and checked while propagating (one pass over the controls); only if
-    /// a later segment does not fit is the whole sequence scanned and the
-    /// job redone.
+    /// [`final_state`], through the propagator of the controls' largest
+    /// degree.
     fn final_state(
         &mut self,
         system: &LieSystem,
@@ -140,18 +148,10 @@ impl<'a> Worker<'a> {
                 got: x0.len(),
             });
         }
-        if let Some(d) = controls.segments.first().map_or(Some(0), |s| degree(&s.u)) {
-            self.fetch(system, d)?;
-            if self.run(system, d, controls) {
-                return Ok(system.point(&self.v, x0));
-            }
-        }
-        let all: Option<Vec<usize>> = controls.segments.iter().map(|s| degree(&s.u)).collect();
-        match all.map(|d| d.into_iter().max().unwrap_or(0)) {
+        match controls.degree() {
             Some(d) => {
                 self.fetch(system, d)?;
-                let fits = self.run(system, d, controls);
-                debug_assert!(fits, "the degree covers every segment");
+                self.run(system, d, controls);
                 Ok(system.point(&self.v, x0))
             }
             None => {
@@ -162,37 +162,23 @@ impl<'a> Worker<'a> {
     }
 }
 
-/// The degree of one segment's inputs, `None` if one is not a polynomial.
-fn degree(u: &[Input]) -> Option<usize> {
-    u.iter().try_fold(0, |d, u| match u {
-        Input::Poly(c) => Some(d.max(c.len().saturating_sub(1))),
-        Input::Fourier { .. } => None,
-    })
-}
-
-/// The Wei–Norman `v` at the end of `controls` through `prop`, into `v`;
-/// false if a segment has an input of higher degree or not a polynomial.
+/// The Wei–Norman `v` at the end of `controls` through `prop` (of at
+/// least the controls' degree), into `v`; `origin` is a buffer for `v = 0`.
 fn propagate(
     system: &LieSystem,
     prop: &Propagator,
     controls: &Controls,
     work: &mut PropagationScratch,
+    origin: &mut Vec<f64>,
     v: &mut Vec<f64>,
-) -> bool {
+) {
     let d = system.algebra().dim();
     let (d1, k) = (prop.degree() + 1, system.n_inputs());
-    const ZEROS: [f64; 64] = [0.0; 64];
-    let origin: Vec<f64>;
-    let v0 = if d <= ZEROS.len() {
-        &ZEROS[..d]
-    } else {
-        origin = vec![0.0; d];
-        &origin
-    };
+    origin.clear();
+    origin.resize(d, 0.0);
     v.resize(d, 0.0);
-    let mut fits = true;
     prop.propagate_segments(
-        v0,
+        origin,
         controls.segments.len(),
         |j, c| {
             let seg = &controls.segments[j];
@@ -207,10 +193,8 @@ fn propagate(
                             *x = *y;
                         }
                     }
-                    _ => {
-                        fits = false;
-                        chunk.iter_mut().for_each(|x| *x = 0.0);
-                    }
+                    // (Not reached: the degree covers every segment.)
+                    _ => chunk.iter_mut().for_each(|x| *x = 0.0),
                 }
             }
             seg.duration
@@ -218,7 +202,6 @@ fn propagate(
         work,
         v,
     );
-    fits
 }
 
 /// [`final_state`] for every `(x0, controls)` job, on `threads` threads
@@ -265,8 +248,7 @@ pub fn final_states_in(
     // lent to every worker: no lock and no reference count per job.
     let shared = jobs
         .first()
-        .and_then(|(_, c)| c.segments.first())
-        .and_then(|s| degree(&s.u))
+        .and_then(|(_, c)| c.degree())
         .and_then(|d| Some((d, system.propagator(d).ok()?)));
     let preset = shared.as_ref().map(|(d, p)| (*d, &**p));
     pool.install(|| {

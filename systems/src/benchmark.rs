@@ -63,7 +63,7 @@ use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rigid_body::RigidBody;
 use crate::steering::{SteerOptions, SystemSteerer};
-use crate::system::{ControlSystem, Method, SimOptions, simulate};
+use crate::system::{ControlSystem, Method, SimOptions, simulate, state_distance};
 
 /// One row of the table.
 #[derive(Clone, Debug, Serialize)]
@@ -225,10 +225,6 @@ fn exact_reference(
         .collect())
 }
 
-fn max_diff(system: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
-    crate::system::state_distance(&system.periodic_coordinates(), a, b)
-}
-
 fn propagation_rows(
     system: &dyn ControlSystem,
     quick: bool,
@@ -273,8 +269,12 @@ fn propagation_rows(
     let direct = simulate(system, &x0, &short, &direct_opts)?;
     let mut reference_n = reference.clone();
     system.normalize(&mut reference_n);
-    let our_error = max_diff(system, &exact, &reference_n);
-    let base_error = max_diff(system, direct.final_state(), &reference_n);
+    let our_error = state_distance(&system.periodic_coordinates(), &exact, &reference_n);
+    let base_error = state_distance(
+        &system.periodic_coordinates(),
+        direct.final_state(),
+        &reference_n,
+    );
     rows.push(BenchRow {
         task: format!(
             "{}: propagation per piecewise-quadratic segment, exact vs DOP853 rtol 1e-10",

@@ -131,6 +131,26 @@ pub struct ControlSegment {
     pub u: Vec<Input>,
 }
 
+impl ControlSegment {
+    /// The largest polynomial degree of the inputs (an empty polynomial
+    /// counts as degree 0), or `None` if an input is a Fourier series.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_systems::{ControlSegment, Input};
+    ///
+    /// let s = ControlSegment { duration: 1.0, u: vec![Input::Poly(vec![1.0]), Input::Poly(vec![0.0, 0.0, 2.0])] };
+    /// assert_eq!(s.degree(), Some(2));
+    /// ```
+    pub fn degree(&self) -> Option<usize> {
+        self.u.iter().try_fold(0, |d, u| match u {
+            Input::Poly(c) => Some(d.max(c.len().saturating_sub(1))),
+            Input::Fourier { .. } => None,
+        })
+    }
+}
+
 /// A validated controls document (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Controls {
@@ -213,6 +233,14 @@ fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, SystemE
 }
 
 impl Controls {
+    /// The largest input degree over the segments ([`ControlSegment::degree`]),
+    /// or `None` if an input is a Fourier series.
+    pub fn degree(&self) -> Option<usize> {
+        self.segments
+            .iter()
+            .try_fold(0, |m, s| s.degree().map(|d| m.max(d)))
+    }
+
     /// Parses and validates a controls document.
     ///
     /// # Errors

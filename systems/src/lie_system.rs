@@ -204,12 +204,10 @@ impl LieSystem {
             let last = j + 1 == controls.segments.len();
             let end = start + seg.duration;
             let in_seg = |t: f64| t <= end || last;
-            if seg.u.iter().all(|u| matches!(u, Input::Poly(_))) {
-                let mut degree = 0;
+            if let Some(degree) = seg.degree() {
                 for (c, u) in coeffs.iter_mut().zip(&seg.u) {
                     if let Input::Poly(p) = u {
                         c.clone_from(p);
-                        degree = degree.max(p.len() - 1);
                     }
                 }
                 let prop = match props.get(&degree) {
