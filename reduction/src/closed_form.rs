@@ -504,7 +504,7 @@ impl ClosedFormWeiNorman {
             let vk = if a.is_zero() {
                 ExpPoly::constant(v0[k]).add(&beta.integral(horizon))
             } else {
-                let (a0, a1) = a.as_affine().filter(|c| c.1 == 0.0).ok_or_else(|| {
+                let (a0, _) = a.as_affine().filter(|c| c.1 == 0.0).ok_or_else(|| {
                     ReductionError::NotElementary {
                         var: k + 1,
                         detail: format!(
@@ -513,7 +513,6 @@ impl ClosedFormWeiNorman {
                         ),
                     }
                 })?;
-                debug_assert_eq!(a1, 0.0);
                 let up = ExpPoly::exp_affine(0.0, a0, horizon);
                 let down = ExpPoly::exp_affine(0.0, -a0, horizon);
                 up.mul(&ExpPoly::constant(v0[k]).add(&down.mul(&beta).integral(horizon)))

@@ -44,15 +44,15 @@ pub struct Term {
     pub rate: Complex<f64>,
 }
 
-/// A real exponential polynomial in `t` (see the module docs): the real
-/// part of a sum of [`Term`]s.
+/// A real exponential polynomial in `t` (see the module docs): a sum of
+/// [`Term`]s closed under complex conjugation (every non-real term comes
+/// with its conjugate), so the sum is real. The constructors keep this
+/// invariant, and so do the ring operations; [`ExpPoly::eval`] returns the
+/// (real) value.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ExpPoly {
     terms: Vec<Term>,
 }
-
-/// Terms whose coefficients fall below this are dropped.
-const NEGLIGIBLE: f64 = 0.0;
 
 fn key(t: &Term) -> (u32, u64, u64) {
     (t.power, t.rate.re.to_bits(), t.rate.im.to_bits())
@@ -88,8 +88,9 @@ impl ExpPoly {
         )
     }
 
-    /// The sum of `terms`, like terms merged and zero ones dropped.
-    pub fn from_terms(mut terms: Vec<Term>) -> ExpPoly {
+    /// The sum of `terms`, like terms merged and zero ones dropped (the
+    /// caller keeps the terms closed under conjugation).
+    pub(crate) fn from_terms(mut terms: Vec<Term>) -> ExpPoly {
         terms.sort_by_key(key);
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
         for t in terms {
@@ -98,7 +99,7 @@ impl ExpPoly {
                 _ => out.push(t),
             }
         }
-        out.retain(|t| t.coef.norm() > NEGLIGIBLE);
+        out.retain(|t| t.coef.norm() != 0.0);
         ExpPoly { terms: out }
     }
 
@@ -332,7 +333,7 @@ mod tests {
 
     #[test]
     fn integrals_match_their_closed_forms_in_every_regime() {
-        // ∫_0^t τ^m e^(λτ) dτ against composite Gauss–Legendre.
+        // ∫_0^t τ^m e^(λτ) dτ against its power series.
         for &lambda in &[0.0, 1e-9, 0.3, -2.0, 7.0] {
             for m in 0..4u32 {
                 let f = ExpPoly::from_terms(vec![Term {

@@ -392,7 +392,14 @@ impl Controls {
     ///
     /// [`SystemError::Controls`] naming the arity.
     pub fn check_arity(&self, inputs: usize) -> Result<(), SystemError> {
-        let arity = self.segments[0].u.len();
+        if self.segments.is_empty() {
+            return Err(SystemError::Controls {
+                segment: 0,
+                input: 0,
+                detail: "there are no segments".into(),
+            });
+        }
+        let arity = self.arity();
         if arity != inputs {
             return Err(SystemError::Controls {
                 segment: 0,
@@ -403,9 +410,9 @@ impl Controls {
         Ok(())
     }
 
-    /// The number of inputs.
+    /// The number of inputs (of the first segment; 0 without segments).
     pub fn arity(&self) -> usize {
-        self.segments[0].u.len()
+        self.segments.first().map_or(0, |s| s.u.len())
     }
 
     /// The total duration.

@@ -1002,19 +1002,22 @@ fn locate_constant(segs: &[(f64, [f64; 3])], t: f64) -> (usize, f64) {
     (0, t)
 }
 
-/// `exp(s A) u` normalised, in factors with `sqrt|delta| s <= 30` so that
-/// nothing overflows.
+/// `exp(s A) u` normalised, in one step: for `delta s^2 >= 1` with
+/// `delta > 0` through `exp(s A) / cosh(w s) = I + tanh(w s) / w A`
+/// (`w = sqrt(delta)`), which cannot overflow; otherwise the entries of
+/// [`exp_trace_free`] are bounded by `1 + |A s|`.
 fn propagate(b: [f64; 3], s: f64, x: ProjectivePoint) -> ProjectivePoint {
     let a = generator(b);
     let delta = a[(0, 0)] * a[(0, 0)] + a[(0, 1)] * a[(1, 0)];
-    let n = ((delta.abs().sqrt() * s.abs()) / 30.0).ceil().max(1.0);
-    let step = exp_trace_free(&a, s / n);
-    let mut v = x.vector();
-    for _ in 0..n as usize {
-        v = step * v;
-        v /= v.norm();
-    }
-    ProjectivePoint { p: v[0], q: v[1] }
+    let v = x.vector();
+    let mut w = if delta > 0.0 && delta * s * s >= 1.0 {
+        let r = delta.sqrt();
+        v + (a * v) * ((r * s).tanh() / r)
+    } else {
+        exp_trace_free(&a, s) * v
+    };
+    w /= w.norm();
+    ProjectivePoint { p: w[0], q: w[1] }
 }
 
 impl Riccati {
@@ -1039,6 +1042,7 @@ impl Riccati {
         times: &[f64],
     ) -> Result<Vec<ProjectivePoint>, SystemError> {
         let segs = constant_segments(controls)?;
+        check_times(0.0, times)?;
         // The point at the start of every segment, then each time from the
         // start of its segment.
         let mut starts = Vec::with_capacity(segs.len());
@@ -1069,6 +1073,7 @@ impl Riccati {
         times: &[f64],
     ) -> Result<Vec<Mobius>, SystemError> {
         let segs = constant_segments(controls)?;
+        check_times(0.0, times)?;
         let mut starts = Vec::with_capacity(segs.len());
         let mut g = Matrix2::identity();
         for &(d, b) in &segs {
@@ -1584,6 +1589,16 @@ impl Marcher<'_, '_> {
                             tries += 1;
                         };
                         let h = end - a;
+                        if h.abs() <= 4.0 * f64::EPSILON * a.abs().max(1.0) {
+                            return Err(SystemError::Domain {
+                                what: format!("the reduction's panel at t = {a}"),
+                                state: vec![a, h],
+                                constraint: format!(
+                                    "a panel must be wider than the floating-point resolution at t (|A(t)| = {:.3e} is too large, or a known solution jumps)",
+                                    generator(c).norm()
+                                ),
+                            });
+                        }
                         if u.len() == 2 {
                             let named: Vec<(ProjectivePoint, &str)> =
                                 ub.iter().zip(&self.known).map(|(p, k)| (*p, k.1)).collect();

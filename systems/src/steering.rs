@@ -110,6 +110,16 @@ pub(crate) fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), Syste
     Ok(())
 }
 
+/// Checks that an input bound, if given, is positive and finite.
+pub(crate) fn check_bound(bound: Option<f64>) -> Result<(), SystemError> {
+    match bound {
+        Some(b) if !(b.is_finite() && b > 0.0) => Err(SystemError::Unsupported(format!(
+            "the input bound must be positive and finite (got {b})"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// An exact steering method for one Lie system (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Steerer {
@@ -397,13 +407,7 @@ impl Steerer {
         opts: &SteerOptions,
     ) -> Result<SteerResult, SystemError> {
         check_points(self.n, x0, x1)?;
-        if let Some(b) = opts.bound {
-            if !(b.is_finite() && b > 0.0) {
-                return Err(SystemError::Unsupported(format!(
-                    "the input bound must be positive (got {b})"
-                )));
-            }
-        }
+        check_bound(opts.bound)?;
         let p = self.parameters();
         let d = self.degree;
         let scale = 1.0 + x1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -611,11 +615,7 @@ impl<'a> SystemSteerer<'a> {
                 let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
                 let mut r = steerer.steer(&z0, &z1, opts)?;
                 r.final_state = fb.from_new(&r.final_state);
-                r.error = r
-                    .final_state
-                    .iter()
-                    .zip(x1)
-                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                r.error = state_distance(&self.system.periodic_coordinates(), &r.final_state, x1);
                 Ok(r)
             }
             None => {

@@ -123,7 +123,7 @@ pub trait ControlSystem: Send + Sync {
 }
 
 /// `a - b` coordinate by coordinate, the coordinates in `periodic` (angles)
-/// reduced modulo `2 pi` to `[-pi, pi]`.
+/// reduced modulo `2 pi` to `(-pi, pi]`.
 ///
 /// # Examples
 ///
@@ -133,14 +133,13 @@ pub trait ControlSystem: Send + Sync {
 /// assert!((d[1] - (6.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
 /// ```
 pub fn state_difference(periodic: &[usize], a: &[f64], b: &[f64]) -> Vec<f64> {
-    use std::f64::consts::TAU;
     a.iter()
         .zip(b)
         .enumerate()
         .map(|(i, (x, y))| {
             let d = x - y;
             if periodic.contains(&i) {
-                d - TAU * (d / TAU).round()
+                crate::rigid_body::wrap_angle(d)
             } else {
                 d
             }

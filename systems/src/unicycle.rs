@@ -123,8 +123,9 @@ fn act(v: &[f64; 3], x: &[f64]) -> [f64; 3] {
 ///
 /// # Errors
 ///
-/// [`SystemError::Domain`] for non-finite states or a bound that is not
-/// positive and finite; [`SystemError::Dimension`] for wrong lengths.
+/// [`SystemError::Domain`] for non-finite states,
+/// [`SystemError::Unsupported`] for a bound that is not positive and
+/// finite, [`SystemError::Dimension`] for wrong lengths.
 ///
 /// # Examples
 ///
@@ -138,15 +139,7 @@ fn act(v: &[f64; 3], x: &[f64]) -> [f64; 3] {
 /// ```
 pub fn steer(x0: &[f64], x1: &[f64], bound: Option<f64>) -> Result<Controls, SystemError> {
     crate::steering::check_points(3, x0, x1)?;
-    if let Some(b) = bound {
-        if !(b.is_finite() && b > 0.0) {
-            return Err(SystemError::Domain {
-                what: "bound".into(),
-                state: vec![b],
-                constraint: "the bound must be positive and finite".into(),
-            });
-        }
-    }
+    crate::steering::check_bound(bound)?;
     let (dx, dy) = (x1[0] - x0[0], x1[1] - x0[1]);
     let d = dx.hypot(dy);
     // (turn, drive, turn): forwards along the chord or backwards.

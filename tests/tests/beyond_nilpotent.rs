@@ -225,3 +225,13 @@ fn the_unicycle_action_is_an_action_with_the_unicycle_fields() {
         }
     }
 }
+
+/// Found in review: controls with no segments are an error, not a panic.
+#[test]
+fn the_unicycle_rejects_empty_controls() {
+    let c = Controls {
+        segments: vec![],
+        inputs: None,
+    };
+    assert!(Unicycle.exact_states(&[0.0; 3], &c, &[0.0]).is_err());
+}

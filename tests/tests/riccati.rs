@@ -787,3 +787,44 @@ fn the_system_interface() {
     Riccati.rhs(&[2.0], &[1.0, -1.0, 0.5], &mut dx).unwrap();
     assert_eq!(dx[0], 1.0 - 2.0 + 2.0);
 }
+
+/// Found in review: the exact solution at a huge time is one closed-form
+/// step (it used to take time proportional to t), an infinite time is an
+/// error, and a reduction whose panels fall below the floating-point
+/// resolution stops with an error instead of looping.
+#[test]
+fn huge_times_and_tiny_panels_are_handled() {
+    let u = Controls::constant(&[(1.0, vec![1.0, 0.0, 1.0])]).unwrap();
+    // x' = 1 + x^2 on [0, 1], extended past the end with the last segment.
+    let x = Riccati.exact_projective(pt(0.0), &u, &[1e13]).unwrap();
+    assert!(
+        x[0].chordal_distance(&pt((1e13f64).tan())) < 1e-2,
+        "{:?}",
+        x[0]
+    );
+    // A hyperbolic segment over a long time: no overflow, the attracting
+    // fixed point of x' = 1 - x^2 is x = 1.
+    let v = Controls::constant(&[(1e6, vec![1.0, 0.0, -1.0])]).unwrap();
+    let x = Riccati.exact_projective(pt(0.3), &v, &[1e6]).unwrap();
+    assert!((x[0].x() - 1.0).abs() < 1e-12, "{:?}", x[0]);
+    let e = Riccati
+        .exact_projective(pt(0.0), &u, &[f64::INFINITY])
+        .unwrap_err();
+    assert!(e.to_string().contains("finite"), "{e}");
+    let f = |_t: f64| [1e17, 0.0, 0.0];
+    let b = Coefficients::smooth(&f);
+    let x1 = |t: f64| ProjectivePoint::affine(1e17 * t);
+    let opts = ReductionOptions {
+        check_tol: None,
+        ..ReductionOptions::default()
+    };
+    match GeneralSolution::from_one(&b, &x1, 1.0, &[2.0], &opts) {
+        Err(SystemError::Domain { constraint, .. }) => {
+            assert!(
+                constraint.contains("floating-point resolution"),
+                "{constraint}"
+            )
+        }
+        other => panic!("{:?}", other.map(|g| g.panels())),
+    }
+}

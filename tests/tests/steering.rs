@@ -727,9 +727,8 @@ fn unicycle_steering_rejects_bad_input() {
             ..SteerOptions::default()
         };
         match steerer.steer(&[0.0; 3], &[1.0, 1.0, 1.0], &o) {
-            Err(SystemError::Domain { constraint, .. }) => {
-                assert!(constraint.contains("bound"), "{constraint}")
-            }
+            // The same error as the other systems' steering.
+            Err(SystemError::Unsupported(msg)) => assert!(msg.contains("bound"), "{msg}"),
             other => panic!("bound {b}: {other:?}"),
         }
     }
