@@ -58,6 +58,7 @@ pub mod linalg;
 pub mod malcev;
 pub mod named;
 pub mod ode;
+pub mod paper;
 pub mod parse;
 pub mod poly;
 pub mod poly_map;
