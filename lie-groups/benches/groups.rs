@@ -1,14 +1,13 @@
-//! Benchmarks of `lie-groups` (issue "Lie groups in coordinates of the
-//! first and second kind", section Performance).
+//! Benchmarks of `lie-groups`.
 //!
 //! - `derive/free-nilpotent:2,6/{first,second}`: what `lie group
 //!   free-nilpotent:2,6 --coords first|second` computes: the exact laws
 //!   ([`ExactGroup::new`]: BCH at step 6, and for the second kind the
 //!   conversions between the kinds), `Ad(x)` and `R(x)`. Target: < 1 s each.
 //! - `compose/rigid-body/...`: one product of two elements of `G_4`. The
-//!   compiled exact laws `Group<RigidBodyAlgebra, SecondKind>::product` and
-//!   `Group<RigidBodyAlgebra, FirstKind>::product` (target: < 50 ns), beside
-//!   the baseline [`NumericGroup::compose`] through the 4 x 4 matrix
+//!   compiled exact laws `TypedExactGroup<RigidBodyAlgebra, SecondKind>::compose`
+//!   and `TypedExactGroup<RigidBodyAlgebra, FirstKind>::compose` (target:
+//!   < 50 ns), beside the baseline `NumericGroup::compose` through the 4 x 4 matrix
 //!   representation (matrix exponentials and a logarithm, plus Newton's
 //!   method in the second kind) in the same run, and, as a diagnostic, the
 //!   compiled product evaluated by `CompiledPolys::eval_into` into a scratch
@@ -25,7 +24,8 @@ use std::hint::black_box;
 use criterion::Criterion;
 use lie_core::{RigidBodyAlgebra, catalogue};
 use lie_groups::{
-    Coordinates, ExactGroup, FirstKind, Group, MatrixRepresentation, NumericGroup, SecondKind,
+    Coordinates, ExactGroup, FirstKind, GroupLaw, MatrixRepresentation, NumericGroup, SecondKind,
+    TypedExactGroup, TypedLieGroup,
 };
 use nalgebra::SVector;
 
@@ -44,8 +44,8 @@ fn derive(c: &mut Criterion) {
         group.bench_function(name, |b| {
             b.iter(|| {
                 let e = ExactGroup::new(black_box(&g), coords.clone()).expect("nilpotent");
-                let ad = e.adjoint();
-                let r = e.right_trivialized();
+                let ad = e.adjoint_law().len();
+                let r = e.right_trivialized_law().len();
                 black_box((e, ad, r))
             })
         });
@@ -54,8 +54,8 @@ fn derive(c: &mut Criterion) {
 }
 
 fn compose(c: &mut Criterion) {
-    let second = Group::<RigidBodyAlgebra, SecondKind>::new().expect("nilpotent");
-    let first = Group::<RigidBodyAlgebra, FirstKind>::new().expect("nilpotent");
+    let second = TypedExactGroup::<RigidBodyAlgebra, SecondKind>::new().expect("nilpotent");
+    let first = TypedExactGroup::<RigidBodyAlgebra, FirstKind>::new().expect("nilpotent");
     let rep = MatrixRepresentation::builtin("rigid-body").expect("built in");
     let numeric_second = NumericGroup::new(rep.clone(), Coordinates::second(4));
     let numeric_first = NumericGroup::new(rep, Coordinates::First);
@@ -64,11 +64,11 @@ fn compose(c: &mut Criterion) {
     // The two methods compute the same product.
     for (exact, numeric) in [
         (
-            second.product(&x, &y),
+            second.compose(&x, &y).expect("exact"),
             numeric_second.compose(&X, &Y).expect("near e"),
         ),
         (
-            first.product(&x, &y),
+            first.compose(&x, &y).expect("exact"),
             numeric_first.compose(&X, &Y).expect("near e"),
         ),
     ] {
@@ -81,15 +81,17 @@ fn compose(c: &mut Criterion) {
     }
 
     let mut group = c.benchmark_group("compose/rigid-body");
-    group.bench_function("Group<RigidBodyAlgebra, SecondKind>::product", |b| {
-        b.iter(|| second.product(black_box(&x), black_box(&y)))
-    });
-    group.bench_function("Group<RigidBodyAlgebra, FirstKind>::product", |b| {
-        b.iter(|| first.product(black_box(&x), black_box(&y)))
-    });
+    group.bench_function(
+        "TypedExactGroup<RigidBodyAlgebra, SecondKind>::compose",
+        |b| b.iter(|| second.compose(black_box(&x), black_box(&y))),
+    );
+    group.bench_function(
+        "TypedExactGroup<RigidBodyAlgebra, FirstKind>::compose",
+        |b| b.iter(|| first.compose(black_box(&x), black_box(&y))),
+    );
     // Diagnostic: the same compiled polynomials evaluated with a scratch
     // buffer owned by the caller (no per-call zeroing of stack buffers).
-    let compiled = second.compiled_product();
+    let compiled = second.dynamic().compiled_compose();
     let mut scratch = vec![0.0; compiled.scratch_len()];
     let mut out = [0.0; 4];
     let xy: Vec<f64> = X.iter().chain(&Y).copied().collect();
@@ -112,12 +114,12 @@ fn compose(c: &mut Criterion) {
 }
 
 fn report_operation_counts() {
-    let second = Group::<RigidBodyAlgebra, SecondKind>::new().expect("nilpotent");
-    let first = Group::<RigidBodyAlgebra, FirstKind>::new().expect("nilpotent");
+    let second = TypedExactGroup::<RigidBodyAlgebra, SecondKind>::new().expect("nilpotent");
+    let first = TypedExactGroup::<RigidBodyAlgebra, FirstKind>::new().expect("nilpotent");
     println!(
         "operation count of the compiled rigid-body product: second kind {}, first kind {}",
-        second.compiled_product().operation_count(),
-        first.compiled_product().operation_count()
+        second.dynamic().compiled_compose().operation_count(),
+        first.dynamic().compiled_compose().operation_count()
     );
 }
 

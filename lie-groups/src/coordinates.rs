@@ -23,7 +23,7 @@
 
 use lie_core::LieAlgebra;
 
-use crate::error::GroupError;
+use crate::error::{GroupError, OrderDefect};
 
 /// Coordinates of the first or second kind (see the module docs).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -57,25 +57,25 @@ impl Coordinates {
             .iter()
             .map(|&i| g.basis().get(i).cloned().unwrap_or_else(|| format!("#{i}")))
             .collect();
-        let bad = |reason: String| GroupError::BadOrder {
+        let bad = |reason: OrderDefect| GroupError::BadOrder {
             given: names.join(","),
             basis: g.basis().join(","),
             reason,
         };
         if let Some(&i) = order.iter().find(|&&i| i >= n) {
-            return Err(bad(format!("index {i} is out of range")));
+            return Err(bad(OrderDefect::OutOfRange(i)));
         }
         for (k, &i) in order.iter().enumerate() {
             if order[..k].contains(&i) {
-                return Err(bad(format!("{} appears twice", g.basis()[i])));
+                return Err(bad(OrderDefect::Repeated(g.basis()[i].clone())));
             }
         }
         if order.len() != n {
-            let missing: Vec<&str> = (0..n)
+            let missing: Vec<String> = (0..n)
                 .filter(|i| !order.contains(i))
-                .map(|i| g.basis()[i].as_str())
+                .map(|i| g.basis()[i].clone())
                 .collect();
-            return Err(bad(format!("missing {}", missing.join(", "))));
+            return Err(bad(OrderDefect::Missing(missing)));
         }
         Ok(Coordinates::Second {
             order: order.to_vec(),
@@ -96,7 +96,7 @@ impl Coordinates {
                     return Err(GroupError::BadOrder {
                         given: names.join(","),
                         basis: g.basis().join(","),
-                        reason: format!("'{name}' is not a basis element"),
+                        reason: OrderDefect::Unknown((*name).to_string()),
                     });
                 }
             }
@@ -120,4 +120,13 @@ impl Coordinates {
             Coordinates::Second { .. } => "second",
         }
     }
+}
+
+/// The basis names of `order`, joined by commas (as errors print orders).
+pub(crate) fn order_names(g: &LieAlgebra, order: &[usize]) -> String {
+    order
+        .iter()
+        .map(|&i| g.basis()[i].as_str())
+        .collect::<Vec<_>>()
+        .join(",")
 }

@@ -27,6 +27,10 @@
 //!
 //! Variables: `x1..xn` for the first argument, `y1..yn` for the second.
 //!
+//! The laws evaluate through [`GroupLaw`] exactly at rational points
+//! (`GroupLaw<Rational>`) and in `f64` (`GroupLaw<f64>`, through the
+//! polynomials compiled once, on first use, by [`CompiledPolys`]).
+//!
 //! # Examples
 //!
 //! The composition law of `G_4` in coordinates of the second kind, as the
@@ -40,21 +44,25 @@
 //! let g4 = catalogue::rigid_body();
 //! let group = ExactGroup::new(&g4, Coordinates::second(4)).unwrap();
 //! let p = |s: &str| Poly::parse(s).unwrap();
-//! assert_eq!(group.product()[2], p("x3 + y3 - x2*y1"));
+//! assert_eq!(group.compose_law()[2], p("x3 + y3 - x2*y1"));
 //! assert_eq!(
-//!     group.product()[3],
+//!     group.compose_law()[3],
 //!     p("x4 + y4 - x3*(y1 + y2) + x2*y1*(x2 + 2*y2 + y1)/2")
 //! );
 //! ```
 
 use std::collections::HashMap;
+use std::sync::OnceLock;
+
+use nalgebra::DMatrix;
 
 use lie_core::poly_map::{invert_near_identity, substitute_all};
 use lie_core::{CompiledPolys, LieAlgebra, Poly, Rational, Var};
 
 use crate::bch::{BchSeries, ad_series, inv_factorial};
-use crate::coordinates::Coordinates;
+use crate::coordinates::{Coordinates, order_names};
 use crate::error::GroupError;
+use crate::law::{GroupLaw, check_dim};
 
 /// The exact group laws of a nilpotent algebra in coordinates of the first
 /// or second kind (see the module docs).
@@ -67,20 +75,28 @@ pub struct ExactGroup {
     y: Vec<Var>,
     to_first: Vec<Poly>,
     from_first: Vec<Poly>,
-    product: Vec<Poly>,
+    compose: Vec<Poly>,
     inverse: Vec<Poly>,
+    adjoint: OnceLock<Vec<Vec<Poly>>>,
+    right: OnceLock<Vec<Vec<Poly>>>,
+    left: OnceLock<Vec<Vec<Poly>>>,
+    compiled: Compiled,
+}
+
+/// The laws compiled for `f64`, each on first use.
+#[derive(Clone, Debug, Default)]
+struct Compiled {
+    compose: OnceLock<CompiledPolys>,
+    inverse: OnceLock<CompiledPolys>,
+    exp: OnceLock<CompiledPolys>,
+    log: OnceLock<CompiledPolys>,
+    adjoint: OnceLock<CompiledPolys>,
+    right: OnceLock<CompiledPolys>,
+    left: OnceLock<CompiledPolys>,
 }
 
 fn poly_vector(vars: &[Var]) -> Vec<Poly> {
     vars.iter().map(|&v| Poly::var(v)).collect()
-}
-
-fn order_names(g: &LieAlgebra, order: &[usize]) -> String {
-    order
-        .iter()
-        .map(|&i| g.basis()[i].as_str())
-        .collect::<Vec<_>>()
-        .join(",")
 }
 
 impl ExactGroup {
@@ -105,11 +121,11 @@ impl ExactGroup {
         let y = Var::indexed("y", n);
         let xs = poly_vector(&x);
         let ys = poly_vector(&y);
-        let (to_first, from_first, product, inverse) = match &coords {
+        let (to_first, from_first, compose, inverse) = match &coords {
             Coordinates::First => {
-                let product = bch.eval(g, &xs, &ys);
+                let compose = bch.eval(g, &xs, &ys);
                 let inverse = xs.iter().map(|p| -p).collect();
-                (xs.clone(), xs.clone(), product, inverse)
+                (xs.clone(), xs.clone(), compose, inverse)
             }
             Coordinates::Second { order } => {
                 let tau = second_to_first(g, &bch, order, &xs);
@@ -128,10 +144,10 @@ impl ExactGroup {
                     tau.iter().map(|p| p.rename(&rename)).collect()
                 };
                 let z = bch.eval(g, &tau, &tau_y);
-                let product = substitute_all(&sigma, &x, &z);
+                let compose = substitute_all(&sigma, &x, &z);
                 let neg: Vec<Poly> = tau.iter().map(|p| -p).collect();
                 let inverse = substitute_all(&sigma, &x, &neg);
-                (tau, sigma, product, inverse)
+                (tau, sigma, compose, inverse)
             }
         };
         Ok(ExactGroup {
@@ -142,8 +158,12 @@ impl ExactGroup {
             y,
             to_first,
             from_first,
-            product,
+            compose,
             inverse,
+            adjoint: OnceLock::new(),
+            right: OnceLock::new(),
+            left: OnceLock::new(),
+            compiled: Compiled::default(),
         })
     }
 
@@ -177,29 +197,26 @@ impl ExactGroup {
         &self.y
     }
 
-    /// The identity, `0` in both kinds.
-    pub fn identity(&self) -> Vec<Rational> {
-        vec![Rational::ZERO; self.dim()]
+    /// The composition law: the coordinates of `x y`, polynomials in
+    /// `x1..xn, y1..yn`.
+    pub fn compose_law(&self) -> &[Poly] {
+        &self.compose
     }
 
-    /// The coordinates of `x * y`, polynomials in `x1..xn, y1..yn`.
-    pub fn product(&self) -> &[Poly] {
-        &self.product
-    }
-
-    /// The coordinates of `x^-1`, polynomials in `x1..xn`.
-    pub fn inverse(&self) -> &[Poly] {
+    /// The inverse law: the coordinates of `x^-1`, polynomials in `x1..xn`.
+    pub fn inverse_law(&self) -> &[Poly] {
         &self.inverse
     }
 
     /// The first-kind coordinates of the element with these coordinates
-    /// (`tau`; the identity map for the first kind), in `x1..xn`.
+    /// (`tau`; the identity map for the first kind), in `x1..xn`: the
+    /// logarithm of the group in these coordinates.
     pub fn to_first_kind(&self) -> &[Poly] {
         &self.to_first
     }
 
     /// The coordinates, in this kind, of `exp(sum_i x_i a_i)` (`sigma`), in
-    /// `x1..xn`; the exponential map of the group in these coordinates.
+    /// `x1..xn`: the exponential map of the group in these coordinates.
     pub fn from_first_kind(&self) -> &[Poly] {
         &self.from_first
     }
@@ -224,37 +241,42 @@ impl ExactGroup {
             .collect()
     }
 
-    /// `Ad(x)` as a polynomial matrix: entry `[i][j]` is the coefficient of
-    /// `a_i` in `Ad(x) a_j`.
-    pub fn adjoint(&self) -> Vec<Vec<Poly>> {
-        let n = self.dim();
-        let g = &self.algebra;
-        let xs = poly_vector(&self.x);
-        let cols = (0..n)
-            .map(|j| match &self.coords {
-                Coordinates::First => ad_series(g, &xs, &self.unit(j), inv_factorial, self.step),
-                Coordinates::Second { order } => {
-                    let mut v = self.unit(j);
-                    for &p in order.iter().rev() {
-                        v = self.exp_ad_basis(p, &xs[p], &v);
+    /// The adjoint law `Ad(x)` as a polynomial matrix: entry `[i][j]` is
+    /// the coefficient of `a_i` in `Ad(x) a_j` (derived once, on first
+    /// use).
+    pub fn adjoint_law(&self) -> &[Vec<Poly>] {
+        self.adjoint.get_or_init(|| {
+            let n = self.dim();
+            let g = &self.algebra;
+            let xs = poly_vector(&self.x);
+            let cols = (0..n)
+                .map(|j| match &self.coords {
+                    Coordinates::First => {
+                        ad_series(g, &xs, &self.unit(j), inv_factorial, self.step)
                     }
-                    v
-                }
-            })
-            .collect();
-        self.columns_to_matrix(cols)
+                    Coordinates::Second { order } => {
+                        let mut v = self.unit(j);
+                        for &p in order.iter().rev() {
+                            v = self.exp_ad_basis(p, &xs[p], &v);
+                        }
+                        v
+                    }
+                })
+                .collect();
+            self.columns_to_matrix(cols)
+        })
     }
 
-    /// The right-trivialised derivative: `g' g^-1 = sum_i (R(x) x')_i a_i`,
-    /// entry `[i][j]` of `R`.
-    pub fn right_trivialized(&self) -> Vec<Vec<Poly>> {
-        self.trivialized(true)
+    /// The right-trivialised derivative as a polynomial matrix: `g' g^-1 =
+    /// sum_i (R(x) x')_i a_i`, entry `[i][j]` of `R`.
+    pub fn right_trivialized_law(&self) -> &[Vec<Poly>] {
+        self.right.get_or_init(|| self.trivialized(true))
     }
 
-    /// The left-trivialised derivative: `g^-1 g' = sum_i (L(x) x')_i a_i`,
-    /// entry `[i][j]` of `L`.
-    pub fn left_trivialized(&self) -> Vec<Vec<Poly>> {
-        self.trivialized(false)
+    /// The left-trivialised derivative as a polynomial matrix: `g^-1 g' =
+    /// sum_i (L(x) x')_i a_i`, entry `[i][j]` of `L`.
+    pub fn left_trivialized_law(&self) -> &[Vec<Poly>] {
+        self.left.get_or_init(|| self.trivialized(false))
     }
 
     fn trivialized(&self, right: bool) -> Vec<Vec<Poly>> {
@@ -291,58 +313,161 @@ impl ExactGroup {
         self.columns_to_matrix(cols)
     }
 
-    /// `x * y` at exact points.
-    ///
-    /// # Errors
-    ///
-    /// [`GroupError::Dimension`] for vectors of the wrong length.
-    pub fn compose_exact(
-        &self,
-        x: &[Rational],
-        y: &[Rational],
-    ) -> Result<Vec<Rational>, GroupError> {
-        self.check_len("x", x.len())?;
-        self.check_len("y", y.len())?;
-        let mut map: HashMap<Var, Rational> = HashMap::new();
-        for (v, c) in self.x.iter().zip(x).chain(self.y.iter().zip(y)) {
-            map.insert(*v, c.clone());
-        }
-        Ok(eval_all(&self.product, &map))
-    }
-
-    /// `x^-1` at an exact point.
-    ///
-    /// # Errors
-    ///
-    /// [`GroupError::Dimension`] for a vector of the wrong length.
-    pub fn inverse_exact(&self, x: &[Rational]) -> Result<Vec<Rational>, GroupError> {
-        self.check_len("x", x.len())?;
-        let map: HashMap<Var, Rational> = self.x.iter().copied().zip(x.iter().cloned()).collect();
-        Ok(eval_all(&self.inverse, &map))
-    }
-
-    fn check_len(&self, what: &str, got: usize) -> Result<(), GroupError> {
-        if got == self.dim() {
-            Ok(())
-        } else {
-            Err(GroupError::Dimension {
-                what: what.to_string(),
-                expected: self.dim(),
-                got,
-            })
-        }
-    }
-
-    /// The product compiled for `f64` evaluation, inputs `x1..xn, y1..yn`.
-    pub fn compiled_product(&self) -> CompiledPolys {
-        let vars: Vec<Var> = self.x.iter().chain(&self.y).copied().collect();
-        CompiledPolys::new(&self.product, &vars).expect("the product is a polynomial in x and y")
+    /// The composition law compiled for `f64` evaluation, inputs `x1..xn,
+    /// y1..yn` (compiled once, on first use).
+    pub fn compiled_compose(&self) -> &CompiledPolys {
+        self.compiled.compose.get_or_init(|| {
+            let vars: Vec<Var> = self.x.iter().chain(&self.y).copied().collect();
+            CompiledPolys::new(&self.compose, &vars)
+                .expect("the composition law is a polynomial in x and y")
+        })
     }
 
     /// Compiles polynomials in `x1..xn` (the inverse, the conversions, or
     /// the flattened entries of a matrix) for `f64` evaluation.
     pub fn compile_in_x(&self, polys: &[Poly]) -> CompiledPolys {
         CompiledPolys::new(polys, &self.x).expect("the laws are polynomials in x")
+    }
+
+    fn compiled_matrix<'a>(
+        &'a self,
+        cell: &'a OnceLock<CompiledPolys>,
+        m: &[Vec<Poly>],
+    ) -> &'a CompiledPolys {
+        cell.get_or_init(|| {
+            let flat: Vec<Poly> = m.iter().flatten().cloned().collect();
+            self.compile_in_x(&flat)
+        })
+    }
+
+    /// The compiled inverse, exponential, logarithm (`x1..xn` to `n`
+    /// values) and adjoint (`n * n` values, row-major).
+    pub(crate) fn compiled_inverse(&self) -> &CompiledPolys {
+        self.compiled
+            .inverse
+            .get_or_init(|| self.compile_in_x(&self.inverse))
+    }
+
+    pub(crate) fn compiled_exp(&self) -> &CompiledPolys {
+        self.compiled
+            .exp
+            .get_or_init(|| self.compile_in_x(&self.from_first))
+    }
+
+    pub(crate) fn compiled_log(&self) -> &CompiledPolys {
+        self.compiled
+            .log
+            .get_or_init(|| self.compile_in_x(&self.to_first))
+    }
+
+    pub(crate) fn compiled_adjoint(&self) -> &CompiledPolys {
+        self.compiled_matrix(&self.compiled.adjoint, self.adjoint_law())
+    }
+
+    fn exact_map(&self, x: &[Rational]) -> HashMap<Var, Rational> {
+        self.x.iter().copied().zip(x.iter().cloned()).collect()
+    }
+
+    fn eval_exact_matrix(
+        &self,
+        m: &[Vec<Poly>],
+        x: &[Rational],
+    ) -> Result<DMatrix<Rational>, GroupError> {
+        check_dim("x", self.dim(), x.len())?;
+        let map = self.exact_map(x);
+        let n = self.dim();
+        let values: Vec<Vec<Rational>> = m.iter().map(|row| eval_all(row, &map)).collect();
+        Ok(DMatrix::from_fn(n, n, |i, j| values[i][j].clone()))
+    }
+
+    fn eval_exact_vector(
+        &self,
+        polys: &[Poly],
+        x: &[Rational],
+    ) -> Result<Vec<Rational>, GroupError> {
+        check_dim("x", self.dim(), x.len())?;
+        Ok(eval_all(polys, &self.exact_map(x)))
+    }
+
+    fn eval_f64_vector(&self, c: &CompiledPolys, x: &[f64]) -> Result<Vec<f64>, GroupError> {
+        check_dim("x", self.dim(), x.len())?;
+        Ok(c.eval(x))
+    }
+
+    fn eval_f64_matrix(&self, c: &CompiledPolys, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        check_dim("x", self.dim(), x.len())?;
+        let flat = c.eval(x);
+        let n = self.dim();
+        // Row-major flattening of entries [i][j].
+        Ok(DMatrix::from_fn(n, n, |i, j| flat[i * n + j]))
+    }
+}
+
+/// The exact law at rational points.
+impl GroupLaw<Rational> for ExactGroup {
+    fn algebra(&self) -> &LieAlgebra {
+        &self.algebra
+    }
+    fn compose(&self, x: &[Rational], y: &[Rational]) -> Result<Vec<Rational>, GroupError> {
+        check_dim("x", self.dim(), x.len())?;
+        check_dim("y", self.dim(), y.len())?;
+        let mut map = self.exact_map(x);
+        for (v, c) in self.y.iter().zip(y) {
+            map.insert(*v, c.clone());
+        }
+        Ok(eval_all(&self.compose, &map))
+    }
+    fn inverse(&self, x: &[Rational]) -> Result<Vec<Rational>, GroupError> {
+        self.eval_exact_vector(&self.inverse, x)
+    }
+    fn exp(&self, v: &[Rational]) -> Result<Vec<Rational>, GroupError> {
+        self.eval_exact_vector(&self.from_first, v)
+    }
+    fn log(&self, x: &[Rational]) -> Result<Vec<Rational>, GroupError> {
+        self.eval_exact_vector(&self.to_first, x)
+    }
+    fn adjoint(&self, x: &[Rational]) -> Result<DMatrix<Rational>, GroupError> {
+        self.eval_exact_matrix(self.adjoint_law(), x)
+    }
+    fn right_trivialized(&self, x: &[Rational]) -> Result<DMatrix<Rational>, GroupError> {
+        self.eval_exact_matrix(self.right_trivialized_law(), x)
+    }
+    fn left_trivialized(&self, x: &[Rational]) -> Result<DMatrix<Rational>, GroupError> {
+        self.eval_exact_matrix(self.left_trivialized_law(), x)
+    }
+}
+
+/// The exact law in `f64`, through the compiled polynomials.
+impl GroupLaw<f64> for ExactGroup {
+    fn algebra(&self) -> &LieAlgebra {
+        &self.algebra
+    }
+    fn compose(&self, x: &[f64], y: &[f64]) -> Result<Vec<f64>, GroupError> {
+        check_dim("x", self.dim(), x.len())?;
+        check_dim("y", self.dim(), y.len())?;
+        let mut out = vec![0.0; self.dim()];
+        self.compiled_compose().eval_parts_to(&[x, y], &mut out);
+        Ok(out)
+    }
+    fn inverse(&self, x: &[f64]) -> Result<Vec<f64>, GroupError> {
+        self.eval_f64_vector(self.compiled_inverse(), x)
+    }
+    fn exp(&self, v: &[f64]) -> Result<Vec<f64>, GroupError> {
+        self.eval_f64_vector(self.compiled_exp(), v)
+    }
+    fn log(&self, x: &[f64]) -> Result<Vec<f64>, GroupError> {
+        self.eval_f64_vector(self.compiled_log(), x)
+    }
+    fn adjoint(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        self.eval_f64_matrix(self.compiled_adjoint(), x)
+    }
+    fn right_trivialized(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        let c = self.compiled_matrix(&self.compiled.right, self.right_trivialized_law());
+        self.eval_f64_matrix(c, x)
+    }
+    fn left_trivialized(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        let c = self.compiled_matrix(&self.compiled.left, self.left_trivialized_law());
+        self.eval_f64_matrix(c, x)
     }
 }
 
@@ -384,13 +509,14 @@ mod tests {
     #[test]
     fn heisenberg_first_kind() {
         let g = ExactGroup::new(&catalogue::heisenberg(), Coordinates::First).unwrap();
-        assert_eq!(g.product()[2], p("x3 + y3 + x1*y2/2 - x2*y1/2"));
-        assert_eq!(g.inverse()[2], p("-x3"));
+        assert_eq!(g.compose_law()[2], p("x3 + y3 + x1*y2/2 - x2*y1/2"));
+        assert_eq!(g.inverse_law()[2], p("-x3"));
     }
 
     #[test]
     fn not_nilpotent_is_an_error() {
         let e = ExactGroup::new(&catalogue::sl2(), Coordinates::First).unwrap_err();
+        assert!(matches!(e, GroupError::NotNilpotent { .. }), "{e:?}");
         assert!(e.to_string().contains("numeric laws are available"), "{e}");
     }
 

@@ -1,4 +1,5 @@
-//! Numeric groups through faithful matrix representations.
+//! Faithful matrix representations of Lie algebras, and the matrix
+//! logarithm.
 //!
 //! Any finite-dimensional Lie algebra has a faithful matrix representation
 //! (Ado), and the group it generates is then a matrix group:
@@ -9,34 +10,27 @@
 //! Built in: `se2`, `so3`, `sl2`, `aff1`, `heisenberg`, `chained:N`,
 //! `kinematic-car` and `rigid-body`.
 //!
-//! A [`NumericGroup`] adds a choice of [`Coordinates`] and gives the group
-//! laws in `f64` for any algebra: composition by matrix products, the
-//! exponential by nalgebra's matrix exponential, the logarithm near the
-//! identity by inverse scaling and squaring (Denman–Beavers square roots,
-//! then the series `2 atanh((M - I)(M + I)^-1)`), coordinates of the first
-//! kind by projecting the logarithm onto the `A_i`, and coordinates of the
-//! second kind by Newton's method with the left-trivialised derivative.
+//! [`log_matrix`] is the principal logarithm near the identity, by inverse
+//! scaling and squaring (Denman–Beavers square roots, then the series
+//! `2 atanh((M - I)(M + I)^-1)`).
 //!
 //! # Examples
 //!
 //! ```
-//! use lie_groups::{Coordinates, MatrixRepresentation, NumericGroup};
+//! use lie_groups::{MatrixRepresentation, log_matrix};
 //!
-//! let so3 = NumericGroup::new(MatrixRepresentation::builtin("so3").unwrap(), Coordinates::First);
-//! let x = [0.1, -0.2, 0.3];
-//! let y = [0.05, 0.1, -0.2];
-//! let xy = so3.compose(&x, &y).unwrap();
-//! // Associativity and inverses, numerically:
-//! let back = so3.compose(&xy, &so3.inverse(&y).unwrap()).unwrap();
-//! assert!((back[0] - x[0]).abs() < 1e-12 && (back[2] - x[2]).abs() < 1e-12);
+//! let so3 = MatrixRepresentation::builtin("so3").unwrap();
+//! let a = so3.element(&[0.1, -0.2, 0.3]);
+//! let l = log_matrix(&a.exp()).unwrap();
+//! assert_eq!(so3.coordinates(&l).0.len(), 3);
+//! assert!((l - a).amax() < 1e-12);
 //! ```
 
 use nalgebra::DMatrix;
 
 use lie_core::{LieAlgebra, Rational, catalogue};
 
-use crate::coordinates::Coordinates;
-use crate::error::GroupError;
+use crate::error::{GroupError, LogFailure, RepresentationDefect};
 
 /// A faithful matrix representation of a Lie algebra.
 #[derive(Clone, Debug)]
@@ -161,13 +155,16 @@ fn chained_generators(n: usize) -> Vec<QMatrix> {
 fn check_shapes(n: usize, shapes: &[(usize, usize)]) -> Result<usize, GroupError> {
     if shapes.len() != n {
         return Err(GroupError::BadRepresentation {
-            detail: format!("{} matrices for an algebra of dimension {n}", shapes.len()),
+            defect: RepresentationDefect::Count {
+                dim: n,
+                found: shapes.len(),
+            },
         });
     }
     let m = shapes.first().map_or(0, |s| s.0);
     if m == 0 || shapes.iter().any(|&(r, c)| r != m || c != m) {
         return Err(GroupError::BadRepresentation {
-            detail: format!("all matrices must be square of the same size ({m} x {m})"),
+            defect: RepresentationDefect::Shape { size: m },
         });
     }
     Ok(m)
@@ -228,14 +225,13 @@ impl MatrixRepresentation {
                 let defect = q_lin(&terms, m);
                 if defect.iter().flatten().any(|x| !x.is_zero()) {
                     return Err(GroupError::BadRepresentation {
-                        detail: format!(
-                            "[A_{}, A_{}] - ({}) is not zero (bracket [{},{}])",
-                            i + 1,
-                            j + 1,
-                            g.format_element(&c),
-                            g.basis()[i],
-                            g.basis()[j]
-                        ),
+                        defect: RepresentationDefect::Bracket {
+                            i,
+                            j,
+                            value: g.format_element(&c),
+                            left: g.basis()[i].clone(),
+                            right: g.basis()[j].clone(),
+                        },
                     });
                 }
             }
@@ -246,8 +242,7 @@ impl MatrixRepresentation {
             .collect();
         if lie_core::linalg::rank(&flat, m * m) < n {
             return Err(GroupError::BadRepresentation {
-                detail: "the matrices are linearly dependent (the representation is not faithful)"
-                    .into(),
+                defect: RepresentationDefect::Dependent,
             });
         }
         Ok(Self::finish(g, generators.iter().map(to_f64).collect()))
@@ -270,7 +265,7 @@ impl MatrixRepresentation {
         check_shapes(n, &shapes)?;
         if generators.iter().any(|a| a.iter().any(|x| !x.is_finite())) {
             return Err(GroupError::NotFinite {
-                what: "a representation matrix".into(),
+                what: "a representation matrix",
             });
         }
         for i in 0..n {
@@ -282,14 +277,14 @@ impl MatrixRepresentation {
                 let defect = d.amax();
                 if defect > tol {
                     return Err(GroupError::BadRepresentation {
-                        detail: format!(
-                            "[A_{}, A_{}] misses {} by {defect:.3e} (bracket [{},{}])",
-                            i + 1,
-                            j + 1,
-                            g.format_element(&g.bracket_basis(i, j)),
-                            g.basis()[i],
-                            g.basis()[j]
-                        ),
+                        defect: RepresentationDefect::BracketMissed {
+                            i,
+                            j,
+                            value: g.format_element(&g.bracket_basis(i, j)),
+                            left: g.basis()[i].clone(),
+                            right: g.basis()[j].clone(),
+                            defect,
+                        },
                     });
                 }
             }
@@ -298,8 +293,7 @@ impl MatrixRepresentation {
         let flat = rep.flat_generators();
         if flat.rank(1e-10) < n {
             return Err(GroupError::BadRepresentation {
-                detail: "the matrices are linearly dependent (the representation is not faithful)"
-                    .into(),
+                defect: RepresentationDefect::Dependent,
             });
         }
         Ok(rep)
@@ -378,16 +372,14 @@ pub fn log_matrix(m: &DMatrix<f64>) -> Result<DMatrix<f64>, GroupError> {
     let size = m.nrows();
     let id = DMatrix::<f64>::identity(size, size);
     if m.iter().any(|x| !x.is_finite()) {
-        return Err(GroupError::NotFinite {
-            what: "the matrix".into(),
-        });
+        return Err(GroupError::NotFinite { what: "the matrix" });
     }
     let mut a = m.clone();
     let mut k = 0;
     while (&a - &id).norm() > 0.25 {
         if k >= 60 {
             return Err(GroupError::LogDomain {
-                detail: "the matrix is too far from the identity".into(),
+                reason: LogFailure::TooFar,
             });
         }
         a = sqrt_denman_beavers(&a)?;
@@ -395,11 +387,9 @@ pub fn log_matrix(m: &DMatrix<f64>) -> Result<DMatrix<f64>, GroupError> {
     }
     // log(A) = 2 atanh(T), T = (A - I)(A + I)^-1.
     let t = (&a - &id)
-        * (&a + &id)
-            .try_inverse()
-            .ok_or_else(|| GroupError::LogDomain {
-                detail: "A + I is singular".into(),
-            })?;
+        * (&a + &id).try_inverse().ok_or(GroupError::LogDomain {
+            reason: LogFailure::SingularSum,
+        })?;
     let t2 = &t * &t;
     let mut term = t.clone();
     let mut sum = t.clone();
@@ -423,7 +413,7 @@ fn sqrt_denman_beavers(a: &DMatrix<f64>) -> Result<DMatrix<f64>, GroupError> {
         let zi = z.clone().try_inverse();
         let (Some(yi), Some(zi)) = (yi, zi) else {
             return Err(GroupError::LogDomain {
-                detail: "a square root iteration hit a singular matrix (eigenvalue 0 or on the negative real axis)".into(),
+                reason: LogFailure::SingularRoot,
             });
         };
         let y2 = (&y + zi) * 0.5;
@@ -439,306 +429,8 @@ fn sqrt_denman_beavers(a: &DMatrix<f64>) -> Result<DMatrix<f64>, GroupError> {
         }
     }
     Err(GroupError::LogDomain {
-        detail: "no real principal square root (an eigenvalue on the negative real axis, e.g. a rotation by pi)".into(),
+        reason: LogFailure::NoRealRoot,
     })
-}
-
-/// A numeric group: a faithful representation with a choice of coordinates.
-#[derive(Clone, Debug)]
-pub struct NumericGroup {
-    rep: MatrixRepresentation,
-    coords: Coordinates,
-}
-
-impl NumericGroup {
-    /// The group of `rep` in the coordinates `coords`.
-    pub fn new(rep: MatrixRepresentation, coords: Coordinates) -> NumericGroup {
-        NumericGroup { rep, coords }
-    }
-
-    /// The representation.
-    pub fn representation(&self) -> &MatrixRepresentation {
-        &self.rep
-    }
-
-    /// The coordinates.
-    pub fn coordinates(&self) -> &Coordinates {
-        &self.coords
-    }
-
-    /// The dimension.
-    pub fn dim(&self) -> usize {
-        self.rep.algebra.dim()
-    }
-
-    fn check(&self, what: &str, x: &[f64]) -> Result<(), GroupError> {
-        if let Coordinates::Second { order } = &self.coords {
-            Coordinates::second_with_order(&self.rep.algebra, order)?;
-        }
-        if x.len() != self.dim() {
-            return Err(GroupError::Dimension {
-                what: what.to_string(),
-                expected: self.dim(),
-                got: x.len(),
-            });
-        }
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(GroupError::NotFinite {
-                what: what.to_string(),
-            });
-        }
-        Ok(())
-    }
-
-    /// The matrix of the element with coordinates `x`.
-    ///
-    /// # Errors
-    ///
-    /// [`GroupError::Dimension`], [`GroupError::NotFinite`].
-    pub fn matrix(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
-        self.check("x", x)?;
-        Ok(match &self.coords {
-            Coordinates::First => self.rep.element(x).exp(),
-            Coordinates::Second { order } => {
-                let m = self.rep.size();
-                let mut out = DMatrix::identity(m, m);
-                for &p in order {
-                    if x[p] != 0.0 {
-                        out *= (&self.rep.generators[p] * x[p]).exp();
-                    }
-                }
-                out
-            }
-        })
-    }
-
-    /// The coordinates of a group matrix (near the identity for the first
-    /// kind; found by Newton's method for the second).
-    ///
-    /// # Errors
-    ///
-    /// [`GroupError::LogDomain`] outside the domain of the logarithm or when
-    /// the matrix is not in the group, [`GroupError::SecondKindNotFound`]
-    /// when Newton's method fails.
-    pub fn coordinates_of(&self, m: &DMatrix<f64>) -> Result<Vec<f64>, GroupError> {
-        let first = self.first_kind_of(m)?;
-        match &self.coords {
-            Coordinates::First => Ok(first),
-            Coordinates::Second { order } => self.second_kind_of(m, order, first),
-        }
-    }
-
-    fn first_kind_of(&self, m: &DMatrix<f64>) -> Result<Vec<f64>, GroupError> {
-        let l = log_matrix(m)?;
-        let (x, residual) = self.rep.coordinates(&l);
-        if residual > 1e-8 * l.amax().max(1.0) {
-            return Err(GroupError::LogDomain {
-                detail: format!(
-                    "the logarithm is not in the algebra (residual {residual:.2e}): the matrix is not in the group, or not near enough to the identity"
-                ),
-            });
-        }
-        Ok(x)
-    }
-
-    fn second_kind_of(
-        &self,
-        m: &DMatrix<f64>,
-        order: &[usize],
-        start: Vec<f64>,
-    ) -> Result<Vec<f64>, GroupError> {
-        let n = self.dim();
-        let mut x = start;
-        let minv = m
-            .clone()
-            .try_inverse()
-            .ok_or_else(|| GroupError::LogDomain {
-                detail: "the matrix is singular".into(),
-            })?;
-        let mut last = f64::INFINITY;
-        let not_found = |detail: String| GroupError::SecondKindNotFound {
-            order: order_string(&self.rep.algebra, order),
-            detail,
-        };
-        for _ in 0..60 {
-            let gx = self.matrix(&x)?;
-            // Once Newton has moved, a residual outside the logarithm's
-            // domain means the iteration left the chart.
-            let err = self.first_kind_of(&(&minv * &gx)).map_err(|e| match e {
-                GroupError::LogDomain { detail } => not_found(format!(
-                    "Newton's method left the chart (the residual has no logarithm: {detail}); the element may have no coordinates of the second kind"
-                )),
-                other => other,
-            })?;
-            let size = err.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-            last = size;
-            if size < 1e-14 {
-                return Ok(x);
-            }
-            let l = self.left_trivialized(&x)?;
-            let rhs = nalgebra::DVector::from_vec(err);
-            let dx = l
-                .lu()
-                .solve(&rhs)
-                .ok_or_else(|| GroupError::SecondKindNotFound {
-                    order: order_string(&self.rep.algebra, order),
-                    detail: "the chart is singular here (det of the trivialised derivative is 0)"
-                        .into(),
-                })?;
-            for i in 0..n {
-                x[i] -= dx[i];
-            }
-        }
-        if last < 1e-11 {
-            return Ok(x);
-        }
-        Err(not_found(format!(
-            "Newton's method stalled at residual {last:.2e}"
-        )))
-    }
-
-    /// `x * y`.
-    ///
-    /// # Errors
-    ///
-    /// As [`NumericGroup::matrix`] and [`NumericGroup::coordinates_of`].
-    pub fn compose(&self, x: &[f64], y: &[f64]) -> Result<Vec<f64>, GroupError> {
-        let m = self.matrix(x)? * self.matrix(y)?;
-        self.coordinates_of(&m)
-    }
-
-    /// `x^-1`.
-    ///
-    /// # Errors
-    ///
-    /// As [`NumericGroup::compose`].
-    pub fn inverse(&self, x: &[f64]) -> Result<Vec<f64>, GroupError> {
-        match &self.coords {
-            Coordinates::First => {
-                self.check("x", x)?;
-                Ok(x.iter().map(|v| -v).collect())
-            }
-            Coordinates::Second { .. } => {
-                let m = self
-                    .matrix(x)?
-                    .try_inverse()
-                    .ok_or_else(|| GroupError::LogDomain {
-                        detail: "the matrix is singular".into(),
-                    })?;
-                self.coordinates_of(&m)
-            }
-        }
-    }
-
-    /// `Ad(x)`: entry `(i, j)` is the coefficient of `a_i` in `Ad(x) a_j`.
-    ///
-    /// # Errors
-    ///
-    /// As [`NumericGroup::matrix`].
-    pub fn adjoint(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
-        let g = self.matrix(x)?;
-        let gi = g
-            .clone()
-            .try_inverse()
-            .ok_or_else(|| GroupError::LogDomain {
-                detail: "the matrix is singular".into(),
-            })?;
-        Ok(self.conjugation_matrix(&g, &gi))
-    }
-
-    fn conjugation_matrix(&self, g: &DMatrix<f64>, gi: &DMatrix<f64>) -> DMatrix<f64> {
-        let n = self.dim();
-        let mut out = DMatrix::zeros(n, n);
-        for j in 0..n {
-            let (c, _) = self.rep.coordinates(&(g * &self.rep.generators[j] * gi));
-            for i in 0..n {
-                out[(i, j)] = c[i];
-            }
-        }
-        out
-    }
-
-    /// The left-trivialised derivative `L(x)`, `g^-1 g' = sum_i (L x')_i
-    /// a_i` (see [`crate::ExactGroup::left_trivialized`] for the formulas).
-    ///
-    /// # Errors
-    ///
-    /// As [`NumericGroup::matrix`].
-    pub fn left_trivialized(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
-        self.trivialized(x, false)
-    }
-
-    /// The right-trivialised derivative `R(x)`, `g' g^-1 = sum_i (R x')_i
-    /// a_i`.
-    ///
-    /// # Errors
-    ///
-    /// As [`NumericGroup::matrix`].
-    pub fn right_trivialized(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
-        self.trivialized(x, true)
-    }
-
-    fn trivialized(&self, x: &[f64], right: bool) -> Result<DMatrix<f64>, GroupError> {
-        self.check("x", x)?;
-        let n = self.dim();
-        let m = self.rep.size();
-        match &self.coords {
-            Coordinates::First => {
-                // R = sum_k ad^k/(k+1)!, L = sum_k (-ad)^k/(k+1)! through the
-                // numeric ad matrix; converge the series to rounding.
-                let ad = nalgebra::DMatrix::from_fn(n, n, |i, j| {
-                    let mut s = 0.0;
-                    for (k, xk) in x.iter().enumerate() {
-                        s += xk * self.rep.algebra.structure_constant(k, j, i).to_f64();
-                    }
-                    s
-                });
-                let ad = if right { ad } else { -ad };
-                let mut term = DMatrix::<f64>::identity(n, n);
-                let mut sum = term.clone();
-                for k in 1..200 {
-                    term = &term * &ad / (k + 1) as f64;
-                    sum += &term;
-                    if term.amax() < 1e-17 * sum.amax() {
-                        break;
-                    }
-                }
-                Ok(sum)
-            }
-            Coordinates::Second { order } => {
-                let mut out = DMatrix::zeros(n, n);
-                for (k, &p) in order.iter().enumerate() {
-                    let mut h = DMatrix::<f64>::identity(m, m);
-                    let range: Vec<usize> = if right {
-                        order[..k].to_vec()
-                    } else {
-                        order[k + 1..].iter().rev().copied().collect()
-                    };
-                    for &q in &range {
-                        let t = if right { x[q] } else { -x[q] };
-                        h *= (&self.rep.generators[q] * t).exp();
-                    }
-                    let hi = h
-                        .clone()
-                        .try_inverse()
-                        .expect("exponentials are invertible");
-                    let (c, _) = self.rep.coordinates(&(&h * &self.rep.generators[p] * hi));
-                    for i in 0..n {
-                        out[(i, p)] = c[i];
-                    }
-                }
-                Ok(out)
-            }
-        }
-    }
-}
-
-fn order_string(g: &LieAlgebra, order: &[usize]) -> String {
-    order
-        .iter()
-        .map(|&i| g.basis()[i].as_str())
-        .collect::<Vec<_>>()
-        .join(",")
 }
 
 #[cfg(test)]
