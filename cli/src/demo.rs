@@ -114,14 +114,14 @@ fn example(e: &Printed) -> Result<(), CliError> {
     );
     let group = ExactGroup::new(g, Coordinates::second(4))?;
     let (x, y) = (group.x_vars().to_vec(), group.y_vars().to_vec());
-    for (k, c) in group.product().iter().enumerate() {
+    for (k, c) in group.compose_law().iter().enumerate() {
         say!("  (x*y)_{} = {c}", k + 1);
     }
     let letters = ["a", "b", "c", "d", "a_", "b_", "c_", "d_"];
     let xy: Vec<Var> = x.iter().chain(&y).copied().collect();
     let printed_law = rename(&e.law.map(p), &letters, &xy);
     check(
-        group.product() == printed_law.as_slice(),
+        group.compose_law() == printed_law.as_slice(),
         "the composition law as printed",
     )?;
 

@@ -341,7 +341,7 @@ impl PolynomialAction {
         }
         let gh: Vec<Poly> = self
             .group
-            .product()
+            .compose_law()
             .iter()
             .map(|p| p.rename(&rename))
             .collect();

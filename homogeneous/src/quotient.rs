@@ -95,7 +95,11 @@ impl Quotient {
             map.insert(x[i], section[i].clone());
             map.insert(yslots[i], hz[i].clone());
         }
-        let f: Vec<Poly> = group.product().iter().map(|p| p.substitute(&map)).collect();
+        let f: Vec<Poly> = group
+            .compose_law()
+            .iter()
+            .map(|p| p.substitute(&map))
+            .collect();
         // Unknowns w (w_i = y_k on complement slots, z_m on h slots) as x.
         let to_w: HashMap<Var, Var> = complement
             .iter()
@@ -113,7 +117,11 @@ impl Quotient {
         for i in 0..n {
             map.insert(yslots[i], section[i].clone());
         }
-        let xg1: Vec<Poly> = group.product().iter().map(|p| p.substitute(&map)).collect();
+        let xg1: Vec<Poly> = group
+            .compose_law()
+            .iter()
+            .map(|p| p.substitute(&map))
+            .collect();
         let formulas = substitute_all(&factor_y, &x, &xg1);
         let action = PolynomialAction::new(group, &y, &x, formulas)?;
         Ok(Quotient {
@@ -213,7 +221,7 @@ mod tests {
             for &i in m.complement() {
                 map.entry(group.y_vars()[i]).or_insert_with(Poly::zero);
             }
-            for (i, p) in group.product().iter().enumerate() {
+            for (i, p) in group.compose_law().iter().enumerate() {
                 assert_eq!(p.substitute(&map), Poly::var(group.x_vars()[i]));
             }
         }

@@ -200,7 +200,7 @@ impl Factored {
             map.insert(group.y_vars()[i], -Poly::var(w[i]));
         }
         let product: Vec<Poly> = group
-            .product()
+            .compose_law()
             .iter()
             .map(|p| -p.substitute(&map))
             .collect();

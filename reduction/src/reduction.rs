@@ -104,7 +104,7 @@ impl Reduction {
             ydot_placed[i] = quotient_system[k].clone();
         }
         let r_at_section: Vec<Vec<Poly>> = group
-            .right_trivialized()
+            .right_trivialized_law()
             .iter()
             .map(|row| substitute_all(row, &x, &section))
             .collect();
@@ -124,9 +124,9 @@ impl Reduction {
             })
             .collect();
         // -Ad(g1^-1) W.
-        let g1_inv = substitute_all(group.inverse(), &x, &section);
+        let g1_inv = substitute_all(group.inverse_law(), &x, &section);
         let ad_inv: Vec<Vec<Poly>> = group
-            .adjoint()
+            .adjoint_law()
             .iter()
             .map(|row| substitute_all(row, &x, &g1_inv))
             .collect();
@@ -158,7 +158,7 @@ impl Reduction {
             .map(|&i| {
                 sub.iter()
                     .map(|&j| {
-                        substitute_all(&[group.right_trivialized()[i][j].clone()], &x, &hz)
+                        substitute_all(&[group.right_trivialized_law()[i][j].clone()], &x, &hz)
                             .remove(0)
                     })
                     .collect()
@@ -240,7 +240,7 @@ impl Reduction {
         for (k, &i) in q.subgroup().iter().enumerate() {
             input[n + i] = z[k];
         }
-        Ok(group.compiled_product().eval(&input))
+        Ok(group.compiled_compose().eval(&input))
     }
 
     /// Substitutes the closed forms of `y` (polynomials in other

@@ -39,7 +39,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use lie_core::{LieAlgebra, Poly, Var};
-use lie_groups::bch::{ad_series, inv_factorial};
+use lie_groups::{ad_series, inv_factorial};
 
 use crate::error::ReductionError;
 

@@ -14,7 +14,7 @@
 use proptest::prelude::*;
 
 use lie_core::catalogue;
-use lie_groups::{Coordinates, MatrixRepresentation, NumericGroup};
+use lie_groups::{Coordinates, GroupLaw, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{check_axioms_at, fundamental_field_at};
 use lie_reduction::ClosedFormWeiNorman;
 use lie_systems::{

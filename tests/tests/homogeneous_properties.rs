@@ -33,7 +33,7 @@ use std::collections::HashMap;
 use std::sync::LazyLock;
 
 use lie_core::{CompiledPolys, LieAlgebra, Monomial, Poly, Rational, Subspace, Var, catalogue};
-use lie_groups::{Coordinates, ExactGroup, MatrixRepresentation, NumericGroup};
+use lie_groups::{Coordinates, ExactGroup, GroupLaw, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::action::eval_poly;
 use lie_homogeneous::{
     Action, FieldSpan, HomogeneousError, PolynomialAction, Quotient, VectorField,
@@ -231,7 +231,7 @@ static CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
             let kind = coords.kind_name();
             let action = action_from_fields(&closure.fields, &closure.algebra, coords)
                 .unwrap_or_else(|e| panic!("{name} ({kind}): {e}"));
-            let product = action.group().compiled_product();
+            let product = action.group().compiled_compose().clone();
             cases.push(Case {
                 name: format!("{name} ({kind} kind)"),
                 fields: closure.fields.clone(),
@@ -252,7 +252,7 @@ static CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
             let m =
                 Quotient::new(&g, sub, coords).unwrap_or_else(|e| panic!("{name}/{sub:?}: {e}"));
             let action = m.action().clone();
-            let product = action.group().compiled_product();
+            let product = action.group().compiled_compose().clone();
             cases.push(Case {
                 name: format!("{name} / {sub:?} ({kind} kind)"),
                 fields: action.fundamental_fields(),
@@ -511,7 +511,7 @@ proptest! {
             let n = group.dim();
             let k = m.complement().len();
             let (g, h, y) = (&g[..n], &h[..n], &y[..k]);
-            let product = group.compiled_product();
+            let product = group.compiled_compose();
             let (fy, fz) = m.factorisation();
             let factor_y = group.compile_in_x(fy);
             let factor_z = group.compile_in_x(fz);
@@ -573,7 +573,7 @@ static ORDER_CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
             };
             let action = action_from_fields(&closure.fields, &closure.algebra, coords)
                 .unwrap_or_else(|e| panic!("{name} {order:?}: {e}"));
-            let product = action.group().compiled_product();
+            let product = action.group().compiled_compose().clone();
             cases.push(Case {
                 name: format!("{name} (second kind, order {order:?})"),
                 fields: closure.fields.clone(),

@@ -32,7 +32,7 @@
 use std::collections::HashMap;
 
 use lie_core::{LieAlgebra, Poly, Rational, Var, catalogue};
-use lie_groups::{Coordinates, ExactGroup};
+use lie_groups::{Coordinates, ExactGroup, GroupLaw};
 
 /// Parses a formula as the paper prints it and renames the paper's letters
 /// to the library's variables. Panics on any letter it does not know, so a
@@ -124,7 +124,7 @@ fn rigid_body_composition_law_second_kind() {
     let g = group(&catalogue::rigid_body(), Coordinates::second(4));
     assert_law(
         "G_4, second kind",
-        g.product(),
+        g.compose_law(),
         &[
             "a + ap",
             "b + bp",
@@ -141,7 +141,7 @@ fn rigid_body_composition_law_first_kind() {
     let g = group(&catalogue::rigid_body(), Coordinates::First);
     assert_law(
         "G_4, first kind",
-        g.product(),
+        g.compose_law(),
         &[
             "a + ap",
             "b + bp",
@@ -161,7 +161,7 @@ fn rigid_body_adjoint_first_kind() {
         ["-b", "a", "1", "0"],
         ["-b/2*(a + b) - c", "a/2*(a + b) - c", "a + b", "1"],
     ];
-    let ad = g.adjoint();
+    let ad = g.adjoint_law();
     for (i, row) in printed.iter().enumerate() {
         assert_law(&format!("Ad(a, b, c, d), row {}", i + 1), &ad[i], row);
     }
@@ -173,7 +173,7 @@ fn rigid_body_adjoint_first_kind() {
 fn rigid_body_right_trivialized_first_kind() {
     let g = group(&catalogue::rigid_body(), Coordinates::First);
     let velocity = vars(&["y1", "y2", "y3", "y4"]);
-    let derived = mat_vec(&g.right_trivialized(), &velocity);
+    let derived = mat_vec(&g.right_trivialized_law(), &velocity);
     assert_law(
         "R_(g^-1*g)(g'), first kind",
         &derived,
@@ -197,7 +197,7 @@ fn rigid_body_wei_norman_system_solves_the_right_trivialized_equation() {
         .into_iter()
         .map(|p| -p)
         .collect();
-    let r = mat_at_x(&g, &g.right_trivialized(), &minus_v);
+    let r = mat_at_x(&g, &g.right_trivialized_law(), &minus_v);
     let v_dot: Vec<Poly> = ["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"]
         .iter()
         .map(|s| printed(s))
@@ -235,15 +235,15 @@ fn reduced_to_the_centre(g: &ExactGroup) -> Poly {
         printed("(b2*y1 - b1*y2)/2"),
         Poly::zero(),
     ];
-    let r = mat_at_x(g, &g.right_trivialized(), &g1);
+    let r = mat_at_x(g, &g.right_trivialized_law(), &g1);
     let b = [printed("b1"), printed("b2"), Poly::zero(), Poly::zero()];
     let w: Vec<Poly> = b
         .iter()
         .zip(mat_vec(&r, &y_dot))
         .map(|(x, y)| x + &y)
         .collect();
-    let g1_inv = at_x(g, g.inverse(), &g1);
-    let ad = mat_at_x(g, &g.adjoint(), &g1_inv);
+    let g1_inv = at_x(g, g.inverse_law(), &g1);
+    let ad = mat_at_x(g, &g.adjoint_law(), &g1_inv);
     let h: Vec<Poly> = mat_vec(&ad, &w).into_iter().map(|p| -p).collect();
     assert_eq!(
         &h[..3],
@@ -263,7 +263,7 @@ fn kinematic_car_composition_law_second_kind() {
     let g = group(&catalogue::kinematic_car(), Coordinates::second(4));
     assert_law(
         "\\bar G_4, second kind",
-        g.product(),
+        g.compose_law(),
         &[
             "a + ap",
             "b + bp",
@@ -282,7 +282,7 @@ fn kinematic_car_wei_norman_system_solves_the_right_trivialized_equation() {
         .into_iter()
         .map(|p| -p)
         .collect();
-    let r = mat_at_x(&g, &g.right_trivialized(), &minus_v);
+    let r = mat_at_x(&g, &g.right_trivialized_law(), &minus_v);
     let v_dot: Vec<Poly> = ["b1", "b2", "b2*v1", "b2*v1^2/2"]
         .iter()
         .map(|s| printed(s))
@@ -318,7 +318,8 @@ fn neutral_element_is_zero() {
         for coords in [Coordinates::First, Coordinates::second(4)] {
             let label = format!("{} ({})", g.name(), coords.kind_name());
             let grp = group(&g, coords);
-            assert_eq!(grp.identity(), vec![Rational::ZERO; 4], "{label}");
+            let e: Vec<Rational> = grp.identity();
+            assert_eq!(e, vec![Rational::ZERO; 4], "{label}");
             let x = vars(&["x1", "x2", "x3", "x4"]);
             let y = vars(&["y1", "y2", "y3", "y4"]);
             let zero = vec![Poly::zero(); 4];
@@ -329,20 +330,30 @@ fn neutral_element_is_zero() {
                     .copied()
                     .zip(vals.iter().cloned())
                     .collect();
-                grp.product().iter().map(|p| p.substitute(&map)).collect()
+                grp.compose_law()
+                    .iter()
+                    .map(|p| p.substitute(&map))
+                    .collect()
             };
             assert_eq!(with_y(&zero), x, "{label}: x * 0 = x");
-            assert_eq!(at_x(&grp, grp.product(), &zero), y, "{label}: 0 * y = y");
-            assert_eq!(at_x(&grp, grp.inverse(), &zero), zero, "{label}: 0^-1 = 0");
-            let e = grp.identity();
+            assert_eq!(
+                at_x(&grp, grp.compose_law(), &zero),
+                y,
+                "{label}: 0 * y = y"
+            );
+            assert_eq!(
+                at_x(&grp, grp.inverse_law(), &zero),
+                zero,
+                "{label}: 0^-1 = 0"
+            );
             let p = vec![
                 Rational::new(3, 2),
                 Rational::from(-2),
                 Rational::new(1, 3),
                 Rational::from(5),
             ];
-            assert_eq!(grp.compose_exact(&p, &e).unwrap(), p, "{label}");
-            assert_eq!(grp.compose_exact(&e, &p).unwrap(), p, "{label}");
+            assert_eq!(grp.compose(&p, &e).unwrap(), p, "{label}");
+            assert_eq!(grp.compose(&e, &p).unwrap(), p, "{label}");
         }
     }
 }

@@ -262,7 +262,7 @@ fn rigid_body_group_law_of_the_action() {
         .collect();
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
-            group.product()[i],
+            group.compose_law()[i],
             rename(&p(s), &from, &to),
             "component {}",
             i + 1
@@ -394,7 +394,7 @@ fn g4_first_kind_law_of_the_quotient() {
         .collect();
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
-            group.product()[i],
+            group.compose_law()[i],
             rename(&p(s), &from, &to),
             "component {}",
             i + 1
@@ -588,7 +588,7 @@ fn car_group_law_of_the_action() {
         .collect();
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
-            group.product()[i],
+            group.compose_law()[i],
             rename(&p(s), &from, &to),
             "component {}",
             i + 1

@@ -480,7 +480,7 @@ proptest! {
         let pieces = sol.pieces();
         prop_assert!((pieces.last().unwrap().t1 - total).abs() < 1e-12);
         // g(T) = g(v_m) ... g(v_1) with g(v) of coordinates -v.
-        let product = group.compiled_product();
+        let product = group.compiled_compose();
         let mut x = neg(&pieces[0].v);
         for piece in &pieces[1..] {
             let input: Vec<f64> = neg(&piece.v).into_iter().chain(x).collect();
