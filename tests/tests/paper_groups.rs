@@ -173,7 +173,7 @@ fn rigid_body_adjoint_first_kind() {
 fn rigid_body_right_trivialized_first_kind() {
     let g = group(&catalogue::rigid_body(), Coordinates::First);
     let velocity = vars(&["y1", "y2", "y3", "y4"]);
-    let derived = mat_vec(&g.right_trivialized_law(), &velocity);
+    let derived = mat_vec(g.right_trivialized_law(), &velocity);
     assert_law(
         "R_(g^-1*g)(g'), first kind",
         &derived,
@@ -197,7 +197,7 @@ fn rigid_body_wei_norman_system_solves_the_right_trivialized_equation() {
         .into_iter()
         .map(|p| -p)
         .collect();
-    let r = mat_at_x(&g, &g.right_trivialized_law(), &minus_v);
+    let r = mat_at_x(&g, g.right_trivialized_law(), &minus_v);
     let v_dot: Vec<Poly> = ["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"]
         .iter()
         .map(|s| printed(s))
@@ -235,7 +235,7 @@ fn reduced_to_the_centre(g: &ExactGroup) -> Poly {
         printed("(b2*y1 - b1*y2)/2"),
         Poly::zero(),
     ];
-    let r = mat_at_x(g, &g.right_trivialized_law(), &g1);
+    let r = mat_at_x(g, g.right_trivialized_law(), &g1);
     let b = [printed("b1"), printed("b2"), Poly::zero(), Poly::zero()];
     let w: Vec<Poly> = b
         .iter()
@@ -243,7 +243,7 @@ fn reduced_to_the_centre(g: &ExactGroup) -> Poly {
         .map(|(x, y)| x + &y)
         .collect();
     let g1_inv = at_x(g, g.inverse_law(), &g1);
-    let ad = mat_at_x(g, &g.adjoint_law(), &g1_inv);
+    let ad = mat_at_x(g, g.adjoint_law(), &g1_inv);
     let h: Vec<Poly> = mat_vec(&ad, &w).into_iter().map(|p| -p).collect();
     assert_eq!(
         &h[..3],
@@ -282,7 +282,7 @@ fn kinematic_car_wei_norman_system_solves_the_right_trivialized_equation() {
         .into_iter()
         .map(|p| -p)
         .collect();
-    let r = mat_at_x(&g, &g.right_trivialized_law(), &minus_v);
+    let r = mat_at_x(&g, g.right_trivialized_law(), &minus_v);
     let v_dot: Vec<Poly> = ["b1", "b2", "b2*v1", "b2*v1^2/2"]
         .iter()
         .map(|s| printed(s))

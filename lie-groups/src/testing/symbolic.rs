@@ -100,7 +100,7 @@ pub fn check_adjoint_symbolic(label: &str, g: &ExactGroup) {
         .iter()
         .map(|row| subst(row, &var_map(g.x_vars(), g.compose_law())))
         .collect();
-    assert_eq!(ad_xy, mat_mul(&ad, &ad_y), "{label}: Ad(x y) = Ad(x) Ad(y)");
+    assert_eq!(ad_xy, mat_mul(ad, &ad_y), "{label}: Ad(x y) = Ad(x) Ad(y)");
 }
 
 /// The trivialised derivatives from the law itself: with `q(y) = y x^-1`
