@@ -16,7 +16,7 @@
 //! # Examples
 //!
 //! ```
-//! use lie_groups::bch::BchSeries;
+//! use lie_groups::BchSeries;
 //! use lie_core::{catalogue, Rational};
 //!
 //! let s = BchSeries::new(3);

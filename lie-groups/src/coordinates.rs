@@ -11,14 +11,17 @@
 //! # Examples
 //!
 //! ```
-//! use lie_groups::Coordinates;
+//! use lie_groups::{Coordinates, GroupError, OrderDefect};
 //! use lie_core::catalogue;
 //!
 //! let g4 = catalogue::rigid_body();
 //! let c = Coordinates::second_from_names(&g4, &["a3", "a1", "a2", "a4"]).unwrap();
 //! assert_eq!(c.order(4), vec![2, 0, 1, 3]);
 //! let e = Coordinates::second_from_names(&g4, &["a1", "a1", "a2", "a4"]).unwrap_err();
-//! assert!(e.to_string().contains("a1"));
+//! assert!(matches!(
+//!     e,
+//!     GroupError::BadOrder { reason: OrderDefect::Repeated(ref a), .. } if a == "a1"
+//! ));
 //! ```
 
 use lie_core::LieAlgebra;

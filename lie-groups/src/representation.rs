@@ -42,7 +42,7 @@ pub struct MatrixRepresentation {
     projector: DMatrix<f64>,
 }
 
-type QMatrix = Vec<Vec<Rational>>;
+pub(crate) type QMatrix = Vec<Vec<Rational>>;
 
 fn q(n: i64) -> Rational {
     Rational::from(n)
@@ -52,7 +52,8 @@ fn zero_q(m: usize) -> QMatrix {
     vec![vec![q(0); m]; m]
 }
 
-fn e(m: usize, i: usize, j: usize) -> QMatrix {
+/// The matrix unit `E_ij` of size `m`.
+pub(crate) fn e(m: usize, i: usize, j: usize) -> QMatrix {
     let mut a = zero_q(m);
     a[i][j] = q(1);
     a
@@ -62,7 +63,8 @@ fn q_mul(a: &QMatrix, b: &QMatrix) -> QMatrix {
     lie_core::linalg::mat_mul(a, b)
 }
 
-fn q_lin(terms: &[(Rational, &QMatrix)], m: usize) -> QMatrix {
+/// `sum_k c_k A_k` for `m x m` rational matrices.
+pub(crate) fn q_lin(terms: &[(Rational, &QMatrix)], m: usize) -> QMatrix {
     let mut out = zero_q(m);
     for (c, a) in terms {
         for i in 0..m {
@@ -452,7 +454,10 @@ mod tests {
             let r = MatrixRepresentation::builtin(name).unwrap();
             assert_eq!(r.generators().len(), r.algebra().dim(), "{name}");
         }
-        assert!(MatrixRepresentation::builtin("free-nilpotent:2,3").is_err());
+        assert!(matches!(
+            MatrixRepresentation::builtin("free-nilpotent:2,3"),
+            Err(GroupError::NoRepresentation { .. })
+        ));
     }
 
     #[test]
@@ -460,15 +465,38 @@ mod tests {
         let g = catalogue::heisenberg();
         let bad = vec![e(3, 0, 1), e(3, 1, 2), e(3, 0, 1)];
         let err = MatrixRepresentation::exact(&g, &bad).unwrap_err();
+        assert!(
+            matches!(
+                &err,
+                GroupError::BadRepresentation {
+                    defect: RepresentationDefect::Bracket { i: 0, j: 1, .. }
+                }
+            ),
+            "{err:?}"
+        );
         assert!(err.to_string().contains("[a1,a2]"), "{err}");
         let dependent = vec![e(3, 0, 1), e(3, 1, 2), zero_q(3)];
         let err = MatrixRepresentation::exact(&g, &dependent).unwrap_err();
         assert!(
-            err.to_string().contains("[a1,a2]") || err.to_string().contains("dependent"),
-            "{err}"
+            matches!(
+                &err,
+                GroupError::BadRepresentation {
+                    defect: RepresentationDefect::Bracket { .. } | RepresentationDefect::Dependent
+                }
+            ),
+            "{err:?}"
         );
         let err =
             MatrixRepresentation::numeric(&g, vec![DMatrix::zeros(3, 3); 2], 1e-12).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                GroupError::BadRepresentation {
+                    defect: RepresentationDefect::Count { dim: 3, found: 2 }
+                }
+            ),
+            "{err:?}"
+        );
         assert!(err.to_string().contains("2 matrices"), "{err}");
     }
 
@@ -480,7 +508,10 @@ mod tests {
             Err(GroupError::LogDomain { .. })
         ));
         let nan = DMatrix::from_element(2, 2, f64::NAN);
-        assert!(log_matrix(&nan).is_err());
+        assert!(matches!(
+            log_matrix(&nan),
+            Err(GroupError::NotFinite { .. })
+        ));
         let m = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 0.0, 3.0]);
         let l = log_matrix(&m).unwrap();
         assert!((l.exp() - m).amax() < 1e-12);

@@ -29,6 +29,11 @@
 //!   ([`check_typed_group`]) and two typed groups agreeing
 //!   ([`check_typed_agree`]).
 //!
+//! The fixture [`heisenberg_non_adapted`] (with
+//! [`heisenberg_non_adapted_representation`]) is a nilpotent algebra whose
+//! basis has no adapted order: some second-kind charts have no polynomial
+//! inverse.
+//!
 //! Exact scalars are compared with `==`, `f64` to a relative tolerance
 //! (`approx::relative_eq!`). Each check returns a proptest
 //! [`TestCaseError`] naming the group and the axiom; the symbolic checks
@@ -51,6 +56,7 @@
 //! ```
 
 mod axioms;
+mod fixtures;
 mod scalar;
 mod strategies;
 mod symbolic;
@@ -61,6 +67,7 @@ pub use axioms::{
     check_inverse, check_kinds_round_trip, check_matrix_law, check_one_parameter,
     check_right_is_ad_left, check_same_law, check_trivialized_by_differences,
 };
+pub use fixtures::{heisenberg_non_adapted, heisenberg_non_adapted_representation};
 pub use scalar::{Mat, TestScalar, mat_exp, mat_identity, mat_mul, mat_vec, rows};
 pub use strategies::{config, rational, rational_point, real_point};
 pub use symbolic::{
