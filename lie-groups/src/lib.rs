@@ -9,7 +9,8 @@
 //! | get the exact polynomial laws of a nilpotent group (dynamic) | [`ExactGroup`] |
 //! | read those laws as polynomials | [`ExactGroup::compose_law`], [`ExactGroup::inverse_law`], [`ExactGroup::adjoint_law`], [`ExactGroup::right_trivialized_law`], [`ExactGroup::left_trivialized_law`], [`ExactGroup::to_first_kind`], [`ExactGroup::from_first_kind`] |
 //! | evaluate the exact laws fast in `f64` | [`ExactGroup::compiled_compose`], [`ExactGroup::compile_in_x`] |
-//! | a numeric group of any algebra through matrices (dynamic) | [`MatrixRepresentation`], [`NumericGroup`] |
+//! | a numeric group of any algebra through matrices (dynamic) | [`MatrixRepresentation`] ([`builtin`](MatrixRepresentation::builtin), [`exact`](MatrixRepresentation::exact), [`numeric`](MatrixRepresentation::numeric)), then [`NumericGroup::new`] |
+//! | the matrix of a group element, or the coordinates of a matrix | [`NumericGroup::matrix`], [`NumericGroup::coordinates_of`] |
 //! | the matrix logarithm near the identity | [`log_matrix`] |
 //! | a typed group on `SVector<f64, N>` | the trait [`TypedLieGroup`], with [`TypedExactGroup<A, K>`](TypedExactGroup) (exact) and [`TypedNumericGroup<A, K>`](TypedNumericGroup) (numeric), `K` a [`Kind`]: [`FirstKind`] or [`SecondKind`] |
 //! | the Baker–Campbell–Hausdorff series, or `sum_k c_k ad_x^k v` | [`BchSeries`], [`ad_series`], [`inv_factorial`] |
