@@ -14,7 +14,7 @@ use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
 use lie_reduction::{Propagator, Reduction, WeiNorman, general_solution};
 use lie_systems::{
     CarGeometry, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions,
-    SteerOptions, SystemSteerer, Trajectory, plot_car_path, plot_states, simulate,
+    SteerOptions, Steerer, Trajectory, plot_car_path, plot_states, simulate,
 };
 
 use crate::{CliError, say};
@@ -240,7 +240,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
         &p,
         "planar rigid body with two oscillators",
         &t,
-        &rb.state_names(),
+        rb.state_names(),
     )?;
     say!("  plot: {}", p.display());
     let car = KinematicCar::new(1.0)?;
@@ -264,7 +264,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     )?;
     say!("  plot: {}", p.display());
     let p = dir.join("kinematic-car-states.svg");
-    plot_states(&p, "kinematic car", &t, &car.state_names())?;
+    plot_states(&p, "kinematic car", &t, car.state_names())?;
     say!("  plot: {}", p.display());
     say!();
     say!("== Exact steering (Newton on the exact endpoint map; chained method for the car) ==");
@@ -280,7 +280,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     ];
     for (system, from, to) in cases {
         let n = from.len();
-        let steerer = SystemSteerer::new(system)?;
+        let steerer = Steerer::new(system)?;
         let r = steerer.steer(&from[..n], &to[..n], &SteerOptions::default())?;
         let mut opts = SimOptions::new(Method::Direct);
         opts.rtol = 1e-13;
@@ -443,7 +443,7 @@ fn beyond_nilpotent() -> Result<(), CliError> {
         x[0].abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15 && (x[2] - pi).abs() < 1e-15,
         "the exact solution ends at (0, 2, pi) to rounding",
     )?;
-    let steerer = SystemSteerer::new(&Unicycle)?;
+    let steerer = Steerer::new(&Unicycle)?;
     let goal = [1.0, 2.0, -0.5];
     let r = steerer.steer(&[0.0; 3], &goal, &SteerOptions::default())?;
     say!(

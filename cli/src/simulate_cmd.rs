@@ -6,8 +6,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use lie_systems::{
-    CarGeometry, Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, simulate,
-    system_by_name,
+    Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, simulate, system_by_name,
 };
 
 use crate::{CliError, emit, print_json};
@@ -72,10 +71,10 @@ pub enum InputsArg {
 }
 
 #[derive(Serialize)]
-struct Output {
-    system: String,
+struct Output<'a> {
+    system: &'a str,
     method: &'static str,
-    state_names: Vec<String>,
+    state_names: Vec<&'a str>,
     #[serde(rename = "final")]
     final_state: Vec<f64>,
     t: Vec<f64>,
@@ -92,56 +91,29 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ))
     })?;
     let controls = Controls::from_json(&text)?;
-    if !(args.rtol.is_finite() && args.rtol > 0.0) {
-        return Err(CliError::Usage(format!(
-            "--rtol must be positive (got {})",
-            args.rtol
-        )));
-    }
-    let mut opts = SimOptions::new(match args.method {
+    let opts = SimOptions::new(match args.method {
         MethodArg::Exact => Method::Exact,
         MethodArg::Direct => Method::Direct,
-    });
-    opts.samples = args.samples;
-    opts.rtol = args.rtol;
-    opts.atol = args.rtol * 1e-2;
-    opts.inputs = args.inputs.map(|k| match k {
+    })
+    .tolerances(args.rtol, args.rtol * 1e-2)?
+    .samples(args.samples)?
+    .inputs(args.inputs.map(|k| match k {
         InputsArg::Chained => InputKind::Chained,
         InputsArg::Physical => InputKind::Physical,
-    });
+    }));
     let traj = simulate(system.as_ref(), &args.x0, &controls, &opts)?;
     let names = system.state_names();
     if let Some(path) = &args.svg {
-        let title = format!(
-            "{} ({})",
-            system.name(),
-            if opts.method == Method::Exact {
-                "exact"
-            } else {
-                "direct"
-            }
-        );
-        if system.name() == "kinematic-car" {
-            plot_car_path(
-                path,
-                &title,
-                &traj,
-                &CarGeometry::for_wheelbase(args.wheelbase),
-                12,
-                &[],
-            )?;
-        } else {
-            plot_states(path, &title, &traj, &names)?;
+        let title = format!("{} ({})", system.name(), opts.method().name());
+        match system.footprint() {
+            Some(geometry) => plot_car_path(path, &title, &traj, &geometry, 12, &[])?,
+            None => plot_states(path, &title, &traj, names)?,
         }
     }
     let out = Output {
         system: system.name(),
-        method: if opts.method == Method::Exact {
-            "exact"
-        } else {
-            "direct"
-        },
-        state_names: names.clone(),
+        method: opts.method().name(),
+        state_names: names.to_vec(),
         final_state: traj.final_state().to_vec(),
         t: traj.t.clone(),
         states: traj.states.clone(),

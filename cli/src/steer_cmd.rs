@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use lie_systems::{SteerOptions, SystemSteerer, system_by_name};
+use lie_systems::{SteerOptions, steer, system_by_name};
 
 use crate::{CliError, emit, print_json};
 
@@ -39,8 +39,8 @@ pub struct Args {
 }
 
 #[derive(Serialize)]
-struct Output {
-    system: String,
+struct Output<'a> {
+    system: &'a str,
     controls: serde_json::Value,
     #[serde(rename = "final")]
     final_state: Vec<f64>,
@@ -50,12 +50,11 @@ struct Output {
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let system = system_by_name(&args.system, args.wheelbase)?;
-    let steerer = SystemSteerer::new(system.as_ref())?;
     let opts = SteerOptions {
         bound: args.bound,
         ..SteerOptions::default()
     };
-    let r = steerer.steer(&args.from, &args.to, &opts)?;
+    let r = steer(system.as_ref(), &args.from, &args.to, &opts)?;
     let out = Output {
         system: system.name(),
         controls: r.controls.to_json(),

@@ -71,11 +71,10 @@ fn controls() -> Controls {
 }
 
 fn options(method: Method, rtol: f64) -> SimOptions {
-    SimOptions {
-        samples: 1,
-        rtol,
-        ..SimOptions::new(method)
-    }
+    SimOptions::new(method)
+        .samples(1)
+        .and_then(|o| o.tolerances(rtol, 1e-14))
+        .expect("valid options")
 }
 
 fn final_state(rb: &RigidBody, u: &Controls, opts: &SimOptions) -> Vec<f64> {
@@ -200,12 +199,10 @@ fn quadratic(c: &mut Criterion) {
         Box::new(RigidBody::new()),
         Box::new(Chained::new(4).expect("N >= 3")),
     ];
-    let direct_opts = SimOptions {
-        samples: 1,
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..SimOptions::new(Method::Direct)
-    };
+    let direct_opts = SimOptions::new(Method::Direct)
+        .samples(1)
+        .and_then(|o| o.tolerances(1e-10, 1e-12))
+        .expect("valid options");
     let mut group = c.benchmark_group("quadratic");
     group.throughput(Throughput::Elements(COUNT as u64));
     for system in &systems {

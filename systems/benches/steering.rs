@@ -7,7 +7,7 @@
 //! seed; `[-1, 1]^n`, for the car `x, y` in `[-1, 1]` and `theta, phi` in
 //! `[-1.2, 1.2]`):
 //!
-//! - `steer/<system>`: one [`SystemSteerer::steer`] with the default
+//! - `steer/<system>`: one [`Steerer::steer`] with the default
 //!   options per iteration, cycling through [`BENCH_PAIRS`] pairs (the
 //!   steerer is derived once, outside the loop);
 //! - `exact-simulation/<system>`: the same-process baseline, one
@@ -28,7 +28,7 @@ use std::time::Instant;
 use criterion::{Criterion, criterion_main};
 use lie_systems::{
     Brockett, Chained, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions,
-    SteerOptions, SystemSteerer, simulate, wrap_angle,
+    SteerOptions, Steerer, simulate, wrap_angle,
 };
 
 /// Pairs per system in the criterion loops.
@@ -69,7 +69,7 @@ fn systems() -> Vec<(&'static str, Box<dyn ControlSystem>)> {
 
 fn random_pairs(sys: &dyn ControlSystem, count: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
     let n = sys.state_names().len();
-    let car = sys.feedback().is_some();
+    let car = sys.exact().feedback().is_some();
     let mut rng = XorShift(0x2545_F491_4F6C_DD1D);
     let mut state = || {
         let mut x: Vec<f64> = (0..n).map(|_| rng.sym()).collect();
@@ -84,7 +84,7 @@ fn random_pairs(sys: &dyn ControlSystem, count: usize) -> Vec<(Vec<f64>, Vec<f64
 
 /// Max-norm distance, the periodic coordinates modulo `2 pi`.
 fn dist(sys: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
-    let periodic = sys.periodic_coordinates();
+    let periodic = sys.domain().periodic_coordinates();
     a.iter()
         .zip(b)
         .enumerate()
@@ -99,12 +99,10 @@ fn dist(sys: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
 }
 
 fn sim_options(method: Method) -> SimOptions {
-    SimOptions {
-        samples: 1,
-        rtol: 1e-13,
-        atol: 1e-15,
-        ..SimOptions::new(method)
-    }
+    SimOptions::new(method)
+        .samples(1)
+        .and_then(|o| o.tolerances(1e-13, 1e-15))
+        .expect("valid options")
 }
 
 fn final_state(
@@ -119,7 +117,7 @@ fn final_state(
 }
 
 /// The setup's report for one system (see the module docs).
-fn report(name: &str, sys: &dyn ControlSystem, steer: &SystemSteerer<'_>) {
+fn report(name: &str, sys: &dyn ControlSystem, steer: &Steerer<'_>) {
     let opts = SteerOptions::default();
     let (exact_opts, direct_opts) = (sim_options(Method::Exact), sim_options(Method::Direct));
     let mut times = Vec::with_capacity(REPORT_PAIRS);
@@ -152,9 +150,9 @@ fn report(name: &str, sys: &dyn ControlSystem, steer: &SystemSteerer<'_>) {
 
 fn steering(c: &mut Criterion) {
     let systems = systems();
-    let steerers: Vec<SystemSteerer<'_>> = systems
+    let steerers: Vec<Steerer<'_>> = systems
         .iter()
-        .map(|(name, s)| SystemSteerer::new(s.as_ref()).unwrap_or_else(|e| panic!("{name}: {e}")))
+        .map(|(name, s)| Steerer::new(s.as_ref()).unwrap_or_else(|e| panic!("{name}: {e}")))
         .collect();
     eprintln!("steering, {REPORT_PAIRS} random pairs per system (default options):");
     for ((name, sys), steer) in systems.iter().zip(&steerers) {

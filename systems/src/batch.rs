@@ -145,7 +145,7 @@ impl<'a> Worker<'a> {
             return Err(SystemError::Dimension {
                 what: "x0".into(),
                 expected: system.state().len(),
-                got: x0.len(),
+                found: x0.len(),
             });
         }
         match controls.degree() {
@@ -209,7 +209,7 @@ fn propagate(
 ///
 /// # Errors
 ///
-/// [`SystemError::Unsupported`] if the thread pool cannot be built; each
+/// [`SystemError::ThreadPool`] if the thread pool cannot be built; each
 /// job carries its own result.
 pub fn final_states(
     system: &LieSystem,
@@ -224,12 +224,12 @@ pub fn final_states(
 ///
 /// # Errors
 ///
-/// [`SystemError::Unsupported`] if the pool cannot be built.
+/// [`SystemError::ThreadPool`] if the pool cannot be built.
 pub fn pool(threads: usize) -> Result<rayon::ThreadPool, SystemError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| SystemError::Unsupported(format!("cannot build a thread pool: {e}")))
+        .map_err(|e| SystemError::ThreadPool(e.to_string()))
 }
 
 /// [`final_states`] on an existing pool.

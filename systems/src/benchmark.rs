@@ -56,14 +56,14 @@ use lie_reduction::WeiNorman;
 
 use rayon::prelude::*;
 
+use crate::Chained;
 use crate::batch;
-use crate::chained::Chained;
 use crate::controls::Controls;
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
-use crate::rigid_body::RigidBody;
-use crate::steering::{SteerOptions, SystemSteerer};
-use crate::system::{ControlSystem, Method, SimOptions, simulate, state_distance};
+use crate::{
+    ControlSystem, Method, RigidBody, SimOptions, SteerOptions, Steerer, simulate, state_distance,
+};
 
 /// One row of the table.
 #[derive(Clone, Debug, Serialize)]
@@ -170,9 +170,7 @@ fn exact_reference(
     let degree = controls
         .piecewise_polynomial()
         .map(|p| p.degree())
-        .ok_or_else(|| {
-            SystemError::Unsupported("the reference needs polynomial controls".into())
-        })?;
+        .ok_or_else(|| SystemError::NoExact(crate::NoExact::NotPolynomial))?;
     let prop = ls.propagator(degree)?;
     let closed = prop.closed_form();
     let d = closed.len();
@@ -230,16 +228,15 @@ fn propagation_rows(
     quick: bool,
     rows: &mut Vec<BenchRow>,
 ) -> Result<(), SystemError> {
-    let ls = system.lie_system().expect("a Lie system");
+    let ls = system.exact().lie_system().expect("a Lie system");
     let n = system.state_names().len();
     let mut rng = Rng(0x2545_F491_4F6C_DD1D);
     let segments = if quick { 1000 } else { 10_000 };
     let controls = random_quadratic_controls(&mut rng, segments)?;
     let x0: Vec<f64> = (0..n).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect();
-    let mut direct_opts = SimOptions::new(Method::Direct);
-    direct_opts.samples = 1;
-    direct_opts.rtol = 1e-10;
-    direct_opts.atol = 1e-12;
+    let direct_opts = SimOptions::new(Method::Direct)
+        .samples(1)?
+        .tolerances(1e-10, 1e-12)?;
     let runs = if quick { 5 } else { 11 };
     // The two sides alternate (the baseline on the first five rounds), so
     // that a passing load on the shared machine meets both; each timed run
@@ -265,13 +262,13 @@ fn propagation_rows(
     let short = random_quadratic_controls(&mut rng, 50)?;
     let reference = exact_reference(ls, &x0, &short)?;
     let mut exact = batch::final_state(ls, &x0, &short)?;
-    system.normalize(&mut exact);
+    system.domain().normalise(&mut exact);
     let direct = simulate(system, &x0, &short, &direct_opts)?;
     let mut reference_n = reference.clone();
-    system.normalize(&mut reference_n);
-    let our_error = state_distance(&system.periodic_coordinates(), &exact, &reference_n);
+    system.domain().normalise(&mut reference_n);
+    let our_error = state_distance(system.domain().periodic_coordinates(), &exact, &reference_n);
     let base_error = state_distance(
-        &system.periodic_coordinates(),
+        system.domain().periodic_coordinates(),
         direct.final_state(),
         &reference_n,
     );
@@ -414,7 +411,7 @@ fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemErro
     ];
     let pairs = if quick { 50 } else { 300 };
     for system in &systems {
-        let steerer = SystemSteerer::new(system.as_ref())?;
+        let steerer = Steerer::new(system.as_ref())?;
         let n = system.state_names().len();
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         let jobs: Vec<(Vec<f64>, Vec<f64>)> = (0..pairs)
@@ -428,8 +425,7 @@ fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemErro
         let mut solve_times = Vec::new();
         let mut sim_times = Vec::new();
         let mut worst: f64 = 0.0;
-        let mut opts = SimOptions::new(Method::Exact);
-        opts.samples = 1;
+        let opts = SimOptions::new(Method::Exact).samples(1)?;
         for (x0, x1) in &jobs {
             let s = Instant::now();
             let r = steerer.steer(x0, x1, &SteerOptions::default())?;
@@ -459,7 +455,7 @@ fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemErro
 
 fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
     let rb = RigidBody::new();
-    let ls = rb.lie_system().expect("a Lie system");
+    let ls = rb.lie_system();
     let mut rng = Rng(77);
     let count = if quick { 400 } else { 2000 };
     let jobs: Vec<(Vec<f64>, Controls)> = (0..count)
@@ -574,7 +570,7 @@ mod tests {
     #[test]
     fn the_rational_reference_agrees_with_the_compiled_closed_form() {
         let rb = RigidBody::new();
-        let ls = rb.lie_system().unwrap();
+        let ls = rb.lie_system();
         let mut rng = Rng(5);
         let c = random_controls(&mut rng, 20).unwrap();
         let x0 = [0.5, -0.25, 0.125];

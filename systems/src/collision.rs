@@ -44,7 +44,7 @@ use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Shape};
 
-use crate::car::CarGeometry;
+use crate::CarGeometry;
 
 /// Parry's pose of a nalgebra isometry (glamx's `nalgebra` conversion).
 pub fn to_pose(iso: &Isometry2<f64>) -> Pose {

@@ -6,6 +6,9 @@ pub enum SystemError {
     /// An error of the algebra layer.
     #[error(transparent)]
     Core(#[from] lie_core::Error),
+    /// An error of the group layer.
+    #[error(transparent)]
+    Group(#[from] lie_groups::GroupError),
     /// An error of the homogeneous-space layer.
     #[error(transparent)]
     Homogeneous(#[from] lie_homogeneous::HomogeneousError),
@@ -41,24 +44,166 @@ pub enum SystemError {
         constraint: String,
     },
     /// A vector of the wrong length.
-    #[error("expected {what} of length {expected}, got {got}")]
+    #[error("expected {what} of length {expected}, got {found}")]
     Dimension {
         /// What.
         what: String,
         /// Expected.
         expected: usize,
-        /// Got.
-        got: usize,
+        /// Found.
+        found: usize,
     },
-    /// A method or input kind the system does not support.
-    #[error("{0}")]
-    Unsupported(String),
+    /// A system name that is not known.
+    #[error(
+        "unknown system '{name}' (known: brockett, rigid-body, kinematic-car, chained:N, unicycle, riccati)"
+    )]
+    UnknownSystem {
+        /// The name given.
+        name: String,
+    },
+    /// A parameter out of its range.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// Chained inputs given to a system without a chained form.
+    #[error("{system} has no chained form; give physical inputs")]
+    NoChainedForm {
+        /// The system's name.
+        system: String,
+    },
+    /// No exact solution for these controls.
+    #[error(transparent)]
+    NoExact(#[from] NoExact),
+    /// No exact steering method for the system.
+    #[error(
+        "{system} is not a nilpotent Lie system and has no closed-form steering: exact steering is not available"
+    )]
+    NoSteering {
+        /// The system's name.
+        system: String,
+    },
+    /// The chained steering method applied to a system of the wrong shape.
+    #[error("the chained steering method needs two inputs and at least three states")]
+    NotChained {
+        /// The number of inputs.
+        inputs: usize,
+        /// The number of states.
+        states: usize,
+    },
+    /// Newton's method on the endpoint map did not converge.
+    #[error(
+        "steering did not converge (best endpoint error {error:.3e} after {iterations} Newton iterations)"
+    )]
+    SteeringFailed {
+        /// The best endpoint error reached.
+        error: f64,
+        /// Newton iterations used.
+        iterations: usize,
+    },
+    /// An error of the reduction layer on one segment of the controls.
+    #[error("segment {segment}: {source}")]
+    InSegment {
+        /// 1-based segment.
+        segment: usize,
+        /// The error.
+        source: lie_reduction::ReductionError,
+    },
+    /// A thread pool could not be built.
+    #[error("cannot build a thread pool: {0}")]
+    ThreadPool(String),
     /// The direct integration failed.
     #[error("direct integration failed: {0}")]
-    Integration(String),
+    Integration(#[source] lie_core::ode::OdeError),
     /// A plot could not be written.
     #[error("cannot write the plot: {0}")]
     Plot(String),
+}
+
+/// A parameter out of its range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParameterError {
+    /// `chained:N` with `N` not an integer.
+    #[error("'{0}': N must be an integer")]
+    ChainedNotInteger(String),
+    /// `chained:N` with `N` outside `3..=24`.
+    #[error("chained:N needs 3 <= N <= 24 (got N = {0})")]
+    ChainedDimension(usize),
+    /// A wheelbase that is not positive and finite.
+    #[error("the wheelbase must be positive and finite (got {0})")]
+    Wheelbase(f64),
+    /// An input bound that is not positive and finite.
+    #[error("the input bound must be positive and finite (got {0})")]
+    InputBound(f64),
+    /// A tolerance of the direct method that is not positive and finite.
+    #[error("--{name} must be positive (got {value})")]
+    Tolerance {
+        /// `rtol` or `atol`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A superposition formula with other than 1, 2 or 3 particular
+    /// solutions.
+    #[error("the superposition formulas take 1, 2 or 3 particular solutions, not {0}")]
+    ParticularSolutions(usize),
+    /// Options of a Riccati reduction out of range.
+    #[error(
+        "invalid reduction options {0:?}: max_step must be positive and finite, check_tol finite and non-negative"
+    )]
+    ReductionOptions(crate::riccati::ReductionOptions),
+    /// A number of output samples below 1.
+    #[error("--samples must be at least 1 (got {0})")]
+    Samples(usize),
+}
+
+/// Why there is no exact solution for these controls.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoExact {
+    /// The system has no exact solution at all.
+    #[error("{system} has no exact solution for these controls; use --method direct")]
+    System {
+        /// The system's name.
+        system: String,
+    },
+    /// The exact solution goes through the chained form, and physical
+    /// inputs were given.
+    #[error(
+        "the exact solution of {system} goes through the chained form: give chained inputs (--inputs chained), or use --method direct"
+    )]
+    PhysicalInputs {
+        /// The system's name.
+        system: String,
+    },
+    /// The unicycle's exact solution needs polynomial inputs.
+    #[error(
+        "the unicycle's exact solution needs polynomial inputs (segment {segment}, input {input} is a Fourier series); use --method direct"
+    )]
+    Fourier {
+        /// 1-based segment.
+        segment: usize,
+        /// 1-based input.
+        input: usize,
+    },
+    /// The unicycle's exact solution needs a constant turn rate.
+    #[error(
+        "the unicycle's exact solution needs a constant turn rate omega on each segment (segment {segment}, input 2 is not constant: cos(v1) of a non-affine v1 has no elementary quadrature); use --method direct"
+    )]
+    TurnRate {
+        /// 1-based segment.
+        segment: usize,
+    },
+    /// The exact Riccati solution needs piecewise-constant inputs.
+    #[error(
+        "the exact Riccati solution needs piecewise-constant inputs (segment {segment}, input b{input} is not constant); use --method direct or riccati::integrate_projective"
+    )]
+    NotConstant {
+        /// 1-based segment.
+        segment: usize,
+        /// 0-based input (`b0, b1, b2`).
+        input: usize,
+    },
+    /// A reference solution that needs polynomial controls.
+    #[error("the reference needs polynomial controls")]
+    NotPolynomial,
 }
 
 fn location(segment: usize, input: usize) -> String {

@@ -2,26 +2,31 @@
 //!
 //! Section 4 of the paper and the systems a user of it reaches for next,
 //! each composed from the algebra, group and action layers of the
-//! workspace:
+//! workspace.
 //!
-//! - [`Brockett`]: the nonholonomic integrator;
-//! - [`RigidBody`]: the planar rigid body with two oscillators on
-//!   `R^2 x S^1`;
-//! - [`KinematicCar`]: the front-wheel driven car in physical coordinates,
-//!   with the feedback and coordinates that make it the chained form, and
-//!   their inverses;
-//! - [`Chained`]: the chained form in `R^N`;
-//! - [`Unicycle`]: the unicycle on `SE(2)`, solved by Wei–Norman quadratures
-//!   and steered in closed form;
-//! - [`Riccati`]: the Riccati equation as the Lie system of `sl(2, R)` on the
-//!   projective line, and its integration by reduction from one, two or
-//!   three particular solutions ([`riccati`]).
+//! ## Start here
 //!
-//! [`LieSystem`] builds the whole chain (closure, action from flows,
-//! Wei–Norman, exact solution) from polynomial input fields;
-//! [`Controls`] reads the controls document (piecewise constant,
-//! polynomial and Fourier inputs); [`simulate`] runs a system exactly or by
-//! direct integration; [`plot_states`] and [`plot_car_path`] draw SVGs.
+//! | I want to … | start at … |
+//! |---|---|
+//! | pick a system by its command-line name | [`system_by_name`] |
+//! | use the Brockett integrator | [`Brockett`] |
+//! | use the planar rigid body with two oscillators (`R^2 x S^1`) | [`RigidBody`] |
+//! | use the kinematic car, its feedback and chained coordinates | [`KinematicCar`], [`CarGeometry`], [`chained_coordinates`], [`new_input_fields`] |
+//! | use the chained form in `R^N` | [`Chained`] |
+//! | use the unicycle on `SE(2)` and its action | [`Unicycle`], [`UnicycleAction`] |
+//! | solve the Riccati equation on the projective line | [`Riccati`], the area [`riccati`] |
+//! | build a Lie system from polynomial input fields | [`LieSystem`] |
+//! | write my own system | [`ControlSystem`], [`Domain`], [`Exact`], [`Feedback`], [`ClosedForm`], [`ClosedFormSteering`], [`RhsError`] |
+//! | describe where a system lives (angles, intervals) | [`Domain`], [`Constraint`], [`DomainViolation`] |
+//! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`] |
+//! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
+//! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
+//! | propagate many trajectories in parallel | the namespace [`batch`] |
+//! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
+//! | plan around obstacles | [`Planner`], [`Scene`], [`PlanOptions`], [`PlanResult`], [`PlanError`], the area [`planning`], [`collision`] |
+//! | draw SVG plots | [`plot_states`], [`plot_car_path`] |
+//! | run the `lie bench` harness | [`benchmark`] |
+//! | handle errors | [`SystemError`], [`ParameterError`], [`NoExact`] |
 //!
 //! # Examples
 //!
@@ -43,44 +48,51 @@
 
 pub mod batch;
 pub mod benchmark;
-pub mod brockett;
-pub mod car;
-pub mod chained;
 pub mod collision;
-pub mod controls;
-pub mod error;
-pub mod lie_system;
+mod controls;
+mod domain;
+mod error;
+mod lie_system;
+mod models;
 pub mod planning;
-pub mod plot;
+mod plot;
 pub mod riccati;
-pub mod rigid_body;
-pub mod steering;
-pub mod system;
-pub mod unicycle;
+mod simulate;
+mod state;
+mod steering;
+mod system;
 
-pub use brockett::Brockett;
-pub use car::{CarGeometry, KinematicCar, chained_coordinates, new_input_fields};
-pub use chained::Chained;
 pub use controls::{ControlSegment, Controls, Input, InputKind};
-pub use error::SystemError;
+pub use domain::{Constraint, Domain, DomainViolation};
+pub use error::{NoExact, ParameterError, SystemError};
 pub use lie_system::LieSystem;
+pub use models::{
+    Brockett, CarGeometry, Chained, KinematicCar, Riccati, RigidBody, Unicycle, UnicycleAction,
+    chained_coordinates, new_input_fields,
+};
 pub use planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
 pub use plot::{plot_car_path, plot_states};
-pub use riccati::Riccati;
-pub use rigid_body::{RigidBody, wrap_angle};
-pub use steering::{SteerOptions, SteerResult, Steerer, SystemSteerer};
-pub use system::{
-    ClosedFormSteering, ControlSystem, Feedback, Method, SimOptions, Trajectory, sample_times,
-    simulate,
-};
-pub use unicycle::{Unicycle, UnicycleAction};
+pub use simulate::{Method, SimOptions, Trajectory, sample_times, simulate};
+pub use state::{state_difference, state_distance, wrap_angle};
+pub use steering::{LieSystemSteerer, SteerOptions, SteerResult, Steerer, steer};
+pub use system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, Feedback, RhsError};
 
 /// The system with a command-line name: `brockett`, `rigid-body`,
 /// `kinematic-car` (with wheelbase `l`), `chained:N`, `unicycle`, `riccati`.
 ///
 /// # Errors
 ///
-/// [`SystemError::Unsupported`] for an unknown name or bad parameter.
+/// [`SystemError::UnknownSystem`] for an unknown name,
+/// [`SystemError::Parameter`] for a bad parameter (`N`, the wheelbase).
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{SystemError, system_by_name};
+///
+/// assert_eq!(system_by_name("chained:5", 1.0).unwrap().state_names().len(), 5);
+/// assert!(matches!(system_by_name("car", 1.0), Err(SystemError::UnknownSystem { .. })));
+/// ```
 pub fn system_by_name(name: &str, wheelbase: f64) -> Result<Box<dyn ControlSystem>, SystemError> {
     Ok(match name {
         "brockett" => Box::new(Brockett::new()),
@@ -90,15 +102,13 @@ pub fn system_by_name(name: &str, wheelbase: f64) -> Result<Box<dyn ControlSyste
         "riccati" => Box::new(Riccati),
         other => match other.strip_prefix("chained:") {
             Some(n) => {
-                let n: usize = n.parse().map_err(|_| {
-                    SystemError::Unsupported(format!("'{other}': N must be an integer"))
-                })?;
+                let n: usize = n
+                    .parse()
+                    .map_err(|_| ParameterError::ChainedNotInteger(other.into()))?;
                 Box::new(Chained::new(n)?)
             }
             None => {
-                return Err(SystemError::Unsupported(format!(
-                    "unknown system '{other}' (known: brockett, rigid-body, kinematic-car, chained:N, unicycle, riccati)"
-                )));
+                return Err(SystemError::UnknownSystem { name: other.into() });
             }
         },
     })

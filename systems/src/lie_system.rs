@@ -29,7 +29,7 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use lie_core::{CompiledPolys, LieAlgebra, Var};
+use lie_core::{CompiledPolys, LieAlgebra, Poly, Rational, Var};
 use lie_groups::Coordinates;
 use lie_homogeneous::{Closure, PolynomialAction, VectorField, action_from_fields, lie_closure};
 use lie_reduction::upoly::UPoly;
@@ -42,7 +42,9 @@ use crate::error::SystemError;
 #[derive(Debug)]
 pub struct LieSystem {
     state: Vec<Var>,
+    names: Vec<&'static str>,
     inputs: usize,
+    chained: bool,
     closure: Closure,
     action: PolynomialAction,
     wn: WeiNorman,
@@ -54,7 +56,9 @@ impl Clone for LieSystem {
     fn clone(&self) -> Self {
         LieSystem {
             state: self.state.clone(),
+            names: self.names.clone(),
             inputs: self.inputs,
+            chained: self.chained,
             closure: self.closure.clone(),
             action: self.action.clone(),
             wn: self.wn.clone(),
@@ -62,6 +66,27 @@ impl Clone for LieSystem {
             propagators: Mutex::new(HashMap::new()),
         }
     }
+}
+
+/// Whether `fields` are the chained form's (see
+/// [`LieSystem::is_chained_form`]).
+fn is_chained_form(fields: &[VectorField]) -> bool {
+    let [x1, x2] = fields else {
+        return false;
+    };
+    let state = x1.state();
+    let n = state.len();
+    if n < 3 {
+        return false;
+    }
+    let one = Poly::constant(Rational::ONE);
+    let e1 = (0..n).map(|k| match k {
+        0 => one.clone(),
+        1 => Poly::zero(),
+        _ => Poly::var(state[k - 1]),
+    });
+    let e2 = (0..n).map(|k| if k == 1 { one.clone() } else { Poly::zero() });
+    x1.components().iter().cloned().eq(e1) && x2.components().iter().cloned().eq(e2)
 }
 
 /// The largest Taylor degree used for Fourier inputs.
@@ -102,6 +127,8 @@ impl LieSystem {
             .collect();
         let compiled = CompiledPolys::new(&comps, &state)?;
         Ok(LieSystem {
+            names: state.iter().map(|v| v.name()).collect(),
+            chained: is_chained_form(fields),
             state,
             inputs: fields.len(),
             closure,
@@ -115,6 +142,18 @@ impl LieSystem {
     /// The state coordinates.
     pub fn state(&self) -> &[Var] {
         &self.state
+    }
+
+    /// The names of the state coordinates.
+    pub fn state_names(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    /// Whether the input fields are those of the chained form in `R^N`,
+    /// `X_1 = d_x1 + x2 d_x3 + ... + x_(N-1) d_xN`, `X_2 = d_x2` (`N >= 3`),
+    /// which has a faster steering method.
+    pub fn is_chained_form(&self) -> bool {
+        self.chained
     }
 
     /// The number of inputs.
@@ -274,7 +313,7 @@ impl LieSystem {
             return Err(SystemError::Dimension {
                 what: "x0".into(),
                 expected: self.state.len(),
-                got: x0.len(),
+                found: x0.len(),
             });
         }
         Ok(self

@@ -12,7 +12,7 @@
 //!    numbers come from a seeded xorshift generator, so a seed reproduces a
 //!    plan.
 //! 2. **Local planner: exact steering.** Between two states the controls are
-//!    the exact steering of the chained form ([`Steerer::new_chained`],
+//!    the exact steering of the chained form ([`LieSystemSteerer::new_chained`],
 //!    reached through the car's feedback): polynomial chained inputs on one
 //!    or two segments whose exact endpoint is the target to rounding. On a
 //!    segment the chained state is a polynomial in time (`z1' = b1`,
@@ -69,12 +69,12 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Map, Value, json};
 
-use crate::car::{CarGeometry, KinematicCar, chained_coordinates};
 use crate::collision::{Bounds, Obstacle, ObstacleKind, World};
 use crate::controls::{ControlSegment, Controls, Input, InputKind};
 use crate::error::SystemError;
-use crate::steering::{SteerOptions, Steerer};
-use crate::system::{Feedback, Method, SimOptions, Trajectory, simulate};
+use crate::{CarGeometry, KinematicCar, chained_coordinates};
+use crate::{Feedback, Method, SimOptions, Trajectory, simulate};
+use crate::{LieSystemSteerer, SteerOptions};
 
 /// Errors of scene parsing and planning.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -846,7 +846,7 @@ pub struct Planner {
     scene: Scene,
     world: World,
     car: KinematicCar,
-    steerer: Steerer,
+    steerer: LieSystemSteerer,
     /// `tan(phi_max)`, `tan(theta_max)`.
     tan_phi: f64,
     tan_theta: f64,
@@ -872,7 +872,7 @@ impl Planner {
     /// the steering derivation.
     pub fn new(scene: Scene) -> Result<Planner, PlanError> {
         let car = KinematicCar::new(scene.car.wheelbase)?;
-        let steerer = Steerer::new_chained(car.lie_system())?;
+        let steerer = LieSystemSteerer::new_chained(car.lie_system())?;
         let world = scene.world();
         let mut end_clearance = f64::INFINITY;
         for (what, x) in [("start", scene.start), ("goal", scene.goal)] {
@@ -1511,8 +1511,7 @@ impl Planner {
             return Ok(());
         }
         let samples = (controls.segments.len() * 40).max(200);
-        let mut sim = SimOptions::new(Method::Exact);
-        sim.samples = samples;
+        let sim = SimOptions::new(Method::Exact).samples(samples)?;
         let traj = simulate(&self.car, &sc.start, &controls, &sim)?;
         let end = traj.final_state();
         result.final_error = end

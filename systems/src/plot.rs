@@ -11,7 +11,7 @@
 //!
 //! let t = Trajectory { t: vec![0.0, 1.0], states: vec![vec![0.0, 1.0], vec![1.0, 0.5]] };
 //! let path = std::env::temp_dir().join("lie-systems-doc-plot.svg");
-//! plot_states(&path, "example", &t, &["a".to_string(), "b".to_string()]).unwrap();
+//! plot_states(&path, "example", &t, &["a", "b"]).unwrap();
 //! assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
 //! ```
 
@@ -19,9 +19,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::car::CarGeometry;
 use crate::error::SystemError;
-use crate::system::Trajectory;
+use crate::models::CarGeometry;
+use crate::simulate::Trajectory;
 
 fn err<E: std::fmt::Display>(e: E) -> SystemError {
     SystemError::Plot(e.to_string())
@@ -60,7 +60,7 @@ pub fn plot_states(
     path: &Path,
     title: &str,
     traj: &Trajectory,
-    names: &[String],
+    names: &[&str],
 ) -> Result<(), SystemError> {
     let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
@@ -82,7 +82,7 @@ pub fn plot_states(
                 color.stroke_width(2),
             ))
             .map_err(err)?
-            .label(name.as_str())
+            .label(*name)
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });

@@ -20,11 +20,15 @@
 //! # Examples
 //!
 //! ```
-//! use lie_systems::{Steerer, SteerOptions, RigidBody, ControlSystem};
+//! use lie_systems::{LieSystemSteerer, SteerOptions, RigidBody, steer};
 //!
 //! let rb = RigidBody::new();
-//! let steer = Steerer::new(rb.lie_system().unwrap(), &[2]).unwrap();
-//! let r = steer.steer(&[0.1, -0.2, 0.3], &[0.5, 0.4, -1.0], &SteerOptions::default()).unwrap();
+//! let (x0, x1) = ([0.1, -0.2, 0.3], [0.5, 0.4, -1.0]);
+//! let s = LieSystemSteerer::new(rb.lie_system(), &[2]).unwrap();
+//! let r = s.steer(&x0, &x1, &SteerOptions::default()).unwrap();
+//! assert!(r.error < 1e-12, "{}", r.error);
+//! // The same through the system, in one call:
+//! let r = steer(&rb, &x0, &x1, &SteerOptions::default()).unwrap();
 //! assert!(r.error < 1e-12, "{}", r.error);
 //! ```
 
@@ -35,9 +39,10 @@ use nalgebra::{DMatrix, DVector};
 use lie_core::{CompiledPolys, Poly, Rational, Var};
 
 use crate::controls::{ControlSegment, Controls, Input, InputKind};
-use crate::error::SystemError;
+use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
-use crate::system::{ControlSystem, state_difference, state_distance};
+use crate::state::{state_difference, state_distance};
+use crate::system::{ClosedFormSteering, ControlSystem, Exact};
 
 /// A solution is accepted when its endpoint error is below `tol` times this
 /// (the rounding floor of evaluating high-degree endpoint maps).
@@ -50,7 +55,7 @@ const SMALL_FACTOR: f64 = 25.0;
 /// How many starts may be spent looking for smaller controls.
 const SMALL_RESTARTS: usize = 8;
 
-/// Options of [`Steerer::steer`].
+/// Options of [`steer`], [`Steerer::steer`] and [`LieSystemSteerer::steer`].
 #[derive(Clone, Debug)]
 pub struct SteerOptions {
     /// A bound on `|b_k(t)|` for every input (met by time scaling).
@@ -96,7 +101,7 @@ pub(crate) fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), Syste
             return Err(SystemError::Dimension {
                 what: what.into(),
                 expected: n,
-                got: x.len(),
+                found: x.len(),
             });
         }
         if x.iter().any(|v| !v.is_finite()) {
@@ -113,16 +118,14 @@ pub(crate) fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), Syste
 /// Checks that an input bound, if given, is positive and finite.
 pub(crate) fn check_bound(bound: Option<f64>) -> Result<(), SystemError> {
     match bound {
-        Some(b) if !(b.is_finite() && b > 0.0) => Err(SystemError::Unsupported(format!(
-            "the input bound must be positive and finite (got {b})"
-        ))),
+        Some(b) if !(b.is_finite() && b > 0.0) => Err(ParameterError::InputBound(b).into()),
         _ => Ok(()),
     }
 }
 
 /// An exact steering method for one Lie system (see the module docs).
 #[derive(Clone, Debug)]
-pub struct Steerer {
+pub struct LieSystemSteerer {
     chained: bool,
     n: usize,
     ng: usize,
@@ -137,21 +140,21 @@ pub struct Steerer {
     dphi: CompiledPolys,
 }
 
-impl Steerer {
+impl LieSystemSteerer {
     /// Derives the endpoint map of `system`; `periodic` lists the state
     /// coordinates that are angles (compared modulo `2 pi`).
     ///
     /// # Errors
     ///
     /// The errors of the propagator derivation.
-    pub fn new(system: &LieSystem, periodic: &[usize]) -> Result<Steerer, SystemError> {
+    pub fn new(system: &LieSystem, periodic: &[usize]) -> Result<LieSystemSteerer, SystemError> {
         let n = system.state().len();
         let k = system.n_inputs();
         let mut degree = 0;
         while k * (degree + 1) < n + 3 {
             degree += 1;
         }
-        Steerer::build(system, periodic, degree, false)
+        LieSystemSteerer::build(system, periodic, degree, false)
     }
 
     /// The steering method for the chained form in `R^N`
@@ -163,16 +166,17 @@ impl Steerer {
     ///
     /// # Errors
     ///
-    /// [`SystemError::Unsupported`] if the system does not have two inputs
+    /// [`SystemError::NotChained`] if the system does not have two inputs
     /// and at least three states; the errors of the propagator derivation.
-    pub fn new_chained(system: &LieSystem) -> Result<Steerer, SystemError> {
+    pub fn new_chained(system: &LieSystem) -> Result<LieSystemSteerer, SystemError> {
         let n = system.state().len();
         if system.n_inputs() != 2 || n < 3 {
-            return Err(SystemError::Unsupported(
-                "the chained steering method needs two inputs and at least three states".into(),
-            ));
+            return Err(SystemError::NotChained {
+                inputs: system.n_inputs(),
+                states: n,
+            });
         }
-        Steerer::build(system, &[], n - 2, true)
+        LieSystemSteerer::build(system, &[], n - 2, true)
     }
 
     fn build(
@@ -180,7 +184,7 @@ impl Steerer {
         periodic: &[usize],
         degree: usize,
         chained: bool,
-    ) -> Result<Steerer, SystemError> {
+    ) -> Result<LieSystemSteerer, SystemError> {
         let n = system.state().len();
         let k = system.n_inputs();
         let prop = system.propagator(degree)?;
@@ -211,7 +215,7 @@ impl Steerer {
             .flat_map(|f| gv.iter().map(move |&g| f.derivative(g)))
             .collect();
         let gx: Vec<Var> = gv.iter().chain(&state).copied().collect();
-        Ok(Steerer {
+        Ok(LieSystemSteerer {
             chained,
             n,
             ng,
@@ -398,8 +402,9 @@ impl Steerer {
     /// # Errors
     ///
     /// [`SystemError::Dimension`] for wrong sizes, [`SystemError::Domain`]
-    /// for non-finite states or bounds, [`SystemError::Unsupported`] if no
-    /// start converged (with the best error reached).
+    /// for non-finite states, [`ParameterError::InputBound`] for a bad
+    /// bound, [`SystemError::SteeringFailed`] if no start converged (with
+    /// the best error reached).
     pub fn steer(
         &self,
         x0: &[f64],
@@ -451,9 +456,10 @@ impl Steerer {
             (vec![c], err, it)
         };
         if err.is_nan() || err >= opts.tol * scale * ACCEPT_FACTOR {
-            return Err(SystemError::Unsupported(format!(
-                "steering did not converge (best endpoint error {err:.3e} after {iterations} Newton iterations)"
-            )));
+            return Err(SystemError::SteeringFailed {
+                error: err,
+                iterations,
+            });
         }
         // Time scaling for the bound (one factor for all segments).
         let per_segment: Vec<Vec<Vec<f64>>> = segments
@@ -518,53 +524,53 @@ impl Steerer {
 /// chained form and, through its feedback and coordinates, for the car;
 /// Newton's method on the endpoint map for the other nilpotent Lie systems;
 /// the system's own closed form where it has one (the unicycle,
-/// [`ControlSystem::closed_form_steering`]).
-pub struct SystemSteerer<'a> {
+/// [`ClosedForm::steering`](crate::ClosedForm::steering)).
+pub struct Steerer<'a> {
     system: &'a dyn ControlSystem,
     method: SteeringMethod,
 }
 
 enum SteeringMethod {
-    Polynomial(Box<Steerer>),
-    ClosedForm(crate::system::ClosedFormSteering),
+    Polynomial(Box<LieSystemSteerer>),
+    ClosedForm(ClosedFormSteering),
 }
 
-impl<'a> SystemSteerer<'a> {
+impl<'a> Steerer<'a> {
     /// Derives the steering method of `system` (do it once and keep it).
     ///
     /// # Errors
     ///
-    /// [`SystemError::Unsupported`] for systems that are not nilpotent Lie
-    /// systems (in their own or in chained coordinates).
-    pub fn new(system: &'a dyn ControlSystem) -> Result<SystemSteerer<'a>, SystemError> {
-        if let Some(f) = system.closed_form_steering() {
-            return Ok(SystemSteerer {
-                system,
-                method: SteeringMethod::ClosedForm(f),
-            });
-        }
-        let steerer = if let Some(fb) = system.feedback() {
-            Steerer::new_chained(fb.lie_system())?
-        } else if let Some(ls) = system.lie_system() {
-            if system.name().starts_with("chained:") {
-                Steerer::new_chained(ls)?
-            } else {
-                Steerer::new(ls, &system.periodic_coordinates())?
+    /// [`SystemError::NoSteering`] for systems that are not nilpotent Lie
+    /// systems (in their own or in chained coordinates) and have no
+    /// closed-form steering.
+    pub fn new(system: &'a dyn ControlSystem) -> Result<Steerer<'a>, SystemError> {
+        let steerer = match system.exact() {
+            Exact::ClosedForm(c) if c.steering().is_some() => {
+                let f = c.steering().expect("checked");
+                return Ok(Steerer {
+                    system,
+                    method: SteeringMethod::ClosedForm(f),
+                });
             }
-        } else {
-            return Err(SystemError::Unsupported(format!(
-                "{} is not a nilpotent Lie system and has no closed-form steering: exact steering is not available",
-                system.name()
-            )));
+            Exact::Feedback(fb) => LieSystemSteerer::new_chained(fb.lie_system())?,
+            Exact::LieSystem(ls) if ls.is_chained_form() => LieSystemSteerer::new_chained(ls)?,
+            Exact::LieSystem(ls) => {
+                LieSystemSteerer::new(ls, system.domain().periodic_coordinates())?
+            }
+            Exact::ClosedForm(_) | Exact::None => {
+                return Err(SystemError::NoSteering {
+                    system: system.name().into(),
+                });
+            }
         };
-        Ok(SystemSteerer {
+        Ok(Steerer {
             system,
             method: SteeringMethod::Polynomial(Box::new(steerer)),
         })
     }
 
     /// The polynomial method, unless the system steers in closed form.
-    pub fn steerer(&self) -> Option<&Steerer> {
+    pub fn polynomial(&self) -> Option<&LieSystemSteerer> {
         match &self.method {
             SteeringMethod::Polynomial(s) => Some(s),
             SteeringMethod::ClosedForm(_) => None,
@@ -577,31 +583,35 @@ impl<'a> SystemSteerer<'a> {
     /// # Errors
     ///
     /// [`SystemError::Domain`] for a start or goal outside the domain, and
-    /// the errors of [`Steerer::steer`].
+    /// the errors of [`LieSystemSteerer::steer`].
     pub fn steer(
         &self,
         x0: &[f64],
         x1: &[f64],
         opts: &SteerOptions,
     ) -> Result<SteerResult, SystemError> {
+        let domain = self.system.domain();
         check_points(self.system.state_names().len(), x0, x1)?;
         for (what, x) in [("start", x0), ("goal", x1)] {
-            self.system
-                .check_state(x)
-                .map_err(|constraint| SystemError::Domain {
-                    what: what.into(),
-                    state: x.to_vec(),
-                    constraint,
-                })?;
+            domain.check(x).map_err(|v| SystemError::Domain {
+                what: what.into(),
+                state: x.to_vec(),
+                constraint: v.to_string(),
+            })?;
         }
+        let periodic = domain.periodic_coordinates();
+        let exact = self.system.exact();
         let steerer = match &self.method {
             SteeringMethod::Polynomial(s) => s,
             SteeringMethod::ClosedForm(f) => {
                 let controls = f(x0, x1, opts.bound)?;
                 let t = controls.total_time();
-                let mut final_state = self.system.exact_states(x0, &controls, &[t])?.remove(0);
-                self.system.normalize(&mut final_state);
-                let error = state_distance(&self.system.periodic_coordinates(), &final_state, x1);
+                let closed = exact
+                    .closed_form()
+                    .expect("closed-form steering comes with a closed form");
+                let mut final_state = closed.states(x0, &controls, &[t])?.remove(0);
+                domain.normalise(&mut final_state);
+                let error = state_distance(periodic, &final_state, x1);
                 return Ok(SteerResult {
                     controls,
                     final_state,
@@ -610,22 +620,37 @@ impl<'a> SystemSteerer<'a> {
                 });
             }
         };
-        match self.system.feedback() {
-            Some(fb) => {
+        match exact {
+            Exact::Feedback(fb) => {
                 let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
                 let mut r = steerer.steer(&z0, &z1, opts)?;
                 r.final_state = fb.from_new(&r.final_state);
-                r.error = state_distance(&self.system.periodic_coordinates(), &r.final_state, x1);
+                r.error = state_distance(periodic, &r.final_state, x1);
                 Ok(r)
             }
-            None => {
+            _ => {
                 let mut r = steerer.steer(x0, x1, opts)?;
-                if self.system.feedback().is_none() && self.system.lie_system().is_some() {
+                if exact.lie_system().is_some() {
                     r.controls.inputs = None;
                 }
-                self.system.normalize(&mut r.final_state);
+                domain.normalise(&mut r.final_state);
                 Ok(r)
             }
         }
     }
+}
+
+/// Exact steering of `system` from `x0` to `x1`: derives its [`Steerer`]
+/// and steers once (keep a [`Steerer`] to steer many times).
+///
+/// # Errors
+///
+/// As [`Steerer::new`] and [`Steerer::steer`].
+pub fn steer(
+    system: &dyn ControlSystem,
+    x0: &[f64],
+    x1: &[f64],
+    opts: &SteerOptions,
+) -> Result<SteerResult, SystemError> {
+    Steerer::new(system)?.steer(x0, x1, opts)
 }

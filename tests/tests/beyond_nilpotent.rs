@@ -125,7 +125,7 @@ proptest! {
             let mid = x[2] + half;
             x = vec![x[0] + v * s * sinc * mid.cos(), x[1] + v * s * sinc * mid.sin(), x[2] + w * s];
         }
-        Unicycle.normalize(&mut x);
+        Unicycle.domain().normalise(&mut x);
         let f = exact.final_state();
         for i in 0..3 {
             let e = if i == 2 { wrap_angle(f[i] - x[i]) } else { f[i] - x[i] };

@@ -38,13 +38,28 @@
 //! ```
 
 use std::f64::consts::FRAC_PI_2;
+use std::sync::LazyLock;
 
 use num_dual::DualNum;
 
-use crate::chained::Chained;
-use crate::error::SystemError;
+use super::Chained;
+use crate::domain::Domain;
+use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
-use crate::system::{ControlSystem, Feedback};
+use crate::system::{ControlSystem, Exact, Feedback, RhsError};
+
+/// `|theta| < pi/2`, `|phi| < pi/2`, described as `text`.
+fn car_domain(text: &str) -> Domain {
+    Domain::new(text)
+        .interval(2, "theta", -FRAC_PI_2, FRAC_PI_2, Some("pi/2"))
+        .interval(3, "phi", -FRAC_PI_2, FRAC_PI_2, Some("pi/2"))
+}
+
+static DOMAIN: LazyLock<Domain> =
+    LazyLock::new(|| car_domain("R^2 x (-pi/2, pi/2) x (-pi/2, pi/2)"));
+
+static FEEDBACK_DOMAIN: LazyLock<Domain> =
+    LazyLock::new(|| car_domain("|theta| < pi/2, |phi| < pi/2 (onto R^4)"));
 
 /// The kinematic car with its feedback to the chained form (see the module
 /// docs).
@@ -125,12 +140,10 @@ impl KinematicCar {
     ///
     /// # Errors
     ///
-    /// [`SystemError::Unsupported`] for a non-positive or non-finite `l`.
+    /// [`ParameterError::Wheelbase`] for a non-positive or non-finite `l`.
     pub fn new(l: f64) -> Result<KinematicCar, SystemError> {
         if !(l.is_finite() && l > 0.0) {
-            return Err(SystemError::Unsupported(format!(
-                "the wheelbase must be positive and finite (got {l})"
-            )));
+            return Err(ParameterError::Wheelbase(l).into());
         }
         Ok(KinematicCar {
             l,
@@ -144,27 +157,15 @@ impl KinematicCar {
     }
 }
 
-fn domain_check(x: &[f64]) -> Result<(), String> {
-    if x[2].abs() >= FRAC_PI_2 {
-        return Err(format!("|theta| < pi/2 (theta = {})", x[2]));
-    }
-    if x[3].abs() >= FRAC_PI_2 {
-        return Err(format!("|phi| < pi/2 (phi = {})", x[3]));
-    }
-    Ok(())
-}
-
 impl Feedback for KinematicCar {
     fn lie_system(&self) -> &LieSystem {
-        self.chained
-            .lie_system()
-            .expect("the chained form is a Lie system")
+        self.chained.lie_system()
     }
     fn to_new(&self, x: &[f64]) -> Result<Vec<f64>, SystemError> {
-        domain_check(x).map_err(|constraint| SystemError::Domain {
+        FEEDBACK_DOMAIN.check(x).map_err(|v| SystemError::Domain {
             what: "state".into(),
             state: x.to_vec(),
-            constraint,
+            constraint: v.to_string(),
         })?;
         Ok(chained_coordinates(self.l, x).to_vec())
     }
@@ -179,42 +180,26 @@ impl Feedback for KinematicCar {
             + self.l * th.cos().powi(3) * ph.cos().powi(2) * b[1];
         vec![b[0], c2]
     }
-    fn domain(&self) -> String {
-        "|theta| < pi/2, |phi| < pi/2 (onto R^4)".into()
+    fn domain(&self) -> &Domain {
+        &FEEDBACK_DOMAIN
     }
 }
 
 impl ControlSystem for KinematicCar {
-    fn name(&self) -> String {
-        "kinematic-car".into()
+    fn name(&self) -> &str {
+        "kinematic-car"
     }
-    fn state_names(&self) -> Vec<String> {
-        vec!["x".into(), "y".into(), "theta".into(), "phi".into()]
+    fn state_names(&self) -> &[&str] {
+        &["x", "y", "theta", "phi"]
     }
-    fn input_names(&self) -> Vec<String> {
-        vec!["c1".into(), "c2".into()]
+    fn input_names(&self) -> &[&str] {
+        &["c1", "c2"]
     }
-    fn domain(&self) -> String {
-        "R^2 x (-pi/2, pi/2) x (-pi/2, pi/2)".into()
+    fn domain(&self) -> &Domain {
+        &DOMAIN
     }
-    fn check_state(&self, x: &[f64]) -> Result<(), String> {
-        domain_check(x)
-    }
-    fn nearest_constraint(&self, x: &[f64]) -> Option<String> {
-        Some(if x[2].abs() >= x[3].abs() {
-            format!(
-                "|theta| < pi/2 (theta reaches {} as the solution escapes)",
-                x[2]
-            )
-        } else {
-            format!(
-                "|phi| < pi/2 (phi reaches {} as the solution escapes)",
-                x[3]
-            )
-        })
-    }
-    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String> {
-        domain_check(x)?;
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
+        DOMAIN.check(x)?;
         let (th, ph) = (x[2], x[3]);
         dx[0] = u[0];
         dx[1] = u[0] * th.tan();
@@ -222,7 +207,10 @@ impl ControlSystem for KinematicCar {
         dx[3] = u[1];
         Ok(())
     }
-    fn feedback(&self) -> Option<&dyn Feedback> {
-        Some(self)
+    fn exact(&self) -> Exact<'_> {
+        Exact::Feedback(self)
+    }
+    fn footprint(&self) -> Option<CarGeometry> {
+        Some(CarGeometry::for_wheelbase(self.l))
     }
 }

@@ -329,7 +329,7 @@ proptest! {
     fn to_new_inverts_from_new(which in 0usize..2, z in point(4, 10.0)) {
         let car = &CARS[which];
         let x = car.from_new(&z);
-        prop_assert!(car.check_state(&x).is_ok(), "from_new({z:?}) = {x:?} is outside the domain");
+        prop_assert!(car.domain().check(&x).is_ok(), "from_new({z:?}) = {x:?} is outside the domain");
         let back = car.to_new(&x).unwrap();
         for (i, (a, b)) in z.iter().zip(&back).enumerate() {
             prop_assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "component {i}: {z:?} -> {x:?} -> {back:?}");
@@ -458,10 +458,10 @@ fn wrap_angle_at_the_ends_of_the_interval() {
         assert!(same_angle(a, w, 1e-14), "wrap_angle({a}) = {w}");
     }
     let mut x = [0.0, 0.0, -PI];
-    RIGID_BODY.normalize(&mut x);
+    RIGID_BODY.domain().normalise(&mut x);
     assert_eq!(x[2], PI);
     let mut x = [0.0, 0.0, -PI];
-    Unicycle.normalize(&mut x);
+    Unicycle.domain().normalise(&mut x);
     assert_eq!(x[2], PI);
 }
 

@@ -11,18 +11,21 @@
 //! use lie_systems::{Chained, ControlSystem};
 //!
 //! let c = Chained::new(5).unwrap();
-//! assert_eq!(c.lie_system().unwrap().algebra().step(), Some(4));
+//! assert_eq!(c.lie_system().algebra().step(), Some(4));
 //! assert!(Chained::new(2).is_err());
 //! ```
 
-use crate::error::SystemError;
+use crate::domain::Domain;
+use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
-use crate::system::ControlSystem;
+use crate::system::{ControlSystem, Exact, RhsError};
 
 /// The chained form in `R^N` (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Chained {
     n: usize,
+    name: String,
+    domain: Domain,
     lie: LieSystem,
 }
 
@@ -31,12 +34,10 @@ impl Chained {
     ///
     /// # Errors
     ///
-    /// [`SystemError::Unsupported`] for other `n`.
+    /// [`ParameterError::ChainedDimension`] for other `n`.
     pub fn new(n: usize) -> Result<Chained, SystemError> {
         if !(3..=24).contains(&n) {
-            return Err(SystemError::Unsupported(format!(
-                "chained:N needs 3 <= N <= 24 (got N = {n})"
-            )));
+            return Err(ParameterError::ChainedDimension(n).into());
         }
         let state: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
         let refs: Vec<&str> = state.iter().map(String::as_str).collect();
@@ -48,6 +49,8 @@ impl Chained {
         let f2: Vec<&str> = x2.iter().map(String::as_str).collect();
         Ok(Chained {
             n,
+            name: format!("chained:{n}"),
+            domain: Domain::new(&format!("R^{n}")),
             lie: LieSystem::new(&refs, &[&f1, &f2])?,
         })
     }
@@ -56,25 +59,27 @@ impl Chained {
     pub fn dim(&self) -> usize {
         self.n
     }
+
+    /// The Lie system.
+    pub fn lie_system(&self) -> &LieSystem {
+        &self.lie
+    }
 }
 
 impl ControlSystem for Chained {
-    fn name(&self) -> String {
-        format!("chained:{}", self.n)
+    fn name(&self) -> &str {
+        &self.name
     }
-    fn state_names(&self) -> Vec<String> {
-        (1..=self.n).map(|i| format!("x{i}")).collect()
+    fn state_names(&self) -> &[&str] {
+        self.lie.state_names()
     }
-    fn input_names(&self) -> Vec<String> {
-        vec!["b1".into(), "b2".into()]
+    fn input_names(&self) -> &[&str] {
+        &["b1", "b2"]
     }
-    fn domain(&self) -> String {
-        format!("R^{}", self.n)
+    fn domain(&self) -> &Domain {
+        &self.domain
     }
-    fn check_state(&self, _x: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String> {
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0];
         dx[1] = u[1];
         for k in 2..self.n {
@@ -82,7 +87,7 @@ impl ControlSystem for Chained {
         }
         Ok(())
     }
-    fn lie_system(&self) -> Option<&LieSystem> {
-        Some(&self.lie)
+    fn exact(&self) -> Exact<'_> {
+        Exact::LieSystem(&self.lie)
     }
 }

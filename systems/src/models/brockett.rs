@@ -11,14 +11,19 @@
 //! use lie_systems::{Brockett, ControlSystem};
 //!
 //! let b = Brockett::new();
-//! assert_eq!(b.lie_system().unwrap().algebra().step(), Some(2));
+//! assert_eq!(b.lie_system().algebra().step(), Some(2));
 //! let mut dx = [0.0; 3];
 //! b.rhs(&[1.0, 2.0, 0.0], &[0.5, -1.0], &mut dx).unwrap();
 //! assert_eq!(dx, [0.5, -1.0, 1.0 * -1.0 - 2.0 * 0.5]);
 //! ```
 
+use std::sync::LazyLock;
+
+use crate::domain::Domain;
 use crate::lie_system::LieSystem;
-use crate::system::ControlSystem;
+use crate::system::{ControlSystem, Exact, RhsError};
+
+static DOMAIN: LazyLock<Domain> = LazyLock::new(|| Domain::new("R^3"));
 
 /// The Brockett integrator (see the module docs).
 #[derive(Clone, Debug)]
@@ -40,31 +45,33 @@ impl Brockett {
                 .expect("the Brockett fields close on h(3)"),
         }
     }
+
+    /// The Lie system.
+    pub fn lie_system(&self) -> &LieSystem {
+        &self.lie
+    }
 }
 
 impl ControlSystem for Brockett {
-    fn name(&self) -> String {
-        "brockett".into()
+    fn name(&self) -> &str {
+        "brockett"
     }
-    fn state_names(&self) -> Vec<String> {
-        vec!["x".into(), "y".into(), "z".into()]
+    fn state_names(&self) -> &[&str] {
+        self.lie.state_names()
     }
-    fn input_names(&self) -> Vec<String> {
-        vec!["u1".into(), "u2".into()]
+    fn input_names(&self) -> &[&str] {
+        &["u1", "u2"]
     }
-    fn domain(&self) -> String {
-        "R^3".into()
+    fn domain(&self) -> &Domain {
+        &DOMAIN
     }
-    fn check_state(&self, _x: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String> {
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0];
         dx[1] = u[1];
         dx[2] = x[0] * u[1] - x[1] * u[0];
         Ok(())
     }
-    fn lie_system(&self) -> Option<&LieSystem> {
-        Some(&self.lie)
+    fn exact(&self) -> Exact<'_> {
+        Exact::LieSystem(&self.lie)
     }
 }

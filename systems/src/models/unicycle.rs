@@ -18,7 +18,7 @@
 //! `(x0 + v2 cos(theta0) - v3 sin(theta0), y0 + v2 sin(theta0) + v3 cos(theta0),
 //! theta0 + v1)`. The angle is wrapped to `(-pi, pi]` on output.
 //!
-//! Steering ([`steer`]) has a closed form too: turn towards the goal, drive
+//! Steering ([`Unicycle::steer`]) has a closed form too: turn towards the goal, drive
 //! straight, turn to the goal's heading (`exp(-alpha a1) exp(-d a2)
 //! exp(-beta a1)` in the group), forwards or backwards, whichever turns
 //! less.
@@ -35,18 +35,22 @@
 //! assert!(x[0].abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15);
 //! ```
 
-use std::sync::OnceLock;
+use std::sync::{LazyLock, OnceLock};
 
 use num_dual::DualNum;
 
 use lie_core::catalogue;
 use lie_homogeneous::Action;
-use lie_reduction::{ClosedFormWeiNorman, ExpPoly};
+use lie_reduction::{ClosedFormWeiNorman, ExpPoly, ReductionError};
 
 use crate::controls::{ControlSegment, Controls, Input};
-use crate::error::SystemError;
-use crate::rigid_body::wrap_angle;
-use crate::system::ControlSystem;
+use crate::domain::Domain;
+use crate::error::{NoExact, SystemError};
+use crate::state::wrap_angle;
+use crate::system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, RhsError};
+
+static DOMAIN: LazyLock<Domain> =
+    LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));
 
 /// The unicycle (see the module docs).
 #[derive(Clone, Copy, Debug, Default)]
@@ -77,30 +81,24 @@ impl Action for UnicycleAction {
 
 /// The Wei–Norman system of the unicycle, derived once.
 fn wei_norman() -> Result<&'static ClosedFormWeiNorman, SystemError> {
-    static WN: OnceLock<Result<ClosedFormWeiNorman, String>> = OnceLock::new();
-    WN.get_or_init(|| {
-        ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1])).map_err(|e| e.to_string())
-    })
-    .as_ref()
-    .map_err(|e| SystemError::Unsupported(e.clone()))
+    static WN: OnceLock<Result<ClosedFormWeiNorman, ReductionError>> = OnceLock::new();
+    WN.get_or_init(|| ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1])))
+        .as_ref()
+        .map_err(|e| SystemError::Reduction(e.clone()))
 }
 
 /// `(omega, v(t))` of one segment as exponential polynomials, or why not.
 fn segment_inputs(j: usize, s: &ControlSegment) -> Result<[ExpPoly; 3], SystemError> {
     let poly = |k: usize| match &s.u[k] {
         Input::Poly(p) => Ok(p.clone()),
-        Input::Fourier { .. } => Err(SystemError::Unsupported(format!(
-            "the unicycle's exact solution needs polynomial inputs (segment {}, input {} is a Fourier series); use --method direct",
-            j + 1,
-            k + 1
-        ))),
+        Input::Fourier { .. } => Err(SystemError::from(NoExact::Fourier {
+            segment: j + 1,
+            input: k + 1,
+        })),
     };
     let (speed, turn) = (poly(0)?, poly(1)?);
     if turn.iter().skip(1).any(|&c| c != 0.0) {
-        return Err(SystemError::Unsupported(format!(
-            "the unicycle's exact solution needs a constant turn rate omega on each segment (segment {}, input 2 is not constant: cos(v1) of a non-affine v1 has no elementary quadrature); use --method direct",
-            j + 1
-        )));
+        return Err(NoExact::TurnRate { segment: j + 1 }.into());
     }
     Ok([
         ExpPoly::constant(turn.first().copied().unwrap_or(0.0)),
@@ -115,103 +113,102 @@ fn act(v: &[f64; 3], x: &[f64]) -> [f64; 3] {
     [out[0], out[1], out[2]]
 }
 
-/// Closed-form steering of the unicycle from `x0` to `x1`: a turn in place,
-/// a straight segment and a turn in place (piecewise-constant inputs), each
-/// primitive at `|input| = bound` if a bound is given (at unit duration
-/// otherwise). Of the forward and the backward manoeuvre the one with the
-/// smaller total turn is taken. Zero-length primitives are left out.
-///
-/// # Errors
-///
-/// [`SystemError::Domain`] for non-finite states,
-/// [`SystemError::Unsupported`] for a bound that is not positive and
-/// finite, [`SystemError::Dimension`] for wrong lengths.
-///
-/// # Examples
-///
-/// ```
-/// use lie_systems::{Controls, Method, SimOptions, Unicycle, simulate, unicycle};
-///
-/// let u = unicycle::steer(&[0.0, 0.0, 0.0], &[1.0, 2.0, -0.5], Some(0.5)).unwrap();
-/// let t = simulate(&Unicycle, &[0.0, 0.0, 0.0], &u, &SimOptions::new(Method::Exact)).unwrap();
-/// let x = t.final_state();
-/// assert!((x[0] - 1.0).abs() < 1e-14 && (x[1] - 2.0).abs() < 1e-14 && (x[2] + 0.5).abs() < 1e-14);
-/// ```
-pub fn steer(x0: &[f64], x1: &[f64], bound: Option<f64>) -> Result<Controls, SystemError> {
-    crate::steering::check_points(3, x0, x1)?;
-    crate::steering::check_bound(bound)?;
-    let (dx, dy) = (x1[0] - x0[0], x1[1] - x0[1]);
-    let d = dx.hypot(dy);
-    // (turn, drive, turn): forwards along the chord or backwards.
-    let plan = if d == 0.0 {
-        [wrap_angle(x1[2] - x0[2]), 0.0, 0.0]
-    } else {
-        let heading = dy.atan2(dx);
-        let fwd = [wrap_angle(heading - x0[2]), d, wrap_angle(x1[2] - heading)];
-        let back = [
-            wrap_angle(heading + std::f64::consts::PI - x0[2]),
-            -d,
-            wrap_angle(x1[2] - heading - std::f64::consts::PI),
-        ];
-        if back[0].abs() + back[2].abs() < fwd[0].abs() + fwd[2].abs() {
-            back
+impl Unicycle {
+    /// Closed-form steering of the unicycle from `x0` to `x1`: a turn in place,
+    /// a straight segment and a turn in place (piecewise-constant inputs), each
+    /// primitive at `|input| = bound` if a bound is given (at unit duration
+    /// otherwise). Of the forward and the backward manoeuvre the one with the
+    /// smaller total turn is taken. Zero-length primitives are left out.
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::Domain`] for non-finite states,
+    /// [`ParameterError::InputBound`](crate::ParameterError::InputBound) for
+    /// a bound that is not positive and finite, [`SystemError::Dimension`] for wrong lengths.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_systems::{Controls, Method, SimOptions, Unicycle, simulate};
+    ///
+    /// let u = Unicycle::steer(&[0.0, 0.0, 0.0], &[1.0, 2.0, -0.5], Some(0.5)).unwrap();
+    /// let t = simulate(&Unicycle, &[0.0, 0.0, 0.0], &u, &SimOptions::new(Method::Exact)).unwrap();
+    /// let x = t.final_state();
+    /// assert!((x[0] - 1.0).abs() < 1e-14 && (x[1] - 2.0).abs() < 1e-14 && (x[2] + 0.5).abs() < 1e-14);
+    /// ```
+    pub fn steer(x0: &[f64], x1: &[f64], bound: Option<f64>) -> Result<Controls, SystemError> {
+        crate::steering::check_points(3, x0, x1)?;
+        crate::steering::check_bound(bound)?;
+        let (dx, dy) = (x1[0] - x0[0], x1[1] - x0[1]);
+        let d = dx.hypot(dy);
+        // (turn, drive, turn): forwards along the chord or backwards.
+        let plan = if d == 0.0 {
+            [wrap_angle(x1[2] - x0[2]), 0.0, 0.0]
         } else {
-            fwd
-        }
-    };
-    let mut pieces = Vec::new();
-    for (k, &amount) in plan.iter().enumerate() {
-        if amount == 0.0 {
-            continue;
-        }
-        let duration = bound.map_or(1.0, |b| amount.abs() / b);
-        let rate = amount / duration;
-        // Inputs (v, omega): the middle primitive drives, the others turn.
-        let u = if k == 1 {
-            vec![rate, 0.0]
-        } else {
-            vec![0.0, rate]
+            let heading = dy.atan2(dx);
+            let fwd = [wrap_angle(heading - x0[2]), d, wrap_angle(x1[2] - heading)];
+            let back = [
+                wrap_angle(heading + std::f64::consts::PI - x0[2]),
+                -d,
+                wrap_angle(x1[2] - heading - std::f64::consts::PI),
+            ];
+            if back[0].abs() + back[2].abs() < fwd[0].abs() + fwd[2].abs() {
+                back
+            } else {
+                fwd
+            }
         };
-        pieces.push((duration, u));
+        let mut pieces = Vec::new();
+        for (k, &amount) in plan.iter().enumerate() {
+            if amount == 0.0 {
+                continue;
+            }
+            let duration = bound.map_or(1.0, |b| amount.abs() / b);
+            let rate = amount / duration;
+            // Inputs (v, omega): the middle primitive drives, the others turn.
+            let u = if k == 1 {
+                vec![rate, 0.0]
+            } else {
+                vec![0.0, rate]
+            };
+            pieces.push((duration, u));
+        }
+        if pieces.is_empty() {
+            pieces.push((1.0, vec![0.0, 0.0]));
+        }
+        Controls::constant(&pieces)
     }
-    if pieces.is_empty() {
-        pieces.push((1.0, vec![0.0, 0.0]));
-    }
-    Controls::constant(&pieces)
 }
 
 impl ControlSystem for Unicycle {
-    fn name(&self) -> String {
-        "unicycle".into()
+    fn name(&self) -> &str {
+        "unicycle"
     }
-    fn state_names(&self) -> Vec<String> {
-        vec!["x".into(), "y".into(), "theta".into()]
+    fn state_names(&self) -> &[&str] {
+        &["x", "y", "theta"]
     }
-    fn input_names(&self) -> Vec<String> {
-        vec!["v".into(), "omega".into()]
+    fn input_names(&self) -> &[&str] {
+        &["v", "omega"]
     }
-    fn domain(&self) -> String {
-        "R^2 x S^1 (theta wrapped to (-pi, pi])".into()
+    fn domain(&self) -> &Domain {
+        &DOMAIN
     }
-    fn check_state(&self, _x: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String> {
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0] * x[2].cos();
         dx[1] = u[0] * x[2].sin();
         dx[2] = u[1];
         Ok(())
     }
-    fn periodic_coordinates(&self) -> Vec<usize> {
-        vec![2]
+    fn exact(&self) -> Exact<'_> {
+        Exact::ClosedForm(self)
     }
-    fn closed_form_steering(&self) -> Option<crate::system::ClosedFormSteering> {
-        Some(steer)
+}
+
+impl ClosedForm for Unicycle {
+    fn steering(&self) -> Option<ClosedFormSteering> {
+        Some(Unicycle::steer)
     }
-    fn normalize(&self, x: &mut [f64]) {
-        x[2] = wrap_angle(x[2]);
-    }
-    fn exact_states(
+    fn states(
         &self,
         x0: &[f64],
         controls: &Controls,
@@ -228,7 +225,10 @@ impl ControlSystem for Unicycle {
             let b = segment_inputs(j, seg)?;
             let v = wn
                 .solve_by_quadratures(&[0.0; 3], &b, seg.duration)
-                .map_err(|e| SystemError::Unsupported(format!("segment {}: {e}", j + 1)))?;
+                .map_err(|source| SystemError::InSegment {
+                    segment: j + 1,
+                    source,
+                })?;
             let at = |t: f64| [v[0].eval(t), v[1].eval(t), v[2].eval(t)];
             let end = start + seg.duration;
             while ti < times.len() && (times[ti] <= end || j + 1 == n) {

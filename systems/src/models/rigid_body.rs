@@ -14,19 +14,23 @@
 //! use lie_core::catalogue;
 //!
 //! let rb = RigidBody::new();
-//! let closure = rb.lie_system().unwrap().algebra();
+//! let closure = rb.lie_system().algebra();
 //! // The closure is g4 with X_i <-> a_i.
 //! let g4 = catalogue::rigid_body();
 //! assert_eq!(closure.nonzero_brackets(), g4.nonzero_brackets());
 //! let mut x = [0.0, 0.0, 4.0];
-//! rb.normalize(&mut x);
+//! rb.domain().normalise(&mut x);
 //! assert!((x[2] - (4.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
 //! ```
 
-use std::f64::consts::PI;
+use std::sync::LazyLock;
 
+use crate::domain::Domain;
 use crate::lie_system::LieSystem;
-use crate::system::ControlSystem;
+use crate::system::{ControlSystem, Exact, RhsError};
+
+static DOMAIN: LazyLock<Domain> =
+    LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));
 
 /// The planar rigid body with two oscillators (see the module docs).
 #[derive(Clone, Debug)]
@@ -40,15 +44,6 @@ impl Default for RigidBody {
     }
 }
 
-/// Wraps an angle to `(-pi, pi]`.
-pub fn wrap_angle(a: f64) -> f64 {
-    let mut w = a.rem_euclid(2.0 * PI);
-    if w > PI {
-        w -= 2.0 * PI;
-    }
-    w
-}
-
 impl RigidBody {
     /// The system, its closure and exact solution derived.
     pub fn new() -> RigidBody {
@@ -60,37 +55,33 @@ impl RigidBody {
             .expect("the rigid body fields close on g4"),
         }
     }
+
+    /// The Lie system.
+    pub fn lie_system(&self) -> &LieSystem {
+        &self.lie
+    }
 }
 
 impl ControlSystem for RigidBody {
-    fn name(&self) -> String {
-        "rigid-body".into()
+    fn name(&self) -> &str {
+        "rigid-body"
     }
-    fn state_names(&self) -> Vec<String> {
-        vec!["x1".into(), "x2".into(), "theta".into()]
+    fn state_names(&self) -> &[&str] {
+        self.lie.state_names()
     }
-    fn input_names(&self) -> Vec<String> {
-        vec!["b1".into(), "b2".into()]
+    fn input_names(&self) -> &[&str] {
+        &["b1", "b2"]
     }
-    fn domain(&self) -> String {
-        "R^2 x S^1 (theta wrapped to (-pi, pi])".into()
+    fn domain(&self) -> &Domain {
+        &DOMAIN
     }
-    fn check_state(&self, _x: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), String> {
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0];
         dx[1] = u[1];
         dx[2] = x[0] * x[0] * u[1] - x[1] * x[1] * u[0];
         Ok(())
     }
-    fn periodic_coordinates(&self) -> Vec<usize> {
-        vec![2]
-    }
-    fn normalize(&self, x: &mut [f64]) {
-        x[2] = wrap_angle(x[2]);
-    }
-    fn lie_system(&self) -> Option<&LieSystem> {
-        Some(&self.lie)
+    fn exact(&self) -> Exact<'_> {
+        Exact::LieSystem(&self.lie)
     }
 }

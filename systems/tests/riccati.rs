@@ -781,8 +781,8 @@ fn the_system_interface() {
     assert_eq!(Riccati.name(), "riccati");
     assert_eq!(Riccati.state_names(), vec!["x"]);
     assert_eq!(Riccati.input_names(), vec!["b0", "b1", "b2"]);
-    assert!(Riccati.check_state(&[1e300]).is_ok());
-    assert!(Riccati.check_state(&[f64::INFINITY]).is_err());
+    assert!(Riccati.domain().check(&[1e300]).is_ok());
+    assert!(Riccati.domain().check(&[f64::INFINITY]).is_err());
     let mut dx = [0.0];
     Riccati.rhs(&[2.0], &[1.0, -1.0, 0.5], &mut dx).unwrap();
     assert_eq!(dx[0], 1.0 - 2.0 + 2.0);

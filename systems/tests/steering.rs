@@ -7,7 +7,7 @@
 //! fixed-seed xorshift, in `[-1, 1]^n` (for the car `x, y` in `[-1, 1]` and
 //! `theta, phi` in `[-1.2, 1.2]`):
 //!
-//! - every pair is solved by [`SystemSteerer::steer`];
+//! - every pair is solved by [`Steerer::steer`];
 //! - the exact endpoint is the goal to rounding: [`SteerResult::error`],
 //!   the distance of [`SteerResult::final_state`] to the goal, and an
 //!   independent [`Method::Exact`] simulation of the returned controls are
@@ -53,8 +53,9 @@ use std::time::Instant;
 use proptest::prelude::*;
 
 use lie_systems::{
-    Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, Method, RigidBody, SimOptions,
-    SteerOptions, SteerResult, Steerer, SystemError, SystemSteerer, Unicycle, simulate, wrap_angle,
+    Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, LieSystemSteerer, Method,
+    RigidBody, SimOptions, SteerOptions, SteerResult, Steerer, SystemError, Unicycle, simulate,
+    wrap_angle,
 };
 
 /// The exact endpoint error accepted (rounding level).
@@ -87,7 +88,7 @@ impl XorShift {
 struct Case {
     name: &'static str,
     system: &'static dyn ControlSystem,
-    steerer: SystemSteerer<'static>,
+    steerer: Steerer<'static>,
 }
 
 /// Every system and steerer, built once, in a fixed order, by whichever
@@ -116,8 +117,8 @@ static CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
     systems
         .into_iter()
         .map(|(name, system)| {
-            let steerer = SystemSteerer::new(system).unwrap_or_else(|e| panic!("{name}: {e}"));
-            let lie = match system.feedback() {
+            let steerer = Steerer::new(system).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let lie = match system.exact().feedback() {
                 Some(fb) => fb.lie_system(),
                 None => system.lie_system().unwrap(),
             };
@@ -146,7 +147,7 @@ fn system(name: &str) -> &'static dyn ControlSystem {
 }
 
 /// Its steering method.
-fn steerer(name: &str) -> &'static SystemSteerer<'static> {
+fn steerer(name: &str) -> &'static Steerer<'static> {
     &case(name).steerer
 }
 
@@ -196,7 +197,7 @@ fn random_pairs(name: &str, count: usize, salt: u64) -> Vec<(Vec<f64>, Vec<f64>)
 /// `2 pi`.
 fn dist(sys: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    let periodic = sys.periodic_coordinates();
+    let periodic = sys.domain().periodic_coordinates();
     a.iter()
         .zip(b)
         .enumerate()
@@ -604,7 +605,7 @@ fn wrong_lengths_are_dimension_errors() {
         }
     }
     // The bare steerer too (the car's: chained coordinates, length 4).
-    let s = Steerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
+    let s = LieSystemSteerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
     assert!(matches!(
         s.steer(&[0.0; 2], &[0.0; 3], &SteerOptions::default()),
         Err(SystemError::Dimension {
@@ -613,7 +614,7 @@ fn wrong_lengths_are_dimension_errors() {
             ..
         })
     ));
-    let c = Steerer::new_chained(system("chained:5").lie_system().unwrap()).unwrap();
+    let c = LieSystemSteerer::new_chained(system("chained:5").lie_system().unwrap()).unwrap();
     assert!(matches!(
         c.steer(&[0.0; 5], &[0.0; 6], &SteerOptions::default()),
         Err(SystemError::Dimension {
@@ -644,7 +645,7 @@ fn non_finite_coordinates_are_domain_errors() {
             }
         }
     }
-    let s = Steerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
+    let s = LieSystemSteerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
     assert!(matches!(
         s.steer(&[0.0, f64::NAN, 0.0], &[0.0; 3], &SteerOptions::default()),
         Err(SystemError::Domain { .. })
@@ -685,7 +686,7 @@ proptest! {
         x1 in proptest::collection::vec(-2.0f64..2.0, 3),
         bound in proptest::option::of(0.1f64..3.0),
     ) {
-        let steerer = SystemSteerer::new(&Unicycle).unwrap();
+        let steerer = Steerer::new(&Unicycle).unwrap();
         prop_assert!(steerer.steerer().is_none());
         let opts = SteerOptions { bound, ..SteerOptions::default() };
         let r = steerer.steer(&x0, &x1, &opts).unwrap();
@@ -713,7 +714,7 @@ proptest! {
 
 #[test]
 fn unicycle_steering_rejects_bad_input() {
-    let steerer = SystemSteerer::new(&Unicycle).unwrap();
+    let steerer = Steerer::new(&Unicycle).unwrap();
     let opts = SteerOptions::default();
     for (x0, x1) in [
         (vec![0.0, f64::NAN, 0.0], vec![1.0, 1.0, 1.0]),

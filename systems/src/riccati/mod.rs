@@ -1,0 +1,248 @@
+//! The Riccati equation as the Lie system of `sl(2, R)` on the projective
+//! line, and its integration by reduction from particular solutions.
+//!
+//! # The Lie system
+//!
+//! The Riccati equation
+//!
+//! ```text
+//! x' = b0(t) + b1(t) x + b2(t) x^2
+//! ```
+//!
+//! is `x' = sum_a b_a(t) X_a(x)` (vfLieinM, LieinM) with the input fields
+//! `X_1 = d_x`, `X_2 = x d_x`, `X_3 = x^2 d_x`. With the bracket
+//! `[X,Y]^i = X^j d_j Y^i - Y^j d_j X^i` of the design they close on
+//! `[X_1,X_2] = X_1`, `[X_1,X_3] = 2 X_2`, `[X_2,X_3] = X_3`: the catalogue's
+//! `sl2` ([`lie_core::catalogue::sl2`]) with `X_a <-> a_a` (checked by
+//! [`lie_homogeneous::lie_closure`] in the tests). The fields are not
+//! complete on `R` (the flow of `x^2 d_x` is `x / (1 - t x)`), but they are
+//! on the projective line `RP^1 = R ∪ {∞}`, where `SL(2, R)` acts by Möbius
+//! maps; a pole of `x(t)` is a regular passage through `x = ∞`.
+//!
+//! # The action and the signs, derived
+//!
+//! A matrix `M = [[m11, m12], [m21, m22]]` acts on homogeneous coordinates
+//! `(p, q)`, `x = p / q`, linearly, i.e. on `x` by
+//! `x -> (m11 x + m12) / (m21 x + m22)`: a left action
+//! ([`Mobius::apply`]). For `M = exp(t C)` with `C = [[c11, c12], [c21, c22]]`
+//! the point moves with `(p, q)' = C (p, q)`, so that
+//! `x' = (p' q - p q') / q^2 = c12 + (c11 - c22) x - c21 x^2`. The design's
+//! fundamental fields are `X_a(x) = d/dt Phi(exp(-t a_a), x)` at `t = 0`,
+//! i.e. the field of `C = -rho(a_a)`; asking for `d_x, x d_x, x^2 d_x`
+//! gives
+//!
+//! ```text
+//! rho(a1) = [[0, -1], [0, 0]],  rho(a2) = [[-1/2, 0], [0, 1/2]],  rho(a3) = [[0, 0], [1, 0]],
+//! ```
+//!
+//! which is the library's own representation
+//! (`MatrixRepresentation::builtin("sl2")`, checked in the tests) and
+//! satisfies the catalogue's brackets. The group equation (eqingr),
+//! `g' g^-1 = -sum_a b_a a_a`, becomes in this representation `g' = A(t) g`
+//! with
+//!
+//! ```text
+//! A(t) = -(b0 rho(a1) + b1 rho(a2) + b2 rho(a3)) = [[b1/2, b0], [-b2, -b1/2]]   (trace free),
+//! ```
+//!
+//! ([`generator`]) and the solution from `x0` is `x(t) = Phi(g(t), x0)`,
+//! i.e. the linear system `(p, q)' = A(t) (p, q)` on homogeneous
+//! coordinates: `x' = b0 + (b1/2 + b1/2) x + b2 x^2` as it must.
+//! [`MobiusAction`] is the same action in coordinates of the second kind, as
+//! an [`Action`](lie_homogeneous::Action), whose fundamental fields come out as `d_x, x d_x, x^2 d_x`
+//! by automatic differentiation.
+//!
+//! # Exact solution for piecewise-constant inputs
+//!
+//! On a segment where `A` is constant, `g = exp(s A)`. For trace-free `A`,
+//! Cayley–Hamilton gives `A^2 = delta I` with `delta = -det A =
+//! (b1/2)^2 - b0 b2`, hence `exp(s A) = C(z) I + S(z) A`, `z = delta s^2`,
+//! with `C = cosh(sqrt(delta) s)`, `S = sinh(sqrt(delta) s) / sqrt(delta)`
+//! for `delta > 0`, `cos` and `sin` of `sqrt(-delta) s` for `delta < 0`, and
+//! the entire series `C = sum z^k / (2k)!`, `S = s sum z^k / (2k + 1)!` for
+//! `|z| < 1` (which contains `delta = 0`, where `exp(s A) = I + s A`); see
+//! [`exp_trace_free`]. The point is propagated in homogeneous coordinates,
+//! normalised after each factor, so it passes through `x = ∞` and the
+//! affine value `x = p / q` is finite again after the pole.
+//! [`Riccati`](crate::Riccati) implements [`ControlSystem`](crate::ControlSystem): `simulate(&Riccati, ..)` with
+//! `Method::Exact` uses this; `Method::Direct` integrates
+//! `x' = b0 + b1 x + b2 x^2` in the affine chart and stops at a pole with
+//! [`SystemError::LeftDomain`](crate::SystemError::LeftDomain) naming the time, while
+//! [`integrate_projective`] (DOP853 of [`lie_core::ode`] on `(p, q)`) goes
+//! through it.
+//!
+//! # Reduction from particular solutions (Theorem 1, teor_reduccion)
+//!
+//! The theorem: if `H` is the stabiliser of a point `x_1(t0)` and
+//! `g_1(t)` is a curve in `G` with `g_1(t) x_1(t0) = x_1(t)` (a curve over the
+//! solution of the Lie system on `G/H = RP^1`), then `g = g_1 h` with `h`
+//! solving, on `H`, (eq:--5)
+//!
+//! ```text
+//! h' h^-1 = -Ad(g_1^-1) (sum_a b_a a_a + g_1' g_1^-1)      in T_e H.
+//! ```
+//!
+//! In the representation this is `h' h^-1 = g_1^-1 (A g_1 - g_1')`, which the
+//! library evaluates numerically ([`lie_reduction::reduced_generator`]); the
+//! code below calls it at every quadrature node and checks that the
+//! component outside the stabiliser vanishes. Every known solution is
+//! handled by a *unit homogeneous representative* `u(t)` (`|u| = 1`), which
+//! is regular through poles; for such `u`, `u' ⊥ u`, and since
+//! `A u - u' ∝ u` for a solution, `u' = A u - (u·A u) u`: the derivative
+//! of the frame needs no differentiation of the data.
+//!
+//! - **One solution** ([`GeneralSolution::from_one`]). Take the rotation
+//!   frame `K(t) = [u | J u]` (`J` the rotation by `pi/2`), which maps
+//!   `∞ = (1, 0)` to `x_1(t)`. Then `h~ = K(t)^-1 g(t) K(t0)` fixes `∞`: it
+//!   lies in the affine subgroup, upper triangular, generated by `a1`
+//!   (translations) and `a2` (dilations) — `span{a1, a2}` is the
+//!   catalogue's `aff1`, `[a1, a2] = a1` (the stabiliser of `x_1(t0)` is its
+//!   conjugate by `K(t0)`). Its generator `Omega = K^-1 (A K - K') =
+//!   c1 rho(a1) + c2 rho(a2)`, so `h~ = [[d, d I], [0, 1/d]]` with two
+//!   quadratures, `L = log d^2 = -∫ c2` and then `I = -∫ c1 e^(-L)`: the
+//!   reduced equation is the affine equation `w' = -c1 - c2 w` on the frame
+//!   coordinate `w = K^-1 x`. In the classical frame `K = [[x1, 1], [1, 0]]`
+//!   (`x = x1 + 1/y`) the same generator is `c1 = b2`, `c2 = b1 + 2 b2 x1`,
+//!   i.e. `y' = -(b1 + 2 b2 x1) y - b2` (checked in the tests against
+//!   `reduced_generator`).
+//! - **Two solutions** ([`GeneralSolution::from_two`]). With the frame
+//!   `K = [u1 | u2]` the element `K(t)^-1 g(t) K(t0)` fixes both `∞` and `0`:
+//!   it lies in the one-dimensional diagonal subgroup `exp(R a2)`, the
+//!   stabiliser of two points up to conjugation. Its generator is
+//!   `c2 rho(a2)` (plus a multiple of the identity, which does not act), so
+//!   one quadrature `Lambda = ∫ c2` gives `h~ ∝ diag(e^(-Lambda), 1)`;
+//!   classically `(x - x1)/(x - x2) = C exp(∫ b2 (x1 - x2) dt)`.
+//! - **Three solutions** ([`GeneralSolution::from_three`]). A Möbius map is
+//!   determined by the images of three distinct points, so `g(t)` (up to
+//!   sign) is the map sending `x_i(t0)` to `x_i(t)`
+//!   ([`Mobius::from_three_points`]): no quadrature, and the cross ratio
+//!   ([`cross_ratio`]) `(x, x1; x2, x3)` is constant.
+//!
+//! In all three cases [`GeneralSolution`] holds `g(t)` at the requested
+//! times and gives `x(t) = Phi(g(t), x0)` for any `x0`, through poles of
+//! `x(t)` and of the known solutions alike. For the one- and two-solution
+//! reductions the flow is composed panel by panel,
+//! `g(t_b, t0) = g(t_b, t_a) g(t_a, t0)`, each panel of width at most
+//! `max_step / (1 + |A|)`; on each panel the quadratures are 10-point
+//! Gauss–Legendre (exact for polynomials of degree 19; the inner integral
+//! `L` at the nodes by the degree-9 interpolant), so for smooth
+//! coefficients the quadrature error is far below that of the particular
+//! solutions (a few `1e-15` in the tests; in the panel width `h` it is
+//! `O(h^20)` for the one quadrature of two solutions and `O(h^10)` for the
+//! nested pair of one solution). The coefficients may jump at the breakpoints
+//! of a [`Controls`](crate::Controls) document; panels are split there.
+//!
+//! # Examples
+//!
+//! `x' = 1 + x^2` from `x = 0`: `x = tan t`, with a pole at `t = pi/2`.
+//!
+//! ```
+//! use lie_systems::riccati::{GeneralSolution, ProjectivePoint};
+//! use lie_systems::{Controls, Method, Riccati, SimOptions, SystemError, simulate};
+//!
+//! let u = Controls::constant(&[(3.0, vec![1.0, 0.0, 1.0])]).unwrap();
+//! let exact = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Exact)).unwrap();
+//! assert!((exact.final_state()[0] - 3f64.tan()).abs() < 1e-13);
+//!
+//! // The affine chart cannot pass the pole:
+//! match simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Direct)) {
+//!     Err(SystemError::LeftDomain { t, .. }) => {
+//!         assert!((t - std::f64::consts::FRAC_PI_2).abs() < 1e-6)
+//!     }
+//!     other => panic!("{other:?}"),
+//! }
+//!
+//! // Three particular solutions tan(t + c), as homogeneous points
+//! // (sin, cos): the general solution with no quadrature.
+//! let part = |c: f64| move |t: f64| ProjectivePoint::new((t + c).sin(), (t + c).cos());
+//! let g = GeneralSolution::from_three(&part(0.3), &part(1.0), &part(-0.7), 0.0, &[3.0]).unwrap();
+//! let x = g.solve(ProjectivePoint::affine(0.0).unwrap())[0];
+//! assert!((x.x() - 3f64.tan()).abs() < 1e-13);
+//! ```
+
+mod action;
+mod coefficients;
+mod general;
+mod paths;
+mod points;
+mod superposition;
+
+pub use action::{MobiusAction, exp_trace_free, generator, input_fields};
+pub use coefficients::Coefficients;
+pub(crate) use general::check_times;
+pub use general::{GeneralSolution, ReductionOptions, solution_defect};
+pub use paths::{ParticularSolution, ProjectivePath, integrate_projective};
+pub use points::{Mobius, ProjectivePoint, cross_ratio};
+pub use superposition::{SuperpositionReport, pole_example, superposition_check};
+
+#[cfg(test)]
+mod tests {
+    use super::Coefficients;
+    use super::general::{GL_NODES, rule};
+    use crate::Controls;
+    use crate::models::{constant_segments, locate_constant};
+
+    #[test]
+    fn the_gauss_legendre_rule_and_its_integration_matrix_are_exact() {
+        let r = rule();
+        assert!((r.w.iter().sum::<f64>() - 2.0).abs() < 1e-15);
+        for d in 0..2 * GL_NODES {
+            let got: f64 =
+                r.x.iter()
+                    .zip(&r.w)
+                    .map(|(x, w)| w * x.powi(d as i32))
+                    .sum();
+            let want = if d % 2 == 0 {
+                2.0 / (d as f64 + 1.0)
+            } else {
+                0.0
+            };
+            assert!((got - want).abs() < 1e-14, "degree {d}: {got} vs {want}");
+        }
+        // S integrates polynomials of degree < n exactly from -1 to the nodes.
+        for d in 0..GL_NODES {
+            for (j, xj) in r.x.iter().enumerate() {
+                let got: f64 = (0..GL_NODES)
+                    .map(|k| r.s[j][k] * r.x[k].powi(d as i32))
+                    .sum();
+                let e = d as i32 + 1;
+                let want = (xj.powi(e) - (-1.0f64).powi(e)) / e as f64;
+                assert!((got - want).abs() < 1e-14, "degree {d}, node {j}");
+            }
+        }
+    }
+
+    #[test]
+    fn coefficients_split_at_breakpoints() {
+        let u = Controls::constant(&[
+            (1.0, vec![1.0, 2.0, 3.0]),
+            (0.5, vec![4.0, 5.0, 6.0]),
+            (1.0, vec![7.0, 8.0, 9.0]),
+        ])
+        .unwrap();
+        let c = Coefficients::controls(&u).unwrap();
+        let p = c.pieces(0.2, 2.0).unwrap();
+        let ends: Vec<(f64, f64, Option<usize>)> =
+            p.iter().map(|p| (p.a, p.b, p.segment)).collect();
+        assert_eq!(
+            ends,
+            vec![
+                (0.2, 1.0, Some(0)),
+                (1.0, 1.5, Some(1)),
+                (1.5, 2.0, Some(2))
+            ]
+        );
+        let back = c.pieces(2.0, 0.2).unwrap();
+        assert_eq!(back.len(), 3);
+        assert_eq!((back[0].a, back[0].b, back[0].segment), (2.0, 1.5, Some(2)));
+        // Segment-local evaluation: the value on a piece at its left end is
+        // that piece's, while `eval` is left-continuous.
+        assert_eq!(c.eval_on(Some(1), 1.0).unwrap(), [4.0, 5.0, 6.0]);
+        assert_eq!(c.eval(1.0).unwrap(), [1.0, 2.0, 3.0]);
+        assert!(c.eval(3.0).is_err());
+        assert_eq!(
+            locate_constant(&constant_segments(&u).unwrap(), 1.2),
+            (1, 1.2 - 1.0)
+        );
+    }
+}

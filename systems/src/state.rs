@@ -1,0 +1,59 @@
+//! Distances between states with angle coordinates.
+//!
+//! An angle on `S^1` is represented in `(-pi, pi]` ([`wrap_angle`]); the
+//! difference of two states reduces its periodic coordinates modulo `2 pi`
+//! ([`state_difference`]) and the distance is the largest component
+//! ([`state_distance`]), so that `pi - eps` and `-pi + eps` are `2 eps`
+//! apart.
+
+use std::f64::consts::PI;
+
+/// Wraps an angle to `(-pi, pi]`.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::wrap_angle;
+///
+/// assert_eq!(wrap_angle(std::f64::consts::PI), std::f64::consts::PI);
+/// assert!((wrap_angle(4.0) - (4.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
+pub fn wrap_angle(a: f64) -> f64 {
+    let mut w = a.rem_euclid(2.0 * PI);
+    if w > PI {
+        w -= 2.0 * PI;
+    }
+    w
+}
+
+/// `a - b` coordinate by coordinate, the coordinates in `periodic` (angles)
+/// reduced modulo `2 pi` to `(-pi, pi]`.
+///
+/// # Examples
+///
+/// ```
+/// let d = lie_systems::state_difference(&[1], &[1.0, 3.0], &[0.5, -3.0]);
+/// assert_eq!(d[0], 0.5);
+/// assert!((d[1] - (6.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
+pub fn state_difference(periodic: &[usize], a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .map(|(i, (x, y))| {
+            let d = x - y;
+            if periodic.contains(&i) {
+                wrap_angle(d)
+            } else {
+                d
+            }
+        })
+        .collect()
+}
+
+/// The largest `|component|` of [`state_difference`].
+pub fn state_distance(periodic: &[usize], a: &[f64], b: &[f64]) -> f64 {
+    state_difference(periodic, a, b)
+        .iter()
+        .fold(0.0f64, |m, d| m.max(d.abs()))
+}
