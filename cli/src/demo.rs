@@ -190,11 +190,18 @@ fn compare(
     x0: &[f64],
     controls: &Controls,
 ) -> Result<Trajectory, CliError> {
-    let mut opts = SimOptions::new(Method::Exact);
-    opts.samples = 400;
-    let exact = simulate(system, x0, controls, &opts)?;
-    opts.method = Method::Direct;
-    let direct = simulate(system, x0, controls, &opts)?;
+    let exact = simulate(
+        system,
+        x0,
+        controls,
+        &SimOptions::new(Method::Exact).samples(400)?,
+    )?;
+    let direct = simulate(
+        system,
+        x0,
+        controls,
+        &SimOptions::new(Method::Direct).samples(400)?,
+    )?;
     let diff = exact
         .states
         .iter()
@@ -282,9 +289,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
         let n = from.len();
         let steerer = Steerer::new(system)?;
         let r = steerer.steer(&from[..n], &to[..n], &SteerOptions::default())?;
-        let mut opts = SimOptions::new(Method::Direct);
-        opts.rtol = 1e-13;
-        opts.atol = 1e-15;
+        let opts = SimOptions::new(Method::Direct).tolerances(1e-13, 1e-15)?;
         let direct = simulate(system, &from[..n], &r.controls, &opts)?;
         let direct_error = direct
             .final_state()

@@ -20,7 +20,7 @@ use criterion::{Criterion, criterion_main};
 use lie_core::catalogue;
 use lie_groups::{Coordinates, ExactGroup};
 use lie_reduction::WeiNorman;
-use lie_systems::{ControlSystem, Controls, RigidBody, batch};
+use lie_systems::{Controls, RigidBody, batch};
 
 /// Deterministic pseudo-random values in `[-1, 1]`.
 struct XorShift(u64);
@@ -36,7 +36,7 @@ impl XorShift {
 
 fn benches(c: &mut Criterion) {
     let rb = RigidBody::new();
-    let ls = rb.lie_system().expect("a Lie system");
+    let ls = rb.lie_system();
     let mut rng = XorShift(0x1234_5678_9ABC_DEF1);
     let jobs: Vec<(Vec<f64>, Controls)> = (0..500)
         .map(|_| {

@@ -134,7 +134,7 @@ fn rigid_body(c: &mut Criterion) {
     let exact = final_state(&rb, &u, &exact_opts);
     let direct = final_state(&rb, &u, &direct_opts);
     let reference = final_state(&rb, &u, &options(Method::Direct, 1e-13));
-    let ls = rb.lie_system().expect("the rigid body is a Lie system");
+    let ls = rb.lie_system();
     let raw = ls.solve(&X0, &u, &[total]).expect("valid controls");
     eprintln!(
         "rigid-body, {SEGMENTS} segments, T = {total:.3}: final state {exact:?} \
@@ -206,7 +206,7 @@ fn quadratic(c: &mut Criterion) {
     let mut group = c.benchmark_group("quadratic");
     group.throughput(Throughput::Elements(COUNT as u64));
     for system in &systems {
-        let ls = system.lie_system().expect("a Lie system");
+        let ls = system.exact().lie_system().expect("a Lie system");
         let x0: Vec<f64> = X0
             .iter()
             .chain(&[0.4])

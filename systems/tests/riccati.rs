@@ -53,8 +53,8 @@ use lie_systems::riccati::{
     integrate_projective, pole_example, solution_defect, superposition_check,
 };
 use lie_systems::{
-    ControlSegment, ControlSystem, Controls, Input, Method, Riccati, SimOptions, SystemError,
-    simulate,
+    ControlSegment, ControlSystem, Controls, Input, Method, NoExact, ParameterError, RhsError,
+    Riccati, SimOptions, SystemError, simulate,
 };
 use nalgebra::{DMatrix, Matrix2};
 use proptest::prelude::*;
@@ -242,9 +242,7 @@ proptest! {
     #[test]
     fn exact_piecewise_constant_matches_direct(p in pieces(), x0 in -2.0..2.0f64) {
         let u = Controls::constant(&p).unwrap();
-        let mut o = SimOptions::new(Method::Exact);
-        o.samples = 20;
-        let exact = simulate(&Riccati, &[x0], &u, &o).unwrap();
+        let exact = simulate(&Riccati, &[x0], &u, &SimOptions::new(Method::Exact).samples(20).unwrap()).unwrap();
         let path = Riccati.direct_projective(pt(x0), &u, &opts(1e-12)).unwrap();
         let direct = path.sample(&exact.t).unwrap();
         let exact_pts: Vec<ProjectivePoint> =
@@ -252,7 +250,7 @@ proptest! {
         let e = max_chordal(&exact_pts, &direct);
         prop_assert!(e < 1e-10, "projective direct vs exact: {e:.2e}");
         // The affine chart agrees wherever it does not meet a pole.
-        o.method = Method::Direct;
+        let o = SimOptions::new(Method::Direct).samples(20).unwrap();
         match simulate(&Riccati, &[x0], &u, &o) {
             Ok(d) => {
                 for (a, b) in d.states.iter().zip(&exact.states) {
@@ -419,9 +417,13 @@ fn tan_from(c: f64) -> impl Fn(f64) -> Result<ProjectivePoint, SystemError> {
 #[test]
 fn through_the_pole_of_tan() {
     let u = Controls::constant(&[(3.0, vec![1.0, 0.0, 1.0])]).unwrap();
-    let mut o = SimOptions::new(Method::Exact);
-    o.samples = 60;
-    let exact = simulate(&Riccati, &[0.0], &u, &o).unwrap();
+    let exact = simulate(
+        &Riccati,
+        &[0.0],
+        &u,
+        &SimOptions::new(Method::Exact).samples(60).unwrap(),
+    )
+    .unwrap();
     for (t, x) in exact.t.iter().zip(&exact.states) {
         assert!(pt(x[0]).chordal_distance(&pt(t.tan())) < 1e-14, "t = {t}");
     }
@@ -432,7 +434,7 @@ fn through_the_pole_of_tan() {
         assert!(x.is_finite() && (x - exact.t[i].tan()).abs() < 1e-12 * (1.0 + x * x));
     }
     // The affine chart stops at the pole, naming the time.
-    o.method = Method::Direct;
+    let o = SimOptions::new(Method::Direct).samples(60).unwrap();
     match simulate(&Riccati, &[0.0], &u, &o) {
         Err(SystemError::LeftDomain { t, constraint }) => {
             assert!((t - FRAC_PI_2).abs() < 1e-6, "t = {t}");
@@ -659,7 +661,10 @@ fn non_finite_controls_are_clear_errors() {
     let e = Riccati
         .rhs(&[0.0], &[0.0, f64::NAN, 0.0], &mut dx)
         .unwrap_err();
-    assert!(e.contains("b1"), "{e}");
+    assert!(
+        matches!(&e, RhsError::Input { name, .. } if name == "b1"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -723,6 +728,13 @@ fn a_curve_that_is_not_a_solution_is_rejected() {
         ..ReductionOptions::default()
     };
     let e = GeneralSolution::from_one(&coef, &tan_from(0.0), 0.0, &[1.0], &bad).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SystemError::Parameter(ParameterError::ReductionOptions(_))
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("max_step"), "{e}");
 }
 
@@ -733,6 +745,16 @@ fn other_bad_input() {
         Controls::from_json(r#"{"segments": [{"duration": 1, "u": [1, {"poly": [0, 1]}, 0]}]}"#)
             .unwrap();
     let e = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Exact)).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SystemError::NoExact(NoExact::NotConstant {
+                segment: 1,
+                input: 1
+            })
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("piecewise-constant"), "{e}");
     // ... but the direct methods handle them.
     let d = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Direct)).unwrap();
@@ -769,7 +791,13 @@ fn other_bad_input() {
     .unwrap_err();
     assert!(matches!(e, SystemError::Domain { .. }), "{e}");
     let e = superposition_check(&u, pt(0.0), &[], 10, 1e-10).unwrap_err();
-    assert!(e.to_string().contains("1, 2 or 3"), "{e}");
+    assert!(
+        matches!(
+            e,
+            SystemError::Parameter(ParameterError::ParticularSolutions(0))
+        ),
+        "{e}"
+    );
     // The particular solution trait is implemented by paths and closures.
     fn takes(_: &impl ParticularSolution) {}
     takes(&p);

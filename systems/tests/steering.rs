@@ -54,8 +54,8 @@ use proptest::prelude::*;
 
 use lie_systems::{
     Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, LieSystemSteerer, Method,
-    RigidBody, SimOptions, SteerOptions, SteerResult, Steerer, SystemError, Unicycle, simulate,
-    wrap_angle,
+    ParameterError, RigidBody, SimOptions, SteerOptions, SteerResult, Steerer, SystemError,
+    Unicycle, simulate, wrap_angle,
 };
 
 /// The exact endpoint error accepted (rounding level).
@@ -120,9 +120,9 @@ static CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
             let steerer = Steerer::new(system).unwrap_or_else(|e| panic!("{name}: {e}"));
             let lie = match system.exact().feedback() {
                 Some(fb) => fb.lie_system(),
-                None => system.lie_system().unwrap(),
+                None => system.exact().lie_system().unwrap(),
             };
-            for d in 0..=steerer.steerer().expect("polynomial steering").degree() {
+            for d in 0..=steerer.polynomial().expect("polynomial steering").degree() {
                 lie.propagator(d).unwrap();
             }
             Case {
@@ -218,12 +218,10 @@ fn final_state(
     controls: &Controls,
     method: Method,
 ) -> Vec<f64> {
-    let opts = SimOptions {
-        samples: 1,
-        rtol: 1e-13,
-        atol: 1e-15,
-        ..SimOptions::new(method)
-    };
+    let opts = SimOptions::new(method)
+        .samples(1)
+        .and_then(|o| o.tolerances(1e-13, 1e-15))
+        .unwrap();
     simulate(sys, x0, controls, &opts)
         .unwrap_or_else(|e| {
             panic!(
@@ -591,35 +589,40 @@ fn wrong_lengths_are_dimension_errors() {
         for len in [0, n - 1, n + 1] {
             let bad = vec![0.1; len];
             match steer.steer(&bad, &ok, &SteerOptions::default()) {
-                Err(SystemError::Dimension { expected, got, .. }) => {
-                    assert_eq!((expected, got), (n, len), "{name}");
+                Err(SystemError::Dimension {
+                    expected, found, ..
+                }) => {
+                    assert_eq!((expected, found), (n, len), "{name}");
                 }
                 other => panic!("{name}: start of length {len}: {other:?}"),
             }
             match steer.steer(&ok, &bad, &SteerOptions::default()) {
-                Err(SystemError::Dimension { expected, got, .. }) => {
-                    assert_eq!((expected, got), (n, len), "{name}");
+                Err(SystemError::Dimension {
+                    expected, found, ..
+                }) => {
+                    assert_eq!((expected, found), (n, len), "{name}");
                 }
                 other => panic!("{name}: goal of length {len}: {other:?}"),
             }
         }
     }
     // The bare steerer too (the car's: chained coordinates, length 4).
-    let s = LieSystemSteerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
+    let s = LieSystemSteerer::new(system("brockett").exact().lie_system().unwrap(), &[]).unwrap();
     assert!(matches!(
         s.steer(&[0.0; 2], &[0.0; 3], &SteerOptions::default()),
         Err(SystemError::Dimension {
             expected: 3,
-            got: 2,
+            found: 2,
             ..
         })
     ));
-    let c = LieSystemSteerer::new_chained(system("chained:5").lie_system().unwrap()).unwrap();
+    let c =
+        LieSystemSteerer::new_chained(system("chained:5").exact().lie_system().unwrap()).unwrap();
     assert!(matches!(
         c.steer(&[0.0; 5], &[0.0; 6], &SteerOptions::default()),
         Err(SystemError::Dimension {
             expected: 5,
-            got: 6,
+            found: 6,
             ..
         })
     ));
@@ -645,7 +648,7 @@ fn non_finite_coordinates_are_domain_errors() {
             }
         }
     }
-    let s = LieSystemSteerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
+    let s = LieSystemSteerer::new(system("brockett").exact().lie_system().unwrap(), &[]).unwrap();
     assert!(matches!(
         s.steer(&[0.0, f64::NAN, 0.0], &[0.0; 3], &SteerOptions::default()),
         Err(SystemError::Domain { .. })
@@ -665,8 +668,11 @@ fn non_positive_or_non_finite_bounds_are_errors() {
                 ..SteerOptions::default()
             };
             match steer.steer(&x0, &x1, &opts) {
-                Err(SystemError::Unsupported(msg)) => {
-                    assert!(msg.contains("bound"), "{name}, bound {b}: {msg}");
+                Err(SystemError::Parameter(ParameterError::InputBound(v))) => {
+                    assert!(
+                        v == b || (v.is_nan() && b.is_nan()),
+                        "{name}, bound {b}: {v}"
+                    );
                 }
                 other => panic!("{name}: bound {b}: expected an error, got {other:?}"),
             }
@@ -687,7 +693,7 @@ proptest! {
         bound in proptest::option::of(0.1f64..3.0),
     ) {
         let steerer = Steerer::new(&Unicycle).unwrap();
-        prop_assert!(steerer.steerer().is_none());
+        prop_assert!(steerer.polynomial().is_none());
         let opts = SteerOptions { bound, ..SteerOptions::default() };
         let r = steerer.steer(&x0, &x1, &opts).unwrap();
         prop_assert!(r.error < 1e-13, "error {}", r.error);
@@ -700,9 +706,7 @@ proptest! {
                 }
             }
         }
-        let mut o = SimOptions::new(Method::Direct);
-        o.rtol = 1e-12;
-        o.atol = 1e-13;
+        let o = SimOptions::new(Method::Direct).tolerances(1e-12, 1e-13).unwrap();
         let d = simulate(&Unicycle, &x0, &r.controls, &o).unwrap();
         let f = d.final_state();
         for i in 0..3 {
@@ -729,7 +733,7 @@ fn unicycle_steering_rejects_bad_input() {
         };
         match steerer.steer(&[0.0; 3], &[1.0, 1.0, 1.0], &o) {
             // The same error as the other systems' steering.
-            Err(SystemError::Unsupported(msg)) => assert!(msg.contains("bound"), "{msg}"),
+            Err(SystemError::Parameter(ParameterError::InputBound(v))) => assert_eq!(v, b),
             other => panic!("bound {b}: {other:?}"),
         }
     }

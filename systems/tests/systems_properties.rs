@@ -34,8 +34,8 @@ use std::sync::LazyLock;
 
 use lie_systems::{
     Brockett, Chained, ControlSegment, ControlSystem, Controls, Feedback, Input, InputKind,
-    KinematicCar, Method, RigidBody, SimOptions, SystemError, Trajectory, Unicycle,
-    chained_coordinates, new_input_fields, simulate, system_by_name, wrap_angle,
+    KinematicCar, Method, NoExact, ParameterError, RigidBody, SimOptions, SystemError, Trajectory,
+    Unicycle, chained_coordinates, new_input_fields, simulate, system_by_name, wrap_angle,
 };
 use num_dual::Dual64;
 use proptest::prelude::*;
@@ -288,7 +288,7 @@ proptest! {
         u in controls(2, 0.3),
     ) {
         let car = &CARS[which];
-        let o = SimOptions { inputs: Some(InputKind::Chained), ..opts(Method::Direct) };
+        let o = opts(Method::Direct).inputs(Some(InputKind::Chained));
         let direct = match simulate(car, &x0, &u, &o) {
             Err(SystemError::LeftDomain { .. }) => None,
             other => Some(other.unwrap()),
@@ -329,7 +329,7 @@ proptest! {
     fn to_new_inverts_from_new(which in 0usize..2, z in point(4, 10.0)) {
         let car = &CARS[which];
         let x = car.from_new(&z);
-        prop_assert!(car.domain().check(&x).is_ok(), "from_new({z:?}) = {x:?} is outside the domain");
+        prop_assert!(ControlSystem::domain(car).check(&x).is_ok(), "from_new({z:?}) = {x:?} is outside the domain");
         let back = car.to_new(&x).unwrap();
         for (i, (a, b)) in z.iter().zip(&back).enumerate() {
             prop_assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "component {i}: {z:?} -> {x:?} -> {back:?}");
@@ -398,7 +398,7 @@ proptest! {
     ) {
         let rb = &*RIGID_BODY;
         let total = u.total_time();
-        let raw = rb.lie_system().unwrap().solve(&x0, &u, &[total]).unwrap();
+        let raw = rb.lie_system().solve(&x0, &u, &[total]).unwrap();
         for method in [Method::Exact, Method::Direct] {
             let t = simulate(rb, &x0, &u, &opts(method)).unwrap();
             for s in &t.states {
@@ -502,10 +502,7 @@ fn controls_of_the_wrong_arity() {
     }
     // The car with physical inputs needs two as well.
     let u = Controls::constant(&[(0.5, vec![0.1])]).unwrap();
-    let o = SimOptions {
-        inputs: Some(InputKind::Physical),
-        ..opts(Method::Direct)
-    };
+    let o = opts(Method::Direct).inputs(Some(InputKind::Physical));
     assert!(matches!(
         simulate(&CARS[0], &[0.0; 4], &u, &o),
         Err(SystemError::Controls { .. })
@@ -625,10 +622,7 @@ fn initial_state_outside_the_car_domain() {
         for (x0, name) in cases {
             for method in [Method::Exact, Method::Direct] {
                 for kind in [InputKind::Chained, InputKind::Physical] {
-                    let o = SimOptions {
-                        inputs: Some(kind),
-                        ..opts(method)
-                    };
+                    let o = opts(method).inputs(Some(kind));
                     match simulate(car, &x0, &u, &o) {
                         Err(SystemError::Domain {
                             constraint, state, ..
@@ -683,13 +677,10 @@ fn trajectory_that_leaves_the_domain_through_phi() {
 #[test]
 fn exact_car_with_physical_inputs_is_unsupported() {
     let u = Controls::constant(&[(0.5, vec![0.1, 0.1])]).unwrap();
-    let o = SimOptions {
-        inputs: Some(InputKind::Physical),
-        ..opts(Method::Exact)
-    };
+    let o = opts(Method::Exact).inputs(Some(InputKind::Physical));
     assert!(matches!(
         simulate(&CARS[0], &[0.0; 4], &u, &o),
-        Err(SystemError::Unsupported(_))
+        Err(SystemError::NoExact(NoExact::PhysicalInputs { .. }))
     ));
     // Also when the document says so.
     let u = Controls::from_json(
@@ -697,7 +688,9 @@ fn exact_car_with_physical_inputs_is_unsupported() {
     )
     .unwrap();
     match simulate(&CARS[1], &[0.0; 4], &u, &opts(Method::Exact)) {
-        Err(SystemError::Unsupported(m)) => assert!(m.contains("chained"), "{m}"),
+        Err(e @ SystemError::NoExact(NoExact::PhysicalInputs { .. })) => {
+            assert!(e.to_string().contains("chained"), "{e}")
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -710,9 +703,13 @@ fn exact_unicycle_needs_a_constant_turn_rate() {
     ] {
         let u = Controls::from_json(text).unwrap();
         match simulate(&Unicycle, &[0.0; 3], &u, &opts(Method::Exact)) {
-            Err(SystemError::Unsupported(m)) => {
-                assert!(m.contains("segment 2") || m.contains("Fourier"), "{m}")
-            }
+            Err(SystemError::NoExact(
+                NoExact::TurnRate { segment: 2 }
+                | NoExact::Fourier {
+                    segment: 1,
+                    input: 2,
+                },
+            )) => {}
             other => panic!("{text}: {other:?}"),
         }
         // The direct method handles them.
@@ -728,13 +725,10 @@ fn exact_unicycle_needs_a_constant_turn_rate() {
     assert!(d < 1e-9, "{d}");
     // And the unicycle has no chained form.
     let u = Controls::constant(&[(0.5, vec![1.0, 0.0])]).unwrap();
-    let o = SimOptions {
-        inputs: Some(InputKind::Chained),
-        ..opts(Method::Direct)
-    };
+    let o = opts(Method::Direct).inputs(Some(InputKind::Chained));
     assert!(matches!(
         simulate(&Unicycle, &[0.0; 3], &u, &o),
-        Err(SystemError::Unsupported(_))
+        Err(SystemError::NoChainedForm { .. })
     ));
 }
 
@@ -763,7 +757,9 @@ fn system_names() {
         "",
     ] {
         match system_by_name(name, 1.0) {
-            Err(SystemError::Unsupported(m)) => assert!(!m.is_empty(), "{name}"),
+            Err(e @ (SystemError::UnknownSystem { .. } | SystemError::Parameter(_))) => {
+                assert!(!e.to_string().is_empty(), "{name}")
+            }
             Err(other) => panic!("{name}: {other}"),
             Ok(s) => panic!("{name} accepted as {}", s.name()),
         }
@@ -772,7 +768,7 @@ fn system_names() {
         assert!(
             matches!(
                 system_by_name("kinematic-car", l),
-                Err(SystemError::Unsupported(_))
+                Err(SystemError::Parameter(ParameterError::Wheelbase(_)))
             ),
             "l = {l}"
         );
@@ -788,8 +784,10 @@ fn initial_state_of_the_wrong_length() {
             let x0 = vec![0.1; len];
             for method in [Method::Exact, Method::Direct] {
                 match simulate(system, &x0, &u, &opts(method)) {
-                    Err(SystemError::Dimension { expected, got, .. }) => {
-                        assert_eq!((expected, got), (n, len), "{}", system.name());
+                    Err(SystemError::Dimension {
+                        expected, found, ..
+                    }) => {
+                        assert_eq!((expected, found), (n, len), "{}", system.name());
                     }
                     other => panic!(
                         "{} {method:?}, x0 of length {len}: {other:?}",
@@ -834,10 +832,7 @@ fn left_domain_time_is_the_crossing_time() {
 fn theta_boundary_is_reported_as_leaving_the_domain() {
     let t_cross = 1.0 / 1.2f64.tan();
     let u = Controls::constant(&[(1.0, vec![1.0, 0.0])]).unwrap();
-    let o = SimOptions {
-        inputs: Some(InputKind::Physical),
-        ..opts(Method::Direct)
-    };
+    let o = opts(Method::Direct).inputs(Some(InputKind::Physical));
     match simulate(&CARS[0], &[0.0, 0.0, 0.0, 1.2], &u, &o) {
         Err(SystemError::LeftDomain { t, constraint }) => {
             assert!(constraint.contains("theta"), "{constraint}");

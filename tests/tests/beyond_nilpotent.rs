@@ -18,7 +18,8 @@ use lie_groups::{Coordinates, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{check_axioms_at, fundamental_field_at};
 use lie_reduction::ClosedFormWeiNorman;
 use lie_systems::{
-    ControlSystem, Controls, Method, SimOptions, Unicycle, UnicycleAction, simulate, wrap_angle,
+    ClosedForm, ControlSystem, Controls, Method, SimOptions, Unicycle, UnicycleAction, simulate,
+    wrap_angle,
 };
 
 fn wn_matches_expm(name: &str, order: &[usize], b: &[f64], t: f64) -> Result<(), TestCaseError> {
@@ -131,9 +132,7 @@ proptest! {
             let e = if i == 2 { wrap_angle(f[i] - x[i]) } else { f[i] - x[i] };
             prop_assert!(e.abs() < 1e-12, "exact {f:?} vs arcs {x:?}");
         }
-        let mut o = SimOptions::new(Method::Direct);
-        o.rtol = 1e-12;
-        o.atol = 1e-13;
+        let o = SimOptions::new(Method::Direct).tolerances(1e-12, 1e-13).unwrap();
         let d = simulate(&Unicycle, &x0, &controls, &o).unwrap();
         let g = d.final_state();
         for i in 0..3 {
@@ -233,5 +232,5 @@ fn the_unicycle_rejects_empty_controls() {
         segments: vec![],
         inputs: None,
     };
-    assert!(Unicycle.exact_states(&[0.0; 3], &c, &[0.0]).is_err());
+    assert!(Unicycle.states(&[0.0; 3], &c, &[0.0]).is_err());
 }

@@ -327,7 +327,7 @@ fn polys(list: &[&str]) -> Vec<Poly> {
 /// (comm_lie_alg_kin_car_feed).
 #[test]
 fn chained_form_closure_as_printed() {
-    let ls = CHAINED4.lie_system().unwrap();
+    let ls = CHAINED4.lie_system();
     let fields = &ls.closure().fields;
     assert_eq!(fields.len(), 4);
     let want = [
@@ -501,7 +501,7 @@ fn quadratures_for_one_constant_segment() {
 /// (comm_camp_vec_rb_two_osc).
 #[test]
 fn rigid_body_closure_as_printed() {
-    let ls = RIGID_BODY.lie_system().unwrap();
+    let ls = RIGID_BODY.lie_system();
     assert_eq!(
         ls.algebra().nonzero_brackets(),
         catalogue::rigid_body().nonzero_brackets()
@@ -533,7 +533,7 @@ proptest! {
         let rb = &*RIGID_BODY;
         let u = to_controls(&pieces);
         let traj = simulate(rb, &x0, &u, &SimOptions::new(Method::Exact)).unwrap();
-        let lib_v = rb.lie_system().unwrap().solve_v(&u, &traj.t).unwrap();
+        let lib_v = rb.lie_system().solve_v(&u, &traj.t).unwrap();
         for (k, (t, x)) in traj.t.iter().zip(&traj.states).enumerate() {
             let v = RB_QUADRATURES.v(&pieces, *t);
             assert_close(&lib_v[k], &v, 1e-12, &format!("v at t = {t}"));

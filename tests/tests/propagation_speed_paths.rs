@@ -46,9 +46,13 @@ static PROPAGATORS: LazyLock<Vec<(String, usize, Arc<Propagator>)>> = LazyLock::
         Box::new(Brockett::new()),
     ];
     for s in &systems {
-        let ls = s.lie_system().expect("a Lie system");
+        let ls = s.exact().lie_system().expect("a Lie system");
         for degree in 0..=2 {
-            out.push((s.name(), degree, ls.propagator(degree).expect("nilpotent")));
+            out.push((
+                s.name().to_string(),
+                degree,
+                ls.propagator(degree).expect("nilpotent"),
+            ));
         }
     }
     for (name, generators) in [("free-nilpotent:2,3", 2), ("free-nilpotent:3,2", 3)] {
@@ -344,7 +348,7 @@ fn long_runs_go_through_several_blocks() {
 #[test]
 fn batch_of_mixed_degrees_and_fourier_inputs_matches_solve() {
     let rb = RigidBody::new();
-    let ls = rb.lie_system().unwrap();
+    let ls = rb.lie_system();
     let seg = |d: f64, u: Vec<Input>| ControlSegment { duration: d, u };
     let poly = |c: &[f64]| Input::Poly(c.to_vec());
     // The first segment is constant, later ones quadratic: the degree is
@@ -403,7 +407,7 @@ fn batch_of_mixed_degrees_and_fourier_inputs_matches_solve() {
 #[test]
 fn batch_with_reused_scratch_matches_solve() {
     let rb = RigidBody::new();
-    let ls = rb.lie_system().unwrap();
+    let ls = rb.lie_system();
     let jobs: Vec<(Vec<f64>, Controls)> = (0..50)
         .map(|i| {
             let pieces: Vec<(f64, Vec<f64>)> = (0..(i % 40 + 1))
