@@ -170,7 +170,7 @@ fn exact_reference(
     let degree = controls
         .piecewise_polynomial()
         .map(|p| p.degree())
-        .ok_or_else(|| SystemError::NoExact(crate::NoExact::NotPolynomial))?;
+        .ok_or(SystemError::NoExact(crate::NoExact::NotPolynomial))?;
     let prop = ls.propagator(degree)?;
     let closed = prop.closed_form();
     let d = closed.len();
