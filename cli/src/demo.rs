@@ -190,18 +190,11 @@ fn compare(
     x0: &[f64],
     controls: &Controls,
 ) -> Result<Trajectory, CliError> {
-    let exact = simulate(
-        system,
-        x0,
-        controls,
-        &SimOptions::new(Method::Exact).samples(400)?,
-    )?;
-    let direct = simulate(
-        system,
-        x0,
-        controls,
-        &SimOptions::new(Method::Direct).samples(400)?,
-    )?;
+    let run = |method| -> Result<Trajectory, CliError> {
+        let opts = SimOptions::new(method).samples(400)?;
+        Ok(simulate(system, x0, controls, &opts)?)
+    };
+    let (exact, direct) = (run(Method::Exact)?, run(Method::Direct)?);
     let diff = exact
         .states
         .iter()

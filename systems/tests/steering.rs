@@ -55,7 +55,7 @@ use proptest::prelude::*;
 use lie_systems::{
     Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, LieSystemSteerer, Method,
     ParameterError, RigidBody, SimOptions, SteerOptions, SteerResult, Steerer, SystemError,
-    Unicycle, simulate, wrap_angle,
+    Unicycle, simulate, state_distance, wrap_angle,
 };
 
 /// The exact endpoint error accepted (rounding level).
@@ -197,19 +197,7 @@ fn random_pairs(name: &str, count: usize, salt: u64) -> Vec<(Vec<f64>, Vec<f64>)
 /// `2 pi`.
 fn dist(sys: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    let periodic = sys.domain().periodic_coordinates();
-    a.iter()
-        .zip(b)
-        .enumerate()
-        .map(|(i, (p, q))| {
-            let d = p - q;
-            if periodic.contains(&i) {
-                wrap_angle(d).abs()
-            } else {
-                d.abs()
-            }
-        })
-        .fold(0.0, f64::max)
+    state_distance(sys.domain().periodic_coordinates(), a, b)
 }
 
 fn final_state(

@@ -203,13 +203,11 @@ fn chained_fields(z: &[f64]) -> [[f64; 4]; 2] {
 
 fn assert_close(got: &[f64], want: &[f64], rel: f64, what: &str) {
     let scale = want.iter().fold(1.0f64, |m, w| m.max(w.abs()));
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= rel * scale,
-            "{what}: component {i}: {g} vs {w} (got {got:?}, want {want:?})"
-        );
-    }
     assert_eq!(got.len(), want.len(), "{what}: lengths");
+    assert!(
+        approx::abs_diff_eq!(got, want, epsilon = rel * scale),
+        "{what}: {got:?} vs {want:?}"
+    );
 }
 
 // ---------------------------------------------------------------------------
@@ -385,6 +383,35 @@ fn in_half_open(a: f64) -> bool {
 fn same_angle(a: f64, b: f64, tol: f64) -> bool {
     let k = (a - b) / (2.0 * PI);
     (k - k.round()).abs() * 2.0 * PI <= tol * (1.0 + a.abs())
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// The hand-written right-hand sides of the systems given by their
+    /// fields (Brockett, rigid body, chained form) are `sum_a u_a X_a(x)`
+    /// of the fields their [`LieSystem`](lie_systems::LieSystem) holds.
+    #[test]
+    fn hand_written_rhs_is_the_sum_of_the_fields(
+        x in point(6, 3.0),
+        u in point(2, 2.0),
+    ) {
+        let mut systems: Vec<(&dyn ControlSystem, &lie_systems::LieSystem)> = vec![
+            (&*BROCKETT, BROCKETT.lie_system()),
+            (&*RIGID_BODY, RIGID_BODY.lie_system()),
+        ];
+        for n in 3..=6 {
+            systems.push((chained(n), chained(n).lie_system()));
+        }
+        for (system, lie) in systems {
+            let n = system.state_names().len();
+            prop_assert_eq!(system.state_names(), lie.state_names());
+            let (mut hand, mut fields) = (vec![0.0; n], vec![0.0; n]);
+            system.rhs(&x[..n], &u, &mut hand).unwrap();
+            lie.rhs(&x[..n], &u, &mut fields);
+            assert_close(&hand, &fields, 1e-14, system.name());
+        }
+    }
 }
 
 proptest! {
