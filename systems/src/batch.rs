@@ -20,10 +20,10 @@
 //! # Examples
 //!
 //! ```
-//! use lie_systems::{batch, Controls, ControlSystem, RigidBody};
+//! use lie_systems::{batch, Controls, RigidBody};
 //!
 //! let rb = RigidBody::new();
-//! let ls = rb.lie_system().unwrap();
+//! let ls = rb.lie_system();
 //! let u = Controls::constant(&[(1.0, vec![1.0, 0.5])]).unwrap();
 //! let jobs = vec![(vec![0.0, 0.0, 0.0], u.clone()), (vec![1.0, 0.0, 0.0], u)];
 //! let out = batch::final_states(ls, &jobs, 2).unwrap();

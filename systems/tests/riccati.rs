@@ -639,13 +639,26 @@ fn non_finite_controls_are_clear_errors() {
         }],
         inputs: None,
     };
+    let bad_input = |e: &SystemError| {
+        matches!(
+            e,
+            SystemError::Controls {
+                segment: 1,
+                input: 2,
+                ..
+            }
+        )
+    };
     let e = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Exact)).unwrap_err();
+    assert!(bad_input(&e), "{e}");
     assert!(e.to_string().contains("not finite"), "{e}");
     let e = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Direct)).unwrap_err();
+    assert!(bad_input(&e), "{e}");
     assert!(e.to_string().contains("not finite"), "{e}");
     let e = Riccati
         .direct_projective(pt(0.0), &u, &opts(1e-10))
         .unwrap_err();
+    assert!(matches!(e, SystemError::Controls { .. }), "{e}");
     assert!(e.to_string().contains("not finite"), "{e}");
     // A smooth coefficient that blows up: the error names b2 and the time.
     let f = |t: f64| [1.0, 0.0, if t > 0.5 { f64::NAN } else { 1.0 }];
