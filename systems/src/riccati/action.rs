@@ -1,4 +1,8 @@
 //! The generator, the exponential and the action of `SL(2, R)` on `RP^1`.
+//!
+//! `A(t) = [[b1/2, b0], [-b2, -b1/2]]` is `-sum_a b_a rho(a_a)` in the
+//! representation of `sl(2, R)` whose fundamental fields are `d_x, x d_x,
+//! x^2 d_x`; `exp(s A) = C I + S A` by Cayley–Hamilton (`A^2 = delta I`).
 
 use std::sync::OnceLock;
 

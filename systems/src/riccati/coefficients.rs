@@ -1,4 +1,6 @@
-//! The coefficients `b(t) = (b0, b1, b2)` of a Riccati equation.
+//! The coefficients `b(t) = (b0, b1, b2)` of a Riccati equation: smooth
+//! in time, or a controls document smooth on each segment (split at the
+//! breakpoints so that no integration or quadrature straddles a jump).
 
 use std::fmt;
 

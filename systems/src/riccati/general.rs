@@ -1,4 +1,7 @@
-//! The general solution from one, two or three particular solutions (Theorem 1).
+//! The general solution from one, two or three particular solutions
+//! (Theorem 1, teor_reduccion): `g = K h K(t0)^-1` with `h` in the
+//! stabiliser of one point (two quadratures), of two points (one
+//! quadrature), or `g` the Möbius map of three points (none).
 
 use std::sync::OnceLock;
 

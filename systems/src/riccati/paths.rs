@@ -1,4 +1,7 @@
 //! Particular solutions and direct integration in homogeneous coordinates.
+//!
+//! `(p, q)' = A(t) (p, q)` is linear, so its solutions pass through the
+//! poles `x = ∞` of the affine chart; DOP853 integrates it piece by piece.
 
 use lie_core::ode::{self, Options};
 

@@ -1,4 +1,9 @@
 //! Points of the projective line and Möbius maps.
+//!
+//! A point of `RP^1` is a unit homogeneous vector `(p, q)`, `x = p / q`; a
+//! Möbius map is a matrix of `SL(2, R)` up to sign acting linearly on
+//! `(p, q)`, i.e. by `x -> (m11 x + m12) / (m21 x + m22)`, determined by the
+//! images of three distinct points; the cross ratio is its invariant.
 
 use std::fmt;
 

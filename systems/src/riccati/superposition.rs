@@ -1,4 +1,5 @@
-//! A check for demos: superposition against direct integration.
+//! A check for demos: the superposition formulas `x(t) = Phi(g(t), x0)`
+//! against direct integration (and the exact Möbius solution).
 
 use std::fmt;
 
