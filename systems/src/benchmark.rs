@@ -168,8 +168,7 @@ fn exact_reference(
     controls: &Controls,
 ) -> Result<Vec<f64>, SystemError> {
     let degree = controls
-        .piecewise_polynomial()
-        .map(|p| p.degree())
+        .degree()
         .ok_or(SystemError::NoExact(crate::NoExact::NotPolynomial))?;
     let prop = ls.propagator(degree)?;
     let closed = prop.closed_form();

@@ -29,8 +29,6 @@
 
 use serde_json::{Value, json};
 
-use lie_reduction::{PiecewisePolynomial, Segment};
-
 use crate::error::SystemError;
 
 /// One input on one segment.
@@ -439,28 +437,6 @@ impl Controls {
         self.segments[j].u.iter().map(|u| u.eval(s)).collect()
     }
 
-    /// As piecewise-polynomial controls, if no input is Fourier.
-    pub fn piecewise_polynomial(&self) -> Option<PiecewisePolynomial> {
-        let segments: Option<Vec<Segment>> = self
-            .segments
-            .iter()
-            .map(|s| {
-                let coefficients: Option<Vec<Vec<f64>>> =
-                    s.u.iter()
-                        .map(|u| match u {
-                            Input::Poly(c) => Some(c.clone()),
-                            Input::Fourier { .. } => None,
-                        })
-                        .collect();
-                Some(Segment {
-                    duration: s.duration,
-                    coefficients: coefficients?,
-                })
-            })
-            .collect();
-        PiecewisePolynomial::new(segments?, self.arity()).ok()
-    }
-
     /// The document as JSON.
     pub fn to_json(&self) -> Value {
         let mut v = json!({
@@ -549,7 +525,7 @@ mod tests {
         let c = Controls::from_json(text).unwrap();
         let back = Controls::from_value(&c.to_json()).unwrap();
         assert_eq!(c, back);
-        assert!(c.piecewise_polynomial().is_none());
+        assert!(c.degree().is_none());
         assert_eq!(c.inputs, Some(InputKind::Chained));
     }
 }

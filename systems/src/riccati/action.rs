@@ -44,7 +44,7 @@ pub fn generator(b: [f64; 3]) -> Matrix2<f64> {
 /// it.
 ///
 /// The entries grow like `e^(sqrt(delta) |s|)`; they overflow past
-/// `sqrt(delta) |s| ≈ 709` (propagating points, [`Riccati::exact_projective`]
+/// `sqrt(delta) |s| ≈ 709` (propagating points, [`Riccati::exact_projective`](crate::Riccati::exact_projective)
 /// splits segments so that this never happens).
 pub fn exp_trace_free(a: &Matrix2<f64>, s: f64) -> Matrix2<f64> {
     let half_tr = 0.5 * (a[(0, 0)] + a[(1, 1)]);
