@@ -71,11 +71,10 @@ fn controls() -> Controls {
 }
 
 fn options(method: Method, rtol: f64) -> SimOptions {
-    SimOptions {
-        samples: 1,
-        rtol,
-        ..SimOptions::new(method)
-    }
+    SimOptions::new(method)
+        .samples(1)
+        .and_then(|o| o.tolerances(rtol, 1e-14))
+        .expect("valid options")
 }
 
 fn final_state(rb: &RigidBody, u: &Controls, opts: &SimOptions) -> Vec<f64> {
@@ -135,7 +134,7 @@ fn rigid_body(c: &mut Criterion) {
     let exact = final_state(&rb, &u, &exact_opts);
     let direct = final_state(&rb, &u, &direct_opts);
     let reference = final_state(&rb, &u, &options(Method::Direct, 1e-13));
-    let ls = rb.lie_system().expect("the rigid body is a Lie system");
+    let ls = rb.lie_system();
     let raw = ls.solve(&X0, &u, &[total]).expect("valid controls");
     eprintln!(
         "rigid-body, {SEGMENTS} segments, T = {total:.3}: final state {exact:?} \
@@ -200,16 +199,14 @@ fn quadratic(c: &mut Criterion) {
         Box::new(RigidBody::new()),
         Box::new(Chained::new(4).expect("N >= 3")),
     ];
-    let direct_opts = SimOptions {
-        samples: 1,
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..SimOptions::new(Method::Direct)
-    };
+    let direct_opts = SimOptions::new(Method::Direct)
+        .samples(1)
+        .and_then(|o| o.tolerances(1e-10, 1e-12))
+        .expect("valid options");
     let mut group = c.benchmark_group("quadratic");
     group.throughput(Throughput::Elements(COUNT as u64));
     for system in &systems {
-        let ls = system.lie_system().expect("a Lie system");
+        let ls = system.exact().lie_system().expect("a Lie system");
         let x0: Vec<f64> = X0
             .iter()
             .chain(&[0.4])

@@ -7,7 +7,7 @@
 //! fixed-seed xorshift, in `[-1, 1]^n` (for the car `x, y` in `[-1, 1]` and
 //! `theta, phi` in `[-1.2, 1.2]`):
 //!
-//! - every pair is solved by [`SystemSteerer::steer`];
+//! - every pair is solved by [`Steerer::steer`];
 //! - the exact endpoint is the goal to rounding: [`SteerResult::error`],
 //!   the distance of [`SteerResult::final_state`] to the goal, and an
 //!   independent [`Method::Exact`] simulation of the returned controls are
@@ -53,8 +53,9 @@ use std::time::Instant;
 use proptest::prelude::*;
 
 use lie_systems::{
-    Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, Method, RigidBody, SimOptions,
-    SteerOptions, SteerResult, Steerer, SystemError, SystemSteerer, Unicycle, simulate, wrap_angle,
+    Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, LieSystemSteerer, Method,
+    ParameterError, RigidBody, SimOptions, SteerOptions, SteerResult, Steerer, SystemError,
+    Unicycle, simulate, state_distance, wrap_angle,
 };
 
 /// The exact endpoint error accepted (rounding level).
@@ -87,7 +88,7 @@ impl XorShift {
 struct Case {
     name: &'static str,
     system: &'static dyn ControlSystem,
-    steerer: SystemSteerer<'static>,
+    steerer: Steerer<'static>,
 }
 
 /// Every system and steerer, built once, in a fixed order, by whichever
@@ -116,12 +117,12 @@ static CASES: LazyLock<Vec<Case>> = LazyLock::new(|| {
     systems
         .into_iter()
         .map(|(name, system)| {
-            let steerer = SystemSteerer::new(system).unwrap_or_else(|e| panic!("{name}: {e}"));
-            let lie = match system.feedback() {
+            let steerer = Steerer::new(system).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let lie = match system.exact().feedback() {
                 Some(fb) => fb.lie_system(),
-                None => system.lie_system().unwrap(),
+                None => system.exact().lie_system().unwrap(),
             };
-            for d in 0..=steerer.steerer().expect("polynomial steering").degree() {
+            for d in 0..=steerer.polynomial().expect("polynomial steering").degree() {
                 lie.propagator(d).unwrap();
             }
             Case {
@@ -146,7 +147,7 @@ fn system(name: &str) -> &'static dyn ControlSystem {
 }
 
 /// Its steering method.
-fn steerer(name: &str) -> &'static SystemSteerer<'static> {
+fn steerer(name: &str) -> &'static Steerer<'static> {
     &case(name).steerer
 }
 
@@ -196,19 +197,7 @@ fn random_pairs(name: &str, count: usize, salt: u64) -> Vec<(Vec<f64>, Vec<f64>)
 /// `2 pi`.
 fn dist(sys: &dyn ControlSystem, a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    let periodic = sys.periodic_coordinates();
-    a.iter()
-        .zip(b)
-        .enumerate()
-        .map(|(i, (p, q))| {
-            let d = p - q;
-            if periodic.contains(&i) {
-                wrap_angle(d).abs()
-            } else {
-                d.abs()
-            }
-        })
-        .fold(0.0, f64::max)
+    state_distance(sys.domain().periodic_coordinates(), a, b)
 }
 
 fn final_state(
@@ -217,12 +206,10 @@ fn final_state(
     controls: &Controls,
     method: Method,
 ) -> Vec<f64> {
-    let opts = SimOptions {
-        samples: 1,
-        rtol: 1e-13,
-        atol: 1e-15,
-        ..SimOptions::new(method)
-    };
+    let opts = SimOptions::new(method)
+        .samples(1)
+        .and_then(|o| o.tolerances(1e-13, 1e-15))
+        .unwrap();
     simulate(sys, x0, controls, &opts)
         .unwrap_or_else(|e| {
             panic!(
@@ -590,35 +577,40 @@ fn wrong_lengths_are_dimension_errors() {
         for len in [0, n - 1, n + 1] {
             let bad = vec![0.1; len];
             match steer.steer(&bad, &ok, &SteerOptions::default()) {
-                Err(SystemError::Dimension { expected, got, .. }) => {
-                    assert_eq!((expected, got), (n, len), "{name}");
+                Err(SystemError::Dimension {
+                    expected, found, ..
+                }) => {
+                    assert_eq!((expected, found), (n, len), "{name}");
                 }
                 other => panic!("{name}: start of length {len}: {other:?}"),
             }
             match steer.steer(&ok, &bad, &SteerOptions::default()) {
-                Err(SystemError::Dimension { expected, got, .. }) => {
-                    assert_eq!((expected, got), (n, len), "{name}");
+                Err(SystemError::Dimension {
+                    expected, found, ..
+                }) => {
+                    assert_eq!((expected, found), (n, len), "{name}");
                 }
                 other => panic!("{name}: goal of length {len}: {other:?}"),
             }
         }
     }
     // The bare steerer too (the car's: chained coordinates, length 4).
-    let s = Steerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
+    let s = LieSystemSteerer::new(system("brockett").exact().lie_system().unwrap(), &[]).unwrap();
     assert!(matches!(
         s.steer(&[0.0; 2], &[0.0; 3], &SteerOptions::default()),
         Err(SystemError::Dimension {
             expected: 3,
-            got: 2,
+            found: 2,
             ..
         })
     ));
-    let c = Steerer::new_chained(system("chained:5").lie_system().unwrap()).unwrap();
+    let c =
+        LieSystemSteerer::new_chained(system("chained:5").exact().lie_system().unwrap()).unwrap();
     assert!(matches!(
         c.steer(&[0.0; 5], &[0.0; 6], &SteerOptions::default()),
         Err(SystemError::Dimension {
             expected: 5,
-            got: 6,
+            found: 6,
             ..
         })
     ));
@@ -644,7 +636,7 @@ fn non_finite_coordinates_are_domain_errors() {
             }
         }
     }
-    let s = Steerer::new(system("brockett").lie_system().unwrap(), &[]).unwrap();
+    let s = LieSystemSteerer::new(system("brockett").exact().lie_system().unwrap(), &[]).unwrap();
     assert!(matches!(
         s.steer(&[0.0, f64::NAN, 0.0], &[0.0; 3], &SteerOptions::default()),
         Err(SystemError::Domain { .. })
@@ -664,8 +656,11 @@ fn non_positive_or_non_finite_bounds_are_errors() {
                 ..SteerOptions::default()
             };
             match steer.steer(&x0, &x1, &opts) {
-                Err(SystemError::Unsupported(msg)) => {
-                    assert!(msg.contains("bound"), "{name}, bound {b}: {msg}");
+                Err(SystemError::Parameter(ParameterError::InputBound(v))) => {
+                    assert!(
+                        v == b || (v.is_nan() && b.is_nan()),
+                        "{name}, bound {b}: {v}"
+                    );
                 }
                 other => panic!("{name}: bound {b}: expected an error, got {other:?}"),
             }
@@ -685,8 +680,8 @@ proptest! {
         x1 in proptest::collection::vec(-2.0f64..2.0, 3),
         bound in proptest::option::of(0.1f64..3.0),
     ) {
-        let steerer = SystemSteerer::new(&Unicycle).unwrap();
-        prop_assert!(steerer.steerer().is_none());
+        let steerer = Steerer::new(&Unicycle).unwrap();
+        prop_assert!(steerer.polynomial().is_none());
         let opts = SteerOptions { bound, ..SteerOptions::default() };
         let r = steerer.steer(&x0, &x1, &opts).unwrap();
         prop_assert!(r.error < 1e-13, "error {}", r.error);
@@ -699,9 +694,7 @@ proptest! {
                 }
             }
         }
-        let mut o = SimOptions::new(Method::Direct);
-        o.rtol = 1e-12;
-        o.atol = 1e-13;
+        let o = SimOptions::new(Method::Direct).tolerances(1e-12, 1e-13).unwrap();
         let d = simulate(&Unicycle, &x0, &r.controls, &o).unwrap();
         let f = d.final_state();
         for i in 0..3 {
@@ -713,7 +706,7 @@ proptest! {
 
 #[test]
 fn unicycle_steering_rejects_bad_input() {
-    let steerer = SystemSteerer::new(&Unicycle).unwrap();
+    let steerer = Steerer::new(&Unicycle).unwrap();
     let opts = SteerOptions::default();
     for (x0, x1) in [
         (vec![0.0, f64::NAN, 0.0], vec![1.0, 1.0, 1.0]),
@@ -728,7 +721,7 @@ fn unicycle_steering_rejects_bad_input() {
         };
         match steerer.steer(&[0.0; 3], &[1.0, 1.0, 1.0], &o) {
             // The same error as the other systems' steering.
-            Err(SystemError::Unsupported(msg)) => assert!(msg.contains("bound"), "{msg}"),
+            Err(SystemError::Parameter(ParameterError::InputBound(v))) => assert_eq!(v, b),
             other => panic!("bound {b}: {other:?}"),
         }
     }
