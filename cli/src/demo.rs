@@ -141,7 +141,7 @@ fn example(e: &Printed) -> Result<(), CliError> {
     )?;
 
     say!("-- Wei-Norman system, g(t) = exp(-v1 a1) exp(-v2 a2) exp(-v3 a3) exp(-v4 a4):");
-    let wn = WeiNorman::new(g, None, Some(&[0, 1]))?;
+    let wn = WeiNorman::builder(g).inputs(&[0, 1]).build()?;
     for (k, eq) in wn.equations().iter().enumerate() {
         say!("  v{}' = {eq}", k + 1);
     }
@@ -162,7 +162,7 @@ fn example(e: &Printed) -> Result<(), CliError> {
     }
 
     say!("-- Reduction by the centre H = exp<a4>, coordinates of the first kind:");
-    let r = Reduction::new(g, &[3], Coordinates::First, Some(&[0, 1]))?;
+    let r = Reduction::builder(g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build()?;
     for (k, c) in r.quotient_system().iter().enumerate() {
         say!("  y{}' = {c}", k + 1);
     }
@@ -416,7 +416,7 @@ fn beyond_nilpotent() -> Result<(), CliError> {
     use lie_reduction::ClosedFormWeiNorman;
     use lie_systems::Unicycle;
     say!("== Beyond nilpotent: the unicycle on SE(2) ==");
-    let wn = ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1]))?;
+    let wn = ClosedFormWeiNorman::builder(&catalogue::se2()).inputs(&[0, 1]).build()?;
     for (k, e) in wn.equation_strings().iter().enumerate() {
         say!("  v{}' = {e}", k + 1);
     }

@@ -3,10 +3,10 @@
 use serde::Serialize;
 
 use lie_groups::Coordinates;
-use lie_reduction::{Reduction, indices_of};
+use lie_reduction::Reduction;
 
 use crate::group_cmd::Kind;
-use crate::wei_norman_cmd::index_list;
+use crate::wei_norman_cmd::name_list;
 use crate::{CliError, emit, print_json, resolve};
 
 /// Arguments of `lie reduce`.
@@ -53,14 +53,17 @@ fn strings(v: &[lie_core::Poly]) -> Vec<String> {
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let g = resolve::algebra(&args.algebra)?;
-    let names: Vec<&str> = args.subgroup.iter().map(|s| s.trim()).collect();
-    let sub = indices_of(&g, "subgroup", &names)?;
-    let inputs = index_list(&g, "inputs", &args.inputs)?;
     let coords = match args.coords {
         Kind::First => Coordinates::First,
         Kind::Second => Coordinates::second(g.dim()),
     };
-    let r = Reduction::new(&g, &sub, coords.clone(), inputs.as_deref())?;
+    let mut builder = Reduction::builder(&g)
+        .subgroup(&name_list(&args.subgroup))
+        .coordinates(coords.clone());
+    if let Some(inputs) = &args.inputs {
+        builder = builder.inputs(&name_list(inputs));
+    }
+    let r = builder.build()?;
     let q = r.quotient();
     let vars = |v: &[lie_core::Var]| v.iter().map(|x| x.name().to_string()).collect::<Vec<_>>();
     let (fy, fz) = q.factorisation();

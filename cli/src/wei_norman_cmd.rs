@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use lie_reduction::{ClosedFormWeiNorman, Propagator, WeiNorman, indices_of};
+use lie_reduction::{ClosedFormWeiNorman, Propagator, WeiNorman};
 
 use crate::{CliError, emit, print_json, resolve};
 
@@ -45,35 +45,27 @@ fn factorisation(g: &lie_core::LieAlgebra, order: &[usize]) -> String {
         .join(" ")
 }
 
-/// Parses a comma list of basis names into indices (or `None`).
-pub fn index_list(
-    g: &lie_core::LieAlgebra,
-    what: &str,
-    list: &Option<Vec<String>>,
-) -> Result<Option<Vec<usize>>, CliError> {
-    match list {
-        None => Ok(None),
-        Some(names) => {
-            let refs: Vec<&str> = names.iter().map(|s| s.trim()).collect();
-            Ok(Some(indices_of(g, what, &refs)?))
-        }
-    }
+/// A comma list of basis names, trimmed.
+pub fn name_list(list: &[String]) -> Vec<&str> {
+    list.iter().map(|s| s.trim()).collect()
 }
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let g = resolve::algebra(&args.algebra)?;
-    let inputs = index_list(&g, "inputs", &args.inputs)?;
     if !g.is_nilpotent() {
-        return closed_form(args, &g, inputs.as_deref());
+        return closed_form(args, &g);
     }
-    let wn = match &args.order {
-        Some(o) if o.len() == 1 && o[0] == "auto" => WeiNorman::auto(&g, inputs.as_deref())?,
-        _ => {
-            let order = index_list(&g, "order", &args.order)?;
-            WeiNorman::new(&g, order.as_deref(), inputs.as_deref())?
-        }
+    let mut builder = WeiNorman::builder(&g);
+    if let Some(inputs) = &args.inputs {
+        builder = builder.inputs(&name_list(inputs));
+    }
+    builder = match &args.order {
+        Some(o) if o.len() == 1 && o[0] == "auto" => builder.adapted_order(),
+        Some(o) => builder.order(&name_list(o)),
+        None => builder,
     };
+    let wn = builder.build()?;
     let names = |idx: &[usize]| {
         idx.iter()
             .map(|&i| g.basis()[i].clone())
@@ -88,7 +80,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         inputs: names(wn.inputs()),
         equations: wn.equations().iter().map(|p| p.to_string()).collect(),
         quadratures: wn.quadratures(),
-        integration_order: wn.integration_order().map(|o| names(&o)),
+        integration_order: wn.quadrature_sequence().ok().map(|o| names(&o)),
         solution,
     };
     if args.json {
@@ -131,13 +123,15 @@ struct ClosedOutput {
 }
 
 /// The closed-form system of a non-nilpotent algebra (exp, sin, cos).
-fn closed_form(
-    args: &Args,
-    g: &lie_core::LieAlgebra,
-    inputs: Option<&[usize]>,
-) -> Result<(), CliError> {
-    let order = index_list(g, "order", &args.order)?;
-    let wn = ClosedFormWeiNorman::new(g, order.as_deref(), inputs)?;
+fn closed_form(args: &Args, g: &lie_core::LieAlgebra) -> Result<(), CliError> {
+    let mut builder = ClosedFormWeiNorman::builder(g);
+    if let Some(inputs) = &args.inputs {
+        builder = builder.inputs(&name_list(inputs));
+    }
+    if let Some(order) = &args.order {
+        builder = builder.order(&name_list(order));
+    }
+    let wn = builder.build()?;
     let names = |idx: &[usize]| {
         idx.iter()
             .map(|&i| g.basis()[i].clone())
@@ -174,16 +168,7 @@ fn closed_form(
             "integrable by quadratures in this order: yes ({}; each v_k' = alpha v_k + beta in the ones before it); for constant controls the solution is an exponential polynomial in t\n",
             out.quadrature_sequence.join(", then ")
         ),
-        Err((k, j)) if k == j => format!(
-            "integrable by quadratures in this order: no (v{}' is not linear in v{} or has it in an atom)\n",
-            k + 1,
-            k + 1
-        ),
-        Err((k, j)) => format!(
-            "integrable by quadratures in this order: no (v{}' depends on v{}, which no quadrature finds before it)\n",
-            k + 1,
-            j + 1
-        ),
+        Err(e) => format!("integrable by quadratures in this order: no ({e})\n"),
     };
     emit(&s)
 }

@@ -139,7 +139,7 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Evaluates a polynomial over a dual-number type.
-pub fn eval_poly<D: DualNum<Primitive = f64>>(p: &Poly, vars: &[Var], values: &[D]) -> D {
+pub(crate) fn eval_poly<D: DualNum<Primitive = f64>>(p: &Poly, vars: &[Var], values: &[D]) -> D {
     let mut sum = D::from(0.0);
     for (m, c) in p.terms() {
         let mut t = D::from(c.to_f64());

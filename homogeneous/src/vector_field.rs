@@ -24,8 +24,11 @@
 
 use std::fmt;
 
+use num_dual::DualNum;
+
 use lie_core::{Poly, Rational, Var};
 
+use crate::action::eval_poly;
 use crate::error::HomogeneousError;
 
 /// A vector field with polynomial components (see the module docs).
@@ -232,13 +235,7 @@ impl VectorField {
     ///
     /// [`HomogeneousError::Dimension`] for a point of the wrong length.
     pub fn eval(&self, x: &[f64]) -> Result<Vec<f64>, HomogeneousError> {
-        if x.len() != self.state.len() {
-            return Err(HomogeneousError::Dimension {
-                what: "point".into(),
-                expected: self.state.len(),
-                got: x.len(),
-            });
-        }
+        self.check_point(x.len())?;
         Ok(self
             .components
             .iter()
@@ -251,6 +248,37 @@ impl VectorField {
             .collect())
     }
 
+    /// The value at a point over a dual-number type (num-dual), e.g. a
+    /// [`num_dual::Dual64`] point `x + eps d` gives the directional
+    /// derivatives of the components along `d` in its `eps` parts.
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::Dimension`] for a point of the wrong length.
+    pub fn eval_dual<D: DualNum<Primitive = f64>>(
+        &self,
+        x: &[D],
+    ) -> Result<Vec<D>, HomogeneousError> {
+        self.check_point(x.len())?;
+        Ok(self
+            .components
+            .iter()
+            .map(|c| eval_poly(c, &self.state, x))
+            .collect())
+    }
+
+    fn check_point(&self, len: usize) -> Result<(), HomogeneousError> {
+        if len == self.state.len() {
+            Ok(())
+        } else {
+            Err(HomogeneousError::Dimension {
+                what: "point".into(),
+                expected: self.state.len(),
+                got: len,
+            })
+        }
+    }
+
     /// The components as strings in the expression syntax.
     pub fn component_strings(&self) -> Vec<String> {
         self.components.iter().map(|c| c.to_string()).collect()
@@ -259,7 +287,7 @@ impl VectorField {
 
 /// Writes `sum_i c_i d_(v_i)` in the field notation of [`VectorField`]'s
 /// `Display` (components may involve other variables, e.g. parameters).
-pub fn format_field(components: &[Poly], state: &[Var]) -> String {
+pub(crate) fn format_field(components: &[Poly], state: &[Var]) -> String {
     let mut out = String::new();
     for (c, v) in components.iter().zip(state) {
         if c.is_zero() {

@@ -33,7 +33,7 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput};
 use lie_core::ode::{self, Options};
 use lie_core::{CompiledPolys, LieAlgebra, catalogue};
-use lie_reduction::quadrature::PropagationScratch;
+use lie_reduction::PropagationScratch;
 use lie_reduction::{Propagator, WeiNorman};
 
 /// The benched segment: `b = (B1, B2)` for a duration `S`.
@@ -44,7 +44,7 @@ const V0: [f64; 4] = [0.25, -0.5, 0.125, 1.0];
 
 fn rigid_body() -> (LieAlgebra, WeiNorman) {
     let g = catalogue::rigid_body();
-    let wn = WeiNorman::new(&g, None, Some(&[0, 1])).expect("the rigid body's system");
+    let wn = WeiNorman::builder(&g).inputs(&[0, 1]).build().expect("the rigid body's system");
     (g, wn)
 }
 
@@ -138,7 +138,7 @@ fn derive_wei_norman(c: &mut Criterion) {
         assert_eq!(g.dim(), dim);
         c.bench_function(&format!("derive_wei_norman/{name}"), |b| {
             b.iter(|| {
-                let wn = WeiNorman::new(black_box(&g), None, Some(&[0, 1])).expect("derivation");
+                let wn = WeiNorman::builder(black_box(&g)).inputs(&[0, 1]).build().expect("derivation");
                 assert!(wn.quadratures());
                 wn
             })

@@ -23,7 +23,7 @@
 //! use lie_reduction::ClosedFormWeiNorman;
 //! use lie_core::catalogue;
 //!
-//! let wn = ClosedFormWeiNorman::new(&catalogue::so3(), None, None).unwrap();
+//! let wn = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
 //! assert_eq!(wn.denominator().to_string(), "cos(v2)");
 //! let eq = wn.equation_strings();
 //! assert!(eq[0].contains("/(cos(v2))"), "{}", eq[0]);
@@ -34,6 +34,8 @@ use lie_core::{LieAlgebra, Poly, Rational, Var};
 
 use crate::error::ReductionError;
 use crate::exp_poly::ExpPoly;
+use crate::builder::WeiNormanBuilder;
+use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 use crate::wei_norman::{check_inputs, check_order};
 
 /// A closed-form Wei–Norman system (see the module docs).
@@ -204,8 +206,16 @@ fn det(m: &PMatrix) -> Poly {
 }
 
 impl ClosedFormWeiNorman {
-    /// Derives the closed-form system of `g` in `order` (basis order if
-    /// `None`) with controls on `inputs` (all if `None`).
+    /// The builder of the closed-form system of `g`: the product order by
+    /// [`WeiNormanBuilder::order`] (basis order by default) and the inputs
+    /// by [`WeiNormanBuilder::inputs`] (all by default), by basis name or
+    /// index; [`WeiNormanBuilder::build`] derives it.
+    pub fn builder(g: &LieAlgebra) -> WeiNormanBuilder<'_, ClosedFormWeiNorman> {
+        WeiNormanBuilder::new(g)
+    }
+
+    /// Derives the closed-form system of `g` in `order` with controls on
+    /// `inputs`.
     ///
     /// # Errors
     ///
@@ -213,15 +223,13 @@ impl ClosedFormWeiNorman {
     /// [`ReductionError::NotPolynomial`] when some `ad(a_k)` has eigenvalues
     /// outside `{0, ±1, ±i}` or the algebra is too large for the cofactor
     /// formula (dimension above 4).
-    pub fn new(
+    pub(crate) fn derive(
         g: &LieAlgebra,
-        order: Option<&[usize]>,
-        inputs: Option<&[usize]>,
+        order: Vec<usize>,
+        inputs: Vec<usize>,
     ) -> Result<ClosedFormWeiNorman, ReductionError> {
         let n = g.dim();
-        let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_order(g, &order)?;
-        let inputs: Vec<usize> = inputs.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_inputs(g, &inputs)?;
         let names = order
             .iter()
@@ -366,48 +374,34 @@ impl ClosedFormWeiNorman {
     /// turn satisfies `v_k' = alpha v_k + beta` with `alpha`, `beta`
     /// functions of time and of the `v`s found before it (`alpha = 0`: one
     /// quadrature; otherwise an integrating factor). Preference goes to the
-    /// factorisation order. `Err((k, j))` names the first `v_k` (basis
-    /// index) that cannot be reached and a `v_j` it depends on.
-    pub fn quadrature_sequence(&self) -> Result<Vec<usize>, (usize, usize)> {
-        let n = self.v.len();
+    /// factorisation order. Without one, the error names the first `v_k`
+    /// that cannot be reached, a `v_j` it depends on and why.
+    pub fn quadrature_sequence(&self) -> Result<Vec<usize>, NoQuadratureSequence> {
         let (den_deps, _) = self.dependencies(&self.denominator);
-        let mut done: Vec<usize> = Vec::with_capacity(n);
-        while done.len() < n {
-            let mut stuck = None;
-            let next = self.order.iter().copied().find(|&k| {
-                if done.contains(&k) {
-                    return false;
-                }
-                let num = &self.numerators[k];
-                let (mut deps, atoms) = self.dependencies(num);
-                deps.extend(&den_deps);
-                let blocker = deps.iter().copied().find(|&j| !done.contains(&j) && j != k);
-                let self_ok = !atoms.contains(&k)
-                    && !den_deps.contains(&k)
-                    && num.degree_in(self.v[k]) <= 1
-                    && self
-                        .dependencies(&num.derivative(self.v[k]))
-                        .0
-                        .iter()
-                        .all(|j| done.contains(j));
-                match blocker {
-                    Some(j) => {
-                        stuck.get_or_insert((k, j));
-                        false
-                    }
-                    None if !self_ok => {
-                        stuck.get_or_insert((k, k));
-                        false
-                    }
-                    None => true,
-                }
-            });
-            match next {
-                Some(k) => done.push(k),
-                None => return Err(stuck.expect("some equation is left")),
+        schedule(&self.order, |k, done| {
+            let num = &self.numerators[k];
+            let (mut deps, atoms) = self.dependencies(num);
+            deps.extend(&den_deps);
+            if let Some(j) = deps.iter().copied().find(|&j| !done.contains(&j) && j != k) {
+                return Some((j, QuadratureObstacle::DependsOnLater));
             }
-        }
-        Ok(done)
+            let reason = if atoms.contains(&k) {
+                QuadratureObstacle::InAtom
+            } else if den_deps.contains(&k) {
+                QuadratureObstacle::InDenominator
+            } else if num.degree_in(self.v[k]) > 1
+                || !self
+                    .dependencies(&num.derivative(self.v[k]))
+                    .0
+                    .iter()
+                    .all(|j| done.contains(j))
+            {
+                QuadratureObstacle::NonLinear
+            } else {
+                return None;
+            };
+            Some((k, reason))
+        })
     }
 
     /// Whether the system is integrable by quadratures (see
@@ -435,10 +429,10 @@ impl ClosedFormWeiNorman {
     ///
     /// ```
     /// use lie_core::catalogue;
-    /// use lie_reduction::{ClosedFormWeiNorman, exp_poly::ExpPoly};
+    /// use lie_reduction::{ClosedFormWeiNorman, ExpPoly};
     ///
     /// // se(2): rotation rate 1, forward speed 1 for time pi: half a turn.
-    /// let wn = ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1])).unwrap();
+    /// let wn = ClosedFormWeiNorman::builder(&catalogue::se2()).inputs(&[0, 1]).build().unwrap();
     /// let b = [ExpPoly::constant(1.0), ExpPoly::constant(1.0), ExpPoly::zero()];
     /// let v = wn.solve_by_quadratures(&[0.0; 3], &b, 4.0).unwrap();
     /// let pi = std::f64::consts::PI;
@@ -469,19 +463,14 @@ impl ClosedFormWeiNorman {
                 ),
             });
         }
-        let order = self.order_string();
-        let seq =
-            self.quadrature_sequence()
-                .map_err(|(k, j)| ReductionError::NotByQuadratures {
-                    order: order.clone(),
-                    var: k + 1,
-                    depends: j + 1,
-                    hint: if j == k {
-                        " (it enters its own equation non-linearly or through an atom)".into()
-                    } else {
-                        String::new()
-                    },
-                })?;
+        let seq = self.quadrature_sequence().map_err(|e| {
+            let hint = if e.blocked_by == e.equation {
+                " (it enters its own equation non-linearly or through an atom)".into()
+            } else {
+                String::new()
+            };
+            e.into_error(self.order_string(), hint)
+        })?;
         let den = self
             .denominator
             .as_constant()
@@ -643,8 +632,8 @@ mod tests {
             let n = g.dim();
             let orders: Vec<Vec<usize>> = vec![(0..n).collect(), (0..n).rev().collect()];
             for order in orders {
-                let cf = ClosedFormWeiNorman::new(&g, Some(&order), None).unwrap();
-                let num = NumericWeiNorman::new(&g, Some(&order)).unwrap();
+                let cf = ClosedFormWeiNorman::builder(&g).order(&order).build().unwrap();
+                let num = NumericWeiNorman::builder(&g).order(&order).build().unwrap();
                 for k in 0..5 {
                     let v: Vec<f64> = (0..n)
                         .map(|i| 0.3 * (i as f64 + 1.0) - 0.2 * k as f64)
@@ -669,7 +658,7 @@ mod tests {
     fn printed_closed_forms_parse_back() {
         for name in ["se2", "so3", "sl2", "aff1"] {
             let cf =
-                ClosedFormWeiNorman::new(&catalogue::by_name(name).unwrap(), None, None).unwrap();
+                ClosedFormWeiNorman::builder(&catalogue::by_name(name).unwrap()).build().unwrap();
             for p in cf
                 .numerators()
                 .iter()
@@ -682,7 +671,7 @@ mod tests {
 
     #[test]
     fn so3_shows_its_singularity() {
-        let cf = ClosedFormWeiNorman::new(&catalogue::so3(), None, None).unwrap();
+        let cf = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
         assert_eq!(cf.denominator().to_string(), "cos(v2)");
         // Near v2 = pi/2 the right-hand side blows up.
         let near = cf
@@ -696,16 +685,16 @@ mod tests {
 
     #[test]
     fn solvable_algebras_in_basis_order() {
-        let se2 = ClosedFormWeiNorman::new(&catalogue::se2(), None, None).unwrap();
+        let se2 = ClosedFormWeiNorman::builder(&catalogue::se2()).build().unwrap();
         assert_eq!(se2.denominator(), &Poly::one());
         assert!(se2.quadratures());
-        let aff = ClosedFormWeiNorman::new(&catalogue::aff1(), None, None).unwrap();
+        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1()).build().unwrap();
         assert_eq!(aff.denominator(), &Poly::one());
         // In the order (a2, a1) the affine system is triangular.
-        let aff = ClosedFormWeiNorman::new(&catalogue::aff1(), Some(&[1, 0]), None).unwrap();
+        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1()).order(&[1, 0]).build().unwrap();
         assert!(aff.quadratures());
         // sl2: the first equation is the Riccati equation, v3' = b3 exp(v2).
-        let sl2 = ClosedFormWeiNorman::new(&catalogue::sl2(), None, None).unwrap();
+        let sl2 = ClosedFormWeiNorman::builder(&catalogue::sl2()).build().unwrap();
         assert_eq!(
             sl2.numerators()[0],
             Poly::parse("b3*v1^2 + b2*v1 + b1").unwrap()
@@ -749,7 +738,7 @@ mod tests {
         for (name, order) in cases {
             let g = catalogue::by_name(name).unwrap();
             let n = g.dim();
-            let cf = ClosedFormWeiNorman::new(&g, Some(&order), None).unwrap();
+            let cf = ClosedFormWeiNorman::builder(&g).order(&order).build().unwrap();
             assert!(cf.quadratures(), "{name} {order:?}");
             for k in 0..6 {
                 let kf = k as f64;
@@ -781,7 +770,7 @@ mod tests {
     #[test]
     fn polynomial_controls_where_they_stay_out_of_the_atoms() {
         // se2 with a constant rotation rate and polynomial translations.
-        let cf = ClosedFormWeiNorman::new(&catalogue::se2(), None, None).unwrap();
+        let cf = ClosedFormWeiNorman::builder(&catalogue::se2()).build().unwrap();
         let b = [
             ExpPoly::constant(1.3),
             ExpPoly::polynomial(&[0.5, -1.0, 0.25]),
@@ -809,14 +798,14 @@ mod tests {
 
     #[test]
     fn quadrature_sequences_and_their_failures() {
-        let se2 = ClosedFormWeiNorman::new(&catalogue::se2(), None, None).unwrap();
+        let se2 = ClosedFormWeiNorman::builder(&catalogue::se2()).build().unwrap();
         assert_eq!(se2.quadrature_sequence(), Ok(vec![0, 1, 2]));
         // aff1 in basis order: v1' = b2 v1 + b1 needs v2's equation only
         // through the constant b2: an integrating factor.
-        let aff = ClosedFormWeiNorman::new(&catalogue::aff1(), None, None).unwrap();
+        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1()).build().unwrap();
         assert_eq!(aff.quadrature_sequence(), Ok(vec![0, 1]));
         // se2 with the rotation last: v2 and v3 are coupled.
-        let rot_last = ClosedFormWeiNorman::new(&catalogue::se2(), Some(&[1, 2, 0]), None).unwrap();
+        let rot_last = ClosedFormWeiNorman::builder(&catalogue::se2()).order(&[1, 2, 0]).build().unwrap();
         assert_eq!(rot_last.quadrature_sequence(), Err((1, 2)));
         let b = [ExpPoly::constant(1.0), ExpPoly::zero(), ExpPoly::zero()];
         let err = rot_last
@@ -834,10 +823,10 @@ mod tests {
             "{err}"
         );
         // sl2: the Riccati equation v1' = b3 v1^2 + ... is not linear in v1.
-        let sl2 = ClosedFormWeiNorman::new(&catalogue::sl2(), None, None).unwrap();
+        let sl2 = ClosedFormWeiNorman::builder(&catalogue::sl2()).build().unwrap();
         assert_eq!(sl2.quadrature_sequence(), Err((0, 0)));
         // so3: the denominator cos(v2) couples everything.
-        let so3 = ClosedFormWeiNorman::new(&catalogue::so3(), None, None).unwrap();
+        let so3 = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
         assert!(so3.quadrature_sequence().is_err());
         // Bad input.
         let err = se2

@@ -1,5 +1,10 @@
 //! The error type of `lie-reduction`.
 
+use lie_core::ode::OdeError;
+
+use crate::integrators::IntegratorError;
+use crate::sequence::QuadratureObstacle;
+
 /// Errors of `lie-reduction`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ReductionError {
@@ -12,9 +17,22 @@ pub enum ReductionError {
     /// An error of the homogeneous-space layer.
     #[error(transparent)]
     Homogeneous(#[from] lie_homogeneous::HomogeneousError),
-    /// An error of the ODE integrator.
+    /// An error of the ODE integrator (at the merge with `lie-ode`:
+    /// `Ode(#[from] lie_ode::OdeError)`).
     #[error("numeric integration failed: {0}")]
-    Ode(String),
+    Ode(#[from] OdeError),
+    /// A Lie-group integrator failed (other than by its controls, which are
+    /// [`ReductionError::Controls`]).
+    #[error("numeric integration failed: {0}")]
+    GroupIntegrator(IntegratorError),
+    /// The numeric solution needed more chart pieces than allowed.
+    #[error("numeric integration failed: more than {max_pieces} re-centrings before t = {t_end}")]
+    TooManyRecentrings {
+        /// The limit ([`crate::NumericOptions::max_pieces`]).
+        max_pieces: usize,
+        /// The final time asked for.
+        t_end: f64,
+    },
     /// An order or input list that is not valid.
     #[error("{what} [{given}] is not valid for the basis ({basis}): {reason}")]
     BadList {
@@ -50,6 +68,8 @@ pub enum ReductionError {
         var: usize,
         /// 1-based variable it depends on.
         depends: usize,
+        /// Why `v{var}'` is blocked.
+        reason: QuadratureObstacle,
         /// A suggestion.
         hint: String,
     },

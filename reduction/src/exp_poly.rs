@@ -20,7 +20,7 @@
 //! # Examples
 //!
 //! ```
-//! use lie_reduction::exp_poly::ExpPoly;
+//! use lie_reduction::ExpPoly;
 //!
 //! // ∫_0^t cos(2τ) dτ = sin(2t)/2.
 //! let h = 3.0;
@@ -35,7 +35,7 @@ type C = Complex<f64>;
 
 /// One term `coef t^power e^(rate t)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Term {
+pub struct ExpTerm {
     /// The complex coefficient.
     pub coef: Complex<f64>,
     /// The power of `t`.
@@ -45,16 +45,16 @@ pub struct Term {
 }
 
 /// A real exponential polynomial in `t` (see the module docs): a sum of
-/// [`Term`]s closed under complex conjugation (every non-real term comes
+/// [`ExpTerm`]s closed under complex conjugation (every non-real term comes
 /// with its conjugate), so the sum is real. The constructors keep this
 /// invariant, and so do the ring operations; [`ExpPoly::eval`] returns the
 /// (real) value.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ExpPoly {
-    terms: Vec<Term>,
+    terms: Vec<ExpTerm>,
 }
 
-fn key(t: &Term) -> (u32, u64, u64) {
+fn key(t: &ExpTerm) -> (u32, u64, u64) {
     (t.power, t.rate.re.to_bits(), t.rate.im.to_bits())
 }
 
@@ -66,7 +66,7 @@ impl ExpPoly {
 
     /// The constant `c`.
     pub fn constant(c: f64) -> ExpPoly {
-        ExpPoly::from_terms(vec![Term {
+        ExpPoly::from_terms(vec![ExpTerm {
             coef: C::new(c, 0.0),
             power: 0,
             rate: C::new(0.0, 0.0),
@@ -79,7 +79,7 @@ impl ExpPoly {
             coeffs
                 .iter()
                 .enumerate()
-                .map(|(j, &c)| Term {
+                .map(|(j, &c)| ExpTerm {
                     coef: C::new(c, 0.0),
                     power: j as u32,
                     rate: C::new(0.0, 0.0),
@@ -90,9 +90,9 @@ impl ExpPoly {
 
     /// The sum of `terms`, like terms merged and zero ones dropped (the
     /// caller keeps the terms closed under conjugation).
-    pub(crate) fn from_terms(mut terms: Vec<Term>) -> ExpPoly {
+    pub(crate) fn from_terms(mut terms: Vec<ExpTerm>) -> ExpPoly {
         terms.sort_by_key(key);
-        let mut out: Vec<Term> = Vec::with_capacity(terms.len());
+        let mut out: Vec<ExpTerm> = Vec::with_capacity(terms.len());
         for t in terms {
             match out.last_mut() {
                 Some(last) if key(last) == key(&t) => last.coef += t.coef,
@@ -104,7 +104,7 @@ impl ExpPoly {
     }
 
     /// The terms, sorted by power and rate.
-    pub fn terms(&self) -> &[Term] {
+    pub fn terms(&self) -> &[ExpTerm] {
         &self.terms
     }
 
@@ -143,7 +143,7 @@ impl ExpPoly {
         ExpPoly::from_terms(
             self.terms
                 .iter()
-                .map(|t| Term {
+                .map(|t| ExpTerm {
                     coef: t.coef * c,
                     ..*t
                 })
@@ -156,7 +156,7 @@ impl ExpPoly {
         let mut terms = Vec::with_capacity(self.terms.len() * g.terms.len());
         for a in &self.terms {
             for b in &g.terms {
-                terms.push(Term {
+                terms.push(ExpTerm {
                     coef: a.coef * b.coef,
                     power: a.power + b.power,
                     rate: a.rate + b.rate,
@@ -191,7 +191,7 @@ impl ExpPoly {
     /// `e^(z0 + z1 t)` for complex `z0, z1`, expanded in time when
     /// `|z1| h <= 1` (see the module docs).
     fn exp_complex(z0: C, z1: C, horizon: f64) -> ExpPoly {
-        let one = Term {
+        let one = ExpTerm {
             coef: z0.exp(),
             power: 0,
             rate: z1,
@@ -246,14 +246,14 @@ impl ExpPoly {
 }
 
 /// `c t^m e^(λt)` as a polynomial in `t`, to rounding on `[0, h]`.
-fn taylor(t: Term, horizon: f64) -> Vec<Term> {
+fn taylor(t: ExpTerm, horizon: f64) -> Vec<ExpTerm> {
     let z = t.rate * horizon.abs();
     let mut out = Vec::new();
     let mut c = t.coef;
     let mut size = 1.0f64; // |z|^j / j!
     let mut j = 0u32;
     loop {
-        out.push(Term {
+        out.push(ExpTerm {
             coef: c,
             power: t.power + j,
             rate: C::new(0.0, 0.0),
@@ -269,10 +269,10 @@ fn taylor(t: Term, horizon: f64) -> Vec<Term> {
 }
 
 /// Appends `∫_0^t` of one term.
-fn integrate_term(t: Term, out: &mut Vec<Term>) {
+fn integrate_term(t: ExpTerm, out: &mut Vec<ExpTerm>) {
     let zero = C::new(0.0, 0.0);
     if t.rate == zero {
-        out.push(Term {
+        out.push(ExpTerm {
             coef: t.coef / f64::from(t.power + 1),
             power: t.power + 1,
             rate: zero,
@@ -287,7 +287,7 @@ fn integrate_term(t: Term, out: &mut Vec<Term>) {
     for j in 0..=m {
         let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
         let c = t.coef * inv * (sign * falling);
-        out.push(Term {
+        out.push(ExpTerm {
             coef: c,
             power: m - j,
             rate: t.rate,
@@ -298,7 +298,7 @@ fn integrate_term(t: Term, out: &mut Vec<Term>) {
         falling *= f64::from(m - j);
         inv /= t.rate;
     }
-    out.push(Term {
+    out.push(ExpTerm {
         coef: constant,
         power: 0,
         rate: zero,
@@ -336,7 +336,7 @@ mod tests {
         // ∫_0^t τ^m e^(λτ) dτ against its power series.
         for &lambda in &[0.0, 1e-9, 0.3, -2.0, 7.0] {
             for m in 0..4u32 {
-                let f = ExpPoly::from_terms(vec![Term {
+                let f = ExpPoly::from_terms(vec![ExpTerm {
                     coef: C::new(1.0, 0.0),
                     power: m,
                     rate: C::new(lambda, 0.0),

@@ -63,7 +63,7 @@
 //!
 //! ```
 //! use lie_groups::MatrixRepresentation;
-//! use lie_reduction::integrators::{GroupIntegrator, integrate_group, integrate_lie_system};
+//! use lie_reduction::{GroupIntegrator, integrate_group, integrate_lie_system};
 //! use nalgebra::DMatrix;
 //!
 //! let so3 = MatrixRepresentation::builtin("so3").unwrap();
@@ -208,7 +208,7 @@ impl From<IntegratorError> for ReductionError {
                 segment: 0,
                 detail: e.to_string(),
             },
-            other => ReductionError::Ode(other.to_string()),
+            other => ReductionError::GroupIntegrator(other),
         }
     }
 }

@@ -1,21 +1,35 @@
 //! # lie-reduction: the Wei–Norman method and the reduction theorem
 //!
-//! Section 3 of the paper, applied in Section 4:
+//! Section 3 of the paper, applied in Section 4. The solution of the
+//! right-invariant equation `g' g^-1 = -sum_a b_a(t) a_a` (eqingr) from the
+//! identity is factorised `g(t) = prod_(a in order) exp(-v_a(t) a_a)`; the
+//! fundamental expression (eq_met_WN) gives the Wei–Norman system
+//! `v' = M(v)^-1 b`. For a nilpotent algebra it is polynomial and, in an
+//! adapted order, integrable by quadratures; for a solvable one with
+//! closed-form factors it is integrable with integrating factors; for any
+//! algebra it is integrated numerically. The reduction theorem
+//! (teor_reduccion) splits the system into one on `G/H` and one on `H`.
 //!
-//! - [`WeiNorman`]: the Wei–Norman system `v' = M(v)^-1 b` derived exactly
-//!   from the fundamental expression (eq_met_WN), for any order; whether it
-//!   is integrable by quadratures in that order; an adapted order that
-//!   makes it so ([`WeiNorman::auto`]); [`NumericWeiNorman`] for any
-//!   algebra, with `det M(v)`;
-//! - [`Propagator`]: exact integration by quadratures for
-//!   piecewise-polynomial controls ([`PiecewisePolynomial`]), compiled;
-//! - [`integrate_numeric`]: adaptive Dormand–Prince integration for any
-//!   algebra, re-centring the factorisation at chart singularities;
-//! - [`general_solution`], [`solve_on_space`]: `x(t) = Phi(g(t), x0)` on a
-//!   homogeneous space;
-//! - [`Reduction`]: Theorem 1 (teor_reduccion), the systems on `G/H` and on
-//!   `H`, and the reconstruction `g = g_1 h`; [`reduced_generator`] for
-//!   the numeric case.
+//! ## Start here
+//!
+//! | I want to … | start at … |
+//! |---|---|
+//! | derive the exact Wei–Norman system of a nilpotent algebra | [`WeiNorman::builder`] → [`WeiNorman`] |
+//! | choose the product order and the inputs by name or index | [`WeiNormanBuilder`], [`BasisList`] |
+//! | know whether (and in which sequence) it is solved by quadratures | [`WeiNorman::quadrature_sequence`], [`NoQuadratureSequence`], [`QuadratureObstacle`] |
+//! | the closed-form system of `se2`, `aff1`, `sl2`, `so3` (exp, sin, cos) | [`ClosedFormWeiNorman`] |
+//! | its solution by quadratures, as exponential polynomials | [`ClosedFormWeiNorman::solve_by_quadratures`], [`ExpPoly`], [`ExpTerm`] |
+//! | the numeric right-hand side `M(v)^-1 b` and `det M(v)` for any algebra | [`NumericWeiNorman`] |
+//! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
+//! | give piecewise-polynomial controls | [`PiecewisePolynomial`], [`Segment`] |
+//! | propagate exactly (compiled closed form) | [`Propagator`], [`ExactSolution`], [`FactoredForm`] |
+//! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
+//! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`upoly::UPoly`] |
+//! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
+//! | reduce by a subgroup `H` (Theorem 1) | [`Reduction::builder`] → [`ReductionBuilder`], [`Reduction`] |
+//! | the reduced generator on `H` numerically | [`reduced_generator`] |
+//! | integrate `g' = A(t) g` on a matrix group (RKMK, Magnus, Crouch–Grossman) | [`integrate_group`], [`integrate_group_path`], [`integrate_lie_system`], [`GroupIntegrator`], [`IntegratorError`] |
+//! | handle errors | [`ReductionError`] |
 //!
 //! # Examples
 //!
@@ -28,33 +42,46 @@
 //! use lie_core::{catalogue, Poly};
 //!
 //! let car = catalogue::kinematic_car();
-//! let wn = WeiNorman::new(&car, None, Some(&[0, 1])).unwrap();
+//! let wn = WeiNorman::builder(&car).inputs(&["a1", "a2"]).build().unwrap();
 //! assert_eq!(wn.equations()[3], Poly::parse("b2*v1^2/2").unwrap());
-//! let r = Reduction::new(&car, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+//! assert_eq!(wn.quadrature_sequence(), Ok(vec![0, 1, 2, 3]));
+//! let r = Reduction::builder(&car)
+//!     .subgroup(&["a4"])
+//!     .coordinates(Coordinates::First)
+//!     .inputs(&["a1", "a2"])
+//!     .build()
+//!     .unwrap();
 //! let d = Poly::parse("b1/2*(y1*y2/6 - y3) - b2*y1^2/12").unwrap();
 //! assert_eq!(r.subgroup_system()[0], d);
 //! ```
 
-pub mod closed_form;
-pub mod controls;
-pub mod error;
-pub mod exp_poly;
-pub mod integrators;
-pub mod numeric;
-pub mod quadrature;
-pub mod reduction;
-pub mod solution;
+mod builder;
+mod closed_form;
+mod controls;
+mod error;
+mod exp_poly;
+mod integrators;
+mod numeric;
+mod quadrature;
+mod reduction;
+mod sequence;
+mod solution;
 pub mod upoly;
-pub mod wei_norman;
+mod wei_norman;
 
+pub use builder::{BasisList, WeiNormanBuilder};
 pub use closed_form::ClosedFormWeiNorman;
 pub use controls::{PiecewisePolynomial, Segment};
 pub use error::ReductionError;
-pub use exp_poly::ExpPoly;
+pub use exp_poly::{ExpPoly, ExpTerm};
+pub use integrators::{
+    GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
+};
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
 pub use quadrature::{
     ExactSolution, FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment,
 };
-pub use reduction::{Reduction, reduced_generator};
+pub use reduction::{Reduction, ReductionBuilder, reduced_generator};
+pub use sequence::{NoQuadratureSequence, QuadratureObstacle};
 pub use solution::{general_solution, solve_on_space};
-pub use wei_norman::{NumericWeiNorman, WeiNorman, indices_of};
+pub use wei_norman::{NumericWeiNorman, WeiNorman};

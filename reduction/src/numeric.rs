@@ -20,7 +20,7 @@
 //! use lie_reduction::{NumericOptions, NumericWeiNorman, integrate_numeric};
 //! use lie_core::catalogue;
 //!
-//! let wn = NumericWeiNorman::new(&catalogue::rigid_body(), None).unwrap();
+//! let wn = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
 //! let sol = integrate_numeric(&wn, |_t| vec![1.0, 1.0, 0.0, 0.0], 1.0, &NumericOptions::default()).unwrap();
 //! let v = &sol.pieces()[0].v;
 //! assert!((v[3] - 0.5).abs() < 1e-10);
@@ -103,7 +103,9 @@ impl NumericSolution {
 /// [`ReductionError::ChartSingularity`] naming the time when the chart
 /// degrades and re-centring is off (or did not help),
 /// [`ReductionError::Controls`] for non-finite or wrongly sized controls,
-/// [`ReductionError::Ode`] for other integrator failures.
+/// [`ReductionError::TooManyRecentrings`] past
+/// [`NumericOptions::max_pieces`], [`ReductionError::Ode`] for other
+/// integrator failures.
 pub fn integrate_numeric(
     wn: &NumericWeiNorman,
     controls: impl Fn(f64) -> Vec<f64>,
@@ -122,10 +124,10 @@ pub fn integrate_numeric(
     let mut t0 = 0.0;
     while t0 < t_end {
         if pieces.len() >= opts.max_pieces {
-            return Err(ReductionError::Ode(format!(
-                "more than {} re-centrings before t = {t_end}",
-                opts.max_pieces
-            )));
+            return Err(ReductionError::TooManyRecentrings {
+                max_pieces: opts.max_pieces,
+                t_end,
+            });
         }
         let mut last = (t0, vec![0.0; n]);
         let mut prev = (t0, vec![0.0; n], wn.det(&vec![0.0; n]));
@@ -191,7 +193,7 @@ pub fn integrate_numeric(
                     OdeError::Rhs { t, message } => (*t, message.clone()),
                     OdeError::StepSizeUnderflow { t, .. } => (*t, e.to_string()),
                     OdeError::NonFiniteDerivative { t, .. } => (*t, e.to_string()),
-                    other => return Err(ReductionError::Ode(other.to_string())),
+                    other => return Err(ReductionError::Ode(other.clone())),
                 };
                 if message.starts_with("controls gave") || message.starts_with("non-finite control")
                 {

@@ -57,7 +57,7 @@
 //! use lie_reduction::{PiecewisePolynomial, Propagator, WeiNorman};
 //! use lie_core::catalogue;
 //!
-//! let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+//! let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
 //! let prop = Propagator::new(&wn, 0).unwrap();
 //! // b = (1, 1) for one unit of time: v1 = v2 = 1, v3 = 1/2, v4 = int s (s/2 + s) = 1/2.
 //! let v = prop.propagate(&[0.0; 4], &[vec![1.0], vec![1.0]], 1.0).unwrap();
@@ -81,22 +81,17 @@ use crate::wei_norman::WeiNorman;
 /// error naming the first dependency that prevents it (and an adapted order
 /// that works, when there is one).
 fn integration_order(wn: &WeiNorman) -> Result<Vec<usize>, ReductionError> {
-    wn.integration_order().ok_or_else(|| {
-        let (k, j) = wn.first_violation(wn.order()).unwrap_or((0, 0));
+    wn.quadrature_sequence().map_err(|e| {
         let basis = wn.algebra().basis();
-        ReductionError::NotByQuadratures {
-            order: wn.order_names().join(","),
-            var: k + 1,
-            depends: j + 1,
-            hint: wn
-                .algebra()
-                .malcev_order()
-                .map(|o| {
-                    let names: Vec<&str> = o.iter().map(|&i| basis[i].as_str()).collect();
-                    format!("; the adapted order [{}] is", names.join(","))
-                })
-                .unwrap_or_default(),
-        }
+        let hint = wn
+            .algebra()
+            .malcev_order()
+            .map(|o| {
+                let names: Vec<&str> = o.iter().map(|&i| basis[i].as_str()).collect();
+                format!("; the adapted order [{}] is", names.join(","))
+            })
+            .unwrap_or_default();
+        e.into_error(wn.order_names().join(","), hint)
     })
 }
 
@@ -415,7 +410,7 @@ impl Propagator {
     /// use lie_reduction::{Propagator, WeiNorman};
     /// use lie_core::catalogue;
     ///
-    /// let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    /// let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
     /// let prop = Propagator::new(&wn, 2).unwrap();
     /// assert!(prop.is_factored());
     /// assert!(prop.operation_count() < prop.compiled().operation_count());
@@ -478,7 +473,7 @@ impl Propagator {
     /// use lie_reduction::{Propagator, WeiNorman};
     /// use lie_core::{catalogue, Poly};
     ///
-    /// let wn = WeiNorman::new(&catalogue::heisenberg(), None, Some(&[0, 1])).unwrap();
+    /// let wn = WeiNorman::builder(&catalogue::heisenberg()).inputs(&[0, 1]).build().unwrap();
     /// let f = Propagator::new(&wn, 0).unwrap().factored_form().unwrap();
     /// let p = |s: &str| Poly::parse(s).unwrap();
     /// // Constant controls: a<k>_0 = c<k>_0 s, U3 = a1_0 a2_0 / 2.
@@ -595,11 +590,10 @@ impl Propagator {
     /// # Examples
     ///
     /// ```
-    /// use lie_reduction::quadrature::PropagationScratch;
-    /// use lie_reduction::{Propagator, WeiNorman};
+    /// use lie_reduction::{PropagationScratch, Propagator, WeiNorman};
     /// use lie_core::catalogue;
     ///
-    /// let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    /// let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
     /// let prop = Propagator::new(&wn, 1).unwrap();
     /// // 40 segments of length 1/4 with b1 = 1 - s, b2 = s/2.
     /// let mut work = PropagationScratch::default();
@@ -952,7 +946,7 @@ mod tests {
 
     #[test]
     fn operation_counts_of_the_module_docs() {
-        let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+        let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
         let prop = Propagator::new(&wn, 2).unwrap();
         let f = prop.factored.as_ref().unwrap();
         let counts = [
@@ -969,7 +963,7 @@ mod tests {
 
     #[test]
     fn numeric_quadratures_agree_with_the_compiled_closed_form() {
-        let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+        let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
         let prop = Propagator::new(&wn, 2).unwrap();
         let v0 = [0.25, -0.5, 1.0, 2.0];
         let c = [vec![1.0, -0.5, 0.25], vec![-0.75, 0.5, 1.5]];

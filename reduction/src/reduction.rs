@@ -33,7 +33,12 @@
 //! use lie_groups::Coordinates;
 //! use lie_core::{catalogue, Poly};
 //!
-//! let r = Reduction::new(&catalogue::rigid_body(), &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+//! let r = Reduction::builder(&catalogue::rigid_body())
+//!     .subgroup(&["a4"])
+//!     .coordinates(Coordinates::First)
+//!     .inputs(&["a1", "a2"])
+//!     .build()
+//!     .unwrap();
 //! let p = |s: &str| Poly::parse(s).unwrap();
 //! assert_eq!(r.quotient_system()[0], p("-b1"));
 //! assert_eq!(r.quotient_system()[2], p("(b2*y1 - b1*y2)/2"));
@@ -48,6 +53,7 @@ use lie_core::{LieAlgebra, Poly, Var};
 use lie_groups::{Coordinates, MatrixRepresentation};
 use lie_homogeneous::Quotient;
 
+use crate::builder::BasisList;
 use crate::error::ReductionError;
 use crate::wei_norman::{check_inputs, solve_unipotent};
 
@@ -62,26 +68,79 @@ pub struct Reduction {
     subgroup_system: Vec<Poly>,
 }
 
-impl Reduction {
-    /// Reduces the system of the nilpotent algebra `g` with controls on
-    /// `inputs` (all if `None`) by the subgroup spanned by the basis
-    /// elements `subgroup`, in the given coordinates.
+/// The named arguments of a [`Reduction`]: the subgroup, the coordinates
+/// and the inputs. Made by [`Reduction::builder`].
+#[derive(Clone, Debug)]
+pub struct ReductionBuilder<'a> {
+    algebra: &'a LieAlgebra,
+    subgroup: Result<Vec<usize>, ReductionError>,
+    coords: Coordinates,
+    inputs: Option<Result<Vec<usize>, ReductionError>>,
+}
+
+impl ReductionBuilder<'_> {
+    /// The basis elements spanning the subalgebra `h` of the subgroup `H`
+    /// (required).
+    pub fn subgroup(mut self, subgroup: impl BasisList) -> Self {
+        self.subgroup = subgroup.resolve(self.algebra, "subgroup");
+        self
+    }
+
+    /// The coordinates on `G` (and on `G/H` and `H`; default: first kind).
+    pub fn coordinates(mut self, coords: Coordinates) -> Self {
+        self.coords = coords;
+        self
+    }
+
+    /// The basis elements with non-zero controls `b_a` (default: all).
+    pub fn inputs(mut self, inputs: impl BasisList) -> Self {
+        self.inputs = Some(inputs.resolve(self.algebra, "inputs"));
+        self
+    }
+
+    /// Derives the reduction.
     ///
     /// # Errors
     ///
-    /// The errors of [`Quotient::new`] (not a subalgebra, not nilpotent),
-    /// [`ReductionError::BadList`] for bad inputs,
-    /// [`ReductionError::NotInSubalgebra`] if the reduced right-hand side
-    /// leaves `h`, [`ReductionError::NotPolynomial`] if `z'` is not
-    /// polynomial.
-    pub fn new(
+    /// [`ReductionError::BadList`] for a bad subgroup or inputs list, the
+    /// errors of [`Quotient::new`] (not a subalgebra, empty or full, not
+    /// nilpotent), [`ReductionError::NotInSubalgebra`] if the reduced
+    /// right-hand side leaves `h`, [`ReductionError::NotPolynomial`] if `z'`
+    /// is not polynomial.
+    pub fn build(self) -> Result<Reduction, ReductionError> {
+        let g = self.algebra;
+        let subgroup = self.subgroup?;
+        let inputs = self
+            .inputs
+            .unwrap_or_else(|| Ok((0..g.dim()).collect()))?;
+        Reduction::derive(g, &subgroup, self.coords, inputs)
+    }
+}
+
+impl Reduction {
+    /// The builder of the reduction of the Lie system of the nilpotent
+    /// algebra `g` by a subgroup: [`ReductionBuilder::subgroup`],
+    /// [`ReductionBuilder::coordinates`], [`ReductionBuilder::inputs`], by
+    /// basis name or index.
+    pub fn builder(g: &LieAlgebra) -> ReductionBuilder<'_> {
+        ReductionBuilder {
+            algebra: g,
+            subgroup: Ok(Vec::new()),
+            coords: Coordinates::First,
+            inputs: None,
+        }
+    }
+
+    /// Reduces the system of the nilpotent algebra `g` with controls on
+    /// `inputs` by the subgroup spanned by the basis elements `subgroup`,
+    /// in the given coordinates (see [`ReductionBuilder::build`]).
+    fn derive(
         g: &LieAlgebra,
         subgroup: &[usize],
         coords: Coordinates,
-        inputs: Option<&[usize]>,
+        inputs: Vec<usize>,
     ) -> Result<Reduction, ReductionError> {
         let n = g.dim();
-        let inputs: Vec<usize> = inputs.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_inputs(g, &inputs)?;
         let quotient = Quotient::new(g, subgroup, coords)?;
         let group = quotient.action().group().clone();
@@ -341,7 +400,7 @@ mod tests {
         // The rigid body by its centre, first kind: along the section over
         // y, the exact subgroup system equals the numeric generator.
         let g = catalogue::rigid_body();
-        let r = Reduction::new(&g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
+        let r = Reduction::builder(&g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build().unwrap();
         let rep = MatrixRepresentation::builtin("rigid-body").unwrap();
         let group = lie_groups::NumericGroup::new(rep.clone(), Coordinates::First);
         let y = [0.3, -0.2, 0.5];

@@ -22,7 +22,7 @@
 //! let x2 = VectorField::parse(&s, &["0", "1", "x"]).unwrap();
 //! let c = lie_closure(&[x1, x2], 8).unwrap();
 //! let phi = action_from_fields(&c.fields, &c.algebra, Coordinates::second(3)).unwrap();
-//! let wn = WeiNorman::new(&c.algebra, None, Some(&[0, 1])).unwrap();
+//! let wn = WeiNorman::builder(&c.algebra).inputs(&[0, 1]).build().unwrap();
 //! let sol = general_solution(&phi, &wn).unwrap();
 //! assert_eq!(sol[0].to_string(), "v1 + x");
 //! ```

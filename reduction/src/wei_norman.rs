@@ -14,10 +14,11 @@
 //! exactly: `M(v)` by finite series of `ad` (nilpotent algebras), and
 //! `v' = M(v)^-1 b` by forward substitution when `M` is unitriangular in the
 //! product order (every adapted order) or by the finite Neumann series of a
-//! nilpotent `M - I` otherwise. [`WeiNorman::quadratures`] tells whether
-//! `v_k'` depends only on earlier `v`s in the order, so that the system is
-//! integrable by quadratures; [`WeiNorman::auto`] picks an adapted
-//! (Malcev-type) order, which always is. For any algebra,
+//! nilpotent `M - I` otherwise. [`WeiNorman::quadrature_sequence`] finds
+//! an order in which each `v_k'` depends only on the `v`s found before it,
+//! so that the system is integrable by quadratures (or says which equation
+//! blocks it); [`WeiNormanBuilder::adapted_order`] picks an adapted
+//! (Malcev-type) product order, in which it always is. For any algebra,
 //! [`NumericWeiNorman`] evaluates `M(v)` by matrix exponentials of `ad`,
 //! with `det M(v)` exposed (it vanishes where the chart is singular).
 //!
@@ -29,7 +30,7 @@
 //! use lie_reduction::WeiNorman;
 //! use lie_core::{catalogue, Poly};
 //!
-//! let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+//! let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&["a1", "a2"]).build().unwrap();
 //! let p = |s: &str| Poly::parse(s).unwrap();
 //! assert_eq!(wn.equations()[2], p("b2*v1"));
 //! assert_eq!(wn.equations()[3], p("b2*v1*(v1/2 + v2)"));
@@ -41,7 +42,9 @@ use nalgebra::{DMatrix, DVector};
 use lie_core::{LieAlgebra, Poly, Var};
 use lie_groups::bch::{ad_series, inv_factorial};
 
+use crate::builder::WeiNormanBuilder;
 use crate::error::ReductionError;
+use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 
 /// The exact Wei–Norman system (see the module docs).
 #[derive(Clone, Debug)]
@@ -55,7 +58,7 @@ pub struct WeiNorman {
     equations: Vec<Poly>,
 }
 
-fn names(g: &LieAlgebra, idx: &[usize]) -> String {
+pub(crate) fn names(g: &LieAlgebra, idx: &[usize]) -> String {
     idx.iter()
         .map(|&i| g.basis().get(i).map_or("?", String::as_str))
         .collect::<Vec<_>>()
@@ -63,13 +66,13 @@ fn names(g: &LieAlgebra, idx: &[usize]) -> String {
 }
 
 /// Checks that `order` is a permutation of the basis.
-pub fn check_order(g: &LieAlgebra, order: &[usize]) -> Result<(), ReductionError> {
+pub(crate) fn check_order(g: &LieAlgebra, order: &[usize]) -> Result<(), ReductionError> {
     lie_groups::Coordinates::second_with_order(g, order)?;
     Ok(())
 }
 
 /// Checks that `inputs` are distinct basis indices.
-pub fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), ReductionError> {
+pub(crate) fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), ReductionError> {
     let bad = |reason: String| ReductionError::BadList {
         what: "inputs".into(),
         given: names(g, inputs),
@@ -95,7 +98,7 @@ pub fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), ReductionErr
 /// # Errors
 ///
 /// [`ReductionError::BadList`] for an unknown name.
-pub fn indices_of(g: &LieAlgebra, what: &str, list: &[&str]) -> Result<Vec<usize>, ReductionError> {
+pub(crate) fn indices_of(g: &LieAlgebra, what: &str, list: &[&str]) -> Result<Vec<usize>, ReductionError> {
     list.iter()
         .map(|n| {
             g.basis()
@@ -112,9 +115,17 @@ pub fn indices_of(g: &LieAlgebra, what: &str, list: &[&str]) -> Result<Vec<usize
 }
 
 impl WeiNorman {
-    /// Derives the system of the nilpotent algebra `g` in `order` (basis
-    /// order if `None`), with controls `b_a` for `a` in `inputs` (all if
-    /// `None`; the others are zero).
+    /// The builder of the system of the nilpotent algebra `g`: the product
+    /// order ([`WeiNormanBuilder::order`], basis order by default, or
+    /// [`WeiNormanBuilder::adapted_order`]) and the inputs with non-zero
+    /// controls `b_a` ([`WeiNormanBuilder::inputs`], all by default), by
+    /// basis name or index; [`WeiNormanBuilder::build`] derives it.
+    pub fn builder(g: &LieAlgebra) -> WeiNormanBuilder<'_, WeiNorman> {
+        WeiNormanBuilder::new(g)
+    }
+
+    /// Derives the system of the nilpotent algebra `g` in `order` with
+    /// controls `b_a` for `a` in `inputs` (the others are zero).
     ///
     /// # Errors
     ///
@@ -122,15 +133,13 @@ impl WeiNorman {
     /// [`ReductionError::NotPolynomial`] if `g` is not nilpotent or the
     /// system in this order is not polynomial (the message names an order
     /// that works).
-    pub fn new(
+    pub(crate) fn derive(
         g: &LieAlgebra,
-        order: Option<&[usize]>,
-        inputs: Option<&[usize]>,
+        order: Vec<usize>,
+        inputs: Vec<usize>,
     ) -> Result<WeiNorman, ReductionError> {
         let n = g.dim();
-        let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_order(g, &order)?;
-        let inputs: Vec<usize> = inputs.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_inputs(g, &inputs)?;
         let not_poly = |hint: String| ReductionError::NotPolynomial {
             algebra: g.name().to_string(),
@@ -177,24 +186,6 @@ impl WeiNorman {
         })
     }
 
-    /// The system in an adapted (Malcev-type) order, which is integrable by
-    /// quadratures.
-    ///
-    /// # Errors
-    ///
-    /// [`ReductionError::NotPolynomial`] if `g` has no adapted order of its
-    /// basis (in particular if it is not nilpotent).
-    pub fn auto(g: &LieAlgebra, inputs: Option<&[usize]>) -> Result<WeiNorman, ReductionError> {
-        let order = g
-            .malcev_order()
-            .ok_or_else(|| ReductionError::NotPolynomial {
-                algebra: g.name().to_string(),
-                order: "automatic".into(),
-                hint: " (no adapted order of this basis exists)".into(),
-            })?;
-        WeiNorman::new(g, Some(&order), inputs)
-    }
-
     /// The algebra.
     pub fn algebra(&self) -> &LieAlgebra {
         &self.algebra
@@ -230,49 +221,41 @@ impl WeiNorman {
         &self.equations
     }
 
-    /// Whether each `v_k'` depends only on the `v`s before `k` in the order.
-    pub fn quadratures(&self) -> bool {
-        self.first_violation(&self.order).is_none()
-    }
-
-    /// The first `(k, j)` (basis indices) such that `v_k'` depends on `v_j`
-    /// with `j` not before `k` in `sequence`.
-    pub fn first_violation(&self, sequence: &[usize]) -> Option<(usize, usize)> {
-        for (pos, &k) in sequence.iter().enumerate() {
-            for (j, &vj) in self.v.iter().enumerate() {
-                if self.equations[k].contains_var(vj) && !sequence[..pos].contains(&j) {
-                    return Some((k, j));
-                }
-            }
-        }
-        None
-    }
-
-    /// An order in which the `v`s can be found one quadrature at a time
-    /// (each `v_k'` depending only on earlier ones), if any: the product
-    /// order when [`WeiNorman::quadratures`] holds, else a topological order
-    /// of the dependencies.
-    pub fn integration_order(&self) -> Option<Vec<usize>> {
-        if self.quadratures() {
-            return Some(self.order.clone());
-        }
+    /// The sequence of quadratures that solves the system: each `v_k'`
+    /// depends only on the `v`s found before it, so `v_k` is one quadrature.
+    /// The product order when it is such a sequence, else the first one in
+    /// basis order. Without one, the error names the first equation of the
+    /// product order that depends on a `v` not found before it.
+    pub fn quadrature_sequence(&self) -> Result<Vec<usize>, NoQuadratureSequence> {
         let n = self.v.len();
-        let mut done: Vec<usize> = Vec::with_capacity(n);
-        while done.len() < n {
-            let next =
-                (0..n).find(|k| {
-                    !done.contains(k)
-                        && self.v.iter().enumerate().all(|(j, &vj)| {
-                            !self.equations[*k].contains_var(vj) || done.contains(&j)
-                        })
-                })?;
-            done.push(next);
+        let blocker = |k: usize, done: &[usize]| {
+            self.v
+                .iter()
+                .enumerate()
+                .find(|&(j, &vj)| self.equations[k].contains_var(vj) && !done.contains(&j))
+                .map(|(j, _)| (j, QuadratureObstacle::depending_on(k, j)))
+        };
+        let first_violation = self.order.iter().enumerate().find_map(|(pos, &k)| {
+            blocker(k, &self.order[..pos]).map(|(j, reason)| NoQuadratureSequence {
+                equation: k,
+                blocked_by: j,
+                reason,
+            })
+        });
+        match first_violation {
+            None => Ok(self.order.clone()),
+            Some(e) => schedule(&(0..n).collect::<Vec<_>>(), blocker).map_err(|_| e),
         }
-        Some(done)
     }
 
-    /// The equations with the control of input `a` renamed `names[a]`
-    /// (for printing in other variables).
+    /// Whether the product order itself is a sequence of quadratures (see
+    /// [`WeiNorman::quadrature_sequence`]).
+    pub fn quadratures(&self) -> bool {
+        self.quadrature_sequence()
+            .is_ok_and(|seq| seq == self.order)
+    }
+
+    /// The basis names in the product order.
     pub fn order_names(&self) -> Vec<String> {
         self.order
             .iter()
@@ -284,7 +267,7 @@ impl WeiNorman {
 /// Solves `M w = rhs` for a polynomial `M` that is unitriangular in the
 /// given order (forward substitution), or whose `M - I` is nilpotent
 /// (finite Neumann series); `None` otherwise.
-pub fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) -> Option<Vec<Poly>> {
+pub(crate) fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) -> Option<Vec<Poly>> {
     let n = rhs.len();
     let unitriangular = order
         .iter()
@@ -343,17 +326,23 @@ pub struct NumericWeiNorman {
 }
 
 impl NumericWeiNorman {
-    /// For `g` in `order` (basis order if `None`).
+    /// The builder of the numeric right-hand side of `g`: the product order
+    /// by [`WeiNormanBuilder::order`] (basis order by default);
+    /// [`WeiNormanBuilder::build`] assembles it.
+    pub fn builder(g: &LieAlgebra) -> WeiNormanBuilder<'_, NumericWeiNorman> {
+        WeiNormanBuilder::new(g)
+    }
+
+    /// For `g` in `order`.
     ///
     /// # Errors
     ///
     /// [`ReductionError::BadList`] for a bad order.
-    pub fn new(
+    pub(crate) fn derive(
         g: &LieAlgebra,
-        order: Option<&[usize]>,
+        order: Vec<usize>,
     ) -> Result<NumericWeiNorman, ReductionError> {
         let n = g.dim();
-        let order: Vec<usize> = order.map_or_else(|| (0..n).collect(), <[usize]>::to_vec);
         check_order(g, &order)?;
         let ad = (0..n)
             .map(|i| {
@@ -412,7 +401,10 @@ mod tests {
 
     #[test]
     fn car_in_basis_order() {
-        let wn = WeiNorman::new(&catalogue::kinematic_car(), None, Some(&[0, 1])).unwrap();
+        let wn = WeiNorman::builder(&catalogue::kinematic_car())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
         assert_eq!(wn.equations()[2], p("b2*v1"));
         assert_eq!(wn.equations()[3], p("b2*v1^2/2"));
     }
@@ -420,8 +412,11 @@ mod tests {
     #[test]
     fn numeric_agrees_with_exact() {
         let g = catalogue::rigid_body();
-        let wn = WeiNorman::new(&g, Some(&[2, 0, 3, 1]), None).unwrap();
-        let num = NumericWeiNorman::new(&g, Some(&[2, 0, 3, 1])).unwrap();
+        let wn = WeiNorman::builder(&g).order(&[2, 0, 3, 1]).build().unwrap();
+        let num = NumericWeiNorman::builder(&g)
+            .order(&["a3", "a1", "a4", "a2"])
+            .build()
+            .unwrap();
         let v = [0.3, -1.2, 0.7, 2.0];
         let b = [0.5, -0.25, 1.5, 0.75];
         let vars: Vec<Var> = wn.v_vars().iter().chain(wn.b_vars()).copied().collect();
@@ -436,10 +431,14 @@ mod tests {
     #[test]
     fn bad_orders_and_inputs() {
         let g = catalogue::rigid_body();
-        assert!(WeiNorman::new(&g, Some(&[0, 0, 1, 2]), None).is_err());
-        assert!(WeiNorman::new(&g, None, Some(&[0, 0])).is_err());
-        assert!(WeiNorman::new(&g, None, Some(&[7])).is_err());
-        let e = WeiNorman::new(&catalogue::sl2(), None, None).unwrap_err();
+        let bad = |e: ReductionError| matches!(e, ReductionError::BadList { .. });
+        let e = WeiNorman::builder(&g).order(&[0, 0, 1, 2]).build().unwrap_err();
+        assert!(matches!(e, ReductionError::Group(_)), "{e}");
+        assert!(bad(WeiNorman::builder(&g).inputs(&[0, 0]).build().unwrap_err()));
+        assert!(bad(WeiNorman::builder(&g).inputs(&[7]).build().unwrap_err()));
+        assert!(bad(WeiNorman::builder(&g).inputs(&["a1", "b"]).build().unwrap_err()));
+        let e = WeiNorman::builder(&catalogue::sl2()).build().unwrap_err();
+        assert!(matches!(e, ReductionError::NotPolynomial { .. }), "{e}");
         assert!(e.to_string().contains("numeric right-hand side"), "{e}");
         assert!(indices_of(&g, "inputs", &["a1", "b"]).is_err());
     }

@@ -56,7 +56,7 @@ fn benches(c: &mut Criterion) {
     for n in [4, 8, 12] {
         let g = catalogue::chained(n).expect("N >= 3");
         c.bench_function(&format!("derive/wei-norman/chained:{n}"), |b| {
-            b.iter(|| WeiNorman::auto(black_box(&g), None).expect("nilpotent"))
+            b.iter(|| WeiNorman::builder(black_box(&g)).adapted_order().build().expect("nilpotent"))
         });
         c.bench_function(&format!("derive/group-law/chained:{n}"), |b| {
             b.iter(|| ExactGroup::new(black_box(&g), Coordinates::second(n)).expect("nilpotent"))

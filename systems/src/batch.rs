@@ -35,7 +35,7 @@ use std::cell::RefCell;
 use std::sync::Arc;
 
 use lie_reduction::Propagator;
-use lie_reduction::quadrature::PropagationScratch;
+use lie_reduction::PropagationScratch;
 use rayon::prelude::*;
 
 use crate::controls::{Controls, Input};

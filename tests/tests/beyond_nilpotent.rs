@@ -23,7 +23,7 @@ use lie_systems::{
 
 fn wn_matches_expm(name: &str, order: &[usize], b: &[f64], t: f64) -> Result<(), TestCaseError> {
     let g = catalogue::by_name(name).unwrap();
-    let cf = ClosedFormWeiNorman::new(&g, Some(order), None).unwrap();
+    let cf = ClosedFormWeiNorman::builder(&g).order(order).build().unwrap();
     prop_assert!(cf.quadratures(), "{name} {order:?}");
     let v = cf.propagate_constant(&vec![0.0; g.dim()], b, t).unwrap();
     let rep = MatrixRepresentation::builtin(name).unwrap();
@@ -61,8 +61,8 @@ proptest! {
             let g = catalogue::by_name(name).unwrap();
             let n = g.dim();
             for order in [(0..n).collect::<Vec<_>>(), (0..n).rev().collect()] {
-                let cf = ClosedFormWeiNorman::new(&g, Some(&order), None).unwrap();
-                let num = lie_reduction::NumericWeiNorman::new(&g, Some(&order)).unwrap();
+                let cf = ClosedFormWeiNorman::builder(&g).order(&order).build().unwrap();
+                let num = lie_reduction::NumericWeiNorman::builder(&g).order(&order).build().unwrap();
                 let (v, b) = (&v[..n], &b[..n]);
                 match (cf.eval(v, b), num.rhs(v, b)) {
                     (Some(a), Some(e)) => {

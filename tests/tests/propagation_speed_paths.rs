@@ -30,7 +30,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, LazyLock};
 
 use lie_core::{CompiledPolys, Poly, Var, catalogue};
-use lie_reduction::quadrature::{LANES, PropagationScratch};
+use lie_reduction::{LANES, PropagationScratch};
 use lie_reduction::{Propagator, WeiNorman};
 use lie_systems::{
     Brockett, Chained, ControlSegment, ControlSystem, Controls, Input, RigidBody, batch,
@@ -54,7 +54,7 @@ static PROPAGATORS: LazyLock<Vec<(String, usize, Arc<Propagator>)>> = LazyLock::
     for (name, generators) in [("free-nilpotent:2,3", 2), ("free-nilpotent:3,2", 3)] {
         let g = catalogue::by_name(name).expect("catalogue name");
         let inputs: Vec<usize> = (0..generators).collect();
-        let wn = WeiNorman::auto(&g, Some(&inputs)).expect("nilpotent");
+        let wn = WeiNorman::builder(&g).adapted_order().inputs(&inputs).build().expect("nilpotent");
         for degree in 0..=2 {
             out.push((
                 name.to_string(),

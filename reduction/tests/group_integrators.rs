@@ -1,4 +1,4 @@
-//! Lie-group integrators (`lie_reduction::integrators`): measured orders,
+//! Lie-group integrators ([`lie_reduction::integrate_group`] and friends): measured orders,
 //! staying on the group, exactness for constant generators, agreement
 //! with the Wei–Norman solution (same sign convention), and bad input.
 //!
@@ -6,7 +6,7 @@
 
 use lie_core::ode::{Options, integrate};
 use lie_groups::MatrixRepresentation;
-use lie_reduction::integrators::{
+use lie_reduction::{
     GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
 };
 use lie_reduction::{NumericOptions, NumericWeiNorman, ReductionError, integrate_numeric};
@@ -138,7 +138,7 @@ fn constant_generator_matches_exp_t_a() {
 fn agrees_with_wei_norman() {
     for (name, b) in [("so3", b_so3 as fn(f64) -> Vec<f64>), ("sl2", b_sl2)] {
         let r = rep(name);
-        let wn = NumericWeiNorman::new(r.algebra(), None).unwrap();
+        let wn = NumericWeiNorman::builder(r.algebra()).build().unwrap();
         let mut opts = NumericOptions::default();
         opts.ode.rtol = 1e-13;
         opts.ode.atol = 1e-14;

@@ -1,4 +1,4 @@
-//! Property tests of `lie-homogeneous` (issue "Homogeneous spaces").
+//! Property tests of `lie-homogeneous`.
 //!
 //! What is checked, on bounded random inputs (proptest):
 //!
@@ -34,7 +34,6 @@ use std::sync::LazyLock;
 
 use lie_core::{CompiledPolys, LieAlgebra, Monomial, Poly, Rational, Subspace, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup, MatrixRepresentation, NumericGroup};
-use lie_homogeneous::action::eval_poly;
 use lie_homogeneous::{
     Action, FieldSpan, HomogeneousError, PolynomialAction, Quotient, VectorField,
     action_from_fields, check_axioms_at, flow, fundamental_field_at, lie_closure,
@@ -765,7 +764,7 @@ proptest! {
         let yp = y.eval(p).unwrap();
         let directional = |field: &VectorField, dir: &[f64]| -> Vec<f64> {
             let duals: Vec<Dual64> = p.iter().zip(dir).map(|(&v, &d)| Dual64::new(v, d)).collect();
-            field.components().iter().map(|c| eval_poly(c, &vars, &duals).eps).collect()
+            field.eval_dual(&duals).unwrap().iter().map(|c| c.eps).collect()
         };
         let dy_x = directional(y, &xp);
         let dx_y = directional(x, &yp);

@@ -1,5 +1,5 @@
-//! Property tests of `lie-reduction` (issue "Wei–Norman method and the
-//! reduction theorem", section Tests), and its bad-input tests.
+//! Property tests of `lie-reduction` (the Wei–Norman method and the
+//! reduction theorem), and its bad-input tests.
 //!
 //! - *Wei–Norman solutions against direct integration* of the original
 //!   system, for the rigid body, the Brockett integrator and the chained
@@ -36,7 +36,7 @@ use lie_groups::{Coordinates, ExactGroup, GroupError, MatrixRepresentation, Nume
 use lie_homogeneous::{PolynomialAction, VectorField, action_from_fields, lie_closure};
 use lie_reduction::{
     NumericOptions, NumericWeiNorman, PiecewisePolynomial, Propagator, Reduction, ReductionError,
-    Segment, WeiNorman, indices_of, integrate_numeric, solve_on_space,
+    Segment, WeiNorman, integrate_numeric, solve_on_space,
 };
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -202,7 +202,7 @@ fn system(name: &'static str, state: &[&str], x1: &[&str], x2: &[&str]) -> Syste
     let n = closure.algebra.dim();
     let action = action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(n))
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let wn = WeiNorman::new(&closure.algebra, None, Some(&[0, 1])).unwrap();
+    let wn = WeiNorman::builder(&closure.algebra).inputs(&[0, 1]).build().unwrap();
     let propagator = Propagator::new(&wn, 1).unwrap();
     // rhs^i = b1 X1^i + b2 X2^i over (state, b1, b2).
     let svars: Vec<Var> = f1.state().to_vec();
@@ -314,7 +314,7 @@ proptest! {
         for (k, (ord, u)) in cases.into_iter().enumerate() {
             let rep = &REPRESENTATIONS[k];
             let g = rep.algebra();
-            let wn = WeiNorman::new(g, Some(&ord), None).unwrap();
+            let wn = WeiNorman::builder(g).order(&ord).build().unwrap();
             let prop = Propagator::new(&wn, 0).unwrap();
             let v = prop.integrate(&u).unwrap().final_v().to_vec();
             let group = NumericGroup::new(rep.clone(), Coordinates::Second { order: ord.clone() });
@@ -392,12 +392,12 @@ proptest! {
     ) {
         // One algebra per case, chosen at random (32 cases over 5 algebras).
         let g = &NILPOTENT_ALGEBRAS[k];
-        let wn = WeiNorman::new(g, Some(&ord), None).unwrap();
-        let num = NumericWeiNorman::new(g, Some(&ord)).unwrap();
+        let wn = WeiNorman::builder(g).order(&ord).build().unwrap();
+        let num = NumericWeiNorman::builder(g).order(&ord).build().unwrap();
         assert_numeric_matches_exact(&wn, &num, &v, &b)?;
 
-        let adapted = WeiNorman::auto(g, None).unwrap();
-        let num = NumericWeiNorman::new(g, Some(adapted.order())).unwrap();
+        let adapted = WeiNorman::builder(g).adapted_order().build().unwrap();
+        let num = NumericWeiNorman::builder(g).order(adapted.order()).build().unwrap();
         assert_numeric_matches_exact(&adapted, &num, &v, &b)?;
         prop_assert!((num.det(&v) - 1.0).abs() < 1e-12, "det = {}", num.det(&v));
         let o = adapted.order();
@@ -422,7 +422,7 @@ proptest! {
     ) {
         let rep = MatrixRepresentation::builtin(name).unwrap();
         let g = rep.algebra().clone();
-        let num = NumericWeiNorman::new(&g, Some(&ord)).unwrap();
+        let num = NumericWeiNorman::builder(&g).order(&ord).build().unwrap();
         prop_assume!(num.det(&v).abs() > 0.2);
         let w = num.rhs(&v, &b).unwrap();
         let group = NumericGroup::new(rep.clone(), Coordinates::Second { order: ord.clone() });
@@ -445,7 +445,7 @@ proptest! {
 
 static RIGID_BODY: LazyLock<(LieAlgebra, Propagator, ExactGroup)> = LazyLock::new(|| {
     let g = catalogue::rigid_body();
-    let wn = WeiNorman::new(&g, None, Some(&[0, 1])).unwrap();
+    let wn = WeiNorman::builder(&g).inputs(&[0, 1]).build().unwrap();
     let prop = Propagator::new(&wn, 1).unwrap();
     let group = ExactGroup::new(&g, Coordinates::second(4)).unwrap();
     (g, prop, group)
@@ -464,7 +464,7 @@ proptest! {
     ) {
         let (g, prop, group) = &*RIGID_BODY;
         let exact = prop.integrate(&u).unwrap().final_v().to_vec();
-        let num = NumericWeiNorman::new(g, None).unwrap();
+        let num = NumericWeiNorman::builder(g).build().unwrap();
         let total = u.total_time();
         let opts = NumericOptions { ode: tight(), ..NumericOptions::default() };
         let sol = integrate_numeric(
@@ -509,7 +509,7 @@ proptest! {
 // ---------------------------------------------------------------------------
 
 fn so3() -> (NumericWeiNorman, NumericGroup) {
-    let num = NumericWeiNorman::new(&catalogue::so3(), None).unwrap();
+    let num = NumericWeiNorman::builder(&catalogue::so3()).build().unwrap();
     let rep = MatrixRepresentation::builtin("so3").unwrap();
     (num, NumericGroup::new(rep, Coordinates::second(3)))
 }
@@ -689,7 +689,7 @@ static REDUCTIONS: LazyLock<Vec<ReductionCase>> = LazyLock::new(|| {
     for g in [catalogue::rigid_body(), catalogue::kinematic_car()] {
         for sub in [vec![3usize], vec![2, 3]] {
             for coords in [Coordinates::First, Coordinates::second(4)] {
-                let r = Reduction::new(&g, &sub, coords.clone(), Some(&[0, 1])).unwrap();
+                let r = Reduction::builder(&g).subgroup(&sub).coordinates(coords.clone()).inputs(&[0, 1]).build().unwrap();
                 let y = r.quotient().quotient_vars().to_vec();
                 let z = r.quotient().subgroup_vars().to_vec();
                 let vars: Vec<Var> = y
@@ -734,7 +734,7 @@ proptest! {
         // The Wei–Norman solution of each algebra, in first-kind coordinates.
         let mut first_kind: Vec<(String, Vec<f64>)> = Vec::new();
         for g in [catalogue::rigid_body(), catalogue::kinematic_car()] {
-            let wn = WeiNorman::new(&g, Some(&ord), Some(&[0, 1])).unwrap();
+            let wn = WeiNorman::builder(&g).order(&ord).inputs(&[0, 1]).build().unwrap();
             let v = Propagator::new(&wn, 1).unwrap().integrate(&u).unwrap().final_v().to_vec();
             let wn_group = ExactGroup::new(&g, Coordinates::Second { order: ord.clone() }).unwrap();
             let first = wn_group.compile_in_x(wn_group.to_first_kind()).eval(&neg(&v));
@@ -765,13 +765,13 @@ fn order_that_is_not_a_permutation() {
         (vec![0, 1, 2], "missing a4"),
         (vec![0, 1, 2, 9], "out of range"),
     ] {
-        let e = WeiNorman::new(&g, Some(&bad), None).unwrap_err();
+        let e = WeiNorman::builder(&g).order(&bad).build().unwrap_err();
         assert!(
             matches!(e, ReductionError::Group(GroupError::BadOrder { .. })),
             "{e:?}"
         );
         assert!(e.to_string().contains(what), "{bad:?}: {e}");
-        let e = NumericWeiNorman::new(&g, Some(&bad)).unwrap_err();
+        let e = NumericWeiNorman::builder(&g).order(&bad).build().unwrap_err();
         assert!(e.to_string().contains(what), "{bad:?}: {e}");
     }
 }
@@ -779,34 +779,39 @@ fn order_that_is_not_a_permutation() {
 #[test]
 fn inputs_repeated_unknown_or_empty() {
     let g = catalogue::rigid_body();
-    let e = WeiNorman::new(&g, None, Some(&[0, 0])).unwrap_err();
+    let e = WeiNorman::builder(&g).inputs(&[0, 0]).build().unwrap_err();
     assert!(
         matches!(&e, ReductionError::BadList { what, .. } if what == "inputs"),
         "{e:?}"
     );
     assert!(e.to_string().contains("a1 appears twice"), "{e}");
-    let e = WeiNorman::new(&g, None, Some(&[1, 7])).unwrap_err();
+    let e = WeiNorman::builder(&g).inputs(&[1, 7]).build().unwrap_err();
     assert!(e.to_string().contains("index 7 is out of range"), "{e}");
-    let e = WeiNorman::new(&g, None, Some(&[])).unwrap_err();
+    let e = WeiNorman::builder(&g).inputs(&[] as &[usize]).build().unwrap_err();
     assert!(e.to_string().contains("at least one input"), "{e}");
-    let e = indices_of(&g, "inputs", &["a1", "a5"]).unwrap_err();
+    let e = WeiNorman::builder(&g).inputs(&["a1", "a5"]).build().unwrap_err();
+    assert!(
+        matches!(&e, ReductionError::BadList { what, .. } if what == "inputs"),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("'a5' is not a basis element"), "{e}");
-    assert_eq!(indices_of(&g, "inputs", &["a2", "a1"]).unwrap(), vec![1, 0]);
-    let e = Reduction::new(&g, &[3], Coordinates::First, Some(&[2, 2])).unwrap_err();
+    let by_name = WeiNorman::builder(&g).inputs(&["a2", "a1"]).build().unwrap();
+    assert_eq!(by_name.inputs(), [1, 0]);
+    let e = Reduction::builder(&g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[2, 2]).build().unwrap_err();
     assert!(e.to_string().contains("a3 appears twice"), "{e}");
 }
 
 #[test]
 fn subgroup_that_is_not_a_subalgebra() {
     let g = catalogue::rigid_body();
-    let e = Reduction::new(&g, &[0, 1], Coordinates::First, Some(&[0, 1])).unwrap_err();
+    let e = Reduction::builder(&g).subgroup(&[0, 1]).coordinates(Coordinates::First).inputs(&[0, 1]).build().unwrap_err();
     assert!(e.to_string().contains("not a subalgebra"), "{e}");
     assert!(
         e.to_string().contains("a3"),
         "the bracket [a1, a2] = a3 is named: {e}"
     );
-    assert!(Reduction::new(&g, &[], Coordinates::First, None).is_err());
-    assert!(Reduction::new(&g, &[0, 1, 2, 3], Coordinates::First, None).is_err());
+    assert!(Reduction::builder(&g).subgroup(&[] as &[usize]).coordinates(Coordinates::First).build().is_err());
+    assert!(Reduction::builder(&g).subgroup(&[0, 1, 2, 3]).coordinates(Coordinates::First).build().is_err());
 }
 
 #[test]
@@ -822,7 +827,7 @@ fn controls_of_the_wrong_arity() {
         "{e}"
     );
 
-    let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
     let three = PiecewisePolynomial::constant(&[(1.0, vec![1.0, 0.0, 2.0])], 3).unwrap();
     let e = prop.integrate(&three).unwrap_err();
@@ -844,18 +849,13 @@ fn controls_of_the_wrong_arity() {
         "{e:?}"
     );
 
-    let num = NumericWeiNorman::new(&catalogue::rigid_body(), None).unwrap();
+    let num = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
     let e =
         integrate_numeric(&num, |_| vec![1.0, 0.0], 1.0, &NumericOptions::default()).unwrap_err();
     assert!(matches!(e, ReductionError::Controls { .. }), "{e:?}");
     assert!(e.to_string().contains("dimension 4"), "{e}");
 
-    let r = Reduction::new(
-        &catalogue::rigid_body(),
-        &[3],
-        Coordinates::First,
-        Some(&[0, 1]),
-    )
+    let r = Reduction::builder(&catalogue::rigid_body()).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build()
     .unwrap();
     let e = r.reconstruct(&[0.0, 0.0], &[0.0]).unwrap_err();
     assert!(matches!(e, ReductionError::Dimension { .. }), "{e:?}");
@@ -893,7 +893,7 @@ fn non_finite_controls() {
         "{e:?}"
     );
 
-    let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
     let e = prop
         .propagate(&[0.0; 4], &[vec![f64::NAN], vec![1.0]], 1.0)
@@ -904,7 +904,7 @@ fn non_finite_controls() {
         .unwrap_err();
     assert!(matches!(e, ReductionError::Controls { .. }), "{e:?}");
 
-    let num = NumericWeiNorman::new(&catalogue::rigid_body(), None).unwrap();
+    let num = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
     let e = integrate_numeric(
         &num,
         |t| vec![if t > 0.5 { f64::NAN } else { 1.0 }, 0.0, 0.0, 0.0],
@@ -952,7 +952,7 @@ fn zero_or_negative_durations() {
 
 #[test]
 fn propagator_degree_too_high() {
-    let wn = WeiNorman::new(&catalogue::rigid_body(), None, Some(&[0, 1])).unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
     let linear = PiecewisePolynomial::new(
         vec![Segment {
@@ -976,16 +976,16 @@ fn propagator_degree_too_high() {
 #[test]
 fn wei_norman_of_a_non_nilpotent_algebra() {
     for g in [catalogue::sl2(), catalogue::so3(), catalogue::se2()] {
-        let e = WeiNorman::new(&g, None, None).unwrap_err();
+        let e = WeiNorman::builder(&g).build().unwrap_err();
         assert!(matches!(e, ReductionError::NotPolynomial { .. }), "{e:?}");
         assert!(
             e.to_string().contains("numeric right-hand side"),
             "{}: {e}",
             g.name()
         );
-        assert!(WeiNorman::auto(&g, None).is_err());
+        assert!(WeiNorman::builder(&g).adapted_order().build().is_err());
         // The numeric one exists.
-        assert!(NumericWeiNorman::new(&g, None).is_ok());
+        assert!(NumericWeiNorman::builder(&g).build().is_ok());
     }
 }
 
