@@ -162,7 +162,11 @@ fn example(e: &Printed) -> Result<(), CliError> {
     }
 
     say!("-- Reduction by the centre H = exp<a4>, coordinates of the first kind:");
-    let r = Reduction::builder(g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build()?;
+    let r = Reduction::builder(g)
+        .subgroup(&[3])
+        .coordinates(Coordinates::First)
+        .inputs(&[0, 1])
+        .build()?;
     for (k, c) in r.quotient_system().iter().enumerate() {
         say!("  y{}' = {c}", k + 1);
     }
@@ -416,7 +420,9 @@ fn beyond_nilpotent() -> Result<(), CliError> {
     use lie_reduction::ClosedFormWeiNorman;
     use lie_systems::Unicycle;
     say!("== Beyond nilpotent: the unicycle on SE(2) ==");
-    let wn = ClosedFormWeiNorman::builder(&catalogue::se2()).inputs(&[0, 1]).build()?;
+    let wn = ClosedFormWeiNorman::builder(&catalogue::se2())
+        .inputs(&[0, 1])
+        .build()?;
     for (k, e) in wn.equation_strings().iter().enumerate() {
         say!("  v{}' = {e}", k + 1);
     }

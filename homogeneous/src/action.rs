@@ -52,7 +52,7 @@ use lie_core::poly_map::substitute_all;
 use lie_core::{CompiledPolys, Poly, Var};
 use lie_groups::ExactGroup;
 
-use crate::error::HomogeneousError;
+use crate::error::{Axiom, HomogeneousError};
 use crate::vector_field::VectorField;
 
 /// A left action in coordinates, evaluable over any dual-number type (so
@@ -115,7 +115,7 @@ pub fn check_axioms_at<A: Action>(
         let d = max_diff(&ex, x);
         if d > tol {
             return Err(HomogeneousError::ActionAxiom {
-                axiom: "Phi(e, x) = x".into(),
+                axiom: Axiom::Identity,
                 detail: format!("at x = {x:?} the defect is {d:.3e}"),
             });
         }
@@ -124,7 +124,7 @@ pub fn check_axioms_at<A: Action>(
         let d = max_diff(&left, &right);
         if d > tol * (1.0 + right.iter().fold(0.0f64, |a, b| a.max(b.abs()))) {
             return Err(HomogeneousError::ActionAxiom {
-                axiom: "Phi(g, Phi(h, x)) = Phi(gh, x)".into(),
+                axiom: Axiom::Composition,
                 detail: format!("at g = {g:?}, h = {h:?}, x = {x:?} the defect is {d:.3e}"),
             });
         }
@@ -311,7 +311,7 @@ impl PolynomialAction {
             let at_e = substitute_all(std::slice::from_ref(f), &self.group_vars, &zero).remove(0);
             if at_e != Poly::var(v) {
                 return Err(HomogeneousError::ActionAxiom {
-                    axiom: "Phi(e, x) = x".into(),
+                    axiom: Axiom::Identity,
                     detail: format!("component {} is {at_e}, not {v}", i + 1),
                 });
             }
@@ -349,7 +349,7 @@ impl PolynomialAction {
         for (i, (l, r)) in left.iter().zip(&right).enumerate() {
             if l != r {
                 return Err(HomogeneousError::ActionAxiom {
-                    axiom: "Phi(g, Phi(h, x)) = Phi(gh, x)".into(),
+                    axiom: Axiom::Composition,
                     detail: format!(
                         "component {} differs by {} (g = {}, h = the __action_h variables)",
                         i + 1,
@@ -445,6 +445,16 @@ mod tests {
             &["x - a", "y - b", "z - c + a*y"],
         )
         .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                HomogeneousError::ActionAxiom {
+                    axiom: Axiom::Composition,
+                    ..
+                }
+            ),
+            "{e}"
+        );
         assert!(e.to_string().contains("Phi(g, Phi(h, x))"), "{e}");
         let e = PolynomialAction::parse(
             group.clone(),
@@ -453,6 +463,16 @@ mod tests {
             &["x + 1", "y", "z"],
         )
         .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                HomogeneousError::ActionAxiom {
+                    axiom: Axiom::Identity,
+                    ..
+                }
+            ),
+            "{e}"
+        );
         assert!(e.to_string().contains("Phi(e, x) = x"), "{e}");
         let e = PolynomialAction::parse(group, &["x", "y"], &["a", "b", "c"], &["x"]).unwrap_err();
         assert!(matches!(e, HomogeneousError::Dimension { .. }), "{e}");

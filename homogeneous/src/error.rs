@@ -1,5 +1,25 @@
 //! The error type of `lie-homogeneous`.
 
+use std::fmt;
+
+/// An axiom of a left action `Phi: G x M -> M`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axiom {
+    /// `Phi(e, x) = x`.
+    Identity,
+    /// `Phi(g, Phi(h, x)) = Phi(gh, x)`.
+    Composition,
+}
+
+impl fmt::Display for Axiom {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Axiom::Identity => "Phi(e, x) = x",
+            Axiom::Composition => "Phi(g, Phi(h, x)) = Phi(gh, x)",
+        })
+    }
+}
+
 /// Errors of `lie-homogeneous`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HomogeneousError {
@@ -105,8 +125,8 @@ pub enum HomogeneousError {
     /// An action fails an axiom.
     #[error("the action fails the axiom {axiom}: {detail}")]
     ActionAxiom {
-        /// Which axiom (`Phi(e, x) = x` or `Phi(g, Phi(h, x)) = Phi(gh, x)`).
-        axiom: String,
+        /// Which axiom.
+        axiom: Axiom,
         /// The offending component or point.
         detail: String,
     },

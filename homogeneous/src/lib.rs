@@ -22,7 +22,7 @@
 //! | any smooth action, its fields by automatic differentiation | [`Action`], [`fundamental_field_at`], [`check_axioms_at`] |
 //! | recover the action from the fields (flows composed) | [`action_from_fields`], [`flow`], [`group_coordinate_names`] |
 //! | the quotient `G/H`, its section and induced action | [`Quotient`] |
-//! | handle errors | [`HomogeneousError`] |
+//! | handle errors | [`HomogeneousError`], [`Axiom`] |
 //!
 //! # Examples
 //!
@@ -55,7 +55,7 @@ mod vector_field;
 
 pub use action::{Action, PolynomialAction, check_axioms_at, fundamental_field_at};
 pub use closure::{Closure, lie_closure};
-pub use error::HomogeneousError;
+pub use error::{Axiom, HomogeneousError};
 pub use flows::{action_from_fields, flow, group_coordinate_names};
 pub use quotient::Quotient;
 pub use span::FieldSpan;

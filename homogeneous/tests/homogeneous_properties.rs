@@ -32,10 +32,11 @@
 use std::collections::HashMap;
 use std::sync::LazyLock;
 
+use approx::abs_diff_eq;
 use lie_core::{CompiledPolys, LieAlgebra, Monomial, Poly, Rational, Subspace, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{
-    Action, FieldSpan, HomogeneousError, PolynomialAction, Quotient, VectorField,
+    Action, Axiom, FieldSpan, HomogeneousError, PolynomialAction, Quotient, VectorField,
     action_from_fields, check_axioms_at, flow, fundamental_field_at, lie_closure,
 };
 use num_dual::{Dual64, DualNum};
@@ -128,13 +129,6 @@ fn point() -> impl Strategy<Value = Vec<f64>> {
 /// Group coordinates in `[-1.2, 1.2]^6` (truncated to the dimension).
 fn group_element() -> impl Strategy<Value = Vec<f64>> {
     prop::collection::vec(-1.2f64..1.2, 6)
-}
-
-fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
 }
 
 fn max_abs(a: &[f64]) -> f64 {
@@ -325,14 +319,13 @@ proptest! {
             let phi = &case.action;
             let e = vec![0.0; n];
             let ex = phi.act_f64(&e, x).unwrap();
-            prop_assert!(max_abs_diff(&ex, x) <= 1e-14, "{}: Phi(e, x) = {ex:?}, x = {x:?}", case.name);
+            prop_assert!(abs_diff_eq!(ex[..], x[..], epsilon = 1e-14), "{}: Phi(e, x) = {ex:?}, x = {x:?}", case.name);
             let left = phi.act_f64(g, &phi.act_f64(h, x).unwrap()).unwrap();
             let gh = case.compose(g, h);
             let right = phi.act_f64(&gh, x).unwrap();
-            let d = max_abs_diff(&left, &right);
-            prop_assert!(d <= 1e-11 * (1.0 + max_abs(&right)), "{}: defect {d:e} at g = {g:?}, h = {h:?}, x = {x:?}", case.name);
+            prop_assert!(abs_diff_eq!(left[..], right[..], epsilon = 1e-11 * (1.0 + max_abs(&right))), "{}: {left:?} vs {right:?} at g = {g:?}, h = {h:?}, x = {x:?}", case.name);
             let generic: Vec<f64> = phi.act::<f64>(g, x);
-            prop_assert!(max_abs_diff(&generic, &phi.act_f64(g, x).unwrap()) <= 1e-12 * (1.0 + max_abs(&generic)));
+            prop_assert!(abs_diff_eq!(generic[..], phi.act_f64(g, x).unwrap()[..], epsilon = 1e-12 * (1.0 + max_abs(&generic))));
             let samples = vec![(g.to_vec(), h.to_vec(), x.to_vec())];
             let checked = check_axioms_at(phi, |a, b| case.compose(a, b), &samples, 1e-11);
             prop_assert!(checked.is_ok(), "{}: {:?}", case.name, checked);
@@ -357,11 +350,9 @@ proptest! {
                 let fm = case.action.act_f64(&minus, x).unwrap();
                 let fp = case.action.act_f64(&plus, x).unwrap();
                 let fd: Vec<f64> = fm.iter().zip(&fp).map(|(u, v)| (u - v) / (2.0 * step)).collect();
-                let d = max_abs_diff(&fd, &exact);
-                prop_assert!(d <= 1e-6 * (1.0 + max_abs(&exact)), "{} X{}: fd {fd:?} vs {exact:?}", case.name, a + 1);
+                prop_assert!(abs_diff_eq!(fd[..], exact[..], epsilon = 1e-6 * (1.0 + max_abs(&exact))), "{} X{}: fd {fd:?} vs {exact:?}", case.name, a + 1);
                 let ad = fundamental_field_at(&case.action, a, x).unwrap();
-                let d = max_abs_diff(&ad, &exact);
-                prop_assert!(d <= 1e-12 * (1.0 + max_abs(&exact)), "{} X{}: ad {ad:?} vs {exact:?}", case.name, a + 1);
+                prop_assert!(abs_diff_eq!(ad[..], exact[..], epsilon = 1e-12 * (1.0 + max_abs(&exact))), "{} X{}: ad {ad:?} vs {exact:?}", case.name, a + 1);
             }
         }
     }
@@ -386,8 +377,7 @@ proptest! {
                     let rhs: Vec<f64> = (0..m)
                         .map(|i| (0..n).map(|k| case.algebra.structure_constant(a, b, k).to_f64() * values[k][i]).sum())
                         .collect();
-                    let d = max_abs_diff(&lhs, &rhs);
-                    prop_assert!(d <= 1e-6 * (1.0 + max_abs(&rhs)), "{} [X{}, X{}]: {lhs:?} vs {rhs:?}", case.name, a + 1, b + 1);
+                    prop_assert!(abs_diff_eq!(lhs[..], rhs[..], epsilon = 1e-6 * (1.0 + max_abs(&rhs))), "{} [X{}, X{}]: {lhs:?} vs {rhs:?}", case.name, a + 1, b + 1);
                 }
             }
         }
@@ -527,12 +517,10 @@ proptest! {
             };
             let gg1 = compose(g, &place(m.complement(), y));
             let image = phi.act_f64(g, y).unwrap();
-            let d = max_abs_diff(&factor_y.eval(&gg1), &image);
-            prop_assert!(d <= 1e-11 * (1.0 + max_abs(&image)), "{name}: {d:e}");
+            prop_assert!(abs_diff_eq!(factor_y.eval(&gg1)[..], image[..], epsilon = 1e-11 * (1.0 + max_abs(&image))), "{name}: {image:?}");
             let z = factor_z.eval(&gg1);
             let rebuilt = compose(&place(m.complement(), &image), &place(m.subgroup(), &z));
-            let d = max_abs_diff(&rebuilt, &gg1);
-            prop_assert!(d <= 1e-11 * (1.0 + max_abs(&gg1)), "{name}: {rebuilt:?} vs {gg1:?}");
+            prop_assert!(abs_diff_eq!(rebuilt[..], gg1[..], epsilon = 1e-11 * (1.0 + max_abs(&gg1))), "{name}: {rebuilt:?} vs {gg1:?}");
             let samples = vec![(g.to_vec(), h.to_vec(), y.to_vec())];
             let r = check_axioms_at(phi, compose, &samples, 1e-11);
             prop_assert!(r.is_ok(), "{name}: {:?}", r);
@@ -597,8 +585,7 @@ proptest! {
             prop_assert_eq!(case.action.fundamental_fields(), case.fields.clone(), "{}", &case.name);
             let left = case.action.act_f64(g, &case.action.act_f64(h, x).unwrap()).unwrap();
             let right = case.action.act_f64(&case.compose(g, h), x).unwrap();
-            let d = max_abs_diff(&left, &right);
-            prop_assert!(d <= 1e-11 * (1.0 + max_abs(&right)), "{}: {d:e}", &case.name);
+            prop_assert!(abs_diff_eq!(left[..], right[..], epsilon = 1e-11 * (1.0 + max_abs(&right))), "{}: {left:?} vs {right:?}", &case.name);
             // exp(s a_a) has coordinates s e_a in every order, so
             // Phi(s e_a, x) is the flow of X_a for time -s.
             for a in 0..n {
@@ -610,7 +597,7 @@ proptest! {
                     gb[a] = -g[a];
                     case.action.act_f64(&gb, &moved).unwrap()
                 };
-                prop_assert!(max_abs_diff(&back, x) <= 1e-11 * (1.0 + max_abs(x)), "{}", &case.name);
+                prop_assert!(abs_diff_eq!(back[..], x[..], epsilon = 1e-11 * (1.0 + max_abs(x))), "{}", &case.name);
             }
         }
     }
@@ -758,7 +745,6 @@ proptest! {
     #[test]
     fn bracket_at_a_point_by_automatic_differentiation((n, f) in fields(2), p in point()) {
         let (x, y) = (&f[0], &f[1]);
-        let vars = state(n);
         let p = &p[..n];
         let xp = x.eval(p).unwrap();
         let yp = y.eval(p).unwrap();
@@ -770,7 +756,7 @@ proptest! {
         let dx_y = directional(x, &yp);
         let expected: Vec<f64> = dy_x.iter().zip(&dx_y).map(|(a, b)| a - b).collect();
         let got = bracket(x, y).eval(p).unwrap();
-        prop_assert!(max_abs_diff(&got, &expected) <= 1e-9 * (1.0 + max_abs(&expected)), "{got:?} vs {expected:?}");
+        prop_assert!(abs_diff_eq!(got[..], expected[..], epsilon = 1e-9 * (1.0 + max_abs(&expected))), "{got:?} vs {expected:?}");
     }
 
     /// `coefficients` of a random combination reconstructs it (and returns
@@ -922,7 +908,11 @@ fn check_numeric_action<A: Action>(
     let ours: Vec<f64> = action.act::<f64>(g, x);
     let theirs = matrix_action(group, g, x);
     prop_assert!(
-        max_abs_diff(&ours, &theirs) <= 1e-12 * (1.0 + max_abs(&theirs)),
+        abs_diff_eq!(
+            ours[..],
+            theirs[..],
+            epsilon = 1e-12 * (1.0 + max_abs(&theirs))
+        ),
         "{ours:?} vs {theirs:?}"
     );
     // Axioms, with the numeric group law.
@@ -947,15 +937,17 @@ fn check_numeric_action<A: Action>(
             .map(|(u, v)| (u - v) / (2.0 * step))
             .collect();
         prop_assert!(
-            max_abs_diff(&fd, &values[a]) <= 1e-7 * (1.0 + max_abs(&fd)),
+            abs_diff_eq!(fd[..], values[a][..], epsilon = 1e-7 * (1.0 + max_abs(&fd))),
             "X{}: {fd:?} vs {:?}",
             a + 1,
             values[a]
         );
         let from_generator = generator_field(group, a, x);
-        prop_assert!(
-            max_abs_diff(&from_generator, &values[a]) <= 1e-12 * (1.0 + max_abs(&from_generator))
-        );
+        prop_assert!(abs_diff_eq!(
+            from_generator[..],
+            values[a][..],
+            epsilon = 1e-12 * (1.0 + max_abs(&from_generator))
+        ));
     }
     let g_alg = group.representation().algebra();
     let jacs: Vec<Vec<Vec<f64>>> = (0..n)
@@ -978,7 +970,7 @@ fn check_numeric_action<A: Action>(
                 })
                 .collect();
             prop_assert!(
-                max_abs_diff(&lhs, &rhs) <= 1e-7 * (1.0 + max_abs(&rhs)),
+                abs_diff_eq!(lhs[..], rhs[..], epsilon = 1e-7 * (1.0 + max_abs(&rhs))),
                 "[X{}, X{}]: {lhs:?} vs {rhs:?}",
                 a + 1,
                 b + 1
@@ -1043,7 +1035,7 @@ fn check_axioms_at_rejects_a_wrong_numeric_action() {
     .unwrap_err();
     match &e {
         HomogeneousError::ActionAxiom { axiom, detail } => {
-            assert_eq!(axiom, "Phi(g, Phi(h, x)) = Phi(gh, x)");
+            assert_eq!(*axiom, Axiom::Composition);
             assert!(detail.contains("defect"), "{detail}");
         }
         other => panic!("unexpected {other}"),
@@ -1281,7 +1273,7 @@ fn an_action_that_fails_the_axioms() {
     ];
     match PolynomialAction::parse(group.clone(), &s, &abcd, &wrong).unwrap_err() {
         HomogeneousError::ActionAxiom { axiom, detail } => {
-            assert_eq!(axiom, "Phi(g, Phi(h, x)) = Phi(gh, x)");
+            assert_eq!(axiom, Axiom::Composition);
             assert!(detail.contains("component 3"), "{detail}");
         }
         other => panic!("unexpected {other}"),
@@ -1290,7 +1282,7 @@ fn an_action_that_fails_the_axioms() {
     let shifted = ["x1 - a + 1", RB_ACTION[1], RB_ACTION[2]];
     match PolynomialAction::parse(group.clone(), &s, &abcd, &shifted).unwrap_err() {
         HomogeneousError::ActionAxiom { axiom, detail } => {
-            assert_eq!(axiom, "Phi(e, x) = x");
+            assert_eq!(axiom, Axiom::Identity);
             assert!(detail.contains("component 1"), "{detail}");
         }
         other => panic!("unexpected {other}"),

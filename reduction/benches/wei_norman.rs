@@ -44,7 +44,10 @@ const V0: [f64; 4] = [0.25, -0.5, 0.125, 1.0];
 
 fn rigid_body() -> (LieAlgebra, WeiNorman) {
     let g = catalogue::rigid_body();
-    let wn = WeiNorman::builder(&g).inputs(&[0, 1]).build().expect("the rigid body's system");
+    let wn = WeiNorman::builder(&g)
+        .inputs(&[0, 1])
+        .build()
+        .expect("the rigid body's system");
     (g, wn)
 }
 
@@ -138,7 +141,10 @@ fn derive_wei_norman(c: &mut Criterion) {
         assert_eq!(g.dim(), dim);
         c.bench_function(&format!("derive_wei_norman/{name}"), |b| {
             b.iter(|| {
-                let wn = WeiNorman::builder(black_box(&g)).inputs(&[0, 1]).build().expect("derivation");
+                let wn = WeiNorman::builder(black_box(&g))
+                    .inputs(&[0, 1])
+                    .build()
+                    .expect("derivation");
                 assert!(wn.quadratures());
                 wn
             })

@@ -32,9 +32,9 @@
 use lie_core::transcendental::{Atom, atom, eval_atoms, simplify};
 use lie_core::{LieAlgebra, Poly, Rational, Var};
 
+use crate::builder::WeiNormanBuilder;
 use crate::error::ReductionError;
 use crate::exp_poly::ExpPoly;
-use crate::builder::WeiNormanBuilder;
 use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 use crate::wei_norman::{check_inputs, check_order};
 
@@ -632,7 +632,10 @@ mod tests {
             let n = g.dim();
             let orders: Vec<Vec<usize>> = vec![(0..n).collect(), (0..n).rev().collect()];
             for order in orders {
-                let cf = ClosedFormWeiNorman::builder(&g).order(&order).build().unwrap();
+                let cf = ClosedFormWeiNorman::builder(&g)
+                    .order(&order)
+                    .build()
+                    .unwrap();
                 let num = NumericWeiNorman::builder(&g).order(&order).build().unwrap();
                 for k in 0..5 {
                     let v: Vec<f64> = (0..n)
@@ -657,8 +660,9 @@ mod tests {
     #[test]
     fn printed_closed_forms_parse_back() {
         for name in ["se2", "so3", "sl2", "aff1"] {
-            let cf =
-                ClosedFormWeiNorman::builder(&catalogue::by_name(name).unwrap()).build().unwrap();
+            let cf = ClosedFormWeiNorman::builder(&catalogue::by_name(name).unwrap())
+                .build()
+                .unwrap();
             for p in cf
                 .numerators()
                 .iter()
@@ -671,7 +675,9 @@ mod tests {
 
     #[test]
     fn so3_shows_its_singularity() {
-        let cf = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
+        let cf = ClosedFormWeiNorman::builder(&catalogue::so3())
+            .build()
+            .unwrap();
         assert_eq!(cf.denominator().to_string(), "cos(v2)");
         // Near v2 = pi/2 the right-hand side blows up.
         let near = cf
@@ -685,16 +691,25 @@ mod tests {
 
     #[test]
     fn solvable_algebras_in_basis_order() {
-        let se2 = ClosedFormWeiNorman::builder(&catalogue::se2()).build().unwrap();
+        let se2 = ClosedFormWeiNorman::builder(&catalogue::se2())
+            .build()
+            .unwrap();
         assert_eq!(se2.denominator(), &Poly::one());
         assert!(se2.quadratures());
-        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1()).build().unwrap();
+        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1())
+            .build()
+            .unwrap();
         assert_eq!(aff.denominator(), &Poly::one());
         // In the order (a2, a1) the affine system is triangular.
-        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1()).order(&[1, 0]).build().unwrap();
+        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1())
+            .order(&[1, 0])
+            .build()
+            .unwrap();
         assert!(aff.quadratures());
         // sl2: the first equation is the Riccati equation, v3' = b3 exp(v2).
-        let sl2 = ClosedFormWeiNorman::builder(&catalogue::sl2()).build().unwrap();
+        let sl2 = ClosedFormWeiNorman::builder(&catalogue::sl2())
+            .build()
+            .unwrap();
         assert_eq!(
             sl2.numerators()[0],
             Poly::parse("b3*v1^2 + b2*v1 + b1").unwrap()
@@ -738,7 +753,10 @@ mod tests {
         for (name, order) in cases {
             let g = catalogue::by_name(name).unwrap();
             let n = g.dim();
-            let cf = ClosedFormWeiNorman::builder(&g).order(&order).build().unwrap();
+            let cf = ClosedFormWeiNorman::builder(&g)
+                .order(&order)
+                .build()
+                .unwrap();
             assert!(cf.quadratures(), "{name} {order:?}");
             for k in 0..6 {
                 let kf = k as f64;
@@ -770,7 +788,9 @@ mod tests {
     #[test]
     fn polynomial_controls_where_they_stay_out_of_the_atoms() {
         // se2 with a constant rotation rate and polynomial translations.
-        let cf = ClosedFormWeiNorman::builder(&catalogue::se2()).build().unwrap();
+        let cf = ClosedFormWeiNorman::builder(&catalogue::se2())
+            .build()
+            .unwrap();
         let b = [
             ExpPoly::constant(1.3),
             ExpPoly::polynomial(&[0.5, -1.0, 0.25]),
@@ -798,15 +818,29 @@ mod tests {
 
     #[test]
     fn quadrature_sequences_and_their_failures() {
-        let se2 = ClosedFormWeiNorman::builder(&catalogue::se2()).build().unwrap();
+        let se2 = ClosedFormWeiNorman::builder(&catalogue::se2())
+            .build()
+            .unwrap();
         assert_eq!(se2.quadrature_sequence(), Ok(vec![0, 1, 2]));
         // aff1 in basis order: v1' = b2 v1 + b1 needs v2's equation only
         // through the constant b2: an integrating factor.
-        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1()).build().unwrap();
+        let aff = ClosedFormWeiNorman::builder(&catalogue::aff1())
+            .build()
+            .unwrap();
         assert_eq!(aff.quadrature_sequence(), Ok(vec![0, 1]));
         // se2 with the rotation last: v2 and v3 are coupled.
-        let rot_last = ClosedFormWeiNorman::builder(&catalogue::se2()).order(&[1, 2, 0]).build().unwrap();
-        assert_eq!(rot_last.quadrature_sequence(), Err((1, 2)));
+        let rot_last = ClosedFormWeiNorman::builder(&catalogue::se2())
+            .order(&[1, 2, 0])
+            .build()
+            .unwrap();
+        assert_eq!(
+            rot_last.quadrature_sequence(),
+            Err(NoQuadratureSequence {
+                equation: 1,
+                blocked_by: 2,
+                reason: QuadratureObstacle::DependsOnLater
+            })
+        );
         let b = [ExpPoly::constant(1.0), ExpPoly::zero(), ExpPoly::zero()];
         let err = rot_last
             .solve_by_quadratures(&[0.0; 3], &b, 1.0)
@@ -823,15 +857,27 @@ mod tests {
             "{err}"
         );
         // sl2: the Riccati equation v1' = b3 v1^2 + ... is not linear in v1.
-        let sl2 = ClosedFormWeiNorman::builder(&catalogue::sl2()).build().unwrap();
-        assert_eq!(sl2.quadrature_sequence(), Err((0, 0)));
+        let sl2 = ClosedFormWeiNorman::builder(&catalogue::sl2())
+            .build()
+            .unwrap();
+        assert_eq!(
+            sl2.quadrature_sequence(),
+            Err(NoQuadratureSequence {
+                equation: 0,
+                blocked_by: 0,
+                reason: QuadratureObstacle::NonLinear
+            })
+        );
         // so3: the denominator cos(v2) couples everything.
-        let so3 = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
+        let so3 = ClosedFormWeiNorman::builder(&catalogue::so3())
+            .build()
+            .unwrap();
         assert!(so3.quadrature_sequence().is_err());
         // Bad input.
         let err = se2
             .propagate_constant(&[0.0; 3], &[f64::NAN, 0.0, 0.0], 1.0)
             .unwrap_err();
+        assert!(matches!(err, ReductionError::Controls { .. }), "{err}");
         assert!(err.to_string().contains("b1 = NaN is not finite"), "{err}");
         let err = se2
             .propagate_constant(&[0.0; 3], &[0.0; 3], f64::INFINITY)

@@ -946,7 +946,10 @@ mod tests {
 
     #[test]
     fn operation_counts_of_the_module_docs() {
-        let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+        let wn = WeiNorman::builder(&catalogue::rigid_body())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
         let prop = Propagator::new(&wn, 2).unwrap();
         let f = prop.factored.as_ref().unwrap();
         let counts = [
@@ -963,7 +966,10 @@ mod tests {
 
     #[test]
     fn numeric_quadratures_agree_with_the_compiled_closed_form() {
-        let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+        let wn = WeiNorman::builder(&catalogue::rigid_body())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
         let prop = Propagator::new(&wn, 2).unwrap();
         let v0 = [0.25, -0.5, 1.0, 2.0];
         let c = [vec![1.0, -0.5, 0.25], vec![-0.75, 0.5, 1.5]];

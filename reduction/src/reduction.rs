@@ -110,9 +110,7 @@ impl ReductionBuilder<'_> {
     pub fn build(self) -> Result<Reduction, ReductionError> {
         let g = self.algebra;
         let subgroup = self.subgroup?;
-        let inputs = self
-            .inputs
-            .unwrap_or_else(|| Ok((0..g.dim()).collect()))?;
+        let inputs = self.inputs.unwrap_or_else(|| Ok((0..g.dim()).collect()))?;
         Reduction::derive(g, &subgroup, self.coords, inputs)
     }
 }
@@ -400,7 +398,12 @@ mod tests {
         // The rigid body by its centre, first kind: along the section over
         // y, the exact subgroup system equals the numeric generator.
         let g = catalogue::rigid_body();
-        let r = Reduction::builder(&g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build().unwrap();
+        let r = Reduction::builder(&g)
+            .subgroup(&[3])
+            .coordinates(Coordinates::First)
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
         let rep = MatrixRepresentation::builtin("rigid-body").unwrap();
         let group = lie_groups::NumericGroup::new(rep.clone(), Coordinates::First);
         let y = [0.3, -0.2, 0.5];

@@ -98,7 +98,11 @@ pub(crate) fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), Reduc
 /// # Errors
 ///
 /// [`ReductionError::BadList`] for an unknown name.
-pub(crate) fn indices_of(g: &LieAlgebra, what: &str, list: &[&str]) -> Result<Vec<usize>, ReductionError> {
+pub(crate) fn indices_of(
+    g: &LieAlgebra,
+    what: &str,
+    list: &[&str],
+) -> Result<Vec<usize>, ReductionError> {
     list.iter()
         .map(|n| {
             g.basis()
@@ -432,11 +436,23 @@ mod tests {
     fn bad_orders_and_inputs() {
         let g = catalogue::rigid_body();
         let bad = |e: ReductionError| matches!(e, ReductionError::BadList { .. });
-        let e = WeiNorman::builder(&g).order(&[0, 0, 1, 2]).build().unwrap_err();
+        let e = WeiNorman::builder(&g)
+            .order(&[0, 0, 1, 2])
+            .build()
+            .unwrap_err();
         assert!(matches!(e, ReductionError::Group(_)), "{e}");
-        assert!(bad(WeiNorman::builder(&g).inputs(&[0, 0]).build().unwrap_err()));
-        assert!(bad(WeiNorman::builder(&g).inputs(&[7]).build().unwrap_err()));
-        assert!(bad(WeiNorman::builder(&g).inputs(&["a1", "b"]).build().unwrap_err()));
+        assert!(bad(WeiNorman::builder(&g)
+            .inputs(&[0, 0])
+            .build()
+            .unwrap_err()));
+        assert!(bad(WeiNorman::builder(&g)
+            .inputs(&[7])
+            .build()
+            .unwrap_err()));
+        assert!(bad(WeiNorman::builder(&g)
+            .inputs(&["a1", "b"])
+            .build()
+            .unwrap_err()));
         let e = WeiNorman::builder(&catalogue::sl2()).build().unwrap_err();
         assert!(matches!(e, ReductionError::NotPolynomial { .. }), "{e}");
         assert!(e.to_string().contains("numeric right-hand side"), "{e}");

@@ -30,6 +30,7 @@
 
 use std::sync::LazyLock;
 
+use approx::abs_diff_eq;
 use lie_core::ode::{self, Options};
 use lie_core::{CompiledPolys, LieAlgebra, Poly, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup, GroupError, MatrixRepresentation, NumericGroup};
@@ -112,20 +113,6 @@ fn max_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
-/// `max_i |a_i - b_i| / (1 + max |b|)`.
-fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let d = a
-        .iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    d / (1.0 + max_norm(b))
-}
-
-fn mat_rel_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    rel_diff(a.as_slice(), b.as_slice())
-}
-
 /// `g(T) = exp(-B_m s_m) ... exp(-B_1 s_1)` for piecewise-constant controls
 /// (coefficients on all basis elements), the solution of
 /// `g' g^-1 = -B(t)` from the identity.
@@ -202,7 +189,10 @@ fn system(name: &'static str, state: &[&str], x1: &[&str], x2: &[&str]) -> Syste
     let n = closure.algebra.dim();
     let action = action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(n))
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let wn = WeiNorman::builder(&closure.algebra).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&closure.algebra)
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let propagator = Propagator::new(&wn, 1).unwrap();
     // rhs^i = b1 X1^i + b2 X2^i over (state, b1, b2).
     let svars: Vec<Var> = f1.state().to_vec();
@@ -273,11 +263,12 @@ proptest! {
             for (j, t) in segment_ends(&u).into_iter().enumerate() {
                 let v = sol.eval(t).unwrap();
                 let exact = sys.action.act_f64(&neg(&v), x0).unwrap();
-                let d = rel_diff(&exact, &direct[j]);
-                prop_assert!(d < 1e-9, "{} at t = {t}: exact {exact:?}, direct {:?} ({d:e})", sys.name, direct[j]);
+                let tol = 1e-9 * (1.0 + max_norm(&direct[j]));
+                prop_assert!(abs_diff_eq!(exact[..], direct[j][..], epsilon = tol), "{} at t = {t}: exact {exact:?}, direct {:?}", sys.name, direct[j]);
             }
             let last = sys.action.act_f64(&neg(sol.final_v()), x0).unwrap();
-            prop_assert!(rel_diff(&last, direct.last().unwrap()) < 1e-9, "{}", sys.name);
+            let want = direct.last().unwrap();
+            prop_assert!(abs_diff_eq!(last[..], want[..], epsilon = 1e-9 * (1.0 + max_norm(want))), "{}", sys.name);
         }
     }
 }
@@ -320,8 +311,8 @@ proptest! {
             let group = NumericGroup::new(rep.clone(), Coordinates::Second { order: ord.clone() });
             let from_wn = group.matrix(&neg(&v)).unwrap();
             let expected = matrix_solution(rep, &u);
-            let d = mat_rel_diff(&from_wn, &expected);
-            prop_assert!(d < 1e-9, "{} order {ord:?}: {d:e}\n{from_wn}\n{expected}", MATRIX_ALGEBRAS[k]);
+            let tol = 1e-9 * (1.0 + expected.amax());
+            prop_assert!(abs_diff_eq!(from_wn, expected, epsilon = tol), "{} order {ord:?}:\n{from_wn}\n{expected}", MATRIX_ALGEBRAS[k]);
         }
     }
 }
@@ -362,8 +353,11 @@ fn assert_numeric_matches_exact(
     let numeric = num
         .rhs(v, b)
         .expect("M(v) is invertible for a nilpotent algebra");
-    let d = rel_diff(&numeric, &exact);
-    prop_assert!(d < 1e-10, "rhs: numeric {numeric:?} exact {exact:?}");
+    let tol = 1e-10 * (1.0 + max_norm(&exact));
+    prop_assert!(
+        abs_diff_eq!(numeric[..], exact[..], epsilon = tol),
+        "rhs: numeric {numeric:?} exact {exact:?}"
+    );
     let m = num.matrix(v);
     for i in 0..n {
         for j in 0..n {
@@ -435,7 +429,8 @@ proptest! {
         let generator = deriv * at(0.0).try_inverse().unwrap();
         let expected = -rep.element(&b);
         let scale = 1.0 + max_norm(&w).powi(3);
-        prop_assert!(mat_rel_diff(&generator, &expected) < 1e-7 * scale, "{name} {ord:?}\n{generator}\n{expected}");
+        let tol = 1e-7 * scale * (1.0 + expected.amax());
+        prop_assert!(abs_diff_eq!(generator, expected, epsilon = tol), "{name} {ord:?}\n{generator}\n{expected}");
     }
 }
 
@@ -486,8 +481,9 @@ proptest! {
             let input: Vec<f64> = neg(&piece.v).into_iter().chain(x).collect();
             x = product.eval(&input);
         }
-        let d = rel_diff(&x, &neg(&exact));
-        prop_assert!(d < 1e-9, "numeric {x:?} exact {:?} ({d:e}, {} pieces)", neg(&exact), pieces.len());
+        let want = neg(&exact);
+        let tol = 1e-9 * (1.0 + max_norm(&want));
+        prop_assert!(abs_diff_eq!(x[..], want[..], epsilon = tol), "numeric {x:?} exact {want:?} ({} pieces)", pieces.len());
 
         // On R^2 x S^1 with the action of (accion_rb_two_oscil_coord_can_2nd_class).
         let phi = PolynomialAction::parse(
@@ -500,7 +496,7 @@ proptest! {
         let vs: Vec<&[f64]> = pieces.iter().map(|p| p.v.as_slice()).collect();
         let moved = solve_on_space(&phi, &vs, &x0);
         let want = phi.act_f64(&neg(&exact), &x0).unwrap();
-        prop_assert!(rel_diff(&moved, &want) < 1e-9, "{moved:?} vs {want:?}");
+        prop_assert!(abs_diff_eq!(moved[..], want[..], epsilon = 1e-9 * (1.0 + max_norm(&want))), "{moved:?} vs {want:?}");
     }
 }
 
@@ -509,7 +505,9 @@ proptest! {
 // ---------------------------------------------------------------------------
 
 fn so3() -> (NumericWeiNorman, NumericGroup) {
-    let num = NumericWeiNorman::builder(&catalogue::so3()).build().unwrap();
+    let num = NumericWeiNorman::builder(&catalogue::so3())
+        .build()
+        .unwrap();
     let rep = MatrixRepresentation::builtin("so3").unwrap();
     (num, NumericGroup::new(rep, Coordinates::second(3)))
 }
@@ -584,11 +582,12 @@ fn check_so3_singularity(b: [f64; 3], t_end: f64, ode: Options) {
         }
     }
     assert_eq!(pieces.last().unwrap().t1, t_end);
-    let d = mat_rel_diff(
-        &pieces_matrix(&group, pieces),
-        &constant_exp(&group, &b, t_end),
+    let (got, want) = (
+        pieces_matrix(&group, pieces),
+        constant_exp(&group, &b, t_end),
     );
-    assert!(d < 1e-9, "{d:e}");
+    let tol = 1e-9 * (1.0 + want.amax());
+    assert!(abs_diff_eq!(got, want, epsilon = tol), "{got}\n{want}");
 }
 
 fn err_message_names_time(
@@ -663,8 +662,9 @@ proptest! {
             // Re-centred only where the chart degraded.
             prop_assert!(num.det(&pieces[k - 1].v).abs() < opts.det_threshold);
         }
-        let d = mat_rel_diff(&pieces_matrix(&group, sol.pieces()), &constant_exp(&group, &b, t_end));
-        prop_assert!(d < 1e-9, "{d:e} with {} re-centrings", sol.recentrings());
+        let (got, want) = (pieces_matrix(&group, sol.pieces()), constant_exp(&group, &b, t_end));
+        let tol = 1e-9 * (1.0 + want.amax());
+        prop_assert!(abs_diff_eq!(got, want, epsilon = tol), "{got}\n{want}\nwith {} re-centrings", sol.recentrings());
     }
 }
 
@@ -689,7 +689,12 @@ static REDUCTIONS: LazyLock<Vec<ReductionCase>> = LazyLock::new(|| {
     for g in [catalogue::rigid_body(), catalogue::kinematic_car()] {
         for sub in [vec![3usize], vec![2, 3]] {
             for coords in [Coordinates::First, Coordinates::second(4)] {
-                let r = Reduction::builder(&g).subgroup(&sub).coordinates(coords.clone()).inputs(&[0, 1]).build().unwrap();
+                let r = Reduction::builder(&g)
+                    .subgroup(&sub)
+                    .coordinates(coords.clone())
+                    .inputs(&[0, 1])
+                    .build()
+                    .unwrap();
                 let y = r.quotient().quotient_vars().to_vec();
                 let z = r.quotient().subgroup_vars().to_vec();
                 let vars: Vec<Var> = y
@@ -747,8 +752,8 @@ proptest! {
             let first = &first_kind.iter().find(|(n, _)| n == case.algebra.name()).unwrap().1;
             let target = ExactGroup::new(&case.algebra, case.coords.clone()).unwrap();
             let expected = target.compile_in_x(target.from_first_kind()).eval(first);
-            let d = rel_diff(&rebuilt, &expected);
-            prop_assert!(d < 1e-9, "{}, WN order {ord:?}: rebuilt {rebuilt:?}, expected {expected:?}", case.label);
+            let tol = 1e-9 * (1.0 + max_norm(&expected));
+            prop_assert!(abs_diff_eq!(rebuilt[..], expected[..], epsilon = tol), "{}, WN order {ord:?}: rebuilt {rebuilt:?}, expected {expected:?}", case.label);
         }
     }
 }
@@ -771,7 +776,10 @@ fn order_that_is_not_a_permutation() {
             "{e:?}"
         );
         assert!(e.to_string().contains(what), "{bad:?}: {e}");
-        let e = NumericWeiNorman::builder(&g).order(&bad).build().unwrap_err();
+        let e = NumericWeiNorman::builder(&g)
+            .order(&bad)
+            .build()
+            .unwrap_err();
         assert!(e.to_string().contains(what), "{bad:?}: {e}");
     }
 }
@@ -787,31 +795,62 @@ fn inputs_repeated_unknown_or_empty() {
     assert!(e.to_string().contains("a1 appears twice"), "{e}");
     let e = WeiNorman::builder(&g).inputs(&[1, 7]).build().unwrap_err();
     assert!(e.to_string().contains("index 7 is out of range"), "{e}");
-    let e = WeiNorman::builder(&g).inputs(&[] as &[usize]).build().unwrap_err();
+    let e = WeiNorman::builder(&g)
+        .inputs(&[] as &[usize])
+        .build()
+        .unwrap_err();
     assert!(e.to_string().contains("at least one input"), "{e}");
-    let e = WeiNorman::builder(&g).inputs(&["a1", "a5"]).build().unwrap_err();
+    let e = WeiNorman::builder(&g)
+        .inputs(&["a1", "a5"])
+        .build()
+        .unwrap_err();
     assert!(
         matches!(&e, ReductionError::BadList { what, .. } if what == "inputs"),
         "{e:?}"
     );
     assert!(e.to_string().contains("'a5' is not a basis element"), "{e}");
-    let by_name = WeiNorman::builder(&g).inputs(&["a2", "a1"]).build().unwrap();
+    let by_name = WeiNorman::builder(&g)
+        .inputs(&["a2", "a1"])
+        .build()
+        .unwrap();
     assert_eq!(by_name.inputs(), [1, 0]);
-    let e = Reduction::builder(&g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[2, 2]).build().unwrap_err();
+    let e = Reduction::builder(&g)
+        .subgroup(&[3])
+        .coordinates(Coordinates::First)
+        .inputs(&[2, 2])
+        .build()
+        .unwrap_err();
     assert!(e.to_string().contains("a3 appears twice"), "{e}");
 }
 
 #[test]
 fn subgroup_that_is_not_a_subalgebra() {
     let g = catalogue::rigid_body();
-    let e = Reduction::builder(&g).subgroup(&[0, 1]).coordinates(Coordinates::First).inputs(&[0, 1]).build().unwrap_err();
+    let e = Reduction::builder(&g)
+        .subgroup(&[0, 1])
+        .coordinates(Coordinates::First)
+        .inputs(&[0, 1])
+        .build()
+        .unwrap_err();
     assert!(e.to_string().contains("not a subalgebra"), "{e}");
     assert!(
         e.to_string().contains("a3"),
         "the bracket [a1, a2] = a3 is named: {e}"
     );
-    assert!(Reduction::builder(&g).subgroup(&[] as &[usize]).coordinates(Coordinates::First).build().is_err());
-    assert!(Reduction::builder(&g).subgroup(&[0, 1, 2, 3]).coordinates(Coordinates::First).build().is_err());
+    assert!(
+        Reduction::builder(&g)
+            .subgroup(&[] as &[usize])
+            .coordinates(Coordinates::First)
+            .build()
+            .is_err()
+    );
+    assert!(
+        Reduction::builder(&g)
+            .subgroup(&[0, 1, 2, 3])
+            .coordinates(Coordinates::First)
+            .build()
+            .is_err()
+    );
 }
 
 #[test]
@@ -827,7 +866,10 @@ fn controls_of_the_wrong_arity() {
         "{e}"
     );
 
-    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body())
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
     let three = PiecewisePolynomial::constant(&[(1.0, vec![1.0, 0.0, 2.0])], 3).unwrap();
     let e = prop.integrate(&three).unwrap_err();
@@ -849,14 +891,20 @@ fn controls_of_the_wrong_arity() {
         "{e:?}"
     );
 
-    let num = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
+    let num = NumericWeiNorman::builder(&catalogue::rigid_body())
+        .build()
+        .unwrap();
     let e =
         integrate_numeric(&num, |_| vec![1.0, 0.0], 1.0, &NumericOptions::default()).unwrap_err();
     assert!(matches!(e, ReductionError::Controls { .. }), "{e:?}");
     assert!(e.to_string().contains("dimension 4"), "{e}");
 
-    let r = Reduction::builder(&catalogue::rigid_body()).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build()
-    .unwrap();
+    let r = Reduction::builder(&catalogue::rigid_body())
+        .subgroup(&[3])
+        .coordinates(Coordinates::First)
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let e = r.reconstruct(&[0.0, 0.0], &[0.0]).unwrap_err();
     assert!(matches!(e, ReductionError::Dimension { .. }), "{e:?}");
 }
@@ -893,7 +941,10 @@ fn non_finite_controls() {
         "{e:?}"
     );
 
-    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body())
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
     let e = prop
         .propagate(&[0.0; 4], &[vec![f64::NAN], vec![1.0]], 1.0)
@@ -904,7 +955,9 @@ fn non_finite_controls() {
         .unwrap_err();
     assert!(matches!(e, ReductionError::Controls { .. }), "{e:?}");
 
-    let num = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
+    let num = NumericWeiNorman::builder(&catalogue::rigid_body())
+        .build()
+        .unwrap();
     let e = integrate_numeric(
         &num,
         |t| vec![if t > 0.5 { f64::NAN } else { 1.0 }, 0.0, 0.0, 0.0],
@@ -952,7 +1005,10 @@ fn zero_or_negative_durations() {
 
 #[test]
 fn propagator_degree_too_high() {
-    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body())
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
     let linear = PiecewisePolynomial::new(
         vec![Segment {

@@ -9,7 +9,7 @@
 //!   ratio of the two is the speed-up. On a shared machine compare it with
 //!   the "machine reference" row of `lie bench`, measured in the same rounds.
 //! - `derive/wei-norman/chained:N` and `derive/group-law/chained:N`,
-//!   `N = 4, 8, 12`: [`WeiNorman::auto`] beside [`ExactGroup::new`] in
+//!   `N = 4, 8, 12`: [`WeiNorman::builder`] with an adapted order beside [`ExactGroup::new`] in
 //!   coordinates of the second kind, on the same algebra.
 //!
 //! `cargo bench -p lie-systems --bench batch -- --warm-up-time 1 --measurement-time 3`
@@ -56,7 +56,12 @@ fn benches(c: &mut Criterion) {
     for n in [4, 8, 12] {
         let g = catalogue::chained(n).expect("N >= 3");
         c.bench_function(&format!("derive/wei-norman/chained:{n}"), |b| {
-            b.iter(|| WeiNorman::builder(black_box(&g)).adapted_order().build().expect("nilpotent"))
+            b.iter(|| {
+                WeiNorman::builder(black_box(&g))
+                    .adapted_order()
+                    .build()
+                    .expect("nilpotent")
+            })
         });
         c.bench_function(&format!("derive/group-law/chained:{n}"), |b| {
             b.iter(|| ExactGroup::new(black_box(&g), Coordinates::second(n)).expect("nilpotent"))

@@ -34,8 +34,8 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use lie_reduction::Propagator;
 use lie_reduction::PropagationScratch;
+use lie_reduction::Propagator;
 use rayon::prelude::*;
 
 use crate::controls::{Controls, Input};

@@ -357,7 +357,12 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemEr
             let g = catalogue::by_name(name)?;
             let (wn, wn_sd) = time(
                 || {
-                    std::hint::black_box(WeiNorman::builder(&g).adapted_order().build().expect("nilpotent"));
+                    std::hint::black_box(
+                        WeiNorman::builder(&g)
+                            .adapted_order()
+                            .build()
+                            .expect("nilpotent"),
+                    );
                 },
                 runs,
                 1.0,

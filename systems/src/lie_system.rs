@@ -94,7 +94,9 @@ impl LieSystem {
         let d = closure.algebra.dim();
         let action = action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(d))?;
         let inputs: Vec<usize> = (0..fields.len()).collect();
-        let wn = WeiNorman::builder(&closure.algebra).inputs(&inputs).build()?;
+        let wn = WeiNorman::builder(&closure.algebra)
+            .inputs(&inputs)
+            .build()?;
         let state = fields[0].state().to_vec();
         let comps: Vec<_> = fields
             .iter()

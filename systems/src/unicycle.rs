@@ -79,7 +79,10 @@ impl Action for UnicycleAction {
 fn wei_norman() -> Result<&'static ClosedFormWeiNorman, SystemError> {
     static WN: OnceLock<Result<ClosedFormWeiNorman, String>> = OnceLock::new();
     WN.get_or_init(|| {
-        ClosedFormWeiNorman::builder(&catalogue::se2()).inputs(&[0, 1]).build().map_err(|e| e.to_string())
+        ClosedFormWeiNorman::builder(&catalogue::se2())
+            .inputs(&[0, 1])
+            .build()
+            .map_err(|e| e.to_string())
     })
     .as_ref()
     .map_err(|e| SystemError::Unsupported(e.clone()))

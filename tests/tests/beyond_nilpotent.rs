@@ -23,7 +23,10 @@ use lie_systems::{
 
 fn wn_matches_expm(name: &str, order: &[usize], b: &[f64], t: f64) -> Result<(), TestCaseError> {
     let g = catalogue::by_name(name).unwrap();
-    let cf = ClosedFormWeiNorman::builder(&g).order(order).build().unwrap();
+    let cf = ClosedFormWeiNorman::builder(&g)
+        .order(order)
+        .build()
+        .unwrap();
     prop_assert!(cf.quadratures(), "{name} {order:?}");
     let v = cf.propagate_constant(&vec![0.0; g.dim()], b, t).unwrap();
     let rep = MatrixRepresentation::builtin(name).unwrap();

@@ -228,7 +228,10 @@ fn rigid_body_solution_for_symbolic_polynomial_controls() {
     let t = var("t");
     let (b1, b2) = symbolic_controls();
     let expected = rigid_body_paper_solution(&b1, &b2, t);
-    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body())
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let got = propagator_from_zero(&wn);
     for k in 0..4 {
         assert_eq!(got[k], expected[k], "v{}", k + 1);
@@ -277,7 +280,10 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 /// by segment, at the segment ends and at mid-segment times.
 #[test]
 fn rigid_body_solution_for_piecewise_polynomial_controls() {
-    let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&catalogue::rigid_body())
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let prop = Propagator::new(&wn, 2).unwrap();
     let s = var("s");
     let mut rng = Lcg(20240531);
@@ -361,7 +367,10 @@ fn rigid_body_solution_for_piecewise_polynomial_controls() {
 fn check_general_solution(closure: &Closure, expected: &[&str], printed_action: &[&str]) {
     let phi =
         action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4)).unwrap();
-    let wn = WeiNorman::builder(&closure.algebra).inputs(&[0, 1]).build().unwrap();
+    let wn = WeiNorman::builder(&closure.algebra)
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let sol = general_solution(&phi, &wn).unwrap();
     let expected = ps(expected);
     assert_eq!(sol, expected, "{}", shown(&sol).join(", "));
@@ -377,7 +386,12 @@ fn check_general_solution(closure: &Closure, expected: &[&str], printed_action: 
 /// (Lie_sys_H3_hom_sp1) on the quotient and the printed equation `d` on
 /// the centre, also along the Wei–Norman solution `v`.
 fn check_centre_reduction(g: &LieAlgebra, d: &str, v: &[Poly], b: (&Poly, &Poly)) {
-    let r = Reduction::builder(g).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build().unwrap();
+    let r = Reduction::builder(g)
+        .subgroup(&[3])
+        .coordinates(Coordinates::First)
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let quotient = ps(&["-b1", "-b2", "(b2*y1 - b1*y2)/2"]);
     let d = p(d);
     assert_eq!(
@@ -438,8 +452,12 @@ fn rigid_body_reduction_by_the_centre() {
 /// system `x' = b1, y' = b2, z' = x b2 - y b1`.
 #[test]
 fn reduced_system_is_brockett() {
-    let r = Reduction::builder(&catalogue::rigid_body()).subgroup(&[3]).coordinates(Coordinates::First).inputs(&[0, 1]).build()
-    .unwrap();
+    let r = Reduction::builder(&catalogue::rigid_body())
+        .subgroup(&[3])
+        .coordinates(Coordinates::First)
+        .inputs(&[0, 1])
+        .build()
+        .unwrap();
     let yv = r.quotient().quotient_vars().to_vec();
     let ydot = r.quotient_system();
     let change = ps(&["-y1", "-y2", "-2*y3"]);

@@ -54,7 +54,11 @@ static PROPAGATORS: LazyLock<Vec<(String, usize, Arc<Propagator>)>> = LazyLock::
     for (name, generators) in [("free-nilpotent:2,3", 2), ("free-nilpotent:3,2", 3)] {
         let g = catalogue::by_name(name).expect("catalogue name");
         let inputs: Vec<usize> = (0..generators).collect();
-        let wn = WeiNorman::builder(&g).adapted_order().inputs(&inputs).build().expect("nilpotent");
+        let wn = WeiNorman::builder(&g)
+            .adapted_order()
+            .inputs(&inputs)
+            .build()
+            .expect("nilpotent");
         for degree in 0..=2 {
             out.push((
                 name.to_string(),
