@@ -24,7 +24,7 @@ pub enum ReductionError {
     /// A Lie-group integrator failed (other than by its controls, which are
     /// [`ReductionError::Controls`]).
     #[error("numeric integration failed: {0}")]
-    GroupIntegrator(IntegratorError),
+    GroupIntegrator(#[source] IntegratorError),
     /// The numeric solution needed more chart pieces than allowed.
     #[error("numeric integration failed: more than {max_pieces} re-centrings before t = {t_end}")]
     TooManyRecentrings {

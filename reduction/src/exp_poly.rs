@@ -309,8 +309,9 @@ fn integrate_term(t: ExpTerm, out: &mut Vec<ExpTerm>) {
 mod tests {
     use super::*;
 
+    /// `|a - b| <= tol (1 + |b|)`.
     fn close(a: f64, b: f64, tol: f64) {
-        assert!((a - b).abs() <= tol * (1.0 + b.abs()), "{a} vs {b}");
+        approx::assert_abs_diff_eq!(a, b, epsilon = tol * (1.0 + b.abs()));
     }
 
     #[test]

@@ -845,6 +845,9 @@ mod tests {
             ),
             "{e}"
         );
-        assert!(matches!(ReductionError::from(e), ReductionError::Ode(_)));
+        assert!(matches!(
+            ReductionError::from(e),
+            ReductionError::GroupIntegrator(E::SizeMismatch { .. })
+        ));
     }
 }
