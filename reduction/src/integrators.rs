@@ -63,7 +63,7 @@
 //!
 //! ```
 //! use lie_groups::MatrixRepresentation;
-//! use lie_reduction::integrators::{GroupIntegrator, integrate_group, integrate_lie_system};
+//! use lie_reduction::{GroupIntegrator, integrate_group, integrate_lie_system};
 //! use nalgebra::DMatrix;
 //!
 //! let so3 = MatrixRepresentation::builtin("so3").unwrap();
@@ -89,8 +89,9 @@ use lie_groups::MatrixRepresentation;
 
 use crate::error::ReductionError;
 
-/// A fixed-step integrator for `g' = A(t) g` (see the [module
-/// documentation](self) for the formulas).
+/// A fixed-step integrator for `g' = A(t) g` on matrix groups, with the
+/// step `h = (t1 - t0) / n`. The module documentation of the source gives
+/// each method's formulas, order conditions and references.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum GroupIntegrator {
     /// Runge–Kutta–Munthe-Kaas, classical RK4 tableau on the truncated
@@ -208,7 +209,7 @@ impl From<IntegratorError> for ReductionError {
                 segment: 0,
                 detail: e.to_string(),
             },
-            other => ReductionError::Ode(other.to_string()),
+            other => ReductionError::GroupIntegrator(other),
         }
     }
 }
@@ -845,6 +846,9 @@ mod tests {
             ),
             "{e}"
         );
-        assert!(matches!(ReductionError::from(e), ReductionError::Ode(_)));
+        assert!(matches!(
+            ReductionError::from(e),
+            ReductionError::GroupIntegrator(E::SizeMismatch { .. })
+        ));
     }
 }

@@ -82,9 +82,13 @@ impl Action for UnicycleAction {
 /// The Wei–Norman system of the unicycle, derived once.
 fn wei_norman() -> Result<&'static ClosedFormWeiNorman, SystemError> {
     static WN: OnceLock<Result<ClosedFormWeiNorman, ReductionError>> = OnceLock::new();
-    WN.get_or_init(|| ClosedFormWeiNorman::new(&catalogue::se2(), None, Some(&[0, 1])))
-        .as_ref()
-        .map_err(|e| SystemError::Reduction(e.clone()))
+    WN.get_or_init(|| {
+        ClosedFormWeiNorman::builder(&catalogue::se2())
+            .inputs(&[0, 1])
+            .build()
+    })
+    .as_ref()
+    .map_err(|e| SystemError::Reduction(e.clone()))
 }
 
 /// `(omega, v(t))` of one segment as exponential polynomials, or why not.
