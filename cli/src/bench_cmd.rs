@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use lie_systems::benchmark::{self, BenchRow};
+use crate::bench::{self, BenchRow};
 
 use crate::{CliError, emit, print_json};
 
@@ -35,7 +35,7 @@ fn num(x: f64) -> String {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let rows = benchmark::run(args.quick)?;
+    let rows = bench::run(args.quick)?;
     if args.json {
         return print_json(&Output { rows });
     }

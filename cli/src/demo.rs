@@ -309,7 +309,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     }
     say!();
     say!("== Parallel parking (RRT-Connect over exact steering, collisions by parry) ==");
-    let scene = lie_systems::planning::Scene::parallel_parking();
+    let scene = lie_systems::Scene::parallel_parking();
     let planner = lie_systems::Planner::new(scene)?;
     let plan = planner.plan(&lie_systems::PlanOptions::default(), &mut |_| {})?;
     check(plan.found, "a collision-free path into the slot was found")?;

@@ -11,6 +11,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod algebra_cmd;
+mod bench;
 mod bench_cmd;
 mod closure_cmd;
 mod demo;
@@ -79,7 +80,7 @@ pub enum CliError {
     System(#[from] lie_systems::SystemError),
     /// An error of the motion planner (scene, poses, options).
     #[error(transparent)]
-    Plan(#[from] lie_systems::planning::PlanError),
+    Plan(#[from] lie_systems::PlanError),
     /// Arguments that do not fit together.
     #[error("{0}")]
     Usage(String),

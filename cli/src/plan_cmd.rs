@@ -1,7 +1,7 @@
 //! `lie plan kinematic-car --scene FILE [--svg out.svg] [--seed N] [--json]`.
 //!
 //! Reads a scene (DESIGN.md's JSON), plans with the library's RRT-Connect
-//! over exact steering ([`lie_systems::planning`]), prints the result (or
+//! over exact steering ([`lie_systems::Planner`]), prints the result (or
 //! the contract's JSON fields with `--json`) and draws the scene, the path
 //! and the footprint along it with `--svg`. On a terminal, and not in
 //! `--json` mode, a progress bar shows the planner's iterations.
@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use lie_systems::planning::{PlanOptions, Planner, Progress, Scene};
+use lie_systems::{PlanError, PlanOptions, PlanProgress, Planner, Scene};
 
 use crate::{CliError, emit, print_json};
 
@@ -38,9 +38,9 @@ pub struct Args {
     pub json: bool,
 }
 
-fn plan_err(e: lie_systems::planning::PlanError) -> CliError {
+fn plan_err(e: PlanError) -> CliError {
     match e {
-        lie_systems::planning::PlanError::System(s) => CliError::System(s),
+        PlanError::System(s) => CliError::System(s),
         other => CliError::Plan(other),
     }
 }
@@ -59,7 +59,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let scene =
         Scene::from_json(&text).map_err(|e| CliError::Usage(format!("scene {file}: {e}")))?;
     let planner = Planner::new(scene).map_err(|e| match e {
-        lie_systems::planning::PlanError::System(s) => CliError::System(s),
+        PlanError::System(s) => CliError::System(s),
         other => CliError::Usage(format!("scene {file}: {other}")),
     })?;
     let opts = PlanOptions {
@@ -75,7 +75,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
         b
     });
-    let mut on_progress = |p: &Progress| {
+    let mut on_progress = |p: &PlanProgress| {
         if let Some(b) = &bar {
             b.set_position(p.iteration as u64);
             b.set_message(format!("nodes {} + {}", p.nodes[0], p.nodes[1]));

@@ -57,4 +57,5 @@ pub use quadrature::{
 };
 pub use reduction::{Reduction, reduced_generator};
 pub use solution::{general_solution, solve_on_space};
+pub use upoly::UPoly;
 pub use wei_norman::{NumericWeiNorman, WeiNorman, indices_of};

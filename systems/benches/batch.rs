@@ -20,30 +20,20 @@ use criterion::{Criterion, criterion_main};
 use lie_core::catalogue;
 use lie_groups::{Coordinates, ExactGroup};
 use lie_reduction::WeiNorman;
-use lie_systems::{ControlSystem, Controls, RigidBody, batch};
-
-/// Deterministic pseudo-random values in `[-1, 1]`.
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+use lie_systems::{ControlSystem, Controls, RigidBody, SeededRng, batch};
 
 fn benches(c: &mut Criterion) {
     let rb = RigidBody::new();
     let ls = rb.lie_system().expect("a Lie system");
-    let mut rng = XorShift(0x1234_5678_9ABC_DEF1);
+    // Deterministic pseudo-random values in `[-1, 1)`.
+    let mut rng = SeededRng::from_state(0x1234_5678_9ABC_DEF1);
+    let mut next = || rng.uniform(-1.0, 1.0);
     let jobs: Vec<(Vec<f64>, Controls)> = (0..500)
         .map(|_| {
             let pieces: Vec<(f64, Vec<f64>)> = (0..100)
-                .map(|_| (0.1 + 0.05 * rng.next(), vec![rng.next(), rng.next()]))
+                .map(|_| (0.1 + 0.05 * next(), vec![next(), next()]))
                 .collect();
-            let x0 = vec![rng.next(), rng.next(), rng.next()];
+            let x0 = vec![next(), next(), next()];
             (x0, Controls::constant(&pieces).expect("valid controls"))
         })
         .collect();

@@ -21,8 +21,8 @@
 //! The issue's target is the exact simulation under 2 ms:
 //! `cargo bench -p lie-systems --bench simulate -- --warm-up-time 1 --measurement-time 5`.
 //!
-//! Issue 9's row "propagation per piecewise-quadratic segment" (`lie bench`,
-//! [`lie_systems::benchmark`]) has its benches here too, on the same kind of
+//! The row "propagation per piecewise-quadratic segment" of `lie bench`
+//! has its benches here too, on the same kind of
 //! inputs (`10^3` segments of length in `[1/2, 1]`, coefficients multiples of
 //! `1/8` in `[-1, 1]`), with throughput in segments:
 //!
@@ -38,33 +38,19 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_main};
 use lie_systems::{
-    Chained, ControlSegment, ControlSystem, Controls, Input, Method, RigidBody, SimOptions, batch,
-    simulate, wrap_angle,
+    Chained, ControlSegment, ControlSystem, Controls, Input, Method, RigidBody, SeededRng,
+    SimOptions, batch, simulate, wrap_angle,
 };
 
 const SEGMENTS: usize = 10_000;
 const X0: [f64; 3] = [0.3, -0.2, 0.1];
 
-/// A fixed pseudo-random sequence in `[0, 1)` (SplitMix64).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn controls() -> Controls {
-    let mut rng = Rng(2024);
+    let mut rng = SeededRng::new(2024);
     let pieces: Vec<(f64, Vec<f64>)> = (0..SEGMENTS)
         .map(|_| {
-            let d = 0.01 + 0.09 * rng.next();
-            (d, vec![2.0 * rng.next() - 1.0, 2.0 * rng.next() - 1.0])
+            let d = rng.uniform(0.01, 0.1);
+            (d, vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)])
         })
         .collect();
     Controls::constant(&pieces).expect("valid controls")
@@ -177,13 +163,12 @@ fn rigid_body(c: &mut Criterion) {
 /// Piecewise-quadratic controls: `count` segments of length in `[1/2, 1]`,
 /// coefficients multiples of `1/8` in `[-1, 1]` (as in `lie bench`).
 fn quadratic_controls(count: usize) -> Controls {
-    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
-    let mut grid = |lo: f64, hi: f64, q: f64| ((lo + (hi - lo) * rng.next()) * q).round() / q;
+    let mut rng = SeededRng::from_state(0x2545_F491_4F6C_DD1D);
     let segments = (0..count)
         .map(|_| ControlSegment {
-            duration: grid(0.5, 1.0, 16.0),
+            duration: rng.grid(0.5, 1.0, 16.0),
             u: (0..2)
-                .map(|_| Input::Poly((0..3).map(|_| grid(-1.0, 1.0, 8.0)).collect()))
+                .map(|_| Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect()))
                 .collect(),
         })
         .collect();

@@ -3,8 +3,8 @@
 //!
 //! For each nilpotent system — `brockett`, `rigid-body`, `chained:3..6` and
 //! the `kinematic-car` through its chained coordinates (wheelbases 1 and
-//! 2.7) — a fixed set of random start/goal pairs (xorshift64 with a fixed
-//! seed; `[-1, 1]^n`, for the car `x, y` in `[-1, 1]` and `theta, phi` in
+//! 2.7) — a fixed set of random start/goal pairs ([`SeededRng`], the
+//! plain xorshift64 from a fixed state; `[-1, 1]^n`, for the car `x, y` in `[-1, 1]` and `theta, phi` in
 //! `[-1.2, 1.2]`):
 //!
 //! - `steer/<system>`: one [`SystemSteerer::steer`] with the default
@@ -27,27 +27,14 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_main};
 use lie_systems::{
-    Brockett, Chained, ControlSystem, Controls, KinematicCar, Method, RigidBody, SimOptions,
-    SteerOptions, SystemSteerer, simulate, wrap_angle,
+    Brockett, Chained, ControlSystem, Controls, KinematicCar, Method, RigidBody, SeededRng,
+    SimOptions, SteerOptions, SystemSteerer, simulate, wrap_angle,
 };
 
 /// Pairs per system in the criterion loops.
 const BENCH_PAIRS: usize = 100;
 /// Pairs per system in the setup's report.
 const REPORT_PAIRS: usize = 1000;
-
-/// A fixed-seed xorshift64 generator.
-struct XorShift(u64);
-
-impl XorShift {
-    /// Uniform in `[-1, 1)`.
-    fn sym(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        2.0 * ((self.0 >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-    }
-}
 
 fn systems() -> Vec<(&'static str, Box<dyn ControlSystem>)> {
     let mut out: Vec<(&'static str, Box<dyn ControlSystem>)> = vec![
@@ -70,9 +57,9 @@ fn systems() -> Vec<(&'static str, Box<dyn ControlSystem>)> {
 fn random_pairs(sys: &dyn ControlSystem, count: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
     let n = sys.state_names().len();
     let car = sys.feedback().is_some();
-    let mut rng = XorShift(0x2545_F491_4F6C_DD1D);
+    let mut rng = SeededRng::from_state(0x2545_F491_4F6C_DD1D);
     let mut state = || {
-        let mut x: Vec<f64> = (0..n).map(|_| rng.sym()).collect();
+        let mut x: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
         if car {
             x[2] *= 1.2;
             x[3] *= 1.2;

@@ -42,18 +42,17 @@
 //! ```
 
 pub mod batch;
-pub mod benchmark;
 pub mod brockett;
 pub mod car;
 pub mod chained;
-pub mod collision;
 pub mod controls;
 pub mod error;
 pub mod lie_system;
-pub mod planning;
+mod planning;
 pub mod plot;
 pub mod riccati;
 pub mod rigid_body;
+mod rng;
 pub mod steering;
 pub mod system;
 pub mod unicycle;
@@ -64,14 +63,18 @@ pub use chained::Chained;
 pub use controls::{ControlSegment, Controls, Input, InputKind};
 pub use error::SystemError;
 pub use lie_system::LieSystem;
-pub use planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
+pub use planning::{
+    Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, PlanError, PlanOptions,
+    PlanProgress, PlanResult, PlanStats, Planner, Scene, SceneLimits, World,
+};
 pub use plot::{plot_car_path, plot_states};
 pub use riccati::Riccati;
 pub use rigid_body::{RigidBody, wrap_angle};
+pub use rng::SeededRng;
 pub use steering::{SteerOptions, SteerResult, Steerer, SystemSteerer};
 pub use system::{
     ClosedFormSteering, ControlSystem, Feedback, Method, SimOptions, Trajectory, sample_times,
-    simulate,
+    simulate, state_distance,
 };
 pub use unicycle::{Unicycle, UnicycleAction};
 

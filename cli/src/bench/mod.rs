@@ -1,5 +1,6 @@
 //! The benchmark suite behind `lie bench`: each of our methods beside a
-//! baseline, in one process, on the same inputs.
+//! baseline, in one process, on the same inputs (the random inputs and the
+//! exact rational reference are in `inputs`).
 //!
 //! Every row reports our figure, the baseline's, their ratio and, where it
 //! applies, the numerical error of each side. Times are medians over
@@ -11,7 +12,7 @@
 //!   1/2 to 1, coefficients multiples of 1/8 in `[-1, 1]`; 10^4 segments,
 //!   10^3 with `quick`) vs the in-house Dormand–Prince 8(5,3) at rtol
 //!   1e-10 on the same controls, for the rigid body and `chained:4`; ours is
-//!   [`batch::final_state`]: the Wei–Norman closed form factored through
+//!   `batch::final_state`: the Wei–Norman closed form factored through
 //!   the group, `v(t0 + s) = Q(U(a(c, s)), v(t0))`, compiled (Horner,
 //!   shared subexpressions) and evaluated 16 segments side by side, see
 //!   [`lie_reduction::Propagator::propagate_segments`], then the action.
@@ -24,7 +25,7 @@
 //!   `free-nilpotent:2,S` over a range of sizes, and the fitted growth
 //!   exponents in the dimension;
 //! - steering time per solve vs one exact simulation of its controls;
-//! - batch propagation ([`batch::final_states_in`], piecewise-constant
+//! - batch propagation (`batch::final_states_in`, piecewise-constant
 //!   controls) on 2 threads vs 1, the samples of the two alternating;
 //! - beside it, the machine's own ceiling for that figure: the same number
 //!   of jobs of pure arithmetic (no memory traffic, nothing shared) on the
@@ -36,38 +37,32 @@
 //! that a load passing on the machine meets both, and each timed run
 //! follows an untimed run of the same side.
 //!
-//! # Examples
-//!
-//! ```no_run
-//! let rows = lie_systems::benchmark::run(true).unwrap();
-//! for r in &rows {
-//!     println!("{}: {} vs {} {} (ratio {})", r.task, r.ours, r.baseline, r.unit, r.ratio);
-//! }
-//! ```
+//! `lie bench --quick --json` runs the whole suite (the CLI tests check its
+//! rows); [`run`] is the entry point.
 
-use std::collections::HashMap;
+mod inputs;
+
 use std::time::Instant;
 
 use serde::Serialize;
 
-use lie_core::{Poly, Rational, Var, catalogue};
+use lie_core::catalogue;
 use lie_groups::{Coordinates, ExactGroup};
 use lie_reduction::WeiNorman;
+use lie_systems::{
+    Chained, ControlSystem, Controls, Method, RigidBody, SeededRng, SimOptions, SteerOptions,
+    SystemSteerer, batch, simulate, state_distance,
+};
 
 use rayon::prelude::*;
 
-use crate::batch;
-use crate::chained::Chained;
-use crate::controls::Controls;
-use crate::error::SystemError;
-use crate::lie_system::LieSystem;
-use crate::rigid_body::RigidBody;
-use crate::steering::{SteerOptions, SystemSteerer};
-use crate::system::{ControlSystem, Method, SimOptions, simulate, state_distance};
+use inputs::{exact_reference, random_controls, random_quadratic_controls};
+
+use crate::CliError;
 
 /// One row of the table.
 #[derive(Clone, Debug, Serialize)]
-pub struct BenchRow {
+pub(crate) struct BenchRow {
     /// What is measured.
     pub task: String,
     /// Our figure.
@@ -111,128 +106,14 @@ fn median_mad(mut t: Vec<f64>) -> (f64, f64) {
     (med, dev[dev.len() / 2])
 }
 
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// A multiple of `1/q` in `[lo, hi]`.
-    fn grid(&mut self, lo: f64, hi: f64, q: f64) -> f64 {
-        ((lo + (hi - lo) * self.next()) * q).round() / q
-    }
-}
-
-/// Piecewise-quadratic controls on longer segments: trajectories of high
-/// degree in time, which no fixed-order Runge-Kutta method integrates
-/// exactly.
-fn random_quadratic_controls(rng: &mut Rng, segments: usize) -> Result<Controls, SystemError> {
-    let segs = (0..segments)
-        .map(|_| crate::controls::ControlSegment {
-            duration: rng.grid(0.5, 1.0, 16.0),
-            u: (0..2)
-                .map(|_| {
-                    crate::controls::Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect())
-                })
-                .collect(),
-        })
-        .collect();
-    let c = Controls {
-        segments: segs,
-        inputs: None,
-    };
-    c.check()?;
-    Ok(c)
-}
-
-fn random_controls(rng: &mut Rng, segments: usize) -> Result<Controls, SystemError> {
-    let pieces: Vec<(f64, Vec<f64>)> = (0..segments)
-        .map(|_| {
-            (
-                rng.grid(0.0625, 0.25, 16.0),
-                vec![rng.grid(-1.0, 1.0, 8.0), rng.grid(-1.0, 1.0, 8.0)],
-            )
-        })
-        .collect();
-    Controls::constant(&pieces)
-}
-
-/// The exact final state in rational arithmetic (controls and `x0` must
-/// be dyadic, as those of [`random_controls`] are).
-fn exact_reference(
-    ls: &LieSystem,
-    x0: &[f64],
-    controls: &Controls,
-) -> Result<Vec<f64>, SystemError> {
-    let degree = controls
-        .piecewise_polynomial()
-        .map(|p| p.degree())
-        .ok_or_else(|| {
-            SystemError::Unsupported("the reference needs polynomial controls".into())
-        })?;
-    let prop = ls.propagator(degree)?;
-    let closed = prop.closed_form();
-    let d = closed.len();
-    let q = |x: f64| -> Rational {
-        let scaled = (x * 1024.0).round() as i64;
-        Rational::new(scaled, 1024)
-    };
-    let mut v: Vec<Rational> = vec![Rational::ZERO; d];
-    let inputs = ls.wei_norman().inputs().to_vec();
-    for seg in &controls.segments {
-        let mut map: HashMap<Var, Rational> = HashMap::new();
-        for (i, vi) in v.iter().enumerate() {
-            map.insert(Var::new(&format!("w{}", i + 1)), vi.clone());
-        }
-        for (k, &a) in inputs.iter().enumerate() {
-            let coeffs = match &seg.u[k] {
-                crate::controls::Input::Poly(c) => c.clone(),
-                crate::controls::Input::Fourier { .. } => Vec::new(),
-            };
-            for j in 0..=degree {
-                map.insert(
-                    Var::new(&format!("c{}_{j}", a + 1)),
-                    q(coeffs.get(j).copied().unwrap_or(0.0)),
-                );
-            }
-        }
-        map.insert(Var::new("s"), q(seg.duration));
-        v = closed
-            .iter()
-            .map(|p| p.eval_exact(&map).as_constant().expect("all variables set"))
-            .collect();
-    }
-    let action = ls.action();
-    let mut map: HashMap<Var, Rational> = HashMap::new();
-    for (g, vi) in action.group_vars().iter().zip(&v) {
-        map.insert(*g, -vi);
-    }
-    for (s, x) in action.state().iter().zip(x0) {
-        map.insert(*s, q(*x));
-    }
-    Ok(action
-        .formulas()
-        .iter()
-        .map(|p: &Poly| {
-            p.eval_exact(&map)
-                .as_constant()
-                .expect("all variables set")
-                .to_f64()
-        })
-        .collect())
-}
-
 fn propagation_rows(
     system: &dyn ControlSystem,
     quick: bool,
     rows: &mut Vec<BenchRow>,
-) -> Result<(), SystemError> {
+) -> Result<(), CliError> {
     let ls = system.lie_system().expect("a Lie system");
     let n = system.state_names().len();
-    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut rng = SeededRng::from_state(0x2545_F491_4F6C_DD1D);
     let segments = if quick { 1000 } else { 10_000 };
     let controls = random_quadratic_controls(&mut rng, segments)?;
     let x0: Vec<f64> = (0..n).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect();
@@ -324,7 +205,7 @@ fn growth_exponent(points: &[(f64, f64)]) -> f64 {
     if den > 0.0 { num / den } else { 0.0 }
 }
 
-fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
     let families: Vec<(&str, Vec<String>)> = vec![
         (
             "chained:N",
@@ -406,7 +287,7 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemEr
     Ok(())
 }
 
-fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
     let systems: Vec<Box<dyn ControlSystem>> = vec![
         Box::new(RigidBody::new()),
         Box::new(Chained::new(4)?),
@@ -416,12 +297,12 @@ fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemErro
     for system in &systems {
         let steerer = SystemSteerer::new(system.as_ref())?;
         let n = system.state_names().len();
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let mut rng = SeededRng::from_state(0x9E37_79B9_7F4A_7C15);
         let jobs: Vec<(Vec<f64>, Vec<f64>)> = (0..pairs)
             .map(|_| {
                 (
-                    (0..n).map(|_| 2.0 * rng.next() - 1.0).collect(),
-                    (0..n).map(|_| 2.0 * rng.next() - 1.0).collect(),
+                    (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect(),
+                    (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect(),
                 )
             })
             .collect();
@@ -457,10 +338,10 @@ fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemErro
     Ok(())
 }
 
-fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> {
+fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
     let rb = RigidBody::new();
     let ls = rb.lie_system().expect("a Lie system");
-    let mut rng = Rng(77);
+    let mut rng = SeededRng::from_state(77);
     let count = if quick { 400 } else { 2000 };
     let jobs: Vec<(Vec<f64>, Controls)> = (0..count)
         .map(|_| {
@@ -469,7 +350,7 @@ fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> 
                 random_controls(&mut rng, 100)?,
             ))
         })
-        .collect::<Result<_, SystemError>>()?;
+        .collect::<Result<_, CliError>>()?;
     let runs = if quick { 5 } else { 9 };
     // Each sample repeats the batch so that it lasts a few milliseconds
     // (thread wake-up is then negligible), and the one- and two-thread
@@ -548,7 +429,7 @@ fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), SystemError> 
 /// # Errors
 ///
 /// Any error of the methods measured (none are expected).
-pub fn run(quick: bool) -> Result<Vec<BenchRow>, SystemError> {
+pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     let mut rows = Vec::new();
     propagation_rows(&RigidBody::new(), quick, &mut rows)?;
     propagation_rows(&Chained::new(4)?, quick, &mut rows)?;
@@ -575,7 +456,7 @@ mod tests {
     fn the_rational_reference_agrees_with_the_compiled_closed_form() {
         let rb = RigidBody::new();
         let ls = rb.lie_system().unwrap();
-        let mut rng = Rng(5);
+        let mut rng = SeededRng::from_state(5);
         let c = random_controls(&mut rng, 20).unwrap();
         let x0 = [0.5, -0.25, 0.125];
         let exact = batch::final_state(ls, &x0, &c).unwrap();

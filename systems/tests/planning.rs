@@ -1,4 +1,4 @@
-//! Motion planning for the kinematic car (issue 7, item 2): scenes parse,
+//! Motion planning for the kinematic car: scenes parse,
 //! bad scenes are rejected with errors that name the field, a start in
 //! collision is refused, a blocked workspace reports failure after its
 //! budget, and the parallel-parking scene is solved for many seeds with
@@ -6,7 +6,7 @@
 
 use std::time::{Duration, Instant};
 
-use lie_systems::planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
+use lie_systems::{CollisionError, PlanError, PlanOptions, PlanResult, Planner, Scene};
 
 fn parking_scene() -> Scene {
     let text = std::fs::read_to_string(concat!(
@@ -115,12 +115,22 @@ fn scenes_parse_with_every_obstacle_kind() {
     assert!(planner.recheck(&r.controls, 1e-3).unwrap().is_ok());
 }
 
-fn bad(edit: (&str, &str)) -> String {
+fn bad(edit: (&str, &str)) -> PlanError {
     assert!(GOOD.contains(edit.0), "{}", edit.0);
     match Scene::from_json(&GOOD.replace(edit.0, edit.1)) {
         Ok(_) => panic!("accepted: {} -> {}", edit.0, edit.1),
-        Err(e) => e.to_string(),
+        Err(e) => e,
     }
+}
+
+/// A field of the scene that is missing or wrong.
+fn field(e: &PlanError) -> bool {
+    matches!(e, PlanError::Scene { .. })
+}
+
+/// Geometry that parry cannot use, with the collision layer's reason.
+fn geometry(e: &PlanError, reason: fn(&CollisionError) -> bool) -> bool {
+    matches!(e, PlanError::Geometry { source, .. } if reason(source))
 }
 
 #[test]
@@ -133,36 +143,65 @@ fn bad_scenes_are_rejected_naming_the_field() {
             .to_string()
             .contains("object")
     );
-    let cases: &[((&str, &str), &str)] = &[
-        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing"),
-        (("[0, 0, 0, 0]", "[0, 0, 0]"), "`start`: expected 4 numbers"),
-        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`"),
+    type Kind = fn(&PlanError) -> bool;
+    let cases: &[((&str, &str), &str, Kind)] = &[
+        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing", field),
+        (
+            ("[0, 0, 0, 0]", "[0, 0, 0]"),
+            "`start`: expected 4 numbers",
+            field,
+        ),
+        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`", field),
         (
             ("\"length\": 4.5", "\"length\": -4.5"),
             "`car.length`: must be positive",
+            field,
         ),
-        (("\"wheelbase\": 2.7, ", ""), "`car.wheelbase`: missing"),
+        (
+            ("\"wheelbase\": 2.7, ", ""),
+            "`car.wheelbase`: missing",
+            field,
+        ),
         (
             ("\"rear_overhang\": 0.9", "\"rear_overhang\": 5"),
             "`car.rear_overhang`",
+            field,
         ),
-        (("\"max\": [20, 8]", "\"max\": [-3, 8]"), "`bounds`"),
-        (("\"phi_max\": 0.6", "\"phi_max\": 1.6"), "`limits.phi_max`"),
+        (("\"max\": [20, 8]", "\"max\": [-3, 8]"), "`bounds`", |e| {
+            geometry(e, |c| matches!(c, CollisionError::EmptyBounds { .. }))
+        }),
+        (
+            ("\"phi_max\": 0.6", "\"phi_max\": 1.6"),
+            "`limits.phi_max`",
+            field,
+        ),
         (
             ("\"theta_max\": 1.2", "\"theta_max\": 0"),
             "`limits.theta_max`",
+            field,
         ),
         (
             ("\"half_extents\": [1, 1]", "\"half_extents\": [1, 0]"),
             "obstacles[0].cuboid",
+            |e| {
+                geometry(e, |c| {
+                    matches!(c, CollisionError::NonPositiveHalfExtents { .. })
+                })
+            },
         ),
         (
             ("\"radius\": 0.5", "\"radius\": -1"),
             "obstacles[1].ball.radius",
+            |e| geometry(e, |c| matches!(c, CollisionError::NonPositiveRadius { .. })),
         ),
         (
             ("[[14, -3], [16, -3], [15, -1]]", "[[14, -3], [16, -3]]"),
             "at least 3 points",
+            |e| {
+                geometry(e, |c| {
+                    matches!(c, CollisionError::TooFewPoints { found: 2 })
+                })
+            },
         ),
         (
             (
@@ -170,6 +209,7 @@ fn bad_scenes_are_rejected_naming_the_field() {
                 "[[14, -3], [16, -3], [18, -3]]",
             ),
             "degenerate",
+            |e| geometry(e, |c| matches!(c, CollisionError::ZeroArea)),
         ),
         (
             (
@@ -177,16 +217,20 @@ fn bad_scenes_are_rejected_naming_the_field() {
                 "[[14, -3], [18, -3], [16, -2], [18, -1], [14, -1]]",
             ),
             "not convex",
+            |e| geometry(e, |c| matches!(c, CollisionError::NotConvex { .. })),
         ),
-        (("{\"ball\"", "{\"disc\""), "unknown obstacle"),
-        (("\"limits\"", "\"limit\""), "`limit`: unknown field"),
+        (("{\"ball\"", "{\"disc\""), "unknown obstacle", field),
+        (("\"limits\"", "\"limit\""), "`limit`: unknown field", field),
         (
             ("\"angle\": 0.3", "\"angle\": 0.3, \"spin\": 1"),
             "obstacles[0].cuboid.spin",
+            field,
         ),
     ];
-    for (edit, want) in cases {
-        let msg = bad(*edit);
+    for (edit, want, kind) in cases {
+        let e = bad(*edit);
+        assert!(kind(&e), "{edit:?}: {e:?}");
+        let msg = e.to_string();
         assert!(msg.contains(want), "{edit:?}: {msg}");
     }
 }
@@ -253,4 +297,25 @@ fn a_blocked_workspace_reports_failure_with_what_was_explored() {
     let t = Instant::now();
     assert!(!planner.plan(&opts, &mut |_| {}).unwrap().found);
     assert!(t.elapsed() < Duration::from_secs(5));
+}
+
+#[test]
+fn unusable_options_are_typed_errors() {
+    let planner = Planner::new(Scene::from_json(GOOD).unwrap()).unwrap();
+    let opts = PlanOptions {
+        margin: -1.0,
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(matches!(e, PlanError::InvalidMargin(m) if m == -1.0), "{e}");
+    let opts = PlanOptions {
+        step: 0.0,
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(matches!(e, PlanError::InvalidStep(_)), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "planner option: step must be positive (got 0)"
+    );
 }

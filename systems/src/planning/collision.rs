@@ -1,63 +1,85 @@
-//! Collision geometry for the kinematic car, by parry2d-f64.
-//!
-//! The one place where nalgebra meets parry's glam types: [`to_pose`] and
-//! [`from_pose`] convert `Isometry2<f64>` to parry's pose (`DPose2`, through
-//! glamx's `nalgebra` feature) and back; everything else in the workspace
-//! speaks nalgebra or plain `f64`.
-//!
-//! - [`Obstacle`]: a cuboid (center, half extents, angle), a ball or a
-//!   convex polygon, validated, with its parry shape;
-//! - [`Footprint`]: the car's `length x width` rectangle along the heading,
-//!   starting `rear_overhang` behind the midpoint of the rear axle, as a
-//!   parry [`Cuboid`] placed relative to the rear axle;
-//! - [`Bounds`]: the rectangular workspace; the whole footprint must stay
-//!   inside it (the footprint is convex, so its corners decide);
-//! - [`World`]: the footprint, the obstacles and the bounds, answering
-//!   [`World::clearance`] (the smallest distance from the footprint to an
-//!   obstacle or to the boundary, by `parry2d_f64::query::distance`,
-//!   negative outside the bounds) and [`World::intersects`] (by
-//!   `parry2d_f64::query::intersection_test`).
-//!
-//! A bounding-circle test skips the distance query of an obstacle that is
-//! certainly farther than the clearance found so far (or than a cap the
-//! caller chooses: a planner only needs to know the clearance up to the
-//! length it is about to move).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::CarGeometry;
-//! use lie_systems::collision::{Bounds, Obstacle, World};
-//!
-//! let car = CarGeometry { length: 4.5, width: 1.8, wheelbase: 2.7, rear_overhang: 0.9 };
-//! let wall = Obstacle::cuboid([10.0, 0.0], [0.5, 5.0], 0.0).unwrap();
-//! let world = World::new(&car, vec![wall], Bounds::new([-10.0, -10.0], [20.0, 10.0]).unwrap());
-//! // The front bumper is at x = 3.6, the wall starts at x = 9.5.
-//! let c = world.clearance(0.0, 0.0, 0.0, f64::INFINITY);
-//! assert!((c - 5.9).abs() < 1e-9);
-//! assert!(world.intersects(6.5, 0.0, 0.0));
-//! assert!(!world.intersects(0.0, 0.0, 0.0));
-//! ```
+//! Collision geometry for the kinematic car, by parry2d-f64: obstacles,
+//! the car's footprint, the workspace bounds and the [`World`] answering
+//! clearance and intersection queries (see [`World`]).
 
 use nalgebra::{Isometry2, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Shape};
 
-use crate::car::CarGeometry;
+use crate::CarGeometry;
+
+/// Invalid collision geometry: an obstacle or workspace that cannot be
+/// built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CollisionError {
+    /// A coordinate, size or angle that is not finite.
+    #[error("{what} must be finite")]
+    NonFinite {
+        /// The values, e.g. `center and radius`.
+        what: &'static str,
+    },
+    /// A cuboid with a half extent `<= 0`.
+    #[error("half_extents must be positive (got {half_extents:?})")]
+    NonPositiveHalfExtents {
+        /// The half extents given.
+        half_extents: [f64; 2],
+    },
+    /// A ball with a radius `<= 0`.
+    #[error("the radius must be positive (got {radius})")]
+    NonPositiveRadius {
+        /// The radius given.
+        radius: f64,
+    },
+    /// A polygon with fewer than three vertices.
+    #[error("a polygon needs at least 3 points (got {found})")]
+    TooFewPoints {
+        /// The number of vertices given.
+        found: usize,
+    },
+    /// A polygon of zero area.
+    #[error("the polygon is degenerate (zero area)")]
+    ZeroArea,
+    /// A polygon whose vertices are collinear.
+    #[error("the polygon is degenerate (its points are collinear)")]
+    Collinear,
+    /// A polygon that turns the other way at a vertex.
+    #[error(
+        "the polygon is not convex (it turns the other way at point {point} of {count}, {at:?})"
+    )]
+    NotConvex {
+        /// The 1-based vertex.
+        point: usize,
+        /// The number of vertices.
+        count: usize,
+        /// The vertex.
+        at: [f64; 2],
+    },
+    /// A polygon whose edges wind around more than once.
+    #[error("the polygon is not simple (its edges wind around more than once)")]
+    NotSimple,
+    /// Bounds with `min >= max` in a coordinate.
+    #[error("bounds: min {min:?} must be below max {max:?} in x and in y")]
+    EmptyBounds {
+        /// The lower left corner given.
+        min: [f64; 2],
+        /// The upper right corner given.
+        max: [f64; 2],
+    },
+}
 
 /// Parry's pose of a nalgebra isometry (glamx's `nalgebra` conversion).
-pub fn to_pose(iso: &Isometry2<f64>) -> Pose {
+fn to_pose(iso: &Isometry2<f64>) -> Pose {
     Pose::from(*iso)
 }
 
 /// The nalgebra isometry of a parry pose.
-pub fn from_pose(pose: &Pose) -> Isometry2<f64> {
+fn from_pose(pose: &Pose) -> Isometry2<f64> {
     Isometry2::from(*pose)
 }
 
 /// The isometry of a planar pose `(x, y, angle)`.
-pub fn isometry(x: f64, y: f64, angle: f64) -> Isometry2<f64> {
+fn isometry(x: f64, y: f64, angle: f64) -> Isometry2<f64> {
     Isometry2::new(Vector2::new(x, y), angle)
 }
 
@@ -117,19 +139,20 @@ impl Obstacle {
     ///
     /// # Errors
     ///
-    /// A message for non-finite values or non-positive half extents.
+    /// [`CollisionError::NonFinite`] for non-finite values,
+    /// [`CollisionError::NonPositiveHalfExtents`].
     pub fn cuboid(
         center: [f64; 2],
         half_extents: [f64; 2],
         angle: f64,
-    ) -> Result<Obstacle, String> {
+    ) -> Result<Obstacle, CollisionError> {
         if !finite(&center) || !finite(&half_extents) || !angle.is_finite() {
-            return Err("center, half_extents and angle must be finite".into());
+            return Err(CollisionError::NonFinite {
+                what: "center, half_extents and angle",
+            });
         }
         if half_extents.iter().any(|&h| h <= 0.0) {
-            return Err(format!(
-                "half_extents must be positive (got {half_extents:?})"
-            ));
+            return Err(CollisionError::NonPositiveHalfExtents { half_extents });
         }
         Ok(Obstacle {
             kind: ObstacleKind::Cuboid {
@@ -147,13 +170,16 @@ impl Obstacle {
     ///
     /// # Errors
     ///
-    /// A message for non-finite values or a non-positive radius.
-    pub fn ball(center: [f64; 2], radius: f64) -> Result<Obstacle, String> {
+    /// [`CollisionError::NonFinite`] for non-finite values,
+    /// [`CollisionError::NonPositiveRadius`].
+    pub fn ball(center: [f64; 2], radius: f64) -> Result<Obstacle, CollisionError> {
         if !finite(&center) || !radius.is_finite() {
-            return Err("center and radius must be finite".into());
+            return Err(CollisionError::NonFinite {
+                what: "center and radius",
+            });
         }
         if radius <= 0.0 {
-            return Err(format!("the radius must be positive (got {radius})"));
+            return Err(CollisionError::NonPositiveRadius { radius });
         }
         Ok(Obstacle {
             kind: ObstacleKind::Ball { center, radius },
@@ -167,18 +193,20 @@ impl Obstacle {
     ///
     /// # Errors
     ///
-    /// A message for fewer than three vertices, non-finite values, a
-    /// polygon that is not convex (or not simple), or a degenerate one
-    /// (zero area, repeated or collinear vertices only).
-    pub fn polygon(points: &[[f64; 2]]) -> Result<Obstacle, String> {
+    /// [`CollisionError::TooFewPoints`] for fewer than three vertices,
+    /// [`CollisionError::NonFinite`], [`CollisionError::NotConvex`],
+    /// [`CollisionError::NotSimple`], and for a degenerate polygon
+    /// [`CollisionError::ZeroArea`] or [`CollisionError::Collinear`].
+    pub fn polygon(points: &[[f64; 2]]) -> Result<Obstacle, CollisionError> {
         if points.len() < 3 {
-            return Err(format!(
-                "a polygon needs at least 3 points (got {})",
-                points.len()
-            ));
+            return Err(CollisionError::TooFewPoints {
+                found: points.len(),
+            });
         }
         if points.iter().any(|p| !finite(p)) {
-            return Err("every point must be finite".into());
+            return Err(CollisionError::NonFinite {
+                what: "every point",
+            });
         }
         let n = points.len();
         let scale = points
@@ -192,7 +220,7 @@ impl Obstacle {
             })
             .sum();
         if area2.abs() <= 1e-12 * scale * scale {
-            return Err("the polygon is degenerate (zero area)".into());
+            return Err(CollisionError::ZeroArea);
         }
         let sign = area2.signum();
         // Convex and simple: every turn has the orientation's sign and the
@@ -203,23 +231,23 @@ impl Obstacle {
             let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
             let cross = u[0] * v[1] - u[1] * v[0];
             if cross * sign < -1e-12 * scale * scale {
-                return Err(format!(
-                    "the polygon is not convex (it turns the other way at point {} of {n}, {:?})",
-                    (i + 1) % n + 1,
-                    b
-                ));
+                return Err(CollisionError::NotConvex {
+                    point: (i + 1) % n + 1,
+                    count: n,
+                    at: b,
+                });
             }
             winding += cross.atan2(u[0] * v[0] + u[1] * v[1]);
         }
         if (winding.abs() - std::f64::consts::TAU).abs() > 1e-6 {
-            return Err("the polygon is not simple (its edges wind around more than once)".into());
+            return Err(CollisionError::NotSimple);
         }
         let mut ccw: Vec<[f64; 2]> = points.to_vec();
         if sign < 0.0 {
             ccw.reverse();
         }
         let poly = ConvexPolygon::from_convex_polyline(ccw.iter().map(|&p| vector(p)).collect())
-            .ok_or_else(|| "the polygon is degenerate (its points are collinear)".to_string())?;
+            .ok_or(CollisionError::Collinear)?;
         let c = [
             ccw.iter().map(|p| p[0]).sum::<f64>() / n as f64,
             ccw.iter().map(|p| p[1]).sum::<f64>() / n as f64,
@@ -347,16 +375,15 @@ impl Bounds {
     ///
     /// # Errors
     ///
-    /// A message unless every value is finite and `min < max` in both
+    /// [`CollisionError::NonFinite`] unless every value is finite,
+    /// [`CollisionError::EmptyBounds`] unless `min < max` in both
     /// coordinates.
-    pub fn new(min: [f64; 2], max: [f64; 2]) -> Result<Bounds, String> {
+    pub fn new(min: [f64; 2], max: [f64; 2]) -> Result<Bounds, CollisionError> {
         if !finite(&min) || !finite(&max) {
-            return Err("the bounds must be finite".into());
+            return Err(CollisionError::NonFinite { what: "the bounds" });
         }
         if min[0] >= max[0] || min[1] >= max[1] {
-            return Err(format!(
-                "bounds: min {min:?} must be below max {max:?} in x and in y"
-            ));
+            return Err(CollisionError::EmptyBounds { min, max });
         }
         Ok(Bounds { min, max })
     }
@@ -374,7 +401,47 @@ impl Bounds {
     }
 }
 
-/// The car, its obstacles and its workspace (see the module docs).
+/// The car, its obstacles and its workspace: the collision queries of the
+/// planner, by parry2d-f64.
+///
+/// The one place where nalgebra meets parry's glam types: `to_pose` and
+/// `from_pose` convert `Isometry2<f64>` to parry's pose (`DPose2`, through
+/// glamx's `nalgebra` feature) and back; everything else in the workspace
+/// speaks nalgebra or plain `f64`. Invalid geometry is a
+/// [`CollisionError`].
+///
+/// - [`Obstacle`]: a cuboid (center, half extents, angle), a ball or a
+///   convex polygon, validated, with its parry shape;
+/// - [`Footprint`]: the car's `length x width` rectangle along the heading,
+///   starting `rear_overhang` behind the midpoint of the rear axle, as a
+///   parry [`Cuboid`] placed relative to the rear axle;
+/// - [`Bounds`]: the rectangular workspace; the whole footprint must stay
+///   inside it (the footprint is convex, so its corners decide);
+/// - [`World`]: the footprint, the obstacles and the bounds, answering
+///   [`World::clearance`] (the smallest distance from the footprint to an
+///   obstacle or to the boundary, by `parry2d_f64::query::distance`,
+///   negative outside the bounds) and [`World::intersects`] (by
+///   `parry2d_f64::query::intersection_test`).
+///
+/// A bounding-circle test skips the distance query of an obstacle that is
+/// certainly farther than the clearance found so far (or than a cap the
+/// caller chooses: a planner only needs to know the clearance up to the
+/// length it is about to move).
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Bounds, CarGeometry, Obstacle, World};
+///
+/// let car = CarGeometry { length: 4.5, width: 1.8, wheelbase: 2.7, rear_overhang: 0.9 };
+/// let wall = Obstacle::cuboid([10.0, 0.0], [0.5, 5.0], 0.0).unwrap();
+/// let world = World::new(&car, vec![wall], Bounds::new([-10.0, -10.0], [20.0, 10.0]).unwrap());
+/// // The front bumper is at x = 3.6, the wall starts at x = 9.5.
+/// let c = world.clearance(0.0, 0.0, 0.0, f64::INFINITY);
+/// assert!((c - 5.9).abs() < 1e-9);
+/// assert!(world.intersects(6.5, 0.0, 0.0));
+/// assert!(!world.intersects(0.0, 0.0, 0.0));
+/// ```
 #[derive(Clone, Debug)]
 pub struct World {
     footprint: Footprint,

@@ -1,0 +1,141 @@
+//! Certification of a local path: a rigorous collision and limit bound
+//! along the whole exact trajectory, not only at sampled points.
+//!
+//! The exact trajectory is walked in steps. At a point with clearance `c`
+//! (distance from the footprint to the obstacles and to the boundary,
+//! [`crate::World::clearance`]) the step `h` is accepted only if a bound on
+//! how far *any* point of the footprint can move during the step,
+//! `sup|dx| + sup|dy| + R sup|dtheta|` with `R` the distance from the rear
+//! axle to the farthest footprint corner ([`crate::Footprint::reach`]), is
+//! below `c - margin / 2`. The suprema over the step come from the Taylor
+//! coefficients of the polynomial trajectory at the point
+//! ([`UPoly::variation_bound`]: `sup_[0,h] |p(s0 + s) - p(s0)| <= sum_k
+//! |p_k| h^k`, and `|d atan| <= |d tan|`), so the footprint never comes
+//! closer than `margin / 2` between the points and at least `margin` at
+//! them. The limits `|theta| <= theta_max`, `|phi| <= phi_max` are
+//! certified on every step the same way, by interval bounds on `tan theta
+//! = z3` and `tan phi = l z2 / (1 + z3^2)^(3/2)` ([`UPoly::sup_abs_bound`],
+//! [`UPoly::inf_abs_bound`]). Steps are halved where needed.
+//!
+//! [`UPoly::variation_bound`]: lie_reduction::UPoly::variation_bound
+//! [`UPoly::sup_abs_bound`]: lie_reduction::UPoly::sup_abs_bound
+//! [`UPoly::inf_abs_bound`]: lie_reduction::UPoly::inf_abs_bound
+
+use super::local::Local;
+use super::planner::{CAP, Planner};
+
+/// The certificate of a local path.
+#[derive(Clone, Debug)]
+pub(super) struct Check {
+    /// The whole path is certified.
+    pub(super) complete: bool,
+    /// The end of the certified prefix: segment and local time.
+    pub(super) seg: usize,
+    pub(super) s: f64,
+    /// Travel along `x` over the certified prefix.
+    pub(super) travel: f64,
+    /// The last certified point with some slack (clearance `2 margin`, 97 %
+    /// of the limits): segment, time, travel.
+    pub(super) good: (usize, f64, f64),
+    pub(super) min_clearance: f64,
+    pub(super) certified: f64,
+    pub(super) max_phi: f64,
+    pub(super) max_theta: f64,
+    pub(super) queries: usize,
+}
+
+impl Planner {
+    /// Certifies `local` (see the module docs); stops after `max_travel`
+    /// of travel along `x`.
+    pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64) -> Check {
+        let r = self.world.footprint().reach();
+        let l = self.scene.car.wheelbase;
+        let (tp, tt) = (self.tan_phi, self.tan_theta);
+        let lim = self.scene.limits;
+        let slack = 0.985;
+        let mut ck = Check {
+            good: (0, 0.0, 0.0),
+            complete: false,
+            seg: 0,
+            s: 0.0,
+            travel: 0.0,
+            min_clearance: f64::INFINITY,
+            certified: f64::INFINITY,
+            max_phi: 0.0,
+            max_theta: 0.0,
+            queries: 0,
+        };
+        let mut trav = 0.0;
+        for (k, g) in local.segs.iter().enumerate() {
+            let mut s = 0.0;
+            let speed0 = g.b[0].coefficient_norm();
+            loop {
+                let z = local.at(k, s);
+                let x = self.physical(&z);
+                if x[3].abs() > self.scene.limits.phi_max
+                    || x[2].abs() > self.scene.limits.theta_max
+                {
+                    return ck;
+                }
+                ck.queries += 1;
+                let c = self.world.clearance(x[0], x[1], x[2], CAP);
+                if c < margin {
+                    return ck;
+                }
+                ck.seg = k;
+                ck.s = s;
+                ck.travel = trav;
+                if c >= 1.5 * margin
+                    && x[3].abs() <= slack * lim.phi_max
+                    && x[2].abs() <= slack * lim.theta_max
+                {
+                    ck.good = (k, s, trav);
+                }
+                ck.min_clearance = ck.min_clearance.min(c);
+                ck.max_phi = ck.max_phi.max(x[3].abs());
+                ck.max_theta = ck.max_theta.max(x[2].abs());
+                if s >= g.dur {
+                    break;
+                }
+                if ck.travel >= max_travel {
+                    return ck;
+                }
+                let allowed = c - margin / 2.0;
+                let sx = g.z[0].shift(s);
+                let sy = g.z[3].shift(s);
+                let s2 = g.z[1].shift(s);
+                let s3 = g.z[2].shift(s);
+                let rate = sx.coeff(1).abs() + sy.coeff(1).abs() + r * s3.coeff(1).abs();
+                let mut h = (g.dur - s).min(if rate > 0.0 {
+                    0.9 * allowed / rate
+                } else {
+                    g.dur
+                });
+                let h_min = 1e-9 * g.dur.max(1.0);
+                loop {
+                    let moved =
+                        sx.variation_bound(h) + sy.variation_bound(h) + r * s3.variation_bound(h);
+                    let t3 = s3.sup_abs_bound(h);
+                    let t3min = s3.inf_abs_bound(h);
+                    let tphi = l * s2.sup_abs_bound(h) / (1.0 + t3min * t3min).powf(1.5);
+                    if moved <= allowed && t3 <= tt && tphi <= tp {
+                        ck.certified = ck.certified.min(c - moved);
+                        break;
+                    }
+                    h *= 0.5;
+                    if h < h_min {
+                        return ck;
+                    }
+                }
+                trav += speed0 * h;
+                s = if g.dur - (s + h) < 1e-12 * g.dur {
+                    g.dur
+                } else {
+                    s + h
+                };
+            }
+        }
+        ck.complete = true;
+        ck
+    }
+}

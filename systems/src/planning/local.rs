@@ -1,0 +1,252 @@
+//! Local paths: chained-form trajectories under polynomial controls.
+//!
+//! Between two states the controls are the exact steering of the chained
+//! form (reached through the car's feedback): polynomial chained inputs
+//! `b1, b2` on one or more segments. On a segment the chained state is a
+//! polynomial in the local time `s` ([`UPoly`]): `z1' = b1`, `z2' = b2`,
+//! `z3' = b1 z2`, `z4' = b1 z3`, integrated exactly (to rounding) by
+//! products and antiderivatives. The goal tree stores its edges
+//! time-reversed, `b(t) -> -b(T - t)`: the same path backwards.
+
+use lie_reduction::UPoly;
+
+use crate::{ControlSegment, Controls, Input, InputKind, SteerOptions, SystemError};
+
+use super::error::PlanError;
+use super::planner::Planner;
+use super::search::PlanStats;
+
+/// One segment of a chained-form trajectory: its inputs and the chained
+/// state as polynomials in the local time.
+#[derive(Clone, Debug)]
+pub(super) struct Seg {
+    pub(super) dur: f64,
+    pub(super) b: [UPoly; 2],
+    pub(super) z: [UPoly; 4],
+}
+
+/// A chained-form trajectory from `z0` under polynomial controls.
+#[derive(Clone, Debug)]
+pub(super) struct Local {
+    pub(super) segs: Vec<Seg>,
+}
+
+/// Chained-form controls made of `segments`.
+pub(super) fn chained(segments: Vec<ControlSegment>) -> Controls {
+    Controls {
+        segments,
+        inputs: Some(InputKind::Chained),
+    }
+}
+
+impl Local {
+    pub(super) fn new(z0: [f64; 4], controls: &Controls) -> Result<Local, PlanError> {
+        let mut z = z0;
+        let mut segs = Vec::with_capacity(controls.segments.len());
+        for (k, seg) in controls.segments.iter().enumerate() {
+            if seg.u.len() != 2 {
+                return Err(PlanError::System(SystemError::Controls {
+                    segment: k + 1,
+                    input: 0,
+                    detail: "the chained form of the car has two inputs".into(),
+                }));
+            }
+            let mut b: [UPoly; 2] = Default::default();
+            for i in 0..2 {
+                b[i] = match &seg.u[i] {
+                    Input::Poly(c) if !c.is_empty() => UPoly::new(c.clone()),
+                    _ => {
+                        return Err(PlanError::System(SystemError::Controls {
+                            segment: k + 1,
+                            input: i + 1,
+                            detail: "the planner's local paths are polynomial".into(),
+                        }));
+                    }
+                };
+            }
+            let z1 = b[0].integrate_from(z[0]);
+            let z2 = b[1].integrate_from(z[1]);
+            let z3 = b[0].mul(&z2).integrate_from(z[2]);
+            let z4 = b[0].mul(&z3).integrate_from(z[3]);
+            let zs = [z1, z2, z3, z4];
+            let d = seg.duration;
+            z = [zs[0].eval(d), zs[1].eval(d), zs[2].eval(d), zs[3].eval(d)];
+            segs.push(Seg { dur: d, b, z: zs });
+        }
+        Ok(Local { segs })
+    }
+
+    /// The chained state at local time `s` of segment `k`.
+    pub(super) fn at(&self, k: usize, s: f64) -> [f64; 4] {
+        let z = &self.segs[k].z;
+        [z[0].eval(s), z[1].eval(s), z[2].eval(s), z[3].eval(s)]
+    }
+
+    pub(super) fn end(&self) -> Option<[f64; 4]> {
+        self.segs.last().map(|g| {
+            let k = self.segs.len() - 1;
+            self.at(k, g.dur)
+        })
+    }
+
+    /// The controls up to local time `s` of segment `k`.
+    pub(super) fn prefix(&self, k: usize, s: f64) -> Controls {
+        let inputs = |g: &Seg| vec![Input::Poly(g.b[0].c.clone()), Input::Poly(g.b[1].c.clone())];
+        let mut segments: Vec<ControlSegment> = self.segs[..k]
+            .iter()
+            .map(|g| ControlSegment {
+                duration: g.dur,
+                u: inputs(g),
+            })
+            .collect();
+        if s > 0.0 {
+            segments.push(ControlSegment {
+                duration: s,
+                u: inputs(&self.segs[k]),
+            });
+        }
+        chained(segments)
+    }
+}
+
+/// The time-reversed controls `-b(T - t)`: the same path, backwards.
+pub(super) fn reversed(c: &Controls) -> Controls {
+    let segments = c
+        .segments
+        .iter()
+        .rev()
+        .map(|g| ControlSegment {
+            duration: g.duration,
+            u: g.u
+                .iter()
+                .map(|u| match u {
+                    Input::Poly(p) => Input::Poly(
+                        UPoly::new(p.clone())
+                            .shift(g.duration)
+                            .reflect()
+                            .scale(-1.0)
+                            .c,
+                    ),
+                    other => other.clone(),
+                })
+                .collect(),
+        })
+        .collect();
+    chained(segments)
+}
+
+/// The controls of `parts`, one after the other.
+pub(super) fn concat(parts: &[Controls]) -> Controls {
+    chained(
+        parts
+            .iter()
+            .flat_map(|c| c.segments.iter().cloned())
+            .collect(),
+    )
+}
+
+impl Planner {
+    /// The local path from `a` to `b`: with `wheels = Some((pa, pb))`, the
+    /// wheels first turn in place from `a`'s steering angle to `pa` (`b1 =
+    /// 0`, `b2` constant: an exact chained control that does not move the
+    /// footprint), the exact steering goes to `b` with steering angle `pb`,
+    /// and the wheels turn in place to `b`'s.
+    pub(super) fn steer(
+        &self,
+        a: &[f64; 4],
+        b: &[f64; 4],
+        wheels: Option<(f64, f64)>,
+        stats: &mut PlanStats,
+    ) -> Option<Local> {
+        let Some((pa, pb)) = wheels else {
+            return self.steer_plain(a, b, stats);
+        };
+        let a2 = [a[0], a[1], a[2], pa];
+        let b2 = [b[0], b[1], b[2], pb];
+        let mid = self.steer_plain(&a2, &b2, stats)?;
+        let mut parts = Vec::new();
+        let za = self.z(a);
+        let turn = |from: &[f64; 4], to: &[f64; 4]| {
+            chained(vec![ControlSegment {
+                duration: 1.0,
+                u: vec![
+                    Input::Poly(vec![0.0]),
+                    Input::Poly(vec![self.z(to)[1] - self.z(from)[1]]),
+                ],
+            }])
+        };
+        if pa != a[3] {
+            parts.push(turn(a, &a2));
+        }
+        parts.push(mid.prefix(mid.segs.len(), 0.0));
+        if pb != b[3] {
+            parts.push(turn(&b2, b));
+        }
+        Local::new(za, &concat(&parts)).ok()
+    }
+
+    /// Exact steering in chained coordinates.
+    fn steer_plain(&self, a: &[f64; 4], b: &[f64; 4], stats: &mut PlanStats) -> Option<Local> {
+        stats.steer_calls += 1;
+        let opts = SteerOptions::default();
+        let (za, zb) = (self.z(a), self.z(b));
+        // The chained form is invariant under translations of z1 and z4
+        // and under the dilations (z1, z2, z3, z4) -> (z1 / mu, mu z2, z3,
+        // z4 / mu) with inputs (b1 / mu, mu b2): steer the translated,
+        // dilated problem with |dz1| = 1, on which the steering is one
+        // polynomial segment, and map the controls back.
+        let d = zb[0] - za[0];
+        let mu = d.abs().clamp(1e-3, 1.0);
+        let wa = [0.0, za[1] * mu, za[2], 0.0];
+        let wb = [d / mu, zb[1] * mu, zb[2], (zb[3] - za[3]) / mu];
+        let r = self.steerer.steer(&wa, &wb, &opts).map(|mut r| {
+            for g in &mut r.controls.segments {
+                for (i, u) in g.u.iter_mut().enumerate() {
+                    if let Input::Poly(c) = u {
+                        let f = if i == 0 { mu } else { 1.0 / mu };
+                        c.iter_mut().for_each(|a| *a *= f);
+                    }
+                }
+            }
+            r
+        });
+        match r.ok().and_then(|r| Local::new(za, &r.controls).ok()) {
+            Some(l) => Some(l),
+            None => {
+                stats.steer_failures += 1;
+                None
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Feedback, KinematicCar, Method, SimOptions, chained_coordinates, simulate};
+
+    #[test]
+    fn polynomial_evaluation_matches_the_exact_simulation() {
+        let car = KinematicCar::new(2.7).unwrap();
+        let u = Controls::from_json(
+            r#"{"inputs": "chained", "segments": [{"duration": 1.5, "u": [1.2, {"poly": [0.1, -0.3, 0.2]}]},
+                                                    {"duration": 0.7, "u": [-0.8, {"poly": [0.05]}]}]}"#,
+        )
+        .unwrap();
+        let x0 = [1.0, 2.0, 0.2, -0.1];
+        let sim = simulate(&car, &x0, &u, &SimOptions::new(Method::Exact)).unwrap();
+        let z0 = chained_coordinates(2.7, &x0);
+        let loc = Local::new(z0, &u).unwrap();
+        let z = loc.end().unwrap();
+        let back = car.from_new(&z);
+        for (a, b) in back.iter().zip(sim.final_state()) {
+            assert!((a - b).abs() < 1e-12, "{back:?} {:?}", sim.final_state());
+        }
+        // Reversal: back to x0.
+        let rev = Local::new(z, &reversed(&u)).unwrap();
+        let z1 = rev.end().unwrap();
+        for (a, b) in z1.iter().zip(&z0) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! Motion planning for the kinematic car among obstacles: the scene
+//! ([`Scene`], its JSON), the collision world by parry ([`World`]), and
+//! [`Planner`], RRT-Connect over exact steering whose every local path is
+//! certified collision-free along its whole swept area (see [`Planner`] for
+//! the mathematics).
+//!
+//! The files follow the planner's steps: `scene` (the JSON), `collision`
+//! (the parry boundary), `local` (local paths: chained-form polynomial
+//! trajectories), `certify` (the rigorous bound along a local path),
+//! `search` (RRT-Connect and shortening), `planner` (construction and the
+//! queries on a path).
+
+mod certify;
+mod collision;
+mod error;
+mod local;
+mod planner;
+mod scene;
+mod search;
+
+pub use collision::{Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, World};
+pub use error::PlanError;
+pub use planner::Planner;
+pub use scene::{Scene, SceneLimits};
+pub use search::{PlanOptions, PlanProgress, PlanResult, PlanStats};

@@ -1,0 +1,262 @@
+//! The planner of a scene: its construction (the exact steering of the
+//! car's chained form, the start and goal checked) and the queries on a
+//! path found (re-check, endpoint, plot).
+
+use crate::{Controls, Feedback, KinematicCar, Steerer, Trajectory, chained_coordinates};
+
+use super::collision::World;
+use super::error::PlanError;
+use super::local::Local;
+use super::scene::Scene;
+use super::search::{PlanOptions, PlanResult};
+
+/// The motion planner of a [`Scene`]: RRT-Connect over certified exact
+/// steering of the car's chained form.
+///
+/// A [`Scene`] (the JSON of the design: car geometry, start and goal
+/// `(x, y, theta, phi)`, workspace bounds, limits on `|phi|` and
+/// `|theta|`, obstacles) is planned by [`Planner::plan`]:
+///
+/// 1. **Sampling planner: RRT-Connect.** Two trees grow from the start and
+///    from the goal. An iteration samples a collision-free state (uniform
+///    in the bounds and limits, part of the time near the start or the
+///    goal), *extends* one tree towards it and tries to *connect* the other
+///    tree to the new node; the trees swap roles every iteration. The random
+///    numbers come from [`SeededRng`](crate::SeededRng), so a seed
+///    reproduces a plan.
+/// 2. **Local planner: exact steering.** Between two states the controls are
+///    the exact steering of the chained form
+///    ([`Steerer::new_chained`](crate::Steerer::new_chained), reached
+///    through the car's feedback): polynomial chained inputs on one
+///    or two segments whose exact endpoint is the target to rounding. On a
+///    segment the chained state is a polynomial in time (`z1' = b1`,
+///    `z2' = b2`, `z3' = b1 z2`, `z4' = b1 z3`), evaluated exactly. An
+///    extension keeps the certified prefix of the steered path (at most
+///    [`PlanOptions::step`] of travel along `x`); the goal tree stores its
+///    edges time-reversed (`b(t) -> -b(T - t)`, the same path backwards).
+/// 3. **Certification of every local path.** The exact trajectory is walked
+///    in steps. At a point with clearance `c` (distance from the footprint
+///    to the obstacles and to the boundary, parry distance queries, see
+///    [`World`]) the step `h` is accepted only if a bound on how
+///    far *any* point of the footprint can move during the step,
+///    `sup|dx| + sup|dy| + R sup|dtheta|` with `R` the distance from the rear
+///    axle to the farthest footprint corner, is below `c - margin / 2`. The
+///    suprema over the whole step come from the Taylor coefficients of the
+///    polynomial trajectory (`sup_[0,h] |p(s0 + s) - p(s0)| <= sum_k |p_k|
+///    h^k`, and `|d atan| <= |d tan|`), so the footprint never comes closer
+///    than `margin / 2` between the points and at least `margin` at them:
+///    the whole swept area is certified, not only point samples. The limits
+///    `|theta| <= theta_max`, `|phi| <= phi_max` are certified on every step
+///    the same way (interval bounds on `tan theta = z3` and `tan phi = l z2
+///    / (1 + z3^2)^(3/2)`). Steps are halved where needed.
+/// 4. **Shortening.** The waypoints of the path found are joined greedily:
+///    from each waypoint, the farthest later waypoint that one certified
+///    steering call reaches replaces the stretch in between.
+///
+/// The result ([`PlanResult`]) has the chained controls (the concatenated
+/// segments), the path states (exact, sampled), the final pose error of the
+/// exact endpoint (re-simulated by [`crate::simulate`] with
+/// [`crate::Method::Exact`]) and the minimum clearance; when no path is
+/// found within the budget, `found` is false and [`PlanStats`](crate::PlanStats) tells what
+/// was explored.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{PlanOptions, Planner, Scene};
+///
+/// let scene = Scene::from_json(r#"{
+///   "car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+///   "start": [0, 0, 0, 0], "goal": [12, 3, 0, 0],
+///   "bounds": {"min": [-2, -4], "max": [20, 8]},
+///   "limits": {"phi_max": 0.6, "theta_max": 1.2},
+///   "obstacles": [{"ball": {"center": [8, 0], "radius": 1.0}}]
+/// }"#).unwrap();
+/// let planner = Planner::new(scene).unwrap();
+/// let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+/// assert!(r.found);
+/// assert!(r.final_error < 1e-9);
+/// assert!(r.min_clearance > 0.0);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Planner {
+    pub(super) scene: Scene,
+    pub(super) world: World,
+    pub(super) car: KinematicCar,
+    pub(super) steerer: Steerer,
+    /// `tan(phi_max)`, `tan(theta_max)`.
+    pub(super) tan_phi: f64,
+    pub(super) tan_theta: f64,
+    /// Clearances of the start and the goal.
+    pub(super) end_clearance: f64,
+}
+
+/// Clearances above this are not computed exactly (the planner moves
+/// less than this between checks anyway).
+pub(super) const CAP: f64 = 1.5;
+
+impl Planner {
+    /// The planner of `scene`: derives the exact steering of the car's
+    /// chained form and checks the start and the goal.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::Pose`] when the start or the goal is outside the bounds,
+    /// in collision (touching counts) or outside the limits; the errors of
+    /// the steering derivation.
+    pub fn new(scene: Scene) -> Result<Planner, PlanError> {
+        let car = KinematicCar::new(scene.car.wheelbase)?;
+        let steerer = Steerer::new_chained(car.lie_system())?;
+        let world = scene.world();
+        let mut end_clearance = f64::INFINITY;
+        for (what, x) in [("start", scene.start), ("goal", scene.goal)] {
+            let bad = |detail: String| PlanError::Pose {
+                what: what.into(),
+                pose: x,
+                detail,
+            };
+            if x[3].abs() > scene.limits.phi_max {
+                return Err(bad(format!(
+                    "is outside the limits: |phi| = {} > phi_max = {}",
+                    x[3].abs(),
+                    scene.limits.phi_max
+                )));
+            }
+            if x[2].abs() > scene.limits.theta_max {
+                return Err(bad(format!(
+                    "is outside the limits: |theta| = {} > theta_max = {}",
+                    x[2].abs(),
+                    scene.limits.theta_max
+                )));
+            }
+            let (c, which) = world.clearance_detail(x[0], x[1], x[2], CAP);
+            if c < 0.0 || (c == 0.0 && which.is_none()) {
+                return Err(bad(format!(
+                    "puts the footprint outside the bounds {:?}..{:?}",
+                    scene.bounds.min, scene.bounds.max
+                )));
+            }
+            if c <= 0.0 || world.intersects(x[0], x[1], x[2]) {
+                let k = which.map_or("the boundary".to_string(), |k| format!("obstacle {k}"));
+                return Err(bad(format!("is in collision with {k}")));
+            }
+            end_clearance = end_clearance.min(c);
+        }
+        Ok(Planner {
+            tan_phi: scene.limits.phi_max.tan(),
+            tan_theta: scene.limits.theta_max.tan(),
+            scene,
+            world,
+            car,
+            steerer,
+            end_clearance,
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The collision world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The car.
+    pub fn car(&self) -> &KinematicCar {
+        &self.car
+    }
+
+    pub(super) fn z(&self, x: &[f64; 4]) -> [f64; 4] {
+        chained_coordinates(self.scene.car.wheelbase, x)
+    }
+
+    pub(super) fn physical(&self, z: &[f64; 4]) -> [f64; 4] {
+        let l = self.scene.car.wheelbase;
+        [
+            z[0],
+            z[3],
+            z[2].atan(),
+            (l * z[1] / (1.0 + z[2] * z[2]).powf(1.5)).atan(),
+        ]
+    }
+
+    pub(super) fn margin(&self, opts: &PlanOptions) -> f64 {
+        opts.margin.min(self.end_clearance / 3.0)
+    }
+
+    /// Re-checks a path: the exact trajectory of `controls` from the start,
+    /// evaluated every `spacing` of travel along `x` (and at every segment
+    /// end), must not intersect an obstacle or leave the bounds (parry's
+    /// intersection test). Returns the number of poses checked, or the
+    /// first pose that fails.
+    ///
+    /// # Errors
+    ///
+    /// The pose `(x, y, theta, phi)` that intersects; [`PlanError`] for
+    /// controls the planner cannot evaluate.
+    pub fn recheck(
+        &self,
+        controls: &Controls,
+        spacing: f64,
+    ) -> Result<Result<usize, [f64; 4]>, PlanError> {
+        let loc = Local::new(self.z(&self.scene.start), controls)?;
+        let mut count = 0;
+        for (k, g) in loc.segs.iter().enumerate() {
+            let travel = g.b[0].coefficient_norm() * g.dur;
+            let n = ((travel / spacing.max(1e-6)).ceil() as usize).max(1);
+            for i in 0..=n {
+                let x = self.physical(&loc.at(k, g.dur * i as f64 / n as f64));
+                count += 1;
+                if self.world.intersects(x[0], x[1], x[2]) {
+                    return Ok(Err(x));
+                }
+            }
+        }
+        Ok(Ok(count))
+    }
+
+    /// The exact endpoint of `controls` from the start, by the planner's
+    /// polynomial evaluation of the chained form.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError`] for controls the planner cannot evaluate.
+    pub fn endpoint(&self, controls: &Controls) -> Result<[f64; 4], PlanError> {
+        let loc = Local::new(self.z(&self.scene.start), controls)?;
+        Ok(loc.end().map_or(self.scene.start, |z| self.physical(&z)))
+    }
+
+    /// Draws the scene (obstacles, walls of the bounds), the path and the
+    /// footprint along it (`outlines` of them) to an SVG file.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::System`] when the plot cannot be written.
+    pub fn plot(
+        &self,
+        path: &std::path::Path,
+        title: &str,
+        result: &PlanResult,
+        outlines: usize,
+    ) -> Result<(), PlanError> {
+        let traj = if result.found {
+            result.path.clone()
+        } else {
+            Trajectory {
+                t: vec![0.0, 1.0],
+                states: vec![self.scene.start.to_vec(), self.scene.goal.to_vec()],
+            }
+        };
+        crate::plot_car_path(
+            path,
+            title,
+            &traj,
+            &self.scene.car,
+            outlines,
+            &self.scene.outlines(),
+        )?;
+        Ok(())
+    }
+}

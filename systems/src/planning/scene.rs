@@ -1,0 +1,322 @@
+//! The scene: the JSON of a planning problem (car, start and goal, bounds,
+//! limits, obstacles), parsed with errors that name the field, and written
+//! back in the same format.
+
+use serde_json::{Map, Value, json};
+
+use crate::CarGeometry;
+
+use super::collision::{Bounds, Obstacle, ObstacleKind, World};
+use super::error::{PlanError, geometry_err, scene_err};
+
+/// Limits on the steering angle and the heading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneLimits {
+    /// `|phi| <= phi_max`, `0 < phi_max < pi/2`.
+    pub phi_max: f64,
+    /// `|theta| <= theta_max`, `0 < theta_max < pi/2` (the chained
+    /// coordinates need `|theta| < pi/2`).
+    pub theta_max: f64,
+}
+
+/// A planning problem (see the module docs for the JSON).
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The car's footprint and wheelbase.
+    pub car: CarGeometry,
+    /// The start `(x, y, theta, phi)` (rear-axle midpoint, heading, steering).
+    pub start: [f64; 4],
+    /// The goal.
+    pub goal: [f64; 4],
+    /// The workspace; the whole footprint stays inside.
+    pub bounds: Bounds,
+    /// Limits on `|phi|` and `|theta|`.
+    pub limits: SceneLimits,
+    /// The obstacles.
+    pub obstacles: Vec<Obstacle>,
+}
+
+fn get<'a>(obj: &'a Map<String, Value>, key: &str, path: &str) -> Result<&'a Value, PlanError> {
+    obj.get(key)
+        .ok_or_else(|| scene_err(&join(path, key), "missing"))
+}
+
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+fn object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, PlanError> {
+    v.as_object()
+        .ok_or_else(|| scene_err(path, format!("expected an object, got {v}")))
+}
+
+fn known(obj: &Map<String, Value>, keys: &[&str], path: &str) -> Result<(), PlanError> {
+    for k in obj.keys() {
+        if !keys.contains(&k.as_str()) {
+            return Err(scene_err(
+                &join(path, k),
+                format!("unknown field (known: {})", keys.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn number(v: &Value, path: &str) -> Result<f64, PlanError> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        _ => Err(scene_err(
+            path,
+            format!("expected a finite number, got {v}"),
+        )),
+    }
+}
+
+fn numbers<const N: usize>(v: &Value, path: &str) -> Result<[f64; N], PlanError> {
+    let a = v
+        .as_array()
+        .ok_or_else(|| scene_err(path, format!("expected {N} numbers, got {v}")))?;
+    if a.len() != N {
+        return Err(scene_err(
+            path,
+            format!("expected {N} numbers, got {}", a.len()),
+        ));
+    }
+    let mut out = [0.0; N];
+    for (i, x) in a.iter().enumerate() {
+        out[i] = number(x, &format!("{path}[{i}]"))?;
+    }
+    Ok(out)
+}
+
+fn positive(v: &Value, path: &str) -> Result<f64, PlanError> {
+    let x = number(v, path)?;
+    if x <= 0.0 {
+        return Err(scene_err(path, format!("must be positive (got {x})")));
+    }
+    Ok(x)
+}
+
+impl Scene {
+    /// Parses and validates a scene (see the module docs).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::Json`] with line and column for malformed JSON;
+    /// [`PlanError::Scene`] naming the field for a missing or wrong field,
+    /// an unknown field, a non-positive size, a non-convex or degenerate
+    /// polygon, limits outside `(0, pi/2)`.
+    pub fn from_json(text: &str) -> Result<Scene, PlanError> {
+        let v: Value = serde_json::from_str(text).map_err(|e| PlanError::Json {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        Scene::from_value(&v)
+    }
+
+    /// As [`Scene::from_json`], from a parsed JSON value.
+    ///
+    /// # Errors
+    ///
+    /// As [`Scene::from_json`].
+    pub fn from_value(v: &Value) -> Result<Scene, PlanError> {
+        let top = object(v, "scene")?;
+        known(
+            top,
+            &[
+                "car",
+                "start",
+                "goal",
+                "bounds",
+                "limits",
+                "obstacles",
+                "name",
+                "description",
+            ],
+            "",
+        )?;
+        let c = object(get(top, "car", "")?, "car")?;
+        known(c, &["length", "width", "wheelbase", "rear_overhang"], "car")?;
+        let car = CarGeometry {
+            length: positive(get(c, "length", "car")?, "car.length")?,
+            width: positive(get(c, "width", "car")?, "car.width")?,
+            wheelbase: positive(get(c, "wheelbase", "car")?, "car.wheelbase")?,
+            rear_overhang: number(get(c, "rear_overhang", "car")?, "car.rear_overhang")?,
+        };
+        if car.rear_overhang < 0.0 || car.rear_overhang >= car.length {
+            return Err(scene_err(
+                "car.rear_overhang",
+                format!(
+                    "must be in [0, length) = [0, {}) (got {})",
+                    car.length, car.rear_overhang
+                ),
+            ));
+        }
+        let start = numbers::<4>(get(top, "start", "")?, "start")?;
+        let goal = numbers::<4>(get(top, "goal", "")?, "goal")?;
+        let b = object(get(top, "bounds", "")?, "bounds")?;
+        known(b, &["min", "max"], "bounds")?;
+        let bounds = Bounds::new(
+            numbers::<2>(get(b, "min", "bounds")?, "bounds.min")?,
+            numbers::<2>(get(b, "max", "bounds")?, "bounds.max")?,
+        )
+        .map_err(geometry_err("bounds"))?;
+        let l = object(get(top, "limits", "")?, "limits")?;
+        known(l, &["phi_max", "theta_max"], "limits")?;
+        let mut lim = [0.0; 2];
+        for (i, name) in ["phi_max", "theta_max"].iter().enumerate() {
+            let path = format!("limits.{name}");
+            let x = number(get(l, name, "limits")?, &path)?;
+            if !(x > 0.0 && x < std::f64::consts::FRAC_PI_2) {
+                return Err(scene_err(&path, format!("must be in (0, pi/2) (got {x})")));
+            }
+            lim[i] = x;
+        }
+        let limits = SceneLimits {
+            phi_max: lim[0],
+            theta_max: lim[1],
+        };
+        let mut obstacles = Vec::new();
+        if let Some(list) = top.get("obstacles") {
+            let list = list
+                .as_array()
+                .ok_or_else(|| scene_err("obstacles", format!("expected a list, got {list}")))?;
+            for (i, o) in list.iter().enumerate() {
+                obstacles.push(parse_obstacle(o, &format!("obstacles[{i}]"))?);
+            }
+        }
+        Ok(Scene {
+            car,
+            start,
+            goal,
+            bounds,
+            limits,
+            obstacles,
+        })
+    }
+
+    /// The scene as JSON (the format [`Scene::from_json`] reads).
+    pub fn to_json(&self) -> Value {
+        let obstacles: Vec<Value> = self
+            .obstacles
+            .iter()
+            .map(|o| match o.kind() {
+                ObstacleKind::Cuboid {
+                    center,
+                    half_extents,
+                    angle,
+                } => json!({"cuboid": {"center": center, "half_extents": half_extents, "angle": angle}}),
+                ObstacleKind::Ball { center, radius } => {
+                    json!({"ball": {"center": center, "radius": radius}})
+                }
+                ObstacleKind::Polygon { points } => json!({"polygon": {"points": points}}),
+            })
+            .collect();
+        json!({
+            "car": {"length": self.car.length, "width": self.car.width,
+                    "wheelbase": self.car.wheelbase, "rear_overhang": self.car.rear_overhang},
+            "start": self.start,
+            "goal": self.goal,
+            "bounds": {"min": self.bounds.min, "max": self.bounds.max},
+            "limits": {"phi_max": self.limits.phi_max, "theta_max": self.limits.theta_max},
+            "obstacles": obstacles,
+        })
+    }
+
+    /// The parallel-parking scene of `examples/parallel-parking.json`: a car
+    /// 4.5 x 1.8 m, wheelbase 2.7 m, rear overhang 0.9 m, `|phi| <= 0.6`;
+    /// a curb along `y = 0`, two parked cars 0.2 m from it with a slot of
+    /// 1.2 car lengths (5.4 m) between them; the start in the driving lane
+    /// beside the front parked car, the goal in the middle of the slot.
+    pub fn parallel_parking() -> Scene {
+        Scene::from_json(PARALLEL_PARKING).expect("the built-in scene is valid")
+    }
+
+    /// The collision world of the scene.
+    pub fn world(&self) -> World {
+        World::new(&self.car, self.obstacles.clone(), self.bounds)
+    }
+
+    /// The obstacle outlines and the walls of the bounds (thin strips just
+    /// outside them), as polygons for [`crate::plot_car_path`].
+    pub fn outlines(&self) -> Vec<Vec<(f64, f64)>> {
+        let mut out: Vec<Vec<(f64, f64)>> = self.obstacles.iter().map(Obstacle::outline).collect();
+        let ([x0, y0], [x1, y1]) = (self.bounds.min, self.bounds.max);
+        let t = 0.01 * (x1 - x0).max(y1 - y0);
+        let rect = |a: f64, b: f64, c: f64, d: f64| vec![(a, b), (c, b), (c, d), (a, d)];
+        out.push(rect(x0 - t, y0 - t, x1 + t, y0));
+        out.push(rect(x0 - t, y1, x1 + t, y1 + t));
+        out.push(rect(x0 - t, y0, x0, y1));
+        out.push(rect(x1, y0, x1 + t, y1));
+        out
+    }
+}
+
+/// The text of `examples/parallel-parking.json`.
+const PARALLEL_PARKING: &str = r#"{
+  "name": "parallel parking: a slot of 1.2 car lengths between two parked cars along a curb",
+  "car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+  "start": [11.0, 3.7, 0.0, 0.0],
+  "goal": [5.85, 1.1, 0.0, 0.0],
+  "bounds": {"min": [-2.0, 0.0], "max": [20.0, 7.5]},
+  "limits": {"phi_max": 0.6, "theta_max": 1.2},
+  "obstacles": [
+    {"cuboid": {"center": [2.25, 1.1], "half_extents": [2.25, 0.9], "angle": 0.0}},
+    {"cuboid": {"center": [12.15, 1.1], "half_extents": [2.25, 0.9], "angle": 0.0}},
+    {"cuboid": {"center": [9.0, -0.25], "half_extents": [11.5, 0.25], "angle": 0.0}}
+  ]
+}
+"#;
+
+fn parse_obstacle(v: &Value, path: &str) -> Result<Obstacle, PlanError> {
+    let o = object(v, path)?;
+    if o.len() != 1 {
+        return Err(scene_err(
+            path,
+            "expected exactly one of {\"cuboid\": ..}, {\"ball\": ..}, {\"polygon\": ..}",
+        ));
+    }
+    let (kind, body) = o.iter().next().expect("one entry");
+    let p = join(path, kind);
+    let b = object(body, &p)?;
+    match kind.as_str() {
+        "cuboid" => {
+            known(b, &["center", "half_extents", "angle"], &p)?;
+            let center = numbers::<2>(get(b, "center", &p)?, &join(&p, "center"))?;
+            let he = numbers::<2>(get(b, "half_extents", &p)?, &join(&p, "half_extents"))?;
+            let angle = match b.get("angle") {
+                Some(a) => number(a, &join(&p, "angle"))?,
+                None => 0.0,
+            };
+            Obstacle::cuboid(center, he, angle).map_err(geometry_err(&p))
+        }
+        "ball" => {
+            known(b, &["center", "radius"], &p)?;
+            let center = numbers::<2>(get(b, "center", &p)?, &join(&p, "center"))?;
+            let r = number(get(b, "radius", &p)?, &join(&p, "radius"))?;
+            Obstacle::ball(center, r).map_err(geometry_err(&join(&p, "radius")))
+        }
+        "polygon" => {
+            known(b, &["points"], &p)?;
+            let pp = join(&p, "points");
+            let pts = get(b, "points", &p)?
+                .as_array()
+                .ok_or_else(|| scene_err(&pp, "expected a list of [x, y] points"))?;
+            let pts: Vec<[f64; 2]> = pts
+                .iter()
+                .enumerate()
+                .map(|(i, q)| numbers::<2>(q, &format!("{pp}[{i}]")))
+                .collect::<Result<_, _>>()?;
+            Obstacle::polygon(&pts).map_err(geometry_err(&pp))
+        }
+        other => Err(scene_err(
+            &join(path, other),
+            "unknown obstacle (known: cuboid, ball, polygon)",
+        )),
+    }
+}

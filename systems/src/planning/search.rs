@@ -1,0 +1,569 @@
+//! The search: RRT-Connect over certified local paths, then greedy
+//! shortening of the path found, and the result with what was explored.
+
+use std::time::{Duration, Instant};
+
+use serde_json::{Value, json};
+
+use crate::{Controls, Method, SeededRng, SimOptions, Trajectory, simulate};
+
+use super::error::PlanError;
+use super::local::{Local, chained, concat, reversed};
+use super::planner::{CAP, Planner};
+
+/// Options of [`Planner::plan`].
+#[derive(Clone, Debug)]
+pub struct PlanOptions {
+    /// The seed of the random samples.
+    pub seed: u64,
+    /// The budget: RRT-Connect iterations.
+    pub max_iterations: usize,
+    /// The budget: wall-clock time (none by default, so that a seed
+    /// reproduces a plan exactly).
+    pub max_time: Option<Duration>,
+    /// The clearance required at the certified points (half of it between
+    /// them); lowered to a third of the start's or goal's clearance when
+    /// those are closer.
+    pub margin: f64,
+    /// The longest extension, as travel along `x` (metres).
+    pub step: f64,
+    /// The probability of sampling near the start or the goal.
+    pub local_bias: f64,
+    /// The probability that an iteration extends a random node of the tree
+    /// towards a random nearby pose (instead of the nearest node towards a
+    /// random sample).
+    pub local_rate: f64,
+    /// Shorten the path found.
+    pub shorten: bool,
+    /// Call the progress callback every this many iterations.
+    pub progress_every: usize,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            seed: 1,
+            max_iterations: 60_000,
+            max_time: None,
+            margin: 0.01,
+            step: 3.0,
+            local_bias: 0.3,
+            local_rate: 0.5,
+            shorten: true,
+            progress_every: 100,
+        }
+    }
+}
+
+/// Progress of a running plan, for the callback of [`Planner::plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanProgress {
+    /// Iterations done.
+    pub iteration: usize,
+    /// The iteration budget.
+    pub max_iterations: usize,
+    /// Nodes in the start tree and in the goal tree.
+    pub nodes: [usize; 2],
+    /// Time spent.
+    pub elapsed: Duration,
+    /// Whether the plan is finished (the last call).
+    pub done: bool,
+}
+
+/// What the planner did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanStats {
+    /// RRT-Connect iterations.
+    pub iterations: usize,
+    /// Nodes in the start tree and in the goal tree.
+    pub nodes: [usize; 2],
+    /// Calls of the exact steering.
+    pub steer_calls: usize,
+    /// Steering calls that failed.
+    pub steer_failures: usize,
+    /// Local paths certified (entirely or up to their first problem).
+    pub local_paths: usize,
+    /// Clearance queries (footprint to obstacles and bounds).
+    pub clearance_queries: usize,
+    /// The explored region: the bounding box `[[xmin, ymin], [xmax,
+    /// ymax]]` of the rear axle over all tree nodes.
+    pub explored: [[f64; 2]; 2],
+    /// Waypoints of the path before and after shortening.
+    pub waypoints: [usize; 2],
+    /// Time spent.
+    pub elapsed: Duration,
+}
+
+/// The result of [`Planner::plan`].
+#[derive(Clone, Debug)]
+pub struct PlanResult {
+    /// Whether a path was found.
+    pub found: bool,
+    /// The chained-form controls from the start (the concatenated segments;
+    /// empty when not found).
+    pub controls: Controls,
+    /// The waypoints the controls pass through (start first, goal last).
+    pub waypoints: Vec<[f64; 4]>,
+    /// The path states (exact solution, sampled; empty when not found).
+    pub path: Trajectory,
+    /// Max-norm distance of the exact endpoint to the goal (`inf` when not
+    /// found).
+    pub final_error: f64,
+    /// The smallest clearance at the certified points of the path.
+    pub min_clearance: f64,
+    /// A certified lower bound of the clearance along the whole path.
+    pub certified_clearance: f64,
+    /// The largest `|phi|` and `|theta|` at the certified points.
+    pub max_phi: f64,
+    /// The largest `|theta|` at the certified points.
+    pub max_theta: f64,
+    /// What the planner did.
+    pub stats: PlanStats,
+}
+
+impl PlanResult {
+    /// The result as the JSON of `lie plan --json`: `found`, `controls`,
+    /// `path`, `final_error`, `min_clearance`, plus `waypoints`,
+    /// `certified_clearance`, `max_phi`, `max_theta`, `stats`.
+    pub fn to_json(&self) -> Value {
+        let num = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
+        let s = &self.stats;
+        json!({
+            "found": self.found,
+            "controls": if self.found { self.controls.to_json() } else { Value::Null },
+            "path": self.path.states,
+            "t": self.path.t,
+            "final_error": num(self.final_error),
+            "min_clearance": num(self.min_clearance),
+            "certified_clearance": num(self.certified_clearance),
+            "max_phi": num(self.max_phi),
+            "max_theta": num(self.max_theta),
+            "waypoints": self.waypoints,
+            "stats": {
+                "iterations": s.iterations,
+                "nodes": s.nodes,
+                "steer_calls": s.steer_calls,
+                "steer_failures": s.steer_failures,
+                "local_paths": s.local_paths,
+                "clearance_queries": s.clearance_queries,
+                "explored": s.explored,
+                "waypoints_before_shortening": s.waypoints[0],
+                "waypoints": s.waypoints[1],
+                "seconds": s.elapsed.as_secs_f64(),
+            },
+        })
+    }
+}
+
+/// Random arcs tried per arc extension.
+const ARCS: usize = 4;
+
+impl Planner {
+    fn sample(&self, rng: &mut SeededRng, opts: &PlanOptions) -> [f64; 4] {
+        let sc = &self.scene;
+        let mut q = [0.0; 4];
+        for _ in 0..50 {
+            if rng.next_f64() < opts.local_bias {
+                let c = if rng.next_f64() < 0.5 {
+                    sc.start
+                } else {
+                    sc.goal
+                };
+                let w = sc.car.length;
+                q = [
+                    c[0] + 0.5 * w * rng.normal(),
+                    c[1] + 0.25 * w * rng.normal(),
+                    (c[2] + 0.4 * rng.normal()).clamp(-sc.limits.theta_max, sc.limits.theta_max),
+                    rng.uniform(-sc.limits.phi_max, sc.limits.phi_max),
+                ];
+            } else {
+                q = [
+                    rng.uniform(sc.bounds.min[0], sc.bounds.max[0]),
+                    rng.uniform(sc.bounds.min[1], sc.bounds.max[1]),
+                    rng.uniform(-sc.limits.theta_max, sc.limits.theta_max),
+                    rng.uniform(-sc.limits.phi_max, sc.limits.phi_max),
+                ];
+            }
+            if self.world.clearance(q[0], q[1], q[2], CAP) > opts.margin {
+                break;
+            }
+        }
+        q
+    }
+
+    fn distance(&self, a: &[f64; 4], b: &[f64; 4]) -> f64 {
+        let r = self.world.footprint().reach();
+        let l = self.scene.car.wheelbase;
+        let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+        let dt = r * (a[2] - b[2]);
+        let dp = l * (a[3] - b[3]);
+        dx * dx + dy * dy + dt * dt + dp * dp
+    }
+
+    /// Plans from the scene's start to its goal (see the module docs);
+    /// `progress` is called every [`PlanOptions::progress_every`]
+    /// iterations and once at the end.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::InvalidMargin`], [`PlanError::InvalidStep`] for unusable
+    /// options; errors of the final
+    /// exact simulation. Not finding a path is not an error: `found` is
+    /// false.
+    pub fn plan(
+        &self,
+        opts: &PlanOptions,
+        progress: &mut dyn FnMut(&PlanProgress),
+    ) -> Result<PlanResult, PlanError> {
+        if !(opts.margin.is_finite() && opts.margin >= 0.0) {
+            return Err(PlanError::InvalidMargin(opts.margin));
+        }
+        if !(opts.step.is_finite() && opts.step > 0.0) {
+            return Err(PlanError::InvalidStep(opts.step));
+        }
+        let t0 = Instant::now();
+        let margin = self.margin(opts);
+        let mut rng = SeededRng::new(opts.seed);
+        let mut stats = PlanStats::default();
+        let sc = &self.scene;
+        // Trees: 0 from the start (edge controls parent -> node), 1 from the
+        // goal (edge controls node -> parent).
+        let mut trees: [Vec<Node>; 2] = [
+            vec![Node {
+                x: sc.start,
+                parent: None,
+                edge: None,
+            }],
+            vec![Node {
+                x: sc.goal,
+                parent: None,
+                edge: None,
+            }],
+        ];
+        let mut found: Option<(usize, usize, Controls)> = None;
+        // The direct connection first.
+        if let Some(c) = self.connect(&sc.start, &sc.goal, margin, &mut stats) {
+            found = Some((0, 0, c));
+        }
+        let every = opts.progress_every.max(1);
+        let mut it = 0;
+        while found.is_none() && it < opts.max_iterations {
+            if let Some(tmax) = opts.max_time {
+                if t0.elapsed() >= tmax {
+                    break;
+                }
+            }
+            if it % every == 0 {
+                progress(&PlanProgress {
+                    iteration: it,
+                    max_iterations: opts.max_iterations,
+                    nodes: [trees[0].len(), trees[1].len()],
+                    elapsed: t0.elapsed(),
+                    done: false,
+                });
+            }
+            // Balanced: the smaller tree grows (the narrow end of the problem).
+            let a = usize::from(trees[1].len() < trees[0].len());
+            it += 1;
+            let q = self.sample(&mut rng, opts);
+            let i = self.nearest(&trees[a], &q);
+            let grown = if rng.next_f64() < opts.local_rate {
+                // The nearest node along the best of a few random arcs
+                // towards the sample.
+                let mut best = (f64::INFINITY, trees[a][i].x);
+                for _ in 0..ARCS {
+                    let p = self.perturb(&trees[a][i].x, &mut rng, opts);
+                    let d = self.distance(&p, &q);
+                    if d < best.0 {
+                        best = (d, p);
+                    }
+                }
+                let p = best.1;
+                let w = Some((p[3], p[3]));
+                self.extend_from(&mut trees, a, i, &p, w, margin, opts.step, &mut stats)
+            } else {
+                self.extend_from(&mut trees, a, i, &q, None, margin, opts.step, &mut stats)
+            };
+            let Some(new_a) = grown else {
+                continue;
+            };
+            let target = trees[a][new_a].x;
+            let b = 1 - a;
+            let nb = self.nearest(&trees[b], &target);
+            let (from, to) = if a == 0 {
+                (target, trees[b][nb].x)
+            } else {
+                (trees[b][nb].x, target)
+            };
+            if let Some(c) = self.connect(&from, &to, margin, &mut stats) {
+                found = Some(if a == 0 {
+                    (new_a, nb, c)
+                } else {
+                    (nb, new_a, c)
+                });
+                break;
+            }
+            // Not connected: grow the other tree towards the new node.
+            let _ = self.extend_from(
+                &mut trees, b, nb, &target, None, margin, opts.step, &mut stats,
+            );
+        }
+        stats.iterations = it;
+        stats.nodes = [trees[0].len(), trees[1].len()];
+        let mut bbox = [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]];
+        for n in trees.iter().flatten() {
+            for i in 0..2 {
+                bbox[0][i] = bbox[0][i].min(n.x[i]);
+                bbox[1][i] = bbox[1][i].max(n.x[i]);
+            }
+        }
+        stats.explored = bbox;
+        let mut result = PlanResult {
+            found: false,
+            controls: chained(Vec::new()),
+            waypoints: Vec::new(),
+            path: Trajectory {
+                t: Vec::new(),
+                states: Vec::new(),
+            },
+            final_error: f64::INFINITY,
+            min_clearance: f64::NAN,
+            certified_clearance: f64::NAN,
+            max_phi: f64::NAN,
+            max_theta: f64::NAN,
+            stats,
+        };
+        if let Some((na, nb, conn)) = found {
+            // Waypoints and legs: start tree root..na, the connection, goal
+            // tree nb..root.
+            let mut chain = Vec::new();
+            let mut k = Some(na);
+            while let Some(i) = k {
+                chain.push(i);
+                k = trees[0][i].parent;
+            }
+            chain.reverse();
+            let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| trees[0][i].x).collect();
+            let mut legs: Vec<Controls> = chain[1..]
+                .iter()
+                .map(|&i| trees[0][i].edge.clone().expect("non-root nodes have edges"))
+                .collect();
+            legs.push(conn);
+            let mut k = Some(nb);
+            while let Some(i) = k {
+                way.push(trees[1][i].x);
+                if let Some(e) = &trees[1][i].edge {
+                    legs.push(e.clone());
+                }
+                k = trees[1][i].parent;
+            }
+            result.stats.waypoints[0] = way.len();
+            if opts.shorten {
+                (way, legs) = self.shorten(way, legs, margin, &mut result.stats);
+            }
+            result.stats.waypoints[1] = way.len();
+            self.finish(&mut result, way, &legs, margin)?;
+        }
+        result.stats.elapsed = t0.elapsed();
+        progress(&PlanProgress {
+            iteration: result.stats.iterations,
+            max_iterations: opts.max_iterations,
+            nodes: result.stats.nodes,
+            elapsed: result.stats.elapsed,
+            done: true,
+        });
+        Ok(result)
+    }
+
+    fn nearest(&self, tree: &[Node], q: &[f64; 4]) -> usize {
+        let mut best = (f64::INFINITY, 0);
+        for (i, n) in tree.iter().enumerate() {
+            let d = self.distance(&n.x, q);
+            if d < best.0 {
+                best = (d, i);
+            }
+        }
+        best.1
+    }
+
+    /// A random pose near `x` that the car can reach: the end of a circular
+    /// arc from `x` (forwards or backwards, length `0.2..step`, steering
+    /// within the limits), with a random steering angle there.
+    fn perturb(&self, x: &[f64; 4], rng: &mut SeededRng, opts: &PlanOptions) -> [f64; 4] {
+        let lim = &self.scene.limits;
+        let l = self.scene.car.wheelbase;
+        // Log-uniform lengths in 0.1..step: short moves are as frequent as long ones.
+        let len = 0.1
+            * (opts.step.max(0.2) / 0.1).powf(rng.next_f64())
+            * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 };
+
+        // Half of the arcs at (almost) full lock: the moves of tight spaces.
+        let phi = if rng.next_f64() < 0.5 {
+            0.97 * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
+        } else {
+            0.97 * rng.uniform(-lim.phi_max, lim.phi_max)
+        };
+        let kappa = phi.tan() / l;
+        let mut th = x[2] + kappa * len;
+        th = th.clamp(-lim.theta_max, lim.theta_max);
+        let (px, py) = if (th - x[2]).abs() < 1e-9 || kappa.abs() < 1e-9 {
+            (x[0] + len * x[2].cos(), x[1] + len * x[2].sin())
+        } else {
+            let k = (th - x[2]) / len;
+            (
+                x[0] + (th.sin() - x[2].sin()) / k,
+                x[1] - (th.cos() - x[2].cos()) / k,
+            )
+        };
+        [px, py, th, (kappa * l).atan()]
+    }
+
+    /// A certified local path from `a` to `b`: the exact steering, or else
+    /// the exact steering between the two poses with straight wheels
+    /// (turned in place at both ends).
+    fn connect(
+        &self,
+        a: &[f64; 4],
+        b: &[f64; 4],
+        margin: f64,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
+        for wheels in [None, Some((0.0, 0.0))] {
+            if let Some(loc) = self.steer(a, b, wheels, stats) {
+                stats.local_paths += 1;
+                let ck = self.certify(&loc, margin, f64::INFINITY);
+                stats.clearance_queries += ck.queries;
+                if ck.complete {
+                    return Some(loc.prefix(loc.segs.len(), 0.0));
+                }
+            }
+        }
+        None
+    }
+
+    /// Extends tree `t` from node `n` towards `q` by the certified prefix of
+    /// the steered path; returns the new node.
+    #[allow(clippy::too_many_arguments)]
+    fn extend_from(
+        &self,
+        trees: &mut [Vec<Node>; 2],
+        t: usize,
+        n: usize,
+        q: &[f64; 4],
+        wheels: Option<(f64, f64)>,
+        margin: f64,
+        step: f64,
+        stats: &mut PlanStats,
+    ) -> Option<usize> {
+        let from = trees[t][n].x;
+        let loc = self.steer(&from, q, wheels, stats)?;
+        stats.local_paths += 1;
+        let ck = self.certify(&loc, margin, step);
+        stats.clearance_queries += ck.queries;
+        // A path cut short ends at its last point with some slack, so that
+        // the new node can move on in every direction.
+        let (seg, s, travel) = if ck.complete || ck.travel >= step {
+            (ck.seg, ck.s, ck.travel)
+        } else {
+            ck.good
+        };
+        if travel < 0.02 * step.min(1.0) {
+            return None;
+        }
+        let prefix = loc.prefix(seg, s);
+        if prefix.segments.is_empty() {
+            return None;
+        }
+        let x = self.physical(&loc.at(seg, s));
+        let edge = if t == 0 { prefix } else { reversed(&prefix) };
+        trees[t].push(Node {
+            x,
+            parent: Some(n),
+            edge: Some(edge),
+        });
+        Some(trees[t].len() - 1)
+    }
+
+    /// Greedy shortening: from each waypoint, the farthest later one that a
+    /// single certified steering reaches.
+    fn shorten(
+        &self,
+        way: Vec<[f64; 4]>,
+        legs: Vec<Controls>,
+        margin: f64,
+        stats: &mut PlanStats,
+    ) -> (Vec<[f64; 4]>, Vec<Controls>) {
+        let n = way.len();
+        let mut out_w = vec![way[0]];
+        let mut out_l = Vec::new();
+        let mut i = 0;
+        while i + 1 < n {
+            let mut next = None;
+            for j in (i + 2..n).rev() {
+                if let Some(c) = self.connect(&way[i], &way[j], margin, stats) {
+                    next = Some((j, c));
+                    break;
+                }
+            }
+            match next {
+                Some((j, c)) => {
+                    out_w.push(way[j]);
+                    out_l.push(c);
+                    i = j;
+                }
+                None => {
+                    out_w.push(way[i + 1]);
+                    out_l.push(legs[i].clone());
+                    i += 1;
+                }
+            }
+        }
+        (out_w, out_l)
+    }
+
+    /// The concatenated controls, re-certified from the start as one path,
+    /// and the exact simulation of the result.
+    fn finish(
+        &self,
+        result: &mut PlanResult,
+        way: Vec<[f64; 4]>,
+        legs: &[Controls],
+        margin: f64,
+    ) -> Result<(), PlanError> {
+        let sc = &self.scene;
+        let controls = concat(legs);
+        let loc = Local::new(self.z(&sc.start), &controls)?;
+        let ck = self.certify(&loc, margin / 2.0, f64::INFINITY);
+        result.stats.clearance_queries += ck.queries;
+        if !ck.complete {
+            // Rounding moved the concatenated path off its certified legs:
+            // report failure rather than an uncertified path.
+            return Ok(());
+        }
+        let samples = (controls.segments.len() * 40).max(200);
+        let mut sim = SimOptions::new(Method::Exact);
+        sim.samples = samples;
+        let traj = simulate(&self.car, &sc.start, &controls, &sim)?;
+        let end = traj.final_state();
+        result.final_error = end
+            .iter()
+            .zip(&sc.goal)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        result.found = true;
+        result.controls = controls;
+        result.waypoints = way;
+        result.path = traj;
+        result.min_clearance = ck.min_clearance;
+        result.certified_clearance = ck.certified.min(ck.min_clearance);
+        result.max_phi = ck.max_phi;
+        result.max_theta = ck.max_theta;
+        Ok(())
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Node {
+    x: [f64; 4],
+    parent: Option<usize>,
+    edge: Option<Controls>,
+}
