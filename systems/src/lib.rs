@@ -1,5 +1,15 @@
 //! # lie-systems: concrete controllable systems
 //!
+//! ## Start here
+//!
+//! | I want to … | start at … |
+//! |---|---|
+//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |
+//! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
+//! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |
+//! | tell why a scene or a plan was refused | [`PlanError`] ([`SceneProblem`], [`PoseProblem`], [`CollisionError`]) |
+//! | draw reproducible pseudo-random numbers | [`SeededRng`] |
+//!
 //! Section 4 of the paper and the systems a user of it reaches for next,
 //! each composed from the algebra, group and action layers of the
 //! workspace:
@@ -65,7 +75,8 @@ pub use error::SystemError;
 pub use lie_system::LieSystem;
 pub use planning::{
     Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, PlanError, PlanOptions,
-    PlanProgress, PlanResult, PlanStats, Planner, Scene, SceneLimits, World,
+    PlanProgress, PlanResult, PlanStats, Planner, PoseProblem, Scene, SceneLimits, SceneProblem,
+    World,
 };
 pub use plot::{plot_car_path, plot_states};
 pub use riccati::Riccati;

@@ -6,7 +6,9 @@
 
 use std::time::{Duration, Instant};
 
-use lie_systems::{CollisionError, PlanError, PlanOptions, PlanResult, Planner, Scene};
+use lie_systems::{
+    CollisionError, PlanError, PlanOptions, PlanResult, Planner, PoseProblem, Scene, SceneProblem,
+};
 
 fn parking_scene() -> Scene {
     let text = std::fs::read_to_string(concat!(
@@ -123,9 +125,9 @@ fn bad(edit: (&str, &str)) -> PlanError {
     }
 }
 
-/// A field of the scene that is missing or wrong.
-fn field(e: &PlanError) -> bool {
-    matches!(e, PlanError::Scene { .. })
+/// A field of the scene that is missing or wrong, for the given reason.
+fn field(e: &PlanError, reason: fn(&SceneProblem) -> bool) -> bool {
+    matches!(e, PlanError::Scene { problem, .. } if reason(problem))
 }
 
 /// Geometry that parry cannot use, with the collision layer's reason.
@@ -137,35 +139,52 @@ fn geometry(e: &PlanError, reason: fn(&CollisionError) -> bool) -> bool {
 fn bad_scenes_are_rejected_naming_the_field() {
     let e = Scene::from_json("{\"car\": ").unwrap_err();
     assert!(matches!(e, PlanError::Json { line: 1, .. }), "{e}");
+    let e = Scene::from_json("[1, 2]").unwrap_err();
     assert!(
-        Scene::from_json("[1, 2]")
-            .unwrap_err()
-            .to_string()
-            .contains("object")
+        matches!(
+            &e,
+            PlanError::Scene {
+                problem: SceneProblem::WrongType {
+                    expected: "an object",
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e}"
     );
+    assert!(e.to_string().contains("object"));
     type Kind = fn(&PlanError) -> bool;
     let cases: &[((&str, &str), &str, Kind)] = &[
-        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing", field),
+        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing", |e| {
+            field(e, |p| *p == SceneProblem::Missing)
+        }),
         (
             ("[0, 0, 0, 0]", "[0, 0, 0]"),
             "`start`: expected 4 numbers",
-            field,
+            |e| {
+                field(e, |p| {
+                    matches!(p, SceneProblem::Dimension { expected: 4, .. })
+                })
+            },
         ),
-        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`", field),
+        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`", |e| {
+            field(e, |p| matches!(p, SceneProblem::WrongType { .. }))
+        }),
         (
             ("\"length\": 4.5", "\"length\": -4.5"),
             "`car.length`: must be positive",
-            field,
+            |e| field(e, |p| matches!(p, SceneProblem::NotPositive { .. })),
         ),
         (
             ("\"wheelbase\": 2.7, ", ""),
             "`car.wheelbase`: missing",
-            field,
+            |e| field(e, |p| *p == SceneProblem::Missing),
         ),
         (
             ("\"rear_overhang\": 0.9", "\"rear_overhang\": 5"),
             "`car.rear_overhang`",
-            field,
+            |e| field(e, |p| matches!(p, SceneProblem::RearOverhang { .. })),
         ),
         (("\"max\": [20, 8]", "\"max\": [-3, 8]"), "`bounds`", |e| {
             geometry(e, |c| matches!(c, CollisionError::EmptyBounds { .. }))
@@ -173,12 +192,12 @@ fn bad_scenes_are_rejected_naming_the_field() {
         (
             ("\"phi_max\": 0.6", "\"phi_max\": 1.6"),
             "`limits.phi_max`",
-            field,
+            |e| field(e, |p| matches!(p, SceneProblem::AngleLimit { .. })),
         ),
         (
             ("\"theta_max\": 1.2", "\"theta_max\": 0"),
             "`limits.theta_max`",
-            field,
+            |e| field(e, |p| matches!(p, SceneProblem::AngleLimit { .. })),
         ),
         (
             ("\"half_extents\": [1, 1]", "\"half_extents\": [1, 0]"),
@@ -219,12 +238,16 @@ fn bad_scenes_are_rejected_naming_the_field() {
             "not convex",
             |e| geometry(e, |c| matches!(c, CollisionError::NotConvex { .. })),
         ),
-        (("{\"ball\"", "{\"disc\""), "unknown obstacle", field),
-        (("\"limits\"", "\"limit\""), "`limit`: unknown field", field),
+        (("{\"ball\"", "{\"disc\""), "unknown obstacle", |e| {
+            field(e, |p| *p == SceneProblem::UnknownShape)
+        }),
+        (("\"limits\"", "\"limit\""), "`limit`: unknown field", |e| {
+            field(e, |p| matches!(p, SceneProblem::UnknownField { .. }))
+        }),
         (
             ("\"angle\": 0.3", "\"angle\": 0.3, \"spin\": 1"),
             "obstacles[0].cuboid.spin",
-            field,
+            |e| field(e, |p| matches!(p, SceneProblem::UnknownField { .. })),
         ),
     ];
     for (edit, want, kind) in cases {
@@ -241,24 +264,62 @@ fn a_start_or_goal_in_collision_or_outside_is_refused() {
         Scene::from_json(&GOOD.replace("\"start\": [0, 0, 0, 0]", "\"start\": [6.5, -2, 0, 0]"))
             .unwrap();
     let e = Planner::new(s).unwrap_err();
-    assert!(matches!(e, PlanError::Pose { .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                what: "start",
+                problem: PoseProblem::Collision { obstacle: Some(0) },
+                ..
+            }
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("collision with obstacle 0"), "{e}");
     let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[18, 3, 0, 0]")).unwrap();
-    let e = Planner::new(s).unwrap_err().to_string();
+    let e = Planner::new(s).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                what: "goal",
+                problem: PoseProblem::OutsideBounds { .. },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = e.to_string();
     assert!(
         e.contains("goal") && e.contains("outside the bounds"),
         "{e}"
     );
     let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 0, 0.7]")).unwrap();
-    let e = Planner::new(s).unwrap_err().to_string();
-    assert!(e.contains("phi_max"), "{e}");
-    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 1.3, 0]")).unwrap();
+    let e = Planner::new(s).unwrap_err();
     assert!(
-        Planner::new(s)
-            .unwrap_err()
-            .to_string()
-            .contains("theta_max")
+        matches!(
+            e,
+            PlanError::Pose {
+                problem: PoseProblem::Phi { .. },
+                ..
+            }
+        ),
+        "{e}"
     );
+    assert!(e.to_string().contains("phi_max"), "{e}");
+    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 1.3, 0]")).unwrap();
+    let e = Planner::new(s).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                problem: PoseProblem::Theta { .. },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("theta_max"));
 }
 
 #[test]

@@ -18,12 +18,12 @@ pub enum PlanError {
         message: String,
     },
     /// A field of the scene is missing or wrong.
-    #[error("scene field `{field}`: {detail}")]
+    #[error("scene field `{field}`: {problem}")]
     Scene {
         /// The field, e.g. `obstacles[2].polygon.points`.
         field: String,
         /// What is wrong.
-        detail: String,
+        problem: SceneProblem,
     },
     /// An obstacle or the bounds of the scene are not valid geometry.
     #[error("scene field `{field}`: {source}")]
@@ -35,14 +35,14 @@ pub enum PlanError {
     },
     /// The start or the goal cannot be used (in collision, outside the
     /// bounds or the limits).
-    #[error("the {what} pose {pose:?} {detail}")]
+    #[error("the {what} pose {pose:?} {problem}")]
     Pose {
         /// `start` or `goal`.
-        what: String,
+        what: &'static str,
         /// The pose `(x, y, theta, phi)`.
         pose: [f64; 4],
         /// What is wrong with it.
-        detail: String,
+        problem: PoseProblem,
     },
     /// [`crate::PlanOptions::margin`] is negative or not finite.
     #[error("planner option: margin must be >= 0 (got {0})")]
@@ -55,11 +55,105 @@ pub enum PlanError {
     System(#[from] SystemError),
 }
 
+/// What is wrong with a field of the scene ([`PlanError::Scene`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SceneProblem {
+    /// A required field is missing.
+    #[error("missing")]
+    Missing,
+    /// A field the scene format does not have.
+    #[error("unknown field (known: {})", known.join(", "))]
+    UnknownField {
+        /// The fields known at that place.
+        known: &'static [&'static str],
+    },
+    /// A value of the wrong kind.
+    #[error("expected {expected}, got {found}")]
+    WrongType {
+        /// What was expected, e.g. `a finite number`.
+        expected: &'static str,
+        /// The JSON found.
+        found: String,
+    },
+    /// A list of numbers of the wrong length.
+    #[error("expected {expected} numbers, got {found}")]
+    Dimension {
+        /// The length expected.
+        expected: usize,
+        /// The JSON found (a value that is no list, or its length).
+        found: String,
+    },
+    /// A size that must be positive.
+    #[error("must be positive (got {value})")]
+    NotPositive {
+        /// The value.
+        value: f64,
+    },
+    /// A rear overhang outside `[0, length)`.
+    #[error("must be in [0, length) = [0, {length}) (got {value})")]
+    RearOverhang {
+        /// The car's length.
+        length: f64,
+        /// The overhang.
+        value: f64,
+    },
+    /// A limit on `|phi|` or `|theta|` outside `(0, pi/2)`.
+    #[error("must be in (0, pi/2) (got {value})")]
+    AngleLimit {
+        /// The limit.
+        value: f64,
+    },
+    /// An obstacle that is not exactly one of the known shapes.
+    #[error("expected exactly one of {{\"cuboid\": ..}}, {{\"ball\": ..}}, {{\"polygon\": ..}}")]
+    NotOneShape,
+    /// An obstacle of a shape the format does not have.
+    #[error("unknown obstacle (known: cuboid, ball, polygon)")]
+    UnknownShape,
+    /// Polygon points that are not a list.
+    #[error("expected a list of [x, y] points")]
+    NotAPointList,
+}
+
+/// What is wrong with a start or goal pose ([`PlanError::Pose`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PoseProblem {
+    /// `|phi|` above the scene's limit.
+    #[error("is outside the limits: |phi| = {value} > phi_max = {max}")]
+    Phi {
+        /// `|phi|` of the pose.
+        value: f64,
+        /// The limit `phi_max`.
+        max: f64,
+    },
+    /// `|theta|` above the scene's limit.
+    #[error("is outside the limits: |theta| = {value} > theta_max = {max}")]
+    Theta {
+        /// `|theta|` of the pose.
+        value: f64,
+        /// The limit `theta_max`.
+        max: f64,
+    },
+    /// The footprint leaves the bounds.
+    #[error("puts the footprint outside the bounds {min:?}..{max:?}")]
+    OutsideBounds {
+        /// The lower left corner of the bounds.
+        min: [f64; 2],
+        /// The upper right corner of the bounds.
+        max: [f64; 2],
+    },
+    /// The footprint touches or overlaps an obstacle or the boundary.
+    #[error("is in collision with {}", obstacle.map_or("the boundary".to_string(), |k| format!("obstacle {k}")))]
+    Collision {
+        /// The obstacle's index in the scene (`None`: the boundary).
+        obstacle: Option<usize>,
+    },
+}
+
 /// [`PlanError::Scene`] for `field`.
-pub(super) fn scene_err(field: &str, detail: impl Into<String>) -> PlanError {
+pub(super) fn scene_err(field: &str, problem: SceneProblem) -> PlanError {
     PlanError::Scene {
         field: field.into(),
-        detail: detail.into(),
+        problem,
     }
 }
 

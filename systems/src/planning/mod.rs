@@ -19,7 +19,7 @@ mod scene;
 mod search;
 
 pub use collision::{Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, World};
-pub use error::PlanError;
+pub use error::{PlanError, PoseProblem, SceneProblem};
 pub use planner::Planner;
 pub use scene::{Scene, SceneLimits};
 pub use search::{PlanOptions, PlanProgress, PlanResult, PlanStats};

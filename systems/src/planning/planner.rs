@@ -5,7 +5,7 @@
 use crate::{Controls, Feedback, KinematicCar, Steerer, Trajectory, chained_coordinates};
 
 use super::collision::World;
-use super::error::PlanError;
+use super::error::{PlanError, PoseProblem};
 use super::local::Local;
 use super::scene::Scene;
 use super::search::{PlanOptions, PlanResult};
@@ -110,35 +110,32 @@ impl Planner {
         let world = scene.world();
         let mut end_clearance = f64::INFINITY;
         for (what, x) in [("start", scene.start), ("goal", scene.goal)] {
-            let bad = |detail: String| PlanError::Pose {
-                what: what.into(),
+            let bad = |problem: PoseProblem| PlanError::Pose {
+                what,
                 pose: x,
-                detail,
+                problem,
             };
             if x[3].abs() > scene.limits.phi_max {
-                return Err(bad(format!(
-                    "is outside the limits: |phi| = {} > phi_max = {}",
-                    x[3].abs(),
-                    scene.limits.phi_max
-                )));
+                return Err(bad(PoseProblem::Phi {
+                    value: x[3].abs(),
+                    max: scene.limits.phi_max,
+                }));
             }
             if x[2].abs() > scene.limits.theta_max {
-                return Err(bad(format!(
-                    "is outside the limits: |theta| = {} > theta_max = {}",
-                    x[2].abs(),
-                    scene.limits.theta_max
-                )));
+                return Err(bad(PoseProblem::Theta {
+                    value: x[2].abs(),
+                    max: scene.limits.theta_max,
+                }));
             }
             let (c, which) = world.clearance_detail(x[0], x[1], x[2], CAP);
             if c < 0.0 || (c == 0.0 && which.is_none()) {
-                return Err(bad(format!(
-                    "puts the footprint outside the bounds {:?}..{:?}",
-                    scene.bounds.min, scene.bounds.max
-                )));
+                return Err(bad(PoseProblem::OutsideBounds {
+                    min: scene.bounds.min,
+                    max: scene.bounds.max,
+                }));
             }
             if c <= 0.0 || world.intersects(x[0], x[1], x[2]) {
-                let k = which.map_or("the boundary".to_string(), |k| format!("obstacle {k}"));
-                return Err(bad(format!("is in collision with {k}")));
+                return Err(bad(PoseProblem::Collision { obstacle: which }));
             }
             end_clearance = end_clearance.min(c);
         }

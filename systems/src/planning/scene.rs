@@ -7,7 +7,7 @@ use serde_json::{Map, Value, json};
 use crate::CarGeometry;
 
 use super::collision::{Bounds, Obstacle, ObstacleKind, World};
-use super::error::{PlanError, geometry_err, scene_err};
+use super::error::{PlanError, SceneProblem, geometry_err, scene_err};
 
 /// Limits on the steering angle and the heading.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,7 +38,15 @@ pub struct Scene {
 
 fn get<'a>(obj: &'a Map<String, Value>, key: &str, path: &str) -> Result<&'a Value, PlanError> {
     obj.get(key)
-        .ok_or_else(|| scene_err(&join(path, key), "missing"))
+        .ok_or_else(|| scene_err(&join(path, key), SceneProblem::Missing))
+}
+
+/// [`SceneProblem::WrongType`]: `expected`, got `found`.
+fn wrong(expected: &'static str, found: &Value) -> SceneProblem {
+    SceneProblem::WrongType {
+        expected,
+        found: found.to_string(),
+    }
 }
 
 fn join(path: &str, key: &str) -> String {
@@ -51,15 +59,19 @@ fn join(path: &str, key: &str) -> String {
 
 fn object<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, PlanError> {
     v.as_object()
-        .ok_or_else(|| scene_err(path, format!("expected an object, got {v}")))
+        .ok_or_else(|| scene_err(path, wrong("an object", v)))
 }
 
-fn known(obj: &Map<String, Value>, keys: &[&str], path: &str) -> Result<(), PlanError> {
+fn known(
+    obj: &Map<String, Value>,
+    keys: &'static [&'static str],
+    path: &str,
+) -> Result<(), PlanError> {
     for k in obj.keys() {
         if !keys.contains(&k.as_str()) {
             return Err(scene_err(
                 &join(path, k),
-                format!("unknown field (known: {})", keys.join(", ")),
+                SceneProblem::UnknownField { known: keys },
             ));
         }
     }
@@ -69,21 +81,27 @@ fn known(obj: &Map<String, Value>, keys: &[&str], path: &str) -> Result<(), Plan
 fn number(v: &Value, path: &str) -> Result<f64, PlanError> {
     match v.as_f64() {
         Some(x) if x.is_finite() => Ok(x),
-        _ => Err(scene_err(
-            path,
-            format!("expected a finite number, got {v}"),
-        )),
+        _ => Err(scene_err(path, wrong("a finite number", v))),
     }
 }
 
 fn numbers<const N: usize>(v: &Value, path: &str) -> Result<[f64; N], PlanError> {
-    let a = v
-        .as_array()
-        .ok_or_else(|| scene_err(path, format!("expected {N} numbers, got {v}")))?;
+    let a = v.as_array().ok_or_else(|| {
+        scene_err(
+            path,
+            SceneProblem::Dimension {
+                expected: N,
+                found: v.to_string(),
+            },
+        )
+    })?;
     if a.len() != N {
         return Err(scene_err(
             path,
-            format!("expected {N} numbers, got {}", a.len()),
+            SceneProblem::Dimension {
+                expected: N,
+                found: a.len().to_string(),
+            },
         ));
     }
     let mut out = [0.0; N];
@@ -96,7 +114,7 @@ fn numbers<const N: usize>(v: &Value, path: &str) -> Result<[f64; N], PlanError>
 fn positive(v: &Value, path: &str) -> Result<f64, PlanError> {
     let x = number(v, path)?;
     if x <= 0.0 {
-        return Err(scene_err(path, format!("must be positive (got {x})")));
+        return Err(scene_err(path, SceneProblem::NotPositive { value: x }));
     }
     Ok(x)
 }
@@ -151,10 +169,10 @@ impl Scene {
         if car.rear_overhang < 0.0 || car.rear_overhang >= car.length {
             return Err(scene_err(
                 "car.rear_overhang",
-                format!(
-                    "must be in [0, length) = [0, {}) (got {})",
-                    car.length, car.rear_overhang
-                ),
+                SceneProblem::RearOverhang {
+                    length: car.length,
+                    value: car.rear_overhang,
+                },
             ));
         }
         let start = numbers::<4>(get(top, "start", "")?, "start")?;
@@ -173,7 +191,7 @@ impl Scene {
             let path = format!("limits.{name}");
             let x = number(get(l, name, "limits")?, &path)?;
             if !(x > 0.0 && x < std::f64::consts::FRAC_PI_2) {
-                return Err(scene_err(&path, format!("must be in (0, pi/2) (got {x})")));
+                return Err(scene_err(&path, SceneProblem::AngleLimit { value: x }));
             }
             lim[i] = x;
         }
@@ -185,7 +203,7 @@ impl Scene {
         if let Some(list) = top.get("obstacles") {
             let list = list
                 .as_array()
-                .ok_or_else(|| scene_err("obstacles", format!("expected a list, got {list}")))?;
+                .ok_or_else(|| scene_err("obstacles", wrong("a list", list)))?;
             for (i, o) in list.iter().enumerate() {
                 obstacles.push(parse_obstacle(o, &format!("obstacles[{i}]"))?);
             }
@@ -276,10 +294,7 @@ const PARALLEL_PARKING: &str = r#"{
 fn parse_obstacle(v: &Value, path: &str) -> Result<Obstacle, PlanError> {
     let o = object(v, path)?;
     if o.len() != 1 {
-        return Err(scene_err(
-            path,
-            "expected exactly one of {\"cuboid\": ..}, {\"ball\": ..}, {\"polygon\": ..}",
-        ));
+        return Err(scene_err(path, SceneProblem::NotOneShape));
     }
     let (kind, body) = o.iter().next().expect("one entry");
     let p = join(path, kind);
@@ -306,7 +321,7 @@ fn parse_obstacle(v: &Value, path: &str) -> Result<Obstacle, PlanError> {
             let pp = join(&p, "points");
             let pts = get(b, "points", &p)?
                 .as_array()
-                .ok_or_else(|| scene_err(&pp, "expected a list of [x, y] points"))?;
+                .ok_or_else(|| scene_err(&pp, SceneProblem::NotAPointList))?;
             let pts: Vec<[f64; 2]> = pts
                 .iter()
                 .enumerate()
@@ -314,9 +329,6 @@ fn parse_obstacle(v: &Value, path: &str) -> Result<Obstacle, PlanError> {
                 .collect::<Result<_, _>>()?;
             Obstacle::polygon(&pts).map_err(geometry_err(&pp))
         }
-        other => Err(scene_err(
-            &join(path, other),
-            "unknown obstacle (known: cuboid, ball, polygon)",
-        )),
+        other => Err(scene_err(&join(path, other), SceneProblem::UnknownShape)),
     }
 }
