@@ -38,8 +38,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_main};
 use lie_systems::{
-    Chained, ControlSegment, ControlSystem, Controls, Input, Method, RigidBody, SeededRng,
-    SimOptions, batch, simulate, wrap_angle,
+    Chained, ControlSystem, Controls, Method, RigidBody, SeededRng, SimOptions, batch, simulate,
+    wrap_angle,
 };
 
 const SEGMENTS: usize = 10_000;
@@ -163,19 +163,9 @@ fn rigid_body(c: &mut Criterion) {
 /// Piecewise-quadratic controls: `count` segments of length in `[1/2, 1]`,
 /// coefficients multiples of `1/8` in `[-1, 1]` (as in `lie bench`).
 fn quadratic_controls(count: usize) -> Controls {
-    let mut rng = SeededRng::from_state(0x2545_F491_4F6C_DD1D);
-    let segments = (0..count)
-        .map(|_| ControlSegment {
-            duration: rng.grid(0.5, 1.0, 16.0),
-            u: (0..2)
-                .map(|_| Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect()))
-                .collect(),
-        })
-        .collect();
-    Controls {
-        segments,
-        inputs: None,
-    }
+    SeededRng::from_state(0x2545_F491_4F6C_DD1D)
+        .dyadic_controls(count, 2, 2, [0.5, 1.0])
+        .expect("valid controls")
 }
 
 fn quadratic(c: &mut Criterion) {

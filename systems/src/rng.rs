@@ -17,7 +17,10 @@
 //! Every floating-point draw is built on [`SeededRng::next_u64`]: the top
 //! 53 bits give [`SeededRng::next_f64`] in `[0, 1)`, and
 //! [`SeededRng::uniform`], [`SeededRng::grid`] and [`SeededRng::normal`]
-//! (Box–Muller) are built on that. Not for cryptography.
+//! (Box–Muller) are built on that; [`SeededRng::dyadic_controls`] draws
+//! random piecewise-polynomial controls whose every value is dyadic, so
+//! that an exact rational computation can serve as a reference. Not for
+//! cryptography.
 //!
 //! # Examples
 //!
@@ -33,6 +36,8 @@
 //! let q = a.grid(-1.0, 1.0, 8.0);
 //! assert_eq!((q * 8.0).fract(), 0.0);
 //! ```
+
+use crate::{ControlSegment, Controls, Input, SystemError};
 
 /// A seeded xorshift generator (see the module docs for the two streams).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -113,6 +118,38 @@ impl SeededRng {
         let u = 1.0 - self.next_f64();
         let v = self.next_f64();
         (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// Random piecewise-polynomial controls with dyadic values: `segments`
+    /// segments, each with a duration, a multiple of `1/16` in `durations`,
+    /// then `inputs` polynomials of `degree` whose coefficients are
+    /// multiples of `1/8` in `[-1, 1]` (drawn in that order by
+    /// [`SeededRng::grid`]). Exact in rational arithmetic.
+    ///
+    /// # Errors
+    ///
+    /// As [`Controls::check`] (a duration that rounds to `0`, no segments).
+    pub fn dyadic_controls(
+        &mut self,
+        segments: usize,
+        inputs: usize,
+        degree: usize,
+        durations: [f64; 2],
+    ) -> Result<Controls, SystemError> {
+        let segments = (0..segments)
+            .map(|_| ControlSegment {
+                duration: self.grid(durations[0], durations[1], 16.0),
+                u: (0..inputs)
+                    .map(|_| Input::Poly((0..=degree).map(|_| self.grid(-1.0, 1.0, 8.0)).collect()))
+                    .collect(),
+            })
+            .collect();
+        let c = Controls {
+            segments,
+            inputs: None,
+        };
+        c.check()?;
+        Ok(c)
     }
 }
 

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use lie_core::{Poly, Rational, Var};
-use lie_systems::{ControlSegment, Controls, Input, LieSystem, SeededRng};
+use lie_systems::{Controls, Input, LieSystem, SeededRng};
 
 use crate::CliError;
 
@@ -15,33 +15,12 @@ pub(super) fn random_quadratic_controls(
     rng: &mut SeededRng,
     segments: usize,
 ) -> Result<Controls, CliError> {
-    let segs = (0..segments)
-        .map(|_| ControlSegment {
-            duration: rng.grid(0.5, 1.0, 16.0),
-            u: (0..2)
-                .map(|_| Input::Poly((0..3).map(|_| rng.grid(-1.0, 1.0, 8.0)).collect()))
-                .collect(),
-        })
-        .collect();
-    let c = Controls {
-        segments: segs,
-        inputs: None,
-    };
-    c.check()?;
-    Ok(c)
+    Ok(rng.dyadic_controls(segments, 2, 2, [0.5, 1.0])?)
 }
 
 /// Piecewise-constant controls on short segments (dyadic values).
 pub(super) fn random_controls(rng: &mut SeededRng, segments: usize) -> Result<Controls, CliError> {
-    let pieces: Vec<(f64, Vec<f64>)> = (0..segments)
-        .map(|_| {
-            (
-                rng.grid(0.0625, 0.25, 16.0),
-                vec![rng.grid(-1.0, 1.0, 8.0), rng.grid(-1.0, 1.0, 8.0)],
-            )
-        })
-        .collect();
-    Ok(Controls::constant(&pieces)?)
+    Ok(rng.dyadic_controls(segments, 2, 0, [0.0625, 0.25])?)
 }
 
 /// The exact final state in rational arithmetic (controls and `x0` must
