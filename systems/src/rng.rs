@@ -5,14 +5,14 @@
 //! from [`SeededRng`], so that a seed reproduces a run exactly. It is a
 //! generator of Marsaglia's xorshift family on a 64-bit state `x`:
 //!
-//! - [`SeededRng::new`]`(seed)`: xorshift64* — the state steps by `x ^= x
-//!   >> 12; x ^= x << 25; x ^= x >> 27` and the output is `x *
-//!   0x2545F4914F6CDD1D`; the initial state is the splitmix64 hash of the
-//!   seed (odd, so never the fixed point `0`), so that nearby seeds give
-//!   unrelated streams. This is the generator to use.
-//! - [`SeededRng::from_state`]`(state)`: the plain xorshift64 — `x ^= x <<
-//!   13; x ^= x >> 7; x ^= x << 17`, output `x` — from the raw state, which
-//!   reproduces streams that were fixed by their raw state.
+//! - [`SeededRng::new`]`(seed)`: xorshift64* — the state steps by
+//!   `x ^= x >> 12; x ^= x << 25; x ^= x >> 27` and the output is
+//!   `x * 0x2545F4914F6CDD1D`; the initial state is the splitmix64 hash of
+//!   the seed (odd, so never the fixed point `0`), so that nearby seeds
+//!   give unrelated streams. This is the generator to use.
+//! - [`SeededRng::from_state`]`(state)`: the plain xorshift64 —
+//!   `x ^= x << 13; x ^= x >> 7; x ^= x << 17`, output `x` — from the raw
+//!   state, which reproduces streams that were fixed by their raw state.
 //!
 //! Every floating-point draw is built on [`SeededRng::next_u64`]: the top
 //! 53 bits give [`SeededRng::next_f64`] in `[0, 1)`, and
