@@ -172,6 +172,16 @@ mod tests {
     }
 
     #[test]
+    fn the_seeded_stream_is_the_planners() {
+        // splitmix64 of the seed, then xorshift64*: the stream every plan
+        // for seed 1 (the default) was made with.
+        let mut r = SeededRng::new(1);
+        assert_eq!(r.next_u64(), 0x4b46_a55d_f361_1b9b);
+        assert_eq!(r.next_u64(), 0xd7e1_f141_0e76_3ef4);
+        assert_eq!(r.next_u64(), 0x5f14_ec66_975f_9b06);
+    }
+
+    #[test]
     fn draws_are_in_their_ranges() {
         let mut r = SeededRng::new(0);
         for _ in 0..1000 {
