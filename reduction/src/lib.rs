@@ -84,4 +84,5 @@ pub use quadrature::{
 pub use reduction::{Reduction, ReductionBuilder, reduced_generator};
 pub use sequence::{NoQuadratureSequence, QuadratureObstacle};
 pub use solution::{general_solution, solve_on_space};
+pub use upoly::UPoly;
 pub use wei_norman::{NumericWeiNorman, WeiNorman};

@@ -1,5 +1,15 @@
 //! # lie-systems: concrete controllable systems
 //!
+//! ## Start here
+//!
+//! | I want to … | start at … |
+//! |---|---|
+//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |
+//! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
+//! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |
+//! | tell why a scene or a plan was refused | [`PlanError`] ([`SceneProblem`], [`PoseProblem`], [`CollisionError`]) |
+//! | draw reproducible pseudo-random numbers | [`SeededRng`] |
+//!
 //! Section 4 of the paper and the systems a user of it reaches for next,
 //! each composed from the algebra, group and action layers of the
 //! workspace.
@@ -47,16 +57,15 @@
 //! ```
 
 pub mod batch;
-pub mod benchmark;
-pub mod collision;
 mod controls;
 mod domain;
 mod error;
 mod lie_system;
 mod models;
-pub mod planning;
+mod planning;
 mod plot;
 pub mod riccati;
+mod rng;
 mod simulate;
 mod state;
 mod steering;
@@ -70,8 +79,13 @@ pub use models::{
     Brockett, CarGeometry, Chained, KinematicCar, Riccati, RigidBody, Unicycle, UnicycleAction,
     chained_coordinates, new_input_fields,
 };
-pub use planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
+pub use planning::{
+    Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, PlanError, PlanOptions,
+    PlanProgress, PlanResult, PlanStats, Planner, PoseProblem, Scene, SceneLimits, SceneProblem,
+    World,
+};
 pub use plot::{plot_car_path, plot_states};
+pub use rng::SeededRng;
 pub use simulate::{Method, SimOptions, Trajectory, sample_times, simulate};
 pub use state::{state_difference, state_distance, wrap_angle};
 pub use steering::{LieSystemSteerer, SteerOptions, SteerResult, Steerer, steer};

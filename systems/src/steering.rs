@@ -41,6 +41,7 @@ use lie_core::{CompiledPolys, Poly, Rational, Var};
 use crate::controls::{ControlSegment, Controls, Input, InputKind};
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
+use crate::rng::SeededRng;
 use crate::state::{state_difference, state_distance};
 use crate::system::{ClosedFormSteering, ControlSystem, Exact};
 
@@ -289,7 +290,7 @@ impl LieSystemSteerer {
         let mut jac = DMatrix::zeros(self.n, p);
         let mut best = (f64::INFINITY, c_init.to_vec());
         let mut iterations = 0;
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = SeededRng::from_state(0x9E37_79B9_7F4A_7C15);
         let span = x1
             .iter()
             .zip(x0)
@@ -307,11 +308,7 @@ impl LieSystemSteerer {
             let mut c = c_init.to_vec();
             if start > 0 {
                 for &q in &idx {
-                    seed ^= seed << 13;
-                    seed ^= seed >> 7;
-                    seed ^= seed << 17;
-                    let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
-                    c[q] += (2.0 * u - 1.0) * span * (1.0 + start as f64 / 4.0);
+                    c[q] += rng.uniform(-1.0, 1.0) * span * (1.0 + start as f64 / 4.0);
                 }
             }
             let mut lambda = 0.0;

@@ -54,8 +54,8 @@ use proptest::prelude::*;
 
 use lie_systems::{
     Brockett, Chained, ControlSystem, Controls, Input, KinematicCar, LieSystemSteerer, Method,
-    ParameterError, RigidBody, SimOptions, SteerOptions, SteerResult, Steerer, SystemError,
-    Unicycle, simulate, state_distance, wrap_angle,
+    ParameterError, RigidBody, SeededRng, SimOptions, SteerOptions, SteerResult, Steerer,
+    SystemError, Unicycle, simulate, state_distance, wrap_angle,
 };
 
 /// The exact endpoint error accepted (rounding level).
@@ -66,23 +66,6 @@ const DIRECT_TOL: f64 = 1e-8;
 // ---------------------------------------------------------------------------
 // Systems, random pairs, checks
 // ---------------------------------------------------------------------------
-
-/// A fixed-seed xorshift64 generator.
-struct XorShift(u64);
-
-impl XorShift {
-    fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-
-    /// Uniform in `[-1, 1)`.
-    fn sym(&mut self) -> f64 {
-        2.0 * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-    }
-}
 
 /// A system under test and its steering method.
 struct Case {
@@ -174,9 +157,9 @@ fn is_car(name: &str) -> bool {
 }
 
 /// A random state: `[-1, 1]^n`, for the car `theta, phi` in `[-1.2, 1.2]`.
-fn random_state(name: &str, rng: &mut XorShift) -> Vec<f64> {
+fn random_state(name: &str, rng: &mut SeededRng) -> Vec<f64> {
     let n = system(name).state_names().len();
-    let mut x: Vec<f64> = (0..n).map(|_| rng.sym()).collect();
+    let mut x: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
     if is_car(name) {
         x[2] *= 1.2;
         x[3] *= 1.2;
@@ -187,7 +170,7 @@ fn random_state(name: &str, rng: &mut XorShift) -> Vec<f64> {
 /// `count` random start/goal pairs for `name` (the seed depends on `salt`
 /// only, so every system gets the same stream).
 fn random_pairs(name: &str, count: usize, salt: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
-    let mut rng = XorShift(0x2545_F491_4F6C_DD1D ^ salt);
+    let mut rng = SeededRng::from_state(0x2545_F491_4F6C_DD1D ^ salt);
     (0..count)
         .map(|_| (random_state(name, &mut rng), random_state(name, &mut rng)))
         .collect()

@@ -1,4 +1,4 @@
-//! Motion planning for the kinematic car (issue 7, item 2): scenes parse,
+//! Motion planning for the kinematic car: scenes parse,
 //! bad scenes are rejected with errors that name the field, a start in
 //! collision is refused, a blocked workspace reports failure after its
 //! budget, and the parallel-parking scene is solved for many seeds with
@@ -6,7 +6,9 @@
 
 use std::time::{Duration, Instant};
 
-use lie_systems::planning::{PlanError, PlanOptions, PlanResult, Planner, Scene};
+use lie_systems::{
+    CollisionError, PlanError, PlanOptions, PlanResult, Planner, PoseProblem, Scene, SceneProblem,
+};
 
 fn parking_scene() -> Scene {
     let text = std::fs::read_to_string(concat!(
@@ -115,54 +117,110 @@ fn scenes_parse_with_every_obstacle_kind() {
     assert!(planner.recheck(&r.controls, 1e-3).unwrap().is_ok());
 }
 
-fn bad(edit: (&str, &str)) -> String {
+fn bad(edit: (&str, &str)) -> PlanError {
     assert!(GOOD.contains(edit.0), "{}", edit.0);
     match Scene::from_json(&GOOD.replace(edit.0, edit.1)) {
         Ok(_) => panic!("accepted: {} -> {}", edit.0, edit.1),
-        Err(e) => e.to_string(),
+        Err(e) => e,
     }
+}
+
+/// A field of the scene that is missing or wrong, for the given reason.
+fn field(e: &PlanError, reason: fn(&SceneProblem) -> bool) -> bool {
+    matches!(e, PlanError::Scene { problem, .. } if reason(problem))
+}
+
+/// Geometry that parry cannot use, with the collision layer's reason.
+fn geometry(e: &PlanError, reason: fn(&CollisionError) -> bool) -> bool {
+    matches!(e, PlanError::Geometry { source, .. } if reason(source))
 }
 
 #[test]
 fn bad_scenes_are_rejected_naming_the_field() {
     let e = Scene::from_json("{\"car\": ").unwrap_err();
     assert!(matches!(e, PlanError::Json { line: 1, .. }), "{e}");
+    let e = Scene::from_json("[1, 2]").unwrap_err();
     assert!(
-        Scene::from_json("[1, 2]")
-            .unwrap_err()
-            .to_string()
-            .contains("object")
+        matches!(
+            &e,
+            PlanError::Scene {
+                problem: SceneProblem::WrongType {
+                    expected: "an object",
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e}"
     );
-    let cases: &[((&str, &str), &str)] = &[
-        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing"),
-        (("[0, 0, 0, 0]", "[0, 0, 0]"), "`start`: expected 4 numbers"),
-        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`"),
+    assert!(e.to_string().contains("object"));
+    type Kind = fn(&PlanError) -> bool;
+    let cases: &[((&str, &str), &str, Kind)] = &[
+        (("\"start\": [0, 0, 0, 0], ", ""), "`start`: missing", |e| {
+            field(e, |p| *p == SceneProblem::Missing)
+        }),
+        (
+            ("[0, 0, 0, 0]", "[0, 0, 0]"),
+            "`start`: expected 4 numbers",
+            |e| {
+                field(e, |p| {
+                    matches!(p, SceneProblem::Dimension { expected: 4, .. })
+                })
+            },
+        ),
+        (("[12, 3, 0, 0]", "[12, \"a\", 0, 0]"), "`goal[1]`", |e| {
+            field(e, |p| matches!(p, SceneProblem::WrongType { .. }))
+        }),
         (
             ("\"length\": 4.5", "\"length\": -4.5"),
             "`car.length`: must be positive",
+            |e| field(e, |p| matches!(p, SceneProblem::NotPositive { .. })),
         ),
-        (("\"wheelbase\": 2.7, ", ""), "`car.wheelbase`: missing"),
+        (
+            ("\"wheelbase\": 2.7, ", ""),
+            "`car.wheelbase`: missing",
+            |e| field(e, |p| *p == SceneProblem::Missing),
+        ),
         (
             ("\"rear_overhang\": 0.9", "\"rear_overhang\": 5"),
             "`car.rear_overhang`",
+            |e| field(e, |p| matches!(p, SceneProblem::RearOverhang { .. })),
         ),
-        (("\"max\": [20, 8]", "\"max\": [-3, 8]"), "`bounds`"),
-        (("\"phi_max\": 0.6", "\"phi_max\": 1.6"), "`limits.phi_max`"),
+        (("\"max\": [20, 8]", "\"max\": [-3, 8]"), "`bounds`", |e| {
+            geometry(e, |c| matches!(c, CollisionError::EmptyBounds { .. }))
+        }),
+        (
+            ("\"phi_max\": 0.6", "\"phi_max\": 1.6"),
+            "`limits.phi_max`",
+            |e| field(e, |p| matches!(p, SceneProblem::AngleLimit { .. })),
+        ),
         (
             ("\"theta_max\": 1.2", "\"theta_max\": 0"),
             "`limits.theta_max`",
+            |e| field(e, |p| matches!(p, SceneProblem::AngleLimit { .. })),
         ),
         (
             ("\"half_extents\": [1, 1]", "\"half_extents\": [1, 0]"),
             "obstacles[0].cuboid",
+            |e| {
+                geometry(e, |c| {
+                    matches!(c, CollisionError::NonPositiveHalfExtents { .. })
+                })
+            },
         ),
         (
             ("\"radius\": 0.5", "\"radius\": -1"),
             "obstacles[1].ball.radius",
+            |e| geometry(e, |c| matches!(c, CollisionError::NonPositiveRadius { .. })),
         ),
         (
             ("[[14, -3], [16, -3], [15, -1]]", "[[14, -3], [16, -3]]"),
             "at least 3 points",
+            |e| {
+                geometry(e, |c| {
+                    matches!(c, CollisionError::TooFewPoints { found: 2 })
+                })
+            },
         ),
         (
             (
@@ -170,6 +228,7 @@ fn bad_scenes_are_rejected_naming_the_field() {
                 "[[14, -3], [16, -3], [18, -3]]",
             ),
             "degenerate",
+            |e| geometry(e, |c| matches!(c, CollisionError::ZeroArea)),
         ),
         (
             (
@@ -177,16 +236,24 @@ fn bad_scenes_are_rejected_naming_the_field() {
                 "[[14, -3], [18, -3], [16, -2], [18, -1], [14, -1]]",
             ),
             "not convex",
+            |e| geometry(e, |c| matches!(c, CollisionError::NotConvex { .. })),
         ),
-        (("{\"ball\"", "{\"disc\""), "unknown obstacle"),
-        (("\"limits\"", "\"limit\""), "`limit`: unknown field"),
+        (("{\"ball\"", "{\"disc\""), "unknown obstacle", |e| {
+            field(e, |p| *p == SceneProblem::UnknownShape)
+        }),
+        (("\"limits\"", "\"limit\""), "`limit`: unknown field", |e| {
+            field(e, |p| matches!(p, SceneProblem::UnknownField { .. }))
+        }),
         (
             ("\"angle\": 0.3", "\"angle\": 0.3, \"spin\": 1"),
             "obstacles[0].cuboid.spin",
+            |e| field(e, |p| matches!(p, SceneProblem::UnknownField { .. })),
         ),
     ];
-    for (edit, want) in cases {
-        let msg = bad(*edit);
+    for (edit, want, kind) in cases {
+        let e = bad(*edit);
+        assert!(kind(&e), "{edit:?}: {e:?}");
+        let msg = e.to_string();
         assert!(msg.contains(want), "{edit:?}: {msg}");
     }
 }
@@ -197,24 +264,62 @@ fn a_start_or_goal_in_collision_or_outside_is_refused() {
         Scene::from_json(&GOOD.replace("\"start\": [0, 0, 0, 0]", "\"start\": [6.5, -2, 0, 0]"))
             .unwrap();
     let e = Planner::new(s).unwrap_err();
-    assert!(matches!(e, PlanError::Pose { .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                what: "start",
+                problem: PoseProblem::Collision { obstacle: Some(0) },
+                ..
+            }
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("collision with obstacle 0"), "{e}");
     let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[18, 3, 0, 0]")).unwrap();
-    let e = Planner::new(s).unwrap_err().to_string();
+    let e = Planner::new(s).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                what: "goal",
+                problem: PoseProblem::OutsideBounds { .. },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = e.to_string();
     assert!(
         e.contains("goal") && e.contains("outside the bounds"),
         "{e}"
     );
     let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 0, 0.7]")).unwrap();
-    let e = Planner::new(s).unwrap_err().to_string();
-    assert!(e.contains("phi_max"), "{e}");
-    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 1.3, 0]")).unwrap();
+    let e = Planner::new(s).unwrap_err();
     assert!(
-        Planner::new(s)
-            .unwrap_err()
-            .to_string()
-            .contains("theta_max")
+        matches!(
+            e,
+            PlanError::Pose {
+                problem: PoseProblem::Phi { .. },
+                ..
+            }
+        ),
+        "{e}"
     );
+    assert!(e.to_string().contains("phi_max"), "{e}");
+    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 1.3, 0]")).unwrap();
+    let e = Planner::new(s).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                problem: PoseProblem::Theta { .. },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("theta_max"));
 }
 
 #[test]
@@ -253,4 +358,25 @@ fn a_blocked_workspace_reports_failure_with_what_was_explored() {
     let t = Instant::now();
     assert!(!planner.plan(&opts, &mut |_| {}).unwrap().found);
     assert!(t.elapsed() < Duration::from_secs(5));
+}
+
+#[test]
+fn unusable_options_are_typed_errors() {
+    let planner = Planner::new(Scene::from_json(GOOD).unwrap()).unwrap();
+    let opts = PlanOptions {
+        margin: -1.0,
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(matches!(e, PlanError::InvalidMargin(m) if m == -1.0), "{e}");
+    let opts = PlanOptions {
+        step: 0.0,
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(matches!(e, PlanError::InvalidStep(_)), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "planner option: step must be positive (got 0)"
+    );
 }

@@ -1,0 +1,166 @@
+//! The error type of scene parsing and planning.
+
+use crate::SystemError;
+
+use super::collision::CollisionError;
+
+/// Errors of scene parsing and planning.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The scene is not valid JSON.
+    #[error("the scene is not valid JSON (line {line}, column {column}): {message}")]
+    Json {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A field of the scene is missing or wrong.
+    #[error("scene field `{field}`: {problem}")]
+    Scene {
+        /// The field, e.g. `obstacles[2].polygon.points`.
+        field: String,
+        /// What is wrong.
+        problem: SceneProblem,
+    },
+    /// An obstacle or the bounds of the scene are not valid geometry.
+    #[error("scene field `{field}`: {source}")]
+    Geometry {
+        /// The field, e.g. `obstacles[2].polygon.points` or `bounds`.
+        field: String,
+        /// What is wrong with the geometry.
+        source: CollisionError,
+    },
+    /// The start or the goal cannot be used (in collision, outside the
+    /// bounds or the limits).
+    #[error("the {what} pose {pose:?} {problem}")]
+    Pose {
+        /// `start` or `goal`.
+        what: &'static str,
+        /// The pose `(x, y, theta, phi)`.
+        pose: [f64; 4],
+        /// What is wrong with it.
+        problem: PoseProblem,
+    },
+    /// [`crate::PlanOptions::margin`] is negative or not finite.
+    #[error("planner option: margin must be >= 0 (got {0})")]
+    InvalidMargin(f64),
+    /// [`crate::PlanOptions::step`] is not positive or not finite.
+    #[error("planner option: step must be positive (got {0})")]
+    InvalidStep(f64),
+    /// An error of the systems layer (steering, simulation, plotting).
+    #[error(transparent)]
+    System(#[from] SystemError),
+}
+
+/// What is wrong with a field of the scene ([`PlanError::Scene`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SceneProblem {
+    /// A required field is missing.
+    #[error("missing")]
+    Missing,
+    /// A field the scene format does not have.
+    #[error("unknown field (known: {})", known.join(", "))]
+    UnknownField {
+        /// The fields known at that place.
+        known: &'static [&'static str],
+    },
+    /// A value of the wrong kind.
+    #[error("expected {expected}, got {found}")]
+    WrongType {
+        /// What was expected, e.g. `a finite number`.
+        expected: &'static str,
+        /// The JSON found.
+        found: String,
+    },
+    /// A list of numbers of the wrong length.
+    #[error("expected {expected} numbers, got {found}")]
+    Dimension {
+        /// The length expected.
+        expected: usize,
+        /// The JSON found (a value that is no list, or its length).
+        found: String,
+    },
+    /// A size that must be positive.
+    #[error("must be positive (got {value})")]
+    NotPositive {
+        /// The value.
+        value: f64,
+    },
+    /// A rear overhang outside `[0, length)`.
+    #[error("must be in [0, length) = [0, {length}) (got {value})")]
+    RearOverhang {
+        /// The car's length.
+        length: f64,
+        /// The overhang.
+        value: f64,
+    },
+    /// A limit on `|phi|` or `|theta|` outside `(0, pi/2)`.
+    #[error("must be in (0, pi/2) (got {value})")]
+    AngleLimit {
+        /// The limit.
+        value: f64,
+    },
+    /// An obstacle that is not exactly one of the known shapes.
+    #[error("expected exactly one of {{\"cuboid\": ..}}, {{\"ball\": ..}}, {{\"polygon\": ..}}")]
+    NotOneShape,
+    /// An obstacle of a shape the format does not have.
+    #[error("unknown obstacle (known: cuboid, ball, polygon)")]
+    UnknownShape,
+    /// Polygon points that are not a list.
+    #[error("expected a list of [x, y] points")]
+    NotAPointList,
+}
+
+/// What is wrong with a start or goal pose ([`PlanError::Pose`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PoseProblem {
+    /// `|phi|` above the scene's limit.
+    #[error("is outside the limits: |phi| = {value} > phi_max = {max}")]
+    Phi {
+        /// `|phi|` of the pose.
+        value: f64,
+        /// The limit `phi_max`.
+        max: f64,
+    },
+    /// `|theta|` above the scene's limit.
+    #[error("is outside the limits: |theta| = {value} > theta_max = {max}")]
+    Theta {
+        /// `|theta|` of the pose.
+        value: f64,
+        /// The limit `theta_max`.
+        max: f64,
+    },
+    /// The footprint leaves the bounds.
+    #[error("puts the footprint outside the bounds {min:?}..{max:?}")]
+    OutsideBounds {
+        /// The lower left corner of the bounds.
+        min: [f64; 2],
+        /// The upper right corner of the bounds.
+        max: [f64; 2],
+    },
+    /// The footprint touches or overlaps an obstacle or the boundary.
+    #[error("is in collision with {}", obstacle.map_or("the boundary".to_string(), |k| format!("obstacle {k}")))]
+    Collision {
+        /// The obstacle's index in the scene (`None`: the boundary).
+        obstacle: Option<usize>,
+    },
+}
+
+/// [`PlanError::Scene`] for `field`.
+pub(super) fn scene_err(field: &str, problem: SceneProblem) -> PlanError {
+    PlanError::Scene {
+        field: field.into(),
+        problem,
+    }
+}
+
+/// [`PlanError::Geometry`] for `field`.
+pub(super) fn geometry_err(field: &str) -> impl FnOnce(CollisionError) -> PlanError + '_ {
+    move |source| PlanError::Geometry {
+        field: field.into(),
+        source,
+    }
+}
