@@ -1,8 +1,11 @@
-//! `lie algebra ALGEBRA [--json]`.
+//! `lie algebra ALGEBRA [--json]`, and [`Analysis`], the shape of its
+//! report (also printed by `lie demo` and reused by `lie closure`).
 
-use lie_core::Analysis;
+use serde::Serialize;
 
-use crate::{CliError, print_json, resolve};
+use lie_core::{LieAlgebra, Subspace};
+
+use crate::{CliError, print_json};
 
 /// Arguments of `lie algebra`.
 #[derive(clap::Args, Debug)]
@@ -18,11 +21,149 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = resolve::algebra(&args.algebra)?;
+    let g = lie_core::resolve_algebra(&args.algebra)?;
     let a = Analysis::of(&g);
     if args.json {
         print_json(&a)
     } else {
         crate::emit(&a.to_string())
+    }
+}
+
+/// One non-zero bracket `[left, right] = value`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub(crate) struct BracketEntry {
+    /// The left basis element.
+    pub(crate) left: String,
+    /// The right basis element.
+    pub(crate) right: String,
+    /// The bracket, as an expression in the basis names.
+    pub(crate) value: String,
+}
+
+/// The structure of an algebra, as `lie algebra` reports it: dimension,
+/// basis, non-zero brackets, nilpotent / solvable and step, a basis of the
+/// centre, the dimensions of the derived, lower and upper central series,
+/// and the Killing form. Serialised, these are the JSON fields of the
+/// command-line contract (`dim`, `basis`, `brackets`, `nilpotent`,
+/// `solvable`, `step`, `center`, `derived_series`, `lower_central_series`,
+/// plus `upper_central_series` and `killing_form`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub(crate) struct Analysis {
+    /// The algebra's name.
+    pub(crate) name: String,
+    /// The dimension.
+    pub(crate) dim: usize,
+    /// The basis names.
+    pub(crate) basis: Vec<String>,
+    /// The non-zero brackets `[a_i, a_j]`, `i < j`.
+    pub(crate) brackets: Vec<BracketEntry>,
+    /// Whether the algebra is nilpotent.
+    pub(crate) nilpotent: bool,
+    /// Whether the algebra is solvable.
+    pub(crate) solvable: bool,
+    /// The nilpotency step (`None` if not nilpotent).
+    pub(crate) step: Option<usize>,
+    /// A basis of the centre, as expressions in the basis names.
+    pub(crate) center: Vec<String>,
+    /// Dimensions of the derived series.
+    pub(crate) derived_series: Vec<usize>,
+    /// Dimensions of the lower central series.
+    pub(crate) lower_central_series: Vec<usize>,
+    /// Dimensions of the upper central series.
+    pub(crate) upper_central_series: Vec<usize>,
+    /// The Killing form, entries as expressions (rationals).
+    pub(crate) killing_form: Vec<Vec<String>>,
+}
+
+impl Analysis {
+    /// Analyses `g`.
+    pub(crate) fn of(g: &LieAlgebra) -> Analysis {
+        let dims = |v: Vec<Subspace>| v.iter().map(|s| s.dim()).collect::<Vec<_>>();
+        let step = g.step();
+        Analysis {
+            name: g.name().to_string(),
+            dim: g.dim(),
+            basis: g.basis().to_vec(),
+            brackets: g
+                .nonzero_brackets()
+                .into_iter()
+                .map(|(i, j, v)| BracketEntry {
+                    left: g.basis()[i].clone(),
+                    right: g.basis()[j].clone(),
+                    value: g.format_element(&v),
+                })
+                .collect(),
+            nilpotent: step.is_some(),
+            solvable: g.is_solvable(),
+            step,
+            center: g
+                .center()
+                .basis()
+                .iter()
+                .map(|v| g.format_element(v))
+                .collect(),
+            derived_series: dims(g.derived_series()),
+            lower_central_series: dims(g.lower_central_series()),
+            upper_central_series: dims(g.upper_central_series()),
+            killing_form: g
+                .killing_form()
+                .iter()
+                .map(|r| r.iter().map(|c| c.to_string()).collect())
+                .collect(),
+        }
+    }
+}
+
+impl std::fmt::Display for Analysis {
+    /// A report for a person.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "algebra {} (dimension {})", self.name, self.dim)?;
+        writeln!(f, "  basis: {}", self.basis.join(", "))?;
+        if self.brackets.is_empty() {
+            writeln!(f, "  brackets: all zero (abelian)")?;
+        } else {
+            writeln!(f, "  non-zero brackets:")?;
+            for b in &self.brackets {
+                writeln!(f, "    [{},{}] = {}", b.left, b.right, b.value)?;
+            }
+        }
+        writeln!(
+            f,
+            "  nilpotent: {}{}",
+            if self.nilpotent { "yes" } else { "no" },
+            self.step
+                .map(|s| format!(" (step {s})"))
+                .unwrap_or_default()
+        )?;
+        writeln!(
+            f,
+            "  solvable: {}",
+            if self.solvable { "yes" } else { "no" }
+        )?;
+        let c = if self.center.is_empty() {
+            "0".to_string()
+        } else {
+            format!("<{}>", self.center.join(", "))
+        };
+        writeln!(f, "  center: {c}")?;
+        let fmt = |v: &[usize]| {
+            v.iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(" > ")
+        };
+        writeln!(f, "  derived series dims: {}", fmt(&self.derived_series))?;
+        writeln!(
+            f,
+            "  lower central series dims: {}",
+            fmt(&self.lower_central_series)
+        )?;
+        writeln!(
+            f,
+            "  upper central series dims: {}",
+            fmt(&self.upper_central_series).replace('>', "<")
+        )?;
+        Ok(())
     }
 }

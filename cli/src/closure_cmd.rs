@@ -5,9 +5,10 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use lie_core::{Analysis, BracketEntry, Spec, Var};
+use lie_core::{Spec, Var};
 use lie_homogeneous::{VectorField, lie_closure};
 
+use crate::algebra_cmd::{Analysis, BracketEntry};
 use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie closure`.

@@ -8,7 +8,7 @@
 //! result is derived by the library and then compared with the formula the
 //! paper prints; a failed check is an error (non-zero exit status).
 
-use lie_core::{Analysis, LieAlgebra, Poly, Var, catalogue};
+use lie_core::{LieAlgebra, Poly, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
 use lie_reduction::{Propagator, Reduction, WeiNorman, general_solution};
@@ -17,6 +17,7 @@ use lie_systems::{
     SteerOptions, SystemSteerer, Trajectory, plot_car_path, plot_states, simulate,
 };
 
+use crate::algebra_cmd::Analysis;
 use crate::{CliError, say};
 
 /// Arguments of `lie demo`.
@@ -390,19 +391,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         changed == car,
         "g4 in the basis a1, a2 - a1, a3, a4 has the car's brackets (isomorphic algebras)",
     )?;
-    let cocycle = |g: &LieAlgebra| {
-        [(0, 1), (0, 2), (1, 2)]
-            .map(|(i, j)| g.structure_constant(i, j, 3))
-            .to_vec()
-    };
-    let difference: Vec<_> = cocycle(&g4)
-        .iter()
-        .zip(cocycle(&car))
-        .map(|(a, b)| a - &b)
-        .collect();
-    let coboundaries = lie_core::Subspace::span(3, &[vec![q(1), q(0), q(0)]]);
+    let a4 = lie_core::linalg::unit(4, 3);
+    let (ext_g4, ext_car) = (
+        g4.central_extension_cocycle(&a4)?,
+        car.central_extension_cocycle(&a4)?,
+    );
     check(
-        !coboundaries.contains(&difference),
+        ext_g4.quotient == ext_car.quotient
+            && !ext_g4
+                .quotient
+                .cohomologous(&ext_g4.cocycle, &ext_car.cocycle)?,
         "as central extensions of h(3) by R they are not equivalent (cocycles differ by a non-coboundary)",
     )?;
     say!();

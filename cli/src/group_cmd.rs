@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use lie_groups::{Coordinates, ExactGroup};
 
-use crate::{CliError, emit, print_json, resolve};
+use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie group`.
 #[derive(clap::Args, Debug)]
@@ -59,7 +59,7 @@ fn matrix(m: &[Vec<lie_core::Poly>]) -> Vec<Vec<String>> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = resolve::algebra(&args.algebra)?;
+    let g = lie_core::resolve_algebra(&args.algebra)?;
     let coords = match (args.coords, &args.order) {
         (Kind::First, Some(_)) => {
             return Err(CliError::Usage(

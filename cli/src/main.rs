@@ -17,7 +17,6 @@ mod demo;
 mod group_cmd;
 mod plan_cmd;
 mod reduce_cmd;
-mod resolve;
 mod simulate_cmd;
 mod steer_cmd;
 mod wei_norman_cmd;

@@ -7,7 +7,7 @@ use lie_reduction::{Reduction, indices_of};
 
 use crate::group_cmd::Kind;
 use crate::wei_norman_cmd::index_list;
-use crate::{CliError, emit, print_json, resolve};
+use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie reduce`.
 #[derive(clap::Args, Debug)]
@@ -52,7 +52,7 @@ fn strings(v: &[lie_core::Poly]) -> Vec<String> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = resolve::algebra(&args.algebra)?;
+    let g = lie_core::resolve_algebra(&args.algebra)?;
     let names: Vec<&str> = args.subgroup.iter().map(|s| s.trim()).collect();
     let sub = indices_of(&g, "subgroup", &names)?;
     let inputs = index_list(&g, "inputs", &args.inputs)?;

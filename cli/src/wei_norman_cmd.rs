@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use lie_reduction::{ClosedFormWeiNorman, Propagator, WeiNorman, indices_of};
 
-use crate::{CliError, emit, print_json, resolve};
+use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie wei-norman`.
 #[derive(clap::Args, Debug)]
@@ -62,7 +62,7 @@ pub fn index_list(
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = resolve::algebra(&args.algebra)?;
+    let g = lie_core::resolve_algebra(&args.algebra)?;
     let inputs = index_list(&g, "inputs", &args.inputs)?;
     if !g.is_nilpotent() {
         return closed_form(args, &g, inputs.as_deref());

@@ -250,7 +250,7 @@ impl PolynomialAction {
         let all: Vec<Var> = sv.iter().chain(&gv).copied().collect();
         let mut polys = Vec::new();
         for (i, f) in formulas.iter().enumerate() {
-            let p = lie_core::parse::parse_poly(f, Some(&all)).map_err(|source| {
+            let p = lie_core::parse_poly(f, Some(&all)).map_err(|source| {
                 lie_core::Error::Parse {
                     context: format!("action component {}", i + 1),
                     source,

@@ -4,17 +4,17 @@
 //!   algebra on two generators of step 6 from the catalogue (Lyndon basis,
 //!   structure constants, validation of antisymmetry and Jacobi);
 //! - `analysis/free-nilpotent:2,6` and `analysis/chained:12`: building the
-//!   algebra from the catalogue *and* the full [`lie_core::Analysis::of`]
-//!   (brackets, series, centre, step, Killing form), i.e. what `lie algebra`
-//!   computes.
+//!   algebra from the catalogue *and* its full structure (brackets, series,
+//!   centre, nilpotent / solvable, step, Killing form), i.e. what
+//!   `lie algebra` computes.
 //!
-//! The issue asks for each to be well under 100 ms in release:
+//! Each should be well under 100 ms in release:
 //! `cargo bench -p lie-core --bench analysis -- --warm-up-time 1 --measurement-time 3`.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_main};
-use lie_core::{Analysis, catalogue};
+use lie_core::{LieAlgebra, catalogue};
 
 fn build(c: &mut Criterion) {
     c.bench_function("build/free-nilpotent:2,6", |b| {
@@ -31,12 +31,25 @@ fn analysis(c: &mut Criterion) {
         c.bench_function(&format!("analysis/{name}"), |b| {
             b.iter(|| {
                 let g = catalogue::by_name(black_box(name)).expect("valid name");
-                let a = Analysis::of(&g);
-                assert_eq!(a.dim, dim);
-                a
+                assert_eq!(g.dim(), dim);
+                structure(&g)
             })
         });
     }
+}
+
+/// Everything `lie algebra` reports, computed by the algebra.
+fn structure(g: &LieAlgebra) -> impl Sized {
+    (
+        g.nonzero_brackets(),
+        g.step(),
+        g.is_solvable(),
+        g.center(),
+        g.derived_series(),
+        g.lower_central_series(),
+        g.upper_central_series(),
+        g.killing_form(),
+    )
 }
 
 /// The group lives in a private module: `criterion_group!` defines a `pub fn`

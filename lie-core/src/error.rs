@@ -3,7 +3,7 @@
 //! Every variant carries what a person needs to fix the input: the names
 //! involved, the offending text, and for files the line and column.
 
-use crate::parse::ParseError;
+use crate::ParseError;
 
 /// Errors of `lie-core`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -64,6 +64,31 @@ pub enum Error {
         /// The basis.
         basis: Vec<String>,
     },
+    /// A list of basis names (an order, the inputs, ...) names an element
+    /// that is not in the basis.
+    #[error(
+        "{what} [{}] is not valid for the basis ({}): '{name}' is not a basis element",
+        given.join(","),
+        basis.join(",")
+    )]
+    NameNotInBasis {
+        /// What the list is (`order`, `inputs`, ...).
+        what: String,
+        /// The first name that is not in the basis.
+        name: String,
+        /// The list as given.
+        given: Vec<String>,
+        /// The basis.
+        basis: Vec<String>,
+    },
+    /// An element that should be central (and non-zero) is not.
+    #[error("'{element}' is not a non-zero central element: {reason}")]
+    NotCentral {
+        /// The element, in basis names.
+        element: String,
+        /// Why: the bracket that does not vanish, or that it is zero.
+        reason: String,
+    },
     /// Structure constants of the wrong shape.
     #[error("structure constants have the wrong shape: {detail}")]
     Shape {
@@ -106,9 +131,11 @@ pub enum Error {
         /// The non-zero Jacobiator, in basis names.
         value: String,
     },
-    /// A vector of the wrong length.
-    #[error("expected a vector of length {expected}, got {got}")]
+    /// A vector (or matrix) of the wrong length.
+    #[error("expected {what} of length {expected}, got {got}")]
     Dimension {
+        /// What has the wrong length (e.g. `a vector`).
+        what: String,
         /// Expected length.
         expected: usize,
         /// Actual length.

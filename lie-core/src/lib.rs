@@ -9,76 +9,99 @@
 //! `teor_reduccion`) — comes out of the structure constants by the exact
 //! computations of this crate.
 //!
-//! ## What is here
+//! ## Start here
 //!
-//! - [`Rational`]: exact rationals that never overflow (inline `i64` pairs,
-//!   promoted to big integers when needed);
-//! - [`Poly`]: sparse multivariate polynomials over Q in named [`Var`]s,
-//!   with derivative, integration, substitution, evaluation, and the
-//!   expression syntax (module [`parse`]); [`CompiledPolys`] evaluates
-//!   polynomial maps in `f64` without allocation;
-//! - [`Subspace`] and exact linear algebra over Q (module [`linalg`]);
-//! - [`LieAlgebra`]: validated structure constants (antisymmetry and Jacobi
-//!   on every triple), brackets over [`Rational`], `f64` and [`Poly`]
-//!   coefficients, `ad`, the Killing form, the derived / lower / upper
-//!   central series, centre, nilpotency, solvability, step (module
-//!   [`series`]), subalgebras, ideals and quotients (module [`quotient`]);
-//! - the [`catalogue`] of named algebras (`heisenberg`, `rigid-body`,
-//!   `kinematic-car`, `chained:N`, `free-nilpotent:G,S` on a Lyndon basis,
-//!   `se2`, `so3`, `sl2`, `aff1`) and zero-sized [`NamedAlgebra`] types for
-//!   them;
-//! - [`Spec`] files in TOML with located errors, and the [`Analysis`]
-//!   report that `lie algebra` prints.
+//! | I want to … | start at … |
+//! |---|---|
+//! | compute exactly in Q, without overflow | [`Rational`] ([`ParseRationalError`] when parsing) |
+//! | row-reduce, take kernels, ranks, inverses over Q | [`linalg`] |
+//! | work with a subspace of `Q^n` (span, sum, intersection) | [`Subspace`] |
+//! | name a polynomial variable | [`Var`] |
+//! | build, differentiate, integrate, substitute polynomials over Q | [`Poly`], [`Monomial`] |
+//! | parse the expression syntax | [`parse_poly`], [`Poly::parse`], [`ParseError`] |
+//! | compose or invert polynomial maps `Q^n -> Q^m` | [`poly_map`] |
+//! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |
+//! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
+//! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
+//! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`] |
+//! | find a basis element or several by name | [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`] |
+//! | `ad`, the Killing form, a change of basis | [`LieAlgebra::ad`], [`LieAlgebra::killing_form`], [`LieAlgebra::change_basis`] |
+//! | the series, centre, nilpotent / solvable, step | [`LieAlgebra::lower_central_series`], [`LieAlgebra::center`], [`LieAlgebra::is_nilpotent`], [`LieAlgebra::is_solvable`], [`LieAlgebra::step`] |
+//! | subalgebras, ideals, quotients | [`LieAlgebra::subspace`], [`LieAlgebra::is_ideal`], [`LieAlgebra::quotient`] |
+//! | an adapted (Malcev-type) ordering of the basis | [`LieAlgebra::malcev_order`], [`LieAlgebra::is_adapted_order`] |
+//! | the 2-cocycle of a central extension, coboundaries | [`LieAlgebra::central_extension_cocycle`] ([`CentralExtension`]), [`LieAlgebra::is_cocycle`], [`LieAlgebra::is_coboundary`], [`LieAlgebra::cohomologous`] |
+//! | a free nilpotent algebra on a Lyndon basis | [`free_nilpotent`] |
+//! | a named algebra (`heisenberg`, `rigid-body`, `se2`, ...) | [`catalogue`] |
+//! | a named algebra as a zero-sized type | [`NamedAlgebra`], [`named_algebra!`], [`HeisenbergAlgebra`], [`RigidBodyAlgebra`], [`KinematicCarAlgebra`], [`ChainedAlgebra`], [`Se2Algebra`], [`So3Algebra`], [`Sl2Algebra`], [`Aff1Algebra`] |
+//! | read an algebra (and a Lie system) from a TOML file | [`Spec`], [`SystemSpec`] |
+//! | resolve a built-in name or a spec-file path | [`resolve_algebra`] |
+//! | match on what went wrong | [`Error`] |
 //!
-//! ## The paper's two examples
+//! ## The mathematics
+//!
+//! A Lie algebra `g` with basis `a_1..a_n` is given by structure constants
+//! `[a_i, a_j] = sum_k c_ij^k a_k` over Q, antisymmetric and satisfying the
+//! Jacobi identity; both are checked on construction. Its structure theory
+//! is exact linear algebra over Q: the derived series `g^(k+1) =
+//! [g^(k), g^(k)]` and lower central series `g_(k+1) = [g, g_k]` decide
+//! solvability and nilpotency (the step is the last `s` with `g_s != 0`),
+//! the centre is the kernel of `ad`, and ideals give quotients with
+//! `[x + i, y + i] = [x, y] + i`. A central element `z` makes `g` a central
+//! extension of `g / <z>` by its 2-cocycle `ω(x, y)` = the `z`-coefficient of
+//! `[x, y]`; two extensions are equivalent when their cocycles differ by a
+//! coboundary `f([x, y])`.
+//!
+//! The crate is organised in three areas: exact arithmetic (rationals,
+//! linear algebra over Q), polynomials over Q (with the expression syntax,
+//! polynomial maps and the compiled evaluator), and Lie algebras (structure
+//! constants, series, quotients, adapted orderings, cocycles, free
+//! nilpotent algebras, the catalogue), plus spec files.
+//!
+//! # Examples
+//!
+//! The paper's two examples:
 //!
 //! ```
-//! use lie_core::catalogue;
+//! use lie_core::{Rational, catalogue, linalg};
 //!
 //! // Planar rigid body with two oscillators, (comm_lie_alg_rb_two_osc):
 //! let g4 = catalogue::rigid_body();
 //! let z = g4.center();
 //! assert_eq!(z.dim(), 1);
 //! assert_eq!(g4.format_element(&z.basis()[0]), "a4");
+//! assert_eq!(g4.step(), Some(3));
 //! // g4 / z is the Heisenberg algebra h(3):
 //! assert_eq!(g4.quotient(&z).unwrap(), catalogue::heisenberg());
 //!
 //! // Kinematic car in chained form, (comm_lie_alg_kin_car_feed):
 //! let car = catalogue::kinematic_car();
 //! assert_eq!(car.quotient(&car.center()).unwrap(), catalogue::heisenberg());
+//!
+//! // Both are central extensions of h(3) by <a4>, and not equivalent ones:
+//! let a4 = linalg::unit(4, 3);
+//! let e1 = g4.central_extension_cocycle(&a4).unwrap();
+//! let e2 = car.central_extension_cocycle(&a4).unwrap();
+//! assert_eq!(e1.quotient, e2.quotient);
+//! assert!(!e1.quotient.cohomologous(&e1.cocycle, &e2.cocycle).unwrap());
+//! assert_eq!(e1.cocycle[1][2], Rational::from(1)); // ω(a2, a3) = 1
 //! ```
 
-pub mod algebra;
-pub mod analysis;
-pub mod catalogue;
-pub mod compiled;
-pub mod error;
-pub mod free_nilpotent;
-pub mod linalg;
-pub mod malcev;
-pub mod named;
-pub mod ode;
-pub mod parse;
-pub mod poly;
-pub mod poly_map;
-pub mod quotient;
-pub mod rational;
-pub mod series;
-pub mod spec;
-pub mod transcendental;
-pub mod var;
+mod algebra;
+mod arith;
+mod error;
+mod poly;
+mod resolve;
+mod spec;
 
-pub use algebra::{Builder, Coefficient, LieAlgebra};
-pub use analysis::{Analysis, BracketEntry};
-pub use compiled::CompiledPolys;
-pub use error::Error;
-pub use linalg::Subspace;
-pub use named::{
-    Aff1Algebra, ChainedAlgebra, HeisenbergAlgebra, KinematicCarAlgebra, NamedAlgebra,
-    RigidBodyAlgebra, Se2Algebra, Sl2Algebra, So3Algebra,
+pub use algebra::{
+    Aff1Algebra, Builder, CentralExtension, ChainedAlgebra, Coefficient, HeisenbergAlgebra,
+    KinematicCarAlgebra, LieAlgebra, NamedAlgebra, RigidBodyAlgebra, Se2Algebra, Sl2Algebra,
+    So3Algebra, catalogue, free_nilpotent,
 };
-pub use parse::ParseError;
-pub use poly::{Monomial, Poly};
-pub use rational::Rational;
+pub use arith::{ParseRationalError, Rational, Subspace, linalg};
+pub use error::Error;
+pub use poly::{
+    CompiledPolys, Monomial, ParseError, Poly, Var, parse_poly, poly_map, transcendental,
+};
+pub use resolve::resolve_algebra;
 pub use spec::{Spec, SystemSpec};
-pub use var::Var;

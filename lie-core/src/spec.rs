@@ -33,11 +33,12 @@ use std::ops::Range;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use crate::algebra::LieAlgebra;
-use crate::error::Error;
-use crate::parse::parse_poly;
-use crate::poly::Poly;
-use crate::var::{Var, is_identifier};
+use crate::LieAlgebra;
+use crate::Error;
+use crate::parse_poly;
+use crate::Poly;
+use crate::Var;
+use crate::poly::is_identifier;
 
 /// A parsed and validated spec file.
 #[derive(Clone, Debug)]

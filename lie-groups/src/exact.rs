@@ -4,7 +4,7 @@
 //! connected group `G` has global coordinates of the first kind in which
 //! the product is the truncated BCH series, `x * y = BCH(x, y)`, a
 //! polynomial (Section 4 of the paper writes it for `G_4`). In an adapted
-//! order (see [`lie_core::malcev`]), and in many others, coordinates of the
+//! order (see [`lie_core::LieAlgebra::malcev_order`]), and in many others, coordinates of the
 //! second kind are global too: the map `tau` from second- to first-kind
 //! coordinates, `exp(x_(p_1) a_(p_1)) ... exp(x_(p_n) a_(p_n)) =
 //! exp(tau(x))`, is computed by `n - 1` BCH products, and its inverse

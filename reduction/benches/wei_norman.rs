@@ -31,7 +31,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput};
-use lie_core::ode::{self, Options};
+use lie_ode::{self as ode, Options};
 use lie_core::{CompiledPolys, LieAlgebra, catalogue};
 use lie_reduction::quadrature::PropagationScratch;
 use lie_reduction::{Propagator, WeiNorman};

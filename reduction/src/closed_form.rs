@@ -716,12 +716,12 @@ mod tests {
 
     /// `v(h)` by DOP853 on the closed-form right-hand side (rtol 1e-13).
     fn numeric(cf: &ClosedFormWeiNorman, v0: &[f64], b: &[ExpPoly], h: f64) -> Vec<f64> {
-        let opts = lie_core::ode::Options {
+        let opts = lie_ode::Options {
             rtol: 1e-13,
             atol: 1e-15,
             ..Default::default()
         };
-        lie_core::ode::integrate(
+        lie_ode::integrate(
             |t, v, dv| {
                 let bt: Vec<f64> = b.iter().map(|f| f.eval(t)).collect();
                 dv.copy_from_slice(&cf.eval(v, &bt).ok_or("singular")?);

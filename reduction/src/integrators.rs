@@ -521,7 +521,7 @@ fn run<G: Generator + ?Sized>(
 mod tests {
     use super::*;
     use lie_core::Rational;
-    use lie_core::ode::{Options, integrate};
+    use lie_ode::{Options, integrate};
 
     fn so3() -> MatrixRepresentation {
         MatrixRepresentation::builtin("so3").unwrap()

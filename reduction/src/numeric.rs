@@ -2,7 +2,7 @@
 //! singularities.
 //!
 //! For any algebra, `v' = M(v)^-1 b(t)` is integrated by the adaptive
-//! Dormand–Prince 8(5,3) method of [`lie_core::ode`]. Coordinates of the
+//! Dormand–Prince 8(5,3) method of [`lie_ode`]. Coordinates of the
 //! second kind need not be global (for `so3` and `sl2` the factorisation
 //! breaks down where `det M(v) = 0`, at finite `v` or after a finite-time
 //! escape). After every accepted step `|det M(v)|` and `|v|` are watched;
@@ -26,7 +26,7 @@
 //! assert!((v[3] - 0.5).abs() < 1e-10);
 //! ```
 
-use lie_core::ode::{self, Control, OdeError, Options};
+use lie_ode::{self as ode, Control, OdeError, Options};
 
 use crate::error::ReductionError;
 use crate::wei_norman::NumericWeiNorman;

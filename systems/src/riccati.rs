@@ -68,7 +68,7 @@
 //! `Method::Exact` uses this; `Method::Direct` integrates
 //! `x' = b0 + b1 x + b2 x^2` in the affine chart and stops at a pole with
 //! [`SystemError::LeftDomain`] naming the time, while
-//! [`integrate_projective`] (DOP853 of [`lie_core::ode`] on `(p, q)`) goes
+//! [`integrate_projective`] (DOP853 of [`lie_ode`] on `(p, q)`) goes
 //! through it.
 //!
 //! # Reduction from particular solutions (Theorem 1, teor_reduccion)
@@ -166,7 +166,7 @@ use std::sync::OnceLock;
 use nalgebra::{DMatrix, Matrix2, Vector2};
 use num_dual::DualNum;
 
-use lie_core::ode::{self, Options};
+use lie_ode::{self as ode, Options};
 use lie_groups::MatrixRepresentation;
 use lie_homogeneous::{Action, VectorField};
 use lie_reduction::{ReductionError, reduced_generator};
@@ -880,7 +880,7 @@ impl ParticularSolution for ProjectivePath {
 }
 
 /// Integrates `(p, q)' = A(t) (p, q)` ([`generator`]) from `x0` at `t0` to
-/// `t1` (either direction) with the adaptive DOP853 of [`lie_core::ode`]
+/// `t1` (either direction) with the adaptive DOP853 of [`lie_ode`]
 /// (dense output is always kept), split at the breakpoints of `b`. In
 /// homogeneous coordinates the Riccati equation is linear and has no
 /// finite-time blow-up: poles of `x(t)` are zeros of `q`.
@@ -1266,7 +1266,7 @@ fn rule() -> &'static Rule {
 /// in homogeneous coordinates gives every other one by quadratures.
 ///
 /// ```
-/// use lie_core::ode::Options;
+/// use lie_ode::Options;
 /// use lie_systems::riccati::{
 ///     Coefficients, GeneralSolution, ProjectivePoint, ReductionOptions, integrate_projective,
 /// };

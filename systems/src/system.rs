@@ -12,7 +12,7 @@
 //!   (`x(t) = Phi(-v(t), x0)`), through the chained coordinates for the car
 //!   (inputs `chained`), mapped back to the physical state;
 //! - [`Method::Direct`]: the adaptive Dormand–Prince 8(5,3) integrator of
-//!   [`lie_core::ode`] on the original equations, segment by segment (for
+//!   [`lie_ode`] on the original equations, segment by segment (for
 //!   the car with chained inputs, the physical inputs are computed from the
 //!   chained ones through the feedback at every evaluation).
 //!
@@ -29,7 +29,7 @@
 //! assert!(diff < 1e-9);
 //! ```
 
-use lie_core::ode::{self, Options};
+use lie_ode::{self as ode, Options};
 
 use crate::controls::{Controls, InputKind};
 use crate::error::SystemError;

@@ -30,7 +30,7 @@
 
 use std::sync::LazyLock;
 
-use lie_core::ode::{self, Options};
+use lie_ode::{self as ode, Options};
 use lie_core::{CompiledPolys, LieAlgebra, Poly, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup, GroupError, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{PolynomialAction, VectorField, action_from_fields, lie_closure};

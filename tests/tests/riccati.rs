@@ -43,7 +43,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use lie_core::catalogue;
-use lie_core::ode::Options;
+use lie_ode::Options;
 use lie_groups::{Coordinates, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{VectorField, check_axioms_at, fundamental_field_at, lie_closure};
 use lie_reduction::reduced_generator;
@@ -544,7 +544,7 @@ fn classical_formulas_on_a_pole_free_interval() {
         dy[0] = -(b[1] + 2.0 * b[2] * x1) * y[0] - b[2];
         Ok(())
     };
-    let y = lie_core::ode::integrate(
+    let y = lie_ode::integrate(
         y_rhs,
         0.0,
         &[1.0 / (x0 - 0.5)],

@@ -230,6 +230,14 @@ impl Rational {
         Some(acc)
     }
 
+    /// The least common multiple of the denominators of `values` (1 if
+    /// empty).
+    pub fn common_denominator<'a>(values: impl IntoIterator<Item = &'a Rational>) -> BigInt {
+        values
+            .into_iter()
+            .fold(BigInt::one(), |acc, v| acc.lcm(&v.parts().1))
+    }
+
     /// Whether the value is stored inline (small); exposed for tests of the
     /// promotion logic.
     pub fn is_small(&self) -> bool {
@@ -469,12 +477,6 @@ impl One for Rational {
     }
 }
 
-/// The least common multiple of the denominators of `values` (1 if empty).
-pub fn common_denominator<'a>(values: impl IntoIterator<Item = &'a Rational>) -> BigInt {
-    values
-        .into_iter()
-        .fold(BigInt::one(), |acc, v| acc.lcm(&v.parts().1))
-}
 
 #[cfg(test)]
 mod tests {

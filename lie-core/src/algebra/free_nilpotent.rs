@@ -29,9 +29,9 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use crate::algebra::LieAlgebra;
-use crate::error::Error;
-use crate::rational::Rational;
+use crate::LieAlgebra;
+use crate::Error;
+use crate::Rational;
 
 /// Largest dimension the catalogue builds (the structure theory is exact
 /// and at least quadratic in the dimension).

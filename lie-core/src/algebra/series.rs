@@ -24,9 +24,10 @@
 //! assert_eq!(g.center().dim(), 1);
 //! ```
 
-use crate::algebra::LieAlgebra;
-use crate::linalg::{Subspace, kernel};
-use crate::rational::Rational;
+use crate::LieAlgebra;
+use crate::Subspace;
+use crate::linalg::kernel;
+use crate::Rational;
 
 impl LieAlgebra {
     /// The span of all brackets `[u, w]`, `u` in `a`, `w` in `b`.

@@ -25,9 +25,11 @@
 //! - brackets of vectors: [`LieAlgebra::bracket`] (generic);
 //! - matrices: [`LieAlgebra::ad`], [`LieAlgebra::ad_of`],
 //!   [`LieAlgebra::killing_form`];
-//! - structure theory (module [`crate::series`]): series, centre,
-//!   nilpotency, solvability, step; (module [`crate::quotient`]):
-//!   subalgebras, ideals, quotients.
+//! - structure theory: [`LieAlgebra::lower_central_series`],
+//!   [`LieAlgebra::center`], [`LieAlgebra::is_nilpotent`],
+//!   [`LieAlgebra::step`]; [`LieAlgebra::is_ideal`],
+//!   [`LieAlgebra::quotient`]; [`LieAlgebra::central_extension_cocycle`];
+//! - names: [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`].
 //!
 //! # Examples
 //!
@@ -60,10 +62,11 @@
 
 use std::collections::HashMap;
 
-use crate::error::Error;
-use crate::poly::Poly;
-use crate::rational::Rational;
-use crate::var::{Var, is_identifier};
+use crate::Error;
+use crate::Poly;
+use crate::Rational;
+use crate::Var;
+use crate::poly::is_identifier;
 
 /// A ring of coefficients for elements `sum_i x_i a_i` of a Lie algebra.
 ///
@@ -265,6 +268,7 @@ impl LieAlgebra {
             }
             if v.len() != n {
                 return Err(Error::Dimension {
+                    what: "a vector".into(),
                     expected: n,
                     got: v.len(),
                 });
@@ -424,6 +428,38 @@ impl LieAlgebra {
             })
     }
 
+    /// The positions of the basis elements called `names`, in the order
+    /// given; `what` says what the list is (`order`, `inputs`, ...) for the
+    /// error.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NameNotInBasis`] naming the first unknown name.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Error, catalogue};
+    ///
+    /// let g4 = catalogue::rigid_body();
+    /// assert_eq!(g4.indices_of("inputs", &["a2", "a1"]).unwrap(), vec![1, 0]);
+    /// let err = g4.indices_of("order", &["a1", "b"]).unwrap_err();
+    /// assert!(matches!(err, Error::NameNotInBasis { ref name, .. } if name == "b"));
+    /// ```
+    pub fn indices_of(&self, what: &str, names: &[&str]) -> Result<Vec<usize>, Error> {
+        names
+            .iter()
+            .map(|name| {
+                self.index_of(name).map_err(|_| Error::NameNotInBasis {
+                    what: what.to_string(),
+                    name: name.to_string(),
+                    given: names.iter().map(|n| n.to_string()).collect(),
+                    basis: self.basis.clone(),
+                })
+            })
+            .collect()
+    }
+
     /// `c_ij^k`.
     pub fn structure_constant(&self, i: usize, j: usize, k: usize) -> Rational {
         let n = self.dim();
@@ -508,6 +544,7 @@ impl LieAlgebra {
         for v in [x.len(), y.len()] {
             if v != self.dim() {
                 return Err(Error::Dimension {
+                    what: "a vector".into(),
                     expected: self.dim(),
                     got: v,
                 });
@@ -585,12 +622,14 @@ impl LieAlgebra {
         let n = self.dim();
         if new_basis.len() != n || names.len() != n {
             return Err(Error::Dimension {
+                what: "a vector".into(),
                 expected: n,
                 got: new_basis.len().min(names.len()),
             });
         }
         if let Some(v) = new_basis.iter().find(|v| v.len() != n) {
             return Err(Error::Dimension {
+                what: "a vector".into(),
                 expected: n,
                 got: v.len(),
             });
@@ -635,7 +674,7 @@ impl LieAlgebra {
     /// [`Error::Parse`] (with the column) or [`Error::NotLinear`].
     pub fn parse_element(&self, text: &str) -> Result<Vec<Rational>, Error> {
         let p =
-            crate::parse::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
+            crate::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
                 context: format!("element of {}", self.name),
                 source,
             })?;
@@ -686,7 +725,7 @@ impl Builder {
         let mut list = Vec::new();
         for (l, r, v) in &self.brackets {
             let (i, j) = (idx(l)?, idx(r)?);
-            let p = crate::parse::parse_poly(v, Some(&vars)).map_err(|source| Error::Parse {
+            let p = crate::parse_poly(v, Some(&vars)).map_err(|source| Error::Parse {
                 context: format!("bracket [{l},{r}]"),
                 source,
             })?;

@@ -30,9 +30,9 @@
 //! assert!(err.to_string().contains("column 5"));
 //! ```
 
-use crate::poly::Poly;
-use crate::rational::Rational;
-use crate::var::Var;
+use crate::Poly;
+use crate::Rational;
+use crate::Var;
 
 /// A syntax error in an expression.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

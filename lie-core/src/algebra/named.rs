@@ -29,7 +29,7 @@
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
-use crate::algebra::LieAlgebra;
+use crate::LieAlgebra;
 
 /// A zero-sized type standing for one validated Lie algebra.
 pub trait NamedAlgebra: Copy + Default + Send + Sync + 'static {

@@ -27,8 +27,8 @@
 
 use std::collections::HashMap;
 
-use crate::poly::Poly;
-use crate::var::Var;
+use crate::Poly;
+use crate::Var;
 
 /// Substitutes `values[i]` for `vars[i]`, simultaneously, in every
 /// polynomial.

@@ -21,10 +21,11 @@
 //! assert!(h3.nonzero_brackets().len() == 1);
 //! ```
 
-use crate::algebra::LieAlgebra;
-use crate::error::Error;
-use crate::linalg::{Subspace, unit};
-use crate::rational::Rational;
+use crate::LieAlgebra;
+use crate::Error;
+use crate::Subspace;
+use crate::linalg::unit;
+use crate::Rational;
 
 impl LieAlgebra {
     /// The span of the given elements, as a subspace of the algebra.

@@ -36,8 +36,8 @@ use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
 
-use crate::rational::Rational;
-use crate::var::Var;
+use crate::Rational;
+use crate::Var;
 
 /// A monomial `x1^e1 ... xk^ek`: variables sorted, exponents positive.
 #[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
@@ -496,13 +496,13 @@ impl Poly {
         t
     }
 
-    /// Parses the expression syntax (see [`crate::parse`]).
+    /// Parses the expression syntax (see [`parse_poly`](crate::parse_poly)).
     ///
     /// # Errors
     ///
     /// [`crate::ParseError`] with the column of the offending text.
     pub fn parse(text: &str) -> Result<Poly, crate::ParseError> {
-        crate::parse::parse_poly(text, None)
+        crate::parse_poly(text, None)
     }
 }
 

@@ -9,7 +9,7 @@
 //! 1`, so that equal expressions print alike, and [`eval_atoms`] evaluates
 //! such a polynomial from the values of the underlying variables. The
 //! expression syntax reads these atoms back: `exp`, `sin` and `cos` of a
-//! name or of its negative ([`crate::parse`]).
+//! name or of its negative ([`parse_poly`](crate::parse_poly)).
 //!
 //! # Examples
 //!
@@ -30,8 +30,8 @@
 
 use std::collections::HashMap;
 
-use crate::poly::{Monomial, Poly};
-use crate::var::Var;
+use crate::{Monomial, Poly};
+use crate::Var;
 
 /// The kinds of atoms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

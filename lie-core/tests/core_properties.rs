@@ -1,4 +1,4 @@
-//! Property tests of `lie-core` (issue 2).
+//! Property tests of `lie-core`.
 //!
 //! What is checked, on bounded random inputs (proptest) and on every
 //! catalogue algebra:
@@ -34,6 +34,7 @@ use lie_core::free_nilpotent::{free_nilpotent, witt_dimension};
 use lie_core::{
     CompiledPolys, Error, LieAlgebra, Monomial, Poly, Rational, Spec, Subspace, Var, catalogue,
 };
+use approx::abs_diff_eq;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
@@ -42,7 +43,7 @@ use proptest::test_runner::FileFailurePersistence;
 // ---------------------------------------------------------------------------
 
 /// Moderate case count so the file runs in seconds in debug; regressions go
-/// to `tests/proptest-regressions/core_properties.txt`.
+/// to `lie-core/proptest-regressions/core_properties.txt`.
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: 96,
@@ -158,8 +159,9 @@ fn magnitude(p: &Poly, pt: &[f64; 3]) -> f64 {
         .sum()
 }
 
-fn close(a: f64, b: f64, scale: f64) -> bool {
-    (a - b).abs() <= 1e-11 * (1.0 + scale)
+/// The tolerance of an `f64` computation whose terms have magnitude `scale`.
+fn tol(scale: f64) -> f64 {
+    1e-11 * (1.0 + scale)
 }
 
 fn eval_exact(p: &Poly, pt: &[Rational; 3]) -> Rational {
@@ -451,12 +453,12 @@ proptest! {
     fn poly_arithmetic_agrees_with_f64_evaluation(p in poly(), r in poly(), pt in point()) {
         let (a, b) = (eval(&p, &pt), eval(&r, &pt));
         let (ma, mb) = (magnitude(&p, &pt), magnitude(&r, &pt));
-        prop_assert!(close(eval(&(&p + &r), &pt), a + b, ma + mb));
-        prop_assert!(close(eval(&(&p - &r), &pt), a - b, ma + mb));
-        prop_assert!(close(eval(&(&p * &r), &pt), a * b, ma * mb));
-        prop_assert!(close(eval(&p.pow(2), &pt), a * a, ma * ma));
+        prop_assert!(abs_diff_eq!(eval(&(&p + &r), &pt), a + b, epsilon = tol(ma + mb)));
+        prop_assert!(abs_diff_eq!(eval(&(&p - &r), &pt), a - b, epsilon = tol(ma + mb)));
+        prop_assert!(abs_diff_eq!(eval(&(&p * &r), &pt), a * b, epsilon = tol(ma * mb)));
+        prop_assert!(abs_diff_eq!(eval(&p.pow(2), &pt), a * a, epsilon = tol(ma * ma)));
         let c = Rational::new(-7, 3);
-        prop_assert!(close(eval(&p.scale(&c), &pt), c.to_f64() * a, 3.0 * ma));
+        prop_assert!(abs_diff_eq!(eval(&p.scale(&c), &pt), c.to_f64() * a, epsilon = tol(3.0 * ma)));
     }
 
     #[test]
@@ -470,7 +472,7 @@ proptest! {
         // and the exact value agrees with the f64 one.
         let ptf = [pt[0].to_f64(), pt[1].to_f64(), pt[2].to_f64()];
         let mag = magnitude(&p, &ptf);
-        prop_assert!(close(a.to_f64(), eval(&p, &ptf), mag));
+        prop_assert!(abs_diff_eq!(a.to_f64(), eval(&p, &ptf), epsilon = tol(mag)));
     }
 
     #[test]
@@ -564,7 +566,7 @@ proptest! {
         innerf[i] = eval(&r, &ptf);
         let mut mag_pt = ptf.map(f64::abs);
         mag_pt[i] = magnitude(&r, &ptf);
-        prop_assert!(close(eval(&composed, &ptf), eval(&p, &innerf), magnitude(&p, &mag_pt)));
+        prop_assert!(abs_diff_eq!(eval(&composed, &ptf), eval(&p, &innerf), epsilon = tol(magnitude(&p, &mag_pt))));
     }
 
     #[test]
@@ -620,7 +622,7 @@ proptest! {
             c.eval_into(&x, &mut scratch, &mut out);
             for (p, o) in ps.iter().zip(&out) {
                 let want = p.eval_with(|v| x[vars.iter().position(|&w| w == v).expect("xyz")]);
-                prop_assert!(close(*o, want, magnitude(p, &x)), "{} at {:?}: {} vs {}", p, x, o, want);
+                prop_assert!(abs_diff_eq!(*o, want, epsilon = tol(magnitude(p, &x))), "{} at {:?}: {} vs {}", p, x, o, want);
             }
             prop_assert_eq!(c.eval(&x), out.clone());
         }
@@ -805,7 +807,7 @@ proptest! {
             }
         }
         for (e, f) in exact.iter().zip(&num) {
-            prop_assert!(close(e.to_f64(), *f, mag), "{}: {} vs {}", g.name(), e, f);
+            prop_assert!(abs_diff_eq!(e.to_f64(), *f, epsilon = tol(mag)), "{}: {} vs {}", g.name(), e, f);
         }
     }
 
@@ -1643,6 +1645,7 @@ fn not_ideal_and_not_subalgebra_name_the_bracket() {
     assert_eq!(
         e,
         Error::Dimension {
+            what: "a vector".into(),
             expected: 4,
             got: 1
         }

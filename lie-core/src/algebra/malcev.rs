@@ -28,8 +28,8 @@
 //! assert_eq!(catalogue::sl2().malcev_order(), None);
 //! ```
 
-use crate::algebra::LieAlgebra;
-use crate::linalg::Subspace;
+use crate::LieAlgebra;
+use crate::Subspace;
 
 impl LieAlgebra {
     /// An adapted ordering of the basis (as basis indices, in product
