@@ -250,12 +250,11 @@ impl PolynomialAction {
         let all: Vec<Var> = sv.iter().chain(&gv).copied().collect();
         let mut polys = Vec::new();
         for (i, f) in formulas.iter().enumerate() {
-            let p = lie_core::parse_poly(f, Some(&all)).map_err(|source| {
-                lie_core::Error::Parse {
+            let p =
+                lie_core::parse_poly(f, Some(&all)).map_err(|source| lie_core::Error::Parse {
                     context: format!("action component {}", i + 1),
                     source,
-                }
-            })?;
+                })?;
             polys.push(p);
         }
         PolynomialAction::new(group, &sv, &gv, polys)

@@ -105,12 +105,11 @@ impl VectorField {
         }
         let mut comps = Vec::with_capacity(components.len());
         for (k, c) in components.iter().enumerate() {
-            let p = lie_core::parse_poly(c, Some(&vars)).map_err(|source| {
-                lie_core::Error::Parse {
+            let p =
+                lie_core::parse_poly(c, Some(&vars)).map_err(|source| lie_core::Error::Parse {
                     context: format!("component {} ({})", k + 1, state[k]),
                     source,
-                }
-            })?;
+                })?;
             comps.push(p);
         }
         VectorField::new(&vars, comps)

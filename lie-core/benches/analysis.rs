@@ -39,7 +39,7 @@ fn analysis(c: &mut Criterion) {
 }
 
 /// Everything `lie algebra` reports, computed by the algebra.
-fn structure(g: &LieAlgebra) -> impl Sized {
+fn structure(g: &LieAlgebra) -> impl Sized + use<> {
     (
         g.nonzero_brackets(),
         g.step(),

@@ -55,7 +55,10 @@ mod tests {
 
     #[test]
     fn names_files_and_their_errors() {
-        assert_eq!(resolve_algebra("chained:4").unwrap(), catalogue::kinematic_car());
+        assert_eq!(
+            resolve_algebra("chained:4").unwrap(),
+            catalogue::kinematic_car()
+        );
         assert!(matches!(
             resolve_algebra("chained:2"),
             Err(Error::CatalogueParameter { .. })
@@ -67,15 +70,28 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("lie-core-resolve-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let with = dir.join("with.toml");
-        std::fs::write(&with, "basis = [\"x\", \"y\", \"z\"]\n[brackets]\n\"[x,y]\" = \"z\"\n")
-            .unwrap();
+        std::fs::write(
+            &with,
+            "basis = [\"x\", \"y\", \"z\"]\n[brackets]\n\"[x,y]\" = \"z\"\n",
+        )
+        .unwrap();
         let g = resolve_algebra(with.to_str().unwrap()).unwrap();
         assert_eq!(g.dim(), 3);
         assert_eq!(g.step(), Some(2));
         let without = dir.join("without.toml");
         std::fs::write(&without, "name = \"nothing\"\n").unwrap();
         let err = resolve_algebra(without.to_str().unwrap()).unwrap_err();
-        assert!(matches!(err, Error::Spec { line: 1, column: 1, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                Error::Spec {
+                    line: 1,
+                    column: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

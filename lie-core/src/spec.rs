@@ -33,11 +33,11 @@ use std::ops::Range;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use crate::LieAlgebra;
 use crate::Error;
-use crate::parse_poly;
+use crate::LieAlgebra;
 use crate::Poly;
 use crate::Var;
+use crate::parse_poly;
 use crate::poly::is_identifier;
 
 /// A parsed and validated spec file.

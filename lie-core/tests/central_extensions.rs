@@ -38,7 +38,10 @@ fn small_rational() -> impl Strategy<Value = Rational> {
 
 /// An algebra of [`ALGEBRAS`] and `len` random rationals.
 fn algebra_and_coefficients(len: usize) -> impl Strategy<Value = (LieAlgebra, Vec<Rational>)> {
-    (0..ALGEBRAS.len(), prop::collection::vec(small_rational(), len))
+    (
+        0..ALGEBRAS.len(),
+        prop::collection::vec(small_rational(), len),
+    )
         .prop_map(|(i, c)| (ALGEBRAS[i].clone(), c))
 }
 
@@ -155,7 +158,9 @@ proptest! {
 #[test]
 fn the_papers_extensions_of_h3_are_not_equivalent() {
     let a4 = linalg::unit(4, 3);
-    let g4 = catalogue::rigid_body().central_extension_cocycle(&a4).unwrap();
+    let g4 = catalogue::rigid_body()
+        .central_extension_cocycle(&a4)
+        .unwrap();
     let car = catalogue::kinematic_car()
         .central_extension_cocycle(&a4)
         .unwrap();

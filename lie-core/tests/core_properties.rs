@@ -30,11 +30,11 @@
 use std::collections::HashMap;
 use std::sync::LazyLock;
 
+use approx::abs_diff_eq;
 use lie_core::free_nilpotent::{free_nilpotent, witt_dimension};
 use lie_core::{
     CompiledPolys, Error, LieAlgebra, Monomial, Poly, Rational, Spec, Subspace, Var, catalogue,
 };
-use approx::abs_diff_eq;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 

@@ -31,8 +31,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput};
-use lie_ode::{self as ode, Options};
 use lie_core::{CompiledPolys, LieAlgebra, catalogue};
+use lie_ode::{self as ode, Options};
 use lie_reduction::quadrature::PropagationScratch;
 use lie_reduction::{Propagator, WeiNorman};
 

@@ -166,9 +166,9 @@ use std::sync::OnceLock;
 use nalgebra::{DMatrix, Matrix2, Vector2};
 use num_dual::DualNum;
 
-use lie_ode::{self as ode, Options};
 use lie_groups::MatrixRepresentation;
 use lie_homogeneous::{Action, VectorField};
+use lie_ode::{self as ode, Options};
 use lie_reduction::{ReductionError, reduced_generator};
 
 use crate::controls::{Controls, Input};

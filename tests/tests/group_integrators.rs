@@ -4,8 +4,8 @@
 //!
 //! Run with `--nocapture` to see the measured errors, ratios and defects.
 
-use lie_ode::{Options, integrate};
 use lie_groups::MatrixRepresentation;
+use lie_ode::{Options, integrate};
 use lie_reduction::integrators::{
     GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
 };

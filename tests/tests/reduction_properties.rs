@@ -30,10 +30,10 @@
 
 use std::sync::LazyLock;
 
-use lie_ode::{self as ode, Options};
 use lie_core::{CompiledPolys, LieAlgebra, Poly, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup, GroupError, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{PolynomialAction, VectorField, action_from_fields, lie_closure};
+use lie_ode::{self as ode, Options};
 use lie_reduction::{
     NumericOptions, NumericWeiNorman, PiecewisePolynomial, Propagator, Reduction, ReductionError,
     Segment, WeiNorman, indices_of, integrate_numeric, solve_on_space,

@@ -43,9 +43,9 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use lie_core::catalogue;
-use lie_ode::Options;
 use lie_groups::{Coordinates, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{VectorField, check_axioms_at, fundamental_field_at, lie_closure};
+use lie_ode::Options;
 use lie_reduction::reduced_generator;
 use lie_systems::riccati::{
     Coefficients, GeneralSolution, Mobius, MobiusAction, ParticularSolution, ProjectivePath,

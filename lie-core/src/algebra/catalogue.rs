@@ -22,8 +22,8 @@
 //! assert!(catalogue::by_name("chained:2").is_err());
 //! ```
 
-use crate::LieAlgebra;
 use crate::Error;
+use crate::LieAlgebra;
 use crate::free_nilpotent::free_nilpotent;
 
 /// The fixed built-in names (the parametrised ones are `chained:N` and

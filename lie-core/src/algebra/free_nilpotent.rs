@@ -29,8 +29,8 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use crate::LieAlgebra;
 use crate::Error;
+use crate::LieAlgebra;
 use crate::Rational;
 
 /// Largest dimension the catalogue builds (the structure theory is exact

@@ -18,9 +18,9 @@ mod quotient;
 mod series;
 mod structure;
 
+pub use cocycle::CentralExtension;
 pub use named::{
     Aff1Algebra, ChainedAlgebra, HeisenbergAlgebra, KinematicCarAlgebra, NamedAlgebra,
     RigidBodyAlgebra, Se2Algebra, Sl2Algebra, So3Algebra,
 };
-pub use cocycle::CentralExtension;
 pub use structure::{Builder, Coefficient, LieAlgebra};

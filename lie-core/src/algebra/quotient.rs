@@ -21,11 +21,11 @@
 //! assert!(h3.nonzero_brackets().len() == 1);
 //! ```
 
-use crate::LieAlgebra;
 use crate::Error;
+use crate::LieAlgebra;
+use crate::Rational;
 use crate::Subspace;
 use crate::linalg::unit;
-use crate::Rational;
 
 impl LieAlgebra {
     /// The span of the given elements, as a subspace of the algebra.
@@ -36,6 +36,7 @@ impl LieAlgebra {
     pub fn subspace(&self, elements: &[Vec<Rational>]) -> Result<Subspace, Error> {
         if let Some(v) = elements.iter().find(|v| v.len() != self.dim()) {
             return Err(Error::Dimension {
+                what: "a vector".into(),
                 expected: self.dim(),
                 got: v.len(),
             });

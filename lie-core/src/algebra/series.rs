@@ -25,9 +25,9 @@
 //! ```
 
 use crate::LieAlgebra;
+use crate::Rational;
 use crate::Subspace;
 use crate::linalg::kernel;
-use crate::Rational;
 
 impl LieAlgebra {
     /// The span of all brackets `[u, w]`, `u` in `a`, `w` in `b`.

@@ -673,11 +673,10 @@ impl LieAlgebra {
     ///
     /// [`Error::Parse`] (with the column) or [`Error::NotLinear`].
     pub fn parse_element(&self, text: &str) -> Result<Vec<Rational>, Error> {
-        let p =
-            crate::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
-                context: format!("element of {}", self.name),
-                source,
-            })?;
+        let p = crate::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
+            context: format!("element of {}", self.name),
+            source,
+        })?;
         p.linear_coefficients(&self.vars)
     }
 }

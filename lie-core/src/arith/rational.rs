@@ -477,7 +477,6 @@ impl One for Rational {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -19,5 +19,5 @@ mod var;
 pub use compiled::CompiledPolys;
 pub use parse::{ParseError, parse_poly};
 pub use polynomial::{Monomial, Poly};
-pub(crate) use var::is_identifier;
 pub use var::Var;
+pub(crate) use var::is_identifier;

@@ -30,8 +30,8 @@
 
 use std::collections::HashMap;
 
-use crate::{Monomial, Poly};
 use crate::Var;
+use crate::{Monomial, Poly};
 
 /// The kinds of atoms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

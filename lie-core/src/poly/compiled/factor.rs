@@ -3,7 +3,7 @@
 //! a hashed expression DAG, and the register allocation of the resulting
 //! straight-line code (see the docs of the parent module).
 
-use super::{CompiledPolys, FastMap, Instr, NO_STORE, Op, Out};
+use super::{CompiledPolys, FastMap, Instr, NO_STORE, Op, Out, Sums};
 use crate::Rational;
 
 /// A polynomial as sorted `(exponents by input position, coefficient)`.
@@ -50,7 +50,7 @@ impl Node {
         }
     }
 
-    pub(super) fn flops(&self) -> usize {
+    fn flops(&self) -> usize {
         match self {
             Node::Input => 0,
             Node::MulAdd(..) | Node::ScaleAdd(..) => 2,
@@ -277,7 +277,7 @@ impl Builder {
         live
     }
 
-    fn flops(&self, outs: &[Val]) -> usize {
+    pub(super) fn flops(&self, outs: &[Val]) -> usize {
         let live = self.live(outs);
         self.nodes
             .iter()

@@ -60,9 +60,8 @@
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
-use crate::{Monomial, Poly};
-use crate::Rational;
 use crate::Var;
+use crate::{Monomial, Poly};
 
 mod factor;
 
