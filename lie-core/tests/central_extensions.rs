@@ -45,16 +45,6 @@ fn algebra_and_coefficients(len: usize) -> impl Strategy<Value = (LieAlgebra, Ve
         .prop_map(|(i, c)| (ALGEBRAS[i].clone(), c))
 }
 
-fn combine(c: &[Rational], vectors: &[Vec<Rational>], n: usize) -> Vec<Rational> {
-    let mut out = vec![Rational::ZERO; n];
-    for (ci, v) in c.iter().zip(vectors) {
-        for (o, x) in out.iter_mut().zip(v) {
-            *o = &*o + &(ci * x);
-        }
-    }
-    out
-}
-
 /// A non-zero central element of `g` from the coefficients `c` on a basis
 /// of the centre, if the centre is not zero.
 fn central_element(g: &LieAlgebra, c: &[Rational]) -> Option<Vec<Rational>> {
@@ -62,7 +52,7 @@ fn central_element(g: &LieAlgebra, c: &[Rational]) -> Option<Vec<Rational>> {
     if z.dim() == 0 {
         return None;
     }
-    let mut v = combine(c, z.basis(), g.dim());
+    let mut v = linalg::combine(c, z.basis(), g.dim());
     if v.iter().all(Rational::is_zero) {
         v = z.basis()[0].clone();
     }

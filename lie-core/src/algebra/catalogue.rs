@@ -211,16 +211,22 @@ mod tests {
 
     #[test]
     fn bad_names_and_parameters() {
-        let e = by_name("chained:2").unwrap_err();
-        assert!(e.to_string().contains("N >= 3"), "{e}");
-        let e = by_name("chained:x").unwrap_err();
-        assert!(e.to_string().contains("'x'"), "{e}");
-        let e = by_name("free-nilpotent:0,3").unwrap_err();
-        assert!(e.to_string().contains("generator"), "{e}");
-        let e = by_name("free-nilpotent:2").unwrap_err();
-        assert!(e.to_string().contains("2 comma-separated"), "{e}");
+        let parameter = |name: &str, what: &str| {
+            let e = by_name(name).unwrap_err();
+            assert!(
+                matches!(&e, Error::CatalogueParameter { name: n, detail } if n == name && detail.contains(what)),
+                "{e}"
+            );
+        };
+        parameter("chained:2", "N >= 3");
+        parameter("chained:x", "'x'");
+        parameter("free-nilpotent:0,3", "generator");
+        parameter("free-nilpotent:2", "2 comma-separated");
         let e = by_name("su2").unwrap_err();
-        assert!(e.to_string().contains("heisenberg"), "{e}");
+        assert!(
+            matches!(&e, Error::UnknownAlgebra { known, .. } if known.contains("heisenberg")),
+            "{e}"
+        );
         assert!(by_name("chained:100000").is_err());
     }
 

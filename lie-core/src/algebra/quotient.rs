@@ -142,7 +142,7 @@ impl LieAlgebra {
 
 #[cfg(test)]
 mod tests {
-    use crate::catalogue;
+    use crate::{Error, catalogue};
 
     #[test]
     fn ideals_and_subalgebras() {
@@ -154,9 +154,12 @@ mod tests {
         assert!(!g4.is_ideal(&a1));
         let a12 = g4.span_of_names(&["a1", "a2"]).unwrap();
         let e = g4.check_subalgebra(&a12).unwrap_err();
-        assert!(e.to_string().contains("a3"), "{e}");
+        assert!(
+            matches!(&e, Error::NotSubalgebra { value, .. } if value == "a3"),
+            "{e}"
+        );
         let e = g4.quotient(&a1).unwrap_err();
-        assert!(e.to_string().contains("not an ideal"), "{e}");
+        assert!(matches!(e, Error::NotIdeal { .. }), "{e}");
         assert!(g4.quotient(&g4.full()).is_err());
         assert!(g4.span_of_names(&["b"]).is_err());
     }
