@@ -14,7 +14,7 @@ use crate::tableau::{DENSE_COEFFS, coef};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
     /// Final time (`t1`, or the time of the step after which the hook of
-    /// [`integrate_with`] stopped the integration).
+    /// [`integrate_with`](crate::integrate_with) stopped the integration).
     pub t: f64,
     /// State at [`Solution::t`].
     pub y: Vec<f64>,
@@ -24,7 +24,7 @@ pub struct Solution {
     pub rejected_steps: usize,
     /// Number of right-hand side evaluations.
     pub evaluations: usize,
-    /// Whether the hook of [`integrate_with`] stopped the integration
+    /// Whether the hook of [`integrate_with`](crate::integrate_with) stopped the integration
     /// before `t1`.
     pub stopped: bool,
     pub(crate) dense: Option<Dense>,
@@ -92,7 +92,7 @@ impl Dense {
 }
 
 impl Solution {
-    /// Whether the solution carries a dense output ([`Options::dense`]).
+    /// Whether the solution carries a dense output ([`Options::dense`](crate::Options::dense)).
     pub fn has_dense_output(&self) -> bool {
         self.dense.is_some()
     }

@@ -56,12 +56,12 @@ impl Default for Options {
     }
 }
 
-/// What the step hook of [`integrate_with`] asks the integrator to do.
+/// What the step hook of [`integrate_with`](crate::integrate_with) asks the integrator to do.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Control {
     /// Go on with the next step.
     Continue,
-    /// Stop after this step; [`Solution::stopped`] is then `true`.
+    /// Stop after this step; [`Solution::stopped`](crate::Solution::stopped) is then `true`.
     Stop,
 }
 

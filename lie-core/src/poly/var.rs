@@ -46,8 +46,8 @@ impl Var {
     /// The variable called `name` (interned on first use).
     ///
     /// The caller is responsible for `name` being a valid identifier when
-    /// the variable is to be printed and parsed back (see
-    /// [`is_identifier`]).
+    /// the variable is to be printed and parsed back (a name of the
+    /// expression syntax, `[A-Za-z_][A-Za-z0-9_]*`).
     pub fn new(name: &str) -> Var {
         if let Some(&i) = interner()
             .read()

@@ -491,7 +491,7 @@ impl CompiledPolys {
     }
 
     /// Evaluates at `x` into `out` with a scratch buffer on the stack when
-    /// [`CompiledPolys::scratch_len`] is at most [`STACK_SCRATCH`] (no
+    /// [`CompiledPolys::scratch_len`] is at most 256 (no
     /// allocation), on the heap otherwise.
     #[inline]
     pub fn eval_to(&self, x: &[f64], out: &mut [f64]) {
