@@ -43,7 +43,7 @@ pub(crate) struct Dense {
 }
 
 impl Dense {
-    pub(crate) fn new(t0: f64, y0: &[f64]) -> Self {
+    fn new(t0: f64, y0: &[f64]) -> Self {
         Dense {
             n: y0.len(),
             times: vec![t0],
@@ -92,6 +92,20 @@ impl Dense {
 }
 
 impl Solution {
+    /// The solution at the start `(t0, y0)`, before any step, with an empty
+    /// dense output when `dense`.
+    pub(crate) fn start(t0: f64, y0: &[f64], dense: bool) -> Solution {
+        Solution {
+            t: t0,
+            y: y0.to_vec(),
+            accepted_steps: 0,
+            rejected_steps: 0,
+            evaluations: 0,
+            stopped: false,
+            dense: dense.then(|| Dense::new(t0, y0)),
+        }
+    }
+
     /// Whether the solution carries a dense output ([`Options::dense`](crate::Options::dense)).
     pub fn has_dense_output(&self) -> bool {
         self.dense.is_some()

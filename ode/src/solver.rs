@@ -1,7 +1,7 @@
 //! The drivers: adaptive integration with an optional step hook, and
 //! integration with equal steps.
 
-use crate::dense::{Dense, Solution};
+use crate::dense::Solution;
 use crate::error::OdeError;
 use crate::stages::Work;
 use crate::step_control::{Control, Options, check_options, initial_step};
@@ -63,15 +63,7 @@ where
     check_options(opts)?;
     let n = y0.len();
     let mut work = Work::new(n);
-    let mut sol = Solution {
-        t: t0,
-        y: y0.to_vec(),
-        accepted_steps: 0,
-        rejected_steps: 0,
-        evaluations: 0,
-        stopped: false,
-        dense: opts.dense.then(|| Dense::new(t0, y0)),
-    };
+    let mut sol = Solution::start(t0, y0, opts.dense);
     if t0 == t1 {
         return Ok(sol);
     }
@@ -212,15 +204,7 @@ where
 {
     check_problem(t0, y0, t1)?;
     let n = y0.len();
-    let mut sol = Solution {
-        t: t0,
-        y: y0.to_vec(),
-        accepted_steps: 0,
-        rejected_steps: 0,
-        evaluations: 0,
-        stopped: false,
-        dense: dense.then(|| Dense::new(t0, y0)),
-    };
+    let mut sol = Solution::start(t0, y0, dense);
     if t0 == t1 {
         return Ok(sol);
     }
