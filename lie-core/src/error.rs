@@ -89,12 +89,31 @@ pub enum Error {
         /// Why: the bracket that does not vanish, or that it is zero.
         reason: String,
     },
-    /// Structure constants of the wrong shape.
-    #[error("structure constants have the wrong shape: {detail}")]
-    Shape {
-        /// What was wrong.
-        detail: String,
+    /// A table of structure constants that is not `n x n x n`.
+    #[error(
+        "structure constants have the wrong shape: expected an {dim} x {dim} x {dim} table for a basis of {dim} elements"
+    )]
+    TableShape {
+        /// The dimension `n` of the basis.
+        dim: usize,
     },
+    /// A bracket `[a_i, a_j]` with an index out of range.
+    #[error(
+        "structure constants have the wrong shape: bracket index ({i}, {j}) out of range for dimension {dim}"
+    )]
+    BracketIndex {
+        /// First index.
+        i: usize,
+        /// Second index.
+        j: usize,
+        /// The dimension.
+        dim: usize,
+    },
+    /// New basis vectors that are linearly dependent.
+    #[error(
+        "structure constants have the wrong shape: the new basis vectors are linearly dependent"
+    )]
+    DependentBasis,
     /// `[a_i, a_j] != -[a_j, a_i]` (or `[a_i, a_i] != 0`).
     #[error("not antisymmetric: [{left},{right}] = {value} but [{right},{left}] = {opposite}")]
     NotAntisymmetric {

@@ -200,7 +200,7 @@ impl LieAlgebra {
     /// # Errors
     ///
     /// [`Error::EmptyBasis`], [`Error::DuplicateBasisName`],
-    /// [`Error::InvalidBasisName`], [`Error::Shape`],
+    /// [`Error::InvalidBasisName`], [`Error::TableShape`],
     /// [`Error::NotAntisymmetric`], [`Error::Jacobi`].
     pub fn from_structure_constants(
         name: &str,
@@ -214,9 +214,7 @@ impl LieAlgebra {
             || c.iter()
                 .any(|r| r.len() != n || r.iter().any(|v| v.len() != n))
         {
-            return Err(Error::Shape {
-                detail: format!("expected an {n} x {n} x {n} table for a basis of {n} elements"),
-            });
+            return Err(Error::TableShape { dim: n });
         }
         let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
         let mut upper: Upper = vec![Vec::new(); n * n];
@@ -247,7 +245,7 @@ impl LieAlgebra {
     /// # Errors
     ///
     /// As [`LieAlgebra::from_structure_constants`], plus
-    /// [`Error::InconsistentBracket`] and [`Error::Dimension`].
+    /// [`Error::InconsistentBracket`], [`Error::BracketIndex`] and [`Error::Dimension`].
     pub fn from_brackets(
         name: &str,
         basis: &[&str],
@@ -262,9 +260,7 @@ impl LieAlgebra {
         for (i, j, v) in brackets {
             let (i, j) = (*i, *j);
             if i >= n || j >= n {
-                return Err(Error::Shape {
-                    detail: format!("bracket index ({i}, {j}) out of range for dimension {n}"),
-                });
+                return Err(Error::BracketIndex { i, j, dim: n });
             }
             if v.len() != n {
                 return Err(Error::Dimension {
@@ -612,7 +608,7 @@ impl LieAlgebra {
     /// # Errors
     ///
     /// [`Error::Dimension`] for vectors of the wrong length or a wrong number
-    /// of names, [`Error::Shape`] if the vectors are not a basis, and the
+    /// of names, [`Error::DependentBasis`] if the vectors are not a basis, and the
     /// basis-name errors of [`LieAlgebra::from_brackets`].
     pub fn change_basis(
         &self,
@@ -635,9 +631,7 @@ impl LieAlgebra {
             });
         }
         if crate::linalg::rank(new_basis, n) != n {
-            return Err(Error::Shape {
-                detail: "the new basis vectors are linearly dependent".into(),
-            });
+            return Err(Error::DependentBasis);
         }
         // Coordinates in the new basis: solve B^T c = v, B^T having the new
         // basis vectors as columns.
@@ -790,13 +784,16 @@ mod tests {
             .bracket("a", "c", "b")
             .build()
             .unwrap_err();
-        assert!(e.to_string().contains("'c'"), "{e}");
+        assert!(
+            matches!(&e, Error::UnknownBasisName { name, .. } if name == "c"),
+            "{e}"
+        );
         let e = LieAlgebra::builder("x", &["a", "b"])
             .bracket("a", "b", "b")
             .bracket("b", "a", "b")
             .build()
             .unwrap_err();
-        assert!(e.to_string().contains("inconsistent"), "{e}");
+        assert!(matches!(e, Error::InconsistentBracket { .. }), "{e}");
         let e = LieAlgebra::builder("x", &["a", "b"])
             .bracket("a", "a", "b")
             .build()
@@ -812,7 +809,7 @@ mod tests {
             .build()
             .unwrap_err();
         assert!(
-            e.to_string().contains("bracket [a,b]") && e.to_string().contains("column 4"),
+            matches!(&e, Error::Parse { context, source } if context == "bracket [a,b]" && source.column == 4),
             "{e}"
         );
         let e = LieAlgebra::builder("x", &["1a"]).build().unwrap_err();
@@ -838,7 +835,7 @@ mod tests {
         singular[1] = singular[0].clone();
         assert!(matches!(
             g4.change_basis(&singular, &["a1", "a2", "a3", "a4"]),
-            Err(Error::Shape { .. })
+            Err(Error::DependentBasis)
         ));
         assert!(g4.change_basis(&b[..3], &["a1", "a2", "a3"]).is_err());
     }
@@ -864,6 +861,6 @@ mod tests {
         let e = LieAlgebra::from_structure_constants("x", &["a", "b"], &c).unwrap_err();
         assert!(matches!(e, Error::NotAntisymmetric { .. }), "{e}");
         let e = LieAlgebra::from_structure_constants("x", &["a"], &c).unwrap_err();
-        assert!(matches!(e, Error::Shape { .. }), "{e}");
+        assert!(matches!(e, Error::TableShape { dim: 1 }), "{e}");
     }
 }

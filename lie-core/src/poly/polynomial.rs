@@ -696,7 +696,10 @@ mod tests {
         let f = p("x^2*y - 1/4");
         assert_eq!(f.eval_f64(&[x, y], &[2.0, 3.0]).unwrap(), 11.75);
         let e = f.eval_f64(&[x], &[2.0]).unwrap_err();
-        assert!(e.to_string().contains("'y'"), "{e}");
+        assert!(
+            matches!(&e, crate::Error::MissingVariable { name, .. } if name == "y"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -707,7 +710,10 @@ mod tests {
             vec![Rational::from(2), Rational::new(-1, 3)]
         );
         let e = p("a1*a2 + a1").linear_coefficients(&vars).unwrap_err();
-        assert!(e.to_string().contains("a1*a2"), "{e}");
+        assert!(
+            matches!(&e, crate::Error::NotLinear { term, .. } if term == "a1*a2"),
+            "{e}"
+        );
         assert!(p("a3").linear_coefficients(&vars).is_err());
         assert!(p("1 + a1").linear_coefficients(&vars).is_err());
     }
