@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use lie_reduction::{ClosedFormWeiNorman, Propagator, WeiNorman};
 
-use crate::{CliError, emit, print_json, resolve};
+use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie wei-norman`.
 #[derive(clap::Args, Debug)]
@@ -52,7 +52,7 @@ pub fn name_list(list: &[String]) -> Vec<&str> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = resolve::algebra(&args.algebra)?;
+    let g = lie_core::resolve_algebra(&args.algebra)?;
     if !g.is_nilpotent() {
         return closed_form(args, &g);
     }

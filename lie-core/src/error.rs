@@ -3,7 +3,7 @@
 //! Every variant carries what a person needs to fix the input: the names
 //! involved, the offending text, and for files the line and column.
 
-use crate::parse::ParseError;
+use crate::ParseError;
 
 /// Errors of `lie-core`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -64,12 +64,56 @@ pub enum Error {
         /// The basis.
         basis: Vec<String>,
     },
-    /// Structure constants of the wrong shape.
-    #[error("structure constants have the wrong shape: {detail}")]
-    Shape {
-        /// What was wrong.
-        detail: String,
+    /// A list of basis names (an order, the inputs, ...) names an element
+    /// that is not in the basis.
+    #[error(
+        "{what} [{}] is not valid for the basis ({}): '{name}' is not a basis element",
+        given.join(","),
+        basis.join(",")
+    )]
+    NameNotInBasis {
+        /// What the list is (`order`, `inputs`, ...).
+        what: String,
+        /// The first name that is not in the basis.
+        name: String,
+        /// The list as given.
+        given: Vec<String>,
+        /// The basis.
+        basis: Vec<String>,
     },
+    /// An element that should be central (and non-zero) is not.
+    #[error("'{element}' is not a non-zero central element: {reason}")]
+    NotCentral {
+        /// The element, in basis names.
+        element: String,
+        /// Why: the bracket that does not vanish, or that it is zero.
+        reason: String,
+    },
+    /// A table of structure constants that is not `n x n x n`.
+    #[error(
+        "structure constants have the wrong shape: expected an {dim} x {dim} x {dim} table for a basis of {dim} elements"
+    )]
+    TableShape {
+        /// The dimension `n` of the basis.
+        dim: usize,
+    },
+    /// A bracket `[a_i, a_j]` with an index out of range.
+    #[error(
+        "structure constants have the wrong shape: bracket index ({i}, {j}) out of range for dimension {dim}"
+    )]
+    BracketIndex {
+        /// First index.
+        i: usize,
+        /// Second index.
+        j: usize,
+        /// The dimension.
+        dim: usize,
+    },
+    /// New basis vectors that are linearly dependent.
+    #[error(
+        "structure constants have the wrong shape: the new basis vectors are linearly dependent"
+    )]
+    DependentBasis,
     /// `[a_i, a_j] != -[a_j, a_i]` (or `[a_i, a_i] != 0`).
     #[error("not antisymmetric: [{left},{right}] = {value} but [{right},{left}] = {opposite}")]
     NotAntisymmetric {
@@ -106,9 +150,11 @@ pub enum Error {
         /// The non-zero Jacobiator, in basis names.
         value: String,
     },
-    /// A vector of the wrong length.
-    #[error("expected a vector of length {expected}, got {got}")]
+    /// A vector (or matrix) of the wrong length.
+    #[error("expected {what} of length {expected}, got {got}")]
     Dimension {
+        /// What has the wrong length (e.g. `a vector`).
+        what: String,
         /// Expected length.
         expected: usize,
         /// Actual length.

@@ -31,8 +31,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput};
-use lie_core::ode::{self, Options};
 use lie_core::{CompiledPolys, LieAlgebra, catalogue};
+use lie_ode::{self as ode, Options};
 use lie_reduction::PropagationScratch;
 use lie_reduction::{Propagator, WeiNorman};
 

@@ -1,6 +1,6 @@
 //! The error type of `lie-reduction`.
 
-use lie_core::ode::OdeError;
+use lie_ode::OdeError;
 
 use crate::integrators::IntegratorError;
 use crate::sequence::QuadratureObstacle;
@@ -17,8 +17,7 @@ pub enum ReductionError {
     /// An error of the homogeneous-space layer.
     #[error(transparent)]
     Homogeneous(#[from] lie_homogeneous::HomogeneousError),
-    /// An error of the ODE integrator (at the merge with `lie-ode`:
-    /// `Ode(#[from] lie_ode::OdeError)`).
+    /// An error of the ODE integrator ([`lie_ode`]).
     #[error("numeric integration failed: {0}")]
     Ode(#[from] OdeError),
     /// A Lie-group integrator failed (other than by its controls, which are

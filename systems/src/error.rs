@@ -112,7 +112,7 @@ pub enum SystemError {
     ThreadPool(String),
     /// The direct integration failed.
     #[error("direct integration failed: {0}")]
-    Integration(#[source] lie_core::ode::OdeError),
+    Integration(#[source] lie_ode::OdeError),
     /// A plot could not be written.
     #[error("cannot write the plot: {0}")]
     Plot(String),

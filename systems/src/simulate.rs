@@ -7,7 +7,7 @@
 //!   (inputs `chained`), mapped back to the physical state; or the system's
 //!   own closed form ([`Exact`]);
 //! - [`Method::Direct`]: the adaptive Dormand–Prince 8(5,3) integrator of
-//!   [`lie_core::ode`] on the original equations, segment by segment (for
+//!   [`lie_ode`] on the original equations, segment by segment (for
 //!   the car with chained inputs, the physical inputs are computed from the
 //!   chained ones through the feedback at every evaluation).
 //!
@@ -24,7 +24,7 @@
 //! assert!(diff < 1e-9);
 //! ```
 
-use lie_core::ode::{self, Options};
+use lie_ode::{self as ode, Options};
 
 use crate::controls::{Controls, InputKind};
 use crate::error::{NoExact, ParameterError, SystemError};

@@ -6,7 +6,7 @@ use std::sync::LazyLock;
 
 use nalgebra::Matrix2;
 
-use lie_core::ode::Options;
+use lie_ode::Options;
 
 use crate::controls::{Controls, Input};
 use crate::domain::Domain;

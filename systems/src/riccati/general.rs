@@ -120,7 +120,7 @@ pub(crate) fn rule() -> &'static Rule {
 /// in homogeneous coordinates gives every other one by quadratures.
 ///
 /// ```
-/// use lie_core::ode::Options;
+/// use lie_ode::Options;
 /// use lie_systems::riccati::{
 ///     Coefficients, GeneralSolution, ProjectivePoint, ReductionOptions, integrate_projective,
 /// };

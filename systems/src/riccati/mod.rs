@@ -68,7 +68,7 @@
 //! `Method::Exact` uses this; `Method::Direct` integrates
 //! `x' = b0 + b1 x + b2 x^2` in the affine chart and stops at a pole with
 //! [`SystemError::LeftDomain`](crate::SystemError::LeftDomain) naming the time, while
-//! [`integrate_projective`] (DOP853 of [`lie_core::ode`] on `(p, q)`) goes
+//! [`integrate_projective`] (DOP853 of [`lie_ode`] on `(p, q)`) goes
 //! through it.
 //!
 //! # Reduction from particular solutions (Theorem 1, teor_reduccion)

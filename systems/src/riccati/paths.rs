@@ -3,7 +3,7 @@
 //! `(p, q)' = A(t) (p, q)` is linear, so its solutions pass through the
 //! poles `x = ∞` of the affine chart; DOP853 integrates it piece by piece.
 
-use lie_core::ode::{self, Options};
+use lie_ode::{self as ode, Options};
 
 use super::action::generator;
 use super::coefficients::Coefficients;
@@ -121,7 +121,7 @@ impl ParticularSolution for ProjectivePath {
 }
 
 /// Integrates `(p, q)' = A(t) (p, q)` ([`generator`]) from `x0` at `t0` to
-/// `t1` (either direction) with the adaptive DOP853 of [`lie_core::ode`]
+/// `t1` (either direction) with the adaptive DOP853 of [`lie_ode`]
 /// (dense output is always kept), split at the breakpoints of `b`. In
 /// homogeneous coordinates the Riccati equation is linear and has no
 /// finite-time blow-up: poles of `x(t)` are zeros of `q`.

@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use lie_core::ode::Options;
+use lie_ode::Options;
 
 use super::coefficients::Coefficients;
 use super::general::{GeneralSolution, ReductionOptions};

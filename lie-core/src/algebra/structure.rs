@@ -25,9 +25,11 @@
 //! - brackets of vectors: [`LieAlgebra::bracket`] (generic);
 //! - matrices: [`LieAlgebra::ad`], [`LieAlgebra::ad_of`],
 //!   [`LieAlgebra::killing_form`];
-//! - structure theory (module [`crate::series`]): series, centre,
-//!   nilpotency, solvability, step; (module [`crate::quotient`]):
-//!   subalgebras, ideals, quotients.
+//! - structure theory: [`LieAlgebra::lower_central_series`],
+//!   [`LieAlgebra::center`], [`LieAlgebra::is_nilpotent`],
+//!   [`LieAlgebra::step`]; [`LieAlgebra::is_ideal`],
+//!   [`LieAlgebra::quotient`]; [`LieAlgebra::central_extension_cocycle`];
+//! - names: [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`].
 //!
 //! # Examples
 //!
@@ -60,10 +62,11 @@
 
 use std::collections::HashMap;
 
-use crate::error::Error;
-use crate::poly::Poly;
-use crate::rational::Rational;
-use crate::var::{Var, is_identifier};
+use crate::Error;
+use crate::Poly;
+use crate::Rational;
+use crate::Var;
+use crate::poly::is_identifier;
 
 /// A ring of coefficients for elements `sum_i x_i a_i` of a Lie algebra.
 ///
@@ -197,7 +200,7 @@ impl LieAlgebra {
     /// # Errors
     ///
     /// [`Error::EmptyBasis`], [`Error::DuplicateBasisName`],
-    /// [`Error::InvalidBasisName`], [`Error::Shape`],
+    /// [`Error::InvalidBasisName`], [`Error::TableShape`],
     /// [`Error::NotAntisymmetric`], [`Error::Jacobi`].
     pub fn from_structure_constants(
         name: &str,
@@ -211,9 +214,7 @@ impl LieAlgebra {
             || c.iter()
                 .any(|r| r.len() != n || r.iter().any(|v| v.len() != n))
         {
-            return Err(Error::Shape {
-                detail: format!("expected an {n} x {n} x {n} table for a basis of {n} elements"),
-            });
+            return Err(Error::TableShape { dim: n });
         }
         let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
         let mut upper: Upper = vec![Vec::new(); n * n];
@@ -244,7 +245,7 @@ impl LieAlgebra {
     /// # Errors
     ///
     /// As [`LieAlgebra::from_structure_constants`], plus
-    /// [`Error::InconsistentBracket`] and [`Error::Dimension`].
+    /// [`Error::InconsistentBracket`], [`Error::BracketIndex`] and [`Error::Dimension`].
     pub fn from_brackets(
         name: &str,
         basis: &[&str],
@@ -259,12 +260,11 @@ impl LieAlgebra {
         for (i, j, v) in brackets {
             let (i, j) = (*i, *j);
             if i >= n || j >= n {
-                return Err(Error::Shape {
-                    detail: format!("bracket index ({i}, {j}) out of range for dimension {n}"),
-                });
+                return Err(Error::BracketIndex { i, j, dim: n });
             }
             if v.len() != n {
                 return Err(Error::Dimension {
+                    what: "a vector".into(),
                     expected: n,
                     got: v.len(),
                 });
@@ -424,6 +424,38 @@ impl LieAlgebra {
             })
     }
 
+    /// The positions of the basis elements called `names`, in the order
+    /// given; `what` says what the list is (`order`, `inputs`, ...) for the
+    /// error.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NameNotInBasis`] naming the first unknown name.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Error, catalogue};
+    ///
+    /// let g4 = catalogue::rigid_body();
+    /// assert_eq!(g4.indices_of("inputs", &["a2", "a1"]).unwrap(), vec![1, 0]);
+    /// let err = g4.indices_of("order", &["a1", "b"]).unwrap_err();
+    /// assert!(matches!(err, Error::NameNotInBasis { ref name, .. } if name == "b"));
+    /// ```
+    pub fn indices_of(&self, what: &str, names: &[&str]) -> Result<Vec<usize>, Error> {
+        names
+            .iter()
+            .map(|name| {
+                self.index_of(name).map_err(|_| Error::NameNotInBasis {
+                    what: what.to_string(),
+                    name: name.to_string(),
+                    given: names.iter().map(|n| n.to_string()).collect(),
+                    basis: self.basis.clone(),
+                })
+            })
+            .collect()
+    }
+
     /// `c_ij^k`.
     pub fn structure_constant(&self, i: usize, j: usize, k: usize) -> Rational {
         let n = self.dim();
@@ -508,6 +540,7 @@ impl LieAlgebra {
         for v in [x.len(), y.len()] {
             if v != self.dim() {
                 return Err(Error::Dimension {
+                    what: "a vector".into(),
                     expected: self.dim(),
                     got: v,
                 });
@@ -575,7 +608,7 @@ impl LieAlgebra {
     /// # Errors
     ///
     /// [`Error::Dimension`] for vectors of the wrong length or a wrong number
-    /// of names, [`Error::Shape`] if the vectors are not a basis, and the
+    /// of names, [`Error::DependentBasis`] if the vectors are not a basis, and the
     /// basis-name errors of [`LieAlgebra::from_brackets`].
     pub fn change_basis(
         &self,
@@ -585,20 +618,20 @@ impl LieAlgebra {
         let n = self.dim();
         if new_basis.len() != n || names.len() != n {
             return Err(Error::Dimension {
+                what: "a vector".into(),
                 expected: n,
                 got: new_basis.len().min(names.len()),
             });
         }
         if let Some(v) = new_basis.iter().find(|v| v.len() != n) {
             return Err(Error::Dimension {
+                what: "a vector".into(),
                 expected: n,
                 got: v.len(),
             });
         }
         if crate::linalg::rank(new_basis, n) != n {
-            return Err(Error::Shape {
-                detail: "the new basis vectors are linearly dependent".into(),
-            });
+            return Err(Error::DependentBasis);
         }
         // Coordinates in the new basis: solve B^T c = v, B^T having the new
         // basis vectors as columns.
@@ -634,11 +667,10 @@ impl LieAlgebra {
     ///
     /// [`Error::Parse`] (with the column) or [`Error::NotLinear`].
     pub fn parse_element(&self, text: &str) -> Result<Vec<Rational>, Error> {
-        let p =
-            crate::parse::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
-                context: format!("element of {}", self.name),
-                source,
-            })?;
+        let p = crate::parse_poly(text, Some(&self.vars)).map_err(|source| Error::Parse {
+            context: format!("element of {}", self.name),
+            source,
+        })?;
         p.linear_coefficients(&self.vars)
     }
 }
@@ -686,7 +718,7 @@ impl Builder {
         let mut list = Vec::new();
         for (l, r, v) in &self.brackets {
             let (i, j) = (idx(l)?, idx(r)?);
-            let p = crate::parse::parse_poly(v, Some(&vars)).map_err(|source| Error::Parse {
+            let p = crate::parse_poly(v, Some(&vars)).map_err(|source| Error::Parse {
                 context: format!("bracket [{l},{r}]"),
                 source,
             })?;
@@ -752,13 +784,16 @@ mod tests {
             .bracket("a", "c", "b")
             .build()
             .unwrap_err();
-        assert!(e.to_string().contains("'c'"), "{e}");
+        assert!(
+            matches!(&e, Error::UnknownBasisName { name, .. } if name == "c"),
+            "{e}"
+        );
         let e = LieAlgebra::builder("x", &["a", "b"])
             .bracket("a", "b", "b")
             .bracket("b", "a", "b")
             .build()
             .unwrap_err();
-        assert!(e.to_string().contains("inconsistent"), "{e}");
+        assert!(matches!(e, Error::InconsistentBracket { .. }), "{e}");
         let e = LieAlgebra::builder("x", &["a", "b"])
             .bracket("a", "a", "b")
             .build()
@@ -774,7 +809,7 @@ mod tests {
             .build()
             .unwrap_err();
         assert!(
-            e.to_string().contains("bracket [a,b]") && e.to_string().contains("column 4"),
+            matches!(&e, Error::Parse { context, source } if context == "bracket [a,b]" && source.column == 4),
             "{e}"
         );
         let e = LieAlgebra::builder("x", &["1a"]).build().unwrap_err();
@@ -800,7 +835,7 @@ mod tests {
         singular[1] = singular[0].clone();
         assert!(matches!(
             g4.change_basis(&singular, &["a1", "a2", "a3", "a4"]),
-            Err(Error::Shape { .. })
+            Err(Error::DependentBasis)
         ));
         assert!(g4.change_basis(&b[..3], &["a1", "a2", "a3"]).is_err());
     }
@@ -826,6 +861,6 @@ mod tests {
         let e = LieAlgebra::from_structure_constants("x", &["a", "b"], &c).unwrap_err();
         assert!(matches!(e, Error::NotAntisymmetric { .. }), "{e}");
         let e = LieAlgebra::from_structure_constants("x", &["a"], &c).unwrap_err();
-        assert!(matches!(e, Error::Shape { .. }), "{e}");
+        assert!(matches!(e, Error::TableShape { dim: 1 }), "{e}");
     }
 }
