@@ -263,7 +263,16 @@ pub const CAR_FIELDS: Printed = Printed {
     ..list(
         "inp_vf_kin_car",
         "the car's input fields Y1, Y2 (rows), components d_x, d_y, d_theta, d_phi (text)",
-        &["1", "tan(theta)", "tan(phi)*sec(theta)", "0", "0", "0", "0", "1"],
+        &[
+            "1",
+            "tan(theta)",
+            "tan(phi)*sec(theta)",
+            "0",
+            "0",
+            "0",
+            "0",
+            "1",
+        ],
     )
 };
 
@@ -385,7 +394,12 @@ pub const CAR_ACTION: Printed = list(
 pub const CAR_LAW_SECOND: Printed = list(
     "group_law_kin_car_feed_2nd_can_cord",
     "(a, b, c, d)(ap, bp, cp, dp) in bar G4, second kind",
-    &["a + ap", "b + bp", "c + cp - b*ap", "d + dp - c*ap + b*ap^2/2"],
+    &[
+        "a + ap",
+        "b + bp",
+        "c + cp - b*ap",
+        "d + dp - c*ap + b*ap^2/2",
+    ],
 );
 
 /// The general solution of (chain_form), `Phi(-v, x0)`.

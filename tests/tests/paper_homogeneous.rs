@@ -12,58 +12,15 @@
 //! (each was also re-derived by hand), so no test carries a misprint
 //! comment.
 
-use std::collections::HashMap;
-
-use lie_core::{LieAlgebra, Poly, Rational, Var, catalogue};
+use lie_core::{Poly, Rational, Var, catalogue, paper};
 use lie_groups::Coordinates;
 use lie_homogeneous::{
-    Closure, FieldSpan, PolynomialAction, Quotient, VectorField, action_from_fields,
-    group_coordinate_names, lie_closure,
+    FieldSpan, PolynomialAction, Quotient, VectorField, action_from_fields, group_coordinate_names,
 };
-
-const RB_STATE: [&str; 3] = ["x1", "x2", "theta"];
-const CAR_STATE: [&str; 4] = ["x1", "x2", "x3", "x4"];
-
-fn p(s: &str) -> Poly {
-    Poly::parse(s).unwrap_or_else(|e| panic!("{s}: {e}"))
-}
+use lie_tests::support::*;
 
 fn vf(state: &[&str], comps: &[&str]) -> VectorField {
     VectorField::parse(state, comps).unwrap_or_else(|e| panic!("{comps:?}: {e}"))
-}
-
-fn vars(names: &[&str]) -> Vec<Var> {
-    names.iter().map(|s| Var::new(s)).collect()
-}
-
-/// Renames variables in a polynomial.
-fn rename(poly: &Poly, from: &[Var], to: &[Var]) -> Poly {
-    let map: HashMap<Var, Var> = from.iter().copied().zip(to.iter().copied()).collect();
-    poly.rename(&map)
-}
-
-/// Substitutes `vars[i] -> values[i]` simultaneously.
-fn subst(poly: &Poly, vars: &[Var], values: &[Poly]) -> Poly {
-    let map: HashMap<Var, Poly> = vars.iter().copied().zip(values.iter().cloned()).collect();
-    poly.substitute(&map)
-}
-
-/// Asserts that two algebras with the same dimension have the same
-/// structure constants (the same brackets in corresponding bases).
-fn assert_same_structure(got: &LieAlgebra, want: &LieAlgebra) {
-    assert_eq!(got.dim(), want.dim());
-    let n = got.dim();
-    for i in 0..n {
-        for j in 0..n {
-            assert_eq!(
-                got.bracket_basis(i, j),
-                want.bracket_basis(i, j),
-                "[{}, {}] differs",
-                got.basis()[i],
-                got.basis()[j]
-            );
-        }
-    }
 }
 
 // ---------------------------------------------------------------------------
@@ -72,25 +29,15 @@ fn assert_same_structure(got: &LieAlgebra, want: &LieAlgebra) {
 
 /// (vf_1st_real_pl_rb_2osc): X1 = d_x1 - x2^2 d_theta, X2 = d_x2 + x1^2 d_theta.
 fn rigid_body_inputs() -> Vec<VectorField> {
-    vec![
-        vf(&RB_STATE, &["1", "0", "-x2^2"]),
-        vf(&RB_STATE, &["0", "1", "x1^2"]),
-    ]
-}
-
-fn rigid_body_closure() -> Closure {
-    lie_closure(&rigid_body_inputs(), 8).expect("the rigid body's fields close")
+    printed_fields(&paper::RB_FIELDS, &RB_STATE)
 }
 
 /// The four fields as printed: X1, X2 of (vf_1st_real_pl_rb_2osc) and
 /// X3 = 2 (x1 + x2) d_theta, X4 = 2 d_theta.
 fn rigid_body_printed_fields() -> Vec<VectorField> {
-    vec![
-        vf(&RB_STATE, &["1", "0", "-x2^2"]),
-        vf(&RB_STATE, &["0", "1", "x1^2"]),
-        vf(&RB_STATE, &["0", "0", "2*(x1 + x2)"]),
-        vf(&RB_STATE, &["0", "0", "2"]),
-    ]
+    let mut fields = rigid_body_inputs();
+    fields.extend(printed_fields(&paper::RB_BRACKET_FIELDS, &RB_STATE));
+    fields
 }
 
 #[test]
@@ -222,11 +169,7 @@ fn rigid_body_action_second_kind() {
     assert_eq!(g, vars(&["g1", "g2", "g3", "g4"]));
     assert_eq!(phi.group_vars(), g.as_slice());
     assert_eq!(phi.state(), state.as_slice());
-    let printed = [
-        "x1 - a",
-        "x2 - b",
-        "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
-    ];
+    let printed = paper::RB_ACTION.formulas;
     for (i, s) in printed.iter().enumerate() {
         let want = rename(&p(s), &vars(&ABCD), &g);
         assert_eq!(phi.formulas()[i], want, "component {} of the action", i + 1);
@@ -247,12 +190,7 @@ fn rigid_body_group_law_of_the_action() {
     let phi = rigid_body_action();
     let group = phi.group();
     assert_same_structure(group.algebra(), &catalogue::rigid_body());
-    let printed = [
-        "a + ap",
-        "b + bp",
-        "c + cp - b*ap",
-        "d + dp - c*(ap + bp) + b*ap*(b + 2*bp + ap)/2",
-    ];
+    let printed = paper::RB_LAW_SECOND.formulas;
     let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
     let to: Vec<Var> = group
         .x_vars()
@@ -296,11 +234,7 @@ fn rigid_body_general_solution() {
         .iter()
         .map(|f| subst(f, &all, &values))
         .collect();
-    let printed = [
-        "x10 + v1",
-        "x20 + v2",
-        "theta0 - v1*x20^2 + v2*x10^2 - 2*(v1*v2 - v3)*x20 + 2*v3*x10 - v1*v2^2 + 2*v4",
-    ];
+    let printed = paper::RB_GENERAL_SOLUTION.formulas;
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
             solution[i],
@@ -311,8 +245,8 @@ fn rigid_body_general_solution() {
     }
     // (sist_vs_rb_two_oscil): v1' = b1, v2' = b2, v3' = b2 v1,
     // v4' = b2 v1 (v1/2 + v2).
-    let vdot = [p("b1"), p("b2"), p("b2*v1"), p("b2*v1*(v1/2 + v2)")];
-    let rhs: Vec<Poly> = [p("b1"), p("b2"), p("b2*x1^2 - b1*x2^2")]
+    let vdot = ps(paper::RB_WEI_NORMAN.formulas);
+    let rhs: Vec<Poly> = ps(paper::RB_SYSTEM.formulas)
         .iter()
         .map(|r| subst(r, &state, &solution))
         .collect();
@@ -379,12 +313,7 @@ fn g4_mod_h_factorisation_and_projection() {
 fn g4_first_kind_law_of_the_quotient() {
     let m = g4_mod_center();
     let group = m.action().group();
-    let printed = [
-        "a + ap",
-        "b + bp",
-        "c + cp + (a*bp - b*ap)/2",
-        "d + dp + (a*cp - c*ap)/2 + (b*cp - c*bp)/2 + (a*bp - b*ap)*(a - ap + b - bp)/12",
-    ];
+    let printed = paper::RB_LAW_FIRST.formulas;
     let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
     let to: Vec<Var> = group
         .x_vars()
@@ -410,7 +339,7 @@ fn g4_mod_h_action() {
     let gx = phi.group().x_vars().to_vec();
     assert_eq!(phi.group_vars(), gx.as_slice());
     assert_eq!(phi.state(), vars(&["y1", "y2", "y3"]).as_slice());
-    let printed = ["y1 + a", "y2 + b", "y3 + c + (a*y2 - b*y1)/2"];
+    let printed = paper::RB_QUOTIENT_ACTION.formulas;
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
             phi.formulas()[i],
@@ -431,12 +360,7 @@ const Y_STATE: [&str; 3] = ["y1", "y2", "y3"];
 fn g4_mod_h_fundamental_fields_and_brackets() {
     let m = g4_mod_center();
     let f = m.action().fundamental_fields();
-    let printed = [
-        vf(&Y_STATE, &["-1", "0", "-y2/2"]),
-        vf(&Y_STATE, &["0", "-1", "y1/2"]),
-        vf(&Y_STATE, &["0", "0", "-1"]),
-        vf(&Y_STATE, &["0", "0", "0"]),
-    ];
+    let printed = printed_fields(&paper::RB_QUOTIENT_FIELDS, &Y_STATE);
     assert_eq!(f, printed);
     assert!(f[3].is_zero());
     assert_eq!(f[0].bracket(&f[1]).unwrap(), printed[2]);
@@ -462,7 +386,7 @@ fn g4_mod_h_is_brockett() {
     let system: Vec<Poly> = (0..3)
         .map(|i| &(&b[0] * &f[0].components()[i]) + &(&b[1] * &f[1].components()[i]))
         .collect();
-    assert_eq!(system, vec![p("-b1"), p("-b2"), p("(b2*y1 - b1*y2)/2")]);
+    assert_eq!(system, ps(paper::RB_QUOTIENT_SYSTEM.formulas));
     // Push forward by psi(y) = (-y1, -y2, -2 y3): (psi_* X)(psi(y)) =
     // D psi X(y), then write y in terms of (x, y, z).
     let ys = vars(&Y_STATE);
@@ -484,22 +408,11 @@ fn g4_mod_h_is_brockett() {
 // ---------------------------------------------------------------------------
 
 /// (inp_vf_kin_car_with_feedb_new_cor): X1 = d_x1 + x2 d_x3 + x3 d_x4,
-/// X2 = d_x2.
-fn car_closure() -> Closure {
-    let inputs = [
-        vf(&CAR_STATE, &["1", "0", "x2", "x3"]),
-        vf(&CAR_STATE, &["0", "1", "0", "0"]),
-    ];
-    lie_closure(&inputs, 8).expect("the chained form closes")
-}
-
+/// X2 = d_x2, and their brackets X3 = -d_x3, X4 = d_x4.
 fn car_printed_fields() -> Vec<VectorField> {
-    vec![
-        vf(&CAR_STATE, &["1", "0", "x2", "x3"]),
-        vf(&CAR_STATE, &["0", "1", "0", "0"]),
-        vf(&CAR_STATE, &["0", "0", "-1", "0"]),
-        vf(&CAR_STATE, &["0", "0", "0", "1"]),
-    ]
+    let mut fields = printed_fields(&paper::CHAINED_FIELDS, &CAR_STATE);
+    fields.extend(printed_fields(&paper::CHAINED_BRACKET_FIELDS, &CAR_STATE));
+    fields
 }
 
 /// X3 = [X1, X2] = -d_x3, X4 = [X1, X3] = d_x4, and
@@ -549,12 +462,7 @@ fn car_action_second_kind() {
     let phi = car_action();
     let g = group_coordinate_names(&vars(&CAR_STATE), 4);
     assert_eq!(phi.group_vars(), g.as_slice());
-    let printed = [
-        "x1 - a",
-        "x2 - b",
-        "x3 - a*x2 + a*b + c",
-        "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
-    ];
+    let printed = paper::CAR_ACTION.formulas;
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
             phi.formulas()[i],
@@ -573,12 +481,7 @@ fn car_action_second_kind() {
 fn car_group_law_of_the_action() {
     let phi = car_action();
     let group = phi.group();
-    let printed = [
-        "a + ap",
-        "b + bp",
-        "c + cp - b*ap",
-        "d + dp - c*ap + b*ap^2/2",
-    ];
+    let printed = paper::CAR_LAW_SECOND.formulas;
     let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
     let to: Vec<Var> = group
         .x_vars()
@@ -615,12 +518,7 @@ fn car_general_solution() {
         .iter()
         .map(|f| subst(f, &all, &values))
         .collect();
-    let printed = [
-        "x10 + v1",
-        "x20 + v2",
-        "x30 + v1*x20 + v1*v2 - v3",
-        "x40 + v1*x30 + v1^2*x20/2 + v1^2*v2/2 - v1*v3 + v4",
-    ];
+    let printed = paper::CAR_GENERAL_SOLUTION.formulas;
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(
             solution[i],
@@ -631,8 +529,8 @@ fn car_general_solution() {
     }
     // (sist_vs_Murr_Sas): v1' = b1, v2' = b2, v3' = b2 v1, v4' = b2 v1^2/2;
     // (chain_form): x1' = b1, x2' = b2, x3' = b1 x2, x4' = b1 x3.
-    let vdot = [p("b1"), p("b2"), p("b2*v1"), p("b2*v1^2/2")];
-    let rhs: Vec<Poly> = [p("b1"), p("b2"), p("b1*x2"), p("b1*x3")]
+    let vdot = ps(paper::CAR_WEI_NORMAN.formulas);
+    let rhs: Vec<Poly> = ps(paper::CHAINED_SYSTEM.formulas)
         .iter()
         .map(|r| subst(r, &state, &solution))
         .collect();
@@ -653,14 +551,15 @@ fn car_general_solution() {
 fn car_mod_center_is_the_same_heisenberg_system() {
     let m = Quotient::new(&catalogue::kinematic_car(), &[3], Coordinates::First).unwrap();
     let gx = m.action().group().x_vars().to_vec();
-    let printed = ["y1 + a", "y2 + b", "y3 + c + (a*y2 - b*y1)/2"];
+    let printed = paper::RB_QUOTIENT_ACTION.formulas;
     for (i, s) in printed.iter().enumerate() {
         assert_eq!(m.action().formulas()[i], rename(&p(s), &vars(&ABCD), &gx));
     }
     let f = m.action().fundamental_fields();
-    assert_eq!(f[0], vf(&Y_STATE, &["-1", "0", "-y2/2"]));
-    assert_eq!(f[1], vf(&Y_STATE, &["0", "-1", "y1/2"]));
-    assert_eq!(f[2], vf(&Y_STATE, &["0", "0", "-1"]));
+    let printed = printed_fields(&paper::RB_QUOTIENT_FIELDS, &Y_STATE);
+    assert_eq!(f[0], printed[0]);
+    assert_eq!(f[1], printed[1]);
+    assert_eq!(f[2], printed[2]);
     assert!(f[3].is_zero());
     m.action().check_bracket_relations().unwrap();
 }

@@ -27,25 +27,15 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::LazyLock;
 
+use lie_core::paper;
 use lie_core::{Poly, Rational, Var, catalogue};
 use lie_systems::{
     Chained, ControlSystem, Controls, Feedback, KinematicCar, Method, RigidBody, SimOptions,
     chained_coordinates, new_input_fields, simulate, wrap_angle,
 };
+use lie_tests::support::*;
 use num_dual::{Dual, Dual64, DualNum};
 use proptest::prelude::*;
-use proptest::test_runner::FileFailurePersistence;
-
-fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/proptest-regressions/paper_systems.txt"
-        )))),
-        ..ProptestConfig::default()
-    }
-}
 
 static CAR: LazyLock<KinematicCar> =
     LazyLock::new(|| KinematicCar::new(1.0).expect("the paper's wheelbase"));
@@ -176,25 +166,8 @@ fn push_printed(x: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
     printed_change(&xd).map(|d| d.eps)
 }
 
-fn assert_close(got: &[f64], want: &[f64], rel: f64, what: &str) {
-    assert_eq!(got.len(), want.len(), "{what}: lengths");
-    let scale = want.iter().fold(1.0f64, |m, w| m.max(w.abs()));
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= rel * scale,
-            "{what}: component {i}: {g} vs {w} (got {got:?}, want {want:?})"
-        );
-    }
-}
-
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |m, (p, q)| m.max((p - q).abs()))
-}
-
-/// A point of the restricted configuration space, away from its boundary.
-fn car_point() -> impl Strategy<Value = [f64; 4]> {
-    (-3.0..=3.0f64, -3.0..=3.0f64, -1.3..=1.3f64, -1.3..=1.3f64)
-        .prop_map(|(a, b, c, d)| [a, b, c, d])
 }
 
 // ---------------------------------------------------------------------------
@@ -316,12 +289,6 @@ proptest! {
     }
 }
 
-fn polys(list: &[&str]) -> Vec<Poly> {
-    list.iter()
-        .map(|s| Poly::parse(s).expect("valid expression"))
-        .collect()
-}
-
 /// (inp_vf_kin_car_with_feedb_new_cor) closes on (comm_rels_Murr_Sas_lin) with
 /// `X3 = -d_x3`, `X4 = d_x4`, isomorphic (as the identity on `a_i`) to
 /// (comm_lie_alg_kin_car_feed).
@@ -330,12 +297,11 @@ fn chained_form_closure_as_printed() {
     let ls = CHAINED4.lie_system().unwrap();
     let fields = &ls.closure().fields;
     assert_eq!(fields.len(), 4);
-    let want = [
-        polys(&["1", "0", "x2", "x3"]),
-        polys(&["0", "1", "0", "0"]),
-        polys(&["0", "0", "-1", "0"]),
-        polys(&["0", "0", "0", "1"]),
-    ];
+    let want: Vec<Vec<Poly>> = paper::CHAINED_FIELDS
+        .rows()
+        .chain(paper::CHAINED_BRACKET_FIELDS.rows())
+        .map(ps)
+        .collect();
     for (k, w) in want.iter().enumerate() {
         assert_eq!(fields[k].components(), w.as_slice(), "X{}", k + 1);
     }
@@ -361,10 +327,6 @@ fn chained_form_closure_as_printed() {
 // ---------------------------------------------------------------------------
 // General solutions with v by quadratures (Poly::integrate)
 // ---------------------------------------------------------------------------
-
-fn var(name: &str) -> Var {
-    Var::new(name)
-}
 
 /// The increments of `v3`, `v4` over local time `s` on a segment with
 /// constant `b1, b2`, from the segment-start values `B1 = v1`, `B2 = v2`:
@@ -507,12 +469,11 @@ fn rigid_body_closure_as_printed() {
         catalogue::rigid_body().nonzero_brackets()
     );
     let fields = &ls.closure().fields;
-    let want = [
-        polys(&["1", "0", "-x2^2"]),
-        polys(&["0", "1", "x1^2"]),
-        polys(&["0", "0", "2*x1 + 2*x2"]),
-        polys(&["0", "0", "2"]),
-    ];
+    let want: Vec<Vec<Poly>> = paper::RB_FIELDS
+        .rows()
+        .chain(paper::RB_BRACKET_FIELDS.rows())
+        .map(ps)
+        .collect();
     assert_eq!(fields.len(), 4);
     for (k, w) in want.iter().enumerate() {
         assert_eq!(fields[k].components(), w.as_slice(), "X{}", k + 1);

@@ -19,27 +19,14 @@
 
 use std::collections::HashMap;
 
+use lie_core::paper::{self, Printed};
 use lie_core::{LieAlgebra, Poly, Rational, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
-use lie_homogeneous::{Closure, VectorField, action_from_fields, lie_closure};
+use lie_homogeneous::{Closure, VectorField, action_from_fields};
 use lie_reduction::{
     PiecewisePolynomial, Propagator, Reduction, Segment, WeiNorman, general_solution,
 };
-
-const RB_STATE: [&str; 3] = ["x1", "x2", "theta"];
-const CAR_STATE: [&str; 4] = ["x1", "x2", "x3", "x4"];
-
-fn p(s: &str) -> Poly {
-    Poly::parse(s).unwrap_or_else(|e| panic!("{s}: {e}"))
-}
-
-fn ps(list: &[&str]) -> Vec<Poly> {
-    list.iter().map(|s| p(s)).collect()
-}
-
-fn var(name: &str) -> Var {
-    Var::new(name)
-}
+use lie_tests::support::*;
 
 fn q(n: i64, d: i64) -> Rational {
     Rational::new(n, d)
@@ -47,42 +34,6 @@ fn q(n: i64, d: i64) -> Rational {
 
 fn shown(polys: &[Poly]) -> Vec<String> {
     polys.iter().map(Poly::to_string).collect()
-}
-
-/// Substitutes `vars[i] -> values[i]` simultaneously.
-fn subst(poly: &Poly, vars: &[Var], values: &[Poly]) -> Poly {
-    let map: HashMap<Var, Poly> = vars.iter().copied().zip(values.iter().cloned()).collect();
-    poly.substitute(&map)
-}
-
-fn assert_same_structure(got: &LieAlgebra, want: &LieAlgebra) {
-    assert_eq!(got.dim(), want.dim());
-    for i in 0..got.dim() {
-        for j in 0..got.dim() {
-            assert_eq!(
-                got.bracket_basis(i, j),
-                want.bracket_basis(i, j),
-                "[{}, {}]",
-                got.basis()[i],
-                got.basis()[j]
-            );
-        }
-    }
-}
-
-/// (vf_1st_real_pl_rb_2osc) and its Lie closure, (comm_camp_vec_rb_two_osc).
-fn rigid_body_closure() -> Closure {
-    let x1 = VectorField::parse(&RB_STATE, &["1", "0", "-x2^2"]).unwrap();
-    let x2 = VectorField::parse(&RB_STATE, &["0", "1", "x1^2"]).unwrap();
-    lie_closure(&[x1, x2], 8).unwrap()
-}
-
-/// (inp_vf_kin_car_with_feedb_new_cor) and its Lie closure,
-/// (comm_rels_Murr_Sas_lin).
-fn car_closure() -> Closure {
-    let x1 = VectorField::parse(&CAR_STATE, &["1", "0", "x2", "x3"]).unwrap();
-    let x2 = VectorField::parse(&CAR_STATE, &["0", "1", "0", "0"]).unwrap();
-    lie_closure(&[x1, x2], 8).unwrap()
 }
 
 /// Controls `b1 = p0 + p1 t + p2 t^2`, `b2 = q0 + q1 t + q2 t^2` with
@@ -204,7 +155,7 @@ fn assert_reduction_along_solution(
 /// the order of (fact_WN_1_rb_two_oscil).
 #[test]
 fn rigid_body_wei_norman_system() {
-    let expected = ps(&["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"]);
+    let expected = ps(paper::RB_WEI_NORMAN.formulas);
     let closure = rigid_body_closure();
     assert_same_structure(&closure.algebra, &catalogue::rigid_body());
     for g in [catalogue::rigid_body(), closure.algebra] {
@@ -265,10 +216,6 @@ impl Lcg {
     fn below(&mut self, n: u64) -> usize {
         (self.next() % n) as usize
     }
-}
-
-fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol * (1.0 + b.abs())
 }
 
 /// (sol_vs__rb_two_oscil) for several random piecewise-polynomial controls:
@@ -357,17 +304,23 @@ fn rigid_body_solution_for_piecewise_polynomial_controls() {
 /// The general solution `Phi(-v, x0)` from the action recovered from the
 /// input fields in coordinates of the second kind equals `expected`, the
 /// printed action with `(a, b, c, d) = -v` gives the same, and it solves
-/// the system.
-fn check_general_solution(closure: &Closure, expected: &[&str], printed_action: &[&str]) {
+/// the system. The printed initial point `(x10, x20, ..)` (`theta0`) is
+/// named by the state variables `(x1, x2, ..)` (`theta`).
+fn check_general_solution(closure: &Closure, expected: &Printed, printed_action: &Printed) {
     let phi =
         action_from_fields(&closure.fields, &closure.algebra, Coordinates::second(4)).unwrap();
     let wn = WeiNorman::new(&closure.algebra, None, Some(&[0, 1])).unwrap();
     let sol = general_solution(&phi, &wn).unwrap();
-    let expected = ps(expected);
+    let initial = vars(&["x10", "x20", "x30", "x40", "theta0"]);
+    let state = vars(&["x1", "x2", "x3", "x4", "theta"]);
+    let expected: Vec<Poly> = ps(expected.formulas)
+        .iter()
+        .map(|f| rename(f, &initial, &state))
+        .collect();
     assert_eq!(sol, expected, "{}", shown(&sol).join(", "));
     let abcd = [var("a"), var("b"), var("c"), var("d")];
     let minus_v = ps(&["-v1", "-v2", "-v3", "-v4"]);
-    for (k, f) in ps(printed_action).iter().enumerate() {
+    for (k, f) in ps(printed_action.formulas).iter().enumerate() {
         assert_eq!(subst(f, &abcd, &minus_v), expected[k]);
     }
     assert_solves_system(&sol, &wn, &closure.fields[..2]);
@@ -378,7 +331,7 @@ fn check_general_solution(closure: &Closure, expected: &[&str], printed_action: 
 /// the centre, also along the Wei–Norman solution `v`.
 fn check_centre_reduction(g: &LieAlgebra, d: &str, v: &[Poly], b: (&Poly, &Poly)) {
     let r = Reduction::new(g, &[3], Coordinates::First, Some(&[0, 1])).unwrap();
-    let quotient = ps(&["-b1", "-b2", "(b2*y1 - b1*y2)/2"]);
+    let quotient = ps(paper::RB_QUOTIENT_SYSTEM.formulas);
     let d = p(d);
     assert_eq!(
         r.quotient_system(),
@@ -401,19 +354,10 @@ fn check_centre_reduction(g: &LieAlgebra, d: &str, v: &[Poly], b: (&Poly, &Poly)
 /// coordinates of the second kind; it solves the system.
 #[test]
 fn rigid_body_general_solution() {
-    // (x1, x2, theta) stand for (x10, x20, theta0).
     check_general_solution(
         &rigid_body_closure(),
-        &[
-            "x1 + v1",
-            "x2 + v2",
-            "theta - v1*x2^2 + v2*x1^2 - 2*(v1*v2 - v3)*x2 + 2*v3*x1 - v1*v2^2 + 2*v4",
-        ],
-        &[
-            "x1 - a",
-            "x2 - b",
-            "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
-        ],
+        &paper::RB_GENERAL_SOLUTION,
+        &paper::RB_ACTION,
     );
 }
 
@@ -427,7 +371,7 @@ fn rigid_body_reduction_by_the_centre() {
     let v = rigid_body_paper_solution(&b1, &b2, var("t"));
     check_centre_reduction(
         &catalogue::rigid_body(),
-        "((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12",
+        paper::RB_SUBGROUP_SYSTEM.formulas[0],
         &v,
         (&b1, &b2),
     );
@@ -476,7 +420,7 @@ fn reduced_system_is_brockett() {
 /// quadratures computed here.
 #[test]
 fn car_wei_norman_system() {
-    let expected = ps(&["b1", "b2", "b2*v1", "b2*v1^2/2"]);
+    let expected = ps(paper::CAR_WEI_NORMAN.formulas);
     let closure = car_closure();
     assert_same_structure(&closure.algebra, &catalogue::kinematic_car());
     for g in [catalogue::kinematic_car(), closure.algebra] {
@@ -501,18 +445,8 @@ fn chain_form_general_solution() {
     // The printed action (x̄1..x̄4) with (a, b, c, d) = -v.
     check_general_solution(
         &car_closure(),
-        &[
-            "x1 + v1",
-            "x2 + v2",
-            "x3 + v1*x2 + v1*v2 - v3",
-            "x4 + v1*x3 + v1^2*x2/2 + v1^2*v2/2 - v1*v3 + v4",
-        ],
-        &[
-            "x1 - a",
-            "x2 - b",
-            "x3 - a*x2 + a*b + c",
-            "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
-        ],
+        &paper::CAR_GENERAL_SOLUTION,
+        &paper::CAR_ACTION,
     );
 }
 
@@ -525,7 +459,7 @@ fn car_reduction_by_the_centre() {
     let v = car_paper_solution(&b1, &b2, var("t"));
     check_centre_reduction(
         &catalogue::kinematic_car(),
-        "b1/2*(y1*y2/6 - y3) - b2*y1^2/12",
+        paper::CAR_SUBGROUP_SYSTEM.formulas[0],
         &v,
         (&b1, &b2),
     );
