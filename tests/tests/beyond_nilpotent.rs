@@ -47,7 +47,7 @@ fn wn_matches_expm(name: &str, order: &[usize], b: &[f64], t: f64) -> Result<(),
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(lie_tests::support::config(64))]
 
     /// Every closed form against the numeric right-hand side
     /// `M(v)^-1 b` (matrix exponentials of `ad`) at random points, in the
@@ -68,7 +68,7 @@ proptest! {
                     (Some(a), Some(e)) => {
                         for (x, y) in a.iter().zip(&e) {
                             prop_assert!(
-                                (x - y).abs() < 1e-10 * (1.0 + y.abs()),
+                                lie_tests::support::close(*x, *y, 1e-10),
                                 "{name} {order:?} at v = {v:?}: {a:?} vs {e:?}"
                             );
                         }

@@ -24,11 +24,9 @@
 //! - the spec-file example of DESIGN.md parses to the rigid-body algebra, and
 //!   its `[system]` fields are the paper's `X1, X2`.
 
+use lie_core::paper::{self, Printed};
 use lie_core::{LieAlgebra, Poly, Rational, Spec, Subspace, Var, catalogue};
-
-fn p(s: &str) -> Poly {
-    Poly::parse(s).unwrap_or_else(|e| panic!("'{s}': {e}"))
-}
+use lie_tests::support::*;
 
 fn unit(n: usize, i: usize) -> Vec<Rational> {
     let mut v = vec![Rational::ZERO; n];
@@ -69,10 +67,6 @@ fn field_bracket(x: &[Poly], y: &[Poly], coords: &[Var]) -> Vec<Poly> {
         .collect()
 }
 
-fn field(components: &[&str]) -> Vec<Poly> {
-    components.iter().map(|s| p(s)).collect()
-}
-
 /// `sum_k c_k X_k`.
 fn combination(c: &[Rational], fields: &[Vec<Poly>]) -> Vec<Poly> {
     let n = fields[0].len();
@@ -109,20 +103,32 @@ fn assert_fields_close_on(fields: &[Vec<Poly>], coords: &[Var], g: &LieAlgebra) 
 // Planar rigid body with two oscillators
 // ---------------------------------------------------------------------------
 
+/// A printed bracket table (`left, right, value` rows) as `[left,right] =
+/// value` lines.
+fn bracket_lines(table: &Printed) -> Vec<String> {
+    table
+        .rows()
+        .map(|row| format!("[{},{}] = {}", row[0], row[1], row[2]))
+        .collect()
+}
+
 /// (comm_lie_alg_rb_two_osc) as printed.
-const PAPER_G4: [&str; 3] = ["[a1,a2] = a3", "[a1,a3] = a4", "[a2,a3] = a4"];
+fn paper_g4() -> Vec<String> {
+    bracket_lines(&paper::RB_ALGEBRA)
+}
 
 #[test]
 fn rigid_body_vector_fields_close_on_g4() {
     // (vf_1st_real_pl_rb_2osc): X1 = d_x1 - x2^2 d_theta, X2 = d_x2 + x1^2 d_theta.
-    let coords = [Var::new("x1"), Var::new("x2"), Var::new("theta")];
-    let x1 = field(&["1", "0", "-x2^2"]);
-    let x2 = field(&["0", "1", "x1^2"]);
+    let coords = vars(&RB_STATE);
+    let inputs: Vec<Vec<Poly>> = paper::RB_FIELDS.rows().map(ps).collect();
+    let (x1, x2) = (inputs[0].clone(), inputs[1].clone());
     let x3 = field_bracket(&x1, &x2, &coords);
     let x4 = field_bracket(&x1, &x3, &coords);
     // The paper: X3 = [X1,X2] = 2(x1+x2) d_theta, X4 = [X1,X3] = 2 d_theta.
-    assert_eq!(x3, field(&["0", "0", "2*(x1 + x2)"]));
-    assert_eq!(x4, field(&["0", "0", "2"]));
+    let printed: Vec<Vec<Poly>> = paper::RB_BRACKET_FIELDS.rows().map(ps).collect();
+    assert_eq!(x3, printed[0]);
+    assert_eq!(x4, printed[1]);
     // (comm_camp_vec_rb_two_osc): [X1,X2] = X3, [X1,X3] = X4, [X2,X3] = X4,
     // all others zero — i.e. the structure constants of the catalogue g_4.
     assert_eq!(field_bracket(&x2, &x3, &coords), x4);
@@ -134,10 +140,10 @@ fn rigid_body_vector_fields_close_on_g4() {
 fn rigid_body_algebra_brackets() {
     let g4 = catalogue::rigid_body();
     assert_eq!(g4.basis(), ["a1", "a2", "a3", "a4"]);
-    assert_eq!(printed_brackets(&g4), PAPER_G4);
+    assert_eq!(printed_brackets(&g4), paper_g4());
     // The same algebra from the paper's text, through the builder.
     let mut b = LieAlgebra::builder("g4", &["a1", "a2", "a3", "a4"]);
-    for line in PAPER_G4 {
+    for line in &paper_g4() {
         let (lhs, value) = line.split_once(" = ").expect("[x,y] = z");
         let (l, r) = lhs
             .trim_matches(|c| c == '[' || c == ']')
@@ -178,21 +184,19 @@ fn rigid_body_centre_quotient_and_step() {
 // Kinematic car in chained form
 // ---------------------------------------------------------------------------
 
-/// (comm_lie_alg_kin_car_feed) as printed.
-const PAPER_BAR_G4: [&str; 2] = ["[a1,a2] = a3", "[a1,a3] = a4"];
-
 #[test]
 fn kinematic_car_vector_fields_close_on_bar_g4() {
     // (inp_vf_kin_car_with_feedb_new_cor): X1 = d_x1 + x2 d_x3 + x3 d_x4,
     // X2 = d_x2.
     let coords = Var::indexed("x", 4);
-    let x1 = field(&["1", "0", "x2", "x3"]);
-    let x2 = field(&["0", "1", "0", "0"]);
+    let inputs: Vec<Vec<Poly>> = paper::CHAINED_FIELDS.rows().map(ps).collect();
+    let (x1, x2) = (inputs[0].clone(), inputs[1].clone());
     let x3 = field_bracket(&x1, &x2, &coords);
     let x4 = field_bracket(&x1, &x3, &coords);
     // The paper: X3 = [X1,X2] = -d_x3, X4 = [X1,X3] = d_x4.
-    assert_eq!(x3, field(&["0", "0", "-1", "0"]));
-    assert_eq!(x4, field(&["0", "0", "0", "1"]));
+    let printed: Vec<Vec<Poly>> = paper::CHAINED_BRACKET_FIELDS.rows().map(ps).collect();
+    assert_eq!(x3, printed[0]);
+    assert_eq!(x4, printed[1]);
     // (comm_rels_Murr_Sas_lin): [X1,X2] = X3, [X1,X3] = X4, others zero.
     let fields = [x1, x2, x3, x4];
     assert_fields_close_on(&fields, &coords, &catalogue::kinematic_car());
@@ -207,7 +211,8 @@ fn kinematic_car_vector_fields_close_on_bar_g4() {
 #[test]
 fn kinematic_car_algebra_centre_and_quotient() {
     let car = catalogue::kinematic_car();
-    assert_eq!(printed_brackets(&car), PAPER_BAR_G4);
+    // (comm_lie_alg_kin_car_feed) as printed.
+    assert_eq!(printed_brackets(&car), bracket_lines(&paper::CAR_ALGEBRA));
     let z = car.center();
     assert_eq!(
         z,
@@ -387,7 +392,7 @@ fn design_spec_example_is_the_rigid_body() {
     assert_eq!(spec.name, "planar rigid body with two oscillators");
     let g = spec.algebra.expect("the spec has a basis");
     assert_eq!(g, catalogue::rigid_body());
-    assert_eq!(printed_brackets(&g), PAPER_G4);
+    assert_eq!(printed_brackets(&g), paper_g4());
     // Its [system] is (syst_plan_rb_two_oscil): the fields X1, X2 of
     // (vf_1st_real_pl_rb_2osc), whose brackets close on the same algebra.
     let sys = spec.system.expect("the spec has a [system]");
@@ -400,7 +405,7 @@ fn design_spec_example_is_the_rigid_body() {
     // theta' = x1^2 b2 - x2^2 b1: the theta component of b1 X1 + b2 X2.
     let (b1, b2) = (Var::new("b1"), Var::new("b2"));
     let theta_dot = &(&Poly::var(b1) * &sys.fields[0][2]) + &(&Poly::var(b2) * &sys.fields[1][2]);
-    assert_eq!(theta_dot, p("x1^2*b2 - x2^2*b1"));
+    assert_eq!(theta_dot, p(paper::RB_SYSTEM.formulas[2]));
     // And the file round-trips through the file system.
     let path = std::env::temp_dir().join(format!("lie-tests-design-{}.toml", std::process::id()));
     std::fs::write(&path, DESIGN_SPEC).expect("temp dir is writable");

@@ -33,6 +33,7 @@ use std::collections::HashMap;
 
 use lie_core::{LieAlgebra, Poly, Rational, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup, GroupLaw};
+use lie_tests::support::{p, ps};
 
 /// Parses a formula as the paper prints it and renames the paper's letters
 /// to the library's variables. Panics on any letter it does not know, so a
@@ -64,12 +65,6 @@ fn paper(text: &str) -> Poly {
         );
     }
     p.rename(&map)
-}
-
-/// A formula in the paper's own variables of Section 4 (`v_i`, `b_i`,
-/// `y_i`), parsed as is.
-fn printed(text: &str) -> Poly {
-    Poly::parse(text).unwrap_or_else(|e| panic!("{text}: {e}"))
 }
 
 fn group(g: &LieAlgebra, coords: Coordinates) -> ExactGroup {
@@ -125,12 +120,7 @@ fn rigid_body_composition_law_second_kind() {
     assert_law(
         "G_4, second kind",
         g.compose_law(),
-        &[
-            "a + ap",
-            "b + bp",
-            "c + cp - b*ap",
-            "d + dp - c*(ap + bp) + b*ap*(b + 2*bp + ap)/2",
-        ],
+        lie_core::paper::RB_LAW_SECOND.formulas,
     );
 }
 
@@ -142,12 +132,7 @@ fn rigid_body_composition_law_first_kind() {
     assert_law(
         "G_4, first kind",
         g.compose_law(),
-        &[
-            "a + ap",
-            "b + bp",
-            "c + cp + (a*bp - b*ap)/2",
-            "d + dp + (a*cp - c*ap)/2 + (b*cp - c*bp)/2 + (a*bp - b*ap)*(a - ap + b - bp)/12",
-        ],
+        lie_core::paper::RB_LAW_FIRST.formulas,
     );
 }
 
@@ -155,14 +140,8 @@ fn rigid_body_composition_law_first_kind() {
 #[test]
 fn rigid_body_adjoint_first_kind() {
     let g = group(&catalogue::rigid_body(), Coordinates::First);
-    let printed = [
-        ["1", "0", "0", "0"],
-        ["0", "1", "0", "0"],
-        ["-b", "a", "1", "0"],
-        ["-b/2*(a + b) - c", "a/2*(a + b) - c", "a + b", "1"],
-    ];
     let ad = g.adjoint_law();
-    for (i, row) in printed.iter().enumerate() {
+    for (i, row) in lie_core::paper::RB_ADJOINT.rows().enumerate() {
         assert_law(&format!("Ad(a, b, c, d), row {}", i + 1), &ad[i], row);
     }
 }
@@ -177,12 +156,7 @@ fn rigid_body_right_trivialized_first_kind() {
     assert_law(
         "R_(g^-1*g)(g'), first kind",
         &derived,
-        &[
-            "adot",
-            "bdot",
-            "cdot - (b*adot - a*bdot)/2",
-            "ddot - (a*b + b^2 + 3*c)*adot/6 + (a^2 + a*b - 3*c)*bdot/6 + (a + b)*cdot/2",
-        ],
+        lie_core::paper::RB_RIGHT_TRIVIALIZED.formulas,
     );
 }
 
@@ -198,13 +172,10 @@ fn rigid_body_wei_norman_system_solves_the_right_trivialized_equation() {
         .map(|p| -p)
         .collect();
     let r = mat_at_x(&g, g.right_trivialized_law(), &minus_v);
-    let v_dot: Vec<Poly> = ["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"]
-        .iter()
-        .map(|s| printed(s))
-        .collect();
+    let v_dot: Vec<Poly> = ps(lie_core::paper::RB_WEI_NORMAN.formulas);
     assert_eq!(
         mat_vec(&r, &v_dot),
-        vec![printed("b1"), printed("b2"), Poly::zero(), Poly::zero()]
+        vec![p("b1"), p("b2"), Poly::zero(), Poly::zero()]
     );
 }
 
@@ -217,26 +188,19 @@ fn rigid_body_wei_norman_system_solves_the_right_trivialized_equation() {
 fn rigid_body_equation_on_the_centre() {
     let g = group(&catalogue::rigid_body(), Coordinates::First);
     let d_dot = reduced_to_the_centre(&g);
-    assert_eq!(
-        d_dot,
-        printed("((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12")
-    );
+    assert_eq!(d_dot, p(lie_core::paper::RB_SUBGROUP_SYSTEM.formulas[0]));
 }
 
 /// `-Ad(g1^-1)(b1 a1 + b2 a2 + R(g1) y')` for `g1 = (y1, y2, y3, 0)` and
 /// `y'` from (Lie_sys_H3_hom_sp1); asserts it lies in `span(a4)` and
 /// returns its `a4` component.
 fn reduced_to_the_centre(g: &ExactGroup) -> Poly {
-    let g1: Vec<Poly> = vec![printed("y1"), printed("y2"), printed("y3"), Poly::zero()];
+    let g1: Vec<Poly> = vec![p("y1"), p("y2"), p("y3"), Poly::zero()];
     // (Lie_sys_H3_hom_sp1).
-    let y_dot: Vec<Poly> = vec![
-        printed("-b1"),
-        printed("-b2"),
-        printed("(b2*y1 - b1*y2)/2"),
-        Poly::zero(),
-    ];
+    let mut y_dot: Vec<Poly> = ps(lie_core::paper::RB_QUOTIENT_SYSTEM.formulas);
+    y_dot.push(Poly::zero());
     let r = mat_at_x(g, g.right_trivialized_law(), &g1);
-    let b = [printed("b1"), printed("b2"), Poly::zero(), Poly::zero()];
+    let b = [p("b1"), p("b2"), Poly::zero(), Poly::zero()];
     let w: Vec<Poly> = b
         .iter()
         .zip(mat_vec(&r, &y_dot))
@@ -264,12 +228,7 @@ fn kinematic_car_composition_law_second_kind() {
     assert_law(
         "\\bar G_4, second kind",
         g.compose_law(),
-        &[
-            "a + ap",
-            "b + bp",
-            "c + cp - b*ap",
-            "d + dp - c*ap + b*ap^2/2",
-        ],
+        lie_core::paper::CAR_LAW_SECOND.formulas,
     );
 }
 
@@ -283,13 +242,10 @@ fn kinematic_car_wei_norman_system_solves_the_right_trivialized_equation() {
         .map(|p| -p)
         .collect();
     let r = mat_at_x(&g, g.right_trivialized_law(), &minus_v);
-    let v_dot: Vec<Poly> = ["b1", "b2", "b2*v1", "b2*v1^2/2"]
-        .iter()
-        .map(|s| printed(s))
-        .collect();
+    let v_dot: Vec<Poly> = ps(lie_core::paper::CAR_WEI_NORMAN.formulas);
     assert_eq!(
         mat_vec(&r, &v_dot),
-        vec![printed("b1"), printed("b2"), Poly::zero(), Poly::zero()]
+        vec![p("b1"), p("b2"), Poly::zero(), Poly::zero()]
     );
 }
 
@@ -300,7 +256,7 @@ fn kinematic_car_equation_on_the_centre() {
     let g = group(&catalogue::kinematic_car(), Coordinates::First);
     assert_eq!(
         reduced_to_the_centre(&g),
-        printed("b1/2*(y1*y2/6 - y3) - b2*y1^2/12")
+        p(lie_core::paper::CAR_SUBGROUP_SYSTEM.formulas[0])
     );
 }
 

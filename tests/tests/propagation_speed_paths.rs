@@ -1,5 +1,6 @@
-//! The fast propagation paths against the closed form they replace
-//! (issue 9, exact propagation at least 100x faster than Dormand–Prince).
+//! The fast propagation paths against the closed form they replace (the
+//! exact propagation that is meant to run at least 100x faster than
+//! Dormand–Prince).
 //!
 //! [`Propagator`] no longer evaluates the closed form `v(t0 + s) =
 //! P(v(t0), c, s)` whole: it factors it through the group, `v(t0 + s) =
@@ -223,7 +224,7 @@ fn horner_programs_agree_with_term_by_term_evaluation() {
 fn close(a: &[f64], b: &[f64], tol: f64) -> Result<(), TestCaseError> {
     for (x, y) in a.iter().zip(b) {
         prop_assert!(
-            (x - y).abs() <= tol * (1.0 + y.abs()),
+            lie_tests::support::close(*x, *y, tol),
             "{a:?} vs {b:?} (tolerance {tol:e})"
         );
     }
@@ -231,7 +232,7 @@ fn close(a: &[f64], b: &[f64], tol: f64) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(lie_tests::support::config(64))]
 
     #[test]
     fn propagate_into_is_the_compiled_closed_form(
