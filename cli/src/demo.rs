@@ -8,6 +8,7 @@
 //! result is derived by the library and then compared with the formula the
 //! paper prints; a failed check is an error (non-zero exit status).
 
+use lie_core::paper;
 use lie_core::{Analysis, LieAlgebra, Poly, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{VectorField, action_from_fields, lie_closure};
@@ -56,16 +57,15 @@ struct Printed {
     algebra: LieAlgebra,
     label: &'static str,
     state: &'static [&'static str],
-    fields: &'static [&'static [&'static str]],
+    fields: paper::Printed,
     /// Brackets `X3 = [X1,X2]`, `X4 = [X1,X3]` as printed.
-    x3: &'static [&'static str],
-    x4: &'static [&'static str],
+    brackets: paper::Printed,
     /// The second-kind composition law, (a,b,c,d)(a',b',c',d').
-    law: [&'static str; 4],
+    law: &'static [&'static str],
     /// The action, in (a,b,c,d).
     action: &'static [&'static str],
     /// The Wei-Norman system v' in v, b.
-    wei_norman: [&'static str; 4],
+    wei_norman: &'static [&'static str],
     /// The reduced equation for d in y, b.
     d_equation: &'static str,
 }
@@ -89,16 +89,18 @@ fn example(e: &Printed) -> Result<(), CliError> {
     say!("-- Lie closure of the input fields:");
     let fields = e
         .fields
-        .iter()
+        .rows()
         .map(|f| VectorField::parse(e.state, f))
         .collect::<Result<Vec<_>, _>>()?;
     let closure = lie_closure(&fields, 16)?;
     for (k, f) in closure.fields.iter().enumerate() {
         say!("  X{} = {f}", k + 1);
     }
+    let printed_brackets: Vec<&[&str]> = e.brackets.rows().collect();
+    let (x3, x4) = (printed_brackets[0], printed_brackets[1]);
     check(
-        closure.fields[2] == VectorField::parse(e.state, e.x3)?
-            && closure.fields[3] == VectorField::parse(e.state, e.x4)?,
+        closure.fields[2] == VectorField::parse(e.state, x3)?
+            && closure.fields[3] == VectorField::parse(e.state, x4)?,
         "X3 = [X1,X2] and X4 = [X1,X3] as printed",
     )?;
     check(
@@ -117,9 +119,13 @@ fn example(e: &Printed) -> Result<(), CliError> {
     for (k, c) in group.compose_law().iter().enumerate() {
         say!("  (x*y)_{} = {c}", k + 1);
     }
-    let letters = ["a", "b", "c", "d", "a_", "b_", "c_", "d_"];
+    let letters = ["a", "b", "c", "d", "ap", "bp", "cp", "dp"];
     let xy: Vec<Var> = x.iter().chain(&y).copied().collect();
-    let printed_law = rename(&e.law.map(p), &letters, &xy);
+    let printed_law = rename(
+        &e.law.iter().map(|s| p(s)).collect::<Vec<_>>(),
+        &letters,
+        &xy,
+    );
     check(
         group.compose_law() == printed_law.as_slice(),
         "the composition law as printed",
@@ -146,7 +152,7 @@ fn example(e: &Printed) -> Result<(), CliError> {
         say!("  v{}' = {eq}", k + 1);
     }
     check(
-        wn.equations() == e.wei_norman.map(p).as_slice(),
+        wn.equations() == e.wei_norman.iter().map(|s| p(s)).collect::<Vec<_>>(),
         "the Wei-Norman system as printed",
     )?;
     check(wn.quadratures(), "integrable by quadratures")?;
@@ -168,7 +174,12 @@ fn example(e: &Printed) -> Result<(), CliError> {
     }
     say!("  d' = {}", r.subgroup_system()[0]);
     check(
-        r.quotient_system() == [p("-b1"), p("-b2"), p("(b2*y1 - b1*y2)/2")].as_slice(),
+        r.quotient_system()
+            == paper::RB_QUOTIENT_SYSTEM
+                .formulas
+                .iter()
+                .map(|s| p(s))
+                .collect::<Vec<_>>(),
         "the system on G/H is (Lie_sys_H3_hom_sp1), of Brockett type",
     )?;
     check(
@@ -334,45 +345,24 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         algebra: catalogue::rigid_body(),
         label: "comm_lie_alg_rb_two_osc",
         state: &["x1", "x2", "theta"],
-        fields: &[&["1", "0", "-x2^2"], &["0", "1", "x1^2"]],
-        x3: &["0", "0", "2*(x1 + x2)"],
-        x4: &["0", "0", "2"],
-        law: [
-            "a + a_",
-            "b + b_",
-            "c + c_ - b*a_",
-            "d + d_ - c*(a_ + b_) + b*a_*(b + 2*b_ + a_)/2",
-        ],
-        action: &[
-            "x1 - a",
-            "x2 - b",
-            "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d",
-        ],
-        wei_norman: ["b1", "b2", "b2*v1", "b2*v1*(v1/2 + v2)"],
-        d_equation: "((y1 + y2)*(b1*y2 - b2*y1) - 6*y3*(b1 + b2))/12",
+        fields: paper::RB_FIELDS,
+        brackets: paper::RB_BRACKET_FIELDS,
+        law: paper::RB_LAW_SECOND.formulas,
+        action: paper::RB_ACTION.formulas,
+        wei_norman: paper::RB_WEI_NORMAN.formulas,
+        d_equation: paper::RB_SUBGROUP_SYSTEM.formulas[0],
     })?;
     example(&Printed {
         title: "Front-wheel driven kinematic car, chained form (Section 4.2)",
         algebra: catalogue::kinematic_car(),
         label: "comm_lie_alg_kin_car_feed",
         state: &["x1", "x2", "x3", "x4"],
-        fields: &[&["1", "0", "x2", "x3"], &["0", "1", "0", "0"]],
-        x3: &["0", "0", "-1", "0"],
-        x4: &["0", "0", "0", "1"],
-        law: [
-            "a + a_",
-            "b + b_",
-            "c + c_ - b*a_",
-            "d + d_ - c*a_ + b*a_^2/2",
-        ],
-        action: &[
-            "x1 - a",
-            "x2 - b",
-            "x3 - a*x2 + a*b + c",
-            "x4 - a*x3 + a^2*x2/2 - a^2*b/2 - a*c - d",
-        ],
-        wei_norman: ["b1", "b2", "b2*v1", "b2*v1^2/2"],
-        d_equation: "b1/2*(y1*y2/6 - y3) - b2*y1^2/12",
+        fields: paper::CHAINED_FIELDS,
+        brackets: paper::CHAINED_BRACKET_FIELDS,
+        law: paper::CAR_LAW_SECOND.formulas,
+        action: paper::CAR_ACTION.formulas,
+        wei_norman: paper::CAR_WEI_NORMAN.formulas,
+        d_equation: paper::CAR_SUBGROUP_SYSTEM.formulas[0],
     })?;
     // Both are central extensions of h(3) by R. The paper notes that the
     // extensions are not equivalent: with g/z identified with h(3) by the
