@@ -12,8 +12,9 @@
 //! (each was also re-derived by hand), so no test carries a misprint
 //! comment.
 
-use lie_core::{Poly, Rational, Var, catalogue, paper};
-use lie_groups::Coordinates;
+use lie_core::paper::{self, Printed};
+use lie_core::{Poly, Rational, Var, catalogue};
+use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{
     FieldSpan, PolynomialAction, Quotient, VectorField, action_from_fields, group_coordinate_names,
 };
@@ -21,6 +22,27 @@ use lie_tests::support::*;
 
 fn vf(state: &[&str], comps: &[&str]) -> VectorField {
     VectorField::parse(state, comps).unwrap_or_else(|e| panic!("{comps:?}: {e}"))
+}
+
+/// Asserts that the composition law of `group` is `printed`, written in the
+/// paper's letters `(a, b, c, d)(ap, bp, cp, dp)`.
+fn assert_law_as_printed(group: &ExactGroup, printed: &Printed) {
+    let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
+    let to: Vec<Var> = group
+        .x_vars()
+        .iter()
+        .chain(group.y_vars())
+        .copied()
+        .collect();
+    for (i, s) in printed.formulas.iter().enumerate() {
+        assert_eq!(
+            group.compose_law()[i],
+            rename(&p(s), &from, &to),
+            "{}, component {}",
+            printed.label,
+            i + 1
+        );
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -190,22 +212,7 @@ fn rigid_body_group_law_of_the_action() {
     let phi = rigid_body_action();
     let group = phi.group();
     assert_same_structure(group.algebra(), &catalogue::rigid_body());
-    let printed = paper::RB_LAW_SECOND.formulas;
-    let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
-    let to: Vec<Var> = group
-        .x_vars()
-        .iter()
-        .chain(group.y_vars())
-        .copied()
-        .collect();
-    for (i, s) in printed.iter().enumerate() {
-        assert_eq!(
-            group.compose_law()[i],
-            rename(&p(s), &from, &to),
-            "component {}",
-            i + 1
-        );
-    }
+    assert_law_as_printed(group, &paper::RB_LAW_SECOND);
 }
 
 /// The general solution of (syst_plan_rb_two_oscil),
@@ -313,22 +320,7 @@ fn g4_mod_h_factorisation_and_projection() {
 fn g4_first_kind_law_of_the_quotient() {
     let m = g4_mod_center();
     let group = m.action().group();
-    let printed = paper::RB_LAW_FIRST.formulas;
-    let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
-    let to: Vec<Var> = group
-        .x_vars()
-        .iter()
-        .chain(group.y_vars())
-        .copied()
-        .collect();
-    for (i, s) in printed.iter().enumerate() {
-        assert_eq!(
-            group.compose_law()[i],
-            rename(&p(s), &from, &to),
-            "component {}",
-            i + 1
-        );
-    }
+    assert_law_as_printed(group, &paper::RB_LAW_FIRST);
 }
 
 /// Phi((a,b,c,d), (y1,y2,y3)) = (y1 + a, y2 + b, y3 + c + (a y2 - b y1)/2).
@@ -481,22 +473,7 @@ fn car_action_second_kind() {
 fn car_group_law_of_the_action() {
     let phi = car_action();
     let group = phi.group();
-    let printed = paper::CAR_LAW_SECOND.formulas;
-    let from: Vec<Var> = vars(&["a", "b", "c", "d", "ap", "bp", "cp", "dp"]);
-    let to: Vec<Var> = group
-        .x_vars()
-        .iter()
-        .chain(group.y_vars())
-        .copied()
-        .collect();
-    for (i, s) in printed.iter().enumerate() {
-        assert_eq!(
-            group.compose_law()[i],
-            rename(&p(s), &from, &to),
-            "component {}",
-            i + 1
-        );
-    }
+    assert_law_as_printed(group, &paper::CAR_LAW_SECOND);
 }
 
 /// The general solution of (chain_form): Phi((-v1,-v2,-v3,-v4), x0) =
