@@ -1,48 +1,4 @@
 //! Left actions `Phi: G x M -> M` and their fundamental vector fields.
-//!
-//! An action is written in coordinates: `g` in the coordinates of the first
-//! or second kind of a group, `x` in coordinates of `M`. The axioms of a
-//! left action are `Phi(e, x) = x` and `Phi(g, Phi(h, x)) = Phi(g h, x)`.
-//! The fundamental vector field of `a_a` is (Section 2 of the paper, with
-//! the design's sign)
-//!
-//! ```text
-//! X_a(x) = d/dt Phi(exp(-t a_a), x) |_(t=0),
-//! ```
-//!
-//! and with the bracket `[X,Y]^i = X^j d_j Y^i - Y^j d_j X^i` these satisfy
-//! `[X_a, X_b] = X_[a_a, a_b]`. In both kinds of coordinates the
-//! one-parameter subgroup `exp(-t a_a)` has coordinates `-t e_a`.
-//!
-//! - [`Action`]: any smooth action, evaluated over dual numbers (num-dual)
-//!   so that its fundamental fields come by automatic differentiation
-//!   ([`fundamental_field_at`]);
-//! - [`PolynomialAction`]: an action given by polynomial formulas over an
-//!   [`ExactGroup`], whose axioms, fundamental fields and bracket relations
-//!   are all checked exactly.
-//!
-//! # Examples
-//!
-//! The action of `G_4` on `R^2 x S^1`, (accion_rb_two_oscil_coord_can_2nd_class):
-//!
-//! ```
-//! use lie_homogeneous::PolynomialAction;
-//! use lie_groups::{Coordinates, ExactGroup};
-//! use lie_core::catalogue;
-//!
-//! let group = ExactGroup::new(&catalogue::rigid_body(), Coordinates::second(4)).unwrap();
-//! let phi = PolynomialAction::parse(
-//!     group,
-//!     &["x1", "x2", "theta"],
-//!     &["a", "b", "c", "d"],
-//!     &["x1 - a", "x2 - b", "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d"],
-//! )
-//! .unwrap(); // the axioms were checked exactly
-//! let fields = phi.fundamental_fields();
-//! assert_eq!(fields[0].to_string(), "d_x1 - x2^2*d_theta");
-//! assert_eq!(fields[2].to_string(), "(2*x1 + 2*x2)*d_theta");
-//! phi.check_bracket_relations().unwrap();
-//! ```
 
 use std::collections::HashMap;
 
@@ -57,6 +13,50 @@ use crate::vector_field::VectorField;
 
 /// A left action in coordinates, evaluable over any dual-number type (so
 /// `f64`, and [`Dual64`] for derivatives).
+///
+/// An action is written in coordinates: `g` in the coordinates of the first
+/// or second kind of a group, `x` in coordinates of `M`. The axioms of a
+/// left action are `Phi(e, x) = x` and `Phi(g, Phi(h, x)) = Phi(g h, x)`.
+/// The fundamental vector field of `a_a` is (Section 2 of the paper, with
+/// the design's sign)
+///
+/// ```text
+/// X_a(x) = d/dt Phi(exp(-t a_a), x) |_(t=0),
+/// ```
+///
+/// and with the bracket `[X,Y]^i = X^j d_j Y^i - Y^j d_j X^i` these satisfy
+/// `[X_a, X_b] = X_[a_a, a_b]`. In both kinds of coordinates the
+/// one-parameter subgroup `exp(-t a_a)` has coordinates `-t e_a`.
+///
+/// - [`Action`]: any smooth action, evaluated over dual numbers (num-dual)
+///   so that its fundamental fields come by automatic differentiation
+///   ([`fundamental_field_at`]);
+/// - [`PolynomialAction`]: an action given by polynomial formulas over an
+///   [`ExactGroup`], whose axioms, fundamental fields and bracket relations
+///   are all checked exactly.
+///
+/// # Examples
+///
+/// The action of `G_4` on `R^2 x S^1`, (accion_rb_two_oscil_coord_can_2nd_class):
+///
+/// ```
+/// use lie_homogeneous::PolynomialAction;
+/// use lie_groups::{Coordinates, ExactGroup};
+/// use lie_core::catalogue;
+///
+/// let group = ExactGroup::new(&catalogue::rigid_body(), Coordinates::second(4)).unwrap();
+/// let phi = PolynomialAction::parse(
+///     group,
+///     &["x1", "x2", "theta"],
+///     &["a", "b", "c", "d"],
+///     &["x1 - a", "x2 - b", "theta + a*x2^2 - b*x1^2 - 2*(a*b + c)*x2 - 2*c*x1 + a*b^2 - 2*d"],
+/// )
+/// .unwrap(); // the axioms were checked exactly
+/// let fields = phi.fundamental_fields();
+/// assert_eq!(fields[0].to_string(), "d_x1 - x2^2*d_theta");
+/// assert_eq!(fields[2].to_string(), "(2*x1 + 2*x2)*d_theta");
+/// phi.check_bracket_relations().unwrap();
+/// ```
 pub trait Action {
     /// The dimension of the group.
     fn group_dim(&self) -> usize;
@@ -155,7 +155,7 @@ pub(crate) fn eval_poly<D: DualNum<Primitive = f64>>(p: &Poly, vars: &[Var], val
     sum
 }
 
-/// A polynomial action over an exact group (see the module docs).
+/// A polynomial action over an exact group (see [`Action`]).
 #[derive(Clone, Debug)]
 pub struct PolynomialAction {
     group: ExactGroup,

@@ -1,38 +1,4 @@
 //! The Lie closure of a set of input fields.
-//!
-//! A system `x' = sum_a b_a(t) X_a(x)` is a Lie system when the input fields
-//! generate a finite-dimensional Lie algebra of vector fields. The closure
-//! is found by iterated brackets: the basis starts with the input fields;
-//! each bracket `[X_i, X_k]` (`i < k`, taken in the order the basis grows)
-//! is written as a constant-coefficient combination of the basis, which
-//! gives the structure constants, or, if it is independent, appended to
-//! the basis. The result is a [`LieAlgebra`] with basis `X1..Xd` (input
-//! fields first) validated by lie-core, and the fields themselves.
-//! For the rigid body's fields (vf_1st_real_pl_rb_2osc) this finds
-//! `X_3 = 2(x1 + x2) d_theta`, `X_4 = 2 d_theta` and
-//! (comm_camp_vec_rb_two_osc); for the car's chained form,
-//! (comm_rels_Murr_Sas_lin).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_homogeneous::{lie_closure, VectorField};
-//!
-//! let s = ["x1", "x2", "x3", "x4"];
-//! let x1 = VectorField::parse(&s, &["1", "0", "x2", "x3"]).unwrap();
-//! let x2 = VectorField::parse(&s, &["0", "1", "0", "0"]).unwrap();
-//! let c = lie_closure(&[x1, x2], 16).unwrap();
-//! assert_eq!(c.fields[2].to_string(), "-d_x3");
-//! assert_eq!(c.fields[3].to_string(), "d_x4");
-//! assert_eq!(c.algebra.step(), Some(3));
-//!
-//! // y d_x and x^2 d_y generate an infinite-dimensional algebra:
-//! let s = ["x", "y"];
-//! let a = VectorField::parse(&s, &["y", "0"]).unwrap();
-//! let b = VectorField::parse(&s, &["0", "x^2"]).unwrap();
-//! let e = lie_closure(&[a, b], 8).unwrap_err();
-//! assert!(e.to_string().contains("do not close"));
-//! ```
 
 use lie_core::{LieAlgebra, Poly, Rational, Var};
 
@@ -53,8 +19,41 @@ pub struct Closure {
     pub origin: Vec<Option<(usize, usize)>>,
 }
 
-/// The Lie closure of `inputs`, of dimension at most `bound` (see the
-/// module docs).
+/// The Lie closure of `inputs`, of dimension at most `bound`.
+///
+/// A system `x' = sum_a b_a(t) X_a(x)` is a Lie system when the input fields
+/// generate a finite-dimensional Lie algebra of vector fields. The closure
+/// is found by iterated brackets: the basis starts with the input fields;
+/// each bracket `[X_i, X_k]` (`i < k`, taken in the order the basis grows)
+/// is written as a constant-coefficient combination of the basis, which
+/// gives the structure constants, or, if it is independent, appended to
+/// the basis. The result is a [`LieAlgebra`] with basis `X1..Xd` (input
+/// fields first) validated by lie-core, and the fields themselves.
+/// For the rigid body's fields (vf_1st_real_pl_rb_2osc) this finds
+/// `X_3 = 2(x1 + x2) d_theta`, `X_4 = 2 d_theta` and
+/// (comm_camp_vec_rb_two_osc); for the car's chained form,
+/// (comm_rels_Murr_Sas_lin).
+///
+/// # Examples
+///
+/// ```
+/// use lie_homogeneous::{lie_closure, VectorField};
+///
+/// let s = ["x1", "x2", "x3", "x4"];
+/// let x1 = VectorField::parse(&s, &["1", "0", "x2", "x3"]).unwrap();
+/// let x2 = VectorField::parse(&s, &["0", "1", "0", "0"]).unwrap();
+/// let c = lie_closure(&[x1, x2], 16).unwrap();
+/// assert_eq!(c.fields[2].to_string(), "-d_x3");
+/// assert_eq!(c.fields[3].to_string(), "d_x4");
+/// assert_eq!(c.algebra.step(), Some(3));
+///
+/// // y d_x and x^2 d_y generate an infinite-dimensional algebra:
+/// let s = ["x", "y"];
+/// let a = VectorField::parse(&s, &["y", "0"]).unwrap();
+/// let b = VectorField::parse(&s, &["0", "x^2"]).unwrap();
+/// let e = lie_closure(&[a, b], 8).unwrap_err();
+/// assert!(e.to_string().contains("do not close"));
+/// ```
 ///
 /// # Errors
 ///

@@ -1,38 +1,4 @@
 //! Actions recovered from vector fields by integrating and composing flows.
-//!
-//! Conversely to fundamental fields (Section 2 of the paper), complete
-//! fields `X_1..X_n` closing on `g` with `[X_a, X_b] = X_[a_a, a_b]` are the
-//! fundamental fields of the action obtained by integrating their flows:
-//! since `X_a(x) = d/dt Phi(exp(-t a_a), x)`, `Phi(exp(s a_a), x) =
-//! Fl^(X_a)_(-s)(x)`. In coordinates of the second kind, a left action
-//! composes these (the paper does this for (accion_rb_two_oscil) and for
-//! the car):
-//!
-//! ```text
-//! Phi(exp(x_(p_1) a_(p_1)) ... exp(x_(p_n) a_(p_n)), m)
-//!     = Fl^(X_(p_1))_(-x_(p_1)) ∘ ... ∘ Fl^(X_(p_n))_(-x_(p_n)) (m),
-//! ```
-//!
-//! and in coordinates of the first kind `Phi(exp(sum x_i a_i), m) =
-//! Fl^(sum x_i X_i)_(-1)(m)`. Flows are integrated exactly by Picard
-//! iteration, which terminates for the triangular polynomial fields of
-//! nilpotent systems; the action is then checked against the axioms
-//! ([`PolynomialAction::new`]) and its fundamental fields against the input
-//! fields before it is returned.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_homogeneous::{action_from_fields, lie_closure, VectorField};
-//! use lie_groups::Coordinates;
-//!
-//! let s = ["x1", "x2", "theta"];
-//! let x1 = VectorField::parse(&s, &["1", "0", "-x2^2"]).unwrap();
-//! let x2 = VectorField::parse(&s, &["0", "1", "x1^2"]).unwrap();
-//! let c = lie_closure(&[x1, x2], 8).unwrap();
-//! let phi = action_from_fields(&c.fields, &c.algebra, Coordinates::second(4)).unwrap();
-//! assert_eq!(phi.formulas()[0].to_string(), "-g1 + x1");
-//! ```
 
 use std::collections::HashMap;
 
@@ -90,6 +56,40 @@ pub fn group_coordinate_names(state: &[Var], n: usize) -> Vec<Var> {
 /// The action whose fundamental fields are `fields` (a basis of `algebra`,
 /// `fields[a]` for `a_a`), in the given coordinates on the group; group
 /// coordinates are named by [`group_coordinate_names`].
+///
+/// Conversely to fundamental fields (Section 2 of the paper), complete
+/// fields `X_1..X_n` closing on `g` with `[X_a, X_b] = X_[a_a, a_b]` are the
+/// fundamental fields of the action obtained by integrating their flows:
+/// since `X_a(x) = d/dt Phi(exp(-t a_a), x)`, `Phi(exp(s a_a), x) =
+/// Fl^(X_a)_(-s)(x)`. In coordinates of the second kind, a left action
+/// composes these (the paper does this for (accion_rb_two_oscil) and for
+/// the car):
+///
+/// ```text
+/// Phi(exp(x_(p_1) a_(p_1)) ... exp(x_(p_n) a_(p_n)), m)
+///     = Fl^(X_(p_1))_(-x_(p_1)) ∘ ... ∘ Fl^(X_(p_n))_(-x_(p_n)) (m),
+/// ```
+///
+/// and in coordinates of the first kind `Phi(exp(sum x_i a_i), m) =
+/// Fl^(sum x_i X_i)_(-1)(m)`. Flows are integrated exactly by Picard
+/// iteration, which terminates for the triangular polynomial fields of
+/// nilpotent systems; the action is then checked against the axioms
+/// ([`PolynomialAction::new`]) and its fundamental fields against the input
+/// fields before it is returned.
+///
+/// # Examples
+///
+/// ```
+/// use lie_homogeneous::{action_from_fields, lie_closure, VectorField};
+/// use lie_groups::Coordinates;
+///
+/// let s = ["x1", "x2", "theta"];
+/// let x1 = VectorField::parse(&s, &["1", "0", "-x2^2"]).unwrap();
+/// let x2 = VectorField::parse(&s, &["0", "1", "x1^2"]).unwrap();
+/// let c = lie_closure(&[x1, x2], 8).unwrap();
+/// let phi = action_from_fields(&c.fields, &c.algebra, Coordinates::second(4)).unwrap();
+/// assert_eq!(phi.formulas()[0].to_string(), "-g1 + x1");
+/// ```
 ///
 /// # Errors
 ///

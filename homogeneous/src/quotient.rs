@@ -1,36 +1,4 @@
 //! Homogeneous spaces `G/H` of a nilpotent group.
-//!
-//! For a subalgebra `h` spanned by some basis elements, the other basis
-//! elements span a complement. In either kind of coordinates on `G`, the
-//! *section* `g_1(y)` is the element whose coordinates are `y_1..y_k` on
-//! the complement (in basis order) and zero on `h`, and `h(z)` the element
-//! with `z_1..z_m` on `h` and zero elsewhere. Every `g` factorises uniquely
-//! as `g = g_1(y) h(z)`: the map `(y, z) -> coordinates of g_1(y) h(z)` is
-//! the identity plus higher terms and is inverted exactly
-//! ([`lie_core::poly_map::invert_near_identity`]). `G` acts on `G/H` by
-//! `Phi(g, y) = y(g g_1(y))`, the left action of Section 2 of the paper,
-//! and its fundamental fields are those of that action.
-//!
-//! For the rigid body's `G_4` in coordinates of the first kind and the
-//! centre `h = <a_4>`, this gives the paper's `Phi((a,b,c,d), y) = (y1 + a,
-//! y2 + b, y3 + c + (a y2 - b y1)/2)` and `X^H_1 = -d_y1 - y2/2 d_y3`, ...,
-//! `X^H_4 = 0` (Section 4.1).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_homogeneous::Quotient;
-//! use lie_groups::Coordinates;
-//! use lie_core::{catalogue, Poly};
-//!
-//! let g4 = catalogue::rigid_body();
-//! let m = Quotient::new(&g4, &[3], Coordinates::First).unwrap();
-//! let p = |s: &str| Poly::parse(s).unwrap();
-//! assert_eq!(m.action().formulas()[2], p("y3 + x3 + (x1*y2 - x2*y1)/2"));
-//! let f = m.action().fundamental_fields();
-//! assert_eq!(f[0].to_string(), "-d_y1 - y2/2*d_y3");
-//! assert!(f[3].is_zero());
-//! ```
 
 use std::collections::HashMap;
 
@@ -41,7 +9,39 @@ use lie_groups::{Coordinates, ExactGroup};
 use crate::action::PolynomialAction;
 use crate::error::HomogeneousError;
 
-/// The homogeneous space `G/H` (see the module docs).
+/// The homogeneous space `G/H`.
+///
+/// For a subalgebra `h` spanned by some basis elements, the other basis
+/// elements span a complement. In either kind of coordinates on `G`, the
+/// *section* `g_1(y)` is the element whose coordinates are `y_1..y_k` on
+/// the complement (in basis order) and zero on `h`, and `h(z)` the element
+/// with `z_1..z_m` on `h` and zero elsewhere. Every `g` factorises uniquely
+/// as `g = g_1(y) h(z)`: the map `(y, z) -> coordinates of g_1(y) h(z)` is
+/// the identity plus higher terms and is inverted exactly
+/// ([`lie_core::poly_map::invert_near_identity`]). `G` acts on `G/H` by
+/// `Phi(g, y) = y(g g_1(y))`, the left action of Section 2 of the paper,
+/// and its fundamental fields are those of that action.
+///
+/// For the rigid body's `G_4` in coordinates of the first kind and the
+/// centre `h = <a_4>`, this gives the paper's `Phi((a,b,c,d), y) = (y1 + a,
+/// y2 + b, y3 + c + (a y2 - b y1)/2)` and `X^H_1 = -d_y1 - y2/2 d_y3`, ...,
+/// `X^H_4 = 0` (Section 4.1).
+///
+/// # Examples
+///
+/// ```
+/// use lie_homogeneous::Quotient;
+/// use lie_groups::Coordinates;
+/// use lie_core::{catalogue, Poly};
+///
+/// let g4 = catalogue::rigid_body();
+/// let m = Quotient::new(&g4, &[3], Coordinates::First).unwrap();
+/// let p = |s: &str| Poly::parse(s).unwrap();
+/// assert_eq!(m.action().formulas()[2], p("y3 + x3 + (x1*y2 - x2*y1)/2"));
+/// let f = m.action().fundamental_fields();
+/// assert_eq!(f[0].to_string(), "-d_y1 - y2/2*d_y3");
+/// assert!(f[3].is_zero());
+/// ```
 #[derive(Clone, Debug)]
 pub struct Quotient {
     subgroup: Vec<usize>,

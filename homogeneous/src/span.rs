@@ -1,29 +1,5 @@
 //! Constant-coefficient linear (in)dependence of vector fields, decided
 //! exactly.
-//!
-//! Fields `X_1..X_k` with polynomial components are independent over `R`
-//! (constant coefficients) exactly when their coefficient vectors — one
-//! rational entry per (component, monomial) pair — are. This is the notion
-//! of the Lie closure: `X_3 = 2(x1 + x2) d_theta` and `X_4 = 2 d_theta` are
-//! independent with constant coefficients although they are parallel at
-//! every point (Section 4.1 of the paper).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_homogeneous::{FieldSpan, VectorField};
-//! use lie_core::Rational;
-//!
-//! let s = ["x1", "x2", "theta"];
-//! let x3 = VectorField::parse(&s, &["0", "0", "2*x1 + 2*x2"]).unwrap();
-//! let x4 = VectorField::parse(&s, &["0", "0", "2"]).unwrap();
-//! let span = FieldSpan::new(&[x3.clone(), x4.clone()]);
-//! assert_eq!(span.independent_count(), 2);
-//! let w = VectorField::parse(&s, &["0", "0", "x1 + x2 - 3"]).unwrap();
-//! assert_eq!(span.coefficients(&w), Some(vec![Rational::new(1, 2), Rational::new(-3, 2)]));
-//! let u = VectorField::parse(&s, &["0", "0", "x1"]).unwrap();
-//! assert_eq!(span.coefficients(&u), None);
-//! ```
 
 use std::collections::HashMap;
 
@@ -33,6 +9,30 @@ use lie_core::{Monomial, Rational};
 use crate::vector_field::VectorField;
 
 /// The constant-coefficient span of a list of fields on one state.
+///
+/// Fields `X_1..X_k` with polynomial components are independent over `R`
+/// (constant coefficients) exactly when their coefficient vectors — one
+/// rational entry per (component, monomial) pair — are. This is the notion
+/// of the Lie closure: `X_3 = 2(x1 + x2) d_theta` and `X_4 = 2 d_theta` are
+/// independent with constant coefficients although they are parallel at
+/// every point (Section 4.1 of the paper).
+///
+/// # Examples
+///
+/// ```
+/// use lie_homogeneous::{FieldSpan, VectorField};
+/// use lie_core::Rational;
+///
+/// let s = ["x1", "x2", "theta"];
+/// let x3 = VectorField::parse(&s, &["0", "0", "2*x1 + 2*x2"]).unwrap();
+/// let x4 = VectorField::parse(&s, &["0", "0", "2"]).unwrap();
+/// let span = FieldSpan::new(&[x3.clone(), x4.clone()]);
+/// assert_eq!(span.independent_count(), 2);
+/// let w = VectorField::parse(&s, &["0", "0", "x1 + x2 - 3"]).unwrap();
+/// assert_eq!(span.coefficients(&w), Some(vec![Rational::new(1, 2), Rational::new(-3, 2)]));
+/// let u = VectorField::parse(&s, &["0", "0", "x1"]).unwrap();
+/// assert_eq!(span.coefficients(&u), None);
+/// ```
 #[derive(Clone, Debug)]
 pub struct FieldSpan {
     fields: Vec<VectorField>,

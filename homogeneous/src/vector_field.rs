@@ -1,26 +1,4 @@
 //! Polynomial vector fields and their bracket.
-//!
-//! A [`VectorField`] `X = sum_i X^i(x) d/dx^i` has polynomial components
-//! over named state coordinates. The bracket is the design's (and the
-//! paper's) `[X, Y]^i = X^j d_j Y^i - Y^j d_j X^i`; with the fundamental
-//! fields `X_a(x) = d/dt Phi(exp(-t a_a), x)` it gives
-//! `[X_a, X_b] = X_[a_a, a_b]`.
-//!
-//! # Examples
-//!
-//! The input fields of the planar rigid body with two oscillators,
-//! (vf_1st_real_pl_rb_2osc), and their bracket `X_3 = 2 (x1 + x2) d_theta`:
-//!
-//! ```
-//! use lie_homogeneous::VectorField;
-//!
-//! let state = ["x1", "x2", "theta"];
-//! let x1 = VectorField::parse(&state, &["1", "0", "-x2^2"]).unwrap();
-//! let x2 = VectorField::parse(&state, &["0", "1", "x1^2"]).unwrap();
-//! let x3 = x1.bracket(&x2).unwrap();
-//! assert_eq!(x3.to_string(), "(2*x1 + 2*x2)*d_theta");
-//! assert_eq!(x3.eval(&[1.0, 2.0, 0.5]).unwrap(), vec![0.0, 0.0, 6.0]);
-//! ```
 
 use std::fmt;
 
@@ -31,7 +9,29 @@ use lie_core::{Poly, Rational, Var};
 use crate::action::eval_poly;
 use crate::error::HomogeneousError;
 
-/// A vector field with polynomial components (see the module docs).
+/// A vector field with polynomial components.
+///
+/// A [`VectorField`] `X = sum_i X^i(x) d/dx^i` has polynomial components
+/// over named state coordinates. The bracket is the design's (and the
+/// paper's) `[X, Y]^i = X^j d_j Y^i - Y^j d_j X^i`; with the fundamental
+/// fields `X_a(x) = d/dt Phi(exp(-t a_a), x)` it gives
+/// `[X_a, X_b] = X_[a_a, a_b]`.
+///
+/// # Examples
+///
+/// The input fields of the planar rigid body with two oscillators,
+/// (vf_1st_real_pl_rb_2osc), and their bracket `X_3 = 2 (x1 + x2) d_theta`:
+///
+/// ```
+/// use lie_homogeneous::VectorField;
+///
+/// let state = ["x1", "x2", "theta"];
+/// let x1 = VectorField::parse(&state, &["1", "0", "-x2^2"]).unwrap();
+/// let x2 = VectorField::parse(&state, &["0", "1", "x1^2"]).unwrap();
+/// let x3 = x1.bracket(&x2).unwrap();
+/// assert_eq!(x3.to_string(), "(2*x1 + 2*x2)*d_theta");
+/// assert_eq!(x3.eval(&[1.0, 2.0, 0.5]).unwrap(), vec![0.0, 0.0, 6.0]);
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct VectorField {
     state: Vec<Var>,

@@ -1,36 +1,4 @@
 //! The Baker–Campbell–Hausdorff series, derived in the free Lie algebra.
-//!
-//! For `exp(X) exp(Y) = exp(Z)`, `Z = BCH(X, Y) = X + Y + 1/2 [X,Y] +
-//! 1/12 [X,[X,Y]] - 1/12 [Y,[X,Y]] + ...`. The coefficients are not typed
-//! in: [`BchSeries::new`] computes `log(exp(X) exp(Y))` in the free
-//! associative algebra on two letters, truncated at the step `s` of the
-//! algebra it will be used in (brackets of more than `s` elements vanish in
-//! a nilpotent algebra of step `s`, so the truncation is exact), and writes
-//! the result in the Lyndon basis of the free Lie algebra
-//! ([`lie_core::free_nilpotent::LyndonBasis`]). Evaluating the series in an
-//! algebra `g` then costs one bracket per Lyndon word (each `P(w) =
-//! [P(u), P(v)]` reuses its factors), which keeps the cost of high steps
-//! gentle: the series at degree 6 has 23 basis words, where the expanded
-//! Dynkin form has hundreds of terms.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_groups::BchSeries;
-//! use lie_core::{catalogue, Rational};
-//!
-//! let s = BchSeries::new(3);
-//! let terms = s.terms();
-//! assert!(terms.contains(&("[X,Y]".to_string(), Rational::new(1, 2))));
-//! assert!(terms.contains(&("[X,[X,Y]]".to_string(), Rational::new(1, 12))));
-//! assert!(terms.contains(&("[[X,Y],Y]".to_string(), Rational::new(1, 12))));
-//!
-//! // In h(3): BCH(a1, a2) = a1 + a2 + a3/2.
-//! let h = catalogue::heisenberg();
-//! let q = |n: i64| Rational::from(n);
-//! let z = s.eval(&h, &[q(1), q(0), q(0)], &[q(0), q(1), q(0)]);
-//! assert_eq!(z, vec![q(1), q(1), Rational::new(1, 2)]);
-//! ```
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
@@ -40,6 +8,38 @@ use lie_core::{Coefficient, LieAlgebra, Rational};
 
 /// The BCH series truncated at a degree, in the Lyndon basis on the letters
 /// `X = 0`, `Y = 1`.
+///
+/// For `exp(X) exp(Y) = exp(Z)`, `Z = BCH(X, Y) = X + Y + 1/2 [X,Y] +
+/// 1/12 [X,[X,Y]] - 1/12 [Y,[X,Y]] + ...`. The coefficients are not typed
+/// in: [`BchSeries::new`] computes `log(exp(X) exp(Y))` in the free
+/// associative algebra on two letters, truncated at the step `s` of the
+/// algebra it will be used in (brackets of more than `s` elements vanish in
+/// a nilpotent algebra of step `s`, so the truncation is exact), and writes
+/// the result in the Lyndon basis of the free Lie algebra
+/// ([`lie_core::free_nilpotent::LyndonBasis`]). Evaluating the series in an
+/// algebra `g` then costs one bracket per Lyndon word (each `P(w) =
+/// [P(u), P(v)]` reuses its factors), which keeps the cost of high steps
+/// gentle: the series at degree 6 has 23 basis words, where the expanded
+/// Dynkin form has hundreds of terms.
+///
+/// # Examples
+///
+/// ```
+/// use lie_groups::BchSeries;
+/// use lie_core::{catalogue, Rational};
+///
+/// let s = BchSeries::new(3);
+/// let terms = s.terms();
+/// assert!(terms.contains(&("[X,Y]".to_string(), Rational::new(1, 2))));
+/// assert!(terms.contains(&("[X,[X,Y]]".to_string(), Rational::new(1, 12))));
+/// assert!(terms.contains(&("[[X,Y],Y]".to_string(), Rational::new(1, 12))));
+///
+/// // In h(3): BCH(a1, a2) = a1 + a2 + a3/2.
+/// let h = catalogue::heisenberg();
+/// let q = |n: i64| Rational::from(n);
+/// let z = s.eval(&h, &[q(1), q(0), q(0)], &[q(0), q(1), q(0)]);
+/// assert_eq!(z, vec![q(1), q(1), Rational::new(1, 2)]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct BchSeries {
     step: usize,

@@ -1,34 +1,34 @@
 //! Which coordinates a group element is written in.
-//!
-//! - *First kind*: `g = exp(sum_i x_i a_i)`.
-//! - *Second kind* in an order `(p_1, ..., p_n)` of the basis:
-//!   `g = exp(x_(p_1) a_(p_1)) exp(x_(p_2) a_(p_2)) ... exp(x_(p_n) a_(p_n))`,
-//!   the product in the written order, left to right, as in the paper
-//!   (SageMath uses the reverse). The coordinate `x_i` always belongs to the
-//!   basis element `a_i`, whatever its place in the product — the same
-//!   convention as the Wei–Norman factorisation (fact_WN_1_rb_two_oscil).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_groups::{Coordinates, GroupError, OrderDefect};
-//! use lie_core::catalogue;
-//!
-//! let g4 = catalogue::rigid_body();
-//! let c = Coordinates::second_from_names(&g4, &["a3", "a1", "a2", "a4"]).unwrap();
-//! assert_eq!(c.order(4), vec![2, 0, 1, 3]);
-//! let e = Coordinates::second_from_names(&g4, &["a1", "a1", "a2", "a4"]).unwrap_err();
-//! assert!(matches!(
-//!     e,
-//!     GroupError::BadOrder { reason: OrderDefect::Repeated(ref a), .. } if a == "a1"
-//! ));
-//! ```
 
 use lie_core::LieAlgebra;
 
 use crate::error::{GroupError, OrderDefect};
 
-/// Coordinates of the first or second kind (see the module docs).
+/// Coordinates of the first or second kind.
+///
+/// - *First kind*: `g = exp(sum_i x_i a_i)`.
+/// - *Second kind* in an order `(p_1, ..., p_n)` of the basis:
+///   `g = exp(x_(p_1) a_(p_1)) exp(x_(p_2) a_(p_2)) ... exp(x_(p_n) a_(p_n))`,
+///   the product in the written order, left to right, as in the paper
+///   (SageMath uses the reverse). The coordinate `x_i` always belongs to the
+///   basis element `a_i`, whatever its place in the product — the same
+///   convention as the Wei–Norman factorisation (fact_WN_1_rb_two_oscil).
+///
+/// # Examples
+///
+/// ```
+/// use lie_groups::{Coordinates, GroupError, OrderDefect};
+/// use lie_core::catalogue;
+///
+/// let g4 = catalogue::rigid_body();
+/// let c = Coordinates::second_from_names(&g4, &["a3", "a1", "a2", "a4"]).unwrap();
+/// assert_eq!(c.order(4), vec![2, 0, 1, 3]);
+/// let e = Coordinates::second_from_names(&g4, &["a1", "a1", "a2", "a4"]).unwrap_err();
+/// assert!(matches!(
+///     e,
+///     GroupError::BadOrder { reason: OrderDefect::Repeated(ref a), .. } if a == "a1"
+/// ));
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Coordinates {
     /// `g = exp(sum_i x_i a_i)`.

@@ -1,55 +1,4 @@
 //! Exact polynomial group laws of nilpotent Lie groups.
-//!
-//! For a nilpotent algebra `g` of step `s`, the connected and simply
-//! connected group `G` has global coordinates of the first kind in which
-//! the product is the truncated BCH series, `x * y = BCH(x, y)`, a
-//! polynomial (Section 4 of the paper writes it for `G_4`). In an adapted
-//! order (see [`lie_core::malcev`]), and in many others, coordinates of the
-//! second kind are global too: the map `tau` from second- to first-kind
-//! coordinates, `exp(x_(p_1) a_(p_1)) ... exp(x_(p_n) a_(p_n)) =
-//! exp(tau(x))`, is computed by `n - 1` BCH products, and its inverse
-//! `sigma` by triangular back-substitution (`tau(x) = x + (terms of degree
-//! >= 2)`). Then, in the second kind, `x * y = sigma(BCH(tau x, tau y))`
-//! and `x^-1 = sigma(-tau x)`. Where the back-substitution is impossible
-//! the chart is not global with polynomial inverse and
-//! [`ExactGroup::new`] says so, naming an adapted order that works.
-//!
-//! Also exact, as polynomial matrices in `x`:
-//! - `Ad(g)`, column `j` the coefficients of `Ad(g) a_j`: `exp(ad X)` in
-//!   the first kind, `prod_k exp(x_(p_k) ad a_(p_k))` in the second;
-//! - the right-trivialised derivative `g' g^-1 = R(x) x'`:
-//!   `sum_k ad_X^k / (k+1)!` in the first kind, columns
-//!   `Ad(exp(x_(p_1) a_(p_1)) ... exp(x_(p_(k-1)) a_(p_(k-1)))) a_(p_k)` in
-//!   the second (the paper's `R_(g^-1*g)(g')` for `G_4`);
-//! - the left-trivialised derivative `g^-1 g' = L(x) x'`:
-//!   `sum_k (-ad_X)^k / (k+1)!`, resp. columns
-//!   `Ad(exp(-x_(p_n) a_(p_n)) ... exp(-x_(p_(k+1)) a_(p_(k+1)))) a_(p_k)`.
-//!
-//! Variables: `x1..xn` for the first argument, `y1..yn` for the second.
-//!
-//! The laws evaluate through [`GroupLaw`] exactly at rational points
-//! (`GroupLaw<Rational>`) and in `f64` (`GroupLaw<f64>`, through the
-//! polynomials compiled once, on first use, by [`CompiledPolys`]).
-//!
-//! # Examples
-//!
-//! The composition law of `G_4` in coordinates of the second kind, as the
-//! paper prints it (Section 4.1) with `(a,b,c,d) = (x1,x2,x3,x4)` and
-//! `(a',b',c',d') = (y1,y2,y3,y4)`:
-//!
-//! ```
-//! use lie_groups::{Coordinates, ExactGroup};
-//! use lie_core::{catalogue, Poly};
-//!
-//! let g4 = catalogue::rigid_body();
-//! let group = ExactGroup::new(&g4, Coordinates::second(4)).unwrap();
-//! let p = |s: &str| Poly::parse(s).unwrap();
-//! assert_eq!(group.compose_law()[2], p("x3 + y3 - x2*y1"));
-//! assert_eq!(
-//!     group.compose_law()[3],
-//!     p("x4 + y4 - x3*(y1 + y2) + x2*y1*(x2 + 2*y2 + y1)/2")
-//! );
-//! ```
 
 use std::collections::HashMap;
 use std::sync::OnceLock;
@@ -65,7 +14,58 @@ use crate::error::GroupError;
 use crate::law::{GroupLaw, check_dim};
 
 /// The exact group laws of a nilpotent algebra in coordinates of the first
-/// or second kind (see the module docs).
+/// or second kind.
+///
+/// For a nilpotent algebra `g` of step `s`, the connected and simply
+/// connected group `G` has global coordinates of the first kind in which
+/// the product is the truncated BCH series, `x * y = BCH(x, y)`, a
+/// polynomial (Section 4 of the paper writes it for `G_4`). In an adapted
+/// order (see [`lie_core::malcev`]), and in many others, coordinates of the
+/// second kind are global too: the map `tau` from second- to first-kind
+/// coordinates, `exp(x_(p_1) a_(p_1)) ... exp(x_(p_n) a_(p_n)) =
+/// exp(tau(x))`, is computed by `n - 1` BCH products, and its inverse
+/// `sigma` by triangular back-substitution (`tau(x) = x + (terms of degree
+/// >= 2)`). Then, in the second kind, `x * y = sigma(BCH(tau x, tau y))`
+/// and `x^-1 = sigma(-tau x)`. Where the back-substitution is impossible
+/// the chart is not global with polynomial inverse and
+/// [`ExactGroup::new`] says so, naming an adapted order that works.
+///
+/// Also exact, as polynomial matrices in `x`:
+/// - `Ad(g)`, column `j` the coefficients of `Ad(g) a_j`: `exp(ad X)` in
+///   the first kind, `prod_k exp(x_(p_k) ad a_(p_k))` in the second;
+/// - the right-trivialised derivative `g' g^-1 = R(x) x'`:
+///   `sum_k ad_X^k / (k+1)!` in the first kind, columns
+///   `Ad(exp(x_(p_1) a_(p_1)) ... exp(x_(p_(k-1)) a_(p_(k-1)))) a_(p_k)` in
+///   the second (the paper's `R_(g^-1*g)(g')` for `G_4`);
+/// - the left-trivialised derivative `g^-1 g' = L(x) x'`:
+///   `sum_k (-ad_X)^k / (k+1)!`, resp. columns
+///   `Ad(exp(-x_(p_n) a_(p_n)) ... exp(-x_(p_(k+1)) a_(p_(k+1)))) a_(p_k)`.
+///
+/// Variables: `x1..xn` for the first argument, `y1..yn` for the second.
+///
+/// The laws evaluate through [`GroupLaw`] exactly at rational points
+/// (`GroupLaw<Rational>`) and in `f64` (`GroupLaw<f64>`, through the
+/// polynomials compiled once, on first use, by [`CompiledPolys`]).
+///
+/// # Examples
+///
+/// The composition law of `G_4` in coordinates of the second kind, as the
+/// paper prints it (Section 4.1) with `(a,b,c,d) = (x1,x2,x3,x4)` and
+/// `(a',b',c',d') = (y1,y2,y3,y4)`:
+///
+/// ```
+/// use lie_groups::{Coordinates, ExactGroup};
+/// use lie_core::{catalogue, Poly};
+///
+/// let g4 = catalogue::rigid_body();
+/// let group = ExactGroup::new(&g4, Coordinates::second(4)).unwrap();
+/// let p = |s: &str| Poly::parse(s).unwrap();
+/// assert_eq!(group.compose_law()[2], p("x3 + y3 - x2*y1"));
+/// assert_eq!(
+///     group.compose_law()[3],
+///     p("x4 + y4 - x3*(y1 + y2) + x2*y1*(x2 + 2*y2 + y1)/2")
+/// );
+/// ```
 #[derive(Clone, Debug)]
 pub struct ExactGroup {
     algebra: LieAlgebra,

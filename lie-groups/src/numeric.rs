@@ -1,26 +1,4 @@
 //! Numeric groups through faithful matrix representations.
-//!
-//! A [`NumericGroup`] is a [`MatrixRepresentation`] with a choice of
-//! [`Coordinates`]; it gives the group law ([`GroupLaw<f64>`]) for any
-//! algebra: composition by matrix products, the exponential by nalgebra's
-//! matrix exponential, the logarithm near the identity by [`log_matrix`],
-//! coordinates of the first kind by projecting the logarithm onto the
-//! `A_i`, and coordinates of the second kind by Newton's method with the
-//! left-trivialised derivative.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_groups::{Coordinates, GroupLaw, MatrixRepresentation, NumericGroup};
-//!
-//! let so3 = NumericGroup::new(MatrixRepresentation::builtin("so3").unwrap(), Coordinates::First);
-//! let x = [0.1, -0.2, 0.3];
-//! let y = [0.05, 0.1, -0.2];
-//! let xy = so3.compose(&x, &y).unwrap();
-//! // Associativity and inverses, numerically:
-//! let back = so3.compose(&xy, &so3.inverse(&y).unwrap()).unwrap();
-//! assert!((back[0] - x[0]).abs() < 1e-12 && (back[2] - x[2]).abs() < 1e-12);
-//! ```
 
 use nalgebra::DMatrix;
 
@@ -32,6 +10,28 @@ use crate::law::{GroupLaw, check_dim};
 use crate::representation::{MatrixRepresentation, log_matrix};
 
 /// A numeric group: a faithful representation with a choice of coordinates.
+///
+/// A [`NumericGroup`] is a [`MatrixRepresentation`] with a choice of
+/// [`Coordinates`]; it gives the group law ([`GroupLaw<f64>`]) for any
+/// algebra: composition by matrix products, the exponential by nalgebra's
+/// matrix exponential, the logarithm near the identity by [`log_matrix`],
+/// coordinates of the first kind by projecting the logarithm onto the
+/// `A_i`, and coordinates of the second kind by Newton's method with the
+/// left-trivialised derivative.
+///
+/// # Examples
+///
+/// ```
+/// use lie_groups::{Coordinates, GroupLaw, MatrixRepresentation, NumericGroup};
+///
+/// let so3 = NumericGroup::new(MatrixRepresentation::builtin("so3").unwrap(), Coordinates::First);
+/// let x = [0.1, -0.2, 0.3];
+/// let y = [0.05, 0.1, -0.2];
+/// let xy = so3.compose(&x, &y).unwrap();
+/// // Associativity and inverses, numerically:
+/// let back = so3.compose(&xy, &so3.inverse(&y).unwrap()).unwrap();
+/// assert!((back[0] - x[0]).abs() < 1e-12 && (back[2] - x[2]).abs() < 1e-12);
+/// ```
 #[derive(Clone, Debug)]
 pub struct NumericGroup {
     rep: MatrixRepresentation,

@@ -1,30 +1,5 @@
 //! Faithful matrix representations of Lie algebras, and the matrix
 //! logarithm.
-//!
-//! Any finite-dimensional Lie algebra has a faithful matrix representation
-//! (Ado), and the group it generates is then a matrix group:
-//! `exp(sum x_i a_i)` is the matrix exponential of `sum x_i A_i`. A
-//! [`MatrixRepresentation`] holds matrices `A_1..A_n` that are checked to
-//! satisfy the brackets, `[A_i, A_j] = A_i A_j - A_j A_i = sum_k c_ij^k A_k`
-//! (exactly when the entries are rational), and to be linearly independent.
-//! Built in: `se2`, `so3`, `sl2`, `aff1`, `heisenberg`, `chained:N`,
-//! `kinematic-car` and `rigid-body`.
-//!
-//! [`log_matrix`] is the principal logarithm near the identity, by inverse
-//! scaling and squaring (Denman–Beavers square roots, then the series
-//! `2 atanh((M - I)(M + I)^-1)`).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_groups::{MatrixRepresentation, log_matrix};
-//!
-//! let so3 = MatrixRepresentation::builtin("so3").unwrap();
-//! let a = so3.element(&[0.1, -0.2, 0.3]);
-//! let l = log_matrix(&a.exp()).unwrap();
-//! assert_eq!(so3.coordinates(&l).0.len(), 3);
-//! assert!((l - a).amax() < 1e-12);
-//! ```
 
 use nalgebra::DMatrix;
 
@@ -33,6 +8,31 @@ use lie_core::{LieAlgebra, Rational, catalogue};
 use crate::error::{GroupError, LogFailure, RepresentationDefect};
 
 /// A faithful matrix representation of a Lie algebra.
+///
+/// Any finite-dimensional Lie algebra has a faithful matrix representation
+/// (Ado), and the group it generates is then a matrix group:
+/// `exp(sum x_i a_i)` is the matrix exponential of `sum x_i A_i`. A
+/// [`MatrixRepresentation`] holds matrices `A_1..A_n` that are checked to
+/// satisfy the brackets, `[A_i, A_j] = A_i A_j - A_j A_i = sum_k c_ij^k A_k`
+/// (exactly when the entries are rational), and to be linearly independent.
+/// Built in: `se2`, `so3`, `sl2`, `aff1`, `heisenberg`, `chained:N`,
+/// `kinematic-car` and `rigid-body`.
+///
+/// [`log_matrix`] is the principal logarithm near the identity, by inverse
+/// scaling and squaring (Denman–Beavers square roots, then the series
+/// `2 atanh((M - I)(M + I)^-1)`).
+///
+/// # Examples
+///
+/// ```
+/// use lie_groups::{MatrixRepresentation, log_matrix};
+///
+/// let so3 = MatrixRepresentation::builtin("so3").unwrap();
+/// let a = so3.element(&[0.1, -0.2, 0.3]);
+/// let l = log_matrix(&a.exp()).unwrap();
+/// assert_eq!(so3.coordinates(&l).0.len(), 3);
+/// assert!((l - a).amax() < 1e-12);
+/// ```
 #[derive(Clone, Debug)]
 pub struct MatrixRepresentation {
     algebra: LieAlgebra,

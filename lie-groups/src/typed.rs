@@ -1,43 +1,4 @@
 //! Typed groups on `SVector<f64, N>`: the [`TypedLieGroup`] trait.
-//!
-//! [`TypedExactGroup<A, K>`](TypedExactGroup) is the group of the named
-//! algebra `A` (a zero-sized [`NamedAlgebra`] such as
-//! [`RigidBodyAlgebra`]) in coordinates of kind `K` ([`FirstKind`] or
-//! [`SecondKind`], the latter in basis order). For nilpotent `A` its laws
-//! are the exact polynomials of [`ExactGroup`], compiled once by
-//! [`lie_core::CompiledPolys`] and evaluated without allocation;
-//! [`TypedNumericGroup<A, K>`](TypedNumericGroup) gives any algebra with a
-//! built-in matrix representation the same trait, numerically, through
-//! [`NumericGroup`].
-//!
-//! The trait is an adapter over the dynamic [`GroupLaw<f64>`] of the group
-//! it wraps ([`TypedLieGroup::dynamic`]): the same operations (identity,
-//! compose, inverse, exp, log, `Ad`, the trivialised derivatives), on
-//! fixed-size vectors and matrices, with the size checked at compile time.
-//! Everything that can fail for a numeric group returns a `Result`; for
-//! exact groups it never fails.
-//!
-//! [`RigidBodyAlgebra`]: lie_core::RigidBodyAlgebra
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_groups::{SecondKind, TypedExactGroup, TypedLieGroup};
-//! use lie_core::RigidBodyAlgebra;
-//! use nalgebra::SVector;
-//!
-//! let g = TypedExactGroup::<RigidBodyAlgebra, SecondKind>::new().unwrap();
-//! let x = SVector::<f64, 4>::new(1.0, 2.0, 3.0, 4.0);
-//! let y = SVector::<f64, 4>::new(-0.5, 0.25, 1.0, 2.0);
-//! let xy = g.compose(&x, &y).unwrap();
-//! // The paper's law: c + c' - b a'.
-//! assert_eq!(xy[2], 3.0 + 1.0 - 2.0 * -0.5);
-//! let e = g.compose(&xy, &g.inverse(&xy).unwrap()).unwrap();
-//! assert!(e.norm() < 1e-12);
-//! // exp and log convert between the kinds.
-//! let v = g.log(&x).unwrap();
-//! assert!((g.exp(&v).unwrap() - x).norm() < 1e-12);
-//! ```
 
 use std::marker::PhantomData;
 use std::sync::Arc;
@@ -62,7 +23,46 @@ fn to_smatrix<const N: usize>(m: DMatrix<f64>) -> SMatrix<f64, N, N> {
 }
 
 /// A Lie group in coordinates, on `SVector<f64, N>`: an adapter over the
-/// dynamic law [`TypedLieGroup::dynamic`] (see the module docs).
+/// dynamic law [`TypedLieGroup::dynamic`].
+///
+/// [`TypedExactGroup<A, K>`](TypedExactGroup) is the group of the named
+/// algebra `A` (a zero-sized [`NamedAlgebra`] such as
+/// [`RigidBodyAlgebra`]) in coordinates of kind `K` ([`FirstKind`] or
+/// [`SecondKind`], the latter in basis order). For nilpotent `A` its laws
+/// are the exact polynomials of [`ExactGroup`], compiled once by
+/// [`lie_core::CompiledPolys`] and evaluated without allocation;
+/// [`TypedNumericGroup<A, K>`](TypedNumericGroup) gives any algebra with a
+/// built-in matrix representation the same trait, numerically, through
+/// [`NumericGroup`].
+///
+/// The trait is an adapter over the dynamic [`GroupLaw<f64>`] of the group
+/// it wraps ([`TypedLieGroup::dynamic`]): the same operations (identity,
+/// compose, inverse, exp, log, `Ad`, the trivialised derivatives), on
+/// fixed-size vectors and matrices, with the size checked at compile time.
+/// Everything that can fail for a numeric group returns a `Result`; for
+/// exact groups it never fails.
+///
+/// [`RigidBodyAlgebra`]: lie_core::RigidBodyAlgebra
+///
+/// # Examples
+///
+/// ```
+/// use lie_groups::{SecondKind, TypedExactGroup, TypedLieGroup};
+/// use lie_core::RigidBodyAlgebra;
+/// use nalgebra::SVector;
+///
+/// let g = TypedExactGroup::<RigidBodyAlgebra, SecondKind>::new().unwrap();
+/// let x = SVector::<f64, 4>::new(1.0, 2.0, 3.0, 4.0);
+/// let y = SVector::<f64, 4>::new(-0.5, 0.25, 1.0, 2.0);
+/// let xy = g.compose(&x, &y).unwrap();
+/// // The paper's law: c + c' - b a'.
+/// assert_eq!(xy[2], 3.0 + 1.0 - 2.0 * -0.5);
+/// let e = g.compose(&xy, &g.inverse(&xy).unwrap()).unwrap();
+/// assert!(e.norm() < 1e-12);
+/// // exp and log convert between the kinds.
+/// let v = g.log(&x).unwrap();
+/// assert!((g.exp(&v).unwrap() - x).norm() < 1e-12);
+/// ```
 pub trait TypedLieGroup<const N: usize> {
     /// The dynamic group this typed group wraps.
     type Dynamic: GroupLaw<f64>;

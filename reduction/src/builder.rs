@@ -1,27 +1,4 @@
 //! Named arguments for the Wei–Norman systems and the reduction.
-//!
-//! The factorisation `g(t) = prod_(a in order) exp(-v_a(t) a_a)` needs a
-//! product order (a permutation of the basis) and the inputs, the basis
-//! elements `a_a` whose controls `b_a` are not zero. Both are lists of
-//! basis elements, given by index (`&[0, 1]`) or by name (`&["a1", "a2"]`)
-//! through [`BasisList`]; a [`WeiNormanBuilder`] collects them for
-//! [`WeiNorman`], [`ClosedFormWeiNorman`] and [`NumericWeiNorman`].
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::{ClosedFormWeiNorman, WeiNorman};
-//! use lie_core::catalogue;
-//!
-//! let car = catalogue::kinematic_car();
-//! let by_name = WeiNorman::builder(&car).inputs(&["a1", "a2"]).build().unwrap();
-//! let by_index = WeiNorman::builder(&car).inputs(&[0, 1]).build().unwrap();
-//! assert_eq!(by_name.equations(), by_index.equations());
-//! let adapted = WeiNorman::builder(&car).adapted_order().build().unwrap();
-//! assert!(adapted.quadratures());
-//! let se2 = ClosedFormWeiNorman::builder(&catalogue::se2()).order(&[0, 2, 1]).build().unwrap();
-//! assert_eq!(se2.order(), [0, 2, 1]);
-//! ```
 
 use std::marker::PhantomData;
 
@@ -113,6 +90,29 @@ enum OrderChoice {
 /// [`ClosedFormWeiNorman`] or [`NumericWeiNorman`]): the product order and,
 /// for the exact systems, the inputs. Made by `S::builder(&g)`; `build`
 /// derives the system.
+///
+/// The factorisation `g(t) = prod_(a in order) exp(-v_a(t) a_a)` needs a
+/// product order (a permutation of the basis) and the inputs, the basis
+/// elements `a_a` whose controls `b_a` are not zero. Both are lists of
+/// basis elements, given by index (`&[0, 1]`) or by name (`&["a1", "a2"]`)
+/// through [`BasisList`]; a [`WeiNormanBuilder`] collects them for
+/// [`WeiNorman`], [`ClosedFormWeiNorman`] and [`NumericWeiNorman`].
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::{ClosedFormWeiNorman, WeiNorman};
+/// use lie_core::catalogue;
+///
+/// let car = catalogue::kinematic_car();
+/// let by_name = WeiNorman::builder(&car).inputs(&["a1", "a2"]).build().unwrap();
+/// let by_index = WeiNorman::builder(&car).inputs(&[0, 1]).build().unwrap();
+/// assert_eq!(by_name.equations(), by_index.equations());
+/// let adapted = WeiNorman::builder(&car).adapted_order().build().unwrap();
+/// assert!(adapted.quadratures());
+/// let se2 = ClosedFormWeiNorman::builder(&catalogue::se2()).order(&[0, 2, 1]).build().unwrap();
+/// assert_eq!(se2.order(), [0, 2, 1]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct WeiNormanBuilder<'a, S> {
     algebra: &'a LieAlgebra,

@@ -1,33 +1,4 @@
 //! Closed-form Wei–Norman systems beyond nilpotent algebras.
-//!
-//! When every `ad(a_k)` of the factorisation has eigenvalues in
-//! `{0, ±1, ±i}` — true for `se2`, `aff1`, `sl2` and `so3` in their standard
-//! bases — each factor `exp(-v_k ad a_k)` of the fundamental expression
-//! (eq_met_WN) has a closed form, derived from the minimal relation of
-//! `A = ad(a_k)`:
-//!
-//! - `A^m = 0`: `exp(tA) = sum_j t^j A^j / j!`;
-//! - `A^2 = λ A`, `λ = ±1`: `exp(tA) = I + (e^(λt) - 1)/λ A`;
-//! - `A^3 = -A`: `exp(tA) = I + sin(t) A + (1 - cos t) A^2`;
-//! - `A^3 = A`: `exp(tA) = I + sinh(t) A + (cosh t - 1) A^2`;
-//!
-//! with `t = -v_k`. `M(v)` is then a matrix of polynomials in `v` and the
-//! atoms `exp(±v_k)`, `sin(v_k)`, `cos(v_k)` ([`lie_core::transcendental`]),
-//! and `v' = M(v)^-1 b = adj(M) b / det M` exactly. The denominator
-//! `det M(v)` is kept visible: it is the chart's singularity (`cos(v2)` for
-//! `so3`).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::ClosedFormWeiNorman;
-//! use lie_core::catalogue;
-//!
-//! let wn = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
-//! assert_eq!(wn.denominator().to_string(), "cos(v2)");
-//! let eq = wn.equation_strings();
-//! assert!(eq[0].contains("/(cos(v2))"), "{}", eq[0]);
-//! ```
 
 use lie_core::transcendental::{Atom, atom, eval_atoms, simplify};
 use lie_core::{LieAlgebra, Poly, Rational, Var};
@@ -38,7 +9,36 @@ use crate::exp_poly::ExpPoly;
 use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 use crate::wei_norman::{check_inputs, check_order};
 
-/// A closed-form Wei–Norman system (see the module docs).
+/// A closed-form Wei–Norman system.
+///
+/// When every `ad(a_k)` of the factorisation has eigenvalues in
+/// `{0, ±1, ±i}` — true for `se2`, `aff1`, `sl2` and `so3` in their standard
+/// bases — each factor `exp(-v_k ad a_k)` of the fundamental expression
+/// (eq_met_WN) has a closed form, derived from the minimal relation of
+/// `A = ad(a_k)`:
+///
+/// - `A^m = 0`: `exp(tA) = sum_j t^j A^j / j!`;
+/// - `A^2 = λ A`, `λ = ±1`: `exp(tA) = I + (e^(λt) - 1)/λ A`;
+/// - `A^3 = -A`: `exp(tA) = I + sin(t) A + (1 - cos t) A^2`;
+/// - `A^3 = A`: `exp(tA) = I + sinh(t) A + (cosh t - 1) A^2`;
+///
+/// with `t = -v_k`. `M(v)` is then a matrix of polynomials in `v` and the
+/// atoms `exp(±v_k)`, `sin(v_k)`, `cos(v_k)` ([`lie_core::transcendental`]),
+/// and `v' = M(v)^-1 b = adj(M) b / det M` exactly. The denominator
+/// `det M(v)` is kept visible: it is the chart's singularity (`cos(v2)` for
+/// `so3`).
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::ClosedFormWeiNorman;
+/// use lie_core::catalogue;
+///
+/// let wn = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
+/// assert_eq!(wn.denominator().to_string(), "cos(v2)");
+/// let eq = wn.equation_strings();
+/// assert!(eq[0].contains("/(cos(v2))"), "{}", eq[0]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct ClosedFormWeiNorman {
     order: Vec<usize>,

@@ -1,33 +1,5 @@
 //! Exponential polynomials in time: the functions that integration by
 //! quadratures of a closed-form Wei–Norman system produces.
-//!
-//! An exponential polynomial is a finite sum
-//! `f(t) = Re sum_k c_k t^(m_k) e^(lambda_k t)` with complex `c_k`,
-//! `lambda_k`. They form a ring closed under integration,
-//! `∫_0^t τ^m e^(λτ) dτ = e^(λt) sum_(j=0..m) (-1)^j m!/(m-j)! t^(m-j) / λ^(j+1)
-//! - (-1)^m m!/λ^(m+1)` (and `t^(m+1)/(m+1)` for `λ = 0`), and under
-//! `exp`, `sin`, `cos` of an *affine* function `c0 + c1 t`. This is exactly
-//! what a triangular closed-form system (eq_met_WN) of `se2` or `aff1` needs
-//! for constant (or, where they do not enter an atom, polynomial) controls:
-//! each `v_k(t)` is an exponential polynomial, found by one quadrature.
-//!
-//! Numerically, the closed-form antiderivative cancels when `|λ| h` is
-//! small against `m + 1` (`h` the horizon of the segment): such a term is
-//! expanded in its Taylor series in time first (to rounding on `[0, h]`),
-//! so the results stay accurate to a few ulps as `λ -> 0` (the unicycle
-//! driving straight, `ω = 0`, is the limit of its arcs).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::ExpPoly;
-//!
-//! // ∫_0^t cos(2τ) dτ = sin(2t)/2.
-//! let h = 3.0;
-//! let c = ExpPoly::cos_affine(0.0, 2.0, h);
-//! let f = c.integral(h);
-//! assert!((f.eval(1.3) - (2.6f64).sin() / 2.0).abs() < 1e-15);
-//! ```
 
 use nalgebra::Complex;
 
@@ -44,11 +16,39 @@ pub struct ExpTerm {
     pub rate: Complex<f64>,
 }
 
-/// A real exponential polynomial in `t` (see the module docs): a sum of
+/// A real exponential polynomial in `t`: a sum of
 /// [`ExpTerm`]s closed under complex conjugation (every non-real term comes
 /// with its conjugate), so the sum is real. The constructors keep this
 /// invariant, and so do the ring operations; [`ExpPoly::eval`] returns the
 /// (real) value.
+///
+/// An exponential polynomial is a finite sum
+/// `f(t) = Re sum_k c_k t^(m_k) e^(lambda_k t)` with complex `c_k`,
+/// `lambda_k`. They form a ring closed under integration,
+/// `∫_0^t τ^m e^(λτ) dτ = e^(λt) sum_(j=0..m) (-1)^j m!/(m-j)! t^(m-j) / λ^(j+1)
+/// - (-1)^m m!/λ^(m+1)` (and `t^(m+1)/(m+1)` for `λ = 0`), and under
+/// `exp`, `sin`, `cos` of an *affine* function `c0 + c1 t`. This is exactly
+/// what a triangular closed-form system (eq_met_WN) of `se2` or `aff1` needs
+/// for constant (or, where they do not enter an atom, polynomial) controls:
+/// each `v_k(t)` is an exponential polynomial, found by one quadrature.
+///
+/// Numerically, the closed-form antiderivative cancels when `|λ| h` is
+/// small against `m + 1` (`h` the horizon of the segment): such a term is
+/// expanded in its Taylor series in time first (to rounding on `[0, h]`),
+/// so the results stay accurate to a few ulps as `λ -> 0` (the unicycle
+/// driving straight, `ω = 0`, is the limit of its arcs).
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::ExpPoly;
+///
+/// // ∫_0^t cos(2τ) dτ = sin(2t)/2.
+/// let h = 3.0;
+/// let c = ExpPoly::cos_affine(0.0, 2.0, h);
+/// let f = c.integral(h);
+/// assert!((f.eval(1.3) - (2.6f64).sin() / 2.0).abs() < 1e-15);
+/// ```
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ExpPoly {
     terms: Vec<ExpTerm>,
@@ -189,7 +189,7 @@ impl ExpPoly {
     }
 
     /// `e^(z0 + z1 t)` for complex `z0, z1`, expanded in time when
-    /// `|z1| h <= 1` (see the module docs).
+    /// `|z1| h <= 1` (see [`ExpPoly`]).
     fn exp_complex(z0: C, z1: C, horizon: f64) -> ExpPoly {
         let one = ExpTerm {
             coef: z0.exp(),

@@ -1,85 +1,4 @@
 //! Lie-group integrators for `g' = A(t) g` on matrix groups.
-//!
-//! For a matrix group the equation on the group, `g' g^-1 = -sum_a b_a(t) a_a`,
-//! reads `g'(t) = A(t) g(t)` with `A(t) = -sum_a b_a(t) A_a`, where the
-//! `A_a` are the matrices of a faithful representation. Every
-//! [`GroupIntegrator`] advances `g` with a fixed step `h = (t1 - t0) / n`:
-//!
-//! - [`GroupIntegrator::Rkmk4`], Runge–Kutta–Munthe-Kaas of order 4. Write
-//!   `g(t + s) = exp(u(s)) g(t)`; then `u' = dexp_u^-1(A(t + s))`, `u(0) = 0`,
-//!   with `dexp_u^-1 = sum_k B_k / k! ad_u^k` (Bernoulli numbers). Since
-//!   `u = O(h)` and `B_3 = 0`, the truncation
-//!   `u' = A - 1/2 [u, A] + 1/12 [u, [u, A]]` changes `u(h)` by `O(h^5)`,
-//!   and the classical RK4 tableau applied to it gives order 4; then
-//!   `g(t + h) = exp(u(h)) g(t)`. Four evaluations of `A`, one exponential.
-//! - [`GroupIntegrator::Magnus4`], the fourth-order Magnus method with
-//!   two-point Gauss–Legendre nodes: `A1 = A(t + (1/2 - sqrt3/6) h)`,
-//!   `A2 = A(t + (1/2 + sqrt3/6) h)`,
-//!   `Omega = h/2 (A1 + A2) + sqrt3/12 h^2 [A2, A1]`,
-//!   `g(t + h) = exp(Omega) g(t)`. Two evaluations, one exponential; exact
-//!   (to rounding) when `A` is constant.
-//! - [`GroupIntegrator::CrouchGrossman3`], the three-stage Crouch–Grossman
-//!   method of order 3: stages `Y_1 = g`, `Y_i = exp(h a_i,i-1 K_i-1) ...
-//!   exp(h a_i1 K_1) g`, `K_i = A(t + c_i h)`, and
-//!   `g(t + h) = exp(h b_3 K_3) exp(h b_2 K_2) exp(h b_1 K_1) g`, with
-//!   `c = (0, 3/4, 17/24)`, `a21 = 3/4`, `a31 = 119/216`, `a32 = 17/108`,
-//!   `b = (13/51, -2/3, 24/17)` (Crouch & Grossman 1993; the same
-//!   coefficients in Owren & Marthinsen 1999). They satisfy the five order
-//!   conditions of order 3 — the four classical ones, `sum b_i = 1`,
-//!   `sum b_i c_i = 1/2`, `sum b_i c_i^2 = 1/3`, `sum b_i a_ij c_j = 1/6`,
-//!   and the non-commutative one
-//!   `sum b_i^2 c_i + 2 sum_(i<j) b_i c_i b_j = 1/3` — checked in exact
-//!   rationals in the tests, with the order measured numerically. When
-//!   `A` depends on `t` only, the stages do not enter (the `K_i` are
-//!   `A(t + c_i h)` whatever the `Y_i`), so a step is three evaluations and
-//!   three exponentials.
-//! - [`GroupIntegrator::Rk4Entries`], the classical Runge–Kutta method of
-//!   order 4 on the matrix entries, `Y' = A(t) Y`: a baseline that drifts
-//!   off the group (an orthogonality or determinant defect growing like
-//!   `h^4` per unit time) where the three methods above stay on it to
-//!   rounding, because every update is a product with exponentials of
-//!   algebra elements.
-//!
-//! The exponentials are nalgebra's (Padé approximants with scaling and
-//! squaring); commutators are matrix commutators `[X, Y] = XY - YX`.
-//!
-//! References: A. Iserles, H. Z. Munthe-Kaas, S. P. Nørsett, A. Zanna,
-//! "Lie-group methods", Acta Numerica 9 (2000) 215–365 (RKMK, Magnus);
-//! P. E. Crouch, R. Grossman, "Numerical integration of ordinary
-//! differential equations on manifolds", J. Nonlinear Sci. 3 (1993) 1–33;
-//! B. Owren, A. Marthinsen, "Runge–Kutta methods adapted to manifolds and
-//! based on rigid frames", BIT 39 (1999) 116–142 (order conditions of
-//! Crouch–Grossman methods).
-//!
-//! Invalid input is an [`IntegratorError`], never a panic: no steps,
-//! non-finite times or entries, a `g0` that is not square, an `A(t)` of
-//! another size than `g0`, controls of the wrong length, a step too large
-//! to exponentiate.
-//!
-//! # Examples
-//!
-//! Rigid-body attitude on `SO(3)` with `b(t) = (cos t, sin 2t, 1 + t/2)`:
-//! the Magnus solution stays orthogonal to rounding, and agrees with RKMK.
-//!
-//! ```
-//! use lie_groups::MatrixRepresentation;
-//! use lie_reduction::{GroupIntegrator, integrate_group, integrate_lie_system};
-//! use nalgebra::DMatrix;
-//!
-//! let so3 = MatrixRepresentation::builtin("so3").unwrap();
-//! let b = |t: f64| vec![t.cos(), (2.0 * t).sin(), 1.0 + t / 2.0];
-//! let id = DMatrix::<f64>::identity(3, 3);
-//! let g = integrate_lie_system(GroupIntegrator::Magnus4, &so3, b, &id, 0.0, 2.0, 200).unwrap();
-//! assert!((g.transpose() * &g - &id).amax() < 1e-13);
-//!
-//! // The same equation as g' = A(t) g with A(t) = -sum_a b_a(t) A_a:
-//! let a = |t: f64| -so3.element(&b(t));
-//! let h = integrate_group(GroupIntegrator::Rkmk4, a, &id, 0.0, 2.0, 200).unwrap();
-//! assert!((g - h).amax() < 1e-7);
-//!
-//! // Bad input is an error:
-//! assert!(integrate_group(GroupIntegrator::Rkmk4, |_| id.clone(), &id, 0.0, 1.0, 0).is_err());
-//! ```
 
 use std::fmt;
 
@@ -90,8 +9,89 @@ use lie_groups::MatrixRepresentation;
 use crate::error::ReductionError;
 
 /// A fixed-step integrator for `g' = A(t) g` on matrix groups, with the
-/// step `h = (t1 - t0) / n`. The module documentation of the source gives
-/// each method's formulas, order conditions and references.
+/// step `h = (t1 - t0) / n`. Each method's formulas, order conditions and
+/// references follow.
+///
+/// For a matrix group the equation on the group, `g' g^-1 = -sum_a b_a(t) a_a`,
+/// reads `g'(t) = A(t) g(t)` with `A(t) = -sum_a b_a(t) A_a`, where the
+/// `A_a` are the matrices of a faithful representation. Every
+/// [`GroupIntegrator`] advances `g` with a fixed step `h = (t1 - t0) / n`:
+///
+/// - [`GroupIntegrator::Rkmk4`], Runge–Kutta–Munthe-Kaas of order 4. Write
+///   `g(t + s) = exp(u(s)) g(t)`; then `u' = dexp_u^-1(A(t + s))`, `u(0) = 0`,
+///   with `dexp_u^-1 = sum_k B_k / k! ad_u^k` (Bernoulli numbers). Since
+///   `u = O(h)` and `B_3 = 0`, the truncation
+///   `u' = A - 1/2 [u, A] + 1/12 [u, [u, A]]` changes `u(h)` by `O(h^5)`,
+///   and the classical RK4 tableau applied to it gives order 4; then
+///   `g(t + h) = exp(u(h)) g(t)`. Four evaluations of `A`, one exponential.
+/// - [`GroupIntegrator::Magnus4`], the fourth-order Magnus method with
+///   two-point Gauss–Legendre nodes: `A1 = A(t + (1/2 - sqrt3/6) h)`,
+///   `A2 = A(t + (1/2 + sqrt3/6) h)`,
+///   `Omega = h/2 (A1 + A2) + sqrt3/12 h^2 [A2, A1]`,
+///   `g(t + h) = exp(Omega) g(t)`. Two evaluations, one exponential; exact
+///   (to rounding) when `A` is constant.
+/// - [`GroupIntegrator::CrouchGrossman3`], the three-stage Crouch–Grossman
+///   method of order 3: stages `Y_1 = g`, `Y_i = exp(h a_i,i-1 K_i-1) ...
+///   exp(h a_i1 K_1) g`, `K_i = A(t + c_i h)`, and
+///   `g(t + h) = exp(h b_3 K_3) exp(h b_2 K_2) exp(h b_1 K_1) g`, with
+///   `c = (0, 3/4, 17/24)`, `a21 = 3/4`, `a31 = 119/216`, `a32 = 17/108`,
+///   `b = (13/51, -2/3, 24/17)` (Crouch & Grossman 1993; the same
+///   coefficients in Owren & Marthinsen 1999). They satisfy the five order
+///   conditions of order 3 — the four classical ones, `sum b_i = 1`,
+///   `sum b_i c_i = 1/2`, `sum b_i c_i^2 = 1/3`, `sum b_i a_ij c_j = 1/6`,
+///   and the non-commutative one
+///   `sum b_i^2 c_i + 2 sum_(i<j) b_i c_i b_j = 1/3` — checked in exact
+///   rationals in the tests, with the order measured numerically. When
+///   `A` depends on `t` only, the stages do not enter (the `K_i` are
+///   `A(t + c_i h)` whatever the `Y_i`), so a step is three evaluations and
+///   three exponentials.
+/// - [`GroupIntegrator::Rk4Entries`], the classical Runge–Kutta method of
+///   order 4 on the matrix entries, `Y' = A(t) Y`: a baseline that drifts
+///   off the group (an orthogonality or determinant defect growing like
+///   `h^4` per unit time) where the three methods above stay on it to
+///   rounding, because every update is a product with exponentials of
+///   algebra elements.
+///
+/// The exponentials are nalgebra's (Padé approximants with scaling and
+/// squaring); commutators are matrix commutators `[X, Y] = XY - YX`.
+///
+/// References: A. Iserles, H. Z. Munthe-Kaas, S. P. Nørsett, A. Zanna,
+/// "Lie-group methods", Acta Numerica 9 (2000) 215–365 (RKMK, Magnus);
+/// P. E. Crouch, R. Grossman, "Numerical integration of ordinary
+/// differential equations on manifolds", J. Nonlinear Sci. 3 (1993) 1–33;
+/// B. Owren, A. Marthinsen, "Runge–Kutta methods adapted to manifolds and
+/// based on rigid frames", BIT 39 (1999) 116–142 (order conditions of
+/// Crouch–Grossman methods).
+///
+/// Invalid input is an [`IntegratorError`], never a panic: no steps,
+/// non-finite times or entries, a `g0` that is not square, an `A(t)` of
+/// another size than `g0`, controls of the wrong length, a step too large
+/// to exponentiate.
+///
+/// # Examples
+///
+/// Rigid-body attitude on `SO(3)` with `b(t) = (cos t, sin 2t, 1 + t/2)`:
+/// the Magnus solution stays orthogonal to rounding, and agrees with RKMK.
+///
+/// ```
+/// use lie_groups::MatrixRepresentation;
+/// use lie_reduction::{GroupIntegrator, integrate_group, integrate_lie_system};
+/// use nalgebra::DMatrix;
+///
+/// let so3 = MatrixRepresentation::builtin("so3").unwrap();
+/// let b = |t: f64| vec![t.cos(), (2.0 * t).sin(), 1.0 + t / 2.0];
+/// let id = DMatrix::<f64>::identity(3, 3);
+/// let g = integrate_lie_system(GroupIntegrator::Magnus4, &so3, b, &id, 0.0, 2.0, 200).unwrap();
+/// assert!((g.transpose() * &g - &id).amax() < 1e-13);
+///
+/// // The same equation as g' = A(t) g with A(t) = -sum_a b_a(t) A_a:
+/// let a = |t: f64| -so3.element(&b(t));
+/// let h = integrate_group(GroupIntegrator::Rkmk4, a, &id, 0.0, 2.0, 200).unwrap();
+/// assert!((g - h).amax() < 1e-7);
+///
+/// // Bad input is an error:
+/// assert!(integrate_group(GroupIntegrator::Rkmk4, |_| id.clone(), &id, 0.0, 1.0, 0).is_err());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum GroupIntegrator {
     /// Runge–Kutta–Munthe-Kaas, classical RK4 tableau on the truncated

@@ -1,30 +1,5 @@
 //! Numeric integration of Wei–Norman systems, with re-centring at chart
 //! singularities.
-//!
-//! For any algebra, `v' = M(v)^-1 b(t)` is integrated by the adaptive
-//! Dormand–Prince 8(5,3) method of [`lie_core::ode`]. Coordinates of the
-//! second kind need not be global (for `so3` and `sl2` the factorisation
-//! breaks down where `det M(v) = 0`, at finite `v` or after a finite-time
-//! escape). After every accepted step `|det M(v)|` and `|v|` are watched;
-//! when the chart degrades (`|det M| < det_threshold`, `|v| > max_norm`,
-//! or the integrator cannot proceed), the factorisation is *re-centred*:
-//! since the equation is right-invariant, `g(t) = k(t) g(t_c)` with `k`
-//! the solution from the identity at `t_c`, so integration restarts from
-//! `v = 0` and the solution is kept as the product of pieces
-//! `g(t) = g(v_m) ... g(v_1)`. With re-centring off, the approach to the
-//! singularity is an error naming the time.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::{NumericOptions, NumericWeiNorman, integrate_numeric};
-//! use lie_core::catalogue;
-//!
-//! let wn = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
-//! let sol = integrate_numeric(&wn, |_t| vec![1.0, 1.0, 0.0, 0.0], 1.0, &NumericOptions::default()).unwrap();
-//! let v = &sol.pieces()[0].v;
-//! assert!((v[3] - 0.5).abs() < 1e-10);
-//! ```
 
 use lie_core::ode::{self, Control, OdeError, Options};
 
@@ -97,6 +72,31 @@ impl NumericSolution {
 
 /// Integrates `v' = M(v)^-1 b(t)` on `[0, t_end]` from `v = 0`, where
 /// `controls(t)` gives all `n` coefficients `b_a(t)`.
+///
+/// For any algebra, `v' = M(v)^-1 b(t)` is integrated by the adaptive
+/// Dormand–Prince 8(5,3) method of [`lie_core::ode`]. Coordinates of the
+/// second kind need not be global (for `so3` and `sl2` the factorisation
+/// breaks down where `det M(v) = 0`, at finite `v` or after a finite-time
+/// escape). After every accepted step `|det M(v)|` and `|v|` are watched;
+/// when the chart degrades (`|det M| < det_threshold`, `|v| > max_norm`,
+/// or the integrator cannot proceed), the factorisation is *re-centred*:
+/// since the equation is right-invariant, `g(t) = k(t) g(t_c)` with `k`
+/// the solution from the identity at `t_c`, so integration restarts from
+/// `v = 0` and the solution is kept as the product of pieces
+/// `g(t) = g(v_m) ... g(v_1)`. With re-centring off, the approach to the
+/// singularity is an error naming the time.
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::{NumericOptions, NumericWeiNorman, integrate_numeric};
+/// use lie_core::catalogue;
+///
+/// let wn = NumericWeiNorman::builder(&catalogue::rigid_body()).build().unwrap();
+/// let sol = integrate_numeric(&wn, |_t| vec![1.0, 1.0, 0.0, 0.0], 1.0, &NumericOptions::default()).unwrap();
+/// let v = &sol.pieces()[0].v;
+/// assert!((v[3] - 0.5).abs() < 1e-10);
+/// ```
 ///
 /// # Errors
 ///

@@ -1,71 +1,4 @@
 //! Exact integration of Wei–Norman systems by quadratures.
-//!
-//! When each `v_k'` depends only on `v`s found before it (an adapted order
-//! always gives this), the system is solved one integral at a time, and for
-//! controls that are polynomial on a segment every integral is a
-//! polynomial: with `v(s) = v0 + int_0^s v'(σ) dσ` on a segment of local
-//! time `s`, the solution is a polynomial `P(v0, c, s)` in `v0`, the
-//! control coefficients and `s`. [`Propagator`] derives that polynomial
-//! once per control degree, symbolically and exactly; this is the closed
-//! form (sol_vs__rb_two_oscil) of the paper, for every nilpotent system
-//! ([`Propagator::closed_form`]).
-//!
-//! It does not evaluate `P` whole. Three exact facts factor it:
-//!
-//! - *Through the group.* The solution of `g' g^-1 = -B(t)` from `g(t0)` is
-//!   `g(t0 + s) = U(s) g(t0)`, with `U` the solution from the identity
-//!   under the same controls (right translates of solutions are solutions:
-//!   `(g h)' (g h)^-1 = g' g^-1`). In Wei–Norman coordinates,
-//!   `g = G(v) = prod exp(-v_a a_a)`, so `v(t0 + s) = Q(P(0, c, s), v(t0))`
-//!   with `Q` the group product, `G(u) G(w) = G(Q(u, w))`, taken from the
-//!   exact group law ([`lie_groups::ExactGroup`] in second-kind coordinates,
-//!   `Q(u, w) = -(x * y)` at `x = -u`, `y = -w`). `P(0, c, s)` has far fewer
-//!   terms than `P(v0, c, s)`, and `Q` is small.
-//! - *Weighted homogeneity.* The coefficient `c_(k,j)` of `s^j` in input `k`
-//!   enters every iterated integral with `s^(j+1)`, so `P(0, c, s) =
-//!   U(a)`, `U = P(0, ., 1)`, at the coefficients `a_(k,j) = c_(k,j)
-//!   s^(j+1)` of the rescaled input `s b_k(s tau)`, `tau` in `[0, 1]`: the
-//!   time leaves the increment.
-//! - *A better basis.* Written in the shifted Legendre basis of the rescaled
-//!   input, `U` has a third fewer terms again (their orthogonality on
-//!   `[0, 1]` cancels many of the iterated integrals); the coordinates are
-//!   linear in the `c_(k,j) s^(j+1)`. The basis whose programs are shorter is
-//!   used ([`FactoredForm::legendre`]).
-//!
-//! The three pieces, `a(c, s)`, `U(a)` and `Q(u, w)`, are compiled by
-//! [`CompiledPolys`] (Horner factoring, shared subexpressions); their
-//! exact polynomials are [`Propagator::factored_form`], and substituting
-//! them into one another gives [`Propagator::closed_form`] exactly.
-//! Propagating through a segment, [`Propagator::propagate_into`], is then
-//! three short straight-line programs, with no step size and no error
-//! beyond rounding. For many consecutive segments
-//! [`Propagator::propagate_segments`] uses associativity as well: it
-//! propagates [`LANES`] runs of segments side by side from the identity,
-//! one lane each ([`CompiledPolys::eval_lanes`]), and composes the runs at
-//! the end; [`Propagator::operation_count`] is what it executes per segment.
-//! For the rigid body at control degree 2 that is 107 operations (18 for
-//! `a`, 73 for `U`, 16 for `Q`), against 535 for the closed form compiled
-//! whole and expanded, 189 factored by Horner.
-//!
-//! When the group has no polynomial law in the Wei–Norman order (a
-//! second-kind chart without polynomial inverse), the closed form is
-//! compiled and evaluated whole instead ([`Propagator::is_factored`]).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::{PiecewisePolynomial, Propagator, WeiNorman};
-//! use lie_core::catalogue;
-//!
-//! let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
-//! let prop = Propagator::new(&wn, 0).unwrap();
-//! // b = (1, 1) for one unit of time: v1 = v2 = 1, v3 = 1/2, v4 = int s (s/2 + s) = 1/2.
-//! let v = prop.propagate(&[0.0; 4], &[vec![1.0], vec![1.0]], 1.0).unwrap();
-//! assert_eq!(v, vec![1.0, 1.0, 0.5, 0.5]);
-//! let u = PiecewisePolynomial::constant(&[(1.0, vec![1.0, 1.0]), (0.5, vec![-2.0, 0.0])], 2).unwrap();
-//! let sol = prop.integrate(&u).unwrap();
-//! assert_eq!(sol.final_v()[0], 0.0);
-//! ```
 
 use std::collections::HashMap;
 use std::sync::OnceLock;
@@ -104,7 +37,74 @@ pub const LANES: usize = 16;
 const BLOCK: usize = 64 * LANES;
 
 /// The compiled exact solution over one segment of polynomial controls of
-/// a fixed degree (see the module docs).
+/// a fixed degree.
+///
+/// When each `v_k'` depends only on `v`s found before it (an adapted order
+/// always gives this), the system is solved one integral at a time, and for
+/// controls that are polynomial on a segment every integral is a
+/// polynomial: with `v(s) = v0 + int_0^s v'(σ) dσ` on a segment of local
+/// time `s`, the solution is a polynomial `P(v0, c, s)` in `v0`, the
+/// control coefficients and `s`. [`Propagator`] derives that polynomial
+/// once per control degree, symbolically and exactly; this is the closed
+/// form (sol_vs__rb_two_oscil) of the paper, for every nilpotent system
+/// ([`Propagator::closed_form`]).
+///
+/// It does not evaluate `P` whole. Three exact facts factor it:
+///
+/// - *Through the group.* The solution of `g' g^-1 = -B(t)` from `g(t0)` is
+///   `g(t0 + s) = U(s) g(t0)`, with `U` the solution from the identity
+///   under the same controls (right translates of solutions are solutions:
+///   `(g h)' (g h)^-1 = g' g^-1`). In Wei–Norman coordinates,
+///   `g = G(v) = prod exp(-v_a a_a)`, so `v(t0 + s) = Q(P(0, c, s), v(t0))`
+///   with `Q` the group product, `G(u) G(w) = G(Q(u, w))`, taken from the
+///   exact group law ([`lie_groups::ExactGroup`] in second-kind coordinates,
+///   `Q(u, w) = -(x * y)` at `x = -u`, `y = -w`). `P(0, c, s)` has far fewer
+///   terms than `P(v0, c, s)`, and `Q` is small.
+/// - *Weighted homogeneity.* The coefficient `c_(k,j)` of `s^j` in input `k`
+///   enters every iterated integral with `s^(j+1)`, so `P(0, c, s) =
+///   U(a)`, `U = P(0, ., 1)`, at the coefficients `a_(k,j) = c_(k,j)
+///   s^(j+1)` of the rescaled input `s b_k(s tau)`, `tau` in `[0, 1]`: the
+///   time leaves the increment.
+/// - *A better basis.* Written in the shifted Legendre basis of the rescaled
+///   input, `U` has a third fewer terms again (their orthogonality on
+///   `[0, 1]` cancels many of the iterated integrals); the coordinates are
+///   linear in the `c_(k,j) s^(j+1)`. The basis whose programs are shorter is
+///   used ([`FactoredForm::legendre`]).
+///
+/// The three pieces, `a(c, s)`, `U(a)` and `Q(u, w)`, are compiled by
+/// [`CompiledPolys`] (Horner factoring, shared subexpressions); their
+/// exact polynomials are [`Propagator::factored_form`], and substituting
+/// them into one another gives [`Propagator::closed_form`] exactly.
+/// Propagating through a segment, [`Propagator::propagate_into`], is then
+/// three short straight-line programs, with no step size and no error
+/// beyond rounding. For many consecutive segments
+/// [`Propagator::propagate_segments`] uses associativity as well: it
+/// propagates [`LANES`] runs of segments side by side from the identity,
+/// one lane each ([`CompiledPolys::eval_lanes`]), and composes the runs at
+/// the end; [`Propagator::operation_count`] is what it executes per segment.
+/// For the rigid body at control degree 2 that is 107 operations (18 for
+/// `a`, 73 for `U`, 16 for `Q`), against 535 for the closed form compiled
+/// whole and expanded, 189 factored by Horner.
+///
+/// When the group has no polynomial law in the Wei–Norman order (a
+/// second-kind chart without polynomial inverse), the closed form is
+/// compiled and evaluated whole instead ([`Propagator::is_factored`]).
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::{PiecewisePolynomial, Propagator, WeiNorman};
+/// use lie_core::catalogue;
+///
+/// let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
+/// let prop = Propagator::new(&wn, 0).unwrap();
+/// // b = (1, 1) for one unit of time: v1 = v2 = 1, v3 = 1/2, v4 = int s (s/2 + s) = 1/2.
+/// let v = prop.propagate(&[0.0; 4], &[vec![1.0], vec![1.0]], 1.0).unwrap();
+/// assert_eq!(v, vec![1.0, 1.0, 0.5, 0.5]);
+/// let u = PiecewisePolynomial::constant(&[(1.0, vec![1.0, 1.0]), (0.5, vec![-2.0, 0.0])], 2).unwrap();
+/// let sol = prop.integrate(&u).unwrap();
+/// assert_eq!(sol.final_v()[0], 0.0);
+/// ```
 #[derive(Clone, Debug)]
 pub struct Propagator {
     degree: usize,
@@ -148,7 +148,7 @@ pub struct FactoredForm {
     pub product: Vec<Poly>,
 }
 
-/// `v(t0 + s) = Q(U(a(c, s)), v(t0))` (see the module docs), compiled.
+/// `v(t0 + s) = Q(U(a(c, s)), v(t0))` (see [`Propagator`]), compiled.
 #[derive(Clone, Debug)]
 struct Factored {
     legendre: bool,
@@ -387,7 +387,7 @@ impl Propagator {
     }
 
     /// Whether propagation goes through the group (`v(t0 + s) = Q(U,
-    /// v(t0))`, see the module docs); false when the group has no
+    /// v(t0))`, see [`Propagator`]); false when the group has no
     /// polynomial law in the Wei–Norman order, and the closed form is
     /// evaluated whole.
     pub fn is_factored(&self) -> bool {

@@ -1,48 +1,4 @@
 //! The reduction theorem (Theorem 1 of the paper, teor_reduccion).
-//!
-//! Every solution of (tdepvfG) on `G` factorises as `g(t) = g_1(t) h(t)`
-//! where `g_1(t) = g_1(y(t))` is the section over a solution `y(t)` of the
-//! Lie system on `G/H`,
-//!
-//! ```text
-//! y' = sum_a b_a(t) X^H_a(y),   y(0) = 0,
-//! ```
-//!
-//! and `h(t)` solves a Lie system on the subgroup `H`,
-//!
-//! ```text
-//! h' h^-1 = -Ad(g_1^-1) ( sum_a b_a a_a + g_1' g_1^-1 )  in  T_e H.    (eq:--5)
-//! ```
-//!
-//! [`Reduction`] derives both systems exactly for nilpotent algebras:
-//! `X^H_a` from [`lie_homogeneous::Quotient`], `g_1' g_1^-1 = R(y~) y~'`
-//! with the right-trivialised derivative of the group, `Ad(g_1^-1)` from
-//! the exact `Ad` at the inverse of the section, and `z'` from
-//! `R_H(z) z' = h' h^-1`. That the right-hand side lies in `h` is checked,
-//! not assumed. [`Reduction::reconstruct`] gives `g = g_1(y) h(z)`.
-//! For any algebra with a matrix representation, [`reduced_generator`]
-//! evaluates (eq:--5) numerically from a given `g_1(t)` and `g_1'(t)`.
-//!
-//! # Examples
-//!
-//! The rigid body reduced by the centre, in coordinates of the first kind
-//! (Section 4.1): the system on `G_4/H` is (Lie_sys_H3_hom_sp1).
-//!
-//! ```
-//! use lie_reduction::Reduction;
-//! use lie_groups::Coordinates;
-//! use lie_core::{catalogue, Poly};
-//!
-//! let r = Reduction::builder(&catalogue::rigid_body())
-//!     .subgroup(&["a4"])
-//!     .coordinates(Coordinates::First)
-//!     .inputs(&["a1", "a2"])
-//!     .build()
-//!     .unwrap();
-//! let p = |s: &str| Poly::parse(s).unwrap();
-//! assert_eq!(r.quotient_system()[0], p("-b1"));
-//! assert_eq!(r.quotient_system()[2], p("(b2*y1 - b1*y2)/2"));
-//! ```
 
 use std::collections::HashMap;
 
@@ -59,6 +15,50 @@ use crate::wei_norman::{check_inputs, solve_unipotent};
 
 /// The reduction of the Lie system of `G` to `G/H` and `H` (see the module
 /// docs).
+///
+/// Every solution of (tdepvfG) on `G` factorises as `g(t) = g_1(t) h(t)`
+/// where `g_1(t) = g_1(y(t))` is the section over a solution `y(t)` of the
+/// Lie system on `G/H`,
+///
+/// ```text
+/// y' = sum_a b_a(t) X^H_a(y),   y(0) = 0,
+/// ```
+///
+/// and `h(t)` solves a Lie system on the subgroup `H`,
+///
+/// ```text
+/// h' h^-1 = -Ad(g_1^-1) ( sum_a b_a a_a + g_1' g_1^-1 )  in  T_e H.    (eq:--5)
+/// ```
+///
+/// [`Reduction`] derives both systems exactly for nilpotent algebras:
+/// `X^H_a` from [`lie_homogeneous::Quotient`], `g_1' g_1^-1 = R(y~) y~'`
+/// with the right-trivialised derivative of the group, `Ad(g_1^-1)` from
+/// the exact `Ad` at the inverse of the section, and `z'` from
+/// `R_H(z) z' = h' h^-1`. That the right-hand side lies in `h` is checked,
+/// not assumed. [`Reduction::reconstruct`] gives `g = g_1(y) h(z)`.
+/// For any algebra with a matrix representation, [`reduced_generator`]
+/// evaluates (eq:--5) numerically from a given `g_1(t)` and `g_1'(t)`.
+///
+/// # Examples
+///
+/// The rigid body reduced by the centre, in coordinates of the first kind
+/// (Section 4.1): the system on `G_4/H` is (Lie_sys_H3_hom_sp1).
+///
+/// ```
+/// use lie_reduction::Reduction;
+/// use lie_groups::Coordinates;
+/// use lie_core::{catalogue, Poly};
+///
+/// let r = Reduction::builder(&catalogue::rigid_body())
+///     .subgroup(&["a4"])
+///     .coordinates(Coordinates::First)
+///     .inputs(&["a1", "a2"])
+///     .build()
+///     .unwrap();
+/// let p = |s: &str| Poly::parse(s).unwrap();
+/// assert_eq!(r.quotient_system()[0], p("-b1"));
+/// assert_eq!(r.quotient_system()[2], p("(b2*y1 - b1*y2)/2"));
+/// ```
 #[derive(Clone, Debug)]
 pub struct Reduction {
     quotient: Quotient,

@@ -1,16 +1,4 @@
 //! Sequences of quadratures.
-//!
-//! A Wei–Norman system `v' = f(v, b(t))` is integrable by quadratures when
-//! its unknowns can be found one at a time: a sequence `k_1, k_2, ...` of
-//! the basis indices such that `v_(k_i)'` involves only `v_(k_1) ..
-//! v_(k_(i-1))` (then `v_(k_i)` is one quadrature) or, for the closed-form
-//! systems, is `alpha v_(k_i) + beta` with `alpha`, `beta` in those (one
-//! integrating factor). [`WeiNorman::quadrature_sequence`] and
-//! [`ClosedFormWeiNorman::quadrature_sequence`] find such a sequence, or
-//! name with a [`NoQuadratureSequence`] the equation that blocks it and why.
-//!
-//! [`WeiNorman::quadrature_sequence`]: crate::WeiNorman::quadrature_sequence
-//! [`ClosedFormWeiNorman::quadrature_sequence`]: crate::ClosedFormWeiNorman::quadrature_sequence
 
 use std::fmt;
 
@@ -47,6 +35,18 @@ impl QuadratureObstacle {
 /// No sequence of quadratures solves the system: equation `v_k'`
 /// (`equation = k`, a basis index) is blocked by `v_j` (`blocked_by = j`,
 /// equal to `k` when the obstacle is `v_k` itself).
+///
+/// A Wei–Norman system `v' = f(v, b(t))` is integrable by quadratures when
+/// its unknowns can be found one at a time: a sequence `k_1, k_2, ...` of
+/// the basis indices such that `v_(k_i)'` involves only `v_(k_1) ..
+/// v_(k_(i-1))` (then `v_(k_i)` is one quadrature) or, for the closed-form
+/// systems, is `alpha v_(k_i) + beta` with `alpha`, `beta` in those (one
+/// integrating factor). [`WeiNorman::quadrature_sequence`] and
+/// [`ClosedFormWeiNorman::quadrature_sequence`] find such a sequence, or
+/// name with a [`NoQuadratureSequence`] the equation that blocks it and why.
+///
+/// [`WeiNorman::quadrature_sequence`]: crate::WeiNorman::quadrature_sequence
+/// [`ClosedFormWeiNorman::quadrature_sequence`]: crate::ClosedFormWeiNorman::quadrature_sequence
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct NoQuadratureSequence {
     /// The basis index `k` of the blocked equation `v_k'`.

@@ -1,31 +1,4 @@
 //! The general solution `x(t) = Phi(g(t), x0)` of a Lie system.
-//!
-//! Section 2 of the paper: the solution of `x' = sum_a b_a(t) X_a(x)` from
-//! any `x0` is `x(t) = Phi(g(t), x0)`, with `g(t)` the solution of
-//! (eqingr) from the identity and `X_a` the fundamental fields of `Phi`.
-//! With the Wei–Norman factorisation `g = prod exp(-v_a a_a)`, `g(t)` has
-//! coordinates of the second kind `-v(t)` (in the factorisation's order),
-//! so an action written in those coordinates gives the solution at once —
-//! symbolically ([`general_solution`], the paper's formula after
-//! (accion_rb_two_oscil_coord_can_2nd_class)) or numerically for a numeric
-//! solution made of re-centred pieces ([`solve_on_space`]).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::{general_solution, WeiNorman};
-//! use lie_homogeneous::{action_from_fields, lie_closure, VectorField};
-//! use lie_groups::Coordinates;
-//!
-//! let s = ["x", "y", "z"];
-//! let x1 = VectorField::parse(&s, &["1", "0", "-y"]).unwrap();
-//! let x2 = VectorField::parse(&s, &["0", "1", "x"]).unwrap();
-//! let c = lie_closure(&[x1, x2], 8).unwrap();
-//! let phi = action_from_fields(&c.fields, &c.algebra, Coordinates::second(3)).unwrap();
-//! let wn = WeiNorman::builder(&c.algebra).inputs(&[0, 1]).build().unwrap();
-//! let sol = general_solution(&phi, &wn).unwrap();
-//! assert_eq!(sol[0].to_string(), "v1 + x");
-//! ```
 
 use lie_core::Poly;
 use lie_core::poly_map::substitute_all;
@@ -37,6 +10,33 @@ use crate::wei_norman::WeiNorman;
 
 /// `Phi(-v, x0)`: the general solution as polynomials in `v1..vn` and the
 /// state variables (standing for `x0`).
+///
+/// Section 2 of the paper: the solution of `x' = sum_a b_a(t) X_a(x)` from
+/// any `x0` is `x(t) = Phi(g(t), x0)`, with `g(t)` the solution of
+/// (eqingr) from the identity and `X_a` the fundamental fields of `Phi`.
+/// With the Wei–Norman factorisation `g = prod exp(-v_a a_a)`, `g(t)` has
+/// coordinates of the second kind `-v(t)` (in the factorisation's order),
+/// so an action written in those coordinates gives the solution at once —
+/// symbolically ([`general_solution`], the paper's formula after
+/// (accion_rb_two_oscil_coord_can_2nd_class)) or numerically for a numeric
+/// solution made of re-centred pieces ([`solve_on_space`]).
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::{general_solution, WeiNorman};
+/// use lie_homogeneous::{action_from_fields, lie_closure, VectorField};
+/// use lie_groups::Coordinates;
+///
+/// let s = ["x", "y", "z"];
+/// let x1 = VectorField::parse(&s, &["1", "0", "-y"]).unwrap();
+/// let x2 = VectorField::parse(&s, &["0", "1", "x"]).unwrap();
+/// let c = lie_closure(&[x1, x2], 8).unwrap();
+/// let phi = action_from_fields(&c.fields, &c.algebra, Coordinates::second(3)).unwrap();
+/// let wn = WeiNorman::builder(&c.algebra).inputs(&[0, 1]).build().unwrap();
+/// let sol = general_solution(&phi, &wn).unwrap();
+/// assert_eq!(sol[0].to_string(), "v1 + x");
+/// ```
 ///
 /// # Errors
 ///

@@ -1,41 +1,4 @@
 //! The Wei–Norman method.
-//!
-//! The solution of `g' g^-1 = -sum_a b_a(t) a_a` (eqingr) from the identity
-//! is written `g(t) = prod_(a in order) exp(-v_a(t) a_a)`, `v(0) = 0`, with
-//! `v_a` indexed by the basis position of `a_a` whatever its place in the
-//! product. Substituting gives the fundamental expression (eq_met_WN),
-//!
-//! ```text
-//! sum_a v_a' ( prod_(b before a) exp(-v_b ad(a_b)) ) a_a = sum_a b_a a_a,
-//! ```
-//!
-//! a linear system `M(v) v' = b` whose column `a` is
-//! `prod_(b before a) exp(-v_b ad(a_b)) a_a`. [`WeiNorman`] derives it
-//! exactly: `M(v)` by finite series of `ad` (nilpotent algebras), and
-//! `v' = M(v)^-1 b` by forward substitution when `M` is unitriangular in the
-//! product order (every adapted order) or by the finite Neumann series of a
-//! nilpotent `M - I` otherwise. [`WeiNorman::quadrature_sequence`] finds
-//! an order in which each `v_k'` depends only on the `v`s found before it,
-//! so that the system is integrable by quadratures (or says which equation
-//! blocks it); [`WeiNormanBuilder::adapted_order`] picks an adapted
-//! (Malcev-type) product order, in which it always is. For any algebra,
-//! [`NumericWeiNorman`] evaluates `M(v)` by matrix exponentials of `ad`,
-//! with `det M(v)` exposed (it vanishes where the chart is singular).
-//!
-//! # Examples
-//!
-//! The rigid body with two oscillators, (sist_vs_rb_two_oscil):
-//!
-//! ```
-//! use lie_reduction::WeiNorman;
-//! use lie_core::{catalogue, Poly};
-//!
-//! let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&["a1", "a2"]).build().unwrap();
-//! let p = |s: &str| Poly::parse(s).unwrap();
-//! assert_eq!(wn.equations()[2], p("b2*v1"));
-//! assert_eq!(wn.equations()[3], p("b2*v1*(v1/2 + v2)"));
-//! assert!(wn.quadratures());
-//! ```
 
 use nalgebra::{DMatrix, DVector};
 
@@ -46,7 +9,44 @@ use crate::builder::WeiNormanBuilder;
 use crate::error::ReductionError;
 use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 
-/// The exact Wei–Norman system (see the module docs).
+/// The exact Wei–Norman system.
+///
+/// The solution of `g' g^-1 = -sum_a b_a(t) a_a` (eqingr) from the identity
+/// is written `g(t) = prod_(a in order) exp(-v_a(t) a_a)`, `v(0) = 0`, with
+/// `v_a` indexed by the basis position of `a_a` whatever its place in the
+/// product. Substituting gives the fundamental expression (eq_met_WN),
+///
+/// ```text
+/// sum_a v_a' ( prod_(b before a) exp(-v_b ad(a_b)) ) a_a = sum_a b_a a_a,
+/// ```
+///
+/// a linear system `M(v) v' = b` whose column `a` is
+/// `prod_(b before a) exp(-v_b ad(a_b)) a_a`. [`WeiNorman`] derives it
+/// exactly: `M(v)` by finite series of `ad` (nilpotent algebras), and
+/// `v' = M(v)^-1 b` by forward substitution when `M` is unitriangular in the
+/// product order (every adapted order) or by the finite Neumann series of a
+/// nilpotent `M - I` otherwise. [`WeiNorman::quadrature_sequence`] finds
+/// an order in which each `v_k'` depends only on the `v`s found before it,
+/// so that the system is integrable by quadratures (or says which equation
+/// blocks it); [`WeiNormanBuilder::adapted_order`] picks an adapted
+/// (Malcev-type) product order, in which it always is. For any algebra,
+/// [`NumericWeiNorman`] evaluates `M(v)` by matrix exponentials of `ad`,
+/// with `det M(v)` exposed (it vanishes where the chart is singular).
+///
+/// # Examples
+///
+/// The rigid body with two oscillators, (sist_vs_rb_two_oscil):
+///
+/// ```
+/// use lie_reduction::WeiNorman;
+/// use lie_core::{catalogue, Poly};
+///
+/// let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&["a1", "a2"]).build().unwrap();
+/// let p = |s: &str| Poly::parse(s).unwrap();
+/// assert_eq!(wn.equations()[2], p("b2*v1"));
+/// assert_eq!(wn.equations()[3], p("b2*v1*(v1/2 + v2)"));
+/// assert!(wn.quadratures());
+/// ```
 #[derive(Clone, Debug)]
 pub struct WeiNorman {
     algebra: LieAlgebra,

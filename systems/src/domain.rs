@@ -1,37 +1,4 @@
 //! The domain of a control system: where its equations are defined.
-//!
-//! A state space here is a product of lines, circles and open intervals,
-//! written in coordinates `x = (x_1, ..., x_n)`:
-//!
-//! - a *periodic* coordinate is an angle on `S^1 = R / 2 pi Z`, shown in its
-//!   representative in `(-pi, pi]` ([`Domain::normalise`]);
-//! - an *open interval* `lower < x_i < upper` (the car's `|theta| < pi/2`);
-//! - a *finite chart* coordinate must be finite: the affine chart
-//!   `x = p / q` of the projective line, which misses the point `x = ∞`.
-//!
-//! Every other coordinate ranges over `R`. [`Domain::check`] names the
-//! first violated constraint with the coordinate, the bound and the value
-//! ([`DomainViolation`]); [`Domain::nearest`] names the constraint nearest
-//! to failing (used when a solution escapes towards the boundary).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::Domain;
-//!
-//! let half = std::f64::consts::FRAC_PI_2;
-//! let d = Domain::new("R^2 x (-pi/2, pi/2)")
-//!     .interval(2, "theta", -half, half, Some("pi/2"));
-//! assert!(d.check(&[0.0, 0.0, 1.0]).is_ok());
-//! let e = d.check(&[0.0, 0.0, 1.6]).unwrap_err();
-//! assert_eq!(e.to_string(), "|theta| < pi/2 (theta = 1.6)");
-//! assert_eq!(d.to_string(), "R^2 x (-pi/2, pi/2)");
-//!
-//! let s1 = Domain::new("R x S^1").periodic(1);
-//! let mut x = [5.0, 4.0];
-//! s1.normalise(&mut x);
-//! assert!((x[1] - (4.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
-//! ```
 
 use std::fmt;
 
@@ -138,7 +105,40 @@ fn violation_message(c: &Constraint, value: f64) -> String {
     }
 }
 
-/// The domain of a control system (see the module docs).
+/// The domain of a control system.
+///
+/// A state space here is a product of lines, circles and open intervals,
+/// written in coordinates `x = (x_1, ..., x_n)`:
+///
+/// - a *periodic* coordinate is an angle on `S^1 = R / 2 pi Z`, shown in its
+///   representative in `(-pi, pi]` ([`Domain::normalise`]);
+/// - an *open interval* `lower < x_i < upper` (the car's `|theta| < pi/2`);
+/// - a *finite chart* coordinate must be finite: the affine chart
+///   `x = p / q` of the projective line, which misses the point `x = ∞`.
+///
+/// Every other coordinate ranges over `R`. [`Domain::check`] names the
+/// first violated constraint with the coordinate, the bound and the value
+/// ([`DomainViolation`]); [`Domain::nearest`] names the constraint nearest
+/// to failing (used when a solution escapes towards the boundary).
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::Domain;
+///
+/// let half = std::f64::consts::FRAC_PI_2;
+/// let d = Domain::new("R^2 x (-pi/2, pi/2)")
+///     .interval(2, "theta", -half, half, Some("pi/2"));
+/// assert!(d.check(&[0.0, 0.0, 1.0]).is_ok());
+/// let e = d.check(&[0.0, 0.0, 1.6]).unwrap_err();
+/// assert_eq!(e.to_string(), "|theta| < pi/2 (theta = 1.6)");
+/// assert_eq!(d.to_string(), "R^2 x (-pi/2, pi/2)");
+///
+/// let s1 = Domain::new("R x S^1").periodic(1);
+/// let mut x = [5.0, 4.0];
+/// s1.normalise(&mut x);
+/// assert!((x[1] - (4.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
     description: String,

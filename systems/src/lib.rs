@@ -15,13 +15,18 @@
 //! | use the chained form in `R^N` | [`Chained`] |
 //! | use the unicycle on `SE(2)` and its action | [`Unicycle`], [`UnicycleAction`] |
 //! | solve the Riccati equation on the projective line | [`Riccati`], the area [`riccati`] |
+//! | points of `RP^1` and Möbius maps | [`riccati::ProjectivePoint`], [`riccati::Mobius`], [`riccati::cross_ratio`] |
+//! | the action of `SL(2, R)`, its generator and exponential | [`riccati::MobiusAction`], [`riccati::generator`], [`riccati::exp_trace_free`], [`riccati::input_fields`] |
+//! | Riccati coefficients, particular solutions, direct integration | [`riccati::Coefficients`], [`riccati::ParticularSolution`], [`riccati::ProjectivePath`], [`riccati::integrate_projective`] |
+//! | the general solution from particular ones (reduction) | [`riccati::GeneralSolution`], [`riccati::ReductionOptions`], [`riccati::solution_defect`] |
+//! | check the superposition formulas against integration | [`riccati::SuperpositionReport`], [`riccati::superposition_check`], [`riccati::pole_example`] |
 //! | build a Lie system from polynomial input fields | [`LieSystem`] |
 //! | write my own system | [`ControlSystem`], [`Domain`], [`Exact`], [`Feedback`], [`ClosedForm`], [`ClosedFormSteering`], [`RhsError`] |
 //! | describe where a system lives (angles, intervals) | [`Domain`], [`Constraint`], [`DomainViolation`] |
 //! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`] |
 //! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
-//! | propagate many trajectories in parallel | the namespace [`batch`] |
+//! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
 //! | plan around obstacles | [`Planner`], [`Scene`], [`PlanOptions`], [`PlanResult`], [`PlanError`], the area [`planning`], [`collision`] |
 //! | draw SVG plots | [`plot_states`], [`plot_car_path`] |

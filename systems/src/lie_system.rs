@@ -1,30 +1,5 @@
 //! A Lie system built from its input fields: closure, action, Wei–Norman,
 //! exact solution.
-//!
-//! [`LieSystem::new`] takes polynomial input fields `X_1..X_k` on a state
-//! space and composes the whole chain of the workspace: the Lie closure
-//! (the algebra, basis `X1..Xd` with the inputs first), the action of the
-//! group recovered from the flows in coordinates of the second kind, and
-//! the Wei–Norman system with controls on the inputs. Its exact solution
-//! is `x(t) = Phi(g(t), x0)` with `g(t) = prod exp(-v_a(t) a_a)`, that is
-//! `x(t) = Phi(-v(t), x0)`: for piecewise-polynomial controls `v` comes
-//! from the compiled closed form ([`lie_reduction::Propagator`]); Fourier
-//! inputs are expanded in Taylor polynomials on subsegments short enough
-//! (`omega h <= 0.1`, degree 14: truncation below `1e-16` relative) and
-//! integrated by polynomial quadratures.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Controls, LieSystem};
-//!
-//! let brockett = LieSystem::new(&["x", "y", "z"], &[&["1", "0", "-y"], &["0", "1", "x"]]).unwrap();
-//! assert_eq!(brockett.algebra().dim(), 3);
-//! let u = Controls::constant(&[(1.0, vec![1.0, 0.0]), (1.0, vec![0.0, 1.0])]).unwrap();
-//! let x = brockett.solve(&[0.0, 0.0, 0.0], &u, &[2.0]).unwrap();
-//! // x' = u1, y' = u2, z' = x u2 - y u1: z(2) = int_1^2 1 dt = 1.
-//! assert!((x[0][2] - 1.0).abs() < 1e-15);
-//! ```
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -38,7 +13,32 @@ use lie_reduction::{Propagator, WeiNorman, quadrature_segment};
 use crate::controls::{Controls, Input};
 use crate::error::SystemError;
 
-/// A Lie system from polynomial input fields (see the module docs).
+/// A Lie system from polynomial input fields.
+///
+/// [`LieSystem::new`] takes polynomial input fields `X_1..X_k` on a state
+/// space and composes the whole chain of the workspace: the Lie closure
+/// (the algebra, basis `X1..Xd` with the inputs first), the action of the
+/// group recovered from the flows in coordinates of the second kind, and
+/// the Wei–Norman system with controls on the inputs. Its exact solution
+/// is `x(t) = Phi(g(t), x0)` with `g(t) = prod exp(-v_a(t) a_a)`, that is
+/// `x(t) = Phi(-v(t), x0)`: for piecewise-polynomial controls `v` comes
+/// from the compiled closed form ([`lie_reduction::Propagator`]); Fourier
+/// inputs are expanded in Taylor polynomials on subsegments short enough
+/// (`omega h <= 0.1`, degree 14: truncation below `1e-16` relative) and
+/// integrated by polynomial quadratures.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Controls, LieSystem};
+///
+/// let brockett = LieSystem::new(&["x", "y", "z"], &[&["1", "0", "-y"], &["0", "1", "x"]]).unwrap();
+/// assert_eq!(brockett.algebra().dim(), 3);
+/// let u = Controls::constant(&[(1.0, vec![1.0, 0.0]), (1.0, vec![0.0, 1.0])]).unwrap();
+/// let x = brockett.solve(&[0.0, 0.0, 0.0], &u, &[2.0]).unwrap();
+/// // x' = u1, y' = u2, z' = x u2 - y u1: z(2) = int_1^2 1 dt = 1.
+/// assert!((x[0][2] - 1.0).abs() < 1e-15);
+/// ```
 #[derive(Debug)]
 pub struct LieSystem {
     state: Vec<Var>,

@@ -1,19 +1,4 @@
 //! SVG plots of trajectories (plotters, SVG backend).
-//!
-//! [`plot_states`] draws every state component over time;
-//! [`plot_car_path`] draws the path of the rear axle in the plane with the
-//! car's outline at regular intervals, on equal axes.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{plot_states, Trajectory};
-//!
-//! let t = Trajectory { t: vec![0.0, 1.0], states: vec![vec![0.0, 1.0], vec![1.0, 0.5]] };
-//! let path = std::env::temp_dir().join("lie-systems-doc-plot.svg");
-//! plot_states(&path, "example", &t, &["a", "b"]).unwrap();
-//! assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
-//! ```
 
 use std::path::Path;
 
@@ -52,6 +37,21 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Plots every state component of `traj` over time to an SVG file.
+///
+/// [`plot_states`] draws every state component over time;
+/// [`plot_car_path`] draws the path of the rear axle in the plane with the
+/// car's outline at regular intervals, on equal axes.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{plot_states, Trajectory};
+///
+/// let t = Trajectory { t: vec![0.0, 1.0], states: vec![vec![0.0, 1.0], vec![1.0, 0.5]] };
+/// let path = std::env::temp_dir().join("lie-systems-doc-plot.svg");
+/// plot_states(&path, "example", &t, &["a", "b"]).unwrap();
+/// assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
+/// ```
 ///
 /// # Errors
 ///

@@ -1,28 +1,5 @@
 //! Simulation: the exact solution and the direct integration of a
 //! [`ControlSystem`] on the same controls.
-//!
-//! [`simulate`] runs a system two ways:
-//! - [`Method::Exact`]: Wei–Norman by quadratures plus the action
-//!   (`x(t) = Phi(-v(t), x0)`), through the chained coordinates for the car
-//!   (inputs `chained`), mapped back to the physical state; or the system's
-//!   own closed form ([`Exact`]);
-//! - [`Method::Direct`]: the adaptive Dormand–Prince 8(5,3) integrator of
-//!   [`lie_core::ode`] on the original equations, segment by segment (for
-//!   the car with chained inputs, the physical inputs are computed from the
-//!   chained ones through the feedback at every evaluation).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Controls, Method, RigidBody, SimOptions, simulate};
-//!
-//! let rb = RigidBody::new();
-//! let u = Controls::constant(&[(0.7, vec![1.0, -0.5]), (0.4, vec![-0.3, 1.2])]).unwrap();
-//! let exact = simulate(&rb, &[0.1, 0.2, 0.3], &u, &SimOptions::new(Method::Exact)).unwrap();
-//! let direct = simulate(&rb, &[0.1, 0.2, 0.3], &u, &SimOptions::new(Method::Direct)).unwrap();
-//! let diff = exact.final_state().iter().zip(direct.final_state()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-//! assert!(diff < 1e-9);
-//! ```
 
 use lie_core::ode::{self, Options};
 
@@ -168,7 +145,30 @@ pub fn sample_times(total: f64, samples: usize) -> Vec<f64> {
     (0..=n).map(|i| total * i as f64 / n as f64).collect()
 }
 
-/// Simulates `system` from `x0` under `controls` (see the module docs).
+/// Simulates `system` from `x0` under `controls`.
+///
+/// [`simulate`] runs a system two ways:
+/// - [`Method::Exact`]: Wei–Norman by quadratures plus the action
+///   (`x(t) = Phi(-v(t), x0)`), through the chained coordinates for the car
+///   (inputs `chained`), mapped back to the physical state; or the system's
+///   own closed form ([`Exact`]);
+/// - [`Method::Direct`]: the adaptive Dormand–Prince 8(5,3) integrator of
+///   [`lie_core::ode`] on the original equations, segment by segment (for
+///   the car with chained inputs, the physical inputs are computed from the
+///   chained ones through the feedback at every evaluation).
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Controls, Method, RigidBody, SimOptions, simulate};
+///
+/// let rb = RigidBody::new();
+/// let u = Controls::constant(&[(0.7, vec![1.0, -0.5]), (0.4, vec![-0.3, 1.2])]).unwrap();
+/// let exact = simulate(&rb, &[0.1, 0.2, 0.3], &u, &SimOptions::new(Method::Exact)).unwrap();
+/// let direct = simulate(&rb, &[0.1, 0.2, 0.3], &u, &SimOptions::new(Method::Direct)).unwrap();
+/// let diff = exact.final_state().iter().zip(direct.final_state()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+/// assert!(diff < 1e-9);
+/// ```
 ///
 /// # Errors
 ///

@@ -1,23 +1,4 @@
 //! The [`ControlSystem`] abstraction.
-//!
-//! A control system has named states with a [`Domain`], named inputs, and
-//! its original equations `x' = f(x, u)` ([`ControlSystem::rhs`]). What it
-//! knows about its exact solution is one capability, [`Exact`]:
-//!
-//! - [`Exact::LieSystem`]: it is a Lie system `x' = sum_a u_a X_a(x)` in its
-//!   own coordinates (the Brockett integrator, the rigid body, the chained
-//!   form), solved by Wei–Norman and the action, `x(t) = Phi(-v(t), x0)`;
-//! - [`Exact::Feedback`]: a feedback `c = F(x) b` and a change of
-//!   coordinates `z = psi(x)` turn it into a Lie system (the kinematic car
-//!   into the chained form), [`Feedback`];
-//! - [`Exact::ClosedForm`]: its own closed-form solution, and possibly
-//!   closed-form steering (the unicycle's arcs, the Riccati equation's
-//!   Möbius maps), [`ClosedForm`];
-//! - [`Exact::None`]: only the direct integration of `rhs`.
-//!
-//! A system known only at run time (fields and a domain) fits the same
-//! shape: its names are slices, its domain a value, its capability an
-//! `Exact::LieSystem`.
 
 use crate::controls::Controls;
 use crate::domain::{Domain, DomainViolation};
@@ -70,7 +51,7 @@ pub trait ClosedForm: Send + Sync {
     }
 }
 
-/// What a system knows about its exact solution (see the module docs).
+/// What a system knows about its exact solution (see [`ControlSystem`]).
 #[derive(Clone, Copy)]
 pub enum Exact<'a> {
     /// A Lie system in its own coordinates.
@@ -125,7 +106,26 @@ pub enum RhsError {
     },
 }
 
-/// A control system (see the module docs).
+/// A control system.
+///
+/// A control system has named states with a [`Domain`], named inputs, and
+/// its original equations `x' = f(x, u)` ([`ControlSystem::rhs`]). What it
+/// knows about its exact solution is one capability, [`Exact`]:
+///
+/// - [`Exact::LieSystem`]: it is a Lie system `x' = sum_a u_a X_a(x)` in its
+///   own coordinates (the Brockett integrator, the rigid body, the chained
+///   form), solved by Wei–Norman and the action, `x(t) = Phi(-v(t), x0)`;
+/// - [`Exact::Feedback`]: a feedback `c = F(x) b` and a change of
+///   coordinates `z = psi(x)` turn it into a Lie system (the kinematic car
+///   into the chained form), [`Feedback`];
+/// - [`Exact::ClosedForm`]: its own closed-form solution, and possibly
+///   closed-form steering (the unicycle's arcs, the Riccati equation's
+///   Möbius maps), [`ClosedForm`];
+/// - [`Exact::None`]: only the direct integration of `rhs`.
+///
+/// A system known only at run time (fields and a domain) fits the same
+/// shape: its names are slices, its domain a value, its capability an
+/// `Exact::LieSystem`.
 pub trait ControlSystem: Send + Sync {
     /// The name (as on the command line).
     fn name(&self) -> &str;

@@ -1,5 +1,5 @@
 //! The Riccati equation as a Lie system of `sl2` on the projective line, and
-//! its integration by reduction (issue 8, item 4).
+//! its integration by reduction.
 //!
 //! What is checked:
 //!

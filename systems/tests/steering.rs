@@ -1,5 +1,4 @@
-//! Exact steering of the nilpotent systems (issue 7, "What it must
-//! achieve", steering part).
+//! Exact steering of the nilpotent systems.
 //!
 //! For each system — `brockett`, `rigid-body` (the angle compared modulo
 //! `2 pi`), `chained:3..6` and the `kinematic-car` through its chained

@@ -1,21 +1,4 @@
 //! The Brockett nonholonomic integrator.
-//!
-//! `x' = u1, y' = u2, z' = x u2 - y u1`: the input fields `X_1 = d_x - y
-//! d_z`, `X_2 = d_y + x d_z` close on the Heisenberg algebra with `[X_1,
-//! X_2] = 2 d_z`. The paper (Section 4.1) shows that the rigid body's
-//! system on `G_4/H` is of this type, by `x = -y1, y = -y2, z = -2 y3`.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Brockett, ControlSystem};
-//!
-//! let b = Brockett::new();
-//! assert_eq!(b.lie_system().algebra().step(), Some(2));
-//! let mut dx = [0.0; 3];
-//! b.rhs(&[1.0, 2.0, 0.0], &[0.5, -1.0], &mut dx).unwrap();
-//! assert_eq!(dx, [0.5, -1.0, 1.0 * -1.0 - 2.0 * 0.5]);
-//! ```
 
 use std::sync::LazyLock;
 
@@ -25,7 +8,24 @@ use crate::system::{ControlSystem, Exact, RhsError};
 
 static DOMAIN: LazyLock<Domain> = LazyLock::new(|| Domain::new("R^3"));
 
-/// The Brockett integrator (see the module docs).
+/// The Brockett integrator.
+///
+/// `x' = u1, y' = u2, z' = x u2 - y u1`: the input fields `X_1 = d_x - y
+/// d_z`, `X_2 = d_y + x d_z` close on the Heisenberg algebra with `[X_1,
+/// X_2] = 2 d_z`. The paper (Section 4.1) shows that the rigid body's
+/// system on `G_4/H` is of this type, by `x = -y1, y = -y2, z = -2 y3`.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Brockett, ControlSystem};
+///
+/// let b = Brockett::new();
+/// assert_eq!(b.lie_system().algebra().step(), Some(2));
+/// let mut dx = [0.0; 3];
+/// b.rhs(&[1.0, 2.0, 0.0], &[0.5, -1.0], &mut dx).unwrap();
+/// assert_eq!(dx, [0.5, -1.0, 1.0 * -1.0 - 2.0 * 0.5]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct Brockett {
     lie: LieSystem,

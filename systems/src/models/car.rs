@@ -1,41 +1,4 @@
 //! The front-wheel driven kinematic car (Section 4.2 of the paper).
-//!
-//! State `(x, y, theta, phi)`: the midpoint of the rear axle, the heading
-//! and the steering angle, with wheelbase `l` (the paper sets `l = 1`).
-//! Physical inputs `c1` (rear-wheel velocity) and `c2` (steering rate),
-//! (sist_Murr_Sas):
-//!
-//! ```text
-//! x' = c1,  y' = c1 tan(theta),  theta' = c1 tan(phi) sec(theta) / l,  phi' = c2,
-//! ```
-//!
-//! defined on `|theta| < pi/2`, `|phi| < pi/2`. The change of coordinates
-//! (chan_coor_Kinem_car) `x1 = x, x2 = sec^3(theta) tan(phi) / l,
-//! x3 = tan(theta), x4 = y` and the feedback (feedback_Kinem_car), derived
-//! for a general wheelbase from `x2' = b2`,
-//!
-//! ```text
-//! c1 = b1,   c2 = -3 sin^2(phi) sec^2(theta) sin(theta) b1 / l + l cos^3(theta) cos^2(phi) b2,
-//! ```
-//!
-//! turn it into the chained form (chain_form) with inputs `b1, b2`. The
-//! inverse change is `theta = arctan(x3)`, `phi = arctan(l x2 / (1 +
-//! x3^2)^(3/2))` — the paper prints `phi = -arctan(...)`, a sign misprint
-//! (from `x2 = sec^3(theta) tan(phi)`, `tan(phi) = x2 cos^3(theta)`); the
-//! round-trip test shows it.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Feedback, KinematicCar};
-//!
-//! let car = KinematicCar::new(2.7).unwrap();
-//! let x = [1.0, -0.5, 0.3, -0.2];
-//! let z = car.to_new(&x).unwrap();
-//! let back = car.from_new(&z);
-//! assert!(x.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-14));
-//! assert!(car.to_new(&[0.0, 0.0, 1.6, 0.0]).is_err());
-//! ```
 
 use std::f64::consts::FRAC_PI_2;
 use std::sync::LazyLock;
@@ -63,6 +26,43 @@ static FEEDBACK_DOMAIN: LazyLock<Domain> =
 
 /// The kinematic car with its feedback to the chained form (see the module
 /// docs).
+///
+/// State `(x, y, theta, phi)`: the midpoint of the rear axle, the heading
+/// and the steering angle, with wheelbase `l` (the paper sets `l = 1`).
+/// Physical inputs `c1` (rear-wheel velocity) and `c2` (steering rate),
+/// (sist_Murr_Sas):
+///
+/// ```text
+/// x' = c1,  y' = c1 tan(theta),  theta' = c1 tan(phi) sec(theta) / l,  phi' = c2,
+/// ```
+///
+/// defined on `|theta| < pi/2`, `|phi| < pi/2`. The change of coordinates
+/// (chan_coor_Kinem_car) `x1 = x, x2 = sec^3(theta) tan(phi) / l,
+/// x3 = tan(theta), x4 = y` and the feedback (feedback_Kinem_car), derived
+/// for a general wheelbase from `x2' = b2`,
+///
+/// ```text
+/// c1 = b1,   c2 = -3 sin^2(phi) sec^2(theta) sin(theta) b1 / l + l cos^3(theta) cos^2(phi) b2,
+/// ```
+///
+/// turn it into the chained form (chain_form) with inputs `b1, b2`. The
+/// inverse change is `theta = arctan(x3)`, `phi = arctan(l x2 / (1 +
+/// x3^2)^(3/2))` — the paper prints `phi = -arctan(...)`, a sign misprint
+/// (from `x2 = sec^3(theta) tan(phi)`, `tan(phi) = x2 cos^3(theta)`); the
+/// round-trip test shows it.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Feedback, KinematicCar};
+///
+/// let car = KinematicCar::new(2.7).unwrap();
+/// let x = [1.0, -0.5, 0.3, -0.2];
+/// let z = car.to_new(&x).unwrap();
+/// let back = car.from_new(&z);
+/// assert!(x.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-14));
+/// assert!(car.to_new(&[0.0, 0.0, 1.6, 0.0]).is_err());
+/// ```
 #[derive(Clone, Debug)]
 pub struct KinematicCar {
     l: f64,

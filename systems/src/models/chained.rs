@@ -1,26 +1,26 @@
 //! The chained form in `R^N`.
-//!
-//! `x1' = b1, x2' = b2, x_k' = b1 x_(k-1)` for `k >= 3` — (chain_form) of
-//! the paper for `N = 4`. The input fields `X_1 = d_x1 + x2 d_x3 + ... +
-//! x_(N-1) d_xN`, `X_2 = d_x2` close on the `N`-dimensional algebra
-//! `chained:N` of step `N - 1`.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Chained, ControlSystem};
-//!
-//! let c = Chained::new(5).unwrap();
-//! assert_eq!(c.lie_system().algebra().step(), Some(4));
-//! assert!(Chained::new(2).is_err());
-//! ```
 
 use crate::domain::Domain;
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::system::{ControlSystem, Exact, RhsError};
 
-/// The chained form in `R^N` (see the module docs).
+/// The chained form in `R^N`.
+///
+/// `x1' = b1, x2' = b2, x_k' = b1 x_(k-1)` for `k >= 3` — (chain_form) of
+/// the paper for `N = 4`. The input fields `X_1 = d_x1 + x2 d_x3 + ... +
+/// x_(N-1) d_xN`, `X_2 = d_x2` close on the `N`-dimensional algebra
+/// `chained:N` of step `N - 1`.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Chained, ControlSystem};
+///
+/// let c = Chained::new(5).unwrap();
+/// assert_eq!(c.lie_system().algebra().step(), Some(4));
+/// assert!(Chained::new(2).is_err());
+/// ```
 #[derive(Clone, Debug)]
 pub struct Chained {
     n: usize,

@@ -18,7 +18,7 @@ use crate::riccati::{
 use crate::system::{ClosedForm, ControlSystem, Exact, RhsError};
 
 /// The Riccati equation `x' = b0 + b1 x + b2 x^2` as a control system with
-/// state `x` and inputs `b0, b1, b2` (see the module docs).
+/// state `x` and inputs `b0, b1, b2` (the mathematics is in [`crate::riccati`]).
 ///
 /// - [`ControlSystem`]: `simulate(&Riccati, ..)` works with
 ///   `Method::Exact` (piecewise-constant inputs; Möbius maps, through
@@ -97,7 +97,7 @@ impl Riccati {
 
     /// The exact solution from `x0` (any point, `∞` included) at `times`,
     /// for piecewise-constant controls: the Möbius maps `exp(s A)` of each
-    /// segment applied to homogeneous coordinates (see the module docs).
+    /// segment applied to homogeneous coordinates (the mathematics is in [`crate::riccati`]).
     ///
     /// # Errors
     ///

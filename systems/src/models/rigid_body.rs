@@ -1,27 +1,4 @@
 //! The planar rigid body with two oscillators (Section 4.1 of the paper).
-//!
-//! State `(x1, x2, theta)` in `R^2 x S^1`, controls `b1, b2`:
-//! `x1' = b1, x2' = b2, theta' = x1^2 b2 - x2^2 b1` (syst_plan_rb_two_oscil).
-//! The input fields (vf_1st_real_pl_rb_2osc) close on `g_4`; the exact
-//! solution is the paper's general solution `Phi(-v(t), x0)` with the
-//! Wei–Norman `v` of (sist_vs_rb_two_oscil). The angle is wrapped to
-//! `(-pi, pi]` on output, for both methods alike.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{ControlSystem, RigidBody};
-//! use lie_core::catalogue;
-//!
-//! let rb = RigidBody::new();
-//! let closure = rb.lie_system().algebra();
-//! // The closure is g4 with X_i <-> a_i.
-//! let g4 = catalogue::rigid_body();
-//! assert_eq!(closure.nonzero_brackets(), g4.nonzero_brackets());
-//! let mut x = [0.0, 0.0, 4.0];
-//! rb.domain().normalise(&mut x);
-//! assert!((x[2] - (4.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
-//! ```
 
 use std::sync::LazyLock;
 
@@ -32,7 +9,30 @@ use crate::system::{ControlSystem, Exact, RhsError};
 static DOMAIN: LazyLock<Domain> =
     LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));
 
-/// The planar rigid body with two oscillators (see the module docs).
+/// The planar rigid body with two oscillators.
+///
+/// State `(x1, x2, theta)` in `R^2 x S^1`, controls `b1, b2`:
+/// `x1' = b1, x2' = b2, theta' = x1^2 b2 - x2^2 b1` (syst_plan_rb_two_oscil).
+/// The input fields (vf_1st_real_pl_rb_2osc) close on `g_4`; the exact
+/// solution is the paper's general solution `Phi(-v(t), x0)` with the
+/// Wei–Norman `v` of (sist_vs_rb_two_oscil). The angle is wrapped to
+/// `(-pi, pi]` on output, for both methods alike.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{ControlSystem, RigidBody};
+/// use lie_core::catalogue;
+///
+/// let rb = RigidBody::new();
+/// let closure = rb.lie_system().algebra();
+/// // The closure is g4 with X_i <-> a_i.
+/// let g4 = catalogue::rigid_body();
+/// assert_eq!(closure.nonzero_brackets(), g4.nonzero_brackets());
+/// let mut x = [0.0, 0.0, 4.0];
+/// rb.domain().normalise(&mut x);
+/// assert!((x[2] - (4.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
 #[derive(Clone, Debug)]
 pub struct RigidBody {
     lie: LieSystem,

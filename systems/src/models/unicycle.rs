@@ -1,39 +1,4 @@
 //! The unicycle on `SE(2)`, solved by Wei–Norman.
-//!
-//! `x' = v cos(theta), y' = v sin(theta), theta' = omega` is the Lie system
-//! `x' = omega X_1 + v X_2` of `se(2)` (catalogue `se2`: `[a1,a2] = a3,
-//! [a1,a3] = -a2`) acting on itself, with the fundamental fields
-//! `X_1 = d_theta`, `X_2 = cos(theta) d_x + sin(theta) d_y`,
-//! `X_3 = -sin(theta) d_x + cos(theta) d_y` of [`UnicycleAction`].
-//!
-//! The Wei–Norman factorisation `g = exp(-v1 a1) exp(-v2 a2) exp(-v3 a3)`
-//! (eq_met_WN) gives, in closed form ([`ClosedFormWeiNorman`]),
-//! `v1' = b1, v2' = b2 cos(v1) - b3 sin(v1), v3' = b2 sin(v1) + b3 cos(v1)`:
-//! triangular, so it is integrated by quadratures
-//! ([`ClosedFormWeiNorman::solve_by_quadratures`]). For a constant turn rate
-//! `omega` on a segment, `v1` is affine in time and the quadratures are
-//! exponential polynomials: the exact solution holds for a constant
-//! `omega` and any polynomial speed `v` on each segment. The state is then
-//! `x(t) = Phi(g(t), x0)`:
-//! `(x0 + v2 cos(theta0) - v3 sin(theta0), y0 + v2 sin(theta0) + v3 cos(theta0),
-//! theta0 + v1)`. The angle is wrapped to `(-pi, pi]` on output.
-//!
-//! Steering ([`Unicycle::steer`]) has a closed form too: turn towards the goal, drive
-//! straight, turn to the goal's heading (`exp(-alpha a1) exp(-d a2)
-//! exp(-beta a1)` in the group), forwards or backwards, whichever turns
-//! less.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Controls, Method, SimOptions, Unicycle, simulate};
-//!
-//! let u = Controls::constant(&[(std::f64::consts::PI, vec![1.0, 1.0])]).unwrap();
-//! let t = simulate(&Unicycle, &[0.0, 0.0, 0.0], &u, &SimOptions::new(Method::Exact)).unwrap();
-//! // Half a circle of radius 1: ends at (0, 2), heading pi.
-//! let x = t.final_state();
-//! assert!(x[0].abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15);
-//! ```
 
 use std::sync::{LazyLock, OnceLock};
 
@@ -52,7 +17,42 @@ use crate::system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, RhsErr
 static DOMAIN: LazyLock<Domain> =
     LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));
 
-/// The unicycle (see the module docs).
+/// The unicycle.
+///
+/// `x' = v cos(theta), y' = v sin(theta), theta' = omega` is the Lie system
+/// `x' = omega X_1 + v X_2` of `se(2)` (catalogue `se2`: `[a1,a2] = a3,
+/// [a1,a3] = -a2`) acting on itself, with the fundamental fields
+/// `X_1 = d_theta`, `X_2 = cos(theta) d_x + sin(theta) d_y`,
+/// `X_3 = -sin(theta) d_x + cos(theta) d_y` of [`UnicycleAction`].
+///
+/// The Wei–Norman factorisation `g = exp(-v1 a1) exp(-v2 a2) exp(-v3 a3)`
+/// (eq_met_WN) gives, in closed form ([`ClosedFormWeiNorman`]),
+/// `v1' = b1, v2' = b2 cos(v1) - b3 sin(v1), v3' = b2 sin(v1) + b3 cos(v1)`:
+/// triangular, so it is integrated by quadratures
+/// ([`ClosedFormWeiNorman::solve_by_quadratures`]). For a constant turn rate
+/// `omega` on a segment, `v1` is affine in time and the quadratures are
+/// exponential polynomials: the exact solution holds for a constant
+/// `omega` and any polynomial speed `v` on each segment. The state is then
+/// `x(t) = Phi(g(t), x0)`:
+/// `(x0 + v2 cos(theta0) - v3 sin(theta0), y0 + v2 sin(theta0) + v3 cos(theta0),
+/// theta0 + v1)`. The angle is wrapped to `(-pi, pi]` on output.
+///
+/// Steering ([`Unicycle::steer`]) has a closed form too: turn towards the goal, drive
+/// straight, turn to the goal's heading (`exp(-alpha a1) exp(-d a2)
+/// exp(-beta a1)` in the group), forwards or backwards, whichever turns
+/// less.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Controls, Method, SimOptions, Unicycle, simulate};
+///
+/// let u = Controls::constant(&[(std::f64::consts::PI, vec![1.0, 1.0])]).unwrap();
+/// let t = simulate(&Unicycle, &[0.0, 0.0, 0.0], &u, &SimOptions::new(Method::Exact)).unwrap();
+/// // Half a circle of radius 1: ends at (0, 2), heading pi.
+/// let x = t.final_state();
+/// assert!(x[0].abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15);
+/// ```
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Unicycle;
 

@@ -1,8 +1,4 @@
 //! The generator, the exponential and the action of `SL(2, R)` on `RP^1`.
-//!
-//! `A(t) = [[b1/2, b0], [-b2, -b1/2]]` is `-sum_a b_a rho(a_a)` in the
-//! representation of `sl(2, R)` whose fundamental fields are `d_x, x d_x,
-//! x^2 d_x`; `exp(s A) = C I + S A` by Cayley–Hamilton (`A^2 = delta I`).
 
 use std::sync::OnceLock;
 
@@ -30,7 +26,8 @@ pub fn input_fields() -> Result<Vec<VectorField>, SystemError> {
 /// `A(b) = -(b0 rho(a1) + b1 rho(a2) + b2 rho(a3)) = [[b1/2, b0], [-b2,
 /// -b1/2]]`: the matrix with `g' = A g` for (eqingr) in the library's `sl2`
 /// representation, and `(p, q)' = A (p, q)` for the homogeneous coordinates
-/// (see the module docs for the derivation of the signs).
+/// (the signs are derived in [`crate::riccati`], "The action and the signs,
+/// derived").
 pub fn generator(b: [f64; 3]) -> Matrix2<f64> {
     Matrix2::new(0.5 * b[1], b[0], -b[2], -0.5 * b[1])
 }
@@ -76,12 +73,16 @@ pub fn exp_trace_free(a: &Matrix2<f64>, s: f64) -> Matrix2<f64> {
 
 /// The Möbius action of `SL(2, R)` on the affine chart `x` of `RP^1`, in
 /// coordinates of the second kind `g = exp(g1 a1) exp(g2 a2) exp(g3 a3)`
-/// (basis order, product left to right) and the representation of the
-/// module docs:
+/// (basis order, product left to right) and the representation of
+/// [`generator`]:
 /// `g = [[e^(-g2/2) - g1 g3 e^(g2/2), -g1 e^(g2/2)], [g3 e^(g2/2), e^(g2/2)]]`,
 /// `Phi(g, x) = (m11 x + m12) / (m21 x + m22)` (infinite where the
 /// denominator vanishes: the chart, not the action, is singular there). Its
 /// fundamental fields are `d_x, x d_x, x^2 d_x`.
+///
+/// `A(t) = [[b1/2, b0], [-b2, -b1/2]]` is `-sum_a b_a rho(a_a)` in the
+/// representation of `sl(2, R)` whose fundamental fields are `d_x, x d_x,
+/// x^2 d_x`; `exp(s A) = C I + S A` by Cayley–Hamilton (`A^2 = delta I`).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MobiusAction;
 

@@ -106,7 +106,8 @@ pub(crate) fn rule() -> &'static Rule {
 
 /// The general solution `x(t) = Phi(g(t), x0)` of a Riccati equation at
 /// given times, with `g(t)` found from one, two or three particular
-/// solutions by the reduction theorem (see the module docs).
+/// solutions by the reduction theorem (see [`crate::riccati`], "Reduction from
+/// particular solutions").
 ///
 /// - [`GeneralSolution::from_one`]: the affine subgroup, two quadratures;
 /// - [`GeneralSolution::from_two`]: the diagonal subgroup, one quadrature;
@@ -528,7 +529,7 @@ impl GeneralSolution {
     }
 
     /// The general solution from two particular solutions (the diagonal
-    /// stabiliser, one quadrature; see the module docs).
+    /// stabiliser, one quadrature; see [`crate::riccati`]).
     ///
     /// # Errors
     ///

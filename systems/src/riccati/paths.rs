@@ -1,7 +1,4 @@
 //! Particular solutions and direct integration in homogeneous coordinates.
-//!
-//! `(p, q)' = A(t) (p, q)` is linear, so its solutions pass through the
-//! poles `x = ∞` of the affine chart; DOP853 integrates it piece by piece.
 
 use lie_core::ode::{self, Options};
 
@@ -43,6 +40,9 @@ struct PathPiece {
 /// A solution of `(p, q)' = A(t) (p, q)` by DOP853 with dense output
 /// ([`integrate_projective`]), piece by piece between breakpoints of the
 /// coefficients (each piece restarted from the unit representative).
+///
+/// `(p, q)' = A(t) (p, q)` is linear, so its solutions pass through the
+/// poles `x = ∞` of the affine chart; DOP853 integrates it piece by piece.
 #[derive(Clone, Debug)]
 pub struct ProjectivePath {
     pieces: Vec<PathPiece>,

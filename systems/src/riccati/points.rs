@@ -1,9 +1,4 @@
 //! Points of the projective line and Möbius maps.
-//!
-//! A point of `RP^1` is a unit homogeneous vector `(p, q)`, `x = p / q`; a
-//! Möbius map is a matrix of `SL(2, R)` up to sign acting linearly on
-//! `(p, q)`, i.e. by `x -> (m11 x + m12) / (m21 x + m22)`, determined by the
-//! images of three distinct points; the cross ratio is its invariant.
 
 use std::fmt;
 
@@ -152,7 +147,12 @@ pub fn cross_ratio(
 
 /// A Möbius map of the projective line: an element of `SL(2, R)` up to
 /// sign (the matrix is kept with determinant 1), acting by
-/// `x -> (m11 x + m12) / (m21 x + m22)` (see the module docs).
+/// `x -> (m11 x + m12) / (m21 x + m22)`.
+///
+/// A point of `RP^1` is a unit homogeneous vector `(p, q)`, `x = p / q`; a
+/// Möbius map is a matrix of `SL(2, R)` up to sign acting linearly on
+/// `(p, q)`, i.e. by `x -> (m11 x + m12) / (m21 x + m22)`, determined by the
+/// images of three distinct points; the cross ratio is its invariant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mobius(pub(crate) Matrix2<f64>);
 
