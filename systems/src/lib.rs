@@ -33,6 +33,14 @@
 //! | run the `lie bench` harness | [`benchmark`] |
 //! | handle errors | [`SystemError`], [`ParameterError`], [`NoExact`] |
 //!
+//! ## States with angle coordinates
+//!
+//! An angle on `S^1` is represented in `(-pi, pi]` ([`wrap_angle`]); the
+//! difference of two states reduces its periodic coordinates modulo `2 pi`
+//! ([`state_difference`]) and the distance is the largest component
+//! ([`state_distance`]), so that `pi - eps` and `-pi + eps` are `2 eps`
+//! apart.
+//!
 //! # Examples
 //!
 //! The car driven through the feedback equals the chained-form solution

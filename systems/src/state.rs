@@ -1,10 +1,4 @@
 //! Distances between states with angle coordinates.
-//!
-//! An angle on `S^1` is represented in `(-pi, pi]` ([`wrap_angle`]); the
-//! difference of two states reduces its periodic coordinates modulo `2 pi`
-//! ([`state_difference`]) and the distance is the largest component
-//! ([`state_distance`]), so that `pi - eps` and `-pi + eps` are `2 eps`
-//! apart.
 
 use std::f64::consts::PI;
 

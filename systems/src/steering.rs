@@ -91,7 +91,39 @@ pub(crate) fn check_bound(bound: Option<f64>) -> Result<(), SystemError> {
     }
 }
 
-/// An exact steering method for one Lie system (see [`Steerer`]).
+/// An exact steering method for one Lie system.
+///
+/// To go from `x0` to `x1`, the controls are polynomials of degree `d` in
+/// time on one segment, `b_k(s) = sum_j c_(k,j) s^j`, `s in [0, 1]`. For a
+/// nilpotent system the endpoint is an exact polynomial map of the
+/// coefficients: the Wei–Norman closed form gives `v(1) = V(c)` (the
+/// compiled [`lie_reduction::Propagator`] with `v(0) = 0`), and the action
+/// gives `x(1) = Phi(-V(c), x0)`. Its Jacobian is derived symbolically too,
+/// `dx/dc = -(dPhi/dg)(-V(c), x0) dV/dc`, so the endpoint equation
+/// `x(1; c) = x1` is solved by Newton's method with exact derivatives
+/// (Levenberg–Marquardt damping, minimum-norm steps since there are more
+/// coefficients than states, deterministic restarts). The residual is the
+/// exact endpoint, so the method stops at rounding level. The degree is the
+/// smallest with `2(d + 1) > n`.
+///
+/// Input bounds are met exactly by time scaling: a drift-free system under
+/// `b(t / T) / T` on `[0, T]` follows the same path, and
+/// `|b_k(s)| <= sum_j |c_(k,j)|` on `[0, 1]`.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{LieSystemSteerer, SteerOptions, RigidBody, steer};
+///
+/// let rb = RigidBody::new();
+/// let (x0, x1) = ([0.1, -0.2, 0.3], [0.5, 0.4, -1.0]);
+/// let s = LieSystemSteerer::new(rb.lie_system(), &[2]).unwrap();
+/// let r = s.steer(&x0, &x1, &SteerOptions::default()).unwrap();
+/// assert!(r.error < 1e-12, "{}", r.error);
+/// // The same through the system, in one call:
+/// let r = steer(&rb, &x0, &x1, &SteerOptions::default()).unwrap();
+/// assert!(r.error < 1e-12, "{}", r.error);
+/// ```
 #[derive(Clone, Debug)]
 pub struct LieSystemSteerer {
     chained: bool,
@@ -365,7 +397,7 @@ impl LieSystemSteerer {
         (best.1, best.0, iterations)
     }
 
-    /// Controls from `x0` to `x1` (see [`Steerer`]).
+    /// Controls from `x0` to `x1` (see [`LieSystemSteerer`]).
     ///
     /// # Errors
     ///
@@ -490,41 +522,9 @@ impl LieSystemSteerer {
 
 /// Exact steering for a [`ControlSystem`]: the chained method for the
 /// chained form and, through its feedback and coordinates, for the car;
-/// Newton's method on the endpoint map for the other nilpotent Lie systems;
-/// the system's own closed form where it has one (the unicycle,
+/// Newton's method on the endpoint map for the other nilpotent Lie systems
+/// ([`LieSystemSteerer`], where the method is described); the system's own closed form where it has one (the unicycle,
 /// [`ClosedForm::steering`](crate::ClosedForm::steering)).
-///
-/// To go from `x0` to `x1`, the controls are polynomials of degree `d` in
-/// time on one segment, `b_k(s) = sum_j c_(k,j) s^j`, `s in [0, 1]`. For a
-/// nilpotent system the endpoint is an exact polynomial map of the
-/// coefficients: the Wei–Norman closed form gives `v(1) = V(c)` (the
-/// compiled [`lie_reduction::Propagator`] with `v(0) = 0`), and the action
-/// gives `x(1) = Phi(-V(c), x0)`. Its Jacobian is derived symbolically too,
-/// `dx/dc = -(dPhi/dg)(-V(c), x0) dV/dc`, so the endpoint equation
-/// `x(1; c) = x1` is solved by Newton's method with exact derivatives
-/// (Levenberg–Marquardt damping, minimum-norm steps since there are more
-/// coefficients than states, deterministic restarts). The residual is the
-/// exact endpoint, so the method stops at rounding level. The degree is the
-/// smallest with `2(d + 1) > n`.
-///
-/// Input bounds are met exactly by time scaling: a drift-free system under
-/// `b(t / T) / T` on `[0, T]` follows the same path, and
-/// `|b_k(s)| <= sum_j |c_(k,j)|` on `[0, 1]`.
-///
-/// # Examples
-///
-/// ```
-/// use lie_systems::{LieSystemSteerer, SteerOptions, RigidBody, steer};
-///
-/// let rb = RigidBody::new();
-/// let (x0, x1) = ([0.1, -0.2, 0.3], [0.5, 0.4, -1.0]);
-/// let s = LieSystemSteerer::new(rb.lie_system(), &[2]).unwrap();
-/// let r = s.steer(&x0, &x1, &SteerOptions::default()).unwrap();
-/// assert!(r.error < 1e-12, "{}", r.error);
-/// // The same through the system, in one call:
-/// let r = steer(&rb, &x0, &x1, &SteerOptions::default()).unwrap();
-/// assert!(r.error < 1e-12, "{}", r.error);
-/// ```
 pub struct Steerer<'a> {
     system: &'a dyn ControlSystem,
     method: SteeringMethod,
