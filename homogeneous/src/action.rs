@@ -156,6 +156,19 @@ pub(crate) fn eval_poly<D: DualNum<Primitive = f64>>(p: &Poly, vars: &[Var], val
 }
 
 /// A polynomial action over an exact group (see [`Action`]).
+///
+/// # Methods
+///
+/// - [`new`](Self::new): The action `Phi^i(g, x) = formulas[i]`, polynomials in `group_vars` (the coordinates of `g` in `group`'s kind) and `state`
+/// - [`parse`](Self::parse): Parses the formulas; group coordinates are named `group_names`
+/// - [`group`](Self::group): The group
+/// - [`state`](Self::state): The state coordinates of `M`
+/// - [`group_vars`](Self::group_vars): The names of the group coordinates in the formulas
+/// - [`formulas`](Self::formulas): The formulas `Phi^i(g, x)`
+/// - [`act_f64`](Self::act_f64): `Phi(g, x)` in `f64`, through the compiled formulas
+/// - [`check_axioms`](Self::check_axioms): Checks `Phi(e, x) = x` and `Phi(g, Phi(h, x)) = Phi(g h, x)` exactly
+/// - [`fundamental_fields`](Self::fundamental_fields): The fundamental fields `X_a(x) = d/dt Phi(exp(-t a_a), x)|_(t=0)`, derived exactly: `X_a^i = -dPhi^i/dg_a` at `g = e`
+/// - [`check_bracket_relations`](Self::check_bracket_relations): Checks `[X_a, X_b] = X_[a_a, a_b] = sum_k c_ab^k X_k` exactly
 #[derive(Clone, Debug)]
 pub struct PolynomialAction {
     group: ExactGroup,

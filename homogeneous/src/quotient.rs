@@ -27,6 +27,18 @@ use crate::error::HomogeneousError;
 /// y2 + b, y3 + c + (a y2 - b y1)/2)` and `X^H_1 = -d_y1 - y2/2 d_y3`, ...,
 /// `X^H_4 = 0` (Section 4.1).
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): `G/H` for `h` spanned by the basis elements `subgroup` (indices), in the given coordinates on `G`
+/// - [`subgroup`](Self::subgroup): The basis indices of `h`
+/// - [`complement`](Self::complement): The basis indices of the complement, on which the section lives
+/// - [`quotient_vars`](Self::quotient_vars): The coordinates `y1..yk` of `G/H`
+/// - [`subgroup_vars`](Self::subgroup_vars): The coordinates `z1..zm` of `H`
+/// - [`factorisation`](Self::factorisation): The factorisation `g = g_1(y) h(z)`: `y` and `z` as polynomials in the coordinates `x1..xn` of `g`
+/// - [`section`](Self::section): The coordinates on `G` of the section `g_1(y)`
+/// - [`subgroup_element`](Self::subgroup_element): The coordinates on `G` of `h(z)`
+/// - [`action`](Self::action): The left action of `G` on `G/H` (group coordinates `x1..xn`, state `y1..yk`)
+///
 /// # Examples
 ///
 /// ```

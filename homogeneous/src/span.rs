@@ -17,6 +17,14 @@ use crate::vector_field::VectorField;
 /// independent with constant coefficients although they are parallel at
 /// every point (Section 4.1 of the paper).
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): The span of `fields` (all on the same state)
+/// - [`fields`](Self::fields): The spanning fields, as given
+/// - [`independent_count`](Self::independent_count): The dimension of the span
+/// - [`coefficients`](Self::coefficients): Constants `c` with `x = sum_k c_k X_k`, or `None` if `x` is not in the span (unique when the fields are independent)
+/// - [`push`](Self::push): Appends a field
+///
 /// # Examples
 ///
 /// ```

@@ -17,6 +17,23 @@ use crate::error::HomogeneousError;
 /// fields `X_a(x) = d/dt Phi(exp(-t a_a), x)` it gives
 /// `[X_a, X_b] = X_[a_a, a_b]`.
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): The field with the given components along the state coordinates
+/// - [`parse`](Self::parse): Parses components in the expression syntax
+/// - [`zero`](Self::zero): The zero field on `state`
+/// - [`state`](Self::state): The state coordinates
+/// - [`components`](Self::components): The components `X^i`
+/// - [`is_zero`](Self::is_zero): Whether this is the zero field
+/// - [`apply`](Self::apply): The Lie derivative `X(f) = X^j d_j f` of a function
+/// - [`bracket`](Self::bracket): The bracket `[X, Y]^i = X(Y^i) - Y(X^i)`
+/// - [`scale`](Self::scale): `c X`
+/// - [`add`](Self::add): `X + Y`
+/// - [`combination`](Self::combination): `sum_k c_k X_k` (all on `state`)
+/// - [`eval`](Self::eval): The value at a point
+/// - [`eval_dual`](Self::eval_dual): The value at a point over a dual-number type (num-dual), e.g. a [`num_dual::Dual64`] point `x + eps d` gives the directional derivatives of the components along `d` in its `eps` parts
+/// - [`component_strings`](Self::component_strings): The components as strings in the expression syntax
+///
 /// # Examples
 ///
 /// The input fields of the planar rigid body with two oscillators,

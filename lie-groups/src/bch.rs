@@ -22,6 +22,14 @@ use lie_core::{Coefficient, LieAlgebra, Rational};
 /// gentle: the series at degree 6 has 23 basis words, where the expanded
 /// Dynkin form has hundreds of terms.
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): The series up to degree `step` (at least 1)
+/// - [`cached`](Self::cached): The series for `step`, computed once per process
+/// - [`step`](Self::step): The truncation degree
+/// - [`terms`](Self::terms): The non-zero terms as `(bracket of X and Y, coefficient)`
+/// - [`eval`](Self::eval): `BCH(x, y)` for coefficient vectors in `g`, over any coefficient ring
+///
 /// # Examples
 ///
 /// ```

@@ -47,6 +47,25 @@ use crate::law::{GroupLaw, check_dim};
 /// (`GroupLaw<Rational>`) and in `f64` (`GroupLaw<f64>`, through the
 /// polynomials compiled once, on first use, by [`CompiledPolys`]).
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): Derives the laws of `g` in the given coordinates
+/// - [`algebra`](Self::algebra): The algebra
+/// - [`coordinates`](Self::coordinates): The coordinates
+/// - [`dim`](Self::dim): The dimension
+/// - [`step`](Self::step): The nilpotency step
+/// - [`x_vars`](Self::x_vars): The variables `x1..xn` of the first argument
+/// - [`y_vars`](Self::y_vars): The variables `y1..yn` of the second argument
+/// - [`compose_law`](Self::compose_law): The composition law: the coordinates of `x y`, polynomials in `x1..xn, y1..yn`
+/// - [`inverse_law`](Self::inverse_law): The inverse law: the coordinates of `x^-1`, polynomials in `x1..xn`
+/// - [`to_first_kind`](Self::to_first_kind): The first-kind coordinates of the element with these coordinates (`tau`; the identity map for the first kind), in `x1..xn`: the logarithm of the group in these coordinates
+/// - [`from_first_kind`](Self::from_first_kind): The coordinates, in this kind, of `exp(sum_i x_i a_i)` (`sigma`), in `x1..xn`: the exponential map of the group in these coordinates
+/// - [`adjoint_law`](Self::adjoint_law): The adjoint law `Ad(x)` as a polynomial matrix: entry `[i][j]` is the coefficient of `a_i` in `Ad(x) a_j` (derived once, on first use)
+/// - [`right_trivialized_law`](Self::right_trivialized_law): The right-trivialised derivative as a polynomial matrix: `g' g^-1 = sum_i (R(x) x')_i a_i`, entry `[i][j]` of `R`
+/// - [`left_trivialized_law`](Self::left_trivialized_law): The left-trivialised derivative as a polynomial matrix: `g^-1 g' = sum_i (L(x) x')_i a_i`, entry `[i][j]` of `L`
+/// - [`compiled_compose`](Self::compiled_compose): The composition law compiled for `f64` evaluation, inputs `x1..xn, y1..yn` (compiled once, on first use)
+/// - [`compile_in_x`](Self::compile_in_x): Compiles polynomials in `x1..xn` (the inverse, the conversions, or the flattened entries of a matrix) for `f64` evaluation
+///
 /// # Examples
 ///
 /// The composition law of `G_4` in coordinates of the second kind, as the

@@ -19,6 +19,15 @@ use crate::representation::{MatrixRepresentation, log_matrix};
 /// `A_i`, and coordinates of the second kind by Newton's method with the
 /// left-trivialised derivative.
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): The group of `rep` in the coordinates `coords`
+/// - [`representation`](Self::representation): The representation
+/// - [`coordinates`](Self::coordinates): The coordinates
+/// - [`dim`](Self::dim): The dimension
+/// - [`matrix`](Self::matrix): The matrix of the element with coordinates `x`
+/// - [`coordinates_of`](Self::coordinates_of): The coordinates of a group matrix (near the identity for the first kind; found by Newton's method for the second)
+///
 /// # Examples
 ///
 /// ```

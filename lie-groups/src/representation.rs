@@ -22,6 +22,17 @@ use crate::error::{GroupError, LogFailure, RepresentationDefect};
 /// scaling and squaring (Denman–Beavers square roots, then the series
 /// `2 atanh((M - I)(M + I)^-1)`).
 ///
+/// # Methods
+///
+/// - [`builtin`](Self::builtin): The built-in representation of a catalogue algebra
+/// - [`exact`](Self::exact): A representation with rational entries, checked exactly
+/// - [`numeric`](Self::numeric): A representation with `f64` entries, checked to `tol` (in the max-norm of each bracket defect)
+/// - [`algebra`](Self::algebra): The algebra represented
+/// - [`size`](Self::size): The size `m` of the matrices
+/// - [`generators`](Self::generators): The matrices `A_1..A_n`
+/// - [`element`](Self::element): `sum_i x_i A_i`
+/// - [`coordinates`](Self::coordinates): The coordinates of an algebra matrix, with the residual of the projection (zero when the matrix is in the span of the `A_i`)
+///
 /// # Examples
 ///
 /// ```

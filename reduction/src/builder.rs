@@ -98,6 +98,16 @@ enum OrderChoice {
 /// through [`BasisList`]; a [`WeiNormanBuilder`] collects them for
 /// [`WeiNorman`], [`ClosedFormWeiNorman`] and [`NumericWeiNorman`].
 ///
+/// # Methods
+///
+/// - [`order`](Self::order): The order of the factorisation `g = prod_(a in order) exp(-v_a a_a)` (default: the basis order)
+/// - [`inputs`](Self::inputs): The basis elements with non-zero controls `b_a` (default: all)
+/// - [`adapted_order`](Self::adapted_order): An adapted (Malcev-type) product order, in which the system is integrable by quadratures
+/// - [`build`](Self::build): Derives the system
+/// - [`inputs`](Self::inputs): The basis elements with non-zero controls `b_a` (default: all)
+/// - [`build`](Self::build): Derives the closed-form system
+/// - [`build`](Self::build): Assembles the numeric right-hand side
+///
 /// # Examples
 ///
 /// ```

@@ -28,6 +28,21 @@ use crate::wei_norman::{check_inputs, check_order};
 /// `det M(v)` is kept visible: it is the chart's singularity (`cos(v2)` for
 /// `so3`).
 ///
+/// # Methods
+///
+/// - [`builder`](Self::builder): The builder of the closed-form system of `g`: the product order by [`WeiNormanBuilder::order`] (basis order by default) and the inputs by [`WeiNormanBuilder::inputs`] (all by default), by basis name or index; [`WeiNormanBuilder::build`] derives it
+/// - [`order`](Self::order): The product order
+/// - [`inputs`](Self::inputs): The inputs
+/// - [`matrix`](Self::matrix): `M(v)`, entries polynomials in `v` and atoms
+/// - [`denominator`](Self::denominator): `det M(v)` (1 when constant): the chart is singular where it vanishes
+/// - [`numerators`](Self::numerators): The numerators: `v_k' = numerators[k] / denominator`
+/// - [`equation_strings`](Self::equation_strings): `v_k'` in the expression syntax: `N` or `(N)/(D)`
+/// - [`quadrature_sequence`](Self::quadrature_sequence): The sequence of quadratures that solves the system: each `v_k` in turn satisfies `v_k' = alpha v_k + beta` with `alpha`, `beta` functions of time and of the `v`s found before it (`alpha = 0`: one quadrature; otherwise an integrating factor)
+/// - [`quadratures`](Self::quadratures): Whether the system is integrable by quadratures (see [`ClosedFormWeiNorman::quadrature_sequence`])
+/// - [`solve_by_quadratures`](Self::solve_by_quadratures): Integrates the system by quadratures on one segment `[0, horizon]` from `v(0) = v0`, with controls `b` (basis-indexed, length `dim`; entries of non-inputs are ignored) given as exponential polynomials of the local time
+/// - [`propagate_constant`](Self::propagate_constant): `v(s)` from `v(0) = v0` under constant controls `b` (basis-indexed), by [`ClosedFormWeiNorman::solve_by_quadratures`]
+/// - [`eval`](Self::eval): `v'` at `(v, b)`, or `None` where `det M(v)` vanishes
+///
 /// # Examples
 ///
 /// ```

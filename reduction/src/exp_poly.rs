@@ -38,6 +38,24 @@ pub struct ExpTerm {
 /// so the results stay accurate to a few ulps as `λ -> 0` (the unicycle
 /// driving straight, `ω = 0`, is the limit of its arcs).
 ///
+/// # Methods
+///
+/// - [`zero`](Self::zero): The zero function
+/// - [`constant`](Self::constant): The constant `c`
+/// - [`polynomial`](Self::polynomial): The polynomial `sum_j coeffs[j] t^j`
+/// - [`terms`](Self::terms): The terms, sorted by power and rate
+/// - [`is_zero`](Self::is_zero): Whether this is the zero function
+/// - [`eval`](Self::eval): `f(t)`
+/// - [`add`](Self::add): `f + g`
+/// - [`scale`](Self::scale): `c f`
+/// - [`mul`](Self::mul): `f g`
+/// - [`pow`](Self::pow): `f^e`
+/// - [`as_affine`](Self::as_affine): `(c0, c1)` if `f(t) = c0 + c1 t` (no exponential and degree at most one; imaginary parts are rounding and dropped)
+/// - [`exp_affine`](Self::exp_affine): `exp(c0 + c1 t)` on a segment of length `horizon`
+/// - [`cos_affine`](Self::cos_affine): `cos(c0 + c1 t)` on a segment of length `horizon`
+/// - [`sin_affine`](Self::sin_affine): `sin(c0 + c1 t)` on a segment of length `horizon`
+/// - [`integral`](Self::integral): The antiderivative vanishing at `0`, accurate on `[0, horizon]`
+///
 /// # Examples
 ///
 /// ```

@@ -90,6 +90,21 @@ const BLOCK: usize = 64 * LANES;
 /// second-kind chart without polynomial inverse), the closed form is
 /// compiled and evaluated whole instead ([`Propagator::is_factored`]).
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): Derives the propagator of `wn` for controls of degree at most `degree` on each segment
+/// - [`degree`](Self::degree): The control degree it was derived for
+/// - [`compiled`](Self::compiled): The closed form compiled as one map `(v0, c, s) -> v(s)` (the unfactored form; propagation uses it only when [`Propagator::is_factored`] is false), derived on first use
+/// - [`is_factored`](Self::is_factored): Whether propagation goes through the group (`v(t0 + s) = Q(U, v(t0))`, see [`Propagator`]); false when the group has no polynomial law in the Wei–Norman order, and the closed form is evaluated whole
+/// - [`operation_count`](Self::operation_count): The floating-point operations one segment costs in [`Propagator::propagate_segments`] (the path of long runs and batches): the rescaled coefficients `a(c, s)`, the increment `U(a)` and the group product, each as the factored program the lanes execute ([`CompiledPolys::lane_operation_count`]); or the whole closed form when it is not factored
+/// - [`closed_form`](Self::closed_form): The closed form `v(s)` in the start values `w`, the coefficients and `s`, with the variables renamed `w1..wn`, `c<k>_<d>` (input `k`, 1-based basis index, power `d`) and `s`
+/// - [`factored_form`](Self::factored_form): The factored closed form that propagation evaluates, exactly (`None` when not factored): substituting `coefficients` into `increment` gives the closed form from `w = 0`, and that into `product` (for `u`) the closed form
+/// - [`propagate_into`](Self::propagate_into): `v` after local time `s` from `v0`, with `coefficients[k]` the polynomial of input `k` (at most `degree + 1` entries), into `out`; `input` is a work buffer of [`Propagator::input_len`] values
+/// - [`input_len`](Self::input_len): The length of the work buffer of [`Propagator::propagate_into`]
+/// - [`propagate_segments`](Self::propagate_segments): `v` after `count` consecutive segments from `v0`, into `out`: `segment(j, c)` writes the coefficients of segment `j` into `c` (every entry; `c[k * (degree + 1) + d]`: input `k`, power `d`, zero above the degree of that input) and returns its duration
+/// - [`propagate`](Self::propagate): `v` after local time `s` from `v0` (checked)
+/// - [`integrate`](Self::integrate): The exact solution for piecewise-polynomial controls from `v(0) = 0`
+///
 /// # Examples
 ///
 /// ```

@@ -39,6 +39,17 @@ use crate::wei_norman::{check_inputs, solve_unipotent};
 /// For any algebra with a matrix representation, [`reduced_generator`]
 /// evaluates (eq:--5) numerically from a given `g_1(t)` and `g_1'(t)`.
 ///
+/// # Methods
+///
+/// - [`builder`](Self::builder): The builder of the reduction of the Lie system of the nilpotent algebra `g` by a subgroup: [`ReductionBuilder::subgroup`], [`ReductionBuilder::coordinates`], [`ReductionBuilder::inputs`], by basis name or index
+/// - [`quotient`](Self::quotient): The homogeneous space `G/H` (section, factorisation, action)
+/// - [`inputs`](Self::inputs): The inputs
+/// - [`b_vars`](Self::b_vars): The controls `b1..bn`
+/// - [`quotient_system`](Self::quotient_system): `y'` as polynomials in `y` and `b`: the Lie system on `G/H`
+/// - [`subgroup_system`](Self::subgroup_system): `z'` as polynomials in `y`, `z` and `b`: the Lie system on `H`
+/// - [`reconstruct`](Self::reconstruct): The coordinates on `G` of `g_1(y) h(z)`
+/// - [`subgroup_system_along`](Self::subgroup_system_along): Substitutes the closed forms of `y` (polynomials in other variables, e.g. of time) into the subgroup system
+///
 /// # Examples
 ///
 /// The rigid body reduced by the centre, in coordinates of the first kind

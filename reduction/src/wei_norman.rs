@@ -33,6 +33,20 @@ use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 /// [`NumericWeiNorman`] evaluates `M(v)` by matrix exponentials of `ad`,
 /// with `det M(v)` exposed (it vanishes where the chart is singular).
 ///
+/// # Methods
+///
+/// - [`builder`](Self::builder): The builder of the system of the nilpotent algebra `g`: the product order ([`WeiNormanBuilder::order`], basis order by default, or [`WeiNormanBuilder::adapted_order`]) and the inputs with non-zero controls `b_a` ([`WeiNormanBuilder::inputs`], all by default), by basis name or index; [`WeiNormanBuilder::build`] derives it
+/// - [`algebra`](Self::algebra): The algebra
+/// - [`order`](Self::order): The product order (basis indices)
+/// - [`inputs`](Self::inputs): The inputs (basis indices with non-zero controls)
+/// - [`v_vars`](Self::v_vars): The unknowns `v1..vn`
+/// - [`b_vars`](Self::b_vars): The controls `b1..bn`
+/// - [`matrix`](Self::matrix): `M(v)`: entry `[i][j]` is the coefficient of `a_i` in column `j`
+/// - [`equations`](Self::equations): `v_1' .. v_n'` as polynomials in `v` and the input `b`s
+/// - [`quadrature_sequence`](Self::quadrature_sequence): The sequence of quadratures that solves the system: each `v_k'` depends only on the `v`s found before it, so `v_k` is one quadrature
+/// - [`quadratures`](Self::quadratures): Whether the product order itself is a sequence of quadratures (see [`WeiNorman::quadrature_sequence`])
+/// - [`order_names`](Self::order_names): The basis names in the product order
+///
 /// # Examples
 ///
 /// The rigid body with two oscillators, (sist_vs_rb_two_oscil):

@@ -121,6 +121,18 @@ fn violation_message(c: &Constraint, value: f64) -> String {
 /// ([`DomainViolation`]); [`Domain::nearest`] names the constraint nearest
 /// to failing (used when a solution escapes towards the boundary).
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): The whole of `R^n` (no constraint), described in words (its [`Display`](fmt::Display))
+/// - [`periodic`](Self::periodic): Marks coordinate `i` as an angle on `S^1`
+/// - [`interval`](Self::interval): Restricts coordinate `i` (named `name`) to the open interval `(lower, upper)`; `label` writes a symmetric bound in words
+/// - [`finite`](Self::finite): Requires coordinate `i` (named `name`) to be finite (an affine chart); `hint` says what lies beyond it
+/// - [`periodic_coordinates`](Self::periodic_coordinates): The coordinates that are angles on `S^1`
+/// - [`constraints`](Self::constraints): The constraints (intervals and charts)
+/// - [`check`](Self::check): `Ok` inside the domain; otherwise the first violated constraint
+/// - [`normalise`](Self::normalise): Wraps the periodic coordinates to `(-pi, pi]`
+/// - [`nearest`](Self::nearest): The constraint nearest to failing at `x`, in words (used to name the constraint when a solution escapes towards the boundary); `None` without constraints
+///
 /// # Examples
 ///
 /// ```

@@ -27,6 +27,24 @@ use crate::error::SystemError;
 /// (`omega h <= 0.1`, degree 14: truncation below `1e-16` relative) and
 /// integrated by polynomial quadratures.
 ///
+/// # Methods
+///
+/// - [`new`](Self::new): Builds the chain from the input fields (components as expressions in the state names)
+/// - [`from_fields`](Self::from_fields): As [`LieSystem::new`], from fields already built
+/// - [`state`](Self::state): The state coordinates
+/// - [`state_names`](Self::state_names): The names of the state coordinates
+/// - [`is_chained_form`](Self::is_chained_form): Whether the input fields are those of the chained form in `R^N`, `X_1 = d_x1 + x2 d_x3 + ... + x_(N-1) d_xN`, `X_2 = d_x2` (`N >= 3`), which has a faster steering method
+/// - [`n_inputs`](Self::n_inputs): The number of inputs
+/// - [`algebra`](Self::algebra): The Lie algebra of the closure (basis `X1..Xd`)
+/// - [`closure`](Self::closure): The closure: basis fields and origins
+/// - [`action`](Self::action): The action in coordinates of the second kind (basis order)
+/// - [`wei_norman`](Self::wei_norman): The Wei–Norman system (basis order, controls on the inputs)
+/// - [`rhs`](Self::rhs): `x' = sum_a u_a X_a(x)` into `dx`
+/// - [`propagator`](Self::propagator): The compiled propagator for controls of degree `degree`, derived on first use
+/// - [`point`](Self::point): `x = Phi(-v, x0)`
+/// - [`solve_v`](Self::solve_v): The Wei–Norman `v` at the (sorted, within `[0, T]`) `times`
+/// - [`solve`](Self::solve): The exact states `x(t) = Phi(-v(t), x0)` at `times`
+///
 /// # Examples
 ///
 /// ```
