@@ -1,33 +1,4 @@
 //! Closed-form Wei–Norman systems beyond nilpotent algebras.
-//!
-//! When every `ad(a_k)` of the factorisation has eigenvalues in
-//! `{0, ±1, ±i}` — true for `se2`, `aff1`, `sl2` and `so3` in their standard
-//! bases — each factor `exp(-v_k ad a_k)` of the fundamental expression
-//! (eq_met_WN) has a closed form, derived from the minimal relation of
-//! `A = ad(a_k)`:
-//!
-//! - `A^m = 0`: `exp(tA) = sum_j t^j A^j / j!`;
-//! - `A^2 = λ A`, `λ = ±1`: `exp(tA) = I + (e^(λt) - 1)/λ A`;
-//! - `A^3 = -A`: `exp(tA) = I + sin(t) A + (1 - cos t) A^2`;
-//! - `A^3 = A`: `exp(tA) = I + sinh(t) A + (cosh t - 1) A^2`;
-//!
-//! with `t = -v_k`. `M(v)` is then a matrix of polynomials in `v` and the
-//! atoms `exp(±v_k)`, `sin(v_k)`, `cos(v_k)` ([`lie_core::transcendental`]),
-//! and `v' = M(v)^-1 b = adj(M) b / det M` exactly. The denominator
-//! `det M(v)` is kept visible: it is the chart's singularity (`cos(v2)` for
-//! `so3`).
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_reduction::ClosedFormWeiNorman;
-//! use lie_core::catalogue;
-//!
-//! let wn = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
-//! assert_eq!(wn.denominator().to_string(), "cos(v2)");
-//! let eq = wn.equation_strings();
-//! assert!(eq[0].contains("/(cos(v2))"), "{}", eq[0]);
-//! ```
 
 use lie_core::transcendental::{Atom, atom, eval_atoms, simplify};
 use lie_core::{LieAlgebra, Poly, Rational, Var};
@@ -38,7 +9,51 @@ use crate::exp_poly::ExpPoly;
 use crate::sequence::{NoQuadratureSequence, QuadratureObstacle, schedule};
 use crate::wei_norman::{check_inputs, check_order};
 
-/// A closed-form Wei–Norman system (see the module docs).
+/// A closed-form Wei–Norman system.
+///
+/// When every `ad(a_k)` of the factorisation has eigenvalues in
+/// `{0, ±1, ±i}` — true for `se2`, `aff1`, `sl2` and `so3` in their standard
+/// bases — each factor `exp(-v_k ad a_k)` of the fundamental expression
+/// (eq_met_WN) has a closed form, derived from the minimal relation of
+/// `A = ad(a_k)`:
+///
+/// - `A^m = 0`: `exp(tA) = sum_j t^j A^j / j!`;
+/// - `A^2 = λ A`, `λ = ±1`: `exp(tA) = I + (e^(λt) - 1)/λ A`;
+/// - `A^3 = -A`: `exp(tA) = I + sin(t) A + (1 - cos t) A^2`;
+/// - `A^3 = A`: `exp(tA) = I + sinh(t) A + (cosh t - 1) A^2`;
+///
+/// with `t = -v_k`. `M(v)` is then a matrix of polynomials in `v` and the
+/// atoms `exp(±v_k)`, `sin(v_k)`, `cos(v_k)` ([`lie_core::transcendental`]),
+/// and `v' = M(v)^-1 b = adj(M) b / det M` exactly. The denominator
+/// `det M(v)` is kept visible: it is the chart's singularity (`cos(v2)` for
+/// `so3`).
+///
+/// # Methods
+///
+/// - [`builder`](Self::builder): The builder of the closed-form system of `g`: the product order by [`WeiNormanBuilder::order`] (basis order by default) and the inputs by [`WeiNormanBuilder::inputs`] (all by default), by basis name or index; [`WeiNormanBuilder::build`] derives it
+/// - [`order`](Self::order): The product order
+/// - [`inputs`](Self::inputs): The inputs
+/// - [`matrix`](Self::matrix): `M(v)`, entries polynomials in `v` and atoms
+/// - [`denominator`](Self::denominator): `det M(v)` (1 when constant): the chart is singular where it vanishes
+/// - [`numerators`](Self::numerators): The numerators: `v_k' = numerators[k] / denominator`
+/// - [`equation_strings`](Self::equation_strings): `v_k'` in the expression syntax: `N` or `(N)/(D)`
+/// - [`quadrature_sequence`](Self::quadrature_sequence): The sequence of quadratures that solves the system: each `v_k` in turn satisfies `v_k' = alpha v_k + beta` with `alpha`, `beta` functions of time and of the `v`s found before it (`alpha = 0`: one quadrature; otherwise an integrating factor)
+/// - [`quadratures`](Self::quadratures): Whether the system is integrable by quadratures (see [`ClosedFormWeiNorman::quadrature_sequence`])
+/// - [`solve_by_quadratures`](Self::solve_by_quadratures): Integrates the system by quadratures on one segment `[0, horizon]` from `v(0) = v0`, with controls `b` (basis-indexed, length `dim`; entries of non-inputs are ignored) given as exponential polynomials of the local time
+/// - [`propagate_constant`](Self::propagate_constant): `v(s)` from `v(0) = v0` under constant controls `b` (basis-indexed), by [`ClosedFormWeiNorman::solve_by_quadratures`]
+/// - [`eval`](Self::eval): `v'` at `(v, b)`, or `None` where `det M(v)` vanishes
+///
+/// # Examples
+///
+/// ```
+/// use lie_reduction::ClosedFormWeiNorman;
+/// use lie_core::catalogue;
+///
+/// let wn = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
+/// assert_eq!(wn.denominator().to_string(), "cos(v2)");
+/// let eq = wn.equation_strings();
+/// assert!(eq[0].contains("/(cos(v2))"), "{}", eq[0]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct ClosedFormWeiNorman {
     order: Vec<usize>,

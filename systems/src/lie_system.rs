@@ -1,30 +1,5 @@
 //! A Lie system built from its input fields: closure, action, Wei–Norman,
 //! exact solution.
-//!
-//! [`LieSystem::new`] takes polynomial input fields `X_1..X_k` on a state
-//! space and composes the whole chain of the workspace: the Lie closure
-//! (the algebra, basis `X1..Xd` with the inputs first), the action of the
-//! group recovered from the flows in coordinates of the second kind, and
-//! the Wei–Norman system with controls on the inputs. Its exact solution
-//! is `x(t) = Phi(g(t), x0)` with `g(t) = prod exp(-v_a(t) a_a)`, that is
-//! `x(t) = Phi(-v(t), x0)`: for piecewise-polynomial controls `v` comes
-//! from the compiled closed form ([`lie_reduction::Propagator`]); Fourier
-//! inputs are expanded in Taylor polynomials on subsegments short enough
-//! (`omega h <= 0.1`, degree 14: truncation below `1e-16` relative) and
-//! integrated by polynomial quadratures.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{Controls, LieSystem};
-//!
-//! let brockett = LieSystem::new(&["x", "y", "z"], &[&["1", "0", "-y"], &["0", "1", "x"]]).unwrap();
-//! assert_eq!(brockett.algebra().dim(), 3);
-//! let u = Controls::constant(&[(1.0, vec![1.0, 0.0]), (1.0, vec![0.0, 1.0])]).unwrap();
-//! let x = brockett.solve(&[0.0, 0.0, 0.0], &u, &[2.0]).unwrap();
-//! // x' = u1, y' = u2, z' = x u2 - y u1: z(2) = int_1^2 1 dt = 1.
-//! assert!((x[0][2] - 1.0).abs() < 1e-15);
-//! ```
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -38,7 +13,50 @@ use lie_reduction::{Propagator, WeiNorman, quadrature_segment};
 use crate::controls::{Controls, Input};
 use crate::error::SystemError;
 
-/// A Lie system from polynomial input fields (see the module docs).
+/// A Lie system from polynomial input fields.
+///
+/// [`LieSystem::new`] takes polynomial input fields `X_1..X_k` on a state
+/// space and composes the whole chain of the workspace: the Lie closure
+/// (the algebra, basis `X1..Xd` with the inputs first), the action of the
+/// group recovered from the flows in coordinates of the second kind, and
+/// the Wei–Norman system with controls on the inputs. Its exact solution
+/// is `x(t) = Phi(g(t), x0)` with `g(t) = prod exp(-v_a(t) a_a)`, that is
+/// `x(t) = Phi(-v(t), x0)`: for piecewise-polynomial controls `v` comes
+/// from the compiled closed form ([`lie_reduction::Propagator`]); Fourier
+/// inputs are expanded in Taylor polynomials on subsegments short enough
+/// (`omega h <= 0.1`, degree 14: truncation below `1e-16` relative) and
+/// integrated by polynomial quadratures.
+///
+/// # Methods
+///
+/// - [`new`](Self::new): Builds the chain from the input fields (components as expressions in the state names)
+/// - [`from_fields`](Self::from_fields): As [`LieSystem::new`], from fields already built
+/// - [`state`](Self::state): The state coordinates
+/// - [`state_names`](Self::state_names): The names of the state coordinates
+/// - [`is_chained_form`](Self::is_chained_form): Whether the input fields are those of the chained form in `R^N`, `X_1 = d_x1 + x2 d_x3 + ... + x_(N-1) d_xN`, `X_2 = d_x2` (`N >= 3`), which has a faster steering method
+/// - [`n_inputs`](Self::n_inputs): The number of inputs
+/// - [`algebra`](Self::algebra): The Lie algebra of the closure (basis `X1..Xd`)
+/// - [`closure`](Self::closure): The closure: basis fields and origins
+/// - [`action`](Self::action): The action in coordinates of the second kind (basis order)
+/// - [`wei_norman`](Self::wei_norman): The Wei–Norman system (basis order, controls on the inputs)
+/// - [`rhs`](Self::rhs): `x' = sum_a u_a X_a(x)` into `dx`
+/// - [`propagator`](Self::propagator): The compiled propagator for controls of degree `degree`, derived on first use
+/// - [`point`](Self::point): `x = Phi(-v, x0)`
+/// - [`solve_v`](Self::solve_v): The Wei–Norman `v` at the (sorted, within `[0, T]`) `times`
+/// - [`solve`](Self::solve): The exact states `x(t) = Phi(-v(t), x0)` at `times`
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{Controls, LieSystem};
+///
+/// let brockett = LieSystem::new(&["x", "y", "z"], &[&["1", "0", "-y"], &["0", "1", "x"]]).unwrap();
+/// assert_eq!(brockett.algebra().dim(), 3);
+/// let u = Controls::constant(&[(1.0, vec![1.0, 0.0]), (1.0, vec![0.0, 1.0])]).unwrap();
+/// let x = brockett.solve(&[0.0, 0.0, 0.0], &u, &[2.0]).unwrap();
+/// // x' = u1, y' = u2, z' = x u2 - y u1: z(2) = int_1^2 1 dt = 1.
+/// assert!((x[0][2] - 1.0).abs() < 1e-15);
+/// ```
 #[derive(Debug)]
 pub struct LieSystem {
     state: Vec<Var>,
