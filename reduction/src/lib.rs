@@ -24,7 +24,7 @@
 //! | give piecewise-polynomial controls | [`PiecewisePolynomial`], [`Segment`] |
 //! | propagate exactly (compiled closed form) | [`Propagator`], [`ExactSolution`], [`FactoredForm`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
-//! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], the namespace [`upoly`]: [`upoly::UPoly`], [`upoly::eval_at`] |
+//! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`UPoly`] (univariate polynomials in `f64`) |
 //! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
 //! | reduce by a subgroup `H` (Theorem 1) | [`Reduction::builder`] → [`ReductionBuilder`], [`Reduction`] |
 //! | the reduced generator on `H` numerically | [`reduced_generator`] |
@@ -66,7 +66,7 @@ mod quadrature;
 mod reduction;
 mod sequence;
 mod solution;
-pub mod upoly;
+mod upoly;
 mod wei_norman;
 
 pub use builder::{BasisList, WeiNormanBuilder};

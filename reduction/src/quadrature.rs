@@ -871,7 +871,7 @@ impl PropagationScratch {
 }
 
 /// Solves the Wei–Norman system of `wn` over one segment by numeric
-/// polynomial quadratures ([`crate::upoly`]): from `v0`, with input `k`
+/// polynomial quadratures ([`UPoly`](crate::UPoly)): from `v0`, with input `k`
 /// equal to the polynomial `controls[k]` in the local time, returns `v(s)`
 /// as polynomials in `s`.
 ///

@@ -1,15 +1,5 @@
 //! # lie-systems: concrete controllable systems
 //!
-//! ## Start here
-//!
-//! | I want to … | start at … |
-//! |---|---|
-//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |
-//! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
-//! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |
-//! | tell why a scene or a plan was refused | [`PlanError`] ([`SceneProblem`], [`PoseProblem`], [`CollisionError`]) |
-//! | draw reproducible pseudo-random numbers | [`SeededRng`] |
-//!
 //! Section 4 of the paper and the systems a user of it reaches for next,
 //! each composed from the algebra, group and action layers of the
 //! workspace.
@@ -38,9 +28,12 @@
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
-//! | plan around obstacles | [`Planner`], [`Scene`], [`PlanOptions`], [`PlanResult`], [`PlanError`], the area [`planning`], [`collision`] |
+//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |
+//! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
+//! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |
+//! | tell why a scene or a plan was refused | [`PlanError`] ([`SceneProblem`], [`PoseProblem`], [`CollisionError`]) |
+//! | draw reproducible pseudo-random numbers | [`SeededRng`] |
 //! | draw SVG plots | [`plot_states`], [`plot_car_path`] |
-//! | run the `lie bench` harness | [`benchmark`] |
 //! | handle errors | [`SystemError`], [`ParameterError`], [`NoExact`] |
 //!
 //! ## States with angle coordinates

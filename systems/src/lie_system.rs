@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 use lie_core::{CompiledPolys, LieAlgebra, Poly, Rational, Var};
 use lie_groups::Coordinates;
 use lie_homogeneous::{Closure, PolynomialAction, VectorField, action_from_fields, lie_closure};
-use lie_reduction::upoly::UPoly;
+use lie_reduction::UPoly;
 use lie_reduction::{Propagator, WeiNorman, quadrature_segment};
 
 use crate::controls::{Controls, Input};
