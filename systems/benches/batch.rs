@@ -1,4 +1,4 @@
-//! Criterion benches of batch propagation (issue 9: two threads give at
+//! Criterion benches of batch propagation (the target: two threads give at
 //! least 1.7x one thread) and of the derivations' growth with the
 //! dimension (Wei–Norman vs group law for `chained:N`).
 //!

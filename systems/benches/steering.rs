@@ -1,5 +1,5 @@
-//! Criterion benches of exact steering in `lie-systems` (issue 7: median
-//! time per solve under 50 microseconds).
+//! Criterion benches of exact steering in `lie-systems` (the target: a
+//! median time per solve under 50 microseconds).
 //!
 //! For each nilpotent system — `brockett`, `rigid-body`, `chained:3..6` and
 //! the `kinematic-car` through its chained coordinates (wheelbases 1 and

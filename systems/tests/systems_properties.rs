@@ -1,5 +1,5 @@
-//! Property tests of `lie-systems` (issue "Concrete controllable systems,
-//! controls, simulation").
+//! Property tests of `lie-systems`: the concrete controllable systems,
+//! their controls and their simulation.
 //!
 //! What is checked, on bounded random inputs (proptest):
 //!
