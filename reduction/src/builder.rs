@@ -29,7 +29,7 @@ use lie_core::LieAlgebra;
 
 use crate::closed_form::ClosedFormWeiNorman;
 use crate::error::ReductionError;
-use crate::wei_norman::{NumericWeiNorman, WeiNorman, indices_of};
+use crate::wei_norman::{NumericWeiNorman, WeiNorman};
 
 /// A list of basis elements of an algebra, by index (`&[0, 1]`, a
 /// `Vec<usize>`) or by name (`&["a1", "a2"]`, a `Vec<String>`).
@@ -69,7 +69,20 @@ impl BasisList for Vec<usize> {
 
 impl BasisList for &[&str] {
     fn resolve(self, g: &LieAlgebra, what: &str) -> Result<Vec<usize>, ReductionError> {
-        indices_of(g, what, self)
+        g.indices_of(what, self).map_err(|e| match e {
+            lie_core::Error::NameNotInBasis {
+                what,
+                name,
+                given,
+                basis,
+            } => ReductionError::BadList {
+                what,
+                given: given.join(","),
+                basis: basis.join(","),
+                reason: format!("'{name}' is not a basis element"),
+            },
+            other => ReductionError::Core(other),
+        })
     }
 }
 

@@ -1,116 +1,530 @@
-//! Piecewise-polynomial controls `b_a(t)`.
+//! Controls: piecewise constant, piecewise polynomial and Fourier inputs.
 //!
-//! The exact integration by quadratures takes controls that are polynomial
-//! on each segment: segment `j` lasts `duration_j > 0`, and on it input `k`
-//! is `c_(k,0) + c_(k,1) s + ... ` in the local time `s in [0, duration_j]`.
-//! Piecewise-constant controls are the degree-0 case. Every value is checked
-//! (finite, right arity, positive durations) with an error naming the
-//! segment.
+//! Controls `b(t)` are given on consecutive segments: segment `j` lasts
+//! `duration_j > 0` and on it input `k` is a function of the local time
+//! `s in [0, duration_j]`: a polynomial `c_0 + c_1 s + ...` (a constant is
+//! the degree-0 case) or a Fourier series `c_0 + sum_k a_k sin(omega_k s) +
+//! b_k cos(omega_k s)`. [`Controls`] is validated on construction (at least
+//! one segment, positive finite durations, the same number of inputs on
+//! every segment, finite values) and read-only after; every error
+//! ([`ControlsError`]) names the segment and the input. Piecewise-polynomial
+//! controls are what the exact propagator integrates
+//! ([`Propagator::integrate`](crate::Propagator::integrate)).
+//!
+//! The controls document (JSON):
+//!
+//! ```json
+//! {"inputs": "chained",
+//!  "segments": [{"duration": 0.5, "u": [1.0, -0.3]},
+//!               {"duration": 1.0, "u": [{"poly": [0.0, 1.0, -0.5]},
+//!                                       {"fourier": {"c0": 0.1, "terms": [[6.28, 0.5, 0.0]]}}]}]}
+//! ```
+//!
+//! Each entry of `u` is a number (constant on the segment), `{"poly":
+//! [c0, c1, ...]}` (`c0 + c1 s + ...`) or `{"fourier": {"c0": c, "terms":
+//! [[omega, a, b], ...]}}` (`c + sum a sin(omega s) + b cos(omega s)`), in
+//! the local time `s` of the segment. `"inputs"` (optional) says whether the
+//! values are the chained-form inputs or the physical ones (the car).
 //!
 //! # Examples
 //!
 //! ```
-//! use lie_reduction::PiecewisePolynomial;
+//! use lie_reduction::Controls;
 //!
-//! let u = PiecewisePolynomial::constant(&[(0.5, vec![1.0, -0.3]), (1.0, vec![0.0, 2.0])], 2).unwrap();
+//! let c = Controls::from_json(r#"{"segments": [{"duration": 2, "u": [1, {"poly": [0, 1]}]}]}"#).unwrap();
+//! assert_eq!(c.eval(1.5), vec![1.0, 1.5]);
+//! let e = Controls::from_json(r#"{"segments": [{"duration": -1, "u": [1, 2]}]}"#).unwrap_err();
+//! assert!(e.to_string().contains("segment 1"));
+//! let u = Controls::constant(&[(0.5, vec![1.0, -0.3]), (1.0, vec![0.0, 2.0])]).unwrap();
 //! assert_eq!(u.total_time(), 1.5);
-//! assert_eq!(u.eval(0.75).unwrap(), vec![0.0, 2.0]);
-//! assert!(PiecewisePolynomial::constant(&[(0.0, vec![1.0, 0.0])], 2).is_err());
+//! assert_eq!(u.eval(0.75), vec![0.0, 2.0]);
+//! assert!(Controls::constant(&[(0.0, vec![1.0, 0.0])]).is_err());
 //! ```
 
-use crate::error::ReductionError;
+use serde_json::{Value, json};
 
-/// One segment: a duration and, per input, the polynomial coefficients in
-/// the local time.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Segment {
-    /// The duration (positive).
-    pub duration: f64,
-    /// `coefficients[k][d]`: coefficient of `s^d` of input `k`.
-    pub coefficients: Vec<Vec<f64>>,
+/// A controls document or value that is not valid.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("controls{}: {detail}", location(*segment, *input))]
+pub struct ControlsError {
+    /// 1-based segment (0: the document as a whole).
+    pub segment: usize,
+    /// 1-based input (0: the segment as a whole).
+    pub input: usize,
+    /// What is wrong.
+    pub detail: String,
 }
 
-/// Piecewise-polynomial controls (see the module docs).
-#[derive(Clone, Debug, PartialEq)]
-pub struct PiecewisePolynomial {
-    inputs: usize,
-    segments: Vec<Segment>,
+fn location(segment: usize, input: usize) -> String {
+    match (segment, input) {
+        (0, _) => String::new(),
+        (s, 0) => format!(", segment {s}"),
+        (s, i) => format!(", segment {s}, input {i}"),
+    }
 }
 
-impl PiecewisePolynomial {
-    /// Validated controls with `inputs` inputs.
+fn err(segment: usize, input: usize, detail: impl Into<String>) -> ControlsError {
+    ControlsError {
+        segment,
+        input,
+        detail: detail.into(),
+    }
+}
+
+/// One input on one segment.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Input {
+    /// `c0 + c1 s + ...` (a constant is a polynomial of degree 0).
+    Poly(Vec<f64>),
+    /// `c0 + sum_k a_k sin(omega_k s) + b_k cos(omega_k s)`.
+    Fourier {
+        /// The constant term.
+        c0: f64,
+        /// `(omega, a, b)` triples.
+        terms: Vec<(f64, f64, f64)>,
+    },
+}
+
+impl Input {
+    /// The value at local time `s`.
+    pub fn eval(&self, s: f64) -> f64 {
+        match self {
+            Input::Poly(c) => c.iter().rev().fold(0.0, |acc, a| acc * s + a),
+            Input::Fourier { c0, terms } => {
+                c0 + terms
+                    .iter()
+                    .map(|(w, a, b)| a * (w * s).sin() + b * (w * s).cos())
+                    .sum::<f64>()
+            }
+        }
+    }
+
+    /// The polynomial coefficients, constant first (`None` for a Fourier
+    /// series).
+    pub fn poly(&self) -> Option<&[f64]> {
+        match self {
+            Input::Poly(c) => Some(c),
+            Input::Fourier { .. } => None,
+        }
+    }
+
+    /// The largest `|omega|` (0 for polynomials).
+    pub fn max_frequency(&self) -> f64 {
+        match self {
+            Input::Poly(_) => 0.0,
+            Input::Fourier { terms, .. } => terms.iter().fold(0.0, |m, t| m.max(t.0.abs())),
+        }
+    }
+
+    /// Taylor coefficients of degree `0..=degree` around `s0`, in the
+    /// local variable `sigma = s - s0`.
+    pub fn taylor(&self, s0: f64, degree: usize) -> Vec<f64> {
+        match self {
+            Input::Poly(c) => {
+                // Shift: p(s0 + sigma) by repeated synthetic division.
+                let mut a = c.clone();
+                let n = a.len();
+                for i in 0..n {
+                    for j in (i..n - 1).rev() {
+                        a[j] += s0 * a[j + 1];
+                    }
+                }
+                a
+            }
+            Input::Fourier { c0, terms } => {
+                let mut out = vec![0.0; degree + 1];
+                out[0] = *c0;
+                for &(w, a, b) in terms {
+                    let mut scale = 1.0; // w^m / m!
+                    for (m, o) in out.iter_mut().enumerate() {
+                        if m > 0 {
+                            scale *= w / m as f64;
+                        }
+                        let phase = w * s0 + m as f64 * std::f64::consts::FRAC_PI_2;
+                        *o += scale * (a * phase.sin() + b * phase.cos());
+                    }
+                }
+                out
+            }
+        }
+    }
+
+    /// Whether every value is there and finite.
+    fn is_finite(&self) -> bool {
+        match self {
+            Input::Poly(c) => !c.is_empty() && c.iter().all(|x| x.is_finite()),
+            Input::Fourier { c0, terms } => {
+                c0.is_finite()
+                    && terms
+                        .iter()
+                        .all(|t| t.0.is_finite() && t.1.is_finite() && t.2.is_finite())
+            }
+        }
+    }
+
+    fn to_json(&self) -> Value {
+        match self {
+            Input::Poly(c) if c.len() == 1 => json!(c[0]),
+            Input::Poly(c) => json!({ "poly": c }),
+            Input::Fourier { c0, terms } => json!({
+                "fourier": {"c0": c0, "terms": terms.iter().map(|t| vec![t.0, t.1, t.2]).collect::<Vec<_>>()}
+            }),
+        }
+    }
+}
+
+/// Which inputs a controls document gives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputKind {
+    /// The inputs `b` of the chained form (the car after feedback).
+    Chained,
+    /// The physical inputs of the system.
+    Physical,
+}
+
+/// One segment of controls: a duration and one [`Input`] per input
+/// (checked when it becomes part of [`Controls`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControlSegment {
+    duration: f64,
+    u: Vec<Input>,
+}
+
+impl ControlSegment {
+    /// The segment of `duration` with `inputs` (validated by
+    /// [`Controls::new`]).
+    pub fn new(duration: f64, inputs: Vec<Input>) -> ControlSegment {
+        ControlSegment {
+            duration,
+            u: inputs,
+        }
+    }
+
+    /// A segment with constant inputs.
+    pub fn constant(duration: f64, values: &[f64]) -> ControlSegment {
+        ControlSegment::new(duration, values.iter().map(|&x| Input::Poly(vec![x])).collect())
+    }
+
+    /// A segment with polynomial inputs, `coefficients[k][d]` the
+    /// coefficient of `s^d` of input `k`.
+    pub fn polynomial(duration: f64, coefficients: Vec<Vec<f64>>) -> ControlSegment {
+        ControlSegment::new(duration, coefficients.into_iter().map(Input::Poly).collect())
+    }
+
+    /// The duration.
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// The inputs, one per input of the system.
+    pub fn inputs(&self) -> &[Input] {
+        &self.u
+    }
+
+    /// Input `i` (0-based).
+    pub fn input(&self, i: usize) -> Option<&Input> {
+        self.u.get(i)
+    }
+
+    /// The largest polynomial degree of the inputs, or `None` if an input
+    /// is a Fourier series.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_reduction::{ControlSegment, Input};
+    ///
+    /// let s = ControlSegment::new(1.0, vec![Input::Poly(vec![1.0]), Input::Poly(vec![0.0, 0.0, 2.0])]);
+    /// assert_eq!(s.degree(), Some(2));
+    /// ```
+    pub fn degree(&self) -> Option<usize> {
+        self.u.iter().try_fold(0, |d, u| match u {
+            Input::Poly(c) => Some(d.max(c.len().saturating_sub(1))),
+            Input::Fourier { .. } => None,
+        })
+    }
+
+    /// The coefficients of the inputs, `d1` per input and zero-padded, into
+    /// `out` (`k * d1` values); a Fourier input or one of too high a degree
+    /// gives zeros. No allocation.
+    #[inline]
+    pub(crate) fn coefficients_into(&self, d1: usize, out: &mut [f64]) {
+        for (i, chunk) in out.chunks_exact_mut(d1).enumerate() {
+            match self.u.get(i) {
+                Some(Input::Poly(p)) if p.len() <= d1 => {
+                    // (Element by element: a few values, for which
+                    // `copy_from_slice` would call `memcpy`.)
+                    let padded = p.iter().chain(std::iter::repeat(&0.0));
+                    for (x, y) in chunk.iter_mut().zip(padded) {
+                        *x = *y;
+                    }
+                }
+                _ => chunk.iter_mut().for_each(|x| *x = 0.0),
+            }
+        }
+    }
+}
+
+/// Validated controls (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Controls {
+    segments: Vec<ControlSegment>,
+    kind: Option<InputKind>,
+}
+
+fn num(v: &Value, segment: usize, input: usize, what: &str) -> Result<f64, ControlsError> {
+    let x = v
+        .as_f64()
+        .ok_or_else(|| err(segment, input, format!("{what} must be a number, found {v}")))?;
+    if !x.is_finite() {
+        return Err(err(segment, input, format!("{what} is not finite")));
+    }
+    Ok(x)
+}
+
+fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, ControlsError> {
+    let bad = |detail: String| err(segment, input, detail);
+    if v.is_number() {
+        return Ok(Input::Poly(vec![num(v, segment, input, "the value")?]));
+    }
+    let Some(obj) = v.as_object() else {
+        return Err(bad(format!(
+            "expected a number, {{\"poly\": [...]}} or {{\"fourier\": {{...}}}}, found {v}"
+        )));
+    };
+    if let Some(p) = obj.get("poly") {
+        let arr = p
+            .as_array()
+            .ok_or_else(|| bad("\"poly\" must be an array of coefficients".into()))?;
+        if arr.is_empty() {
+            return Err(bad("\"poly\" needs at least one coefficient".into()));
+        }
+        let c = arr
+            .iter()
+            .map(|x| num(x, segment, input, "a poly coefficient"))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(Input::Poly(c));
+    }
+    if let Some(f) = obj.get("fourier") {
+        let c0 = match f.get("c0") {
+            Some(c) => num(c, segment, input, "\"c0\"")?,
+            None => 0.0,
+        };
+        let terms = f
+            .get("terms")
+            .and_then(Value::as_array)
+            .ok_or_else(|| bad("\"fourier\" needs \"terms\": [[omega, a, b], ...]".into()))?;
+        let mut out = Vec::new();
+        for t in terms {
+            let tri = t.as_array().filter(|a| a.len() == 3).ok_or_else(|| {
+                bad(format!(
+                    "each Fourier term must be [omega, a, b], found {t}"
+                ))
+            })?;
+            out.push((
+                num(&tri[0], segment, input, "omega")?,
+                num(&tri[1], segment, input, "a")?,
+                num(&tri[2], segment, input, "b")?,
+            ));
+        }
+        return Ok(Input::Fourier { c0, terms: out });
+    }
+    Err(bad(format!(
+        "expected a number, {{\"poly\": [...]}} or {{\"fourier\": {{...}}}}, found {v}"
+    )))
+}
+
+impl Controls {
+    /// Validated controls of `segments`, with the kind of inputs if known.
     ///
     /// # Errors
     ///
-    /// [`ReductionError::Controls`] naming the segment: no segments, a
-    /// non-positive or non-finite duration, a wrong number of inputs, a
-    /// non-finite coefficient.
+    /// [`ControlsError`] naming the segment and input: no segments, a
+    /// non-positive or non-finite duration, segments with different numbers
+    /// of inputs, a missing or non-finite value.
     pub fn new(
-        segments: Vec<Segment>,
-        inputs: usize,
-    ) -> Result<PiecewisePolynomial, ReductionError> {
+        segments: Vec<ControlSegment>,
+        kind: Option<InputKind>,
+    ) -> Result<Controls, ControlsError> {
         if segments.is_empty() {
-            return Err(ReductionError::Controls {
-                segment: 0,
-                detail: "there are no segments".into(),
-            });
+            return Err(err(0, 0, "there are no segments"));
         }
+        let arity = segments[0].u.len();
         for (j, s) in segments.iter().enumerate() {
-            let bad = |detail: String| ReductionError::Controls {
-                segment: j + 1,
-                detail,
-            };
             if !(s.duration.is_finite() && s.duration > 0.0) {
-                return Err(bad(format!(
-                    "the duration {} is not positive and finite",
-                    s.duration
-                )));
+                return Err(err(
+                    j + 1,
+                    0,
+                    format!("the duration {} must be positive and finite", s.duration),
+                ));
             }
-            if s.coefficients.len() != inputs {
-                return Err(bad(format!(
-                    "{} inputs given, the system has {inputs}",
-                    s.coefficients.len()
-                )));
+            if s.u.len() != arity {
+                return Err(err(
+                    j + 1,
+                    0,
+                    format!("{} inputs, but segment 1 has {arity}", s.u.len()),
+                ));
             }
-            for (k, c) in s.coefficients.iter().enumerate() {
-                if let Some(x) = c.iter().find(|x| !x.is_finite()) {
-                    return Err(bad(format!(
-                        "input {} has the non-finite coefficient {x}",
-                        k + 1
-                    )));
-                }
+            if let Some(k) = s.u.iter().position(|u| !u.is_finite()) {
+                return Err(err(j + 1, k + 1, "a value is missing or not finite"));
             }
         }
-        Ok(PiecewisePolynomial { inputs, segments })
+        Ok(Controls { segments, kind })
     }
 
     /// Piecewise-constant controls from `(duration, values)` pairs.
     ///
     /// # Errors
     ///
-    /// As [`PiecewisePolynomial::new`].
-    pub fn constant(
-        pieces: &[(f64, Vec<f64>)],
-        inputs: usize,
-    ) -> Result<PiecewisePolynomial, ReductionError> {
-        let segments = pieces
-            .iter()
-            .map(|(d, u)| Segment {
-                duration: *d,
-                coefficients: u.iter().map(|&x| vec![x]).collect(),
-            })
-            .collect();
-        PiecewisePolynomial::new(segments, inputs)
+    /// As [`Controls::new`].
+    pub fn constant(pieces: &[(f64, Vec<f64>)]) -> Result<Controls, ControlsError> {
+        Controls::new(
+            pieces
+                .iter()
+                .map(|(d, u)| ControlSegment::constant(*d, u))
+                .collect(),
+            None,
+        )
     }
 
-    /// The number of inputs.
-    pub fn inputs(&self) -> usize {
-        self.inputs
+    /// Piecewise-polynomial controls from `(duration, coefficients)` pairs,
+    /// `coefficients[k][d]` the coefficient of `s^d` of input `k`.
+    ///
+    /// # Errors
+    ///
+    /// As [`Controls::new`].
+    pub fn polynomial(pieces: Vec<(f64, Vec<Vec<f64>>)>) -> Result<Controls, ControlsError> {
+        Controls::new(
+            pieces
+                .into_iter()
+                .map(|(d, c)| ControlSegment::polynomial(d, c))
+                .collect(),
+            None,
+        )
     }
 
-    /// The segments.
-    pub fn segments(&self) -> &[Segment] {
+    /// The same controls, saying (or no longer saying) which inputs they
+    /// give.
+    pub fn with_kind(mut self, kind: Option<InputKind>) -> Controls {
+        self.kind = kind;
+        self
+    }
+
+    /// Parses and validates a controls document.
+    ///
+    /// # Errors
+    ///
+    /// [`ControlsError`] naming the segment and input: malformed JSON,
+    /// missing fields, non-finite values, non-positive durations, segments
+    /// with different numbers of inputs.
+    pub fn from_json(text: &str) -> Result<Controls, ControlsError> {
+        let v: Value =
+            serde_json::from_str(text).map_err(|e| err(0, 0, format!("not valid JSON: {e}")))?;
+        Controls::from_value(&v)
+    }
+
+    /// Validates an already parsed document.
+    ///
+    /// # Errors
+    ///
+    /// As [`Controls::from_json`].
+    pub fn from_value(v: &Value) -> Result<Controls, ControlsError> {
+        let kind = match v.get("inputs") {
+            None => None,
+            Some(Value::String(s)) if s == "chained" => Some(InputKind::Chained),
+            Some(Value::String(s)) if s == "physical" => Some(InputKind::Physical),
+            Some(other) => {
+                return Err(err(
+                    0,
+                    0,
+                    format!("\"inputs\" must be \"chained\" or \"physical\", found {other}"),
+                ));
+            }
+        };
+        let segs = v
+            .get("segments")
+            .and_then(Value::as_array)
+            .ok_or_else(|| err(0, 0, "expected {\"segments\": [...]}"))?;
+        if segs.is_empty() {
+            return Err(err(0, 0, "there are no segments"));
+        }
+        let mut segments = Vec::with_capacity(segs.len());
+        for (j, s) in segs.iter().enumerate() {
+            let seg = j + 1;
+            let d = s
+                .get("duration")
+                .ok_or_else(|| err(seg, 0, "missing \"duration\""))?;
+            let duration = num(d, seg, 0, "the duration")?;
+            let u = s
+                .get("u")
+                .and_then(Value::as_array)
+                .ok_or_else(|| err(seg, 0, "missing \"u\": [...]"))?;
+            let u = u
+                .iter()
+                .enumerate()
+                .map(|(k, x)| parse_input(x, seg, k + 1))
+                .collect::<Result<Vec<_>, _>>()?;
+            segments.push(ControlSegment { duration, u });
+        }
+        Controls::new(segments, kind)
+    }
+
+    /// The document as JSON.
+    pub fn to_json(&self) -> Value {
+        let mut v = json!({
+            "segments": self.segments.iter().map(|s| json!({
+                "duration": s.duration,
+                "u": s.u.iter().map(Input::to_json).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>()
+        });
+        if let Some(k) = self.kind {
+            v["inputs"] = json!(match k {
+                InputKind::Chained => "chained",
+                InputKind::Physical => "physical",
+            });
+        }
+        v
+    }
+
+    /// The segments (at least one).
+    pub fn segments(&self) -> &[ControlSegment] {
         &self.segments
+    }
+
+    /// The kind of inputs, if the controls say.
+    pub fn kind(&self) -> Option<InputKind> {
+        self.kind
+    }
+
+    /// The number of inputs (the same on every segment).
+    pub fn arity(&self) -> usize {
+        self.segments[0].u.len()
+    }
+
+    /// Checks the number of inputs against a system's.
+    ///
+    /// # Errors
+    ///
+    /// [`ControlsError`] naming the arity.
+    pub fn check_arity(&self, inputs: usize) -> Result<(), ControlsError> {
+        let arity = self.arity();
+        if arity != inputs {
+            return Err(err(
+                0,
+                0,
+                format!("{arity} inputs per segment, the system has {inputs}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The largest input degree over the segments
+    /// ([`ControlSegment::degree`]), or `None` if an input is a Fourier
+    /// series.
+    pub fn degree(&self) -> Option<usize> {
+        self.segments
+            .iter()
+            .try_fold(0, |m, s| s.degree().map(|d| m.max(d)))
     }
 
     /// The total duration.
@@ -118,40 +532,98 @@ impl PiecewisePolynomial {
         self.segments.iter().map(|s| s.duration).sum()
     }
 
-    /// The highest polynomial degree used.
-    pub fn degree(&self) -> usize {
-        self.segments
-            .iter()
-            .flat_map(|s| s.coefficients.iter().map(|c| c.len().saturating_sub(1)))
-            .max()
-            .unwrap_or(0)
-    }
-
-    /// The segment containing `t` and the local time in it (the last
-    /// segment for `t` at the very end).
-    pub fn locate(&self, t: f64) -> Option<(usize, f64)> {
-        if !(0.0..=self.total_time()).contains(&t) {
-            return None;
-        }
+    /// The segment containing `t` and the local time (left-continuous at
+    /// breakpoints; clamped to `[0, total time]`, the last segment at the
+    /// end).
+    pub fn locate(&self, t: f64) -> (usize, f64) {
         let mut start = 0.0;
         for (j, s) in self.segments.iter().enumerate() {
             if t <= start + s.duration || j + 1 == self.segments.len() {
-                return Some((j, (t - start).clamp(0.0, s.duration)));
+                return (j, (t - start).clamp(0.0, s.duration));
             }
             start += s.duration;
         }
-        None
+        (0, 0.0)
     }
 
-    /// The input values at time `t` (`None` outside `[0, total_time]`).
-    pub fn eval(&self, t: f64) -> Option<Vec<f64>> {
-        let (j, s) = self.locate(t)?;
-        Some(
-            self.segments[j]
-                .coefficients
-                .iter()
-                .map(|c| c.iter().rev().fold(0.0, |acc, a| acc * s + a))
-                .collect(),
-        )
+    /// The inputs at time `t` (clamped to `[0, total time]`).
+    pub fn eval(&self, t: f64) -> Vec<f64> {
+        let (j, s) = self.locate(t);
+        self.segments[j].u.iter().map(|u| u.eval(s)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn taylor_of_fourier_and_polys() {
+        let f = Input::Fourier {
+            c0: 0.5,
+            terms: vec![(3.0, 0.7, -0.2)],
+        };
+        let t = f.taylor(0.4, 14);
+        let approx: f64 = t
+            .iter()
+            .enumerate()
+            .map(|(m, c)| c * 0.05f64.powi(m as i32))
+            .sum();
+        assert!((approx - f.eval(0.45)).abs() < 1e-15);
+        let p = Input::Poly(vec![1.0, -2.0, 3.0]);
+        let t = p.taylor(0.5, 0);
+        let shifted: f64 = t
+            .iter()
+            .enumerate()
+            .map(|(m, c)| c * 0.25f64.powi(m as i32))
+            .sum();
+        assert!((shifted - p.eval(0.75)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn document_errors() {
+        let cases = [
+            ("not json", "not valid JSON"),
+            (r#"{"segments": []}"#, "no segments"),
+            (
+                r#"{"segments": [{"u": [1]}]}"#,
+                "segment 1: missing \"duration\"",
+            ),
+            (r#"{"segments": [{"duration": 0, "u": [1]}]}"#, "positive"),
+            (
+                r#"{"segments": [{"duration": 1, "u": [1]}, {"duration": 1, "u": [1, 2]}]}"#,
+                "segment 2",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": ["x"]}]}"#,
+                "segment 1, input 1",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": [{"poly": []}]}]}"#,
+                "at least one",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": [{"fourier": {"terms": [[1, 2]]}}]}]}"#,
+                "[omega, a, b]",
+            ),
+            (
+                r#"{"inputs": "x", "segments": [{"duration": 1, "u": [1]}]}"#,
+                "\"inputs\"",
+            ),
+        ];
+        for (text, msg) in cases {
+            let e = Controls::from_json(text).unwrap_err().to_string();
+            assert!(e.contains(msg), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn json_round_trip() {
+        let text = r#"{"inputs": "chained", "segments": [{"duration": 0.5, "u": [1.0, {"poly": [0.0, 1.0]}]}, {"duration": 1.0, "u": [{"fourier": {"c0": 0.1, "terms": [[6.0, 0.5, 0.0]]}}, 2.0]}]}"#;
+        let c = Controls::from_json(text).unwrap();
+        let back = Controls::from_value(&c.to_json()).unwrap();
+        assert_eq!(c, back);
+        assert!(c.degree().is_none());
+        assert_eq!(c.kind(), Some(InputKind::Chained));
     }
 }

@@ -21,7 +21,7 @@
 //! | its solution by quadratures, as exponential polynomials | [`ClosedFormWeiNorman::solve_by_quadratures`], [`ExpPoly`], [`ExpTerm`] |
 //! | the numeric right-hand side `M(v)^-1 b` and `det M(v)` for any algebra | [`NumericWeiNorman`] |
 //! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
-//! | give piecewise-polynomial controls | [`PiecewisePolynomial`], [`Segment`] |
+//! | give controls (piecewise polynomial or Fourier), read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | propagate exactly (compiled closed form) | [`Propagator`], [`ExactSolution`], [`FactoredForm`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
 //! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`upoly::UPoly`], [`upoly::eval_at`] |
@@ -71,7 +71,7 @@ mod wei_norman;
 
 pub use builder::{BasisList, WeiNormanBuilder};
 pub use closed_form::ClosedFormWeiNorman;
-pub use controls::{PiecewisePolynomial, Segment};
+pub use controls::{ControlSegment, Controls, ControlsError, Input, InputKind};
 pub use error::ReductionError;
 pub use exp_poly::{ExpPoly, ExpTerm};
 pub use integrators::{

@@ -93,31 +93,6 @@ pub(crate) fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), Reduc
     Ok(())
 }
 
-/// Basis indices from names.
-///
-/// # Errors
-///
-/// [`ReductionError::BadList`] for an unknown name.
-pub(crate) fn indices_of(
-    g: &LieAlgebra,
-    what: &str,
-    list: &[&str],
-) -> Result<Vec<usize>, ReductionError> {
-    list.iter()
-        .map(|n| {
-            g.basis()
-                .iter()
-                .position(|b| b == n)
-                .ok_or_else(|| ReductionError::BadList {
-                    what: what.to_string(),
-                    given: list.join(","),
-                    basis: g.basis().join(","),
-                    reason: format!("'{n}' is not a basis element"),
-                })
-        })
-        .collect()
-}
-
 impl WeiNorman {
     /// The builder of the system of the nilpotent algebra `g`: the product
     /// order ([`WeiNormanBuilder::order`], basis order by default, or
@@ -456,6 +431,6 @@ mod tests {
         let e = WeiNorman::builder(&catalogue::sl2()).build().unwrap_err();
         assert!(matches!(e, ReductionError::NotPolynomial { .. }), "{e}");
         assert!(e.to_string().contains("numeric right-hand side"), "{e}");
-        assert!(indices_of(&g, "inputs", &["a1", "b"]).is_err());
+        assert!(crate::builder::BasisList::resolve(&["a1", "b"], &g, "inputs").is_err());
     }
 }

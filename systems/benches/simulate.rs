@@ -78,9 +78,9 @@ fn final_state(rb: &RigidBody, u: &Controls, opts: &SimOptions) -> Vec<f64> {
 fn closed_form_reference(u: &Controls) -> Vec<f64> {
     let mut x = [X0[0], X0[1], X0[2]];
     let mut comp = [0.0f64; 3];
-    for seg in &u.segments {
-        let s = seg.duration;
-        let (b1, b2) = (seg.u[0].eval(0.0), seg.u[1].eval(0.0));
+    for seg in u.segments() {
+        let s = seg.duration();
+        let (b1, b2) = (seg.inputs()[0].eval(0.0), seg.inputs()[1].eval(0.0));
         let (x1, x2) = (x[0], x[1]);
         let dth = b2 * (x1 * x1 * s + x1 * b1 * s * s + b1 * b1 * s.powi(3) / 3.0)
             - b1 * (x2 * x2 * s + x2 * b2 * s * s + b2 * b2 * s.powi(3) / 3.0);

@@ -8,11 +8,9 @@
 //! so one bad input does not spoil the batch.
 //!
 //! Each trajectory goes through
-//! [`Propagator::propagate_segments`](lie_reduction::Propagator::propagate_segments)
+//! [`Propagator::propagate_controls`](lie_reduction::Propagator::propagate_controls)
 //! (the factored closed form, 16 segments side by side) in one pass over
-//! its controls: the control degree is read from the first segment and
-//! checked on the way (a trajectory whose later segments have a higher
-//! degree is redone at that degree). The buffers live per thread and are
+//! its controls, through the propagator of the controls' degree. The buffers live per thread and are
 //! reused from job to job and call to call; the batch's propagator is
 //! fetched once and lent to the workers, so jobs take no lock and share
 //! nothing mutable.
@@ -38,7 +36,7 @@ use lie_reduction::PropagationScratch;
 use lie_reduction::Propagator;
 use rayon::prelude::*;
 
-use crate::controls::{Controls, Input};
+use crate::Controls;
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 
@@ -116,20 +114,24 @@ impl<'a> Worker<'a> {
         Ok(())
     }
 
-    /// Propagates through the fetched propagator of `degree`.
-    fn run(&mut self, system: &LieSystem, degree: usize, controls: &Controls) {
+    /// Propagates through the fetched propagator of `degree`, from `v = 0`
+    /// into `self.v`.
+    fn run(
+        &mut self,
+        system: &LieSystem,
+        degree: usize,
+        controls: &Controls,
+    ) -> Result<(), SystemError> {
         let prop = match self.preset {
             Some((d, p)) if d == degree => p,
             _ => self.props[degree].as_deref().expect("fetched"),
         };
-        propagate(
-            system,
-            prop,
-            controls,
-            &mut self.scratch,
-            &mut self.origin,
-            &mut self.v,
-        );
+        let d = system.algebra().dim();
+        self.origin.clear();
+        self.origin.resize(d, 0.0);
+        self.v.resize(d, 0.0);
+        prop.propagate_controls(&self.origin, controls, &mut self.scratch, &mut self.v)?;
+        Ok(())
     }
 
     /// [`final_state`], through the propagator of the controls' largest
@@ -151,7 +153,7 @@ impl<'a> Worker<'a> {
         match controls.degree() {
             Some(d) => {
                 self.fetch(system, d)?;
-                self.run(system, d, controls);
+                self.run(system, d, controls)?;
                 Ok(system.point(&self.v, x0))
             }
             None => {
@@ -160,48 +162,6 @@ impl<'a> Worker<'a> {
             }
         }
     }
-}
-
-/// The Wei–Norman `v` at the end of `controls` through `prop` (of at
-/// least the controls' degree), into `v`; `origin` is a buffer for `v = 0`.
-fn propagate(
-    system: &LieSystem,
-    prop: &Propagator,
-    controls: &Controls,
-    work: &mut PropagationScratch,
-    origin: &mut Vec<f64>,
-    v: &mut Vec<f64>,
-) {
-    let d = system.algebra().dim();
-    let (d1, k) = (prop.degree() + 1, system.n_inputs());
-    origin.clear();
-    origin.resize(d, 0.0);
-    v.resize(d, 0.0);
-    prop.propagate_segments(
-        origin,
-        controls.segments.len(),
-        |j, c| {
-            let seg = &controls.segments[j];
-            for i in 0..k {
-                let chunk = &mut c[i * d1..(i + 1) * d1];
-                match seg.u.get(i) {
-                    Some(Input::Poly(p)) if p.len() <= d1 => {
-                        // (Element by element: a few values, for which
-                        // `copy_from_slice` would call `memcpy`.)
-                        let padded = p.iter().chain(std::iter::repeat(&0.0));
-                        for (x, y) in chunk.iter_mut().zip(padded) {
-                            *x = *y;
-                        }
-                    }
-                    // (Not reached: the degree covers every segment.)
-                    _ => chunk.iter_mut().for_each(|x| *x = 0.0),
-                }
-            }
-            seg.duration
-        },
-        work,
-        v,
-    );
 }
 
 /// [`final_state`] for every `(x0, controls)` job, on `threads` threads

@@ -16,15 +16,8 @@ pub enum SystemError {
     #[error(transparent)]
     Reduction(#[from] lie_reduction::ReductionError),
     /// A controls document or value that is not valid.
-    #[error("controls{}: {detail}", location(*segment, *input))]
-    Controls {
-        /// 1-based segment (0: the document as a whole).
-        segment: usize,
-        /// 1-based input (0: the segment as a whole).
-        input: usize,
-        /// What is wrong.
-        detail: String,
-    },
+    #[error(transparent)]
+    Controls(#[from] lie_reduction::ControlsError),
     /// A state outside the domain of the system.
     #[error("the {what} {state:?} is outside the domain: {constraint}")]
     Domain {
@@ -204,12 +197,4 @@ pub enum NoExact {
     /// A reference solution that needs polynomial controls.
     #[error("the reference needs polynomial controls")]
     NotPolynomial,
-}
-
-fn location(segment: usize, input: usize) -> String {
-    match (segment, input) {
-        (0, _) => String::new(),
-        (s, 0) => format!(", segment {s}"),
-        (s, i) => format!(", segment {s}, input {i}"),
-    }
 }

@@ -28,7 +28,7 @@
 //! | build a Lie system from polynomial input fields | [`LieSystem`] |
 //! | write my own system | [`ControlSystem`], [`Domain`], [`Exact`], [`Feedback`], [`ClosedForm`], [`ClosedFormSteering`], [`RhsError`] |
 //! | describe where a system lives (angles, intervals) | [`Domain`], [`Constraint`], [`DomainViolation`] |
-//! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`] |
+//! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`] |
@@ -57,7 +57,6 @@
 //! ```
 
 pub mod batch;
-mod controls;
 mod domain;
 mod error;
 mod lie_system;
@@ -71,9 +70,9 @@ mod state;
 mod steering;
 mod system;
 
-pub use controls::{ControlSegment, Controls, Input, InputKind};
 pub use domain::{Constraint, Domain, DomainViolation};
 pub use error::{NoExact, ParameterError, SystemError};
+pub use lie_reduction::{ControlSegment, Controls, ControlsError, Input, InputKind};
 pub use lie_system::LieSystem;
 pub use models::{
     Brockett, CarGeometry, Chained, KinematicCar, Riccati, RigidBody, Unicycle, UnicycleAction,

@@ -35,7 +35,7 @@ use lie_homogeneous::{Closure, PolynomialAction, VectorField, action_from_fields
 use lie_reduction::upoly::UPoly;
 use lie_reduction::{Propagator, WeiNorman, quadrature_segment};
 
-use crate::controls::{Controls, Input};
+use crate::Controls;
 use crate::error::SystemError;
 
 /// A Lie system from polynomial input fields (see the module docs).
@@ -238,19 +238,14 @@ impl LieSystem {
         // Propagators and buffers are fetched and allocated once, not per
         // segment: the loop over polynomial segments does no allocation.
         let mut props: HashMap<usize, Arc<Propagator>> = HashMap::new();
-        let mut coeffs: Vec<Vec<f64>> = vec![Vec::new(); self.inputs];
         let mut input: Vec<f64> = Vec::new();
         let mut next = vec![0.0; d];
-        for (j, seg) in controls.segments.iter().enumerate() {
-            let last = j + 1 == controls.segments.len();
-            let end = start + seg.duration;
+        let segments = controls.segments();
+        for (j, seg) in segments.iter().enumerate() {
+            let last = j + 1 == segments.len();
+            let end = start + seg.duration();
             let in_seg = |t: f64| t <= end || last;
             if let Some(degree) = seg.degree() {
-                for (c, u) in coeffs.iter_mut().zip(&seg.u) {
-                    if let Input::Poly(p) = u {
-                        c.clone_from(p);
-                    }
-                }
                 let prop = match props.get(&degree) {
                     Some(p) => p.clone(),
                     None => {
@@ -261,23 +256,26 @@ impl LieSystem {
                 };
                 input.resize(prop.input_len(), 0.0);
                 while ti < times.len() && in_seg(times[ti]) {
-                    let s = (times[ti].min(total) - start).clamp(0.0, seg.duration);
+                    let s = (times[ti].min(total) - start).clamp(0.0, seg.duration());
                     let mut o = vec![0.0; d];
-                    prop.propagate_into(&v, &coeffs, s, &mut input, &mut o);
+                    prop.propagate_segment_into(&v, seg, s, &mut input, &mut o);
                     out.push(o);
                     ti += 1;
                 }
-                prop.propagate_into(&v, &coeffs, seg.duration, &mut input, &mut next);
+                prop.propagate_segment_into(&v, seg, seg.duration(), &mut input, &mut next);
                 std::mem::swap(&mut v, &mut next);
             } else {
                 // Fourier: Taylor-expanded subsegments.
-                let w = seg.u.iter().fold(0.0f64, |m, u| m.max(u.max_frequency()));
-                let pieces = ((w * seg.duration / 0.1).ceil() as usize).max(1);
-                let h = seg.duration / pieces as f64;
+                let w = seg
+                    .inputs()
+                    .iter()
+                    .fold(0.0f64, |m, u| m.max(u.max_frequency()));
+                let pieces = ((w * seg.duration() / 0.1).ceil() as usize).max(1);
+                let h = seg.duration() / pieces as f64;
                 for k in 0..pieces {
                     let s0 = k as f64 * h;
                     let b: Vec<UPoly> = seg
-                        .u
+                        .inputs()
                         .iter()
                         .map(|u| UPoly::new(u.taylor(s0, TAYLOR_DEGREE)))
                         .collect();

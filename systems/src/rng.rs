@@ -128,7 +128,7 @@ impl SeededRng {
     ///
     /// # Errors
     ///
-    /// As [`Controls::check`] (a duration that rounds to `0`, no segments).
+    /// As [`Controls::new`] (a duration that rounds to `0`, no segments).
     pub fn dyadic_controls(
         &mut self,
         segments: usize,
@@ -137,19 +137,15 @@ impl SeededRng {
         durations: [f64; 2],
     ) -> Result<Controls, SystemError> {
         let segments = (0..segments)
-            .map(|_| ControlSegment {
-                duration: self.grid(durations[0], durations[1], 16.0),
-                u: (0..inputs)
+            .map(|_| {
+                let duration = self.grid(durations[0], durations[1], 16.0);
+                let u = (0..inputs)
                     .map(|_| Input::Poly((0..=degree).map(|_| self.grid(-1.0, 1.0, 8.0)).collect()))
-                    .collect(),
+                    .collect();
+                ControlSegment::new(duration, u)
             })
             .collect();
-        let c = Controls {
-            segments,
-            inputs: None,
-        };
-        c.check()?;
-        Ok(c)
+        Ok(Controls::new(segments, None)?)
     }
 }
 

@@ -26,7 +26,7 @@
 
 use lie_ode::{self as ode, Options};
 
-use crate::controls::{Controls, InputKind};
+use crate::{Controls, InputKind};
 use crate::error::{NoExact, ParameterError, SystemError};
 use crate::system::{ControlSystem, Exact, Feedback};
 
@@ -206,12 +206,11 @@ pub fn simulate(
     })?;
     // Controls built in code (not parsed) are validated here too: non-finite
     // coefficients or durations are a `Controls` error naming the segment.
-    controls.check()?;
     let exact = system.exact();
     let feedback = exact.feedback();
     let kind = opts
         .inputs
-        .or(controls.inputs)
+        .or(controls.kind())
         .unwrap_or(if feedback.is_some() {
             InputKind::Chained
         } else {
@@ -289,12 +288,12 @@ fn direct(
         max_steps: 1_000_000,
         ..Options::default()
     };
-    for (j, seg) in controls.segments.iter().enumerate() {
-        let last = j + 1 == controls.segments.len();
-        let end = start + seg.duration;
+    for (j, seg) in controls.segments().iter().enumerate() {
+        let last = j + 1 == controls.segments().len();
+        let end = start + seg.duration();
         let rhs = |t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
             let s = t - start;
-            let u: Vec<f64> = seg.u.iter().map(|u| u.eval(s)).collect();
+            let u: Vec<f64> = seg.inputs().iter().map(|u| u.eval(s)).collect();
             let u = match feedback {
                 Some(f) => {
                     domain.check(y).map_err(|v| v.to_string())?;

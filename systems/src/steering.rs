@@ -38,7 +38,7 @@ use nalgebra::{DMatrix, DVector};
 
 use lie_core::{CompiledPolys, Poly, Rational, Var};
 
-use crate::controls::{ControlSegment, Controls, Input, InputKind};
+use crate::{ControlSegment, Controls, Input, InputKind};
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
@@ -477,29 +477,31 @@ impl LieSystemSteerer {
             Some(b) if peak > b => peak / b * (1.0 + 1e-12),
             _ => 1.0,
         };
-        let controls = Controls {
-            segments: per_segment
+        let controls = Controls::new(
+            per_segment
                 .iter()
-                .map(|coeffs| ControlSegment {
-                    duration: t,
-                    u: coeffs
-                        .iter()
-                        .map(|q| {
-                            let mut q: Vec<f64> = q
-                                .iter()
-                                .enumerate()
-                                .map(|(j, a)| a / t.powi(j as i32 + 1))
-                                .collect();
-                            while q.len() > 1 && q.last() == Some(&0.0) {
-                                q.pop();
-                            }
-                            Input::Poly(q)
-                        })
-                        .collect(),
+                .map(|coeffs| {
+                    ControlSegment::new(
+                        t,
+                        coeffs
+                            .iter()
+                            .map(|q| {
+                                let mut q: Vec<f64> = q
+                                    .iter()
+                                    .enumerate()
+                                    .map(|(j, a)| a / t.powi(j as i32 + 1))
+                                    .collect();
+                                while q.len() > 1 && q.last() == Some(&0.0) {
+                                    q.pop();
+                                }
+                                Input::Poly(q)
+                            })
+                            .collect(),
+                    )
                 })
                 .collect(),
-            inputs: Some(InputKind::Chained),
-        };
+            Some(InputKind::Chained),
+        )?;
         let mut final_state = x0.to_vec();
         for c in &segments {
             final_state = self.endpoint(c, &final_state, None);
@@ -628,7 +630,7 @@ impl<'a> Steerer<'a> {
             _ => {
                 let mut r = steerer.steer(x0, x1, opts)?;
                 if exact.lie_system().is_some() {
-                    r.controls.inputs = None;
+                    r.controls = r.controls.with_kind(None);
                 }
                 domain.normalise(&mut r.final_state);
                 Ok(r)

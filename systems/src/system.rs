@@ -19,7 +19,7 @@
 //! shape: its names are slices, its domain a value, its capability an
 //! `Exact::LieSystem`.
 
-use crate::controls::Controls;
+use crate::Controls;
 use crate::domain::{Domain, DomainViolation};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;

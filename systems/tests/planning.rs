@@ -337,7 +337,7 @@ fn a_blocked_workspace_reports_failure_with_what_was_explored() {
     };
     let r = planner.plan(&opts, &mut |_| calls += 1).unwrap();
     assert!(!r.found);
-    assert!(r.controls.segments.is_empty() && r.path.states.is_empty());
+    assert!(r.controls.segments().is_empty() && r.path.states.is_empty());
     assert_eq!(r.stats.iterations, 3000);
     assert!(
         r.stats.nodes[0] > 10 && r.stats.nodes[1] > 10,

@@ -642,11 +642,11 @@ fn non_finite_controls_are_clear_errors() {
     let bad_input = |e: &SystemError| {
         matches!(
             e,
-            SystemError::Controls {
+            SystemError::Controls(ControlsError {
                 segment: 1,
                 input: 2,
                 ..
-            }
+            })
         )
     };
     let e = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Exact)).unwrap_err();
@@ -658,7 +658,7 @@ fn non_finite_controls_are_clear_errors() {
     let e = Riccati
         .direct_projective(pt(0.0), &u, &opts(1e-10))
         .unwrap_err();
-    assert!(matches!(e, SystemError::Controls { .. }), "{e}");
+    assert!(matches!(e, SystemError::Controls(..)), "{e}");
     assert!(e.to_string().contains("not finite"), "{e}");
     // A smooth coefficient that blows up: the error names b2 and the time.
     let f = |t: f64| [1.0, 0.0, if t > 0.5 { f64::NAN } else { 1.0 }];

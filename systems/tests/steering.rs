@@ -361,9 +361,9 @@ fn car_corners_of_the_angle_box() {
 fn peak(controls: &Controls) -> f64 {
     let mut start = 0.0;
     let mut m = 0.0f64;
-    for seg in &controls.segments {
+    for seg in controls.segments() {
         for i in 0..=400 {
-            let s = seg.duration * i as f64 / 400.0;
+            let s = seg.duration() * i as f64 / 400.0;
             // Through Controls::eval (global time) and the segment itself
             // (local time, so both ends of every segment are seen).
             for u in controls.eval(start + s) {
@@ -373,7 +373,7 @@ fn peak(controls: &Controls) -> f64 {
                 m = m.max(u.eval(s).abs());
             }
         }
-        start += seg.duration;
+        start += seg.duration();
     }
     m
 }
@@ -382,14 +382,14 @@ fn peak(controls: &Controls) -> f64 {
 /// the polynomial coefficients.
 fn coefficient_bound(controls: &Controls) -> f64 {
     controls
-        .segments
+        .segments()
         .iter()
         .flat_map(|seg| {
-            seg.u.iter().map(move |u| match u {
+            seg.inputs().iter().map(move |u| match u {
                 Input::Poly(c) => c
                     .iter()
                     .enumerate()
-                    .map(|(j, a)| a.abs() * seg.duration.powi(j as i32))
+                    .map(|(j, a)| a.abs() * seg.duration().powi(j as i32))
                     .sum::<f64>(),
                 Input::Fourier { .. } => panic!("steering returns polynomial controls"),
             })
@@ -669,7 +669,7 @@ proptest! {
         let r = steerer.steer(&x0, &x1, &opts).unwrap();
         prop_assert!(r.error < 1e-13, "error {}", r.error);
         if let Some(b) = bound {
-            for seg in &r.controls.segments {
+            for seg in r.controls.segments() {
                 for u in &seg.u {
                     if let Input::Poly(c) = u {
                         prop_assert!(c[0].abs() <= b * (1.0 + 1e-12), "{c:?} over {b}");

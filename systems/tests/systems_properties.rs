@@ -443,7 +443,7 @@ proptest! {
     ) {
         // theta(T) = theta0 + sum omega_j d_j.
         let raw = x0[2]
-            + u.segments.iter().map(|s| s.duration * s.u[1].eval(0.0)).sum::<f64>();
+            + u.segments().iter().map(|s| s.duration() * s.inputs()[1].eval(0.0)).sum::<f64>();
         for method in [Method::Exact, Method::Direct] {
             let t = simulate(&Unicycle, &x0, &u, &opts(method)).unwrap();
             for s in &t.states {
@@ -516,7 +516,7 @@ fn controls_of_the_wrong_arity() {
             let x0 = vec![0.0; system.state_names().len()];
             for method in [Method::Exact, Method::Direct] {
                 match simulate(system, &x0, &u, &opts(method)) {
-                    Err(SystemError::Controls { detail, .. }) => {
+                    Err(SystemError::Controls(ControlsError { detail, .. })) => {
                         assert!(detail.contains('2'), "{}: {detail}", system.name());
                     }
                     other => panic!(
@@ -532,7 +532,7 @@ fn controls_of_the_wrong_arity() {
     let o = opts(Method::Direct).inputs(Some(InputKind::Physical));
     assert!(matches!(
         simulate(&CARS[0], &[0.0; 4], &u, &o),
-        Err(SystemError::Controls { .. })
+        Err(SystemError::Controls(..))
     ));
 }
 
@@ -548,14 +548,14 @@ fn non_finite_control_values() {
         r#"{"segments": [{"duration": 1, "u": [0, {"fourier": {"c0": 0, "terms": [[1e999, 1, 0]]}}]}]}"#,
     ] {
         match Controls::from_json(text) {
-            Err(SystemError::Controls { .. }) => {}
+            Err(SystemError::Controls(..)) => {}
             other => panic!("{text}: {other:?}"),
         }
     }
     // Through the programmatic constructors.
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         match Controls::constant(&[(1.0, vec![0.0, 0.0]), (1.0, vec![0.0, bad])]) {
-            Err(SystemError::Controls { segment, input, .. }) => {
+            Err(SystemError::Controls(ControlsError { segment, input, .. })) => {
                 assert_eq!((segment, input), (2, 2), "{bad}");
             }
             other => panic!("{bad}: {other:?}"),
@@ -576,11 +576,11 @@ fn non_finite_control_values() {
         assert!(
             matches!(
                 c.check(),
-                Err(SystemError::Controls {
+                Err(SystemError::Controls(ControlsError {
                     segment: 1,
                     input: 1,
                     ..
-                })
+                }))
             ),
             "{bad}"
         );
@@ -600,11 +600,11 @@ fn non_finite_control_values() {
         assert!(
             matches!(
                 c.check(),
-                Err(SystemError::Controls {
+                Err(SystemError::Controls(ControlsError {
                     segment: 1,
                     input: 2,
                     ..
-                })
+                }))
             ),
             "{bad}"
         );
@@ -618,7 +618,7 @@ fn zero_and_negative_durations() {
             r#"{{"segments": [{{"duration": 1, "u": [1, 0]}}, {{"duration": {d}, "u": [1, 0]}}]}}"#
         );
         match Controls::from_json(&text) {
-            Err(e @ SystemError::Controls { segment: 2, .. }) => {
+            Err(e @ SystemError::Controls(ControlsError { segment: 2, .. })) => {
                 assert!(e.to_string().contains("segment 2"), "{e}");
             }
             other => panic!("duration {d}: {other:?}"),
@@ -628,7 +628,7 @@ fn zero_and_negative_durations() {
         assert!(
             matches!(
                 Controls::constant(&[(d, vec![1.0, 0.0])]),
-                Err(SystemError::Controls { segment: 1, .. })
+                Err(SystemError::Controls(ControlsError { segment: 1, .. }))
             ),
             "duration {d}"
         );

@@ -42,13 +42,13 @@ pub(super) fn exact_reference(
     };
     let mut v: Vec<Rational> = vec![Rational::ZERO; d];
     let inputs = ls.wei_norman().inputs().to_vec();
-    for seg in &controls.segments {
+    for seg in controls.segments() {
         let mut map: HashMap<Var, Rational> = HashMap::new();
         for (i, vi) in v.iter().enumerate() {
             map.insert(Var::new(&format!("w{}", i + 1)), vi.clone());
         }
         for (k, &a) in inputs.iter().enumerate() {
-            let coeffs = match &seg.u[k] {
+            let coeffs = match &seg.inputs()[k] {
                 Input::Poly(c) => c.clone(),
                 Input::Fourier { .. } => Vec::new(),
             };
@@ -59,7 +59,7 @@ pub(super) fn exact_reference(
                 );
             }
         }
-        map.insert(Var::new("s"), q(seg.duration));
+        map.insert(Var::new("s"), q(seg.duration()));
         v = closed
             .iter()
             .map(|p| p.eval_exact(&map).as_constant().expect("all variables set"))

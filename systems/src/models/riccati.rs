@@ -8,7 +8,7 @@ use nalgebra::Matrix2;
 
 use lie_ode::Options;
 
-use crate::controls::{Controls, Input};
+use crate::{Controls, Input};
 use crate::domain::Domain;
 use crate::error::{NoExact, SystemError};
 use crate::riccati::{
@@ -39,21 +39,20 @@ fn constant_value(u: &Input) -> Option<f64> {
 }
 
 pub(crate) fn constant_segments(controls: &Controls) -> Result<Vec<(f64, [f64; 3])>, SystemError> {
-    controls.check()?;
     controls.check_arity(3)?;
     controls
-        .segments
+        .segments()
         .iter()
         .enumerate()
         .map(|(j, s)| {
             let mut b = [0.0; 3];
-            for (k, u) in s.u.iter().enumerate() {
+            for (k, u) in s.inputs().iter().enumerate() {
                 b[k] = constant_value(u).ok_or(NoExact::NotConstant {
                     segment: j + 1,
                     input: k,
                 })?;
             }
-            Ok((s.duration, b))
+            Ok((s.duration(), b))
         })
         .collect()
 }

@@ -43,7 +43,7 @@ use lie_core::catalogue;
 use lie_homogeneous::Action;
 use lie_reduction::{ClosedFormWeiNorman, ExpPoly, ReductionError};
 
-use crate::controls::{ControlSegment, Controls, Input};
+use crate::{ControlSegment, Controls, Input};
 use crate::domain::Domain;
 use crate::error::{NoExact, SystemError};
 use crate::state::wrap_angle;
@@ -93,7 +93,7 @@ fn wei_norman() -> Result<&'static ClosedFormWeiNorman, SystemError> {
 
 /// `(omega, v(t))` of one segment as exponential polynomials, or why not.
 fn segment_inputs(j: usize, s: &ControlSegment) -> Result<[ExpPoly; 3], SystemError> {
-    let poly = |k: usize| match &s.u[k] {
+    let poly = |k: usize| match &s.inputs()[k] {
         Input::Poly(p) => Ok(p.clone()),
         Input::Fourier { .. } => Err(SystemError::from(NoExact::Fourier {
             segment: j + 1,
@@ -180,7 +180,7 @@ impl Unicycle {
         if pieces.is_empty() {
             pieces.push((1.0, vec![0.0, 0.0]));
         }
-        Controls::constant(&pieces)
+        Ok(Controls::constant(&pieces)?)
     }
 }
 
@@ -224,23 +224,23 @@ impl ClosedForm for Unicycle {
         let mut x = x0.to_vec();
         let mut start = 0.0;
         let mut ti = 0;
-        let n = controls.segments.len();
-        for (j, seg) in controls.segments.iter().enumerate() {
+        let n = controls.segments().len();
+        for (j, seg) in controls.segments().iter().enumerate() {
             let b = segment_inputs(j, seg)?;
             let v = wn
-                .solve_by_quadratures(&[0.0; 3], &b, seg.duration)
+                .solve_by_quadratures(&[0.0; 3], &b, seg.duration())
                 .map_err(|source| SystemError::InSegment {
                     segment: j + 1,
                     source,
                 })?;
             let at = |t: f64| [v[0].eval(t), v[1].eval(t), v[2].eval(t)];
-            let end = start + seg.duration;
+            let end = start + seg.duration();
             while ti < times.len() && (times[ti] <= end || j + 1 == n) {
-                let local = (times[ti] - start).clamp(0.0, seg.duration);
+                let local = (times[ti] - start).clamp(0.0, seg.duration());
                 out.push(act(&at(local), &x).to_vec());
                 ti += 1;
             }
-            x = act(&at(seg.duration), &x).to_vec();
+            x = act(&at(seg.duration()), &x).to_vec();
             start = end;
         }
         Ok(out)

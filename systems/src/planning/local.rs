@@ -10,7 +10,7 @@
 
 use lie_reduction::UPoly;
 
-use crate::{ControlSegment, Controls, Input, InputKind, SteerOptions, SystemError};
+use crate::{ControlSegment, Controls, ControlsError, Input, InputKind, SteerOptions, SystemError};
 
 use super::error::PlanError;
 use super::planner::Planner;
@@ -32,35 +32,32 @@ pub(super) struct Local {
 }
 
 /// Chained-form controls made of `segments`.
-pub(super) fn chained(segments: Vec<ControlSegment>) -> Controls {
-    Controls {
-        segments,
-        inputs: Some(InputKind::Chained),
-    }
+pub(super) fn chained(segments: Vec<ControlSegment>) -> Result<Controls, ControlsError> {
+    Controls::new(segments, Some(InputKind::Chained))
 }
 
 impl Local {
     pub(super) fn new(z0: [f64; 4], controls: &Controls) -> Result<Local, PlanError> {
         let mut z = z0;
-        let mut segs = Vec::with_capacity(controls.segments.len());
-        for (k, seg) in controls.segments.iter().enumerate() {
-            if seg.u.len() != 2 {
-                return Err(PlanError::System(SystemError::Controls {
+        let mut segs = Vec::with_capacity(controls.segments().len());
+        for (k, seg) in controls.segments().iter().enumerate() {
+            if seg.inputs().len() != 2 {
+                return Err(PlanError::System(SystemError::Controls(ControlsError {
                     segment: k + 1,
                     input: 0,
                     detail: "the chained form of the car has two inputs".into(),
-                }));
+                })));
             }
             let mut b: [UPoly; 2] = Default::default();
             for i in 0..2 {
-                b[i] = match &seg.u[i] {
+                b[i] = match &seg.inputs()[i] {
                     Input::Poly(c) if !c.is_empty() => UPoly::new(c.clone()),
                     _ => {
-                        return Err(PlanError::System(SystemError::Controls {
+                        return Err(PlanError::System(SystemError::Controls(ControlsError {
                             segment: k + 1,
                             input: i + 1,
                             detail: "the planner's local paths are polynomial".into(),
-                        }));
+                        })));
                     }
                 };
             }
@@ -69,7 +66,7 @@ impl Local {
             let z3 = b[0].mul(&z2).integrate_from(z[2]);
             let z4 = b[0].mul(&z3).integrate_from(z[3]);
             let zs = [z1, z2, z3, z4];
-            let d = seg.duration;
+            let d = seg.duration();
             z = [zs[0].eval(d), zs[1].eval(d), zs[2].eval(d), zs[3].eval(d)];
             segs.push(Seg { dur: d, b, z: zs });
         }
@@ -89,58 +86,53 @@ impl Local {
         })
     }
 
-    /// The controls up to local time `s` of segment `k`.
-    pub(super) fn prefix(&self, k: usize, s: f64) -> Controls {
+    /// The controls up to local time `s` of segment `k` (`None` if empty).
+    pub(super) fn prefix(&self, k: usize, s: f64) -> Option<Controls> {
         let inputs = |g: &Seg| vec![Input::Poly(g.b[0].c.clone()), Input::Poly(g.b[1].c.clone())];
         let mut segments: Vec<ControlSegment> = self.segs[..k]
             .iter()
-            .map(|g| ControlSegment {
-                duration: g.dur,
-                u: inputs(g),
-            })
+            .map(|g| ControlSegment::new(g.dur, inputs(g)))
             .collect();
         if s > 0.0 {
-            segments.push(ControlSegment {
-                duration: s,
-                u: inputs(&self.segs[k]),
-            });
+            segments.push(ControlSegment::new(s, inputs(&self.segs[k])));
         }
-        chained(segments)
+        chained(segments).ok()
     }
 }
 
 /// The time-reversed controls `-b(T - t)`: the same path, backwards.
-pub(super) fn reversed(c: &Controls) -> Controls {
+pub(super) fn reversed(c: &Controls) -> Option<Controls> {
     let segments = c
-        .segments
+        .segments()
         .iter()
         .rev()
-        .map(|g| ControlSegment {
-            duration: g.duration,
-            u: g.u
+        .map(|g| {
+            let u = g
+                .inputs()
                 .iter()
                 .map(|u| match u {
                     Input::Poly(p) => Input::Poly(
                         UPoly::new(p.clone())
-                            .shift(g.duration)
+                            .shift(g.duration())
                             .reflect()
                             .scale(-1.0)
                             .c,
                     ),
                     other => other.clone(),
                 })
-                .collect(),
+                .collect();
+            ControlSegment::new(g.duration(), u)
         })
         .collect();
-    chained(segments)
+    chained(segments).ok()
 }
 
 /// The controls of `parts`, one after the other.
-pub(super) fn concat(parts: &[Controls]) -> Controls {
+pub(super) fn concat(parts: &[Controls]) -> Result<Controls, ControlsError> {
     chained(
         parts
             .iter()
-            .flat_map(|c| c.segments.iter().cloned())
+            .flat_map(|c| c.segments().iter().cloned())
             .collect(),
     )
 }
@@ -167,22 +159,20 @@ impl Planner {
         let mut parts = Vec::new();
         let za = self.z(a);
         let turn = |from: &[f64; 4], to: &[f64; 4]| {
-            chained(vec![ControlSegment {
-                duration: 1.0,
-                u: vec![
-                    Input::Poly(vec![0.0]),
-                    Input::Poly(vec![self.z(to)[1] - self.z(from)[1]]),
-                ],
-            }])
+            chained(vec![ControlSegment::constant(
+                1.0,
+                &[0.0, self.z(to)[1] - self.z(from)[1]],
+            )])
+            .ok()
         };
         if pa != a[3] {
-            parts.push(turn(a, &a2));
+            parts.push(turn(a, &a2)?);
         }
-        parts.push(mid.prefix(mid.segs.len(), 0.0));
+        parts.push(mid.prefix(mid.segs.len(), 0.0)?);
         if pb != b[3] {
-            parts.push(turn(&b2, b));
+            parts.push(turn(&b2, b)?);
         }
-        Local::new(za, &concat(&parts)).ok()
+        Local::new(za, &concat(&parts).ok()?).ok()
     }
 
     /// Exact steering in chained coordinates.
@@ -199,18 +189,34 @@ impl Planner {
         let mu = d.abs().clamp(1e-3, 1.0);
         let wa = [0.0, za[1] * mu, za[2], 0.0];
         let wb = [d / mu, zb[1] * mu, zb[2], (zb[3] - za[3]) / mu];
-        let r = self.steerer.steer(&wa, &wb, &opts).map(|mut r| {
-            for g in &mut r.controls.segments {
-                for (i, u) in g.u.iter_mut().enumerate() {
-                    if let Input::Poly(c) = u {
-                        let f = if i == 0 { mu } else { 1.0 / mu };
-                        c.iter_mut().for_each(|a| *a *= f);
-                    }
-                }
-            }
-            r
-        });
-        match r.ok().and_then(|r| Local::new(za, &r.controls).ok()) {
+        let scaled = |c: &Controls| {
+            let segments = c
+                .segments()
+                .iter()
+                .map(|g| {
+                    let u = g
+                        .inputs()
+                        .iter()
+                        .enumerate()
+                        .map(|(i, u)| match u {
+                            Input::Poly(c) => {
+                                let f = if i == 0 { mu } else { 1.0 / mu };
+                                Input::Poly(c.iter().map(|a| a * f).collect())
+                            }
+                            other => other.clone(),
+                        })
+                        .collect();
+                    ControlSegment::new(g.duration(), u)
+                })
+                .collect();
+            Controls::new(segments, c.kind()).ok()
+        };
+        let r = self.steerer.steer(&wa, &wb, &opts);
+        match r
+            .ok()
+            .and_then(|r| scaled(&r.controls))
+            .and_then(|c| Local::new(za, &c).ok())
+        {
             Some(l) => Some(l),
             None => {
                 stats.steer_failures += 1;
@@ -243,7 +249,7 @@ mod tests {
             assert!((a - b).abs() < 1e-12, "{back:?} {:?}", sim.final_state());
         }
         // Reversal: back to x0.
-        let rev = Local::new(z, &reversed(&u)).unwrap();
+        let rev = Local::new(z, &reversed(&u).unwrap()).unwrap();
         let z1 = rev.end().unwrap();
         for (a, b) in z1.iter().zip(&z0) {
             assert!((a - b).abs() < 1e-12);

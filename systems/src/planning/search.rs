@@ -5,10 +5,10 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 
-use crate::{Controls, Method, SeededRng, SimOptions, Trajectory, simulate};
+use crate::{Controls, Method, SeededRng, SimOptions, SystemError, Trajectory, simulate};
 
 use super::error::PlanError;
-use super::local::{Local, chained, concat, reversed};
+use super::local::{Local, concat, reversed};
 use super::planner::{CAP, Planner};
 
 /// Options of [`Planner::plan`].
@@ -100,8 +100,8 @@ pub struct PlanResult {
     /// Whether a path was found.
     pub found: bool,
     /// The chained-form controls from the start (the concatenated segments;
-    /// empty when not found).
-    pub controls: Controls,
+    /// `None` when not found).
+    pub controls: Option<Controls>,
     /// The waypoints the controls pass through (start first, goal last).
     pub waypoints: Vec<[f64; 4]>,
     /// The path states (exact solution, sampled; empty when not found).
@@ -130,7 +130,10 @@ impl PlanResult {
         let s = &self.stats;
         json!({
             "found": self.found,
-            "controls": if self.found { self.controls.to_json() } else { Value::Null },
+            "controls": match &self.controls {
+                Some(c) if self.found => c.to_json(),
+                _ => Value::Null,
+            },
             "path": self.path.states,
             "t": self.path.t,
             "final_error": num(self.final_error),
@@ -320,7 +323,7 @@ impl Planner {
         stats.explored = bbox;
         let mut result = PlanResult {
             found: false,
-            controls: chained(Vec::new()),
+            controls: None,
             waypoints: Vec::new(),
             path: Trajectory {
                 t: Vec::new(),
@@ -434,7 +437,9 @@ impl Planner {
                 let ck = self.certify(&loc, margin, f64::INFINITY);
                 stats.clearance_queries += ck.queries;
                 if ck.complete {
-                    return Some(loc.prefix(loc.segs.len(), 0.0));
+                    if let Some(c) = loc.prefix(loc.segs.len(), 0.0) {
+                        return Some(c);
+                    }
                 }
             }
         }
@@ -470,12 +475,9 @@ impl Planner {
         if travel < 0.02 * step.min(1.0) {
             return None;
         }
-        let prefix = loc.prefix(seg, s);
-        if prefix.segments.is_empty() {
-            return None;
-        }
+        let prefix = loc.prefix(seg, s)?;
         let x = self.physical(&loc.at(seg, s));
-        let edge = if t == 0 { prefix } else { reversed(&prefix) };
+        let edge = if t == 0 { prefix } else { reversed(&prefix)? };
         trees[t].push(Node {
             x,
             parent: Some(n),
@@ -531,7 +533,7 @@ impl Planner {
         margin: f64,
     ) -> Result<(), PlanError> {
         let sc = &self.scene;
-        let controls = concat(legs);
+        let controls = concat(legs).map_err(SystemError::from)?;
         let loc = Local::new(self.z(&sc.start), &controls)?;
         let ck = self.certify(&loc, margin / 2.0, f64::INFINITY);
         result.stats.clearance_queries += ck.queries;
@@ -540,7 +542,7 @@ impl Planner {
             // report failure rather than an uncertified path.
             return Ok(());
         }
-        let samples = (controls.segments.len() * 40).max(200);
+        let samples = (controls.segments().len() * 40).max(200);
         let sim = SimOptions::new(Method::Exact).samples(samples)?;
         let traj = simulate(&self.car, &sc.start, &controls, &sim)?;
         let end = traj.final_state();
@@ -549,7 +551,7 @@ impl Planner {
             .zip(&sc.goal)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         result.found = true;
-        result.controls = controls;
+        result.controls = Some(controls);
         result.waypoints = way;
         result.path = traj;
         result.min_clearance = ck.min_clearance;

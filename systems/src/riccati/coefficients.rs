@@ -4,7 +4,7 @@
 
 use std::fmt;
 
-use crate::controls::Controls;
+use crate::{Controls, ControlsError};
 use crate::error::SystemError;
 
 #[derive(Clone, Copy)]
@@ -60,13 +60,12 @@ impl<'a> Coefficients<'a> {
     /// ([`Controls::check`]: non-finite values, ...) or does not have three
     /// inputs.
     pub fn controls(c: &'a Controls) -> Result<Coefficients<'a>, SystemError> {
-        c.check()?;
         c.check_arity(3)?;
-        let mut starts = Vec::with_capacity(c.segments.len());
+        let mut starts = Vec::with_capacity(c.segments().len());
         let mut t = 0.0;
-        for s in &c.segments {
+        for s in c.segments() {
             starts.push(t);
-            t += s.duration;
+            t += s.duration();
         }
         Ok(Coefficients {
             source: Source::Controls(c),
@@ -102,13 +101,13 @@ impl<'a> Coefficients<'a> {
         let (lo, hi) = self.span();
         let slack = 1e-12 * (1.0 + hi.abs().min(1e300));
         if !t.is_finite() || t < lo - slack || t > hi + slack {
-            return Err(SystemError::Controls {
+            return Err(SystemError::Controls(ControlsError {
                 segment: 0,
                 input: 0,
                 detail: format!(
                     "t = {t} is outside the time span [{lo}, {hi}] of the coefficients"
                 ),
-            });
+            }));
         }
         Ok(())
     }
@@ -117,28 +116,28 @@ impl<'a> Coefficients<'a> {
         let (b, seg) = match (self.source, segment) {
             (Source::Smooth(f), _) => (f(t), 0),
             (Source::Controls(c), Some(j)) => {
-                let s = &c.segments[j];
-                let local = (t - self.starts[j]).clamp(0.0, s.duration);
+                let s = &c.segments()[j];
+                let local = (t - self.starts[j]).clamp(0.0, s.duration());
                 (
-                    [s.u[0].eval(local), s.u[1].eval(local), s.u[2].eval(local)],
+                    [s.inputs()[0].eval(local), s.inputs()[1].eval(local), s.inputs()[2].eval(local)],
                     j + 1,
                 )
             }
             (Source::Controls(c), None) => {
                 let (j, local) = c.locate(t);
-                let s = &c.segments[j];
+                let s = &c.segments()[j];
                 (
-                    [s.u[0].eval(local), s.u[1].eval(local), s.u[2].eval(local)],
+                    [s.inputs()[0].eval(local), s.inputs()[1].eval(local), s.inputs()[2].eval(local)],
                     j + 1,
                 )
             }
         };
         if let Some(k) = b.iter().position(|v| !v.is_finite()) {
-            return Err(SystemError::Controls {
+            return Err(SystemError::Controls(ControlsError {
                 segment: seg,
                 input: k + 1,
                 detail: format!("b{k} = {} at t = {t} is not finite", b[k]),
-            });
+            }));
         }
         Ok(b)
     }

@@ -10,7 +10,7 @@ use super::general::{GeneralSolution, ReductionOptions};
 use super::paths::integrate_projective;
 use super::points::ProjectivePoint;
 use crate::Riccati;
-use crate::controls::Controls;
+use crate::Controls;
 use crate::error::{ParameterError, SystemError};
 
 /// The agreement of a superposition formula with direct integration
