@@ -318,7 +318,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     check(plan.found, "a collision-free path into the slot was found")?;
     say!(
         "  {} control segments, final pose error {:.2e}, min clearance {:.3} m, max |phi| {:.3}",
-        plan.controls.segments().len(),
+        plan.controls.as_ref().map_or(0, |c| c.segments().len()),
         plan.final_error,
         plan.min_clearance,
         plan.max_phi

@@ -94,6 +94,12 @@ pub enum CliError {
     BrokenPipe,
 }
 
+impl From<lie_systems::ControlsError> for CliError {
+    fn from(e: lie_systems::ControlsError) -> CliError {
+        CliError::System(e.into())
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {

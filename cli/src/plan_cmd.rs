@@ -89,7 +89,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let title = if r.found {
             format!(
                 "{file}: path found ({} segments)",
-                r.controls.segments().len()
+                r.controls.as_ref().map_or(0, |c| c.segments().len())
             )
         } else {
             format!("{file}: no path found")
@@ -104,7 +104,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         format!(
             "path found for {file} (seed {}): {} control segments through {} waypoints\n  final pose error {:.2e}, min clearance {:.4} m (certified >= {:.4} m), max |phi| {:.4}, max |theta| {:.4}\n",
             args.seed,
-            r.controls.segments().len(),
+            r.controls.as_ref().map_or(0, |c| c.segments().len()),
             r.waypoints.len(),
             r.final_error,
             r.min_clearance,

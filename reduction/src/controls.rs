@@ -202,13 +202,19 @@ impl ControlSegment {
 
     /// A segment with constant inputs.
     pub fn constant(duration: f64, values: &[f64]) -> ControlSegment {
-        ControlSegment::new(duration, values.iter().map(|&x| Input::Poly(vec![x])).collect())
+        ControlSegment::new(
+            duration,
+            values.iter().map(|&x| Input::Poly(vec![x])).collect(),
+        )
     }
 
     /// A segment with polynomial inputs, `coefficients[k][d]` the
     /// coefficient of `s^d` of input `k`.
     pub fn polynomial(duration: f64, coefficients: Vec<Vec<f64>>) -> ControlSegment {
-        ControlSegment::new(duration, coefficients.into_iter().map(Input::Poly).collect())
+        ControlSegment::new(
+            duration,
+            coefficients.into_iter().map(Input::Poly).collect(),
+        )
     }
 
     /// The duration.
@@ -273,9 +279,13 @@ pub struct Controls {
 }
 
 fn num(v: &Value, segment: usize, input: usize, what: &str) -> Result<f64, ControlsError> {
-    let x = v
-        .as_f64()
-        .ok_or_else(|| err(segment, input, format!("{what} must be a number, found {v}")))?;
+    let x = v.as_f64().ok_or_else(|| {
+        err(
+            segment,
+            input,
+            format!("{what} must be a number, found {v}"),
+        )
+    })?;
     if !x.is_finite() {
         return Err(err(segment, input, format!("{what} is not finite")));
     }

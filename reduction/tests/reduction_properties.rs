@@ -36,8 +36,8 @@ use lie_groups::{Coordinates, ExactGroup, GroupError, MatrixRepresentation, Nume
 use lie_homogeneous::{PolynomialAction, VectorField, action_from_fields, lie_closure};
 use lie_ode::{self as ode, Options};
 use lie_reduction::{
-    NumericOptions, NumericWeiNorman, PiecewisePolynomial, Propagator, Reduction, ReductionError,
-    Segment, WeiNorman, integrate_numeric, solve_on_space,
+    ControlSegment, Controls, ControlsError, NumericOptions, NumericWeiNorman, Propagator,
+    Reduction, ReductionError, WeiNorman, integrate_numeric, solve_on_space,
 };
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -70,7 +70,7 @@ fn tight() -> Options {
 /// Piecewise-polynomial controls with `inputs` inputs: 2 to 4 segments of
 /// durations in `[0.1, 1]`, each input constant (`max_degree = 0`) or of
 /// degree up to `max_degree` in the local time, coefficients in `[-1, 1]`.
-fn controls(inputs: usize, max_degree: usize) -> impl Strategy<Value = PiecewisePolynomial> {
+fn controls(inputs: usize, max_degree: usize) -> impl Strategy<Value = Controls> {
     (0..=max_degree)
         .prop_flat_map(move |degree| {
             prop::collection::vec(
@@ -81,16 +81,7 @@ fn controls(inputs: usize, max_degree: usize) -> impl Strategy<Value = Piecewise
                 2..=4,
             )
         })
-        .prop_map(move |segs| {
-            let segments = segs
-                .into_iter()
-                .map(|(duration, coefficients)| Segment {
-                    duration,
-                    coefficients,
-                })
-                .collect();
-            PiecewisePolynomial::new(segments, inputs).expect("valid controls")
-        })
+        .prop_map(move |segs| Controls::polynomial(segs).expect("valid controls"))
 }
 
 fn point(n: usize, r: f64) -> impl Strategy<Value = Vec<f64>> {
@@ -116,12 +107,12 @@ fn max_norm(v: &[f64]) -> f64 {
 /// `g(T) = exp(-B_m s_m) ... exp(-B_1 s_1)` for piecewise-constant controls
 /// (coefficients on all basis elements), the solution of
 /// `g' g^-1 = -B(t)` from the identity.
-fn matrix_solution(rep: &MatrixRepresentation, u: &PiecewisePolynomial) -> DMatrix<f64> {
+fn matrix_solution(rep: &MatrixRepresentation, u: &Controls) -> DMatrix<f64> {
     let m = rep.size();
     let mut g = DMatrix::<f64>::identity(m, m);
     for seg in u.segments() {
-        let b: Vec<f64> = seg.coefficients.iter().map(|c| c[0]).collect();
-        g = (rep.element(&b) * -seg.duration).exp() * g;
+        let b: Vec<f64> = seg.inputs().iter().map(|c| c.poly().unwrap()[0]).collect();
+        g = (rep.element(&b) * -seg.duration()).exp() * g;
     }
     g
 }
@@ -129,11 +120,7 @@ fn matrix_solution(rep: &MatrixRepresentation, u: &PiecewisePolynomial) -> DMatr
 /// Integrates the polynomial system `state' = F(state, b(t))` (`F`
 /// compiled over `state ++ b`) through the segments of `u` from `x0`,
 /// returning the state at the end of each segment.
-fn integrate_polynomial_system(
-    f: &CompiledPolys,
-    u: &PiecewisePolynomial,
-    x0: &[f64],
-) -> Vec<Vec<f64>> {
+fn integrate_polynomial_system(f: &CompiledPolys, u: &Controls, x0: &[f64]) -> Vec<Vec<f64>> {
     let n = x0.len();
     let mut x = x0.to_vec();
     let mut ends = Vec::new();
@@ -141,13 +128,13 @@ fn integrate_polynomial_system(
         let mut input = vec![0.0; f.n_inputs()];
         let rhs = |s: f64, y: &[f64], dy: &mut [f64]| -> Result<(), String> {
             input[..n].copy_from_slice(y);
-            for (k, c) in seg.coefficients.iter().enumerate() {
-                input[n + k] = horner(c, s);
+            for (k, c) in seg.inputs().iter().enumerate() {
+                input[n + k] = horner(c.poly().unwrap(), s);
             }
             f.eval_to(&input, dy);
             Ok(())
         };
-        let sol = ode::integrate(rhs, 0.0, &x, seg.duration, &tight()).expect("integration");
+        let sol = ode::integrate(rhs, 0.0, &x, seg.duration(), &tight()).expect("integration");
         x = sol.y;
         ends.push(x.clone());
     }
@@ -155,12 +142,12 @@ fn integrate_polynomial_system(
 }
 
 /// The times at which the segments of `u` end.
-fn segment_ends(u: &PiecewisePolynomial) -> Vec<f64> {
+fn segment_ends(u: &Controls) -> Vec<f64> {
     let mut t = 0.0;
     u.segments()
         .iter()
         .map(|s| {
-            t += s.duration;
+            t += s.duration();
             t
         })
         .collect()
@@ -465,7 +452,7 @@ proptest! {
         let sol = integrate_numeric(
             &num,
             |t| {
-                let b = u.eval(t.clamp(0.0, total)).unwrap();
+                let b = u.eval(t.clamp(0.0, total));
                 vec![b[0], b[1], 0.0, 0.0]
             },
             total,
@@ -855,14 +842,10 @@ fn subgroup_that_is_not_a_subalgebra() {
 
 #[test]
 fn controls_of_the_wrong_arity() {
-    let e =
-        PiecewisePolynomial::constant(&[(1.0, vec![1.0, 0.0]), (0.5, vec![1.0])], 2).unwrap_err();
+    let e = Controls::constant(&[(1.0, vec![1.0, 0.0]), (0.5, vec![1.0])]).unwrap_err();
+    assert!(matches!(e, ControlsError { segment: 2, .. }), "{e:?}");
     assert!(
-        matches!(e, ReductionError::Controls { segment: 2, .. }),
-        "{e:?}"
-    );
-    assert!(
-        e.to_string().contains("1 inputs given, the system has 2"),
+        e.to_string().contains("1 inputs, but segment 1 has 2"),
         "{e}"
     );
 
@@ -871,7 +854,7 @@ fn controls_of_the_wrong_arity() {
         .build()
         .unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
-    let three = PiecewisePolynomial::constant(&[(1.0, vec![1.0, 0.0, 2.0])], 3).unwrap();
+    let three = Controls::constant(&[(1.0, vec![1.0, 0.0, 2.0])]).unwrap();
     let e = prop.integrate(&three).unwrap_err();
     assert!(matches!(e, ReductionError::Controls { .. }), "{e:?}");
     let e = prop.propagate(&[0.0; 4], &[vec![1.0]], 1.0).unwrap_err();
@@ -911,35 +894,17 @@ fn controls_of_the_wrong_arity() {
 
 #[test]
 fn non_finite_controls() {
-    let e = PiecewisePolynomial::constant(&[(1.0, vec![1.0, f64::NAN])], 2).unwrap_err();
-    assert!(
-        matches!(e, ReductionError::Controls { segment: 1, .. }),
-        "{e:?}"
-    );
+    let e = Controls::constant(&[(1.0, vec![1.0, f64::NAN])]).unwrap_err();
+    assert!(matches!(e, ControlsError { segment: 1, .. }), "{e:?}");
     assert!(e.to_string().contains("input 2"), "{e}");
-    let e = PiecewisePolynomial::new(
-        vec![
-            Segment {
-                duration: 1.0,
-                coefficients: vec![vec![0.0], vec![1.0]],
-            },
-            Segment {
-                duration: 1.0,
-                coefficients: vec![vec![0.0, f64::INFINITY], vec![1.0]],
-            },
-        ],
-        2,
-    )
+    let e = Controls::polynomial(vec![
+        (1.0, vec![vec![0.0], vec![1.0]]),
+        (1.0, vec![vec![0.0, f64::INFINITY], vec![1.0]]),
+    ])
     .unwrap_err();
-    assert!(
-        matches!(e, ReductionError::Controls { segment: 2, .. }),
-        "{e:?}"
-    );
-    let e = PiecewisePolynomial::constant(&[(f64::INFINITY, vec![1.0, 0.0])], 2).unwrap_err();
-    assert!(
-        matches!(e, ReductionError::Controls { segment: 1, .. }),
-        "{e:?}"
-    );
+    assert!(matches!(e, ControlsError { segment: 2, .. }), "{e:?}");
+    let e = Controls::constant(&[(f64::INFINITY, vec![1.0, 0.0])]).unwrap_err();
+    assert!(matches!(e, ControlsError { segment: 1, .. }), "{e:?}");
 
     let wn = WeiNorman::builder(&catalogue::rigid_body())
         .inputs(&[0, 1])
@@ -979,27 +944,15 @@ fn non_finite_controls() {
 #[test]
 fn zero_or_negative_durations() {
     for d in [0.0, -0.5, -0.0] {
-        let e = PiecewisePolynomial::new(
-            vec![
-                Segment {
-                    duration: 1.0,
-                    coefficients: vec![vec![1.0], vec![0.0]],
-                },
-                Segment {
-                    duration: d,
-                    coefficients: vec![vec![1.0], vec![0.0]],
-                },
-            ],
-            2,
-        )
+        let e = Controls::polynomial(vec![
+            (1.0, vec![vec![1.0], vec![0.0]]),
+            (d, vec![vec![1.0], vec![0.0]]),
+        ])
         .unwrap_err();
-        assert!(
-            matches!(e, ReductionError::Controls { segment: 2, .. }),
-            "{d}: {e:?}"
-        );
-        assert!(e.to_string().contains("not positive"), "{e}");
+        assert!(matches!(e, ControlsError { segment: 2, .. }), "{d}: {e:?}");
+        assert!(e.to_string().contains("must be positive"), "{e}");
     }
-    let e = PiecewisePolynomial::new(Vec::new(), 2).unwrap_err();
+    let e = Controls::new(Vec::<ControlSegment>::new(), None).unwrap_err();
     assert!(e.to_string().contains("no segments"), "{e}");
 }
 
@@ -1010,14 +963,7 @@ fn propagator_degree_too_high() {
         .build()
         .unwrap();
     let prop = Propagator::new(&wn, 0).unwrap();
-    let linear = PiecewisePolynomial::new(
-        vec![Segment {
-            duration: 1.0,
-            coefficients: vec![vec![1.0, 2.0], vec![0.0]],
-        }],
-        2,
-    )
-    .unwrap();
+    let linear = Controls::polynomial(vec![(1.0, vec![vec![1.0, 2.0], vec![0.0]])]).unwrap();
     let e = prop.integrate(&linear).unwrap_err();
     assert!(matches!(e, ReductionError::Controls { .. }), "{e:?}");
     assert!(e.to_string().contains("degree 1"), "{e}");

@@ -26,9 +26,9 @@
 
 use lie_ode::{self as ode, Options};
 
-use crate::{Controls, InputKind};
 use crate::error::{NoExact, ParameterError, SystemError};
 use crate::system::{ControlSystem, Exact, Feedback};
+use crate::{Controls, InputKind};
 
 /// How to simulate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -38,12 +38,12 @@ use nalgebra::{DMatrix, DVector};
 
 use lie_core::{CompiledPolys, Poly, Rational, Var};
 
-use crate::{ControlSegment, Controls, Input, InputKind};
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
 use crate::state::{state_difference, state_distance};
 use crate::system::{ClosedFormSteering, ControlSystem, Exact};
+use crate::{ControlSegment, Controls, Input, InputKind};
 
 /// A solution is accepted when its endpoint error is below `tol` times this
 /// (the rounding floor of evaluating high-degree endpoint maps).

@@ -32,13 +32,13 @@ fn check_parking(planner: &Planner, r: &PlanResult, seed: u64) {
         "seed {seed}: phi along the path"
     );
     assert!(r.min_clearance > 0.0 && r.certified_clearance > 0.0);
-    let end = planner.endpoint(&r.controls).unwrap();
+    let end = planner.endpoint(r.controls.as_ref().unwrap()).unwrap();
     let goal = planner.scene().goal;
     assert!(
         end.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 1e-6),
         "seed {seed}: {end:?}"
     );
-    match planner.recheck(&r.controls, 1e-3).unwrap() {
+    match planner.recheck(r.controls.as_ref().unwrap(), 1e-3).unwrap() {
         Ok(n) => assert!(n > 1000, "seed {seed}: only {n} poses re-checked"),
         Err(x) => panic!("seed {seed}: the path intersects an obstacle at {x:?}"),
     }
@@ -114,7 +114,12 @@ fn scenes_parse_with_every_obstacle_kind() {
     let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
     assert!(r.found);
     assert!(r.final_error < 1e-9);
-    assert!(planner.recheck(&r.controls, 1e-3).unwrap().is_ok());
+    assert!(
+        planner
+            .recheck(r.controls.as_ref().unwrap(), 1e-3)
+            .unwrap()
+            .is_ok()
+    );
 }
 
 fn bad(edit: (&str, &str)) -> PlanError {
@@ -337,7 +342,7 @@ fn a_blocked_workspace_reports_failure_with_what_was_explored() {
     };
     let r = planner.plan(&opts, &mut |_| calls += 1).unwrap();
     assert!(!r.found);
-    assert!(r.controls.segments().is_empty() && r.path.states.is_empty());
+    assert!(r.controls.is_none() && r.path.states.is_empty());
     assert_eq!(r.stats.iterations, 3000);
     assert!(
         r.stats.nodes[0] > 10 && r.stats.nodes[1] > 10,

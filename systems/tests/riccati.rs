@@ -53,8 +53,8 @@ use lie_systems::riccati::{
     integrate_projective, pole_example, solution_defect, superposition_check,
 };
 use lie_systems::{
-    ControlSegment, ControlSystem, Controls, Input, Method, NoExact, ParameterError, RhsError,
-    Riccati, SimOptions, SystemError, simulate,
+    ControlSegment, ControlSystem, Controls, ControlsError, Input, Method, NoExact, ParameterError,
+    RhsError, Riccati, SimOptions, SystemError, simulate,
 };
 use nalgebra::{DMatrix, Matrix2};
 use proptest::prelude::*;
@@ -627,19 +627,22 @@ fn three_point_maps() {
 fn non_finite_controls_are_clear_errors() {
     let e = Controls::constant(&[(1.0, vec![0.0, f64::NAN, 1.0])]).unwrap_err();
     assert!(e.to_string().contains("input 2"), "{e}");
-    // Controls built by hand bypass the parser: every method still checks.
-    let u = Controls {
-        segments: vec![ControlSegment {
-            duration: 1.0,
-            u: vec![
+    // Controls built by hand are checked when they are built, with the
+    // same error as the parser's: no method ever sees non-finite controls.
+    let e = Controls::new(
+        vec![ControlSegment::new(
+            1.0,
+            vec![
                 Input::Poly(vec![1.0]),
                 Input::Poly(vec![f64::INFINITY]),
                 Input::Poly(vec![0.0]),
             ],
-        }],
-        inputs: None,
-    };
-    let bad_input = |e: &SystemError| {
+        )],
+        None,
+    )
+    .unwrap_err();
+    let e = SystemError::from(e);
+    assert!(
         matches!(
             e,
             SystemError::Controls(ControlsError {
@@ -647,18 +650,9 @@ fn non_finite_controls_are_clear_errors() {
                 input: 2,
                 ..
             })
-        )
-    };
-    let e = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Exact)).unwrap_err();
-    assert!(bad_input(&e), "{e}");
-    assert!(e.to_string().contains("not finite"), "{e}");
-    let e = simulate(&Riccati, &[0.0], &u, &SimOptions::new(Method::Direct)).unwrap_err();
-    assert!(bad_input(&e), "{e}");
-    assert!(e.to_string().contains("not finite"), "{e}");
-    let e = Riccati
-        .direct_projective(pt(0.0), &u, &opts(1e-10))
-        .unwrap_err();
-    assert!(matches!(e, SystemError::Controls(..)), "{e}");
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("not finite"), "{e}");
     // A smooth coefficient that blows up: the error names b2 and the time.
     let f = |t: f64| [1.0, 0.0, if t > 0.5 { f64::NAN } else { 1.0 }];

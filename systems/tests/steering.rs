@@ -369,7 +369,7 @@ fn peak(controls: &Controls) -> f64 {
             for u in controls.eval(start + s) {
                 m = m.max(u.abs());
             }
-            for u in &seg.u {
+            for u in seg.inputs() {
                 m = m.max(u.eval(s).abs());
             }
         }
@@ -670,7 +670,7 @@ proptest! {
         prop_assert!(r.error < 1e-13, "error {}", r.error);
         if let Some(b) = bound {
             for seg in r.controls.segments() {
-                for u in &seg.u {
+                for u in seg.inputs() {
                     if let Input::Poly(c) = u {
                         prop_assert!(c[0].abs() <= b * (1.0 + 1e-12), "{c:?} over {b}");
                     }

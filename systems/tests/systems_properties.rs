@@ -33,9 +33,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::LazyLock;
 
 use lie_systems::{
-    Brockett, Chained, ControlSegment, ControlSystem, Controls, Feedback, Input, InputKind,
-    KinematicCar, Method, NoExact, ParameterError, RigidBody, SimOptions, SystemError, Trajectory,
-    Unicycle, chained_coordinates, new_input_fields, simulate, system_by_name, wrap_angle,
+    Brockett, Chained, ControlSegment, ControlSystem, Controls, ControlsError, Feedback, Input,
+    InputKind, KinematicCar, Method, NoExact, ParameterError, RigidBody, SimOptions, SystemError,
+    Trajectory, Unicycle, chained_coordinates, new_input_fields, simulate, system_by_name,
+    wrap_angle,
 };
 use num_dual::Dual64;
 use proptest::prelude::*;
@@ -126,15 +127,14 @@ fn controls_of(family: Family, arity: usize, scale: f64) -> impl Strategy<Value 
         1..=3,
     )
     .prop_map(|segments| {
-        let c = Controls {
-            segments: segments
+        Controls::new(
+            segments
                 .into_iter()
-                .map(|(duration, u)| ControlSegment { duration, u })
+                .map(|(duration, u)| ControlSegment::new(duration, u))
                 .collect(),
-            inputs: None,
-        };
-        c.check().expect("the strategy builds valid controls");
-        c
+            None,
+        )
+        .expect("the strategy builds valid controls")
     })
 }
 
@@ -548,63 +548,63 @@ fn non_finite_control_values() {
         r#"{"segments": [{"duration": 1, "u": [0, {"fourier": {"c0": 0, "terms": [[1e999, 1, 0]]}}]}]}"#,
     ] {
         match Controls::from_json(text) {
-            Err(SystemError::Controls(..)) => {}
+            Err(ControlsError { .. }) => {}
             other => panic!("{text}: {other:?}"),
         }
     }
     // Through the programmatic constructors.
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         match Controls::constant(&[(1.0, vec![0.0, 0.0]), (1.0, vec![0.0, bad])]) {
-            Err(SystemError::Controls(ControlsError { segment, input, .. })) => {
+            Err(ControlsError { segment, input, .. }) => {
                 assert_eq!((segment, input), (2, 2), "{bad}");
             }
             other => panic!("{bad}: {other:?}"),
         }
-        let c = Controls {
-            segments: vec![ControlSegment {
-                duration: 1.0,
-                u: vec![
+        let c = Controls::new(
+            vec![ControlSegment::new(
+                1.0,
+                vec![
                     Input::Poly(vec![0.0, bad]),
                     Input::Fourier {
                         c0: 0.0,
                         terms: vec![(1.0, 0.0, 0.0)],
                     },
                 ],
-            }],
-            inputs: None,
-        };
+            )],
+            None,
+        );
         assert!(
             matches!(
-                c.check(),
-                Err(SystemError::Controls(ControlsError {
+                c,
+                Err(ControlsError {
                     segment: 1,
                     input: 1,
                     ..
-                }))
+                })
             ),
             "{bad}"
         );
-        let c = Controls {
-            segments: vec![ControlSegment {
-                duration: 1.0,
-                u: vec![
+        let c = Controls::new(
+            vec![ControlSegment::new(
+                1.0,
+                vec![
                     Input::Poly(vec![0.0]),
                     Input::Fourier {
                         c0: 0.0,
                         terms: vec![(bad, 1.0, 0.0)],
                     },
                 ],
-            }],
-            inputs: None,
-        };
+            )],
+            None,
+        );
         assert!(
             matches!(
-                c.check(),
-                Err(SystemError::Controls(ControlsError {
+                c,
+                Err(ControlsError {
                     segment: 1,
                     input: 2,
                     ..
-                }))
+                })
             ),
             "{bad}"
         );
@@ -618,7 +618,7 @@ fn zero_and_negative_durations() {
             r#"{{"segments": [{{"duration": 1, "u": [1, 0]}}, {{"duration": {d}, "u": [1, 0]}}]}}"#
         );
         match Controls::from_json(&text) {
-            Err(e @ SystemError::Controls(ControlsError { segment: 2, .. })) => {
+            Err(e @ ControlsError { segment: 2, .. }) => {
                 assert!(e.to_string().contains("segment 2"), "{e}");
             }
             other => panic!("duration {d}: {other:?}"),
@@ -628,7 +628,7 @@ fn zero_and_negative_durations() {
         assert!(
             matches!(
                 Controls::constant(&[(d, vec![1.0, 0.0])]),
-                Err(SystemError::Controls(ControlsError { segment: 1, .. }))
+                Err(ControlsError { segment: 1, .. })
             ),
             "duration {d}"
         );

@@ -228,12 +228,11 @@ fn the_unicycle_action_is_an_action_with_the_unicycle_fields() {
     }
 }
 
-/// Found in review: controls with no segments are an error, not a panic.
+/// Found in review: controls with no segments are an error, not a panic
+/// (they cannot be built, so the unicycle never sees them).
 #[test]
 fn the_unicycle_rejects_empty_controls() {
-    let c = Controls {
-        segments: vec![],
-        inputs: None,
-    };
-    assert!(Unicycle.states(&[0.0; 3], &c, &[0.0]).is_err());
+    assert!(Controls::new(Vec::new(), None).is_err());
+    let c = Controls::constant(&[(1.0, vec![0.0, 0.0])]).unwrap();
+    assert!(Unicycle.states(&[0.0; 3], &c, &[0.0]).is_ok());
 }

@@ -22,9 +22,7 @@ use std::collections::HashMap;
 use lie_core::{LieAlgebra, Poly, Rational, Var, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
 use lie_homogeneous::{Closure, VectorField, action_from_fields, lie_closure};
-use lie_reduction::{
-    PiecewisePolynomial, Propagator, Reduction, Segment, WeiNorman, general_solution,
-};
+use lie_reduction::{ControlSegment, Controls, Propagator, Reduction, WeiNorman, general_solution};
 
 const RB_STATE: [&str; 3] = ["x1", "x2", "theta"];
 const CAR_STATE: [&str; 4] = ["x1", "x2", "x3", "x4"];
@@ -327,15 +325,15 @@ fn rigid_body_solution_for_piecewise_polynomial_controls() {
             state = at(&duration);
             start = &start + &duration;
             checks.push((start.to_f64(), state.clone()));
-            segments.push(Segment {
-                duration: duration.to_f64(),
-                coefficients: vec![
+            segments.push(ControlSegment::polynomial(
+                duration.to_f64(),
+                vec![
                     c1.iter().map(Rational::to_f64).collect(),
                     c2.iter().map(Rational::to_f64).collect(),
                 ],
-            });
+            ));
         }
-        let controls = PiecewisePolynomial::new(segments, 2).unwrap();
+        let controls = Controls::new(segments, None).unwrap();
         let sol = prop.integrate(&controls).unwrap();
         for (k, x) in state.iter().enumerate() {
             let got = sol.final_v()[k];

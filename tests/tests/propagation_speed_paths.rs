@@ -353,7 +353,7 @@ fn long_runs_go_through_several_blocks() {
 fn batch_of_mixed_degrees_and_fourier_inputs_matches_solve() {
     let rb = RigidBody::new();
     let ls = rb.lie_system();
-    let seg = |d: f64, u: Vec<Input>| ControlSegment { duration: d, u };
+    let seg = ControlSegment::new;
     let poly = |c: &[f64]| Input::Poly(c.to_vec());
     // The first segment is constant, later ones quadratic: the degree is
     // found while propagating, and the job redone at degree 2.
@@ -380,10 +380,7 @@ fn batch_of_mixed_degrees_and_fourier_inputs_matches_solve() {
         .map(|segments| {
             (
                 vec![0.25, -0.5, 1.0],
-                Controls {
-                    segments,
-                    inputs: None,
-                },
+                Controls::new(segments, None).unwrap(),
             )
         })
         .collect();

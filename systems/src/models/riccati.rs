@@ -8,7 +8,6 @@ use nalgebra::Matrix2;
 
 use lie_ode::Options;
 
-use crate::{Controls, Input};
 use crate::domain::Domain;
 use crate::error::{NoExact, SystemError};
 use crate::riccati::{
@@ -16,6 +15,7 @@ use crate::riccati::{
     integrate_projective,
 };
 use crate::system::{ClosedForm, ControlSystem, Exact, RhsError};
+use crate::{Controls, Input};
 
 /// The Riccati equation `x' = b0 + b1 x + b2 x^2` as a control system with
 /// state `x` and inputs `b0, b1, b2` (see the module docs).

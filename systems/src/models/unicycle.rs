@@ -43,11 +43,11 @@ use lie_core::catalogue;
 use lie_homogeneous::Action;
 use lie_reduction::{ClosedFormWeiNorman, ExpPoly, ReductionError};
 
-use crate::{ControlSegment, Controls, Input};
 use crate::domain::Domain;
 use crate::error::{NoExact, SystemError};
 use crate::state::wrap_angle;
 use crate::system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, RhsError};
+use crate::{ControlSegment, Controls, Input};
 
 static DOMAIN: LazyLock<Domain> =
     LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));

@@ -4,8 +4,8 @@
 
 use std::fmt;
 
-use crate::{Controls, ControlsError};
 use crate::error::SystemError;
+use crate::{Controls, ControlsError};
 
 #[derive(Clone, Copy)]
 enum Source<'a> {
@@ -119,7 +119,11 @@ impl<'a> Coefficients<'a> {
                 let s = &c.segments()[j];
                 let local = (t - self.starts[j]).clamp(0.0, s.duration());
                 (
-                    [s.inputs()[0].eval(local), s.inputs()[1].eval(local), s.inputs()[2].eval(local)],
+                    [
+                        s.inputs()[0].eval(local),
+                        s.inputs()[1].eval(local),
+                        s.inputs()[2].eval(local),
+                    ],
                     j + 1,
                 )
             }
@@ -127,7 +131,11 @@ impl<'a> Coefficients<'a> {
                 let (j, local) = c.locate(t);
                 let s = &c.segments()[j];
                 (
-                    [s.inputs()[0].eval(local), s.inputs()[1].eval(local), s.inputs()[2].eval(local)],
+                    [
+                        s.inputs()[0].eval(local),
+                        s.inputs()[1].eval(local),
+                        s.inputs()[2].eval(local),
+                    ],
                     j + 1,
                 )
             }

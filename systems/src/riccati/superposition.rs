@@ -9,8 +9,8 @@ use super::coefficients::Coefficients;
 use super::general::{GeneralSolution, ReductionOptions};
 use super::paths::integrate_projective;
 use super::points::ProjectivePoint;
-use crate::Riccati;
 use crate::Controls;
+use crate::Riccati;
 use crate::error::{ParameterError, SystemError};
 
 /// The agreement of a superposition formula with direct integration
