@@ -59,6 +59,7 @@ mod builder;
 mod closed_form;
 mod controls;
 mod error;
+mod exact;
 mod exp_poly;
 mod integrators;
 mod numeric;
@@ -73,14 +74,13 @@ pub use builder::{BasisList, WeiNormanBuilder};
 pub use closed_form::ClosedFormWeiNorman;
 pub use controls::{ControlSegment, Controls, ControlsError, Input, InputKind};
 pub use error::ReductionError;
+pub use exact::ExactSolution;
 pub use exp_poly::{ExpPoly, ExpTerm};
 pub use integrators::{
     GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
 };
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
-pub use quadrature::{
-    ExactSolution, FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment,
-};
+pub use quadrature::{FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment};
 pub use reduction::{Reduction, ReductionBuilder, reduced_generator};
 pub use sequence::{NoQuadratureSequence, QuadratureObstacle};
 pub use solution::{general_solution, solve_on_space};

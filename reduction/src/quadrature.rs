@@ -73,7 +73,6 @@ use std::sync::OnceLock;
 use lie_core::{CompiledPolys, Poly, Rational, Var};
 use lie_groups::{Coordinates, ExactGroup};
 
-use crate::controls::{ControlSegment, Controls};
 use crate::error::ReductionError;
 use crate::wei_norman::WeiNorman;
 
@@ -107,9 +106,9 @@ const BLOCK: usize = 64 * LANES;
 /// a fixed degree (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Propagator {
-    degree: usize,
-    n: usize,
-    inputs: Vec<usize>,
+    pub(crate) degree: usize,
+    pub(crate) n: usize,
+    pub(crate) inputs: Vec<usize>,
     /// `v(s)` in `(w, c, s)`: `w` the start values, `c[k][d]` the control
     /// coefficients, `s` the local time.
     solution: Vec<Poly>,
@@ -524,7 +523,7 @@ impl Propagator {
 
     /// Where [`Propagator::step`] expects the coefficients in `input`.
     #[inline(always)]
-    fn coefficient_area<'a>(&self, input: &'a mut [f64]) -> &'a mut [f64] {
+    pub(crate) fn coefficient_area<'a>(&self, input: &'a mut [f64]) -> &'a mut [f64] {
         let m = self.coefficient_len();
         match self.factored {
             Some(_) => &mut input[..m],
@@ -536,7 +535,7 @@ impl Propagator {
     /// [`Propagator::coefficient_area`]. Layout of `input`: factored,
     /// `[c, s | a | u | registers]`; else `[v0, c, s | registers]`.
     #[inline(always)]
-    fn step(&self, v0: &[f64], s: f64, input: &mut [f64], out: &mut [f64]) {
+    pub(crate) fn step(&self, v0: &[f64], s: f64, input: &mut [f64], out: &mut [f64]) {
         let (n, m) = (self.n, self.coefficient_len());
         match &self.factored {
             Some(f) => {
@@ -764,127 +763,6 @@ impl Propagator {
         self.propagate_into(v0, coefficients, s, &mut input, &mut out);
         Ok(out)
     }
-
-    /// Checks that `controls` fit: the system's number of inputs, every
-    /// input polynomial of degree at most the propagator's.
-    fn check_controls(&self, controls: &Controls) -> Result<(), ReductionError> {
-        if controls.arity() != self.inputs.len() {
-            return Err(ReductionError::Controls {
-                segment: 0,
-                detail: format!(
-                    "{} inputs given, the system has {}",
-                    controls.arity(),
-                    self.inputs.len()
-                ),
-            });
-        }
-        for (j, seg) in controls.segments().iter().enumerate() {
-            match seg.degree() {
-                None => {
-                    return Err(ReductionError::Controls {
-                        segment: j + 1,
-                        detail: "the exact propagator takes polynomial inputs, not Fourier series"
-                            .into(),
-                    });
-                }
-                Some(d) if d > self.degree => {
-                    return Err(ReductionError::Controls {
-                        segment: j + 1,
-                        detail: format!("degree {d} above the propagator's {}", self.degree),
-                    });
-                }
-                Some(_) => {}
-            }
-        }
-        Ok(())
-    }
-
-    /// `v` after local time `s` of the polynomial segment `seg` (of degree
-    /// at most the propagator's; other inputs count as zero) from `v0`, into
-    /// `out`; `input` is a work buffer of [`Propagator::input_len`] values.
-    /// No allocation.
-    ///
-    /// # Panics
-    ///
-    /// If a slice is too short.
-    #[inline]
-    pub fn propagate_segment_into(
-        &self,
-        v0: &[f64],
-        seg: &ControlSegment,
-        s: f64,
-        input: &mut [f64],
-        out: &mut [f64],
-    ) {
-        seg.coefficients_into(self.degree + 1, self.coefficient_area(input));
-        self.step(v0, s, input, out);
-    }
-
-    /// `v` at the end of the piecewise-polynomial `controls` from `v0`, into
-    /// `out`, through [`Propagator::propagate_segments`] (no allocation once
-    /// `work` is big enough).
-    ///
-    /// # Errors
-    ///
-    /// [`ReductionError::Controls`] if the controls have the wrong arity, a
-    /// Fourier input or a degree above the propagator's;
-    /// [`ReductionError::Dimension`] for a `v0` or `out` of the wrong size.
-    pub fn propagate_controls(
-        &self,
-        v0: &[f64],
-        controls: &Controls,
-        work: &mut PropagationScratch,
-        out: &mut [f64],
-    ) -> Result<(), ReductionError> {
-        for (what, len) in [("v0", v0.len()), ("out", out.len())] {
-            if len != self.n {
-                return Err(ReductionError::Dimension {
-                    what: what.into(),
-                    expected: self.n,
-                    got: len,
-                });
-            }
-        }
-        self.check_controls(controls)?;
-        let d1 = self.degree + 1;
-        let segments = controls.segments();
-        self.propagate_segments(
-            v0,
-            segments.len(),
-            |j, c| {
-                segments[j].coefficients_into(d1, c);
-                segments[j].duration()
-            },
-            work,
-            out,
-        );
-        Ok(())
-    }
-
-    /// The exact solution for piecewise-polynomial controls from `v(0) = 0`.
-    ///
-    /// # Errors
-    ///
-    /// [`ReductionError::Controls`] if the controls have the wrong arity, a
-    /// Fourier input or a degree above the propagator's.
-    pub fn integrate(&self, controls: &Controls) -> Result<ExactSolution, ReductionError> {
-        self.check_controls(controls)?;
-        let mut input = vec![0.0; self.input_len()];
-        let mut v = vec![0.0; self.n];
-        let mut starts = Vec::with_capacity(controls.segments().len());
-        let mut next = vec![0.0; self.n];
-        for seg in controls.segments() {
-            starts.push(v.clone());
-            self.propagate_segment_into(&v, seg, seg.duration(), &mut input, &mut next);
-            std::mem::swap(&mut v, &mut next);
-        }
-        Ok(ExactSolution {
-            propagator: self.clone(),
-            controls: controls.clone(),
-            starts,
-            end: v,
-        })
-    }
 }
 
 /// Reusable buffers of [`Propagator::propagate_segments`]: they grow to the
@@ -975,50 +853,6 @@ pub fn quadrature_segment(
     }
     values.truncate(n);
     Ok(values)
-}
-
-/// The exact Wei–Norman solution for given controls: `v(t)` at any time.
-#[derive(Clone, Debug)]
-pub struct ExactSolution {
-    propagator: Propagator,
-    controls: Controls,
-    starts: Vec<Vec<f64>>,
-    end: Vec<f64>,
-}
-
-impl ExactSolution {
-    /// `v` at the final time.
-    pub fn final_v(&self) -> &[f64] {
-        &self.end
-    }
-
-    /// `v` at the start of each segment.
-    pub fn segment_starts(&self) -> &[Vec<f64>] {
-        &self.starts
-    }
-
-    /// `v(t)`, exactly, for `t` in `[0, total time]` (`None` outside).
-    pub fn eval(&self, t: f64) -> Option<Vec<f64>> {
-        if !(0.0..=self.controls.total_time()).contains(&t) {
-            return None;
-        }
-        let (j, s) = self.controls.locate(t);
-        let mut input = vec![0.0; self.propagator.input_len()];
-        let mut out = vec![0.0; self.propagator.n];
-        self.propagator.propagate_segment_into(
-            &self.starts[j],
-            &self.controls.segments()[j],
-            s,
-            &mut input,
-            &mut out,
-        );
-        Some(out)
-    }
-
-    /// The controls.
-    pub fn controls(&self) -> &Controls {
-        &self.controls
-    }
 }
 
 #[cfg(test)]

@@ -56,8 +56,7 @@ impl<'a> Coefficients<'a> {
     ///
     /// # Errors
     ///
-    /// [`SystemError::Controls`] when the document is not valid
-    /// ([`Controls::check`]: non-finite values, ...) or does not have three
+    /// [`SystemError::Controls`] when the controls do not have three
     /// inputs.
     pub fn controls(c: &'a Controls) -> Result<Coefficients<'a>, SystemError> {
         c.check_arity(3)?;
