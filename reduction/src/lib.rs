@@ -22,7 +22,8 @@
 //! | the numeric right-hand side `M(v)^-1 b` and `det M(v)` for any algebra | [`NumericWeiNorman`] |
 //! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
 //! | give controls (piecewise polynomial or Fourier), read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
-//! | propagate exactly (compiled closed form) | [`Propagator`], [`ExactSolution`], [`FactoredForm`] |
+//! | propagate exactly (compiled closed form) | [`Propagator`], [`Propagator::integrate`] → [`ExactSolution`], [`FactoredForm`] |
+//! | propagate controls without allocating | [`Propagator::propagate_controls`], [`Propagator::propagate_segment_into`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
 //! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`upoly::UPoly`], [`upoly::eval_at`] |
 //! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
