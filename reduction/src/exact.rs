@@ -106,20 +106,31 @@ impl Propagator {
                 });
             }
         }
-        self.check_controls(controls)?;
+        if controls.arity() != self.inputs.len() {
+            return self.check_controls(controls);
+        }
         let d1 = self.degree + 1;
         let segments = controls.segments();
+        // The degrees are checked on the way (one pass over the controls);
+        // on a segment that does not fit, the full check names it.
+        let mut fits = true;
         self.propagate_segments(
             v0,
             segments.len(),
             |j, c| {
-                segments[j].coefficients_into(d1, c);
-                segments[j].duration()
+                let seg = &segments[j];
+                fits &= seg.degree().is_some_and(|d| d < d1);
+                seg.coefficients_into(d1, c);
+                seg.duration()
             },
             work,
             out,
         );
-        Ok(())
+        if fits {
+            Ok(())
+        } else {
+            self.check_controls(controls)
+        }
     }
 
     /// The exact solution for piecewise-polynomial controls from `v(0) = 0`.
