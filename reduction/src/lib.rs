@@ -21,8 +21,9 @@
 //! | its solution by quadratures, as exponential polynomials | [`ClosedFormWeiNorman::solve_by_quadratures`], [`ExpPoly`], [`ExpTerm`] |
 //! | the numeric right-hand side `M(v)^-1 b` and `det M(v)` for any algebra | [`NumericWeiNorman`] |
 //! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
-//! | give piecewise-polynomial controls | [`PiecewisePolynomial`], [`Segment`] |
-//! | propagate exactly (compiled closed form) | [`Propagator`], [`ExactSolution`], [`FactoredForm`] |
+//! | give controls (piecewise polynomial or Fourier), read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
+//! | propagate exactly (compiled closed form) | [`Propagator`], [`Propagator::integrate`] → [`ExactSolution`], [`FactoredForm`] |
+//! | propagate controls without allocating | [`Propagator::propagate_controls`], [`Propagator::propagate_segment_into`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
 //! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`UPoly`] (univariate polynomials in `f64`) |
 //! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
@@ -59,6 +60,7 @@ mod builder;
 mod closed_form;
 mod controls;
 mod error;
+mod exact;
 mod exp_poly;
 mod integrators;
 mod numeric;
@@ -71,16 +73,15 @@ mod wei_norman;
 
 pub use builder::{BasisList, WeiNormanBuilder};
 pub use closed_form::ClosedFormWeiNorman;
-pub use controls::{PiecewisePolynomial, Segment};
+pub use controls::{ControlSegment, Controls, ControlsError, Input, InputKind};
 pub use error::ReductionError;
+pub use exact::ExactSolution;
 pub use exp_poly::{ExpPoly, ExpTerm};
 pub use integrators::{
     GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
 };
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
-pub use quadrature::{
-    ExactSolution, FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment,
-};
+pub use quadrature::{FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment};
 pub use reduction::{Reduction, ReductionBuilder, reduced_generator};
 pub use sequence::{NoQuadratureSequence, QuadratureObstacle};
 pub use solution::{general_solution, solve_on_space};

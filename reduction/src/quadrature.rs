@@ -6,7 +6,6 @@ use std::sync::OnceLock;
 use lie_core::{CompiledPolys, Poly, Rational, Var};
 use lie_groups::{Coordinates, ExactGroup};
 
-use crate::controls::PiecewisePolynomial;
 use crate::error::ReductionError;
 use crate::wei_norman::WeiNorman;
 
@@ -108,7 +107,7 @@ const BLOCK: usize = 64 * LANES;
 /// # Examples
 ///
 /// ```
-/// use lie_reduction::{PiecewisePolynomial, Propagator, WeiNorman};
+/// use lie_reduction::{Controls, Propagator, WeiNorman};
 /// use lie_core::catalogue;
 ///
 /// let wn = WeiNorman::builder(&catalogue::rigid_body()).inputs(&[0, 1]).build().unwrap();
@@ -116,15 +115,15 @@ const BLOCK: usize = 64 * LANES;
 /// // b = (1, 1) for one unit of time: v1 = v2 = 1, v3 = 1/2, v4 = int s (s/2 + s) = 1/2.
 /// let v = prop.propagate(&[0.0; 4], &[vec![1.0], vec![1.0]], 1.0).unwrap();
 /// assert_eq!(v, vec![1.0, 1.0, 0.5, 0.5]);
-/// let u = PiecewisePolynomial::constant(&[(1.0, vec![1.0, 1.0]), (0.5, vec![-2.0, 0.0])], 2).unwrap();
+/// let u = Controls::constant(&[(1.0, vec![1.0, 1.0]), (0.5, vec![-2.0, 0.0])]).unwrap();
 /// let sol = prop.integrate(&u).unwrap();
 /// assert_eq!(sol.final_v()[0], 0.0);
 /// ```
 #[derive(Clone, Debug)]
 pub struct Propagator {
-    degree: usize,
-    n: usize,
-    inputs: Vec<usize>,
+    pub(crate) degree: usize,
+    pub(crate) n: usize,
+    pub(crate) inputs: Vec<usize>,
     /// `v(s)` in `(w, c, s)`: `w` the start values, `c[k][d]` the control
     /// coefficients, `s` the local time.
     solution: Vec<Poly>,
@@ -539,7 +538,7 @@ impl Propagator {
 
     /// Where [`Propagator::step`] expects the coefficients in `input`.
     #[inline(always)]
-    fn coefficient_area<'a>(&self, input: &'a mut [f64]) -> &'a mut [f64] {
+    pub(crate) fn coefficient_area<'a>(&self, input: &'a mut [f64]) -> &'a mut [f64] {
         let m = self.coefficient_len();
         match self.factored {
             Some(_) => &mut input[..m],
@@ -551,7 +550,7 @@ impl Propagator {
     /// [`Propagator::coefficient_area`]. Layout of `input`: factored,
     /// `[c, s | a | u | registers]`; else `[v0, c, s | registers]`.
     #[inline(always)]
-    fn step(&self, v0: &[f64], s: f64, input: &mut [f64], out: &mut [f64]) {
+    pub(crate) fn step(&self, v0: &[f64], s: f64, input: &mut [f64], out: &mut [f64]) {
         let (n, m) = (self.n, self.coefficient_len());
         match &self.factored {
             Some(f) => {
@@ -779,53 +778,6 @@ impl Propagator {
         self.propagate_into(v0, coefficients, s, &mut input, &mut out);
         Ok(out)
     }
-
-    /// The exact solution for piecewise-polynomial controls from `v(0) = 0`.
-    ///
-    /// # Errors
-    ///
-    /// [`ReductionError::Controls`] if the controls have the wrong arity or
-    /// a degree above the propagator's.
-    pub fn integrate(
-        &self,
-        controls: &PiecewisePolynomial,
-    ) -> Result<ExactSolution, ReductionError> {
-        if controls.inputs() != self.inputs.len() {
-            return Err(ReductionError::Controls {
-                segment: 0,
-                detail: format!(
-                    "{} inputs given, the system has {}",
-                    controls.inputs(),
-                    self.inputs.len()
-                ),
-            });
-        }
-        if controls.degree() > self.degree {
-            return Err(ReductionError::Controls {
-                segment: 0,
-                detail: format!(
-                    "degree {} above the propagator's {}",
-                    controls.degree(),
-                    self.degree
-                ),
-            });
-        }
-        let mut input = vec![0.0; self.input_len()];
-        let mut v = vec![0.0; self.n];
-        let mut starts = Vec::with_capacity(controls.segments().len());
-        let mut next = vec![0.0; self.n];
-        for seg in controls.segments() {
-            starts.push(v.clone());
-            self.propagate_into(&v, &seg.coefficients, seg.duration, &mut input, &mut next);
-            std::mem::swap(&mut v, &mut next);
-        }
-        Ok(ExactSolution {
-            propagator: self.clone(),
-            controls: controls.clone(),
-            starts,
-            end: v,
-        })
-    }
 }
 
 /// Reusable buffers of [`Propagator::propagate_segments`]: they grow to the
@@ -916,41 +868,6 @@ pub fn quadrature_segment(
     }
     values.truncate(n);
     Ok(values)
-}
-
-/// The exact Wei–Norman solution for given controls: `v(t)` at any time.
-#[derive(Clone, Debug)]
-pub struct ExactSolution {
-    propagator: Propagator,
-    controls: PiecewisePolynomial,
-    starts: Vec<Vec<f64>>,
-    end: Vec<f64>,
-}
-
-impl ExactSolution {
-    /// `v` at the final time.
-    pub fn final_v(&self) -> &[f64] {
-        &self.end
-    }
-
-    /// `v` at the start of each segment.
-    pub fn segment_starts(&self) -> &[Vec<f64>] {
-        &self.starts
-    }
-
-    /// `v(t)`, exactly, for `t` in `[0, total time]`.
-    pub fn eval(&self, t: f64) -> Option<Vec<f64>> {
-        let (j, s) = self.controls.locate(t)?;
-        let seg = &self.controls.segments()[j];
-        self.propagator
-            .propagate(&self.starts[j], &seg.coefficients, s)
-            .ok()
-    }
-
-    /// The controls.
-    pub fn controls(&self) -> &PiecewisePolynomial {
-        &self.controls
-    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! The [`ControlSystem`] abstraction.
 
-use crate::controls::Controls;
+use crate::Controls;
 use crate::domain::{Domain, DomainViolation};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;

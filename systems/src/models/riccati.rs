@@ -8,7 +8,6 @@ use nalgebra::Matrix2;
 
 use lie_ode::Options;
 
-use crate::controls::{Controls, Input};
 use crate::domain::Domain;
 use crate::error::{NoExact, SystemError};
 use crate::riccati::{
@@ -16,6 +15,7 @@ use crate::riccati::{
     integrate_projective,
 };
 use crate::system::{ClosedForm, ControlSystem, Exact, RhsError};
+use crate::{Controls, Input};
 
 /// The Riccati equation `x' = b0 + b1 x + b2 x^2` as a control system with
 /// state `x` and inputs `b0, b1, b2` (the mathematics is in [`crate::riccati`]).
@@ -39,21 +39,20 @@ fn constant_value(u: &Input) -> Option<f64> {
 }
 
 pub(crate) fn constant_segments(controls: &Controls) -> Result<Vec<(f64, [f64; 3])>, SystemError> {
-    controls.check()?;
     controls.check_arity(3)?;
     controls
-        .segments
+        .segments()
         .iter()
         .enumerate()
         .map(|(j, s)| {
             let mut b = [0.0; 3];
-            for (k, u) in s.u.iter().enumerate() {
+            for (k, u) in s.inputs().iter().enumerate() {
                 b[k] = constant_value(u).ok_or(NoExact::NotConstant {
                     segment: j + 1,
                     input: k,
                 })?;
             }
-            Ok((s.duration, b))
+            Ok((s.duration(), b))
         })
         .collect()
 }
