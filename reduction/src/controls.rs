@@ -43,6 +43,8 @@
 
 use serde_json::{Value, json};
 
+use crate::UPoly;
+
 /// A controls document or value that is not valid.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("controls{}: {detail}", location(*segment, *input))]
@@ -74,8 +76,9 @@ fn err(segment: usize, input: usize, detail: impl Into<String>) -> ControlsError
 /// One input on one segment.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Input {
-    /// `c0 + c1 s + ...` (a constant is a polynomial of degree 0).
-    Poly(Vec<f64>),
+    /// `c0 + c1 s + ...` in the local time `s` (a constant is a polynomial
+    /// of degree 0).
+    Poly(UPoly),
     /// `c0 + sum_k a_k sin(omega_k s) + b_k cos(omega_k s)`.
     Fourier {
         /// The constant term.
@@ -89,7 +92,7 @@ impl Input {
     /// The value at local time `s`.
     pub fn eval(&self, s: f64) -> f64 {
         match self {
-            Input::Poly(c) => c.iter().rev().fold(0.0, |acc, a| acc * s + a),
+            Input::Poly(p) => p.eval(s),
             Input::Fourier { c0, terms } => {
                 c0 + terms
                     .iter()
@@ -103,7 +106,7 @@ impl Input {
     /// series).
     pub fn poly(&self) -> Option<&[f64]> {
         match self {
-            Input::Poly(c) => Some(c),
+            Input::Poly(p) => Some(p.coeffs()),
             Input::Fourier { .. } => None,
         }
     }
@@ -120,17 +123,7 @@ impl Input {
     /// local variable `sigma = s - s0`.
     pub fn taylor(&self, s0: f64, degree: usize) -> Vec<f64> {
         match self {
-            Input::Poly(c) => {
-                // Shift: p(s0 + sigma) by repeated synthetic division.
-                let mut a = c.clone();
-                let n = a.len();
-                for i in 0..n {
-                    for j in (i..n - 1).rev() {
-                        a[j] += s0 * a[j + 1];
-                    }
-                }
-                a
-            }
+            Input::Poly(p) => p.shift(s0).c,
             Input::Fourier { c0, terms } => {
                 let mut out = vec![0.0; degree + 1];
                 out[0] = *c0;
@@ -152,7 +145,7 @@ impl Input {
     /// Whether every value is there and finite.
     fn is_finite(&self) -> bool {
         match self {
-            Input::Poly(c) => !c.is_empty() && c.iter().all(|x| x.is_finite()),
+            Input::Poly(p) => !p.coeffs().is_empty() && p.coeffs().iter().all(|x| x.is_finite()),
             Input::Fourier { c0, terms } => {
                 c0.is_finite()
                     && terms
@@ -164,8 +157,10 @@ impl Input {
 
     fn to_json(&self) -> Value {
         match self {
-            Input::Poly(c) if c.len() == 1 => json!(c[0]),
-            Input::Poly(c) => json!({ "poly": c }),
+            Input::Poly(p) => match p.coeffs() {
+                [c0] => json!(c0),
+                c => json!({ "poly": c }),
+            },
             Input::Fourier { c0, terms } => json!({
                 "fourier": {"c0": c0, "terms": terms.iter().map(|t| vec![t.0, t.1, t.2]).collect::<Vec<_>>()}
             }),
@@ -204,7 +199,10 @@ impl ControlSegment {
     pub fn constant(duration: f64, values: &[f64]) -> ControlSegment {
         ControlSegment::new(
             duration,
-            values.iter().map(|&x| Input::Poly(vec![x])).collect(),
+            values
+                .iter()
+                .map(|&x| Input::Poly(UPoly::constant(x)))
+                .collect(),
         )
     }
 
@@ -213,7 +211,10 @@ impl ControlSegment {
     pub fn polynomial(duration: f64, coefficients: Vec<Vec<f64>>) -> ControlSegment {
         ControlSegment::new(
             duration,
-            coefficients.into_iter().map(Input::Poly).collect(),
+            coefficients
+                .into_iter()
+                .map(|c| Input::Poly(UPoly::new(c)))
+                .collect(),
         )
     }
 
@@ -238,14 +239,17 @@ impl ControlSegment {
     /// # Examples
     ///
     /// ```
-    /// use lie_reduction::{ControlSegment, Input};
+    /// use lie_reduction::{ControlSegment, Input, UPoly};
     ///
-    /// let s = ControlSegment::new(1.0, vec![Input::Poly(vec![1.0]), Input::Poly(vec![0.0, 0.0, 2.0])]);
+    /// let s = ControlSegment::new(
+    ///     1.0,
+    ///     vec![Input::Poly(UPoly::constant(1.0)), Input::Poly(UPoly::new(vec![0.0, 0.0, 2.0]))],
+    /// );
     /// assert_eq!(s.degree(), Some(2));
     /// ```
     pub fn degree(&self) -> Option<usize> {
         self.u.iter().try_fold(0, |d, u| match u {
-            Input::Poly(c) => Some(d.max(c.len().saturating_sub(1))),
+            Input::Poly(p) => Some(d.max(p.degree())),
             Input::Fourier { .. } => None,
         })
     }
@@ -257,10 +261,10 @@ impl ControlSegment {
     pub(crate) fn coefficients_into(&self, d1: usize, out: &mut [f64]) {
         for (i, chunk) in out.chunks_exact_mut(d1).enumerate() {
             match self.u.get(i) {
-                Some(Input::Poly(p)) if p.len() <= d1 => {
+                Some(Input::Poly(p)) if p.coeffs().len() <= d1 => {
                     // (Element by element: a few values, for which
                     // `copy_from_slice` would call `memcpy`.)
-                    let padded = p.iter().chain(std::iter::repeat(&0.0));
+                    let padded = p.coeffs().iter().chain(std::iter::repeat(&0.0));
                     for (x, y) in chunk.iter_mut().zip(padded) {
                         *x = *y;
                     }
@@ -295,7 +299,12 @@ fn num(v: &Value, segment: usize, input: usize, what: &str) -> Result<f64, Contr
 fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, ControlsError> {
     let bad = |detail: String| err(segment, input, detail);
     if v.is_number() {
-        return Ok(Input::Poly(vec![num(v, segment, input, "the value")?]));
+        return Ok(Input::Poly(UPoly::constant(num(
+            v,
+            segment,
+            input,
+            "the value",
+        )?)));
     }
     let Some(obj) = v.as_object() else {
         return Err(bad(format!(
@@ -313,7 +322,7 @@ fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, Control
             .iter()
             .map(|x| num(x, segment, input, "a poly coefficient"))
             .collect::<Result<Vec<_>, _>>()?;
-        return Ok(Input::Poly(c));
+        return Ok(Input::Poly(UPoly::new(c)));
     }
     if let Some(f) = obj.get("fourier") {
         let c0 = match f.get("c0") {
@@ -580,7 +589,7 @@ mod tests {
             .map(|(m, c)| c * 0.05f64.powi(m as i32))
             .sum();
         assert!((approx - f.eval(0.45)).abs() < 1e-15);
-        let p = Input::Poly(vec![1.0, -2.0, 3.0]);
+        let p = Input::Poly(UPoly::new(vec![1.0, -2.0, 3.0]));
         let t = p.taylor(0.5, 0);
         let shifted: f64 = t
             .iter()

@@ -104,6 +104,17 @@ impl UPoly {
         UPoly { c }
     }
 
+    /// The coefficients, constant first (as given: trailing zeros are kept).
+    pub fn coeffs(&self) -> &[f64] {
+        &self.c
+    }
+
+    /// The degree as stored: the number of coefficients less one (`0` for
+    /// none), trailing zeros included.
+    pub fn degree(&self) -> usize {
+        self.c.len().saturating_sub(1)
+    }
+
     /// The coefficient of `s^k` (`0` beyond the degree).
     pub fn coeff(&self, k: usize) -> f64 {
         self.c.get(k).copied().unwrap_or(0.0)
@@ -226,6 +237,9 @@ mod tests {
         assert!((r.eval(0.7) - p.eval(-0.7)).abs() < 1e-15);
         assert_eq!(p.integrate_from(2.0).eval(0.0), 2.0);
         assert_eq!(p.coeff(9), 0.0);
+        assert_eq!(p.degree(), 4);
+        assert_eq!(p.coeffs()[1], -1.0);
+        assert_eq!(UPoly::default().degree(), 0);
         assert!((p.coefficient_norm() - 3.9).abs() < 1e-15);
     }
 }

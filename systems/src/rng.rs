@@ -37,6 +37,8 @@
 //! assert_eq!((q * 8.0).fract(), 0.0);
 //! ```
 
+use lie_reduction::UPoly;
+
 use crate::{ControlSegment, Controls, Input, SystemError};
 
 /// A seeded xorshift generator (see the module docs for the two streams).
@@ -140,7 +142,11 @@ impl SeededRng {
             .map(|_| {
                 let duration = self.grid(durations[0], durations[1], 16.0);
                 let u = (0..inputs)
-                    .map(|_| Input::Poly((0..=degree).map(|_| self.grid(-1.0, 1.0, 8.0)).collect()))
+                    .map(|_| {
+                        Input::Poly(UPoly::new(
+                            (0..=degree).map(|_| self.grid(-1.0, 1.0, 8.0)).collect(),
+                        ))
+                    })
                     .collect();
                 ControlSegment::new(duration, u)
             })

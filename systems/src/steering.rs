@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use nalgebra::{DMatrix, DVector};
 
 use lie_core::{CompiledPolys, Poly, Rational, Var};
+use lie_reduction::UPoly;
 
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
@@ -494,7 +495,7 @@ impl LieSystemSteerer {
                                 while q.len() > 1 && q.last() == Some(&0.0) {
                                     q.pop();
                                 }
-                                Input::Poly(q)
+                                Input::Poly(UPoly::new(q))
                             })
                             .collect(),
                     )

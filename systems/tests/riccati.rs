@@ -46,7 +46,7 @@ use lie_core::catalogue;
 use lie_groups::{Coordinates, GroupLaw, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{VectorField, check_axioms_at, fundamental_field_at, lie_closure};
 use lie_ode::Options;
-use lie_reduction::reduced_generator;
+use lie_reduction::{UPoly, reduced_generator};
 use lie_systems::riccati::{
     Coefficients, GeneralSolution, Mobius, MobiusAction, ParticularSolution, ProjectivePath,
     ProjectivePoint, ReductionOptions, cross_ratio, exp_trace_free, generator, input_fields,
@@ -633,9 +633,9 @@ fn non_finite_controls_are_clear_errors() {
         vec![ControlSegment::new(
             1.0,
             vec![
-                Input::Poly(vec![1.0]),
-                Input::Poly(vec![f64::INFINITY]),
-                Input::Poly(vec![0.0]),
+                Input::Poly(UPoly::constant(1.0)),
+                Input::Poly(UPoly::constant(f64::INFINITY)),
+                Input::Poly(UPoly::constant(0.0)),
             ],
         )],
         None,

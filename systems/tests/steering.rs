@@ -385,7 +385,8 @@ fn coefficient_bound(controls: &Controls) -> f64 {
         .iter()
         .flat_map(|seg| {
             seg.inputs().iter().map(move |u| match u {
-                Input::Poly(c) => c
+                Input::Poly(p) => p
+                    .coeffs()
                     .iter()
                     .enumerate()
                     .map(|(j, a)| a.abs() * seg.duration().powi(j as i32))
@@ -670,7 +671,8 @@ proptest! {
         if let Some(b) = bound {
             for seg in r.controls.segments() {
                 for u in seg.inputs() {
-                    if let Input::Poly(c) = u {
+                    if let Input::Poly(p) = u {
+                        let c = p.coeffs();
                         prop_assert!(c[0].abs() <= b * (1.0 + 1e-12), "{c:?} over {b}");
                     }
                 }

@@ -32,6 +32,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::LazyLock;
 
+use lie_reduction::UPoly;
 use lie_systems::{
     Brockett, Chained, ControlSegment, ControlSystem, Controls, ControlsError, Feedback, Input,
     InputKind, KinematicCar, Method, NoExact, ParameterError, RigidBody, SimOptions, SystemError,
@@ -97,10 +98,10 @@ fn family() -> impl Strategy<Value = Family> {
 fn input(family: Family, scale: f64) -> BoxedStrategy<Input> {
     match family {
         Family::Constant => (-1.0..=1.0f64)
-            .prop_map(move |c| Input::Poly(vec![c * scale]))
+            .prop_map(move |c| Input::Poly(UPoly::constant(c * scale)))
             .boxed(),
         Family::Polynomial => prop::collection::vec(-1.0..=1.0f64, 1..=3)
-            .prop_map(move |c| Input::Poly(c.iter().map(|a| a * scale).collect()))
+            .prop_map(move |c| Input::Poly(UPoly::new(c.iter().map(|a| a * scale).collect())))
             .boxed(),
         Family::Fourier => (
             -1.0..=1.0f64,
@@ -564,7 +565,7 @@ fn non_finite_control_values() {
             vec![ControlSegment::new(
                 1.0,
                 vec![
-                    Input::Poly(vec![0.0, bad]),
+                    Input::Poly(UPoly::new(vec![0.0, bad])),
                     Input::Fourier {
                         c0: 0.0,
                         terms: vec![(1.0, 0.0, 0.0)],
@@ -588,7 +589,7 @@ fn non_finite_control_values() {
             vec![ControlSegment::new(
                 1.0,
                 vec![
-                    Input::Poly(vec![0.0]),
+                    Input::Poly(UPoly::constant(0.0)),
                     Input::Fourier {
                         c0: 0.0,
                         terms: vec![(bad, 1.0, 0.0)],

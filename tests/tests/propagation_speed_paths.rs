@@ -32,7 +32,7 @@ use std::sync::{Arc, LazyLock};
 
 use lie_core::{CompiledPolys, Poly, Var, catalogue};
 use lie_reduction::{LANES, PropagationScratch};
-use lie_reduction::{Propagator, WeiNorman};
+use lie_reduction::{Propagator, UPoly, WeiNorman};
 use lie_systems::{
     Brockett, Chained, ControlSegment, ControlSystem, Controls, Input, RigidBody, batch,
 };
@@ -355,7 +355,7 @@ fn batch_of_mixed_degrees_and_fourier_inputs_matches_solve() {
     let rb = RigidBody::new();
     let ls = rb.lie_system();
     let seg = ControlSegment::new;
-    let poly = |c: &[f64]| Input::Poly(c.to_vec());
+    let poly = |c: &[f64]| Input::Poly(UPoly::new(c.to_vec()));
     // The first segment is constant, later ones quadratic: the degree is
     // found while propagating, and the job redone at degree 2.
     let mut mixed: Vec<ControlSegment> = vec![seg(0.5, vec![poly(&[1.0]), poly(&[-0.5])])];

@@ -49,8 +49,8 @@ pub(super) fn exact_reference(
         }
         for (k, &a) in inputs.iter().enumerate() {
             let coeffs = match &seg.inputs()[k] {
-                Input::Poly(c) => c.clone(),
-                Input::Fourier { .. } => Vec::new(),
+                Input::Poly(p) => p.coeffs(),
+                Input::Fourier { .. } => &[],
             };
             for j in 0..=degree {
                 map.insert(

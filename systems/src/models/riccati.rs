@@ -32,7 +32,10 @@ pub struct Riccati;
 
 fn constant_value(u: &Input) -> Option<f64> {
     match u {
-        Input::Poly(c) if !c.is_empty() && c[1..].iter().all(|v| *v == 0.0) => Some(c[0]),
+        Input::Poly(p) => match p.coeffs() {
+            [c0, rest @ ..] if rest.iter().all(|v| *v == 0.0) => Some(*c0),
+            _ => None,
+        },
         Input::Fourier { c0, terms } if terms.iter().all(|t| t.1 == 0.0 && t.2 == 0.0) => Some(*c0),
         _ => None,
     }

@@ -94,7 +94,7 @@ fn wei_norman() -> Result<&'static ClosedFormWeiNorman, SystemError> {
 /// `(omega, v(t))` of one segment as exponential polynomials, or why not.
 fn segment_inputs(j: usize, s: &ControlSegment) -> Result<[ExpPoly; 3], SystemError> {
     let poly = |k: usize| match &s.inputs()[k] {
-        Input::Poly(p) => Ok(p.clone()),
+        Input::Poly(p) => Ok(p.coeffs()),
         Input::Fourier { .. } => Err(SystemError::from(NoExact::Fourier {
             segment: j + 1,
             input: k + 1,

@@ -51,7 +51,7 @@ impl Local {
             let mut b: [UPoly; 2] = Default::default();
             for i in 0..2 {
                 b[i] = match &seg.inputs()[i] {
-                    Input::Poly(c) if !c.is_empty() => UPoly::new(c.clone()),
+                    Input::Poly(p) if !p.coeffs().is_empty() => p.clone(),
                     _ => {
                         return Err(PlanError::System(SystemError::Controls(ControlsError {
                             segment: k + 1,
@@ -88,7 +88,7 @@ impl Local {
 
     /// The controls up to local time `s` of segment `k` (`None` if empty).
     pub(super) fn prefix(&self, k: usize, s: f64) -> Option<Controls> {
-        let inputs = |g: &Seg| vec![Input::Poly(g.b[0].c.clone()), Input::Poly(g.b[1].c.clone())];
+        let inputs = |g: &Seg| vec![Input::Poly(g.b[0].clone()), Input::Poly(g.b[1].clone())];
         let mut segments: Vec<ControlSegment> = self.segs[..k]
             .iter()
             .map(|g| ControlSegment::new(g.dur, inputs(g)))
@@ -111,13 +111,7 @@ pub(super) fn reversed(c: &Controls) -> Option<Controls> {
                 .inputs()
                 .iter()
                 .map(|u| match u {
-                    Input::Poly(p) => Input::Poly(
-                        UPoly::new(p.clone())
-                            .shift(g.duration())
-                            .reflect()
-                            .scale(-1.0)
-                            .c,
-                    ),
+                    Input::Poly(p) => Input::Poly(p.shift(g.duration()).reflect().scale(-1.0)),
                     other => other.clone(),
                 })
                 .collect();
@@ -199,9 +193,9 @@ impl Planner {
                         .iter()
                         .enumerate()
                         .map(|(i, u)| match u {
-                            Input::Poly(c) => {
+                            Input::Poly(p) => {
                                 let f = if i == 0 { mu } else { 1.0 / mu };
-                                Input::Poly(c.iter().map(|a| a * f).collect())
+                                Input::Poly(p.scale(f))
                             }
                             other => other.clone(),
                         })
