@@ -106,7 +106,7 @@ fn segment_inputs(j: usize, s: &ControlSegment) -> Result<[ExpPoly; 3], SystemEr
     }
     Ok([
         ExpPoly::constant(turn.first().copied().unwrap_or(0.0)),
-        ExpPoly::polynomial(&speed),
+        ExpPoly::polynomial(speed),
         ExpPoly::zero(),
     ])
 }
