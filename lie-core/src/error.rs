@@ -210,6 +210,19 @@ pub enum Error {
         /// What is wrong and what was expected.
         message: String,
     },
+    /// A polynomial product or power whose exponents would pass `u32::MAX`,
+    /// or whose size (estimated before the work) passes the limit.
+    #[error(
+        "the polynomial {what} is too large: {requested} exceeds the limit of {limit}; write a smaller power"
+    )]
+    PolynomialSize {
+        /// `degree` (an exponent) or `terms` (the estimated term count).
+        what: &'static str,
+        /// The degree or estimated term count asked for.
+        requested: u128,
+        /// The limit.
+        limit: u128,
+    },
     /// A file could not be read.
     #[error("cannot read '{file}': {reason}")]
     Io {

@@ -26,6 +26,10 @@
 //! the local time `s` of the segment. `"inputs"` (optional) says whether the
 //! values are the chained-form inputs or the physical ones (the car).
 //!
+//! Limits, checked before the work: at most [`Controls::MAX_SEGMENTS`]
+//! segments, a document of at most [`Controls::MAX_DOCUMENT_BYTES`] bytes,
+//! and a finite total duration.
+//!
 //! # Examples
 //!
 //! ```
@@ -282,6 +286,20 @@ pub struct Controls {
     kind: Option<InputKind>,
 }
 
+fn check_segment_count(n: usize) -> Result<(), ControlsError> {
+    if n > Controls::MAX_SEGMENTS {
+        return Err(err(
+            0,
+            0,
+            format!(
+                "{n} segments exceed the limit of {} (Controls::MAX_SEGMENTS); split the controls into several runs, each starting where the last ended",
+                Controls::MAX_SEGMENTS
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn num(v: &Value, segment: usize, input: usize, what: &str) -> Result<f64, ControlsError> {
     let x = v.as_f64().ok_or_else(|| {
         err(
@@ -354,13 +372,23 @@ fn parse_input(v: &Value, segment: usize, input: usize) -> Result<Input, Control
 }
 
 impl Controls {
+    /// The most segments controls may have (2^20): each costs a propagation
+    /// step and its share of the output, so a run of more is split into
+    /// several runs (each starting where the last ended).
+    pub const MAX_SEGMENTS: usize = 1 << 20;
+
+    /// The largest controls document read (64 MiB): its parsed form takes
+    /// several times its size in memory.
+    pub const MAX_DOCUMENT_BYTES: usize = 1 << 26;
+
     /// Validated controls of `segments`, with the kind of inputs if known.
     ///
     /// # Errors
     ///
     /// [`ControlsError`] naming the segment and input: no segments, a
-    /// non-positive or non-finite duration, segments with different numbers
-    /// of inputs, a missing or non-finite value.
+    /// non-positive or non-finite duration, a total duration that is not
+    /// finite, more than [`Controls::MAX_SEGMENTS`] segments, segments with
+    /// different numbers of inputs, a missing or non-finite value.
     pub fn new(
         segments: Vec<ControlSegment>,
         kind: Option<InputKind>,
@@ -368,6 +396,7 @@ impl Controls {
         if segments.is_empty() {
             return Err(err(0, 0, "there are no segments"));
         }
+        check_segment_count(segments.len())?;
         let arity = segments[0].u.len();
         for (j, s) in segments.iter().enumerate() {
             if !(s.duration.is_finite() && s.duration > 0.0) {
@@ -386,6 +415,17 @@ impl Controls {
             }
             if let Some(k) = s.u.iter().position(|u| !u.is_finite()) {
                 return Err(err(j + 1, k + 1, "a value is missing or not finite"));
+            }
+        }
+        let mut total = 0.0f64;
+        for (j, s) in segments.iter().enumerate() {
+            total += s.duration;
+            if !total.is_finite() {
+                return Err(err(
+                    j + 1,
+                    0,
+                    "the total duration up to this segment overflows (is not finite)",
+                ));
             }
         }
         Ok(Controls { segments, kind })
@@ -437,6 +477,17 @@ impl Controls {
     /// missing fields, non-finite values, non-positive durations, segments
     /// with different numbers of inputs.
     pub fn from_json(text: &str) -> Result<Controls, ControlsError> {
+        if text.len() > Controls::MAX_DOCUMENT_BYTES {
+            return Err(err(
+                0,
+                0,
+                format!(
+                    "the document has {} bytes, more than the limit of {} (Controls::MAX_DOCUMENT_BYTES); split the controls into several runs",
+                    text.len(),
+                    Controls::MAX_DOCUMENT_BYTES
+                ),
+            ));
+        }
         let v: Value =
             serde_json::from_str(text).map_err(|e| err(0, 0, format!("not valid JSON: {e}")))?;
         Controls::from_value(&v)
@@ -467,6 +518,7 @@ impl Controls {
         if segs.is_empty() {
             return Err(err(0, 0, "there are no segments"));
         }
+        check_segment_count(segs.len())?;
         let mut segments = Vec::with_capacity(segs.len());
         for (j, s) in segs.iter().enumerate() {
             let seg = j + 1;

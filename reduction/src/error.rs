@@ -110,6 +110,19 @@ pub enum ReductionError {
         /// Got.
         got: usize,
     },
+    /// Work whose estimate (terms of the exact polynomials, before they are
+    /// built) exceeds a documented limit.
+    #[error("{what}: an estimated {requested} terms exceed the limit of {limit}; {instead}")]
+    WorkLimit {
+        /// What would be derived.
+        what: String,
+        /// The estimated number of terms.
+        requested: u128,
+        /// The limit.
+        limit: u128,
+        /// What to do instead.
+        instead: &'static str,
+    },
     /// The reduced equation left the subalgebra (a bug or an invalid section).
     #[error("the reduced equation is not in the subalgebra h: component {component} is {value}")]
     NotInSubalgebra {

@@ -318,14 +318,41 @@ impl Factored {
     }
 }
 
+/// A bound on the terms of `eq` with `subs` substituted: the product of
+/// the sizes of the factors of each monomial, summed (saturating).
+fn step_estimate<'a>(
+    terms: impl Iterator<Item = (&'a lie_core::Monomial, &'a lie_core::Rational)>,
+    subs: &HashMap<Var, Poly>,
+) -> u128 {
+    let mut sum: u128 = 1;
+    for (m, _) in terms {
+        let mut prod: u128 = 1;
+        for &(v, e) in m.pairs() {
+            let size = subs.get(&v).map_or(1, |p| p.n_terms().max(1)) as u128;
+            for _ in 0..e {
+                prod = prod.saturating_mul(size);
+            }
+        }
+        sum = sum.saturating_add(prod);
+    }
+    sum
+}
+
 impl Propagator {
+    /// The most terms the closed form of a propagator may have (estimated
+    /// step by step before each is built): 3 million, about a gigabyte of
+    /// exact polynomials and their compiled forms.
+    pub const MAX_TERMS: u128 = 3_000_000;
+
     /// Derives the propagator of `wn` for controls of degree at most
     /// `degree` on each segment.
     ///
     /// # Errors
     ///
     /// [`ReductionError::NotByQuadratures`] if no order of integration
-    /// exists.
+    /// exists; [`ReductionError::WorkLimit`] if the closed form would have
+    /// more than [`Propagator::MAX_TERMS`] terms (estimated before each
+    /// step is built).
     pub fn new(wn: &WeiNorman, degree: usize) -> Result<Propagator, ReductionError> {
         let n = wn.v_vars().len();
         let seq = integration_order(wn)?;
@@ -350,7 +377,24 @@ impl Propagator {
             subs.insert(wn.b_vars()[k], bk);
         }
         let mut solution: Vec<Poly> = vec![Poly::zero(); n];
+        let mut total: u128 = 0;
         for &k in &seq {
+            // Before each step, a bound on its size from the sizes already
+            // built: a monomial `v^e b^f` of the equation becomes at most
+            // `prod |v_i|^e_i (degree + 1)^f` terms.
+            let estimate = step_estimate(wn.equations()[k].terms(), &subs);
+            total = total.saturating_add(estimate);
+            if total > Propagator::MAX_TERMS {
+                return Err(ReductionError::WorkLimit {
+                    what: format!(
+                        "the exact propagator for controls of degree {degree} ({} of the Wei-Norman closed form)",
+                        wn.v_vars()[k].name()
+                    ),
+                    requested: total,
+                    limit: Propagator::MAX_TERMS,
+                    instead: "use controls of lower degree, more segments of lower degree, or --method direct",
+                });
+            }
             let integrand = wn.equations()[k].substitute(&subs);
             let vk = &Poly::var(w[k]) + &integrand.integrate(s);
             subs.insert(wn.v_vars()[k], vk.clone());

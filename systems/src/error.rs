@@ -92,6 +92,43 @@ pub enum SystemError {
         /// Newton iterations used.
         iterations: usize,
     },
+    /// A steering result that cannot be trusted: its endpoint, recomputed
+    /// from the controls as returned, misses the goal or leaves the domain.
+    #[error("steering failed: {cause} (endpoint error {error:.3e}, tolerance {tolerance:.1e})")]
+    SteeringInexact {
+        /// The endpoint error of the controls as returned (NaN if not
+        /// computable).
+        error: f64,
+        /// The tolerance it was held to.
+        tolerance: f64,
+        /// Why, and what to do instead.
+        cause: String,
+    },
+    /// A value that overflowed to infinity or NaN during a computation.
+    #[error(
+        "the {what} is not finite at t = {t} (segment {segment}): the values overflow f64; use smaller controls or a shorter duration"
+    )]
+    NonFinite {
+        /// What overflowed (`state`, `control`, ...).
+        what: &'static str,
+        /// The time of the first non-finite value.
+        t: f64,
+        /// Its 1-based segment.
+        segment: usize,
+    },
+    /// A request whose work or memory exceeds a documented limit, caught
+    /// before the work starts.
+    #[error("{what}: {requested} exceeds the limit of {limit}; {instead}")]
+    Limit {
+        /// The limited quantity.
+        what: &'static str,
+        /// The value asked for (or the estimate of the work it needs).
+        requested: u64,
+        /// The limit.
+        limit: u64,
+        /// What to do instead.
+        instead: &'static str,
+    },
     /// An error of the reduction layer on one segment of the controls.
     #[error("segment {segment}: {source}")]
     InSegment {

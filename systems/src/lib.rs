@@ -91,7 +91,7 @@ pub use planning::{
 };
 pub use plot::{plot_car_path, plot_states};
 pub use rng::SeededRng;
-pub use simulate::{Method, SimOptions, Trajectory, sample_times, simulate};
+pub use simulate::{MAX_SAMPLE_VALUES, Method, SimOptions, Trajectory, sample_times, simulate};
 pub use state::{state_difference, state_distance, wrap_angle};
 pub use steering::{LieSystemSteerer, SteerOptions, SteerResult, Steerer, steer};
 pub use system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, Feedback, RhsError};

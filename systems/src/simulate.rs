@@ -3,9 +3,17 @@
 
 use lie_ode::{self as ode, Options};
 
+use crate::domain::{Constraint, Domain};
 use crate::error::{NoExact, ParameterError, SystemError};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
+
+/// The most sample values (`(samples + 1) * (states + 1)` numbers) one
+/// simulation returns by default ([`SimOptions::max_sample_values`] sets
+/// another): 2^25 numbers, 256 MiB of `f64`s (and several times that as
+/// JSON). The samples are output points only (the accuracy does not depend
+/// on them), so a larger request is an error asking for fewer.
+pub const MAX_SAMPLE_VALUES: u64 = 1 << 25;
 
 /// How to simulate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,6 +51,7 @@ pub struct SimOptions {
     method: Method,
     inputs: Option<InputKind>,
     samples: usize,
+    max_values: u64,
     rtol: f64,
     atol: f64,
 }
@@ -55,6 +64,7 @@ impl SimOptions {
             method,
             inputs: None,
             samples: 100,
+            max_values: MAX_SAMPLE_VALUES,
             rtol: 1e-12,
             atol: 1e-14,
         }
@@ -64,13 +74,24 @@ impl SimOptions {
     ///
     /// # Errors
     ///
-    /// [`ParameterError::Samples`] for `samples = 0`.
+    /// [`ParameterError::Samples`] for `samples = 0` or `samples + 1`
+    /// not representable ([`simulate`] checks the size of the output
+    /// against [`MAX_SAMPLE_VALUES`] before it starts).
     pub fn samples(mut self, samples: usize) -> Result<SimOptions, SystemError> {
-        if samples == 0 {
+        if samples == 0 || samples == usize::MAX {
             return Err(ParameterError::Samples(samples).into());
         }
         self.samples = samples;
         Ok(self)
+    }
+
+    /// With another limit on the output size (`(samples + 1) * (states +
+    /// 1)` numbers; default [`MAX_SAMPLE_VALUES`]), for an expert with the
+    /// memory to spare.
+    #[must_use]
+    pub fn max_sample_values(mut self, limit: u64) -> SimOptions {
+        self.max_values = limit;
+        self
     }
 
     /// With the relative and absolute tolerances of the direct method.
@@ -221,6 +242,7 @@ pub fn simulate(
             system: system.name().into(),
         });
     }
+    check_work(n, controls, opts)?;
     let times = sample_times(controls.total_time(), opts.samples);
     let mut states = match (opts.method, exact, kind) {
         (Method::Exact, Exact::Feedback(fb), InputKind::Chained) => {
@@ -262,10 +284,77 @@ pub fn simulate(
             direct(system, feedback, x0, controls, &times, opts)?
         }
     };
+    check_finite(system.domain(), controls, &times, &states)?;
     for s in &mut states {
         system.domain().normalise(s);
     }
     Ok(Trajectory { t: times, states })
+}
+
+/// The limits checked before a simulation starts: the size of the output
+/// ([`MAX_SAMPLE_VALUES`]) and a total duration that is finite.
+fn check_work(n: usize, controls: &Controls, opts: &SimOptions) -> Result<(), SystemError> {
+    let values = (opts.samples as u64)
+        .saturating_add(1)
+        .saturating_mul(n as u64 + 1);
+    if values > opts.max_values {
+        return Err(SystemError::Limit {
+            what: "the output size (samples + 1) x (states + 1)",
+            requested: values,
+            limit: opts.max_values,
+            instead: "ask for fewer --samples (they are output points: the accuracy does not depend on them)",
+        });
+    }
+    let total = controls.total_time();
+    if !total.is_finite() {
+        let mut start = 0.0f64;
+        let segment = controls
+            .segments()
+            .iter()
+            .position(|s| {
+                start += s.duration();
+                !start.is_finite()
+            })
+            .map_or(0, |j| j + 1);
+        return Err(SystemError::NonFinite {
+            what: "total duration",
+            t: total,
+            segment,
+        });
+    }
+    Ok(())
+}
+
+/// The first sample that is NaN, or infinite in a coordinate that is not
+/// an affine chart (the Riccati equation's `x` is infinite at a pole, which
+/// the exact method passes through), is an error naming its time and
+/// segment: overflow is never returned as a result.
+fn check_finite(
+    domain: &Domain,
+    controls: &Controls,
+    times: &[f64],
+    states: &[Vec<f64>],
+) -> Result<(), SystemError> {
+    let chart = |i: usize| {
+        domain
+            .constraints()
+            .iter()
+            .any(|c| matches!(c, Constraint::Finite { coordinate, .. } if *coordinate == i))
+    };
+    let bad = states.iter().position(|x| {
+        x.iter()
+            .enumerate()
+            .any(|(i, v)| v.is_nan() || (v.is_infinite() && !chart(i)))
+    });
+    if let Some(k) = bad {
+        let t = times.get(k).copied().unwrap_or(f64::NAN);
+        return Err(SystemError::NonFinite {
+            what: "state",
+            t,
+            segment: controls.locate(t).0 + 1,
+        });
+    }
+    Ok(())
 }
 
 fn direct(

@@ -45,9 +45,26 @@ pub fn state_difference(periodic: &[usize], a: &[f64], b: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// The largest `|component|` of [`state_difference`].
+/// The largest `|component|` of [`state_difference`]; NaN if any component
+/// is NaN (a NaN is never dropped as `f64::max` would drop it).
+///
+/// # Examples
+///
+/// ```
+/// let d = lie_systems::state_distance(&[], &[1.0, f64::NAN], &[0.0, 0.0]);
+/// assert!(d.is_nan());
+/// ```
 pub fn state_distance(periodic: &[usize], a: &[f64], b: &[f64]) -> f64 {
-    state_difference(periodic, a, b)
-        .iter()
-        .fold(0.0f64, |m, d| m.max(d.abs()))
+    max_abs(&state_difference(periodic, a, b))
+}
+
+/// The largest `|v|` of `values` (0 for none), NaN if any is NaN.
+pub(crate) fn max_abs(values: &[f64]) -> f64 {
+    values.iter().fold(0.0f64, |m, v| {
+        if m.is_nan() || v.is_nan() {
+            f64::NAN
+        } else {
+            m.max(v.abs())
+        }
+    })
 }

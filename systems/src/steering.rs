@@ -1,6 +1,7 @@
 //! Exact steering of nilpotent Lie systems.
 
 use std::collections::HashMap;
+use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 
@@ -10,7 +11,7 @@ use lie_reduction::UPoly;
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
-use crate::state::{state_difference, state_distance};
+use crate::state::{max_abs, state_difference, state_distance, wrap_angle};
 use crate::system::{ClosedFormSteering, ControlSystem, Exact};
 use crate::{ControlSegment, Controls, Input, InputKind};
 
@@ -285,7 +286,7 @@ impl LieSystemSteerer {
         let p = self.parameters();
         let idx: Vec<usize> = (0..p).filter(|&q| free[q]).collect();
         let m = idx.len();
-        let scale = 1.0 + x1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let scale = goal_scale(&self.periodic, x1);
         let tol = opts.tol * scale;
         let accept = tol * ACCEPT_FACTOR;
         let mut jac = DMatrix::zeros(self.n, p);
@@ -316,7 +317,7 @@ impl LieSystemSteerer {
             let mut stalls = 0;
             let x = self.endpoint(&c, x0, Some(&mut jac));
             let mut r = self.residual(&x, x1);
-            let mut err = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut err = max_abs(&r);
             for _ in 0..opts.max_iterations {
                 if err < tol {
                     break;
@@ -351,7 +352,7 @@ impl LieSystemSteerer {
                 let mut tjac = DMatrix::zeros(self.n, p);
                 let tx = self.endpoint(&trial, x0, Some(&mut tjac));
                 let tr = self.residual(&tx, x1);
-                let terr = tr.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let terr = max_abs(&tr);
                 if terr.is_finite() && terr < err {
                     c = trial;
                     r = tr;
@@ -411,9 +412,13 @@ impl LieSystemSteerer {
     ) -> Result<SteerResult, SystemError> {
         check_points(self.n, x0, x1)?;
         check_bound(opts.bound)?;
+        // Angles of the goal are reduced to (-pi, pi] first: the endpoint
+        // is compared with them modulo 2 pi, and a huge angle would
+        // otherwise inflate the tolerance and the rounding of differences.
+        let x1 = &reduce_angles(&self.periodic, x1);
         let p = self.parameters();
         let d = self.degree;
-        let scale = 1.0 + x1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = goal_scale(&self.periodic, x1);
         // Segments: (coefficients of every input, duration 1).
         let (segments, err, iterations) = if self.chained {
             let dx1 = x1[0] - x0[0];
@@ -503,14 +508,29 @@ impl LieSystemSteerer {
                 .collect(),
             Some(InputKind::Chained),
         )?;
+        // The endpoint and its error are recomputed from the controls as
+        // returned (the time-scaled coefficients, which may have underflowed
+        // or overflowed), never from the unscaled ones.
         let mut final_state = x0.to_vec();
-        for c in &segments {
-            final_state = self.endpoint(c, &final_state, None);
+        for seg in controls.segments() {
+            let c = self.unit_coefficients(seg);
+            final_state = self.endpoint(&c, &final_state, None);
         }
-        let error = self
-            .residual(&final_state, x1)
-            .iter()
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let error = max_abs(&self.residual(&final_state, x1));
+        let tolerance = opts.tol * scale * ACCEPT_FACTOR;
+        if !(error < tolerance) {
+            return Err(SystemError::SteeringInexact {
+                error,
+                tolerance,
+                cause: if t > 1.0 {
+                    format!(
+                        "the controls time-scaled by {t:.3e} to meet the bound lose their coefficients to underflow or overflow; give a larger --bound"
+                    )
+                } else {
+                    "the endpoint of the controls as returned is not accurate in floating point (the goal is too far or too close to the edge of the domain)".into()
+                },
+            });
+        }
         Ok(SteerResult {
             controls,
             final_state,
@@ -518,6 +538,89 @@ impl LieSystemSteerer {
             iterations,
         })
     }
+
+    /// The coefficients on `[0, 1]` of a segment of duration `T`: the path
+    /// of `b(s)` on `[0, T]` is that of `T b(T s)` on `[0, 1]`, so
+    /// `c_j = q_j T^(j+1)` (products taken one factor at a time, so that
+    /// they stay finite whenever the result is).
+    fn unit_coefficients(&self, seg: &ControlSegment) -> Vec<f64> {
+        let d1 = self.degree + 1;
+        let t = seg.duration();
+        let mut c = vec![0.0; self.parameters()];
+        for (k, input) in seg.inputs().iter().enumerate().take(self.inputs) {
+            let q = input.poly().unwrap_or(&[]);
+            for (j, slot) in c[k * d1..(k + 1) * d1].iter_mut().enumerate() {
+                // A coefficient beyond the degree cannot be represented.
+                let Some(&qj) = q.get(j) else { continue };
+                let mut v = qj;
+                for _ in 0..=j {
+                    v *= t;
+                }
+                *slot = v;
+            }
+            if q.len() > d1 {
+                c[k * d1] = f64::NAN;
+            }
+        }
+        c
+    }
+}
+
+/// `1 + max |x_i|` over the non-periodic coordinates, `pi` standing for
+/// each angle: the scale of the stopping tolerance.
+fn goal_scale(periodic: &[usize], x: &[f64]) -> f64 {
+    let v: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| if periodic.contains(&i) { PI } else { *v })
+        .collect();
+    1.0 + max_abs(&v)
+}
+
+/// `x` with its angles reduced to `(-pi, pi]`.
+fn reduce_angles(periodic: &[usize], x: &[f64]) -> Vec<f64> {
+    x.iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            if periodic.contains(&i) {
+                wrap_angle(v)
+            } else {
+                v
+            }
+        })
+        .collect()
+}
+
+/// Accepts a steering result in the system's own coordinates: a state
+/// inside the domain, within `opts.tol * ACCEPT_FACTOR` of the goal
+/// relative to its size (NaN never passes).
+fn accept_in_system(
+    domain: &crate::Domain,
+    periodic: &[usize],
+    final_state: &[f64],
+    goal: &[f64],
+    opts: &SteerOptions,
+) -> Result<f64, SystemError> {
+    if let Err(v) = domain.check(final_state) {
+        return Err(SystemError::SteeringInexact {
+            error: f64::NAN,
+            tolerance: 0.0,
+            cause: format!(
+                "the endpoint {final_state:?} in the system's coordinates is outside the domain ({v}): the goal is too close to the edge of the domain"
+            ),
+        });
+    }
+    let goal = reduce_angles(periodic, goal);
+    let error = state_distance(periodic, final_state, &goal);
+    let tolerance = opts.tol * goal_scale(periodic, &goal) * ACCEPT_FACTOR;
+    if !(error < tolerance) {
+        return Err(SystemError::SteeringInexact {
+            error,
+            tolerance,
+            cause: "the endpoint mapped back to the system's coordinates misses the goal (the goal is too close to the edge of the domain, or too far for floating point)".into(),
+        });
+    }
+    Ok(error)
 }
 
 /// Exact steering for a [`ControlSystem`]: the chained method for the
@@ -611,7 +714,7 @@ impl<'a> Steerer<'a> {
                     .expect("closed-form steering comes with a closed form");
                 let mut final_state = closed.states(x0, &controls, &[t])?.remove(0);
                 domain.normalise(&mut final_state);
-                let error = state_distance(periodic, &final_state, x1);
+                let error = accept_in_system(domain, periodic, &final_state, x1, opts)?;
                 return Ok(SteerResult {
                     controls,
                     final_state,
@@ -625,7 +728,8 @@ impl<'a> Steerer<'a> {
                 let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
                 let mut r = steerer.steer(&z0, &z1, opts)?;
                 r.final_state = fb.from_new(&r.final_state);
-                r.error = state_distance(periodic, &r.final_state, x1);
+                domain.normalise(&mut r.final_state);
+                r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts)?;
                 Ok(r)
             }
             _ => {
@@ -634,6 +738,7 @@ impl<'a> Steerer<'a> {
                     r.controls = r.controls.with_kind(None);
                 }
                 domain.normalise(&mut r.final_state);
+                r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts)?;
                 Ok(r)
             }
         }

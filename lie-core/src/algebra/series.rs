@@ -32,16 +32,64 @@ use crate::linalg::kernel;
 impl LieAlgebra {
     /// The span of all brackets `[u, w]`, `u` in `a`, `w` in `b`.
     pub fn bracket_span(&self, a: &Subspace, b: &Subspace) -> Subspace {
+        // Sparse: ad(u) as its non-zero columns j -> [u, a_j], then
+        // [u, w] = sum_j w_j [u, a_j] over those columns only.
+        let n = self.dim();
         let mut v = Vec::new();
         for u in a.basis() {
+            let cols = self.ad_columns(u);
+            if cols.is_empty() {
+                continue;
+            }
             for w in b.basis() {
-                let br = self.bracket(u, w);
-                if br.iter().any(|c| !c.is_zero()) {
+                // Allocated on the first contribution only: most pairs of
+                // sparse vectors bracket to zero.
+                let mut br: Option<Vec<Rational>> = None;
+                for (j, col) in &cols {
+                    let wj = &w[*j];
+                    if wj.is_zero() {
+                        continue;
+                    }
+                    let br = br.get_or_insert_with(|| vec![Rational::ZERO; n]);
+                    for (k, c) in col {
+                        br[*k] = &br[*k] + &(c * wj);
+                    }
+                }
+                if let Some(br) = br.filter(|br| br.iter().any(|c| !c.is_zero())) {
                     v.push(br);
                 }
             }
         }
-        Subspace::span(self.dim(), &v)
+        Subspace::span(n, &v)
+    }
+
+    /// The non-zero columns of `ad(u)`: `(j, the non-zero (k, [u, a_j]_k))`.
+    fn ad_columns(&self, u: &[Rational]) -> Vec<(usize, Vec<(usize, Rational)>)> {
+        let mut cols: std::collections::BTreeMap<usize, Vec<Rational>> =
+            std::collections::BTreeMap::new();
+        let n = self.dim();
+        for (i, ui) in u.iter().enumerate() {
+            if ui.is_zero() {
+                continue;
+            }
+            for (j, entries) in self.row(i) {
+                let col = cols.entry(*j).or_insert_with(|| vec![Rational::ZERO; n]);
+                for (k, c, _) in entries {
+                    col[*k] = &col[*k] + &(c * ui);
+                }
+            }
+        }
+        cols.into_iter()
+            .map(|(j, col)| {
+                let nz: Vec<(usize, Rational)> = col
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(_, c)| !c.is_zero())
+                    .collect();
+                (j, nz)
+            })
+            .filter(|(_, nz)| !nz.is_empty())
+            .collect()
     }
 
     /// The whole algebra as a subspace.
@@ -69,21 +117,55 @@ impl LieAlgebra {
     /// `{x : [x, a_j] ∈ z for all j}`.
     fn centralizer_modulo(&self, z: &Subspace) -> Subspace {
         let n = self.dim();
-        // The linear map x -> (z.reduce([x, a_j]))_j, as rows over x.
-        let mut rows = Vec::new();
-        for j in 0..n {
-            // Column i of this block is z.reduce([a_i, a_j]).
-            let cols: Vec<Vec<Rational>> = (0..n)
-                .map(|i| z.reduce(&self.bracket_basis(i, j)))
-                .collect();
-            for k in 0..n {
-                let row: Vec<Rational> = (0..n).map(|i| cols[i][k].clone()).collect();
-                if row.iter().any(|c| !c.is_zero()) {
-                    rows.push(row);
+        // The linear map x -> (z.reduce([x, a_j]))_j, one row per
+        // (j, component k), column i; only non-zero brackets contribute.
+        // Columns that appear in no row are free: their unit vectors are in
+        // the kernel without elimination.
+        let mut by_row: std::collections::BTreeMap<(usize, usize), Vec<(usize, Rational)>> =
+            std::collections::BTreeMap::new();
+        for i in 0..n {
+            for (j, _) in self.row(i) {
+                let r = z.reduce(&self.bracket_basis(i, *j));
+                for (k, c) in r.into_iter().enumerate() {
+                    if !c.is_zero() {
+                        by_row.entry((*j, k)).or_default().push((i, c));
+                    }
                 }
             }
         }
-        Subspace::span(n, &kernel(&rows, n))
+        let mut involved: Vec<usize> = by_row.values().flatten().map(|(i, _)| *i).collect();
+        involved.sort_unstable();
+        involved.dedup();
+        let pos = |i: usize| involved.binary_search(&i).expect("involved");
+        let m = involved.len();
+        let rows: Vec<Vec<Rational>> = by_row
+            .values()
+            .map(|entries| {
+                let mut row = vec![Rational::ZERO; m];
+                for (i, c) in entries {
+                    row[pos(*i)] = c.clone();
+                }
+                row
+            })
+            .collect();
+        let mut basis: Vec<Vec<Rational>> = kernel(&rows, m)
+            .into_iter()
+            .map(|x| {
+                let mut full = vec![Rational::ZERO; n];
+                for (p, c) in x.into_iter().enumerate() {
+                    full[involved[p]] = c;
+                }
+                full
+            })
+            .collect();
+        let free: Vec<usize> = (0..n)
+            .filter(|i| involved.binary_search(i).is_err())
+            .collect();
+        if basis.is_empty() {
+            return Subspace::coordinate(n, &free);
+        }
+        basis.extend(free.iter().map(|&i| crate::linalg::unit(n, i)));
+        Subspace::span(n, &basis)
     }
 
     /// The centre `{x : [x, g] = 0}`.

@@ -146,21 +146,25 @@ pub struct LieAlgebra {
     name: String,
     basis: Vec<String>,
     vars: Vec<Var>,
-    /// For every ordered pair: the non-zero `(k, c_ij^k, c_ij^k as f64)`,
-    /// sorted by `k`, at `i*n + j`. Sparse, so large graded algebras
-    /// (free nilpotent ones) stay small.
-    table: Vec<Vec<(usize, Rational, f64)>>,
+    /// Row `i`: the `j` (sorted) with `[a_i, a_j] != 0`, each with the
+    /// non-zero `(k, c_ij^k, c_ij^k as f64)` sorted by `k`. Sparse in both
+    /// the pairs and the entries, so storage and every loop over the table
+    /// cost what its non-zero entries cost (an abelian algebra of any
+    /// dimension is a list of empty rows).
+    rows: Vec<Vec<(usize, Entries)>>,
 }
 
-/// Upper-triangle brackets: at `i*n + j` (`i < j`) the non-zero
-/// `(k, c_ij^k)`.
-type Upper = Vec<Vec<(usize, Rational)>>;
+/// The non-zero `(k, c_ij^k, c_ij^k as f64)` of one bracket.
+type Entries = Vec<(usize, Rational, f64)>;
+
+/// Upper-triangle brackets: `(i, j, non-zero (k, c_ij^k))`, `i < j`.
+type Upper = Vec<(usize, usize, Vec<(usize, Rational)>)>;
 
 impl PartialEq for LieAlgebra {
     /// Equal basis names and structure constants (the display name is not
     /// compared).
     fn eq(&self, other: &Self) -> bool {
-        self.basis == other.basis && self.table == other.table
+        self.basis == other.basis && self.rows == other.rows
     }
 }
 
@@ -217,7 +221,7 @@ impl LieAlgebra {
             return Err(Error::TableShape { dim: n });
         }
         let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
-        let mut upper: Upper = vec![Vec::new(); n * n];
+        let mut upper: Upper = Vec::new();
         for i in 0..n {
             for j in i..n {
                 let (ij, ji) = (&c[i][j], &c[j][i]);
@@ -229,8 +233,8 @@ impl LieAlgebra {
                         opposite: Poly::linear_form(ji, &vars).to_string(),
                     });
                 }
-                if i < j {
-                    upper[i * n + j] = sparse(ij);
+                if i < j && ij.iter().any(|c| !c.is_zero()) {
+                    upper.push((i, j, sparse(ij)));
                 }
             }
         }
@@ -298,9 +302,9 @@ impl LieAlgebra {
             }
             given.insert(key, (i, j, v.clone()));
         }
-        let mut upper: Upper = vec![Vec::new(); n * n];
+        let mut upper: Upper = Vec::new();
         for (&(i, j), (pi, pj, v)) in &given {
-            if i == j {
+            if i == j || v.iter().all(Rational::is_zero) {
                 continue;
             }
             let sign = if pi < pj {
@@ -308,7 +312,11 @@ impl LieAlgebra {
             } else {
                 -Rational::ONE
             };
-            upper[i * n + j] = sparse(&v.iter().map(|c| &sign * c).collect::<Vec<_>>());
+            upper.push((
+                i,
+                j,
+                sparse(&v.iter().map(|c| &sign * c).collect::<Vec<_>>()),
+            ));
         }
         Self::finish(name, basis, upper)
     }
@@ -327,57 +335,83 @@ impl LieAlgebra {
     fn finish(name: &str, basis: Vec<String>, upper: Upper) -> Result<LieAlgebra, Error> {
         let n = basis.len();
         let vars: Vec<Var> = basis.iter().map(|b| Var::new(b)).collect();
-        let mut table = vec![Vec::new(); n * n];
-        for i in 0..n {
-            for j in i + 1..n {
-                for (k, c) in &upper[i * n + j] {
-                    table[i * n + j].push((*k, c.clone(), c.to_f64()));
+        let mut rows: Vec<Vec<(usize, Entries)>> = vec![Vec::new(); n];
+        for (i, j, entries) in upper {
+            let plus: Entries = entries
+                .iter()
+                .map(|(k, c)| (*k, c.clone(), c.to_f64()))
+                .collect();
+            let minus: Entries = entries
+                .iter()
+                .map(|(k, c)| {
                     let m = -c;
                     let mf = m.to_f64();
-                    table[j * n + i].push((*k, m, mf));
-                }
-            }
+                    (*k, m, mf)
+                })
+                .collect();
+            rows[i].push((j, plus));
+            rows[j].push((i, minus));
+        }
+        for r in &mut rows {
+            r.sort_by_key(|e| e.0);
         }
         let alg = LieAlgebra {
             name: name.to_string(),
             basis,
             vars,
-            table,
+            rows,
         };
         alg.check_jacobi()?;
         Ok(alg)
     }
 
+    /// The non-zero brackets of row `i`: `(j, entries of [a_i, a_j])`.
+    pub(crate) fn row(&self, i: usize) -> &[(usize, Entries)] {
+        &self.rows[i]
+    }
+
+    /// The Jacobi identity on the triples where it can fail: a term
+    /// `[a_x, [a_y, a_z]]` is non-zero only if `[a_y, a_z]` has a component
+    /// `a_m` with `[a_x, a_m] != 0`, so the triples are found from the
+    /// non-zero entries (cost: their number times the row lengths), not by
+    /// running over all `n^3` triples.
     fn check_jacobi(&self) -> Result<(), Error> {
         let n = self.dim();
-        for i in 0..n {
-            for j in i + 1..n {
-                for k in j + 1..n {
-                    let (jk, ki, ij) = (
-                        &self.table[j * n + k],
-                        &self.table[k * n + i],
-                        &self.table[i * n + j],
-                    );
-                    if jk.is_empty() && ki.is_empty() && ij.is_empty() {
-                        continue;
-                    }
-                    let mut s = vec![Rational::ZERO; n];
-                    for (x, inner) in [(i, jk), (j, ki), (k, ij)] {
-                        for (m, c, _) in inner {
-                            for (l, d, _) in &self.table[x * n + m] {
-                                s[*l] = &s[*l] + &(c * d);
-                            }
+        let mut triples: Vec<(usize, usize, usize)> = Vec::new();
+        for y in 0..n {
+            for (z, entries) in &self.rows[y] {
+                if *z <= y {
+                    continue;
+                }
+                for (m, _, _) in entries {
+                    for (x, _) in &self.rows[*m] {
+                        if *x != y && *x != *z {
+                            let mut t = [*x, y, *z];
+                            t.sort_unstable();
+                            triples.push((t[0], t[1], t[2]));
                         }
                     }
-                    if s.iter().any(|c| !c.is_zero()) {
-                        return Err(Error::Jacobi {
-                            a: self.basis[i].clone(),
-                            b: self.basis[j].clone(),
-                            c: self.basis[k].clone(),
-                            value: self.format_element(&s),
-                        });
+                }
+            }
+        }
+        triples.sort_unstable();
+        triples.dedup();
+        for (i, j, k) in triples {
+            let mut s = vec![Rational::ZERO; n];
+            for (x, y, z) in [(i, j, k), (j, k, i), (k, i, j)] {
+                for (m, c, _) in self.bracket_entries(y, z) {
+                    for (l, d, _) in self.bracket_entries(x, *m) {
+                        s[*l] = &s[*l] + &(c * d);
                     }
                 }
+            }
+            if s.iter().any(|c| !c.is_zero()) {
+                return Err(Error::Jacobi {
+                    a: self.basis[i].clone(),
+                    b: self.basis[j].clone(),
+                    c: self.basis[k].clone(),
+                    value: self.format_element(&s),
+                });
             }
         }
         Ok(())
@@ -458,8 +492,7 @@ impl LieAlgebra {
 
     /// `c_ij^k`.
     pub fn structure_constant(&self, i: usize, j: usize, k: usize) -> Rational {
-        let n = self.dim();
-        self.table[i * n + j]
+        self.bracket_entries(i, j)
             .iter()
             .find(|e| e.0 == k)
             .map_or(Rational::ZERO, |e| e.1.clone())
@@ -468,7 +501,11 @@ impl LieAlgebra {
     /// The non-zero `(k, c_ij^k, c_ij^k as f64)` of `[a_i, a_j]`, sorted by
     /// `k`.
     pub fn bracket_entries(&self, i: usize, j: usize) -> &[(usize, Rational, f64)] {
-        &self.table[i * self.dim() + j]
+        let row = &self.rows[i];
+        match row.binary_search_by_key(&j, |e| e.0) {
+            Ok(p) => &row[p].1,
+            Err(_) => &[],
+        }
     }
 
     /// The coefficients of `[a_i, a_j]`.
@@ -482,12 +519,11 @@ impl LieAlgebra {
 
     /// The non-zero brackets `[a_i, a_j]`, `i < j`, with their coefficients.
     pub fn nonzero_brackets(&self) -> Vec<(usize, usize, Vec<Rational>)> {
-        let n = self.dim();
         let mut out = Vec::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                if !self.table[i * n + j].is_empty() {
-                    out.push((i, j, self.bracket_basis(i, j)));
+        for (i, row) in self.rows.iter().enumerate() {
+            for (j, _) in row {
+                if *j > i {
+                    out.push((i, *j, self.bracket_basis(i, *j)));
                 }
             }
         }
@@ -507,10 +543,10 @@ impl LieAlgebra {
             "bracket: vectors of length {n} expected"
         );
         let mut out = vec![T::zero(); n];
-        for i in 0..n {
-            for j in i + 1..n {
-                let entries = &self.table[i * n + j];
-                if entries.is_empty() {
+        for (i, row) in self.rows.iter().enumerate() {
+            for (j, entries) in row {
+                let j = *j;
+                if j <= i {
                     continue;
                 }
                 let (xi, xj, yi, yj) = (&x[i], &x[j], &y[i], &y[j]);
@@ -554,9 +590,9 @@ impl LieAlgebra {
     pub fn ad(&self, i: usize) -> Vec<Vec<Rational>> {
         let n = self.dim();
         let mut m = vec![vec![Rational::ZERO; n]; n];
-        for j in 0..n {
-            for (k, c, _) in self.bracket_entries(i, j) {
-                m[*k][j] = c.clone();
+        for (j, entries) in &self.rows[i] {
+            for (k, c, _) in entries {
+                m[*k][*j] = c.clone();
             }
         }
         m
@@ -570,9 +606,9 @@ impl LieAlgebra {
             if xi.is_zero() {
                 continue;
             }
-            for j in 0..n {
-                for (k, c, cf) in self.bracket_entries(i, j) {
-                    m[*k][j].add_scaled(c, *cf, xi);
+            for (j, entries) in &self.rows[i] {
+                for (k, c, cf) in entries {
+                    m[*k][*j].add_scaled(c, *cf, xi);
                 }
             }
         }
@@ -581,17 +617,22 @@ impl LieAlgebra {
 
     /// The Killing form `B_ij = tr(ad(a_i) ad(a_j))`.
     pub fn killing_form(&self) -> Vec<Vec<Rational>> {
+        // B(a_i, a_j) = tr(ad a_i ad a_j) = sum_(l, k) c_il^k c_jk^l, over
+        // the non-zero entries of row i.
         let n = self.dim();
-        let ads: Vec<_> = (0..n).map(|i| self.ad(i)).collect();
         let mut b = vec![vec![Rational::ZERO; n]; n];
         for i in 0..n {
+            if self.rows[i].is_empty() {
+                continue;
+            }
             for j in i..n {
                 let mut tr = Rational::ZERO;
-                for k in 0..n {
-                    for l in 0..n {
-                        let (p, q) = (&ads[i][k][l], &ads[j][l][k]);
-                        if !p.is_zero() && !q.is_zero() {
-                            tr = &tr + &(p * q);
+                for (l, entries) in &self.rows[i] {
+                    for (k, c, _) in entries {
+                        for (m, d, _) in self.bracket_entries(j, *k) {
+                            if m == l {
+                                tr = &tr + &(c * d);
+                            }
                         }
                     }
                 }

@@ -112,7 +112,13 @@ struct Parser<'a> {
     toks: Vec<(Tok, usize)>,
     pos: usize,
     allowed: Option<&'a [Var]>,
+    /// Open parentheses and unary signs (bounded by [`MAX_NESTING`]).
+    depth: usize,
 }
+
+/// The deepest nesting of parentheses and unary signs the parser follows
+/// (recursive descent: deeper input is an error, not a stack overflow).
+const MAX_NESTING: usize = 256;
 
 fn describe(t: &Tok) -> String {
     match t {
@@ -172,7 +178,9 @@ impl<'a> Parser<'a> {
             match self.peek() {
                 Tok::Op('*') => {
                     self.bump();
-                    acc = &acc * &self.unary()?;
+                    let col = self.col();
+                    let rhs = self.unary()?;
+                    acc = acc.checked_mul(&rhs).map_err(|e| self.err_at(col, e))?;
                 }
                 Tok::Op('/') => {
                     self.bump();
@@ -200,7 +208,37 @@ impl<'a> Parser<'a> {
         }
     }
 
+    fn err_at(&self, column: usize, e: crate::Error) -> ParseError {
+        ParseError {
+            text: self.text.to_string(),
+            column,
+            found: describe(self.peek()),
+            message: e.to_string(),
+        }
+    }
+
+    /// Enters one level of nesting, or the error at the current column.
+    fn nest(&mut self) -> Result<(), ParseError> {
+        self.depth += 1;
+        if self.depth > MAX_NESTING {
+            return Err(self.err_here(format!(
+                "nesting deeper than {MAX_NESTING} levels (parentheses or signs); simplify the expression"
+            )));
+        }
+        Ok(())
+    }
+
     fn unary(&mut self) -> Result<Poly, ParseError> {
+        if matches!(self.peek(), Tok::Op('-' | '+')) {
+            self.nest()?;
+            let out = self.signed();
+            self.depth -= 1;
+            return out;
+        }
+        self.power()
+    }
+
+    fn signed(&mut self) -> Result<Poly, ParseError> {
         match self.peek() {
             Tok::Op('-') => {
                 self.bump();
@@ -225,12 +263,13 @@ impl<'a> Parser<'a> {
                         .ok()
                         .filter(|&e| e <= 1000)
                         .ok_or_else(|| self.err_here("exponent too large (at most 1000)"))?;
+                    let col = self.col();
                     self.bump();
                     if let Tok::Op('^') = self.peek() {
                         return Err(self
                             .err_here("ambiguous repeated power: write (a^b)^c with parentheses"));
                     }
-                    Ok(base.pow(e))
+                    base.checked_pow(e).map_err(|err| self.err_at(col, err))
                 }
                 _ => Err(self.err_here("expected a non-negative integer exponent after '^'")),
             }
@@ -302,8 +341,11 @@ impl<'a> Parser<'a> {
                 Ok(Poly::var(v))
             }
             Tok::Op('(') => {
+                self.nest()?;
                 self.bump();
-                let inner = self.expr()?;
+                let inner = self.expr();
+                self.depth -= 1;
+                let inner = inner?;
                 match self.peek() {
                     Tok::Op(')') => {
                         self.bump();
@@ -330,6 +372,7 @@ pub fn parse_poly(text: &str, allowed: Option<&[Var]>) -> Result<Poly, ParseErro
         toks: lexer.toks,
         pos: 0,
         allowed,
+        depth: 0,
     };
     if p.peek() == &Tok::End {
         return Err(p.err_here("empty expression (expected a number, a name or '(')"));

@@ -36,6 +36,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
 
+use crate::Error;
 use crate::Rational;
 use crate::Var;
 
@@ -69,9 +70,9 @@ impl Monomial {
         &self.0
     }
 
-    /// The total degree.
+    /// The total degree (saturating at `u32::MAX`).
     pub fn degree(&self) -> u32 {
-        self.0.iter().map(|&(_, e)| e).sum()
+        self.0.iter().fold(0u32, |d, &(_, e)| d.saturating_add(e))
     }
 
     /// The exponent of `v`.
@@ -85,7 +86,31 @@ impl Monomial {
     }
 
     /// The product of two monomials.
+    ///
+    /// # Panics
+    ///
+    /// If an exponent passes `u32::MAX` (never silently wrapped); use
+    /// [`Monomial::checked_mul`] or [`Poly::checked_mul`] where exponents
+    /// come from input.
     pub fn mul(&self, other: &Monomial) -> Monomial {
+        self.checked_mul(other)
+            .expect("monomial exponent overflows u32 (use checked_mul)")
+    }
+
+    /// The product of two monomials, `None` if an exponent would pass
+    /// `u32::MAX`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Monomial, Var};
+    ///
+    /// let x = Var::new("x");
+    /// let big = Monomial::from_pairs([(x, u32::MAX)]);
+    /// assert!(big.checked_mul(&Monomial::var(x)).is_none());
+    /// assert_eq!(Monomial::var(x).checked_mul(&Monomial::var(x)).unwrap().exponent(x), 2);
+    /// ```
+    pub fn checked_mul(&self, other: &Monomial) -> Option<Monomial> {
         let (a, b) = (&self.0, &other.0);
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
@@ -100,7 +125,7 @@ impl Monomial {
                     j += 1;
                 }
                 std::cmp::Ordering::Equal => {
-                    out.push((a[i].0, a[i].1 + b[j].1));
+                    out.push((a[i].0, a[i].1.checked_add(b[j].1)?));
                     i += 1;
                     j += 1;
                 }
@@ -108,7 +133,7 @@ impl Monomial {
         }
         out.extend_from_slice(&a[i..]);
         out.extend_from_slice(&b[j..]);
-        Monomial(out)
+        Some(Monomial(out))
     }
 
     /// This monomial with the exponent of `v` changed by `delta` (which must
@@ -316,7 +341,101 @@ impl Poly {
         }
     }
 
+    /// The most terms [`Poly::checked_pow`] and [`Poly::checked_mul`]
+    /// build (estimated before the work): 2 million.
+    pub const MAX_TERMS: u128 = 2_000_000;
+
+    /// `self * other`, or [`Error::PolynomialSize`] if an exponent would
+    /// pass `u32::MAX` or the product could have more than
+    /// [`Poly::MAX_TERMS`] terms (checked before the work).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::PolynomialSize`].
+    pub fn checked_mul(&self, other: &Poly) -> Result<Poly, Error> {
+        let terms = (self.terms.len() as u128) * (other.terms.len() as u128);
+        if terms > Poly::MAX_TERMS {
+            return Err(Error::PolynomialSize {
+                what: "terms",
+                requested: terms,
+                limit: Poly::MAX_TERMS,
+            });
+        }
+        let max_exp = |p: &Poly| {
+            p.terms
+                .keys()
+                .flat_map(|m| m.0.iter().map(|&(_, e)| e as u128))
+                .max()
+                .unwrap_or(0)
+        };
+        let exp = max_exp(self) + max_exp(other);
+        if exp > u32::MAX as u128 {
+            return Err(Error::PolynomialSize {
+                what: "degree",
+                requested: exp,
+                limit: u32::MAX as u128,
+            });
+        }
+        Ok(self * other)
+    }
+
+    /// `self^e`, or [`Error::PolynomialSize`] if an exponent would pass
+    /// `u32::MAX` or the power could have more than [`Poly::MAX_TERMS`]
+    /// terms: with `t` terms in `v` variables of degree `d`, at most
+    /// `min(C(t - 1 + e, e), C(v + d e, v))` (checked before the work).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::PolynomialSize`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Error, Poly};
+    ///
+    /// let x = Poly::parse("x").unwrap();
+    /// let p = x.checked_pow(1000).unwrap().checked_pow(1000).unwrap();
+    /// assert_eq!(p.degree(), Some(1_000_000));
+    /// let e = p.checked_pow(1_000_000).unwrap_err();
+    /// assert!(matches!(e, Error::PolynomialSize { what: "degree", .. }));
+    /// ```
+    pub fn checked_pow(&self, e: u32) -> Result<Poly, Error> {
+        let max_exp = self
+            .terms
+            .keys()
+            .flat_map(|m| m.0.iter().map(|&(_, x)| x as u128))
+            .max()
+            .unwrap_or(0);
+        let exp = max_exp * e as u128;
+        if exp > u32::MAX as u128 {
+            return Err(Error::PolynomialSize {
+                what: "degree",
+                requested: exp,
+                limit: u32::MAX as u128,
+            });
+        }
+        let t = self.terms.len() as u128;
+        if t > 1 && e > 1 {
+            let v = self.variables().len() as u128;
+            let d = self.degree().unwrap_or(0) as u128 * e as u128;
+            let est = binomial_capped(t - 1 + e as u128, e as u128).min(binomial_capped(v + d, v));
+            if est > Poly::MAX_TERMS {
+                return Err(Error::PolynomialSize {
+                    what: "terms",
+                    requested: est,
+                    limit: Poly::MAX_TERMS,
+                });
+            }
+        }
+        Ok(self.pow(e))
+    }
+
     /// `self^e`.
+    ///
+    /// # Panics
+    ///
+    /// If an exponent passes `u32::MAX`; use [`Poly::checked_pow`] where
+    /// the exponent comes from input.
     pub fn pow(&self, e: u32) -> Poly {
         let mut acc = Poly::one();
         let mut base = self.clone();
@@ -717,4 +836,17 @@ mod tests {
         assert!(p("a3").linear_coefficients(&vars).is_err());
         assert!(p("1 + a1").linear_coefficients(&vars).is_err());
     }
+}
+
+/// `C(n, k)`, saturating at `u64::MAX` (estimates only).
+fn binomial_capped(n: u128, k: u128) -> u128 {
+    let k = k.min(n.saturating_sub(k));
+    let mut c: u128 = 1;
+    for i in 0..k {
+        c = c.saturating_mul(n - i) / (i + 1);
+        if c >= u64::MAX as u128 {
+            return u64::MAX as u128;
+        }
+    }
+    c
 }

@@ -74,16 +74,45 @@ pub(crate) fn locate_constant(segs: &[(f64, [f64; 3])], t: f64) -> (usize, f64) 
 }
 
 /// `exp(s A) u` normalised, in one step: for `delta s^2 >= 1` with
-/// `delta > 0` through `exp(s A) / cosh(w s) = I + tanh(w s) / w A`
-/// (`w = sqrt(delta)`), which cannot overflow; otherwise the entries of
+/// `delta > 0` through the spectral projectors `P± = (I ± A/w) / 2`
+/// (`w = sqrt(delta)`, `A` trace-free): `exp(s A) = e^(w s) P+ + e^(-w s) P-`,
+/// so, up to the positive factor `2 e^(w |s|)`,
+/// `exp(s A) u ∝ (I + σ A / w) u + e^(-2 w |s|) (I - σ A / w) u` with
+/// `σ = sign s`. Both terms are computed directly (no `1 - tanh(w s)`,
+/// which cancels), and nothing can overflow; otherwise the entries of
 /// [`exp_trace_free`] are bounded by `1 + |A s|`.
 fn propagate(b: [f64; 3], s: f64, x: ProjectivePoint) -> ProjectivePoint {
     let a = generator(b);
     let delta = a[(0, 0)] * a[(0, 0)] + a[(0, 1)] * a[(1, 0)];
     let v = x.vector();
     let mut w = if delta > 0.0 && delta * s * s >= 1.0 {
+        // A = [[a, b], [c, -a]], w^2 = a^2 + b c. The diagonal entries
+        // 1 ± a/w of I ± A/w cancel when |a| ≈ w; there they are computed
+        // as b c / (w (w ∓ a)) instead (w^2 - a^2 = b c).
         let r = delta.sqrt();
-        v + (a * v) * ((r * s).tanh() / r)
+        let (aa, bb, cc) = (a[(0, 0)], a[(0, 1)], a[(1, 0)]);
+        let bc = bb * cc;
+        let plus = if aa >= 0.0 {
+            1.0 + aa / r
+        } else {
+            bc / (r * (r - aa))
+        };
+        let minus = if aa <= 0.0 {
+            1.0 - aa / r
+        } else {
+            bc / (r * (r + aa))
+        };
+        let sg = s.signum();
+        // I + sg A / w and I - sg A / w.
+        let (d1, d2) = if sg > 0.0 {
+            (plus, minus)
+        } else {
+            (minus, plus)
+        };
+        let main = Matrix2::new(d1, sg * bb / r, sg * cc / r, d2);
+        let rest = Matrix2::new(d2, -sg * bb / r, -sg * cc / r, d1);
+        let small = (-2.0 * r * s.abs()).exp();
+        main * v + (rest * v) * small
     } else {
         exp_trace_free(&a, s) * v
     };

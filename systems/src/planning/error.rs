@@ -50,6 +50,14 @@ pub enum PlanError {
     /// [`crate::PlanOptions::step`] is not positive or not finite.
     #[error("planner option: step must be positive (got {0})")]
     InvalidStep(f64),
+    /// [`crate::PlanOptions::max_iterations`] above
+    /// [`crate::PlanOptions::MAX_ITERATIONS`] (each iteration may add a
+    /// node to the trees, which are kept in memory).
+    #[error(
+        "planner option: {0} iterations exceed the limit of {limit} (the trees are kept in memory); use a smaller --max-iterations, or a coarser scene",
+        limit = crate::PlanOptions::MAX_ITERATIONS
+    )]
+    InvalidIterations(usize),
     /// An error of the systems layer (steering, simulation, plotting).
     #[error(transparent)]
     System(#[from] SystemError),
@@ -112,6 +120,27 @@ pub enum SceneProblem {
     /// Polygon points that are not a list.
     #[error("expected a list of [x, y] points")]
     NotAPointList,
+    /// A number beyond the magnitude a scene may have
+    /// ([`crate::Scene::MAX_MAGNITUDE`]).
+    #[error(
+        "|{value}| exceeds the limit of {limit:e} on coordinates and sizes (geometry beyond it loses the car's size to rounding); rescale the scene"
+    )]
+    TooLarge {
+        /// The value.
+        value: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// More obstacles than [`crate::Scene::MAX_OBSTACLES`].
+    #[error(
+        "{count} obstacles exceed the limit of {limit} (each is tested at every collision check); merge obstacles or crop the scene"
+    )]
+    TooManyObstacles {
+        /// The number given.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
 }
 
 /// What is wrong with a start or goal pose ([`PlanError::Pose`]).

@@ -80,6 +80,13 @@ fn known(
 
 fn number(v: &Value, path: &str) -> Result<f64, PlanError> {
     match v.as_f64() {
+        Some(x) if x.is_finite() && x.abs() > Scene::MAX_MAGNITUDE => Err(scene_err(
+            path,
+            SceneProblem::TooLarge {
+                value: x,
+                limit: Scene::MAX_MAGNITUDE,
+            },
+        )),
         Some(x) if x.is_finite() => Ok(x),
         _ => Err(scene_err(path, wrong("a finite number", v))),
     }
@@ -120,6 +127,14 @@ fn positive(v: &Value, path: &str) -> Result<f64, PlanError> {
 }
 
 impl Scene {
+    /// The largest magnitude of a number in a scene (1e12): beyond it the
+    /// car's size is lost to rounding and collision geometry overflows.
+    pub const MAX_MAGNITUDE: f64 = 1e12;
+
+    /// The most obstacles a scene may have (10,000): every collision
+    /// check tests each of them.
+    pub const MAX_OBSTACLES: usize = 10_000;
+
     /// Parses and validates a scene (see the module docs).
     ///
     /// # Errors
@@ -127,7 +142,9 @@ impl Scene {
     /// [`PlanError::Json`] with line and column for malformed JSON;
     /// [`PlanError::Scene`] naming the field for a missing or wrong field,
     /// an unknown field, a non-positive size, a non-convex or degenerate
-    /// polygon, limits outside `(0, pi/2)`.
+    /// polygon, limits outside `(0, pi/2)`, a number larger than
+    /// [`Scene::MAX_MAGNITUDE`], more than [`Scene::MAX_OBSTACLES`]
+    /// obstacles.
     pub fn from_json(text: &str) -> Result<Scene, PlanError> {
         let v: Value = serde_json::from_str(text).map_err(|e| PlanError::Json {
             line: e.line(),
@@ -204,6 +221,15 @@ impl Scene {
             let list = list
                 .as_array()
                 .ok_or_else(|| scene_err("obstacles", wrong("a list", list)))?;
+            if list.len() > Scene::MAX_OBSTACLES {
+                return Err(scene_err(
+                    "obstacles",
+                    SceneProblem::TooManyObstacles {
+                        count: list.len(),
+                        limit: Scene::MAX_OBSTACLES,
+                    },
+                ));
+            }
             for (i, o) in list.iter().enumerate() {
                 obstacles.push(parse_obstacle(o, &format!("obstacles[{i}]"))?);
             }

@@ -39,6 +39,12 @@ pub struct PlanOptions {
     pub progress_every: usize,
 }
 
+impl PlanOptions {
+    /// The largest iteration budget (10 million): each iteration may add a
+    /// node (a pose and its controls) to the trees kept in memory.
+    pub const MAX_ITERATIONS: usize = 10_000_000;
+}
+
 impl Default for PlanOptions {
     fn default() -> Self {
         PlanOptions {
@@ -209,8 +215,8 @@ impl Planner {
     ///
     /// # Errors
     ///
-    /// [`PlanError::InvalidMargin`], [`PlanError::InvalidStep`] for unusable
-    /// options; errors of the final
+    /// [`PlanError::InvalidMargin`], [`PlanError::InvalidStep`],
+    /// [`PlanError::InvalidIterations`] for unusable options; errors of the final
     /// exact simulation. Not finding a path is not an error: `found` is
     /// false.
     pub fn plan(
@@ -223,6 +229,9 @@ impl Planner {
         }
         if !(opts.step.is_finite() && opts.step > 0.0) {
             return Err(PlanError::InvalidStep(opts.step));
+        }
+        if opts.max_iterations > PlanOptions::MAX_ITERATIONS {
+            return Err(PlanError::InvalidIterations(opts.max_iterations));
         }
         let t0 = Instant::now();
         let margin = self.margin(opts);
