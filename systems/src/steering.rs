@@ -23,6 +23,10 @@ const ACCEPT_FACTOR: f64 = 1e3;
 /// are tried in search of better-conditioned controls.
 const SMALL_FACTOR: f64 = 25.0;
 
+/// The multiple of the first-order rounding floor of time scaling
+/// ([`LieSystemSteerer::steer`]) accepted on top of the tolerance.
+const SCALING_SAFETY: f64 = 16.0;
+
 /// How many starts may be spent looking for smaller controls.
 const SMALL_RESTARTS: usize = 8;
 
@@ -410,6 +414,17 @@ impl LieSystemSteerer {
         x1: &[f64],
         opts: &SteerOptions,
     ) -> Result<SteerResult, SystemError> {
+        self.steer_with_floor(x0, x1, opts).map(|(r, _)| r)
+    }
+
+    /// [`LieSystemSteerer::steer`], with the rounding floor of the time
+    /// scaling that was accepted on top of the tolerance.
+    pub(crate) fn steer_with_floor(
+        &self,
+        x0: &[f64],
+        x1: &[f64],
+        opts: &SteerOptions,
+    ) -> Result<(SteerResult, f64), SystemError> {
         check_points(self.n, x0, x1)?;
         check_bound(opts.bound)?;
         // Angles of the goal are reduced to (-pi, pi] first: the endpoint
@@ -517,7 +532,16 @@ impl LieSystemSteerer {
             final_state = self.endpoint(&c, &final_state, None);
         }
         let error = max_abs(&self.residual(&final_state, x1));
-        let tolerance = opts.tol * scale * ACCEPT_FACTOR;
+        // Time scaling rounds every coefficient (relative (d + 2) eps): the
+        // endpoint may move by up to sum_q |dx/dc_q| |c_q| (d + 2) eps, a
+        // floor added to the tolerance (underflowed or overflowed
+        // coefficients move it by far more).
+        let floor = if t > 1.0 {
+            self.scaling_floor(x0, &segments)
+        } else {
+            0.0
+        };
+        let tolerance = opts.tol * scale * ACCEPT_FACTOR + SCALING_SAFETY * floor;
         if !(error < tolerance) {
             return Err(SystemError::SteeringInexact {
                 error,
@@ -531,12 +555,35 @@ impl LieSystemSteerer {
                 },
             });
         }
-        Ok(SteerResult {
-            controls,
-            final_state,
-            error,
-            iterations,
-        })
+        Ok((
+            SteerResult {
+                controls,
+                final_state,
+                error,
+                iterations,
+            },
+            SCALING_SAFETY * floor,
+        ))
+    }
+
+    /// The endpoint change that rounding every coefficient of `segments`
+    /// by a relative `(d + 2) eps` can cause, to first order (the largest
+    /// over the state coordinates, summed over the segments).
+    fn scaling_floor(&self, x0: &[f64], segments: &[Vec<f64>]) -> f64 {
+        let p = self.parameters();
+        let mut jac = DMatrix::zeros(self.n, p);
+        let mut x = x0.to_vec();
+        let mut floor = 0.0;
+        let rel = (self.degree as f64 + 2.0) * f64::EPSILON;
+        for c in segments {
+            let next = self.endpoint(c, &x, Some(&mut jac));
+            let row_max = (0..self.n)
+                .map(|r| (0..p).map(|q| jac[(r, q)].abs() * c[q].abs()).sum::<f64>())
+                .fold(0.0f64, f64::max);
+            floor += row_max * rel;
+            x = next;
+        }
+        floor
     }
 
     /// The coefficients on `[0, 1]` of a segment of duration `T`: the path
@@ -593,13 +640,15 @@ fn reduce_angles(periodic: &[usize], x: &[f64]) -> Vec<f64> {
 
 /// Accepts a steering result in the system's own coordinates: a state
 /// inside the domain, within `opts.tol * ACCEPT_FACTOR` of the goal
-/// relative to its size (NaN never passes).
+/// relative to its size, plus `slack` (the accepted rounding of time
+/// scaling; NaN never passes).
 fn accept_in_system(
     domain: &crate::Domain,
     periodic: &[usize],
     final_state: &[f64],
     goal: &[f64],
     opts: &SteerOptions,
+    slack: f64,
 ) -> Result<f64, SystemError> {
     if let Err(v) = domain.check(final_state) {
         return Err(SystemError::SteeringInexact {
@@ -612,7 +661,7 @@ fn accept_in_system(
     }
     let goal = reduce_angles(periodic, goal);
     let error = state_distance(periodic, final_state, &goal);
-    let tolerance = opts.tol * goal_scale(periodic, &goal) * ACCEPT_FACTOR;
+    let tolerance = opts.tol * goal_scale(periodic, &goal) * ACCEPT_FACTOR + slack;
     if !(error < tolerance) {
         return Err(SystemError::SteeringInexact {
             error,
@@ -714,7 +763,7 @@ impl<'a> Steerer<'a> {
                     .expect("closed-form steering comes with a closed form");
                 let mut final_state = closed.states(x0, &controls, &[t])?.remove(0);
                 domain.normalise(&mut final_state);
-                let error = accept_in_system(domain, periodic, &final_state, x1, opts)?;
+                let error = accept_in_system(domain, periodic, &final_state, x1, opts, 0.0)?;
                 return Ok(SteerResult {
                     controls,
                     final_state,
@@ -726,19 +775,19 @@ impl<'a> Steerer<'a> {
         match exact {
             Exact::Feedback(fb) => {
                 let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
-                let mut r = steerer.steer(&z0, &z1, opts)?;
+                let (mut r, slack) = steerer.steer_with_floor(&z0, &z1, opts)?;
                 r.final_state = fb.from_new(&r.final_state);
                 domain.normalise(&mut r.final_state);
-                r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts)?;
+                r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts, slack)?;
                 Ok(r)
             }
             _ => {
-                let mut r = steerer.steer(x0, x1, opts)?;
+                let (mut r, slack) = steerer.steer_with_floor(x0, x1, opts)?;
                 if exact.lie_system().is_some() {
                     r.controls = r.controls.with_kind(None);
                 }
                 domain.normalise(&mut r.final_state);
-                r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts)?;
+                r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts, slack)?;
                 Ok(r)
             }
         }

@@ -264,6 +264,7 @@ fn dims(series: &[Subspace]) -> Vec<usize> {
 
 mod brackets;
 mod errors;
+mod limits;
 mod polynomials;
 mod rationals;
 mod structure;
