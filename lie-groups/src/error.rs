@@ -6,6 +6,22 @@ pub enum GroupError {
     /// An error of the algebra layer.
     #[error(transparent)]
     Core(#[from] lie_core::Error),
+    /// Exact laws whose derivation would exceed a documented limit,
+    /// refused before the work starts.
+    #[error(
+        "exact group laws of {algebra} (step {step}): the Baker-Campbell-Hausdorff series to degree {step} has about {requested} words, beyond the limit of {limit}; use a numeric group (lie_groups::NumericGroup through a matrix representation) or an algebra of lower step"
+    )]
+    WorkLimit {
+        /// The algebra's name.
+        algebra: String,
+        /// Its nilpotency step.
+        step: usize,
+        /// The estimated size of the series (words of the free associative
+        /// algebra up to degree `step`, `2^(step + 1)`).
+        requested: u128,
+        /// The limit.
+        limit: u128,
+    },
     /// Exact polynomial laws were requested for a non-nilpotent algebra.
     #[error(
         "exact group laws need a nilpotent algebra, and {algebra} is not nilpotent; numeric laws are available through a matrix representation (lie_groups::MatrixRepresentation, lie_groups::NumericGroup)"

@@ -119,6 +119,11 @@ fn poly_vector(vars: &[Var]) -> Vec<Poly> {
 }
 
 impl ExactGroup {
+    /// The largest Baker–Campbell–Hausdorff series an exact group derives
+    /// (`2^(step + 1)` words of the free associative algebra, 2^16: step at
+    /// most 15).
+    pub const MAX_BCH_WORDS: u128 = 1 << 16;
+
     /// Derives the laws of `g` in the given coordinates.
     ///
     /// # Errors
@@ -126,11 +131,25 @@ impl ExactGroup {
     /// [`GroupError::NotNilpotent`] if `g` is not nilpotent,
     /// [`GroupError::BadOrder`] for an order that is not a permutation,
     /// [`GroupError::NonPolynomialChart`] if the second-kind chart in that
-    /// order has no polynomial inverse.
+    /// order has no polynomial inverse, [`GroupError::WorkLimit`] for a step
+    /// whose BCH series passes [`ExactGroup::MAX_BCH_WORDS`].
     pub fn new(g: &LieAlgebra, coords: Coordinates) -> Result<ExactGroup, GroupError> {
         let step = g.step().ok_or_else(|| GroupError::NotNilpotent {
             algebra: g.name().to_string(),
         })?;
+        // The BCH series to degree `step` is computed in the free
+        // associative algebra on two letters: about 2^(step + 1) words,
+        // and products of such series; refused before the work when that
+        // passes the limit.
+        let words = 1u128 << (step.min(120) + 1);
+        if words > ExactGroup::MAX_BCH_WORDS {
+            return Err(GroupError::WorkLimit {
+                algebra: g.name().to_string(),
+                step,
+                requested: words,
+                limit: ExactGroup::MAX_BCH_WORDS,
+            });
+        }
         let n = g.dim();
         if let Coordinates::Second { order } = &coords {
             Coordinates::second_with_order(g, order)?;

@@ -1,0 +1,271 @@
+//! Hostile but fair input to the `lie` binary: each case ends with exit
+//! status 1 and a message that names what is wrong (never "panicked",
+//! never a signal), or with a right answer, in bounded time. The inputs are
+//! small: they trip the limits at once rather than run long.
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// Runs `lie` and returns (exit status, stdout, stderr); a signal is a
+/// failure, and every run must end within 60 s.
+fn lie(args: &[&str]) -> (i32, String, String) {
+    let t0 = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_lie"))
+        .args(args)
+        .output()
+        .expect("the lie binary runs");
+    assert!(
+        t0.elapsed() < Duration::from_secs(60),
+        "{args:?} ran too long"
+    );
+    let code = out
+        .status
+        .code()
+        .unwrap_or_else(|| panic!("{args:?} died by a signal"));
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    (code, String::from_utf8_lossy(&out.stdout).into_owned(), err)
+}
+
+/// A clean error: exit status 1 and a message containing `needle`.
+fn fails_with(args: &[&str], needle: &str) {
+    let (code, _, err) = lie(args);
+    assert_eq!(code, 1, "{args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected '{needle}' in: {err}"
+    );
+}
+
+fn file(name: &str, text: &str) -> String {
+    let dir: PathBuf = std::env::temp_dir().join(format!("lie-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+fn controls(segments: &str) -> String {
+    format!(r#"{{"segments": [{segments}]}}"#)
+}
+
+#[test]
+fn steering_beyond_floating_point_is_an_error() {
+    fails_with(
+        &["steer", "brockett", "--from", "0,0,0", "--to", "0,0,1e300"],
+        "steer",
+    );
+    fails_with(
+        &[
+            "steer",
+            "brockett",
+            "--from",
+            "0,0,0",
+            "--to",
+            "0.5,-0.3,0.8",
+            "--bound",
+            "1e-300",
+        ],
+        "--bound",
+    );
+}
+
+#[test]
+fn steering_near_the_domain_edge_is_an_error_not_a_miss() {
+    // theta = pi/2 - 3e-16: the chained coordinate tan(theta) is 3e15.
+    fails_with(
+        &[
+            "steer",
+            "kinematic-car",
+            "--from",
+            "0,0,0,0",
+            "--to",
+            "1,1,1.5707963267948963,0",
+        ],
+        "steering",
+    );
+}
+
+#[test]
+fn huge_angles_steer_modulo_two_pi() {
+    let (code, out, err) = lie(&[
+        "steer",
+        "rigid-body",
+        "--from",
+        "0,0,0",
+        "--to",
+        "0,0,1e10",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["error"].as_f64().unwrap() < 1e-9, "{v}");
+    let theta = v["final"][2].as_f64().unwrap();
+    let goal = 1e10f64.rem_euclid(2.0 * std::f64::consts::PI);
+    let d = (theta - goal).rem_euclid(2.0 * std::f64::consts::PI);
+    assert!(
+        d.min(2.0 * std::f64::consts::PI - d) < 1e-9,
+        "{theta} vs {goal}"
+    );
+}
+
+#[test]
+fn the_riccati_exact_method_is_right_over_long_times() {
+    let c = file(
+        "riccati.json",
+        &controls(r#"{"duration": 4, "u": [1, 10, 0]}"#),
+    );
+    let (code, out, err) = lie(&[
+        "simulate",
+        "riccati",
+        "--x0",
+        "0",
+        "--controls",
+        &c,
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let x = v["final"][0].as_f64().expect("a number, not null");
+    let exact = 0.1 * (40f64.exp() - 1.0);
+    assert!((x - exact).abs() / exact < 1e-12, "{x} vs {exact}");
+}
+
+#[test]
+fn overflow_is_an_error_naming_the_segment() {
+    let c = file(
+        "huge.json",
+        &controls(r#"{"duration": 1, "u": [1, 0]}, {"duration": 1, "u": [1e200, 1e200]}"#),
+    );
+    fails_with(
+        &["simulate", "brockett", "--x0", "0,0,0", "--controls", &c],
+        "segment 2",
+    );
+    let c = file(
+        "long.json",
+        &controls(r#"{"duration": 1e308, "u": [1, 0]}, {"duration": 1e308, "u": [1, 0]}"#),
+    );
+    fails_with(
+        &["simulate", "brockett", "--x0", "0,0,0", "--controls", &c],
+        "segment 2",
+    );
+    let c = file(
+        "unicycle.json",
+        &controls(r#"{"duration": 1, "u": [1e155, 1]}"#),
+    );
+    let (code, out, err) = lie(&[
+        "simulate",
+        "unicycle",
+        "--x0",
+        "1e155,1e155,0",
+        "--controls",
+        &c,
+        "--json",
+    ]);
+    if code == 0 {
+        assert!(!out.contains("null"), "{out}");
+    } else {
+        assert_eq!(code, 1, "{err}");
+    }
+}
+
+#[test]
+fn sample_counts_are_limited_before_the_work() {
+    let c = file("one.json", &controls(r#"{"duration": 1, "u": [1, 0]}"#));
+    for n in ["1000000000", "18446744073709551615"] {
+        fails_with(
+            &[
+                "simulate",
+                "brockett",
+                "--x0",
+                "0,0,0",
+                "--controls",
+                &c,
+                "--samples",
+                n,
+            ],
+            "--samples",
+        );
+    }
+}
+
+#[test]
+fn controls_documents_are_limited_in_size() {
+    let text = format!(
+        "{}{}",
+        " ".repeat(1 << 26),
+        controls(r#"{"duration": 1, "u": [1, 0]}"#)
+    );
+    let c = file("big.json", &text);
+    fails_with(
+        &["simulate", "brockett", "--x0", "0,0,0", "--controls", &c],
+        "split the controls",
+    );
+}
+
+#[test]
+fn expressions_nested_too_deep_or_with_huge_exponents_are_errors() {
+    let deep = format!("{}a3{}", "(".repeat(100_000), ")".repeat(100_000));
+    let spec = format!(
+        "name = \"deep\"\nbasis = [\"a1\", \"a2\", \"a3\"]\n[brackets]\n\"[a1,a2]\" = \"{deep}\"\n"
+    );
+    fails_with(&["algebra", &file("deep.toml", &spec)], "nesting");
+    let spec = "name = \"pow\"\nbasis = [\"a1\", \"a2\", \"a3\"]\n[brackets]\n\"[a1,a2]\" = \"(((a3^1000)^1000)^1000)^5\"\n";
+    fails_with(&["algebra", &file("pow.toml", spec)], "too large");
+}
+
+#[test]
+fn far_obstacles_are_rejected_by_name() {
+    let scene = r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+      "start": [11.0, 3.7, 0.0, 0.0], "goal": [5.85, 1.1, 0.0, 0.0],
+      "bounds": {"min": [-2.0, 0.0], "max": [20.0, 7.5]},
+      "limits": {"phi_max": 0.6, "theta_max": 1.2},
+      "obstacles": [{"ball": {"center": [1e300, 1e300], "radius": 1.0}}]}"#;
+    fails_with(
+        &[
+            "plan",
+            "kinematic-car",
+            "--scene",
+            &file("scene.json", scene),
+        ],
+        "obstacles[0].ball.center",
+    );
+    let ok = scene.replace(
+        "[1e300, 1e300], \"radius\": 1.0",
+        "[15.0, 6.5], \"radius\": 0.3",
+    );
+    fails_with(
+        &[
+            "plan",
+            "kinematic-car",
+            "--scene",
+            &file("scene2.json", &ok),
+            "--max-iterations",
+            "100000000000",
+        ],
+        "iterations",
+    );
+}
+
+#[test]
+fn exact_derivations_beyond_their_limits_are_errors() {
+    fails_with(&["group", "chained:30"], "limit");
+    let zeros = vec!["0"; 24].join(",");
+    let goal = vec!["0.1"; 24].join(",");
+    fails_with(
+        &["steer", "chained:24", "--from", &zeros, "--to", &goal],
+        "limit",
+    );
+    // Degree 200 controls for the exact propagator of chained:10.
+    let poly = format!("{{\"poly\": [{}]}}", vec!["0.01"; 201].join(","));
+    let c = file(
+        "deg.json",
+        &controls(&format!(r#"{{"duration": 1, "u": [1, {poly}]}}"#)),
+    );
+    let x0 = vec!["0"; 10].join(",");
+    fails_with(
+        &["simulate", "chained:10", "--x0", &x0, "--controls", &c],
+        "--method direct",
+    );
+}
