@@ -18,6 +18,7 @@
 //! | work with a subspace of `Q^n` (span, sum, intersection) | [`Subspace`] |
 //! | name a polynomial variable | [`Var`] |
 //! | build, differentiate, integrate, substitute polynomials over Q | [`Poly`], [`Monomial`] |
+//! | multiply or raise polynomials from input without overflow | [`Poly::checked_mul`], [`Poly::checked_pow`], [`Monomial::checked_mul`], [`Poly::MAX_TERMS`] ([`Error::PolynomialSize`]) |
 //! | parse the expression syntax | [`parse_poly`], [`Poly::parse`], [`ParseError`] |
 //! | compose or invert polynomial maps `Q^n -> Q^m` | [`poly_map`] |
 //! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |

@@ -26,6 +26,7 @@
 //! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
+//! | know the limits checked before the work | [`MAX_SAMPLE_VALUES`] ([`SimOptions::max_sample_values`]), [`Controls::MAX_SEGMENTS`], [`Scene::MAX_OBSTACLES`], [`Scene::MAX_MAGNITUDE`], [`PlanOptions::MAX_ITERATIONS`]; errors [`SystemError::Limit`], [`SystemError::NonFinite`], [`SystemError::SteeringInexact`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
 //! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |

@@ -24,6 +24,12 @@
 //! - Wei–Norman derivation vs group-law derivation for `chained:N` and
 //!   `free-nilpotent:2,S` over a range of sizes, and the fitted growth
 //!   exponents in the dimension;
+//! - the structure analysis of `lie algebra` (step, solvability, centre,
+//!   the three series, the Killing form) of `chained:N` (N up to 400) and
+//!   of abelian algebras (dimension up to 3000) vs one pass over their
+//!   non-zero structure constants, and the fitted growth exponents in `N`
+//!   (the table is sparse: the analysis costs what the non-zero entries
+//!   cost);
 //! - steering time per solve vs one exact simulation of its controls;
 //! - batch propagation (`batch::final_states_in`, piecewise-constant
 //!   controls) on 2 threads vs 1, the samples of the two alternating;
@@ -291,6 +297,104 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError
     Ok(())
 }
 
+/// The structure theory `lie algebra` prints (step, solvability, centre,
+/// the three series, the Killing form) of `g`.
+fn analyse(g: &lie_core::LieAlgebra) -> usize {
+    let mut k = g.step().unwrap_or(0);
+    k += usize::from(g.is_solvable());
+    k += g.center().dim();
+    k += g.derived_series().len() + g.lower_central_series().len();
+    k += g.upper_central_series().len();
+    k + g.killing_form().len()
+}
+
+/// The analysis of `chained:N` and of the abelian algebra of dimension `N`
+/// at growing `N`, against one pass over the non-zero structure constants
+/// (reading the table), and the fitted growth exponents of both.
+fn analysis_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
+    let sizes: Vec<usize> = if quick {
+        vec![20, 40, 80]
+    } else {
+        vec![50, 100, 200, 400]
+    };
+    let abelian_sizes: Vec<usize> = if quick {
+        vec![100, 200, 400]
+    } else {
+        vec![375, 750, 1500, 3000]
+    };
+    let runs = if quick { 3 } else { 5 };
+    let abelian = |n: usize| -> Result<lie_core::LieAlgebra, CliError> {
+        let names: Vec<String> = (1..=n).map(|i| format!("e{i}")).collect();
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        Ok(lie_core::LieAlgebra::from_brackets(
+            &format!("abelian:{n}"),
+            &refs,
+            &[],
+        )?)
+    };
+    for family in ["chained:N", "abelian:N"] {
+        let mut ours_pts = Vec::new();
+        let mut base_pts = Vec::new();
+        let list = if family == "chained:N" {
+            &sizes
+        } else {
+            &abelian_sizes
+        };
+        for &n in list {
+            let g = if family == "chained:N" {
+                catalogue::chained(n)?
+            } else {
+                abelian(n)?
+            };
+            let (ours, ours_sd) = time(
+                || {
+                    std::hint::black_box(analyse(&g));
+                },
+                runs,
+                1.0,
+            );
+            let (base, base_sd) = time(
+                || {
+                    std::hint::black_box(g.nonzero_brackets().len() + g.dim());
+                },
+                runs,
+                1.0,
+            );
+            ours_pts.push((n as f64, ours));
+            base_pts.push((n as f64, base.max(1e-9)));
+            rows.push(BenchRow {
+                task: format!(
+                    "{} (dim {n}): structure analysis vs one pass over the non-zero structure constants",
+                    g.name()
+                ),
+                ours: ours * 1e3,
+                baseline: base * 1e3,
+                unit: "ms".into(),
+                ratio: ours / base.max(1e-9),
+                our_error: None,
+                baseline_error: None,
+                ours_spread: Some(ours_sd * 1e3),
+                baseline_spread: Some(base_sd * 1e3),
+            });
+        }
+        let (a, b) = (growth_exponent(&ours_pts), growth_exponent(&base_pts));
+        rows.push(BenchRow {
+            task: format!(
+                "{family}: fitted growth exponent in N, structure analysis vs reading the table"
+            ),
+            ours: a,
+            baseline: b,
+            unit: "exponent".into(),
+            ratio: a / b,
+            our_error: None,
+            baseline_error: None,
+            ours_spread: None,
+            baseline_spread: None,
+        });
+    }
+    Ok(())
+}
+
 fn steering_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
     let systems: Vec<Box<dyn ControlSystem>> = vec![
         Box::new(RigidBody::new()),
@@ -437,6 +541,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     propagation_rows(&RigidBody::new(), quick, &mut rows)?;
     propagation_rows(&Chained::new(4)?, quick, &mut rows)?;
     derivation_rows(quick, &mut rows)?;
+    analysis_rows(quick, &mut rows)?;
     steering_rows(quick, &mut rows)?;
     batch_rows(quick, &mut rows)?;
     Ok(rows)
