@@ -1,0 +1,91 @@
+//! Structured fuzzing of the controls document: random JSON documents
+//! (valid-but-extreme values, wrong types, missing and unknown fields) must
+//! give `Ok` or a [`ControlsError`](lie_reduction::ControlsError), never a
+//! panic; accepted controls have finite values and a finite total duration.
+//! `LIE_FUZZ_CASES` raises the number of cases (default 2000).
+
+use lie_reduction::Controls;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, FileFailurePersistence};
+use serde_json::{Value, json};
+
+fn config() -> Config {
+    let cases = std::env::var("LIE_FUZZ_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2000);
+    Config {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
+        ..Config::default()
+    }
+}
+
+fn number() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        prop::sample::select(vec![0.0, -1.0, 1e-300, 1e300, 1e308, -1e308, 5e-324, 0.5])
+            .prop_map(|x| json!(x)),
+        (-1e3f64..1e3).prop_map(|x| json!(x)),
+        Just(json!(u64::MAX)),
+        Just(json!("1")),
+        Just(Value::Null),
+    ]
+}
+
+fn input() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        number(),
+        prop::collection::vec(number(), 0..6).prop_map(|c| json!({"poly": c})),
+        (
+            number(),
+            prop::collection::vec(prop::collection::vec(number(), 0..4), 0..3)
+        )
+            .prop_map(|(c0, t)| json!({"fourier": {"c0": c0, "terms": t}})),
+        Just(json!({"poly": 1})),
+        Just(json!({"other": []})),
+        Just(json!([1, 2])),
+    ]
+}
+
+fn segment() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        4 => (number(), prop::collection::vec(input(), 0..4)).prop_map(|(d, u)| json!({"duration": d, "u": u})),
+        1 => prop::collection::vec(input(), 0..3).prop_map(|u| json!({"u": u})),
+        1 => number().prop_map(|d| json!({"duration": d})),
+        1 => Just(json!([])),
+    ]
+}
+
+fn document() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        6 => (prop::collection::vec(segment(), 0..6), prop::sample::select(vec![None, Some("chained"), Some("physical"), Some("other")]))
+            .prop_map(|(s, k)| match k {
+                Some(k) => json!({"segments": s, "inputs": k}),
+                None => json!({"segments": s}),
+            }),
+        1 => Just(json!({"segments": 3})),
+        1 => Just(json!([])),
+        1 => number(),
+    ]
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn controls_documents_parse_or_fail_cleanly(doc in document(), cut in 0usize..200) {
+        let text = doc.to_string();
+        match Controls::from_json(&text) {
+            Ok(c) => {
+                prop_assert!(c.total_time().is_finite());
+                prop_assert!(c.eval(0.5 * c.total_time()).iter().all(|v| v.is_finite()));
+            }
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+        // Truncated text: malformed JSON is an error too.
+        let cut = cut.min(text.len());
+        if text.is_char_boundary(cut) {
+            let _ = Controls::from_json(&text[..cut]);
+        }
+    }
+}
