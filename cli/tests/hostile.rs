@@ -251,19 +251,19 @@ fn far_obstacles_are_rejected_by_name() {
 #[test]
 fn exact_derivations_beyond_their_limits_are_errors() {
     fails_with(&["group", "chained:30"], "limit");
-    let zeros = vec!["0"; 24].join(",");
-    let goal = vec!["0.1"; 24].join(",");
+    let zeros = ["0"; 24].join(",");
+    let goal = ["0.1"; 24].join(",");
     fails_with(
         &["steer", "chained:24", "--from", &zeros, "--to", &goal],
         "limit",
     );
     // Degree 200 controls for the exact propagator of chained:10.
-    let poly = format!("{{\"poly\": [{}]}}", vec!["0.01"; 201].join(","));
+    let poly = format!("{{\"poly\": [{}]}}", ["0.01"; 201].join(","));
     let c = file(
         "deg.json",
         &controls(&format!(r#"{{"duration": 1, "u": [1, {poly}]}}"#)),
     );
-    let x0 = vec!["0"; 10].join(",");
+    let x0 = ["0"; 10].join(",");
     fails_with(
         &["simulate", "chained:10", "--x0", &x0, "--controls", &c],
         "--method direct",

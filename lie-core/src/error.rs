@@ -219,9 +219,9 @@ pub enum Error {
         /// `degree` (an exponent) or `terms` (the estimated term count).
         what: &'static str,
         /// The degree or estimated term count asked for.
-        requested: u128,
+        requested: u64,
         /// The limit.
-        limit: u128,
+        limit: u64,
     },
     /// A file could not be read.
     #[error("cannot read '{file}': {reason}")]

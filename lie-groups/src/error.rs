@@ -18,9 +18,9 @@ pub enum GroupError {
         step: usize,
         /// The estimated size of the series (words of the free associative
         /// algebra up to degree `step`, `2^(step + 1)`).
-        requested: u128,
+        requested: u64,
         /// The limit.
-        limit: u128,
+        limit: u64,
     },
     /// Exact polynomial laws were requested for a non-nilpotent algebra.
     #[error(

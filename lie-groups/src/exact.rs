@@ -122,7 +122,7 @@ impl ExactGroup {
     /// The largest Baker–Campbell–Hausdorff series an exact group derives
     /// (`2^(step + 1)` words of the free associative algebra, 2^16: step at
     /// most 15).
-    pub const MAX_BCH_WORDS: u128 = 1 << 16;
+    pub const MAX_BCH_WORDS: u64 = 1 << 16;
 
     /// Derives the laws of `g` in the given coordinates.
     ///
@@ -141,7 +141,7 @@ impl ExactGroup {
         // associative algebra on two letters: about 2^(step + 1) words,
         // and products of such series; refused before the work when that
         // passes the limit.
-        let words = 1u128 << (step.min(120) + 1);
+        let words = 1u64 << (step.min(62) + 1);
         if words > ExactGroup::MAX_BCH_WORDS {
             return Err(GroupError::WorkLimit {
                 algebra: g.name().to_string(),

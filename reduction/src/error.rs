@@ -117,9 +117,9 @@ pub enum ReductionError {
         /// What would be derived.
         what: String,
         /// The estimated number of terms.
-        requested: u128,
+        requested: u64,
         /// The limit.
-        limit: u128,
+        limit: u64,
         /// What to do instead.
         instead: &'static str,
     },

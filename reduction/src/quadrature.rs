@@ -323,12 +323,12 @@ impl Factored {
 fn step_estimate<'a>(
     terms: impl Iterator<Item = (&'a lie_core::Monomial, &'a lie_core::Rational)>,
     subs: &HashMap<Var, Poly>,
-) -> u128 {
-    let mut sum: u128 = 1;
+) -> u64 {
+    let mut sum: u64 = 1;
     for (m, _) in terms {
-        let mut prod: u128 = 1;
+        let mut prod: u64 = 1;
         for &(v, e) in m.pairs() {
-            let size = subs.get(&v).map_or(1, |p| p.n_terms().max(1)) as u128;
+            let size = subs.get(&v).map_or(1, |p| p.n_terms().max(1)) as u64;
             for _ in 0..e {
                 prod = prod.saturating_mul(size);
             }
@@ -342,7 +342,7 @@ impl Propagator {
     /// The most terms the closed form of a propagator may have (estimated
     /// step by step before each is built): 3 million, about a gigabyte of
     /// exact polynomials and their compiled forms.
-    pub const MAX_TERMS: u128 = 3_000_000;
+    pub const MAX_TERMS: u64 = 3_000_000;
 
     /// Derives the propagator of `wn` for controls of degree at most
     /// `degree` on each segment.
@@ -377,7 +377,7 @@ impl Propagator {
             subs.insert(wn.b_vars()[k], bk);
         }
         let mut solution: Vec<Poly> = vec![Poly::zero(); n];
-        let mut total: u128 = 0;
+        let mut total: u64 = 0;
         for &k in &seq {
             // Before each step, a bound on its size from the sizes already
             // built: a monomial `v^e b^f` of the equation becomes at most

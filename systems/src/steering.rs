@@ -542,7 +542,7 @@ impl LieSystemSteerer {
             0.0
         };
         let tolerance = opts.tol * scale * ACCEPT_FACTOR + SCALING_SAFETY * floor;
-        if !(error < tolerance) {
+        if error.is_nan() || error >= tolerance {
             return Err(SystemError::SteeringInexact {
                 error,
                 tolerance,
@@ -662,7 +662,7 @@ fn accept_in_system(
     let goal = reduce_angles(periodic, goal);
     let error = state_distance(periodic, final_state, &goal);
     let tolerance = opts.tol * goal_scale(periodic, &goal) * ACCEPT_FACTOR + slack;
-    if !(error < tolerance) {
+    if error.is_nan() || error >= tolerance {
         return Err(SystemError::SteeringInexact {
             error,
             tolerance,

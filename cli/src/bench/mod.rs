@@ -279,22 +279,30 @@ fn derivation_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError
                 baseline_spread: Some(gl_sd * 1e3),
             });
         }
-        let (a, b) = (growth_exponent(&wn_pts), growth_exponent(&gl_pts));
-        rows.push(BenchRow {
-            task: format!(
-                "{family}: fitted growth exponent in the dimension, Wei-Norman vs group law"
-            ),
-            ours: a,
-            baseline: b,
-            unit: "exponent".into(),
-            ratio: a / b,
-            our_error: None,
-            baseline_error: None,
-            ours_spread: None,
-            baseline_spread: None,
-        });
+        rows.push(growth_row(
+            format!("{family}: fitted growth exponent in the dimension, Wei-Norman vs group law"),
+            &wn_pts,
+            &gl_pts,
+        ));
     }
     Ok(())
+}
+
+/// The row of the fitted growth exponents of two sides measured at the
+/// same sizes.
+fn growth_row(task: String, ours: &[(f64, f64)], baseline: &[(f64, f64)]) -> BenchRow {
+    let (a, b) = (growth_exponent(ours), growth_exponent(baseline));
+    BenchRow {
+        task,
+        ours: a,
+        baseline: b,
+        unit: "exponent".into(),
+        ratio: a / b,
+        our_error: None,
+        baseline_error: None,
+        ours_spread: None,
+        baseline_spread: None,
+    }
 }
 
 /// The structure theory `lie algebra` prints (step, solvability, centre,
@@ -377,20 +385,13 @@ fn analysis_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> 
                 baseline_spread: Some(base_sd * 1e3),
             });
         }
-        let (a, b) = (growth_exponent(&ours_pts), growth_exponent(&base_pts));
-        rows.push(BenchRow {
-            task: format!(
+        rows.push(growth_row(
+            format!(
                 "{family}: fitted growth exponent in N, structure analysis vs reading the table"
             ),
-            ours: a,
-            baseline: b,
-            unit: "exponent".into(),
-            ratio: a / b,
-            our_error: None,
-            baseline_error: None,
-            ours_spread: None,
-            baseline_spread: None,
-        });
+            &ours_pts,
+            &base_pts,
+        ));
     }
     Ok(())
 }

@@ -65,28 +65,30 @@ impl LieAlgebra {
 
     /// The non-zero columns of `ad(u)`: `(j, the non-zero (k, [u, a_j]_k))`.
     fn ad_columns(&self, u: &[Rational]) -> Vec<(usize, Vec<(usize, Rational)>)> {
-        let mut cols: std::collections::BTreeMap<usize, Vec<Rational>> =
-            std::collections::BTreeMap::new();
-        let n = self.dim();
+        use std::collections::BTreeMap;
+        // Accumulated sparsely: the cost is the number of non-zero entries
+        // of the rows of the support of `u`.
+        let mut cols: BTreeMap<usize, BTreeMap<usize, Rational>> = BTreeMap::new();
         for (i, ui) in u.iter().enumerate() {
             if ui.is_zero() {
                 continue;
             }
             for (j, entries) in self.row(i) {
-                let col = cols.entry(*j).or_insert_with(|| vec![Rational::ZERO; n]);
+                let col = cols.entry(*j).or_default();
                 for (k, c, _) in entries {
-                    col[*k] = &col[*k] + &(c * ui);
+                    let x = col.entry(*k).or_insert(Rational::ZERO);
+                    *x = &*x + &(c * ui);
                 }
             }
         }
         cols.into_iter()
             .map(|(j, col)| {
-                let nz: Vec<(usize, Rational)> = col
-                    .into_iter()
-                    .enumerate()
-                    .filter(|(_, c)| !c.is_zero())
-                    .collect();
-                (j, nz)
+                (
+                    j,
+                    col.into_iter()
+                        .filter(|(_, c)| !c.is_zero())
+                        .collect::<Vec<_>>(),
+                )
             })
             .filter(|(_, nz)| !nz.is_empty())
             .collect()

@@ -343,7 +343,7 @@ impl Poly {
 
     /// The most terms [`Poly::checked_pow`] and [`Poly::checked_mul`]
     /// build (estimated before the work): 2 million.
-    pub const MAX_TERMS: u128 = 2_000_000;
+    pub const MAX_TERMS: u64 = 2_000_000;
 
     /// `self * other`, or [`Error::PolynomialSize`] if an exponent would
     /// pass `u32::MAX` or the product could have more than
@@ -353,7 +353,7 @@ impl Poly {
     ///
     /// [`Error::PolynomialSize`].
     pub fn checked_mul(&self, other: &Poly) -> Result<Poly, Error> {
-        let terms = (self.terms.len() as u128) * (other.terms.len() as u128);
+        let terms = (self.terms.len() as u64).saturating_mul(other.terms.len() as u64);
         if terms > Poly::MAX_TERMS {
             return Err(Error::PolynomialSize {
                 what: "terms",
@@ -364,16 +364,16 @@ impl Poly {
         let max_exp = |p: &Poly| {
             p.terms
                 .keys()
-                .flat_map(|m| m.0.iter().map(|&(_, e)| e as u128))
+                .flat_map(|m| m.0.iter().map(|&(_, e)| e as u64))
                 .max()
                 .unwrap_or(0)
         };
         let exp = max_exp(self) + max_exp(other);
-        if exp > u32::MAX as u128 {
+        if exp > u32::MAX as u64 {
             return Err(Error::PolynomialSize {
                 what: "degree",
                 requested: exp,
-                limit: u32::MAX as u128,
+                limit: u32::MAX as u64,
             });
         }
         Ok(self * other)
@@ -403,22 +403,23 @@ impl Poly {
         let max_exp = self
             .terms
             .keys()
-            .flat_map(|m| m.0.iter().map(|&(_, x)| x as u128))
+            .flat_map(|m| m.0.iter().map(|&(_, x)| x as u64))
             .max()
             .unwrap_or(0);
-        let exp = max_exp * e as u128;
-        if exp > u32::MAX as u128 {
+        let exp = max_exp * e as u64;
+        if exp > u32::MAX as u64 {
             return Err(Error::PolynomialSize {
                 what: "degree",
                 requested: exp,
-                limit: u32::MAX as u128,
+                limit: u32::MAX as u64,
             });
         }
-        let t = self.terms.len() as u128;
+        let t = self.terms.len() as u64;
         if t > 1 && e > 1 {
-            let v = self.variables().len() as u128;
-            let d = self.degree().unwrap_or(0) as u128 * e as u128;
-            let est = binomial_capped(t - 1 + e as u128, e as u128).min(binomial_capped(v + d, v));
+            let v = self.variables().len() as u64;
+            let d = (self.degree().unwrap_or(0) as u64).saturating_mul(e as u64);
+            let est = binomial_capped(t - 1 + e as u64, e as u64)
+                .min(binomial_capped(v.saturating_add(d), v));
             if est > Poly::MAX_TERMS {
                 return Err(Error::PolynomialSize {
                     what: "terms",
@@ -770,6 +771,19 @@ impl std::iter::Sum for Poly {
     }
 }
 
+/// `C(n, k)`, saturating at `u64::MAX` (estimates only).
+fn binomial_capped(n: u64, k: u64) -> u64 {
+    let k = k.min(n.saturating_sub(k));
+    let mut c: u128 = 1;
+    for i in 0..k as u128 {
+        c = c.saturating_mul(n as u128 - i) / (i + 1);
+        if c >= u64::MAX as u128 {
+            return u64::MAX;
+        }
+    }
+    c as u64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -836,17 +850,4 @@ mod tests {
         assert!(p("a3").linear_coefficients(&vars).is_err());
         assert!(p("1 + a1").linear_coefficients(&vars).is_err());
     }
-}
-
-/// `C(n, k)`, saturating at `u64::MAX` (estimates only).
-fn binomial_capped(n: u128, k: u128) -> u128 {
-    let k = k.min(n.saturating_sub(k));
-    let mut c: u128 = 1;
-    for i in 0..k {
-        c = c.saturating_mul(n - i) / (i + 1);
-        if c >= u64::MAX as u128 {
-            return u64::MAX as u128;
-        }
-    }
-    c
 }
