@@ -1,0 +1,55 @@
+"""Shared fixtures: the repository root and the `lie` command line.
+
+The Python package must give the same results as the CLI on the same
+inputs, so the tests call the `lie` binary built by cargo: `$LIE_BIN` if
+set, else `target/debug/lie` or `target/release/lie` in the repository,
+else it is built once with `cargo build -p lie-cli`.
+"""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
+
+
+def _lie_binary():
+    env = os.environ.get("LIE_BIN")
+    if env:
+        return pathlib.Path(env)
+    for profile in ("debug", "release"):
+        p = ROOT / "target" / profile / "lie"
+        if p.exists():
+            return p
+    subprocess.run(
+        ["cargo", "build", "-q", "-p", "lie-cli"], cwd=ROOT, check=True
+    )
+    return ROOT / "target" / "debug" / "lie"
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """`cli("algebra", "heisenberg")` runs `lie algebra heisenberg --json` and parses it."""
+    binary = _lie_binary()
+
+    def run(*args):
+        out = subprocess.run(
+            [str(binary), *args, "--json"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert out.returncode == 0, out.stderr
+        return json.loads(out.stdout)
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def examples():
+    return EXAMPLES
