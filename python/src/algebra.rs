@@ -31,14 +31,14 @@ impl Algebra {
     fn parse(&self, obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Rational>> {
         let g = &self.g;
         if let Ok(s) = obj.cast::<PyString>() {
-            return g.parse_element(s.to_str()?).map_err(py_err);
+            return g.parse_element(&s.to_cow()?).map_err(py_err);
         }
         if let Ok(d) = obj.cast::<PyDict>() {
             let mut v = vec![Rational::ZERO; g.dim()];
             for (k, c) in d.iter() {
-                let name: String = k.extract().map_err(|_| {
-                    Kind::Spec.err(format!("{what}: the keys must be basis names"))
-                })?;
+                let name: String = k
+                    .extract()
+                    .map_err(|_| Kind::Spec.err(format!("{what}: the keys must be basis names")))?;
                 let i = g.index_of(&name).map_err(py_err)?;
                 v[i] = rational(&c, &format!("{what}[{name}]"))?;
             }

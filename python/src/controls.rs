@@ -162,7 +162,5 @@ pub(crate) fn controls_of(obj: &Bound<'_, PyAny>) -> PyResult<LibControls> {
     if obj.cast::<PyDict>().is_ok() || obj.extract::<String>().is_ok() {
         return Controls::new(obj).map(|c| c.c);
     }
-    Err(Kind::Spec.err(
-        "expected a liesys.Controls or a controls document (a dict or JSON text)",
-    ))
+    Err(Kind::Spec.err("expected a liesys.Controls or a controls document (a dict or JSON text)"))
 }

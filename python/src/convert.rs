@@ -43,9 +43,9 @@ impl Rows {
 /// Raises `SpecError` if it is not an array of numbers, `DimensionError`
 /// for another shape, `DomainError` for a value that is not finite.
 pub(crate) fn rows(obj: &Bound<'_, PyAny>, what: &str, n: Option<usize>) -> PyResult<Rows> {
-    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {
-        Kind::Spec.err(format!("{what} is not an array of numbers ({e})"))
-    })?;
+    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj
+        .extract()
+        .map_err(|e: PyErr| Kind::Spec.err(format!("{what} is not an array of numbers ({e})")))?;
     let shape = a.shape().to_vec();
     let (m, len, single) = match shape.as_slice() {
         [len] => (1, *len, true),
@@ -171,13 +171,13 @@ pub(crate) fn json_to_py<'py>(
 /// taken as JSON text already. Raises `SpecError` if it is not JSON.
 pub(crate) fn py_to_json_text(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
     if let Ok(s) = obj.cast::<PyString>() {
-        return Ok(s.to_str()?.to_string());
+        return Ok(s.to_cow()?.into_owned());
     }
     let dumps = cached(obj.py(), &JSON_DUMPS, "json", "dumps")?;
     let text = dumps
         .call1((obj,))
         .map_err(|e| Kind::Spec.err(format!("{what} is not a JSON document ({e})")))?;
-    Ok(text.extract::<String>()?)
+    text.extract::<String>()
 }
 
 /// A rational as a `fractions.Fraction`.
@@ -199,7 +199,7 @@ pub(crate) fn rational(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Rational>
 /// A built-in name or a spec-file path: a `str` or an `os.PathLike`.
 pub(crate) fn name_or_path(obj: &Bound<'_, PyAny>) -> PyResult<String> {
     if let Ok(s) = obj.cast::<PyString>() {
-        return Ok(s.to_str()?.to_string());
+        return Ok(s.to_cow()?.into_owned());
     }
     let path = obj
         .py()
@@ -207,5 +207,5 @@ pub(crate) fn name_or_path(obj: &Bound<'_, PyAny>) -> PyResult<String> {
         .getattr("fspath")?
         .call1((obj,))
         .map_err(|e| Kind::Spec.err(format!("expected a name or a path ({e})")))?;
-    Ok(path.extract::<String>()?)
+    path.extract::<String>()
 }

@@ -5,13 +5,17 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use lie_core::{LieAlgebra, Poly};
-use lie_groups::{Coordinates, ExactGroup, GroupError, GroupLaw, MatrixRepresentation, NumericGroup};
+use lie_groups::{
+    Coordinates, ExactGroup, GroupError, GroupLaw, MatrixRepresentation, NumericGroup,
+};
 
 use crate::algebra::{Algebra, resolve};
 use crate::convert::{Rows, name_or_path, out_matrices, out_rows, rows};
 use crate::errors::{Kind, py_err};
 
-/// The group law behind a [`Group`].
+/// The group law behind a [`Group`] (one per Python object: its size does
+/// not matter).
+#[allow(clippy::large_enum_variant)]
 enum Law {
     /// The exact polynomial laws of a nilpotent algebra.
     Exact(ExactGroup),
@@ -174,7 +178,11 @@ impl Group {
             }
             Ok(data)
         };
-        let data = if m >= DETACH_FROM { py.detach(run) } else { run() };
+        let data = if m >= DETACH_FROM {
+            py.detach(run)
+        } else {
+            run()
+        };
         let single = a.single && b.single;
         let data = data.map_err(|(i, e)| {
             if single {
@@ -219,8 +227,7 @@ impl Group {
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (r, data) =
-            self.map_rows(py, x, "x", |l, v| l.right_trivialized(v).map(row_major))?;
+        let (r, data) = self.map_rows(py, x, "x", |l, v| l.right_trivialized(v).map(row_major))?;
         out_matrices(py, data, r.m, r.n, r.single)
     }
 
@@ -322,9 +329,9 @@ pub(crate) fn group(
             Coordinates::second_from_names(&g, &names).map_err(py_err)?
         }
         (other, _) => {
-            return Err(Kind::Spec.err(format!(
-                "coords must be 'first' or 'second', got '{other}'"
-            )));
+            return Err(
+                Kind::Spec.err(format!("coords must be 'first' or 'second', got '{other}'"))
+            );
         }
     };
     let law = match ExactGroup::new(&g, coordinates.clone()) {

@@ -59,9 +59,12 @@ pub(crate) fn wei_norman<'py>(
             None => b,
         };
         let wn = b.build().map_err(py_err)?;
-        let solution = Propagator::new(&wn, 0)
-            .ok()
-            .map(|p| p.closed_form().iter().map(|q| q.to_string()).collect::<Vec<_>>());
+        let solution = Propagator::new(&wn, 0).ok().map(|p| {
+            p.closed_form()
+                .iter()
+                .map(|q| q.to_string())
+                .collect::<Vec<_>>()
+        });
         json!({
             "algebra": g.name(),
             "order": names(&g, wn.order()),
@@ -117,9 +120,9 @@ pub(crate) fn reduce<'py>(
         "first" => Coordinates::First,
         "second" => Coordinates::second(g.dim()),
         other => {
-            return Err(Kind::Spec.err(format!(
-                "coords must be 'first' or 'second', got '{other}'"
-            )));
+            return Err(
+                Kind::Spec.err(format!("coords must be 'first' or 'second', got '{other}'"))
+            );
         }
     };
     let mut b = Reduction::builder(&g)
@@ -162,7 +165,7 @@ fn scene_of(obj: &Bound<'_, PyAny>) -> PyResult<(Scene, String)> {
     } else {
         let is_json_text = obj
             .cast::<PyString>()
-            .map(|s| s.to_str().is_ok_and(|t| t.trim_start().starts_with('{')))
+            .map(|s| s.to_cow().is_ok_and(|t| t.trim_start().starts_with('{')))
             .unwrap_or(false);
         if is_json_text {
             (obj.extract::<String>()?, "the scene".to_string())

@@ -43,9 +43,7 @@ fn method_of(method: &str) -> PyResult<Method> {
     match method {
         "exact" => Ok(Method::Exact),
         "direct" => Ok(Method::Direct),
-        other => Err(Kind::Spec.err(format!(
-            "method must be 'exact' or 'direct', got '{other}'"
-        ))),
+        other => Err(Kind::Spec.err(format!("method must be 'exact' or 'direct', got '{other}'"))),
     }
 }
 
@@ -219,6 +217,7 @@ impl System {
     /// the states there, shape `(samples + 1, n)`. `inputs` says which
     /// inputs the controls give (`"chained"` or `"physical"`, for the car).
     #[pyo3(signature = (x0, controls, method = "exact", samples = 100, inputs = None, rtol = 1e-12))]
+    #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python method
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -270,10 +269,8 @@ impl System {
                     })?
                     .collect::<PyResult<_>>()?;
                 if list.len() != m {
-                    return Err(Kind::Dimension.err(format!(
-                        "{m} initial states but {} controls",
-                        list.len()
-                    )));
+                    return Err(Kind::Dimension
+                        .err(format!("{m} initial states but {} controls", list.len())));
                 }
                 list.iter().map(controls_of).collect::<PyResult<_>>()?
             }
@@ -282,7 +279,8 @@ impl System {
             self.check_arity(c)?;
         }
         let opts = self.options(method, 1, inputs, rtol)?;
-        let jobs: Vec<(Vec<f64>, LibControls)> = starts.to_vecs().into_iter().zip(controls).collect();
+        let jobs: Vec<(Vec<f64>, LibControls)> =
+            starts.to_vecs().into_iter().zip(controls).collect();
         let results = py.detach(|| self.finals(&jobs, &opts))?;
         let mut data = Vec::with_capacity(m * n);
         for (i, r) in results.into_iter().enumerate() {
@@ -354,9 +352,9 @@ pub(crate) fn system(
             let key: String = k.extract()?;
             match key.as_str() {
                 "wheelbase" => {
-                    wheelbase = v.extract::<f64>().map_err(|_| {
-                        Kind::Parameter.err("the wheelbase must be a number")
-                    })?;
+                    wheelbase = v
+                        .extract::<f64>()
+                        .map_err(|_| Kind::Parameter.err("the wheelbase must be a number"))?;
                 }
                 other => {
                     return Err(Kind::Parameter.err(format!(
