@@ -31,6 +31,12 @@ impl Rows {
         &self.data[i * self.n..(i + 1) * self.n]
     }
 
+    /// Row `i` of a batch paired with another ([`pair`]): row 0 of a single
+    /// vector, broadcast.
+    pub(crate) fn pick(&self, i: usize) -> &[f64] {
+        self.row(if self.single { 0 } else { i })
+    }
+
     /// The rows, each an owned vector.
     pub(crate) fn to_vecs(&self) -> Vec<Vec<f64>> {
         (0..self.m).map(|i| self.row(i).to_vec()).collect()
@@ -84,6 +90,25 @@ pub(crate) fn rows(obj: &Bound<'_, PyAny>, what: &str, n: Option<usize>) -> PyRe
         n: len,
         single,
     })
+}
+
+/// The number of rows of `a` and `b` taken together (one vector
+/// broadcasts against a batch), and whether both are single vectors.
+/// Raises `DimensionError` for two batches of different sizes.
+pub(crate) fn pair(a: &Rows, b: &Rows, names: (&str, &str)) -> PyResult<(usize, bool)> {
+    let m = match (a.single, b.single) {
+        (true, true) => 1,
+        (true, false) => b.m,
+        (false, true) => a.m,
+        (false, false) if a.m == b.m => a.m,
+        (false, false) => {
+            return Err(Kind::Dimension.err(format!(
+                "{} and {} hold {} and {} rows: give as many of each, or one",
+                names.0, names.1, a.m, b.m
+            )));
+        }
+    };
+    Ok((m, a.single && b.single))
 }
 
 /// One vector of length `n` (any if `None`): as [`rows`], shape `(n,)` only.

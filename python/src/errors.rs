@@ -135,6 +135,16 @@ pub(crate) fn py_err<E: Classify>(e: E) -> PyErr {
     e.kind().err(e.to_string())
 }
 
+/// [`py_err`] for row `i` of a batch: the message names the row unless
+/// the input was one vector (`single`).
+pub(crate) fn py_err_at<E: Classify>(single: bool, i: usize, e: E) -> PyErr {
+    if single {
+        py_err(e)
+    } else {
+        e.kind().err(format!("row {i}: {e}"))
+    }
+}
+
 impl Classify for CoreError {
     fn kind(&self) -> Kind {
         match self {

@@ -10,8 +10,8 @@ use lie_groups::{
 };
 
 use crate::algebra::{Algebra, resolve};
-use crate::convert::{Rows, name_or_path, out_matrices, out_rows, rows};
-use crate::errors::{Kind, py_err};
+use crate::convert::{Rows, name_or_path, out_matrices, out_rows, pair, rows};
+use crate::errors::{Kind, py_err, py_err_at};
 
 /// The group law behind a [`Group`] (one per Python object: its size does
 /// not matter).
@@ -78,18 +78,8 @@ impl Group {
         } else {
             run(&r)
         };
-        let data = result.map_err(|(i, e)| row_err(&r, i, e))?;
+        let data = result.map_err(|(i, e)| py_err_at(r.single, i, e))?;
         Ok((r, data))
-    }
-}
-
-/// The error of row `i`, naming the row in a batch.
-fn row_err(r: &Rows, i: usize, e: GroupError) -> PyErr {
-    if r.single {
-        py_err(e)
-    } else {
-        let kind = crate::errors::Classify::kind(&e);
-        kind.err(format!("row {i}: {e}"))
     }
 }
 
@@ -154,27 +144,12 @@ impl Group {
         let n = self.g.dim();
         let a = rows(x, "x", Some(n))?;
         let b = rows(y, "y", Some(n))?;
-        let m = match (a.single, b.single) {
-            (true, true) => 1,
-            (true, false) => b.m,
-            (false, true) => a.m,
-            (false, false) if a.m == b.m => a.m,
-            (false, false) => {
-                return Err(Kind::Dimension.err(format!(
-                    "x and y hold {} and {} elements: give as many of each, or one",
-                    a.m, b.m
-                )));
-            }
-        };
+        let (m, single) = pair(&a, &b, ("x", "y"))?;
         let law = self.laws();
-        let pick = |r: &Rows, i: usize| if r.single { 0 } else { i };
         let run = || -> Result<Vec<f64>, (usize, GroupError)> {
             let mut data = Vec::with_capacity(m * n);
             for i in 0..m {
-                let z = law
-                    .compose(a.row(pick(&a, i)), b.row(pick(&b, i)))
-                    .map_err(|e| (i, e))?;
-                data.extend(z);
+                data.extend(law.compose(a.pick(i), b.pick(i)).map_err(|e| (i, e))?);
             }
             Ok(data)
         };
@@ -183,14 +158,7 @@ impl Group {
         } else {
             run()
         };
-        let single = a.single && b.single;
-        let data = data.map_err(|(i, e)| {
-            if single {
-                py_err(e)
-            } else {
-                crate::errors::Classify::kind(&e).err(format!("row {i}: {e}"))
-            }
-        })?;
+        let data = data.map_err(|(i, e)| py_err_at(single, i, e))?;
         out_rows(py, data, m, n, single)
     }
 

@@ -10,15 +10,15 @@
 //!
 //! ## Start here
 //!
-//! | I want to … (in Python) | start at … |
+//! | I want to … (in Python) | start at … (the Rust side) |
 //! |---|---|
-//! | analyse a Lie algebra: brackets, series, centre, nilpotency | `liesys.algebra` ([`algebra::algebra`]) → `Algebra` |
-//! | evaluate group laws, vectorised; print the exact laws | `liesys.group` ([`group::group`]) → `Group` |
-//! | simulate, batch-simulate (rayon, GIL released), steer a system | `liesys.system` ([`system::system`]) → `System` |
-//! | read, build, sample or write controls | `liesys.Controls` ([`controls::Controls`]) |
-//! | the Wei–Norman system, the reduction theorem | `liesys.wei_norman`, `liesys.reduce` ([`reports`]) |
-//! | plan a parking manoeuvre among obstacles | `liesys.plan` ([`reports::plan`]) |
-//! | catch an error by what went wrong | `liesys.LieError` and its subclasses ([`errors`]) |
+//! | analyse a Lie algebra: brackets, series, centre, nilpotency | `liesys.algebra` (`src/algebra.rs`) → `Algebra` |
+//! | evaluate group laws, vectorised; print the exact laws | `liesys.group` (`src/group.rs`) → `Group` |
+//! | simulate, batch-simulate (rayon, GIL released), steer a system | `liesys.system` (`src/system.rs`) → `System` |
+//! | read, build, sample or write controls | `liesys.Controls` (`src/controls.rs`) |
+//! | the Wei–Norman system, the reduction theorem | `liesys.wei_norman`, `liesys.reduce` (`src/reports.rs`) |
+//! | plan a parking manoeuvre among obstacles | `liesys.plan` (`src/reports.rs`) |
+//! | catch an error by what went wrong | `liesys.LieError` and its subclasses (`src/errors.rs`) |
 //!
 //! ## Arrays
 //!

@@ -15,8 +15,8 @@ use lie_systems::{
 };
 
 use crate::controls::{Controls, controls_of};
-use crate::convert::{name_or_path, out_rows, out_states, rows, vector};
-use crate::errors::{Classify, Kind, py_err};
+use crate::convert::{name_or_path, out_rows, out_states, pair, rows, vector};
+use crate::errors::{Classify, Kind, py_err, py_err_at};
 
 /// A control system `x' = f(x, u)` with named states and inputs, a domain
 /// (periodic angles, open intervals) and what it knows about its exact
@@ -179,32 +179,12 @@ impl System {
         let n = self.dim();
         let xs = rows(x, "x", Some(n))?;
         let us = rows(u, "u", Some(self.sys.input_names().len()))?;
-        let m = match (xs.single, us.single) {
-            (true, true) => 1,
-            (true, false) => us.m,
-            (false, true) => xs.m,
-            (false, false) if xs.m == us.m => xs.m,
-            (false, false) => {
-                return Err(Kind::Dimension.err(format!(
-                    "x and u hold {} and {} rows: give as many of each, or one",
-                    xs.m, us.m
-                )));
-            }
-        };
-        let single = xs.single && us.single;
+        let (m, single) = pair(&xs, &us, ("x", "u"))?;
         let mut data = vec![0.0; m * n];
-        for i in 0..m {
-            let xi = xs.row(if xs.single { 0 } else { i });
-            let ui = us.row(if us.single { 0 } else { i });
+        for (i, dx) in data.chunks_mut(n.max(1)).enumerate().take(m) {
             self.sys
-                .rhs(xi, ui, &mut data[i * n..(i + 1) * n])
-                .map_err(|e| {
-                    if single {
-                        py_err(e)
-                    } else {
-                        e.kind().err(format!("row {i}: {e}"))
-                    }
-                })?;
+                .rhs(xs.pick(i), us.pick(i), dx)
+                .map_err(|e| py_err_at(single, i, e))?;
         }
         out_rows(py, data, m, n, single)
     }
