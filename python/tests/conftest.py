@@ -53,3 +53,21 @@ def cli():
 @pytest.fixture(scope="session")
 def examples():
     return EXAMPLES
+
+
+def assert_json_close(got, want, rtol=1e-12, atol=1e-14, where="$"):
+    """`got == want` for JSON-like values, floats to a few ulps: the `lie`
+    binary of the tests may be a debug build, the extension is a release
+    build, and `powi` and friends may round differently between them."""
+    if isinstance(want, dict):
+        assert isinstance(got, dict) and set(got) == set(want), where
+        for k in want:
+            assert_json_close(got[k], want[k], rtol, atol, f"{where}.{k}")
+    elif isinstance(want, list):
+        assert len(got) == len(want), where
+        for i, (a, b) in enumerate(zip(got, want)):
+            assert_json_close(a, b, rtol, atol, f"{where}[{i}]")
+    elif isinstance(want, float) or isinstance(got, float):
+        assert abs(got - want) <= atol + rtol * abs(want), f"{where}: {got} != {want}"
+    else:
+        assert got == want, where

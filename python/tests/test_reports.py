@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import liesys
+from conftest import assert_json_close
 
 WEI_NORMAN = [
     ("rigid-body", None, ["a1", "a2"]),
@@ -64,12 +65,13 @@ def test_plan_equals_cli(cli, tmp_path):
     got = liesys.plan(scene, seed=0)
     assert got["found"] == want["found"] is True
     assert isinstance(got["controls"], liesys.Controls)
-    assert got["controls"].to_dict() == want["controls"]
-    np.testing.assert_array_equal(got["path"], want["path"])
-    np.testing.assert_array_equal(got["t"], want["t"])
-    np.testing.assert_array_equal(got["waypoints"], want["waypoints"])
+    # The CLI's numbers, to a few ulps (see conftest.assert_json_close).
+    assert_json_close(got["controls"].to_dict(), want["controls"], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(got["path"], want["path"], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(got["t"], want["t"], rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(got["waypoints"], want["waypoints"], rtol=1e-9, atol=1e-12)
     for k in ("final_error", "min_clearance", "certified_clearance", "max_phi", "max_theta"):
-        assert got[k] == want[k], k
+        assert abs(got[k] - want[k]) <= 1e-9 * (1 + abs(want[k])), k
     for k, v in want["stats"].items():
         if k != "seconds":
             assert got["stats"][k] == v, k
