@@ -3,7 +3,8 @@
 The Python package must give the same results as the CLI on the same
 inputs, so the tests call the `lie` binary built by cargo: `$LIE_BIN` if
 set, else `target/debug/lie` or `target/release/lie` in the repository,
-else it is built once with `cargo build -p lie-cli`.
+else it is built once with `cargo build --workspace --bins` (the
+workspace's features, as `cargo test --workspace` builds it).
 """
 
 import json
@@ -26,7 +27,7 @@ def _lie_binary():
         if p.exists():
             return p
     subprocess.run(
-        ["cargo", "build", "-q", "-p", "lie-cli"], cwd=ROOT, check=True
+        ["cargo", "build", "-q", "--workspace", "--bins"], cwd=ROOT, check=True
     )
     return ROOT / "target" / "debug" / "lie"
 
