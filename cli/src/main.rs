@@ -49,7 +49,8 @@ enum Command {
     Reduce(reduce_cmd::Args),
     /// Simulate a control system, exactly or by direct integration.
     Simulate(simulate_cmd::Args),
-    /// Exact steering of a nilpotent system from one state to another.
+    /// Exact steering of a nilpotent system from one state to another (with
+    /// minimum energy under --optimal).
     Steer(steer_cmd::Args),
     /// Motion planning for the kinematic car among obstacles (RRT-Connect over exact steering).
     Plan(plan_cmd::Args),

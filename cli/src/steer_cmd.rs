@@ -1,8 +1,9 @@
-//! `lie steer SYSTEM --from .. --to .. [--wheelbase L] [--bound B] [--json]`.
+//! `lie steer SYSTEM --from .. --to .. [--wheelbase L] [--bound B]
+//! [--optimal [--horizon T]] [--json]`.
 
 use serde::Serialize;
 
-use lie_systems::{SteerOptions, steer, system_by_name};
+use lie_systems::{OptimalOptions, SteerOptions, steer, steer_optimal, system_by_name};
 
 use crate::{CliError, emit, print_json};
 
@@ -33,9 +34,83 @@ pub struct Args {
     /// A bound on every |input| (met by slowing down in time).
     #[arg(long)]
     pub bound: Option<f64>,
-    /// Print JSON: controls, final, error.
+    /// Minimum-energy controls (Pontryagin normal extremals) instead of
+    /// the exact polynomial steering.
+    #[arg(long)]
+    pub optimal: bool,
+    /// The horizon T of --optimal (default 1).
+    #[arg(long, requires = "optimal")]
+    pub horizon: Option<f64>,
+    /// Print JSON: controls, final, error (and cost, momentum0,
+    /// local_optimality with --optimal).
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Serialize)]
+struct OptimalOutput<'a> {
+    system: &'a str,
+    controls: serde_json::Value,
+    #[serde(rename = "final")]
+    final_state: Vec<f64>,
+    error: f64,
+    horizon: f64,
+    cost: f64,
+    momentum0: Vec<f64>,
+    local_optimality: String,
+    baseline_cost: Option<f64>,
+}
+
+fn run_optimal(args: &Args) -> Result<(), CliError> {
+    if args.bound.is_some() {
+        return Err(CliError::Usage(
+            "--bound does not apply to --optimal (the horizon sets the speed)".into(),
+        ));
+    }
+    let system = system_by_name(&args.system, args.wheelbase)?;
+    let opts = OptimalOptions {
+        horizon: args.horizon.unwrap_or(1.0),
+        ..OptimalOptions::default()
+    };
+    let r = steer_optimal(system.as_ref(), &args.from, &args.to, &opts)?;
+    let out = OptimalOutput {
+        system: system.name(),
+        controls: r.controls.to_json(),
+        final_state: r.final_state.clone(),
+        error: r.error,
+        horizon: opts.horizon,
+        cost: r.cost,
+        momentum0: r.momentum0.clone(),
+        local_optimality: r.local_optimality.to_string(),
+        baseline_cost: r.baseline_cost,
+    };
+    if args.json {
+        return print_json(&out);
+    }
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.12}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let base = r
+        .baseline_cost
+        .map(|b| format!(" (exact steering: {b:.6})"))
+        .unwrap_or_default();
+    let s = format!(
+        "{} steered with minimum energy from ({}) to ({}) over T = {}\n  final ({}), error {:.2e}\n  cost {:.12}{base}\n  momentum0 ({})\n  local optimality: {}\n  controls: {}\n",
+        out.system,
+        fmt(&args.from),
+        fmt(&args.to),
+        opts.horizon,
+        fmt(&out.final_state),
+        out.error,
+        out.cost,
+        fmt(&out.momentum0),
+        out.local_optimality,
+        out.controls
+    );
+    emit(&s)
 }
 
 #[derive(Serialize)]
@@ -49,6 +124,9 @@ struct Output<'a> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if args.optimal {
+        return run_optimal(args);
+    }
     let system = system_by_name(&args.system, args.wheelbase)?;
     let opts = SteerOptions {
         bound: args.bound,

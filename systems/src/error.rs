@@ -106,6 +106,24 @@ pub enum SystemError {
     /// The direct integration failed.
     #[error("direct integration failed: {0}")]
     Integration(#[source] lie_ode::OdeError),
+    /// Minimum-energy steering needs a nilpotent Lie system.
+    #[error(
+        "{system} is not a nilpotent Lie system in its own or in chained coordinates: minimum-energy steering is not available"
+    )]
+    NoOptimal {
+        /// The system's name.
+        system: String,
+    },
+    /// No start of the shooting on the initial costate converged.
+    #[error(
+        "minimum-energy steering did not converge ({starts} starts, best endpoint error {error:.3e})"
+    )]
+    OptimalFailed {
+        /// The best endpoint error of a converged start (infinite if none).
+        error: f64,
+        /// Starts tried.
+        starts: usize,
+    },
     /// A plot could not be written.
     #[error("cannot write the plot: {0}")]
     Plot(String),
@@ -143,6 +161,9 @@ pub enum ParameterError {
         "invalid reduction options {0:?}: max_step must be positive and finite, check_tol finite and non-negative"
     )]
     ReductionOptions(crate::riccati::ReductionOptions),
+    /// A horizon that is not positive and finite.
+    #[error("the horizon T must be positive and finite (got {0})")]
+    Horizon(f64),
     /// A number of output samples below 1.
     #[error("--samples must be at least 1 (got {0})")]
     Samples(usize),

@@ -26,6 +26,9 @@
 //! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
+//! | steer with minimum energy `int |u|^2` (Pontryagin, shooting, Dido for Brockett) | [`steer_optimal`], [`OptimalSteerer`], [`OptimalOptions`], [`OptimalResult`], [`LocalOptimality`] |
+//! | the energy of a controls document | [`control_energy`] |
+//! | the rigid body's optimal problem reduced by the centre (`G_4 / Z = H(3)`) | [`reduced_rigid_body`], [`ReducedSolution`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
 //! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |
@@ -67,6 +70,7 @@ mod domain;
 mod error;
 mod lie_system;
 mod models;
+mod optimal;
 mod planning;
 mod plot;
 pub mod riccati;
@@ -83,6 +87,10 @@ pub use lie_system::LieSystem;
 pub use models::{
     Brockett, CarGeometry, Chained, KinematicCar, Riccati, RigidBody, Unicycle, UnicycleAction,
     chained_coordinates, new_input_fields,
+};
+pub use optimal::{
+    LocalOptimality, OptimalOptions, OptimalResult, OptimalSteerer, ReducedSolution,
+    control_energy, reduced_rigid_body, steer_optimal,
 };
 pub use planning::{
     Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, PlanError, PlanOptions,

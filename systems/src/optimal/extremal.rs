@@ -1,0 +1,305 @@
+//! Normal extremals of the minimum-energy problem: the Hamiltonian flow of
+//! `H = 1/2 sum_i <p, X_i(x)>^2` on the cotangent bundle of the state space,
+//! integrated by Taylor series, and the momentum `mu_a = <p, X_a(x)>` it
+//! induces on the dual of the algebra.
+
+use lie_core::{Poly, Rational, Var};
+use lie_homogeneous::VectorField;
+use lie_reduction::UPoly;
+use nalgebra::DMatrix;
+
+use super::taylor::{TaylorOde, TaylorStep};
+use crate::lie_system::LieSystem;
+use crate::{ControlSegment, Controls, Input, InputKind};
+
+/// The series degree of the extremal flow (and of the controls it hands
+/// back on each segment).
+pub(crate) const ORDER: usize = 16;
+
+/// The Hamiltonian flow of the normal extremals of a Lie system.
+#[derive(Clone, Debug)]
+pub(crate) struct HamiltonianFlow {
+    n: usize,
+    k: usize,
+    x: Vec<Var>,
+    p: Vec<Var>,
+    /// The input fields' components, `fields[i][l] = X_i^l`.
+    fields: Vec<Vec<Poly>>,
+    /// The basis of the closure (inputs first), for the momentum.
+    basis: Vec<VectorField>,
+    ode: TaylorOde,
+}
+
+/// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
+#[derive(Clone, Debug)]
+pub(crate) struct Extremal {
+    pub steps: Vec<TaylorStep>,
+    pub final_z: Vec<f64>,
+}
+
+/// `<p, X>` for a field `X` as a polynomial in `(x, p)`.
+fn pairing(p: &[Var], field: &[Poly]) -> Poly {
+    field.iter().zip(p).map(|(c, &pv)| c * &Poly::var(pv)).sum()
+}
+
+/// The Hamiltonian `H = 1/2 sum_i u_i^2`, `u_i = <p, X_i(x)>`, of a Lie
+/// system, symbolically.
+pub(crate) struct Hamiltonian {
+    pub x: Vec<Var>,
+    pub p: Vec<Var>,
+    pub u: Vec<Poly>,
+    pub h: Poly,
+}
+
+impl Hamiltonian {
+    pub(crate) fn of(system: &LieSystem) -> Hamiltonian {
+        let x = system.state().to_vec();
+        let p: Vec<Var> = x
+            .iter()
+            .map(|v| Var::new(&format!("__p_{}", v.name())))
+            .collect();
+        let k = system.n_inputs();
+        let u: Vec<Poly> = system.closure().fields[..k]
+            .iter()
+            .map(|f| pairing(&p, f.components()))
+            .collect();
+        let half = Rational::new(1, 2);
+        let h: Poly = u.iter().map(|ui| (ui * ui).scale(&half)).sum();
+        Hamiltonian { x, p, u, h }
+    }
+}
+
+impl HamiltonianFlow {
+    /// The flow of `system` (its input fields are the first `k` fields of
+    /// the closure).
+    pub(crate) fn new(system: &LieSystem) -> HamiltonianFlow {
+        let Hamiltonian { x, p, u, h } = Hamiltonian::of(system);
+        let n = x.len();
+        let k = system.n_inputs();
+        let basis = system.closure().fields.clone();
+        let fields: Vec<Vec<Poly>> = basis[..k].iter().map(|f| f.components().to_vec()).collect();
+        let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
+        rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
+        let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
+        let ode = TaylorOde::new(&vars, &rhs, &u, ORDER);
+        HamiltonianFlow {
+            n,
+            k,
+            x,
+            p,
+            fields,
+            basis,
+            ode,
+        }
+    }
+
+    /// The state dimension.
+    pub(crate) fn n(&self) -> usize {
+        self.n
+    }
+
+    /// The number of inputs.
+    pub(crate) fn k(&self) -> usize {
+        self.k
+    }
+
+    /// The algebra dimension (the momentum's length).
+    pub(crate) fn d(&self) -> usize {
+        self.basis.len()
+    }
+
+    fn z0(x0: &[f64], p0: &[f64]) -> Vec<f64> {
+        x0.iter().chain(p0).copied().collect()
+    }
+
+    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`.
+    pub(crate) fn endpoint(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Vec<f64>> {
+        self.ode.integrate(&Self::z0(x0, p0), t, None)
+    }
+
+    /// `(x, p)` at every time of `times` (sorted, in `[0, t]`).
+    pub(crate) fn sample(&self, x0: &[f64], p0: &[f64], times: &[f64]) -> Option<Vec<Vec<f64>>> {
+        self.ode.sample(&Self::z0(x0, p0), times)
+    }
+
+    /// The extremal from `(x0, p0)` over `[0, t]`.
+    pub(crate) fn extremal(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Extremal> {
+        let mut steps = Vec::new();
+        let final_z = self.ode.integrate(&Self::z0(x0, p0), t, Some(&mut steps))?;
+        Some(Extremal { steps, final_z })
+    }
+
+    /// The endpoint `x(t)` and its Jacobian in `p0` (central differences).
+    pub(crate) fn endpoint_jacobian(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        t: f64,
+    ) -> Option<(Vec<f64>, DMatrix<f64>)> {
+        let n = self.n;
+        let x = self.endpoint(x0, p0, t)?;
+        let mut jac = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let h = 1e-6 * (1.0 + p0[j].abs());
+            let mut a = p0.to_vec();
+            a[j] += h;
+            let mut b = p0.to_vec();
+            b[j] -= h;
+            let (xa, xb) = (self.endpoint(x0, &a, t)?, self.endpoint(x0, &b, t)?);
+            for i in 0..n {
+                jac[(i, j)] = (xa[i] - xb[i]) / (2.0 * h);
+            }
+        }
+        Some((x[..n].to_vec(), jac))
+    }
+
+    /// The momentum `mu_a = <p, X_a(x)>` on the basis of the closure.
+    pub(crate) fn momentum(&self, x: &[f64], p: &[f64]) -> Vec<f64> {
+        self.basis
+            .iter()
+            .map(|f| {
+                f.eval(x)
+                    .map(|v| v.iter().zip(p).map(|(a, b)| a * b).sum())
+                    .unwrap_or(f64::NAN)
+            })
+            .collect()
+    }
+
+    /// The matrix of the basis fields at `x` (`n x d`, column `a` is
+    /// `X_a(x)`).
+    pub(crate) fn basis_at(&self, x: &[f64]) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(self.n, self.d());
+        for (a, f) in self.basis.iter().enumerate() {
+            if let Ok(v) = f.eval(x) {
+                for i in 0..self.n {
+                    m[(i, a)] = v[i];
+                }
+            }
+        }
+        m
+    }
+
+    /// A costate `p` with `<p, X_a(x)> = mu_a` (least squares).
+    pub(crate) fn costate_of(&self, x: &[f64], mu: &[f64]) -> Vec<f64> {
+        let bt = self.basis_at(x).transpose();
+        let rhs = nalgebra::DVector::from_column_slice(mu);
+        match bt.svd(true, true).solve(&rhs, 1e-13) {
+            Ok(p) => p.iter().copied().collect(),
+            Err(_) => vec![0.0; self.n],
+        }
+    }
+
+    /// The linear adjoint transport `p' = -sum_i u_i DX_i(x)^T p`, with the
+    /// state `x' = sum_i u_i X_i(x)`, under polynomial inputs of degree
+    /// `degree`: a polynomial ODE in `(x, p, w)` where `w_(i,j)` is the
+    /// `j`-th derivative of `u_i` (`w_(i,j)' = w_(i,j+1)`, the last one
+    /// constant). Its outputs are `<p, X_i(x)>`, linear in `p`.
+    pub(crate) fn transport(&self, degree: usize) -> TaylorOde {
+        let w: Vec<Vec<Var>> = (0..self.k)
+            .map(|i| {
+                (0..=degree)
+                    .map(|j| Var::new(&format!("__transport_w{i}_{j}")))
+                    .collect()
+            })
+            .collect();
+        let ui: Vec<Poly> = w.iter().map(|wi| Poly::var(wi[0])).collect();
+        let mut rhs: Vec<Poly> = (0..self.n)
+            .map(|l| {
+                (0..self.k)
+                    .map(|i| &ui[i] * &self.fields[i][l])
+                    .sum::<Poly>()
+            })
+            .collect();
+        for &xj in &self.x {
+            let mut pj = Poly::zero();
+            for i in 0..self.k {
+                let dx: Vec<Poly> = self.fields[i].iter().map(|c| c.derivative(xj)).collect();
+                pj = &pj - &(&ui[i] * &pairing(&self.p, &dx));
+            }
+            rhs.push(pj);
+        }
+        for wi in &w {
+            for j in 0..=degree {
+                rhs.push(if j < degree {
+                    Poly::var(wi[j + 1])
+                } else {
+                    Poly::zero()
+                });
+            }
+        }
+        let outputs: Vec<Poly> = self.fields.iter().map(|f| pairing(&self.p, f)).collect();
+        let vars: Vec<Var> = self
+            .x
+            .iter()
+            .chain(&self.p)
+            .copied()
+            .chain(w.iter().flatten().copied())
+            .collect();
+        TaylorOde::new(&vars, &rhs, &outputs, ORDER)
+    }
+}
+
+impl Extremal {
+    /// The controls `u_i = <p, X_i(x)>`: one polynomial segment per Taylor
+    /// step.
+    pub(crate) fn controls(&self, kind: Option<InputKind>) -> Controls {
+        let segments = self
+            .steps
+            .iter()
+            .map(|s| {
+                ControlSegment::new(
+                    s.h,
+                    s.outputs
+                        .iter()
+                        .map(|c| Input::Poly(UPoly::new(c.clone())))
+                        .collect(),
+                )
+            })
+            .collect();
+        Controls::new(segments, kind).expect("the extremal's controls are finite")
+    }
+}
+
+/// `∫ |u|^2 dt` of a controls document: exact for polynomial segments,
+/// Gauss–Legendre (to rounding) on short pieces for Fourier ones.
+pub fn control_energy(controls: &Controls) -> f64 {
+    // 8-point Gauss–Legendre on [-1, 1].
+    const X: [f64; 4] = [
+        0.183_434_642_495_649_8,
+        0.525_532_409_916_329,
+        0.796_666_477_413_626_7,
+        0.960_289_856_497_536_3,
+    ];
+    const W: [f64; 4] = [
+        0.362_683_783_378_362,
+        0.313_706_645_877_887_3,
+        0.222_381_034_453_374_5,
+        0.101_228_536_290_376_3,
+    ];
+    let mut total = 0.0;
+    for seg in controls.segments() {
+        let h = seg.duration();
+        for u in seg.inputs() {
+            match u {
+                Input::Poly(p) => {
+                    let sq = p.mul(p).integrate();
+                    total += sq.eval(h);
+                }
+                Input::Fourier { .. } => {
+                    let pieces = ((u.max_frequency() * h / 0.5).ceil() as usize).max(1);
+                    let w = h / pieces as f64;
+                    for j in 0..pieces {
+                        let mid = (j as f64 + 0.5) * w;
+                        for (x, wt) in X.iter().zip(W) {
+                            for sgn in [-1.0, 1.0] {
+                                let v = u.eval(mid + sgn * x * w / 2.0);
+                                total += wt * w / 2.0 * v * v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    total
+}

@@ -1,0 +1,112 @@
+//! Second-order checks along an extremal: conjugate points (the Jacobian
+//! of the exponential map `p0 -> x(t; p0)` becoming singular before the
+//! horizon) and abnormality (the differential of the endpoint map in the
+//! controls losing rank).
+
+use nalgebra::DMatrix;
+
+use super::extremal::HamiltonianFlow;
+use super::shooting::{exact_v, head, tail};
+use crate::lie_system::LieSystem;
+use crate::{Controls, InputKind};
+
+/// Grid points of the conjugate-point scan.
+const CONJUGATE_GRID: usize = 64;
+
+/// Sample times of the endpoint differential.
+const RANK_SAMPLES: usize = 12;
+
+/// Relative singular value below which the endpoint differential is
+/// rank-deficient.
+const RANK_TOL: f64 = 1e-7;
+
+/// The first grid time in `(0, t]` at which `det dx(s)/dp0` changes sign
+/// or vanishes (relative to the product of its column norms), if any.
+/// `None` in the first slot means no conjugate point was found; the second
+/// is `false` when the flow could not be integrated.
+pub(crate) fn first_conjugate(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    p0: &[f64],
+    t: f64,
+) -> (Option<f64>, bool) {
+    let n = flow.n();
+    let times: Vec<f64> = (1..=CONJUGATE_GRID)
+        .map(|m| t * m as f64 / CONJUGATE_GRID as f64)
+        .collect();
+    let mut cols: Vec<Vec<Vec<f64>>> = Vec::with_capacity(n);
+    for j in 0..n {
+        let h = 1e-6 * (1.0 + p0[j].abs());
+        let mut a = p0.to_vec();
+        a[j] += h;
+        let mut b = p0.to_vec();
+        b[j] -= h;
+        let (Some(sa), Some(sb)) = (flow.sample(x0, &a, &times), flow.sample(x0, &b, &times))
+        else {
+            return (None, false);
+        };
+        cols.push(
+            sa.iter()
+                .zip(&sb)
+                .map(|(za, zb)| (0..n).map(|i| (za[i] - zb[i]) / (2.0 * h)).collect())
+                .collect(),
+        );
+    }
+    let mut sign = 0.0;
+    for (m, &tm) in times.iter().enumerate() {
+        let j = DMatrix::from_fn(n, n, |r, c| cols[c][m][r]);
+        let norms: f64 = (0..n).map(|c| j.column(c).norm()).product();
+        let det = j.determinant();
+        let rel = if norms > 0.0 { det / norms } else { 0.0 };
+        if rel.abs() < 1e-10 {
+            return (Some(tm), true);
+        }
+        if sign == 0.0 {
+            sign = rel.signum();
+        } else if rel.signum() != sign {
+            return (Some(tm), true);
+        }
+    }
+    (None, true)
+}
+
+/// The rank of the differential of the endpoint map in the controls at
+/// `controls` from `x0` (and the state dimension): the span of
+/// `Phi(T, s) X_i(x(s))` over the sample times, `Phi(T, s)` the derivative
+/// of the exact flow from `s` to `T` in the state.
+pub(crate) fn endpoint_rank(ls: &LieSystem, x0: &[f64], controls: &Controls) -> Option<usize> {
+    let n = ls.state().len();
+    let k = ls.n_inputs();
+    let t = controls.total_time();
+    let plain = controls.clone().with_kind(None::<InputKind>);
+    let mut cols: Vec<Vec<f64>> = Vec::new();
+    for q in 0..RANK_SAMPLES {
+        let s = t * (q as f64 + 0.5) / RANK_SAMPLES as f64;
+        let v_rest = exact_v(ls, &tail(&plain, s)?).ok()?;
+        let xs = ls.point(&exact_v(ls, &head(&plain, s)?).ok()?, x0);
+        let mut fields = vec![0.0; n];
+        let mut phi = DMatrix::zeros(n, n);
+        for l in 0..n {
+            let h = 1e-6 * (1.0 + xs[l].abs());
+            let mut a = xs.clone();
+            a[l] += h;
+            let mut b = xs.clone();
+            b[l] -= h;
+            let (ya, yb) = (ls.point(&v_rest, &a), ls.point(&v_rest, &b));
+            for r in 0..n {
+                phi[(r, l)] = (ya[r] - yb[r]) / (2.0 * h);
+            }
+        }
+        for i in 0..k {
+            let mut u = vec![0.0; k];
+            u[i] = 1.0;
+            ls.rhs(&xs, &u, &mut fields);
+            let col = &phi * nalgebra::DVector::from_column_slice(&fields);
+            cols.push(col.iter().copied().collect());
+        }
+    }
+    let m = DMatrix::from_fn(n, cols.len(), |r, c| cols[c][r]);
+    let sv = m.singular_values();
+    let smax = sv.iter().fold(0.0f64, |a, &b| a.max(b));
+    Some(sv.iter().filter(|&&v| v > RANK_TOL * smax).count())
+}

@@ -1,0 +1,493 @@
+//! Minimum-energy steering by Pontryagin's maximum principle.
+//!
+//! # The problem and its extremals
+//!
+//! For a drift-free Lie system `x' = sum_i u_i X_i(x)` on a state space `M`
+//! (the input fields close on a nilpotent algebra `g` with basis
+//! `X_1..X_d`, inputs first, `[X_a, X_b] = X_[a_a, a_b]`), minimise the
+//! energy `int_0^T |u|^2 dt` from `x0` to `x1` at the horizon `T`. The
+//! normal extremals of the maximum principle are the projections of the
+//! Hamiltonian flow of
+//!
+//! ```text
+//! H(x, p) = 1/2 sum_i <p, X_i(x)>^2,      u_i = <p, X_i(x)>,
+//! ```
+//!
+//! on `T^*M`. The costate induces the momentum `mu_a = <p, X_a(x)>` on the
+//! dual of the algebra, and along the flow (with the vector-field bracket
+//! of the design, `[X, Y] = DY X - DX Y`)
+//!
+//! ```text
+//! mu_a' = <p', X_a> + <p, DX_a x'> = sum_i u_i <p, [X_i, X_a]> = sum_i mu_i c^b_(i a) mu_b,
+//! ```
+//!
+//! the Lie–Poisson equation on `g^*` with `u_i = mu_i`: the momentum of a
+//! central element is constant (`c^b_(i z) = 0`), and `|u|^2 = 2H` is
+//! constant, so the cost is `T |u(0)|^2`. When `g` has more dimensions than
+//! `M`, `mu = p^T X(x)` lies in the annihilator of the isotropy algebra of
+//! `x` (the transversality condition of the problem lifted to the group);
+//! shooting on `p0 in R^n` instead of `mu0 in g^*` builds it in.
+//!
+//! # How it is solved
+//!
+//! The Hamiltonian is polynomial, so the flow is integrated by Taylor
+//! series of degree 16 to rounding (the coefficients by the recursion of
+//! the polynomial right-hand side). Shooting solves `x(T; p0) = x1` by
+//! Newton's method with a backtracking line search and a
+//! Levenberg–Marquardt fallback, from several starts: the costate fitted
+//! by least squares to the controls of the exact steering ([`steer`]:
+//! `<p(t), X_i(x(t))>` with `p` transported linearly along its trajectory),
+//! the costate of the mean velocity, and pseudo-random costates on growing
+//! scales. The cheapest converged extremal is kept. Its controls
+//! `u_i(t) = <p(t), X_i(x(t))>` are handed back as one polynomial segment
+//! per Taylor step (the series of `u` itself), the endpoint of those
+//! controls is recomputed by the exact propagation (Wei–Norman by
+//! polynomial quadratures and the action), and Newton steps on `p0` with
+//! that exact endpoint correct the goal to rounding.
+//!
+//! Periodic coordinates (the rigid body's `theta`) are steered to every
+//! lift `x1 + 2 pi k`, `|k| <= lifts`, of the goal nearest `x0`, and the
+//! cheapest is kept. The Brockett integrator is solved in closed form
+//! (Dido's problem, circular arcs: see the private `heisenberg` module
+//! summary in [`OptimalSteerer`]).
+//!
+//! # Local optimality
+//!
+//! A normal extremal is locally optimal (for the `C^0` topology on
+//! trajectories, among nearby controls with the same endpoints) while it
+//! has no conjugate point: `det dx(t)/dp0 != 0` on `(0, T]`. The check
+//! scans 64 grid times for a sign change or a relative zero of this
+//! determinant (columns by central differences) and answers
+//! [`LocalOptimality::Verified`] or the first [`LocalOptimality::ConjugatePoint`].
+//! Before that, the differential of the endpoint map in the controls,
+//! spanned by `Phi(T, s) X_i(x(s))`, is checked for rank: a deficient rank
+//! means the returned curve is also an *abnormal* extremal (Engel-type
+//! algebras, e.g. `chained:4` along `b1 = 0`), reported as
+//! [`LocalOptimality::Abnormal`] rather than as verified.
+//!
+//! # The reduction by the centre
+//!
+//! See [`reduced_rigid_body`] for the reduced optimal problem of the rigid
+//! body on `G_4 / Z = H(3)` and how its extremals relate to those on `G_4`.
+//!
+//! # Examples
+//!
+//! ```
+//! use lie_systems::{OptimalOptions, RigidBody, SteerOptions, control_energy, steer, steer_optimal};
+//!
+//! let rb = RigidBody::new();
+//! let (x0, x1) = ([0.0, 0.0, 0.0], [0.5, -0.3, 0.4]);
+//! let r = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+//! assert!(r.error < 1e-10, "{}", r.error);
+//! // Never more expensive than the exact steering's controls:
+//! let e = steer(&rb, &x0, &x1, &SteerOptions::default()).unwrap();
+//! assert!(r.cost <= control_energy(&e.controls) * (1.0 + 1e-9));
+//! ```
+
+mod extremal;
+mod heisenberg;
+mod local;
+mod reduced;
+mod shooting;
+mod taylor;
+
+use lie_homogeneous::VectorField;
+
+pub use extremal::control_energy;
+pub use reduced::{ReducedSolution, reduced_rigid_body};
+
+use crate::error::{ParameterError, SystemError};
+use crate::lie_system::LieSystem;
+use crate::state::{state_difference, state_distance};
+use crate::steering::{SteerOptions, Steerer, check_points};
+use crate::system::{ControlSystem, Exact, Feedback};
+use crate::{Controls, InputKind};
+use extremal::HamiltonianFlow;
+
+/// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
+#[derive(Clone, Debug)]
+pub struct OptimalOptions {
+    /// The horizon `T > 0`.
+    pub horizon: f64,
+    /// Pseudo-random and heuristic starts of the shooting per lift (the
+    /// start fitted to the exact steering comes on top).
+    pub starts: usize,
+    /// Newton iterations per start.
+    pub max_iterations: usize,
+    /// Lifts `x1 + 2 pi k`, `|k| <= lifts`, tried on periodic coordinates.
+    pub lifts: usize,
+    /// Use the closed form where there is one (the Brockett integrator).
+    pub closed_form: bool,
+    /// Check local optimality (conjugate points, abnormality).
+    pub check_local: bool,
+}
+
+impl Default for OptimalOptions {
+    fn default() -> Self {
+        OptimalOptions {
+            horizon: 1.0,
+            starts: 4,
+            max_iterations: 30,
+            lifts: 1,
+            closed_form: true,
+            check_local: true,
+        }
+    }
+}
+
+/// What the second-order checks say of a returned extremal.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LocalOptimality {
+    /// No conjugate point on `(0, T]` and a full-rank endpoint
+    /// differential: a strict local minimum.
+    Verified,
+    /// The first grid time at which `det dx(t)/dp0` vanishes or changes
+    /// sign: the extremal is not a local minimum beyond it.
+    ConjugatePoint {
+        /// The time.
+        t: f64,
+    },
+    /// The differential of the endpoint map in the controls has rank below
+    /// the state dimension: the curve is also an abnormal extremal.
+    Abnormal {
+        /// The rank found.
+        rank: usize,
+        /// The state dimension.
+        dim: usize,
+    },
+    /// Not checked (switched off, or the flow could not be integrated).
+    NotChecked,
+}
+
+impl std::fmt::Display for LocalOptimality {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LocalOptimality::Verified => write!(f, "verified"),
+            LocalOptimality::ConjugatePoint { t } => write!(f, "conjugate point at t = {t}"),
+            LocalOptimality::Abnormal { rank, dim } => {
+                write!(f, "abnormal (endpoint differential of rank {rank} < {dim})")
+            }
+            LocalOptimality::NotChecked => write!(f, "not checked"),
+        }
+    }
+}
+
+/// The result of minimum-energy steering.
+#[derive(Clone, Debug)]
+pub struct OptimalResult {
+    /// The controls on `[0, T]` (chained inputs for the car): polynomial
+    /// segments, or the closed form's Fourier inputs.
+    pub controls: Controls,
+    /// The exact endpoint of the controls (system coordinates, angles
+    /// wrapped).
+    pub final_state: Vec<f64>,
+    /// Max-norm distance of `final_state` to the goal (angles modulo
+    /// `2 pi`).
+    pub error: f64,
+    /// `int_0^T |u|^2 dt` of `controls`.
+    pub cost: f64,
+    /// The initial momentum `mu_a = <p0, X_a(x0)>` on the basis of the
+    /// closure (inputs first).
+    pub momentum0: Vec<f64>,
+    /// The initial costate `p0` in the Lie system's coordinates.
+    pub costate0: Vec<f64>,
+    /// The second-order checks.
+    pub local_optimality: LocalOptimality,
+    /// The energy of the exact steering's controls at the same horizon,
+    /// when it steered.
+    pub baseline_cost: Option<f64>,
+    /// The goal reached, in the Lie system's coordinates, periodic
+    /// coordinates unwrapped (the lift chosen).
+    pub lift: Vec<f64>,
+    /// Starts that converged (over all lifts).
+    pub converged: usize,
+}
+
+/// Minimum-energy steering for one system (derive once, steer many
+/// times): the Brockett integrator in closed form, every other nilpotent
+/// Lie system (the car through its chained form) by shooting; see the
+/// [module docs](crate::steer_optimal) for the method.
+///
+/// The Brockett closed form (Dido's problem): after left translation by
+/// the start the goal is `(dx, dy, dz)` with `dz = z1 - z0 - x0 y1 + y0 x1`
+/// twice the area to enclose between the planar curve and its chord; the
+/// optimum is the circular arc with half central angle `theta`,
+/// `|dz| = c^2 (2 theta - sin 2 theta) / (4 sin^2 theta)`, cost
+/// `(c theta / sin theta)^2 / T`, turning at `mu_3 = 2 theta / T`.
+pub struct OptimalSteerer<'a> {
+    system: &'a dyn ControlSystem,
+    lie: &'a LieSystem,
+    feedback: Option<&'a dyn Feedback>,
+    flow: HamiltonianFlow,
+    baseline: Steerer<'a>,
+    brockett: bool,
+}
+
+/// Whether `ls` is the Brockett integrator in its own coordinates.
+fn is_brockett(ls: &LieSystem) -> bool {
+    let state = ["x", "y", "z"];
+    if ls.state_names() != state || ls.n_inputs() != 2 {
+        return false;
+    }
+    let want = [["1", "0", "-y"], ["0", "1", "x"]];
+    want.iter()
+        .zip(&ls.closure().fields)
+        .all(|(w, f)| VectorField::parse(&state, w).is_ok_and(|v| v.components() == f.components()))
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, a| m.max(a.abs()))
+}
+
+impl<'a> OptimalSteerer<'a> {
+    /// Derives the extremal flow of `system`.
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::NoOptimal`] for a system that is not a nilpotent Lie
+    /// system in its own or in chained coordinates (the unicycle, the
+    /// Riccati equation).
+    pub fn new(system: &'a dyn ControlSystem) -> Result<OptimalSteerer<'a>, SystemError> {
+        let (lie, feedback) = match system.exact() {
+            Exact::LieSystem(ls) => (ls, None),
+            Exact::Feedback(fb) => (fb.lie_system(), Some(fb)),
+            Exact::ClosedForm(_) | Exact::None => {
+                return Err(SystemError::NoOptimal {
+                    system: system.name().into(),
+                });
+            }
+        };
+        Ok(OptimalSteerer {
+            system,
+            lie,
+            feedback,
+            flow: HamiltonianFlow::new(lie),
+            baseline: Steerer::new(system)?,
+            brockett: is_brockett(lie),
+        })
+    }
+
+    /// Minimum-energy controls from `x0` to `x1` over `[0, T]`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError::Horizon`] for `T` not positive and finite,
+    /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
+    /// or goal, [`SystemError::OptimalFailed`] when no start converged.
+    pub fn steer(
+        &self,
+        x0: &[f64],
+        x1: &[f64],
+        opts: &OptimalOptions,
+    ) -> Result<OptimalResult, SystemError> {
+        let t = opts.horizon;
+        if !(t.is_finite() && t > 0.0) {
+            return Err(ParameterError::Horizon(t).into());
+        }
+        let domain = self.system.domain();
+        check_points(self.system.state_names().len(), x0, x1)?;
+        for (what, x) in [("start", x0), ("goal", x1)] {
+            domain.check(x).map_err(|v| SystemError::Domain {
+                what: what.into(),
+                state: x.to_vec(),
+                constraint: v.to_string(),
+            })?;
+        }
+        let (z0, z1) = match self.feedback {
+            Some(fb) => (fb.to_new(x0)?, fb.to_new(x1)?),
+            None => (x0.to_vec(), x1.to_vec()),
+        };
+        let kind = self.feedback.map(|_| InputKind::Chained);
+        let periodic: &[usize] = match self.feedback {
+            Some(_) => &[],
+            None => domain.periodic_coordinates(),
+        };
+        // The exact steering: a start and the cost to beat.
+        let base = self
+            .baseline
+            .steer(x0, x1, &SteerOptions::default())
+            .ok()
+            .and_then(|r| shooting::rescale(&r.controls.with_kind(None), t));
+        let baseline_cost = base.as_ref().map(control_energy);
+        let base_end = base
+            .as_ref()
+            .and_then(|c| shooting::exact_endpoint(self.lie, &z0, c).ok());
+        let nearest: Vec<f64> = {
+            let d = state_difference(periodic, &z1, &z0);
+            z0.iter().zip(&d).map(|(a, b)| a + b).collect()
+        };
+        let (p0, lift, converged) = if self.brockett && opts.closed_form {
+            let arc = heisenberg::dido(&z0, &z1, t);
+            let (s, c) = arc.heading.sin_cos();
+            let (u1, u2) = (arc.speed * c, arc.speed * s);
+            // u1 = px - y pz, u2 = py + x pz, and u turns at omega = 2 pz.
+            let pz = arc.omega / 2.0;
+            let p0 = vec![u1 + z0[1] * pz, u2 - z0[0] * pz, pz];
+            (p0, z1.clone(), 1)
+        } else {
+            self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
+        };
+        // The final correction on the exactly propagated endpoint.
+        let scale = 1.0 + max_abs(&lift);
+        let mut p = p0;
+        let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
+        for it in 0..5 {
+            let controls = if self.brockett && opts.closed_form && it == 0 {
+                heisenberg::dido(&z0, &z1, t).controls
+            } else {
+                let ext = self
+                    .flow
+                    .extremal(&z0, &p, t)
+                    .ok_or(SystemError::OptimalFailed {
+                        error: f64::INFINITY,
+                        starts: 1,
+                    })?;
+                ext.controls(None)
+            };
+            let zf = shooting::exact_endpoint(self.lie, &z0, &controls)?;
+            let r: Vec<f64> = zf.iter().zip(&lift).map(|(a, b)| a - b).collect();
+            let err = max_abs(&r);
+            if best.as_ref().is_none_or(|b| err < b.0) {
+                best = Some((err, controls, zf, p.clone()));
+            }
+            if err <= 1e-14 * scale {
+                break;
+            }
+            let Some((_, jac)) = self.flow.endpoint_jacobian(&z0, &p, t) else {
+                break;
+            };
+            let svd = jac.svd(true, true);
+            let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
+            let Ok(d) = svd.solve(&nalgebra::DVector::from_column_slice(&r), 1e-14 * smax) else {
+                break;
+            };
+            p = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();
+        }
+        let (_, controls, zf, p) = best.expect("at least one pass");
+        let controls = controls.with_kind(kind);
+        let mut final_state = match self.feedback {
+            Some(fb) => fb.from_new(&zf),
+            None => zf,
+        };
+        domain.normalise(&mut final_state);
+        let error = state_distance(domain.periodic_coordinates(), &final_state, x1);
+        let local_optimality = if opts.check_local {
+            self.local(&z0, &p, &controls, t)
+        } else {
+            LocalOptimality::NotChecked
+        };
+        Ok(OptimalResult {
+            cost: control_energy(&controls),
+            momentum0: self.flow.momentum(&z0, &p),
+            costate0: p,
+            controls,
+            final_state,
+            error,
+            local_optimality,
+            baseline_cost,
+            lift,
+            converged,
+        })
+    }
+
+    /// The second-order checks of the extremal from `(z0, p0)`.
+    fn local(&self, z0: &[f64], p0: &[f64], controls: &Controls, t: f64) -> LocalOptimality {
+        let n = self.flow.n();
+        match local::endpoint_rank(self.lie, z0, controls) {
+            None => return LocalOptimality::NotChecked,
+            Some(rank) if rank < n => return LocalOptimality::Abnormal { rank, dim: n },
+            Some(_) => {}
+        }
+        match local::first_conjugate(&self.flow, z0, p0, t) {
+            (_, false) => LocalOptimality::NotChecked,
+            (Some(t), true) => LocalOptimality::ConjugatePoint { t },
+            (None, true) => LocalOptimality::Verified,
+        }
+    }
+
+    /// Shooting over the lifts of the goal; the cheapest converged costate,
+    /// its lift and the number of converged starts.
+    #[allow(clippy::too_many_arguments)]
+    fn shoot(
+        &self,
+        z0: &[f64],
+        nearest: &[f64],
+        periodic: &[usize],
+        t: f64,
+        opts: &OptimalOptions,
+        base: Option<&Controls>,
+        base_end: Option<Vec<f64>>,
+    ) -> Result<(Vec<f64>, Vec<f64>, usize), SystemError> {
+        let k = self.flow.k();
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let lifts = opts.lifts as i64;
+        let mut goals = vec![nearest.to_vec()];
+        for &c in periodic {
+            goals = goals
+                .iter()
+                .flat_map(|g| {
+                    (-lifts..=lifts).map(move |m| {
+                        let mut g = g.clone();
+                        g[c] += two_pi * m as f64;
+                        g
+                    })
+                })
+                .collect();
+        }
+        let fit = base.and_then(|c| shooting::fit_start(&self.flow, z0, c));
+        let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        let mut converged = 0;
+        let mut tried = 0;
+        let mut best_err = f64::INFINITY;
+        for goal in &goals {
+            let scale = 1.0 + max_abs(goal);
+            let tol = 1e-13 * scale;
+            let reaches = base_end
+                .as_ref()
+                .is_some_and(|e| max_abs(&state_difference(&[], e, goal)) < 1e-6 * scale);
+            let mut starts = Vec::new();
+            if reaches && let Some(f) = &fit {
+                starts.push(f.clone());
+            }
+            starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
+            for s in starts {
+                tried += 1;
+                let Some((p, err)) =
+                    shooting::shoot(&self.flow, z0, goal, t, &s, opts.max_iterations, tol)
+                else {
+                    continue;
+                };
+                best_err = best_err.min(err);
+                converged += 1;
+                let mu = self.flow.momentum(z0, &p);
+                let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
+                if best.as_ref().is_none_or(|b| cost < b.0) {
+                    best = Some((cost, p, goal.clone()));
+                }
+            }
+        }
+        match best {
+            Some((_, p, g)) => Ok((p, g, converged)),
+            None => Err(SystemError::OptimalFailed {
+                error: best_err,
+                starts: tried,
+            }),
+        }
+    }
+}
+
+/// Minimum-energy steering of `system` from `x0` to `x1` over the horizon
+/// `opts.horizon` (see the [module docs](self) — derive an
+/// [`OptimalSteerer`] to steer many times).
+///
+/// # Errors
+///
+/// As [`OptimalSteerer::new`] and [`OptimalSteerer::steer`].
+pub fn steer_optimal(
+    system: &dyn ControlSystem,
+    x0: &[f64],
+    x1: &[f64],
+    opts: &OptimalOptions,
+) -> Result<OptimalResult, SystemError> {
+    OptimalSteerer::new(system)?.steer(x0, x1, opts)
+}

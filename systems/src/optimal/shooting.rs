@@ -1,0 +1,341 @@
+//! Shooting on the initial costate: Newton's method with a backtracking
+//! line search (Levenberg–Marquardt when the line search fails), the
+//! starts, and the final correction on the exactly propagated endpoint.
+
+use lie_reduction::{UPoly, quadrature_segment};
+use nalgebra::{DMatrix, DVector};
+
+use super::extremal::HamiltonianFlow;
+use crate::error::SystemError;
+use crate::lie_system::LieSystem;
+use crate::rng::SeededRng;
+use crate::{ControlSegment, Controls, Input};
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, a| m.max(a.abs()))
+}
+
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|a| a * a).sum::<f64>().sqrt()
+}
+
+/// The minimum-norm solution of `J d = r` (SVD, relative cutoff).
+fn solve_svd(j: &DMatrix<f64>, r: &[f64]) -> Option<Vec<f64>> {
+    let svd = j.clone().svd(true, true);
+    let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
+    svd.solve(&DVector::from_column_slice(r), 1e-14 * smax)
+        .ok()
+        .map(|d| d.iter().copied().collect())
+}
+
+/// The residual and its Jacobian (forward differences) at `q`.
+pub(crate) fn residual_jacobian<F>(f: &F, q: &[f64]) -> Option<(Vec<f64>, DMatrix<f64>)>
+where
+    F: Fn(&[f64]) -> Option<Vec<f64>>,
+{
+    let r = f(q)?;
+    let mut jac = DMatrix::zeros(r.len(), q.len());
+    for j in 0..q.len() {
+        let h = 1e-8 * (1.0 + q[j].abs());
+        let mut a = q.to_vec();
+        a[j] += h;
+        let ra = f(&a)?;
+        for i in 0..r.len() {
+            jac[(i, j)] = (ra[i] - r[i]) / h;
+        }
+    }
+    Some((r, jac))
+}
+
+/// Newton's method on `f(q) = 0` from `q_init` (a square system): a
+/// backtracking line search on `|f|`, Levenberg–Marquardt when it fails;
+/// returns the root and its residual (max norm) when it reached `tol`.
+pub(crate) fn newton<F>(
+    f: &F,
+    q_init: &[f64],
+    max_iterations: usize,
+    tol: f64,
+) -> Option<(Vec<f64>, f64)>
+where
+    F: Fn(&[f64]) -> Option<Vec<f64>>,
+{
+    let n = q_init.len();
+    let mut p = q_init.to_vec();
+    let (mut r, mut jac) = residual_jacobian(f, &p)?;
+    let r_init = max_abs(&r);
+    for it in 0..max_iterations {
+        if max_abs(&r) < tol {
+            return Some((p, max_abs(&r)));
+        }
+        // A start that has not gained three digits in ten steps is
+        // abandoned.
+        if it == 10 && max_abs(&r) > 1e-3 * r_init {
+            return None;
+        }
+        let nr = norm2(&r);
+        let mut accepted = None;
+        if let Some(d) = solve_svd(&jac, &r) {
+            let mut alpha = 1.0;
+            for _ in 0..12 {
+                let trial: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - alpha * b).collect();
+                if let Some(rt) = f(&trial)
+                    && norm2(&rt) < nr
+                {
+                    accepted = Some(trial);
+                    break;
+                }
+                alpha *= 0.5;
+            }
+        }
+        if accepted.is_none() {
+            // Levenberg–Marquardt: (J^T J + lambda I) d = J^T r.
+            let jt = jac.transpose();
+            let jtj = &jt * &jac;
+            let g = &jt * DVector::from_column_slice(&r);
+            let scale = jtj
+                .diagonal()
+                .iter()
+                .fold(0.0f64, |a, &b| a.max(b))
+                .max(1e-300);
+            let mut lambda = 1e-6 * scale;
+            for _ in 0..12 {
+                let m = &jtj + DMatrix::identity(n, n) * lambda;
+                if let Some(d) = m.lu().solve(&g) {
+                    let trial: Vec<f64> = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();
+                    if let Some(rt) = f(&trial)
+                        && norm2(&rt) < nr
+                    {
+                        accepted = Some(trial);
+                        break;
+                    }
+                }
+                lambda *= 10.0;
+            }
+        }
+        let Some(next) = accepted else {
+            break;
+        };
+        p = next;
+        let (rn, j) = residual_jacobian(f, &p)?;
+        r = rn;
+        jac = j;
+    }
+    (max_abs(&r) < tol).then(|| (p, max_abs(&r)))
+}
+
+/// Newton's method on `x(t; p0) = goal` for the extremal flow.
+pub(crate) fn shoot(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+    p_init: &[f64],
+    max_iterations: usize,
+    tol: f64,
+) -> Option<(Vec<f64>, f64)> {
+    let n = flow.n();
+    let f = |p: &[f64]| -> Option<Vec<f64>> {
+        let z = flow.endpoint(x0, p, t)?;
+        Some(z[..n].iter().zip(goal).map(|(a, b)| a - b).collect())
+    };
+    newton(&f, p_init, max_iterations, tol)
+}
+
+/// The endpoint of `controls` from `x0` by the exact propagation: the
+/// Wei–Norman system integrated by polynomial quadratures segment by
+/// segment (Fourier segments through [`LieSystem::solve`]), then
+/// `x = Phi(-v, x0)`.
+pub(crate) fn exact_endpoint(
+    ls: &LieSystem,
+    x0: &[f64],
+    controls: &Controls,
+) -> Result<Vec<f64>, SystemError> {
+    Ok(ls.point(&exact_v(ls, controls)?, x0))
+}
+
+/// The Wei–Norman `v(T)` of `controls` (see [`exact_endpoint`]).
+pub(crate) fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError> {
+    let d = ls.algebra().dim();
+    let mut v = vec![0.0; d];
+    for seg in controls.segments() {
+        let polys: Option<Vec<UPoly>> = seg
+            .inputs()
+            .iter()
+            .map(|u| u.poly().map(|c| UPoly::new(c.to_vec())))
+            .collect();
+        let Some(polys) = polys else {
+            let t = controls.total_time();
+            return Ok(ls.solve_v(controls, &[t])?.remove(0));
+        };
+        let vs = quadrature_segment(ls.wei_norman(), &v, &polys)?;
+        v = vs.iter().map(|q| q.eval(seg.duration())).collect();
+    }
+    Ok(v)
+}
+
+/// `controls` from time `tau` on (a suffix, segments shifted).
+pub(crate) fn tail(controls: &Controls, tau: f64) -> Option<Controls> {
+    let (j, s0) = controls.locate(tau);
+    let segs = controls.segments();
+    let first = &segs[j];
+    let rest = first.duration() - s0;
+    let mut out = Vec::new();
+    if rest > 0.0 {
+        let inputs = first
+            .inputs()
+            .iter()
+            .map(|u| match u {
+                Input::Poly(p) => Input::Poly(p.shift(s0)),
+                Input::Fourier { c0, terms } => Input::Fourier {
+                    c0: *c0,
+                    terms: terms
+                        .iter()
+                        .map(|&(w, a, b)| {
+                            let (s, c) = (w * s0).sin_cos();
+                            (w, a * c - b * s, a * s + b * c)
+                        })
+                        .collect(),
+                },
+            })
+            .collect();
+        out.push(ControlSegment::new(rest, inputs));
+    }
+    out.extend(segs[j + 1..].iter().cloned());
+    Controls::new(out, controls.kind()).ok()
+}
+
+/// `controls` up to time `tau` (`tau > 0`, a prefix).
+pub(crate) fn head(controls: &Controls, tau: f64) -> Option<Controls> {
+    let (j, s0) = controls.locate(tau);
+    let segs = controls.segments();
+    let mut out: Vec<ControlSegment> = segs[..j].to_vec();
+    if s0 > 0.0 {
+        out.push(ControlSegment::new(s0, segs[j].inputs().to_vec()));
+    }
+    Controls::new(out, controls.kind()).ok()
+}
+
+/// `controls` slowed or sped up to last `t` (`u(s / sigma) / sigma`),
+/// polynomial segments only.
+pub(crate) fn rescale(controls: &Controls, t: f64) -> Option<Controls> {
+    let sigma = t / controls.total_time();
+    let segs = controls
+        .segments()
+        .iter()
+        .map(|seg| {
+            let inputs = seg
+                .inputs()
+                .iter()
+                .map(|u| {
+                    u.poly().map(|c| {
+                        Input::Poly(UPoly::new(
+                            c.iter()
+                                .enumerate()
+                                .map(|(j, a)| a / sigma.powi(j as i32 + 1))
+                                .collect(),
+                        ))
+                    })
+                })
+                .collect::<Option<Vec<_>>>()?;
+            Some(ControlSegment::new(seg.duration() * sigma, inputs))
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Controls::new(segs, controls.kind()).ok()
+}
+
+/// A start fitted to polynomial controls `u` (lasting the horizon): the
+/// costate `p0` whose linear transport along the trajectory of `u` gives
+/// `<p(t), X_i(x(t))>` closest to `u_i(t)` in least squares.
+pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Option<Vec<f64>> {
+    let (n, k) = (flow.n(), flow.k());
+    let degree = u.degree()?;
+    let ode = flow.transport(degree);
+    const SAMPLES: usize = 8;
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rhs: Vec<f64> = Vec::new();
+    let mut x = x0.to_vec();
+    let mut pm = DMatrix::<f64>::identity(n, n);
+    for seg in u.segments() {
+        let h = seg.duration();
+        let times: Vec<f64> = (0..=SAMPLES)
+            .map(|m| h * m as f64 / SAMPLES as f64)
+            .collect();
+        let mut w = Vec::new();
+        for inp in seg.inputs() {
+            let c = inp.poly()?;
+            let mut fact = 1.0;
+            for j in 0..=degree {
+                if j > 0 {
+                    fact *= j as f64;
+                }
+                w.push(c.get(j).copied().unwrap_or(0.0) * fact);
+            }
+        }
+        // One run per column of the transport.
+        let mut runs = Vec::with_capacity(n);
+        for j in 0..n {
+            let z0: Vec<f64> = x
+                .iter()
+                .copied()
+                .chain(pm.column(j).iter().copied())
+                .chain(w.iter().copied())
+                .collect();
+            runs.push(ode.sample(&z0, &times)?);
+        }
+        for (m, &tm) in times.iter().enumerate() {
+            let xm = &runs[0][m][..n];
+            let b = flow.basis_at(xm);
+            for i in 0..k {
+                let row: Vec<f64> = (0..n)
+                    .map(|j| (0..n).map(|l| runs[j][m][n + l] * b[(l, i)]).sum())
+                    .collect();
+                rows.push(row);
+                rhs.push(seg.inputs()[i].eval(tm));
+            }
+        }
+        x = runs[0][SAMPLES][..n].to_vec();
+        for j in 0..n {
+            for l in 0..n {
+                pm[(l, j)] = runs[j][SAMPLES][n + l];
+            }
+        }
+    }
+    let a = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
+    let sol = solve_svd(&a, &rhs)?;
+    sol.iter().all(|v| v.is_finite()).then_some(sol)
+}
+
+/// The deterministic starts besides the fitted one: the costate whose
+/// controls at `t = 0` are the mean velocity of the inputs' coordinates,
+/// then pseudo-random costates on growing scales.
+pub(crate) fn other_starts(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+    count: usize,
+) -> Vec<Vec<f64>> {
+    let (n, d) = (flow.n(), flow.d());
+    let span = 1.0 + max_abs(&goal.iter().zip(x0).map(|(a, b)| a - b).collect::<Vec<_>>());
+    let b0 = flow.basis_at(x0);
+    let mut mu = vec![0.0; d];
+    for i in 0..flow.k() {
+        // The input field's component along the coordinate it moves most.
+        let (l, _) = (0..n).fold((0, 0.0f64), |acc, l| {
+            if b0[(l, i)].abs() > acc.1 {
+                (l, b0[(l, i)].abs())
+            } else {
+                acc
+            }
+        });
+        mu[i] = (goal[l] - x0[l]) / t;
+    }
+    let mut out = vec![flow.costate_of(x0, &mu)];
+    let mut rng = SeededRng::from_state(0x5EED_0F_0971_3A1);
+    for s in 1..count {
+        let scale = span * (1.0 + s as f64) / t;
+        let mu: Vec<f64> = (0..d).map(|_| rng.uniform(-1.0, 1.0) * scale).collect();
+        out.push(flow.costate_of(x0, &mu));
+    }
+    out
+}

@@ -1,0 +1,344 @@
+//! Taylor-series integration of polynomial ODEs `z' = F(z)`.
+//!
+//! The right-hand side is compiled once into a straight-line program of
+//! sums and products (monomials shared), so that the Taylor coefficients of
+//! the solution follow by the recursion `z_(k+1) = F(z)_k / (k + 1)`, where
+//! `F(z)_k`, the `k`-th coefficient of `F` along the series, only needs
+//! `z_0..z_k` (Cauchy products). Steps are chosen so that the last two
+//! retained terms are below rounding (Jorba–Zou), so the flow is integrated
+//! to about `1e-16` relative.
+
+use std::collections::HashMap;
+
+use lie_core::{Poly, Var};
+
+/// Steps beyond which an integration is abandoned (an extremal of a
+/// well-posed problem needs a few dozen; a runaway Newton iterate more).
+const MAX_STEPS: usize = 300;
+
+/// A node of the program: a variable, a product, or a linear combination
+/// (constant first).
+#[derive(Clone, Debug)]
+enum Node {
+    Var,
+    Mul(usize, usize),
+    Lin(f64, Vec<(f64, usize)>),
+}
+
+/// A polynomial of the program: zero, a constant, or a node.
+#[derive(Clone, Copy, Debug)]
+enum Expr {
+    Zero,
+    Const(f64),
+    Node(usize),
+}
+
+/// A polynomial ODE `z' = F(z)` with polynomial outputs `y = G(z)`,
+/// compiled for Taylor-series integration of a fixed order.
+#[derive(Clone, Debug)]
+pub(crate) struct TaylorOde {
+    dim: usize,
+    order: usize,
+    nodes: Vec<Node>,
+    rhs: Vec<Expr>,
+    outputs: Vec<Expr>,
+}
+
+/// One Taylor step: its length and the coefficients (in the local time) of
+/// every output.
+#[derive(Clone, Debug)]
+pub(crate) struct TaylorStep {
+    /// The step length.
+    pub h: f64,
+    /// The state at the start of the step.
+    pub z0: Vec<f64>,
+    /// `outputs[j][k]`: coefficient of `s^k` of output `j`.
+    pub outputs: Vec<Vec<f64>>,
+}
+
+struct Builder {
+    dim: usize,
+    index: HashMap<Var, usize>,
+    nodes: Vec<Node>,
+    monomials: HashMap<Vec<u32>, usize>,
+}
+
+impl Builder {
+    fn monomial(&mut self, e: &[u32]) -> Option<usize> {
+        let v = e.iter().position(|&a| a > 0)?;
+        if let Some(&id) = self.monomials.get(e) {
+            return Some(id);
+        }
+        let mut prev = e.to_vec();
+        prev[v] -= 1;
+        let id = match self.monomial(&prev) {
+            None => v,
+            Some(p) => {
+                self.nodes.push(Node::Mul(p, v));
+                self.nodes.len() - 1
+            }
+        };
+        self.monomials.insert(e.to_vec(), id);
+        Some(id)
+    }
+
+    fn poly(&mut self, p: &Poly) -> Expr {
+        let mut c0 = 0.0;
+        let mut terms = Vec::new();
+        for (m, c) in p.sorted_terms() {
+            let mut e = vec![0u32; self.dim];
+            for &(v, a) in m.pairs() {
+                let i = *self
+                    .index
+                    .get(&v)
+                    .expect("the polynomials are in the ODE's variables");
+                e[i] += a;
+            }
+            match self.monomial(&e) {
+                None => c0 += c.to_f64(),
+                Some(id) => terms.push((c.to_f64(), id)),
+            }
+        }
+        match (terms.len(), c0 == 0.0) {
+            (0, true) => Expr::Zero,
+            (0, false) => Expr::Const(c0),
+            (1, true) if terms[0].0 == 1.0 => Expr::Node(terms[0].1),
+            _ => {
+                self.nodes.push(Node::Lin(c0, terms));
+                Expr::Node(self.nodes.len() - 1)
+            }
+        }
+    }
+}
+
+impl TaylorOde {
+    /// Compiles `z' = rhs(z)`, `y = outputs(z)` over `vars` for series of
+    /// degree `order`.
+    pub(crate) fn new(vars: &[Var], rhs: &[Poly], outputs: &[Poly], order: usize) -> TaylorOde {
+        let dim = vars.len();
+        let mut b = Builder {
+            dim,
+            index: vars.iter().enumerate().map(|(i, &v)| (v, i)).collect(),
+            nodes: vec![Node::Var; dim],
+            monomials: HashMap::new(),
+        };
+        let rhs = rhs.iter().map(|p| b.poly(p)).collect();
+        let outputs = outputs.iter().map(|p| b.poly(p)).collect();
+        TaylorOde {
+            dim,
+            order,
+            nodes: b.nodes,
+            rhs,
+            outputs,
+        }
+    }
+
+    /// The series degree.
+    pub(crate) fn order(&self) -> usize {
+        self.order
+    }
+
+    /// The number of outputs.
+    pub(crate) fn n_outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    fn coef(&self, e: Expr, k: usize, buf: &[f64]) -> f64 {
+        let k1 = self.order + 1;
+        match e {
+            Expr::Zero => 0.0,
+            Expr::Const(c) => {
+                if k == 0 {
+                    c
+                } else {
+                    0.0
+                }
+            }
+            Expr::Node(n) => buf[n * k1 + k],
+        }
+    }
+
+    /// The Taylor coefficients of every node at `z0` into `buf`.
+    fn series(&self, z0: &[f64], buf: &mut Vec<f64>) {
+        let k1 = self.order + 1;
+        buf.clear();
+        buf.resize(self.nodes.len() * k1, 0.0);
+        for (v, &z) in z0.iter().enumerate() {
+            buf[v * k1] = z;
+        }
+        for k in 0..=self.order {
+            for (id, node) in self.nodes.iter().enumerate().skip(self.dim) {
+                let c = match node {
+                    Node::Var => continue,
+                    Node::Mul(a, b) => {
+                        let (sa, sb) = (&buf[a * k1..a * k1 + k + 1], &buf[b * k1..b * k1 + k + 1]);
+                        sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum()
+                    }
+                    Node::Lin(c0, terms) => {
+                        let mut s = if k == 0 { *c0 } else { 0.0 };
+                        for &(c, t) in terms {
+                            s += c * buf[t * k1 + k];
+                        }
+                        s
+                    }
+                };
+                buf[id * k1 + k] = c;
+            }
+            if k < self.order {
+                for v in 0..self.dim {
+                    buf[v * k1 + k + 1] = self.coef(self.rhs[v], k, buf) / (k + 1) as f64;
+                }
+            }
+        }
+    }
+
+    /// The step length of the series in `buf` at `z0`: the last two
+    /// retained terms below `1e-16 (1 + |z0|)`.
+    fn step_length(&self, z0: &[f64], buf: &[f64]) -> f64 {
+        let k1 = self.order + 1;
+        let scale = 1.0 + z0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let eps = 1e-16 * scale;
+        let mut h = f64::INFINITY;
+        for k in [self.order - 1, self.order] {
+            let a = (0..self.dim).fold(0.0f64, |m, v| m.max(buf[v * k1 + k].abs()));
+            if a > 0.0 {
+                h = h.min((eps / a).powf(1.0 / k as f64));
+            }
+        }
+        h
+    }
+
+    fn eval(&self, buf: &[f64], var: usize, h: f64) -> f64 {
+        let k1 = self.order + 1;
+        (0..k1)
+            .rev()
+            .fold(0.0, |acc, k| acc * h + buf[var * k1 + k])
+    }
+
+    /// Integrates from `z0` over `[0, t]`; returns the final state and, if
+    /// `steps` is given, every step with its output series. `None` if the
+    /// solution blows up (steps too small or non-finite values).
+    pub(crate) fn integrate(
+        &self,
+        z0: &[f64],
+        t: f64,
+        mut steps: Option<&mut Vec<TaylorStep>>,
+    ) -> Option<Vec<f64>> {
+        let mut buf = Vec::new();
+        let mut z = z0.to_vec();
+        let mut done = 0.0;
+        let mut count = 0;
+        while done < t {
+            self.series(&z, &mut buf);
+            let mut h = self.step_length(&z, &buf);
+            if !h.is_finite() || t - done <= h * 1.000_001 {
+                h = t - done;
+            }
+            count += 1;
+            if count > MAX_STEPS || !(h > 0.0) {
+                return None;
+            }
+            if let Some(s) = steps.as_deref_mut() {
+                s.push(TaylorStep {
+                    h,
+                    z0: z.clone(),
+                    outputs: self
+                        .outputs
+                        .iter()
+                        .map(|&e| (0..=self.order).map(|k| self.coef(e, k, &buf)).collect())
+                        .collect(),
+                });
+            }
+            for (v, zv) in z.iter_mut().enumerate() {
+                *zv = self.eval(&buf, v, h);
+            }
+            if z.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            done += h;
+        }
+        Some(z)
+    }
+}
+
+impl TaylorOde {
+    /// The states at `times` (sorted, non-negative) from `z0`; `None` as
+    /// for [`TaylorOde::integrate`].
+    pub(crate) fn sample(&self, z0: &[f64], times: &[f64]) -> Option<Vec<Vec<f64>>> {
+        let mut out = Vec::with_capacity(times.len());
+        let mut buf = Vec::new();
+        let mut z = z0.to_vec();
+        let mut done = 0.0;
+        let mut ti = 0;
+        let t = times.last().copied().unwrap_or(0.0);
+        let mut count = 0;
+        while ti < times.len() && times[ti] <= 0.0 {
+            out.push(z.clone());
+            ti += 1;
+        }
+        while done < t {
+            self.series(&z, &mut buf);
+            let mut h = self.step_length(&z, &buf);
+            if !h.is_finite() || t - done <= h * 1.000_001 {
+                h = t - done;
+            }
+            count += 1;
+            if count > MAX_STEPS || !(h > 0.0) {
+                return None;
+            }
+            let end = done + h;
+            while ti < times.len() && (times[ti] <= end || end >= t) {
+                let s = (times[ti] - done).clamp(0.0, h);
+                out.push((0..self.dim).map(|v| self.eval(&buf, v, s)).collect());
+                ti += 1;
+            }
+            for (v, zv) in z.iter_mut().enumerate() {
+                *zv = self.eval(&buf, v, h);
+            }
+            if z.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            done = end;
+        }
+        Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_harmonic_oscillator_to_rounding() {
+        // x' = y, y' = -x: a circle.
+        let (x, y) = (Var::new("x"), Var::new("y"));
+        let ode = TaylorOde::new(
+            &[x, y],
+            &[Poly::var(y), -&Poly::var(x)],
+            &[&Poly::var(x) * &Poly::var(x)],
+            20,
+        );
+        let mut steps = Vec::new();
+        let z = ode.integrate(&[1.0, 0.0], 3.0, Some(&mut steps)).unwrap();
+        assert!((z[0] - 3.0f64.cos()).abs() < 1e-14, "{z:?}");
+        assert!((z[1] + 3.0f64.sin()).abs() < 1e-14, "{z:?}");
+        // The output x^2 along the first step is cos^2(s).
+        let s = steps[0].h / 2.0;
+        let y2: f64 = steps[0].outputs[0]
+            .iter()
+            .enumerate()
+            .map(|(k, c)| c * s.powi(k as i32))
+            .sum();
+        assert!((y2 - s.cos().powi(2)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_blow_up_is_reported() {
+        // x' = x^2 from 1 blows up at t = 1.
+        let x = Var::new("x");
+        let ode = TaylorOde::new(&[x], &[&Poly::var(x) * &Poly::var(x)], &[], 16);
+        assert!(ode.integrate(&[1.0], 2.0, None).is_none());
+        let z = ode.integrate(&[1.0], 0.5, None).unwrap();
+        assert!((z[0] - 2.0).abs() < 1e-13, "{z:?}");
+    }
+}

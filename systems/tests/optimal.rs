@@ -1,0 +1,368 @@
+//! Minimum-energy steering ([`steer_optimal`]).
+//!
+//! - The Brockett integrator: the shooting (closed form switched off) and
+//!   the closed form both give Dido's cost, computed here independently
+//!   (the arc through the chord enclosing the required area, its angle by
+//!   Newton's method on the area equation), on random pairs.
+//! - First-order conditions along every returned extremal (rigid body,
+//!   `chained:4`, `chained:5`, the car in chained inputs, Brockett): `|u|`
+//!   is constant (the Hamiltonian `|u|^2 / 2` is conserved), and the
+//!   controls are the input components of the momentum integrated by the
+//!   Lie–Poisson equation `mu_a' = sum_i mu_i c^b_(i a) mu_b` from the
+//!   returned `momentum0` (RK4 here, from the structure constants); the
+//!   central components of `momentum0` stay constant.
+//! - The endpoint re-simulated by [`Method::Exact`] is the goal to
+//!   `1e-10`; the cost is `int |u|^2` and never above the exact steering's
+//!   on the same pair at the same horizon.
+//! - Lifts on the circle: the rigid body's goal given as `theta` or
+//!   `theta + 2 pi` gives the same optimum; allowing lifts never costs more
+//!   than the nearest lift alone.
+//! - The reduction by the centre: [`reduced_rigid_body`] on the lift the
+//!   direct solution chose gives the same cost, controls and central
+//!   momentum.
+//! - Local optimality: `verified` on random pairs; the abnormal extremal
+//!   of the Engel-type `chained:4` (`b1 = 0`) is reported as abnormal.
+//! - Bad input: `T <= 0` or not finite, non-finite or wrong-length
+//!   points, a car goal outside its domain, a system that is not nilpotent
+//!   give typed errors.
+
+use lie_systems::{
+    Brockett, Chained, ControlSystem, Exact, KinematicCar, LocalOptimality, Method, OptimalOptions,
+    OptimalResult, OptimalSteerer, ParameterError, RigidBody, SeededRng, SimOptions, SteerOptions,
+    SystemError, Unicycle, control_energy, reduced_rigid_body, simulate, state_distance, steer,
+    steer_optimal,
+};
+
+const EXACT_TOL: f64 = 1e-10;
+
+fn points(rng: &mut SeededRng, n: usize, r: f64) -> (Vec<f64>, Vec<f64>) {
+    let a = (0..n).map(|_| rng.uniform(-r, r)).collect();
+    let b = (0..n).map(|_| rng.uniform(-r, r)).collect();
+    (a, b)
+}
+
+/// Dido's cost, independently: `|dz| = c^2 g(theta)`,
+/// `g = (2 theta - sin 2 theta) / (4 sin^2 theta)`, by Newton's method.
+fn dido_cost(x0: &[f64], x1: &[f64], t: f64) -> f64 {
+    let (dx, dy) = (x1[0] - x0[0], x1[1] - x0[1]);
+    let dz = (x1[2] - x0[2] - x0[0] * x1[1] + x0[1] * x1[0]).abs();
+    let c2 = dx * dx + dy * dy;
+    let g = |th: f64| (2.0 * th - (2.0 * th).sin()) / (4.0 * th.sin().powi(2));
+    let target = dz / c2;
+    let mut th = 1.0f64;
+    for _ in 0..200 {
+        let h = 1e-7;
+        let d = (g(th + h) - g(th - h)) / (2.0 * h);
+        let next = (th - (g(th) - target) / d).clamp(1e-9, std::f64::consts::PI - 1e-9);
+        if (next - th).abs() < 1e-15 {
+            break;
+        }
+        th = next;
+    }
+    c2 * th * th / th.sin().powi(2) / t
+}
+
+/// The exact re-simulation of the controls ends at the goal.
+fn check_endpoint(system: &dyn ControlSystem, x0: &[f64], x1: &[f64], r: &OptimalResult) {
+    assert!(r.error < EXACT_TOL, "{} error {}", system.name(), r.error);
+    let sim = simulate(system, x0, &r.controls, &SimOptions::new(Method::Exact)).unwrap();
+    let d = state_distance(
+        system.domain().periodic_coordinates(),
+        sim.final_state(),
+        x1,
+    );
+    assert!(
+        d < EXACT_TOL,
+        "{}: re-simulated distance {d}",
+        system.name()
+    );
+}
+
+/// The energy of the exact steering's controls at the horizon `t`.
+fn baseline(system: &dyn ControlSystem, x0: &[f64], x1: &[f64], t: f64) -> f64 {
+    let e = steer(system, x0, x1, &SteerOptions::default()).unwrap();
+    control_energy(&e.controls) * e.controls.total_time() / t
+}
+
+/// |u| constant, and u equal to the Lie–Poisson momentum from momentum0.
+fn check_first_order(system: &dyn ControlSystem, r: &OptimalResult) {
+    let ls = match system.exact() {
+        Exact::LieSystem(ls) => ls,
+        Exact::Feedback(fb) => fb.lie_system(),
+        _ => unreachable!("nilpotent systems only"),
+    };
+    let alg = ls.algebra();
+    let (d, k) = (alg.dim(), ls.n_inputs());
+    let c: Vec<Vec<Vec<f64>>> = (0..d)
+        .map(|i| {
+            (0..d)
+                .map(|a| {
+                    (0..d)
+                        .map(|b| alg.structure_constant(i, a, b).to_f64())
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
+    let f = |mu: &[f64]| -> Vec<f64> {
+        (0..d)
+            .map(|a| {
+                (0..k)
+                    .map(|i| mu[i] * (0..d).map(|b| c[i][a][b] * mu[b]).sum::<f64>())
+                    .sum()
+            })
+            .collect()
+    };
+    let t = r.controls.total_time();
+    let steps = 4000;
+    let h = t / steps as f64;
+    let mut mu = r.momentum0.clone();
+    let scale = 1.0 + mu.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    let u0 = r.controls.eval(0.0);
+    let e0: f64 = u0.iter().map(|a| a * a).sum();
+    for (i, u) in u0.iter().enumerate() {
+        assert!(
+            (u - mu[i]).abs() < 1e-9 * scale,
+            "u(0) = {u0:?}, mu0 = {mu:?}"
+        );
+    }
+    for s in 0..steps {
+        let k1 = f(&mu);
+        let m2: Vec<f64> = mu.iter().zip(&k1).map(|(a, b)| a + h / 2.0 * b).collect();
+        let k2 = f(&m2);
+        let m3: Vec<f64> = mu.iter().zip(&k2).map(|(a, b)| a + h / 2.0 * b).collect();
+        let k3 = f(&m3);
+        let m4: Vec<f64> = mu.iter().zip(&k3).map(|(a, b)| a + h * b).collect();
+        let k4 = f(&m4);
+        for a in 0..d {
+            mu[a] += h / 6.0 * (k1[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a]);
+        }
+        if (s + 1) % 400 == 0 {
+            let tt = (s + 1) as f64 * h;
+            let u = r.controls.eval(tt);
+            let e: f64 = u.iter().map(|a| a * a).sum();
+            assert!(
+                (e - e0).abs() < 1e-9 * (1.0 + e0),
+                "|u|^2 {e} vs {e0} at {tt}"
+            );
+            for i in 0..k {
+                assert!(
+                    (u[i] - mu[i]).abs() < 1e-7 * scale,
+                    "{}: u{i}({tt}) = {} vs mu = {}",
+                    system.name(),
+                    u[i],
+                    mu[i]
+                );
+            }
+        }
+    }
+    // The centre's momentum is constant.
+    for z in 0..d {
+        if (0..d).all(|a| (0..d).all(|b| c[z][a][b] == 0.0)) {
+            assert!((mu[z] - r.momentum0[z]).abs() < 1e-12 * scale);
+        }
+    }
+    assert!((r.cost - t * e0).abs() < 1e-9 * (1.0 + r.cost));
+}
+
+#[test]
+fn brockett_is_dido_in_closed_form_and_by_shooting() {
+    let b = Brockett::new();
+    let mut rng = SeededRng::new(7);
+    let shooting = OptimalOptions {
+        closed_form: false,
+        ..OptimalOptions::default()
+    };
+    for _ in 0..6 {
+        let (x0, x1) = points(&mut rng, 3, 1.0);
+        let t = rng.uniform(0.5, 2.0);
+        let expect = dido_cost(&x0, &x1, t);
+        let opts = OptimalOptions {
+            horizon: t,
+            ..OptimalOptions::default()
+        };
+        let closed = steer_optimal(&b, &x0, &x1, &opts).unwrap();
+        check_endpoint(&b, &x0, &x1, &closed);
+        assert!(
+            (closed.cost - expect).abs() < 1e-9 * expect,
+            "{} vs {expect}",
+            closed.cost
+        );
+        assert_eq!(closed.local_optimality, LocalOptimality::Verified);
+        check_first_order(&b, &closed);
+        let shot = steer_optimal(
+            &b,
+            &x0,
+            &x1,
+            &OptimalOptions {
+                horizon: t,
+                ..shooting.clone()
+            },
+        )
+        .unwrap();
+        check_endpoint(&b, &x0, &x1, &shot);
+        assert!(
+            (shot.cost - expect).abs() < 1e-8 * expect,
+            "{} vs {expect}",
+            shot.cost
+        );
+        check_first_order(&b, &shot);
+        assert!(shot.cost <= baseline(&b, &x0, &x1, t) * (1.0 + 1e-9));
+    }
+}
+
+#[test]
+fn nilpotent_systems_satisfy_the_first_order_conditions() {
+    let car = KinematicCar::new(1.0).unwrap();
+    let c4 = Chained::new(4).unwrap();
+    let c5 = Chained::new(5).unwrap();
+    let rb = RigidBody::new();
+    let systems: [(&dyn ControlSystem, f64); 4] = [(&rb, 1.0), (&c4, 1.0), (&c5, 0.6), (&car, 0.5)];
+    let mut rng = SeededRng::new(11);
+    for (sys, r) in systems {
+        let n = sys.state_names().len();
+        for _ in 0..3 {
+            let (x0, x1) = points(&mut rng, n, r);
+            let res = steer_optimal(sys, &x0, &x1, &OptimalOptions::default()).unwrap();
+            check_endpoint(sys, &x0, &x1, &res);
+            check_first_order(sys, &res);
+            let base = baseline(sys, &x0, &x1, 1.0);
+            assert!(
+                res.cost <= base * (1.0 + 1e-9),
+                "{}: {} > {base}",
+                sys.name(),
+                res.cost
+            );
+            assert_eq!(
+                res.baseline_cost.map(|c| (c - base).abs() < 1e-9 * base),
+                Some(true)
+            );
+            assert_eq!(
+                res.local_optimality,
+                LocalOptimality::Verified,
+                "{}",
+                sys.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_rigid_body_picks_the_cheapest_lift() {
+    let rb = RigidBody::new();
+    let mut rng = SeededRng::new(3);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    for _ in 0..3 {
+        let (x0, mut x1) = points(&mut rng, 3, 1.0);
+        x1[2] = x0[2] + rng.uniform(2.5, 3.1);
+        let a = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+        let mut y1 = x1.clone();
+        y1[2] -= two_pi;
+        let b = steer_optimal(&rb, &x0, &y1, &OptimalOptions::default()).unwrap();
+        assert!((a.cost - b.cost).abs() < 1e-9 * a.cost);
+        check_endpoint(&rb, &x0, &x1, &a);
+        let nearest = OptimalOptions {
+            lifts: 0,
+            ..OptimalOptions::default()
+        };
+        let c = steer_optimal(&rb, &x0, &x1, &nearest).unwrap();
+        assert!(a.cost <= c.cost * (1.0 + 1e-12));
+        // The lift is a lift of the goal.
+        let k = (a.lift[2] - x1[2]) / two_pi;
+        assert!((k - k.round()).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn the_reduced_rigid_body_gives_the_direct_solution() {
+    let rb = RigidBody::new();
+    let mut rng = SeededRng::new(5);
+    for _ in 0..3 {
+        let (x0, x1) = points(&mut rng, 3, 1.0);
+        let direct = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+        let red = reduced_rigid_body(&rb, &x0, &direct.lift, &OptimalOptions::default()).unwrap();
+        assert!(red.error < EXACT_TOL, "{}", red.error);
+        assert!(
+            (red.cost - direct.cost).abs() < 1e-8 * direct.cost,
+            "{} vs {}",
+            red.cost,
+            direct.cost
+        );
+        assert!(
+            (red.central_momentum - direct.momentum0[3]).abs()
+                < 1e-7 * (1.0 + red.central_momentum.abs())
+        );
+        for j in 0..=10 {
+            let t = j as f64 / 10.0;
+            let (a, b) = (red.controls.eval(t), direct.controls.eval(t));
+            for i in 0..2 {
+                assert!(
+                    (a[i] - b[i]).abs() < 1e-7 * (1.0 + a[i].abs()),
+                    "{a:?} vs {b:?}"
+                );
+            }
+        }
+        assert!((x0[2] + red.quadrature - direct.lift[2]).abs() < 1e-10);
+    }
+}
+
+#[test]
+fn an_abnormal_extremal_is_reported() {
+    let c4 = Chained::new(4).unwrap();
+    let r = steer_optimal(
+        &c4,
+        &[0.0; 4],
+        &[0.0, 1.0, 0.0, 0.0],
+        &OptimalOptions::default(),
+    )
+    .unwrap();
+    assert!(r.error < EXACT_TOL);
+    assert!((r.cost - 1.0).abs() < 1e-9, "{}", r.cost);
+    assert!(
+        matches!(
+            r.local_optimality,
+            LocalOptimality::Abnormal { rank: 3, dim: 4 }
+        ),
+        "{:?}",
+        r.local_optimality
+    );
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let rb = RigidBody::new();
+    let s = OptimalSteerer::new(&rb).unwrap();
+    for t in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let opts = OptimalOptions {
+            horizon: t,
+            ..OptimalOptions::default()
+        };
+        let e = s.steer(&[0.0; 3], &[1.0; 3], &opts).unwrap_err();
+        assert!(
+            matches!(e, SystemError::Parameter(ParameterError::Horizon(_))),
+            "{e}"
+        );
+        assert!(matches!(
+            reduced_rigid_body(&rb, &[0.0; 3], &[1.0; 3], &opts),
+            Err(SystemError::Parameter(ParameterError::Horizon(_)))
+        ));
+    }
+    let opts = OptimalOptions::default();
+    assert!(matches!(
+        s.steer(&[0.0; 2], &[1.0; 3], &opts),
+        Err(SystemError::Dimension { .. })
+    ));
+    assert!(matches!(
+        s.steer(&[0.0; 3], &[f64::NAN, 0.0, 0.0], &opts),
+        Err(SystemError::Domain { .. })
+    ));
+    let car = KinematicCar::new(1.0).unwrap();
+    assert!(matches!(
+        steer_optimal(&car, &[0.0; 4], &[1.0, 0.0, 2.0, 0.0], &opts),
+        Err(SystemError::Domain { .. })
+    ));
+    assert!(matches!(
+        OptimalSteerer::new(&Unicycle),
+        Err(SystemError::NoOptimal { .. })
+    ));
+}
