@@ -484,3 +484,50 @@ fn simulate_riccati_through_a_pole() {
     assert!(err.contains("leaves the domain at t = 1.5707"), "{err}");
     assert!(err.contains("pole"), "{err}");
 }
+
+#[test]
+fn steer_optimal_reports_cost_momentum_and_local_optimality() {
+    let v = json(&[
+        "steer",
+        "brockett",
+        "--from",
+        "0,0,0",
+        "--to",
+        "1,0,0.5",
+        "--optimal",
+        "--horizon",
+        "2",
+        "--json",
+    ]);
+    assert!(v["error"].as_f64().unwrap() < 1e-10);
+    // Dido: the arc over the chord 1 enclosing the area 1/4, cost L^2 / T.
+    let cost = v["cost"].as_f64().unwrap();
+    assert!(cost > 0.5 && cost <= v["baseline_cost"].as_f64().unwrap() * (1.0 + 1e-9));
+    assert_eq!(v["momentum0"].as_array().unwrap().len(), 3);
+    assert_eq!(v["local_optimality"], "verified");
+    assert!(v["controls"]["segments"].is_array());
+    let (code, _, err) = lie(&[
+        "steer",
+        "rigid-body",
+        "--from",
+        "0,0,0",
+        "--to",
+        "1,0,0",
+        "--optimal",
+        "--horizon",
+        "0",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("horizon"), "{err}");
+    let (code, _, err) = lie(&[
+        "steer",
+        "unicycle",
+        "--from",
+        "0,0,0",
+        "--to",
+        "1,0,0",
+        "--optimal",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("minimum-energy"), "{err}");
+}

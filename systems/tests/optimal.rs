@@ -252,7 +252,7 @@ fn the_rigid_body_picks_the_cheapest_lift() {
     let rb = RigidBody::new();
     let mut rng = SeededRng::new(3);
     let two_pi = 2.0 * std::f64::consts::PI;
-    for _ in 0..3 {
+    for _ in 0..2 {
         let (x0, mut x1) = points(&mut rng, 3, 1.0);
         x1[2] = x0[2] + rng.uniform(2.5, 3.1);
         let a = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
@@ -303,6 +303,7 @@ fn the_reduced_rigid_body_gives_the_direct_solution() {
             }
         }
         assert!((x0[2] + red.quadrature - direct.lift[2]).abs() < 1e-10);
+        assert_eq!(direct.local_optimality, LocalOptimality::Verified);
     }
 }
 

@@ -41,6 +41,7 @@
 //! rows); [`run`] is the entry point.
 
 mod inputs;
+mod optimal;
 
 use std::time::Instant;
 
@@ -55,6 +56,8 @@ use lie_systems::{
 };
 
 use rayon::prelude::*;
+
+use optimal::optimal_rows;
 
 use inputs::{exact_reference, random_controls, random_quadratic_controls};
 
@@ -439,6 +442,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     derivation_rows(quick, &mut rows)?;
     steering_rows(quick, &mut rows)?;
     batch_rows(quick, &mut rows)?;
+    optimal_rows(quick, &mut rows)?;
     Ok(rows)
 }
 

@@ -34,7 +34,6 @@ pub(crate) struct HamiltonianFlow {
 #[derive(Clone, Debug)]
 pub(crate) struct Extremal {
     pub steps: Vec<TaylorStep>,
-    pub final_z: Vec<f64>,
 }
 
 /// `<p, X>` for a field `X` as a polynomial in `(x, p)`.
@@ -125,8 +124,8 @@ impl HamiltonianFlow {
     /// The extremal from `(x0, p0)` over `[0, t]`.
     pub(crate) fn extremal(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Extremal> {
         let mut steps = Vec::new();
-        let final_z = self.ode.integrate(&Self::z0(x0, p0), t, Some(&mut steps))?;
-        Some(Extremal { steps, final_z })
+        self.ode.integrate(&Self::z0(x0, p0), t, Some(&mut steps))?;
+        Some(Extremal { steps })
     }
 
     /// The endpoint `x(t)` and its Jacobian in `p0` (central differences).

@@ -1,88 +1,8 @@
-//! Minimum-energy steering by Pontryagin's maximum principle.
-//!
-//! # The problem and its extremals
-//!
-//! For a drift-free Lie system `x' = sum_i u_i X_i(x)` on a state space `M`
-//! (the input fields close on a nilpotent algebra `g` with basis
-//! `X_1..X_d`, inputs first, `[X_a, X_b] = X_[a_a, a_b]`), minimise the
-//! energy `int_0^T |u|^2 dt` from `x0` to `x1` at the horizon `T`. The
-//! normal extremals of the maximum principle are the projections of the
-//! Hamiltonian flow of
-//!
-//! ```text
-//! H(x, p) = 1/2 sum_i <p, X_i(x)>^2,      u_i = <p, X_i(x)>,
-//! ```
-//!
-//! on `T^*M`. The costate induces the momentum `mu_a = <p, X_a(x)>` on the
-//! dual of the algebra, and along the flow (with the vector-field bracket
-//! of the design, `[X, Y] = DY X - DX Y`)
-//!
-//! ```text
-//! mu_a' = <p', X_a> + <p, DX_a x'> = sum_i u_i <p, [X_i, X_a]> = sum_i mu_i c^b_(i a) mu_b,
-//! ```
-//!
-//! the Lie–Poisson equation on `g^*` with `u_i = mu_i`: the momentum of a
-//! central element is constant (`c^b_(i z) = 0`), and `|u|^2 = 2H` is
-//! constant, so the cost is `T |u(0)|^2`. When `g` has more dimensions than
-//! `M`, `mu = p^T X(x)` lies in the annihilator of the isotropy algebra of
-//! `x` (the transversality condition of the problem lifted to the group);
-//! shooting on `p0 in R^n` instead of `mu0 in g^*` builds it in.
-//!
-//! # How it is solved
-//!
-//! The Hamiltonian is polynomial, so the flow is integrated by Taylor
-//! series of degree 16 to rounding (the coefficients by the recursion of
-//! the polynomial right-hand side). Shooting solves `x(T; p0) = x1` by
-//! Newton's method with a backtracking line search and a
-//! Levenberg–Marquardt fallback, from several starts: the costate fitted
-//! by least squares to the controls of the exact steering ([`steer`]:
-//! `<p(t), X_i(x(t))>` with `p` transported linearly along its trajectory),
-//! the costate of the mean velocity, and pseudo-random costates on growing
-//! scales. The cheapest converged extremal is kept. Its controls
-//! `u_i(t) = <p(t), X_i(x(t))>` are handed back as one polynomial segment
-//! per Taylor step (the series of `u` itself), the endpoint of those
-//! controls is recomputed by the exact propagation (Wei–Norman by
-//! polynomial quadratures and the action), and Newton steps on `p0` with
-//! that exact endpoint correct the goal to rounding.
-//!
-//! Periodic coordinates (the rigid body's `theta`) are steered to every
-//! lift `x1 + 2 pi k`, `|k| <= lifts`, of the goal nearest `x0`, and the
-//! cheapest is kept. The Brockett integrator is solved in closed form
-//! (Dido's problem, circular arcs: see the private `heisenberg` module
-//! summary in [`OptimalSteerer`]).
-//!
-//! # Local optimality
-//!
-//! A normal extremal is locally optimal (for the `C^0` topology on
-//! trajectories, among nearby controls with the same endpoints) while it
-//! has no conjugate point: `det dx(t)/dp0 != 0` on `(0, T]`. The check
-//! scans 64 grid times for a sign change or a relative zero of this
-//! determinant (columns by central differences) and answers
-//! [`LocalOptimality::Verified`] or the first [`LocalOptimality::ConjugatePoint`].
-//! Before that, the differential of the endpoint map in the controls,
-//! spanned by `Phi(T, s) X_i(x(s))`, is checked for rank: a deficient rank
-//! means the returned curve is also an *abnormal* extremal (Engel-type
-//! algebras, e.g. `chained:4` along `b1 = 0`), reported as
-//! [`LocalOptimality::Abnormal`] rather than as verified.
-//!
-//! # The reduction by the centre
-//!
-//! See [`reduced_rigid_body`] for the reduced optimal problem of the rigid
-//! body on `G_4 / Z = H(3)` and how its extremals relate to those on `G_4`.
-//!
-//! # Examples
-//!
-//! ```
-//! use lie_systems::{OptimalOptions, RigidBody, SteerOptions, control_energy, steer, steer_optimal};
-//!
-//! let rb = RigidBody::new();
-//! let (x0, x1) = ([0.0, 0.0, 0.0], [0.5, -0.3, 0.4]);
-//! let r = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
-//! assert!(r.error < 1e-10, "{}", r.error);
-//! // Never more expensive than the exact steering's controls:
-//! let e = steer(&rb, &x0, &x1, &SteerOptions::default()).unwrap();
-//! assert!(r.cost <= control_energy(&e.controls) * (1.0 + 1e-9));
-//! ```
+//! Minimum-energy steering by Pontryagin's maximum principle: the
+//! extremal flow ([`extremal`], integrated by [`taylor`] series), shooting
+//! ([`shooting`]), the Brockett closed form ([`heisenberg`]), the
+//! second-order checks ([`local`]) and the rigid body reduced by its centre
+//! ([`reduced`]); the mathematics is documented on [`OptimalSteerer`].
 
 mod extremal;
 mod heisenberg;
@@ -103,6 +23,7 @@ use crate::steering::{SteerOptions, Steerer, check_points};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
+use shooting::max_abs;
 
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
@@ -205,8 +126,90 @@ pub struct OptimalResult {
 
 /// Minimum-energy steering for one system (derive once, steer many
 /// times): the Brockett integrator in closed form, every other nilpotent
-/// Lie system (the car through its chained form) by shooting; see the
-/// [module docs](crate::steer_optimal) for the method.
+/// Lie system (the car through its chained form) by shooting.
+///
+/// # The problem and its extremals
+///
+/// For a drift-free Lie system `x' = sum_i u_i X_i(x)` on a state space `M`
+/// (the input fields close on a nilpotent algebra `g` with basis
+/// `X_1..X_d`, inputs first, `[X_a, X_b] = X_[a_a, a_b]`), minimise the
+/// energy `int_0^T |u|^2 dt` from `x0` to `x1` at the horizon `T`. The
+/// normal extremals of the maximum principle are the projections of the
+/// Hamiltonian flow of
+///
+/// ```text
+/// H(x, p) = 1/2 sum_i <p, X_i(x)>^2,      u_i = <p, X_i(x)>,
+/// ```
+///
+/// on `T^*M`. The costate induces the momentum `mu_a = <p, X_a(x)>` on the
+/// dual of the algebra, and along the flow (with the vector-field bracket
+/// of the design, `[X, Y] = DY X - DX Y`)
+///
+/// ```text
+/// mu_a' = <p', X_a> + <p, DX_a x'> = sum_i u_i <p, [X_i, X_a]> = sum_i mu_i c^b_(i a) mu_b,
+/// ```
+///
+/// the Lie–Poisson equation on `g^*` with `u_i = mu_i`: the momentum of a
+/// central element is constant (`c^b_(i z) = 0`), and `|u|^2 = 2H` is
+/// constant, so the cost is `T |u(0)|^2`. When `g` has more dimensions than
+/// `M`, `mu = p^T X(x)` lies in the annihilator of the isotropy algebra of
+/// `x` (the transversality condition of the problem lifted to the group);
+/// shooting on `p0 in R^n` instead of `mu0 in g^*` builds it in.
+///
+/// # How it is solved
+///
+/// The Hamiltonian is polynomial, so the flow is integrated by Taylor
+/// series of degree 16 to rounding (the coefficients by the recursion of
+/// the polynomial right-hand side). Shooting solves `x(T; p0) = x1` by
+/// Newton's method with a backtracking line search and a
+/// Levenberg–Marquardt fallback, from several starts: the costate fitted
+/// by least squares to the controls of the exact steering ([`steer`]:
+/// `<p(t), X_i(x(t))>` with `p` transported linearly along its trajectory),
+/// the costate of the mean velocity, and pseudo-random costates on growing
+/// scales. The cheapest converged extremal is kept. Its controls
+/// `u_i(t) = <p(t), X_i(x(t))>` are handed back as one polynomial segment
+/// per Taylor step (the series of `u` itself), the endpoint of those
+/// controls is recomputed by the exact propagation (Wei–Norman by
+/// polynomial quadratures and the action), and Newton steps on `p0` with
+/// that exact endpoint correct the goal to rounding.
+///
+/// Periodic coordinates (the rigid body's `theta`) are steered to every
+/// lift `x1 + 2 pi k`, `|k| <= lifts`, of the goal nearest `x0`, and the
+/// cheapest is kept. The Brockett integrator is solved in closed form
+/// (Dido's problem, circular arcs: below).
+///
+/// # Local optimality
+///
+/// A normal extremal is locally optimal (for the `C^0` topology on
+/// trajectories, among nearby controls with the same endpoints) while it
+/// has no conjugate point: `det dx(t)/dp0 != 0` on `(0, T]`. The check
+/// scans 64 grid times for a sign change or a relative zero of this
+/// determinant (columns by central differences) and answers
+/// [`LocalOptimality::Verified`] or the first [`LocalOptimality::ConjugatePoint`].
+/// Before that, the differential of the endpoint map in the controls,
+/// spanned by `Phi(T, s) X_i(x(s))`, is checked for rank: a deficient rank
+/// means the returned curve is also an *abnormal* extremal (Engel-type
+/// algebras, e.g. `chained:4` along `b1 = 0`), reported as
+/// [`LocalOptimality::Abnormal`] rather than as verified.
+///
+/// # The reduction by the centre
+///
+/// See [`reduced_rigid_body`] for the reduced optimal problem of the rigid
+/// body on `G_4 / Z = H(3)` and how its extremals relate to those on `G_4`.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{OptimalOptions, RigidBody, SteerOptions, control_energy, steer, steer_optimal};
+///
+/// let rb = RigidBody::new();
+/// let (x0, x1) = ([0.0, 0.0, 0.0], [0.5, -0.3, 0.4]);
+/// let r = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+/// assert!(r.error < 1e-10, "{}", r.error);
+/// // Never more expensive than the exact steering's controls:
+/// let e = steer(&rb, &x0, &x1, &SteerOptions::default()).unwrap();
+/// assert!(r.cost <= control_energy(&e.controls) * (1.0 + 1e-9));
+/// ```
 ///
 /// The Brockett closed form (Dido's problem): after left translation by
 /// the start the goal is `(dx, dy, dz)` with `dz = z1 - z0 - x0 y1 + y0 x1`
@@ -233,10 +236,6 @@ fn is_brockett(ls: &LieSystem) -> bool {
     want.iter()
         .zip(&ls.closure().fields)
         .all(|(w, f)| VectorField::parse(&state, w).is_ok_and(|v| v.components() == f.components()))
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, a| m.max(a.abs()))
 }
 
 impl<'a> OptimalSteerer<'a> {
@@ -442,9 +441,11 @@ impl<'a> OptimalSteerer<'a> {
         for goal in &goals {
             let scale = 1.0 + max_abs(goal);
             let tol = 1e-13 * scale;
-            let reaches = base_end
-                .as_ref()
-                .is_some_and(|e| max_abs(&state_difference(&[], e, goal)) < 1e-6 * scale);
+            let reaches = base_end.as_ref().is_some_and(|e| {
+                e.iter()
+                    .zip(goal)
+                    .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
+            });
             let mut starts = Vec::new();
             if reaches && let Some(f) = &fit {
                 starts.push(f.clone());
@@ -477,8 +478,10 @@ impl<'a> OptimalSteerer<'a> {
 }
 
 /// Minimum-energy steering of `system` from `x0` to `x1` over the horizon
-/// `opts.horizon` (see the [module docs](self) — derive an
-/// [`OptimalSteerer`] to steer many times).
+/// `opts.horizon`: the normal extremals of Pontryagin's principle, by
+/// shooting on the initial costate, or in closed form for the Brockett
+/// integrator (see [`OptimalSteerer`] for the mathematics; derive one to
+/// steer many times).
 ///
 /// # Errors
 ///

@@ -11,7 +11,8 @@ use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
 use crate::{ControlSegment, Controls, Input};
 
-fn max_abs(v: &[f64]) -> f64 {
+/// The max norm.
+pub(crate) fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, a| m.max(a.abs()))
 }
 
@@ -331,7 +332,7 @@ pub(crate) fn other_starts(
         mu[i] = (goal[l] - x0[l]) / t;
     }
     let mut out = vec![flow.costate_of(x0, &mu)];
-    let mut rng = SeededRng::from_state(0x5EED_0F_0971_3A1);
+    let mut rng = SeededRng::from_state(0x5EED_0F09_713A_0001);
     for s in 1..count {
         let scale = span * (1.0 + s as f64) / t;
         let mu: Vec<f64> = (0..d).map(|_| rng.uniform(-1.0, 1.0) * scale).collect();

@@ -50,8 +50,6 @@ pub(crate) struct TaylorOde {
 pub(crate) struct TaylorStep {
     /// The step length.
     pub h: f64,
-    /// The state at the start of the step.
-    pub z0: Vec<f64>,
     /// `outputs[j][k]`: coefficient of `s^k` of output `j`.
     pub outputs: Vec<Vec<f64>>,
 }
@@ -131,16 +129,6 @@ impl TaylorOde {
             rhs,
             outputs,
         }
-    }
-
-    /// The series degree.
-    pub(crate) fn order(&self) -> usize {
-        self.order
-    }
-
-    /// The number of outputs.
-    pub(crate) fn n_outputs(&self) -> usize {
-        self.outputs.len()
     }
 
     fn coef(&self, e: Expr, k: usize, buf: &[f64]) -> f64 {
@@ -235,13 +223,12 @@ impl TaylorOde {
                 h = t - done;
             }
             count += 1;
-            if count > MAX_STEPS || !(h > 0.0) {
+            if count > MAX_STEPS || h.is_nan() || h <= 0.0 {
                 return None;
             }
             if let Some(s) = steps.as_deref_mut() {
                 s.push(TaylorStep {
                     h,
-                    z0: z.clone(),
                     outputs: self
                         .outputs
                         .iter()
@@ -283,7 +270,7 @@ impl TaylorOde {
                 h = t - done;
             }
             count += 1;
-            if count > MAX_STEPS || !(h > 0.0) {
+            if count > MAX_STEPS || h.is_nan() || h <= 0.0 {
                 return None;
             }
             let end = done + h;
