@@ -47,6 +47,14 @@ pub struct Args {
     pub json: bool,
 }
 
+/// A state for a person: 12 decimals, comma separated.
+fn fmt(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:.12}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[derive(Serialize)]
 struct OptimalOutput<'a> {
     system: &'a str,
@@ -87,12 +95,6 @@ fn run_optimal(args: &Args) -> Result<(), CliError> {
     if args.json {
         return print_json(&out);
     }
-    let fmt = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.12}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let base = r
         .baseline_cost
         .map(|b| format!(" (exact steering: {b:.6})"))
@@ -142,12 +144,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.json {
         return print_json(&out);
     }
-    let fmt = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.12}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let s = format!(
         "{} steered exactly from ({}) to ({})\n  final ({}), error {:.2e}\n  controls: {}\n",
         out.system,

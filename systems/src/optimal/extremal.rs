@@ -8,6 +8,7 @@ use lie_homogeneous::VectorField;
 use lie_reduction::UPoly;
 use nalgebra::DMatrix;
 
+use super::shooting::residual_jacobian;
 use super::taylor::{TaylorOde, TaylorStep};
 use crate::lie_system::LieSystem;
 use crate::{ControlSegment, Controls, Input, InputKind};
@@ -128,28 +129,15 @@ impl HamiltonianFlow {
         Some(Extremal { steps })
     }
 
-    /// The endpoint `x(t)` and its Jacobian in `p0` (central differences).
+    /// The endpoint `x(t)` and its Jacobian in `p0`.
     pub(crate) fn endpoint_jacobian(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let n = self.n;
-        let x = self.endpoint(x0, p0, t)?;
-        let mut jac = DMatrix::zeros(n, n);
-        for j in 0..n {
-            let h = 1e-6 * (1.0 + p0[j].abs());
-            let mut a = p0.to_vec();
-            a[j] += h;
-            let mut b = p0.to_vec();
-            b[j] -= h;
-            let (xa, xb) = (self.endpoint(x0, &a, t)?, self.endpoint(x0, &b, t)?);
-            for i in 0..n {
-                jac[(i, j)] = (xa[i] - xb[i]) / (2.0 * h);
-            }
-        }
-        Some((x[..n].to_vec(), jac))
+        let f = |p: &[f64]| self.endpoint(x0, p, t).map(|z| z[..self.n].to_vec());
+        residual_jacobian(&f, p0)
     }
 
     /// The momentum `mu_a = <p, X_a(x)>` on the basis of the closure.

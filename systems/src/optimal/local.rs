@@ -20,8 +20,9 @@ const RANK_SAMPLES: usize = 12;
 /// rank-deficient.
 const RANK_TOL: f64 = 1e-7;
 
-/// The first grid time in `(0, t]` at which `det dx(s)/dp0` changes sign
-/// or vanishes (relative to the product of its column norms), if any.
+/// The first grid time in `(0, t]` at which `det dx(s)/dp0` has changed
+/// sign (a conjugate point of odd multiplicity in the last grid interval),
+/// if any.
 /// `None` in the first slot means no conjugate point was found; the second
 /// is `false` when the flow could not be integrated.
 pub(crate) fn first_conjugate(
@@ -52,14 +53,18 @@ pub(crate) fn first_conjugate(
                 .collect(),
         );
     }
+    // The determinant relative to the product of its column norms; values
+    // below NOISE are undetermined (near t = 0 the columns of higher
+    // brackets are of high order in t) and do not count.
+    const NOISE: f64 = 1e-12;
     let mut sign = 0.0;
     for (m, &tm) in times.iter().enumerate() {
         let j = DMatrix::from_fn(n, n, |r, c| cols[c][m][r]);
         let norms: f64 = (0..n).map(|c| j.column(c).norm()).product();
         let det = j.determinant();
         let rel = if norms > 0.0 { det / norms } else { 0.0 };
-        if rel.abs() < 1e-10 {
-            return (Some(tm), true);
+        if rel.abs() < NOISE {
+            continue;
         }
         if sign == 0.0 {
             sign = rel.signum();

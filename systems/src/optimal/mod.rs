@@ -62,8 +62,8 @@ pub enum LocalOptimality {
     /// No conjugate point on `(0, T]` and a full-rank endpoint
     /// differential: a strict local minimum.
     Verified,
-    /// The first grid time at which `det dx(t)/dp0` vanishes or changes
-    /// sign: the extremal is not a local minimum beyond it.
+    /// The first grid time by which `det dx(t)/dp0` has changed sign: the
+    /// extremal is not a local minimum beyond it.
     ConjugatePoint {
         /// The time.
         t: f64,
@@ -183,8 +183,7 @@ pub struct OptimalResult {
 /// A normal extremal is locally optimal (for the `C^0` topology on
 /// trajectories, among nearby controls with the same endpoints) while it
 /// has no conjugate point: `det dx(t)/dp0 != 0` on `(0, T]`. The check
-/// scans 64 grid times for a sign change or a relative zero of this
-/// determinant (columns by central differences) and answers
+/// scans 64 grid times for a sign change of this determinant (columns by central differences) and answers
 /// [`LocalOptimality::Verified`] or the first [`LocalOptimality::ConjugatePoint`].
 /// Before that, the differential of the endpoint map in the controls,
 /// spanned by `Phi(T, s) X_i(x(s))`, is checked for rank: a deficient rank
@@ -465,6 +464,34 @@ impl<'a> OptimalSteerer<'a> {
                 if best.as_ref().is_none_or(|b| cost < b.0) {
                     best = Some((cost, p, goal.clone()));
                 }
+            }
+        }
+        if best.is_none() {
+            // Continuation in the goal along the chord, from the
+            // mean-velocity costate: each stage starts from the last.
+            let goal = &goals[0];
+            let stages = 8;
+            let mut p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
+            let mut ok = true;
+            for j in 1..=stages {
+                let s = j as f64 / stages as f64;
+                let g: Vec<f64> = z0.iter().zip(goal).map(|(a, b)| a + s * (b - a)).collect();
+                let tol = 1e-13 * (1.0 + max_abs(&g));
+                tried += 1;
+                match shooting::shoot(&self.flow, z0, &g, t, &p, opts.max_iterations, tol) {
+                    Some((q, err)) => {
+                        p = q;
+                        best_err = err;
+                    }
+                    None => {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if ok {
+                converged += 1;
+                best = Some((0.0, p, goal.clone()));
             }
         }
         match best {

@@ -68,9 +68,9 @@ where
         if max_abs(&r) < tol {
             return Some((p, max_abs(&r)));
         }
-        // A start that has not gained three digits in ten steps is
+        // A start that has not gained three digits in fifteen steps is
         // abandoned.
-        if it == 10 && max_abs(&r) > 1e-3 * r_init {
+        if it == 15 && max_abs(&r) > 1e-3 * r_init {
             return None;
         }
         let nr = norm2(&r);

@@ -203,15 +203,13 @@ impl TaylorOde {
             .fold(0.0, |acc, k| acc * h + buf[var * k1 + k])
     }
 
-    /// Integrates from `z0` over `[0, t]`; returns the final state and, if
-    /// `steps` is given, every step with its output series. `None` if the
-    /// solution blows up (steps too small or non-finite values).
-    pub(crate) fn integrate(
-        &self,
-        z0: &[f64],
-        t: f64,
-        mut steps: Option<&mut Vec<TaylorStep>>,
-    ) -> Option<Vec<f64>> {
+    /// Steps from `z0` over `[0, t]`, calling `visit(series, start, h)` on
+    /// each step before taking it; the final state, or `None` if the
+    /// solution blows up (too many steps or non-finite values).
+    fn walk<V>(&self, z0: &[f64], t: f64, mut visit: V) -> Option<Vec<f64>>
+    where
+        V: FnMut(&[f64], f64, f64),
+    {
         let mut buf = Vec::new();
         let mut z = z0.to_vec();
         let mut done = 0.0;
@@ -226,16 +224,7 @@ impl TaylorOde {
             if count > MAX_STEPS || h.is_nan() || h <= 0.0 {
                 return None;
             }
-            if let Some(s) = steps.as_deref_mut() {
-                s.push(TaylorStep {
-                    h,
-                    outputs: self
-                        .outputs
-                        .iter()
-                        .map(|&e| (0..=self.order).map(|k| self.coef(e, k, &buf)).collect())
-                        .collect(),
-                });
-            }
+            visit(&buf, done, h);
             for (v, zv) in z.iter_mut().enumerate() {
                 *zv = self.eval(&buf, v, h);
             }
@@ -246,46 +235,50 @@ impl TaylorOde {
         }
         Some(z)
     }
-}
 
-impl TaylorOde {
+    /// Integrates from `z0` over `[0, t]`; returns the final state and, if
+    /// `steps` is given, every step with its output series. `None` if the
+    /// solution blows up (steps too small or non-finite values).
+    pub(crate) fn integrate(
+        &self,
+        z0: &[f64],
+        t: f64,
+        mut steps: Option<&mut Vec<TaylorStep>>,
+    ) -> Option<Vec<f64>> {
+        self.walk(z0, t, |buf, _, h| {
+            if let Some(s) = steps.as_deref_mut() {
+                s.push(TaylorStep {
+                    h,
+                    outputs: self
+                        .outputs
+                        .iter()
+                        .map(|&e| (0..=self.order).map(|k| self.coef(e, k, buf)).collect())
+                        .collect(),
+                });
+            }
+        })
+    }
+
     /// The states at `times` (sorted, non-negative) from `z0`; `None` as
     /// for [`TaylorOde::integrate`].
     pub(crate) fn sample(&self, z0: &[f64], times: &[f64]) -> Option<Vec<Vec<f64>>> {
         let mut out = Vec::with_capacity(times.len());
-        let mut buf = Vec::new();
-        let mut z = z0.to_vec();
-        let mut done = 0.0;
         let mut ti = 0;
-        let t = times.last().copied().unwrap_or(0.0);
-        let mut count = 0;
         while ti < times.len() && times[ti] <= 0.0 {
-            out.push(z.clone());
+            out.push(z0.to_vec());
             ti += 1;
         }
-        while done < t {
-            self.series(&z, &mut buf);
-            let mut h = self.step_length(&z, &buf);
-            if !h.is_finite() || t - done <= h * 1.000_001 {
-                h = t - done;
-            }
-            count += 1;
-            if count > MAX_STEPS || h.is_nan() || h <= 0.0 {
-                return None;
-            }
+        let t = times.last().copied().unwrap_or(0.0);
+        let z = self.walk(z0, t, |buf, done, h| {
             let end = done + h;
-            while ti < times.len() && (times[ti] <= end || end >= t) {
+            while ti < times.len() && times[ti] <= end {
                 let s = (times[ti] - done).clamp(0.0, h);
-                out.push((0..self.dim).map(|v| self.eval(&buf, v, s)).collect());
+                out.push((0..self.dim).map(|v| self.eval(buf, v, s)).collect());
                 ti += 1;
             }
-            for (v, zv) in z.iter_mut().enumerate() {
-                *zv = self.eval(&buf, v, h);
-            }
-            if z.iter().any(|v| !v.is_finite()) {
-                return None;
-            }
-            done = end;
+        })?;
+        while out.len() < times.len() {
+            out.push(z.clone());
         }
         Some(out)
     }

@@ -1,0 +1,113 @@
+//! Criterion benches of minimum-energy steering ([`OptimalSteerer`]).
+//!
+//! For `brockett` (closed form), `rigid-body`, `chained:4` and the
+//! `kinematic-car` (chained inputs), a fixed set of random pairs
+//! ([`SeededRng`] from a fixed state; `[-1, 1]^n`, `[-0.5, 0.5]^n` for the
+//! car; pairs whose shooting does not converge are left out and counted):
+//!
+//! - `optimal/<system>`: one [`OptimalSteerer::steer`] (horizon 1, local
+//!   checks off) per iteration, cycling through the pairs;
+//! - `exact-steering/<system>`: the same-process baseline, one
+//!   [`Steerer::steer`] on the same pairs.
+//!
+//! The setup (stderr) prints, per system, the worst endpoint error and the
+//! median energy ratio of the minimum-energy controls to the exact
+//! steering's at the same horizon.
+//!
+//! `cargo bench -p lie-systems --bench optimal -- --warm-up-time 1 --measurement-time 3`
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_main};
+use lie_systems::{
+    Brockett, Chained, ControlSystem, KinematicCar, OptimalOptions, OptimalSteerer, RigidBody,
+    SeededRng, SteerOptions, Steerer, control_energy,
+};
+
+/// Pairs per system.
+const PAIRS: usize = 10;
+
+fn systems() -> Vec<(&'static str, Box<dyn ControlSystem>, f64)> {
+    vec![
+        ("brockett", Box::new(Brockett::new()), 1.0),
+        ("rigid-body", Box::new(RigidBody::new()), 1.0),
+        ("chained:4", Box::new(Chained::new(4).expect("n = 4")), 1.0),
+        (
+            "kinematic-car",
+            Box::new(KinematicCar::new(1.0).expect("wheelbase 1")),
+            0.5,
+        ),
+    ]
+}
+
+fn optimal(c: &mut Criterion) {
+    let opts = OptimalOptions {
+        check_local: false,
+        ..OptimalOptions::default()
+    };
+    for (name, sys, r) in systems() {
+        let sys = sys.as_ref();
+        let n = sys.state_names().len();
+        let mut rng = SeededRng::from_state(0x0971_3A1B_5EED_0001);
+        let pairs: Vec<(Vec<f64>, Vec<f64>)> = (0..PAIRS)
+            .map(|_| {
+                (
+                    (0..n).map(|_| rng.uniform(-r, r)).collect(),
+                    (0..n).map(|_| rng.uniform(-r, r)).collect(),
+                )
+            })
+            .collect();
+        let opt = OptimalSteerer::new(sys).expect("a nilpotent system");
+        let exact = Steerer::new(sys).expect("a nilpotent system");
+        let mut worst = 0.0f64;
+        let mut ratios = Vec::new();
+        let mut solved = Vec::new();
+        for (x0, x1) in &pairs {
+            let Ok(o) = opt.steer(x0, x1, &opts) else {
+                continue;
+            };
+            solved.push((x0.clone(), x1.clone()));
+            let e = exact
+                .steer(x0, x1, &SteerOptions::default())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            worst = worst.max(o.error);
+            ratios.push(o.cost / (control_energy(&e.controls) * e.controls.total_time()));
+        }
+        if solved.is_empty() {
+            eprintln!("{name}: no pair solved");
+            continue;
+        }
+        ratios.sort_by(|a, b| a.total_cmp(b));
+        eprintln!(
+            "{name}: {} of {PAIRS} solved, worst endpoint error {worst:.2e}, median energy ratio optimal / exact steering {:.4}",
+            solved.len(),
+            ratios[ratios.len() / 2]
+        );
+        let pairs = solved;
+        let count = pairs.len();
+        let mut i = 0;
+        c.bench_function(&format!("optimal/{name}"), |b| {
+            b.iter(|| {
+                let (x0, x1) = &pairs[i % count];
+                i += 1;
+                opt.steer(black_box(x0), black_box(x1), &opts)
+            })
+        });
+        let mut i = 0;
+        c.bench_function(&format!("exact-steering/{name}"), |b| {
+            b.iter(|| {
+                let (x0, x1) = &pairs[i % count];
+                i += 1;
+                exact.steer(black_box(x0), black_box(x1), &SteerOptions::default())
+            })
+        });
+    }
+}
+
+/// The group lives in a private module: `criterion_group!` defines a `pub fn`
+/// without documentation, which the workspace's `missing_docs` would reject.
+mod group {
+    criterion::criterion_group!(benches, super::optimal);
+}
+
+criterion_main!(group::benches);
