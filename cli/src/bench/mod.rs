@@ -47,6 +47,7 @@
 //! rows); [`run`] is the entry point.
 
 mod inputs;
+mod optimal;
 
 use std::time::Instant;
 
@@ -61,6 +62,8 @@ use lie_systems::{
 };
 
 use rayon::prelude::*;
+
+use optimal::optimal_rows;
 
 use inputs::{exact_reference, random_controls, random_quadratic_controls};
 
@@ -545,6 +548,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     analysis_rows(quick, &mut rows)?;
     steering_rows(quick, &mut rows)?;
     batch_rows(quick, &mut rows)?;
+    optimal_rows(quick, &mut rows)?;
     Ok(rows)
 }
 
