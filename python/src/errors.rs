@@ -165,7 +165,8 @@ impl Classify for GroupError {
             GroupError::NotNilpotent { .. }
             | GroupError::NonPolynomialChart { .. }
             | GroupError::NoRepresentation { .. }
-            | GroupError::SecondKindNotFound { .. } => Kind::NoSolution,
+            | GroupError::SecondKindNotFound { .. }
+            | GroupError::WorkLimit { .. } => Kind::NoSolution,
             GroupError::BadOrder { .. } | GroupError::BadRepresentation { .. } => Kind::Spec,
         }
     }
@@ -218,7 +219,9 @@ impl Classify for SystemError {
             SystemError::Homogeneous(e) => e.kind(),
             SystemError::Reduction(e) | SystemError::InSegment { source: e, .. } => e.kind(),
             SystemError::Controls(e) => e.kind(),
-            SystemError::Domain { .. } | SystemError::LeftDomain { .. } => Kind::Domain,
+            SystemError::Domain { .. }
+            | SystemError::LeftDomain { .. }
+            | SystemError::NonFinite { .. } => Kind::Domain,
             SystemError::Dimension { .. } => Kind::Dimension,
             SystemError::UnknownSystem { .. } => Kind::Spec,
             SystemError::Parameter(_) => Kind::Parameter,
@@ -226,7 +229,11 @@ impl Classify for SystemError {
             | SystemError::NoExact(_)
             | SystemError::NoSteering { .. }
             | SystemError::NotChained { .. }
-            | SystemError::SteeringFailed { .. } => Kind::NoSolution,
+            | SystemError::SteeringFailed { .. }
+            | SystemError::SteeringInexact { .. }
+            | SystemError::Limit { .. }
+            | SystemError::NoOptimal { .. }
+            | SystemError::OptimalFailed { .. } => Kind::NoSolution,
             SystemError::Integration(_) => Kind::Integration,
             _ => Kind::Other,
         }
