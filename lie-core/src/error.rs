@@ -218,4 +218,18 @@ pub enum Error {
         /// The operating system's reason.
         reason: String,
     },
+    /// Division by an expression that is identically zero.
+    #[error("division of '{expression}' by an expression that is identically zero")]
+    DivisionByZero {
+        /// The dividend.
+        expression: String,
+    },
+    /// An expression is not defined at a point (a denominator vanishes).
+    #[error("'{expression}' is not defined at the point {point}: its denominator vanishes there")]
+    PoleAtPoint {
+        /// The expression.
+        expression: String,
+        /// The point, as `name = value, ...`.
+        point: String,
+    },
 }

@@ -21,6 +21,7 @@
 //! | parse the expression syntax | [`parse_poly`], [`Poly::parse`], [`ParseError`] |
 //! | compose or invert polynomial maps `Q^n -> Q^m` | [`poly_map`] |
 //! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |
+//! | rational functions of variables and `sin`, `cos`, `tan`, `sec`, `exp`, with an exact zero test | [`Expr`], [`parse_expr`] |
 //! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
 //! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`] |
@@ -103,7 +104,8 @@ pub use algebra::{
 pub use arith::{ParseRationalError, Rational, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
-    CompiledPolys, Monomial, ParseError, Poly, Var, parse_poly, poly_map, transcendental,
+    CompiledPolys, Expr, Monomial, ParseError, Poly, Var, parse_expr, parse_poly, poly_map,
+    transcendental,
 };
 pub use resolve::resolve_algebra;
 pub use spec::{Spec, SystemSpec};

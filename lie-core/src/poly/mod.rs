@@ -7,9 +7,12 @@
 //! coordinates of the first and second kind, vector-field components,
 //! Wei–Norman right-hand sides and their solutions by quadratures are all
 //! polynomials (or polynomials in `exp`/`sin`/`cos` atoms beyond the
-//! nilpotent case).
+//! nilpotent case). Vector fields with trigonometric, exponential and
+//! rational coefficients are [`Expr`]s: quotients of such polynomials,
+//! with an exact zero test.
 
 mod compiled;
+mod expr;
 mod parse;
 pub mod poly_map;
 mod polynomial;
@@ -17,7 +20,8 @@ pub mod transcendental;
 mod var;
 
 pub use compiled::CompiledPolys;
-pub use parse::{ParseError, parse_poly};
+pub use expr::Expr;
+pub use parse::{ParseError, parse_expr, parse_poly};
 pub use polynomial::{Monomial, Poly};
 pub use var::Var;
 pub(crate) use var::is_identifier;

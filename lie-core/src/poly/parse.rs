@@ -4,16 +4,22 @@
 //! expr    := term (("+" | "-") term)*
 //! term    := unary (("*" | "/") unary)*
 //! unary   := ("+" | "-") unary | power
-//! power   := atom ("^" exponent)?         exponent: a non-negative integer
-//! atom    := integer | name | "(" expr ")"
+//! power   := atom ("^" exponent)?         exponent: an integer (>= 0 for polynomials)
+//! atom    := integer | name | func "(" expr ")" | "(" expr ")"
+//! func    := "sin" | "cos" | "tan" | "sec" | "exp"
 //! name    := [A-Za-z_][A-Za-z0-9_]*
 //! ```
 //!
-//! `exp`, `sin` and `cos` of a name or of its negative are atoms (see
-//! [`crate::transcendental`]): `exp(v)`, `exp(-v)`, `sin(-v) = -sin(v)`.
-//! Rational numbers are written `p/q` (a division of integers); division is
-//! allowed by non-zero constants only, since the result must be a
-//! polynomial. `^` binds tighter than unary minus (`-x^2 = -(x^2)`).
+//! A function's argument must be a rational multiple `q x` of one
+//! variable: `sin(x)`, `exp(-v)`, `cos(3*th/2)`; `sin(k w)`, `cos(k w)`
+//! are expanded over the base angle `w = x / d` (`q = k / d`), `exp(k w)
+//! = exp(w)^k` (see [`crate::transcendental`]), `tan = sin / cos`, `sec =
+//! 1 / cos`. Rational numbers are written `p/q` (a division of integers).
+//! [`parse_poly`] allows division by non-zero constants only, since the
+//! result must be a polynomial (and no `tan`, `sec`, negative powers);
+//! [`parse_expr`] builds an [`Expr`] and allows division by any
+//! expression that is not identically zero. `^` binds tighter than unary
+//! minus (`-x^2 = -(x^2)`).
 //! Whitespace is ignored. Errors carry the 1-based column of the offending
 //! character and say what was expected there.
 //!
@@ -30,9 +36,8 @@
 //! assert!(err.to_string().contains("column 5"));
 //! ```
 
-use crate::Poly;
-use crate::Rational;
-use crate::Var;
+use crate::transcendental::{Atom, atom_of_multiple, parse_scaled_atom};
+use crate::{Expr, Poly, Rational, Var};
 
 /// A syntax error in an expression.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -107,6 +112,97 @@ fn lex(text: &str) -> Result<Lexer, ParseError> {
     Ok(Lexer { toks })
 }
 
+/// What the parser builds: polynomials ([`parse_poly`], division by
+/// non-zero constants only) or expressions ([`parse_expr`]).
+trait Value: Sized {
+    const EXPRESSIONS: bool;
+    fn constant(c: Rational) -> Self;
+    fn from_poly(p: Poly) -> Self;
+    fn add(&self, o: &Self) -> Self;
+    fn sub(&self, o: &Self) -> Self;
+    fn mul(&self, o: &Self) -> Self;
+    fn neg(&self) -> Self;
+    /// `self / o`, or the message of the error.
+    fn div(&self, o: &Self) -> Result<Self, String>;
+    /// `self^e`, or the message of the error.
+    fn powi(&self, e: i32) -> Result<Self, String>;
+    /// The polynomial, if this is one.
+    fn poly(&self) -> Option<Poly>;
+}
+
+impl Value for Poly {
+    const EXPRESSIONS: bool = false;
+    fn constant(c: Rational) -> Self {
+        Poly::constant(c)
+    }
+    fn from_poly(p: Poly) -> Self {
+        p
+    }
+    fn add(&self, o: &Self) -> Self {
+        self + o
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self - o
+    }
+    fn mul(&self, o: &Self) -> Self {
+        self * o
+    }
+    fn neg(&self) -> Self {
+        -self
+    }
+    fn div(&self, d: &Self) -> Result<Self, String> {
+        let c = d.as_constant().ok_or_else(|| {
+            format!(
+                "division by the non-constant '{d}' (a polynomial may only be divided by a non-zero number)"
+            )
+        })?;
+        let inv = c.recip().ok_or_else(|| "division by zero".to_string())?;
+        Ok(self.scale(&inv))
+    }
+    fn powi(&self, e: i32) -> Result<Self, String> {
+        Ok(self.pow(e.unsigned_abs()))
+    }
+    fn poly(&self) -> Option<Poly> {
+        Some(self.clone())
+    }
+}
+
+impl Value for Expr {
+    const EXPRESSIONS: bool = true;
+    fn constant(c: Rational) -> Self {
+        Expr::constant(c)
+    }
+    fn from_poly(p: Poly) -> Self {
+        Expr::from_poly(p)
+    }
+    fn add(&self, o: &Self) -> Self {
+        self + o
+    }
+    fn sub(&self, o: &Self) -> Self {
+        self - o
+    }
+    fn mul(&self, o: &Self) -> Self {
+        self * o
+    }
+    fn neg(&self) -> Self {
+        -self
+    }
+    fn div(&self, d: &Self) -> Result<Self, String> {
+        Expr::div(self, d)
+            .map_err(|_| format!("division by an expression that is identically zero ('{d}' = 0)"))
+    }
+    fn powi(&self, e: i32) -> Result<Self, String> {
+        Expr::powi(self, e)
+            .map_err(|_| "a negative power of an expression that is identically zero".to_string())
+    }
+    fn poly(&self) -> Option<Poly> {
+        self.as_poly().cloned()
+    }
+}
+
+/// The functions of the expression syntax.
+const FUNCTIONS: [&str; 5] = ["sin", "cos", "tan", "sec", "exp"];
+
 struct Parser<'a> {
     text: &'a str,
     toks: Vec<(Tok, usize)>,
@@ -141,6 +237,15 @@ impl<'a> Parser<'a> {
         }
     }
 
+    fn err_at(&self, column: usize, found: String, message: impl Into<String>) -> ParseError {
+        ParseError {
+            text: self.text.to_string(),
+            column,
+            found,
+            message: message.into(),
+        }
+    }
+
     fn bump(&mut self) -> Tok {
         let t = self.toks[self.pos].0.clone();
         if self.pos + 1 < self.toks.len() {
@@ -149,62 +254,61 @@ impl<'a> Parser<'a> {
         t
     }
 
-    fn expr(&mut self) -> Result<Poly, ParseError> {
-        let mut acc = self.term()?;
+    fn check_allowed(&self, v: Var) -> Result<(), ParseError> {
+        if let Some(allowed) = self.allowed {
+            if !allowed.contains(&v) {
+                let names: Vec<&str> = allowed.iter().map(|v| v.name()).collect();
+                return Err(self.err_here(format!(
+                    "unknown name (expected one of: {})",
+                    names.join(", ")
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn expr<V: Value>(&mut self) -> Result<V, ParseError> {
+        let mut acc: V = self.term()?;
         loop {
             match self.peek() {
                 Tok::Op('+') => {
                     self.bump();
-                    acc = &acc + &self.term()?;
+                    acc = acc.add(&self.term()?);
                 }
                 Tok::Op('-') => {
                     self.bump();
-                    acc = &acc - &self.term()?;
+                    acc = acc.sub(&self.term()?);
                 }
                 _ => return Ok(acc),
             }
         }
     }
 
-    fn term(&mut self) -> Result<Poly, ParseError> {
-        let mut acc = self.unary()?;
+    fn term<V: Value>(&mut self) -> Result<V, ParseError> {
+        let mut acc: V = self.unary()?;
         loop {
             match self.peek() {
                 Tok::Op('*') => {
                     self.bump();
-                    acc = &acc * &self.unary()?;
+                    acc = acc.mul(&self.unary()?);
                 }
                 Tok::Op('/') => {
                     self.bump();
                     let col = self.col();
                     let found = describe(self.peek());
-                    let d = self.unary()?;
-                    let c = d.as_constant().ok_or_else(|| ParseError {
-                        text: self.text.to_string(),
-                        column: col,
-                        found: found.clone(),
-                        message: format!(
-                            "division by the non-constant '{d}' (a polynomial may only be divided by a non-zero number)"
-                        ),
-                    })?;
-                    let inv = c.recip().ok_or_else(|| ParseError {
-                        text: self.text.to_string(),
-                        column: col,
-                        found,
-                        message: "division by zero".into(),
-                    })?;
-                    acc = acc.scale(&inv);
+                    let d: V = self.unary()?;
+                    acc = acc.div(&d).map_err(|m| self.err_at(col, found, m))?;
                 }
                 _ => return Ok(acc),
             }
         }
     }
 
-    fn unary(&mut self) -> Result<Poly, ParseError> {
+    fn unary<V: Value>(&mut self) -> Result<V, ParseError> {
         match self.peek() {
             Tok::Op('-') => {
                 self.bump();
-                Ok(-self.unary()?)
+                Ok(self.unary::<V>()?.neg())
             }
             Tok::Op('+') => {
                 self.bump();
@@ -214,13 +318,18 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn power(&mut self) -> Result<Poly, ParseError> {
-        let base = self.atom()?;
+    fn power<V: Value>(&mut self) -> Result<V, ParseError> {
+        let base: V = self.atom()?;
         if let Tok::Op('^') = self.peek() {
+            let col = self.col();
             self.bump();
+            let neg = V::EXPRESSIONS && self.peek() == &Tok::Op('-');
+            if neg {
+                self.bump();
+            }
             match self.peek().clone() {
                 Tok::Num(s) => {
-                    let e: u32 = s
+                    let e: i32 = s
                         .parse()
                         .ok()
                         .filter(|&e| e <= 1000)
@@ -230,8 +339,10 @@ impl<'a> Parser<'a> {
                         return Err(self
                             .err_here("ambiguous repeated power: write (a^b)^c with parentheses"));
                     }
-                    Ok(base.pow(e))
+                    base.powi(if neg { -e } else { e })
+                        .map_err(|m| self.err_at(col, "'^'".into(), m))
                 }
+                _ if V::EXPRESSIONS => Err(self.err_here("expected an integer exponent after '^'")),
                 _ => Err(self.err_here("expected a non-negative integer exponent after '^'")),
             }
         } else {
@@ -239,71 +350,100 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn atom(&mut self) -> Result<Poly, ParseError> {
+    /// `f(q*x)` for a function name `f`, the '(' next.
+    fn function<V: Value>(&mut self, name: &str) -> Result<V, ParseError> {
+        self.bump();
+        self.bump();
+        let col = self.col();
+        let found = describe(self.peek());
+        let arg: V = self.expr()?;
+        let linear = arg.poly().and_then(|p| {
+            let vars = p.variables();
+            let [x] = vars.as_slice() else { return None };
+            if parse_scaled_atom(*x).is_some() {
+                return None;
+            }
+            let q = p.linear_coefficients(&[*x]).ok()?.pop()?;
+            Some((*x, q))
+        });
+        let Some((x, q)) = linear else {
+            let shown = arg
+                .poly()
+                .map_or_else(|| "a quotient".to_string(), |p| format!("'{p}'"));
+            return Err(self.err_at(
+                col,
+                found,
+                format!(
+                    "{name}(...) takes a variable or a rational multiple of one (e.g. {name}(x), {name}(-x/2)); the argument {shown} is not linear in one variable"
+                ),
+            ));
+        };
+        if self.peek() != &Tok::Op(')') {
+            return Err(self.err_here(format!("expected ')' to close {name}(...)")));
+        }
+        self.bump();
+        let (k, d) = q.parts();
+        let d: u32 = d.try_into().ok().filter(|&d| d <= 1000).ok_or_else(|| {
+            self.err_at(
+                col,
+                "the argument".into(),
+                "the angle's denominator is too large (at most 1000)",
+            )
+        })?;
+        let k: i64 = k
+            .try_into()
+            .ok()
+            .filter(|k: &i64| k.abs() <= 1000)
+            .ok_or_else(|| {
+                self.err_at(
+                    col,
+                    "the argument".into(),
+                    "the angle's multiple is too large (at most 1000)",
+                )
+            })?;
+        let at = |kind| V::from_poly(atom_of_multiple(kind, x, d, k));
+        let zero_den = |m: String| self.err_at(col, found.clone(), m);
+        match name {
+            "sin" => Ok(at(Atom::Sin)),
+            "cos" => Ok(at(Atom::Cos)),
+            "exp" => Ok(at(Atom::Exp)),
+            "tan" | "sec" if !V::EXPRESSIONS => Err(self.err_at(
+                col - name.len() - 1,
+                format!("name '{name}'"),
+                format!("{name}(...) is not a polynomial (it is a quotient by cos)"),
+            )),
+            "tan" => at(Atom::Sin).div(&at(Atom::Cos)).map_err(zero_den),
+            _ => V::constant(Rational::ONE)
+                .div(&at(Atom::Cos))
+                .map_err(zero_den),
+        }
+    }
+
+    fn atom<V: Value>(&mut self) -> Result<V, ParseError> {
         match self.peek().clone() {
             Tok::Num(s) => {
                 let c: Rational = s.parse().map_err(|_| self.err_here("bad number"))?;
                 self.bump();
-                Ok(Poly::constant(c))
+                Ok(V::constant(c))
             }
-            Tok::Name(s)
-                if matches!(s.as_str(), "exp" | "sin" | "cos")
-                    && self.toks[self.pos + 1].0 == Tok::Op('(') =>
-            {
-                self.bump();
-                self.bump();
-                let neg = if self.peek() == &Tok::Op('-') {
-                    self.bump();
-                    true
-                } else {
-                    false
-                };
-                let Tok::Name(x) = self.peek().clone() else {
-                    return Err(self.err_here(format!("{s}(...) takes a variable or its negative")));
-                };
-                if let Some(allowed) = self.allowed {
-                    if !allowed.contains(&Var::new(&x)) {
-                        let names: Vec<&str> = allowed.iter().map(|v| v.name()).collect();
-                        return Err(self.err_here(format!(
-                            "unknown name (expected one of: {})",
-                            names.join(", ")
-                        )));
-                    }
-                }
-                self.bump();
-                if self.peek() != &Tok::Op(')') {
+            Tok::Name(s) if self.toks[self.pos + 1].0 == Tok::Op('(') => {
+                if !FUNCTIONS.contains(&s.as_str()) {
                     return Err(self.err_here(format!(
-                        "{s}(...) takes a variable or its negative; expected ')'"
+                        "unknown function '{s}' (the functions are {})",
+                        FUNCTIONS.join(", ")
                     )));
                 }
-                self.bump();
-                use crate::transcendental::{Atom, atom};
-                let v = Var::new(&x);
-                Ok(match (s.as_str(), neg) {
-                    ("exp", false) => Poly::var(atom(Atom::Exp, v)),
-                    ("exp", true) => Poly::var(atom(Atom::ExpNeg, v)),
-                    ("sin", false) => Poly::var(atom(Atom::Sin, v)),
-                    ("sin", true) => -Poly::var(atom(Atom::Sin, v)),
-                    _ => Poly::var(atom(Atom::Cos, v)),
-                })
+                self.function(&s)
             }
             Tok::Name(s) => {
                 let v = Var::new(&s);
-                if let Some(allowed) = self.allowed {
-                    if !allowed.contains(&v) {
-                        let names: Vec<&str> = allowed.iter().map(|v| v.name()).collect();
-                        return Err(self.err_here(format!(
-                            "unknown name (expected one of: {})",
-                            names.join(", ")
-                        )));
-                    }
-                }
+                self.check_allowed(v)?;
                 self.bump();
-                Ok(Poly::var(v))
+                Ok(V::from_poly(Poly::var(v)))
             }
             Tok::Op('(') => {
                 self.bump();
-                let inner = self.expr()?;
+                let inner: V = self.expr()?;
                 match self.peek() {
                     Tok::Op(')') => {
                         self.bump();
@@ -317,13 +457,7 @@ impl<'a> Parser<'a> {
     }
 }
 
-/// Parses a polynomial; when `allowed` is given, every name must be one of
-/// those variables (the error names the column of the first that is not).
-///
-/// # Errors
-///
-/// A [`ParseError`] with the column of the offending token.
-pub fn parse_poly(text: &str, allowed: Option<&[Var]>) -> Result<Poly, ParseError> {
+fn parse_value<V: Value>(text: &str, allowed: Option<&[Var]>) -> Result<V, ParseError> {
     let lexer = lex(text)?;
     let mut p = Parser {
         text,
@@ -334,12 +468,53 @@ pub fn parse_poly(text: &str, allowed: Option<&[Var]>) -> Result<Poly, ParseErro
     if p.peek() == &Tok::End {
         return Err(p.err_here("empty expression (expected a number, a name or '(')"));
     }
-    let out = p.expr()?;
+    let out: V = p.expr()?;
     match p.peek() {
         Tok::End => Ok(out),
         Tok::Op(')') => Err(p.err_here("unmatched ')'")),
         _ => Err(p.err_here("expected an operator (+ - * / ^) or the end")),
     }
+}
+
+/// Parses a polynomial; when `allowed` is given, every name must be one of
+/// those variables (the error names the column of the first that is not).
+///
+/// # Errors
+///
+/// A [`ParseError`] with the column of the offending token.
+pub fn parse_poly(text: &str, allowed: Option<&[Var]>) -> Result<Poly, ParseError> {
+    parse_value(text, allowed)
+}
+
+/// Parses an elementary-function expression ([`Expr`]): the polynomial
+/// syntax plus division by any expression that is not identically zero,
+/// negative integer powers, and `tan`, `sec`; when `allowed` is given,
+/// every name must be one of those variables.
+///
+/// # Errors
+///
+/// A [`ParseError`] with the column: an unknown function, a function of
+/// an argument that is not a rational multiple of one variable, a
+/// division by (or negative power of) an expression that is identically
+/// zero.
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{parse_expr, Var};
+///
+/// let th = [Var::new("th")];
+/// let e = parse_expr("tan(th)^2 + 1", Some(&th)).unwrap();
+/// assert_eq!(e, parse_expr("sec(th)^2", None).unwrap());
+/// let err = parse_expr("log(th)", Some(&th)).unwrap_err();
+/// assert_eq!(err.column, 1);
+/// let err = parse_expr("sin(th^2)", Some(&th)).unwrap_err();
+/// assert_eq!(err.column, 5);
+/// let err = parse_expr("1/(sin(th)^2 + cos(th)^2 - 1)", Some(&th)).unwrap_err();
+/// assert_eq!(err.column, 3);
+/// ```
+pub fn parse_expr(text: &str, allowed: Option<&[Var]>) -> Result<Expr, ParseError> {
+    parse_value(text, allowed)
 }
 
 #[cfg(test)]
@@ -373,8 +548,11 @@ mod tests {
             ("0.5*x", 2, "decimal"),
             ("", 1, "empty"),
             ("x^2^3", 4, "ambiguous"),
-            ("sin(x + 1)", 7, "takes a variable"),
+            ("sin(x + 1)", 5, "takes a variable"),
             ("exp(2)", 5, "takes a variable"),
+            ("sin(x*y)", 5, "not linear"),
+            ("log(x)", 1, "unknown function"),
+            ("tan(x)", 1, "not a polynomial"),
         ];
         for (text, col, msg) in cases {
             let e = parse_poly(text, None).unwrap_err();

@@ -29,6 +29,7 @@
 //! ```
 
 use std::collections::HashMap;
+use std::sync::{OnceLock, RwLock};
 
 use crate::Var;
 use crate::{Monomial, Poly};
@@ -48,55 +49,174 @@ pub enum Atom {
 
 /// The variable standing for the atom `kind` of `v`.
 pub fn atom(kind: Atom, v: Var) -> Var {
+    scaled_atom(kind, v, 1)
+}
+
+/// The variable standing for the atom `kind` of `v / d` (`d >= 1`):
+/// `sin(v/2)`, `exp(-v/3)`; for `d = 1` the same as [`atom`].
+pub fn scaled_atom(kind: Atom, v: Var, d: u32) -> Var {
+    let arg = if d == 1 {
+        v.to_string()
+    } else {
+        format!("{v}/{d}")
+    };
     let name = match kind {
-        Atom::Exp => format!("exp({v})"),
-        Atom::ExpNeg => format!("exp(-{v})"),
-        Atom::Sin => format!("sin({v})"),
-        Atom::Cos => format!("cos({v})"),
+        Atom::Exp => format!("exp({arg})"),
+        Atom::ExpNeg => format!("exp(-{arg})"),
+        Atom::Sin => format!("sin({arg})"),
+        Atom::Cos => format!("cos({arg})"),
     };
     Var::new(&name)
 }
 
-/// The kind and underlying variable of an atom, or `None` for an ordinary
-/// variable.
+/// The kind and underlying variable of an atom of a variable (angle
+/// `v`, not `v / d`), or `None` for an ordinary variable.
 pub fn parse_atom(v: Var) -> Option<(Atom, Var)> {
-    let n = v.name();
+    match parse_scaled_atom(v) {
+        Some((kind, x, 1)) => Some((kind, x)),
+        _ => None,
+    }
+}
+
+/// The kind, underlying variable and denominator `d` of an atom of
+/// `v / d` ([`scaled_atom`]), or `None` for an ordinary variable.
+pub fn parse_scaled_atom(v: Var) -> Option<(Atom, Var, u32)> {
+    type Cache = RwLock<HashMap<Var, Option<(Atom, Var, u32)>>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| RwLock::new(HashMap::new()));
+    if let Some(&hit) = cache.read().unwrap_or_else(|e| e.into_inner()).get(&v) {
+        return hit;
+    }
+    let parsed = parse_atom_name(v.name());
+    cache
+        .write()
+        .unwrap_or_else(|e| e.into_inner())
+        .insert(v, parsed);
+    parsed
+}
+
+fn parse_atom_name(n: &str) -> Option<(Atom, Var, u32)> {
     let inner = |prefix: &str| n.strip_prefix(prefix).and_then(|r| r.strip_suffix(')'));
-    if let Some(x) = inner("exp(-") {
-        return Some((Atom::ExpNeg, Var::new(x)));
+    let (kind, arg) = if let Some(x) = inner("exp(-") {
+        (Atom::ExpNeg, x)
+    } else if let Some(x) = inner("exp(") {
+        (Atom::Exp, x)
+    } else if let Some(x) = inner("sin(") {
+        (Atom::Sin, x)
+    } else if let Some(x) = inner("cos(") {
+        (Atom::Cos, x)
+    } else {
+        return None;
+    };
+    let (name, d) = match arg.split_once('/') {
+        Some((name, d)) => (name, d.parse::<u32>().ok().filter(|&d| d >= 1)?),
+        None => (arg, 1),
+    };
+    if !crate::poly::is_identifier(name) {
+        return None;
     }
-    if let Some(x) = inner("exp(") {
-        return Some((Atom::Exp, Var::new(x)));
+    Some((kind, Var::new(name), d))
+}
+
+/// `sin(k w)` and `cos(k w)` (`k >= 0`) as polynomials in `s = sin(w)`,
+/// `c = cos(w)`, by the Chebyshev recurrences `c_(k+1) = 2 c c_k -
+/// c_(k-1)`, `s_(k+1) = 2 c s_k - s_(k-1)`, reduced by [`simplify`].
+pub fn multiple_angle(k: u32, s: &Poly, c: &Poly) -> (Poly, Poly) {
+    let two_c = c.scale(&crate::Rational::from(2));
+    let (mut s0, mut s1) = (Poly::zero(), s.clone());
+    let (mut c0, mut c1) = (Poly::one(), c.clone());
+    if k == 0 {
+        return (s0, c0);
     }
-    if let Some(x) = inner("sin(") {
-        return Some((Atom::Sin, Var::new(x)));
+    for _ in 1..k {
+        let s2 = &(&two_c * &s1) - &s0;
+        let c2 = &(&two_c * &c1) - &c0;
+        s0 = std::mem::replace(&mut s1, simplify(&s2));
+        c0 = std::mem::replace(&mut c1, simplify(&c2));
     }
-    if let Some(x) = inner("cos(") {
-        return Some((Atom::Cos, Var::new(x)));
+    (s1, c1)
+}
+
+/// The atom `kind` of the angle `k w`, `w = v / d`, `k` an integer, as a
+/// polynomial in the atoms of `w`: `sin(k w)`, `cos(k w)` by
+/// [`multiple_angle`], `exp(k w) = exp(w)^k` (`exp(-w)^|k|` for `k < 0`).
+pub fn atom_of_multiple(kind: Atom, v: Var, d: u32, k: i64) -> Poly {
+    let ku = k.unsigned_abs() as u32;
+    let neg = k < 0;
+    match kind {
+        Atom::Exp | Atom::ExpNeg => {
+            let positive = (kind == Atom::Exp) != neg;
+            let base = if positive { Atom::Exp } else { Atom::ExpNeg };
+            Poly::var(scaled_atom(base, v, d)).pow(ku)
+        }
+        Atom::Sin | Atom::Cos => {
+            let s = Poly::var(scaled_atom(Atom::Sin, v, d));
+            let c = Poly::var(scaled_atom(Atom::Cos, v, d));
+            let (sk, ck) = multiple_angle(ku, &s, &c);
+            match (kind, neg) {
+                (Atom::Sin, true) => -sk,
+                (Atom::Sin, false) => sk,
+                _ => ck,
+            }
+        }
     }
-    None
+}
+
+/// The derivative of an atom of `v / d` with respect to `v`:
+/// `sin' = cos / d`, `cos' = -sin / d`, `exp(±v/d)' = ±exp(±v/d) / d`.
+pub fn atom_derivative(kind: Atom, v: Var, d: u32) -> Poly {
+    let inv = crate::Rational::new(1, d as i64);
+    let p = match kind {
+        Atom::Sin => Poly::var(scaled_atom(Atom::Cos, v, d)),
+        Atom::Cos => -Poly::var(scaled_atom(Atom::Sin, v, d)),
+        Atom::Exp => Poly::var(scaled_atom(Atom::Exp, v, d)),
+        Atom::ExpNeg => -Poly::var(scaled_atom(Atom::ExpNeg, v, d)),
+    };
+    p.scale(&inv)
+}
+
+/// The total derivative of a polynomial in variables and atoms with
+/// respect to `v`: the explicit part plus, for every atom `a` of `v / d`,
+/// `dp/da * da/dv` ([`atom_derivative`]), reduced by [`simplify`].
+pub fn total_derivative(p: &Poly, v: Var) -> Poly {
+    let mut out = p.derivative(v);
+    for a in p.variables() {
+        if let Some((kind, x, d)) = parse_scaled_atom(a) {
+            if x == v {
+                out = &out + &(&p.derivative(a) * &atom_derivative(kind, x, d));
+            }
+        }
+    }
+    simplify(&out)
 }
 
 /// Applies `sin^2 = 1 - cos^2` and `exp(v) exp(-v) = 1` until no term has
 /// `sin(v)^k` with `k >= 2` or both `exp(v)` and `exp(-v)`.
 pub fn simplify(p: &Poly) -> Poly {
     let mut cur = p.clone();
+    if !cur
+        .variables()
+        .into_iter()
+        .any(|v| parse_scaled_atom(v).is_some())
+    {
+        return cur;
+    }
     loop {
         let mut changed = false;
         let mut out = Poly::zero();
         for (m, c) in cur.terms() {
             let mut rewritten: Option<Poly> = None;
             for &(v, e) in m.pairs() {
-                match parse_atom(v) {
-                    Some((Atom::Sin, x)) if e >= 2 => {
+                match parse_scaled_atom(v) {
+                    Some((Atom::Sin, x, d)) if e >= 2 => {
                         let rest = m.shift(v, -2).expect("exponent >= 2");
-                        let cos = Poly::var(atom(Atom::Cos, x));
+                        let cos = Poly::var(scaled_atom(Atom::Cos, x, d));
                         let repl = &Poly::one() - &(&cos * &cos);
                         rewritten = Some(&Poly::term(c.clone(), rest) * &repl);
                         break;
                     }
-                    Some((Atom::Exp, x)) => {
-                        let neg = atom(Atom::ExpNeg, x);
+                    Some((Atom::Exp, x, d)) => {
+                        let neg = scaled_atom(Atom::ExpNeg, x, d);
                         let k = m.exponent(neg).min(e);
                         if k > 0 {
                             let rest = m
@@ -141,8 +261,8 @@ pub fn eval_atoms(p: &Poly, vars: &[Var], values: &[f64]) -> Result<f64, crate::
             name: v.name().to_string(),
             expression: p.to_string(),
         };
-        let (kind, x) = parse_atom(v).ok_or_else(missing)?;
-        let xv = *vals.get(&x).ok_or_else(missing)?;
+        let (kind, x, d) = parse_scaled_atom(v).ok_or_else(missing)?;
+        let xv = *vals.get(&x).ok_or_else(missing)? / d as f64;
         let value = match kind {
             Atom::Exp => xv.exp(),
             Atom::ExpNeg => (-xv).exp(),
