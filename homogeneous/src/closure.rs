@@ -136,7 +136,7 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
     })
 }
 
-fn names(state: &[Var]) -> String {
+pub(crate) fn names(state: &[Var]) -> String {
     state
         .iter()
         .map(|v| v.name())

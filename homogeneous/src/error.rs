@@ -150,6 +150,26 @@ pub enum HomogeneousError {
         /// Actual length.
         got: usize,
     },
+    /// A field was used where polynomial components are needed.
+    #[error(
+        "component {component} of the field {field} is not a polynomial (this needs polynomial fields)"
+    )]
+    NotPolynomial {
+        /// The field.
+        field: String,
+        /// 1-based index of the component.
+        component: usize,
+    },
+    /// The angles at a point have no common measure with small multiples.
+    #[error(
+        "the angles at the point ({point}) are not integer multiples (at most {bound}) of one rational angle: give coordinates with smaller denominators"
+    )]
+    PointTooFine {
+        /// The point, as `name = value, ...`.
+        point: String,
+        /// The largest multiple allowed.
+        bound: u32,
+    },
     /// The quotient factorisation has no polynomial inverse.
     #[error("the factorisation g = g1(y) h(z) has no polynomial inverse in these coordinates")]
     Factorisation,

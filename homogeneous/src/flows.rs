@@ -37,7 +37,14 @@ pub fn flow(components: &[Poly], state: &[Var], t: Var) -> Result<Vec<Poly>, Hom
         x = next;
     }
     Err(HomogeneousError::FlowNotPolynomial {
-        field: crate::vector_field::format_field(components, state),
+        field: crate::vector_field::format_field(
+            &components
+                .iter()
+                .cloned()
+                .map(lie_core::Expr::from)
+                .collect::<Vec<_>>(),
+            state,
+        ),
     })
 }
 
@@ -119,7 +126,7 @@ pub fn action_from_fields(
             // Flow of sum_i g_i X_i for time -1.
             let mut comps = vec![Poly::zero(); state.len()];
             for (f, &g) in fields.iter().zip(&gv) {
-                for (c, fc) in comps.iter_mut().zip(f.components()) {
+                for (c, fc) in comps.iter_mut().zip(&f.polynomials()?) {
                     *c = &*c + &(fc * &Poly::var(g));
                 }
             }
@@ -132,7 +139,7 @@ pub fn action_from_fields(
             let mut phi: Vec<Poly> = state.iter().map(|&v| Poly::var(v)).collect();
             // Apply Fl^(X_(p_n)) first: phi = F_(p_k) ∘ phi for k = n..1.
             for &p in order.iter().rev() {
-                let fl = flow(fields[p].components(), &state, t)?;
+                let fl = flow(&fields[p].polynomials()?, &state, t)?;
                 let mut map = HashMap::new();
                 map.insert(t, -&Poly::var(gv[p]));
                 let fk: Vec<Poly> = fl.iter().map(|q| q.substitute(&map)).collect();

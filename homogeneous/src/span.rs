@@ -4,15 +4,18 @@
 use std::collections::HashMap;
 
 use lie_core::linalg::{rank, solve_combination};
-use lie_core::{Monomial, Rational};
+use lie_core::{Expr, Monomial, Rational};
 
 use crate::vector_field::VectorField;
 
 /// The constant-coefficient span of a list of fields on one state.
 ///
-/// Fields `X_1..X_k` with polynomial components are independent over `R`
-/// (constant coefficients) exactly when their coefficient vectors — one
-/// rational entry per (component, monomial) pair — are. This is the notion
+/// Fields `X_1..X_k` are independent over `R` (constant coefficients)
+/// exactly when, over one common denominator `D` and common base angles,
+/// the coefficient vectors of their numerators — one rational entry per
+/// (component, monomial) pair — are: the reduced numerators are unique
+/// (see [`lie_core::Expr`]) and their monomials are linearly independent
+/// functions, so this is exact for elementary-function fields too. This is the notion
 /// of the Lie closure: `X_3 = 2(x1 + x2) d_theta` and `X_4 = 2 d_theta` are
 /// independent with constant coefficients although they are parallel at
 /// every point (Section 4.1 of the paper).
@@ -46,21 +49,26 @@ pub struct FieldSpan {
     fields: Vec<VectorField>,
 }
 
+/// The coefficient vectors of the fields' numerators over one common
+/// denominator: one rational entry per (component, monomial) pair.
 fn flatten(fields: &[&VectorField]) -> Vec<Vec<Rational>> {
+    let all: Vec<Expr> = fields
+        .iter()
+        .flat_map(|f| f.components().iter().cloned())
+        .collect();
+    let (nums, _) = Expr::common_denominator(&all);
+    let n = fields.first().map_or(0, |f| f.components().len());
     let mut index: HashMap<(usize, Monomial), usize> = HashMap::new();
-    for f in fields {
-        for (i, c) in f.components().iter().enumerate() {
-            for (m, _) in c.terms() {
-                let next = index.len();
-                index.entry((i, m.clone())).or_insert(next);
-            }
+    for (k, c) in nums.iter().enumerate() {
+        for (m, _) in c.terms() {
+            let next = index.len();
+            index.entry((k % n.max(1), m.clone())).or_insert(next);
         }
     }
-    fields
-        .iter()
-        .map(|f| {
+    nums.chunks(n.max(1))
+        .map(|comps| {
             let mut v = vec![Rational::ZERO; index.len()];
-            for (i, c) in f.components().iter().enumerate() {
+            for (i, c) in comps.iter().enumerate() {
                 for (m, coeff) in c.terms() {
                     v[index[&(i, m.clone())]] = coeff.clone();
                 }

@@ -1,18 +1,28 @@
-//! Polynomial vector fields and their bracket.
+//! Vector fields with elementary-function components and their bracket.
+//!
+//! A component is a [`lie_core::Expr`]: a rational function over Q of the
+//! state coordinates and of `sin`, `cos`, `exp` of rational multiples of
+//! them (`tan`, `sec` and negative powers included), with an exact zero
+//! test; polynomial fields are the case of denominator 1. Brackets are
+//! computed exactly, and two fields are equal exactly when their
+//! components are equal as functions.
 
 use std::fmt;
 
 use num_dual::DualNum;
 
-use lie_core::{Poly, Rational, Var};
+use lie_core::transcendental::{Atom, parse_scaled_atom};
+use lie_core::{Expr, Poly, Rational, Var};
 
 use crate::action::eval_poly;
 use crate::error::HomogeneousError;
 
-/// A vector field with polynomial components.
+/// A vector field with elementary-function components.
 ///
-/// A [`VectorField`] `X = sum_i X^i(x) d/dx^i` has polynomial components
-/// over named state coordinates. The bracket is the design's (and the
+/// A [`VectorField`] `X = sum_i X^i(x) d/dx^i` has components [`Expr`]
+/// (polynomials, or rational functions of the state coordinates and of
+/// `sin`, `cos`, `tan`, `sec`, `exp` of rational multiples of them) over
+/// named state coordinates. The bracket is the design's (and the
 /// paper's) `[X, Y]^i = X^j d_j Y^i - Y^j d_j X^i`; with the fundamental
 /// fields `X_a(x) = d/dt Phi(exp(-t a_a), x)` it gives
 /// `[X_a, X_b] = X_[a_a, a_b]`.
@@ -24,6 +34,7 @@ use crate::error::HomogeneousError;
 /// - [`zero`](Self::zero): The zero field on `state`
 /// - [`state`](Self::state): The state coordinates
 /// - [`components`](Self::components): The components `X^i`
+/// - [`polynomials`](Self::polynomials): The components as polynomials, if they are
 /// - [`is_zero`](Self::is_zero): Whether this is the zero field
 /// - [`apply`](Self::apply): The Lie derivative `X(f) = X^j d_j f` of a function
 /// - [`bracket`](Self::bracket): The bracket `[X, Y]^i = X(Y^i) - Y(X^i)`
@@ -49,10 +60,23 @@ use crate::error::HomogeneousError;
 /// assert_eq!(x3.to_string(), "(2*x1 + 2*x2)*d_theta");
 /// assert_eq!(x3.eval(&[1.0, 2.0, 0.5]).unwrap(), vec![0.0, 0.0, 6.0]);
 /// ```
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+///
+/// The unicycle, `cos(th) d_x + sin(th) d_y` and `d_th`:
+///
+/// ```
+/// use lie_homogeneous::VectorField;
+///
+/// let s = ["x", "y", "th"];
+/// let x1 = VectorField::parse(&s, &["cos(th)", "sin(th)", "0"]).unwrap();
+/// let x2 = VectorField::parse(&s, &["0", "0", "1"]).unwrap();
+/// let x3 = x2.bracket(&x1).unwrap();
+/// assert_eq!(x3, VectorField::parse(&s, &["-sin(th)", "cos(th)", "0"]).unwrap());
+/// assert_eq!(x3.to_string(), "-sin(th)*d_x + cos(th)*d_y");
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct VectorField {
     state: Vec<Var>,
-    components: Vec<Poly>,
+    components: Vec<Expr>,
 }
 
 impl VectorField {
@@ -62,8 +86,12 @@ impl VectorField {
     ///
     /// [`HomogeneousError::FieldLength`] for the wrong number of components,
     /// [`HomogeneousError::UnknownName`] for a variable that is not a state
-    /// coordinate.
-    pub fn new(state: &[Var], components: Vec<Poly>) -> Result<VectorField, HomogeneousError> {
+    /// coordinate (nor an atom of one).
+    pub fn new<C: Into<Expr>>(
+        state: &[Var],
+        components: Vec<C>,
+    ) -> Result<VectorField, HomogeneousError> {
+        let components: Vec<Expr> = components.into_iter().map(Into::into).collect();
         let names = || {
             state
                 .iter()
@@ -91,7 +119,7 @@ impl VectorField {
             });
         }
         for (k, c) in components.iter().enumerate() {
-            if let Some(v) = c.variables().into_iter().find(|v| !state.contains(v)) {
+            if let Some(v) = c.base_variables().into_iter().find(|v| !state.contains(v)) {
                 return Err(HomogeneousError::UnknownName {
                     index: 1,
                     component: k + 1,
@@ -114,7 +142,7 @@ impl VectorField {
     /// column.
     pub fn parse(state: &[&str], components: &[&str]) -> Result<VectorField, HomogeneousError> {
         let vars: Vec<Var> = state.iter().map(|s| Var::new(s)).collect();
-        VectorField::new(&vars, vec![Poly::zero(); vars.len()])?;
+        VectorField::new(&vars, vec![Expr::zero(); vars.len()])?;
         if components.len() != vars.len() {
             return Err(HomogeneousError::FieldLength {
                 index: 1,
@@ -126,7 +154,7 @@ impl VectorField {
         let mut comps = Vec::with_capacity(components.len());
         for (k, c) in components.iter().enumerate() {
             let p =
-                lie_core::parse_poly(c, Some(&vars)).map_err(|source| lie_core::Error::Parse {
+                lie_core::parse_expr(c, Some(&vars)).map_err(|source| lie_core::Error::Parse {
                     context: format!("component {} ({})", k + 1, state[k]),
                     source,
                 })?;
@@ -139,7 +167,7 @@ impl VectorField {
     pub fn zero(state: &[Var]) -> VectorField {
         VectorField {
             state: state.to_vec(),
-            components: vec![Poly::zero(); state.len()],
+            components: vec![Expr::zero(); state.len()],
         }
     }
 
@@ -149,13 +177,34 @@ impl VectorField {
     }
 
     /// The components `X^i`.
-    pub fn components(&self) -> &[Poly] {
+    pub fn components(&self) -> &[Expr] {
         &self.components
+    }
+
+    /// The components as polynomials.
+    ///
+    /// # Errors
+    ///
+    /// [`HomogeneousError::NotPolynomial`] naming the first component that
+    /// is not a polynomial.
+    pub fn polynomials(&self) -> Result<Vec<Poly>, HomogeneousError> {
+        self.components
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                c.as_poly()
+                    .cloned()
+                    .ok_or_else(|| HomogeneousError::NotPolynomial {
+                        field: self.to_string(),
+                        component: i + 1,
+                    })
+            })
+            .collect()
     }
 
     /// Whether this is the zero field.
     pub fn is_zero(&self) -> bool {
-        self.components.iter().all(Poly::is_zero)
+        self.components.iter().all(Expr::is_zero)
     }
 
     fn same_state(&self, other: &VectorField) -> Result<(), HomogeneousError> {
@@ -171,11 +220,14 @@ impl VectorField {
     }
 
     /// The Lie derivative `X(f) = X^j d_j f` of a function.
-    pub fn apply(&self, f: &Poly) -> Poly {
-        let mut out = Poly::zero();
+    pub fn apply(&self, f: &Expr) -> Expr {
+        let mut out = Expr::zero();
         for (c, &v) in self.components.iter().zip(&self.state) {
             if !c.is_zero() {
-                out = &out + &(c * &f.derivative(v));
+                let d = f.derivative(v);
+                if !d.is_zero() {
+                    out = &out + &(c * &d);
+                }
             }
         }
         out
@@ -255,12 +307,7 @@ impl VectorField {
         Ok(self
             .components
             .iter()
-            .map(|c| {
-                c.eval_with(|v| {
-                    let i = self.state.iter().position(|&w| w == v).expect("checked");
-                    x[i]
-                })
-            })
+            .map(|c| eval_expr(c, &self.state, x))
             .collect())
     }
 
@@ -279,7 +326,7 @@ impl VectorField {
         Ok(self
             .components
             .iter()
-            .map(|c| eval_poly(c, &self.state, x))
+            .map(|c| eval_expr(c, &self.state, x))
             .collect())
     }
 
@@ -301,9 +348,35 @@ impl VectorField {
     }
 }
 
+/// The value of an expression at `state = x` over a dual-number type: the
+/// atoms first, from their variables, then the numerator and denominator.
+pub(crate) fn eval_expr<D: DualNum<Primitive = f64>>(e: &Expr, state: &[Var], x: &[D]) -> D {
+    let mut vars: Vec<Var> = state.to_vec();
+    let mut vals: Vec<D> = x.to_vec();
+    for v in e.variables() {
+        if let Some((kind, base, d)) = parse_scaled_atom(v) {
+            if let Some(i) = state.iter().position(|&w| w == base) {
+                let w = x[i].clone() / d as f64;
+                vars.push(v);
+                vals.push(match kind {
+                    Atom::Sin => w.sin(),
+                    Atom::Cos => w.cos(),
+                    Atom::Exp => w.exp(),
+                    Atom::ExpNeg => (-w).exp(),
+                });
+            }
+        }
+    }
+    let mut out = eval_poly(e.numerator(), &vars, &vals);
+    for (f, k) in e.denominator_factors() {
+        out /= eval_poly(f, &vars, &vals).powi(*k as i32);
+    }
+    out
+}
+
 /// Writes `sum_i c_i d_(v_i)` in the field notation of [`VectorField`]'s
 /// `Display` (components may involve other variables, e.g. parameters).
-pub(crate) fn format_field(components: &[Poly], state: &[Var]) -> String {
+pub(crate) fn format_field(components: &[Expr], state: &[Var]) -> String {
     let mut out = String::new();
     for (c, v) in components.iter().zip(state) {
         if c.is_zero() {

@@ -161,7 +161,7 @@ impl Reduction {
         let fields = quotient.action().fundamental_fields();
         let mut quotient_system = vec![Poly::zero(); y.len()];
         for &a in &inputs {
-            for (q, c) in quotient_system.iter_mut().zip(fields[a].components()) {
+            for (q, c) in quotient_system.iter_mut().zip(&fields[a].polynomials()?) {
                 *q = &*q + &(&Poly::var(b[a]) * c);
             }
         }

@@ -184,8 +184,9 @@ fn system(name: &'static str, state: &[&str], x1: &[&str], x2: &[&str]) -> Syste
     // rhs^i = b1 X1^i + b2 X2^i over (state, b1, b2).
     let svars: Vec<Var> = f1.state().to_vec();
     let (b1, b2) = (Var::new("__direct_b1"), Var::new("__direct_b2"));
+    let (p1, p2) = (f1.polynomials().unwrap(), f2.polynomials().unwrap());
     let comps: Vec<_> = (0..svars.len())
-        .map(|i| &(&Poly::var(b1) * &f1.components()[i]) + &(&Poly::var(b2) * &f2.components()[i]))
+        .map(|i| &(&Poly::var(b1) * &p1[i]) + &(&Poly::var(b2) * &p2[i]))
         .collect();
     let vars: Vec<Var> = svars.iter().copied().chain([b1, b2]).collect();
     let rhs = CompiledPolys::new(&comps, &vars).unwrap();

@@ -141,10 +141,10 @@ impl LieSystem {
             .inputs(&inputs)
             .build()?;
         let state = fields[0].state().to_vec();
-        let comps: Vec<_> = fields
-            .iter()
-            .flat_map(|f| f.components().iter().cloned())
-            .collect();
+        let mut comps = Vec::new();
+        for f in fields {
+            comps.extend(f.polynomials()?);
+        }
         let compiled = CompiledPolys::new(&comps, &state)?;
         Ok(LieSystem {
             names: state.iter().map(|v| v.name()).collect(),

@@ -376,7 +376,9 @@ fn g4_mod_h_is_brockett() {
     let f = m.action().fundamental_fields();
     let b = [p("b1"), p("b2")];
     let system: Vec<Poly> = (0..3)
-        .map(|i| &(&b[0] * &f[0].components()[i]) + &(&b[1] * &f[1].components()[i]))
+        .map(|i| {
+            &(&b[0] * &f[0].polynomials().unwrap()[i]) + &(&b[1] * &f[1].polynomials().unwrap()[i])
+        })
         .collect();
     assert_eq!(system, ps(paper::RB_QUOTIENT_SYSTEM.formulas));
     // Push forward by psi(y) = (-y1, -y2, -2 y3): (psi_* X)(psi(y)) =
@@ -386,7 +388,7 @@ fn g4_mod_h_is_brockett() {
     let scale = [Rational::from(-1), Rational::from(-1), Rational::from(-2)];
     let push = |x: &VectorField| -> VectorField {
         let comps: Vec<Poly> = (0..3)
-            .map(|i| subst(&x.components()[i].scale(&scale[i]), &ys, &inverse))
+            .map(|i| subst(&x.polynomials().unwrap()[i].scale(&scale[i]), &ys, &inverse))
             .collect();
         VectorField::new(&vars(&["x", "y", "z"]), comps).unwrap()
     };

@@ -97,7 +97,7 @@ fn assert_solves_system(sol: &[Poly], wn: &WeiNorman, fields: &[VectorField]) {
         }
         let mut rhs = Poly::zero();
         for (a, f) in fields.iter().enumerate() {
-            let comp = subst(&f.components()[i], &state, sol);
+            let comp = subst(&f.polynomials().unwrap()[i], &state, sol);
             rhs = &rhs + &(&Poly::var(b[a]) * &comp);
         }
         assert_eq!(lhs, rhs, "component {} of the general solution", i + 1);

@@ -49,7 +49,7 @@ proptest! {
             }
             out
         };
-        let (u, w) = (restrict(&polys[0]), restrict(&polys[1]));
+        let (u, w) = (Expr::from(restrict(&polys[0])), Expr::from(restrict(&polys[1])));
         let x = &f[0];
         let lhs = x.apply(&(&u * &w));
         let rhs = &(&x.apply(&u) * &w) + &(&u * &x.apply(&w));
@@ -60,7 +60,7 @@ proptest! {
         prop_assert_eq!(bracket(x, y).apply(&u), commutator);
         // Applied to the coordinates, X gives its components.
         for (i, &v) in keep.iter().enumerate() {
-            prop_assert_eq!(&x.apply(&Poly::var(v)), &x.components()[i]);
+            prop_assert_eq!(&x.apply(&Expr::var(v)), &x.components()[i]);
         }
     }
 

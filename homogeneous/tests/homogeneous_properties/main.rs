@@ -33,7 +33,9 @@ use std::collections::HashMap;
 use std::sync::LazyLock;
 
 use approx::abs_diff_eq;
-use lie_core::{CompiledPolys, LieAlgebra, Monomial, Poly, Rational, Subspace, Var, catalogue};
+use lie_core::{
+    CompiledPolys, Expr, LieAlgebra, Monomial, Poly, Rational, Subspace, Var, catalogue,
+};
 use lie_groups::{Coordinates, ExactGroup, GroupLaw, MatrixRepresentation, NumericGroup};
 use lie_homogeneous::{
     Action, Axiom, FieldSpan, HomogeneousError, PolynomialAction, Quotient, VectorField,

@@ -71,9 +71,8 @@ use crate::{Error, Monomial, Poly, Rational, Var};
 ///   [`Expr::denominator_factors`], [`Expr::variables`],
 ///   [`Expr::n_terms`];
 /// - calculus: [`Expr::derivative`];
-/// - evaluation: [`Expr::eval_f64`], [`Expr::substitute_rationals`],
-///   [`crate::ExactPoint`], [`crate::CompiledExprs`];
-/// - several at once: [`Expr::common_denominator`].
+/// - evaluation: [`Expr::eval_f64`], [`Expr::substitute_rationals`];
+/// - several at once: [`Expr::common_denominator`], [`Expr::unify_angles`].
 #[derive(Clone)]
 pub struct Expr {
     num: Poly,
@@ -569,6 +568,16 @@ impl Expr {
             })
             .collect();
         (nums, l)
+    }
+
+    /// The expressions over common base angles (for each variable `x`, the
+    /// atoms of all of them are of one angle `x / d`).
+    pub fn unify_angles(exprs: &[Expr]) -> Vec<Expr> {
+        let mut t = HashMap::new();
+        for e in exprs {
+            e.angles(&mut t);
+        }
+        exprs.iter().map(|e| e.rebased(&t)).collect()
     }
 
     fn add_impl(&self, other: &Expr, sign: &Rational) -> Expr {
