@@ -34,7 +34,7 @@
 //! | a free nilpotent algebra on a Lyndon basis | [`free_nilpotent`] |
 //! | a named algebra (`heisenberg`, `rigid-body`, `se2`, ...) | [`catalogue`] |
 //! | a named algebra as a zero-sized type | [`NamedAlgebra`], [`named_algebra!`], [`HeisenbergAlgebra`], [`RigidBodyAlgebra`], [`KinematicCarAlgebra`], [`ChainedAlgebra`], [`Se2Algebra`], [`So3Algebra`], [`Sl2Algebra`], [`Aff1Algebra`] |
-//! | read an algebra (and a Lie system) from a TOML file | [`Spec`], [`SystemSpec`] |
+//! | read an algebra (and a Lie system) from a TOML file | [`Spec`], [`SystemSpec`], [`SpecParameter`], [`SystemSpec::fields_with`] |
 //! | resolve a built-in name or a spec-file path | [`resolve_algebra`] |
 //! | compare a derivation with the formula the paper prints | [`paper`] ([`paper::Printed`], [`paper::find`]) |
 //! | match on what went wrong | [`Error`] |
@@ -108,4 +108,4 @@ pub use poly::{
     transcendental,
 };
 pub use resolve::resolve_algebra;
-pub use spec::{Spec, SystemSpec};
+pub use spec::{Spec, SpecParameter, SystemSpec};

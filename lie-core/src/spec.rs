@@ -12,6 +12,13 @@
 //! fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
 //! ```
 //!
+//! Field components are expressions ([`Expr`]): polynomials, or rational
+//! functions with `sin`, `cos`, `tan`, `sec`, `exp` of rational multiples
+//! of the state coordinates. Named parameters are declared in `[system]`
+//! with their values, `parameters = { l = "1/2" }`, or without,
+//! `parameters = ["l"]` (a value is then given where one is needed,
+//! [`SystemSpec::fields_with`]).
+//!
 //! `basis` (with `brackets`) and `[system]` are each optional, but a spec
 //! needs at least one. Every error names the file, the line and column, the
 //! offending text and what was expected there.
@@ -35,10 +42,9 @@ use toml::de::{DeTable, DeValue};
 
 use crate::Error;
 use crate::LieAlgebra;
-use crate::Poly;
 use crate::Var;
-use crate::parse_poly;
 use crate::poly::is_identifier;
+use crate::{Expr, Rational, parse_expr, parse_poly};
 
 /// A parsed and validated spec file.
 #[derive(Clone, Debug)]
@@ -51,14 +57,83 @@ pub struct Spec {
     pub system: Option<SystemSpec>,
 }
 
-/// The `[system]` table of a spec: polynomial input fields `X_1..X_r` on a
-/// state space with named coordinates.
+/// The `[system]` table of a spec: input fields `X_1..X_r` on a state
+/// space with named coordinates, and named parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SystemSpec {
     /// The state coordinate names.
     pub state: Vec<String>,
-    /// `fields[a][i]` is the component `X_a^i` (along `state[i]`).
-    pub fields: Vec<Vec<Poly>>,
+    /// `fields[a][i]` is the component `X_a^i` (along `state[i]`), in the
+    /// state and the parameters.
+    pub fields: Vec<Vec<Expr>>,
+    /// The parameters, in the order declared.
+    pub parameters: Vec<SpecParameter>,
+}
+
+/// A parameter declared in a spec's `[system]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecParameter {
+    /// The name.
+    pub name: String,
+    /// Its value, if the spec gives one.
+    pub value: Option<Rational>,
+    /// Where it is declared: file, line, column.
+    pub place: (String, usize, usize),
+}
+
+impl SystemSpec {
+    /// The fields with every parameter replaced by its value: from
+    /// `values` (name, value) first, else from the spec.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Spec`] at the declaration of a parameter without a value,
+    /// or for a value naming no parameter; [`Error::DivisionByZero`] if a
+    /// value makes a denominator vanish.
+    pub fn fields_with(&self, values: &[(String, Rational)]) -> Result<Vec<Vec<Expr>>, Error> {
+        if let Some((name, _)) = values
+            .iter()
+            .find(|(n, _)| !self.parameters.iter().any(|p| &p.name == n))
+        {
+            let declared: Vec<&str> = self.parameters.iter().map(|p| p.name.as_str()).collect();
+            return Err(Error::Spec {
+                file: "the command line".into(),
+                line: 1,
+                column: 1,
+                text: name.clone(),
+                message: format!(
+                    "'{name}' is not a parameter of the [system] (parameters: {})",
+                    if declared.is_empty() {
+                        "none".to_string()
+                    } else {
+                        declared.join(", ")
+                    }
+                ),
+            });
+        }
+        let mut map = std::collections::HashMap::new();
+        for p in &self.parameters {
+            let given = values.iter().find(|(n, _)| n == &p.name).map(|(_, v)| v);
+            let Some(v) = given.or(p.value.as_ref()) else {
+                let (file, line, column) = p.place.clone();
+                return Err(Error::Spec {
+                    file,
+                    line,
+                    column,
+                    text: p.name.clone(),
+                    message: format!(
+                        "the parameter '{}' has no value (give it in the spec, parameters = {{ {} = \"...\" }}, or on the command line, --param {}=VALUE)",
+                        p.name, p.name, p.name
+                    ),
+                });
+            };
+            map.insert(Var::new(&p.name), v.clone());
+        }
+        self.fields
+            .iter()
+            .map(|f| f.iter().map(|c| c.substitute_rationals(&map)).collect())
+            .collect()
+    }
 }
 
 struct Source<'a> {
@@ -301,14 +376,18 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
     };
     let mut state = None;
     let mut fields = None;
+    let mut parameters = Vec::new();
     for (k, val) in t.iter() {
         match k.get_ref().as_ref() {
             "state" => state = Some(src.names(val, "state")?),
             "fields" => fields = Some(val),
+            "parameters" => parameters = parse_parameters(src, val)?,
             other => {
                 return Err(src.err(
                     k.span(),
-                    format!("unknown key '{other}' in [system] (expected state or fields)"),
+                    format!(
+                        "unknown key '{other}' in [system] (expected state, fields or parameters)"
+                    ),
                 ));
             }
         }
@@ -319,7 +398,21 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
     let Some(fields_v) = fields else {
         return Err(src.err(v.span(), "[system] needs fields = [[...], ...]"));
     };
-    let vars: Vec<Var> = state.iter().map(|s| Var::new(s)).collect();
+    if let Some(p) = parameters.iter().find(|p| state.contains(&p.name)) {
+        let (_, line, column) = p.place.clone();
+        return Err(Error::Spec {
+            file: src.file.to_string(),
+            line,
+            column,
+            text: p.name.clone(),
+            message: format!("'{}' is both a state coordinate and a parameter", p.name),
+        });
+    }
+    let vars: Vec<Var> = state
+        .iter()
+        .chain(parameters.iter().map(|p| &p.name))
+        .map(|s| Var::new(s))
+        .collect();
     let mut fields = Vec::new();
     for (a, f) in src.array(fields_v, "fields")?.iter().enumerate() {
         let comps = src.array(f, "each field")?;
@@ -338,7 +431,7 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
         let mut field = Vec::new();
         for c in comps {
             let text = src.string(c, "each field component")?;
-            let p = parse_poly(text, Some(&vars)).map_err(|e| {
+            let p = parse_expr(text, Some(&vars)).map_err(|e| {
                 src.err_in_string(
                     c.span(),
                     e.column,
@@ -355,7 +448,69 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
             "fields is empty (expected at least one field)",
         ));
     }
-    Ok(SystemSpec { state, fields })
+    Ok(SystemSpec {
+        state,
+        fields,
+        parameters,
+    })
+}
+
+/// `parameters = ["l", ...]` (no values) or `parameters = { l = "1/2" }`.
+fn parse_parameters(
+    src: &Source<'_>,
+    v: &Spanned<DeValue<'_>>,
+) -> Result<Vec<SpecParameter>, Error> {
+    let place = |span: Range<usize>| {
+        let (line, column) = src.locate(span.start);
+        (src.file.to_string(), line, column)
+    };
+    match v.get_ref() {
+        DeValue::Array(a) => {
+            let names = src.names(v, "parameters")?;
+            Ok(names
+                .into_iter()
+                .zip(a.iter())
+                .map(|(name, item)| SpecParameter {
+                    name,
+                    value: None,
+                    place: place(item.span()),
+                })
+                .collect())
+        }
+        DeValue::Table(t) => {
+            let mut out = Vec::new();
+            for (k, val) in t.iter() {
+                let name = k.get_ref().as_ref();
+                if !is_identifier(name) {
+                    return Err(src.err(
+                        k.span(),
+                        format!("'{name}' is not a valid parameter name (expected [A-Za-z_][A-Za-z0-9_]*)"),
+                    ));
+                }
+                let text = src.string(val, &format!("the value of the parameter {name}"))?;
+                let p = parse_poly(text, Some(&[])).map_err(|e| {
+                    src.err_in_string(
+                        val.span(),
+                        e.column,
+                        format!("in the value of {name}: {}", e.message),
+                    )
+                })?;
+                let value = p.as_constant().ok_or_else(|| {
+                    src.err(val.span(), format!("the value of {name} must be a number"))
+                })?;
+                out.push(SpecParameter {
+                    name: name.to_string(),
+                    value: Some(value),
+                    place: place(k.span()),
+                });
+            }
+            Ok(out)
+        }
+        _ => Err(src.err(
+            v.span(),
+            "parameters must be a list of names [\"l\"] or a table { l = \"1\" }",
+        )),
+    }
 }
 
 #[cfg(test)]
@@ -437,6 +592,56 @@ fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
         );
         let e = err("[system]\nfields = [[\"1\"]]\n");
         assert!(e.contains("needs state"), "{e}");
+        let e = err("[system]\nstate = [\"x\", \"y\"]\nfields = [[\"1\", \"log(x)\"]]\n");
+        assert!(
+            e.starts_with("f.toml:3:18:") && e.contains("unknown function"),
+            "{e}"
+        );
+        let e = err("[system]\nstate = [\"x\", \"y\"]\nfields = [[\"1\", \"sin(x*y)\"]]\n");
+        assert!(
+            e.starts_with("f.toml:3:22:") && e.contains("not linear"),
+            "{e}"
+        );
+        let e = err(
+            "[system]\nstate = [\"x\", \"y\"]\nfields = [[\"1\", \"x/(sin(y)^2 + cos(y)^2 - 1)\"]]\n",
+        );
+        assert!(
+            e.starts_with("f.toml:3:20:") && e.contains("identically zero"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn parameters_need_values() {
+        let text = "[system]\nstate = [\"x\", \"th\"]\nparameters = [\"l\"]\nfields = [[\"cos(th)\", \"tan(th)/l\"]]\n";
+        let sys = Spec::parse(text, "car.toml").unwrap().system.unwrap();
+        let e = sys.fields_with(&[]).unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                Error::Spec {
+                    line: 3,
+                    column: 15,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("'l' has no value"), "{e}");
+        let f = sys.fields_with(&[("l".into(), Rational::from(2))]).unwrap();
+        assert_eq!(f[0][1], Expr::parse("tan(th)/2").unwrap());
+        assert!(sys.fields_with(&[("m".into(), Rational::ONE)]).is_err());
+        assert!(matches!(
+            sys.fields_with(&[("l".into(), Rational::ZERO)]),
+            Err(Error::DivisionByZero { .. })
+        ));
+        let text =
+            "[system]\nstate = [\"x\"]\nparameters = { a = \"1/2\" }\nfields = [[\"a*x\"]]\n";
+        let sys = Spec::parse(text, "a.toml").unwrap().system.unwrap();
+        assert_eq!(
+            sys.fields_with(&[]).unwrap()[0][0],
+            Expr::parse("x/2").unwrap()
+        );
     }
 
     #[test]

@@ -398,13 +398,16 @@ fn design_spec_example_is_the_rigid_body() {
     let sys = spec.system.expect("the spec has a [system]");
     assert_eq!(sys.state, ["x1", "x2", "theta"]);
     let coords: Vec<Var> = sys.state.iter().map(|s| Var::new(s)).collect();
-    let (x1, x2) = (sys.fields[0].clone(), sys.fields[1].clone());
+    let polys = |f: &[lie_core::Expr]| -> Vec<Poly> {
+        f.iter().map(|c| c.as_poly().unwrap().clone()).collect()
+    };
+    let (x1, x2) = (polys(&sys.fields[0]), polys(&sys.fields[1]));
     let x3 = field_bracket(&x1, &x2, &coords);
     let x4 = field_bracket(&x1, &x3, &coords);
-    assert_fields_close_on(&[x1, x2, x3, x4], &coords, &g);
+    assert_fields_close_on(&[x1.clone(), x2.clone(), x3, x4], &coords, &g);
     // theta' = x1^2 b2 - x2^2 b1: the theta component of b1 X1 + b2 X2.
     let (b1, b2) = (Var::new("b1"), Var::new("b2"));
-    let theta_dot = &(&Poly::var(b1) * &sys.fields[0][2]) + &(&Poly::var(b2) * &sys.fields[1][2]);
+    let theta_dot = &(&Poly::var(b1) * &x1[2]) + &(&Poly::var(b2) * &x2[2]);
     assert_eq!(theta_dot, p(paper::RB_SYSTEM.formulas[2]));
     // And the file round-trips through the file system.
     let path = std::env::temp_dir().join(format!("lie-tests-design-{}.toml", std::process::id()));
