@@ -646,9 +646,10 @@ impl fmt::Display for Expr {
         if self.den.is_empty() {
             return write!(f, "{}", self.num);
         }
-        let parts: Vec<String> = self
-            .den
-            .iter()
+        let mut den: Vec<&(Poly, u32)> = self.den.iter().collect();
+        den.sort_by_cached_key(|(g, _)| (g.n_terms(), g.to_string()));
+        let parts: Vec<String> = den
+            .into_iter()
             .map(|(g, k)| {
                 let base = wrap(g.to_string(), g.n_terms());
                 if *k == 1 { base } else { format!("{base}^{k}") }

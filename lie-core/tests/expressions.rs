@@ -1,0 +1,232 @@
+//! Property tests of the elementary-function expressions ([`Expr`]).
+//!
+//! - identities of the class: `sin^2 + cos^2 = 1`, `tan = sin / cos`,
+//!   `sec = 1 / cos`, `d tan = sec^2`, multiple and half angles, `exp(a)
+//!   exp(-a) = 1`, for random rational multiples of a variable;
+//! - random expression trees (sums, products, quotients, integer powers
+//!   of atoms, variables and constants): the exact value agrees with a
+//!   direct `f64` evaluation of the tree; print then parse gives an equal
+//!   expression; the derivative agrees with central differences; field
+//!   laws (`(a / b) b = a`, distributivity) hold exactly;
+//! - error paths: unknown functions, non-linear arguments, division by an
+//!   expression that is identically zero, each with its column.
+
+use lie_core::{Error, Expr, Rational, Var, parse_expr};
+use proptest::prelude::*;
+
+fn e(s: &str) -> Expr {
+    Expr::parse(s).unwrap_or_else(|err| panic!("{s}: {err}"))
+}
+
+/// A random rational multiple `p/q` of `t` (non-zero), as text.
+fn angle() -> impl Strategy<Value = (String, f64)> {
+    (-3i64..=3, 1i64..=3)
+        .prop_filter("non-zero", |(p, _)| *p != 0)
+        .prop_map(|(p, q)| (format!("{p}*t/{q}"), p as f64 / q as f64))
+}
+
+/// A random expression tree, as text and as a function of `(t, u)`.
+#[derive(Clone, Debug)]
+enum Tree {
+    Const(i64),
+    T,
+    U,
+    Atom(&'static str, i64, i64),
+    Add(Box<Tree>, Box<Tree>),
+    Mul(Box<Tree>, Box<Tree>),
+    Div(Box<Tree>, Box<Tree>),
+    Pow(Box<Tree>, i32),
+}
+
+impl Tree {
+    fn text(&self) -> String {
+        match self {
+            Tree::Const(c) => format!("({c})"),
+            Tree::T => "t".into(),
+            Tree::U => "u".into(),
+            Tree::Atom(f, p, q) => {
+                let v = if *f == "exp" { "u" } else { "t" };
+                format!("{f}({p}*{v}/{q})")
+            }
+            Tree::Add(a, b) => format!("({} + {})", a.text(), b.text()),
+            Tree::Mul(a, b) => format!("({})*({})", a.text(), b.text()),
+            Tree::Div(a, b) => format!("({})/({})", a.text(), b.text()),
+            Tree::Pow(a, k) => format!("({})^{k}", a.text()),
+        }
+    }
+
+    fn eval(&self, t: f64, u: f64) -> f64 {
+        match self {
+            Tree::Const(c) => *c as f64,
+            Tree::T => t,
+            Tree::U => u,
+            Tree::Atom(f, p, q) => {
+                let a = *p as f64 / *q as f64;
+                match *f {
+                    "sin" => (a * t).sin(),
+                    "cos" => (a * t).cos(),
+                    "tan" => (a * t).tan(),
+                    "sec" => 1.0 / (a * t).cos(),
+                    _ => (a * u).exp(),
+                }
+            }
+            Tree::Add(a, b) => a.eval(t, u) + b.eval(t, u),
+            Tree::Mul(a, b) => a.eval(t, u) * b.eval(t, u),
+            Tree::Div(a, b) => a.eval(t, u) / b.eval(t, u),
+            Tree::Pow(a, k) => a.eval(t, u).powi(*k),
+        }
+    }
+}
+
+fn tree() -> impl Strategy<Value = Tree> {
+    let leaf = prop_oneof![
+        (-3i64..=3).prop_map(Tree::Const),
+        Just(Tree::T),
+        Just(Tree::U),
+        (
+            prop::sample::select(vec!["sin", "cos", "tan", "sec", "exp"]),
+            prop_oneof![-2i64..=-1, 1i64..=2],
+            1i64..=2
+        )
+            .prop_map(|(f, p, q)| Tree::Atom(f, p, q)),
+    ];
+    leaf.prop_recursive(3, 12, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Tree::Add(Box::new(a), Box::new(b))),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Tree::Mul(Box::new(a), Box::new(b))),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Tree::Div(Box::new(a), Box::new(b))),
+            (inner, -2i32..=2).prop_map(|(a, k)| Tree::Pow(Box::new(a), k)),
+        ]
+    })
+}
+
+/// The tree as an expression, or `None` when a division by something
+/// identically zero makes it undefined (an error the parser reports).
+fn build(t: &Tree) -> Option<Expr> {
+    match parse_expr(&t.text(), None) {
+        Ok(x) => Some(x),
+        Err(err) => {
+            assert!(
+                err.message.contains("identically zero"),
+                "{}: {err}",
+                t.text()
+            );
+            None
+        }
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-7 * (1.0 + a.abs().max(b.abs()))
+}
+
+fn vars() -> [Var; 2] {
+    [Var::new("t"), Var::new("u")]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn trigonometric_identities((a, _) in angle()) {
+        let s = |f: &str| e(&f.replace('A', &a));
+        let pythagoras = &s("sin(A)^2 + cos(A)^2") - &e("1");
+        prop_assert!(pythagoras.is_zero());
+        prop_assert_eq!(s("tan(A)"), s("sin(A)/cos(A)"));
+        prop_assert_eq!(s("sec(A)"), s("1/cos(A)"));
+        prop_assert_eq!(s("sec(A)^-2"), s("cos(A)^2"));
+        prop_assert_eq!(s("sin(2*(A))"), s("2*sin(A)*cos(A)"));
+        prop_assert_eq!(s("exp(A)*exp(-(A))"), e("1"));
+        let t = Var::new("t");
+        // d tan(a t) = a sec^2(a t).
+        let d = s("tan(A)").derivative(t);
+        let a_val = s("A").derivative(t);
+        prop_assert_eq!(d, &a_val * &s("sec(A)^2"));
+        prop_assert_eq!(s("sin(A)").derivative(t), &a_val * &s("cos(A)"));
+        prop_assert_eq!(s("exp(A)").derivative(t), &a_val * &s("exp(A)"));
+    }
+
+    #[test]
+    fn exact_values_agree_with_f64(tr in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let direct = tr.eval(t, u);
+        prop_assume!(direct.is_finite() && direct.abs() < 1e6);
+        let got = x.eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assert!(close(got, direct), "{} = {x}: {got} vs {direct}", tr.text());
+    }
+
+    #[test]
+    fn print_then_parse_is_the_identity(tr in tree()) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let back = Expr::parse(&x.to_string()).unwrap();
+        prop_assert_eq!(&back, &x, "{}", x);
+        prop_assert_eq!(back.to_string(), x.to_string());
+    }
+
+    #[test]
+    fn derivatives_agree_with_central_differences(tr in tree(), t in -1.0f64..1.0, u in -1.0f64..1.0) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let [tv, uv] = vars();
+        let h = 1e-5;
+        let f = |t: f64, u: f64| x.eval_f64(&vars(), &[t, u]).unwrap();
+        let (c, lo, hi) = (f(t, u), f(t - h, u), f(t + h, u));
+        prop_assume!(c.is_finite() && c.abs() < 1e3 && lo.is_finite() && hi.is_finite());
+        let fd = (hi - lo) / (2.0 * h);
+        let d = x.derivative(tv).eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assume!(d.abs() < 1e3);
+        prop_assert!((d - fd).abs() <= 1e-4 * (1.0 + d.abs()), "d/dt {x}: {d} vs {fd}");
+        let fdu = (f(t, u + h) - f(t, u - h)) / (2.0 * h);
+        let du = x.derivative(uv).eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assert!((du - fdu).abs() <= 1e-4 * (1.0 + du.abs()), "d/du {x}: {du} vs {fdu}");
+    }
+
+    #[test]
+    fn field_laws(a in tree(), b in tree(), c in tree()) {
+        let (Some(a), Some(b), Some(c)) = (build(&a), build(&b), build(&c)) else { return Ok(()); };
+        prop_assert_eq!(&(&a + &b) * &c, &(&a * &c) + &(&b * &c));
+        if !b.is_zero() {
+            prop_assert_eq!(&a.div(&b).unwrap() * &b, a.clone());
+        } else {
+            let by_zero = matches!(a.div(&b), Err(Error::DivisionByZero { .. }));
+            prop_assert!(by_zero);
+        }
+        prop_assert!((&a - &a).is_zero());
+    }
+}
+
+#[test]
+fn the_paper_car_coefficients() {
+    // tan(phi) sec(theta), (inp_vf_kin_car), and its derivatives.
+    let f = e("tan(phi)*sec(theta)");
+    let phi = Var::new("phi");
+    assert_eq!(f.derivative(phi), e("sec(phi)^2*sec(theta)"));
+    assert_eq!(f.to_string(), "sin(phi)/(cos(phi)*cos(theta))");
+    assert_eq!(e("x^-2*x^3"), e("x"));
+    assert_eq!(e("(exp(x) + 1)/(exp(-x) + 1)"), e("exp(x)"));
+    assert_eq!(
+        Rational::from(3),
+        e("3*sin(t)/sin(t)").as_constant().unwrap()
+    );
+}
+
+#[test]
+fn bad_expressions_name_the_column() {
+    let cases = [
+        ("x + log(x)", 5, "unknown function 'log'"),
+        ("sin(x^2)", 5, "not linear"),
+        ("cos(x*y) + 1", 5, "not linear"),
+        ("exp(x + 1)", 5, "not linear"),
+        ("tan(sin(x))", 5, "not linear"),
+        ("x/(sin(x)^2 + cos(x)^2 - 1)", 3, "identically zero"),
+        ("(x - x)^-1", 8, "identically zero"),
+        ("sin(x", 6, "expected ')'"),
+    ];
+    for (text, col, msg) in cases {
+        let err = parse_expr(text, None).unwrap_err();
+        assert_eq!(err.column, col, "{text}: {err}");
+        assert!(err.to_string().contains(msg), "{text}: {err}");
+    }
+    let th = [Var::new("th")];
+    let err = parse_expr("cos(x)", Some(&th)).unwrap_err();
+    assert!(err.to_string().contains("unknown name"), "{err}");
+}
