@@ -484,3 +484,120 @@ fn simulate_riccati_through_a_pole() {
     assert!(err.contains("leaves the domain at t = 1.5707"), "{err}");
     assert!(err.contains("pole"), "{err}");
 }
+
+#[test]
+fn closure_of_elementary_fields() {
+    let v = json(&["closure", &example("unicycle.toml"), "--json"]);
+    assert_eq!(v["dim"], 3);
+    assert_eq!(v["solvable"], true);
+    assert_eq!(v["nilpotent"], false);
+    assert_eq!(v["derived_series"], serde_json::json!([3, 2, 0]));
+    assert_eq!(
+        v["fields"][0],
+        serde_json::json!(["cos(th)", "sin(th)", "0"])
+    );
+    let (code, _, err) = lie(&["closure", &example("kinematic-car.toml"), "--max-dim", "8"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("do not close") && err.contains("the bracket [X"),
+        "{err}"
+    );
+}
+
+#[test]
+fn controllability_json_has_the_contract_fields() {
+    let car = example("kinematic-car.toml");
+    let v = json(&["controllability", &car, "--json"]);
+    assert_eq!(v["state"], serde_json::json!(["x", "y", "theta", "phi"]));
+    assert_eq!(v["point"], serde_json::Value::Null);
+    assert_eq!(v["growth_vector"], serde_json::Value::Null);
+    assert_eq!(v["generic_growth_vector"], serde_json::json!([2, 3, 4]));
+    assert_eq!(v["rank"], 4);
+    assert_eq!(v["controllable"], true);
+    assert_eq!(v["degree"], 3);
+    let names: Vec<&str> = v["brackets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["X1", "X2", "[X1,X2]", "[X1,[X1,X2]]"]);
+    assert_eq!(v["brackets"][3]["field"][1], "1/(cos(phi)^2*cos(theta)^3)");
+    let v = json(&[
+        "controllability",
+        &car,
+        "--at",
+        "0,0,0.5,-1/3",
+        "--param",
+        "l=2",
+        "--json",
+    ]);
+    assert_eq!(v["point"], serde_json::json!([0.0, 0.0, 0.5, -1.0 / 3.0]));
+    assert_eq!(v["growth_vector"], serde_json::json!([2, 3, 4]));
+    let (code, out, _) = lie(&["controllability", &car]);
+    assert_eq!(code, 0);
+    assert!(out.contains("generic growth vector: (2, 3, 4)"), "{out}");
+}
+
+#[test]
+fn controllability_errors_name_the_place() {
+    let dir = std::env::temp_dir().join(format!("lie-cli-ctrl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, body: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, body).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let flat = write(
+        "flat.toml",
+        "[system]\nstate = [\"x\", \"y\", \"z\"]\nfields = [[\"1\", \"0\", \"0\"], [\"0\", \"1\", \"0\"]]\n",
+    );
+    let v = json(&["controllability", &flat, "--at", "0,0,0", "--json"]);
+    assert_eq!(v["rank"], 2);
+    assert_eq!(v["controllable"], false);
+    assert_eq!(v["growth_vector"], serde_json::json!([2]));
+    let cases = [
+        (
+            "unknown.toml",
+            "fields = [[\"log(x)\", \"0\"]]",
+            "unknown.toml:3:13:",
+            "unknown function",
+        ),
+        (
+            "nonlinear.toml",
+            "fields = [[\"sin(x*y)\", \"0\"]]",
+            "nonlinear.toml:3:17:",
+            "not linear",
+        ),
+        (
+            "zero.toml",
+            "fields = [[\"1/(x - x)\", \"0\"]]",
+            "zero.toml:3:15:",
+            "identically zero",
+        ),
+        (
+            "param.toml",
+            "parameters = [\"l\"]\nfields = [[\"1/l\", \"0\"]]",
+            "param.toml:3:15:",
+            "'l' has no value",
+        ),
+    ];
+    for (name, body, place, msg) in cases {
+        let path = write(name, &format!("[system]\nstate = [\"x\", \"y\"]\n{body}\n"));
+        for cmd in ["closure", "controllability"] {
+            let (code, out, err) = lie(&[cmd, &path]);
+            assert_eq!(code, 1, "{cmd} {name}");
+            assert!(out.is_empty());
+            assert!(
+                err.contains(place) && err.contains(msg),
+                "{cmd} {name}: {err}"
+            );
+        }
+    }
+    let (code, _, err) = lie(&["controllability", &flat, "--at", "0,1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--at has 2 coordinates"), "{err}");
+    let (code, _, err) = lie(&["controllability", &flat, "--at", "0,x,1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("'x' is not a number"), "{err}");
+}
