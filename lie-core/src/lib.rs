@@ -23,6 +23,7 @@
 //! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |
 //! | rational functions of variables and `sin`, `cos`, `tan`, `sec`, `exp`, with an exact zero test | [`Expr`], [`parse_expr`] |
 //! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
+//! | evaluate elementary-function expressions in `f64` in hot loops | [`CompiledExprs`] |
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
 //! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`] |
 //! | find a basis element or several by name | [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`] |
@@ -104,8 +105,8 @@ pub use algebra::{
 pub use arith::{ParseRationalError, Rational, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
-    CompiledPolys, Expr, Monomial, ParseError, Poly, Var, parse_expr, parse_poly, poly_map,
-    transcendental,
+    CompiledExprs, CompiledPolys, Expr, Monomial, ParseError, Poly, Var, parse_expr, parse_poly,
+    poly_map, transcendental,
 };
 pub use resolve::resolve_algebra;
 pub use spec::{Spec, SpecParameter, SystemSpec};

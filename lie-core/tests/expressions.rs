@@ -8,10 +8,11 @@
 //!   direct `f64` evaluation of the tree; print then parse gives an equal
 //!   expression; the derivative agrees with central differences; field
 //!   laws (`(a / b) b = a`, distributivity) hold exactly;
+//! - [`CompiledExprs`] agrees with [`Expr::eval_f64`];
 //! - error paths: unknown functions, non-linear arguments, division by an
 //!   expression that is identically zero, each with its column.
 
-use lie_core::{Error, Expr, Rational, Var, parse_expr};
+use lie_core::{CompiledExprs, Error, Expr, Rational, Var, parse_expr};
 use proptest::prelude::*;
 
 fn e(s: &str) -> Expr {
@@ -153,6 +154,18 @@ proptest! {
         prop_assume!(direct.is_finite() && direct.abs() < 1e6);
         let got = x.eval_f64(&vars(), &[t, u]).unwrap();
         prop_assert!(close(got, direct), "{} = {x}: {got} vs {direct}", tr.text());
+    }
+
+    #[test]
+    fn compiled_evaluation_agrees(a in tree(), b in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+        let (Some(a), Some(b)) = (build(&a), build(&b)) else { return Ok(()); };
+        let c = CompiledExprs::new(&[a.clone(), b.clone()], &vars()).unwrap();
+        let got = c.eval(&[t, u]);
+        for (x, g) in [a, b].iter().zip(&got) {
+            let want = x.eval_f64(&vars(), &[t, u]).unwrap();
+            prop_assume!(want.is_finite() && want.abs() < 1e6);
+            prop_assert!(close(*g, want), "{x}: {g} vs {want}");
+        }
     }
 
     #[test]

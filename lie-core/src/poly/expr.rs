@@ -71,7 +71,8 @@ use crate::{Error, Monomial, Poly, Rational, Var};
 ///   [`Expr::denominator_factors`], [`Expr::variables`],
 ///   [`Expr::n_terms`];
 /// - calculus: [`Expr::derivative`];
-/// - evaluation: [`Expr::eval_f64`], [`Expr::substitute_rationals`];
+/// - evaluation: [`Expr::eval_f64`], [`Expr::substitute_rationals`],
+///   [`crate::CompiledExprs`];
 /// - several at once: [`Expr::common_denominator`], [`Expr::unify_angles`].
 #[derive(Clone)]
 pub struct Expr {

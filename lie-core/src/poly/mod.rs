@@ -19,7 +19,7 @@ mod polynomial;
 pub mod transcendental;
 mod var;
 
-pub use compiled::CompiledPolys;
+pub use compiled::{CompiledExprs, CompiledPolys};
 pub use expr::Expr;
 pub use parse::{ParseError, parse_expr, parse_poly};
 pub use polynomial::{Monomial, Poly};

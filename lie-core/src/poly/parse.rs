@@ -130,6 +130,24 @@ trait Value: Sized {
     fn poly(&self) -> Option<Poly>;
 }
 
+/// The ring operations of a [`Value`], by the type's own operators.
+macro_rules! ring_ops {
+    () => {
+        fn add(&self, o: &Self) -> Self {
+            self + o
+        }
+        fn sub(&self, o: &Self) -> Self {
+            self - o
+        }
+        fn mul(&self, o: &Self) -> Self {
+            self * o
+        }
+        fn neg(&self) -> Self {
+            -self
+        }
+    };
+}
+
 impl Value for Poly {
     const EXPRESSIONS: bool = false;
     fn constant(c: Rational) -> Self {
@@ -138,18 +156,7 @@ impl Value for Poly {
     fn from_poly(p: Poly) -> Self {
         p
     }
-    fn add(&self, o: &Self) -> Self {
-        self + o
-    }
-    fn sub(&self, o: &Self) -> Self {
-        self - o
-    }
-    fn mul(&self, o: &Self) -> Self {
-        self * o
-    }
-    fn neg(&self) -> Self {
-        -self
-    }
+    ring_ops!();
     fn div(&self, d: &Self) -> Result<Self, String> {
         let c = d.as_constant().ok_or_else(|| {
             format!(
@@ -175,18 +182,7 @@ impl Value for Expr {
     fn from_poly(p: Poly) -> Self {
         Expr::from_poly(p)
     }
-    fn add(&self, o: &Self) -> Self {
-        self + o
-    }
-    fn sub(&self, o: &Self) -> Self {
-        self - o
-    }
-    fn mul(&self, o: &Self) -> Self {
-        self * o
-    }
-    fn neg(&self) -> Self {
-        -self
-    }
+    ring_ops!();
     fn div(&self, d: &Self) -> Result<Self, String> {
         Expr::div(self, d)
             .map_err(|_| format!("division by an expression that is identically zero ('{d}' = 0)"))

@@ -57,6 +57,9 @@
 //! assert_eq!(out, [13.0, 3.0]);
 //! ```
 
+mod exprs;
+pub use exprs::CompiledExprs;
+
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
