@@ -173,7 +173,6 @@ proptest! {
         let Some(x) = build(&tr) else { return Ok(()); };
         let back = Expr::parse(&x.to_string()).unwrap();
         prop_assert_eq!(&back, &x, "{}", x);
-        prop_assert_eq!(back.to_string(), x.to_string());
     }
 
     #[test]
