@@ -22,7 +22,9 @@
 //! | parse the expression syntax | [`parse_poly`], [`Poly::parse`], [`ParseError`] |
 //! | compose or invert polynomial maps `Q^n -> Q^m` | [`poly_map`] |
 //! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |
+//! | rational functions of variables and `sin`, `cos`, `tan`, `sec`, `exp`, with an exact zero test | [`Expr`], [`parse_expr`] |
 //! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
+//! | evaluate elementary-function expressions in `f64` in hot loops | [`CompiledExprs`] |
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
 //! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`] |
 //! | find a basis element or several by name | [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`] |
@@ -34,7 +36,7 @@
 //! | a free nilpotent algebra on a Lyndon basis | [`free_nilpotent`] |
 //! | a named algebra (`heisenberg`, `rigid-body`, `se2`, ...) | [`catalogue`] |
 //! | a named algebra as a zero-sized type | [`NamedAlgebra`], [`named_algebra!`], [`HeisenbergAlgebra`], [`RigidBodyAlgebra`], [`KinematicCarAlgebra`], [`ChainedAlgebra`], [`Se2Algebra`], [`So3Algebra`], [`Sl2Algebra`], [`Aff1Algebra`] |
-//! | read an algebra (and a Lie system) from a TOML file | [`Spec`], [`SystemSpec`] |
+//! | read an algebra (and a Lie system) from a TOML file | [`Spec`], [`SystemSpec`], [`SpecParameter`], [`SystemSpec::fields_with`] |
 //! | resolve a built-in name or a spec-file path | [`resolve_algebra`] |
 //! | compare a derivation with the formula the paper prints | [`paper`] ([`paper::Printed`], [`paper::find`]) |
 //! | match on what went wrong | [`Error`] |
@@ -104,7 +106,8 @@ pub use algebra::{
 pub use arith::{ParseRationalError, Rational, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
-    CompiledPolys, Monomial, ParseError, Poly, Var, parse_poly, poly_map, transcendental,
+    CompiledExprs, CompiledPolys, Expr, Monomial, ParseError, Poly, Var, parse_expr, parse_poly,
+    poly_map, transcendental,
 };
 pub use resolve::resolve_algebra;
-pub use spec::{Spec, SystemSpec};
+pub use spec::{Spec, SpecParameter, SystemSpec};

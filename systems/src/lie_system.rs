@@ -66,6 +66,7 @@ pub struct LieSystem {
     closure: Closure,
     action: PolynomialAction,
     wn: WeiNorman,
+    input_polys: Vec<Vec<Poly>>,
     fields: CompiledPolys,
     propagators: Mutex<HashMap<usize, Arc<Propagator>>>,
 }
@@ -80,6 +81,7 @@ impl Clone for LieSystem {
             closure: self.closure.clone(),
             action: self.action.clone(),
             wn: self.wn.clone(),
+            input_polys: self.input_polys.clone(),
             fields: self.fields.clone(),
             propagators: Mutex::new(HashMap::new()),
         }
@@ -141,11 +143,11 @@ impl LieSystem {
             .inputs(&inputs)
             .build()?;
         let state = fields[0].state().to_vec();
-        let comps: Vec<_> = fields
+        let input_polys: Vec<Vec<Poly>> = fields
             .iter()
-            .flat_map(|f| f.components().iter().cloned())
-            .collect();
-        let compiled = CompiledPolys::new(&comps, &state)?;
+            .map(VectorField::polynomials)
+            .collect::<Result<_, _>>()?;
+        let compiled = CompiledPolys::new(&input_polys.concat(), &state)?;
         Ok(LieSystem {
             names: state.iter().map(|v| v.name()).collect(),
             chained: is_chained_form(fields),
@@ -154,9 +156,16 @@ impl LieSystem {
             closure,
             action,
             wn,
+            input_polys,
             fields: compiled,
             propagators: Mutex::new(HashMap::new()),
         })
+    }
+
+    /// The components of the input fields `X_1, ..., X_k`, polynomials in
+    /// the state coordinates (a Lie system's fields are polynomial).
+    pub fn input_polynomials(&self) -> &[Vec<Poly>] {
+        &self.input_polys
     }
 
     /// The state coordinates.

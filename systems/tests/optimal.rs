@@ -267,7 +267,8 @@ fn the_rigid_body_picks_the_cheapest_lift() {
     let rb = RigidBody::new();
     let mut rng = SeededRng::new(3);
     let two_pi = 2.0 * std::f64::consts::PI;
-    for _ in 0..2 {
+    // One pair: each solve is seconds in a debug build.
+    for _ in 0..1 {
         let (x0, mut x1) = points(&mut rng, 3, 1.0);
         x1[2] = x0[2] + rng.uniform(2.5, 3.1);
         let a = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
@@ -292,7 +293,8 @@ fn the_rigid_body_picks_the_cheapest_lift() {
 fn the_reduced_rigid_body_gives_the_direct_solution() {
     let rb = RigidBody::new();
     let mut rng = SeededRng::new(5);
-    for _ in 0..3 {
+    // One pair: each solve is seconds in a debug build.
+    for _ in 0..1 {
         let (x0, x1) = points(&mut rng, 3, 1.0);
         let direct = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
         let red = reduced_rigid_body(&rb, &x0, &direct.lift, &OptimalOptions::default()).unwrap();

@@ -353,6 +353,12 @@ impl Poly {
     ///
     /// [`Error::PolynomialSize`].
     pub fn checked_mul(&self, other: &Poly) -> Result<Poly, Error> {
+        self.check_mul_size(other)?;
+        Ok(self * other)
+    }
+
+    /// The size check of [`Poly::checked_mul`], before the work.
+    pub(crate) fn check_mul_size(&self, other: &Poly) -> Result<(), Error> {
         let terms = (self.terms.len() as u64).saturating_mul(other.terms.len() as u64);
         if terms > Poly::MAX_TERMS {
             return Err(Error::PolynomialSize {
@@ -376,7 +382,7 @@ impl Poly {
                 limit: u32::MAX as u64,
             });
         }
-        Ok(self * other)
+        Ok(())
     }
 
     /// `self^e`, or [`Error::PolynomialSize`] if an exponent would pass
@@ -400,6 +406,12 @@ impl Poly {
     /// assert!(matches!(e, Error::PolynomialSize { what: "degree", .. }));
     /// ```
     pub fn checked_pow(&self, e: u32) -> Result<Poly, Error> {
+        self.check_pow_size(e)?;
+        Ok(self.pow(e))
+    }
+
+    /// The size check of [`Poly::checked_pow`], before the work.
+    pub(crate) fn check_pow_size(&self, e: u32) -> Result<(), Error> {
         let max_exp = self
             .terms
             .keys()
@@ -428,7 +440,7 @@ impl Poly {
                 });
             }
         }
-        Ok(self.pow(e))
+        Ok(())
     }
 
     /// `self^e`.

@@ -58,10 +58,10 @@ impl Hamiltonian {
             .iter()
             .map(|v| Var::new(&format!("__p_{}", v.name())))
             .collect();
-        let k = system.n_inputs();
-        let u: Vec<Poly> = system.closure().fields[..k]
+        let u: Vec<Poly> = system
+            .input_polynomials()
             .iter()
-            .map(|f| pairing(&p, f.components()))
+            .map(|f| pairing(&p, f))
             .collect();
         let half = Rational::new(1, 2);
         let h: Poly = u.iter().map(|ui| (ui * ui).scale(&half)).sum();
@@ -77,7 +77,7 @@ impl HamiltonianFlow {
         let n = x.len();
         let k = system.n_inputs();
         let basis = system.closure().fields.clone();
-        let fields: Vec<Vec<Poly>> = basis[..k].iter().map(|f| f.components().to_vec()).collect();
+        let fields: Vec<Vec<Poly>> = system.input_polynomials().to_vec();
         let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
