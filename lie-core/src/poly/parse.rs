@@ -498,8 +498,10 @@ impl<'a> Parser<'a> {
                 Ok(V::from_poly(Poly::var(v)))
             }
             Tok::Op('(') => {
-                self.bump();
-                let inner: V = self.nested(Self::expr)?;
+                let inner: V = self.nested(|p| {
+                    p.bump();
+                    p.expr()
+                })?;
                 match self.peek() {
                     Tok::Op(')') => {
                         self.bump();
