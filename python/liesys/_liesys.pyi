@@ -217,8 +217,9 @@ class System:
         x_to: ArrayLike,
         optimal: bool = False,
         bound: Optional[float] = None,
+        horizon: Optional[float] = None,
     ) -> Controls:
-        """Exact steering; ``optimal=True`` raises ``NotAvailableError`` where there is none."""
+        """Exact steering (``bound`` caps every input); ``optimal=True``: the minimum-energy controls on ``[0, horizon]`` (default 1)."""
 
 def algebra(name_or_spec_path: NameOrPath) -> Algebra:
     """The Lie algebra of a built-in name or a TOML spec file."""

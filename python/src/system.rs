@@ -10,8 +10,8 @@ use rayon::prelude::*;
 
 use lie_reduction::Controls as LibControls;
 use lie_systems::{
-    ControlSystem, InputKind, Method, SimOptions, SteerOptions, SystemError, batch, simulate,
-    steer, system_by_name,
+    ControlSystem, InputKind, Method, OptimalOptions, SimOptions, SteerOptions, SystemError, batch,
+    simulate, steer, steer_optimal, system_by_name,
 };
 
 use crate::controls::{Controls, controls_of};
@@ -273,9 +273,12 @@ impl System {
     /// library's exact method (Newton on the endpoint map of polynomial
     /// controls, or a closed form), every `|input|` at most `bound` if one
     /// is given (met by slowing down in time). The car is steered in
-    /// chained inputs. `optimal=True` asks for optimal steering, raising
-    /// `NotAvailableError` where this build of the library has none.
-    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None))]
+    /// chained inputs. `optimal=True` gives the minimum-energy controls on
+    /// `[0, horizon]` (default horizon 1): normal extremals of Pontryagin's
+    /// principle found by shooting (a closed form for Brockett), reaching
+    /// the goal to `1e-10`; not with `bound`; `NoSolutionError` where the
+    /// shooting does not converge or the system is not nilpotent.
+    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None))]
     fn steer(
         &self,
         py: Python<'_>,
@@ -283,21 +286,34 @@ impl System {
         x_to: &Bound<'_, PyAny>,
         optimal: bool,
         bound: Option<f64>,
+        horizon: Option<f64>,
     ) -> PyResult<Controls> {
         let n = self.dim();
         let a = vector(x_from, "x_from", Some(n))?;
         let b = vector(x_to, "x_to", Some(n))?;
+        let sys = self.sys.as_ref();
         if optimal {
-            return Err(Kind::NotAvailable.err(format!(
-                "optimal steering is not available in this build of the library (steer {} with optimal=False for its exact polynomial steering)",
-                self.sys.name()
-            )));
+            if bound.is_some() {
+                return Err(Kind::Parameter.err(
+                    "bound applies to the exact steering; optimal=True takes a horizon instead",
+                ));
+            }
+            let opts = OptimalOptions {
+                horizon: horizon.unwrap_or(1.0),
+                ..OptimalOptions::default()
+            };
+            let r = py
+                .detach(|| steer_optimal(sys, &a, &b, &opts))
+                .map_err(py_err)?;
+            return Ok(Controls { c: r.controls });
+        }
+        if horizon.is_some() {
+            return Err(Kind::Parameter.err("horizon applies to optimal=True only"));
         }
         let opts = SteerOptions {
             bound,
             ..SteerOptions::default()
         };
-        let sys = self.sys.as_ref();
         let r = py.detach(|| steer(sys, &a, &b, &opts)).map_err(py_err)?;
         Ok(Controls { c: r.controls })
     }

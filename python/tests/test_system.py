@@ -65,6 +65,35 @@ def test_steer_equals_cli(cli, name, a, b, bound, params):
         assert np.max(np.abs(c.sample(ts))) <= bound * (1 + 1e-12)
 
 
+def energy(c):
+    """The integral of |u|^2 over the controls, by Gauss-Legendre per segment."""
+    total, t0 = 0.0, 0.0
+    nodes, weights = np.polynomial.legendre.leggauss(40)
+    for seg in c.to_dict()["segments"]:
+        d = seg["duration"]
+        ts = t0 + (nodes + 1) * d / 2
+        # Inside the segment, away from the breakpoints.
+        ts = np.clip(ts, t0 + 1e-12 * d, t0 + d * (1 - 1e-12))
+        u = c.sample(ts)
+        total += d / 2 * float(np.sum(weights * np.sum(u * u, axis=-1)))
+        t0 += d
+    return total
+
+
+def test_optimal_steering_reaches_the_goal_cheaper_than_exact():
+    sys = liesys.system("brockett")
+    a, b = [0.0, 0.0, 0.0], [1.0, 0.0, 0.5]
+    opt = sys.steer(a, b, optimal=True, horizon=2.0)
+    _, x = sys.simulate(a, opt, samples=4)
+    assert np.max(np.abs(x[-1] - np.asarray(b))) < 1e-9
+    assert opt.total_time == pytest.approx(2.0)
+    # Dido: the circular arc over the chord 1 enclosing the area 1/2 of
+    # dz = 1/2, cost L^2 / T; never above the exact steering at the same horizon.
+    exact = sys.steer(a, b)
+    scale = exact.total_time / 2.0
+    assert energy(opt) <= energy(exact) * scale * (1 + 1e-6)
+
+
 def random_controls(rng, segments, inputs):
     return liesys.Controls.polynomial(
         [(float(rng.uniform(0.1, 0.5)), rng.uniform(-1, 1, size=(inputs, 3)).tolist()) for _ in range(segments)]
@@ -143,8 +172,12 @@ def test_errors(tmp_path, examples):
         sys.simulate([0.0, 0.0, 0.0], c, samples=0)
     with pytest.raises(liesys.DimensionError):
         sys.simulate_batch(np.zeros((3, 3)), [c, c])
-    with pytest.raises(liesys.NotAvailableError, match="optimal"):
-        sys.steer([0, 0, 0], [1, 0, 0], optimal=True)
+    with pytest.raises(liesys.ParameterError, match="horizon"):
+        sys.steer([0, 0, 0], [1, 0, 0], optimal=True, horizon=0.0)
+    with pytest.raises(liesys.ParameterError, match="bound"):
+        sys.steer([0, 0, 0], [1, 0, 0], optimal=True, bound=1.0)
+    with pytest.raises(liesys.NoSolutionError):
+        liesys.system("unicycle").steer([0, 0, 0], [1, 0, 0], optimal=True)
     with pytest.raises(liesys.ParameterError):
         sys.steer([0, 0, 0], [1, 0, 0], bound=-1.0)
     car = liesys.system("kinematic-car")
