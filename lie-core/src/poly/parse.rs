@@ -377,6 +377,7 @@ impl<'a> Parser<'a> {
     fn power<V: Value>(&mut self) -> Result<V, ParseError> {
         let base: V = self.atom()?;
         if let Tok::Op('^') = self.peek() {
+            let col = self.col();
             self.bump();
             let neg = V::EXPRESSIONS && self.peek() == &Tok::Op('-');
             if neg {
@@ -389,7 +390,6 @@ impl<'a> Parser<'a> {
                         .ok()
                         .filter(|&e| e <= 1000)
                         .ok_or_else(|| self.err_here("exponent too large (at most 1000)"))?;
-                    let col = self.col();
                     self.bump();
                     if let Tok::Op('^') = self.peek() {
                         return Err(self

@@ -34,7 +34,8 @@ fn exponents_never_wrap() {
     assert_eq!(ok.degree(), Some(4_000_000_000));
     let e = parse_poly("(((x^1000)^1000)^1000)^5", None).unwrap_err();
     assert!(e.message.contains("too large"), "{e}");
-    assert_eq!(e.column, 24);
+    // The column of the power's '^'.
+    assert_eq!(e.column, 23);
     let e = parse_poly("((x^1000)^1000)^1000 * ((x^1000)^1000)^1000 * ((x^1000)^1000)^1000 * ((x^1000)^1000)^1000 * ((x^1000)^1000)^1000", None).unwrap_err();
     assert!(e.message.contains("degree"), "{e}");
     let x = Poly::named("x");
