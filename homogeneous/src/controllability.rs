@@ -287,8 +287,37 @@ impl PointMap {
 /// The flag of the input fields to brackets of length `depth`: generic
 /// growth vector and, at `point` (rational coordinates), the ranks, the
 /// rank condition, the degree of nonholonomy and the brackets achieving
-/// the rank (see the [module docs](self)). It does not matter whether the
-/// fields close on a finite-dimensional algebra.
+/// the rank. It does not matter whether the fields close on a
+/// finite-dimensional algebra.
+///
+/// # Mathematics
+///
+/// For input fields `X_1..X_m` on a state space of dimension `n`, the flag
+/// is `D_1 = span(X_1..X_m)`, `D_(k+1) = D_k + [D_1, D_k]`, spans over
+/// functions. `D_k` is spanned by the brackets of length at most `k` of
+/// the inputs, and already by those of a Hall basis: the Lyndon brackets
+/// ([`lie_core::free_nilpotent::LyndonBasis`]), whose images span the Lie
+/// algebra the inputs generate at each length. The system satisfies the
+/// Lie algebra rank condition at `x` when `rank D_k(x) = n` for some `k`
+/// (Chow–Rashevskii: it is then locally controllable); the least such `k`
+/// is the degree of nonholonomy.
+///
+/// **Generic ranks, exactly.** The components are [`Expr`]s, rational
+/// functions in the coordinates and `sin`, `cos`, `exp` atoms; over a
+/// common denominator a field is a vector of polynomials in the domain
+/// `Q[x, sin w, cos w, exp(±w)] / (sin^2 + cos^2 - 1, exp(w) exp(-w) -
+/// 1)`, whose normal forms are unique. The rank over its field of
+/// fractions is found by fraction-free Gaussian elimination with the exact
+/// zero test: no evaluation at a random point (which only bounds the
+/// rank from below).
+///
+/// **Ranks at a rational point, exactly.** At a point with rational
+/// coordinates every angle is an integer multiple `k r` of one rational
+/// `r`, so every atom becomes a polynomial in `sin r`, `cos r`, `exp(±r)`;
+/// by Lindemann–Weierstrass (`e^(ir)` and `e^r` are algebraically
+/// independent for rational `r != 0`) these satisfy no relation but
+/// `sin^2 + cos^2 = 1`, `exp(r) exp(-r) = 1`, so the same elimination gives
+/// the rank of the real matrix of field values.
 ///
 /// # Errors
 ///

@@ -163,7 +163,7 @@ pub struct OptimalResult {
 /// the polynomial right-hand side). Shooting solves `x(T; p0) = x1` by
 /// Newton's method with a backtracking line search and a
 /// Levenberg–Marquardt fallback, from several starts: the costate fitted
-/// by least squares to the controls of the exact steering ([`steer`]:
+/// by least squares to the controls of the exact steering ([`steer`](crate::steer):
 /// `<p(t), X_i(x(t))>` with `p` transported linearly along its trajectory),
 /// the costate of the mean velocity, and pseudo-random costates on growing
 /// scales. The cheapest converged extremal is kept. Its controls
