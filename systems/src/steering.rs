@@ -90,6 +90,25 @@ pub(crate) fn check_points(n: usize, x0: &[f64], x1: &[f64]) -> Result<(), Syste
     Ok(())
 }
 
+/// [`check_points`] for `system`, then that the start and the goal lie in
+/// its domain.
+pub(crate) fn check_endpoints(
+    system: &dyn ControlSystem,
+    x0: &[f64],
+    x1: &[f64],
+) -> Result<(), SystemError> {
+    check_points(system.state_names().len(), x0, x1)?;
+    let domain = system.domain();
+    for (what, x) in [("start", x0), ("goal", x1)] {
+        domain.check(x).map_err(|v| SystemError::Domain {
+            what: what.into(),
+            state: x.to_vec(),
+            constraint: v.to_string(),
+        })?;
+    }
+    Ok(())
+}
+
 /// Checks that an input bound, if given, is positive and finite.
 pub(crate) fn check_bound(bound: Option<f64>) -> Result<(), SystemError> {
     match bound {
@@ -742,15 +761,8 @@ impl<'a> Steerer<'a> {
         x1: &[f64],
         opts: &SteerOptions,
     ) -> Result<SteerResult, SystemError> {
+        check_endpoints(self.system, x0, x1)?;
         let domain = self.system.domain();
-        check_points(self.system.state_names().len(), x0, x1)?;
-        for (what, x) in [("start", x0), ("goal", x1)] {
-            domain.check(x).map_err(|v| SystemError::Domain {
-                what: what.into(),
-                state: x.to_vec(),
-                constraint: v.to_string(),
-            })?;
-        }
         let periodic = domain.periodic_coordinates();
         let exact = self.system.exact();
         let steerer = match &self.method {

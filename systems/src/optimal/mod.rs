@@ -19,7 +19,7 @@ pub use reduced::{ReducedSolution, reduced_rigid_body};
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::state::{state_difference, state_distance};
-use crate::steering::{SteerOptions, Steerer, check_points};
+use crate::steering::{SteerOptions, Steerer, check_endpoints};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
@@ -282,15 +282,8 @@ impl<'a> OptimalSteerer<'a> {
         if !(t.is_finite() && t > 0.0) {
             return Err(ParameterError::Horizon(t).into());
         }
+        check_endpoints(self.system, x0, x1)?;
         let domain = self.system.domain();
-        check_points(self.system.state_names().len(), x0, x1)?;
-        for (what, x) in [("start", x0), ("goal", x1)] {
-            domain.check(x).map_err(|v| SystemError::Domain {
-                what: what.into(),
-                state: x.to_vec(),
-                constraint: v.to_string(),
-            })?;
-        }
         let (z0, z1) = match self.feedback {
             Some(fb) => (fb.to_new(x0)?, fb.to_new(x1)?),
             None => (x0.to_vec(), x1.to_vec()),
