@@ -159,6 +159,22 @@ impl Input {
         }
     }
 
+    /// A bound on `|u(s)|` for `s` in `[0, d]`: `sum |c_k| d^k`, or
+    /// `|c0| + sum (|a| + |b|)` (infinite when the values could overflow).
+    fn magnitude_bound(&self, d: f64) -> f64 {
+        match self {
+            Input::Poly(p) => p
+                .coeffs()
+                .iter()
+                .enumerate()
+                .map(|(k, c)| c.abs() * d.powi(k as i32))
+                .sum(),
+            Input::Fourier { c0, terms } => {
+                c0.abs() + terms.iter().map(|t| t.1.abs() + t.2.abs()).sum::<f64>()
+            }
+        }
+    }
+
     fn to_json(&self) -> Value {
         match self {
             Input::Poly(p) => match p.coeffs() {
@@ -415,6 +431,16 @@ impl Controls {
             }
             if let Some(k) = s.u.iter().position(|u| !u.is_finite()) {
                 return Err(err(j + 1, k + 1, "a value is missing or not finite"));
+            }
+            if let Some(k) =
+                s.u.iter()
+                    .position(|u| !u.magnitude_bound(s.duration).is_finite())
+            {
+                return Err(err(
+                    j + 1,
+                    k + 1,
+                    "the input's values overflow on the segment (|u| is not bounded in floating point)",
+                ));
             }
         }
         let mut total = 0.0f64;
