@@ -72,8 +72,35 @@ pub(crate) struct Analysis {
     pub(crate) lower_central_series: Vec<usize>,
     /// Dimensions of the upper central series.
     pub(crate) upper_central_series: Vec<usize>,
-    /// The Killing form, entries as expressions (rationals).
-    pub(crate) killing_form: Vec<Vec<String>>,
+    /// The Killing form: serialised as its `dim x dim` entries as
+    /// expressions (rationals), kept by its non-zero entries.
+    pub(crate) killing_form: KillingForm,
+}
+
+/// The Killing form of an [`Analysis`]: its dimension and non-zero entries,
+/// written out in full (rows of rational strings) only when serialised, so
+/// that the text report of a large abelian algebra does not build `dim^2`
+/// strings it never prints.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct KillingForm {
+    dim: usize,
+    entries: Vec<(usize, usize, lie_core::Rational)>,
+}
+
+impl Serialize for KillingForm {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut rows = serializer.serialize_seq(Some(self.dim))?;
+        let mut next = self.entries.iter().peekable();
+        for i in 0..self.dim {
+            let mut row = vec!["0".to_string(); self.dim];
+            while let Some((_, j, x)) = next.next_if(|(r, _, _)| *r == i) {
+                row[*j] = x.to_string();
+            }
+            rows.serialize_element(&row)?;
+        }
+        rows.end()
+    }
 }
 
 impl Analysis {
@@ -106,11 +133,10 @@ impl Analysis {
             derived_series: dims(g.derived_series()),
             lower_central_series: dims(g.lower_central_series()),
             upper_central_series: dims(g.upper_central_series()),
-            killing_form: g
-                .killing_form()
-                .iter()
-                .map(|r| r.iter().map(|c| c.to_string()).collect())
-                .collect(),
+            killing_form: KillingForm {
+                dim: g.dim(),
+                entries: g.killing_form_entries(),
+            },
         }
     }
 }
@@ -165,5 +191,35 @@ impl std::fmt::Display for Analysis {
             fmt(&self.upper_central_series).replace('>', "<")
         )?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lie_core::catalogue;
+
+    #[test]
+    fn the_killing_form_serialises_as_its_dense_matrix() {
+        for g in [
+            catalogue::so3(),
+            catalogue::sl2(),
+            catalogue::se2(),
+            catalogue::rigid_body(),
+            catalogue::chained(6).expect("valid"),
+        ] {
+            let json = serde_json::to_value(Analysis::of(&g)).expect("serialisable");
+            let dense: Vec<Vec<String>> = g
+                .killing_form()
+                .iter()
+                .map(|r| r.iter().map(ToString::to_string).collect())
+                .collect();
+            assert_eq!(
+                json["killing_form"],
+                serde_json::json!(dense),
+                "{}",
+                g.name()
+            );
+        }
     }
 }

@@ -52,7 +52,7 @@ fn central_element(g: &LieAlgebra, c: &[Rational]) -> Option<Vec<Rational>> {
     if z.dim() == 0 {
         return None;
     }
-    let mut v = linalg::combine(c, z.basis(), g.dim());
+    let mut v = linalg::combine(c, &z.basis(), g.dim());
     if v.iter().all(Rational::is_zero) {
         v = z.basis()[0].clone();
     }

@@ -359,7 +359,7 @@ fn the_two_algebras_are_nevertheless_isomorphic() {
         // The centraliser is the kernel of x -> ([x, w])_w, w in a basis of
         // [g, g]; row k of block w is the functional x -> [x, w]_k.
         let mut rows: Vec<Vec<Rational>> = Vec::new();
-        for w in gg.basis() {
+        for w in &gg.basis() {
             let images: Vec<Vec<Rational>> = (0..4).map(|i| g.bracket(&unit(4, i), w)).collect();
             for k in 0..4 {
                 rows.push(images.iter().map(|img| img[k].clone()).collect());

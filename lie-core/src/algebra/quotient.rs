@@ -92,7 +92,7 @@ impl LieAlgebra {
     pub fn check_ideal(&self, h: &Subspace) -> Result<(), Error> {
         for i in 0..self.dim() {
             let e = unit(self.dim(), i);
-            for w in h.basis() {
+            for w in &h.basis() {
                 let br = self.bracket(&e, w);
                 if !h.contains(&br) {
                     return Err(Error::NotIdeal {
@@ -124,16 +124,27 @@ impl LieAlgebra {
             return Err(Error::EmptyBasis);
         }
         let names: Vec<&str> = keep.iter().map(|&i| self.basis()[i].as_str()).collect();
+        // [a_i, a_j] modulo the ideal, over the non-zero brackets only: the
+        // echelon remainder vanishes on pivot columns, so its complement
+        // coordinates are exact.
+        let position = |k: usize| keep.binary_search(&k).ok();
         let mut brackets = Vec::new();
         for (p, &i) in keep.iter().enumerate() {
-            for (q, &j) in keep.iter().enumerate().skip(p + 1) {
-                // [a_i, a_j] modulo the ideal: the echelon remainder vanishes
-                // on pivot columns, so its complement coordinates are exact.
-                let r = ideal.reduce(&self.bracket_basis(i, j));
-                let v: Vec<Rational> = keep.iter().map(|&k| r[k].clone()).collect();
-                if v.iter().any(|c| !c.is_zero()) {
-                    brackets.push((p, q, v));
+            for (j, entries) in self.row(i) {
+                let Some(q) = position(*j).filter(|&q| q > p) else {
+                    continue;
+                };
+                let bracket: Vec<(usize, Rational)> =
+                    entries.iter().map(|(k, c, _)| (*k, c.clone())).collect();
+                let r = ideal.reduce_sparse(&bracket);
+                if r.is_empty() {
+                    continue;
                 }
+                let mut v = vec![Rational::ZERO; keep.len()];
+                for (k, c) in r {
+                    v[position(k).expect("a non-pivot column")] = c;
+                }
+                brackets.push((p, q, v));
             }
         }
         LieAlgebra::from_brackets(&format!("{} / ideal", self.name()), &names, &brackets)

@@ -24,74 +24,50 @@
 //! assert_eq!(g.center().dim(), 1);
 //! ```
 
+use std::collections::BTreeMap;
+
 use crate::LieAlgebra;
 use crate::Rational;
 use crate::Subspace;
-use crate::linalg::kernel;
 
 impl LieAlgebra {
     /// The span of all brackets `[u, w]`, `u` in `a`, `w` in `b`.
+    ///
+    /// Sparse throughout: for each `w` of `b`'s basis, the non-zero
+    /// `[a_i, w] = -sum_j w_j [a_j, a_i]` come from the rows of the support
+    /// of `w`; then `[u, w] = sum_i u_i [a_i, w]` runs over the `i` where
+    /// both are non-zero (an index from the coordinates of `a`'s basis).
+    /// The cost is the number of non-zero structure constants met, not
+    /// `dim a * dim b * n`.
     pub fn bracket_span(&self, a: &Subspace, b: &Subspace) -> Subspace {
-        // Sparse: ad(u) as its non-zero columns j -> [u, a_j], then
-        // [u, w] = sum_j w_j [u, a_j] over those columns only.
-        let n = self.dim();
-        let mut v = Vec::new();
-        for u in a.basis() {
-            let cols = self.ad_columns(u);
-            if cols.is_empty() {
-                continue;
-            }
-            for w in b.basis() {
-                // Allocated on the first contribution only: most pairs of
-                // sparse vectors bracket to zero.
-                let mut br: Option<Vec<Rational>> = None;
-                for (j, col) in &cols {
-                    let wj = &w[*j];
-                    if wj.is_zero() {
-                        continue;
-                    }
-                    let br = br.get_or_insert_with(|| vec![Rational::ZERO; n]);
-                    for (k, c) in col {
-                        br[*k] = &br[*k] + &(c * wj);
-                    }
-                }
-                if let Some(br) = br.filter(|br| br.iter().any(|c| !c.is_zero())) {
-                    v.push(br);
-                }
+        // by_coordinate[i]: the basis vectors r of `a` with u_r[i] != 0.
+        let mut by_coordinate: BTreeMap<usize, Vec<(usize, &Rational)>> = BTreeMap::new();
+        for (r, u) in a.sparse_basis().iter().enumerate() {
+            for (i, ui) in u {
+                by_coordinate.entry(*i).or_default().push((r, ui));
             }
         }
-        Subspace::span(n, &v)
-    }
-
-    /// The non-zero columns of `ad(u)`: `(j, the non-zero (k, [u, a_j]_k))`.
-    fn ad_columns(&self, u: &[Rational]) -> Vec<(usize, Vec<(usize, Rational)>)> {
-        use std::collections::BTreeMap;
-        // Accumulated sparsely: the cost is the number of non-zero entries
-        // of the rows of the support of `u`.
-        let mut cols: BTreeMap<usize, BTreeMap<usize, Rational>> = BTreeMap::new();
-        for (i, ui) in u.iter().enumerate() {
-            if ui.is_zero() {
-                continue;
-            }
-            for (j, entries) in self.row(i) {
-                let col = cols.entry(*j).or_default();
-                for (k, c, _) in entries {
-                    let x = col.entry(*k).or_insert(Rational::ZERO);
-                    *x = &*x + &(c * ui);
+        let mut vectors = Vec::new();
+        for w in b.sparse_basis() {
+            // ad_w: i -> the entries of [a_i, w].
+            let mut ad_w: BTreeMap<usize, Vec<(usize, Rational)>> = BTreeMap::new();
+            for (j, wj) in w {
+                for (i, entries) in self.row(*j) {
+                    let col = ad_w.entry(*i).or_default();
+                    col.extend(entries.iter().map(|(k, c, _)| (*k, -&(c * wj))));
                 }
             }
+            // [u_r, w] = sum_i u_r[i] [a_i, w].
+            let mut pairs: BTreeMap<usize, Vec<(usize, Rational)>> = BTreeMap::new();
+            for (i, col) in &ad_w {
+                for (r, ui) in by_coordinate.get(i).into_iter().flatten() {
+                    let out = pairs.entry(*r).or_default();
+                    out.extend(col.iter().map(|(k, c)| (*k, *ui * c)));
+                }
+            }
+            vectors.extend(pairs.into_values());
         }
-        cols.into_iter()
-            .map(|(j, col)| {
-                (
-                    j,
-                    col.into_iter()
-                        .filter(|(_, c)| !c.is_zero())
-                        .collect::<Vec<_>>(),
-                )
-            })
-            .filter(|(_, nz)| !nz.is_empty())
-            .collect()
+        Subspace::span_sparse(self.dim(), vectors)
     }
 
     /// The whole algebra as a subspace.
@@ -116,58 +92,22 @@ impl LieAlgebra {
         iterate(Subspace::zero(self.dim()), |z| self.centralizer_modulo(z))
     }
 
-    /// `{x : [x, a_j] ∈ z for all j}`.
+    /// `{x : [x, a_j] ∈ z for all j}`: the kernel of the linear map
+    /// `x -> (z.reduce([x, a_j]))_j`, one row per `(j, component k)`, column
+    /// `i`; only non-zero brackets contribute, and the kernel is the
+    /// annihilator of those rows (columns in no row are free).
     fn centralizer_modulo(&self, z: &Subspace) -> Subspace {
-        let n = self.dim();
-        // The linear map x -> (z.reduce([x, a_j]))_j, one row per
-        // (j, component k), column i; only non-zero brackets contribute.
-        // Columns that appear in no row are free: their unit vectors are in
-        // the kernel without elimination.
-        let mut by_row: std::collections::BTreeMap<(usize, usize), Vec<(usize, Rational)>> =
-            std::collections::BTreeMap::new();
-        for i in 0..n {
-            for (j, _) in self.row(i) {
-                let r = z.reduce(&self.bracket_basis(i, *j));
-                for (k, c) in r.into_iter().enumerate() {
-                    if !c.is_zero() {
-                        by_row.entry((*j, k)).or_default().push((i, c));
-                    }
+        let mut by_row: BTreeMap<(usize, usize), Vec<(usize, Rational)>> = BTreeMap::new();
+        for i in 0..self.dim() {
+            for (j, entries) in self.row(i) {
+                let bracket: Vec<(usize, Rational)> =
+                    entries.iter().map(|(k, c, _)| (*k, c.clone())).collect();
+                for (k, c) in z.reduce_sparse(&bracket) {
+                    by_row.entry((*j, k)).or_default().push((i, c));
                 }
             }
         }
-        let mut involved: Vec<usize> = by_row.values().flatten().map(|(i, _)| *i).collect();
-        involved.sort_unstable();
-        involved.dedup();
-        let pos = |i: usize| involved.binary_search(&i).expect("involved");
-        let m = involved.len();
-        let rows: Vec<Vec<Rational>> = by_row
-            .values()
-            .map(|entries| {
-                let mut row = vec![Rational::ZERO; m];
-                for (i, c) in entries {
-                    row[pos(*i)] = c.clone();
-                }
-                row
-            })
-            .collect();
-        let mut basis: Vec<Vec<Rational>> = kernel(&rows, m)
-            .into_iter()
-            .map(|x| {
-                let mut full = vec![Rational::ZERO; n];
-                for (p, c) in x.into_iter().enumerate() {
-                    full[involved[p]] = c;
-                }
-                full
-            })
-            .collect();
-        let free: Vec<usize> = (0..n)
-            .filter(|i| involved.binary_search(i).is_err())
-            .collect();
-        if basis.is_empty() {
-            return Subspace::coordinate(n, &free);
-        }
-        basis.extend(free.iter().map(|&i| crate::linalg::unit(n, i)));
-        Subspace::span(n, &basis)
+        Subspace::span_sparse(self.dim(), by_row.into_values().collect()).annihilator()
     }
 
     /// The centre `{x : [x, g] = 0}`.

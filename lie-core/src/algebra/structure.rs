@@ -617,30 +617,40 @@ impl LieAlgebra {
 
     /// The Killing form `B_ij = tr(ad(a_i) ad(a_j))`.
     pub fn killing_form(&self) -> Vec<Vec<Rational>> {
-        // B(a_i, a_j) = tr(ad a_i ad a_j) = sum_(l, k) c_il^k c_jk^l, over
-        // the non-zero entries of row i.
         let n = self.dim();
         let mut b = vec![vec![Rational::ZERO; n]; n];
-        for i in 0..n {
-            if self.rows[i].is_empty() {
-                continue;
-            }
-            for j in i..n {
-                let mut tr = Rational::ZERO;
-                for (l, entries) in &self.rows[i] {
-                    for (k, c, _) in entries {
-                        for (m, d, _) in self.bracket_entries(j, *k) {
+        for (i, j, x) in self.killing_form_entries() {
+            b[i][j] = x;
+        }
+        b
+    }
+
+    /// The non-zero entries `(i, j, B_ij)` of the Killing form, `i` then `j`
+    /// increasing: `B_ij = sum_(l, k) c_il^k c_jk^l`, and `c_jk^l =
+    /// -c_kj^l` is read from row `k`, so the cost is the number of products
+    /// of non-zero structure constants, not `n^2` (an abelian algebra of a
+    /// few thousand dimensions has no entry at all).
+    pub fn killing_form_entries(&self) -> Vec<(usize, usize, Rational)> {
+        let mut b: std::collections::BTreeMap<(usize, usize), Rational> =
+            std::collections::BTreeMap::new();
+        for (i, row) in self.rows.iter().enumerate() {
+            for (l, entries) in row {
+                for (k, c, _) in entries {
+                    for (j, back) in &self.rows[*k] {
+                        for (m, d, _) in back {
                             if m == l {
-                                tr = &tr + &(c * d);
+                                let e = b.entry((i, *j)).or_insert(Rational::ZERO);
+                                *e = &*e - &(c * d);
                             }
                         }
                     }
                 }
-                b[j][i] = tr.clone();
-                b[i][j] = tr;
             }
         }
-        b
+        b.into_iter()
+            .filter(|(_, x)| !x.is_zero())
+            .map(|((i, j), x)| (i, j, x))
+            .collect()
     }
 
     /// The same algebra in the basis `b_p = sum_i new_basis[p][i] a_i`,

@@ -171,7 +171,7 @@ proptest! {
         let z = g.center();
         let mut central = vec![Rational::ZERO; g.dim()];
         for (c, b) in v[0].iter().zip(z.basis()) {
-            central = add(&central, &scale(c, b));
+            central = add(&central, &scale(c, &b));
         }
         let central_ideal = ideal_generated_by(g, &central);
         prop_assert!(central_ideal.dim() <= 1);
@@ -312,7 +312,7 @@ proptest! {
         // The centre really is central, in the new basis too.
         for z in h.center().basis() {
             for k in 0..n {
-                prop_assert!(h.bracket(z, &unit(n, k)).iter().all(Rational::is_zero));
+                prop_assert!(h.bracket(&z, &unit(n, k)).iter().all(Rational::is_zero));
             }
         }
         // Killing form: B_h(x, y) = B_g(P x, P y).
@@ -416,7 +416,7 @@ proptest! {
             let c = u.coordinates(v).expect("in the span");
             let mut rebuilt = vec![Rational::ZERO; n];
             for (ci, row) in c.iter().zip(u.basis()) {
-                rebuilt = add(&rebuilt, &scale(ci, row));
+                rebuilt = add(&rebuilt, &scale(ci, &row));
             }
             prop_assert_eq!(&rebuilt, v);
         }
@@ -428,5 +428,35 @@ proptest! {
         prop_assert!(u.contains(&add(x, &neg(&r))));
         prop_assert_eq!(u.dim() + u.complement_indices().len(), n);
         prop_assert_eq!(u.sum(&Subspace::coordinate(n, &u.complement_indices())), Subspace::full(n));
+    }
+
+    #[test]
+    fn sparse_echelon_is_the_dense_rref((n, a, b) in subspace_pair()) {
+        // The sparse span is the reduced row echelon form of Gaussian
+        // elimination on the dense matrix (unique, so equal entry by entry).
+        let mut rows = a.clone();
+        rows.extend(b.iter().cloned());
+        let u = Subspace::span(n, &rows);
+        let (rref, pivots) = lie_core::linalg::rref(rows.clone(), n);
+        prop_assert_eq!(u.basis(), rref);
+        prop_assert_eq!(u.pivots(), pivots.as_slice());
+        // The same vectors given sparsely, in reverse entry order, span the
+        // same subspace.
+        let sparse: Vec<Vec<(usize, Rational)>> = rows
+            .iter()
+            .map(|v| v.iter().cloned().enumerate().filter(|(_, x)| !x.is_zero()).rev().collect())
+            .collect();
+        prop_assert_eq!(&Subspace::span_sparse(n, sparse), &u);
+        // The annihilator is the kernel of the rows: complementary dimension,
+        // orthogonal to every row, and its own annihilator is the row space.
+        let ker = u.annihilator();
+        prop_assert_eq!(ker.dim() + u.dim(), n);
+        for k in ker.basis() {
+            for r in &rows {
+                let dot = k.iter().zip(r).fold(Rational::ZERO, |s, (x, y)| &s + &(x * y));
+                prop_assert!(dot.is_zero());
+            }
+        }
+        prop_assert_eq!(&ker.annihilator(), &u);
     }
 }

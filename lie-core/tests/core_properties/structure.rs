@@ -217,7 +217,7 @@ fn centre_and_the_last_term_of_the_lower_central_series() {
         for v in z.basis() {
             for j in 0..g.dim() {
                 assert!(
-                    g.bracket(v, &unit(g.dim(), j))
+                    g.bracket(&v, &unit(g.dim(), j))
                         .iter()
                         .all(Rational::is_zero)
                 );
