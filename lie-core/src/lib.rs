@@ -15,7 +15,7 @@
 //! |---|---|
 //! | compute exactly in Q, without overflow | [`Rational`] ([`ParseRationalError`] when parsing) |
 //! | row-reduce, take kernels, ranks, inverses over Q | [`linalg`] |
-//! | work with a subspace of `Q^n` (span, sum, intersection) | [`Subspace`] |
+//! | work with a subspace of `Q^n` (span, sum, intersection, annihilator; sparse vectors) | [`Subspace`] ([`Subspace::span_sparse`], [`Subspace::reduce_sparse`], [`Subspace::annihilator`]), [`SparseVector`] |
 //! | name a polynomial variable | [`Var`] |
 //! | build, differentiate, integrate, substitute polynomials over Q | [`Poly`], [`Monomial`] |
 //! | multiply or raise polynomials from input without overflow | [`Poly::checked_mul`], [`Poly::checked_pow`], [`Monomial::checked_mul`], [`Poly::MAX_TERMS`] ([`Error::PolynomialSize`]) |
@@ -28,7 +28,7 @@
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
 //! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`] |
 //! | find a basis element or several by name | [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`] |
-//! | `ad`, the Killing form, a change of basis | [`LieAlgebra::ad`], [`LieAlgebra::killing_form`], [`LieAlgebra::change_basis`] |
+//! | `ad`, the Killing form, a change of basis | [`LieAlgebra::ad`], [`LieAlgebra::killing_form`] ([`LieAlgebra::killing_form_entries`] sparse), [`LieAlgebra::change_basis`] |
 //! | the series, centre, nilpotent / solvable, step | [`LieAlgebra::lower_central_series`], [`LieAlgebra::center`], [`LieAlgebra::is_nilpotent`], [`LieAlgebra::is_solvable`], [`LieAlgebra::step`] |
 //! | subalgebras, ideals, quotients | [`LieAlgebra::subspace`], [`LieAlgebra::is_ideal`], [`LieAlgebra::quotient`] |
 //! | an adapted (Malcev-type) ordering of the basis | [`LieAlgebra::malcev_order`], [`LieAlgebra::is_adapted_order`] |
@@ -103,7 +103,7 @@ pub use algebra::{
     KinematicCarAlgebra, LieAlgebra, NamedAlgebra, RigidBodyAlgebra, Se2Algebra, Sl2Algebra,
     So3Algebra, catalogue, free_nilpotent,
 };
-pub use arith::{ParseRationalError, Rational, Subspace, linalg};
+pub use arith::{ParseRationalError, Rational, SparseVector, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
     CompiledExprs, CompiledPolys, Expr, Monomial, ParseError, Poly, Var, parse_expr, parse_poly,

@@ -11,4 +11,4 @@ mod rational;
 mod subspace;
 
 pub use rational::{ParseRationalError, Rational};
-pub use subspace::Subspace;
+pub use subspace::{SparseVector, Subspace};
