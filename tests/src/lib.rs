@@ -1,6 +1,6 @@
 //! # lie-tests: paper reproduction and cross-crate tests
 //!
-//! The tests live in `tests/tests/`: the reproduction of the paper's
+//! The tests live in `tests/tests/paper/` (one binary): the reproduction of the paper's
 //! printed formulas by derivation (`paper_*`) and the tests that cross
 //! crates (Wei–Norman beyond nilpotent algebras, the fast propagation
 //! paths), with regression files in `tests/proptest-regressions/`. The

@@ -148,6 +148,7 @@ fn add(x: &VectorField, y: &VectorField) -> VectorField {
 mod actions;
 mod bad_input;
 mod closures;
+mod elementary_fields;
 mod fields;
 mod numeric_actions;
 mod regressions;

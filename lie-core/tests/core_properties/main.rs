@@ -263,7 +263,10 @@ fn dims(series: &[Subspace]) -> Vec<usize> {
 }
 
 mod brackets;
+mod central_extensions;
 mod errors;
+mod expressions;
+mod fuzz;
 mod limits;
 mod polynomials;
 mod rationals;

@@ -1,0 +1,5 @@
+//! The tests of the `lie` command line, one binary (one link of the
+//! dependency tree): every command's output and contract, and hostile input.
+
+mod commands;
+mod hostile;
