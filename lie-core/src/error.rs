@@ -237,6 +237,17 @@ pub enum Error {
         /// The dividend.
         expression: String,
     },
+    /// An expression cannot be substituted for a variable that appears
+    /// inside a `sin`, `cos` or `exp` atom.
+    #[error(
+        "cannot substitute an expression for '{variable}' in '{expression}': it appears inside a function"
+    )]
+    NotSubstitutable {
+        /// The expression.
+        expression: String,
+        /// The variable.
+        variable: String,
+    },
     /// An expression is not defined at a point (a denominator vanishes).
     #[error("'{expression}' is not defined at the point {point}: its denominator vanishes there")]
     PoleAtPoint {

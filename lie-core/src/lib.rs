@@ -23,6 +23,7 @@
 //! | compose or invert polynomial maps `Q^n -> Q^m` | [`poly_map`] |
 //! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |
 //! | rational functions of variables and `sin`, `cos`, `tan`, `sec`, `exp`, with an exact zero test | [`Expr`], [`parse_expr`] |
+//! | evaluate `atan`, `sqrt`, fractional powers numerically (a `lie_form` inverse) | [`NumericExpr`], [`parse_numeric`] |
 //! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
 //! | evaluate elementary-function expressions in `f64` in hot loops | [`CompiledExprs`] |
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
@@ -37,6 +38,7 @@
 //! | a named algebra (`heisenberg`, `rigid-body`, `se2`, ...) | [`catalogue`] |
 //! | a named algebra as a zero-sized type | [`NamedAlgebra`], [`named_algebra!`], [`HeisenbergAlgebra`], [`RigidBodyAlgebra`], [`KinematicCarAlgebra`], [`ChainedAlgebra`], [`Se2Algebra`], [`So3Algebra`], [`Sl2Algebra`], [`Aff1Algebra`] |
 //! | read an algebra (and a Lie system) from a TOML file | [`Spec`], [`SystemSpec`], [`SpecParameter`], [`SystemSpec::fields_with`] |
+//! | a control system's domain, inputs and `lie_form` in a spec | [`SpecInterval`], [`LieFormSpec`], [`SystemSpec::parameter_values`], [`SpecParameter::parse_assignment`] |
 //! | resolve a built-in name or a spec-file path | [`resolve_algebra`] |
 //! | compare a derivation with the formula the paper prints | [`paper`] ([`paper::Printed`], [`paper::find`]) |
 //! | match on what went wrong | [`Error`] |
@@ -106,8 +108,8 @@ pub use algebra::{
 pub use arith::{ParseRationalError, Rational, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
-    CompiledExprs, CompiledPolys, Expr, Monomial, ParseError, Poly, Var, parse_expr, parse_poly,
-    poly_map, transcendental,
+    CompiledExprs, CompiledPolys, Expr, Monomial, NumericExpr, ParseError, Poly, Var, parse_expr,
+    parse_numeric, parse_poly, poly_map, transcendental,
 };
 pub use resolve::resolve_algebra;
-pub use spec::{Spec, SpecParameter, SystemSpec};
+pub use spec::{LieFormSpec, Spec, SpecInterval, SpecParameter, SystemSpec};

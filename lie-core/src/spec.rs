@@ -44,7 +44,7 @@ use crate::Error;
 use crate::LieAlgebra;
 use crate::Var;
 use crate::poly::is_identifier;
-use crate::{Expr, Rational, parse_expr, parse_poly};
+use crate::{Expr, NumericExpr, Rational, parse_expr, parse_numeric, parse_poly};
 
 /// A parsed and validated spec file.
 #[derive(Clone, Debug)]
@@ -55,6 +55,48 @@ pub struct Spec {
     pub algebra: Option<LieAlgebra>,
     /// The `[system]` table, if given.
     pub system: Option<SystemSpec>,
+    /// The `[lie_form]` table, if given: what makes the system a Lie
+    /// system.
+    pub lie_form: Option<LieFormSpec>,
+}
+
+/// The `[lie_form]` table of a spec: a change of coordinates `z = F(x)`
+/// and a feedback `c_i = sum_j beta_ij(x) b_j` that turn the `[system]`
+/// (fields `Y_i`, physical inputs `c_i`) into the Lie system `z' = sum_j
+/// b_j Z_j(z)`, that is `F_*(sum_i beta_ij Y_i) = Z_j o F` for every new
+/// input `j`.
+///
+/// `coordinates` and `feedback` are expressions in the system's state and
+/// parameters, `fields` in the new state `z` (and the parameters);
+/// `inverse` (`x = F^-1(z)`) is a [`NumericExpr`] in `z` and the
+/// parameters, which also reads `atan`, `sqrt` and fractional powers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LieFormSpec {
+    /// The new state coordinate names `z`.
+    pub state: Vec<String>,
+    /// `coordinates[r]` is `F_r(x)`.
+    pub coordinates: Vec<Expr>,
+    /// `fields[j][r]` is the component `Z_j^r(z)`.
+    pub fields: Vec<Vec<Expr>>,
+    /// `feedback[i][j]` is `beta_ij(x)` (physical input `i`, new input
+    /// `j`), if given.
+    pub feedback: Option<Vec<Vec<Expr>>>,
+    /// `inverse[k]` is `x_k = (F^-1)_k(z)`, if given.
+    pub inverse: Option<Vec<NumericExpr>>,
+    /// Where the table starts: file, line, column.
+    pub place: (String, usize, usize),
+}
+
+/// An open interval `lower < x_coordinate < upper` of a spec's
+/// `[system.domain]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecInterval {
+    /// The coordinate (an index into the state).
+    pub coordinate: usize,
+    /// The lower bound (excluded).
+    pub lower: f64,
+    /// The upper bound (excluded).
+    pub upper: f64,
 }
 
 /// The `[system]` table of a spec: input fields `X_1..X_r` on a state
@@ -68,6 +110,13 @@ pub struct SystemSpec {
     pub fields: Vec<Vec<Expr>>,
     /// The parameters, in the order declared.
     pub parameters: Vec<SpecParameter>,
+    /// The (physical) input names, one per field (default `u1..uk`).
+    pub inputs: Vec<String>,
+    /// The coordinates that are angles on the circle (indices into the
+    /// state), wrapped to `(-pi, pi]`.
+    pub periodic: Vec<usize>,
+    /// The open intervals of `[system.domain]`.
+    pub domain: Vec<SpecInterval>,
 }
 
 /// A parameter declared in a spec's `[system]`.
@@ -91,6 +140,23 @@ impl SystemSpec {
     /// or for a value naming no parameter; [`Error::DivisionByZero`] if a
     /// value makes a denominator vanish.
     pub fn fields_with(&self, values: &[(String, Rational)]) -> Result<Vec<Vec<Expr>>, Error> {
+        let map = self.parameter_values(values)?;
+        self.fields
+            .iter()
+            .map(|f| f.iter().map(|c| c.substitute_rationals(&map)).collect())
+            .collect()
+    }
+
+    /// The value of every parameter: from `values` (name, value) first,
+    /// else from the spec.
+    ///
+    /// # Errors
+    ///
+    /// As [`SystemSpec::fields_with`].
+    pub fn parameter_values(
+        &self,
+        values: &[(String, Rational)],
+    ) -> Result<std::collections::HashMap<Var, Rational>, Error> {
         if let Some((name, _)) = values
             .iter()
             .find(|(n, _)| !self.parameters.iter().any(|p| &p.name == n))
@@ -129,10 +195,88 @@ impl SystemSpec {
             };
             map.insert(Var::new(&p.name), v.clone());
         }
-        self.fields
-            .iter()
-            .map(|f| f.iter().map(|c| c.substitute_rationals(&map)).collect())
-            .collect()
+        Ok(map)
+    }
+}
+
+impl SpecParameter {
+    /// A number written exactly: an integer, `p/q`, or a decimal such as
+    /// `-0.25` or `2.7` (the rational it denotes); `None` otherwise.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Rational, SpecParameter};
+    ///
+    /// assert_eq!(SpecParameter::parse_value("2.7"), Some(Rational::new(27, 10)));
+    /// assert_eq!(SpecParameter::parse_value("-1/3"), Some(Rational::new(-1, 3)));
+    /// assert_eq!(SpecParameter::parse_value("x"), None);
+    /// ```
+    pub fn parse_value(text: &str) -> Option<Rational> {
+        let t = text.trim();
+        if let Some((int, frac)) = t.split_once('.') {
+            let neg = int.starts_with('-');
+            let digits = int.strip_prefix(['-', '+']).unwrap_or(int);
+            if frac.is_empty()
+                || frac.len() > 18
+                || !frac.bytes().all(|b| b.is_ascii_digit())
+                || !digits.bytes().all(|b| b.is_ascii_digit())
+            {
+                return None;
+            }
+            let whole: Rational = if digits.is_empty() {
+                Rational::ZERO
+            } else {
+                digits.parse().ok()?
+            };
+            let f: Rational = frac.parse().ok()?;
+            let scale = Rational::from(10).pow(frac.len() as i32)?;
+            let v = &whole + &(&f / &scale);
+            return Some(if neg { -v } else { v });
+        }
+        t.parse().ok()
+    }
+
+    /// `NAME=VALUE` (as `--param` gives it), the value read by
+    /// [`SpecParameter::parse_value`].
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Spec`] at the command line naming the text when there is
+    /// no `=`, the name is not a name, or the value is not a number.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Rational, SpecParameter};
+    ///
+    /// assert_eq!(SpecParameter::parse_assignment("l=2.7").unwrap(), ("l".to_string(), Rational::new(27, 10)));
+    /// assert!(SpecParameter::parse_assignment("l=abc").is_err());
+    /// ```
+    pub fn parse_assignment(text: &str) -> Result<(String, Rational), Error> {
+        let err = |message: String| Error::Spec {
+            file: "the command line".into(),
+            line: 1,
+            column: 1,
+            text: text.to_string(),
+            message,
+        };
+        let (name, value) = text
+            .split_once('=')
+            .ok_or_else(|| err("--param expects NAME=VALUE, e.g. l=1/2".into()))?;
+        let name = name.trim();
+        if !is_identifier(name) {
+            return Err(err(format!(
+                "--param: '{name}' is not a parameter name (expected [A-Za-z_][A-Za-z0-9_]*)"
+            )));
+        }
+        let v = SpecParameter::parse_value(value).ok_or_else(|| {
+            err(format!(
+                "--param {name}: '{}' is not a number (integer, p/q or decimal)",
+                value.trim()
+            ))
+        })?;
+        Ok((name.to_string(), v))
     }
 }
 
@@ -187,6 +331,28 @@ impl Source<'_> {
             DeValue::String(s) => Ok(s.as_ref()),
             _ => Err(self.err(v.span(), format!("{what} must be a string in quotes"))),
         }
+    }
+
+    /// A TOML number (integer or float), finite.
+    fn number(&self, v: &Spanned<DeValue<'_>>, what: &str) -> Result<f64, Error> {
+        let x = match v.get_ref() {
+            DeValue::Integer(i) => {
+                let t = i.as_str().replace('_', "");
+                let digits = t.trim_start_matches(['+', '-']);
+                let digits = digits
+                    .strip_prefix("0x")
+                    .or_else(|| digits.strip_prefix("0o"))
+                    .or_else(|| digits.strip_prefix("0b"))
+                    .unwrap_or(digits);
+                i64::from_str_radix(digits, i.radix())
+                    .ok()
+                    .map(|n| if t.starts_with('-') { -n } else { n } as f64)
+            }
+            DeValue::Float(f) => f.as_str().replace('_', "").parse::<f64>().ok(),
+            _ => None,
+        };
+        x.filter(|x| x.is_finite())
+            .ok_or_else(|| self.err(v.span(), format!("{what} must be a finite number")))
     }
 
     fn array<'v, 'i>(
@@ -270,16 +436,20 @@ impl Spec {
         let mut basis = None;
         let mut brackets = None;
         let mut system = None;
+        let mut lie_form = None;
         for (k, v) in doc.get_ref().iter() {
             match k.get_ref().as_ref() {
                 "name" => name = Some(src.string(v, "name")?.to_string()),
                 "basis" => basis = Some((src.names(v, "basis")?, v.span())),
                 "brackets" => brackets = Some((k, v)),
                 "system" => system = Some(v),
+                "lie_form" => lie_form = Some((k, v)),
                 other => {
                     return Err(src.err(
                         k.span(),
-                        format!("unknown key '{other}' (expected name, basis, brackets or system)"),
+                        format!(
+                            "unknown key '{other}' (expected name, basis, brackets, system or lie_form)"
+                        ),
                     ));
                 }
             }
@@ -293,6 +463,13 @@ impl Spec {
             (Some((basis, _)), brackets) => Some(parse_algebra(&src, &name, basis, brackets)?),
         };
         let system = system.map(|v| parse_system(&src, v)).transpose()?;
+        let lie_form = match (lie_form, &system) {
+            (None, _) => None,
+            (Some((k, _)), None) => {
+                return Err(src.err(k.span(), "[lie_form] needs a [system] to transform"));
+            }
+            (Some((k, v)), Some(sys)) => Some(parse_lie_form(&src, k.span(), v, sys)?),
+        };
         if algebra.is_none() && system.is_none() {
             return Err(src.err(
                 0..0,
@@ -303,6 +480,7 @@ impl Spec {
             name,
             algebra,
             system,
+            lie_form,
         })
     }
 }
@@ -377,16 +555,22 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
     let mut state = None;
     let mut fields = None;
     let mut parameters = Vec::new();
+    let mut inputs = None;
+    let mut periodic = None;
+    let mut domain = None;
     for (k, val) in t.iter() {
         match k.get_ref().as_ref() {
             "state" => state = Some(src.names(val, "state")?),
             "fields" => fields = Some(val),
             "parameters" => parameters = parse_parameters(src, val)?,
+            "inputs" => inputs = Some((src.names(val, "inputs")?, val.span())),
+            "periodic" => periodic = Some(val),
+            "domain" => domain = Some(val),
             other => {
                 return Err(src.err(
                     k.span(),
                     format!(
-                        "unknown key '{other}' in [system] (expected state, fields or parameters)"
+                        "unknown key '{other}' in [system] (expected state, inputs, fields, periodic, domain or parameters)"
                     ),
                 ));
             }
@@ -448,10 +632,255 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
             "fields is empty (expected at least one field)",
         ));
     }
+    let inputs = match inputs {
+        None => (1..=fields.len()).map(|a| format!("u{a}")).collect(),
+        Some((names, span)) if names.len() != fields.len() => {
+            return Err(src.err(
+                span,
+                format!(
+                    "inputs has {} names but there are {} fields (one input per field)",
+                    names.len(),
+                    fields.len()
+                ),
+            ));
+        }
+        Some((names, _)) => names,
+    };
+    let index = |item: &Spanned<DeValue<'_>>, what: &str| -> Result<usize, Error> {
+        let name = src.string(item, what)?;
+        state.iter().position(|s| s == name).ok_or_else(|| {
+            src.err(
+                item.span(),
+                format!(
+                    "'{name}' in {what} is not a state coordinate ({})",
+                    state.join(", ")
+                ),
+            )
+        })
+    };
+    let mut periodic_idx = Vec::new();
+    if let Some(p) = periodic {
+        for item in src.array(p, "periodic")? {
+            let i = index(item, "periodic")?;
+            if !periodic_idx.contains(&i) {
+                periodic_idx.push(i);
+            }
+        }
+    }
+    let mut intervals = Vec::new();
+    if let Some(d) = domain {
+        let DeValue::Table(t) = d.get_ref() else {
+            return Err(src.err(
+                d.span(),
+                "domain must be a table [system.domain] of open intervals, name = [lower, upper]",
+            ));
+        };
+        for (k, val) in t.iter() {
+            let name = k.get_ref().as_ref();
+            let Some(coordinate) = state.iter().position(|s| s == name) else {
+                return Err(src.err(
+                    k.span(),
+                    format!(
+                        "'{name}' in [system.domain] is not a state coordinate ({})",
+                        state.join(", ")
+                    ),
+                ));
+            };
+            let bounds = src.array(val, &format!("the interval of {name}"))?;
+            let [lo, hi] = bounds else {
+                return Err(src.err(
+                    val.span(),
+                    format!("the interval of {name} must be [lower, upper] (two numbers)"),
+                ));
+            };
+            let (lower, upper) = (
+                src.number(lo, &format!("the lower bound of {name}"))?,
+                src.number(hi, &format!("the upper bound of {name}"))?,
+            );
+            if !(lower < upper) {
+                return Err(src.err(
+                    val.span(),
+                    format!("the interval of {name} is empty ({lower} >= {upper})"),
+                ));
+            }
+            intervals.push(SpecInterval {
+                coordinate,
+                lower,
+                upper,
+            });
+        }
+    }
     Ok(SystemSpec {
         state,
         fields,
         parameters,
+        inputs,
+        periodic: periodic_idx,
+        domain: intervals,
+    })
+}
+
+/// An array of `len` expression strings, each read by `parse` (with the
+/// column of an error inside the string); `what` names the array.
+fn expr_list<T>(
+    src: &Source<'_>,
+    v: &Spanned<DeValue<'_>>,
+    what: &str,
+    len: usize,
+    len_name: &str,
+    parse: impl Fn(&str) -> Result<T, crate::ParseError>,
+) -> Result<Vec<T>, Error> {
+    let items = src.array(v, what)?;
+    if items.len() != len {
+        return Err(src.err(
+            v.span(),
+            format!("{what} has {} entries but {len_name}", items.len()),
+        ));
+    }
+    items
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let text = src.string(c, &format!("each entry of {what}"))?;
+            parse(text).map_err(|e| {
+                src.err_in_string(
+                    c.span(),
+                    e.column,
+                    format!("in {what} entry {}: {}", k + 1, e.message),
+                )
+            })
+        })
+        .collect()
+}
+
+fn parse_lie_form(
+    src: &Source<'_>,
+    key: Range<usize>,
+    v: &Spanned<DeValue<'_>>,
+    system: &SystemSpec,
+) -> Result<LieFormSpec, Error> {
+    let DeValue::Table(t) = v.get_ref() else {
+        return Err(src.err(v.span(), "lie_form must be a table [lie_form]"));
+    };
+    let get = |name: &str| t.iter().find(|(k, _)| k.get_ref().as_ref() == name);
+    if let Some((k, _)) = t.iter().find(|(k, _)| {
+        !["state", "coordinates", "fields", "feedback", "inverse"].contains(&k.get_ref().as_ref())
+    }) {
+        return Err(src.err(
+            k.span(),
+            format!(
+                "unknown key '{}' in [lie_form] (expected state, coordinates, fields, feedback or inverse)",
+                k.get_ref().as_ref()
+            ),
+        ));
+    }
+    let n = system.state.len();
+    let need = |name: &str, example: &str| {
+        get(name)
+            .map(|(_, v)| v)
+            .ok_or_else(|| src.err(key.clone(), format!("[lie_form] needs {name} = {example}")))
+    };
+    let state_v = need("state", "[...] (the new coordinates)")?;
+    let state = src.names(state_v, "lie_form state")?;
+    if state.len() != n {
+        return Err(src.err(
+            state_v.span(),
+            format!(
+                "the lie_form state has {} names but the [system] state has {n}",
+                state.len()
+            ),
+        ));
+    }
+    let params: Vec<&String> = system.parameters.iter().map(|p| &p.name).collect();
+    if let Some((i, z)) = state.iter().enumerate().find(|(_, z)| params.contains(z)) {
+        return Err(src.err(
+            src.array(state_v, "lie_form state")?[i].span(),
+            format!("'{z}' is both a lie_form coordinate and a parameter"),
+        ));
+    }
+    let x_vars: Vec<Var> = system
+        .state
+        .iter()
+        .chain(params.iter().copied())
+        .map(|s| Var::new(s))
+        .collect();
+    let z_vars: Vec<Var> = state
+        .iter()
+        .chain(params.iter().copied())
+        .map(|s| Var::new(s))
+        .collect();
+    let n_text = format!("the state has {n} coordinates");
+    let coordinates = expr_list(
+        src,
+        need("coordinates", "[...] (z = F(x))")?,
+        "coordinates",
+        n,
+        &n_text,
+        |t| parse_expr(t, Some(&x_vars)),
+    )?;
+    let fields_v = need("fields", "[[...], ...] (the Lie system in z)")?;
+    let fields = src
+        .array(fields_v, "lie_form fields")?
+        .iter()
+        .enumerate()
+        .map(|(j, f)| {
+            expr_list(
+                src,
+                f,
+                &format!("lie_form field {}", j + 1),
+                n,
+                &n_text,
+                |t| parse_expr(t, Some(&z_vars)),
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if fields.is_empty() {
+        return Err(src.err(fields_v.span(), "lie_form fields is empty"));
+    }
+    let m = fields.len();
+    let feedback = get("feedback")
+        .map(|(_, fv)| {
+            let rows = src.array(fv, "feedback")?;
+            let k = system.fields.len();
+            if rows.len() != k {
+                return Err(src.err(
+                    fv.span(),
+                    format!(
+                        "feedback has {} rows but the [system] has {k} inputs (one row per physical input, one column per lie_form field)",
+                        rows.len()
+                    ),
+                ));
+            }
+            rows.iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    expr_list(
+                        src,
+                        r,
+                        &format!("feedback row {}", i + 1),
+                        m,
+                        &format!("the lie_form has {m} fields"),
+                        |t| parse_expr(t, Some(&x_vars)),
+                    )
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .transpose()?;
+    let inverse = get("inverse")
+        .map(|(_, iv)| {
+            expr_list(src, iv, "inverse", n, &n_text, |t| {
+                parse_numeric(t, Some(&z_vars))
+            })
+        })
+        .transpose()?;
+    let (line, column) = src.locate(key.start);
+    Ok(LieFormSpec {
+        state,
+        coordinates,
+        fields,
+        feedback,
+        inverse,
+        place: (src.file.to_string(), line, column),
     })
 }
 
@@ -487,17 +916,18 @@ fn parse_parameters(
                         format!("'{name}' is not a valid parameter name (expected [A-Za-z_][A-Za-z0-9_]*)"),
                     ));
                 }
-                let text = src.string(val, &format!("the value of the parameter {name}"))?;
-                let p = parse_poly(text, Some(&[])).map_err(|e| {
-                    src.err_in_string(
-                        val.span(),
-                        e.column,
-                        format!("in the value of {name}: {}", e.message),
-                    )
-                })?;
-                let value = p.as_constant().ok_or_else(|| {
-                    src.err(val.span(), format!("the value of {name} must be a number"))
-                })?;
+                let value = match val.get_ref() {
+                    DeValue::Integer(_) | DeValue::Float(_) => {
+                        let raw = src.text.get(val.span()).unwrap_or("").replace('_', "");
+                        SpecParameter::parse_value(&raw).ok_or_else(|| {
+                            src.err(
+                                val.span(),
+                                format!("the value of {name} must be an integer or a decimal"),
+                            )
+                        })?
+                    }
+                    _ => parse_parameter_text(src, name, val)?,
+                };
                 out.push(SpecParameter {
                     name: name.to_string(),
                     value: Some(value),
@@ -511,6 +941,24 @@ fn parse_parameters(
             "parameters must be a list of names [\"l\"] or a table { l = \"1\" }",
         )),
     }
+}
+
+/// A parameter's value written as a string, `l = "1/2"`.
+fn parse_parameter_text(
+    src: &Source<'_>,
+    name: &str,
+    val: &Spanned<DeValue<'_>>,
+) -> Result<Rational, Error> {
+    let text = src.string(val, &format!("the value of the parameter {name}"))?;
+    let p = parse_poly(text, Some(&[])).map_err(|e| {
+        src.err_in_string(
+            val.span(),
+            e.column,
+            format!("in the value of {name}: {}", e.message),
+        )
+    })?;
+    p.as_constant()
+        .ok_or_else(|| src.err(val.span(), format!("the value of {name} must be a number")))
 }
 
 #[cfg(test)]
@@ -642,6 +1090,195 @@ fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
             sys.fields_with(&[]).unwrap()[0][0],
             Expr::parse("x/2").unwrap()
         );
+    }
+
+    const CAR: &str = r#"name = "car"
+[system]
+state = ["x", "y", "theta", "phi"]
+inputs = ["v", "w"]
+periodic = ["theta"]
+fields = [["1", "tan(theta)", "tan(phi)*sec(theta)/l", "0"], ["0", "0", "0", "1"]]
+[system.domain]
+phi = [-1.5, 1.5]
+[system.parameters]
+l = 2.7
+[lie_form]
+state = ["z1", "z2", "z3", "z4"]
+coordinates = ["x", "tan(phi)*sec(theta)^3/l", "tan(theta)", "y"]
+fields = [["1", "0", "z2", "z3"], ["0", "1", "0", "0"]]
+inverse = ["z1", "z4", "atan(z3)", "atan(l*z2/(1 + z3^2)^(3/2))"]
+"#;
+
+    #[test]
+    fn a_control_system_with_its_lie_form() {
+        let s = Spec::parse(CAR, "car.toml").unwrap();
+        let sys = s.system.unwrap();
+        assert_eq!(sys.inputs, ["v", "w"]);
+        assert_eq!(sys.periodic, [2]);
+        assert_eq!(
+            sys.domain,
+            [SpecInterval {
+                coordinate: 3,
+                lower: -1.5,
+                upper: 1.5
+            }]
+        );
+        assert_eq!(sys.parameters[0].value, Some(Rational::new(27, 10)));
+        let lf = s.lie_form.unwrap();
+        assert_eq!(lf.state, ["z1", "z2", "z3", "z4"]);
+        assert_eq!(lf.fields[0][2], Expr::parse("z2").unwrap());
+        assert!(lf.feedback.is_none());
+        assert_eq!(lf.place, ("car.toml".to_string(), 11, 2));
+        let inv = lf.inverse.unwrap();
+        let z = [
+            Var::new("z1"),
+            Var::new("z2"),
+            Var::new("z3"),
+            Var::new("z4"),
+            Var::new("l"),
+        ];
+        assert!(
+            (inv[3].eval(&z, &[0.0, 1.0, 0.0, 0.0, 1.0]) - std::f64::consts::FRAC_PI_4).abs()
+                < 1e-15
+        );
+        // Default input names.
+        let t = "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"x\"]]\n";
+        assert_eq!(
+            Spec::parse(t, "f").unwrap().system.unwrap().inputs,
+            ["u1", "u2"]
+        );
+    }
+
+    #[test]
+    fn control_system_errors_name_the_place() {
+        let cases = [
+            (
+                "inputs = [\"v\", \"w\"]",
+                "inputs = [\"v\"]",
+                "4:10:",
+                "inputs has 1 names",
+            ),
+            (
+                "periodic = [\"theta\"]",
+                "periodic = [\"psi\"]",
+                "5:13:",
+                "'psi' in periodic is not a state",
+            ),
+            ("phi = [-1.5, 1.5]", "phi = [1.5, -1.5]", "8:7:", "empty"),
+            (
+                "phi = [-1.5, 1.5]",
+                "phi = [-1.5]",
+                "8:7:",
+                "[lower, upper]",
+            ),
+            (
+                "phi = [-1.5, 1.5]",
+                "psi = [-1.5, 1.5]",
+                "8:1:",
+                "'psi' in [system.domain]",
+            ),
+            (
+                "phi = [-1.5, 1.5]",
+                "phi = [\"a\", 1]",
+                "8:8:",
+                "finite number",
+            ),
+            ("l = 2.7", "l = true", "10:5:", "must be a string"),
+            (
+                "state = [\"z1\", \"z2\", \"z3\", \"z4\"]",
+                "state = [\"z1\", \"z2\"]",
+                "12:9:",
+                "lie_form state has 2",
+            ),
+            (
+                "state = [\"z1\", \"z2\", \"z3\", \"z4\"]",
+                "state = [\"z1\", \"l\", \"z3\", \"z4\"]",
+                "12:16:",
+                "both a lie_form coordinate and a parameter",
+            ),
+            (
+                "\"tan(theta)\", \"y\"]",
+                "\"tan(theta)\", \"z1\"]",
+                "13:63:",
+                "in coordinates entry 4: unknown name",
+            ),
+            (
+                "\"tan(theta)\", \"y\"]",
+                "\"tan(theta)\"]",
+                "13:15:",
+                "coordinates has 3 entries",
+            ),
+            (
+                "[\"1\", \"0\", \"z2\", \"z3\"]",
+                "[\"1\", \"0\", \"z2\", \"x\"]",
+                "14:29:",
+                "in lie_form field 1 entry 4: unknown name",
+            ),
+            (
+                "\"atan(z3)\"",
+                "\"atan(z3\"",
+                "15:32:",
+                "in inverse entry 3",
+            ),
+            (
+                "inverse =",
+                "feedback = [[\"1\"]]\ninverse =",
+                "15:12:",
+                "feedback has 1 rows but the [system] has 2 inputs",
+            ),
+            (
+                "inverse =",
+                "feedback = [[\"1\"], [\"2\"]]\ninverse =",
+                "15:13:",
+                "feedback row 1 has 1 entries but the lie_form has 2 fields",
+            ),
+            (
+                "inverse =",
+                "invers =",
+                "15:1:",
+                "unknown key 'invers' in [lie_form]",
+            ),
+            ("coordinates =", "coordinatez =", "13:1:", "unknown key"),
+        ];
+        let mut bad = Vec::new();
+        for (from, to, at, msg) in cases {
+            assert!(CAR.contains(from), "{from}");
+            let e = err(&CAR.replacen(from, to, 1));
+            if !(e.starts_with(&format!("f.toml:{at}")) && e.contains(msg)) {
+                bad.push(format!("{to}: {e}"));
+            }
+        }
+        assert!(bad.is_empty(), "{bad:#?}");
+        let e = err("[lie_form]\nstate = [\"z\"]\n");
+        assert!(e.contains("needs a [system]"), "{e}");
+        let e = err(&CAR.replace(
+            "coordinates = [\"x\", \"tan(phi)*sec(theta)^3/l\", \"tan(theta)\", \"y\"]\n",
+            "",
+        ));
+        assert!(
+            e.starts_with("f.toml:11:2:") && e.contains("needs coordinates"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn parameter_values_and_assignments() {
+        assert_eq!(
+            SpecParameter::parse_value(" -0.25 "),
+            Some(Rational::new(-1, 4))
+        );
+        assert_eq!(SpecParameter::parse_value("3"), Some(Rational::from(3)));
+        assert_eq!(SpecParameter::parse_value("1.2.3"), None);
+        assert_eq!(SpecParameter::parse_value("."), None);
+        assert_eq!(SpecParameter::parse_value("-x.5"), None);
+        let e = SpecParameter::parse_assignment("2l=1")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a parameter name"), "{e}");
+        let e = SpecParameter::parse_assignment("l=")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a number"), "{e}");
     }
 
     #[test]

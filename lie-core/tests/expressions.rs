@@ -206,6 +206,49 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// `P(s)` with `s := e(t, u)` has the value of `P` at the value of `e`.
+    #[test]
+    fn substitution_is_composition(tr in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let s = Var::new("s");
+        let p = e("s^2 - 3*s*t + 1/(s^2 + 1)");
+        let map = std::collections::HashMap::from([(s, x.clone())]);
+        let composed = p.substitute(&map).unwrap();
+        let xv = x.eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assume!(xv.is_finite() && xv.abs() < 1e3);
+        let want = xv * xv - 3.0 * xv * t + 1.0 / (xv * xv + 1.0);
+        let got = composed.eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assert!(close(got, want), "{composed}: {got} vs {want}");
+    }
+
+    /// The numeric reading of the same text has the same value.
+    #[test]
+    fn numeric_expressions_agree_with_exact_ones(tr in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let want = x.eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assume!(want.is_finite() && want.abs() < 1e6);
+        let n = lie_core::parse_numeric(&tr.text(), Some(&vars())).unwrap();
+        let got = n.eval(&vars(), &[t, u]);
+        prop_assert!(close(got, want), "{}: {got} vs {want}", tr.text());
+    }
+}
+
+#[test]
+fn substituting_inside_a_function_is_an_error() {
+    let s = Var::new("s");
+    let map = std::collections::HashMap::from([(s, e("t^2"))]);
+    let err = e("sin(s) + s").substitute(&map).unwrap_err();
+    assert!(matches!(err, Error::NotSubstitutable { .. }), "{err}");
+    let map = std::collections::HashMap::from([(s, e("t - t"))]);
+    assert!(matches!(
+        e("1/s").substitute(&map),
+        Err(Error::DivisionByZero { .. })
+    ));
+}
+
 #[test]
 fn the_paper_car_coefficients() {
     // tan(phi) sec(theta), (inp_vf_kin_car), and its derivatives.

@@ -872,3 +872,58 @@ mod tests {
         assert!(matches!(z.powi(-2), Err(Error::DivisionByZero { .. })));
     }
 }
+
+impl Expr {
+    /// `self` with the variables of `map` replaced by expressions
+    /// (`Z(F(x))` for a field `Z` in `z` and a change of coordinates `z =
+    /// F(x)`); variables not in `map` stay.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotSubstitutable`] when a replaced variable appears inside a
+    /// `sin`, `cos` or `exp` atom (an atom of an expression is not an
+    /// [`Expr`]), [`Error::DivisionByZero`] when a denominator becomes
+    /// identically zero, [`Error::PolynomialSize`] past the size limits.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::collections::HashMap;
+    /// use lie_core::{Expr, Var};
+    ///
+    /// let e = |s: &str| Expr::parse(s).unwrap();
+    /// let map = HashMap::from([(Var::new("z"), e("tan(th)"))]);
+    /// assert_eq!(e("1 + z^2").substitute(&map).unwrap(), e("sec(th)^2"));
+    /// ```
+    pub fn substitute(&self, map: &HashMap<Var, Expr>) -> Result<Expr, Error> {
+        let poly = |p: &Poly| -> Result<Expr, Error> {
+            let mut acc = Expr::zero();
+            for (m, c) in p.terms() {
+                let mut t = Expr::constant(c.clone());
+                for &(v, e) in m.pairs() {
+                    if let Some((_, x, _)) = parse_scaled_atom(v) {
+                        if map.contains_key(&x) {
+                            return Err(Error::NotSubstitutable {
+                                expression: self.to_string(),
+                                variable: x.name().to_string(),
+                            });
+                        }
+                    }
+                    let base = map
+                        .get(&v)
+                        .cloned()
+                        .unwrap_or_else(|| Expr::from_poly(Poly::var(v)));
+                    t = t.checked_mul(&base.powi(e as i32)?)?;
+                }
+                acc = &acc + &t;
+                acc.check_size()?;
+            }
+            Ok(acc)
+        };
+        let mut den = Expr::one();
+        for (f, k) in &self.den {
+            den = den.checked_mul(&poly(f)?.powi(*k as i32)?)?;
+        }
+        poly(&self.num)?.div(&den)
+    }
+}

@@ -131,6 +131,18 @@ trait Value: Sized {
     fn powi(&self, e: i32) -> Result<Self, String>;
     /// The polynomial, if this is one.
     fn poly(&self) -> Option<Poly>;
+    /// Functions read beyond [`FUNCTIONS`] (numeric values only).
+    const EXTRA_FUNCTIONS: &'static [&'static str] = &[];
+    /// `name(arg)` for any argument, when the value evaluates functions
+    /// itself (numeric values); `None`: the exact rules of [`Parser::function`].
+    fn apply(_name: &str, _arg: &Self) -> Option<Self> {
+        None
+    }
+    /// `self^e` for an exponent that is an expression in parentheses
+    /// (fractional powers, numeric values only); `None`: not supported.
+    fn powf(&self, _e: &Self) -> Option<Self> {
+        None
+    }
 }
 
 /// The ring operations of a [`Value`], by the type's own operators.
@@ -383,6 +395,18 @@ impl<'a> Parser<'a> {
             if neg {
                 self.bump();
             }
+            if self.peek() == &Tok::Op('(') {
+                let ecol = self.col();
+                let e: V = self.atom()?;
+                let e = if neg { e.neg() } else { e };
+                return base.powf(&e).ok_or_else(|| {
+                    self.err_at(
+                        ecol,
+                        "'('".into(),
+                        "expected an integer exponent after '^' (fractional powers are read only where values are numeric, as in a lie_form inverse)",
+                    )
+                });
+            }
             match self.peek().clone() {
                 Tok::Num(s) => {
                     let e: i32 = s
@@ -413,6 +437,13 @@ impl<'a> Parser<'a> {
         let col = self.col();
         let found = describe(self.peek());
         let arg: V = self.nested(Self::expr)?;
+        if let Some(v) = V::apply(name, &arg) {
+            if self.peek() != &Tok::Op(')') {
+                return Err(self.err_here(format!("expected ')' to close {name}(...)")));
+            }
+            self.bump();
+            return Ok(v);
+        }
         let linear = arg.poly().and_then(|p| {
             let vars = p.variables();
             let [x] = vars.as_slice() else { return None };
@@ -483,10 +514,15 @@ impl<'a> Parser<'a> {
                 Ok(V::constant(c))
             }
             Tok::Name(s) if self.toks[self.pos + 1].0 == Tok::Op('(') => {
-                if !FUNCTIONS.contains(&s.as_str()) {
+                if !FUNCTIONS.contains(&s.as_str()) && !V::EXTRA_FUNCTIONS.contains(&s.as_str()) {
+                    let all: Vec<&str> = FUNCTIONS
+                        .iter()
+                        .chain(V::EXTRA_FUNCTIONS)
+                        .copied()
+                        .collect();
                     return Err(self.err_here(format!(
                         "unknown function '{s}' (the functions are {})",
-                        FUNCTIONS.join(", ")
+                        all.join(", ")
                     )));
                 }
                 self.function(&s)
@@ -576,6 +612,136 @@ pub fn parse_expr(text: &str, allowed: Option<&[Var]>) -> Result<Expr, ParseErro
     parse_value(text, allowed)
 }
 
+/// A numeric expression: the expression syntax plus `atan`, `sqrt`
+/// and fractional powers `a^(p/q)` of any argument, for evaluation in
+/// `f64` only (no canonical form, no zero test). A `lie_form`'s inverse
+/// change of coordinates is one ([`parse_numeric`]).
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{Var, parse_numeric};
+///
+/// let z = [Var::new("z2"), Var::new("z3")];
+/// let phi = parse_numeric("atan(z2/(1 + z3^2)^(3/2))", Some(&z)).unwrap();
+/// let v = phi.eval(&z, &[0.5, 0.0]);
+/// assert!((v - 0.5f64.atan()).abs() < 1e-15);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumericExpr(Node);
+
+#[derive(Clone, Debug, PartialEq)]
+enum Node {
+    Const(f64),
+    Poly(Poly),
+    Neg(Box<Node>),
+    Bin(char, Box<Node>, Box<Node>),
+    Powi(Box<Node>, i32),
+    Func(&'static str, Box<Node>),
+}
+
+impl NumericExpr {
+    /// The value at `values` of the variables `vars` (a variable not in
+    /// `vars` is NaN).
+    pub fn eval(&self, vars: &[Var], values: &[f64]) -> f64 {
+        fn go(n: &Node, vars: &[Var], values: &[f64]) -> f64 {
+            match n {
+                Node::Const(c) => *c,
+                Node::Poly(p) => p.eval_with(|v| {
+                    vars.iter()
+                        .position(|w| *w == v)
+                        .map_or(f64::NAN, |i| values[i])
+                }),
+                Node::Neg(a) => -go(a, vars, values),
+                Node::Bin(op, a, b) => {
+                    let (a, b) = (go(a, vars, values), go(b, vars, values));
+                    match op {
+                        '+' => a + b,
+                        '-' => a - b,
+                        '*' => a * b,
+                        '/' => a / b,
+                        _ => a.powf(b),
+                    }
+                }
+                Node::Powi(a, e) => go(a, vars, values).powi(*e),
+                Node::Func(f, a) => {
+                    let a = go(a, vars, values);
+                    match *f {
+                        "sin" => a.sin(),
+                        "cos" => a.cos(),
+                        "tan" => a.tan(),
+                        "sec" => a.cos().recip(),
+                        "exp" => a.exp(),
+                        "atan" => a.atan(),
+                        _ => a.sqrt(),
+                    }
+                }
+            }
+        }
+        go(&self.0, vars, values)
+    }
+}
+
+fn bin(op: char, a: &NumericExpr, b: &NumericExpr) -> NumericExpr {
+    NumericExpr(Node::Bin(op, Box::new(a.0.clone()), Box::new(b.0.clone())))
+}
+
+impl Value for NumericExpr {
+    const EXPRESSIONS: bool = true;
+    const EXTRA_FUNCTIONS: &'static [&'static str] = &["atan", "sqrt"];
+    fn constant(c: Rational) -> Self {
+        NumericExpr(Node::Const(c.to_f64()))
+    }
+    fn from_poly(p: Poly) -> Self {
+        NumericExpr(Node::Poly(p))
+    }
+    fn add(&self, o: &Self) -> Self {
+        bin('+', self, o)
+    }
+    fn sub(&self, o: &Self) -> Self {
+        bin('-', self, o)
+    }
+    fn checked_mul(&self, o: &Self) -> Result<Self, crate::Error> {
+        Ok(bin('*', self, o))
+    }
+    fn check_size(&self) -> Result<(), crate::Error> {
+        Ok(())
+    }
+    fn neg(&self) -> Self {
+        NumericExpr(Node::Neg(Box::new(self.0.clone())))
+    }
+    fn div(&self, o: &Self) -> Result<Self, String> {
+        Ok(bin('/', self, o))
+    }
+    fn powi(&self, e: i32) -> Result<Self, String> {
+        Ok(NumericExpr(Node::Powi(Box::new(self.0.clone()), e)))
+    }
+    fn poly(&self) -> Option<Poly> {
+        None
+    }
+    fn apply(name: &str, arg: &Self) -> Option<Self> {
+        let f = FUNCTIONS
+            .iter()
+            .chain(Self::EXTRA_FUNCTIONS)
+            .find(|f| **f == name)?;
+        Some(NumericExpr(Node::Func(f, Box::new(arg.0.clone()))))
+    }
+    fn powf(&self, e: &Self) -> Option<Self> {
+        Some(bin('^', self, e))
+    }
+}
+
+/// Parses a [`NumericExpr`]: the expression syntax with `atan`, `sqrt`
+/// and fractional powers `a^(p/q)`, every function of any argument; when
+/// `allowed` is given, every name must be one of those variables.
+///
+/// # Errors
+///
+/// A [`ParseError`] with the column of the offending token.
+pub fn parse_numeric(text: &str, allowed: Option<&[Var]>) -> Result<NumericExpr, ParseError> {
+    parse_value(text, allowed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -618,6 +784,29 @@ mod tests {
             assert_eq!(e.column, col, "{text}: {e}");
             assert!(e.to_string().contains(msg), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn numeric_expressions() {
+        let v = [Var::new("a"), Var::new("b")];
+        let n = |s: &str| parse_numeric(s, Some(&v)).unwrap().eval(&v, &[0.25, 4.0]);
+        assert!((n("atan(a) + sqrt(b)") - (0.25f64.atan() + 2.0)).abs() < 1e-15);
+        assert!((n("b^(3/2)") - 8.0).abs() < 1e-14);
+        assert!((n("b^-(1/2)") - 0.5).abs() < 1e-15);
+        assert!(
+            (n("sin(a*b) + tan(a) + sec(a) + exp(-b) - 1/b^2")
+                - (1f64.sin() + 0.25f64.tan() + 1.0 / 0.25f64.cos() + (-4f64).exp() - 1.0 / 16.0))
+                .abs()
+                < 1e-14
+        );
+        let e = parse_numeric("log(a)", Some(&v)).unwrap_err();
+        assert!(e.message.contains("atan, sqrt"), "{e}");
+        let e = parse_numeric("a + c", Some(&v)).unwrap_err();
+        assert_eq!(e.column, 5);
+        // Exact expressions still refuse fractional powers and atan.
+        let e = parse_expr("a^(1/2)", None).unwrap_err();
+        assert!(e.message.contains("fractional"), "{e}");
+        assert!(parse_expr("atan(a)", None).is_err());
     }
 
     #[test]
