@@ -9,6 +9,7 @@
 //! | I want to … | start at … |
 //! |---|---|
 //! | pick a system by its command-line name | [`system_by_name`] |
+//! | a system from a name or a spec file, with `--param` values | [`resolve_system`], [`SpecSystem`] ([`SpecSystem::algebra`], [`SpecSystem::feedback_matrix`]) |
 //! | use the Brockett integrator | [`Brockett`] |
 //! | use the planar rigid body with two oscillators (`R^2 x S^1`) | [`RigidBody`] |
 //! | use the kinematic car, its feedback and chained coordinates | [`KinematicCar`], [`CarGeometry`], [`chained_coordinates`], [`new_input_fields`] |
@@ -86,8 +87,8 @@ pub use error::{NoExact, ParameterError, SystemError};
 pub use lie_reduction::{ControlSegment, Controls, ControlsError, Input, InputKind};
 pub use lie_system::LieSystem;
 pub use models::{
-    Brockett, CarGeometry, Chained, KinematicCar, Riccati, RigidBody, Unicycle, UnicycleAction,
-    chained_coordinates, new_input_fields,
+    Brockett, CarGeometry, Chained, KinematicCar, Riccati, RigidBody, SpecSystem, Unicycle,
+    UnicycleAction, chained_coordinates, new_input_fields,
 };
 pub use optimal::{
     LocalOptimality, OptimalOptions, OptimalResult, OptimalSteerer, ReducedSolution,
@@ -140,4 +141,50 @@ pub fn system_by_name(name: &str, wheelbase: f64) -> Result<Box<dyn ControlSyste
             }
         },
     })
+}
+
+/// The system of a command-line argument: a built-in name
+/// ([`system_by_name`], the car with wheelbase `wheelbase`) or the path
+/// of a spec file ([`SpecSystem::from_file`]) with parameter values
+/// `params` (as `--param NAME=VALUE` gives them,
+/// [`lie_core::SpecParameter::parse_assignment`]).
+///
+/// # Errors
+///
+/// [`SystemError::UnknownSystem`] for a name that is neither built in nor
+/// a file; the errors of [`system_by_name`] and [`SpecSystem::new`];
+/// [`lie_core::Error::Spec`] for parameters given to a built-in system.
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{SystemError, resolve_system};
+///
+/// assert_eq!(resolve_system("brockett", 1.0, &[]).unwrap().state_names().len(), 3);
+/// assert!(matches!(resolve_system("no-such.toml", 1.0, &[]), Err(SystemError::UnknownSystem { .. })));
+/// ```
+pub fn resolve_system(
+    name_or_path: &str,
+    wheelbase: f64,
+    params: &[(String, lie_core::Rational)],
+) -> Result<Box<dyn ControlSystem>, SystemError> {
+    match system_by_name(name_or_path, wheelbase) {
+        Err(SystemError::UnknownSystem { .. }) if std::path::Path::new(name_or_path).is_file() => {
+            Ok(Box::new(SpecSystem::from_file(
+                std::path::Path::new(name_or_path),
+                params,
+            )?))
+        }
+        Ok(_) if !params.is_empty() => Err(lie_core::Error::Spec {
+            file: "the command line".into(),
+            line: 1,
+            column: 1,
+            text: params[0].0.clone(),
+            message: format!(
+                "the built-in system '{name_or_path}' takes no --param (the car's wheelbase is --wheelbase); parameters belong to spec files"
+            ),
+        }
+        .into()),
+        other => other,
+    }
 }

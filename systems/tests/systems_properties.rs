@@ -39,6 +39,9 @@ use lie_systems::{
     Trajectory, Unicycle, chained_coordinates, new_input_fields, simulate, system_by_name,
     wrap_angle,
 };
+#[path = "spec_systems/mod.rs"]
+mod spec_systems;
+
 use num_dual::Dual64;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;

@@ -6,6 +6,7 @@ mod car;
 mod chained;
 mod riccati;
 mod rigid_body;
+mod spec;
 mod unicycle;
 
 pub use brockett::Brockett;
@@ -15,4 +16,5 @@ pub use riccati::Riccati;
 #[cfg(test)]
 pub(crate) use riccati::{constant_segments, locate_constant};
 pub use rigid_body::RigidBody;
+pub use spec::SpecSystem;
 pub use unicycle::{Unicycle, UnicycleAction};
