@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use lie_core::{Rational, Spec, Var};
+use lie_core::{LieAlgebra, Rational, Spec, SpecParameter, Var};
 use lie_homogeneous::{VectorField, lie_closure};
 
 use crate::algebra_cmd::{Analysis, BracketEntry};
@@ -64,15 +64,7 @@ pub(crate) fn system_fields(
         text: String::new(),
         message: "the spec has no [system] table with state and fields".into(),
     })?;
-    let values = params
-        .iter()
-        .map(|p| {
-            let (name, value) = p.split_once('=').ok_or_else(|| {
-                CliError::Usage(format!("--param {p}: expected NAME=VALUE, e.g. l=1/2"))
-            })?;
-            Ok((name.trim().to_string(), exact_number(value, "--param")?))
-        })
-        .collect::<Result<Vec<_>, CliError>>()?;
+    let values = parse_params(params)?;
     let state: Vec<Var> = system.state.iter().map(|s| Var::new(s)).collect();
     let fields = system
         .fields_with(&values)?
@@ -85,29 +77,41 @@ pub(crate) fn system_fields(
 /// A number given on the command line, exactly: an integer, `p/q`, or a
 /// decimal such as `-0.25` (read as the rational it denotes).
 pub(crate) fn exact_number(text: &str, flag: &str) -> Result<Rational, CliError> {
-    let t = text.trim();
-    let bad = || {
+    SpecParameter::parse_value(text).ok_or_else(|| {
         CliError::Usage(format!(
             "{flag}: '{text}' is not a number (integer, p/q or decimal)"
         ))
-    };
-    if let Some((int, frac)) = t.split_once('.') {
-        let neg = int.starts_with('-');
-        let digits = int.trim_start_matches(['-', '+']);
-        if frac.is_empty() || frac.len() > 18 || !frac.bytes().all(|b| b.is_ascii_digit()) {
-            return Err(bad());
+    })
+}
+
+/// The values of `--param NAME=VALUE` arguments.
+pub(crate) fn parse_params(params: &[String]) -> Result<Vec<(String, Rational)>, CliError> {
+    params
+        .iter()
+        .map(|p| Ok(SpecParameter::parse_assignment(p)?))
+        .collect()
+}
+
+/// The algebra of a command-line argument: a built-in name or a spec's
+/// basis, or for a spec with a `[system]` and no basis the system's
+/// algebra ([`lie_systems::SpecSystem::algebra`]).
+pub(crate) fn algebra_of(arg: &str, params: &[String]) -> Result<LieAlgebra, CliError> {
+    let path = Path::new(arg);
+    if !lie_core::catalogue::is_builtin_name(arg) && path.is_file() {
+        let spec = Spec::from_file(path)?;
+        if spec.algebra.is_none() && spec.system.is_some() {
+            return Ok(lie_systems::SpecSystem::algebra(
+                &spec,
+                &parse_params(params)?,
+            )?);
         }
-        let whole: Rational = if digits.is_empty() {
-            Rational::ZERO
-        } else {
-            digits.parse().map_err(|_| bad())?
-        };
-        let f: Rational = frac.parse().map_err(|_| bad())?;
-        let scale = Rational::from(10).pow(frac.len() as i32).ok_or_else(bad)?;
-        let v = &whole + &(&f / &scale);
-        return Ok(if neg { -v } else { v });
     }
-    t.parse().map_err(|_| bad())
+    if !params.is_empty() {
+        return Err(CliError::Usage(format!(
+            "--param applies to the [system] of a spec file; '{arg}' defines an algebra by its basis"
+        )));
+    }
+    Ok(lie_core::resolve_algebra(arg)?)
 }
 
 /// Runs the command.

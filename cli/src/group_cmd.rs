@@ -10,7 +10,8 @@ use crate::{CliError, emit, print_json};
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// A built-in algebra name or a TOML spec file (must be nilpotent for
-    /// exact laws).
+    /// exact laws): its basis, or the algebra of its `[system]` (the
+    /// closure of the fields, or of the `lie_form` fields).
     pub algebra: String,
     /// Coordinates of the first kind (exp of a sum) or of the second kind
     /// (product of exponentials, in the written order).
@@ -20,6 +21,10 @@ pub struct Args {
     /// `a3,a1,a2,a4` (default: basis order).
     #[arg(long, value_delimiter = ',')]
     pub order: Option<Vec<String>>,
+    /// A value for a parameter of a spec system, e.g. `--param l=1/2`
+    /// (repeatable; overrides the spec's value).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
     /// Print JSON: product, inverse, adjoint, right_trivialized (and
     /// left_trivialized, to_first_kind, from_first_kind).
     #[arg(long)]
@@ -59,7 +64,7 @@ fn matrix(m: &[Vec<lie_core::Poly>]) -> Vec<Vec<String>> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = lie_core::resolve_algebra(&args.algebra)?;
+    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params)?;
     let coords = match (args.coords, &args.order) {
         (Kind::First, Some(_)) => {
             return Err(CliError::Usage(

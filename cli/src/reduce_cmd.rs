@@ -12,7 +12,9 @@ use crate::{CliError, emit, print_json};
 /// Arguments of `lie reduce`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A built-in algebra name or a TOML spec file (nilpotent).
+    /// A built-in algebra name or a TOML spec file (nilpotent): its basis,
+    /// or the algebra of its `[system]` (the closure of the fields, or of
+    /// the `lie_form` fields).
     pub algebra: String,
     /// The basis elements spanning the subalgebra h of the subgroup H.
     #[arg(long, value_delimiter = ',', required = true)]
@@ -23,6 +25,10 @@ pub struct Args {
     /// The basis elements with non-zero controls b_a (default: all).
     #[arg(long, value_delimiter = ',')]
     pub inputs: Option<Vec<String>>,
+    /// A value for a parameter of a spec system, e.g. `--param l=1/2`
+    /// (repeatable; overrides the spec's value).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
     /// Print JSON: quotient_coordinates, action, fundamental_fields,
     /// quotient_system, subgroup_coordinates, subgroup_system.
     #[arg(long)]
@@ -52,7 +58,7 @@ fn strings(v: &[lie_core::Poly]) -> Vec<String> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = lie_core::resolve_algebra(&args.algebra)?;
+    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params)?;
     let coords = match args.coords {
         Kind::First => Coordinates::First,
         Kind::Second => Coordinates::second(g.dim()),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use lie_systems::{
-    Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, simulate, system_by_name,
+    Controls, InputKind, Method, SimOptions, plot_car_path, plot_states, resolve_system, simulate,
 };
 
 use crate::{CliError, emit, print_json};
@@ -14,7 +14,8 @@ use crate::{CliError, emit, print_json};
 /// Arguments of `lie simulate`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// brockett, rigid-body, kinematic-car, chained:N, unicycle or riccati.
+    /// brockett, rigid-body, kinematic-car, chained:N, unicycle, riccati,
+    /// or a TOML spec file with a `[system]`.
     pub system: String,
     /// The initial state, comma separated.
     #[arg(
@@ -41,6 +42,10 @@ pub struct Args {
     /// Relative tolerance of the direct method.
     #[arg(long, default_value_t = 1e-12)]
     pub rtol: f64,
+    /// A value for a parameter of a spec system, e.g. `--param l=2.7`
+    /// (repeatable; overrides the spec's value).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
     /// The car's wheelbase.
     #[arg(long, default_value_t = 1.0)]
     pub wheelbase: f64,
@@ -83,7 +88,8 @@ struct Output<'a> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let system = system_by_name(&args.system, args.wheelbase)?;
+    let params = crate::closure_cmd::parse_params(&args.params)?;
+    let system = resolve_system(&args.system, args.wheelbase, &params)?;
     let text = std::fs::read_to_string(&args.controls).map_err(|e| {
         CliError::Usage(format!(
             "cannot read the controls file '{}': {e}",

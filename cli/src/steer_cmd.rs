@@ -3,14 +3,15 @@
 
 use serde::Serialize;
 
-use lie_systems::{OptimalOptions, SteerOptions, steer, steer_optimal, system_by_name};
+use lie_systems::{OptimalOptions, SteerOptions, resolve_system, steer, steer_optimal};
 
 use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie steer`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// brockett, rigid-body, kinematic-car, chained:N, unicycle.
+    /// brockett, rigid-body, kinematic-car, chained:N, unicycle, or a TOML
+    /// spec file with a `[system]` (nilpotent, or with a `lie_form`).
     pub system: String,
     /// The start state, comma separated.
     #[arg(
@@ -28,6 +29,10 @@ pub struct Args {
         required = true
     )]
     pub to: Vec<f64>,
+    /// A value for a parameter of a spec system, e.g. `--param l=2.7`
+    /// (repeatable; overrides the spec's value).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
     /// The car's wheelbase.
     #[arg(long, default_value_t = 1.0)]
     pub wheelbase: f64,
@@ -75,7 +80,8 @@ fn run_optimal(args: &Args) -> Result<(), CliError> {
             "--bound does not apply to --optimal (the horizon sets the speed)".into(),
         ));
     }
-    let system = system_by_name(&args.system, args.wheelbase)?;
+    let params = crate::closure_cmd::parse_params(&args.params)?;
+    let system = resolve_system(&args.system, args.wheelbase, &params)?;
     let opts = OptimalOptions {
         horizon: args.horizon.unwrap_or(1.0),
         ..OptimalOptions::default()
@@ -129,7 +135,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.optimal {
         return run_optimal(args);
     }
-    let system = system_by_name(&args.system, args.wheelbase)?;
+    let params = crate::closure_cmd::parse_params(&args.params)?;
+    let system = resolve_system(&args.system, args.wheelbase, &params)?;
     let opts = SteerOptions {
         bound: args.bound,
         ..SteerOptions::default()

@@ -9,7 +9,9 @@ use crate::{CliError, emit, print_json};
 /// Arguments of `lie wei-norman`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A built-in algebra name or a TOML spec file (nilpotent).
+    /// A built-in algebra name or a TOML spec file (nilpotent): its basis,
+    /// or the algebra of its `[system]` (the closure of the fields, or of
+    /// the `lie_form` fields).
     pub algebra: String,
     /// The order of the factorisation g = prod exp(-v_a a_a), as basis
     /// names (default: basis order; `auto` for an adapted order).
@@ -18,6 +20,10 @@ pub struct Args {
     /// The basis elements with non-zero controls b_a (default: all).
     #[arg(long, value_delimiter = ',')]
     pub inputs: Option<Vec<String>>,
+    /// A value for a parameter of a spec system, e.g. `--param l=1/2`
+    /// (repeatable; overrides the spec's value).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
     /// Print JSON: order, equations, quadratures (and solution: the closed
     /// form for piecewise-constant controls).
     #[arg(long)]
@@ -52,7 +58,7 @@ pub fn name_list(list: &[String]) -> Vec<&str> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = lie_core::resolve_algebra(&args.algebra)?;
+    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params)?;
     if !g.is_nilpotent() {
         return closed_form(args, &g);
     }

@@ -648,3 +648,164 @@ fn controllability_errors_name_the_place() {
     assert_eq!(code, 1);
     assert!(err.contains("'x' is not a number"), "{err}");
 }
+
+/// A system the catalogue does not have, from its spec file through every
+/// command: the trailer (derived feedback, Newton inverse).
+#[test]
+fn a_spec_system_through_every_command() {
+    let trailer = example("systems/trailer.toml");
+    let controls = example("systems/controls-trailer.json");
+    let exact = json(&[
+        "simulate",
+        &trailer,
+        "--x0",
+        "0,0,0,0",
+        "--controls",
+        &controls,
+        "--samples",
+        "10",
+        "--json",
+    ]);
+    let direct = json(&[
+        "simulate",
+        &trailer,
+        "--x0",
+        "0,0,0,0",
+        "--controls",
+        &controls,
+        "--method",
+        "direct",
+        "--samples",
+        "10",
+        "--json",
+    ]);
+    assert_eq!(
+        exact["state_names"],
+        serde_json::json!(["x", "y", "theta", "psi"])
+    );
+    for (a, b) in exact["final"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(direct["final"].as_array().unwrap())
+    {
+        assert!(
+            (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-8,
+            "{exact} vs {direct}"
+        );
+    }
+    let s = json(&[
+        "steer",
+        &trailer,
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "1,0.4,0.2,-0.1",
+        "--json",
+    ]);
+    assert!(s["error"].as_f64().unwrap() < 1e-8, "{s}");
+    // A hitch twice as long: --param.
+    let (code, out, err) = lie(&[
+        "steer",
+        &trailer,
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "1,0.4,0.2,-0.1",
+        "--param",
+        "d=2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("trailer steered exactly"), "{out}");
+    // Its algebra: the closure of the chained form (the lie_form fields).
+    let g = json(&["wei-norman", &trailer, "--json"]);
+    assert_eq!(g["order"].as_array().unwrap().len(), 4, "{g}");
+    let (code, out, err) = lie(&["reduce", &trailer, "--subgroup", "X4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("X4"), "{out}");
+    let (code, _, err) = lie(&["group", &trailer, "--coords", "second"]);
+    assert_eq!(code, 0, "{err}");
+    let car = example("systems/kinematic-car.toml");
+    let v = json(&[
+        "simulate",
+        &car,
+        "--x0",
+        "0,0,0.1,0",
+        "--controls",
+        &example("controls-car.json"),
+        "--param",
+        "l=2.7",
+        "--json",
+    ]);
+    let w = json(&[
+        "simulate",
+        "kinematic-car",
+        "--wheelbase",
+        "2.7",
+        "--x0",
+        "0,0,0.1,0",
+        "--controls",
+        &example("controls-car.json"),
+        "--json",
+    ]);
+    for (a, b) in v["final"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(w["final"].as_array().unwrap())
+    {
+        assert!(
+            (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-10,
+            "{v} vs {w}"
+        );
+    }
+}
+
+#[test]
+fn spec_system_errors() {
+    let nc = example("not-closing.toml");
+    let dir = std::env::temp_dir().join(format!("lie-cli-spec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let u = dir.join("u.json");
+    std::fs::write(&u, r#"{"segments": [{"duration": 1.0, "u": [1.0, 0.5]}]}"#).unwrap();
+    let u = u.display().to_string();
+    let (code, _, err) = lie(&["simulate", &nc, "--x0", "1,1", "--controls", &u]);
+    assert_eq!(code, 1);
+    assert!(err.contains("use --method direct"), "{err}");
+    let (code, _, err) = lie(&[
+        "simulate",
+        &nc,
+        "--x0",
+        "1,1",
+        "--controls",
+        &u,
+        "--method",
+        "direct",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let trailer = example("systems/trailer.toml");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--x0", "0,0,0"], "length 4"),
+        (&["--x0", "0,0,2,0"], "outside the domain"),
+        (
+            &["--x0", "0,0,0,0", "--param", "q=1"],
+            "'q' is not a parameter",
+        ),
+        (
+            &["--x0", "0,0,0,0", "--param", "d=x"],
+            "'x' is not a number",
+        ),
+        (&["--x0", "0,0,0,0", "--param", "d"], "NAME=VALUE"),
+    ];
+    for (extra, msg) in cases {
+        let mut args = vec!["simulate", trailer.as_str(), "--controls", &u];
+        args.extend_from_slice(extra);
+        let (code, _, err) = lie(&args);
+        assert_eq!(code, 1, "{args:?}");
+        assert!(err.contains(msg), "{args:?}: {err}");
+    }
+    let (code, _, err) = lie(&["steer", &nc, "--from", "0,0", "--to", "1,1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("exact steering is not available"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -197,8 +197,8 @@ impl SpecSystem {
     }
 
     /// The system's algebra: the closure of the `[system]` fields when
-    /// they close, otherwise that of the `lie_form` fields, named by the
-    /// spec.
+    /// they close (on a nilpotent algebra, if there is a `lie_form`),
+    /// otherwise that of the `lie_form` fields, named by the spec.
     ///
     /// # Errors
     ///
@@ -214,8 +214,9 @@ impl SpecSystem {
             .map(|f| VectorField::new(&state, f))
             .collect::<Result<_, _>>()?;
         match (lie_closure(&fields, MAX_CLOSURE), &spec.lie_form) {
-            (Ok(c), _) => Ok(c.algebra.renamed(&spec.name)),
-            (Err(HomogeneousError::NotClosed { .. }), Some(lf)) => {
+            (Ok(c), None) => Ok(c.algebra.renamed(&spec.name)),
+            (Ok(c), Some(_)) if c.algebra.is_nilpotent() => Ok(c.algebra.renamed(&spec.name)),
+            (Ok(_) | Err(HomogeneousError::NotClosed { .. }), Some(lf)) => {
                 let values = sys.parameter_values(params)?;
                 let z: Vec<Var> = lf.state.iter().map(|s| Var::new(s)).collect();
                 let zf: Vec<VectorField> = lf
