@@ -228,7 +228,7 @@ def group(name_or_spec: NameOrPath, coords: str = "first", order: Optional[Seque
     """The group of an algebra in coordinates of the first or second kind."""
 
 def system(name_or_spec_path: NameOrPath, **params: Any) -> System:
-    """The control system of a name (``wheelbase=`` for the kinematic car)."""
+    """The control system of a name (``wheelbase=`` for the kinematic car) or of a spec file (its parameters as keywords, or ``params={...}``)."""
 
 def wei_norman(
     name_or_spec: NameOrPath,

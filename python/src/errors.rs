@@ -99,8 +99,6 @@ pub(crate) enum Kind {
     Parameter,
     /// `IntegrationError`.
     Integration,
-    /// `NotAvailableError`.
-    NotAvailable,
     /// `LieError` itself.
     Other,
 }
@@ -117,7 +115,6 @@ impl Kind {
             Kind::NoSolution => NoSolutionError::new_err(m),
             Kind::Parameter => ParameterError::new_err(m),
             Kind::Integration => IntegrationError::new_err(m),
-            Kind::NotAvailable => NotAvailableError::new_err(m),
             Kind::Other => LieError::new_err(m),
         }
     }

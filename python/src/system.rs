@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use lie_reduction::Controls as LibControls;
 use lie_systems::{
     ControlSystem, InputKind, Method, OptimalOptions, SimOptions, SteerOptions, SystemError, batch,
-    simulate, steer, steer_optimal, system_by_name,
+    resolve_system, simulate, steer, steer_optimal,
 };
 
 use crate::controls::{Controls, controls_of};
@@ -330,11 +330,13 @@ impl System {
 
 /// The control system of a name: `brockett`, `rigid-body`,
 /// `kinematic-car` (parameter `wheelbase`, default 1), `chained:N`,
-/// `unicycle`, `riccati`.
+/// `unicycle`, `riccati`; or of a spec file with a `[system]`, whose
+/// parameters are given as keywords (`l=2.7`, or `params={"l": 2.7}`;
+/// numbers or strings such as `"1/2"`, read exactly).
 ///
-/// Raises `SpecError` for an unknown name (`NotAvailableError` for a spec
-/// file, which this build cannot read as a system), `ParameterError` for a
-/// parameter out of range or not known.
+/// Raises `SpecError` for an unknown name, a spec error or a parameter
+/// the spec does not declare, `ParameterError` for a parameter out of
+/// range or not known.
 #[pyfunction]
 #[pyo3(signature = (name_or_spec_path, **params))]
 pub(crate) fn system(
@@ -342,31 +344,56 @@ pub(crate) fn system(
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<System> {
     let name = name_or_path(name_or_spec_path)?;
+    let is_file = std::path::Path::new(&name).is_file()
+        && matches!(
+            lie_systems::system_by_name(&name, 1.0),
+            Err(SystemError::UnknownSystem { .. })
+        );
     let mut wheelbase = 1.0;
+    let mut values: Vec<(String, lie_core::Rational)> = Vec::new();
+    let mut take = |key: String, v: &Bound<'_, PyAny>| -> PyResult<()> {
+        if is_file {
+            let text = match v.extract::<String>() {
+                Ok(s) => s,
+                Err(_) => v
+                    .extract::<f64>()
+                    .map_err(|_| {
+                        Kind::Parameter.err(format!("the parameter {key} must be a number"))
+                    })?
+                    .to_string(),
+            };
+            let (n, q) = lie_core::SpecParameter::parse_assignment(&format!("{key}={text}"))
+                .map_err(py_err)?;
+            values.push((n, q));
+            return Ok(());
+        }
+        match key.as_str() {
+            "wheelbase" => {
+                wheelbase = v
+                    .extract::<f64>()
+                    .map_err(|_| Kind::Parameter.err("the wheelbase must be a number"))?;
+                Ok(())
+            }
+            other => Err(Kind::Parameter.err(format!(
+                "unknown parameter '{other}' (systems take: wheelbase, for kinematic-car; spec files take their [system] parameters)"
+            ))),
+        }
+    };
     if let Some(p) = params {
         for (k, v) in p.iter() {
             let key: String = k.extract()?;
-            match key.as_str() {
-                "wheelbase" => {
-                    wheelbase = v
-                        .extract::<f64>()
-                        .map_err(|_| Kind::Parameter.err("the wheelbase must be a number"))?;
-                }
-                other => {
-                    return Err(Kind::Parameter.err(format!(
-                        "unknown parameter '{other}' (systems take: wheelbase, for kinematic-car)"
-                    )));
+            if key == "params" {
+                if let Ok(d) = v.cast::<PyDict>() {
+                    for (k2, v2) in d.iter() {
+                        take(k2.extract()?, &v2)?;
+                    }
+                    continue;
                 }
             }
+            take(key, &v)?;
         }
     }
-    match system_by_name(&name, wheelbase) {
-        Ok(sys) => Ok(System { sys }),
-        Err(SystemError::UnknownSystem { .. }) if std::path::Path::new(&name).is_file() => {
-            Err(Kind::NotAvailable.err(format!(
-                "'{name}' is a file: systems from spec files are not available in this build of the library (its algebra is: liesys.algebra('{name}'))"
-            )))
-        }
-        Err(e) => Err(py_err(e)),
-    }
+    resolve_system(&name, wheelbase, &values)
+        .map(|sys| System { sys })
+        .map_err(py_err)
 }

@@ -156,8 +156,10 @@ def test_errors(tmp_path, examples):
         liesys.system("kinematic-car", wheelbase=-1.0)
     with pytest.raises(liesys.ParameterError, match="unknown parameter"):
         liesys.system("brockett", speed=2)
-    with pytest.raises(liesys.NotAvailableError):
-        liesys.system(examples / "rigid-body.toml")
+    with pytest.raises(liesys.SpecError, match="not a parameter"):
+        liesys.system(examples / "systems" / "trailer.toml", q=1)
+    with pytest.raises(liesys.SpecError, match="not a number"):
+        liesys.system(examples / "systems" / "trailer.toml", d="x")
     sys = liesys.system("rigid-body")
     c = liesys.Controls.constant([(1.0, [1.0, 0.5])])
     with pytest.raises(liesys.DimensionError):
@@ -195,3 +197,20 @@ def test_errors(tmp_path, examples):
         car.rhs([0, 0, 2.0, 0], [1.0, 0.0])
     with pytest.raises(liesys.DomainError):
         car.steer([0, 0, 0, 0], [1.0, 0.0, 2.0, 0.0])
+
+
+def test_spec_systems(examples):
+    """A spec file is a system: the trailer through its lie_form, the car spec
+    against the built-in car, a parameter by keyword or params=."""
+    trailer = liesys.system(examples / "systems" / "trailer.toml")
+    assert trailer.state_names == ["x", "y", "theta", "psi"]
+    c = liesys.Controls.constant([(1.0, [1.0, 0.3]), (1.0, [1.0, -0.6])])
+    _, exact = trailer.simulate([0.0, 0.0, 0.0, 0.0], c, samples=4)
+    _, direct = trailer.simulate([0.0, 0.0, 0.0, 0.0], c, method="direct", samples=4)
+    np.testing.assert_allclose(exact, direct, atol=1e-8)
+    car = liesys.system(str(examples / "systems" / "kinematic-car.toml"), l=2.7)
+    same = liesys.system(examples / "systems" / "kinematic-car.toml", params={"l": "27/10"})
+    builtin = liesys.system("kinematic-car", wheelbase=2.7)
+    x0 = [0.0, 0.0, 0.1, 0.0]
+    for s in (same, builtin):
+        np.testing.assert_allclose(car.simulate(x0, c, samples=4)[1], s.simulate(x0, c, samples=4)[1], atol=1e-10)
