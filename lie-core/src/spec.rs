@@ -697,7 +697,7 @@ fn parse_system(src: &Source<'_>, v: &Spanned<DeValue<'_>>) -> Result<SystemSpec
                 src.number(lo, &format!("the lower bound of {name}"))?,
                 src.number(hi, &format!("the upper bound of {name}"))?,
             );
-            if !(lower < upper) {
+            if lower >= upper {
                 return Err(src.err(
                     val.span(),
                     format!("the interval of {name} is empty ({lower} >= {upper})"),

@@ -833,46 +833,6 @@ macro_rules! forward_owned_expr {
 }
 forward_owned_expr!(Add add, Sub sub, Mul mul);
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn e(s: &str) -> Expr {
-        Expr::parse(s).unwrap()
-    }
-
-    #[test]
-    fn exact_division_and_cancellation() {
-        let p = Poly::parse("x^2 - y^2").unwrap();
-        let f = Poly::parse("x + y").unwrap();
-        assert_eq!(div_exact(&p, &f), Some(Poly::parse("x - y").unwrap()));
-        assert_eq!(div_exact(&f, &p), None);
-        let q = e("(x^2 - 1)/(x - 1)");
-        assert_eq!(q.as_poly(), Some(&Poly::parse("x + 1").unwrap()));
-        assert_eq!(e("(2*x)/(4*x*y)").to_string(), "1/2/y");
-        assert_eq!(e("exp(x)/exp(-x)"), e("exp(x)^2"));
-        assert!(e("1/exp(x)").as_poly().is_some());
-    }
-
-    #[test]
-    fn angles_unify() {
-        assert_eq!(e("cos(x) - cos(x/2)^2 + sin(x/2)^2"), Expr::zero());
-        assert_eq!(e("exp(x/2)^2"), e("exp(x)"));
-        assert_eq!(
-            e("sin(3*x/2)").derivative(Var::new("x")),
-            e("3/2*cos(3*x/2)")
-        );
-    }
-
-    #[test]
-    fn division_by_zero_is_an_error() {
-        let z = e("sin(x)^2 + cos(x)^2 - 1");
-        assert!(z.is_zero());
-        assert!(matches!(e("x").div(&z), Err(Error::DivisionByZero { .. })));
-        assert!(matches!(z.powi(-2), Err(Error::DivisionByZero { .. })));
-    }
-}
-
 impl Expr {
     /// `self` with the variables of `map` replaced by expressions
     /// (`Z(F(x))` for a field `Z` in `z` and a change of coordinates `z =
@@ -925,5 +885,45 @@ impl Expr {
             den = den.checked_mul(&poly(f)?.powi(*k as i32)?)?;
         }
         poly(&self.num)?.div(&den)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn e(s: &str) -> Expr {
+        Expr::parse(s).unwrap()
+    }
+
+    #[test]
+    fn exact_division_and_cancellation() {
+        let p = Poly::parse("x^2 - y^2").unwrap();
+        let f = Poly::parse("x + y").unwrap();
+        assert_eq!(div_exact(&p, &f), Some(Poly::parse("x - y").unwrap()));
+        assert_eq!(div_exact(&f, &p), None);
+        let q = e("(x^2 - 1)/(x - 1)");
+        assert_eq!(q.as_poly(), Some(&Poly::parse("x + 1").unwrap()));
+        assert_eq!(e("(2*x)/(4*x*y)").to_string(), "1/2/y");
+        assert_eq!(e("exp(x)/exp(-x)"), e("exp(x)^2"));
+        assert!(e("1/exp(x)").as_poly().is_some());
+    }
+
+    #[test]
+    fn angles_unify() {
+        assert_eq!(e("cos(x) - cos(x/2)^2 + sin(x/2)^2"), Expr::zero());
+        assert_eq!(e("exp(x/2)^2"), e("exp(x)"));
+        assert_eq!(
+            e("sin(3*x/2)").derivative(Var::new("x")),
+            e("3/2*cos(3*x/2)")
+        );
+    }
+
+    #[test]
+    fn division_by_zero_is_an_error() {
+        let z = e("sin(x)^2 + cos(x)^2 - 1");
+        assert!(z.is_zero());
+        assert!(matches!(e("x").div(&z), Err(Error::DivisionByZero { .. })));
+        assert!(matches!(z.powi(-2), Err(Error::DivisionByZero { .. })));
     }
 }
