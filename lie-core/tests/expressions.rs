@@ -209,19 +209,21 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
-    /// `P(s)` with `s := e(t, u)` has the value of `P` at the value of `e`.
+    /// `P(s)` with `s := e(t, u)` is the expression `P(e)` read from its
+    /// text (exact equality).
     #[test]
-    fn substitution_is_composition(tr in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+    fn substitution_is_composition(tr in tree()) {
         let Some(x) = build(&tr) else { return Ok(()); };
         let s = Var::new("s");
         let p = e("s^2 - 3*s*t + 1/(s^2 + 1)");
         let map = std::collections::HashMap::from([(s, x.clone())]);
-        let composed = p.substitute(&map).unwrap();
-        let xv = x.eval_f64(&vars(), &[t, u]).unwrap();
-        prop_assume!(xv.is_finite() && xv.abs() < 1e3);
-        let want = xv * xv - 3.0 * xv * t + 1.0 / (xv * xv + 1.0);
-        let got = composed.eval_f64(&vars(), &[t, u]).unwrap();
-        prop_assert!(close(got, want), "{composed}: {got} vs {want}");
+        let composed = p.substitute(&map);
+        let text = "(X)^2 - 3*(X)*t + 1/((X)^2 + 1)".replace('X', &tr.text());
+        match parse_expr(&text, None) {
+            Ok(want) => prop_assert_eq!(composed.unwrap(), want),
+            // s^2 + 1 can vanish identically only if x^2 = -1: never.
+            Err(err) => prop_assert!(false, "{text}: {err}"),
+        }
     }
 
     /// The numeric reading of the same text has the same value.
