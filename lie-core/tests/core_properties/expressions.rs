@@ -206,6 +206,51 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// `P(s)` with `s := e(t, u)` is the expression `P(e)` read from its
+    /// text (exact equality).
+    #[test]
+    fn substitution_is_composition(tr in tree()) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let s = Var::new("s");
+        let p = e("s^2 - 3*s*t + 1/(s^2 + 1)");
+        let map = std::collections::HashMap::from([(s, x.clone())]);
+        let composed = p.substitute(&map);
+        let text = "(X)^2 - 3*(X)*t + 1/((X)^2 + 1)".replace('X', &tr.text());
+        match parse_expr(&text, None) {
+            Ok(want) => prop_assert_eq!(composed.unwrap(), want),
+            // s^2 + 1 can vanish identically only if x^2 = -1: never.
+            Err(err) => prop_assert!(false, "{text}: {err}"),
+        }
+    }
+
+    /// The numeric reading of the same text has the same value.
+    #[test]
+    fn numeric_expressions_agree_with_exact_ones(tr in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let want = x.eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assume!(want.is_finite() && want.abs() < 1e6);
+        let n = lie_core::parse_numeric(&tr.text(), Some(&vars())).unwrap();
+        let got = n.eval(&vars(), &[t, u]);
+        prop_assert!(close(got, want), "{}: {got} vs {want}", tr.text());
+    }
+}
+
+#[test]
+fn substituting_inside_a_function_is_an_error() {
+    let s = Var::new("s");
+    let map = std::collections::HashMap::from([(s, e("t^2"))]);
+    let err = e("sin(s) + s").substitute(&map).unwrap_err();
+    assert!(matches!(err, Error::NotSubstitutable { .. }), "{err}");
+    let map = std::collections::HashMap::from([(s, e("t - t"))]);
+    assert!(matches!(
+        e("1/s").substitute(&map),
+        Err(Error::DivisionByZero { .. })
+    ));
+}
+
 #[test]
 fn the_paper_car_coefficients() {
     // tan(phi) sec(theta), (inp_vf_kin_car), and its derivatives.
