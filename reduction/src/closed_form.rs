@@ -1,7 +1,7 @@
 //! Closed-form Wei–Norman systems beyond nilpotent algebras.
 
-use lie_core::transcendental::{Atom, atom, eval_atoms, simplify};
-use lie_core::{LieAlgebra, Poly, Rational, Var};
+use lie_core::transcendental::Atom;
+use lie_core::{CompiledExprs, Expr, LieAlgebra, Poly, Rational, Var};
 
 use crate::builder::WeiNormanBuilder;
 use crate::error::ReductionError;
@@ -22,37 +22,43 @@ use crate::wei_norman::{check_inputs, check_order};
 /// - `A^3 = -A`: `exp(tA) = I + sin(t) A + (1 - cos t) A^2`;
 /// - `A^3 = A`: `exp(tA) = I + sinh(t) A + (cosh t - 1) A^2`;
 ///
-/// with `t = -v_k`. `M(v)` is then a matrix of polynomials in `v` and the
-/// atoms `exp(±v_k)`, `sin(v_k)`, `cos(v_k)` ([`lie_core::transcendental`]),
-/// and `v' = M(v)^-1 b = adj(M) b / det M` exactly. The denominator
-/// `det M(v)` is kept visible: it is the chart's singularity (`cos(v2)` for
-/// `so3`).
+/// with `t = -v_k`. `M(v)` is then a matrix of elementary expressions
+/// ([`lie_core::Expr`]: polynomials in `v` and `exp(±v_k)`, `sin(v_k)`,
+/// `cos(v_k)`), and `v' = M(v)^-1 b = adj(M) b / det M` exactly, each
+/// `v_k'` an [`Expr`] in canonical form (a unit denominator, a constant
+/// times exponentials, is absorbed by the numerator). Over their common
+/// denominator ([`Expr::common_denominator`]) the equations are
+/// `numerators[k] / denominator`; the denominator is kept visible: it is
+/// the chart's singularity (`cos(v2)` for `so3`).
 ///
 /// # Methods
 ///
 /// - [`builder`](Self::builder): The builder of the closed-form system of `g`: the product order by [`WeiNormanBuilder::order`] (basis order by default) and the inputs by [`WeiNormanBuilder::inputs`] (all by default), by basis name or index; [`WeiNormanBuilder::build`] derives it
 /// - [`order`](Self::order): The product order
 /// - [`inputs`](Self::inputs): The inputs
-/// - [`matrix`](Self::matrix): `M(v)`, entries polynomials in `v` and atoms
-/// - [`denominator`](Self::denominator): `det M(v)` (1 when constant): the chart is singular where it vanishes
+/// - [`matrix`](Self::matrix): `M(v)`, entries expressions in `v` and atoms
+/// - [`equations`](Self::equations): The right-hand sides `v_k'` as expressions
+/// - [`denominator`](Self::denominator): The common denominator of the equations (1 when constant): the chart is singular where it vanishes
 /// - [`numerators`](Self::numerators): The numerators: `v_k' = numerators[k] / denominator`
 /// - [`equation_strings`](Self::equation_strings): `v_k'` in the expression syntax: `N` or `(N)/(D)`
 /// - [`quadrature_sequence`](Self::quadrature_sequence): The sequence of quadratures that solves the system: each `v_k` in turn satisfies `v_k' = alpha v_k + beta` with `alpha`, `beta` functions of time and of the `v`s found before it (`alpha = 0`: one quadrature; otherwise an integrating factor)
 /// - [`quadratures`](Self::quadratures): Whether the system is integrable by quadratures (see [`ClosedFormWeiNorman::quadrature_sequence`])
 /// - [`solve_by_quadratures`](Self::solve_by_quadratures): Integrates the system by quadratures on one segment `[0, horizon]` from `v(0) = v0`, with controls `b` (basis-indexed, length `dim`; entries of non-inputs are ignored) given as exponential polynomials of the local time
 /// - [`propagate_constant`](Self::propagate_constant): `v(s)` from `v(0) = v0` under constant controls `b` (basis-indexed), by [`ClosedFormWeiNorman::solve_by_quadratures`]
-/// - [`eval`](Self::eval): `v'` at `(v, b)`, or `None` where `det M(v)` vanishes
+/// - [`eval`](Self::eval): `v'` at `(v, b)`, or `None` where the denominator vanishes (or for lengths other than `dim`)
 ///
 /// # Examples
 ///
 /// ```
 /// use lie_reduction::ClosedFormWeiNorman;
-/// use lie_core::catalogue;
+/// use lie_core::{catalogue, Expr};
 ///
 /// let wn = ClosedFormWeiNorman::builder(&catalogue::so3()).build().unwrap();
 /// assert_eq!(wn.denominator().to_string(), "cos(v2)");
 /// let eq = wn.equation_strings();
 /// assert!(eq[0].contains("/(cos(v2))"), "{}", eq[0]);
+/// // The same right-hand side as one expression.
+/// assert_eq!(wn.equations()[0], Expr::parse(&eq[0]).unwrap());
 /// ```
 #[derive(Clone, Debug)]
 pub struct ClosedFormWeiNorman {
@@ -60,40 +66,39 @@ pub struct ClosedFormWeiNorman {
     inputs: Vec<usize>,
     v: Vec<Var>,
     b: Vec<Var>,
-    matrix: Vec<Vec<Poly>>,
+    matrix: Vec<Vec<Expr>>,
+    equations: Vec<Expr>,
     numerators: Vec<Poly>,
     denominator: Poly,
+    /// The equations and the denominator, compiled over `v, b`.
+    compiled: CompiledExprs,
 }
 
-type PMatrix = Vec<Vec<Poly>>;
+type EMatrix = Vec<Vec<Expr>>;
 
-fn q_to_p(a: &[Vec<Rational>]) -> PMatrix {
+fn q_to_e(a: &[Vec<Rational>]) -> EMatrix {
     a.iter()
-        .map(|r| r.iter().map(|c| Poly::constant(c.clone())).collect())
+        .map(|r| r.iter().map(|c| Expr::constant(c.clone())).collect())
         .collect()
 }
 
-fn mat_mul(a: &PMatrix, b: &PMatrix) -> PMatrix {
+fn mat_mul(a: &EMatrix, b: &EMatrix) -> EMatrix {
     let n = a.len();
     (0..n)
         .map(|i| {
             (0..n)
                 .map(|j| {
-                    let mut s = Poly::zero();
-                    for k in 0..n {
-                        if !a[i][k].is_zero() && !b[k][j].is_zero() {
-                            s = &s + &(&a[i][k] * &b[k][j]);
-                        }
-                    }
-                    simplify(&s)
+                    (0..n)
+                        .filter(|&k| !a[i][k].is_zero() && !b[k][j].is_zero())
+                        .fold(Expr::zero(), |s, k| s + &a[i][k] * &b[k][j])
                 })
                 .collect()
         })
         .collect()
 }
 
-fn lin(terms: &[(Poly, &PMatrix)], n: usize) -> PMatrix {
-    let mut out = vec![vec![Poly::zero(); n]; n];
+fn lin(terms: &[(Expr, &EMatrix)], n: usize) -> EMatrix {
+    let mut out = vec![vec![Expr::zero(); n]; n];
     for (c, m) in terms {
         for i in 0..n {
             for j in 0..n {
@@ -106,107 +111,96 @@ fn lin(terms: &[(Poly, &PMatrix)], n: usize) -> PMatrix {
     out
 }
 
-fn identity(n: usize) -> PMatrix {
+fn identity(n: usize) -> EMatrix {
     (0..n)
         .map(|i| {
             (0..n)
-                .map(|j| if i == j { Poly::one() } else { Poly::zero() })
+                .map(|j| if i == j { Expr::one() } else { Expr::zero() })
                 .collect()
         })
         .collect()
 }
 
-fn is_zero(m: &PMatrix) -> bool {
-    m.iter().flatten().all(Poly::is_zero)
+fn is_zero(m: &EMatrix) -> bool {
+    m.iter().flatten().all(Expr::is_zero)
 }
 
 /// `exp(-v A)` in closed form, or `None` when `A` fits none of the cases.
-fn exp_closed(a: &[Vec<Rational>], v: Var) -> Option<PMatrix> {
+fn exp_closed(a: &[Vec<Rational>], v: Var) -> Option<EMatrix> {
     let n = a.len();
-    let am = q_to_p(a);
+    let am = q_to_e(a);
     let a2 = mat_mul(&am, &am);
     let a3 = mat_mul(&a2, &am);
     let id = identity(n);
-    let t = -&Poly::var(v);
+    let one = Expr::one();
+    let t = -Expr::var(v);
     // Nilpotent.
     let mut powers = vec![id.clone()];
     for _ in 0..n {
         let next = mat_mul(powers.last().expect("non-empty"), &am);
         if is_zero(&next) {
-            let mut out = vec![vec![Poly::zero(); n]; n];
+            let mut out = vec![vec![Expr::zero(); n]; n];
             let mut fact = Rational::ONE;
+            let mut tj = Expr::one();
             for (j, p) in powers.iter().enumerate() {
                 if j > 0 {
                     fact = &fact * &Rational::from(j as i64);
+                    tj = &tj * &t;
                 }
-                let c = t.pow(j as u32).scale(&fact.recip().expect("j! > 0"));
-                out = lin(&[(Poly::one(), &out), (c, p)], n);
+                let c = tj.scale(&fact.recip().expect("j! > 0"));
+                out = lin(&[(one.clone(), &out), (c, p)], n);
             }
             return Some(out);
         }
         powers.push(next);
     }
-    let ep = Poly::var(atom(Atom::Exp, v));
-    let en = Poly::var(atom(Atom::ExpNeg, v));
-    let (s, c) = (Poly::var(atom(Atom::Sin, v)), Poly::var(atom(Atom::Cos, v)));
+    let atom = |kind| Expr::var(lie_core::transcendental::atom(kind, v));
+    let (ep, en) = (atom(Atom::Exp), atom(Atom::ExpNeg));
+    let (s, c) = (atom(Atom::Sin), atom(Atom::Cos));
     for lambda in [1i64, -1] {
-        let l = Poly::constant(Rational::from(lambda));
-        if a2 == lin(&[(l.clone(), &am)], n) {
+        let l = Expr::constant(Rational::from(lambda));
+        if mat_eq(&a2, &lin(&[(l, &am)], n)) {
             // e^(λ t) with t = -v.
             let e = if lambda == 1 { en.clone() } else { ep.clone() };
-            let coef = (&e - &Poly::one()).scale(&Rational::from(lambda));
-            return Some(lin(&[(Poly::one(), &id), (coef, &am)], n));
+            let coef = (&e - &one).scale(&Rational::from(lambda));
+            return Some(lin(&[(one.clone(), &id), (coef, &am)], n));
         }
     }
-    if a3 == lin(&[(-Poly::one(), &am)], n) {
+    if mat_eq(&a3, &lin(&[(-one.clone(), &am)], n)) {
         // sin(-v) = -sin v, cos(-v) = cos v.
-        return Some(lin(
-            &[(Poly::one(), &id), (-&s, &am), (&Poly::one() - &c, &a2)],
-            n,
-        ));
+        return Some(lin(&[(one.clone(), &id), (-s, &am), (&one - &c, &a2)], n));
     }
-    if a3 == am {
+    if mat_eq(&a3, &am) {
         let half = Rational::new(1, 2);
         let sinh = (&en - &ep).scale(&half);
         let cosh = (&en + &ep).scale(&half);
         return Some(lin(
-            &[(Poly::one(), &id), (sinh, &am), (&cosh - &Poly::one(), &a2)],
+            &[(one.clone(), &id), (sinh, &am), (&cosh - &one, &a2)],
             n,
         ));
     }
     None
 }
 
-/// The inverse of `c * exp(±v)...` (a unit of the atom ring), if `p` is one.
-fn unit_inverse(p: &Poly) -> Option<Poly> {
-    use lie_core::Monomial;
-    use lie_core::transcendental::parse_atom;
-    if p.n_terms() != 1 {
-        return None;
-    }
-    let (m, c) = p.terms().next()?;
-    let mut pairs = Vec::new();
-    for &(v, e) in m.pairs() {
-        match parse_atom(v) {
-            Some((Atom::Exp, x)) => pairs.push((atom(Atom::ExpNeg, x), e)),
-            Some((Atom::ExpNeg, x)) => pairs.push((atom(Atom::Exp, x), e)),
-            _ => return None,
-        }
-    }
-    Some(Poly::term(c.recip()?, Monomial::from_pairs(pairs)))
+fn mat_eq(a: &EMatrix, b: &EMatrix) -> bool {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .all(|(x, y)| x == y)
 }
 
-fn det(m: &PMatrix) -> Poly {
+/// The determinant by cofactors along the first row.
+fn det(m: &EMatrix) -> Expr {
     let n = m.len();
     if n == 1 {
         return m[0][0].clone();
     }
-    let mut s = Poly::zero();
+    let mut s = Expr::zero();
     for j in 0..n {
         if m[0][j].is_zero() {
             continue;
         }
-        let minor: PMatrix = (1..n)
+        let minor: EMatrix = (1..n)
             .map(|i| {
                 (0..n)
                     .filter(|&k| k != j)
@@ -215,9 +209,9 @@ fn det(m: &PMatrix) -> Poly {
             })
             .collect();
         let term = &m[0][j] * &det(&minor);
-        s = if j % 2 == 0 { &s + &term } else { &s - &term };
+        s = if j % 2 == 0 { s + term } else { s - term };
     }
-    simplify(&s)
+    s
 }
 
 impl ClosedFormWeiNorman {
@@ -272,24 +266,24 @@ impl ClosedFormWeiNorman {
             })?;
             factors.push(e);
         }
-        let mut cols: Vec<Vec<Poly>> = vec![Vec::new(); n];
+        let mut cols: Vec<Vec<Expr>> = vec![Vec::new(); n];
         let mut prefix = identity(n);
         for (pos, &k) in order.iter().enumerate() {
             cols[k] = (0..n).map(|i| prefix[i][k].clone()).collect();
             prefix = mat_mul(&prefix, &factors[pos]);
         }
-        let matrix: PMatrix = (0..n)
+        let matrix: EMatrix = (0..n)
             .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
             .collect();
-        let denominator = det(&matrix);
-        let mut rhs = vec![Poly::zero(); n];
+        let det_m = det(&matrix);
+        let mut rhs = vec![Expr::zero(); n];
         for &i in &inputs {
-            rhs[i] = Poly::var(b[i]);
+            rhs[i] = Expr::var(b[i]);
         }
-        // Cramer: w_j = det(M with column j replaced by rhs) / det M.
-        let mut numerators = Vec::with_capacity(n);
+        // Cramer: v_j' = det(M with column j replaced by b) / det M.
+        let mut equations = Vec::with_capacity(n);
         for j in 0..n {
-            let mj: PMatrix = (0..n)
+            let mj: EMatrix = (0..n)
                 .map(|i| {
                     (0..n)
                         .map(|k| {
@@ -302,25 +296,28 @@ impl ClosedFormWeiNorman {
                         .collect()
                 })
                 .collect();
-            numerators.push(det(&mj));
+            // M(v) is invertible near v = 0 (M(0) = I): det M is not zero.
+            equations.push(det(&mj).div(&det_m).expect("det M(0) = 1"));
         }
-        // A denominator that is a unit (a constant times exponentials) is
-        // divided out: the system is then polynomial in v and the atoms.
-        let (numerators, denominator) = match unit_inverse(&denominator) {
-            Some(inv) => (
-                numerators.iter().map(|p| simplify(&(p * &inv))).collect(),
-                Poly::one(),
-            ),
-            None => (numerators, denominator),
-        };
+        let (numerators, factors) = Expr::common_denominator(&equations);
+        let denominator = factors
+            .iter()
+            .fold(Poly::one(), |acc, (f, k)| &acc * &f.pow(*k));
+        let vars: Vec<Var> = v.iter().chain(&b).copied().collect();
+        let mut compiled_exprs = equations.clone();
+        compiled_exprs.push(Expr::from_poly(denominator.clone()));
+        let compiled = CompiledExprs::new(&compiled_exprs, &vars)
+            .expect("the equations are in v, b and atoms of v");
         Ok(ClosedFormWeiNorman {
             order,
             inputs,
             v,
             b,
             matrix,
+            equations,
             numerators,
             denominator,
+            compiled,
         })
     }
 
@@ -334,13 +331,18 @@ impl ClosedFormWeiNorman {
         &self.inputs
     }
 
-    /// `M(v)`, entries polynomials in `v` and atoms.
-    pub fn matrix(&self) -> &[Vec<Poly>] {
+    /// `M(v)`, entries expressions (polynomials) in `v` and atoms.
+    pub fn matrix(&self) -> &[Vec<Expr>] {
         &self.matrix
     }
 
-    /// `det M(v)` (1 when constant): the chart is singular where it
-    /// vanishes.
+    /// The right-hand sides: `v_k' = equations[k]`, in canonical form.
+    pub fn equations(&self) -> &[Expr] {
+        &self.equations
+    }
+
+    /// The common denominator of the equations (1 when constant): the
+    /// chart is singular where it vanishes.
     pub fn denominator(&self) -> &Poly {
         &self.denominator
     }
@@ -619,18 +621,18 @@ impl ClosedFormWeiNorman {
         Ok(out)
     }
 
-    /// `v'` at `(v, b)`, or `None` where `det M(v)` vanishes.
+    /// `v'` at `(v, b)`, or `None` where the denominator vanishes (or for
+    /// lengths other than `dim`).
     pub fn eval(&self, v: &[f64], b: &[f64]) -> Option<Vec<f64>> {
-        let vars: Vec<Var> = self.v.iter().chain(&self.b).copied().collect();
-        let vals: Vec<f64> = v.iter().chain(b).copied().collect();
-        let d = eval_atoms(&self.denominator, &vars, &vals).ok()?;
-        if d == 0.0 {
+        if v.len() != self.v.len() || b.len() != self.b.len() {
             return None;
         }
-        self.numerators
-            .iter()
-            .map(|p| eval_atoms(p, &vars, &vals).ok().map(|x| x / d))
-            .collect()
+        let vals: Vec<f64> = v.iter().chain(b).copied().collect();
+        let mut out = self.compiled.eval(&vals);
+        match out.pop() {
+            Some(d) if d != 0.0 => Some(out),
+            _ => None,
+        }
     }
 }
 
