@@ -75,13 +75,12 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
                 right: names(f.state()),
             });
         }
-        if let Some(c) = span.coefficients(f) {
+        if let Some(c) = span.reduce_or_push(f) {
             return Err(HomogeneousError::DependentInputs {
                 index: k + 1,
                 combination: format!("X{} = {}", k + 1, combination_string(&c)),
             });
         }
-        span.push(f.clone());
         origin.push(None);
     }
     if span.fields().len() > bound {
@@ -96,10 +95,11 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
     while k < span.fields().len() {
         for i in 0..k {
             let b = span.fields()[i].bracket(&span.fields()[k])?;
-            match span.coefficients(&b) {
+            // One reduction against the echelon basis decides and appends.
+            match span.reduce_or_push(&b) {
                 Some(c) => brackets.push((i, k, c)),
                 None => {
-                    let d = span.fields().len();
+                    let d = span.fields().len() - 1;
                     if d >= bound {
                         return Err(HomogeneousError::NotClosed {
                             bound,
@@ -111,7 +111,6 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
                     let mut c = vec![Rational::ZERO; d + 1];
                     c[d] = Rational::ONE;
                     brackets.push((i, k, c));
-                    span.push(b);
                     origin.push(Some((i, k)));
                 }
             }

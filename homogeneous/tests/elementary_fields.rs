@@ -15,7 +15,7 @@
 //!   differences of the fields, printing that parses back.
 
 use lie_core::{Expr, LieAlgebra, Rational, catalogue, paper};
-use lie_homogeneous::{HomogeneousError, VectorField, controllability, lie_closure};
+use lie_homogeneous::{FieldSpan, HomogeneousError, VectorField, controllability, lie_closure};
 use proptest::prelude::*;
 
 fn field(state: &[&str], comps: &[&str]) -> VectorField {
@@ -121,11 +121,25 @@ fn the_paper_car_brackets_and_controllability() {
     assert_eq!((c.rank, c.controllable, c.degree), (4, true, Some(3)));
 
     // Not a Lie system in these coordinates.
-    let e = lie_closure(&[y1, y2], 8).unwrap_err();
+    let e = lie_closure(&[y1.clone(), y2.clone()], 8).unwrap_err();
     assert!(
         matches!(&e, HomogeneousError::NotClosed { bracket, dim: 8, .. } if bracket.starts_with("[X")),
         "{e}"
     );
+    // At the CLI's default bound, the incremental span names the bracket
+    // that leaves the 64 fields found, with its expression.
+    match lie_closure(&[y1, y2], 64).unwrap_err() {
+        HomogeneousError::NotClosed {
+            bracket,
+            dim,
+            field,
+            ..
+        } => {
+            assert_eq!((bracket.as_str(), dim), ("[X33,X36]", 64));
+            assert!(field.contains("cos(phi)^16*cos(theta)^9"), "{field}");
+        }
+        other => panic!("unexpected {other}"),
+    }
 }
 
 #[test]
@@ -232,6 +246,37 @@ proptest! {
         let comps = xy.component_strings();
         let refs: Vec<&str> = comps.iter().map(String::as_str).collect();
         prop_assert_eq!(field(&["x", "th"], &refs), xy);
+    }
+
+    /// The incremental span (frames growing with new denominators and
+    /// angles) agrees with the span built at once, and its coefficients
+    /// rebuild a random combination exactly.
+    #[test]
+    fn incremental_span_agrees_with_the_span_at_once(
+        f in prop::collection::vec(random_field(), 4),
+        c in prop::collection::vec(-3i64..=3, 4),
+    ) {
+        let mut grown = FieldSpan::new(&[]);
+        for x in &f {
+            grown.push(x.clone());
+        }
+        let at_once = FieldSpan::new(&f);
+        prop_assert_eq!(grown.independent_count(), at_once.independent_count());
+        let c: Vec<Rational> = c.into_iter().map(Rational::from).collect();
+        let w = VectorField::combination(f[0].state(), &c, &f).unwrap();
+        for span in [&grown, &at_once] {
+            let got = span.coefficients(&w).expect("a combination is in the span");
+            prop_assert_eq!(VectorField::combination(f[0].state(), &got, &f).unwrap(), w.clone());
+            if span.independent_count() == 4 {
+                prop_assert_eq!(&got, &c);
+            }
+        }
+        // A bracket is in the span exactly when pushing it adds nothing.
+        let b = f[0].bracket(&f[1]).unwrap();
+        let mut more = grown.clone();
+        let inside = more.reduce_or_push(&b).is_some();
+        prop_assert_eq!(inside, grown.coefficients(&b).is_some());
+        prop_assert_eq!(more.independent_count(), grown.independent_count() + usize::from(!inside));
     }
 
     #[test]
