@@ -89,7 +89,7 @@ pub enum HomogeneousError {
     },
     /// The Lie closure does not close within the bound.
     #[error(
-        "the fields do not close on a Lie algebra of dimension <= {bound}: the bracket {bracket} = {field} is independent of the {dim} fields found so far"
+        "the fields do not close on a Lie algebra of dimension <= {bound}: the bracket {bracket} = {field} is independent of the {dim} fields found so far (the limit on the dimension is {bound}: a larger bound, `--max-dim` in the CLI, looks further; a system that is not a Lie system never closes)"
     )]
     NotClosed {
         /// The bound on the dimension.

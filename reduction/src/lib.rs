@@ -17,13 +17,13 @@
 //! | derive the exact Wei–Norman system of a nilpotent algebra | [`WeiNorman::builder`] → [`WeiNorman`] |
 //! | choose the product order and the inputs by name or index | [`WeiNormanBuilder`], [`BasisList`] |
 //! | know whether (and in which sequence) it is solved by quadratures | [`WeiNorman::quadrature_sequence`], [`NoQuadratureSequence`], [`QuadratureObstacle`] |
-//! | the closed-form system of `se2`, `aff1`, `sl2`, `so3` (exp, sin, cos) | [`ClosedFormWeiNorman`] |
+//! | the closed-form system of `se2`, `aff1`, `sl2`, `so3` (exp, sin, cos) | [`ClosedFormWeiNorman`], its right-hand sides as expressions [`ClosedFormWeiNorman::equations`] |
 //! | its solution by quadratures, as exponential polynomials | [`ClosedFormWeiNorman::solve_by_quadratures`], [`ExpPoly`], [`ExpTerm`] |
 //! | the numeric right-hand side `M(v)^-1 b` and `det M(v)` for any algebra | [`NumericWeiNorman`] |
 //! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
 //! | give controls (piecewise polynomial or Fourier), read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | propagate exactly (compiled closed form) | [`Propagator`], [`Propagator::integrate`] → [`ExactSolution`], [`FactoredForm`] |
-//! | know the limits of exact propagation and controls | [`Propagator::MAX_TERMS`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`] |
+//! | know the limits of exact propagation and controls | [`Propagator::MAX_TERMS`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`], [`WeiNorman::work_estimate`] and [`WeiNorman::MAX_WORK`] |
 //! | propagate controls without allocating | [`Propagator::propagate_controls`], [`Propagator::propagate_segment_into`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
 //! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`UPoly`] (univariate polynomials in `f64`) |

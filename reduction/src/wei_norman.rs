@@ -131,6 +131,55 @@ impl WeiNorman {
         order: Vec<usize>,
         inputs: Vec<usize>,
     ) -> Result<WeiNorman, ReductionError> {
+        WeiNorman::derive_within(g, order, inputs, WeiNorman::MAX_WORK)
+    }
+
+    /// The largest [`WeiNorman::work_estimate`] derived: `2 * 10^8` term
+    /// operations (`chained:119`; a few seconds).
+    pub const MAX_WORK: u64 = 200_000_000;
+
+    /// An estimate of the work of the exact derivation of `g`, before it
+    /// starts: the columns of `M(v)` apply up to `n (n - 1) / 2`
+    /// exponentials `exp(-v ad a)`, each a series of at most `step`
+    /// brackets costing one operation per non-zero structure constant, so
+    /// `n (n - 1) / 2 * step * nnz` term operations (`nnz` counts both
+    /// `[a_i, a_j]` and `[a_j, a_i]`); saturating. It tracks the time of
+    /// the derivation (`chained:N` grows as `N^4`). Past
+    /// [`WeiNorman::MAX_WORK`] the builder refuses with
+    /// [`ReductionError::WorkLimit`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::catalogue;
+    /// use lie_reduction::WeiNorman;
+    ///
+    /// let g = catalogue::by_name("chained:60").unwrap();
+    /// assert!(WeiNorman::work_estimate(&g) < WeiNorman::MAX_WORK);
+    /// let g = catalogue::by_name("chained:200").unwrap();
+    /// assert!(WeiNorman::work_estimate(&g) > WeiNorman::MAX_WORK);
+    /// assert!(WeiNorman::builder(&g).build().unwrap_err().to_string().contains("limit"));
+    /// ```
+    pub fn work_estimate(g: &LieAlgebra) -> u64 {
+        let n = g.dim() as u64;
+        let step = g.step().unwrap_or(g.dim()) as u64;
+        let nnz: u64 = g
+            .nonzero_brackets()
+            .iter()
+            .map(|(_, _, c)| 2 * c.iter().filter(|x| !x.is_zero()).count() as u64)
+            .sum();
+        (n * n.saturating_sub(1) / 2)
+            .saturating_mul(step)
+            .saturating_mul(nnz.max(1))
+    }
+
+    /// [`WeiNorman::derive`] with a work limit.
+    fn derive_within(
+        g: &LieAlgebra,
+        order: Vec<usize>,
+        inputs: Vec<usize>,
+        limit: u64,
+    ) -> Result<WeiNorman, ReductionError> {
         let n = g.dim();
         check_order(g, &order)?;
         check_inputs(g, &inputs)?;
@@ -142,6 +191,15 @@ impl WeiNorman {
         let Some(step) = g.step() else {
             return Err(not_poly(" (the algebra is not nilpotent)".into()));
         };
+        let work = WeiNorman::work_estimate(g);
+        if work > limit {
+            return Err(ReductionError::WorkLimit {
+                what: format!("the exact Wei–Norman system of {}", g.name()),
+                requested: work,
+                limit,
+                instead: "use the numeric right-hand side (NumericWeiNorman, `lie simulate --method direct`) or a smaller algebra",
+            });
+        }
         let v = Var::indexed("v", n);
         let b = Var::indexed("b", n);
         // Column order[k] of M: exp(-v_(o1) ad a_(o1)) ... exp(-v_(o(k-1)) ad a_(o(k-1))) a_(ok).
@@ -390,6 +448,28 @@ mod tests {
 
     fn p(s: &str) -> Poly {
         Poly::parse(s).unwrap()
+    }
+
+    #[test]
+    fn the_work_limit_is_checked_before_the_work() {
+        let g = catalogue::by_name("chained:12").unwrap();
+        let h = catalogue::by_name("chained:13").unwrap();
+        let (wg, wh) = (WeiNorman::work_estimate(&g), WeiNorman::work_estimate(&h));
+        assert!(wg < wh);
+        let order = |n: usize| (0..n).collect::<Vec<_>>();
+        // Just under the limit it runs, just over it is an error naming it.
+        let ok = WeiNorman::derive_within(&g, order(12), order(12), wg).unwrap();
+        assert_eq!(ok.equations()[2], p("b2*v1 + b3"));
+        let err = WeiNorman::derive_within(&h, order(13), order(13), wg).unwrap_err();
+        assert!(
+            matches!(err, ReductionError::WorkLimit { requested, limit, .. } if requested == wh && limit == wg),
+            "{err}"
+        );
+        let text = err.to_string();
+        assert!(
+            text.contains("chained:13") && text.contains("numeric"),
+            "{text}"
+        );
     }
 
     #[test]
