@@ -75,10 +75,43 @@ struct Output<'a> {
     system: &'a str,
     method: &'static str,
     state_names: Vec<&'a str>,
-    #[serde(rename = "final")]
+    #[serde(rename = "final", serialize_with = "state_json")]
     final_state: Vec<f64>,
     t: Vec<f64>,
+    #[serde(serialize_with = "states_json")]
     states: Vec<Vec<f64>>,
+}
+
+/// A state value in JSON: a number, or the string `"inf"` / `"-inf"` for
+/// the Riccati equation's point at infinity (JSON has no infinite numbers;
+/// a state is never `null`).
+fn state_json<S: serde::Serializer>(x: &[f64], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(x.len()))?;
+    for &v in x {
+        match v {
+            v if v.is_finite() => seq.serialize_element(&v)?,
+            v if v == f64::INFINITY => seq.serialize_element("inf")?,
+            v if v == f64::NEG_INFINITY => seq.serialize_element("-inf")?,
+            _ => seq.serialize_element("nan")?,
+        }
+    }
+    seq.end()
+}
+
+fn states_json<S: serde::Serializer>(xs: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    struct Row<'a>(&'a [f64]);
+    impl Serialize for Row<'_> {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            state_json(self.0, s)
+        }
+    }
+    let mut seq = s.serialize_seq(Some(xs.len()))?;
+    for x in xs {
+        seq.serialize_element(&Row(x))?;
+    }
+    seq.end()
 }
 
 /// Runs the command.
