@@ -133,6 +133,29 @@ fn the_riccati_exact_method_is_right_over_long_times() {
 }
 
 #[test]
+fn the_riccati_pole_is_the_string_inf_in_json_never_null() {
+    // x' = x^2 from x = 1: x = 1 / (1 - t), the pole at the sample t = 1.
+    let c = file("pole.json", &controls(r#"{"duration": 2, "u": [0, 0, 1]}"#));
+    let (code, out, err) = lie(&[
+        "simulate",
+        "riccati",
+        "--x0",
+        "1",
+        "--controls",
+        &c,
+        "--samples",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("null"), "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["states"][1][0], "inf", "{v}");
+    assert_eq!(v["states"][2][0].as_f64(), Some(-1.0), "{v}");
+    assert_eq!(v["final"][0].as_f64(), Some(-1.0), "{v}");
+}
+
+#[test]
 fn overflow_is_an_error_naming_the_segment() {
     let c = file(
         "huge.json",
@@ -268,4 +291,264 @@ fn exact_derivations_beyond_their_limits_are_errors() {
         &["simulate", "chained:10", "--x0", &x0, "--controls", &c],
         "--method direct",
     );
+}
+
+/// The CLI's numeric arguments, fuzzed: every subcommand that takes
+/// numbers gets huge, tiny, non-finite, negative and malformed ones, and
+/// each run answers with exit status 0, or 1 with a message (2 with
+/// clap's usage message for an argument that is not a number of its
+/// type), never a panic or a signal, within the time `lie` allows. A few
+/// hundred cases in CI; `LIE_FUZZ_CASES` raises the count.
+mod numeric_arguments {
+    use super::{controls, file};
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+
+    /// Runs `lie`, killing it past 30 s (a hang is a failure, not a stuck
+    /// test): (exit status, stdout, stderr), or why it failed.
+    fn lie(args: &[&str]) -> Result<(i32, String, String), String> {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_lie"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|e| e.to_string())?;
+        let t0 = Instant::now();
+        while child.try_wait().map_err(|e| e.to_string())?.is_none() {
+            if t0.elapsed() > Duration::from_secs(30) {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(format!("{args:?} ran past 30 s"));
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let out = child.wait_with_output().map_err(|e| e.to_string())?;
+        let code = out
+            .status
+            .code()
+            .ok_or_else(|| format!("{args:?} died by a signal"))?;
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        if err.contains("panicked") {
+            return Err(format!("{args:?}: {err}"));
+        }
+        Ok((code, String::from_utf8_lossy(&out.stdout).into_owned(), err))
+    }
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, FileFailurePersistence};
+
+    fn config() -> Config {
+        let cases = std::env::var("LIE_FUZZ_CASES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(48);
+        Config {
+            cases,
+            failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
+            ..Config::default()
+        }
+    }
+
+    /// A number as a user might type it: extreme, non-finite, malformed.
+    fn number() -> impl Strategy<Value = String> {
+        let fixed = prop::sample::select(vec![
+            "0",
+            "-0",
+            "1",
+            "-1",
+            "2",
+            "3",
+            "7",
+            "0.5",
+            "1e300",
+            "-1e300",
+            "1e-300",
+            "5e-324",
+            "1.7976931348623157e308",
+            "1e309",
+            "NaN",
+            "nan",
+            "inf",
+            "-inf",
+            "infinity",
+            "18446744073709551615",
+            "18446744073709551616",
+            "-18446744073709551616",
+            "4294967296",
+            "1/0",
+            "abc",
+            "",
+            "0x10",
+            "1e",
+            "--",
+            "1,2",
+            "3.141592653589793",
+        ])
+        .prop_map(str::to_string);
+        prop_oneof![
+            3 => fixed,
+            1 => any::<f64>().prop_map(|x| format!("{x:e}")),
+            1 => (-1000i64..1000).prop_map(|k| k.to_string()),
+        ]
+    }
+
+    fn list(n: usize) -> impl Strategy<Value = String> {
+        prop::collection::vec(number(), n).prop_map(|v| v.join(","))
+    }
+
+    /// Numbers for steering goals: non-finite and malformed ones, and
+    /// magnitudes up to 1e6 (huge rigid-body goals, e.g. `--to
+    /// 528,1e241,1e135`, run past a minute today: left to the steering).
+    fn moderate() -> impl Strategy<Value = String> {
+        prop_oneof![
+            prop::sample::select(vec![
+                "0", "-0", "1e-300", "NaN", "inf", "-inf", "abc", "", "1e"
+            ])
+            .prop_map(str::to_string),
+            (-1e6f64..1e6).prop_map(|x| format!("{x:e}")),
+        ]
+    }
+
+    fn moderate_list(n: usize) -> impl Strategy<Value = String> {
+        prop::collection::vec(moderate(), n).prop_map(|v| v.join(","))
+    }
+
+    fn s(v: &[&str]) -> Vec<String> {
+        v.iter().map(|x| x.to_string()).collect()
+    }
+
+    /// A `lie` command line with fuzzed numbers in its numeric arguments.
+    fn command() -> impl Strategy<Value = Vec<String>> {
+        let brockett = file(
+            "fuzz-brockett.json",
+            &controls(r#"{"duration": 1, "u": [1, -0.5]}"#),
+        );
+        let riccati = file(
+            "fuzz-riccati.json",
+            &controls(r#"{"duration": 2, "u": [1, 0, 1]}"#),
+        );
+        let car = file(
+            "fuzz-car.json",
+            &controls(r#"{"duration": 1, "u": [1, 0.2]}"#),
+        );
+        let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples");
+        let unicycle = format!("{examples}/unicycle.toml");
+        let car_spec = format!("{examples}/kinematic-car.toml");
+        prop_oneof![
+            (list(3), number(), number()).prop_map(move |(x0, n, r)| {
+                s(&[
+                    "simulate",
+                    "brockett",
+                    "--x0",
+                    &x0,
+                    "--controls",
+                    &brockett,
+                    "--samples",
+                    &n,
+                    "--rtol",
+                    &r,
+                    "--json",
+                ])
+            }),
+            (number(), prop::sample::select(vec!["exact", "direct"])).prop_map(move |(x0, m)| {
+                s(&[
+                    "simulate",
+                    "riccati",
+                    "--x0",
+                    &x0,
+                    "--controls",
+                    &riccati,
+                    "--method",
+                    m,
+                    "--json",
+                ])
+            }),
+            (list(4), number()).prop_map(move |(x0, w)| {
+                s(&[
+                    "simulate",
+                    "kinematic-car",
+                    "--x0",
+                    &x0,
+                    "--controls",
+                    &car,
+                    "--wheelbase",
+                    &w,
+                ])
+            }),
+            (moderate_list(3), moderate_list(3), number()).prop_map(|(a, b, bound)| {
+                s(&[
+                    "steer", "brockett", "--from", &a, "--to", &b, "--bound", &bound, "--json",
+                ])
+            }),
+            (moderate_list(3), moderate_list(3)).prop_map(|(a, b)| s(&[
+                "steer",
+                "rigid-body",
+                "--from",
+                &a,
+                "--to",
+                &b
+            ])),
+            (moderate_list(4), moderate_list(4), number()).prop_map(|(a, b, w)| {
+                s(&[
+                    "steer",
+                    "kinematic-car",
+                    "--from",
+                    &a,
+                    "--to",
+                    &b,
+                    "--wheelbase",
+                    &w,
+                ])
+            }),
+            number().prop_map(move |d| s(&["closure", &unicycle, "--max-dim", &d])),
+            (list(4), number()).prop_map(move |(at, d)| {
+                s(&[
+                    "controllability",
+                    &car_spec,
+                    "--at",
+                    &at,
+                    "--depth",
+                    &d,
+                    "--json",
+                ])
+            }),
+            // Dimensions up to 40 (the construction of chained:N itself is
+            // not what is fuzzed here): the derivations' limits answer.
+            (
+                prop_oneof![
+                    prop::sample::select(vec![
+                        "-1",
+                        "0",
+                        "1",
+                        "2",
+                        "1e300",
+                        "NaN",
+                        "inf",
+                        "abc",
+                        "",
+                        "18446744073709551616"
+                    ])
+                    .prop_map(str::to_string),
+                    (-5i64..40).prop_map(|k| k.to_string()),
+                ],
+                prop::sample::select(vec!["group", "wei-norman"]),
+            )
+                .prop_map(|(n, cmd)| s(&[cmd, &format!("chained:{n}")])),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        #[test]
+        fn numeric_arguments_are_answered_cleanly(args in command()) {
+            let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (code, out, err) = lie(&refs).map_err(TestCaseError::fail)?;
+            match code {
+                0 => prop_assert!(!out.contains("null") && !out.contains("NaN"), "{args:?}: {out}"),
+                1 => prop_assert!(!err.trim().is_empty(), "{args:?}: no message"),
+                2 => prop_assert!(err.contains("error:"), "{args:?}: {err}"),
+                c => prop_assert!(false, "{args:?}: exit status {c}: {err}"),
+            }
+        }
+    }
 }
