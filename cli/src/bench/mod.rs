@@ -37,7 +37,11 @@
 //!   of jobs of pure arithmetic (no memory traffic, nothing shared) on the
 //!   same two pools, measured in the same rounds, so that a speed-up below
 //!   2x can be told apart from a machine that cannot give 2x at the time
-//!   (others' work on a shared machine).
+//!   (others' work on a shared machine);
+//! - elementary vector fields (full runs with SymPy installed): the car's
+//!   flag to depth 4 in its original coordinates and the unicycle's Lie
+//!   closure vs the same computations in SymPy
+//!   (`python/bench/bench_fields_sympy.py`).
 //!
 //! Where the two sides of a row are timed, their samples alternate, so
 //! that a load passing on the machine meets both, and each timed run
@@ -46,6 +50,7 @@
 //! `lie bench --quick --json` runs the whole suite (the CLI tests check its
 //! rows); [`run`] is the entry point.
 
+mod fields;
 mod inputs;
 mod optimal;
 
@@ -549,6 +554,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     steering_rows(quick, &mut rows)?;
     batch_rows(quick, &mut rows)?;
     optimal_rows(quick, &mut rows)?;
+    fields::field_rows(quick, &mut rows)?;
     Ok(rows)
 }
 
