@@ -335,6 +335,18 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
         plan.max_phi
     );
     check(plan.final_error < 1e-6, "the car ends at the goal pose")?;
+    if let Some(q) = &plan.quality {
+        say!(
+            "  length {:.2} m, {} gear changes, |dphi/ds| <= {:.3} rad/m (certified)",
+            q.length,
+            q.cusps,
+            plan.certified_steering_rate
+        );
+        check(
+            q.rolling_turns == 0 && plan.certified_steering_rate <= 2.0 + 1e-6,
+            "the wheels turn at standstill only at stops, |dphi/ds| <= 2 rad/m",
+        )?;
+    }
     let p = dir.join("parallel-parking.svg");
     planner.plot(&p, "parallel parking", &plan, 40)?;
     say!("  plot: {}", p.display());

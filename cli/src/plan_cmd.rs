@@ -1,7 +1,11 @@
-//! `lie plan kinematic-car --scene FILE [--svg out.svg] [--seed N] [--json]`.
+//! `lie plan kinematic-car --scene FILE [--svg out.svg] [--seed N]
+//! [--objective balanced|length|cusps|steering] [--cusp-penalty M]
+//! [--standstill anywhere|stops|never] [--max-steering-rate K|none]
+//! [--max-time SECONDS] [--json]`.
 //!
 //! Reads a scene (DESIGN.md's JSON), plans with the library's RRT-Connect
-//! over exact steering ([`lie_systems::Planner`]), prints the result (or
+//! over exact steering ([`lie_systems::Planner`]), improves the path found
+//! under the objective, prints the result (or
 //! the contract's JSON fields with `--json`) and draws the scene, the path
 //! and the footprint along it with `--svg`. On a terminal, and not in
 //! `--json` mode, a progress bar shows the planner's iterations.
@@ -11,7 +15,9 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use lie_systems::{PlanError, PlanOptions, PlanProgress, Planner, Scene};
+use std::time::Duration;
+
+use lie_systems::{Objective, PlanError, PlanOptions, PlanProgress, Planner, Scene, Standstill};
 
 use crate::{CliError, emit, print_json};
 
@@ -32,10 +38,74 @@ pub struct Args {
     /// The iteration budget.
     #[arg(long, default_value_t = 60_000)]
     pub max_iterations: usize,
+    /// What a path costs: balanced (a gear change 1 m, a radian of
+    /// steering 0.25 m, besides the length), length, cusps (a gear change
+    /// 5 m), steering (a radian 2 m).
+    #[arg(long, default_value = "balanced")]
+    pub objective: String,
+    /// The cost of a gear change in metres (overrides the objective's).
+    #[arg(long)]
+    pub cusp_penalty: Option<f64>,
+    /// Where the wheels may turn at standstill: anywhere, stops (at gear
+    /// changes, the start and the goal), never.
+    #[arg(long, default_value = "stops")]
+    pub standstill: String,
+    /// The certified bound on |dphi/ds| while moving, rad/m (`none`: no
+    /// bound).
+    #[arg(long, default_value = "2")]
+    pub max_steering_rate: String,
+    /// The planning time limit in seconds: when the search reaches it, no
+    /// path is reported (with the limit named); when the improvement
+    /// reaches it, the best path so far is returned, flagged.
+    #[arg(long)]
+    pub max_time: Option<f64>,
     /// Print JSON: found, controls, path, final_error, min_clearance (and
     /// more).
     #[arg(long)]
     pub json: bool,
+}
+
+/// The planner's options from the arguments.
+fn options(args: &Args) -> Result<PlanOptions, CliError> {
+    let usage = |what: &str, value: &str, known: &[&str]| {
+        CliError::Usage(format!(
+            "lie plan: unknown {what} '{value}' (known: {})",
+            known.join(", ")
+        ))
+    };
+    let mut objective = Objective::from_name(&args.objective)
+        .ok_or_else(|| usage("objective", &args.objective, Objective::NAMES))?;
+    if let Some(p) = args.cusp_penalty {
+        objective.cusp_penalty = p;
+    }
+    let standstill = Standstill::from_name(&args.standstill)
+        .ok_or_else(|| usage("--standstill rule", &args.standstill, Standstill::NAMES))?;
+    let max_steering_rate = match args.max_steering_rate.as_str() {
+        "none" => None,
+        v => Some(v.parse::<f64>().map_err(|_| {
+            CliError::Usage(format!(
+                "lie plan: --max-steering-rate expects a number of rad/m or 'none' (got '{v}')"
+            ))
+        })?),
+    };
+    let max_time = match args.max_time {
+        None => None,
+        Some(t) if t.is_finite() && t >= 0.0 && t <= 1e9 => Some(Duration::from_secs_f64(t)),
+        Some(t) => {
+            return Err(CliError::Usage(format!(
+                "lie plan: --max-time expects seconds in [0, 1e9] (got {t})"
+            )));
+        }
+    };
+    Ok(PlanOptions {
+        seed: args.seed,
+        max_iterations: args.max_iterations,
+        objective,
+        standstill,
+        max_steering_rate,
+        max_time,
+        ..PlanOptions::default()
+    })
 }
 
 fn plan_err(e: PlanError) -> CliError {
@@ -62,11 +132,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         PlanError::System(s) => CliError::System(s),
         other => CliError::Usage(format!("scene {file}: {other}")),
     })?;
-    let opts = PlanOptions {
-        seed: args.seed,
-        max_iterations: args.max_iterations,
-        ..PlanOptions::default()
-    };
+    let opts = options(args)?;
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(opts.max_iterations as u64);
         b.set_style(
@@ -112,12 +178,37 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             r.max_phi,
             r.max_theta
         )
+    } else if r.time_limit_hit {
+        format!(
+            "no path found for {file} (seed {}): the time limit of {} s was hit\n",
+            args.seed,
+            args.max_time.unwrap_or(0.0)
+        )
     } else {
         format!(
             "no path found for {file} (seed {}) within the budget\n",
             args.seed
         )
     };
+    if let Some(q) = &r.quality {
+        out += &format!(
+            "  length {:.3} m, {} gear changes, {} wheel turns at standstill ({} not at a stop), steering {:.3} rad, |dphi/ds| <= {:.3} rad/m (certified), cost {:.3} (first path {:.3})\n",
+            q.length,
+            q.cusps,
+            q.standstill_turns,
+            q.rolling_turns,
+            q.steering_effort,
+            r.certified_steering_rate,
+            q.cost,
+            r.first_cost
+        );
+        if r.time_limit_hit {
+            out += &format!(
+                "  the time limit of {} s was hit while improving: the best path so far\n",
+                args.max_time.unwrap_or(0.0)
+            );
+        }
+    }
     out += &format!(
         "  {} iterations, {} + {} tree nodes, {} steering calls, {} clearance queries, {:.3} s\n  explored x {:.2}..{:.2}, y {:.2}..{:.2}\n",
         s.iterations,

@@ -648,3 +648,83 @@ fn controllability_errors_name_the_place() {
     assert_eq!(code, 1);
     assert!(err.contains("'x' is not a number"), "{err}");
 }
+
+#[test]
+fn plan_reports_the_path_quality_the_time_limit_and_bad_options() {
+    let scene = example("scenes/bay-parking.json");
+    let v = json(&["plan", "kinematic-car", "--scene", &scene, "--json"]);
+    assert_eq!(v["found"], true, "{}", v["stats"]);
+    assert_eq!(v["time_limit_hit"], false);
+    let q = &v["quality"];
+    assert!(
+        q["cost"].as_f64().unwrap() <= v["first_cost"].as_f64().unwrap(),
+        "{v}"
+    );
+    assert_eq!(q["rolling_turns"], 0);
+    assert!(v["certified_steering_rate"].as_f64().unwrap() <= 2.0 + 1e-6);
+    let (code, out, err) = lie(&[
+        "plan",
+        "kinematic-car",
+        "--scene",
+        &scene,
+        "--objective",
+        "length",
+        "--cusp-penalty",
+        "3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("gear changes") && out.contains("certified"),
+        "{out}"
+    );
+    // The time limit hit before a path is found is named.
+    let (code, out, err) = lie(&[
+        "plan",
+        "kinematic-car",
+        "--scene",
+        &scene,
+        "--max-time",
+        "0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("time limit of 0 s was hit"), "{out}");
+    let v = json(&[
+        "plan",
+        "kinematic-car",
+        "--scene",
+        &scene,
+        "--max-time",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(
+        (v["found"].clone(), v["time_limit_hit"].clone()),
+        (false.into(), true.into())
+    );
+    for (args, want) in [
+        (
+            &["--objective", "fastest"][..],
+            "unknown objective 'fastest' (known: balanced",
+        ),
+        (
+            &["--standstill", "sometimes"][..],
+            "known: anywhere, stops, never",
+        ),
+        (
+            &["--max-steering-rate", "fast"][..],
+            "expects a number of rad/m or 'none'",
+        ),
+        (
+            &["--max-steering-rate=-1"][..],
+            "steering rate bound must be positive",
+        ),
+        (&["--max-time=-1"][..], "--max-time expects seconds"),
+        (&["--cusp-penalty=-2"][..], "cusp_penalty must be >= 0"),
+    ] {
+        let mut a = vec!["plan", "kinematic-car", "--scene", &scene];
+        a.extend_from_slice(args);
+        let (code, _, err) = lie(&a);
+        assert_ne!(code, 0, "{args:?}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}

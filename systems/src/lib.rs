@@ -32,12 +32,12 @@
 //! | the rigid body's optimal problem reduced by the centre (`G_4 / Z = H(3)`) | [`reduced_rigid_body`], [`ReducedSolution`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
-//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`], giving a [`PlanResult`] with [`PlanStats`]; progress as [`PlanProgress`]) |
+//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`]: the [`Objective`], the [`Standstill`] rule, the steering-rate bound; giving a [`PlanResult`] with [`PathQuality`] and [`PlanStats`]; progress as [`PlanProgress`]) |
 //! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
 //! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |
 //! | tell why a scene or a plan was refused | [`PlanError`] ([`SceneProblem`], [`PoseProblem`], [`CollisionError`]) |
 //! | draw reproducible pseudo-random numbers | [`SeededRng`] |
-//! | draw SVG plots | [`plot_states`], [`plot_car_path`] |
+//! | draw SVG plots | [`plot_states`], [`plot_car_path`] (the gear of each sample: [`gears`]) |
 //! | handle errors | [`SystemError`], [`ParameterError`], [`NoExact`] |
 //!
 //! ## States with angle coordinates
@@ -94,11 +94,11 @@ pub use optimal::{
     control_energy, reduced_rigid_body, steer_optimal,
 };
 pub use planning::{
-    Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, PlanError, PlanOptions,
-    PlanProgress, PlanResult, PlanStats, Planner, PoseProblem, Scene, SceneLimits, SceneProblem,
-    World,
+    Bounds, CollisionError, Footprint, Objective, Obstacle, ObstacleKind, PathQuality, PlanError,
+    PlanOptions, PlanProgress, PlanResult, PlanStats, Planner, PoseProblem, Scene, SceneLimits,
+    SceneProblem, Standstill, World,
 };
-pub use plot::{plot_car_path, plot_states};
+pub use plot::{gears, plot_car_path, plot_states};
 pub use rng::SeededRng;
 pub use simulate::{MAX_SAMPLE_VALUES, Method, SimOptions, Trajectory, sample_times, simulate};
 pub use state::{state_difference, state_distance, wrap_angle};

@@ -100,6 +100,10 @@ pub fn plot_states(
 /// spaced samples (and at both ends), plus extra polygons (obstacles), on
 /// equal axes.
 ///
+/// The path is coloured by gear ([`gears`]: forwards red, reverse
+/// blue), and the outlines at the gear changes (cusps), at the start and at
+/// the end are drawn bold.
+///
 /// # Errors
 ///
 /// [`SystemError::Plot`] if the file cannot be written.
@@ -168,19 +172,89 @@ pub fn plot_car_path(
     if n > 0 && picks.last() != Some(&(n - 1)) {
         picks.push(n - 1);
     }
-    for &i in &picks {
+    let outline = |i: usize| {
         let s = &traj.states[i];
         let mut c = geometry.corners(s[0], s[1], s[2]).to_vec();
         c.push(c[0]);
+        c
+    };
+    for &i in &picks {
         chart
-            .draw_series(std::iter::once(PathElement::new(c, PALETTE[0].mix(0.6))))
+            .draw_series(std::iter::once(PathElement::new(
+                outline(i),
+                RGBColor(120, 120, 120).mix(0.6),
+            )))
             .map_err(err)?;
     }
-    chart
-        .draw_series(LineSeries::new(
-            traj.states.iter().map(|s| (s[0], s[1])),
-            PALETTE[3].stroke_width(2),
-        ))
-        .map_err(err)?;
+    let g = gears(traj);
+    let mut bold: Vec<usize> = (1..g.len())
+        .filter(|&i| {
+            g[i] != 0
+                && g[..i]
+                    .iter()
+                    .rev()
+                    .find(|&&x| x != 0)
+                    .is_some_and(|&p| p != g[i])
+        })
+        .collect();
+    if n > 0 {
+        bold.push(0);
+        bold.push(n - 1);
+    }
+    for &i in &bold {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                outline(i),
+                BLACK.stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
+    // Forwards red, reverse blue.
+    for i in 1..n {
+        let color = match g[i] {
+            1 => PALETTE[3],
+            -1 => PALETTE[0],
+            _ => continue,
+        };
+        let (a, b) = (&traj.states[i - 1], &traj.states[i]);
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(a[0], a[1]), (b[0], b[1])],
+                color.stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
     root.present().map_err(err)
+}
+
+/// The gear of each sample of a car's trajectory `(x, y, theta, ..)`: the
+/// sign of the displacement from the previous sample along the heading
+/// (`1` forwards, `-1` reverse, `0` standing, and `0` at the first sample).
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{gears, Trajectory};
+///
+/// let t = Trajectory {
+///     t: vec![0.0, 1.0, 2.0, 3.0],
+///     states: vec![vec![0.0, 0.0, 0.0], vec![1.0, 0.0, 0.0], vec![1.0, 0.0, 0.0], vec![0.5, 0.0, 0.0]],
+/// };
+/// assert_eq!(gears(&t), vec![0, 1, 0, -1]);
+/// ```
+pub fn gears(traj: &Trajectory) -> Vec<i8> {
+    let mut out = vec![0; traj.states.len()];
+    for i in 1..traj.states.len() {
+        let (a, b) = (&traj.states[i - 1], &traj.states[i]);
+        let th = 0.5 * (a[2] + b[2]);
+        let d = (b[0] - a[0]) * th.cos() + (b[1] - a[1]) * th.sin();
+        out[i] = if d > 1e-12 {
+            1
+        } else if d < -1e-12 {
+            -1
+        } else {
+            0
+        };
+    }
+    out
 }

@@ -7,7 +7,8 @@
 use std::time::{Duration, Instant};
 
 use lie_systems::{
-    CollisionError, PlanError, PlanOptions, PlanResult, Planner, PoseProblem, Scene, SceneProblem,
+    CollisionError, Controls, Method, Objective, PlanError, PlanOptions, PlanResult, Planner,
+    PoseProblem, Scene, SceneProblem, SimOptions, Standstill, gears, simulate,
 };
 
 fn parking_scene() -> Scene {
@@ -384,4 +385,262 @@ fn unusable_options_are_typed_errors() {
         e.to_string(),
         "planner option: step must be positive (got 0)"
     );
+}
+
+/// A scene of `examples/scenes/`.
+fn example_scene(name: &str) -> Scene {
+    let path = format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("the example scene exists");
+    Scene::from_json(&text).expect("the example scene parses")
+}
+
+/// Measured on the simulated path, segment by segment, independently of
+/// the planner's own measures: gear changes, wheel turns at standstill,
+/// those of them away from a cusp, the start and the goal, and the largest
+/// `|dphi| / ds` over steps of at most 1 mm of footprint motion.
+fn measured(planner: &Planner, controls: &Controls) -> (usize, usize, usize, f64) {
+    let car = planner.car();
+    let reach = planner.world().footprint().reach();
+    let mut x = planner.scene().start.to_vec();
+    // The motions: Some(gear) moving, None turning at standstill.
+    let mut events: Vec<Option<i8>> = Vec::new();
+    let mut peak = 0.0f64;
+    for seg in controls.segments() {
+        let one = Controls::new(vec![seg.clone()], controls.kind()).unwrap();
+        let sim = |n: usize| {
+            simulate(
+                car,
+                &x,
+                &one,
+                &SimOptions::new(Method::Exact).samples(n).unwrap(),
+            )
+            .unwrap()
+        };
+        let coarse = sim(64);
+        let motion: f64 = coarse
+            .states
+            .windows(2)
+            .map(|w| {
+                (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) + reach * (w[1][2] - w[0][2]).abs()
+            })
+            .sum();
+        let fine = sim(((motion / 1e-3).ceil() as usize).clamp(64, 400_000));
+        let g = gears(&fine);
+        let moving: Vec<i8> = g[1..].iter().copied().filter(|&v| v != 0).collect();
+        if moving.is_empty() {
+            let dphi = fine.final_state()[3] - x[3];
+            if dphi.abs() > 1e-12 {
+                events.push(None);
+            }
+        } else {
+            assert!(
+                moving.iter().all(|&v| v == moving[0]),
+                "one gear per segment"
+            );
+            assert_eq!(
+                moving.len(),
+                g.len() - 1,
+                "a moving segment moves throughout"
+            );
+            events.push(Some(moving[0]));
+            for w in fine.states.windows(2) {
+                let ds = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+                peak = peak.max((w[1][3] - w[0][3]).abs() / ds);
+            }
+        }
+        x = fine.final_state().to_vec();
+    }
+    let gears_only: Vec<i8> = events.iter().flatten().copied().collect();
+    let cusps = gears_only.windows(2).filter(|w| w[0] != w[1]).count();
+    let mut turns = 0;
+    let mut rolling = 0;
+    for (i, e) in events.iter().enumerate() {
+        if e.is_none() {
+            turns += 1;
+            let before = events[..i].iter().rev().find_map(|e| *e);
+            let after = events[i + 1..].iter().find_map(|e| *e);
+            if let (Some(a), Some(b)) = (before, after) {
+                if a == b {
+                    rolling += 1;
+                }
+            }
+        }
+    }
+    (cusps, turns, rolling, peak)
+}
+
+/// The improved plans of the parking scene, over a few seeds: the cost is
+/// never above the first path's, the gear changes and wheel turns counted
+/// on the simulated path match the plan's measures, the wheels turn at
+/// standstill only at cusps, the start or the goal, and `|dphi/ds| <= 2`
+/// holds at 1 mm footprint motion.
+#[test]
+fn improved_paths_cost_no_more_than_the_first_and_a_car_can_follow_them() {
+    let planner = Planner::new(parking_scene()).unwrap();
+    for seed in 0..3 {
+        let opts = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let r = planner.plan(&opts, &mut |_| {}).unwrap();
+        check_parking(&planner, &r, seed);
+        let q = r.quality.unwrap();
+        assert!(
+            q.cost <= r.first_cost,
+            "seed {seed}: {} > {}",
+            q.cost,
+            r.first_cost
+        );
+        assert!(q.cost.is_finite() && q.length > 5.0, "seed {seed}: {q:?}");
+        let (cusps, turns, rolling, peak) = measured(&planner, r.controls.as_ref().unwrap());
+        assert_eq!((cusps, turns), (q.cusps, q.standstill_turns), "seed {seed}");
+        assert_eq!((rolling, q.rolling_turns), (0, 0), "seed {seed}");
+        assert!(peak <= 2.0 * (1.0 + 1e-6), "seed {seed}: |dphi/ds| {peak}");
+        assert!(r.certified_steering_rate <= 2.0 * (1.0 + 1e-6));
+        assert!(
+            q.peak_steering_rate <= r.certified_steering_rate * (1.0 + 1e-9),
+            "seed {seed}: sampled {} above the certified bound {}",
+            q.peak_steering_rate,
+            r.certified_steering_rate
+        );
+        let j = r.to_json();
+        assert_eq!(j["quality"]["cusps"], q.cusps);
+        assert_eq!(j["time_limit_hit"], false);
+    }
+}
+
+/// Without the rules (wheels turning anywhere, no bound on the steering
+/// rate) the first path found is the one of the planner's search, and the
+/// rules are what make the difference: the rate is not bounded by itself.
+#[test]
+fn the_steering_rules_are_options() {
+    let planner = Planner::new(parking_scene()).unwrap();
+    let free = PlanOptions {
+        standstill: Standstill::Anywhere,
+        max_steering_rate: None,
+        improve_iterations: 0,
+        ..PlanOptions::default()
+    };
+    let mut peaks = Vec::new();
+    for seed in 0..3 {
+        let r = planner
+            .plan(
+                &PlanOptions {
+                    seed,
+                    ..free.clone()
+                },
+                &mut |_| {},
+            )
+            .unwrap();
+        check_parking(&planner, &r, seed);
+        peaks.push(measured(&planner, r.controls.as_ref().unwrap()).3);
+    }
+    assert!(peaks.iter().any(|&p| p > 2.0), "{peaks:?}");
+    // Never: no wheel turns at standstill at all.
+    let never = PlanOptions {
+        standstill: Standstill::Never,
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&never, &mut |_| {}).unwrap();
+    if let Some(q) = r.quality {
+        assert_eq!(q.standstill_turns, 0);
+        assert_eq!(measured(&planner, r.controls.as_ref().unwrap()).1, 0);
+    }
+}
+
+/// Every scene of `examples/scenes/` is solved at a small seed count, every
+/// path re-checked at 1 mm.
+#[test]
+fn every_example_scene_is_solved() {
+    for name in [
+        "parallel-parking.json",
+        "bay-parking.json",
+        "three-point-turn.json",
+        "yard.json",
+    ] {
+        let planner = Planner::new(example_scene(name)).unwrap();
+        for seed in 0..2 {
+            let r = planner
+                .plan(
+                    &PlanOptions {
+                        seed,
+                        ..PlanOptions::default()
+                    },
+                    &mut |_| {},
+                )
+                .unwrap();
+            assert!(r.found, "{name}, seed {seed}: {:?}", r.stats);
+            assert!(r.final_error < 1e-6, "{name}: {}", r.final_error);
+            let q = r.quality.unwrap();
+            assert!(
+                q.cost <= r.first_cost && q.rolling_turns == 0,
+                "{name}: {q:?}"
+            );
+            assert!(
+                planner
+                    .recheck(r.controls.as_ref().unwrap(), 1e-3)
+                    .unwrap()
+                    .is_ok(),
+                "{name}, seed {seed}: the path intersects an obstacle"
+            );
+        }
+    }
+    // The yard has more than 50 obstacles.
+    assert!(example_scene("yard.json").obstacles.len() > 50);
+}
+
+#[test]
+fn the_time_limit_is_reported() {
+    let planner = Planner::new(parking_scene()).unwrap();
+    let opts = PlanOptions {
+        max_time: Some(Duration::ZERO),
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&opts, &mut |_| {}).unwrap();
+    assert!(!r.found && r.time_limit_hit);
+    assert_eq!(r.to_json()["time_limit_hit"], true);
+}
+
+#[test]
+fn a_footprint_that_fits_nowhere_and_bad_objectives_are_refused() {
+    let text = GOOD.replace("\"width\": 1.8", "\"width\": 40");
+    let e = Planner::new(Scene::from_json(&text).unwrap()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Pose {
+                what: "start",
+                problem: PoseProblem::OutsideBounds { .. },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let planner = Planner::new(Scene::from_json(GOOD).unwrap()).unwrap();
+    let opts = PlanOptions {
+        max_steering_rate: Some(0.0),
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(matches!(e, PlanError::InvalidSteeringRate(_)), "{e}");
+    assert!(e.to_string().contains("steering rate"), "{e}");
+    let opts = PlanOptions {
+        objective: Objective {
+            cusp_penalty: -1.0,
+            ..Objective::default()
+        },
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::InvalidObjective {
+                name: "cusp_penalty",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("cusp_penalty"), "{e}");
 }

@@ -48,6 +48,7 @@
 
 mod inputs;
 mod optimal;
+mod planning;
 
 use std::time::Instant;
 
@@ -549,6 +550,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     steering_rows(quick, &mut rows)?;
     batch_rows(quick, &mut rows)?;
     optimal_rows(quick, &mut rows)?;
+    planning::planning_rows(quick, &mut rows)?;
     Ok(rows)
 }
 

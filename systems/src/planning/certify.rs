@@ -15,7 +15,11 @@
 //! them. The limits `|theta| <= theta_max`, `|phi| <= phi_max` are
 //! certified on every step the same way, by interval bounds on `tan theta
 //! = z3` and `tan phi = l z2 / (1 + z3^2)^(3/2)` ([`UPoly::sup_abs_bound`],
-//! [`UPoly::inf_abs_bound`]). Steps are halved where needed.
+//! [`UPoly::inf_abs_bound`]). On a moving segment the rate of steering per
+//! metre travelled is certified too: `dphi/ds = l P / (b1 (1 + z3^2)^3 (1 +
+//! tan^2 phi))` with the polynomial `P = b2 (1 + z3^2) - 3 b1 z2^2 z3`, so
+//! `|dphi/ds| <= l sup|P| / (inf|b1| (1 + inf z3^2)^3 (1 + inf tan^2 phi))`
+//! over the step. Steps are halved where needed.
 //!
 //! [`UPoly::variation_bound`]: lie_reduction::UPoly::variation_bound
 //! [`UPoly::sup_abs_bound`]: lie_reduction::UPoly::sup_abs_bound
@@ -41,13 +45,15 @@ pub(super) struct Check {
     pub(super) certified: f64,
     pub(super) max_phi: f64,
     pub(super) max_theta: f64,
+    /// The largest certified bound of `|dphi/ds|` over the moving steps.
+    pub(super) max_rate: f64,
     pub(super) queries: usize,
 }
 
 impl Planner {
-    /// Certifies `local` (see the module docs); stops after `max_travel`
-    /// of travel along `x`.
-    pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64) -> Check {
+    /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
+    /// while moving; stops after `max_travel` of travel along `x`.
+    pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64, rate: f64) -> Check {
         let r = self.world.footprint().reach();
         let l = self.scene.car.wheelbase;
         let (tp, tt) = (self.tan_phi, self.tan_theta);
@@ -63,12 +69,24 @@ impl Planner {
             certified: f64::INFINITY,
             max_phi: 0.0,
             max_theta: 0.0,
+            max_rate: 0.0,
             queries: 0,
         };
         let mut trav = 0.0;
         for (k, g) in local.segs.iter().enumerate() {
             let mut s = 0.0;
             let speed0 = g.b[0].coefficient_norm();
+            // The numerator of dphi/ds (moving segments with a rate limit).
+            let moving = speed0 > 0.0 && rate.is_finite();
+            let num = if moving {
+                let q = g.z[2]
+                    .mul(&g.z[2])
+                    .add(&lie_reduction::UPoly::constant(1.0));
+                let z223 = g.z[1].mul(&g.z[1]).mul(&g.z[2]).mul(&g.b[0]);
+                Some(g.b[1].mul(&q).add(&z223.scale(-3.0)))
+            } else {
+                None
+            };
             loop {
                 let z = local.at(k, s);
                 let x = self.physical(&z);
@@ -105,9 +123,10 @@ impl Planner {
                 let sy = g.z[3].shift(s);
                 let s2 = g.z[1].shift(s);
                 let s3 = g.z[2].shift(s);
-                let rate = sx.coeff(1).abs() + sy.coeff(1).abs() + r * s3.coeff(1).abs();
-                let mut h = (g.dur - s).min(if rate > 0.0 {
-                    0.9 * allowed / rate
+                let rate_polys = num.as_ref().map(|p| (p.shift(s), g.b[0].shift(s)));
+                let speed = sx.coeff(1).abs() + sy.coeff(1).abs() + r * s3.coeff(1).abs();
+                let mut h = (g.dur - s).min(if speed > 0.0 {
+                    0.9 * allowed / speed
                 } else {
                     g.dur
                 });
@@ -118,8 +137,19 @@ impl Planner {
                     let t3 = s3.sup_abs_bound(h);
                     let t3min = s3.inf_abs_bound(h);
                     let tphi = l * s2.sup_abs_bound(h) / (1.0 + t3min * t3min).powf(1.5);
-                    if moved <= allowed && t3 <= tt && tphi <= tp {
+                    let dphi = match &rate_polys {
+                        Some((p, b1)) => {
+                            let f = l * s2.inf_abs_bound(h) / (1.0 + t3 * t3).powf(1.5);
+                            l * p.sup_abs_bound(h)
+                                / (b1.inf_abs_bound(h)
+                                    * (1.0 + t3min * t3min).powi(3)
+                                    * (1.0 + f * f))
+                        }
+                        None => 0.0,
+                    };
+                    if moved <= allowed && t3 <= tt && tphi <= tp && dphi <= rate {
                         ck.certified = ck.certified.min(c - moved);
+                        ck.max_rate = ck.max_rate.max(dphi);
                         break;
                     }
                     h *= 0.5;
@@ -137,5 +167,79 @@ impl Planner {
         }
         ck.complete = true;
         ck
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PlanStats, Scene};
+
+    fn scene(obstacles: &str) -> Scene {
+        Scene::from_json(&format!(
+            r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
+                "start": [0, 0, 0, 0.5], "goal": [1, 1, 0, 0.5],
+                "bounds": {{"min": [-10, -10], "max": [10, 10]}},
+                "limits": {{"phi_max": 0.6, "theta_max": 1.2}},
+                "obstacles": [{obstacles}]}}"#
+        ))
+        .unwrap()
+    }
+
+    /// A small ball that the outer front corner grazes in the middle of a
+    /// turn, clear of the footprint at both ends (and at the coarse
+    /// re-check's points), is caught by the certification.
+    #[test]
+    fn a_path_grazing_an_obstacle_between_its_ends_is_rejected() {
+        let free = Planner::new(scene("")).unwrap();
+        let a = [0.0, 0.0, 0.0, 0.5];
+        // The end of a left arc of 1.5 m at steering 0.5.
+        let k = 0.5f64.tan() / 2.7;
+        let b = [
+            (k * 1.5).sin() / k,
+            (1.0 - (k * 1.5).cos()) / k,
+            k * 1.5,
+            0.5,
+        ];
+        let loc = free.steer(&a, &b, None, &mut PlanStats::default()).unwrap();
+        let dur = loc.segs[0].dur;
+        let mid = free.physical(&loc.at(0, 0.5 * dur));
+        // The outer corner at the middle, and the outward direction there
+        // (away from the turning centre).
+        let centre = (mid[0] - mid[2].sin() / k, mid[1] + mid[2].cos() / k);
+        let geo = &free.scene.car;
+        let corner = geo
+            .corners(mid[0], mid[1], mid[2])
+            .into_iter()
+            .max_by(|p, q| {
+                let d = |p: &(f64, f64)| (p.0 - centre.0).hypot(p.1 - centre.1);
+                d(p).total_cmp(&d(q))
+            })
+            .unwrap();
+        let (dx, dy) = (corner.0 - centre.0, corner.1 - centre.1);
+        let n = dx.hypot(dy);
+        let (r, depth) = (0.05, 0.002);
+        let c = (
+            corner.0 + (r - depth) * dx / n,
+            corner.1 + (r - depth) * dy / n,
+        );
+        let grazed = Planner::new(scene(&format!(
+            r#"{{"ball": {{"center": [{}, {}], "radius": {r}}}}}"#,
+            c.0, c.1
+        )))
+        .unwrap();
+        let controls = loc.prefix(1, 0.0).unwrap();
+        // Clear at the ends and at the points of a coarse re-check, in
+        // collision in the middle.
+        assert!(grazed.recheck(&controls, 10.0).unwrap().is_ok());
+        assert!(grazed.world.intersects(mid[0], mid[1], mid[2]));
+        assert!(grazed.recheck(&controls, 1e-3).unwrap().is_err());
+        let ck = grazed.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY);
+        assert!(!ck.complete);
+        // Without the ball the same path is certified.
+        assert!(
+            free.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY)
+                .complete
+        );
     }
 }

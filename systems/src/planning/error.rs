@@ -58,6 +58,19 @@ pub enum PlanError {
         limit = crate::PlanOptions::MAX_ITERATIONS
     )]
     InvalidIterations(usize),
+    /// [`crate::PlanOptions::max_steering_rate`] is not positive or not
+    /// finite.
+    #[error("planner option: the steering rate bound must be positive (got {0} rad/m)")]
+    InvalidSteeringRate(f64),
+    /// A weight of [`crate::PlanOptions::objective`] is negative or not
+    /// finite.
+    #[error("planner option: the objective's {name} must be >= 0 (got {value})")]
+    InvalidObjective {
+        /// `cusp_penalty` or `steering_weight`.
+        name: &'static str,
+        /// The weight.
+        value: f64,
+    },
     /// An error of the systems layer (steering, simulation, plotting).
     #[error(transparent)]
     System(#[from] SystemError),

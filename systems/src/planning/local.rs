@@ -100,6 +100,39 @@ impl Local {
     }
 }
 
+impl Local {
+    /// The controls from local time `s` of segment `k` to the end (`None`
+    /// if empty).
+    pub(super) fn suffix(&self, k: usize, s: f64) -> Option<Controls> {
+        let inputs = |g: &Seg| vec![Input::Poly(g.b[0].clone()), Input::Poly(g.b[1].clone())];
+        let g = &self.segs[k];
+        let mut segments = Vec::new();
+        if s < g.dur {
+            segments.push(ControlSegment::new(
+                g.dur - s,
+                vec![Input::Poly(g.b[0].shift(s)), Input::Poly(g.b[1].shift(s))],
+            ));
+        }
+        segments.extend(
+            self.segs[k + 1..]
+                .iter()
+                .map(|g| ControlSegment::new(g.dur, inputs(g))),
+        );
+        if segments.is_empty() {
+            return None;
+        }
+        chained(segments).ok()
+    }
+
+    /// The controls of segment `k` from local time `s0` to `s1` (`None` if
+    /// empty).
+    pub(super) fn piece(&self, k: usize, s0: f64, s1: f64) -> Option<Controls> {
+        let g = &self.segs[k];
+        let u = vec![Input::Poly(g.b[0].shift(s0)), Input::Poly(g.b[1].shift(s0))];
+        chained(vec![ControlSegment::new(s1 - s0, u)]).ok()
+    }
+}
+
 /// The time-reversed controls `-b(T - t)`: the same path, backwards.
 pub(super) fn reversed(c: &Controls) -> Option<Controls> {
     let segments = c

@@ -14,12 +14,14 @@ mod certify;
 mod collision;
 mod error;
 mod local;
+mod objective;
 mod planner;
 mod scene;
 mod search;
 
 pub use collision::{Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, World};
 pub use error::{PlanError, PoseProblem, SceneProblem};
+pub use objective::{Objective, PathQuality, Standstill};
 pub use planner::Planner;
 pub use scene::{Scene, SceneLimits};
 pub use search::{PlanOptions, PlanProgress, PlanResult, PlanStats};

@@ -9,6 +9,7 @@ use crate::{Controls, Method, SeededRng, SimOptions, SystemError, Trajectory, si
 
 use super::error::PlanError;
 use super::local::{Local, concat, reversed};
+use super::objective::{Motion, Objective, PathQuality, Side, Standstill, gear, motions};
 use super::planner::{CAP, Planner};
 
 /// Options of [`Planner::plan`].
@@ -33,8 +34,21 @@ pub struct PlanOptions {
     /// towards a random nearby pose (instead of the nearest node towards a
     /// random sample).
     pub local_rate: f64,
-    /// Shorten the path found.
+    /// Shorten the path found (greedily, then by random shortcuts that
+    /// lower the cost).
     pub shorten: bool,
+    /// What a path costs: the improvement of the path found keeps a
+    /// shortcut only when it lowers this cost.
+    pub objective: Objective,
+    /// The budget of the improvement: random shortcut attempts (it stops
+    /// earlier at convergence, when many attempts in a row fail, or at
+    /// [`PlanOptions::max_time`]).
+    pub improve_iterations: usize,
+    /// Where the wheels may turn while the car stands.
+    pub standstill: Standstill,
+    /// The bound on `|dphi/ds|` while moving (rad/m), certified on every
+    /// local path; `None`: no bound.
+    pub max_steering_rate: Option<f64>,
     /// Call the progress callback every this many iterations.
     pub progress_every: usize,
 }
@@ -56,6 +70,10 @@ impl Default for PlanOptions {
             local_bias: 0.3,
             local_rate: 0.5,
             shorten: true,
+            objective: Objective::default(),
+            improve_iterations: 300,
+            standstill: Standstill::AtStops,
+            max_steering_rate: Some(2.0),
             progress_every: 100,
         }
     }
@@ -96,6 +114,8 @@ pub struct PlanStats {
     pub explored: [[f64; 2]; 2],
     /// Waypoints of the path before and after shortening.
     pub waypoints: [usize; 2],
+    /// Shortcuts tried and kept by the improvement.
+    pub shortcuts: [usize; 2],
     /// Time spent.
     pub elapsed: Duration,
 }
@@ -123,6 +143,18 @@ pub struct PlanResult {
     pub max_phi: f64,
     /// The largest `|theta|` at the certified points.
     pub max_theta: f64,
+    /// The certified bound of `|dphi/ds|` while moving over the whole
+    /// path (rad/m).
+    pub certified_steering_rate: f64,
+    /// The measures of the path returned (`None` when not found).
+    pub quality: Option<PathQuality>,
+    /// The cost of the first path found, before any shortening (`inf`
+    /// when none was found); the returned path's cost is never above it.
+    pub first_cost: f64,
+    /// [`PlanOptions::max_time`] was reached: the search stopped (then
+    /// `found` is false) or the improvement stopped (the best path so far
+    /// is returned).
+    pub time_limit_hit: bool,
     /// What the planner did.
     pub stats: PlanStats,
 }
@@ -130,7 +162,10 @@ pub struct PlanResult {
 impl PlanResult {
     /// The result as the JSON of `lie plan --json`: `found`, `controls`,
     /// `path`, `final_error`, `min_clearance`, plus `waypoints`,
-    /// `certified_clearance`, `max_phi`, `max_theta`, `stats`.
+    /// `certified_clearance`, `max_phi`, `max_theta`,
+    /// `certified_steering_rate`, `quality` (length, cusps,
+    /// standstill_turns, rolling_turns, steering_effort,
+    /// peak_steering_rate, cost), `first_cost`, `time_limit_hit`, `stats`.
     pub fn to_json(&self) -> Value {
         let num = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
         let s = &self.stats;
@@ -148,6 +183,18 @@ impl PlanResult {
             "max_phi": num(self.max_phi),
             "max_theta": num(self.max_theta),
             "waypoints": self.waypoints,
+            "certified_steering_rate": num(self.certified_steering_rate),
+            "quality": self.quality.map_or(Value::Null, |q| json!({
+                "length": q.length,
+                "cusps": q.cusps,
+                "standstill_turns": q.standstill_turns,
+                "rolling_turns": q.rolling_turns,
+                "steering_effort": q.steering_effort,
+                "peak_steering_rate": q.peak_steering_rate,
+                "cost": q.cost,
+            })),
+            "first_cost": num(self.first_cost),
+            "time_limit_hit": self.time_limit_hit,
             "stats": {
                 "iterations": s.iterations,
                 "nodes": s.nodes,
@@ -158,6 +205,8 @@ impl PlanResult {
                 "explored": s.explored,
                 "waypoints_before_shortening": s.waypoints[0],
                 "waypoints": s.waypoints[1],
+                "shortcuts_tried": s.shortcuts[0],
+                "shortcuts_kept": s.shortcuts[1],
                 "seconds": s.elapsed.as_secs_f64(),
             },
         })
@@ -216,9 +265,11 @@ impl Planner {
     /// # Errors
     ///
     /// [`PlanError::InvalidMargin`], [`PlanError::InvalidStep`],
-    /// [`PlanError::InvalidIterations`] for unusable options; errors of the final
-    /// exact simulation. Not finding a path is not an error: `found` is
-    /// false.
+    /// [`PlanError::InvalidIterations`], [`PlanError::InvalidSteeringRate`],
+    /// [`PlanError::InvalidObjective`] for unusable options; errors of the
+    /// final exact simulation. Not finding a path is not an error: `found`
+    /// is false (and [`PlanResult::time_limit_hit`] tells whether the time
+    /// limit stopped the search).
     pub fn plan(
         &self,
         opts: &PlanOptions,
@@ -233,37 +284,51 @@ impl Planner {
         if opts.max_iterations > PlanOptions::MAX_ITERATIONS {
             return Err(PlanError::InvalidIterations(opts.max_iterations));
         }
+        if let Some(k) = opts.max_steering_rate {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(PlanError::InvalidSteeringRate(k));
+            }
+        }
+        let ob = opts.objective;
+        for (name, w) in [
+            ("cusp_penalty", ob.cusp_penalty),
+            ("steering_weight", ob.steering_weight),
+        ] {
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(PlanError::InvalidObjective { name, value: w });
+            }
+        }
         let t0 = Instant::now();
-        let margin = self.margin(opts);
+        let out_of_time = || opts.max_time.is_some_and(|t| t0.elapsed() >= t);
+        let ctx = Ctx {
+            margin: self.margin(opts),
+            rate: opts.max_steering_rate.unwrap_or(f64::INFINITY),
+            standstill: opts.standstill,
+        };
         let mut rng = SeededRng::new(opts.seed);
         let mut stats = PlanStats::default();
         let sc = &self.scene;
         // Trees: 0 from the start (edge controls parent -> node), 1 from the
         // goal (edge controls node -> parent).
-        let mut trees: [Vec<Node>; 2] = [
-            vec![Node {
-                x: sc.start,
-                parent: None,
-                edge: None,
-            }],
-            vec![Node {
-                x: sc.goal,
-                parent: None,
-                edge: None,
-            }],
-        ];
+        let root = |x: [f64; 4]| Node {
+            x,
+            parent: None,
+            edge: None,
+            side: Side::End,
+        };
+        let mut trees: [Vec<Node>; 2] = [vec![root(sc.start)], vec![root(sc.goal)]];
         let mut found: Option<(usize, usize, Controls)> = None;
+        let mut time_limit_hit = false;
         // The direct connection first.
-        if let Some(c) = self.connect(&sc.start, &sc.goal, margin, &mut stats) {
+        if let Some(c) = self.connect(&sc.start, &sc.goal, Side::End, Side::End, &ctx, &mut stats) {
             found = Some((0, 0, c));
         }
         let every = opts.progress_every.max(1);
         let mut it = 0;
         while found.is_none() && it < opts.max_iterations {
-            if let Some(tmax) = opts.max_time {
-                if t0.elapsed() >= tmax {
-                    break;
-                }
+            if out_of_time() {
+                time_limit_hit = true;
+                break;
             }
             if it % every == 0 {
                 progress(&PlanProgress {
@@ -292,9 +357,17 @@ impl Planner {
                 }
                 let p = best.1;
                 let w = Some((p[3], p[3]));
-                self.extend_from(&mut trees, a, i, &p, w, margin, opts.step, &mut stats)
+                match self.extend_from(&mut trees, a, i, &p, w, &ctx, opts.step, &mut stats) {
+                    // Turning the wheels first is not allowed here: steer
+                    // with the node's steering angle.
+                    Err(Refused::Standstill) => self
+                        .extend_from(&mut trees, a, i, &p, None, &ctx, opts.step, &mut stats)
+                        .ok(),
+                    other => other.ok(),
+                }
             } else {
-                self.extend_from(&mut trees, a, i, &q, None, margin, opts.step, &mut stats)
+                self.extend_from(&mut trees, a, i, &q, None, &ctx, opts.step, &mut stats)
+                    .ok()
             };
             let Some(new_a) = grown else {
                 continue;
@@ -302,22 +375,16 @@ impl Planner {
             let target = trees[a][new_a].x;
             let b = 1 - a;
             let nb = self.nearest(&trees[b], &target);
-            let (from, to) = if a == 0 {
-                (target, trees[b][nb].x)
-            } else {
-                (trees[b][nb].x, target)
-            };
-            if let Some(c) = self.connect(&from, &to, margin, &mut stats) {
-                found = Some(if a == 0 {
-                    (new_a, nb, c)
-                } else {
-                    (nb, new_a, c)
-                });
+            let (ia, ib) = if a == 0 { (new_a, nb) } else { (nb, new_a) };
+            let (from, to) = (trees[0][ia].x, trees[1][ib].x);
+            let sides = (trees[0][ia].side, trees[1][ib].side);
+            if let Some(c) = self.connect(&from, &to, sides.0, sides.1, &ctx, &mut stats) {
+                found = Some((ia, ib, c));
                 break;
             }
             // Not connected: grow the other tree towards the new node.
             let _ = self.extend_from(
-                &mut trees, b, nb, &target, None, margin, opts.step, &mut stats,
+                &mut trees, b, nb, &target, None, &ctx, opts.step, &mut stats,
             );
         }
         stats.iterations = it;
@@ -343,6 +410,10 @@ impl Planner {
             certified_clearance: f64::NAN,
             max_phi: f64::NAN,
             max_theta: f64::NAN,
+            certified_steering_rate: f64::NAN,
+            quality: None,
+            first_cost: f64::INFINITY,
+            time_limit_hit,
             stats,
         };
         if let Some((na, nb, conn)) = found {
@@ -370,11 +441,52 @@ impl Planner {
                 k = trees[1][i].parent;
             }
             result.stats.waypoints[0] = way.len();
+            let first = (way.clone(), legs.clone());
+            let first_cost = self.cost(&legs, &ob);
+            result.first_cost = first_cost;
             if opts.shorten {
-                (way, legs) = self.shorten(way, legs, margin, &mut result.stats);
+                // More places for shortcuts when there is an improvement.
+                let (mut w2, mut l2) = if opts.improve_iterations > 0 {
+                    self.split(&way, &legs)
+                } else {
+                    (way.clone(), legs.clone())
+                };
+                (w2, l2) = self.shorten(w2, l2, &ctx, &mut result.stats);
+                let mut cost = self.cost(&l2, &ob);
+                // Random shortcuts that lower the cost, until the budget,
+                // convergence (PATIENCE failures in a row) or the time limit.
+                let mut fails = 0;
+                for _ in 0..opts.improve_iterations {
+                    if out_of_time() {
+                        result.time_limit_hit = true;
+                        break;
+                    }
+                    if fails >= PATIENCE || l2.is_empty() {
+                        break;
+                    }
+                    result.stats.shortcuts[0] += 1;
+                    fails += 1;
+                    let Some((w3, l3)) = self.shortcut(&w2, &l2, &mut rng, &ctx, &mut result.stats)
+                    else {
+                        continue;
+                    };
+                    let c2 = self.cost(&l3, &ob);
+                    if c2 < cost {
+                        cost = c2;
+                        (w2, l2) = (w3, l3);
+                        fails = 0;
+                        result.stats.shortcuts[1] += 1;
+                    }
+                }
+                if cost <= first_cost {
+                    (way, legs) = (w2, l2);
+                }
             }
             result.stats.waypoints[1] = way.len();
-            self.finish(&mut result, way, &legs, margin)?;
+            if !self.finish(&mut result, way, &legs, &ctx, &ob)? && opts.shorten {
+                // The improved path did not re-certify as one: the first one.
+                self.finish(&mut result, first.0, &first.1, &ctx, &ob)?;
+            }
         }
         result.stats.elapsed = t0.elapsed();
         progress(&PlanProgress {
@@ -430,25 +542,35 @@ impl Planner {
         [px, py, th, (kappa * l).atan()]
     }
 
-    /// A certified local path from `a` to `b`: the exact steering, or else
-    /// the exact steering between the two poses with straight wheels
-    /// (turned in place at both ends).
+    /// A certified local path from `a` to `b` between the sides `before`
+    /// and `after`: the exact steering, or else the exact steering between
+    /// the two poses with straight wheels (turned in place at both ends,
+    /// where the standstill rule allows).
     fn connect(
         &self,
         a: &[f64; 4],
         b: &[f64; 4],
-        margin: f64,
+        before: Side,
+        after: Side,
+        ctx: &Ctx,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         for wheels in [None, Some((0.0, 0.0))] {
+            if wheels.is_some() && ctx.standstill == Standstill::Never {
+                break;
+            }
             if let Some(loc) = self.steer(a, b, wheels, stats) {
+                let Some(c) = loc.prefix(loc.segs.len(), 0.0) else {
+                    continue;
+                };
+                if !ctx.standstill.allows(&motions(&c), before, after) {
+                    continue;
+                }
                 stats.local_paths += 1;
-                let ck = self.certify(&loc, margin, f64::INFINITY);
+                let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
                 stats.clearance_queries += ck.queries;
                 if ck.complete {
-                    if let Some(c) = loc.prefix(loc.segs.len(), 0.0) {
-                        return Some(c);
-                    }
+                    return Some(c);
                 }
             }
         }
@@ -465,14 +587,33 @@ impl Planner {
         n: usize,
         q: &[f64; 4],
         wheels: Option<(f64, f64)>,
-        margin: f64,
+        ctx: &Ctx,
         step: f64,
         stats: &mut PlanStats,
-    ) -> Option<usize> {
+    ) -> Result<usize, Refused> {
         let from = trees[t][n].x;
-        let loc = self.steer(&from, q, wheels, stats)?;
+        let loc = self.steer(&from, q, wheels, stats).ok_or(Refused::Path)?;
+        // The standstill rule on the whole local path, in the direction of
+        // the path from the start (the goal tree's edges run backwards).
+        let whole = loc.prefix(loc.segs.len(), 0.0).ok_or(Refused::Path)?;
+        let mut m = motions(&whole);
+        let side = trees[t][n].side;
+        let ok = if t == 0 {
+            ctx.standstill.allows(&m, side, Side::Unknown)
+        } else {
+            m.reverse();
+            for x in &mut m {
+                if let Motion::Move(g) = x {
+                    *g = -*g;
+                }
+            }
+            ctx.standstill.allows(&m, Side::Unknown, side)
+        };
+        if !ok {
+            return Err(Refused::Standstill);
+        }
         stats.local_paths += 1;
-        let ck = self.certify(&loc, margin, step);
+        let ck = self.certify(&loc, ctx.margin, step, ctx.rate);
         stats.clearance_queries += ck.queries;
         // A path cut short ends at its last point with some slack, so that
         // the new node can move on in every direction.
@@ -482,17 +623,110 @@ impl Planner {
             ck.good
         };
         if travel < 0.02 * step.min(1.0) {
-            return None;
+            return Err(Refused::Path);
         }
-        let prefix = loc.prefix(seg, s)?;
+        let prefix = loc.prefix(seg, s).ok_or(Refused::Path)?;
         let x = self.physical(&loc.at(seg, s));
-        let edge = if t == 0 { prefix } else { reversed(&prefix)? };
+        let edge = if t == 0 {
+            prefix
+        } else {
+            reversed(&prefix).ok_or(Refused::Path)?
+        };
+        let em = motions(&edge);
+        let side = gear(&em, t == 0).map_or(side, Side::Gear);
         trees[t].push(Node {
             x,
             parent: Some(n),
             edge: Some(edge),
+            side,
         });
-        Some(trees[t].len() - 1)
+        Ok(trees[t].len() - 1)
+    }
+
+    /// The path with a waypoint at every segment end and in the middle of
+    /// the moving segments longer than a metre of travel along `x` (more
+    /// places for shortcuts to start and end).
+    fn split(&self, way: &[[f64; 4]], legs: &[Controls]) -> (Vec<[f64; 4]>, Vec<Controls>) {
+        let mut w = vec![way[0]];
+        let mut out = Vec::new();
+        for (x, leg) in way.iter().zip(legs) {
+            let Ok(loc) = Local::new(self.z(x), leg) else {
+                return (way.to_vec(), legs.to_vec());
+            };
+            for (k, g) in loc.segs.iter().enumerate() {
+                let travel = g.b[0].coefficient_norm() * g.dur;
+                let parts = (travel.ceil() as usize).clamp(1, 4);
+                for p in 0..parts {
+                    let (s0, s1) = (
+                        g.dur * p as f64 / parts as f64,
+                        g.dur * (p + 1) as f64 / parts as f64,
+                    );
+                    let Some(c) = loc.piece(k, s0, s1) else {
+                        return (way.to_vec(), legs.to_vec());
+                    };
+                    out.push(c);
+                    w.push(self.physical(&loc.at(k, s1)));
+                }
+            }
+        }
+        // The ends exactly.
+        if let (Some(l), Some(g)) = (w.last_mut(), way.last()) {
+            *l = *g;
+        }
+        (w, out)
+    }
+
+    /// A random shortcut: two random points along the path (on legs `i <=
+    /// j`, at random times), joined by a certified local path between the
+    /// sides of the path there; the new waypoints and legs.
+    fn shortcut(
+        &self,
+        way: &[[f64; 4]],
+        legs: &[Controls],
+        rng: &mut SeededRng,
+        ctx: &Ctx,
+        stats: &mut PlanStats,
+    ) -> Option<(Vec<[f64; 4]>, Vec<Controls>)> {
+        let n = legs.len();
+        // Nearby legs more often than far ones (log-uniform span).
+        let i = below(rng, n);
+        let span = ((n - i) as f64).powf(rng.next_f64()) as usize;
+        let j = (i + span.saturating_sub(1)).min(n - 1);
+        let (li, lj) = (
+            Local::new(self.z(&way[i]), &legs[i]).ok()?,
+            Local::new(self.z(&way[j]), &legs[j]).ok()?,
+        );
+        let at = |loc: &Local, rng: &mut SeededRng| {
+            let k = below(rng, loc.segs.len());
+            (k, loc.segs[k].dur * rng.next_f64())
+        };
+        let (mut a, mut b) = (at(&li, rng), at(&lj, rng));
+        if i == j && (b.0, b.1) < (a.0, a.1) {
+            std::mem::swap(&mut a, &mut b);
+        }
+        let pa = self.physical(&li.at(a.0, a.1));
+        let pb = self.physical(&lj.at(b.0, b.1));
+        let head = li.prefix(a.0, a.1);
+        let tail = lj.suffix(b.0, b.1);
+        let mut before_legs = legs[..i].to_vec();
+        before_legs.extend(head.clone());
+        let mut after_legs: Vec<Controls> = tail.iter().cloned().collect();
+        after_legs.extend_from_slice(&legs[j + 1..]);
+        let before = sides(&before_legs, before_legs.len(), 0).0;
+        let after = sides(&after_legs, 0, 0).1;
+        let c = self.connect(&pa, &pb, before, after, ctx, stats)?;
+        let mut w: Vec<[f64; 4]> = way[..=i].to_vec();
+        if head.is_some() {
+            w.push(pa);
+        }
+        if tail.is_some() {
+            w.push(pb);
+        }
+        w.extend_from_slice(&way[j + 1..]);
+        let mut l = before_legs;
+        l.push(c);
+        l.extend(after_legs);
+        Some((w, l))
     }
 
     /// Greedy shortening: from each waypoint, the farthest later one that a
@@ -501,17 +735,19 @@ impl Planner {
         &self,
         way: Vec<[f64; 4]>,
         legs: Vec<Controls>,
-        margin: f64,
+        ctx: &Ctx,
         stats: &mut PlanStats,
     ) -> (Vec<[f64; 4]>, Vec<Controls>) {
         let n = way.len();
         let mut out_w = vec![way[0]];
-        let mut out_l = Vec::new();
+        let mut out_l: Vec<Controls> = Vec::new();
         let mut i = 0;
         while i + 1 < n {
             let mut next = None;
             for j in (i + 2..n).rev() {
-                if let Some(c) = self.connect(&way[i], &way[j], margin, stats) {
+                let before = sides(&out_l, out_l.len(), out_l.len()).0;
+                let after = sides(&legs, j, j).1;
+                if let Some(c) = self.connect(&way[i], &way[j], before, after, ctx, stats) {
                     next = Some((j, c));
                     break;
                 }
@@ -532,24 +768,49 @@ impl Planner {
         (out_w, out_l)
     }
 
+    /// The cost of the path of `legs` from the start (`inf` if it cannot
+    /// be evaluated).
+    fn cost(&self, legs: &[Controls], objective: &Objective) -> f64 {
+        concat(legs)
+            .ok()
+            .and_then(|c| {
+                let loc = Local::new(self.z(&self.scene.start), &c).ok()?;
+                Some(self.quality(&loc, &c, objective).cost)
+            })
+            .unwrap_or(f64::INFINITY)
+    }
+
     /// The concatenated controls, re-certified from the start as one path,
-    /// and the exact simulation of the result.
+    /// and the exact simulation of the result; `false` if the whole path
+    /// does not re-certify.
     fn finish(
         &self,
         result: &mut PlanResult,
         way: Vec<[f64; 4]>,
         legs: &[Controls],
-        margin: f64,
-    ) -> Result<(), PlanError> {
+        ctx: &Ctx,
+        objective: &Objective,
+    ) -> Result<bool, PlanError> {
         let sc = &self.scene;
         let controls = concat(legs).map_err(SystemError::from)?;
         let loc = Local::new(self.z(&sc.start), &controls)?;
-        let ck = self.certify(&loc, margin / 2.0, f64::INFINITY);
+        // Rounding may move the concatenation by ulps: the rate bound with
+        // the same relative slack as the clearance.
+        let ck = self.certify(
+            &loc,
+            ctx.margin / 2.0,
+            f64::INFINITY,
+            ctx.rate * (1.0 + 1e-9),
+        );
         result.stats.clearance_queries += ck.queries;
-        if !ck.complete {
+        if !ck.complete
+            || !ctx
+                .standstill
+                .allows(&motions(&controls), Side::End, Side::End)
+        {
             // Rounding moved the concatenated path off its certified legs:
             // report failure rather than an uncertified path.
-            return Ok(());
+            return Ok(false);
         }
         let samples = (controls.segments().len() * 40).max(200);
         let sim = SimOptions::new(Method::Exact).samples(samples)?;
@@ -560,6 +821,7 @@ impl Planner {
             .zip(&sc.goal)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         result.found = true;
+        result.quality = Some(self.quality(&loc, &controls, objective));
         result.controls = Some(controls);
         result.waypoints = way;
         result.path = traj;
@@ -567,8 +829,48 @@ impl Planner {
         result.certified_clearance = ck.certified.min(ck.min_clearance);
         result.max_phi = ck.max_phi;
         result.max_theta = ck.max_theta;
-        Ok(())
+        result.certified_steering_rate = ck.max_rate;
+        Ok(true)
     }
+}
+
+/// A uniform index below `n > 0`.
+fn below(rng: &mut SeededRng, n: usize) -> usize {
+    ((rng.next_f64() * n as f64) as usize).min(n - 1)
+}
+
+/// Failed shortcut attempts in a row after which the improvement stops.
+const PATIENCE: usize = 150;
+
+/// The sides of the stretch of waypoints `i..=j` of the path of `legs`:
+/// the gear the car arrives in at waypoint `i` and leaves in from `j` (the
+/// ends of the path where there is no move).
+fn sides(legs: &[Controls], i: usize, j: usize) -> (Side, Side) {
+    let before = legs[..i]
+        .iter()
+        .rev()
+        .find_map(|c| gear(&motions(c), true))
+        .map_or(Side::End, Side::Gear);
+    let after = legs[j..]
+        .iter()
+        .find_map(|c| gear(&motions(c), false))
+        .map_or(Side::End, Side::Gear);
+    (before, after)
+}
+
+/// What every local path of a plan must satisfy.
+struct Ctx {
+    margin: f64,
+    rate: f64,
+    standstill: Standstill,
+}
+
+/// Why an extension added no node.
+enum Refused {
+    /// The standstill rule (the wheels would turn where they may not).
+    Standstill,
+    /// No certified path of some length.
+    Path,
 }
 
 #[derive(Clone, Debug)]
@@ -576,4 +878,7 @@ struct Node {
     x: [f64; 4],
     parent: Option<usize>,
     edge: Option<Controls>,
+    /// Start tree: the gear the car arrives in; goal tree: the gear it
+    /// leaves in ([`Side::End`] at the roots).
+    side: Side,
 }
