@@ -36,7 +36,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// The iteration budget.
-    #[arg(long, default_value_t = 60_000)]
+    #[arg(long, default_value_t = 150_000)]
     pub max_iterations: usize,
     /// What a path costs: balanced (a gear change 1 m, a radian of
     /// steering 0.25 m, besides the length), length, cusps (a gear change

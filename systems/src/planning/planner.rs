@@ -49,12 +49,32 @@ use super::search::{PlanOptions, PlanResult};
 ///    `|theta| <= theta_max`, `|phi| <= phi_max` are certified on every step
 ///    the same way (interval bounds on `tan theta = z3` and `tan phi = l z2
 ///    / (1 + z3^2)^(3/2)`). Steps are halved where needed.
-/// 4. **Shortening.** The waypoints of the path found are joined greedily:
-///    from each waypoint, the farthest later waypoint that one certified
-///    steering call reaches replaces the stretch in between.
+///    On a moving segment the steering rate per metre travelled is
+///    certified the same way: with `P = b2 (1 + z3^2) - 3 b1 z2^2 z3` (a
+///    polynomial), `dphi/ds = l P / (b1 (1 + z3^2)^3 (1 + tan^2 phi))`, so
+///    `|dphi/ds| <= l sup|P| / (inf|b1| (1 + inf z3^2)^3 (1 + inf tan^2
+///    phi))` over a step, below [`PlanOptions::max_steering_rate`](crate::PlanOptions::max_steering_rate).
+/// 4. **Where the wheels turn.** A segment with `b1 = 0` turns the wheels
+///    at standstill; [`PlanOptions::standstill`](crate::PlanOptions::standstill) allows it anywhere, only
+///    at stops (a gear change, i.e. a sign change of `b1` between moving
+///    segments, the start, the goal: [`Standstill::AtStops`](crate::Standstill::AtStops), the
+///    default) or never. Each tree node knows the gear the path arrives (or
+///    leaves) in, so every local path is checked against the rule where it
+///    is added.
+/// 5. **Improvement.** The path found is cut at every segment end (and
+///    inside long segments), joined greedily (from each waypoint, the
+///    farthest later one that one certified local path reaches), then
+///    improved by random shortcuts between two points along the path (at
+///    random times on random legs, nearby legs more often), each a
+///    certified local path obeying the rules, kept only when it lowers the
+///    cost of [`PlanOptions::objective`](crate::PlanOptions::objective) ([`crate::Objective`]: length, gear
+///    changes, steering variation); it stops after
+///    [`PlanOptions::improve_iterations`](crate::PlanOptions::improve_iterations) attempts, many failures in a row
+///    or at [`PlanOptions::max_time`](crate::PlanOptions::max_time). The returned path's cost is never
+///    above the first path's ([`PlanResult::first_cost`](crate::PlanResult::first_cost)).
 ///
 /// The result ([`PlanResult`]) has the chained controls (the concatenated
-/// segments), the path states (exact, sampled), the final pose error of the
+/// segments), the measures of the path ([`crate::PathQuality`]), the path states (exact, sampled), the final pose error of the
 /// exact endpoint (re-simulated by [`crate::simulate`] with
 /// [`crate::Method::Exact`]) and the minimum clearance; when no path is
 /// found within the budget, `found` is false and [`PlanStats`](crate::PlanStats) tells what
@@ -75,6 +95,9 @@ use super::search::{PlanOptions, PlanResult};
 /// let planner = Planner::new(scene).unwrap();
 /// let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
 /// assert!(r.found);
+/// let q = r.quality.unwrap();
+/// assert!(q.cost <= r.first_cost && q.rolling_turns == 0);
+/// assert!(r.certified_steering_rate <= 2.0 + 1e-9);
 /// assert!(r.final_error < 1e-9);
 /// assert!(r.min_clearance > 0.0);
 /// ```

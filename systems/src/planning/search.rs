@@ -63,7 +63,7 @@ impl Default for PlanOptions {
     fn default() -> Self {
         PlanOptions {
             seed: 1,
-            max_iterations: 60_000,
+            max_iterations: 150_000,
             max_time: None,
             margin: 0.01,
             step: 3.0,
@@ -302,7 +302,10 @@ impl Planner {
         let out_of_time = || opts.max_time.is_some_and(|t| t0.elapsed() >= t);
         let ctx = Ctx {
             margin: self.margin(opts),
-            rate: opts.max_steering_rate.unwrap_or(f64::INFINITY),
+            // The local paths with 0.1 % to spare, so that the whole path
+            // re-certifies with the bound itself (as the clearance: margin
+            // on the legs, half of it on the whole path).
+            rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
             standstill: opts.standstill,
         };
         let mut rng = SeededRng::new(opts.seed);
@@ -359,10 +362,15 @@ impl Planner {
                 let w = Some((p[3], p[3]));
                 match self.extend_from(&mut trees, a, i, &p, w, &ctx, opts.step, &mut stats) {
                     // Turning the wheels first is not allowed here: steer
-                    // with the node's steering angle.
-                    Err(Refused::Standstill) => self
-                        .extend_from(&mut trees, a, i, &p, None, &ctx, opts.step, &mut stats)
-                        .ok(),
+                    // from the node's steering angle to one the rate bound
+                    // can reach over the arc.
+                    Err(Refused::Standstill) => {
+                        let x = trees[a][i].x;
+                        let reach = 0.5 * ctx.rate * (p[0] - x[0]).hypot(p[1] - x[1]);
+                        let p2 = [p[0], p[1], p[2], x[3] + (p[3] - x[3]).clamp(-reach, reach)];
+                        self.extend_from(&mut trees, a, i, &p2, None, &ctx, opts.step, &mut stats)
+                            .ok()
+                    }
                     other => other.ok(),
                 }
             } else {
@@ -794,14 +802,8 @@ impl Planner {
         let sc = &self.scene;
         let controls = concat(legs).map_err(SystemError::from)?;
         let loc = Local::new(self.z(&sc.start), &controls)?;
-        // Rounding may move the concatenation by ulps: the rate bound with
-        // the same relative slack as the clearance.
-        let ck = self.certify(
-            &loc,
-            ctx.margin / 2.0,
-            f64::INFINITY,
-            ctx.rate * (1.0 + 1e-9),
-        );
+        // The legs were certified below RATE_SLACK times the bound.
+        let ck = self.certify(&loc, ctx.margin / 2.0, f64::INFINITY, ctx.rate / RATE_SLACK);
         result.stats.clearance_queries += ck.queries;
         if !ck.complete
             || !ctx
@@ -833,6 +835,10 @@ impl Planner {
         Ok(true)
     }
 }
+
+/// The steering-rate bound of the local paths, relative to the bound
+/// the whole path is certified with.
+const RATE_SLACK: f64 = 0.999;
 
 /// A uniform index below `n > 0`.
 fn below(rng: &mut SeededRng, n: usize) -> usize {
