@@ -325,8 +325,12 @@ mod tests {
         // The first and last turns are at the ends, the second at a cusp,
         // the third between two reverse segments.
         assert_eq!(count(&m, Side::End, Side::End), (1, 4, 1));
-        assert_eq!(count(&m, Side::Gear(1), Side::Unknown), (1, 4, 2));
-        assert_eq!(count(&m, Side::Gear(-1), Side::Gear(-1)), (2, 4, 3));
+        // Arriving forwards, the first turn is between two forward moves;
+        // the last is next to an unknown side.
+        assert_eq!(count(&m, Side::Gear(1), Side::Unknown), (1, 4, 3));
+        // Arriving in reverse, the first move is a cusp; leaving in
+        // reverse, the last turn is between two reverse moves.
+        assert_eq!(count(&m, Side::Gear(-1), Side::Gear(-1)), (2, 4, 2));
         assert!(!Standstill::AtStops.allows(&m, Side::End, Side::End));
         assert!(Standstill::Anywhere.allows(&m, Side::End, Side::End));
         let ok = [Turn, Move(1), Turn, Move(-1)];
