@@ -90,7 +90,7 @@ fn options(args: &Args) -> Result<PlanOptions, CliError> {
     };
     let max_time = match args.max_time {
         None => None,
-        Some(t) if t.is_finite() && t >= 0.0 && t <= 1e9 => Some(Duration::from_secs_f64(t)),
+        Some(t) if (0.0..=1e9).contains(&t) => Some(Duration::from_secs_f64(t)),
         Some(t) => {
             return Err(CliError::Usage(format!(
                 "lie plan: --max-time expects seconds in [0, 1e9] (got {t})"
