@@ -53,6 +53,7 @@
 mod fields;
 mod inputs;
 mod optimal;
+mod planning;
 
 use std::time::Instant;
 
@@ -555,6 +556,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     batch_rows(quick, &mut rows)?;
     optimal_rows(quick, &mut rows)?;
     fields::field_rows(quick, &mut rows)?;
+    planning::planning_rows(quick, &mut rows)?;
     Ok(rows)
 }
 
