@@ -69,6 +69,19 @@ fn steering_beyond_floating_point_is_an_error() {
         ],
         "--bound",
     );
+    // Found by the numeric-argument fuzzer: a goal of 1e241 once made the
+    // Newton step's SVD spin on a non-finite Jacobian for minutes.
+    fails_with(
+        &[
+            "steer",
+            "rigid-body",
+            "--from",
+            "37,2,-4.4e-60",
+            "--to",
+            "528,1.05e241,1.8e135",
+        ],
+        "did not converge",
+    );
 }
 
 #[test]
@@ -395,23 +408,6 @@ mod numeric_arguments {
         prop::collection::vec(number(), n).prop_map(|v| v.join(","))
     }
 
-    /// Numbers for steering goals: non-finite and malformed ones, and
-    /// magnitudes up to 1e6 (huge rigid-body goals, e.g. `--to
-    /// 528,1e241,1e135`, run past a minute today: left to the steering).
-    fn moderate() -> impl Strategy<Value = String> {
-        prop_oneof![
-            prop::sample::select(vec![
-                "0", "-0", "1e-300", "NaN", "inf", "-inf", "abc", "", "1e"
-            ])
-            .prop_map(str::to_string),
-            (-1e6f64..1e6).prop_map(|x| format!("{x:e}")),
-        ]
-    }
-
-    fn moderate_list(n: usize) -> impl Strategy<Value = String> {
-        prop::collection::vec(moderate(), n).prop_map(|v| v.join(","))
-    }
-
     fn s(v: &[&str]) -> Vec<String> {
         v.iter().map(|x| x.to_string()).collect()
     }
@@ -474,12 +470,12 @@ mod numeric_arguments {
                     &w,
                 ])
             }),
-            (moderate_list(3), moderate_list(3), number()).prop_map(|(a, b, bound)| {
+            (list(3), list(3), number()).prop_map(|(a, b, bound)| {
                 s(&[
                     "steer", "brockett", "--from", &a, "--to", &b, "--bound", &bound, "--json",
                 ])
             }),
-            (moderate_list(3), moderate_list(3)).prop_map(|(a, b)| s(&[
+            (list(3), list(3)).prop_map(|(a, b)| s(&[
                 "steer",
                 "rigid-body",
                 "--from",
@@ -487,7 +483,7 @@ mod numeric_arguments {
                 "--to",
                 &b
             ])),
-            (moderate_list(4), moderate_list(4), number()).prop_map(|(a, b, w)| {
+            (list(4), list(4), number()).prop_map(|(a, b, w)| {
                 s(&[
                     "steer",
                     "kinematic-car",
