@@ -27,14 +27,17 @@ fn pairs(system: &dyn ControlSystem, count: usize, r: f64) -> Vec<(Vec<f64>, Vec
 }
 
 /// Minimum-energy steering beside the exact steering, per system
-/// (`chained:5` is left out: its shooting does not converge).
+/// (`chained:5` only without `quick`: its solves are the slowest).
 pub(super) fn optimal_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
-    let systems: Vec<(Box<dyn ControlSystem>, f64)> = vec![
+    let mut systems: Vec<(Box<dyn ControlSystem>, f64)> = vec![
         (Box::new(Brockett::new()), 1.0),
         (Box::new(RigidBody::new()), 1.0),
         (Box::new(Chained::new(4)?), 1.0),
         (Box::new(KinematicCar::new(1.0)?), 0.5),
     ];
+    if !quick {
+        systems.push((Box::new(Chained::new(5)?), 1.0));
+    }
     let count = if quick { 1 } else { 20 };
     let opts = OptimalOptions {
         check_local: false,

@@ -8,7 +8,6 @@ use lie_homogeneous::VectorField;
 use lie_reduction::UPoly;
 use nalgebra::DMatrix;
 
-use super::shooting::residual_jacobian;
 use super::taylor::{TaylorOde, TaylorStep};
 use crate::lie_system::LieSystem;
 use crate::{ControlSegment, Controls, Input, InputKind};
@@ -16,6 +15,15 @@ use crate::{ControlSegment, Controls, Input, InputKind};
 /// The series degree of the extremal flow (and of the controls it hands
 /// back on each segment).
 pub(crate) const ORDER: usize = 16;
+
+/// The relative accuracy of the flow inside the shooting (the endpoint
+/// map and its Jacobian); the returned extremal is integrated to rounding
+/// and corrected on the exact endpoint.
+const SHOOTING_TOLERANCE: f64 = 1e-11;
+
+/// Steps beyond which the shooting abandons an iterate (a runaway
+/// momentum).
+const SHOOTING_STEPS: usize = 120;
 
 /// The Hamiltonian flow of the normal extremals of a Lie system.
 #[derive(Clone, Debug)]
@@ -28,7 +36,13 @@ pub(crate) struct HamiltonianFlow {
     fields: Vec<Vec<Poly>>,
     /// The basis of the closure (inputs first), for the momentum.
     basis: Vec<VectorField>,
+    /// The flow to rounding.
     ode: TaylorOde,
+    /// The flow to [`SHOOTING_TOLERANCE`].
+    coarse: TaylorOde,
+    /// The flow with its variational equations in the initial costate:
+    /// `(x, p, W)`, `W = d(x, p)/dp0` (`2n x n`, row-major), `W' = DF W`.
+    variational: TaylorOde,
 }
 
 /// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
@@ -82,6 +96,11 @@ impl HamiltonianFlow {
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
         let ode = TaylorOde::new(&vars, &rhs, &u, ORDER);
+        let coarse = ode
+            .clone()
+            .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let variational = variational_equations(&vars, &rhs, n)
+            .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         HamiltonianFlow {
             n,
             k,
@@ -90,6 +109,8 @@ impl HamiltonianFlow {
             fields,
             basis,
             ode,
+            coarse,
+            variational,
         }
     }
 
@@ -112,14 +133,10 @@ impl HamiltonianFlow {
         x0.iter().chain(p0).copied().collect()
     }
 
-    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`.
+    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`, to the shooting's
+    /// accuracy.
     pub(crate) fn endpoint(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Vec<f64>> {
-        self.ode.integrate(&Self::z0(x0, p0), t, None)
-    }
-
-    /// `(x, p)` at every time of `times` (sorted, in `[0, t]`).
-    pub(crate) fn sample(&self, x0: &[f64], p0: &[f64], times: &[f64]) -> Option<Vec<Vec<f64>>> {
-        self.ode.sample(&Self::z0(x0, p0), times)
+        self.coarse.integrate(&Self::z0(x0, p0), t, None)
     }
 
     /// The extremal from `(x0, p0)` over `[0, t]`.
@@ -129,15 +146,48 @@ impl HamiltonianFlow {
         Some(Extremal { steps })
     }
 
-    /// The endpoint `x(t)` and its Jacobian in `p0`.
+    /// `(x0, p0, W0)` with `W0 = d(x0, p0)/dp0 = (0; I)`.
+    fn variational_start(&self, x0: &[f64], p0: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut z = Self::z0(x0, p0);
+        z.resize(2 * n + 2 * n * n, 0.0);
+        for j in 0..n {
+            z[2 * n + (n + j) * n + j] = 1.0;
+        }
+        z
+    }
+
+    /// `dx/dp0` from a state of the variational flow.
+    fn jacobian_of(&self, z: &[f64]) -> DMatrix<f64> {
+        let n = self.n;
+        DMatrix::from_fn(n, n, |i, j| z[2 * n + i * n + j])
+    }
+
+    /// The endpoint `x(t)` and its Jacobian in `p0`, by the variational
+    /// equations integrated on the same Taylor steps.
     pub(crate) fn endpoint_jacobian(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let f = |p: &[f64]| self.endpoint(x0, p, t).map(|z| z[..self.n].to_vec());
-        residual_jacobian(&f, p0)
+        let z = self
+            .variational
+            .integrate(&self.variational_start(x0, p0), t, None)?;
+        Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
+    }
+
+    /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`).
+    pub(crate) fn sample_jacobians(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        times: &[f64],
+    ) -> Option<Vec<DMatrix<f64>>> {
+        let zs = self
+            .variational
+            .sample(&self.variational_start(x0, p0), times)?;
+        Some(zs.iter().map(|z| self.jacobian_of(z)).collect())
     }
 
     /// The momentum `mu_a = <p, X_a(x)>` on the basis of the closure.
@@ -224,6 +274,31 @@ impl HamiltonianFlow {
             .collect();
         TaylorOde::new(&vars, &rhs, &outputs, ORDER)
     }
+}
+
+/// The ODE `z' = F(z)` (`z = (x, p)`, `2n` variables) with its variational
+/// equations `W' = DF(z) W` for `W = dz/dp0` (`2n x n`, row-major after
+/// `z`), the step control on `z` alone.
+fn variational_equations(vars: &[Var], rhs: &[Poly], n: usize) -> TaylorOde {
+    let m = vars.len();
+    let w: Vec<Var> = (0..m * n)
+        .map(|q| Var::new(&format!("__variation_{}_{}", q / n, q % n)))
+        .collect();
+    let mut all = rhs.to_vec();
+    for f in rhs {
+        let grad: Vec<Poly> = vars.iter().map(|&v| f.derivative(v)).collect();
+        for j in 0..n {
+            all.push(
+                grad.iter()
+                    .enumerate()
+                    .filter(|(_, g)| !g.is_zero())
+                    .map(|(l, g)| g * &Poly::var(w[l * n + j]))
+                    .sum(),
+            );
+        }
+    }
+    let vars: Vec<Var> = vars.iter().copied().chain(w).collect();
+    TaylorOde::new(&vars, &all, &[], ORDER).controlled_by(m)
 }
 
 impl Extremal {

@@ -31,37 +31,20 @@ pub(crate) fn first_conjugate(
     p0: &[f64],
     t: f64,
 ) -> (Option<f64>, bool) {
-    let n = flow.n();
     let times: Vec<f64> = (1..=CONJUGATE_GRID)
         .map(|m| t * m as f64 / CONJUGATE_GRID as f64)
         .collect();
-    let mut cols: Vec<Vec<Vec<f64>>> = Vec::with_capacity(n);
-    for j in 0..n {
-        let h = 1e-6 * (1.0 + p0[j].abs());
-        let mut a = p0.to_vec();
-        a[j] += h;
-        let mut b = p0.to_vec();
-        b[j] -= h;
-        let (Some(sa), Some(sb)) = (flow.sample(x0, &a, &times), flow.sample(x0, &b, &times))
-        else {
-            return (None, false);
-        };
-        cols.push(
-            sa.iter()
-                .zip(&sb)
-                .map(|(za, zb)| (0..n).map(|i| (za[i] - zb[i]) / (2.0 * h)).collect())
-                .collect(),
-        );
-    }
+    let Some(jacobians) = flow.sample_jacobians(x0, p0, &times) else {
+        return (None, false);
+    };
     // The determinant relative to the product of its column norms; values
     // below NOISE are undetermined (near t = 0 the columns of higher
     // brackets are of high order in t) and do not count.
     const NOISE: f64 = 1e-12;
     let mut sign = 0.0;
-    for (m, &tm) in times.iter().enumerate() {
-        let j = DMatrix::from_fn(n, n, |r, c| cols[c][m][r]);
-        let norms: f64 = (0..n).map(|c| j.column(c).norm()).product();
-        let det = j.determinant();
+    for (j, &tm) in jacobians.iter().zip(&times) {
+        let norms: f64 = (0..j.ncols()).map(|c| j.column(c).norm()).product();
+        let det = j.clone().determinant();
         let rel = if norms > 0.0 { det / norms } else { 0.0 };
         if rel.abs() < NOISE {
             continue;

@@ -25,6 +25,11 @@ use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
 use shooting::max_abs;
 
+/// Relative agreement of two starts' costs on one lift after which the
+/// remaining starts of that lift are skipped (the same extremal found
+/// twice).
+const CONFIRMED: f64 = 1e-9;
+
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
 pub struct OptimalOptions {
@@ -159,15 +164,24 @@ pub struct OptimalResult {
 /// # How it is solved
 ///
 /// The Hamiltonian is polynomial, so the flow is integrated by Taylor
-/// series of degree 16 to rounding (the coefficients by the recursion of
-/// the polynomial right-hand side). Shooting solves `x(T; p0) = x1` by
-/// Newton's method with a backtracking line search and a
-/// Levenberg–Marquardt fallback, from several starts: the costate fitted
-/// by least squares to the controls of the exact steering ([`steer`](crate::steer):
-/// `<p(t), X_i(x(t))>` with `p` transported linearly along its trajectory),
-/// the costate of the mean velocity, and pseudo-random costates on growing
-/// scales. The cheapest converged extremal is kept. Its controls
-/// `u_i(t) = <p(t), X_i(x(t))>` are handed back as one polynomial segment
+/// series of degree 16 (the coefficients by the recursion of the
+/// polynomial right-hand side), with the variational equations
+/// `W' = DF W`, `W = d(x, p)/dp0`, on the same steps: the Jacobian of the
+/// endpoint map is analytic, not differenced. Inside the shooting the
+/// steps are those of relative accuracy `1e-11`; the returned extremal is
+/// integrated to rounding. Shooting solves `x(T; p0) = x1` by continuation
+/// in the goal: from the point a start reaches, the goal moves along the
+/// segment to `x1`, each stage corrected by Newton's method (the
+/// variational Jacobian, then Broyden updates, steps backtracked), the
+/// stage doubled after a success and halved after a failure. The starts:
+/// the costate fitted by least squares to the controls of the exact
+/// steering ([`steer`](crate::steer): `<p(t), X_i(x(t))>` with `p`
+/// transported linearly along its trajectory), the costate of the mean
+/// velocity, and pseudo-random costates on growing scales; a lift stops
+/// after two starts reach the same cost, and when none converged the
+/// continuation runs from `x0` itself. The cheapest converged extremal is
+/// kept. Its controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
+/// polynomial segment
 /// per Taylor step (the series of `u` itself), the endpoint of those
 /// controls is recomputed by the exact propagation (Wei–Norman by
 /// polynomial quadratures and the action), and Newton steps on `p0` with
@@ -183,7 +197,8 @@ pub struct OptimalResult {
 /// A normal extremal is locally optimal (for the `C^0` topology on
 /// trajectories, among nearby controls with the same endpoints) while it
 /// has no conjugate point: `det dx(t)/dp0 != 0` on `(0, T]`. The check
-/// scans 64 grid times for a sign change of this determinant (columns by central differences) and answers
+/// scans 64 grid times for a sign change of this determinant (the
+/// variational equations integrated along the extremal) and answers
 /// [`LocalOptimality::Verified`] or the first [`LocalOptimality::ConjugatePoint`].
 /// Before that, the differential of the endpoint map in the controls,
 /// spanned by `Phi(T, s) X_i(x(s))`, is checked for rank: a deficient rank
@@ -443,46 +458,38 @@ impl<'a> OptimalSteerer<'a> {
                 starts.push(f.clone());
             }
             starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
+            // The lift's cheapest cost so far and whether a second start
+            // confirmed it: then the remaining starts are skipped.
+            let mut lift_best = f64::INFINITY;
             for s in starts {
                 tried += 1;
-                let Some((p, err)) =
-                    shooting::shoot(&self.flow, z0, goal, t, &s, opts.max_iterations, tol)
-                else {
+                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, None), tol);
+                let Some((p, err)) = res else {
                     continue;
                 };
                 best_err = best_err.min(err);
                 converged += 1;
                 let mu = self.flow.momentum(z0, &p);
                 let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
+                let confirmed = (cost - lift_best).abs() <= CONFIRMED * lift_best;
+                lift_best = lift_best.min(cost);
                 if best.as_ref().is_none_or(|b| cost < b.0) {
                     best = Some((cost, p, goal.clone()));
+                }
+                if confirmed {
+                    break;
                 }
             }
         }
         if best.is_none() {
-            // Continuation in the goal along the chord, from the
-            // mean-velocity costate: each stage starts from the last.
+            // Continuation along the chord from the start itself, from the
+            // mean-velocity costate.
             let goal = &goals[0];
-            let stages = 8;
-            let mut p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
-            let mut ok = true;
-            for j in 1..=stages {
-                let s = j as f64 / stages as f64;
-                let g: Vec<f64> = z0.iter().zip(goal).map(|(a, b)| a + s * (b - a)).collect();
-                let tol = 1e-13 * (1.0 + max_abs(&g));
-                tried += 1;
-                match shooting::shoot(&self.flow, z0, &g, t, &p, opts.max_iterations, tol) {
-                    Some((q, err)) => {
-                        p = q;
-                        best_err = err;
-                    }
-                    None => {
-                        ok = false;
-                        break;
-                    }
-                }
-            }
-            if ok {
+            let p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
+            tried += 1;
+            let tol = 1e-13 * (1.0 + max_abs(goal));
+            if let Some((p, err)) = shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol) {
+                best_err = err;
                 converged += 1;
                 best = Some((0.0, p, goal.clone()));
             }
@@ -513,4 +520,42 @@ pub fn steer_optimal(
     opts: &OptimalOptions,
 ) -> Result<OptimalResult, SystemError> {
     OptimalSteerer::new(system)?.steer(x0, x1, opts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Brockett;
+
+    /// A Brockett extremal turning `3 pi` over `[0, 1]` (a circle and a
+    /// half): the exponential map is singular where the first circle
+    /// closes, at `t = 2 pi / omega = 2 / 3`, so the extremal is not
+    /// verified and the conjugate point is found in the grid interval
+    /// after it.
+    #[test]
+    fn a_long_extremal_has_a_conjugate_point() {
+        let b = Brockett::new();
+        let s = OptimalSteerer::new(&b).unwrap();
+        let (z0, t) = ([0.3, -0.2, 0.1], 1.0);
+        let omega = 3.0 * std::f64::consts::PI;
+        // u = (1, 0) at t = 0 turning at omega = 2 p_z.
+        let pz = omega / 2.0;
+        let p0 = [1.0 + z0[1] * pz, -z0[0] * pz, pz];
+        let controls = s.flow.extremal(&z0, &p0, t).unwrap().controls(None);
+        let tc = 2.0 * std::f64::consts::PI / omega;
+        match s.local(&z0, &p0, &controls, t) {
+            LocalOptimality::ConjugatePoint { t: found } => {
+                assert!(found >= tc && found <= tc + t / 32.0, "{found} vs {tc}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // Stopped before the first circle closes, the same extremal is
+        // verified.
+        let half = 0.9 * tc;
+        let controls = s.flow.extremal(&z0, &p0, half).unwrap().controls(None);
+        assert_eq!(
+            s.local(&z0, &p0, &controls, half),
+            LocalOptimality::Verified
+        );
+    }
 }

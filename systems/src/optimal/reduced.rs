@@ -43,7 +43,9 @@ use lie_reduction::UPoly;
 
 use super::OptimalOptions;
 use super::extremal::{Hamiltonian, HamiltonianFlow, ORDER, control_energy};
-use super::shooting::{exact_endpoint, fit_start, newton, other_starts, rescale};
+use super::shooting::{
+    exact_endpoint, fit_start, newton, other_starts, rescale, residual_jacobian,
+};
 use super::taylor::{TaylorOde, TaylorStep};
 use crate::error::{ParameterError, SystemError};
 use crate::models::RigidBody;
@@ -195,7 +197,13 @@ pub fn reduced_rigid_body(
     let mut tried = 0;
     for q0 in starts {
         tried += 1;
-        let Some((q, _)) = newton(&f, &q0, opts.max_iterations, tol) else {
+        let Some((q, _)) = newton(
+            &f,
+            &|q: &[f64]| residual_jacobian(&f, q),
+            &q0,
+            opts.max_iterations,
+            tol,
+        ) else {
             continue;
         };
         let mut steps = Vec::new();

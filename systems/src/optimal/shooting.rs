@@ -48,21 +48,24 @@ where
     Some((r, jac))
 }
 
-/// Newton's method on `f(q) = 0` from `q_init` (a square system): a
+/// Newton's method on `f(q) = 0` from `q_init` (a square system), `fj`
+/// the residual with its Jacobian: a
 /// backtracking line search on `|f|`, Levenberg–Marquardt when it fails;
 /// returns the root and its residual (max norm) when it reached `tol`.
-pub(crate) fn newton<F>(
+pub(crate) fn newton<F, J>(
     f: &F,
+    fj: &J,
     q_init: &[f64],
     max_iterations: usize,
     tol: f64,
 ) -> Option<(Vec<f64>, f64)>
 where
     F: Fn(&[f64]) -> Option<Vec<f64>>,
+    J: Fn(&[f64]) -> Option<(Vec<f64>, DMatrix<f64>)>,
 {
     let n = q_init.len();
     let mut p = q_init.to_vec();
-    let (mut r, mut jac) = residual_jacobian(f, &p)?;
+    let (mut r, mut jac) = fj(&p)?;
     let r_init = max_abs(&r);
     for it in 0..max_iterations {
         if max_abs(&r) < tol {
@@ -117,29 +120,136 @@ where
             break;
         };
         p = next;
-        let (rn, j) = residual_jacobian(f, &p)?;
+        let (rn, j) = fj(&p)?;
         r = rn;
         jac = j;
     }
     (max_abs(&r) < tol).then(|| (p, max_abs(&r)))
 }
 
-/// Newton's method on `x(t; p0) = goal` for the extremal flow.
+/// Corrector iterations per stage of [`shoot`].
+const CORRECTOR_ITERATIONS: usize = 12;
+
+/// The relative accuracy of the intermediate stages of [`shoot`].
+const STAGE_TOLERANCE: f64 = 1e-7;
+
+/// Stages of [`shoot`] before it gives up.
+const MAX_STAGES: usize = 48;
+
+/// Newton's method on `x(t; p) = goal` from `p`: the Jacobian of the
+/// variational equations, then Broyden's rank-one updates while they keep
+/// working (the true Jacobian again when a step fails), each step
+/// backtracked (halved up to three times) until the residual decreases.
+/// The root and its residual (max norm) when it fell below `tol`.
+fn correct(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+    p: &[f64],
+    tol: f64,
+) -> Option<(Vec<f64>, f64)> {
+    let n = goal.len();
+    let residual =
+        |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
+    let mut p = p.to_vec();
+    let (x, mut jac) = flow.endpoint_jacobian(x0, &p, t)?;
+    let mut fresh = true;
+    let mut r = residual(&x);
+    for _ in 0..CORRECTOR_ITERATIONS {
+        let err = max_abs(&r);
+        if err < tol {
+            return Some((p, err));
+        }
+        let d = solve_svd(&jac, &r)?;
+        let nr = norm2(&r);
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..4 {
+            let trial: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - alpha * b).collect();
+            if let Some(x) = flow.endpoint(x0, &trial, t) {
+                let rt = residual(&x);
+                if norm2(&rt) < nr {
+                    accepted = Some((trial, rt, alpha));
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((q, rq, alpha)) => {
+                // Broyden: J += (dr - J dp) dp^T / |dp|^2, dp = -alpha d.
+                let dp = DVector::from_iterator(n, d.iter().map(|v| -alpha * v));
+                let dr = DVector::from_iterator(n, rq.iter().zip(&r).map(|(a, b)| a - b));
+                let denom = dp.norm_squared();
+                if denom > 0.0 {
+                    let u = (dr - &jac * &dp) / denom;
+                    jac += u * dp.transpose();
+                }
+                fresh = false;
+                p = q;
+                r = rq;
+            }
+            None if fresh => return None,
+            None => {
+                let (x, j) = flow.endpoint_jacobian(x0, &p, t)?;
+                r = residual(&x);
+                jac = j;
+                fresh = true;
+            }
+        }
+    }
+    None
+}
+
+/// Shooting on `x(t; p0) = goal` from `p_init` by continuation in the
+/// goal: the goal moves along the segment from `from` (by default the
+/// point `p_init` reaches) to `goal`, each stage corrected by Newton's
+/// method ([`correct`]) from the last costate, the stage length doubled
+/// after a success and halved after a failure. The root and its residual
+/// (max norm) when it reached `tol`.
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
     x0: &[f64],
     goal: &[f64],
     t: f64,
-    p_init: &[f64],
-    max_iterations: usize,
+    (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let n = flow.n();
-    let f = |p: &[f64]| -> Option<Vec<f64>> {
-        let z = flow.endpoint(x0, p, t)?;
-        Some(z[..n].iter().zip(goal).map(|(a, b)| a - b).collect())
+    let from = match from {
+        Some(f) => f.to_vec(),
+        None => flow.endpoint(x0, p_init, t)?[..n].to_vec(),
     };
-    newton(&f, p_init, max_iterations, tol)
+    let stage_tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
+    let mut p = p_init.to_vec();
+    let (mut lambda, mut dl) = (0.0f64, 1.0f64);
+    for _ in 0..MAX_STAGES {
+        let next = (lambda + dl).min(1.0);
+        let last = next >= 1.0;
+        let g: Vec<f64> = from
+            .iter()
+            .zip(goal)
+            .map(|(a, b)| if last { *b } else { a + next * (b - a) })
+            .collect();
+        match correct(flow, x0, &g, t, &p, if last { tol } else { stage_tol }) {
+            Some((q, err)) => {
+                if last {
+                    return Some((q, err));
+                }
+                p = q;
+                lambda = next;
+                dl = (2.0 * dl).min(1.0);
+            }
+            None => {
+                dl /= 2.0;
+                if dl < 1e-3 {
+                    return None;
+                }
+            }
+        }
+    }
+    None
 }
 
 /// The endpoint of `controls` from `x0` by the exact propagation: the

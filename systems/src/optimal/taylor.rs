@@ -38,6 +38,13 @@ enum Expr {
 #[derive(Clone, Debug)]
 pub(crate) struct TaylorOde {
     dim: usize,
+    /// The leading variables the step control looks at (the rest, e.g.
+    /// variational equations, ride along on the same steps).
+    controlled: usize,
+    /// The relative size of the last two retained terms of a step.
+    tolerance: f64,
+    /// Steps beyond which an integration is abandoned.
+    max_steps: usize,
     order: usize,
     nodes: Vec<Node>,
     rhs: Vec<Expr>,
@@ -62,8 +69,11 @@ struct Builder {
 }
 
 impl Builder {
+    /// The node of the monomial `z^e`, built as the product of the
+    /// monomial without its last variable and that variable (so a
+    /// variational term `z^a w` costs one node over the shared `z^a`).
     fn monomial(&mut self, e: &[u32]) -> Option<usize> {
-        let v = e.iter().position(|&a| a > 0)?;
+        let v = e.iter().rposition(|&a| a > 0)?;
         if let Some(&id) = self.monomials.get(e) {
             return Some(id);
         }
@@ -124,11 +134,28 @@ impl TaylorOde {
         let outputs = outputs.iter().map(|p| b.poly(p)).collect();
         TaylorOde {
             dim,
+            controlled: dim,
+            tolerance: 1e-16,
+            max_steps: MAX_STEPS,
             order,
             nodes: b.nodes,
             rhs,
             outputs,
         }
+    }
+
+    /// The same ODE with the step control on the first `m` variables only.
+    pub(crate) fn controlled_by(mut self, m: usize) -> TaylorOde {
+        self.controlled = m.min(self.dim);
+        self
+    }
+
+    /// The same ODE with steps of relative accuracy `tolerance`, abandoned
+    /// beyond `max_steps` steps.
+    pub(crate) fn with_tolerance(mut self, tolerance: f64, max_steps: usize) -> TaylorOde {
+        self.tolerance = tolerance;
+        self.max_steps = max_steps;
+        self
     }
 
     fn coef(&self, e: Expr, k: usize, buf: &[f64]) -> f64 {
@@ -181,14 +208,16 @@ impl TaylorOde {
     }
 
     /// The step length of the series in `buf` at `z0`: the last two
-    /// retained terms below `1e-16 (1 + |z0|)`.
+    /// retained terms of the controlled variables below
+    /// `tolerance (1 + |z0|)` (by default `1e-16`: to rounding).
     fn step_length(&self, z0: &[f64], buf: &[f64]) -> f64 {
         let k1 = self.order + 1;
-        let scale = 1.0 + z0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let eps = 1e-16 * scale;
+        let m = self.controlled;
+        let scale = 1.0 + z0[..m].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let eps = self.tolerance * scale;
         let mut h = f64::INFINITY;
         for k in [self.order - 1, self.order] {
-            let a = (0..self.dim).fold(0.0f64, |m, v| m.max(buf[v * k1 + k].abs()));
+            let a = (0..m).fold(0.0f64, |m, v| m.max(buf[v * k1 + k].abs()));
             if a > 0.0 {
                 h = h.min((eps / a).powf(1.0 / k as f64));
             }
@@ -221,7 +250,7 @@ impl TaylorOde {
                 h = t - done;
             }
             count += 1;
-            if count > MAX_STEPS || h.is_nan() || h <= 0.0 {
+            if count > self.max_steps || h.is_nan() || h <= 0.0 {
                 return None;
             }
             visit(&buf, done, h);
