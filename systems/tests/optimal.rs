@@ -20,11 +20,17 @@
 //! - The reduction by the centre: [`reduced_rigid_body`] on the lift the
 //!   direct solution chose gives the same cost, controls and central
 //!   momentum.
+//! - The cost against an in-house direct transcription (piecewise-constant
+//!   controls, Newton on its KKT system, Richardson's extrapolation in the
+//!   segment count): never above any `J_N`, at most `1 + 1e-6` times the
+//!   extrapolated limit (rigid body, car).
 //! - Local optimality: `verified` on random pairs; the abnormal extremal
 //!   of the Engel-type `chained:4` (`b1 = 0`) is reported as abnormal.
 //! - Bad input: `T <= 0` or not finite, non-finite or wrong-length
 //!   points, a car goal outside its domain, a system that is not nilpotent
 //!   give typed errors.
+
+use nalgebra::{DMatrix, DVector};
 
 use lie_systems::{
     Brockett, Chained, ControlSystem, Exact, KinematicCar, LocalOptimality, Method, OptimalOptions,
@@ -383,4 +389,170 @@ fn bad_input_is_a_typed_error() {
         OptimalSteerer::new(&Unicycle),
         Err(SystemError::NoOptimal { .. })
     ));
+}
+
+/// The direct transcription of `min int |u|^2` with `segments`
+/// piecewise-constant controls and the endpoint constraint `x(T) = goal`
+/// (exact propagation of the Lie system), solved by Newton's method on its
+/// KKT system `2 h u = A^T lambda`, `c(u) = 0` (`A = dc/du` by central
+/// differences, the Hessian of `lambda . c` by differences of `A^T
+/// lambda`), from the piecewise means of `init`. The optimum found, or
+/// `None` if it did not converge.
+mod transcription {
+    use lie_systems::{ControlSegment, Controls, LieSystem};
+    use nalgebra::{DMatrix, DVector};
+
+    fn endpoint(ls: &LieSystem, z0: &[f64], u: &[f64], k: usize, h: f64) -> Vec<f64> {
+        let segs = u
+            .chunks(k)
+            .map(|c| ControlSegment::constant(h, c))
+            .collect();
+        let controls = Controls::new(segs, None).unwrap();
+        ls.solve(z0, &controls, &[controls.total_time()])
+            .unwrap()
+            .remove(0)
+    }
+
+    /// `dc/du` at `u` (central differences).
+    fn jacobian(ls: &LieSystem, z0: &[f64], u: &[f64], k: usize, h: f64) -> DMatrix<f64> {
+        let (n, m) = (z0.len(), u.len());
+        let mut a = DMatrix::zeros(n, m);
+        for q in 0..m {
+            let e = 1e-6 * (1.0 + u[q].abs());
+            let mut up = u.to_vec();
+            up[q] += e;
+            let mut dn = u.to_vec();
+            dn[q] -= e;
+            let (xp, xm) = (endpoint(ls, z0, &up, k, h), endpoint(ls, z0, &dn, k, h));
+            for r in 0..n {
+                a[(r, q)] = (xp[r] - xm[r]) / (2.0 * e);
+            }
+        }
+        a
+    }
+
+    pub(super) fn optimum(
+        ls: &LieSystem,
+        z0: &[f64],
+        goal: &[f64],
+        t: f64,
+        segments: usize,
+        init: &Controls,
+    ) -> Option<f64> {
+        let k = ls.n_inputs();
+        let n = z0.len();
+        let h = t / segments as f64;
+        // Piecewise means of the start (Gauss–Legendre, 3 points).
+        let mut u: Vec<f64> = Vec::with_capacity(segments * k);
+        for j in 0..segments {
+            let mid = (j as f64 + 0.5) * h;
+            let off = h / 2.0 * (0.6f64).sqrt();
+            let (a, b, c) = (init.eval(mid - off), init.eval(mid), init.eval(mid + off));
+            for i in 0..k {
+                u.push((5.0 * a[i] + 8.0 * b[i] + 5.0 * c[i]) / 18.0);
+            }
+        }
+        let m = u.len();
+        // The first multiplier: least squares on 2 h u = A^T lambda.
+        let a = jacobian(ls, z0, &u, k, h);
+        let mut lambda = (&a * a.transpose())
+            .lu()
+            .solve(&(&a * DVector::from_column_slice(&u) * (2.0 * h)))?;
+        for _ in 0..30 {
+            let x = endpoint(ls, z0, &u, k, h);
+            let c = DVector::from_iterator(n, x.iter().zip(goal).map(|(a, b)| a - b));
+            let a = jacobian(ls, z0, &u, k, h);
+            let uv = DVector::from_column_slice(&u);
+            let grad = &uv * (2.0 * h) - a.transpose() * &lambda;
+            if grad.amax() < 1e-8 * (1.0 + uv.amax()) && c.amax() < 1e-13 {
+                return Some(h * u.iter().map(|v| v * v).sum::<f64>());
+            }
+            // The Hessian of the Lagrangian: 2 h I - d(A^T lambda)/du.
+            let mut hess = DMatrix::identity(m, m) * (2.0 * h);
+            for q in 0..m {
+                let e = 1e-4 * (1.0 + u[q].abs());
+                let mut up = u.clone();
+                up[q] += e;
+                let mut dn = u.clone();
+                dn[q] -= e;
+                let gp = jacobian(ls, z0, &up, k, h).transpose() * &lambda;
+                let gm = jacobian(ls, z0, &dn, k, h).transpose() * &lambda;
+                let col = (gp - gm) / (2.0 * e);
+                for r in 0..m {
+                    hess[(r, q)] -= col[r];
+                }
+            }
+            let mut kkt = DMatrix::zeros(m + n, m + n);
+            kkt.view_mut((0, 0), (m, m)).copy_from(&hess);
+            kkt.view_mut((0, m), (m, n)).copy_from(&(-a.transpose()));
+            kkt.view_mut((m, 0), (n, m)).copy_from(&a);
+            let mut rhs = DVector::zeros(m + n);
+            rhs.rows_mut(0, m).copy_from(&(-grad));
+            rhs.rows_mut(m, n).copy_from(&(-c));
+            let d = kkt.lu().solve(&rhs)?;
+            for q in 0..m {
+                u[q] += d[q];
+            }
+            lambda += d.rows(m, n);
+        }
+        None
+    }
+}
+
+/// The transcription's segment counts.
+const SEGMENTS: [usize; 3] = [8, 12, 16];
+
+/// `J_N` of the direct transcription at `N = 8, 12, 16` started from the
+/// returned controls: every `J_N` is an upper bound of the optimum
+/// (piecewise-constant controls are admissible), above the returned cost;
+/// `J_N = J + a h^2 + b h^4 + O(h^6)`, and Richardson's extrapolation
+/// (the three `J_N` solved for `J`) gives the transcription's limit: the
+/// returned cost is at most `1 + 1e-6` times it (the target), and
+/// the limit closes nearly all of the gap between `J_16` and the cost.
+#[test]
+fn the_cost_is_the_converged_direct_transcriptions() {
+    // The rigid body, and the car (its chained form is chained:4).
+    let rb = RigidBody::new();
+    let car = KinematicCar::new(1.0).unwrap();
+    let systems: [(&dyn ControlSystem, f64); 2] = [(&rb, 0.8), (&car, 0.4)];
+    let mut rng = SeededRng::new(23);
+    for (sys, r) in systems {
+        let n = sys.state_names().len();
+        let (x0, x1) = points(&mut rng, n, r);
+        let res = steer_optimal(sys, &x0, &x1, &OptimalOptions::default()).unwrap();
+        let (ls, z0) = match sys.exact() {
+            Exact::LieSystem(ls) => (ls, x0.clone()),
+            Exact::Feedback(fb) => (fb.lie_system(), fb.to_new(&x0).unwrap()),
+            _ => unreachable!("nilpotent systems only"),
+        };
+        let j: Vec<f64> = SEGMENTS
+            .iter()
+            .map(|&m| transcription::optimum(ls, &z0, &res.lift, 1.0, m, &res.controls).unwrap())
+            .collect();
+        for (m, jm) in SEGMENTS.iter().zip(&j) {
+            assert!(
+                res.cost <= jm * (1.0 + 1e-9),
+                "{}: cost {} above J_{m} = {jm}",
+                sys.name(),
+                res.cost
+            );
+        }
+        // J_N = J + a h^2 + b h^4: three equations for (J, a, b).
+        let rows = DMatrix::from_fn(3, 3, |r, c| (1.0 / SEGMENTS[r] as f64).powi(2 * c as i32));
+        let limit = rows.lu().solve(&DVector::from_column_slice(&j)).unwrap()[0];
+        // The target: at most 1 + 1e-6 times the transcription's limit;
+        // and the extrapolation closes (nearly all of) the gap of J_16.
+        assert!(
+            res.cost <= limit * (1.0 + 1e-6),
+            "{}: cost {} above the transcription's limit {limit} (J = {j:?})",
+            sys.name(),
+            res.cost
+        );
+        assert!(
+            limit - res.cost <= 1e-2 * (j[2] - res.cost),
+            "{}: the transcription's limit {limit} does not approach the cost {} (J = {j:?})",
+            sys.name(),
+            res.cost
+        );
+    }
 }

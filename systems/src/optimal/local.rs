@@ -3,18 +3,12 @@
 //! horizon) and abnormality (the differential of the endpoint map in the
 //! controls losing rank).
 
-use nalgebra::DMatrix;
-
 use super::extremal::HamiltonianFlow;
-use super::shooting::{exact_v, head, tail};
-use crate::lie_system::LieSystem;
-use crate::{Controls, InputKind};
+use super::shooting::transport_rows;
+use crate::Controls;
 
 /// Grid points of the conjugate-point scan.
 const CONJUGATE_GRID: usize = 64;
-
-/// Sample times of the endpoint differential.
-const RANK_SAMPLES: usize = 12;
 
 /// Relative singular value below which the endpoint differential is
 /// rank-deficient.
@@ -59,41 +53,15 @@ pub(crate) fn first_conjugate(
 }
 
 /// The rank of the differential of the endpoint map in the controls at
-/// `controls` from `x0` (and the state dimension): the span of
-/// `Phi(T, s) X_i(x(s))` over the sample times, `Phi(T, s)` the derivative
-/// of the exact flow from `s` to `T` in the state.
-pub(crate) fn endpoint_rank(ls: &LieSystem, x0: &[f64], controls: &Controls) -> Option<usize> {
-    let n = ls.state().len();
-    let k = ls.n_inputs();
-    let t = controls.total_time();
-    let plain = controls.clone().with_kind(None::<InputKind>);
-    let mut cols: Vec<Vec<f64>> = Vec::new();
-    for q in 0..RANK_SAMPLES {
-        let s = t * (q as f64 + 0.5) / RANK_SAMPLES as f64;
-        let v_rest = exact_v(ls, &tail(&plain, s)?).ok()?;
-        let xs = ls.point(&exact_v(ls, &head(&plain, s)?).ok()?, x0);
-        let mut fields = vec![0.0; n];
-        let mut phi = DMatrix::zeros(n, n);
-        for l in 0..n {
-            let h = 1e-6 * (1.0 + xs[l].abs());
-            let mut a = xs.clone();
-            a[l] += h;
-            let mut b = xs.clone();
-            b[l] -= h;
-            let (ya, yb) = (ls.point(&v_rest, &a), ls.point(&v_rest, &b));
-            for r in 0..n {
-                phi[(r, l)] = (ya[r] - yb[r]) / (2.0 * h);
-            }
-        }
-        for i in 0..k {
-            let mut u = vec![0.0; k];
-            u[i] = 1.0;
-            ls.rhs(&xs, &u, &mut fields);
-            let col = &phi * nalgebra::DVector::from_column_slice(&fields);
-            cols.push(col.iter().copied().collect());
-        }
-    }
-    let m = DMatrix::from_fn(n, cols.len(), |r, c| cols[c][r]);
+/// the polynomial `controls` from `x0`: the rank of the transported rows
+/// `<Q(t) e_j, X_i(x(t))>` ([`transport_rows`]), which span
+/// `Phi(T, 0)^(-1) Phi(T, s) X_i(x(s))` over the sample times.
+pub(crate) fn endpoint_rank(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    controls: &Controls,
+) -> Option<usize> {
+    let (m, _) = transport_rows(flow, x0, controls)?;
     let sv = m.singular_values();
     let smax = sv.iter().fold(0.0f64, |a, &b| a.max(b));
     Some(sv.iter().filter(|&&v| v > RANK_TOL * smax).count())

@@ -378,7 +378,7 @@ impl<'a> OptimalSteerer<'a> {
         domain.normalise(&mut final_state);
         let error = state_distance(domain.periodic_coordinates(), &final_state, x1);
         let local_optimality = if opts.check_local {
-            self.local(&z0, &p, &controls, t)
+            self.local(&z0, &p, t)
         } else {
             LocalOptimality::NotChecked
         };
@@ -397,9 +397,14 @@ impl<'a> OptimalSteerer<'a> {
     }
 
     /// The second-order checks of the extremal from `(z0, p0)`.
-    fn local(&self, z0: &[f64], p0: &[f64], controls: &Controls, t: f64) -> LocalOptimality {
+    fn local(&self, z0: &[f64], p0: &[f64], t: f64) -> LocalOptimality {
         let n = self.flow.n();
-        match local::endpoint_rank(self.lie, z0, controls) {
+        // The rank along the flow's own (polynomial) controls of the same
+        // curve.
+        let Some(controls) = self.flow.extremal(z0, p0, t).map(|e| e.controls(None)) else {
+            return LocalOptimality::NotChecked;
+        };
+        match local::endpoint_rank(&self.flow, z0, &controls) {
             None => return LocalOptimality::NotChecked,
             Some(rank) if rank < n => return LocalOptimality::Abnormal { rank, dim: n },
             Some(_) => {}
@@ -541,9 +546,8 @@ mod tests {
         // u = (1, 0) at t = 0 turning at omega = 2 p_z.
         let pz = omega / 2.0;
         let p0 = [1.0 + z0[1] * pz, -z0[0] * pz, pz];
-        let controls = s.flow.extremal(&z0, &p0, t).unwrap().controls(None);
         let tc = 2.0 * std::f64::consts::PI / omega;
-        match s.local(&z0, &p0, &controls, t) {
+        match s.local(&z0, &p0, t) {
             LocalOptimality::ConjugatePoint { t: found } => {
                 assert!(found >= tc && found <= tc + t / 32.0, "{found} vs {tc}");
             }
@@ -552,10 +556,6 @@ mod tests {
         // Stopped before the first circle closes, the same extremal is
         // verified.
         let half = 0.9 * tc;
-        let controls = s.flow.extremal(&z0, &p0, half).unwrap().controls(None);
-        assert_eq!(
-            s.local(&z0, &p0, &controls, half),
-            LocalOptimality::Verified
-        );
+        assert_eq!(s.local(&z0, &p0, half), LocalOptimality::Verified);
     }
 }

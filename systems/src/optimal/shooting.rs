@@ -1,6 +1,7 @@
-//! Shooting on the initial costate: Newton's method with a backtracking
-//! line search (Levenberg–Marquardt when the line search fails), the
-//! starts, and the final correction on the exactly propagated endpoint.
+//! Shooting on the initial costate: continuation in the goal with Newton
+//! and Broyden corrections ([`shoot`]), the damped Newton method of the
+//! reduced problem ([`newton`]), the starts, and the exact propagation of
+//! the controls.
 
 use lie_reduction::{UPoly, quadrature_segment};
 use nalgebra::{DMatrix, DVector};
@@ -265,7 +266,7 @@ pub(crate) fn exact_endpoint(
 }
 
 /// The Wei–Norman `v(T)` of `controls` (see [`exact_endpoint`]).
-pub(crate) fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError> {
+fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError> {
     let d = ls.algebra().dim();
     let mut v = vec![0.0; d];
     for seg in controls.segments() {
@@ -282,48 +283,6 @@ pub(crate) fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, S
         v = vs.iter().map(|q| q.eval(seg.duration())).collect();
     }
     Ok(v)
-}
-
-/// `controls` from time `tau` on (a suffix, segments shifted).
-pub(crate) fn tail(controls: &Controls, tau: f64) -> Option<Controls> {
-    let (j, s0) = controls.locate(tau);
-    let segs = controls.segments();
-    let first = &segs[j];
-    let rest = first.duration() - s0;
-    let mut out = Vec::new();
-    if rest > 0.0 {
-        let inputs = first
-            .inputs()
-            .iter()
-            .map(|u| match u {
-                Input::Poly(p) => Input::Poly(p.shift(s0)),
-                Input::Fourier { c0, terms } => Input::Fourier {
-                    c0: *c0,
-                    terms: terms
-                        .iter()
-                        .map(|&(w, a, b)| {
-                            let (s, c) = (w * s0).sin_cos();
-                            (w, a * c - b * s, a * s + b * c)
-                        })
-                        .collect(),
-                },
-            })
-            .collect();
-        out.push(ControlSegment::new(rest, inputs));
-    }
-    out.extend(segs[j + 1..].iter().cloned());
-    Controls::new(out, controls.kind()).ok()
-}
-
-/// `controls` up to time `tau` (`tau > 0`, a prefix).
-pub(crate) fn head(controls: &Controls, tau: f64) -> Option<Controls> {
-    let (j, s0) = controls.locate(tau);
-    let segs = controls.segments();
-    let mut out: Vec<ControlSegment> = segs[..j].to_vec();
-    if s0 > 0.0 {
-        out.push(ControlSegment::new(s0, segs[j].inputs().to_vec()));
-    }
-    Controls::new(out, controls.kind()).ok()
 }
 
 /// `controls` slowed or sped up to last `t` (`u(s / sigma) / sigma`),
@@ -354,10 +313,17 @@ pub(crate) fn rescale(controls: &Controls, t: f64) -> Option<Controls> {
     Controls::new(segs, controls.kind()).ok()
 }
 
-/// A start fitted to polynomial controls `u` (lasting the horizon): the
-/// costate `p0` whose linear transport along the trajectory of `u` gives
-/// `<p(t), X_i(x(t))>` closest to `u_i(t)` in least squares.
-pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Option<Vec<f64>> {
+/// The rows `<Q(t) e_j, X_i(x(t))>` (over `j`) at 9 times per segment of
+/// the polynomial controls `u`, `Q(t)` the linear adjoint transport
+/// `p' = -sum_i u_i DX_i(x)^T p` from `Q(0) = I` along the trajectory of
+/// `u` from `x0`, and the values `u_i(t)`. As `Q(t) = Phi(t, 0)^(-T)`, the
+/// rows span the differential of the endpoint map in the controls
+/// (pulled back by `Phi(T, 0)`).
+pub(crate) fn transport_rows(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    u: &Controls,
+) -> Option<(DMatrix<f64>, Vec<f64>)> {
     let (n, k) = (flow.n(), flow.k());
     let degree = u.degree()?;
     let ode = flow.transport(degree);
@@ -412,6 +378,14 @@ pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Opt
         }
     }
     let a = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
+    Some((a, rhs))
+}
+
+/// A start fitted to polynomial controls `u` (lasting the horizon): the
+/// costate `p0` whose linear transport along the trajectory of `u` gives
+/// `<p(t), X_i(x(t))>` closest to `u_i(t)` in least squares.
+pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Option<Vec<f64>> {
+    let (a, rhs) = transport_rows(flow, x0, u)?;
     let sol = solve_svd(&a, &rhs)?;
     sol.iter().all(|v| v.is_finite()).then_some(sol)
 }
