@@ -219,9 +219,11 @@ fn brockett_is_dido_in_closed_form_and_by_shooting() {
 
 #[test]
 fn nilpotent_systems_satisfy_the_first_order_conditions() {
-    // The shooting does not always converge on chained:4 (and not on
-    // chained:5): every returned extremal is checked, and at least one pair
-    // per system must be solved.
+    // One pair per system (the solves are the slow part of this suite in
+    // a debug build); the shooting does not converge on every pair (about
+    // one in 40 of chained:4 in [-1, 1]^4, half of chained:5 in
+    // [-0.5, 0.5]^5), so a failure must be the typed error, and the pair
+    // of each system here must be solved.
     let car = KinematicCar::new(1.0).unwrap();
     let c4 = Chained::new(4).unwrap();
     let rb = RigidBody::new();
@@ -230,7 +232,7 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
     for (sys, r) in systems {
         let n = sys.state_names().len();
         let mut solved = 0;
-        for _ in 0..2 {
+        for _ in 0..1 {
             let (x0, x1) = points(&mut rng, n, r);
             let res = match steer_optimal(sys, &x0, &x1, &OptimalOptions::default()) {
                 Ok(res) => res,
@@ -271,23 +273,24 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
 #[test]
 fn the_rigid_body_picks_the_cheapest_lift() {
     let rb = RigidBody::new();
+    let solver = OptimalSteerer::new(&rb).unwrap();
     let mut rng = SeededRng::new(3);
     let two_pi = 2.0 * std::f64::consts::PI;
     // One pair: each solve is seconds in a debug build.
     for _ in 0..1 {
         let (x0, mut x1) = points(&mut rng, 3, 1.0);
         x1[2] = x0[2] + rng.uniform(2.5, 3.1);
-        let a = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+        let a = solver.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
         let mut y1 = x1.clone();
         y1[2] -= two_pi;
-        let b = steer_optimal(&rb, &x0, &y1, &OptimalOptions::default()).unwrap();
+        let b = solver.steer(&x0, &y1, &OptimalOptions::default()).unwrap();
         assert!((a.cost - b.cost).abs() < 1e-9 * a.cost);
         check_endpoint(&rb, &x0, &x1, &a);
         let nearest = OptimalOptions {
             lifts: 0,
             ..OptimalOptions::default()
         };
-        let c = steer_optimal(&rb, &x0, &x1, &nearest).unwrap();
+        let c = solver.steer(&x0, &x1, &nearest).unwrap();
         assert!(a.cost <= c.cost * (1.0 + 1e-12));
         // The lift is a lift of the goal.
         let k = (a.lift[2] - x1[2]) / two_pi;

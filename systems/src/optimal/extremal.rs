@@ -6,6 +6,9 @@
 use lie_core::{Poly, Rational, Var};
 use lie_homogeneous::VectorField;
 use lie_reduction::UPoly;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
 use nalgebra::DMatrix;
 
 use super::taylor::{TaylorOde, TaylorStep};
@@ -26,7 +29,7 @@ const SHOOTING_TOLERANCE: f64 = 1e-11;
 const SHOOTING_STEPS: usize = 120;
 
 /// The Hamiltonian flow of the normal extremals of a Lie system.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub(crate) struct HamiltonianFlow {
     n: usize,
     k: usize,
@@ -40,6 +43,8 @@ pub(crate) struct HamiltonianFlow {
     ode: TaylorOde,
     /// The flow to [`SHOOTING_TOLERANCE`].
     coarse: TaylorOde,
+    /// The adjoint transports derived so far, by input degree.
+    transports: Mutex<HashMap<usize, Arc<TaylorOde>>>,
     /// The flow with its variational equations in the initial costate:
     /// `(x, p, W)`, `W = d(x, p)/dp0` (`2n x n`, row-major), `W' = DF W`.
     variational: TaylorOde,
@@ -110,6 +115,7 @@ impl HamiltonianFlow {
             basis,
             ode,
             coarse,
+            transports: Mutex::new(HashMap::new()),
             variational,
         }
     }
@@ -231,7 +237,15 @@ impl HamiltonianFlow {
     /// `degree`: a polynomial ODE in `(x, p, w)` where `w_(i,j)` is the
     /// `j`-th derivative of `u_i` (`w_(i,j)' = w_(i,j+1)`, the last one
     /// constant). Its outputs are `<p, X_i(x)>`, linear in `p`.
-    pub(crate) fn transport(&self, degree: usize) -> TaylorOde {
+    /// Derived once per degree.
+    pub(crate) fn transport(&self, degree: usize) -> Arc<TaylorOde> {
+        let mut map = self.transports.lock().unwrap_or_else(|e| e.into_inner());
+        map.entry(degree)
+            .or_insert_with(|| Arc::new(self.derive_transport(degree)))
+            .clone()
+    }
+
+    fn derive_transport(&self, degree: usize) -> TaylorOde {
         let w: Vec<Vec<Var>> = (0..self.k)
             .map(|i| {
                 (0..=degree)
