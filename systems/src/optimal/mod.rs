@@ -27,7 +27,7 @@ use shooting::max_abs;
 
 /// Relative agreement of two starts' costs on one lift after which the
 /// remaining starts of that lift are skipped (the same extremal found
-/// twice).
+/// twice, not above the exact steering's cost).
 const CONFIRMED: f64 = 1e-9;
 
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
@@ -476,11 +476,18 @@ impl<'a> OptimalSteerer<'a> {
                 converged += 1;
                 let mu = self.flow.momentum(z0, &p);
                 let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                let confirmed = (cost - lift_best).abs() <= CONFIRMED * lift_best;
+                let agree = (cost - lift_best).abs() <= CONFIRMED * lift_best;
                 lift_best = lift_best.min(cost);
                 if best.as_ref().is_none_or(|b| cost < b.0) {
                     best = Some((cost, p, goal.clone()));
                 }
+                // Confirmed only once the best so far is not above the
+                // exact steering's cost (its controls bound the optimum).
+                let cheap = base.is_none_or(|c| {
+                    best.as_ref()
+                        .is_some_and(|b| b.0 <= control_energy(c) * (1.0 + 1e-9))
+                });
+                let confirmed = agree && cheap;
                 if confirmed {
                     break;
                 }
