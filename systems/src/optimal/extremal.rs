@@ -6,9 +6,11 @@
 use lie_core::{Poly, Rational, Var};
 use lie_homogeneous::VectorField;
 use lie_reduction::UPoly;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
 use nalgebra::DMatrix;
 
-use super::shooting::residual_jacobian;
 use super::taylor::{TaylorOde, TaylorStep};
 use crate::lie_system::LieSystem;
 use crate::{ControlSegment, Controls, Input, InputKind};
@@ -17,8 +19,17 @@ use crate::{ControlSegment, Controls, Input, InputKind};
 /// back on each segment).
 pub(crate) const ORDER: usize = 16;
 
+/// The relative accuracy of the flow inside the shooting (the endpoint
+/// map and its Jacobian); the returned extremal is integrated to rounding
+/// and corrected on the exact endpoint.
+const SHOOTING_TOLERANCE: f64 = 1e-11;
+
+/// Steps beyond which the shooting abandons an iterate (a runaway
+/// momentum).
+const SHOOTING_STEPS: usize = 120;
+
 /// The Hamiltonian flow of the normal extremals of a Lie system.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub(crate) struct HamiltonianFlow {
     n: usize,
     k: usize,
@@ -28,7 +39,15 @@ pub(crate) struct HamiltonianFlow {
     fields: Vec<Vec<Poly>>,
     /// The basis of the closure (inputs first), for the momentum.
     basis: Vec<VectorField>,
+    /// The flow to rounding.
     ode: TaylorOde,
+    /// The flow to [`SHOOTING_TOLERANCE`].
+    coarse: TaylorOde,
+    /// The adjoint transports derived so far, by input degree.
+    transports: Mutex<HashMap<usize, Arc<TaylorOde>>>,
+    /// The flow with its variational equations in the initial costate:
+    /// `(x, p, W)`, `W = d(x, p)/dp0` (`2n x n`, row-major), `W' = DF W`.
+    variational: TaylorOde,
 }
 
 /// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
@@ -82,6 +101,11 @@ impl HamiltonianFlow {
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
         let ode = TaylorOde::new(&vars, &rhs, &u, ORDER);
+        let coarse = ode
+            .clone()
+            .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let variational = variational_equations(&vars, &rhs, n)
+            .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         HamiltonianFlow {
             n,
             k,
@@ -90,6 +114,9 @@ impl HamiltonianFlow {
             fields,
             basis,
             ode,
+            coarse,
+            transports: Mutex::new(HashMap::new()),
+            variational,
         }
     }
 
@@ -112,14 +139,10 @@ impl HamiltonianFlow {
         x0.iter().chain(p0).copied().collect()
     }
 
-    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`.
+    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`, to the shooting's
+    /// accuracy.
     pub(crate) fn endpoint(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Vec<f64>> {
-        self.ode.integrate(&Self::z0(x0, p0), t, None)
-    }
-
-    /// `(x, p)` at every time of `times` (sorted, in `[0, t]`).
-    pub(crate) fn sample(&self, x0: &[f64], p0: &[f64], times: &[f64]) -> Option<Vec<Vec<f64>>> {
-        self.ode.sample(&Self::z0(x0, p0), times)
+        self.coarse.integrate(&Self::z0(x0, p0), t, None)
     }
 
     /// The extremal from `(x0, p0)` over `[0, t]`.
@@ -129,15 +152,48 @@ impl HamiltonianFlow {
         Some(Extremal { steps })
     }
 
-    /// The endpoint `x(t)` and its Jacobian in `p0`.
+    /// `(x0, p0, W0)` with `W0 = d(x0, p0)/dp0 = (0; I)`.
+    fn variational_start(&self, x0: &[f64], p0: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut z = Self::z0(x0, p0);
+        z.resize(2 * n + 2 * n * n, 0.0);
+        for j in 0..n {
+            z[2 * n + (n + j) * n + j] = 1.0;
+        }
+        z
+    }
+
+    /// `dx/dp0` from a state of the variational flow.
+    fn jacobian_of(&self, z: &[f64]) -> DMatrix<f64> {
+        let n = self.n;
+        DMatrix::from_fn(n, n, |i, j| z[2 * n + i * n + j])
+    }
+
+    /// The endpoint `x(t)` and its Jacobian in `p0`, by the variational
+    /// equations integrated on the same Taylor steps.
     pub(crate) fn endpoint_jacobian(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let f = |p: &[f64]| self.endpoint(x0, p, t).map(|z| z[..self.n].to_vec());
-        residual_jacobian(&f, p0)
+        let z = self
+            .variational
+            .integrate(&self.variational_start(x0, p0), t, None)?;
+        Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
+    }
+
+    /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`).
+    pub(crate) fn sample_jacobians(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        times: &[f64],
+    ) -> Option<Vec<DMatrix<f64>>> {
+        let zs = self
+            .variational
+            .sample(&self.variational_start(x0, p0), times)?;
+        Some(zs.iter().map(|z| self.jacobian_of(z)).collect())
     }
 
     /// The momentum `mu_a = <p, X_a(x)>` on the basis of the closure.
@@ -181,7 +237,15 @@ impl HamiltonianFlow {
     /// `degree`: a polynomial ODE in `(x, p, w)` where `w_(i,j)` is the
     /// `j`-th derivative of `u_i` (`w_(i,j)' = w_(i,j+1)`, the last one
     /// constant). Its outputs are `<p, X_i(x)>`, linear in `p`.
-    pub(crate) fn transport(&self, degree: usize) -> TaylorOde {
+    /// Derived once per degree.
+    pub(crate) fn transport(&self, degree: usize) -> Arc<TaylorOde> {
+        let mut map = self.transports.lock().unwrap_or_else(|e| e.into_inner());
+        map.entry(degree)
+            .or_insert_with(|| Arc::new(self.derive_transport(degree)))
+            .clone()
+    }
+
+    fn derive_transport(&self, degree: usize) -> TaylorOde {
         let w: Vec<Vec<Var>> = (0..self.k)
             .map(|i| {
                 (0..=degree)
@@ -224,6 +288,31 @@ impl HamiltonianFlow {
             .collect();
         TaylorOde::new(&vars, &rhs, &outputs, ORDER)
     }
+}
+
+/// The ODE `z' = F(z)` (`z = (x, p)`, `2n` variables) with its variational
+/// equations `W' = DF(z) W` for `W = dz/dp0` (`2n x n`, row-major after
+/// `z`), the step control on `z` alone.
+fn variational_equations(vars: &[Var], rhs: &[Poly], n: usize) -> TaylorOde {
+    let m = vars.len();
+    let w: Vec<Var> = (0..m * n)
+        .map(|q| Var::new(&format!("__variation_{}_{}", q / n, q % n)))
+        .collect();
+    let mut all = rhs.to_vec();
+    for f in rhs {
+        let grad: Vec<Poly> = vars.iter().map(|&v| f.derivative(v)).collect();
+        for j in 0..n {
+            all.push(
+                grad.iter()
+                    .enumerate()
+                    .filter(|(_, g)| !g.is_zero())
+                    .map(|(l, g)| g * &Poly::var(w[l * n + j]))
+                    .sum(),
+            );
+        }
+    }
+    let vars: Vec<Var> = vars.iter().copied().chain(w).collect();
+    TaylorOde::new(&vars, &all, &[], ORDER).controlled_by(m)
 }
 
 impl Extremal {

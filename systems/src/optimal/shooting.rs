@@ -1,6 +1,7 @@
-//! Shooting on the initial costate: Newton's method with a backtracking
-//! line search (Levenberg–Marquardt when the line search fails), the
-//! starts, and the final correction on the exactly propagated endpoint.
+//! Shooting on the initial costate: continuation in the goal with Newton
+//! and Broyden corrections ([`shoot`]), the damped Newton method of the
+//! reduced problem ([`newton`]), the starts, and the exact propagation of
+//! the controls.
 
 use lie_reduction::{UPoly, quadrature_segment};
 use nalgebra::{DMatrix, DVector};
@@ -48,21 +49,24 @@ where
     Some((r, jac))
 }
 
-/// Newton's method on `f(q) = 0` from `q_init` (a square system): a
+/// Newton's method on `f(q) = 0` from `q_init` (a square system), `fj`
+/// the residual with its Jacobian: a
 /// backtracking line search on `|f|`, Levenberg–Marquardt when it fails;
 /// returns the root and its residual (max norm) when it reached `tol`.
-pub(crate) fn newton<F>(
+pub(crate) fn newton<F, J>(
     f: &F,
+    fj: &J,
     q_init: &[f64],
     max_iterations: usize,
     tol: f64,
 ) -> Option<(Vec<f64>, f64)>
 where
     F: Fn(&[f64]) -> Option<Vec<f64>>,
+    J: Fn(&[f64]) -> Option<(Vec<f64>, DMatrix<f64>)>,
 {
     let n = q_init.len();
     let mut p = q_init.to_vec();
-    let (mut r, mut jac) = residual_jacobian(f, &p)?;
+    let (mut r, mut jac) = fj(&p)?;
     let r_init = max_abs(&r);
     for it in 0..max_iterations {
         if max_abs(&r) < tol {
@@ -117,29 +121,136 @@ where
             break;
         };
         p = next;
-        let (rn, j) = residual_jacobian(f, &p)?;
+        let (rn, j) = fj(&p)?;
         r = rn;
         jac = j;
     }
     (max_abs(&r) < tol).then(|| (p, max_abs(&r)))
 }
 
-/// Newton's method on `x(t; p0) = goal` for the extremal flow.
+/// Corrector iterations per stage of [`shoot`].
+const CORRECTOR_ITERATIONS: usize = 12;
+
+/// The relative accuracy of the intermediate stages of [`shoot`].
+const STAGE_TOLERANCE: f64 = 1e-7;
+
+/// Stages of [`shoot`] before it gives up.
+const MAX_STAGES: usize = 48;
+
+/// Newton's method on `x(t; p) = goal` from `p`: the Jacobian of the
+/// variational equations, then Broyden's rank-one updates while they keep
+/// working (the true Jacobian again when a step fails), each step
+/// backtracked (halved up to three times) until the residual decreases.
+/// The root and its residual (max norm) when it fell below `tol`.
+fn correct(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+    p: &[f64],
+    tol: f64,
+) -> Option<(Vec<f64>, f64)> {
+    let n = goal.len();
+    let residual =
+        |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
+    let mut p = p.to_vec();
+    let (x, mut jac) = flow.endpoint_jacobian(x0, &p, t)?;
+    let mut fresh = true;
+    let mut r = residual(&x);
+    for _ in 0..CORRECTOR_ITERATIONS {
+        let err = max_abs(&r);
+        if err < tol {
+            return Some((p, err));
+        }
+        let d = solve_svd(&jac, &r)?;
+        let nr = norm2(&r);
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..4 {
+            let trial: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - alpha * b).collect();
+            if let Some(x) = flow.endpoint(x0, &trial, t) {
+                let rt = residual(&x);
+                if norm2(&rt) < nr {
+                    accepted = Some((trial, rt, alpha));
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((q, rq, alpha)) => {
+                // Broyden: J += (dr - J dp) dp^T / |dp|^2, dp = -alpha d.
+                let dp = DVector::from_iterator(n, d.iter().map(|v| -alpha * v));
+                let dr = DVector::from_iterator(n, rq.iter().zip(&r).map(|(a, b)| a - b));
+                let denom = dp.norm_squared();
+                if denom > 0.0 {
+                    let u = (dr - &jac * &dp) / denom;
+                    jac += u * dp.transpose();
+                }
+                fresh = false;
+                p = q;
+                r = rq;
+            }
+            None if fresh => return None,
+            None => {
+                let (x, j) = flow.endpoint_jacobian(x0, &p, t)?;
+                r = residual(&x);
+                jac = j;
+                fresh = true;
+            }
+        }
+    }
+    None
+}
+
+/// Shooting on `x(t; p0) = goal` from `p_init` by continuation in the
+/// goal: the goal moves along the segment from `from` (by default the
+/// point `p_init` reaches) to `goal`, each stage corrected by Newton's
+/// method ([`correct`]) from the last costate, the stage length doubled
+/// after a success and halved after a failure. The root and its residual
+/// (max norm) when it reached `tol`.
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
     x0: &[f64],
     goal: &[f64],
     t: f64,
-    p_init: &[f64],
-    max_iterations: usize,
+    (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let n = flow.n();
-    let f = |p: &[f64]| -> Option<Vec<f64>> {
-        let z = flow.endpoint(x0, p, t)?;
-        Some(z[..n].iter().zip(goal).map(|(a, b)| a - b).collect())
+    let from = match from {
+        Some(f) => f.to_vec(),
+        None => flow.endpoint(x0, p_init, t)?[..n].to_vec(),
     };
-    newton(&f, p_init, max_iterations, tol)
+    let stage_tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
+    let mut p = p_init.to_vec();
+    let (mut lambda, mut dl) = (0.0f64, 1.0f64);
+    for _ in 0..MAX_STAGES {
+        let next = (lambda + dl).min(1.0);
+        let last = next >= 1.0;
+        let g: Vec<f64> = from
+            .iter()
+            .zip(goal)
+            .map(|(a, b)| if last { *b } else { a + next * (b - a) })
+            .collect();
+        match correct(flow, x0, &g, t, &p, if last { tol } else { stage_tol }) {
+            Some((q, err)) => {
+                if last {
+                    return Some((q, err));
+                }
+                p = q;
+                lambda = next;
+                dl = (2.0 * dl).min(1.0);
+            }
+            None => {
+                dl /= 2.0;
+                if dl < 1e-3 {
+                    return None;
+                }
+            }
+        }
+    }
+    None
 }
 
 /// The endpoint of `controls` from `x0` by the exact propagation: the
@@ -155,7 +266,7 @@ pub(crate) fn exact_endpoint(
 }
 
 /// The Wei–Norman `v(T)` of `controls` (see [`exact_endpoint`]).
-pub(crate) fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError> {
+fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError> {
     let d = ls.algebra().dim();
     let mut v = vec![0.0; d];
     for seg in controls.segments() {
@@ -172,48 +283,6 @@ pub(crate) fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, S
         v = vs.iter().map(|q| q.eval(seg.duration())).collect();
     }
     Ok(v)
-}
-
-/// `controls` from time `tau` on (a suffix, segments shifted).
-pub(crate) fn tail(controls: &Controls, tau: f64) -> Option<Controls> {
-    let (j, s0) = controls.locate(tau);
-    let segs = controls.segments();
-    let first = &segs[j];
-    let rest = first.duration() - s0;
-    let mut out = Vec::new();
-    if rest > 0.0 {
-        let inputs = first
-            .inputs()
-            .iter()
-            .map(|u| match u {
-                Input::Poly(p) => Input::Poly(p.shift(s0)),
-                Input::Fourier { c0, terms } => Input::Fourier {
-                    c0: *c0,
-                    terms: terms
-                        .iter()
-                        .map(|&(w, a, b)| {
-                            let (s, c) = (w * s0).sin_cos();
-                            (w, a * c - b * s, a * s + b * c)
-                        })
-                        .collect(),
-                },
-            })
-            .collect();
-        out.push(ControlSegment::new(rest, inputs));
-    }
-    out.extend(segs[j + 1..].iter().cloned());
-    Controls::new(out, controls.kind()).ok()
-}
-
-/// `controls` up to time `tau` (`tau > 0`, a prefix).
-pub(crate) fn head(controls: &Controls, tau: f64) -> Option<Controls> {
-    let (j, s0) = controls.locate(tau);
-    let segs = controls.segments();
-    let mut out: Vec<ControlSegment> = segs[..j].to_vec();
-    if s0 > 0.0 {
-        out.push(ControlSegment::new(s0, segs[j].inputs().to_vec()));
-    }
-    Controls::new(out, controls.kind()).ok()
 }
 
 /// `controls` slowed or sped up to last `t` (`u(s / sigma) / sigma`),
@@ -244,10 +313,17 @@ pub(crate) fn rescale(controls: &Controls, t: f64) -> Option<Controls> {
     Controls::new(segs, controls.kind()).ok()
 }
 
-/// A start fitted to polynomial controls `u` (lasting the horizon): the
-/// costate `p0` whose linear transport along the trajectory of `u` gives
-/// `<p(t), X_i(x(t))>` closest to `u_i(t)` in least squares.
-pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Option<Vec<f64>> {
+/// The rows `<Q(t) e_j, X_i(x(t))>` (over `j`) at 9 times per segment of
+/// the polynomial controls `u`, `Q(t)` the linear adjoint transport
+/// `p' = -sum_i u_i DX_i(x)^T p` from `Q(0) = I` along the trajectory of
+/// `u` from `x0`, and the values `u_i(t)`. As `Q(t) = Phi(t, 0)^(-T)`, the
+/// rows span the differential of the endpoint map in the controls
+/// (pulled back by `Phi(T, 0)`).
+pub(crate) fn transport_rows(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    u: &Controls,
+) -> Option<(DMatrix<f64>, Vec<f64>)> {
     let (n, k) = (flow.n(), flow.k());
     let degree = u.degree()?;
     let ode = flow.transport(degree);
@@ -302,6 +378,14 @@ pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Opt
         }
     }
     let a = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
+    Some((a, rhs))
+}
+
+/// A start fitted to polynomial controls `u` (lasting the horizon): the
+/// costate `p0` whose linear transport along the trajectory of `u` gives
+/// `<p(t), X_i(x(t))>` closest to `u_i(t)` in least squares.
+pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Option<Vec<f64>> {
+    let (a, rhs) = transport_rows(flow, x0, u)?;
     let sol = solve_svd(&a, &rhs)?;
     sol.iter().all(|v| v.is_finite()).then_some(sol)
 }
