@@ -80,6 +80,7 @@ mod rng;
 mod simulate;
 mod state;
 mod steering;
+mod svd;
 mod system;
 
 pub use domain::{Constraint, Domain, DomainViolation};

@@ -12,6 +12,7 @@ use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
 use crate::state::{max_abs, state_difference, state_distance, wrap_angle};
+use crate::svd::bounded_svd;
 use crate::system::{ClosedFormSteering, ControlSystem, Exact};
 use crate::{ControlSegment, Controls, Input, InputKind};
 
@@ -350,7 +351,7 @@ impl LieSystemSteerer {
                 // normal equations, so the conditioning is not squared):
                 // step = V diag(s / (s^2 + lambda s_max^2)) U^T r.
                 let jf = DMatrix::from_fn(self.n, m, |i, j| jac[(i, idx[j])]);
-                let Some(svd) = bounded_svd(jf) else {
+                let Some(svd) = bounded_svd(jf, true) else {
                     break;
                 };
                 let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
@@ -821,20 +822,4 @@ pub fn steer(
     opts: &SteerOptions,
 ) -> Result<SteerResult, SystemError> {
     Steerer::new(system)?.steer(x0, x1, opts)
-}
-
-/// The iterations an SVD may take before it is given up: the Golub–Kahan
-/// sweeps converge in a few per singular value on finite matrices.
-pub(crate) const MAX_SVD_ITERATIONS: usize = 1_000;
-
-/// The SVD of `m` with `U` and `V^T`, or `None` when an entry is not finite
-/// or the iteration does not converge within [`MAX_SVD_ITERATIONS`] (an
-/// unbounded SVD of a matrix with NaN entries never returns).
-pub(crate) fn bounded_svd(
-    m: DMatrix<f64>,
-) -> Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
-    if !m.iter().all(|x| x.is_finite()) {
-        return None;
-    }
-    m.try_svd(true, true, f64::EPSILON, MAX_SVD_ITERATIONS)
 }

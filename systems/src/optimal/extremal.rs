@@ -225,11 +225,7 @@ impl HamiltonianFlow {
     /// A costate `p` with `<p, X_a(x)> = mu_a` (least squares).
     pub(crate) fn costate_of(&self, x: &[f64], mu: &[f64]) -> Vec<f64> {
         let bt = self.basis_at(x).transpose();
-        let rhs = nalgebra::DVector::from_column_slice(mu);
-        match bt.svd(true, true).solve(&rhs, 1e-13) {
-            Ok(p) => p.iter().copied().collect(),
-            Err(_) => vec![0.0; self.n],
-        }
+        crate::svd::min_norm_solve(bt, mu, 1e-13).unwrap_or_else(|| vec![0.0; self.n])
     }
 
     /// The linear adjoint transport `p' = -sum_i u_i DX_i(x)^T p`, with the

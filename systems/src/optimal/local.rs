@@ -62,7 +62,7 @@ pub(crate) fn endpoint_rank(
     controls: &Controls,
 ) -> Option<usize> {
     let (m, _) = transport_rows(flow, x0, controls)?;
-    let sv = m.singular_values();
+    let sv = crate::svd::bounded_svd(m, false)?.singular_values;
     let smax = sv.iter().fold(0.0f64, |a, &b| a.max(b));
     Some(sv.iter().filter(|&&v| v > RANK_TOL * smax).count())
 }

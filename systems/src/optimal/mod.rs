@@ -362,9 +362,7 @@ impl<'a> OptimalSteerer<'a> {
             let Some((_, jac)) = self.flow.endpoint_jacobian(&z0, &p, t) else {
                 break;
             };
-            let svd = jac.svd(true, true);
-            let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
-            let Ok(d) = svd.solve(&nalgebra::DVector::from_column_slice(&r), 1e-14 * smax) else {
+            let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {
                 break;
             };
             p = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();

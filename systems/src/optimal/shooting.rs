@@ -10,6 +10,7 @@ use super::extremal::HamiltonianFlow;
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
+use crate::svd::min_norm_solve;
 use crate::{ControlSegment, Controls, Input};
 
 /// The max norm.
@@ -19,15 +20,6 @@ pub(crate) fn max_abs(v: &[f64]) -> f64 {
 
 fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
-}
-
-/// The minimum-norm solution of `J d = r` (SVD, relative cutoff).
-fn solve_svd(j: &DMatrix<f64>, r: &[f64]) -> Option<Vec<f64>> {
-    let svd = j.clone().svd(true, true);
-    let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
-    svd.solve(&DVector::from_column_slice(r), 1e-14 * smax)
-        .ok()
-        .map(|d| d.iter().copied().collect())
 }
 
 /// The residual and its Jacobian (forward differences) at `q`.
@@ -79,7 +71,7 @@ where
         }
         let nr = norm2(&r);
         let mut accepted = None;
-        if let Some(d) = solve_svd(&jac, &r) {
+        if let Some(d) = min_norm_solve(jac.clone(), &r, 1e-14) {
             let mut alpha = 1.0;
             for _ in 0..12 {
                 let trial: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - alpha * b).collect();
@@ -162,7 +154,7 @@ fn correct(
         if err < tol {
             return Some((p, err));
         }
-        let d = solve_svd(&jac, &r)?;
+        let d = min_norm_solve(jac.clone(), &r, 1e-14)?;
         let nr = norm2(&r);
         let mut alpha = 1.0;
         let mut accepted = None;
@@ -386,7 +378,7 @@ pub(crate) fn transport_rows(
 /// `<p(t), X_i(x(t))>` closest to `u_i(t)` in least squares.
 pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Option<Vec<f64>> {
     let (a, rhs) = transport_rows(flow, x0, u)?;
-    let sol = solve_svd(&a, &rhs)?;
+    let sol = min_norm_solve(a.clone(), &rhs, 1e-14)?;
     sol.iter().all(|v| v.is_finite()).then_some(sol)
 }
 
