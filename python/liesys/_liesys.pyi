@@ -248,6 +248,6 @@ def reduce(
 def plan(
     scene: Union[Mapping[str, Any], str, "os.PathLike[str]"],
     seed: int = 0,
-    max_iterations: int = 60000,
+    max_iterations: Optional[int] = None,
 ) -> Dict[str, Any]:
-    """A parking plan, the content of ``lie plan --json``; ``controls`` a Controls, ``path`` an array ``(k, 4)``."""
+    """A parking plan, the content of ``lie plan --json``; ``controls`` a Controls, ``path`` an array ``(k, 4)``; ``max_iterations`` defaults to the planner's (as ``lie plan``)."""

@@ -192,22 +192,23 @@ fn scene_of(obj: &Bound<'_, PyAny>) -> PyResult<(Scene, String)> {
 /// array `(w, 4)`, and `stats` the planner's statistics. The GIL is
 /// released while planning.
 #[pyfunction]
-#[pyo3(signature = (scene, seed = 0, max_iterations = 60_000))]
+#[pyo3(signature = (scene, seed = 0, max_iterations = None))]
 pub(crate) fn plan<'py>(
     py: Python<'py>,
     scene: &Bound<'py, PyAny>,
     seed: u64,
-    max_iterations: usize,
+    max_iterations: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (scene, source) = scene_of(scene)?;
     let planner = Planner::new(scene).map_err(|e| match e {
         PlanError::System(s) => py_err(s),
         other => crate::errors::Classify::kind(&other).err(format!("{source}: {other}")),
     })?;
+    let defaults = PlanOptions::default();
     let opts = PlanOptions {
         seed,
-        max_iterations,
-        ..PlanOptions::default()
+        max_iterations: max_iterations.unwrap_or(defaults.max_iterations),
+        ..defaults
     };
     let r = py
         .detach(|| planner.plan(&opts, &mut |_| {}))
