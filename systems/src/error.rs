@@ -104,6 +104,18 @@ pub enum SystemError {
         /// Why, and what to do instead.
         cause: String,
     },
+    /// The change of coordinates of a feedback could not be inverted: the
+    /// Newton iteration from the nearest known state did not converge.
+    #[error(
+        "the change of coordinates cannot be inverted at z = {z:?}{}: Newton's method from the nearest known state did not converge; give the lie_form an `inverse` entry, or use --method direct",
+        t.map(|t| format!(" (t = {t})")).unwrap_or_default()
+    )]
+    InverseFailed {
+        /// The new coordinates.
+        z: Vec<f64>,
+        /// The time of the simulation where it happened, if any.
+        t: Option<f64>,
+    },
     /// A value that overflowed to infinity or NaN during a computation.
     #[error(
         "the {what} is not finite at t = {t} (segment {segment}): the values overflow f64; use smaller controls or a shorter duration"

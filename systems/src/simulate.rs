@@ -251,8 +251,16 @@ pub fn simulate(
             let z0 = fb.to_new(x0)?;
             ls.solve(&z0, controls, &times)?
                 .iter()
-                .map(|z| fb.from_new(z))
-                .collect()
+                .zip(&times)
+                .map(|(z, &t)| {
+                    fb.from_new(z).map_err(|e| match e {
+                        SystemError::InverseFailed { z, .. } => {
+                            SystemError::InverseFailed { z, t: Some(t) }
+                        }
+                        other => other,
+                    })
+                })
+                .collect::<Result<_, _>>()?
         }
         (Method::Exact, Exact::Feedback(_), InputKind::Physical) => {
             return Err(NoExact::PhysicalInputs {
@@ -285,8 +293,20 @@ pub fn simulate(
         }
     };
     check_finite(system.domain(), controls, &times, &states)?;
-    for s in &mut states {
+    for (s, &t) in states.iter_mut().zip(&times) {
         system.domain().normalise(s);
+        // Direct integration stops where it leaves the domain; an exact
+        // solution (a Lie system in the system's own coordinates) does
+        // not, so its samples are checked: the first outside is an error
+        // with its time.
+        if opts.method == Method::Exact {
+            if let Err(v) = system.domain().check(s) {
+                return Err(SystemError::LeftDomain {
+                    t,
+                    constraint: v.to_string(),
+                });
+            }
+        }
     }
     Ok(Trajectory { t: times, states })
 }

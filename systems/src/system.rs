@@ -18,8 +18,13 @@ pub trait Feedback: Send + Sync {
     /// [`SystemError::Domain`] outside the domain of the change.
     fn to_new(&self, x: &[f64]) -> Result<Vec<f64>, SystemError>;
     /// The physical state of new coordinates (the inverse change).
+    ///
+    /// # Errors
+    ///
+    /// [`SystemError::InverseFailed`] when the inverse is computed (not
+    /// given in closed form) and does not converge at `z`.
     #[allow(clippy::wrong_self_convention)] // "from the new coordinates", not a constructor
-    fn from_new(&self, z: &[f64]) -> Vec<f64>;
+    fn from_new(&self, z: &[f64]) -> Result<Vec<f64>, SystemError>;
     /// The physical inputs `c = F(x) b` for new inputs `b` at state `x`.
     fn physical_inputs(&self, x: &[f64], b: &[f64]) -> Vec<f64>;
     /// The domain on which the change and the feedback are valid.

@@ -315,14 +315,15 @@ fn growth_row(task: String, ours: &[(f64, f64)], baseline: &[(f64, f64)]) -> Ben
 }
 
 /// The structure theory `lie algebra` prints (step, solvability, centre,
-/// the three series, the Killing form) of `g`.
+/// the three series, the Killing form by its non-zero entries, as `lie
+/// algebra` computes it) of `g`.
 fn analyse(g: &lie_core::LieAlgebra) -> usize {
     let mut k = g.step().unwrap_or(0);
     k += usize::from(g.is_solvable());
     k += g.center().dim();
     k += g.derived_series().len() + g.lower_central_series().len();
     k += g.upper_central_series().len();
-    k + g.killing_form().len()
+    k + g.killing_form_entries().len()
 }
 
 /// The analysis of `chained:N` and of the abelian algebra of dimension `N`

@@ -59,7 +59,7 @@ static FEEDBACK_DOMAIN: LazyLock<Domain> =
 /// let car = KinematicCar::new(2.7).unwrap();
 /// let x = [1.0, -0.5, 0.3, -0.2];
 /// let z = car.to_new(&x).unwrap();
-/// let back = car.from_new(&z);
+/// let back = car.from_new(&z).unwrap();
 /// assert!(x.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-14));
 /// assert!(car.to_new(&[0.0, 0.0, 1.6, 0.0]).is_err());
 /// ```
@@ -169,10 +169,11 @@ impl Feedback for KinematicCar {
         })?;
         Ok(chained_coordinates(self.l, x).to_vec())
     }
-    fn from_new(&self, z: &[f64]) -> Vec<f64> {
+    fn from_new(&self, z: &[f64]) -> Result<Vec<f64>, SystemError> {
+        // In closed form: never fails.
         let theta = z[2].atan();
         let phi = (self.l * z[1] / (1.0 + z[2] * z[2]).powf(1.5)).atan();
-        vec![z[0], z[3], theta, phi]
+        Ok(vec![z[0], z[3], theta, phi])
     }
     fn physical_inputs(&self, x: &[f64], b: &[f64]) -> Vec<f64> {
         let (th, ph) = (x[2], x[3]);

@@ -543,11 +543,13 @@ impl Feedback for LieForm {
         self.remember(&z, x);
         Ok(z)
     }
-    fn from_new(&self, z: &[f64]) -> Vec<f64> {
-        // A failure is NaN, reported by the caller with its time.
+    fn from_new(&self, z: &[f64]) -> Result<Vec<f64>, SystemError> {
         self.eval_inverse(z)
             .or_else(|| self.newton(z))
-            .unwrap_or_else(|| vec![f64::NAN; self.n])
+            .ok_or_else(|| SystemError::InverseFailed {
+                z: z.to_vec(),
+                t: None,
+            })
     }
     fn physical_inputs(&self, x: &[f64], b: &[f64]) -> Vec<f64> {
         let beta = self.beta.eval(x);

@@ -370,7 +370,7 @@ impl<'a> OptimalSteerer<'a> {
         let (_, controls, zf, p) = best.expect("at least one pass");
         let controls = controls.with_kind(kind);
         let mut final_state = match self.feedback {
-            Some(fb) => fb.from_new(&zf),
+            Some(fb) => fb.from_new(&zf)?,
             None => zf,
         };
         domain.normalise(&mut final_state);

@@ -271,7 +271,7 @@ mod tests {
         let z0 = chained_coordinates(2.7, &x0);
         let loc = Local::new(z0, &u).unwrap();
         let z = loc.end().unwrap();
-        let back = car.from_new(&z);
+        let back = car.from_new(&z).unwrap();
         for (a, b) in back.iter().zip(sim.final_state()) {
             assert!((a - b).abs() < 1e-12, "{back:?} {:?}", sim.final_state());
         }

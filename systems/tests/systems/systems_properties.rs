@@ -301,7 +301,7 @@ proptest! {
         let chain = simulate(chained(4), &z0, &u, &opts(Method::Exact)).unwrap();
         let mapped = Trajectory {
             t: chain.t.clone(),
-            states: chain.states.iter().map(|z| car.from_new(z)).collect(),
+            states: chain.states.iter().map(|z| car.from_new(z).unwrap()).collect(),
         };
         let d = max_diff(&direct, &mapped, &[]);
         prop_assert!(d < TOL, "l = {}: max difference {d:e}", car.wheelbase());
@@ -321,7 +321,7 @@ proptest! {
     fn from_new_inverts_to_new(which in 0usize..2, x in domain_point()) {
         let car = &CARS[which];
         let z = car.to_new(&x).unwrap();
-        let back = car.from_new(&z);
+        let back = car.from_new(&z).unwrap();
         for (i, (a, b)) in x.iter().zip(&back).enumerate() {
             prop_assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "component {i}: {x:?} -> {z:?} -> {back:?}");
         }
@@ -330,7 +330,7 @@ proptest! {
     #[test]
     fn to_new_inverts_from_new(which in 0usize..2, z in point(4, 10.0)) {
         let car = &CARS[which];
-        let x = car.from_new(&z);
+        let x = car.from_new(&z).unwrap();
         prop_assert!(ControlSystem::domain(car).check(&x).is_ok(), "from_new({z:?}) = {x:?} is outside the domain");
         let back = car.to_new(&x).unwrap();
         for (i, (a, b)) in z.iter().zip(&back).enumerate() {

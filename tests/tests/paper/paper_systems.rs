@@ -262,7 +262,7 @@ proptest! {
             prop_assert!((printed[3] - x[3]).abs() > 1e-3, "the printed inverse round-tripped at {x:?}");
         }
         prop_assert!((printed[3] + x[3]).abs() < 1e-12, "the printed inverse gives -phi");
-        let ours = CAR.from_new(&z);
+        let ours = CAR.from_new(&z).unwrap();
         assert_close(&ours, &x, 1e-12, "from_new(to_new(x))");
     }
 
@@ -523,7 +523,7 @@ proptest! {
             let v = CAR_QUADRATURES.v(&pieces, *t);
             let z = chain_paper_solution(&v, &z0);
             assert_close(&chain.states[k], &z, 1e-12, &format!("chained form at t = {t}"));
-            let back = car.from_new(&z);
+            let back = car.from_new(&z).unwrap();
             assert_close(x, &back, 1e-12, &format!("car at t = {t}"));
         }
     }

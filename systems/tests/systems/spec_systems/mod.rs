@@ -102,7 +102,7 @@ fn physical_inputs_of_the_car_spec_match_the_built_in_feedback() {
                 assert!((p - q).abs() < 1e-12, "{ours:?} vs {theirs:?}");
             }
             let z = fb.to_new(&x).unwrap();
-            let back = fb.from_new(&z);
+            let back = fb.from_new(&z).unwrap();
             for (p, q) in back.iter().zip(&x) {
                 assert!((p - q).abs() < 1e-12);
             }
@@ -174,6 +174,53 @@ fn an_inverse_that_is_not_the_inverse_is_an_error_at_the_start() {
     let u = Controls::constant(&[(1.0, vec![1.0, 0.0])]).unwrap();
     let e = simulate(&sys, &[0.0, 0.0, 0.4, 0.0], &u, &opts(Method::Exact)).unwrap_err();
     assert!(e.to_string().contains("inverse is not the inverse"), "{e}");
+}
+
+/// `x' = u / x` on `x > 0` with the `lie_form` `z = x^2`, `z' = b`
+/// (feedback `beta = 1/2` derived, no `inverse`): driving `z` below 0
+/// leaves the image of `F`, where Newton's method has nothing to converge
+/// to; the error names `z` and the time.
+#[test]
+fn a_state_without_a_preimage_is_an_error_with_its_time() {
+    let t = "[system]\nstate = [\"x\"]\nfields = [[\"1/x\"]]\n[system.domain]\nx = [0, 10]\n\
+             [lie_form]\nstate = [\"z\"]\ncoordinates = [\"x^2\"]\nfields = [[\"1\"]]\n";
+    let sys = build(t, &[]).unwrap();
+    let u = Controls::constant(&[(1.0, vec![-2.0])]).unwrap();
+    let e = simulate(&sys, &[1.0], &u, &opts(Method::Exact)).unwrap_err();
+    let SystemError::InverseFailed { z, t: Some(t) } = &e else {
+        panic!("{e}");
+    };
+    assert!(z[0] < 0.0 && *t > 0.5 && *t <= 1.0, "{e}");
+    assert!(e.to_string().contains("cannot be inverted"), "{e}");
+    // Up to z = 0.04 (x = 0.2) it is fine: the same run, shorter.
+    let u = Controls::constant(&[(0.48, vec![-2.0])]).unwrap();
+    let x = simulate(&sys, &[1.0], &u, &opts(Method::Exact)).unwrap();
+    assert!(
+        (x.final_state()[0] - 0.2).abs() < 1e-9,
+        "{:?}",
+        x.final_state()
+    );
+}
+
+/// An exact solution in the system's own coordinates (`x' = u`, a Lie
+/// system) that leaves the domain `0 < x < 10` is reported with the time
+/// of the first sample outside, as direct integration reports its exit.
+#[test]
+fn an_exact_solution_leaving_the_domain_is_an_error_with_its_time() {
+    let t = "[system]\nstate = [\"x\"]\nfields = [[\"1\"]]\n[system.domain]\nx = [0, 10]\n";
+    let sys = build(t, &[]).unwrap();
+    let u = Controls::constant(&[(1.0, vec![-2.0])]).unwrap();
+    let e = simulate(&sys, &[1.0], &u, &opts(Method::Exact)).unwrap_err();
+    let SystemError::LeftDomain { t, .. } = e else {
+        panic!("{e}");
+    };
+    assert!((0.5..=0.51).contains(&t), "{t}");
+    let SystemError::LeftDomain { t: direct, .. } =
+        simulate(&sys, &[1.0], &u, &opts(Method::Direct)).unwrap_err()
+    else {
+        panic!("direct integration leaves the domain too");
+    };
+    assert!((direct - 0.5).abs() < 1e-6, "{direct}");
 }
 
 #[test]
