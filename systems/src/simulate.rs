@@ -293,13 +293,17 @@ pub fn simulate(
         }
     };
     check_finite(system.domain(), controls, &times, &states)?;
+    // (A closed form may pass through points its affine chart excludes, as
+    // the Riccati equation passes through poles; a feedback's inverse maps
+    // into its own domain.)
+    let own_coordinates = opts.method == Method::Exact && exact.lie_system().is_some();
     for (s, &t) in states.iter_mut().zip(&times) {
         system.domain().normalise(s);
         // Direct integration stops where it leaves the domain; an exact
         // solution (a Lie system in the system's own coordinates) does
         // not, so its samples are checked: the first outside is an error
         // with its time.
-        if opts.method == Method::Exact {
+        if own_coordinates {
             if let Err(v) = system.domain().check(s) {
                 return Err(SystemError::LeftDomain {
                     t,
