@@ -160,7 +160,8 @@ impl Input {
     }
 
     /// A bound on `|u(s)|` for `s` in `[0, d]`: `sum |c_k| d^k`, or
-    /// `|c0| + sum (|a| + |b|)` (infinite when the values could overflow).
+    /// `|c0| + sum (|a| + |b|)` (infinite when the values, or a phase
+    /// `omega d`, could overflow).
     fn magnitude_bound(&self, d: f64) -> f64 {
         match self {
             Input::Poly(p) => p
@@ -169,6 +170,11 @@ impl Input {
                 .enumerate()
                 .map(|(k, c)| c.abs() * d.powi(k as i32))
                 .sum(),
+            // A phase `omega s` that overflows makes `sin`/`cos` NaN, even
+            // with zero amplitudes.
+            Input::Fourier { terms, .. } if terms.iter().any(|t| !(t.0 * d).is_finite()) => {
+                f64::INFINITY
+            }
             Input::Fourier { c0, terms } => {
                 c0.abs() + terms.iter().map(|t| t.1.abs() + t.2.abs()).sum::<f64>()
             }
@@ -706,6 +712,12 @@ mod tests {
             (
                 r#"{"inputs": "x", "segments": [{"duration": 1, "u": [1]}]}"#,
                 "\"inputs\"",
+            ),
+            // Found by the controls fuzzer at 100k cases: a phase omega t
+            // that overflows, with zero amplitudes (NaN = 0 * sin(inf)).
+            (
+                r#"{"segments": [{"duration": 1e300, "u": [{"fourier": {"c0": 0, "terms": [[18446744073709551615, 0, 0]]}}]}]}"#,
+                "segment 1, input 1: the input's values overflow",
             ),
         ];
         for (text, msg) in cases {
