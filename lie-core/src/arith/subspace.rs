@@ -23,7 +23,6 @@
 use std::collections::BTreeMap;
 
 use crate::Rational;
-use crate::linalg::combine;
 
 /// A sparse vector of `Q^n`: its non-zero entries `(index, value)`, in
 /// increasing index.
@@ -274,13 +273,18 @@ impl Subspace {
             }
         }
         let ker = Subspace::span_sparse(k, by_coordinate.into_values().collect()).annihilator();
-        let dense_rows = self.basis();
-        let vectors: Vec<Vec<Rational>> = ker
-            .basis()
+        // x = sum_i c_i u_i, summed sparsely (span_sparse adds repeated
+        // indices).
+        let vectors = ker
+            .rows
             .iter()
-            .map(|c| combine(c, &dense_rows, self.n))
+            .map(|c| {
+                c.iter()
+                    .flat_map(|(i, ci)| self.rows[*i].iter().map(move |(j, x)| (*j, ci * x)))
+                    .collect()
+            })
             .collect();
-        Subspace::span(self.n, &vectors)
+        Subspace::span_sparse(self.n, vectors)
     }
 
     /// The indices of the standard basis vectors that complete the echelon

@@ -529,9 +529,8 @@ impl Feedback for LieForm {
         if let Some(back) = self.eval_inverse(&z) {
             let periodic = self.domain.periodic_coordinates();
             let scale = 1.0 + x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            if state_distance(periodic, &back, x).is_nan()
-                || state_distance(periodic, &back, x) > 1e-9 * scale
-            {
+            let d = state_distance(periodic, &back, x);
+            if d.is_nan() || d > 1e-9 * scale {
                 return Err(spec_error(
                     &self.place,
                     format!(
