@@ -1,10 +1,14 @@
 //! `lie steer SYSTEM --from .. --to .. [--wheelbase L] [--bound B]
-//! [--optimal [--horizon T]] [--json]`.
+//! [--inputs chained|physical] [--optimal [--horizon T]] [--json]`.
 
 use serde::Serialize;
 
-use lie_systems::{OptimalOptions, SteerOptions, resolve_system, steer, steer_optimal};
+use lie_systems::{
+    ControlSystem, Controls, InputKind, Method, OptimalOptions, SimOptions, SteerOptions,
+    physical_controls, resolve_system, simulate, state_distance, steer, steer_optimal,
+};
 
+use crate::simulate_cmd::InputsArg;
 use crate::{CliError, emit, print_json};
 
 /// Arguments of `lie steer`.
@@ -39,6 +43,12 @@ pub struct Args {
     /// A bound on every |input| (met by slowing down in time).
     #[arg(long)]
     pub bound: Option<f64>,
+    /// The inputs of the controls: chained (the inputs of the feedback's
+    /// Lie system, the default) or physical (through the feedback along the
+    /// exact trajectory, piecewise polynomial; re-simulated directly and
+    /// reported).
+    #[arg(long, value_enum)]
+    pub inputs: Option<InputsArg>,
     /// Minimum-energy controls (Pontryagin normal extremals) instead of
     /// the exact polynomial steering.
     #[arg(long)]
@@ -128,6 +138,17 @@ struct Output<'a> {
     #[serde(rename = "final")]
     final_state: Vec<f64>,
     error: f64,
+    /// With `--inputs physical`: the physical controls integrated directly.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    direct: Option<Direct>,
+}
+
+/// The direct re-simulation of physical controls.
+#[derive(Serialize)]
+struct Direct {
+    #[serde(rename = "final")]
+    final_state: Vec<f64>,
+    error: f64,
 }
 
 /// Runs the command.
@@ -142,23 +163,70 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ..SteerOptions::default()
     };
     let r = steer(system.as_ref(), &args.from, &args.to, &opts)?;
+    let physical = match args.inputs {
+        Some(InputsArg::Physical) => Some(physical(system.as_ref(), args, &r.controls)?),
+        _ => None,
+    };
     let out = Output {
         system: system.name(),
-        controls: r.controls.to_json(),
+        controls: physical
+            .as_ref()
+            .map_or_else(|| r.controls.to_json(), |p| p.controls.to_json()),
         final_state: r.final_state.clone(),
         error: r.error,
+        direct: physical.as_ref().map(|p| Direct {
+            final_state: p.final_state.clone(),
+            error: p.error,
+        }),
     };
     if args.json {
         return print_json(&out);
     }
-    let s = format!(
-        "{} steered exactly from ({}) to ({})\n  final ({}), error {:.2e}\n  controls: {}\n",
+    let mut s = format!(
+        "{} steered exactly from ({}) to ({})\n  final ({}), error {:.2e}\n",
         out.system,
         fmt(&args.from),
         fmt(&args.to),
         fmt(&out.final_state),
         out.error,
-        out.controls
     );
+    if let Some(d) = &out.direct {
+        s.push_str(&format!(
+            "  physical controls re-simulated directly: final ({}), error {:.2e}\n",
+            fmt(&d.final_state),
+            d.error
+        ));
+    }
+    s.push_str(&format!("  controls: {}\n", out.controls));
     emit(&s)
+}
+
+/// The steering controls in the physical inputs, re-simulated directly.
+struct Physical {
+    controls: Controls,
+    final_state: Vec<f64>,
+    error: f64,
+}
+
+fn physical(
+    system: &dyn ControlSystem,
+    args: &Args,
+    chained: &Controls,
+) -> Result<Physical, CliError> {
+    let controls = physical_controls(system, &args.from, chained)?;
+    let opts = SimOptions::new(Method::Direct)
+        .samples(1)?
+        .inputs(Some(InputKind::Physical));
+    let t = simulate(system, &args.from, &controls, &opts)?;
+    let final_state = t.final_state().to_vec();
+    let error = state_distance(
+        system.domain().periodic_coordinates(),
+        &final_state,
+        &args.to,
+    );
+    Ok(Physical {
+        controls,
+        final_state,
+        error,
+    })
 }

@@ -67,12 +67,14 @@ pub enum SystemError {
     #[error(transparent)]
     NoExact(#[from] NoExact),
     /// No exact steering method for the system.
-    #[error(
-        "{system} is not a nilpotent Lie system and has no closed-form steering: exact steering is not available"
-    )]
+    #[error("exact steering is not available for {system}: {reason}")]
     NoSteering {
         /// The system's name.
         system: String,
+        /// Why: its fields do not close within the limit, close on an
+        /// algebra that is not nilpotent, or are not polynomial, with no
+        /// `lie_form`; or its closed form has no steering method.
+        reason: String,
     },
     /// The chained steering method applied to a system of the wrong shape.
     #[error("the chained steering method needs two inputs and at least three states")]

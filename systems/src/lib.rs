@@ -27,6 +27,7 @@
 //! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
+//! | the steering controls in the physical inputs (through the feedback) | [`physical_controls`] |
 //! | know the limits checked before the work | [`MAX_SAMPLE_VALUES`] ([`SimOptions::max_sample_values`]), [`Controls::MAX_SEGMENTS`], [`Scene::MAX_OBSTACLES`], [`Scene::MAX_MAGNITUDE`], [`PlanOptions::MAX_ITERATIONS`]; errors [`SystemError::Limit`], [`SystemError::NonFinite`], [`SystemError::SteeringInexact`] |
 //! | steer with minimum energy `int |u|^2` (Pontryagin, shooting, Dido for Brockett) | [`steer_optimal`], [`OptimalSteerer`], [`OptimalOptions`], [`OptimalResult`], [`LocalOptimality`] |
 //! | the energy of a controls document | [`control_energy`] |
@@ -104,7 +105,9 @@ pub use plot::{gears, plot_car_path, plot_states};
 pub use rng::SeededRng;
 pub use simulate::{MAX_SAMPLE_VALUES, Method, SimOptions, Trajectory, sample_times, simulate};
 pub use state::{state_difference, state_distance, wrap_angle};
-pub use steering::{LieSystemSteerer, SteerOptions, SteerResult, Steerer, steer};
+pub use steering::{
+    LieSystemSteerer, SteerOptions, SteerResult, Steerer, physical_controls, steer,
+};
 pub use system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, Feedback, RhsError};
 
 /// The system with a command-line name: `brockett`, `rigid-body`,

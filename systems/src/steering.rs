@@ -695,8 +695,10 @@ fn accept_in_system(
 }
 
 /// Exact steering for a [`ControlSystem`]: the chained method for the
-/// chained form and, through its feedback and coordinates, for the car;
-/// Newton's method on the endpoint map for the other nilpotent Lie systems
+/// chained form and, through its feedback and coordinates, for the car
+/// (any `lie_form` in chained form); Newton's method on the endpoint map
+/// for the other nilpotent Lie systems, in the system's own coordinates
+/// or in a `lie_form`'s
 /// ([`LieSystemSteerer`], where the method is described); the system's own closed form where it has one (the unicycle,
 /// [`ClosedForm::steering`](crate::ClosedForm::steering)).
 pub struct Steerer<'a> {
@@ -714,9 +716,9 @@ impl<'a> Steerer<'a> {
     ///
     /// # Errors
     ///
-    /// [`SystemError::NoSteering`] for systems that are not nilpotent Lie
-    /// systems (in their own or in chained coordinates) and have no
-    /// closed-form steering.
+    /// [`SystemError::NoSteering`], naming the reason, for systems that
+    /// are not nilpotent Lie systems (in their own coordinates or through a
+    /// feedback) and have no closed-form steering.
     pub fn new(system: &'a dyn ControlSystem) -> Result<Steerer<'a>, SystemError> {
         let steerer = match system.exact() {
             Exact::ClosedForm(c) if c.steering().is_some() => {
@@ -726,14 +728,28 @@ impl<'a> Steerer<'a> {
                     method: SteeringMethod::ClosedForm(f),
                 });
             }
-            Exact::Feedback(fb) => LieSystemSteerer::new_chained(fb.lie_system())?,
+            // The lie_form's coordinates z are not angles.
+            Exact::Feedback(fb) if fb.lie_system().is_chained_form() => {
+                LieSystemSteerer::new_chained(fb.lie_system())?
+            }
+            Exact::Feedback(fb) => LieSystemSteerer::new(fb.lie_system(), &[])?,
             Exact::LieSystem(ls) if ls.is_chained_form() => LieSystemSteerer::new_chained(ls)?,
             Exact::LieSystem(ls) => {
                 LieSystemSteerer::new(ls, system.domain().periodic_coordinates())?
             }
-            Exact::ClosedForm(_) | Exact::None => {
+            Exact::ClosedForm(_) => {
                 return Err(SystemError::NoSteering {
                     system: system.name().into(),
+                    reason: "its closed-form solution has no steering method".into(),
+                });
+            }
+            Exact::None => {
+                return Err(SystemError::NoSteering {
+                    system: system.name().into(),
+                    reason: system.no_exact_reason().map_or_else(
+                        || "it is not a nilpotent Lie system and has no feedback to one".into(),
+                        str::to_string,
+                    ),
                 });
             }
         };
@@ -822,4 +838,160 @@ pub fn steer(
     opts: &SteerOptions,
 ) -> Result<SteerResult, SystemError> {
     Steerer::new(system)?.steer(x0, x1, opts)
+}
+
+/// The first number of pieces per segment of [`physical_controls`]
+/// (doubled until the interpolation meets [`PHYSICAL_TOL`]).
+const PHYSICAL_PIECES: usize = 16;
+
+/// The most pieces per segment of [`physical_controls`].
+const PHYSICAL_MAX_PIECES: usize = 1 << 14;
+
+/// The polynomial degree of each piece of [`physical_controls`].
+const PHYSICAL_DEGREE: usize = 11;
+
+/// The interpolation error accepted by [`physical_controls`], relative to
+/// `1 + max |c|` on the segment.
+const PHYSICAL_TOL: f64 = 1e-12;
+
+/// Controls in the inputs of a system's feedback (the chained inputs `b`
+/// that [`steer`] gives the car) expressed in its physical inputs: `c(t) =
+/// beta(x(t)) b(t)` along the exact trajectory from `x0`
+/// ([`Feedback::physical_inputs`](crate::Feedback::physical_inputs)), as
+/// piecewise polynomials of degree 11 that interpolate `c` at the Chebyshev
+/// nodes of each piece. `c` is smooth on each segment: the pieces are
+/// halved (from 16 per segment, up to 16384) until the interpolant is
+/// within `1e-12 (1 + max |c|)` of `c` at the midpoints between the nodes.
+/// The physical controls, integrated directly, then reach the goal to the
+/// accuracy of the integration (the tests check `1e-8`). A bound met by
+/// the chained inputs does not bound the physical ones. For a system
+/// without a feedback the inputs are physical already: the controls are
+/// returned as they are.
+///
+/// # Errors
+///
+/// [`SystemError::Controls`] for controls of the wrong arity, the errors
+/// of [`Feedback::to_new`](crate::Feedback::to_new) at `x0`,
+/// [`SystemError::InverseFailed`] (with the time) where the inverse change
+/// of coordinates fails, [`SystemError::NonFinite`] (with the time) where
+/// the feedback is not finite, and [`SystemError::Limit`] when 16384
+/// pieces per segment do not meet the tolerance (a feedback with a pole
+/// on the path).
+///
+/// # Examples
+///
+/// ```
+/// use lie_systems::{InputKind, KinematicCar, Method, SimOptions, SteerOptions, physical_controls, simulate, steer};
+///
+/// let car = KinematicCar::new(1.0).unwrap();
+/// let (x0, x1) = ([0.0; 4], [1.0, 0.5, 0.2, 0.1]);
+/// let r = steer(&car, &x0, &x1, &SteerOptions::default()).unwrap();
+/// let c = physical_controls(&car, &x0, &r.controls).unwrap();
+/// assert_eq!(c.kind(), Some(InputKind::Physical));
+/// let t = simulate(&car, &x0, &c, &SimOptions::new(Method::Direct)).unwrap();
+/// assert!(t.final_state().iter().zip(&x1).all(|(a, b)| (a - b).abs() < 1e-8));
+/// ```
+pub fn physical_controls(
+    system: &dyn ControlSystem,
+    x0: &[f64],
+    controls: &Controls,
+) -> Result<Controls, SystemError> {
+    let Exact::Feedback(fb) = system.exact() else {
+        return Ok(controls.clone().with_kind(Some(InputKind::Physical)));
+    };
+    let ls = fb.lie_system();
+    controls.check_arity(ls.n_inputs())?;
+    let z0 = fb.to_new(x0)?;
+    let d = PHYSICAL_DEGREE;
+    let nodes: Vec<f64> = (0..=d)
+        .map(|i| 0.5 * (1.0 - (PI * (i as f64 + 0.5) / (d + 1) as f64).cos()))
+        .collect();
+    // The checks: the midpoints between the nodes.
+    let checks: Vec<f64> = nodes.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    let vandermonde = DMatrix::from_fn(d + 1, d + 1, |i, k| nodes[i].powi(k as i32)).lu();
+    let m = system.input_names().len();
+    // c at `times` (sorted, in segment j's span).
+    let inputs_at = |times: &[f64]| -> Result<Vec<Vec<f64>>, SystemError> {
+        let zs = ls.solve(&z0, controls, times)?;
+        zs.iter()
+            .zip(times)
+            .map(|(z, &t)| {
+                let x = fb.from_new(z).map_err(|e| match e {
+                    SystemError::InverseFailed { z, .. } => {
+                        SystemError::InverseFailed { z, t: Some(t) }
+                    }
+                    other => other,
+                })?;
+                Ok(fb.physical_inputs(&x, &controls.eval(t)))
+            })
+            .collect()
+    };
+    let mut segments = Vec::new();
+    let mut start = 0.0;
+    for (j, seg) in controls.segments().iter().enumerate() {
+        let mut pieces = PHYSICAL_PIECES;
+        loop {
+            let h = seg.duration() / pieces as f64;
+            let mut times = Vec::with_capacity(pieces * (2 * d + 1));
+            for p in 0..pieces {
+                let a = start + p as f64 * h;
+                times.extend(nodes.iter().map(|tau| a + tau * h));
+                times.extend(checks.iter().map(|tau| a + tau * h));
+            }
+            let mut order: Vec<usize> = (0..times.len()).collect();
+            order.sort_by(|&a, &b| times[a].total_cmp(&times[b]));
+            let sorted: Vec<f64> = order.iter().map(|&i| times[i]).collect();
+            let mut c = vec![Vec::new(); times.len()];
+            for (values, &i) in inputs_at(&sorted)?.into_iter().zip(&order) {
+                if values.iter().any(|v| !v.is_finite()) {
+                    return Err(SystemError::NonFinite {
+                        what: "physical input",
+                        t: times[i],
+                        segment: j + 1,
+                    });
+                }
+                c[i] = values;
+            }
+            let per = 2 * d + 1;
+            let scale = 1.0 + c.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut worst = 0.0f64;
+            let mut fitted = Vec::with_capacity(pieces);
+            for p in 0..pieces {
+                let at = |i: usize| &c[p * per + i];
+                let mut coefficients = Vec::with_capacity(m);
+                for k in 0..m {
+                    let v: Vec<f64> = (0..=d).map(|i| at(i)[k]).collect();
+                    let a = vandermonde
+                        .solve(&DVector::from_column_slice(&v))
+                        .expect("the Vandermonde matrix of distinct nodes is invertible");
+                    for (q, &tau) in checks.iter().enumerate() {
+                        let fit = a.iter().rev().fold(0.0, |acc, ak| acc * tau + ak);
+                        worst = worst.max((fit - at(d + 1 + q)[k]).abs());
+                    }
+                    coefficients.push(
+                        a.iter()
+                            .enumerate()
+                            .map(|(i, ak)| ak / h.powi(i as i32) + 0.0)
+                            .collect::<Vec<f64>>(),
+                    );
+                }
+                fitted.push(ControlSegment::polynomial(h, coefficients));
+            }
+            if worst <= PHYSICAL_TOL * scale {
+                segments.extend(fitted);
+                break;
+            }
+            if pieces >= PHYSICAL_MAX_PIECES {
+                return Err(SystemError::Limit {
+                    what: "pieces per segment to interpolate the physical inputs to 1e-12",
+                    requested: 2 * PHYSICAL_MAX_PIECES as u64,
+                    limit: PHYSICAL_MAX_PIECES as u64,
+                    instead: "give the controls in shorter segments (the physical inputs vary too fast on this one)",
+                });
+            }
+            pieces *= 2;
+        }
+        start += seg.duration();
+    }
+    Ok(Controls::new(segments, Some(InputKind::Physical))?)
 }

@@ -152,6 +152,13 @@ pub trait ControlSystem: Send + Sync {
     fn exact(&self) -> Exact<'_> {
         Exact::None
     }
+    /// Why the system has no exact solution through a Lie system (its
+    /// fields do not close within the limit, close on an algebra that is
+    /// not nilpotent, or are not polynomial, and it has no `lie_form`),
+    /// when it knows; `None` otherwise.
+    fn no_exact_reason(&self) -> Option<&str> {
+        None
+    }
     /// The planar footprint of a car-like system, whose states start with
     /// the pose `(x, y, theta)` (drawn by [`crate::plot_car_path`]).
     fn footprint(&self) -> Option<CarGeometry> {

@@ -889,3 +889,94 @@ fn plan_reports_the_path_quality_the_time_limit_and_bad_options() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn steer_in_physical_inputs_reaches_the_goal_when_re_simulated_directly() {
+    let dir = std::env::temp_dir().join(format!("lie-steer-physical-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let trailer = example("systems/trailer.toml");
+    for (k, system) in ["kinematic-car", trailer.as_str()].into_iter().enumerate() {
+        let to = [1.0, 0.5, 0.2, 0.1];
+        let v = json(&[
+            "steer",
+            system,
+            "--from",
+            "0,0,0,0",
+            "--to",
+            "1,0.5,0.2,0.1",
+            "--inputs",
+            "physical",
+            "--json",
+        ]);
+        assert_eq!(v["controls"]["inputs"], "physical", "{v}");
+        assert!(v["direct"]["error"].as_f64().unwrap() < 1e-9, "{v}");
+        // The document, simulated directly by `lie simulate`, reaches the goal.
+        let file = dir.join(format!("controls-{k}.json"));
+        std::fs::write(&file, v["controls"].to_string()).unwrap();
+        let s = json(&[
+            "simulate",
+            system,
+            "--x0",
+            "0,0,0,0",
+            "--controls",
+            file.to_str().unwrap(),
+            "--method",
+            "direct",
+            "--json",
+        ]);
+        let reached = s["final"].as_array().unwrap();
+        for (a, b) in reached.iter().zip(to) {
+            assert!((a.as_f64().unwrap() - b).abs() < 1e-9, "{s}");
+        }
+    }
+    let (code, out, err) = lie(&[
+        "steer",
+        "kinematic-car",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "1,0.5,0.2,0.1",
+        "--wheelbase",
+        "2.7",
+        "--inputs",
+        "physical",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("physical controls re-simulated directly")
+            && out.contains("\"inputs\":\"physical\""),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn steer_without_an_exact_method_names_the_reason() {
+    let dir = std::env::temp_dir().join(format!("lie-steer-reason-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (
+            "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"x^3\"]]\n",
+            "do not close within dimension 64",
+        ),
+        (
+            "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"x\"]]\n",
+            "not nilpotent",
+        ),
+        (
+            "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"tan(x)\"]]\n",
+            "not polynomial",
+        ),
+    ];
+    for (k, (text, reason)) in cases.into_iter().enumerate() {
+        let file = dir.join(format!("s{k}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let (code, _, err) = lie(&["steer", file.to_str().unwrap(), "--from", "0", "--to", "1"]);
+        assert_eq!(code, 1);
+        assert!(
+            err.contains(reason) && err.contains("no [lie_form]"),
+            "{err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

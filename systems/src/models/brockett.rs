@@ -2,11 +2,17 @@
 
 use std::sync::LazyLock;
 
+use super::{SpecSystem, built_in};
 use crate::domain::Domain;
 use crate::lie_system::LieSystem;
 use crate::system::{ControlSystem, Exact, RhsError};
 
-static DOMAIN: LazyLock<Domain> = LazyLock::new(|| Domain::new("R^3"));
+/// The spec of the built-in `brockett` (`examples/systems/brockett.toml`).
+pub(crate) const SPEC: &str = include_str!("../../../examples/systems/brockett.toml");
+
+static SYSTEM: LazyLock<SpecSystem> = LazyLock::new(|| {
+    built_in(SPEC, "brockett.toml", &[]).expect("the built-in Brockett spec is valid")
+});
 
 /// The Brockett integrator.
 ///
@@ -14,6 +20,9 @@ static DOMAIN: LazyLock<Domain> = LazyLock::new(|| Domain::new("R^3"));
 /// d_z`, `X_2 = d_y + x d_z` close on the Heisenberg algebra with `[X_1,
 /// X_2] = 2 d_z`. The paper (Section 4.1) shows that the rigid body's
 /// system on `G_4/H` is of this type, by `x = -y1, y = -y2, z = -2 y3`.
+///
+/// The system is its spec, `examples/systems/brockett.toml` (embedded):
+/// names, fields, domain and the Lie system come from it.
 ///
 /// # Examples
 ///
@@ -28,7 +37,7 @@ static DOMAIN: LazyLock<Domain> = LazyLock::new(|| Domain::new("R^3"));
 /// ```
 #[derive(Clone, Debug)]
 pub struct Brockett {
-    lie: LieSystem,
+    spec: &'static SpecSystem,
 }
 
 impl Default for Brockett {
@@ -38,33 +47,36 @@ impl Default for Brockett {
 }
 
 impl Brockett {
-    /// The system, its closure and exact solution derived.
+    /// The system of its spec, its closure and exact solution derived
+    /// (once).
     pub fn new() -> Brockett {
-        Brockett {
-            lie: LieSystem::new(&["x", "y", "z"], &[&["1", "0", "-y"], &["0", "1", "x"]])
-                .expect("the Brockett fields close on h(3)"),
-        }
+        Brockett { spec: &SYSTEM }
     }
 
     /// The Lie system.
     pub fn lie_system(&self) -> &LieSystem {
-        &self.lie
+        self.spec
+            .exact()
+            .lie_system()
+            .expect("the Brockett fields close on h(3)")
     }
 }
 
 impl ControlSystem for Brockett {
     fn name(&self) -> &str {
-        "brockett"
+        self.spec.name()
     }
     fn state_names(&self) -> &[&str] {
-        self.lie.state_names()
+        self.spec.state_names()
     }
     fn input_names(&self) -> &[&str] {
-        &["u1", "u2"]
+        self.spec.input_names()
     }
     fn domain(&self) -> &Domain {
-        &DOMAIN
+        self.spec.domain()
     }
+    /// The fields of the spec written out (the direct integrator's hot
+    /// path; a property test checks it against the spec's fields).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0];
         dx[1] = u[1];
@@ -72,6 +84,6 @@ impl ControlSystem for Brockett {
         Ok(())
     }
     fn exact(&self) -> Exact<'_> {
-        Exact::LieSystem(&self.lie)
+        self.spec.exact()
     }
 }

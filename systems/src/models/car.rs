@@ -1,28 +1,25 @@
 //! The front-wheel driven kinematic car (Section 4.2 of the paper).
 
-use std::f64::consts::FRAC_PI_2;
-use std::sync::LazyLock;
+use std::sync::{Arc, Mutex};
 
 use num_dual::DualNum;
 
-use super::Chained;
+use super::{SpecSystem, built_in};
 use crate::domain::Domain;
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
 use crate::system::{ControlSystem, Exact, Feedback, RhsError};
 
-/// `|theta| < pi/2`, `|phi| < pi/2`, described as `text`.
-fn car_domain(text: &str) -> Domain {
-    Domain::new(text)
-        .interval(2, "theta", -FRAC_PI_2, FRAC_PI_2, Some("pi/2"))
-        .interval(3, "phi", -FRAC_PI_2, FRAC_PI_2, Some("pi/2"))
-}
+/// The spec of the built-in `kinematic-car`
+/// (`examples/systems/kinematic-car.toml`), with its `lie_form`.
+pub(crate) const SPEC: &str = include_str!("../../../examples/systems/kinematic-car.toml");
 
-static DOMAIN: LazyLock<Domain> =
-    LazyLock::new(|| car_domain("R^2 x (-pi/2, pi/2) x (-pi/2, pi/2)"));
+/// The cars built so far, by the bits of the wheelbase (each spec is
+/// read and its `lie_form` verified once per wheelbase).
+static BUILT: Mutex<Vec<(u64, Arc<SpecSystem>)>> = Mutex::new(Vec::new());
 
-static FEEDBACK_DOMAIN: LazyLock<Domain> =
-    LazyLock::new(|| car_domain("|theta| < pi/2, |phi| < pi/2 (onto R^4)"));
+/// How many wheelbases [`BUILT`] keeps.
+const BUILT_MAX: usize = 64;
 
 /// The kinematic car with its feedback to the chained form (see the module
 /// docs).
@@ -51,6 +48,11 @@ static FEEDBACK_DOMAIN: LazyLock<Domain> =
 /// (from `x2 = sec^3(theta) tan(phi)`, `tan(phi) = x2 cos^3(theta)`); the
 /// round-trip test shows it.
 ///
+/// The system is its spec, `examples/systems/kinematic-car.toml`
+/// (embedded), with the parameter `l` the wheelbase: names, fields,
+/// domain, the change of coordinates, its inverse and the chained form
+/// come from its `lie_form`, verified exactly once per wheelbase.
+///
 /// # Examples
 ///
 /// ```
@@ -66,7 +68,7 @@ static FEEDBACK_DOMAIN: LazyLock<Domain> =
 #[derive(Clone, Debug)]
 pub struct KinematicCar {
     l: f64,
-    chained: Chained,
+    spec: Arc<SpecSystem>,
 }
 
 /// The car's footprint: a `length x width` rectangle along the heading,
@@ -125,18 +127,48 @@ pub fn chained_coordinates<D: DualNum<Primitive = f64>>(l: f64, x: &[D]) -> [D; 
 /// The new input fields in physical coordinates, `X_1 = Y_1 - 3
 /// sin^2(phi) sec^2(theta) sin(theta) / l Y_2` and `X_2 = l cos^3(theta)
 /// cos^2(phi) Y_2`, with `Y_1, Y_2` the fields (inp_vf_kin_car) for
-/// wheelbase `l`.
+/// wheelbase `l`: `X_j = sum_i beta_ij Y_i` with the feedback `beta` and
+/// the fields `Y_i` of the car's spec.
+///
+/// For a wheelbase that is not positive and finite every component is NaN
+/// ([`KinematicCar::new`] says why).
 pub fn new_input_fields(l: f64, x: &[f64]) -> [[f64; 4]; 2] {
-    let (th, ph) = (x[2], x[3]);
-    let y1 = [1.0, th.tan(), ph.tan() / th.cos() / l, 0.0];
-    let k = -3.0 * ph.sin().powi(2) * th.sin() / th.cos().powi(2) / l;
-    let x1 = [y1[0], y1[1], y1[2], k];
-    let x2 = [0.0, 0.0, 0.0, l * th.cos().powi(3) * ph.cos().powi(2)];
-    [x1, x2]
+    let Ok(car) = KinematicCar::new(l) else {
+        return [[f64::NAN; 4]; 2];
+    };
+    let y = car.spec.field_values(x);
+    let mut out = [[0.0; 4]; 2];
+    for (j, xj) in out.iter_mut().enumerate() {
+        let mut e = [0.0; 2];
+        e[j] = 1.0;
+        let beta = car.physical_inputs(x, &e);
+        for (r, c) in xj.iter_mut().enumerate() {
+            *c = (0..2).map(|i| beta[i] * y[i * 4 + r]).sum();
+        }
+    }
+    out
+}
+
+/// The wheelbase as the exact rational the spec reads: its shortest
+/// decimal (`2.7` is `27/10`), or the binary value itself.
+fn wheelbase_value(l: f64) -> lie_core::Rational {
+    use lie_core::Rational;
+    lie_core::SpecParameter::parse_value(&l.to_string()).unwrap_or_else(|| {
+        // l = m 2^e exactly (l is finite and positive).
+        let bits = l.to_bits();
+        let (exp, frac) = (((bits >> 52) & 0x7ff) as i32, bits & ((1 << 52) - 1));
+        let (m, e) = if exp == 0 {
+            (frac, -1074)
+        } else {
+            (frac | (1 << 52), exp - 1075)
+        };
+        let two = Rational::from_integer(2).pow(e).unwrap_or(Rational::ZERO);
+        &Rational::from_integer(m as i64) * &two
+    })
 }
 
 impl KinematicCar {
-    /// The car with wheelbase `l > 0`.
+    /// The car with wheelbase `l > 0`: its spec with the parameter `l`.
     ///
     /// # Errors
     ///
@@ -145,36 +177,57 @@ impl KinematicCar {
         if !(l.is_finite() && l > 0.0) {
             return Err(ParameterError::Wheelbase(l).into());
         }
-        Ok(KinematicCar {
-            l,
-            chained: Chained::new(4)?,
-        })
+        let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, spec)) = built.iter().find(|(b, _)| *b == l.to_bits()) {
+            return Ok(KinematicCar {
+                l,
+                spec: spec.clone(),
+            });
+        }
+        let spec = Arc::new(built_in(
+            SPEC,
+            "kinematic-car.toml",
+            &[("l".to_string(), wheelbase_value(l))],
+        )?);
+        if built.len() >= BUILT_MAX {
+            built.remove(0);
+        }
+        built.push((l.to_bits(), spec.clone()));
+        Ok(KinematicCar { l, spec })
     }
 
     /// The wheelbase.
     pub fn wheelbase(&self) -> f64 {
         self.l
     }
+
+    /// The feedback of the spec's `lie_form`.
+    fn feedback(&self) -> &dyn Feedback {
+        self.spec
+            .exact()
+            .feedback()
+            .expect("the car spec has a lie_form")
+    }
 }
 
+/// The spec's `lie_form`: the change of coordinates, its inverse and the
+/// feedback.
 impl Feedback for KinematicCar {
     fn lie_system(&self) -> &LieSystem {
-        self.chained.lie_system()
+        self.feedback().lie_system()
     }
     fn to_new(&self, x: &[f64]) -> Result<Vec<f64>, SystemError> {
-        FEEDBACK_DOMAIN.check(x).map_err(|v| SystemError::Domain {
-            what: "state".into(),
-            state: x.to_vec(),
-            constraint: v.to_string(),
-        })?;
-        Ok(chained_coordinates(self.l, x).to_vec())
+        self.feedback().to_new(x)
     }
     fn from_new(&self, z: &[f64]) -> Result<Vec<f64>, SystemError> {
-        // In closed form: never fails.
-        let theta = z[2].atan();
-        let phi = (self.l * z[1] / (1.0 + z[2] * z[2]).powf(1.5)).atan();
-        Ok(vec![z[0], z[3], theta, phi])
+        self.feedback().from_new(z)
     }
+    /// The spec's feedback written out: the direct integrator evaluates
+    /// it at every step, and the spec's compiled form
+    /// `(3 cos^2(phi) sin(theta) - 3 sin(theta)) / (cos^2(theta) l)`
+    /// cancels near `phi = 0` (relative errors up to `1e-10` where
+    /// `|theta|` nears `pi/2`, enough to cost the direct integration two
+    /// orders of accuracy). A property test checks it against the spec's.
     fn physical_inputs(&self, x: &[f64], b: &[f64]) -> Vec<f64> {
         let (th, ph) = (x[2], x[3]);
         let c2 = -3.0 * ph.sin().powi(2) * th.sin() / th.cos().powi(2) / self.l * b[0]
@@ -182,25 +235,27 @@ impl Feedback for KinematicCar {
         vec![b[0], c2]
     }
     fn domain(&self) -> &Domain {
-        &FEEDBACK_DOMAIN
+        self.feedback().domain()
     }
 }
 
 impl ControlSystem for KinematicCar {
     fn name(&self) -> &str {
-        "kinematic-car"
+        self.spec.name()
     }
     fn state_names(&self) -> &[&str] {
-        &["x", "y", "theta", "phi"]
+        self.spec.state_names()
     }
     fn input_names(&self) -> &[&str] {
-        &["c1", "c2"]
+        self.spec.input_names()
     }
     fn domain(&self) -> &Domain {
-        &DOMAIN
+        self.spec.domain()
     }
+    /// The fields of the spec written out (the direct integrator's hot
+    /// path; a property test checks it against the spec's fields).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
-        DOMAIN.check(x)?;
+        self.spec.domain().check(x)?;
         let (th, ph) = (x[2], x[3]);
         dx[0] = u[0];
         dx[1] = u[0] * th.tan();

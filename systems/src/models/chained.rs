@@ -1,5 +1,10 @@
 //! The chained form in `R^N`.
 
+use std::sync::{Arc, Mutex};
+
+use lie_core::Spec;
+
+use super::SpecSystem;
 use crate::domain::Domain;
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
@@ -12,6 +17,10 @@ use crate::system::{ControlSystem, Exact, RhsError};
 /// x_(N-1) d_xN`, `X_2 = d_x2` close on the `N`-dimensional algebra
 /// `chained:N` of step `N - 1`.
 ///
+/// The system is its spec, generated for each `N`
+/// ([`Chained::spec_text`]): names, fields and the Lie system come from
+/// it.
+///
 /// # Examples
 ///
 /// ```
@@ -20,39 +29,65 @@ use crate::system::{ControlSystem, Exact, RhsError};
 /// let c = Chained::new(5).unwrap();
 /// assert_eq!(c.lie_system().algebra().step(), Some(4));
 /// assert!(Chained::new(2).is_err());
+/// assert!(Chained::spec_text(4).contains("[\"1\", \"0\", \"x2\", \"x3\"]"));
 /// ```
 #[derive(Clone, Debug)]
 pub struct Chained {
     n: usize,
-    name: String,
-    domain: Domain,
-    lie: LieSystem,
+    spec: Arc<SpecSystem>,
 }
 
+/// The chained forms built so far, by `N` (each built once).
+static BUILT: Mutex<Vec<(usize, Arc<SpecSystem>)>> = Mutex::new(Vec::new());
+
 impl Chained {
+    /// The smallest and the largest `N`.
+    const DIMENSIONS: std::ops::RangeInclusive<usize> = 3..=24;
+
     /// The chained form in `R^n`, `3 <= n <= 24`.
     ///
     /// # Errors
     ///
     /// [`ParameterError::ChainedDimension`] for other `n`.
     pub fn new(n: usize) -> Result<Chained, SystemError> {
-        if !(3..=24).contains(&n) {
+        if !Chained::DIMENSIONS.contains(&n) {
             return Err(ParameterError::ChainedDimension(n).into());
         }
+        let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, spec)) = built.iter().find(|(k, _)| *k == n) {
+            return Ok(Chained {
+                n,
+                spec: spec.clone(),
+            });
+        }
+        let spec = Arc::new(SpecSystem::new(
+            &Spec::parse(&Chained::spec_text(n), &format!("chained:{n}"))?,
+            &[],
+        )?);
+        built.push((n, spec.clone()));
+        Ok(Chained { n, spec })
+    }
+
+    /// The spec file of the chained form in `R^n` (state `x1..xn`, inputs
+    /// `b1, b2`).
+    pub fn spec_text(n: usize) -> String {
+        let quoted = |v: &[String]| {
+            v.iter()
+                .map(|s| format!("\"{s}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let state: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
-        let refs: Vec<&str> = state.iter().map(String::as_str).collect();
         let mut x1: Vec<String> = vec!["1".into(), "0".into()];
         x1.extend((3..=n).map(|k| format!("x{}", k - 1)));
         let mut x2: Vec<String> = vec!["0".into(), "1".into()];
         x2.extend((3..=n).map(|_| "0".to_string()));
-        let f1: Vec<&str> = x1.iter().map(String::as_str).collect();
-        let f2: Vec<&str> = x2.iter().map(String::as_str).collect();
-        Ok(Chained {
-            n,
-            name: format!("chained:{n}"),
-            domain: Domain::new(&format!("R^{n}")),
-            lie: LieSystem::new(&refs, &[&f1, &f2])?,
-        })
+        format!(
+            "# The chained form in R^{n} (chain_form).\nname = \"chained:{n}\"\n[system]\nstate = [{}]\ninputs = [\"b1\", \"b2\"]\nfields = [[{}],\n          [{}]]\n",
+            quoted(&state),
+            quoted(&x1),
+            quoted(&x2)
+        )
     }
 
     /// `N`.
@@ -62,23 +97,28 @@ impl Chained {
 
     /// The Lie system.
     pub fn lie_system(&self) -> &LieSystem {
-        &self.lie
+        self.spec
+            .exact()
+            .lie_system()
+            .expect("the chained fields close on a nilpotent algebra")
     }
 }
 
 impl ControlSystem for Chained {
     fn name(&self) -> &str {
-        &self.name
+        self.spec.name()
     }
     fn state_names(&self) -> &[&str] {
-        self.lie.state_names()
+        self.spec.state_names()
     }
     fn input_names(&self) -> &[&str] {
-        &["b1", "b2"]
+        self.spec.input_names()
     }
     fn domain(&self) -> &Domain {
-        &self.domain
+        self.spec.domain()
     }
+    /// The fields of the spec written out (the direct integrator's hot
+    /// path; a property test checks it against the spec's fields).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0];
         dx[1] = u[1];
@@ -88,6 +128,6 @@ impl ControlSystem for Chained {
         Ok(())
     }
     fn exact(&self) -> Exact<'_> {
-        Exact::LieSystem(&self.lie)
+        self.spec.exact()
     }
 }

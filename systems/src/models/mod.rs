@@ -18,3 +18,18 @@ pub(crate) use riccati::{constant_segments, locate_constant};
 pub use rigid_body::RigidBody;
 pub use spec::SpecSystem;
 pub use unicycle::{Unicycle, UnicycleAction};
+
+use lie_core::{Rational, Spec};
+
+use crate::error::SystemError;
+
+/// The system of a built-in spec `text` (embedded from
+/// `examples/systems/`, named `file` in its errors) with the parameter
+/// values `params`.
+pub(crate) fn built_in(
+    text: &str,
+    file: &str,
+    params: &[(String, Rational)],
+) -> Result<SpecSystem, SystemError> {
+    SpecSystem::new(&Spec::parse(text, file)?, params)
+}

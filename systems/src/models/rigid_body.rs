@@ -2,12 +2,17 @@
 
 use std::sync::LazyLock;
 
+use super::{SpecSystem, built_in};
 use crate::domain::Domain;
 use crate::lie_system::LieSystem;
 use crate::system::{ControlSystem, Exact, RhsError};
 
-static DOMAIN: LazyLock<Domain> =
-    LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));
+/// The spec of the built-in `rigid-body` (`examples/systems/rigid-body.toml`).
+pub(crate) const SPEC: &str = include_str!("../../../examples/systems/rigid-body.toml");
+
+static SYSTEM: LazyLock<SpecSystem> = LazyLock::new(|| {
+    built_in(SPEC, "rigid-body.toml", &[]).expect("the built-in rigid body spec is valid")
+});
 
 /// The planar rigid body with two oscillators.
 ///
@@ -17,6 +22,9 @@ static DOMAIN: LazyLock<Domain> =
 /// solution is the paper's general solution `Phi(-v(t), x0)` with the
 /// Wei–Norman `v` of (sist_vs_rb_two_oscil). The angle is wrapped to
 /// `(-pi, pi]` on output, for both methods alike.
+///
+/// The system is its spec, `examples/systems/rigid-body.toml` (embedded):
+/// names, fields, the periodic angle and the Lie system come from it.
 ///
 /// # Examples
 ///
@@ -35,7 +43,7 @@ static DOMAIN: LazyLock<Domain> =
 /// ```
 #[derive(Clone, Debug)]
 pub struct RigidBody {
-    lie: LieSystem,
+    spec: &'static SpecSystem,
 }
 
 impl Default for RigidBody {
@@ -45,36 +53,36 @@ impl Default for RigidBody {
 }
 
 impl RigidBody {
-    /// The system, its closure and exact solution derived.
+    /// The system of its spec, its closure and exact solution derived
+    /// (once).
     pub fn new() -> RigidBody {
-        RigidBody {
-            lie: LieSystem::new(
-                &["x1", "x2", "theta"],
-                &[&["1", "0", "-x2^2"], &["0", "1", "x1^2"]],
-            )
-            .expect("the rigid body fields close on g4"),
-        }
+        RigidBody { spec: &SYSTEM }
     }
 
     /// The Lie system.
     pub fn lie_system(&self) -> &LieSystem {
-        &self.lie
+        self.spec
+            .exact()
+            .lie_system()
+            .expect("the rigid body fields close on g4")
     }
 }
 
 impl ControlSystem for RigidBody {
     fn name(&self) -> &str {
-        "rigid-body"
+        self.spec.name()
     }
     fn state_names(&self) -> &[&str] {
-        self.lie.state_names()
+        self.spec.state_names()
     }
     fn input_names(&self) -> &[&str] {
-        &["b1", "b2"]
+        self.spec.input_names()
     }
     fn domain(&self) -> &Domain {
-        &DOMAIN
+        self.spec.domain()
     }
+    /// The fields of the spec written out (the direct integrator's hot
+    /// path; a property test checks it against the spec's fields).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0];
         dx[1] = u[1];
@@ -82,6 +90,6 @@ impl ControlSystem for RigidBody {
         Ok(())
     }
     fn exact(&self) -> Exact<'_> {
-        Exact::LieSystem(&self.lie)
+        self.spec.exact()
     }
 }

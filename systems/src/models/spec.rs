@@ -74,7 +74,8 @@ pub struct SpecSystem {
 enum SpecExact {
     Lie(Box<LieSystem>),
     Feedback(Box<LieForm>),
-    None,
+    /// Why not.
+    None(String),
 }
 
 /// The verified `lie_form` of a [`SpecSystem`].
@@ -148,12 +149,15 @@ impl SpecSystem {
             domain = domain.periodic(i);
         }
         for iv in &sys.domain {
+            let label = (iv.lower == -iv.upper)
+                .then(|| pi_multiple(iv.upper))
+                .flatten();
             domain = domain.interval(
                 iv.coordinate,
                 &sys.state[iv.coordinate],
                 iv.lower,
                 iv.upper,
-                None,
+                label.as_deref(),
             );
         }
         let compiled = CompiledExprs::new(&fields.concat(), &state)?;
@@ -162,9 +166,9 @@ impl SpecSystem {
                 .iter()
                 .map(|f| VectorField::new(&state, f.clone()))
                 .collect::<Result<_, _>>()?;
-            LieSystem::from_fields(&vfs).ok()
+            LieSystem::from_fields(&vfs).map_err(|e| not_lie_reason(&vfs, &e))
         } else {
-            None
+            Err("its fields are not polynomial (a Lie system's are)".to_string())
         };
         let form = spec
             .lie_form
@@ -172,9 +176,9 @@ impl SpecSystem {
             .map(|lf| LieForm::new(lf, &state, &fields, &values, &domain))
             .transpose()?;
         let exact = match (lie, form) {
-            (Some(ls), _) => SpecExact::Lie(Box::new(ls)),
-            (None, Some(f)) => SpecExact::Feedback(Box::new(f)),
-            (None, None) => SpecExact::None,
+            (Ok(ls), _) => SpecExact::Lie(Box::new(ls)),
+            (Err(_), Some(f)) => SpecExact::Feedback(Box::new(f)),
+            (Err(why), None) => SpecExact::None(format!("{why}, and the spec has no [lie_form]")),
         };
         Ok(SpecSystem {
             name: spec.name.clone(),
@@ -185,6 +189,11 @@ impl SpecSystem {
             fields: compiled,
             exact,
         })
+    }
+
+    /// The field components at `x`: `Y_i^r(x)` at index `i n + r`.
+    pub(crate) fn field_values(&self, x: &[f64]) -> Vec<f64> {
+        self.fields.eval(x)
     }
 
     /// The feedback `beta_ij(x)` (physical input `i`, new input `j`) of
@@ -233,6 +242,22 @@ impl SpecSystem {
     }
 }
 
+/// Why polynomial `fields` give no [`LieSystem`] (`e` the error of
+/// [`LieSystem::from_fields`]): they do not close within the limit, or
+/// close on an algebra that is not nilpotent.
+fn not_lie_reason(fields: &[VectorField], e: &SystemError) -> String {
+    match lie_closure(fields, MAX_CLOSURE) {
+        Err(HomogeneousError::NotClosed { .. }) => {
+            format!("its fields do not close within dimension {MAX_CLOSURE} ({e})")
+        }
+        Ok(c) if !c.algebra.is_nilpotent() => format!(
+            "its fields close on a {}-dimensional algebra that is not nilpotent",
+            c.algebra.dim()
+        ),
+        _ => format!("its fields give no Lie system ({e})"),
+    }
+}
+
 fn substitute_all(
     exprs: &[Expr],
     values: &HashMap<Var, Rational>,
@@ -243,21 +268,69 @@ fn substitute_all(
         .collect::<Result<_, _>>()?)
 }
 
-/// The state space in words: `R`, `S^1` or `(lower, upper)` per
-/// coordinate.
+/// The state space in words: `R^k` for a run of lines, `S^1` for an
+/// angle, `(lower, upper)` for an interval (bounds that are simple
+/// multiples of `pi` written so), then which angles are wrapped.
 fn domain_words(sys: &lie_core::SystemSpec) -> String {
-    (0..sys.state.len())
-        .map(|i| {
-            if sys.periodic.contains(&i) {
-                "S^1".to_string()
-            } else if let Some(iv) = sys.domain.iter().find(|iv| iv.coordinate == i) {
-                format!("({}, {})", iv.lower, iv.upper)
-            } else {
-                "R".to_string()
+    let word = |i: usize| {
+        if sys.periodic.contains(&i) {
+            "S^1".to_string()
+        } else if let Some(iv) = sys.domain.iter().find(|iv| iv.coordinate == i) {
+            let bound = |v: f64| match pi_multiple(v.abs()) {
+                Some(p) if v < 0.0 => format!("-{p}"),
+                Some(p) => p,
+                None => v.to_string(),
+            };
+            format!("({}, {})", bound(iv.lower), bound(iv.upper))
+        } else {
+            "R".to_string()
+        }
+    };
+    let mut parts: Vec<String> = Vec::new();
+    let mut lines = 0;
+    for i in 0..=sys.state.len() {
+        let w = (i < sys.state.len()).then(|| word(i));
+        if w.as_deref() == Some("R") {
+            lines += 1;
+            continue;
+        }
+        match lines {
+            0 => {}
+            1 => parts.push("R".into()),
+            k => parts.push(format!("R^{k}")),
+        }
+        lines = 0;
+        parts.extend(w);
+    }
+    let mut words = parts.join(" x ");
+    if !sys.periodic.is_empty() {
+        let names: Vec<&str> = sys
+            .periodic
+            .iter()
+            .map(|&i| sys.state[i].as_str())
+            .collect();
+        words.push_str(&format!(" ({} wrapped to (-pi, pi])", names.join(", ")));
+    }
+    words
+}
+
+/// `v > 0` in words when it is `k pi / d` (to rounding) for small `k`
+/// and `d`: `pi/2`, `pi`, `3pi/4`.
+fn pi_multiple(v: f64) -> Option<String> {
+    for d in [1u32, 2, 3, 4, 6, 8, 12] {
+        for k in 1u32..=12 {
+            let p = f64::from(k) * std::f64::consts::PI / f64::from(d);
+            if v > 0.0 && (v - p).abs() <= 4.0 * f64::EPSILON * p {
+                let k = if k == 1 { String::new() } else { k.to_string() };
+                return Some(if d == 1 {
+                    format!("{k}pi")
+                } else {
+                    format!("{k}pi/{d}")
+                });
             }
-        })
-        .collect::<Vec<_>>()
-        .join(" x ")
+        }
+    }
+    None
 }
 
 impl LieForm {
@@ -566,7 +639,7 @@ impl std::fmt::Debug for SpecSystem {
         let exact = match &self.exact {
             SpecExact::Lie(_) => "Lie system",
             SpecExact::Feedback(_) => "lie_form",
-            SpecExact::None => "none",
+            SpecExact::None(_) => "none",
         };
         f.debug_struct("SpecSystem")
             .field("name", &self.name)
@@ -613,7 +686,13 @@ impl ControlSystem for SpecSystem {
         match &self.exact {
             SpecExact::Lie(ls) => Exact::LieSystem(ls),
             SpecExact::Feedback(f) => Exact::Feedback(f.as_ref()),
-            SpecExact::None => Exact::None,
+            SpecExact::None(_) => Exact::None,
+        }
+    }
+    fn no_exact_reason(&self) -> Option<&str> {
+        match &self.exact {
+            SpecExact::None(why) => Some(why),
+            _ => None,
         }
     }
 }

@@ -8,14 +8,19 @@ use lie_core::catalogue;
 use lie_homogeneous::Action;
 use lie_reduction::{ClosedFormWeiNorman, ExpPoly, ReductionError};
 
+use super::{SpecSystem, built_in};
 use crate::domain::Domain;
 use crate::error::{NoExact, SystemError};
 use crate::state::wrap_angle;
 use crate::system::{ClosedForm, ClosedFormSteering, ControlSystem, Exact, RhsError};
 use crate::{ControlSegment, Controls, Input};
 
-static DOMAIN: LazyLock<Domain> =
-    LazyLock::new(|| Domain::new("R^2 x S^1 (theta wrapped to (-pi, pi])").periodic(2));
+/// The spec of the built-in `unicycle` (`examples/systems/unicycle.toml`).
+pub(crate) const SPEC: &str = include_str!("../../../examples/systems/unicycle.toml");
+
+static SYSTEM: LazyLock<SpecSystem> = LazyLock::new(|| {
+    built_in(SPEC, "unicycle.toml", &[]).expect("the built-in unicycle spec is valid")
+});
 
 /// The unicycle.
 ///
@@ -186,17 +191,19 @@ impl Unicycle {
 
 impl ControlSystem for Unicycle {
     fn name(&self) -> &str {
-        "unicycle"
+        SYSTEM.name()
     }
     fn state_names(&self) -> &[&str] {
-        &["x", "y", "theta"]
+        SYSTEM.state_names()
     }
     fn input_names(&self) -> &[&str] {
-        &["v", "omega"]
+        SYSTEM.input_names()
     }
     fn domain(&self) -> &Domain {
-        &DOMAIN
+        SYSTEM.domain()
     }
+    /// The fields of the spec written out (the direct integrator's hot
+    /// path; a property test checks it against the spec's fields).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
         dx[0] = u[0] * x[2].cos();
         dx[1] = u[0] * x[2].sin();

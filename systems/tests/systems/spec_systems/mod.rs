@@ -5,8 +5,9 @@ use std::sync::LazyLock;
 
 use lie_core::{Rational, Spec, SpecParameter};
 use lie_systems::{
-    Brockett, ControlSystem, Controls, Feedback, KinematicCar, Method, NoExact, SpecSystem,
-    SteerOptions, SystemError, resolve_system, simulate, steer,
+    Brockett, Chained, ControlSystem, Controls, Feedback, InputKind, KinematicCar, Method, NoExact,
+    RigidBody, SpecSystem, SteerOptions, SystemError, Unicycle, physical_controls, resolve_system,
+    simulate, state_distance, steer,
 };
 use proptest::prelude::*;
 
@@ -323,4 +324,285 @@ fn bad_input_is_a_clear_error() {
         .err()
         .unwrap();
     assert!(e.to_string().contains("no [system]"), "{e}");
+}
+
+// ---------------------------------------------------------------------------
+// The built-in systems are their specs
+// ---------------------------------------------------------------------------
+
+/// The built-in systems with the spec each is made of, read afresh from
+/// `examples/systems/` (or generated, for the chained form).
+static BUILT_INS: LazyLock<Vec<(Box<dyn ControlSystem>, SpecSystem)>> = LazyLock::new(|| {
+    let mut v: Vec<(Box<dyn ControlSystem>, SpecSystem)> = vec![
+        (
+            Box::new(Brockett::new()),
+            build(&text("brockett.toml"), &[]).unwrap(),
+        ),
+        (
+            Box::new(RigidBody::new()),
+            build(&text("rigid-body.toml"), &[]).unwrap(),
+        ),
+        (
+            Box::new(Unicycle),
+            build(&text("unicycle.toml"), &[]).unwrap(),
+        ),
+        (
+            Box::new(KinematicCar::new(1.0).unwrap()),
+            build(&text("kinematic-car.toml"), &[]).unwrap(),
+        ),
+        (
+            Box::new(KinematicCar::new(2.7).unwrap()),
+            build(&text("kinematic-car.toml"), &wheelbase("2.7")).unwrap(),
+        ),
+    ];
+    for n in [3, 4, 6] {
+        v.push((
+            Box::new(Chained::new(n).unwrap()),
+            build(&Chained::spec_text(n), &[]).unwrap(),
+        ));
+    }
+    v
+});
+
+proptest! {
+    #![proptest_config(config(32))]
+
+    /// The right-hand side each built-in writes out is `sum_i u_i Y_i(x)`
+    /// of its spec's fields.
+    #[test]
+    fn built_in_rhs_is_its_specs_fields(x in prop::collection::vec(-1.2..1.2f64, 6), u in prop::collection::vec(-2.0..2.0f64, 2)) {
+        for (sys, spec) in BUILT_INS.iter() {
+            let n = spec.state_names().len();
+            let (mut ours, mut theirs) = (vec![0.0; n], vec![0.0; n]);
+            sys.rhs(&x[..n], &u, &mut ours).unwrap();
+            spec.rhs(&x[..n], &u, &mut theirs).unwrap();
+            for (a, b) in ours.iter().zip(&theirs) {
+                prop_assert!((a - b).abs() <= 1e-13 * (1.0 + b.abs()), "{}: {ours:?} vs {theirs:?}", sys.name());
+            }
+        }
+    }
+
+    /// The car's feedback written out equals its spec's (given in the
+    /// spec, verified exactly) and the paper's (feedback_Kinem_car) for a
+    /// general wheelbase.
+    #[test]
+    fn the_car_feedback_is_the_specs_and_the_papers(x in car_state(), b in prop::collection::vec(-2.0..2.0f64, 2), which in 0..2usize) {
+        let (car, spec) = (&CARS[which], &CAR_SPECS[which]);
+        let l = car.wheelbase();
+        let ours = car.physical_inputs(&x, &b);
+        let theirs = spec.exact().feedback().unwrap().physical_inputs(&x, &b);
+        let (th, ph) = (x[2], x[3]);
+        let paper = [
+            b[0],
+            -3.0 * ph.sin().powi(2) * th.sin() / (th.cos().powi(2) * l) * b[0]
+                + l * th.cos().powi(3) * ph.cos().powi(2) * b[1],
+        ];
+        for k in 0..2 {
+            prop_assert!((ours[k] - theirs[k]).abs() < 1e-13, "{ours:?} vs {theirs:?}");
+            prop_assert!((ours[k] - paper[k]).abs() < 1e-13, "{ours:?} vs {paper:?}");
+        }
+    }
+}
+
+#[test]
+fn built_in_systems_keep_their_names_and_domains() {
+    let expected = [
+        ("brockett", "R^3"),
+        ("rigid-body", "R^2 x S^1 (theta wrapped to (-pi, pi])"),
+        ("unicycle", "R^2 x S^1 (theta wrapped to (-pi, pi])"),
+        ("kinematic-car", "R^2 x (-pi/2, pi/2) x (-pi/2, pi/2)"),
+        ("kinematic-car", "R^2 x (-pi/2, pi/2) x (-pi/2, pi/2)"),
+        ("chained:3", "R^3"),
+        ("chained:4", "R^4"),
+        ("chained:6", "R^6"),
+    ];
+    for ((sys, spec), (name, domain)) in BUILT_INS.iter().zip(expected) {
+        assert_eq!(sys.name(), name);
+        assert_eq!(sys.domain().to_string(), domain);
+        assert_eq!(sys.domain(), spec.domain());
+        assert_eq!(sys.state_names(), spec.state_names());
+        assert_eq!(sys.input_names(), spec.input_names());
+    }
+    assert_eq!(RigidBody::new().domain().periodic_coordinates(), &[2]);
+    let e = ControlSystem::domain(&KinematicCar::new(1.0).unwrap())
+        .check(&[0.0, 0.0, 1.6, 0.0])
+        .unwrap_err();
+    assert_eq!(e.to_string(), "|theta| < pi/2 (theta = 1.6)");
+    // The exact capability comes from the spec too.
+    assert!(Brockett::new().exact().lie_system().is_some());
+    assert!(
+        Chained::new(5)
+            .unwrap()
+            .exact()
+            .lie_system()
+            .unwrap()
+            .is_chained_form()
+    );
+    assert!(KinematicCar::new(1.0).unwrap().exact().feedback().is_some());
+}
+
+/// Steering controls in the physical inputs, integrated directly from the
+/// start: the largest distance of the endpoint to the goal.
+fn physical_miss(sys: &dyn ControlSystem, x0: &[f64], x1: &[f64]) -> f64 {
+    let r = steer(sys, x0, x1, &SteerOptions::default()).unwrap();
+    let c = physical_controls(sys, x0, &r.controls).unwrap();
+    assert_eq!(c.kind(), Some(InputKind::Physical));
+    assert_eq!(c.arity(), sys.input_names().len());
+    let d = simulate(
+        sys,
+        x0,
+        &c,
+        &opts(Method::Direct).inputs(Some(InputKind::Physical)),
+    )
+    .unwrap();
+    state_distance(sys.domain().periodic_coordinates(), d.final_state(), x1)
+}
+
+#[test]
+fn steering_in_physical_inputs_reaches_the_goal_directly() {
+    let cases: [(&dyn ControlSystem, [f64; 4], [f64; 4]); 4] = [
+        (&CARS[0], [0.0; 4], [1.0, 0.5, 0.2, 0.1]),
+        (&CARS[1], [0.3, -0.2, 0.1, -0.2], [1.5, 0.4, -0.3, 0.2]),
+        (&CAR_SPECS[1], [0.0; 4], [1.0, 0.5, 0.2, 0.1]),
+        (&*TRAILER, [0.0; 4], [1.0, 0.4, 0.2, -0.1]),
+    ];
+    for (k, (sys, x0, x1)) in cases.into_iter().enumerate() {
+        let miss = physical_miss(sys, &x0, &x1);
+        assert!(miss < 1e-9, "case {k}, {}: {miss:e}", sys.name());
+    }
+    // A Lie system's inputs are physical already.
+    let b = Brockett::new();
+    let r = steer(&b, &[0.0; 3], &[1.0, 0.5, 0.2], &SteerOptions::default()).unwrap();
+    let c = physical_controls(&b, &[0.0; 3], &r.controls).unwrap();
+    assert_eq!(c.segments(), r.controls.segments());
+}
+
+#[test]
+fn physical_controls_reject_bad_input() {
+    let car = &CARS[0];
+    let r = steer(
+        car,
+        &[0.0; 4],
+        &[1.0, 0.5, 0.2, 0.1],
+        &SteerOptions::default(),
+    )
+    .unwrap();
+    let three = Controls::constant(&[(1.0, vec![1.0, 0.0, 0.0])]).unwrap();
+    assert!(matches!(
+        physical_controls(car, &[0.0; 4], &three),
+        Err(SystemError::Controls(_))
+    ));
+    let e = physical_controls(car, &[0.0, 0.0, 1.6, 0.0], &r.controls).unwrap_err();
+    assert!(matches!(e, SystemError::Domain { .. }), "{e}");
+}
+
+/// The Brockett (Heisenberg) system in the coordinates `(a, b, c)`, `z =
+/// (a, b, c + sin(a))`, with the second input doubled: fields that are not
+/// polynomial, a `lie_form` that is not in chained form, and a derived
+/// feedback `beta_22 = 1/2`.
+const BENT_BROCKETT: &str = r#"
+name = "bent brockett"
+[system]
+state = ["a", "b", "c"]
+fields = [["1", "0", "-b - cos(a)"], ["0", "2", "2*a"]]
+[lie_form]
+state = ["z1", "z2", "z3"]
+coordinates = ["a", "b", "c + sin(a)"]
+fields = [["1", "0", "-z2"], ["0", "1", "z1"]]
+inverse = ["z1", "z2", "z3 - sin(z1)"]
+"#;
+
+#[test]
+fn a_lie_form_that_is_not_chained_steers_by_the_general_method() {
+    let sys = build(BENT_BROCKETT, &[]).unwrap();
+    let fb = sys.exact().feedback().expect("through the lie_form");
+    assert!(!fb.lie_system().is_chained_form());
+    assert_eq!(sys.feedback_matrix().unwrap()[1][1].to_string(), "1/2");
+    let (x0, x1) = ([0.1, -0.2, 0.3], [0.8, 0.4, -0.5]);
+    let r = steer(&sys, &x0, &x1, &SteerOptions::default()).unwrap();
+    assert!(r.error < 1e-12, "{}", r.error);
+    let d = simulate(&sys, &x0, &r.controls, &opts(Method::Direct)).unwrap();
+    assert!(
+        state_distance(&[], d.final_state(), &x1) < 1e-9,
+        "{:?}",
+        d.final_state()
+    );
+    assert!(physical_miss(&sys, &x0, &x1) < 1e-9);
+}
+
+#[test]
+fn no_exact_steering_names_the_reason() {
+    let cases = [
+        // x^3 d_x with d_x: brackets of ever higher degree.
+        (
+            "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"x^3\"]]\n",
+            "do not close within dimension 64",
+        ),
+        // d_x and x d_x: the affine algebra of the line.
+        (
+            "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"x\"]]\n",
+            "2-dimensional algebra that is not nilpotent",
+        ),
+        (
+            &text("unicycle.toml"),
+            "3-dimensional algebra that is not nilpotent",
+        ),
+        (
+            "[system]\nstate = [\"x\"]\nfields = [[\"1\"], [\"tan(x)\"]]\n",
+            "not polynomial",
+        ),
+    ];
+    for (t, reason) in cases {
+        let sys = build(t, &[]).unwrap();
+        let e = steer(
+            &sys,
+            &[0.0; 3][..sys.state_names().len()],
+            &[0.5; 3][..sys.state_names().len()],
+            &SteerOptions::default(),
+        )
+        .unwrap_err();
+        assert!(matches!(e, SystemError::NoSteering { .. }), "{e}");
+        let m = e.to_string();
+        assert!(m.contains(reason) && m.contains("no [lie_form]"), "{m}");
+    }
+}
+
+/// [`BENT_BROCKETT`] with the second field multiplied by `a`: the derived
+/// feedback `beta_22 = 1/(2a)` has a pole at `a = 0`.
+const POLE: &str = r#"
+name = "pole"
+[system]
+state = ["a", "b", "c"]
+fields = [["1", "0", "-b - cos(a)"], ["0", "2*a", "2*a^2"]]
+[lie_form]
+state = ["z1", "z2", "z3"]
+coordinates = ["a", "b", "c + sin(a)"]
+fields = [["1", "0", "-z2"], ["0", "1", "z1"]]
+inverse = ["z1", "z2", "z3 - sin(z1)"]
+"#;
+
+#[test]
+fn physical_controls_through_a_pole_of_the_feedback_hit_the_limit() {
+    let sys = build(POLE, &[]).unwrap();
+    let (x0, x1) = ([-0.5, 0.0, 0.0], [0.5, 0.2, 0.1]);
+    let r = steer(&sys, &x0, &x1, &SteerOptions::default()).unwrap();
+    let e = physical_controls(&sys, &x0, &r.controls).unwrap_err();
+    assert!(matches!(e, SystemError::Limit { limit: 16384, .. }), "{e}");
+    assert!(e.to_string().contains("shorter segments"), "{e}");
+    // Exactly at the pole the feedback is not finite: x0 on a = 0.
+    let u = Controls::constant(&[(1.0, vec![0.0, 1.0])])
+        .unwrap()
+        .with_kind(Some(InputKind::Chained));
+    let e = physical_controls(&sys, &[0.0, 0.0, 0.0], &u).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SystemError::NonFinite {
+                what: "physical input",
+                segment: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
