@@ -224,10 +224,12 @@ pub enum ParameterError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NoExact {
     /// The system has no exact solution at all.
-    #[error("{system} has no exact solution for these controls; use --method direct")]
+    #[error("{system} has no exact solution: {reason}; use --method direct")]
     System {
         /// The system's name.
         system: String,
+        /// Why ([`ControlSystem::no_exact_reason`](crate::ControlSystem::no_exact_reason)).
+        reason: String,
     },
     /// The exact solution goes through the chained form, and physical
     /// inputs were given.

@@ -13,7 +13,7 @@
 //! | use the Brockett integrator | [`Brockett`] |
 //! | use the planar rigid body with two oscillators (`R^2 x S^1`) | [`RigidBody`] |
 //! | use the kinematic car, its feedback and chained coordinates | [`KinematicCar`], [`CarGeometry`], [`chained_coordinates`], [`new_input_fields`] |
-//! | use the chained form in `R^N` | [`Chained`] |
+//! | use the chained form in `R^N` (its spec generated) | [`Chained`], [`Chained::spec_text`] |
 //! | use the unicycle on `SE(2)` and its action | [`Unicycle`], [`UnicycleAction`] |
 //! | solve the Riccati equation on the projective line | [`Riccati`], the area [`riccati`] |
 //! | points of `RP^1` and Möbius maps | [`riccati::ProjectivePoint`], [`riccati::Mobius`], [`riccati::cross_ratio`] |

@@ -276,6 +276,10 @@ pub fn simulate(
         (Method::Exact, Exact::None, _) => {
             return Err(NoExact::System {
                 system: system.name().into(),
+                reason: system.no_exact_reason().map_or_else(
+                    || "it is not a Lie system and has no feedback to one".into(),
+                    str::to_string,
+                ),
             }
             .into());
         }

@@ -807,6 +807,8 @@ impl<'a> Steerer<'a> {
             Exact::Feedback(fb) => {
                 let (z0, z1) = (fb.to_new(x0)?, fb.to_new(x1)?);
                 let (mut r, slack) = steerer.steer_with_floor(&z0, &z1, opts)?;
+                // The inputs of the feedback's Lie system, chained or not.
+                r.controls = r.controls.with_kind(Some(InputKind::Chained));
                 r.final_state = fb.from_new(&r.final_state)?;
                 domain.normalise(&mut r.final_state);
                 r.error = accept_in_system(domain, periodic, &r.final_state, x1, opts, slack)?;

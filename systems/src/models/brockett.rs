@@ -86,4 +86,7 @@ impl ControlSystem for Brockett {
     fn exact(&self) -> Exact<'_> {
         self.spec.exact()
     }
+    fn no_exact_reason(&self) -> Option<&str> {
+        self.spec.no_exact_reason()
+    }
 }

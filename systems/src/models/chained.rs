@@ -48,7 +48,9 @@ impl Chained {
     ///
     /// # Errors
     ///
-    /// [`ParameterError::ChainedDimension`] for other `n`.
+    /// [`ParameterError::ChainedDimension`] for other `n`; the errors of
+    /// the Lie system's derivation beyond its limits (the exact group laws
+    /// of `chained:24`, of step 23).
     pub fn new(n: usize) -> Result<Chained, SystemError> {
         if !Chained::DIMENSIONS.contains(&n) {
             return Err(ParameterError::ChainedDimension(n).into());
@@ -64,6 +66,11 @@ impl Chained {
             &Spec::parse(&Chained::spec_text(n), &format!("chained:{n}"))?,
             &[],
         )?);
+        // A derivation limit (the group laws of a high step) is an error
+        // of the chained form, which is a Lie system by definition.
+        if let Some(e) = spec.lie_system_error() {
+            return Err(e.clone());
+        }
         built.push((n, spec.clone()));
         Ok(Chained { n, spec })
     }
@@ -129,5 +136,8 @@ impl ControlSystem for Chained {
     }
     fn exact(&self) -> Exact<'_> {
         self.spec.exact()
+    }
+    fn no_exact_reason(&self) -> Option<&str> {
+        self.spec.no_exact_reason()
     }
 }

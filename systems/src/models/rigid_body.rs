@@ -92,4 +92,7 @@ impl ControlSystem for RigidBody {
     fn exact(&self) -> Exact<'_> {
         self.spec.exact()
     }
+    fn no_exact_reason(&self) -> Option<&str> {
+        self.spec.no_exact_reason()
+    }
 }

@@ -74,8 +74,9 @@ pub struct SpecSystem {
 enum SpecExact {
     Lie(Box<LieSystem>),
     Feedback(Box<LieForm>),
-    /// Why not.
-    None(String),
+    /// Why not, and the error of the Lie system's derivation if the
+    /// fields are polynomial.
+    None(String, Option<SystemError>),
 }
 
 /// The verified `lie_form` of a [`SpecSystem`].
@@ -166,9 +167,12 @@ impl SpecSystem {
                 .iter()
                 .map(|f| VectorField::new(&state, f.clone()))
                 .collect::<Result<_, _>>()?;
-            LieSystem::from_fields(&vfs).map_err(|e| not_lie_reason(&vfs, &e))
+            LieSystem::from_fields(&vfs).map_err(|e| (not_lie_reason(&vfs, &e), Some(e)))
         } else {
-            Err("its fields are not polynomial (a Lie system's are)".to_string())
+            Err((
+                "its fields are not polynomial (a Lie system's are)".to_string(),
+                None,
+            ))
         };
         let form = spec
             .lie_form
@@ -178,7 +182,9 @@ impl SpecSystem {
         let exact = match (lie, form) {
             (Ok(ls), _) => SpecExact::Lie(Box::new(ls)),
             (Err(_), Some(f)) => SpecExact::Feedback(Box::new(f)),
-            (Err(why), None) => SpecExact::None(format!("{why}, and the spec has no [lie_form]")),
+            (Err((why, error)), None) => {
+                SpecExact::None(format!("{why}, and the spec has no [lie_form]"), error)
+            }
         };
         Ok(SpecSystem {
             name: spec.name.clone(),
@@ -189,6 +195,17 @@ impl SpecSystem {
             fields: compiled,
             exact,
         })
+    }
+
+    /// Why the polynomial fields give no [`LieSystem`]: the error of its
+    /// derivation (a closure that does not close, an algebra that is not
+    /// nilpotent, a derivation limit); `None` when there is one, or the
+    /// fields are not polynomial.
+    pub(crate) fn lie_system_error(&self) -> Option<&SystemError> {
+        match &self.exact {
+            SpecExact::None(_, e) => e.as_ref(),
+            _ => None,
+        }
     }
 
     /// The field components at `x`: `Y_i^r(x)` at index `i n + r`.
@@ -639,7 +656,7 @@ impl std::fmt::Debug for SpecSystem {
         let exact = match &self.exact {
             SpecExact::Lie(_) => "Lie system",
             SpecExact::Feedback(_) => "lie_form",
-            SpecExact::None(_) => "none",
+            SpecExact::None(..) => "none",
         };
         f.debug_struct("SpecSystem")
             .field("name", &self.name)
@@ -686,12 +703,12 @@ impl ControlSystem for SpecSystem {
         match &self.exact {
             SpecExact::Lie(ls) => Exact::LieSystem(ls),
             SpecExact::Feedback(f) => Exact::Feedback(f.as_ref()),
-            SpecExact::None(_) => Exact::None,
+            SpecExact::None(..) => Exact::None,
         }
     }
     fn no_exact_reason(&self) -> Option<&str> {
         match &self.exact {
-            SpecExact::None(why) => Some(why),
+            SpecExact::None(why, _) => Some(why),
             _ => None,
         }
     }

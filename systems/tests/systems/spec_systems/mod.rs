@@ -249,6 +249,10 @@ fn fields_that_do_not_close_have_no_exact_solution_but_integrate_directly() {
         "{e}"
     );
     assert!(e.to_string().contains("--method direct"), "{e}");
+    assert!(
+        e.to_string().contains("do not close within dimension 64"),
+        "{e}"
+    );
     let d = simulate(&sys, &[1.0, 1.0], &u, &opts(Method::Direct)).unwrap();
     // x' = y, y' = x^2 / 2 from (1, 1): y^2 - x^3/3 is conserved... times 1/2.
     let [x, y] = [d.final_state()[0], d.final_state()[1]];
@@ -521,6 +525,7 @@ fn a_lie_form_that_is_not_chained_steers_by_the_general_method() {
     let (x0, x1) = ([0.1, -0.2, 0.3], [0.8, 0.4, -0.5]);
     let r = steer(&sys, &x0, &x1, &SteerOptions::default()).unwrap();
     assert!(r.error < 1e-12, "{}", r.error);
+    assert_eq!(r.controls.kind(), Some(InputKind::Chained));
     let d = simulate(&sys, &x0, &r.controls, &opts(Method::Direct)).unwrap();
     assert!(
         state_distance(&[], d.final_state(), &x1) < 1e-9,
@@ -569,21 +574,15 @@ fn no_exact_steering_names_the_reason() {
 
 /// [`BENT_BROCKETT`] with the second field multiplied by `a`: the derived
 /// feedback `beta_22 = 1/(2a)` has a pole at `a = 0`.
-const POLE: &str = r#"
-name = "pole"
-[system]
-state = ["a", "b", "c"]
-fields = [["1", "0", "-b - cos(a)"], ["0", "2*a", "2*a^2"]]
-[lie_form]
-state = ["z1", "z2", "z3"]
-coordinates = ["a", "b", "c + sin(a)"]
-fields = [["1", "0", "-z2"], ["0", "1", "z1"]]
-inverse = ["z1", "z2", "z3 - sin(z1)"]
-"#;
+fn pole() -> SpecSystem {
+    let t = BENT_BROCKETT.replace(r#"["0", "2", "2*a"]"#, r#"["0", "2*a", "2*a^2"]"#);
+    assert_ne!(t, BENT_BROCKETT);
+    build(&t, &[]).unwrap()
+}
 
 #[test]
 fn physical_controls_through_a_pole_of_the_feedback_hit_the_limit() {
-    let sys = build(POLE, &[]).unwrap();
+    let sys = pole();
     let (x0, x1) = ([-0.5, 0.0, 0.0], [0.5, 0.2, 0.1]);
     let r = steer(&sys, &x0, &x1, &SteerOptions::default()).unwrap();
     let e = physical_controls(&sys, &x0, &r.controls).unwrap_err();
