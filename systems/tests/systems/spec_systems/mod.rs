@@ -605,3 +605,23 @@ fn physical_controls_through_a_pole_of_the_feedback_hit_the_limit() {
         "{e}"
     );
 }
+
+#[test]
+fn the_domain_is_described_in_words() {
+    let t = "[system]\nstate = [\"a\", \"b\", \"c\", \"d\", \"e\"]\nperiodic = [\"a\", \"c\"]\nfields = [[\"1\", \"0\", \"0\", \"0\", \"0\"]]\n[system.domain]\nd = [-1, 2.5]\ne = [-0.7853981633974483, 0.7853981633974483]\n";
+    let sys = build(t, &[]).unwrap();
+    assert_eq!(
+        sys.domain().to_string(),
+        "S^1 x R x S^1 x (-1, 2.5) x (-pi/4, pi/4) (a, c wrapped to (-pi, pi])"
+    );
+    let x = [0.0, 0.0, 0.0, 0.0, 0.8];
+    assert_eq!(
+        sys.domain().check(&x).unwrap_err().to_string(),
+        "|e| < pi/4 (e = 0.8)"
+    );
+    let x = [0.0, 0.0, 0.0, 3.0, 0.0];
+    assert_eq!(
+        sys.domain().check(&x).unwrap_err().to_string(),
+        "-1 < d < 2.5 (d = 3)"
+    );
+}
