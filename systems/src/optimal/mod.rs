@@ -25,11 +25,6 @@ use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
 use shooting::max_abs;
 
-/// Relative agreement of two starts' costs on one lift after which the
-/// remaining starts of that lift are skipped (the same extremal found
-/// twice, not above the exact steering's cost).
-const CONFIRMED: f64 = 1e-9;
-
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
 pub struct OptimalOptions {
@@ -177,10 +172,14 @@ pub struct OptimalResult {
 /// the costate fitted by least squares to the controls of the exact
 /// steering ([`steer`](crate::steer): `<p(t), X_i(x(t))>` with `p`
 /// transported linearly along its trajectory), the costate of the mean
-/// velocity, and pseudo-random costates on growing scales; a lift stops
-/// after two starts reach the same cost, and when none converged the
-/// continuation runs from `x0` itself. The cheapest converged extremal is
-/// kept. Its controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
+/// velocity, and pseudo-random costates on growing scales; the first stage
+/// (Newton the whole way) is abandoned when it has not reduced the
+/// residual four-fold in four steps. A lift stops at the first converged
+/// extremal without a conjugate point on `(0, T]` (a local minimum) that,
+/// on the lift the exact steering reaches, is not above the exact
+/// steering's cost; the further lifts start with the continuation from the
+/// first lift's solution. When no start converged the continuation runs
+/// from `x0` itself. The cheapest converged extremal is kept. Its controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
 /// polynomial segment
 /// per Taylor step (the series of `u` itself), the endpoint of those
 /// controls is recomputed by the exact propagation (Wei–Norman by
@@ -188,7 +187,7 @@ pub struct OptimalResult {
 /// that exact endpoint correct the goal to rounding.
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
-/// lift `x1 + 2 pi k`, `|k| <= lifts`, of the goal nearest `x0`, and the
+/// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal nearest `x0`, and the
 /// cheapest is kept. The Brockett integrator is solved in closed form
 /// (Dido's problem, circular arcs: below).
 ///
@@ -435,7 +434,9 @@ impl<'a> OptimalSteerer<'a> {
             goals = goals
                 .iter()
                 .flat_map(|g| {
-                    (-lifts..=lifts).map(move |m| {
+                    // Nearest first: 0, -1, 1, -2, 2, ...
+                    (0..=2 * lifts).map(move |j| {
+                        let m = if j % 2 == 1 { -(j + 1) / 2 } else { j / 2 };
                         let mut g = g.clone();
                         g[c] += two_pi * m as f64;
                         g
@@ -444,10 +445,14 @@ impl<'a> OptimalSteerer<'a> {
                 .collect();
         }
         let fit = base.and_then(|c| shooting::fit_start(&self.flow, z0, c));
+        let bound = base.map(control_energy);
         let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
         let mut converged = 0;
         let mut tried = 0;
         let mut best_err = f64::INFINITY;
+        // The nearest lift first: its solution starts the continuation to
+        // the others.
+        let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
         for goal in &goals {
             let scale = 1.0 + max_abs(goal);
             let tol = 1e-13 * scale;
@@ -461,12 +466,18 @@ impl<'a> OptimalSteerer<'a> {
                 starts.push(f.clone());
             }
             starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
-            // The lift's cheapest cost so far and whether a second start
-            // confirmed it: then the remaining starts are skipped.
-            let mut lift_best = f64::INFINITY;
-            for s in starts {
+            // Newton from each start, then continuation in the goal (from
+            // a solved lift, then from each start) while none converged; a
+            // lift stops at the first locally optimal extremal not above
+            // the exact steering's cost.
+            let from_solved = solved.clone();
+            let attempts = from_solved
+                .map(|(p, g)| (p, Some(g)))
+                .into_iter()
+                .chain(starts.into_iter().map(|s| (s, None)));
+            for (s, from) in attempts {
                 tried += 1;
-                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, None), tol);
+                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, from.as_deref()), tol);
                 let Some((p, err)) = res else {
                     continue;
                 };
@@ -474,19 +485,16 @@ impl<'a> OptimalSteerer<'a> {
                 converged += 1;
                 let mu = self.flow.momentum(z0, &p);
                 let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                let agree = (cost - lift_best).abs() <= CONFIRMED * lift_best;
-                lift_best = lift_best.min(cost);
                 if best.as_ref().is_none_or(|b| cost < b.0) {
-                    best = Some((cost, p, goal.clone()));
+                    best = Some((cost, p.clone(), goal.clone()));
                 }
-                // Confirmed only once the best so far is not above the
-                // exact steering's cost (its controls bound the optimum).
-                let cheap = base.is_none_or(|c| {
-                    best.as_ref()
-                        .is_some_and(|b| b.0 <= control_energy(c) * (1.0 + 1e-9))
-                });
-                let confirmed = agree && cheap;
-                if confirmed {
+                if solved.is_none() {
+                    solved = Some((p.clone(), goal.clone()));
+                }
+                // The exact steering bounds the optimum on the lift it
+                // reaches; on the others a local minimum ends the search.
+                let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
+                if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
                     break;
                 }
             }

@@ -133,14 +133,17 @@ const MAX_STAGES: usize = 48;
 /// variational equations, then Broyden's rank-one updates while they keep
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
-/// The root and its residual (max norm) when it fell below `tol`.
-fn correct(
+/// Unless `patient`, a start that has not reduced the residual four-fold
+/// in four steps is abandoned. The root and its residual (max norm) when
+/// it fell below `tol`.
+pub(crate) fn correct(
     flow: &HamiltonianFlow,
     x0: &[f64],
     goal: &[f64],
     t: f64,
     p: &[f64],
     tol: f64,
+    patient: bool,
 ) -> Option<(Vec<f64>, f64)> {
     let n = goal.len();
     let residual =
@@ -149,8 +152,14 @@ fn correct(
     let (x, mut jac) = flow.endpoint_jacobian(x0, &p, t)?;
     let mut fresh = true;
     let mut r = residual(&x);
-    for _ in 0..CORRECTOR_ITERATIONS {
+    let err0 = max_abs(&r);
+    for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
+        // Newton that has not gained a factor 4 in four steps is far from
+        // a root: abandoned (the continuation takes smaller stages).
+        if !patient && it == 4 && err > 0.25 * err0 {
+            return None;
+        }
         if err < tol {
             return Some((p, err));
         }
@@ -225,7 +234,19 @@ pub(crate) fn shoot(
             .zip(goal)
             .map(|(a, b)| if last { *b } else { a + next * (b - a) })
             .collect();
-        match correct(flow, x0, &g, t, &p, if last { tol } else { stage_tol }) {
+        // The first stage, the whole way at once, is Newton from the start:
+        // abandoned early when it is not converging.
+        let patient = !(last && lambda == 0.0);
+        let cr = correct(
+            flow,
+            x0,
+            &g,
+            t,
+            &p,
+            if last { tol } else { stage_tol },
+            patient,
+        );
+        match cr {
             Some((q, err)) => {
                 if last {
                     return Some((q, err));
