@@ -15,9 +15,14 @@ use super::taylor::{TaylorOde, TaylorStep};
 use crate::lie_system::LieSystem;
 use crate::{ControlSegment, Controls, Input, InputKind};
 
-/// The series degree of the extremal flow (and of the controls it hands
-/// back on each segment).
+/// The series degree of the extremal flow inside the shooting.
 pub(crate) const ORDER: usize = 16;
+
+/// The series degree of the returned extremal, integrated to rounding:
+/// the degree of the polynomial controls it hands back on each segment
+/// (lower than [`ORDER`], so that their exact propagation, whose
+/// Wei–Norman propagator is derived per degree, stays cheap).
+const CONTROL_DEGREE: usize = 10;
 
 /// The relative accuracy of the flow inside the shooting (the endpoint
 /// map and its Jacobian); the returned extremal is integrated to rounding
@@ -100,9 +105,8 @@ impl HamiltonianFlow {
         let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
-        let ode = TaylorOde::new(&vars, &rhs, &u, ORDER);
-        let coarse = ode
-            .clone()
+        let ode = TaylorOde::new(&vars, &rhs, &u, CONTROL_DEGREE);
+        let coarse = TaylorOde::new(&vars, &rhs, &u, ORDER)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let variational = variational_equations(&vars, &rhs, n)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);

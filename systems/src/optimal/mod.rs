@@ -159,12 +159,14 @@ pub struct OptimalResult {
 /// # How it is solved
 ///
 /// The Hamiltonian is polynomial, so the flow is integrated by Taylor
-/// series of degree 16 (the coefficients by the recursion of the
-/// polynomial right-hand side), with the variational equations
-/// `W' = DF W`, `W = d(x, p)/dp0`, on the same steps: the Jacobian of the
-/// endpoint map is analytic, not differenced. Inside the shooting the
-/// steps are those of relative accuracy `1e-11`; the returned extremal is
-/// integrated to rounding. Shooting solves `x(T; p0) = x1` by continuation
+/// series (the coefficients by the recursion of the polynomial
+/// right-hand side), with the variational equations `W' = DF W`,
+/// `W = d(x, p)/dp0`, on the same steps: the Jacobian of the endpoint map
+/// is analytic, not differenced. Inside the shooting the series are of
+/// degree 16 and the steps those of relative accuracy `1e-11`; the
+/// returned extremal is integrated to rounding by series of degree 10
+/// (the degree of its polynomial controls, kept low so that their exact
+/// propagation is cheap). Shooting solves `x(T; p0) = x1` by continuation
 /// in the goal: from the point a start reaches, the goal moves along the
 /// segment to `x1`, each stage corrected by Newton's method (the
 /// variational Jacobian, then Broyden updates, steps backtracked), the
@@ -179,12 +181,13 @@ pub struct OptimalResult {
 /// on the lift the exact steering reaches, is not above the exact
 /// steering's cost; the further lifts start with the continuation from the
 /// first lift's solution. When no start converged the continuation runs
-/// from `x0` itself. The cheapest converged extremal is kept. Its controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
-/// polynomial segment
-/// per Taylor step (the series of `u` itself), the endpoint of those
-/// controls is recomputed by the exact propagation (Wei–Norman by
-/// polynomial quadratures and the action), and Newton steps on `p0` with
-/// that exact endpoint correct the goal to rounding.
+/// from `x0` itself. The cheapest converged extremal is kept. Its
+/// controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
+/// polynomial segment per Taylor step (the series of `u` itself), the
+/// endpoint of those controls is recomputed by the exact propagation
+/// (Wei–Norman by polynomial quadratures and the action), and Newton
+/// steps on `p0` with that exact endpoint (the variational Jacobian of
+/// the first pass reused) correct the goal to rounding.
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
 /// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal nearest `x0`, and the
@@ -336,6 +339,7 @@ impl<'a> OptimalSteerer<'a> {
         let scale = 1.0 + max_abs(&lift);
         let mut p = p0;
         let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
+        let mut jacobian = None;
         for it in 0..5 {
             let controls = if self.brockett && opts.closed_form && it == 0 {
                 heisenberg::dido(&z0, &z1, t).controls
@@ -358,7 +362,12 @@ impl<'a> OptimalSteerer<'a> {
             if err <= 1e-14 * scale {
                 break;
             }
-            let Some((_, jac)) = self.flow.endpoint_jacobian(&z0, &p, t) else {
+            // The Jacobian of the first pass serves the later ones (the
+            // corrections are of the order of the flow's accuracy).
+            if jacobian.is_none() {
+                jacobian = self.flow.endpoint_jacobian(&z0, &p, t).map(|(_, j)| j);
+            }
+            let Some(jac) = jacobian.clone() else {
                 break;
             };
             let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {

@@ -30,6 +30,8 @@
 //!   points, a car goal outside its domain, a system that is not nilpotent
 //!   give typed errors.
 
+use std::sync::LazyLock;
+
 use nalgebra::{DMatrix, DVector};
 
 use lie_systems::{
@@ -40,6 +42,12 @@ use lie_systems::{
 };
 
 const EXACT_TOL: f64 = 1e-10;
+
+// The systems are shared by the tests, so that each derives its exact
+// propagator (and the steering's tables) once for the whole suite.
+static RB: LazyLock<RigidBody> = LazyLock::new(RigidBody::new);
+static C4: LazyLock<Chained> = LazyLock::new(|| Chained::new(4).unwrap());
+static CAR: LazyLock<KinematicCar> = LazyLock::new(|| KinematicCar::new(1.0).unwrap());
 
 fn points(rng: &mut SeededRng, n: usize, r: f64) -> (Vec<f64>, Vec<f64>) {
     let a = (0..n).map(|_| rng.uniform(-r, r)).collect();
@@ -224,10 +232,7 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
     // one in 40 of chained:4 in [-1, 1]^4, half of chained:5 in
     // [-0.5, 0.5]^5), so a failure must be the typed error, and the pair
     // of each system here must be solved.
-    let car = KinematicCar::new(1.0).unwrap();
-    let c4 = Chained::new(4).unwrap();
-    let rb = RigidBody::new();
-    let systems: [(&dyn ControlSystem, f64); 3] = [(&rb, 0.8), (&c4, 0.5), (&car, 0.5)];
+    let systems: [(&dyn ControlSystem, f64); 3] = [(&*RB, 0.8), (&*C4, 0.5), (&*CAR, 0.5)];
     let mut rng = SeededRng::new(11);
     for (sys, r) in systems {
         let n = sys.state_names().len();
@@ -272,8 +277,8 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
 
 #[test]
 fn the_rigid_body_picks_the_cheapest_lift() {
-    let rb = RigidBody::new();
-    let solver = OptimalSteerer::new(&rb).unwrap();
+    let rb = &*RB;
+    let solver = OptimalSteerer::new(rb).unwrap();
     let mut rng = SeededRng::new(3);
     let two_pi = 2.0 * std::f64::consts::PI;
     // One pair: each solve is seconds in a debug build.
@@ -285,7 +290,7 @@ fn the_rigid_body_picks_the_cheapest_lift() {
         y1[2] -= two_pi;
         let b = solver.steer(&x0, &y1, &OptimalOptions::default()).unwrap();
         assert!((a.cost - b.cost).abs() < 1e-9 * a.cost);
-        check_endpoint(&rb, &x0, &x1, &a);
+        check_endpoint(rb, &x0, &x1, &a);
         let nearest = OptimalOptions {
             lifts: 0,
             ..OptimalOptions::default()
@@ -300,13 +305,13 @@ fn the_rigid_body_picks_the_cheapest_lift() {
 
 #[test]
 fn the_reduced_rigid_body_gives_the_direct_solution() {
-    let rb = RigidBody::new();
+    let rb = &*RB;
     let mut rng = SeededRng::new(5);
     // One pair: each solve is seconds in a debug build.
     for _ in 0..1 {
         let (x0, x1) = points(&mut rng, 3, 1.0);
-        let direct = steer_optimal(&rb, &x0, &x1, &OptimalOptions::default()).unwrap();
-        let red = reduced_rigid_body(&rb, &x0, &direct.lift, &OptimalOptions::default()).unwrap();
+        let direct = steer_optimal(rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+        let red = reduced_rigid_body(rb, &x0, &direct.lift, &OptimalOptions::default()).unwrap();
         assert!(red.error < EXACT_TOL, "{}", red.error);
         assert!(
             (red.cost - direct.cost).abs() < 1e-8 * direct.cost,
@@ -335,9 +340,8 @@ fn the_reduced_rigid_body_gives_the_direct_solution() {
 
 #[test]
 fn an_abnormal_extremal_is_reported() {
-    let c4 = Chained::new(4).unwrap();
     let r = steer_optimal(
-        &c4,
+        &*C4,
         &[0.0; 4],
         &[0.0, 1.0, 0.0, 0.0],
         &OptimalOptions::default(),
@@ -357,8 +361,8 @@ fn an_abnormal_extremal_is_reported() {
 
 #[test]
 fn bad_input_is_a_typed_error() {
-    let rb = RigidBody::new();
-    let s = OptimalSteerer::new(&rb).unwrap();
+    let rb = &*RB;
+    let s = OptimalSteerer::new(rb).unwrap();
     for t in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let opts = OptimalOptions {
             horizon: t,
@@ -370,7 +374,7 @@ fn bad_input_is_a_typed_error() {
             "{e}"
         );
         assert!(matches!(
-            reduced_rigid_body(&rb, &[0.0; 3], &[1.0; 3], &opts),
+            reduced_rigid_body(rb, &[0.0; 3], &[1.0; 3], &opts),
             Err(SystemError::Parameter(ParameterError::Horizon(_)))
         ));
     }
@@ -383,9 +387,8 @@ fn bad_input_is_a_typed_error() {
         s.steer(&[0.0; 3], &[f64::NAN, 0.0, 0.0], &opts),
         Err(SystemError::Domain { .. })
     ));
-    let car = KinematicCar::new(1.0).unwrap();
     assert!(matches!(
-        steer_optimal(&car, &[0.0; 4], &[1.0, 0.0, 2.0, 0.0], &opts),
+        steer_optimal(&*CAR, &[0.0; 4], &[1.0, 0.0, 2.0, 0.0], &opts),
         Err(SystemError::Domain { .. })
     ));
     assert!(matches!(
@@ -515,9 +518,7 @@ const SEGMENTS: [usize; 3] = [8, 12, 16];
 #[test]
 fn the_cost_is_the_converged_direct_transcriptions() {
     // The rigid body, and the car (its chained form is chained:4).
-    let rb = RigidBody::new();
-    let car = KinematicCar::new(1.0).unwrap();
-    let systems: [(&dyn ControlSystem, f64); 2] = [(&rb, 0.8), (&car, 0.4)];
+    let systems: [(&dyn ControlSystem, f64); 2] = [(&*RB, 0.8), (&*CAR, 0.4)];
     let mut rng = SeededRng::new(23);
     for (sys, r) in systems {
         let n = sys.state_names().len();
