@@ -53,6 +53,33 @@ pub(crate) struct HamiltonianFlow {
     /// The flow with its variational equations in the initial costate:
     /// `(x, p, W)`, `W = d(x, p)/dp0` (`2n x n`, row-major), `W' = DF W`.
     variational: TaylorOde,
+    /// For a system in chained form (`X_1 = d_1 + x_2 d_3 + .. +
+    /// x_(n-1) d_n`, `X_2 = d_2`), the structure constant `c` of
+    /// `[a_1, a_2] = c a_3`.
+    chained: Option<f64>,
+}
+
+/// `Some(c)` when `system` is in chained form with `[a_1, a_2] = c a_3`
+/// (see [`HamiltonianFlow`]).
+fn chained_form(system: &LieSystem, x: &[Var], fields: &[Vec<Poly>]) -> Option<f64> {
+    let n = x.len();
+    if fields.len() != 2 || n < 3 {
+        return None;
+    }
+    let first = (0..n).all(|l| {
+        fields[0][l]
+            == match l {
+                0 => Poly::one(),
+                1 => Poly::zero(),
+                _ => Poly::var(x[l - 1]),
+            }
+    });
+    let second = (0..n).all(|l| fields[1][l] == if l == 1 { Poly::one() } else { Poly::zero() });
+    let alg = system.algebra();
+    let d = alg.dim();
+    let only_third = (0..d).all(|b| b == 2 || alg.structure_constant(0, 1, b).to_f64() == 0.0);
+    let c = alg.structure_constant(0, 1, 2).to_f64();
+    (first && second && only_third && c != 0.0).then_some(c)
 }
 
 /// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
@@ -110,7 +137,9 @@ impl HamiltonianFlow {
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let variational = variational_equations(&vars, &rhs, n)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let chained = chained_form(system, &x, &fields);
         HamiltonianFlow {
+            chained,
             n,
             k,
             x,
@@ -132,6 +161,11 @@ impl HamiltonianFlow {
     /// The number of inputs.
     pub(crate) fn k(&self) -> usize {
         self.k
+    }
+
+    /// `Some(c)` for a system in chained form, `[a_1, a_2] = c a_3`.
+    pub(crate) fn chained(&self) -> Option<f64> {
+        self.chained
     }
 
     /// The algebra dimension (the momentum's length).

@@ -171,7 +171,13 @@ pub struct OptimalResult {
 /// segment to `x1`, each stage corrected by Newton's method (the
 /// variational Jacobian, then Broyden updates, steps backtracked), the
 /// stage doubled after a success and halved after a failure. The starts:
-/// the costate fitted by least squares to the controls of the exact
+/// for a system in chained form (`chained:n`, the car), the problem
+/// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
+/// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's
+/// first three coordinates), then the quotients by `span(a_(m+1), ..)`
+/// (chained form on `m` coordinates) solved in turn for `m = 4, .., n - 1`,
+/// each from the last (the tower of quotients); the costate fitted by
+/// least squares to the controls of the exact
 /// steering ([`steer`](crate::steer): `<p(t), X_i(x(t))>` with `p`
 /// transported linearly along its trajectory), the costate of the mean
 /// velocity, and pseudo-random costates on growing scales; the first stage
@@ -470,7 +476,9 @@ impl<'a> OptimalSteerer<'a> {
                     .zip(goal)
                     .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
             });
-            let mut starts = Vec::new();
+            let mut starts: Vec<Vec<f64>> = shooting::heisenberg_start(&self.flow, z0, goal, t)
+                .into_iter()
+                .collect();
             if reaches && let Some(f) = &fit {
                 starts.push(f.clone());
             }

@@ -129,7 +129,9 @@ const STAGE_TOLERANCE: f64 = 1e-7;
 /// Stages of [`shoot`] before it gives up.
 const MAX_STAGES: usize = 48;
 
-/// Newton's method on `x(t; p) = goal` from `p`: the Jacobian of the
+/// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
+/// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
+/// Jacobian of the
 /// variational equations, then Broyden's rank-one updates while they keep
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
@@ -149,7 +151,11 @@ pub(crate) fn correct(
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let (x, mut jac) = flow.endpoint_jacobian(x0, &p, t)?;
+    let jacobian = |p: &[f64]| {
+        flow.endpoint_jacobian(x0, p, t)
+            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+    };
+    let (x, mut jac) = jacobian(&p)?;
     let mut fresh = true;
     let mut r = residual(&x);
     let err0 = max_abs(&r);
@@ -168,7 +174,10 @@ pub(crate) fn correct(
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..4 {
-            let trial: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - alpha * b).collect();
+            let mut trial = p.clone();
+            for (a, b) in trial.iter_mut().zip(&d) {
+                *a -= alpha * b;
+            }
             if let Some(x) = flow.endpoint(x0, &trial, t) {
                 let rt = residual(&x);
                 if norm2(&rt) < nr {
@@ -181,7 +190,7 @@ pub(crate) fn correct(
         match accepted {
             Some((q, rq, alpha)) => {
                 // Broyden: J += (dr - J dp) dp^T / |dp|^2, dp = -alpha d.
-                let dp = DVector::from_iterator(n, d.iter().map(|v| -alpha * v));
+                let dp = DVector::from_iterator(d.len(), d.iter().map(|v| -alpha * v));
                 let dr = DVector::from_iterator(n, rq.iter().zip(&r).map(|(a, b)| a - b));
                 let denom = dp.norm_squared();
                 if denom > 0.0 {
@@ -194,7 +203,7 @@ pub(crate) fn correct(
             }
             None if fresh => return None,
             None => {
-                let (x, j) = flow.endpoint_jacobian(x0, &p, t)?;
+                let (x, j) = jacobian(&p)?;
                 r = residual(&x);
                 jac = j;
                 fresh = true;
@@ -204,8 +213,8 @@ pub(crate) fn correct(
     None
 }
 
-/// Shooting on `x(t; p0) = goal` from `p_init` by continuation in the
-/// goal: the goal moves along the segment from `from` (by default the
+/// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
+/// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
 /// point `p_init` reaches) to `goal`, each stage corrected by Newton's
 /// method ([`correct`]) from the last costate, the stage length doubled
 /// after a success and halved after a failure. The root and its residual
@@ -218,10 +227,9 @@ pub(crate) fn shoot(
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
 ) -> Option<(Vec<f64>, f64)> {
-    let n = flow.n();
     let from = match from {
         Some(f) => f.to_vec(),
-        None => flow.endpoint(x0, p_init, t)?[..n].to_vec(),
+        None => flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(),
     };
     let stage_tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     let mut p = p_init.to_vec();
@@ -401,6 +409,49 @@ pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Opt
     let (a, rhs) = transport_rows(flow, x0, u)?;
     let sol = min_norm_solve(a.clone(), &rhs, 1e-14)?;
     sol.iter().all(|v| v.is_finite()).then_some(sol)
+}
+
+/// The start of the problem projected on the Heisenberg quotient
+/// `g / span(a_4, ..)`, for a system in chained form: there the
+/// coordinates `(x_1, x_2, x_3)` are those of the quotient, with
+/// `x_3' = x_2 u_1`, so that the Brockett coordinate `z' = x_1 u_2 -
+/// x_2 u_1` of the same planar curve changes by `Delta(x_1 x_2) - 2 Delta
+/// x_3`; Dido's arc to that goal gives `mu_1, mu_2` (its initial velocity)
+/// and `mu_3 = omega / c` (its turning rate `omega`, `[a_1, a_2] = c
+/// a_3`), the higher momenta zero. With `mu_(>= 4) = 0` the Lie–Poisson
+/// equation keeps them zero and `mu_3` constant: the start is an exact
+/// extremal reaching the goal's `(x_1, x_2, x_3)`, only the higher
+/// coordinates left to the continuation.
+pub(crate) fn heisenberg_start(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+) -> Option<Vec<f64>> {
+    let c = flow.chained()?;
+    let dz = goal[0] * goal[1] - x0[0] * x0[1] - 2.0 * (goal[2] - x0[2]);
+    let arc = super::heisenberg::dido(&[x0[0], x0[1], 0.0], &[goal[0], goal[1], dz], t);
+    let (s, co) = arc.heading.sin_cos();
+    let mut mu = vec![0.0; flow.d()];
+    mu[0] = arc.speed * co;
+    mu[1] = arc.speed * s;
+    mu[2] = arc.omega / c;
+    let mut p = flow.costate_of(x0, &mu);
+    if !p.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    // The tower of quotients: the quotient of chained form by its top
+    // coordinate fields `a_(m+1), ..` is chained form on the first `m`
+    // coordinates, and an extremal of the quotient is one of the whole
+    // with `mu_(m+1) = .. = 0`, i.e. `p_(m+1) = .. = 0` (`a_j` is a
+    // multiple of `d_j` for `j >= 3`); so the quotients on `m = 4, ..,
+    // n - 1` coordinates are solved in turn (shooting on `p_1..p_m`, each
+    // from the last), the whole left to the caller's shooting.
+    let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
+    for m in 4..goal.len() {
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol)?.0;
+    }
+    Some(p)
 }
 
 /// The deterministic starts besides the fitted one: the costate whose
