@@ -1,7 +1,8 @@
 //! Criterion benches of minimum-energy steering ([`OptimalSteerer`]).
 //!
-//! For `brockett` (closed form), `rigid-body`, `chained:4` and the
-//! `kinematic-car` (chained inputs), a fixed set of random pairs
+//! For `brockett` (closed form), `rigid-body`, `chained:4`, the
+//! `kinematic-car` (chained inputs) and `chained:5`, the random pairs of
+//! `lie bench`
 //! ([`SeededRng`] from a fixed state; `[-1, 1]^n`, `[-0.5, 0.5]^n` for the
 //! car; pairs whose shooting does not converge are left out and counted):
 //!
@@ -10,9 +11,9 @@
 //! - `exact-steering/<system>`: the same-process baseline, one
 //!   [`Steerer::steer`] on the same pairs.
 //!
-//! The setup (stderr) prints, per system, the worst endpoint error and the
-//! median energy ratio of the minimum-energy controls to the exact
-//! steering's at the same horizon.
+//! The setup (stderr) prints, per system, the pairs solved, the worst
+//! endpoint error, the median energies of both controls at the same
+//! horizon and the median of their per-pair ratio.
 //!
 //! `cargo bench -p lie-systems --bench optimal -- --warm-up-time 1 --measurement-time 3`
 
@@ -25,7 +26,7 @@ use lie_systems::{
 };
 
 /// Pairs per system.
-const PAIRS: usize = 10;
+const PAIRS: usize = 20;
 
 fn systems() -> Vec<(&'static str, Box<dyn ControlSystem>, f64)> {
     vec![
@@ -37,6 +38,7 @@ fn systems() -> Vec<(&'static str, Box<dyn ControlSystem>, f64)> {
             Box::new(KinematicCar::new(1.0).expect("wheelbase 1")),
             0.5,
         ),
+        ("chained:5", Box::new(Chained::new(5).expect("n = 5")), 1.0),
     ]
 }
 
@@ -60,7 +62,7 @@ fn optimal(c: &mut Criterion) {
         let opt = OptimalSteerer::new(sys).expect("a nilpotent system");
         let exact = Steerer::new(sys).expect("a nilpotent system");
         let mut worst = 0.0f64;
-        let mut ratios = Vec::new();
+        let (mut ratios, mut costs, mut base_costs) = (Vec::new(), Vec::new(), Vec::new());
         let mut solved = Vec::new();
         for (x0, x1) in &pairs {
             let Ok(o) = opt.steer(x0, x1, &opts) else {
@@ -71,17 +73,25 @@ fn optimal(c: &mut Criterion) {
                 .steer(x0, x1, &SteerOptions::default())
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             worst = worst.max(o.error);
-            ratios.push(o.cost / (control_energy(&e.controls) * e.controls.total_time()));
+            let base = control_energy(&e.controls) * e.controls.total_time();
+            ratios.push(o.cost / base);
+            costs.push(o.cost);
+            base_costs.push(base);
         }
         if solved.is_empty() {
             eprintln!("{name}: no pair solved");
             continue;
         }
-        ratios.sort_by(|a, b| a.total_cmp(b));
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(|a, b| a.total_cmp(b));
+            v[v.len() / 2]
+        };
         eprintln!(
-            "{name}: {} of {PAIRS} solved, worst endpoint error {worst:.2e}, median energy ratio optimal / exact steering {:.4}",
+            "{name}: {} of {PAIRS} solved, worst endpoint error {worst:.2e}, median energy optimal {:.4} vs exact steering {:.4}, median ratio {:.4}",
             solved.len(),
-            ratios[ratios.len() / 2]
+            median(costs),
+            median(base_costs),
+            median(ratios)
         );
         let pairs = solved;
         let count = pairs.len();
