@@ -124,7 +124,7 @@ where
 const CORRECTOR_ITERATIONS: usize = 12;
 
 /// The relative accuracy of the intermediate stages of [`shoot`].
-const STAGE_TOLERANCE: f64 = 1e-7;
+const STAGE_TOLERANCE: f64 = 1e-4;
 
 /// Stages of [`shoot`] before it gives up.
 const MAX_STAGES: usize = 48;
@@ -440,6 +440,9 @@ pub(crate) fn heisenberg_start(
     if !p.iter().all(|v| v.is_finite()) {
         return None;
     }
+    // `a_j` is a multiple of `d_j` for `j >= 3`: `mu_j = 0` is `p_j = 0`,
+    // set exactly (not to the rounding of the least squares).
+    p[3..].iter_mut().for_each(|v| *v = 0.0);
     // The tower of quotients: the quotient of chained form by its top
     // coordinate fields `a_(m+1), ..` is chained form on the first `m`
     // coordinates, and an extremal of the quotient is one of the whole
@@ -487,4 +490,57 @@ pub(crate) fn other_starts(
         out.push(flow.costate_of(x0, &mu));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Chained;
+    use crate::system::{ControlSystem, Exact};
+    use proptest::prelude::*;
+
+    fn flow(n: usize) -> HamiltonianFlow {
+        let c = Chained::new(n).unwrap();
+        match c.exact() {
+            Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+            _ => unreachable!("chained form is a Lie system"),
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+
+        /// Dido's arc on the Heisenberg quotient is an exact extremal of
+        /// chained:4 with `p_4 = 0` (so `mu_4 = 0` along it) that reaches
+        /// the goal's first three coordinates.
+        #[test]
+        fn the_heisenberg_start_reaches_the_quotient_goal(
+            x0 in prop::collection::vec(-1.0..1.0f64, 4),
+            x1 in prop::collection::vec(-1.0..1.0f64, 4),
+            t in 0.5..2.0f64,
+        ) {
+            let f = flow(4);
+            let p = heisenberg_start(&f, &x0, &x1, t).unwrap();
+            prop_assert_eq!(p[3], 0.0);
+            let z = f.endpoint(&x0, &p, t).unwrap();
+            for l in 0..3 {
+                prop_assert!((z[l] - x1[l]).abs() < 1e-8 * (1.0 + x1[l].abs()), "{:?} vs {:?}", z, x1);
+            }
+            prop_assert!(z[4 + 3].abs() < 1e-12, "p_4 stays zero: {}", z[4 + 3]);
+        }
+    }
+
+    /// The tower of quotients on chained:5: the start returned reaches the
+    /// goal's first four coordinates with `p_5 = 0`.
+    #[test]
+    fn the_tower_reaches_the_quotient_goal() {
+        let f = flow(5);
+        let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
+        let p = heisenberg_start(&f, &x0, &x1, 1.0).unwrap();
+        assert_eq!(p[4], 0.0);
+        let z = f.endpoint(&x0, &p, 1.0).unwrap();
+        for l in 0..4 {
+            assert!((z[l] - x1[l]).abs() < 1e-3, "{z:?} vs {x1:?}");
+        }
+    }
 }

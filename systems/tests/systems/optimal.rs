@@ -24,6 +24,7 @@
 //!   controls, Newton on its KKT system, Richardson's extrapolation in the
 //!   segment count): never above any `J_N`, at most `1 + 1e-6` times the
 //!   extrapolated limit (rigid body, car).
+//! - Chained form (chained:4, the car) converges on random pairs.
 //! - Local optimality: `verified` on random pairs; the abnormal extremal
 //!   of the Engel-type `chained:4` (`b1 = 0`) is reported as abnormal.
 //! - Bad input: `T <= 0` or not finite, non-finite or wrong-length
@@ -271,6 +272,29 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
             );
         }
         assert!(solved > 0, "{}: no pair solved", sys.name());
+    }
+}
+
+/// Chained form (chained:4, the car) converges on random pairs: the
+/// Heisenberg start carried up the tower of quotients, then the
+/// continuation.
+#[test]
+fn chained_form_converges_on_random_pairs() {
+    let mut rng = SeededRng::new(29);
+    for (sys, r, count) in [(&*C4 as &dyn ControlSystem, 1.0, 4), (&*CAR, 0.5, 2)] {
+        let s = OptimalSteerer::new(sys).unwrap();
+        let opts = OptimalOptions {
+            check_local: false,
+            ..OptimalOptions::default()
+        };
+        for _ in 0..count {
+            let (x0, x1) = points(&mut rng, sys.state_names().len(), r);
+            let res = s
+                .steer(&x0, &x1, &opts)
+                .unwrap_or_else(|e| panic!("{}: {e}", sys.name()));
+            assert!(res.error < EXACT_TOL, "{}: {}", sys.name(), res.error);
+            assert!(res.cost <= res.baseline_cost.unwrap() * (1.0 + 1e-9));
+        }
     }
 }
 
