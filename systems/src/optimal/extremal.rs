@@ -168,6 +168,66 @@ impl HamiltonianFlow {
         self.chained
     }
 
+    /// An upper bound of `|x_c(t) - x0_c|` over the curves from `x0` of
+    /// length `int |u| <= s_max` (so over the controls of energy at most
+    /// `s_max^2 / T`), or infinity when an input field depends on `x_c`.
+    ///
+    /// With `R(s)` the largest excursion `|x_l - x0_l|`, `l != c`, after
+    /// the length `s`, `|x_l'| <= |u| A_l(R)`, `A_l(R)^2 = sum_i
+    /// M_il(R)^2`, `M_il` the majorant of `X_i^l` (absolute coefficients at
+    /// `|x0_j| + R`), increasing in `R`: on a step `h` with a trial bound
+    /// `R^` of `R`, accepted when `R + h A(R^) <= R^` (`A = max_(l != c)
+    /// A_l`), `R` grows by at most `h A(R^)` and `x_c` moves by at most
+    /// `h A_c(R^)`.
+    pub(crate) fn reachable(&self, x0: &[f64], c: usize, s_max: f64) -> f64 {
+        let xc = self.x[c];
+        if self.fields.iter().flatten().any(|f| f.contains_var(xc)) {
+            return f64::INFINITY;
+        }
+        let index: HashMap<Var, usize> = self.x.iter().enumerate().map(|(i, &v)| (v, i)).collect();
+        let majorant = |f: &Poly, r: f64| -> f64 {
+            f.terms()
+                .map(|(m, a)| {
+                    m.pairs().iter().fold(a.to_f64().abs(), |acc, &(v, e)| {
+                        acc * (x0[index[&v]].abs() + r).powi(e as i32)
+                    })
+                })
+                .sum()
+        };
+        let rate = |l: usize, r: f64| -> f64 {
+            self.fields
+                .iter()
+                .map(|f| majorant(&f[l], r).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let spread = |r: f64| {
+            (0..self.n)
+                .filter(|&l| l != c)
+                .fold(0.0f64, |m, l| m.max(rate(l, r)))
+        };
+        let (mut s, mut r, mut moved) = (0.0f64, 0.0f64, 0.0f64);
+        let mut h = s_max / 64.0;
+        let mut steps = 0;
+        while s < s_max {
+            steps += 1;
+            if steps > 10_000 || h.is_nan() || h <= 0.0 {
+                return f64::INFINITY;
+            }
+            let h_now = h.min(s_max - s);
+            let hat = r + 2.0 * h_now * spread(r) + 1e-300;
+            let grow = h_now * spread(hat);
+            if r + grow > hat {
+                h /= 2.0;
+                continue;
+            }
+            moved += h_now * rate(c, hat);
+            r += grow;
+            s += h_now;
+        }
+        moved
+    }
+
     /// The algebra dimension (the momentum's length).
     pub(crate) fn d(&self) -> usize {
         self.basis.len()
@@ -412,4 +472,37 @@ pub fn control_energy(controls: &Controls) -> f64 {
         }
     }
     total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::RigidBody;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+
+        /// Along rigid-body extremals (any curve would do) `theta` moves
+        /// by no more than [`HamiltonianFlow::reachable`] at the curve's
+        /// length `T |u|`, which is not a vacuous bound.
+        #[test]
+        fn theta_stays_within_reach(
+            x0 in prop::collection::vec(-1.0..1.0f64, 3),
+            p0 in prop::collection::vec(-3.0..3.0f64, 3),
+        ) {
+            let rb = RigidBody::new();
+            let flow = HamiltonianFlow::new(rb.lie_system());
+            let t = 1.0;
+            let z = flow.endpoint(&x0, &p0, t).unwrap();
+            let mu = flow.momentum(&x0, &p0);
+            let length = t * (mu[0] * mu[0] + mu[1] * mu[1]).sqrt();
+            let reach = flow.reachable(&x0, 2, length);
+            prop_assert!((z[2] - x0[2]).abs() <= reach * (1.0 + 1e-12), "{} > {reach}", (z[2] - x0[2]).abs());
+            prop_assert!(reach.is_finite());
+            // The first coordinate is moved by the second field's third
+            // component: no bound through it.
+            prop_assert_eq!(flow.reachable(&x0, 0, length), f64::INFINITY);
+        }
+    }
 }

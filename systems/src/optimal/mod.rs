@@ -196,8 +196,13 @@ pub struct OptimalResult {
 /// the first pass reused) correct the goal to rounding.
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
-/// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal nearest `x0`, and the
-/// cheapest is kept. The Brockett integrator is solved in closed form
+/// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal
+/// nearest `x0`, and the cheapest is kept; a lift is skipped when no curve
+/// as short as the best extremal so far (`int |u| = sqrt(T cost)`) reaches
+/// it, by a majorant of the input fields' components (the periodic
+/// coordinate's rate bounded in terms of the excursion of the others, the
+/// excursion by its own rate; the bound needs fields that do not depend on
+/// the periodic coordinate). The Brockett integrator is solved in closed form
 /// (Dido's problem, circular arcs: below).
 ///
 /// # Local optimality
@@ -469,6 +474,17 @@ impl<'a> OptimalSteerer<'a> {
         // the others.
         let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
         for goal in &goals {
+            // A lift out of reach of the curves as short as the best
+            // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
+            if let Some((cost, _, _)) = &best {
+                let s_max = (t * cost).sqrt();
+                let out_of_reach = periodic
+                    .iter()
+                    .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
+                if out_of_reach {
+                    continue;
+                }
+            }
             let scale = 1.0 + max_abs(goal);
             let tol = 1e-13 * scale;
             let reaches = base_end.as_ref().is_some_and(|e| {
