@@ -33,6 +33,12 @@ const SHOOTING_TOLERANCE: f64 = 1e-11;
 /// momentum).
 const SHOOTING_STEPS: usize = 120;
 
+/// Steps of the returned extremal: an extremal the shooting integrates in
+/// [`SHOOTING_STEPS`] steps takes about eight times as many at degree
+/// [`CONTROL_DEGREE`] to rounding (the step scales as the tolerance to
+/// the power one over the degree: `1e-16^(1/10) / 1e-11^(1/16)`).
+const CONTROL_STEPS: usize = 10 * SHOOTING_STEPS;
+
 /// The Hamiltonian flow of the normal extremals of a Lie system.
 #[derive(Debug)]
 pub(crate) struct HamiltonianFlow {
@@ -132,7 +138,8 @@ impl HamiltonianFlow {
         let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
-        let ode = TaylorOde::new(&vars, &rhs, &u, CONTROL_DEGREE);
+        let ode =
+            TaylorOde::new(&vars, &rhs, &u, CONTROL_DEGREE).with_tolerance(1e-16, CONTROL_STEPS);
         let coarse = TaylorOde::new(&vars, &rhs, &u, ORDER)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let variational = variational_equations(&vars, &rhs, n)

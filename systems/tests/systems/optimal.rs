@@ -230,8 +230,8 @@ fn brockett_is_dido_in_closed_form_and_by_shooting() {
 fn nilpotent_systems_satisfy_the_first_order_conditions() {
     // One pair per system (the solves are the slow part of this suite in
     // a debug build); the shooting does not converge on every pair of
-    // chained:5 (about half in [-1, 1]^5), so a failure must be the typed
-    // error, and the pair of each system here must be solved.
+    // chained:5 (2 of the 20 bench pairs in [-1, 1]^5), so a failure must
+    // be the typed error, and the pair of each system here must be solved.
     let systems: [(&dyn ControlSystem, f64); 3] = [(&*RB, 0.8), (&*C4, 0.5), (&*CAR, 0.5)];
     let mut rng = SeededRng::new(11);
     for (sys, r) in systems {
