@@ -126,8 +126,9 @@ const CORRECTOR_ITERATIONS: usize = 12;
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
-/// Stages of [`shoot`] before it gives up.
-const MAX_STAGES: usize = 48;
+/// Stages of [`shoot`] before it gives up (a hard stretch of the path
+/// can hold the stage at `1e-3` of it for a while).
+const MAX_STAGES: usize = 200;
 
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
