@@ -127,7 +127,7 @@ const CORRECTOR_ITERATIONS: usize = 12;
 const STAGE_TOLERANCE: f64 = 1e-4;
 
 /// Stages of [`shoot`] before it gives up (a hard stretch of the path
-/// can hold the stage at `1e-3` of it for a while).
+/// can hold the stage at its smallest, `1 / 512` of it, for a while).
 const MAX_STAGES: usize = 200;
 
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
