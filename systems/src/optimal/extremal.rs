@@ -15,9 +15,14 @@ use super::taylor::{TaylorOde, TaylorStep};
 use crate::lie_system::LieSystem;
 use crate::{ControlSegment, Controls, Input, InputKind};
 
-/// The series degree of the extremal flow (and of the controls it hands
-/// back on each segment).
+/// The series degree of the extremal flow inside the shooting.
 pub(crate) const ORDER: usize = 16;
+
+/// The series degree of the returned extremal, integrated to rounding:
+/// the degree of the polynomial controls it hands back on each segment
+/// (lower than [`ORDER`], so that their exact propagation, whose
+/// Wei–Norman propagator is derived per degree, stays cheap).
+const CONTROL_DEGREE: usize = 10;
 
 /// The relative accuracy of the flow inside the shooting (the endpoint
 /// map and its Jacobian); the returned extremal is integrated to rounding
@@ -27,6 +32,12 @@ const SHOOTING_TOLERANCE: f64 = 1e-11;
 /// Steps beyond which the shooting abandons an iterate (a runaway
 /// momentum).
 const SHOOTING_STEPS: usize = 120;
+
+/// Steps of the returned extremal: an extremal the shooting integrates in
+/// [`SHOOTING_STEPS`] steps takes about eight times as many at degree
+/// [`CONTROL_DEGREE`] to rounding (the step scales as the tolerance to
+/// the power one over the degree: `1e-16^(1/10) / 1e-11^(1/16)`).
+const CONTROL_STEPS: usize = 10 * SHOOTING_STEPS;
 
 /// The Hamiltonian flow of the normal extremals of a Lie system.
 #[derive(Debug)]
@@ -48,6 +59,33 @@ pub(crate) struct HamiltonianFlow {
     /// The flow with its variational equations in the initial costate:
     /// `(x, p, W)`, `W = d(x, p)/dp0` (`2n x n`, row-major), `W' = DF W`.
     variational: TaylorOde,
+    /// For a system in chained form (`X_1 = d_1 + x_2 d_3 + .. +
+    /// x_(n-1) d_n`, `X_2 = d_2`), the structure constant `c` of
+    /// `[a_1, a_2] = c a_3`.
+    chained: Option<f64>,
+}
+
+/// `Some(c)` when `system` is in chained form with `[a_1, a_2] = c a_3`
+/// (see [`HamiltonianFlow`]).
+fn chained_form(system: &LieSystem, x: &[Var], fields: &[Vec<Poly>]) -> Option<f64> {
+    let n = x.len();
+    if fields.len() != 2 || n < 3 {
+        return None;
+    }
+    let first = (0..n).all(|l| {
+        fields[0][l]
+            == match l {
+                0 => Poly::one(),
+                1 => Poly::zero(),
+                _ => Poly::var(x[l - 1]),
+            }
+    });
+    let second = (0..n).all(|l| fields[1][l] == if l == 1 { Poly::one() } else { Poly::zero() });
+    let alg = system.algebra();
+    let d = alg.dim();
+    let only_third = (0..d).all(|b| b == 2 || alg.structure_constant(0, 1, b).to_f64() == 0.0);
+    let c = alg.structure_constant(0, 1, 2).to_f64();
+    (first && second && only_third && c != 0.0).then_some(c)
 }
 
 /// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
@@ -100,13 +138,15 @@ impl HamiltonianFlow {
         let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
-        let ode = TaylorOde::new(&vars, &rhs, &u, ORDER);
-        let coarse = ode
-            .clone()
+        let ode =
+            TaylorOde::new(&vars, &rhs, &u, CONTROL_DEGREE).with_tolerance(1e-16, CONTROL_STEPS);
+        let coarse = TaylorOde::new(&vars, &rhs, &u, ORDER)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let variational = variational_equations(&vars, &rhs, n)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let chained = chained_form(system, &x, &fields);
         HamiltonianFlow {
+            chained,
             n,
             k,
             x,
@@ -128,6 +168,71 @@ impl HamiltonianFlow {
     /// The number of inputs.
     pub(crate) fn k(&self) -> usize {
         self.k
+    }
+
+    /// `Some(c)` for a system in chained form, `[a_1, a_2] = c a_3`.
+    pub(crate) fn chained(&self) -> Option<f64> {
+        self.chained
+    }
+
+    /// An upper bound of `|x_c(t) - x0_c|` over the curves from `x0` of
+    /// length `int |u| <= s_max` (so over the controls of energy at most
+    /// `s_max^2 / T`), or infinity when an input field depends on `x_c`.
+    ///
+    /// With `R(s)` the largest excursion `|x_l - x0_l|`, `l != c`, after
+    /// the length `s`, `|x_l'| <= |u| A_l(R)`, `A_l(R)^2 = sum_i
+    /// M_il(R)^2`, `M_il` the majorant of `X_i^l` (absolute coefficients at
+    /// `|x0_j| + R`), increasing in `R`: on a step `h` with a trial bound
+    /// `R^` of `R`, accepted when `R + h A(R^) <= R^` (`A = max_(l != c)
+    /// A_l`), `R` grows by at most `h A(R^)` and `x_c` moves by at most
+    /// `h A_c(R^)`.
+    pub(crate) fn reachable(&self, x0: &[f64], c: usize, s_max: f64) -> f64 {
+        let xc = self.x[c];
+        if self.fields.iter().flatten().any(|f| f.contains_var(xc)) {
+            return f64::INFINITY;
+        }
+        let index: HashMap<Var, usize> = self.x.iter().enumerate().map(|(i, &v)| (v, i)).collect();
+        let majorant = |f: &Poly, r: f64| -> f64 {
+            f.terms()
+                .map(|(m, a)| {
+                    m.pairs().iter().fold(a.to_f64().abs(), |acc, &(v, e)| {
+                        acc * (x0[index[&v]].abs() + r).powi(e as i32)
+                    })
+                })
+                .sum()
+        };
+        let rate = |l: usize, r: f64| -> f64 {
+            self.fields
+                .iter()
+                .map(|f| majorant(&f[l], r).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let spread = |r: f64| {
+            (0..self.n)
+                .filter(|&l| l != c)
+                .fold(0.0f64, |m, l| m.max(rate(l, r)))
+        };
+        let (mut s, mut r, mut moved) = (0.0f64, 0.0f64, 0.0f64);
+        let mut h = s_max / 64.0;
+        let mut steps = 0;
+        while s < s_max {
+            steps += 1;
+            if steps > 10_000 || h.is_nan() || h <= 0.0 {
+                return f64::INFINITY;
+            }
+            let h_now = h.min(s_max - s);
+            let hat = r + 2.0 * h_now * spread(r) + 1e-300;
+            let grow = h_now * spread(hat);
+            if r + grow > hat {
+                h /= 2.0;
+                continue;
+            }
+            moved += h_now * rate(c, hat);
+            r += grow;
+            s += h_now;
+        }
+        moved
     }
 
     /// The algebra dimension (the momentum's length).
@@ -374,4 +479,37 @@ pub fn control_energy(controls: &Controls) -> f64 {
         }
     }
     total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::RigidBody;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+
+        /// Along rigid-body extremals (any curve would do) `theta` moves
+        /// by no more than [`HamiltonianFlow::reachable`] at the curve's
+        /// length `T |u|`, which is not a vacuous bound.
+        #[test]
+        fn theta_stays_within_reach(
+            x0 in prop::collection::vec(-1.0..1.0f64, 3),
+            p0 in prop::collection::vec(-3.0..3.0f64, 3),
+        ) {
+            let rb = RigidBody::new();
+            let flow = HamiltonianFlow::new(rb.lie_system());
+            let t = 1.0;
+            let z = flow.endpoint(&x0, &p0, t).unwrap();
+            let mu = flow.momentum(&x0, &p0);
+            let length = t * (mu[0] * mu[0] + mu[1] * mu[1]).sqrt();
+            let reach = flow.reachable(&x0, 2, length);
+            prop_assert!((z[2] - x0[2]).abs() <= reach * (1.0 + 1e-12), "{} > {reach}", (z[2] - x0[2]).abs());
+            prop_assert!(reach.is_finite());
+            // The first coordinate is moved by the second field's third
+            // component: no bound through it.
+            prop_assert_eq!(flow.reachable(&x0, 0, length), f64::INFINITY);
+        }
+    }
 }

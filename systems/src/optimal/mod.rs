@@ -25,11 +25,6 @@ use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
 use shooting::max_abs;
 
-/// Relative agreement of two starts' costs on one lift after which the
-/// remaining starts of that lift are skipped (the same extremal found
-/// twice, not above the exact steering's cost).
-const CONFIRMED: f64 = 1e-9;
-
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
 pub struct OptimalOptions {
@@ -164,32 +159,50 @@ pub struct OptimalResult {
 /// # How it is solved
 ///
 /// The Hamiltonian is polynomial, so the flow is integrated by Taylor
-/// series of degree 16 (the coefficients by the recursion of the
-/// polynomial right-hand side), with the variational equations
-/// `W' = DF W`, `W = d(x, p)/dp0`, on the same steps: the Jacobian of the
-/// endpoint map is analytic, not differenced. Inside the shooting the
-/// steps are those of relative accuracy `1e-11`; the returned extremal is
-/// integrated to rounding. Shooting solves `x(T; p0) = x1` by continuation
+/// series (the coefficients by the recursion of the polynomial
+/// right-hand side), with the variational equations `W' = DF W`,
+/// `W = d(x, p)/dp0`, on the same steps: the Jacobian of the endpoint map
+/// is analytic, not differenced. Inside the shooting the series are of
+/// degree 16 and the steps those of relative accuracy `1e-11`; the
+/// returned extremal is integrated to rounding by series of degree 10
+/// (the degree of its polynomial controls, kept low so that their exact
+/// propagation is cheap). Shooting solves `x(T; p0) = x1` by continuation
 /// in the goal: from the point a start reaches, the goal moves along the
 /// segment to `x1`, each stage corrected by Newton's method (the
 /// variational Jacobian, then Broyden updates, steps backtracked), the
 /// stage doubled after a success and halved after a failure. The starts:
-/// the costate fitted by least squares to the controls of the exact
+/// for a system in chained form (`chained:n`, the car), the problem
+/// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
+/// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's
+/// first three coordinates), then the quotients by `span(a_(m+1), ..)`
+/// (chained form on `m` coordinates) solved in turn for `m = 4, .., n - 1`,
+/// each from the last (the tower of quotients); the costate fitted by
+/// least squares to the controls of the exact
 /// steering ([`steer`](crate::steer): `<p(t), X_i(x(t))>` with `p`
 /// transported linearly along its trajectory), the costate of the mean
-/// velocity, and pseudo-random costates on growing scales; a lift stops
-/// after two starts reach the same cost, and when none converged the
-/// continuation runs from `x0` itself. The cheapest converged extremal is
-/// kept. Its controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
-/// polynomial segment
-/// per Taylor step (the series of `u` itself), the endpoint of those
-/// controls is recomputed by the exact propagation (Wei–Norman by
-/// polynomial quadratures and the action), and Newton steps on `p0` with
-/// that exact endpoint correct the goal to rounding.
+/// velocity, and pseudo-random costates on growing scales; the first stage
+/// (Newton the whole way) is abandoned when it has not reduced the
+/// residual four-fold in four steps. A lift stops at the first converged
+/// extremal without a conjugate point on `(0, T]` (a local minimum) that,
+/// on the lift the exact steering reaches, is not above the exact
+/// steering's cost; the further lifts start with the continuation from the
+/// first lift's solution. When no start converged the continuation runs
+/// from `x0` itself. The cheapest converged extremal is kept. Its
+/// controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
+/// polynomial segment per Taylor step (the series of `u` itself), the
+/// endpoint of those controls is recomputed by the exact propagation
+/// (Wei–Norman by polynomial quadratures and the action), and Newton
+/// steps on `p0` with that exact endpoint (the variational Jacobian of
+/// the first pass reused) correct the goal to rounding.
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
-/// lift `x1 + 2 pi k`, `|k| <= lifts`, of the goal nearest `x0`, and the
-/// cheapest is kept. The Brockett integrator is solved in closed form
+/// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal
+/// nearest `x0`, and the cheapest is kept; a lift is skipped when no curve
+/// as short as the best extremal so far (`int |u| = sqrt(T cost)`) reaches
+/// it, by a majorant of the input fields' components (the periodic
+/// coordinate's rate bounded in terms of the excursion of the others, the
+/// excursion by its own rate; the bound needs fields that do not depend on
+/// the periodic coordinate). The Brockett integrator is solved in closed form
 /// (Dido's problem, circular arcs: below).
 ///
 /// # Local optimality
@@ -337,6 +350,7 @@ impl<'a> OptimalSteerer<'a> {
         let scale = 1.0 + max_abs(&lift);
         let mut p = p0;
         let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
+        let mut jacobian = None;
         for it in 0..5 {
             let controls = if self.brockett && opts.closed_form && it == 0 {
                 heisenberg::dido(&z0, &z1, t).controls
@@ -359,7 +373,12 @@ impl<'a> OptimalSteerer<'a> {
             if err <= 1e-14 * scale {
                 break;
             }
-            let Some((_, jac)) = self.flow.endpoint_jacobian(&z0, &p, t) else {
+            // The Jacobian of the first pass serves the later ones (the
+            // corrections are of the order of the flow's accuracy).
+            if jacobian.is_none() {
+                jacobian = self.flow.endpoint_jacobian(&z0, &p, t).map(|(_, j)| j);
+            }
+            let Some(jac) = jacobian.clone() else {
                 break;
             };
             let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {
@@ -435,7 +454,9 @@ impl<'a> OptimalSteerer<'a> {
             goals = goals
                 .iter()
                 .flat_map(|g| {
-                    (-lifts..=lifts).map(move |m| {
+                    // Nearest first: 0, -1, 1, -2, 2, ...
+                    (0..=2 * lifts).map(move |j| {
+                        let m = if j % 2 == 1 { -(j + 1) / 2 } else { j / 2 };
                         let mut g = g.clone();
                         g[c] += two_pi * m as f64;
                         g
@@ -444,11 +465,26 @@ impl<'a> OptimalSteerer<'a> {
                 .collect();
         }
         let fit = base.and_then(|c| shooting::fit_start(&self.flow, z0, c));
+        let bound = base.map(control_energy);
         let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
         let mut converged = 0;
         let mut tried = 0;
         let mut best_err = f64::INFINITY;
+        // The nearest lift first: its solution starts the continuation to
+        // the others.
+        let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
         for goal in &goals {
+            // A lift out of reach of the curves as short as the best
+            // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
+            if let Some((cost, _, _)) = &best {
+                let s_max = (t * cost).sqrt();
+                let out_of_reach = periodic
+                    .iter()
+                    .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
+                if out_of_reach {
+                    continue;
+                }
+            }
             let scale = 1.0 + max_abs(goal);
             let tol = 1e-13 * scale;
             let reaches = base_end.as_ref().is_some_and(|e| {
@@ -456,17 +492,25 @@ impl<'a> OptimalSteerer<'a> {
                     .zip(goal)
                     .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
             });
-            let mut starts = Vec::new();
+            let mut starts: Vec<Vec<f64>> = shooting::heisenberg_start(&self.flow, z0, goal, t)
+                .into_iter()
+                .collect();
             if reaches && let Some(f) = &fit {
                 starts.push(f.clone());
             }
             starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
-            // The lift's cheapest cost so far and whether a second start
-            // confirmed it: then the remaining starts are skipped.
-            let mut lift_best = f64::INFINITY;
-            for s in starts {
+            // Newton from each start, then continuation in the goal (from
+            // a solved lift, then from each start) while none converged; a
+            // lift stops at the first locally optimal extremal not above
+            // the exact steering's cost.
+            let from_solved = solved.clone();
+            let attempts = from_solved
+                .map(|(p, g)| (p, Some(g)))
+                .into_iter()
+                .chain(starts.into_iter().map(|s| (s, None)));
+            for (s, from) in attempts {
                 tried += 1;
-                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, None), tol);
+                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, from.as_deref()), tol);
                 let Some((p, err)) = res else {
                     continue;
                 };
@@ -474,19 +518,16 @@ impl<'a> OptimalSteerer<'a> {
                 converged += 1;
                 let mu = self.flow.momentum(z0, &p);
                 let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                let agree = (cost - lift_best).abs() <= CONFIRMED * lift_best;
-                lift_best = lift_best.min(cost);
                 if best.as_ref().is_none_or(|b| cost < b.0) {
-                    best = Some((cost, p, goal.clone()));
+                    best = Some((cost, p.clone(), goal.clone()));
                 }
-                // Confirmed only once the best so far is not above the
-                // exact steering's cost (its controls bound the optimum).
-                let cheap = base.is_none_or(|c| {
-                    best.as_ref()
-                        .is_some_and(|b| b.0 <= control_energy(c) * (1.0 + 1e-9))
-                });
-                let confirmed = agree && cheap;
-                if confirmed {
+                if solved.is_none() {
+                    solved = Some((p.clone(), goal.clone()));
+                }
+                // The exact steering bounds the optimum on the lift it
+                // reaches; on the others a local minimum ends the search.
+                let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
+                if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
                     break;
                 }
             }

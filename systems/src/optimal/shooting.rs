@@ -124,33 +124,49 @@ where
 const CORRECTOR_ITERATIONS: usize = 12;
 
 /// The relative accuracy of the intermediate stages of [`shoot`].
-const STAGE_TOLERANCE: f64 = 1e-7;
+const STAGE_TOLERANCE: f64 = 1e-4;
 
-/// Stages of [`shoot`] before it gives up.
-const MAX_STAGES: usize = 48;
+/// Stages of [`shoot`] before it gives up (a hard stretch of the path
+/// can hold the stage at its smallest, `1 / 512` of it, for a while).
+const MAX_STAGES: usize = 200;
 
-/// Newton's method on `x(t; p) = goal` from `p`: the Jacobian of the
+/// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
+/// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
+/// Jacobian of the
 /// variational equations, then Broyden's rank-one updates while they keep
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
-/// The root and its residual (max norm) when it fell below `tol`.
-fn correct(
+/// Unless `patient`, a start that has not reduced the residual four-fold
+/// in four steps is abandoned. The root and its residual (max norm) when
+/// it fell below `tol`.
+pub(crate) fn correct(
     flow: &HamiltonianFlow,
     x0: &[f64],
     goal: &[f64],
     t: f64,
     p: &[f64],
     tol: f64,
+    patient: bool,
 ) -> Option<(Vec<f64>, f64)> {
     let n = goal.len();
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let (x, mut jac) = flow.endpoint_jacobian(x0, &p, t)?;
+    let jacobian = |p: &[f64]| {
+        flow.endpoint_jacobian(x0, p, t)
+            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+    };
+    let (x, mut jac) = jacobian(&p)?;
     let mut fresh = true;
     let mut r = residual(&x);
-    for _ in 0..CORRECTOR_ITERATIONS {
+    let err0 = max_abs(&r);
+    for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
+        // Newton that has not gained a factor 4 in four steps is far from
+        // a root: abandoned (the continuation takes smaller stages).
+        if !patient && it == 4 && err > 0.25 * err0 {
+            return None;
+        }
         if err < tol {
             return Some((p, err));
         }
@@ -159,7 +175,10 @@ fn correct(
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..4 {
-            let trial: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - alpha * b).collect();
+            let mut trial = p.clone();
+            for (a, b) in trial.iter_mut().zip(&d) {
+                *a -= alpha * b;
+            }
             if let Some(x) = flow.endpoint(x0, &trial, t) {
                 let rt = residual(&x);
                 if norm2(&rt) < nr {
@@ -172,7 +191,7 @@ fn correct(
         match accepted {
             Some((q, rq, alpha)) => {
                 // Broyden: J += (dr - J dp) dp^T / |dp|^2, dp = -alpha d.
-                let dp = DVector::from_iterator(n, d.iter().map(|v| -alpha * v));
+                let dp = DVector::from_iterator(d.len(), d.iter().map(|v| -alpha * v));
                 let dr = DVector::from_iterator(n, rq.iter().zip(&r).map(|(a, b)| a - b));
                 let denom = dp.norm_squared();
                 if denom > 0.0 {
@@ -185,7 +204,7 @@ fn correct(
             }
             None if fresh => return None,
             None => {
-                let (x, j) = flow.endpoint_jacobian(x0, &p, t)?;
+                let (x, j) = jacobian(&p)?;
                 r = residual(&x);
                 jac = j;
                 fresh = true;
@@ -195,8 +214,8 @@ fn correct(
     None
 }
 
-/// Shooting on `x(t; p0) = goal` from `p_init` by continuation in the
-/// goal: the goal moves along the segment from `from` (by default the
+/// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
+/// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
 /// point `p_init` reaches) to `goal`, each stage corrected by Newton's
 /// method ([`correct`]) from the last costate, the stage length doubled
 /// after a success and halved after a failure. The root and its residual
@@ -209,10 +228,9 @@ pub(crate) fn shoot(
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
 ) -> Option<(Vec<f64>, f64)> {
-    let n = flow.n();
     let from = match from {
         Some(f) => f.to_vec(),
-        None => flow.endpoint(x0, p_init, t)?[..n].to_vec(),
+        None => flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(),
     };
     let stage_tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     let mut p = p_init.to_vec();
@@ -225,7 +243,19 @@ pub(crate) fn shoot(
             .zip(goal)
             .map(|(a, b)| if last { *b } else { a + next * (b - a) })
             .collect();
-        match correct(flow, x0, &g, t, &p, if last { tol } else { stage_tol }) {
+        // The first stage, the whole way at once, is Newton from the start:
+        // abandoned early when it is not converging.
+        let patient = !(last && lambda == 0.0);
+        let cr = correct(
+            flow,
+            x0,
+            &g,
+            t,
+            &p,
+            if last { tol } else { stage_tol },
+            patient,
+        );
+        match cr {
             Some((q, err)) => {
                 if last {
                     return Some((q, err));
@@ -382,6 +412,52 @@ pub(crate) fn fit_start(flow: &HamiltonianFlow, x0: &[f64], u: &Controls) -> Opt
     sol.iter().all(|v| v.is_finite()).then_some(sol)
 }
 
+/// The start of the problem projected on the Heisenberg quotient
+/// `g / span(a_4, ..)`, for a system in chained form: there the
+/// coordinates `(x_1, x_2, x_3)` are those of the quotient, with
+/// `x_3' = x_2 u_1`, so that the Brockett coordinate `z' = x_1 u_2 -
+/// x_2 u_1` of the same planar curve changes by `Delta(x_1 x_2) - 2 Delta
+/// x_3`; Dido's arc to that goal gives `mu_1, mu_2` (its initial velocity)
+/// and `mu_3 = omega / c` (its turning rate `omega`, `[a_1, a_2] = c
+/// a_3`), the higher momenta zero. With `mu_(>= 4) = 0` the Lie–Poisson
+/// equation keeps them zero and `mu_3` constant: the start is an exact
+/// extremal reaching the goal's `(x_1, x_2, x_3)`, only the higher
+/// coordinates left to the continuation.
+pub(crate) fn heisenberg_start(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+) -> Option<Vec<f64>> {
+    let c = flow.chained()?;
+    let dz = goal[0] * goal[1] - x0[0] * x0[1] - 2.0 * (goal[2] - x0[2]);
+    let arc = super::heisenberg::dido(&[x0[0], x0[1], 0.0], &[goal[0], goal[1], dz], t);
+    let (s, co) = arc.heading.sin_cos();
+    let mut mu = vec![0.0; flow.d()];
+    mu[0] = arc.speed * co;
+    mu[1] = arc.speed * s;
+    mu[2] = arc.omega / c;
+    let mut p = flow.costate_of(x0, &mu);
+    if !p.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    // `a_j` is a multiple of `d_j` for `j >= 3`: `mu_j = 0` is `p_j = 0`,
+    // set exactly (not to the rounding of the least squares).
+    p[3..].iter_mut().for_each(|v| *v = 0.0);
+    // The tower of quotients: the quotient of chained form by its top
+    // coordinate fields `a_(m+1), ..` is chained form on the first `m`
+    // coordinates, and an extremal of the quotient is one of the whole
+    // with `mu_(m+1) = .. = 0`, i.e. `p_(m+1) = .. = 0` (`a_j` is a
+    // multiple of `d_j` for `j >= 3`); so the quotients on `m = 4, ..,
+    // n - 1` coordinates are solved in turn (shooting on `p_1..p_m`, each
+    // from the last), the whole left to the caller's shooting.
+    let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
+    for m in 4..goal.len() {
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol)?.0;
+    }
+    Some(p)
+}
+
 /// The deterministic starts besides the fitted one: the costate whose
 /// controls at `t = 0` are the mean velocity of the inputs' coordinates,
 /// then pseudo-random costates on growing scales.
@@ -415,4 +491,57 @@ pub(crate) fn other_starts(
         out.push(flow.costate_of(x0, &mu));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Chained;
+    use crate::system::{ControlSystem, Exact};
+    use proptest::prelude::*;
+
+    fn flow(n: usize) -> HamiltonianFlow {
+        let c = Chained::new(n).unwrap();
+        match c.exact() {
+            Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+            _ => unreachable!("chained form is a Lie system"),
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+
+        /// Dido's arc on the Heisenberg quotient is an exact extremal of
+        /// chained:4 with `p_4 = 0` (so `mu_4 = 0` along it) that reaches
+        /// the goal's first three coordinates.
+        #[test]
+        fn the_heisenberg_start_reaches_the_quotient_goal(
+            x0 in prop::collection::vec(-1.0..1.0f64, 4),
+            x1 in prop::collection::vec(-1.0..1.0f64, 4),
+            t in 0.5..2.0f64,
+        ) {
+            let f = flow(4);
+            let p = heisenberg_start(&f, &x0, &x1, t).unwrap();
+            prop_assert_eq!(p[3], 0.0);
+            let z = f.endpoint(&x0, &p, t).unwrap();
+            for l in 0..3 {
+                prop_assert!((z[l] - x1[l]).abs() < 1e-8 * (1.0 + x1[l].abs()), "{:?} vs {:?}", z, x1);
+            }
+            prop_assert!(z[4 + 3].abs() < 1e-12, "p_4 stays zero: {}", z[4 + 3]);
+        }
+    }
+
+    /// The tower of quotients on chained:5: the start returned reaches the
+    /// goal's first four coordinates with `p_5 = 0`.
+    #[test]
+    fn the_tower_reaches_the_quotient_goal() {
+        let f = flow(5);
+        let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
+        let p = heisenberg_start(&f, &x0, &x1, 1.0).unwrap();
+        assert_eq!(p[4], 0.0);
+        let z = f.endpoint(&x0, &p, 1.0).unwrap();
+        for l in 0..4 {
+            assert!((z[l] - x1[l]).abs() < 1e-3, "{z:?} vs {x1:?}");
+        }
+    }
 }
