@@ -24,6 +24,7 @@
 //! | use `exp`, `sin`, `cos` of variables in polynomials | [`transcendental`] |
 //! | rational functions of variables and `sin`, `cos`, `tan`, `sec`, `exp`, with an exact zero test | [`Expr`], [`parse_expr`] |
 //! | evaluate `atan`, `sqrt`, fractional powers numerically (a `lie_form` inverse) | [`NumericExpr`], [`parse_numeric`] |
+//! | evaluate a spec's expressions as written, or an [`Expr`] without cancellation | [`CompiledNumeric`], [`NumericExpr::from_expr`] |
 //! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
 //! | evaluate elementary-function expressions in `f64` in hot loops | [`CompiledExprs`] |
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
@@ -108,7 +109,7 @@ pub use algebra::{
 pub use arith::{ParseRationalError, Rational, SparseVector, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
-    CompiledExprs, CompiledPolys, Expr, Monomial, NumericExpr, ParseError, Poly, Var, parse_expr,
+    CompiledExprs, CompiledNumeric, CompiledPolys, Expr, Monomial, NumericExpr, ParseError, Poly, Var, parse_expr,
     parse_numeric, parse_poly, poly_map, transcendental,
 };
 pub use resolve::resolve_algebra;

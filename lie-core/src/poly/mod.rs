@@ -21,7 +21,7 @@ mod var;
 
 pub use compiled::{CompiledExprs, CompiledPolys};
 pub use expr::Expr;
-pub use parse::{NumericExpr, ParseError, parse_expr, parse_numeric, parse_poly};
+pub use parse::{CompiledNumeric, NumericExpr, ParseError, parse_expr, parse_numeric, parse_poly};
 pub use polynomial::{Monomial, Poly};
 pub use var::Var;
 pub(crate) use var::is_identifier;

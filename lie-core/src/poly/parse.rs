@@ -634,51 +634,319 @@ pub struct NumericExpr(Node);
 enum Node {
     Const(f64),
     Poly(Poly),
+    /// Input `i` of a [`CompiledNumeric`].
+    Input(usize),
     Neg(Box<Node>),
     Bin(char, Box<Node>, Box<Node>),
     Powi(Box<Node>, i32),
     Func(&'static str, Box<Node>),
 }
 
+impl Node {
+    /// The value, with `poly` the value of a polynomial leaf and `x` the
+    /// inputs.
+    fn eval(&self, x: &[f64], poly: &dyn Fn(&Poly) -> f64) -> f64 {
+        match self {
+            Node::Const(c) => *c,
+            Node::Poly(p) => poly(p),
+            Node::Input(i) => x[*i],
+            Node::Neg(a) => -a.eval(x, poly),
+            Node::Bin(op, a, b) => {
+                let (a, b) = (a.eval(x, poly), b.eval(x, poly));
+                match op {
+                    '+' => a + b,
+                    '-' => a - b,
+                    '*' => a * b,
+                    '/' => a / b,
+                    _ => a.powf(b),
+                }
+            }
+            Node::Powi(a, e) => a.eval(x, poly).powi(*e),
+            Node::Func(f, a) => {
+                let a = a.eval(x, poly);
+                match *f {
+                    "sin" => a.sin(),
+                    "cos" => a.cos(),
+                    "tan" => a.tan(),
+                    "sec" => a.cos().recip(),
+                    "exp" => a.exp(),
+                    "atan" => a.atan(),
+                    _ => a.sqrt(),
+                }
+            }
+        }
+    }
+
+    /// The same tree with every polynomial leaf written out over
+    /// `resolve` (the node of a variable).
+    fn resolve(&self, resolve: &dyn Fn(Var) -> Option<Node>) -> Result<Node, Var> {
+        let b = |a: &Node| a.resolve(resolve).map(Box::new);
+        Ok(match self {
+            Node::Const(_) | Node::Input(_) => self.clone(),
+            Node::Poly(p) => poly_node(p, &|v| resolve(v).ok_or(v))?,
+            Node::Neg(a) => Node::Neg(b(a)?),
+            Node::Bin(op, l, r) => Node::Bin(*op, b(l)?, b(r)?),
+            Node::Powi(a, e) => Node::Powi(b(a)?, *e),
+            Node::Func(f, a) => Node::Func(*f, b(a)?),
+        })
+    }
+}
+
+/// `p` as a tree: the sum of its terms `c * prod v^e`, each variable the
+/// node `leaf(v)`.
+fn poly_node(p: &Poly, leaf: &dyn Fn(Var) -> Result<Node, Var>) -> Result<Node, Var> {
+    let mut sum: Option<Node> = None;
+    for (m, c) in p.sorted_terms() {
+        let mut term: Option<Node> = (!c.is_one() || m.is_one()).then(|| Node::Const(c.to_f64()));
+        for &(v, e) in m.pairs() {
+            let f = leaf(v)?;
+            let f = if e == 1 {
+                f
+            } else {
+                Node::Powi(Box::new(f), e as i32)
+            };
+            term = Some(match term {
+                None => f,
+                Some(t) => Node::Bin('*', Box::new(t), Box::new(f)),
+            });
+        }
+        let term = term.unwrap_or(Node::Const(1.0));
+        sum = Some(match sum {
+            None => term,
+            Some(s) => Node::Bin('+', Box::new(s), Box::new(term)),
+        });
+    }
+    Ok(sum.unwrap_or(Node::Const(0.0)))
+}
+
+/// `p` with `cos(w)^2 = 1 - sin(w)^2` for the atoms `(s, c)` of one base
+/// angle, where that gives fewer terms (the other reduction of
+/// `sin^2 + cos^2 = 1`: no power of `cos(w)` above one).
+fn fewer_terms(p: &Poly, s: Var, c: Var) -> Poly {
+    let one_minus_s2 = &Poly::one() - &Poly::var(s).pow(2);
+    let mut out = Poly::zero();
+    for (m, k) in p.terms() {
+        let e = m.exponent(c);
+        let rest = m.shift(c, -((e - e % 2) as i32)).unwrap_or_else(|| m.clone());
+        let t = Poly::term(k.clone(), rest);
+        out = &out + &(&t * &one_minus_s2.pow(e / 2));
+    }
+    if out.n_terms() < p.n_terms() {
+        out
+    } else {
+        p.clone()
+    }
+}
+
+/// `p` in the form with fewer terms for each base angle
+/// ([`fewer_terms`]).
+fn evaluation_form(p: &Poly) -> Poly {
+    let mut p = p.clone();
+    for v in p.variables() {
+        if let Some((Atom::Cos, x, d)) = parse_scaled_atom(v) {
+            p = fewer_terms(&p, crate::transcendental::scaled_atom(Atom::Sin, x, d), v);
+        }
+    }
+    p
+}
+
 impl NumericExpr {
     /// The value at `values` of the variables `vars` (a variable not in
     /// `vars` is NaN).
     pub fn eval(&self, vars: &[Var], values: &[f64]) -> f64 {
-        fn go(n: &Node, vars: &[Var], values: &[f64]) -> f64 {
-            match n {
-                Node::Const(c) => *c,
-                Node::Poly(p) => p.eval_with(|v| {
-                    vars.iter()
-                        .position(|w| *w == v)
-                        .map_or(f64::NAN, |i| values[i])
-                }),
-                Node::Neg(a) => -go(a, vars, values),
-                Node::Bin(op, a, b) => {
-                    let (a, b) = (go(a, vars, values), go(b, vars, values));
-                    match op {
-                        '+' => a + b,
-                        '-' => a - b,
-                        '*' => a * b,
-                        '/' => a / b,
-                        _ => a.powf(b),
+        self.0.eval(&[], &|p: &Poly| {
+            p.eval_with(|v| {
+                vars.iter()
+                    .position(|w| *w == v)
+                    .map_or(f64::NAN, |i| values[i])
+            })
+        })
+    }
+
+    /// An exact expression ([`Expr`], `N / prod f^k`) in a form for
+    /// evaluation: the canonical numerator keeps at most one power of
+    /// each `sin`, and a difference such as `3 cos(p)^2 - 3` cancels in
+    /// `f64` where `cos(p)` is near one; each polynomial (the numerator
+    /// and each denominator factor) is instead written, for each base
+    /// angle `w`, with `cos(w)^2 = 1 - sin(w)^2` wherever that gives fewer
+    /// terms (`3 cos(p)^2 - 3 = -3 sin(p)^2`), the atoms evaluated as
+    /// `sin(x/d)`, `cos(x/d)`, `exp(±x/d)`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{Expr, NumericExpr, Var};
+    ///
+    /// // Canonically 3 - 3 cos(p)^2, which is 0 in f64 at p = 1e-9.
+    /// let e = Expr::parse("3*sin(p)^2").unwrap();
+    /// let p = [Var::new("p")];
+    /// assert_eq!(e.eval_f64(&p, &[1e-9]).unwrap(), 0.0);
+    /// let exact = 3.0 * 1e-9f64.sin().powi(2);
+    /// let n = NumericExpr::from_expr(&e);
+    /// assert!((n.eval(&p, &[1e-9]) - exact).abs() <= 1e-15 * exact);
+    /// ```
+    pub fn from_expr(e: &Expr) -> NumericExpr {
+        let leaf = |v: Var| -> Result<Node, Var> {
+            let x = |x: Var| Box::new(Node::Poly(Poly::var(x)));
+            Ok(match parse_scaled_atom(v) {
+                None => Node::Poly(Poly::var(v)),
+                Some((kind, x0, d)) => {
+                    let w = if d == 1 {
+                        x(x0)
+                    } else {
+                        Box::new(Node::Bin('/', x(x0), Box::new(Node::Const(f64::from(d)))))
+                    };
+                    match kind {
+                        Atom::Sin => Node::Func("sin", w),
+                        Atom::Cos => Node::Func("cos", w),
+                        Atom::Exp => Node::Func("exp", w),
+                        Atom::ExpNeg => Node::Func("exp", Box::new(Node::Neg(w))),
                     }
                 }
-                Node::Powi(a, e) => go(a, vars, values).powi(*e),
-                Node::Func(f, a) => {
-                    let a = go(a, vars, values);
-                    match *f {
-                        "sin" => a.sin(),
-                        "cos" => a.cos(),
-                        "tan" => a.tan(),
-                        "sec" => a.cos().recip(),
-                        "exp" => a.exp(),
-                        "atan" => a.atan(),
-                        _ => a.sqrt(),
+            })
+        };
+        let tree = |p: &Poly| match poly_node(&evaluation_form(p), &leaf) {
+            Ok(n) => n,
+            Err(_) => unreachable!("every leaf has a node"),
+        };
+        let mut out = tree(e.numerator());
+        for (f, k) in e.denominator_factors() {
+            let f = tree(f);
+            let f = if *k == 1 {
+                f
+            } else {
+                Node::Powi(Box::new(f), *k as i32)
+            };
+            out = Node::Bin('/', Box::new(out), Box::new(f));
+        }
+        NumericExpr(out)
+    }
+}
+
+impl std::fmt::Display for NumericExpr {
+    /// Fully parenthesized, in the syntax [`parse_numeric`] reads.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        fn go(n: &Node, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            match n {
+                Node::Const(c) => write!(f, "{c}"),
+                Node::Poly(p) => write!(f, "({p})"),
+                Node::Input(i) => write!(f, "input{i}"),
+                Node::Neg(a) => {
+                    write!(f, "-(")?;
+                    go(a, f)?;
+                    write!(f, ")")
+                }
+                Node::Bin(op, a, b) => {
+                    write!(f, "(")?;
+                    go(a, f)?;
+                    write!(f, " {op} ")?;
+                    if *op == '^' {
+                        write!(f, "(")?;
                     }
+                    go(b, f)?;
+                    if *op == '^' {
+                        write!(f, ")")?;
+                    }
+                    write!(f, ")")
+                }
+                Node::Powi(a, e) => {
+                    write!(f, "(")?;
+                    go(a, f)?;
+                    write!(f, ")^{e}")
+                }
+                Node::Func(name, a) => {
+                    write!(f, "{name}(")?;
+                    go(a, f)?;
+                    write!(f, ")")
                 }
             }
         }
-        go(&self.0, vars, values)
+        go(&self.0, f)
+    }
+}
+
+/// Numeric expressions ([`NumericExpr`]) in variables `x_1..x_n`, with
+/// named constants, compiled once for `f64` evaluation: every variable is
+/// resolved to its input position or its constant when compiled, and an
+/// evaluation walks the trees as written (no string work, no lookup).
+///
+/// This is how a spec's expressions are evaluated: the fields,
+/// coordinates and feedback as written ([`crate::SystemSpec::written_fields`]),
+/// the inverse, and the derived ones in their evaluation form
+/// ([`NumericExpr::from_expr`]).
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{CompiledNumeric, Var, parse_numeric};
+///
+/// let (x, l) = (Var::new("x"), Var::new("l"));
+/// let e = [parse_numeric("atan(x)/l", None).unwrap(), parse_numeric("x^(1/2)", None).unwrap()];
+/// let c = CompiledNumeric::new(&e, &[x], &[(l, 2.0)]).unwrap();
+/// assert_eq!(c.eval(&[4.0]), vec![4f64.atan() / 2.0, 2.0]);
+/// assert!(CompiledNumeric::new(&e, &[x], &[]).is_err());
+/// ```
+#[derive(Clone, Debug)]
+pub struct CompiledNumeric {
+    outputs: Vec<Node>,
+}
+
+impl CompiledNumeric {
+    /// Compiles `exprs` over the inputs `vars` (in that order), each
+    /// variable of `constants` replaced by its value.
+    ///
+    /// # Errors
+    ///
+    /// [`crate::Error::MissingVariable`] if an expression uses a variable
+    /// that is neither an input nor a constant.
+    pub fn new(
+        exprs: &[NumericExpr],
+        vars: &[Var],
+        constants: &[(Var, f64)],
+    ) -> Result<CompiledNumeric, crate::Error> {
+        let resolve = |v: Var| {
+            vars.iter().position(|w| *w == v).map(Node::Input).or_else(|| {
+                constants
+                    .iter()
+                    .find(|(w, _)| *w == v)
+                    .map(|(_, c)| Node::Const(*c))
+            })
+        };
+        let outputs = exprs
+            .iter()
+            .map(|e| {
+                e.0.resolve(&resolve)
+                    .map_err(|v| crate::Error::MissingVariable {
+                        name: v.name().to_string(),
+                        expression: e.to_string(),
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(CompiledNumeric { outputs })
+    }
+
+    /// The number of outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    /// Evaluates at `x` into `out`.
+    ///
+    /// # Panics
+    ///
+    /// If `x` is shorter than the inputs or `out` than the outputs.
+    pub fn eval_into(&self, x: &[f64], out: &mut [f64]) {
+        let no_poly = |_: &Poly| f64::NAN;
+        for (o, n) in out.iter_mut().zip(&self.outputs) {
+            *o = n.eval(x, &no_poly);
+        }
+    }
+
+    /// Evaluates at `x` (allocating).
+    pub fn eval(&self, x: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.outputs.len()];
+        self.eval_into(x, &mut out);
+        out
     }
 }
 

@@ -20,6 +20,10 @@ use toml::de::DeValue;
 /// parameters, `fields` in the new state `z` (and the parameters);
 /// `inverse` (`x = F^-1(z)`) is a [`NumericExpr`] in `z` and the
 /// parameters, which also reads `atan`, `sqrt` and fractional powers.
+/// The coordinates and the feedback are kept twice: canonical ([`Expr`],
+/// for the exact check) and as written ([`NumericExpr`], for evaluation:
+/// the canonical form of `3 sin(p)^2` is `3 - 3 cos(p)^2`, which cancels
+/// near `p = 0`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LieFormSpec {
     /// The new state coordinate names `z`.
@@ -33,6 +37,10 @@ pub struct LieFormSpec {
     pub feedback: Option<Vec<Vec<Expr>>>,
     /// `inverse[k]` is `x_k = (F^-1)_k(z)`, if given.
     pub inverse: Option<Vec<NumericExpr>>,
+    /// The coordinates as written, for evaluation.
+    pub written_coordinates: Vec<NumericExpr>,
+    /// The feedback as written, for evaluation, if given.
+    pub written_feedback: Option<Vec<Vec<NumericExpr>>>,
     /// Where the table starts: file, line, column.
     pub place: (String, usize, usize),
 }
@@ -58,6 +66,9 @@ pub struct SystemSpec {
     /// `fields[a][i]` is the component `X_a^i` (along `state[i]`), in the
     /// state and the parameters.
     pub fields: Vec<Vec<Expr>>,
+    /// The fields as written, for evaluation (the canonical [`Expr`] may
+    /// cancel in `f64`: it keeps at most one power of each `sin`).
+    pub written_fields: Vec<Vec<NumericExpr>>,
     /// The parameters, in the order declared.
     pub parameters: Vec<SpecParameter>,
     /// The (physical) input names, one per field (default `u1..uk`).
@@ -283,6 +294,7 @@ pub(super) fn parse_system(
         .map(|s| Var::new(s))
         .collect();
     let mut fields = Vec::new();
+    let mut written_fields = Vec::new();
     for (a, f) in src.array(fields_v, "fields")?.iter().enumerate() {
         let comps = src.array(f, "each field")?;
         if comps.len() != state.len() {
@@ -298,9 +310,10 @@ pub(super) fn parse_system(
             ));
         }
         let mut field = Vec::new();
+        let mut written = Vec::new();
         for c in comps {
             let text = src.string(c, "each field component")?;
-            let p = parse_expr(text, Some(&vars)).map_err(|e| {
+            let (p, w) = parse_both(text, &vars).map_err(|e| {
                 src.err_in_string(
                     c.span(),
                     e.column,
@@ -308,8 +321,10 @@ pub(super) fn parse_system(
                 )
             })?;
             field.push(p);
+            written.push(w);
         }
         fields.push(field);
+        written_fields.push(written);
     }
     if fields.is_empty() {
         return Err(src.err(
@@ -398,11 +413,21 @@ pub(super) fn parse_system(
     Ok(SystemSpec {
         state,
         fields,
+        written_fields,
         parameters,
         inputs,
         periodic: periodic_idx,
         domain: intervals,
     })
+}
+
+/// An expression read both ways: canonical ([`parse_expr`]) and as
+/// written ([`parse_numeric`], which reads every text the first does).
+fn parse_both(text: &str, vars: &[Var]) -> Result<(Expr, NumericExpr), crate::ParseError> {
+    Ok((
+        parse_expr(text, Some(vars))?,
+        parse_numeric(text, Some(vars))?,
+    ))
 }
 
 /// An array of `len` expression strings, each read by `parse` (with the
@@ -495,14 +520,16 @@ pub(super) fn parse_lie_form(
         .map(|s| Var::new(s))
         .collect();
     let n_text = format!("the state has {n} coordinates");
-    let coordinates = expr_list(
+    let (coordinates, written_coordinates) = expr_list(
         src,
         need("coordinates", "[...] (z = F(x))")?,
         "coordinates",
         n,
         &n_text,
-        |t| parse_expr(t, Some(&x_vars)),
-    )?;
+        |t| parse_both(t, &x_vars),
+    )?
+    .into_iter()
+    .unzip();
     let fields_v = need("fields", "[[...], ...] (the Lie system in z)")?;
     let fields = src
         .array(fields_v, "lie_form fields")?
@@ -545,12 +572,20 @@ pub(super) fn parse_lie_form(
                         &format!("feedback row {}", i + 1),
                         m,
                         &format!("the lie_form has {m} fields"),
-                        |t| parse_expr(t, Some(&x_vars)),
+                        |t| parse_both(t, &x_vars),
                     )
+                    .map(|r| r.into_iter().unzip::<_, _, Vec<_>, Vec<_>>())
                 })
                 .collect::<Result<Vec<_>, _>>()
         })
         .transpose()?;
+    let (feedback, written_feedback) = match feedback {
+        Some(rows) => {
+            let (b, w): (Vec<_>, Vec<_>) = rows.into_iter().unzip();
+            (Some(b), Some(w))
+        }
+        None => (None, None),
+    };
     let inverse = get("inverse")
         .map(|(_, iv)| {
             expr_list(src, iv, "inverse", n, &n_text, |t| {
@@ -565,6 +600,8 @@ pub(super) fn parse_lie_form(
         fields,
         feedback,
         inverse,
+        written_coordinates,
+        written_feedback,
         place: (src.file.to_string(), line, column),
     })
 }

@@ -222,17 +222,8 @@ impl Feedback for KinematicCar {
     fn from_new(&self, z: &[f64]) -> Result<Vec<f64>, SystemError> {
         self.feedback().from_new(z)
     }
-    /// The spec's feedback written out: the direct integrator evaluates
-    /// it at every step, and the spec's compiled form
-    /// `(3 cos^2(phi) sin(theta) - 3 sin(theta)) / (cos^2(theta) l)`
-    /// cancels near `phi = 0` (relative errors up to `1e-10` where
-    /// `|theta|` nears `pi/2`, enough to cost the direct integration two
-    /// orders of accuracy). A property test checks it against the spec's.
     fn physical_inputs(&self, x: &[f64], b: &[f64]) -> Vec<f64> {
-        let (th, ph) = (x[2], x[3]);
-        let c2 = -3.0 * ph.sin().powi(2) * th.sin() / th.cos().powi(2) / self.l * b[0]
-            + self.l * th.cos().powi(3) * ph.cos().powi(2) * b[1];
-        vec![b[0], c2]
+        self.feedback().physical_inputs(x, b)
     }
     fn domain(&self) -> &Domain {
         self.feedback().domain()

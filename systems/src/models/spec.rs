@@ -4,7 +4,9 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Mutex;
 
-use lie_core::{CompiledExprs, Expr, LieAlgebra, LieFormSpec, NumericExpr, Rational, Spec, Var};
+use lie_core::{
+    CompiledNumeric, Expr, LieAlgebra, LieFormSpec, NumericExpr, Rational, Spec, Var,
+};
 use lie_homogeneous::{HomogeneousError, VectorField, lie_closure};
 use nalgebra::{DMatrix, DVector};
 
@@ -24,8 +26,12 @@ const MAX_CLOSURE: usize = 64;
 ///
 /// # Mathematics
 ///
-/// The right-hand side is compiled from the exact fields ([`Expr`]);
-/// [`ControlSystem::exact`] is
+/// Every expression is evaluated as the spec writes it
+/// ([`CompiledNumeric`]: the fields, the coordinates `F`, a given
+/// feedback and the inverse), and a derived one (the feedback when it is
+/// not given, the Jacobian `DF` for Newton's method) in the evaluation
+/// form of its exact [`Expr`] ([`NumericExpr::from_expr`]); the exact
+/// forms serve the exact checks. [`ControlSystem::exact`] is
 ///
 /// - [`Exact::LieSystem`] when the fields are polynomial and close on a
 ///   nilpotent algebra (solved by Wei–Norman and the action);
@@ -67,7 +73,7 @@ pub struct SpecSystem {
     input_names: Vec<&'static str>,
     domain: Domain,
     n: usize,
-    fields: CompiledExprs,
+    fields: CompiledNumeric,
     exact: SpecExact,
 }
 
@@ -84,13 +90,12 @@ struct LieForm {
     lie: LieSystem,
     n: usize,
     m: usize,
-    coordinates: CompiledExprs,
-    jacobian: CompiledExprs,
-    beta: CompiledExprs,
+    coordinates: CompiledNumeric,
+    jacobian: CompiledNumeric,
+    beta: CompiledNumeric,
     beta_exprs: Vec<Vec<Expr>>,
-    /// The inverse with its variables (`z`, then the parameters) and the
-    /// parameter values.
-    inverse: Option<(Vec<NumericExpr>, Vec<Var>, Vec<f64>)>,
+    /// The inverse, in `z`.
+    inverse: Option<CompiledNumeric>,
     /// States already mapped `(z, x)`: Newton starts from the nearest.
     known: Mutex<Vec<(Vec<f64>, Vec<f64>)>>,
     domain: Domain,
@@ -161,7 +166,8 @@ impl SpecSystem {
                 label.as_deref(),
             );
         }
-        let compiled = CompiledExprs::new(&fields.concat(), &state)?;
+        let constants = constant_values(&values);
+        let compiled = CompiledNumeric::new(&sys.written_fields.concat(), &state, &constants)?;
         let lie = if fields.iter().flatten().all(|c| c.as_poly().is_some()) {
             let vfs: Vec<VectorField> = fields
                 .iter()
@@ -273,6 +279,11 @@ fn not_lie_reason(fields: &[VectorField], e: &SystemError) -> String {
         ),
         _ => format!("its fields give no Lie system ({e})"),
     }
+}
+
+/// The parameter values in `f64`, as [`CompiledNumeric`] takes them.
+fn constant_values(values: &HashMap<Var, Rational>) -> Vec<(Var, f64)> {
+    values.iter().map(|(v, q)| (*v, q.to_f64())).collect()
 }
 
 fn substitute_all(
@@ -450,23 +461,26 @@ impl LieForm {
                 )
             })?,
         };
-        let jac_flat: Vec<Expr> = jac.concat();
-        let inverse = lf.inverse.as_ref().map(|inv| {
-            let mut vars = z.clone();
-            let mut vals = Vec::new();
-            for (v, q) in values {
-                vars.push(*v);
-                vals.push(q.to_f64());
-            }
-            (inv.clone(), vars, vals)
-        });
+        let constants = constant_values(values);
+        let evaluation = |e: &[Vec<Expr>]| -> Vec<NumericExpr> {
+            e.concat().iter().map(NumericExpr::from_expr).collect()
+        };
+        let beta_numeric = match &lf.written_feedback {
+            Some(w) => w.concat(),
+            None => evaluation(&beta),
+        };
+        let inverse = lf
+            .inverse
+            .as_ref()
+            .map(|inv| CompiledNumeric::new(inv, &z, &constants))
+            .transpose()?;
         Ok(LieForm {
             lie,
             n,
             m,
-            coordinates: CompiledExprs::new(&coords, state)?,
-            jacobian: CompiledExprs::new(&jac_flat, state)?,
-            beta: CompiledExprs::new(&beta.concat(), state)?,
+            coordinates: CompiledNumeric::new(&lf.written_coordinates, state, &constants)?,
+            jacobian: CompiledNumeric::new(&evaluation(&jac), state, &constants)?,
+            beta: CompiledNumeric::new(&beta_numeric, state, &constants)?,
             beta_exprs: beta,
             inverse,
             known: Mutex::new(Vec::new()),
@@ -476,10 +490,7 @@ impl LieForm {
     }
 
     fn eval_inverse(&self, z: &[f64]) -> Option<Vec<f64>> {
-        let (inv, vars, params) = self.inverse.as_ref()?;
-        let mut values = z.to_vec();
-        values.extend_from_slice(params);
-        Some(inv.iter().map(|e| e.eval(vars, &values)).collect())
+        Some(self.inverse.as_ref()?.eval(z))
     }
 
     fn remember(&self, z: &[f64], x: &[f64]) {

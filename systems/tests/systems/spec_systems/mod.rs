@@ -36,6 +36,17 @@ static CAR_SPECS: LazyLock<[SpecSystem; 2]> = LazyLock::new(|| {
         build(&t, &wheelbase("2.7")).unwrap(),
     ]
 });
+/// The car specs without their feedback: it is derived.
+static DERIVED_CARS: LazyLock<[SpecSystem; 2]> = LazyLock::new(|| {
+    let t = text("kinematic-car.toml");
+    let start = t.find("feedback = ").unwrap();
+    let end = start + t[start..].find("]]").unwrap() + 2;
+    let without = format!("{}{}", &t[..start], &t[end..]);
+    [
+        build(&without, &[]).unwrap(),
+        build(&without, &wheelbase("2.7")).unwrap(),
+    ]
+});
 static TRAILER: LazyLock<SpecSystem> = LazyLock::new(|| build(&text("trailer.toml"), &[]).unwrap());
 static CARS: LazyLock<[KinematicCar; 2]> = LazyLock::new(|| {
     [
@@ -386,24 +397,36 @@ proptest! {
         }
     }
 
-    /// The car's feedback written out equals its spec's (given in the
-    /// spec, verified exactly) and the paper's (feedback_Kinem_car) for a
-    /// general wheelbase.
+    /// The car's feedback, given in its spec (evaluated as written) or
+    /// derived (evaluated in the form of [`lie_core::NumericExpr::from_expr`]),
+    /// is the paper's (feedback_Kinem_car) for a general wheelbase, entry
+    /// by entry to a relative `4e-15`, also where the steering angle
+    /// nears 0 and the canonical form `(3 cos^2(phi) sin(theta) - 3
+    /// sin(theta)) / (cos^2(theta) l)` cancels.
     #[test]
-    fn the_car_feedback_is_the_specs_and_the_papers(x in car_state(), b in prop::collection::vec(-2.0..2.0f64, 2), which in 0..2usize) {
-        let (car, spec) = (&CARS[which], &CAR_SPECS[which]);
-        let l = car.wheelbase();
-        let ours = car.physical_inputs(&x, &b);
-        let theirs = spec.exact().feedback().unwrap().physical_inputs(&x, &b);
+    fn the_car_feedback_is_the_papers(x in car_state(), digits in -12.0..0.0f64, near in any::<bool>(), which in 0..2usize) {
+        let mut x = x;
+        if near {
+            x[3] = x[3].signum() * 10f64.powf(digits);
+        }
+        let l = CARS[which].wheelbase();
         let (th, ph) = (x[2], x[3]);
+        // beta[i][j]: physical input i, new input j.
         let paper = [
-            b[0],
-            -3.0 * ph.sin().powi(2) * th.sin() / (th.cos().powi(2) * l) * b[0]
-                + l * th.cos().powi(3) * ph.cos().powi(2) * b[1],
+            [1.0, 0.0],
+            [-3.0 * ph.sin().powi(2) * th.sin() / (th.cos().powi(2) * l), l * th.cos().powi(3) * ph.cos().powi(2)],
         ];
-        for k in 0..2 {
-            prop_assert!((ours[k] - theirs[k]).abs() < 1e-13, "{ours:?} vs {theirs:?}");
-            prop_assert!((ours[k] - paper[k]).abs() < 1e-13, "{ours:?} vs {paper:?}");
+        for (name, sys) in [("given", &CAR_SPECS[which]), ("derived", &DERIVED_CARS[which])] {
+            let fb = sys.exact().feedback().unwrap();
+            for j in 0..2 {
+                let mut e = [0.0; 2];
+                e[j] = 1.0;
+                let ours = fb.physical_inputs(&x, &e);
+                for i in 0..2 {
+                    let want: f64 = paper[i][j];
+                    prop_assert!((ours[i] - want).abs() <= 4e-15 * want.abs(), "{name} beta_{}{} at {x:?}: {} vs {want}", i + 1, j + 1, ours[i]);
+                }
+            }
         }
     }
 }
