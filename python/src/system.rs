@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use lie_reduction::Controls as LibControls;
 use lie_systems::{
     ControlSystem, InputKind, Method, OptimalOptions, SimOptions, SteerOptions, SystemError, batch,
-    resolve_system, simulate, steer, steer_optimal,
+    physical_controls, resolve_system, simulate, steer, steer_optimal,
 };
 
 use crate::controls::{Controls, controls_of};
@@ -272,13 +272,18 @@ impl System {
     /// Exact steering from `x_from` to `x_to`: the controls of the
     /// library's exact method (Newton on the endpoint map of polynomial
     /// controls, or a closed form), every `|input|` at most `bound` if one
-    /// is given (met by slowing down in time). The car is steered in
-    /// chained inputs. `optimal=True` gives the minimum-energy controls on
+    /// is given (met by slowing down in time). The car (a system with a
+    /// `lie_form`) is steered in its chained inputs; `inputs="physical"`
+    /// gives the controls in its physical inputs instead (through the
+    /// feedback, as `lie steer --inputs physical`: they reach the goal by
+    /// direct integration; a bound met by the chained inputs does not
+    /// bound the physical ones). `optimal=True` gives the minimum-energy controls on
     /// `[0, horizon]` (default horizon 1): normal extremals of Pontryagin's
     /// principle found by shooting (a closed form for Brockett), reaching
     /// the goal to `1e-10`; not with `bound`; `NoSolutionError` where the
     /// shooting does not converge or the system is not nilpotent.
-    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None))]
+    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None, inputs = None))]
+    #[allow(clippy::too_many_arguments)]
     fn steer(
         &self,
         py: Python<'_>,
@@ -287,7 +292,16 @@ impl System {
         optimal: bool,
         bound: Option<f64>,
         horizon: Option<f64>,
+        inputs: Option<&str>,
     ) -> PyResult<Controls> {
+        let physical = match inputs_of(inputs)? {
+            Some(InputKind::Physical) if optimal => {
+                return Err(Kind::Parameter.err(
+                    "inputs='physical' applies to the exact steering, not to optimal=True",
+                ));
+            }
+            kind => kind == Some(InputKind::Physical),
+        };
         let n = self.dim();
         let a = vector(x_from, "x_from", Some(n))?;
         let b = vector(x_to, "x_to", Some(n))?;
@@ -314,8 +328,17 @@ impl System {
             bound,
             ..SteerOptions::default()
         };
-        let r = py.detach(|| steer(sys, &a, &b, &opts)).map_err(py_err)?;
-        Ok(Controls { c: r.controls })
+        let c = py
+            .detach(|| {
+                let r = steer(sys, &a, &b, &opts)?;
+                if physical {
+                    physical_controls(sys, &a, &r.controls)
+                } else {
+                    Ok(r.controls)
+                }
+            })
+            .map_err(py_err)?;
+        Ok(Controls { c })
     }
 
     fn __repr__(&self) -> String {

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import liesys
-from conftest import assert_json_close
+from conftest import ROOT, assert_json_close
 
 SIMULATIONS = [
     ("rigid-body", [0.1, 0.2, 0.3], "controls-rigid-body.json", "exact", {}),
@@ -63,6 +63,30 @@ def test_steer_equals_cli(cli, name, a, b, bound, params):
     if bound is not None:
         ts = np.linspace(0, c.total_time, 200)
         assert np.max(np.abs(c.sample(ts))) <= bound * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("name,params", [("kinematic-car", {"wheelbase": 2.7}),
+                                         ("examples/systems/trailer.toml", {})])
+def test_steer_in_physical_inputs_reaches_the_goal_directly(cli, name, params):
+    a, b = [0, 0, 0, 0], [1, 0.5, 0.2, 0.1]
+    name = str(ROOT / name) if name.endswith(".toml") else name
+    args = ["steer", name, "--from", "0,0,0,0", "--to", "1,0.5,0.2,0.1", "--inputs", "physical"]
+    if "wheelbase" in params:
+        args += ["--wheelbase", str(params["wheelbase"])]
+    want = cli(*args)
+    sys = liesys.system(name, **params)
+    c = sys.steer(a, b, inputs="physical")
+    assert_json_close(c.to_dict(), want["controls"], rtol=1e-9, atol=1e-12)
+    # The physical equations integrated directly, no feedback applied.
+    _, x = sys.simulate(a, c, method="direct", inputs="physical", samples=4)
+    assert np.max(np.abs(x[-1] - np.asarray(b, float))) < 1e-8
+    # The chained controls are different ones.
+    chained = sys.steer(a, b)
+    assert chained.to_dict() != c.to_dict()
+    with pytest.raises(liesys.ParameterError):
+        sys.steer(a, b, optimal=True, inputs="physical")
+    with pytest.raises(liesys.SpecError):
+        sys.steer(a, b, inputs="newtonian")
 
 
 def energy(c):
