@@ -738,14 +738,27 @@ fn fewer_terms(p: &Poly, s: Var, c: Var) -> Poly {
     }
 }
 
-/// `p` in the form with fewer terms for each base angle
-/// ([`fewer_terms`]).
+/// `p` for evaluation: for each base angle `w` (atoms `s = sin(w)`, `c =
+/// cos(w)`), every exact factor `c^2 - 1` taken out as `-s^2`, the rest in
+/// the form with fewer terms ([`fewer_terms`]).
 fn evaluation_form(p: &Poly) -> Poly {
     let mut p = p.clone();
-    for v in p.variables() {
-        if let Some((Atom::Cos, x, d)) = parse_scaled_atom(v) {
-            p = fewer_terms(&p, crate::transcendental::scaled_atom(Atom::Sin, x, d), v);
+    for c in p.variables() {
+        let Some((Atom::Cos, x, d)) = parse_scaled_atom(c) else {
+            continue;
+        };
+        let s = crate::transcendental::scaled_atom(Atom::Sin, x, d);
+        let c2_minus_1 = &Poly::var(c).pow(2) - &Poly::one();
+        let mut k = 0;
+        while let Some(q) = (p.degree_in(c) >= 2)
+            .then(|| super::expr::div_exact(&p, &c2_minus_1))
+            .flatten()
+        {
+            p = q;
+            k += 1;
         }
+        let minus_s2 = -&Poly::var(s).pow(2);
+        p = &fewer_terms(&p, s, c) * &minus_s2.pow(k);
     }
     p
 }
@@ -766,11 +779,13 @@ impl NumericExpr {
     /// An exact expression ([`Expr`], `N / prod f^k`) in a form for
     /// evaluation: the canonical numerator keeps at most one power of
     /// each `sin`, and a difference such as `3 cos(p)^2 - 3` cancels in
-    /// `f64` where `cos(p)` is near one; each polynomial (the numerator
+    /// `f64` where `cos(p)` is near one. Each polynomial (the numerator
     /// and each denominator factor) is instead written, for each base
-    /// angle `w`, with `cos(w)^2 = 1 - sin(w)^2` wherever that gives fewer
-    /// terms (`3 cos(p)^2 - 3 = -3 sin(p)^2`), the atoms evaluated as
-    /// `sin(x/d)`, `cos(x/d)`, `exp(±x/d)`.
+    /// angle `w`, with every exact factor `cos(w)^2 - 1` taken out as
+    /// `-sin(w)^2` (`3 cos(p)^2 - 3 = -3 sin(p)^2`, found by exact
+    /// division) and the rest with `cos(w)^2 = 1 - sin(w)^2` wherever that
+    /// gives fewer terms; the atoms are evaluated as `sin(x/d)`,
+    /// `cos(x/d)`, `exp(±x/d)`.
     ///
     /// # Examples
     ///
@@ -824,7 +839,8 @@ impl NumericExpr {
 }
 
 impl std::fmt::Display for NumericExpr {
-    /// Fully parenthesized, in the syntax [`parse_numeric`] reads.
+    /// Fully parenthesized, for messages (constants are printed as
+    /// decimals, which the syntax does not read).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         fn go(n: &Node, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
             match n {

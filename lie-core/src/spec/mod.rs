@@ -355,6 +355,9 @@ fields = [["1", "0", "-x2^2"], ["0", "1", "x1^2"]]
         let sys = s.system.unwrap();
         assert_eq!(sys.state, ["x1", "x2", "theta"]);
         assert_eq!(sys.fields[1][2].to_string(), "x1^2");
+        let x = [Var::new("x1"), Var::new("x2"), Var::new("theta")];
+        assert_eq!(sys.written_fields[1][2].eval(&x, &[3.0, 0.0, 0.0]), 9.0);
+        assert_eq!(sys.written_fields.len(), 2);
     }
 
     fn err(text: &str) -> String {
@@ -498,7 +501,21 @@ inverse = ["z1", "z4", "atan(z3)", "atan(l*z2/(1 + z3^2)^(3/2))"]
         let lf = s.lie_form.unwrap();
         assert_eq!(lf.state, ["z1", "z2", "z3", "z4"]);
         assert_eq!(lf.fields[0][2], Expr::parse("z2").unwrap());
-        assert!(lf.feedback.is_none());
+        assert!(lf.feedback.is_none() && lf.written_feedback.is_none());
+        // The coordinates as written: sec(theta)^3 tan(phi) / l.
+        let x = [Var::new("x"), Var::new("y"), Var::new("theta"), Var::new("phi"), Var::new("l")];
+        let f2 = lf.written_coordinates[1].eval(&x, &[0.0, 0.0, 0.0, 1e-300, 2.0]);
+        assert_eq!(f2, 5e-301);
+        let with = Spec::parse(
+            &CAR.replace("inverse =", "feedback = [[\"1\", \"0\"], [\"-3*sin(phi)^2*sec(theta)^2*sin(theta)/l\", \"l*cos(theta)^3*cos(phi)^2\"]]\ninverse ="),
+            "car.toml",
+        )
+        .unwrap()
+        .lie_form
+        .unwrap();
+        let w = with.written_feedback.unwrap();
+        assert_eq!(w[1][1].eval(&x, &[0.0, 0.0, 0.0, 0.0, 2.0]), 2.0);
+        assert_eq!(with.feedback.unwrap()[1][1].to_string(), "cos(phi)^2*cos(theta)^3*l");
         assert_eq!(lf.place, ("car.toml".to_string(), 11, 2));
         let inv = lf.inverse.unwrap();
         let z = [

@@ -12,7 +12,7 @@
 //! - error paths: unknown functions, non-linear arguments, division by an
 //!   expression that is identically zero, each with its column.
 
-use lie_core::{CompiledExprs, Error, Expr, Rational, Var, parse_expr};
+use lie_core::{CompiledExprs, CompiledNumeric, Error, Expr, NumericExpr, Rational, Var, parse_expr};
 use proptest::prelude::*;
 
 fn e(s: &str) -> Expr {
@@ -236,6 +236,49 @@ proptest! {
         let got = n.eval(&vars(), &[t, u]);
         prop_assert!(close(got, want), "{}: {got} vs {want}", tr.text());
     }
+
+    /// The evaluation form of an exact expression
+    /// ([`NumericExpr::from_expr`]) has its value; compiled (with `u` a
+    /// constant) it has the same.
+    #[test]
+    fn the_evaluation_form_has_the_value(tr in tree(), t in -1.2f64..1.2, u in -1.0f64..1.0) {
+        let Some(x) = build(&tr) else { return Ok(()); };
+        let want = x.eval_f64(&vars(), &[t, u]).unwrap();
+        prop_assume!(want.is_finite() && want.abs() < 1e6);
+        let n = NumericExpr::from_expr(&x);
+        let got = n.eval(&vars(), &[t, u]);
+        prop_assert!(close(got, want), "{x}: {got} vs {want}");
+        let c = CompiledNumeric::new(std::slice::from_ref(&n), &[vars()[0]], &[(vars()[1], u)]).unwrap();
+        prop_assert_eq!(c.eval(&[t])[0].to_bits(), got.to_bits());
+    }
+
+    /// `k sin(t)^2 r`, canonically `k (1 - cos(t)^2) r`, is evaluated to
+    /// a relative `1e-14` (beyond the error of `r`'s own evaluation form)
+    /// near `t = 0`, where the canonical form cancels.
+    #[test]
+    fn the_evaluation_form_does_not_cancel(k in 1i64..5, digits in -12.0..-1.0f64, sign in any::<bool>(), r in tree()) {
+        let Some(rest) = build(&r) else { return Ok(()); };
+        let t = if sign { 10f64.powf(digits) } else { -(10f64.powf(digits)) };
+        let u = 0.3;
+        let rv = r.eval(t, u);
+        prop_assume!(rv.is_finite() && rv.abs() > 1e-3 && rv.abs() < 1e3);
+        let rest_got = NumericExpr::from_expr(&rest).eval(&vars(), &[t, u]);
+        let rest_error = (rest_got - rv).abs() / rv.abs();
+        let x = &e(&format!("{k}*sin(t)^2")) * &rest;
+        let want = k as f64 * t.sin().powi(2) * rv;
+        let got = NumericExpr::from_expr(&x).eval(&vars(), &[t, u]);
+        prop_assert!((got - want).abs() <= (1e-14 + 4.0 * rest_error) * want.abs(), "{x}: {got} vs {want} ({rest} within {rest_error:e})");
+    }
+}
+
+#[test]
+fn compiled_numeric_names_a_missing_variable() {
+    let n = lie_core::parse_numeric("atan(x)*l", None).unwrap();
+    let err = CompiledNumeric::new(&[n], &[Var::new("x")], &[]).unwrap_err();
+    assert!(
+        matches!(&err, Error::MissingVariable { name, expression } if name == "l" && expression.contains("atan")),
+        "{err}"
+    );
 }
 
 #[test]

@@ -114,6 +114,13 @@ impl CarGeometry {
 /// The chained coordinates `(x, sec^3(theta) tan(phi) / l, tan(theta), y)`
 /// over any dual-number type (for derivatives by automatic
 /// differentiation).
+///
+/// These are the coordinates of the car spec's `lie_form`
+/// ([`Feedback::to_new`] of [`KinematicCar`] evaluates them from the
+/// spec); they are written out here because a spec evaluates in `f64`
+/// only, while this function also runs over dual numbers (the tests
+/// differentiate it) and on fixed-size arrays in the planner's inner
+/// loop. A test checks that the two agree.
 pub fn chained_coordinates<D: DualNum<Primitive = f64>>(l: f64, x: &[D]) -> [D; 4] {
     let sec = x[2].cos().recip();
     [
