@@ -109,8 +109,8 @@ pub use algebra::{
 pub use arith::{ParseRationalError, Rational, SparseVector, Subspace, linalg};
 pub use error::Error;
 pub use poly::{
-    CompiledExprs, CompiledNumeric, CompiledPolys, Expr, Monomial, NumericExpr, ParseError, Poly, Var, parse_expr,
-    parse_numeric, parse_poly, poly_map, transcendental,
+    CompiledExprs, CompiledNumeric, CompiledPolys, Expr, Monomial, NumericExpr, ParseError, Poly,
+    Var, parse_expr, parse_numeric, parse_poly, poly_map, transcendental,
 };
 pub use resolve::resolve_algebra;
 pub use spec::{LieFormSpec, Spec, SpecInterval, SpecParameter, SystemSpec};

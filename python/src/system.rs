@@ -296,9 +296,8 @@ impl System {
     ) -> PyResult<Controls> {
         let physical = match inputs_of(inputs)? {
             Some(InputKind::Physical) if optimal => {
-                return Err(Kind::Parameter.err(
-                    "inputs='physical' applies to the exact steering, not to optimal=True",
-                ));
+                return Err(Kind::Parameter
+                    .err("inputs='physical' applies to the exact steering, not to optimal=True"));
             }
             kind => kind == Some(InputKind::Physical),
         };

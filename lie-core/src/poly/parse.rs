@@ -727,7 +727,9 @@ fn fewer_terms(p: &Poly, s: Var, c: Var) -> Poly {
     let mut out = Poly::zero();
     for (m, k) in p.terms() {
         let e = m.exponent(c);
-        let rest = m.shift(c, -((e - e % 2) as i32)).unwrap_or_else(|| m.clone());
+        let rest = m
+            .shift(c, -((e - e % 2) as i32))
+            .unwrap_or_else(|| m.clone());
         let t = Poly::term(k.clone(), rest);
         out = &out + &(&t * &one_minus_s2.pow(e / 2));
     }
@@ -921,12 +923,15 @@ impl CompiledNumeric {
         constants: &[(Var, f64)],
     ) -> Result<CompiledNumeric, crate::Error> {
         let resolve = |v: Var| {
-            vars.iter().position(|w| *w == v).map(Node::Input).or_else(|| {
-                constants
-                    .iter()
-                    .find(|(w, _)| *w == v)
-                    .map(|(_, c)| Node::Const(*c))
-            })
+            vars.iter()
+                .position(|w| *w == v)
+                .map(Node::Input)
+                .or_else(|| {
+                    constants
+                        .iter()
+                        .find(|(w, _)| *w == v)
+                        .map(|(_, c)| Node::Const(*c))
+                })
         };
         let outputs = exprs
             .iter()

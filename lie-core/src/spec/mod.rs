@@ -503,7 +503,13 @@ inverse = ["z1", "z4", "atan(z3)", "atan(l*z2/(1 + z3^2)^(3/2))"]
         assert_eq!(lf.fields[0][2], Expr::parse("z2").unwrap());
         assert!(lf.feedback.is_none() && lf.written_feedback.is_none());
         // The coordinates as written: sec(theta)^3 tan(phi) / l.
-        let x = [Var::new("x"), Var::new("y"), Var::new("theta"), Var::new("phi"), Var::new("l")];
+        let x = [
+            Var::new("x"),
+            Var::new("y"),
+            Var::new("theta"),
+            Var::new("phi"),
+            Var::new("l"),
+        ];
         let f2 = lf.written_coordinates[1].eval(&x, &[0.0, 0.0, 0.0, 1e-300, 2.0]);
         assert_eq!(f2, 5e-301);
         let with = Spec::parse(
@@ -515,7 +521,10 @@ inverse = ["z1", "z4", "atan(z3)", "atan(l*z2/(1 + z3^2)^(3/2))"]
         .unwrap();
         let w = with.written_feedback.unwrap();
         assert_eq!(w[1][1].eval(&x, &[0.0, 0.0, 0.0, 0.0, 2.0]), 2.0);
-        assert_eq!(with.feedback.unwrap()[1][1].to_string(), "cos(phi)^2*cos(theta)^3*l");
+        assert_eq!(
+            with.feedback.unwrap()[1][1].to_string(),
+            "cos(phi)^2*cos(theta)^3*l"
+        );
         assert_eq!(lf.place, ("car.toml".to_string(), 11, 2));
         let inv = lf.inverse.unwrap();
         let z = [

@@ -12,7 +12,9 @@
 //! - error paths: unknown functions, non-linear arguments, division by an
 //!   expression that is identically zero, each with its column.
 
-use lie_core::{CompiledExprs, CompiledNumeric, Error, Expr, NumericExpr, Rational, Var, parse_expr};
+use lie_core::{
+    CompiledExprs, CompiledNumeric, Error, Expr, NumericExpr, Rational, Var, parse_expr,
+};
 use proptest::prelude::*;
 
 fn e(s: &str) -> Expr {

@@ -4,9 +4,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Mutex;
 
-use lie_core::{
-    CompiledNumeric, Expr, LieAlgebra, LieFormSpec, NumericExpr, Rational, Spec, Var,
-};
+use lie_core::{CompiledNumeric, Expr, LieAlgebra, LieFormSpec, NumericExpr, Rational, Spec, Var};
 use lie_homogeneous::{HomogeneousError, VectorField, lie_closure};
 use nalgebra::{DMatrix, DVector};
 

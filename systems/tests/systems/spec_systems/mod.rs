@@ -7,8 +7,7 @@ use lie_core::{Rational, Spec, SpecParameter};
 use lie_systems::{
     Brockett, Chained, ControlSystem, Controls, Feedback, InputKind, KinematicCar, Method, NoExact,
     RigidBody, SpecSystem, SteerOptions, SystemError, Unicycle, chained_coordinates,
-    physical_controls, resolve_system,
-    simulate, state_distance, steer,
+    physical_controls, resolve_system, simulate, state_distance, steer,
 };
 use proptest::prelude::*;
 
@@ -117,7 +116,10 @@ fn physical_inputs_of_the_car_spec_match_the_built_in_feedback() {
             let z = fb.to_new(&x).unwrap();
             let written = chained_coordinates(car.wheelbase(), &x);
             for (p, q) in z.iter().zip(&written) {
-                assert!((p - q).abs() <= 1e-15 * (1.0 + q.abs()), "{z:?} vs {written:?}");
+                assert!(
+                    (p - q).abs() <= 1e-15 * (1.0 + q.abs()),
+                    "{z:?} vs {written:?}"
+                );
             }
             let back = fb.from_new(&z).unwrap();
             for (p, q) in back.iter().zip(&x) {
