@@ -65,9 +65,12 @@ def test_steer_equals_cli(cli, name, a, b, bound, params):
         assert np.max(np.abs(c.sample(ts))) <= bound * (1 + 1e-12)
 
 
-@pytest.mark.parametrize("name,params", [("kinematic-car", {"wheelbase": 2.7}),
-                                         ("examples/systems/trailer.toml", {})])
-def test_steer_in_physical_inputs_reaches_the_goal_directly(cli, name, params):
+# The trailer's inverse is Newton's method from the nearest state mapped
+# before, so its pieces depend on what was mapped first: equal to the CLI's
+# only for the car (closed-form inverse).
+@pytest.mark.parametrize("name,params,as_cli", [("kinematic-car", {"wheelbase": 2.7}, True),
+                                                ("examples/systems/trailer.toml", {}, False)])
+def test_steer_in_physical_inputs_reaches_the_goal_directly(cli, name, params, as_cli):
     a, b = [0, 0, 0, 0], [1, 0.5, 0.2, 0.1]
     name = str(ROOT / name) if name.endswith(".toml") else name
     args = ["steer", name, "--from", "0,0,0,0", "--to", "1,0.5,0.2,0.1", "--inputs", "physical"]
@@ -76,7 +79,8 @@ def test_steer_in_physical_inputs_reaches_the_goal_directly(cli, name, params):
     want = cli(*args)
     sys = liesys.system(name, **params)
     c = sys.steer(a, b, inputs="physical")
-    assert_json_close(c.to_dict(), want["controls"], rtol=1e-9, atol=1e-12)
+    if as_cli:
+        assert_json_close(c.to_dict(), want["controls"], rtol=1e-9, atol=1e-12)
     # The physical equations integrated directly, no feedback applied.
     _, x = sys.simulate(a, c, method="direct", inputs="physical", samples=4)
     assert np.max(np.abs(x[-1] - np.asarray(b, float))) < 1e-8
