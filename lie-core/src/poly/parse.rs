@@ -687,7 +687,7 @@ impl Node {
             Node::Neg(a) => Node::Neg(b(a)?),
             Node::Bin(op, l, r) => Node::Bin(*op, b(l)?, b(r)?),
             Node::Powi(a, e) => Node::Powi(b(a)?, *e),
-            Node::Func(f, a) => Node::Func(*f, b(a)?),
+            Node::Func(f, a) => Node::Func(f, b(a)?),
         })
     }
 }
