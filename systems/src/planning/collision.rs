@@ -518,6 +518,21 @@ impl World {
         (best, which)
     }
 
+    /// Whether the disc of radius `r > 0` about `(x, y)` is inside the
+    /// bounds and clear of every obstacle (touching counts as a collision).
+    pub(super) fn disc_is_free(&self, x: f64, y: f64, r: f64) -> bool {
+        if self.bounds.clearance(&[(x, y)]) <= r {
+            return false;
+        }
+        let ball = Ball::new(r);
+        let pose = to_pose(&isometry(x, y, 0.0));
+        self.obstacles.iter().all(|o| {
+            let (oc, orad) = o.circle;
+            (x - oc[0]).hypot(y - oc[1]) > r + orad
+                || query::distance(&pose, &ball, &o.pose, o.shape()).is_ok_and(|d| d.distance > 0.0)
+        })
+    }
+
     /// Whether the footprint at `(x, y, theta)` intersects an obstacle or
     /// leaves the bounds (parry's intersection test, no distances).
     pub fn intersects(&self, x: f64, y: f64, theta: f64) -> bool {

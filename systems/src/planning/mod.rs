@@ -13,6 +13,7 @@
 mod certify;
 mod collision;
 mod error;
+mod lattice;
 mod local;
 mod objective;
 mod planner;

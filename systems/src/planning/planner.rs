@@ -110,8 +110,10 @@ pub struct Planner {
     /// `tan(phi_max)`, `tan(theta_max)`.
     pub(super) tan_phi: f64,
     pub(super) tan_theta: f64,
-    /// Clearances of the start and the goal.
+    /// The smaller of the clearances of the start and the goal.
     pub(super) end_clearance: f64,
+    /// Whether the goal's clearance is below the start's.
+    pub(super) goal_tighter: bool,
 }
 
 /// Clearances above this are not computed exactly (the planner moves
@@ -132,6 +134,7 @@ impl Planner {
         let steerer = LieSystemSteerer::new_chained(car.lie_system())?;
         let world = scene.world();
         let mut end_clearance = f64::INFINITY;
+        let mut goal_tighter = false;
         for (what, x) in [("start", scene.start), ("goal", scene.goal)] {
             let bad = |problem: PoseProblem| PlanError::Pose {
                 what,
@@ -160,6 +163,7 @@ impl Planner {
             if c <= 0.0 || world.intersects(x[0], x[1], x[2]) {
                 return Err(bad(PoseProblem::Collision { obstacle: which }));
             }
+            goal_tighter = c < end_clearance;
             end_clearance = end_clearance.min(c);
         }
         Ok(Planner {
@@ -170,6 +174,7 @@ impl Planner {
             car,
             steerer,
             end_clearance,
+            goal_tighter,
         })
     }
 
@@ -200,6 +205,11 @@ impl Planner {
             z[2].atan(),
             (l * z[1] / (1.0 + z[2] * z[2]).powf(1.5)).atan(),
         ]
+    }
+
+    /// Whether the goal is closer to the obstacles than the start.
+    pub(super) fn goal_is_tighter(&self) -> bool {
+        self.goal_tighter
     }
 
     pub(super) fn margin(&self, opts: &PlanOptions) -> f64 {

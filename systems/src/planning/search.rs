@@ -51,6 +51,10 @@ pub struct PlanOptions {
     pub max_steering_rate: Option<f64>,
     /// Call the progress callback every this many iterations.
     pub progress_every: usize,
+    /// The budget of the lattice search, tried before RRT-Connect: poses
+    /// expanded (`0`: RRT-Connect only). When it is used up (or the search
+    /// is exhausted) RRT-Connect takes over.
+    pub lattice_expansions: usize,
 }
 
 impl PlanOptions {
@@ -75,6 +79,7 @@ impl Default for PlanOptions {
             standstill: Standstill::AtStops,
             max_steering_rate: Some(2.0),
             progress_every: 100,
+            lattice_expansions: 1_500,
         }
     }
 }
@@ -99,7 +104,10 @@ pub struct PlanProgress {
 pub struct PlanStats {
     /// RRT-Connect iterations.
     pub iterations: usize,
-    /// Nodes in the start tree and in the goal tree.
+    /// Poses expanded by the lattice search.
+    pub lattice_expansions: usize,
+    /// Nodes in the start tree (and the lattice search's poses) and in
+    /// the goal tree.
     pub nodes: [usize; 2],
     /// Calls of the exact steering.
     pub steer_calls: usize,
@@ -197,6 +205,7 @@ impl PlanResult {
             "time_limit_hit": self.time_limit_hit,
             "stats": {
                 "iterations": s.iterations,
+                "lattice_expansions": s.lattice_expansions,
                 "nodes": s.nodes,
                 "steer_calls": s.steer_calls,
                 "steer_failures": s.steer_failures,
@@ -322,13 +331,29 @@ impl Planner {
         let mut trees: [Vec<Node>; 2] = [vec![root(sc.start)], vec![root(sc.goal)]];
         let mut found: Option<(usize, usize, Controls)> = None;
         let mut time_limit_hit = false;
-        // The direct connection first.
+        stats.explored = [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]];
+        // The direct connection first, then the lattice search.
+        let mut path = None;
         if let Some(c) = self.connect(&sc.start, &sc.goal, Side::End, Side::End, &ctx, &mut stats) {
-            found = Some((0, 0, c));
+            path = Some((vec![sc.start, sc.goal], vec![c]));
+        } else if opts.lattice_expansions > 0 {
+            // From the tighter end (see `lattice`).
+            let from_goal = self.goal_is_tighter();
+            path = self.lattice(
+                &ctx,
+                &ob,
+                opts.lattice_expansions,
+                from_goal,
+                &out_of_time,
+                &mut stats,
+            );
+        }
+        if path.is_none() && out_of_time() {
+            time_limit_hit = true;
         }
         let every = opts.progress_every.max(1);
         let mut it = 0;
-        while found.is_none() && it < opts.max_iterations {
+        while path.is_none() && !time_limit_hit && found.is_none() && it < opts.max_iterations {
             if out_of_time() {
                 time_limit_hit = true;
                 break;
@@ -396,8 +421,9 @@ impl Planner {
             );
         }
         stats.iterations = it;
-        stats.nodes = [trees[0].len(), trees[1].len()];
-        let mut bbox = [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]];
+        stats.nodes[0] += trees[0].len();
+        stats.nodes[1] += trees[1].len();
+        let mut bbox = stats.explored;
         for n in trees.iter().flatten() {
             for i in 0..2 {
                 bbox[0][i] = bbox[0][i].min(n.x[i]);
@@ -425,29 +451,9 @@ impl Planner {
             stats,
         };
         if let Some((na, nb, conn)) = found {
-            // Waypoints and legs: start tree root..na, the connection, goal
-            // tree nb..root.
-            let mut chain = Vec::new();
-            let mut k = Some(na);
-            while let Some(i) = k {
-                chain.push(i);
-                k = trees[0][i].parent;
-            }
-            chain.reverse();
-            let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| trees[0][i].x).collect();
-            let mut legs: Vec<Controls> = chain[1..]
-                .iter()
-                .map(|&i| trees[0][i].edge.clone().expect("non-root nodes have edges"))
-                .collect();
-            legs.push(conn);
-            let mut k = Some(nb);
-            while let Some(i) = k {
-                way.push(trees[1][i].x);
-                if let Some(e) = &trees[1][i].edge {
-                    legs.push(e.clone());
-                }
-                k = trees[1][i].parent;
-            }
+            path = Some(self.tree_path(&trees, na, nb, conn));
+        }
+        if let Some((mut way, mut legs)) = path {
             result.stats.waypoints[0] = way.len();
             let first = (way.clone(), legs.clone());
             let first_cost = self.cost(&legs, &ob);
@@ -507,6 +513,39 @@ impl Planner {
         Ok(result)
     }
 
+    /// The waypoints and legs of the RRT-Connect path: start tree root..na,
+    /// the connection, goal tree nb..root.
+    fn tree_path(
+        &self,
+        trees: &[Vec<Node>; 2],
+        na: usize,
+        nb: usize,
+        conn: Controls,
+    ) -> (Vec<[f64; 4]>, Vec<Controls>) {
+        let mut chain = Vec::new();
+        let mut k = Some(na);
+        while let Some(i) = k {
+            chain.push(i);
+            k = trees[0][i].parent;
+        }
+        chain.reverse();
+        let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| trees[0][i].x).collect();
+        let mut legs: Vec<Controls> = chain[1..]
+            .iter()
+            .map(|&i| trees[0][i].edge.clone().expect("non-root nodes have edges"))
+            .collect();
+        legs.push(conn);
+        let mut k = Some(nb);
+        while let Some(i) = k {
+            way.push(trees[1][i].x);
+            if let Some(e) = &trees[1][i].edge {
+                legs.push(e.clone());
+            }
+            k = trees[1][i].parent;
+        }
+        (way, legs)
+    }
+
     fn nearest(&self, tree: &[Node], q: &[f64; 4]) -> usize {
         let mut best = (f64::INFINITY, 0);
         for (i, n) in tree.iter().enumerate() {
@@ -554,7 +593,7 @@ impl Planner {
     /// and `after`: the exact steering, or else the exact steering between
     /// the two poses with straight wheels (turned in place at both ends,
     /// where the standstill rule allows).
-    fn connect(
+    pub(super) fn connect(
         &self,
         a: &[f64; 4],
         b: &[f64; 4],
@@ -865,10 +904,10 @@ fn sides(legs: &[Controls], i: usize, j: usize) -> (Side, Side) {
 }
 
 /// What every local path of a plan must satisfy.
-struct Ctx {
-    margin: f64,
-    rate: f64,
-    standstill: Standstill,
+pub(super) struct Ctx {
+    pub(super) margin: f64,
+    pub(super) rate: f64,
+    pub(super) standstill: Standstill,
 }
 
 /// Why an extension added no node.
