@@ -37,6 +37,8 @@ const WEIGHT: f64 = 1.5;
 /// within this distance (m) and heading difference (rad) of the goal.
 const CONNECT_RADIUS: f64 = 6.0;
 const CONNECT_HEADING: f64 = 1.6;
+/// The rate of the steering's swing before a hold, relative to the bound.
+const RATE_FILL: f64 = 0.8;
 /// How much longer the search goes on after the first connection.
 const ANYTIME: usize = 3;
 /// The part of the kinematic heuristic counted (its grid overestimates).
@@ -272,7 +274,13 @@ impl Planner {
     /// full lock either way or straight. A level's `z2` is taken at the
     /// smallest `|theta|` the primitive is predicted to reach, where
     /// `|phi|` is largest.
-    fn primitives(&self, z: &[f64; 4], gear: Side, standstill: Standstill) -> Vec<Primitive> {
+    fn primitives(
+        &self,
+        z: &[f64; 4],
+        gear: Side,
+        standstill: Standstill,
+        rate: f64,
+    ) -> Vec<Primitive> {
         let l = self.scene.car.wheelbase;
         let pm = PHI_FILL * self.scene.limits.phi_max;
         let x = self.physical(z);
@@ -330,7 +338,24 @@ impl Planner {
                     push(sigma, segs, true);
                 }
             } else if !cusp {
-                push(sigma, vec![hold], true);
+                // Rolling: the steering swings to the level at RATE_FILL of
+                // the rate bound, then is held.
+                for phit in [-pm, 0.0, pm] {
+                    let zh = z2(phit, phit, s, REACH);
+                    // The swing at the start's heading.
+                    let q = (1.0 + z[2] * z[2]).powf(1.5);
+                    let dphi = ((l * zh / q).atan() - phi0).abs();
+                    let mut segs = vec![];
+                    if dphi > 1e-6 {
+                        let len = (dphi / (RATE_FILL * rate)).max(MIN_REACH);
+                        segs.push(ControlSegment::constant(
+                            len,
+                            &[s * speed, (zh - z[1]) / len],
+                        ));
+                    }
+                    segs.push(hold.clone());
+                    push(sigma, segs, true);
+                }
             }
         }
         out
@@ -452,7 +477,7 @@ impl Planner {
                     }
                 }
             }
-            for p in self.primitives(&z, gear, ctx.standstill) {
+            for p in self.primitives(&z, gear, ctx.standstill, ctx.rate) {
                 let (sigma, c) = (p.gear, p.controls);
                 if !ctx.standstill.allows(&motions(&c), gear, Side::Unknown) {
                     continue;
@@ -597,7 +622,7 @@ mod tests {
             let gear = [Side::End, Side::Gear(1), Side::Gear(-1)][gear];
             let rule = [Standstill::Anywhere, Standstill::AtStops, Standstill::Never][rule];
             let z = pl.z(&[0.0, 0.0, theta, phi]);
-            let prims = pl.primitives(&z, gear, rule);
+            let prims = pl.primitives(&z, gear, rule, 2.0);
             prop_assert!(prims.len() > 2 * PHI_LEVELS);
             for p in &prims {
                 let m = motions(&p.controls);
