@@ -1,10 +1,10 @@
 //! `lie plan kinematic-car --scene FILE [--svg out.svg] [--seed N]
 //! [--objective balanced|length|cusps|steering] [--cusp-penalty M]
 //! [--standstill anywhere|stops|never] [--max-steering-rate K|none]
-//! [--max-time SECONDS] [--json]`.
+//! [--max-time SECONDS] [--lattice-expansions N] [--json]`.
 //!
-//! Reads a scene (DESIGN.md's JSON), plans with the library's RRT-Connect
-//! over exact steering ([`lie_systems::Planner`]), improves the path found
+//! Reads a scene (DESIGN.md's JSON), plans with the library's lattice
+//! search and RRT-Connect over exact steering ([`lie_systems::Planner`]), improves the path found
 //! under the objective, prints the result (or
 //! the contract's JSON fields with `--json`) and draws the scene, the path
 //! and the footprint along it with `--svg`. On a terminal, and not in
@@ -38,6 +38,10 @@ pub struct Args {
     /// The iteration budget.
     #[arg(long, default_value_t = 150_000)]
     pub max_iterations: usize,
+    /// The lattice search's budget: poses expanded before RRT-Connect takes
+    /// over (0: RRT-Connect only; default: the planner's).
+    #[arg(long)]
+    pub lattice_expansions: Option<usize>,
     /// What a path costs: balanced (a gear change 1 m, a radian of
     /// steering 0.25 m, besides the length), length, cusps (a gear change
     /// 5 m), steering (a radian 2 m).
@@ -97,14 +101,18 @@ fn options(args: &Args) -> Result<PlanOptions, CliError> {
             )));
         }
     };
+    let defaults = PlanOptions::default();
     Ok(PlanOptions {
         seed: args.seed,
+        lattice_expansions: args
+            .lattice_expansions
+            .unwrap_or(defaults.lattice_expansions),
         max_iterations: args.max_iterations,
         objective,
         standstill,
         max_steering_rate,
         max_time,
-        ..PlanOptions::default()
+        ..defaults
     })
 }
 

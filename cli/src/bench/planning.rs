@@ -1,8 +1,8 @@
 //! Rows of motion planning: per scene of `examples/scenes/`, over seeds,
 //! the planner with its defaults (the balanced objective, improvement,
 //! the wheels turning at standstill only at stops, `|dphi/ds| <= 2 rad/m`
-//! certified) beside the first path found, greedily shortened, without
-//! steering constraints (the planner before path quality was an
+//! certified, the lattice search first) beside RRT-Connect's first path
+//! found, greedily shortened, without steering constraints (the planner before path quality was an
 //! objective): success, median and slowest time, median length, gear
 //! changes and peak `|dphi/ds|`; wheel turns at standstill away from stops
 //! and 1 mm re-check failures are counted in the success row's task.
@@ -89,6 +89,7 @@ pub(super) fn planning_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(),
     let ours = PlanOptions::default();
     let baseline = PlanOptions {
         improve_iterations: 0,
+        lattice_expansions: 0,
         standstill: Standstill::Anywhere,
         max_steering_rate: None,
         ..PlanOptions::default()
@@ -98,7 +99,7 @@ pub(super) fn planning_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(),
         let planner = Planner::new(scene)?;
         let a = run_seeds(&planner, &ours, seeds)?;
         let b = run_seeds(&planner, &baseline, seeds)?;
-        let what = "ours: the defaults (balanced objective, improvement, standstill steering at stops, |dphi/ds| <= 2 certified); baseline: the first path, greedily shortened, no steering constraints";
+        let what = "ours: the defaults (balanced objective, improvement, standstill steering at stops, |dphi/ds| <= 2 certified); baseline: RRT-Connect's first path, greedily shortened, no steering constraints";
         let row = |task: String, ours: f64, base: f64, unit: &str| BenchRow {
             task,
             ours,

@@ -58,6 +58,13 @@ pub enum PlanError {
         limit = crate::PlanOptions::MAX_ITERATIONS
     )]
     InvalidIterations(usize),
+    /// [`crate::PlanOptions::lattice_expansions`] is above
+    /// [`crate::PlanOptions::MAX_ITERATIONS`].
+    #[error(
+        "planner option: {0} lattice expansions exceed the limit of {limit} (the poses are kept in memory); use a smaller --lattice-expansions",
+        limit = crate::PlanOptions::MAX_ITERATIONS
+    )]
+    InvalidExpansions(usize),
     /// [`crate::PlanOptions::max_steering_rate`] is not positive or not
     /// finite.
     #[error("planner option: the steering rate bound must be positive (got {0} rad/m)")]

@@ -1,13 +1,15 @@
 //! Motion planning for the kinematic car among obstacles: the scene
 //! ([`Scene`], its JSON), the collision world by parry ([`World`]), and
-//! [`Planner`], RRT-Connect over exact steering whose every local path is
-//! certified collision-free along its whole swept area (see [`Planner`] for
-//! the mathematics).
+//! [`Planner`], a lattice search over primitives a car follows and
+//! RRT-Connect over exact steering, whose every local path is certified
+//! collision-free along its whole swept area (see [`Planner`] for the
+//! mathematics).
 //!
 //! The files follow the planner's steps: `scene` (the JSON), `collision`
 //! (the parry boundary), `local` (local paths: chained-form polynomial
 //! trajectories), `certify` (the rigorous bound along a local path),
-//! `search` (RRT-Connect and shortening), `planner` (construction and the
+//! `lattice` (the A* search over primitives), `search` (RRT-Connect and
+//! shortening), `planner` (construction and the
 //! queries on a path).
 
 mod certify;

@@ -10,13 +10,44 @@ use super::local::Local;
 use super::scene::Scene;
 use super::search::{PlanOptions, PlanResult};
 
-/// The motion planner of a [`Scene`]: RRT-Connect over certified exact
-/// steering of the car's chained form.
+/// The motion planner of a [`Scene`]: a lattice search over motion
+/// primitives a car follows, then (as the fallback) RRT-Connect, over
+/// certified exact steering of the car's chained form.
 ///
 /// A [`Scene`] (the JSON of the design: car geometry, start and goal
 /// `(x, y, theta, phi)`, workspace bounds, limits on `|phi|` and
 /// `|theta|`, obstacles) is planned by [`Planner::plan`]:
 ///
+/// 0. **Lattice search: A\* over primitives, as a driver moves.** From a
+///    pose the primitives are controls of the chained form with `b1 = +-1
+///    / sqrt(1 + z3^2)` (forwards or backwards at unit speed): either the
+///    steering moves at a constant chained rate (`b2` constant) to one of
+///    five levels in `[-0.97 phi_max, 0.97 phi_max]` over 1 m, or the
+///    steering swings to full lock either way or straight and is held
+///    (`b2 = 0`) while the car drives until it is blocked (at most 4 m,
+///    cut at the last certified point with some room) — the wheels turning
+///    first at standstill only where the standstill rule allows (a gear
+///    change, the start). Every primitive is certified as below (collision,
+///    limits, `|dphi/ds|`), so a returned path obeys the rules by
+///    construction. The search is best-first on `g + 1.5 h` with `g` the
+///    objective's cost (length, steering, a penalty per gear change) and
+///    `h` the largest of an obstacle-aware distance (Dijkstra on a grid of
+///    the plane, cells a disc about the rear axle cannot touch obstacles
+///    in), the turning radius times the heading error, and 0.8 times the
+///    cost of reaching the pose in free space (Dijkstra over arcs of full
+///    lock or straight, with gear changes, on a grid of the target's
+///    frame); poses are hashed on a grid (0.3 m, 0.1 rad, the steering
+///    level, the gear; six times finer where the clearance is below
+///    0.5 m). From poses near the target the exact steering below tries
+///    the final connection; the cheapest connection found (the search
+///    goes on a while after the first) ends the search. The search starts
+///    at the tighter end (the start or the goal, whichever is closer to
+///    the obstacles) and a path found from the goal is reversed (`b(t) ->
+///    -b(T - t)`: the same path backwards, with the same length, gear
+///    changes, stops and clearance), because the lattice is exact at its
+///    root and the final connection needs room. It expands at most
+///    [`PlanOptions::lattice_expansions`](crate::PlanOptions::lattice_expansions)
+///    poses; without a path, RRT-Connect runs.
 /// 1. **Sampling planner: RRT-Connect.** Two trees grow from the start and
 ///    from the goal. An iteration samples a collision-free state (uniform
 ///    in the bounds and limits, part of the time near the start or the

@@ -59,7 +59,8 @@ pub struct PlanOptions {
 
 impl PlanOptions {
     /// The largest iteration budget (10 million): each iteration may add a
-    /// node (a pose and its controls) to the trees kept in memory.
+    /// node (a pose and its controls) to the trees kept in memory; the
+    /// largest lattice budget too.
     pub const MAX_ITERATIONS: usize = 10_000_000;
 }
 
@@ -274,7 +275,8 @@ impl Planner {
     /// # Errors
     ///
     /// [`PlanError::InvalidMargin`], [`PlanError::InvalidStep`],
-    /// [`PlanError::InvalidIterations`], [`PlanError::InvalidSteeringRate`],
+    /// [`PlanError::InvalidIterations`], [`PlanError::InvalidExpansions`],
+    /// [`PlanError::InvalidSteeringRate`],
     /// [`PlanError::InvalidObjective`] for unusable options; errors of the
     /// final exact simulation. Not finding a path is not an error: `found`
     /// is false (and [`PlanResult::time_limit_hit`] tells whether the time
@@ -292,6 +294,9 @@ impl Planner {
         }
         if opts.max_iterations > PlanOptions::MAX_ITERATIONS {
             return Err(PlanError::InvalidIterations(opts.max_iterations));
+        }
+        if opts.lattice_expansions > PlanOptions::MAX_ITERATIONS {
+            return Err(PlanError::InvalidExpansions(opts.lattice_expansions));
         }
         if let Some(k) = opts.max_steering_rate {
             if !(k.is_finite() && k > 0.0) {

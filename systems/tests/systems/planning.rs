@@ -385,6 +385,43 @@ fn unusable_options_are_typed_errors() {
         e.to_string(),
         "planner option: step must be positive (got 0)"
     );
+    let opts = PlanOptions {
+        lattice_expansions: PlanOptions::MAX_ITERATIONS + 1,
+        ..PlanOptions::default()
+    };
+    let e = planner.plan(&opts, &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(e, PlanError::InvalidExpansions(n) if n == PlanOptions::MAX_ITERATIONS + 1),
+        "{e}"
+    );
+    assert!(e.to_string().contains("--lattice-expansions"), "{e}");
+}
+
+/// The lattice search parks the car (from the goal, the tighter end, the
+/// path reversed) without RRT-Connect, and the path passes the 1 mm
+/// re-check and the rules; with no lattice budget RRT-Connect still
+/// parks it.
+#[test]
+fn the_lattice_search_parks_and_rrt_connect_is_the_fallback() {
+    let planner = Planner::new(parking_scene()).unwrap();
+    let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+    check_parking(&planner, &r, 1);
+    assert!(r.stats.lattice_expansions > 0 && r.stats.iterations == 0);
+    let q = r.quality.unwrap();
+    assert_eq!(q.rolling_turns, 0);
+    assert!(r.certified_steering_rate <= 2.0 + 1e-9);
+    let m = measured(&planner, r.controls.as_ref().unwrap());
+    assert_eq!(
+        (m.0, m.1, m.2),
+        (q.cusps, q.standstill_turns, q.rolling_turns)
+    );
+    let rrt = PlanOptions {
+        lattice_expansions: 0,
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&rrt, &mut |_| {}).unwrap();
+    check_parking(&planner, &r, 1);
+    assert!(r.stats.lattice_expansions == 0 && r.stats.iterations > 0);
 }
 
 /// A scene of `examples/scenes/`.
