@@ -322,7 +322,9 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
         )?;
     }
     say!();
-    say!("== Parallel parking (RRT-Connect over exact steering, collisions by parry) ==");
+    say!(
+        "== Parallel parking (a lattice search over primitives a car follows, exact steering, collisions by parry) =="
+    );
     let scene = lie_systems::Scene::parallel_parking();
     let planner = lie_systems::Planner::new(scene)?;
     let plan = planner.plan(&lie_systems::PlanOptions::default(), &mut |_| {})?;
