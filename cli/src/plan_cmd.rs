@@ -218,7 +218,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     out += &format!(
-        "  {} iterations, {} + {} tree nodes, {} steering calls, {} clearance queries, {:.3} s\n  explored x {:.2}..{:.2}, y {:.2}..{:.2}\n",
+        "  {} lattice expansions, {} iterations, {} + {} nodes, {} steering calls, {} clearance queries, {:.3} s\n  explored x {:.2}..{:.2}, y {:.2}..{:.2}\n",
+        s.lattice_expansions,
         s.iterations,
         s.nodes[0],
         s.nodes[1],
