@@ -881,6 +881,10 @@ fn plan_reports_the_path_quality_the_time_limit_and_bad_options() {
         ),
         (&["--max-time=-1"][..], "--max-time expects seconds"),
         (&["--cusp-penalty=-2"][..], "cusp_penalty must be >= 0"),
+        (
+            &["--lattice-expansions", "10000001"][..],
+            "use a smaller --lattice-expansions",
+        ),
     ] {
         let mut a = vec!["plan", "kinematic-car", "--scene", &scene];
         a.extend_from_slice(args);
