@@ -37,6 +37,9 @@ const WEIGHT: f64 = 1.5;
 /// within this distance (m) and heading difference (rad) of the goal.
 const CONNECT_RADIUS: f64 = 6.0;
 const CONNECT_HEADING: f64 = 1.6;
+/// The lattice gives up when no pose it expanded came within the
+/// connection radius of the target within `1 / ARRIVE_SLICE` of its budget.
+const ARRIVE_SLICE: usize = 15;
 /// The rate of the steering's swing before a hold, relative to the bound.
 const RATE_FILL: f64 = 0.8;
 /// How much longer the search goes on after the first connection.
@@ -440,6 +443,8 @@ impl Planner {
         // (`ANYTIME` times as many expansions) while it may find a cheaper
         // path: the cheapest is kept.
         let mut found_at = 0;
+        // The final connections tried.
+        let mut tries = 0usize;
         while let Some(Reverse((fk, i))) = open.pop() {
             if let Some((c_best, ..)) = &found {
                 if f64::from_bits(fk) >= *c_best || expansions >= ANYTIME * found_at {
@@ -458,9 +463,15 @@ impl Planner {
                 break;
             }
             let x = self.physical(&z);
+            // Not near the target within a slice of the budget: the
+            // lattice gives up (RRT-Connect runs).
+            if tries == 0 && expansions > max_expansions / ARRIVE_SLICE {
+                break;
+            }
             if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
                 && (x[2] - target[2]).abs() < CONNECT_HEADING
             {
+                tries += 1;
                 if let Some(c) = self.connect(&x, &target, gear, Side::End, ctx, stats) {
                     let total = Local::new(self.z(&x), &c).map_or(f64::INFINITY, |loc| {
                         let m = motions(&c);

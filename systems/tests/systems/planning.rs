@@ -424,6 +424,33 @@ fn the_lattice_search_parks_and_rrt_connect_is_the_fallback() {
     assert!(r.stats.lattice_expansions == 0 && r.stats.iterations > 0);
 }
 
+/// The lattice search gives up when it has not come near the target
+/// within a fifteenth of its budget (here after its second expansion:
+/// the goal is 30 m away), and RRT-Connect finds the path.
+#[test]
+fn the_lattice_search_gives_up_far_from_the_target() {
+    let planner = Planner::new(
+        Scene::from_json(
+            r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                "start": [0, 0, 0, 0], "goal": [30, 0, 0, 0],
+                "bounds": {"min": [-5, -10], "max": [35, 10]},
+                "limits": {"phi_max": 0.6, "theta_max": 1.2},
+                "obstacles": [{"ball": {"center": [15, 0], "radius": 1.0}}]}"#,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let opts = PlanOptions {
+        lattice_expansions: 15,
+        improve_iterations: 0,
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&opts, &mut |_| {}).unwrap();
+    assert!(r.found, "{:?}", r.stats);
+    assert_eq!(r.stats.lattice_expansions, 2, "{:?}", r.stats);
+    assert!(r.stats.iterations > 0);
+}
+
 /// A scene of `examples/scenes/`.
 fn example_scene(name: &str) -> Scene {
     let path = format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
