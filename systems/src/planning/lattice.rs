@@ -37,8 +37,9 @@ const WEIGHT: f64 = 1.5;
 /// within this distance (m) and heading difference (rad) of the goal.
 const CONNECT_RADIUS: f64 = 6.0;
 const CONNECT_HEADING: f64 = 1.6;
-/// The lattice gives up when no pose it expanded came within the
-/// connection radius of the target within `1 / ARRIVE_SLICE` of its budget.
+/// The lattice gives up when no pose it expanded came near enough to the
+/// target to try the final connection within `1 / ARRIVE_SLICE` of its
+/// budget.
 const ARRIVE_SLICE: usize = 15;
 /// The rate of the steering's swing before a hold, relative to the bound.
 const RATE_FILL: f64 = 0.8;

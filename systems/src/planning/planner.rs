@@ -47,7 +47,10 @@ use super::search::{PlanOptions, PlanResult};
 ///    changes, stops and clearance), because the lattice is exact at its
 ///    root and the final connection needs room. It expands at most
 ///    [`PlanOptions::lattice_expansions`](crate::PlanOptions::lattice_expansions)
-///    poses; without a path, RRT-Connect runs.
+///    poses, and gives up when none it expanded came near the target (6 m,
+///    1.6 rad, where the final connection is tried) within a fifteenth of
+///    them: the target is out of its reach, and RRT-Connect's time is not
+///    spent on it. Without a path, RRT-Connect runs.
 /// 1. **Sampling planner: RRT-Connect.** Two trees grow from the start and
 ///    from the goal. An iteration samples a collision-free state (uniform
 ///    in the bounds and limits, part of the time near the start or the
