@@ -351,7 +351,24 @@ impl Planner {
                     let dphi = ((l * zh / q).atan() - phi0).abs();
                     let mut segs = vec![];
                     if dphi > 1e-6 {
-                        let len = (dphi / (RATE_FILL * rate)).max(MIN_REACH);
+                        // Over the swing `|dphi/ds| <= l |b2| sqrt(q0) / q^2`
+                        // (`q = 1 + tan^2 theta`, smallest at the smallest
+                        // `|theta|` reached, within `len tan(pm) / l` of
+                        // `th0`): the swing is long enough for that bound.
+                        let q0 = 1.0 + z[2] * z[2];
+                        let mut len = (dphi / (RATE_FILL * rate)).max(MIN_REACH);
+                        for _ in 0..3 {
+                            let (a, b) = (th0 - len * pm.tan() / l, th0 + len * pm.tan() / l);
+                            let thm = if a * b <= 0.0 {
+                                0.0
+                            } else {
+                                a.abs().min(b.abs())
+                            };
+                            let q = 1.0 + thm.tan().powi(2);
+                            len = len.max(
+                                l * (zh - z[1]).abs() * q0.sqrt() / (q * q * RATE_FILL * rate),
+                            );
+                        }
                         segs.push(ControlSegment::constant(
                             len,
                             &[s * speed, (zh - z[1]) / len],
