@@ -7,7 +7,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use lie_core::{LieAlgebra, Rational, Spec, SpecParameter, Var};
-use lie_homogeneous::{VectorField, lie_closure};
+use lie_homogeneous::{VectorField, lie_closure_with};
 
 use crate::algebra_cmd::{Analysis, BracketEntry};
 use crate::{CliError, emit, print_json};
@@ -117,7 +117,9 @@ pub(crate) fn algebra_of(arg: &str, params: &[String]) -> Result<LieAlgebra, Cli
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let (state_names, fields) = system_fields(&args.spec, &args.params)?;
-    let closure = lie_closure(&fields, args.max_dim)?;
+    let (progress, bar) = crate::interrupt::progress("closing brackets", !args.json);
+    let closure = lie_closure_with(&fields, args.max_dim, &progress)?;
+    drop(bar);
     let a = Analysis::of(&closure.algebra);
     let out = Output {
         dim: a.dim,

@@ -78,7 +78,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             Coordinates::second_from_names(&g, &names)?
         }
     };
-    let group = ExactGroup::new(&g, coords)?;
+    let (progress, bar) = crate::interrupt::progress("deriving group laws", !args.json);
+    let group = ExactGroup::with_progress(&g, coords, &progress)?;
+    drop(bar);
     let order: Vec<String> = group
         .coordinates()
         .order(g.dim())

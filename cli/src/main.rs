@@ -17,6 +17,7 @@ mod closure_cmd;
 mod controllability_cmd;
 mod demo;
 mod group_cmd;
+mod interrupt;
 mod plan_cmd;
 mod reduce_cmd;
 mod simulate_cmd;
@@ -97,6 +98,9 @@ pub enum CliError {
     /// Standard output was closed (e.g. piped into `head`): stop quietly.
     #[error("standard output closed")]
     BrokenPipe,
+    /// Ctrl-C: nothing more is printed, exit status 130.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl From<lie_systems::ControlsError> for CliError {
@@ -106,7 +110,21 @@ impl From<lie_systems::ControlsError> for CliError {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // Argument errors echo the value given: a huge one is cut short.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let text = e.render().to_string();
+            match lie_core::capped_message(&text) {
+                std::borrow::Cow::Owned(short) if e.use_stderr() => {
+                    eprint!("{short}");
+                    return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+                }
+                _ => e.exit(),
+            }
+        }
+    };
+    interrupt::install();
     let result = match cli.command {
         Command::Algebra(a) => algebra_cmd::run(&a),
         Command::Group(a) => group_cmd::run(&a),
@@ -121,18 +139,28 @@ fn main() -> ExitCode {
         Command::Demo(a) => demo::run(&a),
     };
     match result {
+        // Whatever error the work stopped with after Ctrl-C (its crate's
+        // `Interrupted`), the command was interrupted.
+        Err(_) if interrupt::interrupted() => {
+            eprintln!("{}", interrupt::MESSAGE);
+            ExitCode::from(interrupt::EXIT_STATUS)
+        }
         Ok(()) | Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", lie_core::capped_message(&e.to_string()));
             ExitCode::FAILURE
         }
     }
 }
 
 /// Writes `text` to standard output; a closed pipe is reported as
-/// [`CliError::BrokenPipe`] instead of a panic.
+/// [`CliError::BrokenPipe`] instead of a panic, and after Ctrl-C nothing is
+/// written ([`CliError::Interrupted`]).
 pub fn emit(text: &str) -> Result<(), CliError> {
     use std::io::Write;
+    if interrupt::interrupted() {
+        return Err(CliError::Interrupted);
+    }
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),

@@ -130,6 +130,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ))
     })?;
     let controls = Controls::from_json(&text)?;
+    let (progress, _bar) = crate::interrupt::progress("simulating", !args.json);
     let opts = SimOptions::new(match args.method {
         MethodArg::Exact => Method::Exact,
         MethodArg::Direct => Method::Direct,
@@ -139,7 +140,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     .inputs(args.inputs.map(|k| match k {
         InputsArg::Chained => InputKind::Chained,
         InputsArg::Physical => InputKind::Physical,
-    }));
+    }))
+    .with_progress(&progress);
     let traj = simulate(system.as_ref(), &args.x0, &controls, &opts)?;
     let names = system.state_names();
     if let Some(path) = &args.svg {

@@ -62,7 +62,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if !g.is_nilpotent() {
         return closed_form(args, &g);
     }
-    let mut builder = WeiNorman::builder(&g);
+    let (progress, bar) = crate::interrupt::progress("deriving Wei-Norman", !args.json);
+    let mut builder = WeiNorman::builder(&g).progress(&progress);
     if let Some(inputs) = &args.inputs {
         builder = builder.inputs(&name_list(inputs));
     }
@@ -72,11 +73,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         None => builder,
     };
     let wn = builder.build()?;
+    drop(bar);
     let names = |idx: &[usize]| {
         idx.iter()
             .map(|&i| g.basis()[i].clone())
             .collect::<Vec<_>>()
     };
+    progress.check().map_err(|_| CliError::Interrupted)?;
     let solution = Propagator::new(&wn, 0)
         .ok()
         .map(|p| p.closed_form().iter().map(|q| q.to_string()).collect());

@@ -1,6 +1,6 @@
 //! The Lie closure of a set of input fields.
 
-use lie_core::{LieAlgebra, Poly, Rational, Var};
+use lie_core::{LieAlgebra, Poly, Progress, Rational, Var};
 
 use crate::error::HomogeneousError;
 use crate::span::FieldSpan;
@@ -62,6 +62,39 @@ pub struct Closure {
 /// [`HomogeneousError::NotClosed`] naming the bracket that left the span
 /// when the dimension would exceed `bound`.
 pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, HomogeneousError> {
+    lie_closure_with(inputs, bound, &Progress::new())
+}
+
+/// [`lie_closure`] telling `progress` the brackets taken (of those known
+/// so far, `d (d - 1) / 2` for the `d` fields found) and stopped with
+/// [`HomogeneousError::Interrupted`] once its cancel flag is set; the
+/// result is that of [`lie_closure`].
+///
+/// # Examples
+///
+/// ```
+/// use std::sync::Arc;
+/// use std::sync::atomic::AtomicBool;
+/// use lie_core::Progress;
+/// use lie_homogeneous::{lie_closure_with, HomogeneousError, VectorField};
+///
+/// let s = ["x", "y", "z"];
+/// let x1 = VectorField::parse(&s, &["1", "0", "0"]).unwrap();
+/// let x2 = VectorField::parse(&s, &["0", "1", "x"]).unwrap();
+/// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+/// let e = lie_closure_with(&[x1.clone(), x2.clone()], 8, &stop).unwrap_err();
+/// assert!(matches!(e, HomogeneousError::Interrupted(_)));
+/// assert_eq!(lie_closure_with(&[x1, x2], 8, &Progress::new()).unwrap().fields.len(), 3);
+/// ```
+///
+/// # Errors
+///
+/// Those of [`lie_closure`], and [`HomogeneousError::Interrupted`].
+pub fn lie_closure_with(
+    inputs: &[VectorField],
+    bound: usize,
+    progress: &Progress,
+) -> Result<Closure, HomogeneousError> {
     let Some(first) = inputs.first() else {
         return Err(HomogeneousError::NoFields);
     };
@@ -92,8 +125,13 @@ pub fn lie_closure(inputs: &[VectorField], bound: usize) -> Result<Closure, Homo
     // brackets[(i, k)] = coefficients of [X_i, X_k], filled as we go.
     let mut brackets: Vec<(usize, usize, Vec<Rational>)> = Vec::new();
     let mut k = 1;
+    let mut taken = 0u64;
+    progress.check()?;
     while k < span.fields().len() {
         for i in 0..k {
+            let d = span.fields().len() as u64;
+            progress.tick(taken, d * (d - 1) / 2)?;
+            taken += 1;
             let b = span.fields()[i].bracket(&span.fields()[k])?;
             // One reduction against the echelon basis decides and appends.
             match span.reduce_or_push(&b) {

@@ -29,6 +29,11 @@ pub enum HomogeneousError {
     /// An error of the group layer.
     #[error(transparent)]
     Group(#[from] lie_groups::GroupError),
+    /// The work was stopped through its [`lie_core::Progress`] handle's
+    /// cancel flag (Ctrl-C in the command line); nothing partial is
+    /// returned.
+    #[error("interrupted")]
+    Interrupted(#[from] lie_core::Interrupted),
     /// A field with the wrong number of components.
     #[error("field {index} has {got} components but the state has {expected} ({state})")]
     FieldLength {

@@ -18,6 +18,7 @@
 //! | write vector fields (polynomial, or with `sin`, `cos`, `tan`, `sec`, `exp` and quotients), bracket, apply and evaluate them | [`VectorField`], [`VectorField::bracket`], [`VectorField::eval_dual`], [`VectorField::polynomials`] |
 //! | test constant-coefficient linear dependence of fields, exactly | [`FieldSpan`] |
 //! | find the Lie algebra that input fields close on | [`lie_closure`] → [`Closure`] |
+//! | the same with progress reports and a cancel flag | [`lie_closure_with`] ([`lie_core::Progress`], [`HomogeneousError::Interrupted`]) |
 //! | is a drift-free system controllable: the flag, its growth vector, the rank at a point | [`controllability`] → [`Controllability`], [`FlagBracket`] |
 //! | write an action by formulas, check its axioms, get its fundamental fields | [`PolynomialAction`] |
 //! | any smooth action, its fields by automatic differentiation | [`Action`], [`fundamental_field_at`], [`check_axioms_at`] |
@@ -56,7 +57,7 @@ mod span;
 mod vector_field;
 
 pub use action::{Action, PolynomialAction, check_axioms_at, fundamental_field_at};
-pub use closure::{Closure, lie_closure};
+pub use closure::{Closure, lie_closure, lie_closure_with};
 pub use controllability::{Controllability, FlagBracket, controllability};
 pub use error::{Axiom, HomogeneousError};
 pub use flows::{action_from_fields, flow, group_coordinate_names};

@@ -3,7 +3,93 @@
 //! Every variant carries what a person needs to fix the input: the names
 //! involved, the offending text, and for files the line and column.
 
+use std::borrow::Cow;
+
 use crate::ParseError;
+
+/// The most characters of an input an error message echoes
+/// ([`snippet`]).
+pub const MAX_SNIPPET: usize = 80;
+
+/// The part of `text` an error message echoes: the whole text when it has
+/// at most [`MAX_SNIPPET`] characters, else [`MAX_SNIPPET`] characters
+/// around the 1-based character `column` (from the start without one),
+/// with `…` where it was cut. A megabyte of input gives a short message.
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{MAX_SNIPPET, snippet};
+///
+/// assert_eq!(snippet("a + b", Some(3)), "a + b");
+/// let long = format!("{}#{}", "x".repeat(500_000), "y".repeat(500_000));
+/// let s = snippet(&long, Some(500_001));
+/// assert!(s.starts_with('…') && s.ends_with('…') && s.contains("x#y"));
+/// assert_eq!(s.chars().count(), MAX_SNIPPET + 2);
+/// assert!(snippet(&long, None).starts_with("xxx"));
+/// ```
+pub fn snippet(text: &str, column: Option<usize>) -> Cow<'_, str> {
+    let len = text.chars().count();
+    if len <= MAX_SNIPPET {
+        return Cow::Borrowed(text);
+    }
+    let at = column.unwrap_or(1).saturating_sub(1).min(len);
+    let start = at.saturating_sub(MAX_SNIPPET / 2).min(len - MAX_SNIPPET);
+    let end = start + MAX_SNIPPET;
+    let mut s = String::with_capacity(MAX_SNIPPET * 4 + 6);
+    if start > 0 {
+        s.push('…');
+    }
+    s.extend(text.chars().skip(start).take(MAX_SNIPPET));
+    if end < len {
+        s.push('…');
+    }
+    Cow::Owned(s)
+}
+
+/// The longest line [`capped_message`] leaves whole, in characters.
+pub const MAX_MESSAGE_LINE: usize = 240;
+
+/// An error message with every line of more than [`MAX_MESSAGE_LINE`]
+/// characters cut to its first 160 and last 60 characters around
+/// `… (N characters left out) …`: the safety net for messages of other
+/// libraries (a JSON parser's, the argument parser's) that echo an input
+/// whole. Short messages come back unchanged.
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{MAX_MESSAGE_LINE, capped_message};
+///
+/// assert_eq!(capped_message("column 3: bad"), "column 3: bad");
+/// let m = format!("invalid value '{}' for '--x0'", "9".repeat(1 << 20));
+/// let c = capped_message(&m);
+/// assert!(c.len() < 2 * MAX_MESSAGE_LINE && c.ends_with("for '--x0'"), "{c}");
+/// assert!(c.contains("characters left out"));
+/// ```
+pub fn capped_message(message: &str) -> Cow<'_, str> {
+    const HEAD: usize = 160;
+    const TAIL: usize = 60;
+    if message
+        .lines()
+        .all(|l| l.chars().count() <= MAX_MESSAGE_LINE)
+    {
+        return Cow::Borrowed(message);
+    }
+    let lines: Vec<String> = message
+        .split('\n')
+        .map(|l| {
+            let n = l.chars().count();
+            if n <= MAX_MESSAGE_LINE {
+                return l.to_string();
+            }
+            let head: String = l.chars().take(HEAD).collect();
+            let tail: String = l.chars().skip(n - TAIL).collect();
+            format!("{head}… ({} characters left out) …{tail}", n - HEAD - TAIL)
+        })
+        .collect();
+    Cow::Owned(lines.join("\n"))
+}
 
 /// Errors of `lie-core`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -17,7 +103,10 @@ pub enum Error {
         source: ParseError,
     },
     /// A polynomial used a variable that has no value / is not an input.
-    #[error("the expression '{expression}' uses the variable '{name}', which has no value here")]
+    #[error(
+        "the expression '{}' uses the variable '{name}', which has no value here",
+        snippet(expression, None)
+    )]
     MissingVariable {
         /// The variable.
         name: String,
@@ -27,7 +116,9 @@ pub enum Error {
     /// An expression that should be a linear combination of given names is
     /// not.
     #[error(
-        "'{expression}' is not a linear combination of {allowed:?}: the term '{term}' is not a multiple of one of them"
+        "'{}' is not a linear combination of {allowed:?}: the term '{}' is not a multiple of one of them",
+        snippet(expression, None),
+        snippet(term, None)
     )]
     NotLinear {
         /// The whole expression.
@@ -41,7 +132,10 @@ pub enum Error {
     #[error("the basis is empty: a Lie algebra needs at least one basis element")]
     EmptyBasis,
     /// A basis name appears twice.
-    #[error("the basis name '{name}' appears twice (positions {first} and {second})")]
+    #[error(
+        "the basis name '{}' appears twice (positions {first} and {second})",
+        snippet(name, None)
+    )]
     DuplicateBasisName {
         /// The name.
         name: String,
@@ -51,13 +145,16 @@ pub enum Error {
         second: usize,
     },
     /// A basis name is not an identifier of the expression syntax.
-    #[error("the basis name '{name}' is not a name ([A-Za-z_][A-Za-z0-9_]*)")]
+    #[error(
+        "the basis name '{}' is not a name ([A-Za-z_][A-Za-z0-9_]*)",
+        snippet(name, None)
+    )]
     InvalidBasisName {
         /// The name.
         name: String,
     },
     /// A name that is not in the basis.
-    #[error("'{name}' is not a basis element (basis: {basis:?})")]
+    #[error("'{}' is not a basis element (basis: {basis:?})", snippet(name, None))]
     UnknownBasisName {
         /// The name.
         name: String,
@@ -67,9 +164,10 @@ pub enum Error {
     /// A list of basis names (an order, the inputs, ...) names an element
     /// that is not in the basis.
     #[error(
-        "{what} [{}] is not valid for the basis ({}): '{name}' is not a basis element",
-        given.join(","),
-        basis.join(",")
+        "{what} [{}] is not valid for the basis ({}): '{}' is not a basis element",
+        snippet(&given.join(","), None),
+        basis.join(","),
+        snippet(name, None)
     )]
     NameNotInBasis {
         /// What the list is (`order`, `inputs`, ...).
@@ -181,7 +279,10 @@ pub enum Error {
         value: String,
     },
     /// An unknown built-in algebra.
-    #[error("unknown algebra '{name}': not a built-in name ({known}) and no such file")]
+    #[error(
+        "unknown algebra '{}': not a built-in name ({known}) and no such file",
+        snippet(name, None)
+    )]
     UnknownAlgebra {
         /// The name given.
         name: String,
@@ -189,7 +290,7 @@ pub enum Error {
         known: String,
     },
     /// A bad parameter of a parametrised catalogue algebra.
-    #[error("'{name}': {detail}")]
+    #[error("'{}': {detail}", snippet(name, None))]
     CatalogueParameter {
         /// The name given.
         name: String,
@@ -197,7 +298,7 @@ pub enum Error {
         detail: String,
     },
     /// An error in a spec file, located by line and column.
-    #[error("{file}:{line}:{column}: {message}{}", if text.is_empty() { String::new() } else { format!(" (at '{text}')") })]
+    #[error("{file}:{line}:{column}: {message}{}", if text.is_empty() { String::new() } else { format!(" (at '{}')", snippet(text, None)) })]
     Spec {
         /// The file (or `<string>`).
         file: String,
@@ -224,7 +325,7 @@ pub enum Error {
         limit: u64,
     },
     /// A file could not be read.
-    #[error("cannot read '{file}': {reason}")]
+    #[error("cannot read '{}': {reason}", snippet(file, None))]
     Io {
         /// The file.
         file: String,
@@ -232,7 +333,10 @@ pub enum Error {
         reason: String,
     },
     /// Division by an expression that is identically zero.
-    #[error("division of '{expression}' by an expression that is identically zero")]
+    #[error(
+        "division of '{}' by an expression that is identically zero",
+        snippet(expression, None)
+    )]
     DivisionByZero {
         /// The dividend.
         expression: String,
@@ -240,7 +344,8 @@ pub enum Error {
     /// An expression cannot be substituted for a variable that appears
     /// inside a `sin`, `cos` or `exp` atom.
     #[error(
-        "cannot substitute an expression for '{variable}' in '{expression}': it appears inside a function"
+        "cannot substitute an expression for '{variable}' in '{}': it appears inside a function",
+        snippet(expression, None)
     )]
     NotSubstitutable {
         /// The expression.
@@ -249,7 +354,10 @@ pub enum Error {
         variable: String,
     },
     /// An expression is not defined at a point (a denominator vanishes).
-    #[error("'{expression}' is not defined at the point {point}: its denominator vanishes there")]
+    #[error(
+        "'{}' is not defined at the point {point}: its denominator vanishes there",
+        snippet(expression, None)
+    )]
     PoleAtPoint {
         /// The expression.
         expression: String,

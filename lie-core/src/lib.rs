@@ -41,7 +41,9 @@
 //! | a control system's domain, inputs and `lie_form` in a spec | [`SpecInterval`], [`LieFormSpec`], [`SystemSpec::parameter_values`], [`SpecParameter::parse_assignment`] |
 //! | resolve a built-in name or a spec-file path | [`resolve_algebra`] |
 //! | compare a derivation with the formula the paper prints | [`paper`] ([`paper::Printed`], [`paper::find`]) |
-//! | match on what went wrong | [`Error`] |
+//! | match on what went wrong | [`Error`] (inputs echoed as a [`snippet`] of at most [`MAX_SNIPPET`] characters; [`capped_message`] for other libraries' messages) |
+//! | show progress of long work, stop it (Ctrl-C) | [`Progress`] ([`Interrupted`]) |
+//! | fuzz an input format (feature `testing`; `LIE_FUZZ_CASES` cases) | `testing::fuzz`, `testing::fuzz_cases_from` |
 //!
 //! ## The mathematics
 //!
@@ -97,8 +99,11 @@ mod arith;
 mod error;
 pub mod paper;
 mod poly;
+mod progress;
 mod resolve;
 mod spec;
+#[cfg(feature = "testing")]
+pub mod testing;
 
 pub use algebra::{
     Aff1Algebra, Builder, CentralExtension, ChainedAlgebra, Coefficient, HeisenbergAlgebra,
@@ -106,10 +111,11 @@ pub use algebra::{
     So3Algebra, catalogue, free_nilpotent,
 };
 pub use arith::{ParseRationalError, Rational, SparseVector, Subspace, linalg};
-pub use error::Error;
+pub use error::{Error, MAX_MESSAGE_LINE, MAX_SNIPPET, capped_message, snippet};
 pub use poly::{
     CompiledExprs, CompiledPolys, Expr, Monomial, NumericExpr, ParseError, Poly, Var, parse_expr,
     parse_numeric, parse_poly, poly_map, transcendental,
 };
+pub use progress::{Interrupted, Progress};
 pub use resolve::resolve_algebra;
 pub use spec::{LieFormSpec, Spec, SpecInterval, SpecParameter, SystemSpec};

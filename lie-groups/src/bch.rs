@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use lie_core::free_nilpotent::{LyndonBasis, NcPoly, nc_mul};
-use lie_core::{Coefficient, LieAlgebra, Rational};
+use lie_core::{Coefficient, Interrupted, LieAlgebra, Rational};
 
 /// The BCH series truncated at a degree, in the Lyndon basis on the letters
 /// `X = 0`, `Y = 1`.
@@ -141,6 +141,27 @@ impl BchSeries {
     /// ring. Exact in `g` when the step of `g` is at most
     /// [`BchSeries::step`].
     pub fn eval<T: Coefficient>(&self, g: &LieAlgebra, x: &[T], y: &[T]) -> Vec<T> {
+        match self.eval_with(g, x, y, &mut |_| Ok(())) {
+            Ok(z) => z,
+            Err(Interrupted) => unreachable!("a check that always passes"),
+        }
+    }
+
+    /// The number of Lyndon words [`BchSeries::eval`] goes through (the
+    /// unit of its progress).
+    pub(crate) fn words(&self) -> usize {
+        self.basis.len()
+    }
+
+    /// [`BchSeries::eval`] calling `check(i)` before Lyndon word `i`: its
+    /// error stops the evaluation.
+    pub(crate) fn eval_with<T: Coefficient>(
+        &self,
+        g: &LieAlgebra,
+        x: &[T],
+        y: &[T],
+        check: &mut dyn FnMut(usize) -> Result<(), Interrupted>,
+    ) -> Result<Vec<T>, Interrupted> {
         let n = g.dim();
         let mut values: Vec<Option<Vec<T>>> = vec![None; self.basis.len()];
         let mut out = vec![T::zero(); n];
@@ -148,6 +169,7 @@ impl BchSeries {
             if !self.needed[i] {
                 continue;
             }
+            check(i)?;
             let v = match self.basis.split[i] {
                 None => {
                     if self.basis.words[i][0] == 0 {
@@ -176,7 +198,7 @@ impl BchSeries {
                 Some(v)
             };
         }
-        out
+        Ok(out)
     }
 }
 

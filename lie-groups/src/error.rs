@@ -6,18 +6,25 @@ pub enum GroupError {
     /// An error of the algebra layer.
     #[error(transparent)]
     Core(#[from] lie_core::Error),
+    /// The work was stopped through its [`lie_core::Progress`] handle's
+    /// cancel flag (Ctrl-C in the command line); nothing partial is
+    /// returned.
+    #[error("interrupted")]
+    Interrupted(#[from] lie_core::Interrupted),
     /// Exact laws whose derivation would exceed a documented limit,
     /// refused before the work starts.
     #[error(
-        "exact group laws of {algebra} (step {step}): the Baker-Campbell-Hausdorff series to degree {step} has about {requested} words, beyond the limit of {limit}; use a numeric group (lie_groups::NumericGroup through a matrix representation) or an algebra of lower step"
+        "exact group laws of {algebra} (dimension {dim}, step {step}): an estimated {requested} term operations (the Baker-Campbell-Hausdorff series to degree {step} and its evaluation) exceed the limit of {limit}; use a numeric group (lie_groups::NumericGroup through a matrix representation) or an algebra of lower step or dimension"
     )]
     WorkLimit {
         /// The algebra's name.
         algebra: String,
+        /// Its dimension.
+        dim: usize,
         /// Its nilpotency step.
         step: usize,
-        /// The estimated size of the series (words of the free associative
-        /// algebra up to degree `step`, `2^(step + 1)`).
+        /// The estimated work ([`ExactGroup::work_estimate`](crate::ExactGroup::work_estimate),
+        /// term operations).
         requested: u64,
         /// The limit.
         limit: u64,

@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 use nalgebra::DMatrix;
 
 use lie_core::poly_map::{invert_near_identity, substitute_all};
-use lie_core::{CompiledPolys, LieAlgebra, Poly, Rational, Var};
+use lie_core::{CompiledPolys, Interrupted, LieAlgebra, Poly, Progress, Rational, Var};
 
 use crate::bch::{BchSeries, ad_series, inv_factorial};
 use crate::coordinates::{Coordinates, order_names};
@@ -119,10 +119,65 @@ fn poly_vector(vars: &[Var]) -> Vec<Poly> {
 }
 
 impl ExactGroup {
-    /// The largest Baker–Campbell–Hausdorff series an exact group derives
-    /// (`2^(step + 1)` words of the free associative algebra, 2^16: step at
-    /// most 15).
-    pub const MAX_BCH_WORDS: u64 = 1 << 16;
+    /// The largest [`ExactGroup::work_estimate`] derived: `5 * 10^7` term
+    /// operations (a few seconds: `chained:15`, step 14; an abelian
+    /// algebra of dimension 1700).
+    pub const MAX_WORK: u64 = 50_000_000;
+
+    /// An estimate of the work of the exact laws of `g` in `coords`, before
+    /// it starts, in term operations (saturating), the sum of
+    ///
+    /// - the Baker–Campbell–Hausdorff series to degree `s` (the step):
+    ///   `log(exp X exp Y)` in the free associative algebra is written in
+    ///   the Lyndon basis, one elimination of up to `2^s` words for each
+    ///   of the `L(s)` Lyndon words of length at most `s` on two letters
+    ///   (`L(s) ~ 2^(s+1) / s`): `L(s) 2^s`;
+    /// - its evaluation in `g`: one bracket per Lyndon word, costing the
+    ///   non-zero structure constants `nnz` (plus `n` for the sums), once
+    ///   in the first kind and `n` times in the second (the chart and the
+    ///   product): `evals L(s) (nnz + n)`;
+    /// - the matrices derived on first use (`Ad`, the two trivialised
+    ///   derivatives): `16 n^2` (an entry costs as much as about sixteen
+    ///   term operations).
+    ///
+    /// It tracks the time: `chained:N` grows as `L(N - 1) 2^(N - 1)`
+    /// (about 3x per step), an abelian algebra as `n^2`. Past
+    /// [`ExactGroup::MAX_WORK`], [`ExactGroup::new`] refuses with
+    /// [`GroupError::WorkLimit`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::catalogue;
+    /// use lie_groups::{Coordinates, ExactGroup, GroupError};
+    ///
+    /// let g = catalogue::by_name("chained:14").unwrap();
+    /// assert!(ExactGroup::work_estimate(&g, &Coordinates::First) < ExactGroup::MAX_WORK);
+    /// let g = catalogue::by_name("chained:16").unwrap();
+    /// assert!(ExactGroup::work_estimate(&g, &Coordinates::First) > ExactGroup::MAX_WORK);
+    /// let e = ExactGroup::new(&g, Coordinates::First).unwrap_err();
+    /// assert!(matches!(e, GroupError::WorkLimit { .. }));
+    /// assert!(e.to_string().contains("numeric group"), "{e}");
+    /// ```
+    pub fn work_estimate(g: &LieAlgebra, coords: &Coordinates) -> u64 {
+        let n = g.dim() as f64;
+        let s = g.step().unwrap_or(g.dim()).max(1);
+        let nnz: usize = g
+            .nonzero_brackets()
+            .iter()
+            .map(|(_, _, c)| 2 * c.iter().filter(|x| !x.is_zero()).count())
+            .sum();
+        let lyndon = lyndon_words_up_to(s);
+        let bch = lyndon * 2f64.powi(s.min(1000) as i32);
+        let evals = match coords {
+            Coordinates::First => 1.0,
+            Coordinates::Second { .. } => n.max(1.0),
+        };
+        let eval = evals * lyndon * (nnz as f64 + n);
+        let matrices = 16.0 * n * n;
+        // `as` saturates (and infinity becomes u64::MAX).
+        (bch + eval + matrices) as u64
+    }
 
     /// Derives the laws of `g` in the given coordinates.
     ///
@@ -131,23 +186,66 @@ impl ExactGroup {
     /// [`GroupError::NotNilpotent`] if `g` is not nilpotent,
     /// [`GroupError::BadOrder`] for an order that is not a permutation,
     /// [`GroupError::NonPolynomialChart`] if the second-kind chart in that
-    /// order has no polynomial inverse, [`GroupError::WorkLimit`] for a step
-    /// whose BCH series passes [`ExactGroup::MAX_BCH_WORDS`].
+    /// order has no polynomial inverse, [`GroupError::WorkLimit`] when the
+    /// [`ExactGroup::work_estimate`] passes [`ExactGroup::MAX_WORK`].
     pub fn new(g: &LieAlgebra, coords: Coordinates) -> Result<ExactGroup, GroupError> {
+        ExactGroup::with_progress(g, coords, &Progress::new())
+    }
+
+    /// [`ExactGroup::new`] telling `progress` the Lyndon words of the
+    /// Baker–Campbell–Hausdorff evaluations done (of all those the
+    /// derivation makes) and stopped with [`GroupError::Interrupted`]
+    /// once its cancel flag is set; the laws are those of
+    /// [`ExactGroup::new`]. (The laws derived on first use, such as
+    /// [`ExactGroup::adjoint_law`], are not covered.)
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::{catalogue, Progress};
+    /// use lie_groups::{Coordinates, ExactGroup, GroupError};
+    ///
+    /// let h = catalogue::heisenberg();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// let e = ExactGroup::with_progress(&h, Coordinates::First, &stop).unwrap_err();
+    /// assert!(matches!(e, GroupError::Interrupted(_)));
+    /// let g = ExactGroup::with_progress(&h, Coordinates::First, &Progress::new()).unwrap();
+    /// assert_eq!(g.compose_law(), ExactGroup::new(&h, Coordinates::First).unwrap().compose_law());
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`ExactGroup::new`], and [`GroupError::Interrupted`].
+    pub fn with_progress(
+        g: &LieAlgebra,
+        coords: Coordinates,
+        progress: &Progress,
+    ) -> Result<ExactGroup, GroupError> {
+        ExactGroup::derive_within(g, coords, progress, ExactGroup::MAX_WORK)
+    }
+
+    /// [`ExactGroup::with_progress`] with a work limit.
+    fn derive_within(
+        g: &LieAlgebra,
+        coords: Coordinates,
+        progress: &Progress,
+        limit: u64,
+    ) -> Result<ExactGroup, GroupError> {
+        progress.check()?;
         let step = g.step().ok_or_else(|| GroupError::NotNilpotent {
             algebra: g.name().to_string(),
         })?;
-        // The BCH series to degree `step` is computed in the free
-        // associative algebra on two letters: about 2^(step + 1) words,
-        // and products of such series; refused before the work when that
-        // passes the limit.
-        let words = 1u64 << (step.min(62) + 1);
-        if words > ExactGroup::MAX_BCH_WORDS {
+        // Refused before the work when the estimate passes the limit.
+        let work = ExactGroup::work_estimate(g, &coords);
+        if work > limit {
             return Err(GroupError::WorkLimit {
                 algebra: g.name().to_string(),
+                dim: g.dim(),
                 step,
-                requested: words,
-                limit: ExactGroup::MAX_BCH_WORDS,
+                requested: work,
+                limit,
             });
         }
         let n = g.dim();
@@ -159,14 +257,26 @@ impl ExactGroup {
         let y = Var::indexed("y", n);
         let xs = poly_vector(&x);
         let ys = poly_vector(&y);
+        // Progress in Lyndon words: one BCH evaluation in the first kind,
+        // n in the second (n - 1 for the chart, one for the product).
+        let evals = match &coords {
+            Coordinates::First => 1,
+            Coordinates::Second { .. } => n.max(1),
+        };
+        let total = (evals * bch.words()) as u64;
+        let mut done = 0u64;
+        let mut tick = |_: usize| {
+            done += 1;
+            progress.tick(done, total)
+        };
         let (to_first, from_first, compose, inverse) = match &coords {
             Coordinates::First => {
-                let compose = bch.eval(g, &xs, &ys);
+                let compose = bch.eval_with(g, &xs, &ys, &mut tick)?;
                 let inverse = xs.iter().map(|p| -p).collect();
                 (xs.clone(), xs.clone(), compose, inverse)
             }
             Coordinates::Second { order } => {
-                let tau = second_to_first(g, &bch, order, &xs);
+                let tau = second_to_first(g, &bch, order, &xs, &mut tick)?;
                 let sigma = invert_near_identity(&tau, &x, step).ok_or_else(|| {
                     GroupError::NonPolynomialChart {
                         order: order_names(g, order),
@@ -181,7 +291,7 @@ impl ExactGroup {
                         x.iter().copied().zip(y.iter().copied()).collect();
                     tau.iter().map(|p| p.rename(&rename)).collect()
                 };
-                let z = bch.eval(g, &tau, &tau_y);
+                let z = bch.eval_with(g, &tau, &tau_y, &mut tick)?;
                 let compose = substitute_all(&sigma, &x, &z);
                 let neg: Vec<Poly> = tau.iter().map(|p| -p).collect();
                 let inverse = substitute_all(&sigma, &x, &neg);
@@ -520,8 +630,44 @@ fn eval_all(polys: &[Poly], map: &HashMap<Var, Rational>) -> Vec<Rational> {
         .collect()
 }
 
+/// The number of Lyndon words of length at most `s` on two letters,
+/// `sum_(d <= s) (1/d) sum_(e | d) mu(e) 2^(d/e)` (as `f64`: it only sizes
+/// an estimate).
+fn lyndon_words_up_to(s: usize) -> f64 {
+    let mobius = |mut m: usize| {
+        let mut sign = 1.0;
+        let mut p = 2;
+        while p * p <= m {
+            if m % p == 0 {
+                m /= p;
+                if m % p == 0 {
+                    return 0.0;
+                }
+                sign = -sign;
+            }
+            p += 1;
+        }
+        if m > 1 { -sign } else { sign }
+    };
+    (1..=s.min(1000))
+        .map(|d| {
+            let necklaces: f64 = (1..=d)
+                .filter(|e| d % e == 0)
+                .map(|e| mobius(e) * 2f64.powi((d / e) as i32))
+                .sum();
+            necklaces / d as f64
+        })
+        .sum()
+}
+
 /// First-kind coordinates of `prod_k exp(x_(p_k) a_(p_k))`.
-fn second_to_first(g: &LieAlgebra, bch: &BchSeries, order: &[usize], xs: &[Poly]) -> Vec<Poly> {
+fn second_to_first(
+    g: &LieAlgebra,
+    bch: &BchSeries,
+    order: &[usize],
+    xs: &[Poly],
+    tick: &mut dyn FnMut(usize) -> Result<(), Interrupted>,
+) -> Result<Vec<Poly>, Interrupted> {
     let n = g.dim();
     let single = |i: usize| {
         let mut v = vec![Poly::zero(); n];
@@ -530,9 +676,9 @@ fn second_to_first(g: &LieAlgebra, bch: &BchSeries, order: &[usize], xs: &[Poly]
     };
     let mut w = single(*order.last().expect("non-empty basis"));
     for &p in order[..n - 1].iter().rev() {
-        w = bch.eval(g, &single(p), &w);
+        w = bch.eval_with(g, &single(p), &w, tick)?;
     }
-    w
+    Ok(w)
 }
 
 #[cfg(test)]
@@ -542,6 +688,42 @@ mod tests {
 
     fn p(s: &str) -> Poly {
         Poly::parse(s).unwrap()
+    }
+
+    #[test]
+    fn lyndon_word_counts() {
+        // 2, 1, 2, 3, 6, 9, 18, 30 Lyndon words of lengths 1..=8.
+        assert_eq!(lyndon_words_up_to(8), 71.0);
+        assert_eq!(lyndon_words_up_to(1), 2.0);
+    }
+
+    #[test]
+    fn the_work_limit_is_checked_before_the_work() {
+        let g = catalogue::by_name("chained:8").unwrap();
+        let h = catalogue::by_name("chained:9").unwrap();
+        let (wg, wh) = (
+            ExactGroup::work_estimate(&g, &Coordinates::First),
+            ExactGroup::work_estimate(&h, &Coordinates::First),
+        );
+        assert!(wg < wh);
+        // Just under the limit it runs, just over it is an error naming it.
+        let p = Progress::new();
+        let ok = ExactGroup::derive_within(&g, Coordinates::First, &p, wg).unwrap();
+        assert_eq!(ok.dim(), 8);
+        let err = ExactGroup::derive_within(&h, Coordinates::First, &p, wg).unwrap_err();
+        assert!(
+            matches!(err, GroupError::WorkLimit { requested, limit, step: 8, dim: 9, .. } if requested == wh && limit == wg),
+            "{err}"
+        );
+        let m = err.to_string();
+        assert!(
+            m.contains(&wh.to_string()) && m.contains(&wg.to_string()),
+            "{m}"
+        );
+        assert!(m.contains("numeric group"), "{m}");
+        // The second kind evaluates the series n times.
+        let second = ExactGroup::work_estimate(&g, &Coordinates::second(8));
+        assert!(second > wg);
     }
 
     #[test]

@@ -6,7 +6,8 @@
 //! | --- | --- |
 //! | choose coordinates of the first or second kind (and an order) | [`Coordinates`] |
 //! | evaluate any group law: compose, inverse, exp, log, `Ad`, `R`, `L` | the trait [`GroupLaw`] |
-//! | get the exact polynomial laws of a nilpotent group (dynamic) | [`ExactGroup`] (limit: [`ExactGroup::MAX_BCH_WORDS`], [`GroupError::WorkLimit`]) |
+//! | get the exact polynomial laws of a nilpotent group (dynamic) | [`ExactGroup`] (limit: [`ExactGroup::work_estimate`] against [`ExactGroup::MAX_WORK`], [`GroupError::WorkLimit`]) |
+//! | derive them with progress reports and a cancel flag | [`ExactGroup::with_progress`] ([`lie_core::Progress`], [`GroupError::Interrupted`]) |
 //! | read those laws as polynomials | [`ExactGroup::compose_law`], [`ExactGroup::inverse_law`], [`ExactGroup::adjoint_law`], [`ExactGroup::right_trivialized_law`], [`ExactGroup::left_trivialized_law`], [`ExactGroup::to_first_kind`], [`ExactGroup::from_first_kind`] |
 //! | evaluate the exact laws fast in `f64` | [`ExactGroup::compiled_compose`], [`ExactGroup::compile_in_x`] |
 //! | a numeric group of any algebra through matrices (dynamic) | [`MatrixRepresentation`] ([`builtin`](MatrixRepresentation::builtin), [`exact`](MatrixRepresentation::exact), [`numeric`](MatrixRepresentation::numeric)), then [`NumericGroup::new`] |

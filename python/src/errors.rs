@@ -129,7 +129,7 @@ pub(crate) trait Classify: Display {
 /// The Python exception for a library error: its class by [`Classify`],
 /// its message the library's.
 pub(crate) fn py_err<E: Classify>(e: E) -> PyErr {
-    e.kind().err(e.to_string())
+    e.kind().err(lie_core::capped_message(&e.to_string()))
 }
 
 /// [`py_err`] for row `i` of a batch: the message names the row unless
@@ -138,7 +138,8 @@ pub(crate) fn py_err_at<E: Classify>(single: bool, i: usize, e: E) -> PyErr {
     if single {
         py_err(e)
     } else {
-        e.kind().err(format!("row {i}: {e}"))
+        e.kind()
+            .err(lie_core::capped_message(&format!("row {i}: {e}")))
     }
 }
 
@@ -157,6 +158,7 @@ impl Classify for GroupError {
     fn kind(&self) -> Kind {
         match self {
             GroupError::Core(e) => e.kind(),
+            GroupError::Interrupted(_) => Kind::Other,
             GroupError::Dimension { .. } => Kind::Dimension,
             GroupError::LogDomain { .. } | GroupError::NotFinite { .. } => Kind::Domain,
             GroupError::NotNilpotent { .. }
@@ -176,6 +178,7 @@ impl Classify for lie_homogeneous::HomogeneousError {
             H::Core(e) => e.kind(),
             H::Group(e) => e.kind(),
             H::FieldLength { .. } => Kind::Dimension,
+            H::Interrupted(_) => Kind::Other,
             H::NotClosed { .. } | H::TooManyInputs { .. } => Kind::NotClosing,
             _ => Kind::Spec,
         }
@@ -197,6 +200,7 @@ impl Classify for ReductionError {
             ReductionError::Group(e) => e.kind(),
             ReductionError::Homogeneous(e) => e.kind(),
             ReductionError::Dimension { .. } => Kind::Dimension,
+            ReductionError::Interrupted(_) => Kind::Other,
             ReductionError::BadList { .. } => Kind::Spec,
             ReductionError::Controls { .. } => Kind::Spec,
             ReductionError::ChartSingularity { .. } => Kind::Domain,

@@ -2,7 +2,7 @@
 
 use std::marker::PhantomData;
 
-use lie_core::LieAlgebra;
+use lie_core::{LieAlgebra, Progress};
 
 use crate::closed_form::ClosedFormWeiNorman;
 use crate::error::ReductionError;
@@ -141,6 +141,7 @@ pub struct WeiNormanBuilder<'a, S> {
     algebra: &'a LieAlgebra,
     order: OrderChoice,
     inputs: Option<Result<Vec<usize>, ReductionError>>,
+    progress: Progress,
     system: PhantomData<fn() -> S>,
 }
 
@@ -150,6 +151,7 @@ impl<'a, S> WeiNormanBuilder<'a, S> {
             algebra,
             order: OrderChoice::Basis,
             inputs: None,
+            progress: Progress::new(),
             system: PhantomData,
         }
     }
@@ -194,6 +196,30 @@ impl WeiNormanBuilder<'_, WeiNorman> {
         self.with_inputs(inputs)
     }
 
+    /// Reports the derivation's progress (columns of `M(v)` done, of
+    /// `n`) to `progress` and stops it with
+    /// [`ReductionError::Interrupted`] once its cancel flag is set (the
+    /// default handle does neither; the result never depends on it).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::{catalogue, Progress};
+    /// use lie_reduction::{ReductionError, WeiNorman};
+    ///
+    /// let g = catalogue::by_name("chained:8").unwrap();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// let e = WeiNorman::builder(&g).progress(&stop).build().unwrap_err();
+    /// assert!(matches!(e, ReductionError::Interrupted(_)));
+    /// assert!(WeiNorman::builder(&g).progress(&Progress::new()).build().is_ok());
+    /// ```
+    pub fn progress(mut self, progress: &Progress) -> Self {
+        self.progress = progress.clone();
+        self
+    }
+
     /// An adapted (Malcev-type) product order, in which the system is
     /// integrable by quadratures.
     pub fn adapted_order(mut self) -> Self {
@@ -209,10 +235,13 @@ impl WeiNormanBuilder<'_, WeiNorman> {
     /// [`ReductionError::NotPolynomial`] if the algebra is not nilpotent,
     /// has no adapted order (for [`WeiNormanBuilder::adapted_order`]) or the
     /// system in this order is not polynomial (the message names an order
-    /// that works).
+    /// that works), [`ReductionError::WorkLimit`] past
+    /// [`WeiNorman::MAX_WORK`], [`ReductionError::Interrupted`] when the
+    /// [`WeiNormanBuilder::progress`] handle is cancelled.
     pub fn build(self) -> Result<WeiNorman, ReductionError> {
+        let progress = self.progress.clone();
         let (g, order, inputs) = self.resolve()?;
-        WeiNorman::derive(g, order, inputs)
+        WeiNorman::derive(g, order, inputs, &progress)
     }
 }
 

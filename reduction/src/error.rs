@@ -17,6 +17,11 @@ pub enum ReductionError {
     /// An error of the homogeneous-space layer.
     #[error(transparent)]
     Homogeneous(#[from] lie_homogeneous::HomogeneousError),
+    /// The work was stopped through its [`lie_core::Progress`] handle's
+    /// cancel flag (Ctrl-C in the command line); nothing partial is
+    /// returned.
+    #[error("interrupted")]
+    Interrupted(#[from] lie_core::Interrupted),
     /// An error of the ODE integrator ([`lie_ode`]).
     #[error("numeric integration failed: {0}")]
     Ode(#[from] OdeError),

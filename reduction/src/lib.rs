@@ -16,6 +16,7 @@
 //! |---|---|
 //! | derive the exact Wei–Norman system of a nilpotent algebra | [`WeiNorman::builder`] → [`WeiNorman`] |
 //! | choose the product order and the inputs by name or index | [`WeiNormanBuilder`], [`BasisList`] |
+//! | show the derivation's progress, stop it | [`WeiNormanBuilder::progress`] ([`lie_core::Progress`], [`ReductionError::Interrupted`]) |
 //! | know whether (and in which sequence) it is solved by quadratures | [`WeiNorman::quadrature_sequence`], [`NoQuadratureSequence`], [`QuadratureObstacle`] |
 //! | the closed-form system of `se2`, `aff1`, `sl2`, `so3` (exp, sin, cos) | [`ClosedFormWeiNorman`], its right-hand sides as expressions [`ClosedFormWeiNorman::equations`] |
 //! | its solution by quadratures, as exponential polynomials | [`ClosedFormWeiNorman::solve_by_quadratures`], [`ExpPoly`], [`ExpTerm`] |

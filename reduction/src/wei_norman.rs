@@ -2,7 +2,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use lie_core::{LieAlgebra, Poly, Var};
+use lie_core::{LieAlgebra, Poly, Progress, Var};
 use lie_groups::{ad_series, inv_factorial};
 
 use crate::builder::WeiNormanBuilder;
@@ -130,8 +130,9 @@ impl WeiNorman {
         g: &LieAlgebra,
         order: Vec<usize>,
         inputs: Vec<usize>,
+        progress: &Progress,
     ) -> Result<WeiNorman, ReductionError> {
-        WeiNorman::derive_within(g, order, inputs, WeiNorman::MAX_WORK)
+        WeiNorman::derive_within(g, order, inputs, WeiNorman::MAX_WORK, progress)
     }
 
     /// The largest [`WeiNorman::work_estimate`] derived: `2 * 10^8` term
@@ -173,12 +174,14 @@ impl WeiNorman {
             .saturating_mul(nnz.max(1))
     }
 
-    /// [`WeiNorman::derive`] with a work limit.
+    /// [`WeiNorman::derive`] with a work limit; `progress` is told the
+    /// columns of `M(v)` done (of `n`) and checked after each.
     fn derive_within(
         g: &LieAlgebra,
         order: Vec<usize>,
         inputs: Vec<usize>,
         limit: u64,
+        progress: &Progress,
     ) -> Result<WeiNorman, ReductionError> {
         let n = g.dim();
         check_order(g, &order)?;
@@ -213,6 +216,7 @@ impl WeiNorman {
                 col = ad_series(g, &e, &col, inv_factorial, step);
             }
             cols[p] = col;
+            progress.tick(k as u64 + 1, n as u64)?;
         }
         let matrix: Vec<Vec<Poly>> = (0..n)
             .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
@@ -458,9 +462,10 @@ mod tests {
         assert!(wg < wh);
         let order = |n: usize| (0..n).collect::<Vec<_>>();
         // Just under the limit it runs, just over it is an error naming it.
-        let ok = WeiNorman::derive_within(&g, order(12), order(12), wg).unwrap();
+        let ok = WeiNorman::derive_within(&g, order(12), order(12), wg, &Progress::new()).unwrap();
         assert_eq!(ok.equations()[2], p("b2*v1 + b3"));
-        let err = WeiNorman::derive_within(&h, order(13), order(13), wg).unwrap_err();
+        let err =
+            WeiNorman::derive_within(&h, order(13), order(13), wg, &Progress::new()).unwrap_err();
         assert!(
             matches!(err, ReductionError::WorkLimit { requested, limit, .. } if requested == wh && limit == wg),
             "{err}"

@@ -18,6 +18,11 @@ pub enum SystemError {
     /// A controls document or value that is not valid.
     #[error(transparent)]
     Controls(#[from] lie_reduction::ControlsError),
+    /// The work was stopped through its [`lie_core::Progress`] handle's
+    /// cancel flag (Ctrl-C in the command line); nothing partial is
+    /// returned.
+    #[error("interrupted")]
+    Interrupted(#[from] lie_core::Interrupted),
     /// A state outside the domain of the system.
     #[error("the {what} {state:?} is outside the domain: {constraint}")]
     Domain {

@@ -26,6 +26,7 @@
 //! | describe where a system lives (angles, intervals) | [`Domain`], [`Constraint`], [`DomainViolation`] |
 //! | read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | simulate exactly or by direct integration | [`simulate`], [`SimOptions`], [`Method`], [`Trajectory`], [`sample_times`] |
+//! | show a simulation's progress, stop it | [`SimOptions::with_progress`] ([`lie_core::Progress`], [`SystemError::Interrupted`]) |
 //! | steer exactly to a goal | [`steer`], [`Steerer`], [`SteerOptions`], [`SteerResult`], [`LieSystemSteerer`] |
 //! | know the limits checked before the work | [`MAX_SAMPLE_VALUES`] ([`SimOptions::max_sample_values`]), [`Controls::MAX_SEGMENTS`], [`Scene::MAX_OBSTACLES`], [`Scene::MAX_MAGNITUDE`], [`PlanOptions::MAX_ITERATIONS`]; errors [`SystemError::Limit`], [`SystemError::NonFinite`], [`SystemError::SteeringInexact`] |
 //! | steer with minimum energy `int |u|^2` (Pontryagin, shooting, Dido for Brockett) | [`steer_optimal`], [`OptimalSteerer`], [`OptimalOptions`], [`OptimalResult`], [`LocalOptimality`] |

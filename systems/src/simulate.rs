@@ -1,6 +1,7 @@
 //! Simulation: the exact solution and the direct integration of a
 //! [`ControlSystem`] on the same controls.
 
+use lie_core::Progress;
 use lie_ode::{self as ode, Options};
 
 use crate::domain::{Constraint, Domain};
@@ -54,6 +55,7 @@ pub struct SimOptions {
     max_values: u64,
     rtol: f64,
     atol: f64,
+    progress: Progress,
 }
 
 impl SimOptions {
@@ -67,6 +69,7 @@ impl SimOptions {
             max_values: MAX_SAMPLE_VALUES,
             rtol: 1e-12,
             atol: 1e-14,
+            progress: Progress::new(),
         }
     }
 
@@ -108,6 +111,33 @@ impl SimOptions {
         self.rtol = rtol;
         self.atol = atol;
         Ok(self)
+    }
+
+    /// With a progress handle: the direct method tells it the simulated
+    /// time in thousandths of the total, and [`simulate`] returns
+    /// [`SystemError::Interrupted`] once its cancel flag is set (checked
+    /// between the phases and after every step of the direct method).
+    /// The default handle does neither; the result never depends on it.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::Progress;
+    /// use lie_systems::{Controls, Method, RigidBody, SimOptions, SystemError, simulate};
+    ///
+    /// let rb = RigidBody::new();
+    /// let u = Controls::constant(&[(1.0, vec![1.0, 0.5])]).unwrap();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// let o = SimOptions::new(Method::Direct).with_progress(&stop);
+    /// let e = simulate(&rb, &[0.0, 0.0, 0.0], &u, &o).unwrap_err();
+    /// assert!(matches!(e, SystemError::Interrupted(_)));
+    /// ```
+    #[must_use]
+    pub fn with_progress(mut self, progress: &Progress) -> SimOptions {
+        self.progress = progress.clone();
+        self
     }
 
     /// With the kind of inputs the controls give (default: the document's,
@@ -243,6 +273,7 @@ pub fn simulate(
         });
     }
     check_work(n, controls, opts)?;
+    opts.progress.check()?;
     let times = sample_times(controls.total_time(), opts.samples);
     let mut states = match (opts.method, exact, kind) {
         (Method::Exact, Exact::Feedback(fb), InputKind::Chained) => {
@@ -292,6 +323,7 @@ pub fn simulate(
             direct(system, feedback, x0, controls, &times, opts)?
         }
     };
+    opts.progress.check()?;
     check_finite(system.domain(), controls, &times, &states)?;
     // (A closed form may pass through points its affine chart excludes, as
     // the Riccati equation passes through poles; a feedback's inverse maps
@@ -417,10 +449,21 @@ fn direct(
             system.rhs(y, &u, dy).map_err(|e| e.to_string())
         };
         let mut last_step = (start, x.clone());
+        let progress = &opts.progress;
+        let total = controls.total_time();
         let result = ode::integrate_with(&rhs, start, &x, end, &ode_opts, |t, y| {
             last_step = (t, y.to_vec());
-            ode::Control::Continue
+            let done = if total > 0.0 {
+                (t / total * 1000.0) as u64
+            } else {
+                1000
+            };
+            match progress.tick(done.min(1000), 1000) {
+                Ok(()) => ode::Control::Continue,
+                Err(_) => ode::Control::Stop,
+            }
         });
+        progress.check()?;
         let sol = match result {
             Ok(sol) => sol,
             Err(e) => {

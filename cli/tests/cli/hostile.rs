@@ -346,20 +346,8 @@ mod numeric_arguments {
         }
         Ok((code, String::from_utf8_lossy(&out.stdout).into_owned(), err))
     }
+    use lie_core::testing::fuzz;
     use proptest::prelude::*;
-    use proptest::test_runner::{Config, FileFailurePersistence};
-
-    fn config() -> Config {
-        let cases = std::env::var("LIE_FUZZ_CASES")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(48);
-        Config {
-            cases,
-            failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
-            ..Config::default()
-        }
-    }
 
     /// A number as a user might type it: extreme, non-finite, malformed.
     fn number() -> impl Strategy<Value = String> {
@@ -532,19 +520,71 @@ mod numeric_arguments {
         ]
     }
 
-    proptest! {
-        #![proptest_config(config())]
-
-        #[test]
-        fn numeric_arguments_are_answered_cleanly(args in command()) {
+    #[test]
+    fn numeric_arguments_are_answered_cleanly() {
+        fuzz(file!(), "CLI numeric arguments", 48, command(), |args| {
             let refs: Vec<&str> = args.iter().map(String::as_str).collect();
             let (code, out, err) = lie(&refs).map_err(TestCaseError::fail)?;
             match code {
-                0 => prop_assert!(!out.contains("null") && !out.contains("NaN"), "{args:?}: {out}"),
+                0 => prop_assert!(
+                    !out.contains("null") && !out.contains("NaN"),
+                    "{args:?}: {out}"
+                ),
                 1 => prop_assert!(!err.trim().is_empty(), "{args:?}: no message"),
                 2 => prop_assert!(err.contains("error:"), "{args:?}: {err}"),
                 c => prop_assert!(false, "{args:?}: exit status {c}: {err}"),
             }
-        }
+            Ok(())
+        });
     }
+}
+
+/// Ctrl-C during a long derivation: the run ends with "interrupted", exit
+/// status 130 and no output, in bounded time (the library stops at its
+/// next check; the command line's watchdog ends any work that does not).
+#[test]
+fn ctrl_c_ends_a_long_derivation_cleanly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    // Close to `WeiNorman::MAX_WORK`: seconds of work even in an optimised
+    // build, so the signal arrives during the derivation.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lie"))
+        .args(["wei-norman", "chained:118", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the lie binary runs");
+    std::thread::sleep(Duration::from_millis(700));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success());
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        if t0.elapsed() > Duration::from_secs(20) {
+            let _ = child.kill();
+            panic!("lie did not stop within 20 s of Ctrl-C");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let (mut out, mut err) = (String::new(), String::new());
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}: {err}");
+    assert_eq!(err.trim(), "interrupted", "{err}");
+    assert!(out.is_empty(), "partial output: {out}");
 }

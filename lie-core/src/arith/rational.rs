@@ -435,7 +435,10 @@ impl fmt::Debug for Rational {
 
 /// The error of [`Rational::from_str`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("'{text}' is not a rational number (expected an integer or p/q with q != 0)")]
+#[error(
+    "'{}' is not a rational number (expected an integer or p/q with q != 0)",
+    crate::error::snippet(text, None)
+)]
 pub struct ParseRationalError {
     /// The text that failed to parse.
     pub text: String,

@@ -41,7 +41,7 @@ use crate::{Expr, Poly, Rational, Var};
 
 /// A syntax error in an expression.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("column {column}: {message}, found {found} in '{text}'")]
+#[error("column {column}: {message}, found {} in '{}'", crate::error::snippet(found, None), crate::error::snippet(text, Some(*column)))]
 pub struct ParseError {
     /// The whole expression.
     pub text: String,
@@ -65,6 +65,9 @@ struct Lexer {
     toks: Vec<(Tok, usize)>,
 }
 
+/// The most digits of one number literal of the expression syntax.
+pub(crate) const MAX_NUMBER_DIGITS: usize = 10_000;
+
 fn lex(text: &str) -> Result<Lexer, ParseError> {
     let chars: Vec<char> = text.chars().collect();
     let mut toks = Vec::new();
@@ -85,6 +88,16 @@ fn lex(text: &str) -> Result<Lexer, ParseError> {
                     column: i + 1,
                     found: format!("'{}'", chars[i]),
                     message: "decimal numbers are not exact: write a rational p/q".into(),
+                });
+            }
+            if i - s > MAX_NUMBER_DIGITS {
+                return Err(ParseError {
+                    text: text.to_string(),
+                    column: col,
+                    found: format!("a number of {} digits", i - s),
+                    message: format!(
+                        "numbers have at most {MAX_NUMBER_DIGITS} digits (reading longer ones costs time quadratic in their length)"
+                    ),
                 });
             }
             toks.push((Tok::Num(chars[s..i].iter().collect()), col));

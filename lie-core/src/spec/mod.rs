@@ -87,12 +87,15 @@ impl Source<'_> {
             .next()
             .unwrap_or("")
             .to_string();
+        // The message may quote the input (a key, a name): a huge one is
+        // cut short, as the text is when displayed.
+        let message = message.into();
         Error::Spec {
             file: self.file.to_string(),
             line,
             column,
             text,
-            message: message.into(),
+            message: crate::capped_message(&message).into_owned(),
         }
     }
 

@@ -4,22 +4,10 @@
 //! panic; accepted controls have finite values and a finite total duration.
 //! `LIE_FUZZ_CASES` raises the number of cases (default 2000).
 
+use lie_core::testing::fuzz;
 use lie_reduction::Controls;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence};
 use serde_json::{Value, json};
-
-fn config() -> Config {
-    let cases = std::env::var("LIE_FUZZ_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2000);
-    Config {
-        cases,
-        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
-        ..Config::default()
-    }
-}
 
 fn number() -> impl Strategy<Value = Value> {
     prop_oneof![
@@ -69,23 +57,28 @@ fn document() -> impl Strategy<Value = Value> {
     ]
 }
 
-proptest! {
-    #![proptest_config(config())]
-
-    #[test]
-    fn controls_documents_parse_or_fail_cleanly(doc in document(), cut in 0usize..200) {
-        let text = doc.to_string();
-        match Controls::from_json(&text) {
-            Ok(c) => {
-                prop_assert!(c.total_time().is_finite());
-                prop_assert!(c.eval(0.5 * c.total_time()).iter().all(|v| v.is_finite()));
+#[test]
+fn controls_documents_parse_or_fail_cleanly() {
+    fuzz(
+        file!(),
+        "controls document",
+        2000,
+        (document(), 0usize..200),
+        |(doc, cut)| {
+            let text = doc.to_string();
+            match Controls::from_json(&text) {
+                Ok(c) => {
+                    prop_assert!(c.total_time().is_finite());
+                    prop_assert!(c.eval(0.5 * c.total_time()).iter().all(|v| v.is_finite()));
+                }
+                Err(e) => prop_assert!(!e.to_string().is_empty()),
             }
-            Err(e) => prop_assert!(!e.to_string().is_empty()),
-        }
-        // Truncated text: malformed JSON is an error too.
-        let cut = cut.min(text.len());
-        if text.is_char_boundary(cut) {
-            let _ = Controls::from_json(&text[..cut]);
-        }
-    }
+            // Truncated text: malformed JSON is an error too.
+            let cut = cut.min(text.len());
+            if text.is_char_boundary(cut) {
+                let _ = Controls::from_json(&text[..cut]);
+            }
+            Ok(())
+        },
+    );
 }

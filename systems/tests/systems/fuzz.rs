@@ -3,22 +3,10 @@
 //! `Ok` or a typed [`PlanError`](lie_systems::PlanError), never a panic.
 //! `LIE_FUZZ_CASES` raises the number of cases (default 1000).
 
+use lie_core::testing::fuzz;
 use lie_systems::Scene;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence};
 use serde_json::{Value, json};
-
-fn config() -> Config {
-    let cases = std::env::var("LIE_FUZZ_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1000);
-    Config {
-        cases,
-        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
-        ..Config::default()
-    }
-}
 
 fn num() -> impl Strategy<Value = Value> {
     prop_oneof![
@@ -68,20 +56,30 @@ fn scene() -> impl Strategy<Value = Value> {
         })
 }
 
-proptest! {
-    #![proptest_config(config())]
-
-    #[test]
-    fn scenes_parse_or_fail_cleanly(doc in scene(), cut in 0usize..400) {
-        let text = doc.to_string();
-        if let Ok(s) = Scene::from_json(&text) {
-            // A valid scene builds its collision world and outlines.
-            let _ = s.world();
-            prop_assert!(s.outlines().iter().flatten().all(|(x, y)| x.is_finite() && y.is_finite()));
-        }
-        let cut = cut.min(text.len());
-        if text.is_char_boundary(cut) {
-            let _ = Scene::from_json(&text[..cut]);
-        }
-    }
+#[test]
+fn scenes_parse_or_fail_cleanly() {
+    fuzz(
+        file!(),
+        "scene",
+        1000,
+        (scene(), 0usize..400),
+        |(doc, cut)| {
+            let text = doc.to_string();
+            if let Ok(s) = Scene::from_json(&text) {
+                // A valid scene builds its collision world and outlines.
+                let _ = s.world();
+                prop_assert!(
+                    s.outlines()
+                        .iter()
+                        .flatten()
+                        .all(|(x, y)| x.is_finite() && y.is_finite())
+                );
+            }
+            let cut = cut.min(text.len());
+            if text.is_char_boundary(cut) {
+                let _ = Scene::from_json(&text[..cut]);
+            }
+            Ok(())
+        },
+    );
 }

@@ -3,6 +3,7 @@
 //! steering, planning, the Riccati equation, reliability and the fuzzer.
 
 mod fuzz;
+mod interrupt;
 mod optimal;
 mod planning;
 mod reliability;

@@ -1,0 +1,116 @@
+//! Long work stops at its next check once its `Progress` handle's cancel
+//! flag is set: the exact Wei–Norman derivation, the exact group laws, the
+//! Lie closure and the simulation each return their crate's typed
+//! `Interrupted` error (a flag set before, or set by the progress callback
+//! mid-way), and a handle that is never cancelled changes no result.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use lie_core::{Progress, catalogue};
+use lie_groups::{Coordinates, ExactGroup, GroupError};
+use lie_homogeneous::{HomogeneousError, VectorField, lie_closure, lie_closure_with};
+use lie_reduction::{ReductionError, WeiNorman};
+use lie_systems::{Brockett, Controls, KinematicCar, Method, SimOptions, SystemError, simulate};
+
+/// A handle whose callback sets the flag at its `after`-th report, and
+/// counts the reports (checking `done <= total`).
+fn stop_after(after: u64) -> (Progress, Arc<AtomicU64>) {
+    let flag = Arc::new(AtomicBool::new(false));
+    let seen = Arc::new(AtomicU64::new(0));
+    let (f, s) = (flag.clone(), seen.clone());
+    let p = Progress::new()
+        .with_cancel(flag)
+        .with_report(move |done, total| {
+            assert!(done <= total, "{done} of {total}");
+            if s.fetch_add(1, Ordering::Relaxed) + 1 >= after {
+                f.store(true, Ordering::Relaxed);
+            }
+        });
+    (p, seen)
+}
+
+fn cancelled() -> Progress {
+    Progress::new().with_cancel(Arc::new(AtomicBool::new(true)))
+}
+
+#[test]
+fn wei_norman_derivation_stops_mid_way() {
+    let g = catalogue::by_name("chained:12").unwrap();
+    let (p, seen) = stop_after(3);
+    let e = WeiNorman::builder(&g).progress(&p).build().unwrap_err();
+    assert!(matches!(e, ReductionError::Interrupted(_)), "{e}");
+    assert_eq!(e.to_string(), "interrupted");
+    // It stopped at the third column of twelve.
+    assert_eq!(seen.load(Ordering::Relaxed), 3);
+    let e = WeiNorman::builder(&g)
+        .progress(&cancelled())
+        .build()
+        .unwrap_err();
+    assert!(matches!(e, ReductionError::Interrupted(_)), "{e}");
+    let (p, seen) = stop_after(u64::MAX);
+    let with = WeiNorman::builder(&g).progress(&p).build().unwrap();
+    let without = WeiNorman::builder(&g).build().unwrap();
+    assert_eq!(with.equations(), without.equations());
+    assert_eq!(seen.load(Ordering::Relaxed), 12);
+}
+
+#[test]
+fn exact_group_laws_stop_mid_way() {
+    let g = catalogue::by_name("chained:6").unwrap();
+    for coords in [Coordinates::First, Coordinates::second(g.dim())] {
+        let (p, seen) = stop_after(2);
+        let e = ExactGroup::with_progress(&g, coords.clone(), &p).unwrap_err();
+        assert!(matches!(e, GroupError::Interrupted(_)), "{e}");
+        assert_eq!(seen.load(Ordering::Relaxed), 2);
+        let e = ExactGroup::with_progress(&g, coords.clone(), &cancelled()).unwrap_err();
+        assert!(matches!(e, GroupError::Interrupted(_)), "{e}");
+        let (p, _) = stop_after(u64::MAX);
+        let with = ExactGroup::with_progress(&g, coords.clone(), &p).unwrap();
+        let without = ExactGroup::new(&g, coords).unwrap();
+        assert_eq!(with.compose_law(), without.compose_law());
+    }
+}
+
+#[test]
+fn lie_closure_stops_mid_way() {
+    // The chained form on R^6: d_x1 + x2 d_x3 + ... and d_x2 close on a
+    // six-dimensional algebra after several brackets.
+    let s = ["x1", "x2", "x3", "x4", "x5", "x6"];
+    let x1 = VectorField::parse(&s, &["1", "0", "x2", "x3", "x4", "x5"]).unwrap();
+    let x2 = VectorField::parse(&s, &["0", "1", "0", "0", "0", "0"]).unwrap();
+    let fields = [x1, x2];
+    let (p, seen) = stop_after(4);
+    let e = lie_closure_with(&fields, 16, &p).unwrap_err();
+    assert!(matches!(e, HomogeneousError::Interrupted(_)), "{e}");
+    assert_eq!(seen.load(Ordering::Relaxed), 4);
+    let e = lie_closure_with(&fields, 16, &cancelled()).unwrap_err();
+    assert!(matches!(e, HomogeneousError::Interrupted(_)), "{e}");
+    let (p, _) = stop_after(u64::MAX);
+    let with = lie_closure_with(&fields, 16, &p).unwrap();
+    assert_eq!(with.algebra, lie_closure(&fields, 16).unwrap().algebra);
+    assert_eq!(with.fields.len(), 6);
+}
+
+#[test]
+fn simulation_stops_mid_way() {
+    let car = KinematicCar::new(1.0).unwrap();
+    let u = Controls::constant(&[(2.0, vec![1.0, 0.3]), (2.0, vec![0.5, -0.2])]).unwrap();
+    let x0 = [0.0, 0.0, 0.0, 0.0];
+    for method in [Method::Direct, Method::Exact] {
+        let o = SimOptions::new(method).with_progress(&cancelled());
+        let e = simulate(&car, &x0, &u, &o).unwrap_err();
+        assert!(matches!(e, SystemError::Interrupted(_)), "{method:?}: {e}");
+        let (p, _) = stop_after(u64::MAX);
+        let with = simulate(&car, &x0, &u, &SimOptions::new(method).with_progress(&p)).unwrap();
+        let without = simulate(&car, &x0, &u, &SimOptions::new(method)).unwrap();
+        assert_eq!(with.states, without.states);
+    }
+    // The direct method reports its time and stops after the step at which
+    // the flag is set.
+    let (p, seen) = stop_after(5);
+    let o = SimOptions::new(Method::Direct).with_progress(&p);
+    let e = simulate(&Brockett::new(), &[0.0, 0.0, 0.0], &u, &o).unwrap_err();
+    assert!(matches!(e, SystemError::Interrupted(_)), "{e}");
+    assert_eq!(seen.load(Ordering::Relaxed), 5);
+}
