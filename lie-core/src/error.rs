@@ -48,10 +48,10 @@ pub fn snippet(text: &str, column: Option<usize>) -> Cow<'_, str> {
 }
 
 /// The longest line [`capped_message`] leaves whole, in characters.
-pub const MAX_MESSAGE_LINE: usize = 240;
+pub const MAX_MESSAGE_LINE: usize = 1000;
 
 /// An error message with every line of more than [`MAX_MESSAGE_LINE`]
-/// characters cut to its first 160 and last 60 characters around
+/// characters cut to its first 700 and last 200 characters around
 /// `… (N characters left out) …`: the safety net for messages of other
 /// libraries (a JSON parser's, the argument parser's) that echo an input
 /// whole. Short messages come back unchanged.
@@ -65,11 +65,14 @@ pub const MAX_MESSAGE_LINE: usize = 240;
 /// let m = format!("invalid value '{}' for '--x0'", "9".repeat(1 << 20));
 /// let c = capped_message(&m);
 /// assert!(c.len() < 2 * MAX_MESSAGE_LINE && c.ends_with("for '--x0'"), "{c}");
+/// // The library's own long messages stay whole.
+/// let own = "a message of 300 characters ".repeat(11);
+/// assert_eq!(capped_message(&own), own);
 /// assert!(c.contains("characters left out"));
 /// ```
 pub fn capped_message(message: &str) -> Cow<'_, str> {
-    const HEAD: usize = 160;
-    const TAIL: usize = 60;
+    const HEAD: usize = 700;
+    const TAIL: usize = 200;
     if message
         .lines()
         .all(|l| l.chars().count() <= MAX_MESSAGE_LINE)

@@ -588,3 +588,54 @@ fn ctrl_c_ends_a_long_derivation_cleanly() {
     assert_eq!(err.trim(), "interrupted", "{err}");
     assert!(out.is_empty(), "partial output: {out}");
 }
+
+/// A megabyte of input (a spec, a controls document, a scene; an argument
+/// of 100 kB, near the system's limit for one argument) gives an error of
+/// a few hundred bytes that still says what and where.
+#[test]
+fn huge_inputs_give_short_messages() {
+    let big = "x".repeat(1 << 20);
+    let short = |args: &[&str], needle: &str| {
+        let (code, out, err) = lie(args);
+        assert_ne!(code, 0, "{}", &out[..out.len().min(200)]);
+        assert!(err.len() < 2_000, "{} bytes: {}", err.len(), &err[..300]);
+        assert!(err.contains(needle), "expected '{needle}' in: {err}");
+    };
+    let spec = file(
+        "big.toml",
+        &format!("basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a + {big} *+ b\"\n"),
+    );
+    short(&["algebra", &spec], "big.toml:3:");
+    let key = file("big-key.toml", &format!("{big} = 1\n"));
+    short(&["algebra", &key], "characters left out");
+    let doc = file(
+        "big.json",
+        &controls(&format!(r#"{{"duration": 1, "u": ["{big}"]}}"#)),
+    );
+    short(
+        &[
+            "simulate",
+            "kinematic-car",
+            "--x0",
+            "0,0,0,0",
+            "--controls",
+            &doc,
+        ],
+        "error",
+    );
+    let scene = file("big-scene.json", &format!(r#"{{"{big}": 1}}"#));
+    short(&["plan", "kinematic-car", "--scene", &scene], "scene");
+    let arg = "9".repeat(100_000);
+    short(
+        &[
+            "simulate",
+            "kinematic-car",
+            "--x0",
+            &arg,
+            "--controls",
+            &doc,
+        ],
+        "characters left out",
+    );
+    short(&["algebra", &big[..100_000]], "…");
+}

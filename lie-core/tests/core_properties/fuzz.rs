@@ -103,7 +103,7 @@ fn spec_files_parse_or_fail_cleanly() {
 fn huge_inputs_give_short_messages() {
     let big = "x".repeat(1 << 20);
     let short = |m: String| {
-        assert!(m.len() < 600, "{} characters: {}", m.len(), &m[..300]);
+        assert!(m.len() < 1500, "{} characters: {}", m.len(), &m[..300]);
         m
     };
     let e = short(
