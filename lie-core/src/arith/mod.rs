@@ -10,5 +10,6 @@ pub mod linalg;
 mod rational;
 mod subspace;
 
+pub(crate) use rational::MAX_NUMBER_DIGITS;
 pub use rational::{ParseRationalError, Rational};
 pub use subspace::{SparseVector, Subspace};

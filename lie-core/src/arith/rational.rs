@@ -433,10 +433,16 @@ impl fmt::Debug for Rational {
     }
 }
 
+/// The most digits of the numerator or the denominator of a rational that
+/// [`Rational::from_str`] (and the expression syntax) reads: reading a
+/// decimal number costs time quadratic in its length (a megabyte of digits
+/// is a minute).
+pub(crate) const MAX_NUMBER_DIGITS: usize = 10_000;
+
 /// The error of [`Rational::from_str`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "'{}' is not a rational number (expected an integer or p/q with q != 0)",
+    "'{}' is not a rational number (expected an integer or p/q with q != 0, of at most 10000 digits each)",
     crate::error::snippet(text, None)
 )]
 pub struct ParseRationalError {
@@ -446,7 +452,8 @@ pub struct ParseRationalError {
 
 impl FromStr for Rational {
     type Err = ParseRationalError;
-    /// Parses `n` or `p/q` (optional leading `-`, arbitrary size).
+    /// Parses `n` or `p/q` (optional leading `-`, at most 10,000 digits
+    /// each).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let err = || ParseRationalError {
             text: s.to_string(),
@@ -456,6 +463,9 @@ impl FromStr for Rational {
             Some((p, q)) => (p.trim(), q.trim()),
             None => (t, "1"),
         };
+        if p.len().max(q.len()) > MAX_NUMBER_DIGITS + 1 {
+            return Err(err());
+        }
         let p: BigInt = p.parse().map_err(|_| err())?;
         let q: BigInt = q.parse().map_err(|_| err())?;
         if q.is_zero() {

@@ -65,8 +65,7 @@ struct Lexer {
     toks: Vec<(Tok, usize)>,
 }
 
-/// The most digits of one number literal of the expression syntax.
-pub(crate) const MAX_NUMBER_DIGITS: usize = 10_000;
+use crate::arith::MAX_NUMBER_DIGITS;
 
 fn lex(text: &str) -> Result<Lexer, ParseError> {
     let chars: Vec<char> = text.chars().collect();

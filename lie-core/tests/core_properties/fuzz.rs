@@ -124,6 +124,18 @@ fn huge_inputs_give_short_messages() {
         "{e}"
     );
     assert!(parse_poly(&"9".repeat(10_000), None).is_ok());
+    let e = short(
+        "9".repeat(1 << 20)
+            .parse::<lie_core::Rational>()
+            .unwrap_err()
+            .to_string(),
+    );
+    assert!(e.contains("at most 10000 digits"), "{e}");
+    assert!(
+        format!("-{}/7", "9".repeat(10_000))
+            .parse::<lie_core::Rational>()
+            .is_ok()
+    );
     let spec = format!(
         "name = \"big\"\nbasis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a + {big} *+ b\"\n"
     );
