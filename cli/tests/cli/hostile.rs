@@ -320,31 +320,47 @@ mod numeric_arguments {
     /// Runs `lie`, killing it past 30 s (a hang is a failure, not a stuck
     /// test): (exit status, stdout, stderr), or why it failed.
     fn lie(args: &[&str]) -> Result<(i32, String, String), String> {
+        use std::io::Read;
         let mut child = Command::new(env!("CARGO_BIN_EXE_lie"))
             .args(args)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| e.to_string())?;
+        // The pipes are drained while the child runs: an output larger than
+        // a pipe's buffer would otherwise block it (a false hang).
+        let drain = |mut r: Box<dyn Read + Send>| {
+            std::thread::spawn(move || {
+                let mut v = Vec::new();
+                let _ = r.read_to_end(&mut v);
+                String::from_utf8_lossy(&v).into_owned()
+            })
+        };
+        let out = drain(Box::new(child.stdout.take().expect("piped")));
+        let err = drain(Box::new(child.stderr.take().expect("piped")));
         let t0 = Instant::now();
-        while child.try_wait().map_err(|e| e.to_string())?.is_none() {
+        let status = loop {
+            if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
+                break s;
+            }
             if t0.elapsed() > Duration::from_secs(30) {
                 let _ = child.kill();
                 let _ = child.wait();
                 return Err(format!("{args:?} ran past 30 s"));
             }
             std::thread::sleep(Duration::from_millis(5));
-        }
-        let out = child.wait_with_output().map_err(|e| e.to_string())?;
-        let code = out
-            .status
+        };
+        let code = status
             .code()
             .ok_or_else(|| format!("{args:?} died by a signal"))?;
-        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        let (out, err) = (
+            out.join().unwrap_or_default(),
+            err.join().unwrap_or_default(),
+        );
         if err.contains("panicked") {
             return Err(format!("{args:?}: {err}"));
         }
-        Ok((code, String::from_utf8_lossy(&out.stdout).into_owned(), err))
+        Ok((code, out, err))
     }
     use lie_core::testing::fuzz;
     use proptest::prelude::*;
