@@ -320,46 +320,50 @@ mod numeric_arguments {
     /// Runs `lie`, killing it past 30 s (a hang is a failure, not a stuck
     /// test): (exit status, stdout, stderr), or why it failed.
     fn lie(args: &[&str]) -> Result<(i32, String, String), String> {
+        use std::io::Read;
         let mut child = Command::new(env!("CARGO_BIN_EXE_lie"))
             .args(args)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| e.to_string())?;
+        // The pipes are drained while the child runs: an output larger than
+        // a pipe's buffer would otherwise block it (a false hang).
+        let drain = |mut r: Box<dyn Read + Send>| {
+            std::thread::spawn(move || {
+                let mut v = Vec::new();
+                let _ = r.read_to_end(&mut v);
+                String::from_utf8_lossy(&v).into_owned()
+            })
+        };
+        let out = drain(Box::new(child.stdout.take().expect("piped")));
+        let err = drain(Box::new(child.stderr.take().expect("piped")));
         let t0 = Instant::now();
-        while child.try_wait().map_err(|e| e.to_string())?.is_none() {
+        let status = loop {
+            if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
+                break s;
+            }
             if t0.elapsed() > Duration::from_secs(30) {
                 let _ = child.kill();
                 let _ = child.wait();
                 return Err(format!("{args:?} ran past 30 s"));
             }
             std::thread::sleep(Duration::from_millis(5));
-        }
-        let out = child.wait_with_output().map_err(|e| e.to_string())?;
-        let code = out
-            .status
+        };
+        let code = status
             .code()
             .ok_or_else(|| format!("{args:?} died by a signal"))?;
-        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        let (out, err) = (
+            out.join().unwrap_or_default(),
+            err.join().unwrap_or_default(),
+        );
         if err.contains("panicked") {
             return Err(format!("{args:?}: {err}"));
         }
-        Ok((code, String::from_utf8_lossy(&out.stdout).into_owned(), err))
+        Ok((code, out, err))
     }
+    use lie_core::testing::fuzz;
     use proptest::prelude::*;
-    use proptest::test_runner::{Config, FileFailurePersistence};
-
-    fn config() -> Config {
-        let cases = std::env::var("LIE_FUZZ_CASES")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(48);
-        Config {
-            cases,
-            failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
-            ..Config::default()
-        }
-    }
 
     /// A number as a user might type it: extreme, non-finite, malformed.
     fn number() -> impl Strategy<Value = String> {
@@ -532,19 +536,122 @@ mod numeric_arguments {
         ]
     }
 
-    proptest! {
-        #![proptest_config(config())]
-
-        #[test]
-        fn numeric_arguments_are_answered_cleanly(args in command()) {
+    #[test]
+    fn numeric_arguments_are_answered_cleanly() {
+        fuzz(file!(), "CLI numeric arguments", 48, command(), |args| {
             let refs: Vec<&str> = args.iter().map(String::as_str).collect();
             let (code, out, err) = lie(&refs).map_err(TestCaseError::fail)?;
             match code {
-                0 => prop_assert!(!out.contains("null") && !out.contains("NaN"), "{args:?}: {out}"),
+                0 => prop_assert!(
+                    !out.contains("null") && !out.contains("NaN"),
+                    "{args:?}: {out}"
+                ),
                 1 => prop_assert!(!err.trim().is_empty(), "{args:?}: no message"),
                 2 => prop_assert!(err.contains("error:"), "{args:?}: {err}"),
                 c => prop_assert!(false, "{args:?}: exit status {c}: {err}"),
             }
-        }
+            Ok(())
+        });
     }
+}
+
+/// Ctrl-C during a long derivation: the run ends with "interrupted", exit
+/// status 130 and no output, in bounded time (the library stops at its
+/// next check; the command line's watchdog ends any work that does not).
+#[test]
+fn ctrl_c_ends_a_long_derivation_cleanly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    // Close to `WeiNorman::MAX_WORK`: seconds of work even in an optimised
+    // build, so the signal arrives during the derivation.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lie"))
+        .args(["wei-norman", "chained:118", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the lie binary runs");
+    std::thread::sleep(Duration::from_millis(700));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success());
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        if t0.elapsed() > Duration::from_secs(20) {
+            let _ = child.kill();
+            panic!("lie did not stop within 20 s of Ctrl-C");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let (mut out, mut err) = (String::new(), String::new());
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}: {err}");
+    assert_eq!(err.trim(), "interrupted", "{err}");
+    assert!(out.is_empty(), "partial output: {out}");
+}
+
+/// A megabyte of input (a spec, a controls document, a scene; an argument
+/// of 100 kB, near the system's limit for one argument) gives an error of
+/// a few hundred bytes that still says what and where.
+#[test]
+fn huge_inputs_give_short_messages() {
+    let big = "x".repeat(1 << 20);
+    let short = |args: &[&str], needle: &str| {
+        let (code, out, err) = lie(args);
+        assert_ne!(code, 0, "{}", &out[..out.len().min(200)]);
+        assert!(err.len() < 2_000, "{} bytes: {}", err.len(), &err[..300]);
+        assert!(err.contains(needle), "expected '{needle}' in: {err}");
+    };
+    let spec = file(
+        "big.toml",
+        &format!("basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a + {big} *+ b\"\n"),
+    );
+    short(&["algebra", &spec], "big.toml:3:");
+    let key = file("big-key.toml", &format!("{big} = 1\n"));
+    short(&["algebra", &key], "characters left out");
+    let doc = file(
+        "big.json",
+        &controls(&format!(r#"{{"duration": 1, "u": ["{big}"]}}"#)),
+    );
+    short(
+        &[
+            "simulate",
+            "kinematic-car",
+            "--x0",
+            "0,0,0,0",
+            "--controls",
+            &doc,
+        ],
+        "error",
+    );
+    let scene = file("big-scene.json", &format!(r#"{{"{big}": 1}}"#));
+    short(&["plan", "kinematic-car", "--scene", &scene], "scene");
+    let arg = "9".repeat(100_000);
+    short(
+        &[
+            "simulate",
+            "kinematic-car",
+            "--x0",
+            &arg,
+            "--controls",
+            &doc,
+        ],
+        "characters left out",
+    );
+    short(&["algebra", &big[..100_000]], "…");
 }
