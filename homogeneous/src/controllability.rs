@@ -59,7 +59,7 @@
 
 use std::collections::HashMap;
 
-use lie_core::free_nilpotent::LyndonBasis;
+use lie_core::free_nilpotent::{bracket_strings, lyndon_factorisations, witt_dimension};
 use lie_core::transcendental::{Atom, atom_of_multiple, parse_scaled_atom, simplify};
 use lie_core::{Expr, Poly, Rational, Var};
 
@@ -284,6 +284,13 @@ impl PointMap {
     }
 }
 
+/// The most Lyndon brackets [`controllability`] computes: a `depth` whose
+/// flag has more (Witt's formula, counted before any work) is
+/// [`HomogeneousError::FlagTooLarge`]. Each bracket of fields with
+/// elementary components costs up to milliseconds, so the limit keeps a
+/// flag to seconds; two inputs reach depth 16 under it.
+pub const MAX_FLAG_BRACKETS: usize = 10_000;
+
 /// The flag of the input fields to brackets of length `depth`: generic
 /// growth vector and, at `point` (rational coordinates), the ranks, the
 /// rank condition, the degree of nonholonomy and the brackets achieving
@@ -323,7 +330,8 @@ impl PointMap {
 ///
 /// [`HomogeneousError::NoFields`], [`HomogeneousError::StateMismatch`],
 /// [`HomogeneousError::Dimension`] for a point of the wrong length or a
-/// depth of 0, [`lie_core::Error::PoleAtPoint`] when a bracket is not
+/// depth of 0, [`HomogeneousError::FlagTooLarge`] for a depth whose flag
+/// has more than [`MAX_FLAG_BRACKETS`] brackets, [`lie_core::Error::PoleAtPoint`] when a bracket is not
 /// defined at the point, [`HomogeneousError::PointTooFine`] when the
 /// point's angles have no common measure with small multiples.
 pub fn controllability(
@@ -381,10 +389,24 @@ pub fn controllability(
         .transpose()?;
 
     let m = inputs.len();
-    let basis = LyndonBasis::new(m, depth);
+    // One field brackets to nothing: its flag is D_1 at every depth.
+    let depth = if m == 1 { 1 } else { depth };
+    let mut brackets = 0usize;
+    for len in 1..=depth {
+        brackets += witt_dimension(m, len);
+        if brackets > MAX_FLAG_BRACKETS {
+            return Err(HomogeneousError::FlagTooLarge {
+                depth,
+                inputs: m,
+                length: len,
+                limit: MAX_FLAG_BRACKETS,
+            });
+        }
+    }
+    let (words, split) = lyndon_factorisations(m, depth);
     let letters: Vec<String> = (1..=m).map(|i| format!("X{i}")).collect();
-    let names = basis.bracket_strings(&letters);
-    let mut fields: Vec<VectorField> = Vec::with_capacity(basis.len());
+    let names = bracket_strings(&words, &split, &letters);
+    let mut fields: Vec<VectorField> = Vec::with_capacity(words.len());
     let mut generic = EchelonRows::default();
     let mut local = EchelonRows::default();
     let mut generic_ranks = Vec::new();
@@ -393,9 +415,9 @@ pub fn controllability(
     let mut generic_done = false;
     let mut k = 0;
     for len in 1..=depth {
-        while k < basis.len() && basis.words[k].len() == len {
-            let f = match basis.split[k] {
-                None => inputs[basis.words[k][0] as usize].clone(),
+        while k < words.len() && words[k].len() == len {
+            let f = match split[k] {
+                None => inputs[words[k][0] as usize].clone(),
                 Some((u, v)) => fields[u].bracket(&fields[v])?,
             };
             let raised_generic = !f.is_zero() && !generic_done && generic.insert(numerators(&f));

@@ -175,6 +175,21 @@ pub enum HomogeneousError {
         /// The largest multiple allowed.
         bound: u32,
     },
+    /// The flag asked for has more brackets than
+    /// [`crate::MAX_FLAG_BRACKETS`].
+    #[error(
+        "the flag of {inputs} input fields to depth {depth} has more than {limit} Lyndon brackets (the limit is passed at length {length}): ask for a smaller depth (`--depth` in the CLI)"
+    )]
+    FlagTooLarge {
+        /// The depth asked for.
+        depth: usize,
+        /// The number of input fields.
+        inputs: usize,
+        /// The bracket length at which the count passes the limit.
+        length: usize,
+        /// The limit, [`crate::MAX_FLAG_BRACKETS`].
+        limit: usize,
+    },
     /// The quotient factorisation has no polynomial inverse.
     #[error("the factorisation g = g1(y) h(z) has no polynomial inverse in these coordinates")]
     Factorisation,

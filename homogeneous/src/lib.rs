@@ -19,7 +19,7 @@
 //! | test constant-coefficient linear dependence of fields, exactly | [`FieldSpan`] |
 //! | find the Lie algebra that input fields close on | [`lie_closure`] → [`Closure`] |
 //! | the same with progress reports and a cancel flag | [`lie_closure_with`] ([`lie_core::Progress`], [`HomogeneousError::Interrupted`]) |
-//! | is a drift-free system controllable: the flag, its growth vector, the rank at a point | [`controllability`] → [`Controllability`], [`FlagBracket`] |
+//! | is a drift-free system controllable: the flag, its growth vector, the rank at a point | [`controllability`] → [`Controllability`], [`FlagBracket`] (limit [`MAX_FLAG_BRACKETS`]) |
 //! | write an action by formulas, check its axioms, get its fundamental fields | [`PolynomialAction`] |
 //! | any smooth action, its fields by automatic differentiation | [`Action`], [`fundamental_field_at`], [`check_axioms_at`] |
 //! | recover the action from the fields (flows composed) | [`action_from_fields`], [`flow`], [`group_coordinate_names`] |
@@ -58,7 +58,7 @@ mod vector_field;
 
 pub use action::{Action, PolynomialAction, check_axioms_at, fundamental_field_at};
 pub use closure::{Closure, lie_closure, lie_closure_with};
-pub use controllability::{Controllability, FlagBracket, controllability};
+pub use controllability::{Controllability, FlagBracket, MAX_FLAG_BRACKETS, controllability};
 pub use error::{Axiom, HomogeneousError};
 pub use flows::{action_from_fields, flow, group_coordinate_names};
 pub use quotient::Quotient;

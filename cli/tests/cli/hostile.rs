@@ -304,6 +304,23 @@ fn exact_derivations_beyond_their_limits_are_errors() {
         &["simulate", "chained:10", "--x0", &x0, "--controls", &c],
         "--method direct",
     );
+    // A flag to depth 2^32: refused by its bracket count, before any work
+    // (the numeric-argument fuzzer found it running on).
+    let car = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/kinematic-car.toml"
+    );
+    fails_with(
+        &[
+            "controllability",
+            car,
+            "--at",
+            "0,0,0,0",
+            "--depth",
+            "4294967296",
+        ],
+        "--depth",
+    );
 }
 
 /// The CLI's numeric arguments, fuzzed: every subcommand that takes

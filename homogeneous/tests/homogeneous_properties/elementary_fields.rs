@@ -310,3 +310,33 @@ fn components_are_exact_expressions() {
     assert_eq!(f.components()[0], Expr::parse("sin(th)").unwrap());
     assert_eq!(f.polynomials().unwrap()[1], lie_core::Poly::one());
 }
+
+#[test]
+fn the_flag_has_a_limit_counted_before_the_work() {
+    use lie_homogeneous::MAX_FLAG_BRACKETS;
+    // Two commuting fields at a point where the rank never reaches n: the
+    // flag runs to the depth asked for. Depth 16 has 8800 Lyndon brackets
+    // on two letters (under the limit), depth 17 has 16510 (over it).
+    let s = ["x", "y", "z"];
+    let f = [field(&s, &["1", "0", "0"]), field(&s, &["0", "1", "0"])];
+    let p = [Rational::ONE, Rational::ZERO, Rational::ZERO];
+    assert!(MAX_FLAG_BRACKETS >= 8800 && MAX_FLAG_BRACKETS < 16510);
+    let c = controllability(&f, 16, Some(&p)).unwrap();
+    assert_eq!(c.growth_vector, Some(vec![2]));
+    for depth in [17, 1 << 32, usize::MAX] {
+        let e = controllability(&f, depth, Some(&p)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                HomogeneousError::FlagTooLarge { length: 17, inputs: 2, limit, .. }
+                    if limit == MAX_FLAG_BRACKETS
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("--depth"), "{e}");
+    }
+    // One field brackets to nothing: any depth is its first step.
+    let one = [field(&s, &["1", "0", "0"])];
+    let c = controllability(&one, usize::MAX, Some(&p)).unwrap();
+    assert_eq!(c.growth_vector, Some(vec![1]));
+}

@@ -116,6 +116,46 @@ pub fn lyndon_words(g: usize, s: usize) -> Vec<Vec<u8>> {
     }
 }
 
+/// The Lyndon words on `g` letters up to length `s`, by length then
+/// lexicographically, each with its standard factorisation `w = u v` (the
+/// indices of `u` and `v`, `v` the longest proper Lyndon suffix; `None` for
+/// a letter), so that the bracket `P(w) = [P(u), P(v)]` is built from
+/// earlier ones: a Hall basis of the free Lie algebra, without its
+/// expansion in the free associative algebra.
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::free_nilpotent::lyndon_factorisations;
+///
+/// let (words, split) = lyndon_factorisations(2, 3);
+/// assert_eq!(words, vec![vec![0], vec![1], vec![0, 1], vec![0, 0, 1], vec![0, 1, 1]]);
+/// // [a1, [a1, a2]] and [[a1, a2], a2]
+/// assert_eq!(split[3], Some((0, 2)));
+/// assert_eq!(split[4], Some((2, 1)));
+/// ```
+pub fn lyndon_factorisations(g: usize, s: usize) -> (Vec<Vec<u8>>, Vec<Option<(usize, usize)>>) {
+    let mut words = lyndon_words(g, s);
+    words.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
+    let index: HashMap<&[u8], usize> = words
+        .iter()
+        .enumerate()
+        .map(|(i, w)| (w.as_slice(), i))
+        .collect();
+    let split = words
+        .iter()
+        .map(|w| {
+            (w.len() > 1).then(|| {
+                let k = (1..w.len())
+                    .find(|&k| index.contains_key(&w[k..]))
+                    .expect("a Lyndon word of length > 1 has a proper Lyndon suffix");
+                (index[&w[..k]], index[&w[k..]])
+            })
+        })
+        .collect();
+    (words, split)
+}
+
 /// A non-commutative polynomial: words (as letter indices) with rational
 /// coefficients, no zero coefficients.
 pub type NcPoly = BTreeMap<Vec<u8>, Rational>;
@@ -180,31 +220,26 @@ pub struct LyndonBasis {
 impl LyndonBasis {
     /// The basis on `g` letters up to degree `s`.
     pub fn new(g: usize, s: usize) -> LyndonBasis {
-        let mut words = lyndon_words(g, s);
-        words.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
-        let index: HashMap<Vec<u8>, usize> = words
+        let (words, split) = lyndon_factorisations(g, s);
+        let mut expansions: Vec<NcPoly> = Vec::with_capacity(words.len());
+        for (w, sp) in words.iter().zip(&split) {
+            match *sp {
+                None => {
+                    let mut p = NcPoly::new();
+                    p.insert(w.clone(), Rational::ONE);
+                    expansions.push(p);
+                }
+                Some((iu, iv)) => {
+                    let c = commutator(&expansions[iu], &expansions[iv]);
+                    expansions.push(c);
+                }
+            }
+        }
+        let index = words
             .iter()
             .enumerate()
             .map(|(i, w)| (w.clone(), i))
             .collect();
-        let mut expansions: Vec<NcPoly> = Vec::with_capacity(words.len());
-        let mut split = Vec::with_capacity(words.len());
-        for w in &words {
-            if w.len() == 1 {
-                let mut p = NcPoly::new();
-                p.insert(w.clone(), Rational::ONE);
-                expansions.push(p);
-                split.push(None);
-                continue;
-            }
-            let (u, v) = (1..w.len())
-                .map(|k| (&w[..k], &w[k..]))
-                .find(|(_, v)| index.contains_key(*v))
-                .expect("a Lyndon word of length > 1 has a proper Lyndon suffix");
-            let (iu, iv) = (index[u], index[v]);
-            expansions.push(commutator(&expansions[iu], &expansions[iv]));
-            split.push(Some((iu, iv)));
-        }
         LyndonBasis {
             words,
             split,
@@ -244,16 +279,27 @@ impl LyndonBasis {
     /// Each basis element as a bracket of letters named `names[letter]`,
     /// e.g. `[a1,[a1,a2]]`.
     pub fn bracket_strings(&self, names: &[String]) -> Vec<String> {
-        let mut out: Vec<String> = Vec::with_capacity(self.len());
-        for (w, sp) in self.words.iter().zip(&self.split) {
-            let s = match sp {
-                None => names[w[0] as usize].clone(),
-                Some((u, v)) => format!("[{},{}]", out[*u], out[*v]),
-            };
-            out.push(s);
-        }
-        out
+        bracket_strings(&self.words, &self.split, names)
     }
+}
+
+/// The brackets of Lyndon words with their factorisations (as
+/// [`lyndon_factorisations`] gives them), letters named `names[letter]`:
+/// e.g. `[a1,[a1,a2]]`.
+pub fn bracket_strings(
+    words: &[Vec<u8>],
+    split: &[Option<(usize, usize)>],
+    names: &[String],
+) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(words.len());
+    for (w, sp) in words.iter().zip(split) {
+        let s = match sp {
+            None => names[w[0] as usize].clone(),
+            Some((u, v)) => format!("[{},{}]", out[*u], out[*v]),
+        };
+        out.push(s);
+    }
+    out
 }
 
 /// Builds `f(g, s)` (see the module docs).
