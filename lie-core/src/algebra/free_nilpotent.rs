@@ -116,6 +116,10 @@ pub fn lyndon_words(g: usize, s: usize) -> Vec<Vec<u8>> {
     }
 }
 
+/// The standard factorisation `w = u v` of a Lyndon word, as the indices
+/// of `u` and `v` among the words; `None` for a letter.
+pub type Split = Option<(usize, usize)>;
+
 /// The Lyndon words on `g` letters up to length `s`, by length then
 /// lexicographically, each with its standard factorisation `w = u v` (the
 /// indices of `u` and `v`, `v` the longest proper Lyndon suffix; `None` for
@@ -134,7 +138,7 @@ pub fn lyndon_words(g: usize, s: usize) -> Vec<Vec<u8>> {
 /// assert_eq!(split[3], Some((0, 2)));
 /// assert_eq!(split[4], Some((2, 1)));
 /// ```
-pub fn lyndon_factorisations(g: usize, s: usize) -> (Vec<Vec<u8>>, Vec<Option<(usize, usize)>>) {
+pub fn lyndon_factorisations(g: usize, s: usize) -> (Vec<Vec<u8>>, Vec<Split>) {
     let mut words = lyndon_words(g, s);
     words.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
     let index: HashMap<&[u8], usize> = words
@@ -286,11 +290,7 @@ impl LyndonBasis {
 /// The brackets of Lyndon words with their factorisations (as
 /// [`lyndon_factorisations`] gives them), letters named `names[letter]`:
 /// e.g. `[a1,[a1,a2]]`.
-pub fn bracket_strings(
-    words: &[Vec<u8>],
-    split: &[Option<(usize, usize)>],
-    names: &[String],
-) -> Vec<String> {
+pub fn bracket_strings(words: &[Vec<u8>], split: &[Split], names: &[String]) -> Vec<String> {
     let mut out: Vec<String> = Vec::with_capacity(words.len());
     for (w, sp) in words.iter().zip(split) {
         let s = match sp {
