@@ -320,7 +320,7 @@ fn the_flag_has_a_limit_counted_before_the_work() {
     let s = ["x", "y", "z"];
     let f = [field(&s, &["1", "0", "0"]), field(&s, &["0", "1", "0"])];
     let p = [Rational::ONE, Rational::ZERO, Rational::ZERO];
-    assert!(MAX_FLAG_BRACKETS >= 8800 && MAX_FLAG_BRACKETS < 16510);
+    const { assert!(MAX_FLAG_BRACKETS >= 8800 && MAX_FLAG_BRACKETS < 16510) };
     let c = controllability(&f, 16, Some(&p)).unwrap();
     assert_eq!(c.growth_vector, Some(vec![2]));
     for depth in [17, 1 << 32, usize::MAX] {
