@@ -90,6 +90,11 @@ fn run_optimal(args: &Args) -> Result<(), CliError> {
             "--bound does not apply to --optimal (the horizon sets the speed)".into(),
         ));
     }
+    if args.inputs == Some(InputsArg::Physical) {
+        return Err(CliError::Usage(
+            "--inputs physical does not apply to --optimal (its controls are in the Lie system's inputs)".into(),
+        ));
+    }
     let params = crate::closure_cmd::parse_params(&args.params)?;
     let system = resolve_system(&args.system, args.wheelbase, &params)?;
     let opts = OptimalOptions {

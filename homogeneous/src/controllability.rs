@@ -284,9 +284,10 @@ impl PointMap {
     }
 }
 
-/// The most Lyndon brackets [`controllability`] computes: a `depth` whose
-/// flag has more (Witt's formula, counted before any work) is
-/// [`HomogeneousError::FlagTooLarge`]. Each bracket of fields with
+/// The most Lyndon brackets [`controllability`] computes (Witt's formula,
+/// counted before any work): a flag that needs longer brackets is
+/// [`HomogeneousError::FlagTooLarge`] when the flag is not complete
+/// (generic rank stable, full rank at the point) before that length. Each bracket of fields with
 /// elementary components costs up to milliseconds, so the limit keeps a
 /// flag to seconds; two inputs reach depth 16 under it.
 pub const MAX_FLAG_BRACKETS: usize = 10_000;
@@ -391,19 +392,26 @@ pub fn controllability(
     let m = inputs.len();
     // One field brackets to nothing: its flag is D_1 at every depth.
     let depth = if m == 1 { 1 } else { depth };
+    // The lengths whose brackets fit the limit (Witt's formula, before any
+    // work); the flag is refused only if it must go further.
+    let mut reach = 0;
     let mut brackets = 0usize;
-    for len in 1..=depth {
-        brackets += witt_dimension(m, len);
+    while reach < depth {
+        brackets += witt_dimension(m, reach + 1);
         if brackets > MAX_FLAG_BRACKETS {
-            return Err(HomogeneousError::FlagTooLarge {
-                depth,
-                inputs: m,
-                length: len,
-                limit: MAX_FLAG_BRACKETS,
-            });
+            break;
         }
+        reach += 1;
     }
-    let (words, split) = lyndon_factorisations(m, depth);
+    if reach == 0 {
+        return Err(HomogeneousError::FlagTooLarge {
+            depth,
+            inputs: m,
+            length: 1,
+            limit: MAX_FLAG_BRACKETS,
+        });
+    }
+    let (words, split) = lyndon_factorisations(m, reach);
     let letters: Vec<String> = (1..=m).map(|i| format!("X{i}")).collect();
     let names = bracket_strings(&words, &split, &letters);
     let mut fields: Vec<VectorField> = Vec::with_capacity(words.len());
@@ -414,7 +422,8 @@ pub fn controllability(
     let mut chosen = Vec::new();
     let mut generic_done = false;
     let mut k = 0;
-    for len in 1..=depth {
+    let mut finished = false;
+    for len in 1..=reach {
         while k < words.len() && words[k].len() == len {
             let f = match split[k] {
                 None => inputs[words[k][0] as usize].clone(),
@@ -446,8 +455,17 @@ pub fn controllability(
         point_ranks.push(local.rank());
         let point_done = at.is_none() || local.rank() == n;
         if generic_done && point_done {
+            finished = true;
             break;
         }
+    }
+    if !finished && reach < depth {
+        return Err(HomogeneousError::FlagTooLarge {
+            depth,
+            inputs: m,
+            length: reach + 1,
+            limit: MAX_FLAG_BRACKETS,
+        });
     }
     let growth_vector = at.as_ref().map(|_| {
         let mut g = point_ranks.clone();

@@ -530,6 +530,19 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     ]);
     assert_ne!(code, 0);
     assert!(err.contains("minimum-energy"), "{err}");
+    let (code, _, err) = lie(&[
+        "steer",
+        "kinematic-car",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "1,0.5,0.2,0",
+        "--optimal",
+        "--inputs",
+        "physical",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--inputs physical does not apply"), "{err}");
 }
 
 #[test]

@@ -304,18 +304,34 @@ fn exact_derivations_beyond_their_limits_are_errors() {
         &["simulate", "chained:10", "--x0", &x0, "--controls", &c],
         "--method direct",
     );
-    // A flag to depth 2^32: refused by its bracket count, before any work
-    // (the numeric-argument fuzzer found it running on).
+    // A flag to depth 2^32: it stops where it is complete (the car, at
+    // depth 3), and where it cannot be (two translations of R^3) it is
+    // refused by its bracket count before any work; the numeric-argument
+    // fuzzer found it running on.
     let car = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../examples/kinematic-car.toml"
     );
+    let (code, out, err) = lie(&[
+        "controllability",
+        car,
+        "--at",
+        "0,0,0,0",
+        "--depth",
+        "4294967296",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("controllable"), "{out}");
+    let planar = file(
+        "planar.toml",
+        "name = \"planar\"\n[system]\nstate = [\"x\", \"y\", \"z\"]\nfields = [[\"1\", \"0\", \"0\"], [\"0\", \"1\", \"0\"]]\n",
+    );
     fails_with(
         &[
             "controllability",
-            car,
+            &planar,
             "--at",
-            "0,0,0,0",
+            "0,0,0",
             "--depth",
             "4294967296",
         ],

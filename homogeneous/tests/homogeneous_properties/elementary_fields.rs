@@ -335,6 +335,21 @@ fn the_flag_has_a_limit_counted_before_the_work() {
         );
         assert!(e.to_string().contains("--depth"), "{e}");
     }
+    // Four inputs to depth 8 have 11464 brackets, but a flag complete at
+    // length 1 needs none of the long ones: it runs.
+    let r4 = ["a", "b", "c", "d"];
+    let coords: Vec<VectorField> = (0..4)
+        .map(|i| {
+            let mut c = ["0"; 4];
+            c[i] = "1";
+            field(&r4, &c)
+        })
+        .collect();
+    let c = controllability(&coords, 8, None).unwrap();
+    assert_eq!(
+        (c.generic_growth_vector.clone(), c.controllable),
+        (vec![4], true)
+    );
     // One field brackets to nothing: any depth is its first step.
     let one = [field(&s, &["1", "0", "0"])];
     let c = controllability(&one, usize::MAX, Some(&p)).unwrap();

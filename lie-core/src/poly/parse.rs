@@ -655,6 +655,15 @@ enum Node {
 }
 
 impl Node {
+    /// The number of nodes of the tree.
+    fn size(&self) -> usize {
+        match self {
+            Node::Const(_) | Node::Poly(_) | Node::Input(_) => 1,
+            Node::Neg(a) | Node::Powi(a, _) | Node::Func(_, a) => 1 + a.size(),
+            Node::Bin(_, l, r) => 1 + l.size() + r.size(),
+        }
+    }
+
     /// The value, with `poly` the value of a polynomial leaf and `x` the
     /// inputs.
     fn eval(&self, x: &[f64], poly: &dyn Fn(&Poly) -> f64) -> f64 {
@@ -705,9 +714,11 @@ impl Node {
 }
 
 /// `p` as a tree: the sum of its terms `c * prod v^e`, each variable the
-/// node `leaf(v)`.
+/// node `leaf(v)`. The sum is a balanced tree (depth `log2` of the number
+/// of terms), so that evaluating a derived polynomial of many terms never
+/// recurses deeply.
 fn poly_node(p: &Poly, leaf: &dyn Fn(Var) -> Result<Node, Var>) -> Result<Node, Var> {
-    let mut sum: Option<Node> = None;
+    let mut terms: Vec<Node> = Vec::new();
     for (m, c) in p.sorted_terms() {
         let mut term: Option<Node> = (!c.is_one() || m.is_one()).then(|| Node::Const(c.to_f64()));
         for &(v, e) in m.pairs() {
@@ -722,13 +733,20 @@ fn poly_node(p: &Poly, leaf: &dyn Fn(Var) -> Result<Node, Var>) -> Result<Node, 
                 Some(t) => Node::Bin('*', Box::new(t), Box::new(f)),
             });
         }
-        let term = term.unwrap_or(Node::Const(1.0));
-        sum = Some(match sum {
-            None => term,
-            Some(s) => Node::Bin('+', Box::new(s), Box::new(term)),
-        });
+        terms.push(term.unwrap_or(Node::Const(1.0)));
     }
-    Ok(sum.unwrap_or(Node::Const(0.0)))
+    while terms.len() > 1 {
+        let mut next = Vec::with_capacity(terms.len().div_ceil(2));
+        let mut it = terms.into_iter();
+        while let Some(a) = it.next() {
+            next.push(match it.next() {
+                Some(b) => Node::Bin('+', Box::new(a), Box::new(b)),
+                None => a,
+            });
+        }
+        terms = next;
+    }
+    Ok(terms.pop().unwrap_or(Node::Const(0.0)))
 }
 
 /// `p` with `cos(w)^2 = 1 - sin(w)^2` for the atoms `(s, c)` of one base
@@ -778,6 +796,13 @@ fn evaluation_form(p: &Poly) -> Poly {
 }
 
 impl NumericExpr {
+    /// The most nodes a parsed numeric expression may have (each `+`, `*`,
+    /// function, power or leaf is a node); a longer text is a
+    /// [`ParseError`] naming the limit. It keeps parsing and evaluation
+    /// (which recurses through the tree) within milliseconds and a small
+    /// stack.
+    pub const MAX_NODES: usize = 4096;
+
     /// The value at `values` of the variables `vars` (a variable not in
     /// `vars` is NaN).
     pub fn eval(&self, vars: &[Var], values: &[f64]) -> f64 {
@@ -969,6 +994,12 @@ impl CompiledNumeric {
     ///
     /// If `x` is shorter than the inputs or `out` than the outputs.
     pub fn eval_into(&self, x: &[f64], out: &mut [f64]) {
+        assert!(
+            out.len() >= self.outputs.len(),
+            "{} outputs into a buffer of {}",
+            self.outputs.len(),
+            out.len()
+        );
         let no_poly = |_: &Poly| f64::NAN;
         for (o, n) in out.iter_mut().zip(&self.outputs) {
             *o = n.eval(x, &no_poly);
@@ -1003,16 +1034,28 @@ impl Value for NumericExpr {
         bin('-', self, o)
     }
     fn checked_mul(&self, o: &Self) -> Result<Self, crate::Error> {
-        Ok(bin('*', self, o))
+        let p = bin('*', self, o);
+        p.check_size()?;
+        Ok(p)
     }
     fn check_size(&self) -> Result<(), crate::Error> {
+        let n = self.0.size();
+        if n > NumericExpr::MAX_NODES {
+            return Err(crate::Error::PolynomialSize {
+                what: "expression nodes",
+                requested: n as u64,
+                limit: NumericExpr::MAX_NODES as u64,
+            });
+        }
         Ok(())
     }
     fn neg(&self) -> Self {
         NumericExpr(Node::Neg(Box::new(self.0.clone())))
     }
     fn div(&self, o: &Self) -> Result<Self, String> {
-        Ok(bin('/', self, o))
+        let q = bin('/', self, o);
+        q.check_size().map_err(|e| e.to_string())?;
+        Ok(q)
     }
     fn powi(&self, e: i32) -> Result<Self, String> {
         Ok(NumericExpr(Node::Powi(Box::new(self.0.clone()), e)))
@@ -1057,6 +1100,22 @@ mod tests {
         assert_eq!(p("(x+y)^2"), p("x^2 + 2*x*y + y^2"));
         assert_eq!(p("x^0"), p("1"));
         assert_eq!(p("--x"), p("x"));
+    }
+
+    #[test]
+    fn long_numeric_expressions_are_refused_at_their_node_limit() {
+        let x = [Var::new("x")];
+        // Just under: 1000 terms (about 2000 nodes) parse and evaluate.
+        let ok = vec!["x"; 1000].join("+");
+        let e = parse_numeric(&ok, Some(&x)).unwrap();
+        assert_eq!(e.eval(&x, &[0.5]), 500.0);
+        // Just over, and far over: an error at a column, quickly, not a
+        // quadratic parse or a deep recursion.
+        for n in [NumericExpr::MAX_NODES, 200_000] {
+            let long = vec!["x"; n].join("*");
+            let err = parse_numeric(&long, Some(&x)).unwrap_err();
+            assert!(err.to_string().contains("expression nodes"), "{err}");
+        }
     }
 
     #[test]

@@ -483,7 +483,7 @@ impl Planner {
             let x = self.physical(&z);
             // Not near the target within a slice of the budget: the
             // lattice gives up (RRT-Connect runs).
-            if tries == 0 && expansions > max_expansions / ARRIVE_SLICE {
+            if tries == 0 && expansions > (max_expansions / ARRIVE_SLICE).max(1) {
                 break;
             }
             if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
@@ -526,7 +526,7 @@ impl Planner {
                     let seen = best
                         .get(&self.cell(&z1, g1, false))
                         .is_some_and(|&b| b <= cost);
-                    (h1.is_finite() && !seen).then_some((z1, cost, h1))
+                    (h1.is_finite() && cost.is_finite() && !seen).then_some((z1, cost, h1))
                 };
                 if !p.until_blocked && pruned(&loc, &c).is_none() {
                     continue;
