@@ -630,33 +630,13 @@ fn eval_all(polys: &[Poly], map: &HashMap<Var, Rational>) -> Vec<Rational> {
         .collect()
 }
 
-/// The number of Lyndon words of length at most `s` on two letters,
-/// `sum_(d <= s) (1/d) sum_(e | d) mu(e) 2^(d/e)` (as `f64`: it only sizes
-/// an estimate).
+/// The number of Lyndon words of length at most `s` on two letters, by
+/// Witt's formula (as `f64`: it only sizes an estimate). Lengths past 60
+/// are left out: the words up to 60 (about 4e16) already exceed any limit
+/// the estimate is checked against.
 fn lyndon_words_up_to(s: usize) -> f64 {
-    let mobius = |mut m: usize| {
-        let mut sign = 1.0;
-        let mut p = 2;
-        while p * p <= m {
-            if m % p == 0 {
-                m /= p;
-                if m % p == 0 {
-                    return 0.0;
-                }
-                sign = -sign;
-            }
-            p += 1;
-        }
-        if m > 1 { -sign } else { sign }
-    };
-    (1..=s.min(1000))
-        .map(|d| {
-            let necklaces: f64 = (1..=d)
-                .filter(|e| d % e == 0)
-                .map(|e| mobius(e) * 2f64.powi((d / e) as i32))
-                .sum();
-            necklaces / d as f64
-        })
+    (1..=s.min(60))
+        .map(|d| lie_core::free_nilpotent::witt_dimension(2, d) as f64)
         .sum()
 }
 
