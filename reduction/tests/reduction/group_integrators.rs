@@ -1,11 +1,11 @@
-//! Lie-group integrators ([`lie_reduction::integrate_group`] and friends): measured orders,
-//! staying on the group, exactness for constant generators, agreement
+//! Lie-group integrators ([`lie_reduction::integrate_group`] and friends):
+//! staying on the group (their measured orders are the unit tests of
+//! `integrators.rs`), exactness for constant generators, agreement
 //! with the Wei–Norman solution (same sign convention), and bad input.
 //!
 //! Run with `--nocapture` to see the measured errors, ratios and defects.
 
 use lie_groups::MatrixRepresentation;
-use lie_ode::{Options, integrate};
 use lie_reduction::{
     GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
 };
@@ -24,61 +24,9 @@ fn b_sl2(t: f64) -> Vec<f64> {
     vec![1.0 + 0.5 * t.sin(), t.cos() - 0.3 * t, 0.8 + 0.4 * t * t]
 }
 
-/// `g(t1)` for `g' = A(t) g` by adaptive DOP853 on the entries, tight
-/// tolerances.
-fn reference(a: impl Fn(f64) -> DMatrix<f64>, g0: &DMatrix<f64>, t1: f64) -> DMatrix<f64> {
-    let m = g0.nrows();
-    let opts = Options {
-        rtol: 1e-14,
-        atol: 1e-15,
-        ..Options::default()
-    };
-    let rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
-        let g = DMatrix::from_column_slice(m, m, y);
-        dy.copy_from_slice((a(t) * &g).as_slice());
-        Ok(())
-    };
-    let sol = integrate(rhs, 0.0, g0.as_slice(), t1, &opts).unwrap();
-    DMatrix::from_column_slice(m, m, &sol.y)
-}
-
 fn orthogonality_defect(g: &DMatrix<f64>) -> f64 {
     let n = g.nrows();
     (g.transpose() * g - DMatrix::<f64>::identity(n, n)).norm()
-}
-
-#[test]
-fn measured_orders_under_step_halving() {
-    for (name, b) in [("so3", b_so3 as fn(f64) -> Vec<f64>), ("sl2", b_sl2)] {
-        let r = rep(name);
-        let id = DMatrix::<f64>::identity(r.size(), r.size());
-        let exact = reference(|t| -r.element(&b(t)), &id, 2.0);
-        for method in GroupIntegrator::ALL {
-            let errors: Vec<f64> = [20, 40, 80, 160]
-                .iter()
-                .map(|&n| {
-                    let g = integrate_lie_system(method, &r, b, &id, 0.0, 2.0, n).unwrap();
-                    (g - &exact).norm()
-                })
-                .collect();
-            let ratios: Vec<f64> = errors.windows(2).map(|w| w[0] / w[1]).collect();
-            let want = 2f64.powi(method.order() as i32);
-            eprintln!(
-                "{name} {method:12} errors {:?} ratios {:?} (2^p = {want})",
-                errors
-                    .iter()
-                    .map(|e| format!("{e:.2e}"))
-                    .collect::<Vec<_>>(),
-                ratios.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>()
-            );
-            for x in &ratios {
-                assert!(
-                    (x / want - 1.0).abs() < 0.1,
-                    "{name} {method}: ratios {ratios:?}"
-                );
-            }
-        }
-    }
 }
 
 #[test]
