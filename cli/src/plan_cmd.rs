@@ -1,9 +1,10 @@
-//! `lie plan kinematic-car --scene FILE [--svg out.svg] [--seed N]
+//! `lie plan [SYSTEM] --scene FILE [--svg out.svg] [--seed N]
 //! [--objective balanced|length|cusps|steering] [--cusp-penalty M]
 //! [--standstill anywhere|stops|never] [--max-steering-rate K|none]
 //! [--max-time SECONDS] [--lattice-expansions N] [--json]`.
 //!
-//! Reads a scene (DESIGN.md's JSON), plans with the library's lattice
+//! Reads a scene (DESIGN.md's JSON; `SYSTEM`, a built-in vehicle or a
+//! spec file, overrides its `vehicle.system`), plans with the library's lattice
 //! search and RRT-Connect over exact steering ([`lie_systems::Planner`]), improves the path found
 //! under the objective, prints the result (or
 //! the contract's JSON fields with `--json`) and draws the scene, the path
@@ -24,8 +25,10 @@ use crate::{CliError, emit, print_json};
 /// Arguments of `lie plan`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The system to plan for (only `kinematic-car`).
-    pub system: String,
+    /// The vehicle to plan for: kinematic-car, unicycle, trailer or a spec
+    /// file with a chained lie_form (overrides the scene's
+    /// `vehicle.system`; default: the scene's vehicle, the car without one).
+    pub system: Option<String>,
     /// The scene file (JSON: car, start, goal, bounds, limits, obstacles).
     #[arg(long)]
     pub scene: PathBuf,
@@ -125,17 +128,37 @@ fn plan_err(e: PlanError) -> CliError {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    if args.system != "kinematic-car" {
-        return Err(CliError::Usage(format!(
-            "lie plan: unknown system '{}' (planning is available for kinematic-car)",
-            args.system
-        )));
-    }
     let file = args.scene.display().to_string();
     let text = std::fs::read_to_string(&args.scene)
         .map_err(|e| CliError::Usage(format!("cannot read the scene {file}: {e}")))?;
-    let scene =
-        Scene::from_json(&text).map_err(|e| CliError::Usage(format!("scene {file}: {e}")))?;
+    let scene_err = |e: PlanError| CliError::Usage(format!("scene {file}: {e}"));
+    let scene = match &args.system {
+        None => Scene::from_json(&text).map_err(scene_err)?,
+        Some(system) => {
+            // The vehicle's system replaced.
+            let mut v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+                scene_err(PlanError::Json {
+                    line: e.line(),
+                    column: e.column(),
+                    message: e.to_string(),
+                })
+            })?;
+            let given = v.get("vehicle").is_some();
+            if let Some(o) = v.as_object_mut() {
+                if given || system != "kinematic-car" {
+                    let vehicle = o
+                        .entry("vehicle")
+                        .or_insert_with(|| serde_json::json!({}));
+                    if let Some(vo) = vehicle.as_object_mut() {
+                        vo.insert("system".into(), serde_json::json!(system));
+                    }
+                }
+            }
+            Scene::from_value(&v).map_err(|e| {
+                CliError::Usage(format!("scene {file} with the system {system}: {e}"))
+            })?
+        }
+    };
     let planner = Planner::new(scene).map_err(|e| match e {
         PlanError::System(s) => CliError::System(s),
         other => CliError::Usage(format!("scene {file}: {other}")),

@@ -36,6 +36,7 @@
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
 //! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`]: the [`Objective`], the [`Standstill`] rule, the steering-rate bound; giving a [`PlanResult`] with [`PathQuality`] and [`PlanStats`]; progress as [`PlanProgress`]) |
+//! | plan for another car-like vehicle (the unicycle, the car with a trailer, a spec file in chained form) | [`Vehicle`] ([`Vehicle::new`], [`VehicleKind`], its states [`VehicleState`]; a scene's `vehicle` field) |
 //! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
 //! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |
 //! | tell why a scene or a plan was refused | [`PlanError`] ([`SceneProblem`], [`PoseProblem`], [`CollisionError`]) |
@@ -102,6 +103,7 @@ pub use planning::{
     PlanOptions, PlanProgress, PlanResult, PlanStats, Planner, PoseProblem, Scene, SceneLimits,
     SceneProblem, Standstill, World,
 };
+pub use planning::{Vehicle, VehicleKind, VehicleState};
 pub use plot::{gears, plot_car_path, plot_states};
 pub use rng::SeededRng;
 pub use simulate::{MAX_SAMPLE_VALUES, Method, SimOptions, Trajectory, sample_times, simulate};

@@ -54,8 +54,13 @@ impl Planner {
     /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
     /// while moving; stops after `max_travel` of travel along `x`.
     pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64, rate: f64) -> Check {
-        let r = self.world.footprint().reach();
-        let l = self.scene.car.wheelbase;
+        let reach: Vec<f64> = std::iter::once(&self.world)
+            .chain(&self.more)
+            .map(|w| w.footprint().reach())
+            .collect();
+        let l = self.vehicle.scale();
+        let angled = self.vehicle.has_angle();
+        let phi_of = |x: &super::vehicle::VehicleState| if angled { x[3] } else { 0.0 };
         let (tp, tt) = (self.tan_phi, self.tan_theta);
         let lim = self.scene.limits;
         let slack = 0.985;
@@ -77,7 +82,7 @@ impl Planner {
             let mut s = 0.0;
             let speed0 = g.b[0].coefficient_norm();
             // The numerator of dphi/ds (moving segments with a rate limit).
-            let moving = speed0 > 0.0 && rate.is_finite();
+            let moving = speed0 > 0.0 && rate.is_finite() && angled;
             let num = if moving {
                 let q = g.z[2]
                     .mul(&g.z[2])
@@ -90,13 +95,13 @@ impl Planner {
             loop {
                 let z = local.at(k, s);
                 let x = self.physical(&z);
-                if x[3].abs() > self.scene.limits.phi_max
+                if phi_of(&x).abs() > self.scene.limits.phi_max
                     || x[2].abs() > self.scene.limits.theta_max
                 {
                     return ck;
                 }
                 ck.queries += 1;
-                let c = self.world.clearance(x[0], x[1], x[2], CAP);
+                let c = self.clearance(&x, CAP);
                 if c < margin {
                     return ck;
                 }
@@ -104,13 +109,13 @@ impl Planner {
                 ck.s = s;
                 ck.travel = trav;
                 if c >= 1.5 * margin
-                    && x[3].abs() <= slack * lim.phi_max
+                    && phi_of(&x).abs() <= slack * lim.phi_max
                     && x[2].abs() <= slack * lim.theta_max
                 {
                     ck.good = (k, s, trav);
                 }
                 ck.min_clearance = ck.min_clearance.min(c);
-                ck.max_phi = ck.max_phi.max(x[3].abs());
+                ck.max_phi = ck.max_phi.max(phi_of(&x).abs());
                 ck.max_theta = ck.max_theta.max(x[2].abs());
                 if s >= g.dur {
                     break;
@@ -119,12 +124,16 @@ impl Planner {
                     return ck;
                 }
                 let allowed = c - margin / 2.0;
-                let sx = g.z[0].shift(s);
-                let sy = g.z[3].shift(s);
-                let s2 = g.z[1].shift(s);
-                let s3 = g.z[2].shift(s);
+                let sz: Vec<lie_reduction::UPoly> = g.z.iter().map(|p| p.shift(s)).collect();
+                let s2 = &sz[1];
+                let s3 = &sz[sz.len() - 2];
                 let rate_polys = num.as_ref().map(|p| (p.shift(s), g.b[0].shift(s)));
-                let speed = sx.coeff(1).abs() + sy.coeff(1).abs() + r * s3.coeff(1).abs();
+                let speed = self.vehicle.motion(
+                    &sz,
+                    &reach,
+                    &|p: &lie_reduction::UPoly| p.coeff(1).abs(),
+                    &|p: &lie_reduction::UPoly| p.coeff(0).abs(),
+                );
                 let mut h = (g.dur - s).min(if speed > 0.0 {
                     0.9 * allowed / speed
                 } else {
@@ -132,11 +141,15 @@ impl Planner {
                 });
                 let h_min = 1e-9 * g.dur.max(1.0);
                 loop {
-                    let moved =
-                        sx.variation_bound(h) + sy.variation_bound(h) + r * s3.variation_bound(h);
+                    let moved = self.vehicle.motion(
+                        &sz,
+                        &reach,
+                        &|p: &lie_reduction::UPoly| p.variation_bound(h),
+                        &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
+                    );
                     let t3 = s3.sup_abs_bound(h);
                     let t3min = s3.inf_abs_bound(h);
-                    let tphi = l * s2.sup_abs_bound(h) / (1.0 + t3min * t3min).powf(1.5);
+                    let tphi = self.vehicle.angle_tan_bound(s2.sup_abs_bound(h), t3min);
                     let dphi = match &rate_polys {
                         Some((p, b1)) => {
                             let f = l * s2.inf_abs_bound(h) / (1.0 + t3 * t3).powf(1.5);
@@ -201,7 +214,9 @@ mod tests {
             k * 1.5,
             0.5,
         ];
-        let loc = free.steer(&a, &b, None, &mut PlanStats::default()).unwrap();
+        let loc = free
+            .steer(&a.into(), &b.into(), None, &mut PlanStats::default())
+            .unwrap();
         let dur = loc.segs[0].dur;
         let mid = free.physical(&loc.at(0, 0.5 * dur));
         // The outer corner at the middle, and the outward direction there

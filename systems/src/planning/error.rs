@@ -3,6 +3,7 @@
 use crate::SystemError;
 
 use super::collision::CollisionError;
+use super::vehicle::VehicleState;
 
 /// Errors of scene parsing and planning.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -39,8 +40,8 @@ pub enum PlanError {
     Pose {
         /// `start` or `goal`.
         what: &'static str,
-        /// The pose `(x, y, theta, phi)`.
-        pose: [f64; 4],
+        /// The pose (the vehicle's state, e.g. `(x, y, theta, phi)`).
+        pose: VehicleState,
         /// What is wrong with it.
         problem: PoseProblem,
     },
@@ -150,6 +151,33 @@ pub enum SceneProblem {
         value: f64,
         /// The limit.
         limit: f64,
+    },
+    /// A vehicle system that is neither built in nor a spec file.
+    #[error("unknown system: neither a built-in vehicle ({}) nor a spec file", known.join(", "))]
+    UnknownSystem {
+        /// The built-in vehicles.
+        known: &'static [&'static str],
+    },
+    /// The vehicle's spec file does not give a system (its error).
+    #[error("{message}")]
+    Spec {
+        /// The spec's error.
+        message: String,
+    },
+    /// The vehicle's system has no `lie_form` in chained form of a
+    /// vehicle's shape ([`crate::Vehicle`]).
+    #[error("the planner needs a lie_form in chained form: {reason}")]
+    NotChained {
+        /// Why not.
+        reason: String,
+    },
+    /// A wheelbase that contradicts the vehicle spec's.
+    #[error("{value} is not the wheelbase {spec} of the vehicle's spec (set the spec's parameter in vehicle.parameters, or leave car.wheelbase out)")]
+    Wheelbase {
+        /// The wheelbase given.
+        value: f64,
+        /// The spec's.
+        spec: f64,
     },
     /// More obstacles than [`crate::Scene::MAX_OBSTACLES`].
     #[error(

@@ -12,6 +12,7 @@ use super::local::{Local, chained, reversed};
 use super::objective::{Objective, Side, Standstill, motions};
 use super::planner::Planner;
 use super::search::{Ctx, PlanStats};
+use super::vehicle::VehicleState;
 
 /// The travel of a primitive that turns the wheels while driving (m, at
 /// its initial speed).
@@ -246,7 +247,7 @@ impl Kinematic {
 /// A pose of the lattice search: the chained state, the gear it arrives
 /// in, the cost from the start, and how it was reached.
 struct Node {
-    z: [f64; 4],
+    z: VehicleState,
     tight: bool,
     gear: Side,
     g: f64,
@@ -280,7 +281,7 @@ impl Planner {
     /// `|phi|` is largest.
     fn primitives(
         &self,
-        z: &[f64; 4],
+        z: &VehicleState,
         gear: Side,
         standstill: Standstill,
         rate: f64,
@@ -382,7 +383,7 @@ impl Planner {
         out
     }
 
-    fn cell(&self, z: &[f64; 4], gear: Side, tight: bool) -> Cell {
+    fn cell(&self, z: &VehicleState, gear: Side, tight: bool) -> Cell {
         let x = self.physical(z);
         let f = if tight { FINE } else { 1.0 };
         let dphi = self.scene.limits.phi_max * PHI_FILL * 2.0 / (PHI_LEVELS - 1) as f64;
@@ -417,7 +418,7 @@ impl Planner {
         from_goal: bool,
         out_of_time: &dyn Fn() -> bool,
         stats: &mut PlanStats,
-    ) -> Option<(Vec<[f64; 4]>, Vec<Controls>)> {
+    ) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
         let sc = &self.scene;
         let (root, target) = if from_goal {
             (sc.goal, sc.start)
@@ -433,7 +434,7 @@ impl Planner {
             PHI_FILL * sc.limits.phi_max.tan() / geo.wheelbase,
             objective.cusp_penalty,
         );
-        let h = |z: &[f64; 4]| {
+        let h = |z: &VehicleState| {
             let x = self.physical(z);
             dist.at(x[0], x[1])
                 .max(turning_radius * (x[2] - target[2]).abs())
@@ -592,7 +593,7 @@ impl Planner {
             k = nodes[i].parent;
         }
         chain.reverse();
-        let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| self.physical(&nodes[i].z)).collect();
+        let mut way: Vec<VehicleState> = chain.iter().map(|&i| self.physical(&nodes[i].z)).collect();
         way[0] = root;
         way.push(target);
         let mut legs: Vec<Controls> = chain[1..]
@@ -650,7 +651,7 @@ mod tests {
             let pl = free();
             let gear = [Side::End, Side::Gear(1), Side::Gear(-1)][gear];
             let rule = [Standstill::Anywhere, Standstill::AtStops, Standstill::Never][rule];
-            let z = pl.z(&[0.0, 0.0, theta, phi]);
+            let z = pl.z(&[0.0, 0.0, theta, phi].into());
             let prims = pl.primitives(&z, gear, rule, 2.0);
             prop_assert!(prims.len() > 2 * PHI_LEVELS);
             for p in &prims {

@@ -1,11 +1,11 @@
 //! Local paths: chained-form trajectories under polynomial controls.
 //!
 //! Between two states the controls are the exact steering of the chained
-//! form (reached through the car's feedback): polynomial chained inputs
+//! form (reached through the vehicle's feedback): polynomial chained inputs
 //! `b1, b2` on one or more segments. On a segment the chained state is a
 //! polynomial in the local time `s` ([`UPoly`]): `z1' = b1`, `z2' = b2`,
-//! `z3' = b1 z2`, `z4' = b1 z3`, integrated exactly (to rounding) by
-//! products and antiderivatives. The goal tree stores its edges
+//! `z_(k+1)' = b1 z_k` up to `z_n` (the chained form in `R^n`), integrated
+//! exactly (to rounding) by products and antiderivatives. The goal tree stores its edges
 //! time-reversed, `b(t) -> -b(T - t)`: the same path backwards.
 
 use lie_reduction::UPoly;
@@ -15,6 +15,7 @@ use crate::{ControlSegment, Controls, ControlsError, Input, InputKind, SteerOpti
 use super::error::PlanError;
 use super::planner::Planner;
 use super::search::PlanStats;
+use super::vehicle::VehicleState;
 
 /// One segment of a chained-form trajectory: its inputs and the chained
 /// state as polynomials in the local time.
@@ -22,7 +23,8 @@ use super::search::PlanStats;
 pub(super) struct Seg {
     pub(super) dur: f64,
     pub(super) b: [UPoly; 2],
-    pub(super) z: [UPoly; 4],
+    /// `z1..zn`.
+    pub(super) z: Vec<UPoly>,
 }
 
 /// A chained-form trajectory from `z0` under polynomial controls.
@@ -37,7 +39,7 @@ pub(super) fn chained(segments: Vec<ControlSegment>) -> Result<Controls, Control
 }
 
 impl Local {
-    pub(super) fn new(z0: [f64; 4], controls: &Controls) -> Result<Local, PlanError> {
+    pub(super) fn new(z0: VehicleState, controls: &Controls) -> Result<Local, PlanError> {
         let mut z = z0;
         let mut segs = Vec::with_capacity(controls.segments().len());
         for (k, seg) in controls.segments().iter().enumerate() {
@@ -45,7 +47,7 @@ impl Local {
                 return Err(PlanError::System(SystemError::Controls(ControlsError {
                     segment: k + 1,
                     input: 0,
-                    detail: "the chained form of the car has two inputs".into(),
+                    detail: "the chained form of the vehicle has two inputs".into(),
                 })));
             }
             let mut b: [UPoly; 2] = Default::default();
@@ -61,25 +63,31 @@ impl Local {
                     }
                 };
             }
-            let z1 = b[0].integrate_from(z[0]);
-            let z2 = b[1].integrate_from(z[1]);
-            let z3 = b[0].mul(&z2).integrate_from(z[2]);
-            let z4 = b[0].mul(&z3).integrate_from(z[3]);
-            let zs = [z1, z2, z3, z4];
+            let mut zs = vec![b[0].integrate_from(z[0]), b[1].integrate_from(z[1])];
+            for k in 2..z.len() {
+                let next = b[0].mul(&zs[k - 1]).integrate_from(z[k]);
+                zs.push(next);
+            }
             let d = seg.duration();
-            z = [zs[0].eval(d), zs[1].eval(d), zs[2].eval(d), zs[3].eval(d)];
+            for (zk, p) in z.iter_mut().zip(&zs) {
+                *zk = p.eval(d);
+            }
             segs.push(Seg { dur: d, b, z: zs });
         }
         Ok(Local { segs })
     }
 
     /// The chained state at local time `s` of segment `k`.
-    pub(super) fn at(&self, k: usize, s: f64) -> [f64; 4] {
+    pub(super) fn at(&self, k: usize, s: f64) -> VehicleState {
         let z = &self.segs[k].z;
-        [z[0].eval(s), z[1].eval(s), z[2].eval(s), z[3].eval(s)]
+        let mut out = VehicleState::zeros(z.len());
+        for (o, p) in out.iter_mut().zip(z) {
+            *o = p.eval(s);
+        }
+        out
     }
 
-    pub(super) fn end(&self) -> Option<[f64; 4]> {
+    pub(super) fn end(&self) -> Option<VehicleState> {
         self.segs.last().map(|g| {
             let k = self.segs.len() - 1;
             self.at(k, g.dur)
@@ -169,23 +177,27 @@ impl Planner {
     /// wheels first turn in place from `a`'s steering angle to `pa` (`b1 =
     /// 0`, `b2` constant: an exact chained control that does not move the
     /// footprint), the exact steering goes to `b` with steering angle `pb`,
-    /// and the wheels turn in place to `b`'s.
+    /// and the wheels turn in place to `b`'s (`None` for a vehicle without
+    /// a steering angle).
     pub(super) fn steer(
         &self,
-        a: &[f64; 4],
-        b: &[f64; 4],
+        a: &VehicleState,
+        b: &VehicleState,
         wheels: Option<(f64, f64)>,
         stats: &mut PlanStats,
     ) -> Option<Local> {
         let Some((pa, pb)) = wheels else {
             return self.steer_plain(a, b, stats);
         };
-        let a2 = [a[0], a[1], a[2], pa];
-        let b2 = [b[0], b[1], b[2], pb];
+        if !self.vehicle.has_angle() {
+            return None;
+        }
+        let (mut a2, mut b2) = (*a, *b);
+        (a2[3], b2[3]) = (pa, pb);
         let mid = self.steer_plain(&a2, &b2, stats)?;
         let mut parts = Vec::new();
         let za = self.z(a);
-        let turn = |from: &[f64; 4], to: &[f64; 4]| {
+        let turn = |from: &VehicleState, to: &VehicleState| {
             chained(vec![ControlSegment::constant(
                 1.0,
                 &[0.0, self.z(to)[1] - self.z(from)[1]],
@@ -203,19 +215,32 @@ impl Planner {
     }
 
     /// Exact steering in chained coordinates.
-    fn steer_plain(&self, a: &[f64; 4], b: &[f64; 4], stats: &mut PlanStats) -> Option<Local> {
+    fn steer_plain(
+        &self,
+        a: &VehicleState,
+        b: &VehicleState,
+        stats: &mut PlanStats,
+    ) -> Option<Local> {
         stats.steer_calls += 1;
         let opts = SteerOptions::default();
         let (za, zb) = (self.z(a), self.z(b));
-        // The chained form is invariant under translations of z1 and z4
-        // and under the dilations (z1, z2, z3, z4) -> (z1 / mu, mu z2, z3,
-        // z4 / mu) with inputs (b1 / mu, mu b2): steer the translated,
-        // dilated problem with |dz1| = 1, on which the steering is one
-        // polynomial segment, and map the controls back.
+        // The chained form in R^n is invariant under translations of z1
+        // and zn and under the dilations z1 -> z1 / mu, zk -> mu^(n-1-k)
+        // zk (k = 2..n; for n = 4: (z1 / mu, mu z2, z3, z4 / mu)) with
+        // inputs (b1 / mu, mu^(n-3) b2): steer the translated, dilated
+        // problem with |dz1| = 1, on which the steering is one polynomial
+        // segment, and map the controls back.
+        let n = za.len();
         let d = zb[0] - za[0];
         let mu = d.abs().clamp(1e-3, 1.0);
-        let wa = [0.0, za[1] * mu, za[2], 0.0];
-        let wb = [d / mu, zb[1] * mu, zb[2], (zb[3] - za[3]) / mu];
+        let power = |k: usize| mu.powi(n as i32 - 1 - k as i32);
+        let (mut wa, mut wb) = (za, zb);
+        (wa[0], wb[0]) = (0.0, d / mu);
+        for k in 2..n {
+            (wa[k - 1], wb[k - 1]) = (za[k - 1] * power(k), zb[k - 1] * power(k));
+        }
+        (wa[n - 1], wb[n - 1]) = (0.0, (zb[n - 1] - za[n - 1]) / mu);
+        let b2_scale = mu.powi(n as i32 - 3);
         let scaled = |c: &Controls| {
             let segments = c
                 .segments()
@@ -227,7 +252,7 @@ impl Planner {
                         .enumerate()
                         .map(|(i, u)| match u {
                             Input::Poly(p) => {
-                                let f = if i == 0 { mu } else { 1.0 / mu };
+                                let f = if i == 0 { mu } else { 1.0 / b2_scale };
                                 Input::Poly(p.scale(f))
                             }
                             other => other.clone(),
@@ -269,7 +294,7 @@ mod tests {
         let x0 = [1.0, 2.0, 0.2, -0.1];
         let sim = simulate(&car, &x0, &u, &SimOptions::new(Method::Exact)).unwrap();
         let z0 = chained_coordinates(2.7, &x0);
-        let loc = Local::new(z0, &u).unwrap();
+        let loc = Local::new(z0.into(), &u).unwrap();
         let z = loc.end().unwrap();
         let back = car.from_new(&z).unwrap();
         for (a, b) in back.iter().zip(sim.final_state()) {

@@ -21,6 +21,7 @@ mod objective;
 mod planner;
 mod scene;
 mod search;
+mod vehicle;
 
 pub use collision::{Bounds, CollisionError, Footprint, Obstacle, ObstacleKind, World};
 pub use error::{PlanError, PoseProblem, SceneProblem};
@@ -28,3 +29,4 @@ pub use objective::{Objective, PathQuality, Standstill};
 pub use planner::Planner;
 pub use scene::{Scene, SceneLimits};
 pub use search::{PlanOptions, PlanProgress, PlanResult, PlanStats};
+pub use vehicle::{Vehicle, VehicleKind, VehicleState};

@@ -265,7 +265,10 @@ impl Planner {
     /// `f = tan phi = l z2 / (1 + z3^2)^(3/2)`.
     pub(super) fn steering_rate(&self, loc: &Local, k: usize, s: f64) -> f64 {
         let g = &loc.segs[k];
-        let l = self.scene.car.wheelbase;
+        if !self.vehicle.has_angle() {
+            return 0.0;
+        }
+        let l = self.vehicle.scale();
         let (b1, b2) = (g.b[0].eval(s), g.b[1].eval(s));
         let (z2, z3) = (g.z[1].eval(s), g.z[2].eval(s));
         let q = 1.0 + z3 * z3;
@@ -287,17 +290,18 @@ impl Planner {
         for (k, g) in loc.segs.iter().enumerate() {
             let h = g.dur / PIECES as f64;
             let moving = matches!(m[k], Motion::Move(_));
-            let mut phi0 = self.physical(&loc.at(k, 0.0))[3];
+            let angle = |x: super::vehicle::VehicleState| x.get(3).copied().unwrap_or(0.0);
+            let mut phi0 = angle(self.physical(&loc.at(k, 0.0)));
             for p in 0..PIECES {
                 let a = p as f64 * h;
                 if moving {
                     for (x, w) in GAUSS {
-                        let z3 = g.z[2].eval(a + x * h);
+                        let z3 = g.z[g.z.len() - 2].eval(a + x * h);
                         length += w * h * g.b[0].eval(a + x * h).abs() * (1.0 + z3 * z3).sqrt();
                     }
                     peak = peak.max(self.steering_rate(loc, k, a + 0.5 * h));
                 }
-                let phi1 = self.physical(&loc.at(k, a + h))[3];
+                let phi1 = angle(self.physical(&loc.at(k, a + h)));
                 effort += (phi1 - phi0).abs();
                 phi0 = phi1;
             }

@@ -2,13 +2,14 @@
 //! car's chained form, the start and goal checked) and the queries on a
 //! path found (re-check, endpoint, plot).
 
-use crate::{Controls, Feedback, KinematicCar, LieSystemSteerer, Trajectory, chained_coordinates};
+use crate::{Controls, Exact, LieSystemSteerer, Trajectory};
 
 use super::collision::World;
 use super::error::{PlanError, PoseProblem};
 use super::local::Local;
 use super::scene::Scene;
 use super::search::{PlanOptions, PlanResult};
+use super::vehicle::{Vehicle, VehicleState};
 
 /// The motion planner of a [`Scene`]: a lattice search over motion
 /// primitives a car follows, then (as the fallback) RRT-Connect, over
@@ -139,7 +140,9 @@ use super::search::{PlanOptions, PlanResult};
 pub struct Planner {
     pub(super) scene: Scene,
     pub(super) world: World,
-    pub(super) car: KinematicCar,
+    /// The worlds of the further bodies (the trailer's tractor).
+    pub(super) more: Vec<World>,
+    pub(super) vehicle: Vehicle,
     pub(super) steerer: LieSystemSteerer,
     /// `tan(phi_max)`, `tan(theta_max)`.
     pub(super) tan_phi: f64,
@@ -164,9 +167,28 @@ impl Planner {
     /// in collision (touching counts) or outside the limits; the errors of
     /// the steering derivation.
     pub fn new(scene: Scene) -> Result<Planner, PlanError> {
-        let car = KinematicCar::new(scene.car.wheelbase)?;
-        let steerer = LieSystemSteerer::new_chained(car.lie_system())?;
+        let vehicle = scene.vehicle.clone();
+        let Exact::Feedback(form) = vehicle.dynamics().exact() else {
+            unreachable!("a vehicle has a lie_form (checked by Vehicle::new)")
+        };
+        let steerer = LieSystemSteerer::new_chained(form.lie_system())?;
         let world = scene.world();
+        let more = vehicle.bodies()[1..]
+            .iter()
+            .map(|b| World::new(b, scene.obstacles.clone(), scene.bounds))
+            .collect();
+        let mut planner = Planner {
+            tan_phi: scene.limits.phi_max.tan(),
+            tan_theta: scene.limits.theta_max.tan(),
+            scene,
+            world,
+            more,
+            vehicle,
+            steerer,
+            end_clearance: f64::INFINITY,
+            goal_tighter: false,
+        };
+        let scene = &planner.scene;
         let mut end_clearance = f64::INFINITY;
         let mut goal_tighter = false;
         for (what, x) in [("start", scene.start), ("goal", scene.goal)] {
@@ -175,7 +197,7 @@ impl Planner {
                 pose: x,
                 problem,
             };
-            if x[3].abs() > scene.limits.phi_max {
+            if planner.vehicle.has_angle() && x[3].abs() > scene.limits.phi_max {
                 return Err(bad(PoseProblem::Phi {
                     value: x[3].abs(),
                     max: scene.limits.phi_max,
@@ -187,29 +209,57 @@ impl Planner {
                     max: scene.limits.theta_max,
                 }));
             }
-            let (c, which) = world.clearance_detail(x[0], x[1], x[2], CAP);
+            let (c, which) = planner.clearance_detail(&x, CAP);
             if c < 0.0 || (c == 0.0 && which.is_none()) {
                 return Err(bad(PoseProblem::OutsideBounds {
                     min: scene.bounds.min,
                     max: scene.bounds.max,
                 }));
             }
-            if c <= 0.0 || world.intersects(x[0], x[1], x[2]) {
+            if c <= 0.0 || planner.intersects(&x) {
                 return Err(bad(PoseProblem::Collision { obstacle: which }));
             }
             goal_tighter = c < end_clearance;
             end_clearance = end_clearance.min(c);
         }
-        Ok(Planner {
-            tan_phi: scene.limits.phi_max.tan(),
-            tan_theta: scene.limits.theta_max.tan(),
-            scene,
-            world,
-            car,
-            steerer,
-            end_clearance,
-            goal_tighter,
-        })
+        planner.end_clearance = end_clearance;
+        planner.goal_tighter = goal_tighter;
+        Ok(planner)
+    }
+
+    /// The clearance of the vehicle at `x`: the smallest of its bodies'
+    /// ([`World::clearance_detail`]), and the obstacle nearest.
+    pub(super) fn clearance_detail(&self, x: &VehicleState, cap: f64) -> (f64, Option<usize>) {
+        let (poses, k) = self.vehicle.poses(x);
+        let mut best = (f64::INFINITY, None);
+        for (w, p) in std::iter::once(&self.world).chain(&self.more).zip(&poses[..k]) {
+            let c = w.clearance_detail(p[0], p[1], p[2], cap);
+            if c.0 < best.0 {
+                best = c;
+            }
+        }
+        best
+    }
+
+    /// The clearance of the vehicle at `x`, the smallest of its bodies'
+    /// ([`World::clearance`]).
+    pub(super) fn clearance(&self, x: &VehicleState, cap: f64) -> f64 {
+        let (poses, k) = self.vehicle.poses(x);
+        std::iter::once(&self.world)
+            .chain(&self.more)
+            .zip(&poses[..k])
+            .map(|(w, p)| w.clearance(p[0], p[1], p[2], cap))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether a body of the vehicle at `x` intersects an obstacle or
+    /// leaves the bounds ([`World::intersects`]).
+    pub(super) fn intersects(&self, x: &VehicleState) -> bool {
+        let (poses, k) = self.vehicle.poses(x);
+        std::iter::once(&self.world)
+            .chain(&self.more)
+            .zip(&poses[..k])
+            .any(|(w, p)| w.intersects(p[0], p[1], p[2]))
     }
 
     /// The scene.
@@ -217,28 +267,29 @@ impl Planner {
         &self.scene
     }
 
-    /// The collision world.
+    /// The collision world (of the first body: the car, the unicycle, the
+    /// trailer).
     pub fn world(&self) -> &World {
         &self.world
     }
 
-    /// The car.
-    pub fn car(&self) -> &KinematicCar {
-        &self.car
+    /// The vehicle's control system (the kinematic car for a scene
+    /// without a vehicle field), as [`Vehicle::dynamics`].
+    pub fn car(&self) -> &dyn crate::ControlSystem {
+        self.vehicle.dynamics()
     }
 
-    pub(super) fn z(&self, x: &[f64; 4]) -> [f64; 4] {
-        chained_coordinates(self.scene.car.wheelbase, x)
+    /// The vehicle.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
     }
 
-    pub(super) fn physical(&self, z: &[f64; 4]) -> [f64; 4] {
-        let l = self.scene.car.wheelbase;
-        [
-            z[0],
-            z[3],
-            z[2].atan(),
-            (l * z[1] / (1.0 + z[2] * z[2]).powf(1.5)).atan(),
-        ]
+    pub(super) fn z(&self, x: &VehicleState) -> VehicleState {
+        self.vehicle.to_chained(x)
+    }
+
+    pub(super) fn physical(&self, z: &VehicleState) -> VehicleState {
+        self.vehicle.from_chained(z)
     }
 
     /// Whether the goal is closer to the obstacles than the start.
@@ -251,29 +302,49 @@ impl Planner {
     }
 
     /// Re-checks a path: the exact trajectory of `controls` from the start,
-    /// evaluated every `spacing` of travel along `x` (and at every segment
-    /// end), must not intersect an obstacle or leave the bounds (parry's
-    /// intersection test). Returns the number of poses checked, or the
-    /// first pose that fails.
+    /// evaluated every `spacing` of footprint motion (by the
+    /// certification's bound of how far a point of a body moves, and at
+    /// every segment end), must not intersect an obstacle or leave the
+    /// bounds with any body (parry's intersection test). Returns the
+    /// number of poses checked, or the first pose that fails.
     ///
     /// # Errors
     ///
-    /// The pose `(x, y, theta, phi)` that intersects; [`PlanError`] for
-    /// controls the planner cannot evaluate.
+    /// The pose (the vehicle's state, e.g. `(x, y, theta, phi)`) that
+    /// intersects; [`PlanError`] for controls the planner cannot evaluate.
     pub fn recheck(
         &self,
         controls: &Controls,
         spacing: f64,
-    ) -> Result<Result<usize, [f64; 4]>, PlanError> {
+    ) -> Result<Result<usize, VehicleState>, PlanError> {
         let loc = Local::new(self.z(&self.scene.start), controls)?;
         let mut count = 0;
+        let reach: Vec<f64> = std::iter::once(&self.world)
+            .chain(&self.more)
+            .map(|w| w.footprint().reach())
+            .collect();
         for (k, g) in loc.segs.iter().enumerate() {
-            let travel = g.b[0].coefficient_norm() * g.dur;
+            // The footprint motion over the segment: the certification's
+            // bound on 64 pieces of it (never below the travel along x).
+            let h = g.dur / 64.0;
+            let travel = (0..64)
+                .map(|i| {
+                    let p: Vec<lie_reduction::UPoly> =
+                        g.z.iter().map(|p| p.shift(h * i as f64)).collect();
+                    self.vehicle.motion(
+                        &p,
+                        &reach,
+                        &|p: &lie_reduction::UPoly| p.variation_bound(h),
+                        &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
+                    )
+                })
+                .sum::<f64>()
+                .max(g.b[0].coefficient_norm() * g.dur);
             let n = ((travel / spacing.max(1e-6)).ceil() as usize).max(1);
             for i in 0..=n {
                 let x = self.physical(&loc.at(k, g.dur * i as f64 / n as f64));
                 count += 1;
-                if self.world.intersects(x[0], x[1], x[2]) {
+                if self.intersects(&x) {
                     return Ok(Err(x));
                 }
             }
@@ -287,7 +358,7 @@ impl Planner {
     /// # Errors
     ///
     /// [`PlanError`] for controls the planner cannot evaluate.
-    pub fn endpoint(&self, controls: &Controls) -> Result<[f64; 4], PlanError> {
+    pub fn endpoint(&self, controls: &Controls) -> Result<VehicleState, PlanError> {
         let loc = Local::new(self.z(&self.scene.start), controls)?;
         Ok(loc.end().map_or(self.scene.start, |z| self.physical(&z)))
     }
@@ -313,13 +384,27 @@ impl Planner {
                 states: vec![self.scene.start.to_vec(), self.scene.goal.to_vec()],
             }
         };
+        // The first body along the path; the further ones (the tractor)
+        // as the obstacles' outlines are drawn, at the same samples.
+        let mut extra = self.scene.outlines();
+        let n = traj.states.len();
+        let step = (n / outlines.max(1)).max(1);
+        for (b, geo) in self.vehicle.bodies().iter().enumerate().skip(1) {
+            for s in traj.states.iter().step_by(step) {
+                let Some(x) = VehicleState::new(s) else {
+                    continue;
+                };
+                let p = self.vehicle.poses(&x).0[b];
+                extra.push(geo.corners(p[0], p[1], p[2]).to_vec());
+            }
+        }
         crate::plot_car_path(
             path,
             title,
             &traj,
-            &self.scene.car,
+            &self.vehicle.bodies()[0],
             outlines,
-            &self.scene.outlines(),
+            &extra,
         )?;
         Ok(())
     }

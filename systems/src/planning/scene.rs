@@ -8,6 +8,7 @@ use crate::CarGeometry;
 
 use super::collision::{Bounds, Obstacle, ObstacleKind, World};
 use super::error::{PlanError, SceneProblem, geometry_err, scene_err};
+use super::vehicle::{Vehicle, VehicleState};
 
 /// Limits on the steering angle and the heading.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,12 +23,17 @@ pub struct SceneLimits {
 /// A planning problem (see the module docs for the JSON).
 #[derive(Clone, Debug)]
 pub struct Scene {
-    /// The car's footprint and wheelbase.
+    /// The car's footprint and wheelbase (the first body of the vehicle:
+    /// the car, the unicycle, the trailer's tractor).
     pub car: CarGeometry,
-    /// The start `(x, y, theta, phi)` (rear-axle midpoint, heading, steering).
-    pub start: [f64; 4],
+    /// The vehicle (the JSON's `vehicle`; without it the kinematic car of
+    /// `car`).
+    pub vehicle: Vehicle,
+    /// The start: the vehicle's state, `(x, y, theta, phi)` for the car
+    /// (rear-axle midpoint, heading, steering).
+    pub start: VehicleState,
     /// The goal.
-    pub goal: [f64; 4],
+    pub goal: VehicleState,
     /// The workspace; the whole footprint stays inside.
     pub bounds: Bounds,
     /// Limits on `|phi|` and `|theta|`.
@@ -172,28 +178,45 @@ impl Scene {
                 "obstacles",
                 "name",
                 "description",
+                "vehicle",
             ],
             "",
         )?;
-        let c = object(get(top, "car", "")?, "car")?;
-        known(c, &["length", "width", "wheelbase", "rear_overhang"], "car")?;
-        let car = CarGeometry {
-            length: positive(get(c, "length", "car")?, "car.length")?,
-            width: positive(get(c, "width", "car")?, "car.width")?,
-            wheelbase: positive(get(c, "wheelbase", "car")?, "car.wheelbase")?,
-            rear_overhang: number(get(c, "rear_overhang", "car")?, "car.rear_overhang")?,
+        let vehicle = top.get("vehicle");
+        let car = footprint(get(top, "car", "")?, "car", vehicle.is_none())?;
+        let vehicle = match vehicle {
+            None => Vehicle::car(car)?,
+            Some(v) => {
+                let o = object(v, "vehicle")?;
+                known(o, &["system", "parameters", "trailer"], "vehicle")?;
+                let system = get(o, "system", "vehicle")?;
+                let system = system
+                    .as_str()
+                    .ok_or_else(|| scene_err("vehicle.system", wrong("a string", system)))?;
+                let mut parameters = Vec::new();
+                if let Some(p) = o.get("parameters") {
+                    for (name, x) in object(p, "vehicle.parameters")? {
+                        let path = format!("vehicle.parameters.{name}");
+                        parameters.push((name.clone(), number(x, &path)?));
+                    }
+                }
+                let trailer = o
+                    .get("trailer")
+                    .map(|t| footprint(t, "vehicle.trailer", false))
+                    .transpose()?;
+                Vehicle::new(system, &parameters, car, trailer)?
+            }
         };
-        if car.rear_overhang < 0.0 || car.rear_overhang >= car.length {
-            return Err(scene_err(
-                "car.rear_overhang",
-                SceneProblem::RearOverhang {
-                    length: car.length,
-                    value: car.rear_overhang,
-                },
-            ));
-        }
-        let start = numbers::<4>(get(top, "start", "")?, "start")?;
-        let goal = numbers::<4>(get(top, "goal", "")?, "goal")?;
+        let car = vehicle.bodies()[vehicle.bodies().len() - 1];
+        let state = |key: &str| -> Result<VehicleState, PlanError> {
+            let x = get(top, key, "")?;
+            match vehicle.dim() {
+                3 => Ok(numbers::<3>(x, key)?.into()),
+                _ => Ok(numbers::<4>(x, key)?.into()),
+            }
+        };
+        let start = state("start")?;
+        let goal = state("goal")?;
         let b = object(get(top, "bounds", "")?, "bounds")?;
         known(b, &["min", "max"], "bounds")?;
         let bounds = Bounds::new(
@@ -236,6 +259,7 @@ impl Scene {
         }
         Ok(Scene {
             car,
+            vehicle,
             start,
             goal,
             bounds,
@@ -261,15 +285,31 @@ impl Scene {
                 ObstacleKind::Polygon { points } => json!({"polygon": {"points": points}}),
             })
             .collect();
-        json!({
-            "car": {"length": self.car.length, "width": self.car.width,
-                    "wheelbase": self.car.wheelbase, "rear_overhang": self.car.rear_overhang},
-            "start": self.start,
-            "goal": self.goal,
+        let geo = |g: &CarGeometry| {
+            json!({"length": g.length, "width": g.width, "wheelbase": g.wheelbase, "rear_overhang": g.rear_overhang})
+        };
+        let mut out = json!({
+            "car": geo(&self.car),
+            "start": self.start.to_vec(),
+            "goal": self.goal.to_vec(),
             "bounds": {"min": self.bounds.min, "max": self.bounds.max},
             "limits": {"phi_max": self.limits.phi_max, "theta_max": self.limits.theta_max},
             "obstacles": obstacles,
-        })
+        });
+        let v = &self.vehicle;
+        if v.system() != "kinematic-car" || !v.parameters().is_empty() {
+            let mut o = json!({"system": v.system()});
+            if !v.parameters().is_empty() {
+                let p: Map<String, Value> =
+                    v.parameters().iter().map(|(k, x)| (k.clone(), json!(x))).collect();
+                o["parameters"] = Value::Object(p);
+            }
+            if v.kind() == super::vehicle::VehicleKind::Trailer {
+                o["trailer"] = geo(&v.bodies()[0]);
+            }
+            out["vehicle"] = o;
+        }
+        out
     }
 
     /// The parallel-parking scene of `examples/parallel-parking.json`: a car
@@ -281,9 +321,10 @@ impl Scene {
         Scene::from_json(PARALLEL_PARKING).expect("the built-in scene is valid")
     }
 
-    /// The collision world of the scene.
+    /// The collision world of the scene's vehicle's first body (the car,
+    /// the unicycle, the trailer).
     pub fn world(&self) -> World {
-        World::new(&self.car, self.obstacles.clone(), self.bounds)
+        World::new(&self.vehicle.bodies()[0], self.obstacles.clone(), self.bounds)
     }
 
     /// The obstacle outlines and the walls of the bounds (thin strips just
@@ -316,6 +357,33 @@ const PARALLEL_PARKING: &str = r#"{
   ]
 }
 "#;
+
+/// A footprint at `path` (`length`, `width`, `rear_overhang`, and
+/// `wheelbase`: required with `wheelbase`, otherwise NaN when absent).
+fn footprint(v: &Value, path: &str, wheelbase: bool) -> Result<CarGeometry, PlanError> {
+    let c = object(v, path)?;
+    known(c, &["length", "width", "wheelbase", "rear_overhang"], path)?;
+    let p = |k: &str| join(path, k);
+    let car = CarGeometry {
+        length: positive(get(c, "length", path)?, &p("length"))?,
+        width: positive(get(c, "width", path)?, &p("width"))?,
+        wheelbase: match c.get("wheelbase") {
+            None if !wheelbase => f64::NAN,
+            _ => positive(get(c, "wheelbase", path)?, &p("wheelbase"))?,
+        },
+        rear_overhang: number(get(c, "rear_overhang", path)?, &p("rear_overhang"))?,
+    };
+    if car.rear_overhang < 0.0 || car.rear_overhang >= car.length {
+        return Err(scene_err(
+            &p("rear_overhang"),
+            SceneProblem::RearOverhang {
+                length: car.length,
+                value: car.rear_overhang,
+            },
+        ));
+    }
+    Ok(car)
+}
 
 fn parse_obstacle(v: &Value, path: &str) -> Result<Obstacle, PlanError> {
     let o = object(v, path)?;

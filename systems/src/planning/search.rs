@@ -11,6 +11,7 @@ use super::error::PlanError;
 use super::local::{Local, concat, reversed};
 use super::objective::{Motion, Objective, PathQuality, Side, Standstill, gear, motions};
 use super::planner::{CAP, Planner};
+use super::vehicle::{VehicleKind, VehicleState};
 
 /// Options of [`Planner::plan`].
 #[derive(Clone, Debug)]
@@ -138,7 +139,7 @@ pub struct PlanResult {
     /// `None` when not found).
     pub controls: Option<Controls>,
     /// The waypoints the controls pass through (start first, goal last).
-    pub waypoints: Vec<[f64; 4]>,
+    pub waypoints: Vec<VehicleState>,
     /// The path states (exact solution, sampled; empty when not found).
     pub path: Trajectory,
     /// Max-norm distance of the exact endpoint to the goal (`inf` when not
@@ -227,9 +228,10 @@ impl PlanResult {
 const ARCS: usize = 4;
 
 impl Planner {
-    fn sample(&self, rng: &mut SeededRng, opts: &PlanOptions) -> [f64; 4] {
+    fn sample(&self, rng: &mut SeededRng, opts: &PlanOptions) -> VehicleState {
         let sc = &self.scene;
-        let mut q = [0.0; 4];
+        let mut q = sc.start;
+        let v = &self.vehicle;
         for _ in 0..50 {
             if rng.next_f64() < opts.local_bias {
                 let c = if rng.next_f64() < 0.5 {
@@ -238,33 +240,33 @@ impl Planner {
                     sc.goal
                 };
                 let w = sc.car.length;
-                q = [
+                q = v.state(
                     c[0] + 0.5 * w * rng.normal(),
                     c[1] + 0.25 * w * rng.normal(),
                     (c[2] + 0.4 * rng.normal()).clamp(-sc.limits.theta_max, sc.limits.theta_max),
                     rng.uniform(-sc.limits.phi_max, sc.limits.phi_max),
-                ];
+                );
             } else {
-                q = [
+                q = v.state(
                     rng.uniform(sc.bounds.min[0], sc.bounds.max[0]),
                     rng.uniform(sc.bounds.min[1], sc.bounds.max[1]),
                     rng.uniform(-sc.limits.theta_max, sc.limits.theta_max),
                     rng.uniform(-sc.limits.phi_max, sc.limits.phi_max),
-                ];
+                );
             }
-            if self.world.clearance(q[0], q[1], q[2], CAP) > opts.margin {
+            if self.clearance(&q, CAP) > opts.margin {
                 break;
             }
         }
         q
     }
 
-    fn distance(&self, a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    fn distance(&self, a: &VehicleState, b: &VehicleState) -> f64 {
         let r = self.world.footprint().reach();
-        let l = self.scene.car.wheelbase;
+        let l = self.vehicle.scale();
         let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
         let dt = r * (a[2] - b[2]);
-        let dp = l * (a[3] - b[3]);
+        let dp = if self.vehicle.has_angle() { l * (a[3] - b[3]) } else { 0.0 };
         dx * dx + dy * dy + dt * dt + dp * dp
     }
 
@@ -327,7 +329,7 @@ impl Planner {
         let sc = &self.scene;
         // Trees: 0 from the start (edge controls parent -> node), 1 from the
         // goal (edge controls node -> parent).
-        let root = |x: [f64; 4]| Node {
+        let root = |x: VehicleState| Node {
             x,
             parent: None,
             edge: None,
@@ -341,7 +343,7 @@ impl Planner {
         let mut path = None;
         if let Some(c) = self.connect(&sc.start, &sc.goal, Side::End, Side::End, &ctx, &mut stats) {
             path = Some((vec![sc.start, sc.goal], vec![c]));
-        } else if opts.lattice_expansions > 0 {
+        } else if opts.lattice_expansions > 0 && self.vehicle.kind() == VehicleKind::Car {
             // From the tighter end (see `lattice`).
             let from_goal = self.goal_is_tighter();
             path = self.lattice(
@@ -389,7 +391,7 @@ impl Planner {
                     }
                 }
                 let p = best.1;
-                let w = Some((p[3], p[3]));
+                let w = self.vehicle.has_angle().then(|| (p[3], p[3]));
                 match self.extend_from(&mut trees, a, i, &p, w, &ctx, opts.step, &mut stats) {
                     // Turning the wheels first is not allowed here: steer
                     // from the node's steering angle to one the rate bound
@@ -397,7 +399,8 @@ impl Planner {
                     Err(Refused::Standstill) => {
                         let x = trees[a][i].x;
                         let reach = 0.5 * ctx.rate * (p[0] - x[0]).hypot(p[1] - x[1]);
-                        let p2 = [p[0], p[1], p[2], x[3] + (p[3] - x[3]).clamp(-reach, reach)];
+                        let mut p2 = p;
+                        p2[3] = x[3] + (p[3] - x[3]).clamp(-reach, reach);
                         self.extend_from(&mut trees, a, i, &p2, None, &ctx, opts.step, &mut stats)
                             .ok()
                     }
@@ -526,7 +529,7 @@ impl Planner {
         na: usize,
         nb: usize,
         conn: Controls,
-    ) -> (Vec<[f64; 4]>, Vec<Controls>) {
+    ) -> (Vec<VehicleState>, Vec<Controls>) {
         let mut chain = Vec::new();
         let mut k = Some(na);
         while let Some(i) = k {
@@ -534,7 +537,7 @@ impl Planner {
             k = trees[0][i].parent;
         }
         chain.reverse();
-        let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| trees[0][i].x).collect();
+        let mut way: Vec<VehicleState> = chain.iter().map(|&i| trees[0][i].x).collect();
         let mut legs: Vec<Controls> = chain[1..]
             .iter()
             .map(|&i| trees[0][i].edge.clone().expect("non-root nodes have edges"))
@@ -551,7 +554,7 @@ impl Planner {
         (way, legs)
     }
 
-    fn nearest(&self, tree: &[Node], q: &[f64; 4]) -> usize {
+    fn nearest(&self, tree: &[Node], q: &VehicleState) -> usize {
         let mut best = (f64::INFINITY, 0);
         for (i, n) in tree.iter().enumerate() {
             let d = self.distance(&n.x, q);
@@ -565,9 +568,9 @@ impl Planner {
     /// A random pose near `x` that the car can reach: the end of a circular
     /// arc from `x` (forwards or backwards, length `0.2..step`, steering
     /// within the limits), with a random steering angle there.
-    fn perturb(&self, x: &[f64; 4], rng: &mut SeededRng, opts: &PlanOptions) -> [f64; 4] {
+    fn perturb(&self, x: &VehicleState, rng: &mut SeededRng, opts: &PlanOptions) -> VehicleState {
         let lim = &self.scene.limits;
-        let l = self.scene.car.wheelbase;
+        let l = self.vehicle.scale();
         // Log-uniform lengths in 0.1..step: short moves are as frequent as long ones.
         let len = 0.1
             * (opts.step.max(0.2) / 0.1).powf(rng.next_f64())
@@ -579,7 +582,12 @@ impl Planner {
         } else {
             0.97 * rng.uniform(-lim.phi_max, lim.phi_max)
         };
-        let kappa = phi.tan() / l;
+        // The unicycle: curvatures up to that of a turn about the axle end.
+        let kappa = if self.vehicle.has_angle() {
+            phi.tan() / l
+        } else {
+            phi / lim.phi_max * 2.0 / self.scene.car.width
+        };
         let mut th = x[2] + kappa * len;
         th = th.clamp(-lim.theta_max, lim.theta_max);
         let (px, py) = if (th - x[2]).abs() < 1e-9 || kappa.abs() < 1e-9 {
@@ -591,7 +599,7 @@ impl Planner {
                 x[1] - (th.cos() - x[2].cos()) / k,
             )
         };
-        [px, py, th, (kappa * l).atan()]
+        self.vehicle.state(px, py, th, (kappa * l).atan())
     }
 
     /// A certified local path from `a` to `b` between the sides `before`
@@ -600,8 +608,8 @@ impl Planner {
     /// where the standstill rule allows).
     pub(super) fn connect(
         &self,
-        a: &[f64; 4],
-        b: &[f64; 4],
+        a: &VehicleState,
+        b: &VehicleState,
         before: Side,
         after: Side,
         ctx: &Ctx,
@@ -637,7 +645,7 @@ impl Planner {
         trees: &mut [Vec<Node>; 2],
         t: usize,
         n: usize,
-        q: &[f64; 4],
+        q: &VehicleState,
         wheels: Option<(f64, f64)>,
         ctx: &Ctx,
         step: f64,
@@ -698,7 +706,7 @@ impl Planner {
     /// The path with a waypoint at every segment end and in the middle of
     /// the moving segments longer than a metre of travel along `x` (more
     /// places for shortcuts to start and end).
-    fn split(&self, way: &[[f64; 4]], legs: &[Controls]) -> (Vec<[f64; 4]>, Vec<Controls>) {
+    fn split(&self, way: &[VehicleState], legs: &[Controls]) -> (Vec<VehicleState>, Vec<Controls>) {
         let mut w = vec![way[0]];
         let mut out = Vec::new();
         for (x, leg) in way.iter().zip(legs) {
@@ -733,12 +741,12 @@ impl Planner {
     /// sides of the path there; the new waypoints and legs.
     fn shortcut(
         &self,
-        way: &[[f64; 4]],
+        way: &[VehicleState],
         legs: &[Controls],
         rng: &mut SeededRng,
         ctx: &Ctx,
         stats: &mut PlanStats,
-    ) -> Option<(Vec<[f64; 4]>, Vec<Controls>)> {
+    ) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
         let n = legs.len();
         // Nearby legs more often than far ones (log-uniform span).
         let i = below(rng, n);
@@ -767,7 +775,7 @@ impl Planner {
         let before = sides(&before_legs, before_legs.len(), 0).0;
         let after = sides(&after_legs, 0, 0).1;
         let c = self.connect(&pa, &pb, before, after, ctx, stats)?;
-        let mut w: Vec<[f64; 4]> = way[..=i].to_vec();
+        let mut w: Vec<VehicleState> = way[..=i].to_vec();
         if head.is_some() {
             w.push(pa);
         }
@@ -785,11 +793,11 @@ impl Planner {
     /// single certified steering reaches.
     fn shorten(
         &self,
-        way: Vec<[f64; 4]>,
+        way: Vec<VehicleState>,
         legs: Vec<Controls>,
         ctx: &Ctx,
         stats: &mut PlanStats,
-    ) -> (Vec<[f64; 4]>, Vec<Controls>) {
+    ) -> (Vec<VehicleState>, Vec<Controls>) {
         let n = way.len();
         let mut out_w = vec![way[0]];
         let mut out_l: Vec<Controls> = Vec::new();
@@ -838,7 +846,7 @@ impl Planner {
     fn finish(
         &self,
         result: &mut PlanResult,
-        way: Vec<[f64; 4]>,
+        way: Vec<VehicleState>,
         legs: &[Controls],
         ctx: &Ctx,
         objective: &Objective,
@@ -860,7 +868,7 @@ impl Planner {
         }
         let samples = (controls.segments().len() * 40).max(200);
         let sim = SimOptions::new(Method::Exact).samples(samples)?;
-        let traj = simulate(&self.car, &sc.start, &controls, &sim)?;
+        let traj = simulate(self.vehicle.dynamics(), &sc.start, &controls, &sim)?;
         let end = traj.final_state();
         result.final_error = end
             .iter()
@@ -925,7 +933,7 @@ enum Refused {
 
 #[derive(Clone, Debug)]
 struct Node {
-    x: [f64; 4],
+    x: VehicleState,
     parent: Option<usize>,
     edge: Option<Controls>,
     /// Start tree: the gear the car arrives in; goal tree: the gear it
