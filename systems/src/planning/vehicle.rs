@@ -364,10 +364,22 @@ impl Vehicle {
         let scale = if n == 4 {
             let x = samples[0];
             let z = form.to_new(&x).map_err(spec_err)?;
-            x[3].tan() / (z[1] * x[2].cos().powi(3))
+            // To 12 significant digits (rounding takes the last ones).
+            let p = x[3].tan() / (z[1] * x[2].cos().powi(3));
+            format!("{p:.11e}").parse::<f64>().unwrap_or(p)
         } else {
             1.0
         };
+        if !(scale.is_finite() && scale > 0.0) {
+            // The wheelbase or hitch length: the parameter that set it.
+            let field = parameters
+                .iter()
+                .find(|(_, x)| (x - scale).abs() <= 1e-9 * x.abs().max(1.0))
+                .map_or("vehicle.system".to_string(), |(k, _)| {
+                    format!("vehicle.parameters.{k}")
+                });
+            return Err(scene_err(&field, SceneProblem::NotPositive { value: scale }));
+        }
         let mut v = Vehicle {
             kind,
             system: system.to_string(),
@@ -384,14 +396,14 @@ impl Vehicle {
                 .iter()
                 .zip(&got)
                 .any(|(a, b)| !((a - b).abs() <= 1e-9 * (1.0 + a.abs())));
-            if far || !(scale.is_finite() && scale > 0.0) {
+            if far {
                 return Err(not_chained(format!(
                     "its lie_form's coordinates at {x:?} are {want:?}, not those of a {} ({})",
                     if n == 3 { "unicycle" } else { "car or trailer" },
                     if n == 3 {
                         "x, tan(theta), y"
                     } else {
-                        "x, tan(a) sec(theta)^3 / p, tan(theta), y with p > 0"
+                        "x, tan(a) sec(theta)^3 / p, tan(theta), y"
                     }
                 )));
             }
@@ -642,7 +654,7 @@ mod tests {
                                "trailer": {"length": 3, "width": 1.6, "rear_overhang": 1}},
                    "car": {"length": 2, "width": 1.6, "rear_overhang": 0.5}"#;
         let a = VehicleState::from([-3.0, 0.0, 0.0, 0.0]);
-        let b = VehicleState::from([0.0, 1.0, 0.4, 0.3]);
+        let b = VehicleState::from([0.0, 0.5, 0.2, 0.1]);
         grazing_is_caught(v, a, b, 1);
         grazing_is_caught(v, a, b, 0);
     }

@@ -10,3 +10,4 @@ mod reliability;
 mod riccati;
 mod steering;
 mod systems_properties;
+mod vehicles;

@@ -1,0 +1,237 @@
+//! Planning for other car-like vehicles: the unicycle, the car with a
+//! trailer and the car from its spec file each plan a scene whose path is
+//! re-checked independently (the exact simulation through the vehicle's
+//! feedback, every body's footprint at most 1 mm of motion apart); bad
+//! vehicles give errors that name the field.
+
+use lie_systems::{
+    CarGeometry, Controls, Method, PlanError, PlanOptions, Planner, Scene, SceneProblem,
+    SimOptions, Vehicle, VehicleKind, VehicleState, World, simulate,
+};
+
+fn example_scene(name: &str) -> Scene {
+    let path = format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("the example scene exists");
+    Scene::from_json(&text).expect("the example scene parses")
+}
+
+fn spec_path(name: &str) -> String {
+    format!("{}/../examples/systems/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The path of `controls` re-simulated exactly through the vehicle's own
+/// feedback, segment by segment, sampled so that no point of any body
+/// moves more than 1 mm between samples (measured on a first pass), each
+/// body's footprint tested against the obstacles and the bounds by parry.
+/// Returns the poses checked.
+fn recheck_independently(planner: &Planner, controls: &Controls) -> usize {
+    let scene = planner.scene();
+    let v = planner.vehicle();
+    let worlds: Vec<World> = v
+        .bodies()
+        .iter()
+        .map(|b| World::new(b, scene.obstacles.clone(), scene.bounds))
+        .collect();
+    let reach: Vec<f64> = worlds.iter().map(|w| w.footprint().reach()).collect();
+    let mut x = scene.start.to_vec();
+    let mut checked = 0;
+    for seg in controls.segments() {
+        let one = Controls::new(vec![seg.clone()], controls.kind()).unwrap();
+        let sim = |x: &[f64], n: usize| {
+            simulate(
+                v.dynamics(),
+                x,
+                &one,
+                &SimOptions::new(Method::Exact).samples(n).unwrap(),
+            )
+            .unwrap()
+        };
+        let poses = |s: &[f64]| {
+            let (p, k) = v.poses(&VehicleState::new(s).unwrap());
+            p[..k].to_vec()
+        };
+        // The largest motion of a body point between the coarse samples,
+        // summed: at most 2x the motion between fine ones with a margin.
+        let coarse = sim(&x, 64);
+        let motion: f64 = coarse
+            .states
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (poses(&w[0]), poses(&w[1]));
+                a.iter()
+                    .zip(&b)
+                    .zip(&reach)
+                    .map(|((p, q), r)| (q[0] - p[0]).hypot(q[1] - p[1]) + r * (q[2] - p[2]).abs())
+                    .fold(0.0, f64::max)
+            })
+            .sum();
+        let n = ((2.0 * motion / 1e-3).ceil() as usize).clamp(2, 200_000);
+        let fine = sim(&x, n);
+        for s in &fine.states {
+            for (w, p) in worlds.iter().zip(poses(s)) {
+                assert!(
+                    !w.intersects(p[0], p[1], p[2]),
+                    "a body at {p:?} (state {s:?}) intersects an obstacle"
+                );
+                checked += 1;
+            }
+        }
+        x = fine.final_state().to_vec();
+    }
+    let goal = &scene.goal;
+    assert!(
+        x.iter().zip(goal).all(|(a, b)| (a - b).abs() < 1e-6),
+        "the re-simulated end {x:?} is not the goal {goal:?}"
+    );
+    checked
+}
+
+fn plan_and_check(scene: Scene, kind: VehicleKind, seeds: u64) {
+    let planner = Planner::new(scene).unwrap();
+    assert_eq!(planner.vehicle().kind(), kind);
+    for seed in 0..seeds {
+        let opts = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let r = planner.plan(&opts, &mut |_| {}).unwrap();
+        assert!(r.found, "{kind:?}, seed {seed}: not found, {:?}", r.stats);
+        assert!(r.final_error < 1e-6, "final error {}", r.final_error);
+        assert!(r.certified_clearance > 0.0);
+        let c = r.controls.as_ref().unwrap();
+        let q = r.quality.unwrap();
+        assert!(q.cost <= r.first_cost + 1e-12);
+        assert!(planner.recheck(c, 1e-3).unwrap().is_ok());
+        let n = recheck_independently(&planner, c);
+        assert!(n > 1000, "{kind:?}: only {n} poses re-checked");
+        let end = planner.endpoint(c).unwrap();
+        assert!(end.iter().zip(&planner.scene().goal).all(|(a, b)| (a - b).abs() < 1e-6));
+    }
+}
+
+#[test]
+fn the_unicycle_plans_the_corridor() {
+    let scene = example_scene("unicycle-corridor.json");
+    assert_eq!(scene.start.len(), 3);
+    plan_and_check(scene, VehicleKind::Unicycle, 2);
+}
+
+#[test]
+fn the_trailer_plans_the_yard_with_both_bodies_checked() {
+    let scene = example_scene("trailer-yard.json");
+    assert_eq!(scene.vehicle.bodies().len(), 2);
+    assert_eq!(scene.vehicle.scale(), 3.0);
+    plan_and_check(scene, VehicleKind::Trailer, 1);
+}
+
+const CAR: &str = r#"{
+  "vehicle": {"system": "SPEC", "parameters": {"l": 2.7}},
+  "car": {"length": 4.5, "width": 1.8, "rear_overhang": 0.9},
+  "start": [0, 0, 0, 0], "goal": [12, 3, 0, 0],
+  "bounds": {"min": [-2, -4], "max": [20, 8]},
+  "limits": {"phi_max": 0.6, "theta_max": 1.2},
+  "obstacles": [{"ball": {"center": [8, 0], "radius": 1.0}}]
+}"#;
+
+fn car_scene(edit: (&str, &str)) -> Result<Scene, PlanError> {
+    let text = CAR.replace("SPEC", &spec_path("kinematic-car.toml"));
+    assert!(text.contains(edit.0), "{}", edit.0);
+    Scene::from_json(&text.replace(edit.0, edit.1))
+}
+
+#[test]
+fn the_car_from_its_spec_file_plans_with_the_wheelbase_of_the_scene() {
+    let scene = car_scene(("", "")).unwrap();
+    assert_eq!(scene.vehicle.kind(), VehicleKind::Car);
+    assert!((scene.vehicle.scale() - 2.7).abs() < 1e-12);
+    assert!((scene.car.wheelbase - 2.7).abs() < 1e-12);
+    // The round trip keeps the vehicle.
+    let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
+    assert_eq!(again.to_json(), scene.to_json());
+    plan_and_check(scene, VehicleKind::Car, 1);
+    // Without the parameter, the spec's own wheelbase (1).
+    let own = car_scene((r#", "parameters": {"l": 2.7}"#, "")).unwrap();
+    assert_eq!(own.vehicle.scale(), 1.0);
+}
+
+fn field_of(e: &PlanError) -> (&str, &SceneProblem) {
+    match e {
+        PlanError::Scene { field, problem } => (field, problem),
+        other => panic!("not a scene field error: {other}"),
+    }
+}
+
+#[test]
+fn bad_vehicles_give_errors_that_name_the_field() {
+    let unicycle = std::fs::read_to_string(spec_path("../scenes/unicycle-corridor.json")).unwrap();
+    let bad = |from: &str, to: &str| {
+        assert!(unicycle.contains(from), "{from}");
+        Scene::from_json(&unicycle.replace(from, to)).unwrap_err()
+    };
+    let e = bad(r#""system": "unicycle""#, r#""system": "bicycle""#);
+    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::UnknownSystem { .. })));
+    assert!(e.to_string().contains("unknown system"), "{e}");
+    // The SE(2) unicycle spec has no lie_form.
+    let e = bad(r#""system": "unicycle""#, &format!(r#""system": "{}""#, spec_path("unicycle.toml")));
+    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::NotChained { .. })), "{e}");
+    assert!(e.to_string().contains("lie_form"), "{e}");
+    // Brockett's fields are a Lie system themselves.
+    let e = bad(r#""system": "unicycle""#, &format!(r#""system": "{}""#, spec_path("brockett.toml")));
+    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::NotChained { .. })), "{e}");
+    let e = bad(r#""system": "unicycle""#, r#""system": 3"#);
+    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::WrongType { .. })), "{e}");
+    let e = bad(r#""system": "unicycle""#, r#""system": "unicycle", "wheels": 2"#);
+    assert_eq!(field_of(&e).0, "vehicle.wheels");
+    let e = bad("[1.0, 1.0, 0.0]", "[1.0, 1.0, 0.0, 0.0]");
+    assert!(matches!(field_of(&e), ("start", SceneProblem::Dimension { expected: 3, .. })), "{e}");
+    let e = bad(r#""system": "unicycle""#, r#""system": "unicycle", "parameters": {"l": 2}"#);
+    assert_eq!(field_of(&e).0, "vehicle.parameters.l", "{e}");
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "unicycle", "trailer": {"length": 1, "width": 1, "rear_overhang": 0.1}"#,
+    );
+    assert_eq!(field_of(&e).0, "vehicle.trailer", "{e}");
+    // The trailer without its footprint, and with one that is not valid.
+    let e = bad(r#""system": "unicycle""#, r#""system": "trailer""#);
+    assert!(matches!(field_of(&e), ("vehicle.trailer", SceneProblem::Missing)), "{e}");
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "trailer", "trailer": {"length": 1, "width": 1, "rear_overhang": 1.5}"#,
+    );
+    assert!(matches!(field_of(&e), ("vehicle.trailer.rear_overhang", SceneProblem::RearOverhang { .. })), "{e}");
+    // A wheelbase against the spec's.
+    let e = car_scene((r#""width": 1.8,"#, r#""width": 1.8, "wheelbase": 2.5,"#)).unwrap_err();
+    assert!(matches!(field_of(&e), ("car.wheelbase", SceneProblem::Wheelbase { .. })), "{e}");
+    assert!(e.to_string().contains("2.7"), "{e}");
+    let e = car_scene(("2.7}", "-1}")).unwrap_err();
+    assert_eq!(field_of(&e).0, "vehicle.parameters.l", "{e}");
+}
+
+/// A spec whose lie_form is the chained form in verified coordinates that
+/// are not a unicycle's (`y` shifted) is refused: the planner's map would
+/// not be the spec's.
+#[test]
+fn a_chained_lie_form_in_other_coordinates_is_refused() {
+    let spec = std::fs::read_to_string(spec_path("differential-drive.toml")).unwrap();
+    let shifted = spec
+        .replace(r#"coordinates = ["x", "tan(theta)", "y"]"#, r#"coordinates = ["x", "tan(theta)", "y + 1"]"#)
+        .replace(r#"inverse = ["z1", "z3", "atan(z2)"]"#, r#"inverse = ["z1", "z3 - 1", "atan(z2)"]"#);
+    assert_ne!(shifted, spec);
+    let dir = std::env::temp_dir().join(format!("lie-vehicles-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("shifted.toml");
+    std::fs::write(&path, shifted).unwrap();
+    let body = CarGeometry {
+        length: 0.6,
+        width: 0.5,
+        wheelbase: f64::NAN,
+        rear_overhang: 0.3,
+    };
+    let e = Vehicle::new(path.to_str().unwrap(), &[], body, None).unwrap_err();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::NotChained { .. })), "{e}");
+    assert!(e.to_string().contains("x, tan(theta), y"), "{e}");
+    // The spec as shipped is accepted.
+    let v = Vehicle::new(&spec_path("differential-drive.toml"), &[], body, None).unwrap();
+    assert_eq!(v.kind(), VehicleKind::Unicycle);
+}
