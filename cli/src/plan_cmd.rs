@@ -146,9 +146,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             let given = v.get("vehicle").is_some();
             if let Some(o) = v.as_object_mut() {
                 if given || system != "kinematic-car" {
-                    let vehicle = o
-                        .entry("vehicle")
-                        .or_insert_with(|| serde_json::json!({}));
+                    let vehicle = o.entry("vehicle").or_insert_with(|| serde_json::json!({}));
                     if let Some(vo) = vehicle.as_object_mut() {
                         vo.insert("system".into(), serde_json::json!(system));
                     }

@@ -251,4 +251,4 @@ def plan(
     seed: int = 0,
     max_iterations: Optional[int] = None,
 ) -> Dict[str, Any]:
-    """A parking plan, the content of ``lie plan --json``; ``controls`` a Controls, ``path`` an array ``(k, 4)``; ``max_iterations`` defaults to the planner's (as ``lie plan``)."""
+    """A parking plan, the content of ``lie plan --json``; ``controls`` a Controls, ``path`` an array ``(k, n)`` (the scene's vehicle: the car, or its ``vehicle`` field); ``max_iterations`` defaults to the planner's (as ``lie plan``)."""

@@ -183,13 +183,15 @@ fn scene_of(obj: &Bound<'_, PyAny>) -> PyResult<(Scene, String)> {
     Ok((scene, source))
 }
 
-/// Plans a collision-free path for the kinematic car (RRT-Connect over
-/// exact steering, parry collisions) in a scene: a dict in the scene
-/// format of `lie plan`, JSON text, or the path of a JSON file. Returns
-/// the content of `lie plan --json` as a dict, with `controls` a
-/// `Controls` (chained inputs; `None` when no path was found), `path` the
-/// sampled states as an array `(k, 4)`, `t` their times, `waypoints` an
-/// array `(w, 4)`, and `stats` the planner's statistics. The GIL is
+/// Plans a collision-free path for the scene's vehicle (the kinematic car,
+/// or its `vehicle` field: the unicycle, the trailer, a spec file in
+/// chained form; RRT-Connect over exact steering, parry collisions) in a
+/// scene: a dict in the scene format of `lie plan`, JSON text, or the path
+/// of a JSON file. Returns the content of `lie plan --json` as a dict, with
+/// `controls` a `Controls` (chained inputs; `None` when no path was
+/// found), `path` the sampled states as an array `(k, n)` (`n` = 4 for the
+/// car and the trailer, 3 for the unicycle), `t` their times, `waypoints`
+/// an array `(w, n)`, and `stats` the planner's statistics. The GIL is
 /// released while planning.
 #[pyfunction]
 #[pyo3(signature = (scene, seed = 0, max_iterations = None))]

@@ -3,7 +3,6 @@
 use crate::SystemError;
 
 use super::collision::CollisionError;
-use super::vehicle::VehicleState;
 
 /// Errors of scene parsing and planning.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -41,7 +40,7 @@ pub enum PlanError {
         /// `start` or `goal`.
         what: &'static str,
         /// The pose (the vehicle's state, e.g. `(x, y, theta, phi)`).
-        pose: VehicleState,
+        pose: Vec<f64>,
         /// What is wrong with it.
         problem: PoseProblem,
     },
@@ -172,7 +171,9 @@ pub enum SceneProblem {
         reason: String,
     },
     /// A wheelbase that contradicts the vehicle spec's.
-    #[error("{value} is not the wheelbase {spec} of the vehicle's spec (set the spec's parameter in vehicle.parameters, or leave car.wheelbase out)")]
+    #[error(
+        "{value} is not the wheelbase {spec} of the vehicle's spec (set the spec's parameter in vehicle.parameters, or leave car.wheelbase out)"
+    )]
     Wheelbase {
         /// The wheelbase given.
         value: f64,

@@ -593,7 +593,8 @@ impl Planner {
             k = nodes[i].parent;
         }
         chain.reverse();
-        let mut way: Vec<VehicleState> = chain.iter().map(|&i| self.physical(&nodes[i].z)).collect();
+        let mut way: Vec<VehicleState> =
+            chain.iter().map(|&i| self.physical(&nodes[i].z)).collect();
         way[0] = root;
         way.push(target);
         let mut legs: Vec<Controls> = chain[1..]

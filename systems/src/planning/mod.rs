@@ -1,4 +1,5 @@
-//! Motion planning for the kinematic car among obstacles: the scene
+//! Motion planning for the kinematic car (and other car-like vehicles,
+//! [`Vehicle`]) among obstacles: the scene
 //! ([`Scene`], its JSON), the collision world by parry ([`World`]), and
 //! [`Planner`], a lattice search over primitives a car follows and
 //! RRT-Connect over exact steering, whose every local path is certified
@@ -8,7 +9,8 @@
 //! The files follow the planner's steps: `scene` (the JSON), `collision`
 //! (the parry boundary), `local` (local paths: chained-form polynomial
 //! trajectories), `certify` (the rigorous bound along a local path),
-//! `lattice` (the A* search over primitives), `search` (RRT-Connect and
+//! `vehicle` (the car-like systems: chained and physical states, bodies,
+//! bounds), `lattice` (the A* search over primitives), `search` (RRT-Connect and
 //! shortening), `planner` (construction and the
 //! queries on a path).
 

@@ -13,13 +13,18 @@ use super::vehicle::{Vehicle, VehicleState};
 
 /// The motion planner of a [`Scene`]: a lattice search over motion
 /// primitives a car follows, then (as the fallback) RRT-Connect, over
-/// certified exact steering of the car's chained form.
+/// certified exact steering of the vehicle's chained form.
 ///
 /// A [`Scene`] (the JSON of the design: car geometry, start and goal
 /// `(x, y, theta, phi)`, workspace bounds, limits on `|phi|` and
-/// `|theta|`, obstacles) is planned by [`Planner::plan`]:
+/// `|theta|`, obstacles; optionally another [`Vehicle`]: the unicycle, the
+/// car with a trailer, a spec file in chained form) is planned by
+/// [`Planner::plan`] — one planner for every vehicle, which gives the
+/// chained dimension, the map to its physical state and its bodies, and
+/// the bounds of the certification (see [`Vehicle`]):
 ///
-/// 0. **Lattice search: A\* over primitives, as a driver moves.** From a
+/// 0. **Lattice search: A\* over primitives, as a driver moves** (the
+///    kinematic car's; the other vehicles start at RRT-Connect). From a
 ///    pose the primitives are controls of the chained form with `b1 = +-1
 ///    / sqrt(1 + z3^2)` (forwards or backwards at unit speed): either the
 ///    steering moves at a constant chained rate (`b2` constant) to one of
@@ -65,7 +70,8 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    through the car's feedback): polynomial chained inputs on one
 ///    or two segments whose exact endpoint is the target to rounding. On a
 ///    segment the chained state is a polynomial in time (`z1' = b1`,
-///    `z2' = b2`, `z3' = b1 z2`, `z4' = b1 z3`), evaluated exactly. An
+///    `z2' = b2`, `z3' = b1 z2`, `z4' = b1 z3`; in `R^n`, `z_(k+1)' = b1
+///    z_k`), evaluated exactly. An
 ///    extension keeps the certified prefix of the steered path (at most
 ///    [`PlanOptions::step`] of travel along `x`); the goal tree stores its
 ///    edges time-reversed (`b(t) -> -b(T - t)`, the same path backwards).
@@ -80,7 +86,9 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    polynomial trajectory (`sup_[0,h] |p(s0 + s) - p(s0)| <= sum_k |p_k|
 ///    h^k`, and `|d atan| <= |d tan|`), so the footprint never comes closer
 ///    than `margin / 2` between the points and at least `margin` at them:
-///    the whole swept area is certified, not only point samples. The limits
+///    the whole swept area is certified, not only point samples (for a
+///    vehicle of several bodies, the largest of their bounds against the
+///    smallest of their clearances: [`Vehicle`]). The limits
 ///    `|theta| <= theta_max`, `|phi| <= phi_max` are certified on every step
 ///    the same way (interval bounds on `tan theta = z3` and `tan phi = l z2
 ///    / (1 + z3^2)^(3/2)`). Steps are halved where needed.
@@ -168,8 +176,14 @@ impl Planner {
     /// the steering derivation.
     pub fn new(scene: Scene) -> Result<Planner, PlanError> {
         let vehicle = scene.vehicle.clone();
+        // A vehicle has a chained lie_form (checked by `Vehicle::new`).
         let Exact::Feedback(form) = vehicle.dynamics().exact() else {
-            unreachable!("a vehicle has a lie_form (checked by Vehicle::new)")
+            return Err(super::error::scene_err(
+                "vehicle.system",
+                super::error::SceneProblem::NotChained {
+                    reason: "it has no lie_form".into(),
+                },
+            ));
         };
         let steerer = LieSystemSteerer::new_chained(form.lie_system())?;
         let world = scene.world();
@@ -194,7 +208,7 @@ impl Planner {
         for (what, x) in [("start", scene.start), ("goal", scene.goal)] {
             let bad = |problem: PoseProblem| PlanError::Pose {
                 what,
-                pose: x,
+                pose: x.to_vec(),
                 problem,
             };
             if planner.vehicle.has_angle() && x[3].abs() > scene.limits.phi_max {
@@ -232,7 +246,10 @@ impl Planner {
     pub(super) fn clearance_detail(&self, x: &VehicleState, cap: f64) -> (f64, Option<usize>) {
         let (poses, k) = self.vehicle.poses(x);
         let mut best = (f64::INFINITY, None);
-        for (w, p) in std::iter::once(&self.world).chain(&self.more).zip(&poses[..k]) {
+        for (w, p) in std::iter::once(&self.world)
+            .chain(&self.more)
+            .zip(&poses[..k])
+        {
             let c = w.clearance_detail(p[0], p[1], p[2], cap);
             if c.0 < best.0 {
                 best = c;

@@ -285,8 +285,15 @@ impl Scene {
                 ObstacleKind::Polygon { points } => json!({"polygon": {"points": points}}),
             })
             .collect();
+        // A wheelbase only for the car (the unicycle's and the trailer's
+        // bodies have none).
+        let car = self.vehicle.kind() == super::vehicle::VehicleKind::Car;
         let geo = |g: &CarGeometry| {
-            json!({"length": g.length, "width": g.width, "wheelbase": g.wheelbase, "rear_overhang": g.rear_overhang})
+            let mut o = json!({"length": g.length, "width": g.width, "wheelbase": g.wheelbase, "rear_overhang": g.rear_overhang});
+            if !car {
+                o.as_object_mut().map(|m| m.remove("wheelbase"));
+            }
+            o
         };
         let mut out = json!({
             "car": geo(&self.car),
@@ -300,8 +307,11 @@ impl Scene {
         if v.system() != "kinematic-car" || !v.parameters().is_empty() {
             let mut o = json!({"system": v.system()});
             if !v.parameters().is_empty() {
-                let p: Map<String, Value> =
-                    v.parameters().iter().map(|(k, x)| (k.clone(), json!(x))).collect();
+                let p: Map<String, Value> = v
+                    .parameters()
+                    .iter()
+                    .map(|(k, x)| (k.clone(), json!(x)))
+                    .collect();
                 o["parameters"] = Value::Object(p);
             }
             if v.kind() == super::vehicle::VehicleKind::Trailer {
@@ -324,7 +334,11 @@ impl Scene {
     /// The collision world of the scene's vehicle's first body (the car,
     /// the unicycle, the trailer).
     pub fn world(&self) -> World {
-        World::new(&self.vehicle.bodies()[0], self.obstacles.clone(), self.bounds)
+        World::new(
+            &self.vehicle.bodies()[0],
+            self.obstacles.clone(),
+            self.bounds,
+        )
     }
 
     /// The obstacle outlines and the walls of the bounds (thin strips just

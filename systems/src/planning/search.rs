@@ -266,7 +266,11 @@ impl Planner {
         let l = self.vehicle.scale();
         let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
         let dt = r * (a[2] - b[2]);
-        let dp = if self.vehicle.has_angle() { l * (a[3] - b[3]) } else { 0.0 };
+        let dp = if self.vehicle.has_angle() {
+            l * (a[3] - b[3])
+        } else {
+            0.0
+        };
         dx * dx + dy * dy + dt * dt + dp * dp
     }
 

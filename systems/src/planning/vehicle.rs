@@ -163,8 +163,8 @@ pub enum VehicleKind {
 /// theta + var tan psi`, with `tan psi = d z2 g(z3)`, `g(t) = (1 +
 /// t^2)^(-3/2)`, `|g| <= 1`, `|g'| <= 3/2 (5/4)^(-5/2) < 0.8587`, so `var tan
 /// psi <= d (var z2 + 0.8587 sup|z2| var z3)`: a point of the tractor
-/// (reach `R2` from its axle) moves at most `var x + var y + d var tan theta
-/// + R2 (var tan theta + var tan psi)`. The certification compares the
+/// (reach `R2` from its axle) moves at most `var x + var y + d var tan
+/// theta + R2 (var tan theta + var tan psi)`. The certification compares the
 /// largest of these with the smallest clearance of the bodies, the same
 /// rigorous bound on every body. `|tan a| <= p sup|z2| / (1 + inf
 /// z3^2)^(3/2)` bounds the steering or hitch angle; the unicycle has none
@@ -340,7 +340,9 @@ impl Vehicle {
             (3, true) => {
                 return Err(scene_err(
                     "vehicle.trailer",
-                    SceneProblem::UnknownField { known: &["system", "parameters"] },
+                    SceneProblem::UnknownField {
+                        known: &["system", "parameters"],
+                    },
                 ));
             }
             _ => {
@@ -355,12 +357,18 @@ impl Vehicle {
         if system != "trailer" && kind == VehicleKind::Trailer && Vehicle::NAMES.contains(&system) {
             return Err(scene_err(
                 "vehicle.trailer",
-                SceneProblem::UnknownField { known: &["system", "parameters"] },
+                SceneProblem::UnknownField {
+                    known: &["system", "parameters"],
+                },
             ));
         }
         // The spec's coordinates against the planner's map, and the scale
         // `p` read from them.
-        let samples: &[[f64; 4]] = &[[0.3, -0.2, 0.4, 0.5], [1.5, 2.0, -0.7, -0.3], [-2.0, 0.5, 0.1, 0.9]];
+        let samples: &[[f64; 4]] = &[
+            [0.3, -0.2, 0.4, 0.5],
+            [1.5, 2.0, -0.7, -0.3],
+            [-2.0, 0.5, 0.1, 0.9],
+        ];
         let scale = if n == 4 {
             let x = samples[0];
             let z = form.to_new(&x).map_err(spec_err)?;
@@ -378,7 +386,10 @@ impl Vehicle {
                 .map_or("vehicle.system".to_string(), |(k, _)| {
                     format!("vehicle.parameters.{k}")
                 });
-            return Err(scene_err(&field, SceneProblem::NotPositive { value: scale }));
+            return Err(scene_err(
+                &field,
+                SceneProblem::NotPositive { value: scale },
+            ));
         }
         let mut v = Vehicle {
             kind,
@@ -395,7 +406,7 @@ impl Vehicle {
             let far = want
                 .iter()
                 .zip(&got)
-                .any(|(a, b)| !((a - b).abs() <= 1e-9 * (1.0 + a.abs())));
+                .any(|(a, b)| (a - b).abs().is_nan() || (a - b).abs() > 1e-9 * (1.0 + a.abs()));
             if far {
                 return Err(not_chained(format!(
                     "its lie_form's coordinates at {x:?} are {want:?}, not those of a {} ({})",
@@ -425,8 +436,11 @@ impl Vehicle {
             body.wheelbase = 0.0;
         }
         v.bodies.push(body);
-        if let Some(t) = trailer {
+        if let Some(mut t) = trailer {
             // The trailer first: its axle is the reference point.
+            if t.wheelbase.is_nan() {
+                t.wheelbase = 0.0;
+            }
             v.bodies.insert(0, t);
         }
         Ok(v)
@@ -587,7 +601,10 @@ mod tests {
         let start = format!("{:?}", a.to_vec());
         let free = Planner::new(scene(vehicle, &start, "")).unwrap();
         let loc = free.steer(&a, &b, None, &mut PlanStats::default()).unwrap();
-        assert!(free.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY).complete);
+        assert!(
+            free.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY)
+                .complete
+        );
         let dur: f64 = loc.segs.iter().map(|g| g.dur).sum();
         let (k, s) = if loc.segs.len() == 1 {
             (0, 0.5 * dur)
@@ -600,7 +617,10 @@ mod tests {
         let geo = free.vehicle.bodies()[body];
         // The corner farthest from the footprints at both ends, pushed
         // out from the body's centre.
-        let ends: Vec<[f64; 3]> = [a, b].iter().map(|x| free.vehicle.poses(x).0[body]).collect();
+        let ends: Vec<[f64; 3]> = [a, b]
+            .iter()
+            .map(|x| free.vehicle.poses(x).0[body])
+            .collect();
         let corner = geo
             .corners(p[0], p[1], p[2])
             .into_iter()
@@ -626,8 +646,14 @@ mod tests {
         let (dx, dy) = (corner.0 - centre.0, corner.1 - centre.1);
         let n = dx.hypot(dy);
         let (r, depth) = (0.05, 0.002);
-        let c = (corner.0 + (r - depth) * dx / n, corner.1 + (r - depth) * dy / n);
-        let ball = format!(r#"{{"ball": {{"center": [{}, {}], "radius": {r}}}}}"#, c.0, c.1);
+        let c = (
+            corner.0 + (r - depth) * dx / n,
+            corner.1 + (r - depth) * dy / n,
+        );
+        let ball = format!(
+            r#"{{"ball": {{"center": [{}, {}], "radius": {r}}}}}"#,
+            c.0, c.1
+        );
         let grazed = Planner::new(scene(vehicle, &start, &ball)).unwrap();
         let controls = loc.prefix(loc.segs.len(), 0.0).unwrap();
         // Clear at the ends and at the points of a coarse re-check, in
@@ -677,7 +703,11 @@ mod tests {
             let x = VehicleState::from(x);
             let z = v.to_chained(&x);
             let want = f.to_new(&x).unwrap();
-            assert!(z.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-12 * (1.0 + b.abs())));
+            assert!(
+                z.iter()
+                    .zip(&want)
+                    .all(|(a, b)| (a - b).abs() < 1e-12 * (1.0 + b.abs()))
+            );
             let back = v.from_chained(&z);
             assert!(back.iter().zip(&x).all(|(a, b)| (a - b).abs() < 1e-12));
         }

@@ -105,7 +105,11 @@ fn plan_and_check(scene: Scene, kind: VehicleKind, seeds: u64) {
         let n = recheck_independently(&planner, c);
         assert!(n > 1000, "{kind:?}: only {n} poses re-checked");
         let end = planner.endpoint(c).unwrap();
-        assert!(end.iter().zip(&planner.scene().goal).all(|(a, b)| (a - b).abs() < 1e-6));
+        assert!(
+            end.iter()
+                .zip(&planner.scene().goal)
+                .all(|(a, b)| (a - b).abs() < 1e-6)
+        );
     }
 }
 
@@ -113,6 +117,8 @@ fn plan_and_check(scene: Scene, kind: VehicleKind, seeds: u64) {
 fn the_unicycle_plans_the_corridor() {
     let scene = example_scene("unicycle-corridor.json");
     assert_eq!(scene.start.len(), 3);
+    let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
+    assert_eq!(again.to_json(), scene.to_json());
     plan_and_check(scene, VehicleKind::Unicycle, 2);
 }
 
@@ -121,6 +127,9 @@ fn the_trailer_plans_the_yard_with_both_bodies_checked() {
     let scene = example_scene("trailer-yard.json");
     assert_eq!(scene.vehicle.bodies().len(), 2);
     assert_eq!(scene.vehicle.scale(), 3.0);
+    let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
+    assert_eq!(again.to_json(), scene.to_json());
+    assert_eq!(again.vehicle.bodies(), scene.vehicle.bodies());
     plan_and_check(scene, VehicleKind::Trailer, 1);
 }
 
@@ -169,22 +178,61 @@ fn bad_vehicles_give_errors_that_name_the_field() {
         Scene::from_json(&unicycle.replace(from, to)).unwrap_err()
     };
     let e = bad(r#""system": "unicycle""#, r#""system": "bicycle""#);
-    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::UnknownSystem { .. })));
+    assert!(matches!(
+        field_of(&e),
+        ("vehicle.system", SceneProblem::UnknownSystem { .. })
+    ));
     assert!(e.to_string().contains("unknown system"), "{e}");
     // The SE(2) unicycle spec has no lie_form.
-    let e = bad(r#""system": "unicycle""#, &format!(r#""system": "{}""#, spec_path("unicycle.toml")));
-    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::NotChained { .. })), "{e}");
+    let e = bad(
+        r#""system": "unicycle""#,
+        &format!(r#""system": "{}""#, spec_path("unicycle.toml")),
+    );
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.system", SceneProblem::NotChained { .. })
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("lie_form"), "{e}");
     // Brockett's fields are a Lie system themselves.
-    let e = bad(r#""system": "unicycle""#, &format!(r#""system": "{}""#, spec_path("brockett.toml")));
-    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::NotChained { .. })), "{e}");
+    let e = bad(
+        r#""system": "unicycle""#,
+        &format!(r#""system": "{}""#, spec_path("brockett.toml")),
+    );
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.system", SceneProblem::NotChained { .. })
+        ),
+        "{e}"
+    );
     let e = bad(r#""system": "unicycle""#, r#""system": 3"#);
-    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::WrongType { .. })), "{e}");
-    let e = bad(r#""system": "unicycle""#, r#""system": "unicycle", "wheels": 2"#);
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.system", SceneProblem::WrongType { .. })
+        ),
+        "{e}"
+    );
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "unicycle", "wheels": 2"#,
+    );
     assert_eq!(field_of(&e).0, "vehicle.wheels");
     let e = bad("[1.0, 1.0, 0.0]", "[1.0, 1.0, 0.0, 0.0]");
-    assert!(matches!(field_of(&e), ("start", SceneProblem::Dimension { expected: 3, .. })), "{e}");
-    let e = bad(r#""system": "unicycle""#, r#""system": "unicycle", "parameters": {"l": 2}"#);
+    assert!(
+        matches!(
+            field_of(&e),
+            ("start", SceneProblem::Dimension { expected: 3, .. })
+        ),
+        "{e}"
+    );
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "unicycle", "parameters": {"l": 2}"#,
+    );
     assert_eq!(field_of(&e).0, "vehicle.parameters.l", "{e}");
     let e = bad(
         r#""system": "unicycle""#,
@@ -193,15 +241,33 @@ fn bad_vehicles_give_errors_that_name_the_field() {
     assert_eq!(field_of(&e).0, "vehicle.trailer", "{e}");
     // The trailer without its footprint, and with one that is not valid.
     let e = bad(r#""system": "unicycle""#, r#""system": "trailer""#);
-    assert!(matches!(field_of(&e), ("vehicle.trailer", SceneProblem::Missing)), "{e}");
+    assert!(
+        matches!(field_of(&e), ("vehicle.trailer", SceneProblem::Missing)),
+        "{e}"
+    );
     let e = bad(
         r#""system": "unicycle""#,
         r#""system": "trailer", "trailer": {"length": 1, "width": 1, "rear_overhang": 1.5}"#,
     );
-    assert!(matches!(field_of(&e), ("vehicle.trailer.rear_overhang", SceneProblem::RearOverhang { .. })), "{e}");
+    assert!(
+        matches!(
+            field_of(&e),
+            (
+                "vehicle.trailer.rear_overhang",
+                SceneProblem::RearOverhang { .. }
+            )
+        ),
+        "{e}"
+    );
     // A wheelbase against the spec's.
     let e = car_scene((r#""width": 1.8,"#, r#""width": 1.8, "wheelbase": 2.5,"#)).unwrap_err();
-    assert!(matches!(field_of(&e), ("car.wheelbase", SceneProblem::Wheelbase { .. })), "{e}");
+    assert!(
+        matches!(
+            field_of(&e),
+            ("car.wheelbase", SceneProblem::Wheelbase { .. })
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("2.7"), "{e}");
     let e = car_scene(("2.7}", "-1}")).unwrap_err();
     assert_eq!(field_of(&e).0, "vehicle.parameters.l", "{e}");
@@ -214,8 +280,14 @@ fn bad_vehicles_give_errors_that_name_the_field() {
 fn a_chained_lie_form_in_other_coordinates_is_refused() {
     let spec = std::fs::read_to_string(spec_path("differential-drive.toml")).unwrap();
     let shifted = spec
-        .replace(r#"coordinates = ["x", "tan(theta)", "y"]"#, r#"coordinates = ["x", "tan(theta)", "y + 1"]"#)
-        .replace(r#"inverse = ["z1", "z3", "atan(z2)"]"#, r#"inverse = ["z1", "z3 - 1", "atan(z2)"]"#);
+        .replace(
+            r#"coordinates = ["x", "tan(theta)", "y"]"#,
+            r#"coordinates = ["x", "tan(theta)", "y + 1"]"#,
+        )
+        .replace(
+            r#"inverse = ["z1", "z3", "atan(z2)"]"#,
+            r#"inverse = ["z1", "z3 - 1", "atan(z2)"]"#,
+        );
     assert_ne!(shifted, spec);
     let dir = std::env::temp_dir().join(format!("lie-vehicles-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -229,7 +301,13 @@ fn a_chained_lie_form_in_other_coordinates_is_refused() {
     };
     let e = Vehicle::new(path.to_str().unwrap(), &[], body, None).unwrap_err();
     std::fs::remove_dir_all(&dir).ok();
-    assert!(matches!(field_of(&e), ("vehicle.system", SceneProblem::NotChained { .. })), "{e}");
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.system", SceneProblem::NotChained { .. })
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("x, tan(theta), y"), "{e}");
     // The spec as shipped is accepted.
     let v = Vehicle::new(&spec_path("differential-drive.toml"), &[], body, None).unwrap();

@@ -1,0 +1,68 @@
+//! `lie plan` for other vehicles: the scene's `vehicle` field, the
+//! `SYSTEM` argument that overrides it, and the errors that name the field.
+
+use std::process::Command;
+
+fn lie(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_lie"))
+        .args(args)
+        .output()
+        .expect("the lie binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scene(name: &str) -> String {
+    format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn the_scene_names_the_vehicle_and_the_argument_overrides_it() {
+    let corridor = scene("unicycle-corridor.json");
+    let (code, out, err) = lie(&["plan", "--scene", &corridor, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["found"], true, "{v}");
+    assert!(v["final_error"].as_f64().unwrap() < 1e-6);
+    // The unicycle's states have 3 coordinates.
+    assert_eq!(v["waypoints"][0].as_array().unwrap().len(), 3);
+    // The same, named on the command line.
+    let (code, out, err) = lie(&["plan", "unicycle", "--scene", &corridor]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("path found"), "{out}");
+    // Overridden by a system the scene does not fit: the field is named.
+    let (code, _, err) = lie(&["plan", "kinematic-car", "--scene", &corridor]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("with the system kinematic-car") && err.contains("start"),
+        "{err}"
+    );
+    let (code, _, err) = lie(&["plan", "bicycle", "--scene", &corridor]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("vehicle.system") && err.contains("unknown system"),
+        "{err}"
+    );
+    // A car scene with the unicycle: the start has 4 numbers.
+    let parking = scene("parallel-parking.json");
+    let (code, _, err) = lie(&["plan", "unicycle", "--scene", &parking]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("`start`") && err.contains("expected 3 numbers"),
+        "{err}"
+    );
+    // The car named explicitly on a car scene is the car of today.
+    let (code, out, err) = lie(&[
+        "plan",
+        "kinematic-car",
+        "--scene",
+        &parking,
+        "--max-time",
+        "0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("time limit"), "{out}");
+}
