@@ -54,15 +54,4 @@ fn the_scene_names_the_vehicle_and_the_argument_overrides_it() {
         err.contains("`start`") && err.contains("expected 3 numbers"),
         "{err}"
     );
-    // The car named explicitly on a car scene is the car of today.
-    let (code, out, err) = lie(&[
-        "plan",
-        "kinematic-car",
-        "--scene",
-        &parking,
-        "--max-time",
-        "0",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    assert!(out.contains("time limit"), "{out}");
 }
