@@ -4,10 +4,13 @@
 //! feedback, every body's footprint at most 1 mm of motion apart); bad
 //! vehicles give errors that name the field.
 
+use lie_reduction::UPoly;
 use lie_systems::{
-    CarGeometry, Controls, Method, PlanError, PlanOptions, Planner, Scene, SceneProblem,
-    SimOptions, Vehicle, VehicleKind, VehicleState, World, simulate,
+    CarGeometry, ControlSegment, Controls, Exact, Input, InputKind, Method, PlanError, PlanOptions,
+    Planner, Scene, SceneProblem, SimOptions, Vehicle, VehicleKind, VehicleState, World, simulate,
 };
+use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 
 fn example_scene(name: &str) -> Scene {
     let path = format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -312,4 +315,111 @@ fn a_chained_lie_form_in_other_coordinates_is_refused() {
     // The spec as shipped is accepted.
     let v = Vehicle::new(&spec_path("differential-drive.toml"), &[], body, None).unwrap();
     assert_eq!(v.kind(), VehicleKind::Unicycle);
+}
+
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/proptest-regressions/vehicles.txt"
+        )))),
+        ..ProptestConfig::default()
+    }
+}
+
+fn body() -> CarGeometry {
+    CarGeometry {
+        length: 2.0,
+        width: 1.6,
+        wheelbase: f64::NAN,
+        rear_overhang: 0.5,
+    }
+}
+
+/// The planners of the three vehicles in free space, from a start of
+/// each.
+fn free_planners() -> Vec<Planner> {
+    let v = [
+        (r#""vehicle": {"system": "unicycle"}"#, "[0.5, -0.3, 0.2]"),
+        (
+            r#""vehicle": {"system": "trailer", "parameters": {"d": 2.5},
+                "trailer": {"length": 3, "width": 1.6, "rear_overhang": 1}}"#,
+            "[0.5, -0.3, 0.2, -0.1]",
+        ),
+        (
+            r#""vehicle": {"system": "kinematic-car", "parameters": {"l": 2.7}}"#,
+            "[0.5, -0.3, 0.2, -0.1]",
+        ),
+    ];
+    v.iter()
+        .map(|(vehicle, start)| {
+            let scene = Scene::from_json(&format!(
+                r#"{{{vehicle}, "car": {{"length": 2, "width": 1.6, "rear_overhang": 0.5}},
+                    "start": {start}, "goal": {start},
+                    "bounds": {{"min": [-50, -50], "max": [50, 50]}},
+                    "limits": {{"phi_max": 1.2, "theta_max": 1.4}}}}"#
+            ))
+            .unwrap();
+            Planner::new(scene).unwrap()
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    /// The maps between physical and chained states are the specs'
+    /// coordinates and invert each other, for every vehicle and scale.
+    #[test]
+    fn the_maps_are_the_specs_and_invert(
+        x in prop::array::uniform4(-1.2..1.2f64),
+        p in 0.5..5.0f64,
+        kind in 0usize..3,
+    ) {
+        let (system, param, trailer) = [
+            ("unicycle", None, None),
+            ("trailer", Some("d"), Some(body())),
+            ("kinematic-car", Some("l"), None),
+        ][kind];
+        let params: Vec<(String, f64)> = param.iter().map(|n| (n.to_string(), (p * 8.0).round() / 8.0)).collect();
+        let v = Vehicle::new(system, &params, body(), trailer).unwrap();
+        let x = VehicleState::new(&[4.0 * x[0], -3.0 * x[1], x[2], x[3]][..v.dim()]).unwrap();
+        let Exact::Feedback(f) = v.dynamics().exact() else { panic!("a lie_form") };
+        let z = v.to_chained(&x);
+        let want = f.to_new(&x).unwrap();
+        for (a, b) in z.iter().zip(&want) {
+            prop_assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{z:?} {want:?}");
+        }
+        let back = v.from_chained(&z);
+        for (a, b) in back.iter().zip(&x) {
+            prop_assert!((a - b).abs() <= 1e-12, "{back:?} {x:?}");
+        }
+    }
+
+    /// The planner's exact polynomial evaluation of the chained form in
+    /// `R^n` (its endpoint) is the exact simulation through the vehicle's
+    /// feedback, for random polynomial chained controls.
+    #[test]
+    fn local_paths_are_the_exact_solution(
+        b1 in prop::collection::vec(-1.0..1.0f64, 2),
+        b2 in prop::collection::vec(prop::array::uniform2(-0.3..0.3f64), 2),
+        dur in prop::collection::vec(0.2..1.0f64, 2),
+    ) {
+        for planner in free_planners() {
+            let segments = (0..2)
+                .map(|k| ControlSegment::new(dur[k], vec![
+                    Input::Poly(UPoly::new(vec![b1[k]])),
+                    Input::Poly(UPoly::new(b2[k].to_vec())),
+                ]))
+                .collect();
+            let u = Controls::new(segments, Some(InputKind::Chained)).unwrap();
+            let end = planner.endpoint(&u).unwrap();
+            let start = planner.scene().start;
+            let sim = simulate(planner.vehicle().dynamics(), &start, &u, &SimOptions::new(Method::Exact)).unwrap();
+            for (a, b) in end.iter().zip(sim.final_state()) {
+                prop_assert!((a - b).abs() < 1e-9, "{:?}: {end:?} {:?}", planner.vehicle().kind(), sim.final_state());
+            }
+        }
+    }
 }
