@@ -243,7 +243,8 @@ impl Vehicle {
     ///
     /// The car's wheelbase is `parameters`' `l`, else `body.wheelbase`
     /// (built in) or the spec's; a given `body.wheelbase` must agree with
-    /// the spec's.
+    /// the spec's. A spec file's `chained:3` is a unicycle, its `chained:4`
+    /// a car, or a trailer when `trailer` is given.
     ///
     /// # Errors
     ///
