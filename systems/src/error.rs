@@ -223,6 +223,15 @@ pub enum ParameterError {
     /// A number of output samples below 1.
     #[error("--samples must be at least 1 (got {0})")]
     Samples(usize),
+    /// More lifts of a periodic coordinate than
+    /// [`OptimalOptions::MAX_LIFTS`](crate::OptimalOptions::MAX_LIFTS).
+    #[error("lifts must be at most {limit} (got {value})")]
+    Lifts {
+        /// The value given.
+        value: usize,
+        /// The limit.
+        limit: usize,
+    },
 }
 
 /// Why there is no exact solution for these controls.

@@ -35,12 +35,20 @@ pub struct OptimalOptions {
     pub starts: usize,
     /// Newton iterations per start.
     pub max_iterations: usize,
-    /// Lifts `x1 + 2 pi k`, `|k| <= lifts`, tried on periodic coordinates.
+    /// Lifts `x1 + 2 pi k`, `|k| <= lifts`, tried on periodic coordinates
+    /// (at most [`OptimalOptions::MAX_LIFTS`]).
     pub lifts: usize,
     /// Use the closed form where there is one (the Brockett integrator).
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
+}
+
+impl OptimalOptions {
+    /// The largest [`OptimalOptions::lifts`]: `2 * lifts + 1` goals per
+    /// periodic coordinate are tried, each a shooting of its own when it
+    /// is not out of reach.
+    pub const MAX_LIFTS: usize = 16;
 }
 
 impl Default for OptimalOptions {
@@ -298,6 +306,8 @@ impl<'a> OptimalSteerer<'a> {
     /// # Errors
     ///
     /// [`ParameterError::Horizon`] for `T` not positive and finite,
+    /// [`ParameterError::Lifts`] for `lifts` above
+    /// [`OptimalOptions::MAX_LIFTS`],
     /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
     /// or goal, [`SystemError::OptimalFailed`] when no start converged.
     pub fn steer(
@@ -309,6 +319,13 @@ impl<'a> OptimalSteerer<'a> {
         let t = opts.horizon;
         if !(t.is_finite() && t > 0.0) {
             return Err(ParameterError::Horizon(t).into());
+        }
+        if opts.lifts > OptimalOptions::MAX_LIFTS {
+            return Err(ParameterError::Lifts {
+                value: opts.lifts,
+                limit: OptimalOptions::MAX_LIFTS,
+            }
+            .into());
         }
         check_endpoints(self.system, x0, x1)?;
         let domain = self.system.domain();

@@ -401,6 +401,31 @@ fn bad_input_is_a_typed_error() {
             Err(SystemError::Parameter(ParameterError::Horizon(_)))
         ));
     }
+    // The lifts: at the limit the rigid body steers (the far lifts are
+    // out of reach), above it a typed error names the value and the limit.
+    let (x0, x1) = ([0.1, -0.2, 0.3], [0.4, 0.2, -0.5]);
+    let at_limit = OptimalOptions {
+        lifts: OptimalOptions::MAX_LIFTS,
+        check_local: false,
+        ..OptimalOptions::default()
+    };
+    let r = s.steer(&x0, &x1, &at_limit).unwrap();
+    assert!(r.error < EXACT_TOL, "{}", r.error);
+    for lifts in [OptimalOptions::MAX_LIFTS + 1, usize::MAX] {
+        let over = OptimalOptions {
+            lifts,
+            ..OptimalOptions::default()
+        };
+        let e = s.steer(&x0, &x1, &over).unwrap_err();
+        assert_eq!(
+            e,
+            SystemError::Parameter(ParameterError::Lifts {
+                value: lifts,
+                limit: OptimalOptions::MAX_LIFTS
+            })
+        );
+        assert!(e.to_string().contains(&lifts.to_string()), "{e}");
+    }
     let opts = OptimalOptions::default();
     assert!(matches!(
         s.steer(&[0.0; 2], &[1.0; 3], &opts),
