@@ -39,6 +39,13 @@ const SHOOTING_STEPS: usize = 120;
 /// the power one over the degree: `1e-16^(1/10) / 1e-11^(1/16)`).
 const CONTROL_STEPS: usize = 10 * SHOOTING_STEPS;
 
+/// Runge–Kutta steps beyond which the continuation's cheap flow gives way
+/// to the Taylor series.
+const MAX_RK_STEPS: usize = 1024;
+
+/// The relative accuracy of the continuation's cheap (Runge–Kutta) flow.
+pub(crate) const CHEAP_TOLERANCE: f64 = 1e-5;
+
 /// The Hamiltonian flow of the normal extremals of a Lie system.
 #[derive(Debug)]
 pub(crate) struct HamiltonianFlow {
@@ -248,6 +255,68 @@ impl HamiltonianFlow {
     /// accuracy.
     pub(crate) fn endpoint(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Vec<f64>> {
         self.coarse.integrate(&Self::z0(x0, p0), t, None)
+    }
+
+    /// `x(t)` and `p(t)` from `(x0, p0)` by `steps` steps of the classical
+    /// Runge–Kutta method (the continuation's cheap flow, see
+    /// [`HamiltonianFlow::rk_steps`]).
+    pub(crate) fn endpoint_rk(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        t: f64,
+        steps: usize,
+    ) -> Option<Vec<f64>> {
+        self.coarse.runge_kutta(&Self::z0(x0, p0), t, steps)
+    }
+
+    /// The step count of [`HamiltonianFlow::endpoint_rk`] from `(x0, p0)`
+    /// for the relative accuracy `tol`: the first power of two `N >= from`
+    /// at which `N` and `2 N` steps agree to `tol (1 + |z(t)|)` (the error
+    /// of `N` steps is about `16 / 15` of that difference), or `None`
+    /// beyond [`MAX_RK_STEPS`].
+    pub(crate) fn rk_steps(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        t: f64,
+        tol: f64,
+        from: usize,
+    ) -> Option<usize> {
+        let z0 = Self::z0(x0, p0);
+        let mut n = from.max(8).next_power_of_two();
+        let mut a = self.coarse.runge_kutta(&z0, t, n)?;
+        while n <= MAX_RK_STEPS {
+            let b = self.coarse.runge_kutta(&z0, t, 2 * n)?;
+            let scale = 1.0 + b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let diff = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+            if diff <= tol * scale {
+                return Some(n);
+            }
+            a = b;
+            n *= 2;
+        }
+        None
+    }
+
+    /// The endpoint `x(t)` and its Jacobian in `p0` by `steps` Runge–Kutta
+    /// steps of the flow with its variational equations (the exact
+    /// Jacobian of [`HamiltonianFlow::endpoint_rk`]: the method commutes
+    /// with linearisation).
+    pub(crate) fn endpoint_jacobian_rk(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        t: f64,
+        steps: usize,
+    ) -> Option<(Vec<f64>, DMatrix<f64>)> {
+        let z = self
+            .variational
+            .runge_kutta(&self.variational_start(x0, p0), t, steps)?;
+        Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
     }
 
     /// The extremal from `(x0, p0)` over `[0, t]`.
@@ -486,9 +555,50 @@ mod tests {
     use super::*;
     use crate::RigidBody;
     use proptest::prelude::*;
+    use std::sync::LazyLock;
+
+    static RB: LazyLock<RigidBody> = LazyLock::new(RigidBody::new);
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(16))]
+
+        /// The cheap flow: at the step count of
+        /// [`HamiltonianFlow::rk_steps`] its endpoint is the Taylor
+        /// flow's to about the tolerance, and the variational Runge–Kutta
+        /// Jacobian is the derivative of that endpoint map (central
+        /// differences).
+        #[test]
+        fn the_cheap_flow_is_accurate_and_differentiated_exactly(
+            x0 in prop::collection::vec(-1.0..1.0f64, 3),
+            p0 in prop::collection::vec(-3.0..3.0f64, 3),
+        ) {
+            let flow = HamiltonianFlow::new(RB.lie_system());
+            let t = 1.0;
+            let tol = 1e-6;
+            let steps = flow.rk_steps(&x0, &p0, t, tol, 8).unwrap();
+            let cheap = flow.endpoint_rk(&x0, &p0, t, steps).unwrap();
+            let taylor = flow.endpoint(&x0, &p0, t).unwrap();
+            let scale = 1.0 + taylor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, b) in cheap.iter().zip(&taylor) {
+                prop_assert!((a - b).abs() <= 2.0 * tol * scale, "{a} vs {b} at {steps} steps");
+            }
+            let (x, jac) = flow.endpoint_jacobian_rk(&x0, &p0, t, steps).unwrap();
+            prop_assert_eq!(&x[..], &cheap[..3]);
+            for j in 0..3 {
+                let h = 1e-6;
+                let (mut a, mut b) = (p0.clone(), p0.clone());
+                a[j] += h;
+                b[j] -= h;
+                let (za, zb) = (
+                    flow.endpoint_rk(&x0, &a, t, steps).unwrap(),
+                    flow.endpoint_rk(&x0, &b, t, steps).unwrap(),
+                );
+                for i in 0..3 {
+                    let fd = (za[i] - zb[i]) / (2.0 * h);
+                    prop_assert!((fd - jac[(i, j)]).abs() <= 1e-6 * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
+                }
+            }
+        }
 
         /// Along rigid-body extremals (any curve would do) `theta` moves
         /// by no more than [`HamiltonianFlow::reachable`] at the curve's
@@ -498,8 +608,7 @@ mod tests {
             x0 in prop::collection::vec(-1.0..1.0f64, 3),
             p0 in prop::collection::vec(-3.0..3.0f64, 3),
         ) {
-            let rb = RigidBody::new();
-            let flow = HamiltonianFlow::new(rb.lie_system());
+            let flow = HamiltonianFlow::new(RB.lie_system());
             let t = 1.0;
             let z = flow.endpoint(&x0, &p0, t).unwrap();
             let mu = flow.momentum(&x0, &p0);

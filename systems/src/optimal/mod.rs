@@ -170,15 +170,22 @@ pub struct OptimalResult {
 /// series (the coefficients by the recursion of the polynomial
 /// right-hand side), with the variational equations `W' = DF W`,
 /// `W = d(x, p)/dp0`, on the same steps: the Jacobian of the endpoint map
-/// is analytic, not differenced. Inside the shooting the series are of
-/// degree 16 and the steps those of relative accuracy `1e-11`; the
-/// returned extremal is integrated to rounding by series of degree 10
-/// (the degree of its polynomial controls, kept low so that their exact
-/// propagation is cheap). Shooting solves `x(T; p0) = x1` by continuation
-/// in the goal: from the point a start reaches, the goal moves along the
-/// segment to `x1`, each stage corrected by Newton's method (the
-/// variational Jacobian, then Broyden updates, steps backtracked), the
-/// stage doubled after a success and halved after a failure. The starts:
+/// is analytic, not differenced. The continuation stages use a cheap
+/// flow: the classical fourth-order Runge–Kutta method with a fixed step
+/// count per stage (the first power of two at which `N` and `2 N` steps
+/// agree to `1e-5` relative), the same program evaluated for the flow and
+/// its variational equations, so that the Jacobian is the exact
+/// derivative of the discrete endpoint map; its root on the last stage is
+/// polished by Newton's method on the Taylor flow (series of degree 16,
+/// steps of relative accuracy `1e-11`). The returned extremal is
+/// integrated to rounding by series of degree 10 (the degree of its
+/// polynomial controls, kept low so that their exact propagation is
+/// cheap). Shooting solves `x(T; p0) = x1` by continuation in the goal:
+/// from the point a start reaches, the goal moves along the segment to
+/// `x1`, each stage predicted by the secant through the last two solved
+/// stages and corrected by Newton's method (the variational Jacobian,
+/// then Broyden updates, steps backtracked), the stage doubled after a
+/// success and halved after a failure. The starts:
 /// for a system in chained form (`chained:n`, the car), the problem
 /// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
 /// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's

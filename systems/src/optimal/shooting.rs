@@ -6,7 +6,7 @@
 use lie_reduction::{UPoly, quadrature_segment};
 use nalgebra::{DMatrix, DVector};
 
-use super::extremal::HamiltonianFlow;
+use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
@@ -123,6 +123,11 @@ where
 /// Corrector iterations per stage of [`shoot`].
 const CORRECTOR_ITERATIONS: usize = 12;
 
+/// Corrector iterations of an intermediate stage of [`shoot`] (from the
+/// secant predictor, Newton converges in two or three; a stage that needs
+/// more is halved).
+const STAGE_ITERATIONS: usize = 12;
+
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
@@ -139,6 +144,7 @@ const MAX_STAGES: usize = 200;
 /// Unless `patient`, a start that has not reduced the residual four-fold
 /// in four steps is abandoned. The root and its residual (max norm) when
 /// it fell below `tol`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
     flow: &HamiltonianFlow,
     x0: &[f64],
@@ -147,20 +153,29 @@ pub(crate) fn correct(
     p: &[f64],
     tol: f64,
     patient: bool,
+    steps: Option<usize>,
+    iterations: usize,
 ) -> Option<(Vec<f64>, f64)> {
     let n = goal.len();
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
+    let endpoint = |p: &[f64]| match steps {
+        Some(s) => flow.endpoint_rk(x0, p, t, s),
+        None => flow.endpoint(x0, p, t),
+    };
     let jacobian = |p: &[f64]| {
-        flow.endpoint_jacobian(x0, p, t)
-            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+        match steps {
+            Some(s) => flow.endpoint_jacobian_rk(x0, p, t, s),
+            None => flow.endpoint_jacobian(x0, p, t),
+        }
+        .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
     };
     let (x, mut jac) = jacobian(&p)?;
     let mut fresh = true;
     let mut r = residual(&x);
     let err0 = max_abs(&r);
-    for it in 0..CORRECTOR_ITERATIONS {
+    for it in 0..iterations {
         let err = max_abs(&r);
         // Newton that has not gained a factor 4 in four steps is far from
         // a root: abandoned (the continuation takes smaller stages).
@@ -179,7 +194,7 @@ pub(crate) fn correct(
             for (a, b) in trial.iter_mut().zip(&d) {
                 *a -= alpha * b;
             }
-            if let Some(x) = flow.endpoint(x0, &trial, t) {
+            if let Some(x) = endpoint(&trial) {
                 let rt = residual(&x);
                 if norm2(&rt) < nr {
                     accepted = Some((trial, rt, alpha));
@@ -232,9 +247,15 @@ pub(crate) fn shoot(
         Some(f) => f.to_vec(),
         None => flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(),
     };
-    let stage_tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
+    let scale = 1.0 + max_abs(goal);
+    let stage_tol = STAGE_TOLERANCE * scale;
+    // The cheap flow's root, then polished by the Taylor flow.
+    let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     let mut p = p_init.to_vec();
     let (mut lambda, mut dl) = (0.0f64, 1.0f64);
+    // The last solved stage before `(lambda, p)`: the secant predictor.
+    let mut prev: Option<(f64, Vec<f64>)> = None;
+    let mut steps = None;
     for _ in 0..MAX_STAGES {
         let next = (lambda + dl).min(1.0);
         let last = next >= 1.0;
@@ -246,21 +267,35 @@ pub(crate) fn shoot(
         // The first stage, the whole way at once, is Newton from the start:
         // abandoned early when it is not converging.
         let patient = !(last && lambda == 0.0);
-        let cr = correct(
-            flow,
-            x0,
-            &g,
-            t,
-            &p,
-            if last { tol } else { stage_tol },
-            patient,
-        );
+        // The cheap flow's steps for the stage (from half the last
+        // stage's), the Taylor flow when it would need too many.
+        steps = flow.rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8));
+        let stage = if last { tol.max(cheap_tol) } else { stage_tol };
+        // The secant predictor along the path of solutions.
+        let guess: Vec<f64> = match &prev {
+            Some((l0, p0)) => {
+                let r = (next - lambda) / (lambda - l0);
+                p.iter().zip(p0).map(|(a, b)| a + r * (a - b)).collect()
+            }
+            None => p.clone(),
+        };
+        let iterations = if last {
+            CORRECTOR_ITERATIONS
+        } else {
+            STAGE_ITERATIONS
+        };
+        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, iterations);
         match cr {
             Some((q, err)) => {
                 if last {
-                    return Some((q, err));
+                    // The cheap flow is within `cheap_tol` of the Taylor
+                    // flow: enough for a loose `tol`.
+                    if err < tol && (steps.is_none() || tol >= cheap_tol) {
+                        return Some((q, err));
+                    }
+                    return correct(flow, x0, &g, t, &q, tol, true, None, CORRECTOR_ITERATIONS);
                 }
-                p = q;
+                prev = Some((lambda, std::mem::replace(&mut p, q)));
                 lambda = next;
                 dl = (2.0 * dl).min(1.0);
             }

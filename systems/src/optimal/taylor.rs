@@ -173,6 +173,61 @@ impl TaylorOde {
         }
     }
 
+    /// `F(z)` into `out` (the program at order 0; `vals` holds the
+    /// nodes' values).
+    fn derivative(&self, z: &[f64], vals: &mut [f64], out: &mut [f64]) {
+        vals[..self.dim].copy_from_slice(z);
+        for id in self.dim..self.nodes.len() {
+            vals[id] = match &self.nodes[id] {
+                Node::Var => continue,
+                Node::Mul(a, b) => vals[*a] * vals[*b],
+                Node::Lin(c0, terms) => terms.iter().fold(*c0, |s, &(c, t)| s + c * vals[t]),
+            };
+        }
+        for (o, e) in out.iter_mut().zip(&self.rhs) {
+            *o = match *e {
+                Expr::Zero => 0.0,
+                Expr::Const(c) => c,
+                Expr::Node(n) => vals[n],
+            };
+        }
+    }
+
+    /// Integrates from `z0` over `[0, t]` by `steps` steps of the classical
+    /// fourth-order Runge–Kutta method (no step control: a smooth map of
+    /// `z0` for the shooting's intermediate stages); `None` on non-finite
+    /// values.
+    pub(crate) fn runge_kutta(&self, z0: &[f64], t: f64, steps: usize) -> Option<Vec<f64>> {
+        let d = self.dim;
+        let mut vals = vec![0.0; self.nodes.len()];
+        let mut k = vec![0.0; 4 * d];
+        let mut y = vec![0.0; d];
+        let mut z = z0.to_vec();
+        let h = t / steps as f64;
+        for _ in 0..steps {
+            let (k1, rest) = k.split_at_mut(d);
+            let (k2, rest) = rest.split_at_mut(d);
+            let (k3, k4) = rest.split_at_mut(d);
+            self.derivative(&z, &mut vals, k1);
+            for v in 0..d {
+                y[v] = z[v] + 0.5 * h * k1[v];
+            }
+            self.derivative(&y, &mut vals, k2);
+            for v in 0..d {
+                y[v] = z[v] + 0.5 * h * k2[v];
+            }
+            self.derivative(&y, &mut vals, k3);
+            for v in 0..d {
+                y[v] = z[v] + h * k3[v];
+            }
+            self.derivative(&y, &mut vals, k4);
+            for v in 0..d {
+                z[v] += h / 6.0 * (k1[v] + 2.0 * (k2[v] + k3[v]) + k4[v]);
+            }
+        }
+        z.iter().all(|v| v.is_finite()).then_some(z)
+    }
+
     /// The Taylor coefficients of every node at `z0` into `buf`.
     fn series(&self, z0: &[f64], buf: &mut Vec<f64>) {
         let k1 = self.order + 1;
@@ -339,6 +394,26 @@ mod tests {
             .map(|(k, c)| c * s.powi(k as i32))
             .sum();
         assert!((y2 - s.cos().powi(2)).abs() < 1e-15);
+    }
+
+    /// The classical Runge–Kutta method on the harmonic oscillator: its
+    /// error falls sixteen-fold when the step is halved (order four).
+    #[test]
+    fn runge_kutta_is_of_order_four() {
+        let (x, y) = (Var::new("x"), Var::new("y"));
+        let ode = TaylorOde::new(&[x, y], &[Poly::var(y), -&Poly::var(x)], &[], 8);
+        let err = |steps: usize| {
+            let z = ode.runge_kutta(&[1.0, 0.0], 3.0, steps).unwrap();
+            (z[0] - 3.0f64.cos()).hypot(z[1] + 3.0f64.sin())
+        };
+        for steps in [16, 32, 64] {
+            let ratio = err(steps) / err(2 * steps);
+            assert!((ratio - 16.0).abs() < 1.0, "{steps}: {ratio}");
+        }
+        // A blow-up is reported, not returned.
+        let q = Var::new("q");
+        let blow = TaylorOde::new(&[q], &[&Poly::var(q) * &Poly::var(q)], &[], 8);
+        assert!(blow.runge_kutta(&[1.0], 2.0, 64).is_none());
     }
 
     #[test]
