@@ -142,8 +142,10 @@ const MAX_STAGES: usize = 200;
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
 /// Unless `patient`, a start that has not reduced the residual four-fold
-/// in four steps is abandoned. The root and its residual (max norm) when
-/// it fell below `tol`.
+/// in four steps is abandoned. The flow is the Runge–Kutta one of `steps`
+/// steps, or the Taylor one; `jac0` a Jacobian to start from (of a nearby
+/// flow). The root, its residual (max norm) when it fell below `tol`,
+/// and the last Jacobian.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
     flow: &HamiltonianFlow,
@@ -155,7 +157,8 @@ pub(crate) fn correct(
     patient: bool,
     steps: Option<usize>,
     iterations: usize,
-) -> Option<(Vec<f64>, f64)> {
+    jac0: Option<DMatrix<f64>>,
+) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let n = goal.len();
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
@@ -171,8 +174,13 @@ pub(crate) fn correct(
         }
         .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
     };
-    let (x, mut jac) = jacobian(&p)?;
-    let mut fresh = true;
+    let (x, mut jac, mut fresh) = match jac0 {
+        Some(j) => (endpoint(&p)?, j, false),
+        None => {
+            let (x, j) = jacobian(&p)?;
+            (x, j, true)
+        }
+    };
     let mut r = residual(&x);
     let err0 = max_abs(&r);
     for it in 0..iterations {
@@ -183,7 +191,7 @@ pub(crate) fn correct(
             return None;
         }
         if err < tol {
-            return Some((p, err));
+            return Some((p, err, jac));
         }
         let d = min_norm_solve(jac.clone(), &r, 1e-14)?;
         let nr = norm2(&r);
@@ -256,6 +264,10 @@ pub(crate) fn shoot(
     // The last solved stage before `(lambda, p)`: the secant predictor.
     let mut prev: Option<(f64, Vec<f64>)> = None;
     let mut steps = None;
+    // The costate at which `steps` was chosen.
+    let mut checked: Option<Vec<f64>> = None;
+    // The stage grows after two successes in a row.
+    let mut grow = true;
     for _ in 0..MAX_STAGES {
         let next = (lambda + dl).min(1.0);
         let last = next >= 1.0;
@@ -267,9 +279,16 @@ pub(crate) fn shoot(
         // The first stage, the whole way at once, is Newton from the start:
         // abandoned early when it is not converging.
         let patient = !(last && lambda == 0.0);
-        // The cheap flow's steps for the stage (from half the last
-        // stage's), the Taylor flow when it would need too many.
-        steps = flow.rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8));
+        // The cheap flow's steps (chosen again when the costate has moved
+        // by a tenth), the Taylor flow when it would need too many.
+        let moved = checked.as_ref().is_none_or(|c| {
+            let d: Vec<f64> = c.iter().zip(&p).map(|(a, b)| a - b).collect();
+            max_abs(&d) > 0.1 * (1.0 + max_abs(c))
+        });
+        if moved {
+            steps = flow.rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8));
+            checked = Some(p.clone());
+        }
         let stage = if last { tol.max(cheap_tol) } else { stage_tol };
         // The secant predictor along the path of solutions.
         let guess: Vec<f64> = match &prev {
@@ -284,22 +303,42 @@ pub(crate) fn shoot(
         } else {
             STAGE_ITERATIONS
         };
-        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, iterations);
+        let cr = correct(
+            flow, x0, &g, t, &guess, stage, patient, steps, iterations, None,
+        );
         match cr {
-            Some((q, err)) => {
+            Some((q, err, jac)) => {
                 if last {
                     // The cheap flow is within `cheap_tol` of the Taylor
                     // flow: enough for a loose `tol`.
                     if err < tol && (steps.is_none() || tol >= cheap_tol) {
                         return Some((q, err));
                     }
-                    return correct(flow, x0, &g, t, &q, tol, true, None, CORRECTOR_ITERATIONS);
+                    // The polish starts from the cheap flow's Jacobian.
+                    let jac0 = steps.map(|_| jac);
+                    return correct(
+                        flow,
+                        x0,
+                        &g,
+                        t,
+                        &q,
+                        tol,
+                        true,
+                        None,
+                        CORRECTOR_ITERATIONS,
+                        jac0,
+                    )
+                    .map(|(q, err, _)| (q, err));
                 }
                 prev = Some((lambda, std::mem::replace(&mut p, q)));
                 lambda = next;
-                dl = (2.0 * dl).min(1.0);
+                if grow {
+                    dl = (2.0 * dl).min(1.0);
+                }
+                grow = true;
             }
             None => {
+                grow = false;
                 dl /= 2.0;
                 if dl < 1e-3 {
                     return None;
