@@ -319,6 +319,21 @@ impl HamiltonianFlow {
         Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
     }
 
+    /// The endpoint `x(t)` and its Jacobian in `p0` by the cheap flow at
+    /// the relative accuracy [`CHEAP_TOLERANCE`] (the Taylor flow when it
+    /// would need more than [`MAX_RK_STEPS`] steps).
+    pub(crate) fn cheap_jacobian(
+        &self,
+        x0: &[f64],
+        p0: &[f64],
+        t: f64,
+    ) -> Option<(Vec<f64>, DMatrix<f64>)> {
+        match self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8) {
+            Some(steps) => self.endpoint_jacobian_rk(x0, p0, t, steps),
+            None => self.endpoint_jacobian(x0, p0, t),
+        }
+    }
+
     /// The extremal from `(x0, p0)` over `[0, t]`.
     pub(crate) fn extremal(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Extremal> {
         let mut steps = Vec::new();

@@ -397,10 +397,12 @@ impl<'a> OptimalSteerer<'a> {
             if err <= 1e-14 * scale {
                 break;
             }
-            // The Jacobian of the first pass serves the later ones (the
-            // corrections are of the order of the flow's accuracy).
+            // The cheap flow's Jacobian of the first pass serves the later
+            // ones (the corrections are of the order of the shooting's
+            // accuracy, so a relative error of the Jacobian only slows the
+            // convergence by that factor).
             if jacobian.is_none() {
-                jacobian = self.flow.endpoint_jacobian(&z0, &p, t).map(|(_, j)| j);
+                jacobian = self.flow.cheap_jacobian(&z0, &p, t).map(|(_, j)| j);
             }
             let Some(jac) = jacobian.clone() else {
                 break;
