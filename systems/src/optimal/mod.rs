@@ -184,8 +184,10 @@ pub struct OptimalResult {
 /// from the point a start reaches, the goal moves along the segment to
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
-/// then Broyden updates, steps backtracked), the stage doubled after a
-/// success and halved after a failure. The starts:
+/// then Broyden updates, steps backtracked), the stage doubled after two
+/// successes in a row and halved after a failure, down to a millionth of
+/// the path (a stretch where the solutions turn fast is crossed in small
+/// stages). The starts:
 /// for a system in chained form (`chained:n`, the car), the problem
 /// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
 /// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's

@@ -123,17 +123,17 @@ where
 /// Corrector iterations per stage of [`shoot`].
 const CORRECTOR_ITERATIONS: usize = 12;
 
-/// Corrector iterations of an intermediate stage of [`shoot`] (from the
-/// secant predictor, Newton converges in two or three; a stage that needs
-/// more is halved).
-const STAGE_ITERATIONS: usize = 12;
-
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
 /// Stages of [`shoot`] before it gives up (a hard stretch of the path
-/// can hold the stage at its smallest, `1 / 512` of it, for a while).
+/// can hold the stage small for a while).
 const MAX_STAGES: usize = 200;
+
+/// The smallest stage of [`shoot`], as a fraction of the path: a stretch
+/// where the solutions turn fast in the goal (near a fold) is crossed in
+/// small stages rather than given up.
+const MIN_STAGE: f64 = 1e-6;
 
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
@@ -156,7 +156,6 @@ pub(crate) fn correct(
     tol: f64,
     patient: bool,
     steps: Option<usize>,
-    iterations: usize,
     jac0: Option<DMatrix<f64>>,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let n = goal.len();
@@ -183,7 +182,7 @@ pub(crate) fn correct(
     };
     let mut r = residual(&x);
     let err0 = max_abs(&r);
-    for it in 0..iterations {
+    for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
         // Newton that has not gained a factor 4 in four steps is far from
         // a root: abandoned (the continuation takes smaller stages).
@@ -239,10 +238,12 @@ pub(crate) fn correct(
 
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
-/// point `p_init` reaches) to `goal`, each stage corrected by Newton's
-/// method ([`correct`]) from the last costate, the stage length doubled
-/// after a success and halved after a failure. The root and its residual
-/// (max norm) when it reached `tol`.
+/// point `p_init` reaches) to `goal`, each stage predicted by the secant
+/// through the last two solved stages and corrected by Newton's method
+/// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
+/// after two successes in a row and halved after a failure (down to
+/// [`MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
+/// The root and its residual (max norm) when it reached `tol`.
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
     x0: &[f64],
@@ -298,14 +299,7 @@ pub(crate) fn shoot(
             }
             None => p.clone(),
         };
-        let iterations = if last {
-            CORRECTOR_ITERATIONS
-        } else {
-            STAGE_ITERATIONS
-        };
-        let cr = correct(
-            flow, x0, &g, t, &guess, stage, patient, steps, iterations, None,
-        );
+        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, None);
         match cr {
             Some((q, err, jac)) => {
                 if last {
@@ -316,19 +310,8 @@ pub(crate) fn shoot(
                     }
                     // The polish starts from the cheap flow's Jacobian.
                     let jac0 = steps.map(|_| jac);
-                    return correct(
-                        flow,
-                        x0,
-                        &g,
-                        t,
-                        &q,
-                        tol,
-                        true,
-                        None,
-                        CORRECTOR_ITERATIONS,
-                        jac0,
-                    )
-                    .map(|(q, err, _)| (q, err));
+                    return correct(flow, x0, &g, t, &q, tol, true, None, jac0)
+                        .map(|(q, err, _)| (q, err));
                 }
                 prev = Some((lambda, std::mem::replace(&mut p, q)));
                 lambda = next;
@@ -340,7 +323,7 @@ pub(crate) fn shoot(
             None => {
                 grow = false;
                 dl /= 2.0;
-                if dl < 1e-3 {
+                if dl < MIN_STAGE {
                     return None;
                 }
             }

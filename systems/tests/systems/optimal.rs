@@ -24,7 +24,7 @@
 //!   controls, Newton on its KKT system, Richardson's extrapolation in the
 //!   segment count): never above any `J_N`, at most `1 + 1e-6` times the
 //!   extrapolated limit (rigid body, car).
-//! - Chained form (chained:4, the car) converges on random pairs.
+//! - Chained form (chained:4, the car, chained:5) converges on random pairs.
 //! - Local optimality: `verified` on random pairs; the abnormal extremal
 //!   of the Engel-type `chained:4` (`b1 = 0`) is reported as abnormal.
 //! - Bad input: `T <= 0` or not finite, non-finite or wrong-length
@@ -275,13 +275,18 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
     }
 }
 
-/// Chained form (chained:4, the car) converges on random pairs: the
+/// Chained form (chained:4, the car, chained:5) converges on random pairs: the
 /// Heisenberg start carried up the tower of quotients, then the
 /// continuation.
 #[test]
 fn chained_form_converges_on_random_pairs() {
     let mut rng = SeededRng::new(29);
-    for (sys, r, count) in [(&*C4 as &dyn ControlSystem, 1.0, 4), (&*CAR, 0.5, 2)] {
+    let c5 = Chained::new(5).unwrap();
+    for (sys, r, count) in [
+        (&*C4 as &dyn ControlSystem, 1.0, 4),
+        (&*CAR, 0.5, 2),
+        (&c5, 1.0, 2),
+    ] {
         let s = OptimalSteerer::new(sys).unwrap();
         let opts = OptimalOptions {
             check_local: false,
