@@ -11,13 +11,16 @@
 //! - `exact-steering/<system>`: the same-process baseline, one
 //!   [`Steerer::steer`] on the same pairs.
 //!
-//! The setup (stderr) prints, per system, the pairs solved, the worst
-//! endpoint error, the median energies of both controls at the same
-//! horizon and the median of their per-pair ratio.
+//! The setup (stderr) prints, per system, the quartiles and the maximum
+//! of the time per solve over the pairs (each the median of three
+//! solves), the pairs solved, the worst endpoint error, the median
+//! energies of both controls at the same horizon and the median of their
+//! per-pair ratio.
 //!
 //! `cargo bench -p lie-systems --bench optimal -- --warm-up-time 1 --measurement-time 3`
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use criterion::{Criterion, criterion_main};
 use lie_systems::{
@@ -64,7 +67,18 @@ fn optimal(c: &mut Criterion) {
         let mut worst = 0.0f64;
         let (mut ratios, mut costs, mut base_costs) = (Vec::new(), Vec::new(), Vec::new());
         let mut solved = Vec::new();
+        let mut times = Vec::new();
         for (x0, x1) in &pairs {
+            // The median of three solves of the pair.
+            let mut runs: Vec<f64> = (0..3)
+                .map(|_| {
+                    let s = Instant::now();
+                    let _ = black_box(opt.steer(x0, x1, &opts));
+                    s.elapsed().as_secs_f64()
+                })
+                .collect();
+            runs.sort_by(|a, b| a.total_cmp(b));
+            times.push(runs[1]);
             let Ok(o) = opt.steer(x0, x1, &opts) else {
                 continue;
             };
@@ -86,6 +100,23 @@ fn optimal(c: &mut Criterion) {
             v.sort_by(|a, b| a.total_cmp(b));
             v[v.len() / 2]
         };
+        let quartiles = {
+            let mut t = times.clone();
+            t.sort_by(|a, b| a.total_cmp(b));
+            [
+                t[t.len() / 4],
+                t[t.len() / 2],
+                t[3 * t.len() / 4],
+                t[t.len() - 1],
+            ]
+        };
+        eprintln!(
+            "{name}: time per solve over the {PAIRS} pairs, ms: quartiles {:.3} / {:.3} (median) / {:.3}, max {:.3}",
+            quartiles[0] * 1e3,
+            quartiles[1] * 1e3,
+            quartiles[2] * 1e3,
+            quartiles[3] * 1e3
+        );
         eprintln!(
             "{name}: {} of {PAIRS} solved, worst endpoint error {worst:.2e}, median energy optimal {:.4} vs exact steering {:.4}, median ratio {:.4}",
             solved.len(),

@@ -185,9 +185,10 @@ pub struct OptimalResult {
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
 /// then Broyden updates, steps backtracked), the stage doubled after two
-/// successes in a row and halved after a failure, down to a millionth of
-/// the path (a stretch where the solutions turn fast is crossed in small
-/// stages). The starts:
+/// successes in a row and halved after a failure, down to a thousandth
+/// of the path (when no start converged, a second round of every start
+/// goes down to a millionth, so that a stretch where the solutions turn
+/// fast is crossed in small stages). The starts:
 /// for a system in chained form (`chained:n`, the car), the problem
 /// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
 /// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's
@@ -501,62 +502,77 @@ impl<'a> OptimalSteerer<'a> {
         // The nearest lift first: its solution starts the continuation to
         // the others.
         let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
-        for goal in &goals {
-            // A lift out of reach of the curves as short as the best
-            // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
-            if let Some((cost, _, _)) = &best {
-                let s_max = (t * cost).sqrt();
-                let out_of_reach = periodic
-                    .iter()
-                    .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
-                if out_of_reach {
-                    continue;
-                }
+        // A second round with smaller stages when no start converged.
+        for min_stage in [shooting::MIN_STAGE, shooting::PATIENT_MIN_STAGE] {
+            if best.is_some() {
+                break;
             }
-            let scale = 1.0 + max_abs(goal);
-            let tol = 1e-13 * scale;
-            let reaches = base_end.as_ref().is_some_and(|e| {
-                e.iter()
-                    .zip(goal)
-                    .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
-            });
-            let mut starts: Vec<Vec<f64>> = shooting::heisenberg_start(&self.flow, z0, goal, t)
-                .into_iter()
-                .collect();
-            if reaches && let Some(f) = &fit {
-                starts.push(f.clone());
-            }
-            starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
-            // Newton from each start, then continuation in the goal (from
-            // a solved lift, then from each start) while none converged; a
-            // lift stops at the first locally optimal extremal not above
-            // the exact steering's cost.
-            let from_solved = solved.clone();
-            let attempts = from_solved
-                .map(|(p, g)| (p, Some(g)))
-                .into_iter()
-                .chain(starts.into_iter().map(|s| (s, None)));
-            for (s, from) in attempts {
-                tried += 1;
-                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, from.as_deref()), tol);
-                let Some((p, err)) = res else {
-                    continue;
-                };
-                best_err = best_err.min(err);
-                converged += 1;
-                let mu = self.flow.momentum(z0, &p);
-                let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                if best.as_ref().is_none_or(|b| cost < b.0) {
-                    best = Some((cost, p.clone(), goal.clone()));
+            for goal in &goals {
+                // A lift out of reach of the curves as short as the best
+                // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
+                if let Some((cost, _, _)) = &best {
+                    let s_max = (t * cost).sqrt();
+                    let out_of_reach = periodic
+                        .iter()
+                        .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
+                    if out_of_reach {
+                        continue;
+                    }
                 }
-                if solved.is_none() {
-                    solved = Some((p.clone(), goal.clone()));
+                let scale = 1.0 + max_abs(goal);
+                let tol = 1e-13 * scale;
+                let reaches = base_end.as_ref().is_some_and(|e| {
+                    e.iter()
+                        .zip(goal)
+                        .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
+                });
+                let mut starts: Vec<Vec<f64>> =
+                    shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage)
+                        .into_iter()
+                        .collect();
+                if reaches && let Some(f) = &fit {
+                    starts.push(f.clone());
                 }
-                // The exact steering bounds the optimum on the lift it
-                // reaches; on the others a local minimum ends the search.
-                let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
-                if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
-                    break;
+                starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
+                // Newton from each start, then continuation in the goal (from
+                // a solved lift, then from each start) while none converged; a
+                // lift stops at the first locally optimal extremal not above
+                // the exact steering's cost.
+                let from_solved = solved.clone();
+                let attempts = from_solved
+                    .map(|(p, g)| (p, Some(g)))
+                    .into_iter()
+                    .chain(starts.into_iter().map(|s| (s, None)));
+                for (s, from) in attempts {
+                    tried += 1;
+                    let res = shooting::shoot(
+                        &self.flow,
+                        z0,
+                        goal,
+                        t,
+                        (&s, from.as_deref()),
+                        tol,
+                        min_stage,
+                    );
+                    let Some((p, err)) = res else {
+                        continue;
+                    };
+                    best_err = best_err.min(err);
+                    converged += 1;
+                    let mu = self.flow.momentum(z0, &p);
+                    let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
+                    if best.as_ref().is_none_or(|b| cost < b.0) {
+                        best = Some((cost, p.clone(), goal.clone()));
+                    }
+                    if solved.is_none() {
+                        solved = Some((p.clone(), goal.clone()));
+                    }
+                    // The exact steering bounds the optimum on the lift it
+                    // reaches; on the others a local minimum ends the search.
+                    let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
+                    if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
+                        break;
+                    }
                 }
             }
         }
@@ -567,7 +583,10 @@ impl<'a> OptimalSteerer<'a> {
             let p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
             tried += 1;
             let tol = 1e-13 * (1.0 + max_abs(goal));
-            if let Some((p, err)) = shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol) {
+            let patient = shooting::PATIENT_MIN_STAGE;
+            if let Some((p, err)) =
+                shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol, patient)
+            {
                 best_err = err;
                 converged += 1;
                 best = Some((0.0, p, goal.clone()));

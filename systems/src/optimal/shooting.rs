@@ -130,10 +130,14 @@ const STAGE_TOLERANCE: f64 = 1e-4;
 /// can hold the stage small for a while).
 const MAX_STAGES: usize = 200;
 
-/// The smallest stage of [`shoot`], as a fraction of the path: a stretch
-/// where the solutions turn fast in the goal (near a fold) is crossed in
-/// small stages rather than given up.
-const MIN_STAGE: f64 = 1e-6;
+/// The smallest stage of [`shoot`] in a first round, as a fraction of the
+/// path.
+pub(crate) const MIN_STAGE: f64 = 1e-3;
+
+/// The smallest stage of [`shoot`] in a second round, when no start
+/// converged in the first: a stretch where the solutions turn fast in the
+/// goal (near a fold) is crossed in small stages rather than given up.
+pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
@@ -242,7 +246,7 @@ pub(crate) fn correct(
 /// through the last two solved stages and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
 /// after two successes in a row and halved after a failure (down to
-/// [`MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
+/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
 /// The root and its residual (max norm) when it reached `tol`.
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
@@ -251,6 +255,7 @@ pub(crate) fn shoot(
     t: f64,
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
+    min_stage: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let from = match from {
         Some(f) => f.to_vec(),
@@ -323,7 +328,7 @@ pub(crate) fn shoot(
             None => {
                 grow = false;
                 dl /= 2.0;
-                if dl < MIN_STAGE {
+                if dl < min_stage {
                     return None;
                 }
             }
@@ -485,6 +490,7 @@ pub(crate) fn heisenberg_start(
     x0: &[f64],
     goal: &[f64],
     t: f64,
+    min_stage: f64,
 ) -> Option<Vec<f64>> {
     let c = flow.chained()?;
     let dz = goal[0] * goal[1] - x0[0] * x0[1] - 2.0 * (goal[2] - x0[2]);
@@ -510,7 +516,7 @@ pub(crate) fn heisenberg_start(
     // from the last), the whole left to the caller's shooting.
     let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     for m in 4..goal.len() {
-        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol)?.0;
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage)?.0;
     }
     Some(p)
 }
@@ -578,7 +584,7 @@ mod tests {
             t in 0.5..2.0f64,
         ) {
             let f = flow(4);
-            let p = heisenberg_start(&f, &x0, &x1, t).unwrap();
+            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE).unwrap();
             prop_assert_eq!(p[3], 0.0);
             let z = f.endpoint(&x0, &p, t).unwrap();
             for l in 0..3 {
@@ -594,7 +600,7 @@ mod tests {
     fn the_tower_reaches_the_quotient_goal() {
         let f = flow(5);
         let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
-        let p = heisenberg_start(&f, &x0, &x1, 1.0).unwrap();
+        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE).unwrap();
         assert_eq!(p[4], 0.0);
         let z = f.endpoint(&x0, &p, 1.0).unwrap();
         for l in 0..4 {
