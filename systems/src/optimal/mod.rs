@@ -35,12 +35,20 @@ pub struct OptimalOptions {
     pub starts: usize,
     /// Newton iterations per start.
     pub max_iterations: usize,
-    /// Lifts `x1 + 2 pi k`, `|k| <= lifts`, tried on periodic coordinates.
+    /// Lifts `x1 + 2 pi k`, `|k| <= lifts`, tried on periodic coordinates
+    /// (at most [`OptimalOptions::MAX_LIFTS`]).
     pub lifts: usize,
     /// Use the closed form where there is one (the Brockett integrator).
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
+}
+
+impl OptimalOptions {
+    /// The largest [`OptimalOptions::lifts`]: `2 * lifts + 1` goals per
+    /// periodic coordinate are tried, each a shooting of its own when it
+    /// is not out of reach.
+    pub const MAX_LIFTS: usize = 16;
 }
 
 impl Default for OptimalOptions {
@@ -162,15 +170,25 @@ pub struct OptimalResult {
 /// series (the coefficients by the recursion of the polynomial
 /// right-hand side), with the variational equations `W' = DF W`,
 /// `W = d(x, p)/dp0`, on the same steps: the Jacobian of the endpoint map
-/// is analytic, not differenced. Inside the shooting the series are of
-/// degree 16 and the steps those of relative accuracy `1e-11`; the
-/// returned extremal is integrated to rounding by series of degree 10
-/// (the degree of its polynomial controls, kept low so that their exact
-/// propagation is cheap). Shooting solves `x(T; p0) = x1` by continuation
-/// in the goal: from the point a start reaches, the goal moves along the
-/// segment to `x1`, each stage corrected by Newton's method (the
-/// variational Jacobian, then Broyden updates, steps backtracked), the
-/// stage doubled after a success and halved after a failure. The starts:
+/// is analytic, not differenced. The continuation stages use a cheap
+/// flow: the classical fourth-order Runge–Kutta method with a fixed step
+/// count per stage (the first power of two at which `N` and `2 N` steps
+/// agree to `1e-5` relative), the same program evaluated for the flow and
+/// its variational equations, so that the Jacobian is the exact
+/// derivative of the discrete endpoint map; its root on the last stage is
+/// polished by Newton's method on the Taylor flow (series of degree 16,
+/// steps of relative accuracy `1e-11`). The returned extremal is
+/// integrated to rounding by series of degree 10 (the degree of its
+/// polynomial controls, kept low so that their exact propagation is
+/// cheap). Shooting solves `x(T; p0) = x1` by continuation in the goal:
+/// from the point a start reaches, the goal moves along the segment to
+/// `x1`, each stage predicted by the secant through the last two solved
+/// stages and corrected by Newton's method (the variational Jacobian,
+/// then Broyden updates, steps backtracked), the stage doubled after two
+/// successes in a row and halved after a failure, down to a thousandth
+/// of the path (when no start converged, a second round of every start
+/// goes down to a millionth, so that a stretch where the solutions turn
+/// fast is crossed in small stages). The starts:
 /// for a system in chained form (`chained:n`, the car), the problem
 /// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
 /// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's
@@ -298,6 +316,8 @@ impl<'a> OptimalSteerer<'a> {
     /// # Errors
     ///
     /// [`ParameterError::Horizon`] for `T` not positive and finite,
+    /// [`ParameterError::Lifts`] for `lifts` above
+    /// [`OptimalOptions::MAX_LIFTS`],
     /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
     /// or goal, [`SystemError::OptimalFailed`] when no start converged.
     pub fn steer(
@@ -309,6 +329,13 @@ impl<'a> OptimalSteerer<'a> {
         let t = opts.horizon;
         if !(t.is_finite() && t > 0.0) {
             return Err(ParameterError::Horizon(t).into());
+        }
+        if opts.lifts > OptimalOptions::MAX_LIFTS {
+            return Err(ParameterError::Lifts {
+                value: opts.lifts,
+                limit: OptimalOptions::MAX_LIFTS,
+            }
+            .into());
         }
         check_endpoints(self.system, x0, x1)?;
         let domain = self.system.domain();
@@ -373,10 +400,12 @@ impl<'a> OptimalSteerer<'a> {
             if err <= 1e-14 * scale {
                 break;
             }
-            // The Jacobian of the first pass serves the later ones (the
-            // corrections are of the order of the flow's accuracy).
+            // The cheap flow's Jacobian of the first pass serves the later
+            // ones (the corrections are of the order of the shooting's
+            // accuracy, so a relative error of the Jacobian only slows the
+            // convergence by that factor).
             if jacobian.is_none() {
-                jacobian = self.flow.endpoint_jacobian(&z0, &p, t).map(|(_, j)| j);
+                jacobian = self.flow.cheap_jacobian(&z0, &p, t).map(|(_, j)| j);
             }
             let Some(jac) = jacobian.clone() else {
                 break;
@@ -473,62 +502,77 @@ impl<'a> OptimalSteerer<'a> {
         // The nearest lift first: its solution starts the continuation to
         // the others.
         let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
-        for goal in &goals {
-            // A lift out of reach of the curves as short as the best
-            // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
-            if let Some((cost, _, _)) = &best {
-                let s_max = (t * cost).sqrt();
-                let out_of_reach = periodic
-                    .iter()
-                    .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
-                if out_of_reach {
-                    continue;
-                }
+        // A second round with smaller stages when no start converged.
+        for min_stage in [shooting::MIN_STAGE, shooting::PATIENT_MIN_STAGE] {
+            if best.is_some() {
+                break;
             }
-            let scale = 1.0 + max_abs(goal);
-            let tol = 1e-13 * scale;
-            let reaches = base_end.as_ref().is_some_and(|e| {
-                e.iter()
-                    .zip(goal)
-                    .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
-            });
-            let mut starts: Vec<Vec<f64>> = shooting::heisenberg_start(&self.flow, z0, goal, t)
-                .into_iter()
-                .collect();
-            if reaches && let Some(f) = &fit {
-                starts.push(f.clone());
-            }
-            starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
-            // Newton from each start, then continuation in the goal (from
-            // a solved lift, then from each start) while none converged; a
-            // lift stops at the first locally optimal extremal not above
-            // the exact steering's cost.
-            let from_solved = solved.clone();
-            let attempts = from_solved
-                .map(|(p, g)| (p, Some(g)))
-                .into_iter()
-                .chain(starts.into_iter().map(|s| (s, None)));
-            for (s, from) in attempts {
-                tried += 1;
-                let res = shooting::shoot(&self.flow, z0, goal, t, (&s, from.as_deref()), tol);
-                let Some((p, err)) = res else {
-                    continue;
-                };
-                best_err = best_err.min(err);
-                converged += 1;
-                let mu = self.flow.momentum(z0, &p);
-                let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                if best.as_ref().is_none_or(|b| cost < b.0) {
-                    best = Some((cost, p.clone(), goal.clone()));
+            for goal in &goals {
+                // A lift out of reach of the curves as short as the best
+                // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
+                if let Some((cost, _, _)) = &best {
+                    let s_max = (t * cost).sqrt();
+                    let out_of_reach = periodic
+                        .iter()
+                        .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
+                    if out_of_reach {
+                        continue;
+                    }
                 }
-                if solved.is_none() {
-                    solved = Some((p.clone(), goal.clone()));
+                let scale = 1.0 + max_abs(goal);
+                let tol = 1e-13 * scale;
+                let reaches = base_end.as_ref().is_some_and(|e| {
+                    e.iter()
+                        .zip(goal)
+                        .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
+                });
+                let mut starts: Vec<Vec<f64>> =
+                    shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage)
+                        .into_iter()
+                        .collect();
+                if reaches && let Some(f) = &fit {
+                    starts.push(f.clone());
                 }
-                // The exact steering bounds the optimum on the lift it
-                // reaches; on the others a local minimum ends the search.
-                let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
-                if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
-                    break;
+                starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
+                // Newton from each start, then continuation in the goal (from
+                // a solved lift, then from each start) while none converged; a
+                // lift stops at the first locally optimal extremal not above
+                // the exact steering's cost.
+                let from_solved = solved.clone();
+                let attempts = from_solved
+                    .map(|(p, g)| (p, Some(g)))
+                    .into_iter()
+                    .chain(starts.into_iter().map(|s| (s, None)));
+                for (s, from) in attempts {
+                    tried += 1;
+                    let res = shooting::shoot(
+                        &self.flow,
+                        z0,
+                        goal,
+                        t,
+                        (&s, from.as_deref()),
+                        tol,
+                        min_stage,
+                    );
+                    let Some((p, err)) = res else {
+                        continue;
+                    };
+                    best_err = best_err.min(err);
+                    converged += 1;
+                    let mu = self.flow.momentum(z0, &p);
+                    let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
+                    if best.as_ref().is_none_or(|b| cost < b.0) {
+                        best = Some((cost, p.clone(), goal.clone()));
+                    }
+                    if solved.is_none() {
+                        solved = Some((p.clone(), goal.clone()));
+                    }
+                    // The exact steering bounds the optimum on the lift it
+                    // reaches; on the others a local minimum ends the search.
+                    let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
+                    if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
+                        break;
+                    }
                 }
             }
         }
@@ -539,7 +583,10 @@ impl<'a> OptimalSteerer<'a> {
             let p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
             tried += 1;
             let tol = 1e-13 * (1.0 + max_abs(goal));
-            if let Some((p, err)) = shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol) {
+            let patient = shooting::PATIENT_MIN_STAGE;
+            if let Some((p, err)) =
+                shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol, patient)
+            {
                 best_err = err;
                 converged += 1;
                 best = Some((0.0, p, goal.clone()));

@@ -6,7 +6,7 @@
 use lie_reduction::{UPoly, quadrature_segment};
 use nalgebra::{DMatrix, DVector};
 
-use super::extremal::HamiltonianFlow;
+use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
@@ -127,8 +127,17 @@ const CORRECTOR_ITERATIONS: usize = 12;
 const STAGE_TOLERANCE: f64 = 1e-4;
 
 /// Stages of [`shoot`] before it gives up (a hard stretch of the path
-/// can hold the stage at its smallest, `1 / 512` of it, for a while).
+/// can hold the stage small for a while).
 const MAX_STAGES: usize = 200;
+
+/// The smallest stage of [`shoot`] in a first round, as a fraction of the
+/// path.
+pub(crate) const MIN_STAGE: f64 = 1e-3;
+
+/// The smallest stage of [`shoot`] in a second round, when no start
+/// converged in the first: a stretch where the solutions turn fast in the
+/// goal (near a fold) is crossed in small stages rather than given up.
+pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
@@ -137,8 +146,11 @@ const MAX_STAGES: usize = 200;
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
 /// Unless `patient`, a start that has not reduced the residual four-fold
-/// in four steps is abandoned. The root and its residual (max norm) when
-/// it fell below `tol`.
+/// in four steps is abandoned. The flow is the Runge–Kutta one of `steps`
+/// steps, or the Taylor one; `jac0` a Jacobian to start from (of a nearby
+/// flow). The root, its residual (max norm) when it fell below `tol`,
+/// and the last Jacobian.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
     flow: &HamiltonianFlow,
     x0: &[f64],
@@ -147,17 +159,31 @@ pub(crate) fn correct(
     p: &[f64],
     tol: f64,
     patient: bool,
-) -> Option<(Vec<f64>, f64)> {
+    steps: Option<usize>,
+    jac0: Option<DMatrix<f64>>,
+) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let n = goal.len();
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let jacobian = |p: &[f64]| {
-        flow.endpoint_jacobian(x0, p, t)
-            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+    let endpoint = |p: &[f64]| match steps {
+        Some(s) => flow.endpoint_rk(x0, p, t, s),
+        None => flow.endpoint(x0, p, t),
     };
-    let (x, mut jac) = jacobian(&p)?;
-    let mut fresh = true;
+    let jacobian = |p: &[f64]| {
+        match steps {
+            Some(s) => flow.endpoint_jacobian_rk(x0, p, t, s),
+            None => flow.endpoint_jacobian(x0, p, t),
+        }
+        .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+    };
+    let (x, mut jac, mut fresh) = match jac0 {
+        Some(j) => (endpoint(&p)?, j, false),
+        None => {
+            let (x, j) = jacobian(&p)?;
+            (x, j, true)
+        }
+    };
     let mut r = residual(&x);
     let err0 = max_abs(&r);
     for it in 0..CORRECTOR_ITERATIONS {
@@ -168,7 +194,7 @@ pub(crate) fn correct(
             return None;
         }
         if err < tol {
-            return Some((p, err));
+            return Some((p, err, jac));
         }
         let d = min_norm_solve(jac.clone(), &r, 1e-14)?;
         let nr = norm2(&r);
@@ -179,7 +205,7 @@ pub(crate) fn correct(
             for (a, b) in trial.iter_mut().zip(&d) {
                 *a -= alpha * b;
             }
-            if let Some(x) = flow.endpoint(x0, &trial, t) {
+            if let Some(x) = endpoint(&trial) {
                 let rt = residual(&x);
                 if norm2(&rt) < nr {
                     accepted = Some((trial, rt, alpha));
@@ -216,10 +242,12 @@ pub(crate) fn correct(
 
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
-/// point `p_init` reaches) to `goal`, each stage corrected by Newton's
-/// method ([`correct`]) from the last costate, the stage length doubled
-/// after a success and halved after a failure. The root and its residual
-/// (max norm) when it reached `tol`.
+/// point `p_init` reaches) to `goal`, each stage predicted by the secant
+/// through the last two solved stages and corrected by Newton's method
+/// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
+/// after two successes in a row and halved after a failure (down to
+/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
+/// The root and its residual (max norm) when it reached `tol`.
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
     x0: &[f64],
@@ -227,14 +255,25 @@ pub(crate) fn shoot(
     t: f64,
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
+    min_stage: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let from = match from {
         Some(f) => f.to_vec(),
         None => flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(),
     };
-    let stage_tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
+    let scale = 1.0 + max_abs(goal);
+    let stage_tol = STAGE_TOLERANCE * scale;
+    // The cheap flow's root, then polished by the Taylor flow.
+    let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     let mut p = p_init.to_vec();
     let (mut lambda, mut dl) = (0.0f64, 1.0f64);
+    // The last solved stage before `(lambda, p)`: the secant predictor.
+    let mut prev: Option<(f64, Vec<f64>)> = None;
+    let mut steps = None;
+    // The costate at which `steps` was chosen.
+    let mut checked: Option<Vec<f64>> = None;
+    // The stage grows after two successes in a row.
+    let mut grow = true;
     for _ in 0..MAX_STAGES {
         let next = (lambda + dl).min(1.0);
         let last = next >= 1.0;
@@ -246,27 +285,50 @@ pub(crate) fn shoot(
         // The first stage, the whole way at once, is Newton from the start:
         // abandoned early when it is not converging.
         let patient = !(last && lambda == 0.0);
-        let cr = correct(
-            flow,
-            x0,
-            &g,
-            t,
-            &p,
-            if last { tol } else { stage_tol },
-            patient,
-        );
+        // The cheap flow's steps (chosen again when the costate has moved
+        // by a tenth), the Taylor flow when it would need too many.
+        let moved = checked.as_ref().is_none_or(|c| {
+            let d: Vec<f64> = c.iter().zip(&p).map(|(a, b)| a - b).collect();
+            max_abs(&d) > 0.1 * (1.0 + max_abs(c))
+        });
+        if moved {
+            steps = flow.rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8));
+            checked = Some(p.clone());
+        }
+        let stage = if last { tol.max(cheap_tol) } else { stage_tol };
+        // The secant predictor along the path of solutions.
+        let guess: Vec<f64> = match &prev {
+            Some((l0, p0)) => {
+                let r = (next - lambda) / (lambda - l0);
+                p.iter().zip(p0).map(|(a, b)| a + r * (a - b)).collect()
+            }
+            None => p.clone(),
+        };
+        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, None);
         match cr {
-            Some((q, err)) => {
+            Some((q, err, jac)) => {
                 if last {
-                    return Some((q, err));
+                    // The cheap flow is within `cheap_tol` of the Taylor
+                    // flow: enough for a loose `tol`.
+                    if err < tol && (steps.is_none() || tol >= cheap_tol) {
+                        return Some((q, err));
+                    }
+                    // The polish starts from the cheap flow's Jacobian.
+                    let jac0 = steps.map(|_| jac);
+                    return correct(flow, x0, &g, t, &q, tol, true, None, jac0)
+                        .map(|(q, err, _)| (q, err));
                 }
-                p = q;
+                prev = Some((lambda, std::mem::replace(&mut p, q)));
                 lambda = next;
-                dl = (2.0 * dl).min(1.0);
+                if grow {
+                    dl = (2.0 * dl).min(1.0);
+                }
+                grow = true;
             }
             None => {
+                grow = false;
                 dl /= 2.0;
-                if dl < 1e-3 {
+                if dl < min_stage {
                     return None;
                 }
             }
@@ -428,6 +490,7 @@ pub(crate) fn heisenberg_start(
     x0: &[f64],
     goal: &[f64],
     t: f64,
+    min_stage: f64,
 ) -> Option<Vec<f64>> {
     let c = flow.chained()?;
     let dz = goal[0] * goal[1] - x0[0] * x0[1] - 2.0 * (goal[2] - x0[2]);
@@ -453,7 +516,7 @@ pub(crate) fn heisenberg_start(
     // from the last), the whole left to the caller's shooting.
     let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     for m in 4..goal.len() {
-        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol)?.0;
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage)?.0;
     }
     Some(p)
 }
@@ -521,7 +584,7 @@ mod tests {
             t in 0.5..2.0f64,
         ) {
             let f = flow(4);
-            let p = heisenberg_start(&f, &x0, &x1, t).unwrap();
+            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE).unwrap();
             prop_assert_eq!(p[3], 0.0);
             let z = f.endpoint(&x0, &p, t).unwrap();
             for l in 0..3 {
@@ -537,7 +600,7 @@ mod tests {
     fn the_tower_reaches_the_quotient_goal() {
         let f = flow(5);
         let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
-        let p = heisenberg_start(&f, &x0, &x1, 1.0).unwrap();
+        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE).unwrap();
         assert_eq!(p[4], 0.0);
         let z = f.endpoint(&x0, &p, 1.0).unwrap();
         for l in 0..4 {
