@@ -518,19 +518,24 @@ impl World {
         (best, which)
     }
 
-    /// Whether the disc of radius `r > 0` about `(x, y)` is inside the
-    /// bounds and clear of every obstacle (touching counts as a collision).
-    pub(super) fn disc_is_free(&self, x: f64, y: f64, r: f64) -> bool {
-        if self.bounds.clearance(&[(x, y)]) <= r {
-            return false;
-        }
-        let ball = Ball::new(r);
-        let pose = to_pose(&isometry(x, y, 0.0));
-        self.obstacles.iter().all(|o| {
-            let (oc, orad) = o.circle;
-            (x - oc[0]).hypot(y - oc[1]) > r + orad
-                || query::distance(&pose, &ball, &o.pose, o.shape()).is_ok_and(|d| d.distance > 0.0)
-        })
+    /// Whether the disc of radius `r > 0` about `(x, y)` is clear of
+    /// obstacle `k` (touching counts as a collision).
+    pub(super) fn disc_clear_of(&self, k: usize, x: f64, y: f64, r: f64) -> bool {
+        let o = &self.obstacles[k];
+        let (oc, orad) = o.circle;
+        (x - oc[0]).hypot(y - oc[1]) > r + orad
+            || query::distance(
+                &to_pose(&isometry(x, y, 0.0)),
+                &Ball::new(r),
+                &o.pose,
+                o.shape(),
+            )
+            .is_ok_and(|d| d.distance > 0.0)
+    }
+
+    /// The bounding circle of obstacle `k`: its centre and radius.
+    pub(super) fn bounding_circle(&self, k: usize) -> ([f64; 2], f64) {
+        self.obstacles[k].circle
     }
 
     /// Whether the footprint at `(x, y, theta)` intersects an obstacle or

@@ -11,7 +11,7 @@ use super::collision::World;
 use super::local::{Local, chained, reversed};
 use super::objective::{Objective, Side, Standstill, motions};
 use super::planner::Planner;
-use super::search::{Ctx, PlanStats};
+use super::search::{Ctx, PlanStats, root_path};
 
 /// The travel of a primitive that turns the wheels while driving (m, at
 /// its initial speed).
@@ -72,7 +72,16 @@ fn key(x: f64) -> u64 {
 }
 
 impl Distances {
-    fn new(world: &World, goal: [f64; 2], rho: f64) -> Distances {
+    /// The distances, or `None` when `out_of_time` says so while the grid
+    /// is built. Each obstacle marks the cells its bounding circle (grown
+    /// by the disc) covers, so that the work grows with the obstacles'
+    /// area, not with cells times obstacles.
+    fn new(
+        world: &World,
+        goal: [f64; 2],
+        rho: f64,
+        out_of_time: &dyn Fn() -> bool,
+    ) -> Option<Distances> {
         let b = *world.bounds();
         let (w, h) = (b.max[0] - b.min[0], b.max[1] - b.min[1]);
         let cell = DIST_CELL.max((w * h / DIST_MAX_CELLS as f64).sqrt());
@@ -82,12 +91,40 @@ impl Distances {
         ];
         let r = rho - cell * std::f64::consts::FRAC_1_SQRT_2;
         let centre = |i: usize, j: usize| (b.min[0] + i as f64 * cell, b.min[1] + j as f64 * cell);
-        let free: Vec<bool> = (0..n[0] * n[1])
+        let mut free: Vec<bool> = (0..n[0] * n[1])
             .map(|k| {
                 let (x, y) = centre(k % n[0], k / n[0]);
-                r <= 0.0 || world.disc_is_free(x, y, r)
+                r <= 0.0 || b.clearance(&[(x, y)]) > r
             })
             .collect();
+        if r > 0.0 {
+            // The cells (i, j) along one axis within `reach` of `c`.
+            let span = |c: f64, reach: f64, min: f64, n: usize| {
+                let lo = ((c - reach - min) / cell).floor().max(0.0);
+                let hi = ((c + reach - min) / cell).ceil().min((n - 1) as f64);
+                (lo as usize, hi as usize, lo <= hi)
+            };
+            for k in 0..world.obstacles().len() {
+                if k % 16 == 0 && out_of_time() {
+                    return None;
+                }
+                let (c, radius) = world.bounding_circle(k);
+                let (i0, i1, ok_i) = span(c[0], radius + r, b.min[0], n[0]);
+                let (j0, j1, ok_j) = span(c[1], radius + r, b.min[1], n[1]);
+                if !(ok_i && ok_j) {
+                    continue;
+                }
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        let m = j * n[0] + i;
+                        if free[m] {
+                            let (x, y) = centre(i, j);
+                            free[m] = world.disc_clear_of(k, x, y, r);
+                        }
+                    }
+                }
+            }
+        }
         let mut out = Distances {
             min: b.min,
             cell,
@@ -98,7 +135,12 @@ impl Distances {
         out.d[g] = 0.0;
         let mut heap = BinaryHeap::new();
         heap.push(Reverse((0, g)));
+        let mut pops = 0usize;
         while let Some(Reverse((dk, k))) = heap.pop() {
+            pops += 1;
+            if pops % 65_536 == 0 && out_of_time() {
+                return None;
+            }
             let dist = f64::from_bits(dk);
             if dist > out.d[k] {
                 continue;
@@ -129,7 +171,7 @@ impl Distances {
                 }
             }
         }
-        out
+        Some(out)
     }
 
     fn index(&self, x: f64, y: f64) -> usize {
@@ -426,7 +468,7 @@ impl Planner {
         };
         let geo = &sc.car;
         let rho = (0.5 * geo.width).min(geo.rear_overhang);
-        let dist = Distances::new(&self.world, [target[0], target[1]], rho);
+        let dist = Distances::new(&self.world, [target[0], target[1]], rho, out_of_time)?;
         let turning_radius = geo.wheelbase / sc.limits.phi_max.tan();
         let kin = Kinematic::new(
             [target[0], target[1], target[2]],
@@ -439,6 +481,7 @@ impl Planner {
                 .max(turning_radius * (x[2] - target[2]).abs())
                 .max(KIN_FILL * kin.at(x[0], x[1], x[2]))
         };
+        let ring = self.ring(&target, ctx, stats);
         let z0 = self.z(&root);
         if !h(&z0).is_finite() {
             return None;
@@ -490,7 +533,10 @@ impl Planner {
                 && (x[2] - target[2]).abs() < CONNECT_HEADING
             {
                 tries += 1;
-                if let Some(c) = self.connect(&x, &target, gear, Side::End, ctx, stats) {
+                if let Some(c) = self
+                    .connect(&x, &target, gear, Side::End, ctx, stats)
+                    .or_else(|| self.connect_ring(&x, gear, &ring, ctx, stats))
+                {
                     let total = Local::new(self.z(&x), &c).map_or(f64::INFINITY, |loc| {
                         let m = motions(&c);
                         let cusp = matches!((gear, super::objective::gear(&m, false)),
@@ -585,13 +631,7 @@ impl Planner {
             }
         }
         let (_, last, conn) = found?;
-        let mut chain = Vec::new();
-        let mut k = Some(last);
-        while let Some(i) = k {
-            chain.push(i);
-            k = nodes[i].parent;
-        }
-        chain.reverse();
+        let chain = root_path(last, |i| nodes[i].parent);
         let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| self.physical(&nodes[i].z)).collect();
         way[0] = root;
         way.push(target);

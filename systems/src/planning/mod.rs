@@ -17,6 +17,7 @@ mod collision;
 mod error;
 mod lattice;
 mod local;
+mod manoeuvre;
 mod objective;
 mod planner;
 mod scene;

@@ -344,6 +344,10 @@ impl Planner {
         } else if opts.lattice_expansions > 0 {
             // From the tighter end (see `lattice`).
             let from_goal = self.goal_is_tighter();
+            path = self.way_out(&ctx, &ob, from_goal, &mut stats);
+        }
+        if path.is_none() && opts.lattice_expansions > 0 {
+            let from_goal = self.goal_is_tighter();
             path = self.lattice(
                 &ctx,
                 &ob,
@@ -527,26 +531,18 @@ impl Planner {
         nb: usize,
         conn: Controls,
     ) -> (Vec<[f64; 4]>, Vec<Controls>) {
-        let mut chain = Vec::new();
-        let mut k = Some(na);
-        while let Some(i) = k {
-            chain.push(i);
-            k = trees[0][i].parent;
-        }
-        chain.reverse();
+        let chain = root_path(na, |i| trees[0][i].parent);
         let mut way: Vec<[f64; 4]> = chain.iter().map(|&i| trees[0][i].x).collect();
         let mut legs: Vec<Controls> = chain[1..]
             .iter()
             .map(|&i| trees[0][i].edge.clone().expect("non-root nodes have edges"))
             .collect();
         legs.push(conn);
-        let mut k = Some(nb);
-        while let Some(i) = k {
+        for i in root_path(nb, |i| trees[1][i].parent).into_iter().rev() {
             way.push(trees[1][i].x);
             if let Some(e) = &trees[1][i].edge {
                 legs.push(e.clone());
             }
-            k = trees[1][i].parent;
         }
         (way, legs)
     }
@@ -607,6 +603,9 @@ impl Planner {
         ctx: &Ctx,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
+        if let Some(c) = self.manoeuvre(a, b, before, after, ctx, stats) {
+            return Some(c);
+        }
         for wheels in [None, Some((0.0, 0.0))] {
             if wheels.is_some() && ctx.standstill == Standstill::Never {
                 break;
@@ -931,4 +930,17 @@ struct Node {
     /// Start tree: the gear the car arrives in; goal tree: the gear it
     /// leaves in ([`Side::End`] at the roots).
     side: Side,
+}
+
+/// The nodes from the root of a tree to node `last`, root first, by the
+/// `parent` of each node.
+pub(super) fn root_path(last: usize, parent: impl Fn(usize) -> Option<usize>) -> Vec<usize> {
+    let mut chain = Vec::new();
+    let mut k = Some(last);
+    while let Some(i) = k {
+        chain.push(i);
+        k = parent(i);
+    }
+    chain.reverse();
+    chain
 }

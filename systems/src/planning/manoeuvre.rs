@@ -1,0 +1,485 @@
+//! The driver's manoeuvre: a local path in one gear made of up to three
+//! turns at fixed steering levels, joined by swings of the steering at a
+//! bounded rate per metre, solved in closed form in the chained form.
+
+use crate::{ControlSegment, Controls};
+
+use super::local::{Local, chained};
+use super::objective::{Objective, Side, Standstill, motions};
+use super::planner::Planner;
+use super::search::{Ctx, PlanStats};
+
+/// The steering levels of the turns, relative to the limit.
+const LOCK_FILL: f64 = 0.97;
+/// The rate of a rolling swing, relative to the bound.
+const SWING_FILL: f64 = 0.75;
+/// The swing's rate when the rate is not bounded (rad/m).
+const FREE_RATE: f64 = 10.0;
+/// The way out is tried when the tighter end's clearance is below this (m).
+const TIGHT_END: f64 = 1.0;
+
+/// The chained state after `dx` of travel along `x` (signed) while `z2`
+/// moves linearly from `a` to `b` (`dz3/dz1 = z2`, `dz4/dz1 = z3`, exact).
+fn advance(z: [f64; 4], dx: f64, a: f64, b: f64) -> [f64; 4] {
+    [
+        z[0] + dx,
+        b,
+        z[2] + 0.5 * (a + b) * dx,
+        z[3] + z[2] * dx + (2.0 * a + b) * dx * dx / 6.0,
+    ]
+}
+
+/// A piece of a manoeuvre: travel along `x` (unsigned; `0` for a turn of
+/// the wheels at standstill) while `z2` goes from `a` to `b`.
+#[derive(Clone, Copy)]
+struct Piece {
+    travel: f64,
+    a: f64,
+    b: f64,
+}
+
+/// The pieces of the manoeuvres from `za` to `zb` in gear `sigma` at the
+/// hold levels `lv`: swing, hold, swing, hold, swing, hold, swing (the
+/// `swings` given), the holds non-negative. `z1` and `z3` are linear in the holds: `h1 + h2
+/// + h3 = d`, `l1 h1 + l2 h2 + l3 h3 = e`; with `h3 = t`, `h1` and `h2`
+/// follow (`l1 != l2`), and `z4` is quadratic in `t`, solved exactly.
+fn solve(
+    za: [f64; 4],
+    zb: [f64; 4],
+    sigma: f64,
+    lv: [f64; 3],
+    swings: [Piece; 4],
+) -> Vec<[Piece; 7]> {
+    let [l1, l2, l3] = lv;
+    let mut out = Vec::new();
+    if l1 == l2 {
+        return out;
+    }
+    let pieces = |h: [f64; 3]| {
+        let hold = |t: f64, z2: f64| Piece {
+            travel: t,
+            a: z2,
+            b: z2,
+        };
+        [
+            swings[0],
+            hold(h[0], l1),
+            swings[1],
+            hold(h[1], l2),
+            swings[2],
+            hold(h[2], l3),
+            swings[3],
+        ]
+    };
+    let end = |h: [f64; 3]| {
+        pieces(h)
+            .iter()
+            .fold(za, |z, p| advance(z, sigma * p.travel, p.a, p.b))
+    };
+    let z0 = end([0.0; 3]);
+    let d = (zb[0] - z0[0]) / sigma;
+    let e = (zb[2] - z0[2]) / sigma;
+    if d <= 0.0 {
+        return out;
+    }
+    let holds = |t: f64| {
+        let h1 = (e - l3 * t - l2 * (d - t)) / (l1 - l2);
+        [h1, d - t - h1, t]
+    };
+    let f = |t: f64| end(holds(t))[3] - zb[3];
+    let (f0, f1, f2) = (f(0.0), f(0.5 * d), f(d));
+    // f(t) = c0 + c1 t + c2 t^2 through the three values.
+    let c2 = 2.0 * (f2 - 2.0 * f1 + f0) / (d * d);
+    let c1 = (f2 - f0) / d - c2 * d;
+    let c0 = f0;
+    let mut roots = Vec::new();
+    if c2.abs() <= 1e-12 * (c1.abs() * d + c0.abs()) {
+        if c1 != 0.0 {
+            roots.push(-c0 / c1);
+        }
+    } else {
+        let disc = c1 * c1 - 4.0 * c2 * c0;
+        if disc >= 0.0 {
+            let q = -0.5 * (c1 + c1.signum() * disc.sqrt());
+            roots.push(q / c2);
+            if q != 0.0 {
+                roots.push(c0 / q);
+            }
+        }
+    }
+    let tol = 1e-9 * d.max(1.0);
+    for t in roots {
+        let h = holds(t);
+        if h.iter().all(|&x| x.is_finite() && x >= -tol) {
+            out.push(pieces(h.map(|x| x.max(0.0))));
+        }
+    }
+    out
+}
+
+impl Planner {
+    /// A certified local path from `a` to `b` in one gear, as a driver
+    /// steers (see [`Planner`], the final connection): the steering swings
+    /// to a level, holds it, swings to a second, holds it, swings to a
+    /// third, holds it and swings to `b`'s steering angle. The levels are
+    /// full lock either way or straight (`z2 = +-tan(0.97 phi_max) / l` or
+    /// `0`, within the limit at every heading); a swing moves `z2` at a
+    /// constant rate per metre along `x` (at 80 % of the rate bound at
+    /// `theta = 0`), or at standstill where the rule allows it (a gear
+    /// change before or after, an end of the path). With `z2` piecewise
+    /// linear in `z1` the chained form integrates in closed form (`z3` and
+    /// `z4` are its first and second integrals), so the three hold lengths
+    /// solve `z1`, `z3` (linear) and `z4` (quadratic) exactly; every
+    /// solution with non-negative holds is certified (collision, limits,
+    /// `|dphi/ds|`), the first that passes is returned.
+    pub(super) fn manoeuvre(
+        &self,
+        a: &[f64; 4],
+        b: &[f64; 4],
+        before: Side,
+        after: Side,
+        ctx: &Ctx,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
+        let l = self.scene.car.wheelbase;
+        let (za, zb) = (self.z(a), self.z(b));
+        let dx = zb[0] - za[0];
+        if dx.abs() < 1e-9 {
+            return None;
+        }
+        let sigma = dx.signum();
+        let gear = sigma as i8;
+        let stop = |s: Side| match s {
+            Side::End => true,
+            Side::Gear(g) => g != gear,
+            Side::Unknown => false,
+        };
+        let turn = |s: Side| match ctx.standstill {
+            Standstill::Anywhere => true,
+            Standstill::AtStops => stop(s),
+            Standstill::Never => false,
+        };
+        let (turn_first, turn_last) = (turn(before), turn(after));
+        let lock = (LOCK_FILL * self.scene.limits.phi_max).tan() / l;
+        // z2 per metre along x of a rolling swing: |dphi/ds| is about
+        // l |dz2/dz1| at small headings.
+        let rate = if ctx.rate.is_finite() {
+            ctx.rate
+        } else {
+            FREE_RATE
+        };
+        // |dphi/ds| is about l |dz2/dz1| / (1 + z3^2)^2 (certified
+        // exactly afterwards): the swing's rate at the smallest |z3| `m`.
+        let swing = |from: f64, to: f64, standstill: bool, m: f64| Piece {
+            travel: if standstill {
+                0.0
+            } else {
+                (to - from).abs() * l / (SWING_FILL * rate * (1.0 + m * m).powi(2))
+            },
+            a: from,
+            b: to,
+        };
+        // The smallest |z3| between two values (0 when they straddle 0).
+        let least = |p: f64, q: f64| {
+            if p * q <= 0.0 {
+                0.0
+            } else {
+                p.abs().min(q.abs())
+            }
+        };
+        let signs = [1.0, 0.0, -1.0];
+        for s1 in signs {
+            for s2 in signs {
+                for s3 in signs {
+                    if s1 == s2 || s2 == s3 {
+                        continue;
+                    }
+                    // The levels keep |phi| within the limit at the smallest
+                    // |theta| of each hold (`tan phi = l z2 / (1 +
+                    // z3^2)^(3/2)`): a fixed point from the ends' headings.
+                    let mut m = [least(za[2], zb[2]); 3];
+                    for _ in 0..4 {
+                        let lv = [s1, s2, s3]
+                            .iter()
+                            .zip(&m)
+                            .map(|(s, t)| s * lock * (1.0 + t * t).powf(1.5))
+                            .collect::<Vec<_>>();
+                        let swings = [
+                            swing(za[1], lv[0], turn_first, least(za[2], m[0])),
+                            swing(lv[0], lv[1], false, m[0].min(m[1])),
+                            swing(lv[1], lv[2], false, m[1].min(m[2])),
+                            swing(lv[2], zb[1], turn_last, least(m[2], zb[2])),
+                        ];
+                        let sols = solve(za, zb, sigma, [lv[0], lv[1], lv[2]], swings);
+                        let mut next = None;
+                        for pieces in sols {
+                            // The headings at the ends of the holds.
+                            let mut z = za;
+                            let mut mins = [0.0; 3];
+                            for (k, p) in pieces.iter().enumerate() {
+                                let z1 = advance(z, sigma * p.travel, p.a, p.b);
+                                if k % 2 == 1 {
+                                    mins[k / 2] = least(z[2], z1[2]);
+                                }
+                                z = z1;
+                            }
+                            if !mins.iter().zip(&m).all(|(a, b)| *a >= b - 1e-12) {
+                                next.get_or_insert(mins);
+                                continue;
+                            }
+                            if let Some(c) = self.certified_manoeuvre(
+                                &pieces, sigma, za, zb, before, after, ctx, stats,
+                            ) {
+                                return Some(c);
+                            }
+                        }
+                        match next {
+                            Some(n) => m = n,
+                            None => break,
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The controls of `pieces` when they end at `zb` and are certified.
+    #[allow(clippy::too_many_arguments)]
+    fn certified_manoeuvre(
+        &self,
+        pieces: &[Piece],
+        sigma: f64,
+        za: [f64; 4],
+        zb: [f64; 4],
+        before: Side,
+        after: Side,
+        ctx: &Ctx,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
+        let c = self.manoeuvre_controls(pieces, sigma)?;
+        let loc = Local::new(za, &c).ok()?;
+        let exact = loc.end().is_some_and(|z| {
+            z.iter()
+                .zip(&zb)
+                .all(|(p, q)| (p - q).abs() <= 1e-9 * (1.0 + q.abs()))
+        });
+        if !exact || !ctx.standstill.allows(&motions(&c), before, after) {
+            return None;
+        }
+        stats.local_paths += 1;
+        let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
+        stats.clearance_queries += ck.queries;
+        ck.complete.then_some(c)
+    }
+
+    /// The chained controls of the pieces at unit speed along `x` (`b1 =
+    /// sigma`; a piece without travel turns the wheels at standstill).
+    fn manoeuvre_controls(&self, pieces: &[Piece], sigma: f64) -> Option<Controls> {
+        let mut segs = Vec::new();
+        for p in pieces {
+            if p.travel > 1e-12 {
+                segs.push(ControlSegment::constant(
+                    p.travel,
+                    &[sigma, (p.b - p.a) / p.travel],
+                ));
+            } else if p.travel == 0.0 && p.b != p.a {
+                segs.push(ControlSegment::constant(1.0, &[0.0, p.b - p.a]));
+            }
+        }
+        chained(segs).ok()
+    }
+}
+
+/// The most full-lock moves of a way out.
+const MOVES: usize = 12;
+/// The longest of them (m along `x`), and the shortest kept.
+const MOVE_REACH: f64 = 6.0;
+const MOVE_MIN: f64 = 0.02;
+
+impl Planner {
+    /// The driver's way out of a tight place (see [`Planner`]): when the
+    /// tighter end has less than [`TIGHT_END`] of clearance, from it moves at full lock until blocked, the gear and the lock
+    /// changing at every stop (forwards at one lock, backwards at the
+    /// other, so that the heading turns the same way), the wheels turning
+    /// only at the stops; after each move the [`Planner::manoeuvre`] to the
+    /// other end is tried. Both locks and both first gears are tried; the
+    /// cheapest path found is returned (waypoints and legs, from the start;
+    /// a path found from the goal is reversed).
+    pub(super) fn way_out(
+        &self,
+        ctx: &Ctx,
+        objective: &Objective,
+        from_goal: bool,
+        stats: &mut PlanStats,
+    ) -> Option<(Vec<[f64; 4]>, Vec<Controls>)> {
+        if ctx.standstill == Standstill::Never || self.end_clearance >= TIGHT_END {
+            return None;
+        }
+        let sc = &self.scene;
+        let (root, target) = if from_goal {
+            (sc.goal, sc.start)
+        } else {
+            (sc.start, sc.goal)
+        };
+        let l = sc.car.wheelbase;
+        let lock = (LOCK_FILL * sc.limits.phi_max).tan() / l;
+        let ring = self.ring(&target, ctx, stats);
+        let mut best: Option<(f64, Vec<[f64; 4]>, Vec<Controls>)> = None;
+        for side in [1.0f64, -1.0] {
+            for first in [1.0f64, -1.0] {
+                let mut way = vec![root];
+                let mut legs: Vec<Controls> = Vec::new();
+                let mut before = Side::End;
+                for k in 0..=MOVES {
+                    let x = *way.last()?;
+                    if let Some(c) = self
+                        .manoeuvre(&x, &target, before, Side::End, ctx, stats)
+                        .or_else(|| self.connect_ring(&x, before, &ring, ctx, stats))
+                    {
+                        let mut all = legs.clone();
+                        all.push(c);
+                        let cost = super::local::concat(&all)
+                            .ok()
+                            .and_then(|c| {
+                                let loc = Local::new(self.z(&root), &c).ok()?;
+                                Some(self.quality(&loc, &c, objective).cost)
+                            })
+                            .unwrap_or(f64::INFINITY);
+                        if best.as_ref().is_none_or(|b| cost < b.0) {
+                            let mut w = way.clone();
+                            w.push(target);
+                            best = Some((cost, w, all));
+                        }
+                        break;
+                    }
+                    if k == MOVES {
+                        break;
+                    }
+                    let sigma = if k % 2 == 0 { first } else { -first };
+                    let z = self.z(&x);
+                    // The lock (z2) that keeps |phi| within the limit at
+                    // the smallest |theta| of the move.
+                    // z3' = b1 z2: the heading turns towards `side`.
+                    let t = if side * z[2] > 0.0 { z[2].abs() } else { 0.0 };
+                    let level = side * sigma * lock * (1.0 + t * t).powf(1.5);
+                    let mut segs = Vec::new();
+                    if level != z[1] {
+                        segs.push(ControlSegment::constant(1.0, &[0.0, level - z[1]]));
+                    }
+                    segs.push(ControlSegment::constant(MOVE_REACH, &[sigma, 0.0]));
+                    let Ok(c) = chained(segs) else {
+                        break;
+                    };
+                    let Ok(loc) = Local::new(z, &c) else {
+                        break;
+                    };
+                    stats.local_paths += 1;
+                    let ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
+                    stats.clearance_queries += ck.queries;
+                    let (seg, s, travel) = if ck.complete {
+                        (loc.segs.len(), 0.0, ck.travel)
+                    } else if ck.travel >= MOVE_REACH {
+                        (ck.seg, ck.s, ck.travel)
+                    } else {
+                        ck.good
+                    };
+                    if travel < MOVE_MIN {
+                        break;
+                    }
+                    let Some(c) = loc.prefix(seg, s) else {
+                        break;
+                    };
+                    let Some(z1) = Local::new(z, &c).ok().and_then(|loc| loc.end()) else {
+                        break;
+                    };
+                    way.push(self.physical(&z1));
+                    legs.push(c);
+                    before = Side::Gear(sigma as i8);
+                }
+            }
+        }
+        let (_, mut way, mut legs) = best?;
+        if from_goal {
+            way.reverse();
+            legs = legs
+                .iter()
+                .rev()
+                .map(super::local::reversed)
+                .collect::<Option<_>>()?;
+        }
+        Some((way, legs))
+    }
+}
+
+/// The travels (m along `x`) of the ring's poses from the target.
+const RING: [f64; 4] = [1.0, 2.0, 3.5, 5.0];
+
+/// A pose one move from the target, and the certified move from it to
+/// the target (its gear).
+pub(super) struct RingPose {
+    x: [f64; 4],
+    leg: Controls,
+    gear: i8,
+}
+
+impl Planner {
+    /// The target's ring: the poses from which the car reaches `target` by
+    /// one move with the steering held (`b2 = 0`), forwards or backwards,
+    /// [`RING`] along `x`, each move certified.
+    pub(super) fn ring(
+        &self,
+        target: &[f64; 4],
+        ctx: &Ctx,
+        stats: &mut PlanStats,
+    ) -> Vec<RingPose> {
+        let zt = self.z(target);
+        let mut out = Vec::new();
+        for sigma in [1.0f64, -1.0] {
+            for d in RING {
+                // From the target backwards in time: the move's reverse.
+                let Ok(back) = chained(vec![ControlSegment::constant(d, &[-sigma, 0.0])]) else {
+                    continue;
+                };
+                let Some(zr) = Local::new(zt, &back).ok().and_then(|l| l.end()) else {
+                    continue;
+                };
+                let Ok(leg) = chained(vec![ControlSegment::constant(d, &[sigma, 0.0])]) else {
+                    continue;
+                };
+                let Ok(loc) = Local::new(zr, &leg) else {
+                    continue;
+                };
+                stats.local_paths += 1;
+                let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
+                stats.clearance_queries += ck.queries;
+                if !ck.complete {
+                    break;
+                }
+                out.push(RingPose {
+                    x: self.physical(&zr),
+                    leg,
+                    gear: sigma as i8,
+                });
+            }
+        }
+        out
+    }
+
+    /// A certified local path from `x` (arrived at in `before`) to the
+    /// ring's target: the [`Planner::manoeuvre`] to a pose of the ring,
+    /// then its move.
+    pub(super) fn connect_ring(
+        &self,
+        x: &[f64; 4],
+        before: Side,
+        ring: &[RingPose],
+        ctx: &Ctx,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
+        ring.iter().find_map(|r| {
+            let c = self.manoeuvre(x, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
+            super::local::concat(&[c, r.leg.clone()]).ok()
+        })
+    }
+}
