@@ -483,3 +483,177 @@ impl Planner {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::Scene;
+
+    fn free() -> Planner {
+        Planner::new(
+            Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [0, 0, 0, 0], "goal": [5, 1, 0, 0],
+                    "bounds": {"min": [-50, -50], "max": [50, 50]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2}}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap()
+    }
+
+    fn ctx(standstill: Standstill) -> Ctx {
+        Ctx {
+            margin: 0.01,
+            rate: 2.0,
+            standstill,
+        }
+    }
+
+    /// A lane change of 3 m over 12 m is one manoeuvre (an S), the wheels
+    /// turning only while moving between its ends.
+    #[test]
+    fn a_lane_change_is_one_manoeuvre() {
+        let p = free();
+        let mut stats = PlanStats::default();
+        let (a, b) = ([0.0, 0.0, 0.0, 0.0], [12.0, 3.0, 0.0, 0.0]);
+        let c = p
+            .manoeuvre(
+                &a,
+                &b,
+                Side::Gear(1),
+                Side::Gear(1),
+                &ctx(Standstill::AtStops),
+                &mut stats,
+            )
+            .expect("an S in free space");
+        assert!(
+            motions(&c)
+                .iter()
+                .all(|m| *m == super::super::objective::Motion::Move(1))
+        );
+        let loc = Local::new(p.z(&a), &c).unwrap();
+        let end = p.physical(&loc.end().unwrap());
+        assert!(
+            end.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-9),
+            "{end:?}"
+        );
+        // Backwards is the same in reverse gear.
+        let c = p
+            .manoeuvre(
+                &b,
+                &a,
+                Side::End,
+                Side::End,
+                &ctx(Standstill::AtStops),
+                &mut stats,
+            )
+            .expect("backwards");
+        assert!(motions(&c).contains(&super::super::objective::Motion::Move(-1)));
+        // Sideways (no travel along x) is not a manoeuvre.
+        assert!(
+            p.manoeuvre(
+                &a,
+                &[0.0, 3.0, 0.0, 0.0],
+                Side::End,
+                Side::End,
+                &ctx(Standstill::AtStops),
+                &mut stats
+            )
+            .is_none()
+        );
+    }
+
+    /// Every ring pose reaches the target by its move.
+    #[test]
+    fn the_ring_moves_end_at_the_target() {
+        let p = free();
+        let target = [3.0, 1.0, 0.3, 0.2];
+        let ring = p.ring(
+            &target,
+            &ctx(Standstill::AtStops),
+            &mut PlanStats::default(),
+        );
+        assert_eq!(ring.len(), 2 * RING.len());
+        for r in &ring {
+            let end = p.physical(&Local::new(p.z(&r.x), &r.leg).unwrap().end().unwrap());
+            assert!(
+                end.iter().zip(&target).all(|(x, y)| (x - y).abs() < 1e-9),
+                "{end:?}"
+            );
+            assert_eq!(
+                super::super::objective::gear(&motions(&r.leg), true),
+                Some(r.gear)
+            );
+        }
+    }
+
+    /// Most pose pairs far enough apart along `x` are joined: of the
+    /// lateral offsets up to 2 m over 8 to 12 m with headings within 0.2 rad
+    /// of each other, all.
+    #[test]
+    fn far_apart_poses_are_joined() {
+        let p = free();
+        let mut stats = PlanStats::default();
+        let (mut tried, mut found) = (0, 0);
+        for x in [8.0, 10.0, 12.0] {
+            for y in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+                for t in [-0.2, 0.0, 0.2] {
+                    tried += 1;
+                    let c = p.manoeuvre(
+                        &[0.0, 0.0, 0.0, 0.0],
+                        &[x, y, t, 0.0],
+                        Side::End,
+                        Side::End,
+                        &ctx(Standstill::AtStops),
+                        &mut stats,
+                    );
+                    found += usize::from(c.is_some());
+                }
+            }
+        }
+        assert_eq!(found, tried);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// A manoeuvre found between random poses ends exactly at the
+        /// target, is certified with `|dphi/ds| <= 2 rad/m` and the limits,
+        /// moves in one gear and turns the wheels at standstill only where
+        /// the rule allows it.
+        #[test]
+        fn manoeuvres_are_exact_certified_and_keep_the_rules(
+            x in -12.0f64..12.0,
+            y in -4.0f64..4.0,
+            ta in -0.5f64..0.5,
+            tb in -0.5f64..0.5,
+            pa in -0.5f64..0.5,
+            pb in -0.5f64..0.5,
+            before in 0usize..3,
+            rule in 0usize..3,
+        ) {
+            let p = free();
+            let before = [Side::End, Side::Gear(1), Side::Gear(-1)][before];
+            let rule = [Standstill::Anywhere, Standstill::AtStops, Standstill::Never][rule];
+            let (a, b) = ([0.0, 0.0, ta, pa], [x, y, tb, pb]);
+            let mut stats = PlanStats::default();
+            if let Some(c) = p.manoeuvre(&a, &b, before, Side::Gear(1), &ctx(rule), &mut stats) {
+                let loc = Local::new(p.z(&a), &c).unwrap();
+                let end = p.physical(&loc.end().unwrap());
+                prop_assert!(end.iter().zip(&b).all(|(u, v)| (u - v).abs() < 1e-8), "{end:?}");
+                let ck = p.certify(&loc, 0.01, f64::INFINITY, 2.0);
+                prop_assert!(ck.complete && ck.max_rate <= 2.0);
+                let m = motions(&c);
+                prop_assert!(rule.allows(&m, before, Side::Gear(1)));
+                let gears: Vec<_> = m.iter().filter_map(|g| match g {
+                    super::super::objective::Motion::Move(g) => Some(*g),
+                    _ => None,
+                }).collect();
+                prop_assert!(gears.windows(2).all(|w| w[0] == w[1]));
+            }
+        }
+    }
+}
