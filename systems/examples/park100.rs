@@ -48,6 +48,9 @@ fn main() {
             let r = planner.plan(&opts, &mut |_| {}).unwrap();
             let el = t.elapsed().as_secs_f64();
             times.push(el);
+            if std::env::var("STATS").is_ok() {
+                println!("seed {seed} {el:.2}s {:?}", r.stats);
+            }
             if std::env::var("DUMP").is_ok() && seed == 0 {
                 if let Some(c) = &r.controls {
                     dump(&planner, c);

@@ -13,6 +13,8 @@ use super::search::{Ctx, PlanStats};
 const LOCK_FILL: f64 = 0.97;
 /// The rate of a rolling swing, relative to the bound.
 const SWING_FILL: f64 = 0.75;
+/// The farthest target of a manoeuvre (m): a local path, not a route.
+const REACH: f64 = 15.0;
 /// The swing's rate when the rate is not bounded (rad/m).
 const FREE_RATE: f64 = 10.0;
 /// The way out is tried when the tighter end's clearance is below this (m).
@@ -131,7 +133,8 @@ impl Planner {
     /// `z4` are its first and second integrals), so the three hold lengths
     /// solve `z1`, `z3` (linear) and `z4` (quadratic) exactly; every
     /// solution with non-negative holds is certified (collision, limits,
-    /// `|dphi/ds|`), the first that passes is returned.
+    /// `|dphi/ds|`), the first that passes is returned. Targets farther
+    /// than [`REACH`] are not tried.
     pub(super) fn manoeuvre(
         &self,
         a: &[f64; 4],
@@ -144,7 +147,7 @@ impl Planner {
         let l = self.scene.car.wheelbase;
         let (za, zb) = (self.z(a), self.z(b));
         let dx = zb[0] - za[0];
-        if dx.abs() < 1e-9 {
+        if dx.abs() < 1e-9 || (b[0] - a[0]).hypot(b[1] - a[1]) > REACH {
             return None;
         }
         let sigma = dx.signum();
@@ -418,9 +421,9 @@ const RING: [f64; 4] = [1.0, 2.0, 3.5, 5.0];
 /// A pose one move from the target, and the certified move from it to
 /// the target (its gear).
 pub(super) struct RingPose {
-    x: [f64; 4],
-    leg: Controls,
-    gear: i8,
+    pub(super) x: [f64; 4],
+    pub(super) leg: Controls,
+    pub(super) gear: i8,
 }
 
 impl Planner {

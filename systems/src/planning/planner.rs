@@ -51,11 +51,31 @@ use super::search::{PlanOptions, PlanResult};
 ///    1.6 rad, where the final connection is tried) within a fifteenth of
 ///    them: the target is out of its reach, and RRT-Connect's time is not
 ///    spent on it. Without a path, RRT-Connect runs.
+///    **The driver's manoeuvre** is the first connection tried between
+///    two poses (the final connection, RRT-Connect's and the
+///    improvement's): in one gear, the steering swings to a level (full
+///    lock either way or straight, `z2 = +-tan(0.97 phi_max) (1 +
+///    z3^2)^(3/2) / l` at the smallest `|theta|` of the turn), holds it,
+///    swings to a second and a third, and swings to the target's steering
+///    angle; a swing moves `z2` at a constant rate per metre along `x`
+///    (75 % of the rate bound) or at standstill where the rule allows it.
+///    With `z2` piecewise linear in `z1`, `z3` and `z4` are its first and
+///    second integrals: the three hold lengths solve `z1`, `z3` (linear)
+///    and `z4` (quadratic) in closed form, so the manoeuvre ends at the
+///    target exactly (to rounding). The final connection also aims at the
+///    target's **ring**: the poses one certified move with the steering
+///    held (1 to 5 m forwards or backwards) from the target, the move
+///    appended. Before the lattice, when the tighter end has less than
+///    1 m of clearance, the **way out** drives from it at full lock until
+///    blocked, the gear and the lock changing at every stop, trying the
+///    manoeuvre (and the ring) to the other end after each move; the
+///    cheapest of both locks and both first gears is the path.
 /// 1. **Sampling planner: RRT-Connect.** Two trees grow from the start and
 ///    from the goal. An iteration samples a collision-free state (uniform
 ///    in the bounds and limits, part of the time near the start or the
 ///    goal), *extends* one tree towards it and tries to *connect* the other
-///    tree to the new node; the trees swap roles every iteration. The random
+///    tree to the new node; the trees swap roles every iteration. The
+///    trees start with the rings of the start and of the goal. The random
 ///    numbers come from [`SeededRng`](crate::SeededRng), so a seed
 ///    reproduces a plan.
 /// 2. **Local planner: exact steering.** Between two states the controls are

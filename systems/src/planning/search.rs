@@ -360,6 +360,9 @@ impl Planner {
         if path.is_none() && out_of_time() {
             time_limit_hit = true;
         }
+        if path.is_none() {
+            self.seed_trees(&mut trees, &ctx, &mut stats);
+        }
         let every = opts.progress_every.max(1);
         let mut it = 0;
         while path.is_none() && !time_limit_hit && found.is_none() && it < opts.max_iterations {
@@ -876,6 +879,34 @@ impl Planner {
         result.max_theta = ck.max_theta;
         result.certified_steering_rate = ck.max_rate;
         Ok(true)
+    }
+}
+
+impl Planner {
+    /// Seeds the trees of RRT-Connect with the rings of the start and of
+    /// the goal ([`Planner::ring`]): the poses one certified move with the
+    /// steering held from them, children of the roots, so that the trees
+    /// start out of a tight place along the car's own heading.
+    fn seed_trees(&self, trees: &mut [Vec<Node>; 2], ctx: &Ctx, stats: &mut PlanStats) {
+        let sc = &self.scene;
+        for r in self.ring(&sc.goal, ctx, stats) {
+            trees[1].push(Node {
+                x: r.x,
+                parent: Some(0),
+                edge: Some(r.leg),
+                side: Side::Gear(r.gear),
+            });
+        }
+        for r in self.ring(&sc.start, ctx, stats) {
+            if let Some(e) = reversed(&r.leg) {
+                trees[0].push(Node {
+                    x: r.x,
+                    parent: Some(0),
+                    edge: Some(e),
+                    side: Side::Gear(-r.gear),
+                });
+            }
+        }
     }
 }
 
