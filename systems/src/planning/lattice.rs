@@ -649,13 +649,14 @@ impl Planner {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use proptest::prelude::*;
 
     use super::*;
     use crate::Scene;
 
-    fn free() -> Planner {
+    /// A planner of a free scene (for the unit tests of the planning).
+    pub(in super::super) fn free() -> Planner {
         Planner::new(
             Scene::from_json(
                 r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},

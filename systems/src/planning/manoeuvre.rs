@@ -491,21 +491,8 @@ impl Planner {
 mod tests {
     use proptest::prelude::*;
 
+    use super::super::lattice::tests::free;
     use super::*;
-    use crate::Scene;
-
-    fn free() -> Planner {
-        Planner::new(
-            Scene::from_json(
-                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
-                    "start": [0, 0, 0, 0], "goal": [5, 1, 0, 0],
-                    "bounds": {"min": [-50, -50], "max": [50, 50]},
-                    "limits": {"phi_max": 0.6, "theta_max": 1.2}}"#,
-            )
-            .unwrap(),
-        )
-        .unwrap()
-    }
 
     fn ctx(standstill: Standstill) -> Ctx {
         Ctx {

@@ -594,7 +594,8 @@ impl Planner {
     }
 
     /// A certified local path from `a` to `b` between the sides `before`
-    /// and `after`: the exact steering, or else the exact steering between
+    /// and `after`: the driver's manoeuvre ([`Planner::manoeuvre`]), else
+    /// the exact steering, or else the exact steering between
     /// the two poses with straight wheels (turned in place at both ends,
     /// where the standstill rule allows).
     pub(super) fn connect(
