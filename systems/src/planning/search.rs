@@ -350,6 +350,11 @@ impl Planner {
         } else if opts.lattice_expansions > 0 && self.vehicle.kind() == VehicleKind::Car {
             // From the tighter end (see `lattice`).
             let from_goal = self.goal_is_tighter();
+            path = self.way_out(&ctx, &ob, from_goal, &mut stats);
+        }
+        if path.is_none() && opts.lattice_expansions > 0 && self.vehicle.kind() == VehicleKind::Car
+        {
+            let from_goal = self.goal_is_tighter();
             path = self.lattice(
                 &ctx,
                 &ob,
@@ -361,6 +366,9 @@ impl Planner {
         }
         if path.is_none() && out_of_time() {
             time_limit_hit = true;
+        }
+        if path.is_none() {
+            self.seed_trees(&mut trees, &ctx, &mut stats);
         }
         let every = opts.progress_every.max(1);
         let mut it = 0;
@@ -534,26 +542,18 @@ impl Planner {
         nb: usize,
         conn: Controls,
     ) -> (Vec<VehicleState>, Vec<Controls>) {
-        let mut chain = Vec::new();
-        let mut k = Some(na);
-        while let Some(i) = k {
-            chain.push(i);
-            k = trees[0][i].parent;
-        }
-        chain.reverse();
+        let chain = root_path(na, |i| trees[0][i].parent);
         let mut way: Vec<VehicleState> = chain.iter().map(|&i| trees[0][i].x).collect();
         let mut legs: Vec<Controls> = chain[1..]
             .iter()
             .map(|&i| trees[0][i].edge.clone().expect("non-root nodes have edges"))
             .collect();
         legs.push(conn);
-        let mut k = Some(nb);
-        while let Some(i) = k {
+        for i in root_path(nb, |i| trees[1][i].parent).into_iter().rev() {
             way.push(trees[1][i].x);
             if let Some(e) = &trees[1][i].edge {
                 legs.push(e.clone());
             }
-            k = trees[1][i].parent;
         }
         (way, legs)
     }
@@ -607,7 +607,8 @@ impl Planner {
     }
 
     /// A certified local path from `a` to `b` between the sides `before`
-    /// and `after`: the exact steering, or else the exact steering between
+    /// and `after`: the driver's manoeuvre ([`Planner::manoeuvre`]), else
+    /// the exact steering, or else the exact steering between
     /// the two poses with straight wheels (turned in place at both ends,
     /// where the standstill rule allows).
     pub(super) fn connect(
@@ -619,6 +620,9 @@ impl Planner {
         ctx: &Ctx,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
+        if let Some(c) = self.manoeuvre(a, b, before, after, ctx, stats) {
+            return Some(c);
+        }
         for wheels in [None, Some((0.0, 0.0))] {
             if wheels.is_some() && ctx.standstill == Standstill::Never {
                 break;
@@ -892,6 +896,34 @@ impl Planner {
     }
 }
 
+impl Planner {
+    /// Seeds the trees of RRT-Connect with the rings of the start and of
+    /// the goal ([`Planner::ring`]): the poses one certified move with the
+    /// steering held from them, children of the roots, so that the trees
+    /// start out of a tight place along the car's own heading.
+    fn seed_trees(&self, trees: &mut [Vec<Node>; 2], ctx: &Ctx, stats: &mut PlanStats) {
+        let sc = &self.scene;
+        for r in self.ring(&sc.goal, ctx, stats) {
+            trees[1].push(Node {
+                x: r.x,
+                parent: Some(0),
+                edge: Some(r.leg),
+                side: Side::Gear(r.gear),
+            });
+        }
+        for r in self.ring(&sc.start, ctx, stats) {
+            if let Some(e) = reversed(&r.leg) {
+                trees[0].push(Node {
+                    x: r.x,
+                    parent: Some(0),
+                    edge: Some(e),
+                    side: Side::Gear(-r.gear),
+                });
+            }
+        }
+    }
+}
+
 /// The steering-rate bound of the local paths, relative to the bound
 /// the whole path is certified with.
 const RATE_SLACK: f64 = 0.999;
@@ -943,4 +975,17 @@ struct Node {
     /// Start tree: the gear the car arrives in; goal tree: the gear it
     /// leaves in ([`Side::End`] at the roots).
     side: Side,
+}
+
+/// The nodes from the root of a tree to node `last`, root first, by the
+/// `parent` of each node.
+pub(super) fn root_path(last: usize, parent: impl Fn(usize) -> Option<usize>) -> Vec<usize> {
+    let mut chain = Vec::new();
+    let mut k = Some(last);
+    while let Some(i) = k {
+        chain.push(i);
+        k = parent(i);
+    }
+    chain.reverse();
+    chain
 }
