@@ -351,10 +351,14 @@ mod numeric_arguments {
     use std::time::{Duration, Instant};
 
     /// Runs `lie`, killing it past 30 s (a hang is a failure, not a stuck
-    /// test): (exit status, stdout, stderr), or why it failed.
+    /// test): (exit status, stdout, stderr), or why it failed. The binary
+    /// is this build's, or the one `LIE_BIN` names (a copy that a long run
+    /// outside CI keeps while the tree is rebuilt).
     fn lie(args: &[&str]) -> Result<(i32, String, String), String> {
         use std::io::Read;
-        let mut child = Command::new(env!("CARGO_BIN_EXE_lie"))
+        let bin = std::env::var_os("LIE_BIN")
+            .unwrap_or_else(|| std::ffi::OsString::from(env!("CARGO_BIN_EXE_lie")));
+        let mut child = Command::new(bin)
             .args(args)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
