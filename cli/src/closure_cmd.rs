@@ -94,16 +94,17 @@ pub(crate) fn parse_params(params: &[String]) -> Result<Vec<(String, Rational)>,
 
 /// The algebra of a command-line argument: a built-in name or a spec's
 /// basis, or for a spec with a `[system]` and no basis the system's
-/// algebra ([`lie_systems::SpecSystem::algebra`]).
-pub(crate) fn algebra_of(arg: &str, params: &[String]) -> Result<LieAlgebra, CliError> {
+/// algebra ([`lie_systems::SpecSystem::algebra_with`], a bar when `show`).
+pub(crate) fn algebra_of(arg: &str, params: &[String], show: bool) -> Result<LieAlgebra, CliError> {
     let path = Path::new(arg);
     if !lie_core::catalogue::is_builtin_name(arg) && path.is_file() {
         let spec = Spec::from_file(path)?;
         if spec.algebra.is_none() && spec.system.is_some() {
-            return Ok(lie_systems::SpecSystem::algebra(
-                &spec,
-                &parse_params(params)?,
-            )?);
+            let params = parse_params(params)?;
+            let (progress, bar) = crate::interrupt::progress("closing brackets", show);
+            let g = lie_systems::SpecSystem::algebra_with(&spec, &params, &progress)?;
+            drop(bar);
+            return Ok(g);
         }
     }
     if !params.is_empty() {

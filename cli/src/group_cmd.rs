@@ -64,7 +64,7 @@ fn matrix(m: &[Vec<lie_core::Poly>]) -> Vec<Vec<String>> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params)?;
+    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params, !args.json)?;
     let coords = match (args.coords, &args.order) {
         (Kind::First, Some(_)) => {
             return Err(CliError::Usage(
@@ -80,6 +80,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     let (progress, bar) = crate::interrupt::progress("deriving group laws", !args.json);
     let group = ExactGroup::with_progress(&g, coords, &progress)?;
+    drop(bar);
+    group.check_dense_matrices()?;
+    let (progress, bar) = crate::interrupt::progress("deriving Ad, R and L", !args.json);
+    group.derive_matrices(&progress)?;
     drop(bar);
     let order: Vec<String> = group
         .coordinates()

@@ -58,7 +58,7 @@ fn strings(v: &[lie_core::Poly]) -> Vec<String> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params)?;
+    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params, !args.json)?;
     let coords = match args.coords {
         Kind::First => Coordinates::First,
         Kind::Second => Coordinates::second(g.dim()),
@@ -73,6 +73,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let q = r.quotient();
     let vars = |v: &[lie_core::Var]| v.iter().map(|x| x.name().to_string()).collect::<Vec<_>>();
     let (fy, fz) = q.factorisation();
+    let fields = q.action().fundamental_fields();
     let out = Output {
         algebra: g.name().to_string(),
         coords: coords.kind_name(),
@@ -84,10 +85,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .collect(),
         quotient_coordinates: vars(q.quotient_vars()),
         action: strings(q.action().formulas()),
-        fundamental_fields: q
-            .action()
-            .fundamental_fields()
+        // Component strings, n x k of them, only for the JSON.
+        fundamental_fields: fields
             .iter()
+            .filter(|_| args.json)
             .map(|f| f.component_strings())
             .collect(),
         quotient_system: strings(r.quotient_system()),
@@ -115,7 +116,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         s += &format!("  y{} -> {a}\n", k + 1);
     }
     s += "fundamental fields on G/H:\n";
-    for (a, f) in q.action().fundamental_fields().iter().enumerate() {
+    for (a, f) in fields.iter().enumerate() {
         s += &format!("  X^H_{} = {f}\n", a + 1);
     }
     s += "Lie system on G/H (y(0) = 0):\n";

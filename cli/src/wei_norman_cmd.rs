@@ -58,7 +58,7 @@ pub fn name_list(list: &[String]) -> Vec<&str> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params)?;
+    let g = crate::closure_cmd::algebra_of(&args.algebra, &args.params, !args.json)?;
     if !g.is_nilpotent() {
         return closed_form(args, &g);
     }

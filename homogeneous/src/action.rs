@@ -1,11 +1,12 @@
 //! Left actions `Phi: G x M -> M` and their fundamental vector fields.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
+use std::sync::OnceLock;
 
 use num_dual::{Dual64, DualNum};
 
 use lie_core::poly_map::substitute_all;
-use lie_core::{CompiledPolys, Poly, Var};
+use lie_core::{CompiledPolys, Expr, Monomial, Poly, Var};
 use lie_groups::ExactGroup;
 
 use crate::error::{Axiom, HomogeneousError};
@@ -168,6 +169,7 @@ pub(crate) fn eval_poly<D: DualNum<Primitive = f64>>(p: &Poly, vars: &[Var], val
 /// - [`act_f64`](Self::act_f64): `Phi(g, x)` in `f64`, through the compiled formulas
 /// - [`check_axioms`](Self::check_axioms): Checks `Phi(e, x) = x` and `Phi(g, Phi(h, x)) = Phi(g h, x)` exactly
 /// - [`fundamental_fields`](Self::fundamental_fields): The fundamental fields `X_a(x) = d/dt Phi(exp(-t a_a), x)|_(t=0)`, derived exactly: `X_a^i = -dPhi^i/dg_a` at `g = e`
+/// - [`fundamental_fields_sparse`](Self::fundamental_fields_sparse): The fundamental fields by their non-zero components `(i, X_a^i)`
 /// - [`check_bracket_relations`](Self::check_bracket_relations): Checks `[X_a, X_b] = X_[a_a, a_b] = sum_k c_ab^k X_k` exactly
 #[derive(Clone, Debug)]
 pub struct PolynomialAction {
@@ -175,7 +177,8 @@ pub struct PolynomialAction {
     state: Vec<Var>,
     group_vars: Vec<Var>,
     formulas: Vec<Poly>,
-    compiled: CompiledPolys,
+    /// The formulas compiled for `f64`, on first use.
+    compiled: OnceLock<CompiledPolys>,
 }
 
 impl PolynomialAction {
@@ -214,7 +217,9 @@ impl PolynomialAction {
             .map(|v| v.name())
             .collect::<Vec<_>>()
             .join(", ");
-        if let Some(v) = group_vars.iter().find(|v| state.contains(v)) {
+        let state_set: HashSet<Var> = state.iter().copied().collect();
+        let group_set: HashSet<Var> = group_vars.iter().copied().collect();
+        if let Some(v) = group_vars.iter().find(|v| state_set.contains(v)) {
             return Err(HomogeneousError::NameClash {
                 name: v.name().to_string(),
                 state: names,
@@ -224,7 +229,7 @@ impl PolynomialAction {
             if let Some(v) = f
                 .variables()
                 .into_iter()
-                .find(|v| !state.contains(v) && !group_vars.contains(v))
+                .find(|v| !state_set.contains(v) && !group_set.contains(v))
             {
                 return Err(HomogeneousError::UnknownName {
                     index: 0,
@@ -234,14 +239,12 @@ impl PolynomialAction {
                 });
             }
         }
-        let inputs: Vec<Var> = group_vars.iter().chain(state).copied().collect();
-        let compiled = CompiledPolys::new(&formulas, &inputs)?;
         let action = PolynomialAction {
             group,
             state: state.to_vec(),
             group_vars: group_vars.to_vec(),
             formulas,
-            compiled,
+            compiled: OnceLock::new(),
         };
         action.check_axioms()?;
         Ok(action)
@@ -307,7 +310,12 @@ impl PolynomialAction {
             });
         }
         let input: Vec<f64> = g.iter().chain(x).copied().collect();
-        Ok(self.compiled.eval(&input))
+        let compiled = self.compiled.get_or_init(|| {
+            let inputs: Vec<Var> = self.group_vars.iter().chain(&self.state).copied().collect();
+            CompiledPolys::new(&self.formulas, &inputs)
+                .expect("the formulas' variables were checked by PolynomialAction::new")
+        });
+        Ok(compiled.eval(&input))
     }
 
     /// Checks `Phi(e, x) = x` and `Phi(g, Phi(h, x)) = Phi(g h, x)` exactly.
@@ -318,9 +326,10 @@ impl PolynomialAction {
     /// and the non-zero difference.
     pub fn check_axioms(&self) -> Result<(), HomogeneousError> {
         let n = self.group_vars.len();
-        let zero = vec![Poly::zero(); n];
+        let at_identity: HashMap<Var, Poly> =
+            self.group_vars.iter().map(|&g| (g, Poly::zero())).collect();
         for (i, (f, &v)) in self.formulas.iter().zip(&self.state).enumerate() {
-            let at_e = substitute_all(std::slice::from_ref(f), &self.group_vars, &zero).remove(0);
+            let at_e = f.substitute(&at_identity);
             if at_e != Poly::var(v) {
                 return Err(HomogeneousError::ActionAxiom {
                     axiom: Axiom::Identity,
@@ -381,21 +390,74 @@ impl PolynomialAction {
     /// The fundamental fields `X_a(x) = d/dt Phi(exp(-t a_a), x)|_(t=0)`,
     /// derived exactly: `X_a^i = -dPhi^i/dg_a` at `g = e`.
     pub fn fundamental_fields(&self) -> Vec<VectorField> {
-        let zero = vec![Poly::zero(); self.group_vars.len()];
-        self.group_vars
+        let k = self.state.len();
+        let mut fields = Vec::with_capacity(self.group_vars.len());
+        for (a, sparse) in self.fundamental_fields_sparse().into_iter().enumerate() {
+            let mut c = vec![Expr::zero(); k];
+            for (i, p) in sparse {
+                c[i] = Expr::from_poly(p);
+            }
+            fields.push(if a == 0 {
+                VectorField::new(&self.state, c).expect("components are in the state variables")
+            } else {
+                VectorField::on_checked_state(&self.state, c)
+            });
+        }
+        fields
+    }
+
+    /// [`PolynomialAction::fundamental_fields`] by their non-zero
+    /// components: entry `a` lists the `(i, X_a^i)`, sorted by `i`. One
+    /// pass over the terms of the formulas (the terms of degree one in the
+    /// group coordinates), so it costs what they cost, where the fields
+    /// themselves hold `n k` components.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_homogeneous::Quotient;
+    /// use lie_groups::Coordinates;
+    /// use lie_core::{catalogue, Poly};
+    ///
+    /// let m = Quotient::new(&catalogue::rigid_body(), &[3], Coordinates::First).unwrap();
+    /// let x1 = &m.action().fundamental_fields_sparse()[0];
+    /// // X^H_1 = -d_y1 - y2/2 d_y3.
+    /// assert_eq!(x1, &vec![(0, Poly::parse("-1").unwrap()), (2, Poly::parse("-y2/2").unwrap())]);
+    /// ```
+    pub fn fundamental_fields_sparse(&self) -> Vec<Vec<(usize, Poly)>> {
+        // -dPhi^i/dg_a at g = e: minus the terms of Phi^i of degree one in
+        // the group coordinates, g_a, divided by g_a.
+        let position: HashMap<Var, usize> = self
+            .group_vars
             .iter()
-            .map(|&ga| {
-                let comps: Vec<Poly> = self
-                    .formulas
-                    .iter()
-                    .map(|f| {
-                        let d = -&f.derivative(ga);
-                        substitute_all(&[d], &self.group_vars, &zero).remove(0)
-                    })
-                    .collect();
-                VectorField::new(&self.state, comps).expect("components are in the state variables")
-            })
-            .collect()
+            .enumerate()
+            .map(|(a, &g)| (g, a))
+            .collect();
+        let mut comps: Vec<Vec<(usize, Poly)>> = vec![Vec::new(); self.group_vars.len()];
+        for (i, f) in self.formulas.iter().enumerate() {
+            for (m, c) in f.terms() {
+                let mut group_degree = 0;
+                let mut along = None;
+                for &(v, e) in m.pairs() {
+                    if let Some(&a) = position.get(&v) {
+                        group_degree += e;
+                        along = Some((a, v));
+                    }
+                }
+                if let (1, Some((a, v))) = (group_degree, along) {
+                    let rest = Monomial::from_pairs(m.pairs().iter().copied().filter(|p| p.0 != v));
+                    let col = &mut comps[a];
+                    if col.last().is_none_or(|e| e.0 != i) {
+                        col.push((i, Poly::zero()));
+                    }
+                    col.last_mut().expect("pushed").1.add_term(rest, -c);
+                }
+            }
+        }
+        for col in &mut comps {
+            col.retain(|(_, p)| !p.is_zero());
+        }
+        comps
     }
 
     /// Checks `[X_a, X_b] = X_[a_a, a_b] = sum_k c_ab^k X_k` exactly.

@@ -93,7 +93,11 @@ impl Quotient {
             });
         }
         g.check_subalgebra(&Subspace::coordinate(n, &sub))?;
-        let complement: Vec<usize> = (0..n).filter(|i| !sub.contains(i)).collect();
+        let mut in_h = vec![false; n];
+        for &i in &sub {
+            in_h[i] = true;
+        }
+        let complement: Vec<usize> = (0..n).filter(|&i| !in_h[i]).collect();
         let group = ExactGroup::new(g, coords)?;
         let y = Var::indexed("y", complement.len());
         let z = Var::indexed("z", sub.len());

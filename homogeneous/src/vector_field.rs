@@ -99,11 +99,8 @@ impl VectorField {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        if let Some((k, v)) = state
-            .iter()
-            .enumerate()
-            .find(|(k, v)| state[..*k].contains(v))
-        {
+        let mut seen = std::collections::HashSet::with_capacity(state.len());
+        if let Some((k, v)) = state.iter().enumerate().find(|(_, v)| !seen.insert(**v)) {
             return Err(HomogeneousError::RepeatedState {
                 name: v.name().to_string(),
                 position: k + 1,
@@ -118,8 +115,8 @@ impl VectorField {
                 state: names(),
             });
         }
-        for (k, c) in components.iter().enumerate() {
-            if let Some(v) = c.base_variables().into_iter().find(|v| !state.contains(v)) {
+        for (k, c) in components.iter().enumerate().filter(|(_, c)| !c.is_zero()) {
+            if let Some(v) = c.base_variables().into_iter().find(|v| !seen.contains(v)) {
                 return Err(HomogeneousError::UnknownName {
                     index: 1,
                     component: k + 1,
@@ -132,6 +129,17 @@ impl VectorField {
             state: state.to_vec(),
             components,
         })
+    }
+
+    /// The field with these components along a state already checked by
+    /// [`VectorField::new`] (distinct coordinates), each component in the
+    /// state variables: no check, so that `n` fields on one state cost
+    /// their components, not `n` checks of the state.
+    pub(crate) fn on_checked_state(state: &[Var], components: Vec<Expr>) -> VectorField {
+        VectorField {
+            state: state.to_vec(),
+            components,
+        }
     }
 
     /// Parses components in the expression syntax.

@@ -1,6 +1,6 @@
 //! The Baker–Campbell–Hausdorff series, derived in the free Lie algebra.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use lie_core::free_nilpotent::{LyndonBasis, NcPoly, nc_mul};
@@ -204,6 +204,10 @@ impl BchSeries {
 
 /// `sum_k coeff(k) ad_x^k v`, stopping when `ad_x^k v` vanishes or after
 /// `max_k` terms (exact for nilpotent `g` with `max_k` at least its step).
+///
+/// Computed on the non-zero entries ([`LieAlgebra::bracket_sparse`]), so
+/// it costs the structure constants it meets, plus `n` to write the
+/// result.
 pub fn ad_series<T: Coefficient>(
     g: &LieAlgebra,
     x: &[T],
@@ -212,23 +216,79 @@ pub fn ad_series<T: Coefficient>(
     max_k: usize,
 ) -> Vec<T> {
     let mut out = vec![T::zero(); g.dim()];
-    let mut term = v.to_vec();
+    for (i, c) in ad_series_sparse(g, &sparse(x), sparse(v), coeff, max_k) {
+        out[i] = c;
+    }
+    out
+}
+
+/// `exp(t ad a_i) v` for a sparse `v` (the non-zero `(j, v_j)`, sorted by
+/// `j`), the series cut after `max_k` terms (exact for nilpotent `g` with
+/// `max_k` at least its step): the result is sorted, without zeros. When no
+/// element of the support of `v` brackets with `a_i`, `v` is returned as
+/// it is, at the cost of one search per element.
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{catalogue, Rational};
+/// use lie_groups::exp_ad_sparse;
+///
+/// let h = catalogue::heisenberg();
+/// let q = |n: i64| Rational::from(n);
+/// // exp(2 ad a1) a2 = a2 + 2 a3; a3 is central.
+/// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(1, q(1))], 2), vec![(1, q(1)), (2, q(2))]);
+/// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(2, q(5))], 2), vec![(2, q(5))]);
+/// ```
+pub fn exp_ad_sparse<T: Coefficient>(
+    g: &LieAlgebra,
+    i: usize,
+    t: &T,
+    v: Vec<(usize, T)>,
+    max_k: usize,
+) -> Vec<(usize, T)> {
+    if v.iter().all(|(j, _)| g.bracket_entries(i, *j).is_empty()) {
+        return v;
+    }
+    ad_series_sparse(g, &[(i, t.clone())], v, inv_factorial, max_k)
+}
+
+/// The non-zero `(i, x_i)` of a dense vector.
+pub(crate) fn sparse<T: Coefficient>(x: &[T]) -> Vec<(usize, T)> {
+    x.iter()
+        .enumerate()
+        .filter(|(_, c)| !c.is_zero())
+        .map(|(i, c)| (i, c.clone()))
+        .collect()
+}
+
+/// [`ad_series`] on sparse vectors (the non-zero `(i, x_i)`, sorted by
+/// `i`): the result is sorted, without zeros.
+pub(crate) fn ad_series_sparse<T: Coefficient>(
+    g: &LieAlgebra,
+    x: &[(usize, T)],
+    v: Vec<(usize, T)>,
+    coeff: impl Fn(usize) -> Rational,
+    max_k: usize,
+) -> Vec<(usize, T)> {
+    let mut out: BTreeMap<usize, T> = BTreeMap::new();
+    let mut term = v;
     for k in 0..=max_k {
-        if term.iter().all(Coefficient::is_zero) {
+        if term.is_empty() {
             break;
         }
         let c = coeff(k);
         if !c.is_zero() {
             let cf = c.to_f64();
-            for (o, t) in out.iter_mut().zip(&term) {
-                o.add_scaled(&c, cf, t);
+            for (i, t) in &term {
+                out.entry(*i).or_insert_with(T::zero).add_scaled(&c, cf, t);
             }
         }
         if k < max_k {
-            term = g.bracket(x, &term);
+            term = g.bracket_sparse(x, &term);
         }
     }
-    out
+    out.into_iter().filter(|(_, c)| !c.is_zero()).collect()
 }
 
 /// `1 / k!` (the coefficients of `exp(ad x)`).

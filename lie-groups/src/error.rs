@@ -29,6 +29,22 @@ pub enum GroupError {
         /// The limit.
         limit: u64,
     },
+    /// The dense matrices of the exact laws (`Ad`, `R`, `L`: `3 n^2`
+    /// entries) were asked for past [`ExactGroup::MAX_DENSE_ENTRIES`](crate::ExactGroup::MAX_DENSE_ENTRIES),
+    /// refused before they are built.
+    #[error(
+        "the dense matrices Ad, R and L of {algebra} (dimension {dim}) have 3 n^2 = {entries} entries, over the limit of {limit}; read their non-zero entries instead (ExactGroup::adjoint_columns and the trivialised columns) or use a smaller algebra"
+    )]
+    DenseLimit {
+        /// The algebra's name.
+        algebra: String,
+        /// Its dimension.
+        dim: usize,
+        /// `3 n^2`.
+        entries: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// Exact polynomial laws were requested for a non-nilpotent algebra.
     #[error(
         "exact group laws need a nilpotent algebra, and {algebra} is not nilpotent; numeric laws are available through a matrix representation (lie_groups::MatrixRepresentation, lie_groups::NumericGroup)"

@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use lie_core::poly_map::{invert_near_identity, substitute_all};
 use lie_core::{CompiledPolys, Interrupted, LieAlgebra, Poly, Progress, Rational, Var};
 
-use crate::bch::{BchSeries, ad_series, inv_factorial};
+use crate::bch::{BchSeries, ad_series_sparse, exp_ad_sparse, inv_factorial};
 use crate::coordinates::{Coordinates, order_names};
 use crate::error::GroupError;
 use crate::law::{GroupLaw, check_dim};
@@ -96,10 +96,22 @@ pub struct ExactGroup {
     from_first: Vec<Poly>,
     compose: Vec<Poly>,
     inverse: Vec<Poly>,
-    adjoint: OnceLock<Vec<Vec<Poly>>>,
-    right: OnceLock<Vec<Vec<Poly>>>,
-    left: OnceLock<Vec<Vec<Poly>>>,
+    /// The sparse columns of `Ad`, `R` and `L` (derived on first use or
+    /// by [`ExactGroup::derive_matrices`]), then the dense matrices.
+    columns: [OnceLock<Vec<Column>>; 3],
+    dense: [OnceLock<Vec<Vec<Poly>>>; 3],
     compiled: Compiled,
+}
+
+/// A sparse column: the non-zero `(i, entry)`, sorted by `i`.
+type Column = Vec<(usize, Poly)>;
+
+/// Which matrix law: the index into [`ExactGroup`]'s cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Law {
+    Adjoint = 0,
+    Right = 1,
+    Left = 2,
 }
 
 /// The laws compiled for `f64`, each on first use.
@@ -120,8 +132,7 @@ fn poly_vector(vars: &[Var]) -> Vec<Poly> {
 
 impl ExactGroup {
     /// The largest [`ExactGroup::work_estimate`] derived: `5 * 10^7` term
-    /// operations (a few seconds: `chained:15`, step 14; an abelian
-    /// algebra of dimension 1700).
+    /// operations (a few seconds: `chained:15`, step 14).
     pub const MAX_WORK: u64 = 50_000_000;
 
     /// An estimate of the work of the exact laws of `g` in `coords`, before
@@ -137,11 +148,16 @@ impl ExactGroup {
     ///   in the first kind and `n` times in the second (the chart and the
     ///   product): `evals L(s) (nnz + n)`;
     /// - the matrices derived on first use (`Ad`, the two trivialised
-    ///   derivatives): `16 n^2` (an entry costs as much as about sixteen
-    ///   term operations).
+    ///   derivatives), by their non-zero entries: each column is a series
+    ///   of at most `s` sparse brackets, `16 (n + s nnz)` for each matrix
+    ///   (an entry costs as much as about sixteen term operations; at most
+    ///   `16 n^2`).
     ///
     /// It tracks the time: `chained:N` grows as `L(N - 1) 2^(N - 1)`
-    /// (about 3x per step), an abelian algebra as `n^2`. Past
+    /// (about 3x per step), an abelian algebra as `n`. The dense matrices
+    /// ([`ExactGroup::adjoint_law`], ...) cost `n^2` entries more, on
+    /// first use; their sparse columns ([`ExactGroup::adjoint_columns`],
+    /// ...) do not. Past
     /// [`ExactGroup::MAX_WORK`], [`ExactGroup::new`] refuses with
     /// [`GroupError::WorkLimit`].
     ///
@@ -174,7 +190,7 @@ impl ExactGroup {
             Coordinates::Second { .. } => n.max(1.0),
         };
         let eval = evals * lyndon * (nnz as f64 + n);
-        let matrices = 16.0 * n * n;
+        let matrices = 3.0 * 16.0 * (n + s as f64 * nnz as f64).min(n * n);
         // `as` saturates (and infinity becomes u64::MAX).
         (bch + eval + matrices) as u64
     }
@@ -308,9 +324,8 @@ impl ExactGroup {
             from_first,
             compose,
             inverse,
-            adjoint: OnceLock::new(),
-            right: OnceLock::new(),
-            left: OnceLock::new(),
+            columns: Default::default(),
+            dense: Default::default(),
             compiled: Compiled::default(),
         })
     }
@@ -369,96 +384,209 @@ impl ExactGroup {
         &self.from_first
     }
 
-    fn unit(&self, j: usize) -> Vec<Poly> {
-        let mut v = vec![Poly::zero(); self.dim()];
-        v[j] = Poly::one();
-        v
+    /// `exp(t ad a_i) v` on sparse vectors.
+    fn exp_ad_basis(&self, i: usize, t: &Poly, v: Column) -> Column {
+        exp_ad_sparse(&self.algebra, i, t, v, self.step)
     }
 
-    /// `exp(t ad a_i) v`.
-    fn exp_ad_basis(&self, i: usize, t: &Poly, v: &[Poly]) -> Vec<Poly> {
-        let mut e = vec![Poly::zero(); self.dim()];
-        e[i] = t.clone();
-        ad_series(&self.algebra, &e, v, inv_factorial, self.step)
+    /// Column `j` of a matrix law.
+    fn column(&self, law: Law, j: usize, xs: &[(usize, Poly)]) -> Column {
+        let g = &self.algebra;
+        let unit = vec![(j, Poly::one())];
+        match (&self.coords, law) {
+            (Coordinates::First, Law::Adjoint) => {
+                ad_series_sparse(g, xs, unit, inv_factorial, self.step)
+            }
+            (Coordinates::First, _) => {
+                let right = law == Law::Right;
+                let coeff = |k: usize| {
+                    let c = inv_factorial(k + 1);
+                    if !right && k % 2 == 1 { -c } else { c }
+                };
+                ad_series_sparse(g, xs, unit, coeff, self.step)
+            }
+            (Coordinates::Second { order }, Law::Adjoint) => {
+                let mut v = unit;
+                for &p in order.iter().rev() {
+                    v = self.exp_ad_basis(p, &Poly::var(self.x[p]), v);
+                }
+                v
+            }
+            (Coordinates::Second { order }, _) => {
+                let k = order.iter().position(|&p| p == j).expect("a permutation");
+                let mut v = unit;
+                if law == Law::Right {
+                    for &m in order[..k].iter().rev() {
+                        v = self.exp_ad_basis(m, &Poly::var(self.x[m]), v);
+                    }
+                } else {
+                    for &m in &order[k + 1..] {
+                        v = self.exp_ad_basis(m, &-&Poly::var(self.x[m]), v);
+                    }
+                }
+                v
+            }
+        }
     }
 
-    fn columns_to_matrix(&self, cols: Vec<Vec<Poly>>) -> Vec<Vec<Poly>> {
+    /// Derives the columns of the matrix laws not derived yet, telling
+    /// `progress` the columns done of `3 n`.
+    fn derive_columns(&self, laws: &[Law], progress: &Progress) -> Result<(), Interrupted> {
         let n = self.dim();
-        (0..n)
-            .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
-            .collect()
+        let xs: Vec<(usize, Poly)> = self.x.iter().map(|&v| Poly::var(v)).enumerate().collect();
+        let total = (laws.len() * n) as u64;
+        let mut done = 0u64;
+        for &law in laws {
+            let cell = &self.columns[law as usize];
+            if cell.get().is_some() {
+                done += n as u64;
+                continue;
+            }
+            let mut cols = Vec::with_capacity(n);
+            for j in 0..n {
+                progress.tick(done, total)?;
+                cols.push(self.column(law, j, &xs));
+                done += 1;
+            }
+            let _ = cell.set(cols);
+        }
+        progress.tick(done, total)
+    }
+
+    fn columns_of(&self, law: Law) -> &[Column] {
+        let cell = &self.columns[law as usize];
+        if cell.get().is_none() {
+            self.derive_columns(&[law], &Progress::new())
+                .expect("a handle that never cancels");
+        }
+        cell.get().expect("derived above")
+    }
+
+    fn dense_of(&self, law: Law) -> &[Vec<Poly>] {
+        self.dense[law as usize].get_or_init(|| {
+            let n = self.dim();
+            let mut m = vec![vec![Poly::zero(); n]; n];
+            for (j, col) in self.columns_of(law).iter().enumerate() {
+                for (i, p) in col {
+                    m[*i][j] = p.clone();
+                }
+            }
+            m
+        })
+    }
+
+    /// The most entries of the dense matrices [`ExactGroup::adjoint_law`],
+    /// [`ExactGroup::right_trivialized_law`] and
+    /// [`ExactGroup::left_trivialized_law`] together (`3 n^2`) that
+    /// [`ExactGroup::check_dense_matrices`] lets through: `10^7`, an
+    /// algebra of dimension 1825 (about a gigabyte once printed).
+    pub const MAX_DENSE_ENTRIES: u64 = 10_000_000;
+
+    /// Checks, before the dense matrices are asked for, that their `3 n^2`
+    /// entries are within [`ExactGroup::MAX_DENSE_ENTRIES`] (the sparse
+    /// columns, [`ExactGroup::adjoint_columns`], have no such limit).
+    ///
+    /// # Errors
+    ///
+    /// [`GroupError::DenseLimit`], naming the entries and the limit.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{catalogue, LieAlgebra};
+    /// use lie_groups::{Coordinates, ExactGroup, GroupError};
+    ///
+    /// let g = ExactGroup::new(&catalogue::heisenberg(), Coordinates::First).unwrap();
+    /// assert!(g.check_dense_matrices().is_ok());
+    /// let names: Vec<String> = (1..=1826).map(|i| format!("a{i}")).collect();
+    /// let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    /// let big = LieAlgebra::builder("big", &refs).build().unwrap();
+    /// let g = ExactGroup::new(&big, Coordinates::First).unwrap();
+    /// assert_eq!(g.adjoint_columns()[7].len(), 1);
+    /// let e = g.check_dense_matrices().unwrap_err();
+    /// assert!(matches!(e, GroupError::DenseLimit { entries: 10_002_828, .. }), "{e}");
+    /// ```
+    pub fn check_dense_matrices(&self) -> Result<(), GroupError> {
+        let n = self.dim() as u64;
+        let entries = n.saturating_mul(n).saturating_mul(3);
+        if entries > ExactGroup::MAX_DENSE_ENTRIES {
+            return Err(GroupError::DenseLimit {
+                algebra: self.algebra.name().to_string(),
+                dim: self.dim(),
+                entries,
+                limit: ExactGroup::MAX_DENSE_ENTRIES,
+            });
+        }
+        Ok(())
+    }
+
+    /// Derives now the matrix laws that are otherwise derived on first use
+    /// ([`ExactGroup::adjoint_law`] and the trivialised derivatives, in
+    /// their sparse columns), telling `progress` the columns done (of `3
+    /// n`) and stopping with [`GroupError::Interrupted`] once its cancel
+    /// flag is set; the laws read afterwards are the same. A law derived
+    /// before is not derived again.
+    ///
+    /// # Errors
+    ///
+    /// [`GroupError::Interrupted`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::{catalogue, Progress};
+    /// use lie_groups::{Coordinates, ExactGroup, GroupError};
+    ///
+    /// let g = ExactGroup::new(&catalogue::heisenberg(), Coordinates::First).unwrap();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// assert!(matches!(g.derive_matrices(&stop), Err(GroupError::Interrupted(_))));
+    /// g.derive_matrices(&Progress::new()).unwrap();
+    /// assert_eq!(g.adjoint_columns()[1].len(), 2); // Ad(x) a2 = a2 + x1 a3
+    /// ```
+    pub fn derive_matrices(&self, progress: &Progress) -> Result<(), GroupError> {
+        Ok(self.derive_columns(&[Law::Adjoint, Law::Right, Law::Left], progress)?)
     }
 
     /// The adjoint law `Ad(x)` as a polynomial matrix: entry `[i][j]` is
     /// the coefficient of `a_i` in `Ad(x) a_j` (derived once, on first
-    /// use).
+    /// use; `n^2` entries, most of them zero in a large group: see
+    /// [`ExactGroup::adjoint_columns`]).
     pub fn adjoint_law(&self) -> &[Vec<Poly>] {
-        self.adjoint.get_or_init(|| {
-            let n = self.dim();
-            let g = &self.algebra;
-            let xs = poly_vector(&self.x);
-            let cols = (0..n)
-                .map(|j| match &self.coords {
-                    Coordinates::First => {
-                        ad_series(g, &xs, &self.unit(j), inv_factorial, self.step)
-                    }
-                    Coordinates::Second { order } => {
-                        let mut v = self.unit(j);
-                        for &p in order.iter().rev() {
-                            v = self.exp_ad_basis(p, &xs[p], &v);
-                        }
-                        v
-                    }
-                })
-                .collect();
-            self.columns_to_matrix(cols)
-        })
+        self.dense_of(Law::Adjoint)
     }
 
     /// The right-trivialised derivative as a polynomial matrix: `g' g^-1 =
     /// sum_i (R(x) x')_i a_i`, entry `[i][j]` of `R`.
     pub fn right_trivialized_law(&self) -> &[Vec<Poly>] {
-        self.right.get_or_init(|| self.trivialized(true))
+        self.dense_of(Law::Right)
     }
 
     /// The left-trivialised derivative as a polynomial matrix: `g^-1 g' =
     /// sum_i (L(x) x')_i a_i`, entry `[i][j]` of `L`.
     pub fn left_trivialized_law(&self) -> &[Vec<Poly>] {
-        self.left.get_or_init(|| self.trivialized(false))
+        self.dense_of(Law::Left)
     }
 
-    fn trivialized(&self, right: bool) -> Vec<Vec<Poly>> {
-        let n = self.dim();
-        let g = &self.algebra;
-        let xs = poly_vector(&self.x);
-        let mut cols = vec![Vec::new(); n];
-        match &self.coords {
-            Coordinates::First => {
-                let coeff = |k: usize| {
-                    let c = inv_factorial(k + 1);
-                    if !right && k % 2 == 1 { -c } else { c }
-                };
-                for (j, col) in cols.iter_mut().enumerate() {
-                    *col = ad_series(g, &xs, &self.unit(j), coeff, self.step);
-                }
-            }
-            Coordinates::Second { order } => {
-                for (k, &p) in order.iter().enumerate() {
-                    let mut v = self.unit(p);
-                    if right {
-                        for &m in order[..k].iter().rev() {
-                            v = self.exp_ad_basis(m, &xs[m], &v);
-                        }
-                    } else {
-                        for &m in &order[k + 1..] {
-                            v = self.exp_ad_basis(m, &-&xs[m], &v);
-                        }
-                    }
-                    cols[p] = v;
-                }
-            }
-        }
-        self.columns_to_matrix(cols)
+    /// [`ExactGroup::adjoint_law`] by its non-zero entries: column `j` is
+    /// the list of `(i, Ad(x)_ij)`, sorted by `i`. It costs what the
+    /// non-zero entries cost (an abelian group of any dimension: `n`
+    /// entries), where the dense matrix costs `n^2`.
+    pub fn adjoint_columns(&self) -> &[Vec<(usize, Poly)>] {
+        self.columns_of(Law::Adjoint)
+    }
+
+    /// [`ExactGroup::right_trivialized_law`] by its non-zero entries, as
+    /// [`ExactGroup::adjoint_columns`].
+    pub fn right_trivialized_columns(&self) -> &[Vec<(usize, Poly)>] {
+        self.columns_of(Law::Right)
+    }
+
+    /// [`ExactGroup::left_trivialized_law`] by its non-zero entries, as
+    /// [`ExactGroup::adjoint_columns`].
+    pub fn left_trivialized_columns(&self) -> &[Vec<(usize, Poly)>] {
+        self.columns_of(Law::Left)
     }
 
     /// The composition law compiled for `f64` evaluation, inputs `x1..xn,

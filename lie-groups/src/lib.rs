@@ -9,12 +9,14 @@
 //! | get the exact polynomial laws of a nilpotent group (dynamic) | [`ExactGroup`] (limit: [`ExactGroup::work_estimate`] against [`ExactGroup::MAX_WORK`], [`GroupError::WorkLimit`]) |
 //! | derive them with progress reports and a cancel flag | [`ExactGroup::with_progress`] ([`lie_core::Progress`], [`GroupError::Interrupted`]) |
 //! | read those laws as polynomials | [`ExactGroup::compose_law`], [`ExactGroup::inverse_law`], [`ExactGroup::adjoint_law`], [`ExactGroup::right_trivialized_law`], [`ExactGroup::left_trivialized_law`], [`ExactGroup::to_first_kind`], [`ExactGroup::from_first_kind`] |
+//! | read the matrix laws by their non-zero entries (large groups), or check the dense ones' size first | [`ExactGroup::adjoint_columns`], [`ExactGroup::right_trivialized_columns`], [`ExactGroup::left_trivialized_columns`]; [`ExactGroup::check_dense_matrices`] against [`ExactGroup::MAX_DENSE_ENTRIES`] ([`GroupError::DenseLimit`]) |
+//! | derive the matrix laws with progress reports and a cancel flag | [`ExactGroup::derive_matrices`] |
 //! | evaluate the exact laws fast in `f64` | [`ExactGroup::compiled_compose`], [`ExactGroup::compile_in_x`] |
 //! | a numeric group of any algebra through matrices (dynamic) | [`MatrixRepresentation`] ([`builtin`](MatrixRepresentation::builtin), [`exact`](MatrixRepresentation::exact), [`numeric`](MatrixRepresentation::numeric)), then [`NumericGroup::new`] |
 //! | the matrix of a group element, or the coordinates of a matrix | [`NumericGroup::matrix`], [`NumericGroup::coordinates_of`] |
 //! | the matrix logarithm near the identity | [`log_matrix`] |
 //! | a typed group on `SVector<f64, N>` | the trait [`TypedLieGroup`], with [`TypedExactGroup<A, K>`](TypedExactGroup) (exact) and [`TypedNumericGroup<A, K>`](TypedNumericGroup) (numeric), `K` a [`Kind`]: [`FirstKind`] or [`SecondKind`] |
-//! | the Baker–Campbell–Hausdorff series, or `sum_k c_k ad_x^k v` | [`BchSeries`], [`ad_series`], [`inv_factorial`] |
+//! | the Baker–Campbell–Hausdorff series, or `sum_k c_k ad_x^k v` | [`BchSeries`], [`ad_series`], [`inv_factorial`]; `exp(t ad a_i) v` on sparse vectors: [`exp_ad_sparse`] |
 //! | handle an error | [`GroupError`], with the reasons [`OrderDefect`], [`RepresentationDefect`], [`LogFailure`], [`NewtonFailure`] |
 //! | check the group axioms for a group of my own (feature `testing`) | `testing` (the axiom suite and its proptest strategies) |
 //!
@@ -87,7 +89,7 @@ mod representation;
 pub mod testing;
 mod typed;
 
-pub use bch::{BchSeries, ad_series, inv_factorial};
+pub use bch::{BchSeries, ad_series, exp_ad_sparse, inv_factorial};
 pub use coordinates::Coordinates;
 pub use error::{GroupError, LogFailure, NewtonFailure, OrderDefect, RepresentationDefect};
 pub use exact::ExactGroup;

@@ -165,7 +165,8 @@ impl Classify for GroupError {
             | GroupError::NonPolynomialChart { .. }
             | GroupError::NoRepresentation { .. }
             | GroupError::SecondKindNotFound { .. }
-            | GroupError::WorkLimit { .. } => Kind::NoSolution,
+            | GroupError::WorkLimit { .. }
+            | GroupError::DenseLimit { .. } => Kind::NoSolution,
             GroupError::BadOrder { .. } | GroupError::BadRepresentation { .. } => Kind::Spec,
         }
     }

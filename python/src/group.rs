@@ -223,6 +223,7 @@ impl Group {
             Law::Exact(e) => e,
             Law::Numeric(_, why) => return Err(py_err(why.clone())),
         };
+        e.check_dense_matrices().map_err(py_err)?;
         let d = PyDict::new(py);
         d.set_item("algebra", self.g.name())?;
         d.set_item("coords", self.coords())?;

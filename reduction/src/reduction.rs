@@ -152,93 +152,89 @@ impl Reduction {
         let n = g.dim();
         check_inputs(g, &inputs)?;
         let quotient = Quotient::new(g, subgroup, coords)?;
-        let group = quotient.action().group().clone();
+        let group = quotient.action().group();
         let b = Var::indexed("b", n);
-        let y = quotient.quotient_vars().to_vec();
-        let z = quotient.subgroup_vars().to_vec();
-        let x = group.x_vars().to_vec();
-        // y' = sum_a b_a X^H_a(y).
-        let fields = quotient.action().fundamental_fields();
-        let mut quotient_system = vec![Poly::zero(); y.len()];
-        for &a in &inputs {
-            for (q, c) in quotient_system.iter_mut().zip(&fields[a].polynomials()?) {
-                *q = &*q + &(&Poly::var(b[a]) * c);
-            }
-        }
-        // g1' g1^-1 = R(y~) y~', y~' the quotient system placed.
-        let section = quotient.section();
-        let mut ydot_placed = vec![Poly::zero(); n];
-        for (k, &i) in quotient.complement().iter().enumerate() {
-            ydot_placed[i] = quotient_system[k].clone();
-        }
-        let r_at_section: Vec<Vec<Poly>> = group
-            .right_trivialized_law()
-            .iter()
-            .map(|row| substitute_all(row, &x, &section))
-            .collect();
-        let mut w: Vec<Poly> = (0..n)
-            .map(|i| {
-                let mut s = if inputs.contains(&i) {
-                    Poly::var(b[i])
-                } else {
-                    Poly::zero()
-                };
-                for (j, yd) in ydot_placed.iter().enumerate() {
-                    if !yd.is_zero() && !r_at_section[i][j].is_zero() {
-                        s = &s + &(&r_at_section[i][j] * yd);
-                    }
-                }
-                s
-            })
-            .collect();
-        // -Ad(g1^-1) W.
-        let g1_inv = substitute_all(group.inverse_law(), &x, &section);
-        let ad_inv: Vec<Vec<Poly>> = group
-            .adjoint_law()
-            .iter()
-            .map(|row| substitute_all(row, &x, &g1_inv))
-            .collect();
-        let v: Vec<Poly> = (0..n)
-            .map(|i| {
-                let mut s = Poly::zero();
-                for (j, wj) in w.iter().enumerate() {
-                    if !wj.is_zero() && !ad_inv[i][j].is_zero() {
-                        s = &s - &(&ad_inv[i][j] * wj);
-                    }
-                }
-                s
-            })
-            .collect();
-        w.clear();
-        for i in 0..n {
-            if !quotient.subgroup().contains(&i) && !v[i].is_zero() {
-                return Err(ReductionError::NotInSubalgebra {
-                    component: g.basis()[i].clone(),
-                    value: v[i].to_string(),
-                });
-            }
-        }
-        // R_H(z) z' = v_h, R_H the h-block of R at h(z).
-        let hz = quotient.subgroup_element();
-        let sub = quotient.subgroup().to_vec();
-        let r_at_h: Vec<Vec<Poly>> = sub
-            .iter()
-            .map(|&i| {
-                sub.iter()
-                    .map(|&j| {
-                        substitute_all(&[group.right_trivialized_law()[i][j].clone()], &x, &hz)
-                            .remove(0)
-                    })
-                    .collect()
-            })
-            .collect();
-        let rhs: Vec<Poly> = sub.iter().map(|&i| v[i].clone()).collect();
-        let sub_order: Vec<usize> = {
-            let full = group.coordinates().order(n);
-            full.iter()
-                .filter_map(|i| sub.iter().position(|j| j == i))
-                .collect()
+        let x = group.x_vars();
+        // Every step below runs over the non-zero entries of the laws'
+        // sparse columns, with each substitution's map built once.
+        let at = |values: &[Poly]| -> HashMap<Var, Poly> {
+            x.iter().copied().zip(values.iter().cloned()).collect()
         };
+        // y' = sum_a b_a X^H_a(y).
+        let fields = quotient.action().fundamental_fields_sparse();
+        let mut quotient_system = vec![Poly::zero(); quotient.complement().len()];
+        for &a in &inputs {
+            for (i, c) in &fields[a] {
+                quotient_system[*i] = &quotient_system[*i] + &(&Poly::var(b[a]) * c);
+            }
+        }
+        drop(fields);
+        // W = b + g1' g1^-1, g1' g1^-1 = R(y~) y~' with y~' the quotient
+        // system placed on the complement.
+        let section = at(&quotient.section());
+        let right = group.right_trivialized_columns();
+        let mut w = vec![Poly::zero(); n];
+        for &i in &inputs {
+            w[i] = Poly::var(b[i]);
+        }
+        for (k, &j) in quotient.complement().iter().enumerate() {
+            let yd = &quotient_system[k];
+            if yd.is_zero() {
+                continue;
+            }
+            for (i, r) in &right[j] {
+                w[*i] = &w[*i] + &(&r.substitute(&section) * yd);
+            }
+        }
+        // V = -Ad(g1^-1) W.
+        let g1_inv = at(&substitute_all(group.inverse_law(), x, &quotient.section()));
+        let adjoint = group.adjoint_columns();
+        let mut v = vec![Poly::zero(); n];
+        for (j, wj) in w.iter().enumerate() {
+            if wj.is_zero() {
+                continue;
+            }
+            for (i, a) in &adjoint[j] {
+                v[*i] = &v[*i] - &(&a.substitute(&g1_inv) * wj);
+            }
+        }
+        drop(w);
+        let mut in_h = vec![false; n];
+        for &i in quotient.subgroup() {
+            in_h[i] = true;
+        }
+        if let Some(i) = (0..n).find(|&i| !in_h[i] && !v[i].is_zero()) {
+            return Err(ReductionError::NotInSubalgebra {
+                component: g.basis()[i].clone(),
+                value: v[i].to_string(),
+            });
+        }
+        // R_H(z) z' = v_h, R_H the h-block of R at h(z), by sparse rows.
+        let hz = at(&quotient.subgroup_element());
+        let sub = quotient.subgroup();
+        let mut place = vec![usize::MAX; n];
+        for (p, &i) in sub.iter().enumerate() {
+            place[i] = p;
+        }
+        let mut r_at_h: Vec<Vec<(usize, Poly)>> = vec![Vec::new(); sub.len()];
+        for (q, &j) in sub.iter().enumerate() {
+            for (i, r) in &right[j] {
+                if in_h[*i] {
+                    let e = r.substitute(&hz);
+                    if !e.is_zero() {
+                        r_at_h[place[*i]].push((q, e));
+                    }
+                }
+            }
+        }
+        let rhs: Vec<Poly> = sub.iter().map(|&i| v[i].clone()).collect();
+        let sub_order: Vec<usize> = group
+            .coordinates()
+            .order(n)
+            .iter()
+            .filter(|&&i| in_h[i])
+            .map(|&i| place[i])
+            .collect();
         let subgroup_system = solve_unipotent(&r_at_h, &sub_order, &rhs).ok_or_else(|| {
             ReductionError::NotPolynomial {
                 algebra: g.name().to_string(),
@@ -250,7 +246,6 @@ impl Reduction {
                 hint: " (the reduced system on H)".into(),
             }
         })?;
-        let _ = z;
         Ok(Reduction {
             quotient,
             inputs,

@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use lie_core::{LieAlgebra, Poly, Progress, Var};
-use lie_groups::{ad_series, inv_factorial};
+use lie_groups::exp_ad_sparse;
 
 use crate::builder::WeiNormanBuilder;
 use crate::error::ReductionError;
@@ -93,11 +93,12 @@ pub(crate) fn check_inputs(g: &LieAlgebra, inputs: &[usize]) -> Result<(), Reduc
         basis: g.basis().join(","),
         reason,
     };
-    for (k, &i) in inputs.iter().enumerate() {
+    let mut seen = vec![false; g.dim()];
+    for &i in inputs {
         if i >= g.dim() {
             return Err(bad(format!("index {i} is out of range")));
         }
-        if inputs[..k].contains(&i) {
+        if std::mem::replace(&mut seen[i], true) {
             return Err(bad(format!("{} appears twice", g.basis()[i])));
         }
     }
@@ -206,21 +207,25 @@ impl WeiNorman {
         let v = Var::indexed("v", n);
         let b = Var::indexed("b", n);
         // Column order[k] of M: exp(-v_(o1) ad a_(o1)) ... exp(-v_(o(k-1)) ad a_(o(k-1))) a_(ok).
-        let mut cols: Vec<Vec<Poly>> = vec![Vec::new(); n];
+        // On sparse columns: a factor whose element brackets with nothing
+        // in the column costs one search per entry.
+        let mut rows: Vec<Vec<(usize, Poly)>> = vec![Vec::new(); n];
         for (k, &p) in order.iter().enumerate() {
-            let mut col = vec![Poly::zero(); n];
-            col[p] = Poly::one();
+            let mut col = vec![(p, Poly::one())];
             for &q in order[..k].iter().rev() {
-                let mut e = vec![Poly::zero(); n];
-                e[q] = -&Poly::var(v[q]);
-                col = ad_series(g, &e, &col, inv_factorial, step);
+                col = exp_ad_sparse(g, q, &-&Poly::var(v[q]), col, step);
             }
-            cols[p] = col;
+            for (i, c) in col {
+                rows[i].push((p, c));
+            }
             progress.tick(k as u64 + 1, n as u64)?;
         }
-        let matrix: Vec<Vec<Poly>> = (0..n)
-            .map(|i| (0..n).map(|j| cols[j][i].clone()).collect())
-            .collect();
+        let mut matrix: Vec<Vec<Poly>> = vec![vec![Poly::zero(); n]; n];
+        for (i, row) in rows.iter().enumerate() {
+            for (j, c) in row {
+                matrix[i][*j] = c.clone();
+            }
+        }
         let mut rhs = vec![Poly::zero(); n];
         for &i in &inputs {
             rhs[i] = Poly::var(b[i]);
@@ -229,7 +234,7 @@ impl WeiNorman {
             .malcev_order()
             .map(|o| format!(" (an adapted order that works: [{}])", names(g, &o)))
             .unwrap_or_default();
-        let equations = solve_unipotent(&matrix, &order, &rhs).ok_or_else(|| not_poly(hint))?;
+        let equations = solve_unipotent(&rows, &order, &rhs).ok_or_else(|| not_poly(hint))?;
         Ok(WeiNorman {
             algebra: g.clone(),
             order,
@@ -319,23 +324,40 @@ impl WeiNorman {
     }
 }
 
-/// Solves `M w = rhs` for a polynomial `M` that is unitriangular in the
-/// given order (forward substitution), or whose `M - I` is nilpotent
-/// (finite Neumann series); `None` otherwise.
-pub(crate) fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) -> Option<Vec<Poly>> {
+/// Solves `M w = rhs` for a polynomial `M` (sparse rows) that is
+/// unitriangular in the given order (forward substitution), or whose `M -
+/// I` is nilpotent (finite Neumann series); `None` otherwise. It costs the
+/// non-zero entries of `M`.
+pub(crate) fn solve_unipotent(
+    m: &[Vec<(usize, Poly)>],
+    order: &[usize],
+    rhs: &[Poly],
+) -> Option<Vec<Poly>> {
     let n = rhs.len();
-    let unitriangular = order
-        .iter()
-        .enumerate()
-        .all(|(k, &p)| m[p][p] == Poly::one() && order[k + 1..].iter().all(|&q| m[p][q].is_zero()));
+    let mut position = vec![usize::MAX; n];
+    for (k, &p) in order.iter().enumerate() {
+        position[p] = k;
+    }
+    let unitriangular = order.iter().all(|&p| {
+        let mut diagonal = false;
+        let ok = m[p].iter().all(|(q, c)| {
+            if *q == p {
+                diagonal = *c == Poly::one();
+                diagonal
+            } else {
+                position[*q] < position[p]
+            }
+        });
+        ok && diagonal
+    });
     if unitriangular {
         // Row p (position k): w_p = rhs_p - sum_(q before p) M[p][q] w_q.
         let mut w = vec![Poly::zero(); n];
-        for (k, &p) in order.iter().enumerate() {
+        for &p in order {
             let mut s = rhs[p].clone();
-            for &q in &order[..k] {
-                if !m[p][q].is_zero() && !w[q].is_zero() {
-                    s = &s - &(&m[p][q] * &w[q]);
+            for (q, c) in &m[p] {
+                if *q != p && !w[*q].is_zero() {
+                    s = &s - &(c * &w[*q]);
                 }
             }
             w[p] = s;
@@ -349,15 +371,20 @@ pub(crate) fn solve_unipotent(m: &[Vec<Poly>], order: &[usize], rhs: &[Poly]) ->
         let next: Vec<Poly> = (0..n)
             .map(|i| {
                 let mut s = Poly::zero();
-                for j in 0..n {
-                    let nij = if i == j {
-                        &m[i][j] - &Poly::one()
+                let mut diagonal = false;
+                for (j, c) in &m[i] {
+                    let nij = if i == *j {
+                        diagonal = true;
+                        c - &Poly::one()
                     } else {
-                        m[i][j].clone()
+                        c.clone()
                     };
-                    if !nij.is_zero() && !term[j].is_zero() {
-                        s = &s - &(&nij * &term[j]);
+                    if !nij.is_zero() && !term[*j].is_zero() {
+                        s = &s - &(&nij * &term[*j]);
                     }
+                }
+                if !diagonal && !term[i].is_zero() {
+                    s = &s + &term[i];
                 }
                 s
             })

@@ -9,7 +9,7 @@
 //! | I want to … | start at … |
 //! |---|---|
 //! | pick a system by its command-line name | [`system_by_name`] |
-//! | a system from a name or a spec file, with `--param` values | [`resolve_system`], [`SpecSystem`] ([`SpecSystem::algebra`], [`SpecSystem::feedback_matrix`]) |
+//! | a system from a name or a spec file, with `--param` values | [`resolve_system`], [`SpecSystem`] ([`SpecSystem::algebra`], with progress and Ctrl-C [`SpecSystem::algebra_with`], [`SpecSystem::feedback_matrix`]) |
 //! | use the Brockett integrator | [`Brockett`] |
 //! | use the planar rigid body with two oscillators (`R^2 x S^1`) | [`RigidBody`] |
 //! | use the kinematic car, its feedback and chained coordinates | [`KinematicCar`], [`CarGeometry`], [`chained_coordinates`], [`new_input_fields`] |

@@ -29,20 +29,23 @@
 //! ```
 
 use crate::LieAlgebra;
-use crate::Subspace;
 
 impl LieAlgebra {
     /// An adapted ordering of the basis (as basis indices, in product
     /// order), or `None` if there is none (see the module docs).
     pub fn malcev_order(&self) -> Option<Vec<usize>> {
+        // On the non-zero structure constants: `[g, a_e]` lies in the span
+        // of the tail when every bracket in row `e` does.
         let n = self.dim();
+        let mut in_tail = vec![false; n];
         let mut tail: Vec<usize> = Vec::new();
         while tail.len() < n {
-            let span = Subspace::coordinate(n, &tail);
-            let next = (0..n)
-                .rev()
-                .filter(|e| !tail.contains(e))
-                .find(|&e| (0..n).all(|j| span.contains(&self.bracket_basis(j, e))))?;
+            let next = (0..n).rev().filter(|&e| !in_tail[e]).find(|&e| {
+                self.row(e)
+                    .iter()
+                    .all(|(_, entries)| entries.iter().all(|(k, _, _)| in_tail[*k]))
+            })?;
+            in_tail[next] = true;
             tail.push(next);
         }
         tail.reverse();
@@ -56,9 +59,17 @@ impl LieAlgebra {
         if order.len() != n {
             return false;
         }
-        (0..n).all(|k| {
-            let span = Subspace::coordinate(n, &order[k + 1..]);
-            (0..n).all(|j| span.contains(&self.bracket_basis(j, order[k])))
+        let mut position = vec![usize::MAX; n];
+        for (k, &e) in order.iter().enumerate() {
+            match position.get_mut(e) {
+                Some(p) if *p == usize::MAX => *p = k,
+                _ => return false,
+            }
+        }
+        order.iter().enumerate().all(|(k, &e)| {
+            self.row(e)
+                .iter()
+                .all(|(_, entries)| entries.iter().all(|(m, _, _)| position[*m] > k))
         })
     }
 }

@@ -567,6 +567,55 @@ impl LieAlgebra {
         out
     }
 
+    /// The bracket `[x, y]` of sparse coefficient vectors: each a list of
+    /// the non-zero `(i, x_i)`, `x` sorted by `i` (it is searched); the
+    /// result is sorted by index, without zeros.
+    ///
+    /// It costs the structure constants `c_ji^k` with `j` in the support of
+    /// `y` (each a search in `x`), not the dimension: in an abelian algebra
+    /// any bracket is free. Indices must be below [`LieAlgebra::dim`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{catalogue, Rational};
+    ///
+    /// let h = catalogue::heisenberg();
+    /// let q = |n: i64| Rational::from(n);
+    /// // [2 a1 + a3, 3 a2] = 6 a3.
+    /// let z = h.bracket_sparse(&[(0, q(2)), (2, q(1))], &[(1, q(3))]);
+    /// assert_eq!(z, vec![(2, q(6))]);
+    /// assert_eq!(z, vec![(2, h.bracket(&[q(2), q(0), q(1)], &[q(0), q(3), q(0)])[2].clone())]);
+    /// ```
+    pub fn bracket_sparse<T: Coefficient>(
+        &self,
+        x: &[(usize, T)],
+        y: &[(usize, T)],
+    ) -> Vec<(usize, T)> {
+        let mut out: std::collections::BTreeMap<usize, T> = std::collections::BTreeMap::new();
+        for (j, yj) in y {
+            if yj.is_zero() {
+                continue;
+            }
+            // [x_i a_i, y_j a_j] = -x_i y_j [a_j, a_i].
+            for (i, entries) in &self.rows[*j] {
+                let Ok(p) = x.binary_search_by_key(i, |e| e.0) else {
+                    continue;
+                };
+                let t = x[p].1.mul(yj);
+                if t.is_zero() {
+                    continue;
+                }
+                for (k, c, cf) in entries {
+                    out.entry(*k)
+                        .or_insert_with(T::zero)
+                        .add_scaled(&-c, -cf, &t);
+                }
+            }
+        }
+        out.into_iter().filter(|(_, c)| !c.is_zero()).collect()
+    }
+
     /// The bracket `[x, y]` with checked lengths.
     ///
     /// # Errors

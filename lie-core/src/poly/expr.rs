@@ -298,6 +298,9 @@ impl Expr {
 
     /// A polynomial (in variables and atoms) as an expression, reduced.
     pub fn from_poly(p: Poly) -> Expr {
+        if p.is_zero() {
+            return Expr::zero();
+        }
         let mut angles = HashMap::new();
         collect_angles(&p, &mut angles);
         Expr {

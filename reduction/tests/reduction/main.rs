@@ -4,3 +4,4 @@
 mod fuzz;
 mod group_integrators;
 mod reduction_properties;
+mod scaling;

@@ -4,8 +4,10 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Mutex;
 
-use lie_core::{CompiledNumeric, Expr, LieAlgebra, LieFormSpec, NumericExpr, Rational, Spec, Var};
-use lie_homogeneous::{HomogeneousError, VectorField, lie_closure};
+use lie_core::{
+    CompiledNumeric, Expr, LieAlgebra, LieFormSpec, NumericExpr, Progress, Rational, Spec, Var,
+};
+use lie_homogeneous::{HomogeneousError, VectorField, lie_closure, lie_closure_with};
 use nalgebra::{DMatrix, DVector};
 
 use crate::domain::Domain;
@@ -236,30 +238,81 @@ impl SpecSystem {
     /// do not close and there is no `lie_form`; the spec errors of
     /// [`SpecSystem::new`].
     pub fn algebra(spec: &Spec, params: &[(String, Rational)]) -> Result<LieAlgebra, SystemError> {
-        let sys = spec.system.as_ref().ok_or_else(|| no_system(spec))?;
-        let state: Vec<Var> = sys.state.iter().map(|s| Var::new(s)).collect();
-        let fields: Vec<VectorField> = sys
-            .fields_with(params)?
-            .into_iter()
-            .map(|f| VectorField::new(&state, f))
-            .collect::<Result<_, _>>()?;
-        match (lie_closure(&fields, MAX_CLOSURE), &spec.lie_form) {
-            (Ok(c), None) => Ok(c.algebra.renamed(&spec.name)),
-            (Ok(c), Some(_)) if c.algebra.is_nilpotent() => Ok(c.algebra.renamed(&spec.name)),
-            (Ok(_) | Err(HomogeneousError::NotClosed { .. }), Some(lf)) => {
-                let values = sys.parameter_values(params)?;
-                let z: Vec<Var> = lf.state.iter().map(|s| Var::new(s)).collect();
-                let zf: Vec<VectorField> = lf
-                    .fields
-                    .iter()
-                    .map(|f| Ok(VectorField::new(&z, substitute_all(f, &values)?)?))
-                    .collect::<Result<_, SystemError>>()?;
-                Ok(lie_closure(&zf, MAX_CLOSURE)?
-                    .algebra
-                    .renamed(&format!("{} (lie_form)", spec.name)))
+        SpecSystem::algebra_with(spec, params, &Progress::new())
+    }
+
+    /// [`SpecSystem::algebra`] telling `progress` the brackets of the
+    /// closures taken ([`lie_closure_with`]) and stopped with
+    /// [`SystemError::Interrupted`] once its cancel flag is set; the
+    /// algebra is that of [`SpecSystem::algebra`].
+    ///
+    /// # Errors
+    ///
+    /// Those of [`SpecSystem::algebra`], and [`SystemError::Interrupted`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::{Progress, Spec};
+    /// use lie_systems::{SpecSystem, SystemError};
+    ///
+    /// let text = "name = \"u\"\n[system]\nstate = [\"x\", \"y\"]\nfields = [[\"1\", \"0\"], [\"0\", \"x\"]]\n";
+    /// let spec = Spec::parse(text, "u.toml").unwrap();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// let e = SpecSystem::algebra_with(&spec, &[], &stop).unwrap_err();
+    /// assert!(matches!(e, SystemError::Interrupted(_)), "{e}");
+    /// let g = SpecSystem::algebra_with(&spec, &[], &Progress::new()).unwrap();
+    /// assert_eq!(g, SpecSystem::algebra(&spec, &[]).unwrap());
+    /// ```
+    pub fn algebra_with(
+        spec: &Spec,
+        params: &[(String, Rational)],
+        progress: &Progress,
+    ) -> Result<LieAlgebra, SystemError> {
+        closure_algebra(spec, params, progress).map_err(|e| match e {
+            SystemError::Homogeneous(HomogeneousError::Interrupted(i)) => {
+                SystemError::Interrupted(i)
             }
-            (Err(e), _) => Err(e.into()),
+            e => e,
+        })
+    }
+}
+
+/// [`SpecSystem::algebra_with`], the interruption still inside the
+/// closure's error.
+fn closure_algebra(
+    spec: &Spec,
+    params: &[(String, Rational)],
+    progress: &Progress,
+) -> Result<LieAlgebra, SystemError> {
+    let sys = spec.system.as_ref().ok_or_else(|| no_system(spec))?;
+    let state: Vec<Var> = sys.state.iter().map(|s| Var::new(s)).collect();
+    let fields: Vec<VectorField> = sys
+        .fields_with(params)?
+        .into_iter()
+        .map(|f| VectorField::new(&state, f))
+        .collect::<Result<_, _>>()?;
+    match (
+        lie_closure_with(&fields, MAX_CLOSURE, progress),
+        &spec.lie_form,
+    ) {
+        (Ok(c), None) => Ok(c.algebra.renamed(&spec.name)),
+        (Ok(c), Some(_)) if c.algebra.is_nilpotent() => Ok(c.algebra.renamed(&spec.name)),
+        (Ok(_) | Err(HomogeneousError::NotClosed { .. }), Some(lf)) => {
+            let values = sys.parameter_values(params)?;
+            let z: Vec<Var> = lf.state.iter().map(|s| Var::new(s)).collect();
+            let zf: Vec<VectorField> = lf
+                .fields
+                .iter()
+                .map(|f| Ok(VectorField::new(&z, substitute_all(f, &values)?)?))
+                .collect::<Result<_, SystemError>>()?;
+            Ok(lie_closure_with(&zf, MAX_CLOSURE, progress)?
+                .algebra
+                .renamed(&format!("{} (lie_form)", spec.name)))
         }
+        (Err(e), _) => Err(e.into()),
     }
 }
 

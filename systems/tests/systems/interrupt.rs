@@ -114,3 +114,47 @@ fn simulation_stops_mid_way() {
     assert!(matches!(e, SystemError::Interrupted(_)), "{e}");
     assert_eq!(seen.load(Ordering::Relaxed), 5);
 }
+
+#[test]
+fn the_lazily_derived_matrix_laws_stop_mid_way() {
+    // Ad, R and L (3 n columns), derived on demand with a handle.
+    let g = catalogue::by_name("chained:6").unwrap();
+    for coords in [Coordinates::First, Coordinates::second(6)] {
+        let group = ExactGroup::new(&g, coords.clone()).unwrap();
+        let e = group.derive_matrices(&cancelled()).unwrap_err();
+        assert!(matches!(e, GroupError::Interrupted(_)), "{e}");
+        let (p, seen) = stop_after(8);
+        let e = group.derive_matrices(&p).unwrap_err();
+        assert!(matches!(e, GroupError::Interrupted(_)), "{e}");
+        assert_eq!(seen.load(Ordering::Relaxed), 8);
+        // Not cancelled: the laws are those derived on first use. `Ad`
+        // was complete when the flag stopped the run above at the eighth
+        // column, so only `R` and `L` are derived now.
+        let (p, seen) = stop_after(u64::MAX);
+        group.derive_matrices(&p).unwrap();
+        assert_eq!(seen.load(Ordering::Relaxed), 2 * 6 + 1);
+        let fresh = ExactGroup::new(&g, coords).unwrap();
+        assert_eq!(group.adjoint_law(), fresh.adjoint_law());
+        assert_eq!(group.right_trivialized_law(), fresh.right_trivialized_law());
+        assert_eq!(group.left_trivialized_law(), fresh.left_trivialized_law());
+    }
+}
+
+#[test]
+fn the_closure_of_a_spec_system_stops_mid_way() {
+    let spec = lie_core::Spec::from_file(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/chained-form.toml"
+    )))
+    .unwrap();
+    let e = lie_systems::SpecSystem::algebra_with(&spec, &[], &cancelled()).unwrap_err();
+    assert!(matches!(e, SystemError::Interrupted(_)), "{e}");
+    let (p, seen) = stop_after(2);
+    let e = lie_systems::SpecSystem::algebra_with(&spec, &[], &p).unwrap_err();
+    assert!(matches!(e, SystemError::Interrupted(_)), "{e}");
+    assert_eq!(seen.load(Ordering::Relaxed), 2);
+    let (p, _) = stop_after(u64::MAX);
+    let with = lie_systems::SpecSystem::algebra_with(&spec, &[], &p).unwrap();
+    assert_eq!(with, lie_systems::SpecSystem::algebra(&spec, &[]).unwrap());
+    assert_eq!(with.dim(), 4);
+}
