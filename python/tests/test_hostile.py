@@ -41,8 +41,9 @@ def _bad_file(text):
 BAD_FILES = [
     _bad_file(""),
     _bad_file("basis = [\"a\", \"b\"]\n[brackets]\n\"[a,b]\" = \"a +* b\"\n"),
-    # An abelian algebra of 120 elements: large, still seconds of work.
-    _bad_file("basis = [" + ", ".join(f'"a{i}"' for i in range(120)) + "]\n"),
+    # An abelian algebra of 500 elements: large; its analysis, reduction
+    # and Wei-Norman system cost what its (absent) brackets cost.
+    _bad_file("basis = [" + ", ".join(f'"a{i}"' for i in range(500)) + "]\n"),
     _bad_file("\x00\xff garbage [[[\n"),
     _bad_file("[system]\nstate = [\"x\"]\nfields = [[\"" + "(" * 100_000 + "x\"]]\n"),
     "/nonexistent/spec.toml",

@@ -339,6 +339,101 @@ fn exact_derivations_beyond_their_limits_are_errors() {
     );
 }
 
+#[test]
+fn large_algebras_are_analysed_at_the_cost_of_their_entries() {
+    // An abelian spec of dimension 2000 (every bracket zero) and
+    // chained:400: the analysis, the reduction and the Wei-Norman system
+    // answer (in about a second in a debug build); the dense matrices of
+    // `lie group` are refused by their entry count before they are built.
+    let basis: Vec<String> = (1..=2000).map(|i| format!("\"a{i}\"")).collect();
+    let spec = file(
+        "abelian-2000.toml",
+        &format!("name = \"ab\"\nbasis = [{}]\n", basis.join(", ")),
+    );
+    let (code, out, err) = lie(&["algebra", &spec]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("dimension 2000"), "{}", &out[..200]);
+    let (code, out, err) = lie(&["reduce", &spec, "--subgroup", "a1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("y1999' = -b2000") && out.contains("z1' = -b1"),
+        "{err}"
+    );
+    let (code, out, err) = lie(&["wei-norman", &spec]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("v2000' = b2000"), "{err}");
+    fails_with(&["group", &spec], "3 n^2 = 12000000 entries");
+    let (code, out, err) = lie(&["algebra", "chained:400"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("dimension 400"), "{}", &out[..200]);
+    let (code, _, err) = lie(&["wei-norman", "chained:60", "--json"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn the_issue_s_remaining_cases_are_clean_errors() {
+    // chained:20 and chained:24 simulations: the exact group law's limit,
+    // before any work (they once aborted on memory).
+    let c = file("c20.json", &controls(r#"{"duration": 1, "u": [1, 0.2]}"#));
+    for n in [20, 24] {
+        let x0 = vec!["0"; n].join(",");
+        fails_with(
+            &[
+                "simulate",
+                &format!("chained:{n}"),
+                "--x0",
+                &x0,
+                "--controls",
+                &c,
+            ],
+            "limit of 50000000",
+        );
+    }
+    // Controls of size 1e300: the overflow is named with its time.
+    let c = file(
+        "e300.json",
+        &controls(r#"{"duration": 1, "u": [1e300, 1e300]}"#),
+    );
+    fails_with(
+        &["simulate", "brockett", "--x0", "0,0,0", "--controls", &c],
+        "segment 1",
+    );
+    // More segments than Controls::MAX_SEGMENTS, in a document under the
+    // size limit.
+    let seg = r#"{"duration":1,"u":[1,0]}"#;
+    let text = format!(r#"{{"segments":[{}]}}"#, vec![seg; (1 << 20) + 1].join(","));
+    fails_with(
+        &[
+            "simulate",
+            "brockett",
+            "--x0",
+            "0,0,0",
+            "--controls",
+            &file("segments.json", &text),
+        ],
+        "MAX_SEGMENTS",
+    );
+    // The Riccati exact method over 3 s (it was off by 1.7e-4 relative).
+    let c = file(
+        "riccati3.json",
+        &controls(r#"{"duration": 3, "u": [1, 10, 0]}"#),
+    );
+    let (code, out, err) = lie(&[
+        "simulate",
+        "riccati",
+        "--x0",
+        "0",
+        "--controls",
+        &c,
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let x = v["final"][0].as_f64().expect("a number");
+    let exact = 0.1 * (30f64.exp() - 1.0);
+    assert!((x - exact).abs() / exact < 1e-12, "{x} vs {exact}");
+}
+
 /// The CLI's numeric arguments, fuzzed: every subcommand that takes
 /// numbers gets huge, tiny, non-finite, negative and malformed ones, and
 /// each run answers with exit status 0, or 1 with a message (2 with
@@ -350,10 +445,13 @@ mod numeric_arguments {
     use std::process::{Command, Stdio};
     use std::time::{Duration, Instant};
 
-    /// Runs `lie`, killing it past 30 s (a hang is a failure, not a stuck
-    /// test): (exit status, stdout, stderr), or why it failed. The binary
-    /// is this build's, or the one `LIE_BIN` names (a copy that a long run
-    /// outside CI keeps while the tree is rebuilt).
+    /// Runs `lie`, killing it past 30 s of its processor time (on Linux;
+    /// of wall time elsewhere), or 10 minutes of wall time: a hang is a
+    /// failure, not a stuck test, and a run starved by a loaded machine
+    /// (a long run at low priority) is not a hang. Returns (exit status,
+    /// stdout, stderr), or why it failed. The binary is this build's, or
+    /// the one `LIE_BIN` names (a copy that a long run outside CI keeps
+    /// while the tree is rebuilt).
     fn lie(args: &[&str]) -> Result<(i32, String, String), String> {
         use std::io::Read;
         let bin = std::env::var_os("LIE_BIN")
@@ -380,10 +478,14 @@ mod numeric_arguments {
             if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
                 break s;
             }
-            if t0.elapsed() > Duration::from_secs(30) {
+            let used = cpu_time(child.id()).unwrap_or_else(|| t0.elapsed());
+            if used > Duration::from_secs(30) || t0.elapsed() > Duration::from_secs(600) {
                 let _ = child.kill();
                 let _ = child.wait();
-                return Err(format!("{args:?} ran past 30 s"));
+                return Err(format!(
+                    "{args:?} ran past 30 s ({used:.1?} of processor time, {:.1?} in all)",
+                    t0.elapsed()
+                ));
             }
             std::thread::sleep(Duration::from_millis(5));
         };
@@ -399,6 +501,19 @@ mod numeric_arguments {
         }
         Ok((code, out, err))
     }
+
+    /// The processor time (user and system) process `pid` has used, from
+    /// `/proc/PID/stat` (Linux, clock ticks of 1/100 s); `None` elsewhere.
+    fn cpu_time(pid: u32) -> Option<Duration> {
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+        // Fields after the command name (which may hold spaces), in
+        // parentheses: utime and stime are the 14th and 15th fields.
+        let rest = &stat[stat.rfind(')')? + 2..];
+        let f: Vec<&str> = rest.split_whitespace().collect();
+        let ticks: u64 = f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?;
+        Some(Duration::from_millis(ticks * 10))
+    }
+
     use lie_core::testing::fuzz;
     use proptest::prelude::*;
 
@@ -573,6 +688,20 @@ mod numeric_arguments {
         ]
     }
 
+    /// The fields of the JSON outputs that are absent values, written
+    /// `null` by design, not numbers lost to overflow: `controllability`'s
+    /// `degree` of nonholonomy when the rank is not full within the depth.
+    const OPTIONAL: [&str; 1] = ["\"degree\": null"];
+
+    /// No `null` in the output but the documented absent values.
+    fn no_null_number(out: &str) -> bool {
+        let mut rest = out.to_string();
+        for field in OPTIONAL {
+            rest = rest.replace(field, "");
+        }
+        !rest.contains("null")
+    }
+
     #[test]
     fn numeric_arguments_are_answered_cleanly() {
         fuzz(file!(), "CLI numeric arguments", 48, command(), |args| {
@@ -580,7 +709,7 @@ mod numeric_arguments {
             let (code, out, err) = lie(&refs).map_err(TestCaseError::fail)?;
             match code {
                 0 => prop_assert!(
-                    !out.contains("null") && !out.contains("NaN"),
+                    !out.contains("NaN") && no_null_number(&out),
                     "{args:?}: {out}"
                 ),
                 1 => prop_assert!(!err.trim().is_empty(), "{args:?}: no message"),
