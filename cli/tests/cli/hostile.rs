@@ -125,24 +125,27 @@ fn huge_angles_steer_modulo_two_pi() {
 
 #[test]
 fn the_riccati_exact_method_is_right_over_long_times() {
-    let c = file(
-        "riccati.json",
-        &controls(r#"{"duration": 4, "u": [1, 10, 0]}"#),
-    );
-    let (code, out, err) = lie(&[
-        "simulate",
-        "riccati",
-        "--x0",
-        "0",
-        "--controls",
-        &c,
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let x = v["final"][0].as_f64().expect("a number, not null");
-    let exact = 0.1 * (40f64.exp() - 1.0);
-    assert!((x - exact).abs() / exact < 1e-12, "{x} vs {exact}");
+    // Over 4 s it once printed inf, over 3 s it was off by 1.7e-4.
+    for t in [3, 4] {
+        let c = file(
+            &format!("riccati{t}.json"),
+            &controls(&format!(r#"{{"duration": {t}, "u": [1, 10, 0]}}"#)),
+        );
+        let (code, out, err) = lie(&[
+            "simulate",
+            "riccati",
+            "--x0",
+            "0",
+            "--controls",
+            &c,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let x = v["final"][0].as_f64().expect("a number, not null");
+        let exact = 0.1 * ((10.0 * f64::from(t)).exp() - 1.0);
+        assert!((x - exact).abs() / exact < 1e-12, "{x} vs {exact}");
+    }
 }
 
 #[test]
@@ -371,7 +374,7 @@ fn large_algebras_are_analysed_at_the_cost_of_their_entries() {
 }
 
 #[test]
-fn the_issue_s_remaining_cases_are_clean_errors() {
+fn large_simulations_huge_controls_and_many_segments_are_clean_errors() {
     // chained:20 and chained:24 simulations: the exact group law's limit,
     // before any work (they once aborted on memory).
     let c = file("c20.json", &controls(r#"{"duration": 1, "u": [1, 0.2]}"#));
@@ -413,25 +416,6 @@ fn the_issue_s_remaining_cases_are_clean_errors() {
         ],
         "MAX_SEGMENTS",
     );
-    // The Riccati exact method over 3 s (it was off by 1.7e-4 relative).
-    let c = file(
-        "riccati3.json",
-        &controls(r#"{"duration": 3, "u": [1, 10, 0]}"#),
-    );
-    let (code, out, err) = lie(&[
-        "simulate",
-        "riccati",
-        "--x0",
-        "0",
-        "--controls",
-        &c,
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let x = v["final"][0].as_f64().expect("a number");
-    let exact = 0.1 * (30f64.exp() - 1.0);
-    assert!((x - exact).abs() / exact < 1e-12, "{x} vs {exact}");
 }
 
 /// The CLI's numeric arguments, fuzzed: every subcommand that takes
