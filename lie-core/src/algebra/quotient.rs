@@ -25,7 +25,6 @@ use crate::Error;
 use crate::LieAlgebra;
 use crate::Rational;
 use crate::Subspace;
-use crate::linalg::unit;
 
 impl LieAlgebra {
     /// The span of the given elements, as a subspace of the algebra.
@@ -63,20 +62,35 @@ impl LieAlgebra {
     ///
     /// [`Error::NotSubalgebra`] naming a bracket that leaves `h`.
     pub fn check_subalgebra(&self, h: &Subspace) -> Result<(), Error> {
-        let b = h.basis();
+        // At the cost of the structure constants met (the span of the
+        // brackets, then its reduction by h); the pairs are searched only
+        // to name the one that leaves h.
+        if self.bracket_span(h, h).is_subspace_of(h) {
+            return Ok(());
+        }
+        let b = h.sparse_basis();
         for (i, u) in b.iter().enumerate() {
             for w in &b[i + 1..] {
-                let br = self.bracket(u, w);
-                if !h.contains(&br) {
+                let br = self.bracket_sparse(u, w);
+                if !h.reduce_sparse(&br).is_empty() {
                     return Err(Error::NotSubalgebra {
-                        left: self.format_element(u),
-                        right: self.format_element(w),
-                        value: self.format_element(&br),
+                        left: self.format_sparse(u),
+                        right: self.format_sparse(w),
+                        value: self.format_sparse(&br),
                     });
                 }
             }
         }
-        Ok(())
+        unreachable!("a bracket of basis vectors leaves h when their span does")
+    }
+
+    /// A sparse element in the basis names.
+    fn format_sparse(&self, v: &[(usize, Rational)]) -> String {
+        let mut d = vec![Rational::ZERO; self.dim()];
+        for (i, c) in v {
+            d[*i] = c.clone();
+        }
+        self.format_element(&d)
     }
 
     /// Whether `h` is a subalgebra.
@@ -90,20 +104,24 @@ impl LieAlgebra {
     ///
     /// [`Error::NotIdeal`] naming a bracket that leaves `h`.
     pub fn check_ideal(&self, h: &Subspace) -> Result<(), Error> {
+        // As for check_subalgebra: the span of [g, h] first.
+        if self.bracket_span(&self.full(), h).is_subspace_of(h) {
+            return Ok(());
+        }
         for i in 0..self.dim() {
-            let e = unit(self.dim(), i);
-            for w in &h.basis() {
-                let br = self.bracket(&e, w);
-                if !h.contains(&br) {
+            let e = [(i, Rational::ONE)];
+            for w in h.sparse_basis() {
+                let br = self.bracket_sparse(&e, w);
+                if !h.reduce_sparse(&br).is_empty() {
                     return Err(Error::NotIdeal {
                         element: self.basis()[i].clone(),
-                        member: self.format_element(w),
-                        value: self.format_element(&br),
+                        member: self.format_sparse(w),
+                        value: self.format_sparse(&br),
                     });
                 }
             }
         }
-        Ok(())
+        unreachable!("a bracket with a basis vector leaves h when their span does")
     }
 
     /// Whether `h` is an ideal.
