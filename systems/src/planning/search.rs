@@ -399,8 +399,9 @@ impl Planner {
                 match self.extend_from(&mut trees, a, i, &p, w, &ctx, opts.step, &mut stats) {
                     // Turning the wheels first is not allowed here: steer
                     // from the node's steering angle to one the rate bound
-                    // can reach over the arc.
-                    Err(Refused::Standstill) => {
+                    // can reach over the arc (a vehicle without one has
+                    // nothing to steer).
+                    Err(Refused::Standstill) if self.vehicle.has_angle() => {
                         let x = trees[a][i].x;
                         let reach = 0.5 * ctx.rate * (p[0] - x[0]).hypot(p[1] - x[1]);
                         let mut p2 = p;

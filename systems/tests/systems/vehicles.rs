@@ -7,7 +7,8 @@
 use lie_reduction::UPoly;
 use lie_systems::{
     CarGeometry, ControlSegment, Controls, Exact, Input, InputKind, Method, PlanError, PlanOptions,
-    Planner, Scene, SceneProblem, SimOptions, Vehicle, VehicleKind, VehicleState, World, simulate,
+    Planner, Scene, SceneProblem, SimOptions, Standstill, Vehicle, VehicleKind, VehicleState,
+    World, simulate,
 };
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -123,6 +124,29 @@ fn the_unicycle_plans_the_corridor() {
     let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
     assert_eq!(again.to_json(), scene.to_json());
     plan_and_check(scene, VehicleKind::Unicycle, 2);
+}
+
+/// Every extension along a random arc, under every standstill rule: a
+/// refused arc of the unicycle (which has no steering angle to ease) is
+/// dropped, not eased.
+#[test]
+fn the_unicycle_extends_along_arcs_under_every_standstill_rule() {
+    let planner = Planner::new(example_scene("unicycle-corridor.json")).unwrap();
+    for standstill in [Standstill::Never, Standstill::AtStops, Standstill::Anywhere] {
+        let opts = PlanOptions {
+            local_rate: 1.0,
+            standstill,
+            ..PlanOptions::default()
+        };
+        let r = planner.plan(&opts, &mut |_| {}).unwrap();
+        assert!(r.found, "{standstill:?}: {:?}", r.stats);
+        assert!(
+            planner
+                .recheck(r.controls.as_ref().unwrap(), 1e-3)
+                .unwrap()
+                .is_ok()
+        );
+    }
 }
 
 #[test]
