@@ -203,6 +203,11 @@ const DIFFERENTIAL_DRIVE: &str = include_str!("../../../examples/systems/differe
 /// The spec of the built-in trailer.
 const TRAILER: &str = include_str!("../../../examples/systems/trailer.toml");
 
+/// The relative tolerance of the scale read back from a spec's
+/// coordinates against the value given for it (the read-back is exact to
+/// rounding: a few ulps).
+const SCALE_TOLERANCE: f64 = 1e-9;
+
 /// `sup |g'|` for `g(t) = (1 + t^2)^(-3/2)`: `3/2 (5/4)^(-5/2) =
 /// 0.858650...`, rounded up.
 const G_SLOPE: f64 = 0.8587;
@@ -370,20 +375,41 @@ impl Vehicle {
             [1.5, 2.0, -0.7, -0.3],
             [-2.0, 0.5, 0.1, 0.9],
         ];
-        let scale = if n == 4 {
+        // `p` read back from the spec's coordinates (to rounding), and the
+        // value given for it (the wheelbase, the parameter that set it)
+        // as the scale when the read-back agrees with it.
+        let read = if n == 4 {
             let x = samples[0];
             let z = form.to_new(&x).map_err(spec_err)?;
-            // To 12 significant digits (rounding takes the last ones).
-            let p = x[3].tan() / (z[1] * x[2].cos().powi(3));
-            format!("{p:.11e}").parse::<f64>().unwrap_or(p)
+            x[3].tan() / (z[1] * x[2].cos().powi(3))
         } else {
             1.0
+        };
+        let agrees = |given: f64| (given - read).abs() <= SCALE_TOLERANCE * given.abs();
+        let spec = parameters
+            .iter()
+            .map(|(_, x)| *x)
+            .find(|x| n == 4 && agrees(*x))
+            .unwrap_or(read);
+        let scale = if kind == VehicleKind::Car && !body.wheelbase.is_nan() {
+            if !agrees(body.wheelbase) {
+                return Err(scene_err(
+                    "car.wheelbase",
+                    SceneProblem::Wheelbase {
+                        value: body.wheelbase,
+                        spec,
+                    },
+                ));
+            }
+            body.wheelbase
+        } else {
+            spec
         };
         if !(scale.is_finite() && scale > 0.0) {
             // The wheelbase or hitch length: the parameter that set it.
             let field = parameters
                 .iter()
-                .find(|(_, x)| (x - scale).abs() <= 1e-9 * x.abs().max(1.0))
+                .find(|(_, x)| (x - scale).abs() <= SCALE_TOLERANCE * x.abs().max(1.0))
                 .map_or("vehicle.system".to_string(), |(k, _)| {
                     format!("vehicle.parameters.{k}")
                 });
@@ -422,17 +448,7 @@ impl Vehicle {
         }
         let mut body = body;
         if kind == VehicleKind::Car {
-            if body.wheelbase.is_nan() {
-                body.wheelbase = scale;
-            } else if (body.wheelbase - scale).abs() > 1e-12 * scale {
-                return Err(scene_err(
-                    "car.wheelbase",
-                    SceneProblem::Wheelbase {
-                        value: body.wheelbase,
-                        spec: scale,
-                    },
-                ));
-            }
+            body.wheelbase = scale;
         } else if body.wheelbase.is_nan() {
             body.wheelbase = 0.0;
         }

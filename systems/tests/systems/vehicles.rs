@@ -190,6 +190,58 @@ fn the_car_from_its_spec_file_plans_with_the_wheelbase_of_the_scene() {
     assert_eq!(own.vehicle.scale(), 1.0);
 }
 
+/// A wheelbase or hitch length that no decimal of 12 digits is, given as
+/// the footprint's wheelbase (the plain car, the built-in car, the car's
+/// spec file) or as the parameter (the car's spec file, the trailer), is
+/// the vehicle's scale exactly.
+#[test]
+fn wheelbases_of_every_digit_are_the_scale() {
+    let spec = spec_path("kinematic-car.toml");
+    for l in [std::f64::consts::SQRT_2, std::f64::consts::E, 1.0 / 3.0] {
+        let with = |vehicle: &str, wheelbase: bool| {
+            let mut text = CAR.replace(
+                r#""vehicle": {"system": "SPEC", "parameters": {"l": 2.7}},"#,
+                vehicle,
+            );
+            if wheelbase {
+                text = text.replace(
+                    r#""width": 1.8,"#,
+                    &format!(r#""width": 1.8, "wheelbase": {l},"#),
+                );
+            }
+            Scene::from_json(&text).unwrap()
+        };
+        let parameter = format!(r#""parameters": {{"l": {l}}}"#);
+        let scenes = [
+            with("", true),
+            with(r#""vehicle": {"system": "kinematic-car"},"#, true),
+            with(
+                &format!(r#""vehicle": {{"system": "kinematic-car", {parameter}}},"#),
+                false,
+            ),
+            with(
+                &format!(r#""vehicle": {{"system": "kinematic-car", {parameter}}},"#),
+                true,
+            ),
+            with(
+                &format!(r#""vehicle": {{"system": "{spec}", {parameter}}},"#),
+                false,
+            ),
+            with(
+                &format!(r#""vehicle": {{"system": "{spec}", {parameter}}},"#),
+                true,
+            ),
+        ];
+        for scene in scenes {
+            assert_eq!(scene.vehicle.scale(), l, "{}", scene.to_json());
+            assert_eq!(scene.car.wheelbase, l);
+            Planner::new(scene).unwrap();
+        }
+        let trailer = Vehicle::new("trailer", &[("d".into(), l)], body(), Some(body())).unwrap();
+        assert_eq!(trailer.scale(), l);
+    }
+}
+
 fn field_of(e: &PlanError) -> (&str, &SceneProblem) {
     match e {
         PlanError::Scene { field, problem } => (field, problem),
@@ -406,8 +458,10 @@ proptest! {
             ("trailer", Some("d"), Some(body())),
             ("kinematic-car", Some("l"), None),
         ][kind];
-        let params: Vec<(String, f64)> = param.iter().map(|n| (n.to_string(), (p * 8.0).round() / 8.0)).collect();
+        let params: Vec<(String, f64)> = param.iter().map(|n| (n.to_string(), p)).collect();
         let v = Vehicle::new(system, &params, body(), trailer).unwrap();
+        // The parameter given is the scale, to the bit.
+        prop_assert_eq!(v.scale(), if param.is_some() { p } else { 1.0 });
         let x = VehicleState::new(&[4.0 * x[0], -3.0 * x[1], x[2], x[3]][..v.dim()]).unwrap();
         let Exact::Feedback(f) = v.dynamics().exact() else { panic!("a lie_form") };
         let z = v.to_chained(&x);
