@@ -248,8 +248,11 @@ impl Vehicle {
     ///
     /// The car's wheelbase is `parameters`' `l`, else `body.wheelbase`
     /// (built in) or the spec's; a given `body.wheelbase` must agree with
-    /// the spec's. A spec file's `chained:3` is a unicycle, its `chained:4`
-    /// a car, or a trailer when `trailer` is given.
+    /// the spec's. A spec file's `chained:3` is a unicycle; of four states,
+    /// it is a car when its first input leaves the last state alone (the
+    /// steering angle), a trailer when it turns the last state against the
+    /// heading (the hitch angle; the tractor's heading is fixed while
+    /// driving), and a trailer needs `trailer`, the others refuse it.
     ///
     /// # Errors
     ///
@@ -339,11 +342,30 @@ impl Vehicle {
                 "its lie_form's fields are not the chained form (z1' = b1, z2' = b2, z_(k+1)' = b1 z_k)".into(),
             ));
         }
-        let kind = match (n, trailer.is_some()) {
-            (3, false) => VehicleKind::Unicycle,
-            (4, false) => VehicleKind::Car,
-            (4, true) => VehicleKind::Trailer,
-            (3, true) => {
+        // The spec's sample states (also for its coordinates, below).
+        let samples: &[[f64; 4]] = &[
+            [0.3, -0.2, 0.4, 0.5],
+            [1.5, 2.0, -0.7, -0.3],
+            [-2.0, 0.5, 0.1, 0.9],
+        ];
+        let kind = match n {
+            3 => VehicleKind::Unicycle,
+            4 => four_states(dynamics.as_ref(), samples).ok_or_else(|| {
+                not_chained(
+                    "its first input neither leaves the fourth state alone (a car's steering angle) nor turns it against the heading (a trailer's hitch angle, the tractor's heading theta + psi fixed while driving)".into(),
+                )
+            })?,
+            _ => {
+                return Err(not_chained(format!(
+                    "its lie_form is the chained form in R^{n}; the planner's vehicles have 3 (unicycle) or 4 (car, trailer) chained states"
+                )));
+            }
+        };
+        match (kind, trailer.is_some()) {
+            (VehicleKind::Trailer, false) => {
+                return Err(scene_err("vehicle.trailer", SceneProblem::Missing));
+            }
+            (VehicleKind::Car | VehicleKind::Unicycle, true) => {
                 return Err(scene_err(
                     "vehicle.trailer",
                     SceneProblem::UnknownField {
@@ -351,30 +373,10 @@ impl Vehicle {
                     },
                 ));
             }
-            _ => {
-                return Err(not_chained(format!(
-                    "its lie_form is the chained form in R^{n}; the planner's vehicles have 3 (unicycle) or 4 (car, trailer) chained states"
-                )));
-            }
-        };
-        if system == "trailer" && trailer.is_none() {
-            return Err(scene_err("vehicle.trailer", SceneProblem::Missing));
-        }
-        if system != "trailer" && kind == VehicleKind::Trailer && Vehicle::NAMES.contains(&system) {
-            return Err(scene_err(
-                "vehicle.trailer",
-                SceneProblem::UnknownField {
-                    known: &["system", "parameters"],
-                },
-            ));
+            _ => {}
         }
         // The spec's coordinates against the planner's map, and the scale
         // `p` read from them.
-        let samples: &[[f64; 4]] = &[
-            [0.3, -0.2, 0.4, 0.5],
-            [1.5, 2.0, -0.7, -0.3],
-            [-2.0, 0.5, 0.1, 0.9],
-        ];
         // `p` read back from the spec's coordinates (to rounding), and the
         // value given for it (the wheelbase, the parameter that set it)
         // as the scale when the read-back agrees with it.
@@ -591,6 +593,27 @@ impl Vehicle {
         } else {
             VehicleState::from([x, y, theta])
         }
+    }
+}
+
+/// The kind of a vehicle of four states, from its first input's field at
+/// the sample states `samples` (whose last coordinate is not 0): a car's
+/// leaves the steering angle alone; a trailer's turns the hitch angle
+/// against the trailer's heading (`theta' = -psi' != 0`: the tractor's
+/// heading `theta + psi` is fixed while driving). `None` for neither.
+fn four_states(dynamics: &dyn ControlSystem, samples: &[[f64; 4]]) -> Option<VehicleKind> {
+    let (mut car, mut trailer) = (true, true);
+    for x in samples {
+        let mut f = [0.0; 4];
+        dynamics.rhs(x, &[1.0, 0.0], &mut f).ok()?;
+        let tol = 1e-9 * f.iter().fold(1.0, |m: f64, v| m.max(v.abs()));
+        car &= f[3].abs() <= tol;
+        trailer &= f[3].abs() > tol && (f[2] + f[3]).abs() <= tol;
+    }
+    match (car, trailer) {
+        (true, _) => Some(VehicleKind::Car),
+        (_, true) => Some(VehicleKind::Trailer),
+        _ => None,
     }
 }
 

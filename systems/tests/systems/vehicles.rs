@@ -352,6 +352,57 @@ fn bad_vehicles_give_errors_that_name_the_field() {
     assert_eq!(field_of(&e).0, "vehicle.parameters.l", "{e}");
 }
 
+/// The kind comes from the spec's fields, not from the footprints given:
+/// the trailer's spec file without the trailer's footprint, and the car's
+/// with one, are refused naming `vehicle.trailer`.
+#[test]
+fn the_spec_file_tells_the_car_from_the_trailer() {
+    let trailer = spec_path("trailer.toml");
+    let car = spec_path("kinematic-car.toml");
+    let d = [("d".to_string(), 2.0)];
+    let l = [("l".to_string(), 2.0)];
+    let v = Vehicle::new(&trailer, &d, body(), Some(body())).unwrap();
+    assert_eq!(v.kind(), VehicleKind::Trailer);
+    assert_eq!(v.bodies().len(), 2);
+    let e = Vehicle::new(&trailer, &d, body(), None).unwrap_err();
+    assert!(
+        matches!(field_of(&e), ("vehicle.trailer", SceneProblem::Missing)),
+        "{e}"
+    );
+    let v = Vehicle::new(&car, &l, body(), None).unwrap();
+    assert_eq!(v.kind(), VehicleKind::Car);
+    let e = Vehicle::new(&car, &l, body(), Some(body())).unwrap_err();
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.trailer", SceneProblem::UnknownField { .. })
+        ),
+        "{e}"
+    );
+    // The same distribution, so the same chained form, but neither: the
+    // tractor turns while driving (its heading's rate -sin(psi)/d).
+    let spec = std::fs::read_to_string(&trailer).unwrap();
+    let turning = spec.replace(
+        r#""sin(psi)/d", "-sin(psi)/d"]"#,
+        r#""sin(psi)/d", "-2*sin(psi)/d"]"#,
+    );
+    assert_ne!(turning, spec);
+    let dir = std::env::temp_dir().join(format!("lie-vehicles-kind-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("turning.toml");
+    std::fs::write(&path, turning).unwrap();
+    let e = Vehicle::new(path.to_str().unwrap(), &d, body(), Some(body())).unwrap_err();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.system", SceneProblem::NotChained { .. })
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("hitch angle"), "{e}");
+}
+
 /// A spec whose lie_form is the chained form in verified coordinates that
 /// are not a unicycle's (`y` shifted) is refused: the planner's map would
 /// not be the spec's.
