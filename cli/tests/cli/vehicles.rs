@@ -37,7 +37,7 @@ fn the_scene_names_the_vehicle_and_the_argument_overrides_it() {
     let (code, _, err) = lie(&["plan", "kinematic-car", "--scene", &corridor]);
     assert_eq!(code, 1);
     assert!(
-        err.contains("with the system kinematic-car") && err.contains("start"),
+        err.contains("with the system kinematic-car") && err.contains("`car.wheelbase`: missing"),
         "{err}"
     );
     let (code, _, err) = lie(&["plan", "bicycle", "--scene", &corridor]);
@@ -46,12 +46,12 @@ fn the_scene_names_the_vehicle_and_the_argument_overrides_it() {
         err.contains("vehicle.system") && err.contains("unknown system"),
         "{err}"
     );
-    // A car scene with the unicycle: the start has 4 numbers.
+    // A car scene with the unicycle: the unicycle has no wheelbase.
     let parking = scene("parallel-parking.json");
     let (code, _, err) = lie(&["plan", "unicycle", "--scene", &parking]);
     assert_eq!(code, 1);
     assert!(
-        err.contains("`start`") && err.contains("expected 3 numbers"),
+        err.contains("`car.wheelbase`") && err.contains("unknown field"),
         "{err}"
     );
 }

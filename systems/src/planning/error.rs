@@ -180,6 +180,15 @@ pub enum SceneProblem {
         /// The spec's.
         spec: f64,
     },
+    /// A parameter of the vehicle's spec that the scene does not give (a
+    /// wheelbase or hitch length has no default).
+    #[error(
+        "missing: the vehicle's spec parameter `{name}` has no default in a scene; give it in vehicle.parameters (the car's wheelbase also as car.wheelbase)"
+    )]
+    Required {
+        /// The parameter's name in the spec.
+        name: String,
+    },
     /// More obstacles than [`crate::Scene::MAX_OBSTACLES`].
     #[error(
         "{count} obstacles exceed the limit of {limit} (each is tested at every collision check); merge obstacles or crop the scene"

@@ -6,7 +6,7 @@ use std::ops::{Deref, DerefMut};
 use std::path::Path;
 use std::sync::Arc;
 
-use lie_core::{Rational, SpecParameter};
+use lie_core::{Rational, Spec, SpecParameter};
 use lie_reduction::UPoly;
 
 use crate::{CarGeometry, ControlSystem, Exact, KinematicCar, SpecSystem, chained_coordinates};
@@ -177,7 +177,7 @@ pub enum VehicleKind {
 /// ```
 /// use lie_systems::{CarGeometry, Vehicle, VehicleKind, VehicleState};
 ///
-/// let body = CarGeometry { length: 0.6, width: 0.5, wheelbase: 0.0, rear_overhang: 0.3 };
+/// let body = CarGeometry { length: 0.6, width: 0.5, wheelbase: f64::NAN, rear_overhang: 0.3 };
 /// let v = Vehicle::new("unicycle", &[], body, None).unwrap();
 /// assert_eq!((v.kind(), v.dim()), (VehicleKind::Unicycle, 3));
 /// let x = VehicleState::from([1.0, 2.0, 0.3]);
@@ -261,7 +261,12 @@ impl Vehicle {
     /// a vehicle's shape; `vehicle.parameters` for a parameter the spec
     /// does not have; `vehicle.trailer` for a trailer without its footprint
     /// or a footprint for a vehicle without a trailer; `car.wheelbase` for
-    /// a wheelbase that contradicts the spec's or is not positive.
+    /// a wheelbase that contradicts the spec's or is not positive, or is
+    /// given for a vehicle that has none (`vehicle.trailer.wheelbase` too);
+    /// [`SceneProblem::Required`] naming `car.wheelbase` (the built-in
+    /// car) or `vehicle.parameters.NAME` for a spec parameter not given
+    /// (the built-in trailer's hitch length `d`; a spec file's), unless
+    /// `body.wheelbase` gives the car's.
     pub fn new(
         system: &str,
         parameters: &[(String, f64)],
@@ -306,16 +311,36 @@ impl Vehicle {
                 }
                 Arc::new(KinematicCar::new(body.wheelbase).map_err(spec_err)?)
             }
-            "kinematic-car" | "unicycle" | "trailer" => {
-                let (text, file) = match system {
-                    "kinematic-car" => (CAR, "kinematic-car.toml"),
-                    "unicycle" => (DIFFERENTIAL_DRIVE, "differential-drive.toml"),
-                    _ => (TRAILER, "trailer.toml"),
-                };
-                Arc::new(crate::models::built_in(text, file, &params).map_err(spec_err)?)
-            }
-            path if Path::new(path).is_file() => {
-                Arc::new(SpecSystem::from_file(Path::new(path), &params).map_err(spec_err)?)
+            _ if Vehicle::NAMES.contains(&system) || Path::new(system).is_file() => {
+                let spec = match system {
+                    "kinematic-car" => Spec::parse(CAR, "kinematic-car.toml"),
+                    "unicycle" => Spec::parse(DIFFERENTIAL_DRIVE, "differential-drive.toml"),
+                    "trailer" => Spec::parse(TRAILER, "trailer.toml"),
+                    path => Spec::from_file(Path::new(path)),
+                }
+                .map_err(|e| spec_err(e.into()))?;
+                // Every parameter of the spec given (its wheelbase or hitch
+                // length has no default), but the car's wheelbase, which
+                // `car.wheelbase` may give.
+                let declared = spec.system.as_ref().map_or(&[][..], |s| &s.parameters[..]);
+                if let Some(p) = declared
+                    .iter()
+                    .find(|p| !parameters.iter().any(|(n, _)| *n == p.name))
+                {
+                    if body.wheelbase.is_nan() {
+                        let field = match system {
+                            "kinematic-car" => "car.wheelbase".to_string(),
+                            _ => format!("vehicle.parameters.{}", p.name),
+                        };
+                        return Err(scene_err(
+                            &field,
+                            SceneProblem::Required {
+                                name: p.name.clone(),
+                            },
+                        ));
+                    }
+                }
+                Arc::new(SpecSystem::new(&spec, &params).map_err(spec_err)?)
             }
             _ => {
                 return Err(system_err(SceneProblem::UnknownSystem {
@@ -448,18 +473,31 @@ impl Vehicle {
                 )));
             }
         }
+        // A wheelbase only for the car: the unicycle's, the trailer's and
+        // its tractor's reference points are their axles.
+        let no_wheelbase = |field: &str| {
+            scene_err(
+                field,
+                SceneProblem::UnknownField {
+                    known: &["length", "width", "rear_overhang"],
+                },
+            )
+        };
         let mut body = body;
         if kind == VehicleKind::Car {
             body.wheelbase = scale;
         } else if body.wheelbase.is_nan() {
             body.wheelbase = 0.0;
+        } else {
+            return Err(no_wheelbase("car.wheelbase"));
         }
         v.bodies.push(body);
         if let Some(mut t) = trailer {
-            // The trailer first: its axle is the reference point.
-            if t.wheelbase.is_nan() {
-                t.wheelbase = 0.0;
+            if !t.wheelbase.is_nan() {
+                return Err(no_wheelbase("vehicle.trailer.wheelbase"));
             }
+            // The trailer first: its axle is the reference point.
+            t.wheelbase = 0.0;
             v.bodies.insert(0, t);
         }
         Ok(v)

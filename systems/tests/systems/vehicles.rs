@@ -185,9 +185,16 @@ fn the_car_from_its_spec_file_plans_with_the_wheelbase_of_the_scene() {
     let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
     assert_eq!(again.to_json(), scene.to_json());
     plan_and_check(scene, VehicleKind::Car, 1);
-    // Without the parameter, the spec's own wheelbase (1).
-    let own = car_scene((r#", "parameters": {"l": 2.7}"#, "")).unwrap();
-    assert_eq!(own.vehicle.scale(), 1.0);
+    // Without the parameter, no silent default: the spec's placeholder
+    // wheelbase is refused, naming the parameter.
+    let e = car_scene((r#", "parameters": {"l": 2.7}"#, "")).unwrap_err();
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.parameters.l", SceneProblem::Required { .. })
+        ),
+        "{e}"
+    );
 }
 
 /// A wheelbase or hitch length that no decimal of 12 digits is, given as
@@ -319,7 +326,10 @@ fn bad_vehicles_give_errors_that_name_the_field() {
     );
     assert_eq!(field_of(&e).0, "vehicle.trailer", "{e}");
     // The trailer without its footprint, and with one that is not valid.
-    let e = bad(r#""system": "unicycle""#, r#""system": "trailer""#);
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "trailer", "parameters": {"d": 2}"#,
+    );
     assert!(
         matches!(field_of(&e), ("vehicle.trailer", SceneProblem::Missing)),
         "{e}"
@@ -334,6 +344,51 @@ fn bad_vehicles_give_errors_that_name_the_field() {
             (
                 "vehicle.trailer.rear_overhang",
                 SceneProblem::RearOverhang { .. }
+            )
+        ),
+        "{e}"
+    );
+    // No silent defaults: the built-in car without its wheelbase, the
+    // trailer without its hitch length.
+    let e = bad(r#""system": "unicycle""#, r#""system": "kinematic-car""#);
+    assert!(
+        matches!(
+            field_of(&e),
+            ("car.wheelbase", SceneProblem::Required { .. })
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("`l`"), "{e}");
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "trailer", "trailer": {"length": 1, "width": 1, "rear_overhang": 0.1}"#,
+    );
+    assert!(
+        matches!(
+            field_of(&e),
+            ("vehicle.parameters.d", SceneProblem::Required { .. })
+        ),
+        "{e}"
+    );
+    // A wheelbase where it means nothing: the unicycle's, the trailer's.
+    let e = bad(r#""width": 0.5,"#, r#""width": 0.5, "wheelbase": 0.4,"#);
+    assert!(
+        matches!(
+            field_of(&e),
+            ("car.wheelbase", SceneProblem::UnknownField { .. })
+        ),
+        "{e}"
+    );
+    let e = bad(
+        r#""system": "unicycle""#,
+        r#""system": "trailer", "parameters": {"d": 2}, "trailer": {"length": 1, "width": 1, "wheelbase": 0.5, "rear_overhang": 0.1}"#,
+    );
+    assert!(
+        matches!(
+            field_of(&e),
+            (
+                "vehicle.trailer.wheelbase",
+                SceneProblem::UnknownField { .. }
             )
         ),
         "{e}"
