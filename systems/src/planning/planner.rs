@@ -279,6 +279,15 @@ impl Planner {
             .any(|(w, p)| w.intersects(p[0], p[1], p[2]))
     }
 
+    /// The reaches of the bodies' footprints from their reference points
+    /// ([`crate::Footprint::reach`]), as [`Vehicle::bodies`].
+    pub(super) fn reaches(&self) -> Vec<f64> {
+        std::iter::once(&self.world)
+            .chain(&self.more)
+            .map(|w| w.footprint().reach())
+            .collect()
+    }
+
     /// The scene.
     pub fn scene(&self) -> &Scene {
         &self.scene
@@ -320,8 +329,10 @@ impl Planner {
 
     /// Re-checks a path: the exact trajectory of `controls` from the start,
     /// evaluated every `spacing` of footprint motion (by the
-    /// certification's bound of how far a point of a body moves, and at
-    /// every segment end), must not intersect an obstacle or leave the
+    /// certification's bound of how far a point of a body moves over each
+    /// of 64 pieces of a segment, the samples spread over each piece in
+    /// proportion to its bound, and at every segment end), must not
+    /// intersect an obstacle or leave the
     /// bounds with any body (parry's intersection test). Returns the
     /// number of poses checked, or the first pose that fails.
     ///
@@ -335,31 +346,56 @@ impl Planner {
         spacing: f64,
     ) -> Result<Result<usize, VehicleState>, PlanError> {
         let loc = Local::new(self.z(&self.scene.start), controls)?;
-        let mut count = 0;
-        let reach: Vec<f64> = std::iter::once(&self.world)
-            .chain(&self.more)
-            .map(|w| w.footprint().reach())
-            .collect();
+        let reach = self.reaches();
+        if loc.segs.is_empty() {
+            return Ok(Ok(0));
+        }
+        let mut count = 1;
+        let first = self.physical(&loc.at(0, 0.0));
+        if self.intersects(&first) {
+            return Ok(Err(first));
+        }
         for (k, g) in loc.segs.iter().enumerate() {
-            // The footprint motion over the segment: the certification's
-            // bound on 64 pieces of it (never below the travel along x).
-            let h = g.dur / 64.0;
-            let travel = (0..64)
+            // The certification's bound of the footprint motion over each
+            // of 64 pieces of the segment (never below the travel along
+            // x), and samples where its running sum crosses the multiples
+            // of (about) `spacing`, spread over each piece in proportion.
+            const PIECES: usize = 64;
+            let h = g.dur / PIECES as f64;
+            let motion: Vec<f64> = (0..PIECES)
                 .map(|i| {
-                    let p: Vec<lie_reduction::UPoly> =
-                        g.z.iter().map(|p| p.shift(h * i as f64)).collect();
-                    self.vehicle.motion(
-                        &p,
-                        &reach,
-                        &|p: &lie_reduction::UPoly| p.variation_bound(h),
-                        &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
-                    )
+                    let s0 = h * i as f64;
+                    let p: Vec<lie_reduction::UPoly> = g.z.iter().map(|p| p.shift(s0)).collect();
+                    self.vehicle
+                        .motion(
+                            &p,
+                            &reach,
+                            &|p: &lie_reduction::UPoly| p.variation_bound(h),
+                            &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
+                        )
+                        .max(g.b[0].shift(s0).sup_abs_bound(h) * h)
                 })
-                .sum::<f64>()
-                .max(g.b[0].coefficient_norm() * g.dur);
-            let n = ((travel / spacing.max(1e-6)).ceil() as usize).max(1);
-            for i in 0..=n {
-                let x = self.physical(&loc.at(k, g.dur * i as f64 / n as f64));
+                .collect();
+            let total: f64 = motion.iter().sum();
+            let n = ((total / spacing.max(1e-6)).ceil() as usize).max(1);
+            let (mut i, mut before) = (0, 0.0);
+            for j in 1..=n {
+                let target = total * j as f64 / n as f64;
+                while i + 1 < PIECES && before + motion[i] < target {
+                    before += motion[i];
+                    i += 1;
+                }
+                let within = if motion[i] > 0.0 {
+                    ((target - before) / motion[i]).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                let s = if j == n {
+                    g.dur
+                } else {
+                    h * (i as f64 + within)
+                };
+                let x = self.physical(&loc.at(k, s));
                 count += 1;
                 if self.intersects(&x) {
                     return Ok(Err(x));

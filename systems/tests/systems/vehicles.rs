@@ -24,10 +24,13 @@ fn spec_path(name: &str) -> String {
 }
 
 /// The path of `controls` re-simulated exactly through the vehicle's own
-/// feedback, segment by segment, sampled so that no point of any body
-/// moves more than 1 mm between samples (measured on a first pass), each
-/// body's footprint tested against the obstacles and the bounds by parry.
-/// Returns the poses checked.
+/// feedback, segment by segment, each body's footprint tested against the
+/// obstacles and the bounds by parry, at samples so fine that every corner
+/// of every body moves at most 1 mm over every two consecutive steps
+/// (measured on the samples: the sampling doubles until it holds, so a
+/// cusp between two samples, where the corners go out and back, is
+/// resolved too). Independent of the planner's bounds. Returns the poses
+/// checked.
 fn recheck_independently(planner: &Planner, controls: &Controls) -> usize {
     let scene = planner.scene();
     let v = planner.vehicle();
@@ -36,43 +39,46 @@ fn recheck_independently(planner: &Planner, controls: &Controls) -> usize {
         .iter()
         .map(|b| World::new(b, scene.obstacles.clone(), scene.bounds))
         .collect();
-    let reach: Vec<f64> = worlds.iter().map(|w| w.footprint().reach()).collect();
+    let corners = |s: &[f64]| -> Vec<(f64, f64)> {
+        let (p, k) = v.poses(&VehicleState::new(s).unwrap());
+        v.bodies()
+            .iter()
+            .zip(&p[..k])
+            .flat_map(|(b, p)| b.corners(p[0], p[1], p[2]))
+            .collect()
+    };
+    let moved = |a: &[(f64, f64)], b: &[(f64, f64)]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (q.0 - p.0).hypot(q.1 - p.1))
+            .fold(0.0, f64::max)
+    };
     let mut x = scene.start.to_vec();
     let mut checked = 0;
     for seg in controls.segments() {
         let one = Controls::new(vec![seg.clone()], controls.kind()).unwrap();
-        let sim = |x: &[f64], n: usize| {
-            simulate(
+        let mut n = 64;
+        let fine = loop {
+            let sim = simulate(
                 v.dynamics(),
-                x,
+                &x,
                 &one,
                 &SimOptions::new(Method::Exact).samples(n).unwrap(),
             )
-            .unwrap()
+            .unwrap();
+            let c: Vec<Vec<(f64, f64)>> = sim.states.iter().map(|s| corners(s)).collect();
+            let ok = c
+                .windows(3)
+                .all(|w| moved(&w[0], &w[1]) + moved(&w[1], &w[2]) <= 1e-3);
+            if ok {
+                break sim;
+            }
+            assert!(n < 1 << 20, "the segment needs more than 2^20 samples");
+            n *= 2;
         };
-        let poses = |s: &[f64]| {
-            let (p, k) = v.poses(&VehicleState::new(s).unwrap());
-            p[..k].to_vec()
-        };
-        // The largest motion of a body point between the coarse samples,
-        // summed: at most 2x the motion between fine ones with a margin.
-        let coarse = sim(&x, 64);
-        let motion: f64 = coarse
-            .states
-            .windows(2)
-            .map(|w| {
-                let (a, b) = (poses(&w[0]), poses(&w[1]));
-                a.iter()
-                    .zip(&b)
-                    .zip(&reach)
-                    .map(|((p, q), r)| (q[0] - p[0]).hypot(q[1] - p[1]) + r * (q[2] - p[2]).abs())
-                    .fold(0.0, f64::max)
-            })
-            .sum();
-        let n = ((2.0 * motion / 1e-3).ceil() as usize).clamp(2, 200_000);
-        let fine = sim(&x, n);
         for s in &fine.states {
-            for (w, p) in worlds.iter().zip(poses(s)) {
+            let (p, k) = v.poses(&VehicleState::new(s).unwrap());
+            for (w, p) in worlds.iter().zip(&p[..k]) {
                 assert!(
                     !w.intersects(p[0], p[1], p[2]),
                     "a body at {p:?} (state {s:?}) intersects an obstacle"
@@ -124,6 +130,44 @@ fn the_unicycle_plans_the_corridor() {
     let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
     assert_eq!(again.to_json(), scene.to_json());
     plan_and_check(scene, VehicleKind::Unicycle, 2);
+}
+
+/// A segment that moves little for most of its time and fast at its end
+/// is re-checked at the spacing where it moves: a ball passed only there
+/// is found at the coarse spacing of 0.5 m too (samples evenly in time
+/// would be at `x` = 0, 0.002, 0.11, 2).
+#[test]
+fn the_recheck_samples_where_the_motion_is() {
+    let scene = Scene::from_json(
+        r#"{"vehicle": {"system": "unicycle"},
+            "car": {"length": 0.6, "width": 0.5, "rear_overhang": 0.3},
+            "start": [0, 0, 0], "goal": [0, 0, 0],
+            "bounds": {"min": [-5, -5], "max": [5, 5]},
+            "limits": {"phi_max": 0.8, "theta_max": 1.2},
+            "obstacles": [{"ball": {"center": [1.0, 0.0], "radius": 0.1}}]}"#,
+    )
+    .unwrap();
+    let planner = Planner::new(scene).unwrap();
+    // x = 2 (t / 10)^10: 0.11 m at t = 7.5, the last 1.9 m in the last
+    // quarter.
+    let mut b1 = vec![0.0; 10];
+    b1[9] = 20.0 / 1e10;
+    let u = Controls::new(
+        vec![ControlSegment::new(
+            10.0,
+            vec![
+                Input::Poly(UPoly::new(b1)),
+                Input::Poly(UPoly::new(vec![0.0])),
+            ],
+        )],
+        Some(InputKind::Chained),
+    )
+    .unwrap();
+    assert!((planner.endpoint(&u).unwrap()[0] - 2.0).abs() < 1e-12);
+    for spacing in [0.5, 0.1, 1e-3] {
+        let hit = planner.recheck(&u, spacing).unwrap().unwrap_err();
+        assert!((hit[0] - 1.0).abs() < 0.45, "{hit:?}");
+    }
 }
 
 /// Every extension along a random arc, under every standstill rule: a
