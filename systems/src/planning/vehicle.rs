@@ -791,3 +791,107 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod bound {
+    use proptest::prelude::*;
+
+    use super::super::local::Local;
+    use super::*;
+    use crate::{ControlSegment, Controls, Input, InputKind, Planner, Scene};
+
+    /// The planners of the three vehicles in free space.
+    fn planners() -> Vec<Planner> {
+        [
+            (r#""vehicle": {"system": "unicycle"}"#, "[0.5, -0.3, 0.2]"),
+            (
+                r#""vehicle": {"system": "trailer", "parameters": {"d": 2.5},
+                    "trailer": {"length": 3, "width": 1.6, "rear_overhang": 1}}"#,
+                "[0.5, -0.3, 0.2, -0.1]",
+            ),
+            (
+                r#""vehicle": {"system": "kinematic-car", "parameters": {"l": 2.7}}"#,
+                "[0.5, -0.3, 0.2, -0.1]",
+            ),
+        ]
+        .iter()
+        .map(|(vehicle, start)| {
+            let scene = Scene::from_json(&format!(
+                r#"{{{vehicle}, "car": {{"length": 2, "width": 1.6, "rear_overhang": 0.5}},
+                    "start": {start}, "goal": {start},
+                    "bounds": {{"min": [-50, -50], "max": [50, 50]}},
+                    "limits": {{"phi_max": 1.2, "theta_max": 1.4}}}}"#
+            ))
+            .unwrap();
+            Planner::new(scene).unwrap()
+        })
+        .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 32,
+            failure_persistence: Some(Box::new(
+                proptest::test_runner::FileFailurePersistence::Direct(concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/proptest-regressions/vehicle-bound.txt"
+                )),
+            )),
+            ..ProptestConfig::default()
+        })]
+
+        /// Over a step `[s0, s0 + h]` of random chained polynomials, no
+        /// corner of any body moves farther from where it was at `s0` than
+        /// [`Vehicle::motion`]'s bound (the car, the unicycle, both bodies
+        /// of the trailer), sampled densely.
+        #[test]
+        fn no_corner_moves_farther_than_the_bound(
+            b1 in prop::collection::vec(-1.0..1.0f64, 1..4),
+            b2 in prop::collection::vec(-0.4..0.4f64, 1..4),
+            s0 in 0.0..1.0f64,
+            h in 0.01..1.0f64,
+        ) {
+            for planner in planners() {
+                let u = Controls::new(
+                    vec![ControlSegment::new(2.0, vec![
+                        Input::Poly(lie_reduction::UPoly::new(b1.clone())),
+                        Input::Poly(lie_reduction::UPoly::new(b2.clone())),
+                    ])],
+                    Some(InputKind::Chained),
+                )
+                .unwrap();
+                let v = planner.vehicle();
+                let loc = Local::new(v.to_chained(&planner.scene().start), &u).unwrap();
+                let g = &loc.segs[0];
+                let p: Vec<lie_reduction::UPoly> = g.z.iter().map(|p| p.shift(s0)).collect();
+                let bound = v.motion(
+                    &p,
+                    &planner.reaches(),
+                    &|p: &lie_reduction::UPoly| p.variation_bound(h),
+                    &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
+                );
+                let corners = |s: f64| -> Vec<(f64, f64)> {
+                    let x = v.from_chained(&loc.at(0, s));
+                    let (poses, k) = v.poses(&x);
+                    v.bodies()
+                        .iter()
+                        .zip(&poses[..k])
+                        .flat_map(|(b, q)| b.corners(q[0], q[1], q[2]))
+                        .collect()
+                };
+                let c0 = corners(s0);
+                for i in 1..=400 {
+                    let c = corners(s0 + h * i as f64 / 400.0);
+                    for (a, b) in c0.iter().zip(&c) {
+                        let d = (b.0 - a.0).hypot(b.1 - a.1);
+                        prop_assert!(
+                            d <= bound * (1.0 + 1e-9) + 1e-12,
+                            "{:?}: a corner moved {d} > the bound {bound}",
+                            v.kind()
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

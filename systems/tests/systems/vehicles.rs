@@ -625,6 +625,44 @@ proptest! {
         }
     }
 
+    /// Along the exact simulation of the trailer's spec under random
+    /// chained controls, the tractor's reference point (the hitch, as
+    /// [`Vehicle::poses`] puts it) moves along the tractor's heading
+    /// `theta + psi` (central differences of the samples).
+    #[test]
+    fn the_hitch_moves_along_the_tractors_heading(
+        b1 in prop::collection::vec(-1.0..1.0f64, 1..3),
+        b2 in prop::collection::vec(-0.4..0.4f64, 1..3),
+        d in 0.5..4.0f64,
+    ) {
+        let v = Vehicle::new("trailer", &[("d".into(), d)], body(), Some(body())).unwrap();
+        let u = Controls::new(
+            vec![ControlSegment::new(1.0, vec![Input::Poly(UPoly::new(b1)), Input::Poly(UPoly::new(b2))])],
+            Some(InputKind::Chained),
+        )
+        .unwrap();
+        let n = 2000;
+        let sim = simulate(
+            v.dynamics(),
+            &[0.5, -0.3, 0.2, -0.1],
+            &u,
+            &SimOptions::new(Method::Exact).samples(n).unwrap(),
+        )
+        .unwrap();
+        let hitch = |s: &[f64]| v.poses(&VehicleState::new(s).unwrap()).0[1];
+        for w in sim.states.windows(3) {
+            let (a, m, b) = (hitch(&w[0]), hitch(&w[1]), hitch(&w[2]));
+            prop_assert!((m[2] - (w[1][2] + w[1][3])).abs() < 1e-15);
+            let (vx, vy) = (b[0] - a[0], b[1] - a[1]);
+            let speed = vx.hypot(vy);
+            let across = vx * m[2].sin() - vy * m[2].cos();
+            prop_assert!(
+                across.abs() <= 1e-5 * speed + 1e-9,
+                "the hitch moves across the heading: {across} of {speed}"
+            );
+        }
+    }
+
     /// The planner's exact polynomial evaluation of the chained form in
     /// `R^n` (its endpoint) is the exact simulation through the vehicle's
     /// feedback, for random polynomial chained controls.
