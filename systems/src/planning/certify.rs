@@ -1,6 +1,13 @@
 //! Certification of a local path: a rigorous collision and limit bound
 //! along the whole exact trajectory, not only at sampled points.
 //!
+//! For every vehicle the bound of the motion of a body's points is
+//! [`Vehicle`](crate::Vehicle)'s (the car and the unicycle: the one below,
+//! `R` from the reference point; the trailer: the largest of the trailer's
+//! and the tractor's bounds), against the smallest clearance of the bodies;
+//! the unicycle has no steering angle, hence no limit or rate on one. The
+//! car's, in detail:
+//!
 //! The exact trajectory is walked in steps. At a point with clearance `c`
 //! (distance from the footprint to the obstacles and to the boundary,
 //! [`crate::World::clearance`]) the step `h` is accepted only if a bound on

@@ -176,7 +176,8 @@ impl Planner {
     /// The local path from `a` to `b`: with `wheels = Some((pa, pb))`, the
     /// wheels first turn in place from `a`'s steering angle to `pa` (`b1 =
     /// 0`, `b2` constant: an exact chained control that does not move the
-    /// footprint), the exact steering goes to `b` with steering angle `pb`,
+    /// car's footprint, but turns the trailer's tractor about the hitch),
+    /// the exact steering goes to `b` with steering angle `pb`,
     /// and the wheels turn in place to `b`'s (`None` for a vehicle without
     /// a steering angle).
     pub(super) fn steer(

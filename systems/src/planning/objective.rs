@@ -228,8 +228,10 @@ impl Standstill {
 /// computed from its controls.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathQuality {
-    /// The length of the rear axle's path (m): `int |b1| sqrt(1 + z3^2) dt`
-    /// (Gauss–Legendre on every segment).
+    /// The length of the path of the reference point (the car's rear axle,
+    /// the unicycle's axle, the trailer's axle) (m): `int |b1| sqrt(1 +
+    /// tan^2 theta) dt`, `tan theta = z_(n-1)` (Gauss–Legendre on every
+    /// segment).
     pub length: f64,
     /// Gear changes (cusps): sign changes of `b1` between moving segments.
     pub cusps: usize,

@@ -293,8 +293,8 @@ impl Planner {
         &self.scene
     }
 
-    /// The collision world (of the first body: the car, the unicycle, the
-    /// trailer).
+    /// The collision world of the first of the vehicle's bodies (the car,
+    /// the unicycle, the trailer; [`Scene::world`]).
     pub fn world(&self) -> &World {
         &self.world
     }

@@ -1,6 +1,6 @@
 //! The scene: the JSON of a planning problem (car, start and goal, bounds,
-//! limits, obstacles), parsed with errors that name the field, and written
-//! back in the same format.
+//! limits, obstacles, optionally the vehicle), parsed with errors that name
+//! the field, and written back in the same format.
 
 use serde_json::{Map, Value, json};
 
@@ -23,14 +23,19 @@ pub struct SceneLimits {
 /// A planning problem (see the module docs for the JSON).
 #[derive(Clone, Debug)]
 pub struct Scene {
-    /// The car's footprint and wheelbase (the first body of the vehicle:
-    /// the car, the unicycle, the trailer's tractor).
+    /// The footprint of the JSON's `car` (and the car's wheelbase): the
+    /// car, the unicycle or the trailer's tractor, the last of the
+    /// vehicle's [`Vehicle::bodies`] (the trailer's `vehicle.trailer` is
+    /// the first).
     pub car: CarGeometry,
-    /// The vehicle (the JSON's `vehicle`; without it the kinematic car of
-    /// `car`).
+    /// The vehicle (the JSON's `vehicle`: `{"system": NAME or spec path,
+    /// "parameters": {NAME: VALUE}, "trailer": footprint}`; without it the
+    /// kinematic car of `car`, [`Vehicle::new`]).
     pub vehicle: Vehicle,
-    /// The start: the vehicle's state, `(x, y, theta, phi)` for the car
-    /// (rear-axle midpoint, heading, steering).
+    /// The start: the vehicle's state ([`VehicleKind`](crate::VehicleKind)):
+    /// `(x, y, theta, phi)` for the car (rear-axle midpoint, heading,
+    /// steering), `(x, y, theta)` for the unicycle, `(x, y, theta, psi)` for
+    /// the trailer (its axle, heading, the hitch angle).
     pub start: VehicleState,
     /// The goal.
     pub goal: VehicleState,
@@ -150,7 +155,10 @@ impl Scene {
     /// an unknown field, a non-positive size, a non-convex or degenerate
     /// polygon, limits outside `(0, pi/2)`, a number larger than
     /// [`Scene::MAX_MAGNITUDE`], more than [`Scene::MAX_OBSTACLES`]
-    /// obstacles.
+    /// obstacles, a start or goal of the wrong dimension for the vehicle;
+    /// the errors of [`Vehicle::new`] for the `vehicle` field (an unknown
+    /// system, a spec that is no vehicle, a missing parameter or trailer,
+    /// a wheelbase that disagrees or means nothing).
     pub fn from_json(text: &str) -> Result<Scene, PlanError> {
         let v: Value = serde_json::from_str(text).map_err(|e| PlanError::Json {
             line: e.line(),
@@ -331,8 +339,9 @@ impl Scene {
         Scene::from_json(PARALLEL_PARKING).expect("the built-in scene is valid")
     }
 
-    /// The collision world of the scene's vehicle's first body (the car,
-    /// the unicycle, the trailer).
+    /// The collision world of the first of the vehicle's
+    /// [`Vehicle::bodies`] (the car, the unicycle, the trailer; the
+    /// trailer's tractor is the last).
     pub fn world(&self) -> World {
         World::new(
             &self.vehicle.bodies()[0],

@@ -150,13 +150,18 @@ pub enum VehicleKind {
 ///   `a = atan(p z2 / (1 + z3^2)^(3/2))`.
 ///
 /// A spec file's coordinates are checked against these maps at sample
-/// states (the parameter `p` is read from them), so a spec that is not one
-/// of these shapes is refused, naming the field `vehicle.system`.
+/// states (the scale `p` read back from them must agree with the one given
+/// to 1e-9 relative), so a spec that is not one of these shapes is refused,
+/// naming the field `vehicle.system`. The kind is the system's: of four
+/// states, the car's first input leaves the steering angle alone, the
+/// trailer's turns the hitch angle against the heading (see
+/// [`Vehicle::new`]).
 ///
 /// **The bounds of the certification.** On a step `[s, s + h]` the
 /// variation of each chained polynomial is bounded by its Taylor
 /// coefficients (`var p = sup |p(s + t) - p(s)| <= sum_k |p_k| h^k`, with
-/// `|d atan| <= |d tan|`). A point of the first body (at `(x, y, theta)`,
+/// `|d atan| <= |d tan|`). A point of the car, the unicycle or the trailer
+/// (the first of [`Vehicle::bodies`], at `(x, y, theta)`,
 /// reach `R1` from its reference point) moves at most `var x + var y + R1
 /// var tan theta`. The tractor's reference point moves at most `var x +
 /// var y + d var tan theta`, and its heading `theta + psi` at most `var tan
@@ -243,12 +248,14 @@ impl Vehicle {
 
     /// The vehicle `system` (a built-in name, [`Vehicle::NAMES`], or the
     /// path of a spec file) with the spec parameters `parameters` (name,
-    /// value), the footprint `body` of its first body (the car, the
-    /// unicycle, the tractor) and `trailer` of the trailer.
+    /// value), the footprint `body` of the car, the unicycle or the
+    /// tractor (the scene's `car`) and `trailer` of the trailer.
     ///
-    /// The car's wheelbase is `parameters`' `l`, else `body.wheelbase`
-    /// (built in) or the spec's; a given `body.wheelbase` must agree with
-    /// the spec's. A spec file's `chained:3` is a unicycle; of four states,
+    /// The scale (the car's wheelbase `l`, the trailer's hitch length `d`)
+    /// is the value given, `body.wheelbase` or the parameter, which the
+    /// spec's coordinates must agree with; every parameter of the spec is
+    /// required, but the car's when `body.wheelbase` gives it (the built-in
+    /// car's `l`: the spec's placeholder value is no default). A spec file's `chained:3` is a unicycle; of four states,
     /// it is a car when its first input leaves the last state alone (the
     /// steering angle), a trailer when it turns the last state against the
     /// heading (the hitch angle; the tractor's heading is fixed while
@@ -540,7 +547,7 @@ impl Vehicle {
     }
 
     /// The footprints of the bodies: the car or the unicycle; the trailer
-    /// and then the tractor.
+    /// (`vehicle.trailer`) and then the tractor (the scene's `car`).
     pub fn bodies(&self) -> &[CarGeometry] {
         &self.bodies
     }
