@@ -61,10 +61,7 @@ impl Planner {
     /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
     /// while moving; stops after `max_travel` of travel along `x`.
     pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64, rate: f64) -> Check {
-        let reach: Vec<f64> = std::iter::once(&self.world)
-            .chain(&self.more)
-            .map(|w| w.footprint().reach())
-            .collect();
+        let reach = self.reaches();
         let l = self.vehicle.scale();
         let angled = self.vehicle.has_angle();
         let phi_of = |x: &super::vehicle::VehicleState| if angled { x[3] } else { 0.0 };
@@ -229,7 +226,7 @@ mod tests {
         // The outer corner at the middle, and the outward direction there
         // (away from the turning centre).
         let centre = (mid[0] - mid[2].sin() / k, mid[1] + mid[2].cos() / k);
-        let geo = &free.scene.car;
+        let geo = free.scene.car();
         let corner = geo
             .corners(mid[0], mid[1], mid[2])
             .into_iter()

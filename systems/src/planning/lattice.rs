@@ -286,7 +286,7 @@ impl Planner {
         standstill: Standstill,
         rate: f64,
     ) -> Vec<Primitive> {
-        let l = self.scene.car.wheelbase;
+        let l = self.vehicle.scale();
         let pm = PHI_FILL * self.scene.limits.phi_max;
         let x = self.physical(z);
         let (th0, phi0) = (x[2], x[3]);
@@ -425,13 +425,13 @@ impl Planner {
         } else {
             (sc.start, sc.goal)
         };
-        let geo = &sc.car;
+        let geo = sc.car();
         let rho = (0.5 * geo.width).min(geo.rear_overhang);
         let dist = Distances::new(&self.world, [target[0], target[1]], rho);
-        let turning_radius = geo.wheelbase / sc.limits.phi_max.tan();
+        let turning_radius = self.vehicle.scale() / sc.limits.phi_max.tan();
         let kin = Kinematic::new(
             [target[0], target[1], target[2]],
-            PHI_FILL * sc.limits.phi_max.tan() / geo.wheelbase,
+            PHI_FILL * sc.limits.phi_max.tan() / self.vehicle.scale(),
             objective.cusp_penalty,
         );
         let h = |z: &VehicleState| {

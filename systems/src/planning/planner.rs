@@ -2,7 +2,7 @@
 //! car's chained form, the start and goal checked) and the queries on a
 //! path found (re-check, endpoint, plot).
 
-use crate::{Controls, Exact, LieSystemSteerer, Trajectory};
+use crate::{Controls, LieSystemSteerer, Trajectory};
 
 use super::collision::World;
 use super::error::{PlanError, PoseProblem};
@@ -176,16 +176,7 @@ impl Planner {
     /// the steering derivation.
     pub fn new(scene: Scene) -> Result<Planner, PlanError> {
         let vehicle = scene.vehicle.clone();
-        // A vehicle has a chained lie_form (checked by `Vehicle::new`).
-        let Exact::Feedback(form) = vehicle.dynamics().exact() else {
-            return Err(super::error::scene_err(
-                "vehicle.system",
-                super::error::SceneProblem::NotChained {
-                    reason: "it has no lie_form".into(),
-                },
-            ));
-        };
-        let steerer = LieSystemSteerer::new_chained(form.lie_system())?;
+        let steerer = vehicle.steerer().clone();
         let world = scene.world();
         let more = vehicle.bodies()[1..]
             .iter()
@@ -297,12 +288,6 @@ impl Planner {
     /// the unicycle, the trailer; [`Scene::world`]).
     pub fn world(&self) -> &World {
         &self.world
-    }
-
-    /// The vehicle's control system (the kinematic car for a scene
-    /// without a vehicle field), as [`Vehicle::dynamics`].
-    pub fn car(&self) -> &dyn crate::ControlSystem {
-        self.vehicle.dynamics()
     }
 
     /// The vehicle.

@@ -23,11 +23,6 @@ pub struct SceneLimits {
 /// A planning problem (see the module docs for the JSON).
 #[derive(Clone, Debug)]
 pub struct Scene {
-    /// The footprint of the JSON's `car` (and the car's wheelbase): the
-    /// car, the unicycle or the trailer's tractor, the last of the
-    /// vehicle's [`Vehicle::bodies`] (the trailer's `vehicle.trailer` is
-    /// the first).
-    pub car: CarGeometry,
     /// The vehicle (the JSON's `vehicle`: `{"system": NAME or spec path,
     /// "parameters": {NAME: VALUE}, "trailer": footprint}`; without it the
     /// kinematic car of `car`, [`Vehicle::new`]).
@@ -215,7 +210,6 @@ impl Scene {
                 Vehicle::new(system, &parameters, car, trailer)?
             }
         };
-        let car = vehicle.bodies()[vehicle.bodies().len() - 1];
         let state = |key: &str| -> Result<VehicleState, PlanError> {
             let x = get(top, key, "")?;
             match vehicle.dim() {
@@ -266,7 +260,6 @@ impl Scene {
             }
         }
         Ok(Scene {
-            car,
             vehicle,
             start,
             goal,
@@ -304,7 +297,7 @@ impl Scene {
             o
         };
         let mut out = json!({
-            "car": geo(&self.car),
+            "car": geo(self.car()),
             "start": self.start.to_vec(),
             "goal": self.goal.to_vec(),
             "bounds": {"min": self.bounds.min, "max": self.bounds.max},
@@ -337,6 +330,15 @@ impl Scene {
     /// beside the front parked car, the goal in the middle of the slot.
     pub fn parallel_parking() -> Scene {
         Scene::from_json(PARALLEL_PARKING).expect("the built-in scene is valid")
+    }
+
+    /// The footprint of the JSON's `car` (and the car's wheelbase): the
+    /// car, the unicycle or the trailer's tractor, the last of the
+    /// vehicle's [`Vehicle::bodies`] (the trailer's `vehicle.trailer` is
+    /// the first).
+    pub fn car(&self) -> &CarGeometry {
+        let bodies = self.vehicle.bodies();
+        &bodies[bodies.len() - 1]
     }
 
     /// The collision world of the first of the vehicle's

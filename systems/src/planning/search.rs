@@ -239,7 +239,7 @@ impl Planner {
                 } else {
                     sc.goal
                 };
-                let w = sc.car.length;
+                let w = sc.car().length;
                 q = v.state(
                     c[0] + 0.5 * w * rng.normal(),
                     c[1] + 0.25 * w * rng.normal(),
@@ -591,7 +591,7 @@ impl Planner {
         let kappa = if self.vehicle.has_angle() {
             phi.tan() / l
         } else {
-            phi / lim.phi_max * 2.0 / self.scene.car.width
+            phi / lim.phi_max * 2.0 / self.scene.car().width
         };
         let mut th = x[2] + kappa * len;
         th = th.clamp(-lim.theta_max, lim.theta_max);

@@ -9,7 +9,10 @@ use std::sync::Arc;
 use lie_core::{Rational, Spec, SpecParameter};
 use lie_reduction::UPoly;
 
-use crate::{CarGeometry, ControlSystem, Exact, KinematicCar, SpecSystem, chained_coordinates};
+use crate::{
+    CarGeometry, ControlSystem, Exact, KinematicCar, LieSystemSteerer, SpecSystem,
+    chained_coordinates,
+};
 
 use super::error::{PlanError, SceneProblem, scene_err};
 
@@ -199,6 +202,7 @@ pub struct Vehicle {
     scale: f64,
     bodies: Vec<CarGeometry>,
     dynamics: Arc<dyn ControlSystem>,
+    steerer: LieSystemSteerer,
 }
 
 /// The spec of the built-in car (its wheelbase a parameter).
@@ -459,6 +463,7 @@ impl Vehicle {
             scale,
             bodies: Vec::new(),
             dynamics: dynamics.clone(),
+            steerer: LieSystemSteerer::new_chained(lie)?,
         };
         for x in samples {
             let x = VehicleState::new(&x[..n]).expect("n <= 4");
@@ -529,6 +534,11 @@ impl Vehicle {
     /// form as its `lie_form`).
     pub fn dynamics(&self) -> &dyn ControlSystem {
         self.dynamics.as_ref()
+    }
+
+    /// The exact steering of the chained form.
+    pub(super) fn steerer(&self) -> &LieSystemSteerer {
+        &self.steerer
     }
 
     /// The chained dimension `n` (the physical state has `n`
@@ -804,7 +814,6 @@ mod bound {
     use proptest::prelude::*;
 
     use super::super::local::Local;
-    use super::*;
     use crate::{ControlSegment, Controls, Input, InputKind, Planner, Scene};
 
     /// The planners of the three vehicles in free space.

@@ -92,7 +92,7 @@ fn the_example_scene_equals_the_built_in_one_and_round_trips() {
     assert_eq!(a.obstacles.len(), 3);
     // The slot is 1.2 car lengths.
     let slot = (12.15 - 2.25) - (2.25 + 2.25);
-    assert!((slot - 1.2 * a.car.length).abs() < 1e-12);
+    assert!((slot - 1.2 * a.car().length).abs() < 1e-12);
 }
 
 const GOOD: &str = r#"{
@@ -463,7 +463,7 @@ fn example_scene(name: &str) -> Scene {
 /// those of them away from a cusp, the start and the goal, and the largest
 /// `|dphi| / ds` over steps of at most 1 mm of footprint motion.
 fn measured(planner: &Planner, controls: &Controls) -> (usize, usize, usize, f64) {
-    let car = planner.car();
+    let car = planner.vehicle().dynamics();
     let reach = planner.world().footprint().reach();
     let mut x = planner.scene().start.to_vec();
     // The motions: Some(gear) moving, None turning at standstill.

@@ -224,7 +224,7 @@ fn the_car_from_its_spec_file_plans_with_the_wheelbase_of_the_scene() {
     let scene = car_scene(("", "")).unwrap();
     assert_eq!(scene.vehicle.kind(), VehicleKind::Car);
     assert!((scene.vehicle.scale() - 2.7).abs() < 1e-12);
-    assert!((scene.car.wheelbase - 2.7).abs() < 1e-12);
+    assert!((scene.car().wheelbase - 2.7).abs() < 1e-12);
     // The round trip keeps the vehicle.
     let again = Scene::from_json(&scene.to_json().to_string()).unwrap();
     assert_eq!(again.to_json(), scene.to_json());
@@ -285,7 +285,7 @@ fn wheelbases_of_every_digit_are_the_scale() {
         ];
         for scene in scenes {
             assert_eq!(scene.vehicle.scale(), l, "{}", scene.to_json());
-            assert_eq!(scene.car.wheelbase, l);
+            assert_eq!(scene.car().wheelbase, l);
             Planner::new(scene).unwrap();
         }
         let trailer = Vehicle::new("trailer", &[("d".into(), l)], body(), Some(body())).unwrap();
