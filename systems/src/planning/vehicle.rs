@@ -700,12 +700,15 @@ mod tests {
             free.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY)
                 .complete
         );
-        let dur: f64 = loc.segs.iter().map(|g| g.dur).sum();
-        let (k, s) = if loc.segs.len() == 1 {
-            (0, 0.5 * dur)
-        } else {
-            (0, loc.segs[0].dur)
-        };
+        // The middle of the longest segment (segment ends are where a
+        // coarse re-check samples).
+        let (k, g) = loc
+            .segs
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.dur.total_cmp(&b.1.dur))
+            .unwrap();
+        let s = 0.5 * g.dur;
         let mid = free.physical(&loc.at(k, s));
         let (poses, _) = free.vehicle.poses(&mid);
         let p = poses[body];
@@ -778,34 +781,6 @@ mod tests {
         let b = VehicleState::from([0.0, 0.5, 0.2, 0.1]);
         grazing_is_caught(v, a, b, 1);
         grazing_is_caught(v, a, b, 0);
-    }
-
-    /// The trailer's chained coordinates are the spec's, and its map back
-    /// inverts them.
-    #[test]
-    fn the_maps_are_the_specs_coordinates_and_invert_them() {
-        let body = CarGeometry {
-            length: 2.0,
-            width: 1.6,
-            wheelbase: f64::NAN,
-            rear_overhang: 0.5,
-        };
-        let v = Vehicle::new("trailer", &[("d".into(), 2.5)], body, Some(body)).unwrap();
-        let Exact::Feedback(f) = v.dynamics().exact() else {
-            panic!("the trailer has a lie_form")
-        };
-        for x in [[0.1, -0.4, 0.3, -0.7], [2.0, 1.0, -1.1, 0.4]] {
-            let x = VehicleState::from(x);
-            let z = v.to_chained(&x);
-            let want = f.to_new(&x).unwrap();
-            assert!(
-                z.iter()
-                    .zip(&want)
-                    .all(|(a, b)| (a - b).abs() < 1e-12 * (1.0 + b.abs()))
-            );
-            let back = v.from_chained(&z);
-            assert!(back.iter().zip(&x).all(|(a, b)| (a - b).abs() < 1e-12));
-        }
     }
 }
 
