@@ -3,8 +3,9 @@
 //! [--standstill anywhere|stops|never] [--max-steering-rate K|none]
 //! [--max-time SECONDS] [--lattice-expansions N] [--json]`.
 //!
-//! Reads a scene (DESIGN.md's JSON; `SYSTEM`, a built-in vehicle or a
-//! spec file, overrides its `vehicle.system`), plans with the library's lattice
+//! Reads a scene (DESIGN.md's JSON; a relative spec path in its
+//! `vehicle.system` is relative to the scene file's directory; `SYSTEM`, a
+//! built-in vehicle or a spec file, overrides its `vehicle.system`), plans with the library's lattice
 //! search and RRT-Connect over exact steering ([`lie_systems::Planner`]), improves the path found
 //! under the objective, prints the result (or
 //! the contract's JSON fields with `--json`) and draws the scene, the path
@@ -132,17 +133,27 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let text = std::fs::read_to_string(&args.scene)
         .map_err(|e| CliError::Usage(format!("cannot read the scene {file}: {e}")))?;
     let scene_err = |e: PlanError| CliError::Usage(format!("scene {file}: {e}"));
+    let mut v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        scene_err(PlanError::Json {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    })?;
+    // A relative spec path in the scene is the scene file's neighbour.
+    if let Some(system) = v.pointer_mut("/vehicle/system") {
+        if let Some(name) = system.as_str() {
+            let rel = std::path::Path::new(name);
+            let dir = args.scene.parent().unwrap_or(std::path::Path::new(""));
+            if !lie_systems::Vehicle::NAMES.contains(&name) && rel.is_relative() {
+                *system = serde_json::json!(dir.join(rel).display().to_string());
+            }
+        }
+    }
     let scene = match &args.system {
-        None => Scene::from_json(&text).map_err(scene_err)?,
+        None => Scene::from_value(&v).map_err(scene_err)?,
         Some(system) => {
             // The vehicle's system replaced.
-            let mut v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-                scene_err(PlanError::Json {
-                    line: e.line(),
-                    column: e.column(),
-                    message: e.to_string(),
-                })
-            })?;
             let given = v.get("vehicle").is_some();
             if let Some(o) = v.as_object_mut() {
                 if given || system != "kinematic-car" {

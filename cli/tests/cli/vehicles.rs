@@ -55,3 +55,26 @@ fn the_scene_names_the_vehicle_and_the_argument_overrides_it() {
         "{err}"
     );
 }
+
+/// A relative spec path in a scene is relative to the scene file's
+/// directory, not to the working directory.
+#[test]
+fn a_relative_spec_path_is_the_scenes_neighbour() {
+    let dir = std::env::temp_dir().join(format!("lie-cli-vehicles-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = format!(
+        "{}/../examples/systems/differential-drive.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::copy(&spec, dir.join("drive.toml")).unwrap();
+    let corridor = std::fs::read_to_string(scene("unicycle-corridor.json")).unwrap();
+    let text = corridor.replace(r#""system": "unicycle""#, r#""system": "drive.toml""#);
+    assert_ne!(text, corridor);
+    let path = dir.join("corridor.json");
+    std::fs::write(&path, text).unwrap();
+    let (code, out, err) = lie(&["plan", "--scene", path.to_str().unwrap(), "--json"]);
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["found"], true, "{v}");
+}
