@@ -1,6 +1,13 @@
 //! Certification of a local path: a rigorous collision and limit bound
 //! along the whole exact trajectory, not only at sampled points.
 //!
+//! For every vehicle the bound of the motion of a body's points is
+//! [`Vehicle`](crate::Vehicle)'s (the car and the unicycle: the one below,
+//! `R` from the reference point; the trailer: the largest of the trailer's
+//! and the tractor's bounds), against the smallest clearance of the bodies;
+//! the unicycle has no steering angle, hence no limit or rate on one. The
+//! car's, in detail:
+//!
 //! The exact trajectory is walked in steps. At a point with clearance `c`
 //! (distance from the footprint to the obstacles and to the boundary,
 //! [`crate::World::clearance`]) the step `h` is accepted only if a bound on
@@ -54,10 +61,7 @@ impl Planner {
     /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
     /// while moving; stops after `max_travel` of travel along `x`.
     pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64, rate: f64) -> Check {
-        let reach: Vec<f64> = std::iter::once(&self.world)
-            .chain(&self.more)
-            .map(|w| w.footprint().reach())
-            .collect();
+        let reach = self.reaches();
         let l = self.vehicle.scale();
         let angled = self.vehicle.has_angle();
         let phi_of = |x: &super::vehicle::VehicleState| if angled { x[3] } else { 0.0 };
@@ -222,7 +226,7 @@ mod tests {
         // The outer corner at the middle, and the outward direction there
         // (away from the turning centre).
         let centre = (mid[0] - mid[2].sin() / k, mid[1] + mid[2].cos() / k);
-        let geo = &free.scene.car;
+        let geo = free.scene.car();
         let corner = geo
             .corners(mid[0], mid[1], mid[2])
             .into_iter()

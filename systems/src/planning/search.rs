@@ -239,7 +239,7 @@ impl Planner {
                 } else {
                     sc.goal
                 };
-                let w = sc.car.length;
+                let w = sc.car().length;
                 q = v.state(
                     c[0] + 0.5 * w * rng.normal(),
                     c[1] + 0.25 * w * rng.normal(),
@@ -407,8 +407,9 @@ impl Planner {
                 match self.extend_from(&mut trees, a, i, &p, w, &ctx, opts.step, &mut stats) {
                     // Turning the wheels first is not allowed here: steer
                     // from the node's steering angle to one the rate bound
-                    // can reach over the arc.
-                    Err(Refused::Standstill) => {
+                    // can reach over the arc (a vehicle without one has
+                    // nothing to steer).
+                    Err(Refused::Standstill) if self.vehicle.has_angle() => {
                         let x = trees[a][i].x;
                         let reach = 0.5 * ctx.rate * (p[0] - x[0]).hypot(p[1] - x[1]);
                         let mut p2 = p;
@@ -590,7 +591,7 @@ impl Planner {
         let kappa = if self.vehicle.has_angle() {
             phi.tan() / l
         } else {
-            phi / lim.phi_max * 2.0 / self.scene.car.width
+            phi / lim.phi_max * 2.0 / self.scene.car().width
         };
         let mut th = x[2] + kappa * len;
         th = th.clamp(-lim.theta_max, lim.theta_max);

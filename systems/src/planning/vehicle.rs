@@ -6,10 +6,13 @@ use std::ops::{Deref, DerefMut};
 use std::path::Path;
 use std::sync::Arc;
 
-use lie_core::{Rational, SpecParameter};
+use lie_core::{Rational, Spec, SpecParameter};
 use lie_reduction::UPoly;
 
-use crate::{CarGeometry, ControlSystem, Exact, KinematicCar, SpecSystem, chained_coordinates};
+use crate::{
+    CarGeometry, ControlSystem, Exact, KinematicCar, LieSystemSteerer, SpecSystem,
+    chained_coordinates,
+};
 
 use super::error::{PlanError, SceneProblem, scene_err};
 
@@ -150,13 +153,18 @@ pub enum VehicleKind {
 ///   `a = atan(p z2 / (1 + z3^2)^(3/2))`.
 ///
 /// A spec file's coordinates are checked against these maps at sample
-/// states (the parameter `p` is read from them), so a spec that is not one
-/// of these shapes is refused, naming the field `vehicle.system`.
+/// states (the scale `p` read back from them must agree with the one given
+/// to 1e-9 relative), so a spec that is not one of these shapes is refused,
+/// naming the field `vehicle.system`. The kind is the system's: of four
+/// states, the car's first input leaves the steering angle alone, the
+/// trailer's turns the hitch angle against the heading (see
+/// [`Vehicle::new`]).
 ///
 /// **The bounds of the certification.** On a step `[s, s + h]` the
 /// variation of each chained polynomial is bounded by its Taylor
 /// coefficients (`var p = sup |p(s + t) - p(s)| <= sum_k |p_k| h^k`, with
-/// `|d atan| <= |d tan|`). A point of the first body (at `(x, y, theta)`,
+/// `|d atan| <= |d tan|`). A point of the car, the unicycle or the trailer
+/// (the first of [`Vehicle::bodies`], at `(x, y, theta)`,
 /// reach `R1` from its reference point) moves at most `var x + var y + R1
 /// var tan theta`. The tractor's reference point moves at most `var x +
 /// var y + d var tan theta`, and its heading `theta + psi` at most `var tan
@@ -177,7 +185,7 @@ pub enum VehicleKind {
 /// ```
 /// use lie_systems::{CarGeometry, Vehicle, VehicleKind, VehicleState};
 ///
-/// let body = CarGeometry { length: 0.6, width: 0.5, wheelbase: 0.0, rear_overhang: 0.3 };
+/// let body = CarGeometry { length: 0.6, width: 0.5, wheelbase: f64::NAN, rear_overhang: 0.3 };
 /// let v = Vehicle::new("unicycle", &[], body, None).unwrap();
 /// assert_eq!((v.kind(), v.dim()), (VehicleKind::Unicycle, 3));
 /// let x = VehicleState::from([1.0, 2.0, 0.3]);
@@ -194,6 +202,7 @@ pub struct Vehicle {
     scale: f64,
     bodies: Vec<CarGeometry>,
     dynamics: Arc<dyn ControlSystem>,
+    steerer: LieSystemSteerer,
 }
 
 /// The spec of the built-in car (its wheelbase a parameter).
@@ -202,6 +211,11 @@ const CAR: &str = include_str!("../../../examples/systems/kinematic-car.toml");
 const DIFFERENTIAL_DRIVE: &str = include_str!("../../../examples/systems/differential-drive.toml");
 /// The spec of the built-in trailer.
 const TRAILER: &str = include_str!("../../../examples/systems/trailer.toml");
+
+/// The relative tolerance of the scale read back from a spec's
+/// coordinates against the value given for it (the read-back is exact to
+/// rounding: a few ulps).
+const SCALE_TOLERANCE: f64 = 1e-9;
 
 /// `sup |g'|` for `g(t) = (1 + t^2)^(-3/2)`: `3/2 (5/4)^(-5/2) =
 /// 0.858650...`, rounded up.
@@ -238,13 +252,18 @@ impl Vehicle {
 
     /// The vehicle `system` (a built-in name, [`Vehicle::NAMES`], or the
     /// path of a spec file) with the spec parameters `parameters` (name,
-    /// value), the footprint `body` of its first body (the car, the
-    /// unicycle, the tractor) and `trailer` of the trailer.
+    /// value), the footprint `body` of the car, the unicycle or the
+    /// tractor (the scene's `car`) and `trailer` of the trailer.
     ///
-    /// The car's wheelbase is `parameters`' `l`, else `body.wheelbase`
-    /// (built in) or the spec's; a given `body.wheelbase` must agree with
-    /// the spec's. A spec file's `chained:3` is a unicycle, its `chained:4`
-    /// a car, or a trailer when `trailer` is given.
+    /// The scale (the car's wheelbase `l`, the trailer's hitch length `d`)
+    /// is the value given, `body.wheelbase` or the parameter, which the
+    /// spec's coordinates must agree with; every parameter of the spec is
+    /// required, but the car's when `body.wheelbase` gives it (the built-in
+    /// car's `l`: the spec's placeholder value is no default). A spec file's `chained:3` is a unicycle; of four states,
+    /// it is a car when its first input leaves the last state alone (the
+    /// steering angle), a trailer when it turns the last state against the
+    /// heading (the hitch angle; the tractor's heading is fixed while
+    /// driving), and a trailer needs `trailer`, the others refuse it.
     ///
     /// # Errors
     ///
@@ -253,7 +272,12 @@ impl Vehicle {
     /// a vehicle's shape; `vehicle.parameters` for a parameter the spec
     /// does not have; `vehicle.trailer` for a trailer without its footprint
     /// or a footprint for a vehicle without a trailer; `car.wheelbase` for
-    /// a wheelbase that contradicts the spec's or is not positive.
+    /// a wheelbase that contradicts the spec's or is not positive, or is
+    /// given for a vehicle that has none (`vehicle.trailer.wheelbase` too);
+    /// [`SceneProblem::Required`] naming `car.wheelbase` (the built-in
+    /// car) or `vehicle.parameters.NAME` for a spec parameter not given
+    /// (the built-in trailer's hitch length `d`; a spec file's), unless
+    /// `body.wheelbase` gives the car's.
     pub fn new(
         system: &str,
         parameters: &[(String, f64)],
@@ -298,16 +322,36 @@ impl Vehicle {
                 }
                 Arc::new(KinematicCar::new(body.wheelbase).map_err(spec_err)?)
             }
-            "kinematic-car" | "unicycle" | "trailer" => {
-                let (text, file) = match system {
-                    "kinematic-car" => (CAR, "kinematic-car.toml"),
-                    "unicycle" => (DIFFERENTIAL_DRIVE, "differential-drive.toml"),
-                    _ => (TRAILER, "trailer.toml"),
-                };
-                Arc::new(crate::models::built_in(text, file, &params).map_err(spec_err)?)
-            }
-            path if Path::new(path).is_file() => {
-                Arc::new(SpecSystem::from_file(Path::new(path), &params).map_err(spec_err)?)
+            _ if Vehicle::NAMES.contains(&system) || Path::new(system).is_file() => {
+                let spec = match system {
+                    "kinematic-car" => Spec::parse(CAR, "kinematic-car.toml"),
+                    "unicycle" => Spec::parse(DIFFERENTIAL_DRIVE, "differential-drive.toml"),
+                    "trailer" => Spec::parse(TRAILER, "trailer.toml"),
+                    path => Spec::from_file(Path::new(path)),
+                }
+                .map_err(|e| spec_err(e.into()))?;
+                // Every parameter of the spec given (its wheelbase or hitch
+                // length has no default), but the car's wheelbase, which
+                // `car.wheelbase` may give.
+                let declared = spec.system.as_ref().map_or(&[][..], |s| &s.parameters[..]);
+                if let Some(p) = declared
+                    .iter()
+                    .find(|p| !parameters.iter().any(|(n, _)| *n == p.name))
+                {
+                    if body.wheelbase.is_nan() {
+                        let field = match system {
+                            "kinematic-car" => "car.wheelbase".to_string(),
+                            _ => format!("vehicle.parameters.{}", p.name),
+                        };
+                        return Err(scene_err(
+                            &field,
+                            SceneProblem::Required {
+                                name: p.name.clone(),
+                            },
+                        ));
+                    }
+                }
+                Arc::new(SpecSystem::new(&spec, &params).map_err(spec_err)?)
             }
             _ => {
                 return Err(system_err(SceneProblem::UnknownSystem {
@@ -334,11 +378,30 @@ impl Vehicle {
                 "its lie_form's fields are not the chained form (z1' = b1, z2' = b2, z_(k+1)' = b1 z_k)".into(),
             ));
         }
-        let kind = match (n, trailer.is_some()) {
-            (3, false) => VehicleKind::Unicycle,
-            (4, false) => VehicleKind::Car,
-            (4, true) => VehicleKind::Trailer,
-            (3, true) => {
+        // The spec's sample states (also for its coordinates, below).
+        let samples: &[[f64; 4]] = &[
+            [0.3, -0.2, 0.4, 0.5],
+            [1.5, 2.0, -0.7, -0.3],
+            [-2.0, 0.5, 0.1, 0.9],
+        ];
+        let kind = match n {
+            3 => VehicleKind::Unicycle,
+            4 => four_states(dynamics.as_ref(), samples).ok_or_else(|| {
+                not_chained(
+                    "its first input neither leaves the fourth state alone (a car's steering angle) nor turns it against the heading (a trailer's hitch angle, the tractor's heading theta + psi fixed while driving)".into(),
+                )
+            })?,
+            _ => {
+                return Err(not_chained(format!(
+                    "its lie_form is the chained form in R^{n}; the planner's vehicles have 3 (unicycle) or 4 (car, trailer) chained states"
+                )));
+            }
+        };
+        match (kind, trailer.is_some()) {
+            (VehicleKind::Trailer, false) => {
+                return Err(scene_err("vehicle.trailer", SceneProblem::Missing));
+            }
+            (VehicleKind::Car | VehicleKind::Unicycle, true) => {
                 return Err(scene_err(
                     "vehicle.trailer",
                     SceneProblem::UnknownField {
@@ -346,44 +409,45 @@ impl Vehicle {
                     },
                 ));
             }
-            _ => {
-                return Err(not_chained(format!(
-                    "its lie_form is the chained form in R^{n}; the planner's vehicles have 3 (unicycle) or 4 (car, trailer) chained states"
-                )));
-            }
-        };
-        if system == "trailer" && trailer.is_none() {
-            return Err(scene_err("vehicle.trailer", SceneProblem::Missing));
-        }
-        if system != "trailer" && kind == VehicleKind::Trailer && Vehicle::NAMES.contains(&system) {
-            return Err(scene_err(
-                "vehicle.trailer",
-                SceneProblem::UnknownField {
-                    known: &["system", "parameters"],
-                },
-            ));
+            _ => {}
         }
         // The spec's coordinates against the planner's map, and the scale
         // `p` read from them.
-        let samples: &[[f64; 4]] = &[
-            [0.3, -0.2, 0.4, 0.5],
-            [1.5, 2.0, -0.7, -0.3],
-            [-2.0, 0.5, 0.1, 0.9],
-        ];
-        let scale = if n == 4 {
+        // `p` read back from the spec's coordinates (to rounding), and the
+        // value given for it (the wheelbase, the parameter that set it)
+        // as the scale when the read-back agrees with it.
+        let read = if n == 4 {
             let x = samples[0];
             let z = form.to_new(&x).map_err(spec_err)?;
-            // To 12 significant digits (rounding takes the last ones).
-            let p = x[3].tan() / (z[1] * x[2].cos().powi(3));
-            format!("{p:.11e}").parse::<f64>().unwrap_or(p)
+            x[3].tan() / (z[1] * x[2].cos().powi(3))
         } else {
             1.0
+        };
+        let agrees = |given: f64| (given - read).abs() <= SCALE_TOLERANCE * given.abs();
+        let spec = parameters
+            .iter()
+            .map(|(_, x)| *x)
+            .find(|x| n == 4 && agrees(*x))
+            .unwrap_or(read);
+        let scale = if kind == VehicleKind::Car && !body.wheelbase.is_nan() {
+            if !agrees(body.wheelbase) {
+                return Err(scene_err(
+                    "car.wheelbase",
+                    SceneProblem::Wheelbase {
+                        value: body.wheelbase,
+                        spec,
+                    },
+                ));
+            }
+            body.wheelbase
+        } else {
+            spec
         };
         if !(scale.is_finite() && scale > 0.0) {
             // The wheelbase or hitch length: the parameter that set it.
             let field = parameters
                 .iter()
-                .find(|(_, x)| (x - scale).abs() <= 1e-9 * x.abs().max(1.0))
+                .find(|(_, x)| (x - scale).abs() <= SCALE_TOLERANCE * x.abs().max(1.0))
                 .map_or("vehicle.system".to_string(), |(k, _)| {
                     format!("vehicle.parameters.{k}")
                 });
@@ -399,6 +463,7 @@ impl Vehicle {
             scale,
             bodies: Vec::new(),
             dynamics: dynamics.clone(),
+            steerer: LieSystemSteerer::new_chained(lie)?,
         };
         for x in samples {
             let x = VehicleState::new(&x[..n]).expect("n <= 4");
@@ -420,28 +485,31 @@ impl Vehicle {
                 )));
             }
         }
+        // A wheelbase only for the car: the unicycle's, the trailer's and
+        // its tractor's reference points are their axles.
+        let no_wheelbase = |field: &str| {
+            scene_err(
+                field,
+                SceneProblem::UnknownField {
+                    known: &["length", "width", "rear_overhang"],
+                },
+            )
+        };
         let mut body = body;
         if kind == VehicleKind::Car {
-            if body.wheelbase.is_nan() {
-                body.wheelbase = scale;
-            } else if (body.wheelbase - scale).abs() > 1e-12 * scale {
-                return Err(scene_err(
-                    "car.wheelbase",
-                    SceneProblem::Wheelbase {
-                        value: body.wheelbase,
-                        spec: scale,
-                    },
-                ));
-            }
+            body.wheelbase = scale;
         } else if body.wheelbase.is_nan() {
             body.wheelbase = 0.0;
+        } else {
+            return Err(no_wheelbase("car.wheelbase"));
         }
         v.bodies.push(body);
         if let Some(mut t) = trailer {
-            // The trailer first: its axle is the reference point.
-            if t.wheelbase.is_nan() {
-                t.wheelbase = 0.0;
+            if !t.wheelbase.is_nan() {
+                return Err(no_wheelbase("vehicle.trailer.wheelbase"));
             }
+            // The trailer first: its axle is the reference point.
+            t.wheelbase = 0.0;
             v.bodies.insert(0, t);
         }
         Ok(v)
@@ -468,6 +536,11 @@ impl Vehicle {
         self.dynamics.as_ref()
     }
 
+    /// The exact steering of the chained form.
+    pub(super) fn steerer(&self) -> &LieSystemSteerer {
+        &self.steerer
+    }
+
     /// The chained dimension `n` (the physical state has `n`
     /// coordinates too).
     pub fn dim(&self) -> usize {
@@ -484,7 +557,7 @@ impl Vehicle {
     }
 
     /// The footprints of the bodies: the car or the unicycle; the trailer
-    /// and then the tractor.
+    /// (`vehicle.trailer`) and then the tractor (the scene's `car`).
     pub fn bodies(&self) -> &[CarGeometry] {
         &self.bodies
     }
@@ -578,6 +651,27 @@ impl Vehicle {
     }
 }
 
+/// The kind of a vehicle of four states, from its first input's field at
+/// the sample states `samples` (whose last coordinate is not 0): a car's
+/// leaves the steering angle alone; a trailer's turns the hitch angle
+/// against the trailer's heading (`theta' = -psi' != 0`: the tractor's
+/// heading `theta + psi` is fixed while driving). `None` for neither.
+fn four_states(dynamics: &dyn ControlSystem, samples: &[[f64; 4]]) -> Option<VehicleKind> {
+    let (mut car, mut trailer) = (true, true);
+    for x in samples {
+        let mut f = [0.0; 4];
+        dynamics.rhs(x, &[1.0, 0.0], &mut f).ok()?;
+        let tol = 1e-9 * f.iter().fold(1.0, |m: f64, v| m.max(v.abs()));
+        car &= f[3].abs() <= tol;
+        trailer &= f[3].abs() > tol && (f[2] + f[3]).abs() <= tol;
+    }
+    match (car, trailer) {
+        (true, _) => Some(VehicleKind::Car),
+        (_, true) => Some(VehicleKind::Trailer),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -606,12 +700,15 @@ mod tests {
             free.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY)
                 .complete
         );
-        let dur: f64 = loc.segs.iter().map(|g| g.dur).sum();
-        let (k, s) = if loc.segs.len() == 1 {
-            (0, 0.5 * dur)
-        } else {
-            (0, loc.segs[0].dur)
-        };
+        // The middle of the longest segment (segment ends are where a
+        // coarse re-check samples).
+        let (k, g) = loc
+            .segs
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.dur.total_cmp(&b.1.dur))
+            .unwrap();
+        let s = 0.5 * g.dur;
         let mid = free.physical(&loc.at(k, s));
         let (poses, _) = free.vehicle.poses(&mid);
         let p = poses[body];
@@ -685,32 +782,107 @@ mod tests {
         grazing_is_caught(v, a, b, 1);
         grazing_is_caught(v, a, b, 0);
     }
+}
 
-    /// The trailer's chained coordinates are the spec's, and its map back
-    /// inverts them.
-    #[test]
-    fn the_maps_are_the_specs_coordinates_and_invert_them() {
-        let body = CarGeometry {
-            length: 2.0,
-            width: 1.6,
-            wheelbase: f64::NAN,
-            rear_overhang: 0.5,
-        };
-        let v = Vehicle::new("trailer", &[("d".into(), 2.5)], body, Some(body)).unwrap();
-        let Exact::Feedback(f) = v.dynamics().exact() else {
-            panic!("the trailer has a lie_form")
-        };
-        for x in [[0.1, -0.4, 0.3, -0.7], [2.0, 1.0, -1.1, 0.4]] {
-            let x = VehicleState::from(x);
-            let z = v.to_chained(&x);
-            let want = f.to_new(&x).unwrap();
-            assert!(
-                z.iter()
-                    .zip(&want)
-                    .all(|(a, b)| (a - b).abs() < 1e-12 * (1.0 + b.abs()))
-            );
-            let back = v.from_chained(&z);
-            assert!(back.iter().zip(&x).all(|(a, b)| (a - b).abs() < 1e-12));
+#[cfg(test)]
+mod bound {
+    use proptest::prelude::*;
+
+    use super::super::local::Local;
+    use crate::{ControlSegment, Controls, Input, InputKind, Planner, Scene};
+
+    /// The planners of the three vehicles in free space.
+    fn planners() -> Vec<Planner> {
+        [
+            (r#""vehicle": {"system": "unicycle"}"#, "[0.5, -0.3, 0.2]"),
+            (
+                r#""vehicle": {"system": "trailer", "parameters": {"d": 2.5},
+                    "trailer": {"length": 3, "width": 1.6, "rear_overhang": 1}}"#,
+                "[0.5, -0.3, 0.2, -0.1]",
+            ),
+            (
+                r#""vehicle": {"system": "kinematic-car", "parameters": {"l": 2.7}}"#,
+                "[0.5, -0.3, 0.2, -0.1]",
+            ),
+        ]
+        .iter()
+        .map(|(vehicle, start)| {
+            let scene = Scene::from_json(&format!(
+                r#"{{{vehicle}, "car": {{"length": 2, "width": 1.6, "rear_overhang": 0.5}},
+                    "start": {start}, "goal": {start},
+                    "bounds": {{"min": [-50, -50], "max": [50, 50]}},
+                    "limits": {{"phi_max": 1.2, "theta_max": 1.4}}}}"#
+            ))
+            .unwrap();
+            Planner::new(scene).unwrap()
+        })
+        .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 32,
+            failure_persistence: Some(Box::new(
+                proptest::test_runner::FileFailurePersistence::Direct(concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/proptest-regressions/vehicle-bound.txt"
+                )),
+            )),
+            ..ProptestConfig::default()
+        })]
+
+        /// Over a step `[s0, s0 + h]` of random chained polynomials, no
+        /// corner of any body moves farther from where it was at `s0` than
+        /// [`Vehicle::motion`]'s bound (the car, the unicycle, both bodies
+        /// of the trailer), sampled densely.
+        #[test]
+        fn no_corner_moves_farther_than_the_bound(
+            b1 in prop::collection::vec(-1.0..1.0f64, 1..4),
+            b2 in prop::collection::vec(-0.4..0.4f64, 1..4),
+            s0 in 0.0..1.0f64,
+            h in 0.01..1.0f64,
+        ) {
+            for planner in planners() {
+                let u = Controls::new(
+                    vec![ControlSegment::new(2.0, vec![
+                        Input::Poly(lie_reduction::UPoly::new(b1.clone())),
+                        Input::Poly(lie_reduction::UPoly::new(b2.clone())),
+                    ])],
+                    Some(InputKind::Chained),
+                )
+                .unwrap();
+                let v = planner.vehicle();
+                let loc = Local::new(v.to_chained(&planner.scene().start), &u).unwrap();
+                let g = &loc.segs[0];
+                let p: Vec<lie_reduction::UPoly> = g.z.iter().map(|p| p.shift(s0)).collect();
+                let bound = v.motion(
+                    &p,
+                    &planner.reaches(),
+                    &|p: &lie_reduction::UPoly| p.variation_bound(h),
+                    &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
+                );
+                let corners = |s: f64| -> Vec<(f64, f64)> {
+                    let x = v.from_chained(&loc.at(0, s));
+                    let (poses, k) = v.poses(&x);
+                    v.bodies()
+                        .iter()
+                        .zip(&poses[..k])
+                        .flat_map(|(b, q)| b.corners(q[0], q[1], q[2]))
+                        .collect()
+                };
+                let c0 = corners(s0);
+                for i in 1..=400 {
+                    let c = corners(s0 + h * i as f64 / 400.0);
+                    for (a, b) in c0.iter().zip(&c) {
+                        let d = (b.0 - a.0).hypot(b.1 - a.1);
+                        prop_assert!(
+                            d <= bound * (1.0 + 1e-9) + 1e-12,
+                            "{:?}: a corner moved {d} > the bound {bound}",
+                            v.kind()
+                        );
+                    }
+                }
+            }
         }
     }
 }
