@@ -106,9 +106,6 @@ impl Distances {
                 (lo as usize, hi as usize, lo <= hi)
             };
             for k in 0..world.obstacles().len() {
-                if k % 16 == 0 && out_of_time() {
-                    return None;
-                }
                 let (c, radius) = world.bounding_circle(k);
                 let (i0, i1, ok_i) = span(c[0], radius + r, b.min[0], n[0]);
                 let (j0, j1, ok_j) = span(c[1], radius + r, b.min[1], n[1]);
@@ -116,6 +113,9 @@ impl Distances {
                     continue;
                 }
                 for j in j0..=j1 {
+                    if out_of_time() {
+                        return None;
+                    }
                     for i in i0..=i1 {
                         let m = j * n[0] + i;
                         if free[m] {
@@ -454,7 +454,7 @@ impl Planner {
     /// tighter end.
     pub(super) fn lattice(
         &self,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         objective: &Objective,
         max_expansions: usize,
         from_goal: bool,
@@ -718,6 +718,40 @@ pub(super) mod tests {
                     prop_assert!((q.length - STEP).abs() < 0.25 * STEP, "{}", q.length);
                 }
             }
+        }
+    }
+
+    /// The grid of the heuristic asks the clock for every row of cells an
+    /// obstacle covers, and stops at the first "out of time": one obstacle
+    /// covering most of a large world does not hold it up.
+    #[test]
+    fn the_distances_stop_at_the_time_limit() {
+        let p = Planner::new(
+            Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [5, 5, 0, 0], "goal": [295, 5, 0, 0],
+                    "bounds": {"min": [0, 0], "max": [300, 300]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2},
+                    "obstacles": [{"cuboid": {"center": [150, 160], "half_extents": [140, 140], "angle": 0}}]}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        let calls = &std::cell::Cell::new(0usize);
+        let counting = |limit: usize| {
+            calls.set(0);
+            move || {
+                calls.set(calls.get() + 1);
+                calls.get() > limit
+            }
+        };
+        let all = Distances::new(p.world(), [295.0, 5.0], 0.9, &counting(usize::MAX));
+        assert!(all.is_some());
+        let total = calls.get();
+        assert!(total > 100, "{total}");
+        for limit in [0, 1, 50] {
+            assert!(Distances::new(p.world(), [295.0, 5.0], 0.9, &counting(limit)).is_none());
+            assert_eq!(calls.get(), limit + 1);
         }
     }
 }

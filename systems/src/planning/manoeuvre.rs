@@ -142,7 +142,7 @@ impl Planner {
         b: &VehicleState,
         before: Side,
         after: Side,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         // The closed form is the car's chained form (four coordinates).
@@ -202,6 +202,9 @@ impl Planner {
                 for s3 in signs {
                     if s1 == s2 || s2 == s3 {
                         continue;
+                    }
+                    if ctx.out_of_time() {
+                        return None;
                     }
                     // The levels keep |phi| within the limit at the smallest
                     // |theta| of each hold (`tan phi = l z2 / (1 +
@@ -263,7 +266,7 @@ impl Planner {
         zb: [f64; 4],
         before: Side,
         after: Side,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         let c = self.manoeuvre_controls(pieces, sigma)?;
@@ -273,7 +276,7 @@ impl Planner {
                 .zip(&zb)
                 .all(|(p, q)| (p - q).abs() <= 1e-9 * (1.0 + q.abs()))
         });
-        if !exact || !ctx.standstill.allows(&motions(&c), before, after) {
+        if !exact || !ctx.standstill.allows(&motions(&c), before, after) || ctx.out_of_time() {
             return None;
         }
         stats.local_paths += 1;
@@ -317,7 +320,7 @@ impl Planner {
     /// a path found from the goal is reversed).
     pub(super) fn way_out(
         &self,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         objective: &Objective,
         from_goal: bool,
         stats: &mut PlanStats,
@@ -338,7 +341,7 @@ impl Planner {
         let lock = (LOCK_FILL * sc.limits.phi_max).tan() / l;
         let ring = self.ring(&target, ctx, stats);
         let mut best: Option<(f64, Vec<VehicleState>, Vec<Controls>)> = None;
-        for side in [1.0f64, -1.0] {
+        'attempts: for side in [1.0f64, -1.0] {
             for first in [1.0f64, -1.0] {
                 let mut way = vec![root];
                 let mut legs: Vec<Controls> = Vec::new();
@@ -364,6 +367,9 @@ impl Planner {
                             best = Some((cost, w, all));
                         }
                         break;
+                    }
+                    if ctx.out_of_time() {
+                        break 'attempts;
                     }
                     if k == MOVES {
                         break;
@@ -442,7 +448,7 @@ impl Planner {
     pub(super) fn ring(
         &self,
         target: &VehicleState,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Vec<RingPose> {
         let zt = self.z(target);
@@ -462,6 +468,9 @@ impl Planner {
                 let Ok(loc) = Local::new(zr, &leg) else {
                     continue;
                 };
+                if ctx.out_of_time() {
+                    return out;
+                }
                 stats.local_paths += 1;
                 let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
                 stats.clearance_queries += ck.queries;
@@ -486,7 +495,7 @@ impl Planner {
         x: &VehicleState,
         before: Side,
         ring: &[RingPose],
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         ring.iter().find_map(|r| {
@@ -500,14 +509,22 @@ impl Planner {
 mod tests {
     use proptest::prelude::*;
 
+    use std::cell::Cell;
+
     use super::super::lattice::tests::free;
     use super::*;
 
-    fn ctx(standstill: Standstill) -> Ctx {
+    fn never() -> bool {
+        false
+    }
+
+    fn ctx(standstill: Standstill) -> Ctx<'static> {
         Ctx {
             margin: 0.01,
             rate: 2.0,
             standstill,
+            clock: &never,
+            hit: std::cell::Cell::new(false),
         }
     }
 
@@ -564,6 +581,78 @@ mod tests {
             )
             .is_none()
         );
+    }
+
+    /// A clock that says "out of time" after `limit` calls, and the calls.
+    fn counting(calls: &Cell<usize>, limit: usize) -> impl Fn() -> bool + '_ {
+        calls.set(0);
+        move || {
+            calls.set(calls.get() + 1);
+            calls.get() > limit
+        }
+    }
+
+    /// The plan's context in the parallel-parking slot, with `clock`.
+    fn ctx_with<'a>(p: &Planner, clock: &'a dyn Fn() -> bool) -> Ctx<'a> {
+        Ctx {
+            margin: p.margin(&crate::PlanOptions::default()),
+            rate: 0.999 * 2.0,
+            clock,
+            ..ctx(Standstill::AtStops)
+        }
+    }
+
+    /// The way out of the parallel-parking slot, its manoeuvres and the
+    /// greedy shortening ask the clock before every certification and stop
+    /// at the first "out of time" (reported in `hit`).
+    #[test]
+    fn the_way_out_and_the_shortening_stop_at_the_time_limit() {
+        let p = Planner::new(crate::Scene::parallel_parking()).unwrap();
+        let from_goal = p.goal_is_tighter();
+        let ob = Objective::default();
+        let calls = Cell::new(0);
+        let clock = counting(&calls, usize::MAX);
+        let c = ctx_with(&p, &clock);
+        let mut stats = PlanStats::default();
+        let _ = p.way_out(&c, &ob, from_goal, &mut stats);
+        assert!(!c.hit.get());
+        let (all, total) = (stats.local_paths, calls.get());
+        assert!(all > 10 && total >= all, "{all} {total}");
+        for limit in [0, 1, all / 2] {
+            let clock = counting(&calls, limit);
+            let c = ctx_with(&p, &clock);
+            let mut stats = PlanStats::default();
+            let _ = p.way_out(&c, &ob, from_goal, &mut stats);
+            assert!(
+                c.hit.get() && stats.local_paths <= limit,
+                "{limit}: {stats:?}"
+            );
+        }
+        // The shortening of the lattice's path (split into more places).
+        let expansions = crate::PlanOptions::default().lattice_expansions;
+        let (way, legs) = p
+            .lattice(&c, &ob, expansions, from_goal, &never, &mut stats)
+            .unwrap();
+        let (w2, l2) = p.split(&way, &legs);
+        let clock = counting(&calls, usize::MAX);
+        let c = ctx_with(&p, &clock);
+        let mut stats = PlanStats::default();
+        let _ = p.shorten(w2.clone(), l2.clone(), &c, &mut stats);
+        let all = stats.local_paths;
+        assert!(all > 2 && !c.hit.get(), "{all}");
+        for limit in [0, all / 2] {
+            let clock = counting(&calls, limit);
+            let c = ctx_with(&p, &clock);
+            let mut stats = PlanStats::default();
+            let (w3, l3) = p.shorten(w2.clone(), l2.clone(), &c, &mut stats);
+            assert!(
+                c.hit.get() && stats.local_paths <= limit + 1,
+                "{limit}: {stats:?}"
+            );
+            // Still a path between the same ends.
+            assert_eq!((w3[0], *w3.last().unwrap()), (w2[0], *w2.last().unwrap()));
+            assert_eq!(w3.len(), l3.len() + 1);
+        }
     }
 
     /// Every ring pose reaches the target by its move.

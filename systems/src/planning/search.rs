@@ -327,6 +327,8 @@ impl Planner {
             // on the legs, half of it on the whole path).
             rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
             standstill: opts.standstill,
+            clock: &out_of_time,
+            hit: std::cell::Cell::new(false),
         };
         let mut rng = SeededRng::new(opts.seed);
         let mut stats = PlanStats::default();
@@ -522,6 +524,7 @@ impl Planner {
                 self.finish(&mut result, first.0, &first.1, &ctx, &ob)?;
             }
         }
+        result.time_limit_hit |= ctx.hit.get();
         result.stats.elapsed = t0.elapsed();
         progress(&PlanProgress {
             iteration: result.stats.iterations,
@@ -617,7 +620,7 @@ impl Planner {
         b: &VehicleState,
         before: Side,
         after: Side,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         if let Some(c) = self.manoeuvre(a, b, before, after, ctx, stats) {
@@ -655,7 +658,7 @@ impl Planner {
         n: usize,
         q: &VehicleState,
         wheels: Option<(f64, f64)>,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         step: f64,
         stats: &mut PlanStats,
     ) -> Result<usize, Refused> {
@@ -714,7 +717,11 @@ impl Planner {
     /// The path with a waypoint at every segment end and in the middle of
     /// the moving segments longer than a metre of travel along `x` (more
     /// places for shortcuts to start and end).
-    fn split(&self, way: &[VehicleState], legs: &[Controls]) -> (Vec<VehicleState>, Vec<Controls>) {
+    pub(super) fn split(
+        &self,
+        way: &[VehicleState],
+        legs: &[Controls],
+    ) -> (Vec<VehicleState>, Vec<Controls>) {
         let mut w = vec![way[0]];
         let mut out = Vec::new();
         for (x, leg) in way.iter().zip(legs) {
@@ -752,7 +759,7 @@ impl Planner {
         way: &[VehicleState],
         legs: &[Controls],
         rng: &mut SeededRng,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
         let n = legs.len();
@@ -799,11 +806,11 @@ impl Planner {
 
     /// Greedy shortening: from each waypoint, the farthest later one that a
     /// single certified steering reaches.
-    fn shorten(
+    pub(super) fn shorten(
         &self,
         way: Vec<VehicleState>,
         legs: Vec<Controls>,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> (Vec<VehicleState>, Vec<Controls>) {
         let n = way.len();
@@ -813,6 +820,9 @@ impl Planner {
         while i + 1 < n {
             let mut next = None;
             for j in (i + 2..n).rev() {
+                if ctx.out_of_time() {
+                    break;
+                }
                 let before = sides(&out_l, out_l.len(), out_l.len()).0;
                 let after = sides(&legs, j, j).1;
                 if let Some(c) = self.connect(&way[i], &way[j], before, after, ctx, stats) {
@@ -856,7 +866,7 @@ impl Planner {
         result: &mut PlanResult,
         way: Vec<VehicleState>,
         legs: &[Controls],
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         objective: &Objective,
     ) -> Result<bool, PlanError> {
         let sc = &self.scene;
@@ -901,7 +911,7 @@ impl Planner {
     /// the goal ([`Planner::ring`]): the poses one certified move with the
     /// steering held from them, children of the roots, so that the trees
     /// start out of a tight place along the car's own heading.
-    fn seed_trees(&self, trees: &mut [Vec<Node>; 2], ctx: &Ctx, stats: &mut PlanStats) {
+    fn seed_trees(&self, trees: &mut [Vec<Node>; 2], ctx: &Ctx<'_>, stats: &mut PlanStats) {
         let sc = &self.scene;
         for r in self.ring(&sc.goal, ctx, stats) {
             trees[1].push(Node {
@@ -952,11 +962,27 @@ fn sides(legs: &[Controls], i: usize, j: usize) -> (Side, Side) {
     (before, after)
 }
 
-/// What every local path of a plan must satisfy.
-pub(super) struct Ctx {
+/// What every local path of a plan must satisfy, and the plan's clock.
+pub(super) struct Ctx<'a> {
     pub(super) margin: f64,
     pub(super) rate: f64,
     pub(super) standstill: Standstill,
+    /// Whether the time limit is reached.
+    pub(super) clock: &'a dyn Fn() -> bool,
+    /// Whether [`Ctx::out_of_time`] ever said so.
+    pub(super) hit: std::cell::Cell<bool>,
+}
+
+impl Ctx<'_> {
+    /// Whether the time limit is reached (remembered in `hit`): asked
+    /// before every certification of the phases after the search.
+    pub(super) fn out_of_time(&self) -> bool {
+        let t = (self.clock)();
+        if t {
+            self.hit.set(true);
+        }
+        t
+    }
 }
 
 /// Why an extension added no node.

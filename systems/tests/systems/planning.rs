@@ -663,6 +663,9 @@ fn the_time_limit_is_reported() {
     let r = planner.plan(&opts, &mut |_| {}).unwrap();
     assert!(!r.found && r.time_limit_hit);
     assert_eq!(r.to_json()["time_limit_hit"], true);
+    // Only the direct connection is tried (two local paths): the way out,
+    // its ring and the lattice stop before their first certification.
+    assert!(r.stats.local_paths <= 2, "{:?}", r.stats);
 }
 
 #[test]
@@ -707,48 +710,4 @@ fn a_footprint_that_fits_nowhere_and_bad_objectives_are_refused() {
         "{e}"
     );
     assert!(e.to_string().contains("cusp_penalty"), "{e}");
-}
-
-/// A scene of 9,901 obstacles (the limit is 10,000): the heuristic's grid of the lattice search
-/// (a million cells) is built by marking each obstacle's bounding circle
-/// and stops at the time limit, so that the plan returns soon after it
-/// (scanning every obstacle for every cell took minutes). A wall between
-/// the start and the goal makes the direct connection fail.
-#[test]
-fn a_huge_obstacle_count_returns_within_the_time_limit() {
-    let mut obstacles = vec![
-        r#"{"cuboid": {"center": [12.5, 150], "half_extents": [0.5, 20], "angle": 0}}"#.to_string(),
-    ];
-    for i in 0..99 {
-        for j in 0..100 {
-            obstacles.push(format!(
-                r#"{{"ball": {{"center": [{}, {}], "radius": 0.1}}}}"#,
-                40.0 + 2.5 * i as f64,
-                25.0 + 2.5 * j as f64
-            ));
-        }
-    }
-    let text = format!(
-        r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
-            "start": [5, 150, 0, 0], "goal": [20, 150, 0, 0],
-            "bounds": {{"min": [0, 0], "max": [300, 300]}},
-            "limits": {{"phi_max": 0.6, "theta_max": 1.2}},
-            "obstacles": [{}]}}"#,
-        obstacles.join(",")
-    );
-    let planner = Planner::new(Scene::from_json(&text).unwrap()).unwrap();
-    let limit = Duration::from_millis(300);
-    let opts = PlanOptions {
-        max_time: Some(limit),
-        ..PlanOptions::default()
-    };
-    let t = Instant::now();
-    let r = planner.plan(&opts, &mut |_| {}).unwrap();
-    assert!(r.found || r.time_limit_hit, "{:?}", r.stats);
-    // The limit, plus the work between two looks at the clock.
-    assert!(
-        t.elapsed() < limit + Duration::from_secs(8),
-        "{:?}",
-        t.elapsed()
-    );
 }
