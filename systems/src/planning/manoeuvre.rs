@@ -489,7 +489,7 @@ impl Planner {
 
     /// A certified local path from `x` (arrived at in `before`) to the
     /// ring's target: the [`Planner::manoeuvre`] to a pose of the ring,
-    /// then its move.
+    /// then its move, the two certified again as one from `x`.
     pub(super) fn connect_ring(
         &self,
         x: &VehicleState,
@@ -500,7 +500,17 @@ impl Planner {
     ) -> Option<Controls> {
         ring.iter().find_map(|r| {
             let c = self.manoeuvre(x, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
-            super::local::concat(&[c, r.leg.clone()]).ok()
+            let joined = super::local::concat(&[c, r.leg.clone()]).ok()?;
+            // The manoeuvre ends within 1e-9 of the ring pose, its move was
+            // certified from the pose itself: the path as driven, from `x`.
+            let loc = Local::new(self.z(x), &joined).ok()?;
+            if ctx.out_of_time() {
+                return None;
+            }
+            stats.local_paths += 1;
+            let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
+            stats.clearance_queries += ck.queries;
+            ck.complete.then_some(joined)
         })
     }
 }
@@ -677,6 +687,35 @@ mod tests {
                 Some(r.gear)
             );
         }
+    }
+
+    /// A path through the ring is certified as driven: from its real
+    /// start, with the plan's margin and rate, ending at the target.
+    #[test]
+    fn ring_connections_are_certified_from_their_start() {
+        let p = free();
+        let mut stats = PlanStats::default();
+        let c = ctx(Standstill::AtStops);
+        let target: VehicleState = [10.0, 0.0, 0.0, 0.0].into();
+        let ring = p.ring(&target, &c, &mut stats);
+        let mut joined = 0;
+        for y in [-3.0, -1.5, 1.5, 3.0] {
+            for x in [-6.0, -2.0, 18.0] {
+                let a: VehicleState = [x, y, 0.1, 0.0].into();
+                let Some(leg) = p.connect_ring(&a, Side::End, &ring, &c, &mut stats) else {
+                    continue;
+                };
+                joined += 1;
+                let loc = Local::new(p.z(&a), &leg).unwrap();
+                let end = p.physical(&loc.end().unwrap());
+                assert!(
+                    end.iter().zip(&target).all(|(u, v)| (u - v).abs() < 1e-6),
+                    "{end:?}"
+                );
+                assert!(p.certify(&loc, c.margin, f64::INFINITY, c.rate).complete);
+            }
+        }
+        assert!(joined > 0);
     }
 
     /// Most pose pairs far enough apart along `x` are joined: of the
