@@ -783,5 +783,32 @@ mod tests {
                 prop_assert!(gears.windows(2).all(|w| w[0] == w[1]));
             }
         }
+
+        /// Between the ends' stops (the wheels may turn at both), a pose 8
+        /// to 12 m ahead or behind, within 2 m sideways and 0.2 rad of
+        /// heading, is always joined: the law above is not vacuous there.
+        #[test]
+        fn manoeuvres_between_stops_are_found(
+            x in 8.0f64..12.0,
+            back in proptest::bool::ANY,
+            y in -2.0f64..2.0,
+            ta in -0.2f64..0.2,
+            tb in -0.2f64..0.2,
+            pa in -0.5f64..0.5,
+            pb in -0.5f64..0.5,
+            rule in 0usize..2,
+        ) {
+            let p = free();
+            let rule = [Standstill::Anywhere, Standstill::AtStops][rule];
+            let x = if back { -x } else { x };
+            let (a, b): (VehicleState, VehicleState) = ([0.0, 0.0, ta, pa].into(), [x, y, tb, pb].into());
+            let mut stats = PlanStats::default();
+            let c = p.manoeuvre(&a, &b, Side::End, Side::End, &ctx(rule), &mut stats);
+            prop_assert!(c.is_some(), "{stats:?}");
+            let loc = Local::new(p.z(&a), &c.unwrap()).unwrap();
+            let end = p.physical(&loc.end().unwrap());
+            prop_assert!(end.iter().zip(&b).all(|(u, v)| (u - v).abs() < 1e-8), "{end:?}");
+            prop_assert!(p.certify(&loc, 0.01, f64::INFINITY, 2.0).complete);
+        }
     }
 }
