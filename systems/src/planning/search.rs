@@ -1015,3 +1015,58 @@ pub(super) fn root_path(last: usize, parent: impl Fn(usize) -> Option<usize>) ->
     chain.reverse();
     chain
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::lattice::tests::free;
+    use super::*;
+
+    fn never() -> bool {
+        false
+    }
+
+    /// The seeded trees: the goal's ring poses with their moves to the
+    /// goal (node -> parent), the start's with the moves from the start
+    /// (parent -> node), each edge ending where it must and certified.
+    #[test]
+    fn the_seeded_trees_hold_the_rings() {
+        let p = free();
+        let ctx = Ctx {
+            margin: 0.01,
+            rate: 2.0,
+            standstill: Standstill::AtStops,
+            clock: &never,
+            hit: std::cell::Cell::new(false),
+        };
+        let sc = &p.scene;
+        let root = |x: VehicleState| Node {
+            x,
+            parent: None,
+            edge: None,
+            side: Side::End,
+        };
+        let mut trees = [vec![root(sc.start)], vec![root(sc.goal)]];
+        p.seed_trees(&mut trees, &ctx, &mut PlanStats::default());
+        for (t, tree) in trees.iter().enumerate() {
+            assert!(tree.len() > 4, "{t}: {}", tree.len());
+            for n in &tree[1..] {
+                assert_eq!(n.parent, Some(0));
+                let (from, to) = if t == 0 {
+                    (tree[0].x, n.x)
+                } else {
+                    (n.x, tree[0].x)
+                };
+                let loc = Local::new(p.z(&from), n.edge.as_ref().unwrap()).unwrap();
+                let end = p.physical(&loc.end().unwrap());
+                assert!(
+                    end.iter().zip(&to).all(|(u, v)| (u - v).abs() < 1e-9),
+                    "{t}: {end:?} {to:?}"
+                );
+                assert!(
+                    p.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate)
+                        .complete
+                );
+            }
+        }
+    }
+}
