@@ -38,8 +38,9 @@ pub(super) struct Check {
     pub(super) s: f64,
     /// Travel along `x` over the certified prefix.
     pub(super) travel: f64,
-    /// The last certified point with some slack (clearance `2 margin`, 97 %
-    /// of the limits): segment, time, travel.
+    /// The last certified point with some slack (clearance `1.5 margin`,
+    /// 98.5 % of the limits on `|phi|` and `|theta|`): segment, time,
+    /// travel.
     pub(super) good: (usize, f64, f64),
     pub(super) min_clearance: f64,
     pub(super) certified: f64,

@@ -125,16 +125,20 @@ impl Planner {
     /// steers (see [`Planner`], the final connection): the steering swings
     /// to a level, holds it, swings to a second, holds it, swings to a
     /// third, holds it and swings to `b`'s steering angle. The levels are
-    /// full lock either way or straight (`z2 = +-tan(0.97 phi_max) / l` or
-    /// `0`, within the limit at every heading); a swing moves `z2` at a
-    /// constant rate per metre along `x` (at 80 % of the rate bound at
-    /// `theta = 0`), or at standstill where the rule allows it (a gear
-    /// change before or after, an end of the path). With `z2` piecewise
-    /// linear in `z1` the chained form integrates in closed form (`z3` and
-    /// `z4` are its first and second integrals), so the three hold lengths
-    /// solve `z1`, `z3` (linear) and `z4` (quadratic) exactly; every
-    /// solution with non-negative holds is certified (collision, limits,
-    /// `|dphi/ds|`), the first that passes is returned. Targets farther
+    /// full lock either way or straight (`z2 = +-tan(0.97 phi_max) (1 +
+    /// z3^2)^(3/2) / l` or `0`, `z3` the smallest `|tan theta|` of the
+    /// hold: within the limit over the hold); a swing moves `z2` at a
+    /// constant rate per metre along `x` (at 75 % of the rate bound at the
+    /// swing's smallest heading), or at standstill where the rule allows it
+    /// (a gear change before or after, an end of the path). With `z2`
+    /// piecewise linear in `z1` the chained form integrates in closed form
+    /// (`z3` and `z4` are its first and second integrals), so the three
+    /// hold lengths solve `z1`, `z3` (linear) and `z4` (quadratic) exactly;
+    /// the levels are a fixed point of the holds' headings (up to four
+    /// rounds), and a solution with non-negative holds whose headings keep
+    /// the levels within the limit, that ends within `1e-9` of `b` and
+    /// keeps the standstill rule is certified (collision, limits,
+    /// `|dphi/ds|`); the first that passes is returned. Targets farther
     /// than [`REACH`] are not tried.
     pub(super) fn manoeuvre(
         &self,
@@ -718,9 +722,8 @@ mod tests {
         assert!(joined > 0);
     }
 
-    /// Most pose pairs far enough apart along `x` are joined: of the
-    /// lateral offsets up to 2 m over 8 to 12 m with headings within 0.2 rad
-    /// of each other, all.
+    /// Pose pairs far enough apart along `x` are joined: every lateral
+    /// offset up to 2 m over 8 to 12 m with headings within 0.2 rad.
     #[test]
     fn far_apart_poses_are_joined() {
         let p = free();
