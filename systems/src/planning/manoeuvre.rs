@@ -95,6 +95,9 @@ fn solve(
     let c2 = 2.0 * (f2 - 2.0 * f1 + f0) / (d * d);
     let c1 = (f2 - f0) / d - c2 * d;
     let c0 = f0;
+    // Holds down to -tol are taken as 0: the ends move by a few `tol`,
+    // well within the 1e-9 of the exactness check (`d <= REACH`).
+    let tol = 1e-11 * d.max(1.0);
     let mut roots = Vec::new();
     if c2.abs() <= 1e-12 * (c1.abs() * d + c0.abs()) {
         if c1 != 0.0 {
@@ -105,12 +108,12 @@ fn solve(
         if disc >= 0.0 {
             let q = -0.5 * (c1 + c1.signum() * disc.sqrt());
             roots.push(q / c2);
-            if q != 0.0 {
+            // A double root once.
+            if q != 0.0 && (c0 / q - q / c2).abs() > tol {
                 roots.push(c0 / q);
             }
         }
     }
-    let tol = 1e-9 * d.max(1.0);
     for t in roots {
         let h = holds(t);
         if h.iter().all(|&x| x.is_finite() && x >= -tol) {
@@ -213,7 +216,10 @@ impl Planner {
                     // The levels keep |phi| within the limit at the smallest
                     // |theta| of each hold (`tan phi = l z2 / (1 +
                     // z3^2)^(3/2)`): a fixed point from the ends' headings.
+                    // The smallest |z3| of the holds and of the swings
+                    // (from the signed z3 at their ends).
                     let mut m = [least(za[2], zb[2]); 3];
+                    let mut sw = [least(za[2], zb[2]); 4];
                     for _ in 0..4 {
                         let lv = [s1, s2, s3]
                             .iter()
@@ -221,26 +227,32 @@ impl Planner {
                             .map(|(s, t)| s * lock * (1.0 + t * t).powf(1.5))
                             .collect::<Vec<_>>();
                         let swings = [
-                            swing(za[1], lv[0], turn_first, least(za[2], m[0])),
-                            swing(lv[0], lv[1], false, m[0].min(m[1])),
-                            swing(lv[1], lv[2], false, m[1].min(m[2])),
-                            swing(lv[2], zb[1], turn_last, least(m[2], zb[2])),
+                            swing(za[1], lv[0], turn_first, sw[0]),
+                            swing(lv[0], lv[1], false, sw[1]),
+                            swing(lv[1], lv[2], false, sw[2]),
+                            swing(lv[2], zb[1], turn_last, sw[3]),
                         ];
                         let sols = solve(za, zb, sigma, [lv[0], lv[1], lv[2]], swings);
                         let mut next = None;
                         for pieces in sols {
-                            // The headings at the ends of the holds.
+                            // The headings at the ends of the holds and swings.
                             let mut z = za;
-                            let mut mins = [0.0; 3];
+                            let (mut mins, mut smins) = ([0.0; 3], [0.0; 4]);
                             for (k, p) in pieces.iter().enumerate() {
                                 let z1 = advance(z, sigma * p.travel, p.a, p.b);
+                                let t = least(z[2], z1[2]);
                                 if k % 2 == 1 {
-                                    mins[k / 2] = least(z[2], z1[2]);
+                                    mins[k / 2] = t;
+                                } else {
+                                    smins[k / 2] = t;
                                 }
                                 z = z1;
                             }
-                            if !mins.iter().zip(&m).all(|(a, b)| *a >= b - 1e-12) {
-                                next.get_or_insert(mins);
+                            let kept = |got: &[f64], assumed: &[f64]| {
+                                got.iter().zip(assumed).all(|(a, b)| *a >= b - 1e-12)
+                            };
+                            if !(kept(&mins, &m) && kept(&smins, &sw)) {
+                                next.get_or_insert((mins, smins));
                                 continue;
                             }
                             if let Some(c) = self.certified_manoeuvre(
@@ -250,7 +262,7 @@ impl Planner {
                             }
                         }
                         match next {
-                            Some(n) => m = n,
+                            Some((n, s)) => (m, sw) = (n, s),
                             None => break,
                         }
                     }
