@@ -31,7 +31,7 @@ const FINE: f64 = 6.0;
 /// The steering angles a primitive ends at: `PHI_LEVELS` evenly spaced in
 /// `[-PHI_FILL phi_max, PHI_FILL phi_max]`.
 const PHI_LEVELS: usize = 5;
-const PHI_FILL: f64 = 0.97;
+pub(super) const PHI_FILL: f64 = 0.97;
 /// The inflation of the heuristic (a weighted A*).
 const WEIGHT: f64 = 1.5;
 /// The exact connection to the goal is tried from the expanded poses
@@ -65,6 +65,21 @@ struct Distances {
     cell: f64,
     n: [usize; 2],
     d: Vec<f64>,
+}
+
+/// The smallest `|x|` between `p` and `q` (0 when they straddle 0).
+pub(super) fn least(p: f64, q: f64) -> f64 {
+    if p * q <= 0.0 {
+        0.0
+    } else {
+        p.abs().min(q.abs())
+    }
+}
+
+/// The chained `z2` of the steering `tan phi` at the heading `tan theta =
+/// t` (`tan phi = l z2 / (1 + z3^2)^(3/2)`, wheelbase `l`).
+pub(super) fn z2_of(tan_phi: f64, t: f64, l: f64) -> f64 {
+    tan_phi * (1.0 + t * t).powf(1.5) / l
 }
 
 /// A non-negative `f64` as an integer of the same order.
@@ -335,13 +350,7 @@ impl Planner {
         let speed = 1.0 / (1.0 + z[2] * z[2]).sqrt();
         let z2 = |phit: f64, phi_avg: f64, s: f64, step: f64| {
             let th1 = th0 + s * step * phi_avg.tan() / l;
-            let thm = if th0 * th1 <= 0.0 {
-                0.0
-            } else {
-                th0.abs().min(th1.abs())
-            };
-            let t = thm.tan();
-            phit.tan() * (1.0 + t * t).powf(1.5) / l
+            z2_of(phit.tan(), least(th0, th1).tan(), l)
         };
         let mut out = Vec::new();
         let mut push = |gear: i8, segs: Vec<ControlSegment>, until_blocked: bool| {
@@ -402,11 +411,7 @@ impl Planner {
                         let mut len = (dphi / (RATE_FILL * rate)).max(MIN_REACH);
                         for _ in 0..3 {
                             let (a, b) = (th0 - len * pm.tan() / l, th0 + len * pm.tan() / l);
-                            let thm = if a * b <= 0.0 {
-                                0.0
-                            } else {
-                                a.abs().min(b.abs())
-                            };
+                            let thm = least(a, b);
                             let q = 1.0 + thm.tan().powi(2);
                             len = len.max(
                                 l * (zh - z[1]).abs() * q0.sqrt() / (q * q * RATE_FILL * rate),

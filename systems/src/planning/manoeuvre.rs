@@ -4,14 +4,13 @@
 
 use crate::{ControlSegment, Controls};
 
+use super::lattice::{PHI_FILL, least, z2_of};
 use super::local::{Local, chained};
 use super::objective::{Objective, Side, Standstill, motions};
 use super::planner::Planner;
 use super::search::{Ctx, PlanStats};
 use super::vehicle::{VehicleKind, VehicleState};
 
-/// The steering levels of the turns, relative to the limit.
-const LOCK_FILL: f64 = 0.97;
 /// The rate of a rolling swing, relative to the bound.
 const SWING_FILL: f64 = 0.75;
 /// The farthest target of a manoeuvre (m): a local path, not a route.
@@ -176,7 +175,7 @@ impl Planner {
             Standstill::Never => false,
         };
         let (turn_first, turn_last) = (turn(before), turn(after));
-        let lock = (LOCK_FILL * self.scene.limits.phi_max).tan() / l;
+        let lock = (PHI_FILL * self.scene.limits.phi_max).tan();
         // z2 per metre along x of a rolling swing: |dphi/ds| is about
         // l |dz2/dz1| at small headings.
         let rate = if ctx.rate.is_finite() {
@@ -194,14 +193,6 @@ impl Planner {
             },
             a: from,
             b: to,
-        };
-        // The smallest |z3| between two values (0 when they straddle 0).
-        let least = |p: f64, q: f64| {
-            if p * q <= 0.0 {
-                0.0
-            } else {
-                p.abs().min(q.abs())
-            }
         };
         let signs = [1.0, 0.0, -1.0];
         for s1 in signs {
@@ -224,7 +215,7 @@ impl Planner {
                         let lv = [s1, s2, s3]
                             .iter()
                             .zip(&m)
-                            .map(|(s, t)| s * lock * (1.0 + t * t).powf(1.5))
+                            .map(|(s, t)| s * z2_of(lock, *t, l))
                             .collect::<Vec<_>>();
                         let swings = [
                             swing(za[1], lv[0], turn_first, sw[0]),
@@ -354,7 +345,7 @@ impl Planner {
             (sc.start, sc.goal)
         };
         let l = self.vehicle.scale();
-        let lock = (LOCK_FILL * sc.limits.phi_max).tan() / l;
+        let lock = (PHI_FILL * sc.limits.phi_max).tan();
         let ring = self.ring(&target, ctx, stats);
         let mut best: Option<(f64, Vec<VehicleState>, Vec<Controls>)> = None;
         'attempts: for side in [1.0f64, -1.0] {
@@ -396,7 +387,7 @@ impl Planner {
                     // the smallest |theta| of the move.
                     // z3' = b1 z2: the heading turns towards `side`.
                     let t = if side * z[2] > 0.0 { z[2].abs() } else { 0.0 };
-                    let level = side * sigma * lock * (1.0 + t * t).powf(1.5);
+                    let level = side * sigma * z2_of(lock, t, l);
                     let mut segs = Vec::new();
                     if level != z[1] {
                         segs.push(ControlSegment::constant(1.0, &[0.0, level - z[1]]));

@@ -585,7 +585,7 @@ impl Planner {
 
         // Half of the arcs at (almost) full lock: the moves of tight spaces.
         let phi = if rng.next_f64() < 0.5 {
-            0.97 * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
+            super::lattice::PHI_FILL * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
         } else {
             0.97 * rng.uniform(-lim.phi_max, lim.phi_max)
         };
