@@ -361,13 +361,7 @@ impl Planner {
                     {
                         let mut all = legs.clone();
                         all.push(c);
-                        let cost = super::local::concat(&all)
-                            .ok()
-                            .and_then(|c| {
-                                let loc = Local::new(self.z(&root), &c).ok()?;
-                                Some(self.quality(&loc, &c, objective).cost)
-                            })
-                            .unwrap_or(f64::INFINITY);
+                        let cost = self.cost_from(&root, &all, objective);
                         if best.as_ref().is_none_or(|b| cost < b.0) {
                             let mut w = way.clone();
                             w.push(target);

@@ -849,10 +849,21 @@ impl Planner {
     /// The cost of the path of `legs` from the start (`inf` if it cannot
     /// be evaluated).
     fn cost(&self, legs: &[Controls], objective: &Objective) -> f64 {
+        self.cost_from(&self.scene.start, legs, objective)
+    }
+
+    /// The cost of the path of `legs` from `from` (`inf` if it cannot be
+    /// evaluated).
+    pub(super) fn cost_from(
+        &self,
+        from: &VehicleState,
+        legs: &[Controls],
+        objective: &Objective,
+    ) -> f64 {
         concat(legs)
             .ok()
             .and_then(|c| {
-                let loc = Local::new(self.z(&self.scene.start), &c).ok()?;
+                let loc = Local::new(self.z(from), &c).ok()?;
                 Some(self.quality(&loc, &c, objective).cost)
             })
             .unwrap_or(f64::INFINITY)
