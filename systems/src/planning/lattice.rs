@@ -647,12 +647,23 @@ impl Planner {
             .filter_map(|&i| nodes[i].edge.clone())
             .collect();
         legs.push(conn);
-        if from_goal {
-            way.reverse();
-            legs = legs.iter().rev().map(reversed).collect::<Option<_>>()?;
-        }
-        Some((way, legs))
+        from_start(way, legs, from_goal)
     }
+}
+
+/// A path (waypoints and legs) found from the goal when `from_goal`, as
+/// from the start: reversed (`None` if a leg cannot be).
+pub(super) fn from_start(
+    mut way: Vec<VehicleState>,
+    legs: Vec<Controls>,
+    from_goal: bool,
+) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
+    if !from_goal {
+        return Some((way, legs));
+    }
+    way.reverse();
+    let legs = legs.iter().rev().map(reversed).collect::<Option<_>>()?;
+    Some((way, legs))
 }
 
 #[cfg(test)]

@@ -418,16 +418,8 @@ impl Planner {
                 }
             }
         }
-        let (_, mut way, mut legs) = best?;
-        if from_goal {
-            way.reverse();
-            legs = legs
-                .iter()
-                .rev()
-                .map(super::local::reversed)
-                .collect::<Option<_>>()?;
-        }
-        Some((way, legs))
+        let (_, way, legs) = best?;
+        super::lattice::from_start(way, legs, from_goal)
     }
 }
 
