@@ -31,7 +31,7 @@ const FINE: f64 = 6.0;
 /// The steering angles a primitive ends at: `PHI_LEVELS` evenly spaced in
 /// `[-PHI_FILL phi_max, PHI_FILL phi_max]`.
 const PHI_LEVELS: usize = 5;
-const PHI_FILL: f64 = 0.97;
+pub(super) const PHI_FILL: f64 = 0.97;
 /// The inflation of the heuristic (a weighted A*).
 const WEIGHT: f64 = 1.5;
 /// The exact connection to the goal is tried from the expanded poses
@@ -65,6 +65,21 @@ struct Distances {
     cell: f64,
     n: [usize; 2],
     d: Vec<f64>,
+}
+
+/// The smallest `|x|` between `p` and `q` (0 when they straddle 0).
+pub(super) fn least(p: f64, q: f64) -> f64 {
+    if p * q <= 0.0 {
+        0.0
+    } else {
+        p.abs().min(q.abs())
+    }
+}
+
+/// The chained `z2` of the steering `tan phi` at the heading `tan theta =
+/// t` (`tan phi = l z2 / (1 + z3^2)^(3/2)`, wheelbase `l`).
+pub(super) fn z2_of(tan_phi: f64, t: f64, l: f64) -> f64 {
+    tan_phi * (1.0 + t * t).powf(1.5) / l
 }
 
 /// A non-negative `f64` as an integer of the same order.
@@ -106,9 +121,6 @@ impl Distances {
                 (lo as usize, hi as usize, lo <= hi)
             };
             for k in 0..world.obstacles().len() {
-                if k % 16 == 0 && out_of_time() {
-                    return None;
-                }
                 let (c, radius) = world.bounding_circle(k);
                 let (i0, i1, ok_i) = span(c[0], radius + r, b.min[0], n[0]);
                 let (j0, j1, ok_j) = span(c[1], radius + r, b.min[1], n[1]);
@@ -116,6 +128,9 @@ impl Distances {
                     continue;
                 }
                 for j in j0..=j1 {
+                    if out_of_time() {
+                        return None;
+                    }
                     for i in i0..=i1 {
                         let m = j * n[0] + i;
                         if free[m] {
@@ -335,13 +350,7 @@ impl Planner {
         let speed = 1.0 / (1.0 + z[2] * z[2]).sqrt();
         let z2 = |phit: f64, phi_avg: f64, s: f64, step: f64| {
             let th1 = th0 + s * step * phi_avg.tan() / l;
-            let thm = if th0 * th1 <= 0.0 {
-                0.0
-            } else {
-                th0.abs().min(th1.abs())
-            };
-            let t = thm.tan();
-            phit.tan() * (1.0 + t * t).powf(1.5) / l
+            z2_of(phit.tan(), least(th0, th1).tan(), l)
         };
         let mut out = Vec::new();
         let mut push = |gear: i8, segs: Vec<ControlSegment>, until_blocked: bool| {
@@ -402,11 +411,7 @@ impl Planner {
                         let mut len = (dphi / (RATE_FILL * rate)).max(MIN_REACH);
                         for _ in 0..3 {
                             let (a, b) = (th0 - len * pm.tan() / l, th0 + len * pm.tan() / l);
-                            let thm = if a * b <= 0.0 {
-                                0.0
-                            } else {
-                                a.abs().min(b.abs())
-                            };
+                            let thm = least(a, b);
                             let q = 1.0 + thm.tan().powi(2);
                             len = len.max(
                                 l * (zh - z[1]).abs() * q0.sqrt() / (q * q * RATE_FILL * rate),
@@ -454,7 +459,7 @@ impl Planner {
     /// tighter end.
     pub(super) fn lattice(
         &self,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         objective: &Objective,
         max_expansions: usize,
         from_goal: bool,
@@ -642,12 +647,23 @@ impl Planner {
             .filter_map(|&i| nodes[i].edge.clone())
             .collect();
         legs.push(conn);
-        if from_goal {
-            way.reverse();
-            legs = legs.iter().rev().map(reversed).collect::<Option<_>>()?;
-        }
-        Some((way, legs))
+        from_start(way, legs, from_goal)
     }
+}
+
+/// A path (waypoints and legs) found from the goal when `from_goal`, as
+/// from the start: reversed (`None` if a leg cannot be).
+pub(super) fn from_start(
+    mut way: Vec<VehicleState>,
+    legs: Vec<Controls>,
+    from_goal: bool,
+) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
+    if !from_goal {
+        return Some((way, legs));
+    }
+    way.reverse();
+    let legs = legs.iter().rev().map(reversed).collect::<Option<_>>()?;
+    Some((way, legs))
 }
 
 #[cfg(test)]
@@ -718,6 +734,40 @@ pub(super) mod tests {
                     prop_assert!((q.length - STEP).abs() < 0.25 * STEP, "{}", q.length);
                 }
             }
+        }
+    }
+
+    /// The grid of the heuristic asks the clock for every row of cells an
+    /// obstacle covers, and stops at the first "out of time": one obstacle
+    /// covering most of a large world does not hold it up.
+    #[test]
+    fn the_distances_stop_at_the_time_limit() {
+        let p = Planner::new(
+            Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [5, 5, 0, 0], "goal": [295, 5, 0, 0],
+                    "bounds": {"min": [0, 0], "max": [300, 300]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2},
+                    "obstacles": [{"cuboid": {"center": [150, 160], "half_extents": [140, 140], "angle": 0}}]}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        let calls = &std::cell::Cell::new(0usize);
+        let counting = |limit: usize| {
+            calls.set(0);
+            move || {
+                calls.set(calls.get() + 1);
+                calls.get() > limit
+            }
+        };
+        let all = Distances::new(p.world(), [295.0, 5.0], 0.9, &counting(usize::MAX));
+        assert!(all.is_some());
+        let total = calls.get();
+        assert!(total > 100, "{total}");
+        for limit in [0, 1, 50] {
+            assert!(Distances::new(p.world(), [295.0, 5.0], 0.9, &counting(limit)).is_none());
+            assert_eq!(calls.get(), limit + 1);
         }
     }
 }

@@ -4,14 +4,13 @@
 
 use crate::{ControlSegment, Controls};
 
+use super::lattice::{PHI_FILL, least, z2_of};
 use super::local::{Local, chained};
 use super::objective::{Objective, Side, Standstill, motions};
 use super::planner::Planner;
 use super::search::{Ctx, PlanStats};
 use super::vehicle::{VehicleKind, VehicleState};
 
-/// The steering levels of the turns, relative to the limit.
-const LOCK_FILL: f64 = 0.97;
 /// The rate of a rolling swing, relative to the bound.
 const SWING_FILL: f64 = 0.75;
 /// The farthest target of a manoeuvre (m): a local path, not a route.
@@ -95,6 +94,9 @@ fn solve(
     let c2 = 2.0 * (f2 - 2.0 * f1 + f0) / (d * d);
     let c1 = (f2 - f0) / d - c2 * d;
     let c0 = f0;
+    // Holds down to -tol are taken as 0: the ends move by a few `tol`,
+    // well within the 1e-9 of the exactness check (`d <= REACH`).
+    let tol = 1e-11 * d.max(1.0);
     let mut roots = Vec::new();
     if c2.abs() <= 1e-12 * (c1.abs() * d + c0.abs()) {
         if c1 != 0.0 {
@@ -105,12 +107,12 @@ fn solve(
         if disc >= 0.0 {
             let q = -0.5 * (c1 + c1.signum() * disc.sqrt());
             roots.push(q / c2);
-            if q != 0.0 {
+            // A double root once.
+            if q != 0.0 && (c0 / q - q / c2).abs() > tol {
                 roots.push(c0 / q);
             }
         }
     }
-    let tol = 1e-9 * d.max(1.0);
     for t in roots {
         let h = holds(t);
         if h.iter().all(|&x| x.is_finite() && x >= -tol) {
@@ -125,16 +127,20 @@ impl Planner {
     /// steers (see [`Planner`], the final connection): the steering swings
     /// to a level, holds it, swings to a second, holds it, swings to a
     /// third, holds it and swings to `b`'s steering angle. The levels are
-    /// full lock either way or straight (`z2 = +-tan(0.97 phi_max) / l` or
-    /// `0`, within the limit at every heading); a swing moves `z2` at a
-    /// constant rate per metre along `x` (at 80 % of the rate bound at
-    /// `theta = 0`), or at standstill where the rule allows it (a gear
-    /// change before or after, an end of the path). With `z2` piecewise
-    /// linear in `z1` the chained form integrates in closed form (`z3` and
-    /// `z4` are its first and second integrals), so the three hold lengths
-    /// solve `z1`, `z3` (linear) and `z4` (quadratic) exactly; every
-    /// solution with non-negative holds is certified (collision, limits,
-    /// `|dphi/ds|`), the first that passes is returned. Targets farther
+    /// full lock either way or straight (`z2 = +-tan(0.97 phi_max) (1 +
+    /// z3^2)^(3/2) / l` or `0`, `z3` the smallest `|tan theta|` of the
+    /// hold: within the limit over the hold); a swing moves `z2` at a
+    /// constant rate per metre along `x` (at 75 % of the rate bound at the
+    /// swing's smallest heading), or at standstill where the rule allows it
+    /// (a gear change before or after, an end of the path). With `z2`
+    /// piecewise linear in `z1` the chained form integrates in closed form
+    /// (`z3` and `z4` are its first and second integrals), so the three
+    /// hold lengths solve `z1`, `z3` (linear) and `z4` (quadratic) exactly;
+    /// the levels are a fixed point of the holds' headings (up to four
+    /// rounds), and a solution with non-negative holds whose headings keep
+    /// the levels within the limit, that ends within `1e-9` of `b` and
+    /// keeps the standstill rule is certified (collision, limits,
+    /// `|dphi/ds|`); the first that passes is returned. Targets farther
     /// than [`REACH`] are not tried.
     pub(super) fn manoeuvre(
         &self,
@@ -142,7 +148,7 @@ impl Planner {
         b: &VehicleState,
         before: Side,
         after: Side,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         // The closed form is the car's chained form (four coordinates).
@@ -169,7 +175,7 @@ impl Planner {
             Standstill::Never => false,
         };
         let (turn_first, turn_last) = (turn(before), turn(after));
-        let lock = (LOCK_FILL * self.scene.limits.phi_max).tan() / l;
+        let lock = (PHI_FILL * self.scene.limits.phi_max).tan();
         // z2 per metre along x of a rolling swing: |dphi/ds| is about
         // l |dz2/dz1| at small headings.
         let rate = if ctx.rate.is_finite() {
@@ -188,14 +194,6 @@ impl Planner {
             a: from,
             b: to,
         };
-        // The smallest |z3| between two values (0 when they straddle 0).
-        let least = |p: f64, q: f64| {
-            if p * q <= 0.0 {
-                0.0
-            } else {
-                p.abs().min(q.abs())
-            }
-        };
         let signs = [1.0, 0.0, -1.0];
         for s1 in signs {
             for s2 in signs {
@@ -203,37 +201,49 @@ impl Planner {
                     if s1 == s2 || s2 == s3 {
                         continue;
                     }
+                    if ctx.out_of_time() {
+                        return None;
+                    }
                     // The levels keep |phi| within the limit at the smallest
                     // |theta| of each hold (`tan phi = l z2 / (1 +
                     // z3^2)^(3/2)`): a fixed point from the ends' headings.
+                    // The smallest |z3| of the holds and of the swings
+                    // (from the signed z3 at their ends).
                     let mut m = [least(za[2], zb[2]); 3];
+                    let mut sw = [least(za[2], zb[2]); 4];
                     for _ in 0..4 {
                         let lv = [s1, s2, s3]
                             .iter()
                             .zip(&m)
-                            .map(|(s, t)| s * lock * (1.0 + t * t).powf(1.5))
+                            .map(|(s, t)| s * z2_of(lock, *t, l))
                             .collect::<Vec<_>>();
                         let swings = [
-                            swing(za[1], lv[0], turn_first, least(za[2], m[0])),
-                            swing(lv[0], lv[1], false, m[0].min(m[1])),
-                            swing(lv[1], lv[2], false, m[1].min(m[2])),
-                            swing(lv[2], zb[1], turn_last, least(m[2], zb[2])),
+                            swing(za[1], lv[0], turn_first, sw[0]),
+                            swing(lv[0], lv[1], false, sw[1]),
+                            swing(lv[1], lv[2], false, sw[2]),
+                            swing(lv[2], zb[1], turn_last, sw[3]),
                         ];
                         let sols = solve(za, zb, sigma, [lv[0], lv[1], lv[2]], swings);
                         let mut next = None;
                         for pieces in sols {
-                            // The headings at the ends of the holds.
+                            // The headings at the ends of the holds and swings.
                             let mut z = za;
-                            let mut mins = [0.0; 3];
+                            let (mut mins, mut smins) = ([0.0; 3], [0.0; 4]);
                             for (k, p) in pieces.iter().enumerate() {
                                 let z1 = advance(z, sigma * p.travel, p.a, p.b);
+                                let t = least(z[2], z1[2]);
                                 if k % 2 == 1 {
-                                    mins[k / 2] = least(z[2], z1[2]);
+                                    mins[k / 2] = t;
+                                } else {
+                                    smins[k / 2] = t;
                                 }
                                 z = z1;
                             }
-                            if !mins.iter().zip(&m).all(|(a, b)| *a >= b - 1e-12) {
-                                next.get_or_insert(mins);
+                            let kept = |got: &[f64], assumed: &[f64]| {
+                                got.iter().zip(assumed).all(|(a, b)| *a >= b - 1e-12)
+                            };
+                            if !(kept(&mins, &m) && kept(&smins, &sw)) {
+                                next.get_or_insert((mins, smins));
                                 continue;
                             }
                             if let Some(c) = self.certified_manoeuvre(
@@ -243,7 +253,7 @@ impl Planner {
                             }
                         }
                         match next {
-                            Some(n) => m = n,
+                            Some((n, s)) => (m, sw) = (n, s),
                             None => break,
                         }
                     }
@@ -263,7 +273,7 @@ impl Planner {
         zb: [f64; 4],
         before: Side,
         after: Side,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         let c = self.manoeuvre_controls(pieces, sigma)?;
@@ -273,7 +283,7 @@ impl Planner {
                 .zip(&zb)
                 .all(|(p, q)| (p - q).abs() <= 1e-9 * (1.0 + q.abs()))
         });
-        if !exact || !ctx.standstill.allows(&motions(&c), before, after) {
+        if !exact || !ctx.standstill.allows(&motions(&c), before, after) || ctx.out_of_time() {
             return None;
         }
         stats.local_paths += 1;
@@ -317,7 +327,7 @@ impl Planner {
     /// a path found from the goal is reversed).
     pub(super) fn way_out(
         &self,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         objective: &Objective,
         from_goal: bool,
         stats: &mut PlanStats,
@@ -335,10 +345,10 @@ impl Planner {
             (sc.start, sc.goal)
         };
         let l = self.vehicle.scale();
-        let lock = (LOCK_FILL * sc.limits.phi_max).tan() / l;
+        let lock = (PHI_FILL * sc.limits.phi_max).tan();
         let ring = self.ring(&target, ctx, stats);
         let mut best: Option<(f64, Vec<VehicleState>, Vec<Controls>)> = None;
-        for side in [1.0f64, -1.0] {
+        'attempts: for side in [1.0f64, -1.0] {
             for first in [1.0f64, -1.0] {
                 let mut way = vec![root];
                 let mut legs: Vec<Controls> = Vec::new();
@@ -351,19 +361,16 @@ impl Planner {
                     {
                         let mut all = legs.clone();
                         all.push(c);
-                        let cost = super::local::concat(&all)
-                            .ok()
-                            .and_then(|c| {
-                                let loc = Local::new(self.z(&root), &c).ok()?;
-                                Some(self.quality(&loc, &c, objective).cost)
-                            })
-                            .unwrap_or(f64::INFINITY);
+                        let cost = self.cost_from(&root, &all, objective);
                         if best.as_ref().is_none_or(|b| cost < b.0) {
                             let mut w = way.clone();
                             w.push(target);
                             best = Some((cost, w, all));
                         }
                         break;
+                    }
+                    if ctx.out_of_time() {
+                        break 'attempts;
                     }
                     if k == MOVES {
                         break;
@@ -374,7 +381,7 @@ impl Planner {
                     // the smallest |theta| of the move.
                     // z3' = b1 z2: the heading turns towards `side`.
                     let t = if side * z[2] > 0.0 { z[2].abs() } else { 0.0 };
-                    let level = side * sigma * lock * (1.0 + t * t).powf(1.5);
+                    let level = side * sigma * z2_of(lock, t, l);
                     let mut segs = Vec::new();
                     if level != z[1] {
                         segs.push(ControlSegment::constant(1.0, &[0.0, level - z[1]]));
@@ -411,16 +418,8 @@ impl Planner {
                 }
             }
         }
-        let (_, mut way, mut legs) = best?;
-        if from_goal {
-            way.reverse();
-            legs = legs
-                .iter()
-                .rev()
-                .map(super::local::reversed)
-                .collect::<Option<_>>()?;
-        }
-        Some((way, legs))
+        let (_, way, legs) = best?;
+        super::lattice::from_start(way, legs, from_goal)
     }
 }
 
@@ -442,7 +441,7 @@ impl Planner {
     pub(super) fn ring(
         &self,
         target: &VehicleState,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Vec<RingPose> {
         let zt = self.z(target);
@@ -462,6 +461,9 @@ impl Planner {
                 let Ok(loc) = Local::new(zr, &leg) else {
                     continue;
                 };
+                if ctx.out_of_time() {
+                    return out;
+                }
                 stats.local_paths += 1;
                 let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
                 stats.clearance_queries += ck.queries;
@@ -480,18 +482,28 @@ impl Planner {
 
     /// A certified local path from `x` (arrived at in `before`) to the
     /// ring's target: the [`Planner::manoeuvre`] to a pose of the ring,
-    /// then its move.
+    /// then its move, the two certified again as one from `x`.
     pub(super) fn connect_ring(
         &self,
         x: &VehicleState,
         before: Side,
         ring: &[RingPose],
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         ring.iter().find_map(|r| {
             let c = self.manoeuvre(x, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
-            super::local::concat(&[c, r.leg.clone()]).ok()
+            let joined = super::local::concat(&[c, r.leg.clone()]).ok()?;
+            // The manoeuvre ends within 1e-9 of the ring pose, its move was
+            // certified from the pose itself: the path as driven, from `x`.
+            let loc = Local::new(self.z(x), &joined).ok()?;
+            if ctx.out_of_time() {
+                return None;
+            }
+            stats.local_paths += 1;
+            let ck = self.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate);
+            stats.clearance_queries += ck.queries;
+            ck.complete.then_some(joined)
         })
     }
 }
@@ -500,14 +512,22 @@ impl Planner {
 mod tests {
     use proptest::prelude::*;
 
+    use std::cell::Cell;
+
     use super::super::lattice::tests::free;
     use super::*;
 
-    fn ctx(standstill: Standstill) -> Ctx {
+    fn never() -> bool {
+        false
+    }
+
+    fn ctx(standstill: Standstill) -> Ctx<'static> {
         Ctx {
             margin: 0.01,
             rate: 2.0,
             standstill,
+            clock: &never,
+            hit: std::cell::Cell::new(false),
         }
     }
 
@@ -566,6 +586,78 @@ mod tests {
         );
     }
 
+    /// A clock that says "out of time" after `limit` calls, and the calls.
+    fn counting(calls: &Cell<usize>, limit: usize) -> impl Fn() -> bool + '_ {
+        calls.set(0);
+        move || {
+            calls.set(calls.get() + 1);
+            calls.get() > limit
+        }
+    }
+
+    /// The plan's context in the parallel-parking slot, with `clock`.
+    fn ctx_with<'a>(p: &Planner, clock: &'a dyn Fn() -> bool) -> Ctx<'a> {
+        Ctx {
+            margin: p.margin(&crate::PlanOptions::default()),
+            rate: 0.999 * 2.0,
+            clock,
+            ..ctx(Standstill::AtStops)
+        }
+    }
+
+    /// The way out of the parallel-parking slot, its manoeuvres and the
+    /// greedy shortening ask the clock before every certification and stop
+    /// at the first "out of time" (reported in `hit`).
+    #[test]
+    fn the_way_out_and_the_shortening_stop_at_the_time_limit() {
+        let p = Planner::new(crate::Scene::parallel_parking()).unwrap();
+        let from_goal = p.goal_is_tighter();
+        let ob = Objective::default();
+        let calls = Cell::new(0);
+        let clock = counting(&calls, usize::MAX);
+        let c = ctx_with(&p, &clock);
+        let mut stats = PlanStats::default();
+        let _ = p.way_out(&c, &ob, from_goal, &mut stats);
+        assert!(!c.hit.get());
+        let (all, total) = (stats.local_paths, calls.get());
+        assert!(all > 10 && total >= all, "{all} {total}");
+        for limit in [0, 1, all / 2] {
+            let clock = counting(&calls, limit);
+            let c = ctx_with(&p, &clock);
+            let mut stats = PlanStats::default();
+            let _ = p.way_out(&c, &ob, from_goal, &mut stats);
+            assert!(
+                c.hit.get() && stats.local_paths <= limit,
+                "{limit}: {stats:?}"
+            );
+        }
+        // The shortening of the lattice's path (split into more places).
+        let expansions = crate::PlanOptions::default().lattice_expansions;
+        let (way, legs) = p
+            .lattice(&c, &ob, expansions, from_goal, &never, &mut stats)
+            .unwrap();
+        let (w2, l2) = p.split(&way, &legs);
+        let clock = counting(&calls, usize::MAX);
+        let c = ctx_with(&p, &clock);
+        let mut stats = PlanStats::default();
+        let _ = p.shorten(w2.clone(), l2.clone(), &c, &mut stats);
+        let all = stats.local_paths;
+        assert!(all > 2 && !c.hit.get(), "{all}");
+        for limit in [0, all / 2] {
+            let clock = counting(&calls, limit);
+            let c = ctx_with(&p, &clock);
+            let mut stats = PlanStats::default();
+            let (w3, l3) = p.shorten(w2.clone(), l2.clone(), &c, &mut stats);
+            assert!(
+                c.hit.get() && stats.local_paths <= limit + 1,
+                "{limit}: {stats:?}"
+            );
+            // Still a path between the same ends.
+            assert_eq!((w3[0], *w3.last().unwrap()), (w2[0], *w2.last().unwrap()));
+            assert_eq!(w3.len(), l3.len() + 1);
+        }
+    }
+
     /// Every ring pose reaches the target by its move.
     #[test]
     fn the_ring_moves_end_at_the_target() {
@@ -590,9 +682,37 @@ mod tests {
         }
     }
 
-    /// Most pose pairs far enough apart along `x` are joined: of the
-    /// lateral offsets up to 2 m over 8 to 12 m with headings within 0.2 rad
-    /// of each other, all.
+    /// A path through the ring is certified as driven: from its real
+    /// start, with the plan's margin and rate, ending at the target.
+    #[test]
+    fn ring_connections_are_certified_from_their_start() {
+        let p = free();
+        let mut stats = PlanStats::default();
+        let c = ctx(Standstill::AtStops);
+        let target: VehicleState = [10.0, 0.0, 0.0, 0.0].into();
+        let ring = p.ring(&target, &c, &mut stats);
+        let mut joined = 0;
+        for y in [-3.0, -1.5, 1.5, 3.0] {
+            for x in [-6.0, -2.0, 18.0] {
+                let a: VehicleState = [x, y, 0.1, 0.0].into();
+                let Some(leg) = p.connect_ring(&a, Side::End, &ring, &c, &mut stats) else {
+                    continue;
+                };
+                joined += 1;
+                let loc = Local::new(p.z(&a), &leg).unwrap();
+                let end = p.physical(&loc.end().unwrap());
+                assert!(
+                    end.iter().zip(&target).all(|(u, v)| (u - v).abs() < 1e-6),
+                    "{end:?}"
+                );
+                assert!(p.certify(&loc, c.margin, f64::INFINITY, c.rate).complete);
+            }
+        }
+        assert!(joined > 0);
+    }
+
+    /// Pose pairs far enough apart along `x` are joined: every lateral
+    /// offset up to 2 m over 8 to 12 m with headings within 0.2 rad.
     #[test]
     fn far_apart_poses_are_joined() {
         let p = free();
@@ -654,6 +774,33 @@ mod tests {
                 }).collect();
                 prop_assert!(gears.windows(2).all(|w| w[0] == w[1]));
             }
+        }
+
+        /// Between the ends' stops (the wheels may turn at both), a pose 8
+        /// to 12 m ahead or behind, within 2 m sideways and 0.2 rad of
+        /// heading, is always joined: the law above is not vacuous there.
+        #[test]
+        fn manoeuvres_between_stops_are_found(
+            x in 8.0f64..12.0,
+            back in proptest::bool::ANY,
+            y in -2.0f64..2.0,
+            ta in -0.2f64..0.2,
+            tb in -0.2f64..0.2,
+            pa in -0.5f64..0.5,
+            pb in -0.5f64..0.5,
+            rule in 0usize..2,
+        ) {
+            let p = free();
+            let rule = [Standstill::Anywhere, Standstill::AtStops][rule];
+            let x = if back { -x } else { x };
+            let (a, b): (VehicleState, VehicleState) = ([0.0, 0.0, ta, pa].into(), [x, y, tb, pb].into());
+            let mut stats = PlanStats::default();
+            let c = p.manoeuvre(&a, &b, Side::End, Side::End, &ctx(rule), &mut stats);
+            prop_assert!(c.is_some(), "{stats:?}");
+            let loc = Local::new(p.z(&a), &c.unwrap()).unwrap();
+            let end = p.physical(&loc.end().unwrap());
+            prop_assert!(end.iter().zip(&b).all(|(u, v)| (u - v).abs() < 1e-8), "{end:?}");
+            prop_assert!(p.certify(&loc, 0.01, f64::INFINITY, 2.0).complete);
         }
     }
 }

@@ -327,6 +327,8 @@ impl Planner {
             // on the legs, half of it on the whole path).
             rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
             standstill: opts.standstill,
+            clock: &out_of_time,
+            hit: std::cell::Cell::new(false),
         };
         let mut rng = SeededRng::new(opts.seed);
         let mut stats = PlanStats::default();
@@ -523,6 +525,7 @@ impl Planner {
                 self.finish(&mut result, first.0, &first.1, &ctx, &ob)?;
             }
         }
+        result.time_limit_hit |= ctx.hit.get();
         result.stats.elapsed = t0.elapsed();
         progress(&PlanProgress {
             iteration: result.stats.iterations,
@@ -583,7 +586,7 @@ impl Planner {
 
         // Half of the arcs at (almost) full lock: the moves of tight spaces.
         let phi = if rng.next_f64() < 0.5 {
-            0.97 * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
+            super::lattice::PHI_FILL * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
         } else {
             0.97 * rng.uniform(-lim.phi_max, lim.phi_max)
         };
@@ -618,7 +621,7 @@ impl Planner {
         b: &VehicleState,
         before: Side,
         after: Side,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
         if let Some(c) = self.manoeuvre(a, b, before, after, ctx, stats) {
@@ -656,7 +659,7 @@ impl Planner {
         n: usize,
         q: &VehicleState,
         wheels: Option<(f64, f64)>,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         step: f64,
         stats: &mut PlanStats,
     ) -> Result<usize, Refused> {
@@ -715,7 +718,11 @@ impl Planner {
     /// The path with a waypoint at every segment end and in the middle of
     /// the moving segments longer than a metre of travel along `x` (more
     /// places for shortcuts to start and end).
-    fn split(&self, way: &[VehicleState], legs: &[Controls]) -> (Vec<VehicleState>, Vec<Controls>) {
+    pub(super) fn split(
+        &self,
+        way: &[VehicleState],
+        legs: &[Controls],
+    ) -> (Vec<VehicleState>, Vec<Controls>) {
         let mut w = vec![way[0]];
         let mut out = Vec::new();
         for (x, leg) in way.iter().zip(legs) {
@@ -753,7 +760,7 @@ impl Planner {
         way: &[VehicleState],
         legs: &[Controls],
         rng: &mut SeededRng,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
         let n = legs.len();
@@ -800,11 +807,11 @@ impl Planner {
 
     /// Greedy shortening: from each waypoint, the farthest later one that a
     /// single certified steering reaches.
-    fn shorten(
+    pub(super) fn shorten(
         &self,
         way: Vec<VehicleState>,
         legs: Vec<Controls>,
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> (Vec<VehicleState>, Vec<Controls>) {
         let n = way.len();
@@ -814,6 +821,9 @@ impl Planner {
         while i + 1 < n {
             let mut next = None;
             for j in (i + 2..n).rev() {
+                if ctx.out_of_time() {
+                    break;
+                }
                 let before = sides(&out_l, out_l.len(), out_l.len()).0;
                 let after = sides(&legs, j, j).1;
                 if let Some(c) = self.connect(&way[i], &way[j], before, after, ctx, stats) {
@@ -840,10 +850,21 @@ impl Planner {
     /// The cost of the path of `legs` from the start (`inf` if it cannot
     /// be evaluated).
     fn cost(&self, legs: &[Controls], objective: &Objective) -> f64 {
+        self.cost_from(&self.scene.start, legs, objective)
+    }
+
+    /// The cost of the path of `legs` from `from` (`inf` if it cannot be
+    /// evaluated).
+    pub(super) fn cost_from(
+        &self,
+        from: &VehicleState,
+        legs: &[Controls],
+        objective: &Objective,
+    ) -> f64 {
         concat(legs)
             .ok()
             .and_then(|c| {
-                let loc = Local::new(self.z(&self.scene.start), &c).ok()?;
+                let loc = Local::new(self.z(from), &c).ok()?;
                 Some(self.quality(&loc, &c, objective).cost)
             })
             .unwrap_or(f64::INFINITY)
@@ -857,7 +878,7 @@ impl Planner {
         result: &mut PlanResult,
         way: Vec<VehicleState>,
         legs: &[Controls],
-        ctx: &Ctx,
+        ctx: &Ctx<'_>,
         objective: &Objective,
     ) -> Result<bool, PlanError> {
         let sc = &self.scene;
@@ -902,7 +923,7 @@ impl Planner {
     /// the goal ([`Planner::ring`]): the poses one certified move with the
     /// steering held from them, children of the roots, so that the trees
     /// start out of a tight place along the car's own heading.
-    fn seed_trees(&self, trees: &mut [Vec<Node>; 2], ctx: &Ctx, stats: &mut PlanStats) {
+    fn seed_trees(&self, trees: &mut [Vec<Node>; 2], ctx: &Ctx<'_>, stats: &mut PlanStats) {
         let sc = &self.scene;
         for r in self.ring(&sc.goal, ctx, stats) {
             trees[1].push(Node {
@@ -953,11 +974,27 @@ fn sides(legs: &[Controls], i: usize, j: usize) -> (Side, Side) {
     (before, after)
 }
 
-/// What every local path of a plan must satisfy.
-pub(super) struct Ctx {
+/// What every local path of a plan must satisfy, and the plan's clock.
+pub(super) struct Ctx<'a> {
     pub(super) margin: f64,
     pub(super) rate: f64,
     pub(super) standstill: Standstill,
+    /// Whether the time limit is reached.
+    pub(super) clock: &'a dyn Fn() -> bool,
+    /// Whether [`Ctx::out_of_time`] ever said so.
+    pub(super) hit: std::cell::Cell<bool>,
+}
+
+impl Ctx<'_> {
+    /// Whether the time limit is reached (remembered in `hit`): asked
+    /// before every certification of the phases after the search.
+    pub(super) fn out_of_time(&self) -> bool {
+        let t = (self.clock)();
+        if t {
+            self.hit.set(true);
+        }
+        t
+    }
 }
 
 /// Why an extension added no node.
@@ -989,4 +1026,59 @@ pub(super) fn root_path(last: usize, parent: impl Fn(usize) -> Option<usize>) ->
     }
     chain.reverse();
     chain
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::lattice::tests::free;
+    use super::*;
+
+    fn never() -> bool {
+        false
+    }
+
+    /// The seeded trees: the goal's ring poses with their moves to the
+    /// goal (node -> parent), the start's with the moves from the start
+    /// (parent -> node), each edge ending where it must and certified.
+    #[test]
+    fn the_seeded_trees_hold_the_rings() {
+        let p = free();
+        let ctx = Ctx {
+            margin: 0.01,
+            rate: 2.0,
+            standstill: Standstill::AtStops,
+            clock: &never,
+            hit: std::cell::Cell::new(false),
+        };
+        let sc = &p.scene;
+        let root = |x: VehicleState| Node {
+            x,
+            parent: None,
+            edge: None,
+            side: Side::End,
+        };
+        let mut trees = [vec![root(sc.start)], vec![root(sc.goal)]];
+        p.seed_trees(&mut trees, &ctx, &mut PlanStats::default());
+        for (t, tree) in trees.iter().enumerate() {
+            assert!(tree.len() > 4, "{t}: {}", tree.len());
+            for n in &tree[1..] {
+                assert_eq!(n.parent, Some(0));
+                let (from, to) = if t == 0 {
+                    (tree[0].x, n.x)
+                } else {
+                    (n.x, tree[0].x)
+                };
+                let loc = Local::new(p.z(&from), n.edge.as_ref().unwrap()).unwrap();
+                let end = p.physical(&loc.end().unwrap());
+                assert!(
+                    end.iter().zip(&to).all(|(u, v)| (u - v).abs() < 1e-9),
+                    "{t}: {end:?} {to:?}"
+                );
+                assert!(
+                    p.certify(&loc, ctx.margin, f64::INFINITY, ctx.rate)
+                        .complete
+                );
+            }
+        }
+    }
 }
