@@ -372,7 +372,40 @@ impl Planner {
             };
             for k in 0..PHI_LEVELS {
                 let phit = pm * (2.0 * k as f64 / (PHI_LEVELS - 1) as f64 - 1.0);
-                let zr = z2(phit, 0.5 * (phi0 + phit), s, STEP);
+                // The level at the smaller |theta| of the ends; the end's
+                // heading follows from the level itself (`z3(T) = z3 + b1 T
+                // (z2 + zr) / 2` with `z2` linear), so it is refined by a
+                // few fixed-point steps from the estimate at the mean
+                // steering (the estimate alone can end past the limit when
+                // |theta| falls fast).
+                let mut zr = z2(phit, 0.5 * (phi0 + phit), s, STEP);
+                for _ in 0..4 {
+                    let th1 = (z[2] + s * speed * STEP * 0.5 * (z[1] + zr)).atan();
+                    zr = z2_of(phit.tan(), least(th0, th1).tan(), l);
+                }
+                // Between the ends |phi| can still rise past the level when
+                // |theta| falls while z2 is near the start's (a start near
+                // full lock): the level is drawn towards zero until the
+                // largest |tan phi| on the segment (sampled, closed form) is
+                // within the level's bound.
+                let peak = |zr: f64| {
+                    let b2 = (zr - z[1]) / STEP;
+                    (0..=32)
+                        .map(|i| {
+                            let t = STEP * f64::from(i) / 32.0;
+                            let z3 = z[2] + s * speed * (z[1] * t + 0.5 * b2 * t * t);
+                            l * (z[1] + b2 * t).abs() / (1.0 + z3 * z3).powf(1.5)
+                        })
+                        .fold(0.0, f64::max)
+                };
+                let bound = pm.tan().max(phit.tan().abs());
+                for _ in 0..8 {
+                    let m = peak(zr);
+                    if !(m > bound) {
+                        break;
+                    }
+                    zr *= bound / m;
+                }
                 push(
                     sigma,
                     vec![ControlSegment::constant(
