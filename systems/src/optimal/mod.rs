@@ -18,12 +18,11 @@ pub use reduced::{ReducedSolution, reduced_rigid_body};
 
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
-use crate::state::{state_difference, state_distance};
+use crate::state::{max_abs, state_difference, state_distance};
 use crate::steering::{SteerOptions, Steerer, check_endpoints};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
-use shooting::max_abs;
 
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
@@ -624,6 +623,15 @@ pub fn steer_optimal(
 mod tests {
     use super::*;
     use crate::Brockett;
+
+    /// The max norm of the correction and the shooting propagates NaN: a
+    /// NaN endpoint is never read as a zero error.
+    #[test]
+    fn the_max_norm_propagates_nan() {
+        assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
+        assert!(max_abs(&[f64::NAN]).is_nan());
+        assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    }
 
     /// A Brockett extremal turning `3 pi` over `[0, 1]` (a circle and a
     /// half): the exponential map is singular where the first circle

@@ -10,13 +10,9 @@ use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
+use crate::state::max_abs;
 use crate::svd::min_norm_solve;
 use crate::{ControlSegment, Controls, Input};
-
-/// The max norm.
-pub(crate) fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, a| m.max(a.abs()))
-}
 
 fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
