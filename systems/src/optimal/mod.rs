@@ -24,6 +24,9 @@ use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
 use extremal::HamiltonianFlow;
 
+/// Newton passes of each round of the final correction.
+const CORRECTION_PASSES: usize = 5;
+
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
 pub struct OptimalOptions {
@@ -48,6 +51,11 @@ impl OptimalOptions {
     /// periodic coordinate are tried, each a shooting of its own when it
     /// is not out of reach.
     pub const MAX_LIFTS: usize = 16;
+    /// The endpoint accuracy [`OptimalSteerer::steer`] guarantees: the
+    /// returned controls, propagated exactly, reach the goal's lift to
+    /// this times `1 + |lift|` (max norm, in the coordinates of the
+    /// shooting: the system's, or the chained ones of the car).
+    pub const ENDPOINT_TOLERANCE: f64 = 1e-10;
 }
 
 impl Default for OptimalOptions {
@@ -318,7 +326,10 @@ impl<'a> OptimalSteerer<'a> {
     /// [`ParameterError::Lifts`] for `lifts` above
     /// [`OptimalOptions::MAX_LIFTS`],
     /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
-    /// or goal, [`SystemError::OptimalFailed`] when no start converged.
+    /// or goal, [`SystemError::OptimalFailed`] when no start converged,
+    /// [`SystemError::SteeringInexact`] when the final correction leaves the
+    /// exact endpoint farther than [`OptimalOptions::ENDPOINT_TOLERANCE`] from
+    /// the goal.
     pub fn steer(
         &self,
         x0: &[f64],
@@ -372,49 +383,8 @@ impl<'a> OptimalSteerer<'a> {
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
         };
-        // The final correction on the exactly propagated endpoint.
-        let scale = 1.0 + max_abs(&lift);
-        let mut p = p0;
-        let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
-        let mut jacobian = None;
-        for it in 0..5 {
-            let controls = if self.brockett && opts.closed_form && it == 0 {
-                heisenberg::dido(&z0, &z1, t).controls
-            } else {
-                let ext = self
-                    .flow
-                    .extremal(&z0, &p, t)
-                    .ok_or(SystemError::OptimalFailed {
-                        error: f64::INFINITY,
-                        starts: 1,
-                    })?;
-                ext.controls(None)
-            };
-            let zf = shooting::exact_endpoint(self.lie, &z0, &controls)?;
-            let r: Vec<f64> = zf.iter().zip(&lift).map(|(a, b)| a - b).collect();
-            let err = max_abs(&r);
-            if best.as_ref().is_none_or(|b| err < b.0) {
-                best = Some((err, controls, zf, p.clone()));
-            }
-            if err <= 1e-14 * scale {
-                break;
-            }
-            // The cheap flow's Jacobian of the first pass serves the later
-            // ones (the corrections are of the order of the shooting's
-            // accuracy, so a relative error of the Jacobian only slows the
-            // convergence by that factor).
-            if jacobian.is_none() {
-                jacobian = self.flow.cheap_jacobian(&z0, &p, t).map(|(_, j)| j);
-            }
-            let Some(jac) = jacobian.clone() else {
-                break;
-            };
-            let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {
-                break;
-            };
-            p = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();
-        }
-        let (_, controls, zf, p) = best.expect("at least one pass");
+        let closed = self.brockett && opts.closed_form;
+        let (controls, zf, p) = self.final_correction(&z0, &z1, p0, &lift, t, closed)?;
         let controls = controls.with_kind(kind);
         let mut final_state = match self.feedback {
             Some(fb) => fb.from_new(&zf)?,
@@ -439,6 +409,87 @@ impl<'a> OptimalSteerer<'a> {
             lift,
             converged,
         })
+    }
+
+    /// The final correction on the exactly propagated endpoint: Newton
+    /// passes on `p0` against the endpoint of the returned controls, with
+    /// the cheap flow's Jacobian, then, if the endpoint still misses the
+    /// goal by more than [`OptimalOptions::ENDPOINT_TOLERANCE`] `* (1 + |lift|)`, with the
+    /// Taylor flow's; [`SystemError::SteeringInexact`] if it still misses.
+    fn final_correction(
+        &self,
+        z0: &[f64],
+        z1: &[f64],
+        p0: Vec<f64>,
+        lift: &[f64],
+        t: f64,
+        closed: bool,
+    ) -> Result<(Controls, Vec<f64>, Vec<f64>), SystemError> {
+        let scale = 1.0 + max_abs(lift);
+        let tolerance = OptimalOptions::ENDPOINT_TOLERANCE * scale;
+        let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
+        for taylor in [false, true] {
+            if best.as_ref().is_some_and(|b| b.0 <= tolerance) {
+                break;
+            }
+            let mut p = best.as_ref().map_or_else(|| p0.clone(), |b| b.3.clone());
+            // One Jacobian per round: with a relative error `eps` of the
+            // Jacobian each pass multiplies the residual by about `eps`
+            // (linear, not quadratic, convergence), and the residuals left
+            // by the shooting are small enough for a few passes.
+            let mut jacobian = None;
+            for it in 0..CORRECTION_PASSES {
+                let controls = if closed && !taylor && it == 0 {
+                    heisenberg::dido(z0, z1, t).controls
+                } else {
+                    // A pass that cannot be integrated ends the round.
+                    let Some(ext) = self.flow.extremal(z0, &p, t) else {
+                        break;
+                    };
+                    ext.controls(None)
+                };
+                let Ok(zf) = shooting::exact_endpoint(self.lie, z0, &controls) else {
+                    break;
+                };
+                let r: Vec<f64> = zf.iter().zip(lift).map(|(a, b)| a - b).collect();
+                let err = max_abs(&r);
+                if best.as_ref().is_none_or(|b| err < b.0 || b.0.is_nan()) {
+                    best = Some((err, controls, zf, p.clone()));
+                }
+                if err <= 1e-14 * scale {
+                    break;
+                }
+                if jacobian.is_none() {
+                    jacobian = if taylor {
+                        self.flow.endpoint_jacobian(z0, &p, t)
+                    } else {
+                        self.flow.cheap_jacobian(z0, &p, t)
+                    }
+                    .map(|(_, j)| j);
+                }
+                let Some(jac) = jacobian.clone() else {
+                    break;
+                };
+                let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {
+                    break;
+                };
+                p = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();
+            }
+        }
+        match best {
+            Some((err, controls, zf, p)) if err <= tolerance => Ok((controls, zf, p)),
+            Some((err, ..)) => Err(SystemError::SteeringInexact {
+                error: err,
+                tolerance,
+                cause: "the minimum-energy controls, propagated exactly, miss the goal after \
+                        the final correction"
+                    .into(),
+            }),
+            None => Err(SystemError::OptimalFailed {
+                error: f64::INFINITY,
+                starts: 1,
+            }),
+        }
     }
 
     /// The second-order checks of the extremal from `(z0, p0)`.
@@ -631,6 +682,32 @@ mod tests {
         assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
         assert!(max_abs(&[f64::NAN]).is_nan());
         assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    }
+
+    /// The final correction holds the exact endpoint to
+    /// [`OptimalOptions::ENDPOINT_TOLERANCE`]: from a costate far from the
+    /// root its few passes cannot get there, and the answer is a typed
+    /// error, not controls that miss the goal; a NaN costate is an error too.
+    #[test]
+    fn the_final_correction_enforces_the_endpoint_tolerance() {
+        let rb = crate::RigidBody::new();
+        let s = OptimalSteerer::new(&rb).unwrap();
+        let (z0, z1) = ([0.0, 0.0, 0.0], [0.5, -0.3, 0.4]);
+        let far = vec![8.0, -6.0, 9.0];
+        match s.final_correction(&z0, &z1, far, &z1, 1.0, false) {
+            Err(SystemError::SteeringInexact {
+                error, tolerance, ..
+            }) => {
+                assert!(!(error <= tolerance), "{error} {tolerance}");
+            }
+            Ok((_, zf, _)) => {
+                let e = max_abs(&state_difference(&[], &zf, &z1));
+                panic!("returned Ok at error {e}");
+            }
+            Err(e) => panic!("{e}"),
+        }
+        let nan = vec![f64::NAN; 3];
+        assert!(s.final_correction(&z0, &z1, nan, &z1, 1.0, false).is_err());
     }
 
     /// A Brockett extremal turning `3 pi` over `[0, 1]` (a circle and a
