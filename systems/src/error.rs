@@ -232,6 +232,28 @@ pub enum ParameterError {
         /// The limit.
         limit: usize,
     },
+    /// More shooting starts than
+    /// [`OptimalOptions::MAX_STARTS`](crate::OptimalOptions::MAX_STARTS).
+    #[error("starts must be at most {limit} (got {value})")]
+    Starts {
+        /// The value given.
+        value: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// More lifts of the goal, `(2 lifts + 1)^periodic`, than
+    /// [`OptimalOptions::MAX_GOALS`](crate::OptimalOptions::MAX_GOALS).
+    #[error(
+        "(2 lifts + 1)^periodic goals must be at most {limit} (lifts {lifts}, {periodic} periodic coordinates)"
+    )]
+    Goals {
+        /// The lifts per periodic coordinate.
+        lifts: usize,
+        /// The number of periodic coordinates.
+        periodic: usize,
+        /// The limit on the number of goals.
+        limit: usize,
+    },
 }
 
 /// Why there is no exact solution for these controls.

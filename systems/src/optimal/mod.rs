@@ -33,7 +33,8 @@ pub struct OptimalOptions {
     /// The horizon `T > 0`.
     pub horizon: f64,
     /// Pseudo-random and heuristic starts of the shooting per lift (the
-    /// start fitted to the exact steering comes on top).
+    /// start fitted to the exact steering comes on top; at most
+    /// [`OptimalOptions::MAX_STARTS`]).
     pub starts: usize,
     /// Newton iterations per start.
     pub max_iterations: usize,
@@ -56,6 +57,28 @@ impl OptimalOptions {
     /// this times `1 + |lift|` (max norm, in the coordinates of the
     /// shooting: the system's, or the chained ones of the car).
     pub const ENDPOINT_TOLERANCE: f64 = 1e-10;
+    /// The largest [`OptimalOptions::starts`].
+    pub const MAX_STARTS: usize = 64;
+    /// The largest number of goals, `(2 lifts + 1)^P` for `P` periodic
+    /// coordinates (two periodic coordinates at
+    /// [`OptimalOptions::MAX_LIFTS`]).
+    pub const MAX_GOALS: usize = 1089;
+
+    /// The number of goals `(2 lifts + 1)^periodic` tried, or
+    /// [`ParameterError::Goals`] above [`OptimalOptions::MAX_GOALS`].
+    fn goal_count(&self, periodic: usize) -> Result<usize, ParameterError> {
+        let over = ParameterError::Goals {
+            lifts: self.lifts,
+            periodic,
+            limit: Self::MAX_GOALS,
+        };
+        let per = self.lifts.checked_mul(2).and_then(|l| l.checked_add(1));
+        let count = per.and_then(|b| u32::try_from(periodic).ok().and_then(|p| b.checked_pow(p)));
+        match count {
+            Some(c) if c <= Self::MAX_GOALS => Ok(c),
+            _ => Err(over),
+        }
+    }
 }
 
 impl Default for OptimalOptions {
@@ -324,7 +347,10 @@ impl<'a> OptimalSteerer<'a> {
     ///
     /// [`ParameterError::Horizon`] for `T` not positive and finite,
     /// [`ParameterError::Lifts`] for `lifts` above
-    /// [`OptimalOptions::MAX_LIFTS`],
+    /// [`OptimalOptions::MAX_LIFTS`], [`ParameterError::Starts`] for
+    /// `starts` above [`OptimalOptions::MAX_STARTS`],
+    /// [`ParameterError::Goals`] for more goals than
+    /// [`OptimalOptions::MAX_GOALS`],
     /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
     /// or goal, [`SystemError::OptimalFailed`] when no start converged,
     /// [`SystemError::SteeringInexact`] when the final correction leaves the
@@ -347,6 +373,13 @@ impl<'a> OptimalSteerer<'a> {
             }
             .into());
         }
+        if opts.starts > OptimalOptions::MAX_STARTS {
+            return Err(ParameterError::Starts {
+                value: opts.starts,
+                limit: OptimalOptions::MAX_STARTS,
+            }
+            .into());
+        }
         check_endpoints(self.system, x0, x1)?;
         let domain = self.system.domain();
         let (z0, z1) = match self.feedback {
@@ -358,6 +391,7 @@ impl<'a> OptimalSteerer<'a> {
             Some(_) => &[],
             None => domain.periodic_coordinates(),
         };
+        opts.goal_count(periodic.len())?;
         // The exact steering: a start and the cost to beat.
         let base = self
             .baseline
@@ -682,6 +716,30 @@ mod tests {
         assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
         assert!(max_abs(&[f64::NAN]).is_nan());
         assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    }
+
+    /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and
+    /// where the power overflows) a typed error.
+    #[test]
+    fn the_goal_count_is_bounded() {
+        let opts = |lifts| OptimalOptions {
+            lifts,
+            ..OptimalOptions::default()
+        };
+        let max = OptimalOptions::MAX_LIFTS;
+        assert_eq!(opts(max).goal_count(2), Ok(OptimalOptions::MAX_GOALS));
+        assert_eq!(opts(1).goal_count(6), Ok(729));
+        assert_eq!(opts(0).goal_count(1000), Ok(1));
+        for (lifts, periodic) in [(1, 7), (max, 3), (1, 100), (usize::MAX, 1), (2, usize::MAX)] {
+            assert_eq!(
+                opts(lifts).goal_count(periodic),
+                Err(ParameterError::Goals {
+                    lifts,
+                    periodic,
+                    limit: OptimalOptions::MAX_GOALS
+                })
+            );
+        }
     }
 
     /// The final correction holds the exact endpoint to

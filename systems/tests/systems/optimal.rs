@@ -431,6 +431,30 @@ fn bad_input_is_a_typed_error() {
         );
         assert!(e.to_string().contains(&lifts.to_string()), "{e}");
     }
+    // The starts: at the limit the rigid body steers, above it a typed
+    // error (before anything is allocated).
+    let at_limit = OptimalOptions {
+        starts: OptimalOptions::MAX_STARTS,
+        check_local: false,
+        ..OptimalOptions::default()
+    };
+    let r = s.steer(&x0, &x1, &at_limit).unwrap();
+    assert!(r.error < EXACT_TOL, "{}", r.error);
+    for starts in [OptimalOptions::MAX_STARTS + 1, usize::MAX] {
+        let over = OptimalOptions {
+            starts,
+            ..OptimalOptions::default()
+        };
+        let e = s.steer(&x0, &x1, &over).unwrap_err();
+        assert_eq!(
+            e,
+            SystemError::Parameter(ParameterError::Starts {
+                value: starts,
+                limit: OptimalOptions::MAX_STARTS
+            })
+        );
+        assert!(e.to_string().contains(&starts.to_string()), "{e}");
+    }
     let opts = OptimalOptions::default();
     assert!(matches!(
         s.steer(&[0.0; 2], &[1.0; 3], &opts),
