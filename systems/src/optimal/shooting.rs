@@ -236,6 +236,14 @@ pub(crate) fn correct(
     None
 }
 
+/// Whether `x(t; p) = goal` (the first `goal.len()` coordinates) to `tol`.
+fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, tol: f64) -> bool {
+    flow.endpoint(x0, p, t).is_some_and(|x| {
+        let r: Vec<f64> = x.iter().zip(goal).map(|(a, b)| a - b).collect();
+        max_abs(&r) < tol
+    })
+}
+
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
 /// point `p_init` reaches) to `goal`, each stage predicted by the secant
@@ -253,12 +261,13 @@ pub(crate) fn shoot(
     tol: f64,
     min_stage: f64,
 ) -> Option<(Vec<f64>, f64)> {
-    let from = match from {
-        Some(f) => f.to_vec(),
-        None => flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(),
-    };
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
+    // `p_init` seeds the secant predictor only if it solves stage 0.
+    let (from, mut seeded) = match from {
+        Some(f) => (f.to_vec(), solves(flow, x0, p_init, f, t, stage_tol)),
+        None => (flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(), true),
+    };
     // The cheap flow's root, then polished by the Taylor flow.
     let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     let mut p = p_init.to_vec();
@@ -314,7 +323,9 @@ pub(crate) fn shoot(
                     return correct(flow, x0, &g, t, &q, tol, true, None, jac0)
                         .map(|(q, err, _)| (q, err));
                 }
-                prev = Some((lambda, std::mem::replace(&mut p, q)));
+                let solved = std::mem::replace(&mut p, q);
+                prev = seeded.then_some((lambda, solved));
+                seeded = true;
                 lambda = next;
                 if grow {
                     dl = (2.0 * dl).min(1.0);
@@ -588,6 +599,20 @@ mod tests {
             }
             prop_assert!(z[4 + 3].abs() < 1e-12, "p_4 stays zero: {}", z[4 + 3]);
         }
+    }
+
+    /// The secant predictor's seed: the point a costate reaches is solved
+    /// by it, the start itself (the x0 fallback's chord) is not.
+    #[test]
+    fn only_a_root_seeds_the_secant() {
+        let f = flow(4);
+        let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
+        let goal = [0.2, -0.1, 0.35, 0.15];
+        let p = other_starts(&f, &x0, &goal, t, 1).remove(0);
+        let reached = f.endpoint(&x0, &p, t).unwrap()[..4].to_vec();
+        assert!(solves(&f, &x0, &p, &reached, t, 1e-12));
+        assert!(!solves(&f, &x0, &p, &x0, t, 1e-3));
+        assert!(!solves(&f, &x0, &[f64::NAN; 4], &reached, t, 1e-3));
     }
 
     /// The tower of quotients on chained:5: the start returned reaches the
