@@ -180,6 +180,18 @@ pub enum SystemError {
         /// Starts tried.
         starts: usize,
     },
+    /// The shooting of minimum-energy steering spent its work budget
+    /// ([`OptimalOptions::max_work`](crate::OptimalOptions::max_work) flow
+    /// integrations) before a start converged.
+    #[error(
+        "minimum-energy steering spent its work budget ({work} of {limit} flow integrations); raise max_work or shorten the horizon"
+    )]
+    OptimalBudget {
+        /// The flow integrations spent.
+        work: usize,
+        /// The budget.
+        limit: usize,
+    },
     /// A plot could not be written.
     #[error("cannot write the plot: {0}")]
     Plot(String),

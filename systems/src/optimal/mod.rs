@@ -45,6 +45,12 @@ pub struct OptimalOptions {
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
+    /// The work budget of one solve: flow integrations of the shooting
+    /// (an endpoint, or an endpoint with its Jacobian), counted over every
+    /// lift, start, stage and Newton step;
+    /// [`SystemError::OptimalBudget`] when it is spent (default 100 000;
+    /// the solves of the test suite spend at most a few thousand).
+    pub max_work: usize,
 }
 
 impl OptimalOptions {
@@ -90,6 +96,7 @@ impl Default for OptimalOptions {
             lifts: 1,
             closed_form: true,
             check_local: true,
+            max_work: 100_000,
         }
     }
 }
@@ -350,7 +357,8 @@ impl<'a> OptimalSteerer<'a> {
     /// [`OptimalOptions::MAX_LIFTS`], [`ParameterError::Starts`] for
     /// `starts` above [`OptimalOptions::MAX_STARTS`],
     /// [`ParameterError::Goals`] for more goals than
-    /// [`OptimalOptions::MAX_GOALS`],
+    /// [`OptimalOptions::MAX_GOALS`], [`SystemError::OptimalBudget`] when
+    /// the shooting has spent [`OptimalOptions::max_work`],
     /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
     /// or goal, [`SystemError::OptimalFailed`] when no start converged,
     /// [`SystemError::SteeringInexact`] when the final correction leaves the
@@ -586,12 +594,20 @@ impl<'a> OptimalSteerer<'a> {
         // The nearest lift first: its solution starts the continuation to
         // the others.
         let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
+        let budget = shooting::Budget::new(opts.max_work);
+        let spent = |budget: &shooting::Budget| SystemError::OptimalBudget {
+            work: budget.used(),
+            limit: opts.max_work,
+        };
+        // The tower starts of the first round, reused by the second (that
+        // recomputes only the ones that failed, with its smaller stages).
+        let mut towers: Vec<Option<Vec<f64>>> = vec![None; goals.len()];
         // A second round with smaller stages when no start converged.
         for min_stage in [shooting::MIN_STAGE, shooting::PATIENT_MIN_STAGE] {
             if best.is_some() {
                 break;
             }
-            for goal in &goals {
+            for (gi, goal) in goals.iter().enumerate() {
                 // A lift out of reach of the curves as short as the best
                 // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
                 if let Some((cost, _, _)) = &best {
@@ -610,10 +626,14 @@ impl<'a> OptimalSteerer<'a> {
                         .zip(goal)
                         .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
                 });
-                let mut starts: Vec<Vec<f64>> =
-                    shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage)
-                        .into_iter()
-                        .collect();
+                if towers[gi].is_none() {
+                    towers[gi] =
+                        shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage, &budget);
+                }
+                if budget.exhausted() {
+                    return Err(spent(&budget));
+                }
+                let mut starts: Vec<Vec<f64>> = towers[gi].iter().cloned().collect();
                 if reaches && let Some(f) = &fit {
                     starts.push(f.clone());
                 }
@@ -637,7 +657,11 @@ impl<'a> OptimalSteerer<'a> {
                         (&s, from.as_deref()),
                         tol,
                         min_stage,
+                        &budget,
                     );
+                    if budget.exhausted() {
+                        return Err(spent(&budget));
+                    }
                     let Some((p, err)) = res else {
                         continue;
                     };
@@ -668,9 +692,20 @@ impl<'a> OptimalSteerer<'a> {
             tried += 1;
             let tol = 1e-13 * (1.0 + max_abs(goal));
             let patient = shooting::PATIENT_MIN_STAGE;
-            if let Some((p, err)) =
-                shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol, patient)
-            {
+            let res = shooting::shoot(
+                &self.flow,
+                z0,
+                goal,
+                t,
+                (&p, Some(z0)),
+                tol,
+                patient,
+                &budget,
+            );
+            if budget.exhausted() {
+                return Err(spent(&budget));
+            }
+            if let Some((p, err)) = res {
                 best_err = err;
                 converged += 1;
                 best = Some((0.0, p, goal.clone()));
@@ -716,6 +751,30 @@ mod tests {
         assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
         assert!(max_abs(&[f64::NAN]).is_nan());
         assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    }
+
+    /// A tiny work budget is spent before chained:5 is solved: the typed
+    /// error names the work done and the budget.
+    #[test]
+    fn a_tiny_budget_gives_the_typed_error() {
+        let c = crate::Chained::new(5).unwrap();
+        let s = OptimalSteerer::new(&c).unwrap();
+        let opts = OptimalOptions {
+            max_work: 3,
+            check_local: false,
+            ..OptimalOptions::default()
+        };
+        let (x0, x1) = ([0.0; 5], [0.4, -0.3, 0.5, 0.2, -0.6]);
+        match s.steer(&x0, &x1, &opts) {
+            Err(e @ SystemError::OptimalBudget { work, limit }) => {
+                assert_eq!((work, limit), (3, 3));
+                assert!(e.to_string().contains('3'), "{e}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // The default budget solves it.
+        let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
+        assert!(r.error < 1e-10);
     }
 
     /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and

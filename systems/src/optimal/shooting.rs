@@ -135,6 +135,47 @@ pub(crate) const MIN_STAGE: f64 = 1e-3;
 /// goal (near a fold) is crossed in small stages rather than given up.
 pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 
+/// The work budget of one solve: the flow integrations of the shooting
+/// (an endpoint, or an endpoint with its Jacobian, on the cheap or the
+/// Taylor flow), counted; once spent, every further integration of the
+/// shooting fails.
+#[derive(Debug)]
+pub(crate) struct Budget {
+    used: std::cell::Cell<usize>,
+    limit: usize,
+}
+
+impl Budget {
+    /// A budget of `limit` integrations.
+    pub(crate) fn new(limit: usize) -> Self {
+        Budget {
+            used: std::cell::Cell::new(0),
+            limit,
+        }
+    }
+
+    /// Spends one integration: false (and nothing spent) when the budget
+    /// is exhausted.
+    pub(crate) fn spend(&self) -> bool {
+        let used = self.used.get();
+        let ok = used < self.limit;
+        if ok {
+            self.used.set(used + 1);
+        }
+        ok
+    }
+
+    /// Whether the budget is spent.
+    pub(crate) fn exhausted(&self) -> bool {
+        self.used.get() >= self.limit
+    }
+
+    /// The integrations spent.
+    pub(crate) fn used(&self) -> usize {
+        self.used.get()
+    }
+}
+
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
 /// Jacobian of the
@@ -144,8 +185,8 @@ pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 /// Unless `patient`, a start that has not reduced the residual four-fold
 /// in four steps is abandoned. The flow is the Runge–Kutta one of `steps`
 /// steps, or the Taylor one; `jac0` a Jacobian to start from (of a nearby
-/// flow). The root, its residual (max norm) when it fell below `tol`,
-/// and the last Jacobian.
+/// flow). Every integration is spent from `budget`. The root, its
+/// residual (max norm) when it fell below `tol`, and the last Jacobian.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
     flow: &HamiltonianFlow,
@@ -157,16 +198,21 @@ pub(crate) fn correct(
     patient: bool,
     steps: Option<usize>,
     jac0: Option<DMatrix<f64>>,
+    budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let n = goal.len();
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
     let endpoint = |p: &[f64]| match steps {
+        _ if !budget.spend() => None,
         Some(s) => flow.endpoint_rk(x0, p, t, s),
         None => flow.endpoint(x0, p, t),
     };
     let jacobian = |p: &[f64]| {
+        if !budget.spend() {
+            return None;
+        }
         match steps {
             Some(s) => flow.endpoint_jacobian_rk(x0, p, t, s),
             None => flow.endpoint_jacobian(x0, p, t),
@@ -252,6 +298,7 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 /// after two successes in a row and halved after a failure (down to
 /// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
 /// The root and its residual (max norm) when it reached `tol`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
     x0: &[f64],
@@ -260,6 +307,7 @@ pub(crate) fn shoot(
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
     min_stage: f64,
+    budget: &Budget,
 ) -> Option<(Vec<f64>, f64)> {
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
@@ -280,6 +328,9 @@ pub(crate) fn shoot(
     // The stage grows after two successes in a row.
     let mut grow = true;
     for _ in 0..MAX_STAGES {
+        if budget.exhausted() {
+            return None;
+        }
         let next = (lambda + dl).min(1.0);
         let last = next >= 1.0;
         let g: Vec<f64> = from
@@ -309,7 +360,7 @@ pub(crate) fn shoot(
             }
             None => p.clone(),
         };
-        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, None);
+        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, None, budget);
         match cr {
             Some((q, err, jac)) => {
                 if last {
@@ -320,7 +371,7 @@ pub(crate) fn shoot(
                     }
                     // The polish starts from the cheap flow's Jacobian.
                     let jac0 = steps.map(|_| jac);
-                    return correct(flow, x0, &g, t, &q, tol, true, None, jac0)
+                    return correct(flow, x0, &g, t, &q, tol, true, None, jac0, budget)
                         .map(|(q, err, _)| (q, err));
                 }
                 let solved = std::mem::replace(&mut p, q);
@@ -498,6 +549,7 @@ pub(crate) fn heisenberg_start(
     goal: &[f64],
     t: f64,
     min_stage: f64,
+    budget: &Budget,
 ) -> Option<Vec<f64>> {
     let c = flow.chained()?;
     let dz = goal[0] * goal[1] - x0[0] * x0[1] - 2.0 * (goal[2] - x0[2]);
@@ -523,7 +575,7 @@ pub(crate) fn heisenberg_start(
     // from the last), the whole left to the caller's shooting.
     let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     for m in 4..goal.len() {
-        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage)?.0;
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage, budget)?.0;
     }
     Some(p)
 }
@@ -591,7 +643,7 @@ mod tests {
             t in 0.5..2.0f64,
         ) {
             let f = flow(4);
-            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE).unwrap();
+            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
             prop_assert_eq!(p[3], 0.0);
             let z = f.endpoint(&x0, &p, t).unwrap();
             for l in 0..3 {
@@ -621,7 +673,7 @@ mod tests {
     fn the_tower_reaches_the_quotient_goal() {
         let f = flow(5);
         let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
-        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE).unwrap();
+        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
         assert_eq!(p[4], 0.0);
         let z = f.endpoint(&x0, &p, 1.0).unwrap();
         for l in 0..4 {
