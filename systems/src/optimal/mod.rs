@@ -815,7 +815,7 @@ mod tests {
             Err(SystemError::SteeringInexact {
                 error, tolerance, ..
             }) => {
-                assert!(!(error <= tolerance), "{error} {tolerance}");
+                assert!(error > tolerance || error.is_nan(), "{error} {tolerance}");
             }
             Ok((_, zf, _)) => {
                 let e = max_abs(&state_difference(&[], &zf, &z1));
