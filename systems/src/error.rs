@@ -177,7 +177,9 @@ pub enum SystemError {
     OptimalFailed {
         /// The best endpoint error of a converged start (infinite if none).
         error: f64,
-        /// Starts tried.
+        /// Shootings tried: every start and every continuation from a
+        /// solved lift, over all lifts and both rounds, and the
+        /// continuation from the start itself.
         starts: usize,
     },
     /// The shooting of minimum-energy steering spent its work budget

@@ -1,7 +1,9 @@
 //! Normal extremals of the minimum-energy problem: the Hamiltonian flow of
 //! `H = 1/2 sum_i <p, X_i(x)>^2` on the cotangent bundle of the state space,
-//! integrated by Taylor series, and the momentum `mu_a = <p, X_a(x)>` it
-//! induces on the dual of the algebra.
+//! integrated by Taylor series to rounding or, cheaply for the shooting, by
+//! classical Runge–Kutta with its exact discrete variational Jacobian (the
+//! Taylor flow above [`MAX_RK_STEPS`] steps), and the momentum
+//! `mu_a = <p, X_a(x)>` it induces on the dual of the algebra.
 
 use lie_core::{Poly, Rational, Var};
 use lie_homogeneous::VectorField;
@@ -13,6 +15,7 @@ use nalgebra::DMatrix;
 
 use super::taylor::{TaylorOde, TaylorStep};
 use crate::lie_system::LieSystem;
+use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};
 
 /// The series degree of the extremal flow inside the shooting.
@@ -272,7 +275,8 @@ impl HamiltonianFlow {
 
     /// The step count of [`HamiltonianFlow::endpoint_rk`] from `(x0, p0)`
     /// for the relative accuracy `tol`: the first power of two `N >= from`
-    /// at which `N` and `2 N` steps agree to `tol (1 + |z(t)|)` (the error
+    /// at which `N` and `2 N` steps agree to `tol (1 + |z(t)|)`, `z = (x, p)`
+    /// (NaN never agrees; the error
     /// of `N` steps is about `16 / 15` of that difference), or `None`
     /// beyond [`MAX_RK_STEPS`].
     pub(crate) fn rk_steps(
@@ -288,11 +292,9 @@ impl HamiltonianFlow {
         let mut a = self.coarse.runge_kutta(&z0, t, n)?;
         while n <= MAX_RK_STEPS {
             let b = self.coarse.runge_kutta(&z0, t, 2 * n)?;
-            let scale = 1.0 + b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let diff = a
-                .iter()
-                .zip(&b)
-                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+            let scale = 1.0 + max_abs(&b);
+            let d: Vec<f64> = a.iter().zip(&b).map(|(u, v)| u - v).collect();
+            let diff = max_abs(&d);
             if diff <= tol * scale {
                 return Some(n);
             }

@@ -54,9 +54,10 @@ pub struct OptimalOptions {
 }
 
 impl OptimalOptions {
-    /// The largest [`OptimalOptions::lifts`]: `2 * lifts + 1` goals per
-    /// periodic coordinate are tried, each a shooting of its own when it
-    /// is not out of reach.
+    /// The largest [`OptimalOptions::lifts`]: `2 * lifts + 1` lifts per
+    /// periodic coordinate, `(2 lifts + 1)^P` goals for `P` periodic
+    /// coordinates (at most [`OptimalOptions::MAX_GOALS`]), each a shooting
+    /// of its own when it is not out of reach.
     pub const MAX_LIFTS: usize = 16;
     /// The endpoint accuracy [`OptimalSteerer::steer`] guarantees: the
     /// returned controls, propagated exactly, reach the goal's lift to
@@ -210,7 +211,8 @@ pub struct OptimalResult {
 /// is analytic, not differenced. The continuation stages use a cheap
 /// flow: the classical fourth-order Runge–Kutta method with a fixed step
 /// count per stage (the first power of two at which `N` and `2 N` steps
-/// agree to `1e-5` relative), the same program evaluated for the flow and
+/// agree to `1e-5` relative; the Taylor flow itself when
+/// more than 1024 steps would be needed), the same program evaluated for the flow and
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow (series of degree 16,
@@ -242,13 +244,17 @@ pub struct OptimalResult {
 /// on the lift the exact steering reaches, is not above the exact
 /// steering's cost; the further lifts start with the continuation from the
 /// first lift's solution. When no start converged the continuation runs
-/// from `x0` itself. The cheapest converged extremal is kept. Its
+/// from `x0` itself, down to the second round's stages (a millionth). The cheapest converged extremal is kept. Its
 /// controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
 /// polynomial segment per Taylor step (the series of `u` itself), the
 /// endpoint of those controls is recomputed by the exact propagation
 /// (Wei–Norman by polynomial quadratures and the action), and Newton
-/// steps on `p0` with that exact endpoint (the variational Jacobian of
-/// the first pass reused) correct the goal to rounding.
+/// steps on `p0` with that exact endpoint (the cheap flow's Jacobian of
+/// the first pass reused, then, if the endpoint still misses the goal by
+/// more than [`OptimalOptions::ENDPOINT_TOLERANCE`], the Taylor flow's)
+/// correct the goal to rounding; controls that still miss it are an
+/// error, never returned. The whole shooting is held to a counted work
+/// budget ([`OptimalOptions::max_work`]).
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
 /// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal

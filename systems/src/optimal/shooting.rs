@@ -369,8 +369,9 @@ pub(crate) fn shoot(
                     if err < tol && (steps.is_none() || tol >= cheap_tol) {
                         return Some((q, err));
                     }
-                    // The polish starts from the cheap flow's Jacobian.
-                    let jac0 = steps.map(|_| jac);
+                    // The polish starts from the last Jacobian (the cheap
+                    // flow's, or already the Taylor flow's).
+                    let jac0 = Some(jac);
                     return correct(flow, x0, &g, t, &q, tol, true, None, jac0, budget)
                         .map(|(q, err, _)| (q, err));
                 }
