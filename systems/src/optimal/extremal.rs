@@ -617,6 +617,43 @@ mod tests {
             }
         }
 
+        /// At a fixed coarse step count (4) the variational Runge–Kutta
+        /// Jacobian of chained:5 (n = 5, past the rigid body's n = 3) is
+        /// the derivative of the discrete endpoint map to `1e-7` (central
+        /// differences), and the Taylor flow's Jacobian, the derivative of
+        /// the exact flow, differs from it by far more.
+        #[test]
+        fn the_coarse_runge_kutta_jacobian_is_the_discrete_derivative(
+            x0 in prop::collection::vec(-1.0..1.0f64, 5),
+            p0 in prop::collection::vec(1.0..3.0f64, 5),
+        ) {
+            let c = crate::Chained::new(5).unwrap();
+            let flow = match crate::system::ControlSystem::exact(&c) {
+                crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+                _ => unreachable!("chained form is a Lie system"),
+            };
+            let (t, steps, tol) = (1.0, 4, 1e-7);
+            let (_, jac) = flow.endpoint_jacobian_rk(&x0, &p0, t, steps).unwrap();
+            let (_, exact) = flow.endpoint_jacobian(&x0, &p0, t).unwrap();
+            let mut gap = 0.0f64;
+            for j in 0..5 {
+                let h = 1e-5;
+                let (mut a, mut b) = (p0.clone(), p0.clone());
+                a[j] += h;
+                b[j] -= h;
+                let (za, zb) = (
+                    flow.endpoint_rk(&x0, &a, t, steps).unwrap(),
+                    flow.endpoint_rk(&x0, &b, t, steps).unwrap(),
+                );
+                for i in 0..5 {
+                    let fd = (za[i] - zb[i]) / (2.0 * h);
+                    prop_assert!((fd - jac[(i, j)]).abs() <= tol * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
+                    gap = gap.max((exact[(i, j)] - jac[(i, j)]).abs() / (1.0 + fd.abs()));
+                }
+            }
+            prop_assert!(gap > 10.0 * tol, "the Taylor Jacobian is within {gap}");
+        }
+
         /// Along rigid-body extremals (any curve would do) `theta` moves
         /// by no more than [`HamiltonianFlow::reachable`] at the curve's
         /// length `T |u|`, which is not a vacuous bound.
