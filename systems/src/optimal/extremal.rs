@@ -14,6 +14,24 @@ use std::sync::{Arc, Mutex};
 use nalgebra::DMatrix;
 
 use super::taylor::{TaylorOde, TaylorStep};
+
+/// How [`HamiltonianFlow::endpoint`] and
+/// [`HamiltonianFlow::endpoint_jacobian`] integrate the flow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Integrator {
+    /// Taylor series to the shooting's accuracy.
+    Taylor,
+    /// That many steps of the classical Runge–Kutta method.
+    RungeKutta(usize),
+}
+
+impl Integrator {
+    /// The cheap flow at the step count of [`HamiltonianFlow::rk_steps`],
+    /// the Taylor flow where there is none.
+    pub(crate) fn cheap(steps: Option<usize>) -> Self {
+        steps.map_or(Integrator::Taylor, Integrator::RungeKutta)
+    }
+}
 use crate::lie_system::LieSystem;
 use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};
@@ -254,23 +272,22 @@ impl HamiltonianFlow {
         x0.iter().chain(p0).copied().collect()
     }
 
-    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`, to the shooting's
-    /// accuracy.
-    pub(crate) fn endpoint(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Vec<f64>> {
-        self.coarse.integrate(&Self::z0(x0, p0), t, None)
-    }
-
-    /// `x(t)` and `p(t)` from `(x0, p0)` by `steps` steps of the classical
+    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`, by Taylor series to
+    /// the shooting's accuracy or by `steps` steps of the classical
     /// Runge–Kutta method (the continuation's cheap flow, see
     /// [`HamiltonianFlow::rk_steps`]).
-    pub(crate) fn endpoint_rk(
+    pub(crate) fn endpoint(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
-        steps: usize,
+        by: Integrator,
     ) -> Option<Vec<f64>> {
-        self.coarse.runge_kutta(&Self::z0(x0, p0), t, steps)
+        let z0 = Self::z0(x0, p0);
+        match by {
+            Integrator::Taylor => self.coarse.integrate(&z0, t, None),
+            Integrator::RungeKutta(steps) => self.coarse.runge_kutta(&z0, t, steps),
+        }
     }
 
     /// The step count of [`HamiltonianFlow::endpoint_rk`] from `(x0, p0)`
@@ -304,20 +321,23 @@ impl HamiltonianFlow {
         None
     }
 
-    /// The endpoint `x(t)` and its Jacobian in `p0` by `steps` Runge–Kutta
-    /// steps of the flow with its variational equations (the exact
-    /// Jacobian of [`HamiltonianFlow::endpoint_rk`]: the method commutes
-    /// with linearisation).
-    pub(crate) fn endpoint_jacobian_rk(
+    /// The endpoint `x(t)` and its Jacobian in `p0`, by the flow with its
+    /// variational equations integrated on the same Taylor steps, or by
+    /// `steps` Runge–Kutta steps (then the exact Jacobian of the discrete
+    /// [`HamiltonianFlow::endpoint`]: the method commutes with
+    /// linearisation).
+    pub(crate) fn endpoint_jacobian(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
-        steps: usize,
+        by: Integrator,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let z = self
-            .variational
-            .runge_kutta(&self.variational_start(x0, p0), t, steps)?;
+        let w0 = self.variational_start(x0, p0);
+        let z = match by {
+            Integrator::Taylor => self.variational.integrate(&w0, t, None)?,
+            Integrator::RungeKutta(steps) => self.variational.runge_kutta(&w0, t, steps)?,
+        };
         Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
     }
 
@@ -330,10 +350,8 @@ impl HamiltonianFlow {
         p0: &[f64],
         t: f64,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        match self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8) {
-            Some(steps) => self.endpoint_jacobian_rk(x0, p0, t, steps),
-            None => self.endpoint_jacobian(x0, p0, t),
-        }
+        let by = Integrator::cheap(self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8));
+        self.endpoint_jacobian(x0, p0, t, by)
     }
 
     /// The extremal from `(x0, p0)` over `[0, t]`.
@@ -358,20 +376,6 @@ impl HamiltonianFlow {
     fn jacobian_of(&self, z: &[f64]) -> DMatrix<f64> {
         let n = self.n;
         DMatrix::from_fn(n, n, |i, j| z[2 * n + i * n + j])
-    }
-
-    /// The endpoint `x(t)` and its Jacobian in `p0`, by the variational
-    /// equations integrated on the same Taylor steps.
-    pub(crate) fn endpoint_jacobian(
-        &self,
-        x0: &[f64],
-        p0: &[f64],
-        t: f64,
-    ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let z = self
-            .variational
-            .integrate(&self.variational_start(x0, p0), t, None)?;
-        Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
     }
 
     /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`).
@@ -593,13 +597,13 @@ mod tests {
             let t = 1.0;
             let tol = 1e-6;
             let steps = flow.rk_steps(&x0, &p0, t, tol, 8).unwrap();
-            let cheap = flow.endpoint_rk(&x0, &p0, t, steps).unwrap();
-            let taylor = flow.endpoint(&x0, &p0, t).unwrap();
+            let cheap = flow.endpoint(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
+            let taylor = flow.endpoint(&x0, &p0, t, Integrator::Taylor).unwrap();
             let scale = 1.0 + taylor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (a, b) in cheap.iter().zip(&taylor) {
                 prop_assert!((a - b).abs() <= 2.0 * tol * scale, "{a} vs {b} at {steps} steps");
             }
-            let (x, jac) = flow.endpoint_jacobian_rk(&x0, &p0, t, steps).unwrap();
+            let (x, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
             prop_assert_eq!(&x[..], &cheap[..3]);
             for j in 0..3 {
                 let h = 1e-6;
@@ -607,8 +611,8 @@ mod tests {
                 a[j] += h;
                 b[j] -= h;
                 let (za, zb) = (
-                    flow.endpoint_rk(&x0, &a, t, steps).unwrap(),
-                    flow.endpoint_rk(&x0, &b, t, steps).unwrap(),
+                    flow.endpoint(&x0, &a, t, Integrator::RungeKutta(steps)).unwrap(),
+                    flow.endpoint(&x0, &b, t, Integrator::RungeKutta(steps)).unwrap(),
                 );
                 for i in 0..3 {
                     let fd = (za[i] - zb[i]) / (2.0 * h);
@@ -633,8 +637,8 @@ mod tests {
                 _ => unreachable!("chained form is a Lie system"),
             };
             let (t, steps, tol) = (1.0, 4, 1e-7);
-            let (_, jac) = flow.endpoint_jacobian_rk(&x0, &p0, t, steps).unwrap();
-            let (_, exact) = flow.endpoint_jacobian(&x0, &p0, t).unwrap();
+            let (_, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
+            let (_, exact) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::Taylor).unwrap();
             let mut gap = 0.0f64;
             for j in 0..5 {
                 let h = 1e-5;
@@ -642,8 +646,8 @@ mod tests {
                 a[j] += h;
                 b[j] -= h;
                 let (za, zb) = (
-                    flow.endpoint_rk(&x0, &a, t, steps).unwrap(),
-                    flow.endpoint_rk(&x0, &b, t, steps).unwrap(),
+                    flow.endpoint(&x0, &a, t, Integrator::RungeKutta(steps)).unwrap(),
+                    flow.endpoint(&x0, &b, t, Integrator::RungeKutta(steps)).unwrap(),
                 );
                 for i in 0..5 {
                     let fd = (za[i] - zb[i]) / (2.0 * h);
@@ -664,7 +668,7 @@ mod tests {
         ) {
             let flow = HamiltonianFlow::new(RB.lie_system());
             let t = 1.0;
-            let z = flow.endpoint(&x0, &p0, t).unwrap();
+            let z = flow.endpoint(&x0, &p0, t, Integrator::Taylor).unwrap();
             let mu = flow.momentum(&x0, &p0);
             let length = t * (mu[0] * mu[0] + mu[1] * mu[1]).sqrt();
             let reach = flow.reachable(&x0, 2, length);

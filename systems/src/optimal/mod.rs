@@ -22,7 +22,7 @@ use crate::state::{max_abs, state_difference, state_distance};
 use crate::steering::{SteerOptions, Steerer, check_endpoints};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
-use extremal::HamiltonianFlow;
+use extremal::{HamiltonianFlow, Integrator};
 
 /// Newton passes of each round of the final correction.
 const CORRECTION_PASSES: usize = 5;
@@ -509,7 +509,7 @@ impl<'a> OptimalSteerer<'a> {
                 }
                 if jacobian.is_none() {
                     jacobian = if taylor {
-                        self.flow.endpoint_jacobian(z0, &p, t)
+                        self.flow.endpoint_jacobian(z0, &p, t, Integrator::Taylor)
                     } else {
                         self.flow.cheap_jacobian(z0, &p, t)
                     }

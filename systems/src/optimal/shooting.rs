@@ -6,7 +6,7 @@
 use lie_reduction::{UPoly, quadrature_segment};
 use nalgebra::{DMatrix, DVector};
 
-use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow};
+use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow, Integrator};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
@@ -183,8 +183,8 @@ impl Budget {
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
 /// Unless `patient`, a start that has not reduced the residual four-fold
-/// in four steps is abandoned. The flow is the Runge–Kutta one of `steps`
-/// steps, or the Taylor one; `jac0` a Jacobian to start from (of a nearby
+/// in four steps is abandoned. The flow is integrated `by` the
+/// Runge–Kutta method or the Taylor series; `jac0` a Jacobian to start from (of a nearby
 /// flow). Every integration is spent from `budget`. The root, its
 /// residual (max norm) when it fell below `tol`, and the last Jacobian.
 #[allow(clippy::too_many_arguments)]
@@ -196,7 +196,7 @@ pub(crate) fn correct(
     p: &[f64],
     tol: f64,
     patient: bool,
-    steps: Option<usize>,
+    by: Integrator,
     jac0: Option<DMatrix<f64>>,
     budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
@@ -204,20 +204,18 @@ pub(crate) fn correct(
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let endpoint = |p: &[f64]| match steps {
-        _ if !budget.spend() => None,
-        Some(s) => flow.endpoint_rk(x0, p, t, s),
-        None => flow.endpoint(x0, p, t),
+    let endpoint = |p: &[f64]| {
+        budget
+            .spend()
+            .then(|| flow.endpoint(x0, p, t, by))
+            .flatten()
     };
     let jacobian = |p: &[f64]| {
-        if !budget.spend() {
-            return None;
-        }
-        match steps {
-            Some(s) => flow.endpoint_jacobian_rk(x0, p, t, s),
-            None => flow.endpoint_jacobian(x0, p, t),
-        }
-        .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+        budget
+            .spend()
+            .then(|| flow.endpoint_jacobian(x0, p, t, by))
+            .flatten()
+            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
     };
     let (x, mut jac, mut fresh) = match jac0 {
         Some(j) => (endpoint(&p)?, j, false),
@@ -284,10 +282,11 @@ pub(crate) fn correct(
 
 /// Whether `x(t; p) = goal` (the first `goal.len()` coordinates) to `tol`.
 fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, tol: f64) -> bool {
-    flow.endpoint(x0, p, t).is_some_and(|x| {
-        let r: Vec<f64> = x.iter().zip(goal).map(|(a, b)| a - b).collect();
-        max_abs(&r) < tol
-    })
+    flow.endpoint(x0, p, t, Integrator::Taylor)
+        .is_some_and(|x| {
+            let r: Vec<f64> = x.iter().zip(goal).map(|(a, b)| a - b).collect();
+            max_abs(&r) < tol
+        })
 }
 
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
@@ -314,7 +313,10 @@ pub(crate) fn shoot(
     // `p_init` seeds the secant predictor only if it solves stage 0.
     let (from, mut seeded) = match from {
         Some(f) => (f.to_vec(), solves(flow, x0, p_init, f, t, stage_tol)),
-        None => (flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(), true),
+        None => (
+            flow.endpoint(x0, p_init, t, Integrator::Taylor)?[..goal.len()].to_vec(),
+            true,
+        ),
     };
     // The cheap flow's root, then polished by the Taylor flow.
     let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
@@ -360,7 +362,18 @@ pub(crate) fn shoot(
             }
             None => p.clone(),
         };
-        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, None, budget);
+        let cr = correct(
+            flow,
+            x0,
+            &g,
+            t,
+            &guess,
+            stage,
+            patient,
+            Integrator::cheap(steps),
+            None,
+            budget,
+        );
         match cr {
             Some((q, err, jac)) => {
                 if last {
@@ -372,8 +385,19 @@ pub(crate) fn shoot(
                     // The polish starts from the last Jacobian (the cheap
                     // flow's, or already the Taylor flow's).
                     let jac0 = Some(jac);
-                    return correct(flow, x0, &g, t, &q, tol, true, None, jac0, budget)
-                        .map(|(q, err, _)| (q, err));
+                    return correct(
+                        flow,
+                        x0,
+                        &g,
+                        t,
+                        &q,
+                        tol,
+                        true,
+                        Integrator::Taylor,
+                        jac0,
+                        budget,
+                    )
+                    .map(|(q, err, _)| (q, err));
                 }
                 let solved = std::mem::replace(&mut p, q);
                 prev = seeded.then_some((lambda, solved));
@@ -646,7 +670,7 @@ mod tests {
             let f = flow(4);
             let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
             prop_assert_eq!(p[3], 0.0);
-            let z = f.endpoint(&x0, &p, t).unwrap();
+            let z = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap();
             for l in 0..3 {
                 prop_assert!((z[l] - x1[l]).abs() < 1e-8 * (1.0 + x1[l].abs()), "{:?} vs {:?}", z, x1);
             }
@@ -662,7 +686,7 @@ mod tests {
         let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
         let goal = [0.2, -0.1, 0.35, 0.15];
         let p = other_starts(&f, &x0, &goal, t, 1).remove(0);
-        let reached = f.endpoint(&x0, &p, t).unwrap()[..4].to_vec();
+        let reached = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap()[..4].to_vec();
         assert!(solves(&f, &x0, &p, &reached, t, 1e-12));
         assert!(!solves(&f, &x0, &p, &x0, t, 1e-3));
         assert!(!solves(&f, &x0, &[f64::NAN; 4], &reached, t, 1e-3));
@@ -676,7 +700,7 @@ mod tests {
         let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
         let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
         assert_eq!(p[4], 0.0);
-        let z = f.endpoint(&x0, &p, 1.0).unwrap();
+        let z = f.endpoint(&x0, &p, 1.0, Integrator::Taylor).unwrap();
         for l in 0..4 {
             assert!((z[l] - x1[l]).abs() < 1e-3, "{z:?} vs {x1:?}");
         }
