@@ -177,8 +177,22 @@ pub enum SystemError {
     OptimalFailed {
         /// The best endpoint error of a converged start (infinite if none).
         error: f64,
-        /// Starts tried.
+        /// Shootings tried: every start and every continuation from a
+        /// solved lift, over all lifts and both rounds, and the
+        /// continuation from the start itself.
         starts: usize,
+    },
+    /// The shooting of minimum-energy steering spent its work budget
+    /// ([`OptimalOptions::max_work`](crate::OptimalOptions::max_work) flow
+    /// integrations) before a start converged.
+    #[error(
+        "minimum-energy steering spent its work budget ({work} of {limit} flow integrations); raise max_work or shorten the horizon"
+    )]
+    OptimalBudget {
+        /// The flow integrations spent.
+        work: usize,
+        /// The budget.
+        limit: usize,
     },
     /// A plot could not be written.
     #[error("cannot write the plot: {0}")]
@@ -230,6 +244,28 @@ pub enum ParameterError {
         /// The value given.
         value: usize,
         /// The limit.
+        limit: usize,
+    },
+    /// More shooting starts than
+    /// [`OptimalOptions::MAX_STARTS`](crate::OptimalOptions::MAX_STARTS).
+    #[error("starts must be at most {limit} (got {value})")]
+    Starts {
+        /// The value given.
+        value: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// More lifts of the goal, `(2 lifts + 1)^periodic`, than
+    /// [`OptimalOptions::MAX_GOALS`](crate::OptimalOptions::MAX_GOALS).
+    #[error(
+        "(2 lifts + 1)^periodic goals must be at most {limit} (lifts {lifts}, {periodic} periodic coordinates)"
+    )]
+    Goals {
+        /// The lifts per periodic coordinate.
+        lifts: usize,
+        /// The number of periodic coordinates.
+        periodic: usize,
+        /// The limit on the number of goals.
         limit: usize,
     },
 }

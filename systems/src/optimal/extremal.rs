@@ -1,7 +1,9 @@
 //! Normal extremals of the minimum-energy problem: the Hamiltonian flow of
 //! `H = 1/2 sum_i <p, X_i(x)>^2` on the cotangent bundle of the state space,
-//! integrated by Taylor series, and the momentum `mu_a = <p, X_a(x)>` it
-//! induces on the dual of the algebra.
+//! integrated by Taylor series to rounding or, cheaply for the shooting, by
+//! classical Runge–Kutta with its exact discrete variational Jacobian (the
+//! Taylor flow above [`MAX_RK_STEPS`] steps), and the momentum
+//! `mu_a = <p, X_a(x)>` it induces on the dual of the algebra.
 
 use lie_core::{Poly, Rational, Var};
 use lie_homogeneous::VectorField;
@@ -12,7 +14,26 @@ use std::sync::{Arc, Mutex};
 use nalgebra::DMatrix;
 
 use super::taylor::{TaylorOde, TaylorStep};
+
+/// How [`HamiltonianFlow::endpoint`] and
+/// [`HamiltonianFlow::endpoint_jacobian`] integrate the flow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Integrator {
+    /// Taylor series to the shooting's accuracy.
+    Taylor,
+    /// That many steps of the classical Runge–Kutta method.
+    RungeKutta(usize),
+}
+
+impl Integrator {
+    /// The cheap flow at the step count of [`HamiltonianFlow::rk_steps`],
+    /// the Taylor flow where there is none.
+    pub(crate) fn cheap(steps: Option<usize>) -> Self {
+        steps.map_or(Integrator::Taylor, Integrator::RungeKutta)
+    }
+}
 use crate::lie_system::LieSystem;
+use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};
 
 /// The series degree of the extremal flow inside the shooting.
@@ -251,28 +272,28 @@ impl HamiltonianFlow {
         x0.iter().chain(p0).copied().collect()
     }
 
-    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`, to the shooting's
-    /// accuracy.
-    pub(crate) fn endpoint(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Vec<f64>> {
-        self.coarse.integrate(&Self::z0(x0, p0), t, None)
-    }
-
-    /// `x(t)` and `p(t)` from `(x0, p0)` by `steps` steps of the classical
+    /// `x(t)` and `p(t)` (concatenated) from `(x0, p0)`, by Taylor series to
+    /// the shooting's accuracy or by `steps` steps of the classical
     /// Runge–Kutta method (the continuation's cheap flow, see
     /// [`HamiltonianFlow::rk_steps`]).
-    pub(crate) fn endpoint_rk(
+    pub(crate) fn endpoint(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
-        steps: usize,
+        by: Integrator,
     ) -> Option<Vec<f64>> {
-        self.coarse.runge_kutta(&Self::z0(x0, p0), t, steps)
+        let z0 = Self::z0(x0, p0);
+        match by {
+            Integrator::Taylor => self.coarse.integrate(&z0, t, None),
+            Integrator::RungeKutta(steps) => self.coarse.runge_kutta(&z0, t, steps),
+        }
     }
 
     /// The step count of [`HamiltonianFlow::endpoint_rk`] from `(x0, p0)`
     /// for the relative accuracy `tol`: the first power of two `N >= from`
-    /// at which `N` and `2 N` steps agree to `tol (1 + |z(t)|)` (the error
+    /// at which `N` and `2 N` steps agree to `tol (1 + |z(t)|)`, `z = (x, p)`
+    /// (NaN never agrees; the error
     /// of `N` steps is about `16 / 15` of that difference), or `None`
     /// beyond [`MAX_RK_STEPS`].
     pub(crate) fn rk_steps(
@@ -288,11 +309,9 @@ impl HamiltonianFlow {
         let mut a = self.coarse.runge_kutta(&z0, t, n)?;
         while n <= MAX_RK_STEPS {
             let b = self.coarse.runge_kutta(&z0, t, 2 * n)?;
-            let scale = 1.0 + b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let diff = a
-                .iter()
-                .zip(&b)
-                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+            let scale = 1.0 + max_abs(&b);
+            let d: Vec<f64> = a.iter().zip(&b).map(|(u, v)| u - v).collect();
+            let diff = max_abs(&d);
             if diff <= tol * scale {
                 return Some(n);
             }
@@ -302,20 +321,23 @@ impl HamiltonianFlow {
         None
     }
 
-    /// The endpoint `x(t)` and its Jacobian in `p0` by `steps` Runge–Kutta
-    /// steps of the flow with its variational equations (the exact
-    /// Jacobian of [`HamiltonianFlow::endpoint_rk`]: the method commutes
-    /// with linearisation).
-    pub(crate) fn endpoint_jacobian_rk(
+    /// The endpoint `x(t)` and its Jacobian in `p0`, by the flow with its
+    /// variational equations integrated on the same Taylor steps, or by
+    /// `steps` Runge–Kutta steps (then the exact Jacobian of the discrete
+    /// [`HamiltonianFlow::endpoint`]: the method commutes with
+    /// linearisation).
+    pub(crate) fn endpoint_jacobian(
         &self,
         x0: &[f64],
         p0: &[f64],
         t: f64,
-        steps: usize,
+        by: Integrator,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let z = self
-            .variational
-            .runge_kutta(&self.variational_start(x0, p0), t, steps)?;
+        let w0 = self.variational_start(x0, p0);
+        let z = match by {
+            Integrator::Taylor => self.variational.integrate(&w0, t, None)?,
+            Integrator::RungeKutta(steps) => self.variational.runge_kutta(&w0, t, steps)?,
+        };
         Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
     }
 
@@ -328,10 +350,8 @@ impl HamiltonianFlow {
         p0: &[f64],
         t: f64,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        match self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8) {
-            Some(steps) => self.endpoint_jacobian_rk(x0, p0, t, steps),
-            None => self.endpoint_jacobian(x0, p0, t),
-        }
+        let by = Integrator::cheap(self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8));
+        self.endpoint_jacobian(x0, p0, t, by)
     }
 
     /// The extremal from `(x0, p0)` over `[0, t]`.
@@ -356,20 +376,6 @@ impl HamiltonianFlow {
     fn jacobian_of(&self, z: &[f64]) -> DMatrix<f64> {
         let n = self.n;
         DMatrix::from_fn(n, n, |i, j| z[2 * n + i * n + j])
-    }
-
-    /// The endpoint `x(t)` and its Jacobian in `p0`, by the variational
-    /// equations integrated on the same Taylor steps.
-    pub(crate) fn endpoint_jacobian(
-        &self,
-        x0: &[f64],
-        p0: &[f64],
-        t: f64,
-    ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let z = self
-            .variational
-            .integrate(&self.variational_start(x0, p0), t, None)?;
-        Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
     }
 
     /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`).
@@ -591,13 +597,13 @@ mod tests {
             let t = 1.0;
             let tol = 1e-6;
             let steps = flow.rk_steps(&x0, &p0, t, tol, 8).unwrap();
-            let cheap = flow.endpoint_rk(&x0, &p0, t, steps).unwrap();
-            let taylor = flow.endpoint(&x0, &p0, t).unwrap();
+            let cheap = flow.endpoint(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
+            let taylor = flow.endpoint(&x0, &p0, t, Integrator::Taylor).unwrap();
             let scale = 1.0 + taylor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (a, b) in cheap.iter().zip(&taylor) {
                 prop_assert!((a - b).abs() <= 2.0 * tol * scale, "{a} vs {b} at {steps} steps");
             }
-            let (x, jac) = flow.endpoint_jacobian_rk(&x0, &p0, t, steps).unwrap();
+            let (x, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
             prop_assert_eq!(&x[..], &cheap[..3]);
             for j in 0..3 {
                 let h = 1e-6;
@@ -605,14 +611,51 @@ mod tests {
                 a[j] += h;
                 b[j] -= h;
                 let (za, zb) = (
-                    flow.endpoint_rk(&x0, &a, t, steps).unwrap(),
-                    flow.endpoint_rk(&x0, &b, t, steps).unwrap(),
+                    flow.endpoint(&x0, &a, t, Integrator::RungeKutta(steps)).unwrap(),
+                    flow.endpoint(&x0, &b, t, Integrator::RungeKutta(steps)).unwrap(),
                 );
                 for i in 0..3 {
                     let fd = (za[i] - zb[i]) / (2.0 * h);
                     prop_assert!((fd - jac[(i, j)]).abs() <= 1e-6 * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
                 }
             }
+        }
+
+        /// At a fixed coarse step count (4) the variational Runge–Kutta
+        /// Jacobian of chained:5 (n = 5, past the rigid body's n = 3) is
+        /// the derivative of the discrete endpoint map to `1e-7` (central
+        /// differences), and the Taylor flow's Jacobian, the derivative of
+        /// the exact flow, differs from it by far more.
+        #[test]
+        fn the_coarse_runge_kutta_jacobian_is_the_discrete_derivative(
+            x0 in prop::collection::vec(-1.0..1.0f64, 5),
+            p0 in prop::collection::vec(1.0..3.0f64, 5),
+        ) {
+            let c = crate::Chained::new(5).unwrap();
+            let flow = match crate::system::ControlSystem::exact(&c) {
+                crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+                _ => unreachable!("chained form is a Lie system"),
+            };
+            let (t, steps, tol) = (1.0, 4, 1e-7);
+            let (_, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
+            let (_, exact) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::Taylor).unwrap();
+            let mut gap = 0.0f64;
+            for j in 0..5 {
+                let h = 1e-5;
+                let (mut a, mut b) = (p0.clone(), p0.clone());
+                a[j] += h;
+                b[j] -= h;
+                let (za, zb) = (
+                    flow.endpoint(&x0, &a, t, Integrator::RungeKutta(steps)).unwrap(),
+                    flow.endpoint(&x0, &b, t, Integrator::RungeKutta(steps)).unwrap(),
+                );
+                for i in 0..5 {
+                    let fd = (za[i] - zb[i]) / (2.0 * h);
+                    prop_assert!((fd - jac[(i, j)]).abs() <= tol * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
+                    gap = gap.max((exact[(i, j)] - jac[(i, j)]).abs() / (1.0 + fd.abs()));
+                }
+            }
+            prop_assert!(gap > 10.0 * tol, "the Taylor Jacobian is within {gap}");
         }
 
         /// Along rigid-body extremals (any curve would do) `theta` moves
@@ -625,7 +668,7 @@ mod tests {
         ) {
             let flow = HamiltonianFlow::new(RB.lie_system());
             let t = 1.0;
-            let z = flow.endpoint(&x0, &p0, t).unwrap();
+            let z = flow.endpoint(&x0, &p0, t, Integrator::Taylor).unwrap();
             let mu = flow.momentum(&x0, &p0);
             let length = t * (mu[0] * mu[0] + mu[1] * mu[1]).sqrt();
             let reach = flow.reachable(&x0, 2, length);

@@ -18,12 +18,14 @@ pub use reduced::{ReducedSolution, reduced_rigid_body};
 
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
-use crate::state::{state_difference, state_distance};
+use crate::state::{max_abs, state_difference, state_distance};
 use crate::steering::{SteerOptions, Steerer, check_endpoints};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
-use extremal::HamiltonianFlow;
-use shooting::max_abs;
+use extremal::{HamiltonianFlow, Integrator};
+
+/// Newton passes of each round of the final correction.
+const CORRECTION_PASSES: usize = 5;
 
 /// Options of [`steer_optimal`] and [`OptimalSteerer::steer`].
 #[derive(Clone, Debug)]
@@ -31,7 +33,8 @@ pub struct OptimalOptions {
     /// The horizon `T > 0`.
     pub horizon: f64,
     /// Pseudo-random and heuristic starts of the shooting per lift (the
-    /// start fitted to the exact steering comes on top).
+    /// start fitted to the exact steering comes on top; at most
+    /// [`OptimalOptions::MAX_STARTS`]).
     pub starts: usize,
     /// Newton iterations per start.
     pub max_iterations: usize,
@@ -42,13 +45,47 @@ pub struct OptimalOptions {
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
+    /// The work budget of one solve: flow integrations of the shooting
+    /// (an endpoint, or an endpoint with its Jacobian), counted over every
+    /// lift, start, stage and Newton step;
+    /// [`SystemError::OptimalBudget`] when it is spent (default 100 000;
+    /// the solves of the test suite spend at most a few thousand).
+    pub max_work: usize,
 }
 
 impl OptimalOptions {
-    /// The largest [`OptimalOptions::lifts`]: `2 * lifts + 1` goals per
-    /// periodic coordinate are tried, each a shooting of its own when it
-    /// is not out of reach.
+    /// The largest [`OptimalOptions::lifts`]: `2 * lifts + 1` lifts per
+    /// periodic coordinate, `(2 lifts + 1)^P` goals for `P` periodic
+    /// coordinates (at most [`OptimalOptions::MAX_GOALS`]), each a shooting
+    /// of its own when it is not out of reach.
     pub const MAX_LIFTS: usize = 16;
+    /// The endpoint accuracy [`OptimalSteerer::steer`] guarantees: the
+    /// returned controls, propagated exactly, reach the goal's lift to
+    /// this times `1 + |lift|` (max norm, in the coordinates of the
+    /// shooting: the system's, or the chained ones of the car).
+    pub const ENDPOINT_TOLERANCE: f64 = 1e-10;
+    /// The largest [`OptimalOptions::starts`].
+    pub const MAX_STARTS: usize = 64;
+    /// The largest number of goals, `(2 lifts + 1)^P` for `P` periodic
+    /// coordinates (two periodic coordinates at
+    /// [`OptimalOptions::MAX_LIFTS`]).
+    pub const MAX_GOALS: usize = 1089;
+
+    /// The number of goals `(2 lifts + 1)^periodic` tried, or
+    /// [`ParameterError::Goals`] above [`OptimalOptions::MAX_GOALS`].
+    fn goal_count(&self, periodic: usize) -> Result<usize, ParameterError> {
+        let over = ParameterError::Goals {
+            lifts: self.lifts,
+            periodic,
+            limit: Self::MAX_GOALS,
+        };
+        let per = self.lifts.checked_mul(2).and_then(|l| l.checked_add(1));
+        let count = per.and_then(|b| u32::try_from(periodic).ok().and_then(|p| b.checked_pow(p)));
+        match count {
+            Some(c) if c <= Self::MAX_GOALS => Ok(c),
+            _ => Err(over),
+        }
+    }
 }
 
 impl Default for OptimalOptions {
@@ -60,6 +97,7 @@ impl Default for OptimalOptions {
             lifts: 1,
             closed_form: true,
             check_local: true,
+            max_work: 100_000,
         }
     }
 }
@@ -173,7 +211,8 @@ pub struct OptimalResult {
 /// is analytic, not differenced. The continuation stages use a cheap
 /// flow: the classical fourth-order Runge–Kutta method with a fixed step
 /// count per stage (the first power of two at which `N` and `2 N` steps
-/// agree to `1e-5` relative), the same program evaluated for the flow and
+/// agree to `1e-5` relative; the Taylor flow itself when
+/// more than 1024 steps would be needed), the same program evaluated for the flow and
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow (series of degree 16,
@@ -205,13 +244,17 @@ pub struct OptimalResult {
 /// on the lift the exact steering reaches, is not above the exact
 /// steering's cost; the further lifts start with the continuation from the
 /// first lift's solution. When no start converged the continuation runs
-/// from `x0` itself. The cheapest converged extremal is kept. Its
+/// from `x0` itself, down to the second round's stages (a millionth). The cheapest converged extremal is kept. Its
 /// controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
 /// polynomial segment per Taylor step (the series of `u` itself), the
 /// endpoint of those controls is recomputed by the exact propagation
 /// (Wei–Norman by polynomial quadratures and the action), and Newton
-/// steps on `p0` with that exact endpoint (the variational Jacobian of
-/// the first pass reused) correct the goal to rounding.
+/// steps on `p0` with that exact endpoint (the cheap flow's Jacobian of
+/// the first pass reused, then, if the endpoint still misses the goal by
+/// more than [`OptimalOptions::ENDPOINT_TOLERANCE`], the Taylor flow's)
+/// correct the goal to rounding; controls that still miss it are an
+/// error, never returned. The whole shooting is held to a counted work
+/// budget ([`OptimalOptions::max_work`]).
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
 /// lift `x1 + 2 pi k`, `|k| <= lifts` (`k = 0, -1, 1, ..`), of the goal
@@ -317,9 +360,16 @@ impl<'a> OptimalSteerer<'a> {
     ///
     /// [`ParameterError::Horizon`] for `T` not positive and finite,
     /// [`ParameterError::Lifts`] for `lifts` above
-    /// [`OptimalOptions::MAX_LIFTS`],
+    /// [`OptimalOptions::MAX_LIFTS`], [`ParameterError::Starts`] for
+    /// `starts` above [`OptimalOptions::MAX_STARTS`],
+    /// [`ParameterError::Goals`] for more goals than
+    /// [`OptimalOptions::MAX_GOALS`], [`SystemError::OptimalBudget`] when
+    /// the shooting has spent [`OptimalOptions::max_work`],
     /// [`SystemError::Dimension`] / [`SystemError::Domain`] for a bad start
-    /// or goal, [`SystemError::OptimalFailed`] when no start converged.
+    /// or goal, [`SystemError::OptimalFailed`] when no start converged,
+    /// [`SystemError::SteeringInexact`] when the final correction leaves the
+    /// exact endpoint farther than [`OptimalOptions::ENDPOINT_TOLERANCE`] from
+    /// the goal.
     pub fn steer(
         &self,
         x0: &[f64],
@@ -337,6 +387,13 @@ impl<'a> OptimalSteerer<'a> {
             }
             .into());
         }
+        if opts.starts > OptimalOptions::MAX_STARTS {
+            return Err(ParameterError::Starts {
+                value: opts.starts,
+                limit: OptimalOptions::MAX_STARTS,
+            }
+            .into());
+        }
         check_endpoints(self.system, x0, x1)?;
         let domain = self.system.domain();
         let (z0, z1) = match self.feedback {
@@ -348,6 +405,7 @@ impl<'a> OptimalSteerer<'a> {
             Some(_) => &[],
             None => domain.periodic_coordinates(),
         };
+        opts.goal_count(periodic.len())?;
         // The exact steering: a start and the cost to beat.
         let base = self
             .baseline
@@ -373,49 +431,8 @@ impl<'a> OptimalSteerer<'a> {
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
         };
-        // The final correction on the exactly propagated endpoint.
-        let scale = 1.0 + max_abs(&lift);
-        let mut p = p0;
-        let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
-        let mut jacobian = None;
-        for it in 0..5 {
-            let controls = if self.brockett && opts.closed_form && it == 0 {
-                heisenberg::dido(&z0, &z1, t).controls
-            } else {
-                let ext = self
-                    .flow
-                    .extremal(&z0, &p, t)
-                    .ok_or(SystemError::OptimalFailed {
-                        error: f64::INFINITY,
-                        starts: 1,
-                    })?;
-                ext.controls(None)
-            };
-            let zf = shooting::exact_endpoint(self.lie, &z0, &controls)?;
-            let r: Vec<f64> = zf.iter().zip(&lift).map(|(a, b)| a - b).collect();
-            let err = max_abs(&r);
-            if best.as_ref().is_none_or(|b| err < b.0) {
-                best = Some((err, controls, zf, p.clone()));
-            }
-            if err <= 1e-14 * scale {
-                break;
-            }
-            // The cheap flow's Jacobian of the first pass serves the later
-            // ones (the corrections are of the order of the shooting's
-            // accuracy, so a relative error of the Jacobian only slows the
-            // convergence by that factor).
-            if jacobian.is_none() {
-                jacobian = self.flow.cheap_jacobian(&z0, &p, t).map(|(_, j)| j);
-            }
-            let Some(jac) = jacobian.clone() else {
-                break;
-            };
-            let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {
-                break;
-            };
-            p = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();
-        }
-        let (_, controls, zf, p) = best.expect("at least one pass");
+        let closed = self.brockett && opts.closed_form;
+        let (controls, zf, p) = self.final_correction(&z0, &z1, p0, &lift, t, closed)?;
         let controls = controls.with_kind(kind);
         let mut final_state = match self.feedback {
             Some(fb) => fb.from_new(&zf)?,
@@ -440,6 +457,87 @@ impl<'a> OptimalSteerer<'a> {
             lift,
             converged,
         })
+    }
+
+    /// The final correction on the exactly propagated endpoint: Newton
+    /// passes on `p0` against the endpoint of the returned controls, with
+    /// the cheap flow's Jacobian, then, if the endpoint still misses the
+    /// goal by more than [`OptimalOptions::ENDPOINT_TOLERANCE`] `* (1 + |lift|)`, with the
+    /// Taylor flow's; [`SystemError::SteeringInexact`] if it still misses.
+    fn final_correction(
+        &self,
+        z0: &[f64],
+        z1: &[f64],
+        p0: Vec<f64>,
+        lift: &[f64],
+        t: f64,
+        closed: bool,
+    ) -> Result<(Controls, Vec<f64>, Vec<f64>), SystemError> {
+        let scale = 1.0 + max_abs(lift);
+        let tolerance = OptimalOptions::ENDPOINT_TOLERANCE * scale;
+        let mut best: Option<(f64, Controls, Vec<f64>, Vec<f64>)> = None;
+        for taylor in [false, true] {
+            if best.as_ref().is_some_and(|b| b.0 <= tolerance) {
+                break;
+            }
+            let mut p = best.as_ref().map_or_else(|| p0.clone(), |b| b.3.clone());
+            // One Jacobian per round: with a relative error `eps` of the
+            // Jacobian each pass multiplies the residual by about `eps`
+            // (linear, not quadratic, convergence), and the residuals left
+            // by the shooting are small enough for a few passes.
+            let mut jacobian = None;
+            for it in 0..CORRECTION_PASSES {
+                let controls = if closed && !taylor && it == 0 {
+                    heisenberg::dido(z0, z1, t).controls
+                } else {
+                    // A pass that cannot be integrated ends the round.
+                    let Some(ext) = self.flow.extremal(z0, &p, t) else {
+                        break;
+                    };
+                    ext.controls(None)
+                };
+                let Ok(zf) = shooting::exact_endpoint(self.lie, z0, &controls) else {
+                    break;
+                };
+                let r: Vec<f64> = zf.iter().zip(lift).map(|(a, b)| a - b).collect();
+                let err = max_abs(&r);
+                if best.as_ref().is_none_or(|b| err < b.0 || b.0.is_nan()) {
+                    best = Some((err, controls, zf, p.clone()));
+                }
+                if err <= 1e-14 * scale {
+                    break;
+                }
+                if jacobian.is_none() {
+                    jacobian = if taylor {
+                        self.flow.endpoint_jacobian(z0, &p, t, Integrator::Taylor)
+                    } else {
+                        self.flow.cheap_jacobian(z0, &p, t)
+                    }
+                    .map(|(_, j)| j);
+                }
+                let Some(jac) = jacobian.clone() else {
+                    break;
+                };
+                let Some(d) = crate::svd::min_norm_solve(jac, &r, 1e-14) else {
+                    break;
+                };
+                p = p.iter().zip(d.iter()).map(|(a, b)| a - b).collect();
+            }
+        }
+        match best {
+            Some((err, controls, zf, p)) if err <= tolerance => Ok((controls, zf, p)),
+            Some((err, ..)) => Err(SystemError::SteeringInexact {
+                error: err,
+                tolerance,
+                cause: "the minimum-energy controls, propagated exactly, miss the goal after \
+                        the final correction"
+                    .into(),
+            }),
+            None => Err(SystemError::OptimalFailed {
+                error: f64::INFINITY,
+                starts: 1,
+            }),
+        }
     }
 
     /// The second-order checks of the extremal from `(z0, p0)`.
@@ -502,12 +600,20 @@ impl<'a> OptimalSteerer<'a> {
         // The nearest lift first: its solution starts the continuation to
         // the others.
         let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
+        let budget = shooting::Budget::new(opts.max_work);
+        let spent = |budget: &shooting::Budget| SystemError::OptimalBudget {
+            work: budget.used(),
+            limit: opts.max_work,
+        };
+        // The tower starts of the first round, reused by the second (that
+        // recomputes only the ones that failed, with its smaller stages).
+        let mut towers: Vec<Option<Vec<f64>>> = vec![None; goals.len()];
         // A second round with smaller stages when no start converged.
         for min_stage in [shooting::MIN_STAGE, shooting::PATIENT_MIN_STAGE] {
             if best.is_some() {
                 break;
             }
-            for goal in &goals {
+            for (gi, goal) in goals.iter().enumerate() {
                 // A lift out of reach of the curves as short as the best
                 // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
                 if let Some((cost, _, _)) = &best {
@@ -526,10 +632,14 @@ impl<'a> OptimalSteerer<'a> {
                         .zip(goal)
                         .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
                 });
-                let mut starts: Vec<Vec<f64>> =
-                    shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage)
-                        .into_iter()
-                        .collect();
+                if towers[gi].is_none() {
+                    towers[gi] =
+                        shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage, &budget);
+                }
+                if budget.exhausted() {
+                    return Err(spent(&budget));
+                }
+                let mut starts: Vec<Vec<f64>> = towers[gi].iter().cloned().collect();
                 if reaches && let Some(f) = &fit {
                     starts.push(f.clone());
                 }
@@ -553,7 +663,11 @@ impl<'a> OptimalSteerer<'a> {
                         (&s, from.as_deref()),
                         tol,
                         min_stage,
+                        &budget,
                     );
+                    if budget.exhausted() {
+                        return Err(spent(&budget));
+                    }
                     let Some((p, err)) = res else {
                         continue;
                     };
@@ -584,9 +698,20 @@ impl<'a> OptimalSteerer<'a> {
             tried += 1;
             let tol = 1e-13 * (1.0 + max_abs(goal));
             let patient = shooting::PATIENT_MIN_STAGE;
-            if let Some((p, err)) =
-                shooting::shoot(&self.flow, z0, goal, t, (&p, Some(z0)), tol, patient)
-            {
+            let res = shooting::shoot(
+                &self.flow,
+                z0,
+                goal,
+                t,
+                (&p, Some(z0)),
+                tol,
+                patient,
+                &budget,
+            );
+            if budget.exhausted() {
+                return Err(spent(&budget));
+            }
+            if let Some((p, err)) = res {
                 best_err = err;
                 converged += 1;
                 best = Some((0.0, p, goal.clone()));
@@ -624,6 +749,89 @@ pub fn steer_optimal(
 mod tests {
     use super::*;
     use crate::Brockett;
+
+    /// The max norm of the correction and the shooting propagates NaN: a
+    /// NaN endpoint is never read as a zero error.
+    #[test]
+    fn the_max_norm_propagates_nan() {
+        assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
+        assert!(max_abs(&[f64::NAN]).is_nan());
+        assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    }
+
+    /// A tiny work budget is spent before chained:5 is solved: the typed
+    /// error names the work done and the budget.
+    #[test]
+    fn a_tiny_budget_gives_the_typed_error() {
+        let c = crate::Chained::new(5).unwrap();
+        let s = OptimalSteerer::new(&c).unwrap();
+        let opts = OptimalOptions {
+            max_work: 3,
+            check_local: false,
+            ..OptimalOptions::default()
+        };
+        let (x0, x1) = ([0.0; 5], [0.4, -0.3, 0.5, 0.2, -0.6]);
+        match s.steer(&x0, &x1, &opts) {
+            Err(e @ SystemError::OptimalBudget { work, limit }) => {
+                assert_eq!((work, limit), (3, 3));
+                assert!(e.to_string().contains('3'), "{e}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // The default budget solves it.
+        let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
+        assert!(r.error < 1e-10);
+    }
+
+    /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and
+    /// where the power overflows) a typed error.
+    #[test]
+    fn the_goal_count_is_bounded() {
+        let opts = |lifts| OptimalOptions {
+            lifts,
+            ..OptimalOptions::default()
+        };
+        let max = OptimalOptions::MAX_LIFTS;
+        assert_eq!(opts(max).goal_count(2), Ok(OptimalOptions::MAX_GOALS));
+        assert_eq!(opts(1).goal_count(6), Ok(729));
+        assert_eq!(opts(0).goal_count(1000), Ok(1));
+        for (lifts, periodic) in [(1, 7), (max, 3), (1, 100), (usize::MAX, 1), (2, usize::MAX)] {
+            assert_eq!(
+                opts(lifts).goal_count(periodic),
+                Err(ParameterError::Goals {
+                    lifts,
+                    periodic,
+                    limit: OptimalOptions::MAX_GOALS
+                })
+            );
+        }
+    }
+
+    /// The final correction holds the exact endpoint to
+    /// [`OptimalOptions::ENDPOINT_TOLERANCE`]: from a costate far from the
+    /// root its few passes cannot get there, and the answer is a typed
+    /// error, not controls that miss the goal; a NaN costate is an error too.
+    #[test]
+    fn the_final_correction_enforces_the_endpoint_tolerance() {
+        let rb = crate::RigidBody::new();
+        let s = OptimalSteerer::new(&rb).unwrap();
+        let (z0, z1) = ([0.0, 0.0, 0.0], [0.5, -0.3, 0.4]);
+        let far = vec![8.0, -6.0, 9.0];
+        match s.final_correction(&z0, &z1, far, &z1, 1.0, false) {
+            Err(SystemError::SteeringInexact {
+                error, tolerance, ..
+            }) => {
+                assert!(error > tolerance || error.is_nan(), "{error} {tolerance}");
+            }
+            Ok((_, zf, _)) => {
+                let e = max_abs(&state_difference(&[], &zf, &z1));
+                panic!("returned Ok at error {e}");
+            }
+            Err(e) => panic!("{e}"),
+        }
+        let nan = vec![f64::NAN; 3];
+        assert!(s.final_correction(&z0, &z1, nan, &z1, 1.0, false).is_err());
+    }
 
     /// A Brockett extremal turning `3 pi` over `[0, 1]` (a circle and a
     /// half): the exponential map is singular where the first circle

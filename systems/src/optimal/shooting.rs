@@ -6,17 +6,13 @@
 use lie_reduction::{UPoly, quadrature_segment};
 use nalgebra::{DMatrix, DVector};
 
-use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow};
+use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow, Integrator};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
+use crate::state::max_abs;
 use crate::svd::min_norm_solve;
 use crate::{ControlSegment, Controls, Input};
-
-/// The max norm.
-pub(crate) fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, a| m.max(a.abs()))
-}
 
 fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
@@ -139,6 +135,47 @@ pub(crate) const MIN_STAGE: f64 = 1e-3;
 /// goal (near a fold) is crossed in small stages rather than given up.
 pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 
+/// The work budget of one solve: the flow integrations of the shooting
+/// (an endpoint, or an endpoint with its Jacobian, on the cheap or the
+/// Taylor flow), counted; once spent, every further integration of the
+/// shooting fails.
+#[derive(Debug)]
+pub(crate) struct Budget {
+    used: std::cell::Cell<usize>,
+    limit: usize,
+}
+
+impl Budget {
+    /// A budget of `limit` integrations.
+    pub(crate) fn new(limit: usize) -> Self {
+        Budget {
+            used: std::cell::Cell::new(0),
+            limit,
+        }
+    }
+
+    /// Spends one integration: false (and nothing spent) when the budget
+    /// is exhausted.
+    pub(crate) fn spend(&self) -> bool {
+        let used = self.used.get();
+        let ok = used < self.limit;
+        if ok {
+            self.used.set(used + 1);
+        }
+        ok
+    }
+
+    /// Whether the budget is spent.
+    pub(crate) fn exhausted(&self) -> bool {
+        self.used.get() >= self.limit
+    }
+
+    /// The integrations spent.
+    pub(crate) fn used(&self) -> usize {
+        self.used.get()
+    }
+}
+
 /// Newton's method on `x(t; p) = goal` from `p`, on the first `m =
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
 /// Jacobian of the
@@ -146,10 +183,10 @@ pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
 /// Unless `patient`, a start that has not reduced the residual four-fold
-/// in four steps is abandoned. The flow is the Runge–Kutta one of `steps`
-/// steps, or the Taylor one; `jac0` a Jacobian to start from (of a nearby
-/// flow). The root, its residual (max norm) when it fell below `tol`,
-/// and the last Jacobian.
+/// in four steps is abandoned. The flow is integrated `by` the
+/// Runge–Kutta method or the Taylor series; `jac0` a Jacobian to start from (of a nearby
+/// flow). Every integration is spent from `budget`. The root, its
+/// residual (max norm) when it fell below `tol`, and the last Jacobian.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
     flow: &HamiltonianFlow,
@@ -159,23 +196,26 @@ pub(crate) fn correct(
     p: &[f64],
     tol: f64,
     patient: bool,
-    steps: Option<usize>,
+    by: Integrator,
     jac0: Option<DMatrix<f64>>,
+    budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let n = goal.len();
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let endpoint = |p: &[f64]| match steps {
-        Some(s) => flow.endpoint_rk(x0, p, t, s),
-        None => flow.endpoint(x0, p, t),
+    let endpoint = |p: &[f64]| {
+        budget
+            .spend()
+            .then(|| flow.endpoint(x0, p, t, by))
+            .flatten()
     };
     let jacobian = |p: &[f64]| {
-        match steps {
-            Some(s) => flow.endpoint_jacobian_rk(x0, p, t, s),
-            None => flow.endpoint_jacobian(x0, p, t),
-        }
-        .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+        budget
+            .spend()
+            .then(|| flow.endpoint_jacobian(x0, p, t, by))
+            .flatten()
+            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
     };
     let (x, mut jac, mut fresh) = match jac0 {
         Some(j) => (endpoint(&p)?, j, false),
@@ -240,6 +280,15 @@ pub(crate) fn correct(
     None
 }
 
+/// Whether `x(t; p) = goal` (the first `goal.len()` coordinates) to `tol`.
+fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, tol: f64) -> bool {
+    flow.endpoint(x0, p, t, Integrator::Taylor)
+        .is_some_and(|x| {
+            let r: Vec<f64> = x.iter().zip(goal).map(|(a, b)| a - b).collect();
+            max_abs(&r) < tol
+        })
+}
+
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
 /// point `p_init` reaches) to `goal`, each stage predicted by the secant
@@ -248,6 +297,7 @@ pub(crate) fn correct(
 /// after two successes in a row and halved after a failure (down to
 /// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
 /// The root and its residual (max norm) when it reached `tol`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
     x0: &[f64],
@@ -256,13 +306,18 @@ pub(crate) fn shoot(
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
     min_stage: f64,
+    budget: &Budget,
 ) -> Option<(Vec<f64>, f64)> {
-    let from = match from {
-        Some(f) => f.to_vec(),
-        None => flow.endpoint(x0, p_init, t)?[..goal.len()].to_vec(),
-    };
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
+    // `p_init` seeds the secant predictor only if it solves stage 0.
+    let (from, mut seeded) = match from {
+        Some(f) => (f.to_vec(), solves(flow, x0, p_init, f, t, stage_tol)),
+        None => (
+            flow.endpoint(x0, p_init, t, Integrator::Taylor)?[..goal.len()].to_vec(),
+            true,
+        ),
+    };
     // The cheap flow's root, then polished by the Taylor flow.
     let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     let mut p = p_init.to_vec();
@@ -275,6 +330,9 @@ pub(crate) fn shoot(
     // The stage grows after two successes in a row.
     let mut grow = true;
     for _ in 0..MAX_STAGES {
+        if budget.exhausted() {
+            return None;
+        }
         let next = (lambda + dl).min(1.0);
         let last = next >= 1.0;
         let g: Vec<f64> = from
@@ -304,7 +362,18 @@ pub(crate) fn shoot(
             }
             None => p.clone(),
         };
-        let cr = correct(flow, x0, &g, t, &guess, stage, patient, steps, None);
+        let cr = correct(
+            flow,
+            x0,
+            &g,
+            t,
+            &guess,
+            stage,
+            patient,
+            Integrator::cheap(steps),
+            None,
+            budget,
+        );
         match cr {
             Some((q, err, jac)) => {
                 if last {
@@ -313,12 +382,26 @@ pub(crate) fn shoot(
                     if err < tol && (steps.is_none() || tol >= cheap_tol) {
                         return Some((q, err));
                     }
-                    // The polish starts from the cheap flow's Jacobian.
-                    let jac0 = steps.map(|_| jac);
-                    return correct(flow, x0, &g, t, &q, tol, true, None, jac0)
-                        .map(|(q, err, _)| (q, err));
+                    // The polish starts from the last Jacobian (the cheap
+                    // flow's, or already the Taylor flow's).
+                    let jac0 = Some(jac);
+                    return correct(
+                        flow,
+                        x0,
+                        &g,
+                        t,
+                        &q,
+                        tol,
+                        true,
+                        Integrator::Taylor,
+                        jac0,
+                        budget,
+                    )
+                    .map(|(q, err, _)| (q, err));
                 }
-                prev = Some((lambda, std::mem::replace(&mut p, q)));
+                let solved = std::mem::replace(&mut p, q);
+                prev = seeded.then_some((lambda, solved));
+                seeded = true;
                 lambda = next;
                 if grow {
                     dl = (2.0 * dl).min(1.0);
@@ -491,6 +574,7 @@ pub(crate) fn heisenberg_start(
     goal: &[f64],
     t: f64,
     min_stage: f64,
+    budget: &Budget,
 ) -> Option<Vec<f64>> {
     let c = flow.chained()?;
     let dz = goal[0] * goal[1] - x0[0] * x0[1] - 2.0 * (goal[2] - x0[2]);
@@ -516,7 +600,7 @@ pub(crate) fn heisenberg_start(
     // from the last), the whole left to the caller's shooting.
     let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     for m in 4..goal.len() {
-        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage)?.0;
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage, budget)?.0;
     }
     Some(p)
 }
@@ -584,14 +668,28 @@ mod tests {
             t in 0.5..2.0f64,
         ) {
             let f = flow(4);
-            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE).unwrap();
+            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
             prop_assert_eq!(p[3], 0.0);
-            let z = f.endpoint(&x0, &p, t).unwrap();
+            let z = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap();
             for l in 0..3 {
                 prop_assert!((z[l] - x1[l]).abs() < 1e-8 * (1.0 + x1[l].abs()), "{:?} vs {:?}", z, x1);
             }
             prop_assert!(z[4 + 3].abs() < 1e-12, "p_4 stays zero: {}", z[4 + 3]);
         }
+    }
+
+    /// The secant predictor's seed: the point a costate reaches is solved
+    /// by it, the start itself (the x0 fallback's chord) is not.
+    #[test]
+    fn only_a_root_seeds_the_secant() {
+        let f = flow(4);
+        let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
+        let goal = [0.2, -0.1, 0.35, 0.15];
+        let p = other_starts(&f, &x0, &goal, t, 1).remove(0);
+        let reached = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap()[..4].to_vec();
+        assert!(solves(&f, &x0, &p, &reached, t, 1e-12));
+        assert!(!solves(&f, &x0, &p, &x0, t, 1e-3));
+        assert!(!solves(&f, &x0, &[f64::NAN; 4], &reached, t, 1e-3));
     }
 
     /// The tower of quotients on chained:5: the start returned reaches the
@@ -600,9 +698,9 @@ mod tests {
     fn the_tower_reaches_the_quotient_goal() {
         let f = flow(5);
         let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
-        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE).unwrap();
+        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
         assert_eq!(p[4], 0.0);
-        let z = f.endpoint(&x0, &p, 1.0).unwrap();
+        let z = f.endpoint(&x0, &p, 1.0, Integrator::Taylor).unwrap();
         for l in 0..4 {
             assert!((z[l] - x1[l]).abs() < 1e-3, "{z:?} vs {x1:?}");
         }
