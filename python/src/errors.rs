@@ -235,7 +235,8 @@ impl Classify for SystemError {
             | SystemError::SteeringInexact { .. }
             | SystemError::Limit { .. }
             | SystemError::NoOptimal { .. }
-            | SystemError::OptimalFailed { .. } => Kind::NoSolution,
+            | SystemError::OptimalFailed { .. }
+            | SystemError::OptimalBudget { .. } => Kind::NoSolution,
             SystemError::Integration(_) => Kind::Integration,
             _ => Kind::Other,
         }

@@ -401,7 +401,7 @@ impl Planner {
                 let bound = pm.tan().max(phit.tan().abs());
                 for _ in 0..8 {
                     let m = peak(zr);
-                    if !(m > bound) {
+                    if m.is_nan() || m <= bound {
                         break;
                     }
                     zr *= bound / m;
