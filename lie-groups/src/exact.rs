@@ -149,9 +149,13 @@ impl ExactGroup {
     ///   product): `evals L(s) (nnz + n)`;
     /// - the matrices derived on first use (`Ad`, the two trivialised
     ///   derivatives), by their non-zero entries: each column is a series
-    ///   of at most `s` sparse brackets, `16 (n + s nnz)` for each matrix
-    ///   (an entry costs as much as about sixteen term operations; at most
-    ///   `16 n^2`).
+    ///   of at most `s` sparse brackets, `16 (E + s nnz)` for each matrix
+    ///   (an entry costs as much as about sixteen term operations), where
+    ///   `E <= n^2` bounds the entries: column `j` lies in the span of the
+    ///   basis elements reachable from `a_j` by brackets with basis
+    ///   elements, so `E` is the sum of those reach sets (an abelian
+    ///   algebra has `E = n`; one element bracketing into a wide layer
+    ///   makes every column wide).
     ///
     /// It tracks the time: `chained:N` grows as `L(N - 1) 2^(N - 1)`
     /// (about 3x per step), an abelian algebra as `n`. The dense matrices
@@ -178,8 +182,8 @@ impl ExactGroup {
     pub fn work_estimate(g: &LieAlgebra, coords: &Coordinates) -> u64 {
         let n = g.dim() as f64;
         let s = g.step().unwrap_or(g.dim()).max(1);
-        let nnz: usize = g
-            .nonzero_brackets()
+        let brackets = g.nonzero_brackets();
+        let nnz: usize = brackets
             .iter()
             .map(|(_, _, c)| 2 * c.iter().filter(|x| !x.is_zero()).count())
             .sum();
@@ -190,7 +194,8 @@ impl ExactGroup {
             Coordinates::Second { .. } => n.max(1.0),
         };
         let eval = evals * lyndon * (nnz as f64 + n);
-        let matrices = 3.0 * 16.0 * (n + s as f64 * nnz as f64).min(n * n);
+        let entries = matrix_entries_bound(g.dim(), &brackets, ExactGroup::MAX_WORK / 48);
+        let matrices = 3.0 * 16.0 * (entries as f64 + s as f64 * nnz as f64);
         // `as` saturates (and infinity becomes u64::MAX).
         (bch + eval + matrices) as u64
     }
@@ -703,12 +708,15 @@ impl GroupLaw<Rational> for ExactGroup {
         self.eval_exact_vector(&self.to_first, x)
     }
     fn adjoint(&self, x: &[Rational]) -> Result<DMatrix<Rational>, GroupError> {
+        self.check_dense_matrices()?;
         self.eval_exact_matrix(self.adjoint_law(), x)
     }
     fn right_trivialized(&self, x: &[Rational]) -> Result<DMatrix<Rational>, GroupError> {
+        self.check_dense_matrices()?;
         self.eval_exact_matrix(self.right_trivialized_law(), x)
     }
     fn left_trivialized(&self, x: &[Rational]) -> Result<DMatrix<Rational>, GroupError> {
+        self.check_dense_matrices()?;
         self.eval_exact_matrix(self.left_trivialized_law(), x)
     }
 }
@@ -735,16 +743,64 @@ impl GroupLaw<f64> for ExactGroup {
         self.eval_f64_vector(self.compiled_log(), x)
     }
     fn adjoint(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        self.check_dense_matrices()?;
         self.eval_f64_matrix(self.compiled_adjoint(), x)
     }
     fn right_trivialized(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        self.check_dense_matrices()?;
         let c = self.compiled_matrix(&self.compiled.right, self.right_trivialized_law());
         self.eval_f64_matrix(c, x)
     }
     fn left_trivialized(&self, x: &[f64]) -> Result<DMatrix<f64>, GroupError> {
+        self.check_dense_matrices()?;
         let c = self.compiled_matrix(&self.compiled.left, self.left_trivialized_law());
         self.eval_f64_matrix(c, x)
     }
+}
+
+/// An upper bound of the non-zero entries of the matrix laws' columns:
+/// column `j` of `Ad(x) = exp(ad x)` (and of the trivialised derivatives,
+/// series in `ad x`) lies in the span of the basis elements reachable from
+/// `a_j` through `a_k -> supp [a_i, a_k]`, so the sum over `j` of those
+/// reach sets bounds the entries. The search stops once `cap` nodes and
+/// edges are visited; the bound is then `n^2`.
+fn matrix_entries_bound(n: usize, brackets: &[(usize, usize, Vec<Rational>)], cap: u64) -> u64 {
+    let mut next: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, j, c) in brackets {
+        for (k, ck) in c.iter().enumerate() {
+            if !ck.is_zero() {
+                // ad a_i maps a_j to [a_i, a_j], ad a_j maps a_i to -[a_i, a_j].
+                next[*j].push(k);
+                next[*i].push(k);
+            }
+        }
+    }
+    for v in &mut next {
+        v.sort_unstable();
+        v.dedup();
+    }
+    let full = (n as u64).saturating_mul(n as u64);
+    let mut seen = vec![usize::MAX; n];
+    let (mut total, mut visited) = (0u64, 0u64);
+    let mut stack = Vec::new();
+    for j in 0..n {
+        seen[j] = j;
+        stack.push(j);
+        while let Some(k) = stack.pop() {
+            total += 1;
+            visited += 1 + next[k].len() as u64;
+            if visited > cap {
+                return full;
+            }
+            for &m in &next[k] {
+                if seen[m] != j {
+                    seen[m] = j;
+                    stack.push(m);
+                }
+            }
+        }
+    }
+    total.min(full)
 }
 
 fn eval_all(polys: &[Poly], map: &HashMap<Var, Rational>) -> Vec<Rational> {
@@ -793,6 +849,91 @@ fn second_to_first(
 mod tests {
     use super::*;
     use lie_core::catalogue;
+
+    /// The entry bound of the matrix laws is an upper bound of their
+    /// non-zero entries (checked on the derived columns) and is the exact
+    /// reach count on small algebras: Heisenberg's columns reach {x, z},
+    /// {y, z}, {z}.
+    #[test]
+    fn the_matrix_entry_bound_bounds_the_columns() {
+        let h = catalogue::heisenberg();
+        assert_eq!(matrix_entries_bound(3, &h.nonzero_brackets(), u64::MAX), 5);
+        for name in ["heisenberg", "chained:4", "chained:6", "rigid-body"] {
+            let g = catalogue::by_name(name).unwrap();
+            let bound = matrix_entries_bound(g.dim(), &g.nonzero_brackets(), u64::MAX);
+            let e = ExactGroup::new(&g, Coordinates::First).unwrap();
+            for cols in [
+                e.adjoint_columns(),
+                e.right_trivialized_columns(),
+                e.left_trivialized_columns(),
+            ] {
+                let entries: usize = cols.iter().map(Vec::len).sum();
+                assert!(entries as u64 <= bound, "{name}: {entries} > {bound}");
+            }
+        }
+        // A cap reached gives n^2.
+        let g = catalogue::by_name("chained:6").unwrap();
+        assert_eq!(matrix_entries_bound(6, &g.nonzero_brackets(), 3), 36);
+    }
+
+    /// An algebra with few brackets whose columns are wide: `[u_i, w] =
+    /// z`, `[w, z] = sum b_l`, `[w, b_l] = c_l` (nilpotent of step 4).
+    /// Every column `Ad(x) u_i` holds `u_i, z` and all the `b` and `c`, so
+    /// its matrices have about `2 m p` entries although the structure
+    /// constants number about `4 p`: the estimate counts the entries and
+    /// refuses it before any work.
+    #[test]
+    fn wide_columns_are_counted_before_the_work() {
+        let (m, p) = (1500, 1500);
+        let mut names: Vec<String> = (0..m).map(|i| format!("u{i}")).collect();
+        names.extend(["w".to_string(), "z".to_string()]);
+        names.extend((0..p).map(|l| format!("b{l}")));
+        names.extend((0..p).map(|l| format!("c{l}")));
+        let n = names.len();
+        let (w, z, b, c) = (m, m + 1, m + 2, m + 2 + p);
+        let unit = |k: usize| {
+            let mut v = vec![Rational::ZERO; n];
+            v[k] = Rational::ONE;
+            v
+        };
+        let mut brackets: Vec<(usize, usize, Vec<Rational>)> =
+            (0..m).map(|i| (i, w, unit(z))).collect();
+        let mut sum_b = vec![Rational::ZERO; n];
+        for l in 0..p {
+            sum_b[b + l] = Rational::ONE;
+            brackets.push((w, b + l, unit(c + l)));
+        }
+        brackets.push((w, z, sum_b));
+        let basis: Vec<&str> = names.iter().map(String::as_str).collect();
+        let g = LieAlgebra::from_brackets("wide", &basis, &brackets).unwrap();
+        let entries = matrix_entries_bound(n, &g.nonzero_brackets(), u64::MAX);
+        assert!(entries as usize >= m * 2 * p, "{entries}");
+        let e = ExactGroup::new(&g, Coordinates::First).unwrap_err();
+        assert!(matches!(e, GroupError::WorkLimit { .. }), "{e}");
+    }
+
+    /// The dense matrices through the group law's interface are refused
+    /// past [`ExactGroup::MAX_DENSE_ENTRIES`] before they are built.
+    #[test]
+    fn the_group_laws_dense_matrices_are_limited() {
+        let names: Vec<String> = (0..1900).map(|i| format!("e{i}")).collect();
+        let basis: Vec<&str> = names.iter().map(String::as_str).collect();
+        let g = LieAlgebra::from_brackets("abelian", &basis, &[]).unwrap();
+        let e = ExactGroup::new(&g, Coordinates::First).unwrap();
+        let x = vec![0.0; 1900];
+        for r in [
+            GroupLaw::<f64>::adjoint(&e, &x),
+            GroupLaw::<f64>::right_trivialized(&e, &x),
+            GroupLaw::<f64>::left_trivialized(&e, &x),
+        ] {
+            assert!(matches!(r, Err(GroupError::DenseLimit { .. })), "{r:?}");
+        }
+        let q = vec![Rational::ZERO; 1900];
+        assert!(matches!(
+            GroupLaw::<Rational>::adjoint(&e, &q),
+            Err(GroupError::DenseLimit { .. })
+        ));
+    }
 
     fn p(s: &str) -> Poly {
         Poly::parse(s).unwrap()
