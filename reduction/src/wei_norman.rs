@@ -145,8 +145,12 @@ impl WeiNorman {
     /// exponentials `exp(-v ad a)`, each a series of at most `step`
     /// brackets costing one operation per non-zero structure constant, so
     /// `n (n - 1) / 2 * step * nnz` term operations (`nnz` counts both
-    /// `[a_i, a_j]` and `[a_j, a_i]`); saturating. It tracks the time of
-    /// the derivation (`chained:N` grows as `N^4`). Past
+    /// `[a_i, a_j]` and `[a_j, a_i]`), plus `3 n^2` for the matrix `M(v)`
+    /// itself, stored with all its entries (an empty entry costs about as
+    /// much as three term operations; an abelian algebra of dimension
+    /// 7500, about 1.4 GB, is near the limit); saturating. It tracks the
+    /// time and the memory of the derivation (`chained:N` grows as `N^4`).
+    /// Past
     /// [`WeiNorman::MAX_WORK`] the builder refuses with
     /// [`ReductionError::WorkLimit`].
     ///
@@ -161,6 +165,16 @@ impl WeiNorman {
     /// let g = catalogue::by_name("chained:200").unwrap();
     /// assert!(WeiNorman::work_estimate(&g) > WeiNorman::MAX_WORK);
     /// assert!(WeiNorman::builder(&g).build().unwrap_err().to_string().contains("limit"));
+    /// // All brackets zero: the matrix's entries decide.
+    /// let abelian = |n: usize| {
+    ///     let names: Vec<String> = (0..n).map(|i| format!("e{i}")).collect();
+    ///     let basis: Vec<&str> = names.iter().map(String::as_str).collect();
+    ///     lie_core::LieAlgebra::from_brackets("abelian", &basis, &[]).unwrap()
+    /// };
+    /// assert!(WeiNorman::work_estimate(&abelian(7500)) < WeiNorman::MAX_WORK);
+    /// let big = abelian(7600);
+    /// assert!(WeiNorman::work_estimate(&big) > WeiNorman::MAX_WORK);
+    /// assert!(WeiNorman::builder(&big).build().is_err());
     /// ```
     pub fn work_estimate(g: &LieAlgebra) -> u64 {
         let n = g.dim() as u64;
@@ -173,6 +187,7 @@ impl WeiNorman {
         (n * n.saturating_sub(1) / 2)
             .saturating_mul(step)
             .saturating_mul(nnz.max(1))
+            .saturating_add(n.saturating_mul(n).saturating_mul(3))
     }
 
     /// [`WeiNorman::derive`] with a work limit; `progress` is told the
