@@ -580,6 +580,35 @@ mod tests {
 
     static RB: LazyLock<RigidBody> = LazyLock::new(RigidBody::new);
 
+    /// Central differences of the Runge–Kutta endpoint map in the initial
+    /// costate: entry `[j][i]` is `d x_i(t) / d p0_j` at step `h`.
+    fn central_differences(
+        flow: &HamiltonianFlow,
+        x0: &[f64],
+        p0: &[f64],
+        t: f64,
+        steps: usize,
+        h: f64,
+    ) -> Vec<Vec<f64>> {
+        (0..p0.len())
+            .map(|j| {
+                let (mut a, mut b) = (p0.to_vec(), p0.to_vec());
+                a[j] += h;
+                b[j] -= h;
+                let za = flow
+                    .endpoint(x0, &a, t, Integrator::RungeKutta(steps))
+                    .unwrap();
+                let zb = flow
+                    .endpoint(x0, &b, t, Integrator::RungeKutta(steps))
+                    .unwrap();
+                za.iter()
+                    .zip(&zb)
+                    .map(|(u, v)| (u - v) / (2.0 * h))
+                    .collect()
+            })
+            .collect()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(16))]
 
@@ -605,17 +634,10 @@ mod tests {
             }
             let (x, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
             prop_assert_eq!(&x[..], &cheap[..3]);
+            let fds = central_differences(&flow, &x0, &p0, t, steps, 1e-6);
             for j in 0..3 {
-                let h = 1e-6;
-                let (mut a, mut b) = (p0.clone(), p0.clone());
-                a[j] += h;
-                b[j] -= h;
-                let (za, zb) = (
-                    flow.endpoint(&x0, &a, t, Integrator::RungeKutta(steps)).unwrap(),
-                    flow.endpoint(&x0, &b, t, Integrator::RungeKutta(steps)).unwrap(),
-                );
                 for i in 0..3 {
-                    let fd = (za[i] - zb[i]) / (2.0 * h);
+                    let fd = fds[j][i];
                     prop_assert!((fd - jac[(i, j)]).abs() <= 1e-6 * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
                 }
             }
@@ -640,17 +662,10 @@ mod tests {
             let (_, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
             let (_, exact) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::Taylor).unwrap();
             let mut gap = 0.0f64;
+            let fds = central_differences(&flow, &x0, &p0, t, steps, 1e-5);
             for j in 0..5 {
-                let h = 1e-5;
-                let (mut a, mut b) = (p0.clone(), p0.clone());
-                a[j] += h;
-                b[j] -= h;
-                let (za, zb) = (
-                    flow.endpoint(&x0, &a, t, Integrator::RungeKutta(steps)).unwrap(),
-                    flow.endpoint(&x0, &b, t, Integrator::RungeKutta(steps)).unwrap(),
-                );
                 for i in 0..5 {
-                    let fd = (za[i] - zb[i]) / (2.0 * h);
+                    let fd = fds[j][i];
                     prop_assert!((fd - jac[(i, j)]).abs() <= tol * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
                     gap = gap.max((exact[(i, j)] - jac[(i, j)]).abs() / (1.0 + fd.abs()));
                 }
