@@ -15,7 +15,10 @@
 //! of the time per solve over the pairs (each the median of three
 //! solves), the pairs solved, the worst endpoint error, the median
 //! energies of both controls at the same horizon and the median of their
-//! per-pair ratio.
+//! per-pair ratio. `OPTIMAL_BENCH_SYSTEMS=rigid-body,car` restricts the
+//! run to the systems whose names contain one of the words;
+//! `OPTIMAL_BENCH_COSTS=1` also prints every solved pair's cost (to
+//! compare two builds pair by pair).
 //!
 //! `cargo bench -p lie-systems --bench optimal -- --warm-up-time 1 --measurement-time 3`
 
@@ -50,7 +53,15 @@ fn optimal(c: &mut Criterion) {
         check_local: false,
         ..OptimalOptions::default()
     };
+    let only = std::env::var("OPTIMAL_BENCH_SYSTEMS").ok();
+    let print_costs = std::env::var_os("OPTIMAL_BENCH_COSTS").is_some();
     for (name, sys, r) in systems() {
+        if only
+            .as_ref()
+            .is_some_and(|o| !o.split(',').any(|w| name.contains(w)))
+        {
+            continue;
+        }
         let sys = sys.as_ref();
         let n = sys.state_names().len();
         let mut rng = SeededRng::from_state(0x0971_3A1B_5EED_0001);
@@ -95,6 +106,10 @@ fn optimal(c: &mut Criterion) {
         if solved.is_empty() {
             eprintln!("{name}: no pair solved");
             continue;
+        }
+        if print_costs {
+            let list: Vec<String> = costs.iter().map(|c| format!("{c:.15e}")).collect();
+            eprintln!("{name}: costs {}", list.join(" "));
         }
         let median = |mut v: Vec<f64>| {
             v.sort_by(|a, b| a.total_cmp(b));

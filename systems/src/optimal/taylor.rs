@@ -33,6 +33,53 @@ enum Expr {
     Node(usize),
 }
 
+/// The compiled program of a [`TaylorOde`]: flat arrays, evaluated in
+/// two sweeps over the node slots (the variables come first). Every
+/// product multiplies a monomial by a variable and every monomial is a
+/// variable or a product, so the products depend only on variables and
+/// earlier products, and the linear combinations only on monomials: all
+/// products first, then all linear combinations, respects every
+/// dependency.
+#[derive(Clone, Debug)]
+struct Program {
+    /// The node slots (variables, products, linear combinations).
+    len: usize,
+    /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency order.
+    muls: Vec<[usize; 3]>,
+    /// `(dest, c0, start, end)`: `slot[dest] = c0 + sum_(q in start..end)
+    /// coefs[q] slot[terms[q]]`.
+    lins: Vec<(usize, f64, usize, usize)>,
+    coefs: Vec<f64>,
+    terms: Vec<usize>,
+}
+
+impl Program {
+    fn of(nodes: &[Node]) -> Program {
+        let (mut muls, mut lins, mut coefs, mut terms) = (vec![], vec![], vec![], vec![]);
+        for (id, node) in nodes.iter().enumerate() {
+            match node {
+                Node::Var => {}
+                Node::Mul(a, b) => muls.push([id, *a, *b]),
+                Node::Lin(c0, ts) => {
+                    let start = terms.len();
+                    for &(c, t) in ts {
+                        coefs.push(c);
+                        terms.push(t);
+                    }
+                    lins.push((id, *c0, start, terms.len()));
+                }
+            }
+        }
+        Program {
+            len: nodes.len(),
+            muls,
+            lins,
+            coefs,
+            terms,
+        }
+    }
+}
+
 /// A polynomial ODE `z' = F(z)` with polynomial outputs `y = G(z)`,
 /// compiled for Taylor-series integration of a fixed order.
 #[derive(Clone, Debug)]
@@ -46,7 +93,7 @@ pub(crate) struct TaylorOde {
     /// Steps beyond which an integration is abandoned.
     max_steps: usize,
     order: usize,
-    nodes: Vec<Node>,
+    program: Program,
     rhs: Vec<Expr>,
     outputs: Vec<Expr>,
 }
@@ -138,7 +185,7 @@ impl TaylorOde {
             tolerance: 1e-16,
             max_steps: MAX_STEPS,
             order,
-            nodes: b.nodes,
+            program: Program::of(&b.nodes),
             rhs,
             outputs,
         }
@@ -176,13 +223,14 @@ impl TaylorOde {
     /// `F(z)` into `out` (the program at order 0; `vals` holds the
     /// nodes' values).
     fn derivative(&self, z: &[f64], vals: &mut [f64], out: &mut [f64]) {
+        let prog = &self.program;
         vals[..self.dim].copy_from_slice(z);
-        for id in self.dim..self.nodes.len() {
-            vals[id] = match &self.nodes[id] {
-                Node::Var => continue,
-                Node::Mul(a, b) => vals[*a] * vals[*b],
-                Node::Lin(c0, terms) => terms.iter().fold(*c0, |s, &(c, t)| s + c * vals[t]),
-            };
+        for &[d, a, b] in &prog.muls {
+            vals[d] = vals[a] * vals[b];
+        }
+        for &(d, c0, start, end) in &prog.lins {
+            let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
+            vals[d] = cs.iter().zip(ts).fold(c0, |s, (&c, &t)| s + c * vals[t]);
         }
         for (o, e) in out.iter_mut().zip(&self.rhs) {
             *o = match *e {
@@ -199,7 +247,7 @@ impl TaylorOde {
     /// values.
     pub(crate) fn runge_kutta(&self, z0: &[f64], t: f64, steps: usize) -> Option<Vec<f64>> {
         let d = self.dim;
-        let mut vals = vec![0.0; self.nodes.len()];
+        let mut vals = vec![0.0; self.program.len];
         let mut k = vec![0.0; 4 * d];
         let mut y = vec![0.0; d];
         let mut z = z0.to_vec();
@@ -231,28 +279,24 @@ impl TaylorOde {
     /// The Taylor coefficients of every node at `z0` into `buf`.
     fn series(&self, z0: &[f64], buf: &mut Vec<f64>) {
         let k1 = self.order + 1;
+        let prog = &self.program;
         buf.clear();
-        buf.resize(self.nodes.len() * k1, 0.0);
+        buf.resize(prog.len * k1, 0.0);
         for (v, &z) in z0.iter().enumerate() {
             buf[v * k1] = z;
         }
         for k in 0..=self.order {
-            for (id, node) in self.nodes.iter().enumerate().skip(self.dim) {
-                let c = match node {
-                    Node::Var => continue,
-                    Node::Mul(a, b) => {
-                        let (sa, sb) = (&buf[a * k1..a * k1 + k + 1], &buf[b * k1..b * k1 + k + 1]);
-                        sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum()
-                    }
-                    Node::Lin(c0, terms) => {
-                        let mut s = if k == 0 { *c0 } else { 0.0 };
-                        for &(c, t) in terms {
-                            s += c * buf[t * k1 + k];
-                        }
-                        s
-                    }
-                };
-                buf[id * k1 + k] = c;
+            for &[d, a, b] in &prog.muls {
+                let (sa, sb) = (&buf[a * k1..a * k1 + k + 1], &buf[b * k1..b * k1 + k + 1]);
+                buf[d * k1 + k] = sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum();
+            }
+            for &(d, c0, start, end) in &prog.lins {
+                let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
+                let c = if k == 0 { c0 } else { 0.0 };
+                buf[d * k1 + k] = cs
+                    .iter()
+                    .zip(ts)
+                    .fold(c, |s, (&c, &t)| s + c * buf[t * k1 + k]);
             }
             if k < self.order {
                 for v in 0..self.dim {
