@@ -276,16 +276,24 @@ impl TaylorOde {
         z.iter().all(|v| v.is_finite()).then_some(z)
     }
 
-    /// The Taylor coefficients of every node at `z0` into `buf`.
-    fn series(&self, z0: &[f64], buf: &mut Vec<f64>) {
+    /// The Taylor coefficients of every node at `z0` into `buf` (every
+    /// entry is written before it is read, so `buf` is reused as it is),
+    /// those of the variables to the order, those of the other nodes to
+    /// the order only if `full` (the outputs need it; the step and the
+    /// state do not).
+    fn series(&self, z0: &[f64], buf: &mut Vec<f64>, full: bool) {
         let k1 = self.order + 1;
         let prog = &self.program;
-        buf.clear();
         buf.resize(prog.len * k1, 0.0);
         for (v, &z) in z0.iter().enumerate() {
             buf[v * k1] = z;
         }
-        for k in 0..=self.order {
+        let last = if full {
+            self.order
+        } else {
+            self.order.saturating_sub(1)
+        };
+        for k in 0..=last {
             for &[d, a, b] in &prog.muls {
                 let (sa, sb) = (&buf[a * k1..a * k1 + k + 1], &buf[b * k1..b * k1 + k + 1]);
                 buf[d * k1 + k] = sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum();
@@ -332,9 +340,10 @@ impl TaylorOde {
     }
 
     /// Steps from `z0` over `[0, t]`, calling `visit(series, start, h)` on
-    /// each step before taking it; the final state, or `None` if the
+    /// each step before taking it (the series of the outputs complete if
+    /// `full`); the final state, or `None` if the
     /// solution blows up (too many steps or non-finite values).
-    fn walk<V>(&self, z0: &[f64], t: f64, mut visit: V) -> Option<Vec<f64>>
+    fn walk<V>(&self, z0: &[f64], t: f64, full: bool, mut visit: V) -> Option<Vec<f64>>
     where
         V: FnMut(&[f64], f64, f64),
     {
@@ -343,7 +352,7 @@ impl TaylorOde {
         let mut done = 0.0;
         let mut count = 0;
         while done < t {
-            self.series(&z, &mut buf);
+            self.series(&z, &mut buf, full);
             let mut h = self.step_length(&z, &buf);
             if !h.is_finite() || t - done <= h * 1.000_001 {
                 h = t - done;
@@ -373,7 +382,7 @@ impl TaylorOde {
         t: f64,
         mut steps: Option<&mut Vec<TaylorStep>>,
     ) -> Option<Vec<f64>> {
-        self.walk(z0, t, |buf, _, h| {
+        self.walk(z0, t, steps.is_some(), |buf, _, h| {
             if let Some(s) = steps.as_deref_mut() {
                 s.push(TaylorStep {
                     h,
@@ -397,7 +406,7 @@ impl TaylorOde {
             ti += 1;
         }
         let t = times.last().copied().unwrap_or(0.0);
-        let z = self.walk(z0, t, |buf, done, h| {
+        let z = self.walk(z0, t, false, |buf, done, h| {
             let end = done + h;
             while ti < times.len() && times[ti] <= end {
                 let s = (times[ti] - done).clamp(0.0, h);
