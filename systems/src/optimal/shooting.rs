@@ -692,6 +692,43 @@ mod tests {
         assert!(!solves(&f, &x0, &[f64::NAN; 4], &reached, t, 1e-3));
     }
 
+    /// The second round's smaller stages matter: on a `chained:5` pair of
+    /// the bench (the ninth of its seeded pairs) the continuation from the
+    /// fourth pseudo-random start is given up at the first round's
+    /// smallest stage ([`MIN_STAGE`]) and reaches the goal at the second
+    /// round's ([`PATIENT_MIN_STAGE`]).
+    #[test]
+    fn the_second_round_solves_what_the_first_gives_up() {
+        let f = flow(5);
+        let mut rng = SeededRng::from_state(0x0971_3A1B_5EED_0001);
+        let mut pairs = (0..9).map(|_| {
+            let x0: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let x1: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            (x0, x1)
+        });
+        let (x0, x1) = pairs.nth(8).unwrap();
+        let t = 1.0;
+        let start = other_starts(&f, &x0, &x1, t, 4).remove(3);
+        let tol = 1e-13 * (1.0 + max_abs(&x1));
+        let run = |min_stage| {
+            let budget = Budget::new(100_000);
+            let r = shoot(&f, &x0, &x1, t, (&start, None), tol, min_stage, &budget);
+            (r, budget.used())
+        };
+        let (first, work) = run(MIN_STAGE);
+        assert!(
+            first.is_none(),
+            "solved in the first round ({work} integrations)"
+        );
+        let (second, _) = run(PATIENT_MIN_STAGE);
+        let (p, err) = second.expect("the second round solves it");
+        assert!(err < tol);
+        let z = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap();
+        for l in 0..5 {
+            assert!((z[l] - x1[l]).abs() < 1e-12, "{z:?} vs {x1:?}");
+        }
+    }
+
     /// The tower of quotients on chained:5: the start returned reaches the
     /// goal's first four coordinates with `p_5 = 0`.
     #[test]
