@@ -220,11 +220,11 @@ impl TaylorOde {
         }
     }
 
-    /// `F(z)` into `out` (the program at order 0; `vals` holds the
-    /// nodes' values).
-    fn derivative(&self, z: &[f64], vals: &mut [f64], out: &mut [f64]) {
+    /// `F(z)` into `out` for the point `z` in the variables' slots
+    /// `vals[..dim]` (the program at order 0; `vals` holds the nodes'
+    /// values).
+    fn derivative(&self, vals: &mut [f64], out: &mut [f64]) {
         let prog = &self.program;
-        vals[..self.dim].copy_from_slice(z);
         for &[d, a, b] in &prog.muls {
             vals[d] = vals[a] * vals[b];
         }
@@ -249,26 +249,27 @@ impl TaylorOde {
         let d = self.dim;
         let mut vals = vec![0.0; self.program.len];
         let mut k = vec![0.0; 4 * d];
-        let mut y = vec![0.0; d];
         let mut z = z0.to_vec();
         let h = t / steps as f64;
         for _ in 0..steps {
             let (k1, rest) = k.split_at_mut(d);
             let (k2, rest) = rest.split_at_mut(d);
             let (k3, k4) = rest.split_at_mut(d);
-            self.derivative(&z, &mut vals, k1);
+            // Each stage's point is written into the variables' slots.
+            vals[..d].copy_from_slice(&z);
+            self.derivative(&mut vals, k1);
             for v in 0..d {
-                y[v] = z[v] + 0.5 * h * k1[v];
+                vals[v] = z[v] + 0.5 * h * k1[v];
             }
-            self.derivative(&y, &mut vals, k2);
+            self.derivative(&mut vals, k2);
             for v in 0..d {
-                y[v] = z[v] + 0.5 * h * k2[v];
+                vals[v] = z[v] + 0.5 * h * k2[v];
             }
-            self.derivative(&y, &mut vals, k3);
+            self.derivative(&mut vals, k3);
             for v in 0..d {
-                y[v] = z[v] + h * k3[v];
+                vals[v] = z[v] + h * k3[v];
             }
-            self.derivative(&y, &mut vals, k4);
+            self.derivative(&mut vals, k4);
             for v in 0..d {
                 z[v] += h / 6.0 * (k1[v] + 2.0 * (k2[v] + k3[v]) + k4[v]);
             }
