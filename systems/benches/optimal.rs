@@ -56,10 +56,11 @@ fn optimal(c: &mut Criterion) {
     let only = std::env::var("OPTIMAL_BENCH_SYSTEMS").ok();
     let print_costs = std::env::var_os("OPTIMAL_BENCH_COSTS").is_some();
     for (name, sys, r) in systems() {
-        if only
-            .as_ref()
-            .is_some_and(|o| !o.split(',').any(|w| name.contains(w)))
-        {
+        if only.as_ref().is_some_and(|o| {
+            !o.split(',')
+                .map(str::trim)
+                .any(|w| !w.is_empty() && name.contains(w))
+        }) {
             continue;
         }
         let sys = sys.as_ref();
@@ -79,7 +80,8 @@ fn optimal(c: &mut Criterion) {
         let (mut ratios, mut costs, mut base_costs) = (Vec::new(), Vec::new(), Vec::new());
         let mut solved = Vec::new();
         let mut times = Vec::new();
-        for (x0, x1) in &pairs {
+        let mut listing = Vec::new();
+        for (i, (x0, x1)) in pairs.iter().enumerate() {
             // The median of three solves of the pair.
             let mut runs: Vec<f64> = (0..3)
                 .map(|_| {
@@ -91,6 +93,7 @@ fn optimal(c: &mut Criterion) {
             runs.sort_by(|a, b| a.total_cmp(b));
             times.push(runs[1]);
             let Ok(o) = opt.steer(x0, x1, &opts) else {
+                listing.push(format!("{i}:-"));
                 continue;
             };
             solved.push((x0.clone(), x1.clone()));
@@ -101,6 +104,8 @@ fn optimal(c: &mut Criterion) {
             let base = control_energy(&e.controls) * e.controls.total_time();
             ratios.push(o.cost / base);
             costs.push(o.cost);
+            // The shortest form that reads back to the same f64.
+            listing.push(format!("{i}:{:e}", o.cost));
             base_costs.push(base);
         }
         if solved.is_empty() {
@@ -108,8 +113,7 @@ fn optimal(c: &mut Criterion) {
             continue;
         }
         if print_costs {
-            let list: Vec<String> = costs.iter().map(|c| format!("{c:.15e}")).collect();
-            eprintln!("{name}: costs {}", list.join(" "));
+            eprintln!("{name}: costs {}", listing.join(" "));
         }
         let median = |mut v: Vec<f64>| {
             v.sort_by(|a, b| a.total_cmp(b));

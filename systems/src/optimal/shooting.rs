@@ -692,11 +692,11 @@ mod tests {
         assert!(!solves(&f, &x0, &[f64::NAN; 4], &reached, t, 1e-3));
     }
 
-    /// The second round's smaller stages matter: on a `chained:5` pair of
-    /// the bench (the ninth of its seeded pairs) the continuation from the
-    /// fourth pseudo-random start is given up at the first round's
-    /// smallest stage ([`MIN_STAGE`]) and reaches the goal at the second
-    /// round's ([`PATIENT_MIN_STAGE`]).
+    /// The smallest stage matters: on a `chained:5` pair like the bench's
+    /// (the ninth of its seeded pairs), `shoot` from the fourth start (the
+    /// third pseudo-random one) fails with the first round's smallest stage
+    /// ([`MIN_STAGE`]) and reaches the goal with the second round's
+    /// ([`PATIENT_MIN_STAGE`]).
     #[test]
     fn the_second_round_solves_what_the_first_gives_up() {
         let f = flow(5);

@@ -168,8 +168,10 @@ impl Builder {
 
 impl TaylorOde {
     /// Compiles `z' = rhs(z)`, `y = outputs(z)` over `vars` for series of
-    /// degree `order`.
+    /// degree `order`, at least 2 (the step length reads the last two
+    /// orders; a smaller one is raised to 2).
     pub(crate) fn new(vars: &[Var], rhs: &[Poly], outputs: &[Poly], order: usize) -> TaylorOde {
+        let order = order.max(2);
         let dim = vars.len();
         let mut b = Builder {
             dim,
@@ -220,18 +222,38 @@ impl TaylorOde {
         }
     }
 
+    /// The program's two sweeps at order `k` over `buf`, each node's
+    /// coefficients `stride` apart: first every product (the Cauchy
+    /// product of its two factors' coefficients up to `k`), then every
+    /// linear combination. Order 0 with stride 1 is the program's value.
+    fn sweep(&self, buf: &mut [f64], stride: usize, k: usize) {
+        let prog = &self.program;
+        for &[d, a, b] in &prog.muls {
+            buf[d * stride + k] = if k == 0 {
+                buf[a * stride] * buf[b * stride]
+            } else {
+                let (sa, sb) = (
+                    &buf[a * stride..a * stride + k + 1],
+                    &buf[b * stride..b * stride + k + 1],
+                );
+                sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum()
+            };
+        }
+        for &(d, c0, start, end) in &prog.lins {
+            let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
+            let c = if k == 0 { c0 } else { 0.0 };
+            buf[d * stride + k] = cs
+                .iter()
+                .zip(ts)
+                .fold(c, |s, (&c, &t)| s + c * buf[t * stride + k]);
+        }
+    }
+
     /// `F(z)` into `out` for the point `z` in the variables' slots
     /// `vals[..dim]` (the program at order 0; `vals` holds the nodes'
     /// values).
     fn derivative(&self, vals: &mut [f64], out: &mut [f64]) {
-        let prog = &self.program;
-        for &[d, a, b] in &prog.muls {
-            vals[d] = vals[a] * vals[b];
-        }
-        for &(d, c0, start, end) in &prog.lins {
-            let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
-            vals[d] = cs.iter().zip(ts).fold(c0, |s, (&c, &t)| s + c * vals[t]);
-        }
+        self.sweep(vals, 1, 0);
         for (o, e) in out.iter_mut().zip(&self.rhs) {
             *o = match *e {
                 Expr::Zero => 0.0,
@@ -277,11 +299,12 @@ impl TaylorOde {
         z.iter().all(|v| v.is_finite()).then_some(z)
     }
 
-    /// The Taylor coefficients of every node at `z0` into `buf` (every
-    /// entry is written before it is read, so `buf` is reused as it is),
-    /// those of the variables to the order, those of the other nodes to
-    /// the order only if `full` (the outputs need it; the step and the
-    /// state do not).
+    /// The Taylor coefficients of every node at `z0` into `buf`: those of
+    /// the variables to the order, those of the other nodes to the order
+    /// only if `full` (the outputs need it; the step and the state do
+    /// not). Every entry read here is written first, so `buf` is reused as
+    /// it is; without `full` the nodes' last-order entries are stale and
+    /// must not be read (callers that read the outputs pass `full`).
     fn series(&self, z0: &[f64], buf: &mut Vec<f64>, full: bool) {
         let k1 = self.order + 1;
         let prog = &self.program;
@@ -295,18 +318,7 @@ impl TaylorOde {
             self.order.saturating_sub(1)
         };
         for k in 0..=last {
-            for &[d, a, b] in &prog.muls {
-                let (sa, sb) = (&buf[a * k1..a * k1 + k + 1], &buf[b * k1..b * k1 + k + 1]);
-                buf[d * k1 + k] = sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum();
-            }
-            for &(d, c0, start, end) in &prog.lins {
-                let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
-                let c = if k == 0 { c0 } else { 0.0 };
-                buf[d * k1 + k] = cs
-                    .iter()
-                    .zip(ts)
-                    .fold(c, |s, (&c, &t)| s + c * buf[t * k1 + k]);
-            }
+            self.sweep(buf, k1, k);
             if k < self.order {
                 for v in 0..self.dim {
                     buf[v * k1 + k + 1] = self.coef(self.rhs[v], k, buf) / (k + 1) as f64;
