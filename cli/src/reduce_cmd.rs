@@ -69,11 +69,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(inputs) = &args.inputs {
         builder = builder.inputs(&name_list(inputs));
     }
-    let r = builder.build()?;
+    let (progress, bar) = crate::interrupt::progress("reducing", !args.json);
+    let r = builder.progress(&progress).build()?;
+    drop(bar);
+    progress.check().map_err(|_| CliError::Interrupted)?;
     let q = r.quotient();
     let vars = |v: &[lie_core::Var]| v.iter().map(|x| x.name().to_string()).collect::<Vec<_>>();
     let (fy, fz) = q.factorisation();
-    let fields = q.action().fundamental_fields();
     let out = Output {
         algebra: g.name().to_string(),
         coords: coords.kind_name(),
@@ -86,11 +88,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         quotient_coordinates: vars(q.quotient_vars()),
         action: strings(q.action().formulas()),
         // Component strings, n x k of them, only for the JSON.
-        fundamental_fields: fields
-            .iter()
-            .filter(|_| args.json)
-            .map(|f| f.component_strings())
-            .collect(),
+        fundamental_fields: if args.json {
+            q.action()
+                .fundamental_fields()
+                .iter()
+                .map(|f| f.component_strings())
+                .collect()
+        } else {
+            Vec::new()
+        },
         quotient_system: strings(r.quotient_system()),
         subgroup_coordinates: vars(q.subgroup_vars()),
         subgroup_system: strings(r.subgroup_system()),
@@ -116,7 +122,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         s += &format!("  y{} -> {a}\n", k + 1);
     }
     s += "fundamental fields on G/H:\n";
-    for (a, f) in fields.iter().enumerate() {
+    for (a, f) in q.action().fundamental_field_strings().iter().enumerate() {
         s += &format!("  X^H_{} = {f}\n", a + 1);
     }
     s += "Lie system on G/H (y(0) = 0):\n";

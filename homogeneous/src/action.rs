@@ -10,7 +10,7 @@ use lie_core::{CompiledPolys, Expr, Monomial, Poly, Var};
 use lie_groups::ExactGroup;
 
 use crate::error::{Axiom, HomogeneousError};
-use crate::vector_field::VectorField;
+use crate::vector_field::{VectorField, format_components};
 
 /// A left action in coordinates, evaluable over any dual-number type (so
 /// `f64`, and [`Dual64`] for derivatives).
@@ -404,6 +404,36 @@ impl PolynomialAction {
             });
         }
         fields
+    }
+
+    /// The fundamental fields written as [`VectorField`]'s `Display`
+    /// writes [`PolynomialAction::fundamental_fields`], from their non-zero
+    /// components ([`PolynomialAction::fundamental_fields_sparse`]): it
+    /// costs what they cost, where the fields hold `n k` components.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_homogeneous::Quotient;
+    /// use lie_groups::Coordinates;
+    /// use lie_core::catalogue;
+    ///
+    /// let m = Quotient::new(&catalogue::rigid_body(), &[3], Coordinates::First).unwrap();
+    /// let s = m.action().fundamental_field_strings();
+    /// assert_eq!(s[0], "-d_y1 - y2/2*d_y3");
+    /// assert_eq!(s[3], "0");
+    /// ```
+    pub fn fundamental_field_strings(&self) -> Vec<String> {
+        self.fundamental_fields_sparse()
+            .into_iter()
+            .map(|col| {
+                let exprs: Vec<(Expr, Var)> = col
+                    .into_iter()
+                    .map(|(i, p)| (Expr::from_poly(p), self.state[i]))
+                    .collect();
+                format_components(exprs.iter().map(|(e, v)| (e, v)))
+            })
+            .collect()
     }
 
     /// [`PolynomialAction::fundamental_fields`] by their non-zero

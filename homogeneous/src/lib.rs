@@ -20,10 +20,11 @@
 //! | find the Lie algebra that input fields close on | [`lie_closure`] → [`Closure`] |
 //! | the same with progress reports and a cancel flag | [`lie_closure_with`] ([`lie_core::Progress`], [`HomogeneousError::Interrupted`]) |
 //! | is a drift-free system controllable: the flag, its growth vector, the rank at a point | [`controllability`] → [`Controllability`], [`FlagBracket`] (limit [`MAX_FLAG_BRACKETS`]) |
-//! | write an action by formulas, check its axioms, get its fundamental fields | [`PolynomialAction`] ([`PolynomialAction::fundamental_fields_sparse`] by their non-zero components) |
+//! | write an action by formulas, check its axioms, get its fundamental fields | [`PolynomialAction`] ([`PolynomialAction::fundamental_fields_sparse`] by their non-zero components, [`PolynomialAction::fundamental_field_strings`] written from them) |
 //! | any smooth action, its fields by automatic differentiation | [`Action`], [`fundamental_field_at`], [`check_axioms_at`] |
 //! | recover the action from the fields (flows composed) | [`action_from_fields`], [`flow`], [`group_coordinate_names`] |
 //! | the quotient `G/H`, its section and induced action | [`Quotient`] |
+//! | the same with progress reports and a cancel flag | [`Quotient::with_progress`] |
 //! | handle errors | [`HomogeneousError`], [`Axiom`] |
 //!
 //! # Examples

@@ -3,8 +3,8 @@
 use std::collections::HashMap;
 
 use lie_core::poly_map::{invert_near_identity, substitute_all};
-use lie_core::{LieAlgebra, Poly, Subspace, Var};
-use lie_groups::{Coordinates, ExactGroup};
+use lie_core::{LieAlgebra, Poly, Progress, Subspace, Var};
+use lie_groups::{Coordinates, ExactGroup, GroupError};
 
 use crate::action::PolynomialAction;
 use crate::error::HomogeneousError;
@@ -30,6 +30,7 @@ use crate::error::HomogeneousError;
 /// # Methods
 ///
 /// - [`new`](Self::new): `G/H` for `h` spanned by the basis elements `subgroup` (indices), in the given coordinates on `G`
+/// - [`with_progress`](Self::with_progress): [`Quotient::new`] with progress reports and a cancel flag
 /// - [`subgroup`](Self::subgroup): The basis indices of `h`
 /// - [`complement`](Self::complement): The basis indices of the complement, on which the section lives
 /// - [`quotient_vars`](Self::quotient_vars): The coordinates `y1..yk` of `G/H`
@@ -81,6 +82,42 @@ impl Quotient {
         subgroup: &[usize],
         coords: Coordinates,
     ) -> Result<Quotient, HomogeneousError> {
+        Quotient::with_progress(g, subgroup, coords, &Progress::new())
+    }
+
+    /// [`Quotient::new`], telling `progress` how far the group's laws are
+    /// ([`ExactGroup::with_progress`]) and stopping with
+    /// [`HomogeneousError::Interrupted`] once its cancel flag is set (it
+    /// is checked again after the factorisation and after the action).
+    /// The result is that of [`Quotient::new`].
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Quotient::new`], and [`HomogeneousError::Interrupted`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::{catalogue, Progress};
+    /// use lie_groups::Coordinates;
+    /// use lie_homogeneous::{HomogeneousError, Quotient};
+    ///
+    /// let g4 = catalogue::rigid_body();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// let e = Quotient::with_progress(&g4, &[3], Coordinates::First, &stop).unwrap_err();
+    /// assert!(matches!(e, HomogeneousError::Interrupted(_)), "{e}");
+    /// let m = Quotient::with_progress(&g4, &[3], Coordinates::First, &Progress::new()).unwrap();
+    /// assert_eq!(m.complement(), &[0, 1, 2]);
+    /// ```
+    pub fn with_progress(
+        g: &LieAlgebra,
+        subgroup: &[usize],
+        coords: Coordinates,
+        progress: &Progress,
+    ) -> Result<Quotient, HomogeneousError> {
+        progress.check()?;
         let n = g.dim();
         let mut sub: Vec<usize> = subgroup.to_vec();
         sub.sort_unstable();
@@ -98,7 +135,10 @@ impl Quotient {
             in_h[i] = true;
         }
         let complement: Vec<usize> = (0..n).filter(|&i| !in_h[i]).collect();
-        let group = ExactGroup::new(g, coords)?;
+        let group = ExactGroup::with_progress(g, coords, progress).map_err(|e| match e {
+            GroupError::Interrupted(i) => HomogeneousError::Interrupted(i),
+            other => other.into(),
+        })?;
         let y = Var::indexed("y", complement.len());
         let z = Var::indexed("z", sub.len());
         let (x, yslots) = (group.x_vars().to_vec(), group.y_vars().to_vec());
@@ -128,6 +168,7 @@ impl Quotient {
             invert_near_identity(&fw, &x, group.step()).ok_or(HomogeneousError::Factorisation)?;
         let factor_y: Vec<Poly> = complement.iter().map(|&i| inv[i].clone()).collect();
         let factor_z: Vec<Poly> = sub.iter().map(|&i| inv[i].clone()).collect();
+        progress.check()?;
         // The action: y(x * g1(y)).
         let mut map: HashMap<Var, Poly> = HashMap::new();
         for i in 0..n {
@@ -140,6 +181,7 @@ impl Quotient {
             .collect();
         let formulas = substitute_all(&factor_y, &x, &xg1);
         let action = PolynomialAction::new(group, &y, &x, formulas)?;
+        progress.check()?;
         Ok(Quotient {
             subgroup: sub,
             complement,

@@ -385,8 +385,16 @@ pub(crate) fn eval_expr<D: DualNum<Primitive = f64>>(e: &Expr, state: &[Var], x:
 /// Writes `sum_i c_i d_(v_i)` in the field notation of [`VectorField`]'s
 /// `Display` (components may involve other variables, e.g. parameters).
 pub(crate) fn format_field(components: &[Expr], state: &[Var]) -> String {
+    format_components(components.iter().zip(state))
+}
+
+/// [`format_field`] of the components listed with their variables (the
+/// zero ones may be left out).
+pub(crate) fn format_components<'a>(
+    components: impl Iterator<Item = (&'a Expr, &'a Var)>,
+) -> String {
     let mut out = String::new();
-    for (c, v) in components.iter().zip(state) {
+    for (c, v) in components {
         if c.is_zero() {
             continue;
         }

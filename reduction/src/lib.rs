@@ -30,6 +30,7 @@
 //! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`UPoly`] (univariate polynomials in `f64`) |
 //! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
 //! | reduce by a subgroup `H` (Theorem 1) | [`Reduction::builder`] → [`ReductionBuilder`], [`Reduction`] |
+//! | show the reduction's progress, stop it | [`ReductionBuilder::progress`] ([`ReductionError::Interrupted`]) |
 //! | the reduced generator on `H` numerically | [`reduced_generator`] |
 //! | integrate `g' = A(t) g` on a matrix group (RKMK, Magnus, Crouch–Grossman) | [`integrate_group`], [`integrate_group_path`], [`integrate_lie_system`], [`GroupIntegrator`], [`IntegratorError`] |
 //! | handle errors | [`ReductionError`] |

@@ -5,9 +5,9 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 
 use lie_core::poly_map::substitute_all;
-use lie_core::{LieAlgebra, Poly, Var};
-use lie_groups::{Coordinates, MatrixRepresentation};
-use lie_homogeneous::Quotient;
+use lie_core::{LieAlgebra, Poly, Progress, Var};
+use lie_groups::{Coordinates, GroupError, MatrixRepresentation};
+use lie_homogeneous::{HomogeneousError, Quotient};
 
 use crate::builder::BasisList;
 use crate::error::ReductionError;
@@ -41,7 +41,7 @@ use crate::wei_norman::{check_inputs, solve_unipotent};
 ///
 /// # Methods
 ///
-/// - [`builder`](Self::builder): The builder of the reduction of the Lie system of the nilpotent algebra `g` by a subgroup: [`ReductionBuilder::subgroup`], [`ReductionBuilder::coordinates`], [`ReductionBuilder::inputs`], by basis name or index
+/// - [`builder`](Self::builder): The builder of the reduction of the Lie system of the nilpotent algebra `g` by a subgroup: [`ReductionBuilder::subgroup`], [`ReductionBuilder::coordinates`], [`ReductionBuilder::inputs`], by basis name or index, [`ReductionBuilder::progress`]
 /// - [`quotient`](Self::quotient): The homogeneous space `G/H` (section, factorisation, action)
 /// - [`inputs`](Self::inputs): The inputs
 /// - [`b_vars`](Self::b_vars): The controls `b1..bn`
@@ -87,6 +87,7 @@ pub struct ReductionBuilder<'a> {
     subgroup: Result<Vec<usize>, ReductionError>,
     coords: Coordinates,
     inputs: Option<Result<Vec<usize>, ReductionError>>,
+    progress: Progress,
 }
 
 impl ReductionBuilder<'_> {
@@ -109,6 +110,34 @@ impl ReductionBuilder<'_> {
         self
     }
 
+    /// Reports the derivation's progress to `progress` and stops it with
+    /// [`ReductionError::Interrupted`] once its cancel flag is set, with
+    /// nothing partial returned. It is told, in turn, the group's laws
+    /// ([`lie_groups::ExactGroup::with_progress`]), the columns of `Ad`,
+    /// `R` and `L` ([`lie_groups::ExactGroup::derive_matrices`]), and the
+    /// steps of the reduction (an input's field, a section coordinate, a
+    /// column of `Ad`, a row of `R_H`). The result does not depend on it.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use std::sync::atomic::AtomicBool;
+    /// use lie_core::{catalogue, Progress};
+    /// use lie_reduction::{Reduction, ReductionError};
+    ///
+    /// let g = catalogue::rigid_body();
+    /// let stop = Progress::new().with_cancel(Arc::new(AtomicBool::new(true)));
+    /// let e = Reduction::builder(&g).subgroup(&["a4"]).progress(&stop).build().unwrap_err();
+    /// assert!(matches!(e, ReductionError::Interrupted(_)), "{e}");
+    /// let r = Reduction::builder(&g).subgroup(&["a4"]).progress(&Progress::new()).build();
+    /// assert!(r.is_ok());
+    /// ```
+    pub fn progress(mut self, progress: &Progress) -> Self {
+        self.progress = progress.clone();
+        self
+    }
+
     /// Derives the reduction.
     ///
     /// # Errors
@@ -117,12 +146,13 @@ impl ReductionBuilder<'_> {
     /// errors of [`Quotient::new`] (not a subalgebra, empty or full, not
     /// nilpotent), [`ReductionError::NotInSubalgebra`] if the reduced
     /// right-hand side leaves `h`, [`ReductionError::NotPolynomial`] if `z'`
-    /// is not polynomial.
+    /// is not polynomial, [`ReductionError::Interrupted`] when the
+    /// [`ReductionBuilder::progress`] handle is cancelled.
     pub fn build(self) -> Result<Reduction, ReductionError> {
         let g = self.algebra;
         let subgroup = self.subgroup?;
         let inputs = self.inputs.unwrap_or_else(|| Ok((0..g.dim()).collect()))?;
-        Reduction::derive(g, &subgroup, self.coords, inputs)
+        Reduction::derive(g, &subgroup, self.coords, inputs, &self.progress)
     }
 }
 
@@ -130,13 +160,15 @@ impl Reduction {
     /// The builder of the reduction of the Lie system of the nilpotent
     /// algebra `g` by a subgroup: [`ReductionBuilder::subgroup`],
     /// [`ReductionBuilder::coordinates`], [`ReductionBuilder::inputs`], by
-    /// basis name or index.
+    /// basis name or index ([`ReductionBuilder::progress`] to report
+    /// progress and stop).
     pub fn builder(g: &LieAlgebra) -> ReductionBuilder<'_> {
         ReductionBuilder {
             algebra: g,
             subgroup: Ok(Vec::new()),
             coords: Coordinates::First,
             inputs: None,
+            progress: Progress::new(),
         }
     }
 
@@ -148,11 +180,29 @@ impl Reduction {
         subgroup: &[usize],
         coords: Coordinates,
         inputs: Vec<usize>,
+        progress: &Progress,
     ) -> Result<Reduction, ReductionError> {
         let n = g.dim();
         check_inputs(g, &inputs)?;
-        let quotient = Quotient::new(g, subgroup, coords)?;
+        let quotient =
+            Quotient::with_progress(g, subgroup, coords, progress).map_err(|e| match e {
+                HomogeneousError::Interrupted(i) => ReductionError::Interrupted(i),
+                other => other.into(),
+            })?;
         let group = quotient.action().group();
+        group.derive_matrices(progress).map_err(|e| match e {
+            GroupError::Interrupted(i) => ReductionError::Interrupted(i),
+            other => other.into(),
+        })?;
+        // One tick per input's field, section coordinate, column of Ad and
+        // row of R_H.
+        let quotient_dim = quotient.complement().len();
+        let total = (inputs.len() + quotient_dim + n + quotient.subgroup().len()) as u64;
+        let mut done = 0u64;
+        let mut tick = || {
+            done += 1;
+            progress.tick(done, total)
+        };
         let b = Var::indexed("b", n);
         let x = group.x_vars();
         // Every step below runs over the non-zero entries of the laws'
@@ -164,6 +214,7 @@ impl Reduction {
         let fields = quotient.action().fundamental_fields_sparse();
         let mut quotient_system = vec![Poly::zero(); quotient.complement().len()];
         for &a in &inputs {
+            tick()?;
             for (i, c) in &fields[a] {
                 quotient_system[*i] = &quotient_system[*i] + &(&Poly::var(b[a]) * c);
             }
@@ -178,6 +229,7 @@ impl Reduction {
             w[i] = Poly::var(b[i]);
         }
         for (k, &j) in quotient.complement().iter().enumerate() {
+            tick()?;
             let yd = &quotient_system[k];
             if yd.is_zero() {
                 continue;
@@ -191,6 +243,7 @@ impl Reduction {
         let adjoint = group.adjoint_columns();
         let mut v = vec![Poly::zero(); n];
         for (j, wj) in w.iter().enumerate() {
+            tick()?;
             if wj.is_zero() {
                 continue;
             }
@@ -218,6 +271,7 @@ impl Reduction {
         }
         let mut r_at_h: Vec<Vec<(usize, Poly)>> = vec![Vec::new(); sub.len()];
         for (q, &j) in sub.iter().enumerate() {
+            tick()?;
             for (i, r) in &right[j] {
                 if in_h[*i] {
                     let e = r.substitute(&hz);
