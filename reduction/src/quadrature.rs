@@ -318,20 +318,20 @@ impl Factored {
     }
 }
 
-/// A bound on the terms of `eq` with `subs` substituted: the product of
-/// the sizes of the factors of each monomial, summed (saturating).
+/// A bound on the terms of `eq` with polynomials of `sizes[v]` terms
+/// substituted for its variables `v` (1 for the others): the product of
+/// the sizes of the factors of each monomial, summed, plus one for the
+/// start value (saturating).
 fn step_estimate<'a>(
     terms: impl Iterator<Item = (&'a lie_core::Monomial, &'a lie_core::Rational)>,
-    subs: &HashMap<Var, Poly>,
+    sizes: &HashMap<Var, u64>,
 ) -> u64 {
     let mut sum: u64 = 1;
     for (m, _) in terms {
         let mut prod: u64 = 1;
         for &(v, e) in m.pairs() {
-            let size = subs.get(&v).map_or(1, |p| p.n_terms().max(1)) as u64;
-            for _ in 0..e {
-                prod = prod.saturating_mul(size);
-            }
+            let size = sizes.get(&v).copied().unwrap_or(1);
+            prod = prod.saturating_mul(size.saturating_pow(e));
         }
         sum = sum.saturating_add(prod);
     }
@@ -339,10 +339,61 @@ fn step_estimate<'a>(
 }
 
 impl Propagator {
-    /// The most terms the closed form of a propagator may have (estimated
-    /// step by step before each is built): 3 million, about a gigabyte of
-    /// exact polynomials and their compiled forms.
+    /// The most terms the closed form of a propagator may have (bounded by
+    /// [`Propagator::work_estimate`] before any of it is built): 3 million,
+    /// about a gigabyte of exact polynomials and their compiled forms.
     pub const MAX_TERMS: u64 = 3_000_000;
+
+    /// An upper bound on the terms of the closed form of the propagator of
+    /// `wn` for controls of degree `degree`, from the equations alone,
+    /// before any of it is derived (saturating arithmetic).
+    ///
+    /// The coordinates are integrated in the order of
+    /// [`WeiNorman::quadrature_sequence`]: `v_k = w_k + int_0^s v_k'`,
+    /// where `v_k'` is a polynomial in the controls `b_a(s)` (each
+    /// `degree + 1` terms) and the coordinates before it. A monomial `v^e
+    /// b^f` of `v_k'` gives at most `prod |v_i|^e_i (degree + 1)^f` terms
+    /// and the integral no more than its integrand, so the bounds `|v_k|`
+    /// follow one from the other, and the estimate is their sum.
+    /// [`Propagator::new`] refuses an estimate over
+    /// [`Propagator::MAX_TERMS`] at once.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::NotByQuadratures`] if no order of integration
+    /// exists.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_reduction::{Propagator, WeiNorman};
+    /// use lie_core::catalogue;
+    ///
+    /// // Heisenberg: v1' = b1 and v2' = b2 give w + int b, 2 terms each
+    /// // at degree 0; v3' has the terms b3 and v b, so v3 at most 1 + 1 + 2.
+    /// let wn = WeiNorman::builder(&catalogue::heisenberg()).build().unwrap();
+    /// assert_eq!(Propagator::work_estimate(&wn, 0).unwrap(), 2 + 2 + 4);
+    /// let p = Propagator::new(&wn, 3).unwrap();
+    /// let terms: u64 = p.closed_form().iter().map(|v| v.n_terms() as u64).sum();
+    /// assert!(terms <= Propagator::work_estimate(&wn, 3).unwrap());
+    /// assert!(Propagator::work_estimate(&wn, 1000).unwrap() > Propagator::MAX_TERMS);
+    /// ```
+    pub fn work_estimate(wn: &WeiNorman, degree: usize) -> Result<u64, ReductionError> {
+        let seq = integration_order(wn)?;
+        let per_input = u64::try_from(degree).map_or(u64::MAX, |d| d.saturating_add(1));
+        let mut sizes: HashMap<Var, u64> = wn
+            .inputs()
+            .iter()
+            .map(|&k| (wn.b_vars()[k], per_input))
+            .collect();
+        let mut total: u64 = 0;
+        for &k in &seq {
+            let bound = step_estimate(wn.equations()[k].terms(), &sizes);
+            sizes.insert(wn.v_vars()[k], bound);
+            total = total.saturating_add(bound);
+        }
+        Ok(total)
+    }
 
     /// Derives the propagator of `wn` for controls of degree at most
     /// `degree` on each segment.
@@ -350,11 +401,28 @@ impl Propagator {
     /// # Errors
     ///
     /// [`ReductionError::NotByQuadratures`] if no order of integration
-    /// exists; [`ReductionError::WorkLimit`] if the closed form would have
-    /// more than [`Propagator::MAX_TERMS`] terms (estimated before each
-    /// step is built).
+    /// exists; [`ReductionError::WorkLimit`] if the closed form could have
+    /// more than [`Propagator::MAX_TERMS`] terms
+    /// ([`Propagator::work_estimate`], before any of it is derived).
     pub fn new(wn: &WeiNorman, degree: usize) -> Result<Propagator, ReductionError> {
+        Propagator::new_within(wn, degree, Propagator::MAX_TERMS)
+    }
+
+    /// [`Propagator::new`] with the limit `limit` on
+    /// [`Propagator::work_estimate`].
+    fn new_within(wn: &WeiNorman, degree: usize, limit: u64) -> Result<Propagator, ReductionError> {
         let n = wn.v_vars().len();
+        let estimate = Propagator::work_estimate(wn, degree)?;
+        if estimate > limit {
+            return Err(ReductionError::WorkLimit {
+                what: format!(
+                    "the exact propagator for controls of degree {degree} (the Wei-Norman closed form of {n} coordinates)"
+                ),
+                requested: estimate,
+                limit,
+                instead: "use controls of lower degree, more segments of lower degree, or --method direct",
+            });
+        }
         let seq = integration_order(wn)?;
         let w = Var::indexed("__prop_w", n);
         let s = Var::new("__prop_s");
@@ -377,24 +445,7 @@ impl Propagator {
             subs.insert(wn.b_vars()[k], bk);
         }
         let mut solution: Vec<Poly> = vec![Poly::zero(); n];
-        let mut total: u64 = 0;
         for &k in &seq {
-            // Before each step, a bound on its size from the sizes already
-            // built: a monomial `v^e b^f` of the equation becomes at most
-            // `prod |v_i|^e_i (degree + 1)^f` terms.
-            let estimate = step_estimate(wn.equations()[k].terms(), &subs);
-            total = total.saturating_add(estimate);
-            if total > Propagator::MAX_TERMS {
-                return Err(ReductionError::WorkLimit {
-                    what: format!(
-                        "the exact propagator for controls of degree {degree} ({} of the Wei-Norman closed form)",
-                        wn.v_vars()[k].name()
-                    ),
-                    requested: total,
-                    limit: Propagator::MAX_TERMS,
-                    instead: "use controls of lower degree, more segments of lower degree, or --method direct",
-                });
-            }
             let integrand = wn.equations()[k].substitute(&subs);
             let vk = &Poly::var(w[k]) + &integrand.integrate(s);
             subs.insert(wn.v_vars()[k], vk.clone());
@@ -919,6 +970,39 @@ mod tests {
     use super::*;
     use crate::upoly::UPoly;
     use lie_core::catalogue;
+
+    #[test]
+    fn the_propagator_limit_is_checked_before_any_derivation() {
+        // Just at the estimate it runs; one under, the whole estimate is
+        // the error (not the estimate of a step).
+        let wn = WeiNorman::builder(&catalogue::by_name("chained:4").unwrap())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
+        let e = Propagator::work_estimate(&wn, 3).unwrap();
+        assert!(Propagator::new_within(&wn, 3, e).is_ok());
+        let err = Propagator::new_within(&wn, 3, e - 1).unwrap_err();
+        assert!(
+            matches!(err, ReductionError::WorkLimit { requested, limit, .. } if requested == e && limit == e - 1),
+            "{err}"
+        );
+        // Degree 1000 is refused by its bound before any work: the total
+        // the step-by-step estimate once reached only after v1..v3 were
+        // derived (7.5 s in a debug build).
+        let big = Propagator::work_estimate(&wn, 1000).unwrap();
+        assert_eq!(big, 1_006_013_012);
+        let err = Propagator::new(&wn, 1000).unwrap_err();
+        assert!(
+            matches!(err, ReductionError::WorkLimit { requested, .. } if requested == big),
+            "{err}"
+        );
+        assert!(err.to_string().contains("--method direct"), "{err}");
+        // A degree past u64: saturated, still the error.
+        assert_eq!(
+            Propagator::work_estimate(&wn, usize::MAX).unwrap(),
+            u64::MAX
+        );
+    }
 
     #[test]
     fn operation_counts_of_the_module_docs() {

@@ -2,6 +2,7 @@
 //! tree): its properties, the group integrators, the fuzzer, scaling and
 //! interruption.
 
+mod estimates;
 mod fuzz;
 mod group_integrators;
 mod interrupt;
