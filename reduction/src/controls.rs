@@ -310,16 +310,150 @@ pub struct Controls {
 
 fn check_segment_count(n: usize) -> Result<(), ControlsError> {
     if n > Controls::MAX_SEGMENTS {
-        return Err(err(
-            0,
-            0,
-            format!(
-                "{n} segments exceed the limit of {} (Controls::MAX_SEGMENTS); split the controls into several runs, each starting where the last ended",
-                Controls::MAX_SEGMENTS
-            ),
-        ));
+        return Err(segment_limit(&n.to_string()));
     }
     Ok(())
+}
+
+/// The error of `count` segments (a number, or "more than N") past
+/// [`Controls::MAX_SEGMENTS`].
+fn segment_limit(count: &str) -> ControlsError {
+    err(
+        0,
+        0,
+        format!(
+            "{count} segments exceed the limit of {} (Controls::MAX_SEGMENTS); split the controls into several runs, each starting where the last ended",
+            Controls::MAX_SEGMENTS
+        ),
+    )
+}
+
+/// One segment of a document, `{"duration": d, "u": [...]}` (1-based
+/// `seg`).
+fn parse_segment(s: &Value, seg: usize) -> Result<ControlSegment, ControlsError> {
+    let d = s
+        .get("duration")
+        .ok_or_else(|| err(seg, 0, "missing \"duration\""))?;
+    let duration = num(d, seg, 0, "the duration")?;
+    let u = s
+        .get("u")
+        .and_then(Value::as_array)
+        .ok_or_else(|| err(seg, 0, "missing \"u\": [...]"))?;
+    let u = u
+        .iter()
+        .enumerate()
+        .map(|(k, x)| parse_input(x, seg, k + 1))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(ControlSegment { duration, u })
+}
+
+/// The `"inputs"` entry of a document.
+fn parse_kind(v: Option<&Value>) -> Result<Option<InputKind>, ControlsError> {
+    match v {
+        None => Ok(None),
+        Some(Value::String(s)) if s == "chained" => Ok(Some(InputKind::Chained)),
+        Some(Value::String(s)) if s == "physical" => Ok(Some(InputKind::Physical)),
+        Some(other) => Err(err(
+            0,
+            0,
+            format!("\"inputs\" must be \"chained\" or \"physical\", found {other}"),
+        )),
+    }
+}
+
+/// A controls document read as it is parsed: each segment is parsed on
+/// its own and converted at once, so that memory is that of the
+/// segments, and reading stops at segment [`Controls::MAX_SEGMENTS`] + 1
+/// (the error is left in `stop`). The first error of a segment is kept,
+/// and the rest is only counted and checked to be JSON.
+struct Streamed<'a> {
+    stop: &'a std::cell::Cell<Option<ControlsError>>,
+}
+
+/// What [`Streamed`] read: the kind, and the segments (`None` if there
+/// was no `"segments": [...]`).
+type Read = (
+    Result<Option<InputKind>, ControlsError>,
+    Option<Result<Vec<ControlSegment>, ControlsError>>,
+);
+
+impl<'de> serde::de::DeserializeSeed<'de> for Streamed<'_> {
+    type Value = Read;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Read, D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Streamed<'_> {
+    type Value = Read;
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("{\"segments\": [...]}")
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Read, A::Error> {
+        let (mut kind, mut segments) = (Ok(None), None);
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "inputs" => kind = parse_kind(Some(&map.next_value::<Value>()?)),
+                "segments" => {
+                    segments = Some(map.next_value_seed(Segments { stop: self.stop })?);
+                }
+                _ => {
+                    map.next_value::<serde::de::IgnoredAny>()?;
+                }
+            }
+        }
+        Ok((kind, segments))
+    }
+}
+
+/// The `"segments"` array of [`Streamed`].
+struct Segments<'a> {
+    stop: &'a std::cell::Cell<Option<ControlsError>>,
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Segments<'_> {
+    type Value = Result<Vec<ControlSegment>, ControlsError>;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Segments<'_> {
+    type Value = Result<Vec<ControlSegment>, ControlsError>;
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("an array of segments")
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let mut out = Vec::new();
+        let mut first_error = None;
+        let mut count = 0usize;
+        loop {
+            let more = if first_error.is_none() {
+                seq.next_element::<Value>()?
+                    .map(|v| match parse_segment(&v, count + 1) {
+                        Ok(s) => out.push(s),
+                        Err(e) => first_error = Some(e),
+                    })
+            } else {
+                seq.next_element::<serde::de::IgnoredAny>()?.map(|_| ())
+            };
+            if more.is_none() {
+                break;
+            }
+            count += 1;
+            if count > Controls::MAX_SEGMENTS {
+                self.stop.set(Some(segment_limit(&format!(
+                    "more than {}",
+                    Controls::MAX_SEGMENTS
+                ))));
+                return Err(serde::de::Error::custom("too many segments"));
+            }
+        }
+        Ok(match first_error {
+            Some(e) => Err(e),
+            None => Ok(out),
+        })
+    }
 }
 
 fn num(v: &Value, segment: usize, input: usize, what: &str) -> Result<f64, ControlsError> {
@@ -520,9 +654,30 @@ impl Controls {
                 ),
             ));
         }
-        let v: Value =
-            serde_json::from_str(text).map_err(|e| err(0, 0, format!("not valid JSON: {e}")))?;
-        Controls::from_value(&v)
+        // Read as it is parsed (memory bounded by the segments, reading
+        // stopped past the segment limit), with the errors of
+        // `from_value`: a document that is not JSON first, then one that
+        // is not an object with "segments": [...], the "inputs", and the
+        // first bad segment.
+        let stop = std::cell::Cell::new(None);
+        let mut de = serde_json::Deserializer::from_str(text);
+        let read = serde::de::DeserializeSeed::deserialize(Streamed { stop: &stop }, &mut de)
+            .and_then(|r| de.end().map(|()| r));
+        let (kind, segments) = match read {
+            Ok(r) => r,
+            Err(e) => {
+                return Err(match stop.take() {
+                    Some(limit) => limit,
+                    None if e.classify() == serde_json::error::Category::Data => {
+                        err(0, 0, "expected {\"segments\": [...]}")
+                    }
+                    None => err(0, 0, format!("not valid JSON: {e}")),
+                });
+            }
+        };
+        let kind = kind?;
+        let segments = segments.ok_or_else(|| err(0, 0, "expected {\"segments\": [...]}"))??;
+        Controls::new(segments, kind)
     }
 
     /// Validates an already parsed document.
@@ -531,18 +686,7 @@ impl Controls {
     ///
     /// As [`Controls::from_json`].
     pub fn from_value(v: &Value) -> Result<Controls, ControlsError> {
-        let kind = match v.get("inputs") {
-            None => None,
-            Some(Value::String(s)) if s == "chained" => Some(InputKind::Chained),
-            Some(Value::String(s)) if s == "physical" => Some(InputKind::Physical),
-            Some(other) => {
-                return Err(err(
-                    0,
-                    0,
-                    format!("\"inputs\" must be \"chained\" or \"physical\", found {other}"),
-                ));
-            }
-        };
+        let kind = parse_kind(v.get("inputs"))?;
         let segs = v
             .get("segments")
             .and_then(Value::as_array)
@@ -551,24 +695,11 @@ impl Controls {
             return Err(err(0, 0, "there are no segments"));
         }
         check_segment_count(segs.len())?;
-        let mut segments = Vec::with_capacity(segs.len());
-        for (j, s) in segs.iter().enumerate() {
-            let seg = j + 1;
-            let d = s
-                .get("duration")
-                .ok_or_else(|| err(seg, 0, "missing \"duration\""))?;
-            let duration = num(d, seg, 0, "the duration")?;
-            let u = s
-                .get("u")
-                .and_then(Value::as_array)
-                .ok_or_else(|| err(seg, 0, "missing \"u\": [...]"))?;
-            let u = u
-                .iter()
-                .enumerate()
-                .map(|(k, x)| parse_input(x, seg, k + 1))
-                .collect::<Result<Vec<_>, _>>()?;
-            segments.push(ControlSegment { duration, u });
-        }
+        let segments = segs
+            .iter()
+            .enumerate()
+            .map(|(j, s)| parse_segment(s, j + 1))
+            .collect::<Result<Vec<_>, _>>()?;
         Controls::new(segments, kind)
     }
 
@@ -723,7 +854,70 @@ mod tests {
         for (text, msg) in cases {
             let e = Controls::from_json(text).unwrap_err().to_string();
             assert!(e.contains(msg), "{text}: {e}");
+            // Read as it is parsed or parsed whole, the same error.
+            if let Ok(v) = serde_json::from_str::<Value>(text) {
+                assert_eq!(
+                    Controls::from_value(&v).unwrap_err().to_string(),
+                    e,
+                    "{text}"
+                );
+            }
         }
+        // The precedence of the errors: not JSON anywhere first, then the
+        // structure, the "inputs", the first bad segment.
+        let structure = [
+            (r#"[1, 2]"#, "expected {\"segments\": [...]}"),
+            (r#"{"segments": 3}"#, "expected {\"segments\": [...]}"),
+            (r#"{"u": []}"#, "expected {\"segments\": [...]}"),
+            (r#"{"segments": [{"u": [1]}], "x": [}"#, "not valid JSON"),
+            (
+                r#"{"segments": [{"duration": 1, "u": [1]}]} x"#,
+                "not valid JSON",
+            ),
+            (
+                r#"{"segments": [{"u": [1]}, {"duration": 1}], "inputs": 1}"#,
+                "\"inputs\" must be",
+            ),
+            (
+                r#"{"segments": [{"duration": 1, "u": [1]}, {"duration": 1}, {"u": [1]}]}"#,
+                "segment 2: missing \"u\"",
+            ),
+        ];
+        for (text, msg) in structure {
+            let e = Controls::from_json(text).unwrap_err().to_string();
+            assert!(e.contains(msg), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_segment_count_is_checked_while_reading() {
+        // MAX_SEGMENTS + 1 segments: the limit error, read no further (the
+        // text after them is not even JSON), and before a bad segment.
+        let seg = r#"{"duration":1,"u":[1]}"#;
+        let many = vec![seg; Controls::MAX_SEGMENTS + 1].join(",");
+        let limit = format!(
+            "more than {} segments exceed the limit",
+            Controls::MAX_SEGMENTS
+        );
+        for text in [
+            format!(r#"{{"segments":[{many}]}}"#),
+            format!(r#"{{"segments":[{many}, {seg}, garbage"#),
+            format!(r#"{{"segments":[{{"u": "bad"}},{many}]}}"#),
+        ] {
+            let e = Controls::from_json(&text).unwrap_err();
+            assert_eq!((e.segment, e.input), (0, 0));
+            assert!(e.to_string().contains(&limit), "{e}");
+            assert!(e.to_string().contains("MAX_SEGMENTS"), "{e}");
+        }
+        // Just at the limit, the controls are read.
+        let at = format!(
+            r#"{{"segments":[{}]}}"#,
+            vec![seg; Controls::MAX_SEGMENTS].join(",")
+        );
+        assert_eq!(
+            Controls::from_json(&at).unwrap().segments().len(),
+            Controls::MAX_SEGMENTS
+        );
     }
 
     #[test]
