@@ -391,6 +391,33 @@ fn large_simulations_huge_controls_and_many_segments_are_clean_errors() {
             ],
             "limit of 50000000",
         );
+        // The direct method needs only the fields: it runs (it once
+        // stopped on the exact group law's limit), and the exact method's
+        // error says to use it.
+        fails_with(
+            &[
+                "simulate",
+                &format!("chained:{n}"),
+                "--x0",
+                &x0,
+                "--controls",
+                &c,
+            ],
+            "use --method direct",
+        );
+        let (code, out, err) = lie(&[
+            "simulate",
+            &format!("chained:{n}"),
+            "--method",
+            "direct",
+            "--x0",
+            &x0,
+            "--controls",
+            &c,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("\"final\": ["), "{out}");
     }
     // Controls of size 1e300: the overflow is named with its time.
     let c = file(

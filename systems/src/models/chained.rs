@@ -27,8 +27,12 @@ use crate::system::{ControlSystem, Exact, RhsError};
 /// use lie_systems::{Chained, ControlSystem};
 ///
 /// let c = Chained::new(5).unwrap();
-/// assert_eq!(c.lie_system().algebra().step(), Some(4));
+/// assert_eq!(c.lie_system().unwrap().algebra().step(), Some(4));
 /// assert!(Chained::new(2).is_err());
+/// // Past the exact group law's limit it is still a system (the direct
+/// // method needs only its fields), without a Lie system.
+/// let big = Chained::new(20).unwrap();
+/// assert!(big.lie_system().unwrap_err().to_string().contains("limit"));
 /// assert!(Chained::spec_text(4).contains("[\"1\", \"0\", \"x2\", \"x3\"]"));
 /// ```
 #[derive(Clone, Debug)]
@@ -48,9 +52,10 @@ impl Chained {
     ///
     /// # Errors
     ///
-    /// [`ParameterError::ChainedDimension`] for other `n`; the errors of
-    /// the Lie system's derivation beyond its limits (the exact group laws
-    /// of `chained:24`, of step 23).
+    /// [`ParameterError::ChainedDimension`] for other `n`. (Past the
+    /// exact group law's limits, from `chained:16`, the system has no Lie
+    /// system: [`Chained::lie_system`] says why, the exact method is
+    /// refused with that reason, and the direct one runs.)
     pub fn new(n: usize) -> Result<Chained, SystemError> {
         if !Chained::DIMENSIONS.contains(&n) {
             return Err(ParameterError::ChainedDimension(n).into());
@@ -66,11 +71,6 @@ impl Chained {
             &Spec::parse(&Chained::spec_text(n), &format!("chained:{n}"))?,
             &[],
         )?);
-        // A derivation limit (the group laws of a high step) is an error
-        // of the chained form, which is a Lie system by definition.
-        if let Some(e) = spec.lie_system_error() {
-            return Err(e.clone());
-        }
         built.push((n, spec.clone()));
         Ok(Chained { n, spec })
     }
@@ -103,11 +103,21 @@ impl Chained {
     }
 
     /// The Lie system.
-    pub fn lie_system(&self) -> &LieSystem {
-        self.spec
-            .exact()
-            .lie_system()
-            .expect("the chained fields close on a nilpotent algebra")
+    ///
+    /// # Errors
+    ///
+    /// The error of its derivation past the exact group law's limits (the
+    /// chained fields always close on a nilpotent algebra).
+    pub fn lie_system(&self) -> Result<&LieSystem, SystemError> {
+        match self.spec.exact().lie_system() {
+            Some(ls) => Ok(ls),
+            None => Err(self.spec.lie_system_error().cloned().unwrap_or_else(|| {
+                SystemError::from(crate::error::NoExact::System {
+                    system: self.spec.name().into(),
+                    reason: self.spec.no_exact_reason().unwrap_or_default().into(),
+                })
+            })),
+        }
     }
 }
 

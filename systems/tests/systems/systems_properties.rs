@@ -405,7 +405,7 @@ proptest! {
             (&*RIGID_BODY, RIGID_BODY.lie_system()),
         ];
         for n in 3..=6 {
-            systems.push((chained(n), chained(n).lie_system()));
+            systems.push((chained(n), chained(n).lie_system().unwrap()));
         }
         for (system, lie) in systems {
             let n = system.state_names().len();

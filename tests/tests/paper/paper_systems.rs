@@ -294,7 +294,7 @@ proptest! {
 /// (comm_lie_alg_kin_car_feed).
 #[test]
 fn chained_form_closure_as_printed() {
-    let ls = CHAINED4.lie_system();
+    let ls = CHAINED4.lie_system().unwrap();
     let fields = &ls.closure().fields;
     assert_eq!(fields.len(), 4);
     let want: Vec<Vec<Poly>> = paper::CHAINED_FIELDS
