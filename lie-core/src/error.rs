@@ -251,6 +251,17 @@ pub enum Error {
         /// The non-zero Jacobiator, in basis names.
         value: String,
     },
+    /// A sparse vector (the non-zero `(i, x_i)`) that is not one of the
+    /// algebra: an index out of range, or indices not strictly increasing.
+    #[error("{what} is not a sparse vector of the algebra of dimension {dim}: {detail}")]
+    SparseVector {
+        /// Which argument (e.g. `x of bracket_sparse`).
+        what: &'static str,
+        /// The algebra's dimension.
+        dim: usize,
+        /// What is wrong, with the position.
+        detail: String,
+    },
     /// A vector (or matrix) of the wrong length.
     #[error("expected {what} of length {expected}, got {got}")]
     Dimension {

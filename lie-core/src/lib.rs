@@ -28,7 +28,7 @@
 //! | evaluate polynomial maps in `f64` in hot loops | [`CompiledPolys`] |
 //! | evaluate elementary-function expressions in `f64` in hot loops | [`CompiledExprs`] |
 //! | define a Lie algebra by brackets or structure constants | [`LieAlgebra::builder`] ([`Builder`]), [`LieAlgebra::from_brackets`], [`LieAlgebra::from_structure_constants`] |
-//! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`]; sparse vectors, at the cost of their non-zero entries: [`LieAlgebra::bracket_sparse`] |
+//! | bracket elements over Q, `f64` or polynomials | [`LieAlgebra::bracket`], [`Coefficient`]; sparse vectors, at the cost of their non-zero entries: [`LieAlgebra::bracket_sparse`] (checked by [`LieAlgebra::check_sparse`]); the sparse table of structure constants: [`LieAlgebra::bracket_table`] |
 //! | find a basis element or several by name | [`LieAlgebra::index_of`], [`LieAlgebra::indices_of`] |
 //! | `ad`, the Killing form, a change of basis | [`LieAlgebra::ad`], [`LieAlgebra::killing_form`] ([`LieAlgebra::killing_form_entries`] sparse), [`LieAlgebra::change_basis`] |
 //! | the series, centre, nilpotent / solvable, step | [`LieAlgebra::lower_central_series`], [`LieAlgebra::center`], [`LieAlgebra::is_nilpotent`], [`LieAlgebra::is_solvable`], [`LieAlgebra::step`] |

@@ -208,6 +208,10 @@ impl BchSeries {
 /// Computed on the non-zero entries ([`LieAlgebra::bracket_sparse`]), so
 /// it costs the structure constants it meets, plus `n` to write the
 /// result.
+///
+/// # Panics
+///
+/// If `x` or `v` is longer than [`LieAlgebra::dim`].
 pub fn ad_series<T: Coefficient>(
     g: &LieAlgebra,
     x: &[T],
@@ -216,17 +220,25 @@ pub fn ad_series<T: Coefficient>(
     max_k: usize,
 ) -> Vec<T> {
     let mut out = vec![T::zero(); g.dim()];
-    for (i, c) in ad_series_sparse(g, &sparse(x), sparse(v), coeff, max_k) {
+    let series = ad_series_sparse(g, &sparse(x), sparse(v), coeff, max_k)
+        .expect("vectors of length dim, whose sparse forms are sorted and in range");
+    for (i, c) in series {
         out[i] = c;
     }
     out
 }
 
 /// `exp(t ad a_i) v` for a sparse `v` (the non-zero `(j, v_j)`, sorted by
-/// `j`), the series cut after `max_k` terms (exact for nilpotent `g` with
-/// `max_k` at least its step): the result is sorted, without zeros. When no
-/// element of the support of `v` brackets with `a_i`, `v` is returned as
-/// it is, at the cost of one search per element.
+/// strictly increasing `j`, each below the dimension: checked, linear in
+/// its length), the series cut after `max_k` terms (exact for nilpotent
+/// `g` with `max_k` at least its step): the result is sorted, without
+/// zeros. When no element of the support of `v` brackets with `a_i`, `v`
+/// is returned as it is, at the cost of one search per element.
+///
+/// # Errors
+///
+/// [`lie_core::Error::SparseVector`] for a `v` that is not sorted or has an
+/// index out of range, or an `i` out of range.
 ///
 /// # Examples
 ///
@@ -237,8 +249,10 @@ pub fn ad_series<T: Coefficient>(
 /// let h = catalogue::heisenberg();
 /// let q = |n: i64| Rational::from(n);
 /// // exp(2 ad a1) a2 = a2 + 2 a3; a3 is central.
-/// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(1, q(1))], 2), vec![(1, q(1)), (2, q(2))]);
-/// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(2, q(5))], 2), vec![(2, q(5))]);
+/// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(1, q(1))], 2).unwrap(), vec![(1, q(1)), (2, q(2))]);
+/// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(2, q(5))], 2).unwrap(), vec![(2, q(5))]);
+/// assert!(exp_ad_sparse(&h, 0, &q(2), vec![(2, q(5)), (1, q(1))], 2).is_err());
+/// assert!(exp_ad_sparse(&h, 3, &q(2), vec![(2, q(5))], 2).is_err());
 /// ```
 pub fn exp_ad_sparse<T: Coefficient>(
     g: &LieAlgebra,
@@ -246,9 +260,11 @@ pub fn exp_ad_sparse<T: Coefficient>(
     t: &T,
     v: Vec<(usize, T)>,
     max_k: usize,
-) -> Vec<(usize, T)> {
+) -> Result<Vec<(usize, T)>, lie_core::Error> {
+    g.check_sparse("v of exp_ad_sparse", &v, true)?;
+    g.check_sparse("the index i of exp_ad_sparse", &[(i, ())], true)?;
     if v.iter().all(|(j, _)| g.bracket_entries(i, *j).is_empty()) {
-        return v;
+        return Ok(v);
     }
     ad_series_sparse(g, &[(i, t.clone())], v, inv_factorial, max_k)
 }
@@ -262,15 +278,16 @@ pub(crate) fn sparse<T: Coefficient>(x: &[T]) -> Vec<(usize, T)> {
         .collect()
 }
 
-/// [`ad_series`] on sparse vectors (the non-zero `(i, x_i)`, sorted by
-/// `i`): the result is sorted, without zeros.
+/// [`ad_series`] on sparse vectors (the non-zero `(i, x_i)`, `x` sorted by
+/// `i`, as [`LieAlgebra::bracket_sparse`] checks): the result is sorted,
+/// without zeros.
 pub(crate) fn ad_series_sparse<T: Coefficient>(
     g: &LieAlgebra,
     x: &[(usize, T)],
     v: Vec<(usize, T)>,
     coeff: impl Fn(usize) -> Rational,
     max_k: usize,
-) -> Vec<(usize, T)> {
+) -> Result<Vec<(usize, T)>, lie_core::Error> {
     let mut out: BTreeMap<usize, T> = BTreeMap::new();
     let mut term = v;
     for k in 0..=max_k {
@@ -285,10 +302,10 @@ pub(crate) fn ad_series_sparse<T: Coefficient>(
             }
         }
         if k < max_k {
-            term = g.bracket_sparse(x, &term);
+            term = g.bracket_sparse(x, &term)?;
         }
     }
-    out.into_iter().filter(|(_, c)| !c.is_zero()).collect()
+    Ok(out.into_iter().filter(|(_, c)| !c.is_zero()).collect())
 }
 
 /// `1 / k!` (the coefficients of `exp(ad x)`).

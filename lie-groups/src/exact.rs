@@ -182,11 +182,7 @@ impl ExactGroup {
     pub fn work_estimate(g: &LieAlgebra, coords: &Coordinates) -> u64 {
         let n = g.dim() as f64;
         let s = g.step().unwrap_or(g.dim()).max(1);
-        let brackets = g.nonzero_brackets();
-        let nnz: usize = brackets
-            .iter()
-            .map(|(_, _, c)| 2 * c.iter().filter(|x| !x.is_zero()).count())
-            .sum();
+        let nnz: usize = g.bracket_table().map(|(_, _, e)| 2 * e.len()).sum();
         let lyndon = lyndon_words_up_to(s);
         let bch = lyndon * 2f64.powi(s.min(1000) as i32);
         let evals = match coords {
@@ -194,7 +190,7 @@ impl ExactGroup {
             Coordinates::Second { .. } => n.max(1.0),
         };
         let eval = evals * lyndon * (nnz as f64 + n);
-        let entries = matrix_entries_bound(g.dim(), &brackets, ExactGroup::MAX_WORK / 48);
+        let entries = matrix_entries_bound(g, ExactGroup::MAX_WORK / 48);
         let matrices = 3.0 * 16.0 * (entries as f64 + s as f64 * nnz as f64);
         // `as` saturates (and infinity becomes u64::MAX).
         (bch + eval + matrices) as u64
@@ -392,6 +388,7 @@ impl ExactGroup {
     /// `exp(t ad a_i) v` on sparse vectors.
     fn exp_ad_basis(&self, i: usize, t: &Poly, v: Column) -> Column {
         exp_ad_sparse(&self.algebra, i, t, v, self.step)
+            .expect("the columns are sorted and in range by construction")
     }
 
     /// Column `j` of a matrix law.
@@ -401,6 +398,7 @@ impl ExactGroup {
         match (&self.coords, law) {
             (Coordinates::First, Law::Adjoint) => {
                 ad_series_sparse(g, xs, unit, inv_factorial, self.step)
+                    .expect("x and the unit vector are sorted and in range")
             }
             (Coordinates::First, _) => {
                 let right = law == Law::Right;
@@ -409,6 +407,7 @@ impl ExactGroup {
                     if !right && k % 2 == 1 { -c } else { c }
                 };
                 ad_series_sparse(g, xs, unit, coeff, self.step)
+                    .expect("x and the unit vector are sorted and in range")
             }
             (Coordinates::Second { order }, Law::Adjoint) => {
                 let mut v = unit;
@@ -764,15 +763,14 @@ impl GroupLaw<f64> for ExactGroup {
 /// `a_j` through `a_k -> supp [a_i, a_k]`, so the sum over `j` of those
 /// reach sets bounds the entries. The search stops once `cap` nodes and
 /// edges are visited; the bound is then `n^2`.
-fn matrix_entries_bound(n: usize, brackets: &[(usize, usize, Vec<Rational>)], cap: u64) -> u64 {
+fn matrix_entries_bound(g: &LieAlgebra, cap: u64) -> u64 {
+    let n = g.dim();
     let mut next: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for (i, j, c) in brackets {
-        for (k, ck) in c.iter().enumerate() {
-            if !ck.is_zero() {
-                // ad a_i maps a_j to [a_i, a_j], ad a_j maps a_i to -[a_i, a_j].
-                next[*j].push(k);
-                next[*i].push(k);
-            }
+    for (i, j, entries) in g.bracket_table() {
+        for (k, _, _) in entries {
+            // ad a_i maps a_j to [a_i, a_j], ad a_j maps a_i to -[a_i, a_j].
+            next[j].push(*k);
+            next[i].push(*k);
         }
     }
     for v in &mut next {
@@ -857,10 +855,10 @@ mod tests {
     #[test]
     fn the_matrix_entry_bound_bounds_the_columns() {
         let h = catalogue::heisenberg();
-        assert_eq!(matrix_entries_bound(3, &h.nonzero_brackets(), u64::MAX), 5);
+        assert_eq!(matrix_entries_bound(&h, u64::MAX), 5);
         for name in ["heisenberg", "chained:4", "chained:6", "rigid-body"] {
             let g = catalogue::by_name(name).unwrap();
-            let bound = matrix_entries_bound(g.dim(), &g.nonzero_brackets(), u64::MAX);
+            let bound = matrix_entries_bound(&g, u64::MAX);
             let e = ExactGroup::new(&g, Coordinates::First).unwrap();
             for cols in [
                 e.adjoint_columns(),
@@ -873,7 +871,7 @@ mod tests {
         }
         // A cap reached gives n^2.
         let g = catalogue::by_name("chained:6").unwrap();
-        assert_eq!(matrix_entries_bound(6, &g.nonzero_brackets(), 3), 36);
+        assert_eq!(matrix_entries_bound(&g, 3), 36);
     }
 
     /// An algebra with few brackets whose columns are wide: `[u_i, w] =
@@ -906,7 +904,7 @@ mod tests {
         brackets.push((w, z, sum_b));
         let basis: Vec<&str> = names.iter().map(String::as_str).collect();
         let g = LieAlgebra::from_brackets("wide", &basis, &brackets).unwrap();
-        let entries = matrix_entries_bound(n, &g.nonzero_brackets(), u64::MAX);
+        let entries = matrix_entries_bound(&g, u64::MAX);
         assert!(entries as usize >= m * 2 * p, "{entries}");
         let e = ExactGroup::new(&g, Coordinates::First).unwrap_err();
         assert!(matches!(e, GroupError::WorkLimit { .. }), "{e}");

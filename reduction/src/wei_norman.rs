@@ -179,11 +179,7 @@ impl WeiNorman {
     pub fn work_estimate(g: &LieAlgebra) -> u64 {
         let n = g.dim() as u64;
         let step = g.step().unwrap_or(g.dim()) as u64;
-        let nnz: u64 = g
-            .nonzero_brackets()
-            .iter()
-            .map(|(_, _, c)| 2 * c.iter().filter(|x| !x.is_zero()).count() as u64)
-            .sum();
+        let nnz: u64 = g.bracket_table().map(|(_, _, e)| 2 * e.len() as u64).sum();
         (n * n.saturating_sub(1) / 2)
             .saturating_mul(step)
             .saturating_mul(nnz.max(1))
@@ -228,7 +224,7 @@ impl WeiNorman {
         for (k, &p) in order.iter().enumerate() {
             let mut col = vec![(p, Poly::one())];
             for &q in order[..k].iter().rev() {
-                col = exp_ad_sparse(g, q, &-&Poly::var(v[q]), col, step);
+                col = exp_ad_sparse(g, q, &-&Poly::var(v[q]), col, step)?;
             }
             for (i, c) in col {
                 rows[i].push((p, c));

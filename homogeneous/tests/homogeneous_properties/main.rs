@@ -152,3 +152,4 @@ mod elementary_fields;
 mod fields;
 mod numeric_actions;
 mod regressions;
+mod sparse_fields;

@@ -71,7 +71,7 @@ impl LieAlgebra {
         let b = h.sparse_basis();
         for (i, u) in b.iter().enumerate() {
             for w in &b[i + 1..] {
-                let br = self.bracket_sparse(u, w);
+                let br = self.bracket_sparse(u, w)?;
                 if !h.reduce_sparse(&br).is_empty() {
                     return Err(Error::NotSubalgebra {
                         left: self.format_sparse(u),
@@ -111,7 +111,7 @@ impl LieAlgebra {
         for i in 0..self.dim() {
             let e = [(i, Rational::ONE)];
             for w in h.sparse_basis() {
-                let br = self.bracket_sparse(&e, w);
+                let br = self.bracket_sparse(&e, w)?;
                 if !h.reduce_sparse(&br).is_empty() {
                     return Err(Error::NotIdeal {
                         element: self.basis()[i].clone(),

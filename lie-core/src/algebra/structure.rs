@@ -517,17 +517,38 @@ impl LieAlgebra {
         v
     }
 
-    /// The non-zero brackets `[a_i, a_j]`, `i < j`, with their coefficients.
+    /// The non-zero brackets `[a_i, a_j]`, `i < j`, with their coefficients
+    /// (a dense vector each: see [`LieAlgebra::bracket_table`] for the
+    /// non-zero entries alone).
     pub fn nonzero_brackets(&self) -> Vec<(usize, usize, Vec<Rational>)> {
-        let mut out = Vec::new();
-        for (i, row) in self.rows.iter().enumerate() {
-            for (j, _) in row {
-                if *j > i {
-                    out.push((i, *j, self.bracket_basis(i, *j)));
-                }
-            }
-        }
-        out
+        self.bracket_table()
+            .map(|(i, j, _)| (i, j, self.bracket_basis(i, j)))
+            .collect()
+    }
+
+    /// The sparse table of the structure constants: for each non-zero
+    /// bracket `[a_i, a_j]`, `i < j`, in the order of `i` then `j`, its
+    /// non-zero `(k, c_ij^k, c_ij^k as f64)` sorted by `k` (as
+    /// [`LieAlgebra::bracket_entries`]). It costs the non-zero entries, not
+    /// the dimension.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{catalogue, Rational};
+    ///
+    /// let h = catalogue::heisenberg();
+    /// let t: Vec<_> = h.bracket_table().collect();
+    /// assert_eq!(t.len(), 1);
+    /// assert_eq!((t[0].0, t[0].1), (0, 1));
+    /// assert_eq!(t[0].2, &[(2, Rational::ONE, 1.0)][..]);
+    /// ```
+    pub fn bracket_table(&self) -> impl Iterator<Item = (usize, usize, &[(usize, Rational, f64)])> {
+        self.rows.iter().enumerate().flat_map(|(i, row)| {
+            row.iter()
+                .filter(move |(j, _)| *j > i)
+                .map(move |(j, e)| (i, *j, e.as_slice()))
+        })
     }
 
     /// The bracket `[x, y]` of coefficient vectors over any
@@ -567,31 +588,75 @@ impl LieAlgebra {
         out
     }
 
+    /// Checks that `v` is a sparse vector of the algebra: indices below
+    /// [`LieAlgebra::dim`] and, when `sorted`, strictly increasing.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::SparseVector`] naming `what` and the first bad position.
+    pub fn check_sparse<T>(
+        &self,
+        what: &'static str,
+        v: &[(usize, T)],
+        sorted: bool,
+    ) -> Result<(), Error> {
+        let bad = |detail: String| Error::SparseVector {
+            what,
+            dim: self.dim(),
+            detail,
+        };
+        for (p, (i, _)) in v.iter().enumerate() {
+            if *i >= self.dim() {
+                return Err(bad(format!("index {i} at position {p} is out of range")));
+            }
+            if sorted && p > 0 && v[p - 1].0 >= *i {
+                return Err(bad(format!(
+                    "index {i} at position {p} follows {}: the indices must be strictly increasing",
+                    v[p - 1].0
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// The bracket `[x, y]` of sparse coefficient vectors: each a list of
-    /// the non-zero `(i, x_i)`, `x` sorted by `i` (it is searched); the
-    /// result is sorted by index, without zeros.
+    /// the non-zero `(i, x_i)`. `x` must be sorted by strictly increasing
+    /// `i` (it is searched), `y` may be in any order; every index must be
+    /// below [`LieAlgebra::dim`]. Both are checked
+    /// ([`LieAlgebra::check_sparse`], linear in their lengths). The result
+    /// is sorted by index, without zeros.
     ///
     /// It costs the structure constants `c_ji^k` with `j` in the support of
     /// `y` (each a search in `x`), not the dimension: in an abelian algebra
-    /// any bracket is free. Indices must be below [`LieAlgebra::dim`].
+    /// any bracket is free.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::SparseVector`] for an index out of range or an `x` that is
+    /// not sorted.
     ///
     /// # Examples
     ///
     /// ```
-    /// use lie_core::{catalogue, Rational};
+    /// use lie_core::{catalogue, Error, Rational};
     ///
     /// let h = catalogue::heisenberg();
     /// let q = |n: i64| Rational::from(n);
     /// // [2 a1 + a3, 3 a2] = 6 a3.
-    /// let z = h.bracket_sparse(&[(0, q(2)), (2, q(1))], &[(1, q(3))]);
+    /// let z = h.bracket_sparse(&[(0, q(2)), (2, q(1))], &[(1, q(3))]).unwrap();
     /// assert_eq!(z, vec![(2, q(6))]);
     /// assert_eq!(z, vec![(2, h.bracket(&[q(2), q(0), q(1)], &[q(0), q(3), q(0)])[2].clone())]);
+    /// let e = h.bracket_sparse(&[(2, q(1)), (0, q(2))], &[(1, q(3))]).unwrap_err();
+    /// assert!(matches!(e, Error::SparseVector { .. }), "{e}");
+    /// assert!(h.bracket_sparse(&[(0, q(1))], &[(3, q(1))]).is_err());
     /// ```
     pub fn bracket_sparse<T: Coefficient>(
         &self,
         x: &[(usize, T)],
         y: &[(usize, T)],
-    ) -> Vec<(usize, T)> {
+    ) -> Result<Vec<(usize, T)>, Error> {
+        self.check_sparse("x of bracket_sparse", x, true)?;
+        self.check_sparse("y of bracket_sparse", y, false)?;
         let mut out: std::collections::BTreeMap<usize, T> = std::collections::BTreeMap::new();
         for (j, yj) in y {
             if yj.is_zero() {
@@ -613,7 +678,7 @@ impl LieAlgebra {
                 }
             }
         }
-        out.into_iter().filter(|(_, c)| !c.is_zero()).collect()
+        Ok(out.into_iter().filter(|(_, c)| !c.is_zero()).collect())
     }
 
     /// The bracket `[x, y]` with checked lengths.

@@ -460,3 +460,105 @@ proptest! {
         prop_assert_eq!(&ker.annihilator(), &u);
     }
 }
+
+/// The non-zero `(i, x_i)` of a dense vector, in increasing `i`.
+fn to_sparse(x: &[Rational]) -> Vec<(usize, Rational)> {
+    x.iter()
+        .enumerate()
+        .filter(|(_, c)| !c.is_zero())
+        .map(|(i, c)| (i, c.clone()))
+        .collect()
+}
+
+/// A random nilpotent algebra of step 2: `p` generators `x_i` and `q`
+/// central `z_k`, `[x_i, x_j] = sum_k c_ij^k z_k` with random constants
+/// (the Jacobi identity holds, every triple bracket being zero).
+fn step_two_algebra() -> impl Strategy<Value = LieAlgebra> {
+    (2usize..=4, 1usize..=3).prop_flat_map(|(p, q)| {
+        let pairs = p * (p - 1) / 2;
+        prop::collection::vec(prop::collection::vec(small_rational(), q), pairs).prop_map(
+            move |consts| {
+                let n = p + q;
+                let names: Vec<String> = (1..=p)
+                    .map(|i| format!("x{i}"))
+                    .chain((1..=q).map(|k| format!("z{k}")))
+                    .collect();
+                let basis: Vec<&str> = names.iter().map(String::as_str).collect();
+                let mut brackets = Vec::new();
+                let mut c = consts.into_iter();
+                for i in 0..p {
+                    for j in i + 1..p {
+                        let mut v = vec![Rational::ZERO; n];
+                        for (k, ck) in c.next().expect("one per pair").into_iter().enumerate() {
+                            v[p + k] = ck;
+                        }
+                        brackets.push((i, j, v));
+                    }
+                }
+                LieAlgebra::from_brackets("step2", &basis, &brackets).expect("step 2 is Lie")
+            },
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// The sparse bracket is the dense one, on the catalogue's algebras.
+    #[test]
+    fn sparse_bracket_is_the_dense_bracket((i, v) in algebra_with(2)) {
+        let g = &ALGEBRAS[i];
+        let (x, y) = (&v[0], &v[1]);
+        let dense = g.bracket(x, y);
+        prop_assert_eq!(g.bracket_sparse(&to_sparse(x), &to_sparse(y)).unwrap(), to_sparse(&dense), "{}", g.name());
+        // y in any order gives the same.
+        let mut rev = to_sparse(y);
+        rev.reverse();
+        prop_assert_eq!(g.bracket_sparse(&to_sparse(x), &rev).unwrap(), to_sparse(&dense));
+        // The sparse table is the dense brackets' non-zero entries.
+        let table: Vec<(usize, usize, Vec<(usize, Rational)>)> = g
+            .bracket_table()
+            .map(|(i, j, e)| (i, j, e.iter().map(|(k, c, _)| (*k, c.clone())).collect()))
+            .collect();
+        let from_dense: Vec<(usize, usize, Vec<(usize, Rational)>)> = g
+            .nonzero_brackets()
+            .into_iter()
+            .map(|(i, j, c)| (i, j, to_sparse(&c)))
+            .collect();
+        prop_assert_eq!(table, from_dense);
+    }
+
+    /// The same on random nilpotent structure constants.
+    #[test]
+    fn sparse_bracket_is_the_dense_bracket_on_random_algebras(
+        g in step_two_algebra(),
+        x in prop::collection::vec(small_rational(), 7),
+        y in prop::collection::vec(small_rational(), 7),
+    ) {
+        let n = g.dim();
+        let (x, y) = (&x[..n], &y[..n]);
+        let dense = g.bracket(x, y);
+        prop_assert_eq!(g.bracket_sparse(&to_sparse(x), &to_sparse(y)).unwrap(), to_sparse(&dense));
+    }
+
+    /// An unsorted `x`, a repeated index or an index out of range is the
+    /// typed error naming the position, never a panic or a wrong bracket.
+    #[test]
+    fn sparse_bracket_checks_its_input((i, v) in algebra_with(1), swap in any::<bool>()) {
+        let g = &ALGEBRAS[i];
+        let x = to_sparse(&v[0]);
+        let unit = [(0, Rational::ONE)];
+        if x.len() >= 2 {
+            let mut bad = x.clone();
+            if swap { bad.swap(0, 1) } else { bad[1].0 = bad[0].0 }
+            let e = g.bracket_sparse(&bad, &unit).unwrap_err();
+            prop_assert!(matches!(e, Error::SparseVector { .. }), "{e}");
+            prop_assert!(e.to_string().contains("position 1"), "{e}");
+        }
+        let out = [(g.dim(), Rational::ONE)];
+        let e = g.bracket_sparse(&out, &unit);
+        prop_assert!(matches!(e, Err(Error::SparseVector { .. })), "{:?}", e);
+        let e = g.bracket_sparse(&unit, &out);
+        prop_assert!(matches!(e, Err(Error::SparseVector { .. })), "{:?}", e);
+    }
+}

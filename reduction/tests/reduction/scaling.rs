@@ -2,6 +2,8 @@
 //! reduction runs (in a debug build, in well under a second), and an
 //! algebra past the group law's limit is refused before any work.
 
+use std::collections::HashMap;
+
 use lie_core::{LieAlgebra, Poly, catalogue};
 use lie_groups::{Coordinates, ExactGroup};
 use lie_reduction::Reduction;
@@ -42,27 +44,76 @@ fn a_large_abelian_reduction_runs() {
 
 #[test]
 fn the_sparse_laws_are_the_dense_ones() {
-    // The sparse columns the reduction reads are the dense matrices'
-    // non-zero entries, in both kinds.
-    for coords in [Coordinates::First, Coordinates::second(6)] {
-        let group = ExactGroup::new(&catalogue::chained(6).unwrap(), coords).unwrap();
-        for (cols, dense) in [
-            (group.adjoint_columns(), group.adjoint_law()),
-            (
-                group.right_trivialized_columns(),
-                group.right_trivialized_law(),
-            ),
-            (
-                group.left_trivialized_columns(),
-                group.left_trivialized_law(),
-            ),
-        ] {
-            for (j, col) in cols.iter().enumerate() {
-                let from_dense: Vec<(usize, Poly)> = (0..6)
-                    .filter(|&i| !dense[i][j].is_zero())
-                    .map(|i| (i, dense[i][j].clone()))
-                    .collect();
-                assert_eq!(col, &from_dense);
+    // The sparse columns the reduction reads against the matrix laws
+    // computed independently, densely, from the composition law C(x, y)
+    // and the inverse (the charts are the identity to first order at e):
+    // R_ij = dC_i/dx_j at y = x^-1 (g(x + s e_j) g(x)^-1), L_ij = dC_i/dy_j
+    // at (x^-1, x) (g(x)^-1 g(x + s e_j)), and Ad = R D with D_mj =
+    // dC_m/dy_j at y = 0 (g exp(s a_j) g^-1).
+    for name in ["heisenberg", "rigid-body", "chained:6"] {
+        let g = catalogue::by_name(name).unwrap();
+        let n = g.dim();
+        for coords in [Coordinates::First, Coordinates::second(n)] {
+            let group = ExactGroup::new(&g, coords).unwrap();
+            let (x, y) = (group.x_vars(), group.y_vars());
+            let c = group.compose_law();
+            let map = |pairs: Vec<(lie_core::Var, Poly)>| -> HashMap<lie_core::Var, Poly> {
+                pairs.into_iter().collect()
+            };
+            let y_inv = map(y
+                .iter()
+                .copied()
+                .zip(group.inverse_law().iter().cloned())
+                .collect());
+            let x_inv_y_x = map(x
+                .iter()
+                .copied()
+                .zip(group.inverse_law().iter().cloned())
+                .chain(y.iter().map(|&v| v).zip(x.iter().map(|&v| Poly::var(v))))
+                .collect());
+            let y_zero = map(y.iter().map(|&v| (v, Poly::zero())).collect());
+            let right: Vec<Vec<Poly>> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| c[i].derivative(x[j]).substitute(&y_inv))
+                        .collect()
+                })
+                .collect();
+            let left: Vec<Vec<Poly>> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| c[i].derivative(y[j]).substitute(&x_inv_y_x))
+                        .collect()
+                })
+                .collect();
+            let d: Vec<Vec<Poly>> = (0..n)
+                .map(|m| {
+                    (0..n)
+                        .map(|j| c[m].derivative(y[j]).substitute(&y_zero))
+                        .collect()
+                })
+                .collect();
+            let adjoint: Vec<Vec<Poly>> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| {
+                            (0..n).fold(Poly::zero(), |acc, m| &acc + &(&right[i][m] * &d[m][j]))
+                        })
+                        .collect()
+                })
+                .collect();
+            for (what, cols, dense) in [
+                ("Ad", group.adjoint_columns(), &adjoint),
+                ("R", group.right_trivialized_columns(), &right),
+                ("L", group.left_trivialized_columns(), &left),
+            ] {
+                for (j, col) in cols.iter().enumerate() {
+                    let want: Vec<(usize, Poly)> = (0..n)
+                        .filter(|&i| !dense[i][j].is_zero())
+                        .map(|i| (i, dense[i][j].clone()))
+                        .collect();
+                    assert_eq!(col, &want, "{name} {what}, column {j}");
+                }
             }
         }
     }
