@@ -461,6 +461,9 @@ proptest! {
     }
 }
 
+/// A bracket `[a_i, a_j]` by its non-zero `(k, c_ij^k)`.
+type Bracket = (usize, usize, Vec<(usize, Rational)>);
+
 /// The non-zero `(i, x_i)` of a dense vector, in increasing `i`.
 fn to_sparse(x: &[Rational]) -> Vec<(usize, Rational)> {
     x.iter()
@@ -516,11 +519,11 @@ proptest! {
         rev.reverse();
         prop_assert_eq!(g.bracket_sparse(&to_sparse(x), &rev).unwrap(), to_sparse(&dense));
         // The sparse table is the dense brackets' non-zero entries.
-        let table: Vec<(usize, usize, Vec<(usize, Rational)>)> = g
+        let table: Vec<Bracket> = g
             .bracket_table()
             .map(|(i, j, e)| (i, j, e.iter().map(|(k, c, _)| (*k, c.clone())).collect()))
             .collect();
-        let from_dense: Vec<(usize, usize, Vec<(usize, Rational)>)> = g
+        let from_dense: Vec<Bracket> = g
             .nonzero_brackets()
             .into_iter()
             .map(|(i, j, c)| (i, j, to_sparse(&c)))

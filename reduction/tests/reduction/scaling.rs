@@ -69,7 +69,7 @@ fn the_sparse_laws_are_the_dense_ones() {
                 .iter()
                 .copied()
                 .zip(group.inverse_law().iter().cloned())
-                .chain(y.iter().map(|&v| v).zip(x.iter().map(|&v| Poly::var(v))))
+                .chain(y.iter().copied().zip(x.iter().map(|&v| Poly::var(v))))
                 .collect());
             let y_zero = map(y.iter().map(|&v| (v, Poly::zero())).collect());
             let right: Vec<Vec<Poly>> = (0..n)
