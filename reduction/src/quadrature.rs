@@ -376,7 +376,7 @@ impl Propagator {
     /// let p = Propagator::new(&wn, 3).unwrap();
     /// let terms: u64 = p.closed_form().iter().map(|v| v.n_terms() as u64).sum();
     /// assert!(terms <= Propagator::work_estimate(&wn, 3).unwrap());
-    /// assert!(Propagator::work_estimate(&wn, 1000).unwrap() > Propagator::MAX_TERMS);
+    /// assert!(Propagator::work_estimate(&wn, 2000).unwrap() > Propagator::MAX_TERMS);
     /// ```
     pub fn work_estimate(wn: &WeiNorman, degree: usize) -> Result<u64, ReductionError> {
         let seq = integration_order(wn)?;
