@@ -376,46 +376,18 @@ fn large_algebras_are_analysed_at_the_cost_of_their_entries() {
 #[test]
 fn large_simulations_huge_controls_and_many_segments_are_clean_errors() {
     // chained:20 and chained:24 simulations: the exact group law's limit,
-    // before any work (they once aborted on memory).
+    // before any work (they once aborted on memory), with what to do at
+    // the command line; the direct method needs only the fields, and runs
+    // (it once stopped on the exact group law's limit too).
     let c = file("c20.json", &controls(r#"{"duration": 1, "u": [1, 0.2]}"#));
     for n in [20, 24] {
         let x0 = vec!["0"; n].join(",");
-        fails_with(
-            &[
-                "simulate",
-                &format!("chained:{n}"),
-                "--x0",
-                &x0,
-                "--controls",
-                &c,
-            ],
-            "limit of 50000000",
-        );
-        // The direct method needs only the fields: it runs (it once
-        // stopped on the exact group law's limit), and the exact method's
-        // error says to use it.
-        fails_with(
-            &[
-                "simulate",
-                &format!("chained:{n}"),
-                "--x0",
-                &x0,
-                "--controls",
-                &c,
-            ],
-            "use --method direct",
-        );
-        let (code, out, err) = lie(&[
-            "simulate",
-            &format!("chained:{n}"),
-            "--method",
-            "direct",
-            "--x0",
-            &x0,
-            "--controls",
-            &c,
-            "--json",
-        ]);
+        let system = format!("chained:{n}");
+        let exact = ["simulate", &system, "--x0", &x0, "--controls", &c];
+        fails_with(&exact, "limit of 50000000");
+        fails_with(&exact, "use --method direct");
+        let direct = [&exact[..], &["--method", "direct", "--json"]].concat();
+        let (code, out, err) = lie(&direct);
         assert_eq!(code, 0, "{err}");
         assert!(out.contains("\"final\": ["), "{out}");
     }

@@ -1,16 +1,16 @@
 //! Long work stops at its next check once its `Progress` handle's cancel
 //! flag is set: the exact Wei–Norman derivation, the exact group laws, the
-//! Lie closure and the simulation each return their crate's typed
-//! `Interrupted` error (a flag set before, or set by the progress callback
+//! reduction, the Lie closure and the simulation each return their crate's
+//! typed `Interrupted` error (a flag set before, or set by the progress callback
 //! mid-way), and a handle that is never cancelled changes no result.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use lie_core::{Progress, catalogue};
+use lie_core::{LieAlgebra, Progress, catalogue};
 use lie_groups::{Coordinates, ExactGroup, GroupError};
 use lie_homogeneous::{HomogeneousError, VectorField, lie_closure, lie_closure_with};
-use lie_reduction::{ReductionError, WeiNorman};
+use lie_reduction::{Reduction, ReductionError, WeiNorman};
 use lie_systems::{Brockett, Controls, KinematicCar, Method, SimOptions, SystemError, simulate};
 
 /// A handle whose callback sets the flag at its `after`-th report, and
@@ -157,4 +157,44 @@ fn the_closure_of_a_spec_system_stops_mid_way() {
     let with = lie_systems::SpecSystem::algebra_with(&spec, &[], &p).unwrap();
     assert_eq!(with, lie_systems::SpecSystem::algebra(&spec, &[]).unwrap());
     assert_eq!(with.dim(), 4);
+}
+
+/// The reduction of `g` by its last basis element.
+fn reduce(g: &LieAlgebra, coords: Coordinates, p: &Progress) -> Result<Reduction, ReductionError> {
+    Reduction::builder(g)
+        .subgroup(&[g.dim() - 1])
+        .coordinates(coords)
+        .progress(p)
+        .build()
+}
+
+#[test]
+fn the_reduction_stops_at_every_report() {
+    let g = catalogue::by_name("chained:6").unwrap();
+    for coords in [Coordinates::First, Coordinates::second(g.dim())] {
+        let (p, seen) = stop_after(u64::MAX);
+        let with = reduce(&g, coords.clone(), &p).unwrap();
+        let reports = seen.load(Ordering::Relaxed);
+        // The group's Lyndon words, 3 n columns and the reduction's own
+        // 5 + 6 + 6 + 1 steps, at least.
+        assert!(reports > 3 * 6 + 18, "{reports}");
+        let without = Reduction::builder(&g)
+            .subgroup(&[5])
+            .coordinates(coords.clone())
+            .build()
+            .unwrap();
+        assert_eq!(with.quotient_system(), without.quotient_system());
+        assert_eq!(with.subgroup_system(), without.subgroup_system());
+        // Stopped at its k-th report, in whichever stage, it returns the
+        // typed error there and reports no more.
+        for k in 1..=reports {
+            let (p, seen) = stop_after(k);
+            let e = reduce(&g, coords.clone(), &p).unwrap_err();
+            assert!(matches!(e, ReductionError::Interrupted(_)), "{k}: {e}");
+            assert_eq!(e.to_string(), "interrupted");
+            assert_eq!(seen.load(Ordering::Relaxed), k);
+        }
+        let e = reduce(&g, coords, &cancelled()).unwrap_err();
+        assert!(matches!(e, ReductionError::Interrupted(_)), "{e}");
+    }
 }
