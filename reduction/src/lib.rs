@@ -24,12 +24,13 @@
 //! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
 //! | give controls (piecewise polynomial or Fourier), read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | propagate exactly (compiled closed form) | [`Propagator`], [`Propagator::integrate`] → [`ExactSolution`], [`FactoredForm`] |
-//! | know the limits of exact propagation and controls | [`Propagator::MAX_TERMS`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`], [`WeiNorman::work_estimate`] and [`WeiNorman::MAX_WORK`] |
+//! | know the limits of exact propagation and controls | [`Propagator::work_estimate`] against [`Propagator::MAX_TERMS`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`], [`WeiNorman::work_estimate`] and [`WeiNorman::MAX_WORK`] |
 //! | propagate controls without allocating | [`Propagator::propagate_controls`], [`Propagator::propagate_segment_into`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
 //! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`UPoly`] (univariate polynomials in `f64`) |
 //! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
 //! | reduce by a subgroup `H` (Theorem 1) | [`Reduction::builder`] → [`ReductionBuilder`], [`Reduction`] |
+//! | show the reduction's progress, stop it | [`ReductionBuilder::progress`] ([`ReductionError::Interrupted`]) |
 //! | the reduced generator on `H` numerically | [`reduced_generator`] |
 //! | integrate `g' = A(t) g` on a matrix group (RKMK, Magnus, Crouch–Grossman) | [`integrate_group`], [`integrate_group_path`], [`integrate_lie_system`], [`GroupIntegrator`], [`IntegratorError`] |
 //! | handle errors | [`ReductionError`] |
