@@ -622,11 +622,7 @@ impl Planner {
                 let (c, loc) = if ck.complete {
                     (c, loc)
                 } else if p.until_blocked {
-                    let (seg, s, travel) = if ck.travel >= REACH {
-                        (ck.seg, ck.s, ck.travel)
-                    } else {
-                        ck.good
-                    };
+                    let (seg, s, travel) = ck.until_blocked(loc.segs.len(), REACH);
                     if travel < MIN_REACH {
                         continue;
                     }

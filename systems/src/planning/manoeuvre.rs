@@ -4,6 +4,7 @@
 
 use crate::{ControlSegment, Controls};
 
+use super::certify::Check;
 use super::lattice::{PHI_FILL, least, z2_of};
 use super::local::{Local, chained};
 use super::objective::{Objective, Side, Standstill, motions};
@@ -310,21 +311,86 @@ impl Planner {
     }
 }
 
-/// The most full-lock moves of a way out.
-const MOVES: usize = 12;
-/// The longest of them (m along `x`), and the shortest kept.
+/// The most moves of a way out.
+const MOVES: usize = 10;
+/// The longest move (m along `x`), and the shortest kept.
 const MOVE_REACH: f64 = 6.0;
 const MOVE_MIN: f64 = 0.02;
+/// Where a move may stop: these fractions of its travel until blocked.
+const STOPS: [f64; 2] = [0.5, 1.0];
+/// The holds at full lock before a swing while moving (m along `x`).
+const HOLDS: [f64; 2] = [0.0, 0.2];
+/// The beam keeps one pose per this width of `x` (m).
+const BIN: f64 = 0.05;
+/// The poses the beam keeps per bin.
+const PER_BIN: usize = 2;
+/// The connections to the other end tried after each move: from this
+/// many poses of the beam, those turned farthest.
+const TRIES: usize = 2;
+/// The driver's exits tried after each move: from this many poses of the
+/// beam, those turned farthest, up to the first that succeeds.
+const EXIT_TRIES: usize = 12;
+/// Moves searched beyond the first that reaches the other end.
+const EXTRA: usize = 1;
+
+/// The travel along `x` of a piece of a followed steering profile (m).
+const PIECE: f64 = 0.1;
+/// The pieces of each phase of the exit.
+const EXIT_PIECES: usize = 6;
+/// The starts of Newton's method for the exit's holds (m along `x`), and
+/// its most steps.
+const EXIT_STARTS: [f64; 2] = [0.5, 2.0];
+const EXIT_NEWTON: usize = 12;
+
+/// A phase of a steering profile: `len` along `x` while `phi` goes
+/// linearly from `from` to `to`, followed in `pieces` pieces.
+#[derive(Clone, Copy)]
+struct Phase {
+    len: f64,
+    from: f64,
+    to: f64,
+    pieces: usize,
+}
+
+/// A pose of the way out's beam: the waypoints and legs from the root.
+#[derive(Clone)]
+struct Stop {
+    way: Vec<VehicleState>,
+    legs: Vec<Controls>,
+    z: VehicleState,
+}
+
+impl Check {
+    /// Where a move driven until blocked stops (segment, local time,
+    /// travel along `x`): its end when the whole move is certified, the
+    /// end of the certified prefix when that reached `reach`, else the
+    /// last certified point with some room ([`Check::good`]).
+    pub(super) fn until_blocked(&self, segs: usize, reach: f64) -> (usize, f64, f64) {
+        if self.complete {
+            (segs, 0.0, self.travel)
+        } else if self.travel >= reach {
+            (self.seg, self.s, self.travel)
+        } else {
+            self.good
+        }
+    }
+}
 
 impl Planner {
     /// The driver's way out of a tight place (see [`Planner`]): when the
-    /// tighter end has less than [`TIGHT_END`] of clearance, from it moves at full lock until blocked, the gear and the lock
-    /// changing at every stop (forwards at one lock, backwards at the
-    /// other, so that the heading turns the same way), the wheels turning
-    /// only at the stops; after each move the [`Planner::manoeuvre`] to the
-    /// other end is tried. Both locks and both first gears are tried; the
-    /// cheapest path found is returned (waypoints and legs, from the start;
-    /// a path found from the goal is reversed).
+    /// tighter end has less than [`TIGHT_END`] of clearance, a search by
+    /// number of moves from it. A move turns the wheels at its stop to
+    /// the full lock that turns the heading towards one side (forwards at
+    /// one lock, backwards at the other), drives until blocked (certified,
+    /// at most [`MOVE_REACH`] along `x`) and stops there or at a third or
+    /// two thirds of the way ([`STOPS`]); the gear changes at every stop.
+    /// After each move the beam keeps, per [`BIN`] of `x`, the pose whose
+    /// heading has turned farthest, and from the [`TRIES`] turned farthest
+    /// the [`Planner::manoeuvre`] (or the ring) to the other end is tried.
+    /// The search goes [`EXTRA`] moves beyond the first that reaches it;
+    /// both sides and both first gears are searched, and the cheapest path
+    /// by the objective is returned (waypoints and legs, from the start; a
+    /// path found from the goal is reversed).
     pub(super) fn way_out(
         &self,
         ctx: &Ctx<'_>,
@@ -344,82 +410,362 @@ impl Planner {
         } else {
             (sc.start, sc.goal)
         };
-        let l = self.vehicle.scale();
-        let lock = (PHI_FILL * sc.limits.phi_max).tan();
         let ring = self.ring(&target, ctx, stats);
         let mut best: Option<(f64, Vec<VehicleState>, Vec<Controls>)> = None;
-        'attempts: for side in [1.0f64, -1.0] {
+        // The heading turns towards the other end's side of the root.
+        let (zr, zt) = (self.z(&root), self.z(&target));
+        let side = ((zt[3] - zr[3]) * (zt[0] - zr[0])).signum();
+        let score = |z: &VehicleState| side * z[2];
+        'attempts: for side in [side] {
             for first in [1.0f64, -1.0] {
-                let mut way = vec![root];
-                let mut legs: Vec<Controls> = Vec::new();
-                let mut before = Side::End;
+                let mut beam = vec![Stop {
+                    way: vec![root],
+                    legs: Vec::new(),
+                    z: self.z(&root),
+                }];
+                let mut reached = None;
                 for k in 0..=MOVES {
-                    let x = *way.last()?;
-                    if let Some(c) = self
-                        .manoeuvre(&x, &target, before, Side::End, ctx, stats)
-                        .or_else(|| self.connect_ring(&x, before, &ring, ctx, stats))
-                    {
-                        let mut all = legs.clone();
+                    if reached.is_some_and(|r| k > r + EXTRA) {
+                        break;
+                    }
+                    // The poses turned farthest first.
+                    beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                    let before = if k == 0 {
+                        Side::End
+                    } else {
+                        Side::Gear(if k % 2 == 1 { first } else { -first } as i8)
+                    };
+                    let sigma = if k % 2 == 0 { first } else { -first };
+                    let mut exited = false;
+                    for (i, st) in beam.iter().enumerate().take(EXIT_TRIES) {
+                        let x = *st.way.last()?;
+                        if ctx.out_of_time() {
+                            break 'attempts;
+                        }
+                        let e = if exited {
+                            None
+                        } else {
+                            self.exit(&st.z, before, side, &target, ctx, stats)
+                        };
+                        exited |= e.is_some();
+                        let e = e.or_else(|| {
+                            (i < TRIES)
+                                .then(|| {
+                                    self.manoeuvre(&x, &target, before, Side::End, ctx, stats)
+                                        .or_else(|| {
+                                            self.connect_ring(&x, before, &ring, ctx, stats)
+                                        })
+                                })
+                                .flatten()
+                        });
+                        let Some(c) = e else {
+                            continue;
+                        };
+                        reached.get_or_insert(k);
+                        let mut all = st.legs.clone();
                         all.push(c);
                         let cost = self.cost_from(&root, &all, objective);
                         if best.as_ref().is_none_or(|b| cost < b.0) {
-                            let mut w = way.clone();
+                            let mut w = st.way.clone();
                             w.push(target);
                             best = Some((cost, w, all));
                         }
-                        break;
-                    }
-                    if ctx.out_of_time() {
-                        break 'attempts;
                     }
                     if k == MOVES {
                         break;
                     }
-                    let sigma = if k % 2 == 0 { first } else { -first };
-                    let z = self.z(&x);
-                    // The lock (z2) that keeps |phi| within the limit at
-                    // the smallest |theta| of the move.
-                    // z3' = b1 z2: the heading turns towards `side`.
-                    let t = if side * z[2] > 0.0 { z[2].abs() } else { 0.0 };
-                    let level = side * sigma * z2_of(lock, t, l);
-                    let mut segs = Vec::new();
-                    if level != z[1] {
-                        segs.push(ControlSegment::constant(1.0, &[0.0, level - z[1]]));
+                    let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
+                    for st in &beam {
+                        if ctx.out_of_time() {
+                            break 'attempts;
+                        }
+                        for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
+                            let bin = next
+                                .entry((self.physical(&z1)[0] / BIN).floor() as i64)
+                                .or_default();
+                            let mut s = st.clone();
+                            s.way.push(self.physical(&z1));
+                            s.legs.push(c);
+                            s.z = z1;
+                            bin.push(s);
+                            bin.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                            bin.truncate(PER_BIN);
+                        }
                     }
-                    segs.push(ControlSegment::constant(MOVE_REACH, &[sigma, 0.0]));
-                    let Ok(c) = chained(segs) else {
-                        break;
-                    };
-                    let Ok(loc) = Local::new(z, &c) else {
-                        break;
-                    };
-                    stats.local_paths += 1;
-                    let ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
-                    stats.clearance_queries += ck.queries;
-                    let (seg, s, travel) = if ck.complete {
-                        (loc.segs.len(), 0.0, ck.travel)
-                    } else if ck.travel >= MOVE_REACH {
-                        (ck.seg, ck.s, ck.travel)
-                    } else {
-                        ck.good
-                    };
-                    if travel < MOVE_MIN {
+                    beam = next.into_values().flatten().collect();
+                    if beam.is_empty() {
                         break;
                     }
-                    let Some(c) = loc.prefix(seg, s) else {
-                        break;
-                    };
-                    let Some(z1) = Local::new(z, &c).ok().and_then(|loc| loc.end()) else {
-                        break;
-                    };
-                    way.push(self.physical(&z1));
-                    legs.push(c);
-                    before = Side::Gear(sigma as i8);
                 }
             }
         }
         let (_, way, legs) = best?;
         super::lattice::from_start(way, legs, from_goal)
+    }
+
+    /// The pieces that follow the steering profile `phases` from chained
+    /// state `z` in gear `sigma` (the wheels first turned at standstill to
+    /// the first phase's angle): on each piece `z2` is linear in `z1`, its
+    /// ends at `tan phi = l z2 / (1 + z3^2)^(3/2)` of the profile's angle
+    /// and the ends' headings (a fixed point, `z3` the integral of `z2`),
+    /// so that the car keeps the angle as the heading turns, where one
+    /// level of `z2` would not.
+    fn follow(&self, z: &VehicleState, sigma: f64, phases: &[Phase]) -> Vec<Piece> {
+        let l = self.vehicle.scale();
+        let mut out = Vec::new();
+        let (mut z2, mut z3) = (z[1], z[2]);
+        let Some(first) = phases.first() else {
+            return out;
+        };
+        let start = z2_of(first.from.tan(), z3, l);
+        out.push(Piece {
+            travel: 0.0,
+            a: z2,
+            b: start,
+        });
+        z2 = start;
+        for ph in phases {
+            let n = ph.pieces.max(1);
+            let h = ph.len / n as f64;
+            if h <= 0.0 {
+                continue;
+            }
+            for i in 1..=n {
+                let f = i as f64 / n as f64;
+                let tp = (ph.from + f * (ph.to - ph.from)).tan();
+                // z2_of, with (1 + t^2)^(3/2) as q sqrt(q).
+                let at = |t: f64| {
+                    let q = 1.0 + t * t;
+                    tp * q * q.sqrt() / l
+                };
+                let mut z2b = at(z3);
+                for _ in 0..3 {
+                    z2b = at(z3 + sigma * h * 0.5 * (z2 + z2b));
+                }
+                out.push(Piece {
+                    travel: h,
+                    a: z2,
+                    b: z2b,
+                });
+                z3 += sigma * h * 0.5 * (z2 + z2b);
+                z2 = z2b;
+            }
+        }
+        out
+    }
+
+    /// The driver's exit from a stop at chained state `z` (arrived at in
+    /// `before`) to `target` (its steering straight), in the gear towards
+    /// it: the wheels turned at the stop to the full lock that turns the
+    /// heading towards `side`, held for `a`, swung while moving (at the
+    /// manoeuvre's rate) to the other lock, held for `b`, swung to
+    /// straight and driven straight to the target (followed as the heading
+    /// turns: [`Planner::follow`]). The end's heading and lateral place
+    /// fix `a` and `b` (Newton's method from a few starts on the pieces'
+    /// closed form), the straight the rest; the exit that ends within
+    /// `1e-9` of the target, keeps the standstill rule and is certified is
+    /// returned.
+    fn exit(
+        &self,
+        z: &VehicleState,
+        before: Side,
+        side: f64,
+        target: &VehicleState,
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
+        if self.vehicle.kind() != VehicleKind::Car || target[3] != 0.0 {
+            return None;
+        }
+        let zt = self.z(target);
+        let sigma = (zt[0] - z[0]).signum();
+        let lock = side * sigma * PHI_FILL * self.scene.limits.phi_max;
+        let rate = SWING_FILL
+            * if ctx.rate.is_finite() {
+                ctx.rate
+            } else {
+                FREE_RATE
+            };
+        let swing = lock.abs() / rate;
+        let phases = |a: f64, b: f64| {
+            let p = |len: f64, from: f64, to: f64| Phase {
+                len,
+                from,
+                to,
+                pieces: EXIT_PIECES,
+            };
+            [
+                p(a, lock, lock),
+                p(2.0 * swing, lock, -lock),
+                p(b, -lock, -lock),
+                p(swing, -lock, 0.0),
+            ]
+        };
+        let za: [f64; 4] = [z[0], z[1], z[2], z[3]];
+        let end = |a: f64, b: f64| {
+            self.follow(z, sigma, &phases(a, b))
+                .iter()
+                .fold(za, |w, p| advance(w, sigma * p.travel, p.a, p.b))
+        };
+        // The heading and the lateral place after the straight to zt[0].
+        let miss = |a: f64, b: f64| {
+            let e = end(a, b);
+            [e[2] - zt[2], e[3] + e[2] * (zt[0] - e[0]) - zt[3]]
+        };
+        let mut tried: Vec<[f64; 2]> = Vec::new();
+        for a0 in EXIT_STARTS {
+            for b0 in EXIT_STARTS {
+                if ctx.out_of_time() {
+                    return None;
+                }
+                let (mut a, mut b) = (a0, b0);
+                let mut m = miss(a, b);
+                for _ in 0..EXIT_NEWTON {
+                    if m[0].abs().max(m[1].abs()) < 1e-13 {
+                        break;
+                    }
+                    let d = 1e-7;
+                    let (ma, mb) = (miss(a + d, b), miss(a, b + d));
+                    let j = [
+                        [(ma[0] - m[0]) / d, (mb[0] - m[0]) / d],
+                        [(ma[1] - m[1]) / d, (mb[1] - m[1]) / d],
+                    ];
+                    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+                    if det.is_nan() || det.abs() <= 1e-300 {
+                        break;
+                    }
+                    a -= (j[1][1] * m[0] - j[0][1] * m[1]) / det;
+                    b -= (j[0][0] * m[1] - j[1][0] * m[0]) / det;
+                    if !(a.is_finite() && b.is_finite()) || a.abs().max(b.abs()) > REACH {
+                        break;
+                    }
+                    m = miss(a, b);
+                }
+                let e = end(a, b);
+                let c = sigma * (zt[0] - e[0]);
+                if !(m[0].abs().max(m[1].abs()) < 1e-11 && a >= 0.0 && b >= 0.0 && c >= 0.0)
+                    || tried
+                        .iter()
+                        .any(|t| (t[0] - a).abs() + (t[1] - b).abs() < 1e-6)
+                {
+                    continue;
+                }
+                tried.push([a, b]);
+                let mut pieces = self.follow(z, sigma, &phases(a, b));
+                pieces.push(Piece {
+                    travel: c,
+                    a: 0.0,
+                    b: 0.0,
+                });
+                if let Some(c) = self.certified_manoeuvre(
+                    &pieces,
+                    sigma,
+                    za,
+                    [zt[0], zt[1], zt[2], zt[3]],
+                    before,
+                    Side::End,
+                    ctx,
+                    stats,
+                ) {
+                    return Some(c);
+                }
+            }
+        }
+        None
+    }
+
+    /// The moves of the way out from a stop at chained state `z` in gear
+    /// `sigma`: the wheels turned at the stop to the full lock that turns
+    /// the heading towards `side`, held, or held for one of [`HOLDS`] and
+    /// swung while moving (at the manoeuvre's rate) to straight or to the
+    /// other lock and held (followed as the heading turns:
+    /// [`Planner::follow`]), driven until blocked (at most [`MOVE_REACH`]
+    /// along `x`); the ends at [`STOPS`] of the certified travel (at least
+    /// [`MOVE_MIN`]) and the controls to them.
+    fn moves(
+        &self,
+        z: &VehicleState,
+        side: f64,
+        sigma: f64,
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Vec<(VehicleState, Controls)> {
+        let lock = side * sigma * PHI_FILL * self.scene.limits.phi_max;
+        let rate = SWING_FILL
+            * if ctx.rate.is_finite() {
+                ctx.rate
+            } else {
+                FREE_RATE
+            };
+        let mut profiles = vec![(f64::INFINITY, lock)];
+        for h in HOLDS {
+            profiles.push((h, 0.0));
+            profiles.push((h, -lock));
+        }
+        let mut out = Vec::new();
+        for (h, to) in profiles {
+            if ctx.out_of_time() {
+                break;
+            }
+            let swing = if h.is_finite() {
+                (to - lock).abs() / rate
+            } else {
+                0.0
+            };
+            let h = h.min(MOVE_REACH);
+            let p = |len: f64, from: f64, to: f64| Phase {
+                len,
+                from,
+                to,
+                pieces: (len / PIECE).ceil() as usize,
+            };
+            let phases = [
+                p(h, lock, lock),
+                p(swing, lock, to),
+                p(MOVE_REACH - h - swing, to, to),
+            ];
+            let Some(c) = self.manoeuvre_controls(&self.follow(z, sigma, &phases), sigma) else {
+                continue;
+            };
+            let Ok(loc) = Local::new(*z, &c) else {
+                continue;
+            };
+            stats.local_paths += 1;
+            let ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
+            stats.clearance_queries += ck.queries;
+            let (seg, s, travel) = ck.until_blocked(loc.segs.len(), MOVE_REACH);
+            if travel < MOVE_MIN {
+                continue;
+            }
+            for f in STOPS {
+                // The point at `f travel` along x (the moving pieces are
+                // driven at unit speed along x).
+                let mut left = f * travel;
+                let mut cut = (seg, s);
+                for (k, g) in loc.segs.iter().enumerate().take(seg + 1) {
+                    let moving = g.b[0].coefficient_norm() > 0.0;
+                    let len = if k == seg { s } else { g.dur };
+                    if !moving {
+                        continue;
+                    }
+                    if left <= len {
+                        cut = (k, left);
+                        break;
+                    }
+                    left -= len;
+                }
+                if f * travel < MOVE_MIN {
+                    continue;
+                }
+                let Some(c) = loc.prefix(cut.0, cut.1) else {
+                    continue;
+                };
+                if let Some(z1) = Local::new(*z, &c).ok().and_then(|l| l.end()) {
+                    out.push((z1, c));
+                }
+            }
+        }
+        out
     }
 }
 

@@ -397,16 +397,16 @@ fn unusable_options_are_typed_errors() {
     assert!(e.to_string().contains("--lattice-expansions"), "{e}");
 }
 
-/// The lattice search parks the car (from the goal, the tighter end, the
-/// path reversed) without RRT-Connect, and the path passes the 1 mm
-/// re-check and the rules; with no lattice budget RRT-Connect still
-/// parks it.
+/// The way out (or the lattice search) parks the car (from the goal, the
+/// tighter end, the path reversed) without RRT-Connect, and the path
+/// passes the 1 mm re-check and the rules; with no lattice budget
+/// RRT-Connect still parks it.
 #[test]
 fn the_lattice_search_parks_and_rrt_connect_is_the_fallback() {
     let planner = Planner::new(parking_scene()).unwrap();
     let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
     check_parking(&planner, &r, 1);
-    assert!(r.stats.lattice_expansions > 0 && r.stats.iterations == 0);
+    assert!(r.stats.iterations == 0);
     let q = r.quality.unwrap();
     assert_eq!(q.rolling_turns, 0);
     assert!(r.certified_steering_rate <= 2.0 + 1e-9);
