@@ -1083,6 +1083,118 @@ mod tests {
         assert_eq!(found, tried);
     }
 
+    /// The parallel-parking scene with a slot of `f` car lengths (the car
+    /// in front moved; the goal and the start as in the scene).
+    fn slot(f: f64) -> Planner {
+        let front = 4.5 + 4.5 * f + 2.25;
+        let text = crate::Scene::parallel_parking()
+            .to_json()
+            .to_string()
+            .replace("[12.15,1.1]", &format!("[{front},1.1]"));
+        assert!(text.contains(&format!("[{front},1.1]")), "{text}");
+        Planner::new(crate::Scene::from_json(&text).unwrap()).unwrap()
+    }
+
+    /// The way out of `p`'s tighter end with the plan's context: its
+    /// waypoints and legs from the start, and the path's gear changes.
+    fn way_out_of(p: &Planner) -> Option<(Vec<VehicleState>, Vec<Controls>, usize)> {
+        let c = ctx_with(p, &never);
+        let (way, legs) = p.way_out(
+            &c,
+            &Objective::default(),
+            p.goal_is_tighter(),
+            &mut PlanStats::default(),
+        )?;
+        let all = super::super::local::concat(&legs).ok()?;
+        let loc = Local::new(p.z(&way[0]), &all).ok()?;
+        let cusps = p.quality(&loc, &all, &Objective::default()).cusps;
+        Some((way, legs, cusps))
+    }
+
+    /// Every move of the way out of the parallel slot keeps the rules:
+    /// certified (collision, limits) with `|dphi/ds|` within the bound,
+    /// the wheels turning at standstill only at a stop (a gear change, the
+    /// start, the goal), each leg ending exactly at the next waypoint; the
+    /// slot is left in at most seven gear changes, the path under 9 m.
+    #[test]
+    fn the_way_out_keeps_the_rules() {
+        let p = Planner::new(crate::Scene::parallel_parking()).unwrap();
+        let c = ctx_with(&p, &never);
+        let (way, legs, cusps) = way_out_of(&p).expect("a way out");
+        assert!(cusps <= 7, "{cusps}");
+        assert_eq!(way.len(), legs.len() + 1);
+        let mut length = 0.0;
+        for (k, leg) in legs.iter().enumerate() {
+            let loc = Local::new(p.z(&way[k]), leg).unwrap();
+            let ck = p.certify(&loc, c.margin, f64::INFINITY, c.rate);
+            assert!(ck.complete && ck.max_rate <= 2.0, "leg {k}: {ck:?}");
+            let end = p.physical(&loc.end().unwrap());
+            assert!(
+                end.iter()
+                    .zip(&way[k + 1])
+                    .all(|(a, b)| (a - b).abs() < 1e-9),
+                "leg {k}: {end:?} {:?}",
+                way[k + 1]
+            );
+            length += p.quality(&loc, leg, &Objective::default()).length;
+        }
+        let all = super::super::local::concat(&legs).unwrap();
+        assert!(Standstill::AtStops.allows(&motions(&all), Side::End, Side::End));
+        assert!(length < 9.0, "{length}");
+    }
+
+    /// The driver's exit ends exactly at its target, in one gear, the
+    /// wheels turning at standstill only at its start (a stop).
+    #[test]
+    fn the_exit_is_exact_and_turns_the_wheels_only_at_its_stop() {
+        let p = free();
+        let c = ctx(Standstill::AtStops);
+        let a: VehicleState = [0.0, 0.0, 0.3, -0.5].into();
+        let b: VehicleState = [8.0, 3.0, 0.0, 0.0].into();
+        let e = p
+            .exit(
+                &p.z(&a),
+                Side::Gear(-1),
+                1.0,
+                &b,
+                &c,
+                &mut PlanStats::default(),
+            )
+            .expect("an exit in free space");
+        let loc = Local::new(p.z(&a), &e).unwrap();
+        let end = p.physical(&loc.end().unwrap());
+        assert!(
+            end.iter().zip(&b).all(|(u, v)| (u - v).abs() < 1e-9),
+            "{end:?}"
+        );
+        assert!(Standstill::AtStops.allows(&motions(&e), Side::Gear(-1), Side::End));
+        // Not from a stop in its own gear: the wheels would turn rolling.
+        assert!(
+            p.exit(
+                &p.z(&a),
+                Side::Gear(1),
+                1.0,
+                &b,
+                &c,
+                &mut PlanStats::default()
+            )
+            .is_none()
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(6))]
+
+        /// Over slots of 1.2 to 1.6 car lengths the way out succeeds, and
+        /// a longer slot never needs more gear changes.
+        #[test]
+        fn longer_slots_need_no_more_gear_changes(f in 1.2f64..1.6, g in 0.02f64..0.2) {
+            let short = way_out_of(&slot(f)).expect("a way out of the shorter slot").2;
+            let long = way_out_of(&slot((f + g).min(1.6))).expect("a way out of the longer slot").2;
+            prop_assert!(long <= short, "{f} {g}: {long} > {short}");
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
 
