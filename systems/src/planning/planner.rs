@@ -72,10 +72,17 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    target's **ring**: the poses one certified move with the steering
 ///    held (1 to 5 m forwards or backwards) from the target, the move
 ///    appended. Before the lattice, when the tighter end has less than
-///    1 m of clearance, the **way out** drives from it at full lock until
-///    blocked, the gear and the lock changing at every stop, trying the
-///    manoeuvre (and the ring) to the other end after each move; the
-///    cheapest of both locks and both first gears is the path.
+///    1 m of clearance, the **way out** searches from it by number of
+///    moves: each move turns the wheels at its stop to full lock (the
+///    heading turning towards the other end's side), holds it or swings
+///    it while moving to straight or the other lock, the angle followed
+///    as the heading turns, and drives until blocked or half way; the
+///    gear changes at every stop, and a beam keeps per 5 cm of `x` the
+///    poses turned farthest. After each move the **driver's exit** (lock,
+///    swing to the other lock, hold, swing to straight, straight on; the
+///    two holds solved by Newton's method so that it ends at the other
+///    end exactly), the manoeuvre and the ring are tried; the cheapest
+///    path of both first gears is the path.
 /// 1. **Sampling planner: RRT-Connect.** Two trees grow from the start and
 ///    from the goal. An iteration samples a collision-free state (uniform
 ///    in the bounds and limits, part of the time near the start or the

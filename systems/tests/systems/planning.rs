@@ -711,3 +711,30 @@ fn a_footprint_that_fits_nowhere_and_bad_objectives_are_refused() {
     );
     assert!(e.to_string().contains("cusp_penalty"), "{e}");
 }
+
+// The way out of the parallel slot (parking like a driver).
+
+/// The parallel-parking slot is planned by the way out in at most seven
+/// gear changes and under 9 m, for a few seeds: certified, re-checked at
+/// 1 mm, the gear changes and wheel turns counted on the simulated path
+/// equal to the plan's, the wheels turning at standstill only at stops and
+/// `|dphi/ds| <= 2` while moving; the cost never above the first path's.
+#[test]
+fn the_parallel_slot_is_left_like_a_driver() {
+    let planner = Planner::new(parking_scene()).unwrap();
+    for seed in [1, 7] {
+        let opts = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let r = planner.plan(&opts, &mut |_| {}).unwrap();
+        check_parking(&planner, &r, seed);
+        assert_eq!(r.stats.iterations, 0, "seed {seed}: no RRT-Connect");
+        let q = r.quality.unwrap();
+        assert!(q.cusps <= 7 && q.length < 9.0, "seed {seed}: {q:?}");
+        assert!(q.cost <= r.first_cost, "seed {seed}: {q:?}");
+        let (cusps, turns, rolling, peak) = measured(&planner, r.controls.as_ref().unwrap());
+        assert_eq!((cusps, turns, rolling), (q.cusps, q.standstill_turns, 0));
+        assert!(peak <= 2.0 + 1e-3, "seed {seed}: {peak}");
+    }
+}
