@@ -322,6 +322,8 @@ const STOPS: [f64; 2] = [0.5, 1.0];
 const HOLDS: [f64; 2] = [0.0, 0.2];
 /// The beam keeps one pose per this width of `x` (m).
 const BIN: f64 = 0.05;
+/// The most poses of the beam (those turned farthest).
+const BEAM: usize = 24;
 /// The poses the beam keeps per bin.
 const PER_BIN: usize = 2;
 /// The connections to the other end tried after each move: from this
@@ -493,6 +495,8 @@ impl Planner {
                         }
                     }
                     beam = next.into_values().flatten().collect();
+                    beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                    beam.truncate(BEAM);
                     if beam.is_empty() {
                         break;
                     }
