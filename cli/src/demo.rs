@@ -323,7 +323,7 @@ fn write_plots(dir: &std::path::Path) -> Result<(), CliError> {
     }
     say!();
     say!(
-        "== Parallel parking (a lattice search over primitives a car follows, exact steering, collisions by parry) =="
+        "== Parallel parking (the way out of the slot by moves a car follows, then a lattice search, exact steering, collisions by parry) =="
     );
     let scene = lie_systems::Scene::parallel_parking();
     let planner = lie_systems::Planner::new(scene)?;
