@@ -62,11 +62,12 @@ pub struct Args {
     /// bound).
     #[arg(long, default_value = "2")]
     pub max_steering_rate: String,
-    /// The planning time limit in seconds: when the search reaches it, no
-    /// path is reported (with the limit named); when the improvement
-    /// reaches it, the best path so far is returned, flagged.
+    /// The planning time limit in seconds (`none`: no limit; default: the
+    /// planner's, 10 s): when the search reaches it, no path is reported
+    /// (with the limit named); when the improvement reaches it, the best
+    /// path so far is returned, flagged.
     #[arg(long)]
-    pub max_time: Option<f64>,
+    pub max_time: Option<String>,
     /// Print JSON: found, controls, path, final_error, min_clearance (and
     /// more).
     #[arg(long)]
@@ -96,16 +97,19 @@ fn options(args: &Args) -> Result<PlanOptions, CliError> {
             ))
         })?),
     };
-    let max_time = match args.max_time {
-        None => None,
-        Some(t) if (0.0..=1e9).contains(&t) => Some(Duration::from_secs_f64(t)),
-        Some(t) => {
-            return Err(CliError::Usage(format!(
-                "lie plan: --max-time expects seconds in [0, 1e9] (got {t})"
-            )));
-        }
-    };
     let defaults = PlanOptions::default();
+    let max_time = match args.max_time.as_deref() {
+        None => defaults.max_time,
+        Some("none") => None,
+        Some(v) => match v.parse::<f64>() {
+            Ok(t) if (0.0..=1e9).contains(&t) => Some(Duration::from_secs_f64(t)),
+            _ => {
+                return Err(CliError::Usage(format!(
+                    "lie plan: --max-time expects seconds in [0, 1e9] or 'none' (got {v})"
+                )));
+            }
+        },
+    };
     Ok(PlanOptions {
         seed: args.seed,
         lattice_expansions: args
@@ -191,6 +195,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     };
     let r = planner.plan(&opts, &mut on_progress).map_err(plan_err)?;
+    let limit = opts.max_time.map_or(0.0, |t| t.as_secs_f64());
     if let Some(svg) = &args.svg {
         let title = if r.found {
             format!(
@@ -221,8 +226,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else if r.time_limit_hit {
         format!(
             "no path found for {file} (seed {}): the time limit of {} s was hit\n",
-            args.seed,
-            args.max_time.unwrap_or(0.0)
+            args.seed, limit
         )
     } else {
         format!(
@@ -245,7 +249,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         if r.time_limit_hit {
             out += &format!(
                 "  the time limit of {} s was hit while improving: the best path so far\n",
-                args.max_time.unwrap_or(0.0)
+                limit
             );
         }
     }

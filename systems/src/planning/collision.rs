@@ -499,8 +499,10 @@ impl World {
         let pose = to_pose(&iso);
         for (k, o) in self.obstacles.iter().enumerate() {
             let (oc, r) = o.circle;
-            let lower = (cx - oc[0]).hypot(cy - oc[1]) - r - self.half_diagonal;
-            if lower >= best {
+            // The bounding circles at least `best` apart (`best > 0`),
+            // compared squared.
+            let (dx, dy, reach) = (cx - oc[0], cy - oc[1], best + r + self.half_diagonal);
+            if dx * dx + dy * dy >= reach * reach {
                 continue;
             }
             // Every pair of our shapes is supported; an unsupported pair

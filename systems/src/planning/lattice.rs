@@ -211,7 +211,7 @@ impl Distances {
 /// a gear change costs the cusp penalty): the kinematic part of the
 /// heuristic, where the obstacle-aware [`Distances`] know nothing of the
 /// heading.
-struct Kinematic {
+pub(super) struct Kinematic {
     target: [f64; 3],
     n: usize,
     d: Vec<f64>,
@@ -223,7 +223,7 @@ const NH_HEADINGS: usize = 36;
 const NH_ARC: f64 = 1.2;
 
 impl Kinematic {
-    fn new(target: [f64; 3], curvature: f64, cusp_penalty: f64) -> Kinematic {
+    pub(super) fn new(target: [f64; 3], curvature: f64, cusp_penalty: f64) -> Kinematic {
         let n = (2.0 * NH_HALF / NH_CELL).round() as usize + 1;
         let nh = NH_HEADINGS;
         let size = n * n * nh;
@@ -284,12 +284,18 @@ impl Kinematic {
 
     /// The cost from `(x, y, theta)` (`0` outside the grid).
     fn at(&self, x: f64, y: f64, theta: f64) -> f64 {
+        self.cost(x, y, theta).unwrap_or(0.0)
+    }
+
+    /// The cost from `(x, y, theta)` (`None` outside the grid or out of
+    /// reach).
+    pub(super) fn cost(&self, x: f64, y: f64, theta: f64) -> Option<f64> {
         let [tx, ty, tt] = self.target;
         let (s, c) = tt.sin_cos();
         let (dx, dy) = (x - tx, y - ty);
         let (u, v) = (dx * c + dy * s, -dx * s + dy * c);
         if u.abs() >= NH_HALF || v.abs() >= NH_HALF {
-            return 0.0;
+            return None;
         }
         let half = (self.n / 2) as f64;
         let i = (u / NH_CELL + half).round() as usize;
@@ -297,7 +303,7 @@ impl Kinematic {
         let dpsi = std::f64::consts::TAU / NH_HEADINGS as f64;
         let k = ((theta - tt) / dpsi).round().rem_euclid(NH_HEADINGS as f64) as usize % NH_HEADINGS;
         let d = self.d[(k * self.n + j) * self.n + i];
-        if d.is_finite() { d } else { 0.0 }
+        d.is_finite().then_some(d)
     }
 }
 
@@ -490,6 +496,7 @@ impl Planner {
     /// steering and clearance the same): the lattice is exact at its root
     /// and the final connection needs room, so the search starts at the
     /// tighter end.
+    #[cfg(test)]
     pub(super) fn lattice(
         &self,
         ctx: &Ctx<'_>,
@@ -499,6 +506,29 @@ impl Planner {
         out_of_time: &dyn Fn() -> bool,
         stats: &mut PlanStats,
     ) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
+        self.lattice_tree(
+            ctx,
+            objective,
+            max_expansions,
+            from_goal,
+            out_of_time,
+            stats,
+        )
+        .0
+    }
+
+    /// [`Planner::lattice`], and the poses it expanded (its root first, each
+    /// after its parent), a tree RRT-Connect grows on when the lattice
+    /// finds no path.
+    pub(super) fn lattice_tree(
+        &self,
+        ctx: &Ctx<'_>,
+        objective: &Objective,
+        max_expansions: usize,
+        from_goal: bool,
+        out_of_time: &dyn Fn() -> bool,
+        stats: &mut PlanStats,
+    ) -> (Option<(Vec<VehicleState>, Vec<Controls>)>, Vec<Expanded>) {
         let sc = &self.scene;
         let (root, target) = if from_goal {
             (sc.goal, sc.start)
@@ -507,7 +537,10 @@ impl Planner {
         };
         let geo = sc.car();
         let rho = (0.5 * geo.width).min(geo.rear_overhang);
-        let dist = Distances::new(&self.world, [target[0], target[1]], rho, out_of_time)?;
+        let Some(dist) = Distances::new(&self.world, [target[0], target[1]], rho, out_of_time)
+        else {
+            return (None, Vec::new());
+        };
         let turning_radius = self.vehicle.scale() / sc.limits.phi_max.tan();
         let kin = Kinematic::new(
             [target[0], target[1], target[2]],
@@ -523,7 +556,7 @@ impl Planner {
         let ring = self.ring(&target, ctx, stats);
         let z0 = self.z(&root);
         if !h(&z0).is_finite() {
-            return None;
+            return (None, Vec::new());
         }
         let mut nodes = vec![Node {
             z: z0,
@@ -545,6 +578,8 @@ impl Planner {
         let mut found_at = 0;
         // The final connections tried.
         let mut tries = 0usize;
+        // The nodes expanded, in order.
+        let mut done: Vec<usize> = Vec::new();
         while let Some(Reverse((fk, i))) = open.pop() {
             if let Some((c_best, ..)) = &found {
                 if f64::from_bits(fk) >= *c_best || expansions >= ANYTIME * found_at {
@@ -562,6 +597,7 @@ impl Planner {
             if expansions > max_expansions || (expansions % 64 == 0 && out_of_time()) {
                 break;
             }
+            done.push(i);
             let x = self.physical(&z);
             // Not near the target within a slice of the budget: the
             // lattice gives up (RRT-Connect runs).
@@ -669,7 +705,22 @@ impl Planner {
                 stats.explored[1][k] = stats.explored[1][k].max(x[k]);
             }
         }
-        let (_, last, conn) = found?;
+        let Some((_, last, conn)) = found else {
+            // The expanded poses: a parent is expanded before its children.
+            let mut index = vec![usize::MAX; nodes.len()];
+            let mut tree = Vec::with_capacity(done.len());
+            for &i in &done {
+                index[i] = tree.len();
+                let n = &nodes[i];
+                tree.push(Expanded {
+                    x: self.physical(&n.z),
+                    parent: n.parent.map(|p| index[p]),
+                    edge: n.edge.clone(),
+                    gear: n.gear,
+                });
+            }
+            return (None, tree);
+        };
         let chain = root_path(last, |i| nodes[i].parent);
         let mut way: Vec<VehicleState> =
             chain.iter().map(|&i| self.physical(&nodes[i].z)).collect();
@@ -680,8 +731,18 @@ impl Planner {
             .filter_map(|&i| nodes[i].edge.clone())
             .collect();
         legs.push(conn);
-        from_start(way, legs, from_goal)
+        (from_start(way, legs, from_goal), Vec::new())
     }
+}
+
+/// A pose the lattice search expanded: the vehicle's state, its parent
+/// (an index among the expanded poses), the primitive from the parent in
+/// the search's direction and the gear it arrives in.
+pub(super) struct Expanded {
+    pub(super) x: VehicleState,
+    pub(super) parent: Option<usize>,
+    pub(super) edge: Option<Controls>,
+    pub(super) gear: Side,
 }
 
 /// A path (waypoints and legs) found from the goal when `from_goal`, as

@@ -8,6 +8,7 @@ use serde_json::{Value, json};
 use crate::{Controls, Method, SeededRng, SimOptions, SystemError, Trajectory, simulate};
 
 use super::error::PlanError;
+use super::lattice::{Expanded, Kinematic, PHI_FILL};
 use super::local::{Local, concat, reversed};
 use super::objective::{Motion, Objective, PathQuality, Side, Standstill, gear, motions};
 use super::planner::{CAP, Planner};
@@ -20,8 +21,10 @@ pub struct PlanOptions {
     pub seed: u64,
     /// The budget: RRT-Connect iterations.
     pub max_iterations: usize,
-    /// The budget: wall-clock time (none by default, so that a seed
-    /// reproduces a plan exactly).
+    /// The budget: wall-clock time ([`PlanOptions::DEFAULT_MAX_TIME`] by
+    /// default, as OMPL's planners are bounded; `None`: no limit). A seed
+    /// reproduces a plan exactly when the limit is not reached
+    /// ([`PlanResult::time_limit_hit`] tells).
     pub max_time: Option<Duration>,
     /// The clearance required at the certified points (half of it between
     /// them); lowered to a third of the start's or goal's clearance when
@@ -63,6 +66,9 @@ impl PlanOptions {
     /// node (a pose and its controls) to the trees kept in memory; the
     /// largest lattice budget too.
     pub const MAX_ITERATIONS: usize = 10_000_000;
+
+    /// The default time limit of a plan ([`PlanOptions::max_time`]): 10 s.
+    pub const DEFAULT_MAX_TIME: Duration = Duration::from_secs(10);
 }
 
 impl Default for PlanOptions {
@@ -70,7 +76,7 @@ impl Default for PlanOptions {
         PlanOptions {
             seed: 1,
             max_iterations: 150_000,
-            max_time: None,
+            max_time: Some(PlanOptions::DEFAULT_MAX_TIME),
             margin: 0.01,
             step: 3.0,
             local_bias: 0.3,
@@ -292,6 +298,18 @@ impl Planner {
         opts: &PlanOptions,
         progress: &mut dyn FnMut(&PlanProgress),
     ) -> Result<PlanResult, PlanError> {
+        let t0 = Instant::now();
+        self.plan_clocked(opts, progress, &|| t0.elapsed())
+    }
+
+    /// [`Planner::plan`] with the time since the start of the plan told by
+    /// `elapsed` (the wall clock there; a counting clock in the tests).
+    pub(super) fn plan_clocked(
+        &self,
+        opts: &PlanOptions,
+        progress: &mut dyn FnMut(&PlanProgress),
+        elapsed: &dyn Fn() -> Duration,
+    ) -> Result<PlanResult, PlanError> {
         if !(opts.margin.is_finite() && opts.margin >= 0.0) {
             return Err(PlanError::InvalidMargin(opts.margin));
         }
@@ -318,8 +336,7 @@ impl Planner {
                 return Err(PlanError::InvalidObjective { name, value: w });
             }
         }
-        let t0 = Instant::now();
-        let out_of_time = || opts.max_time.is_some_and(|t| t0.elapsed() >= t);
+        let out_of_time = || opts.max_time.is_some_and(|t| elapsed() >= t);
         let ctx = Ctx {
             margin: self.margin(opts),
             // The local paths with 0.1 % to spare, so that the whole path
@@ -357,7 +374,8 @@ impl Planner {
         if path.is_none() && opts.lattice_expansions > 0 && self.vehicle.kind() == VehicleKind::Car
         {
             let from_goal = self.goal_is_tighter();
-            path = self.lattice(
+            let expanded;
+            (path, expanded) = self.lattice_tree(
                 &ctx,
                 &ob,
                 opts.lattice_expansions,
@@ -365,6 +383,8 @@ impl Planner {
                 &out_of_time,
                 &mut stats,
             );
+            // RRT-Connect grows on what the lattice explored.
+            self.grow_on_lattice(&mut trees[usize::from(from_goal)], from_goal, expanded);
         }
         if path.is_none() && out_of_time() {
             time_limit_hit = true;
@@ -372,6 +392,15 @@ impl Planner {
         if path.is_none() {
             self.seed_trees(&mut trees, &ctx, &mut stats);
         }
+        // The car's cost of a move in one gear in free space, from a pose
+        // at the origin: the metric of the connection's nearest node.
+        let kin = (path.is_none() && self.vehicle.kind() == VehicleKind::Car).then(|| {
+            Kinematic::new(
+                [0.0, 0.0, 0.0],
+                PHI_FILL * sc.limits.phi_max.tan() / self.vehicle.scale(),
+                f64::INFINITY,
+            )
+        });
         let every = opts.progress_every.max(1);
         let mut it = 0;
         while path.is_none() && !time_limit_hit && found.is_none() && it < opts.max_iterations {
@@ -384,7 +413,7 @@ impl Planner {
                     iteration: it,
                     max_iterations: opts.max_iterations,
                     nodes: [trees[0].len(), trees[1].len()],
-                    elapsed: t0.elapsed(),
+                    elapsed: elapsed(),
                     done: false,
                 });
             }
@@ -430,7 +459,10 @@ impl Planner {
             };
             let target = trees[a][new_a].x;
             let b = 1 - a;
-            let nb = self.nearest(&trees[b], &target);
+            let nb = match &kin {
+                Some(k) => self.nearest_car(k, &trees[b], &target),
+                None => self.nearest(&trees[b], &target),
+            };
             let (ia, ib) = if a == 0 { (new_a, nb) } else { (nb, new_a) };
             let (from, to) = (trees[0][ia].x, trees[1][ib].x);
             let sides = (trees[0][ia].side, trees[1][ib].side);
@@ -526,7 +558,7 @@ impl Planner {
             }
         }
         result.time_limit_hit |= ctx.hit.get();
-        result.stats.elapsed = t0.elapsed();
+        result.stats.elapsed = elapsed();
         progress(&PlanProgress {
             iteration: result.stats.iterations,
             max_iterations: opts.max_iterations,
@@ -562,6 +594,24 @@ impl Planner {
         (way, legs)
     }
 
+    /// The node of `tree` nearest to `q` by the car's one-gear free-space
+    /// cost `kin` (in the node's frame), by the weighted distance where `q`
+    /// is beyond it.
+    fn nearest_car(&self, kin: &Kinematic, tree: &[Node], q: &VehicleState) -> usize {
+        let mut best = (f64::INFINITY, 0);
+        for (i, n) in tree.iter().enumerate() {
+            let (s, c) = n.x[2].sin_cos();
+            let (dx, dy) = (q[0] - n.x[0], q[1] - n.x[1]);
+            let d = kin
+                .cost(dx * c + dy * s, -dx * s + dy * c, q[2] - n.x[2])
+                .unwrap_or_else(|| 1e3 + self.distance(&n.x, q).sqrt());
+            if d < best.0 {
+                best = (d, i);
+            }
+        }
+        best.1
+    }
+
     fn nearest(&self, tree: &[Node], q: &VehicleState) -> usize {
         let mut best = (f64::INFINITY, 0);
         for (i, n) in tree.iter().enumerate() {
@@ -586,7 +636,7 @@ impl Planner {
 
         // Half of the arcs at (almost) full lock: the moves of tight spaces.
         let phi = if rng.next_f64() < 0.5 {
-            super::lattice::PHI_FILL * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
+            PHI_FILL * lim.phi_max * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
         } else {
             0.97 * rng.uniform(-lim.phi_max, lim.phi_max)
         };
@@ -894,6 +944,7 @@ impl Planner {
         {
             // Rounding moved the concatenated path off its certified legs:
             // report failure rather than an uncertified path.
+
             return Ok(false);
         }
         let samples = (controls.segments().len() * 40).max(200);
@@ -919,6 +970,35 @@ impl Planner {
 }
 
 impl Planner {
+    /// Puts the poses the lattice expanded (from the goal when
+    /// `from_goal`) into the tree of their root, so that RRT-Connect grows
+    /// on them: the goal tree's edges reversed (`b(t) -> -b(T - t)`).
+    fn grow_on_lattice(&self, tree: &mut Vec<Node>, from_goal: bool, expanded: Vec<Expanded>) {
+        for e in expanded.into_iter().skip(1) {
+            let (Some(p), Some(edge)) = (e.parent, e.edge) else {
+                continue;
+            };
+            let (edge, side) = if from_goal {
+                let Some(r) = reversed(&edge) else {
+                    continue;
+                };
+                let side = match e.gear {
+                    Side::Gear(g) => Side::Gear(-g),
+                    other => other,
+                };
+                (r, side)
+            } else {
+                (edge, e.gear)
+            };
+            tree.push(Node {
+                x: e.x,
+                parent: Some(p),
+                edge: Some(edge),
+                side,
+            });
+        }
+    }
+
     /// Seeds the trees of RRT-Connect with the rings of the start and of
     /// the goal ([`Planner::ring`]): the poses one certified move with the
     /// steering held from them, children of the roots, so that the trees
@@ -1035,6 +1115,135 @@ mod tests {
 
     fn never() -> bool {
         false
+    }
+
+    /// A planner whose goal is boxed in by walls: no path exists, the
+    /// search runs until its budget or its time limit.
+    fn boxed_in() -> Planner {
+        Planner::new(
+            crate::Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [0, 0, 0, 0], "goal": [10, 0, 0, 0],
+                    "bounds": {"min": [-5, -6], "max": [20, 6]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2},
+                    "obstacles": [
+                      {"cuboid": {"center": [11.3, 1.6], "half_extents": [3.5, 0.2], "angle": 0}},
+                      {"cuboid": {"center": [11.3, -1.6], "half_extents": [3.5, 0.2], "angle": 0}},
+                      {"cuboid": {"center": [8.4, 0], "half_extents": [0.2, 1.8], "angle": 0}},
+                      {"cuboid": {"center": [14.3, 0], "half_extents": [0.2, 1.8], "angle": 0}}]}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap()
+    }
+
+    /// The default time limit ([`PlanOptions::DEFAULT_MAX_TIME`]) stops a
+    /// search that cannot succeed, and the result says so: with a counting
+    /// clock (each reading 10 ms after the one before) the plan ends once
+    /// the clock reads 10 s, after about a thousand readings, long before
+    /// the iteration budget; without a limit the same clock lets it run
+    /// to the budget.
+    #[test]
+    fn the_default_time_limit_stops_the_search_and_is_reported() {
+        assert_eq!(
+            PlanOptions::default().max_time,
+            Some(PlanOptions::DEFAULT_MAX_TIME)
+        );
+        let p = boxed_in();
+        let calls = std::cell::Cell::new(0u32);
+        let clock = || {
+            calls.set(calls.get() + 1);
+            Duration::from_millis(10) * calls.get()
+        };
+        let opts = PlanOptions::default();
+        let r = p.plan_clocked(&opts, &mut |_| {}, &clock).unwrap();
+        assert!(!r.found && r.time_limit_hit);
+        assert!(r.stats.elapsed >= PlanOptions::DEFAULT_MAX_TIME);
+        // The readings up to 10 s, and the few after it.
+        assert!(calls.get() <= 1020, "{}", calls.get());
+        assert!(r.stats.iterations < opts.max_iterations / 10);
+        // No limit: the (small) iteration budget ends the search.
+        calls.set(0);
+        let opts = PlanOptions {
+            max_time: None,
+            max_iterations: 300,
+            ..PlanOptions::default()
+        };
+        let r = p.plan_clocked(&opts, &mut |_| {}, &clock).unwrap();
+        assert!(!r.found && !r.time_limit_hit);
+        assert_eq!(r.stats.iterations, 300);
+    }
+
+    /// The trees grown on the lattice: every pose the lattice expanded,
+    /// from the start (edges parent -> node, the gear it arrives in) or
+    /// from the goal (edges node -> parent, reversed, the gear it leaves
+    /// in), each edge ending where it must, certified, in its gear.
+    #[test]
+    fn the_trees_grow_on_the_lattice() {
+        let p = Planner::new(
+            crate::Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [0, 0, 0, 0], "goal": [40, 2, 0, 0],
+                    "bounds": {"min": [-10, -10], "max": [55, 12]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2}}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        let ctx = Ctx {
+            margin: 0.01,
+            rate: 2.0,
+            standstill: Standstill::AtStops,
+            clock: &never,
+            hit: std::cell::Cell::new(false),
+        };
+        let sc = &p.scene;
+        for from_goal in [false, true] {
+            let mut stats = PlanStats::default();
+            // The other end too far to come near within a fifteenth of
+            // the budget: the lattice gives up after a few expansions.
+            let (path, expanded) = p.lattice_tree(
+                &ctx,
+                &Objective::default(),
+                60,
+                from_goal,
+                &never,
+                &mut stats,
+            );
+            assert!(path.is_none());
+            let n = expanded.len();
+            assert!(n >= 3, "{n}");
+            let root = if from_goal { sc.goal } else { sc.start };
+            let mut tree = vec![Node {
+                x: root,
+                parent: None,
+                edge: None,
+                side: Side::End,
+            }];
+            p.grow_on_lattice(&mut tree, from_goal, expanded);
+            assert_eq!(tree.len(), n);
+            for n in &tree[1..] {
+                let up = n.parent.unwrap();
+                let (from, to) = if from_goal {
+                    (n.x, tree[up].x)
+                } else {
+                    (tree[up].x, n.x)
+                };
+                let edge = n.edge.as_ref().unwrap();
+                let loc = Local::new(p.z(&from), edge).unwrap();
+                let end = p.physical(&loc.end().unwrap());
+                assert!(
+                    end.iter().zip(&to).all(|(u, v)| (u - v).abs() < 1e-9),
+                    "{from_goal}: {end:?} {to:?}"
+                );
+                assert!(p.certify(&loc, ctx.margin, f64::INFINITY, 2.0).complete);
+                assert_eq!(
+                    Side::Gear(gear(&motions(edge), !from_goal).unwrap()),
+                    n.side,
+                    "{from_goal}"
+                );
+            }
+        }
     }
 
     /// The seeded trees: the goal's ring poses with their moves to the
