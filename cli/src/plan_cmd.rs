@@ -1,7 +1,7 @@
 //! `lie plan [SYSTEM] --scene FILE [--svg out.svg] [--seed N]
 //! [--objective balanced|length|cusps|steering] [--cusp-penalty M]
 //! [--standstill anywhere|stops|never] [--max-steering-rate K|none]
-//! [--max-time SECONDS] [--lattice-expansions N] [--json]`.
+//! [--max-time SECONDS|none] [--lattice-expansions N] [--recheck METRES] [--json]`.
 //!
 //! Reads a scene (DESIGN.md's JSON; a relative spec path in its
 //! `vehicle.system` is relative to the scene file's directory; `SYSTEM`, a
@@ -68,6 +68,12 @@ pub struct Args {
     /// path so far is returned, flagged.
     #[arg(long)]
     pub max_time: Option<String>,
+    /// Re-check the path found independently at this spacing of footprint
+    /// motion (metres, e.g. 0.001; the planner's `recheck`) and report it (the
+    /// JSON's `recheck`: spacing, poses checked, the first pose in
+    /// collision or null).
+    #[arg(long)]
+    pub recheck: Option<f64>,
     /// Print JSON: found, controls, path, final_error, min_clearance (and
     /// more).
     #[arg(long)]
@@ -177,6 +183,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         other => CliError::Usage(format!("scene {file}: {other}")),
     })?;
     let opts = options(args)?;
+    if let Some(h) = args.recheck {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(CliError::Usage(format!(
+                "lie plan: --recheck expects a positive spacing in metres (got {h})"
+            )));
+        }
+    }
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(opts.max_iterations as u64);
         b.set_style(
@@ -196,6 +209,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     let r = planner.plan(&opts, &mut on_progress).map_err(plan_err)?;
     let limit = opts.max_time.map_or(0.0, |t| t.as_secs_f64());
+    let recheck = match (args.recheck, &r.controls) {
+        (Some(h), Some(c)) if r.found => Some((h, planner.recheck(c, h).map_err(plan_err)?)),
+        _ => None,
+    };
     if let Some(svg) = &args.svg {
         let title = if r.found {
             format!(
@@ -208,7 +225,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         planner.plot(svg, &title, &r, 24).map_err(plan_err)?;
     }
     if args.json {
-        return print_json(&r.to_json());
+        let mut v = r.to_json();
+        if let Some((h, check)) = &recheck {
+            v["recheck"] = match check {
+                Ok(n) => serde_json::json!({"spacing": h, "poses": n, "collision": null}),
+                Err(x) => serde_json::json!({"spacing": h, "poses": null, "collision": x.to_vec()}),
+            };
+        }
+        return print_json(&v);
     }
     let s = &r.stats;
     let mut out = if r.found {
@@ -267,8 +291,70 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         s.explored[0][1],
         s.explored[1][1]
     );
+    match &recheck {
+        Some((h, Ok(n))) => {
+            out += &format!("  re-checked at {h} m: {n} poses, none in collision\n")
+        }
+        Some((h, Err(x))) => {
+            out += &format!("  re-checked at {h} m: in collision at {:?}\n", x.to_vec())
+        }
+        None => {}
+    }
     if let Some(svg) = &args.svg {
         out += &format!("  picture: {}\n", svg.display());
     }
     emit(&out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(max_time: Option<&str>, recheck: Option<f64>) -> Args {
+        Args {
+            system: None,
+            scene: PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../examples/scenes/three-point-turn.json"
+            )),
+            svg: None,
+            seed: 1,
+            max_iterations: 150_000,
+            lattice_expansions: None,
+            objective: "balanced".into(),
+            cusp_penalty: None,
+            standstill: "stops".into(),
+            max_steering_rate: "2".into(),
+            max_time: max_time.map(String::from),
+            recheck,
+            json: true,
+        }
+    }
+
+    /// `--max-time`: the planner's default limit without it, none with
+    /// `none`, the seconds given, and a clear error for anything else.
+    #[test]
+    fn the_time_limit_defaults_to_the_planners() {
+        let t = |v: Option<&str>| options(&args(v, None)).map(|o| o.max_time);
+        assert_eq!(t(None).unwrap(), Some(PlanOptions::DEFAULT_MAX_TIME));
+        assert_eq!(t(Some("none")).unwrap(), None);
+        assert_eq!(t(Some("2.5")).unwrap(), Some(Duration::from_millis(2500)));
+        for bad in ["-1", "soon", "1e10"] {
+            let e = t(Some(bad)).unwrap_err().to_string();
+            assert!(e.contains("--max-time expects seconds"), "{bad}: {e}");
+        }
+    }
+
+    /// `--recheck` with a spacing that is not a positive length is refused
+    /// by name.
+    #[test]
+    fn a_bad_recheck_spacing_is_refused() {
+        for bad in [0.0, -1.0, f64::NAN] {
+            let e = run(&args(None, Some(bad))).unwrap_err().to_string();
+            assert!(
+                e.contains("--recheck expects a positive spacing"),
+                "{bad}: {e}"
+            );
+        }
+    }
 }

@@ -528,7 +528,7 @@ impl Planner {
         from_goal: bool,
         out_of_time: &dyn Fn() -> bool,
         stats: &mut PlanStats,
-    ) -> (Option<(Vec<VehicleState>, Vec<Controls>)>, Vec<Expanded>) {
+    ) -> (Option<Path>, Vec<Expanded>) {
         let sc = &self.scene;
         let (root, target) = if from_goal {
             (sc.goal, sc.start)
@@ -734,6 +734,9 @@ impl Planner {
         (from_start(way, legs, from_goal), Vec::new())
     }
 }
+
+/// A path: its waypoints and the legs between them.
+pub(super) type Path = (Vec<VehicleState>, Vec<Controls>);
 
 /// A pose the lattice search expanded: the vehicle's state, its parent
 /// (an index among the expanded poses), the primitive from the parent in

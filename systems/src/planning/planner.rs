@@ -56,7 +56,11 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    poses, and gives up when none it expanded came near the target (6 m,
 ///    1.6 rad, where the final connection is tried) within a fifteenth of
 ///    them: the target is out of its reach, and RRT-Connect's time is not
-///    spent on it. Without a path, RRT-Connect runs.
+///    spent on it. Without a path, RRT-Connect runs on what the lattice
+///    explored: the poses it expanded join the tree of its root (each with
+///    its primitive as the edge; the goal tree's reversed), so that the
+///    lattice's certified moves out of the tight end and across the scene
+///    are not lost.
 ///    **The driver's manoeuvre** is the first connection tried between
 ///    two poses (the final connection, RRT-Connect's and the
 ///    improvement's): in one gear, the steering swings to a level (full
@@ -81,7 +85,14 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    in the bounds and limits, part of the time near the start or the
 ///    goal), *extends* one tree towards it and tries to *connect* the other
 ///    tree to the new node; the trees swap roles every iteration. The
-///    trees start with the rings of the start and of the goal. The random
+///    trees start with the rings of the start and of the goal. The node
+///    the connection starts from is the nearest by the car's cost of the
+///    move in one gear in free space (for the kinematic car: Dijkstra over
+///    arcs of full lock either way or straight, as the lattice's
+///    heuristic, on a grid of the node's frame, 9 m either way), the
+///    weighted distance where the new node is beyond that grid or out of
+///    reach in one gear: the nearest in the plane is often a node the car
+///    cannot reach without backing up. The random
 ///    numbers come from [`SeededRng`](crate::SeededRng), so a seed
 ///    reproduces a plan.
 /// 2. **Local planner: exact steering.** Between two states the controls are
