@@ -595,32 +595,22 @@ impl Planner {
     }
 
     /// The node of `tree` nearest to `q` by the car's one-gear free-space
-    /// cost `kin` (in the node's frame), by the weighted distance where `q`
-    /// is beyond it.
+    /// cost `kin` (in the node's frame); the nodes from which `q` is beyond
+    /// its grid or out of reach in one gear come after all the others, by
+    /// the weighted distance.
     fn nearest_car(&self, kin: &Kinematic, tree: &[Node], q: &VehicleState) -> usize {
-        let mut best = (f64::INFINITY, 0);
-        for (i, n) in tree.iter().enumerate() {
-            let (s, c) = n.x[2].sin_cos();
-            let (dx, dy) = (q[0] - n.x[0], q[1] - n.x[1]);
-            let d = kin
-                .cost(dx * c + dy * s, -dx * s + dy * c, q[2] - n.x[2])
-                .unwrap_or_else(|| 1e3 + self.distance(&n.x, q).sqrt());
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        best.1
+        // Above every cost on the grid (a few times its 9 m).
+        const BEYOND: f64 = 1e3;
+        nearest_by(tree, |x| {
+            let (s, c) = x[2].sin_cos();
+            let (dx, dy) = (q[0] - x[0], q[1] - x[1]);
+            kin.cost(dx * c + dy * s, -dx * s + dy * c, q[2] - x[2])
+                .unwrap_or_else(|| BEYOND + self.distance(x, q).sqrt())
+        })
     }
 
     fn nearest(&self, tree: &[Node], q: &VehicleState) -> usize {
-        let mut best = (f64::INFINITY, 0);
-        for (i, n) in tree.iter().enumerate() {
-            let d = self.distance(&n.x, q);
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        best.1
+        nearest_by(tree, |x| self.distance(x, q))
     }
 
     /// A random pose near `x` that the car can reach: the end of a circular
@@ -1029,6 +1019,18 @@ impl Planner {
 /// The steering-rate bound of the local paths, relative to the bound
 /// the whole path is certified with.
 const RATE_SLACK: f64 = 0.999;
+
+/// The index of the node of `tree` (not empty) of the least `d`.
+fn nearest_by(tree: &[Node], d: impl Fn(&VehicleState) -> f64) -> usize {
+    let mut best = (f64::INFINITY, 0);
+    for (i, n) in tree.iter().enumerate() {
+        let di = d(&n.x);
+        if di < best.0 {
+            best = (di, i);
+        }
+    }
+    best.1
+}
 
 /// A uniform index below `n > 0`.
 fn below(rng: &mut SeededRng, n: usize) -> usize {
