@@ -1,4 +1,4 @@
-//! `lie bench [--quick] [--json]`: our methods beside their baselines.
+//! `lie bench [--quick] [--seeds N] [--json]`: our methods beside their baselines.
 
 use serde::Serialize;
 
@@ -12,6 +12,9 @@ pub struct Args {
     /// Smaller sizes (seconds instead of tens of seconds).
     #[arg(long)]
     pub quick: bool,
+    /// Seeds per scene of the planning rows (default 20; 1 with `--quick`).
+    #[arg(long)]
+    pub seeds: Option<u64>,
     /// Print JSON: rows of {task, ours, baseline, unit, ratio, our_error,
     /// baseline_error}.
     #[arg(long)]
@@ -35,7 +38,12 @@ fn num(x: f64) -> String {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let rows = bench::run(args.quick)?;
+    if args.seeds == Some(0) {
+        return Err(CliError::Usage(
+            "lie bench: --seeds expects at least 1 seed".into(),
+        ));
+    }
+    let rows = bench::run(args.quick, args.seeds)?;
     if args.json {
         return print_json(&Output { rows });
     }
@@ -61,4 +69,22 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         s += "\n";
     }
     emit(&s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No seed at all is refused by name, before anything runs.
+    #[test]
+    fn zero_seeds_are_refused() {
+        let e = run(&Args {
+            quick: true,
+            seeds: Some(0),
+            json: true,
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("--seeds expects at least 1"), "{e}");
+    }
 }

@@ -542,12 +542,13 @@ fn batch_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Runs the whole suite (`quick`: smaller sizes, for tests and CI).
+/// Runs the whole suite (`quick`: smaller sizes, for tests and CI;
+/// `seeds`: per scene of the planning rows).
 ///
 /// # Errors
 ///
 /// Any error of the methods measured (none are expected).
-pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
+pub(crate) fn run(quick: bool, seeds: Option<u64>) -> Result<Vec<BenchRow>, CliError> {
     let mut rows = Vec::new();
     propagation_rows(&RigidBody::new(), quick, &mut rows)?;
     propagation_rows(&Chained::new(4)?, quick, &mut rows)?;
@@ -557,7 +558,7 @@ pub(crate) fn run(quick: bool) -> Result<Vec<BenchRow>, CliError> {
     batch_rows(quick, &mut rows)?;
     optimal_rows(quick, &mut rows)?;
     fields::field_rows(quick, &mut rows)?;
-    planning::planning_rows(quick, &mut rows)?;
+    planning::planning_rows(quick, seeds, &mut rows)?;
     Ok(rows)
 }
 

@@ -82,10 +82,15 @@ fn run_seeds(planner: &Planner, base: &PlanOptions, seeds: u64) -> Result<Figure
     Ok(f)
 }
 
-/// Planning rows: each scene over `seeds` (20; 1 with `quick`, on the
-/// parallel-parking scene only).
-pub(super) fn planning_rows(quick: bool, rows: &mut Vec<BenchRow>) -> Result<(), CliError> {
-    let (seeds, scenes) = if quick { (1, 1) } else { (20, SCENES.len()) };
+/// Planning rows: each scene over `seeds` (default 20; 1 with `quick`, on
+/// the parallel-parking scene only).
+pub(super) fn planning_rows(
+    quick: bool,
+    seeds: Option<u64>,
+    rows: &mut Vec<BenchRow>,
+) -> Result<(), CliError> {
+    let (default, scenes) = if quick { (1, 1) } else { (20, SCENES.len()) };
+    let seeds = seeds.unwrap_or(default);
     let ours = PlanOptions::default();
     let baseline = PlanOptions {
         improve_iterations: 0,
