@@ -520,7 +520,16 @@ impl Planner {
                 } else {
                     (way.clone(), legs.clone())
                 };
-                (w2, l2) = self.shorten(w2, l2, &ctx, &mut result.stats);
+                // The standstill rule over the whole path (a join that
+                // breaks it is not kept).
+                let obeys = |l: &[Controls]| {
+                    concat(l)
+                        .is_ok_and(|c| ctx.standstill.allows(&motions(&c), Side::End, Side::End))
+                };
+                let (w4, l4) = self.shorten(w2.clone(), l2.clone(), &ctx, &mut result.stats);
+                if obeys(&l4) {
+                    (w2, l2) = (w4, l4);
+                }
                 let mut cost = self.cost(&l2, &ob);
                 // Random shortcuts that lower the cost, until the budget,
                 // convergence (PATIENCE failures in a row) or the time limit.
@@ -540,7 +549,7 @@ impl Planner {
                         continue;
                     };
                     let c2 = self.cost(&l3, &ob);
-                    if c2 < cost {
+                    if c2 < cost && obeys(&l3) {
                         cost = c2;
                         (w2, l2) = (w3, l3);
                         fails = 0;

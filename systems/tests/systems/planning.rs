@@ -711,3 +711,30 @@ fn a_footprint_that_fits_nowhere_and_bad_objectives_are_refused() {
     );
     assert!(e.to_string().contains("cusp_penalty"), "{e}");
 }
+
+// Bay and yard within the time limit (RRT-Connect grown on the lattice).
+
+/// The yard's seed 70: its improvement once joined two legs across a
+/// wheel turn at standstill away from a stop, and its first path did not
+/// re-certify as one at the heading limit, so no path was reported; a
+/// join that breaks the standstill rule over the whole path is not kept,
+/// and the path is found, re-checked at 1 mm, within the default limit.
+#[test]
+fn the_yard_seed_whose_improvement_broke_the_rule_is_solved() {
+    let planner = Planner::new(example_scene("yard.json")).unwrap();
+    let opts = PlanOptions {
+        seed: 70,
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&opts, &mut |_| {}).unwrap();
+    assert!(r.found && !r.time_limit_hit, "{:?}", r.stats);
+    let q = r.quality.unwrap();
+    assert!(q.cost <= r.first_cost && q.rolling_turns == 0, "{q:?}");
+    assert!(r.final_error < 1e-6, "{}", r.final_error);
+    assert!(
+        planner
+            .recheck(r.controls.as_ref().unwrap(), 1e-3)
+            .unwrap()
+            .is_ok()
+    );
+}
