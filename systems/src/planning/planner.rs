@@ -141,7 +141,7 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    improved by random shortcuts between two points along the path (at
 ///    random times on random legs, nearby legs more often), each a
 ///    certified local path obeying the rules, kept only when it lowers the
-///    cost of [`PlanOptions::objective`](crate::PlanOptions::objective) ([`crate::Objective`]: length, gear
+///    cost (and the whole path still obeys the standstill rule) of [`PlanOptions::objective`](crate::PlanOptions::objective) ([`crate::Objective`]: length, gear
 ///    changes, steering variation); it stops after
 ///    [`PlanOptions::improve_iterations`](crate::PlanOptions::improve_iterations) attempts, many failures in a row
 ///    or at [`PlanOptions::max_time`](crate::PlanOptions::max_time). The returned path's cost is never
