@@ -46,7 +46,12 @@ struct Figures {
     rates: Vec<f64>,
     worst_error: f64,
     recheck_failures: usize,
+    /// Paths found within [`TARGET_TIME`].
+    in_time: usize,
 }
+
+/// The time a plan should take at most (s), as the targets count it.
+const TARGET_TIME: f64 = 2.0;
 
 fn median(v: &[f64]) -> f64 {
     if v.is_empty() {
@@ -66,9 +71,11 @@ fn run_seeds(planner: &Planner, base: &PlanOptions, seeds: u64) -> Result<Figure
         };
         let s = Instant::now();
         let r = planner.plan(&opts, &mut |_| {})?;
-        f.times.push(s.elapsed().as_secs_f64());
+        let time = s.elapsed().as_secs_f64();
+        f.times.push(time);
         if let (true, Some(q), Some(c)) = (r.found, r.quality, &r.controls) {
             f.found += 1;
+            f.in_time += usize::from(time <= TARGET_TIME);
             f.lengths.push(q.length);
             f.cusps.push(q.cusps as f64);
             f.rolling.push(q.rolling_turns as f64);
@@ -131,6 +138,12 @@ pub(super) fn planning_rows(
         success.our_error = Some(a.worst_error);
         success.baseline_error = Some(b.worst_error);
         rows.push(success);
+        rows.push(row(
+            format!("plan {name}: paths found within {TARGET_TIME} s over {seeds} seeds"),
+            a.in_time as f64,
+            b.in_time as f64,
+            "plans",
+        ));
         let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
         rows.push(row(
             format!("plan {name}: median time per plan"),
