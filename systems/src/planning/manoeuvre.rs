@@ -354,6 +354,33 @@ struct Phase {
     pieces: usize,
 }
 
+/// The phases `(len, from, to)` of a steering profile, each followed in
+/// `pieces` pieces (`None`: one per [`PIECE`] of its length), cut at
+/// `reach` along `x` (a phase cut part way ends at the angle it has
+/// there; the phases after it are dropped).
+fn profile(parts: &[(f64, f64, f64)], pieces: Option<usize>, reach: f64) -> Vec<Phase> {
+    let mut left = reach;
+    let mut out = Vec::new();
+    for &(len, from, to) in parts {
+        if left <= 0.0 {
+            break;
+        }
+        let (len, to) = if len > left {
+            (left, from + (to - from) * (left / len))
+        } else {
+            (len, to)
+        };
+        left -= len;
+        out.push(Phase {
+            len,
+            from,
+            to,
+            pieces: pieces.unwrap_or((len / PIECE).ceil() as usize),
+        });
+    }
+    out
+}
+
 /// A pose of the way out's beam: the waypoints and legs from the root.
 #[derive(Clone)]
 struct Stop {
@@ -513,7 +540,8 @@ impl Planner {
     /// ends at `tan phi = l z2 / (1 + z3^2)^(3/2)` of the profile's angle
     /// and the ends' headings (a fixed point, `z3` the integral of `z2`),
     /// so that the car keeps the angle as the heading turns, where one
-    /// level of `z2` would not.
+    /// level of `z2` would not. The pieces stop at the first whose end
+    /// has `|tan theta|` beyond the limit (the certification cuts there).
     fn follow(&self, z: &VehicleState, sigma: f64, phases: &[Phase]) -> Vec<Piece> {
         let l = self.vehicle.scale();
         let mut out = Vec::new();
@@ -553,6 +581,11 @@ impl Planner {
                 });
                 z3 += sigma * h * 0.5 * (z2 + z2b);
                 z2 = z2b;
+                // Beyond the heading's limit the certification cuts the
+                // path anyway; farther, z3 would reach infinity at pi/2.
+                if z3.abs() > self.tan_theta {
+                    return out;
+                }
             }
         }
         out
@@ -591,6 +624,10 @@ impl Planner {
                 FREE_RATE
             };
         let swing = lock.abs() / rate;
+        // A swing longer than a manoeuvre's reach is no exit.
+        if 2.0 * swing > REACH {
+            return None;
+        }
         let phases = |a: f64, b: f64| {
             let p = |len: f64, from: f64, to: f64| Phase {
                 len,
@@ -716,18 +753,11 @@ impl Planner {
             } else {
                 0.0
             };
-            let h = h.min(MOVE_REACH);
-            let p = |len: f64, from: f64, to: f64| Phase {
-                len,
-                from,
-                to,
-                pieces: (len / PIECE).ceil() as usize,
-            };
-            let phases = [
-                p(h, lock, lock),
-                p(swing, lock, to),
-                p(MOVE_REACH - h - swing, to, to),
-            ];
+            let phases = profile(
+                &[(h, lock, lock), (swing, lock, to), (f64::INFINITY, to, to)],
+                None,
+                MOVE_REACH,
+            );
             let Some(c) = self.manoeuvre_controls(&self.follow(z, sigma, &phases), sigma) else {
                 continue;
             };
@@ -1145,6 +1175,51 @@ mod tests {
         let all = super::super::local::concat(&legs).unwrap();
         assert!(Standstill::AtStops.allows(&motions(&all), Side::End, Side::End));
         assert!(length < 9.0, "{length}");
+    }
+
+    /// The hold at full lock from a straight heading is followed until
+    /// the heading's limit (finite controls, where `z3` would pass
+    /// infinity at `pi/2` within [`MOVE_REACH`]) and certified over more
+    /// than [`MOVE_MIN`].
+    #[test]
+    fn a_hold_at_full_lock_is_followed_and_certified() {
+        let p = free();
+        let lock = PHI_FILL * p.scene.limits.phi_max;
+        let z = p.z(&[0.0; 4].into());
+        let hold = [Phase {
+            len: MOVE_REACH,
+            from: lock,
+            to: lock,
+            pieces: (MOVE_REACH / PIECE).ceil() as usize,
+        }];
+        let c = p
+            .manoeuvre_controls(&p.follow(&z, 1.0, &hold), 1.0)
+            .expect("finite controls");
+        let loc = Local::new(z, &c).unwrap();
+        let ck = p.certify(&loc, 0.01, MOVE_REACH, 2.0);
+        let travel = ck.until_blocked(loc.segs.len(), MOVE_REACH).2;
+        assert!(travel >= MOVE_MIN && travel < MOVE_REACH, "{travel}");
+    }
+
+    /// Under a tiny bound on the steering rate (each swing longer than a
+    /// move or an exit) the moves and the exit are bounded and return.
+    #[test]
+    fn a_tiny_steering_rate_gives_bounded_moves_and_no_exit() {
+        let p = free();
+        let c = Ctx {
+            rate: 1e-9,
+            ..ctx(Standstill::AtStops)
+        };
+        let z = p.z(&[0.0; 4].into());
+        let mut stats = PlanStats::default();
+        for (_, m) in p.moves(&z, 1.0, 1.0, &c, &mut stats) {
+            // The moving segments at unit speed along x, a turn of the
+            // wheels at standstill of unit duration.
+            let travel: f64 = Local::new(z, &m).unwrap().segs.iter().map(|g| g.dur).sum();
+            assert!(travel <= MOVE_REACH + 1.0, "{travel}");
+        }
+        let b: VehicleState = [8.0, 3.0, 0.0, 0.0].into();
+        assert!(p.exit(&z, Side::End, 1.0, &b, &c, &mut stats).is_none());
     }
 
     /// The driver's exit ends exactly at its target, in one gear, the
