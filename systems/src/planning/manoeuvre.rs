@@ -2,6 +2,7 @@
 //! turns at fixed steering levels, joined by swings of the steering at a
 //! bounded rate per metre, solved in closed form in the chained form.
 
+use crate::state::max_abs;
 use crate::{ControlSegment, Controls};
 
 use super::certify::Check;
@@ -152,13 +153,28 @@ impl Planner {
         ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
+        self.manoeuvre_from(&self.z(a), b, before, after, ctx, stats)
+    }
+
+    /// [`Planner::manoeuvre`] from the chained state `z` (a stop reached
+    /// by driving, certified from where it was driven to).
+    fn manoeuvre_from(
+        &self,
+        z: &VehicleState,
+        b: &VehicleState,
+        before: Side,
+        after: Side,
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
         // The closed form is the car's chained form (four coordinates).
         if self.vehicle.kind() != VehicleKind::Car {
             return None;
         }
         let l = self.vehicle.scale();
+        let a = self.physical(z);
         let car = |z: VehicleState| -> [f64; 4] { [z[0], z[1], z[2], z[3]] };
-        let (za, zb) = (car(self.z(a)), car(self.z(b)));
+        let (za, zb) = (car(*z), car(self.z(b)));
         let dx = zb[0] - za[0];
         if dx.abs() < 1e-9 || (b[0] - a[0]).hypot(b[1] - a[1]) > REACH {
             return None;
@@ -445,88 +461,85 @@ impl Planner {
         let (zr, zt) = (self.z(&root), self.z(&target));
         let side = ((zt[3] - zr[3]) * (zt[0] - zr[0])).signum();
         let score = |z: &VehicleState| side * z[2];
-        'attempts: for side in [side] {
-            for first in [1.0f64, -1.0] {
-                let mut beam = vec![Stop {
-                    way: vec![root],
-                    legs: Vec::new(),
-                    z: self.z(&root),
-                }];
-                let mut reached = None;
-                for k in 0..=MOVES {
-                    if reached.is_some_and(|r| k > r + EXTRA) {
-                        break;
+        'attempts: for first in [1.0f64, -1.0] {
+            let mut beam = vec![Stop {
+                way: vec![root],
+                legs: Vec::new(),
+                z: self.z(&root),
+            }];
+            let mut reached = None;
+            for k in 0..=MOVES {
+                if reached.is_some_and(|r| k > r + EXTRA) {
+                    break;
+                }
+                // The poses turned farthest first.
+                beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                let before = if k == 0 {
+                    Side::End
+                } else {
+                    Side::Gear(if k % 2 == 1 { first } else { -first } as i8)
+                };
+                let sigma = if k % 2 == 0 { first } else { -first };
+                let mut exited = false;
+                for (i, st) in beam.iter().enumerate().take(EXIT_TRIES) {
+                    if ctx.out_of_time() {
+                        break 'attempts;
                     }
-                    // The poses turned farthest first.
-                    beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
-                    let before = if k == 0 {
-                        Side::End
+                    let e = if exited {
+                        None
                     } else {
-                        Side::Gear(if k % 2 == 1 { first } else { -first } as i8)
+                        self.exit(&st.z, before, side, &target, ctx, stats)
                     };
-                    let sigma = if k % 2 == 0 { first } else { -first };
-                    let mut exited = false;
-                    for (i, st) in beam.iter().enumerate().take(EXIT_TRIES) {
-                        let x = *st.way.last()?;
-                        if ctx.out_of_time() {
-                            break 'attempts;
-                        }
-                        let e = if exited {
-                            None
-                        } else {
-                            self.exit(&st.z, before, side, &target, ctx, stats)
-                        };
-                        exited |= e.is_some();
-                        let e = e.or_else(|| {
-                            (i < TRIES)
-                                .then(|| {
-                                    self.manoeuvre(&x, &target, before, Side::End, ctx, stats)
-                                        .or_else(|| {
-                                            self.connect_ring(&x, before, &ring, ctx, stats)
-                                        })
-                                })
-                                .flatten()
-                        });
-                        let Some(c) = e else {
-                            continue;
-                        };
-                        reached.get_or_insert(k);
-                        let mut all = st.legs.clone();
-                        all.push(c);
-                        let cost = self.cost_from(&root, &all, objective);
-                        if best.as_ref().is_none_or(|b| cost < b.0) {
-                            let mut w = st.way.clone();
-                            w.push(target);
-                            best = Some((cost, w, all));
-                        }
+                    exited |= e.is_some();
+                    let e = e.or_else(|| {
+                        (i < TRIES)
+                            .then(|| {
+                                self.manoeuvre_from(&st.z, &target, before, Side::End, ctx, stats)
+                                    .or_else(|| {
+                                        self.connect_ring_from(&st.z, before, &ring, ctx, stats)
+                                    })
+                            })
+                            .flatten()
+                    });
+                    let Some(c) = e else {
+                        continue;
+                    };
+                    reached.get_or_insert(k);
+                    let mut all = st.legs.clone();
+                    all.push(c);
+                    let cost = self.cost_from(&root, &all, objective);
+                    if best.as_ref().is_none_or(|b| cost < b.0) {
+                        let mut w = st.way.clone();
+                        w.push(target);
+                        best = Some((cost, w, all));
                     }
-                    if k == MOVES {
-                        break;
+                }
+                if k == MOVES {
+                    break;
+                }
+                let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
+                for st in &beam {
+                    if ctx.out_of_time() {
+                        break 'attempts;
                     }
-                    let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
-                    for st in &beam {
-                        if ctx.out_of_time() {
-                            break 'attempts;
-                        }
-                        for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
-                            let bin = next
-                                .entry((self.physical(&z1)[0] / BIN).floor() as i64)
-                                .or_default();
-                            let mut s = st.clone();
-                            s.way.push(self.physical(&z1));
-                            s.legs.push(c);
-                            s.z = z1;
-                            bin.push(s);
-                            bin.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
-                            bin.truncate(PER_BIN);
-                        }
+                    for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
+                        let bin = next
+                            .entry((self.physical(&z1)[0] / BIN).floor() as i64)
+                            .or_default();
+                        let mut s = st.clone();
+                        s.way.push(self.physical(&z1));
+                        s.legs.push(c);
+                        s.z = z1;
+                        bin.push(s);
+                        bin.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                        bin.truncate(PER_BIN);
                     }
-                    beam = next.into_values().flatten().collect();
-                    beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
-                    beam.truncate(BEAM);
-                    if beam.is_empty() {
-                        break;
-                    }
+                }
+                beam = next.into_values().flatten().collect();
+                beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                beam.truncate(BEAM);
+                if beam.is_empty() {
+                    break;
                 }
             }
         }
@@ -661,8 +674,9 @@ impl Planner {
                 }
                 let (mut a, mut b) = (a0, b0);
                 let mut m = miss(a, b);
+                let mut diverged = false;
                 for _ in 0..EXIT_NEWTON {
-                    if m[0].abs().max(m[1].abs()) < 1e-13 {
+                    if max_abs(&m) < 1e-13 {
                         break;
                     }
                     let d = 1e-7;
@@ -677,14 +691,20 @@ impl Planner {
                     }
                     a -= (j[1][1] * m[0] - j[0][1] * m[1]) / det;
                     b -= (j[0][0] * m[1] - j[1][0] * m[0]) / det;
-                    if !(a.is_finite() && b.is_finite()) || a.abs().max(b.abs()) > REACH {
+                    // a and b moved: the miss is stale, this start failed.
+                    if !(max_abs(&[a, b]) <= REACH) {
+                        diverged = true;
                         break;
                     }
                     m = miss(a, b);
                 }
+                if diverged {
+                    continue;
+                }
                 let e = end(a, b);
                 let c = sigma * (zt[0] - e[0]);
-                if !(m[0].abs().max(m[1].abs()) < 1e-11 && a >= 0.0 && b >= 0.0 && c >= 0.0)
+                // NaN anywhere fails the test (`max_abs` propagates it).
+                if !(max_abs(&m) < 1e-11 && a >= 0.0 && b >= 0.0 && c >= 0.0)
                     || tried
                         .iter()
                         .any(|t| (t[0] - a).abs() + (t[1] - b).abs() < 1e-6)
@@ -871,12 +891,24 @@ impl Planner {
         ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
+        self.connect_ring_from(&self.z(x), before, ring, ctx, stats)
+    }
+
+    /// [`Planner::connect_ring`] from the chained state `z`.
+    fn connect_ring_from(
+        &self,
+        z: &VehicleState,
+        before: Side,
+        ring: &[RingPose],
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
         ring.iter().find_map(|r| {
-            let c = self.manoeuvre(x, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
+            let c = self.manoeuvre_from(z, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
             let joined = super::local::concat(&[c, r.leg.clone()]).ok()?;
             // The manoeuvre ends within 1e-9 of the ring pose, its move was
             // certified from the pose itself: the path as driven, from `x`.
-            let loc = Local::new(self.z(x), &joined).ok()?;
+            let loc = Local::new(*z, &joined).ok()?;
             if ctx.out_of_time() {
                 return None;
             }
