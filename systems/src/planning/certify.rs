@@ -58,6 +58,22 @@ pub(super) struct Check {
     pub(super) queries: usize,
 }
 
+impl Check {
+    /// Where a move driven until blocked stops (segment, local time,
+    /// travel along `x`): its end when the whole move is certified, the
+    /// end of the certified prefix when that reached `reach`, else the
+    /// last certified point with some room ([`Check::good`]).
+    pub(super) fn until_blocked(&self, segs: usize, reach: f64) -> (usize, f64, f64) {
+        if self.complete {
+            (segs, 0.0, self.travel)
+        } else if self.travel >= reach {
+            (self.seg, self.s, self.travel)
+        } else {
+            self.good
+        }
+    }
+}
+
 impl Planner {
     /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
     /// while moving; stops after `max_travel` of travel along `x`.

@@ -5,7 +5,6 @@
 use crate::state::max_abs;
 use crate::{ControlSegment, Controls};
 
-use super::certify::Check;
 use super::lattice::{PHI_FILL, least, z2_of};
 use super::local::{Local, chained};
 use super::objective::{Objective, Side, Standstill, motions};
@@ -19,6 +18,12 @@ const SWING_FILL: f64 = 0.75;
 const REACH: f64 = 15.0;
 /// The swing's rate when the rate is not bounded (rad/m).
 const FREE_RATE: f64 = 10.0;
+
+/// The rate of a rolling swing (rad/m) under the bound `rate` on
+/// `|dphi/ds|`: [`SWING_FILL`] of it, or of [`FREE_RATE`] without a bound.
+fn swing_rate(rate: f64) -> f64 {
+    SWING_FILL * if rate.is_finite() { rate } else { FREE_RATE }
+}
 /// The way out is tried when the tighter end's clearance is below this (m).
 const TIGHT_END: f64 = 1.0;
 
@@ -195,18 +200,14 @@ impl Planner {
         let lock = (PHI_FILL * self.scene.limits.phi_max).tan();
         // z2 per metre along x of a rolling swing: |dphi/ds| is about
         // l |dz2/dz1| at small headings.
-        let rate = if ctx.rate.is_finite() {
-            ctx.rate
-        } else {
-            FREE_RATE
-        };
+        let rate = swing_rate(ctx.rate);
         // |dphi/ds| is about l |dz2/dz1| / (1 + z3^2)^2 (certified
         // exactly afterwards): the swing's rate at the smallest |z3| `m`.
         let swing = |from: f64, to: f64, standstill: bool, m: f64| Piece {
             travel: if standstill {
                 0.0
             } else {
-                (to - from).abs() * l / (SWING_FILL * rate * (1.0 + m * m).powi(2))
+                (to - from).abs() * l / (rate * (1.0 + m * m).powi(2))
             },
             a: from,
             b: to,
@@ -405,22 +406,6 @@ struct Stop {
     z: VehicleState,
 }
 
-impl Check {
-    /// Where a move driven until blocked stops (segment, local time,
-    /// travel along `x`): its end when the whole move is certified, the
-    /// end of the certified prefix when that reached `reach`, else the
-    /// last certified point with some room ([`Check::good`]).
-    pub(super) fn until_blocked(&self, segs: usize, reach: f64) -> (usize, f64, f64) {
-        if self.complete {
-            (segs, 0.0, self.travel)
-        } else if self.travel >= reach {
-            (self.seg, self.s, self.travel)
-        } else {
-            self.good
-        }
-    }
-}
-
 impl Planner {
     /// The driver's way out of a tight place (see [`Planner`]): when the
     /// tighter end has less than [`TIGHT_END`] of clearance, a search by
@@ -578,11 +563,7 @@ impl Planner {
             for i in 1..=n {
                 let f = i as f64 / n as f64;
                 let tp = (ph.from + f * (ph.to - ph.from)).tan();
-                // z2_of, with (1 + t^2)^(3/2) as q sqrt(q).
-                let at = |t: f64| {
-                    let q = 1.0 + t * t;
-                    tp * q * q.sqrt() / l
-                };
+                let at = |t: f64| z2_of(tp, t, l);
                 let mut z2b = at(z3);
                 for _ in 0..3 {
                     z2b = at(z3 + sigma * h * 0.5 * (z2 + z2b));
@@ -630,30 +611,22 @@ impl Planner {
         let zt = self.z(target);
         let sigma = (zt[0] - z[0]).signum();
         let lock = side * sigma * PHI_FILL * self.scene.limits.phi_max;
-        let rate = SWING_FILL
-            * if ctx.rate.is_finite() {
-                ctx.rate
-            } else {
-                FREE_RATE
-            };
-        let swing = lock.abs() / rate;
+        let swing = lock.abs() / swing_rate(ctx.rate);
         // A swing longer than a manoeuvre's reach is no exit.
         if 2.0 * swing > REACH {
             return None;
         }
         let phases = |a: f64, b: f64| {
-            let p = |len: f64, from: f64, to: f64| Phase {
-                len,
-                from,
-                to,
-                pieces: EXIT_PIECES,
-            };
-            [
-                p(a, lock, lock),
-                p(2.0 * swing, lock, -lock),
-                p(b, -lock, -lock),
-                p(swing, -lock, 0.0),
-            ]
+            profile(
+                &[
+                    (a, lock, lock),
+                    (2.0 * swing, lock, -lock),
+                    (b, -lock, -lock),
+                    (swing, -lock, 0.0),
+                ],
+                Some(EXIT_PIECES),
+                f64::INFINITY,
+            )
         };
         let za: [f64; 4] = [z[0], z[1], z[2], z[3]];
         let end = |a: f64, b: f64| {
@@ -752,12 +725,7 @@ impl Planner {
         stats: &mut PlanStats,
     ) -> Vec<(VehicleState, Controls)> {
         let lock = side * sigma * PHI_FILL * self.scene.limits.phi_max;
-        let rate = SWING_FILL
-            * if ctx.rate.is_finite() {
-                ctx.rate
-            } else {
-                FREE_RATE
-            };
+        let rate = swing_rate(ctx.rate);
         let mut profiles = vec![(f64::INFINITY, lock)];
         for h in HOLDS {
             profiles.push((h, 0.0));
