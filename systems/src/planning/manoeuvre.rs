@@ -1149,7 +1149,8 @@ mod tests {
     /// certified (collision, limits) with `|dphi/ds|` within the bound,
     /// the wheels turning at standstill only at a stop (a gear change, the
     /// start, the goal), each leg ending exactly at the next waypoint; the
-    /// slot is left in at most seven gear changes, the path under 9 m.
+    /// slot is left in at most seven gear changes, the path under 9 m, from
+    /// the start to the goal, with a swing while moving and an exit.
     #[test]
     fn the_way_out_keeps_the_rules() {
         let p = Planner::new(crate::Scene::parallel_parking()).unwrap();
@@ -1175,6 +1176,40 @@ mod tests {
         let all = super::super::local::concat(&legs).unwrap();
         assert!(Standstill::AtStops.allows(&motions(&all), Side::End, Side::End));
         assert!(length < 9.0, "{length}");
+        // The ends are the scene's.
+        assert_eq!(
+            (way[0], *way.last().unwrap()),
+            (p.scene.start, p.scene.goal)
+        );
+        // The steering angle at the ends of each moving segment of a leg.
+        let angles = |k: usize| -> Vec<(f64, f64)> {
+            let loc = Local::new(p.z(&way[k]), &legs[k]).unwrap();
+            (loc.segs.iter().enumerate())
+                .filter(|(_, g)| g.b[0].coefficient_norm() > 0.0)
+                .map(|(i, g)| {
+                    let at = |s: f64| p.physical(&loc.at(i, s))[3];
+                    (at(0.0), at(g.dur))
+                })
+                .collect()
+        };
+        // Some leg swings the steering while moving.
+        assert!((0..legs.len()).any(|k| angles(k).iter().any(|(a, b)| (a - b).abs() > 0.05)));
+        // The leg at the search's target (the path is found from the
+        // tighter end) is an exit: full lock both ways, then straight.
+        let lock = PHI_FILL * p.scene.limits.phi_max - 1e-3;
+        let (k, last) = if p.goal_is_tighter() {
+            (0, 0)
+        } else {
+            (legs.len() - 1, usize::MAX)
+        };
+        let e = angles(k);
+        let ends = || e.iter().flat_map(|a| [a.0, a.1]);
+        assert!(
+            ends().any(|a| a >= lock) && ends().any(|a| a <= -lock),
+            "{e:?}"
+        );
+        let straight = e[last.min(e.len() - 1)];
+        assert!(straight.0.abs() < 1e-9 && straight.1.abs() < 1e-9, "{e:?}");
     }
 
     /// The hold at full lock from a straight heading is followed until
@@ -1261,16 +1296,13 @@ mod tests {
         );
     }
 
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(6))]
-
-        /// Over slots of 1.2 to 1.6 car lengths the way out succeeds, and
-        /// a longer slot never needs more gear changes.
-        #[test]
-        fn longer_slots_need_no_more_gear_changes(f in 1.2f64..1.6, g in 0.02f64..0.2) {
-            let short = way_out_of(&slot(f)).expect("a way out of the shorter slot").2;
-            let long = way_out_of(&slot((f + g).min(1.6))).expect("a way out of the longer slot").2;
-            prop_assert!(long <= short, "{f} {g}: {long} > {short}");
+    /// The way out of slots of 1.2 to 1.5 car lengths needs the gear
+    /// changes of the table (the way out alone): fewer as the slot grows.
+    #[test]
+    fn longer_slots_need_fewer_gear_changes() {
+        for (f, want) in [(1.2, 7), (1.22, 5), (1.32, 2), (1.5, 1)] {
+            let got = way_out_of(&slot(f)).expect("a way out").2;
+            assert_eq!(got, want, "a slot of {f} car lengths");
         }
     }
 

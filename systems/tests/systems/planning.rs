@@ -397,24 +397,36 @@ fn unusable_options_are_typed_errors() {
     assert!(e.to_string().contains("--lattice-expansions"), "{e}");
 }
 
-/// The way out (or the lattice search) parks the car (from the goal, the
-/// tighter end, the path reversed) without RRT-Connect, and the path
-/// passes the 1 mm re-check and the rules; with no lattice budget
-/// RRT-Connect still parks it.
+/// The lattice search parks the car in a roomy slot (1.5 car lengths,
+/// the goal 1.2 m from the curb: both ends have 1 m of clearance, so the
+/// way out does not apply) without RRT-Connect, and the path passes the
+/// 1 mm re-check and the rules; with no lattice budget RRT-Connect still
+/// parks it in the parallel slot.
 #[test]
-fn the_lattice_search_parks_and_rrt_connect_is_the_fallback() {
-    let planner = Planner::new(parking_scene()).unwrap();
-    let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
-    check_parking(&planner, &r, 1);
-    assert!(r.stats.iterations == 0);
+fn the_lattice_search_parks_in_a_roomy_slot_and_rrt_connect_is_the_fallback() {
+    let text = parking_scene()
+        .to_json()
+        .to_string()
+        .replace("[12.15,1.1]", "[13.5,1.1]")
+        .replace("[11.0,3.7,0.0,0.0]", "[11.0,4.0,0.0,0.0]")
+        .replace("[5.85,1.1,0.0,0.0]", "[6.525,2.3,0.0,0.0]");
+    assert!(
+        text.contains("[13.5,1.1]") && text.contains("[6.525,2.3,"),
+        "{text}"
+    );
+    let roomy = Planner::new(Scene::from_json(&text).unwrap()).unwrap();
+    let r = roomy.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+    check_parking(&roomy, &r, 1);
+    assert!(r.stats.iterations == 0 && r.stats.lattice_expansions > 0);
     let q = r.quality.unwrap();
     assert_eq!(q.rolling_turns, 0);
     assert!(r.certified_steering_rate <= 2.0 + 1e-9);
-    let m = measured(&planner, r.controls.as_ref().unwrap());
+    let m = measured(&roomy, r.controls.as_ref().unwrap());
     assert_eq!(
         (m.0, m.1, m.2),
         (q.cusps, q.standstill_turns, q.rolling_turns)
     );
+    let planner = Planner::new(parking_scene()).unwrap();
     let rrt = PlanOptions {
         lattice_expansions: 0,
         ..PlanOptions::default()
@@ -730,6 +742,9 @@ fn the_parallel_slot_is_left_like_a_driver() {
         let r = planner.plan(&opts, &mut |_| {}).unwrap();
         check_parking(&planner, &r, seed);
         assert_eq!(r.stats.iterations, 0, "seed {seed}: no RRT-Connect");
+        // The way out's path: no lattice search ran.
+        assert_eq!(r.stats.lattice_expansions, 0, "seed {seed}: the way out");
+        assert!(r.final_error < 1e-9, "seed {seed}: {}", r.final_error);
         let q = r.quality.unwrap();
         assert!(q.cusps <= 7 && q.length < 9.0, "seed {seed}: {q:?}");
         assert!(q.cost <= r.first_cost, "seed {seed}: {q:?}");
