@@ -337,7 +337,7 @@ const MOVE_MIN: f64 = 0.02;
 const STOPS: [f64; 2] = [0.5, 1.0];
 /// The holds at full lock before a swing while moving (m along `x`).
 const HOLDS: [f64; 2] = [0.0, 0.2];
-/// The beam keeps one pose per this width of `x` (m).
+/// The beam keeps [`PER_BIN`] poses per this width of `x` (m).
 const BIN: f64 = 0.05;
 /// The most poses of the beam (those turned farthest).
 const BEAM: usize = 24;
@@ -409,18 +409,21 @@ struct Stop {
 impl Planner {
     /// The driver's way out of a tight place (see [`Planner`]): when the
     /// tighter end has less than [`TIGHT_END`] of clearance, a search by
-    /// number of moves from it. A move turns the wheels at its stop to
-    /// the full lock that turns the heading towards one side (forwards at
-    /// one lock, backwards at the other), drives until blocked (certified,
-    /// at most [`MOVE_REACH`] along `x`) and stops there or at a third or
-    /// two thirds of the way ([`STOPS`]); the gear changes at every stop.
-    /// After each move the beam keeps, per [`BIN`] of `x`, the pose whose
-    /// heading has turned farthest, and from the [`TRIES`] turned farthest
-    /// the [`Planner::manoeuvre`] (or the ring) to the other end is tried.
-    /// The search goes [`EXTRA`] moves beyond the first that reaches it;
-    /// both sides and both first gears are searched, and the cheapest path
-    /// by the objective is returned (waypoints and legs, from the start; a
-    /// path found from the goal is reversed).
+    /// number of moves from it ([`Planner::moves`]: the wheels turned at the
+    /// stop to the full lock that turns the heading towards the other
+    /// end's side, held, or swung while moving to straight or to the other
+    /// lock, driven until blocked, at most [`MOVE_REACH`] along `x`,
+    /// stopping there or half way: [`STOPS`]); the gear changes at every
+    /// stop. After each move the beam keeps, per [`BIN`] of `x`, the
+    /// [`PER_BIN`] poses whose heading has turned farthest towards that
+    /// side, at most [`BEAM`] in all. From the [`EXIT_TRIES`] turned
+    /// farthest the driver's exit ([`Planner::exit`]) is tried, up to the
+    /// first that succeeds, and from the [`TRIES`] turned farthest the
+    /// [`Planner::manoeuvre`] (or the ring) to the other end. The search
+    /// goes [`EXTRA`] moves beyond the first that reaches it; one side (the
+    /// other end's) and both first gears are searched, and the cheapest
+    /// path by the objective is returned (waypoints and legs, from the
+    /// start; a path found from the goal is reversed).
     pub(super) fn way_out(
         &self,
         ctx: &Ctx<'_>,
@@ -714,8 +717,11 @@ impl Planner {
     /// swung while moving (at the manoeuvre's rate) to straight or to the
     /// other lock and held (followed as the heading turns:
     /// [`Planner::follow`]), driven until blocked (at most [`MOVE_REACH`]
-    /// along `x`); the ends at [`STOPS`] of the certified travel (at least
-    /// [`MOVE_MIN`]) and the controls to them.
+    /// along `x`, each profile cut there); the ends at [`STOPS`] of the
+    /// certified travel (at least [`MOVE_MIN`]) and the controls to them.
+    /// Blocked means that the certification stopped: by the clearance, by
+    /// a limit on `|phi|` or `|theta|`, or by the bound on `|dphi/ds|` (a
+    /// swing too fast at a large heading ends the move there too).
     fn moves(
         &self,
         z: &VehicleState,
