@@ -281,7 +281,9 @@ impl Planner {
         None
     }
 
-    /// The controls of `pieces` when they end at `zb` and are certified.
+    /// The controls of `pieces` when they end at `zb` (within `1e-9`,
+    /// relative in the chained coordinates and absolute in the physical
+    /// ones) and are certified.
     #[allow(clippy::too_many_arguments)]
     fn certified_manoeuvre(
         &self,
@@ -296,10 +298,15 @@ impl Planner {
     ) -> Option<Controls> {
         let c = self.manoeuvre_controls(pieces, sigma)?;
         let loc = Local::new(za.into(), &c).ok()?;
+        // Within 1e-9 of `zb` relative in the chained coordinates, and
+        // absolute in the physical ones.
+        let goal = self.physical(&zb.into());
         let exact = loc.end().is_some_and(|z| {
+            let x = self.physical(&z);
             z.iter()
                 .zip(&zb)
                 .all(|(p, q)| (p - q).abs() <= 1e-9 * (1.0 + q.abs()))
+                && x.iter().zip(&goal).all(|(p, q)| (p - q).abs() <= 1e-9)
         });
         if !exact || !ctx.standstill.allows(&motions(&c), before, after) || ctx.out_of_time() {
             return None;
