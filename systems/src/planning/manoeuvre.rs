@@ -675,7 +675,8 @@ impl Planner {
                     a -= (j[1][1] * m[0] - j[0][1] * m[1]) / det;
                     b -= (j[0][0] * m[1] - j[1][0] * m[0]) / det;
                     // a and b moved: the miss is stale, this start failed.
-                    if !(max_abs(&[a, b]) <= REACH) {
+                    let size = max_abs(&[a, b]);
+                    if size.is_nan() || size > REACH {
                         diverged = true;
                         break;
                     }
@@ -1246,7 +1247,7 @@ mod tests {
         let loc = Local::new(z, &c).unwrap();
         let ck = p.certify(&loc, 0.01, MOVE_REACH, 2.0);
         let travel = ck.until_blocked(loc.segs.len(), MOVE_REACH).2;
-        assert!(travel >= MOVE_MIN && travel < MOVE_REACH, "{travel}");
+        assert!((MOVE_MIN..MOVE_REACH).contains(&travel), "{travel}");
     }
 
     /// Under a tiny bound on the steering rate (each swing longer than a
