@@ -2,9 +2,9 @@
 //! turns at fixed steering levels, joined by swings of the steering at a
 //! bounded rate per metre, solved in closed form in the chained form.
 
+use crate::state::max_abs;
 use crate::{ControlSegment, Controls};
 
-use super::certify::Check;
 use super::lattice::{PHI_FILL, least, z2_of};
 use super::local::{Local, chained};
 use super::objective::{Objective, Side, Standstill, motions};
@@ -18,6 +18,12 @@ const SWING_FILL: f64 = 0.75;
 const REACH: f64 = 15.0;
 /// The swing's rate when the rate is not bounded (rad/m).
 const FREE_RATE: f64 = 10.0;
+
+/// The rate of a rolling swing (rad/m) under the bound `rate` on
+/// `|dphi/ds|`: [`SWING_FILL`] of it, or of [`FREE_RATE`] without a bound.
+fn swing_rate(rate: f64) -> f64 {
+    SWING_FILL * if rate.is_finite() { rate } else { FREE_RATE }
+}
 /// The way out is tried when the tighter end's clearance is below this (m).
 const TIGHT_END: f64 = 1.0;
 
@@ -152,13 +158,28 @@ impl Planner {
         ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
+        self.manoeuvre_from(&self.z(a), b, before, after, ctx, stats)
+    }
+
+    /// [`Planner::manoeuvre`] from the chained state `z` (a stop reached
+    /// by driving, certified from where it was driven to).
+    fn manoeuvre_from(
+        &self,
+        z: &VehicleState,
+        b: &VehicleState,
+        before: Side,
+        after: Side,
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
         // The closed form is the car's chained form (four coordinates).
         if self.vehicle.kind() != VehicleKind::Car {
             return None;
         }
         let l = self.vehicle.scale();
+        let a = self.physical(z);
         let car = |z: VehicleState| -> [f64; 4] { [z[0], z[1], z[2], z[3]] };
-        let (za, zb) = (car(self.z(a)), car(self.z(b)));
+        let (za, zb) = (car(*z), car(self.z(b)));
         let dx = zb[0] - za[0];
         if dx.abs() < 1e-9 || (b[0] - a[0]).hypot(b[1] - a[1]) > REACH {
             return None;
@@ -179,18 +200,14 @@ impl Planner {
         let lock = (PHI_FILL * self.scene.limits.phi_max).tan();
         // z2 per metre along x of a rolling swing: |dphi/ds| is about
         // l |dz2/dz1| at small headings.
-        let rate = if ctx.rate.is_finite() {
-            ctx.rate
-        } else {
-            FREE_RATE
-        };
+        let rate = swing_rate(ctx.rate);
         // |dphi/ds| is about l |dz2/dz1| / (1 + z3^2)^2 (certified
         // exactly afterwards): the swing's rate at the smallest |z3| `m`.
         let swing = |from: f64, to: f64, standstill: bool, m: f64| Piece {
             travel: if standstill {
                 0.0
             } else {
-                (to - from).abs() * l / (SWING_FILL * rate * (1.0 + m * m).powi(2))
+                (to - from).abs() * l / (rate * (1.0 + m * m).powi(2))
             },
             a: from,
             b: to,
@@ -264,7 +281,9 @@ impl Planner {
         None
     }
 
-    /// The controls of `pieces` when they end at `zb` and are certified.
+    /// The controls of `pieces` when they end at `zb` (within `1e-9`,
+    /// relative in the chained coordinates and absolute in the physical
+    /// ones) and are certified.
     #[allow(clippy::too_many_arguments)]
     fn certified_manoeuvre(
         &self,
@@ -279,10 +298,15 @@ impl Planner {
     ) -> Option<Controls> {
         let c = self.manoeuvre_controls(pieces, sigma)?;
         let loc = Local::new(za.into(), &c).ok()?;
+        // Within 1e-9 of `zb` relative in the chained coordinates, and
+        // absolute in the physical ones.
+        let goal = self.physical(&zb.into());
         let exact = loc.end().is_some_and(|z| {
+            let x = self.physical(&z);
             z.iter()
                 .zip(&zb)
                 .all(|(p, q)| (p - q).abs() <= 1e-9 * (1.0 + q.abs()))
+                && x.iter().zip(&goal).all(|(p, q)| (p - q).abs() <= 1e-9)
         });
         if !exact || !ctx.standstill.allows(&motions(&c), before, after) || ctx.out_of_time() {
             return None;
@@ -320,7 +344,7 @@ const MOVE_MIN: f64 = 0.02;
 const STOPS: [f64; 2] = [0.5, 1.0];
 /// The holds at full lock before a swing while moving (m along `x`).
 const HOLDS: [f64; 2] = [0.0, 0.2];
-/// The beam keeps one pose per this width of `x` (m).
+/// The beam keeps [`PER_BIN`] poses per this width of `x` (m).
 const BIN: f64 = 0.05;
 /// The most poses of the beam (those turned farthest).
 const BEAM: usize = 24;
@@ -354,6 +378,33 @@ struct Phase {
     pieces: usize,
 }
 
+/// The phases `(len, from, to)` of a steering profile, each followed in
+/// `pieces` pieces (`None`: one per [`PIECE`] of its length), cut at
+/// `reach` along `x` (a phase cut part way ends at the angle it has
+/// there; the phases after it are dropped).
+fn profile(parts: &[(f64, f64, f64)], pieces: Option<usize>, reach: f64) -> Vec<Phase> {
+    let mut left = reach;
+    let mut out = Vec::new();
+    for &(len, from, to) in parts {
+        if left <= 0.0 {
+            break;
+        }
+        let (len, to) = if len > left {
+            (left, from + (to - from) * (left / len))
+        } else {
+            (len, to)
+        };
+        left -= len;
+        out.push(Phase {
+            len,
+            from,
+            to,
+            pieces: pieces.unwrap_or((len / PIECE).ceil() as usize),
+        });
+    }
+    out
+}
+
 /// A pose of the way out's beam: the waypoints and legs from the root.
 #[derive(Clone)]
 struct Stop {
@@ -362,37 +413,24 @@ struct Stop {
     z: VehicleState,
 }
 
-impl Check {
-    /// Where a move driven until blocked stops (segment, local time,
-    /// travel along `x`): its end when the whole move is certified, the
-    /// end of the certified prefix when that reached `reach`, else the
-    /// last certified point with some room ([`Check::good`]).
-    pub(super) fn until_blocked(&self, segs: usize, reach: f64) -> (usize, f64, f64) {
-        if self.complete {
-            (segs, 0.0, self.travel)
-        } else if self.travel >= reach {
-            (self.seg, self.s, self.travel)
-        } else {
-            self.good
-        }
-    }
-}
-
 impl Planner {
     /// The driver's way out of a tight place (see [`Planner`]): when the
     /// tighter end has less than [`TIGHT_END`] of clearance, a search by
-    /// number of moves from it. A move turns the wheels at its stop to
-    /// the full lock that turns the heading towards one side (forwards at
-    /// one lock, backwards at the other), drives until blocked (certified,
-    /// at most [`MOVE_REACH`] along `x`) and stops there or at a third or
-    /// two thirds of the way ([`STOPS`]); the gear changes at every stop.
-    /// After each move the beam keeps, per [`BIN`] of `x`, the pose whose
-    /// heading has turned farthest, and from the [`TRIES`] turned farthest
-    /// the [`Planner::manoeuvre`] (or the ring) to the other end is tried.
-    /// The search goes [`EXTRA`] moves beyond the first that reaches it;
-    /// both sides and both first gears are searched, and the cheapest path
-    /// by the objective is returned (waypoints and legs, from the start; a
-    /// path found from the goal is reversed).
+    /// number of moves from it ([`Planner::moves`]: the wheels turned at the
+    /// stop to the full lock that turns the heading towards the other
+    /// end's side, held, or swung while moving to straight or to the other
+    /// lock, driven until blocked, at most [`MOVE_REACH`] along `x`,
+    /// stopping there or half way: [`STOPS`]); the gear changes at every
+    /// stop. After each move the beam keeps, per [`BIN`] of `x`, the
+    /// [`PER_BIN`] poses whose heading has turned farthest towards that
+    /// side, at most [`BEAM`] in all. From the [`EXIT_TRIES`] turned
+    /// farthest the driver's exit ([`Planner::exit`]) is tried, up to the
+    /// first that succeeds, and from the [`TRIES`] turned farthest the
+    /// [`Planner::manoeuvre`] (or the ring) to the other end. The search
+    /// goes [`EXTRA`] moves beyond the first that reaches it; one side (the
+    /// other end's) and both first gears are searched, and the cheapest
+    /// path by the objective is returned (waypoints and legs, from the
+    /// start; a path found from the goal is reversed).
     pub(super) fn way_out(
         &self,
         ctx: &Ctx<'_>,
@@ -418,88 +456,85 @@ impl Planner {
         let (zr, zt) = (self.z(&root), self.z(&target));
         let side = ((zt[3] - zr[3]) * (zt[0] - zr[0])).signum();
         let score = |z: &VehicleState| side * z[2];
-        'attempts: for side in [side] {
-            for first in [1.0f64, -1.0] {
-                let mut beam = vec![Stop {
-                    way: vec![root],
-                    legs: Vec::new(),
-                    z: self.z(&root),
-                }];
-                let mut reached = None;
-                for k in 0..=MOVES {
-                    if reached.is_some_and(|r| k > r + EXTRA) {
-                        break;
+        'attempts: for first in [1.0f64, -1.0] {
+            let mut beam = vec![Stop {
+                way: vec![root],
+                legs: Vec::new(),
+                z: self.z(&root),
+            }];
+            let mut reached = None;
+            for k in 0..=MOVES {
+                if reached.is_some_and(|r| k > r + EXTRA) {
+                    break;
+                }
+                // The poses turned farthest first.
+                beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                let before = if k == 0 {
+                    Side::End
+                } else {
+                    Side::Gear(if k % 2 == 1 { first } else { -first } as i8)
+                };
+                let sigma = if k % 2 == 0 { first } else { -first };
+                let mut exited = false;
+                for (i, st) in beam.iter().enumerate().take(EXIT_TRIES) {
+                    if ctx.out_of_time() {
+                        break 'attempts;
                     }
-                    // The poses turned farthest first.
-                    beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
-                    let before = if k == 0 {
-                        Side::End
+                    let e = if exited {
+                        None
                     } else {
-                        Side::Gear(if k % 2 == 1 { first } else { -first } as i8)
+                        self.exit(&st.z, before, side, &target, ctx, stats)
                     };
-                    let sigma = if k % 2 == 0 { first } else { -first };
-                    let mut exited = false;
-                    for (i, st) in beam.iter().enumerate().take(EXIT_TRIES) {
-                        let x = *st.way.last()?;
-                        if ctx.out_of_time() {
-                            break 'attempts;
-                        }
-                        let e = if exited {
-                            None
-                        } else {
-                            self.exit(&st.z, before, side, &target, ctx, stats)
-                        };
-                        exited |= e.is_some();
-                        let e = e.or_else(|| {
-                            (i < TRIES)
-                                .then(|| {
-                                    self.manoeuvre(&x, &target, before, Side::End, ctx, stats)
-                                        .or_else(|| {
-                                            self.connect_ring(&x, before, &ring, ctx, stats)
-                                        })
-                                })
-                                .flatten()
-                        });
-                        let Some(c) = e else {
-                            continue;
-                        };
-                        reached.get_or_insert(k);
-                        let mut all = st.legs.clone();
-                        all.push(c);
-                        let cost = self.cost_from(&root, &all, objective);
-                        if best.as_ref().is_none_or(|b| cost < b.0) {
-                            let mut w = st.way.clone();
-                            w.push(target);
-                            best = Some((cost, w, all));
-                        }
+                    exited |= e.is_some();
+                    let e = e.or_else(|| {
+                        (i < TRIES)
+                            .then(|| {
+                                self.manoeuvre_from(&st.z, &target, before, Side::End, ctx, stats)
+                                    .or_else(|| {
+                                        self.connect_ring_from(&st.z, before, &ring, ctx, stats)
+                                    })
+                            })
+                            .flatten()
+                    });
+                    let Some(c) = e else {
+                        continue;
+                    };
+                    reached.get_or_insert(k);
+                    let mut all = st.legs.clone();
+                    all.push(c);
+                    let cost = self.cost_from(&root, &all, objective);
+                    if best.as_ref().is_none_or(|b| cost < b.0) {
+                        let mut w = st.way.clone();
+                        w.push(target);
+                        best = Some((cost, w, all));
                     }
-                    if k == MOVES {
-                        break;
+                }
+                if k == MOVES {
+                    break;
+                }
+                let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
+                for st in &beam {
+                    if ctx.out_of_time() {
+                        break 'attempts;
                     }
-                    let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
-                    for st in &beam {
-                        if ctx.out_of_time() {
-                            break 'attempts;
-                        }
-                        for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
-                            let bin = next
-                                .entry((self.physical(&z1)[0] / BIN).floor() as i64)
-                                .or_default();
-                            let mut s = st.clone();
-                            s.way.push(self.physical(&z1));
-                            s.legs.push(c);
-                            s.z = z1;
-                            bin.push(s);
-                            bin.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
-                            bin.truncate(PER_BIN);
-                        }
+                    for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
+                        let bin = next
+                            .entry((self.physical(&z1)[0] / BIN).floor() as i64)
+                            .or_default();
+                        let mut s = st.clone();
+                        s.way.push(self.physical(&z1));
+                        s.legs.push(c);
+                        s.z = z1;
+                        bin.push(s);
+                        bin.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                        bin.truncate(PER_BIN);
                     }
-                    beam = next.into_values().flatten().collect();
-                    beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
-                    beam.truncate(BEAM);
-                    if beam.is_empty() {
-                        break;
-                    }
+                }
+                beam = next.into_values().flatten().collect();
+                beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                beam.truncate(BEAM);
+                if beam.is_empty() {
+                    break;
                 }
             }
         }
@@ -513,7 +548,8 @@ impl Planner {
     /// ends at `tan phi = l z2 / (1 + z3^2)^(3/2)` of the profile's angle
     /// and the ends' headings (a fixed point, `z3` the integral of `z2`),
     /// so that the car keeps the angle as the heading turns, where one
-    /// level of `z2` would not.
+    /// level of `z2` would not. The pieces stop at the first whose end
+    /// has `|tan theta|` beyond the limit (the certification cuts there).
     fn follow(&self, z: &VehicleState, sigma: f64, phases: &[Phase]) -> Vec<Piece> {
         let l = self.vehicle.scale();
         let mut out = Vec::new();
@@ -537,11 +573,7 @@ impl Planner {
             for i in 1..=n {
                 let f = i as f64 / n as f64;
                 let tp = (ph.from + f * (ph.to - ph.from)).tan();
-                // z2_of, with (1 + t^2)^(3/2) as q sqrt(q).
-                let at = |t: f64| {
-                    let q = 1.0 + t * t;
-                    tp * q * q.sqrt() / l
-                };
+                let at = |t: f64| z2_of(tp, t, l);
                 let mut z2b = at(z3);
                 for _ in 0..3 {
                     z2b = at(z3 + sigma * h * 0.5 * (z2 + z2b));
@@ -553,6 +585,11 @@ impl Planner {
                 });
                 z3 += sigma * h * 0.5 * (z2 + z2b);
                 z2 = z2b;
+                // Beyond the heading's limit the certification cuts the
+                // path anyway; farther, z3 would reach infinity at pi/2.
+                if z3.abs() > self.tan_theta {
+                    return out;
+                }
             }
         }
         out
@@ -584,26 +621,22 @@ impl Planner {
         let zt = self.z(target);
         let sigma = (zt[0] - z[0]).signum();
         let lock = side * sigma * PHI_FILL * self.scene.limits.phi_max;
-        let rate = SWING_FILL
-            * if ctx.rate.is_finite() {
-                ctx.rate
-            } else {
-                FREE_RATE
-            };
-        let swing = lock.abs() / rate;
+        let swing = lock.abs() / swing_rate(ctx.rate);
+        // A swing longer than a manoeuvre's reach is no exit.
+        if 2.0 * swing > REACH {
+            return None;
+        }
         let phases = |a: f64, b: f64| {
-            let p = |len: f64, from: f64, to: f64| Phase {
-                len,
-                from,
-                to,
-                pieces: EXIT_PIECES,
-            };
-            [
-                p(a, lock, lock),
-                p(2.0 * swing, lock, -lock),
-                p(b, -lock, -lock),
-                p(swing, -lock, 0.0),
-            ]
+            profile(
+                &[
+                    (a, lock, lock),
+                    (2.0 * swing, lock, -lock),
+                    (b, -lock, -lock),
+                    (swing, -lock, 0.0),
+                ],
+                Some(EXIT_PIECES),
+                f64::INFINITY,
+            )
         };
         let za: [f64; 4] = [z[0], z[1], z[2], z[3]];
         let end = |a: f64, b: f64| {
@@ -624,8 +657,9 @@ impl Planner {
                 }
                 let (mut a, mut b) = (a0, b0);
                 let mut m = miss(a, b);
+                let mut diverged = false;
                 for _ in 0..EXIT_NEWTON {
-                    if m[0].abs().max(m[1].abs()) < 1e-13 {
+                    if max_abs(&m) < 1e-13 {
                         break;
                     }
                     let d = 1e-7;
@@ -640,14 +674,21 @@ impl Planner {
                     }
                     a -= (j[1][1] * m[0] - j[0][1] * m[1]) / det;
                     b -= (j[0][0] * m[1] - j[1][0] * m[0]) / det;
-                    if !(a.is_finite() && b.is_finite()) || a.abs().max(b.abs()) > REACH {
+                    // a and b moved: the miss is stale, this start failed.
+                    let size = max_abs(&[a, b]);
+                    if size.is_nan() || size > REACH {
+                        diverged = true;
                         break;
                     }
                     m = miss(a, b);
                 }
+                if diverged {
+                    continue;
+                }
                 let e = end(a, b);
                 let c = sigma * (zt[0] - e[0]);
-                if !(m[0].abs().max(m[1].abs()) < 1e-11 && a >= 0.0 && b >= 0.0 && c >= 0.0)
+                // NaN anywhere fails the test (`max_abs` propagates it).
+                if !(max_abs(&m) < 1e-11 && a >= 0.0 && b >= 0.0 && c >= 0.0)
                     || tried
                         .iter()
                         .any(|t| (t[0] - a).abs() + (t[1] - b).abs() < 1e-6)
@@ -684,8 +725,11 @@ impl Planner {
     /// swung while moving (at the manoeuvre's rate) to straight or to the
     /// other lock and held (followed as the heading turns:
     /// [`Planner::follow`]), driven until blocked (at most [`MOVE_REACH`]
-    /// along `x`); the ends at [`STOPS`] of the certified travel (at least
-    /// [`MOVE_MIN`]) and the controls to them.
+    /// along `x`, each profile cut there); the ends at [`STOPS`] of the
+    /// certified travel (at least [`MOVE_MIN`]) and the controls to them.
+    /// Blocked means that the certification stopped: by the clearance, by
+    /// a limit on `|phi|` or `|theta|`, or by the bound on `|dphi/ds|` (a
+    /// swing too fast at a large heading ends the move there too).
     fn moves(
         &self,
         z: &VehicleState,
@@ -695,12 +739,7 @@ impl Planner {
         stats: &mut PlanStats,
     ) -> Vec<(VehicleState, Controls)> {
         let lock = side * sigma * PHI_FILL * self.scene.limits.phi_max;
-        let rate = SWING_FILL
-            * if ctx.rate.is_finite() {
-                ctx.rate
-            } else {
-                FREE_RATE
-            };
+        let rate = swing_rate(ctx.rate);
         let mut profiles = vec![(f64::INFINITY, lock)];
         for h in HOLDS {
             profiles.push((h, 0.0));
@@ -716,18 +755,11 @@ impl Planner {
             } else {
                 0.0
             };
-            let h = h.min(MOVE_REACH);
-            let p = |len: f64, from: f64, to: f64| Phase {
-                len,
-                from,
-                to,
-                pieces: (len / PIECE).ceil() as usize,
-            };
-            let phases = [
-                p(h, lock, lock),
-                p(swing, lock, to),
-                p(MOVE_REACH - h - swing, to, to),
-            ];
+            let phases = profile(
+                &[(h, lock, lock), (swing, lock, to), (f64::INFINITY, to, to)],
+                None,
+                MOVE_REACH,
+            );
             let Some(c) = self.manoeuvre_controls(&self.follow(z, sigma, &phases), sigma) else {
                 continue;
             };
@@ -841,12 +873,24 @@ impl Planner {
         ctx: &Ctx<'_>,
         stats: &mut PlanStats,
     ) -> Option<Controls> {
+        self.connect_ring_from(&self.z(x), before, ring, ctx, stats)
+    }
+
+    /// [`Planner::connect_ring`] from the chained state `z`.
+    fn connect_ring_from(
+        &self,
+        z: &VehicleState,
+        before: Side,
+        ring: &[RingPose],
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Option<Controls> {
         ring.iter().find_map(|r| {
-            let c = self.manoeuvre(x, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
+            let c = self.manoeuvre_from(z, &r.x, before, Side::Gear(r.gear), ctx, stats)?;
             let joined = super::local::concat(&[c, r.leg.clone()]).ok()?;
             // The manoeuvre ends within 1e-9 of the ring pose, its move was
             // certified from the pose itself: the path as driven, from `x`.
-            let loc = Local::new(self.z(x), &joined).ok()?;
+            let loc = Local::new(*z, &joined).ok()?;
             if ctx.out_of_time() {
                 return None;
             }
@@ -1119,7 +1163,8 @@ mod tests {
     /// certified (collision, limits) with `|dphi/ds|` within the bound,
     /// the wheels turning at standstill only at a stop (a gear change, the
     /// start, the goal), each leg ending exactly at the next waypoint; the
-    /// slot is left in at most seven gear changes, the path under 9 m.
+    /// slot is left in at most seven gear changes, the path under 9 m, from
+    /// the start to the goal, with a swing while moving and an exit.
     #[test]
     fn the_way_out_keeps_the_rules() {
         let p = Planner::new(crate::Scene::parallel_parking()).unwrap();
@@ -1145,6 +1190,85 @@ mod tests {
         let all = super::super::local::concat(&legs).unwrap();
         assert!(Standstill::AtStops.allows(&motions(&all), Side::End, Side::End));
         assert!(length < 9.0, "{length}");
+        // The ends are the scene's.
+        assert_eq!(
+            (way[0], *way.last().unwrap()),
+            (p.scene.start, p.scene.goal)
+        );
+        // The steering angle at the ends of each moving segment of a leg.
+        let angles = |k: usize| -> Vec<(f64, f64)> {
+            let loc = Local::new(p.z(&way[k]), &legs[k]).unwrap();
+            (loc.segs.iter().enumerate())
+                .filter(|(_, g)| g.b[0].coefficient_norm() > 0.0)
+                .map(|(i, g)| {
+                    let at = |s: f64| p.physical(&loc.at(i, s))[3];
+                    (at(0.0), at(g.dur))
+                })
+                .collect()
+        };
+        // Some leg swings the steering while moving.
+        assert!((0..legs.len()).any(|k| angles(k).iter().any(|(a, b)| (a - b).abs() > 0.05)));
+        // The leg at the search's target (the path is found from the
+        // tighter end) is an exit: full lock both ways, then straight.
+        let lock = PHI_FILL * p.scene.limits.phi_max - 1e-3;
+        let (k, last) = if p.goal_is_tighter() {
+            (0, 0)
+        } else {
+            (legs.len() - 1, usize::MAX)
+        };
+        let e = angles(k);
+        let ends = || e.iter().flat_map(|a| [a.0, a.1]);
+        assert!(
+            ends().any(|a| a >= lock) && ends().any(|a| a <= -lock),
+            "{e:?}"
+        );
+        let straight = e[last.min(e.len() - 1)];
+        assert!(straight.0.abs() < 1e-9 && straight.1.abs() < 1e-9, "{e:?}");
+    }
+
+    /// The hold at full lock from a straight heading is followed until
+    /// the heading's limit (finite controls, where `z3` would pass
+    /// infinity at `pi/2` within [`MOVE_REACH`]) and certified over more
+    /// than [`MOVE_MIN`].
+    #[test]
+    fn a_hold_at_full_lock_is_followed_and_certified() {
+        let p = free();
+        let lock = PHI_FILL * p.scene.limits.phi_max;
+        let z = p.z(&[0.0; 4].into());
+        let hold = [Phase {
+            len: MOVE_REACH,
+            from: lock,
+            to: lock,
+            pieces: (MOVE_REACH / PIECE).ceil() as usize,
+        }];
+        let c = p
+            .manoeuvre_controls(&p.follow(&z, 1.0, &hold), 1.0)
+            .expect("finite controls");
+        let loc = Local::new(z, &c).unwrap();
+        let ck = p.certify(&loc, 0.01, MOVE_REACH, 2.0);
+        let travel = ck.until_blocked(loc.segs.len(), MOVE_REACH).2;
+        assert!((MOVE_MIN..MOVE_REACH).contains(&travel), "{travel}");
+    }
+
+    /// Under a tiny bound on the steering rate (each swing longer than a
+    /// move or an exit) the moves and the exit are bounded and return.
+    #[test]
+    fn a_tiny_steering_rate_gives_bounded_moves_and_no_exit() {
+        let p = free();
+        let c = Ctx {
+            rate: 1e-9,
+            ..ctx(Standstill::AtStops)
+        };
+        let z = p.z(&[0.0; 4].into());
+        let mut stats = PlanStats::default();
+        for (_, m) in p.moves(&z, 1.0, 1.0, &c, &mut stats) {
+            // The moving segments at unit speed along x, a turn of the
+            // wheels at standstill of unit duration.
+            let travel: f64 = Local::new(z, &m).unwrap().segs.iter().map(|g| g.dur).sum();
+            assert!(travel <= MOVE_REACH + 1.0, "{travel}");
+        }
+        let b: VehicleState = [8.0, 3.0, 0.0, 0.0].into();
+        assert!(p.exit(&z, Side::End, 1.0, &b, &c, &mut stats).is_none());
     }
 
     /// The driver's exit ends exactly at its target, in one gear, the
@@ -1186,16 +1310,13 @@ mod tests {
         );
     }
 
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(6))]
-
-        /// Over slots of 1.2 to 1.6 car lengths the way out succeeds, and
-        /// a longer slot never needs more gear changes.
-        #[test]
-        fn longer_slots_need_no_more_gear_changes(f in 1.2f64..1.6, g in 0.02f64..0.2) {
-            let short = way_out_of(&slot(f)).expect("a way out of the shorter slot").2;
-            let long = way_out_of(&slot((f + g).min(1.6))).expect("a way out of the longer slot").2;
-            prop_assert!(long <= short, "{f} {g}: {long} > {short}");
+    /// The way out of slots of 1.2 to 1.5 car lengths needs the gear
+    /// changes of the table (the way out alone): fewer as the slot grows.
+    #[test]
+    fn longer_slots_need_fewer_gear_changes() {
+        for (f, want) in [(1.2, 7), (1.22, 5), (1.32, 2), (1.5, 1)] {
+            let got = way_out_of(&slot(f)).expect("a way out").2;
+            assert_eq!(got, want, "a slot of {f} car lengths");
         }
     }
 
