@@ -24,8 +24,14 @@ const FREE_RATE: f64 = 10.0;
 fn swing_rate(rate: f64) -> f64 {
     SWING_FILL * if rate.is_finite() { rate } else { FREE_RATE }
 }
-/// The way out is tried when the tighter end's clearance is below this (m).
+/// The way out is tried when the tighter end's clearance is below this
+/// (m), and the end is boxed in fore and aft ([`BOXED`]).
 const TIGHT_END: f64 = 1.0;
+/// The end is boxed in fore and aft when its footprint, moved this far
+/// (m) along its heading either way, meets an obstacle: a slot between
+/// two cars; not a bay or a pose facing a wall, open behind, which the
+/// lattice leaves in one move.
+const BOXED: f64 = 2.0;
 
 /// The chained state after `dx` of travel along `x` (signed) while `z2`
 /// moves linearly from `a` to `b` (`dz3/dz1 = z2`, `dz4/dz1 = z3`, exact).
@@ -414,8 +420,20 @@ struct Stop {
 }
 
 impl Planner {
+    /// Whether the footprint at `x`, moved [`BOXED`] along its heading
+    /// forwards and backwards, meets an obstacle or the bounds both ways.
+    fn boxed_fore_and_aft(&self, x: &VehicleState) -> bool {
+        [BOXED, -BOXED].into_iter().all(|d| {
+            let mut y = *x;
+            y[0] += d * x[2].cos();
+            y[1] += d * x[2].sin();
+            self.clearance(&y, super::planner::CAP) <= 0.0 || self.intersects(&y)
+        })
+    }
+
     /// The driver's way out of a tight place (see [`Planner`]): when the
-    /// tighter end has less than [`TIGHT_END`] of clearance, a search by
+    /// tighter end has less than [`TIGHT_END`] of clearance and is boxed in fore
+    /// and aft ([`BOXED`]), a search by
     /// number of moves from it ([`Planner::moves`]: the wheels turned at the
     /// stop to the full lock that turns the heading towards the other
     /// end's side, held, or swung while moving to straight or to the other
@@ -450,6 +468,9 @@ impl Planner {
         } else {
             (sc.start, sc.goal)
         };
+        if !self.boxed_fore_and_aft(&root) {
+            return None;
+        }
         let ring = self.ring(&target, ctx, stats);
         let mut best: Option<(f64, Vec<VehicleState>, Vec<Controls>)> = None;
         // The heading turns towards the other end's side of the root.
@@ -1141,6 +1162,26 @@ mod tests {
             .replace("[12.15,1.1]", &format!("[{front},1.1]"));
         assert!(text.contains(&format!("[{front},1.1]")), "{text}");
         Planner::new(crate::Scene::from_json(&text).unwrap()).unwrap()
+    }
+
+    /// The way out runs only where the tight end is boxed in fore and aft:
+    /// the parallel slot's goal is, the bay's and the yard's (open behind)
+    /// are not, and there the way out gives nothing (the lattice parks).
+    #[test]
+    fn the_way_out_is_for_ends_boxed_in_fore_and_aft() {
+        let scene = |name: &str| {
+            let path = format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(path).unwrap();
+            Planner::new(crate::Scene::from_json(&text).unwrap()).unwrap()
+        };
+        let parallel = Planner::new(crate::Scene::parallel_parking()).unwrap();
+        assert!(parallel.boxed_fore_and_aft(&parallel.scene().goal));
+        for name in ["bay-parking.json", "yard.json"] {
+            let p = scene(name);
+            assert!(p.end_clearance < TIGHT_END, "{name}: a tight end");
+            assert!(!p.boxed_fore_and_aft(&p.scene().goal), "{name}");
+            assert!(way_out_of(&p).is_none(), "{name}");
+        }
     }
 
     /// The way out of `p`'s tighter end with the plan's context: its
