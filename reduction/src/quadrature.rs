@@ -319,9 +319,10 @@ impl Factored {
 }
 
 /// A bound on the terms of `eq` with polynomials of `sizes[v]` terms
-/// substituted for its variables `v` (1 for the others): the product of
-/// the sizes of the factors of each monomial, summed, plus one for the
-/// start value (saturating).
+/// substituted for its variables `v` (1 for the others): the bounds of the
+/// powers of each monomial multiplied, summed, plus one for the start value
+/// (saturating). A power `p^e` of a polynomial of `n` terms has at most
+/// `binomial(n + e - 1, e)` terms (each is a multiset of `e` terms of `p`).
 fn step_estimate<'a>(
     terms: impl Iterator<Item = (&'a lie_core::Monomial, &'a lie_core::Rational)>,
     sizes: &HashMap<Var, u64>,
@@ -331,11 +332,46 @@ fn step_estimate<'a>(
         let mut prod: u64 = 1;
         for &(v, e) in m.pairs() {
             let size = sizes.get(&v).copied().unwrap_or(1);
-            prod = prod.saturating_mul(size.saturating_pow(e));
+            prod = prod.saturating_mul(power_terms(size, e));
         }
         sum = sum.saturating_add(prod);
     }
     sum
+}
+
+/// `binomial(n + e - 1, e)`, the most terms of the `e`-th power of a
+/// polynomial of `n` terms (saturating).
+fn power_terms(n: u64, e: u32) -> u64 {
+    let n = u128::from(n.max(1));
+    let mut acc: u128 = 1;
+    for j in 1..=u128::from(e) {
+        // acc = binomial(n - 1 + j, j), exact at every step.
+        acc = match acc.checked_mul(n - 1 + j) {
+            Some(x) => x / j,
+            None => return u64::MAX,
+        };
+        if acc > u128::from(u64::MAX) {
+            return u64::MAX;
+        }
+    }
+    acc as u64
+}
+
+/// [`Propagator::work_estimate`] along the order of integration `seq`.
+fn bound_along(wn: &WeiNorman, seq: &[usize], degree: usize) -> u64 {
+    let per_input = u64::try_from(degree).map_or(u64::MAX, |d| d.saturating_add(1));
+    let mut sizes: HashMap<Var, u64> = wn
+        .inputs()
+        .iter()
+        .map(|&k| (wn.b_vars()[k], per_input))
+        .collect();
+    let mut total: u64 = 0;
+    for &k in seq {
+        let bound = step_estimate(wn.equations()[k].terms(), &sizes);
+        sizes.insert(wn.v_vars()[k], bound);
+        total = total.saturating_add(bound);
+    }
+    total
 }
 
 impl Propagator {
@@ -355,8 +391,13 @@ impl Propagator {
     /// b^f` of `v_k'` gives at most `prod |v_i|^e_i (degree + 1)^f` terms
     /// and the integral no more than its integrand, so the bounds `|v_k|`
     /// follow one from the other, and the estimate is their sum.
-    /// [`Propagator::new`] refuses an estimate over
-    /// [`Propagator::MAX_TERMS`] at once.
+    /// [`Propagator::new`] admits an estimate within
+    /// [`Propagator::MAX_TERMS`] at once. Over it (the bound stacks
+    /// products whose merged terms are far fewer, about `D^k / k!` for `D^k`
+    /// at a `k`-th power of one input), [`Propagator::new`] checks each
+    /// step on the real sizes of the coordinates already derived, before
+    /// deriving it, and refuses as soon as the running total passes the
+    /// limit.
     ///
     /// # Errors
     ///
@@ -379,20 +420,7 @@ impl Propagator {
     /// assert!(Propagator::work_estimate(&wn, 2000).unwrap() > Propagator::MAX_TERMS);
     /// ```
     pub fn work_estimate(wn: &WeiNorman, degree: usize) -> Result<u64, ReductionError> {
-        let seq = integration_order(wn)?;
-        let per_input = u64::try_from(degree).map_or(u64::MAX, |d| d.saturating_add(1));
-        let mut sizes: HashMap<Var, u64> = wn
-            .inputs()
-            .iter()
-            .map(|&k| (wn.b_vars()[k], per_input))
-            .collect();
-        let mut total: u64 = 0;
-        for &k in &seq {
-            let bound = step_estimate(wn.equations()[k].terms(), &sizes);
-            sizes.insert(wn.v_vars()[k], bound);
-            total = total.saturating_add(bound);
-        }
-        Ok(total)
+        Ok(bound_along(wn, &integration_order(wn)?, degree))
     }
 
     /// Derives the propagator of `wn` for controls of degree at most
@@ -402,28 +430,24 @@ impl Propagator {
     ///
     /// [`ReductionError::NotByQuadratures`] if no order of integration
     /// exists; [`ReductionError::WorkLimit`] if the closed form could have
-    /// more than [`Propagator::MAX_TERMS`] terms
-    /// ([`Propagator::work_estimate`], before any of it is derived).
+    /// more than [`Propagator::MAX_TERMS`] terms: admitted at once when
+    /// [`Propagator::work_estimate`] is within it, otherwise each
+    /// coordinate's bound from the real sizes before it is checked before it
+    /// is derived.
     pub fn new(wn: &WeiNorman, degree: usize) -> Result<Propagator, ReductionError> {
         Propagator::new_within(wn, degree, Propagator::MAX_TERMS)
     }
 
-    /// [`Propagator::new`] with the limit `limit` on
-    /// [`Propagator::work_estimate`].
+    /// [`Propagator::new`] with the limit `limit` in place of
+    /// [`Propagator::MAX_TERMS`].
     fn new_within(wn: &WeiNorman, degree: usize, limit: u64) -> Result<Propagator, ReductionError> {
         let n = wn.v_vars().len();
-        let estimate = Propagator::work_estimate(wn, degree)?;
-        if estimate > limit {
-            return Err(ReductionError::WorkLimit {
-                what: format!(
-                    "the exact propagator for controls of degree {degree} (the Wei-Norman closed form of {n} coordinates)"
-                ),
-                requested: estimate,
-                limit,
-                instead: "use controls of lower degree, more segments of lower degree, or --method direct",
-            });
-        }
         let seq = integration_order(wn)?;
+        // The bound from the equations alone admits at once; over the limit
+        // (it stacks products that merged terms make smaller), each step is
+        // checked on the sizes already derived before it is built.
+        let bound = bound_along(wn, &seq, degree);
+        let checked = bound > limit;
         let w = Var::indexed("__prop_w", n);
         let s = Var::new("__prop_s");
         let inputs = wn.inputs().to_vec();
@@ -437,17 +461,38 @@ impl Propagator {
             .collect();
         // b_k(s) as polynomials in (c, s).
         let mut subs: HashMap<Var, Poly> = HashMap::new();
+        let mut sizes: HashMap<Var, u64> = HashMap::new();
+        let per_input = u64::try_from(degree).map_or(u64::MAX, |d| d.saturating_add(1));
         for (idx, &k) in inputs.iter().enumerate() {
             let mut bk = Poly::zero();
             for (d, &cv) in c[idx].iter().enumerate() {
                 bk = &bk + &(&Poly::var(cv) * &Poly::var(s).pow(d as u32));
             }
             subs.insert(wn.b_vars()[k], bk);
+            sizes.insert(wn.b_vars()[k], per_input);
         }
         let mut solution: Vec<Poly> = vec![Poly::zero(); n];
+        // The terms already built.
+        let mut built: u64 = 0;
         for &k in &seq {
+            if checked {
+                let total = built.saturating_add(step_estimate(wn.equations()[k].terms(), &sizes));
+                if total > limit {
+                    return Err(ReductionError::WorkLimit {
+                        what: format!(
+                            "the exact propagator for controls of degree {degree} ({} of the Wei-Norman closed form of {n} coordinates, before it is derived)",
+                            wn.v_vars()[k].name()
+                        ),
+                        requested: total,
+                        limit,
+                        instead: "use controls of lower degree, more segments of lower degree, or --method direct",
+                    });
+                }
+            }
             let integrand = wn.equations()[k].substitute(&subs);
             let vk = &Poly::var(w[k]) + &integrand.integrate(s);
+            sizes.insert(wn.v_vars()[k], vk.n_terms() as u64);
+            built = built.saturating_add(vk.n_terms() as u64);
             subs.insert(wn.v_vars()[k], vk.clone());
             solution[k] = vk;
         }
@@ -972,36 +1017,60 @@ mod tests {
     use lie_core::catalogue;
 
     #[test]
-    fn the_propagator_limit_is_checked_before_any_derivation() {
-        // Just at the estimate it runs; one under, the whole estimate is
-        // the error (not the estimate of a step).
+    fn the_propagator_limit_admits_by_its_bound_then_by_the_real_sizes() {
+        // chained:6 from its chained inputs: the powers of v1 are bounded
+        // by multisets of its terms, and the bound is the closed form's size.
+        let wn = WeiNorman::builder(&catalogue::by_name("chained:6").unwrap())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
+        let p = Propagator::new_within(&wn, 3, 514).unwrap();
+        let terms: u64 = p.closed_form().iter().map(|v| v.n_terms() as u64).sum();
+        assert_eq!(
+            (Propagator::work_estimate(&wn, 3).unwrap(), terms),
+            (514, 514)
+        );
+        // Free nilpotent of rank 4: products of different coordinates merge,
+        // the bound (404) is over the real size (318). Refused by the bound
+        // alone, admitted by the real sizes, step by step.
+        let wn = WeiNorman::builder(&catalogue::by_name("free-nilpotent:2,4").unwrap())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
+        let e = Propagator::work_estimate(&wn, 2).unwrap();
+        let p = Propagator::new_within(&wn, 2, e - 1).unwrap();
+        let terms: u64 = p.closed_form().iter().map(|v| v.n_terms() as u64).sum();
+        assert_eq!((e, terms), (404, 318));
+        // Under the real size: refused, naming the coordinate not derived.
+        let err = Propagator::new_within(&wn, 2, terms - 1).unwrap_err();
+        assert!(
+            matches!(err, ReductionError::WorkLimit { requested, limit, .. } if requested > limit && limit == terms - 1),
+            "{err}"
+        );
+        assert!(err.to_string().contains("before it is derived"), "{err}");
+        // Degree 1000 stops before the first coordinate past the limit is
+        // built: at a limit of 10^5, v1 and v2 (1002 terms each) are
+        // derived, v3 (a million terms) is not.
         let wn = WeiNorman::builder(&catalogue::by_name("chained:4").unwrap())
             .inputs(&[0, 1])
             .build()
             .unwrap();
-        let e = Propagator::work_estimate(&wn, 3).unwrap();
-        assert!(Propagator::new_within(&wn, 3, e).is_ok());
-        let err = Propagator::new_within(&wn, 3, e - 1).unwrap_err();
-        assert!(
-            matches!(err, ReductionError::WorkLimit { requested, limit, .. } if requested == e && limit == e - 1),
-            "{err}"
-        );
-        // Degree 1000 is refused by its bound before any work: the total
-        // the step-by-step estimate once reached only after v1..v3 were
-        // derived (7.5 s in a debug build).
         let big = Propagator::work_estimate(&wn, 1000).unwrap();
-        assert_eq!(big, 1_006_013_012);
-        let err = Propagator::new(&wn, 1000).unwrap_err();
+        assert_eq!(big, 2 * 1002 + 1_003_003 + 1 + 1001 * 502_503);
+        let err = Propagator::new_within(&wn, 1000, 100_000).unwrap_err();
         assert!(
-            matches!(err, ReductionError::WorkLimit { requested, .. } if requested == big),
+            matches!(err, ReductionError::WorkLimit { requested, .. } if requested == 2 * 1002 + 1_003_003),
             "{err}"
         );
+        assert!(err.to_string().contains("(v3 of"), "{err}");
         assert!(err.to_string().contains("--method direct"), "{err}");
         // A degree past u64: saturated, still the error.
         assert_eq!(
             Propagator::work_estimate(&wn, usize::MAX).unwrap(),
             u64::MAX
         );
+        assert_eq!(power_terms(u64::MAX, 3), u64::MAX);
+        assert_eq!(power_terms(5, 4), 70);
     }
 
     #[test]
