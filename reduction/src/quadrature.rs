@@ -194,8 +194,17 @@ fn legendre_coefficient(i: usize, k: usize) -> Rational {
 }
 
 impl Factored {
-    /// `None` when the group has no polynomial law in this order.
-    fn new(wn: &WeiNorman, solution: &[Poly], w: &[Var], c: &[Vec<Var>], s: Var) -> Option<Self> {
+    /// `None` when the group has no polynomial law in this order. The
+    /// Legendre basis is tried only when substituting it into the increment
+    /// makes at most `limit` terms (before they merge).
+    fn new(
+        wn: &WeiNorman,
+        solution: &[Poly],
+        w: &[Var],
+        c: &[Vec<Var>],
+        s: Var,
+        limit: u64,
+    ) -> Option<Self> {
         let g = wn.algebra();
         let coords = Coordinates::second_with_order(g, wn.order()).ok()?;
         let group = ExactGroup::new(g, coords).ok()?;
@@ -229,69 +238,76 @@ impl Factored {
         let mut pre_vars: Vec<Var> = c.iter().flatten().copied().collect();
         pre_vars.push(s);
         let sp = Poly::var(s);
-        let compile = |legendre: bool| -> (Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys) {
-            let mut coefficients = Vec::new();
-            let mut back: HashMap<Var, Poly> = HashMap::new();
-            for (k, ck) in c.iter().enumerate() {
-                let scaled: Vec<Poly> = ck
-                    .iter()
-                    .enumerate()
-                    .map(|(j, &v)| &Poly::var(v) * &sp.pow(j as u32 + 1))
-                    .collect();
-                for i in 0..=degree {
-                    if legendre {
-                        // a_i = binomial(2i, i) (2i + 1) int_0^1 beta P_i, with
-                        // beta = sum_j c'_j tau^j: the coefficient of
-                        // P_i / binomial(2i, i) in beta.
-                        let lead = legendre_coefficient(i, i);
-                        let mut p = Poly::zero();
-                        for (j, cj) in scaled.iter().enumerate() {
-                            let mut moment = Rational::ZERO;
-                            for m in 0..=i {
-                                moment = &moment
-                                    + &(&legendre_coefficient(i, m)
-                                        / &Rational::from_integer((j + m + 1) as i64));
+        let compile =
+            |legendre: bool| -> Option<(Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys)> {
+                let mut coefficients = Vec::new();
+                let mut back: HashMap<Var, Poly> = HashMap::new();
+                for (k, ck) in c.iter().enumerate() {
+                    let scaled: Vec<Poly> = ck
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &v)| &Poly::var(v) * &sp.pow(j as u32 + 1))
+                        .collect();
+                    for i in 0..=degree {
+                        if legendre {
+                            // a_i = binomial(2i, i) (2i + 1) int_0^1 beta P_i, with
+                            // beta = sum_j c'_j tau^j: the coefficient of
+                            // P_i / binomial(2i, i) in beta.
+                            let row: Vec<Rational> =
+                                (0..=i).map(|m| legendre_coefficient(i, m)).collect();
+                            let scale = &row[i] * &Rational::from_integer(2 * i as i64 + 1);
+                            let mut p = Poly::zero();
+                            for (j, cj) in scaled.iter().enumerate() {
+                                let mut moment = Rational::ZERO;
+                                for (m, l) in row.iter().enumerate() {
+                                    moment = &moment
+                                        + &(l / &Rational::from_integer((j + m + 1) as i64));
+                                }
+                                p.add_scaled(&(&scale * &moment), cj);
                             }
-                            let f = &(&lead * &Rational::from_integer(2 * i as i64 + 1)) * &moment;
-                            p.add_scaled(&f, cj);
+                            coefficients.push(p);
+                        } else {
+                            coefficients.push(scaled[i].clone());
                         }
-                        coefficients.push(p);
-                    } else {
-                        coefficients.push(scaled[i].clone());
+                    }
+                    // c'_j in terms of a: c'_j = sum_i L_(j,i) / L_(i,i) a_i.
+                    for (j, &cv) in ck.iter().enumerate() {
+                        let p = if legendre {
+                            let mut p = Poly::zero();
+                            for i in j..=degree {
+                                let f = &legendre_coefficient(i, j) / &legendre_coefficient(i, i);
+                                p.add_scaled(&f, &Poly::var(a[k * (degree + 1) + i]));
+                            }
+                            p
+                        } else {
+                            Poly::var(a[k * (degree + 1) + j])
+                        };
+                        back.insert(cv, p);
                     }
                 }
-                // c'_j in terms of a: c'_j = sum_i L_(j,i) / L_(i,i) a_i.
-                for (j, &cv) in ck.iter().enumerate() {
-                    let p = if legendre {
-                        let mut p = Poly::zero();
-                        for i in j..=degree {
-                            let f = &legendre_coefficient(i, j) / &legendre_coefficient(i, i);
-                            p.add_scaled(&f, &Poly::var(a[k * (degree + 1) + i]));
-                        }
-                        p
-                    } else {
-                        Poly::var(a[k * (degree + 1) + j])
-                    };
-                    back.insert(cv, p);
+                // Each c'_j becomes up to degree + 1 - j terms: the substitution's
+                // size before anything merges, checked before it is made.
+                let sizes: HashMap<Var, u64> =
+                    back.iter().map(|(&v, p)| (v, p.n_terms() as u64)).collect();
+                let work = increment.iter().fold(0u64, |acc, p| {
+                    acc.saturating_add(step_estimate(p.terms(), &sizes) - 1)
+                });
+                if legendre && work > limit {
+                    return None;
                 }
-            }
-            let inc_polys: Vec<Poly> = increment.iter().map(|p| p.substitute(&back)).collect();
-            let pre = CompiledPolys::new(&coefficients, &pre_vars)
-                .expect("the rescaled coefficients are polynomials in their variables");
-            let inc = CompiledPolys::new(&inc_polys, &a)
-                .expect("the increment is a polynomial in the coefficients");
-            (coefficients, inc_polys, pre, inc)
-        };
-        let mono = compile(false);
+                let inc_polys: Vec<Poly> = increment.iter().map(|p| p.substitute(&back)).collect();
+                let pre = CompiledPolys::new(&coefficients, &pre_vars)
+                    .expect("the rescaled coefficients are polynomials in their variables");
+                let inc = CompiledPolys::new(&inc_polys, &a)
+                    .expect("the increment is a polynomial in the coefficients");
+                Some((coefficients, inc_polys, pre, inc))
+            };
+        let mono = compile(false)?;
         let ops = |v: &(Vec<Poly>, Vec<Poly>, CompiledPolys, CompiledPolys)| {
             v.2.lane_operation_count() + v.3.lane_operation_count()
         };
         // At degree 0 the Legendre basis is the monomial one.
-        let leg = if degree > 0 {
-            Some(compile(true))
-        } else {
-            None
-        };
+        let leg = if degree > 0 { compile(true) } else { None };
         let (legendre, (coefficients, increment, pre, inc)) = match leg {
             Some(leg) if ops(&leg) < ops(&mono) => (true, leg),
             _ => (false, mono),
@@ -357,6 +373,20 @@ fn power_terms(n: u64, e: u32) -> u64 {
     acc as u64
 }
 
+/// The rational operations of the shifted Legendre basis of `inputs`
+/// inputs of degree `degree` (its moments, `(d + 1)^2 (d + 2) / 2` per
+/// input; none at degree 0, where it is the monomial basis), saturating.
+fn legendre_work(inputs: usize, degree: usize) -> u64 {
+    if degree == 0 {
+        return 0;
+    }
+    let d1 = u64::try_from(degree).map_or(u64::MAX, |d| d.saturating_add(1));
+    (inputs as u64)
+        .saturating_mul(d1.saturating_mul(d1))
+        .saturating_mul(d1.saturating_add(1))
+        / 2
+}
+
 /// [`Propagator::work_estimate`] along the order of integration `seq`.
 fn bound_along(wn: &WeiNorman, seq: &[usize], degree: usize) -> u64 {
     let per_input = u64::try_from(degree).map_or(u64::MAX, |d| d.saturating_add(1));
@@ -375,9 +405,22 @@ fn bound_along(wn: &WeiNorman, seq: &[usize], degree: usize) -> u64 {
 }
 
 impl Propagator {
-    /// The most terms the closed form of a propagator may have (bounded by
-    /// [`Propagator::work_estimate`] before any of it is built): 3 million,
-    /// about a gigabyte of exact polynomials and their compiled forms.
+    /// The limit of the exact derivation of a propagator, 3 million, about a
+    /// gigabyte of exact polynomials and their compiled forms. It bounds
+    /// three things, each checked before the work it stands for:
+    ///
+    /// - the terms of the closed form: [`Propagator::work_estimate`] before
+    ///   any of it is built, or, over it, the real sizes built so far plus
+    ///   the bound of the next coordinate before it is derived;
+    /// - the rational operations of the shifted Legendre basis, `(d + 1)^2
+    ///   (d + 2) / 2` per input at degree `d` (its moments), before any
+    ///   derivation (with two inputs, degrees up to 142 pass);
+    /// - the terms of the increment rewritten in that basis before they
+    ///   merge (each coefficient of degree `j` becomes up to `d + 1 - j`
+    ///   terms): over it, the monomial basis is used instead.
+    ///
+    /// [`Propagator::new`] refuses the first two with
+    /// [`ReductionError::WorkLimit`].
     pub const MAX_TERMS: u64 = 3_000_000;
 
     /// An upper bound on the terms of the closed form of the propagator of
@@ -430,10 +473,11 @@ impl Propagator {
     ///
     /// [`ReductionError::NotByQuadratures`] if no order of integration
     /// exists; [`ReductionError::WorkLimit`] if the closed form could have
-    /// more than [`Propagator::MAX_TERMS`] terms: admitted at once when
+    /// more than [`Propagator::MAX_TERMS`] terms (admitted at once when
     /// [`Propagator::work_estimate`] is within it, otherwise each
     /// coordinate's bound from the real sizes before it is checked before it
-    /// is derived.
+    /// is derived), or the Legendre basis more rational operations
+    /// (checked before any derivation; see [`Propagator::MAX_TERMS`]).
     pub fn new(wn: &WeiNorman, degree: usize) -> Result<Propagator, ReductionError> {
         Propagator::new_within(wn, degree, Propagator::MAX_TERMS)
     }
@@ -448,6 +492,18 @@ impl Propagator {
         // checked on the sizes already derived before it is built.
         let bound = bound_along(wn, &seq, degree);
         let checked = bound > limit;
+        let legendre = legendre_work(wn.inputs().len(), degree);
+        if legendre > limit {
+            return Err(ReductionError::WorkLimit {
+                what: format!(
+                    "the exact propagator for controls of degree {degree} (the rational operations of the Legendre basis of {} inputs)",
+                    wn.inputs().len()
+                ),
+                requested: legendre,
+                limit,
+                instead: "use controls of lower degree, more segments of lower degree, or --method direct",
+            });
+        }
         let w = Var::indexed("__prop_w", n);
         let s = Var::new("__prop_s");
         let inputs = wn.inputs().to_vec();
@@ -496,7 +552,7 @@ impl Propagator {
             subs.insert(wn.v_vars()[k], vk.clone());
             solution[k] = vk;
         }
-        let factored = Factored::new(wn, &solution, &w, &c, s);
+        let factored = Factored::new(wn, &solution, &w, &c, s, limit);
         let prop = Propagator {
             degree,
             n,
@@ -1048,22 +1104,50 @@ mod tests {
             "{err}"
         );
         assert!(err.to_string().contains("before it is derived"), "{err}");
-        // Degree 1000 stops before the first coordinate past the limit is
-        // built: at a limit of 10^5, v1 and v2 (1002 terms each) are
-        // derived, v3 (a million terms) is not.
+        // Degree 1000 is refused before any derivation by the Legendre
+        // basis's rational operations, a billion (the closed form's bound, at
+        // half a billion terms, would be too).
+        for name in ["chained:4", "heisenberg"] {
+            let wn = WeiNorman::builder(&catalogue::by_name(name).unwrap())
+                .inputs(&[0, 1])
+                .build()
+                .unwrap();
+            let err = Propagator::new(&wn, 1000).unwrap_err();
+            assert!(
+                matches!(err, ReductionError::WorkLimit { requested, .. } if requested == 2 * 1001 * 1001 * 1002 / 2),
+                "{err}"
+            );
+            assert!(err.to_string().contains("Legendre"), "{err}");
+            assert!(err.to_string().contains("--method direct"), "{err}");
+            // A moderate degree runs, in the Legendre basis.
+            let p = Propagator::new(&wn, 12).unwrap();
+            assert!(p.factored_form().unwrap().legendre, "{name}");
+        }
         let wn = WeiNorman::builder(&catalogue::by_name("chained:4").unwrap())
             .inputs(&[0, 1])
             .build()
             .unwrap();
         let big = Propagator::work_estimate(&wn, 1000).unwrap();
         assert_eq!(big, 2 * 1002 + 1_003_003 + 1 + 1001 * 502_503);
-        let err = Propagator::new_within(&wn, 1000, 100_000).unwrap_err();
+        // Rewriting the rigid body's increment in the Legendre basis makes
+        // more terms than its closed form has (100): at that limit the
+        // monomial basis is used.
+        let wn = WeiNorman::builder(&catalogue::rigid_body())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
+        assert_eq!(Propagator::work_estimate(&wn, 2).unwrap(), 100);
+        let p = Propagator::new_within(&wn, 2, 100).unwrap();
+        assert!(!p.factored_form().unwrap().legendre);
         assert!(
-            matches!(err, ReductionError::WorkLimit { requested, .. } if requested == 2 * 1002 + 1_003_003),
-            "{err}"
+            Propagator::new(&wn, 2)
+                .unwrap()
+                .factored_form()
+                .unwrap()
+                .legendre
         );
-        assert!(err.to_string().contains("(v3 of"), "{err}");
-        assert!(err.to_string().contains("--method direct"), "{err}");
+        assert_eq!(legendre_work(2, 142), 2_944_656);
+        assert!(legendre_work(2, 143) > Propagator::MAX_TERMS);
         // A degree past u64: saturated, still the error.
         assert_eq!(
             Propagator::work_estimate(&wn, usize::MAX).unwrap(),
