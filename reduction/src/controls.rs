@@ -361,98 +361,169 @@ fn parse_kind(v: Option<&Value>) -> Result<Option<InputKind>, ControlsError> {
     }
 }
 
-/// A controls document read as it is parsed: each segment is parsed on
-/// its own and converted at once, so that memory is that of the
-/// segments, and reading stops at segment [`Controls::MAX_SEGMENTS`] + 1
-/// (the error is left in `stop`). The first error of a segment is kept,
-/// and the rest is only counted and checked to be JSON.
-struct Streamed<'a> {
-    stop: &'a std::cell::Cell<Option<ControlsError>>,
+/// What a controls document holds, read in one pass by [`Document`]
+/// (from text as it is parsed, or from a parsed [`Value`]): each segment is
+/// parsed on its own and converted at once, so that memory is that of the
+/// segments; past [`Controls::MAX_SEGMENTS`], or after the first bad
+/// segment, the rest is only counted (and, from text, checked to be JSON).
+/// Values of the wrong shape are skipped, so that the syntax of the whole
+/// document is known before any other error is reported
+/// ([`Read::finish`]).
+#[derive(Default)]
+struct Read {
+    /// Whether the document is an object.
+    object: bool,
+    /// The `"inputs"` entry.
+    kind: Option<Result<Option<InputKind>, ControlsError>>,
+    /// The `"segments"` entry, if any.
+    segments: Option<SegmentsRead>,
 }
 
-/// What [`Streamed`] read: the kind, and the segments (`None` if there
-/// was no `"segments": [...]`).
-type Read = (
-    Result<Option<InputKind>, ControlsError>,
-    Option<Result<Vec<ControlSegment>, ControlsError>>,
-);
+/// The `"segments"` entry of a [`Read`].
+#[derive(Default)]
+struct SegmentsRead {
+    /// Whether it is an array.
+    array: bool,
+    /// Its length.
+    count: usize,
+    /// The segments converted (up to the limit and the first bad one).
+    parsed: Vec<ControlSegment>,
+    /// The first bad segment's error.
+    first_error: Option<ControlsError>,
+}
 
-impl<'de> serde::de::DeserializeSeed<'de> for Streamed<'_> {
+impl Read {
+    /// The controls, or the first error in the order: the structure (an
+    /// object with `"segments": [...]`), the `"inputs"`, no segments, the
+    /// segment limit, the first bad segment, the checks of
+    /// [`Controls::new`].
+    fn finish(self) -> Result<Controls, ControlsError> {
+        let structure = || err(0, 0, "expected {\"segments\": [...]}");
+        if !self.object {
+            return Err(structure());
+        }
+        let kind = self.kind.unwrap_or(Ok(None))?;
+        let segments = match self.segments {
+            Some(s) if s.array => s,
+            _ => return Err(structure()),
+        };
+        if segments.count == 0 {
+            return Err(err(0, 0, "there are no segments"));
+        }
+        check_segment_count(segments.count)?;
+        if let Some(e) = segments.first_error {
+            return Err(e);
+        }
+        Controls::new(segments.parsed, kind)
+    }
+}
+
+/// The reader of a whole document into a [`Read`] (see there).
+struct Document;
+
+/// The reader of the `"segments"` entry into a [`SegmentsRead`].
+struct Segments;
+
+/// Skips every value other than those `$visit` reads, as the default
+/// (wrong-shaped) result.
+macro_rules! skip_other_values {
+    () => {
+        fn visit_bool<E>(self, _: bool) -> Result<Self::Value, E> {
+            Ok(Self::Value::default())
+        }
+        fn visit_i64<E>(self, _: i64) -> Result<Self::Value, E> {
+            Ok(Self::Value::default())
+        }
+        fn visit_u64<E>(self, _: u64) -> Result<Self::Value, E> {
+            Ok(Self::Value::default())
+        }
+        fn visit_f64<E>(self, _: f64) -> Result<Self::Value, E> {
+            Ok(Self::Value::default())
+        }
+        fn visit_str<E>(self, _: &str) -> Result<Self::Value, E> {
+            Ok(Self::Value::default())
+        }
+        fn visit_unit<E>(self) -> Result<Self::Value, E> {
+            Ok(Self::Value::default())
+        }
+    };
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Document {
     type Value = Read;
     fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Read, D::Error> {
-        d.deserialize_map(self)
+        d.deserialize_any(self)
     }
 }
 
-impl<'de> serde::de::Visitor<'de> for Streamed<'_> {
+impl<'de> serde::de::Visitor<'de> for Document {
     type Value = Read;
     fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("{\"segments\": [...]}")
+        f.write_str("a JSON value")
+    }
+    skip_other_values!();
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Read, A::Error> {
+        while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {}
+        Ok(Read::default())
     }
     fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Read, A::Error> {
-        let (mut kind, mut segments) = (Ok(None), None);
+        let mut read = Read {
+            object: true,
+            ..Read::default()
+        };
         while let Some(key) = map.next_key::<String>()? {
             match key.as_str() {
-                "inputs" => kind = parse_kind(Some(&map.next_value::<Value>()?)),
-                "segments" => {
-                    segments = Some(map.next_value_seed(Segments { stop: self.stop })?);
-                }
+                "inputs" => read.kind = Some(parse_kind(Some(&map.next_value::<Value>()?))),
+                "segments" => read.segments = Some(map.next_value_seed(Segments)?),
                 _ => {
                     map.next_value::<serde::de::IgnoredAny>()?;
                 }
             }
         }
-        Ok((kind, segments))
+        Ok(read)
     }
 }
 
-/// The `"segments"` array of [`Streamed`].
-struct Segments<'a> {
-    stop: &'a std::cell::Cell<Option<ControlsError>>,
-}
-
-impl<'de> serde::de::DeserializeSeed<'de> for Segments<'_> {
-    type Value = Result<Vec<ControlSegment>, ControlsError>;
+impl<'de> serde::de::DeserializeSeed<'de> for Segments {
+    type Value = SegmentsRead;
     fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_seq(self)
+        d.deserialize_any(self)
     }
 }
 
-impl<'de> serde::de::Visitor<'de> for Segments<'_> {
-    type Value = Result<Vec<ControlSegment>, ControlsError>;
+impl<'de> serde::de::Visitor<'de> for Segments {
+    type Value = SegmentsRead;
     fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("an array of segments")
+        f.write_str("a JSON value")
+    }
+    skip_other_values!();
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        while map
+            .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
+            .is_some()
+        {}
+        Ok(SegmentsRead::default())
     }
     fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
-        let mut out = Vec::new();
-        let mut first_error = None;
-        let mut count = 0usize;
+        let mut out = SegmentsRead {
+            array: true,
+            ..SegmentsRead::default()
+        };
         loop {
-            let more = if first_error.is_none() {
+            let more = if out.first_error.is_none() && out.count < Controls::MAX_SEGMENTS {
                 seq.next_element::<Value>()?
-                    .map(|v| match parse_segment(&v, count + 1) {
-                        Ok(s) => out.push(s),
-                        Err(e) => first_error = Some(e),
+                    .map(|v| match parse_segment(&v, out.count + 1) {
+                        Ok(s) => out.parsed.push(s),
+                        Err(e) => out.first_error = Some(e),
                     })
             } else {
                 seq.next_element::<serde::de::IgnoredAny>()?.map(|_| ())
             };
             if more.is_none() {
-                break;
+                return Ok(out);
             }
-            count += 1;
-            if count > Controls::MAX_SEGMENTS {
-                self.stop.set(Some(segment_limit(&format!(
-                    "more than {}",
-                    Controls::MAX_SEGMENTS
-                ))));
-                return Err(serde::de::Error::custom("too many segments"));
-            }
+            out.count += 1;
         }
-        Ok(match first_error {
-            Some(e) => Err(e),
-            None => Ok(out),
-        })
     }
 }
 
@@ -654,30 +725,13 @@ impl Controls {
                 ),
             ));
         }
-        // Read as it is parsed (memory bounded by the segments, reading
-        // stopped past the segment limit), with the errors of
-        // `from_value`: a document that is not JSON first, then one that
-        // is not an object with "segments": [...], the "inputs", and the
-        // first bad segment.
-        let stop = std::cell::Cell::new(None);
+        // Read as it is parsed (memory bounded by the segments), with the
+        // errors of `from_value` once the text is known to be JSON.
         let mut de = serde_json::Deserializer::from_str(text);
-        let read = serde::de::DeserializeSeed::deserialize(Streamed { stop: &stop }, &mut de)
-            .and_then(|r| de.end().map(|()| r));
-        let (kind, segments) = match read {
-            Ok(r) => r,
-            Err(e) => {
-                return Err(match stop.take() {
-                    Some(limit) => limit,
-                    None if e.classify() == serde_json::error::Category::Data => {
-                        err(0, 0, "expected {\"segments\": [...]}")
-                    }
-                    None => err(0, 0, format!("not valid JSON: {e}")),
-                });
-            }
-        };
-        let kind = kind?;
-        let segments = segments.ok_or_else(|| err(0, 0, "expected {\"segments\": [...]}"))??;
-        Controls::new(segments, kind)
+        serde::de::DeserializeSeed::deserialize(Document, &mut de)
+            .and_then(|r| de.end().map(|()| r))
+            .map_err(|e| err(0, 0, format!("not valid JSON: {e}")))?
+            .finish()
     }
 
     /// Validates an already parsed document.
@@ -686,21 +740,9 @@ impl Controls {
     ///
     /// As [`Controls::from_json`].
     pub fn from_value(v: &Value) -> Result<Controls, ControlsError> {
-        let kind = parse_kind(v.get("inputs"))?;
-        let segs = v
-            .get("segments")
-            .and_then(Value::as_array)
-            .ok_or_else(|| err(0, 0, "expected {\"segments\": [...]}"))?;
-        if segs.is_empty() {
-            return Err(err(0, 0, "there are no segments"));
-        }
-        check_segment_count(segs.len())?;
-        let segments = segs
-            .iter()
-            .enumerate()
-            .map(|(j, s)| parse_segment(s, j + 1))
-            .collect::<Result<Vec<_>, _>>()?;
-        Controls::new(segments, kind)
+        serde::de::DeserializeSeed::deserialize(Document, v)
+            .map_err(|e| err(0, 0, format!("not a controls document: {e}")))?
+            .finish()
     }
 
     /// The document as JSON.
@@ -887,25 +929,58 @@ mod tests {
             let e = Controls::from_json(text).unwrap_err().to_string();
             assert!(e.contains(msg), "{text}: {e}");
         }
+        // Not JSON anywhere is that error, whatever else is wrong; "inputs"
+        // before the structure, the structure and the inputs before the
+        // segment limit.
+        let seg = r#"{"duration":1,"u":[1]}"#;
+        let many = vec![seg; Controls::MAX_SEGMENTS + 1].join(",");
+        let precedence = [
+            ("[1, 2".to_string(), "not valid JSON"),
+            (r#"{"segments": 3, "x": [}"#.to_string(), "not valid JSON"),
+            (
+                r#"{"inputs": 1, "segments": 3}"#.to_string(),
+                "\"inputs\" must be",
+            ),
+            (
+                format!(r#"{{"inputs": 1, "segments": [{many}]}}"#),
+                "\"inputs\" must be",
+            ),
+            (
+                format!(r#"{{"segments": [{many}], "x": [}}"#),
+                "not valid JSON",
+            ),
+        ];
+        for (text, msg) in &precedence {
+            let e = Controls::from_json(text).unwrap_err().to_string();
+            assert!(e.contains(msg), "{}: {e}", &text[..text.len().min(60)]);
+            if text.len() < 100 {
+                if let Ok(v) = serde_json::from_str::<Value>(text) {
+                    assert_eq!(Controls::from_value(&v).unwrap_err().to_string(), e);
+                }
+            }
+        }
     }
 
     #[test]
     fn the_segment_count_is_checked_while_reading() {
-        // MAX_SEGMENTS + 1 segments: the limit error, read no further (the
-        // text after them is not even JSON), and before a bad segment.
+        // MAX_SEGMENTS + 1 segments: the limit error, with their count,
+        // before a bad segment; past the limit the segments are only
+        // counted.
         let seg = r#"{"duration":1,"u":[1]}"#;
         let many = vec![seg; Controls::MAX_SEGMENTS + 1].join(",");
-        let limit = format!(
-            "more than {} segments exceed the limit",
-            Controls::MAX_SEGMENTS
-        );
-        for text in [
-            format!(r#"{{"segments":[{many}]}}"#),
-            format!(r#"{{"segments":[{many}, {seg}, garbage"#),
-            format!(r#"{{"segments":[{{"u": "bad"}},{many}]}}"#),
+        for (text, count) in [
+            (
+                format!(r#"{{"segments":[{many}]}}"#),
+                Controls::MAX_SEGMENTS + 1,
+            ),
+            (
+                format!(r#"{{"segments":[{{"u": "bad"}},{many}]}}"#),
+                Controls::MAX_SEGMENTS + 2,
+            ),
         ] {
             let e = Controls::from_json(&text).unwrap_err();
             assert_eq!((e.segment, e.input), (0, 0));
+            let limit = format!("{count} segments exceed the limit");
             assert!(e.to_string().contains(&limit), "{e}");
             assert!(e.to_string().contains("MAX_SEGMENTS"), "{e}");
         }

@@ -1,7 +1,9 @@
 //! Structured fuzzing of the controls document: random JSON documents
 //! (valid-but-extreme values, wrong types, missing and unknown fields) must
 //! give `Ok` or a [`ControlsError`](lie_reduction::ControlsError), never a
-//! panic; accepted controls have finite values and a finite total duration.
+//! panic; accepted controls have finite values and a finite total duration;
+//! read from text or from a parsed value, a document gives the same answer,
+//! and text that is not JSON is that error first.
 //! `LIE_FUZZ_CASES` raises the number of cases (default 2000).
 
 use lie_core::testing::fuzz;
@@ -66,17 +68,36 @@ fn controls_documents_parse_or_fail_cleanly() {
         (document(), 0usize..200),
         |(doc, cut)| {
             let text = doc.to_string();
-            match Controls::from_json(&text) {
+            let read = Controls::from_json(&text);
+            match &read {
                 Ok(c) => {
                     prop_assert!(c.total_time().is_finite());
                     prop_assert!(c.eval(0.5 * c.total_time()).iter().all(|v| v.is_finite()));
                 }
                 Err(e) => prop_assert!(!e.to_string().is_empty()),
             }
-            // Truncated text: malformed JSON is an error too.
+            // Read as it is parsed or parsed whole: the same answer.
+            prop_assert_eq!(
+                format!("{read:?}"),
+                format!("{:?}", Controls::from_value(&doc))
+            );
+            // Truncated text: malformed JSON is that error first, whatever
+            // else is wrong; still JSON, the same answer as parsed whole.
             let cut = cut.min(text.len());
             if text.is_char_boundary(cut) {
-                let _ = Controls::from_json(&text[..cut]);
+                let short = Controls::from_json(&text[..cut]);
+                match serde_json::from_str::<Value>(&text[..cut]) {
+                    Ok(v) => prop_assert_eq!(
+                        format!("{short:?}"),
+                        format!("{:?}", Controls::from_value(&v))
+                    ),
+                    Err(_) => prop_assert!(
+                        matches!(&short, Err(e) if e.to_string().contains("not valid JSON")),
+                        "{}: {:?}",
+                        &text[..cut],
+                        short
+                    ),
+                }
             }
             Ok(())
         },
