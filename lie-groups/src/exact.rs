@@ -553,6 +553,28 @@ impl ExactGroup {
         Ok(self.derive_columns(&[Law::Adjoint, Law::Right, Law::Left], progress)?)
     }
 
+    /// [`ExactGroup::derive_matrices`] for the adjoint law and the
+    /// right-trivialised derivative alone (columns done of `2 n`), for work
+    /// that never reads the left one.
+    ///
+    /// # Errors
+    ///
+    /// [`GroupError::Interrupted`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::{catalogue, Progress};
+    /// use lie_groups::{Coordinates, ExactGroup};
+    ///
+    /// let g = ExactGroup::new(&catalogue::heisenberg(), Coordinates::First).unwrap();
+    /// g.derive_adjoint_and_right(&Progress::new()).unwrap();
+    /// assert_eq!(g.adjoint_columns()[1].len(), 2); // Ad(x) a2 = a2 + x1 a3
+    /// ```
+    pub fn derive_adjoint_and_right(&self, progress: &Progress) -> Result<(), GroupError> {
+        Ok(self.derive_columns(&[Law::Adjoint, Law::Right], progress)?)
+    }
+
     /// The adjoint law `Ad(x)` as a polynomial matrix: entry `[i][j]` is
     /// the coefficient of `a_i` in `Ad(x) a_j` (derived once, on first
     /// use; `n^2` entries, most of them zero in a large group: see

@@ -10,7 +10,7 @@
 //! | derive them with progress reports and a cancel flag | [`ExactGroup::with_progress`] ([`lie_core::Progress`], [`GroupError::Interrupted`]) |
 //! | read those laws as polynomials | [`ExactGroup::compose_law`], [`ExactGroup::inverse_law`], [`ExactGroup::adjoint_law`], [`ExactGroup::right_trivialized_law`], [`ExactGroup::left_trivialized_law`], [`ExactGroup::to_first_kind`], [`ExactGroup::from_first_kind`] |
 //! | read the matrix laws by their non-zero entries (large groups), or check the dense ones' size first | [`ExactGroup::adjoint_columns`], [`ExactGroup::right_trivialized_columns`], [`ExactGroup::left_trivialized_columns`]; [`ExactGroup::check_dense_matrices`] against [`ExactGroup::MAX_DENSE_ENTRIES`] ([`GroupError::DenseLimit`]) |
-//! | derive the matrix laws with progress reports and a cancel flag | [`ExactGroup::derive_matrices`] |
+//! | derive the matrix laws with progress reports and a cancel flag | [`ExactGroup::derive_matrices`], [`ExactGroup::derive_adjoint_and_right`] |
 //! | evaluate the exact laws fast in `f64` | [`ExactGroup::compiled_compose`], [`ExactGroup::compile_in_x`] |
 //! | a numeric group of any algebra through matrices (dynamic) | [`MatrixRepresentation`] ([`builtin`](MatrixRepresentation::builtin), [`exact`](MatrixRepresentation::exact), [`numeric`](MatrixRepresentation::numeric)), then [`NumericGroup::new`] |
 //! | the matrix of a group element, or the coordinates of a matrix | [`NumericGroup::matrix`], [`NumericGroup::coordinates_of`] |

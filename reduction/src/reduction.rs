@@ -113,8 +113,9 @@ impl ReductionBuilder<'_> {
     /// Reports the derivation's progress to `progress` and stops it with
     /// [`ReductionError::Interrupted`] once its cancel flag is set, with
     /// nothing partial returned. It is told, in turn, the group's laws
-    /// ([`lie_groups::ExactGroup::with_progress`]), the columns of `Ad`,
-    /// `R` and `L` ([`lie_groups::ExactGroup::derive_matrices`]), and the
+    /// ([`lie_groups::ExactGroup::with_progress`]), the columns of `Ad`
+    /// and `R` ([`lie_groups::ExactGroup::derive_adjoint_and_right`]; the
+    /// reduction never reads `L`), and the
     /// steps of the reduction (an input's field, a section coordinate, a
     /// column of `Ad`, a row of `R_H`). The result does not depend on it.
     ///
@@ -190,7 +191,7 @@ impl Reduction {
                 other => other.into(),
             })?;
         let group = quotient.action().group();
-        group.derive_matrices(progress).map_err(|e| match e {
+        group.derive_adjoint_and_right(progress).map_err(|e| match e {
             GroupError::Interrupted(i) => ReductionError::Interrupted(i),
             other => other.into(),
         })?;

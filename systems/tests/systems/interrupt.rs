@@ -175,9 +175,9 @@ fn the_reduction_stops_at_every_report() {
         let (p, seen) = stop_after(u64::MAX);
         let with = reduce(&g, coords.clone(), &p).unwrap();
         let reports = seen.load(Ordering::Relaxed);
-        // The group's Lyndon words, 3 n columns and the reduction's own
+        // The group's Lyndon words, 2 n columns (Ad and R) and the reduction's own
         // 5 + 6 + 6 + 1 steps, at least.
-        assert!(reports > 3 * 6 + 18, "{reports}");
+        assert!(reports > 2 * 6 + 18, "{reports}");
         let without = Reduction::builder(&g)
             .subgroup(&[5])
             .coordinates(coords.clone())
