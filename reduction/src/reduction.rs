@@ -116,8 +116,10 @@ impl ReductionBuilder<'_> {
     /// ([`lie_groups::ExactGroup::with_progress`]), the columns of `Ad`
     /// and `R` ([`lie_groups::ExactGroup::derive_adjoint_and_right`]; the
     /// reduction never reads `L`), and the
-    /// steps of the reduction (an input's field, a section coordinate, a
-    /// column of `Ad`, a row of `R_H`). The result does not depend on it.
+    /// steps of the reduction (before each: an input's field, a section
+    /// coordinate, the inverse at the section, a column of `Ad`, a row of
+    /// `R_H`, the solve for `H`; then all of them done). The result does
+    /// not depend on it.
     ///
     /// # Examples
     ///
@@ -191,18 +193,22 @@ impl Reduction {
                 other => other.into(),
             })?;
         let group = quotient.action().group();
-        group.derive_adjoint_and_right(progress).map_err(|e| match e {
-            GroupError::Interrupted(i) => ReductionError::Interrupted(i),
-            other => other.into(),
-        })?;
-        // One tick per input's field, section coordinate, column of Ad and
-        // row of R_H.
+        group
+            .derive_adjoint_and_right(progress)
+            .map_err(|e| match e {
+                GroupError::Interrupted(i) => ReductionError::Interrupted(i),
+                other => other.into(),
+            })?;
+        // Before each step, a tick of the steps done: an input's field, a
+        // section coordinate, the inverse at the section, a column of Ad, a
+        // row of R_H and the solve; then the last, all done.
         let quotient_dim = quotient.complement().len();
-        let total = (inputs.len() + quotient_dim + n + quotient.subgroup().len()) as u64;
+        let total = (inputs.len() + quotient_dim + 1 + n + quotient.subgroup().len() + 1) as u64;
         let mut done = 0u64;
         let mut tick = || {
+            let r = progress.tick(done, total);
             done += 1;
-            progress.tick(done, total)
+            r
         };
         let b = Var::indexed("b", n);
         let x = group.x_vars();
@@ -240,6 +246,7 @@ impl Reduction {
             }
         }
         // V = -Ad(g1^-1) W.
+        tick()?;
         let g1_inv = at(&substitute_all(group.inverse_law(), x, &quotient.section()));
         let adjoint = group.adjoint_columns();
         let mut v = vec![Poly::zero(); n];
@@ -290,6 +297,7 @@ impl Reduction {
             .filter(|&&i| in_h[i])
             .map(|&i| place[i])
             .collect();
+        tick()?;
         let subgroup_system = solve_unipotent(&r_at_h, &sub_order, &rhs).ok_or_else(|| {
             ReductionError::NotPolynomial {
                 algebra: g.name().to_string(),
@@ -301,6 +309,7 @@ impl Reduction {
                 hint: " (the reduced system on H)".into(),
             }
         })?;
+        tick()?;
         Ok(Reduction {
             quotient,
             inputs,

@@ -175,6 +175,23 @@ fn the_reduction_stops_at_every_report() {
         let (p, seen) = stop_after(u64::MAX);
         let with = reduce(&g, coords.clone(), &p).unwrap();
         let reports = seen.load(Ordering::Relaxed);
+        // The reduction's own steps: a tick before each, from none done, then
+        // the last with all of them done.
+        let ticks = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let t = ticks.clone();
+        let recorder =
+            Progress::new().with_report(move |done, total| t.lock().unwrap().push((done, total)));
+        let with_ticks = reduce(&g, coords.clone(), &recorder).unwrap();
+        let steps = (with_ticks.inputs().len()
+            + with_ticks.quotient().complement().len()
+            + 1
+            + g.dim()
+            + with_ticks.quotient().subgroup().len()
+            + 1) as u64;
+        let ticks = ticks.lock().unwrap().clone();
+        let own: Vec<(u64, u64)> = ticks.iter().copied().filter(|&(_, t)| t == steps).collect();
+        assert_eq!(own, (0..=steps).map(|d| (d, steps)).collect::<Vec<_>>());
+        assert_eq!(ticks.last(), Some(&(steps, steps)));
         // The group's Lyndon words, 2 n columns (Ad and R) and the reduction's own
         // 5 + 6 + 6 + 1 steps, at least.
         assert!(reports > 2 * 6 + 18, "{reports}");
