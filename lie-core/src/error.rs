@@ -262,6 +262,16 @@ pub enum Error {
         /// What is wrong, with the position.
         detail: String,
     },
+    /// An index of a basis element out of range.
+    #[error("{what} is {index}, out of range for a basis of dimension {dim}")]
+    BasisIndex {
+        /// Which index (e.g. `the index i of exp_ad_sparse`).
+        what: &'static str,
+        /// The index.
+        index: usize,
+        /// The dimension.
+        dim: usize,
+    },
     /// A vector (or matrix) of the wrong length.
     #[error("expected {what} of length {expected}, got {got}")]
     Dimension {

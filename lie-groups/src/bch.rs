@@ -209,23 +209,45 @@ impl BchSeries {
 /// it costs the structure constants it meets, plus `n` to write the
 /// result.
 ///
-/// # Panics
+/// # Errors
 ///
-/// If `x` or `v` is longer than [`LieAlgebra::dim`].
+/// [`lie_core::Error::Dimension`] if `x` or `v` is longer than
+/// [`LieAlgebra::dim`].
+///
+/// # Examples
+///
+/// ```
+/// use lie_core::{catalogue, Rational};
+/// use lie_groups::{ad_series, inv_factorial};
+///
+/// let h = catalogue::heisenberg();
+/// let q = |n: i64| Rational::from(n);
+/// // exp(ad a1) a2 = a2 + a3.
+/// let v = ad_series(&h, &[q(1), q(0), q(0)], &[q(0), q(1), q(0)], inv_factorial, 3).unwrap();
+/// assert_eq!(v, vec![q(0), q(1), q(1)]);
+/// assert!(ad_series(&h, &[q(1); 4], &[q(0)], inv_factorial, 3).is_err());
+/// ```
 pub fn ad_series<T: Coefficient>(
     g: &LieAlgebra,
     x: &[T],
     v: &[T],
     coeff: impl Fn(usize) -> Rational,
     max_k: usize,
-) -> Vec<T> {
+) -> Result<Vec<T>, lie_core::Error> {
+    for (what, len) in [("x of ad_series", x.len()), ("v of ad_series", v.len())] {
+        if len > g.dim() {
+            return Err(lie_core::Error::Dimension {
+                what: format!("{what} (at most the dimension)"),
+                expected: g.dim(),
+                got: len,
+            });
+        }
+    }
     let mut out = vec![T::zero(); g.dim()];
-    let series = ad_series_sparse(g, &sparse(x), sparse(v), coeff, max_k)
-        .expect("vectors of length dim, whose sparse forms are sorted and in range");
-    for (i, c) in series {
+    for (i, c) in ad_series_sparse(g, &sparse(x), sparse(v), coeff, max_k)? {
         out[i] = c;
     }
-    out
+    Ok(out)
 }
 
 /// `exp(t ad a_i) v` for a sparse `v` (the non-zero `(j, v_j)`, sorted by
@@ -237,8 +259,9 @@ pub fn ad_series<T: Coefficient>(
 ///
 /// # Errors
 ///
+/// [`lie_core::Error::BasisIndex`] for an `i` out of range;
 /// [`lie_core::Error::SparseVector`] for a `v` that is not sorted or has an
-/// index out of range, or an `i` out of range.
+/// index out of range.
 ///
 /// # Examples
 ///
@@ -252,7 +275,8 @@ pub fn ad_series<T: Coefficient>(
 /// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(1, q(1))], 2).unwrap(), vec![(1, q(1)), (2, q(2))]);
 /// assert_eq!(exp_ad_sparse(&h, 0, &q(2), vec![(2, q(5))], 2).unwrap(), vec![(2, q(5))]);
 /// assert!(exp_ad_sparse(&h, 0, &q(2), vec![(2, q(5)), (1, q(1))], 2).is_err());
-/// assert!(exp_ad_sparse(&h, 3, &q(2), vec![(2, q(5))], 2).is_err());
+/// let e = exp_ad_sparse(&h, 3, &q(2), vec![(2, q(5))], 2).unwrap_err();
+/// assert!(matches!(e, lie_core::Error::BasisIndex { index: 3, dim: 3, .. }), "{e}");
 /// ```
 pub fn exp_ad_sparse<T: Coefficient>(
     g: &LieAlgebra,
@@ -261,8 +285,14 @@ pub fn exp_ad_sparse<T: Coefficient>(
     v: Vec<(usize, T)>,
     max_k: usize,
 ) -> Result<Vec<(usize, T)>, lie_core::Error> {
+    if i >= g.dim() {
+        return Err(lie_core::Error::BasisIndex {
+            what: "the index i of exp_ad_sparse",
+            index: i,
+            dim: g.dim(),
+        });
+    }
     g.check_sparse("v of exp_ad_sparse", &v, true)?;
-    g.check_sparse("the index i of exp_ad_sparse", &[(i, ())], true)?;
     if v.iter().all(|(j, _)| g.bracket_entries(i, *j).is_empty()) {
         return Ok(v);
     }

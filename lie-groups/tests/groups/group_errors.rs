@@ -423,3 +423,34 @@ fn outside_the_second_kind_chart_is_second_kind_not_found() {
         );
     }
 }
+
+#[test]
+fn ad_series_of_vectors_longer_than_the_dimension_is_an_error() {
+    let h = catalogue::heisenberg();
+    for (x, v, what) in [
+        (vec![q(1); 4], vec![q(0); 3], "x of ad_series"),
+        (vec![q(1); 3], vec![q(0); 5], "v of ad_series"),
+    ] {
+        let e = lie_groups::ad_series(&h, &x, &v, lie_groups::inv_factorial, 3).unwrap_err();
+        assert!(
+            matches!(&e, lie_core::Error::Dimension { expected: 3, got, .. } if *got == x.len().max(v.len())),
+            "{e}"
+        );
+        assert!(e.to_string().contains(what), "{e}");
+    }
+    // Shorter vectors are padded with zeros: exp(ad a1) a2 = a2 + a3.
+    let v =
+        lie_groups::ad_series(&h, &[q(1)], &[q(0), q(1)], lie_groups::inv_factorial, 3).unwrap();
+    assert_eq!(v, vec![q(0), q(1), q(1)]);
+}
+
+#[test]
+fn exp_ad_sparse_of_an_index_out_of_range_is_an_index_error() {
+    let h = catalogue::heisenberg();
+    let e = lie_groups::exp_ad_sparse(&h, 7, &q(1), vec![(1, q(1))], 3).unwrap_err();
+    assert!(
+        matches!(e, lie_core::Error::BasisIndex { index: 7, dim: 3, what } if what.contains("index i")),
+        "{e}"
+    );
+    assert!(!e.to_string().contains("sparse vector"), "{e}");
+}
