@@ -225,7 +225,7 @@ impl BchSeries {
 /// // exp(ad a1) a2 = a2 + a3.
 /// let v = ad_series(&h, &[q(1), q(0), q(0)], &[q(0), q(1), q(0)], inv_factorial, 3).unwrap();
 /// assert_eq!(v, vec![q(0), q(1), q(1)]);
-/// assert!(ad_series(&h, &[q(1); 4], &[q(0)], inv_factorial, 3).is_err());
+/// assert!(ad_series(&h, &vec![q(1); 4], &[q(0)], inv_factorial, 3).is_err());
 /// ```
 pub fn ad_series<T: Coefficient>(
     g: &LieAlgebra,
