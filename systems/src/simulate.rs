@@ -267,6 +267,12 @@ pub fn simulate(
         } else {
             InputKind::Physical
         });
+    // The chained form's own inputs are its chained inputs.
+    let kind = if system.inputs_are_chained() {
+        InputKind::Physical
+    } else {
+        kind
+    };
     if kind == InputKind::Chained && feedback.is_none() && exact.lie_system().is_none() {
         return Err(SystemError::NoChainedForm {
             system: system.name().into(),

@@ -159,6 +159,12 @@ pub trait ControlSystem: Send + Sync {
     fn no_exact_reason(&self) -> Option<&str> {
         None
     }
+    /// Whether the system's own inputs are the inputs of its chained form
+    /// (the chained form itself), so that controls given as chained inputs
+    /// need no conversion.
+    fn inputs_are_chained(&self) -> bool {
+        false
+    }
     /// The planar footprint of a car-like system, whose states start with
     /// the pose `(x, y, theta)` (drawn by [`crate::plot_car_path`]).
     fn footprint(&self) -> Option<CarGeometry> {

@@ -390,6 +390,31 @@ fn large_simulations_huge_controls_and_many_segments_are_clean_errors() {
         let (code, out, err) = lie(&direct);
         assert_eq!(code, 0, "{err}");
         assert!(out.contains("\"final\": ["), "{out}");
+        // Its own inputs are the chained ones: asked for by flag or by the
+        // document, the same run.
+        let (code, _, err) = lie(&exact);
+        assert_eq!(code, 1, "{err}");
+        assert!(!err.contains("lie_form"), "{err}");
+        let flagged = [&direct[..], &["--inputs", "chained"]].concat();
+        let (code, out_flag, err) = lie(&flagged);
+        assert_eq!((code, &out_flag), (0, &out), "{err}");
+        let doc = file(
+            "c20-chained.json",
+            r#"{"inputs": "chained", "segments": [{"duration": 1, "u": [1, 0.2]}]}"#,
+        );
+        let by_doc = [
+            "simulate",
+            &system,
+            "--x0",
+            &x0,
+            "--controls",
+            &doc,
+            "--method",
+            "direct",
+            "--json",
+        ];
+        let (code, out_doc, err) = lie(&by_doc);
+        assert_eq!((code, &out_doc), (0, &out), "{err}");
     }
     // Controls of size 1e300: the overflow is named with its time.
     let c = file(

@@ -147,7 +147,15 @@ impl ControlSystem for Chained {
     fn exact(&self) -> Exact<'_> {
         self.spec.exact()
     }
+    /// The spec's reason, less what it says of a spec file: a built-in
+    /// system has no `[lie_form]` to give.
     fn no_exact_reason(&self) -> Option<&str> {
-        self.spec.no_exact_reason()
+        self.spec.no_exact_reason().map(|r| {
+            r.strip_suffix(", and the spec has no [lie_form]")
+                .unwrap_or(r)
+        })
+    }
+    fn inputs_are_chained(&self) -> bool {
+        true
     }
 }
