@@ -518,17 +518,23 @@ proptest! {
         let mut rev = to_sparse(y);
         rev.reverse();
         prop_assert_eq!(g.bracket_sparse(&to_sparse(x), &rev).unwrap(), to_sparse(&dense));
-        // The sparse table is the dense brackets' non-zero entries.
+        // The sparse table is the dense brackets of the basis, [e_i, e_j]
+        // for i < j, with the zero ones absent.
         let table: Vec<Bracket> = g
             .bracket_table()
             .map(|(i, j, e)| (i, j, e.iter().map(|(k, c, _)| (*k, c.clone())).collect()))
             .collect();
-        let from_dense: Vec<Bracket> = g
-            .nonzero_brackets()
-            .into_iter()
-            .map(|(i, j, c)| (i, j, to_sparse(&c)))
+        let n = g.dim();
+        let basis = |i: usize| -> Vec<Rational> {
+            (0..n).map(|k| if k == i { Rational::ONE } else { Rational::ZERO }).collect()
+        };
+        let from_dense: Vec<Bracket> = (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .map(|(i, j)| (i, j, to_sparse(&g.bracket(&basis(i), &basis(j)))))
+            .filter(|(_, _, b)| !b.is_empty())
             .collect();
-        prop_assert_eq!(table, from_dense);
+        prop_assert!(table.iter().all(|(_, _, b)| !b.is_empty()), "{}", g.name());
+        prop_assert_eq!(table, from_dense, "{}", g.name());
     }
 
     /// The same on random nilpotent structure constants.
