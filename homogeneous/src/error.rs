@@ -26,9 +26,10 @@ pub enum HomogeneousError {
     /// An error of the algebra layer.
     #[error(transparent)]
     Core(#[from] lie_core::Error),
-    /// An error of the group layer.
+    /// An error of the group layer (its interruption is
+    /// [`HomogeneousError::Interrupted`]).
     #[error(transparent)]
-    Group(#[from] lie_groups::GroupError),
+    Group(lie_groups::GroupError),
     /// The work was stopped through its [`lie_core::Progress`] handle's
     /// cancel flag (Ctrl-C in the command line); nothing partial is
     /// returned.
@@ -193,4 +194,14 @@ pub enum HomogeneousError {
     /// The quotient factorisation has no polynomial inverse.
     #[error("the factorisation g = g1(y) h(z) has no polynomial inverse in these coordinates")]
     Factorisation,
+}
+
+impl From<lie_groups::GroupError> for HomogeneousError {
+    /// The group layer's error, its interruption as this one's.
+    fn from(e: lie_groups::GroupError) -> Self {
+        match e {
+            lie_groups::GroupError::Interrupted(i) => HomogeneousError::Interrupted(i),
+            other => HomogeneousError::Group(other),
+        }
+    }
 }

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use lie_core::poly_map::{invert_near_identity, substitute_all};
 use lie_core::{LieAlgebra, Poly, Progress, Subspace, Var};
-use lie_groups::{Coordinates, ExactGroup, GroupError};
+use lie_groups::{Coordinates, ExactGroup};
 
 use crate::action::PolynomialAction;
 use crate::error::HomogeneousError;
@@ -135,10 +135,7 @@ impl Quotient {
             in_h[i] = true;
         }
         let complement: Vec<usize> = (0..n).filter(|&i| !in_h[i]).collect();
-        let group = ExactGroup::with_progress(g, coords, progress).map_err(|e| match e {
-            GroupError::Interrupted(i) => HomogeneousError::Interrupted(i),
-            other => other.into(),
-        })?;
+        let group = ExactGroup::with_progress(g, coords, progress)?;
         let y = Var::indexed("y", complement.len());
         let z = Var::indexed("z", sub.len());
         let (x, yslots) = (group.x_vars().to_vec(), group.y_vars().to_vec());

@@ -11,12 +11,14 @@ pub enum ReductionError {
     /// An error of the algebra layer.
     #[error(transparent)]
     Core(#[from] lie_core::Error),
-    /// An error of the group layer.
+    /// An error of the group layer (its interruption is
+    /// [`ReductionError::Interrupted`]).
     #[error(transparent)]
-    Group(#[from] lie_groups::GroupError),
-    /// An error of the homogeneous-space layer.
+    Group(lie_groups::GroupError),
+    /// An error of the homogeneous-space layer (its interruption is
+    /// [`ReductionError::Interrupted`]).
     #[error(transparent)]
-    Homogeneous(#[from] lie_homogeneous::HomogeneousError),
+    Homogeneous(lie_homogeneous::HomogeneousError),
     /// The work was stopped through its [`lie_core::Progress`] handle's
     /// cancel flag (Ctrl-C in the command line); nothing partial is
     /// returned.
@@ -136,4 +138,24 @@ pub enum ReductionError {
         /// Its coefficient.
         value: String,
     },
+}
+
+impl From<lie_groups::GroupError> for ReductionError {
+    /// The group layer's error, its interruption as this one's.
+    fn from(e: lie_groups::GroupError) -> Self {
+        match e {
+            lie_groups::GroupError::Interrupted(i) => ReductionError::Interrupted(i),
+            other => ReductionError::Group(other),
+        }
+    }
+}
+
+impl From<lie_homogeneous::HomogeneousError> for ReductionError {
+    /// The homogeneous-space layer's error, its interruption as this one's.
+    fn from(e: lie_homogeneous::HomogeneousError) -> Self {
+        match e {
+            lie_homogeneous::HomogeneousError::Interrupted(i) => ReductionError::Interrupted(i),
+            other => ReductionError::Homogeneous(other),
+        }
+    }
 }

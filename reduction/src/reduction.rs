@@ -6,8 +6,8 @@ use nalgebra::DMatrix;
 
 use lie_core::poly_map::substitute_all;
 use lie_core::{LieAlgebra, Poly, Progress, Var};
-use lie_groups::{Coordinates, GroupError, MatrixRepresentation};
-use lie_homogeneous::{HomogeneousError, Quotient};
+use lie_groups::{Coordinates, MatrixRepresentation};
+use lie_homogeneous::Quotient;
 
 use crate::builder::BasisList;
 use crate::error::ReductionError;
@@ -187,18 +187,9 @@ impl Reduction {
     ) -> Result<Reduction, ReductionError> {
         let n = g.dim();
         check_inputs(g, &inputs)?;
-        let quotient =
-            Quotient::with_progress(g, subgroup, coords, progress).map_err(|e| match e {
-                HomogeneousError::Interrupted(i) => ReductionError::Interrupted(i),
-                other => other.into(),
-            })?;
+        let quotient = Quotient::with_progress(g, subgroup, coords, progress)?;
         let group = quotient.action().group();
-        group
-            .derive_adjoint_and_right(progress)
-            .map_err(|e| match e {
-                GroupError::Interrupted(i) => ReductionError::Interrupted(i),
-                other => other.into(),
-            })?;
+        group.derive_adjoint_and_right(progress)?;
         // Before each step, a tick of the steps done: an input's field, a
         // section coordinate, the inverse at the section, a column of Ad, a
         // row of R_H and the solve; then the last, all done.
