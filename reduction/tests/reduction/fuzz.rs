@@ -77,9 +77,14 @@ fn controls_documents_parse_or_fail_cleanly() {
                 Err(e) => prop_assert!(!e.to_string().is_empty()),
             }
             // Read as it is parsed or parsed whole: the same answer.
+            // (Against the value as the text parses: serde_json reads floats
+            // to within an ulp.)
             prop_assert_eq!(
                 format!("{read:?}"),
-                format!("{:?}", Controls::from_value(&doc))
+                format!(
+                    "{:?}",
+                    Controls::from_value(&serde_json::from_str::<Value>(&text).unwrap())
+                )
             );
             // Truncated text: malformed JSON is that error first, whatever
             // else is wrong; still JSON, the same answer as parsed whole.
