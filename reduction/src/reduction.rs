@@ -6,8 +6,8 @@ use nalgebra::DMatrix;
 
 use lie_core::poly_map::substitute_all;
 use lie_core::{LieAlgebra, Poly, Progress, Var};
-use lie_groups::{Coordinates, GroupError, MatrixRepresentation};
-use lie_homogeneous::{HomogeneousError, Quotient};
+use lie_groups::{Coordinates, MatrixRepresentation};
+use lie_homogeneous::Quotient;
 
 use crate::builder::BasisList;
 use crate::error::ReductionError;
@@ -113,10 +113,13 @@ impl ReductionBuilder<'_> {
     /// Reports the derivation's progress to `progress` and stops it with
     /// [`ReductionError::Interrupted`] once its cancel flag is set, with
     /// nothing partial returned. It is told, in turn, the group's laws
-    /// ([`lie_groups::ExactGroup::with_progress`]), the columns of `Ad`,
-    /// `R` and `L` ([`lie_groups::ExactGroup::derive_matrices`]), and the
-    /// steps of the reduction (an input's field, a section coordinate, a
-    /// column of `Ad`, a row of `R_H`). The result does not depend on it.
+    /// ([`lie_groups::ExactGroup::with_progress`]), the columns of `Ad`
+    /// and `R` ([`lie_groups::ExactGroup::derive_adjoint_and_right`]; the
+    /// reduction never reads `L`), and the
+    /// steps of the reduction (before each: an input's field, a section
+    /// coordinate, the inverse at the section, a column of `Ad`, a row of
+    /// `R_H`, the solve for `H`; then all of them done). The result does
+    /// not depend on it.
     ///
     /// # Examples
     ///
@@ -184,24 +187,19 @@ impl Reduction {
     ) -> Result<Reduction, ReductionError> {
         let n = g.dim();
         check_inputs(g, &inputs)?;
-        let quotient =
-            Quotient::with_progress(g, subgroup, coords, progress).map_err(|e| match e {
-                HomogeneousError::Interrupted(i) => ReductionError::Interrupted(i),
-                other => other.into(),
-            })?;
+        let quotient = Quotient::with_progress(g, subgroup, coords, progress)?;
         let group = quotient.action().group();
-        group.derive_matrices(progress).map_err(|e| match e {
-            GroupError::Interrupted(i) => ReductionError::Interrupted(i),
-            other => other.into(),
-        })?;
-        // One tick per input's field, section coordinate, column of Ad and
-        // row of R_H.
+        group.derive_adjoint_and_right(progress)?;
+        // Before each step, a tick of the steps done: an input's field, a
+        // section coordinate, the inverse at the section, a column of Ad, a
+        // row of R_H and the solve; then the last, all done.
         let quotient_dim = quotient.complement().len();
-        let total = (inputs.len() + quotient_dim + n + quotient.subgroup().len()) as u64;
+        let total = (inputs.len() + quotient_dim + 1 + n + quotient.subgroup().len() + 1) as u64;
         let mut done = 0u64;
         let mut tick = || {
+            let r = progress.tick(done, total);
             done += 1;
-            progress.tick(done, total)
+            r
         };
         let b = Var::indexed("b", n);
         let x = group.x_vars();
@@ -239,6 +237,7 @@ impl Reduction {
             }
         }
         // V = -Ad(g1^-1) W.
+        tick()?;
         let g1_inv = at(&substitute_all(group.inverse_law(), x, &quotient.section()));
         let adjoint = group.adjoint_columns();
         let mut v = vec![Poly::zero(); n];
@@ -289,6 +288,7 @@ impl Reduction {
             .filter(|&&i| in_h[i])
             .map(|&i| place[i])
             .collect();
+        tick()?;
         let subgroup_system = solve_unipotent(&r_at_h, &sub_order, &rhs).ok_or_else(|| {
             ReductionError::NotPolynomial {
                 algebra: g.name().to_string(),
@@ -300,6 +300,7 @@ impl Reduction {
                 hint: " (the reduced system on H)".into(),
             }
         })?;
+        tick()?;
         Ok(Reduction {
             quotient,
             inputs,
