@@ -789,8 +789,29 @@ fn evaluation_form(p: &Poly) -> Poly {
             p = q;
             k += 1;
         }
+        // What is left of `1 - cos(w)`, which cancels near `w = 0`, is
+        // taken out as `2 sin(w/2)^2` (when `2d` has a name).
+        let mut j = 0;
+        let half = d
+            .checked_mul(2)
+            .map(|d2| crate::transcendental::scaled_atom(Atom::Sin, x, d2));
+        if half.is_some() {
+            let c_minus_1 = &Poly::var(c) - &Poly::one();
+            while let Some(q) = (p.degree_in(c) >= 1)
+                .then(|| super::expr::div_exact(&p, &c_minus_1))
+                .flatten()
+            {
+                p = q;
+                j += 1;
+            }
+        }
         let minus_s2 = -&Poly::var(s).pow(2);
         p = &fewer_terms(&p, s, c) * &minus_s2.pow(k);
+        if let Some(h) = half {
+            let h2 = Poly::var(h).pow(2);
+            let minus_2h2 = -&(&h2 + &h2);
+            p = &p * &minus_2h2.pow(j);
+        }
     }
     p
 }
@@ -822,7 +843,8 @@ impl NumericExpr {
     /// and each denominator factor) is instead written, for each base
     /// angle `w`, with every exact factor `cos(w)^2 - 1` taken out as
     /// `-sin(w)^2` (`3 cos(p)^2 - 3 = -3 sin(p)^2`, found by exact
-    /// division) and the rest with `cos(w)^2 = 1 - sin(w)^2` wherever that
+    /// division), every exact factor `cos(w) - 1` left as `-2 sin(w/2)^2`,
+    /// and the rest with `cos(w)^2 = 1 - sin(w)^2` wherever that
     /// gives fewer terms; the atoms are evaluated as `sin(x/d)`,
     /// `cos(x/d)`, `exp(±x/d)`.
     ///

@@ -332,3 +332,20 @@ fn bad_expressions_name_the_column() {
     let err = parse_expr("cos(x)", Some(&th)).unwrap_err();
     assert!(err.to_string().contains("unknown name"), "{err}");
 }
+
+/// `1 - cos(t)` (also what `sin(t)^2 / (cos(t) + 1)` reduces to) cancels
+/// in `f64` near `t = 0`; the evaluation form takes it out as
+/// `2 sin(t/2)^2`, exact to rounding at `t = 1e-6` and `t = 0.1`.
+#[test]
+fn one_minus_cosine_is_evaluated_without_cancellation() {
+    let t = [Var::new("t")];
+    for text in ["1 - cos(t)", "sin(t)^2/(cos(t) + 1)", "3 - 3*cos(t)"] {
+        let scale = if text.starts_with('3') { 3.0 } else { 1.0 };
+        let n = NumericExpr::from_expr(&e(text));
+        for x in [1e-6f64, -0.1, 0.1] {
+            let want = scale * 2.0 * (x / 2.0).sin().powi(2);
+            let got = n.eval(&t, &[x]);
+            assert!((got - want).abs() <= 4e-16 * want, "{text} at {x}: {got} vs {want}");
+        }
+    }
+}
