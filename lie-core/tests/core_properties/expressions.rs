@@ -345,7 +345,10 @@ fn one_minus_cosine_is_evaluated_without_cancellation() {
         for x in [1e-6f64, -0.1, 0.1] {
             let want = scale * 2.0 * (x / 2.0).sin().powi(2);
             let got = n.eval(&t, &[x]);
-            assert!((got - want).abs() <= 4e-16 * want, "{text} at {x}: {got} vs {want}");
+            assert!(
+                (got - want).abs() <= 4e-16 * want,
+                "{text} at {x}: {got} vs {want}"
+            );
         }
     }
 }
