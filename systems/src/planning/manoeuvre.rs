@@ -924,7 +924,7 @@ impl Planner {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use proptest::prelude::*;
 
     use std::cell::Cell;
@@ -936,7 +936,9 @@ mod tests {
         false
     }
 
-    fn ctx(standstill: Standstill) -> Ctx<'static> {
+    /// A context with a 1 cm margin, `|dphi/ds| <= 2` and no time limit
+    /// (shared with the search's tests).
+    pub(in super::super) fn ctx(standstill: Standstill) -> Ctx<'static> {
         Ctx {
             margin: 0.01,
             rate: 2.0,

@@ -1201,13 +1201,7 @@ mod tests {
             .unwrap(),
         )
         .unwrap();
-        let ctx = Ctx {
-            margin: 0.01,
-            rate: 2.0,
-            standstill: Standstill::AtStops,
-            clock: &never,
-            hit: std::cell::Cell::new(false),
-        };
+        let ctx = super::super::manoeuvre::tests::ctx(Standstill::AtStops);
         let sc = &p.scene;
         for from_goal in [false, true] {
             let mut stats = PlanStats::default();
@@ -1263,13 +1257,7 @@ mod tests {
     #[test]
     fn the_seeded_trees_hold_the_rings() {
         let p = free();
-        let ctx = Ctx {
-            margin: 0.01,
-            rate: 2.0,
-            standstill: Standstill::AtStops,
-            clock: &never,
-            hit: std::cell::Cell::new(false),
-        };
+        let ctx = super::super::manoeuvre::tests::ctx(Standstill::AtStops);
         let sc = &p.scene;
         let root = |x: VehicleState| Node {
             x,
