@@ -496,30 +496,8 @@ impl Planner {
     /// steering and clearance the same): the lattice is exact at its root
     /// and the final connection needs room, so the search starts at the
     /// tighter end.
-    #[cfg(test)]
-    pub(super) fn lattice(
-        &self,
-        ctx: &Ctx<'_>,
-        objective: &Objective,
-        max_expansions: usize,
-        from_goal: bool,
-        out_of_time: &dyn Fn() -> bool,
-        stats: &mut PlanStats,
-    ) -> Option<(Vec<VehicleState>, Vec<Controls>)> {
-        self.lattice_tree(
-            ctx,
-            objective,
-            max_expansions,
-            from_goal,
-            out_of_time,
-            stats,
-        )
-        .0
-    }
-
-    /// [`Planner::lattice`], and the poses it expanded (its root first, each
-    /// after its parent), a tree RRT-Connect grows on when the lattice
-    /// finds no path.
+    /// Also the poses it expanded (its root first, each after its parent),
+    /// a tree RRT-Connect grows on when the lattice finds no path.
     pub(super) fn lattice_tree(
         &self,
         ctx: &Ctx<'_>,

@@ -1051,7 +1051,8 @@ pub(super) mod tests {
         // The shortening of the lattice's path (split into more places).
         let expansions = crate::PlanOptions::default().lattice_expansions;
         let (way, legs) = p
-            .lattice(&c, &ob, expansions, from_goal, &never, &mut stats)
+            .lattice_tree(&c, &ob, expansions, from_goal, &never, &mut stats)
+            .0
             .unwrap();
         let (w2, l2) = p.split(&way, &legs);
         let clock = counting(&calls, usize::MAX);
