@@ -55,6 +55,9 @@ pub(super) struct Check {
     pub(super) max_theta: f64,
     /// The largest certified bound of `|dphi/ds|` over the moving steps.
     pub(super) max_rate: f64,
+    /// The step (local time) accepted from the end of the certified prefix
+    /// whose end then failed (clearance or limits): `0` when none was.
+    pub(super) step: f64,
     pub(super) queries: usize,
 }
 
@@ -74,7 +77,68 @@ impl Check {
     }
 }
 
+/// The halvings of the step where a move is cut at its contact
+/// ([`Planner::until_contact`]).
+const CONTACT_HALVINGS: usize = 10;
+
 impl Planner {
+    /// Where a move driven until blocked stops, cut at its contact: its
+    /// end when `ck` certified the whole move, the end of the certified
+    /// prefix when that reached `reach`; else the farthest point of the
+    /// step that failed (its end met the clearance or a limit), found by
+    /// [`CONTACT_HALVINGS`] halvings, that keeps the `margin` and the
+    /// limits: the step's bounds hold on any part of it, and the cut
+    /// segment is certified again on its own (the certification walks each
+    /// segment on its own, so the cut prefix is certified as it is). The
+    /// end of the certified prefix when no part of the step passes.
+    /// Segment, local time, travel along `x`; the queries are added to
+    /// `ck`'s.
+    pub(super) fn until_contact(
+        &self,
+        local: &Local,
+        ck: &mut Check,
+        margin: f64,
+        rate: f64,
+        reach: f64,
+    ) -> (usize, f64, f64) {
+        if ck.complete {
+            return ck.until_blocked(local.segs.len(), reach);
+        }
+        let (k, s0) = (ck.seg, ck.s);
+        let mut out = (k, s0, ck.travel);
+        if ck.travel >= reach || ck.step <= 0.0 {
+            return out;
+        }
+        let lim = self.scene.limits;
+        let angled = self.vehicle.has_angle();
+        let (mut lo, mut hi) = (0.0, ck.step);
+        for _ in 0..CONTACT_HALVINGS {
+            let mid = 0.5 * (lo + hi);
+            let x = self.physical(&local.at(k, s0 + mid));
+            let within = (!angled || x[3].abs() <= lim.phi_max) && x[2].abs() <= lim.theta_max;
+            ck.queries += 1;
+            if within && self.clearance(&x, CAP) >= margin {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        if lo > 0.0 {
+            let cut = local
+                .piece(k, 0.0, s0 + lo)
+                .and_then(|c| Local::new(local.at(k, 0.0), &c).ok());
+            if let Some(piece) = cut {
+                let again = self.certify(&piece, margin, f64::INFINITY, rate);
+                ck.queries += again.queries;
+                if again.complete {
+                    let speed = local.segs[k].b[0].coefficient_norm();
+                    out = (k, s0 + lo, ck.travel + speed * lo);
+                }
+            }
+        }
+        out
+    }
+
     /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
     /// while moving; stops after `max_travel` of travel along `x`.
     pub(super) fn certify(&self, local: &Local, margin: f64, max_travel: f64, rate: f64) -> Check {
@@ -96,6 +160,7 @@ impl Planner {
             max_phi: 0.0,
             max_theta: 0.0,
             max_rate: 0.0,
+            step: 0.0,
             queries: 0,
         };
         let mut trav = 0.0;
@@ -129,6 +194,7 @@ impl Planner {
                 ck.seg = k;
                 ck.s = s;
                 ck.travel = trav;
+                ck.step = 0.0;
                 if c >= 1.5 * margin
                     && phi_of(&x).abs() <= slack * lim.phi_max
                     && x[2].abs() <= slack * lim.theta_max
@@ -184,6 +250,7 @@ impl Planner {
                     if moved <= allowed && t3 <= tt && tphi <= tp && dphi <= rate {
                         ck.certified = ck.certified.min(c - moved);
                         ck.max_rate = ck.max_rate.max(dphi);
+                        ck.step = h;
                         break;
                     }
                     h *= 0.5;
@@ -276,6 +343,43 @@ mod tests {
         assert!(
             free.certify(&loc, 0.01, f64::INFINITY, f64::INFINITY)
                 .complete
+        );
+    }
+
+    /// A move driven straight at a wall is cut at its contact: the cut
+    /// prefix is certified, ends within a hair of the margin (its
+    /// clearance), and goes farther than the last point with room.
+    #[test]
+    fn a_move_blocked_by_a_wall_is_cut_at_its_contact() {
+        use super::super::local::chained;
+        use crate::ControlSegment;
+        let p = Planner::new(scene(
+            r#"{"cuboid": {"center": [7.0, 0.0], "half_extents": [0.5, 3.0], "angle": 0.0}}"#,
+        ))
+        .unwrap();
+        let z = p.z(&[0.0, 0.0, 0.0, 0.0].into());
+        let c = chained(vec![ControlSegment::constant(6.0, &[1.0, 0.0])]).unwrap();
+        let loc = Local::new(z, &c).unwrap();
+        let margin = 0.01;
+        let mut ck = p.certify(&loc, margin, f64::INFINITY, 2.0);
+        assert!(!ck.complete && ck.step > 0.0, "{ck:?}");
+        let before = ck.queries;
+        let (seg, s, travel) = p.until_contact(&loc, &mut ck, margin, 2.0, 6.0);
+        assert!(ck.queries > before);
+        // The car's front (3.6 m ahead of the rear axle) meets the wall's
+        // face at x = 6.5.
+        assert!(travel > ck.good.2 && travel > ck.travel, "{travel} {ck:?}");
+        assert!((travel - (6.5 - 3.6 - margin)).abs() < 1e-4, "{travel}");
+        let end = p.physical(&loc.at(seg, s));
+        let clear = p.clearance(&end, CAP);
+        assert!((margin..margin + 1e-4).contains(&clear), "{clear}");
+        let cut = Local::new(z, &loc.prefix(seg, s).unwrap()).unwrap();
+        assert!(p.certify(&cut, margin, f64::INFINITY, 2.0).complete);
+        // A move certified whole, or to its reach, is not cut.
+        let mut whole = p.certify(&loc, margin, 1.0, 2.0);
+        assert_eq!(
+            p.until_contact(&loc, &mut whole, margin, 2.0, 1.0).2,
+            whole.travel
         );
     }
 }

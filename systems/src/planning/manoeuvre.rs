@@ -349,7 +349,7 @@ const MOVE_MIN: f64 = 0.02;
 /// Where a move may stop: these fractions of its travel until blocked.
 const STOPS: [f64; 2] = [0.5, 1.0];
 /// The holds at full lock before a swing while moving (m along `x`).
-const HOLDS: [f64; 2] = [0.0, 0.2];
+const HOLDS: [f64; 2] = [0.0, 0.3];
 /// The beam keeps [`PER_BIN`] poses per this width of `x` (m).
 const BIN: f64 = 0.05;
 /// The most poses of the beam (those turned farthest).
@@ -417,6 +417,8 @@ struct Stop {
     way: Vec<VehicleState>,
     legs: Vec<Controls>,
     z: VehicleState,
+    /// Still boxed in fore and aft ([`Planner::boxed_fore_and_aft`]).
+    boxed: bool,
 }
 
 impl Planner {
@@ -476,12 +478,19 @@ impl Planner {
         // The heading turns towards the other end's side of the root.
         let (zr, zt) = (self.z(&root), self.z(&target));
         let side = ((zt[3] - zr[3]) * (zt[0] - zr[0])).signum();
-        let score = |z: &VehicleState| side * z[2];
+        // Poses still boxed in first (out of the tight place a move turns
+        // on to the heading's limit), then those turned farthest.
+        let score = |s: &Stop| (s.boxed, side * s.z[2]);
+        let order = |a: &Stop, b: &Stop| {
+            let (p, q) = (score(a), score(b));
+            q.0.cmp(&p.0).then(q.1.total_cmp(&p.1))
+        };
         'attempts: for first in [1.0f64, -1.0] {
             let mut beam = vec![Stop {
                 way: vec![root],
                 legs: Vec::new(),
                 z: self.z(&root),
+                boxed: true,
             }];
             let mut reached = None;
             for k in 0..=MOVES {
@@ -489,7 +498,7 @@ impl Planner {
                     break;
                 }
                 // The poses turned farthest first.
-                beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                beam.sort_by(|a, b| score(b).1.total_cmp(&score(a).1));
                 let before = if k == 0 {
                     Side::End
                 } else {
@@ -542,17 +551,26 @@ impl Planner {
                         let bin = next
                             .entry((self.physical(&z1)[0] / BIN).floor() as i64)
                             .or_default();
+                        // A move blocked before its swing ends where the
+                        // hold does: one pose.
+                        if bin
+                            .iter()
+                            .any(|b| b.z.iter().zip(&z1).all(|(p, q)| (p - q).abs() <= 1e-9))
+                        {
+                            continue;
+                        }
                         let mut s = st.clone();
                         s.way.push(self.physical(&z1));
                         s.legs.push(c);
                         s.z = z1;
+                        s.boxed = self.boxed_fore_and_aft(&self.physical(&z1));
                         bin.push(s);
-                        bin.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                        bin.sort_by(order);
                         bin.truncate(PER_BIN);
                     }
                 }
                 beam = next.into_values().flatten().collect();
-                beam.sort_by(|a, b| score(&b.z).total_cmp(&score(&a.z)));
+                beam.sort_by(order);
                 beam.truncate(BEAM);
                 if beam.is_empty() {
                     break;
@@ -788,9 +806,10 @@ impl Planner {
                 continue;
             };
             stats.local_paths += 1;
-            let ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
+            let mut ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
+            let (seg, s, travel) =
+                self.until_contact(&loc, &mut ck, ctx.margin, ctx.rate, MOVE_REACH);
             stats.clearance_queries += ck.queries;
-            let (seg, s, travel) = ck.until_blocked(loc.segs.len(), MOVE_REACH);
             if travel < MOVE_MIN {
                 continue;
             }
@@ -1207,14 +1226,14 @@ pub(super) mod tests {
     /// certified (collision, limits) with `|dphi/ds|` within the bound,
     /// the wheels turning at standstill only at a stop (a gear change, the
     /// start, the goal), each leg ending exactly at the next waypoint; the
-    /// slot is left in at most seven gear changes, the path under 9 m, from
+    /// slot is left in at most five gear changes, the path under 9 m, from
     /// the start to the goal, with a swing while moving and an exit.
     #[test]
     fn the_way_out_keeps_the_rules() {
         let p = Planner::new(crate::Scene::parallel_parking()).unwrap();
         let c = ctx_with(&p, &never);
         let (way, legs, cusps) = way_out_of(&p).expect("a way out");
-        assert!(cusps <= 7, "{cusps}");
+        assert!(cusps <= 5, "{cusps}");
         assert_eq!(way.len(), legs.len() + 1);
         let mut length = 0.0;
         for (k, leg) in legs.iter().enumerate() {
@@ -1355,10 +1374,18 @@ pub(super) mod tests {
     }
 
     /// The way out of slots of 1.2 to 1.5 car lengths needs the gear
-    /// changes of the table (the way out alone): fewer as the slot grows.
+    /// changes of the table (the way out alone): never more as the slot
+    /// grows (at 1.334 the moves that leave the slot once crowded out the
+    /// boxed poses, and no way out was found).
     #[test]
     fn longer_slots_need_fewer_gear_changes() {
-        for (f, want) in [(1.2, 7), (1.22, 5), (1.32, 2), (1.5, 1)] {
+        let table = [(1.2, 5), (1.22, 5), (1.32, 4), (1.334, 4), (1.5, 1)];
+        assert!(
+            table
+                .windows(2)
+                .all(|w| w[0].0 < w[1].0 && w[0].1 >= w[1].1)
+        );
+        for (f, want) in table {
             let got = way_out_of(&slot(f)).expect("a way out").2;
             assert_eq!(got, want, "a slot of {f} car lengths");
         }

@@ -726,7 +726,7 @@ fn a_footprint_that_fits_nowhere_and_bad_objectives_are_refused() {
 
 // The way out of the parallel slot (parking like a driver).
 
-/// The parallel-parking slot is planned by the way out in at most seven
+/// The parallel-parking slot is planned by the way out in at most five
 /// gear changes and under 9 m, for a few seeds: certified, re-checked at
 /// 1 mm, the gear changes and wheel turns counted on the simulated path
 /// equal to the plan's, the wheels turning at standstill only at stops and
@@ -746,7 +746,7 @@ fn the_parallel_slot_is_left_like_a_driver() {
         assert_eq!(r.stats.lattice_expansions, 0, "seed {seed}: the way out");
         assert!(r.final_error < 1e-9, "seed {seed}: {}", r.final_error);
         let q = r.quality.unwrap();
-        assert!(q.cusps <= 7 && q.length < 9.0, "seed {seed}: {q:?}");
+        assert!(q.cusps <= 5 && q.length < 9.0, "seed {seed}: {q:?}");
         assert!(q.cost <= r.first_cost, "seed {seed}: {q:?}");
         let (cusps, turns, rolling, peak) = measured(&planner, r.controls.as_ref().unwrap());
         assert_eq!((cusps, turns, rolling), (q.cusps, q.standstill_turns, 0));
