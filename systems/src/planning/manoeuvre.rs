@@ -442,8 +442,10 @@ impl Planner {
     /// lock, driven until blocked, at most [`MOVE_REACH`] along `x`,
     /// stopping there or half way: [`STOPS`]); the gear changes at every
     /// stop. After each move the beam keeps, per [`BIN`] of `x`, the
-    /// [`PER_BIN`] poses whose heading has turned farthest towards that
-    /// side, at most [`BEAM`] in all. From the [`EXIT_TRIES`] turned
+    /// [`PER_BIN`] distinct poses still boxed in fore and aft, then the
+    /// others (a move out of the slot turns on to the heading's limit),
+    /// whose heading has turned farthest towards that side, at most
+    /// [`BEAM`] in all, in the same order. From the [`EXIT_TRIES`] turned
     /// farthest the driver's exit ([`Planner::exit`]) is tried, up to the
     /// first that succeeds, and from the [`TRIES`] turned farthest the
     /// [`Planner::manoeuvre`] (or the ring) to the other end. The search
@@ -764,7 +766,8 @@ impl Planner {
     /// swung while moving (at the manoeuvre's rate) to straight or to the
     /// other lock and held (followed as the heading turns:
     /// [`Planner::follow`]), driven until blocked (at most [`MOVE_REACH`]
-    /// along `x`, each profile cut there); the ends at [`STOPS`] of the
+    /// along `x`, each profile cut there; blocked at the certified contact:
+    /// [`Planner::until_contact`]); the ends at [`STOPS`] of the
     /// certified travel (at least [`MOVE_MIN`]) and the controls to them.
     /// Blocked means that the certification stopped: by the clearance, by
     /// a limit on `|phi|` or `|theta|`, or by the bound on `|dphi/ds|` (a
