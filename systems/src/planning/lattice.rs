@@ -40,7 +40,8 @@ const CONNECT_RADIUS: f64 = 6.0;
 const CONNECT_HEADING: f64 = 1.6;
 /// The lattice gives up when no pose it expanded came near enough to the
 /// target to try the final connection within `1 / ARRIVE_SLICE` of its
-/// budget.
+/// budget, and, when it came near from afar, when that many more
+/// expansions after its first try found no connection.
 const ARRIVE_SLICE: usize = 15;
 /// The rate of the steering's swing before a hold, relative to the bound.
 const RATE_FILL: f64 = 0.8;
@@ -554,8 +555,10 @@ impl Planner {
         // (`ANYTIME` times as many expansions) while it may find a cheaper
         // path: the cheapest is kept.
         let mut found_at = 0;
-        // The final connections tried.
+        // The final connections tried, and the expansion of the first.
         let mut tries = 0usize;
+        let mut first_try = 0usize;
+        let slice = (max_expansions / ARRIVE_SLICE).max(1);
         // The nodes expanded, in order.
         let mut done: Vec<usize> = Vec::new();
         while let Some(Reverse((fk, i))) = open.pop() {
@@ -578,13 +581,23 @@ impl Planner {
             done.push(i);
             let x = self.physical(&z);
             // Not near the target within a slice of the budget: the
-            // lattice gives up (RRT-Connect runs).
-            if tries == 0 && expansions > (max_expansions / ARRIVE_SLICE).max(1) {
+            // lattice gives up (RRT-Connect runs). Come near from afar
+            // (not at its root: a manoeuvre in place, parking, gets the
+            // whole budget) and no connection within a slice after the
+            // first try: the target is not approached from where the
+            // lattice arrived, and RRT-Connect, growing on its poses,
+            // finds the approach.
+            if tries == 0 && expansions > slice
+                || found.is_none() && first_try > 1 && expansions > first_try + slice
+            {
                 break;
             }
             if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
                 && (x[2] - target[2]).abs() < CONNECT_HEADING
             {
+                if tries == 0 {
+                    first_try = expansions;
+                }
                 tries += 1;
                 if let Some(c) = self
                     .connect(&x, &target, gear, Side::End, ctx, stats)
@@ -806,6 +819,59 @@ pub(super) mod tests {
                 }
             }
         }
+    }
+
+    /// A goal in a box whose only opening is narrower than the car (but
+    /// not than the heuristic's disc): the lattice comes near it from 20 m
+    /// away, its final connections all fail, and it gives up a slice of
+    /// its budget after the first try (RRT-Connect takes over there);
+    /// from a root already near the target (a manoeuvre in place) it uses
+    /// the whole budget.
+    #[test]
+    fn the_lattice_gives_up_a_slice_after_its_first_try_from_afar() {
+        let boxed = |start: f64| {
+            Planner::new(
+                Scene::from_json(&format!(
+                    r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
+                        "start": [{start}, 0, 0, 0], "goal": [20, 0, 0, 0],
+                        "bounds": {{"min": [-5, -10], "max": [30, 10]}},
+                        "limits": {{"phi_max": 0.6, "theta_max": 1.2}},
+                        "obstacles": [
+                          {{"cuboid": {{"center": [21.5, 1.6], "half_extents": [3.1, 0.2], "angle": 0}}}},
+                          {{"cuboid": {{"center": [21.5, -1.6], "half_extents": [3.1, 0.2], "angle": 0}}}},
+                          {{"cuboid": {{"center": [24.4, 0], "half_extents": [0.2, 1.8], "angle": 0}}}},
+                          {{"cuboid": {{"center": [18.6, 1.2], "half_extents": [0.2, 0.4], "angle": 0}}}},
+                          {{"cuboid": {{"center": [18.6, -1.2], "half_extents": [0.2, 0.4], "angle": 0}}}}]}}"#
+                ))
+                .unwrap(),
+            )
+            .unwrap()
+        };
+        let ctx = super::super::manoeuvre::tests::ctx(Standstill::AtStops);
+        let never = || false;
+        let budget = 150;
+        let slice = budget / ARRIVE_SLICE;
+        let expand = |p: &Planner| {
+            let mut stats = PlanStats::default();
+            let (path, tree) =
+                p.lattice_tree(&ctx, &Objective::default(), budget, false, &never, &mut stats);
+            assert!(path.is_none());
+            (tree, stats.lattice_expansions)
+        };
+        let goal = [20.0, 0.0, 0.0];
+        let near = |x: &VehicleState| {
+            (x[0] - goal[0]).hypot(x[1] - goal[1]) < CONNECT_RADIUS
+                && (x[2] - goal[2]).abs() < CONNECT_HEADING
+        };
+        let (far, n) = expand(&boxed(0.0));
+        let first = far.iter().position(|e| near(&e.x)).unwrap() + 1;
+        assert!(first > 1, "{first}");
+        // The expansion after the slice breaks off (it is counted).
+        assert_eq!((far.len(), n), (first + slice + 1, first + slice + 1));
+        let (close, n) = expand(&boxed(14.5));
+        assert!(near(&close[0].x));
+        // The expansion past the budget is counted, not kept.
+        assert_eq!((close.len(), n), (budget, budget + 1));
     }
 
     /// The grid of the heuristic asks the clock for every row of cells an
