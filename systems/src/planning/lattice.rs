@@ -853,8 +853,14 @@ pub(super) mod tests {
         let slice = budget / ARRIVE_SLICE;
         let expand = |p: &Planner| {
             let mut stats = PlanStats::default();
-            let (path, tree) =
-                p.lattice_tree(&ctx, &Objective::default(), budget, false, &never, &mut stats);
+            let (path, tree) = p.lattice_tree(
+                &ctx,
+                &Objective::default(),
+                budget,
+                false,
+                &never,
+                &mut stats,
+            );
             assert!(path.is_none());
             (tree, stats.lattice_expansions)
         };

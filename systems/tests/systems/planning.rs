@@ -760,7 +760,8 @@ fn the_parallel_slot_is_left_like_a_driver() {
 /// wheel turn at standstill away from a stop, and its first path did not
 /// re-certify as one at the heading limit, so no path was reported; a
 /// join that breaks the standstill rule over the whole path is not kept,
-/// and the path is found, re-checked at 1 mm, within the default limit.
+/// and the path is found, re-checked at 1 mm, within the default limit;
+/// the lattice hands over to RRT-Connect soon after it came near the goal.
 #[test]
 fn the_yard_seed_whose_improvement_broke_the_rule_is_solved() {
     let planner = Planner::new(example_scene("yard.json")).unwrap();
@@ -770,6 +771,14 @@ fn the_yard_seed_whose_improvement_broke_the_rule_is_solved() {
     };
     let r = planner.plan(&opts, &mut |_| {}).unwrap();
     assert!(r.found && !r.time_limit_hit, "{:?}", r.stats);
+    // The lattice crossed the yard, came near the goal (which faces a
+    // wall) beside it, and handed over to RRT-Connect a fifteenth of its
+    // budget after its first try, long before the budget.
+    assert!(
+        r.stats.iterations > 0 && r.stats.lattice_expansions < opts.lattice_expansions / 5,
+        "{:?}",
+        r.stats
+    );
     let q = r.quality.unwrap();
     assert!(q.cost <= r.first_cost && q.rolling_turns == 0, "{q:?}");
     assert!(r.final_error < 1e-6, "{}", r.final_error);
