@@ -6,7 +6,7 @@
 //! objective): success, median and slowest time, median length, gear
 //! changes and peak `|dphi/ds|`; wheel turns at standstill away from stops
 //! and 1 mm re-check failures are counted in the success row's task.
-//! Every path found is re-checked at 1 mm spacing ([`Planner::recheck`]).
+//! Every path found is re-checked at 1 mm spacing ([`Planner::recheck_legs`]).
 
 use std::time::Instant;
 
@@ -73,7 +73,7 @@ fn run_seeds(planner: &Planner, base: &PlanOptions, seeds: u64) -> Result<Figure
         let r = planner.plan(&opts, &mut |_| {})?;
         let time = s.elapsed().as_secs_f64();
         f.times.push(time);
-        if let (true, Some(q), Some(c)) = (r.found, r.quality, &r.controls) {
+        if let (true, Some(q)) = (r.found, r.quality) {
             f.found += 1;
             f.in_time += usize::from(time <= TARGET_TIME);
             f.lengths.push(q.length);
@@ -81,7 +81,7 @@ fn run_seeds(planner: &Planner, base: &PlanOptions, seeds: u64) -> Result<Figure
             f.rolling.push(q.rolling_turns as f64);
             f.rates.push(q.peak_steering_rate);
             f.worst_error = f.worst_error.max(r.final_error);
-            if planner.recheck(c, 1e-3)?.is_err() {
+            if planner.recheck_legs(&r.legs, 1e-3)?.is_err() {
                 f.recheck_failures += 1;
             }
         }

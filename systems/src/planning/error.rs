@@ -212,12 +212,15 @@ pub enum PoseProblem {
         /// The limit `phi_max`.
         max: f64,
     },
-    /// `|theta|` above the scene's limit.
-    #[error("is outside the limits: |theta| = {value} > theta_max = {max}")]
-    Theta {
-        /// `|theta|` of the pose.
+    /// The goal's heading turned from the start's by more than the
+    /// planner's charts can turn: at most four legs, each turning it by at
+    /// most `1.5 theta_max` (when an end is outside the scene's own chart,
+    /// `|theta| > theta_max`).
+    #[error("turns the heading by {value} rad from the start's, more than the {max} rad the charts of theta_max can turn")]
+    Turn {
+        /// `|theta_goal - theta_start|`.
         value: f64,
-        /// The limit `theta_max`.
+        /// The largest turn, `4 x 1.5 theta_max`.
         max: f64,
     },
     /// The footprint leaves the bounds.

@@ -15,6 +15,7 @@
 //! queries on a path).
 
 mod certify;
+mod chart;
 mod collision;
 mod error;
 mod lattice;

@@ -4,6 +4,7 @@
 
 use crate::{Controls, LieSystemSteerer, Trajectory};
 
+use super::chart::{LEG_TURN, MAX_LEGS, from_chart, into_chart, legs_for};
 use super::collision::World;
 use super::error::{PlanError, PoseProblem};
 use super::local::Local;
@@ -246,10 +247,18 @@ impl Planner {
                     max: scene.limits.phi_max,
                 }));
             }
-            if x[2].abs() > scene.limits.theta_max {
-                return Err(bad(PoseProblem::Theta {
-                    value: x[2].abs(),
-                    max: scene.limits.theta_max,
+            // Across charts (a leg per chart, each turning the heading by
+            // at most LEG_TURN theta_max) when an end is outside the
+            // scene's own chart.
+            let tm = scene.limits.theta_max;
+            let turn = scene.goal[2] - scene.start[2];
+            if what == "goal"
+                && (scene.start[2].abs() > tm || x[2].abs() > tm)
+                && legs_for(turn, tm) > MAX_LEGS
+            {
+                return Err(bad(PoseProblem::Turn {
+                    value: turn.abs(),
+                    max: MAX_LEGS as f64 * LEG_TURN * tm,
                 }));
             }
             let (c, which) = planner.clearance_detail(&x, CAP);
@@ -350,80 +359,130 @@ impl Planner {
         opts.margin.min(self.end_clearance / 3.0)
     }
 
-    /// Re-checks a path: the exact trajectory of `controls` from the start,
-    /// evaluated every `spacing` of footprint motion (by the
-    /// certification's bound of how far a point of a body moves over each
-    /// of 64 pieces of a segment, the samples spread over each piece in
-    /// proportion to its bound, and at every segment end), must not
-    /// intersect an obstacle or leave the
-    /// bounds with any body (parry's intersection test). Returns the
-    /// number of poses checked, or the first pose that fails.
+    /// Re-checks a path in the scene's own chart: [`Planner::recheck_legs`]
+    /// of the one leg `controls` with `alpha = 0`.
     ///
     /// # Errors
     ///
-    /// The pose (the vehicle's state, e.g. `(x, y, theta, phi)`) that
-    /// intersects; [`PlanError`] for controls the planner cannot evaluate.
+    /// As [`Planner::recheck_legs`].
     pub fn recheck(
         &self,
         controls: &Controls,
         spacing: f64,
     ) -> Result<Result<usize, VehicleState>, PlanError> {
-        let loc = Local::new(self.z(&self.scene.start), controls)?;
+        self.recheck_legs(&[(0.0, controls.clone())], spacing)
+    }
+
+    /// Re-checks a path of legs ([`PlanResult::legs`](crate::PlanResult::legs):
+    /// the chart's angle `alpha` and the leg's chained controls, from the
+    /// start, each leg from the exact end of the one before): the exact
+    /// trajectory of each leg, evaluated every `spacing` of footprint
+    /// motion (by the certification's bound of how far a point of a body
+    /// moves over each of 64 pieces of a segment, the samples spread over
+    /// each piece in proportion to its bound, and at every segment end),
+    /// turned back into the scene's frame, must not intersect an obstacle
+    /// or leave the bounds with any body (parry's intersection test in the
+    /// scene itself, not in the turned charts). Returns the number of
+    /// poses checked, or the first pose that fails.
+    ///
+    /// # Errors
+    ///
+    /// The pose (the vehicle's state, e.g. `(x, y, theta, phi)`, in the
+    /// scene's frame) that intersects; [`PlanError`] for controls the
+    /// planner cannot evaluate.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_systems::{PlanOptions, Planner, Scene};
+    ///
+    /// // A goal turned by 1.6 rad, beyond theta_max = 1.2: one leg in
+    /// // the chart of the middle heading 0.8.
+    /// let scene = Scene::from_json(r#"{
+    ///   "car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+    ///   "start": [0, 0, 0, 0], "goal": [8, 8, 1.6, 0],
+    ///   "bounds": {"min": [-4, -6], "max": [16, 16]},
+    ///   "limits": {"phi_max": 0.6, "theta_max": 1.2}
+    /// }"#).unwrap();
+    /// let planner = Planner::new(scene).unwrap();
+    /// let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+    /// assert!(r.found && r.legs.len() == 1 && (r.legs[0].0 - 0.8).abs() < 1e-12);
+    /// assert!(r.final_error < 1e-6);
+    /// assert!(planner.recheck_legs(&r.legs, 0.01).unwrap().is_ok());
+    /// let end = planner.endpoint_legs(&r.legs).unwrap();
+    /// assert!((end[2] - 1.6).abs() < 1e-6);
+    /// ```
+    pub fn recheck_legs(
+        &self,
+        legs: &[(f64, Controls)],
+        spacing: f64,
+    ) -> Result<Result<usize, VehicleState>, PlanError> {
         let reach = self.reaches();
-        if loc.segs.is_empty() {
-            return Ok(Ok(0));
-        }
-        let mut count = 1;
-        let first = self.physical(&loc.at(0, 0.0));
-        if self.intersects(&first) {
-            return Ok(Err(first));
-        }
-        for (k, g) in loc.segs.iter().enumerate() {
-            // The certification's bound of the footprint motion over each
-            // of 64 pieces of the segment (never below the travel along
-            // x), and samples where its running sum crosses the multiples
-            // of (about) `spacing`, spread over each piece in proportion.
-            const PIECES: usize = 64;
-            let h = g.dur / PIECES as f64;
-            let motion: Vec<f64> = (0..PIECES)
-                .map(|i| {
-                    let s0 = h * i as f64;
-                    let p: Vec<lie_reduction::UPoly> = g.z.iter().map(|p| p.shift(s0)).collect();
-                    self.vehicle
-                        .motion(
-                            &p,
-                            &reach,
-                            &|p: &lie_reduction::UPoly| p.variation_bound(h),
-                            &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
-                        )
-                        .max(g.b[0].shift(s0).sup_abs_bound(h) * h)
-                })
-                .collect();
-            let total: f64 = motion.iter().sum();
-            let n = ((total / spacing.max(1e-6)).ceil() as usize).max(1);
-            let (mut i, mut before) = (0, 0.0);
-            for j in 1..=n {
-                let target = total * j as f64 / n as f64;
-                while i + 1 < PIECES && before + motion[i] < target {
-                    before += motion[i];
-                    i += 1;
-                }
-                let within = if motion[i] > 0.0 {
-                    ((target - before) / motion[i]).clamp(0.0, 1.0)
-                } else {
-                    1.0
-                };
-                let s = if j == n {
-                    g.dur
-                } else {
-                    h * (i as f64 + within)
-                };
-                let x = self.physical(&loc.at(k, s));
-                count += 1;
-                if self.intersects(&x) {
-                    return Ok(Err(x));
+        let mut pose = self.scene.start;
+        let mut count = 0;
+        for (alpha, controls) in legs {
+            let loc = Local::new(self.z(&into_chart(&pose, *alpha)), controls)?;
+            if loc.segs.is_empty() {
+                continue;
+            }
+            let at = |k: usize, s: f64| from_chart(&self.physical(&loc.at(k, s)), *alpha);
+            if count == 0 {
+                count = 1;
+                let first = at(0, 0.0);
+                if self.intersects(&first) {
+                    return Ok(Err(first));
                 }
             }
+            for (k, g) in loc.segs.iter().enumerate() {
+                // The certification's bound of the footprint motion over each
+                // of 64 pieces of the segment (never below the travel along
+                // x), and samples where its running sum crosses the multiples
+                // of (about) `spacing`, spread over each piece in proportion.
+                const PIECES: usize = 64;
+                let h = g.dur / PIECES as f64;
+                let motion: Vec<f64> = (0..PIECES)
+                    .map(|i| {
+                        let s0 = h * i as f64;
+                        let p: Vec<lie_reduction::UPoly> =
+                            g.z.iter().map(|p| p.shift(s0)).collect();
+                        self.vehicle
+                            .motion(
+                                &p,
+                                &reach,
+                                &|p: &lie_reduction::UPoly| p.variation_bound(h),
+                                &|p: &lie_reduction::UPoly| p.sup_abs_bound(h),
+                            )
+                            .max(g.b[0].shift(s0).sup_abs_bound(h) * h)
+                    })
+                    .collect();
+                let total: f64 = motion.iter().sum();
+                let n = ((total / spacing.max(1e-6)).ceil() as usize).max(1);
+                let (mut i, mut before) = (0, 0.0);
+                for j in 1..=n {
+                    let target = total * j as f64 / n as f64;
+                    while i + 1 < PIECES && before + motion[i] < target {
+                        before += motion[i];
+                        i += 1;
+                    }
+                    let within = if motion[i] > 0.0 {
+                        ((target - before) / motion[i]).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    let s = if j == n {
+                        g.dur
+                    } else {
+                        h * (i as f64 + within)
+                    };
+                    let x = at(k, s);
+                    count += 1;
+                    if self.intersects(&x) {
+                        return Ok(Err(x));
+                    }
+                }
+            }
+            let last = loc.segs.len() - 1;
+            pose = at(last, loc.segs[last].dur);
         }
         Ok(Ok(count))
     }
@@ -435,8 +494,25 @@ impl Planner {
     ///
     /// [`PlanError`] for controls the planner cannot evaluate.
     pub fn endpoint(&self, controls: &Controls) -> Result<VehicleState, PlanError> {
-        let loc = Local::new(self.z(&self.scene.start), controls)?;
-        Ok(loc.end().map_or(self.scene.start, |z| self.physical(&z)))
+        self.endpoint_legs(&[(0.0, controls.clone())])
+    }
+
+    /// The exact endpoint of a path of legs ([`Planner::recheck_legs`])
+    /// from the start, in the scene's frame: each leg evaluated in its
+    /// chart from the end of the one before.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError`] for controls the planner cannot evaluate.
+    pub fn endpoint_legs(&self, legs: &[(f64, Controls)]) -> Result<VehicleState, PlanError> {
+        let mut pose = self.scene.start;
+        for (alpha, controls) in legs {
+            let loc = Local::new(self.z(&into_chart(&pose, *alpha)), controls)?;
+            if let Some(z) = loc.end() {
+                pose = from_chart(&self.physical(&z), *alpha);
+            }
+        }
+        Ok(pose)
     }
 
     /// Draws the scene (obstacles, walls of the bounds), the path and the

@@ -142,8 +142,16 @@ pub struct PlanResult {
     /// Whether a path was found.
     pub found: bool,
     /// The chained-form controls from the start (the concatenated segments;
-    /// `None` when not found).
+    /// `None` when not found); across charts, the legs' controls joined,
+    /// each in its chart ([`PlanResult::legs`]).
     pub controls: Option<Controls>,
+    /// The legs of the path, one per chart: the chart's angle `alpha` and
+    /// the chained-form controls of the leg in that chart (the scene
+    /// turned by `-alpha`, from the leg's start: the scene's start, then
+    /// the end of the leg before). A path in the scene's own chart is one
+    /// leg with `alpha = 0` and [`PlanResult::controls`]; empty when not
+    /// found.
+    pub legs: Vec<(f64, Controls)>,
     /// The waypoints the controls pass through (start first, goal last).
     pub waypoints: Vec<VehicleState>,
     /// The path states (exact solution, sampled; empty when not found).
@@ -179,7 +187,8 @@ impl PlanResult {
     /// The result as the JSON of `lie plan --json`: `found`, `controls`,
     /// `path`, `final_error`, `min_clearance`, plus `waypoints`,
     /// `certified_clearance`, `max_phi`, `max_theta`,
-    /// `certified_steering_rate`, `quality` (length, cusps,
+    /// `certified_steering_rate`, `legs` (`chart`: the angle `alpha`,
+    /// `controls`: the leg's in that chart), `quality` (length, cusps,
     /// standstill_turns, rolling_turns, steering_effort,
     /// peak_steering_rate, cost), `first_cost`, `time_limit_hit`, `stats`.
     pub fn to_json(&self) -> Value {
@@ -200,6 +209,7 @@ impl PlanResult {
             "max_theta": num(self.max_theta),
             "waypoints": self.waypoints,
             "certified_steering_rate": num(self.certified_steering_rate),
+            "legs": self.legs.iter().map(|(a, c)| json!({"chart": a, "controls": c.to_json()})).collect::<Vec<_>>(),
             "quality": self.quality.map_or(Value::Null, |q| json!({
                 "length": q.length,
                 "cusps": q.cusps,
@@ -335,6 +345,9 @@ impl Planner {
             if !(w.is_finite() && w >= 0.0) {
                 return Err(PlanError::InvalidObjective { name, value: w });
             }
+        }
+        if let Some(r) = self.across_charts(opts, progress, elapsed) {
+            return r;
         }
         let out_of_time = || opts.max_time.is_some_and(|t| elapsed() >= t);
         let ctx = Ctx {
@@ -489,6 +502,7 @@ impl Planner {
         let mut result = PlanResult {
             found: false,
             controls: None,
+            legs: Vec::new(),
             waypoints: Vec::new(),
             path: Trajectory {
                 t: Vec::new(),
@@ -956,6 +970,7 @@ impl Planner {
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         result.found = true;
         result.quality = Some(self.quality(&loc, &controls, objective));
+        result.legs = vec![(0.0, controls.clone())];
         result.controls = Some(controls);
         result.waypoints = way;
         result.path = traj;
