@@ -9,7 +9,8 @@
 //! search and RRT-Connect over exact steering ([`lie_systems::Planner`]), improves the path found
 //! under the objective, prints the result (or
 //! the contract's JSON fields with `--json`) and draws the scene, the path
-//! and the footprint along it with `--svg`. On a terminal, and not in
+//! and the footprint along it with `--svg` (a path across charts, in
+//! legs, as one path in the scene's frame). On a terminal, and not in
 //! `--json` mode, a progress bar shows the planner's iterations.
 
 use std::io::IsTerminal;
@@ -261,6 +262,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             args.seed
         )
     };
+    if r.legs.len() > 1 || r.legs.first().is_some_and(|l| l.0 != 0.0) {
+        let charts: Vec<String> = r.legs.iter().map(|l| format!("{:.4}", l.0)).collect();
+        out += &format!(
+            "  {} legs, in the charts of the headings {} rad (each the scene turned by minus that)\n",
+            r.legs.len(),
+            charts.join(", ")
+        );
+    }
     if let Some(q) = &r.quality {
         out += &format!(
             "  length {:.3} m, {} gear changes, {} wheel turns at standstill ({} not at a stop), steering {:.3} rad, |dphi/ds| <= {:.3} rad/m (certified), cost {:.3} (first path {:.3})\n",

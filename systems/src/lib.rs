@@ -35,7 +35,7 @@
 //! | the rigid body's optimal problem reduced by the centre (`G_4 / Z = H(3)`) | [`reduced_rigid_body`], [`ReducedSolution`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
-//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`]: the [`Objective`], the [`Standstill`] rule, the steering-rate bound; giving a [`PlanResult`] with [`PathQuality`] and [`PlanStats`]; progress as [`PlanProgress`]) |
+//! | plan a collision-free path for the car among obstacles | [`Planner`] ([`Planner::plan`] with [`PlanOptions`]: the [`Objective`], the [`Standstill`] rule, the steering-rate bound; giving a [`PlanResult`] with [`PathQuality`] and [`PlanStats`]; progress as [`PlanProgress`]; a path across charts re-checked by [`Planner::recheck_legs`], its end by [`Planner::endpoint_legs`]) |
 //! | plan for another car-like vehicle (the unicycle, the car with a trailer, a spec file in chained form) | [`Vehicle`] ([`Vehicle::new`], [`VehicleKind`], its states [`VehicleState`]; a scene's `vehicle` field) |
 //! | read, write or build a planning scene (JSON) | [`Scene`] ([`Scene::from_json`], [`Scene::parallel_parking`], [`SceneLimits`]) |
 //! | query the clearance or collisions of the car's footprint | [`World`] (with [`Obstacle`], [`ObstacleKind`], [`Footprint`], [`Bounds`]) |

@@ -155,6 +155,37 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    or at [`PlanOptions::max_time`](crate::PlanOptions::max_time). The returned path's cost is never
 ///    above the first path's ([`PlanResult::first_cost`](crate::PlanResult::first_cost)).
 ///
+/// 6. **Charts.** The chained coordinates need `|theta| < pi/2`: they are
+///    a chart of the car's states about the heading 0, and `theta_max` is
+///    the limit of a chart about its axis. The car is invariant under the
+///    rotations of the plane, so the chart of angle `alpha` is the scene
+///    turned by `-alpha` (start, goal and obstacles; the bounds the
+///    bounding box of the turned box, with the four corner triangles
+///    between them as obstacles: a footprint is inside the box exactly
+///    when it is inside the bounding box and clear of the triangles, at
+///    the same clearance), planned by the steps above unchanged, its path
+///    turned back by `alpha`. When the start and the goal are within
+///    `theta_max` of 0, the path is planned in the scene's own chart (one
+///    leg, `alpha = 0`). Otherwise it is planned in `k` legs, `k` the
+///    fewest with a heading turn of at most `1.5 theta_max` each (the
+///    leg's ends within `0.75 theta_max` of its chart's axis; at most four
+///    legs: a larger turn is refused by [`Planner::new`]): each leg in the
+///    chart of its ends' middle heading, through `k - 1` intermediate
+///    poses drawn collision-free (seeded; headings near equal steps from
+///    the start's to the goal's, the steering straight or at full lock,
+///    the best of a few draws by the car's free-space cost from the start
+///    and to the goal). Each leg is planned with the time left; the first
+///    set of intermediate poses whose legs are all found gives the path, a
+///    few more are tried while time is left and the cheapest kept. The
+///    certification, the limits and the rate bound hold on each leg, in
+///    its chart; the joined controls obey the standstill rule as one path
+///    (an intermediate pose is a stop only where the gear changes), and
+///    the measures of the whole path are computed over the joined legs
+///    (length, gear changes, turns at standstill and steering do not
+///    depend on the chart). [`PlanResult::legs`](crate::PlanResult::legs)
+///    has each leg's chart and controls; [`Planner::recheck_legs`] and
+///    [`Planner::endpoint_legs`] evaluate them in the scene's frame.
+///
 /// The result ([`PlanResult`]) has the chained controls (the concatenated
 /// segments), the measures of the path ([`crate::PathQuality`]), the path states (exact, sampled), the final pose error of the
 /// exact endpoint (re-simulated by [`crate::simulate`] with
@@ -211,8 +242,11 @@ impl Planner {
     /// # Errors
     ///
     /// [`PlanError::Pose`] when the start or the goal is outside the bounds,
-    /// in collision (touching counts) or outside the limits; the errors of
-    /// the steering derivation.
+    /// in collision (touching counts) or outside the limit on `|phi|`, or
+    /// when an end is outside the scene's own chart (`|theta| >
+    /// theta_max`) and the goal's heading is turned from the start's by
+    /// more than four legs of `1.5 theta_max` ([`PoseProblem::Turn`]); the
+    /// errors of the steering derivation.
     pub fn new(scene: Scene) -> Result<Planner, PlanError> {
         let vehicle = scene.vehicle.clone();
         let steerer = vehicle.steerer().clone();

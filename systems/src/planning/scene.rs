@@ -15,8 +15,11 @@ use super::vehicle::{Vehicle, VehicleState};
 pub struct SceneLimits {
     /// `|phi| <= phi_max`, `0 < phi_max < pi/2`.
     pub phi_max: f64,
-    /// `|theta| <= theta_max`, `0 < theta_max < pi/2` (the chained
-    /// coordinates need `|theta| < pi/2`).
+    /// `|theta - alpha| <= theta_max` in the chart of angle `alpha`,
+    /// `0 < theta_max < pi/2` (the chained coordinates need `|theta| <
+    /// pi/2`): about the heading 0 when the start and the goal are within
+    /// it, else about each leg's chart (see [`Planner`](crate::Planner),
+    /// charts).
     pub theta_max: f64,
 }
 

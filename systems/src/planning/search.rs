@@ -150,7 +150,8 @@ pub struct PlanResult {
     /// turned by `-alpha`, from the leg's start: the scene's start, then
     /// the end of the leg before). A path in the scene's own chart is one
     /// leg with `alpha = 0` and [`PlanResult::controls`]; empty when not
-    /// found.
+    /// found. Across charts, `max_theta` is the largest `|theta - alpha|`
+    /// in the legs' charts.
     pub legs: Vec<(f64, Controls)>,
     /// The waypoints the controls pass through (start first, goal last).
     pub waypoints: Vec<VehicleState>,

@@ -313,19 +313,24 @@ fn a_start_or_goal_in_collision_or_outside_is_refused() {
         "{e}"
     );
     assert!(e.to_string().contains("phi_max"), "{e}");
+    // Beyond theta_max the goal is planned across charts, unless no four
+    // legs of 1.5 theta_max turn the heading that far.
     let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 1.3, 0]")).unwrap();
+    assert!(Planner::new(s).is_ok());
+    let s = Scene::from_json(&GOOD.replace("[12, 3, 0, 0]", "[12, 3, 7.3, 0]")).unwrap();
     let e = Planner::new(s).unwrap_err();
     assert!(
         matches!(
             e,
             PlanError::Pose {
-                problem: PoseProblem::Theta { .. },
+                what: "goal",
+                problem: PoseProblem::Turn { .. },
                 ..
             }
         ),
         "{e}"
     );
-    assert!(e.to_string().contains("theta_max"));
+    assert!(e.to_string().contains("theta_max"), "{e}");
 }
 
 #[test]
@@ -653,10 +658,7 @@ fn every_example_scene_is_solved() {
                 "{name}: {q:?}"
             );
             assert!(
-                planner
-                    .recheck(r.controls.as_ref().unwrap(), 1e-3)
-                    .unwrap()
-                    .is_ok(),
+                planner.recheck_legs(&r.legs, 1e-3).unwrap().is_ok(),
                 "{name}, seed {seed}: the path intersects an obstacle"
             );
         }
@@ -779,4 +781,111 @@ fn the_yard_seed_whose_improvement_broke_the_rule_is_solved() {
             .unwrap()
             .is_ok()
     );
+}
+
+// Planning across charts: the three-point turn.
+
+/// The three-point turn of `examples/scenes/`: the car turned round by pi
+/// in a street 7.5 m wide, out of reach of one chart of the chained form
+/// (`theta_max = 1.2`), is planned in two legs, each in the chart of its
+/// middle heading; in a debug build at a few seeds every path is found,
+/// certified (clearance, `|phi|`, `|dphi/ds|` on each leg, the wheels
+/// turning at standstill only at stops over the joined path), re-checked
+/// at 1 mm in the scene itself, ends at the goal within 1e-6 and needs at
+/// least two gear changes (the street is narrower than the car's turning
+/// circle).
+#[test]
+fn the_three_point_turn_is_planned_across_charts() {
+    let planner = Planner::new(example_scene("three-point-turn.json")).unwrap();
+    let goal = planner.scene().goal;
+    assert!(goal[2] > 3.1 && planner.scene().start[2] == 0.0);
+    for seed in 0..2 {
+        let opts = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let r = planner.plan(&opts, &mut |_| {}).unwrap();
+        assert!(r.found, "seed {seed}: {:?}", r.stats);
+        assert_eq!(r.legs.len(), 2, "seed {seed}");
+        // Each chart about its leg's middle heading: about pi/4 and 3 pi/4.
+        assert!((r.legs[0].0 - 0.8).abs() < 0.3 && (r.legs[1].0 - 2.35).abs() < 0.3);
+        assert!(r.final_error < 1e-6, "seed {seed}: {}", r.final_error);
+        let end = planner.endpoint_legs(&r.legs).unwrap();
+        assert!(
+            end.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 1e-6),
+            "seed {seed}: {end:?}"
+        );
+        let last = r.path.states.last().unwrap();
+        assert!(last.iter().zip(&goal).all(|(a, b)| (a - b).abs() < 1e-6));
+        assert!(r.certified_clearance > 0.0 && r.max_phi <= 0.6 + 1e-12);
+        assert!(r.max_theta <= 1.2 + 1e-12);
+        assert!(r.certified_steering_rate <= 2.0 + 1e-9);
+        let q = r.quality.unwrap();
+        assert!(q.cusps >= 2, "seed {seed}: {q:?}");
+        assert!(q.rolling_turns == 0 && q.cost <= r.first_cost, "{q:?}");
+        // The joined controls are the legs' in turn.
+        let segments: usize = r.legs.iter().map(|(_, c)| c.segments().len()).sum();
+        assert_eq!(r.controls.as_ref().unwrap().segments().len(), segments);
+        match planner.recheck_legs(&r.legs, 1e-3).unwrap() {
+            Ok(n) => assert!(n > 1000, "seed {seed}: only {n} poses"),
+            Err(x) => panic!("seed {seed}: in collision at {x:?}"),
+        }
+        // The heading runs from 0 to pi along the path.
+        let th: Vec<f64> = r.path.states.iter().map(|s| s[2]).collect();
+        assert!(th.iter().all(|t| (-0.5..3.7).contains(t)), "seed {seed}");
+    }
+}
+
+/// A path across charts re-checked at 1 mm fails where the path in the
+/// scene's frame meets an obstacle: the legs of the turn re-checked in a
+/// street with a post where the car passes.
+#[test]
+fn a_path_across_charts_is_rechecked_in_the_scene() {
+    let scene = example_scene("three-point-turn.json");
+    let planner = Planner::new(scene.clone()).unwrap();
+    let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+    assert!(r.found);
+    // A post under the middle of the car where it stands across the
+    // street (the heading nearest pi/2), away from the start and the goal.
+    let across = r
+        .path
+        .states
+        .iter()
+        .min_by(|a, b| {
+            let d = |s: &Vec<f64>| (s[2] - std::f64::consts::FRAC_PI_2).abs();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let (c, s) = (across[2].cos(), across[2].sin());
+    let post = [across[0] + 1.35 * c, across[1] + 1.35 * s];
+    let mut v = scene.to_json();
+    v["obstacles"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"ball": {"center": post, "radius": 0.1}}));
+    let blocked = Planner::new(Scene::from_value(&v).unwrap()).unwrap();
+    let x = blocked.recheck_legs(&r.legs, 1e-3).unwrap().unwrap_err();
+    assert!(blocked.world().intersects(x[0], x[1], x[2]), "{x:?}");
+}
+
+/// A goal whose heading no sequence of charts reaches within the limits
+/// is refused with the turn and its limit named: the turn by 7.3 rad,
+/// beyond four legs of 1.5 x 1.2 rad.
+#[test]
+fn a_turn_beyond_the_charts_is_refused() {
+    let mut scene = example_scene("three-point-turn.json");
+    scene.goal[2] = 7.3;
+    let e = Planner::new(scene.clone()).unwrap_err();
+    match &e {
+        PlanError::Pose {
+            what: "goal",
+            problem: PoseProblem::Turn { value, max },
+            ..
+        } => assert!((value - 7.3).abs() < 1e-12 && (max - 7.2).abs() < 1e-9),
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("turns the heading by 7.3"), "{e}");
+    // The same pose turned the other way round is two legs.
+    scene.goal[2] = -std::f64::consts::PI;
+    assert!(Planner::new(scene).is_ok());
 }
