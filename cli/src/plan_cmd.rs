@@ -211,10 +211,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let r = planner.plan(&opts, &mut on_progress).map_err(plan_err)?;
     let limit = opts.max_time.map_or(0.0, |t| t.as_secs_f64());
     let recheck = match (args.recheck, &r.controls) {
-        (Some(h), Some(_)) if r.found => Some((
-            h,
-            planner.recheck_legs(&r.legs, h).map_err(plan_err)?,
-        )),
+        (Some(h), Some(_)) if r.found => {
+            Some((h, planner.recheck_legs(&r.legs, h).map_err(plan_err)?))
+        }
         _ => None,
     };
     if let Some(svg) = &args.svg {

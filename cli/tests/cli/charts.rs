@@ -38,7 +38,11 @@ fn the_json_of_a_path_across_charts_has_its_legs() {
     let n: usize = legs.iter().map(|l| segments(&l["controls"])).sum();
     assert!(n > 0);
     assert_eq!(segments(&v["controls"]), n);
-    assert!(v["quality"]["cusps"].as_u64().unwrap() >= 2, "{}", v["quality"]);
+    assert!(
+        v["quality"]["cusps"].as_u64().unwrap() >= 2,
+        "{}",
+        v["quality"]
+    );
     assert!(v["final_error"].as_f64().unwrap() < 1e-6);
     assert!(v["recheck"]["collision"].is_null(), "{}", v["recheck"]);
     assert!(v["recheck"]["poses"].as_u64().unwrap() > 1000);
@@ -62,5 +66,8 @@ fn a_path_in_the_scenes_own_chart_is_one_leg() {
     let (_, text, _) = lie(&["plan", "--scene", &parking]);
     assert!(!text.contains("legs"), "{text}");
     let (_, text, _) = lie(&["plan", "--scene", &scene("three-point-turn.json")]);
-    assert!(text.contains("2 legs, in the charts of the headings"), "{text}");
+    assert!(
+        text.contains("2 legs, in the charts of the headings"),
+        "{text}"
+    );
 }

@@ -31,7 +31,7 @@ const ATTEMPTS: usize = 24;
 
 /// Sets of intermediate poses tried after the first path found, for a
 /// cheaper one (while time is left).
-const IMPROVE_ATTEMPTS: usize = 3;
+const IMPROVE_ATTEMPTS: usize = 2;
 
 /// Intermediate poses drawn for each one tried (the best is tried).
 const CANDIDATES: usize = 24;
@@ -123,7 +123,10 @@ impl Scene {
             corners.iter().fold(init, |m, p| f(m, p[i]))
         };
         let (min, max) = (
-            [fold(f64::min, 0, f64::INFINITY), fold(f64::min, 1, f64::INFINITY)],
+            [
+                fold(f64::min, 0, f64::INFINITY),
+                fold(f64::min, 1, f64::INFINITY),
+            ],
             [
                 fold(f64::max, 0, f64::NEG_INFINITY),
                 fold(f64::max, 1, f64::NEG_INFINITY),
@@ -207,6 +210,7 @@ impl Planner {
         let (ts, tg) = (sc.start[2], sc.goal[2]);
         let k = legs_for(tg - ts, sc.limits.theta_max);
         let mut rng = SeededRng::new(opts.seed);
+        // The time left of the limit.
         let left = |now: Duration| opts.max_time.map(|t| t.saturating_sub(now));
         let mut stats = PlanStats {
             explored: [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]],
@@ -214,7 +218,6 @@ impl Planner {
         };
         let mut best: Option<PlanResult> = None;
         let mut first_cost = f64::INFINITY;
-        let mut time_limit_hit = false;
         let mut found_at = None;
         let attempts = if k == 1 { 1 } else { ATTEMPTS };
         // The free-space costs from the start and to the goal (of the
@@ -229,11 +232,10 @@ impl Planner {
             Vec::new()
         };
         for attempt in 0..attempts {
-            if found_at.is_some_and(|f| attempt >= f + IMPROVE_ATTEMPTS) {
+            if found_at.is_some_and(|f| attempt > f + IMPROVE_ATTEMPTS) {
                 break;
             }
             if left(elapsed()).is_some_and(|l| l.is_zero()) {
-                time_limit_hit = true;
                 break;
             }
             let Some(poses) = self.intermediate(k, &mut rng, &kin) else {
@@ -256,11 +258,9 @@ impl Planner {
                     max_time: left(t0),
                     ..opts.clone()
                 };
-                let r = planner.plan_clocked(&leg_opts, progress, &|| {
-                    elapsed().saturating_sub(t0)
-                })?;
+                let r =
+                    planner.plan_clocked(&leg_opts, progress, &|| elapsed().saturating_sub(t0))?;
                 add_stats(&mut stats, &r.stats, alpha);
-                time_limit_hit |= r.time_limit_hit;
                 if !r.found {
                     break;
                 }
@@ -313,7 +313,8 @@ impl Planner {
         let waypoints = result.stats.waypoints;
         result.stats = PlanStats { waypoints, ..stats };
         result.first_cost = first_cost;
-        result.time_limit_hit = time_limit_hit;
+        // The limit reached: the search stopped by it, or the improvement.
+        result.time_limit_hit = opts.max_time.is_some_and(|t| result.stats.elapsed >= t);
         Ok(result)
     }
 
@@ -356,7 +357,9 @@ impl Planner {
                 let x = c0[0] + f * (c1[0] - c0[0]) + w * rng.normal();
                 let y = c0[1] + f * (c1[1] - c0[1]) + w * rng.normal();
                 let phi = [0.0, lock, -lock][below3(rng)];
-                let q = self.vehicle.state(x - ahead * th.cos(), y - ahead * th.sin(), th, phi);
+                let q = self
+                    .vehicle
+                    .state(x - ahead * th.cos(), y - ahead * th.sin(), th, phi);
                 if self.clearance(&q, CAP) < MID_CLEARANCE || self.intersects(&q) {
                     continue;
                 }
@@ -418,7 +421,12 @@ impl Planner {
                 path.states.push(back(s)?.to_vec());
             }
             t0 += lr.path.t.last().copied().unwrap_or(0.0);
-            waypoints.extend(lr.waypoints.iter().skip(skip).map(|w| from_chart(w, l.alpha)));
+            waypoints.extend(
+                lr.waypoints
+                    .iter()
+                    .skip(skip)
+                    .map(|w| from_chart(w, l.alpha)),
+            );
             let end = back(lr.path.states.last()?)?;
             final_error = end
                 .iter()
@@ -436,7 +444,11 @@ impl Planner {
             }
         }
         r.controls = Some(joined);
-        r.legs = legs.iter().zip(controls).map(|(l, c)| (l.alpha, c)).collect();
+        r.legs = legs
+            .iter()
+            .zip(controls)
+            .map(|(l, c)| (l.alpha, c))
+            .collect();
         r.path = path;
         r.waypoints = waypoints;
         r.final_error = final_error;
@@ -554,7 +566,8 @@ mod tests {
         let q = s.rotated(std::f64::consts::FRAC_PI_2).unwrap();
         assert_eq!(q.obstacles.len(), 3);
         // (x, y) -> (y, -x): [-5, 15] x [-4, 6] -> [-4, 6] x [-15, 5].
-        let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
+        let near =
+            |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
         assert!(near(q.bounds.min, [-4.0, -15.0]) && near(q.bounds.max, [6.0, 5.0]));
         assert_eq!(s.rotated(0.5).unwrap().obstacles.len(), 7);
     }

@@ -216,7 +216,9 @@ pub enum PoseProblem {
     /// planner's charts can turn: at most four legs, each turning it by at
     /// most `1.5 theta_max` (when an end is outside the scene's own chart,
     /// `|theta| > theta_max`).
-    #[error("turns the heading by {value} rad from the start's, more than the {max} rad the charts of theta_max can turn")]
+    #[error(
+        "turns the heading by {value} rad from the start's, more than the {max} rad the charts of theta_max can turn"
+    )]
     Turn {
         /// `|theta_goal - theta_start|`.
         value: f64,
