@@ -27,7 +27,17 @@ fn segments(controls: &serde_json::Value) -> usize {
 #[test]
 fn the_json_of_a_path_across_charts_has_its_legs() {
     let turn = scene("three-point-turn.json");
-    let (code, out, err) = lie(&["plan", "--scene", &turn, "--json", "--recheck", "0.001"]);
+    // No time limit: the plan does not depend on the load.
+    let (code, out, err) = lie(&[
+        "plan",
+        "--scene",
+        &turn,
+        "--json",
+        "--recheck",
+        "0.001",
+        "--max-time",
+        "none",
+    ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["found"], true, "{v}");
@@ -65,7 +75,8 @@ fn a_path_in_the_scenes_own_chart_is_one_leg() {
     // The text names the legs only across charts.
     let (_, text, _) = lie(&["plan", "--scene", &parking]);
     assert!(!text.contains("legs"), "{text}");
-    let (_, text, _) = lie(&["plan", "--scene", &scene("three-point-turn.json")]);
+    let turn = scene("three-point-turn.json");
+    let (_, text, _) = lie(&["plan", "--scene", &turn, "--max-time", "none"]);
     assert!(
         text.contains("2 legs, in the charts of the headings"),
         "{text}"

@@ -40,7 +40,7 @@ const CANDIDATES: usize = 24;
 const MID_CUSP: f64 = 6.0;
 
 /// The least clearance of an intermediate pose (m).
-const MID_CLEARANCE: f64 = 0.1;
+const MID_CLEARANCE: f64 = 0.3;
 
 /// The point `p` turned by `angle` about the origin, `(s, c)` its sine
 /// and cosine.

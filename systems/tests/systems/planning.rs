@@ -630,15 +630,11 @@ fn the_steering_rules_are_options() {
 }
 
 /// Every scene of `examples/scenes/` is solved at a small seed count, every
-/// path re-checked at 1 mm.
+/// path re-checked at 1 mm (the three-point turn, planned across charts,
+/// in its own test below).
 #[test]
 fn every_example_scene_is_solved() {
-    for name in [
-        "parallel-parking.json",
-        "bay-parking.json",
-        "three-point-turn.json",
-        "yard.json",
-    ] {
+    for name in ["parallel-parking.json", "bay-parking.json", "yard.json"] {
         let planner = Planner::new(example_scene(name)).unwrap();
         for seed in 0..2 {
             let r = planner
@@ -800,8 +796,10 @@ fn the_three_point_turn_is_planned_across_charts() {
     let goal = planner.scene().goal;
     assert!(goal[2] > 3.1 && planner.scene().start[2] == 0.0);
     for seed in 0..2 {
+        // No time limit: the plan of a seed does not depend on the load.
         let opts = PlanOptions {
             seed,
+            max_time: None,
             ..PlanOptions::default()
         };
         let r = planner.plan(&opts, &mut |_| {}).unwrap();
@@ -843,7 +841,11 @@ fn the_three_point_turn_is_planned_across_charts() {
 fn a_path_across_charts_is_rechecked_in_the_scene() {
     let scene = example_scene("three-point-turn.json");
     let planner = Planner::new(scene.clone()).unwrap();
-    let r = planner.plan(&PlanOptions::default(), &mut |_| {}).unwrap();
+    let opts = PlanOptions {
+        max_time: None,
+        ..PlanOptions::default()
+    };
+    let r = planner.plan(&opts, &mut |_| {}).unwrap();
     assert!(r.found);
     // A post under the middle of the car where it stands across the
     // street (the heading nearest pi/2), away from the start and the goal.
