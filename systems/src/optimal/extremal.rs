@@ -263,6 +263,116 @@ impl HamiltonianFlow {
         moved
     }
 
+    /// The winding bound on the periodic coordinate `x_c` over the curves
+    /// from `x0` to the goal's other coordinates `x1` of length `int |u|
+    /// <= s_max`: `(chord, bound)` with `|x_c(T) - x0_c - chord| <= bound`,
+    /// for a system on a planar base (two inputs, three coordinates, the
+    /// other two moved by the inputs through a constant signed
+    /// permutation, the fields independent of `x_c`: the rigid body);
+    /// `None` for any other system.
+    ///
+    /// On such a base the inputs drive the planar point `y = (x_l1, x_l2)`
+    /// at the speed `|y'| = |u|`, so `y` is a curve `gamma` of length `S <=
+    /// s_max` from `a = y(0)` to `b = y(T)`, and `x_c' = sum_j y_j' Q_j(y)`:
+    /// `x_c(T) - x0_c` is the line integral of `omega = Q_1 dy_1 + Q_2 dy_2`
+    /// along `gamma`. Closed by the chord from `b` back to `a`, `gamma` is a
+    /// closed curve of length `L = S + |b - a|`, and Green's theorem (for
+    /// rectifiable curves, with the winding number `w`) gives
+    ///
+    /// ```text
+    /// x_c(T) - x0_c - int_[a, b] omega = int w g dA,   g = dQ_2/dy_1 - dQ_1/dy_2.
+    /// ```
+    ///
+    /// The winding number is an integer, so `|w| <= w^2`, and the
+    /// Banchoff–Pohl inequality bounds `int w^2 dA <= L^2 / (4 pi)`; `w`
+    /// vanishes outside the convex hull of `gamma`, which lies in the
+    /// ellipse `|y - a| + |y - b| <= S` (convex, and holding every point of
+    /// `gamma`: the two sub-arcs through it are together `S` long), where
+    /// `|g|` is at most [`ellipse_max`]. So `bound = max_E |g| L^2 / (4
+    /// pi)`, and `chord = int_[a, b] omega` (8-point Gauss–Legendre, exact
+    /// to the degree 15 of `omega`'s coefficients, `None` above it). No
+    /// curve as short as `s_max` joins `a` to `b` when `s_max < |b - a|`:
+    /// then `bound = 0`. With the fields' box majorant of
+    /// [`HamiltonianFlow::reachable`] this bound needs no excursion
+    /// estimate: the planar curve's geometry does it.
+    pub(crate) fn winding_bound(
+        &self,
+        x0: &[f64],
+        x1: &[f64],
+        c: usize,
+        s_max: f64,
+    ) -> Option<(f64, f64)> {
+        if self.n != 3 || self.k != 2 {
+            return None;
+        }
+        let xc = self.x[c];
+        if self.fields.iter().flatten().any(|f| f.contains_var(xc)) {
+            return None;
+        }
+        let base: Vec<usize> = (0..3).filter(|&l| l != c).collect();
+        // m[i][j] = X_i^(l_j): a signed permutation, constant.
+        let mut m = [[0.0f64; 2]; 2];
+        for i in 0..2 {
+            for (j, &l) in base.iter().enumerate() {
+                m[i][j] = self.fields[i][l].as_constant()?.to_f64();
+            }
+        }
+        let perm = |row: [f64; 2]| {
+            row.iter().filter(|v| v.abs() == 1.0).count() == 1
+                && row.iter().filter(|v| **v == 0.0).count() == 1
+        };
+        let columns = [[m[0][0], m[1][0]], [m[0][1], m[1][1]]];
+        if !(m.iter().all(|r| perm(*r)) && columns.iter().all(|col| perm(*col))) {
+            return None;
+        }
+        // u = M v for the base velocity v (M orthogonal), so x_c' = sum_j
+        // v_j Q_j with Q_j = sum_i M_ij X_i^c.
+        let q: Vec<Poly> = (0..2)
+            .map(|j| {
+                (0..2)
+                    .map(|i| self.fields[i][c].scale(&Rational::from_integer(m[i][j] as i64)))
+                    .sum()
+            })
+            .collect();
+        if q.iter().any(|p| p.degree().unwrap_or(0) > 15) {
+            return None;
+        }
+        let (v1, v2) = (self.x[base[0]], self.x[base[1]]);
+        let g = &q[1].derivative(v1) - &q[0].derivative(v2);
+        let (a, b) = ([x0[base[0]], x0[base[1]]], [x1[base[0]], x1[base[1]]]);
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let at = |s: f64| {
+            let y = [a[0] + s * d[0], a[1] + s * d[1]];
+            move |v: Var| if v == v1 { y[0] } else { y[1] }
+        };
+        let mut chord = 0.0;
+        for (x, w) in GAUSS_X.iter().zip(GAUSS_W) {
+            for s in [0.5 - 0.5 * x, 0.5 + 0.5 * x] {
+                let pull = q[0].eval_with(at(s)) * d[0] + q[1].eval_with(at(s)) * d[1];
+                chord += 0.5 * w * pull;
+            }
+        }
+        let c_len = d[0].hypot(d[1]);
+        if s_max < c_len {
+            return Some((chord, 0.0));
+        }
+        let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        // The ellipse `m + alpha e1 t + beta e2 n`, `|e| <= 1`: `t` along
+        // the chord, `n` across it.
+        let (alpha, beta) = (
+            0.5 * s_max,
+            0.5 * (s_max * s_max - c_len * c_len).max(0.0).sqrt(),
+        );
+        let (tx, nx) = if c_len > 0.0 {
+            ([d[0] / c_len, d[1] / c_len], [-d[1] / c_len, d[0] / c_len])
+        } else {
+            ([1.0, 0.0], [0.0, 1.0])
+        };
+        let g_max = ellipse_max(&g, v1, v2, mid, [tx, nx], [alpha, beta]);
+        let l = s_max + c_len;
+        Some((chord, g_max * l * l / (4.0 * std::f64::consts::PI)))
+    }
+
     /// The algebra dimension (the momentum's length).
     pub(crate) fn d(&self) -> usize {
         self.basis.len()
@@ -527,22 +637,79 @@ impl Extremal {
     }
 }
 
+/// An upper bound of `|g|` on the ellipse `{m + a_1 e_1 t_1 + a_2 e_2 t_2 :
+/// |e| <= 1}` (`t_1, t_2` orthonormal) for a polynomial `g` in `y_1, y_2`:
+/// `g(m + a_1 e_1 t_1 + a_2 e_2 t_2) = sum_d h_d(e)` with `h_d`
+/// homogeneous of degree `d` (the Taylor expansion about `m`, coefficients
+/// from the partial derivatives at `m`), and `|h_d(e)| <= ||h_d||_B` on
+/// the unit disc, the Bombieri norm `||h||_B^2 = sum_(i + j = d) c_ij^2 i!
+/// j! / d!` (Cauchy–Schwarz with its reproducing kernel `(e . x)^d`, of
+/// norm `|x|^d`): exact for a linear `g`.
+fn ellipse_max(g: &Poly, v1: Var, v2: Var, m: [f64; 2], t: [[f64; 2]; 2], a: [f64; 2]) -> f64 {
+    let deg = g.degree().unwrap_or(0) as usize;
+    let at = |v: Var| if v == v1 { m[0] } else { m[1] };
+    // partial[p][q] = d^(p+q) g / dy1^p dy2^q at m.
+    let mut partial = vec![vec![0.0; deg + 1]; deg + 1];
+    let mut dp = g.clone();
+    for p in 0..=deg {
+        let mut dq = dp.clone();
+        for q in 0..=deg - p {
+            partial[p][q] = dq.eval_with(at);
+            dq = dq.derivative(v2);
+        }
+        dp = dp.derivative(v1);
+    }
+    let binom = |n: usize, k: usize| -> f64 {
+        (0..k).fold(1.0, |acc, j| acc * (n - j) as f64 / (j + 1) as f64)
+    };
+    let fact = |n: usize| -> f64 { (1..=n).fold(1.0, |acc, j| acc * j as f64) };
+    let mut total = 0.0;
+    for d in 0..=deg {
+        let mut norm2 = 0.0;
+        for i in 0..=d {
+            let j = d - i;
+            // D_t1^i D_t2^j g (m): each directional derivative expanded
+            // in the partials.
+            let mut dir = 0.0;
+            for p1 in 0..=i {
+                for p2 in 0..=j {
+                    let w = binom(i, p1)
+                        * t[0][0].powi(p1 as i32)
+                        * t[0][1].powi((i - p1) as i32)
+                        * binom(j, p2)
+                        * t[1][0].powi(p2 as i32)
+                        * t[1][1].powi((j - p2) as i32);
+                    dir += w * partial[p1 + p2][d - p1 - p2];
+                }
+            }
+            let c = dir * a[0].powi(i as i32) * a[1].powi(j as i32) / (fact(i) * fact(j));
+            norm2 += c * c / binom(d, i);
+        }
+        total += norm2.sqrt();
+    }
+    total
+}
+
+/// The positive nodes of the 8-point Gauss–Legendre rule on `[-1, 1]`
+/// (with their negatives; exact for polynomials of degree 15).
+const GAUSS_X: [f64; 4] = [
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+
+/// The weights of [`GAUSS_X`].
+const GAUSS_W: [f64; 4] = [
+    0.362_683_783_378_362,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_5,
+    0.101_228_536_290_376_3,
+];
+
 /// `∫ |u|^2 dt` of a controls document: exact for polynomial segments,
 /// Gauss–Legendre (to rounding) on short pieces for Fourier ones.
 pub fn control_energy(controls: &Controls) -> f64 {
-    // 8-point Gauss–Legendre on [-1, 1].
-    const X: [f64; 4] = [
-        0.183_434_642_495_649_8,
-        0.525_532_409_916_329,
-        0.796_666_477_413_626_7,
-        0.960_289_856_497_536_3,
-    ];
-    const W: [f64; 4] = [
-        0.362_683_783_378_362,
-        0.313_706_645_877_887_3,
-        0.222_381_034_453_374_5,
-        0.101_228_536_290_376_3,
-    ];
     let mut total = 0.0;
     for seg in controls.segments() {
         let h = seg.duration();
@@ -557,7 +724,7 @@ pub fn control_energy(controls: &Controls) -> f64 {
                     let w = h / pieces as f64;
                     for j in 0..pieces {
                         let mid = (j as f64 + 0.5) * w;
-                        for (x, wt) in X.iter().zip(W) {
+                        for (x, wt) in GAUSS_X.iter().zip(GAUSS_W) {
                             for sgn in [-1.0, 1.0] {
                                 let v = u.eval(mid + sgn * x * w / 2.0);
                                 total += wt * w / 2.0 * v * v;
@@ -671,6 +838,71 @@ mod tests {
                 }
             }
             prop_assert!(gap > 10.0 * tol, "the Taylor Jacobian is within {gap}");
+        }
+
+        /// Along rigid-body and Brockett extremals (any curve would do) the
+        /// periodic coordinate's change stays within
+        /// [`HamiltonianFlow::winding_bound`] of the chord's line integral
+        /// at the curve's length `T |u|`; a shorter budget than the chord
+        /// leaves no room at all.
+        #[test]
+        fn the_winding_bound_holds_along_extremals(
+            x0 in prop::collection::vec(-1.0..1.0f64, 3),
+            p0 in prop::collection::vec(-3.0..3.0f64, 3),
+        ) {
+            let brockett = crate::Brockett::new();
+            for ls in [RB.lie_system(), brockett.lie_system()] {
+                let flow = HamiltonianFlow::new(ls);
+                let t = 1.0;
+                let z = flow.endpoint(&x0, &p0, t, Integrator::Taylor).unwrap();
+                let mu = flow.momentum(&x0, &p0);
+                let length = t * (mu[0] * mu[0] + mu[1] * mu[1]).sqrt();
+                let (chord, bound) = flow.winding_bound(&x0, &z[..3], 2, length).unwrap();
+                let off = (z[2] - x0[2] - chord).abs();
+                prop_assert!(off <= bound * (1.0 + 1e-9) + 1e-9, "{off} > {bound}");
+                let c_len = (z[0] - x0[0]).hypot(z[1] - x0[1]);
+                let (_, none) = flow.winding_bound(&x0, &z[..3], 2, 0.5 * c_len).unwrap();
+                prop_assert_eq!(none, 0.0);
+            }
+        }
+
+        /// [`ellipse_max`] bounds a cubic on an ellipse (sampled on its
+        /// boundary and inside), and is the maximum for a linear function.
+        #[test]
+        fn the_ellipse_bound_holds(
+            coef in prop::collection::vec(-3i64..=3, 10),
+            m in prop::collection::vec(-1.0..1.0f64, 2),
+            angle in 0.0..6.3f64,
+            a in prop::collection::vec(0.0..2.0f64, 2),
+        ) {
+            let (y1, y2) = (Var::new("y1"), Var::new("y2"));
+            let monos = [(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2), (3, 0), (2, 1), (1, 2), (0, 3)];
+            let poly = |count: usize| -> Poly {
+                monos[..count].iter().zip(&coef).map(|(&(i, j), &c)| {
+                    &(&Poly::var(y1).pow(i) * &Poly::var(y2).pow(j)) * &Poly::constant(Rational::from_integer(c))
+                }).sum()
+            };
+            let (s, co) = angle.sin_cos();
+            let t = [[co, s], [-s, co]];
+            let at = |g: &Poly, e: [f64; 2]| {
+                let y = [m[0] + a[0] * e[0] * t[0][0] + a[1] * e[1] * t[1][0], m[1] + a[0] * e[0] * t[0][1] + a[1] * e[1] * t[1][1]];
+                g.eval_with(|v| if v == y1 { y[0] } else { y[1] })
+            };
+            let cubic = poly(10);
+            let bound = ellipse_max(&cubic, y1, y2, [m[0], m[1]], t, [a[0], a[1]]);
+            for q in 0..64 {
+                let phi = q as f64 * std::f64::consts::TAU / 64.0;
+                for r in [0.5, 1.0] {
+                    let v = at(&cubic, [r * phi.cos(), r * phi.sin()]).abs();
+                    prop_assert!(v <= bound * (1.0 + 1e-12) + 1e-12, "{v} > {bound}");
+                }
+            }
+            let linear = poly(3);
+            let grad = [coef[1] as f64, coef[2] as f64];
+            let along = |k: usize| a[k] * (grad[0] * t[k][0] + grad[1] * t[k][1]);
+            let exact = at(&linear, [0.0, 0.0]).abs() + along(0).hypot(along(1));
+            let got = ellipse_max(&linear, y1, y2, [m[0], m[1]], t, [a[0], a[1]]);
+            prop_assert!((got - exact).abs() <= 1e-12 * (1.0 + exact), "{got} vs {exact}");
         }
 
         /// Along rigid-body extremals (any curve would do) `theta` moves

@@ -263,7 +263,14 @@ pub struct OptimalResult {
 /// it, by a majorant of the input fields' components (the periodic
 /// coordinate's rate bounded in terms of the excursion of the others, the
 /// excursion by its own rate; the bound needs fields that do not depend on
-/// the periodic coordinate). The Brockett integrator is solved in closed form
+/// the periodic coordinate) or, on a planar base such as the rigid body's
+/// (the inputs move the two other coordinates directly), by the winding
+/// bound: the periodic coordinate's change is the line integral of a
+/// one-form along the planar curve, which differs from the integral along
+/// the chord by the integral of its exterior derivative weighted by the
+/// winding number, at most `max |d omega| (S + |chord|)^2 / (4 pi)` over the
+/// ellipse the curve of length `S` stays in (Green's theorem and the
+/// Banchoff–Pohl inequality). The Brockett integrator is solved in closed form
 /// (Dido's problem, circular arcs: below).
 ///
 /// # Local optimality
@@ -618,9 +625,14 @@ impl<'a> OptimalSteerer<'a> {
                 // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
                 if let Some((cost, _, _)) = &best {
                     let s_max = (t * cost).sqrt();
-                    let out_of_reach = periodic
-                        .iter()
-                        .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
+                    let out_of_reach = periodic.iter().any(|&c| {
+                        let need = goal[c] - z0[c];
+                        self.flow.reachable(z0, c, s_max) < need.abs()
+                            || self
+                                .flow
+                                .winding_bound(z0, goal, c, s_max)
+                                .is_some_and(|(chord, b)| (need - chord).abs() > b)
+                    });
                     if out_of_reach {
                         continue;
                     }
