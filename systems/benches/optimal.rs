@@ -15,10 +15,13 @@
 //! of the time per solve over the pairs (each the median of three
 //! solves), the pairs solved, the worst endpoint error, the median
 //! energies of both controls at the same horizon and the median of their
-//! per-pair ratio. `OPTIMAL_BENCH_SYSTEMS=rigid-body,car` restricts the
+//! per-pair ratio, and the median and total of the flow integrations per
+//! solve ([`OptimalResult::work`](lie_systems::OptimalResult::work),
+//! load-independent). `OPTIMAL_BENCH_SYSTEMS=rigid-body,car` restricts the
 //! run to the systems whose names contain one of the words;
-//! `OPTIMAL_BENCH_COSTS=1` also prints every solved pair's cost (to
-//! compare two builds pair by pair).
+//! `OPTIMAL_BENCH_COSTS=1` also prints every solved pair's cost, its
+//! integrations and its local optimality (one more solve with the checks
+//! on), to compare two builds pair by pair.
 //!
 //! `cargo bench -p lie-systems --bench optimal -- --warm-up-time 1 --measurement-time 3`
 
@@ -81,6 +84,7 @@ fn optimal(c: &mut Criterion) {
         let mut solved = Vec::new();
         let mut times = Vec::new();
         let mut listing = Vec::new();
+        let (mut works, mut work_list, mut local_list) = (Vec::new(), Vec::new(), Vec::new());
         for (i, (x0, x1)) in pairs.iter().enumerate() {
             // The median of three solves of the pair.
             let mut runs: Vec<f64> = (0..3)
@@ -106,6 +110,18 @@ fn optimal(c: &mut Criterion) {
             costs.push(o.cost);
             // The shortest form that reads back to the same f64.
             listing.push(format!("{i}:{:e}", o.cost));
+            works.push(o.work as f64);
+            work_list.push(format!("{i}:{}", o.work));
+            if print_costs {
+                let checked = OptimalOptions {
+                    check_local: true,
+                    ..opts.clone()
+                };
+                let local = opt
+                    .steer(x0, x1, &checked)
+                    .map_or_else(|e| format!("error {e}"), |r| r.local_optimality.to_string());
+                local_list.push(format!("{i}:{local}"));
+            }
             base_costs.push(base);
         }
         if solved.is_empty() {
@@ -114,6 +130,8 @@ fn optimal(c: &mut Criterion) {
         }
         if print_costs {
             eprintln!("{name}: costs {}", listing.join(" "));
+            eprintln!("{name}: integrations {}", work_list.join(" "));
+            eprintln!("{name}: local optimality {}", local_list.join(", "));
         }
         let median = |mut v: Vec<f64>| {
             v.sort_by(|a, b| a.total_cmp(b));
@@ -135,6 +153,11 @@ fn optimal(c: &mut Criterion) {
             quartiles[1] * 1e3,
             quartiles[2] * 1e3,
             quartiles[3] * 1e3
+        );
+        eprintln!(
+            "{name}: flow integrations per solve: median {}, total {}",
+            median(works.clone()),
+            works.iter().sum::<f64>()
         );
         eprintln!(
             "{name}: {} of {PAIRS} solved, worst endpoint error {worst:.2e}, median energy optimal {:.4} vs exact steering {:.4}, median ratio {:.4}",

@@ -168,6 +168,9 @@ pub struct OptimalResult {
     pub lift: Vec<f64>,
     /// Starts that converged (over all lifts).
     pub converged: usize,
+    /// The flow integrations the shooting spent, the count held to
+    /// [`OptimalOptions::max_work`] (0 for the closed form).
+    pub work: usize,
 }
 
 /// Minimum-energy steering for one system (derive once, steer many
@@ -427,14 +430,14 @@ impl<'a> OptimalSteerer<'a> {
             let d = state_difference(periodic, &z1, &z0);
             z0.iter().zip(&d).map(|(a, b)| a + b).collect()
         };
-        let (p0, lift, converged) = if self.brockett && opts.closed_form {
+        let (p0, lift, converged, work) = if self.brockett && opts.closed_form {
             let arc = heisenberg::dido(&z0, &z1, t);
             let (s, c) = arc.heading.sin_cos();
             let (u1, u2) = (arc.speed * c, arc.speed * s);
             // u1 = px - y pz, u2 = py + x pz, and u turns at omega = 2 pz.
             let pz = arc.omega / 2.0;
             let p0 = vec![u1 + z0[1] * pz, u2 - z0[0] * pz, pz];
-            (p0, z1.clone(), 1)
+            (p0, z1.clone(), 1, 0)
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
         };
@@ -463,6 +466,7 @@ impl<'a> OptimalSteerer<'a> {
             baseline_cost,
             lift,
             converged,
+            work,
         })
     }
 
@@ -568,7 +572,7 @@ impl<'a> OptimalSteerer<'a> {
     }
 
     /// Shooting over the lifts of the goal; the cheapest converged costate,
-    /// its lift and the number of converged starts.
+    /// its lift, the number of converged starts and the work spent.
     #[allow(clippy::too_many_arguments)]
     fn shoot(
         &self,
@@ -579,7 +583,7 @@ impl<'a> OptimalSteerer<'a> {
         opts: &OptimalOptions,
         base: Option<&Controls>,
         base_end: Option<Vec<f64>>,
-    ) -> Result<(Vec<f64>, Vec<f64>, usize), SystemError> {
+    ) -> Result<(Vec<f64>, Vec<f64>, usize, usize), SystemError> {
         let k = self.flow.k();
         let two_pi = 2.0 * std::f64::consts::PI;
         let lifts = opts.lifts as i64;
@@ -730,7 +734,7 @@ impl<'a> OptimalSteerer<'a> {
             }
         }
         match best {
-            Some((_, p, g)) => Ok((p, g, converged)),
+            Some((_, p, g)) => Ok((p, g, converged, budget.used())),
             None => Err(SystemError::OptimalFailed {
                 error: best_err,
                 starts: tried,
