@@ -226,7 +226,8 @@ pub struct OptimalResult {
 /// from the point a start reaches, the goal moves along the segment to
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
-/// then Broyden updates, steps backtracked), the stage doubled after two
+/// then Broyden updates, steps backtracked; a stage whose Newton has not
+/// gained two digits in eight steps fails), the stage doubled after two
 /// successes in a row and halved after a failure, down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
@@ -797,6 +798,28 @@ mod tests {
         // The default budget solves it.
         let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
         assert!(r.error < 1e-10);
+    }
+
+    /// The fifth of the bench's seeded `chained:5` pairs: a continuation
+    /// stage that gains less than two digits in eight Newton steps is
+    /// halved rather than ground on, and the search ends at a verified
+    /// local minimum (cost about 50.38) instead of the extremal with a
+    /// conjugate point at `t = 0.92` (cost 63.69) it reached before.
+    #[test]
+    fn a_stalled_stage_is_halved_and_the_minimum_verified() {
+        let c = crate::Chained::new(5).unwrap();
+        let s = OptimalSteerer::new(&c).unwrap();
+        let mut rng = crate::SeededRng::from_state(0x0971_3A1B_5EED_0001);
+        let mut pairs = (0..5).map(|_| {
+            let x0: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let x1: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            (x0, x1)
+        });
+        let (x0, x1) = pairs.nth(4).unwrap();
+        let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
+        assert!(r.error < 1e-10, "{}", r.error);
+        assert_eq!(r.local_optimality, LocalOptimality::Verified);
+        assert!((r.cost - 50.380_450_475).abs() < 1e-6, "{}", r.cost);
     }
 
     /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and

@@ -119,6 +119,16 @@ where
 /// Corrector iterations per stage of [`shoot`].
 const CORRECTOR_ITERATIONS: usize = 12;
 
+/// The step of a patient [`correct`] by which the residual must have
+/// fallen by [`PATIENT_GAIN`], or the stage is abandoned (the
+/// continuation halves it): a stage that has not gained two digits in
+/// eight steps rarely converges in the four left, and a failed stage
+/// spends the most integrations.
+const PATIENT_STEPS: usize = 8;
+
+/// The gain a patient [`correct`] must have made by [`PATIENT_STEPS`].
+const PATIENT_GAIN: f64 = 1e-2;
+
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
@@ -183,7 +193,8 @@ impl Budget {
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
 /// Unless `patient`, a start that has not reduced the residual four-fold
-/// in four steps is abandoned. The flow is integrated `by` the
+/// in four steps is abandoned; a patient one, that has not reduced it a
+/// hundred-fold in [`PATIENT_STEPS`] steps. The flow is integrated `by` the
 /// Runge–Kutta method or the Taylor series; `jac0` a Jacobian to start from (of a nearby
 /// flow). Every integration is spent from `budget`. The root, its
 /// residual (max norm) when it fell below `tol`, and the last Jacobian.
@@ -229,8 +240,14 @@ pub(crate) fn correct(
     for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
         // Newton that has not gained a factor 4 in four steps is far from
-        // a root: abandoned (the continuation takes smaller stages).
-        if !patient && it == 4 && err > 0.25 * err0 {
+        // a root: abandoned (the continuation takes smaller stages). A
+        // patient corrector has until its eighth step to gain two digits.
+        let stalled = if patient {
+            it == PATIENT_STEPS && err > PATIENT_GAIN * err0
+        } else {
+            it == 4 && err > 0.25 * err0
+        };
+        if stalled {
             return None;
         }
         if err < tol {
