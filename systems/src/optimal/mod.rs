@@ -168,6 +168,9 @@ pub struct OptimalResult {
     pub lift: Vec<f64>,
     /// Starts that converged (over all lifts).
     pub converged: usize,
+    /// The flow integrations the shooting spent, the count held to
+    /// [`OptimalOptions::max_work`] (0 for the closed form).
+    pub work: usize,
 }
 
 /// Minimum-energy steering for one system (derive once, steer many
@@ -223,7 +226,8 @@ pub struct OptimalResult {
 /// from the point a start reaches, the goal moves along the segment to
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
-/// then Broyden updates, steps backtracked), the stage doubled after two
+/// then Broyden updates, steps backtracked; a stage whose Newton has not
+/// gained two digits in eight steps fails), the stage doubled after two
 /// successes in a row and halved after a failure, down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
@@ -263,7 +267,14 @@ pub struct OptimalResult {
 /// it, by a majorant of the input fields' components (the periodic
 /// coordinate's rate bounded in terms of the excursion of the others, the
 /// excursion by its own rate; the bound needs fields that do not depend on
-/// the periodic coordinate). The Brockett integrator is solved in closed form
+/// the periodic coordinate) or, on a planar base such as the rigid body's
+/// (the inputs move the two other coordinates directly), by the winding
+/// bound: the periodic coordinate's change is the line integral of a
+/// one-form along the planar curve, which differs from the integral along
+/// the chord by the integral of its exterior derivative weighted by the
+/// winding number, at most `max |d omega| (S + |chord|)^2 / (4 pi)` over the
+/// ellipse the curve of length `S` stays in (Green's theorem and the
+/// Banchoff–Pohl inequality). The Brockett integrator is solved in closed form
 /// (Dido's problem, circular arcs: below).
 ///
 /// # Local optimality
@@ -420,14 +431,14 @@ impl<'a> OptimalSteerer<'a> {
             let d = state_difference(periodic, &z1, &z0);
             z0.iter().zip(&d).map(|(a, b)| a + b).collect()
         };
-        let (p0, lift, converged) = if self.brockett && opts.closed_form {
+        let (p0, lift, converged, work) = if self.brockett && opts.closed_form {
             let arc = heisenberg::dido(&z0, &z1, t);
             let (s, c) = arc.heading.sin_cos();
             let (u1, u2) = (arc.speed * c, arc.speed * s);
             // u1 = px - y pz, u2 = py + x pz, and u turns at omega = 2 pz.
             let pz = arc.omega / 2.0;
             let p0 = vec![u1 + z0[1] * pz, u2 - z0[0] * pz, pz];
-            (p0, z1.clone(), 1)
+            (p0, z1.clone(), 1, 0)
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
         };
@@ -456,6 +467,7 @@ impl<'a> OptimalSteerer<'a> {
             baseline_cost,
             lift,
             converged,
+            work,
         })
     }
 
@@ -561,7 +573,7 @@ impl<'a> OptimalSteerer<'a> {
     }
 
     /// Shooting over the lifts of the goal; the cheapest converged costate,
-    /// its lift and the number of converged starts.
+    /// its lift, the number of converged starts and the work spent.
     #[allow(clippy::too_many_arguments)]
     fn shoot(
         &self,
@@ -572,7 +584,7 @@ impl<'a> OptimalSteerer<'a> {
         opts: &OptimalOptions,
         base: Option<&Controls>,
         base_end: Option<Vec<f64>>,
-    ) -> Result<(Vec<f64>, Vec<f64>, usize), SystemError> {
+    ) -> Result<(Vec<f64>, Vec<f64>, usize, usize), SystemError> {
         let k = self.flow.k();
         let two_pi = 2.0 * std::f64::consts::PI;
         let lifts = opts.lifts as i64;
@@ -618,9 +630,14 @@ impl<'a> OptimalSteerer<'a> {
                 // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
                 if let Some((cost, _, _)) = &best {
                     let s_max = (t * cost).sqrt();
-                    let out_of_reach = periodic
-                        .iter()
-                        .any(|&c| self.flow.reachable(z0, c, s_max) < (goal[c] - z0[c]).abs());
+                    let out_of_reach = periodic.iter().any(|&c| {
+                        let need = goal[c] - z0[c];
+                        self.flow.reachable(z0, c, s_max) < need.abs()
+                            || self
+                                .flow
+                                .winding_bound(z0, goal, c, s_max)
+                                .is_some_and(|(chord, b)| (need - chord).abs() > b)
+                    });
                     if out_of_reach {
                         continue;
                     }
@@ -718,7 +735,7 @@ impl<'a> OptimalSteerer<'a> {
             }
         }
         match best {
-            Some((_, p, g)) => Ok((p, g, converged)),
+            Some((_, p, g)) => Ok((p, g, converged, budget.used())),
             None => Err(SystemError::OptimalFailed {
                 error: best_err,
                 starts: tried,
@@ -781,6 +798,28 @@ mod tests {
         // The default budget solves it.
         let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
         assert!(r.error < 1e-10);
+    }
+
+    /// The fifth of the bench's seeded `chained:5` pairs: a continuation
+    /// stage that gains less than two digits in eight Newton steps is
+    /// halved rather than ground on, and the search ends at a verified
+    /// local minimum (cost about 50.38) instead of the extremal with a
+    /// conjugate point at `t = 0.92` (cost 63.69) it reached before.
+    #[test]
+    fn a_stalled_stage_is_halved_and_the_minimum_verified() {
+        let c = crate::Chained::new(5).unwrap();
+        let s = OptimalSteerer::new(&c).unwrap();
+        let mut rng = crate::SeededRng::from_state(0x0971_3A1B_5EED_0001);
+        let mut pairs = (0..5).map(|_| {
+            let x0: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let x1: Vec<f64> = (0..5).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            (x0, x1)
+        });
+        let (x0, x1) = pairs.nth(4).unwrap();
+        let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
+        assert!(r.error < 1e-10, "{}", r.error);
+        assert_eq!(r.local_optimality, LocalOptimality::Verified);
+        assert!((r.cost - 50.380_450_475).abs() < 1e-6, "{}", r.cost);
     }
 
     /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and
