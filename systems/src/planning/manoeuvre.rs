@@ -411,6 +411,30 @@ fn profile(parts: &[(f64, f64, f64)], pieces: Option<usize>, reach: f64) -> Vec<
     out
 }
 
+/// Where a move blocked at `(seg, s)` after `travel` along `x` stops at
+/// the fraction `f` of it: the blocked point itself (the point the
+/// certification checked) for `f >= 1`, else the point at `f travel`
+/// along `x` (the moving pieces are driven at unit speed along `x`):
+/// segment and local time.
+fn stop_at(loc: &Local, (seg, s, travel): (usize, f64, f64), f: f64) -> (usize, f64) {
+    if f >= 1.0 {
+        return (seg, s);
+    }
+    let mut left = f * travel;
+    for (k, g) in loc.segs.iter().enumerate().take(seg + 1) {
+        let moving = g.b[0].coefficient_norm() > 0.0;
+        let len = if k == seg { s } else { g.dur };
+        if !moving {
+            continue;
+        }
+        if left <= len {
+            return (k, left);
+        }
+        left -= len;
+    }
+    (seg, s)
+}
+
 /// A pose of the way out's beam: the waypoints and legs from the root.
 #[derive(Clone)]
 struct Stop {
@@ -817,25 +841,10 @@ impl Planner {
                 continue;
             }
             for f in STOPS {
-                // The point at `f travel` along x (the moving pieces are
-                // driven at unit speed along x).
-                let mut left = f * travel;
-                let mut cut = (seg, s);
-                for (k, g) in loc.segs.iter().enumerate().take(seg + 1) {
-                    let moving = g.b[0].coefficient_norm() > 0.0;
-                    let len = if k == seg { s } else { g.dur };
-                    if !moving {
-                        continue;
-                    }
-                    if left <= len {
-                        cut = (k, left);
-                        break;
-                    }
-                    left -= len;
-                }
                 if f * travel < MOVE_MIN {
                     continue;
                 }
+                let cut = stop_at(&loc, (seg, s, travel), f);
                 let Some(c) = loc.prefix(cut.0, cut.1) else {
                     continue;
                 };
@@ -1314,6 +1323,56 @@ pub(super) mod tests {
         let ck = p.certify(&loc, 0.01, MOVE_REACH, 2.0);
         let travel = ck.until_blocked(loc.segs.len(), MOVE_REACH).2;
         assert!((MOVE_MIN..MOVE_REACH).contains(&travel), "{travel}");
+    }
+
+    /// A move at full lock blocked by a wall stops, at its full stop, at
+    /// the very point the certification checked (clearance at least the
+    /// margin there), and its half stop half way along `x`.
+    #[test]
+    fn a_blocked_move_stops_where_its_contact_was_checked() {
+        let p = Planner::new(
+            crate::Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [0, 0, 0, 0.5], "goal": [1, 1, 0, 0.5],
+                    "bounds": {"min": [-10, -10], "max": [10, 10]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2},
+                    "obstacles": [{"cuboid": {"center": [5.5, 0.0], "half_extents": [0.5, 5.0], "angle": 0.0}}]}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        let lock = PHI_FILL * p.scene.limits.phi_max;
+        let z = p.z(&[0.0; 4].into());
+        let hold = profile(&[(f64::INFINITY, lock, lock)], None, MOVE_REACH);
+        let c = p
+            .manoeuvre_controls(&p.follow(&z, 1.0, &hold), 1.0)
+            .unwrap();
+        let loc = Local::new(z, &c).unwrap();
+        let margin = 0.01;
+        let mut ck = p.certify(&loc, margin, MOVE_REACH, 2.0);
+        assert!(!ck.complete && loc.segs.len() > 1, "{ck:?}");
+        let blocked = p.until_contact(&loc, &mut ck, margin, 2.0, MOVE_REACH);
+        let (seg, s) = stop_at(&loc, blocked, 1.0);
+        assert_eq!((seg, s), (blocked.0, blocked.1));
+        let end = Local::new(z, &loc.prefix(seg, s).unwrap())
+            .unwrap()
+            .end()
+            .unwrap();
+        let clear = p.clearance(&p.physical(&end), super::super::planner::CAP);
+        assert!(clear >= margin, "{clear}");
+        assert!(clear < 2.0 * margin, "cut at the contact: {clear}");
+        let (k, h) = stop_at(&loc, blocked, 0.5);
+        let half = Local::new(z, &loc.prefix(k, h).unwrap()).unwrap();
+        let along: f64 = half
+            .segs
+            .iter()
+            .filter(|g| g.b[0].coefficient_norm() > 0.0)
+            .map(|g| g.dur)
+            .sum();
+        assert!(
+            (along - 0.5 * blocked.2).abs() < 1e-9,
+            "{along} {blocked:?}"
+        );
     }
 
     /// Under a tiny bound on the steering rate (each swing longer than a
