@@ -58,18 +58,19 @@ pub(super) struct Check {
     /// The step (local time) accepted from the end of the certified prefix
     /// whose end then failed (clearance or limits): `0` when none was.
     pub(super) step: f64,
+    /// The margin and the bound on `|dphi/ds|` certified with.
+    pub(super) margin: f64,
+    pub(super) rate: f64,
     pub(super) queries: usize,
 }
 
 impl Check {
     /// Where a move driven until blocked stops (segment, local time,
-    /// travel along `x`): its end when the whole move is certified, the
-    /// end of the certified prefix when that reached `reach`, else the
-    /// last certified point with some room ([`Check::good`]).
-    pub(super) fn until_blocked(&self, segs: usize, reach: f64) -> (usize, f64, f64) {
-        if self.complete {
-            (segs, 0.0, self.travel)
-        } else if self.travel >= reach {
+    /// travel along `x`): the end of the certified prefix when the whole
+    /// move is certified or the prefix reached `reach`, else the last
+    /// certified point with some room ([`Check::good`]).
+    pub(super) fn until_blocked(&self, reach: f64) -> (usize, f64, f64) {
+        if self.complete || self.travel >= reach {
             (self.seg, self.s, self.travel)
         } else {
             self.good
@@ -82,42 +83,41 @@ impl Check {
 const CONTACT_HALVINGS: usize = 10;
 
 impl Planner {
-    /// Where a move driven until blocked stops, cut at its contact: its
-    /// end when `ck` certified the whole move, the end of the certified
-    /// prefix when that reached `reach`; else the farthest point of the
-    /// step that failed (its end met the clearance or a limit), found by
-    /// [`CONTACT_HALVINGS`] halvings, that keeps the `margin` and the
-    /// limits: the step's bounds hold on any part of it, and the cut
-    /// segment is certified again on its own (the certification walks each
-    /// segment on its own, so the cut prefix is certified as it is). The
-    /// end of the certified prefix when no part of the step passes.
-    /// Segment, local time, travel along `x`; the queries are added to
-    /// `ck`'s.
+    /// Where a move driven until blocked stops, cut at its contact
+    /// (segment, local time, travel along `x`): [`Check::until_blocked`]
+    /// when `ck` certified the whole move or reached `reach`. Else the
+    /// step accepted from the end of the certified prefix, whose end then
+    /// failed (a clearance below `ck`'s margin or a limit), is halved
+    /// [`CONTACT_HALVINGS`] times: the point found keeps the margin and
+    /// the limits and lies within `step / 1024` of a crossing of them (a
+    /// crossing, not the farthest point: the test is at points only), the
+    /// step's bounds holding on any part of the step; the cut segment is
+    /// certified again on its own with `ck`'s margin and rate (the
+    /// certification walks each segment on its own, so the cut prefix is
+    /// certified as it is). When no step was accepted from the prefix's
+    /// end (the halving of the step was stopped by the rate bound or an
+    /// interval bound on the limits), or no part of it passes, the move
+    /// ends at the end of the certified prefix, not at the point with
+    /// room ([`Check::good`]). The queries are added to `ck`'s.
     pub(super) fn until_contact(
         &self,
         local: &Local,
         ck: &mut Check,
-        margin: f64,
-        rate: f64,
         reach: f64,
     ) -> (usize, f64, f64) {
-        if ck.complete {
-            return ck.until_blocked(local.segs.len(), reach);
+        if ck.complete || ck.travel >= reach {
+            return ck.until_blocked(reach);
         }
         let (k, s0) = (ck.seg, ck.s);
         let mut out = (k, s0, ck.travel);
-        if ck.travel >= reach || ck.step <= 0.0 {
+        if ck.step <= 0.0 {
             return out;
         }
-        let lim = self.scene.limits;
-        let angled = self.vehicle.has_angle();
         let (mut lo, mut hi) = (0.0, ck.step);
         for _ in 0..CONTACT_HALVINGS {
             let mid = 0.5 * (lo + hi);
             let x = self.physical(&local.at(k, s0 + mid));
-            let within = (!angled || x[3].abs() <= lim.phi_max) && x[2].abs() <= lim.theta_max;
-            ck.queries += 1;
-            if within && self.clearance(&x, CAP) >= margin {
+            if self.point_ok(&x, ck.margin, &mut ck.queries).is_some() {
                 lo = mid;
             } else {
                 hi = mid;
@@ -128,7 +128,7 @@ impl Planner {
                 .piece(k, 0.0, s0 + lo)
                 .and_then(|c| Local::new(local.at(k, 0.0), &c).ok());
             if let Some(piece) = cut {
-                let again = self.certify(&piece, margin, f64::INFINITY, rate);
+                let again = self.certify(&piece, ck.margin, f64::INFINITY, ck.rate);
                 ck.queries += again.queries;
                 if again.complete {
                     let speed = local.segs[k].b[0].coefficient_norm();
@@ -137,6 +137,26 @@ impl Planner {
             }
         }
         out
+    }
+
+    /// The clearance of the vehicle at the physical state `x` when `x`
+    /// keeps the limits on `|phi|` and `|theta|` and the clearance is at
+    /// least `margin`, `None` else (a NaN fails both); a clearance query
+    /// is counted in `queries` when the limits hold.
+    pub(super) fn point_ok(
+        &self,
+        x: &super::vehicle::VehicleState,
+        margin: f64,
+        queries: &mut usize,
+    ) -> Option<f64> {
+        let lim = self.scene.limits;
+        let phi = if self.vehicle.has_angle() { x[3] } else { 0.0 };
+        if !(phi.abs() <= lim.phi_max) || !(x[2].abs() <= lim.theta_max) {
+            return None;
+        }
+        *queries += 1;
+        let c = self.clearance(x, CAP);
+        (c >= margin).then_some(c)
     }
 
     /// Certifies `local` (see the module docs) with `|dphi/ds| <= rate`
@@ -161,6 +181,8 @@ impl Planner {
             max_theta: 0.0,
             max_rate: 0.0,
             step: 0.0,
+            margin,
+            rate,
             queries: 0,
         };
         let mut trav = 0.0;
@@ -181,16 +203,9 @@ impl Planner {
             loop {
                 let z = local.at(k, s);
                 let x = self.physical(&z);
-                if phi_of(&x).abs() > self.scene.limits.phi_max
-                    || x[2].abs() > self.scene.limits.theta_max
-                {
+                let Some(c) = self.point_ok(&x, margin, &mut ck.queries) else {
                     return ck;
-                }
-                ck.queries += 1;
-                let c = self.clearance(&x, CAP);
-                if c < margin {
-                    return ck;
-                }
+                };
                 ck.seg = k;
                 ck.s = s;
                 ck.travel = trav;
@@ -364,7 +379,7 @@ mod tests {
         let mut ck = p.certify(&loc, margin, f64::INFINITY, 2.0);
         assert!(!ck.complete && ck.step > 0.0, "{ck:?}");
         let before = ck.queries;
-        let (seg, s, travel) = p.until_contact(&loc, &mut ck, margin, 2.0, 6.0);
+        let (seg, s, travel) = p.until_contact(&loc, &mut ck, 6.0);
         assert!(ck.queries > before);
         // The car's front (3.6 m ahead of the rear axle) meets the wall's
         // face at x = 6.5.
@@ -377,9 +392,104 @@ mod tests {
         assert!(p.certify(&cut, margin, f64::INFINITY, 2.0).complete);
         // A move certified whole, or to its reach, is not cut.
         let mut whole = p.certify(&loc, margin, 1.0, 2.0);
+        assert_eq!(p.until_contact(&loc, &mut whole, 1.0).2, whole.travel);
+    }
+
+    /// The planner with a wall whose face is at `x = 6.5`, the car at
+    /// `(x0, 0)` heading at it (its front 3.6 m ahead of the rear axle),
+    /// driven forwards over `len` with `b2 = swing`.
+    fn at_the_wall(x0: f64, len: f64, swing: f64) -> (Planner, Local) {
+        use super::super::local::chained;
+        use crate::ControlSegment;
+        let p = Planner::new(scene(
+            r#"{"cuboid": {"center": [7.0, 0.0], "half_extents": [0.5, 3.0], "angle": 0.0}}"#,
+        ))
+        .unwrap();
+        let z = p.z(&[x0, 0.0, 0.0, 0.0].into());
+        let c = chained(vec![ControlSegment::constant(len, &[1.0, swing])]).unwrap();
+        let loc = Local::new(z, &c).unwrap();
+        (p, loc)
+    }
+
+    /// A move certified whole is not cut: it ends at its end.
+    #[test]
+    fn a_complete_move_ends_at_its_end() {
+        let (p, loc) = at_the_wall(-5.0, 3.0, 0.0);
+        let mut ck = p.certify(&loc, 0.01, f64::INFINITY, 2.0);
+        assert!(ck.complete);
+        let before = ck.queries;
+        let end = p.until_contact(&loc, &mut ck, 6.0);
+        assert_eq!(end.0, loc.segs.len() - 1);
+        assert_eq!(end.1, loc.segs[0].dur);
+        assert!((end.2 - 3.0).abs() < 1e-12, "{end:?}");
+        assert_eq!(end, ck.until_blocked(6.0));
+        assert_eq!(ck.queries, before);
+    }
+
+    /// A move whose certified prefix went past a reach shorter than the
+    /// certification's stops at the prefix's end, uncut.
+    #[test]
+    fn a_move_past_its_reach_is_not_cut() {
+        let (p, loc) = at_the_wall(0.0, 6.0, 0.0);
+        let mut ck = p.certify(&loc, 0.01, f64::INFINITY, 2.0);
+        assert!(!ck.complete && ck.travel > 1.0 && ck.step > 0.0, "{ck:?}");
+        let before = ck.queries;
         assert_eq!(
-            p.until_contact(&loc, &mut whole, margin, 2.0, 1.0).2,
-            whole.travel
+            p.until_contact(&loc, &mut ck, 1.0),
+            (ck.seg, ck.s, ck.travel)
         );
+        assert_eq!(ck.queries, before);
+    }
+
+    /// A move whose first step already fails (3 cm short of the margin's
+    /// line) is cut within that step: from local time 0, over about
+    /// those 3 cm, certified.
+    #[test]
+    fn a_move_failing_at_its_first_step_is_cut_in_it() {
+        let margin = 0.01;
+        let (p, loc) = at_the_wall(6.5 - 3.6 - margin - 0.03, 6.0, 0.0);
+        let mut ck = p.certify(&loc, margin, f64::INFINITY, 2.0);
+        assert!(!ck.complete && ck.s == 0.0 && ck.step > 0.0, "{ck:?}");
+        let (seg, s, travel) = p.until_contact(&loc, &mut ck, 6.0);
+        assert_eq!(seg, 0);
+        assert!(s > 0.0 && (travel - 0.03).abs() < 1e-4, "{s} {travel}");
+        let cut = Local::new(loc.at(0, 0.0), &loc.prefix(seg, s).unwrap()).unwrap();
+        assert!(p.certify(&cut, margin, f64::INFINITY, 2.0).complete);
+    }
+
+    /// A swing while moving (`b2 != 0`) blocked by the wall is cut at its
+    /// contact, the cut certified with `|dphi/ds|` within the bound.
+    #[test]
+    fn a_swing_blocked_by_a_wall_is_cut_within_the_rate() {
+        let (margin, rate) = (0.01, 2.0);
+        let (p, loc) = at_the_wall(0.0, 6.0, 0.05);
+        let mut ck = p.certify(&loc, margin, f64::INFINITY, rate);
+        assert!(!ck.complete && ck.step > 0.0, "{ck:?}");
+        let (seg, s, travel) = p.until_contact(&loc, &mut ck, 6.0);
+        assert!(travel > ck.travel, "{travel} {ck:?}");
+        let clear = p.clearance(&p.physical(&loc.at(seg, s)), CAP);
+        assert!((margin..margin + 1e-3).contains(&clear), "{clear}");
+        let cut = Local::new(loc.at(0, 0.0), &loc.prefix(seg, s).unwrap()).unwrap();
+        let again = p.certify(&cut, margin, f64::INFINITY, rate);
+        assert!(again.complete && again.max_rate > 0.0, "{again:?}");
+        assert!(again.max_rate <= rate, "{again:?}");
+    }
+
+    /// The point test fails on a NaN heading or steering angle, and keeps
+    /// the margin.
+    #[test]
+    fn the_point_test_fails_on_nan_and_keeps_the_margin() {
+        let (p, _) = at_the_wall(0.0, 1.0, 0.0);
+        let mut queries = 0;
+        for bad in [[0.0, 0.0, f64::NAN, 0.0], [0.0, 0.0, 0.0, f64::NAN]] {
+            assert_eq!(p.point_ok(&bad.into(), 0.01, &mut queries), None);
+        }
+        assert_eq!(queries, 0);
+        let x = [0.0, 0.0, 0.0, 0.0].into();
+        let c = p.point_ok(&x, 0.01, &mut queries).expect("room");
+        assert_eq!(c, p.clearance(&x, CAP));
+        assert_eq!(p.point_ok(&x, c + 1e-9, &mut queries), None);
+        assert_eq!(queries, 2);
+        assert_eq!(p.point_ok(&x, f64::NAN, &mut queries), None);
     }
 }

@@ -636,7 +636,7 @@ impl Planner {
                 let (c, loc) = if ck.complete {
                     (c, loc)
                 } else if p.until_blocked {
-                    let (seg, s, travel) = ck.until_blocked(loc.segs.len(), REACH);
+                    let (seg, s, travel) = ck.until_blocked(REACH);
                     if travel < MIN_REACH {
                         continue;
                     }

@@ -447,12 +447,14 @@ struct Stop {
 
 impl Planner {
     /// Whether the footprint at `x`, moved [`BOXED`] along its heading
-    /// forwards and backwards, meets an obstacle or the bounds both ways.
-    fn boxed_fore_and_aft(&self, x: &VehicleState) -> bool {
+    /// forwards and backwards, meets an obstacle or the bounds both ways
+    /// (the clearance queries counted in `stats`).
+    fn boxed_fore_and_aft(&self, x: &VehicleState, stats: &mut PlanStats) -> bool {
         [BOXED, -BOXED].into_iter().all(|d| {
             let mut y = *x;
             y[0] += d * x[2].cos();
             y[1] += d * x[2].sin();
+            stats.clearance_queries += 1;
             self.clearance(&y, super::planner::CAP) <= 0.0 || self.intersects(&y)
         })
     }
@@ -496,7 +498,7 @@ impl Planner {
         } else {
             (sc.start, sc.goal)
         };
-        if !self.boxed_fore_and_aft(&root) {
+        if !self.boxed_fore_and_aft(&root, stats) {
             return None;
         }
         let ring = self.ring(&target, ctx, stats);
@@ -589,7 +591,7 @@ impl Planner {
                         s.way.push(self.physical(&z1));
                         s.legs.push(c);
                         s.z = z1;
-                        s.boxed = self.boxed_fore_and_aft(&self.physical(&z1));
+                        s.boxed = self.boxed_fore_and_aft(&self.physical(&z1), stats);
                         bin.push(s);
                         bin.sort_by(order);
                         bin.truncate(PER_BIN);
@@ -834,8 +836,7 @@ impl Planner {
             };
             stats.local_paths += 1;
             let mut ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
-            let (seg, s, travel) =
-                self.until_contact(&loc, &mut ck, ctx.margin, ctx.rate, MOVE_REACH);
+            let (seg, s, travel) = self.until_contact(&loc, &mut ck, MOVE_REACH);
             stats.clearance_queries += ck.queries;
             if travel < MOVE_MIN {
                 continue;
@@ -1209,11 +1210,14 @@ pub(super) mod tests {
             Planner::new(crate::Scene::from_json(&text).unwrap()).unwrap()
         };
         let parallel = Planner::new(crate::Scene::parallel_parking()).unwrap();
-        assert!(parallel.boxed_fore_and_aft(&parallel.scene().goal));
+        assert!(parallel.boxed_fore_and_aft(&parallel.scene().goal, &mut PlanStats::default()));
         for name in ["bay-parking.json", "yard.json"] {
             let p = scene(name);
             assert!(p.end_clearance < TIGHT_END, "{name}: a tight end");
-            assert!(!p.boxed_fore_and_aft(&p.scene().goal), "{name}");
+            assert!(
+                !p.boxed_fore_and_aft(&p.scene().goal, &mut PlanStats::default()),
+                "{name}"
+            );
             assert!(way_out_of(&p).is_none(), "{name}");
         }
     }
@@ -1321,7 +1325,7 @@ pub(super) mod tests {
             .expect("finite controls");
         let loc = Local::new(z, &c).unwrap();
         let ck = p.certify(&loc, 0.01, MOVE_REACH, 2.0);
-        let travel = ck.until_blocked(loc.segs.len(), MOVE_REACH).2;
+        let travel = ck.until_blocked(MOVE_REACH).2;
         assert!((MOVE_MIN..MOVE_REACH).contains(&travel), "{travel}");
     }
 
@@ -1351,7 +1355,7 @@ pub(super) mod tests {
         let margin = 0.01;
         let mut ck = p.certify(&loc, margin, MOVE_REACH, 2.0);
         assert!(!ck.complete && loc.segs.len() > 1, "{ck:?}");
-        let blocked = p.until_contact(&loc, &mut ck, margin, 2.0, MOVE_REACH);
+        let blocked = p.until_contact(&loc, &mut ck, MOVE_REACH);
         let (seg, s) = stop_at(&loc, blocked, 1.0);
         assert_eq!((seg, s), (blocked.0, blocked.1));
         let end = Local::new(z, &loc.prefix(seg, s).unwrap())

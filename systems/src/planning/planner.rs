@@ -288,14 +288,17 @@ impl Planner {
     }
 
     /// The clearance of the vehicle at `x`, the smallest of its bodies'
-    /// ([`World::clearance`]).
+    /// ([`World::clearance`]); NaN when a body's is.
     pub(super) fn clearance(&self, x: &VehicleState, cap: f64) -> f64 {
         let (poses, k) = self.vehicle.poses(x);
         std::iter::once(&self.world)
             .chain(&self.more)
             .zip(&poses[..k])
             .map(|(w, p)| w.clearance(p[0], p[1], p[2], cap))
-            .fold(f64::INFINITY, f64::min)
+            .fold(
+                f64::INFINITY,
+                |a, c| if a.is_nan() || c >= a { a } else { c },
+            )
     }
 
     /// Whether a body of the vehicle at `x` intersects an obstacle or

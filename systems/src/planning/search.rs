@@ -738,11 +738,7 @@ impl Planner {
         stats.clearance_queries += ck.queries;
         // A path cut short ends at its last point with some slack, so that
         // the new node can move on in every direction.
-        let (seg, s, travel) = if ck.complete || ck.travel >= step {
-            (ck.seg, ck.s, ck.travel)
-        } else {
-            ck.good
-        };
+        let (seg, s, travel) = ck.until_blocked(step);
         if travel < 0.02 * step.min(1.0) {
             return Err(Refused::Path);
         }
