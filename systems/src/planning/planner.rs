@@ -76,13 +76,15 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    target's **ring**: the poses one certified move with the steering
 ///    held (1 to 5 m forwards or backwards) from the target, the move
 ///    appended. Before the lattice, when the tighter end has less than
-///    1 m of clearance, the **way out** searches from it by number of
-///    moves: each move turns the wheels at its stop to full lock (the
-///    heading turning towards the other end's side), holds it or swings
-///    it while moving to straight or the other lock, the angle followed
-///    as the heading turns, and drives until blocked or half way; the
-///    gear changes at every stop, and a beam keeps per 5 cm of `x` the
-///    poses turned farthest. After each move the **driver's exit** (lock,
+///    1 m of clearance and is boxed in fore and aft, the **way out**
+///    searches from it by number of moves: each move turns the wheels at
+///    its stop to full lock (the heading turning towards the other end's
+///    side), holds it or swings it while moving to straight or the other
+///    lock, the angle followed as the heading turns, and drives until
+///    blocked (cut at the certified contact) or half way; the gear
+///    changes at every stop, and a beam keeps per 5 cm of `x` two
+///    distinct poses, those still boxed in fore and aft first, then those
+///    turned farthest. After each move the **driver's exit** (lock,
 ///    swing to the other lock, hold, swing to straight, straight on; the
 ///    two holds solved by Newton's method so that it ends at the other
 ///    end exactly), the manoeuvre and the ring are tried; the cheapest
