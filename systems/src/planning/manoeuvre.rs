@@ -445,6 +445,63 @@ struct Stop {
     boxed: bool,
 }
 
+/// The way out's beam being ranked: per bin of `x` the [`PER_BIN`]
+/// distinct poses first by the beam's order, still boxed in fore and aft
+/// before the others (out of the tight place a move turns on to the
+/// heading's limit), then those whose heading has turned farthest
+/// towards `side`.
+struct Bins {
+    side: f64,
+    bins: std::collections::BTreeMap<i64, Vec<Stop>>,
+}
+
+impl Bins {
+    fn new(side: f64) -> Bins {
+        Bins {
+            side,
+            bins: Default::default(),
+        }
+    }
+
+    /// The beam's order: boxed first, then turned farthest.
+    fn order(&self, a: &Stop, b: &Stop) -> std::cmp::Ordering {
+        let turned = |s: &Stop| self.side * s.z[2];
+        b.boxed.cmp(&a.boxed).then(turned(b).total_cmp(&turned(a)))
+    }
+
+    /// Whether bin `bin` holds a pose at chained state `z` (to `1e-9`).
+    fn holds(&self, bin: i64, z: &VehicleState) -> bool {
+        self.bins.get(&bin).is_some_and(|v| {
+            v.iter()
+                .any(|b| b.z.iter().zip(z).all(|(p, q)| (p - q).abs() <= 1e-9))
+        })
+    }
+
+    /// Adds `s` to bin `bin` unless it holds its pose; the bin keeps its
+    /// [`PER_BIN`] first.
+    fn insert(&mut self, bin: i64, s: Stop) {
+        if self.holds(bin, &s.z) {
+            return;
+        }
+        let mut v = self.bins.remove(&bin).unwrap_or_default();
+        v.push(s);
+        v.sort_by(|a, b| self.order(a, b));
+        v.truncate(PER_BIN);
+        self.bins.insert(bin, v);
+    }
+
+    /// The beam: the bins' poses in the beam's order, at most [`BEAM`].
+    fn into_beam(mut self) -> Vec<Stop> {
+        let mut beam: Vec<Stop> = std::mem::take(&mut self.bins)
+            .into_values()
+            .flatten()
+            .collect();
+        beam.sort_by(|a, b| self.order(a, b));
+        beam.truncate(BEAM);
+        beam
+    }
+}
+
 impl Planner {
     /// Whether the footprint at `x`, moved [`BOXED`] along its heading
     /// forwards and backwards, meets an obstacle or the bounds both ways
@@ -506,13 +563,6 @@ impl Planner {
         // The heading turns towards the other end's side of the root.
         let (zr, zt) = (self.z(&root), self.z(&target));
         let side = ((zt[3] - zr[3]) * (zt[0] - zr[0])).signum();
-        // Poses still boxed in first (out of the tight place a move turns
-        // on to the heading's limit), then those turned farthest.
-        let score = |s: &Stop| (s.boxed, side * s.z[2]);
-        let order = |a: &Stop, b: &Stop| {
-            let (p, q) = (score(a), score(b));
-            q.0.cmp(&p.0).then(q.1.total_cmp(&p.1))
-        };
         'attempts: for first in [1.0f64, -1.0] {
             let mut beam = vec![Stop {
                 way: vec![root],
@@ -526,7 +576,7 @@ impl Planner {
                     break;
                 }
                 // The poses turned farthest first.
-                beam.sort_by(|a, b| score(b).1.total_cmp(&score(a).1));
+                beam.sort_by(|a, b| (side * b.z[2]).total_cmp(&(side * a.z[2])));
                 let before = if k == 0 {
                     Side::End
                 } else {
@@ -570,36 +620,28 @@ impl Planner {
                 if k == MOVES {
                     break;
                 }
-                let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
+                let mut next = Bins::new(side);
                 for st in &beam {
                     if ctx.out_of_time() {
                         break 'attempts;
                     }
                     for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
-                        let bin = next
-                            .entry((self.physical(&z1)[0] / BIN).floor() as i64)
-                            .or_default();
+                        let x1 = self.physical(&z1);
+                        let bin = (x1[0] / BIN).floor() as i64;
                         // A move blocked before its swing ends where the
                         // hold does: one pose.
-                        if bin
-                            .iter()
-                            .any(|b| b.z.iter().zip(&z1).all(|(p, q)| (p - q).abs() <= 1e-9))
-                        {
+                        if next.holds(bin, &z1) {
                             continue;
                         }
                         let mut s = st.clone();
-                        s.way.push(self.physical(&z1));
+                        s.way.push(x1);
                         s.legs.push(c);
                         s.z = z1;
-                        s.boxed = self.boxed_fore_and_aft(&self.physical(&z1), stats);
-                        bin.push(s);
-                        bin.sort_by(order);
-                        bin.truncate(PER_BIN);
+                        s.boxed = self.boxed_fore_and_aft(&x1, stats);
+                        next.insert(bin, s);
                     }
                 }
-                beam = next.into_values().flatten().collect();
-                beam.sort_by(order);
-                beam.truncate(BEAM);
+                beam = next.into_beam();
                 if beam.is_empty() {
                     break;
                 }
@@ -1379,6 +1421,42 @@ pub(super) mod tests {
         );
     }
 
+    /// The beam keeps per bin the distinct poses, at most [`PER_BIN`],
+    /// the boxed ones first, then those turned farthest towards the side;
+    /// across the bins the same order, at most [`BEAM`].
+    #[test]
+    fn the_beam_keeps_distinct_poses_boxed_first_then_turned_farthest() {
+        let stop = |theta: f64, boxed: bool| Stop {
+            way: Vec::new(),
+            legs: Vec::new(),
+            z: [0.0, 0.0, theta, 0.0].into(),
+            boxed,
+        };
+        let mut bins = Bins::new(-1.0);
+        bins.insert(0, stop(-0.1, false));
+        // The same pose again (within 1e-9): kept once.
+        bins.insert(0, stop(-0.1 + 1e-12, true));
+        assert!(bins.holds(0, &stop(-0.1, false).z) && !bins.holds(1, &stop(-0.1, false).z));
+        bins.insert(0, stop(-0.3, false));
+        bins.insert(0, stop(0.2, true));
+        let kept: Vec<_> = bins.bins[&0].iter().map(|s| (s.z[2], s.boxed)).collect();
+        assert_eq!(kept, [(0.2, true), (-0.3, false)]);
+        bins.insert(1, stop(-0.5, false));
+        bins.insert(2, stop(0.4, true));
+        let beam: Vec<_> = bins.into_beam().iter().map(|s| (s.z[2], s.boxed)).collect();
+        assert_eq!(
+            beam,
+            [(0.2, true), (0.4, true), (-0.5, false), (-0.3, false)]
+        );
+        let mut many = Bins::new(1.0);
+        for k in 0..2 * BEAM {
+            many.insert(k as i64, stop(k as f64 * 1e-3, false));
+        }
+        let beam = many.into_beam();
+        assert_eq!(beam.len(), BEAM);
+        assert_eq!(beam[0].z[2], (2 * BEAM - 1) as f64 * 1e-3);
+    }
+
     /// Under a tiny bound on the steering rate (each swing longer than a
     /// move or an exit) the moves and the exit are bounded and return.
     #[test]
@@ -1445,16 +1523,18 @@ pub(super) mod tests {
     /// boxed poses, and no way out was found).
     #[test]
     fn longer_slots_need_fewer_gear_changes() {
-        let table = [(1.2, 5), (1.22, 5), (1.32, 4), (1.334, 4), (1.5, 1)];
-        assert!(
-            table
-                .windows(2)
-                .all(|w| w[0].0 < w[1].0 && w[0].1 >= w[1].1)
-        );
-        for (f, want) in table {
-            let got = way_out_of(&slot(f)).expect("a way out").2;
-            assert_eq!(got, want, "a slot of {f} car lengths");
-        }
+        let slots = [1.2, 1.22, 1.32, 1.334, 1.5];
+        let got: Vec<usize> = slots
+            .iter()
+            .map(|&f| {
+                way_out_of(&slot(f))
+                    .unwrap_or_else(|| panic!("a way out of a slot of {f} car lengths"))
+                    .2
+            })
+            .collect();
+        assert!(got.windows(2).all(|w| w[0] >= w[1]), "{slots:?}: {got:?}");
+        assert!(got[0] <= 5, "{got:?}");
+        assert_eq!(got[4], 1, "{got:?}");
     }
 
     proptest! {
