@@ -151,7 +151,9 @@ impl Planner {
     ) -> Option<f64> {
         let lim = self.scene.limits;
         let phi = if self.vehicle.has_angle() { x[3] } else { 0.0 };
-        if !(phi.abs() <= lim.phi_max) || !(x[2].abs() <= lim.theta_max) {
+        // Written so that a NaN fails.
+        let within = phi.abs() <= lim.phi_max && x[2].abs() <= lim.theta_max;
+        if !within {
             return None;
         }
         *queries += 1;
