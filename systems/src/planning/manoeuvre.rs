@@ -354,6 +354,9 @@ const HOLDS: [f64; 2] = [0.0, 0.3];
 const BIN: f64 = 0.05;
 /// The most poses of the beam (those turned farthest).
 const BEAM: usize = 24;
+/// The poses of the beam kept for those that have left the box, where
+/// there are.
+const UNBOXED: usize = 1;
 /// The poses the beam keeps per bin.
 const PER_BIN: usize = 2;
 /// The connections to the other end tried after each move: from this
@@ -490,15 +493,21 @@ impl Bins {
         self.bins.insert(bin, v);
     }
 
-    /// The beam: the bins' poses in the beam's order, at most [`BEAM`].
+    /// The beam: the bins' poses in the beam's order, at most [`BEAM`],
+    /// of which at least [`UNBOXED`] (where there are) have left the box:
+    /// the boxed poses alone do not crowd out every pose that has left.
     fn into_beam(mut self) -> Vec<Stop> {
-        let mut beam: Vec<Stop> = std::mem::take(&mut self.bins)
+        let (mut boxed, mut out): (Vec<Stop>, Vec<Stop>) = std::mem::take(&mut self.bins)
             .into_values()
             .flatten()
-            .collect();
-        beam.sort_by(|a, b| self.order(a, b));
-        beam.truncate(BEAM);
-        beam
+            .partition(|s| s.boxed);
+        boxed.sort_by(|a, b| self.order(a, b));
+        out.sort_by(|a, b| self.order(a, b));
+        let left = out.len().min(UNBOXED.max(BEAM.saturating_sub(boxed.len())));
+        boxed.truncate(BEAM - left);
+        out.truncate(BEAM - boxed.len());
+        boxed.extend(out);
+        boxed
     }
 }
 
@@ -528,7 +537,8 @@ impl Planner {
     /// [`PER_BIN`] distinct poses still boxed in fore and aft, then the
     /// others (a move out of the slot turns on to the heading's limit),
     /// whose heading has turned farthest towards that side, at most
-    /// [`BEAM`] in all, in the same order. From the [`EXIT_TRIES`] turned
+    /// [`BEAM`] in all, in the same order, [`UNBOXED`] of them kept for
+    /// the others where there are. From the [`EXIT_TRIES`] turned
     /// farthest the driver's exit ([`Planner::exit`]) is tried, up to the
     /// first that succeeds, and from the [`TRIES`] turned farthest the
     /// [`Planner::manoeuvre`] (or the ring) to the other end. The search
@@ -1455,6 +1465,20 @@ pub(super) mod tests {
         let beam = many.into_beam();
         assert_eq!(beam.len(), BEAM);
         assert_eq!(beam[0].z[2], (2 * BEAM - 1) as f64 * 1e-3);
+        // Boxed poses that would fill the beam leave room for [`UNBOXED`]
+        // that have left, the best of them, last.
+        let mut crowded = Bins::new(1.0);
+        for k in 0..2 * BEAM {
+            crowded.insert(k as i64, stop(k as f64 * 1e-3, true));
+        }
+        crowded.insert(-1, stop(-0.2, false));
+        crowded.insert(-2, stop(-0.1, false));
+        let beam = crowded.into_beam();
+        assert_eq!(beam.len(), BEAM);
+        let left: Vec<_> = beam.iter().filter(|s| !s.boxed).map(|s| s.z[2]).collect();
+        assert_eq!(left.len(), UNBOXED);
+        assert_eq!(left[0], -0.1);
+        assert!(beam[..BEAM - UNBOXED].iter().all(|s| s.boxed));
     }
 
     /// Under a tiny bound on the steering rate (each swing longer than a
