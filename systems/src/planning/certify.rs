@@ -289,11 +289,13 @@ impl Planner {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::{PlanStats, Scene};
 
-    fn scene(obstacles: &str) -> Scene {
+    /// The car of the parallel slot in a free square of 20 m with
+    /// `obstacles` (shared with the way out's tests).
+    pub(in super::super) fn scene(obstacles: &str) -> Scene {
         Scene::from_json(&format!(
             r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
                 "start": [0, 0, 0, 0.5], "goal": [1, 1, 0, 0.5],

@@ -1386,16 +1386,9 @@ pub(super) mod tests {
     /// margin there), and its half stop half way along `x`.
     #[test]
     fn a_blocked_move_stops_where_its_contact_was_checked() {
-        let p = Planner::new(
-            crate::Scene::from_json(
-                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
-                    "start": [0, 0, 0, 0.5], "goal": [1, 1, 0, 0.5],
-                    "bounds": {"min": [-10, -10], "max": [10, 10]},
-                    "limits": {"phi_max": 0.6, "theta_max": 1.2},
-                    "obstacles": [{"cuboid": {"center": [5.5, 0.0], "half_extents": [0.5, 5.0], "angle": 0.0}}]}"#,
-            )
-            .unwrap(),
-        )
+        let p = Planner::new(super::super::certify::tests::scene(
+            r#"{"cuboid": {"center": [5.5, 0.0], "half_extents": [0.5, 5.0], "angle": 0.0}}"#,
+        ))
         .unwrap();
         let lock = PHI_FILL * p.scene.limits.phi_max;
         let z = p.z(&[0.0; 4].into());
