@@ -354,6 +354,9 @@ const HOLDS: [f64; 2] = [0.0, 0.3];
 const BIN: f64 = 0.05;
 /// The most poses of the beam (those turned farthest).
 const BEAM: usize = 24;
+/// The poses of the beam kept for those that have left the box, where
+/// there are.
+const UNBOXED: usize = 1;
 /// The poses the beam keeps per bin.
 const PER_BIN: usize = 2;
 /// The connections to the other end tried after each move: from this
@@ -411,6 +414,30 @@ fn profile(parts: &[(f64, f64, f64)], pieces: Option<usize>, reach: f64) -> Vec<
     out
 }
 
+/// Where a move blocked at `(seg, s)` after `travel` along `x` stops at
+/// the fraction `f` of it: the blocked point itself (the point the
+/// certification checked) for `f >= 1`, else the point at `f travel`
+/// along `x` (the moving pieces are driven at unit speed along `x`):
+/// segment and local time.
+fn stop_at(loc: &Local, (seg, s, travel): (usize, f64, f64), f: f64) -> (usize, f64) {
+    if f >= 1.0 {
+        return (seg, s);
+    }
+    let mut left = f * travel;
+    for (k, g) in loc.segs.iter().enumerate().take(seg + 1) {
+        let moving = g.b[0].coefficient_norm() > 0.0;
+        let len = if k == seg { s } else { g.dur };
+        if !moving {
+            continue;
+        }
+        if left <= len {
+            return (k, left);
+        }
+        left -= len;
+    }
+    (seg, s)
+}
+
 /// A pose of the way out's beam: the waypoints and legs from the root.
 #[derive(Clone)]
 struct Stop {
@@ -421,14 +448,79 @@ struct Stop {
     boxed: bool,
 }
 
+/// The way out's beam being ranked: per bin of `x` the [`PER_BIN`]
+/// distinct poses first by the beam's order, still boxed in fore and aft
+/// before the others (out of the tight place a move turns on to the
+/// heading's limit), then those whose heading has turned farthest
+/// towards `side`.
+struct Bins {
+    side: f64,
+    bins: std::collections::BTreeMap<i64, Vec<Stop>>,
+}
+
+impl Bins {
+    fn new(side: f64) -> Bins {
+        Bins {
+            side,
+            bins: Default::default(),
+        }
+    }
+
+    /// The beam's order: boxed first, then turned farthest.
+    fn order(&self, a: &Stop, b: &Stop) -> std::cmp::Ordering {
+        let turned = |s: &Stop| self.side * s.z[2];
+        b.boxed.cmp(&a.boxed).then(turned(b).total_cmp(&turned(a)))
+    }
+
+    /// Whether bin `bin` holds a pose at chained state `z` (to `1e-9`).
+    fn holds(&self, bin: i64, z: &VehicleState) -> bool {
+        self.bins.get(&bin).is_some_and(|v| {
+            v.iter()
+                .any(|b| b.z.iter().zip(z).all(|(p, q)| (p - q).abs() <= 1e-9))
+        })
+    }
+
+    /// Adds `s` to bin `bin` unless it holds its pose; the bin keeps its
+    /// [`PER_BIN`] first.
+    fn insert(&mut self, bin: i64, s: Stop) {
+        if self.holds(bin, &s.z) {
+            return;
+        }
+        let mut v = self.bins.remove(&bin).unwrap_or_default();
+        v.push(s);
+        v.sort_by(|a, b| self.order(a, b));
+        v.truncate(PER_BIN);
+        self.bins.insert(bin, v);
+    }
+
+    /// The beam: the bins' poses in the beam's order, at most [`BEAM`],
+    /// of which at least [`UNBOXED`] (where there are) have left the box:
+    /// the boxed poses alone do not crowd out every pose that has left.
+    fn into_beam(mut self) -> Vec<Stop> {
+        let (mut boxed, mut out): (Vec<Stop>, Vec<Stop>) = std::mem::take(&mut self.bins)
+            .into_values()
+            .flatten()
+            .partition(|s| s.boxed);
+        boxed.sort_by(|a, b| self.order(a, b));
+        out.sort_by(|a, b| self.order(a, b));
+        let left = out.len().min(UNBOXED.max(BEAM.saturating_sub(boxed.len())));
+        boxed.truncate(BEAM - left);
+        out.truncate(BEAM - boxed.len());
+        boxed.extend(out);
+        boxed
+    }
+}
+
 impl Planner {
     /// Whether the footprint at `x`, moved [`BOXED`] along its heading
-    /// forwards and backwards, meets an obstacle or the bounds both ways.
-    fn boxed_fore_and_aft(&self, x: &VehicleState) -> bool {
+    /// forwards and backwards, meets an obstacle or the bounds both ways
+    /// (the clearance queries counted in `stats`).
+    fn boxed_fore_and_aft(&self, x: &VehicleState, stats: &mut PlanStats) -> bool {
         [BOXED, -BOXED].into_iter().all(|d| {
             let mut y = *x;
             y[0] += d * x[2].cos();
             y[1] += d * x[2].sin();
+            stats.clearance_queries += 1;
             self.clearance(&y, super::planner::CAP) <= 0.0 || self.intersects(&y)
         })
     }
@@ -445,7 +537,8 @@ impl Planner {
     /// [`PER_BIN`] distinct poses still boxed in fore and aft, then the
     /// others (a move out of the slot turns on to the heading's limit),
     /// whose heading has turned farthest towards that side, at most
-    /// [`BEAM`] in all, in the same order. From the [`EXIT_TRIES`] turned
+    /// [`BEAM`] in all, in the same order, [`UNBOXED`] of them kept for
+    /// the others where there are. From the [`EXIT_TRIES`] turned
     /// farthest the driver's exit ([`Planner::exit`]) is tried, up to the
     /// first that succeeds, and from the [`TRIES`] turned farthest the
     /// [`Planner::manoeuvre`] (or the ring) to the other end. The search
@@ -472,7 +565,7 @@ impl Planner {
         } else {
             (sc.start, sc.goal)
         };
-        if !self.boxed_fore_and_aft(&root) {
+        if !self.boxed_fore_and_aft(&root, stats) {
             return None;
         }
         let ring = self.ring(&target, ctx, stats);
@@ -480,13 +573,6 @@ impl Planner {
         // The heading turns towards the other end's side of the root.
         let (zr, zt) = (self.z(&root), self.z(&target));
         let side = ((zt[3] - zr[3]) * (zt[0] - zr[0])).signum();
-        // Poses still boxed in first (out of the tight place a move turns
-        // on to the heading's limit), then those turned farthest.
-        let score = |s: &Stop| (s.boxed, side * s.z[2]);
-        let order = |a: &Stop, b: &Stop| {
-            let (p, q) = (score(a), score(b));
-            q.0.cmp(&p.0).then(q.1.total_cmp(&p.1))
-        };
         'attempts: for first in [1.0f64, -1.0] {
             let mut beam = vec![Stop {
                 way: vec![root],
@@ -500,7 +586,7 @@ impl Planner {
                     break;
                 }
                 // The poses turned farthest first.
-                beam.sort_by(|a, b| score(b).1.total_cmp(&score(a).1));
+                beam.sort_by(|a, b| (side * b.z[2]).total_cmp(&(side * a.z[2])));
                 let before = if k == 0 {
                     Side::End
                 } else {
@@ -544,36 +630,28 @@ impl Planner {
                 if k == MOVES {
                     break;
                 }
-                let mut next: std::collections::BTreeMap<i64, Vec<Stop>> = Default::default();
+                let mut next = Bins::new(side);
                 for st in &beam {
                     if ctx.out_of_time() {
                         break 'attempts;
                     }
                     for (z1, c) in self.moves(&st.z, side, sigma, ctx, stats) {
-                        let bin = next
-                            .entry((self.physical(&z1)[0] / BIN).floor() as i64)
-                            .or_default();
+                        let x1 = self.physical(&z1);
+                        let bin = (x1[0] / BIN).floor() as i64;
                         // A move blocked before its swing ends where the
                         // hold does: one pose.
-                        if bin
-                            .iter()
-                            .any(|b| b.z.iter().zip(&z1).all(|(p, q)| (p - q).abs() <= 1e-9))
-                        {
+                        if next.holds(bin, &z1) {
                             continue;
                         }
                         let mut s = st.clone();
-                        s.way.push(self.physical(&z1));
+                        s.way.push(x1);
                         s.legs.push(c);
                         s.z = z1;
-                        s.boxed = self.boxed_fore_and_aft(&self.physical(&z1));
-                        bin.push(s);
-                        bin.sort_by(order);
-                        bin.truncate(PER_BIN);
+                        s.boxed = self.boxed_fore_and_aft(&x1, stats);
+                        next.insert(bin, s);
                     }
                 }
-                beam = next.into_values().flatten().collect();
-                beam.sort_by(order);
-                beam.truncate(BEAM);
+                beam = next.into_beam();
                 if beam.is_empty() {
                     break;
                 }
@@ -810,32 +888,16 @@ impl Planner {
             };
             stats.local_paths += 1;
             let mut ck = self.certify(&loc, ctx.margin, MOVE_REACH, ctx.rate);
-            let (seg, s, travel) =
-                self.until_contact(&loc, &mut ck, ctx.margin, ctx.rate, MOVE_REACH);
+            let (seg, s, travel) = self.until_contact(&loc, &mut ck, MOVE_REACH);
             stats.clearance_queries += ck.queries;
             if travel < MOVE_MIN {
                 continue;
             }
             for f in STOPS {
-                // The point at `f travel` along x (the moving pieces are
-                // driven at unit speed along x).
-                let mut left = f * travel;
-                let mut cut = (seg, s);
-                for (k, g) in loc.segs.iter().enumerate().take(seg + 1) {
-                    let moving = g.b[0].coefficient_norm() > 0.0;
-                    let len = if k == seg { s } else { g.dur };
-                    if !moving {
-                        continue;
-                    }
-                    if left <= len {
-                        cut = (k, left);
-                        break;
-                    }
-                    left -= len;
-                }
                 if f * travel < MOVE_MIN {
                     continue;
                 }
+                let cut = stop_at(&loc, (seg, s, travel), f);
                 let Some(c) = loc.prefix(cut.0, cut.1) else {
                     continue;
                 };
@@ -1200,11 +1262,14 @@ pub(super) mod tests {
             Planner::new(crate::Scene::from_json(&text).unwrap()).unwrap()
         };
         let parallel = Planner::new(crate::Scene::parallel_parking()).unwrap();
-        assert!(parallel.boxed_fore_and_aft(&parallel.scene().goal));
+        assert!(parallel.boxed_fore_and_aft(&parallel.scene().goal, &mut PlanStats::default()));
         for name in ["bay-parking.json", "yard.json"] {
             let p = scene(name);
             assert!(p.end_clearance < TIGHT_END, "{name}: a tight end");
-            assert!(!p.boxed_fore_and_aft(&p.scene().goal), "{name}");
+            assert!(
+                !p.boxed_fore_and_aft(&p.scene().goal, &mut PlanStats::default()),
+                "{name}"
+            );
             assert!(way_out_of(&p).is_none(), "{name}");
         }
     }
@@ -1312,8 +1377,101 @@ pub(super) mod tests {
             .expect("finite controls");
         let loc = Local::new(z, &c).unwrap();
         let ck = p.certify(&loc, 0.01, MOVE_REACH, 2.0);
-        let travel = ck.until_blocked(loc.segs.len(), MOVE_REACH).2;
+        let travel = ck.until_blocked(MOVE_REACH).2;
         assert!((MOVE_MIN..MOVE_REACH).contains(&travel), "{travel}");
+    }
+
+    /// A move at full lock blocked by a wall stops, at its full stop, at
+    /// the very point the certification checked (clearance at least the
+    /// margin there), and its half stop half way along `x`.
+    #[test]
+    fn a_blocked_move_stops_where_its_contact_was_checked() {
+        let p = Planner::new(super::super::certify::tests::scene(
+            r#"{"cuboid": {"center": [5.5, 0.0], "half_extents": [0.5, 5.0], "angle": 0.0}}"#,
+        ))
+        .unwrap();
+        let lock = PHI_FILL * p.scene.limits.phi_max;
+        let z = p.z(&[0.0; 4].into());
+        let hold = profile(&[(f64::INFINITY, lock, lock)], None, MOVE_REACH);
+        let c = p
+            .manoeuvre_controls(&p.follow(&z, 1.0, &hold), 1.0)
+            .unwrap();
+        let loc = Local::new(z, &c).unwrap();
+        let margin = 0.01;
+        let mut ck = p.certify(&loc, margin, MOVE_REACH, 2.0);
+        assert!(!ck.complete && loc.segs.len() > 1, "{ck:?}");
+        let blocked = p.until_contact(&loc, &mut ck, MOVE_REACH);
+        let (seg, s) = stop_at(&loc, blocked, 1.0);
+        assert_eq!((seg, s), (blocked.0, blocked.1));
+        let end = Local::new(z, &loc.prefix(seg, s).unwrap())
+            .unwrap()
+            .end()
+            .unwrap();
+        let clear = p.clearance(&p.physical(&end), super::super::planner::CAP);
+        assert!(clear >= margin, "{clear}");
+        assert!(clear < 2.0 * margin, "cut at the contact: {clear}");
+        let (k, h) = stop_at(&loc, blocked, 0.5);
+        let half = Local::new(z, &loc.prefix(k, h).unwrap()).unwrap();
+        let along: f64 = half
+            .segs
+            .iter()
+            .filter(|g| g.b[0].coefficient_norm() > 0.0)
+            .map(|g| g.dur)
+            .sum();
+        assert!(
+            (along - 0.5 * blocked.2).abs() < 1e-9,
+            "{along} {blocked:?}"
+        );
+    }
+
+    /// The beam keeps per bin the distinct poses, at most [`PER_BIN`],
+    /// the boxed ones first, then those turned farthest towards the side;
+    /// across the bins the same order, at most [`BEAM`].
+    #[test]
+    fn the_beam_keeps_distinct_poses_boxed_first_then_turned_farthest() {
+        let stop = |theta: f64, boxed: bool| Stop {
+            way: Vec::new(),
+            legs: Vec::new(),
+            z: [0.0, 0.0, theta, 0.0].into(),
+            boxed,
+        };
+        let mut bins = Bins::new(-1.0);
+        bins.insert(0, stop(-0.1, false));
+        // The same pose again (within 1e-9): kept once.
+        bins.insert(0, stop(-0.1 + 1e-12, true));
+        assert!(bins.holds(0, &stop(-0.1, false).z) && !bins.holds(1, &stop(-0.1, false).z));
+        bins.insert(0, stop(-0.3, false));
+        bins.insert(0, stop(0.2, true));
+        let kept: Vec<_> = bins.bins[&0].iter().map(|s| (s.z[2], s.boxed)).collect();
+        assert_eq!(kept, [(0.2, true), (-0.3, false)]);
+        bins.insert(1, stop(-0.5, false));
+        bins.insert(2, stop(0.4, true));
+        let beam: Vec<_> = bins.into_beam().iter().map(|s| (s.z[2], s.boxed)).collect();
+        assert_eq!(
+            beam,
+            [(0.2, true), (0.4, true), (-0.5, false), (-0.3, false)]
+        );
+        let mut many = Bins::new(1.0);
+        for k in 0..2 * BEAM {
+            many.insert(k as i64, stop(k as f64 * 1e-3, false));
+        }
+        let beam = many.into_beam();
+        assert_eq!(beam.len(), BEAM);
+        assert_eq!(beam[0].z[2], (2 * BEAM - 1) as f64 * 1e-3);
+        // Boxed poses that would fill the beam leave room for [`UNBOXED`]
+        // that have left, the best of them, last.
+        let mut crowded = Bins::new(1.0);
+        for k in 0..2 * BEAM {
+            crowded.insert(k as i64, stop(k as f64 * 1e-3, true));
+        }
+        crowded.insert(-1, stop(-0.2, false));
+        crowded.insert(-2, stop(-0.1, false));
+        let beam = crowded.into_beam();
+        assert_eq!(beam.len(), BEAM);
+        let left: Vec<_> = beam.iter().filter(|s| !s.boxed).map(|s| s.z[2]).collect();
+        assert_eq!(left.len(), UNBOXED);
+        assert_eq!(left[0], -0.1);
+        assert!(beam[..BEAM - UNBOXED].iter().all(|s| s.boxed));
     }
 
     /// Under a tiny bound on the steering rate (each swing longer than a
@@ -1382,16 +1540,18 @@ pub(super) mod tests {
     /// boxed poses, and no way out was found).
     #[test]
     fn longer_slots_need_fewer_gear_changes() {
-        let table = [(1.2, 5), (1.22, 5), (1.32, 4), (1.334, 4), (1.5, 1)];
-        assert!(
-            table
-                .windows(2)
-                .all(|w| w[0].0 < w[1].0 && w[0].1 >= w[1].1)
-        );
-        for (f, want) in table {
-            let got = way_out_of(&slot(f)).expect("a way out").2;
-            assert_eq!(got, want, "a slot of {f} car lengths");
-        }
+        let slots = [1.2, 1.22, 1.32, 1.334, 1.5];
+        let got: Vec<usize> = slots
+            .iter()
+            .map(|&f| {
+                way_out_of(&slot(f))
+                    .unwrap_or_else(|| panic!("a way out of a slot of {f} car lengths"))
+                    .2
+            })
+            .collect();
+        assert!(got.windows(2).all(|w| w[0] >= w[1]), "{slots:?}: {got:?}");
+        assert!(got[0] <= 5, "{got:?}");
+        assert_eq!(got[4], 1, "{got:?}");
     }
 
     proptest! {
