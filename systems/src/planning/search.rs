@@ -486,33 +486,18 @@ impl Planner {
             }
         }
         stats.explored = bbox;
-        let mut result = PlanResult {
-            found: false,
-            controls: None,
-            waypoints: Vec::new(),
-            path: Trajectory {
-                t: Vec::new(),
-                states: Vec::new(),
-            },
-            final_error: f64::INFINITY,
-            min_clearance: f64::NAN,
-            certified_clearance: f64::NAN,
-            max_phi: f64::NAN,
-            max_theta: f64::NAN,
-            certified_steering_rate: f64::NAN,
-            quality: None,
-            first_cost: f64::INFINITY,
-            time_limit_hit,
-            stats,
-        };
+        let mut result = PlanResult::not_found(time_limit_hit, stats);
         if let Some((na, nb, conn)) = found {
             path = Some(self.tree_path(&trees, na, nb, conn));
         }
-        if let Some((mut way, mut legs)) = path {
+        if let Some((way, legs)) = path {
             result.stats.waypoints[0] = way.len();
-            let first = (way.clone(), legs.clone());
             let first_cost = self.cost(&legs, &ob);
             result.first_cost = first_cost;
+            // Every path kept on the way, with its cost: each of its legs
+            // is certified, the whole path is re-certified only at the end
+            // (the cheapest first, see `finish_cheapest`).
+            let mut kept = vec![(first_cost, way.clone(), legs.clone())];
             if opts.shorten {
                 // More places for shortcuts when there is an improvement.
                 let (mut w2, mut l2) = if opts.improve_iterations > 0 {
@@ -531,6 +516,7 @@ impl Planner {
                     (w2, l2) = (w4, l4);
                 }
                 let mut cost = self.cost(&l2, &ob);
+                kept.push((cost, w2.clone(), l2.clone()));
                 // Random shortcuts that lower the cost, until the budget,
                 // convergence (PATIENCE failures in a row) or the time limit.
                 let mut fails = 0;
@@ -554,17 +540,11 @@ impl Planner {
                         (w2, l2) = (w3, l3);
                         fails = 0;
                         result.stats.shortcuts[1] += 1;
+                        kept.push((cost, w2.clone(), l2.clone()));
                     }
                 }
-                if cost <= first_cost {
-                    (way, legs) = (w2, l2);
-                }
             }
-            result.stats.waypoints[1] = way.len();
-            if !self.finish(&mut result, way, &legs, &ctx, &ob)? && opts.shorten {
-                // The improved path did not re-certify as one: the first one.
-                self.finish(&mut result, first.0, &first.1, &ctx, &ob)?;
-            }
+            self.finish_cheapest(&mut result, kept, &ctx, &ob)?;
         }
         result.time_limit_hit |= ctx.hit.get();
         result.stats.elapsed = elapsed();
@@ -919,6 +899,29 @@ impl Planner {
             .unwrap_or(f64::INFINITY)
     }
 
+    /// [`Planner::finish`] on the cheapest of the `kept` paths (cost,
+    /// waypoints, legs) that re-certifies as a whole, the later of equal
+    /// costs first: a join of certified legs may still fail as one path,
+    /// and then a path kept before it is returned. `false` if none does.
+    fn finish_cheapest(
+        &self,
+        result: &mut PlanResult,
+        mut kept: Vec<(f64, Vec<VehicleState>, Vec<Controls>)>,
+        ctx: &Ctx<'_>,
+        objective: &Objective,
+    ) -> Result<bool, PlanError> {
+        let mut order: Vec<usize> = (0..kept.len()).rev().collect();
+        order.sort_by(|&a, &b| kept[a].0.total_cmp(&kept[b].0));
+        for k in order {
+            let (_, way, legs) = std::mem::take(&mut kept[k]);
+            result.stats.waypoints[1] = way.len();
+            if self.finish(result, way, &legs, ctx, objective)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
     /// The concatenated controls, re-certified from the start as one path,
     /// and the exact simulation of the result; `false` if the whole path
     /// does not re-certify.
@@ -1021,6 +1024,31 @@ impl Planner {
                     side: Side::Gear(-r.gear),
                 });
             }
+        }
+    }
+}
+
+impl PlanResult {
+    /// No path (yet), with the search's `stats`.
+    fn not_found(time_limit_hit: bool, stats: PlanStats) -> PlanResult {
+        PlanResult {
+            found: false,
+            controls: None,
+            waypoints: Vec::new(),
+            path: Trajectory {
+                t: Vec::new(),
+                states: Vec::new(),
+            },
+            final_error: f64::INFINITY,
+            min_clearance: f64::NAN,
+            certified_clearance: f64::NAN,
+            max_phi: f64::NAN,
+            max_theta: f64::NAN,
+            certified_steering_rate: f64::NAN,
+            quality: None,
+            first_cost: f64::INFINITY,
+            time_limit_hit,
+            stats,
         }
     }
 }
@@ -1288,5 +1316,59 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A kept path that does not re-certify as a whole (here it drives
+    /// into a wall) is passed over for the cheapest one that does, even
+    /// when the first path fails too; with none that does, no path is
+    /// reported.
+    #[test]
+    fn the_cheapest_kept_path_that_certifies_as_a_whole_is_returned() {
+        use super::super::local::chained;
+        use crate::ControlSegment;
+        let p = Planner::new(
+            crate::Scene::from_json(
+                r#"{"car": {"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9},
+                    "start": [0, 0, 0, 0], "goal": [2, 0, 0, 0],
+                    "bounds": {"min": [-10, -10], "max": [20, 10]},
+                    "limits": {"phi_max": 0.6, "theta_max": 1.2},
+                    "obstacles": [
+                      {"cuboid": {"center": [7, 0], "half_extents": [0.5, 3], "angle": 0}}]}"#,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        let ctx = super::super::manoeuvre::tests::ctx(Standstill::AtStops);
+        let ob = Objective::default();
+        let ahead = |m: f64| chained(vec![ControlSegment::constant(m, &[1.0, 0.0])]).unwrap();
+        let x = |m: f64| VehicleState::from([m, 0.0, 0.0, 0.0]);
+        // The car's front is 3.6 m ahead of its rear axle, the wall's face
+        // at x = 6.5: 6 m ahead hits it, 2 m (two legs of 1 m) does not.
+        let into_wall = || (vec![x(0.0), x(6.0)], vec![ahead(6.0)]);
+        let clear = (vec![x(0.0), x(1.0), x(2.0)], vec![ahead(1.0), ahead(1.0)]);
+        let kept = |paths: Vec<(f64, (Vec<VehicleState>, Vec<Controls>))>| {
+            paths.into_iter().map(|(c, (w, l))| (c, w, l)).collect()
+        };
+        let mut r = PlanResult::not_found(false, PlanStats::default());
+        let all = kept(vec![
+            (3.0, into_wall()),
+            (2.0, clear.clone()),
+            (1.0, into_wall()),
+        ]);
+        assert!(p.finish_cheapest(&mut r, all, &ctx, &ob).unwrap());
+        assert!(r.found && r.final_error < 1e-9, "{}", r.final_error);
+        assert_eq!(r.waypoints, clear.0);
+        assert_eq!(r.stats.waypoints[1], 3);
+        assert!(r.certified_clearance >= ctx.margin / 2.0);
+        // Of equal costs the later first; none certifies: none found.
+        let mut r = PlanResult::not_found(false, PlanStats::default());
+        let short = (vec![x(0.0), x(1.0)], vec![ahead(1.0)]);
+        let tie = kept(vec![(1.0, clear.clone()), (1.0, short.clone())]);
+        assert!(p.finish_cheapest(&mut r, tie, &ctx, &ob).unwrap());
+        assert_eq!(r.waypoints, short.0);
+        let mut r = PlanResult::not_found(false, PlanStats::default());
+        let none = kept(vec![(2.0, into_wall()), (1.0, into_wall())]);
+        assert!(!p.finish_cheapest(&mut r, none, &ctx, &ob).unwrap());
+        assert!(!r.found && r.controls.is_none());
     }
 }
