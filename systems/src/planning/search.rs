@@ -1346,15 +1346,14 @@ mod tests {
         // at x = 6.5: 6 m ahead hits it, 2 m (two legs of 1 m) does not.
         let into_wall = || (vec![x(0.0), x(6.0)], vec![ahead(6.0)]);
         let clear = (vec![x(0.0), x(1.0), x(2.0)], vec![ahead(1.0), ahead(1.0)]);
-        let kept = |paths: Vec<(f64, (Vec<VehicleState>, Vec<Controls>))>| {
-            paths.into_iter().map(|(c, (w, l))| (c, w, l)).collect()
-        };
+        type Path = (Vec<VehicleState>, Vec<Controls>);
+        let at = |c: f64, (w, l): Path| (c, w, l);
         let mut r = PlanResult::not_found(false, PlanStats::default());
-        let all = kept(vec![
-            (3.0, into_wall()),
-            (2.0, clear.clone()),
-            (1.0, into_wall()),
-        ]);
+        let all = vec![
+            at(3.0, into_wall()),
+            at(2.0, clear.clone()),
+            at(1.0, into_wall()),
+        ];
         assert!(p.finish_cheapest(&mut r, all, &ctx, &ob).unwrap());
         assert!(r.found && r.final_error < 1e-9, "{}", r.final_error);
         assert_eq!(r.waypoints, clear.0);
@@ -1363,11 +1362,11 @@ mod tests {
         // Of equal costs the later first; none certifies: none found.
         let mut r = PlanResult::not_found(false, PlanStats::default());
         let short = (vec![x(0.0), x(1.0)], vec![ahead(1.0)]);
-        let tie = kept(vec![(1.0, clear.clone()), (1.0, short.clone())]);
+        let tie = vec![at(1.0, clear.clone()), at(1.0, short.clone())];
         assert!(p.finish_cheapest(&mut r, tie, &ctx, &ob).unwrap());
         assert_eq!(r.waypoints, short.0);
         let mut r = PlanResult::not_found(false, PlanStats::default());
-        let none = kept(vec![(2.0, into_wall()), (1.0, into_wall())]);
+        let none = vec![at(2.0, into_wall()), at(1.0, into_wall())];
         assert!(!p.finish_cheapest(&mut r, none, &ctx, &ob).unwrap());
         assert!(!r.found && r.controls.is_none());
     }
