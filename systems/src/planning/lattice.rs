@@ -533,6 +533,9 @@ impl Planner {
                 .max(KIN_FILL * kin.at(x[0], x[1], x[2]))
         };
         let ring = self.ring(&target, ctx, stats);
+        // The root is beyond the connection radius of the target (a turn
+        // in place is not "from afar", whatever its headings).
+        let afar = (root[0] - target[0]).hypot(root[1] - target[1]) >= CONNECT_RADIUS;
         let z0 = self.z(&root);
         if !h(&z0).is_finite() {
             return (None, Vec::new());
@@ -587,9 +590,10 @@ impl Planner {
             // first try: the target is not approached from where the
             // lattice arrived, and RRT-Connect, growing on its poses,
             // finds the approach.
-            if tries == 0 && expansions > slice
-                || found.is_none() && first_try > 1 && expansions > first_try + slice
-            {
+            let unreached = tries == 0 && expansions > slice;
+            let not_approached =
+                found.is_none() && afar && tries > 0 && expansions > first_try + slice;
+            if unreached || not_approached {
                 break;
             }
             if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
@@ -825,23 +829,41 @@ pub(super) mod tests {
     /// not than the heuristic's disc): the lattice comes near it from 20 m
     /// away, its final connections all fail, and it gives up a slice of
     /// its budget after the first try (RRT-Connect takes over there);
-    /// from a root already near the target (a manoeuvre in place) it uses
-    /// the whole budget.
+    /// from a root already near the target (a manoeuvre in place) or
+    /// within the connection radius but headed too far away (a turn in
+    /// place) it uses the whole budget.
     #[test]
     fn the_lattice_gives_up_a_slice_after_its_first_try_from_afar() {
-        let boxed = |start: f64| {
+        // The box and the start (in the box's frame) turned by `a` about
+        // the goal.
+        let boxed = |start: [f64; 3], a: f64| {
+            let turn = |x: f64, y: f64| {
+                let (s, c) = a.sin_cos();
+                [20.0 + c * (x - 20.0) - s * y, s * (x - 20.0) + c * y]
+            };
+            let part = |x: f64, y: f64, hx: f64, hy: f64| {
+                let [cx, cy] = turn(x, y);
+                format!(
+                    r#"{{"cuboid": {{"center": [{cx}, {cy}], "half_extents": [{hx}, {hy}], "angle": {a}}}}}"#
+                )
+            };
+            let parts = [
+                part(21.5, 1.6, 3.1, 0.2),
+                part(21.5, -1.6, 3.1, 0.2),
+                part(24.4, 0.0, 0.2, 1.8),
+                part(18.6, 1.2, 0.2, 0.4),
+                part(18.6, -1.2, 0.2, 0.4),
+            ];
+            let [x, y] = turn(start[0], start[1]);
+            let h = start[2] + a;
             Planner::new(
                 Scene::from_json(&format!(
                     r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
-                        "start": [{start}, 0, 0, 0], "goal": [20, 0, 0, 0],
+                        "start": [{x}, {y}, {h}, 0], "goal": [20, 0, {a}, 0],
                         "bounds": {{"min": [-5, -10], "max": [30, 10]}},
                         "limits": {{"phi_max": 0.6, "theta_max": 1.2}},
-                        "obstacles": [
-                          {{"cuboid": {{"center": [21.5, 1.6], "half_extents": [3.1, 0.2], "angle": 0}}}},
-                          {{"cuboid": {{"center": [21.5, -1.6], "half_extents": [3.1, 0.2], "angle": 0}}}},
-                          {{"cuboid": {{"center": [24.4, 0], "half_extents": [0.2, 1.8], "angle": 0}}}},
-                          {{"cuboid": {{"center": [18.6, 1.2], "half_extents": [0.2, 0.4], "angle": 0}}}},
-                          {{"cuboid": {{"center": [18.6, -1.2], "half_extents": [0.2, 0.4], "angle": 0}}}}]}}"#
+                        "obstacles": [{}]}}"#,
+                    parts.join(", ")
                 ))
                 .unwrap(),
             )
@@ -864,20 +886,25 @@ pub(super) mod tests {
             assert!(path.is_none());
             (tree, stats.lattice_expansions)
         };
-        let goal = [20.0, 0.0, 0.0];
-        let near = |x: &VehicleState| {
-            (x[0] - goal[0]).hypot(x[1] - goal[1]) < CONNECT_RADIUS
-                && (x[2] - goal[2]).abs() < CONNECT_HEADING
+        let near = |x: &VehicleState, a: f64| {
+            (x[0] - 20.0).hypot(x[1]) < CONNECT_RADIUS && (x[2] - a).abs() < CONNECT_HEADING
         };
-        let (far, n) = expand(&boxed(0.0));
-        let first = far.iter().position(|e| near(&e.x)).unwrap() + 1;
+        let (far, n) = expand(&boxed([0.0, 0.0, 0.0], 0.0));
+        let first = far.iter().position(|e| near(&e.x, 0.0)).unwrap() + 1;
         assert!(first > 1, "{first}");
         // The expansion after the slice breaks off (it is counted).
         assert_eq!((far.len(), n), (first + slice + 1, first + slice + 1));
-        let (close, n) = expand(&boxed(14.5));
-        assert!(near(&close[0].x));
+        let (close, n) = expand(&boxed([14.5, 0.0, 0.0], 0.0));
+        assert!(near(&close[0].x, 0.0));
         // The expansion past the budget is counted, not kept.
         assert_eq!((close.len(), n), (budget, budget + 1));
+        // A turn in place (5 m from the target, the headings 1.8 rad
+        // apart): its root is not near, its first try comes later, and it
+        // keeps the whole budget.
+        let (turn, n) = expand(&boxed([15.0, 0.0, -1.8], 0.65));
+        let first = turn.iter().position(|e| near(&e.x, 0.65)).unwrap() + 1;
+        assert!(first > 1 && first + slice + 1 < budget, "{first}");
+        assert_eq!((turn.len(), n), (budget, budget + 1));
     }
 
     /// The grid of the heuristic asks the clock for every row of cells an
