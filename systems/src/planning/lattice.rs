@@ -577,12 +577,9 @@ impl Planner {
             {
                 continue;
             }
-            expansions += 1;
-            if expansions > max_expansions || (expansions % 64 == 0 && out_of_time()) {
+            if expansions >= max_expansions || ((expansions + 1) % 64 == 0 && out_of_time()) {
                 break;
             }
-            done.push(i);
-            let x = self.physical(&z);
             // Not near the target within a slice of the budget: the
             // lattice gives up (RRT-Connect runs). Come near from afar
             // (not at its root: a manoeuvre in place, parking, gets the
@@ -590,12 +587,16 @@ impl Planner {
             // first try: the target is not approached from where the
             // lattice arrived, and RRT-Connect, growing on its poses,
             // finds the approach.
-            let unreached = tries == 0 && expansions > slice;
+            let unreached = tries == 0 && expansions >= slice;
             let not_approached =
-                found.is_none() && afar && tries > 0 && expansions > first_try + slice;
+                found.is_none() && afar && tries > 0 && expansions >= first_try + slice;
             if unreached || not_approached {
                 break;
             }
+            // Only the poses expanded are counted.
+            expansions += 1;
+            done.push(i);
+            let x = self.physical(&z);
             if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
                 && (x[2] - target[2]).abs() < CONNECT_HEADING
             {
@@ -892,19 +893,18 @@ pub(super) mod tests {
         let (far, n) = expand(&boxed([0.0, 0.0, 0.0], 0.0));
         let first = far.iter().position(|e| near(&e.x, 0.0)).unwrap() + 1;
         assert!(first > 1, "{first}");
-        // The expansion after the slice breaks off (it is counted).
-        assert_eq!((far.len(), n), (first + slice + 1, first + slice + 1));
+        // It breaks off after the slice.
+        assert_eq!((far.len(), n), (first + slice, first + slice));
         let (close, n) = expand(&boxed([14.5, 0.0, 0.0], 0.0));
         assert!(near(&close[0].x, 0.0));
-        // The expansion past the budget is counted, not kept.
-        assert_eq!((close.len(), n), (budget, budget + 1));
+        assert_eq!((close.len(), n), (budget, budget));
         // A turn in place (5 m from the target, the headings 1.8 rad
         // apart): its root is not near, its first try comes later, and it
         // keeps the whole budget.
         let (turn, n) = expand(&boxed([15.0, 0.0, -1.8], 0.65));
         let first = turn.iter().position(|e| near(&e.x, 0.65)).unwrap() + 1;
         assert!(first > 1 && first + slice + 1 < budget, "{first}");
-        assert_eq!((turn.len(), n), (budget, budget + 1));
+        assert_eq!((turn.len(), n), (budget, budget));
     }
 
     /// The grid of the heuristic asks the clock for every row of cells an

@@ -442,7 +442,7 @@ fn the_lattice_search_parks_in_a_roomy_slot_and_rrt_connect_is_the_fallback() {
 }
 
 /// The lattice search gives up when it has not come near the target
-/// within a fifteenth of its budget (here after its second expansion:
+/// within a fifteenth of its budget (here after its first expansion:
 /// the goal is 30 m away), and RRT-Connect finds the path.
 #[test]
 fn the_lattice_search_gives_up_far_from_the_target() {
@@ -464,7 +464,7 @@ fn the_lattice_search_gives_up_far_from_the_target() {
     };
     let r = planner.plan(&opts, &mut |_| {}).unwrap();
     assert!(r.found, "{:?}", r.stats);
-    assert_eq!(r.stats.lattice_expansions, 2, "{:?}", r.stats);
+    assert_eq!(r.stats.lattice_expansions, 1, "{:?}", r.stats);
     assert!(r.stats.iterations > 0);
 }
 
