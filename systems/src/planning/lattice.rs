@@ -83,6 +83,20 @@ pub(super) fn z2_of(tan_phi: f64, t: f64, l: f64) -> f64 {
     tan_phi * (1.0 + t * t).powf(1.5) / l
 }
 
+/// Whether the pose `x` is near enough to `target` for the final
+/// connection to be tried: within [`CONNECT_RADIUS`] and
+/// [`CONNECT_HEADING`].
+fn near_target(x: &VehicleState, target: &VehicleState) -> bool {
+    (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
+        && (x[2] - target[2]).abs() < CONNECT_HEADING
+}
+
+/// The slice of the budget `max` after which the lattice gives up
+/// (`1 / ARRIVE_SLICE` of it, at least one pose).
+fn slice(max: usize) -> usize {
+    (max / ARRIVE_SLICE).max(1)
+}
+
 /// A non-negative `f64` as an integer of the same order.
 fn key(x: f64) -> u64 {
     x.max(0.0).to_bits()
@@ -561,7 +575,7 @@ impl Planner {
         // The final connections tried, and the expansion of the first.
         let mut tries = 0usize;
         let mut first_try = 0usize;
-        let slice = (max_expansions / ARRIVE_SLICE).max(1);
+        let slice = slice(max_expansions);
         // The nodes expanded, in order.
         let mut done: Vec<usize> = Vec::new();
         while let Some(Reverse((fk, i))) = open.pop() {
@@ -597,9 +611,7 @@ impl Planner {
             expansions += 1;
             done.push(i);
             let x = self.physical(&z);
-            if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
-                && (x[2] - target[2]).abs() < CONNECT_HEADING
-            {
+            if near_target(&x, &target) {
                 if tries == 0 {
                     first_try = expansions;
                 }
@@ -837,7 +849,8 @@ pub(super) mod tests {
     fn the_lattice_gives_up_a_slice_after_its_first_try_from_afar() {
         // The box and the start (in the box's frame) turned by `a` about
         // the goal.
-        let boxed = |start: [f64; 3], a: f64| {
+        // With `swap`, the scene's start and goal are exchanged.
+        let boxed = |start: [f64; 3], a: f64, swap: bool| {
             let turn = |x: f64, y: f64| {
                 let (s, c) = a.sin_cos();
                 [20.0 + c * (x - 20.0) - s * y, s * (x - 20.0) + c * y]
@@ -857,10 +870,12 @@ pub(super) mod tests {
             ];
             let [x, y] = turn(start[0], start[1]);
             let h = start[2] + a;
+            let (s, g) = (format!("{x}, {y}, {h}"), format!("20, 0, {a}"));
+            let (s, g) = if swap { (g, s) } else { (s, g) };
             Planner::new(
                 Scene::from_json(&format!(
                     r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
-                        "start": [{x}, {y}, {h}, 0], "goal": [20, 0, {a}, 0],
+                        "start": [{s}, 0], "goal": [{g}, 0],
                         "bounds": {{"min": [-5, -10], "max": [30, 10]}},
                         "limits": {{"phi_max": 0.6, "theta_max": 1.2}},
                         "obstacles": [{}]}}"#,
@@ -873,35 +888,38 @@ pub(super) mod tests {
         let ctx = super::super::manoeuvre::tests::ctx(Standstill::AtStops);
         let never = || false;
         let budget = 150;
-        let slice = budget / ARRIVE_SLICE;
-        let expand = |p: &Planner| {
+        let slice = slice(budget);
+        let expand_from = |p: &Planner, from_goal: bool| {
             let mut stats = PlanStats::default();
             let (path, tree) = p.lattice_tree(
                 &ctx,
                 &Objective::default(),
                 budget,
-                false,
+                from_goal,
                 &never,
                 &mut stats,
             );
             assert!(path.is_none());
             (tree, stats.lattice_expansions)
         };
-        let near = |x: &VehicleState, a: f64| {
-            (x[0] - 20.0).hypot(x[1]) < CONNECT_RADIUS && (x[2] - a).abs() < CONNECT_HEADING
-        };
-        let (far, n) = expand(&boxed([0.0, 0.0, 0.0], 0.0));
+        let expand = |p: &Planner| expand_from(p, false);
+        let near = |x: &VehicleState, a: f64| near_target(x, &[20.0, 0.0, a, 0.0].into());
+        let (far, n) = expand(&boxed([0.0, 0.0, 0.0], 0.0, false));
         let first = far.iter().position(|e| near(&e.x, 0.0)).unwrap() + 1;
-        assert!(first > 1, "{first}");
+        assert!(first + slice + 1 < budget, "{first}");
         // It breaks off after the slice.
         assert_eq!((far.len(), n), (first + slice, first + slice));
-        let (close, n) = expand(&boxed([14.5, 0.0, 0.0], 0.0));
+        // From the goal (the scene's start and goal exchanged) the same.
+        let (back, n) = expand_from(&boxed([0.0, 0.0, 0.0], 0.0, true), true);
+        assert_eq!(back.len(), far.len());
+        assert_eq!(n, first + slice);
+        let (close, n) = expand(&boxed([14.5, 0.0, 0.0], 0.0, false));
         assert!(near(&close[0].x, 0.0));
         assert_eq!((close.len(), n), (budget, budget));
         // A turn in place (5 m from the target, the headings 1.8 rad
         // apart): its root is not near, its first try comes later, and it
         // keeps the whole budget.
-        let (turn, n) = expand(&boxed([15.0, 0.0, -1.8], 0.65));
+        let (turn, n) = expand(&boxed([15.0, 0.0, -1.8], 0.65, false));
         let first = turn.iter().position(|e| near(&e.x, 0.65)).unwrap() + 1;
         assert!(first > 1 && first + slice + 1 < budget, "{first}");
         assert_eq!((turn.len(), n), (budget, budget));

@@ -771,12 +771,9 @@ fn the_yard_seed_whose_improvement_broke_the_rule_is_solved() {
     assert!(r.found && !r.time_limit_hit, "{:?}", r.stats);
     // The lattice crossed the yard, came near the goal (which faces a
     // wall) beside it, and handed over to RRT-Connect a fifteenth of its
-    // budget after its first try, long before the budget.
-    assert!(
-        r.stats.iterations > 0 && r.stats.lattice_expansions < opts.lattice_expansions / 5,
-        "{:?}",
-        r.stats
-    );
+    // budget (100 of 1500) after its first try, long before the budget.
+    assert!(r.stats.iterations > 0, "{:?}", r.stats);
+    assert_eq!(r.stats.lattice_expansions, 135, "{:?}", r.stats);
     let q = r.quality.unwrap();
     assert!(q.cost <= r.first_cost && q.rolling_turns == 0, "{q:?}");
     assert!(r.final_error < 1e-6, "{}", r.final_error);
