@@ -43,8 +43,11 @@ pub struct Args {
     /// The iteration budget.
     #[arg(long, default_value_t = 150_000)]
     pub max_iterations: usize,
-    /// The lattice search's budget: poses expanded before RRT-Connect takes
-    /// over (0: RRT-Connect only; default: the planner's).
+    /// The lattice search's budget: at most N poses expanded before
+    /// RRT-Connect takes over (0: RRT-Connect only; default: the
+    /// planner's). It hands over earlier: after N/15 when none came near
+    /// the target, N/15 after its first final-connection try when it came
+    /// near from afar.
     #[arg(long)]
     pub lattice_expansions: Option<usize>,
     /// What a path costs: balanced (a gear change 1 m, a radian of

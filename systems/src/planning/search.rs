@@ -55,9 +55,12 @@ pub struct PlanOptions {
     pub max_steering_rate: Option<f64>,
     /// Call the progress callback every this many iterations.
     pub progress_every: usize,
-    /// The budget of the lattice search, tried before RRT-Connect: poses
-    /// expanded (`0`: RRT-Connect only). When it is used up (or the search
-    /// is exhausted) RRT-Connect takes over.
+    /// The budget of the lattice search, tried before RRT-Connect: at most
+    /// this many poses expanded (`0`: RRT-Connect only). When it is used up
+    /// (or the search is exhausted) RRT-Connect takes over; it hands over
+    /// earlier: after a fifteenth of it when no pose came near the target,
+    /// a fifteenth after its first final-connection try when it came near
+    /// from afar (its root beyond the connection radius, 6 m).
     pub lattice_expansions: usize,
 }
 
