@@ -596,11 +596,11 @@ impl Planner {
             }
             // Not near the target within a slice of the budget: the
             // lattice gives up (RRT-Connect runs). Come near from afar
-            // (not at its root: a manoeuvre in place, parking, gets the
-            // whole budget) and no connection within a slice after the
-            // first try: the target is not approached from where the
-            // lattice arrived, and RRT-Connect, growing on its poses,
-            // finds the approach.
+            // (its root beyond the connection radius: a manoeuvre or a
+            // turn in place gets the whole budget) and a slice of
+            // expansions since the first try found no connection: the
+            // target is not approached from where the lattice arrived,
+            // and RRT-Connect, growing on its poses, finds the approach.
             let unreached = tries == 0 && expansions >= slice;
             let not_approached =
                 found.is_none() && afar && tries > 0 && expansions >= first_try + slice;

@@ -57,9 +57,10 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    poses, and gives up when none it expanded came near the target (6 m,
 ///    1.6 rad, where the final connection is tried) within a fifteenth of
 ///    them: the target is out of its reach, and RRT-Connect's time is not
-///    spent on it. Come near from afar (not at its root, where parking in
-///    place needs the whole budget), it also gives up a fifteenth of its
-///    budget after its first try without a connection: the target is not
+///    spent on it. Come near from afar (its root beyond the 6 m, where
+///    parking in place needs the whole budget), it also stops once a
+///    fifteenth of its budget of expansions after its first try found no
+///    connection: the target is not
 ///    approached from where it arrived (the yard's goal, facing a wall, is
 ///    entered only from behind), and RRT-Connect finds the approach.
 ///    Without a path, RRT-Connect runs on what the lattice
