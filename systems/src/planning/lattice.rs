@@ -83,6 +83,20 @@ pub(super) fn z2_of(tan_phi: f64, t: f64, l: f64) -> f64 {
     tan_phi * (1.0 + t * t).powf(1.5) / l
 }
 
+/// Whether the pose `x` is near enough to `target` for the final
+/// connection to be tried: within [`CONNECT_RADIUS`] and
+/// [`CONNECT_HEADING`].
+fn near_target(x: &VehicleState, target: &VehicleState) -> bool {
+    (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
+        && (x[2] - target[2]).abs() < CONNECT_HEADING
+}
+
+/// The slice of the budget `max` after which the lattice gives up
+/// (`1 / ARRIVE_SLICE` of it, at least one pose).
+fn slice(max: usize) -> usize {
+    (max / ARRIVE_SLICE).max(1)
+}
+
 /// A non-negative `f64` as an integer of the same order.
 fn key(x: f64) -> u64 {
     x.max(0.0).to_bits()
@@ -533,6 +547,9 @@ impl Planner {
                 .max(KIN_FILL * kin.at(x[0], x[1], x[2]))
         };
         let ring = self.ring(&target, ctx, stats);
+        // The root is beyond the connection radius of the target (a turn
+        // in place is not "from afar", whatever its headings).
+        let afar = (root[0] - target[0]).hypot(root[1] - target[1]) >= CONNECT_RADIUS;
         let z0 = self.z(&root);
         if !h(&z0).is_finite() {
             return (None, Vec::new());
@@ -558,7 +575,7 @@ impl Planner {
         // The final connections tried, and the expansion of the first.
         let mut tries = 0usize;
         let mut first_try = 0usize;
-        let slice = (max_expansions / ARRIVE_SLICE).max(1);
+        let slice = slice(max_expansions);
         // The nodes expanded, in order.
         let mut done: Vec<usize> = Vec::new();
         while let Some(Reverse((fk, i))) = open.pop() {
@@ -574,27 +591,27 @@ impl Planner {
             {
                 continue;
             }
-            expansions += 1;
-            if expansions > max_expansions || (expansions % 64 == 0 && out_of_time()) {
+            if expansions >= max_expansions || ((expansions + 1) % 64 == 0 && out_of_time()) {
                 break;
             }
-            done.push(i);
-            let x = self.physical(&z);
             // Not near the target within a slice of the budget: the
             // lattice gives up (RRT-Connect runs). Come near from afar
-            // (not at its root: a manoeuvre in place, parking, gets the
-            // whole budget) and no connection within a slice after the
-            // first try: the target is not approached from where the
-            // lattice arrived, and RRT-Connect, growing on its poses,
-            // finds the approach.
-            if tries == 0 && expansions > slice
-                || found.is_none() && first_try > 1 && expansions > first_try + slice
-            {
+            // (its root beyond the connection radius: a manoeuvre or a
+            // turn in place gets the whole budget) and a slice of
+            // expansions since the first try found no connection: the
+            // target is not approached from where the lattice arrived,
+            // and RRT-Connect, growing on its poses, finds the approach.
+            let unreached = tries == 0 && expansions >= slice;
+            let not_approached =
+                found.is_none() && afar && tries > 0 && expansions >= first_try + slice;
+            if unreached || not_approached {
                 break;
             }
-            if (x[0] - target[0]).hypot(x[1] - target[1]) < CONNECT_RADIUS
-                && (x[2] - target[2]).abs() < CONNECT_HEADING
-            {
+            // Only the poses expanded are counted.
+            expansions += 1;
+            done.push(i);
+            let x = self.physical(&z);
+            if near_target(&x, &target) {
                 if tries == 0 {
                     first_try = expansions;
                 }
@@ -825,23 +842,44 @@ pub(super) mod tests {
     /// not than the heuristic's disc): the lattice comes near it from 20 m
     /// away, its final connections all fail, and it gives up a slice of
     /// its budget after the first try (RRT-Connect takes over there);
-    /// from a root already near the target (a manoeuvre in place) it uses
-    /// the whole budget.
+    /// from a root already near the target (a manoeuvre in place) or
+    /// within the connection radius but headed too far away (a turn in
+    /// place) it uses the whole budget.
     #[test]
     fn the_lattice_gives_up_a_slice_after_its_first_try_from_afar() {
-        let boxed = |start: f64| {
+        // The box and the start (in the box's frame) turned by `a` about
+        // the goal.
+        // With `swap`, the scene's start and goal are exchanged.
+        let boxed = |start: [f64; 3], a: f64, swap: bool| {
+            let turn = |x: f64, y: f64| {
+                let (s, c) = a.sin_cos();
+                [20.0 + c * (x - 20.0) - s * y, s * (x - 20.0) + c * y]
+            };
+            let part = |x: f64, y: f64, hx: f64, hy: f64| {
+                let [cx, cy] = turn(x, y);
+                format!(
+                    r#"{{"cuboid": {{"center": [{cx}, {cy}], "half_extents": [{hx}, {hy}], "angle": {a}}}}}"#
+                )
+            };
+            let parts = [
+                part(21.5, 1.6, 3.1, 0.2),
+                part(21.5, -1.6, 3.1, 0.2),
+                part(24.4, 0.0, 0.2, 1.8),
+                part(18.6, 1.2, 0.2, 0.4),
+                part(18.6, -1.2, 0.2, 0.4),
+            ];
+            let [x, y] = turn(start[0], start[1]);
+            let h = start[2] + a;
+            let (s, g) = (format!("{x}, {y}, {h}"), format!("20, 0, {a}"));
+            let (s, g) = if swap { (g, s) } else { (s, g) };
             Planner::new(
                 Scene::from_json(&format!(
                     r#"{{"car": {{"length": 4.5, "width": 1.8, "wheelbase": 2.7, "rear_overhang": 0.9}},
-                        "start": [{start}, 0, 0, 0], "goal": [20, 0, 0, 0],
+                        "start": [{s}, 0], "goal": [{g}, 0],
                         "bounds": {{"min": [-5, -10], "max": [30, 10]}},
                         "limits": {{"phi_max": 0.6, "theta_max": 1.2}},
-                        "obstacles": [
-                          {{"cuboid": {{"center": [21.5, 1.6], "half_extents": [3.1, 0.2], "angle": 0}}}},
-                          {{"cuboid": {{"center": [21.5, -1.6], "half_extents": [3.1, 0.2], "angle": 0}}}},
-                          {{"cuboid": {{"center": [24.4, 0], "half_extents": [0.2, 1.8], "angle": 0}}}},
-                          {{"cuboid": {{"center": [18.6, 1.2], "half_extents": [0.2, 0.4], "angle": 0}}}},
-                          {{"cuboid": {{"center": [18.6, -1.2], "half_extents": [0.2, 0.4], "angle": 0}}}}]}}"#
+                        "obstacles": [{}]}}"#,
+                    parts.join(", ")
                 ))
                 .unwrap(),
             )
@@ -850,34 +888,41 @@ pub(super) mod tests {
         let ctx = super::super::manoeuvre::tests::ctx(Standstill::AtStops);
         let never = || false;
         let budget = 150;
-        let slice = budget / ARRIVE_SLICE;
-        let expand = |p: &Planner| {
+        let slice = slice(budget);
+        let expand_from = |p: &Planner, from_goal: bool| {
             let mut stats = PlanStats::default();
             let (path, tree) = p.lattice_tree(
                 &ctx,
                 &Objective::default(),
                 budget,
-                false,
+                from_goal,
                 &never,
                 &mut stats,
             );
             assert!(path.is_none());
             (tree, stats.lattice_expansions)
         };
-        let goal = [20.0, 0.0, 0.0];
-        let near = |x: &VehicleState| {
-            (x[0] - goal[0]).hypot(x[1] - goal[1]) < CONNECT_RADIUS
-                && (x[2] - goal[2]).abs() < CONNECT_HEADING
-        };
-        let (far, n) = expand(&boxed(0.0));
-        let first = far.iter().position(|e| near(&e.x)).unwrap() + 1;
-        assert!(first > 1, "{first}");
-        // The expansion after the slice breaks off (it is counted).
-        assert_eq!((far.len(), n), (first + slice + 1, first + slice + 1));
-        let (close, n) = expand(&boxed(14.5));
-        assert!(near(&close[0].x));
-        // The expansion past the budget is counted, not kept.
-        assert_eq!((close.len(), n), (budget, budget + 1));
+        let expand = |p: &Planner| expand_from(p, false);
+        let near = |x: &VehicleState, a: f64| near_target(x, &[20.0, 0.0, a, 0.0].into());
+        let (far, n) = expand(&boxed([0.0, 0.0, 0.0], 0.0, false));
+        let first = far.iter().position(|e| near(&e.x, 0.0)).unwrap() + 1;
+        assert!(first + slice + 1 < budget, "{first}");
+        // It breaks off after the slice.
+        assert_eq!((far.len(), n), (first + slice, first + slice));
+        // From the goal (the scene's start and goal exchanged) the same.
+        let (back, n) = expand_from(&boxed([0.0, 0.0, 0.0], 0.0, true), true);
+        assert_eq!(back.len(), far.len());
+        assert_eq!(n, first + slice);
+        let (close, n) = expand(&boxed([14.5, 0.0, 0.0], 0.0, false));
+        assert!(near(&close[0].x, 0.0));
+        assert_eq!((close.len(), n), (budget, budget));
+        // A turn in place (5 m from the target, the headings 1.8 rad
+        // apart): its root is not near, its first try comes later, and it
+        // keeps the whole budget.
+        let (turn, n) = expand(&boxed([15.0, 0.0, -1.8], 0.65, false));
+        let first = turn.iter().position(|e| near(&e.x, 0.65)).unwrap() + 1;
+        assert!(first > 1 && first + slice + 1 < budget, "{first}");
+        assert_eq!((turn.len(), n), (budget, budget));
     }
 
     /// The grid of the heuristic asks the clock for every row of cells an
