@@ -6,16 +6,16 @@
 
 use std::time::Duration;
 
-use crate::{Controls, SeededRng, Trajectory};
+use crate::{Controls, Method, SeededRng, SimOptions, Trajectory, simulate};
 
 use super::collision::{Bounds, Obstacle, ObstacleKind};
 use super::error::PlanError;
 use super::lattice::{Kinematic, PHI_FILL};
 use super::local::{Local, concat};
-use super::objective::{Side, motions};
+use super::objective::{Side, Standstill, motions};
 use super::planner::{CAP, Planner};
 use super::scene::Scene;
-use super::search::{PlanOptions, PlanProgress, PlanResult, PlanStats};
+use super::search::{Ctx, PlanOptions, PlanProgress, PlanResult, PlanStats};
 use super::vehicle::{VehicleKind, VehicleState};
 
 /// The largest heading turn of one leg, in units of `theta_max`: its ends
@@ -41,6 +41,18 @@ const MID_CUSP: f64 = 6.0;
 
 /// The least clearance of an intermediate pose (m).
 const MID_CLEARANCE: f64 = 0.3;
+
+/// The most moves of the driver's turn before the rest is planned in one
+/// chart.
+const DRIVER_MOVES: usize = 3;
+
+/// The stops kept after each move of the driver's turn.
+const DRIVER_BEAM: usize = 4;
+
+/// The local paths certified below this fraction of the bound on
+/// `|dphi/ds|`, as the search's, so that the joined path re-certifies with
+/// the bound itself.
+const RATE_SLACK: f64 = 0.999;
 
 /// The point `p` turned by `angle` about the origin, `(s, c)` its sine
 /// and cosine.
@@ -161,6 +173,7 @@ impl Scene {
 
 /// One leg of a path across charts: the chart, the leg's start in the
 /// scene's frame and the leg's plan in the chart.
+#[derive(Clone)]
 struct Leg {
     alpha: f64,
     from: VehicleState,
@@ -219,7 +232,22 @@ impl Planner {
         let mut best: Option<PlanResult> = None;
         let mut first_cost = f64::INFINITY;
         let mut found_at = None;
-        let attempts = if k == 1 { 1 } else { ATTEMPTS };
+        let driven = if k > 1 {
+            self.driver_turn(opts, progress, elapsed, &mut stats)?
+        } else {
+            None
+        };
+        if let Some(d) = driven {
+            first_cost = d.quality.map_or(f64::INFINITY, |q| q.cost);
+            best = Some(d);
+        }
+        // The intermediate poses drawn at random when the driver's turn
+        // found nothing.
+        let attempts = match (&best, k) {
+            (Some(_), _) => 0,
+            (None, 1) => 1,
+            (None, _) => ATTEMPTS,
+        };
         // The free-space costs from the start and to the goal (of the
         // kinematic car: the other vehicles rank by nothing).
         let curvature = PHI_FILL * sc.limits.phi_max.tan() / self.vehicle.scale();
@@ -454,6 +482,206 @@ impl Planner {
         r.final_error = final_error;
         r.quality = Some(quality);
         Some(r)
+    }
+
+    /// The driver's turn (see [`Planner`]): from the start, the certified
+    /// moves of the way out ([`Planner::driven_moves`]: the wheels turned
+    /// at the stop to the full lock that turns the heading towards the
+    /// goal's, driven until the certified contact or the chart's heading
+    /// limit, stopping there or half way), each in the chart of its start's
+    /// heading (its start on the chart's axis, a whole `theta_max` to turn
+    /// either way), the gear changing at every stop: forwards first, then
+    /// backwards first if that finds nothing. After each move the
+    /// [`DRIVER_BEAM`] stops turned farthest are kept; from a stop within
+    /// [`LEG_TURN`] `theta_max` of the goal's heading the rest is one
+    /// leg in the chart of the middle heading: the driver's
+    /// [`Planner::manoeuvre`] in the next gear, else (for the stops of a
+    /// depth where no manoeuvre reached the goal) the planner of that
+    /// chart. The moves are the legs up to there, no planning; at most
+    /// [`DRIVER_MOVES`] moves and [`MAX_LEGS`] legs. The cheapest path by
+    /// the objective of the first depth that reaches the goal; `None` when
+    /// none does, or for vehicles other than the car, or when the wheels
+    /// may never turn at standstill.
+    fn driver_turn(
+        &self,
+        opts: &PlanOptions,
+        progress: &mut dyn FnMut(&PlanProgress),
+        elapsed: &dyn Fn() -> Duration,
+        stats: &mut PlanStats,
+    ) -> Result<Option<PlanResult>, PlanError> {
+        let sc = &self.scene;
+        if self.vehicle.kind() != VehicleKind::Car || opts.standstill == Standstill::Never {
+            return Ok(None);
+        }
+        let tg = sc.goal[2];
+        let reach = LEG_TURN * sc.limits.theta_max;
+        let side = (tg - sc.start[2]).signum();
+        let out_of_time = || opts.max_time.is_some_and(|t| elapsed() >= t);
+        let ctx = Ctx {
+            margin: self.margin(opts),
+            rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
+            standstill: opts.standstill,
+            clock: &out_of_time,
+            hit: std::cell::Cell::new(false),
+        };
+        let cost = |r: &PlanResult| r.quality.map_or(f64::INFINITY, |q| q.cost);
+        let mut best: Option<PlanResult> = None;
+        for first in [1.0f64, -1.0] {
+            // The stops: the legs driven to them, the pose, the last gear.
+            let mut beam: Vec<(Vec<Leg>, VehicleState, f64)> = vec![(Vec::new(), sc.start, 0.0)];
+            for depth in 0..=DRIVER_MOVES {
+                for lattice in [false, true] {
+                    if best.is_some() {
+                        break;
+                    }
+                    for (legs, x, gear) in &beam {
+                        if legs.is_empty() || (tg - x[2]).abs() > reach || ctx.out_of_time() {
+                            continue;
+                        }
+                        let before = Side::Gear(*gear as i8);
+                        let Some(leg) =
+                            self.rest(x, before, lattice, &ctx, opts, progress, elapsed, stats)?
+                        else {
+                            continue;
+                        };
+                        let mut all = legs.clone();
+                        all.push(leg);
+                        if let Some(j) = self.join(all, opts) {
+                            if best.as_ref().is_none_or(|b| cost(&j) < cost(b)) {
+                                best = Some(j);
+                            }
+                        }
+                    }
+                }
+                if best.is_some() || depth == DRIVER_MOVES {
+                    break;
+                }
+                let mut next = Vec::new();
+                for (legs, x, gear) in &beam {
+                    if legs.len() + 2 > MAX_LEGS || ctx.out_of_time() {
+                        continue;
+                    }
+                    let sigma = if *gear == 0.0 { first } else { -gear };
+                    let alpha = x[2];
+                    let planner = match self.chart(alpha, x, x) {
+                        Ok(p) => p,
+                        Err(PlanError::Pose { .. }) => continue,
+                        Err(e) => return Err(e),
+                    };
+                    let z = planner.z(&into_chart(x, alpha));
+                    for (_, c) in planner.driven_moves(&z, side, sigma, &ctx, stats) {
+                        if let Some(leg) = planner.driven_leg(alpha, x, c, &ctx)? {
+                            let mut all = legs.clone();
+                            let to = leg.to;
+                            all.push(leg);
+                            next.push((all, to, sigma));
+                        }
+                    }
+                }
+                next.sort_by(|a, b| (side * b.1[2]).total_cmp(&(side * a.1[2])));
+                next.truncate(DRIVER_BEAM);
+                beam = next;
+            }
+            if best.is_some() {
+                break;
+            }
+        }
+        Ok(best)
+    }
+
+    /// The rest of the driver's turn from the stop `x` (arrived at in
+    /// `before`) to the goal, in the chart of their middle heading: the
+    /// [`Planner::manoeuvre`], else when `lattice` the plan of that chart.
+    #[allow(clippy::too_many_arguments)]
+    fn rest(
+        &self,
+        x: &VehicleState,
+        before: Side,
+        lattice: bool,
+        ctx: &Ctx<'_>,
+        opts: &PlanOptions,
+        progress: &mut dyn FnMut(&PlanProgress),
+        elapsed: &dyn Fn() -> Duration,
+        stats: &mut PlanStats,
+    ) -> Result<Option<Leg>, PlanError> {
+        let goal = self.scene.goal;
+        let alpha = 0.5 * (x[2] + goal[2]);
+        let planner = match self.chart(alpha, x, &goal) {
+            Ok(p) => p,
+            Err(PlanError::Pose { .. }) => return Ok(None),
+            Err(e) => return Err(e),
+        };
+        let (from, to) = (planner.scene.start, planner.scene.goal);
+        if !lattice {
+            return match planner.manoeuvre(&from, &to, before, Side::End, ctx, stats) {
+                Some(c) => planner.driven_leg(alpha, x, c, ctx),
+                None => Ok(None),
+            };
+        }
+        let t0 = elapsed();
+        let leg_opts = PlanOptions {
+            max_time: opts.max_time.map(|t| t.saturating_sub(t0)),
+            ..opts.clone()
+        };
+        let r = planner.plan_clocked(&leg_opts, progress, &|| elapsed().saturating_sub(t0))?;
+        add_stats(stats, &r.stats, alpha);
+        Ok(r.found.then_some(Leg {
+            alpha,
+            from: *x,
+            to: goal,
+            result: r,
+        }))
+    }
+
+    /// The leg of the chart of angle `alpha` (this planner's) driven by
+    /// `controls` from `from` (the scene's frame): certified as the plan's
+    /// whole path is (half the margin, the bound on `|dphi/ds|` itself),
+    /// simulated exactly; `None` if it does not certify.
+    fn driven_leg(
+        &self,
+        alpha: f64,
+        from: &VehicleState,
+        controls: Controls,
+        ctx: &Ctx<'_>,
+    ) -> Result<Option<Leg>, PlanError> {
+        let x0 = into_chart(from, alpha);
+        let loc = Local::new(self.z(&x0), &controls)?;
+        let ck = self.certify(&loc, ctx.margin / 2.0, f64::INFINITY, ctx.rate / RATE_SLACK);
+        let Some(end) = loc.end() else {
+            return Ok(None);
+        };
+        if !ck.complete {
+            return Ok(None);
+        }
+        let samples = (controls.segments().len() * 40).max(200);
+        let sim = SimOptions::new(Method::Exact).samples(samples)?;
+        let path = simulate(self.vehicle.dynamics(), &x0, &controls, &sim)?;
+        let x1 = self.physical(&end);
+        Ok(Some(Leg {
+            alpha,
+            from: *from,
+            to: from_chart(&x1, alpha),
+            result: PlanResult {
+                found: true,
+                controls: Some(controls),
+                legs: Vec::new(),
+                waypoints: vec![x0, x1],
+                path,
+                final_error: 0.0,
+                min_clearance: ck.min_clearance,
+                certified_clearance: ck.certified.min(ck.min_clearance),
+                max_phi: ck.max_phi,
+                max_theta: ck.max_theta,
+                certified_steering_rate: ck.max_rate,
+                quality: None,
+                first_cost: f64::INFINITY,
+                time_limit_hit: false,
+                stats: PlanStats {
+                    waypoints: [2, 2],
+                    ..PlanStats::default()
+                },
+            },
+        }))
     }
 }
 

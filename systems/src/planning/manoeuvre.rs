@@ -846,6 +846,18 @@ impl Planner {
         }
         out
     }
+
+    /// [`Planner::moves`], for the driver's turn across charts.
+    pub(super) fn driven_moves(
+        &self,
+        z: &VehicleState,
+        side: f64,
+        sigma: f64,
+        ctx: &Ctx<'_>,
+        stats: &mut PlanStats,
+    ) -> Vec<(VehicleState, Controls)> {
+        self.moves(z, side, sigma, ctx, stats)
+    }
 }
 
 /// The travels (m along `x`) of the ring's poses from the target.
