@@ -174,7 +174,17 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    leg, `alpha = 0`). Otherwise it is planned in `k` legs, `k` the
 ///    fewest with a heading turn of at most `1.5 theta_max` each (the
 ///    leg's ends within `0.75 theta_max` of its chart's axis; at most four
-///    legs: a larger turn is refused by [`Planner::new`]): each leg in the
+///    legs: a larger turn is refused by [`Planner::new`]). First the
+///    driver's turn: from the start, the way out's moves (step 3: full lock
+///    towards the goal's heading, driven until the certified contact or the
+///    heading's limit, stopping there or half way), each a leg in the
+///    chart of its start's heading, the gear changing at every stop (where
+///    the wheels turn), a small beam of the stops turned farthest; from a
+///    stop within `1.5 theta_max` of the goal's heading the rest is one leg
+///    in the chart of their middle heading (the manoeuvre in the next gear,
+///    else that chart's plan); at most three moves and four legs, the
+///    cheapest path of the first depth that reaches the goal. When it
+///    finds nothing: each leg in the
 ///    chart of its ends' middle heading, through `k - 1` intermediate
 ///    poses drawn collision-free (seeded; headings near equal steps from
 ///    the start's to the goal's, the steering straight or at full lock,

@@ -792,13 +792,14 @@ fn the_yard_seed_whose_improvement_broke_the_rule_is_solved() {
 
 /// The three-point turn of `examples/scenes/`: the car turned round by pi
 /// in a street 7.5 m wide, out of reach of one chart of the chained form
-/// (`theta_max = 1.2`), is planned in two legs, each in the chart of its
-/// middle heading; in a debug build at a few seeds every path is found,
-/// certified (clearance, `|phi|`, `|dphi/ds|` on each leg, the wheels
-/// turning at standstill only at stops over the joined path), re-checked
-/// at 1 mm in the scene itself, ends at the goal within 1e-6 and needs at
-/// least two gear changes (the street is narrower than the car's turning
-/// circle).
+/// (`theta_max = 1.2`), is turned as a driver does, a leg per chart: moves
+/// at full lock until blocked, then the rest in the goal's chart; in a
+/// debug build at a few seeds every path is found, certified (clearance,
+/// `|phi|`, `|dphi/ds|` on each leg, the wheels turning at standstill only
+/// at stops over the joined path), re-checked at 1 mm in the scene itself,
+/// ends at the goal within 1e-6 and needs two to four gear changes (at
+/// least two: the street is narrower than the car's turning circle), one
+/// at each pose between legs (a stop), as counted on the simulated path.
 #[test]
 fn the_three_point_turn_is_planned_across_charts() {
     let planner = Planner::new(example_scene("three-point-turn.json")).unwrap();
@@ -813,9 +814,11 @@ fn the_three_point_turn_is_planned_across_charts() {
         };
         let r = planner.plan(&opts, &mut |_| {}).unwrap();
         assert!(r.found, "seed {seed}: {:?}", r.stats);
-        assert_eq!(r.legs.len(), 2, "seed {seed}");
-        // Each chart about its leg's middle heading: about pi/4 and 3 pi/4.
-        assert!((r.legs[0].0 - 0.8).abs() < 0.3 && (r.legs[1].0 - 2.35).abs() < 0.3);
+        assert!((2..=4).contains(&r.legs.len()), "seed {seed}");
+        // The charts turn with the heading, from about 0 to about pi.
+        let alphas: Vec<f64> = r.legs.iter().map(|l| l.0).collect();
+        assert!(alphas.windows(2).all(|w| w[0] < w[1]), "{alphas:?}");
+        assert!(alphas[0] < 1.0 && *alphas.last().unwrap() > 2.0, "{alphas:?}");
         assert!(r.final_error < 1e-6, "seed {seed}: {}", r.final_error);
         let end = planner.endpoint_legs(&r.legs).unwrap();
         assert!(
@@ -828,8 +831,22 @@ fn the_three_point_turn_is_planned_across_charts() {
         assert!(r.max_theta <= 1.2 + 1e-12);
         assert!(r.certified_steering_rate <= 2.0 + 1e-9);
         let q = r.quality.unwrap();
-        assert!(q.cusps >= 2, "seed {seed}: {q:?}");
+        assert!((2..=4).contains(&q.cusps), "seed {seed}: {q:?}");
         assert!(q.rolling_turns == 0 && q.cost <= r.first_cost, "{q:?}");
+        let (cusps, turns, rolling, _) = measured(&planner, r.controls.as_ref().unwrap());
+        assert_eq!((cusps, turns, rolling), (q.cusps, q.standstill_turns, 0));
+        // A gear change at each pose between legs: the gear of the
+        // simulated path before the leg's end and after it differ.
+        let g = gears(&r.path);
+        let mut end = 0.0;
+        for (_, c) in &r.legs[..r.legs.len() - 1] {
+            end += c.total_time();
+            let at = |t: f64| r.path.t.iter().position(|&s| s > t).unwrap();
+            let i = at(end + 1e-9);
+            let before = g[..i].iter().rev().find(|&&v| v != 0);
+            let after = g[i..].iter().find(|&&v| v != 0);
+            assert!(before.is_some() && before != after, "seed {seed} at t = {end}");
+        }
         // The joined controls are the legs' in turn.
         let segments: usize = r.legs.iter().map(|(_, c)| c.segments().len()).sum();
         assert_eq!(r.controls.as_ref().unwrap().segments().len(), segments);
