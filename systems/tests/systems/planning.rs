@@ -818,7 +818,10 @@ fn the_three_point_turn_is_planned_across_charts() {
         // The charts turn with the heading, from about 0 to about pi.
         let alphas: Vec<f64> = r.legs.iter().map(|l| l.0).collect();
         assert!(alphas.windows(2).all(|w| w[0] < w[1]), "{alphas:?}");
-        assert!(alphas[0] < 1.0 && *alphas.last().unwrap() > 2.0, "{alphas:?}");
+        assert!(
+            alphas[0] < 1.0 && *alphas.last().unwrap() > 2.0,
+            "{alphas:?}"
+        );
         assert!(r.final_error < 1e-6, "seed {seed}: {}", r.final_error);
         let end = planner.endpoint_legs(&r.legs).unwrap();
         assert!(
@@ -845,7 +848,10 @@ fn the_three_point_turn_is_planned_across_charts() {
             let i = at(end + 1e-9);
             let before = g[..i].iter().rev().find(|&&v| v != 0);
             let after = g[i..].iter().find(|&&v| v != 0);
-            assert!(before.is_some() && before != after, "seed {seed} at t = {end}");
+            assert!(
+                before.is_some() && before != after,
+                "seed {seed} at t = {end}"
+            );
         }
         // The joined controls are the legs' in turn.
         let segments: usize = r.legs.iter().map(|(_, c)| c.segments().len()).sum();
