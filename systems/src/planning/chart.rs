@@ -49,6 +49,10 @@ const DRIVER_MOVES: usize = 3;
 /// The stops kept after each move of the driver's turn.
 const DRIVER_BEAM: usize = 4;
 
+/// The stops of a depth of the driver's turn from which the rest is
+/// planned when no manoeuvre reaches the goal.
+const DRIVER_PLANS: usize = 2;
+
 /// The local paths certified below this fraction of the bound on
 /// `|dphi/ds|`, as the search's, so that the joined path re-certifies with
 /// the bound itself.
@@ -495,9 +499,10 @@ impl Planner {
     /// [`DRIVER_BEAM`] stops turned farthest are kept; from a stop within
     /// [`LEG_TURN`] `theta_max` of the goal's heading the rest is one
     /// leg in the chart of the middle heading: the driver's
-    /// [`Planner::manoeuvre`] in the next gear, else (for the stops of a
-    /// depth where no manoeuvre reached the goal) the planner of that
-    /// chart. The moves are the legs up to there, no planning; at most
+    /// [`Planner::manoeuvre`] in the next gear. Only when neither first
+    /// gear reaches the goal so, both are searched again with, at each
+    /// depth where no manoeuvre reaches it, the planner of that chart from
+    /// the first [`DRIVER_PLANS`] stops in reach. The moves are the legs up to there, no planning; at most
     /// [`DRIVER_MOVES`] moves and [`MAX_LEGS`] legs. The cheapest path by
     /// the objective of the first depth that reaches the goal; `None` when
     /// none does, or for vehicles other than the car, or when the wheels
@@ -526,17 +531,21 @@ impl Planner {
         };
         let cost = |r: &PlanResult| r.quality.map_or(f64::INFINITY, |q| q.cost);
         let mut best: Option<PlanResult> = None;
-        for first in [1.0f64, -1.0] {
+        for (planned, first) in [(false, 1.0f64), (false, -1.0), (true, 1.0), (true, -1.0)] {
             // The stops: the legs driven to them, the pose, the last gear.
             let mut beam: Vec<(Vec<Leg>, VehicleState, f64)> = vec![(Vec::new(), sc.start, 0.0)];
             for depth in 0..=DRIVER_MOVES {
                 for lattice in [false, true] {
-                    if best.is_some() {
+                    if best.is_some() || (lattice && !planned) {
                         break;
                     }
-                    for (legs, x, gear) in &beam {
-                        if legs.is_empty() || (tg - x[2]).abs() > reach || ctx.out_of_time() {
-                            continue;
+                    let near = beam
+                        .iter()
+                        .filter(|(legs, x, _)| !legs.is_empty() && (tg - x[2]).abs() <= reach)
+                        .take(if lattice { DRIVER_PLANS } else { usize::MAX });
+                    for (legs, x, gear) in near {
+                        if ctx.out_of_time() {
+                            break;
                         }
                         let before = Side::Gear(*gear as i8);
                         let Some(leg) =

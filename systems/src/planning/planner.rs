@@ -181,8 +181,9 @@ use super::vehicle::{Vehicle, VehicleState};
 ///    chart of its start's heading, the gear changing at every stop (where
 ///    the wheels turn), a small beam of the stops turned farthest; from a
 ///    stop within `1.5 theta_max` of the goal's heading the rest is one leg
-///    in the chart of their middle heading (the manoeuvre in the next gear,
-///    else that chart's plan); at most three moves and four legs, the
+///    in the chart of their middle heading (the manoeuvre in the next gear;
+///    if that fails for both first gears, a second search also plans in
+///    that chart from a few stops); at most three moves and four legs, the
 ///    cheapest path of the first depth that reaches the goal. When it
 ///    finds nothing: each leg in the
 ///    chart of its ends' middle heading, through `k - 1` intermediate
