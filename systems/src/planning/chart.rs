@@ -15,7 +15,7 @@ use super::local::{Local, concat};
 use super::objective::{Side, Standstill, motions};
 use super::planner::{CAP, Planner};
 use super::scene::Scene;
-use super::search::{Ctx, PlanOptions, PlanProgress, PlanResult, PlanStats};
+use super::search::{Ctx, PlanOptions, PlanProgress, PlanResult, PlanStats, RATE_SLACK};
 use super::vehicle::{VehicleKind, VehicleState};
 
 /// The largest heading turn of one leg, in units of `theta_max`: its ends
@@ -52,11 +52,6 @@ const DRIVER_BEAM: usize = 4;
 /// The stops of a depth of the driver's turn from which the rest is
 /// planned when no manoeuvre reaches the goal.
 const DRIVER_PLANS: usize = 2;
-
-/// The local paths certified below this fraction of the bound on
-/// `|dphi/ds|`, as the search's, so that the joined path re-certifies with
-/// the bound itself.
-const RATE_SLACK: f64 = 0.999;
 
 /// The point `p` turned by `angle` about the origin, `(s, c)` its sine
 /// and cosine.
@@ -322,26 +317,7 @@ impl Planner {
             }
         }
         stats.elapsed = elapsed();
-        let mut result = best.unwrap_or_else(|| PlanResult {
-            found: false,
-            controls: None,
-            legs: Vec::new(),
-            waypoints: Vec::new(),
-            path: Trajectory {
-                t: Vec::new(),
-                states: Vec::new(),
-            },
-            final_error: f64::INFINITY,
-            min_clearance: f64::NAN,
-            certified_clearance: f64::NAN,
-            max_phi: f64::NAN,
-            max_theta: f64::NAN,
-            certified_steering_rate: f64::NAN,
-            quality: None,
-            first_cost: f64::INFINITY,
-            time_limit_hit: false,
-            stats: PlanStats::default(),
-        });
+        let mut result = best.unwrap_or_else(|| PlanResult::not_found(false, PlanStats::default()));
         let waypoints = result.stats.waypoints;
         result.stats = PlanStats { waypoints, ..stats };
         result.first_cost = first_cost;
@@ -522,13 +498,7 @@ impl Planner {
         let reach = LEG_TURN * sc.limits.theta_max;
         let side = (tg - sc.start[2]).signum();
         let out_of_time = || opts.max_time.is_some_and(|t| elapsed() >= t);
-        let ctx = Ctx {
-            margin: self.margin(opts),
-            rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
-            standstill: opts.standstill,
-            clock: &out_of_time,
-            hit: std::cell::Cell::new(false),
-        };
+        let ctx = Ctx::new(self.margin(opts), opts, &out_of_time);
         let cost = |r: &PlanResult| r.quality.map_or(f64::INFINITY, |q| q.cost);
         let mut best: Option<PlanResult> = None;
         for (planned, first) in [(false, 1.0f64), (false, -1.0), (true, 1.0), (true, -1.0)] {

@@ -354,16 +354,7 @@ impl Planner {
             return r;
         }
         let out_of_time = || opts.max_time.is_some_and(|t| elapsed() >= t);
-        let ctx = Ctx {
-            margin: self.margin(opts),
-            // The local paths with 0.1 % to spare, so that the whole path
-            // re-certifies with the bound itself (as the clearance: margin
-            // on the legs, half of it on the whole path).
-            rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
-            standstill: opts.standstill,
-            clock: &out_of_time,
-            hit: std::cell::Cell::new(false),
-        };
+        let ctx = Ctx::new(self.margin(opts), opts, &out_of_time);
         let mut rng = SeededRng::new(opts.seed);
         let mut stats = PlanStats::default();
         let sc = &self.scene;
@@ -1070,7 +1061,7 @@ impl PlanResult {
 
 /// The steering-rate bound of the local paths, relative to the bound
 /// the whole path is certified with.
-const RATE_SLACK: f64 = 0.999;
+pub(super) const RATE_SLACK: f64 = 0.999;
 
 /// The index of the node of `tree` (not empty) of the least `d`.
 fn nearest_by(tree: &[Node], d: impl Fn(&VehicleState) -> f64) -> usize {
@@ -1119,7 +1110,22 @@ pub(super) struct Ctx<'a> {
     pub(super) hit: std::cell::Cell<bool>,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    /// The context of a plan with `opts`, local paths held to `margin`
+    /// and the time limit told by `clock`. The steering rate of the local
+    /// paths is [`RATE_SLACK`] times the bound, 0.1 % to spare, so that
+    /// the whole path re-certifies with the bound itself (as the
+    /// clearance: margin on the legs, half of it on the whole path).
+    pub(super) fn new(margin: f64, opts: &PlanOptions, clock: &'a dyn Fn() -> bool) -> Ctx<'a> {
+        Ctx {
+            margin,
+            rate: RATE_SLACK * opts.max_steering_rate.unwrap_or(f64::INFINITY),
+            standstill: opts.standstill,
+            clock,
+            hit: std::cell::Cell::new(false),
+        }
+    }
+
     /// Whether the time limit is reached (remembered in `hit`): asked
     /// before every certification of the phases after the search.
     pub(super) fn out_of_time(&self) -> bool {
