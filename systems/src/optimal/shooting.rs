@@ -239,6 +239,9 @@ pub(crate) fn correct(
     let err0 = max_abs(&r);
     for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
+        if err < tol {
+            return Some((p, err, jac));
+        }
         // Newton that has not gained a factor 4 in four steps is far from
         // a root: abandoned (the continuation takes smaller stages). A
         // patient corrector has until its eighth step to gain two digits.
@@ -249,9 +252,6 @@ pub(crate) fn correct(
         };
         if stalled {
             return None;
-        }
-        if err < tol {
-            return Some((p, err, jac));
         }
         let d = min_norm_solve(jac.clone(), &r, 1e-14)?;
         let nr = norm2(&r);
@@ -294,7 +294,8 @@ pub(crate) fn correct(
             }
         }
     }
-    None
+    let err = max_abs(&r);
+    (err < tol).then_some((p, err, jac))
 }
 
 /// Whether `x(t; p) = goal` (the first `goal.len()` coordinates) to `tol`.
@@ -744,6 +745,52 @@ mod tests {
         for l in 0..5 {
             assert!((z[l] - x1[l]).abs() < 1e-12, "{z:?} vs {x1:?}");
         }
+    }
+
+    /// A patient corrector is judged at its eighth step only when it has
+    /// not converged there. The iterates of one run do not depend on
+    /// `tol` (it only ends the run), so its residuals are walked record
+    /// by record (each run's `tol` the last residual returned). On a
+    /// `chained:4` start far from a goal, the run with `tol = 0` stalls
+    /// at the eighth step (integrations bounded by eight backtracked
+    /// steps), and the last record is that step's residual, returned after
+    /// the same integrations though it has not fallen a hundred-fold.
+    #[test]
+    fn a_corrector_that_converges_at_its_eighth_step_is_accepted() {
+        let f = flow(4);
+        let (x0, t) = ([0.0; 4], 1.0);
+        let goal = [1.0, -1.0, 3.0, -4.0];
+        let start = other_starts(&f, &x0, &goal, t, 3).remove(2);
+        let run = |tol: f64| {
+            let budget = Budget::new(10_000);
+            let r = correct(
+                &f,
+                &x0,
+                &goal,
+                t,
+                &start,
+                tol,
+                true,
+                Integrator::RungeKutta(32),
+                None,
+                &budget,
+            );
+            (r.map(|(_, e, _)| e), budget.used())
+        };
+        let (stalled, used) = run(0.0);
+        assert!(stalled.is_none());
+        // The first Jacobian, then per step one endpoint per trial (four)
+        // and at most one fresh Jacobian.
+        assert!(used <= 1 + PATIENT_STEPS * 5, "{used}");
+        let mut records = Vec::new();
+        let mut tol = f64::INFINITY;
+        while let (Some(e), u) = run(tol) {
+            records.push((e, u));
+            tol = e;
+        }
+        let (err0, last) = (records[0].0, records[records.len() - 1]);
+        assert_eq!(last.1, used, "{records:?}");
+        assert!(last.0 > PATIENT_GAIN * err0, "{records:?}");
     }
 
     /// The tower of quotients on chained:5: the start returned reaches the
