@@ -45,9 +45,10 @@ pub struct OptimalOptions {
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
-    /// The work budget of one solve: flow integrations of the shooting
-    /// (an endpoint, or an endpoint with its Jacobian), counted over every
-    /// lift, start, stage and Newton step;
+    /// The work budget of one solve: flow integrations of the shooting's
+    /// Newton correctors (an endpoint, or an endpoint with its Jacobian),
+    /// counted over every lift, start, stage and Newton step
+    /// ([`OptimalResult::work`]);
     /// [`SystemError::OptimalBudget`] when it is spent (default 100 000;
     /// the solves of the test suite spend at most a few thousand).
     pub max_work: usize,
@@ -168,8 +169,12 @@ pub struct OptimalResult {
     pub lift: Vec<f64>,
     /// Starts that converged (over all lifts).
     pub converged: usize,
-    /// The flow integrations the shooting spent, the count held to
-    /// [`OptimalOptions::max_work`] (0 for the closed form).
+    /// The flow integrations of the shooting's Newton correctors (each an
+    /// endpoint, or an endpoint with its Jacobian), over every lift, start
+    /// and stage: the count held to [`OptimalOptions::max_work`] (0 for
+    /// the closed form). The shooting's other integrations (a start's
+    /// endpoint, the check that it solves its first stage, the choice of
+    /// the cheap flow's step count, the returned extremal's) are not in it.
     pub work: usize,
 }
 
