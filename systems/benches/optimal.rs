@@ -98,6 +98,8 @@ fn optimal(c: &mut Criterion) {
             times.push(runs[1]);
             let Ok(o) = opt.steer(x0, x1, &opts) else {
                 listing.push(format!("{i}:-"));
+                work_list.push(format!("{i}:-"));
+                local_list.push(format!("{i}:-"));
                 continue;
             };
             solved.push((x0.clone(), x1.clone()));
