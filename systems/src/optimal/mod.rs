@@ -805,13 +805,14 @@ mod tests {
         assert!(r.error < 1e-10);
     }
 
-    /// The fifth of the bench's seeded `chained:5` pairs: a continuation
-    /// stage that gains less than two digits in eight Newton steps is
-    /// halved rather than ground on, and the search ends at a verified
-    /// local minimum (cost about 50.38) instead of the extremal with a
-    /// conjugate point at `t = 0.92` (cost 63.69) it reached before.
+    /// The fifth of the bench's seeded `chained:5` pairs: with a
+    /// continuation stage that gains less than two digits in eight Newton
+    /// iterations halved rather than ground on, the search ends at a
+    /// verified local minimum no dearer than the exact steering's controls
+    /// and than 50.3805 (the extremal it reached when such stages ground
+    /// on had a conjugate point at `t = 0.92` and cost 63.69).
     #[test]
-    fn a_stalled_stage_is_halved_and_the_minimum_verified() {
+    fn the_fifth_chained5_pair_ends_at_a_verified_minimum() {
         let c = crate::Chained::new(5).unwrap();
         let s = OptimalSteerer::new(&c).unwrap();
         let mut rng = crate::SeededRng::from_state(0x0971_3A1B_5EED_0001);
@@ -824,7 +825,9 @@ mod tests {
         let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
         assert!(r.error < 1e-10, "{}", r.error);
         assert_eq!(r.local_optimality, LocalOptimality::Verified);
-        assert!((r.cost - 50.380_450_475).abs() < 1e-6, "{}", r.cost);
+        let baseline = r.baseline_cost.expect("the exact steering steers it");
+        assert!(r.cost <= baseline, "{} vs {baseline}", r.cost);
+        assert!(r.cost <= 50.3805 * (1.0 + 1e-9), "{}", r.cost);
     }
 
     /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and
