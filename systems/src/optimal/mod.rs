@@ -232,7 +232,9 @@ pub struct OptimalResult {
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
 /// then Broyden updates, steps backtracked; a stage whose Newton has not
-/// gained two digits in eight steps fails), the stage doubled after two
+/// gained two digits in eight iterations, a Jacobian refreshed counted as
+/// one, fails; the Taylor polish runs its twelve iterations without that
+/// cutoff), the stage doubled after two
 /// successes in a row and halved after a failure, down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn

@@ -119,6 +119,20 @@ where
 /// Corrector iterations per stage of [`shoot`].
 const CORRECTOR_ITERATIONS: usize = 12;
 
+/// When [`correct`] gives a start up before its last iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Patience {
+    /// Unless the residual has fallen four-fold by the fourth iteration
+    /// (the first stage, the whole way at once, from a start).
+    Eager,
+    /// Unless it has fallen by [`PATIENT_GAIN`] by the [`PATIENT_STEPS`]th
+    /// iteration (a continuation stage).
+    Patient,
+    /// Never: all [`CORRECTOR_ITERATIONS`] iterations (the Taylor flow's
+    /// polish of the last stage's root).
+    Polish,
+}
+
 /// The step of a patient [`correct`] by which the residual must have
 /// fallen by [`PATIENT_GAIN`], or the stage is abandoned (the
 /// continuation halves it): a stage that has not gained two digits in
@@ -192,9 +206,11 @@ impl Budget {
 /// variational equations, then Broyden's rank-one updates while they keep
 /// working (the true Jacobian again when a step fails), each step
 /// backtracked (halved up to three times) until the residual decreases.
-/// Unless `patient`, a start that has not reduced the residual four-fold
-/// in four steps is abandoned; a patient one, that has not reduced it a
-/// hundred-fold in [`PATIENT_STEPS`] steps. The flow is integrated `by` the
+/// A start is abandoned early by its [`Patience`]: an eager one that has
+/// not reduced the residual four-fold in four iterations, a patient one
+/// that has not reduced it a hundred-fold in [`PATIENT_STEPS`]; a polish
+/// runs all [`CORRECTOR_ITERATIONS`] (an iteration is a backtracked step
+/// or, when Broyden's Jacobian fails, a fresh Jacobian). The flow is integrated `by` the
 /// Runge–Kutta method or the Taylor series; `jac0` a Jacobian to start from (of a nearby
 /// flow). Every integration is spent from `budget`. The root, its
 /// residual (max norm) when it fell below `tol`, and the last Jacobian.
@@ -206,7 +222,7 @@ pub(crate) fn correct(
     t: f64,
     p: &[f64],
     tol: f64,
-    patient: bool,
+    patience: Patience,
     by: Integrator,
     jac0: Option<DMatrix<f64>>,
     budget: &Budget,
@@ -245,10 +261,10 @@ pub(crate) fn correct(
         // Newton that has not gained a factor 4 in four steps is far from
         // a root: abandoned (the continuation takes smaller stages). A
         // patient corrector has until its eighth step to gain two digits.
-        let stalled = if patient {
-            it == PATIENT_STEPS && err > PATIENT_GAIN * err0
-        } else {
-            it == 4 && err > 0.25 * err0
+        let stalled = match patience {
+            Patience::Eager => it == 4 && err > 0.25 * err0,
+            Patience::Patient => it == PATIENT_STEPS && err > PATIENT_GAIN * err0,
+            Patience::Polish => false,
         };
         if stalled {
             return None;
@@ -313,7 +329,8 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 /// through the last two solved stages and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
 /// after two successes in a row and halved after a failure (down to
-/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow.
+/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow
+/// ([`Patience::Polish`]: no early give-up).
 /// The root and its residual (max norm) when it reached `tol`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn shoot(
@@ -360,7 +377,11 @@ pub(crate) fn shoot(
             .collect();
         // The first stage, the whole way at once, is Newton from the start:
         // abandoned early when it is not converging.
-        let patient = !(last && lambda == 0.0);
+        let patience = if last && lambda == 0.0 {
+            Patience::Eager
+        } else {
+            Patience::Patient
+        };
         // The cheap flow's steps (chosen again when the costate has moved
         // by a tenth), the Taylor flow when it would need too many.
         let moved = checked.as_ref().is_none_or(|c| {
@@ -387,7 +408,7 @@ pub(crate) fn shoot(
             t,
             &guess,
             stage,
-            patient,
+            patience,
             Integrator::cheap(steps),
             None,
             budget,
@@ -410,7 +431,7 @@ pub(crate) fn shoot(
                         t,
                         &q,
                         tol,
-                        true,
+                        Patience::Polish,
                         Integrator::Taylor,
                         jac0,
                         budget,
@@ -770,7 +791,7 @@ mod tests {
                 t,
                 &start,
                 tol,
-                true,
+                Patience::Patient,
                 Integrator::RungeKutta(32),
                 None,
                 &budget,
