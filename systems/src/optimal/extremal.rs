@@ -276,7 +276,7 @@ impl HamiltonianFlow {
     /// s_max` from `a = y(0)` to `b = y(T)`, and `x_c' = sum_j y_j' Q_j(y)`:
     /// `x_c(T) - x0_c` is the line integral of `omega = Q_1 dy_1 + Q_2 dy_2`
     /// along `gamma`. Closed by the chord from `b` back to `a`, `gamma` is a
-    /// closed curve of length `L = S + |b - a|`, and Green's theorem (for
+    /// closed curve of length `L = S + |b - a| <= s_max + |b - a|`, and Green's theorem (for
     /// rectifiable curves, with the winding number `w`) gives
     ///
     /// ```text
@@ -288,11 +288,12 @@ impl HamiltonianFlow {
     /// vanishes outside the convex hull of `gamma`, which lies in the
     /// ellipse `|y - a| + |y - b| <= S` (convex, and holding every point of
     /// `gamma`: the two sub-arcs through it are together `S` long), where
-    /// `|g|` is at most [`ellipse_max`]. So `bound = max_E |g| L^2 / (4
-    /// pi)`, and `chord = int_[a, b] omega` (8-point Gauss–Legendre, exact
+    /// `|g|` is at most [`ellipse_max`]. Both the ellipse and `L` grow with
+    /// the length, so `S` is replaced by `s_max` in them: `bound = max_E
+    /// |g| (s_max + |b - a|)^2 / (4 pi)` with `E` the ellipse of `s_max`, and `chord = int_[a, b] omega` (8-point Gauss–Legendre, exact
     /// to the degree 15 of `omega`'s coefficients, `None` above it). No
     /// curve as short as `s_max` joins `a` to `b` when `s_max < |b - a|`:
-    /// then `bound = 0`. With the fields' box majorant of
+    /// then `bound = -inf` (no `x_c(T)` at all). With the fields' box majorant of
     /// [`HamiltonianFlow::reachable`] this bound needs no excursion
     /// estimate: the planar curve's geometry does it.
     pub(crate) fn winding_bound(
@@ -334,10 +335,14 @@ impl HamiltonianFlow {
                     .sum()
             })
             .collect();
-        if q.iter().any(|p| p.degree().unwrap_or(0) > 15) {
+        let (v1, v2) = (self.x[base[0]], self.x[base[1]]);
+        // `omega`'s coefficients on the base alone (a field with a
+        // parameter or a foreign variable is no planar base).
+        if q.iter().any(|p| {
+            p.degree().unwrap_or(0) > 15 || p.variables().iter().any(|&v| v != v1 && v != v2)
+        }) {
             return None;
         }
-        let (v1, v2) = (self.x[base[0]], self.x[base[1]]);
         let g = &q[1].derivative(v1) - &q[0].derivative(v2);
         let (a, b) = ([x0[base[0]], x0[base[1]]], [x1[base[0]], x1[base[1]]]);
         let d = [b[0] - a[0], b[1] - a[1]];
@@ -354,14 +359,14 @@ impl HamiltonianFlow {
         }
         let c_len = d[0].hypot(d[1]);
         if s_max < c_len {
-            return Some((chord, 0.0));
+            return Some((chord, f64::NEG_INFINITY));
         }
         let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
         // The ellipse `m + alpha e1 t + beta e2 n`, `|e| <= 1`: `t` along
         // the chord, `n` across it.
         let (alpha, beta) = (
             0.5 * s_max,
-            0.5 * (s_max * s_max - c_len * c_len).max(0.0).sqrt(),
+            0.5 * ((s_max - c_len) * (s_max + c_len)).max(0.0).sqrt(),
         );
         let (tx, nx) = if c_len > 0.0 {
             ([d[0] / c_len, d[1] / c_len], [-d[1] / c_len, d[0] / c_len])
@@ -862,7 +867,7 @@ mod tests {
                 prop_assert!(off <= bound * (1.0 + 1e-9) + 1e-9, "{off} > {bound}");
                 let c_len = (z[0] - x0[0]).hypot(z[1] - x0[1]);
                 let (_, none) = flow.winding_bound(&x0, &z[..3], 2, 0.5 * c_len).unwrap();
-                prop_assert_eq!(none, 0.0);
+                prop_assert_eq!(none, f64::NEG_INFINITY);
             }
         }
 
@@ -924,6 +929,78 @@ mod tests {
             // The first coordinate is moved by the second field's third
             // component: no bound through it.
             prop_assert_eq!(flow.reachable(&x0, 0, length), f64::INFINITY);
+        }
+    }
+
+    /// A Brockett extremal whose circle closes (found by bisection on the
+    /// costate's vertical component, the base point back at the start)
+    /// meets the winding bound: a circle is the Banchoff–Pohl equality,
+    /// and `d omega` is constant.
+    #[test]
+    fn a_closed_brockett_circle_meets_the_winding_bound() {
+        let flow = HamiltonianFlow::new(crate::Brockett::new().lie_system());
+        let (x0, t) = ([0.0; 3], 1.0);
+        let gap = |w: f64| {
+            let z = flow
+                .endpoint(&x0, &[1.0, 0.0, w], t, Integrator::Taylor)
+                .unwrap();
+            let d = z[0].hypot(z[1]);
+            (z, d)
+        };
+        // The gap first falls to zero at the first full turn: the first
+        // local minimum of a scan, refined by golden-section search.
+        let ws: Vec<f64> = (1..=400).map(|i| 0.05 * i as f64).collect();
+        let k = (1..ws.len() - 1)
+            .find(|&k| gap(ws[k]).1 <= gap(ws[k - 1]).1 && gap(ws[k]).1 <= gap(ws[k + 1]).1)
+            .expect("the circle closes");
+        let (mut lo, mut hi) = (ws[k - 1], ws[k + 1]);
+        for _ in 0..100 {
+            let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+            if gap(m1).1 < gap(m2).1 {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        let w = 0.5 * (lo + hi);
+        let (z, closed) = gap(w);
+        assert!(closed < 1e-7, "{closed}");
+        let mu = flow.momentum(&x0, &[1.0, 0.0, w]);
+        let length = t * mu[0].hypot(mu[1]);
+        let (chord, bound) = flow.winding_bound(&x0, &z[..3], 2, length).unwrap();
+        let off = (z[2] - x0[2] - chord).abs();
+        assert!(off <= bound * (1.0 + 1e-9), "{off} > {bound}");
+        assert!(off >= bound * (1.0 - 1e-6), "{off} well below {bound}");
+    }
+
+    /// No winding bound off a planar base: `chained:4` has four
+    /// coordinates.
+    #[test]
+    fn the_winding_bound_needs_a_planar_base() {
+        let c = crate::Chained::new(4).unwrap();
+        let crate::system::Exact::LieSystem(ls) = crate::system::ControlSystem::exact(&c) else {
+            unreachable!("chained form is a Lie system")
+        };
+        let flow = HamiltonianFlow::new(ls);
+        assert!(flow.winding_bound(&[0.0; 4], &[1.0; 4], 2, 5.0).is_none());
+    }
+
+    /// The Bombieri norm is exact for a power of a linear form: on the
+    /// unit disc about `0`, `ellipse_max` of `(p y1 + q y2)^3` is its
+    /// maximum `(p^2 + q^2)^(3/2)` (a wrong factorial weight would miss it).
+    #[test]
+    fn the_ellipse_bound_is_exact_for_a_cubed_linear_form() {
+        let (y1, y2) = (Var::new("y1"), Var::new("y2"));
+        for (p, q) in [(1i64, 0i64), (1, 1), (2, -3), (0, 5)] {
+            let lin = &(&Poly::var(y1) * &Poly::constant(Rational::from_integer(p)))
+                + &(&Poly::var(y2) * &Poly::constant(Rational::from_integer(q)));
+            let g = lin.pow(3);
+            let got = ellipse_max(&g, y1, y2, [0.0, 0.0], [[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0]);
+            let exact = ((p * p + q * q) as f64).powf(1.5);
+            assert!(
+                (got - exact).abs() <= 1e-12 * exact,
+                "({p}, {q}): {got} vs {exact}"
+            );
         }
     }
 }

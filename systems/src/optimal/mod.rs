@@ -643,7 +643,11 @@ impl<'a> OptimalSteerer<'a> {
                             || self
                                 .flow
                                 .winding_bound(z0, goal, c, s_max)
-                                .is_some_and(|(chord, b)| (need - chord).abs() > b)
+                                // A margin for the rounding of an equality
+                                // (a closed circle).
+                                .is_some_and(|(chord, b)| {
+                                    (need - chord).abs() > b * (1.0 + 1e-12) + 1e-15
+                                })
                     });
                     if out_of_reach {
                         continue;
