@@ -973,8 +973,10 @@ mod tests {
         assert!(off >= bound * (1.0 - 1e-6), "{off} well below {bound}");
     }
 
-    /// No winding bound off a planar base: `chained:4` has four
-    /// coordinates.
+    /// No winding bound off a planar base: `chained:4` (four
+    /// coordinates), Brockett's fields about `x` (they depend on it), an
+    /// input moving its coordinate at twice its speed, a base component
+    /// that is not constant; Brockett's about `z` has one.
     #[test]
     fn the_winding_bound_needs_a_planar_base() {
         let c = crate::Chained::new(4).unwrap();
@@ -983,6 +985,18 @@ mod tests {
         };
         let flow = HamiltonianFlow::new(ls);
         assert!(flow.winding_bound(&[0.0; 4], &[1.0; 4], 2, 5.0).is_none());
+        let on = |fields: &[&[&str]], c: usize| {
+            let ls = LieSystem::new(&["x", "y", "z"], fields).unwrap();
+            HamiltonianFlow::new(&ls).winding_bound(&[0.0; 3], &[1.0; 3], c, 5.0)
+        };
+        let brockett: &[&[&str]] = &[&["1", "0", "-y"], &["0", "1", "x"]];
+        assert!(on(brockett, 2).is_some());
+        // A field depending on the periodic coordinate.
+        assert!(on(brockett, 0).is_none());
+        // An input that moves its coordinate at twice its speed.
+        assert!(on(&[&["2", "0", "-y"], &["0", "1", "x"]], 2).is_none());
+        // A base component that is not constant.
+        assert!(on(&[&["1", "0", "0"], &["0", "x", "0"]], 2).is_none());
     }
 
     /// The Bombieri norm is exact for a power of a linear form: on the
