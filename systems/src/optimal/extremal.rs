@@ -1017,4 +1017,18 @@ mod tests {
             );
         }
     }
+
+    /// The winding bound is not vacuous on the rigid body: between
+    /// nearby base points its reach `|chord| + bound` is below the box
+    /// majorant's [`HamiltonianFlow::reachable`] at the same length.
+    #[test]
+    fn the_winding_bound_is_tighter_than_the_majorant() {
+        let flow = HamiltonianFlow::new(RB.lie_system());
+        let x0 = [0.1, -0.2, 0.0];
+        for (goal, s_max) in [([0.3, 0.2, 0.0], 1.0), ([-0.4, 0.1, 0.0], 2.0)] {
+            let (chord, bound) = flow.winding_bound(&x0, &goal, 2, s_max).unwrap();
+            let reach = flow.reachable(&x0, 2, s_max);
+            assert!(chord.abs() + bound < reach, "{chord} + {bound} vs {reach}");
+        }
+    }
 }
