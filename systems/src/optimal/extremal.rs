@@ -361,19 +361,8 @@ impl HamiltonianFlow {
         if s_max < c_len {
             return Some((chord, f64::NEG_INFINITY));
         }
-        let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-        // The ellipse `m + alpha e1 t + beta e2 n`, `|e| <= 1`: `t` along
-        // the chord, `n` across it.
-        let (alpha, beta) = (
-            0.5 * s_max,
-            0.5 * ((s_max - c_len) * (s_max + c_len)).max(0.0).sqrt(),
-        );
-        let (tx, nx) = if c_len > 0.0 {
-            ([d[0] / c_len, d[1] / c_len], [-d[1] / c_len, d[0] / c_len])
-        } else {
-            ([1.0, 0.0], [0.0, 1.0])
-        };
-        let g_max = ellipse_max(&g, v1, v2, mid, [tx, nx], [alpha, beta]);
+        let (mid, axes, semi) = focal_ellipse(a, b, s_max);
+        let g_max = ellipse_max(&g, v1, v2, mid, axes, semi);
         let l = s_max + c_len;
         Some((chord, g_max * l * l / (4.0 * std::f64::consts::PI)))
     }
@@ -640,6 +629,29 @@ impl Extremal {
             .collect();
         Controls::new(segments, kind).expect("the extremal's controls are finite")
     }
+}
+
+/// An ellipse: centre, orthonormal axes, semi-axes.
+type Ellipse = ([f64; 2], [[f64; 2]; 2], [f64; 2]);
+
+/// The ellipse `|y - a| + |y - b| <= s` (`s >= |b - a|`) as `(m, [t_1,
+/// t_2], [a_1, a_2])`, the points `m + a_1 e_1 t_1 + a_2 e_2 t_2` with `|e|
+/// <= 1`: the centre `m` the chord's midpoint, `t_1` along the chord, `t_2`
+/// across it, the semi-axes `s / 2` and `sqrt(s^2 - |b - a|^2) / 2`.
+fn focal_ellipse(a: [f64; 2], b: [f64; 2], s_max: f64) -> Ellipse {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let c_len = d[0].hypot(d[1]);
+    let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+    let (alpha, beta) = (
+        0.5 * s_max,
+        0.5 * ((s_max - c_len) * (s_max + c_len)).max(0.0).sqrt(),
+    );
+    let (tx, nx) = if c_len > 0.0 {
+        ([d[0] / c_len, d[1] / c_len], [-d[1] / c_len, d[0] / c_len])
+    } else {
+        ([1.0, 0.0], [0.0, 1.0])
+    };
+    (mid, [tx, nx], [alpha, beta])
 }
 
 /// An upper bound of `|g|` on the ellipse `{m + a_1 e_1 t_1 + a_2 e_2 t_2 :
@@ -1029,6 +1041,34 @@ mod tests {
             let (chord, bound) = flow.winding_bound(&x0, &goal, 2, s_max).unwrap();
             let reach = flow.reachable(&x0, 2, s_max);
             assert!(chord.abs() + bound < reach, "{chord} + {bound} vs {reach}");
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+
+        /// The winding bound's ellipse is the one with foci `a`, `b` and
+        /// string `s`: its boundary points are `s` away from the foci
+        /// together.
+        #[test]
+        fn the_focal_ellipse_has_its_foci(
+            a in prop::collection::vec(-1.0..1.0f64, 2),
+            b in prop::collection::vec(-1.0..1.0f64, 2),
+            extra in 0.0..2.0f64,
+        ) {
+            let (a, b) = ([a[0], a[1]], [b[0], b[1]]);
+            let s = (b[0] - a[0]).hypot(b[1] - a[1]) + extra;
+            let (m, t, r) = focal_ellipse(a, b, s);
+            for k in 0..16 {
+                let phi = k as f64 * std::f64::consts::TAU / 16.0;
+                let (e1, e2) = (phi.cos(), phi.sin());
+                let y = [
+                    m[0] + r[0] * e1 * t[0][0] + r[1] * e2 * t[1][0],
+                    m[1] + r[0] * e1 * t[0][1] + r[1] * e2 * t[1][1],
+                ];
+                let sum = (y[0] - a[0]).hypot(y[1] - a[1]) + (y[0] - b[0]).hypot(y[1] - b[1]);
+                prop_assert!((sum - s).abs() <= 1e-12 * (1.0 + s), "{sum} vs {s}");
+            }
         }
     }
 }
