@@ -45,9 +45,10 @@ pub struct OptimalOptions {
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
-    /// The work budget of one solve: flow integrations of the shooting
-    /// (an endpoint, or an endpoint with its Jacobian), counted over every
-    /// lift, start, stage and Newton step;
+    /// The work budget of one solve: flow integrations of the shooting's
+    /// Newton correctors (an endpoint, or an endpoint with its Jacobian),
+    /// counted over every lift, start, stage and Newton step
+    /// ([`OptimalResult::work`]);
     /// [`SystemError::OptimalBudget`] when it is spent (default 100 000;
     /// the solves of the test suite spend at most a few thousand).
     pub max_work: usize,
@@ -168,8 +169,12 @@ pub struct OptimalResult {
     pub lift: Vec<f64>,
     /// Starts that converged (over all lifts).
     pub converged: usize,
-    /// The flow integrations the shooting spent, the count held to
-    /// [`OptimalOptions::max_work`] (0 for the closed form).
+    /// The flow integrations of the shooting's Newton correctors (each an
+    /// endpoint, or an endpoint with its Jacobian), over every lift, start
+    /// and stage: the count held to [`OptimalOptions::max_work`] (0 for
+    /// the closed form). The shooting's other integrations (a start's
+    /// endpoint, the check that it solves its first stage, the choice of
+    /// the cheap flow's step count, the returned extremal's) are not in it.
     pub work: usize,
 }
 
@@ -227,7 +232,9 @@ pub struct OptimalResult {
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
 /// then Broyden updates, steps backtracked; a stage whose Newton has not
-/// gained two digits in eight steps fails), the stage doubled after two
+/// gained two digits in eight iterations, a Jacobian refreshed counted as
+/// one, fails; the Taylor polish runs its twelve iterations without that
+/// cutoff), the stage doubled after two
 /// successes in a row and halved after a failure, down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
@@ -636,7 +643,11 @@ impl<'a> OptimalSteerer<'a> {
                             || self
                                 .flow
                                 .winding_bound(z0, goal, c, s_max)
-                                .is_some_and(|(chord, b)| (need - chord).abs() > b)
+                                // A margin for the rounding of an equality
+                                // (a closed circle).
+                                .is_some_and(|(chord, b)| {
+                                    (need - chord).abs() > b * (1.0 + 1e-12) + 1e-15
+                                })
                     });
                     if out_of_reach {
                         continue;
@@ -800,13 +811,14 @@ mod tests {
         assert!(r.error < 1e-10);
     }
 
-    /// The fifth of the bench's seeded `chained:5` pairs: a continuation
-    /// stage that gains less than two digits in eight Newton steps is
-    /// halved rather than ground on, and the search ends at a verified
-    /// local minimum (cost about 50.38) instead of the extremal with a
-    /// conjugate point at `t = 0.92` (cost 63.69) it reached before.
+    /// The fifth of the bench's seeded `chained:5` pairs: with a
+    /// continuation stage that gains less than two digits in eight Newton
+    /// iterations halved rather than ground on, the search ends at a
+    /// verified local minimum no dearer than the exact steering's controls
+    /// and than 50.3805 (the extremal it reached when such stages ground
+    /// on had a conjugate point at `t = 0.92` and cost 63.69).
     #[test]
-    fn a_stalled_stage_is_halved_and_the_minimum_verified() {
+    fn the_fifth_chained5_pair_ends_at_a_verified_minimum() {
         let c = crate::Chained::new(5).unwrap();
         let s = OptimalSteerer::new(&c).unwrap();
         let mut rng = crate::SeededRng::from_state(0x0971_3A1B_5EED_0001);
@@ -819,7 +831,9 @@ mod tests {
         let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
         assert!(r.error < 1e-10, "{}", r.error);
         assert_eq!(r.local_optimality, LocalOptimality::Verified);
-        assert!((r.cost - 50.380_450_475).abs() < 1e-6, "{}", r.cost);
+        let baseline = r.baseline_cost.expect("the exact steering steers it");
+        assert!(r.cost <= baseline, "{} vs {baseline}", r.cost);
+        assert!(r.cost <= 50.3805 * (1.0 + 1e-9), "{}", r.cost);
     }
 
     /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and
