@@ -292,7 +292,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     out += &format!(
-        "  {} lattice expansions, {} iterations, {} + {} nodes, {} steering calls, {} clearance queries, {:.3} s\n  explored x {:.2}..{:.2}, y {:.2}..{:.2}\n",
+        "  {} lattice expansions, {} iterations, {} + {} nodes, {} steering calls, {} clearance queries, {:.3} s\n",
         s.lattice_expansions,
         s.iterations,
         s.nodes[0],
@@ -300,11 +300,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         s.steer_calls,
         s.clearance_queries,
         s.elapsed.as_secs_f64(),
-        s.explored[0][0],
-        s.explored[1][0],
-        s.explored[0][1],
-        s.explored[1][1]
     );
+    // Nothing explored (the driver's turn across charts searches no tree):
+    // no box to print.
+    if s.explored[0][0] <= s.explored[1][0] {
+        out += &format!(
+            "  explored x {:.2}..{:.2}, y {:.2}..{:.2}\n",
+            s.explored[0][0], s.explored[1][0], s.explored[0][1], s.explored[1][1]
+        );
+    }
     match &recheck {
         Some((h, Ok(n))) => {
             out += &format!("  re-checked at {h} m: {n} poses, none in collision\n")

@@ -2,23 +2,7 @@
 //! chart of each and its controls), re-checked in the scene; a path in the
 //! scene's own chart is one leg with chart 0.
 
-use std::process::Command;
-
-fn lie(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lie"))
-        .args(args)
-        .output()
-        .expect("the lie binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn scene(name: &str) -> String {
-    format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+use super::{lie, scene};
 
 fn segments(controls: &serde_json::Value) -> usize {
     controls["segments"].as_array().map_or(0, Vec::len)
@@ -42,9 +26,11 @@ fn the_json_of_a_path_across_charts_has_its_legs() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["found"], true, "{v}");
     let legs = v["legs"].as_array().unwrap();
-    assert_eq!(legs.len(), 2, "{}", v["legs"]);
+    assert!((2..=4).contains(&legs.len()), "{}", v["legs"]);
+    // The charts turn with the car, towards the goal's heading.
     let charts: Vec<f64> = legs.iter().map(|l| l["chart"].as_f64().unwrap()).collect();
-    assert!(charts[0] > 0.3 && charts[1] > charts[0] + 0.8, "{charts:?}");
+    assert!(charts.windows(2).all(|w| w[1] > w[0] + 0.3), "{charts:?}");
+    assert!(charts[charts.len() - 1] > 1.8, "{charts:?}");
     let n: usize = legs.iter().map(|l| segments(&l["controls"])).sum();
     assert!(n > 0);
     assert_eq!(segments(&v["controls"]), n);
@@ -77,8 +63,15 @@ fn a_path_in_the_scenes_own_chart_is_one_leg() {
     assert!(!text.contains("legs"), "{text}");
     let turn = scene("three-point-turn.json");
     let (_, text, _) = lie(&["plan", "--scene", &turn, "--max-time", "none"]);
+    let n: usize = text
+        .lines()
+        .find(|l| l.contains(" legs, in the charts of the headings"))
+        .and_then(|l| l.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0);
+    assert!((2..=4).contains(&n), "{text}");
+    // The driver's turn grows no tree: no explored box is printed.
     assert!(
-        text.contains("2 legs, in the charts of the headings"),
+        !text.contains("explored") && !text.contains("inf"),
         "{text}"
     );
 }

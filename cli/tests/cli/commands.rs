@@ -1,19 +1,7 @@
 //! End-to-end tests of the `lie` binary: the JSON contract of
 //! `lie algebra`, spec files, error messages and exit codes, the demo.
 
-use std::process::Command;
-
-fn lie(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lie"))
-        .args(args)
-        .output()
-        .expect("the lie binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use super::lie;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (code, out, err) = lie(args);

@@ -1,23 +1,7 @@
 //! `lie plan` for other vehicles: the scene's `vehicle` field, the
 //! `SYSTEM` argument that overrides it, and the errors that name the field.
 
-use std::process::Command;
-
-fn lie(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_lie"))
-        .args(args)
-        .output()
-        .expect("the lie binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn scene(name: &str) -> String {
-    format!("{}/../examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+use super::{lie, scene};
 
 #[test]
 fn the_scene_names_the_vehicle_and_the_argument_overrides_it() {

@@ -465,7 +465,7 @@ impl Planner {
     }
 
     /// The driver's turn (see [`Planner`]): from the start, the certified
-    /// moves of the way out ([`Planner::driven_moves`]: the wheels turned
+    /// moves of the way out ([`Planner::moves`]: the wheels turned
     /// at the stop to the full lock that turns the heading towards the
     /// goal's, driven until the certified contact or the chart's heading
     /// limit, stopping there or half way), each in the chart of its start's
@@ -548,7 +548,7 @@ impl Planner {
                         Err(e) => return Err(e),
                     };
                     let z = planner.z(&into_chart(x, alpha));
-                    for (_, c) in planner.driven_moves(&z, side, sigma, &ctx, stats) {
+                    for (_, c) in planner.moves(&z, side, sigma, &ctx, stats) {
                         if let Some(leg) = planner.driven_leg(alpha, x, c, &ctx)? {
                             let mut all = legs.clone();
                             let to = leg.to;

@@ -850,7 +850,7 @@ impl Planner {
     /// Blocked means that the certification stopped: by the clearance, by
     /// a limit on `|phi|` or `|theta|`, or by the bound on `|dphi/ds|` (a
     /// swing too fast at a large heading ends the move there too).
-    fn moves(
+    pub(super) fn moves(
         &self,
         z: &VehicleState,
         side: f64,
@@ -907,18 +907,6 @@ impl Planner {
             }
         }
         out
-    }
-
-    /// [`Planner::moves`], for the driver's turn across charts.
-    pub(super) fn driven_moves(
-        &self,
-        z: &VehicleState,
-        side: f64,
-        sigma: f64,
-        ctx: &Ctx<'_>,
-        stats: &mut PlanStats,
-    ) -> Vec<(VehicleState, Controls)> {
-        self.moves(z, side, sigma, ctx, stats)
     }
 }
 
