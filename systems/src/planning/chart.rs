@@ -9,7 +9,7 @@ use std::time::Duration;
 use crate::{Controls, Method, SeededRng, SimOptions, Trajectory, simulate};
 
 use super::collision::{Bounds, Obstacle, ObstacleKind};
-use super::error::PlanError;
+use super::error::{PlanError, PoseProblem};
 use super::lattice::{Kinematic, PHI_FILL};
 use super::local::{Local, concat};
 use super::objective::{Side, Standstill, motions};
@@ -192,6 +192,22 @@ impl Planner {
         let mut s = self.scene.rotated(alpha)?;
         s.start = into_chart(from, alpha);
         s.goal = into_chart(to, alpha);
+        // A leg lies in its chart: an end beyond the chart's limit would
+        // make the leg's planner plan across charts itself, and its legs
+        // would be read as one (the callers skip this leg).
+        let tm = s.limits.theta_max;
+        for (what, x) in [("start", &s.start), ("goal", &s.goal)] {
+            if x[2].abs() > tm {
+                return Err(PlanError::Pose {
+                    what,
+                    pose: x.to_vec(),
+                    problem: PoseProblem::Turn {
+                        value: x[2].abs(),
+                        max: tm,
+                    },
+                });
+            }
+        }
         Planner::new(s)
     }
 
@@ -391,7 +407,9 @@ impl Planner {
     /// the whole path by [`Planner::quality`] (length, gear changes, turns
     /// at standstill, steering: none depends on the chart) and the
     /// standstill rule checked over it; the final error the largest
-    /// distance of a leg's exact endpoint (turned back) to its target.
+    /// distance of a leg's exact endpoint (turned back) to its target,
+    /// and of the legs re-simulated in turn from the start
+    /// ([`Planner::endpoint_legs`]) to the goal.
     fn join(&self, legs: Vec<Leg>, opts: &PlanOptions) -> Option<PlanResult> {
         let controls: Vec<Controls> = legs
             .iter()
@@ -459,6 +477,13 @@ impl Planner {
             .collect();
         r.path = path;
         r.waypoints = waypoints;
+        // The whole path's error too: the legs re-simulated one after the
+        // other from the start, each from where the last ended.
+        let end = self.endpoint_legs(&r.legs).ok()?;
+        let final_error = end
+            .iter()
+            .zip(&self.scene.goal)
+            .fold(final_error, |m, (a, b)| m.max((a - b).abs()));
         r.final_error = final_error;
         r.quality = Some(quality);
         Some(r)
@@ -789,5 +814,28 @@ mod tests {
         assert_eq!(legs_for(std::f64::consts::PI, 1.2), 2);
         assert_eq!(legs_for(7.1, 1.2), 4);
         assert_eq!(legs_for(7.3, 1.2), 5);
+    }
+
+    /// A leg's planner is refused when an end of the leg lies beyond its
+    /// chart's limit (it would plan across charts itself), and built when
+    /// both ends are within it.
+    #[test]
+    fn a_leg_with_an_end_beyond_its_chart_is_refused() {
+        let p = Planner::new(scene([0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 0.0])).unwrap();
+        let from = VehicleState::from([0.0, 0.0, 0.2, 0.0]);
+        let to = VehicleState::from([0.0, 0.0, 2.0, 0.0]);
+        assert!(matches!(
+            p.chart(0.2, &from, &to),
+            Err(PlanError::Pose {
+                what: "goal",
+                problem: PoseProblem::Turn { .. },
+                ..
+            })
+        ));
+        assert!(matches!(
+            p.chart(2.0, &from, &to),
+            Err(PlanError::Pose { what: "start", .. })
+        ));
+        assert!(p.chart(1.1, &from, &to).is_ok());
     }
 }
