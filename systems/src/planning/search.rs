@@ -177,7 +177,10 @@ pub struct PlanResult {
     /// The measures of the path returned (`None` when not found).
     pub quality: Option<PathQuality>,
     /// The cost of the first path found, before any shortening (`inf`
-    /// when none was found); the returned path's cost is never above it.
+    /// when none was found); the returned path's cost is never above it,
+    /// but when no path kept at or below it re-certifies as a whole (a
+    /// join of certified legs can fail as one path): then the cheapest
+    /// kept path that does is returned, and may cost more.
     pub first_cost: f64,
     /// [`PlanOptions::max_time`] was reached: the search stopped (then
     /// `found` is false) or the improvement stopped (the best path so far
