@@ -21,6 +21,10 @@ use super::taylor::{TaylorOde, TaylorStep};
 pub(crate) enum Integrator {
     /// Taylor series to the shooting's accuracy.
     Taylor,
+    /// Taylor series to rounding (the polish of the last stage's root, so
+    /// that the returned extremal, integrated to rounding too, reaches the
+    /// same endpoint).
+    Rounding,
     /// That many steps of the classical Runge–Kutta method.
     RungeKutta(usize),
 }
@@ -54,6 +58,12 @@ const SHOOTING_TOLERANCE: f64 = 1e-11;
 /// momentum).
 const SHOOTING_STEPS: usize = 120;
 
+/// Steps beyond which the polish to rounding abandons an iterate: the
+/// step scales as the tolerance to the power one over [`ORDER`], so an
+/// extremal the shooting integrates in [`SHOOTING_STEPS`] steps takes
+/// about `(1e-11 / 1e-16)^(1/16) = 2.05` times as many.
+const ROUNDING_STEPS: usize = 3 * SHOOTING_STEPS;
+
 /// Steps of the returned extremal: an extremal the shooting integrates in
 /// [`SHOOTING_STEPS`] steps takes about eight times as many at degree
 /// [`CONTROL_DEGREE`] to rounding (the step scales as the tolerance to
@@ -82,11 +92,15 @@ pub(crate) struct HamiltonianFlow {
     ode: TaylorOde,
     /// The flow to [`SHOOTING_TOLERANCE`].
     coarse: TaylorOde,
+    /// The same series to rounding ([`Integrator::Rounding`]).
+    fine: TaylorOde,
     /// The adjoint transports derived so far, by input degree.
     transports: Mutex<HashMap<usize, Arc<TaylorOde>>>,
     /// The flow with its variational equations in the initial costate:
     /// `(x, p, W)`, `W = d(x, p)/dp0` (`2n x n`, row-major), `W' = DF W`.
     variational: TaylorOde,
+    /// The same to rounding ([`Integrator::Rounding`]).
+    fine_variational: TaylorOde,
     /// For a system in chained form (`X_1 = d_1 + x_2 d_3 + .. +
     /// x_(n-1) d_n`, `X_2 = d_2`), the structure constant `c` of
     /// `[a_1, a_2] = c a_3`.
@@ -170,8 +184,10 @@ impl HamiltonianFlow {
             TaylorOde::new(&vars, &rhs, &u, CONTROL_DEGREE).with_tolerance(1e-16, CONTROL_STEPS);
         let coarse = TaylorOde::new(&vars, &rhs, &u, ORDER)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let fine = coarse.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let variational = variational_equations(&vars, &rhs, n)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let fine_variational = variational.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let chained = chained_form(system, &x, &fields);
         HamiltonianFlow {
             chained,
@@ -183,6 +199,8 @@ impl HamiltonianFlow {
             basis,
             ode,
             coarse,
+            fine,
+            fine_variational,
             transports: Mutex::new(HashMap::new()),
             variational,
         }
@@ -390,6 +408,7 @@ impl HamiltonianFlow {
         let z0 = Self::z0(x0, p0);
         match by {
             Integrator::Taylor => self.coarse.integrate(&z0, t, None),
+            Integrator::Rounding => self.fine.integrate(&z0, t, None),
             Integrator::RungeKutta(steps) => self.coarse.runge_kutta(&z0, t, steps),
         }
     }
@@ -440,6 +459,7 @@ impl HamiltonianFlow {
         let w0 = self.variational_start(x0, p0);
         let z = match by {
             Integrator::Taylor => self.variational.integrate(&w0, t, None)?,
+            Integrator::Rounding => self.fine_variational.integrate(&w0, t, None)?,
             Integrator::RungeKutta(steps) => self.variational.runge_kutta(&w0, t, steps)?,
         };
         Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
@@ -824,6 +844,32 @@ mod tests {
                     let fd = fds[j][i];
                     prop_assert!((fd - jac[(i, j)]).abs() <= 1e-6 * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
                 }
+            }
+        }
+
+        /// The polish's flow to rounding (degree 16) and the returned
+        /// extremal's (degree 10, also to rounding) reach the same endpoint
+        /// to the shooting's root tolerance, so that a root polished on the
+        /// first is one of the second (the final correction's single
+        /// pass); the variational flow to rounding carries the same
+        /// endpoint.
+        #[test]
+        fn the_flow_to_rounding_is_the_returned_extremals(
+            x0 in prop::collection::vec(-1.0..1.0f64, 3),
+            p0 in prop::collection::vec(-3.0..3.0f64, 3),
+        ) {
+            let flow = HamiltonianFlow::new(RB.lie_system());
+            let t = 1.0;
+            let z0 = HamiltonianFlow::z0(&x0, &p0);
+            let fine = flow.endpoint(&x0, &p0, t, Integrator::Rounding).unwrap();
+            let returned = flow.ode.integrate(&z0, t, None).unwrap();
+            let scale = 1.0 + fine.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, b) in fine.iter().zip(&returned) {
+                prop_assert!((a - b).abs() <= super::super::shooting::ROOT_TOLERANCE * scale, "{a} vs {b}");
+            }
+            let (x, _) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::Rounding).unwrap();
+            for (a, b) in x.iter().zip(&fine) {
+                prop_assert!((a - b).abs() <= 1e-14 * scale, "{a} vs {b}");
             }
         }
 

@@ -23,6 +23,22 @@ use crate::steering::{SteerOptions, Steerer, check_endpoints};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
 use extremal::{HamiltonianFlow, Integrator};
+use nalgebra::DMatrix;
+
+/// What [`OptimalSteerer::shoot`] returns.
+struct Shot {
+    /// The cheapest converged costate.
+    p0: Vec<f64>,
+    /// Its lift of the goal.
+    lift: Vec<f64>,
+    /// The starts that converged.
+    converged: usize,
+    /// The work spent ([`OptimalResult::work`]).
+    work: usize,
+    /// The last Jacobian of the endpoint in the costate of its shooting,
+    /// for the final correction (none for the closed form).
+    jacobian: Option<DMatrix<f64>>,
+}
 
 /// Newton passes of each round of the final correction.
 const CORRECTION_PASSES: usize = 5;
@@ -178,6 +194,19 @@ pub struct OptimalResult {
     pub work: usize,
 }
 
+impl Shot {
+    /// The shot of a converged costate, its counts filled in at the end.
+    fn of(p0: Vec<f64>, lift: Vec<f64>, jacobian: DMatrix<f64>) -> Shot {
+        Shot {
+            p0,
+            lift,
+            converged: 0,
+            work: 0,
+            jacobian: Some(jacobian),
+        }
+    }
+}
+
 /// Minimum-energy steering for one system (derive once, steer many
 /// times): the Brockett integrator in closed form, every other nilpotent
 /// Lie system (the car through its chained form) by shooting.
@@ -223,8 +252,11 @@ pub struct OptimalResult {
 /// more than 1024 steps would be needed), the same program evaluated for the flow and
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
-/// polished by Newton's method on the Taylor flow (series of degree 16,
-/// steps of relative accuracy `1e-11`). The returned extremal is
+/// polished by Newton's method on the Taylor flow to rounding (series of
+/// degree 16), from the cheap flow's Jacobian, so that the returned
+/// extremal, integrated to rounding too, reaches the same endpoint (the
+/// continuation's Taylor fallback and checks use steps of relative
+/// accuracy `1e-11`). The returned extremal is
 /// integrated to rounding by series of degree 10 (the degree of its
 /// polynomial controls, kept low so that their exact propagation is
 /// cheap). Shooting solves `x(T; p0) = x1` by continuation in the goal:
@@ -260,11 +292,12 @@ pub struct OptimalResult {
 /// polynomial segment per Taylor step (the series of `u` itself), the
 /// endpoint of those controls is recomputed by the exact propagation
 /// (Wei–Norman by polynomial quadratures and the action), and Newton
-/// steps on `p0` with that exact endpoint (the cheap flow's Jacobian of
-/// the first pass reused, then, if the endpoint still misses the goal by
-/// more than [`OptimalOptions::ENDPOINT_TOLERANCE`], the Taylor flow's)
-/// correct the goal to rounding; controls that still miss it are an
-/// error, never returned. The whole shooting is held to a counted work
+/// steps on `p0` with that exact endpoint (the polish's last Jacobian
+/// reused, then, if the endpoint still misses the goal by more than
+/// [`OptimalOptions::ENDPOINT_TOLERANCE`], the Taylor flow's) correct the
+/// goal to the shooting's `1e-13 (1 + |x1|)`, which after the polish to
+/// rounding the first pass nearly always meets; controls that still miss
+/// the endpoint tolerance are an error, never returned. The whole shooting is held to a counted work
 /// budget ([`OptimalOptions::max_work`]).
 ///
 /// Periodic coordinates (the rigid body's `theta`) are steered to every
@@ -438,19 +471,33 @@ impl<'a> OptimalSteerer<'a> {
             let d = state_difference(periodic, &z1, &z0);
             z0.iter().zip(&d).map(|(a, b)| a + b).collect()
         };
-        let (p0, lift, converged, work) = if self.brockett && opts.closed_form {
+        let shot = if self.brockett && opts.closed_form {
             let arc = heisenberg::dido(&z0, &z1, t);
             let (s, c) = arc.heading.sin_cos();
             let (u1, u2) = (arc.speed * c, arc.speed * s);
             // u1 = px - y pz, u2 = py + x pz, and u turns at omega = 2 pz.
             let pz = arc.omega / 2.0;
             let p0 = vec![u1 + z0[1] * pz, u2 - z0[0] * pz, pz];
-            (p0, z1.clone(), 1, 0)
+            Shot {
+                p0,
+                lift: z1.clone(),
+                converged: 1,
+                work: 0,
+                jacobian: None,
+            }
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
         };
         let closed = self.brockett && opts.closed_form;
-        let (controls, zf, p) = self.final_correction(&z0, &z1, p0, &lift, t, closed)?;
+        let Shot {
+            p0,
+            lift,
+            converged,
+            work,
+            jacobian,
+        } = shot;
+        let (controls, zf, p) =
+            self.final_correction(&z0, &z1, (p0, jacobian), &lift, t, closed)?;
         let controls = controls.with_kind(kind);
         let mut final_state = match self.feedback {
             Some(fb) => fb.from_new(&zf)?,
@@ -487,7 +534,7 @@ impl<'a> OptimalSteerer<'a> {
         &self,
         z0: &[f64],
         z1: &[f64],
-        p0: Vec<f64>,
+        (p0, jac0): (Vec<f64>, Option<DMatrix<f64>>),
         lift: &[f64],
         t: f64,
         closed: bool,
@@ -504,7 +551,7 @@ impl<'a> OptimalSteerer<'a> {
             // Jacobian each pass multiplies the residual by about `eps`
             // (linear, not quadratic, convergence), and the residuals left
             // by the shooting are small enough for a few passes.
-            let mut jacobian = None;
+            let mut jacobian = if taylor { None } else { jac0.clone() };
             for it in 0..CORRECTION_PASSES {
                 let controls = if closed && !taylor && it == 0 {
                     heisenberg::dido(z0, z1, t).controls
@@ -523,7 +570,7 @@ impl<'a> OptimalSteerer<'a> {
                 if best.as_ref().is_none_or(|b| err < b.0 || b.0.is_nan()) {
                     best = Some((err, controls, zf, p.clone()));
                 }
-                if err <= 1e-14 * scale {
+                if err <= shooting::ROOT_TOLERANCE * scale {
                     break;
                 }
                 if jacobian.is_none() {
@@ -579,8 +626,7 @@ impl<'a> OptimalSteerer<'a> {
         }
     }
 
-    /// Shooting over the lifts of the goal; the cheapest converged costate,
-    /// its lift, the number of converged starts and the work spent.
+    /// Shooting over the lifts of the goal (see [`Shot`]).
     #[allow(clippy::too_many_arguments)]
     fn shoot(
         &self,
@@ -591,7 +637,7 @@ impl<'a> OptimalSteerer<'a> {
         opts: &OptimalOptions,
         base: Option<&Controls>,
         base_end: Option<Vec<f64>>,
-    ) -> Result<(Vec<f64>, Vec<f64>, usize, usize), SystemError> {
+    ) -> Result<Shot, SystemError> {
         let k = self.flow.k();
         let two_pi = 2.0 * std::f64::consts::PI;
         let lifts = opts.lifts as i64;
@@ -612,7 +658,8 @@ impl<'a> OptimalSteerer<'a> {
         }
         let fit = base.and_then(|c| shooting::fit_start(&self.flow, z0, c));
         let bound = base.map(control_energy);
-        let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        // The cheapest converged extremal: its cost and shot.
+        let mut best: Option<(f64, Shot)> = None;
         let mut converged = 0;
         let mut tried = 0;
         let mut best_err = f64::INFINITY;
@@ -635,7 +682,7 @@ impl<'a> OptimalSteerer<'a> {
             for (gi, goal) in goals.iter().enumerate() {
                 // A lift out of reach of the curves as short as the best
                 // extremal so far (`int |u| = sqrt(T cost)`) cannot be cheaper.
-                if let Some((cost, _, _)) = &best {
+                if let Some((cost, ..)) = &best {
                     let s_max = (t * cost).sqrt();
                     let out_of_reach = periodic.iter().any(|&c| {
                         let need = goal[c] - z0[c];
@@ -654,7 +701,7 @@ impl<'a> OptimalSteerer<'a> {
                     }
                 }
                 let scale = 1.0 + max_abs(goal);
-                let tol = 1e-13 * scale;
+                let tol = shooting::ROOT_TOLERANCE * scale;
                 let reaches = base_end.as_ref().is_some_and(|e| {
                     e.iter()
                         .zip(goal)
@@ -696,7 +743,7 @@ impl<'a> OptimalSteerer<'a> {
                     if budget.exhausted() {
                         return Err(spent(&budget));
                     }
-                    let Some((p, err)) = res else {
+                    let Some((p, err, jac)) = res else {
                         continue;
                     };
                     best_err = best_err.min(err);
@@ -704,7 +751,7 @@ impl<'a> OptimalSteerer<'a> {
                     let mu = self.flow.momentum(z0, &p);
                     let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
                     if best.as_ref().is_none_or(|b| cost < b.0) {
-                        best = Some((cost, p.clone(), goal.clone()));
+                        best = Some((cost, Shot::of(p.clone(), goal.clone(), jac)));
                     }
                     if solved.is_none() {
                         solved = Some((p.clone(), goal.clone()));
@@ -724,7 +771,7 @@ impl<'a> OptimalSteerer<'a> {
             let goal = &goals[0];
             let p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
             tried += 1;
-            let tol = 1e-13 * (1.0 + max_abs(goal));
+            let tol = shooting::ROOT_TOLERANCE * (1.0 + max_abs(goal));
             let patient = shooting::PATIENT_MIN_STAGE;
             let res = shooting::shoot(
                 &self.flow,
@@ -739,14 +786,18 @@ impl<'a> OptimalSteerer<'a> {
             if budget.exhausted() {
                 return Err(spent(&budget));
             }
-            if let Some((p, err)) = res {
+            if let Some((p, err, jac)) = res {
                 best_err = err;
                 converged += 1;
-                best = Some((0.0, p, goal.clone()));
+                best = Some((0.0, Shot::of(p, goal.clone(), jac)));
             }
         }
         match best {
-            Some((_, p, g)) => Ok((p, g, converged, budget.used())),
+            Some((_, shot)) => Ok(Shot {
+                converged,
+                work: budget.used(),
+                ..shot
+            }),
             None => Err(SystemError::OptimalFailed {
                 error: best_err,
                 starts: tried,
@@ -870,7 +921,7 @@ mod tests {
         let s = OptimalSteerer::new(&rb).unwrap();
         let (z0, z1) = ([0.0, 0.0, 0.0], [0.5, -0.3, 0.4]);
         let far = vec![8.0, -6.0, 9.0];
-        match s.final_correction(&z0, &z1, far, &z1, 1.0, false) {
+        match s.final_correction(&z0, &z1, (far, None), &z1, 1.0, false) {
             Err(SystemError::SteeringInexact {
                 error, tolerance, ..
             }) => {
@@ -883,7 +934,10 @@ mod tests {
             Err(e) => panic!("{e}"),
         }
         let nan = vec![f64::NAN; 3];
-        assert!(s.final_correction(&z0, &z1, nan, &z1, 1.0, false).is_err());
+        assert!(
+            s.final_correction(&z0, &z1, (nan, None), &z1, 1.0, false)
+                .is_err()
+        );
     }
 
     /// A Brockett extremal turning `3 pi` over `[0, 1]` (a circle and a

@@ -116,6 +116,11 @@ where
     (max_abs(&r) < tol).then(|| (p, max_abs(&r)))
 }
 
+/// The accuracy of the shooting's roots, relative to `1 + |goal|` (max
+/// norm): the polish's on the flow to rounding, and the final
+/// correction's on the exact endpoint.
+pub(crate) const ROOT_TOLERANCE: f64 = 1e-13;
+
 /// Corrector iterations per stage of [`shoot`].
 const CORRECTOR_ITERATIONS: usize = 12;
 
@@ -330,8 +335,10 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
 /// after two successes in a row and halved after a failure (down to
 /// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow
-/// ([`Patience::Polish`]: no early give-up).
-/// The root and its residual (max norm) when it reached `tol`.
+/// to rounding ([`Integrator::Rounding`], [`Patience::Polish`]: no early
+/// give-up). The root, its residual (max norm) when it reached `tol`, and
+/// the last Jacobian of the endpoint in the costate (the polish's, Broyden
+/// updates included).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
@@ -342,7 +349,7 @@ pub(crate) fn shoot(
     tol: f64,
     min_stage: f64,
     budget: &Budget,
-) -> Option<(Vec<f64>, f64)> {
+) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
     // `p_init` seeds the secant predictor only if it solves stage 0.
@@ -419,11 +426,11 @@ pub(crate) fn shoot(
                     // The cheap flow is within `cheap_tol` of the Taylor
                     // flow: enough for a loose `tol`.
                     if err < tol && (steps.is_none() || tol >= cheap_tol) {
-                        return Some((q, err));
+                        return Some((q, err, jac));
                     }
-                    // The polish starts from the last Jacobian (the cheap
-                    // flow's, or already the Taylor flow's).
-                    let jac0 = Some(jac);
+                    // The polish, on the flow to rounding, starts from the
+                    // last Jacobian (the cheap flow's, or already the
+                    // Taylor flow's).
                     return correct(
                         flow,
                         x0,
@@ -432,11 +439,10 @@ pub(crate) fn shoot(
                         &q,
                         tol,
                         Patience::Polish,
-                        Integrator::Taylor,
-                        jac0,
+                        Integrator::Rounding,
+                        Some(jac),
                         budget,
-                    )
-                    .map(|(q, err, _)| (q, err));
+                    );
                 }
                 let solved = std::mem::replace(&mut p, q);
                 prev = seeded.then_some((lambda, solved));
@@ -760,9 +766,10 @@ mod tests {
             "solved in the first round ({work} integrations)"
         );
         let (second, _) = run(PATIENT_MIN_STAGE);
-        let (p, err) = second.expect("the second round solves it");
+        let (p, err, _) = second.expect("the second round solves it");
         assert!(err < tol);
-        let z = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap();
+        // The root is polished on the flow to rounding.
+        let z = f.endpoint(&x0, &p, t, Integrator::Rounding).unwrap();
         for l in 0..5 {
             assert!((z[l] - x1[l]).abs() < 1e-12, "{z:?} vs {x1:?}");
         }
