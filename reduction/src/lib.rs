@@ -27,7 +27,7 @@
 //! | know the limits of exact propagation and controls | [`Propagator::work_estimate`] against [`Propagator::MAX_TERMS`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`], [`WeiNorman::work_estimate`] and [`WeiNorman::MAX_WORK`] |
 //! | propagate controls without allocating | [`Propagator::propagate_controls`], [`Propagator::propagate_segment_into`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
-//! | one segment of high-degree polynomial controls, in `f64` | [`quadrature_segment`], [`UPoly`] (univariate polynomials in `f64`) |
+//! | one segment of high-degree polynomial controls, in `f64` | [`Quadratures`], [`Quadratures::segment`], [`UPoly`] (univariate polynomials in `f64`) |
 //! | the solution `x(t) = Phi(g(t), x0)` on a homogeneous space | [`general_solution`], [`solve_on_space`] |
 //! | reduce by a subgroup `H` (Theorem 1) | [`Reduction::builder`] → [`ReductionBuilder`], [`Reduction`] |
 //! | show the reduction's progress, stop it | [`ReductionBuilder::progress`] ([`ReductionError::Interrupted`]) |
@@ -84,7 +84,7 @@ pub use integrators::{
     GroupIntegrator, IntegratorError, integrate_group, integrate_group_path, integrate_lie_system,
 };
 pub use numeric::{NumericOptions, NumericSolution, Piece, integrate_numeric};
-pub use quadrature::{FactoredForm, LANES, PropagationScratch, Propagator, quadrature_segment};
+pub use quadrature::{FactoredForm, LANES, PropagationScratch, Propagator, Quadratures};
 pub use reduction::{Reduction, ReductionBuilder, reduced_generator};
 pub use sequence::{NoQuadratureSequence, QuadratureObstacle};
 pub use solution::{general_solution, solve_on_space};

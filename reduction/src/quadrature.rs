@@ -1018,52 +1018,137 @@ impl PropagationScratch {
     }
 }
 
-/// Solves the Wei–Norman system of `wn` over one segment by numeric
-/// polynomial quadratures ([`UPoly`](crate::UPoly)): from `v0`, with input `k`
-/// equal to the polynomial `controls[k]` in the local time, returns `v(s)`
-/// as polynomials in `s`.
+/// The Wei–Norman system of a [`WeiNorman`] prepared for numeric
+/// polynomial quadratures ([`UPoly`](crate::UPoly)) over segments of
+/// polynomial controls, in `f64`.
 ///
-/// # Errors
+/// In an integration order (see [`WeiNorman::quadrature_sequence`]) each
+/// `v_k'` is a polynomial in the `v`s found before it and the inputs, so on
+/// a segment where input `j` is the polynomial `b_j(s)` of the local time,
+/// `v_k(s) = v_k(0) + int_0^s v_k'` is a polynomial in `s` again, computed
+/// by products and one integral: no step size, only rounding. Built once
+/// (the order found, the equations' monomials read as products of slots
+/// with `f64` coefficients), it solves any number of segments
+/// ([`Quadratures::segment`]) of any degree; the compiled
+/// [`Propagator`] does the same for one control degree with the closed
+/// form derived symbolically.
 ///
-/// [`ReductionError::NotByQuadratures`] without an integration order,
-/// [`ReductionError::Dimension`] / [`ReductionError::Controls`] for sizes
-/// that do not fit.
-pub fn quadrature_segment(
-    wn: &WeiNorman,
-    v0: &[f64],
-    controls: &[crate::upoly::UPoly],
-) -> Result<Vec<crate::upoly::UPoly>, ReductionError> {
-    use crate::upoly::{UPoly, eval_at};
-    let n = wn.v_vars().len();
-    if v0.len() != n {
-        return Err(ReductionError::Dimension {
-            what: "v0".into(),
-            expected: n,
-            got: v0.len(),
-        });
+/// # Examples
+///
+/// ```
+/// use lie_core::catalogue;
+/// use lie_reduction::{Quadratures, UPoly, WeiNorman};
+///
+/// // Heisenberg with inputs a1, a2: v1' = b1, v2' = b2, v3' = -v1 b2 (the
+/// // product order's convention), constant controls (1, 2) over s = 1.
+/// let wn = WeiNorman::builder(&catalogue::heisenberg()).inputs(&[0, 1]).build().unwrap();
+/// let q = Quadratures::new(&wn).unwrap();
+/// let v = q.segment(&[0.0; 3], &[UPoly::constant(1.0), UPoly::constant(2.0)]).unwrap();
+/// assert!((v[0].eval(1.0) - 1.0).abs() < 1e-15);
+/// assert!((v[1].eval(1.0) - 2.0).abs() < 1e-15);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Quadratures {
+    /// The `v` coordinates.
+    n: usize,
+    /// The basis elements that are inputs, in the order of the controls.
+    inputs: Vec<usize>,
+    /// In integration order: the coordinate `k` and the terms of `v_k'`,
+    /// each a coefficient and its factors `(slot, exponent)` (slots `0..n`
+    /// the `v`s, `n..2n` the inputs' `b`s).
+    steps: Vec<(usize, Vec<QuadratureTerm>)>,
+}
+
+/// A term of a [`Quadratures`] equation: its coefficient and its factors
+/// `(slot, exponent)`.
+type QuadratureTerm = (f64, Vec<(usize, u32)>);
+
+impl Quadratures {
+    /// Prepares `wn` for quadratures.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::NotByQuadratures`] without an integration order.
+    pub fn new(wn: &WeiNorman) -> Result<Quadratures, ReductionError> {
+        let order = integration_order(wn)?;
+        let vars: Vec<Var> = wn.v_vars().iter().chain(wn.b_vars()).copied().collect();
+        let slot = |v: Var| {
+            vars.iter()
+                .position(|&w| w == v)
+                .expect("the Wei–Norman equations are in the v and b variables")
+        };
+        let steps = order
+            .iter()
+            .map(|&k| {
+                let terms = wn.equations()[k]
+                    .terms()
+                    .map(|(m, c)| {
+                        let factors = m.pairs().iter().map(|&(v, e)| (slot(v), e)).collect();
+                        (c.to_f64(), factors)
+                    })
+                    .collect();
+                (k, terms)
+            })
+            .collect();
+        Ok(Quadratures {
+            n: wn.v_vars().len(),
+            inputs: wn.inputs().to_vec(),
+            steps,
+        })
     }
-    if controls.len() != wn.inputs().len() {
-        return Err(ReductionError::Controls {
-            segment: 0,
-            detail: format!(
-                "{} inputs given, the system has {}",
-                controls.len(),
-                wn.inputs().len()
-            ),
-        });
+
+    /// Solves the system over one segment: from `v0`, with input `j` equal
+    /// to the polynomial `controls[j]` in the local time, `v(s)` as
+    /// polynomials in `s`.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::Dimension`] / [`ReductionError::Controls`] for sizes
+    /// that do not fit.
+    pub fn segment(
+        &self,
+        v0: &[f64],
+        controls: &[crate::upoly::UPoly],
+    ) -> Result<Vec<crate::upoly::UPoly>, ReductionError> {
+        use crate::upoly::UPoly;
+        let n = self.n;
+        if v0.len() != n {
+            return Err(ReductionError::Dimension {
+                what: "v0".into(),
+                expected: n,
+                got: v0.len(),
+            });
+        }
+        if controls.len() != self.inputs.len() {
+            return Err(ReductionError::Controls {
+                segment: 0,
+                detail: format!(
+                    "{} inputs given, the system has {}",
+                    controls.len(),
+                    self.inputs.len()
+                ),
+            });
+        }
+        let mut values = vec![UPoly::default(); 2 * n];
+        for (idx, &k) in self.inputs.iter().enumerate() {
+            values[n + k] = controls[idx].clone();
+        }
+        for (k, terms) in &self.steps {
+            let mut rate = UPoly::default();
+            for (c, factors) in terms {
+                let mut t = UPoly::constant(*c);
+                for &(i, e) in factors {
+                    for _ in 0..e {
+                        t = t.mul(&values[i]);
+                    }
+                }
+                rate = rate.add(&t);
+            }
+            values[*k] = UPoly::constant(v0[*k]).add(&rate.integrate());
+        }
+        values.truncate(n);
+        Ok(values)
     }
-    let seq = integration_order(wn)?;
-    let vars: Vec<Var> = wn.v_vars().iter().chain(wn.b_vars()).copied().collect();
-    let mut values = vec![UPoly::default(); 2 * n];
-    for (idx, &k) in wn.inputs().iter().enumerate() {
-        values[n + k] = controls[idx].clone();
-    }
-    for &k in &seq {
-        let rate = eval_at(&wn.equations()[k], &vars, &values);
-        values[k] = UPoly::constant(v0[k]).add(&rate.integrate());
-    }
-    values.truncate(n);
-    Ok(values)
 }
 
 #[cfg(test)]
@@ -1187,15 +1272,14 @@ mod tests {
         let v0 = [0.25, -0.5, 1.0, 2.0];
         let c = [vec![1.0, -0.5, 0.25], vec![-0.75, 0.5, 1.5]];
         let exact = prop.propagate(&v0, &c, 0.8).unwrap();
-        let polys = quadrature_segment(
-            &wn,
-            &v0,
-            &[UPoly::new(c[0].clone()), UPoly::new(c[1].clone())],
-        )
-        .unwrap();
+        let q = Quadratures::new(&wn).unwrap();
+        let polys = q
+            .segment(&v0, &[UPoly::new(c[0].clone()), UPoly::new(c[1].clone())])
+            .unwrap();
         for (e, p) in exact.iter().zip(&polys) {
             assert!((e - p.eval(0.8)).abs() < 1e-14, "{e} vs {}", p.eval(0.8));
         }
-        assert!(quadrature_segment(&wn, &v0, &[UPoly::new(vec![1.0])]).is_err());
+        assert!(q.segment(&v0, &[UPoly::new(vec![1.0])]).is_err());
+        assert!(q.segment(&v0[..3], &[UPoly::new(vec![1.0])]).is_err());
     }
 }

@@ -30,8 +30,6 @@
 //! assert!((q.eval(0.6) - q.eval(0.5)).abs() <= shifted.variation_bound(0.1));
 //! ```
 
-use lie_core::{Poly, Var};
-
 /// A polynomial `c_0 + c_1 s + ...` in one variable.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct UPoly {
@@ -189,25 +187,6 @@ impl UPoly {
         };
         (lin - self.remainder_bound(h)).max(0.0)
     }
-}
-
-/// Evaluates a polynomial in `vars` at univariate polynomial arguments.
-pub(crate) fn eval_at(p: &Poly, vars: &[Var], values: &[UPoly]) -> UPoly {
-    let mut sum = UPoly::default();
-    for (m, coeff) in p.terms() {
-        let mut t = UPoly::constant(coeff.to_f64());
-        for &(v, e) in m.pairs() {
-            let i = vars
-                .iter()
-                .position(|&w| w == v)
-                .expect("the polynomial's variables have values");
-            for _ in 0..e {
-                t = t.mul(&values[i]);
-            }
-        }
-        sum = sum.add(&t);
-    }
-    sum
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use lie_core::{CompiledPolys, LieAlgebra, Poly, Rational, Var};
 use lie_groups::Coordinates;
 use lie_homogeneous::{Closure, PolynomialAction, VectorField, action_from_fields, lie_closure};
 use lie_reduction::UPoly;
-use lie_reduction::{Propagator, WeiNorman, quadrature_segment};
+use lie_reduction::{Propagator, Quadratures, ReductionError, WeiNorman};
 
 use crate::Controls;
 use crate::error::SystemError;
@@ -66,6 +66,9 @@ pub struct LieSystem {
     closure: Closure,
     action: PolynomialAction,
     wn: WeiNorman,
+    /// The Wei–Norman system prepared for numeric quadratures (high-degree
+    /// polynomial segments), or why it cannot be.
+    quadratures: Result<Quadratures, ReductionError>,
     input_polys: Vec<Vec<Poly>>,
     fields: CompiledPolys,
     propagators: Mutex<HashMap<usize, Arc<Propagator>>>,
@@ -81,6 +84,7 @@ impl Clone for LieSystem {
             closure: self.closure.clone(),
             action: self.action.clone(),
             wn: self.wn.clone(),
+            quadratures: self.quadratures.clone(),
             input_polys: self.input_polys.clone(),
             fields: self.fields.clone(),
             propagators: Mutex::new(HashMap::new()),
@@ -155,6 +159,7 @@ impl LieSystem {
             inputs: fields.len(),
             closure,
             action,
+            quadratures: Quadratures::new(&wn),
             wn,
             input_polys,
             fields: compiled,
@@ -208,6 +213,17 @@ impl LieSystem {
     /// The Wei–Norman system (basis order, controls on the inputs).
     pub fn wei_norman(&self) -> &WeiNorman {
         &self.wn
+    }
+
+    /// The Wei–Norman system prepared for numeric quadratures over
+    /// polynomial segments of any degree.
+    ///
+    /// # Errors
+    ///
+    /// [`ReductionError::NotByQuadratures`] (as a [`SystemError`]) when the
+    /// system has no integration order.
+    pub(crate) fn quadratures(&self) -> Result<&Quadratures, SystemError> {
+        self.quadratures.as_ref().map_err(|e| e.clone().into())
     }
 
     /// `x' = sum_a u_a X_a(x)` into `dx`.
@@ -306,7 +322,7 @@ impl LieSystem {
                         .iter()
                         .map(|u| UPoly::new(u.taylor(s0, TAYLOR_DEGREE)))
                         .collect();
-                    let vs = quadrature_segment(&self.wn, &v, &b)?;
+                    let vs = self.quadratures()?.segment(&v, &b)?;
                     let sub_end = start + s0 + h;
                     while ti < times.len() && (times[ti] <= sub_end || (last && k + 1 == pieces)) {
                         let sigma = (times[ti].min(total) - start - s0).clamp(0.0, h);

@@ -3,7 +3,7 @@
 //! reduced problem ([`newton`]), the starts, and the exact propagation of
 //! the controls.
 
-use lie_reduction::{UPoly, quadrature_segment};
+use lie_reduction::UPoly;
 use nalgebra::{DMatrix, DVector};
 
 use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow, Integrator};
@@ -480,6 +480,7 @@ pub(crate) fn exact_endpoint(
 /// The Wei–Norman `v(T)` of `controls` (see [`exact_endpoint`]).
 fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError> {
     let d = ls.algebra().dim();
+    let quadratures = ls.quadratures()?;
     let mut v = vec![0.0; d];
     for seg in controls.segments() {
         let polys: Option<Vec<UPoly>> = seg
@@ -491,7 +492,7 @@ fn exact_v(ls: &LieSystem, controls: &Controls) -> Result<Vec<f64>, SystemError>
             let t = controls.total_time();
             return Ok(ls.solve_v(controls, &[t])?.remove(0));
         };
-        let vs = quadrature_segment(ls.wei_norman(), &v, &polys)?;
+        let vs = quadratures.segment(&v, &polys)?;
         v = vs.iter().map(|q| q.eval(seg.duration())).collect();
     }
     Ok(v)
