@@ -1,5 +1,5 @@
 //! `lie steer SYSTEM --from .. --to .. [--wheelbase L] [--bound B]
-//! [--inputs chained|physical] [--optimal [--horizon T]] [--json]`.
+//! [--inputs chained|physical] [--optimal [--horizon T] [--exhaustive]] [--json]`.
 
 use serde::Serialize;
 
@@ -56,6 +56,11 @@ pub struct Args {
     /// The horizon T of --optimal (default 1).
     #[arg(long, requires = "optimal")]
     pub horizon: Option<f64>,
+    /// With --optimal: try every start of the shooting on every lift and
+    /// keep the cheapest extremal (slower; by default a lift stops at its
+    /// first local minimum not above the exact steering's cost).
+    #[arg(long, requires = "optimal")]
+    pub exhaustive: bool,
     /// Print JSON: controls, final, error (and cost, momentum0,
     /// local_optimality with --optimal).
     #[arg(long)]
@@ -99,6 +104,7 @@ fn run_optimal(args: &Args) -> Result<(), CliError> {
     let system = resolve_system(&args.system, args.wheelbase, &params)?;
     let opts = OptimalOptions {
         horizon: args.horizon.unwrap_or(1.0),
+        exhaustive: args.exhaustive,
         ..OptimalOptions::default()
     };
     let r = steer_optimal(system.as_ref(), &args.from, &args.to, &opts)?;

@@ -281,8 +281,11 @@ impl System {
     /// `[0, horizon]` (default horizon 1): normal extremals of Pontryagin's
     /// principle found by shooting (a closed form for Brockett), reaching
     /// the goal to `1e-10`; not with `bound`; `NoSolutionError` where the
-    /// shooting does not converge or the system is not nilpotent.
-    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None, inputs = None))]
+    /// shooting does not converge or the system is not nilpotent;
+    /// `exhaustive=True` tries every start of the shooting on every lift
+    /// and keeps the cheapest (slower; by default a lift stops at its first
+    /// local minimum not above the exact steering's cost).
+    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None, inputs = None, exhaustive = false))]
     #[allow(clippy::too_many_arguments)]
     fn steer(
         &self,
@@ -293,6 +296,7 @@ impl System {
         bound: Option<f64>,
         horizon: Option<f64>,
         inputs: Option<&str>,
+        exhaustive: bool,
     ) -> PyResult<Controls> {
         let physical = match inputs_of(inputs)? {
             Some(InputKind::Physical) if optimal => {
@@ -313,6 +317,7 @@ impl System {
             }
             let opts = OptimalOptions {
                 horizon: horizon.unwrap_or(1.0),
+                exhaustive,
                 ..OptimalOptions::default()
             };
             let r = py
@@ -322,6 +327,9 @@ impl System {
         }
         if horizon.is_some() {
             return Err(Kind::Parameter.err("horizon applies to optimal=True only"));
+        }
+        if exhaustive {
+            return Err(Kind::Parameter.err("exhaustive applies to optimal=True only"));
         }
         let opts = SteerOptions {
             bound,

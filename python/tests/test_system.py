@@ -120,6 +120,12 @@ def test_optimal_steering_reaches_the_goal_cheaper_than_exact():
     exact = sys.steer(a, b)
     scale = exact.total_time / 2.0
     assert energy(opt) <= energy(exact) * scale * (1 + 1e-6)
+    # Every start on every lift: never dearer than the first local minimum.
+    rb = liesys.system("rigid-body")
+    a, b = [0.1, -0.2, 0.3], [0.4, 0.2, -0.5]
+    first = rb.steer(a, b, optimal=True)
+    every = rb.steer(a, b, optimal=True, exhaustive=True)
+    assert energy(every) <= energy(first) * (1 + 1e-9)
 
 
 def random_controls(rng, segments, inputs):
@@ -206,6 +212,8 @@ def test_errors(tmp_path, examples):
         sys.steer([0, 0, 0], [1, 0, 0], optimal=True, horizon=0.0)
     with pytest.raises(liesys.ParameterError, match="bound"):
         sys.steer([0, 0, 0], [1, 0, 0], optimal=True, bound=1.0)
+    with pytest.raises(liesys.ParameterError, match="exhaustive"):
+        sys.steer([0, 0, 0], [1, 0, 0], exhaustive=True)
     with pytest.raises(liesys.NoSolutionError):
         liesys.system("unicycle").steer([0, 0, 0], [1, 0, 0], optimal=True)
     with pytest.raises(liesys.ParameterError):

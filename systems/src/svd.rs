@@ -17,15 +17,39 @@ pub(crate) fn bounded_svd(m: DMatrix<f64>, vectors: bool) -> Option<SVD<f64, Dyn
     m.try_svd(vectors, vectors, f64::EPSILON, MAX_SVD_ITERATIONS)
 }
 
-/// The minimum-norm least-squares solution of `m d = r`, singular values
-/// below `relative_cutoff` times the largest treated as zero; `None` when
-/// the SVD does not return ([`bounded_svd`]).
+/// A matrix factored (by its SVD) for repeated minimum-norm
+/// least-squares solves, singular values below a relative cutoff treated
+/// as zero.
+pub(crate) struct MinNorm {
+    svd: SVD<f64, Dyn, Dyn>,
+    eps: f64,
+}
+
+impl MinNorm {
+    /// Factors `m`, singular values below `relative_cutoff` times the
+    /// largest treated as zero; `None` when the SVD does not return
+    /// ([`bounded_svd`]).
+    pub(crate) fn new(m: DMatrix<f64>, relative_cutoff: f64) -> Option<MinNorm> {
+        let svd = bounded_svd(m, true)?;
+        let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
+        Some(MinNorm {
+            svd,
+            eps: relative_cutoff * smax,
+        })
+    }
+
+    /// The minimum-norm least-squares solution of `m d = r`.
+    pub(crate) fn solve(&self, r: &[f64]) -> Option<Vec<f64>> {
+        self.svd
+            .solve(&DVector::from_column_slice(r), self.eps)
+            .ok()
+            .map(|d| d.iter().copied().collect())
+    }
+}
+
+/// The minimum-norm least-squares solution of `m d = r` ([`MinNorm`]).
 pub(crate) fn min_norm_solve(m: DMatrix<f64>, r: &[f64], relative_cutoff: f64) -> Option<Vec<f64>> {
-    let svd = bounded_svd(m, true)?;
-    let smax = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
-    svd.solve(&DVector::from_column_slice(r), relative_cutoff * smax)
-        .ok()
-        .map(|d| d.iter().copied().collect())
+    MinNorm::new(m, relative_cutoff)?.solve(r)
 }
 
 #[cfg(test)]

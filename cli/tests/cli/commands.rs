@@ -531,6 +531,35 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     ]);
     assert_ne!(code, 0);
     assert!(err.contains("--inputs physical does not apply"), "{err}");
+    // Every start on every lift: never dearer than the default search.
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "steer",
+            "rigid-body",
+            "--from",
+            "0.1,-0.2,0.3",
+            "--to",
+            "0.4,0.2,-0.5",
+            "--optimal",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let v = json(&args);
+        assert!(v["error"].as_f64().unwrap() < 1e-10);
+        v["cost"].as_f64().unwrap()
+    };
+    assert!(run(&["--exhaustive"]) <= run(&[]) * (1.0 + 1e-9));
+    let (code, _, err) = lie(&[
+        "steer",
+        "rigid-body",
+        "--from",
+        "0,0,0",
+        "--to",
+        "1,0,0",
+        "--exhaustive",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--optimal"), "{err}");
 }
 
 #[test]

@@ -61,6 +61,12 @@ pub struct OptimalOptions {
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
+    /// Try every start on every lift and keep the cheapest converged
+    /// extremal; by default a lift stops at its first converged extremal
+    /// without a conjugate point that (on the lift the exact steering
+    /// reaches) is not above the exact steering's cost, which is faster
+    /// and can miss a cheaper local minimum.
+    pub exhaustive: bool,
     /// The work budget of one solve: flow integrations of the shooting's
     /// Newton correctors (an endpoint, or an endpoint with its Jacobian),
     /// counted over every lift, start, stage and Newton step
@@ -114,6 +120,7 @@ impl Default for OptimalOptions {
             lifts: 1,
             closed_form: true,
             check_local: true,
+            exhaustive: false,
             max_work: 100_000,
         }
     }
@@ -263,10 +270,12 @@ impl Shot {
 /// from the point a start reaches, the goal moves along the segment to
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
-/// then Broyden updates, steps backtracked; a stage whose Newton has not
+/// then Broyden updates, steps backtracked until the natural level, the
+/// simplified Newton correction, falls; a stage whose full Newton step
+/// contracts that level by less than `0.8`, or whose Newton has not
 /// gained two digits in eight iterations, a Jacobian refreshed counted as
-/// one, fails; the Taylor polish runs its twelve iterations without that
-/// cutoff), the stage doubled after two
+/// one, fails; the Taylor polish runs its twelve iterations without those
+/// cutoffs), the stage doubled after two
 /// successes in a row and halved after a failure, down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
@@ -285,7 +294,8 @@ impl Shot {
 /// residual four-fold in four steps. A lift stops at the first converged
 /// extremal without a conjugate point on `(0, T]` (a local minimum) that,
 /// on the lift the exact steering reaches, is not above the exact
-/// steering's cost; the further lifts start with the continuation from the
+/// steering's cost (unless [`OptimalOptions::exhaustive`]: then every
+/// start is tried on every lift not out of reach); the further lifts start with the continuation from the
 /// first lift's solution. When no start converged the continuation runs
 /// from `x0` itself, down to the second round's stages (a millionth). The cheapest converged extremal is kept. Its
 /// controls `u_i(t) = <p(t), X_i(x(t))>` are handed back as one
@@ -759,7 +769,10 @@ impl<'a> OptimalSteerer<'a> {
                     // The exact steering bounds the optimum on the lift it
                     // reaches; on the others a local minimum ends the search.
                     let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
-                    if cheap && local::first_conjugate(&self.flow, z0, &p, t) == (None, true) {
+                    if !opts.exhaustive
+                        && cheap
+                        && local::first_conjugate(&self.flow, z0, &p, t) == (None, true)
+                    {
                         break;
                     }
                 }

@@ -11,7 +11,7 @@ use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
 use crate::state::max_abs;
-use crate::svd::min_norm_solve;
+use crate::svd::{MinNorm, min_norm_solve};
 use crate::{ControlSegment, Controls, Input};
 
 fn norm2(v: &[f64]) -> f64 {
@@ -148,6 +148,13 @@ const PATIENT_STEPS: usize = 8;
 /// The gain a patient [`correct`] must have made by [`PATIENT_STEPS`].
 const PATIENT_GAIN: f64 = 1e-2;
 
+/// The largest contraction `theta = |J^-1 r(p - d)| / |d|` (the simplified
+/// Newton correction after a full step `d = J^-1 r(p)`, against the step)
+/// a patient [`correct`] accepts: a continuation stage whose corrector
+/// contracts less is too long, and is given up at once (the continuation
+/// halves it) rather than after [`PATIENT_STEPS`].
+const MAX_CONTRACTION: f64 = 0.8;
+
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
@@ -209,11 +216,18 @@ impl Budget {
 /// goal.len()` coordinates of `x` and of `p` (the rest of `p` kept): the
 /// Jacobian of the
 /// variational equations, then Broyden's rank-one updates while they keep
-/// working (the true Jacobian again when a step fails), each step
-/// backtracked (halved up to three times) until the residual decreases.
-/// A start is abandoned early by its [`Patience`]: an eager one that has
+/// working (the true Jacobian again when a step fails), each step `d = J^-1
+/// r(p)` backtracked (`p - alpha d`, `alpha` halved up to three times)
+/// until the natural level falls: the simplified Newton correction of the
+/// trial with the same Jacobian, `J^-1 r(p - alpha d)`, shorter than `(1 -
+/// alpha / 4) |d|` (Deuflhard's affine-invariant monotonicity test: unlike
+/// `|r|`, it does not depend on the scales of the coordinates, which the
+/// chained form's grading makes very different), or a trial that meets
+/// `tol`. A start is abandoned early by its [`Patience`]: an eager one that has
 /// not reduced the residual four-fold in four iterations, a patient one
-/// that has not reduced it a hundred-fold in [`PATIENT_STEPS`]; a polish
+/// whose full step contracts the natural level by less than
+/// [`MAX_CONTRACTION`] (the stage is too long: the continuation halves it)
+/// or that has not reduced the residual a hundred-fold in [`PATIENT_STEPS`]; a polish
 /// runs all [`CORRECTOR_ITERATIONS`] (an iteration is a backtracked step
 /// or, when Broyden's Jacobian fails, a fresh Jacobian). The flow is integrated `by` the
 /// Runge–Kutta method or the Taylor series; `jac0` a Jacobian to start from (of a nearby
@@ -274,8 +288,9 @@ pub(crate) fn correct(
         if stalled {
             return None;
         }
-        let d = min_norm_solve(jac.clone(), &r, 1e-14)?;
-        let nr = norm2(&r);
+        let solver = MinNorm::new(jac.clone(), 1e-14)?;
+        let d = solver.solve(&r)?;
+        let nd = norm2(&d);
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..4 {
@@ -285,7 +300,19 @@ pub(crate) fn correct(
             }
             if let Some(x) = endpoint(&trial) {
                 let rt = residual(&x);
-                if norm2(&rt) < nr {
+                // The natural level: the simplified Newton correction of
+                // the trial (the same Jacobian) against the step's.
+                let theta = solver.solve(&rt).map_or(f64::NAN, |db| norm2(&db) / nd);
+                if patience == Patience::Patient
+                    && alpha == 1.0
+                    && theta > MAX_CONTRACTION
+                    && max_abs(&rt) >= tol
+                {
+                    return None;
+                }
+                // Accepted when the natural level falls enough, or when the
+                // trial meets the tolerance (then returned at once).
+                if theta < 1.0 - alpha / 4.0 || max_abs(&rt) < tol {
                     accepted = Some((trial, rt, alpha));
                     break;
                 }
@@ -776,16 +803,16 @@ mod tests {
         }
     }
 
-    /// A patient corrector is judged at its eighth step only when it has
-    /// not converged there. The iterates of one run do not depend on
-    /// `tol` (it only ends the run), so its residuals are walked record
-    /// by record (each run's `tol` the last residual returned). On a
-    /// `chained:4` start far from a goal, the run with `tol = 0` stalls
-    /// at the eighth step (integrations bounded by eight backtracked
-    /// steps), and the last record is that step's residual, returned after
-    /// the same integrations though it has not fallen a hundred-fold.
+    /// A patient corrector gives up only short of the tolerance. The
+    /// iterates of one run do not depend on `tol` (it only ends the run),
+    /// so its residuals are walked record by record (each run's `tol` the
+    /// last residual returned). On a `chained:4` start far from a goal,
+    /// the run with `tol = 0` gives up (integrations bounded by eight
+    /// backtracked steps), and the last record is the residual of the
+    /// trial it gave up at, accepted and returned after the same
+    /// integrations though it has not fallen a hundred-fold.
     #[test]
-    fn a_corrector_that_converges_at_its_eighth_step_is_accepted() {
+    fn a_patient_corrector_gives_up_only_short_of_the_tolerance() {
         let f = flow(4);
         let (x0, t) = ([0.0; 4], 1.0);
         let goal = [1.0, -1.0, 3.0, -4.0];
@@ -820,6 +847,55 @@ mod tests {
         let (err0, last) = (records[0].0, records[records.len() - 1]);
         assert_eq!(last.1, used, "{records:?}");
         assert!(last.0 > PATIENT_GAIN * err0, "{records:?}");
+    }
+
+    /// A continuation stage too long for Newton is given up at its first
+    /// full step: the simplified Newton correction of that step (the same
+    /// Jacobian), computed here by hand, is longer than
+    /// [`MAX_CONTRACTION`] times the step, and the patient corrector
+    /// returns `None` after that one trial (two integrations), where an
+    /// eager one goes on; a goal near the start's endpoint contracts
+    /// well, and the patient corrector solves it.
+    #[test]
+    fn a_stage_that_contracts_too_little_is_given_up_at_once() {
+        let f = flow(4);
+        let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
+        let by = Integrator::RungeKutta(32);
+        let start = other_starts(&f, &x0, &[0.5; 4], t, 3).remove(2);
+        let contraction = |goal: &[f64]| {
+            let (x, jac) = f.endpoint_jacobian(&x0, &start, t, by).unwrap();
+            let solver = MinNorm::new(jac.view((0, 0), (4, 4)).into_owned(), 1e-14).unwrap();
+            let r: Vec<f64> = x.iter().zip(goal).map(|(a, b)| a - b).collect();
+            let d = solver.solve(&r).unwrap();
+            let trial: Vec<f64> = start.iter().zip(&d).map(|(a, b)| a - b).collect();
+            let xt = f.endpoint(&x0, &trial, t, by).unwrap();
+            let rt: Vec<f64> = xt.iter().zip(goal).map(|(a, b)| a - b).collect();
+            norm2(&solver.solve(&rt).unwrap()) / norm2(&d)
+        };
+        let run = |goal: &[f64], patience| {
+            let budget = Budget::new(10_000);
+            let r = correct(&f, &x0, goal, t, &start, 1e-10, patience, by, None, &budget);
+            (r.is_some(), budget.used())
+        };
+        // Goals moved from the start's endpoint along one direction: the
+        // contraction grows about quadratically with the move.
+        let reached = f.endpoint(&x0, &start, t, by).unwrap();
+        let moved = |s: f64| -> Vec<f64> {
+            reached[..4]
+                .iter()
+                .zip([1.0, -1.0, 1.0, -1.0])
+                .map(|(a, b)| a + s * b)
+                .collect()
+        };
+        let far = moved(0.2);
+        let theta = contraction(&far);
+        assert!(theta > MAX_CONTRACTION, "{theta}");
+        assert_eq!(run(&far, Patience::Patient), (false, 2));
+        assert!(run(&far, Patience::Eager).1 > 2);
+        let near = moved(0.01);
+        let theta = contraction(&near);
+        assert!(theta < 0.1, "{theta}");
+        assert!(run(&near, Patience::Patient).0);
     }
 
     /// The tower of quotients on chained:5: the start returned reaches the

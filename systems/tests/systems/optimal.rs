@@ -338,7 +338,22 @@ fn the_reduced_rigid_body_gives_the_direct_solution() {
     // One pair: each solve is seconds in a debug build.
     for _ in 0..1 {
         let (x0, x1) = points(&mut rng, 3, 1.0);
-        let direct = steer_optimal(rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+        // Every start on every lift, as the reduced shooting tries every
+        // start: on this pair the default search stops at its first local
+        // minimum (10.29, verified), the exhaustive one finds the cheaper
+        // 8.66 that the reduction finds too.
+        let exhaustive = OptimalOptions {
+            exhaustive: true,
+            ..OptimalOptions::default()
+        };
+        let direct = steer_optimal(rb, &x0, &x1, &exhaustive).unwrap();
+        let first = steer_optimal(rb, &x0, &x1, &OptimalOptions::default()).unwrap();
+        assert!(
+            direct.cost <= first.cost * (1.0 + 1e-12),
+            "{} vs {}",
+            direct.cost,
+            first.cost
+        );
         let red = reduced_rigid_body(rb, &x0, &direct.lift, &OptimalOptions::default()).unwrap();
         assert!(red.error < EXACT_TOL, "{}", red.error);
         assert!(
