@@ -25,12 +25,19 @@ enum Node {
     Lin(f64, Vec<(f64, usize)>),
 }
 
-/// A polynomial of the program: zero, a constant, or a node.
+/// A linear combination of the program: `slot[dest] = c0 + sum_(q in
+/// start..end) coefs[q] slot[terms[q]]`.
 #[derive(Clone, Copy, Debug)]
-enum Expr {
-    Zero,
-    Const(f64),
-    Node(usize),
+struct Lin {
+    dest: u32,
+    start: u32,
+    end: u32,
+    c0: f64,
+}
+
+/// The index of a node slot in the program's compact form.
+fn slot(id: usize) -> u32 {
+    u32::try_from(id).expect("a program of fewer than 2^32 nodes")
 }
 
 /// The compiled program of a [`TaylorOde`]: flat arrays, evaluated in
@@ -39,44 +46,108 @@ enum Expr {
 /// variable or a product, so the products depend only on variables and
 /// earlier products, and the linear combinations only on monomials: all
 /// products first, then all linear combinations, respects every
-/// dependency.
+/// dependency. The nodes the right-hand side needs come first (the
+/// outputs' own nodes are swept only when the outputs are read), and
+/// within each part the products are ordered by depth (a product's
+/// factors are of smaller depth), so that consecutive products are
+/// independent.
 #[derive(Clone, Debug)]
 struct Program {
     /// The node slots (variables, products, linear combinations).
     len: usize,
     /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency order.
-    muls: Vec<[usize; 3]>,
-    /// `(dest, c0, start, end)`: `slot[dest] = c0 + sum_(q in start..end)
-    /// coefs[q] slot[terms[q]]`.
-    lins: Vec<(usize, f64, usize, usize)>,
+    muls: Vec<[u32; 3]>,
+    lins: Vec<Lin>,
     coefs: Vec<f64>,
-    terms: Vec<usize>,
+    terms: Vec<u32>,
+    /// The products and linear combinations of the right-hand side:
+    /// `muls[..rhs_muls]`, `lins[..rhs_lins]`.
+    rhs_muls: usize,
+    rhs_lins: usize,
 }
 
 impl Program {
-    fn of(nodes: &[Node]) -> Program {
+    /// The program of `nodes`, the first `rhs_nodes` of which hold every
+    /// node of the right-hand side.
+    fn of(nodes: &[Node], rhs_nodes: usize) -> Program {
+        let mut depth = vec![0usize; nodes.len()];
         let (mut muls, mut lins, mut coefs, mut terms) = (vec![], vec![], vec![], vec![]);
         for (id, node) in nodes.iter().enumerate() {
             match node {
                 Node::Var => {}
-                Node::Mul(a, b) => muls.push([id, *a, *b]),
+                Node::Mul(a, b) => {
+                    depth[id] = 1 + depth[*a].max(depth[*b]);
+                    muls.push((id < rhs_nodes, depth[id], [slot(id), slot(*a), slot(*b)]));
+                }
                 Node::Lin(c0, ts) => {
-                    let start = terms.len();
+                    let start = slot(terms.len());
                     for &(c, t) in ts {
                         coefs.push(c);
-                        terms.push(t);
+                        terms.push(slot(t));
                     }
-                    lins.push((id, *c0, start, terms.len()));
+                    let end = slot(terms.len());
+                    lins.push(Lin {
+                        dest: slot(id),
+                        start,
+                        end,
+                        c0: *c0,
+                    });
                 }
             }
         }
+        // The right-hand side's products first, each part by depth (a
+        // stable sort: the nodes were built in dependency order).
+        muls.sort_by_key(|&(rhs, depth, _)| (!rhs, depth));
         Program {
             len: nodes.len(),
-            muls,
+            rhs_muls: muls.iter().take_while(|m| m.0).count(),
+            rhs_lins: lins
+                .iter()
+                .take_while(|l| (l.dest as usize) < rhs_nodes)
+                .count(),
+            muls: muls.into_iter().map(|m| m.2).collect(),
             lins,
             coefs,
             terms,
         }
+    }
+
+    /// The program's two sweeps at order `k` over `buf`, each node's
+    /// coefficients `stride` apart: first every product (the Cauchy
+    /// product of its two factors' coefficients up to `k`), then every
+    /// linear combination; only the right-hand side's nodes unless `full`.
+    /// Order 0 with stride 1 is the program's value
+    /// ([`Program::values`], the same sweep for those constants).
+    #[inline(always)]
+    fn sweep(&self, buf: &mut [f64], stride: usize, k: usize, full: bool) {
+        let (muls, lins) = if full {
+            (&self.muls[..], &self.lins[..])
+        } else {
+            (&self.muls[..self.rhs_muls], &self.lins[..self.rhs_lins])
+        };
+        for &[d, a, b] in muls {
+            let (a, b) = (a as usize * stride, b as usize * stride);
+            let s: f64 = buf[a..=a + k]
+                .iter()
+                .zip(buf[b..=b + k].iter().rev())
+                .map(|(x, y)| x * y)
+                .sum();
+            buf[d as usize * stride + k] = s;
+        }
+        for lin in lins {
+            let (start, end) = (lin.start as usize, lin.end as usize);
+            let c0 = if k == 0 { lin.c0 } else { 0.0 };
+            buf[lin.dest as usize * stride + k] = self.coefs[start..end]
+                .iter()
+                .zip(&self.terms[start..end])
+                .fold(c0, |s, (&c, &t)| s + c * buf[t as usize * stride + k]);
+        }
+    }
+
+    /// The values of the right-hand side's nodes at the point in
+    /// `vals[..dim]` (the sweep at order 0, stride 1).
+    fn values(&self, vals: &mut [f64]) {
+        self.sweep(vals, 1, 0, false);
     }
 }
 
@@ -94,8 +165,10 @@ pub(crate) struct TaylorOde {
     max_steps: usize,
     order: usize,
     program: Program,
-    rhs: Vec<Expr>,
-    outputs: Vec<Expr>,
+    /// The node of each component of `F`.
+    rhs: Vec<usize>,
+    /// The node of each output.
+    outputs: Vec<usize>,
 }
 
 /// One Taylor step: its length and the coefficients (in the local time) of
@@ -137,7 +210,9 @@ impl Builder {
         Some(id)
     }
 
-    fn poly(&mut self, p: &Poly) -> Expr {
+    /// The node of `p`: its monomial if `p` is one, else a linear
+    /// combination (a constant, zero included, is one without terms).
+    fn poly(&mut self, p: &Poly) -> usize {
         let mut c0 = 0.0;
         let mut terms = Vec::new();
         for (m, c) in p.sorted_terms() {
@@ -154,15 +229,11 @@ impl Builder {
                 Some(id) => terms.push((c.to_f64(), id)),
             }
         }
-        match (terms.len(), c0 == 0.0) {
-            (0, true) => Expr::Zero,
-            (0, false) => Expr::Const(c0),
-            (1, true) if terms[0].0 == 1.0 => Expr::Node(terms[0].1),
-            _ => {
-                self.nodes.push(Node::Lin(c0, terms));
-                Expr::Node(self.nodes.len() - 1)
-            }
+        if c0 == 0.0 && terms.len() == 1 && terms[0].0 == 1.0 {
+            return terms[0].1;
         }
+        self.nodes.push(Node::Lin(c0, terms));
+        self.nodes.len() - 1
     }
 }
 
@@ -180,6 +251,7 @@ impl TaylorOde {
             monomials: HashMap::new(),
         };
         let rhs = rhs.iter().map(|p| b.poly(p)).collect();
+        let rhs_nodes = b.nodes.len();
         let outputs = outputs.iter().map(|p| b.poly(p)).collect();
         TaylorOde {
             dim,
@@ -187,7 +259,7 @@ impl TaylorOde {
             tolerance: 1e-16,
             max_steps: MAX_STEPS,
             order,
-            program: Program::of(&b.nodes),
+            program: Program::of(&b.nodes, rhs_nodes),
             rhs,
             outputs,
         }
@@ -207,59 +279,13 @@ impl TaylorOde {
         self
     }
 
-    fn coef(&self, e: Expr, k: usize, buf: &[f64]) -> f64 {
-        let k1 = self.order + 1;
-        match e {
-            Expr::Zero => 0.0,
-            Expr::Const(c) => {
-                if k == 0 {
-                    c
-                } else {
-                    0.0
-                }
-            }
-            Expr::Node(n) => buf[n * k1 + k],
-        }
-    }
-
-    /// The program's two sweeps at order `k` over `buf`, each node's
-    /// coefficients `stride` apart: first every product (the Cauchy
-    /// product of its two factors' coefficients up to `k`), then every
-    /// linear combination. Order 0 with stride 1 is the program's value.
-    fn sweep(&self, buf: &mut [f64], stride: usize, k: usize) {
-        let prog = &self.program;
-        for &[d, a, b] in &prog.muls {
-            buf[d * stride + k] = if k == 0 {
-                buf[a * stride] * buf[b * stride]
-            } else {
-                let (sa, sb) = (
-                    &buf[a * stride..a * stride + k + 1],
-                    &buf[b * stride..b * stride + k + 1],
-                );
-                sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum()
-            };
-        }
-        for &(d, c0, start, end) in &prog.lins {
-            let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
-            let c = if k == 0 { c0 } else { 0.0 };
-            buf[d * stride + k] = cs
-                .iter()
-                .zip(ts)
-                .fold(c, |s, (&c, &t)| s + c * buf[t * stride + k]);
-        }
-    }
-
     /// `F(z)` into `out` for the point `z` in the variables' slots
     /// `vals[..dim]` (the program at order 0; `vals` holds the nodes'
     /// values).
     fn derivative(&self, vals: &mut [f64], out: &mut [f64]) {
-        self.sweep(vals, 1, 0);
-        for (o, e) in out.iter_mut().zip(&self.rhs) {
-            *o = match *e {
-                Expr::Zero => 0.0,
-                Expr::Const(c) => c,
-                Expr::Node(n) => vals[n],
-            };
+        self.program.values(vals);
+        for (o, &n) in out.iter_mut().zip(&self.rhs) {
+            *o = vals[n];
         }
     }
 
@@ -271,57 +297,55 @@ impl TaylorOde {
         let d = self.dim;
         let mut vals = vec![0.0; self.program.len];
         let mut k = vec![0.0; 4 * d];
+        let (k1, rest) = k.split_at_mut(d);
+        let (k2, rest) = rest.split_at_mut(d);
+        let (k3, k4) = rest.split_at_mut(d);
         let mut z = z0.to_vec();
         let h = t / steps as f64;
+        // Each stage's point `z + c k` is written into the variables' slots.
+        let stage = |vals: &mut [f64], z: &[f64], c: f64, k: &[f64]| {
+            for ((x, &zv), &kv) in vals.iter_mut().zip(z).zip(k) {
+                *x = zv + c * kv;
+            }
+        };
         for _ in 0..steps {
-            let (k1, rest) = k.split_at_mut(d);
-            let (k2, rest) = rest.split_at_mut(d);
-            let (k3, k4) = rest.split_at_mut(d);
-            // Each stage's point is written into the variables' slots.
             vals[..d].copy_from_slice(&z);
             self.derivative(&mut vals, k1);
-            for v in 0..d {
-                vals[v] = z[v] + 0.5 * h * k1[v];
-            }
+            stage(&mut vals, &z, 0.5 * h, k1);
             self.derivative(&mut vals, k2);
-            for v in 0..d {
-                vals[v] = z[v] + 0.5 * h * k2[v];
-            }
+            stage(&mut vals, &z, 0.5 * h, k2);
             self.derivative(&mut vals, k3);
-            for v in 0..d {
-                vals[v] = z[v] + h * k3[v];
-            }
+            stage(&mut vals, &z, h, k3);
             self.derivative(&mut vals, k4);
-            for v in 0..d {
-                z[v] += h / 6.0 * (k1[v] + 2.0 * (k2[v] + k3[v]) + k4[v]);
+            let c = h / 6.0;
+            for (v, zv) in z.iter_mut().enumerate() {
+                *zv += c * (k1[v] + 2.0 * (k2[v] + k3[v]) + k4[v]);
             }
         }
         z.iter().all(|v| v.is_finite()).then_some(z)
     }
 
     /// The Taylor coefficients of every node at `z0` into `buf`: those of
-    /// the variables to the order, those of the other nodes to the order
-    /// only if `full` (the outputs need it; the step and the state do
-    /// not). Every entry read here is written first, so `buf` is reused as
-    /// it is; without `full` the nodes' last-order entries are stale and
-    /// must not be read (callers that read the outputs pass `full`).
+    /// the variables to the order, those of the right-hand side's other
+    /// nodes below it, and those of every node to the order only if
+    /// `full` (the outputs need it; the step and the state do not). Every
+    /// entry read here is written first, so `buf` is reused as it is;
+    /// without `full` the nodes' last-order entries and the outputs' own
+    /// nodes are stale and must not be read (callers that read the
+    /// outputs pass `full`).
     fn series(&self, z0: &[f64], buf: &mut Vec<f64>, full: bool) {
         let k1 = self.order + 1;
-        let prog = &self.program;
-        buf.resize(prog.len * k1, 0.0);
+        buf.resize(self.program.len * k1, 0.0);
         for (v, &z) in z0.iter().enumerate() {
             buf[v * k1] = z;
         }
-        let last = if full {
-            self.order
-        } else {
-            self.order.saturating_sub(1)
-        };
+        let last = if full { self.order } else { self.order - 1 };
         for k in 0..=last {
-            self.sweep(buf, k1, k);
+            self.program.sweep(buf, k1, k, full);
             if k < self.order {
-                for v in 0..self.dim {
-                    buf[v * k1 + k + 1] = self.coef(self.rhs[v], k, buf) / (k + 1) as f64;
+                let n = (k + 1) as f64;
+                for (v, &r) in self.rhs.iter().enumerate() {
+                    buf[v * k1 + k + 1] = buf[r * k1 + k] / n;
                 }
             }
         }
@@ -347,9 +371,10 @@ impl TaylorOde {
 
     fn eval(&self, buf: &[f64], var: usize, h: f64) -> f64 {
         let k1 = self.order + 1;
-        (0..k1)
+        buf[var * k1..(var + 1) * k1]
+            .iter()
             .rev()
-            .fold(0.0, |acc, k| acc * h + buf[var * k1 + k])
+            .fold(0.0, |acc, &c| acc * h + c)
     }
 
     /// Steps from `z0` over `[0, t]`, calling `visit(series, start, h)` on
@@ -402,7 +427,7 @@ impl TaylorOde {
                     outputs: self
                         .outputs
                         .iter()
-                        .map(|&e| (0..=self.order).map(|k| self.coef(e, k, buf)).collect())
+                        .map(|&n| buf[n * (self.order + 1)..(n + 1) * (self.order + 1)].to_vec())
                         .collect(),
                 });
             }
