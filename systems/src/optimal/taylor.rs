@@ -25,14 +25,30 @@ enum Node {
     Lin(f64, Vec<(f64, usize)>),
 }
 
-/// A linear combination of the program: `slot[dest] = c0 + sum_(q in
-/// start..end) coefs[q] slot[terms[q]]`.
+/// A linear combination of the program: `slot[dest] = c0 + sum_q c_q
+/// slot[a_q] slot[b_q]` over its `len` terms, the next ones of the
+/// program's terms.
 #[derive(Clone, Copy, Debug)]
 struct Lin {
     dest: u32,
-    start: u32,
-    end: u32,
+    len: u32,
     c0: f64,
+}
+
+/// A term `c slot[a] slot[b]` of a linear combination: a monomial (`b`
+/// the program's slot of the constant 1) or a product used only there.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    c: f64,
+    a: u32,
+    b: u32,
+}
+
+/// The Cauchy product `sum_(i <= k) a_i b_(k - i)` of `a`, `b` of length
+/// `k + 1`.
+#[inline(always)]
+fn cauchy(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b.iter().rev()).map(|(x, y)| x * y).sum()
 }
 
 /// The index of a node slot in the program's compact form.
@@ -41,25 +57,29 @@ fn slot(id: usize) -> u32 {
 }
 
 /// The compiled program of a [`TaylorOde`]: flat arrays, evaluated in
-/// two sweeps over the node slots (the variables come first). Every
-/// product multiplies a monomial by a variable and every monomial is a
-/// variable or a product, so the products depend only on variables and
-/// earlier products, and the linear combinations only on monomials: all
-/// products first, then all linear combinations, respects every
-/// dependency. The nodes the right-hand side needs come first (the
-/// outputs' own nodes are swept only when the outputs are read), and
-/// within each part the products are ordered by depth (a product's
-/// factors are of smaller depth), so that consecutive products are
-/// independent.
+/// two sweeps over the node slots (the variables come first, the
+/// constant 1 last). Every product multiplies a monomial by a variable
+/// and every monomial is a variable or a product, so the products depend
+/// only on variables and earlier products, and the linear combinations
+/// only on monomials: all products first, then all linear combinations,
+/// respects every dependency. A product used only as a term of one linear
+/// combination is a term `c a b` of it (the same arithmetic without its
+/// slot), every other term `c m 1`. The nodes the right-hand side needs
+/// come first (the outputs' own nodes are swept only when the outputs are
+/// read), and within each part the products are ordered by depth (a
+/// product's factors are of smaller depth), so that consecutive products
+/// are independent.
 #[derive(Clone, Debug)]
 struct Program {
-    /// The node slots (variables, products, linear combinations).
+    /// The node slots (variables, products, linear combinations, 1).
     len: usize,
+    /// The slot of the constant 1 (the last).
+    one: u32,
     /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency order.
     muls: Vec<[u32; 3]>,
     lins: Vec<Lin>,
-    coefs: Vec<f64>,
-    terms: Vec<u32>,
+    /// The linear combinations' terms, in turn.
+    terms: Vec<Term>,
     /// The products and linear combinations of the right-hand side:
     /// `muls[..rhs_muls]`, `lins[..rhs_lins]`.
     rhs_muls: usize,
@@ -68,28 +88,58 @@ struct Program {
 
 impl Program {
     /// The program of `nodes`, the first `rhs_nodes` of which hold every
-    /// node of the right-hand side.
-    fn of(nodes: &[Node], rhs_nodes: usize) -> Program {
+    /// node of the right-hand side, read at the nodes `roots` (the
+    /// right-hand side and the outputs).
+    fn of(nodes: &[Node], rhs_nodes: usize, roots: &[usize]) -> Program {
+        let one = slot(nodes.len());
+        // The products used once, as a term of a linear combination.
+        let (mut uses, mut in_lins) = (vec![0usize; nodes.len()], vec![0usize; nodes.len()]);
+        for node in nodes {
+            match node {
+                Node::Var => {}
+                Node::Mul(a, b) => {
+                    uses[*a] += 1;
+                    uses[*b] += 1;
+                }
+                Node::Lin(_, ts) => {
+                    for &(_, t) in ts {
+                        uses[t] += 1;
+                        in_lins[t] += 1;
+                    }
+                }
+            }
+        }
+        for &r in roots {
+            uses[r] += 1;
+        }
+        let term = |c: f64, t: usize| match nodes[t] {
+            Node::Mul(a, b) if uses[t] == 1 && in_lins[t] == 1 => Term {
+                c,
+                a: slot(a),
+                b: slot(b),
+            },
+            _ => Term {
+                c,
+                a: slot(t),
+                b: one,
+            },
+        };
         let mut depth = vec![0usize; nodes.len()];
-        let (mut muls, mut lins, mut coefs, mut terms) = (vec![], vec![], vec![], vec![]);
+        let (mut muls, mut lins, mut terms) = (vec![], vec![], vec![]);
         for (id, node) in nodes.iter().enumerate() {
             match node {
                 Node::Var => {}
                 Node::Mul(a, b) => {
                     depth[id] = 1 + depth[*a].max(depth[*b]);
-                    muls.push((id < rhs_nodes, depth[id], [slot(id), slot(*a), slot(*b)]));
+                    if term(1.0, id).b == one {
+                        muls.push((id < rhs_nodes, depth[id], [slot(id), slot(*a), slot(*b)]));
+                    }
                 }
                 Node::Lin(c0, ts) => {
-                    let start = slot(terms.len());
-                    for &(c, t) in ts {
-                        coefs.push(c);
-                        terms.push(slot(t));
-                    }
-                    let end = slot(terms.len());
+                    terms.extend(ts.iter().map(|&(c, t)| term(c, t)));
                     lins.push(Lin {
                         dest: slot(id),
-                        start,
-                        end,
+                        len: slot(ts.len()),
                         c0: *c0,
                     });
                 }
@@ -99,7 +149,8 @@ impl Program {
         // stable sort: the nodes were built in dependency order).
         muls.sort_by_key(|&(rhs, depth, _)| (!rhs, depth));
         Program {
-            len: nodes.len(),
+            len: nodes.len() + 1,
+            one,
             rhs_muls: muls.iter().take_while(|m| m.0).count(),
             rhs_lins: lins
                 .iter()
@@ -107,7 +158,6 @@ impl Program {
                 .count(),
             muls: muls.into_iter().map(|m| m.2).collect(),
             lins,
-            coefs,
             terms,
         }
     }
@@ -115,9 +165,10 @@ impl Program {
     /// The program's two sweeps at order `k` over `buf`, each node's
     /// coefficients `stride` apart: first every product (the Cauchy
     /// product of its two factors' coefficients up to `k`), then every
-    /// linear combination; only the right-hand side's nodes unless `full`.
-    /// Order 0 with stride 1 is the program's value
-    /// ([`Program::values`], the same sweep for those constants).
+    /// linear combination (a term's product likewise, a monomial's read);
+    /// only the right-hand side's nodes unless `full`. Order 0 with stride
+    /// 1 is the program's value ([`Program::values`], the same sweep for
+    /// those constants).
     #[inline(always)]
     fn sweep(&self, buf: &mut [f64], stride: usize, k: usize, full: bool) {
         let (muls, lins) = if full {
@@ -125,22 +176,26 @@ impl Program {
         } else {
             (&self.muls[..self.rhs_muls], &self.lins[..self.rhs_lins])
         };
+        let one = self.one;
+        buf[one as usize * stride + k] = if k == 0 { 1.0 } else { 0.0 };
         for &[d, a, b] in muls {
             let (a, b) = (a as usize * stride, b as usize * stride);
-            let s: f64 = buf[a..=a + k]
-                .iter()
-                .zip(buf[b..=b + k].iter().rev())
-                .map(|(x, y)| x * y)
-                .sum();
-            buf[d as usize * stride + k] = s;
+            buf[d as usize * stride + k] = cauchy(&buf[a..=a + k], &buf[b..=b + k]);
         }
+        let mut terms = &self.terms[..];
         for lin in lins {
-            let (start, end) = (lin.start as usize, lin.end as usize);
+            let (ts, rest) = terms.split_at(lin.len as usize);
+            terms = rest;
             let c0 = if k == 0 { lin.c0 } else { 0.0 };
-            buf[lin.dest as usize * stride + k] = self.coefs[start..end]
-                .iter()
-                .zip(&self.terms[start..end])
-                .fold(c0, |s, (&c, &t)| s + c * buf[t as usize * stride + k]);
+            buf[lin.dest as usize * stride + k] = ts.iter().fold(c0, |s, t| {
+                let (a, b) = (t.a as usize * stride, t.b as usize * stride);
+                s + t.c
+                    * if k > 0 && t.b == one {
+                        buf[a + k]
+                    } else {
+                        cauchy(&buf[a..=a + k], &buf[b..=b + k])
+                    }
+            });
         }
     }
 
@@ -250,16 +305,16 @@ impl TaylorOde {
             nodes: vec![Node::Var; dim],
             monomials: HashMap::new(),
         };
-        let rhs = rhs.iter().map(|p| b.poly(p)).collect();
+        let rhs: Vec<usize> = rhs.iter().map(|p| b.poly(p)).collect();
         let rhs_nodes = b.nodes.len();
-        let outputs = outputs.iter().map(|p| b.poly(p)).collect();
+        let outputs: Vec<usize> = outputs.iter().map(|p| b.poly(p)).collect();
         TaylorOde {
             dim,
             controlled: dim,
             tolerance: 1e-16,
             max_steps: MAX_STEPS,
             order,
-            program: Program::of(&b.nodes, rhs_nodes),
+            program: Program::of(&b.nodes, rhs_nodes, &[&rhs[..], &outputs[..]].concat()),
             rhs,
             outputs,
         }
