@@ -517,6 +517,66 @@ impl TaylorOde {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use lie_core::{Monomial, Rational};
+    use proptest::prelude::*;
+
+    /// A polynomial in `vars` from `(coefficient, exponents)` terms.
+    fn poly_of(vars: &[Var], terms: &[(i64, Vec<u32>)]) -> Poly {
+        let mut p = Poly::zero();
+        for (c, e) in terms {
+            let m = Monomial::from_pairs(vars.iter().copied().zip(e.iter().copied()));
+            p.add_term(m, Rational::from_integer(*c));
+        }
+        p
+    }
+
+    fn polys() -> impl Strategy<Value = Vec<Vec<(i64, Vec<u32>)>>> {
+        let term = (-3i64..=3, prop::collection::vec(0u32..=2, 3));
+        prop::collection::vec(prop::collection::vec(term, 0..5), 5)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// On a random polynomial ODE in three variables with two
+        /// outputs (products shared, used once in a combination, or a
+        /// component itself): the order-0 evaluator is `F(z)` and the
+        /// series' order-0 sweep (the same value, bit for bit: the
+        /// variables' first coefficients), and the second coefficients
+        /// are `DF F / 2` (the outputs' first `DG F`).
+        #[test]
+        fn the_program_evaluates_the_polynomials(
+            ps in polys(),
+            z in prop::collection::vec(-1.0..1.0f64, 3),
+        ) {
+            let vars = [Var::new("x"), Var::new("y"), Var::new("z")];
+            let ps: Vec<Poly> = ps.iter().map(|t| poly_of(&vars, t)).collect();
+            let (rhs, outputs) = ps.split_at(3);
+            let ode = TaylorOde::new(&vars, rhs, outputs, 4);
+            let value = |p: &Poly| p.eval_f64(&vars, &z).unwrap();
+            let mut vals = vec![0.0; ode.program.len];
+            vals[..3].copy_from_slice(&z);
+            let mut f = [0.0; 3];
+            ode.derivative(&mut vals, &mut f);
+            let mut buf = Vec::new();
+            ode.series(&z, &mut buf, true);
+            let k1 = ode.order + 1;
+            for v in 0..3 {
+                prop_assert!((f[v] - value(&rhs[v])).abs() <= 1e-12, "{v}: {f:?}");
+                prop_assert_eq!(buf[v * k1 + 1], f[v]);
+                let dff: Poly = (0..3)
+                    .map(|l| &rhs[v].derivative(vars[l]) * &rhs[l])
+                    .sum();
+                prop_assert!((buf[v * k1 + 2] - value(&dff) / 2.0).abs() <= 1e-10);
+            }
+            for (j, g) in outputs.iter().enumerate() {
+                let n = ode.outputs[j];
+                let dg: Poly = (0..3).map(|l| &g.derivative(vars[l]) * &rhs[l]).sum();
+                prop_assert!((buf[n * k1] - value(g)).abs() <= 1e-12);
+                prop_assert!((buf[n * k1 + 1] - value(&dg)).abs() <= 1e-10);
+            }
+        }
+    }
 
     #[test]
     fn the_harmonic_oscillator_to_rounding() {
