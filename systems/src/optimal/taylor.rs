@@ -80,6 +80,8 @@ struct Program {
     lins: Vec<Lin>,
     /// The linear combinations' terms, in turn.
     terms: Vec<Term>,
+    /// Each component of the right-hand side: `slot[a] slot[b]`.
+    rhs: Vec<[u32; 2]>,
     /// The products and linear combinations of the right-hand side:
     /// `muls[..rhs_muls]`, `lins[..rhs_lins]`.
     rhs_muls: usize,
@@ -88,12 +90,12 @@ struct Program {
 
 impl Program {
     /// The program of `nodes`, the first `rhs_nodes` of which hold every
-    /// node of the right-hand side, read at the nodes `roots` (the
-    /// right-hand side and the outputs).
-    fn of(nodes: &[Node], rhs_nodes: usize, roots: &[usize]) -> Program {
+    /// node of the right-hand side `rhs`, with the outputs `outputs`.
+    fn of(nodes: &[Node], rhs_nodes: usize, rhs: &[usize], outputs: &[usize]) -> Program {
         let one = slot(nodes.len());
-        // The products used once, as a term of a linear combination.
-        let (mut uses, mut in_lins) = (vec![0usize; nodes.len()], vec![0usize; nodes.len()]);
+        // The products used once, as a term of a linear combination or as
+        // a component of the right-hand side, are inlined there.
+        let (mut uses, mut inlined) = (vec![0usize; nodes.len()], vec![0usize; nodes.len()]);
         for node in nodes {
             match node {
                 Node::Var => {}
@@ -104,25 +106,25 @@ impl Program {
                 Node::Lin(_, ts) => {
                     for &(_, t) in ts {
                         uses[t] += 1;
-                        in_lins[t] += 1;
+                        inlined[t] += 1;
                     }
                 }
             }
         }
-        for &r in roots {
+        for &r in rhs {
+            uses[r] += 1;
+            inlined[r] += 1;
+        }
+        for &r in outputs {
             uses[r] += 1;
         }
-        let term = |c: f64, t: usize| match nodes[t] {
-            Node::Mul(a, b) if uses[t] == 1 && in_lins[t] == 1 => Term {
-                c,
-                a: slot(a),
-                b: slot(b),
-            },
-            _ => Term {
-                c,
-                a: slot(t),
-                b: one,
-            },
+        let operands = |t: usize| match nodes[t] {
+            Node::Mul(a, b) if uses[t] == 1 && inlined[t] == 1 => [slot(a), slot(b)],
+            _ => [slot(t), one],
+        };
+        let term = |c: f64, t: usize| {
+            let [a, b] = operands(t);
+            Term { c, a, b }
         };
         let mut depth = vec![0usize; nodes.len()];
         let (mut muls, mut lins, mut terms) = (vec![], vec![], vec![]);
@@ -131,7 +133,7 @@ impl Program {
                 Node::Var => {}
                 Node::Mul(a, b) => {
                     depth[id] = 1 + depth[*a].max(depth[*b]);
-                    if term(1.0, id).b == one {
+                    if operands(id)[1] == one {
                         muls.push((id < rhs_nodes, depth[id], [slot(id), slot(*a), slot(*b)]));
                     }
                 }
@@ -151,6 +153,7 @@ impl Program {
         Program {
             len: nodes.len() + 1,
             one,
+            rhs: rhs.iter().map(|&r| operands(r)).collect(),
             rhs_muls: muls.iter().take_while(|m| m.0).count(),
             rhs_lins: lins
                 .iter()
@@ -187,15 +190,21 @@ impl Program {
             let (ts, rest) = terms.split_at(lin.len as usize);
             terms = rest;
             let c0 = if k == 0 { lin.c0 } else { 0.0 };
-            buf[lin.dest as usize * stride + k] = ts.iter().fold(c0, |s, t| {
-                let (a, b) = (t.a as usize * stride, t.b as usize * stride);
-                s + t.c
-                    * if k > 0 && t.b == one {
-                        buf[a + k]
-                    } else {
-                        cauchy(&buf[a..=a + k], &buf[b..=b + k])
-                    }
-            });
+            buf[lin.dest as usize * stride + k] = ts
+                .iter()
+                .fold(c0, |s, t| s + t.c * self.product(buf, stride, k, t.a, t.b));
+        }
+    }
+
+    /// The order-`k` coefficient of `slot[a] slot[b]` (a Cauchy product;
+    /// `slot[a]`'s own if `b` is the constant 1).
+    #[inline(always)]
+    fn product(&self, buf: &[f64], stride: usize, k: usize, a: u32, b: u32) -> f64 {
+        let (i, j) = (a as usize * stride, b as usize * stride);
+        if k > 0 && b == self.one {
+            buf[i + k]
+        } else {
+            cauchy(&buf[i..=i + k], &buf[j..=j + k])
         }
     }
 
@@ -220,8 +229,6 @@ pub(crate) struct TaylorOde {
     max_steps: usize,
     order: usize,
     program: Program,
-    /// The node of each component of `F`.
-    rhs: Vec<usize>,
     /// The node of each output.
     outputs: Vec<usize>,
 }
@@ -314,8 +321,7 @@ impl TaylorOde {
             tolerance: 1e-16,
             max_steps: MAX_STEPS,
             order,
-            program: Program::of(&b.nodes, rhs_nodes, &[&rhs[..], &outputs[..]].concat()),
-            rhs,
+            program: Program::of(&b.nodes, rhs_nodes, &rhs, &outputs),
             outputs,
         }
     }
@@ -339,8 +345,8 @@ impl TaylorOde {
     /// values).
     fn derivative(&self, vals: &mut [f64], out: &mut [f64]) {
         self.program.values(vals);
-        for (o, &n) in out.iter_mut().zip(&self.rhs) {
-            *o = vals[n];
+        for (o, &[a, b]) in out.iter_mut().zip(&self.program.rhs) {
+            *o = vals[a as usize] * vals[b as usize];
         }
     }
 
@@ -399,8 +405,9 @@ impl TaylorOde {
             self.program.sweep(buf, k1, k, full);
             if k < self.order {
                 let n = (k + 1) as f64;
-                for (v, &r) in self.rhs.iter().enumerate() {
-                    buf[v * k1 + k + 1] = buf[r * k1 + k] / n;
+                for (v, &[a, b]) in self.program.rhs.iter().enumerate() {
+                    let f = self.program.product(buf, k1, k, a, b);
+                    buf[v * k1 + k + 1] = f / n;
                 }
             }
         }
