@@ -62,9 +62,11 @@ fn slot(id: usize) -> u32 {
 /// and every monomial is a variable or a product, so the products depend
 /// only on variables and earlier products, and the linear combinations
 /// only on monomials: all products first, then all linear combinations,
-/// respects every dependency. A product used only as a term of one linear
-/// combination is a term `c a b` of it (the same arithmetic without its
-/// slot), every other term `c m 1`. The nodes the right-hand side needs
+/// respects every dependency. A product used only once, as a term of a
+/// linear combination or as a component of the right-hand side, is
+/// computed there as `c a b` from its factors' slots (the same arithmetic,
+/// without its own slot); every other term is `c m 1`, `m` a monomial's
+/// slot and `1` the constant's. The nodes the right-hand side needs
 /// come first (the outputs' own nodes are swept only when the outputs are
 /// read), and within each part the products are ordered by depth (a
 /// product's factors are of smaller depth), so that consecutive products
