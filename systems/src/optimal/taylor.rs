@@ -77,6 +77,10 @@ struct Program {
     len: usize,
     /// The slot of the constant 1 (the last).
     one: u32,
+    /// Whether a slot is constant along the flow (its coefficients of
+    /// order 1 and above are zero): a variable of zero derivative, a
+    /// product of constants, the 1.
+    constant: Vec<bool>,
     /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency order.
     muls: Vec<[u32; 3]>,
     lins: Vec<Lin>,
@@ -120,8 +124,28 @@ impl Program {
         for &r in outputs {
             uses[r] += 1;
         }
+        // The constant slots: the variables whose derivative is zero, the
+        // products of constants and the 1.
+        let mut constant = vec![false; nodes.len() + 1];
+        constant[nodes.len()] = true;
+        for (v, &r) in rhs.iter().enumerate() {
+            constant[v] = matches!(&nodes[r], Node::Lin(c0, ts) if *c0 == 0.0 && ts.is_empty());
+        }
+        for (id, node) in nodes.iter().enumerate() {
+            if let Node::Mul(a, b) = node {
+                constant[id] = constant[*a] && constant[*b];
+            }
+        }
+        // A product's factors, a constant one second.
+        let factors = |a: usize, b: usize| {
+            if constant[a] && !constant[b] {
+                [slot(b), slot(a)]
+            } else {
+                [slot(a), slot(b)]
+            }
+        };
         let operands = |t: usize| match nodes[t] {
-            Node::Mul(a, b) if uses[t] == 1 && inlined[t] == 1 => [slot(a), slot(b)],
+            Node::Mul(a, b) if uses[t] == 1 && inlined[t] == 1 => factors(a, b),
             _ => [slot(t), one],
         };
         let term = |c: f64, t: usize| {
@@ -136,7 +160,8 @@ impl Program {
                 Node::Mul(a, b) => {
                     depth[id] = 1 + depth[*a].max(depth[*b]);
                     if operands(id)[1] == one {
-                        muls.push((id < rhs_nodes, depth[id], [slot(id), slot(*a), slot(*b)]));
+                        let [a, b] = factors(*a, *b);
+                        muls.push((id < rhs_nodes, depth[id], [slot(id), a, b]));
                     }
                 }
                 Node::Lin(c0, ts) => {
@@ -152,10 +177,12 @@ impl Program {
         // The right-hand side's products first, each part by depth (a
         // stable sort: the nodes were built in dependency order).
         muls.sort_by_key(|&(rhs, depth, _)| (!rhs, depth));
+        let rhs = rhs.iter().map(|&r| operands(r)).collect();
         Program {
             len: nodes.len() + 1,
             one,
-            rhs: rhs.iter().map(|&r| operands(r)).collect(),
+            constant,
+            rhs,
             rhs_muls: muls.iter().take_while(|m| m.0).count(),
             rhs_lins: lins
                 .iter()
@@ -169,8 +196,9 @@ impl Program {
 
     /// The program's two sweeps at order `k` over `buf`, each node's
     /// coefficients `stride` apart: first every product (the Cauchy
-    /// product of its two factors' coefficients up to `k`), then every
-    /// linear combination (a term's product likewise, a monomial's read);
+    /// product of its two factors' coefficients up to `k`, see
+    /// [`Program::product`]), then every linear combination (a term's
+    /// product likewise);
     /// only the right-hand side's nodes unless `full`. Order 0 with stride
     /// 1 is the program's value ([`Program::values`], the same sweep for
     /// those constants).
@@ -184,27 +212,28 @@ impl Program {
         let one = self.one;
         buf[one as usize * stride + k] = if k == 0 { 1.0 } else { 0.0 };
         for &[d, a, b] in muls {
-            let (a, b) = (a as usize * stride, b as usize * stride);
-            buf[d as usize * stride + k] = cauchy(&buf[a..=a + k], &buf[b..=b + k]);
+            buf[d as usize * stride + k] = self.product(buf, stride, k, a, b);
         }
         let mut terms = &self.terms[..];
         for lin in lins {
             let (ts, rest) = terms.split_at(lin.len as usize);
             terms = rest;
-            let c0 = if k == 0 { lin.c0 } else { 0.0 };
-            buf[lin.dest as usize * stride + k] = ts
-                .iter()
-                .fold(c0, |s, t| s + t.c * self.product(buf, stride, k, t.a, t.b));
+            let mut s = if k == 0 { lin.c0 } else { 0.0 };
+            for t in ts {
+                s += t.c * self.product(buf, stride, k, t.a, t.b);
+            }
+            buf[lin.dest as usize * stride + k] = s;
         }
     }
 
-    /// The order-`k` coefficient of `slot[a] slot[b]` (a Cauchy product;
-    /// `slot[a]`'s own if `b` is the constant 1).
+    /// The order-`k` coefficient of `slot[a] slot[b]`: the Cauchy product,
+    /// its one term `a_k b_0` if `b` is constant (the other terms are
+    /// zeros, so the sum is the same).
     #[inline(always)]
     fn product(&self, buf: &[f64], stride: usize, k: usize, a: u32, b: u32) -> f64 {
         let (i, j) = (a as usize * stride, b as usize * stride);
-        if k > 0 && b == self.one {
-            buf[i + k]
+        if k > 0 && self.constant[b as usize] {
+            buf[i + k] * buf[j]
         } else {
             cauchy(&buf[i..=i + k], &buf[j..=j + k])
         }
