@@ -660,6 +660,25 @@ mod tests {
         assert!(blow.runge_kutta(&[1.0], 2.0, 64).is_none());
     }
 
+    /// `x' = 1, y' = x y, c' = 0, w' = c w` from `(0, 1, 2, 1)`: `y =
+    /// exp(t^2 / 2)` (`x` moves at a constant speed), `w = exp(2 t)` (`c`
+    /// is constant: its products take the one-term form).
+    #[test]
+    fn constant_and_moving_factors() {
+        let [x, y, c, w] = ["x", "y", "c", "w"].map(Var::new);
+        let v = Poly::var;
+        let ode = TaylorOde::new(
+            &[x, y, c, w],
+            &[Poly::one(), &v(x) * &v(y), Poly::zero(), &v(c) * &v(w)],
+            &[],
+            16,
+        );
+        let z = ode.integrate(&[0.0, 1.0, 2.0, 1.0], 1.0, None).unwrap();
+        assert!((z[1] - 0.5f64.exp()).abs() < 1e-14, "{z:?}");
+        assert!((z[3] - 2.0f64.exp()).abs() < 1e-13, "{z:?}");
+        assert_eq!((z[0], z[2]), (1.0, 2.0));
+    }
+
     #[test]
     fn a_blow_up_is_reported() {
         // x' = x^2 from 1 blows up at t = 1.
