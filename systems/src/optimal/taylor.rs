@@ -228,7 +228,7 @@ impl Program {
 
     /// The order-`k` coefficient of `slot[a] slot[b]`: the Cauchy product,
     /// its one term `a_k b_0` if `b` is constant (the other terms are
-    /// zeros, so the sum is the same).
+    /// zeros, so for finite coefficients the sum is the same).
     #[inline(always)]
     fn product(&self, buf: &[f64], stride: usize, k: usize, a: u32, b: u32) -> f64 {
         let (i, j) = (a as usize * stride, b as usize * stride);
