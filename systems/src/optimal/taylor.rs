@@ -25,58 +25,224 @@ enum Node {
     Lin(f64, Vec<(f64, usize)>),
 }
 
-/// A polynomial of the program: zero, a constant, or a node.
+/// A linear combination of the program: `slot[dest] = c0 + sum_q c_q
+/// slot[a_q] slot[b_q]` over its `len` terms, the next ones of the
+/// program's terms.
 #[derive(Clone, Copy, Debug)]
-enum Expr {
-    Zero,
-    Const(f64),
-    Node(usize),
+struct Lin {
+    dest: u32,
+    len: u32,
+    c0: f64,
+}
+
+/// A term `c slot[a] slot[b]` of a linear combination: a monomial (`b`
+/// the program's slot of the constant 1) or a product used only there.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    c: f64,
+    a: u32,
+    b: u32,
+}
+
+/// The Cauchy product `sum_(i <= k) a_i b_(k - i)` of `a`, `b` of length
+/// `k + 1`.
+#[inline(always)]
+fn cauchy(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b.iter().rev()).map(|(x, y)| x * y).sum()
+}
+
+/// The index of a node slot in the program's compact form.
+fn slot(id: usize) -> u32 {
+    u32::try_from(id).expect("a program of fewer than 2^32 nodes")
 }
 
 /// The compiled program of a [`TaylorOde`]: flat arrays, evaluated in
-/// two sweeps over the node slots (the variables come first). Every
-/// product multiplies a monomial by a variable and every monomial is a
-/// variable or a product, so the products depend only on variables and
-/// earlier products, and the linear combinations only on monomials: all
-/// products first, then all linear combinations, respects every
-/// dependency.
+/// two sweeps over the node slots (the variables come first, the
+/// constant 1 last). Every product multiplies a monomial by a variable
+/// and every monomial is a variable or a product, so the products depend
+/// only on variables and earlier products, and the linear combinations
+/// only on monomials: all products first, then all linear combinations,
+/// respects every dependency. A product used only once, as a term of a
+/// linear combination or as a component of the right-hand side, is
+/// computed there as `c a b` from its factors' slots (the same arithmetic,
+/// without its own slot); every other term is `c m 1`, `m` a monomial's
+/// slot and `1` the constant's. The nodes the right-hand side needs
+/// come first (the outputs' own nodes are swept only when the outputs are
+/// read), and within each part the products are ordered by depth (a
+/// product's factors are of smaller depth), so that consecutive products
+/// are independent.
 #[derive(Clone, Debug)]
 struct Program {
-    /// The node slots (variables, products, linear combinations).
+    /// The node slots (variables, products, linear combinations, 1).
     len: usize,
+    /// The slot of the constant 1 (the last).
+    one: u32,
+    /// Whether a slot is constant along the flow (its coefficients of
+    /// order 1 and above are zero): a variable of zero derivative, a
+    /// product of constants, the 1.
+    constant: Vec<bool>,
     /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency order.
-    muls: Vec<[usize; 3]>,
-    /// `(dest, c0, start, end)`: `slot[dest] = c0 + sum_(q in start..end)
-    /// coefs[q] slot[terms[q]]`.
-    lins: Vec<(usize, f64, usize, usize)>,
-    coefs: Vec<f64>,
-    terms: Vec<usize>,
+    muls: Vec<[u32; 3]>,
+    lins: Vec<Lin>,
+    /// The linear combinations' terms, in turn.
+    terms: Vec<Term>,
+    /// Each component of the right-hand side: `slot[a] slot[b]`.
+    rhs: Vec<[u32; 2]>,
+    /// The products and linear combinations of the right-hand side:
+    /// `muls[..rhs_muls]`, `lins[..rhs_lins]`.
+    rhs_muls: usize,
+    rhs_lins: usize,
 }
 
 impl Program {
-    fn of(nodes: &[Node]) -> Program {
-        let (mut muls, mut lins, mut coefs, mut terms) = (vec![], vec![], vec![], vec![]);
-        for (id, node) in nodes.iter().enumerate() {
+    /// The program of `nodes`, the first `rhs_nodes` of which hold every
+    /// node of the right-hand side `rhs`, with the outputs `outputs`.
+    fn of(nodes: &[Node], rhs_nodes: usize, rhs: &[usize], outputs: &[usize]) -> Program {
+        let one = slot(nodes.len());
+        // The products used once, as a term of a linear combination or as
+        // a component of the right-hand side, are inlined there.
+        let (mut uses, mut inlined) = (vec![0usize; nodes.len()], vec![0usize; nodes.len()]);
+        for node in nodes {
             match node {
                 Node::Var => {}
-                Node::Mul(a, b) => muls.push([id, *a, *b]),
-                Node::Lin(c0, ts) => {
-                    let start = terms.len();
-                    for &(c, t) in ts {
-                        coefs.push(c);
-                        terms.push(t);
+                Node::Mul(a, b) => {
+                    uses[*a] += 1;
+                    uses[*b] += 1;
+                }
+                Node::Lin(_, ts) => {
+                    for &(_, t) in ts {
+                        uses[t] += 1;
+                        inlined[t] += 1;
                     }
-                    lins.push((id, *c0, start, terms.len()));
                 }
             }
         }
+        for &r in rhs {
+            uses[r] += 1;
+            inlined[r] += 1;
+        }
+        for &r in outputs {
+            uses[r] += 1;
+        }
+        // The constant slots: the variables whose derivative is zero, the
+        // products of constants and the 1.
+        let mut constant = vec![false; nodes.len() + 1];
+        constant[nodes.len()] = true;
+        for (v, &r) in rhs.iter().enumerate() {
+            constant[v] = matches!(&nodes[r], Node::Lin(c0, ts) if *c0 == 0.0 && ts.is_empty());
+        }
+        for (id, node) in nodes.iter().enumerate() {
+            if let Node::Mul(a, b) = node {
+                constant[id] = constant[*a] && constant[*b];
+            }
+        }
+        // A product's factors, a constant one second.
+        let factors = |a: usize, b: usize| {
+            if constant[a] && !constant[b] {
+                [slot(b), slot(a)]
+            } else {
+                [slot(a), slot(b)]
+            }
+        };
+        let operands = |t: usize| match nodes[t] {
+            Node::Mul(a, b) if uses[t] == 1 && inlined[t] == 1 => factors(a, b),
+            _ => [slot(t), one],
+        };
+        let term = |c: f64, t: usize| {
+            let [a, b] = operands(t);
+            Term { c, a, b }
+        };
+        let mut depth = vec![0usize; nodes.len()];
+        let (mut muls, mut lins, mut terms) = (vec![], vec![], vec![]);
+        for (id, node) in nodes.iter().enumerate() {
+            match node {
+                Node::Var => {}
+                Node::Mul(a, b) => {
+                    depth[id] = 1 + depth[*a].max(depth[*b]);
+                    if operands(id)[1] == one {
+                        let [a, b] = factors(*a, *b);
+                        muls.push((id < rhs_nodes, depth[id], [slot(id), a, b]));
+                    }
+                }
+                Node::Lin(c0, ts) => {
+                    terms.extend(ts.iter().map(|&(c, t)| term(c, t)));
+                    lins.push(Lin {
+                        dest: slot(id),
+                        len: slot(ts.len()),
+                        c0: *c0,
+                    });
+                }
+            }
+        }
+        // The right-hand side's products first, each part by depth (a
+        // stable sort: the nodes were built in dependency order).
+        muls.sort_by_key(|&(rhs, depth, _)| (!rhs, depth));
+        let rhs = rhs.iter().map(|&r| operands(r)).collect();
         Program {
-            len: nodes.len(),
-            muls,
+            len: nodes.len() + 1,
+            one,
+            constant,
+            rhs,
+            rhs_muls: muls.iter().take_while(|m| m.0).count(),
+            rhs_lins: lins
+                .iter()
+                .take_while(|l| (l.dest as usize) < rhs_nodes)
+                .count(),
+            muls: muls.into_iter().map(|m| m.2).collect(),
             lins,
-            coefs,
             terms,
         }
+    }
+
+    /// The program's two sweeps at order `k` over `buf`, each node's
+    /// coefficients `stride` apart: first every product (the Cauchy
+    /// product of its two factors' coefficients up to `k`, see
+    /// [`Program::product`]), then every linear combination (a term's
+    /// product likewise);
+    /// only the right-hand side's nodes unless `full`. Order 0 with stride
+    /// 1 is the program's value ([`Program::values`], the same sweep for
+    /// those constants).
+    #[inline(always)]
+    fn sweep(&self, buf: &mut [f64], stride: usize, k: usize, full: bool) {
+        let (muls, lins) = if full {
+            (&self.muls[..], &self.lins[..])
+        } else {
+            (&self.muls[..self.rhs_muls], &self.lins[..self.rhs_lins])
+        };
+        let one = self.one;
+        buf[one as usize * stride + k] = if k == 0 { 1.0 } else { 0.0 };
+        for &[d, a, b] in muls {
+            buf[d as usize * stride + k] = self.product(buf, stride, k, a, b);
+        }
+        let mut terms = &self.terms[..];
+        for lin in lins {
+            let (ts, rest) = terms.split_at(lin.len as usize);
+            terms = rest;
+            let mut s = if k == 0 { lin.c0 } else { 0.0 };
+            for t in ts {
+                s += t.c * self.product(buf, stride, k, t.a, t.b);
+            }
+            buf[lin.dest as usize * stride + k] = s;
+        }
+    }
+
+    /// The order-`k` coefficient of `slot[a] slot[b]`: the Cauchy product,
+    /// its one term `a_k b_0` if `b` is constant (the other terms are
+    /// zeros, so for finite coefficients the sum is the same).
+    #[inline(always)]
+    fn product(&self, buf: &[f64], stride: usize, k: usize, a: u32, b: u32) -> f64 {
+        let (i, j) = (a as usize * stride, b as usize * stride);
+        if k > 0 && self.constant[b as usize] {
+            buf[i + k] * buf[j]
+        } else {
+            cauchy(&buf[i..=i + k], &buf[j..=j + k])
+        }
+    }
+
+    /// The values of the right-hand side's nodes at the point in
+    /// `vals[..dim]` (the sweep at order 0, stride 1).
+    fn values(&self, vals: &mut [f64]) {
+        self.sweep(vals, 1, 0, false);
     }
 }
 
@@ -94,8 +260,8 @@ pub(crate) struct TaylorOde {
     max_steps: usize,
     order: usize,
     program: Program,
-    rhs: Vec<Expr>,
-    outputs: Vec<Expr>,
+    /// The node of each output.
+    outputs: Vec<usize>,
 }
 
 /// One Taylor step: its length and the coefficients (in the local time) of
@@ -137,7 +303,9 @@ impl Builder {
         Some(id)
     }
 
-    fn poly(&mut self, p: &Poly) -> Expr {
+    /// The node of `p`: its monomial if `p` is one, else a linear
+    /// combination (a constant, zero included, is one without terms).
+    fn poly(&mut self, p: &Poly) -> usize {
         let mut c0 = 0.0;
         let mut terms = Vec::new();
         for (m, c) in p.sorted_terms() {
@@ -154,15 +322,11 @@ impl Builder {
                 Some(id) => terms.push((c.to_f64(), id)),
             }
         }
-        match (terms.len(), c0 == 0.0) {
-            (0, true) => Expr::Zero,
-            (0, false) => Expr::Const(c0),
-            (1, true) if terms[0].0 == 1.0 => Expr::Node(terms[0].1),
-            _ => {
-                self.nodes.push(Node::Lin(c0, terms));
-                Expr::Node(self.nodes.len() - 1)
-            }
+        if c0 == 0.0 && terms.len() == 1 && terms[0].0 == 1.0 {
+            return terms[0].1;
         }
+        self.nodes.push(Node::Lin(c0, terms));
+        self.nodes.len() - 1
     }
 }
 
@@ -179,16 +343,16 @@ impl TaylorOde {
             nodes: vec![Node::Var; dim],
             monomials: HashMap::new(),
         };
-        let rhs = rhs.iter().map(|p| b.poly(p)).collect();
-        let outputs = outputs.iter().map(|p| b.poly(p)).collect();
+        let rhs: Vec<usize> = rhs.iter().map(|p| b.poly(p)).collect();
+        let rhs_nodes = b.nodes.len();
+        let outputs: Vec<usize> = outputs.iter().map(|p| b.poly(p)).collect();
         TaylorOde {
             dim,
             controlled: dim,
             tolerance: 1e-16,
             max_steps: MAX_STEPS,
             order,
-            program: Program::of(&b.nodes),
-            rhs,
+            program: Program::of(&b.nodes, rhs_nodes, &rhs, &outputs),
             outputs,
         }
     }
@@ -207,59 +371,13 @@ impl TaylorOde {
         self
     }
 
-    fn coef(&self, e: Expr, k: usize, buf: &[f64]) -> f64 {
-        let k1 = self.order + 1;
-        match e {
-            Expr::Zero => 0.0,
-            Expr::Const(c) => {
-                if k == 0 {
-                    c
-                } else {
-                    0.0
-                }
-            }
-            Expr::Node(n) => buf[n * k1 + k],
-        }
-    }
-
-    /// The program's two sweeps at order `k` over `buf`, each node's
-    /// coefficients `stride` apart: first every product (the Cauchy
-    /// product of its two factors' coefficients up to `k`), then every
-    /// linear combination. Order 0 with stride 1 is the program's value.
-    fn sweep(&self, buf: &mut [f64], stride: usize, k: usize) {
-        let prog = &self.program;
-        for &[d, a, b] in &prog.muls {
-            buf[d * stride + k] = if k == 0 {
-                buf[a * stride] * buf[b * stride]
-            } else {
-                let (sa, sb) = (
-                    &buf[a * stride..a * stride + k + 1],
-                    &buf[b * stride..b * stride + k + 1],
-                );
-                sa.iter().zip(sb.iter().rev()).map(|(x, y)| x * y).sum()
-            };
-        }
-        for &(d, c0, start, end) in &prog.lins {
-            let (cs, ts) = (&prog.coefs[start..end], &prog.terms[start..end]);
-            let c = if k == 0 { c0 } else { 0.0 };
-            buf[d * stride + k] = cs
-                .iter()
-                .zip(ts)
-                .fold(c, |s, (&c, &t)| s + c * buf[t * stride + k]);
-        }
-    }
-
     /// `F(z)` into `out` for the point `z` in the variables' slots
     /// `vals[..dim]` (the program at order 0; `vals` holds the nodes'
     /// values).
     fn derivative(&self, vals: &mut [f64], out: &mut [f64]) {
-        self.sweep(vals, 1, 0);
-        for (o, e) in out.iter_mut().zip(&self.rhs) {
-            *o = match *e {
-                Expr::Zero => 0.0,
-                Expr::Const(c) => c,
-                Expr::Node(n) => vals[n],
-            };
+        self.program.values(vals);
+        for (o, &[a, b]) in out.iter_mut().zip(&self.program.rhs) {
+            *o = vals[a as usize] * vals[b as usize];
         }
     }
 
@@ -271,57 +389,56 @@ impl TaylorOde {
         let d = self.dim;
         let mut vals = vec![0.0; self.program.len];
         let mut k = vec![0.0; 4 * d];
+        let (k1, rest) = k.split_at_mut(d);
+        let (k2, rest) = rest.split_at_mut(d);
+        let (k3, k4) = rest.split_at_mut(d);
         let mut z = z0.to_vec();
         let h = t / steps as f64;
+        // Each stage's point `z + c k` is written into the variables' slots.
+        let stage = |vals: &mut [f64], z: &[f64], c: f64, k: &[f64]| {
+            for ((x, &zv), &kv) in vals.iter_mut().zip(z).zip(k) {
+                *x = zv + c * kv;
+            }
+        };
         for _ in 0..steps {
-            let (k1, rest) = k.split_at_mut(d);
-            let (k2, rest) = rest.split_at_mut(d);
-            let (k3, k4) = rest.split_at_mut(d);
-            // Each stage's point is written into the variables' slots.
             vals[..d].copy_from_slice(&z);
             self.derivative(&mut vals, k1);
-            for v in 0..d {
-                vals[v] = z[v] + 0.5 * h * k1[v];
-            }
+            stage(&mut vals, &z, 0.5 * h, k1);
             self.derivative(&mut vals, k2);
-            for v in 0..d {
-                vals[v] = z[v] + 0.5 * h * k2[v];
-            }
+            stage(&mut vals, &z, 0.5 * h, k2);
             self.derivative(&mut vals, k3);
-            for v in 0..d {
-                vals[v] = z[v] + h * k3[v];
-            }
+            stage(&mut vals, &z, h, k3);
             self.derivative(&mut vals, k4);
-            for v in 0..d {
-                z[v] += h / 6.0 * (k1[v] + 2.0 * (k2[v] + k3[v]) + k4[v]);
+            let c = h / 6.0;
+            for (v, zv) in z.iter_mut().enumerate() {
+                *zv += c * (k1[v] + 2.0 * (k2[v] + k3[v]) + k4[v]);
             }
         }
         z.iter().all(|v| v.is_finite()).then_some(z)
     }
 
     /// The Taylor coefficients of every node at `z0` into `buf`: those of
-    /// the variables to the order, those of the other nodes to the order
-    /// only if `full` (the outputs need it; the step and the state do
-    /// not). Every entry read here is written first, so `buf` is reused as
-    /// it is; without `full` the nodes' last-order entries are stale and
-    /// must not be read (callers that read the outputs pass `full`).
+    /// the variables to the order, those of the right-hand side's other
+    /// nodes below it, and those of every node to the order only if
+    /// `full` (the outputs need it; the step and the state do not). Every
+    /// entry read here is written first, so `buf` is reused as it is;
+    /// without `full` the nodes' last-order entries and the outputs' own
+    /// nodes are stale and must not be read (callers that read the
+    /// outputs pass `full`).
     fn series(&self, z0: &[f64], buf: &mut Vec<f64>, full: bool) {
         let k1 = self.order + 1;
-        let prog = &self.program;
-        buf.resize(prog.len * k1, 0.0);
+        buf.resize(self.program.len * k1, 0.0);
         for (v, &z) in z0.iter().enumerate() {
             buf[v * k1] = z;
         }
-        let last = if full {
-            self.order
-        } else {
-            self.order.saturating_sub(1)
-        };
+        let last = if full { self.order } else { self.order - 1 };
         for k in 0..=last {
-            self.sweep(buf, k1, k);
+            self.program.sweep(buf, k1, k, full);
             if k < self.order {
-                for v in 0..self.dim {
-                    buf[v * k1 + k + 1] = self.coef(self.rhs[v], k, buf) / (k + 1) as f64;
+                let n = (k + 1) as f64;
+                for (v, &[a, b]) in self.program.rhs.iter().enumerate() {
+                    let f = self.program.product(buf, k1, k, a, b);
+                    buf[v * k1 + k + 1] = f / n;
                 }
             }
         }
@@ -347,9 +464,10 @@ impl TaylorOde {
 
     fn eval(&self, buf: &[f64], var: usize, h: f64) -> f64 {
         let k1 = self.order + 1;
-        (0..k1)
+        buf[var * k1..(var + 1) * k1]
+            .iter()
             .rev()
-            .fold(0.0, |acc, k| acc * h + buf[var * k1 + k])
+            .fold(0.0, |acc, &c| acc * h + c)
     }
 
     /// Steps from `z0` over `[0, t]`, calling `visit(series, start, h)` on
@@ -402,7 +520,7 @@ impl TaylorOde {
                     outputs: self
                         .outputs
                         .iter()
-                        .map(|&e| (0..=self.order).map(|k| self.coef(e, k, buf)).collect())
+                        .map(|&n| buf[n * (self.order + 1)..(n + 1) * (self.order + 1)].to_vec())
                         .collect(),
                 });
             }
@@ -437,6 +555,66 @@ impl TaylorOde {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use lie_core::{Monomial, Rational};
+    use proptest::prelude::*;
+
+    /// A polynomial in `vars` from `(coefficient, exponents)` terms.
+    fn poly_of(vars: &[Var], terms: &[(i64, Vec<u32>)]) -> Poly {
+        let mut p = Poly::zero();
+        for (c, e) in terms {
+            let m = Monomial::from_pairs(vars.iter().copied().zip(e.iter().copied()));
+            p.add_term(m, Rational::from_integer(*c));
+        }
+        p
+    }
+
+    fn polys() -> impl Strategy<Value = Vec<Vec<(i64, Vec<u32>)>>> {
+        let term = (-3i64..=3, prop::collection::vec(0u32..=2, 3));
+        prop::collection::vec(prop::collection::vec(term, 0..5), 5)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// On a random polynomial ODE in three variables with two
+        /// outputs (products shared, used once in a combination, or a
+        /// component itself): the order-0 evaluator is `F(z)` and the
+        /// series' order-0 sweep (the same value, bit for bit: the
+        /// variables' first coefficients), and the second coefficients
+        /// are `DF F / 2` (the outputs' first `DG F`).
+        #[test]
+        fn the_program_evaluates_the_polynomials(
+            ps in polys(),
+            z in prop::collection::vec(-1.0..1.0f64, 3),
+        ) {
+            let vars = [Var::new("x"), Var::new("y"), Var::new("z")];
+            let ps: Vec<Poly> = ps.iter().map(|t| poly_of(&vars, t)).collect();
+            let (rhs, outputs) = ps.split_at(3);
+            let ode = TaylorOde::new(&vars, rhs, outputs, 4);
+            let value = |p: &Poly| p.eval_f64(&vars, &z).unwrap();
+            let mut vals = vec![0.0; ode.program.len];
+            vals[..3].copy_from_slice(&z);
+            let mut f = [0.0; 3];
+            ode.derivative(&mut vals, &mut f);
+            let mut buf = Vec::new();
+            ode.series(&z, &mut buf, true);
+            let k1 = ode.order + 1;
+            for v in 0..3 {
+                prop_assert!((f[v] - value(&rhs[v])).abs() <= 1e-12, "{v}: {f:?}");
+                prop_assert_eq!(buf[v * k1 + 1], f[v]);
+                let dff: Poly = (0..3)
+                    .map(|l| &rhs[v].derivative(vars[l]) * &rhs[l])
+                    .sum();
+                prop_assert!((buf[v * k1 + 2] - value(&dff) / 2.0).abs() <= 1e-10);
+            }
+            for (j, g) in outputs.iter().enumerate() {
+                let n = ode.outputs[j];
+                let dg: Poly = (0..3).map(|l| &g.derivative(vars[l]) * &rhs[l]).sum();
+                prop_assert!((buf[n * k1] - value(g)).abs() <= 1e-12);
+                prop_assert!((buf[n * k1 + 1] - value(&dg)).abs() <= 1e-10);
+            }
+        }
+    }
 
     #[test]
     fn the_harmonic_oscillator_to_rounding() {
@@ -480,6 +658,25 @@ mod tests {
         let q = Var::new("q");
         let blow = TaylorOde::new(&[q], &[&Poly::var(q) * &Poly::var(q)], &[], 8);
         assert!(blow.runge_kutta(&[1.0], 2.0, 64).is_none());
+    }
+
+    /// `x' = 1, y' = x y, c' = 0, w' = c w` from `(0, 1, 2, 1)`: `y =
+    /// exp(t^2 / 2)` (`x` moves at a constant speed), `w = exp(2 t)` (`c`
+    /// is constant: its products take the one-term form).
+    #[test]
+    fn constant_and_moving_factors() {
+        let [x, y, c, w] = ["x", "y", "c", "w"].map(Var::new);
+        let v = Poly::var;
+        let ode = TaylorOde::new(
+            &[x, y, c, w],
+            &[Poly::one(), &v(x) * &v(y), Poly::zero(), &v(c) * &v(w)],
+            &[],
+            16,
+        );
+        let z = ode.integrate(&[0.0, 1.0, 2.0, 1.0], 1.0, None).unwrap();
+        assert!((z[1] - 0.5f64.exp()).abs() < 1e-14, "{z:?}");
+        assert!((z[3] - 2.0f64.exp()).abs() < 1e-13, "{z:?}");
+        assert_eq!((z[0], z[2]), (1.0, 2.0));
     }
 
     #[test]
