@@ -73,6 +73,7 @@
 pub mod batch;
 mod domain;
 mod error;
+mod gauss;
 mod lie_system;
 mod models;
 mod optimal;

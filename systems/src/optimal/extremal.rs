@@ -36,6 +36,7 @@ impl Integrator {
         steps.map_or(Integrator::Taylor, Integrator::RungeKutta)
     }
 }
+use crate::gauss::unit_rule;
 use crate::lie_system::LieSystem;
 use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};
@@ -357,7 +358,8 @@ impl HamiltonianFlow {
         // `omega`'s coefficients on the base alone (a field with a
         // parameter or a foreign variable is no planar base).
         if q.iter().any(|p| {
-            p.degree().unwrap_or(0) > 15 || p.variables().iter().any(|&v| v != v1 && v != v2)
+            p.degree().unwrap_or(0) > 2 * CHORD_POINTS as u32 - 1
+                || p.variables().iter().any(|&v| v != v1 && v != v2)
         }) {
             return None;
         }
@@ -369,11 +371,9 @@ impl HamiltonianFlow {
             move |v: Var| if v == v1 { y[0] } else { y[1] }
         };
         let mut chord = 0.0;
-        for (x, w) in GAUSS_X.iter().zip(GAUSS_W) {
-            for s in [0.5 - 0.5 * x, 0.5 + 0.5 * x] {
-                let pull = q[0].eval_with(at(s)) * d[0] + q[1].eval_with(at(s)) * d[1];
-                chord += 0.5 * w * pull;
-            }
+        for &(s, w) in unit_rule(CHORD_POINTS) {
+            let pull = q[0].eval_with(at(s)) * d[0] + q[1].eval_with(at(s)) * d[1];
+            chord += w * pull;
         }
         let c_len = d[0].hypot(d[1]);
         if s_max < c_len {
@@ -727,22 +727,11 @@ fn ellipse_max(g: &Poly, v1: Var, v2: Var, m: [f64; 2], t: [[f64; 2]; 2], a: [f6
     total
 }
 
-/// The positive nodes of the 8-point Gauss–Legendre rule on `[-1, 1]`
-/// (with their negatives; exact for polynomials of degree 15).
-const GAUSS_X: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-
-/// The weights of [`GAUSS_X`].
-const GAUSS_W: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
+/// The points of the Gauss–Legendre rule ([`unit_rule`]) of the chord
+/// integral of [`HamiltonianFlow::winding_bound`] (exact to the degree
+/// `2 CHORD_POINTS - 1 = 15`) and of the Fourier pieces of
+/// [`control_energy`].
+const CHORD_POINTS: usize = 8;
 
 /// `∫ |u|^2 dt` of a controls document: exact for polynomial segments,
 /// Gauss–Legendre (to rounding) on short pieces for Fourier ones.
@@ -760,12 +749,9 @@ pub fn control_energy(controls: &Controls) -> f64 {
                     let pieces = ((u.max_frequency() * h / 0.5).ceil() as usize).max(1);
                     let w = h / pieces as f64;
                     for j in 0..pieces {
-                        let mid = (j as f64 + 0.5) * w;
-                        for (x, wt) in GAUSS_X.iter().zip(GAUSS_W) {
-                            for sgn in [-1.0, 1.0] {
-                                let v = u.eval(mid + sgn * x * w / 2.0);
-                                total += wt * w / 2.0 * v * v;
-                            }
+                        for &(s, wt) in unit_rule(CHORD_POINTS) {
+                            let v = u.eval((j as f64 + s) * w);
+                            total += wt * w * v * v;
                         }
                     }
                 }
@@ -1092,6 +1078,40 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(32))]
+
+        /// [`control_energy`] of a segment with a Fourier input `c0 + a
+        /// sin(w s) + b cos(w s)` (the Gauss–Legendre pieces) beside a
+        /// linear one (exact) is the closed form of `int_0^h u_1^2 +
+        /// u_2^2 ds`.
+        #[test]
+        fn the_energy_of_a_fourier_input_is_its_closed_form(
+            c0 in -2.0..2.0f64,
+            a in -2.0..2.0f64,
+            b in -2.0..2.0f64,
+            w in 0.1..20.0f64,
+            h in 0.1..3.0f64,
+            lin in prop::collection::vec(-2.0..2.0f64, 2),
+        ) {
+            let u = Controls::new(
+                vec![ControlSegment::new(h, vec![
+                    Input::Fourier { c0, terms: vec![(w, a, b)] },
+                    Input::Poly(UPoly::new(lin.clone())),
+                ])],
+                None,
+            ).unwrap();
+            let (s1, c1) = (w * h).sin_cos();
+            let (s2, c2) = (2.0 * w * h).sin_cos();
+            let fourier = c0 * c0 * h
+                + a * a * (0.5 * h - s2 / (4.0 * w))
+                + b * b * (0.5 * h + s2 / (4.0 * w))
+                + 2.0 * c0 * a * (1.0 - c1) / w
+                + 2.0 * c0 * b * s1 / w
+                + a * b * (1.0 - c2) / (2.0 * w);
+            let linear = lin[0] * lin[0] * h + lin[0] * lin[1] * h * h + lin[1] * lin[1] * h.powi(3) / 3.0;
+            let want = fourier + linear;
+            let got = control_energy(&u);
+            prop_assert!((got - want).abs() <= 1e-12 * (1.0 + want), "{got} vs {want}");
+        }
 
         /// The winding bound's ellipse is the one with foci `a`, `b` and
         /// string `s`: its boundary points are `s` away from the foci

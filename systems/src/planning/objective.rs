@@ -2,6 +2,7 @@
 //! the rule on where the wheels may turn at standstill, and the measures
 //! of a path computed from its controls.
 
+use crate::gauss::unit_rule;
 use crate::{Controls, Input};
 
 use super::local::Local;
@@ -249,14 +250,9 @@ pub struct PathQuality {
     pub cost: f64,
 }
 
-/// Gauss–Legendre nodes and weights on `[0, 1]` (5 points).
-const GAUSS: [(f64, f64); 5] = [
-    (0.046_910_077_030_668, 0.118_463_442_528_094_5),
-    (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
-    (0.5, 0.284_444_444_444_444_4),
-    (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
-    (0.953_089_922_969_332, 0.118_463_442_528_094_5),
-];
+/// The points of the Gauss–Legendre rule ([`unit_rule`]) of the length on
+/// each piece.
+const GAUSS_NODES: usize = 5;
 
 /// Pieces of a segment in the quadrature and in the sampled measures.
 const PIECES: usize = 16;
@@ -289,6 +285,7 @@ impl Planner {
         let m = motions(controls);
         let (cusps, turns, rolling) = count(&m, Side::End, Side::End);
         let (mut length, mut effort, mut peak) = (0.0, 0.0, 0.0f64);
+        let rule = unit_rule(GAUSS_NODES);
         for (k, g) in loc.segs.iter().enumerate() {
             let h = g.dur / PIECES as f64;
             let moving = matches!(m[k], Motion::Move(_));
@@ -297,7 +294,7 @@ impl Planner {
             for p in 0..PIECES {
                 let a = p as f64 * h;
                 if moving {
-                    for (x, w) in GAUSS {
+                    for &(x, w) in rule {
                         let z3 = g.z[g.z.len() - 2].eval(a + x * h);
                         length += w * h * g.b[0].eval(a + x * h).abs() * (1.0 + z3 * z3).sqrt();
                     }

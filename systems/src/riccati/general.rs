@@ -12,6 +12,7 @@ use super::coefficients::{Coefficients, Piece};
 use super::paths::ParticularSolution;
 use super::points::{Mobius, ProjectivePoint, SEPARATION};
 use crate::error::{ParameterError, SystemError};
+use crate::gauss::gauss_legendre;
 
 /// Options of the reductions with one or two particular solutions.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,7 +37,8 @@ impl Default for ReductionOptions {
     }
 }
 
-/// 10-point Gauss–Legendre rule on `[-1, 1]` with the integration matrix
+/// The [`GL_NODES`]-point Gauss–Legendre rule on `[-1, 1]`
+/// ([`gauss_legendre`]) with the integration matrix
 /// `S[j][k] = ∫_{-1}^{xi_j} l_k` of the Lagrange basis on the nodes.
 pub(crate) struct Rule {
     pub(crate) x: Vec<f64>,
@@ -45,37 +47,6 @@ pub(crate) struct Rule {
 }
 
 pub(crate) const GL_NODES: usize = 10;
-
-fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = vec![0.0; n];
-    let mut w = vec![0.0; n];
-    for i in 0..n {
-        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, z);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-            let dz = p1 / dp;
-            z -= dz;
-            if dz.abs() < 1e-16 {
-                break;
-            }
-        }
-        x[i] = z;
-        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-    let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
-    (
-        idx.iter().map(|&i| x[i]).collect(),
-        idx.iter().map(|&i| w[i]).collect(),
-    )
-}
 
 pub(crate) fn rule() -> &'static Rule {
     static RULE: OnceLock<Rule> = OnceLock::new();

@@ -182,23 +182,12 @@ mod tests {
     use crate::Controls;
     use crate::models::{constant_segments, locate_constant};
 
+    /// The integration matrix (the rule itself is tested with
+    /// `gauss_legendre`) integrates exactly from `-1` to every node.
     #[test]
-    fn the_gauss_legendre_rule_and_its_integration_matrix_are_exact() {
+    fn the_integration_matrix_is_exact() {
         let r = rule();
-        assert!((r.w.iter().sum::<f64>() - 2.0).abs() < 1e-15);
-        for d in 0..2 * GL_NODES {
-            let got: f64 =
-                r.x.iter()
-                    .zip(&r.w)
-                    .map(|(x, w)| w * x.powi(d as i32))
-                    .sum();
-            let want = if d % 2 == 0 {
-                2.0 / (d as f64 + 1.0)
-            } else {
-                0.0
-            };
-            assert!((got - want).abs() < 1e-14, "degree {d}: {got} vs {want}");
-        }
+        assert_eq!(r.x.len(), GL_NODES);
         // S integrates polynomials of degree < n exactly from -1 to the nodes.
         for d in 0..GL_NODES {
             for (j, xj) in r.x.iter().enumerate() {
