@@ -106,6 +106,9 @@ pub(crate) struct HamiltonianFlow {
     /// x_(n-1) d_n`, `X_2 = d_2`), the structure constant `c` of
     /// `[a_1, a_2] = c a_3`.
     chained: Option<f64>,
+    /// The planar base of each coordinate, where it has one (see
+    /// [`HamiltonianFlow::winding_bound`]).
+    planar: Vec<Option<PlanarBase>>,
 }
 
 /// `Some(c)` when `system` is in chained form with `[a_1, a_2] = c a_3`
@@ -129,6 +132,83 @@ fn chained_form(system: &LieSystem, x: &[Var], fields: &[Vec<Poly>]) -> Option<f
     let only_third = (0..d).all(|b| b == 2 || alg.structure_constant(0, 1, b).to_f64() == 0.0);
     let c = alg.structure_constant(0, 1, 2).to_f64();
     (first && second && only_third && c != 0.0).then_some(c)
+}
+
+/// The planar base of a periodic coordinate `x_c`, the part of
+/// [`HamiltonianFlow::winding_bound`] that depends on the system and `c`
+/// alone: the other two coordinates `y = (x_l1, x_l2)`, moved by the two
+/// inputs through a constant signed permutation `M` (`X_i^(l_j) = M_ij`),
+/// the one-form `omega = Q_1 dy_1 + Q_2 dy_2` with `x_c' = Q_1 y_1' + Q_2
+/// y_2'` (`Q_j = sum_i M_ij X_i^c`, as `u = M y'`, `M` orthogonal), and
+/// `g = dQ_2/dy_1 - dQ_1/dy_2` (`d omega = g dy_1 dy_2`).
+#[derive(Debug)]
+struct PlanarBase {
+    /// The base coordinates `l1 < l2`.
+    base: [usize; 2],
+    /// Their variables `y_1, y_2`.
+    y: [Var; 2],
+    /// `Q_1, Q_2`: polynomials in `y` alone, of degree at most `2
+    /// CHORD_POINTS - 1` (the chord integral is exact).
+    q: [Poly; 2],
+    /// `g = dQ_2/dy_1 - dQ_1/dy_2`.
+    g: Poly,
+}
+
+impl PlanarBase {
+    /// The planar base of `x_c` for the input `fields` on the coordinates
+    /// `x`: `None` unless there are two inputs and three coordinates, no
+    /// field depends on `x_c`, the base components form a constant signed
+    /// permutation, and `Q_1, Q_2` are polynomials in the base alone of
+    /// degree at most `2 CHORD_POINTS - 1`.
+    fn of(x: &[Var], fields: &[Vec<Poly>], c: usize) -> Option<PlanarBase> {
+        if x.len() != 3 || fields.len() != 2 {
+            return None;
+        }
+        let xc = x[c];
+        if fields.iter().flatten().any(|f| f.contains_var(xc)) {
+            return None;
+        }
+        let mut others = (0..3).filter(|&l| l != c);
+        let base = [others.next()?, others.next()?];
+        // m[i][j] = X_i^(l_j): a signed permutation, constant.
+        let mut m = [[0.0f64; 2]; 2];
+        for i in 0..2 {
+            for (j, &l) in base.iter().enumerate() {
+                m[i][j] = fields[i][l].as_constant()?.to_f64();
+            }
+        }
+        let perm = |row: [f64; 2]| {
+            row.iter().filter(|v| v.abs() == 1.0).count() == 1
+                && row.iter().filter(|v| **v == 0.0).count() == 1
+        };
+        let columns = [[m[0][0], m[1][0]], [m[0][1], m[1][1]]];
+        if !(m.iter().all(|r| perm(*r)) && columns.iter().all(|col| perm(*col))) {
+            return None;
+        }
+        // u = M v for the base velocity v (M orthogonal), so x_c' = sum_j
+        // v_j Q_j with Q_j = sum_i M_ij X_i^c.
+        let q: [Poly; 2] = std::array::from_fn(|j| {
+            (0..2)
+                .map(|i| fields[i][c].scale(&Rational::from_integer(m[i][j] as i64)))
+                .sum()
+        });
+        let (v1, v2) = (x[base[0]], x[base[1]]);
+        // `omega`'s coefficients on the base alone (a field with a
+        // parameter or a foreign variable is no planar base).
+        if q.iter().any(|p| {
+            p.degree().unwrap_or(0) > 2 * CHORD_POINTS as u32 - 1
+                || p.variables().iter().any(|&v| v != v1 && v != v2)
+        }) {
+            return None;
+        }
+        let g = &q[1].derivative(v1) - &q[0].derivative(v2);
+        Some(PlanarBase {
+            base,
+            y: [v1, v2],
+            q,
+            g,
+        })
+    }
 }
 
 /// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
@@ -190,8 +270,10 @@ impl HamiltonianFlow {
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let fine_variational = variational.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let chained = chained_form(system, &x, &fields);
+        let planar = (0..n).map(|c| PlanarBase::of(&x, &fields, c)).collect();
         HamiltonianFlow {
             chained,
+            planar,
             n,
             k,
             x,
@@ -288,7 +370,9 @@ impl HamiltonianFlow {
     /// for a system on a planar base (two inputs, three coordinates, the
     /// other two moved by the inputs through a constant signed
     /// permutation, the fields independent of `x_c`: the rigid body);
-    /// `None` for any other system.
+    /// `None` for any other system. That base, `omega` and `g` below
+    /// depend on the system and `c` alone: they are derived once, in
+    /// [`HamiltonianFlow::new`] ([`PlanarBase`]), and only evaluated here.
     ///
     /// On such a base the inputs drive the planar point `y = (x_l1, x_l2)`
     /// at the speed `|y'| = |u|`, so `y` is a curve `gamma` of length `S <=
@@ -322,53 +406,17 @@ impl HamiltonianFlow {
         c: usize,
         s_max: f64,
     ) -> Option<(f64, f64)> {
-        if self.n != 3 || self.k != 2 {
-            return None;
-        }
-        let xc = self.x[c];
-        if self.fields.iter().flatten().any(|f| f.contains_var(xc)) {
-            return None;
-        }
-        let base: Vec<usize> = (0..3).filter(|&l| l != c).collect();
-        // m[i][j] = X_i^(l_j): a signed permutation, constant.
-        let mut m = [[0.0f64; 2]; 2];
-        for i in 0..2 {
-            for (j, &l) in base.iter().enumerate() {
-                m[i][j] = self.fields[i][l].as_constant()?.to_f64();
-            }
-        }
-        let perm = |row: [f64; 2]| {
-            row.iter().filter(|v| v.abs() == 1.0).count() == 1
-                && row.iter().filter(|v| **v == 0.0).count() == 1
-        };
-        let columns = [[m[0][0], m[1][0]], [m[0][1], m[1][1]]];
-        if !(m.iter().all(|r| perm(*r)) && columns.iter().all(|col| perm(*col))) {
-            return None;
-        }
-        // u = M v for the base velocity v (M orthogonal), so x_c' = sum_j
-        // v_j Q_j with Q_j = sum_i M_ij X_i^c.
-        let q: Vec<Poly> = (0..2)
-            .map(|j| {
-                (0..2)
-                    .map(|i| self.fields[i][c].scale(&Rational::from_integer(m[i][j] as i64)))
-                    .sum()
-            })
-            .collect();
-        let (v1, v2) = (self.x[base[0]], self.x[base[1]]);
-        // `omega`'s coefficients on the base alone (a field with a
-        // parameter or a foreign variable is no planar base).
-        if q.iter().any(|p| {
-            p.degree().unwrap_or(0) > 2 * CHORD_POINTS as u32 - 1
-                || p.variables().iter().any(|&v| v != v1 && v != v2)
-        }) {
-            return None;
-        }
-        let g = &q[1].derivative(v1) - &q[0].derivative(v2);
+        let PlanarBase {
+            base,
+            y: [v1, v2],
+            q,
+            g,
+        } = self.planar.get(c)?.as_ref()?;
         let (a, b) = ([x0[base[0]], x0[base[1]]], [x1[base[0]], x1[base[1]]]);
         let d = [b[0] - a[0], b[1] - a[1]];
         let at = |s: f64| {
             let y = [a[0] + s * d[0], a[1] + s * d[1]];
-            move |v: Var| if v == v1 { y[0] } else { y[1] }
+            move |v: Var| if v == *v1 { y[0] } else { y[1] }
         };
         let mut chord = 0.0;
         for &(s, w) in unit_rule(CHORD_POINTS) {
@@ -380,7 +428,7 @@ impl HamiltonianFlow {
             return Some((chord, f64::NEG_INFINITY));
         }
         let (mid, axes, semi) = focal_ellipse(a, b, s_max);
-        let g_max = ellipse_max(&g, v1, v2, mid, axes, semi);
+        let g_max = ellipse_max(g, *v1, *v2, mid, axes, semi);
         let l = s_max + c_len;
         Some((chord, g_max * l * l / (4.0 * std::f64::consts::PI)))
     }
@@ -1041,6 +1089,53 @@ mod tests {
         assert!(on(&[&["2", "0", "-y"], &["0", "1", "x"]], 2).is_none());
         // A base component that is not constant.
         assert!(on(&[&["1", "0", "0"], &["0", "x", "0"]], 2).is_none());
+    }
+
+    /// The rigid body's angle has the planar base `(x1, x2)` with the
+    /// one-form of `theta' = x1^2 b2 - x2^2 b1` (syst_plan_rb_two_oscil)
+    /// and `g = 2 x1 + 2 x2`; its other coordinates have none (the fields
+    /// depend on them).
+    #[test]
+    fn the_rigid_body_angle_has_a_planar_base() {
+        let flow = HamiltonianFlow::new(RB.lie_system());
+        let x = &flow.x;
+        let base = flow.planar[2].as_ref().expect("theta has a planar base");
+        let sq = |v: Var| Poly::var(v).pow(2);
+        let two = Poly::constant(Rational::from_integer(2));
+        assert_eq!(base.base, [0, 1]);
+        assert_eq!(base.y, [x[0], x[1]]);
+        assert_eq!(base.q, [-sq(x[1]), sq(x[0])]);
+        assert_eq!(
+            base.g,
+            &(&two * &Poly::var(x[0])) + &(&two * &Poly::var(x[1]))
+        );
+        assert!(flow.planar[0].is_none() && flow.planar[1].is_none());
+    }
+
+    /// [`PlanarBase::of`] refuses a one-form beyond the chord rule's
+    /// exact degree (`y^16`) and one with a variable off the base (a
+    /// parameter), and accepts `y^15`; a flow of four coordinates has no
+    /// planar base at all.
+    #[test]
+    fn a_planar_base_needs_a_one_form_on_the_base_within_the_rule() {
+        let (x, y, z, a) = (Var::new("x"), Var::new("y"), Var::new("z"), Var::new("a"));
+        let one = Poly::one;
+        let fields = |q: Poly| {
+            vec![
+                vec![one(), Poly::zero(), q],
+                vec![Poly::zero(), one(), Poly::var(x)],
+            ]
+        };
+        let coords = [x, y, z];
+        let top = 2 * CHORD_POINTS as u32 - 1;
+        assert!(PlanarBase::of(&coords, &fields(Poly::var(y).pow(top)), 2).is_some());
+        assert!(PlanarBase::of(&coords, &fields(Poly::var(y).pow(top + 1)), 2).is_none());
+        assert!(PlanarBase::of(&coords, &fields(&Poly::var(y) * &Poly::var(a)), 2).is_none());
+        let c = crate::Chained::new(4).unwrap();
+        let crate::system::Exact::LieSystem(ls) = crate::system::ControlSystem::exact(&c) else {
+            unreachable!("chained form is a Lie system")
+        };
+        assert!(HamiltonianFlow::new(ls).planar.iter().all(Option::is_none));
     }
 
     /// The Bombieri norm is exact for a power of a linear form: on the
