@@ -151,4 +151,11 @@ mod tests {
             }
         }
     }
+
+    /// A unit rule beyond the kept sizes is a programming error, named.
+    #[test]
+    #[should_panic(expected = "1 to 16 points, not 17")]
+    fn a_unit_rule_beyond_the_kept_sizes_is_refused() {
+        unit_rule(MAX_UNIT_POINTS + 1);
+    }
 }
