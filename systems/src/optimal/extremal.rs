@@ -36,6 +36,7 @@ impl Integrator {
         steps.map_or(Integrator::Taylor, Integrator::RungeKutta)
     }
 }
+use crate::gauss::unit_rule;
 use crate::lie_system::LieSystem;
 use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};
@@ -105,6 +106,9 @@ pub(crate) struct HamiltonianFlow {
     /// x_(n-1) d_n`, `X_2 = d_2`), the structure constant `c` of
     /// `[a_1, a_2] = c a_3`.
     chained: Option<f64>,
+    /// The planar base of each coordinate, where it has one (see
+    /// [`HamiltonianFlow::winding_bound`]).
+    planar: Vec<Option<PlanarBase>>,
 }
 
 /// `Some(c)` when `system` is in chained form with `[a_1, a_2] = c a_3`
@@ -128,6 +132,83 @@ fn chained_form(system: &LieSystem, x: &[Var], fields: &[Vec<Poly>]) -> Option<f
     let only_third = (0..d).all(|b| b == 2 || alg.structure_constant(0, 1, b).to_f64() == 0.0);
     let c = alg.structure_constant(0, 1, 2).to_f64();
     (first && second && only_third && c != 0.0).then_some(c)
+}
+
+/// The planar base of a periodic coordinate `x_c`, the part of
+/// [`HamiltonianFlow::winding_bound`] that depends on the system and `c`
+/// alone: the other two coordinates `y = (x_l1, x_l2)`, moved by the two
+/// inputs through a constant signed permutation `M` (`X_i^(l_j) = M_ij`),
+/// the one-form `omega = Q_1 dy_1 + Q_2 dy_2` with `x_c' = Q_1 y_1' + Q_2
+/// y_2'` (`Q_j = sum_i M_ij X_i^c`, as `u = M y'`, `M` orthogonal), and
+/// `g = dQ_2/dy_1 - dQ_1/dy_2` (`d omega = g dy_1 dy_2`).
+#[derive(Debug)]
+struct PlanarBase {
+    /// The base coordinates `l1 < l2`.
+    base: [usize; 2],
+    /// Their variables `y_1, y_2`.
+    y: [Var; 2],
+    /// `Q_1, Q_2`: polynomials in `y` alone, of degree at most `2
+    /// CHORD_POINTS - 1` (the chord integral is exact).
+    q: [Poly; 2],
+    /// `g = dQ_2/dy_1 - dQ_1/dy_2`.
+    g: Poly,
+}
+
+impl PlanarBase {
+    /// The planar base of `x_c` for the input `fields` on the coordinates
+    /// `x`: `None` unless there are two inputs and three coordinates, no
+    /// field depends on `x_c`, the base components form a constant signed
+    /// permutation, and `Q_1, Q_2` are polynomials in the base alone of
+    /// degree at most `2 CHORD_POINTS - 1`.
+    fn of(x: &[Var], fields: &[Vec<Poly>], c: usize) -> Option<PlanarBase> {
+        if x.len() != 3 || fields.len() != 2 {
+            return None;
+        }
+        let xc = x[c];
+        if fields.iter().flatten().any(|f| f.contains_var(xc)) {
+            return None;
+        }
+        let mut others = (0..3).filter(|&l| l != c);
+        let base = [others.next()?, others.next()?];
+        // m[i][j] = X_i^(l_j): a signed permutation, constant.
+        let mut m = [[0.0f64; 2]; 2];
+        for i in 0..2 {
+            for (j, &l) in base.iter().enumerate() {
+                m[i][j] = fields[i][l].as_constant()?.to_f64();
+            }
+        }
+        let perm = |row: [f64; 2]| {
+            row.iter().filter(|v| v.abs() == 1.0).count() == 1
+                && row.iter().filter(|v| **v == 0.0).count() == 1
+        };
+        let columns = [[m[0][0], m[1][0]], [m[0][1], m[1][1]]];
+        if !(m.iter().all(|r| perm(*r)) && columns.iter().all(|col| perm(*col))) {
+            return None;
+        }
+        // u = M v for the base velocity v (M orthogonal), so x_c' = sum_j
+        // v_j Q_j with Q_j = sum_i M_ij X_i^c.
+        let q: [Poly; 2] = std::array::from_fn(|j| {
+            (0..2)
+                .map(|i| fields[i][c].scale(&Rational::from_integer(m[i][j] as i64)))
+                .sum()
+        });
+        let (v1, v2) = (x[base[0]], x[base[1]]);
+        // `omega`'s coefficients on the base alone (a field with a
+        // parameter or a foreign variable is no planar base).
+        if q.iter().any(|p| {
+            p.degree().unwrap_or(0) > 2 * CHORD_POINTS as u32 - 1
+                || p.variables().iter().any(|&v| v != v1 && v != v2)
+        }) {
+            return None;
+        }
+        let g = &q[1].derivative(v1) - &q[0].derivative(v2);
+        Some(PlanarBase {
+            base,
+            y: [v1, v2],
+            q,
+            g,
+        })
+    }
 }
 
 /// A normal extremal: the Taylor steps of the flow from `(x0, p0)`.
@@ -189,8 +270,10 @@ impl HamiltonianFlow {
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let fine_variational = variational.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let chained = chained_form(system, &x, &fields);
+        let planar = (0..n).map(|c| PlanarBase::of(&x, &fields, c)).collect();
         HamiltonianFlow {
             chained,
+            planar,
             n,
             k,
             x,
@@ -287,7 +370,9 @@ impl HamiltonianFlow {
     /// for a system on a planar base (two inputs, three coordinates, the
     /// other two moved by the inputs through a constant signed
     /// permutation, the fields independent of `x_c`: the rigid body);
-    /// `None` for any other system.
+    /// `None` for any other system. That base, `omega` and `g` below
+    /// depend on the system and `c` alone: they are derived once, in
+    /// [`HamiltonianFlow::new`] ([`PlanarBase`]), and only evaluated here.
     ///
     /// On such a base the inputs drive the planar point `y = (x_l1, x_l2)`
     /// at the speed `|y'| = |u|`, so `y` is a curve `gamma` of length `S <=
@@ -321,66 +406,29 @@ impl HamiltonianFlow {
         c: usize,
         s_max: f64,
     ) -> Option<(f64, f64)> {
-        if self.n != 3 || self.k != 2 {
-            return None;
-        }
-        let xc = self.x[c];
-        if self.fields.iter().flatten().any(|f| f.contains_var(xc)) {
-            return None;
-        }
-        let base: Vec<usize> = (0..3).filter(|&l| l != c).collect();
-        // m[i][j] = X_i^(l_j): a signed permutation, constant.
-        let mut m = [[0.0f64; 2]; 2];
-        for i in 0..2 {
-            for (j, &l) in base.iter().enumerate() {
-                m[i][j] = self.fields[i][l].as_constant()?.to_f64();
-            }
-        }
-        let perm = |row: [f64; 2]| {
-            row.iter().filter(|v| v.abs() == 1.0).count() == 1
-                && row.iter().filter(|v| **v == 0.0).count() == 1
-        };
-        let columns = [[m[0][0], m[1][0]], [m[0][1], m[1][1]]];
-        if !(m.iter().all(|r| perm(*r)) && columns.iter().all(|col| perm(*col))) {
-            return None;
-        }
-        // u = M v for the base velocity v (M orthogonal), so x_c' = sum_j
-        // v_j Q_j with Q_j = sum_i M_ij X_i^c.
-        let q: Vec<Poly> = (0..2)
-            .map(|j| {
-                (0..2)
-                    .map(|i| self.fields[i][c].scale(&Rational::from_integer(m[i][j] as i64)))
-                    .sum()
-            })
-            .collect();
-        let (v1, v2) = (self.x[base[0]], self.x[base[1]]);
-        // `omega`'s coefficients on the base alone (a field with a
-        // parameter or a foreign variable is no planar base).
-        if q.iter().any(|p| {
-            p.degree().unwrap_or(0) > 15 || p.variables().iter().any(|&v| v != v1 && v != v2)
-        }) {
-            return None;
-        }
-        let g = &q[1].derivative(v1) - &q[0].derivative(v2);
+        let PlanarBase {
+            base,
+            y: [v1, v2],
+            q,
+            g,
+        } = self.planar.get(c)?.as_ref()?;
         let (a, b) = ([x0[base[0]], x0[base[1]]], [x1[base[0]], x1[base[1]]]);
         let d = [b[0] - a[0], b[1] - a[1]];
         let at = |s: f64| {
             let y = [a[0] + s * d[0], a[1] + s * d[1]];
-            move |v: Var| if v == v1 { y[0] } else { y[1] }
+            move |v: Var| if v == *v1 { y[0] } else { y[1] }
         };
         let mut chord = 0.0;
-        for (x, w) in GAUSS_X.iter().zip(GAUSS_W) {
-            for s in [0.5 - 0.5 * x, 0.5 + 0.5 * x] {
-                let pull = q[0].eval_with(at(s)) * d[0] + q[1].eval_with(at(s)) * d[1];
-                chord += 0.5 * w * pull;
-            }
+        for &(s, w) in unit_rule(CHORD_POINTS) {
+            let pull = q[0].eval_with(at(s)) * d[0] + q[1].eval_with(at(s)) * d[1];
+            chord += w * pull;
         }
         let c_len = d[0].hypot(d[1]);
         if s_max < c_len {
             return Some((chord, f64::NEG_INFINITY));
         }
         let (mid, axes, semi) = focal_ellipse(a, b, s_max);
-        let g_max = ellipse_max(&g, v1, v2, mid, axes, semi);
+        let g_max = ellipse_max(g, *v1, *v2, mid, axes, semi);
         let l = s_max + c_len;
         Some((chord, g_max * l * l / (4.0 * std::f64::consts::PI)))
     }
@@ -727,22 +775,11 @@ fn ellipse_max(g: &Poly, v1: Var, v2: Var, m: [f64; 2], t: [[f64; 2]; 2], a: [f6
     total
 }
 
-/// The positive nodes of the 8-point Gauss–Legendre rule on `[-1, 1]`
-/// (with their negatives; exact for polynomials of degree 15).
-const GAUSS_X: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-
-/// The weights of [`GAUSS_X`].
-const GAUSS_W: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
+/// The points of the Gauss–Legendre rule ([`unit_rule`]) of the chord
+/// integral of [`HamiltonianFlow::winding_bound`] (exact to the degree
+/// `2 CHORD_POINTS - 1 = 15`) and of the Fourier pieces of
+/// [`control_energy`].
+const CHORD_POINTS: usize = 8;
 
 /// `∫ |u|^2 dt` of a controls document: exact for polynomial segments,
 /// Gauss–Legendre (to rounding) on short pieces for Fourier ones.
@@ -760,12 +797,9 @@ pub fn control_energy(controls: &Controls) -> f64 {
                     let pieces = ((u.max_frequency() * h / 0.5).ceil() as usize).max(1);
                     let w = h / pieces as f64;
                     for j in 0..pieces {
-                        let mid = (j as f64 + 0.5) * w;
-                        for (x, wt) in GAUSS_X.iter().zip(GAUSS_W) {
-                            for sgn in [-1.0, 1.0] {
-                                let v = u.eval(mid + sgn * x * w / 2.0);
-                                total += wt * w / 2.0 * v * v;
-                            }
+                        for &(s, wt) in unit_rule(CHORD_POINTS) {
+                            let v = u.eval((j as f64 + s) * w);
+                            total += wt * w * v * v;
                         }
                     }
                 }
@@ -1057,6 +1091,53 @@ mod tests {
         assert!(on(&[&["1", "0", "0"], &["0", "x", "0"]], 2).is_none());
     }
 
+    /// The rigid body's angle has the planar base `(x1, x2)` with the
+    /// one-form of `theta' = x1^2 b2 - x2^2 b1` (syst_plan_rb_two_oscil)
+    /// and `g = 2 x1 + 2 x2`; its other coordinates have none (the fields
+    /// depend on them).
+    #[test]
+    fn the_rigid_body_angle_has_a_planar_base() {
+        let flow = HamiltonianFlow::new(RB.lie_system());
+        let x = &flow.x;
+        let base = flow.planar[2].as_ref().expect("theta has a planar base");
+        let sq = |v: Var| Poly::var(v).pow(2);
+        let two = Poly::constant(Rational::from_integer(2));
+        assert_eq!(base.base, [0, 1]);
+        assert_eq!(base.y, [x[0], x[1]]);
+        assert_eq!(base.q, [-sq(x[1]), sq(x[0])]);
+        assert_eq!(
+            base.g,
+            &(&two * &Poly::var(x[0])) + &(&two * &Poly::var(x[1]))
+        );
+        assert!(flow.planar[0].is_none() && flow.planar[1].is_none());
+    }
+
+    /// [`PlanarBase::of`] refuses a one-form beyond the chord rule's
+    /// exact degree (`y^16`) and one with a variable off the base (a
+    /// parameter), and accepts `y^15`; a flow of four coordinates has no
+    /// planar base at all.
+    #[test]
+    fn a_planar_base_needs_a_one_form_on_the_base_within_the_rule() {
+        let (x, y, z, a) = (Var::new("x"), Var::new("y"), Var::new("z"), Var::new("a"));
+        let one = Poly::one;
+        let fields = |q: Poly| {
+            vec![
+                vec![one(), Poly::zero(), q],
+                vec![Poly::zero(), one(), Poly::var(x)],
+            ]
+        };
+        let coords = [x, y, z];
+        let top = 2 * CHORD_POINTS as u32 - 1;
+        assert!(PlanarBase::of(&coords, &fields(Poly::var(y).pow(top)), 2).is_some());
+        assert!(PlanarBase::of(&coords, &fields(Poly::var(y).pow(top + 1)), 2).is_none());
+        assert!(PlanarBase::of(&coords, &fields(&Poly::var(y) * &Poly::var(a)), 2).is_none());
+        let c = crate::Chained::new(4).unwrap();
+        let crate::system::Exact::LieSystem(ls) = crate::system::ControlSystem::exact(&c) else {
+            unreachable!("chained form is a Lie system")
+        };
+        assert!(HamiltonianFlow::new(ls).planar.iter().all(Option::is_none));
+    }
+
     /// The Bombieri norm is exact for a power of a linear form: on the
     /// unit disc about `0`, `ellipse_max` of `(p y1 + q y2)^3` is its
     /// maximum `(p^2 + q^2)^(3/2)` (a wrong factorial weight would miss it).
@@ -1092,6 +1173,40 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(32))]
+
+        /// [`control_energy`] of a segment with a Fourier input `c0 + a
+        /// sin(w s) + b cos(w s)` (the Gauss–Legendre pieces) beside a
+        /// linear one (exact) is the closed form of `int_0^h u_1^2 +
+        /// u_2^2 ds`.
+        #[test]
+        fn the_energy_of_a_fourier_input_is_its_closed_form(
+            c0 in -2.0..2.0f64,
+            a in -2.0..2.0f64,
+            b in -2.0..2.0f64,
+            w in 0.1..20.0f64,
+            h in 0.1..3.0f64,
+            lin in prop::collection::vec(-2.0..2.0f64, 2),
+        ) {
+            let u = Controls::new(
+                vec![ControlSegment::new(h, vec![
+                    Input::Fourier { c0, terms: vec![(w, a, b)] },
+                    Input::Poly(UPoly::new(lin.clone())),
+                ])],
+                None,
+            ).unwrap();
+            let (s1, c1) = (w * h).sin_cos();
+            let (s2, c2) = (2.0 * w * h).sin_cos();
+            let fourier = c0 * c0 * h
+                + a * a * (0.5 * h - s2 / (4.0 * w))
+                + b * b * (0.5 * h + s2 / (4.0 * w))
+                + 2.0 * c0 * a * (1.0 - c1) / w
+                + 2.0 * c0 * b * s1 / w
+                + a * b * (1.0 - c2) / (2.0 * w);
+            let linear = lin[0] * lin[0] * h + lin[0] * lin[1] * h * h + lin[1] * lin[1] * h.powi(3) / 3.0;
+            let want = fourier + linear;
+            let got = control_energy(&u);
+            prop_assert!((got - want).abs() <= 1e-12 * (1.0 + want), "{got} vs {want}");
+        }
 
         /// The winding bound's ellipse is the one with foci `a`, `b` and
         /// string `s`: its boundary points are `s` away from the foci
