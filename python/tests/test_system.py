@@ -120,12 +120,15 @@ def test_optimal_steering_reaches_the_goal_cheaper_than_exact():
     exact = sys.steer(a, b)
     scale = exact.total_time / 2.0
     assert energy(opt) <= energy(exact) * scale * (1 + 1e-6)
-    # Every start on every lift: never dearer than the first local minimum.
+    # Every start on every lift: never dearer than the first local minimum,
+    # and on this pair it reaches the cheaper minimum (8.665) that the
+    # default search, stopping at its first local minimum (10.29), misses.
     rb = liesys.system("rigid-body")
-    a, b = [0.1, -0.2, 0.3], [0.4, 0.2, -0.5]
+    a, b = [0.6003, -0.9361, 0.4447], [0.3633, -0.3513, -0.1175]
     first = rb.steer(a, b, optimal=True)
     every = rb.steer(a, b, optimal=True, exhaustive=True)
     assert energy(every) <= energy(first) * (1 + 1e-9)
+    assert energy(every) < 8.7
 
 
 def random_controls(rng, segments, inputs):

@@ -531,15 +531,17 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     ]);
     assert_ne!(code, 0);
     assert!(err.contains("--inputs physical does not apply"), "{err}");
-    // Every start on every lift: never dearer than the default search.
+    // Every start on every lift: never dearer than the default search,
+    // and on this pair it reaches the cheaper minimum (8.665) that the
+    // default search, stopping at its first local minimum (10.29), misses.
     let run = |extra: &[&str]| {
         let mut args = vec![
             "steer",
             "rigid-body",
             "--from",
-            "0.1,-0.2,0.3",
+            "0.6003,-0.9361,0.4447",
             "--to",
-            "0.4,0.2,-0.5",
+            "0.3633,-0.3513,-0.1175",
             "--optimal",
             "--json",
         ];
@@ -548,7 +550,9 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
         assert!(v["error"].as_f64().unwrap() < 1e-10);
         v["cost"].as_f64().unwrap()
     };
-    assert!(run(&["--exhaustive"]) <= run(&[]) * (1.0 + 1e-9));
+    let every = run(&["--exhaustive"]);
+    assert!(every <= run(&[]) * (1.0 + 1e-9));
+    assert!(every < 8.7, "{every}");
     let (code, _, err) = lie(&[
         "steer",
         "rigid-body",

@@ -14,6 +14,7 @@ use std::sync::{Arc, Mutex};
 use nalgebra::DMatrix;
 
 use super::taylor::{TaylorOde, TaylorStep};
+use crate::gauss::unit_rule;
 
 /// How [`HamiltonianFlow::endpoint`] and
 /// [`HamiltonianFlow::endpoint_jacobian`] integrate the flow.
@@ -36,7 +37,6 @@ impl Integrator {
         steps.map_or(Integrator::Taylor, Integrator::RungeKutta)
     }
 }
-use crate::gauss::unit_rule;
 use crate::lie_system::LieSystem;
 use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};

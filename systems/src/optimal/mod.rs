@@ -61,8 +61,9 @@ pub struct OptimalOptions {
     pub closed_form: bool,
     /// Check local optimality (conjugate points, abnormality).
     pub check_local: bool,
-    /// Try every start on every lift and keep the cheapest converged
-    /// extremal; by default a lift stops at its first converged extremal
+    /// Try every start on every lift not out of reach (a lift no curve as
+    /// short as the best extremal so far reaches is still skipped) and keep
+    /// the cheapest converged extremal; by default a lift stops at its first converged extremal
     /// without a conjugate point that (on the lift the exact steering
     /// reaches) is not above the exact steering's cost, which is faster
     /// and can miss a cheaper local minimum.
@@ -305,7 +306,7 @@ impl Shot {
 /// steps on `p0` with that exact endpoint (the polish's last Jacobian
 /// reused, then, if the endpoint still misses the goal by more than
 /// [`OptimalOptions::ENDPOINT_TOLERANCE`], the Taylor flow's) correct the
-/// goal to the shooting's `1e-13 (1 + |x1|)`, which after the polish to
+/// goal to the shooting's `1e-13 (1 + |lift|)`, which after the polish to
 /// rounding the first pass nearly always meets; controls that still miss
 /// the endpoint tolerance are an error, never returned. The whole shooting is held to a counted work
 /// budget ([`OptimalOptions::max_work`]).
@@ -536,10 +537,13 @@ impl<'a> OptimalSteerer<'a> {
     }
 
     /// The final correction on the exactly propagated endpoint: Newton
-    /// passes on `p0` against the endpoint of the returned controls, with
-    /// the cheap flow's Jacobian, then, if the endpoint still misses the
-    /// goal by more than [`OptimalOptions::ENDPOINT_TOLERANCE`] `* (1 + |lift|)`, with the
-    /// Taylor flow's; [`SystemError::SteeringInexact`] if it still misses.
+    /// passes on `p0` against the endpoint of the returned controls, down
+    /// to the shooting's [`shooting::ROOT_TOLERANCE`] `* (1 + |lift|)`,
+    /// with `jac0` (the shooting's last Jacobian) or, without one (the
+    /// closed form), the cheap flow's, then, if the endpoint still misses
+    /// the goal by more than [`OptimalOptions::ENDPOINT_TOLERANCE`] `* (1 +
+    /// |lift|)`, with the Taylor flow's; [`SystemError::SteeringInexact`]
+    /// if it still misses.
     fn final_correction(
         &self,
         z0: &[f64],

@@ -354,6 +354,7 @@ fn the_reduced_rigid_body_gives_the_direct_solution() {
             direct.cost,
             first.cost
         );
+        assert!(direct.cost < 8.7, "{}", direct.cost);
         let red = reduced_rigid_body(rb, &x0, &direct.lift, &OptimalOptions::default()).unwrap();
         assert!(red.error < EXACT_TOL, "{}", red.error);
         assert!(
