@@ -102,6 +102,33 @@ impl UPoly {
         UPoly { c }
     }
 
+    /// `int_0^h p(s)^2 ds = sum_k (sum_(i+j=k) c_i c_j) h^(k+1) / (k+1)`,
+    /// without forming the square (the energy of a polynomial control on a
+    /// segment of length `h`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_reduction::UPoly;
+    ///
+    /// let p = UPoly::new(vec![1.0, 2.0]); // (1 + 2s)^2 = 1 + 4s + 4s^2
+    /// assert!((p.square_integral(1.0) - (1.0 + 2.0 + 4.0 / 3.0)).abs() < 1e-15);
+    /// ```
+    pub fn square_integral(&self, h: f64) -> f64 {
+        let c = &self.c;
+        let Some(d) = c.len().checked_sub(1) else {
+            return 0.0;
+        };
+        // Horner in h over the coefficients of the square, highest first.
+        let mut acc = 0.0;
+        for k in (0..=2 * d).rev() {
+            let lo = k.saturating_sub(d);
+            let sq: f64 = (lo..=k.min(d)).map(|i| c[i] * c[k - i]).sum();
+            acc = acc * h + sq / (k + 1) as f64;
+        }
+        acc * h
+    }
+
     /// The coefficients, constant first (as given: trailing zeros are kept).
     pub fn coeffs(&self) -> &[f64] {
         &self.c
@@ -192,6 +219,22 @@ impl UPoly {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The square's integral without the square is the integral of
+        /// the product (`mul`, `integrate`, `eval`).
+        #[test]
+        fn the_square_integral_is_the_integral_of_the_square(
+            c in prop::collection::vec(-2.0..2.0f64, 0..18),
+            h in 0.0..1.5f64,
+        ) {
+            let p = UPoly::new(c);
+            let want = p.mul(&p).integrate().eval(h);
+            let got = p.square_integral(h);
+            prop_assert!((got - want).abs() <= 1e-12 * (1.0 + want.abs()), "{got} vs {want}");
+        }
+    }
 
     #[test]
     fn the_shift_is_the_taylor_expansion_and_the_bounds_hold() {

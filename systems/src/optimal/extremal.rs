@@ -41,14 +41,14 @@ use crate::lie_system::LieSystem;
 use crate::state::max_abs;
 use crate::{ControlSegment, Controls, Input, InputKind};
 
-/// The series degree of the extremal flow inside the shooting.
+/// The series degree of the extremal flow: inside the shooting, in its
+/// polish to rounding and in the returned extremal, whose polynomial
+/// controls have this degree on each segment. (Degree 10 for the returned
+/// extremal, as it was, takes four times as many steps to rounding, and
+/// its exact propagation over those segments costs more than over the
+/// fewer segments of degree 16: an easy rigid-body solve spent 12.2 M
+/// instructions at degree 10, 8.6 M at 16.)
 pub(crate) const ORDER: usize = 16;
-
-/// The series degree of the returned extremal, integrated to rounding:
-/// the degree of the polynomial controls it hands back on each segment
-/// (lower than [`ORDER`], so that their exact propagation, whose
-/// Wei–Norman propagator is derived per degree, stays cheap).
-const CONTROL_DEGREE: usize = 10;
 
 /// The relative accuracy of the flow inside the shooting (the endpoint
 /// map and its Jacobian); the returned extremal is integrated to rounding
@@ -59,17 +59,12 @@ const SHOOTING_TOLERANCE: f64 = 1e-11;
 /// momentum).
 const SHOOTING_STEPS: usize = 120;
 
-/// Steps beyond which the polish to rounding abandons an iterate: the
-/// step scales as the tolerance to the power one over [`ORDER`], so an
-/// extremal the shooting integrates in [`SHOOTING_STEPS`] steps takes
-/// about `(1e-11 / 1e-16)^(1/16) = 2.05` times as many.
+/// Steps beyond which the flow to rounding (the polish, the returned
+/// extremal) abandons an iterate: the step scales as the tolerance to the
+/// power one over [`ORDER`], so an extremal the shooting integrates in
+/// [`SHOOTING_STEPS`] steps takes about `(1e-11 / 1e-16)^(1/16) = 2.05`
+/// times as many.
 const ROUNDING_STEPS: usize = 3 * SHOOTING_STEPS;
-
-/// Steps of the returned extremal: an extremal the shooting integrates in
-/// [`SHOOTING_STEPS`] steps takes about eight times as many at degree
-/// [`CONTROL_DEGREE`] to rounding (the step scales as the tolerance to
-/// the power one over the degree: `1e-16^(1/10) / 1e-11^(1/16)`).
-const CONTROL_STEPS: usize = 10 * SHOOTING_STEPS;
 
 /// Runge–Kutta steps beyond which the continuation's cheap flow gives way
 /// to the Taylor series.
@@ -89,11 +84,10 @@ pub(crate) struct HamiltonianFlow {
     fields: Vec<Vec<Poly>>,
     /// The basis of the closure (inputs first), for the momentum.
     basis: Vec<VectorField>,
-    /// The flow to rounding.
-    ode: TaylorOde,
     /// The flow to [`SHOOTING_TOLERANCE`].
     coarse: TaylorOde,
-    /// The same series to rounding ([`Integrator::Rounding`]).
+    /// The same series to rounding ([`Integrator::Rounding`], and the
+    /// returned extremal's).
     fine: TaylorOde,
     /// The adjoint transports derived so far, by input degree.
     transports: Mutex<HashMap<usize, Arc<TaylorOde>>>,
@@ -261,8 +255,6 @@ impl HamiltonianFlow {
         let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
         rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
         let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
-        let ode =
-            TaylorOde::new(&vars, &rhs, &u, CONTROL_DEGREE).with_tolerance(1e-16, CONTROL_STEPS);
         let coarse = TaylorOde::new(&vars, &rhs, &u, ORDER)
             .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let fine = coarse.clone().with_tolerance(1e-16, ROUNDING_STEPS);
@@ -280,7 +272,6 @@ impl HamiltonianFlow {
             p,
             fields,
             basis,
-            ode,
             coarse,
             fine,
             fine_variational,
@@ -526,10 +517,12 @@ impl HamiltonianFlow {
         self.endpoint_jacobian(x0, p0, t, by)
     }
 
-    /// The extremal from `(x0, p0)` over `[0, t]`.
+    /// The extremal from `(x0, p0)` over `[0, t]`, by the flow to rounding
+    /// (the polish's, [`Integrator::Rounding`]).
     pub(crate) fn extremal(&self, x0: &[f64], p0: &[f64], t: f64) -> Option<Extremal> {
         let mut steps = Vec::new();
-        self.ode.integrate(&Self::z0(x0, p0), t, Some(&mut steps))?;
+        self.fine
+            .integrate(&Self::z0(x0, p0), t, Some(&mut steps))?;
         Some(Extremal { steps })
     }
 
@@ -789,10 +782,7 @@ pub fn control_energy(controls: &Controls) -> f64 {
         let h = seg.duration();
         for u in seg.inputs() {
             match u {
-                Input::Poly(p) => {
-                    let sq = p.mul(p).integrate();
-                    total += sq.eval(h);
-                }
+                Input::Poly(p) => total += p.square_integral(h),
                 Input::Fourier { .. } => {
                     let pieces = ((u.max_frequency() * h / 0.5).ceil() as usize).max(1);
                     let w = h / pieces as f64;
@@ -881,12 +871,12 @@ mod tests {
             }
         }
 
-        /// The polish's flow to rounding (degree 16) and the returned
-        /// extremal's (degree 10, also to rounding) reach the same endpoint
-        /// to the shooting's root tolerance, so that a root polished on the
-        /// first is one of the second (the final correction's single
-        /// pass); the variational flow to rounding carries the same
-        /// endpoint.
+        /// The returned extremal's controls (the flow to rounding, one
+        /// polynomial segment per step), propagated exactly, reach the
+        /// endpoint of the flow to rounding to the shooting's root
+        /// tolerance, so that a root polished on the flow is one of the
+        /// exact endpoint (the final correction's single pass); the
+        /// variational flow to rounding carries the same endpoint.
         #[test]
         fn the_flow_to_rounding_is_the_returned_extremals(
             x0 in prop::collection::vec(-1.0..1.0f64, 3),
@@ -894,11 +884,11 @@ mod tests {
         ) {
             let flow = HamiltonianFlow::new(RB.lie_system());
             let t = 1.0;
-            let z0 = HamiltonianFlow::z0(&x0, &p0);
             let fine = flow.endpoint(&x0, &p0, t, Integrator::Rounding).unwrap();
-            let returned = flow.ode.integrate(&z0, t, None).unwrap();
+            let controls = flow.extremal(&x0, &p0, t).unwrap().controls(None);
+            let exact = super::super::shooting::exact_endpoint(RB.lie_system(), &x0, &controls).unwrap();
             let scale = 1.0 + fine.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            for (a, b) in fine.iter().zip(&returned) {
+            for (a, b) in fine.iter().zip(&exact) {
                 prop_assert!((a - b).abs() <= super::super::shooting::ROOT_TOLERANCE * scale, "{a} vs {b}");
             }
             let (x, _) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::Rounding).unwrap();

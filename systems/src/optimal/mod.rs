@@ -261,13 +261,10 @@ impl Shot {
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow to rounding (series of
-/// degree 16), from the cheap flow's Jacobian, so that the returned
-/// extremal, integrated to rounding too, reaches the same endpoint (the
-/// continuation's Taylor fallback and checks use steps of relative
-/// accuracy `1e-11`). The returned extremal is
-/// integrated to rounding by series of degree 10 (the degree of its
-/// polynomial controls, kept low so that their exact propagation is
-/// cheap). Shooting solves `x(T; p0) = x1` by continuation in the goal:
+/// degree 16), from the cheap flow's Jacobian (the continuation's Taylor
+/// fallback and checks use steps of relative accuracy `1e-11`). The
+/// returned extremal is the same flow to rounding at the polished root,
+/// its polynomial controls of degree 16 one segment per step. Shooting solves `x(T; p0) = x1` by continuation in the goal:
 /// from the point a start reaches, the goal moves along the segment to
 /// `x1`, each stage predicted by the secant through the last two solved
 /// stages and corrected by Newton's method (the variational Jacobian,
