@@ -370,7 +370,7 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 /// after two successes in a row and halved after a failure (down to
 /// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow
 /// to rounding ([`Integrator::Rounding`], [`Patience::Polish`]: no early
-/// give-up). The root, its residual (max norm) when it reached `tol`, and
+/// give-up), from a fresh Jacobian of the cheap flow at that root. The root, its residual (max norm) when it reached `tol`, and
 /// the last Jacobian of the endpoint in the costate (the polish's, Broyden
 /// updates included).
 #[allow(clippy::too_many_arguments)]
@@ -463,8 +463,16 @@ pub(crate) fn shoot(
                         return Some((q, err, jac));
                     }
                     // The polish, on the flow to rounding, starts from the
-                    // last Jacobian (the cheap flow's, or already the
-                    // Taylor flow's).
+                    // cheap flow's Jacobian at the root, fresh (the
+                    // corrector's last, Broyden-updated along its path, is
+                    // a few percent off: the polish contracted 30-fold per
+                    // iteration from it, 1e4-fold from a fresh one, and
+                    // spent five rounding endpoints instead of three).
+                    let fresh = budget
+                        .spend()
+                        .then(|| flow.endpoint_jacobian(x0, &q, t, Integrator::cheap(steps)))
+                        .flatten()
+                        .map(|(_, j)| j.view((0, 0), (g.len(), g.len())).into_owned());
                     return correct(
                         flow,
                         x0,
@@ -474,7 +482,7 @@ pub(crate) fn shoot(
                         tol,
                         Patience::Polish,
                         Integrator::Rounding,
-                        Some(jac),
+                        Some(fresh.unwrap_or(jac)),
                         budget,
                     );
                 }
@@ -754,6 +762,37 @@ mod tests {
                 prop_assert!((z[l] - x1[l]).abs() < 1e-8 * (1.0 + x1[l].abs()), "{:?} vs {:?}", z, x1);
             }
             prop_assert!(z[4 + 3].abs() < 1e-12, "p_4 stays zero: {}", z[4 + 3]);
+        }
+
+        /// The polish of [`shoot`]: from a costate `1e-5` off a root of
+        /// the flow to rounding (as a root of the cheap flow is), Newton
+        /// on the flow to rounding from the cheap flow's fresh Jacobian
+        /// there contracts the residual at least a thousand-fold per
+        /// iteration, so it meets the root tolerance within three
+        /// iterations (four endpoints: the start's and three trials).
+        #[test]
+        fn the_polish_from_a_fresh_cheap_jacobian_takes_three_iterations(
+            x0 in prop::collection::vec(-1.0..1.0f64, 4),
+            root in prop::collection::vec(-2.0..2.0f64, 4),
+            off in prop::collection::vec(-1.0..1.0f64, 4),
+        ) {
+            let (f, t) = (flow(4), 1.0);
+            let goal = f.endpoint(&x0, &root, t, Integrator::Rounding).unwrap()[..4].to_vec();
+            let q: Vec<f64> = root.iter().zip(&off).map(|(r, o)| r + 1e-5 * o * (1.0 + r.abs())).collect();
+            let steps = f.rk_steps(&x0, &q, t, CHEAP_TOLERANCE, 8);
+            let (_, jac) = f.endpoint_jacobian(&x0, &q, t, Integrator::cheap(steps)).unwrap();
+            let jac = jac.view((0, 0), (4, 4)).into_owned();
+            // A well-conditioned root (near an abnormal or a conjugate
+            // point the cheap flow's error is amplified).
+            let (_, exact) = f.endpoint_jacobian(&x0, &root, t, Integrator::Rounding).unwrap();
+            let sv = exact.view((0, 0), (4, 4)).into_owned().singular_values();
+            let cond = sv.max() / sv.min();
+            prop_assume!(cond < 1e3);
+            let tol = ROOT_TOLERANCE * (1.0 + max_abs(&goal));
+            let budget = Budget::new(usize::MAX);
+            let r = correct(&f, &x0, &goal, t, &q, tol, Patience::Polish, Integrator::Rounding, Some(jac), &budget);
+            prop_assert!(r.is_some(), "the polish failed");
+            prop_assert!(budget.used() <= 4, "{} endpoints", budget.used());
         }
     }
 
