@@ -5,7 +5,7 @@
 //! Taylor flow above [`MAX_RK_STEPS`] steps), and the momentum
 //! `mu_a = <p, X_a(x)>` it induces on the dual of the algebra.
 
-use lie_core::{Poly, Rational, Var};
+use lie_core::{CompiledPolys, Poly, Rational, Var};
 use lie_homogeneous::VectorField;
 use lie_reduction::UPoly;
 use std::collections::HashMap;
@@ -82,6 +82,8 @@ pub(crate) struct HamiltonianFlow {
     p: Vec<Var>,
     /// The input fields' components, `fields[i][l] = X_i^l`.
     fields: Vec<Vec<Poly>>,
+    /// The same compiled, `X_i^l` the output `i n + l`.
+    inputs: CompiledPolys,
     /// The basis of the closure (inputs first), for the momentum.
     basis: Vec<VectorField>,
     /// The flow to [`SHOOTING_TOLERANCE`].
@@ -263,6 +265,9 @@ impl HamiltonianFlow {
         let fine_variational = variational.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let chained = chained_form(system, &x, &fields);
         let planar = (0..n).map(|c| PlanarBase::of(&x, &fields, c)).collect();
+        let components: Vec<Poly> = fields.iter().flatten().cloned().collect();
+        let inputs = CompiledPolys::new(&components, &x)
+            .expect("the input fields are polynomials in the state variables");
         HamiltonianFlow {
             chained,
             planar,
@@ -271,6 +276,7 @@ impl HamiltonianFlow {
             x,
             p,
             fields,
+            inputs,
             basis,
             coarse,
             fine,
@@ -582,18 +588,29 @@ impl HamiltonianFlow {
         m
     }
 
+    /// The matrix of the input fields at `x` (`n x k`, column `i` is
+    /// `X_i(x)`: the first `k` columns of [`HamiltonianFlow::basis_at`]).
+    pub(crate) fn inputs_at(&self, x: &[f64]) -> DMatrix<f64> {
+        let (n, k) = (self.n, self.k);
+        let mut out = vec![0.0; n * k];
+        self.inputs.eval_to(x, &mut out);
+        // Column-major n x k: column i holds X_i, as the outputs.
+        DMatrix::from_vec(n, k, out)
+    }
+
     /// A costate `p` with `<p, X_a(x)> = mu_a` (least squares).
     pub(crate) fn costate_of(&self, x: &[f64], mu: &[f64]) -> Vec<f64> {
         let bt = self.basis_at(x).transpose();
         crate::svd::min_norm_solve(bt, mu, 1e-13).unwrap_or_else(|| vec![0.0; self.n])
     }
 
-    /// The linear adjoint transport `p' = -sum_i u_i DX_i(x)^T p`, with the
-    /// state `x' = sum_i u_i X_i(x)`, under polynomial inputs of degree
-    /// `degree`: a polynomial ODE in `(x, p, w)` where `w_(i,j)` is the
-    /// `j`-th derivative of `u_i` (`w_(i,j)' = w_(i,j+1)`, the last one
-    /// constant). Its outputs are `<p, X_i(x)>`, linear in `p`.
-    /// Derived once per degree.
+    /// The linear adjoint transport `Q' = -sum_i u_i DX_i(x)^T Q` of an
+    /// `n x n` matrix `Q`, with the state `x' = sum_i u_i X_i(x)`, under
+    /// polynomial inputs of degree `degree`: a polynomial ODE in `(x, Q,
+    /// w)` (`Q` by columns, each a costate `p` transported along the same
+    /// trajectory) where `w_(i,j)` is the `j`-th derivative of `u_i`
+    /// (`w_(i,j)' = w_(i,j+1)`, the last one constant). Derived once per
+    /// degree.
     pub(crate) fn transport(&self, degree: usize) -> Arc<TaylorOde> {
         let mut map = self.transports.lock().unwrap_or_else(|e| e.into_inner());
         map.entry(degree)
@@ -602,6 +619,7 @@ impl HamiltonianFlow {
     }
 
     fn derive_transport(&self, degree: usize) -> TaylorOde {
+        let n = self.n;
         let w: Vec<Vec<Var>> = (0..self.k)
             .map(|i| {
                 (0..=degree)
@@ -609,21 +627,40 @@ impl HamiltonianFlow {
                     .collect()
             })
             .collect();
+        let q: Vec<Vec<Var>> = (0..n)
+            .map(|j| {
+                (0..n)
+                    .map(|l| Var::new(&format!("__transport_q{j}_{l}")))
+                    .collect()
+            })
+            .collect();
         let ui: Vec<Poly> = w.iter().map(|wi| Poly::var(wi[0])).collect();
-        let mut rhs: Vec<Poly> = (0..self.n)
+        let mut rhs: Vec<Poly> = (0..n)
             .map(|l| {
                 (0..self.k)
                     .map(|i| &ui[i] * &self.fields[i][l])
                     .sum::<Poly>()
             })
             .collect();
-        for &xj in &self.x {
-            let mut pj = Poly::zero();
-            for i in 0..self.k {
-                let dx: Vec<Poly> = self.fields[i].iter().map(|c| c.derivative(xj)).collect();
-                pj = &pj - &(&ui[i] * &pairing(&self.p, &dx));
+        // `d_l X_i`, shared by the columns.
+        let dfields: Vec<Vec<Vec<Poly>>> = self
+            .x
+            .iter()
+            .map(|&xl| {
+                self.fields
+                    .iter()
+                    .map(|f| f.iter().map(|c| c.derivative(xl)).collect())
+                    .collect()
+            })
+            .collect();
+        for column in &q {
+            for dl in &dfields {
+                let mut pl = Poly::zero();
+                for (i, dx) in dl.iter().enumerate() {
+                    pl = &pl - &(&ui[i] * &pairing(column, dx));
+                }
+                rhs.push(pl);
             }
-            rhs.push(pj);
         }
         for wi in &w {
             for j in 0..=degree {
@@ -634,15 +671,14 @@ impl HamiltonianFlow {
                 });
             }
         }
-        let outputs: Vec<Poly> = self.fields.iter().map(|f| pairing(&self.p, f)).collect();
         let vars: Vec<Var> = self
             .x
             .iter()
-            .chain(&self.p)
+            .chain(q.iter().flatten())
+            .chain(w.iter().flatten())
             .copied()
-            .chain(w.iter().flatten().copied())
             .collect();
-        TaylorOde::new(&vars, &rhs, &outputs, ORDER)
+        TaylorOde::new(&vars, &rhs, &[], ORDER)
     }
 }
 
@@ -867,6 +903,31 @@ mod tests {
                 for i in 0..3 {
                     let fd = fds[j][i];
                     prop_assert!((fd - jac[(i, j)]).abs() <= 1e-6 * (1.0 + fd.abs()), "{fd} vs {}", jac[(i, j)]);
+                }
+            }
+        }
+
+        /// The compiled input fields are the first `k` columns of the
+        /// basis of the closure (interpreted), on the rigid body and
+        /// `chained:5`.
+        #[test]
+        fn the_compiled_inputs_are_the_basis_inputs(x in prop::collection::vec(-2.0..2.0f64, 5)) {
+            let c = crate::Chained::new(5).unwrap();
+            let flows = [
+                HamiltonianFlow::new(RB.lie_system()),
+                match crate::system::ControlSystem::exact(&c) {
+                    crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+                    _ => unreachable!("chained form is a Lie system"),
+                },
+            ];
+            for flow in &flows {
+                let x = &x[..flow.n()];
+                let (a, b) = (flow.inputs_at(x), flow.basis_at(x));
+                prop_assert_eq!(a.shape(), (flow.n(), flow.k()));
+                for i in 0..flow.k() {
+                    for l in 0..flow.n() {
+                        prop_assert!((a[(l, i)] - b[(l, i)]).abs() <= 1e-14 * (1.0 + b[(l, i)].abs()));
+                    }
                 }
             }
         }

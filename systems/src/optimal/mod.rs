@@ -38,6 +38,9 @@ struct Shot {
     /// The last Jacobian of the endpoint in the costate of its shooting,
     /// for the final correction (none for the closed form).
     jacobian: Option<DMatrix<f64>>,
+    /// The conjugate-point scan of `p0` ([`local::first_conjugate`]), when
+    /// the shooting ran it to decide whether a lift's search may stop.
+    conjugate: Option<(Option<f64>, bool)>,
 }
 
 /// Newton passes of each round of the final correction.
@@ -211,6 +214,7 @@ impl Shot {
             converged: 0,
             work: 0,
             jacobian: Some(jacobian),
+            conjugate: None,
         }
     }
 }
@@ -492,6 +496,7 @@ impl<'a> OptimalSteerer<'a> {
                 converged: 1,
                 work: 0,
                 jacobian: None,
+                conjugate: None,
             }
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
@@ -503,9 +508,22 @@ impl<'a> OptimalSteerer<'a> {
             converged,
             work,
             jacobian,
+            conjugate,
         } = shot;
+        // The scan of the shooting's root holds for the returned costate
+        // when the final correction kept it (to the bit).
+        let p_shot = conjugate.map(|_| p0.clone());
         let (controls, zf, p) =
             self.final_correction(&z0, &z1, (p0, jacobian), &lift, t, closed)?;
+        let local_optimality = if opts.check_local {
+            // The closed form's controls are Fourier inputs: the rank is
+            // read on the flow's polynomial ones.
+            let polynomial = (!closed).then_some(&controls);
+            let scan = conjugate.filter(|_| p_shot.as_ref() == Some(&p));
+            self.local(&z0, &p, t, polynomial, scan)
+        } else {
+            LocalOptimality::NotChecked
+        };
         let controls = controls.with_kind(kind);
         let mut final_state = match self.feedback {
             Some(fb) => fb.from_new(&zf)?,
@@ -513,11 +531,6 @@ impl<'a> OptimalSteerer<'a> {
         };
         domain.normalise(&mut final_state);
         let error = state_distance(domain.periodic_coordinates(), &final_state, x1);
-        let local_optimality = if opts.check_local {
-            self.local(&z0, &p, t)
-        } else {
-            LocalOptimality::NotChecked
-        };
         Ok(OptimalResult {
             cost: control_energy(&controls),
             momentum0: self.flow.momentum(&z0, &p),
@@ -617,20 +630,36 @@ impl<'a> OptimalSteerer<'a> {
         }
     }
 
-    /// The second-order checks of the extremal from `(z0, p0)`.
-    fn local(&self, z0: &[f64], p0: &[f64], t: f64) -> LocalOptimality {
+    /// The second-order checks of the extremal from `(z0, p0)`: the rank
+    /// along `controls`, the flow's own polynomial controls of it (derived
+    /// when not given), and the conjugate-point scan `scan` of `p0` (run
+    /// when not given).
+    fn local(
+        &self,
+        z0: &[f64],
+        p0: &[f64],
+        t: f64,
+        controls: Option<&Controls>,
+        scan: Option<(Option<f64>, bool)>,
+    ) -> LocalOptimality {
         let n = self.flow.n();
-        // The rank along the flow's own (polynomial) controls of the same
-        // curve.
-        let Some(controls) = self.flow.extremal(z0, p0, t).map(|e| e.controls(None)) else {
-            return LocalOptimality::NotChecked;
+        let derived;
+        let controls = match controls {
+            Some(c) => c,
+            None => match self.flow.extremal(z0, p0, t) {
+                Some(e) => {
+                    derived = e.controls(None);
+                    &derived
+                }
+                None => return LocalOptimality::NotChecked,
+            },
         };
-        match local::endpoint_rank(&self.flow, z0, &controls) {
+        match local::endpoint_rank(&self.flow, z0, controls) {
             None => return LocalOptimality::NotChecked,
             Some(rank) if rank < n => return LocalOptimality::Abnormal { rank, dim: n },
             Some(_) => {}
         }
-        match local::first_conjugate(&self.flow, z0, p0, t) {
+        match scan.unwrap_or_else(|| local::first_conjugate(&self.flow, z0, p0, t)) {
             (_, false) => LocalOptimality::NotChecked,
             (Some(t), true) => LocalOptimality::ConjugatePoint { t },
             (None, true) => LocalOptimality::Verified,
@@ -761,7 +790,8 @@ impl<'a> OptimalSteerer<'a> {
                     converged += 1;
                     let mu = self.flow.momentum(z0, &p);
                     let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                    if best.as_ref().is_none_or(|b| cost < b.0) {
+                    let is_best = best.as_ref().is_none_or(|b| cost < b.0);
+                    if is_best {
                         best = Some((cost, Shot::of(p.clone(), goal.clone(), jac)));
                     }
                     if solved.is_none() {
@@ -770,11 +800,14 @@ impl<'a> OptimalSteerer<'a> {
                     // The exact steering bounds the optimum on the lift it
                     // reaches; on the others a local minimum ends the search.
                     let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
-                    if !opts.exhaustive
-                        && cheap
-                        && local::first_conjugate(&self.flow, z0, &p, t) == (None, true)
-                    {
-                        break;
+                    if !opts.exhaustive && cheap {
+                        let scan = local::first_conjugate(&self.flow, z0, &p, t);
+                        if is_best && let Some((_, shot)) = best.as_mut() {
+                            shot.conjugate = Some(scan);
+                        }
+                        if scan == (None, true) {
+                            break;
+                        }
                     }
                 }
             }
@@ -901,6 +934,32 @@ mod tests {
         assert!(r.cost <= 50.3805 * (1.0 + 1e-9), "{}", r.cost);
     }
 
+    /// The checks of a solve reuse the final controls and the shooting's
+    /// conjugate-point scan where the final correction kept its root: the
+    /// answer is the one of the checks run afresh on the returned costate
+    /// (rigid body, `chained:4`, the Brockett closed form; seeded pairs).
+    #[test]
+    fn the_reused_checks_are_the_fresh_ones() {
+        let systems: Vec<Box<dyn ControlSystem>> = vec![
+            Box::new(crate::RigidBody::new()),
+            Box::new(crate::Chained::new(4).unwrap()),
+            Box::new(Brockett::new()),
+        ];
+        let mut rng = crate::SeededRng::from_state(0x5EED_C4EC);
+        for sys in &systems {
+            let s = OptimalSteerer::new(sys.as_ref()).unwrap();
+            let n = sys.state_names().len();
+            for _ in 0..4 {
+                let x0: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+                let x1: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+                let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
+                let fresh = s.local(&x0, &r.costate0, 1.0, None, None);
+                assert_eq!(r.local_optimality, fresh, "{} {x0:?} -> {x1:?}", sys.name());
+                assert_ne!(fresh, LocalOptimality::NotChecked);
+            }
+        }
+    }
+
     /// The goals `(2 lifts + 1)^P`: at the limit counted, above it (and
     /// where the power overflows) a typed error.
     #[test]
@@ -969,7 +1028,7 @@ mod tests {
         let pz = omega / 2.0;
         let p0 = [1.0 + z0[1] * pz, -z0[0] * pz, pz];
         let tc = 2.0 * std::f64::consts::PI / omega;
-        match s.local(&z0, &p0, t) {
+        match s.local(&z0, &p0, t, None, None) {
             LocalOptimality::ConjugatePoint { t: found } => {
                 assert!(found >= tc && found <= tc + t / 32.0, "{found} vs {tc}");
             }
@@ -978,6 +1037,9 @@ mod tests {
         // Stopped before the first circle closes, the same extremal is
         // verified.
         let half = 0.9 * tc;
-        assert_eq!(s.local(&z0, &p0, half), LocalOptimality::Verified);
+        assert_eq!(
+            s.local(&z0, &p0, half, None, None),
+            LocalOptimality::Verified
+        );
     }
 }

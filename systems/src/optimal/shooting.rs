@@ -602,34 +602,22 @@ pub(crate) fn transport_rows(
                 w.push(c.get(j).copied().unwrap_or(0.0) * fact);
             }
         }
-        // One run per column of the transport.
-        let mut runs = Vec::with_capacity(n);
-        for j in 0..n {
-            let z0: Vec<f64> = x
-                .iter()
-                .copied()
-                .chain(pm.column(j).iter().copied())
-                .chain(w.iter().copied())
-                .collect();
-            runs.push(ode.sample(&z0, &times)?);
-        }
-        for (m, &tm) in times.iter().enumerate() {
-            let xm = &runs[0][m][..n];
-            let b = flow.basis_at(xm);
+        // One run: the state, the transport by columns, the inputs.
+        let z0: Vec<f64> = x.iter().chain(pm.as_slice()).chain(&w).copied().collect();
+        let run = ode.sample(&z0, &times)?;
+        for (zm, &tm) in run.iter().zip(&times) {
+            let b = flow.inputs_at(&zm[..n]);
+            let qm = DMatrix::from_column_slice(n, n, &zm[n..n + n * n]);
+            // Row `j` of `Q^T X_i` is `<Q e_j, X_i>`.
+            let qb = qm.transpose() * &b;
             for i in 0..k {
-                let row: Vec<f64> = (0..n)
-                    .map(|j| (0..n).map(|l| runs[j][m][n + l] * b[(l, i)]).sum())
-                    .collect();
-                rows.push(row);
+                rows.push(qb.column(i).iter().copied().collect());
                 rhs.push(seg.inputs()[i].eval(tm));
             }
         }
-        x = runs[0][SAMPLES][..n].to_vec();
-        for j in 0..n {
-            for l in 0..n {
-                pm[(l, j)] = runs[j][SAMPLES][n + l];
-            }
-        }
+        let end = &run[SAMPLES];
+        x = end[..n].to_vec();
+        pm.copy_from_slice(&end[n..n + n * n]);
     }
     let a = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
     Some((a, rhs))
