@@ -116,6 +116,14 @@ fn is_chained_form(fields: &[VectorField]) -> bool {
 /// The largest Taylor degree used for Fourier inputs.
 const TAYLOR_DEGREE: usize = 14;
 
+/// The largest control degree [`LieSystem::solve_v`] propagates by the
+/// compiled closed form ([`LieSystem::propagator`]); segments of a higher
+/// degree go by polynomial quadratures ([`Quadratures`]), as exact (only
+/// rounding) and without the closed form's derivation, which grows fast
+/// with the degree (`chained:4` in a release build: 0.18 s at degree 10,
+/// 4.5 s at 16, the degree of the minimum-energy controls).
+const MAX_SYMBOLIC_DEGREE: usize = 10;
+
 impl LieSystem {
     /// Builds the chain from the input fields (components as expressions in
     /// the state names).
@@ -260,7 +268,12 @@ impl LieSystem {
             .expect("v and x0 have the sizes of the system")
     }
 
-    /// The Wei–Norman `v` at the (sorted, within `[0, T]`) `times`.
+    /// The Wei–Norman `v` at the (sorted, within `[0, T]`) `times`:
+    /// polynomial segments up to degree 10 by the compiled propagator of
+    /// their degree ([`LieSystem::propagator`], derived on first use),
+    /// higher ones (the minimum-energy controls are of degree 16) and
+    /// Fourier ones
+    /// (Taylor-expanded on short pieces) by polynomial quadratures.
     ///
     /// # Errors
     ///
@@ -288,7 +301,7 @@ impl LieSystem {
             let last = j + 1 == segments.len();
             let end = start + seg.duration();
             let in_seg = |t: f64| t <= end || last;
-            if let Some(degree) = seg.degree() {
+            if let Some(degree) = seg.degree().filter(|&d| d <= MAX_SYMBOLIC_DEGREE) {
                 let prop = match props.get(&degree) {
                     Some(p) => p.clone(),
                     None => {
@@ -308,7 +321,8 @@ impl LieSystem {
                 prop.propagate_segment_into(&v, seg, seg.duration(), &mut input, &mut next);
                 std::mem::swap(&mut v, &mut next);
             } else {
-                // Fourier: Taylor-expanded subsegments.
+                // Fourier: Taylor-expanded subsegments (one, the segment
+                // itself, for a polynomial).
                 let w = seg
                     .inputs()
                     .iter()

@@ -79,7 +79,6 @@ pub(crate) struct HamiltonianFlow {
     n: usize,
     k: usize,
     x: Vec<Var>,
-    p: Vec<Var>,
     /// The input fields' components, `fields[i][l] = X_i^l`.
     fields: Vec<Vec<Poly>>,
     /// The same compiled, `X_i^l` the output `i n + l`.
@@ -274,7 +273,6 @@ impl HamiltonianFlow {
             n,
             k,
             x,
-            p,
             fields,
             inputs,
             basis,

@@ -238,6 +238,42 @@ proptest! {
         prop_assert!(d < TOL, "max difference {d:e}");
     }
 
+    /// Polynomial controls above the compiled closed form's degree (11 to
+    /// 16, the minimum-energy controls' degree), which the exact
+    /// propagation integrates by polynomial quadratures.
+    #[test]
+    fn high_degree_exact_equals_direct(
+        which in 0usize..3,
+        x0 in point(5, 1.0),
+        u in prop::collection::vec(
+            (0.1..=1.0f64, prop::collection::vec(prop::collection::vec(-1.0..=1.0f64, 12..=17), 2)),
+            1..=2,
+        ),
+    ) {
+        let u = Controls::new(
+            u.into_iter()
+                .map(|(duration, inputs)| {
+                    let inputs = inputs
+                        .into_iter()
+                        .map(|c| Input::Poly(UPoly::new(c.iter().enumerate().map(|(j, a)| a / (j + 1) as f64).collect())))
+                        .collect();
+                    ControlSegment::new(duration, inputs)
+                })
+                .collect(),
+            None,
+        )
+        .unwrap();
+        prop_assert!(u.degree().unwrap() > 10);
+        let (system, angles): (&dyn ControlSystem, &[usize]) = match which {
+            0 => (&*RIGID_BODY, &[2]),
+            1 => (chained(4), &[]),
+            _ => (chained(5), &[]),
+        };
+        let n = system.state_names().len();
+        let d = exact_vs_direct(system, &x0[..n], &u, angles).unwrap();
+        prop_assert!(d < TOL, "{}: max difference {d:e}", system.name());
+    }
+
     #[test]
     fn chained_exact_equals_direct(
         (n, x0) in (3usize..=6).prop_flat_map(|n| (Just(n), point(n, 1.0))),
