@@ -24,7 +24,7 @@
 //! | integrate numerically, re-centring at chart singularities | [`integrate_numeric`], [`NumericOptions`], [`NumericSolution`], [`Piece`] |
 //! | give controls (piecewise polynomial or Fourier), read or write a controls document | [`Controls`], [`ControlSegment`], [`Input`], [`InputKind`], [`ControlsError`] |
 //! | propagate exactly (compiled closed form) | [`Propagator`], [`Propagator::integrate`] → [`ExactSolution`], [`FactoredForm`] |
-//! | know the limits of exact propagation and controls | [`Propagator::work_estimate`] against [`Propagator::MAX_TERMS`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`], [`WeiNorman::work_estimate`] and [`WeiNorman::MAX_WORK`] |
+//! | know the limits of exact propagation and controls | [`Propagator::work_estimate`] against [`Propagator::MAX_TERMS`] and [`Quadratures::work_estimate`] against [`Quadratures::MAX_WORK`] ([`ReductionError::WorkLimit`]), [`Controls::MAX_SEGMENTS`], [`Controls::MAX_DOCUMENT_BYTES`], [`WeiNorman::work_estimate`] and [`WeiNorman::MAX_WORK`] |
 //! | propagate controls without allocating | [`Propagator::propagate_controls`], [`Propagator::propagate_segment_into`] |
 //! | propagate many segments at once without allocating | [`Propagator::propagate_segments`], [`PropagationScratch`], [`LANES`] |
 //! | one segment of high-degree polynomial controls, in `f64` | [`Quadratures`], [`Quadratures::segment`], [`UPoly`] (univariate polynomials in `f64`) |

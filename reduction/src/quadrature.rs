@@ -1097,6 +1097,53 @@ impl Quadratures {
         })
     }
 
+    /// The largest [`Quadratures::work_estimate`] of a segment that
+    /// [`Quadratures::segment`] solves (about a fifth of a second).
+    pub const MAX_WORK: u64 = 200_000_000;
+
+    /// The coefficient products (multiply-adds) of [`Quadratures::segment`]
+    /// for inputs of the polynomial degrees `degrees` (in the order of the
+    /// controls): the products of every term counted on the degrees they
+    /// build, in the integration order (saturating; a degree beyond
+    /// `degrees` counts as 0).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lie_core::catalogue;
+    /// use lie_reduction::{Quadratures, WeiNorman};
+    ///
+    /// let wn = WeiNorman::builder(&catalogue::heisenberg()).inputs(&[0, 1]).build().unwrap();
+    /// let q = Quadratures::new(&wn).unwrap();
+    /// // v3' = -v1 b2: (d + 2) (d + 1) products, and the constant times v1.
+    /// assert!(q.work_estimate(&[3, 3]) >= 5 * 4);
+    /// assert!(q.work_estimate(&[3000, 3000]) > q.work_estimate(&[3, 3]));
+    /// ```
+    pub fn work_estimate(&self, degrees: &[usize]) -> u64 {
+        let n = self.n;
+        // The number of coefficients of each slot's polynomial.
+        let mut len = vec![0u64; 2 * n];
+        for (idx, &k) in self.inputs.iter().enumerate() {
+            len[n + k] = degrees.get(idx).map_or(1, |&d| d as u64 + 1);
+        }
+        let mut work = 0u64;
+        for (k, terms) in &self.steps {
+            let mut rate = 0u64;
+            for (_, factors) in terms {
+                let mut t = 1u64;
+                for &(i, e) in factors {
+                    for _ in 0..e {
+                        work = work.saturating_add(t.saturating_mul(len[i]));
+                        t = (t + len[i]).saturating_sub(1);
+                    }
+                }
+                rate = rate.max(t);
+            }
+            len[*k] = rate.saturating_add(1);
+        }
+        work
+    }
+
     /// Solves the system over one segment: from `v0`, with input `j` equal
     /// to the polynomial `controls[j]` in the local time, `v(s)` as
     /// polynomials in `s`.
@@ -1104,7 +1151,9 @@ impl Quadratures {
     /// # Errors
     ///
     /// [`ReductionError::Dimension`] / [`ReductionError::Controls`] for sizes
-    /// that do not fit.
+    /// that do not fit, [`ReductionError::WorkLimit`] for inputs whose
+    /// [`Quadratures::work_estimate`] exceeds [`Quadratures::MAX_WORK`]
+    /// (before any product).
     pub fn segment(
         &self,
         v0: &[f64],
@@ -1127,6 +1176,19 @@ impl Quadratures {
                     controls.len(),
                     self.inputs.len()
                 ),
+            });
+        }
+        let degrees: Vec<usize> = controls.iter().map(UPoly::degree).collect();
+        let work = self.work_estimate(&degrees);
+        if work > Self::MAX_WORK {
+            return Err(ReductionError::WorkLimit {
+                what: format!(
+                    "the polynomial quadratures of a segment with inputs of degree {} (coefficient products)",
+                    degrees.iter().max().unwrap_or(&0)
+                ),
+                requested: work,
+                limit: Self::MAX_WORK,
+                instead: "use controls of lower degree, more segments of lower degree, or --method direct",
             });
         }
         let mut values = vec![UPoly::default(); 2 * n];
@@ -1156,6 +1218,36 @@ mod tests {
     use super::*;
     use crate::upoly::UPoly;
     use lie_core::catalogue;
+
+    /// Quadratures of a high degree solve, beyond their work limit they are
+    /// refused before any product, with what to do instead; the estimate
+    /// grows with the degree as the products do (`chained:10`: `v_k` of
+    /// degree about `k (d + 1)`).
+    #[test]
+    fn quadratures_beyond_their_work_limit_are_refused() {
+        let wn = WeiNorman::builder(&catalogue::by_name("chained:10").unwrap())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
+        let q = Quadratures::new(&wn).unwrap();
+        let of = |d: usize| vec![UPoly::new(vec![0.01; d + 1]); 2];
+        let v = q.segment(&[0.0; 10], &of(200)).unwrap();
+        assert!(v.iter().all(|p| p.eval(1.0).is_finite()));
+        let (w200, w400) = (q.work_estimate(&[200, 200]), q.work_estimate(&[400, 400]));
+        assert!(w400 > 3 * w200, "{w200} {w400}");
+        assert!(w200 < Quadratures::MAX_WORK);
+        match q.segment(&[0.0; 10], &of(5000)) {
+            Err(
+                e @ ReductionError::WorkLimit {
+                    requested, limit, ..
+                },
+            ) => {
+                assert!(requested > limit, "{requested} {limit}");
+                assert!(e.to_string().contains("--method direct"), "{e}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 
     #[test]
     fn the_propagator_limit_admits_by_its_bound_then_by_the_real_sizes() {

@@ -296,13 +296,22 @@ fn exact_derivations_beyond_their_limits_are_errors() {
         &["steer", "chained:24", "--from", &zeros, "--to", &goal],
         "limit",
     );
-    // Degree 200 controls for the exact propagator of chained:10.
-    let poly = format!("{{\"poly\": [{}]}}", ["0.01"; 201].join(","));
-    let c = file(
-        "deg.json",
-        &controls(&format!(r#"{{"duration": 1, "u": [1, {poly}]}}"#)),
-    );
+    // Degree 200 controls on chained:10: beyond the compiled closed form's
+    // degree, propagated by polynomial quadratures; degree 5000 on both
+    // inputs is beyond their work limit.
     let x0 = ["0"; 10].join(",");
+    let of_degree = |d: usize| {
+        let poly = format!("{{\"poly\": [{}]}}", vec!["0.01"; d + 1].join(","));
+        file(
+            &format!("deg{d}.json"),
+            &controls(&format!(r#"{{"duration": 1, "u": [{poly}, {poly}]}}"#)),
+        )
+    };
+    let c = of_degree(200);
+    let (code, out, err) = lie(&["simulate", "chained:10", "--x0", &x0, "--controls", &c]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("x(T)"), "{out}");
+    let c = of_degree(5000);
     fails_with(
         &["simulate", "chained:10", "--x0", &x0, "--controls", &c],
         "--method direct",
