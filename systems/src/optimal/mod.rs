@@ -293,8 +293,9 @@ impl Shot {
 /// steering ([`steer`](crate::steer): `<p(t), X_i(x(t))>` with `p`
 /// transported linearly along its trajectory), the costate of the mean
 /// velocity, and pseudo-random costates on growing scales; the first stage
-/// (Newton the whole way) is abandoned when it has not reduced the
-/// residual four-fold in four steps. A lift stops at the first converged
+/// (Newton the whole way) is abandoned when its first full step does not
+/// contract the natural level or it has not reduced the residual
+/// four-fold in four steps. A lift stops at the first converged
 /// extremal without a conjugate point on `(0, T]` (a local minimum) that,
 /// on the lift the exact steering reaches, is not above the exact
 /// steering's cost (unless [`OptimalOptions::exhaustive`]: then every

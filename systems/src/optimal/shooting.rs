@@ -127,8 +127,10 @@ const CORRECTOR_ITERATIONS: usize = 12;
 /// When [`correct`] gives a start up before its last iteration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Patience {
-    /// Unless the residual has fallen four-fold by the fourth iteration
-    /// (the first stage, the whole way at once, from a start).
+    /// Unless the first full step contracts the natural level at all
+    /// ([`EAGER_CONTRACTION`]) and the residual has fallen four-fold by the
+    /// fourth iteration (the first stage, the whole way at once, from a
+    /// start).
     Eager,
     /// Unless every full step contracts the natural level by at least
     /// [`MAX_CONTRACTION`] and the residual has fallen by [`PATIENT_GAIN`]
@@ -158,6 +160,17 @@ const PATIENT_GAIN: f64 = 1e-2;
 /// contracts less is too long, and is given up at once (the continuation
 /// halves it) rather than after [`PATIENT_STEPS`].
 const MAX_CONTRACTION: f64 = 0.8;
+
+/// The largest contraction of the natural level an eager [`correct`]
+/// accepts at its first full step: a start from which Newton's first step
+/// does not contract it lies outside the region where Newton converges on
+/// the whole path, and the continuation takes smaller stages at once. On
+/// the 20 bench pairs of each system and 100 fresh ones (seed 12 345) every
+/// cost is the same as without the rule, and the first stages that failed
+/// for 13 integrations fail for 2 (integrations: `chained:4` and the car 3-7
+/// % fewer, `chained:5` 2 %, the rigid body within 1.5 %); of such stages
+/// with `theta` in `(1, 2]` none converged without it, with `theta > 2` two of twelve.
+const EAGER_CONTRACTION: f64 = 1.0;
 
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
@@ -310,11 +323,12 @@ pub(crate) fn correct(
                 // The natural level: the simplified Newton correction of
                 // the trial (the same Jacobian) against the step's.
                 let theta = solver.solve(&rt).map_or(f64::NAN, |db| norm2(&db) / nd);
-                if patience == Patience::Patient
-                    && alpha == 1.0
-                    && theta > MAX_CONTRACTION
-                    && max_abs(&rt) >= tol
-                {
+                let too_little = match patience {
+                    Patience::Patient => theta > MAX_CONTRACTION,
+                    Patience::Eager => it == 0 && theta > EAGER_CONTRACTION,
+                    Patience::Polish => false,
+                };
+                if too_little && alpha == 1.0 && max_abs(&rt) >= tol {
                     return None;
                 }
                 // Accepted when the natural level falls enough, or when the
@@ -887,7 +901,8 @@ mod tests {
     /// Jacobian), computed here by hand, is longer than
     /// [`MAX_CONTRACTION`] times the step, and the patient corrector
     /// returns `None` after that one trial (two integrations), where an
-    /// eager one goes on; a goal near the start's endpoint contracts
+    /// eager one goes on unless the step does not contract at all
+    /// ([`EAGER_CONTRACTION`]); a goal near the start's endpoint contracts
     /// well, and the patient corrector solves it.
     #[test]
     fn a_stage_that_contracts_too_little_is_given_up_at_once() {
@@ -920,11 +935,21 @@ mod tests {
                 .map(|(a, b)| a + s * b)
                 .collect()
         };
+        // Between the two thresholds the patient corrector gives up, the
+        // eager one goes on; beyond the eager threshold both give up.
+        let mid = moved(0.1);
+        let theta = contraction(&mid);
+        assert!(
+            theta > MAX_CONTRACTION && theta <= EAGER_CONTRACTION,
+            "{theta}"
+        );
+        assert_eq!(run(&mid, Patience::Patient), (false, 2));
+        assert!(run(&mid, Patience::Eager).1 > 2);
         let far = moved(0.2);
         let theta = contraction(&far);
-        assert!(theta > MAX_CONTRACTION, "{theta}");
+        assert!(theta > EAGER_CONTRACTION, "{theta}");
         assert_eq!(run(&far, Patience::Patient), (false, 2));
-        assert!(run(&far, Patience::Eager).1 > 2);
+        assert_eq!(run(&far, Patience::Eager), (false, 2));
         let near = moved(0.01);
         let theta = contraction(&near);
         assert!(theta < 0.1, "{theta}");
