@@ -1,6 +1,7 @@
 //! End-to-end tests of the `lie` binary: the JSON contract of
 //! `lie algebra`, spec files, error messages and exit codes, the demo.
 
+use super::hostile::fails_with;
 use super::lie;
 
 fn json(args: &[&str]) -> serde_json::Value {
@@ -494,20 +495,12 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     assert_eq!(v["momentum0"].as_array().unwrap().len(), 3);
     assert_eq!(v["local_optimality"], "verified");
     assert!(v["controls"]["segments"].is_array());
-    let (code, _, err) = lie(&[
-        "steer",
-        "rigid-body",
-        "--from",
-        "0,0,0",
-        "--to",
-        "1,0,0",
-        "--optimal",
-        "--horizon",
-        "0",
-    ]);
-    assert_ne!(code, 0);
-    assert!(err.contains("horizon"), "{err}");
-    let (code, _, err) = lie(&[
+    let steer = ["steer", "rigid-body", "--from", "0,0,0", "--to", "1,0,0"];
+    fails_with(
+        &[&steer[..], &["--optimal", "--horizon", "0"]].concat(),
+        "horizon",
+    );
+    let unicycle = [
         "steer",
         "unicycle",
         "--from",
@@ -515,22 +508,22 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
         "--to",
         "1,0,0",
         "--optimal",
-    ]);
-    assert_ne!(code, 0);
-    assert!(err.contains("minimum-energy"), "{err}");
-    let (code, _, err) = lie(&[
-        "steer",
-        "kinematic-car",
-        "--from",
-        "0,0,0,0",
-        "--to",
-        "1,0.5,0.2,0",
-        "--optimal",
-        "--inputs",
-        "physical",
-    ]);
-    assert_ne!(code, 0);
-    assert!(err.contains("--inputs physical does not apply"), "{err}");
+    ];
+    fails_with(&unicycle, "minimum-energy");
+    fails_with(
+        &[
+            "steer",
+            "kinematic-car",
+            "--from",
+            "0,0,0,0",
+            "--to",
+            "1,0.5,0.2,0",
+            "--optimal",
+            "--inputs",
+            "physical",
+        ],
+        "--inputs physical does not apply",
+    );
     // Every start on every lift: never dearer than the default search,
     // and on this pair it reaches the cheaper minimum (8.665) that the
     // default search, stopping at its first local minimum (10.29), misses.
@@ -553,16 +546,9 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     let every = run(&["--exhaustive"]);
     assert!(every <= run(&[]) * (1.0 + 1e-9));
     assert!(every < 8.7, "{every}");
-    let (code, _, err) = lie(&[
-        "steer",
-        "rigid-body",
-        "--from",
-        "0,0,0",
-        "--to",
-        "1,0,0",
-        "--exhaustive",
-    ]);
-    assert_ne!(code, 0);
+    // A usage error (exit status 2): --exhaustive needs --optimal.
+    let (code, _, err) = lie(&[&steer[..], &["--exhaustive"]].concat());
+    assert_eq!(code, 2, "{err}");
     assert!(err.contains("--optimal"), "{err}");
 }
 

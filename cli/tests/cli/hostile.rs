@@ -29,7 +29,7 @@ fn lie(args: &[&str]) -> (i32, String, String) {
 }
 
 /// A clean error: exit status 1 and a message containing `needle`.
-fn fails_with(args: &[&str], needle: &str) {
+pub(crate) fn fails_with(args: &[&str], needle: &str) {
     let (code, _, err) = lie(args);
     assert_eq!(code, 1, "{args:?}: {err}");
     assert!(

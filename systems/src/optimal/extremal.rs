@@ -842,6 +842,15 @@ mod tests {
 
     static RB: LazyLock<RigidBody> = LazyLock::new(RigidBody::new);
 
+    /// The extremal flow of `chained:n`.
+    fn chained_flow(n: usize) -> HamiltonianFlow {
+        let c = crate::Chained::new(n).unwrap();
+        match crate::system::ControlSystem::exact(&c) {
+            crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+            _ => unreachable!("chained form is a Lie system"),
+        }
+    }
+
     /// Central differences of the Runge–Kutta endpoint map in the initial
     /// costate: entry `[j][i]` is `d x_i(t) / d p0_j` at step `h`.
     fn central_differences(
@@ -910,14 +919,7 @@ mod tests {
         /// `chained:5`.
         #[test]
         fn the_compiled_inputs_are_the_basis_inputs(x in prop::collection::vec(-2.0..2.0f64, 5)) {
-            let c = crate::Chained::new(5).unwrap();
-            let flows = [
-                HamiltonianFlow::new(RB.lie_system()),
-                match crate::system::ControlSystem::exact(&c) {
-                    crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
-                    _ => unreachable!("chained form is a Lie system"),
-                },
-            ];
+            let flows = [HamiltonianFlow::new(RB.lie_system()), chained_flow(5)];
             for flow in &flows {
                 let x = &x[..flow.n()];
                 let (a, b) = (flow.inputs_at(x), flow.basis_at(x));
@@ -966,11 +968,7 @@ mod tests {
             x0 in prop::collection::vec(-1.0..1.0f64, 5),
             p0 in prop::collection::vec(1.0..3.0f64, 5),
         ) {
-            let c = crate::Chained::new(5).unwrap();
-            let flow = match crate::system::ControlSystem::exact(&c) {
-                crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
-                _ => unreachable!("chained form is a Lie system"),
-            };
+            let flow = chained_flow(5);
             let (t, steps, tol) = (1.0, 4, 1e-7);
             let (_, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
             let (_, exact) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::Taylor).unwrap();

@@ -274,13 +274,7 @@ pub(crate) fn correct(
             .then(|| flow.endpoint(x0, p, t, by))
             .flatten()
     };
-    let jacobian = |p: &[f64]| {
-        budget
-            .spend()
-            .then(|| flow.endpoint_jacobian(x0, p, t, by))
-            .flatten()
-            .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
-    };
+    let jacobian = |p: &[f64]| spent_jacobian(flow, x0, p, t, by, n, budget);
     let (x, mut jac, mut fresh) = match jac0 {
         Some(j) => (endpoint(&p)?, j, false),
         None => {
@@ -367,6 +361,25 @@ pub(crate) fn correct(
     (err < tol).then_some((p, err, jac))
 }
 
+/// The endpoint `x(t; p)` and the Jacobian of its first `n` coordinates in
+/// the first `n` of `p`, one integration spent from `budget` (`None` when
+/// it is spent or the flow cannot be integrated).
+fn spent_jacobian(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    p: &[f64],
+    t: f64,
+    by: Integrator,
+    n: usize,
+    budget: &Budget,
+) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    budget
+        .spend()
+        .then(|| flow.endpoint_jacobian(x0, p, t, by))
+        .flatten()
+        .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
+}
+
 /// Whether `x(t; p) = goal` (the first `goal.len()` coordinates) to `tol`.
 fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, tol: f64) -> bool {
     flow.endpoint(x0, p, t, Integrator::Taylor)
@@ -382,11 +395,12 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 /// through the last two solved stages and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
 /// after two successes in a row and halved after a failure (down to
-/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's root is polished on the Taylor flow
-/// to rounding ([`Integrator::Rounding`], [`Patience::Polish`]: no early
-/// give-up), from a fresh Jacobian of the cheap flow at that root. The root, its residual (max norm) when it reached `tol`, and
-/// the last Jacobian of the endpoint in the costate (the polish's, Broyden
-/// updates included).
+/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's
+/// root is polished on the Taylor flow to rounding
+/// ([`Integrator::Rounding`], [`Patience::Polish`]: no early give-up), from
+/// a fresh Jacobian of the cheap flow at that root. The root, its residual
+/// (max norm) when it reached `tol`, and the last Jacobian of the endpoint
+/// in the costate (the polish's, Broyden updates included).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn shoot(
     flow: &HamiltonianFlow,
@@ -482,11 +496,9 @@ pub(crate) fn shoot(
                     // a few percent off: the polish contracted 30-fold per
                     // iteration from it, 1e4-fold from a fresh one, and
                     // spent five rounding endpoints instead of three).
-                    let fresh = budget
-                        .spend()
-                        .then(|| flow.endpoint_jacobian(x0, &q, t, Integrator::cheap(steps)))
-                        .flatten()
-                        .map(|(_, j)| j.view((0, 0), (g.len(), g.len())).into_owned());
+                    let by = Integrator::cheap(steps);
+                    let fresh =
+                        spent_jacobian(flow, x0, &q, t, by, g.len(), budget).map(|(_, j)| j);
                     return correct(
                         flow,
                         x0,
