@@ -271,8 +271,8 @@ impl Shot {
 /// at the polished root, its polynomial controls of degree 16, one
 /// segment per step. Shooting solves `x(T; p0) = x1` by continuation in
 /// the goal: from the point a start reaches, the goal moves along the segment to
-/// `x1`, each stage predicted by the secant through the last two solved
-/// stages and corrected by Newton's method (the variational Jacobian,
+/// `x1`, each stage predicted by the parabola through the last three solved
+/// stages (the secant after two) and corrected by Newton's method (the variational Jacobian,
 /// then Broyden updates, steps backtracked until the natural level, the
 /// simplified Newton correction, falls; a stage whose full Newton step
 /// contracts that level by less than `0.8`, or whose Newton has not

@@ -175,6 +175,36 @@ const EAGER_CONTRACTION: f64 = 1.0;
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
+/// The solved stages the predictor of [`shoot`] interpolates: the
+/// parabola through the last three. On the 20 bench pairs of each system
+/// it spends 13-25 % fewer integrations than the secant through the last
+/// two (the cubic through four: 1-2 % fewer again on the chained systems,
+/// 18 % more on the rigid body), every chained cost the same, two rigid
+/// costs lower; on 100 fresh pairs per system (seed 12 345) 7-25 % fewer,
+/// the costs the same but one lower on the rigid body and one lower, one
+/// higher (55.7 to 68.9) on `chained:5`, local minima of their own.
+const PREDICTOR_NODES: usize = 3;
+
+/// The value at `at` of the polynomial interpolating `nodes` (`(lambda,
+/// p)` with distinct `lambda`), by Lagrange's formula: `p` itself for one
+/// node, the secant for two.
+fn extrapolate(nodes: &[(f64, &[f64])], at: f64) -> Vec<f64> {
+    let dim = nodes.first().map_or(0, |n| n.1.len());
+    let mut out = vec![0.0; dim];
+    for (i, (li, pi)) in nodes.iter().enumerate() {
+        let weight: f64 = nodes
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .map(|(_, (lj, _))| (at - lj) / (li - lj))
+            .product();
+        for (o, v) in out.iter_mut().zip(pi.iter()) {
+            *o += weight * v;
+        }
+    }
+    out
+}
+
 /// Stages of [`shoot`] before it gives up (a hard stretch of the path
 /// can hold the stage small for a while).
 const MAX_STAGES: usize = 200;
@@ -391,8 +421,9 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
-/// point `p_init` reaches) to `goal`, each stage predicted by the secant
-/// through the last two solved stages and corrected by Newton's method
+/// point `p_init` reaches) to `goal`, each stage predicted by the parabola
+/// through the last three solved stages ([`extrapolate`]; the secant after
+/// two) and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
 /// after two successes in a row and halved after a failure (down to
 /// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's
@@ -414,7 +445,7 @@ pub(crate) fn shoot(
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
-    // `p_init` seeds the secant predictor only if it solves stage 0.
+    // `p_init` seeds the predictor only if it solves stage 0.
     let (from, mut seeded) = match from {
         Some(f) => (f.to_vec(), solves(flow, x0, p_init, f, t, stage_tol)),
         None => (
@@ -426,8 +457,9 @@ pub(crate) fn shoot(
     let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     let mut p = p_init.to_vec();
     let (mut lambda, mut dl) = (0.0f64, 1.0f64);
-    // The last solved stage before `(lambda, p)`: the secant predictor.
-    let mut prev: Option<(f64, Vec<f64>)> = None;
+    // The solved stages before `(lambda, p)`, oldest first, at most
+    // `PREDICTOR_NODES - 1`: the predictor's other nodes.
+    let mut solved: Vec<(f64, Vec<f64>)> = Vec::new();
     let mut steps = None;
     // The costate at which `steps` was chosen.
     let mut checked: Option<Vec<f64>> = None;
@@ -462,14 +494,12 @@ pub(crate) fn shoot(
             checked = Some(p.clone());
         }
         let stage = if last { tol.max(cheap_tol) } else { stage_tol };
-        // The secant predictor along the path of solutions.
-        let guess: Vec<f64> = match &prev {
-            Some((l0, p0)) => {
-                let r = (next - lambda) / (lambda - l0);
-                p.iter().zip(p0).map(|(a, b)| a + r * (a - b)).collect()
-            }
-            None => p.clone(),
-        };
+        // The predictor along the path of solutions: the parabola through
+        // the last three solved stages (the secant after two).
+        let nodes: Vec<(f64, &[f64])> = std::iter::once((lambda, &p[..]))
+            .chain(solved.iter().rev().map(|(l, q)| (*l, &q[..])))
+            .collect();
+        let guess = extrapolate(&nodes, next);
         let cr = correct(
             flow,
             x0,
@@ -512,8 +542,13 @@ pub(crate) fn shoot(
                         budget,
                     );
                 }
-                let solved = std::mem::replace(&mut p, q);
-                prev = seeded.then_some((lambda, solved));
+                let root = std::mem::replace(&mut p, q);
+                if seeded {
+                    if solved.len() + 1 == PREDICTOR_NODES {
+                        solved.remove(0);
+                    }
+                    solved.push((lambda, root));
+                }
                 seeded = true;
                 lambda = next;
                 if grow {
@@ -759,6 +794,36 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(12))]
 
+        /// The predictor reproduces every polynomial of degree below its
+        /// number of nodes (a parabola through three, exactly up to
+        /// rounding), at distinct nodes and any point.
+        #[test]
+        fn the_predictor_interpolates_polynomials(
+            coefficients in prop::collection::vec(prop::collection::vec(-2.0f64..2.0, 3), 1..4),
+            gaps in prop::collection::vec(0.01f64..0.5, 3),
+            at in -1.0f64..2.0,
+        ) {
+            // Nodes `lambda_0 > lambda_1 > ..` (the current stage first),
+            // the degree one below their number.
+            let m = coefficients.len();
+            let lambdas: Vec<f64> = (0..m).map(|i| 1.0 - gaps[..i].iter().sum::<f64>()).collect();
+            let poly = |l: f64| -> Vec<f64> {
+                (0..3)
+                    .map(|c| (0..m).map(|k| coefficients[k][c] * l.powi(k as i32)).sum())
+                    .collect()
+            };
+            let values: Vec<Vec<f64>> = lambdas.iter().map(|&l| poly(l)).collect();
+            let nodes: Vec<(f64, &[f64])> =
+                lambdas.iter().zip(&values).map(|(&l, v)| (l, &v[..])).collect();
+            let got = extrapolate(&nodes, at);
+            let want = poly(at);
+            // The interpolation's amplification of rounding: the Lebesgue
+            // function at `at`, at most `(3 / 0.01)^2` here.
+            for (g, w) in got.iter().zip(&want) {
+                prop_assert!((g - w).abs() < 1e-9 * (1.0 + w.abs()), "{got:?} vs {want:?}");
+            }
+        }
+
         /// Dido's arc on the Heisenberg quotient is an exact extremal of
         /// chained:4 with `p_4 = 0` (so `mu_4 = 0` along it) that reaches
         /// the goal's first three coordinates.
@@ -810,10 +875,10 @@ mod tests {
         }
     }
 
-    /// The secant predictor's seed: the point a costate reaches is solved
+    /// The predictor's seed: the point a costate reaches is solved
     /// by it, the start itself (the x0 fallback's chord) is not.
     #[test]
-    fn only_a_root_seeds_the_secant() {
+    fn only_a_root_seeds_the_predictor() {
         let f = flow(4);
         let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
         let goal = [0.2, -0.1, 0.35, 0.15];
