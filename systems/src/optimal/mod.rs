@@ -261,7 +261,9 @@ impl Shot {
 /// flow: the classical fourth-order Runge–Kutta method with a fixed step
 /// count per stage (the first power of two at which `N` and `2 N` steps
 /// agree to `1e-5` relative; the Taylor flow itself when
-/// more than 1024 steps would be needed), the same program evaluated for the flow and
+/// more than 1024 steps would be needed; the intermediate stages of the
+/// first round at half those steps, within about the stages' tolerance),
+/// the same program evaluated for the flow and
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow to rounding (series of
@@ -717,7 +719,7 @@ impl<'a> OptimalSteerer<'a> {
         // recomputes only the ones that failed, with its smaller stages).
         let mut towers: Vec<Option<Vec<f64>>> = vec![None; goals.len()];
         // A second round with smaller stages when no start converged.
-        for min_stage in [shooting::MIN_STAGE, shooting::PATIENT_MIN_STAGE] {
+        for round in [shooting::Round::First, shooting::Round::Patient] {
             if best.is_some() {
                 break;
             }
@@ -751,7 +753,7 @@ impl<'a> OptimalSteerer<'a> {
                 });
                 if towers[gi].is_none() {
                     towers[gi] =
-                        shooting::heisenberg_start(&self.flow, z0, goal, t, min_stage, &budget);
+                        shooting::heisenberg_start(&self.flow, z0, goal, t, round, &budget);
                 }
                 if budget.exhausted() {
                     return Err(spent(&budget));
@@ -779,7 +781,7 @@ impl<'a> OptimalSteerer<'a> {
                         t,
                         (&s, from.as_deref()),
                         tol,
-                        min_stage,
+                        round,
                         &budget,
                     );
                     if budget.exhausted() {
@@ -821,7 +823,6 @@ impl<'a> OptimalSteerer<'a> {
             let p = shooting::other_starts(&self.flow, z0, goal, t, 1).remove(0);
             tried += 1;
             let tol = shooting::ROOT_TOLERANCE * (1.0 + max_abs(goal));
-            let patient = shooting::PATIENT_MIN_STAGE;
             let res = shooting::shoot(
                 &self.flow,
                 z0,
@@ -829,7 +830,7 @@ impl<'a> OptimalSteerer<'a> {
                 t,
                 (&p, Some(z0)),
                 tol,
-                patient,
+                shooting::Round::Patient,
                 &budget,
             );
             if budget.exhausted() {

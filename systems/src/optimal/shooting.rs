@@ -218,6 +218,49 @@ pub(crate) const MIN_STAGE: f64 = 1e-3;
 /// goal (near a fold) is crossed in small stages rather than given up.
 pub(crate) const PATIENT_MIN_STAGE: f64 = 1e-6;
 
+/// A round of the shooting: how small its stages may get and how finely
+/// its intermediate stages integrate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Round {
+    /// The first: stages down to [`MIN_STAGE`]; the intermediate stages on
+    /// the cheap flow at half its steps. Their roots need the stage
+    /// tolerance [`STAGE_TOLERANCE`] only, and the classical Runge–Kutta
+    /// method at half the steps is within about 16 times the cheap flow's
+    /// accuracy of the flow ([`CHEAP_TOLERANCE`]: about `1.6e-4`); the last
+    /// stage, whose root the polish starts from, takes every step. On the
+    /// 20 bench pairs this spends fewer instructions in all (`chained:4`
+    /// 673 M to 512 M, the car 650 M to 511 M, the rigid body 1138 M to
+    /// 782 M) for the same costs; on 100 fresh pairs per system (seed
+    /// 12 345) the costs are the same but one lower (the car), the
+    /// integrations 1-3 % more. A quarter of the steps (about 256 times
+    /// the cheap tolerance, coarser than the stages) moved the
+    /// continuation to dearer minima on 4 of those 300 pairs and failed on
+    /// 3 more `chained:5` pairs of 100.
+    First,
+    /// The second, when no start converged in the first: stages down to
+    /// [`PATIENT_MIN_STAGE`], every stage at the cheap flow's full steps.
+    Patient,
+}
+
+impl Round {
+    /// The smallest stage, as a fraction of the path.
+    pub(crate) fn min_stage(self) -> f64 {
+        match self {
+            Round::First => MIN_STAGE,
+            Round::Patient => PATIENT_MIN_STAGE,
+        }
+    }
+
+    /// The Runge–Kutta steps of an intermediate stage when the cheap flow
+    /// takes `steps`.
+    fn stage_steps(self, steps: usize) -> usize {
+        match self {
+            Round::First => (steps / 2).max(1),
+            Round::Patient => steps,
+        }
+    }
+}
+
 /// The work budget of one solve: the flow integrations of the shooting
 /// (an endpoint, or an endpoint with its Jacobian, on the cheap or the
 /// Taylor flow), counted; once spent, every further integration of the
@@ -426,7 +469,8 @@ fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, t
 /// two) and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
 /// after two successes in a row and halved after a failure (down to
-/// `min_stage`, [`MIN_STAGE`] or [`PATIENT_MIN_STAGE`]); the last stage's
+/// the `round`'s [`Round::min_stage`], the intermediate stages at its
+/// [`Round::stage_steps`]); the last stage's
 /// root is polished on the Taylor flow to rounding
 /// ([`Integrator::Rounding`], [`Patience::Polish`]: no early give-up), from
 /// a fresh Jacobian of the cheap flow at that root. The root, its residual
@@ -440,7 +484,7 @@ pub(crate) fn shoot(
     t: f64,
     (p_init, from): (&[f64], Option<&[f64]>),
     tol: f64,
-    min_stage: f64,
+    round: Round,
     budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let scale = 1.0 + max_abs(goal);
@@ -508,7 +552,7 @@ pub(crate) fn shoot(
             &guess,
             stage,
             patience,
-            Integrator::cheap(steps),
+            Integrator::cheap(steps.map(|s| if last { s } else { round.stage_steps(s) })),
             None,
             budget,
         );
@@ -559,7 +603,7 @@ pub(crate) fn shoot(
             None => {
                 grow = false;
                 dl /= 2.0;
-                if dl < min_stage {
+                if dl < round.min_stage() {
                     return None;
                 }
             }
@@ -709,7 +753,7 @@ pub(crate) fn heisenberg_start(
     x0: &[f64],
     goal: &[f64],
     t: f64,
-    min_stage: f64,
+    round: Round,
     budget: &Budget,
 ) -> Option<Vec<f64>> {
     let c = flow.chained()?;
@@ -736,7 +780,7 @@ pub(crate) fn heisenberg_start(
     // from the last), the whole left to the caller's shooting.
     let tol = STAGE_TOLERANCE * (1.0 + max_abs(goal));
     for m in 4..goal.len() {
-        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, min_stage, budget)?.0;
+        p = shoot(flow, x0, &goal[..m], t, (&p, None), tol, round, budget)?.0;
     }
     Some(p)
 }
@@ -834,7 +878,7 @@ mod tests {
             t in 0.5..2.0f64,
         ) {
             let f = flow(4);
-            let p = heisenberg_start(&f, &x0, &x1, t, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
+            let p = heisenberg_start(&f, &x0, &x1, t, Round::First, &Budget::new(usize::MAX)).unwrap();
             prop_assert_eq!(p[3], 0.0);
             let z = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap();
             for l in 0..3 {
@@ -907,17 +951,17 @@ mod tests {
         let t = 1.0;
         let start = other_starts(&f, &x0, &x1, t, 4).remove(3);
         let tol = 1e-13 * (1.0 + max_abs(&x1));
-        let run = |min_stage| {
+        let run = |round| {
             let budget = Budget::new(100_000);
-            let r = shoot(&f, &x0, &x1, t, (&start, None), tol, min_stage, &budget);
+            let r = shoot(&f, &x0, &x1, t, (&start, None), tol, round, &budget);
             (r, budget.used())
         };
-        let (first, work) = run(MIN_STAGE);
+        let (first, work) = run(Round::First);
         assert!(
             first.is_none(),
             "solved in the first round ({work} integrations)"
         );
-        let (second, _) = run(PATIENT_MIN_STAGE);
+        let (second, _) = run(Round::Patient);
         let (p, err, _) = second.expect("the second round solves it");
         assert!(err < tol);
         // The root is polished on the flow to rounding.
@@ -1039,7 +1083,8 @@ mod tests {
     fn the_tower_reaches_the_quotient_goal() {
         let f = flow(5);
         let (x0, x1) = ([0.1, -0.2, 0.3, 0.1, -0.1], [0.6, 0.2, -0.1, 0.3, 0.2]);
-        let p = heisenberg_start(&f, &x0, &x1, 1.0, MIN_STAGE, &Budget::new(usize::MAX)).unwrap();
+        let p =
+            heisenberg_start(&f, &x0, &x1, 1.0, Round::First, &Budget::new(usize::MAX)).unwrap();
         assert_eq!(p[4], 0.0);
         let z = f.endpoint(&x0, &p, 1.0, Integrator::Taylor).unwrap();
         for l in 0..4 {
