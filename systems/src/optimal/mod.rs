@@ -53,7 +53,8 @@ pub struct OptimalOptions {
     pub horizon: f64,
     /// Pseudo-random and heuristic starts of the shooting per lift (the
     /// start fitted to the exact steering comes on top; at most
-    /// [`OptimalOptions::MAX_STARTS`]).
+    /// [`OptimalOptions::MAX_STARTS`]); twice as many in the second round,
+    /// when no start converged in the first.
     pub starts: usize,
     /// Newton iterations per start.
     pub max_iterations: usize,
@@ -284,7 +285,8 @@ impl Shot {
 /// successes in a row and halved after a failure, down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
-/// fast is crossed in small stages). The starts:
+/// fast is crossed in small stages, and tries as many pseudo-random
+/// starts again on larger scales). The starts:
 /// for a system in chained form (`chained:n`, the car), the problem
 /// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
 /// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's
@@ -762,7 +764,8 @@ impl<'a> OptimalSteerer<'a> {
                 if reaches && let Some(f) = &fit {
                     starts.push(f.clone());
                 }
-                starts.extend(shooting::other_starts(&self.flow, z0, goal, t, opts.starts));
+                let count = round.starts(opts.starts);
+                starts.extend(shooting::other_starts(&self.flow, z0, goal, t, count));
                 // Newton from each start, then continuation in the goal (from
                 // a solved lift, then from each start) while none converged; a
                 // lift stops at the first locally optimal extremal not above

@@ -238,7 +238,8 @@ pub(crate) enum Round {
     /// 3 more `chained:5` pairs of 100.
     First,
     /// The second, when no start converged in the first: stages down to
-    /// [`PATIENT_MIN_STAGE`], every stage at the cheap flow's full steps.
+    /// [`PATIENT_MIN_STAGE`], every stage at the cheap flow's full steps,
+    /// twice the starts ([`Round::starts`]).
     Patient,
 }
 
@@ -248,6 +249,19 @@ impl Round {
         match self {
             Round::First => MIN_STAGE,
             Round::Patient => PATIENT_MIN_STAGE,
+        }
+    }
+
+    /// The deterministic starts ([`other_starts`]) of the round when the
+    /// options ask for `starts`: the second round tries twice as many (the
+    /// first round's again, with its smaller stages, then as many more on
+    /// larger scales). Of 100 fresh `chained:5` pairs (seed 12 345) two
+    /// had no start converge in either round with four; with eight
+    /// (first round) both converge.
+    pub(crate) fn starts(self, starts: usize) -> usize {
+        match self {
+            Round::First => starts,
+            Round::Patient => 2 * starts,
         }
     }
 

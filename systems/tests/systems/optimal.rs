@@ -229,24 +229,15 @@ fn brockett_is_dido_in_closed_form_and_by_shooting() {
 #[test]
 fn nilpotent_systems_satisfy_the_first_order_conditions() {
     // One pair per system (the solves are the slow part of this suite in
-    // a debug build); the shooting does not converge on every pair of
-    // chained:5 (2 of the 20 bench pairs in [-1, 1]^5), so a failure must
-    // be the typed error, and the pair of each system here must be solved.
+    // a debug build), each solved.
     let systems: [(&dyn ControlSystem, f64); 3] = [(&*RB, 0.8), (&*C4, 0.5), (&*CAR, 0.5)];
     let mut rng = SeededRng::new(11);
     for (sys, r) in systems {
         let n = sys.state_names().len();
-        let mut solved = 0;
         for _ in 0..1 {
             let (x0, x1) = points(&mut rng, n, r);
-            let res = match steer_optimal(sys, &x0, &x1, &OptimalOptions::default()) {
-                Ok(res) => res,
-                Err(e) => {
-                    assert!(matches!(e, SystemError::OptimalFailed { .. }), "{e}");
-                    continue;
-                }
-            };
-            solved += 1;
+            let res = steer_optimal(sys, &x0, &x1, &OptimalOptions::default())
+                .unwrap_or_else(|e| panic!("{}: {e}", sys.name()));
             check_endpoint(sys, &x0, &x1, &res);
             check_first_order(sys, &res);
             let base = baseline(sys, &x0, &x1, 1.0);
@@ -271,8 +262,38 @@ fn nilpotent_systems_satisfy_the_first_order_conditions() {
                 res.local_optimality
             );
         }
-        assert!(solved > 0, "{}: no pair solved", sys.name());
     }
+}
+
+/// A `chained:5` pair (the eighth of 100 fresh pairs in `[-1, 1]^5`, seed
+/// 12 345) from which no start of the first round converges, nor any of
+/// them again with the second round's smaller stages: the second round's
+/// further starts on larger scales solve it (with four starts in both
+/// rounds it was `OptimalFailed`).
+#[test]
+fn the_second_round_s_further_starts_solve_a_hard_chained_5_pair() {
+    let c5 = Chained::new(5).unwrap();
+    let x0 = [
+        -0.011024380306627002,
+        0.9642241556808095,
+        0.31651296224818615,
+        -0.8471624842280878,
+        -0.11910376135037803,
+    ];
+    let x1 = [
+        0.273456894136906,
+        0.09744423455406359,
+        0.9890189778208938,
+        -0.7980511571220663,
+        -0.7860937603401139,
+    ];
+    let opts = OptimalOptions {
+        check_local: false,
+        ..OptimalOptions::default()
+    };
+    let res = steer_optimal(&c5, &x0, &x1, &opts).unwrap_or_else(|e| panic!("{e}"));
+    assert!(res.error < EXACT_TOL, "{}", res.error);
+    assert!(res.cost <= res.baseline_cost.unwrap() * (1.0 + 1e-9));
 }
 
 /// Chained form (chained:4, the car, chained:5) converges on random pairs: the
