@@ -702,7 +702,8 @@ impl<'a> OptimalSteerer<'a> {
                 })
                 .collect();
         }
-        let fit = base.and_then(|c| shooting::fit_start(&self.flow, z0, c));
+        // The start fitted to the exact steering, derived when first tried.
+        let fit = std::cell::OnceCell::new();
         let bound = base.map(control_energy);
         // The cheapest converged extremal: its cost and shot.
         let mut best: Option<(f64, Shot)> = None;
@@ -760,12 +761,19 @@ impl<'a> OptimalSteerer<'a> {
                 if budget.exhausted() {
                     return Err(spent(&budget));
                 }
-                let mut starts: Vec<Vec<f64>> = towers[gi].iter().cloned().collect();
-                if reaches && let Some(f) = &fit {
-                    starts.push(f.clone());
-                }
+                // The starts, each derived only when the ones before it did
+                // not end the lift's search.
+                let fitted = std::iter::once_with(|| {
+                    fit.get_or_init(|| base.and_then(|c| shooting::fit_start(&self.flow, z0, c)))
+                        .clone()
+                })
+                .take(usize::from(reaches))
+                .flatten();
                 let count = round.starts(opts.starts);
-                starts.extend(shooting::other_starts(&self.flow, z0, goal, t, count));
+                let others =
+                    std::iter::once_with(|| shooting::other_starts(&self.flow, z0, goal, t, count))
+                        .flatten();
+                let starts = towers[gi].iter().cloned().chain(fitted).chain(others);
                 // Newton from each start, then continuation in the goal (from
                 // a solved lift, then from each start) while none converged; a
                 // lift stops at the first locally optimal extremal not above
