@@ -73,6 +73,50 @@ const MAX_RK_STEPS: usize = 1024;
 /// The relative accuracy of the continuation's cheap (Runge–Kutta) flow.
 pub(crate) const CHEAP_TOLERANCE: f64 = 1e-5;
 
+/// The majorant of a polynomial `f = sum_m a_m x^m` about a point `x0`:
+/// `M(R) = sum_m |a_m| prod_j (|x0_j| + R)^(m_j)`, which bounds `|f(x)|`
+/// on the box `|x - x0| <= R` (max norm) and increases with `R`.
+#[derive(Clone, Debug)]
+struct Majorant {
+    /// `(|a_m|, [(j, m_j)])` per term.
+    terms: Vec<(f64, Vec<(usize, i32)>)>,
+}
+
+impl Majorant {
+    /// The majorant of `f`, a polynomial in `x`.
+    fn of(f: &Poly, x: &[Var]) -> Majorant {
+        let index = |v: Var| {
+            x.iter()
+                .position(|&w| w == v)
+                .expect("the input fields are polynomials in the state variables")
+        };
+        let terms = f
+            .terms()
+            .map(|(m, a)| {
+                let powers = m
+                    .pairs()
+                    .iter()
+                    .map(|&(v, e)| (index(v), e as i32))
+                    .collect();
+                (a.to_f64().abs(), powers)
+            })
+            .collect();
+        Majorant { terms }
+    }
+
+    /// `M(R)` about `x0`.
+    fn at(&self, x0: &[f64], r: f64) -> f64 {
+        self.terms
+            .iter()
+            .map(|(a, powers)| {
+                powers
+                    .iter()
+                    .fold(*a, |acc, &(j, e)| acc * (x0[j].abs() + r).powi(e))
+            })
+            .sum()
+    }
+}
+
 /// The Hamiltonian flow of the normal extremals of a Lie system.
 #[derive(Debug)]
 pub(crate) struct HamiltonianFlow {
@@ -81,6 +125,11 @@ pub(crate) struct HamiltonianFlow {
     x: Vec<Var>,
     /// The input fields' components, `fields[i][l] = X_i^l`.
     fields: Vec<Vec<Poly>>,
+    /// Their majorants, `majorants[i][l]` that of `X_i^l`
+    /// ([`HamiltonianFlow::reachable`]).
+    majorants: Vec<Vec<Majorant>>,
+    /// Whether an input field depends on the coordinate.
+    depends: Vec<bool>,
     /// The same compiled, `X_i^l` the output `i n + l`.
     inputs: CompiledPolys,
     /// The basis of the closure (inputs first), for the momentum.
@@ -264,6 +313,14 @@ impl HamiltonianFlow {
         let fine_variational = variational.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let chained = chained_form(system, &x, &fields);
         let planar = (0..n).map(|c| PlanarBase::of(&x, &fields, c)).collect();
+        let majorants = fields
+            .iter()
+            .map(|f| f.iter().map(|c| Majorant::of(c, &x)).collect())
+            .collect();
+        let depends = x
+            .iter()
+            .map(|&v| fields.iter().flatten().any(|f| f.contains_var(v)))
+            .collect();
         let components: Vec<Poly> = fields.iter().flatten().cloned().collect();
         let inputs = CompiledPolys::new(&components, &x)
             .expect("the input fields are polynomials in the state variables");
@@ -274,6 +331,8 @@ impl HamiltonianFlow {
             k,
             x,
             fields,
+            majorants,
+            depends,
             inputs,
             basis,
             coarse,
@@ -311,24 +370,13 @@ impl HamiltonianFlow {
     /// A_l`), `R` grows by at most `h A(R^)` and `x_c` moves by at most
     /// `h A_c(R^)`.
     pub(crate) fn reachable(&self, x0: &[f64], c: usize, s_max: f64) -> f64 {
-        let xc = self.x[c];
-        if self.fields.iter().flatten().any(|f| f.contains_var(xc)) {
+        if self.depends[c] {
             return f64::INFINITY;
         }
-        let index: HashMap<Var, usize> = self.x.iter().enumerate().map(|(i, &v)| (v, i)).collect();
-        let majorant = |f: &Poly, r: f64| -> f64 {
-            f.terms()
-                .map(|(m, a)| {
-                    m.pairs().iter().fold(a.to_f64().abs(), |acc, &(v, e)| {
-                        acc * (x0[index[&v]].abs() + r).powi(e as i32)
-                    })
-                })
-                .sum()
-        };
         let rate = |l: usize, r: f64| -> f64 {
-            self.fields
+            self.majorants
                 .iter()
-                .map(|f| majorant(&f[l], r).powi(2))
+                .map(|m| m[l].at(x0, r).powi(2))
                 .sum::<f64>()
                 .sqrt()
         };

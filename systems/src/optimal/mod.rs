@@ -43,6 +43,17 @@ struct Shot {
     conjugate: Option<(Option<f64>, bool)>,
 }
 
+/// The exact steering's controls from the start to the goal at the
+/// horizon: a start of the shooting and the cost to beat.
+struct Baseline<'c> {
+    /// The controls (the system's own inputs, rescaled to the horizon).
+    controls: &'c Controls,
+    /// Their energy.
+    cost: f64,
+    /// Their exact endpoint from the start (the goal's lift they reach).
+    end: Option<Vec<f64>>,
+}
+
 /// Newton passes of each round of the final correction.
 const CORRECTION_PASSES: usize = 5;
 
@@ -481,10 +492,12 @@ impl<'a> OptimalSteerer<'a> {
             .steer(x0, x1, &SteerOptions::default())
             .ok()
             .and_then(|r| shooting::rescale(&r.controls.with_kind(None), t));
-        let baseline_cost = base.as_ref().map(control_energy);
-        let base_end = base
-            .as_ref()
-            .and_then(|c| shooting::exact_endpoint(self.lie, &z0, c).ok());
+        let baseline = base.as_ref().map(|controls| Baseline {
+            controls,
+            cost: control_energy(controls),
+            end: shooting::exact_endpoint(self.lie, &z0, controls).ok(),
+        });
+        let baseline_cost = baseline.as_ref().map(|b| b.cost);
         let nearest: Vec<f64> = {
             let d = state_difference(periodic, &z1, &z0);
             z0.iter().zip(&d).map(|(a, b)| a + b).collect()
@@ -505,7 +518,7 @@ impl<'a> OptimalSteerer<'a> {
                 conjugate: None,
             }
         } else {
-            self.shoot(&z0, &nearest, periodic, t, opts, base.as_ref(), base_end)?
+            self.shoot(&z0, &nearest, periodic, t, opts, baseline.as_ref())?
         };
         let closed = self.brockett && opts.closed_form;
         let Shot {
@@ -673,7 +686,6 @@ impl<'a> OptimalSteerer<'a> {
     }
 
     /// Shooting over the lifts of the goal (see [`Shot`]).
-    #[allow(clippy::too_many_arguments)]
     fn shoot(
         &self,
         z0: &[f64],
@@ -681,8 +693,7 @@ impl<'a> OptimalSteerer<'a> {
         periodic: &[usize],
         t: f64,
         opts: &OptimalOptions,
-        base: Option<&Controls>,
-        base_end: Option<Vec<f64>>,
+        base: Option<&Baseline<'_>>,
     ) -> Result<Shot, SystemError> {
         let k = self.flow.k();
         let two_pi = 2.0 * std::f64::consts::PI;
@@ -704,7 +715,6 @@ impl<'a> OptimalSteerer<'a> {
         }
         // The start fitted to the exact steering, derived when first tried.
         let fit = std::cell::OnceCell::new();
-        let bound = base.map(control_energy);
         // The cheapest converged extremal: its cost and shot.
         let mut best: Option<(f64, Shot)> = None;
         let mut converged = 0;
@@ -749,7 +759,7 @@ impl<'a> OptimalSteerer<'a> {
                 }
                 let scale = 1.0 + max_abs(goal);
                 let tol = shooting::ROOT_TOLERANCE * scale;
-                let reaches = base_end.as_ref().is_some_and(|e| {
+                let reaches = base.and_then(|b| b.end.as_ref()).is_some_and(|e| {
                     e.iter()
                         .zip(goal)
                         .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
@@ -764,8 +774,10 @@ impl<'a> OptimalSteerer<'a> {
                 // The starts, each derived only when the ones before it did
                 // not end the lift's search.
                 let fitted = std::iter::once_with(|| {
-                    fit.get_or_init(|| base.and_then(|c| shooting::fit_start(&self.flow, z0, c)))
-                        .clone()
+                    fit.get_or_init(|| {
+                        base.and_then(|b| shooting::fit_start(&self.flow, z0, b.controls))
+                    })
+                    .clone()
                 })
                 .take(usize::from(reaches))
                 .flatten();
@@ -814,7 +826,7 @@ impl<'a> OptimalSteerer<'a> {
                     }
                     // The exact steering bounds the optimum on the lift it
                     // reaches; on the others a local minimum ends the search.
-                    let cheap = !reaches || bound.is_none_or(|b| cost <= b * (1.0 + 1e-9));
+                    let cheap = !reaches || base.is_none_or(|b| cost <= b.cost * (1.0 + 1e-9));
                     if !opts.exhaustive && cheap {
                         let scan = local::first_conjugate(&self.flow, z0, &p, t);
                         if is_best && let Some((_, shot)) = best.as_mut() {
