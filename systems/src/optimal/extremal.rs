@@ -508,8 +508,9 @@ impl HamiltonianFlow {
     /// for the relative accuracy `tol`: the first power of two `N >= from`
     /// at which `N` and `2 N` steps agree to `tol (1 + |z(t)|)`, `z = (x, p)`
     /// (NaN never agrees; the error
-    /// of `N` steps is about `16 / 15` of that difference), or `None`
-    /// beyond [`MAX_RK_STEPS`].
+    /// of `N` steps is about `16 / 15` of that difference), with the
+    /// endpoint `z(t) = (x, p)` of the `N` steps, or `None` beyond
+    /// [`MAX_RK_STEPS`].
     pub(crate) fn rk_steps(
         &self,
         x0: &[f64],
@@ -517,7 +518,7 @@ impl HamiltonianFlow {
         t: f64,
         tol: f64,
         from: usize,
-    ) -> Option<usize> {
+    ) -> Option<(usize, Vec<f64>)> {
         let z0 = Self::z0(x0, p0);
         let mut n = from.max(8).next_power_of_two();
         let mut a = self.coarse.runge_kutta(&z0, t, n)?;
@@ -527,7 +528,7 @@ impl HamiltonianFlow {
             let d: Vec<f64> = a.iter().zip(&b).map(|(u, v)| u - v).collect();
             let diff = max_abs(&d);
             if diff <= tol * scale {
-                return Some(n);
+                return Some((n, a));
             }
             a = b;
             n *= 2;
@@ -565,7 +566,8 @@ impl HamiltonianFlow {
         p0: &[f64],
         t: f64,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let by = Integrator::cheap(self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8));
+        let steps = self.rk_steps(x0, p0, t, CHEAP_TOLERANCE, 8).map(|(n, _)| n);
+        let by = Integrator::cheap(steps);
         self.endpoint_jacobian(x0, p0, t, by)
     }
 
@@ -944,8 +946,9 @@ mod tests {
             let flow = HamiltonianFlow::new(RB.lie_system());
             let t = 1.0;
             let tol = 1e-6;
-            let steps = flow.rk_steps(&x0, &p0, t, tol, 8).unwrap();
+            let (steps, end) = flow.rk_steps(&x0, &p0, t, tol, 8).unwrap();
             let cheap = flow.endpoint(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
+            prop_assert_eq!(&end, &cheap);
             let taylor = flow.endpoint(&x0, &p0, t, Integrator::Taylor).unwrap();
             let scale = 1.0 + taylor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (a, b) in cheap.iter().zip(&taylor) {

@@ -284,7 +284,8 @@ impl Shot {
 /// accuracy `1e-11`). The returned extremal is the same flow to rounding
 /// at the polished root, its polynomial controls of degree 16, one
 /// segment per step. Shooting solves `x(T; p0) = x1` by continuation in
-/// the goal: from the point a start reaches, the goal moves along the segment to
+/// the goal: from the point a start reaches (on the cheap flow, the
+/// endpoint of the integration that chose its step count), the goal moves along the segment to
 /// `x1`, each stage predicted by the parabola through the last three solved
 /// stages (the secant after two) and corrected by Newton's method (the variational Jacobian,
 /// then Broyden updates, steps backtracked until the natural level, the

@@ -467,18 +467,39 @@ fn spent_jacobian(
         .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
 }
 
-/// Whether `x(t; p) = goal` (the first `goal.len()` coordinates) to `tol`.
-fn solves(flow: &HamiltonianFlow, x0: &[f64], p: &[f64], goal: &[f64], t: f64, tol: f64) -> bool {
-    flow.endpoint(x0, p, t, Integrator::Taylor)
-        .is_some_and(|x| {
-            let r: Vec<f64> = x.iter().zip(goal).map(|(a, b)| a - b).collect();
-            max_abs(&r) < tol
-        })
+/// The cheap flow's steps at `(x0, p)` ([`HamiltonianFlow::rk_steps`],
+/// `None`: the Taylor flow) and the first `m` coordinates of the point
+/// `x(t; p)` that flow reaches (the endpoint of the step count's own
+/// integration; `None` if the flow cannot be integrated).
+fn reached(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    p: &[f64],
+    t: f64,
+    m: usize,
+) -> (Option<usize>, Option<Vec<f64>>) {
+    match flow.rk_steps(x0, p, t, CHEAP_TOLERANCE, 8) {
+        Some((n, z)) => (Some(n), Some(z[..m].to_vec())),
+        None => (
+            None,
+            flow.endpoint(x0, p, t, Integrator::Taylor)
+                .map(|z| z[..m].to_vec()),
+        ),
+    }
+}
+
+/// Whether the point a start reaches solves the stage-0 goal `from` to
+/// `tol` (max norm): then the start seeds the predictor.
+fn seeds(point: Option<&[f64]>, from: &[f64], tol: f64) -> bool {
+    point.is_some_and(|x| {
+        let r: Vec<f64> = x.iter().zip(from).map(|(a, b)| a - b).collect();
+        max_abs(&r) < tol
+    })
 }
 
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
-/// point `p_init` reaches) to `goal`, each stage predicted by the parabola
+/// point `p_init` reaches on the cheap flow, [`reached`]) to `goal`, each stage predicted by the parabola
 /// through the last three solved stages ([`extrapolate`]; the secant after
 /// two) and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
@@ -503,13 +524,13 @@ pub(crate) fn shoot(
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
-    // `p_init` seeds the predictor only if it solves stage 0.
+    // The point `p_init` reaches on the cheap flow at its own steps: the
+    // stage-0 goal by default; `p_init` seeds the predictor only if it
+    // solves stage 0.
+    let (mut steps, point) = reached(flow, x0, p_init, t, goal.len());
     let (from, mut seeded) = match from {
-        Some(f) => (f.to_vec(), solves(flow, x0, p_init, f, t, stage_tol)),
-        None => (
-            flow.endpoint(x0, p_init, t, Integrator::Taylor)?[..goal.len()].to_vec(),
-            true,
-        ),
+        Some(f) => (f.to_vec(), seeds(point.as_deref(), f, stage_tol)),
+        None => (point?, true),
     };
     // The cheap flow's root, then polished by the Taylor flow.
     let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
@@ -518,9 +539,8 @@ pub(crate) fn shoot(
     // The solved stages before `(lambda, p)`, oldest first, at most
     // `PREDICTOR_NODES - 1`: the predictor's other nodes.
     let mut solved: Vec<(f64, Vec<f64>)> = Vec::new();
-    let mut steps = None;
     // The costate at which `steps` was chosen.
-    let mut checked: Option<Vec<f64>> = None;
+    let mut checked = p_init.to_vec();
     // The stage grows after two successes in a row.
     let mut grow = true;
     for _ in 0..MAX_STAGES {
@@ -543,13 +563,15 @@ pub(crate) fn shoot(
         };
         // The cheap flow's steps (chosen again when the costate has moved
         // by a tenth), the Taylor flow when it would need too many.
-        let moved = checked.as_ref().is_none_or(|c| {
-            let d: Vec<f64> = c.iter().zip(&p).map(|(a, b)| a - b).collect();
-            max_abs(&d) > 0.1 * (1.0 + max_abs(c))
-        });
+        let moved = {
+            let d: Vec<f64> = checked.iter().zip(&p).map(|(a, b)| a - b).collect();
+            max_abs(&d) > 0.1 * (1.0 + max_abs(&checked))
+        };
         if moved {
-            steps = flow.rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8));
-            checked = Some(p.clone());
+            steps = flow
+                .rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8))
+                .map(|(n, _)| n);
+            checked = p.clone();
         }
         let stage = if last { tol.max(cheap_tol) } else { stage_tol };
         // The predictor along the path of solutions: the parabola through
@@ -916,7 +938,7 @@ mod tests {
             let (f, t) = (flow(4), 1.0);
             let goal = f.endpoint(&x0, &root, t, Integrator::Rounding).unwrap()[..4].to_vec();
             let q: Vec<f64> = root.iter().zip(&off).map(|(r, o)| r + 1e-5 * o * (1.0 + r.abs())).collect();
-            let steps = f.rk_steps(&x0, &q, t, CHEAP_TOLERANCE, 8);
+            let steps = f.rk_steps(&x0, &q, t, CHEAP_TOLERANCE, 8).map(|(n, _)| n);
             let (_, jac) = f.endpoint_jacobian(&x0, &q, t, Integrator::cheap(steps)).unwrap();
             let jac = jac.view((0, 0), (4, 4)).into_owned();
             // A well-conditioned root (near an abnormal or a conjugate
@@ -933,18 +955,28 @@ mod tests {
         }
     }
 
-    /// The predictor's seed: the point a costate reaches is solved
-    /// by it, the start itself (the x0 fallback's chord) is not.
+    /// The predictor's seed: the point a costate reaches is solved by it
+    /// (on the cheap flow, within its accuracy of the Taylor flow's), the
+    /// start itself (the x0 fallback's chord) is not, nor anything by a
+    /// costate that cannot be integrated.
     #[test]
     fn only_a_root_seeds_the_predictor() {
         let f = flow(4);
         let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
         let goal = [0.2, -0.1, 0.35, 0.15];
         let p = other_starts(&f, &x0, &goal, t, 1).remove(0);
-        let reached = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap()[..4].to_vec();
-        assert!(solves(&f, &x0, &p, &reached, t, 1e-12));
-        assert!(!solves(&f, &x0, &p, &x0, t, 1e-3));
-        assert!(!solves(&f, &x0, &[f64::NAN; 4], &reached, t, 1e-3));
+        let (steps, point) = reached(&f, &x0, &p, t, 4);
+        assert!(steps.is_some());
+        let point = point.unwrap();
+        let taylor = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap()[..4].to_vec();
+        assert!(seeds(
+            Some(&point),
+            &taylor,
+            2.0 * CHEAP_TOLERANCE * (1.0 + max_abs(&taylor))
+        ));
+        assert!(!seeds(Some(&point), &x0, 1e-3));
+        let (_, nan) = reached(&f, &x0, &[f64::NAN; 4], t, 4);
+        assert!(!seeds(nan.as_deref(), &taylor, 1e-3));
     }
 
     /// The smallest stage matters: on a `chained:5` pair like the bench's
