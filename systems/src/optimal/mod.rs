@@ -279,9 +279,11 @@ impl Shot {
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow to rounding (series of
-/// degree 16), from a fresh Jacobian of the cheap flow at that root (the
-/// continuation's Taylor fallback and checks use steps of relative
-/// accuracy `1e-11`). The returned extremal is the same flow to rounding
+/// degree 16), from a fresh Jacobian of the cheap flow at that root and
+/// the residual there on the Taylor flow of relative accuracy `1e-11`
+/// (the first step needs no more; the continuation's Taylor fallback and
+/// checks use the same), then on rounding endpoints (two, on the bench
+/// pairs). The returned extremal is the same flow to rounding
 /// at the polished root, its polynomial controls of degree 16, one
 /// segment per step. Shooting solves `x(T; p0) = x1` by continuation in
 /// the goal: from the point a start reaches (on the cheap flow, the

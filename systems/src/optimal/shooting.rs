@@ -355,21 +355,35 @@ pub(crate) fn correct(
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let endpoint = |p: &[f64]| {
+    let endpoint_by = |p: &[f64], by: Integrator| {
         budget
             .spend()
             .then(|| flow.endpoint(x0, p, t, by))
             .flatten()
     };
+    let endpoint = |p: &[f64]| endpoint_by(p, by);
     let jacobian = |p: &[f64]| spent_jacobian(flow, x0, p, t, by, n, budget);
+    // The residual at a start with a Jacobian (the polish's, at the cheap
+    // root) needs only the accuracy of the step it produces, about the
+    // square of the start's error: on the flow to rounding it is the
+    // Taylor flow's (`1e-11`), half the steps of a rounding endpoint.
+    let first = match by {
+        Integrator::Rounding => Integrator::Taylor,
+        other => other,
+    };
     let (x, mut jac, mut fresh) = match jac0 {
-        Some(j) => (endpoint(&p)?, j, false),
+        Some(j) => (endpoint_by(&p, first)?, j, false),
         None => {
             let (x, j) = jacobian(&p)?;
             (x, j, true)
         }
     };
     let mut r = residual(&x);
+    // Below `tol` on the Taylor flow says nothing to rounding: the start's
+    // residual on the flow itself then.
+    if first != by && max_abs(&r) < tol {
+        r = residual(&endpoint(&p)?);
+    }
     let err0 = max_abs(&r);
     for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
