@@ -282,8 +282,10 @@ impl Shot {
 /// degree 16), from a fresh Jacobian of the cheap flow at that root and
 /// the residual there on the Taylor flow of relative accuracy `1e-11`
 /// (the first step needs no more; the continuation's Taylor fallback and
-/// checks use the same), then on rounding endpoints (two, on the bench
-/// pairs). The returned extremal is the same flow to rounding
+/// checks use the same), then on rounding endpoints, its last step
+/// taken unevaluated when the contraction of the one before predicts a
+/// residual a tenth of the tolerance (the final correction evaluates the
+/// endpoint exactly). The returned extremal is the same flow to rounding
 /// at the polished root, its polynomial controls of degree 16, one
 /// segment per step. Shooting solves `x(T; p0) = x1` by continuation in
 /// the goal: from the point a start reaches (on the cheap flow, the

@@ -172,6 +172,18 @@ const MAX_CONTRACTION: f64 = 0.8;
 /// with `theta` in `(1, 2]` none converged without it, with `theta > 2` two of twelve.
 const EAGER_CONTRACTION: f64 = 1.0;
 
+/// How far below the tolerance the residual predicted by the polish's
+/// last full step (its contraction times the residual) must fall for
+/// [`correct`] to take the next step unevaluated ([`Patience::Polish`]):
+/// the final correction evaluates the endpoint of the returned controls
+/// exactly, so one rounding endpoint of the polish is saved. On 100 fresh
+/// pairs per system (seed 12 345) this saves about one endpoint per solve
+/// (8 % of an easy rigid-body solve), every cost and endpoint error the
+/// same; the final correction needed a second pass on one `chained:4`
+/// pair and three `chained:5` pairs (`0.01`: none on `chained:4`, as
+/// many on `chained:5`, a third fewer steps saved).
+const TRUSTED_GAIN: f64 = 0.1;
+
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
@@ -385,6 +397,8 @@ pub(crate) fn correct(
         r = residual(&endpoint(&p)?);
     }
     let err0 = max_abs(&r);
+    // The contraction of the polish's last full step.
+    let mut trusted: Option<f64> = None;
     for it in 0..CORRECTOR_ITERATIONS {
         let err = max_abs(&r);
         if err < tol {
@@ -406,6 +420,13 @@ pub(crate) fn correct(
         let solver = MinNorm::new(jac.clone(), 1e-14)?;
         let d = solver.solve(&r)?;
         let nd = norm2(&d);
+        // The polish's last step is taken unevaluated when the last full
+        // step's contraction predicts a residual a tenth of `tol` (the
+        // final correction evaluates the endpoint exactly anyway).
+        if let Some(theta) = trusted.filter(|th| th * err < TRUSTED_GAIN * tol) {
+            let q: Vec<f64> = p.iter().zip(&d).map(|(a, b)| a - b).collect();
+            return Some((q, theta * err, jac));
+        }
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..4 {
@@ -429,6 +450,9 @@ pub(crate) fn correct(
                 // Accepted when the natural level falls enough, or when the
                 // trial meets the tolerance (then returned at once).
                 if theta < 1.0 - alpha / 4.0 || max_abs(&rt) < tol {
+                    if patience == Patience::Polish && alpha == 1.0 {
+                        trusted = Some(theta);
+                    }
                     accepted = Some((trial, rt, alpha));
                     break;
                 }
@@ -942,7 +966,10 @@ mod tests {
         /// on the flow to rounding from the cheap flow's fresh Jacobian
         /// there contracts the residual at least a thousand-fold per
         /// iteration, so it meets the root tolerance within three
-        /// iterations (four endpoints: the start's and three trials).
+        /// iterations (at most four endpoints: the start's and three
+        /// trials, the last step taken unevaluated when the contraction
+        /// predicts it well below the tolerance), and the returned root
+        /// meets it on the flow to rounding.
         #[test]
         fn the_polish_from_a_fresh_cheap_jacobian_takes_three_iterations(
             x0 in prop::collection::vec(-1.0..1.0f64, 4),
@@ -964,8 +991,13 @@ mod tests {
             let tol = ROOT_TOLERANCE * (1.0 + max_abs(&goal));
             let budget = Budget::new(usize::MAX);
             let r = correct(&f, &x0, &goal, t, &q, tol, Patience::Polish, Integrator::Rounding, Some(jac), &budget);
-            prop_assert!(r.is_some(), "the polish failed");
+            let Some((p, _, _)) = r else {
+                return Err(TestCaseError::fail("the polish failed"));
+            };
             prop_assert!(budget.used() <= 4, "{} endpoints", budget.used());
+            let z = f.endpoint(&x0, &p, t, Integrator::Rounding).unwrap();
+            let miss = z[..4].iter().zip(&goal).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            prop_assert!(miss < tol, "the root misses the goal by {miss:e} (tol {tol:e})");
         }
     }
 
