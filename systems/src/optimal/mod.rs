@@ -298,7 +298,8 @@ impl Shot {
 /// gained two digits in eight iterations, a Jacobian refreshed counted as
 /// one, fails; the Taylor polish runs its twelve iterations without those
 /// cutoffs), the stage doubled after two
-/// successes in a row and halved after a failure, down to a thousandth
+/// successes in a row and halved after a failure (shrunk eight-fold
+/// after the eager first stage fails), down to a thousandth
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
 /// fast is crossed in small stages, and tries as many pseudo-random

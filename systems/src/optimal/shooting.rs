@@ -184,6 +184,18 @@ const EAGER_CONTRACTION: f64 = 1.0;
 /// many on `chained:5`, a third fewer steps saved).
 const TRUSTED_GAIN: f64 = 0.1;
 
+/// The factor by which [`shoot`]'s stage shrinks after the eager first
+/// stage (the whole way) fails, where later failures halve it. From a
+/// start whose first stage fails, the first stage that succeeds is rarely
+/// a half or a quarter of the path (9 of the 91 such `chained:4`
+/// shootings of 100 fresh pairs, seed 12 345; most succeed at `1/16` to
+/// `1/256`), so those two tries are skipped: 8-11 % fewer integrations on
+/// the 20 bench pairs and on 200 fresh pairs per system (seeds 12 345 and
+/// 777), every cost the same. (Shrinking by 8 at every failure before
+/// the first success: 13-25 % fewer, but two of those 880 pairs reached
+/// dearer minima, e.g. a `chained:5` pair 67.5 -> 98.0.)
+const EAGER_RETREAT: f64 = 8.0;
+
 /// The relative accuracy of the intermediate stages of [`shoot`].
 const STAGE_TOLERANCE: f64 = 1e-4;
 
@@ -541,7 +553,8 @@ fn seeds(point: Option<&[f64]>, from: &[f64], tol: f64) -> bool {
 /// through the last three solved stages ([`extrapolate`]; the secant after
 /// two) and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
-/// after two successes in a row and halved after a failure (down to
+/// after two successes in a row and halved after a failure
+/// ([`EAGER_RETREAT`]-fold after the eager first stage's; down to
 /// the `round`'s [`Round::min_stage`], the intermediate stages at its
 /// [`Round::stage_steps`]); the last stage's
 /// root is polished on the Taylor flow to rounding
@@ -676,7 +689,11 @@ pub(crate) fn shoot(
             }
             None => {
                 grow = false;
-                dl /= 2.0;
+                dl /= if patience == Patience::Eager {
+                    EAGER_RETREAT
+                } else {
+                    2.0
+                };
                 if dl < round.min_stage() {
                     return None;
                 }
