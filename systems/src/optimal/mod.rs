@@ -297,7 +297,7 @@ impl Shot {
 /// contracts that level by less than `0.8`, or whose Newton has not
 /// gained two digits in eight iterations, a Jacobian refreshed counted as
 /// one, fails; the Taylor polish runs its twelve iterations without those
-/// cutoffs), the stage doubled after two
+/// cutoffs), the stage grown by a quarter after two
 /// successes in a row and halved after a failure (shrunk eight-fold
 /// after the eager first stage fails), down to a thousandth
 /// of the path (when no start converged, a second round of every start

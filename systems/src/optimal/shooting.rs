@@ -184,6 +184,18 @@ const EAGER_CONTRACTION: f64 = 1.0;
 /// many on `chained:5`, a third fewer steps saved).
 const TRUSTED_GAIN: f64 = 0.1;
 
+/// The factor by which [`shoot`]'s stage grows after two successes in a
+/// row. Growth by a quarter, not by doubling: a doubled stage failed
+/// often and cost the failed stage and the halved one (integrations on
+/// 100 fresh pairs, seed 12 345, `chained:4` / the car / the rigid body,
+/// by the growth: 2: 8 697 / 9 127 / 11 072; 1.5: 8 319 / 8 723 /
+/// 10 657; 1.25: 7 961 / 8 090 / 10 479; 1.1: 8 207 / 8 331 / 10 882),
+/// every cost of those pairs the same; on the 20 bench pairs 7-19 %
+/// fewer, every cost the same; on 100 fresh pairs with seed 777 5-10 %
+/// fewer, two rigid-body costs and one `chained:5` cost (seed 12 345)
+/// lower, none higher.
+const STAGE_GROWTH: f64 = 1.25;
+
 /// The factor by which [`shoot`]'s stage shrinks after the eager first
 /// stage (the whole way) fails, where later failures halve it. From a
 /// start whose first stage fails, the first stage that succeeds is rarely
@@ -552,7 +564,8 @@ fn seeds(point: Option<&[f64]>, from: &[f64], tol: f64) -> bool {
 /// point `p_init` reaches on the cheap flow, [`reached`]) to `goal`, each stage predicted by the parabola
 /// through the last three solved stages ([`extrapolate`]; the secant after
 /// two) and corrected by Newton's method
-/// ([`correct`]) on the cheap Runge–Kutta flow, the stage length doubled
+/// ([`correct`]) on the cheap Runge–Kutta flow, the stage length grown
+/// by [`STAGE_GROWTH`]
 /// after two successes in a row and halved after a failure
 /// ([`EAGER_RETREAT`]-fold after the eager first stage's; down to
 /// the `round`'s [`Round::min_stage`], the intermediate stages at its
@@ -683,7 +696,7 @@ pub(crate) fn shoot(
                 seeded = true;
                 lambda = next;
                 if grow {
-                    dl = (2.0 * dl).min(1.0);
+                    dl = (STAGE_GROWTH * dl).min(1.0);
                 }
                 grow = true;
             }
