@@ -196,6 +196,19 @@ const TRUSTED_GAIN: f64 = 0.1;
 /// lower, none higher.
 const STAGE_GROWTH: f64 = 1.25;
 
+/// The relative move of the costate after which [`shoot`] chooses the
+/// cheap flow's step count again ([`HamiltonianFlow::rk_steps`], from
+/// half the current count). The count grows with the flow's speed, which
+/// is linear in the costate, and the Runge–Kutta error as its fourth
+/// power: a quarter's move leaves the cheap flow within about 2.4 times
+/// its accuracy, inside the stages' tolerance. Checked after a tenth's
+/// move, the choice took 14 % of a `chained:4` solve; after a quarter's,
+/// 8-12 % fewer instructions on `chained:4` and car bench pairs (the
+/// rigid body's within 0.1 %), every cost of the 80 bench pairs and of
+/// 200 fresh ones per system (seeds 12 345 and 777) the same; after a
+/// half's or never, car and rigid-body pairs reached other minima.
+const RECHECK_MOVE: f64 = 0.25;
+
 /// The factor by which [`shoot`]'s stage shrinks after the eager first
 /// stage (the whole way) fails, where later failures halve it. From a
 /// start whose first stage fails, the first stage that succeeds is rarely
@@ -626,14 +639,17 @@ pub(crate) fn shoot(
             Patience::Patient
         };
         // The cheap flow's steps (chosen again when the costate has moved
-        // by a tenth), the Taylor flow when it would need too many.
+        // by a quarter, RECHECK_MOVE), the Taylor flow when it would need
+        // too many.
         let moved = {
             let d: Vec<f64> = checked.iter().zip(&p).map(|(a, b)| a - b).collect();
-            max_abs(&d) > 0.1 * (1.0 + max_abs(&checked))
+            max_abs(&d) > RECHECK_MOVE * (1.0 + max_abs(&checked))
         };
         if moved {
+            // From half the current count: it may fall as well as rise.
+            let from = steps.map_or(8, |n| n / 2);
             steps = flow
-                .rk_steps(x0, &p, t, CHEAP_TOLERANCE, steps.unwrap_or(8))
+                .rk_steps(x0, &p, t, CHEAP_TOLERANCE, from)
                 .map(|(n, _)| n);
             checked = p.clone();
         }
