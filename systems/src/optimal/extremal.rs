@@ -884,7 +884,7 @@ pub fn control_energy(controls: &Controls) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::RigidBody;
     use proptest::prelude::*;
@@ -892,8 +892,8 @@ mod tests {
 
     static RB: LazyLock<RigidBody> = LazyLock::new(RigidBody::new);
 
-    /// The extremal flow of `chained:n`.
-    fn chained_flow(n: usize) -> HamiltonianFlow {
+    /// The extremal flow of `chained:n` (the shooting's tests too).
+    pub(crate) fn chained_flow(n: usize) -> HamiltonianFlow {
         let c = crate::Chained::new(n).unwrap();
         match crate::system::ControlSystem::exact(&c) {
             crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),

@@ -943,17 +943,8 @@ pub(crate) fn other_starts(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Chained;
-    use crate::system::{ControlSystem, Exact};
+    use crate::optimal::extremal::tests::chained_flow as flow;
     use proptest::prelude::*;
-
-    fn flow(n: usize) -> HamiltonianFlow {
-        let c = Chained::new(n).unwrap();
-        match c.exact() {
-            Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
-            _ => unreachable!("chained form is a Lie system"),
-        }
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(12))]
