@@ -13,7 +13,7 @@ use std::sync::{Arc, Mutex};
 
 use nalgebra::DMatrix;
 
-use super::taylor::{TaylorOde, TaylorStep};
+use super::taylor::{Factored, TaylorOde, TaylorStep};
 use crate::gauss::unit_rule;
 
 /// How [`HamiltonianFlow::endpoint`] and
@@ -683,40 +683,48 @@ impl HamiltonianFlow {
             })
             .collect();
         let ui: Vec<Poly> = w.iter().map(|wi| Poly::var(wi[0])).collect();
-        let mut rhs: Vec<Poly> = (0..n)
+        let mut rhs: Vec<Factored> = (0..n)
             .map(|l| {
-                (0..self.k)
+                let xl = (0..self.k)
                     .map(|i| &ui[i] * &self.fields[i][l])
-                    .sum::<Poly>()
+                    .sum::<Poly>();
+                vec![(xl, None)]
             })
             .collect();
-        // `d_l X_i`, shared by the columns.
-        let dfields: Vec<Vec<Vec<Poly>>> = self
+        // `g_(l,m) = -sum_i u_i d_l X_i^m`, the factor of `q_m` in the
+        // `l`-th component of every column.
+        let factors: Vec<Vec<Poly>> = self
             .x
             .iter()
             .map(|&xl| {
-                self.fields
-                    .iter()
-                    .map(|f| f.iter().map(|c| c.derivative(xl)).collect())
+                (0..n)
+                    .map(|m| {
+                        -(0..self.k)
+                            .map(|i| &ui[i] * &self.fields[i][m].derivative(xl))
+                            .sum::<Poly>()
+                    })
                     .collect()
             })
             .collect();
         for column in &q {
-            for dl in &dfields {
-                let mut pl = Poly::zero();
-                for (i, dx) in dl.iter().enumerate() {
-                    pl = &pl - &(&ui[i] * &pairing(column, dx));
-                }
-                rhs.push(pl);
+            for gl in &factors {
+                rhs.push(
+                    gl.iter()
+                        .zip(column)
+                        .filter(|(g, _)| !g.is_zero())
+                        .map(|(g, &qm)| (g.clone(), Some(qm)))
+                        .collect(),
+                );
             }
         }
         for wi in &w {
             for j in 0..=degree {
-                rhs.push(if j < degree {
+                let next = if j < degree {
                     Poly::var(wi[j + 1])
                 } else {
                     Poly::zero()
-                });
+                };
+                rhs.push(vec![(next, None)]);
             }
         }
         let vars: Vec<Var> = self
@@ -726,19 +734,21 @@ impl HamiltonianFlow {
             .chain(w.iter().flatten())
             .copied()
             .collect();
-        TaylorOde::new(&vars, &rhs, &[], ORDER)
+        TaylorOde::factored(&vars, &rhs, &[], ORDER)
     }
 }
 
 /// The ODE `z' = F(z)` (`z = (x, p)`, `2n` variables) with its variational
 /// equations `W' = DF(z) W` for `W = dz/dp0` (`2n x n`, row-major after
-/// `z`), the step control on `z` alone.
+/// `z`), the step control on `z` alone. Each entry of `DF(z)` is one
+/// shared factor of the program ([`Factored`]), evaluated once for the
+/// `n` columns.
 fn variational_equations(vars: &[Var], rhs: &[Poly], n: usize) -> TaylorOde {
     let m = vars.len();
     let w: Vec<Var> = (0..m * n)
         .map(|q| Var::new(&format!("__variation_{}_{}", q / n, q % n)))
         .collect();
-    let mut all = rhs.to_vec();
+    let mut all: Vec<Factored> = rhs.iter().map(|f| vec![(f.clone(), None)]).collect();
     for f in rhs {
         let grad: Vec<Poly> = vars.iter().map(|&v| f.derivative(v)).collect();
         for j in 0..n {
@@ -746,13 +756,13 @@ fn variational_equations(vars: &[Var], rhs: &[Poly], n: usize) -> TaylorOde {
                 grad.iter()
                     .enumerate()
                     .filter(|(_, g)| !g.is_zero())
-                    .map(|(l, g)| g * &Poly::var(w[l * n + j]))
-                    .sum(),
+                    .map(|(l, g)| (g.clone(), Some(w[l * n + j])))
+                    .collect(),
             );
         }
     }
     let vars: Vec<Var> = vars.iter().copied().chain(w).collect();
-    TaylorOde::new(&vars, &all, &[], ORDER).controlled_by(m)
+    TaylorOde::factored(&vars, &all, &[], ORDER).controlled_by(m)
 }
 
 impl Extremal {

@@ -61,8 +61,10 @@ fn slot(id: usize) -> u32 {
 /// constant 1 last). Every product multiplies a monomial by a variable
 /// and every monomial is a variable or a product, so the products depend
 /// only on variables and earlier products, and the linear combinations
-/// only on monomials: all products first, then all linear combinations,
-/// respects every dependency. A product used only once, as a term of a
+/// only on monomials and on earlier combinations (a shared factor of a
+/// [`Factored`] component times a variable, a product used once and
+/// inlined there): all products first, then all linear combinations in
+/// the order built, respects every dependency. A product used only once, as a term of a
 /// linear combination or as a component of the right-hand side, is
 /// computed there as `c a b` from its factors' slots (the same arithmetic,
 /// without its own slot); every other term is `c m 1`, `m` a monomial's
@@ -125,15 +127,17 @@ impl Program {
             uses[r] += 1;
         }
         // The constant slots: the variables whose derivative is zero, the
-        // products of constants and the 1.
+        // products and combinations of constants and the 1.
         let mut constant = vec![false; nodes.len() + 1];
         constant[nodes.len()] = true;
         for (v, &r) in rhs.iter().enumerate() {
             constant[v] = matches!(&nodes[r], Node::Lin(c0, ts) if *c0 == 0.0 && ts.is_empty());
         }
         for (id, node) in nodes.iter().enumerate() {
-            if let Node::Mul(a, b) = node {
-                constant[id] = constant[*a] && constant[*b];
+            match node {
+                Node::Var => {}
+                Node::Mul(a, b) => constant[id] = constant[*a] && constant[*b],
+                Node::Lin(_, ts) => constant[id] = ts.iter().all(|&(_, t)| constant[t]),
             }
         }
         // A product's factors, a constant one second.
@@ -274,11 +278,21 @@ pub(crate) struct TaylorStep {
     pub outputs: Vec<Vec<f64>>,
 }
 
+/// A component of a right-hand side as a sum of polynomial factors, each
+/// multiplying one of the variables or nothing: `sum_q g_q v_q`. A factor
+/// of more than one term is evaluated once, shared by every component and
+/// multiplication it appears in, so that a linear system `W' = A(z) W`
+/// (the variational equations) costs one product per entry of `A` and
+/// column of `W` rather than one per term of `A`'s entries.
+pub(crate) type Factored = Vec<(Poly, Option<Var>)>;
+
 struct Builder {
     dim: usize,
     index: HashMap<Var, usize>,
     nodes: Vec<Node>,
     monomials: HashMap<Vec<u32>, usize>,
+    /// The node of each factor of more than one term.
+    factors: HashMap<Poly, usize>,
 }
 
 impl Builder {
@@ -303,23 +317,56 @@ impl Builder {
         Some(id)
     }
 
-    /// The node of `p`: its monomial if `p` is one, else a linear
-    /// combination (a constant, zero included, is one without terms).
-    fn poly(&mut self, p: &Poly) -> usize {
+    /// The exponents of a monomial of the ODE's variables, times `z_v`
+    /// if `v` is given.
+    fn exponents(&self, m: &lie_core::Monomial, v: Option<usize>) -> Vec<u32> {
+        let mut e = vec![0u32; self.dim];
+        for &(w, a) in m.pairs() {
+            let i = *self
+                .index
+                .get(&w)
+                .expect("the polynomials are in the ODE's variables");
+            e[i] += a;
+        }
+        if let Some(v) = v {
+            e[v] += 1;
+        }
+        e
+    }
+
+    /// The node of `sum_q g_q v_q`: a monomial if it is one, else a
+    /// linear combination (a constant, zero included, is one without
+    /// terms) of monomials and of products of a shared factor by its
+    /// variable.
+    fn component(&mut self, parts: &[(Poly, Option<Var>)]) -> usize {
         let mut c0 = 0.0;
         let mut terms = Vec::new();
-        for (m, c) in p.sorted_terms() {
-            let mut e = vec![0u32; self.dim];
-            for &(v, a) in m.pairs() {
-                let i = *self
+        for (g, v) in parts {
+            let v = v.map(|w| {
+                *self
                     .index
-                    .get(&v)
-                    .expect("the polynomials are in the ODE's variables");
-                e[i] += a;
+                    .get(&w)
+                    .expect("the factors multiply the ODE's variables")
+            });
+            if let (Some(v), true) = (v, g.n_terms() > 1) {
+                let id = match self.factors.get(g) {
+                    Some(&id) => id,
+                    None => {
+                        let id = self.component(&[(g.clone(), None)]);
+                        self.factors.insert(g.clone(), id);
+                        id
+                    }
+                };
+                self.nodes.push(Node::Mul(id, v));
+                terms.push((1.0, self.nodes.len() - 1));
+                continue;
             }
-            match self.monomial(&e) {
-                None => c0 += c.to_f64(),
-                Some(id) => terms.push((c.to_f64(), id)),
+            for (m, c) in g.sorted_terms() {
+                let e = self.exponents(m, v);
+                match self.monomial(&e) {
+                    None => c0 += c.to_f64(),
+                    Some(id) => terms.push((c.to_f64(), id)),
+                }
             }
         }
         if c0 == 0.0 && terms.len() == 1 && terms[0].0 == 1.0 {
@@ -335,6 +382,18 @@ impl TaylorOde {
     /// degree `order`, at least 2 (the step length reads the last two
     /// orders; a smaller one is raised to 2).
     pub(crate) fn new(vars: &[Var], rhs: &[Poly], outputs: &[Poly], order: usize) -> TaylorOde {
+        let rhs: Vec<Factored> = rhs.iter().map(|p| vec![(p.clone(), None)]).collect();
+        TaylorOde::factored(vars, &rhs, outputs, order)
+    }
+
+    /// [`TaylorOde::new`] with the right-hand side's components given as
+    /// sums of factors times variables ([`Factored`]).
+    pub(crate) fn factored(
+        vars: &[Var],
+        rhs: &[Factored],
+        outputs: &[Poly],
+        order: usize,
+    ) -> TaylorOde {
         let order = order.max(2);
         let dim = vars.len();
         let mut b = Builder {
@@ -342,10 +401,14 @@ impl TaylorOde {
             index: vars.iter().enumerate().map(|(i, &v)| (v, i)).collect(),
             nodes: vec![Node::Var; dim],
             monomials: HashMap::new(),
+            factors: HashMap::new(),
         };
-        let rhs: Vec<usize> = rhs.iter().map(|p| b.poly(p)).collect();
+        let rhs: Vec<usize> = rhs.iter().map(|c| b.component(c)).collect();
         let rhs_nodes = b.nodes.len();
-        let outputs: Vec<usize> = outputs.iter().map(|p| b.poly(p)).collect();
+        let outputs: Vec<usize> = outputs
+            .iter()
+            .map(|p| b.component(&[(p.clone(), None)]))
+            .collect();
         TaylorOde {
             dim,
             controlled: dim,
@@ -612,6 +675,58 @@ mod tests {
                 let dg: Poly = (0..3).map(|l| &g.derivative(vars[l]) * &rhs[l]).sum();
                 prop_assert!((buf[n * k1] - value(g)).abs() <= 1e-12);
                 prop_assert!((buf[n * k1 + 1] - value(&dg)).abs() <= 1e-10);
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// A right-hand side given as factors times variables
+        /// ([`TaylorOde::factored`]: factors of several terms shared, one
+        /// of them repeated across components) has the series of the
+        /// same right-hand side expanded into monomials
+        /// ([`TaylorOde::new`]), to rounding, at every order.
+        #[test]
+        fn factored_components_have_the_expanded_series(
+            ps in polys(),
+            picks in prop::collection::vec((0usize..5, prop::option::of(0usize..3)), 3..7),
+            z in prop::collection::vec(-1.0..1.0f64, 3),
+        ) {
+            let vars = [Var::new("x"), Var::new("y"), Var::new("z")];
+            let ps: Vec<Poly> = ps.iter().map(|t| poly_of(&vars, t)).collect();
+            // Component `c` takes the picks `c, c + 3, ...`; the picks
+            // reuse the five factors, so factors repeat.
+            let parts: Vec<(Poly, Option<Var>)> = picks
+                .iter()
+                .map(|&(g, v)| (ps[g].clone(), v.map(|v| vars[v])))
+                .collect();
+            let factored: Vec<Factored> = (0..3)
+                .map(|c| parts.iter().skip(c).step_by(3).cloned().collect())
+                .collect();
+            let expanded: Vec<Poly> = factored
+                .iter()
+                .map(|c| {
+                    c.iter()
+                        .map(|(g, v)| match v {
+                            Some(v) => g * &Poly::var(*v),
+                            None => g.clone(),
+                        })
+                        .sum()
+                })
+                .collect();
+            let a = TaylorOde::factored(&vars, &factored, &[], 6);
+            let b = TaylorOde::new(&vars, &expanded, &[], 6);
+            let (mut sa, mut sb) = (Vec::new(), Vec::new());
+            a.series(&z, &mut sa, false);
+            b.series(&z, &mut sb, false);
+            let k1 = 7;
+            for v in 0..3 {
+                for k in 0..k1 {
+                    let (x, y) = (sa[v * k1 + k], sb[v * k1 + k]);
+                    let scale = 1.0 + y.abs();
+                    prop_assert!((x - y).abs() <= 1e-12 * scale, "{v} {k}: {x} vs {y}");
+                }
             }
         }
     }
