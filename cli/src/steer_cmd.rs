@@ -1,5 +1,5 @@
 //! `lie steer SYSTEM --from .. --to .. [--wheelbase L] [--bound B]
-//! [--inputs chained|physical] [--optimal [--horizon T] [--exhaustive]] [--json]`.
+//! [--inputs chained|physical] [--optimal [--horizon T] [--exhaustive] [--no-atlas]] [--json]`.
 
 use serde::Serialize;
 
@@ -61,6 +61,10 @@ pub struct Args {
     /// first local minimum not above the exact steering's cost).
     #[arg(long, requires = "optimal")]
     pub exhaustive: bool,
+    /// With --optimal: do not start the shooting of a chained-form system
+    /// (chained:4, chained:5, the car) from the stored atlas of extremals.
+    #[arg(long, requires = "optimal")]
+    pub no_atlas: bool,
     /// Print JSON: controls, final, error (and cost, momentum0,
     /// local_optimality with --optimal).
     #[arg(long)]
@@ -105,6 +109,7 @@ fn run_optimal(args: &Args) -> Result<(), CliError> {
     let opts = OptimalOptions {
         horizon: args.horizon.unwrap_or(1.0),
         exhaustive: args.exhaustive,
+        atlas: !args.no_atlas,
         ..OptimalOptions::default()
     };
     let r = steer_optimal(system.as_ref(), &args.from, &args.to, &opts)?;

@@ -220,8 +220,9 @@ class System:
         horizon: Optional[float] = None,
         inputs: Optional[str] = None,
         exhaustive: bool = False,
+        atlas: bool = True,
     ) -> Controls:
-        """Exact steering (``bound`` caps every input); ``inputs="physical"``: the controls in the physical inputs of a system with a ``lie_form`` (the car), through its feedback; ``optimal=True``: the minimum-energy controls on ``[0, horizon]`` (default 1); ``exhaustive=True`` (with ``optimal``): every start of the shooting on every lift, the cheapest kept."""
+        """Exact steering (``bound`` caps every input); ``inputs="physical"``: the controls in the physical inputs of a system with a ``lie_form`` (the car), through its feedback; ``optimal=True``: the minimum-energy controls on ``[0, horizon]`` (default 1); ``exhaustive=True`` (with ``optimal``): every start of the shooting on every lift, the cheapest kept; ``atlas=False`` (with ``optimal``): the shooting of a chained-form system not started from the stored atlas of extremals."""
 
 def algebra(name_or_spec_path: NameOrPath) -> Algebra:
     """The Lie algebra of a built-in name or a TOML spec file."""

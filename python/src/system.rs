@@ -284,8 +284,10 @@ impl System {
     /// shooting does not converge or the system is not nilpotent;
     /// `exhaustive=True` tries every start of the shooting on every lift
     /// and keeps the cheapest (slower; by default a lift stops at its first
-    /// local minimum not above the exact steering's cost).
-    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None, inputs = None, exhaustive = false))]
+    /// local minimum not above the exact steering's cost); `atlas=False`
+    /// does not start the shooting of a chained-form system (`chained:4`,
+    /// `chained:5`, the car) from the stored atlas of extremals.
+    #[pyo3(signature = (x_from, x_to, optimal = false, bound = None, horizon = None, inputs = None, exhaustive = false, atlas = true))]
     #[allow(clippy::too_many_arguments)]
     fn steer(
         &self,
@@ -297,6 +299,7 @@ impl System {
         horizon: Option<f64>,
         inputs: Option<&str>,
         exhaustive: bool,
+        atlas: bool,
     ) -> PyResult<Controls> {
         let physical = match inputs_of(inputs)? {
             Some(InputKind::Physical) if optimal => {
@@ -318,6 +321,7 @@ impl System {
             let opts = OptimalOptions {
                 horizon: horizon.unwrap_or(1.0),
                 exhaustive,
+                atlas,
                 ..OptimalOptions::default()
             };
             let r = py
@@ -330,6 +334,9 @@ impl System {
         }
         if exhaustive {
             return Err(Kind::Parameter.err("exhaustive applies to optimal=True only"));
+        }
+        if !atlas {
+            return Err(Kind::Parameter.err("atlas applies to optimal=True only"));
         }
         let opts = SteerOptions {
             bound,

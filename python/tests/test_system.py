@@ -129,6 +129,12 @@ def test_optimal_steering_reaches_the_goal_cheaper_than_exact():
     every = rb.steer(a, b, optimal=True, exhaustive=True)
     assert energy(every) <= energy(first) * (1 + 1e-9)
     assert energy(every) < 8.7
+    # chained:4 from the atlas of extremals and without it: the same minimum.
+    c4 = liesys.system("chained:4")
+    a, b = [0.3, -0.7, 0.2, 0.9], [-0.4, 0.5, -0.6, 0.1]
+    charted = energy(c4.steer(a, b, optimal=True))
+    uncharted = energy(c4.steer(a, b, optimal=True, atlas=False))
+    assert abs(charted - uncharted) <= 1e-9 * uncharted
 
 
 def random_controls(rng, segments, inputs):
@@ -217,6 +223,8 @@ def test_errors(tmp_path, examples):
         sys.steer([0, 0, 0], [1, 0, 0], optimal=True, bound=1.0)
     with pytest.raises(liesys.ParameterError, match="exhaustive"):
         sys.steer([0, 0, 0], [1, 0, 0], exhaustive=True)
+    with pytest.raises(liesys.ParameterError, match="atlas"):
+        sys.steer([0, 0, 0], [1, 0, 0], atlas=False)
     with pytest.raises(liesys.NoSolutionError):
         liesys.system("unicycle").steer([0, 0, 0], [1, 0, 0], optimal=True)
     with pytest.raises(liesys.ParameterError):

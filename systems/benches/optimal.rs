@@ -12,8 +12,10 @@
 //!   [`Steerer::steer`] on the same pairs.
 //!
 //! The setup (stderr) prints, per system, the quartiles and the maximum
-//! of the time per solve over the pairs (each the median of three
-//! solves), the pairs solved, the worst endpoint error, the median
+//! of the time per solve over the pairs (each the median of five
+//! solves), with the atlas of extremals ([`OptimalOptions::atlas`], the
+//! default) and without it (the same-process baseline, interleaved), the
+//! quartiles of their per-pair ratio, the pairs solved, the worst endpoint error, the median
 //! energies of both controls at the same horizon and the median of their
 //! per-pair ratio, and the median and total of the flow integrations per
 //! solve ([`OptimalResult::work`](lie_systems::OptimalResult::work),
@@ -85,17 +87,26 @@ fn optimal(c: &mut Criterion) {
         let mut times = Vec::new();
         let mut listing = Vec::new();
         let (mut works, mut work_list, mut local_list) = (Vec::new(), Vec::new(), Vec::new());
+        let uncharted = OptimalOptions {
+            atlas: false,
+            ..opts.clone()
+        };
+        let (mut times_off, mut time_ratios) = (Vec::new(), Vec::new());
         for (i, (x0, x1)) in pairs.iter().enumerate() {
-            // The median of three solves of the pair.
-            let mut runs: Vec<f64> = (0..3)
-                .map(|_| {
-                    let s = Instant::now();
-                    let _ = black_box(opt.steer(x0, x1, &opts));
-                    s.elapsed().as_secs_f64()
-                })
-                .collect();
-            runs.sort_by(|a, b| a.total_cmp(b));
-            times.push(runs[1]);
+            // The median of five solves of the pair, with the atlas and
+            // without, interleaved.
+            let time = |o: &OptimalOptions| {
+                let s = Instant::now();
+                let _ = black_box(opt.steer(x0, x1, o));
+                s.elapsed().as_secs_f64()
+            };
+            let (mut on, mut off): (Vec<f64>, Vec<f64>) =
+                (0..5).map(|_| (time(&opts), time(&uncharted))).unzip();
+            on.sort_by(|a, b| a.total_cmp(b));
+            off.sort_by(|a, b| a.total_cmp(b));
+            times.push(on[2]);
+            times_off.push(off[2]);
+            time_ratios.push(on[2] / off[2]);
             let Ok(o) = opt.steer(x0, x1, &opts) else {
                 listing.push(format!("{i}:-"));
                 work_list.push(format!("{i}:-"));
@@ -139,8 +150,8 @@ fn optimal(c: &mut Criterion) {
             v.sort_by(|a, b| a.total_cmp(b));
             v[v.len() / 2]
         };
-        let quartiles = {
-            let mut t = times.clone();
+        let quartiles = |times: &[f64]| {
+            let mut t = times.to_vec();
             t.sort_by(|a, b| a.total_cmp(b));
             [
                 t[t.len() / 4],
@@ -149,12 +160,23 @@ fn optimal(c: &mut Criterion) {
                 t[t.len() - 1],
             ]
         };
+        for (label, t) in [("", &times), (" without the atlas", &times_off)] {
+            let q = quartiles(t);
+            eprintln!(
+                "{name}: time per solve{label} over the {PAIRS} pairs, ms: quartiles {:.3} / {:.3} (median) / {:.3}, max {:.3}",
+                q[0] * 1e3,
+                q[1] * 1e3,
+                q[2] * 1e3,
+                q[3] * 1e3
+            );
+        }
+        let mut r = time_ratios.clone();
+        r.sort_by(|a, b| a.total_cmp(b));
         eprintln!(
-            "{name}: time per solve over the {PAIRS} pairs, ms: quartiles {:.3} / {:.3} (median) / {:.3}, max {:.3}",
-            quartiles[0] * 1e3,
-            quartiles[1] * 1e3,
-            quartiles[2] * 1e3,
-            quartiles[3] * 1e3
+            "{name}: time with the atlas / without, per pair: quartiles {:.3} / {:.3} (median) / {:.3}",
+            r[r.len() / 4],
+            r[r.len() / 2],
+            r[3 * r.len() / 4]
         );
         eprintln!(
             "{name}: flow integrations per solve: median {}, total {}",

@@ -32,6 +32,7 @@
 //! | know the limits checked before the work | [`MAX_SAMPLE_VALUES`] ([`SimOptions::max_sample_values`]), [`Controls::MAX_SEGMENTS`], [`Scene::MAX_OBSTACLES`], [`Scene::MAX_MAGNITUDE`], [`PlanOptions::MAX_ITERATIONS`]; errors [`SystemError::Limit`], [`SystemError::NonFinite`], [`SystemError::SteeringInexact`] |
 //! | steer with minimum energy `int |u|^2` (Pontryagin, shooting, Dido for Brockett) | [`steer_optimal`], [`OptimalSteerer`], [`OptimalOptions`], [`OptimalResult`], [`LocalOptimality`] |
 //! | the energy of a controls document | [`control_energy`] |
+//! | tabulate extremals of the chained form (the atlas that starts the shooting, [`OptimalOptions::atlas`]) | [`chained_atlas`], [`AtlasEntry`], [`CHAINED_ATLASES`] |
 //! | the rigid body's optimal problem reduced by the centre (`G_4 / Z = H(3)`) | [`reduced_rigid_body`], [`ReducedSolution`] |
 //! | propagate many trajectories in parallel | the namespace [`batch`]: [`batch::final_state`], [`batch::final_states`], [`batch::final_states_in`], [`batch::pool`] |
 //! | compare states with angles | [`wrap_angle`], [`state_difference`], [`state_distance`] |
@@ -96,8 +97,8 @@ pub use models::{
     UnicycleAction, chained_coordinates, new_input_fields,
 };
 pub use optimal::{
-    LocalOptimality, OptimalOptions, OptimalResult, OptimalSteerer, ReducedSolution,
-    control_energy, reduced_rigid_body, steer_optimal,
+    AtlasEntry, CHAINED_ATLASES, LocalOptimality, OptimalOptions, OptimalResult, OptimalSteerer,
+    ReducedSolution, chained_atlas, control_energy, reduced_rigid_body, steer_optimal,
 };
 pub use planning::{
     Bounds, CollisionError, Footprint, Objective, Obstacle, ObstacleKind, PathQuality, PlanError,

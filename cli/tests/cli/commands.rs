@@ -550,6 +550,32 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     let (code, _, err) = lie(&[&steer[..], &["--exhaustive"]].concat());
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--optimal"), "{err}");
+    // chained:4 from the atlas of extremals and without it: the same
+    // minimum on this pair; --no-atlas needs --optimal too.
+    let chained = |extra: &[&str]| {
+        let mut args = vec![
+            "steer",
+            "chained:4",
+            "--from",
+            "0.3,-0.7,0.2,0.9",
+            "--to",
+            "-0.4,0.5,-0.6,0.1",
+            "--optimal",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let v = json(&args);
+        assert!(v["error"].as_f64().unwrap() < 1e-10);
+        v["cost"].as_f64().unwrap()
+    };
+    let (charted, uncharted) = (chained(&[]), chained(&["--no-atlas"]));
+    assert!(
+        (charted - uncharted).abs() <= 1e-9 * uncharted,
+        "{charted} vs {uncharted}"
+    );
+    let (code, _, err) = lie(&[&steer[..], &["--no-atlas"]].concat());
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--optimal"), "{err}");
 }
 
 #[test]

@@ -1,9 +1,11 @@
 //! Minimum-energy steering by Pontryagin's maximum principle: the
 //! extremal flow ([`extremal`], integrated by [`taylor`] series), shooting
-//! ([`shooting`]), the Brockett closed form ([`heisenberg`]), the
+//! ([`shooting`]), the Brockett closed form ([`heisenberg`]), the chained
+//! form's symmetries and stored extremals ([`atlas`]), the
 //! second-order checks ([`local`]) and the rigid body reduced by its centre
 //! ([`reduced`]); the mathematics is documented on [`OptimalSteerer`].
 
+mod atlas;
 mod extremal;
 mod heisenberg;
 mod local;
@@ -13,6 +15,7 @@ mod taylor;
 
 use lie_homogeneous::VectorField;
 
+pub use atlas::{AtlasEntry, CHAINED_ATLASES, chained_atlas};
 pub use extremal::control_energy;
 pub use reduced::{ReducedSolution, reduced_rigid_body};
 
@@ -41,6 +44,21 @@ struct Shot {
     /// The conjugate-point scan of `p0` ([`local::first_conjugate`]), when
     /// the shooting ran it to decide whether a lift's search may stop.
     conjugate: Option<(Option<f64>, bool)>,
+    /// Every converged extremal, `(cost, costate)`, cheapest first
+    /// ([`OptimalResult::minima`]).
+    minima: Vec<(f64, Vec<f64>)>,
+}
+
+/// A polished root of the shooting: the costate, its residual, the last
+/// Jacobian ([`shooting::shoot`]).
+type Polished = (Vec<f64>, f64, DMatrix<f64>);
+
+/// A start of [`OptimalSteerer::shoot`]'s search: a costate continued from
+/// a given goal (a solved lift's) or from the point it reaches, or the
+/// atlas's starts ([`OptimalSteerer::charted_roots`]).
+enum Attempt {
+    Start(Vec<f64>, Option<Vec<f64>>),
+    Atlas(Vec<atlas::AtlasStart>),
 }
 
 /// The exact steering's controls from the start to the goal at the
@@ -53,6 +71,15 @@ struct Baseline<'c> {
     /// Their exact endpoint from the start (the goal's lift they reach).
     end: Option<Vec<f64>>,
 }
+
+/// The atlas entries nearest to a problem's normalised goal that start
+/// the shooting ([`OptimalOptions::atlas`]).
+const ATLAS_STARTS: usize = 2;
+
+/// The atlas's cheap roots polished: those within this relative margin of
+/// the cheapest's cost (the cheap flow's costs are accurate to about
+/// `1e-4`).
+const ATLAS_TIE: f64 = 1e-3;
 
 /// Newton passes of each round of the final correction.
 const CORRECTION_PASSES: usize = 5;
@@ -90,6 +117,12 @@ pub struct OptimalOptions {
     /// [`SystemError::OptimalBudget`] when it is spent (default 100 000;
     /// the solves of the test suite spend at most a few thousand).
     pub max_work: usize,
+    /// Start the shooting of a system in chained form with four or five
+    /// coordinates (`chained:4`, `chained:5`, the car through its chained
+    /// form) from the stored tables of extremals, carried to the problem
+    /// by the chained form's translations and dilations (the first starts
+    /// of the first round; see [`chained_atlas`] and [`OptimalSteerer`]).
+    pub atlas: bool,
 }
 
 impl OptimalOptions {
@@ -138,6 +171,7 @@ impl Default for OptimalOptions {
             check_local: true,
             exhaustive: false,
             max_work: 100_000,
+            atlas: true,
         }
     }
 }
@@ -215,6 +249,12 @@ pub struct OptimalResult {
     /// endpoint, the check that it solves its first stage, the choice of
     /// the cheap flow's step count, the returned extremal's) are not in it.
     pub work: usize,
+    /// The cost and initial costate of every distinct extremal the
+    /// shooting converged to on the returned lift, cheapest first (with
+    /// [`OptimalOptions::exhaustive`], every start's; otherwise those
+    /// before the search stopped; empty for the closed form). The
+    /// returned extremal's is the first, before the final correction.
+    pub minima: Vec<(f64, Vec<f64>)>,
 }
 
 impl Shot {
@@ -227,6 +267,7 @@ impl Shot {
             work: 0,
             jacobian: Some(jacobian),
             conjugate: None,
+            minima: Vec::new(),
         }
     }
 }
@@ -303,7 +344,14 @@ impl Shot {
 /// of the path (when no start converged, a second round of every start
 /// goes down to a millionth, so that a stretch where the solutions turn
 /// fast is crossed in small stages, and tries as many pseudo-random
-/// starts again on larger scales). The starts:
+/// starts again on larger scales). The starts: for `chained:4`,
+/// `chained:5` and the car ([`OptimalOptions::atlas`]), the stored
+/// extremals of the two entries of the atlas ([`chained_atlas`]) nearest
+/// to the problem's normalised goal (the chained form's translation to the
+/// origin, dilation to unit homogeneous norm, horizon 1), every branch
+/// each entry keeps, carried back by those symmetries and continued from
+/// the entries' goals on the cheap flow, the cheapest distinct root (and
+/// any within `1e-3` of its cost) polished; then,
 /// for a system in chained form (`chained:n`, the car), the problem
 /// projected on the Heisenberg quotient `g / span(a_4, ..)` solved by
 /// Dido's arc (an exact extremal with `mu_(>= 4) = 0` reaching the goal's
@@ -398,6 +446,8 @@ pub struct OptimalSteerer<'a> {
     flow: HamiltonianFlow,
     baseline: Steerer<'a>,
     brockett: bool,
+    /// The stored extremals of its chained form, if it has a table.
+    atlas: Option<&'static atlas::Atlas>,
 }
 
 /// Whether `ls` is the Brockett integrator in its own coordinates.
@@ -430,13 +480,16 @@ impl<'a> OptimalSteerer<'a> {
                 });
             }
         };
+        let flow = HamiltonianFlow::new(lie);
+        let atlas = flow.chained().and_then(|_| atlas::Atlas::chained(flow.n()));
         Ok(OptimalSteerer {
             system,
             lie,
             feedback,
-            flow: HamiltonianFlow::new(lie),
+            flow,
             baseline: Steerer::new(system)?,
             brockett: is_brockett(lie),
+            atlas,
         })
     }
 
@@ -522,6 +575,7 @@ impl<'a> OptimalSteerer<'a> {
                 work: 0,
                 jacobian: None,
                 conjugate: None,
+                minima: Vec::new(),
             }
         } else {
             self.shoot(&z0, &nearest, periodic, t, opts, baseline.as_ref())?
@@ -534,6 +588,7 @@ impl<'a> OptimalSteerer<'a> {
             work,
             jacobian,
             conjugate,
+            minima,
         } = shot;
         // The scan of the shooting's root holds for the returned costate
         // when the final correction kept it (to the bit).
@@ -568,6 +623,7 @@ impl<'a> OptimalSteerer<'a> {
             lift,
             converged,
             work,
+            minima,
         })
     }
 
@@ -691,6 +747,58 @@ impl<'a> OptimalSteerer<'a> {
         }
     }
 
+    /// The atlas's starts continued to the goal on the cheap flow, the
+    /// distinct roots (costates apart by more than `1e-3` relative) by
+    /// cost; the cheapest polished on the flow to rounding, with any
+    /// other within [`ATLAS_TIE`] of its cost (the entries' branches cost
+    /// nearly the same near a cut locus). One result per polished root.
+    fn charted_roots(
+        &self,
+        z0: &[f64],
+        goal: &[f64],
+        t: f64,
+        starts: &[atlas::AtlasStart],
+        tol: f64,
+        budget: &shooting::Budget,
+    ) -> Vec<Option<Polished>> {
+        let k = self.flow.k();
+        let cost = |p: &[f64]| {
+            let mu = self.flow.momentum(z0, p);
+            t * mu[..k].iter().map(|m| m * m).sum::<f64>()
+        };
+        let mut roots: Vec<(f64, shooting::CheapRoot)> = Vec::new();
+        for s in starts {
+            let Some(root) = shooting::continuation(
+                &self.flow,
+                z0,
+                goal,
+                t,
+                (&s.costate, Some(&s.from)),
+                tol,
+                shooting::Round::First,
+                budget,
+            ) else {
+                continue;
+            };
+            let distinct = roots.iter().all(|(_, r)| {
+                let d: Vec<f64> = r.p.iter().zip(&root.p).map(|(a, b)| a - b).collect();
+                max_abs(&d) > 1e-3 * (1.0 + max_abs(&root.p))
+            });
+            if distinct {
+                roots.push((cost(&root.p), root));
+            }
+        }
+        roots.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let Some(cheapest) = roots.first().map(|r| r.0) else {
+            return Vec::new();
+        };
+        roots
+            .into_iter()
+            .take_while(|(c, _)| *c <= cheapest * (1.0 + ATLAS_TIE))
+            .map(|(_, root)| shooting::polish(&self.flow, z0, goal, t, root, tol, budget))
+            .collect()
+    }
+
     /// Shooting over the lifts of the goal (see [`Shot`]).
     fn shoot(
         &self,
@@ -729,6 +837,8 @@ impl<'a> OptimalSteerer<'a> {
         // The nearest lift first: its solution starts the continuation to
         // the others.
         let mut solved: Option<(Vec<f64>, Vec<f64>)> = None;
+        // Every distinct converged extremal: cost, goal, costate.
+        let mut minima: Vec<(f64, usize, Vec<f64>)> = Vec::new();
         let budget = shooting::Budget::new(opts.max_work);
         let spent = |budget: &shooting::Budget| SystemError::OptimalBudget {
             work: budget.used(),
@@ -792,54 +902,81 @@ impl<'a> OptimalSteerer<'a> {
                     std::iter::once_with(|| shooting::other_starts(&self.flow, z0, goal, t, count))
                         .flatten();
                 let starts = towers[gi].iter().cloned().chain(fitted).chain(others);
+                // The atlas's start, continued from its entry's goal, on the
+                // first round.
+                let charted = match (opts.atlas, round, self.atlas) {
+                    (true, shooting::Round::First, Some(a)) => a.starts(z0, goal, t, ATLAS_STARTS),
+                    _ => Vec::new(),
+                };
                 // Newton from each start, then continuation in the goal (from
-                // a solved lift, then from each start) while none converged; a
-                // lift stops at the first locally optimal extremal not above
-                // the exact steering's cost.
+                // a solved lift, from the atlas, then from each start) while
+                // none converged; a lift stops at the first locally optimal
+                // extremal not above the exact steering's cost.
                 let from_solved = solved.clone();
                 let attempts = from_solved
-                    .map(|(p, g)| (p, Some(g)))
+                    .map(|(p, g)| Attempt::Start(p, Some(g)))
                     .into_iter()
-                    .chain(starts.into_iter().map(|s| (s, None)));
-                for (s, from) in attempts {
-                    tried += 1;
-                    let res = shooting::shoot(
-                        &self.flow,
-                        z0,
-                        goal,
-                        t,
-                        (&s, from.as_deref()),
-                        tol,
-                        round,
-                        &budget,
-                    );
+                    .chain((!charted.is_empty()).then_some(Attempt::Atlas(charted)))
+                    .chain(starts.into_iter().map(|s| Attempt::Start(s, None)));
+                let mut found = false;
+                for attempt in attempts {
+                    if found {
+                        break;
+                    }
+                    let results = match attempt {
+                        Attempt::Start(s, from) => {
+                            tried += 1;
+                            vec![shooting::shoot(
+                                &self.flow,
+                                z0,
+                                goal,
+                                t,
+                                (&s, from.as_deref()),
+                                tol,
+                                round,
+                                &budget,
+                            )]
+                        }
+                        Attempt::Atlas(starts) => {
+                            tried += starts.len();
+                            self.charted_roots(z0, goal, t, &starts, tol, &budget)
+                        }
+                    };
                     if budget.exhausted() {
                         return Err(spent(&budget));
                     }
-                    let Some((p, err, jac)) = res else {
-                        continue;
-                    };
-                    best_err = best_err.min(err);
-                    converged += 1;
-                    let mu = self.flow.momentum(z0, &p);
-                    let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
-                    let is_best = best.as_ref().is_none_or(|b| cost < b.0);
-                    if is_best {
-                        best = Some((cost, Shot::of(p.clone(), goal.clone(), jac)));
-                    }
-                    if solved.is_none() {
-                        solved = Some((p.clone(), goal.clone()));
-                    }
-                    // The exact steering bounds the optimum on the lift it
-                    // reaches; on the others a local minimum ends the search.
-                    let cheap = !reaches || base.is_none_or(|b| cost <= b.cost * (1.0 + 1e-9));
-                    if !opts.exhaustive && cheap {
-                        let scan = local::first_conjugate(&self.flow, z0, &p, t);
-                        if is_best && let Some((_, shot)) = best.as_mut() {
-                            shot.conjugate = Some(scan);
+                    for (p, err, jac) in results.into_iter().flatten() {
+                        best_err = best_err.min(err);
+                        converged += 1;
+                        let mu = self.flow.momentum(z0, &p);
+                        let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
+                        let distinct = minima.iter().all(|(_, g, q): &(f64, usize, Vec<f64>)| {
+                            *g != gi || {
+                                let d: Vec<f64> = q.iter().zip(&p).map(|(a, b)| a - b).collect();
+                                max_abs(&d) > 1e-6 * (1.0 + max_abs(&p))
+                            }
+                        });
+                        if distinct {
+                            minima.push((cost, gi, p.clone()));
                         }
-                        if scan == (None, true) {
-                            break;
+                        let is_best = best.as_ref().is_none_or(|b| cost < b.0);
+                        if is_best {
+                            best = Some((cost, Shot::of(p.clone(), goal.clone(), jac)));
+                        }
+                        if solved.is_none() {
+                            solved = Some((p.clone(), goal.clone()));
+                        }
+                        // The exact steering bounds the optimum on the lift it
+                        // reaches; on the others a local minimum ends the search.
+                        let cheap = !reaches || base.is_none_or(|b| cost <= b.cost * (1.0 + 1e-9));
+                        if !opts.exhaustive && cheap {
+                            let scan = local::first_conjugate(&self.flow, z0, &p, t);
+                            if is_best && let Some((_, shot)) = best.as_mut() {
+                                shot.conjugate = Some(scan);
+                            }
+                            if scan == (None, true) {
+                                found = true;
+                            }
                         }
                     }
                 }
@@ -868,15 +1005,27 @@ impl<'a> OptimalSteerer<'a> {
             if let Some((p, err, jac)) = res {
                 best_err = err;
                 converged += 1;
+                let mu = self.flow.momentum(z0, &p);
+                minima.push((t * mu[..k].iter().map(|m| m * m).sum::<f64>(), 0, p.clone()));
                 best = Some((0.0, Shot::of(p, goal.clone(), jac)));
             }
         }
         match best {
-            Some((_, shot)) => Ok(Shot {
-                converged,
-                work: budget.used(),
-                ..shot
-            }),
+            Some((_, shot)) => {
+                let lift = goals.iter().position(|g| *g == shot.lift);
+                let mut minima: Vec<(f64, Vec<f64>)> = minima
+                    .into_iter()
+                    .filter(|m| Some(m.1) == lift)
+                    .map(|(c, _, p)| (c, p))
+                    .collect();
+                minima.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Ok(Shot {
+                    converged,
+                    work: budget.used(),
+                    minima,
+                    ..shot
+                })
+            }
             None => Err(SystemError::OptimalFailed {
                 error: best_err,
                 starts: tried,

@@ -594,11 +594,85 @@ pub(crate) fn shoot(
     x0: &[f64],
     goal: &[f64],
     t: f64,
-    (p_init, from): (&[f64], Option<&[f64]>),
+    start: (&[f64], Option<&[f64]>),
     tol: f64,
     round: Round,
     budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
+    let root = continuation(flow, x0, goal, t, start, tol, round, budget)?;
+    polish(flow, x0, goal, t, root, tol, budget)
+}
+
+/// The last stage's root of [`continuation`] on the cheap flow.
+#[derive(Clone, Debug)]
+pub(crate) struct CheapRoot {
+    /// The costate.
+    pub(crate) p: Vec<f64>,
+    /// Its residual on the cheap flow (max norm).
+    pub(crate) err: f64,
+    /// The corrector's last Jacobian.
+    pub(crate) jacobian: DMatrix<f64>,
+    /// The cheap flow's step count ([`Integrator::cheap`]).
+    pub(crate) steps: Option<usize>,
+}
+
+/// The polish of [`shoot`]: the cheap root as it is when `tol` is loose
+/// (the cheap flow is within `10 CHEAP_TOLERANCE (1 + |goal|)` of the
+/// Taylor flow), else Newton on the flow to rounding from the cheap
+/// flow's fresh Jacobian at the root.
+pub(crate) fn polish(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+    root: CheapRoot,
+    tol: f64,
+    budget: &Budget,
+) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
+    let cheap_tol = 10.0 * CHEAP_TOLERANCE * (1.0 + max_abs(goal));
+    let CheapRoot {
+        p,
+        err,
+        jacobian,
+        steps,
+    } = root;
+    if err < tol && tol >= cheap_tol {
+        return Some((p, err, jacobian));
+    }
+    // The polish, on the flow to rounding, starts from the cheap flow's
+    // Jacobian at the root, fresh (the corrector's last, Broyden-updated
+    // along its path, is a few percent off: the polish contracted 30-fold
+    // per iteration from it, 1e4-fold from a fresh one, and spent five
+    // rounding endpoints instead of three).
+    let by = Integrator::cheap(steps);
+    let fresh = spent_jacobian(flow, x0, &p, t, by, goal.len(), budget).map(|(_, j)| j);
+    correct(
+        flow,
+        x0,
+        goal,
+        t,
+        &p,
+        tol,
+        Patience::Polish,
+        Integrator::Rounding,
+        Some(fresh.unwrap_or(jacobian)),
+        budget,
+    )
+}
+
+/// The continuation of [`shoot`], up to its last stage's root on the
+/// cheap flow (to `max(tol, 10 CHEAP_TOLERANCE (1 + |goal|))`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn continuation(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    goal: &[f64],
+    t: f64,
+    (p_init, from): (&[f64], Option<&[f64]>),
+    tol: f64,
+    round: Round,
+    budget: &Budget,
+) -> Option<CheapRoot> {
     let scale = 1.0 + max_abs(goal);
     let stage_tol = STAGE_TOLERANCE * scale;
     // The point `p_init` reaches on the cheap flow at its own steps: the
@@ -675,32 +749,12 @@ pub(crate) fn shoot(
         match cr {
             Some((q, err, jac)) => {
                 if last {
-                    // The cheap flow is within `cheap_tol` of the Taylor
-                    // flow: enough for a loose `tol`.
-                    if err < tol && tol >= cheap_tol {
-                        return Some((q, err, jac));
-                    }
-                    // The polish, on the flow to rounding, starts from the
-                    // cheap flow's Jacobian at the root, fresh (the
-                    // corrector's last, Broyden-updated along its path, is
-                    // a few percent off: the polish contracted 30-fold per
-                    // iteration from it, 1e4-fold from a fresh one, and
-                    // spent five rounding endpoints instead of three).
-                    let by = Integrator::cheap(steps);
-                    let fresh =
-                        spent_jacobian(flow, x0, &q, t, by, g.len(), budget).map(|(_, j)| j);
-                    return correct(
-                        flow,
-                        x0,
-                        &g,
-                        t,
-                        &q,
-                        tol,
-                        Patience::Polish,
-                        Integrator::Rounding,
-                        Some(fresh.unwrap_or(jac)),
-                        budget,
-                    );
+                    return Some(CheapRoot {
+                        p: q,
+                        err,
+                        jacobian: jac,
+                        steps,
+                    });
                 }
                 let root = std::mem::replace(&mut p, q);
                 if seeded {

@@ -324,6 +324,53 @@ fn chained_form_converges_on_random_pairs() {
     }
 }
 
+/// The atlas of extremals (on by default) starts `chained:4` and the car
+/// near the solution: on random pairs it reaches the minimum the search
+/// without it reaches, verified, in fewer integrations over the pairs,
+/// and its starts are the first that converge (the work of a solve from
+/// the atlas is a few continuation stages). `minima` lists the returned
+/// extremal's cost first.
+#[test]
+fn the_atlas_starts_the_chained_form_near_the_minimum() {
+    let mut rng = SeededRng::new(31);
+    for (sys, r) in [(&*C4 as &dyn ControlSystem, 1.0), (&*CAR, 0.5)] {
+        let s = OptimalSteerer::new(sys).unwrap();
+        let with = OptimalOptions::default();
+        let without = OptimalOptions {
+            atlas: false,
+            ..OptimalOptions::default()
+        };
+        let (mut work_with, mut work_without) = (0, 0);
+        for _ in 0..4 {
+            let (x0, x1) = points(&mut rng, sys.state_names().len(), r);
+            let a = s.steer(&x0, &x1, &with).unwrap();
+            let b = s.steer(&x0, &x1, &without).unwrap();
+            assert!(
+                (a.cost - b.cost).abs() <= 1e-9 * b.cost,
+                "{}: {} vs {}",
+                sys.name(),
+                a.cost,
+                b.cost
+            );
+            assert_eq!(a.local_optimality, LocalOptimality::Verified);
+            assert!(a.error < EXACT_TOL);
+            let first = a.minima.first().expect("the returned extremal is listed").0;
+            assert!(
+                (first - a.cost).abs() <= 1e-9 * a.cost,
+                "{first} vs {}",
+                a.cost
+            );
+            work_with += a.work;
+            work_without += b.work;
+        }
+        assert!(
+            2 * work_with < work_without,
+            "{}: {work_with} vs {work_without}",
+            sys.name()
+        );
+    }
+}
+
 #[test]
 fn the_rigid_body_picks_the_cheapest_lift() {
     let rb = &*RB;
