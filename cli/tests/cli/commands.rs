@@ -524,17 +524,15 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
         ],
         "--inputs physical does not apply",
     );
-    // Every start on every lift: never dearer than the default search,
-    // and on this pair it reaches the cheaper minimum (8.665) that the
-    // default search, stopping at its first local minimum (10.29), misses.
-    let run = |extra: &[&str]| {
+    // The cost of `--optimal` from `from` to `to`, reached to 1e-10.
+    let cost = |system: &str, from: &str, to: &str, extra: &[&str]| {
         let mut args = vec![
             "steer",
-            "rigid-body",
+            system,
             "--from",
-            "0.6003,-0.9361,0.4447",
+            from,
             "--to",
-            "0.3633,-0.3513,-0.1175",
+            to,
             "--optimal",
             "--json",
         ];
@@ -542,6 +540,17 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
         let v = json(&args);
         assert!(v["error"].as_f64().unwrap() < 1e-10);
         v["cost"].as_f64().unwrap()
+    };
+    // Every start on every lift: never dearer than the default search,
+    // and on this pair it reaches the cheaper minimum (8.665) that the
+    // default search, stopping at its first local minimum (10.29), misses.
+    let run = |extra: &[&str]| {
+        cost(
+            "rigid-body",
+            "0.6003,-0.9361,0.4447",
+            "0.3633,-0.3513,-0.1175",
+            extra,
+        )
     };
     let every = run(&["--exhaustive"]);
     assert!(every <= run(&[]) * (1.0 + 1e-9));
@@ -552,22 +561,8 @@ fn steer_optimal_reports_cost_momentum_and_local_optimality() {
     assert!(err.contains("--optimal"), "{err}");
     // chained:4 from the atlas of extremals and without it: the same
     // minimum on this pair; --no-atlas needs --optimal too.
-    let chained = |extra: &[&str]| {
-        let mut args = vec![
-            "steer",
-            "chained:4",
-            "--from",
-            "0.3,-0.7,0.2,0.9",
-            "--to",
-            "-0.4,0.5,-0.6,0.1",
-            "--optimal",
-            "--json",
-        ];
-        args.extend_from_slice(extra);
-        let v = json(&args);
-        assert!(v["error"].as_f64().unwrap() < 1e-10);
-        v["cost"].as_f64().unwrap()
-    };
+    let chained =
+        |extra: &[&str]| cost("chained:4", "0.3,-0.7,0.2,0.9", "-0.4,0.5,-0.6,0.1", extra);
     let (charted, uncharted) = (chained(&[]), chained(&["--no-atlas"]));
     assert!(
         (charted - uncharted).abs() <= 1e-9 * uncharted,

@@ -747,6 +747,13 @@ impl<'a> OptimalSteerer<'a> {
         }
     }
 
+    /// The cost `T |u(0)|^2` of the extremal from `(z0, p)` over `[0, t]`
+    /// (`|u|` is constant along it).
+    fn cost_of(&self, z0: &[f64], p: &[f64], t: f64) -> f64 {
+        let mu = self.flow.momentum(z0, p);
+        t * mu[..self.flow.k()].iter().map(|m| m * m).sum::<f64>()
+    }
+
     /// The atlas's starts continued to the goal on the cheap flow, the
     /// distinct roots (costates apart by more than `1e-3` relative) by
     /// cost; the cheapest polished on the flow to rounding, with any
@@ -761,11 +768,6 @@ impl<'a> OptimalSteerer<'a> {
         tol: f64,
         budget: &shooting::Budget,
     ) -> Vec<Option<Polished>> {
-        let k = self.flow.k();
-        let cost = |p: &[f64]| {
-            let mu = self.flow.momentum(z0, p);
-            t * mu[..k].iter().map(|m| m * m).sum::<f64>()
-        };
         let mut roots: Vec<(f64, shooting::CheapRoot)> = Vec::new();
         for s in starts {
             let Some(root) = shooting::continuation(
@@ -785,7 +787,7 @@ impl<'a> OptimalSteerer<'a> {
                 max_abs(&d) > 1e-3 * (1.0 + max_abs(&root.p))
             });
             if distinct {
-                roots.push((cost(&root.p), root));
+                roots.push((self.cost_of(z0, &root.p, t), root));
             }
         }
         roots.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -809,7 +811,6 @@ impl<'a> OptimalSteerer<'a> {
         opts: &OptimalOptions,
         base: Option<&Baseline<'_>>,
     ) -> Result<Shot, SystemError> {
-        let k = self.flow.k();
         let two_pi = 2.0 * std::f64::consts::PI;
         let lifts = opts.lifts as i64;
         let mut goals = vec![nearest.to_vec()];
@@ -902,8 +903,8 @@ impl<'a> OptimalSteerer<'a> {
                     std::iter::once_with(|| shooting::other_starts(&self.flow, z0, goal, t, count))
                         .flatten();
                 let starts = towers[gi].iter().cloned().chain(fitted).chain(others);
-                // The atlas's start, continued from its entry's goal, on the
-                // first round.
+                // The atlas's starts, continued from their entries' goals, on
+                // the first round.
                 let charted = match (opts.atlas, round, self.atlas) {
                     (true, shooting::Round::First, Some(a)) => a.starts(z0, goal, t, ATLAS_STARTS),
                     _ => Vec::new(),
@@ -948,8 +949,7 @@ impl<'a> OptimalSteerer<'a> {
                     for (p, err, jac) in results.into_iter().flatten() {
                         best_err = best_err.min(err);
                         converged += 1;
-                        let mu = self.flow.momentum(z0, &p);
-                        let cost = t * mu[..k].iter().map(|m| m * m).sum::<f64>();
+                        let cost = self.cost_of(z0, &p, t);
                         let distinct = minima.iter().all(|(_, g, q): &(f64, usize, Vec<f64>)| {
                             *g != gi || {
                                 let d: Vec<f64> = q.iter().zip(&p).map(|(a, b)| a - b).collect();
@@ -1005,8 +1005,7 @@ impl<'a> OptimalSteerer<'a> {
             if let Some((p, err, jac)) = res {
                 best_err = err;
                 converged += 1;
-                let mu = self.flow.momentum(z0, &p);
-                minima.push((t * mu[..k].iter().map(|m| m * m).sum::<f64>(), 0, p.clone()));
+                minima.push((self.cost_of(z0, &p, t), 0, p.clone()));
                 best = Some((0.0, Shot::of(p, goal.clone(), jac)));
             }
         }
