@@ -81,6 +81,15 @@ const ATLAS_STARTS: usize = 2;
 /// `1e-4`).
 const ATLAS_TIE: f64 = 1e-3;
 
+/// An atlas start within this relative distance of a cheap root already
+/// found (max norm, relative to `1 + |root|`) is not continued: it lies
+/// on that root's branch. At `0.1` the costs of 660 pairs (`chained:4`,
+/// the car, `chained:5`; the bench pairs and 100 fresh pairs per seed
+/// 12 345 and 777) are those of continuing every start, for 10 % fewer
+/// instructions on the `chained:4` bench pairs and 6 % on the car's; at
+/// `0.15` or more one car pair reaches a dearer minimum.
+const SAME_BRANCH: f64 = 0.1;
+
 /// Newton passes of each round of the final correction.
 const CORRECTION_PASSES: usize = 5;
 
@@ -754,7 +763,8 @@ impl<'a> OptimalSteerer<'a> {
         t * mu[..self.flow.k()].iter().map(|m| m * m).sum::<f64>()
     }
 
-    /// The atlas's starts continued to the goal on the cheap flow, the
+    /// The atlas's starts continued to the goal on the cheap flow (but
+    /// those within [`SAME_BRANCH`] of a root already found), the
     /// distinct roots (costates apart by more than `1e-3` relative) by
     /// cost; the cheapest polished on the flow to rounding, with any
     /// other within [`ATLAS_TIE`] of its cost (the entries' branches cost
@@ -770,6 +780,14 @@ impl<'a> OptimalSteerer<'a> {
     ) -> Vec<Option<Polished>> {
         let mut roots: Vec<(f64, shooting::CheapRoot)> = Vec::new();
         for s in starts {
+            // A start near a root already found is on its branch.
+            let near_root = roots.iter().any(|(_, r)| {
+                let d: Vec<f64> = r.p.iter().zip(&s.costate).map(|(a, b)| a - b).collect();
+                max_abs(&d) <= SAME_BRANCH * (1.0 + max_abs(&r.p))
+            });
+            if near_root {
+                continue;
+            }
             let Some(root) = shooting::continuation(
                 &self.flow,
                 z0,
@@ -1063,6 +1081,37 @@ mod tests {
         assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
         assert!(max_abs(&[f64::NAN]).is_nan());
         assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    }
+
+    /// An atlas start on the branch of a root already found (here: at
+    /// that root) is not continued: it costs nothing and gives no second
+    /// root.
+    #[test]
+    fn a_start_on_a_found_branch_is_not_continued() {
+        let c = crate::Chained::new(4).unwrap();
+        let s = OptimalSteerer::new(&c).unwrap();
+        let (x0, x1) = ([0.3, -0.7, 0.2, 0.9], [-0.4, 0.5, -0.6, 0.1]);
+        let start = s.atlas.unwrap().starts(&x0, &x1, 1.0, 1).remove(0);
+        let tol = shooting::ROOT_TOLERANCE * (1.0 + max_abs(&x1));
+        let run = |starts: &[atlas::AtlasStart]| {
+            let budget = shooting::Budget::new(10_000);
+            let roots = s.charted_roots(&x0, &x1, 1.0, starts, tol, &budget);
+            (budget.used(), roots)
+        };
+        let (once, a) = run(std::slice::from_ref(&start));
+        let found = a[0].as_ref().unwrap().0.clone();
+        let at_root = atlas::AtlasStart {
+            costate: found.clone(),
+            from: x1.to_vec(),
+        };
+        let (twice, b) = run(&[start.clone(), at_root.clone()]);
+        assert!(once > 0);
+        assert_eq!(once, twice);
+        assert_eq!(b.len(), 1);
+        assert_eq!(b[0].as_ref().unwrap().0, found);
+        // Alone, the same start is continued (and spends integrations).
+        let (alone, _) = run(&[at_root]);
+        assert!(alone > 0);
     }
 
     /// A tiny work budget is spent before chained:5 is solved: the typed
