@@ -429,6 +429,21 @@ mod tests {
         }
     }
 
+    /// A table of a dimension without a chained form is the typed error
+    /// of [`crate::Chained::new`], before any solve; a goal count of zero
+    /// is an empty table.
+    #[test]
+    fn a_table_needs_a_chained_dimension() {
+        let mut calls = 0;
+        match chained_atlas(2, 5, 1, |_| calls += 1) {
+            Err(SystemError::Parameter(e)) => assert!(e.to_string().contains('2'), "{e}"),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(calls, 0);
+        let (entries, missed) = chained_atlas(3, 0, 1, |_| {}).unwrap();
+        assert!(entries.is_empty() && missed.is_empty());
+    }
+
     /// The starts of the nearest entries, carried to a problem, are the
     /// entries' extremals: each reaches its `from` on the flow, and the
     /// nearest entry's comes first.
