@@ -58,6 +58,13 @@ pub fn state_distance(periodic: &[usize], a: &[f64], b: &[f64]) -> f64 {
     max_abs(&state_difference(periodic, a, b))
 }
 
+/// `max_k |a_k - b_k| / (1 + max_k |b_k|)`: how far `a` is from `b`
+/// relative to `b`'s size (NaN if either holds a NaN).
+pub(crate) fn relative_distance(a: &[f64], b: &[f64]) -> f64 {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    max_abs(&d) / (1.0 + max_abs(b))
+}
+
 /// The largest `|v|` of `values` (0 for none), NaN if any is NaN.
 pub(crate) fn max_abs(values: &[f64]) -> f64 {
     values.iter().fold(0.0f64, |m, v| {

@@ -31,15 +31,18 @@
 //!
 //! # The table
 //!
-//! Each entry is a normalised goal and the initial costate of the
-//! cheapest extremal to it that the exhaustive search found
-//! (`OptimalOptions::exhaustive`, the atlas off), rounded to nine digits;
-//! the example `chained_atlas` writes the table. A start from the nearest
-//! entry, carried to the problem by the symmetries, is continued from that
-//! entry's goal to the problem's ([`super::shooting::shoot`]): a few
-//! stages for a near entry. Near a cut locus (where two extremals of
-//! equal cost meet) the nearest entry may lie on the other branch, so the
-//! atlas start is one start among the search's.
+//! Each entry is a normalised goal and the initial costates of the
+//! extremals to it that the exhaustive search converged to
+//! (`OptimalOptions::exhaustive`, the atlas off) within [`BRANCH_RATIO`]
+//! times the cheapest's cost, cheapest first, rounded to nine digits; the
+//! example `chained_atlas` writes the tables as Rust. The starts of a
+//! problem are every branch of its nearest entries, carried to it by the
+//! symmetries ([`Atlas::starts`]); the shooting continues each from its
+//! entry's goal to the problem's, a few stages for a near entry
+//! (`OptimalSteerer::charted_roots`). Near a cut locus (where two
+//! extremals of equal cost meet) the nearest entries may lie on the other
+//! branch, so the search's other starts follow when the atlas's root is
+//! not a verified minimum below the exact steering's cost.
 
 use super::{OptimalOptions, OptimalSteerer};
 use crate::error::SystemError;
@@ -61,7 +64,7 @@ pub const CHAINED_ATLASES: [(usize, usize, u64); 2] = [
 
 /// The normalised goals of a table: `count` standard normal vectors of
 /// `n` coordinates from `seed`, each dilated to unit homogeneous norm.
-pub(crate) fn atlas_goals(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
+fn atlas_goals(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = SeededRng::from_state(seed);
     (0..count)
         .map(|_| {
@@ -73,12 +76,12 @@ pub(crate) fn atlas_goals(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
 
 /// The weights `w = (1, 1, 2, ..., n - 1)` of the chained form's
 /// coordinates under its dilations.
-pub(crate) fn weights(n: usize) -> Vec<i32> {
+fn weights(n: usize) -> Vec<i32> {
     (0..n).map(|k| if k == 0 { 1 } else { k as i32 }).collect()
 }
 
 /// The homogeneous norm `max_k |g_k|^(1 / w_k)`.
-pub(crate) fn homogeneous_norm(g: &[f64]) -> f64 {
+fn homogeneous_norm(g: &[f64]) -> f64 {
     g.iter()
         .zip(weights(g.len()))
         .map(|(v, w)| v.abs().powf(1.0 / f64::from(w)))
@@ -86,7 +89,7 @@ pub(crate) fn homogeneous_norm(g: &[f64]) -> f64 {
 }
 
 /// `delta_l(y)`: `y_k l^(w_k)`.
-pub(crate) fn dilate(y: &[f64], l: f64) -> Vec<f64> {
+fn dilate(y: &[f64], l: f64) -> Vec<f64> {
     y.iter()
         .zip(weights(y.len()))
         .map(|(v, w)| v * l.powi(w))
@@ -94,7 +97,7 @@ pub(crate) fn dilate(y: &[f64], l: f64) -> Vec<f64> {
 }
 
 /// The costate of the dilated extremal: `q_k l^(2 - w_k)`.
-pub(crate) fn dilate_costate(q: &[f64], l: f64) -> Vec<f64> {
+fn dilate_costate(q: &[f64], l: f64) -> Vec<f64> {
     q.iter()
         .zip(weights(q.len()))
         .map(|(v, w)| v * l.powi(2 - w))
@@ -124,7 +127,7 @@ fn translation_terms(a: &[f64], s: f64) -> Vec<f64> {
 }
 
 /// `Phi_a(x)`: the translation taking `a` to the origin.
-pub(crate) fn translate(a: &[f64], x: &[f64]) -> Vec<f64> {
+fn translate(a: &[f64], x: &[f64]) -> Vec<f64> {
     let s = x[0] - a[0];
     let t = translation_terms(a, s);
     std::iter::once(s)
@@ -133,7 +136,7 @@ pub(crate) fn translate(a: &[f64], x: &[f64]) -> Vec<f64> {
 }
 
 /// `Phi_a^(-1)(y)`: the point `Phi_a` takes to `y`.
-pub(crate) fn untranslate(a: &[f64], y: &[f64]) -> Vec<f64> {
+fn untranslate(a: &[f64], y: &[f64]) -> Vec<f64> {
     let t = translation_terms(a, y[0]);
     std::iter::once(y[0] + a[0])
         .chain((1..y.len()).map(|k| y[k] + t[k]))
@@ -142,7 +145,7 @@ pub(crate) fn untranslate(a: &[f64], y: &[f64]) -> Vec<f64> {
 
 /// The costate at `a` of the extremal `Phi_a` takes to the one from the
 /// origin with costate `q`: `DPhi_a(a)^T q`.
-pub(crate) fn untranslate_costate(a: &[f64], q: &[f64]) -> Vec<f64> {
+fn untranslate_costate(a: &[f64], q: &[f64]) -> Vec<f64> {
     let mut p = q.to_vec();
     for k in 2..q.len() {
         p[0] -= a[k - 1] * q[k];
@@ -331,12 +334,11 @@ mod tests {
     use super::super::extremal::Integrator;
     use super::super::extremal::tests::chained_flow;
     use super::*;
-    use crate::state::max_abs;
+    use crate::state::{max_abs, relative_distance};
     use proptest::prelude::*;
 
     fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
-        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-        max_abs(&d) <= tol * (1.0 + max_abs(b))
+        relative_distance(a, b) <= tol
     }
 
     proptest! {

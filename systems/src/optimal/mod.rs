@@ -21,7 +21,7 @@ pub use reduced::{ReducedSolution, reduced_rigid_body};
 
 use crate::error::{ParameterError, SystemError};
 use crate::lie_system::LieSystem;
-use crate::state::{max_abs, state_difference, state_distance};
+use crate::state::{max_abs, relative_distance, state_difference, state_distance};
 use crate::steering::{SteerOptions, Steerer, check_endpoints};
 use crate::system::{ControlSystem, Exact, Feedback};
 use crate::{Controls, InputKind};
@@ -781,10 +781,9 @@ impl<'a> OptimalSteerer<'a> {
         let mut roots: Vec<(f64, shooting::CheapRoot)> = Vec::new();
         for s in starts {
             // A start near a root already found is on its branch.
-            let near_root = roots.iter().any(|(_, r)| {
-                let d: Vec<f64> = r.p.iter().zip(&s.costate).map(|(a, b)| a - b).collect();
-                max_abs(&d) <= SAME_BRANCH * (1.0 + max_abs(&r.p))
-            });
+            let near_root = roots
+                .iter()
+                .any(|(_, r)| relative_distance(&s.costate, &r.p) <= SAME_BRANCH);
             if near_root {
                 continue;
             }
@@ -800,10 +799,9 @@ impl<'a> OptimalSteerer<'a> {
             ) else {
                 continue;
             };
-            let distinct = roots.iter().all(|(_, r)| {
-                let d: Vec<f64> = r.p.iter().zip(&root.p).map(|(a, b)| a - b).collect();
-                max_abs(&d) > 1e-3 * (1.0 + max_abs(&root.p))
-            });
+            let distinct = roots
+                .iter()
+                .all(|(_, r)| relative_distance(&r.p, &root.p) > 1e-3);
             if distinct {
                 roots.push((self.cost_of(z0, &root.p, t), root));
             }
@@ -968,12 +966,9 @@ impl<'a> OptimalSteerer<'a> {
                         best_err = best_err.min(err);
                         converged += 1;
                         let cost = self.cost_of(z0, &p, t);
-                        let distinct = minima.iter().all(|(_, g, q): &(f64, usize, Vec<f64>)| {
-                            *g != gi || {
-                                let d: Vec<f64> = q.iter().zip(&p).map(|(a, b)| a - b).collect();
-                                max_abs(&d) > 1e-6 * (1.0 + max_abs(&p))
-                            }
-                        });
+                        let distinct = minima
+                            .iter()
+                            .all(|(_, g, q)| *g != gi || relative_distance(q, &p) > 1e-6);
                         if distinct {
                             minima.push((cost, gi, p.clone()));
                         }

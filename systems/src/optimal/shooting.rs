@@ -10,7 +10,7 @@ use super::extremal::{CHEAP_TOLERANCE, HamiltonianFlow, Integrator};
 use crate::error::SystemError;
 use crate::lie_system::LieSystem;
 use crate::rng::SeededRng;
-use crate::state::max_abs;
+use crate::state::{max_abs, relative_distance};
 use crate::svd::{MinNorm, min_norm_solve};
 use crate::{ControlSegment, Controls, Input};
 
@@ -715,10 +715,7 @@ pub(crate) fn continuation(
         // The cheap flow's steps (chosen again when the costate has moved
         // by a quarter, RECHECK_MOVE), the Taylor flow when it would need
         // too many.
-        let moved = {
-            let d: Vec<f64> = checked.iter().zip(&p).map(|(a, b)| a - b).collect();
-            max_abs(&d) > RECHECK_MOVE * (1.0 + max_abs(&checked))
-        };
+        let moved = relative_distance(&p, &checked) > RECHECK_MOVE;
         if moved {
             // From half the current count: it may fall as well as rise.
             let from = steps.map_or(8, |n| n / 2);
