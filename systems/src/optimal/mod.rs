@@ -897,13 +897,6 @@ impl<'a> OptimalSteerer<'a> {
                         .zip(goal)
                         .all(|(a, b)| (a - b).abs() < 1e-6 * scale)
                 });
-                if towers[gi].is_none() {
-                    towers[gi] =
-                        shooting::heisenberg_start(&self.flow, z0, goal, t, round, &budget);
-                }
-                if budget.exhausted() {
-                    return Err(spent(&budget));
-                }
                 // The starts, each derived only when the ones before it did
                 // not end the lift's search.
                 let fitted = std::iter::once_with(|| {
@@ -918,7 +911,18 @@ impl<'a> OptimalSteerer<'a> {
                 let others =
                     std::iter::once_with(|| shooting::other_starts(&self.flow, z0, goal, t, count))
                         .flatten();
-                let starts = towers[gi].iter().cloned().chain(fitted).chain(others);
+                // The tower start, derived (a shooting of its own on the
+                // chained form's quotients) only when the atlas did not end
+                // the lift's search.
+                let slot = &mut towers[gi];
+                let tower = std::iter::once_with(|| {
+                    if slot.is_none() {
+                        *slot = shooting::heisenberg_start(&self.flow, z0, goal, t, round, &budget);
+                    }
+                    slot.clone()
+                })
+                .flatten();
+                let starts = tower.chain(fitted).chain(others);
                 // The atlas's starts, continued from their entries' goals, on
                 // the first round.
                 let charted = match (opts.atlas, round, self.atlas) {
@@ -937,9 +941,6 @@ impl<'a> OptimalSteerer<'a> {
                     .chain(starts.into_iter().map(|s| Attempt::Start(s, None)));
                 let mut found = false;
                 for attempt in attempts {
-                    if found {
-                        break;
-                    }
                     let results = match attempt {
                         Attempt::Start(s, from) => {
                             tried += 1;
@@ -991,6 +992,11 @@ impl<'a> OptimalSteerer<'a> {
                                 found = true;
                             }
                         }
+                    }
+                    // Checked before the next attempt is derived (the
+                    // tower start is a shooting of its own).
+                    if found {
+                        break;
                     }
                 }
             }
@@ -1107,6 +1113,27 @@ mod tests {
         // Alone, the same start is continued (and spends integrations).
         let (alone, _) = run(&[at_root]);
         assert!(alone > 0);
+    }
+
+    /// When the atlas's root ends the search (a verified minimum below
+    /// the exact steering's cost), no other start is derived: on this
+    /// `chained:5` pair the solve spends exactly the atlas's 44
+    /// integrations (173 when the next start, the tower's shooting on the
+    /// quotient, was derived before the attempts' check).
+    #[test]
+    fn a_search_the_atlas_ends_derives_no_other_start() {
+        let c = crate::Chained::new(5).unwrap();
+        let s = OptimalSteerer::new(&c).unwrap();
+        let (x0, x1) = ([0.2, -0.5, 0.1, 0.6, -0.3], [-0.6, 0.4, 0.5, -0.2, 0.7]);
+        let starts = s.atlas.unwrap().starts(&x0, &x1, 1.0, ATLAS_STARTS);
+        let tol = shooting::ROOT_TOLERANCE * (1.0 + max_abs(&x1));
+        let budget = shooting::Budget::new(10_000);
+        let roots = s.charted_roots(&x0, &x1, 1.0, &starts, tol, &budget);
+        assert!(roots.iter().any(Option::is_some));
+        let r = s.steer(&x0, &x1, &OptimalOptions::default()).unwrap();
+        assert_eq!(r.local_optimality, LocalOptimality::Verified);
+        assert!(r.cost <= r.baseline_cost.unwrap());
+        assert_eq!(r.work, budget.used());
     }
 
     /// A tiny work budget is spent before chained:5 is solved: the typed
