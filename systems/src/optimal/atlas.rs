@@ -22,12 +22,20 @@
 //!   l^(w_k - 1) X_i^k(y)`, the costate of the image is `l^(2 - w_k) q_k`.
 //! - **Time.** A trajectory over `[0, T]` is one over `[0, 1]` run `T`
 //!   times slower: controls and costate divided by `T`, cost by `T`.
+//! - **Reflections.** `R: x_k -> -x_k` for odd `k` and `S: x_k -> -x_k`
+//!   for `k >= 2` fix the origin and carry trajectories to trajectories
+//!   with the controls `(-u_1, u_2)` and `(u_1, -u_2)` (`d/dt (R x)_k =
+//!   -(R x)_(k-1) u_1`, and likewise for `S`): the same cost. They are
+//!   linear and their own inverse transposes, so costates reflect as
+//!   points do.
 //!
 //! So the problem from `x0` to `x1` over `T` is the problem from `0` to
 //! `g = Phi_(x0)(x1)` over 1, and that is the problem to the normalised
 //! goal `delta_(1/r)(g)`, `r = max_k |g_k|^(1 / w_k)` (a homogeneous norm,
 //! `r(delta_l g) = l r(g)`), scaled by `r`. The normalised goals form a
-//! compact set of dimension `n - 1`, covered by [`Atlas`]'s entries.
+//! compact set of dimension `n - 1`, covered by [`Atlas`]'s entries and
+//! their images under the group `{1, R, S, RS}`: four times as many
+//! points as entries.
 //!
 //! # The table
 //!
@@ -36,7 +44,8 @@
 //! (`OptimalOptions::exhaustive`, the atlas off) within [`BRANCH_RATIO`]
 //! times the cheapest's cost, cheapest first, rounded to nine digits; the
 //! example `chained_atlas` writes the tables as Rust. The starts of a
-//! problem are every branch of its nearest entries, carried to it by the
+//! problem are every branch of the entries whose reflected goals are
+//! nearest its normalised goal, reflected and carried to it by the
 //! symmetries ([`Atlas::starts`]); the shooting continues each from its
 //! entry's goal to the problem's, a few stages for a near entry
 //! (`OptimalSteerer::charted_roots`). Near a cut locus (where two
@@ -102,6 +111,25 @@ fn dilate_costate(q: &[f64], l: f64) -> Vec<f64> {
         .zip(weights(q.len()))
         .map(|(v, w)| v * l.powi(2 - w))
         .collect()
+}
+
+/// The reflections of the chained form, as the signs they give the
+/// coordinates: the identity; `R`, `x_k -> -x_k` for odd `k` (the
+/// controls `(-u_1, u_2)`); `S`, `x_k -> -x_k` for `k >= 2` (the controls
+/// `(u_1, -u_2)`); and `RS` (coordinates numbered from 1).
+fn reflections(n: usize) -> [Vec<f64>; 4] {
+    let r: Vec<f64> = (0..n)
+        .map(|k| if k % 2 == 0 { -1.0 } else { 1.0 })
+        .collect();
+    let s: Vec<f64> = (0..n).map(|k| if k == 0 { 1.0 } else { -1.0 }).collect();
+    let rs = r.iter().zip(&s).map(|(a, b)| a * b).collect();
+    [vec![1.0; n], r, s, rs]
+}
+
+/// `y` with its coordinates times the signs `s` (a reflection: a linear
+/// map that is its own inverse transpose, so points and costates alike).
+fn reflect(y: &[f64], s: &[f64]) -> Vec<f64> {
+    y.iter().zip(s).map(|(a, b)| a * b).collect()
 }
 
 /// `sum_(j = 2..k) a_j s^(k-j) / (k-j)!` for every `k` (0 for `k = 1`),
@@ -214,9 +242,10 @@ impl Atlas {
     }
 
     /// The starts for the problem from `x0` to `x1` over `[0, t]`: every
-    /// branch of the `k` entries nearest to its normalised goal, nearest
-    /// first, carried to it by the symmetries; none when the goal is the
-    /// start (no normalised goal).
+    /// branch of the `k` entries nearest to its normalised goal, each in
+    /// its nearest image under the reflections, nearest first, carried to
+    /// it by the symmetries; none when the goal is the start (no
+    /// normalised goal).
     pub(crate) fn starts(&self, x0: &[f64], x1: &[f64], t: f64, k: usize) -> Vec<AtlasStart> {
         if x0.len() != self.n || x1.len() != self.n {
             return Vec::new();
@@ -227,25 +256,40 @@ impl Atlas {
             return Vec::new();
         }
         let unit = dilate(&g, 1.0 / r);
-        let distance =
-            |e: &[f64]| -> f64 { e.iter().zip(&unit).map(|(a, b)| (a - b) * (a - b)).sum() };
-        // The k nearest, by insertion into a sorted list of k.
-        let mut nearest: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+        let reflections = reflections(self.n);
+        // The squared distance from the normalised goal to an entry's goal
+        // reflected by `s`.
+        let distance = |e: &[f64], s: &[f64]| -> f64 {
+            e.iter()
+                .zip(s)
+                .zip(&unit)
+                .map(|((a, s), b)| (a * s - b) * (a * s - b))
+                .sum()
+        };
+        // The k nearest reflected entries `(distance, entry, reflection)`,
+        // by insertion into a sorted list of k.
+        let mut nearest: Vec<(f64, usize, usize)> = Vec::with_capacity(k + 1);
         for (i, (goal, _)) in self.entries.iter().enumerate() {
-            let d = distance(goal);
-            if nearest.len() < k || nearest.last().is_some_and(|l| d < l.0) {
-                let at = nearest.partition_point(|e| e.0 <= d);
-                nearest.insert(at, (d, i));
-                nearest.truncate(k);
+            for (j, s) in reflections.iter().enumerate() {
+                let d = distance(goal, s);
+                if nearest.len() < k || nearest.last().is_some_and(|l| d < l.0) {
+                    let at = nearest.partition_point(|e| e.0 <= d);
+                    nearest.insert(at, (d, i, j));
+                    nearest.truncate(k);
+                }
             }
         }
         nearest
             .iter()
-            .flat_map(|&(_, i)| {
+            .flat_map(|&(_, i, j)| {
                 let (goal, costates) = self.entries[i];
-                let from = untranslate(x0, &dilate(goal, r));
+                let s = &reflections[j];
+                let from = untranslate(x0, &dilate(&reflect(goal, s), r));
                 costates.iter().map(move |c| {
-                    let q: Vec<f64> = dilate_costate(c, r).iter().map(|v| v / t).collect();
+                    let q: Vec<f64> = dilate_costate(&reflect(c, s), r)
+                        .iter()
+                        .map(|v| v / t)
+                        .collect();
                     AtlasStart {
                         costate: untranslate_costate(x0, &q),
                         from: from.clone(),
@@ -363,7 +407,8 @@ mod tests {
         /// costate `DPhi_a(a)^T q` ends where `Phi_a^(-1)` takes the end
         /// of the one from the origin with `q`; the one from the origin
         /// with `l^(2 - w) q` ends at the dilation by `l` of that end;
-        /// the one over `[0, T]` with `q / T` ends there too.
+        /// the one over `[0, T]` with `q / T` ends there too; the one from
+        /// the origin with a reflected costate ends at the reflected end.
         #[test]
         fn the_symmetries_carry_extremals_to_extremals(
             n in 4usize..=5,
@@ -386,6 +431,12 @@ mod tests {
             let slow: Vec<f64> = q.iter().map(|v| v / t).collect();
             let slower = end(&origin, &slow, t).unwrap();
             prop_assert!(close(&slower, &base, 1e-11), "{slower:?}");
+            // The reflections: the one from the origin with the reflected
+            // costate ends at the reflected end.
+            for s in reflections(n) {
+                let mirrored = end(&origin, &reflect(q, &s), 1.0).unwrap();
+                prop_assert!(close(&mirrored, &reflect(&base, &s), 1e-11), "{s:?}: {mirrored:?}");
+            }
         }
     }
 
@@ -473,6 +524,18 @@ mod tests {
             };
             let d = |g: &[f64]| -> f64 { g.iter().zip(&unit).map(|(a, b)| (a - b).powi(2)).sum() };
             assert!(d(&from_unit(&starts[0])) <= d(&from_unit(starts.last().unwrap())) + 1e-12);
+        }
+        // A reflected problem from the origin has the reflected starts:
+        // the same entries, each image reflected.
+        let origin = [0.0; 4];
+        let starts = atlas.starts(&origin, &x1, 1.0, 2);
+        for s in reflections(4) {
+            let mirrored = atlas.starts(&origin, &reflect(&x1, &s), 1.0, 2);
+            assert_eq!(mirrored.len(), starts.len());
+            for (m, a) in mirrored.iter().zip(&starts) {
+                assert!(close(&m.costate, &reflect(&a.costate, &s), 1e-15), "{s:?}");
+                assert!(close(&m.from, &reflect(&a.from, &s), 1e-15), "{s:?}");
+            }
         }
         // No normalised goal at the start itself, nor of another dimension.
         assert!(atlas.starts(&x0, &x0, 1.0, 2).is_empty());
