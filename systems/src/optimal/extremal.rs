@@ -597,16 +597,23 @@ impl HamiltonianFlow {
         DMatrix::from_fn(n, n, |i, j| z[2 * n + i * n + j])
     }
 
-    /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`).
+    /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`), by
+    /// the variational flow in Taylor series to the shooting's accuracy
+    /// ([`Integrator::Taylor`]) or to rounding ([`Integrator::Rounding`]);
+    /// `None` for the Runge–Kutta flow, which has no dense output.
     pub(crate) fn sample_jacobians(
         &self,
         x0: &[f64],
         p0: &[f64],
         times: &[f64],
+        by: Integrator,
     ) -> Option<Vec<DMatrix<f64>>> {
-        let zs = self
-            .variational
-            .sample(&self.variational_start(x0, p0), times)?;
+        let ode = match by {
+            Integrator::Taylor => &self.variational,
+            Integrator::Rounding => &self.fine_variational,
+            Integrator::RungeKutta(_) => return None,
+        };
+        let zs = ode.sample(&self.variational_start(x0, p0), times)?;
         Some(zs.iter().map(|z| self.jacobian_of(z)).collect())
     }
 
@@ -902,13 +909,17 @@ pub(crate) mod tests {
 
     static RB: LazyLock<RigidBody> = LazyLock::new(RigidBody::new);
 
+    /// The extremal flow of a Lie system (the other modules' tests too).
+    pub(crate) fn flow_of(system: &dyn crate::system::ControlSystem) -> HamiltonianFlow {
+        match system.exact() {
+            crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
+            _ => unreachable!("a Lie system in its own coordinates"),
+        }
+    }
+
     /// The extremal flow of `chained:n` (the shooting's tests too).
     pub(crate) fn chained_flow(n: usize) -> HamiltonianFlow {
-        let c = crate::Chained::new(n).unwrap();
-        match crate::system::ControlSystem::exact(&c) {
-            crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
-            _ => unreachable!("chained form is a Lie system"),
-        }
+        flow_of(&crate::Chained::new(n).unwrap())
     }
 
     /// Central differences of the Runge–Kutta endpoint map in the initial
