@@ -297,19 +297,33 @@ impl HamiltonianFlow {
     /// The flow of `system` (its input fields are the first `k` fields of
     /// the closure).
     pub(crate) fn new(system: &LieSystem) -> HamiltonianFlow {
-        let Hamiltonian { x, p, u, h } = Hamiltonian::of(system);
-        let n = x.len();
+        let ham = Hamiltonian::of(system);
+        let n = ham.x.len();
         let k = system.n_inputs();
         let basis = system.closure().fields.clone();
         let fields: Vec<Vec<Poly>> = system.input_polynomials().to_vec();
-        let mut rhs: Vec<Poly> = p.iter().map(|&pv| h.derivative(pv)).collect();
-        rhs.extend(x.iter().map(|&xv| -h.derivative(xv)));
-        let vars: Vec<Var> = x.iter().chain(&p).copied().collect();
-        let coarse = TaylorOde::new(&vars, &rhs, &u, ORDER)
-            .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        // The flow and its variational equations compiled from the form
+        // of the field whose two programs take fewer products together
+        // (the factored one for the chained form, the expanded one for
+        // the rigid body, whose fields' quadratic terms leave factors of
+        // several terms); one form for both, so that the variational
+        // flow's `z` is the flow's to the bit (the Runge–Kutta Jacobian is
+        // the exact derivative of the endpoint it corrects).
+        let vars: Vec<Var> = ham.x.iter().chain(&ham.p).copied().collect();
+        let [coarse, variational] = hamiltonian_fields(&ham, &fields)
+            .map(|f| {
+                [
+                    TaylorOde::factored(&vars, &f, &ham.u, ORDER),
+                    variational_equations(&vars, &f, n),
+                ]
+            })
+            .into_iter()
+            .min_by_key(|[a, b]| a.products() + b.products())
+            .expect("two forms");
+        let x = ham.x;
+        let coarse = coarse.with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let fine = coarse.clone().with_tolerance(1e-16, ROUNDING_STEPS);
-        let variational = variational_equations(&vars, &rhs, n)
-            .with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
+        let variational = variational.with_tolerance(SHOOTING_TOLERANCE, SHOOTING_STEPS);
         let fine_variational = variational.clone().with_tolerance(1e-16, ROUNDING_STEPS);
         let chained = chained_form(system, &x, &fields);
         let planar = (0..n).map(|c| PlanarBase::of(&x, &fields, c)).collect();
@@ -745,27 +759,95 @@ impl HamiltonianFlow {
     }
 }
 
-/// The ODE `z' = F(z)` (`z = (x, p)`, `2n` variables) with its variational
-/// equations `W' = DF(z) W` for `W = dz/dp0` (`2n x n`, row-major after
-/// `z`), the step control on `z` alone. Each entry of `DF(z)` is one
-/// shared factor of the program ([`Factored`]), evaluated once for the
-/// `n` columns.
-fn variational_equations(vars: &[Var], rhs: &[Poly], n: usize) -> TaylorOde {
+/// The Hamiltonian field `z' = (dH/dp, -dH/dx)` of `H = 1/2 sum_i u_i^2`,
+/// `u_i = <p, X_i(x)>`, factored ([`Factored`]): `x_j' = sum_i u_i
+/// X_i^j(x)` and `p_j' = -sum_i u_i du_i/dx_j`, each term `c m` of `X_i^j`
+/// or of `du_i/dx_j` giving the part `(u_i c m / v) v` for a variable `v`
+/// of the monomial `m` (`u_i c` alone for a constant). Where `c m = +-v`,
+/// as in every term of the chained form's fields and of their
+/// derivatives, the factor is `+-u_i`: one shared node of the program, so
+/// that each term costs one product, not the products of `H`'s expanded
+/// derivatives (`chained:5`: 12 products and 24 inlined in the expanded
+/// program, 9 factored).
+fn factored_field(x: &[Var], u: &[Poly], fields: &[Vec<Poly>]) -> Vec<Factored> {
+    let times = |g: &Poly, q: &Poly| -> Factored {
+        q.sorted_terms()
+            .into_iter()
+            .map(|(m, c)| match m.pairs().first() {
+                None => (g.scale(c), None),
+                Some(&(v, _)) => {
+                    let rest = m.shift(v, -1).expect("v divides its monomial");
+                    (g * &Poly::term(c.clone(), rest), Some(v))
+                }
+            })
+            .collect()
+    };
+    let minus = Rational::from_integer(-1);
+    let xs = (0..x.len()).map(|j| {
+        u.iter()
+            .zip(fields)
+            .flat_map(|(ui, f)| times(ui, &f[j]))
+            .collect()
+    });
+    let ps = x.iter().map(|&xj| {
+        u.iter()
+            .flat_map(|ui| times(&ui.scale(&minus), &ui.derivative(xj)))
+            .collect()
+    });
+    xs.chain(ps).collect()
+}
+
+/// The Hamiltonian field `(dH/dp, -dH/dx)` of `h` (the input fields
+/// `fields`) expanded, each component one polynomial, and factored by the
+/// controls ([`factored_field`]).
+fn hamiltonian_fields(h: &Hamiltonian, fields: &[Vec<Poly>]) -> [Vec<Factored>; 2] {
+    let expanded =
+        h.p.iter()
+            .map(|&pv| h.h.derivative(pv))
+            .chain(h.x.iter().map(|&xv| -h.h.derivative(xv)))
+            .map(|f| vec![(f, None)])
+            .collect();
+    [expanded, factored_field(&h.x, &h.u, fields)]
+}
+
+/// The ODE `z' = F(z)` (`z = (x, p)`, `2n` variables, `F` factored) with
+/// its variational equations `W' = DF(z) W` for `W = dz/dp0` (`2n x n`,
+/// row-major after `z`), the step control on `z` alone. A part `g v` of
+/// `F` gives, in column `j` of `W' = DF W`, `(grad g . W_j) v + g W_(v,
+/// j)` (the product rule): the factor `g` is the field's shared node, and
+/// `grad g . W_j` one node per column shared by every component; a part
+/// `g` alone gives `sum_l dg/dz_l W_(l, j)`, each entry `dg/dz_l` of `DF`
+/// one shared factor for the `n` columns.
+fn variational_equations(vars: &[Var], rhs: &[Factored], n: usize) -> TaylorOde {
     let m = vars.len();
     let w: Vec<Var> = (0..m * n)
         .map(|q| Var::new(&format!("__variation_{}_{}", q / n, q % n)))
         .collect();
-    let mut all: Vec<Factored> = rhs.iter().map(|f| vec![(f.clone(), None)]).collect();
+    let position = |v: Var| {
+        vars.iter()
+            .position(|&z| z == v)
+            .expect("the field's parts multiply its variables")
+    };
+    let mut all: Vec<Factored> = rhs.to_vec();
     for f in rhs {
-        let grad: Vec<Poly> = vars.iter().map(|&v| f.derivative(v)).collect();
         for j in 0..n {
-            all.push(
-                grad.iter()
-                    .enumerate()
-                    .filter(|(_, g)| !g.is_zero())
-                    .map(|(l, g)| (g.clone(), Some(w[l * n + j])))
-                    .collect(),
-            );
+            let mut column = Factored::new();
+            for (g, v) in f {
+                let grad = vars.iter().map(|&z| g.derivative(z)).enumerate();
+                let Some(v) = v else {
+                    column.extend(
+                        grad.filter(|(_, d)| !d.is_zero())
+                            .map(|(l, d)| (d, Some(w[l * n + j]))),
+                    );
+                    continue;
+                };
+                let dg: Poly = grad.map(|(l, d)| &d * &Poly::var(w[l * n + j])).sum();
+                if !dg.is_zero() {
+                    column.push((dg, Some(*v)));
+                }
+                column.push((g.clone(), Some(w[position(*v) * n + j])));
+            }
+            all.push(column);
         }
     }
     let vars: Vec<Var> = vars.iter().copied().chain(w).collect();
@@ -920,6 +1002,113 @@ pub(crate) mod tests {
     /// The extremal flow of `chained:n` (the shooting's tests too).
     pub(crate) fn chained_flow(n: usize) -> HamiltonianFlow {
         flow_of(&crate::Chained::new(n).unwrap())
+    }
+
+    /// The Lie system of a built-in system in its own coordinates.
+    fn lie_of(system: &dyn crate::system::ControlSystem) -> &LieSystem {
+        match system.exact() {
+            crate::system::Exact::LieSystem(ls) => ls,
+            _ => unreachable!("a Lie system in its own coordinates"),
+        }
+    }
+
+    /// The products of the flow and of its variational equations
+    /// compiled from the expanded and from the factored field.
+    fn products_of(ls: &LieSystem) -> [(usize, usize); 2] {
+        let h = Hamiltonian::of(ls);
+        let vars: Vec<Var> = h.x.iter().chain(&h.p).copied().collect();
+        hamiltonian_fields(&h, ls.input_polynomials()).map(|f| {
+            let flow = TaylorOde::factored(&vars, &f, &[], ORDER).products();
+            (flow, variational_equations(&vars, &f, h.x.len()).products())
+        })
+    }
+
+    /// The variational equations of both forms of the field, compiled,
+    /// of the rigid body, `chained:4` and `chained:5`, and the dimension.
+    static FORMS: LazyLock<Vec<([TaylorOde; 2], usize)>> = LazyLock::new(|| {
+        let systems: [Box<dyn crate::system::ControlSystem>; 3] = [
+            Box::new(RigidBody::new()),
+            Box::new(crate::Chained::new(4).unwrap()),
+            Box::new(crate::Chained::new(5).unwrap()),
+        ];
+        systems
+            .iter()
+            .map(|s| {
+                let ls = lie_of(s.as_ref());
+                let h = Hamiltonian::of(ls);
+                let vars: Vec<Var> = h.x.iter().chain(&h.p).copied().collect();
+                let forms = hamiltonian_fields(&h, ls.input_polynomials())
+                    .map(|f| variational_equations(&vars, &f, h.x.len()));
+                (forms, h.x.len())
+            })
+            .collect()
+    });
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+
+        /// The variational equations of the factored field are those of
+        /// the expanded one: the same Runge–Kutta endpoint, the Jacobian
+        /// `W` included, at random points of the rigid body, `chained:4`
+        /// and `chained:5` (the product rule's two terms each matter: the
+        /// test fails without either).
+        #[test]
+        fn the_factored_variational_equations_are_the_expanded_ones(
+            which in 0usize..3,
+            z in prop::collection::vec(-1.5..1.5f64, 10),
+        ) {
+            let ([expanded, factored], n) = &FORMS[which];
+            let n = *n;
+            let mut w0 = z[..2 * n].to_vec();
+            w0.resize(2 * n + 2 * n * n, 0.0);
+            for j in 0..n {
+                w0[2 * n + (n + j) * n + j] = 1.0;
+            }
+            let a = expanded.runge_kutta(&w0, 0.7, 8).unwrap();
+            let b = factored.runge_kutta(&w0, 0.7, 8).unwrap();
+            let d: Vec<f64> = a.iter().zip(&b).map(|(u, v)| u - v).collect();
+            prop_assert!(max_abs(&d) <= 1e-12 * (1.0 + max_abs(&a)), "{}", max_abs(&d));
+        }
+    }
+
+    /// The factored field is the Hamiltonian field: its parts `g v` sum
+    /// to `dH/dp` and `-dH/dx`, exactly, for the Brockett integrator,
+    /// the rigid body and the chained form in 3 to 5 coordinates. Its
+    /// programs take fewer products for the chained form (`chained:5`:
+    /// the flow 9 instead of 36, the variational equations 99 instead of
+    /// 285); for the rigid body the flow's take fewer (18 instead of 20)
+    /// and the variational equations' more (106 instead of 71), so that
+    /// [`HamiltonianFlow::new`] compiles both from the factored form for
+    /// the chained form and from the expanded one for the rigid body.
+    #[test]
+    fn the_factored_field_is_the_hamiltonian_field() {
+        let systems: Vec<Box<dyn crate::system::ControlSystem>> = vec![
+            Box::new(crate::Brockett::new()),
+            Box::new(RigidBody::new()),
+            Box::new(crate::Chained::new(3).unwrap()),
+            Box::new(crate::Chained::new(4).unwrap()),
+            Box::new(crate::Chained::new(5).unwrap()),
+        ];
+        for sys in &systems {
+            let ls = lie_of(sys.as_ref());
+            let h = Hamiltonian::of(ls);
+            let [expanded, factored] = hamiltonian_fields(&h, ls.input_polynomials());
+            assert_eq!(expanded.len(), factored.len());
+            for (e, f) in expanded.iter().zip(&factored) {
+                let sum: Poly = f
+                    .iter()
+                    .map(|(g, v)| match v {
+                        Some(v) => g * &Poly::var(*v),
+                        None => g.clone(),
+                    })
+                    .sum();
+                assert_eq!(sum, e[0].0, "{}", sys.name());
+            }
+        }
+        let [expanded, factored] = products_of(lie_of(&crate::Chained::new(5).unwrap()));
+        assert_eq!((expanded, factored), ((36, 285), (9, 99)));
+        let [expanded, factored] = products_of(lie_of(&*RB));
+        assert_eq!((expanded, factored), ((20, 71), (18, 106)));
     }
 
     /// Central differences of the Runge–Kutta endpoint map in the initial

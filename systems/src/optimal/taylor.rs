@@ -243,6 +243,24 @@ impl Program {
         }
     }
 
+    /// The products of one evaluation of the right-hand side (each a
+    /// Cauchy product of a series step): its products, the products
+    /// inlined in its linear combinations and in its components (a
+    /// product by a constant counted as one).
+    fn products(&self) -> usize {
+        let lin_terms: usize = self.lins[..self.rhs_lins]
+            .iter()
+            .map(|l| l.len as usize)
+            .sum();
+        let inlined = |b: u32| b != self.one;
+        self.rhs_muls
+            + self.terms[..lin_terms]
+                .iter()
+                .filter(|t| inlined(t.b))
+                .count()
+            + self.rhs.iter().filter(|r| inlined(r[1])).count()
+    }
+
     /// The values of the right-hand side's nodes at the point in
     /// `vals[..dim]` (the sweep at order 0, stride 1).
     fn values(&self, vals: &mut [f64]) {
@@ -291,7 +309,9 @@ struct Builder {
     index: HashMap<Var, usize>,
     nodes: Vec<Node>,
     monomials: HashMap<Vec<u32>, usize>,
-    /// The node of each factor of more than one term.
+    /// The node of each factor of more than one term, up to sign (the
+    /// factor whose first term, in sorted order, has a positive
+    /// coefficient).
     factors: HashMap<Poly, usize>,
 }
 
@@ -349,16 +369,27 @@ impl Builder {
                     .expect("the factors multiply the ODE's variables")
             });
             if let (Some(v), true) = (v, g.n_terms() > 1) {
-                let id = match self.factors.get(g) {
+                // `-g` is the node of `g` negated (exactly, in floating
+                // point): one node for both signs.
+                let negative = g.sorted_terms().first().is_some_and(|t| t.1.to_f64() < 0.0);
+                let unit = if negative {
+                    g.scale(&lie_core::Rational::from_integer(-1))
+                } else {
+                    g.clone()
+                };
+                let id = match self.factors.get(&unit) {
                     Some(&id) => id,
                     None => {
-                        let id = self.component(&[(g.clone(), None)]);
-                        self.factors.insert(g.clone(), id);
+                        let id = self.component(&[(unit.clone(), None)]);
+                        self.factors.insert(unit, id);
                         id
                     }
                 };
+                // A product of a factor is used once, so inlined in its
+                // combination, evaluated after the factor's node (the
+                // program's products come before its combinations).
                 self.nodes.push(Node::Mul(id, v));
-                terms.push((1.0, self.nodes.len() - 1));
+                terms.push((if negative { -1.0 } else { 1.0 }, self.nodes.len() - 1));
                 continue;
             }
             for (m, c) in g.sorted_terms() {
@@ -418,6 +449,13 @@ impl TaylorOde {
             program: Program::of(&b.nodes, rhs_nodes, &rhs, &outputs),
             outputs,
         }
+    }
+
+    /// The products of one evaluation of the right-hand side
+    /// ([`Program::products`]): the cost of the ODE's Runge–Kutta stage,
+    /// and (each a Cauchy product) of its series.
+    pub(crate) fn products(&self) -> usize {
+        self.program.products()
     }
 
     /// The same ODE with the step control on the first `m` variables only.
