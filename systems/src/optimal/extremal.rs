@@ -3,7 +3,10 @@
 //! integrated by Taylor series to rounding or, cheaply for the shooting, by
 //! classical Runge–Kutta with its exact discrete variational Jacobian (the
 //! Taylor flow above [`MAX_RK_STEPS`] steps), and the momentum
-//! `mu_a = <p, X_a(x)>` it induces on the dual of the algebra.
+//! `mu_a = <p, X_a(x)>` it induces on the dual of the algebra. The field
+//! is compiled expanded or factored by the controls, `x' = sum_i u_i
+//! X_i(x)`, `p' = -sum_i u_i du_i/dx` ([`factored_field`]), whichever
+//! takes fewer products with its variational equations.
 
 use lie_core::{CompiledPolys, Poly, Rational, Var};
 use lie_homogeneous::VectorField;
@@ -767,8 +770,7 @@ impl HamiltonianFlow {
 /// as in every term of the chained form's fields and of their
 /// derivatives, the factor is `+-u_i`: one shared node of the program, so
 /// that each term costs one product, not the products of `H`'s expanded
-/// derivatives (`chained:5`: 12 products and 24 inlined in the expanded
-/// program, 9 factored).
+/// derivatives (`chained:5`: 36 products expanded, 9 factored).
 fn factored_field(x: &[Var], u: &[Poly], fields: &[Vec<Poly>]) -> Vec<Factored> {
     let times = |g: &Poly, q: &Poly| -> Factored {
         q.sorted_terms()
@@ -993,10 +995,7 @@ pub(crate) mod tests {
 
     /// The extremal flow of a Lie system (the other modules' tests too).
     pub(crate) fn flow_of(system: &dyn crate::system::ControlSystem) -> HamiltonianFlow {
-        match system.exact() {
-            crate::system::Exact::LieSystem(ls) => HamiltonianFlow::new(ls),
-            _ => unreachable!("a Lie system in its own coordinates"),
-        }
+        HamiltonianFlow::new(lie_of(system))
     }
 
     /// The extremal flow of `chained:n` (the shooting's tests too).
