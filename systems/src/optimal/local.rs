@@ -28,6 +28,16 @@ pub(crate) fn first_conjugate(
     conjugate_scan(flow, x0, p0, t, Integrator::Taylor)
 }
 
+/// A sign change of the scan at the shooting's accuracy next to a value
+/// of `|det|` (relative) below this is checked on the flow to rounding:
+/// near `t = 0` the determinant is tiny and the shooting's `1e-11` can
+/// flip the sign of a value just above the noise level (a `chained:5`
+/// extremal: `-3.4e-12` at `t = 4/64` where the flow to rounding has
+/// `8.5e-14`, a conjugate point reported at `0.094` instead of `0.70`).
+/// At a conjugate point away from `t = 0` the values next to the change
+/// are far larger, so the check rarely runs.
+const SUSPECT: f64 = 1e-8;
+
 /// [`first_conjugate`] on the variational flow integrated `by` the Taylor
 /// series to the shooting's accuracy or to rounding.
 fn conjugate_scan(
@@ -47,7 +57,8 @@ fn conjugate_scan(
     // below NOISE are undetermined (near t = 0 the columns of higher
     // brackets are of high order in t) and do not count.
     const NOISE: f64 = 1e-12;
-    let mut sign = 0.0;
+    // The last value that counted.
+    let mut last = 0.0f64;
     for (j, &tm) in jacobians.iter().zip(&times) {
         let norms: f64 = (0..j.ncols()).map(|c| j.column(c).norm()).product();
         let det = j.clone().determinant();
@@ -55,11 +66,14 @@ fn conjugate_scan(
         if rel.abs() < NOISE {
             continue;
         }
-        if sign == 0.0 {
-            sign = rel.signum();
-        } else if rel.signum() != sign {
+        if last != 0.0 && rel.signum() != last.signum() {
+            let suspect = rel.abs().min(last.abs()) < SUSPECT;
+            if suspect && by == Integrator::Taylor {
+                return conjugate_scan(flow, x0, p0, t, Integrator::Rounding);
+            }
             return (Some(tm), true);
         }
+        last = rel;
     }
     (None, true)
 }
@@ -106,17 +120,14 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
 
-        /// The scan's verdict (a conjugate point before `T = 1` or none)
-        /// is that of the same scan on the variational flow to rounding,
-        /// on random extremals of the rigid body, `chained:4` and
-        /// `chained:5` (long enough that many have a conjugate point, see
-        /// [`the_random_extremals_have_both_verdicts`]), whenever both
-        /// integrate: so on 3 000 cases. (The grid time of the first sign
-        /// change may differ: near `t = 0`, where `det` is tiny, the
-        /// shooting's accuracy can flip the sign of a value above the
-        /// noise level. A scan to `1e-8`, for 1.5 times fewer steps,
-        /// missed late conjugate points on a few of 3 000 cases; to
-        /// `1e-5` this test fails at once.)
+        /// The scan's answer (the first conjugate grid time before `T =
+        /// 1`, or none) is that of the same scan on the variational flow
+        /// to rounding, on random extremals of the rigid body, `chained:4`
+        /// and `chained:5` (long enough that many have a conjugate point,
+        /// see [`the_random_extremals_have_both_verdicts`]), whenever both
+        /// integrate: so on 3 000 cases. (A scan to `1e-8`, for 1.5 times
+        /// fewer steps, missed late conjugate points on a few of 3 000
+        /// cases; to `1e-5` this test fails at once.)
         #[test]
         fn the_scan_has_the_verdict_of_the_scan_to_rounding(
             which in 0usize..3,
@@ -129,9 +140,31 @@ mod tests {
             let scan = first_conjugate(flow, &x0, &p0, 1.0);
             let reference = conjugate_scan(flow, &x0, &p0, 1.0, Integrator::Rounding);
             if scan.1 && reference.1 {
-                prop_assert_eq!(scan.0.is_some(), reference.0.is_some(), "{:?} vs {:?}", scan, reference);
+                prop_assert_eq!(scan, reference);
             }
         }
+    }
+
+    /// Near `t = 0` the shooting's accuracy flips the sign of a tiny
+    /// determinant on this `chained:5` extremal (found by the property
+    /// test above against a scan to `1e-8`): the change it makes is
+    /// checked on the flow to rounding ([`SUSPECT`]), which reports the
+    /// conjugate point at `45/64` (`0.094` before the check).
+    #[test]
+    fn a_sign_change_among_tiny_determinants_is_checked_to_rounding() {
+        let flow = &FLOWS[2];
+        let x0 = [0.0, -0.25112245904611075, 0.0, 0.0, 0.0];
+        let d = [
+            0.0,
+            0.8806743167170319,
+            0.753881377476712,
+            -0.5712105560629842,
+            0.0,
+        ];
+        let p0: Vec<f64> = d.iter().map(|v| v * 8.27370120216224).collect();
+        let reference = conjugate_scan(flow, &x0, &p0, 1.0, Integrator::Rounding);
+        assert_eq!(reference, (Some(45.0 / 64.0), true));
+        assert_eq!(first_conjugate(flow, &x0, &p0, 1.0), reference);
     }
 
     /// The property test's extremals are of both kinds on every flow:
