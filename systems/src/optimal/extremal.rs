@@ -998,6 +998,16 @@ pub(crate) mod tests {
         HamiltonianFlow::new(lie_of(system))
     }
 
+    /// The systems of the flows' property tests (here and in
+    /// [`super::super::local`]): the rigid body, `chained:4`, `chained:5`.
+    pub(crate) fn property_systems() -> [Box<dyn crate::system::ControlSystem>; 3] {
+        [
+            Box::new(RigidBody::new()),
+            Box::new(crate::Chained::new(4).unwrap()),
+            Box::new(crate::Chained::new(5).unwrap()),
+        ]
+    }
+
     /// The extremal flow of `chained:n` (the shooting's tests too).
     pub(crate) fn chained_flow(n: usize) -> HamiltonianFlow {
         flow_of(&crate::Chained::new(n).unwrap())
@@ -1025,12 +1035,7 @@ pub(crate) mod tests {
     /// The variational equations of both forms of the field, compiled,
     /// of the rigid body, `chained:4` and `chained:5`, and the dimension.
     static FORMS: LazyLock<Vec<([TaylorOde; 2], usize)>> = LazyLock::new(|| {
-        let systems: [Box<dyn crate::system::ControlSystem>; 3] = [
-            Box::new(RigidBody::new()),
-            Box::new(crate::Chained::new(4).unwrap()),
-            Box::new(crate::Chained::new(5).unwrap()),
-        ];
-        systems
+        property_systems()
             .iter()
             .map(|s| {
                 let ls = lie_of(s.as_ref());

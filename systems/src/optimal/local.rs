@@ -95,18 +95,17 @@ pub(crate) fn endpoint_rank(
 
 #[cfg(test)]
 mod tests {
-    use super::super::extremal::tests::flow_of;
+    use super::super::extremal::tests::{flow_of, property_systems};
     use super::*;
     use proptest::prelude::*;
     use std::sync::LazyLock;
 
     /// The flows of the rigid body, `chained:4` and `chained:5`.
     static FLOWS: LazyLock<Vec<HamiltonianFlow>> = LazyLock::new(|| {
-        vec![
-            flow_of(&crate::RigidBody::new()),
-            flow_of(&crate::Chained::new(4).unwrap()),
-            flow_of(&crate::Chained::new(5).unwrap()),
-        ]
+        property_systems()
+            .iter()
+            .map(|s| flow_of(s.as_ref()))
+            .collect()
     });
 
     /// The costate `scale * direction` and start of the extremal on flow
