@@ -76,6 +76,12 @@ const MAX_RK_STEPS: usize = 1024;
 /// The relative accuracy of the continuation's cheap (Runge–Kutta) flow.
 pub(crate) const CHEAP_TOLERANCE: f64 = 1e-5;
 
+/// [`HamiltonianFlow::rk_steps`] takes `2 N` steps without integrating
+/// `4 N` when `N` and `2 N` agree to this many times the tolerance: the
+/// classical Runge–Kutta method's error falls sixteen-fold per doubling,
+/// so `2 N` and `4 N` would agree to about half the tolerance.
+const PREDICTED_AGREEMENT: f64 = 8.0;
+
 /// The majorant of a polynomial `f = sum_m a_m x^m` about a point `x0`:
 /// `M(R) = sum_m |a_m| prod_j (|x0_j| + R)^(m_j)`, which bounds `|f(x)|`
 /// on the box `|x - x0| <= R` (max norm) and increases with `R`.
@@ -527,7 +533,10 @@ impl HamiltonianFlow {
     /// (NaN never agrees; the error
     /// of `N` steps is about `16 / 15` of that difference), with the
     /// endpoint `z(t) = (x, p)` of the `N` steps, or `None` beyond
-    /// [`MAX_RK_STEPS`].
+    /// [`MAX_RK_STEPS`]. When `N` and `2 N` agree to [`PREDICTED_AGREEMENT`]
+    /// times that, `2 N` is taken without integrating `4 N`: the method is
+    /// of fourth order, so `2 N` and `4 N` would agree to about a
+    /// sixteenth of the difference, half the tolerance.
     pub(crate) fn rk_steps(
         &self,
         x0: &[f64],
@@ -546,6 +555,9 @@ impl HamiltonianFlow {
             let diff = max_abs(&d);
             if diff <= tol * scale {
                 return Some((n, a));
+            }
+            if diff <= PREDICTED_AGREEMENT * tol * scale && 2 * n <= MAX_RK_STEPS {
+                return Some((2 * n, b));
             }
             a = b;
             n *= 2;
@@ -1149,9 +1161,11 @@ pub(crate) mod tests {
 
         /// The cheap flow: at the step count of
         /// [`HamiltonianFlow::rk_steps`] its endpoint is the Taylor
-        /// flow's to about the tolerance, and the variational Runge–Kutta
-        /// Jacobian is the derivative of that endpoint map (central
-        /// differences).
+        /// flow's to about the tolerance (also when the count is taken on
+        /// the fourth order's prediction, [`PREDICTED_AGREEMENT`]), half
+        /// the count would not agree with it to the tolerance, and the
+        /// variational Runge–Kutta Jacobian is the derivative of that
+        /// endpoint map (central differences).
         #[test]
         fn the_cheap_flow_is_accurate_and_differentiated_exactly(
             x0 in prop::collection::vec(-1.0..1.0f64, 3),
@@ -1167,6 +1181,11 @@ pub(crate) mod tests {
             let scale = 1.0 + taylor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for (a, b) in cheap.iter().zip(&taylor) {
                 prop_assert!((a - b).abs() <= 2.0 * tol * scale, "{a} vs {b} at {steps} steps");
+            }
+            if steps > 8 {
+                let half = flow.endpoint(&x0, &p0, t, Integrator::RungeKutta(steps / 2)).unwrap();
+                let d: Vec<f64> = half.iter().zip(&cheap).map(|(a, b)| a - b).collect();
+                prop_assert!(max_abs(&d) > tol * (1.0 + max_abs(&cheap)), "{} steps would do", steps / 2);
             }
             let (x, jac) = flow.endpoint_jacobian(&x0, &p0, t, Integrator::RungeKutta(steps)).unwrap();
             prop_assert_eq!(&x[..], &cheap[..3]);
