@@ -285,6 +285,20 @@ pub(crate) enum Round {
     /// the cheap tolerance, coarser than the stages) moved the
     /// continuation to dearer minima on 4 of those 300 pairs and failed on
     /// 3 more `chained:5` pairs of 100.
+    ///
+    /// A start continued from a given point (an atlas entry's goal, a lift
+    /// already solved) solves its last stage at half the steps as well: it
+    /// starts on the branch of a known root, and the polish starts from
+    /// the half steps' root with the fresh Jacobian of the full steps
+    /// (the root is about 16 times farther from the Taylor flow's; the
+    /// polish's rounding endpoints stayed as many). On the 20 bench pairs
+    /// `chained:4` 242.4 M to 211.9 M instructions, the car 257.6 M to
+    /// 225.9 M, every cost of the bench and fresh pairs of `chained:4`,
+    /// the car, `chained:5` and the rigid body the same. The last stage of
+    /// any other start keeps every step: at half the steps the rigid
+    /// body's eager stage from its first start (fitted to the exact
+    /// steering) reached other local minima, dearer on 1 of the 20 bench
+    /// pairs (3.77 to 4.59) and on 3 of 200 fresh ones, cheaper on 3.
     First,
     /// The second, when no start converged in the first: stages down to
     /// [`PATIENT_MIN_STAGE`], every stage at the cheap flow's full steps,
@@ -608,11 +622,14 @@ pub(crate) fn shoot(
 pub(crate) struct CheapRoot {
     /// The costate.
     pub(crate) p: Vec<f64>,
-    /// Its residual on the cheap flow (max norm).
+    /// Its residual on the flow it was solved on (max norm): the cheap
+    /// flow at its full steps or at the round's stage steps
+    /// ([`Round::First`]).
     pub(crate) err: f64,
     /// The corrector's last Jacobian.
     pub(crate) jacobian: DMatrix<f64>,
-    /// The cheap flow's step count ([`Integrator::cheap`]).
+    /// The cheap flow's full step count ([`Integrator::cheap`]): the
+    /// polish's fresh Jacobian takes every step.
     pub(crate) steps: Option<usize>,
 }
 
@@ -679,6 +696,10 @@ pub(crate) fn continuation(
     // stage-0 goal by default; `p_init` seeds the predictor only if it
     // solves stage 0.
     let (mut steps, point) = reached(flow, x0, p_init, t, goal.len());
+    // A start continued from a given point (an atlas entry's goal, a lift
+    // already solved) solves its last stage at the stage steps too, see
+    // [`Round::First`].
+    let given = from.is_some();
     let (from, mut seeded) = match from {
         Some(f) => (f.to_vec(), seeds(point.as_deref(), f, stage_tol)),
         None => (point?, true),
@@ -725,6 +746,9 @@ pub(crate) fn continuation(
             checked = p.clone();
         }
         let stage = if last { tol.max(cheap_tol) } else { stage_tol };
+        // Every step for the last stage of a start from elsewhere, and for
+        // a loose `tol` (its root is returned unpolished).
+        let every_step = last && (!given || tol >= cheap_tol);
         // The predictor along the path of solutions: the parabola through
         // the last three solved stages (the secant after two).
         let nodes: Vec<(f64, &[f64])> = std::iter::once((lambda, &p[..]))
@@ -739,7 +763,7 @@ pub(crate) fn continuation(
             &guess,
             stage,
             patience,
-            Integrator::cheap(steps.map(|s| if last { s } else { round.stage_steps(s) })),
+            Integrator::cheap(steps.map(|s| if every_step { s } else { round.stage_steps(s) })),
             None,
             budget,
         );
@@ -1058,16 +1082,20 @@ mod tests {
         /// trials, the last step taken unevaluated when the contraction
         /// predicts it well below the tolerance), and the returned root
         /// meets it on the flow to rounding, or (when that prediction
-        /// fell short) one more Newton step does.
+        /// fell short) one more Newton step does. From `16e-5` off (a
+        /// root at the stage steps, [`Round::First`]) it takes at most a
+        /// fourth iteration.
         #[test]
         fn the_polish_from_a_fresh_cheap_jacobian_takes_three_iterations(
             x0 in prop::collection::vec(-1.0..1.0f64, 4),
             root in prop::collection::vec(-2.0..2.0f64, 4),
             off in prop::collection::vec(-1.0..1.0f64, 4),
+            stage_steps in any::<bool>(),
         ) {
             let (f, t) = (flow(4), 1.0);
+            let (scale, endpoints) = if stage_steps { (16e-5, 5) } else { (1e-5, 4) };
             let goal = f.endpoint(&x0, &root, t, Integrator::Rounding).unwrap()[..4].to_vec();
-            let q: Vec<f64> = root.iter().zip(&off).map(|(r, o)| r + 1e-5 * o * (1.0 + r.abs())).collect();
+            let q: Vec<f64> = root.iter().zip(&off).map(|(r, o)| r + scale * o * (1.0 + r.abs())).collect();
             let steps = f.rk_steps(&x0, &q, t, CHEAP_TOLERANCE, 8).map(|(n, _)| n);
             let (_, jac) = f.endpoint_jacobian(&x0, &q, t, Integrator::cheap(steps)).unwrap();
             let jac = jac.view((0, 0), (4, 4)).into_owned();
@@ -1083,7 +1111,7 @@ mod tests {
             let Some((p, _, _)) = r else {
                 return Err(TestCaseError::fail("the polish failed"));
             };
-            prop_assert!(budget.used() <= 4, "{} endpoints", budget.used());
+            prop_assert!(budget.used() <= endpoints, "{} endpoints", budget.used());
             let miss_at = |p: &[f64]| {
                 let z = f.endpoint(&x0, p, t, Integrator::Rounding).unwrap();
                 let r: Vec<f64> = z[..4].iter().zip(&goal).map(|(a, b)| a - b).collect();
@@ -1163,6 +1191,45 @@ mod tests {
         let z = f.endpoint(&x0, &p, t, Integrator::Rounding).unwrap();
         for l in 0..5 {
             assert!((z[l] - x1[l]).abs() < 1e-12, "{z:?} vs {x1:?}");
+        }
+    }
+
+    /// The last stage of a continuation from a given point (an atlas
+    /// entry's goal) is solved at the stage steps, that of a start from
+    /// elsewhere at every step ([`Round::First`]): each root's residual is
+    /// that of its flow, bit for bit.
+    #[test]
+    fn a_continuation_from_a_given_point_ends_at_the_stage_steps() {
+        let f = flow(4);
+        let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
+        let (from, goal) = ([0.2, -0.1, 0.35, 0.15], [0.25, -0.15, 0.3, 0.2]);
+        let tol = ROOT_TOLERANCE * (1.0 + max_abs(&goal));
+        // A root at `from`, as an atlas entry's is.
+        let chained = crate::Chained::new(4).unwrap();
+        let steerer = crate::OptimalSteerer::new(&chained).unwrap();
+        let p = steerer
+            .steer(&x0, &from, &Default::default())
+            .unwrap()
+            .costate0;
+        let residual = |root: &CheapRoot, steps: usize| {
+            let z = f
+                .endpoint(&x0, &root.p, t, Integrator::RungeKutta(steps))
+                .unwrap();
+            let r: Vec<f64> = z[..4].iter().zip(&goal).map(|(a, b)| a - b).collect();
+            max_abs(&r)
+        };
+        for given in [true, false] {
+            let budget = Budget::new(usize::MAX);
+            let start = (&p[..], given.then_some(&from[..]));
+            let root = continuation(&f, &x0, &goal, t, start, tol, Round::First, &budget).unwrap();
+            let steps = root.steps.unwrap();
+            let solved_on = if given {
+                Round::First.stage_steps(steps)
+            } else {
+                steps
+            };
+            assert_eq!(root.err, residual(&root, solved_on), "given: {given}");
+            assert_ne!(root.err, residual(&root, steps / 4), "given: {given}");
         }
     }
 
