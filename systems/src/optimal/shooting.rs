@@ -289,12 +289,14 @@ pub(crate) enum Round {
     /// A start continued from a given point (an atlas entry's goal, a lift
     /// already solved) solves its last stage at half the steps as well: it
     /// starts on the branch of a known root, and the polish starts from
-    /// the half steps' root with the fresh Jacobian of the full steps
-    /// (the root is about 16 times farther from the Taylor flow's; the
-    /// polish's rounding endpoints stayed as many). On the 20 bench pairs
-    /// `chained:4` 242.4 M to 211.9 M instructions, the car 257.6 M to
-    /// 225.9 M, every cost of the bench and fresh pairs of `chained:4`,
-    /// the car, `chained:5` and the rigid body the same. The last stage of
+    /// the half steps' root (about 16 times farther from the Taylor
+    /// flow's) with the fresh Jacobian of the half steps: its first step
+    /// leaves about the square of that distance whichever Jacobian it
+    /// takes. On the 20 bench pairs `chained:4` 242.4 M to 203.7 M
+    /// instructions, the car 257.6 M to 220.5 M, `chained:5` 1 470.1 M to
+    /// 1 292.8 M, every cost of the bench and fresh pairs of `chained:4`,
+    /// the car, `chained:5` and the rigid body the same, the polish's
+    /// rounding endpoints at most 1 % more. The last stage of
     /// any other start keeps every step: at half the steps the rigid
     /// body's eager stage from its first start (fitted to the exact
     /// steering) reached other local minima, dearer on 1 of the 20 bench
@@ -622,14 +624,12 @@ pub(crate) fn shoot(
 pub(crate) struct CheapRoot {
     /// The costate.
     pub(crate) p: Vec<f64>,
-    /// Its residual on the flow it was solved on (max norm): the cheap
-    /// flow at its full steps or at the round's stage steps
-    /// ([`Round::First`]).
+    /// Its residual (max norm) on the flow it was solved on.
     pub(crate) err: f64,
     /// The corrector's last Jacobian.
     pub(crate) jacobian: DMatrix<f64>,
-    /// The cheap flow's full step count ([`Integrator::cheap`]): the
-    /// polish's fresh Jacobian takes every step.
+    /// The step count of that flow ([`Integrator::cheap`]): the cheap
+    /// flow's, or the round's stage steps ([`Round::First`]).
     pub(crate) steps: Option<usize>,
 }
 
@@ -656,11 +656,11 @@ pub(crate) fn polish(
     if err < tol && tol >= cheap_tol {
         return Some((p, err, jacobian));
     }
-    // The polish, on the flow to rounding, starts from the cheap flow's
-    // Jacobian at the root, fresh (the corrector's last, Broyden-updated
-    // along its path, is a few percent off: the polish contracted 30-fold
-    // per iteration from it, 1e4-fold from a fresh one, and spent five
-    // rounding endpoints instead of three).
+    // The polish, on the flow to rounding, starts from the Jacobian of the
+    // flow the root was solved on, fresh at the root (the corrector's
+    // last, Broyden-updated along its path, is a few percent off: the
+    // polish contracted 30-fold per iteration from it, 1e4-fold from a
+    // fresh one, and spent five rounding endpoints instead of three).
     let by = Integrator::cheap(steps);
     let fresh = spent_jacobian(flow, x0, &p, t, by, goal.len(), budget).map(|(_, j)| j);
     correct(
@@ -755,6 +755,7 @@ pub(crate) fn continuation(
             .chain(solved.iter().rev().map(|(l, q)| (*l, &q[..])))
             .collect();
         let guess = extrapolate(&nodes, next);
+        let stage_steps = steps.map(|s| if every_step { s } else { round.stage_steps(s) });
         let cr = correct(
             flow,
             x0,
@@ -763,7 +764,7 @@ pub(crate) fn continuation(
             &guess,
             stage,
             patience,
-            Integrator::cheap(steps.map(|s| if every_step { s } else { round.stage_steps(s) })),
+            Integrator::cheap(stage_steps),
             None,
             budget,
         );
@@ -774,7 +775,7 @@ pub(crate) fn continuation(
                         p: q,
                         err,
                         jacobian: jac,
-                        steps,
+                        steps: stage_steps,
                     });
                 }
                 let root = std::mem::replace(&mut p, q);
@@ -1083,8 +1084,8 @@ mod tests {
         /// predicts it well below the tolerance), and the returned root
         /// meets it on the flow to rounding, or (when that prediction
         /// fell short) one more Newton step does. From `16e-5` off (a
-        /// root at the stage steps, [`Round::First`]) it takes at most a
-        /// fourth iteration.
+        /// root at the stage steps, [`Round::First`]), with the Jacobian
+        /// at the stage steps, it takes at most a fourth iteration.
         #[test]
         fn the_polish_from_a_fresh_cheap_jacobian_takes_three_iterations(
             x0 in prop::collection::vec(-1.0..1.0f64, 4),
@@ -1097,6 +1098,8 @@ mod tests {
             let goal = f.endpoint(&x0, &root, t, Integrator::Rounding).unwrap()[..4].to_vec();
             let q: Vec<f64> = root.iter().zip(&off).map(|(r, o)| r + scale * o * (1.0 + r.abs())).collect();
             let steps = f.rk_steps(&x0, &q, t, CHEAP_TOLERANCE, 8).map(|(n, _)| n);
+            // The Jacobian of the flow the root was solved on.
+            let steps = steps.map(|s| if stage_steps { Round::First.stage_steps(s) } else { s });
             let (_, jac) = f.endpoint_jacobian(&x0, &q, t, Integrator::cheap(steps)).unwrap();
             let jac = jac.view((0, 0), (4, 4)).into_owned();
             // A well-conditioned root (near an abnormal or a conjugate
@@ -1197,7 +1200,8 @@ mod tests {
     /// The last stage of a continuation from a given point (an atlas
     /// entry's goal) is solved at the stage steps, that of a start from
     /// elsewhere at every step ([`Round::First`]): each root's residual is
-    /// that of its flow, bit for bit.
+    /// that of the flow it names (the polish's fresh Jacobian is that
+    /// flow's), bit for bit.
     #[test]
     fn a_continuation_from_a_given_point_ends_at_the_stage_steps() {
         let f = flow(4);
@@ -1218,19 +1222,20 @@ mod tests {
             let r: Vec<f64> = z[..4].iter().zip(&goal).map(|(a, b)| a - b).collect();
             max_abs(&r)
         };
-        for given in [true, false] {
+        let [given, elsewhere] = [true, false].map(|given| {
             let budget = Budget::new(usize::MAX);
             let start = (&p[..], given.then_some(&from[..]));
             let root = continuation(&f, &x0, &goal, t, start, tol, Round::First, &budget).unwrap();
-            let steps = root.steps.unwrap();
-            let solved_on = if given {
-                Round::First.stage_steps(steps)
-            } else {
-                steps
-            };
-            assert_eq!(root.err, residual(&root, solved_on), "given: {given}");
-            assert_ne!(root.err, residual(&root, steps / 4), "given: {given}");
-        }
+            assert_eq!(
+                root.err,
+                residual(&root, root.steps.unwrap()),
+                "given: {given}"
+            );
+            root
+        });
+        // The same start, so the same cheap flow.
+        let full = elsewhere.steps.unwrap();
+        assert_eq!(given.steps, Some(Round::First.stage_steps(full)));
     }
 
     /// A patient corrector gives up only short of the tolerance. The
