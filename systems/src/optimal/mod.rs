@@ -322,14 +322,18 @@ impl Shot {
 /// is analytic, not differenced. The continuation stages use a cheap
 /// flow: the classical fourth-order Runge–Kutta method with a fixed step
 /// count per stage (the first power of two at which `N` and `2 N` steps
-/// agree to `1e-5` relative; the Taylor flow itself when
+/// agree to `1e-5` relative, or `2 N` when they agree to eight times
+/// that, the fourth order's prediction; the Taylor flow itself when
 /// more than 1024 steps would be needed; the intermediate stages of the
-/// first round at half those steps, within about the stages' tolerance),
+/// first round at half those steps, within about the stages' tolerance,
+/// and the last stage too when continued from a given point, an atlas
+/// entry's goal or a solved lift),
 /// the same program evaluated for the flow and
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow to rounding (series of
-/// degree 16), from a fresh Jacobian of the cheap flow at that root and
+/// degree 16), from a fresh Jacobian at that root of the flow it was
+/// solved on and
 /// the residual there on the Taylor flow of relative accuracy `1e-11`
 /// (the first step needs no more; the continuation's Taylor fallback and
 /// checks use the same), then on rounding endpoints, its last step

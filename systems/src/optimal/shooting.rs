@@ -598,10 +598,11 @@ fn seeds(point: Option<&[f64]>, from: &[f64], tol: f64) -> bool {
 /// after two successes in a row and halved after a failure
 /// ([`EAGER_RETREAT`]-fold after the eager first stage's; down to
 /// the `round`'s [`Round::min_stage`], the intermediate stages at its
-/// [`Round::stage_steps`]); the last stage's
+/// [`Round::stage_steps`], the last one too from a given `from`); the
+/// last stage's
 /// root is polished on the Taylor flow to rounding
 /// ([`Integrator::Rounding`], [`Patience::Polish`]: no early give-up), from
-/// a fresh Jacobian of the cheap flow at that root. The root, its residual
+/// a fresh Jacobian at that root of the flow it was solved on. The root, its residual
 /// (max norm) when it reached `tol`, and the last Jacobian of the endpoint
 /// in the costate (the polish's, Broyden updates included).
 #[allow(clippy::too_many_arguments)]
@@ -635,8 +636,8 @@ pub(crate) struct CheapRoot {
 
 /// The polish of [`shoot`]: the cheap root as it is when `tol` is loose
 /// (the cheap flow is within `10 CHEAP_TOLERANCE (1 + |goal|)` of the
-/// Taylor flow), else Newton on the flow to rounding from the cheap
-/// flow's fresh Jacobian at the root.
+/// Taylor flow), else Newton on the flow to rounding from the fresh
+/// Jacobian at the root of the flow it was solved on.
 pub(crate) fn polish(
     flow: &HamiltonianFlow,
     x0: &[f64],
