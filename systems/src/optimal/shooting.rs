@@ -287,16 +287,21 @@ pub(crate) enum Round {
     /// 3 more `chained:5` pairs of 100.
     ///
     /// A start continued from a given point (an atlas entry's goal, a lift
-    /// already solved) solves its last stage at half the steps as well: it
-    /// starts on the branch of a known root, and the polish starts from
-    /// the half steps' root (about 16 times farther from the Taylor
-    /// flow's) with the fresh Jacobian of the half steps: its first step
+    /// already solved) solves its last stage at the stage accuracy as
+    /// well: it starts on the branch of a known root, and the polish
+    /// starts from that root (about 16 times farther from the Taylor
+    /// flow's) with the fresh Jacobian of the same steps: its first step
     /// leaves about the square of that distance whichever Jacobian it
     /// takes. On the 20 bench pairs `chained:4` 242.4 M to 203.7 M
     /// instructions, the car 257.6 M to 220.5 M, `chained:5` 1 470.1 M to
     /// 1 292.8 M, every cost of the bench and fresh pairs of `chained:4`,
     /// the car, `chained:5` and the rigid body the same, the polish's
-    /// rounding endpoints at most 1 % more. The last stage of
+    /// rounding endpoints at most 1 % more. Its step count is then chosen
+    /// for the stage accuracy ([`STAGE_ACCURACY`]) rather than for the
+    /// cheap flow's and halved, which spares the check its largest
+    /// integration (steady solves of the bench pairs: `chained:4` 186.0 M
+    /// to 177.9 M, the car 202.8 M to 197.6 M, every cost of the 660
+    /// bench and fresh pairs the same). The last stage of
     /// any other start keeps every step: at half the steps the rigid
     /// body's eager stage from its first start (fitted to the exact
     /// steering) reached other local minima, dearer on 1 of the 20 bench
@@ -558,8 +563,9 @@ fn spent_jacobian(
         .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
 }
 
-/// The cheap flow's steps at `(x0, p)` ([`HamiltonianFlow::rk_steps`],
-/// `None`: the Taylor flow) and the first `m` coordinates of the point
+/// The cheap flow's steps at `(x0, p)` for the relative `accuracy`
+/// ([`HamiltonianFlow::rk_steps`], `None`: the Taylor flow) and the first
+/// `m` coordinates of the point
 /// `x(t; p)` that flow reaches (the endpoint of the step count's own
 /// integration; `None` if the flow cannot be integrated).
 fn reached(
@@ -568,8 +574,9 @@ fn reached(
     p: &[f64],
     t: f64,
     m: usize,
+    accuracy: f64,
 ) -> (Option<usize>, Option<Vec<f64>>) {
-    match flow.rk_steps(x0, p, t, CHEAP_TOLERANCE, 8) {
+    match flow.rk_steps(x0, p, t, accuracy, 8) {
         Some((n, z)) => (Some(n), Some(z[..m].to_vec())),
         None => (
             None,
@@ -587,6 +594,11 @@ fn seeds(point: Option<&[f64]>, from: &[f64], tol: f64) -> bool {
         max_abs(&r) < tol
     })
 }
+
+/// The relative accuracy of the cheap flow at the stage steps: the
+/// classical Runge–Kutta method at half the steps of [`CHEAP_TOLERANCE`]
+/// is about 16 times less accurate ([`Round::First`]).
+const STAGE_ACCURACY: f64 = 16.0 * CHEAP_TOLERANCE;
 
 /// Shooting on `x(t; p0) = goal` (the first `goal.len()` coordinates)
 /// from `p_init` by continuation in the goal: the goal moves along the segment from `from` (by default the
@@ -696,17 +708,23 @@ pub(crate) fn continuation(
     // The point `p_init` reaches on the cheap flow at its own steps: the
     // stage-0 goal by default; `p_init` seeds the predictor only if it
     // solves stage 0.
-    let (mut steps, point) = reached(flow, x0, p_init, t, goal.len());
+    // The cheap flow's root, then polished by the Taylor flow.
+    let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     // A start continued from a given point (an atlas entry's goal, a lift
-    // already solved) solves its last stage at the stage steps too, see
-    // [`Round::First`].
-    let given = from.is_some();
+    // already solved) solves every stage, the last too, at the stage
+    // accuracy, its step count chosen for it (see [`Round::First`]); not
+    // for a loose `tol` (the root is returned unpolished).
+    let staged = from.is_some() && round == Round::First && tol < cheap_tol;
+    let accuracy = if staged {
+        STAGE_ACCURACY
+    } else {
+        CHEAP_TOLERANCE
+    };
+    let (mut steps, point) = reached(flow, x0, p_init, t, goal.len(), accuracy);
     let (from, mut seeded) = match from {
         Some(f) => (f.to_vec(), seeds(point.as_deref(), f, stage_tol)),
         None => (point?, true),
     };
-    // The cheap flow's root, then polished by the Taylor flow.
-    let cheap_tol = 10.0 * CHEAP_TOLERANCE * scale;
     let mut p = p_init.to_vec();
     let (mut lambda, mut dl) = (0.0f64, 1.0f64);
     // The solved stages before `(lambda, p)`, oldest first, at most
@@ -741,22 +759,25 @@ pub(crate) fn continuation(
         if moved {
             // From half the current count: it may fall as well as rise.
             let from = steps.map_or(8, |n| n / 2);
-            steps = flow
-                .rk_steps(x0, &p, t, CHEAP_TOLERANCE, from)
-                .map(|(n, _)| n);
+            steps = flow.rk_steps(x0, &p, t, accuracy, from).map(|(n, _)| n);
             checked = p.clone();
         }
         let stage = if last { tol.max(cheap_tol) } else { stage_tol };
-        // Every step for the last stage of a start from elsewhere, and for
-        // a loose `tol` (its root is returned unpolished).
-        let every_step = last && (!given || tol >= cheap_tol);
         // The predictor along the path of solutions: the parabola through
         // the last three solved stages (the secant after two).
         let nodes: Vec<(f64, &[f64])> = std::iter::once((lambda, &p[..]))
             .chain(solved.iter().rev().map(|(l, q)| (*l, &q[..])))
             .collect();
         let guess = extrapolate(&nodes, next);
-        let stage_steps = steps.map(|s| if every_step { s } else { round.stage_steps(s) });
+        // The intermediate stages of the cheap flow at the round's stage
+        // steps; a staged continuation's steps are its stages' already.
+        let stage_steps = steps.map(|s| {
+            if staged || last {
+                s
+            } else {
+                round.stage_steps(s)
+            }
+        });
         let cr = correct(
             flow,
             x0,
@@ -1146,7 +1167,7 @@ mod tests {
         let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
         let goal = [0.2, -0.1, 0.35, 0.15];
         let p = other_starts(&f, &x0, &goal, t, 1).remove(0);
-        let (steps, point) = reached(&f, &x0, &p, t, 4);
+        let (steps, point) = reached(&f, &x0, &p, t, 4, CHEAP_TOLERANCE);
         assert!(steps.is_some());
         let point = point.unwrap();
         let taylor = f.endpoint(&x0, &p, t, Integrator::Taylor).unwrap()[..4].to_vec();
@@ -1156,7 +1177,7 @@ mod tests {
             2.0 * CHEAP_TOLERANCE * (1.0 + max_abs(&taylor))
         ));
         assert!(!seeds(Some(&point), &x0, 1e-3));
-        let (_, nan) = reached(&f, &x0, &[f64::NAN; 4], t, 4);
+        let (_, nan) = reached(&f, &x0, &[f64::NAN; 4], t, 4, CHEAP_TOLERANCE);
         assert!(!seeds(nan.as_deref(), &taylor, 1e-3));
     }
 
@@ -1199,10 +1220,12 @@ mod tests {
     }
 
     /// The last stage of a continuation from a given point (an atlas
-    /// entry's goal) is solved at the stage steps, that of a start from
-    /// elsewhere at every step ([`Round::First`]): each root's residual is
-    /// that of the flow it names (the polish's fresh Jacobian is that
-    /// flow's), bit for bit.
+    /// entry's goal) is solved on the step count of the stage accuracy,
+    /// that of a start from elsewhere on the cheap flow's
+    /// ([`Round::First`]): each root's residual is that of the flow it
+    /// names (the polish's fresh Jacobian is that flow's), bit for bit,
+    /// and the counts are those chosen at the start (a near goal: the
+    /// costate moves too little to choose again).
     #[test]
     fn a_continuation_from_a_given_point_ends_at_the_stage_steps() {
         let f = flow(4);
@@ -1234,9 +1257,10 @@ mod tests {
             );
             root
         });
-        // The same start, so the same cheap flow.
-        let full = elsewhere.steps.unwrap();
-        assert_eq!(given.steps, Some(Round::First.stage_steps(full)));
+        let count = |accuracy| f.rk_steps(&x0, &p, t, accuracy, 8).map(|(n, _)| n);
+        assert_eq!(given.steps, count(STAGE_ACCURACY));
+        assert_eq!(elsewhere.steps, count(CHEAP_TOLERANCE));
+        assert!(given.steps < elsewhere.steps);
     }
 
     /// A patient corrector gives up only short of the tolerance. The
