@@ -642,8 +642,14 @@ impl HamiltonianFlow {
             Integrator::Rounding => &self.fine_variational,
             Integrator::RungeKutta(_) => return None,
         };
-        let zs = ode.sample(&self.variational_start(x0, p0), times)?;
-        Some(zs.iter().map(|z| self.jacobian_of(z)).collect())
+        // The rows of `x` in `W = d(x, p)/dp0` (row-major after `(x, p)`).
+        let n = self.n;
+        let zs = ode.sample(&self.variational_start(x0, p0), times, 2 * n..2 * n + n * n)?;
+        Some(
+            zs.iter()
+                .map(|w| DMatrix::from_row_slice(n, n, w))
+                .collect(),
+        )
     }
 
     /// The momentum `mu_a = <p, X_a(x)>` on the basis of the closure.

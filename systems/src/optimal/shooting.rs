@@ -927,7 +927,8 @@ pub(crate) fn transport_rows(
         }
         // One run: the state, the transport by columns, the inputs.
         let z0: Vec<f64> = x.iter().chain(pm.as_slice()).chain(&w).copied().collect();
-        let run = ode.sample(&z0, &times)?;
+        // The state and the transport (not the inputs' coefficients).
+        let run = ode.sample(&z0, &times, 0..n + n * n)?;
         for (zm, &tm) in run.iter().zip(&times) {
             let b = flow.inputs_at(&zm[..n]);
             let qm = DMatrix::from_column_slice(n, n, &zm[n..n + n * n]);

@@ -628,13 +628,19 @@ impl TaylorOde {
         })
     }
 
-    /// The states at `times` (sorted, non-negative) from `z0`; `None` as
-    /// for [`TaylorOde::integrate`].
-    pub(crate) fn sample(&self, z0: &[f64], times: &[f64]) -> Option<Vec<Vec<f64>>> {
+    /// The variables `vars` of the states at `times` (sorted,
+    /// non-negative) from `z0` (only those are evaluated from the steps'
+    /// series); `None` as for [`TaylorOde::integrate`].
+    pub(crate) fn sample(
+        &self,
+        z0: &[f64],
+        times: &[f64],
+        vars: std::ops::Range<usize>,
+    ) -> Option<Vec<Vec<f64>>> {
         let mut out = Vec::with_capacity(times.len());
         let mut ti = 0;
         while ti < times.len() && times[ti] <= 0.0 {
-            out.push(z0.to_vec());
+            out.push(z0[vars.clone()].to_vec());
             ti += 1;
         }
         let t = times.last().copied().unwrap_or(0.0);
@@ -642,12 +648,12 @@ impl TaylorOde {
             let end = done + h;
             while ti < times.len() && times[ti] <= end {
                 let s = (times[ti] - done).clamp(0.0, h);
-                out.push((0..self.dim).map(|v| self.eval(buf, v, s)).collect());
+                out.push(vars.clone().map(|v| self.eval(buf, v, s)).collect());
                 ti += 1;
             }
         })?;
         while out.len() < times.len() {
-            out.push(z.clone());
+            out.push(z[vars.clone()].to_vec());
         }
         Some(out)
     }
