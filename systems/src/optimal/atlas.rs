@@ -49,7 +49,7 @@
 //! symmetries ([`Atlas::starts`]; found by a k-d tree over the goals,
 //! queried at the four reflections of the normalised goal, built once per
 //! table and process: a scan of every image took 0.8 M of the 9.0 M
-//! instructions of a median `chained:4` solve, the tree's queries 0.03 M,
+//! instructions of a median `chained:4` solve, the tree's queries 0.05 M,
 //! its construction 1.9 M); the shooting continues each from its
 //! entry's goal to the problem's, a few stages for a near entry
 //! (`OptimalSteerer::charted_roots`). Near a cut locus (where two
