@@ -256,18 +256,23 @@ impl Atlas {
 
     /// The `k` entries whose goals reflected are nearest to the normalised
     /// goal `u`, `(squared distance, entry, reflection)` (the index in
-    /// [`reflections`]), nearest first, the first entry and reflection of
-    /// equal distances. A reflection is an isometry and its own inverse:
+    /// `reflections`, the signs of [`reflections`]), nearest first, the
+    /// first entry and reflection of equal distances. A reflection is an isometry and its own inverse:
     /// the goal reflected by `s` is as far from `u` as the goal from `u`
     /// reflected by `s`, bit for bit (a sign flipped), so the `k` entries
     /// nearest to each reflection of `u` ([`KdTree`] over the goals) hold
     /// the `k` nearest images.
-    fn nearest_images(&self, u: &[f64], k: usize) -> Vec<(f64, usize, usize)> {
+    fn nearest_images(
+        &self,
+        u: &[f64],
+        k: usize,
+        reflections: &[Vec<f64>],
+    ) -> Vec<(f64, usize, usize)> {
         let goals = self.goals.get_or_init(|| {
             let points: Vec<f64> = self.entries.iter().flat_map(|e| e.0).copied().collect();
             KdTree::new(self.n, &points)
         });
-        let mut nearest: Vec<(f64, usize, usize)> = reflections(self.n)
+        let mut nearest: Vec<(f64, usize, usize)> = reflections
             .iter()
             .enumerate()
             .flat_map(|(j, s)| {
@@ -299,7 +304,7 @@ impl Atlas {
         }
         let unit = dilate(&g, 1.0 / r);
         let reflections = reflections(self.n);
-        self.nearest_images(&unit, k)
+        self.nearest_images(&unit, k, &reflections)
             .iter()
             .flat_map(|&(_, i, j)| {
                 let (goal, costates) = self.entries[i];
@@ -436,7 +441,7 @@ mod tests {
                     }
                     scan.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
                     scan.truncate(k);
-                    prop_assert_eq!(atlas.nearest_images(&u, k), scan);
+                    prop_assert_eq!(atlas.nearest_images(&u, k, &reflections(n)), scan);
                 }
             }
         }

@@ -583,7 +583,10 @@ impl HamiltonianFlow {
             Integrator::Rounding => self.fine_variational.integrate(&w0, t, None)?,
             Integrator::RungeKutta(steps) => self.variational.runge_kutta(&w0, t, steps)?,
         };
-        Some((z[..self.n].to_vec(), self.jacobian_of(&z)))
+        Some((
+            z[..self.n].to_vec(),
+            self.jacobian_of(&z[self.jacobian_vars()]),
+        ))
     }
 
     /// The endpoint `x(t)` and its Jacobian in `p0` by the cheap flow at
@@ -620,10 +623,16 @@ impl HamiltonianFlow {
         z
     }
 
-    /// `dx/dp0` from a state of the variational flow.
-    fn jacobian_of(&self, z: &[f64]) -> DMatrix<f64> {
+    /// The variables of the variational flow's state that hold `dx/dp0`:
+    /// the rows of `x` in `W = d(x, p)/dp0`, row-major after `(x, p)`.
+    fn jacobian_vars(&self) -> std::ops::Range<usize> {
         let n = self.n;
-        DMatrix::from_fn(n, n, |i, j| z[2 * n + i * n + j])
+        2 * n..2 * n + n * n
+    }
+
+    /// `dx/dp0` from the variables [`HamiltonianFlow::jacobian_vars`].
+    fn jacobian_of(&self, rows: &[f64]) -> DMatrix<f64> {
+        DMatrix::from_row_slice(self.n, self.n, rows)
     }
 
     /// `dx(s)/dp0` at every time `s` of `times` (sorted, in `[0, t]`), by
@@ -642,14 +651,8 @@ impl HamiltonianFlow {
             Integrator::Rounding => &self.fine_variational,
             Integrator::RungeKutta(_) => return None,
         };
-        // The rows of `x` in `W = d(x, p)/dp0` (row-major after `(x, p)`).
-        let n = self.n;
-        let zs = ode.sample(&self.variational_start(x0, p0), times, 2 * n..2 * n + n * n)?;
-        Some(
-            zs.iter()
-                .map(|w| DMatrix::from_row_slice(n, n, w))
-                .collect(),
-        )
+        let zs = ode.sample(&self.variational_start(x0, p0), times, self.jacobian_vars())?;
+        Some(zs.iter().map(|w| self.jacobian_of(w)).collect())
     }
 
     /// The momentum `mu_a = <p, X_a(x)>` on the basis of the closure.
