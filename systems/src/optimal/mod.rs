@@ -1121,7 +1121,7 @@ mod tests {
 
     /// When the atlas's root ends the search (a verified minimum below
     /// the exact steering's cost), no other start is derived: on this
-    /// `chained:5` pair the solve spends exactly the atlas's 44
+    /// `chained:5` pair the solve spends exactly the atlas's 48
     /// integrations (173 when the next start, the tower's shooting on the
     /// quotient, was derived before the attempts' check).
     #[test]

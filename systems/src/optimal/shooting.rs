@@ -405,8 +405,8 @@ impl Budget {
 /// or that has not reduced the residual a hundred-fold in [`PATIENT_STEPS`]; a polish
 /// runs all [`CORRECTOR_ITERATIONS`] (an iteration is a backtracked step
 /// or, when Broyden's Jacobian fails, a fresh Jacobian). The flow is integrated `by` the
-/// Runge–Kutta method or the Taylor series; `jac0` a Jacobian to start from (of a nearby
-/// flow). Every integration is spent from `budget`. The root, its
+/// Runge–Kutta method or the Taylor series; `start` says what is known at
+/// `p` ([`Start`]). Every integration is spent from `budget`. The root, its
 /// residual (max norm) when it fell below `tol`, and the last Jacobian.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct(
@@ -418,7 +418,7 @@ pub(crate) fn correct(
     tol: f64,
     patience: Patience,
     by: Integrator,
-    jac0: Option<DMatrix<f64>>,
+    start: Start,
     budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
     let n = goal.len();
@@ -441,9 +441,10 @@ pub(crate) fn correct(
         Integrator::Rounding => Integrator::Taylor,
         other => other,
     };
-    let (x, mut jac, mut fresh) = match jac0 {
-        Some(j) => (endpoint_by(&p, first)?, j, false),
-        None => {
+    let (x, mut jac, mut fresh) = match start {
+        Start::Near(j) => (endpoint_by(&p, first)?, j, false),
+        Start::At(x, j) => (x, j, true),
+        Start::Fresh => {
             let (x, j) = jacobian(&p)?;
             (x, j, true)
         }
@@ -544,6 +545,20 @@ pub(crate) fn correct(
     (err < tol).then_some((p, err, jac))
 }
 
+/// What [`correct`] knows at its start `p`.
+#[derive(Clone, Debug)]
+pub(crate) enum Start {
+    /// Nothing: its first integration is the endpoint and Jacobian at `p`.
+    Fresh,
+    /// A Jacobian of a nearby flow to start from (the polish's, of the
+    /// flow the root was solved on): its first integration is the endpoint
+    /// at `p`.
+    Near(DMatrix<f64>),
+    /// The endpoint and the fresh Jacobian at `p` on the corrector's own
+    /// flow, integrated before ([`spent_jacobian`]): no integration.
+    At(Vec<f64>, DMatrix<f64>),
+}
+
 /// The endpoint `x(t; p)` and the Jacobian of its first `n` coordinates in
 /// the first `n` of `p`, one integration spent from `budget` (`None` when
 /// it is spent or the flow cannot be integrated).
@@ -610,8 +625,10 @@ const STAGE_ACCURACY: f64 = 16.0 * CHEAP_TOLERANCE;
 /// after two successes in a row and halved after a failure
 /// ([`EAGER_RETREAT`]-fold after the eager first stage's; down to
 /// the `round`'s [`Round::min_stage`], the intermediate stages at its
-/// [`Round::stage_steps`], the last one too from a given `from`); the
-/// last stage's
+/// [`Round::stage_steps`], the last one too from a given `from`; a stage
+/// retried from the start itself, after the eager stage or the first
+/// stages were given up, starts from the endpoint and Jacobian of the try
+/// before it, [`Start::At`]); the last stage's
 /// root is polished on the Taylor flow to rounding
 /// ([`Integrator::Rounding`], [`Patience::Polish`]: no early give-up), from
 /// a fresh Jacobian at that root of the flow it was solved on. The root, its residual
@@ -685,7 +702,7 @@ pub(crate) fn polish(
         tol,
         Patience::Polish,
         Integrator::Rounding,
-        Some(fresh.unwrap_or(jacobian)),
+        Start::Near(fresh.unwrap_or(jacobian)),
         budget,
     )
 }
@@ -734,6 +751,9 @@ pub(crate) fn continuation(
     let mut checked = p_init.to_vec();
     // The stage grows after two successes in a row.
     let mut grow = true;
+    // The costate, flow and start (endpoint and Jacobian) of the last
+    // stage started from `p` with no solved stage before it.
+    let mut at_p: Option<(Vec<f64>, Integrator, Start)> = None;
     for _ in 0..MAX_STAGES {
         if budget.exhausted() {
             return None;
@@ -778,18 +798,24 @@ pub(crate) fn continuation(
                 round.stage_steps(s)
             }
         });
-        let cr = correct(
-            flow,
-            x0,
-            &g,
-            t,
-            &guess,
-            stage,
-            patience,
-            Integrator::cheap(stage_steps),
-            None,
-            budget,
-        );
+        let by = Integrator::cheap(stage_steps);
+        // With no solved stage before it, the guess is `p` itself: a stage
+        // retried from there (the eager stage given up, the stage halved)
+        // starts from the endpoint and Jacobian of the try before it (a
+        // start whose Jacobian cannot be integrated fails the stage).
+        let start = if solved.is_empty() {
+            let cached = at_p.take().filter(|(q, b, _)| *q == p && *b == by);
+            let known = cached.map(|(.., s)| s).or_else(|| {
+                spent_jacobian(flow, x0, &p, t, by, goal.len(), budget)
+                    .map(|(x, j)| Start::At(x, j))
+            });
+            at_p = known.clone().map(|s| (p.clone(), by, s));
+            known
+        } else {
+            Some(Start::Fresh)
+        };
+        let cr = start
+            .and_then(|start| correct(flow, x0, &g, t, &guess, stage, patience, by, start, budget));
         match cr {
             Some((q, err, jac)) => {
                 if last {
@@ -1133,7 +1159,7 @@ mod tests {
             prop_assume!(cond < 1e3);
             let tol = ROOT_TOLERANCE * (1.0 + max_abs(&goal));
             let budget = Budget::new(usize::MAX);
-            let r = correct(&f, &x0, &goal, t, &q, tol, Patience::Polish, Integrator::Rounding, Some(jac), &budget);
+            let r = correct(&f, &x0, &goal, t, &q, tol, Patience::Polish, Integrator::Rounding, Start::Near(jac), &budget);
             let Some((p, _, _)) = r else {
                 return Err(TestCaseError::fail("the polish failed"));
             };
@@ -1264,6 +1290,50 @@ mod tests {
         assert!(given.steps < elsewhere.steps);
     }
 
+    /// A corrector started from the endpoint and Jacobian integrated
+    /// before it ([`Start::At`], the continuation's retry from its start)
+    /// takes the fresh start's iterates bit for bit and spends one
+    /// integration fewer, on a goal it reaches and on one it gives up.
+    #[test]
+    fn a_start_at_its_jacobian_is_the_fresh_start() {
+        let f = flow(4);
+        let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
+        let by = Integrator::RungeKutta(32);
+        // The root of a solved problem, as an atlas entry's is.
+        let from = [0.2, -0.1, 0.35, 0.15];
+        let chained = crate::Chained::new(4).unwrap();
+        let steerer = crate::OptimalSteerer::new(&chained).unwrap();
+        let p = steerer
+            .steer(&x0, &from, &Default::default())
+            .unwrap()
+            .costate0;
+        let near: Vec<f64> = from.iter().map(|v| v + 1e-4).collect();
+        for (goal, converges) in [(near, true), (vec![1.0, -1.0, 3.0, -4.0], false)] {
+            let run = |start: Start| {
+                let budget = Budget::new(10_000);
+                let r = correct(
+                    &f,
+                    &x0,
+                    &goal,
+                    t,
+                    &p,
+                    1e-10,
+                    Patience::Patient,
+                    by,
+                    start,
+                    &budget,
+                );
+                (r, budget.used())
+            };
+            let (fresh, spent) = run(Start::Fresh);
+            let (x, j) = spent_jacobian(&f, &x0, &p, t, by, 4, &Budget::new(1)).unwrap();
+            let (at, spent_at) = run(Start::At(x, j));
+            assert_eq!(fresh.is_some(), converges, "{goal:?} {spent}");
+            assert_eq!(fresh, at);
+            assert_eq!(spent_at + 1, spent);
+        }
+    }
+
     /// A patient corrector gives up only short of the tolerance. The
     /// iterates of one run do not depend on `tol` (it only ends the run),
     /// so its residuals are walked record by record (each run's `tol` the
@@ -1289,7 +1359,7 @@ mod tests {
                 tol,
                 Patience::Patient,
                 Integrator::RungeKutta(32),
-                None,
+                Start::Fresh,
                 &budget,
             );
             (r.map(|(_, e, _)| e), budget.used())
@@ -1336,7 +1406,18 @@ mod tests {
         };
         let run = |goal: &[f64], patience| {
             let budget = Budget::new(10_000);
-            let r = correct(&f, &x0, goal, t, &start, 1e-10, patience, by, None, &budget);
+            let r = correct(
+                &f,
+                &x0,
+                goal,
+                t,
+                &start,
+                1e-10,
+                patience,
+                by,
+                Start::Fresh,
+                &budget,
+            );
             (r.is_some(), budget.used())
         };
         // Goals moved from the start's endpoint along one direction: the
