@@ -80,8 +80,8 @@ impl UPoly {
             if *a == 0.0 {
                 continue;
             }
-            for (j, b) in other.c.iter().enumerate() {
-                c[i + j] += a * b;
+            for (cij, b) in c[i..].iter_mut().zip(&other.c) {
+                *cij += a * b;
             }
         }
         UPoly { c }
@@ -122,8 +122,13 @@ impl UPoly {
         // Horner in h over the coefficients of the square, highest first.
         let mut acc = 0.0;
         for k in (0..=2 * d).rev() {
-            let lo = k.saturating_sub(d);
-            let sq: f64 = (lo..=k.min(d)).map(|i| c[i] * c[k - i]).sum();
+            // `sum_(lo <= i <= hi) c_i c_(k - i)`, `i` ascending.
+            let (lo, hi) = (k.saturating_sub(d), k.min(d));
+            let sq: f64 = c[lo..=hi]
+                .iter()
+                .zip(c[k - hi..=k - lo].iter().rev())
+                .map(|(a, b)| a * b)
+                .sum();
             acc = acc * h + sq / (k + 1) as f64;
         }
         acc * h
