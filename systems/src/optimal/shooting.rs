@@ -1260,12 +1260,7 @@ mod tests {
         let (from, goal) = ([0.2, -0.1, 0.35, 0.15], [0.25, -0.15, 0.3, 0.2]);
         let tol = ROOT_TOLERANCE * (1.0 + max_abs(&goal));
         // A root at `from`, as an atlas entry's is.
-        let chained = crate::Chained::new(4).unwrap();
-        let steerer = crate::OptimalSteerer::new(&chained).unwrap();
-        let p = steerer
-            .steer(&x0, &from, &Default::default())
-            .unwrap()
-            .costate0;
+        let p = solved_costate(&x0, &from);
         let residual = |root: &CheapRoot, steps: usize| {
             let z = f
                 .endpoint(&x0, &root.p, t, Integrator::RungeKutta(steps))
@@ -1290,6 +1285,43 @@ mod tests {
         assert!(given.steps < elsewhere.steps);
     }
 
+    /// The initial costate of the minimum-energy extremal of `chained:4`
+    /// from `x0` to `goal` over `[0, 1]`.
+    fn solved_costate(x0: &[f64], goal: &[f64]) -> Vec<f64> {
+        let chained = crate::Chained::new(4).unwrap();
+        let steerer = crate::OptimalSteerer::new(&chained).unwrap();
+        steerer
+            .steer(x0, goal, &Default::default())
+            .unwrap()
+            .costate0
+    }
+
+    /// A patient [`correct`] of the problem `(x0, goal, t)` from `p` and
+    /// the integrations it spent.
+    fn patient(
+        f: &HamiltonianFlow,
+        (x0, goal, t): (&[f64], &[f64], f64),
+        p: &[f64],
+        tol: f64,
+        by: Integrator,
+        start: Start,
+    ) -> (Option<crate::optimal::Polished>, usize) {
+        let budget = Budget::new(10_000);
+        let r = correct(
+            f,
+            x0,
+            goal,
+            t,
+            p,
+            tol,
+            Patience::Patient,
+            by,
+            start,
+            &budget,
+        );
+        (r, budget.used())
+    }
+
     /// A corrector started from the endpoint and Jacobian integrated
     /// before it ([`Start::At`], the continuation's retry from its start)
     /// takes the fresh start's iterates bit for bit and spends one
@@ -1301,30 +1333,10 @@ mod tests {
         let by = Integrator::RungeKutta(32);
         // The root of a solved problem, as an atlas entry's is.
         let from = [0.2, -0.1, 0.35, 0.15];
-        let chained = crate::Chained::new(4).unwrap();
-        let steerer = crate::OptimalSteerer::new(&chained).unwrap();
-        let p = steerer
-            .steer(&x0, &from, &Default::default())
-            .unwrap()
-            .costate0;
+        let p = solved_costate(&x0, &from);
         let near: Vec<f64> = from.iter().map(|v| v + 1e-4).collect();
         for (goal, converges) in [(near, true), (vec![1.0, -1.0, 3.0, -4.0], false)] {
-            let run = |start: Start| {
-                let budget = Budget::new(10_000);
-                let r = correct(
-                    &f,
-                    &x0,
-                    &goal,
-                    t,
-                    &p,
-                    1e-10,
-                    Patience::Patient,
-                    by,
-                    start,
-                    &budget,
-                );
-                (r, budget.used())
-            };
+            let run = |start| patient(&f, (&x0, &goal, t), &p, 1e-10, by, start);
             let (fresh, spent) = run(Start::Fresh);
             let (x, j) = spent_jacobian(&f, &x0, &p, t, by, 4, &Budget::new(1)).unwrap();
             let (at, spent_at) = run(Start::At(x, j));
@@ -1349,20 +1361,15 @@ mod tests {
         let goal = [1.0, -1.0, 3.0, -4.0];
         let start = other_starts(&f, &x0, &goal, t, 3).remove(2);
         let run = |tol: f64| {
-            let budget = Budget::new(10_000);
-            let r = correct(
+            let (r, used) = patient(
                 &f,
-                &x0,
-                &goal,
-                t,
+                (&x0, &goal, t),
                 &start,
                 tol,
-                Patience::Patient,
                 Integrator::RungeKutta(32),
                 Start::Fresh,
-                &budget,
             );
-            (r.map(|(_, e, _)| e), budget.used())
+            (r.map(|(_, e, _)| e), used)
         };
         let (stalled, used) = run(0.0);
         assert!(stalled.is_none());
