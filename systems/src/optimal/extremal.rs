@@ -867,7 +867,7 @@ fn variational_equations(vars: &[Var], rhs: &[Factored], n: usize) -> TaylorOde 
         .iter()
         .map(|f| f.iter().all(|(g, _)| g.is_zero()))
         .collect();
-    let entry = |l: usize, j: usize| fixed[l].then_some(l == m / 2 + j);
+    let entry = |l: usize, j: usize| fixed[l].then_some(l == n + j);
     // `d W_(l, j)`: `d` alone for the constant 1, nothing for 0.
     let times_entry = |d: Poly, l: usize, j: usize| -> Option<(Poly, Option<Var>)> {
         match entry(l, j) {
@@ -892,7 +892,10 @@ fn variational_equations(vars: &[Var], rhs: &[Factored], n: usize) -> TaylorOde 
                 };
                 let dg: Poly = grad
                     .filter_map(|(l, d)| times_entry(d, l, j))
-                    .map(|(d, wl)| wl.map_or_else(|| d.clone(), |wl| &d * &Poly::var(wl)))
+                    .map(|(d, wl)| match wl {
+                        Some(wl) => &d * &Poly::var(wl),
+                        None => d,
+                    })
                     .sum();
                 if !dg.is_zero() {
                     column.push((dg, Some(*v)));
