@@ -835,78 +835,48 @@ fn hamiltonian_fields(h: &Hamiltonian, fields: &[Vec<Poly>]) -> [Vec<Factored>; 
 
 /// The ODE `z' = F(z)` (`z = (x, p)`, `2n` variables, `F` factored) with
 /// its variational equations `W' = DF(z) W` for `W = dz/dp0` (`2n x n`,
-/// row-major after `z`), the step control on `z` alone. A part `g v` of
-/// `F` gives, in column `j` of `W' = DF W`, `(grad g . W_j) v + g W_(v,
-/// j)` (the product rule): the factor `g` is the field's shared node, and
-/// `grad g . W_j` one node per column shared by every component; a part
-/// `g` alone gives `sum_l dg/dz_l W_(l, j)`, each entry `dg/dz_l` of `DF`
-/// one shared factor for the `n` columns. The rows of `W` of a variable
-/// with no derivative (`F_l = 0`: the costate of a coordinate `H` does not
-/// depend on, as the first and last of the chained form and the rigid
-/// body's angle) stay at `W0 = (0; I)`, so their entries are the constants
-/// `0` and `1`, substituted: a part times `0` is dropped, a part times `1`
-/// is the part alone (`chained:5`: 89 products instead of 99, the rigid
-/// body's expanded form 56 instead of 71; the same values up to the order
-/// of the sums).
+/// row-major after `z`), the step control on `z` alone. The `n` columns
+/// of `W` are the lanes of one linear system `w' = DF(z) w`
+/// ([`TaylorOde::linear_lanes`]): its instructions are read once for all
+/// columns. A part `g v` of `F` gives `(grad g . w) v + g w_v` (the
+/// product rule): the factor `g` is the field's shared node, and `grad g .
+/// w` one lane node shared by every component; a part `g` alone gives
+/// `sum_l dg/dz_l w_l`. The rows of `W` of a variable with no derivative
+/// (`F_l = 0`: the costate of a coordinate `H` does not depend on, as the
+/// first and last of the chained form and the rigid body's angle) have
+/// no derivative either, and stay at `W0 = (0; I)`.
 fn variational_equations(vars: &[Var], rhs: &[Factored], n: usize) -> TaylorOde {
     let m = vars.len();
-    let w: Vec<Var> = (0..m * n)
-        .map(|q| Var::new(&format!("__variation_{}_{}", q / n, q % n)))
+    let w: Vec<Var> = (0..m)
+        .map(|l| Var::new(&format!("__variation_{l}")))
         .collect();
     let position = |v: Var| {
         vars.iter()
             .position(|&z| z == v)
             .expect("the field's parts multiply its variables")
     };
-    // A variable of zero derivative (a costate of a coordinate `H` does
-    // not depend on, as the first and last of the chained form) keeps its
-    // rows of `W` at `W0 = (0; I)`: the entry `W_(l, j)` is the constant
-    // `1` (`Some(true)`) or `0` (`Some(false)`), substituted (a part times
-    // `0` dropped, times `1` the part alone), else the variable (`None`).
-    let fixed: Vec<bool> = rhs
-        .iter()
-        .map(|f| f.iter().all(|(g, _)| g.is_zero()))
-        .collect();
-    let entry = |l: usize, j: usize| fixed[l].then_some(l == n + j);
-    // `d W_(l, j)`: `d` alone for the constant 1, nothing for 0.
-    let times_entry = |d: Poly, l: usize, j: usize| -> Option<(Poly, Option<Var>)> {
-        match entry(l, j) {
-            Some(true) => Some((d, None)),
-            Some(false) => None,
-            None => Some((d, Some(w[l * n + j]))),
-        }
-    };
-    let mut all: Vec<Factored> = rhs.to_vec();
-    for f in rhs {
-        for j in 0..n {
-            let mut column = Factored::new();
-            for (g, v) in f {
-                let grad = vars
-                    .iter()
-                    .map(|&z| g.derivative(z))
-                    .enumerate()
-                    .filter(|(_, d)| !d.is_zero());
-                let Some(v) = v else {
-                    column.extend(grad.filter_map(|(l, d)| times_entry(d, l, j)));
-                    continue;
-                };
-                let dg: Poly = grad
-                    .filter_map(|(l, d)| times_entry(d, l, j))
-                    .map(|(d, wl)| match wl {
-                        Some(wl) => &d * &Poly::var(wl),
-                        None => d,
-                    })
-                    .sum();
-                if !dg.is_zero() {
-                    column.push((dg, Some(*v)));
-                }
-                column.extend(times_entry(g.clone(), position(*v), j));
+    let column = |f: &Factored| -> Factored {
+        let mut column = Factored::new();
+        for (g, v) in f {
+            let grad = vars
+                .iter()
+                .map(|&z| g.derivative(z))
+                .enumerate()
+                .filter(|(_, d)| !d.is_zero());
+            let Some(v) = v else {
+                column.extend(grad.map(|(l, d)| (d, Some(w[l]))));
+                continue;
+            };
+            let dg: Poly = grad.map(|(l, d)| &d * &Poly::var(w[l])).sum();
+            if !dg.is_zero() {
+                column.push((dg, Some(*v)));
             }
-            all.push(column);
+            column.push((g.clone(), Some(w[position(*v)])));
         }
-    }
-    let vars: Vec<Var> = vars.iter().copied().chain(w).collect();
-    TaylorOde::factored(&vars, &all, &[], ORDER).controlled_by(m)
+        column
+    };
+    let lane_rhs: Vec<Factored> = rhs.iter().map(column).collect();
+    TaylorOde::linear_lanes((vars, rhs), (&w, &lane_rhs), n, ORDER).controlled_by(m)
 }
 
 impl Extremal {
@@ -1132,9 +1102,10 @@ pub(crate) mod tests {
     /// to `dH/dp` and `-dH/dx`, exactly, for the Brockett integrator,
     /// the rigid body and the chained form in 3 to 5 coordinates. Its
     /// programs take fewer products for the chained form (`chained:5`:
-    /// the flow 9 instead of 36, the variational equations 89 instead of
-    /// 220); for the rigid body the flow's take fewer (18 instead of 20)
-    /// and the variational equations' more (82 instead of 56), so that
+    /// the flow 9 instead of 36, the variational equations 99 instead of
+    /// 285, a lane product counted once per lane); for the rigid body the
+    /// flow's take fewer (18 instead of 20) and the variational
+    /// equations' more (106 instead of 71), so that
     /// [`HamiltonianFlow::new`] compiles both from the factored form for
     /// the chained form and from the expanded one for the rigid body.
     #[test]
@@ -1163,9 +1134,9 @@ pub(crate) mod tests {
             }
         }
         let [expanded, factored] = products_of(lie_of(&crate::Chained::new(5).unwrap()));
-        assert_eq!((expanded, factored), ((36, 220), (9, 89)));
+        assert_eq!((expanded, factored), ((36, 285), (9, 99)));
         let [expanded, factored] = products_of(lie_of(&*RB));
-        assert_eq!((expanded, factored), ((20, 56), (18, 82)));
+        assert_eq!((expanded, factored), ((20, 71), (18, 106)));
     }
 
     /// Central differences of the Runge–Kutta endpoint map in the initial

@@ -7,6 +7,15 @@
 //! `z_0..z_k` (Cauchy products). Steps are chosen so that the last two
 //! retained terms are below rounding (Jorba–Zou), so the flow is integrated
 //! to about `1e-16` relative.
+//!
+//! A linear system riding on the flow, `W' = A(z) W` with `W` of `L`
+//! columns (the variational equations `W = dz/dp0`), is compiled once for
+//! one column `w' = A(z) w` and run on `L` lanes
+//! ([`TaylorOde::linear_lanes`]): each instruction of the column's program
+//! is read once for every column, and the arithmetic of up to eight lanes
+//! at a time is on arrays held in registers, while the flow's own nodes
+//! (the entries of `A(z)` among them) are computed once. The values are
+//! those of the system spelled out variable by variable, sum for sum.
 
 use std::collections::HashMap;
 
@@ -27,7 +36,8 @@ enum Node {
 
 /// A linear combination of the program: `slot[dest] = c0 + sum_q c_q
 /// slot[a_q] slot[b_q]` over its `len` terms, the next ones of the
-/// program's terms.
+/// program's terms (of a lane combination: lane by lane, `a_q` a scalar
+/// slot and `b_q` a lane slot, and `c0 = 0`).
 #[derive(Clone, Copy, Debug)]
 struct Lin {
     dest: u32,
@@ -36,12 +46,60 @@ struct Lin {
 }
 
 /// A term `c slot[a] slot[b]` of a linear combination: a monomial (`b`
-/// the program's slot of the constant 1) or a product used only there.
+/// the program's slot of the constant 1, or `a` in a lane combination)
+/// or a product used only there.
 #[derive(Clone, Copy, Debug)]
 struct Term {
     c: f64,
     a: u32,
     b: u32,
+}
+
+/// The most lanes of a [`Program`] evaluated at a time (each count up to
+/// it is compiled on its own, its lanes in registers).
+const MAX_CHUNK: usize = 8;
+
+/// `$body` with the const `$w` the chunk `$chunk` (`1..=`[`MAX_CHUNK`]);
+/// nothing for 0 (no lanes).
+macro_rules! lanes {
+    ($chunk:expr, $w:ident => $body:expr) => {
+        match $chunk {
+            0 => {}
+            1 => {
+                const $w: usize = 1;
+                $body
+            }
+            2 => {
+                const $w: usize = 2;
+                $body
+            }
+            3 => {
+                const $w: usize = 3;
+                $body
+            }
+            4 => {
+                const $w: usize = 4;
+                $body
+            }
+            5 => {
+                const $w: usize = 5;
+                $body
+            }
+            6 => {
+                const $w: usize = 6;
+                $body
+            }
+            7 => {
+                const $w: usize = 7;
+                $body
+            }
+            8 => {
+                const $w: usize = 8;
+                $body
+            }
+            _ => unreachable!("a chunk of at most MAX_CHUNK lanes"),
+        }
+    };
 }
 
 /// The Cauchy product `sum_(i <= k) a_i b_(k - i)` of `a`, `b` of length
@@ -73,34 +131,103 @@ fn slot(id: usize) -> u32 {
 /// read), and within each part the products are ordered by depth (a
 /// product's factors are of smaller depth), so that consecutive products
 /// are independent.
+///
+/// **Lanes.** The variables of a [`TaylorOde::linear_lanes`] ODE after
+/// its scalar ones are *lane* variables: each holds `lanes` values, and
+/// the right-hand side is linear in them (`w' = A(z) w`, as the columns of
+/// the variational equations). A node that depends on a lane variable is
+/// a lane node, linear in the lanes: its instructions are read once and
+/// run on every lane, each a scalar node's value times a lane node's (the
+/// scalar nodes, the flow's own, are computed once). Slots are numbered
+/// in *units*: a scalar slot takes one, a lane slot `lanes`; at series
+/// order `k1 - 1` a slot at unit `u` holds coefficient `k` at `u k1 + k`
+/// (scalar) or, lane `l`, at `u k1 + k lanes + l`. At order 0 the units
+/// of the variables are the state's indices. Two scratch lanes follow the
+/// slots.
 #[derive(Clone, Debug)]
 struct Program {
-    /// The node slots (variables, products, linear combinations, 1).
-    len: usize,
-    /// The slot of the constant 1 (the last).
+    /// The units of the node slots (variables, products, linear
+    /// combinations, 1).
+    units: usize,
+    /// The values of a lane slot.
+    lanes: usize,
+    /// The lanes evaluated at a time: the largest divisor of `lanes` up
+    /// to [`MAX_CHUNK`] (0 without lanes).
+    chunk: usize,
+    /// The unit of the constant 1 (the last).
     one: u32,
-    /// Whether a slot is constant along the flow (its coefficients of
-    /// order 1 and above are zero): a variable of zero derivative, a
-    /// product of constants, the 1.
+    /// Whether the slot at a unit is constant along the flow (its
+    /// coefficients of order 1 and above are zero): a variable of zero
+    /// derivative, a product of constants, the 1.
     constant: Vec<bool>,
-    /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency order.
+    /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency
+    /// order; the scalar products, then the lane ones (`a` scalar, `b`
+    /// lane).
     muls: Vec<[u32; 3]>,
+    lane_muls: Vec<[u32; 3]>,
+    /// The scalar linear combinations, then the lane ones.
     lins: Vec<Lin>,
+    lane_lins: Vec<Lin>,
     /// The linear combinations' terms, in turn.
     terms: Vec<Term>,
-    /// Each component of the right-hand side: `slot[a] slot[b]`.
+    lane_terms: Vec<Term>,
+    /// The slot of each output (a scalar node).
+    outputs: Vec<u32>,
+    /// Each scalar variable's component of the right-hand side: `slot[a]
+    /// slot[b]`.
     rhs: Vec<[u32; 2]>,
+    /// Each lane variable's: `slot[a] slot[b]`, `a` scalar and `b` lane,
+    /// or `None` for zero (the variable is constant).
+    lane_rhs: Vec<Option<[u32; 2]>>,
     /// The products and linear combinations of the right-hand side:
-    /// `muls[..rhs_muls]`, `lins[..rhs_lins]`.
+    /// `muls[..rhs_muls]`, and so on.
     rhs_muls: usize,
+    rhs_lane_muls: usize,
     rhs_lins: usize,
+    rhs_lane_lins: usize,
+}
+
+/// The instructions of one kind of [`Program`] before they are split by
+/// what the right-hand side needs: `(rhs, depth, [dest, a, b])` products,
+/// `(rhs, lin)` combinations and their terms.
+#[derive(Default)]
+struct Part {
+    muls: Vec<(bool, usize, [u32; 3])>,
+    lins: Vec<(bool, Lin)>,
+    terms: Vec<Term>,
+}
+
+impl Part {
+    /// The products (the right-hand side's first, each part by depth: a
+    /// stable sort, the nodes were built in dependency order), the
+    /// combinations and terms, and how many of each the right-hand side
+    /// needs.
+    fn finish(mut self) -> (Vec<[u32; 3]>, usize, Vec<Lin>, usize, Vec<Term>) {
+        self.muls.sort_by_key(|&(rhs, depth, _)| (!rhs, depth));
+        let rhs_muls = self.muls.iter().take_while(|m| m.0).count();
+        let rhs_lins = self.lins.iter().take_while(|l| l.0).count();
+        (
+            self.muls.into_iter().map(|m| m.2).collect(),
+            rhs_muls,
+            self.lins.into_iter().map(|l| l.1).collect(),
+            rhs_lins,
+            self.terms,
+        )
+    }
 }
 
 impl Program {
     /// The program of `nodes`, the first `rhs_nodes` of which hold every
-    /// node of the right-hand side `rhs`, with the outputs `outputs`.
-    fn of(nodes: &[Node], rhs_nodes: usize, rhs: &[usize], outputs: &[usize]) -> Program {
-        let one = slot(nodes.len());
+    /// node of the right-hand side `rhs`, with the outputs `outputs`; the
+    /// variable nodes from `scalars` on are lane variables of `lanes`
+    /// values (see [`Program`]).
+    fn of(
+        nodes: &[Node],
+        rhs_nodes: usize,
+        rhs: &[usize],
+        outputs: &[usize],
+        (scalars, lanes): (usize, usize),
+    ) -> Program {
         // The products used once, as a term of a linear combination or as
         // a component of the right-hand side, are inlined there.
         let (mut uses, mut inlined) = (vec![0usize; nodes.len()], vec![0usize; nodes.len()]);
@@ -126,12 +253,42 @@ impl Program {
         for &r in outputs {
             uses[r] += 1;
         }
+        // The lane nodes and the units of every slot (the 1 last).
+        let mut lane = vec![false; nodes.len() + 1];
+        for (id, node) in nodes.iter().enumerate() {
+            lane[id] = match node {
+                Node::Var => id >= scalars,
+                Node::Mul(a, b) => {
+                    assert!(
+                        !(lane[*a] && lane[*b]),
+                        "a product of two lane nodes: the right-hand side is linear in the lanes"
+                    );
+                    lane[*a] || lane[*b]
+                }
+                Node::Lin(c0, ts) => {
+                    let any = ts.iter().any(|&(_, t)| lane[t]);
+                    assert!(
+                        !any || (*c0 == 0.0 && ts.iter().all(|&(_, t)| lane[t])),
+                        "a combination of lane and scalar nodes: the right-hand side is linear in the lanes"
+                    );
+                    any
+                }
+            };
+        }
+        let mut unit = Vec::with_capacity(nodes.len() + 1);
+        let mut units = 0usize;
+        for &l in &lane {
+            unit.push(slot(units));
+            units += if l { lanes } else { 1 };
+        }
+        let one = unit[nodes.len()];
         // The constant slots: the variables whose derivative is zero, the
         // products and combinations of constants and the 1.
+        let zero = |r: usize| matches!(&nodes[r], Node::Lin(c0, ts) if *c0 == 0.0 && ts.is_empty());
         let mut constant = vec![false; nodes.len() + 1];
         constant[nodes.len()] = true;
         for (v, &r) in rhs.iter().enumerate() {
-            constant[v] = matches!(&nodes[r], Node::Lin(c0, ts) if *c0 == 0.0 && ts.is_empty());
+            constant[v] = zero(r);
         }
         for (id, node) in nodes.iter().enumerate() {
             match node {
@@ -140,102 +297,177 @@ impl Program {
                 Node::Lin(_, ts) => constant[id] = ts.iter().all(|&(_, t)| constant[t]),
             }
         }
-        // A product's factors, a constant one second.
+        // A product's factors as units: a lane one second, else a
+        // constant one second.
         let factors = |a: usize, b: usize| {
-            if constant[a] && !constant[b] {
-                [slot(b), slot(a)]
+            if lane[a] || (constant[a] && !constant[b] && !lane[b]) {
+                [unit[b], unit[a]]
             } else {
-                [slot(a), slot(b)]
+                [unit[a], unit[b]]
             }
         };
         let operands = |t: usize| match nodes[t] {
             Node::Mul(a, b) if uses[t] == 1 && inlined[t] == 1 => factors(a, b),
-            _ => [slot(t), one],
+            _ if lane[t] => [one, unit[t]],
+            _ => [unit[t], one],
         };
-        let term = |c: f64, t: usize| {
-            let [a, b] = operands(t);
-            Term { c, a, b }
-        };
+        let inline =
+            |t: usize| matches!(nodes[t], Node::Mul(..) if uses[t] == 1 && inlined[t] == 1);
         let mut depth = vec![0usize; nodes.len()];
-        let (mut muls, mut lins, mut terms) = (vec![], vec![], vec![]);
+        let (mut scalar, mut laned) = (Part::default(), Part::default());
         for (id, node) in nodes.iter().enumerate() {
+            let part = if lane[id] { &mut laned } else { &mut scalar };
             match node {
                 Node::Var => {}
                 Node::Mul(a, b) => {
                     depth[id] = 1 + depth[*a].max(depth[*b]);
-                    if operands(id)[1] == one {
+                    if !inline(id) {
                         let [a, b] = factors(*a, *b);
-                        muls.push((id < rhs_nodes, depth[id], [slot(id), a, b]));
+                        part.muls
+                            .push((id < rhs_nodes, depth[id], [unit[id], a, b]));
                     }
                 }
                 Node::Lin(c0, ts) => {
-                    terms.extend(ts.iter().map(|&(c, t)| term(c, t)));
-                    lins.push(Lin {
-                        dest: slot(id),
+                    part.terms.extend(ts.iter().map(|&(c, t)| {
+                        let [a, b] = operands(t);
+                        Term { c, a, b }
+                    }));
+                    let lin = Lin {
+                        dest: unit[id],
                         len: slot(ts.len()),
                         c0: *c0,
-                    });
+                    };
+                    part.lins.push((id < rhs_nodes, lin));
                 }
             }
         }
-        // The right-hand side's products first, each part by depth (a
-        // stable sort: the nodes were built in dependency order).
-        muls.sort_by_key(|&(rhs, depth, _)| (!rhs, depth));
-        let rhs = rhs.iter().map(|&r| operands(r)).collect();
+        let (muls, rhs_muls, lins, rhs_lins, terms) = scalar.finish();
+        let (lane_muls, rhs_lane_muls, lane_lins, rhs_lane_lins, lane_terms) = laned.finish();
+        let mut constant_units = vec![false; units];
+        for (id, &c) in constant.iter().enumerate() {
+            constant_units[unit[id] as usize] = c;
+        }
+        let (scalar_rhs, lane_rhs) = rhs.split_at(scalars);
+        assert!(
+            scalar_rhs.iter().all(|&r| !lane[r]),
+            "a scalar variable's derivative depends on the lanes"
+        );
+        let lane_rhs = lane_rhs
+            .iter()
+            .map(|&r| {
+                assert!(
+                    lane[r] || zero(r),
+                    "a lane variable's derivative is linear in the lanes"
+                );
+                lane[r].then(|| operands(r))
+            })
+            .collect();
+        assert!(
+            outputs.iter().all(|&r| !lane[r]),
+            "an output depends on the lanes"
+        );
         Program {
-            len: nodes.len() + 1,
+            units,
+            lanes,
+            chunk: (1..=MAX_CHUNK.min(lanes))
+                .rev()
+                .find(|w| lanes % w == 0)
+                .unwrap_or(0),
             one,
-            constant,
-            rhs,
-            rhs_muls: muls.iter().take_while(|m| m.0).count(),
-            rhs_lins: lins
-                .iter()
-                .take_while(|l| (l.dest as usize) < rhs_nodes)
-                .count(),
-            muls: muls.into_iter().map(|m| m.2).collect(),
+            constant: constant_units,
+            outputs: outputs.iter().map(|&r| unit[r]).collect(),
+            rhs: scalar_rhs.iter().map(|&r| operands(r)).collect(),
+            lane_rhs,
+            rhs_muls,
+            rhs_lane_muls,
+            rhs_lins,
+            rhs_lane_lins,
+            muls,
+            lane_muls,
             lins,
+            lane_lins,
             terms,
+            lane_terms,
         }
     }
 
-    /// The program's two sweeps at order `k` over `buf`, each node's
-    /// coefficients `stride` apart: first every product (the Cauchy
-    /// product of its two factors' coefficients up to `k`, see
-    /// [`Program::product`]), then every linear combination (a term's
-    /// product likewise);
-    /// only the right-hand side's nodes unless `full`. Order 0 with stride
-    /// 1 is the program's value ([`Program::values`], the same sweep for
-    /// those constants).
+    /// The length of a buffer of the program's coefficients up to order
+    /// `k1 - 1`.
+    fn buffer_len(&self, k1: usize) -> usize {
+        self.units * k1
+    }
+
+    /// The program's two sweeps at order `k` over `buf` (see [`Program`]
+    /// for its layout, `k1` coefficients per slot): first every product
+    /// (the Cauchy product of its two factors' coefficients up to `k`,
+    /// see [`Program::product`]), then every linear combination (a
+    /// term's product likewise); the scalar slots, then the lane slots
+    /// ([`Program::lane_sweep`]); only the right-hand side's nodes unless
+    /// `full`. Order 0 with `k1 = 1` is the program's value
+    /// ([`Program::values`], the same sweep for those constants).
     #[inline(always)]
-    fn sweep(&self, buf: &mut [f64], stride: usize, k: usize, full: bool) {
-        let (muls, lins) = if full {
-            (&self.muls[..], &self.lins[..])
-        } else {
-            (&self.muls[..self.rhs_muls], &self.lins[..self.rhs_lins])
-        };
-        let one = self.one;
-        buf[one as usize * stride + k] = if k == 0 { 1.0 } else { 0.0 };
-        for &[d, a, b] in muls {
-            buf[d as usize * stride + k] = self.product(buf, stride, k, a, b);
+    fn sweep(&self, buf: &mut [f64], k1: usize, k: usize, full: bool) {
+        let pick = |all: usize, rhs: usize| if full { all } else { rhs };
+        buf[self.one as usize * k1 + k] = if k == 0 { 1.0 } else { 0.0 };
+        for &[d, a, b] in &self.muls[..pick(self.muls.len(), self.rhs_muls)] {
+            buf[d as usize * k1 + k] = self.product(buf, k1, k, a, b);
         }
         let mut terms = &self.terms[..];
-        for lin in lins {
+        for lin in &self.lins[..pick(self.lins.len(), self.rhs_lins)] {
             let (ts, rest) = terms.split_at(lin.len as usize);
             terms = rest;
             let mut s = if k == 0 { lin.c0 } else { 0.0 };
             for t in ts {
-                s += t.c * self.product(buf, stride, k, t.a, t.b);
+                s += t.c * self.product(buf, k1, k, t.a, t.b);
             }
-            buf[lin.dest as usize * stride + k] = s;
+            buf[lin.dest as usize * k1 + k] = s;
+        }
+        lanes!(self.chunk, W => self.lane_sweep::<W>(buf, k1, k, full));
+    }
+
+    /// The lane part of [`Program::sweep`], `W` lanes at a time (`W`
+    /// divides the lanes; the arithmetic of a chunk is on arrays, in
+    /// registers).
+    #[inline(always)]
+    fn lane_sweep<const W: usize>(&self, buf: &mut [f64], k1: usize, k: usize, full: bool) {
+        let lanes = self.lanes;
+        let (muls, lins) = if full {
+            (&self.lane_muls[..], &self.lane_lins[..])
+        } else {
+            (
+                &self.lane_muls[..self.rhs_lane_muls],
+                &self.lane_lins[..self.rhs_lane_lins],
+            )
+        };
+        for off in (0..lanes).step_by(W) {
+            let at = |d: u32| d as usize * k1 + k * lanes + off;
+            for &[d, a, b] in muls {
+                let p = self.lane_product::<W>(buf, k1, k, a, b, off);
+                buf[at(d)..at(d) + W].copy_from_slice(&p);
+            }
+            let mut terms = &self.lane_terms[..];
+            for lin in lins {
+                let (ts, rest) = terms.split_at(lin.len as usize);
+                terms = rest;
+                let mut acc = [0.0; W];
+                for t in ts {
+                    let p = self.lane_product::<W>(buf, k1, k, t.a, t.b, off);
+                    for (s, p) in acc.iter_mut().zip(p) {
+                        *s += t.c * p;
+                    }
+                }
+                buf[at(lin.dest)..at(lin.dest) + W].copy_from_slice(&acc);
+            }
         }
     }
 
-    /// The order-`k` coefficient of `slot[a] slot[b]`: the Cauchy product,
-    /// its one term `a_k b_0` if `b` is constant (the other terms are
-    /// zeros, so for finite coefficients the sum is the same).
+    /// The order-`k` coefficient of `slot[a] slot[b]` (scalar slots, `k1`
+    /// coefficients each): the Cauchy product, its one term `a_k b_0` if
+    /// `b` is constant (the other terms are zeros, so for finite
+    /// coefficients the sum is the same).
     #[inline(always)]
-    fn product(&self, buf: &[f64], stride: usize, k: usize, a: u32, b: u32) -> f64 {
-        let (i, j) = (a as usize * stride, b as usize * stride);
+    fn product(&self, buf: &[f64], k1: usize, k: usize, a: u32, b: u32) -> f64 {
+        let (i, j) = (a as usize * k1, b as usize * k1);
         if k > 0 && self.constant[b as usize] {
             buf[i + k] * buf[j]
         } else {
@@ -243,26 +475,99 @@ impl Program {
         }
     }
 
+    /// [`Program::product`] of the scalar slot `a` and the lanes from
+    /// `off` to `off + W` of the lane slot `b` (the same sums: `a_0 b_k`,
+    /// then `a_i b_(k - i)` added in turn; one term if either is
+    /// constant).
+    #[inline(always)]
+    fn lane_product<const W: usize>(
+        &self,
+        buf: &[f64],
+        k1: usize,
+        k: usize,
+        a: u32,
+        b: u32,
+        off: usize,
+    ) -> [f64; W] {
+        let lanes = self.lanes;
+        let (i, j) = (a as usize * k1, b as usize * k1 + off);
+        let lane = |m: usize| -> [f64; W] {
+            let at = j + m * lanes;
+            buf[at..at + W].try_into().expect("W lanes")
+        };
+        let (ca, cb) = (self.constant[a as usize], self.constant[b as usize]);
+        let (first, m0) = if k > 0 && cb {
+            (buf[i + k], 0)
+        } else {
+            (buf[i], k)
+        };
+        let mut out = lane(m0).map(|w| first * w);
+        if k > 0 && !ca && !cb {
+            for m in 1..=k {
+                let am = buf[i + m];
+                for (o, w) in out.iter_mut().zip(lane(k - m)) {
+                    *o += am * w;
+                }
+            }
+        }
+        out
+    }
+
+    /// The lane variables' derivatives at order `k`: `write(at, value)`
+    /// for each chunk of `W` lanes, `at` the chunk's index among the lane
+    /// variables' values (variable `q`, lanes `off..off + W`: `q lanes +
+    /// off`).
+    #[inline(always)]
+    fn lane_derivatives<const W: usize>(
+        &self,
+        buf: &[f64],
+        k1: usize,
+        k: usize,
+        mut write: impl FnMut(usize, [f64; W]),
+    ) {
+        let lanes = self.lanes;
+        for (q, r) in self.lane_rhs.iter().enumerate() {
+            for off in (0..lanes).step_by(W) {
+                let value = match *r {
+                    Some([a, b]) => self.lane_product::<W>(buf, k1, k, a, b, off),
+                    None => [0.0; W],
+                };
+                write(q * lanes + off, value);
+            }
+        }
+    }
+
     /// The products of one evaluation of the right-hand side (each a
     /// Cauchy product of a series step): its products, the products
     /// inlined in its linear combinations and in its components (a
-    /// product by a constant counted as one).
+    /// product by a constant counted as one, a lane product as one per
+    /// lane).
     fn products(&self) -> usize {
-        let lin_terms: usize = self.lins[..self.rhs_lins]
-            .iter()
-            .map(|l| l.len as usize)
-            .sum();
-        let inlined = |b: u32| b != self.one;
-        self.rhs_muls
-            + self.terms[..lin_terms]
+        let count = |lins: &[Lin], terms: &[Term], inlined: &dyn Fn(&Term) -> bool| {
+            let len: usize = lins.iter().map(|l| l.len as usize).sum();
+            terms[..len].iter().filter(|t| inlined(t)).count()
+        };
+        let one = self.one;
+        let scalar = self.rhs_muls
+            + count(&self.lins[..self.rhs_lins], &self.terms, &|t| t.b != one)
+            + self.rhs.iter().filter(|r| r[1] != one).count();
+        let lane = self.rhs_lane_muls
+            + count(
+                &self.lane_lins[..self.rhs_lane_lins],
+                &self.lane_terms,
+                &|t| t.a != one,
+            )
+            + self
+                .lane_rhs
                 .iter()
-                .filter(|t| inlined(t.b))
-                .count()
-            + self.rhs.iter().filter(|r| inlined(r[1])).count()
+                .flatten()
+                .filter(|r| r[0] != one)
+                .count();
+        scalar + self.lanes * lane
     }
 
     /// The values of the right-hand side's nodes at the point in
-    /// `vals[..dim]` (the sweep at order 0, stride 1).
+    /// `vals[..dim]` (the sweep at order 0, `k1 = 1`).
     fn values(&self, vals: &mut [f64]) {
         self.sweep(vals, 1, 0, false);
     }
@@ -282,8 +587,6 @@ pub(crate) struct TaylorOde {
     max_steps: usize,
     order: usize,
     program: Program,
-    /// The node of each output.
-    outputs: Vec<usize>,
 }
 
 /// One Taylor step: its length and the coefficients (in the local time) of
@@ -425,29 +728,60 @@ impl TaylorOde {
         outputs: &[Poly],
         order: usize,
     ) -> TaylorOde {
+        TaylorOde::compile((vars, rhs), (&[], &[], 0), outputs, order)
+    }
+
+    /// The ODE `z' = rhs(z)` over `vars` with `lanes` copies of the lane
+    /// variables `w`, `w' = lane_rhs(z, w)`, linear in `w` (each a column
+    /// of a linear system `W' = A(z) W`; [`Program`]'s lanes), for series
+    /// of degree `order`. The state is `z`, then each lane variable's
+    /// values in turn (`W` row-major). The right-hand side of a lane
+    /// variable must be linear in `w` (a zero one is allowed); otherwise
+    /// this panics, which only a bug in the caller can cause.
+    pub(crate) fn linear_lanes(
+        (vars, rhs): (&[Var], &[Factored]),
+        (lane_vars, lane_rhs): (&[Var], &[Factored]),
+        lanes: usize,
+        order: usize,
+    ) -> TaylorOde {
+        assert!(lanes > 0, "at least one lane");
+        TaylorOde::compile((vars, rhs), (lane_vars, lane_rhs, lanes), &[], order)
+    }
+
+    fn compile(
+        (vars, rhs): (&[Var], &[Factored]),
+        (lane_vars, lane_rhs, lanes): (&[Var], &[Factored], usize),
+        outputs: &[Poly],
+        order: usize,
+    ) -> TaylorOde {
         let order = order.max(2);
-        let dim = vars.len();
+        let nodes = vars.len() + lane_vars.len();
         let mut b = Builder {
-            dim,
-            index: vars.iter().enumerate().map(|(i, &v)| (v, i)).collect(),
-            nodes: vec![Node::Var; dim],
+            dim: nodes,
+            index: vars
+                .iter()
+                .chain(lane_vars)
+                .enumerate()
+                .map(|(i, &v)| (v, i))
+                .collect(),
+            nodes: vec![Node::Var; nodes],
             monomials: HashMap::new(),
             factors: HashMap::new(),
         };
-        let rhs: Vec<usize> = rhs.iter().map(|c| b.component(c)).collect();
+        let rhs: Vec<usize> = rhs.iter().chain(lane_rhs).map(|c| b.component(c)).collect();
         let rhs_nodes = b.nodes.len();
         let outputs: Vec<usize> = outputs
             .iter()
             .map(|p| b.component(&[(p.clone(), None)]))
             .collect();
+        let dim = vars.len() + lane_vars.len() * lanes;
         TaylorOde {
             dim,
             controlled: dim,
             tolerance: 1e-16,
             max_steps: MAX_STEPS,
             order,
-            program: Program::of(&b.nodes, rhs_nodes, &rhs, &outputs),
-            outputs,
+            program: Program::of(&b.nodes, rhs_nodes, &rhs, &outputs, (vars.len(), lanes)),
         }
     }
 
@@ -458,9 +792,10 @@ impl TaylorOde {
         self.program.products()
     }
 
-    /// The same ODE with the step control on the first `m` variables only.
+    /// The same ODE with the step control on the first `m` variables only
+    /// (scalar ones: the lanes ride along).
     pub(crate) fn controlled_by(mut self, m: usize) -> TaylorOde {
-        self.controlled = m.min(self.dim);
+        self.controlled = m.min(self.program.rhs.len());
         self
     }
 
@@ -476,10 +811,15 @@ impl TaylorOde {
     /// `vals[..dim]` (the program at order 0; `vals` holds the nodes'
     /// values).
     fn derivative(&self, vals: &mut [f64], out: &mut [f64]) {
-        self.program.values(vals);
-        for (o, &[a, b]) in out.iter_mut().zip(&self.program.rhs) {
+        let p = &self.program;
+        p.values(vals);
+        let (scalar, laned) = out.split_at_mut(p.rhs.len());
+        for (o, &[a, b]) in scalar.iter_mut().zip(&p.rhs) {
             *o = vals[a as usize] * vals[b as usize];
         }
+        lanes!(p.chunk, W => p.lane_derivatives::<W>(vals, 1, 0, |at, v| {
+            laned[at..at + W].copy_from_slice(&v);
+        }));
     }
 
     /// Integrates from `z0` over `[0, t]` by `steps` steps of the classical
@@ -488,7 +828,7 @@ impl TaylorOde {
     /// values.
     pub(crate) fn runge_kutta(&self, z0: &[f64], t: f64, steps: usize) -> Option<Vec<f64>> {
         let d = self.dim;
-        let mut vals = vec![0.0; self.program.len];
+        let mut vals = vec![0.0; self.program.buffer_len(1)];
         let mut k = vec![0.0; 4 * d];
         let (k1, rest) = k.split_at_mut(d);
         let (k2, rest) = rest.split_at_mut(d);
@@ -518,6 +858,21 @@ impl TaylorOde {
         z.iter().all(|v| v.is_finite()).then_some(z)
     }
 
+    /// Where the series of the state's variable `i` sits in a series
+    /// buffer: its coefficient `k` is at `base + k step` (see [`Program`]).
+    #[inline(always)]
+    fn place(&self, i: usize) -> (usize, usize) {
+        let k1 = self.order + 1;
+        let scalars = self.program.rhs.len();
+        if i < scalars {
+            (i * k1, 1)
+        } else {
+            let lanes = self.program.lanes;
+            let (q, l) = ((i - scalars) / lanes, (i - scalars) % lanes);
+            ((scalars + q * lanes) * k1 + l, lanes)
+        }
+    }
+
     /// The Taylor coefficients of every node at `z0` into `buf`: those of
     /// the variables to the order, those of the right-hand side's other
     /// nodes below it, and those of every node to the order only if
@@ -527,19 +882,34 @@ impl TaylorOde {
     /// nodes are stale and must not be read (callers that read the
     /// outputs pass `full`).
     fn series(&self, z0: &[f64], buf: &mut Vec<f64>, full: bool) {
+        let p = &self.program;
         let k1 = self.order + 1;
-        buf.resize(self.program.len * k1, 0.0);
-        for (v, &z) in z0.iter().enumerate() {
-            buf[v * k1] = z;
+        buf.resize(p.buffer_len(k1) + p.lane_rhs.len() * p.lanes, 0.0);
+        for (i, &z) in z0.iter().enumerate() {
+            buf[self.place(i).0] = z;
         }
         let last = if full { self.order } else { self.order - 1 };
+        let scalars = p.rhs.len();
+        let lanes = p.lanes;
         for k in 0..=last {
-            self.program.sweep(buf, k1, k, full);
+            p.sweep(buf, k1, k, full);
             if k < self.order {
                 let n = (k + 1) as f64;
-                for (v, &[a, b]) in self.program.rhs.iter().enumerate() {
-                    let f = self.program.product(buf, k1, k, a, b);
+                for (v, &[a, b]) in p.rhs.iter().enumerate() {
+                    let f = p.product(buf, k1, k, a, b);
                     buf[v * k1 + k + 1] = f / n;
+                }
+                // The lane variables' next coefficients, through the
+                // buffer's tail (they are read by no product of order k).
+                let (main, tail) = buf.split_at_mut(p.units * k1);
+                lanes!(p.chunk, W => p.lane_derivatives::<W>(main, k1, k, |at, v| {
+                    for (t, v) in tail[at..at + W].iter_mut().zip(v) {
+                        *t = v / n;
+                    }
+                }));
+                for (q, values) in tail.chunks_exact(lanes.max(1)).enumerate() {
+                    let at = (scalars + q * lanes) * k1 + (k + 1) * lanes;
+                    main[at..at + lanes].copy_from_slice(values);
                 }
             }
         }
@@ -563,12 +933,12 @@ impl TaylorOde {
         h
     }
 
+    /// The state's variable `var` at local time `h` of the series in `buf`.
     fn eval(&self, buf: &[f64], var: usize, h: f64) -> f64 {
-        let k1 = self.order + 1;
-        buf[var * k1..(var + 1) * k1]
-            .iter()
+        let (base, step) = self.place(var);
+        (0..=self.order)
             .rev()
-            .fold(0.0, |acc, &c| acc * h + c)
+            .fold(0.0, |acc, k| acc * h + buf[base + k * step])
     }
 
     /// Steps from `z0` over `[0, t]`, calling `visit(series, start, h)` on
@@ -619,9 +989,13 @@ impl TaylorOde {
                 s.push(TaylorStep {
                     h,
                     outputs: self
+                        .program
                         .outputs
                         .iter()
-                        .map(|&n| buf[n * (self.order + 1)..(n + 1) * (self.order + 1)].to_vec())
+                        .map(|&n| {
+                            let n = n as usize;
+                            buf[n * (self.order + 1)..(n + 1) * (self.order + 1)].to_vec()
+                        })
                         .collect(),
                 });
             }
@@ -699,7 +1073,7 @@ mod tests {
             let (rhs, outputs) = ps.split_at(3);
             let ode = TaylorOde::new(&vars, rhs, outputs, 4);
             let value = |p: &Poly| p.eval_f64(&vars, &z).unwrap();
-            let mut vals = vec![0.0; ode.program.len];
+            let mut vals = vec![0.0; ode.program.buffer_len(1)];
             vals[..3].copy_from_slice(&z);
             let mut f = [0.0; 3];
             ode.derivative(&mut vals, &mut f);
@@ -715,7 +1089,7 @@ mod tests {
                 prop_assert!((buf[v * k1 + 2] - value(&dff) / 2.0).abs() <= 1e-10);
             }
             for (j, g) in outputs.iter().enumerate() {
-                let n = ode.outputs[j];
+                let n = ode.program.outputs[j] as usize;
                 let dg: Poly = (0..3).map(|l| &g.derivative(vars[l]) * &rhs[l]).sum();
                 prop_assert!((buf[n * k1] - value(g)).abs() <= 1e-12);
                 prop_assert!((buf[n * k1 + 1] - value(&dg)).abs() <= 1e-10);
@@ -771,6 +1145,74 @@ mod tests {
                     let scale = 1.0 + y.abs();
                     prop_assert!((x - y).abs() <= 1e-12 * scale, "{v} {k}: {x} vs {y}");
                 }
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// A linear system `w' = A(z) w` on lanes
+        /// ([`TaylorOde::linear_lanes`]: `lanes` copies of two lane
+        /// variables, one of them constant, beside a polynomial ODE in
+        /// three scalar ones) is the same ODE with every lane its own
+        /// pair of variables ([`TaylorOde::factored`]): the same series
+        /// at every order and the same Runge–Kutta endpoint, to rounding,
+        /// for lane counts evaluated in one chunk (up to 8), in several
+        /// (9: three of 3) and one lane at a time (11).
+        #[test]
+        fn lanes_are_the_system_spelled_out(
+            ps in polys(),
+            lanes in 1usize..=11,
+            z in prop::collection::vec(-1.0..1.0f64, 3),
+            w in prop::collection::vec(-1.0..1.0f64, 22),
+        ) {
+            let vars = [Var::new("x"), Var::new("y"), Var::new("z")];
+            let ps: Vec<Poly> = ps.iter().map(|t| poly_of(&vars, t)).collect();
+            let rhs: Vec<Factored> = ps[..3].iter().map(|p| vec![(p.clone(), None)]).collect();
+            // `w1' = a w1 + b w2`, `w2' = 0`, `a` and `b` shared factors.
+            let lane = |q: usize| -> Vec<Var> {
+                let w1 = Var::new(&format!("__lane_w1_{q}"));
+                let w2 = Var::new(&format!("__lane_w2_{q}"));
+                vec![w1, w2]
+            };
+            let column = |w: &[Var]| -> [Factored; 2] {
+                [
+                    vec![(ps[3].clone(), Some(w[0])), (ps[4].clone(), Some(w[1]))],
+                    Factored::new(),
+                ]
+            };
+            let generic = lane(usize::MAX);
+            let laned = TaylorOde::linear_lanes((&vars, &rhs), (&generic, &column(&generic)), lanes, 6);
+            // Spelled out: `w1_q` then `w2_q` for each lane, in the
+            // lanes' state order (each lane variable's lanes in turn).
+            let spelled: Vec<Vec<Var>> = (0..lanes).map(lane).collect();
+            let mut all_vars: Vec<Var> = vars.to_vec();
+            let mut all_rhs = rhs.clone();
+            for v in 0..2 {
+                for w in &spelled {
+                    all_vars.push(w[v]);
+                    all_rhs.push(column(w)[v].clone());
+                }
+            }
+            let plain = TaylorOde::factored(&all_vars, &all_rhs, &[], 6);
+            let z0: Vec<f64> = z.iter().chain(&w[..2 * lanes]).copied().collect();
+            let (mut sa, mut sb) = (Vec::new(), Vec::new());
+            laned.series(&z0, &mut sa, false);
+            plain.series(&z0, &mut sb, false);
+            for i in 0..z0.len() {
+                let ((ba, sta), (bb, stb)) = (laned.place(i), plain.place(i));
+                for k in 0..=6 {
+                    let (x, y) = (sa[ba + k * sta], sb[bb + k * stb]);
+                    prop_assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{i} {k}: {x} vs {y}");
+                }
+            }
+            if let (Some(a), Some(b)) = (laned.runge_kutta(&z0, 0.3, 4), plain.runge_kutta(&z0, 0.3, 4)) {
+                for (x, y) in a.iter().zip(&b) {
+                    prop_assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{x} vs {y}");
+                }
+                // The constant lane variable stays where it started.
+                prop_assert_eq!(&a[3 + lanes..], &z0[3 + lanes..]);
             }
         }
     }
