@@ -405,7 +405,9 @@ impl Budget {
 /// or that has not reduced the residual a hundred-fold in [`PATIENT_STEPS`]; a polish
 /// runs all [`CORRECTOR_ITERATIONS`] (an iteration is a backtracked step
 /// or, when Broyden's Jacobian fails, a fresh Jacobian). The flow is integrated `by` the
-/// Runge–Kutta method or the Taylor series; `start` says what is known at
+/// Runge–Kutta method or the Taylor series, its fresh Jacobians
+/// `jacobian_by` ([`corrector_jacobian`]: `by` itself for Newton on the
+/// flow's exact derivative); `start` says what is known at
 /// `p` ([`Start`]). Every integration is spent from `budget`. The root, its
 /// residual (max norm) when it fell below `tol`, and the last Jacobian.
 #[allow(clippy::too_many_arguments)]
@@ -417,7 +419,7 @@ pub(crate) fn correct(
     p: &[f64],
     tol: f64,
     patience: Patience,
-    by: Integrator,
+    (by, jacobian_by): (Integrator, Integrator),
     start: Start,
     budget: &Budget,
 ) -> Option<(Vec<f64>, f64, DMatrix<f64>)> {
@@ -432,7 +434,7 @@ pub(crate) fn correct(
             .flatten()
     };
     let endpoint = |p: &[f64]| endpoint_by(p, by);
-    let jacobian = |p: &[f64]| spent_jacobian(flow, x0, p, t, by, n, budget);
+    let jacobian = |p: &[f64]| corrector_jacobian(flow, x0, p, t, (by, jacobian_by), n, budget);
     // The residual at a start with a Jacobian (the polish's, at the cheap
     // root) needs only the accuracy of the step it produces, about the
     // square of the start's error: on the flow to rounding it is the
@@ -578,6 +580,65 @@ fn spent_jacobian(
         .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
 }
 
+/// The endpoint `x(t; p)` of the flow `by` and the Jacobian of its first
+/// `n` coordinates in the first `n` of `p` on the flow `jacobian_by`: one
+/// integration when they are the same flow ([`spent_jacobian`]), two when
+/// not (a corrector whose Jacobian is of a coarser flow, [`half_steps`]).
+fn corrector_jacobian(
+    flow: &HamiltonianFlow,
+    x0: &[f64],
+    p: &[f64],
+    t: f64,
+    (by, jacobian_by): (Integrator, Integrator),
+    n: usize,
+    budget: &Budget,
+) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    if jacobian_by == by {
+        return spent_jacobian(flow, x0, p, t, by, n, budget);
+    }
+    let x = budget
+        .spend()
+        .then(|| flow.endpoint(x0, p, t, by))
+        .flatten()?;
+    let (_, j) = spent_jacobian(flow, x0, p, t, jacobian_by, n, budget)?;
+    Some((x, j))
+}
+
+/// The fewest Runge–Kutta steps of a stage whose Jacobians [`half_steps`]
+/// integrates on half of them.
+const HALVED_FROM: usize = 8;
+
+/// The flow of the Jacobians of a continuation's stage on the flow `by`:
+/// the Runge–Kutta flow at half its steps (from [`HALVED_FROM`]) for the
+/// patient stages of a staged continuation (from an atlas entry's or a
+/// solved lift's goal, every stage solved at [`STAGE_ACCURACY`]), else
+/// `by` itself. A Jacobian of relative error `eps` makes Newton converge
+/// linearly, the residual multiplied by about `eps` per iteration,
+/// instead of quadratically; at half the steps the fourth-order method's
+/// error is about sixteen times the stage flow's ([`STAGE_ACCURACY`]), a
+/// few parts in a thousand, which a stage solved only to its own
+/// accuracy hardly notices, while the Jacobian, four and a half
+/// endpoints' work at the stage's steps, costs half (an endpoint at the
+/// stage's steps is integrated beside it, so that the residual is the
+/// stage flow's: the root is that flow's, not the coarser one's).
+/// Measured: every cost of the 960 bench and fresh pairs of `chained:4`,
+/// the car, `chained:5` and the rigid body the same. On the patient
+/// stages of every continuation, staged or not, the rigid body reached a
+/// dearer minimum on one of those pairs (16.10 instead of 10.12), and on
+/// every stage, the eager ones too, on four (two others got cheaper); at
+/// a quarter of the steps some `chained:5` and car pairs took tens of
+/// times the work.
+fn half_steps(by: Integrator, staged: bool, patience: Patience) -> Integrator {
+    match by {
+        Integrator::RungeKutta(s)
+            if staged && patience == Patience::Patient && s >= HALVED_FROM =>
+        {
+            Integrator::RungeKutta(s / 2)
+        }
+        _ => by,
+    }
+}
+
 /// The cheap flow's steps at `(x0, p)` for the relative `accuracy`
 /// ([`HamiltonianFlow::rk_steps`], `None`: the Taylor flow) and the first
 /// `m` coordinates of the point
@@ -628,7 +689,8 @@ const STAGE_ACCURACY: f64 = 16.0 * CHEAP_TOLERANCE;
 /// [`Round::stage_steps`], the last one too from a given `from`; a stage
 /// retried from the start itself, after the eager stage or the first
 /// stages were given up, starts from the endpoint and Jacobian of the try
-/// before it, [`Start::At`]); the last stage's
+/// before it, [`Start::At`]; the Jacobians of a staged continuation's
+/// patient stages on half the stage's steps, [`half_steps`]); the last stage's
 /// root is polished on the Taylor flow to rounding
 /// ([`Integrator::Rounding`], [`Patience::Polish`]: no early give-up), from
 /// a fresh Jacobian at that root of the flow it was solved on. The root, its residual
@@ -701,7 +763,7 @@ pub(crate) fn polish(
         &p,
         tol,
         Patience::Polish,
-        Integrator::Rounding,
+        (Integrator::Rounding, Integrator::Rounding),
         Start::Near(fresh.unwrap_or(jacobian)),
         budget,
     )
@@ -803,10 +865,11 @@ pub(crate) fn continuation(
         // retried from there (the eager stage given up, the stage halved)
         // starts from the endpoint and Jacobian of the try before it (a
         // start whose Jacobian cannot be integrated fails the stage).
+        let flows = (by, half_steps(by, staged, patience));
         let start = if solved.is_empty() {
             let cached = at_p.take().filter(|(q, b, _)| *q == p && *b == by);
             let known = cached.map(|(.., s)| s).or_else(|| {
-                spent_jacobian(flow, x0, &p, t, by, goal.len(), budget)
+                corrector_jacobian(flow, x0, &p, t, flows, goal.len(), budget)
                     .map(|(x, j)| Start::At(x, j))
             });
             at_p = known.clone().map(|s| (p.clone(), by, s));
@@ -814,8 +877,11 @@ pub(crate) fn continuation(
         } else {
             Some(Start::Fresh)
         };
-        let cr = start
-            .and_then(|start| correct(flow, x0, &g, t, &guess, stage, patience, by, start, budget));
+        let cr = start.and_then(|start| {
+            correct(
+                flow, x0, &g, t, &guess, stage, patience, flows, start, budget,
+            )
+        });
         match cr {
             Some((q, err, jac)) => {
                 if last {
@@ -1159,7 +1225,7 @@ mod tests {
             prop_assume!(cond < 1e3);
             let tol = ROOT_TOLERANCE * (1.0 + max_abs(&goal));
             let budget = Budget::new(usize::MAX);
-            let r = correct(&f, &x0, &goal, t, &q, tol, Patience::Polish, Integrator::Rounding, Start::Near(jac), &budget);
+            let r = correct(&f, &x0, &goal, t, &q, tol, Patience::Polish, (Integrator::Rounding, Integrator::Rounding), Start::Near(jac), &budget);
             let Some((p, _, _)) = r else {
                 return Err(TestCaseError::fail("the polish failed"));
             };
@@ -1315,7 +1381,7 @@ mod tests {
             p,
             tol,
             Patience::Patient,
-            by,
+            (by, by),
             start,
             &budget,
         );
@@ -1343,6 +1409,68 @@ mod tests {
             assert_eq!(fresh.is_some(), converges, "{goal:?} {spent}");
             assert_eq!(fresh, at);
             assert_eq!(spent_at + 1, spent);
+        }
+    }
+
+    /// A patient corrector whose Jacobians are the Runge–Kutta flow's at
+    /// half its steps ([`half_steps`]) reaches the root of the one on the
+    /// flow's exact derivative: both residuals on the flow itself below
+    /// the tolerance, the roots within the conditioning of that (they
+    /// would be `1e-6` apart were the residual read on the coarser
+    /// flow), on goals `1e-4` to `1e-2` from a solved one; the half-step
+    /// flow is taken only for a staged continuation's patient stages.
+    #[test]
+    fn a_corrector_on_the_half_step_jacobian_reaches_the_same_root() {
+        let f = flow(4);
+        let (x0, t) = ([0.1, -0.2, 0.3, 0.1], 1.0);
+        let by = Integrator::RungeKutta(32);
+        let half = half_steps(by, true, Patience::Patient);
+        assert_eq!(half, Integrator::RungeKutta(16));
+        assert_eq!(half_steps(by, false, Patience::Patient), by);
+        assert_eq!(half_steps(by, true, Patience::Eager), by);
+        assert_eq!(
+            half_steps(Integrator::RungeKutta(4), true, Patience::Patient),
+            Integrator::RungeKutta(4)
+        );
+        let from = [0.2, -0.1, 0.35, 0.15];
+        let p = solved_costate(&x0, &from);
+        let tol = 1e-10;
+        for s in [1e-4, 1e-3, 1e-2] {
+            let goal: Vec<f64> = from
+                .iter()
+                .zip([1.0, -1.0, 1.0, 1.0])
+                .map(|(v, d)| v + s * d)
+                .collect();
+            let run = |flows| {
+                let budget = Budget::new(10_000);
+                correct(
+                    &f,
+                    &x0,
+                    &goal,
+                    t,
+                    &p,
+                    tol,
+                    Patience::Patient,
+                    flows,
+                    Start::Fresh,
+                    &budget,
+                )
+                .expect("a stage near a solved goal converges")
+            };
+            let (exact, e_exact, _) = run((by, by));
+            let (halved, e_half, _) = run((by, half));
+            let x = f.endpoint(&x0, &halved, t, by).unwrap();
+            let r: Vec<f64> = x[..4].iter().zip(&goal).map(|(a, b)| a - b).collect();
+            assert!(
+                e_exact < tol && e_half < tol && max_abs(&r) < tol,
+                "{s}: {e_exact} {e_half}"
+            );
+            let d: Vec<f64> = exact.iter().zip(&halved).map(|(a, b)| a - b).collect();
+            assert!(
+                max_abs(&d) <= 1e-8 * (1.0 + max_abs(&exact)),
+                "{s}: {}",
+                max_abs(&d)
+            );
         }
     }
 
@@ -1421,7 +1549,7 @@ mod tests {
                 &start,
                 1e-10,
                 patience,
-                by,
+                (by, by),
                 Start::Fresh,
                 &budget,
             );
