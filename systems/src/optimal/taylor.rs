@@ -63,40 +63,15 @@ const MAX_CHUNK: usize = 8;
 /// nothing for 0 (no lanes).
 macro_rules! lanes {
     ($chunk:expr, $w:ident => $body:expr) => {
+        lanes!(@arms $chunk, $w, $body, [1, 2, 3, 4, 5, 6, 7, 8])
+    };
+    (@arms $chunk:expr, $w:ident, $body:expr, [$($n:literal),*]) => {
         match $chunk {
             0 => {}
-            1 => {
-                const $w: usize = 1;
+            $($n => {
+                const $w: usize = $n;
                 $body
-            }
-            2 => {
-                const $w: usize = 2;
-                $body
-            }
-            3 => {
-                const $w: usize = 3;
-                $body
-            }
-            4 => {
-                const $w: usize = 4;
-                $body
-            }
-            5 => {
-                const $w: usize = 5;
-                $body
-            }
-            6 => {
-                const $w: usize = 6;
-                $body
-            }
-            7 => {
-                const $w: usize = 7;
-                $body
-            }
-            8 => {
-                const $w: usize = 8;
-                $body
-            }
+            })*
             _ => unreachable!("a chunk of at most MAX_CHUNK lanes"),
         }
     };
@@ -142,8 +117,9 @@ fn slot(id: usize) -> u32 {
 /// in *units*: a scalar slot takes one, a lane slot `lanes`; at series
 /// order `k1 - 1` a slot at unit `u` holds coefficient `k` at `u k1 + k`
 /// (scalar) or, lane `l`, at `u k1 + k lanes + l`. At order 0 the units
-/// of the variables are the state's indices. Two scratch lanes follow the
-/// slots.
+/// of the variables are the state's indices. The sweep runs the scalar
+/// products and combinations, then the lane ones: a lane node depends on
+/// scalar nodes and earlier lane nodes only.
 #[derive(Clone, Debug)]
 struct Program {
     /// The units of the node slots (variables, products, linear
@@ -161,15 +137,17 @@ struct Program {
     /// derivative, a product of constants, the 1.
     constant: Vec<bool>,
     /// `[dest, a, b]`: `slot[dest] = slot[a] slot[b]`, in dependency
-    /// order; the scalar products, then the lane ones (`a` scalar, `b`
-    /// lane).
+    /// order: the scalar products.
     muls: Vec<[u32; 3]>,
+    /// The lane products likewise (`a` scalar, `b` lane).
     lane_muls: Vec<[u32; 3]>,
-    /// The scalar linear combinations, then the lane ones.
+    /// The scalar linear combinations.
     lins: Vec<Lin>,
+    /// The lane linear combinations.
     lane_lins: Vec<Lin>,
-    /// The linear combinations' terms, in turn.
+    /// The scalar combinations' terms, in turn.
     terms: Vec<Term>,
+    /// The lane combinations' terms, in turn.
     lane_terms: Vec<Term>,
     /// The slot of each output (a scalar node).
     outputs: Vec<u32>,
