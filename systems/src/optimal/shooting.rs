@@ -626,8 +626,8 @@ const HALVED_FROM: usize = 8;
 /// stages of every continuation, staged or not, the rigid body reached a
 /// dearer minimum on one of those pairs (16.10 instead of 10.12), and on
 /// every stage, the eager ones too, on four (two others got cheaper); at
-/// a quarter of the steps some `chained:5` and car pairs took tens of
-/// times the work.
+/// a quarter of the steps a car pair took seven times the instructions,
+/// at an eighth a `chained:5` pair twenty times.
 fn half_steps(by: Integrator, staged: bool, patience: Patience) -> Integrator {
     match by {
         Integrator::RungeKutta(s)
