@@ -196,6 +196,19 @@ const TRUSTED_GAIN: f64 = 0.1;
 /// lower, none higher.
 const STAGE_GROWTH: f64 = 1.25;
 
+/// [`STAGE_GROWTH`] for a staged continuation (from an atlas entry's or
+/// a solved lift's goal, its stages solved to the stage accuracy on the
+/// Jacobians of [`half_steps`]): doubling. Its path is short and its
+/// predictor good, and a failed stage costs less than it did when the
+/// growth by a quarter was chosen. Measured against 1.25 on the 960
+/// bench and fresh pairs of `chained:4`, the car, `chained:5` and the
+/// rigid body: every cost the same; steady bench solves `chained:5` 678.4
+/// -> 648.0 M (median pair 24.9, 27.1 -> 23.8, 25.7 M), `chained:4`
+/// 160.1 -> 159.7 M, the car 172.8 -> 169.6 M, the rigid body 556.1 ->
+/// 550.6 M. Doubling every continuation's stages (and growth by 1.5)
+/// reached dearer rigid-body minima on two (one) of those pairs.
+const STAGED_GROWTH: f64 = 2.0;
+
 /// The relative move of the costate after which [`shoot`] chooses the
 /// cheap flow's step count again ([`HamiltonianFlow::rk_steps`], from
 /// half the current count). The count grows with the flow's speed, which
@@ -682,7 +695,7 @@ const STAGE_ACCURACY: f64 = 16.0 * CHEAP_TOLERANCE;
 /// through the last three solved stages ([`extrapolate`]; the secant after
 /// two) and corrected by Newton's method
 /// ([`correct`]) on the cheap Runge–Kutta flow, the stage length grown
-/// by [`STAGE_GROWTH`]
+/// by [`STAGE_GROWTH`] ([`STAGED_GROWTH`] for a staged continuation)
 /// after two successes in a row and halved after a failure
 /// ([`EAGER_RETREAT`]-fold after the eager first stage's; down to
 /// the `round`'s [`Round::min_stage`], the intermediate stages at its
@@ -902,7 +915,8 @@ pub(crate) fn continuation(
                 seeded = true;
                 lambda = next;
                 if grow {
-                    dl = (STAGE_GROWTH * dl).min(1.0);
+                    let growth = if staged { STAGED_GROWTH } else { STAGE_GROWTH };
+                    dl = (growth * dl).min(1.0);
                 }
                 grow = true;
             }
