@@ -827,7 +827,10 @@ pub(crate) fn continuation(
     // The stage grows after two successes in a row.
     let mut grow = true;
     // The costate, flow and start (endpoint and Jacobian) of the last
-    // stage started from `p` with no solved stage before it.
+    // stage started from `p` with no solved stage before it. Keyed by the
+    // endpoints' flow alone: a retry reuses the Jacobian whatever flow it
+    // was integrated on (the eager stage's full-step one serves the
+    // patient stage after it, whose own would be on half the steps).
     let mut at_p: Option<(Vec<f64>, Integrator, Start)> = None;
     for _ in 0..MAX_STAGES {
         if budget.exhausted() {
@@ -1376,14 +1379,15 @@ mod tests {
             .costate0
     }
 
-    /// A patient [`correct`] of the problem `(x0, goal, t)` from `p` and
-    /// the integrations it spent.
+    /// A patient [`correct`] of the problem `(x0, goal, t)` from `p` on
+    /// the `flows` of its endpoints and Jacobians, and the integrations
+    /// it spent.
     fn patient(
         f: &HamiltonianFlow,
         (x0, goal, t): (&[f64], &[f64], f64),
         p: &[f64],
         tol: f64,
-        by: Integrator,
+        flows: (Integrator, Integrator),
         start: Start,
     ) -> (Option<crate::optimal::Polished>, usize) {
         let budget = Budget::new(10_000);
@@ -1395,7 +1399,7 @@ mod tests {
             p,
             tol,
             Patience::Patient,
-            (by, by),
+            flows,
             start,
             &budget,
         );
@@ -1416,7 +1420,7 @@ mod tests {
         let p = solved_costate(&x0, &from);
         let near: Vec<f64> = from.iter().map(|v| v + 1e-4).collect();
         for (goal, converges) in [(near, true), (vec![1.0, -1.0, 3.0, -4.0], false)] {
-            let run = |start| patient(&f, (&x0, &goal, t), &p, 1e-10, by, start);
+            let run = |start| patient(&f, (&x0, &goal, t), &p, 1e-10, (by, by), start);
             let (fresh, spent) = run(Start::Fresh);
             let (x, j) = spent_jacobian(&f, &x0, &p, t, by, 4, &Budget::new(1)).unwrap();
             let (at, spent_at) = run(Start::At(x, j));
@@ -1456,20 +1460,9 @@ mod tests {
                 .map(|(v, d)| v + s * d)
                 .collect();
             let run = |flows| {
-                let budget = Budget::new(10_000);
-                correct(
-                    &f,
-                    &x0,
-                    &goal,
-                    t,
-                    &p,
-                    tol,
-                    Patience::Patient,
-                    flows,
-                    Start::Fresh,
-                    &budget,
-                )
-                .expect("a stage near a solved goal converges")
+                patient(&f, (&x0, &goal, t), &p, tol, flows, Start::Fresh)
+                    .0
+                    .expect("a stage near a solved goal converges")
             };
             let (exact, e_exact, _) = run((by, by));
             let (halved, e_half, _) = run((by, half));
@@ -1508,7 +1501,7 @@ mod tests {
                 (&x0, &goal, t),
                 &start,
                 tol,
-                Integrator::RungeKutta(32),
+                (Integrator::RungeKutta(32), Integrator::RungeKutta(32)),
                 Start::Fresh,
             );
             (r.map(|(_, e, _)| e), used)
