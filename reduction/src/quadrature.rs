@@ -1028,7 +1028,9 @@ impl PropagationScratch {
 /// `v_k(s) = v_k(0) + int_0^s v_k'` is a polynomial in `s` again, computed
 /// by products and one integral: no step size, only rounding. Built once
 /// (the order found, the equations' monomials read as products of slots
-/// with `f64` coefficients), it solves any number of segments
+/// with `f64` coefficients, each monomial formed from the longest one
+/// before it that divides it: `v_1 b_2`, then `v_1^2 b_2` as `v_1` times
+/// it, and so on), it solves any number of segments
 /// ([`Quadratures::segment`]) of any degree; the compiled
 /// [`Propagator`] does the same for one control degree with the closed
 /// form derived symbolically.
@@ -1053,15 +1055,23 @@ pub struct Quadratures {
     n: usize,
     /// The basis elements that are inputs, in the order of the controls.
     inputs: Vec<usize>,
-    /// In integration order: the coordinate `k` and the terms of `v_k'`,
-    /// each a coefficient and its factors `(slot, exponent)` (slots `0..n`
-    /// the `v`s, `n..2n` the inputs' `b`s).
-    steps: Vec<(usize, Vec<QuadratureTerm>)>,
+    /// The slots: `0..n` the `v`s, `n..2n` the inputs' `b`s, then the
+    /// monomials of degree two and more.
+    slots: usize,
+    /// The steps, in integration order.
+    steps: Vec<QuadratureStep>,
 }
 
-/// A term of a [`Quadratures`] equation: its coefficient and its factors
-/// `(slot, exponent)`.
-type QuadratureTerm = (f64, Vec<(usize, u32)>);
+/// One step of [`Quadratures`]: `v_k' = sum c m`, each monomial `m` a slot
+/// (`None` for the constant 1), after the products that form the
+/// monomials first needed here (`[dest, a, b]`: slot `dest` is slot `a`
+/// times slot `b`).
+#[derive(Clone, Debug)]
+struct QuadratureStep {
+    k: usize,
+    products: Vec<[usize; 3]>,
+    terms: Vec<(f64, Option<usize>)>,
+}
 
 impl Quadratures {
     /// Prepares `wn` for quadratures.
@@ -1077,22 +1087,49 @@ impl Quadratures {
                 .position(|&w| w == v)
                 .expect("the Wei–Norman equations are in the v and b variables")
         };
+        let n = wn.v_vars().len();
+        // Each monomial as its factors, inputs first, then the `v`s in
+        // order, each repeated by its exponent; a prefix already formed is
+        // a slot (a `v` of a later step is only read once integrated, so
+        // the slot holds its final polynomial).
+        let mut formed: HashMap<Vec<usize>, usize> = HashMap::new();
+        let mut slots = 2 * n;
         let steps = order
             .iter()
             .map(|&k| {
+                let mut products = Vec::new();
                 let terms = wn.equations()[k]
                     .terms()
                     .map(|(m, c)| {
-                        let factors = m.pairs().iter().map(|&(v, e)| (slot(v), e)).collect();
-                        (c.to_f64(), factors)
+                        let mut factors: Vec<usize> = m
+                            .pairs()
+                            .iter()
+                            .flat_map(|&(v, e)| std::iter::repeat_n(slot(v), e as usize))
+                            .collect();
+                        factors.sort_by_key(|&f| (f < n, f));
+                        let mut at: Option<usize> = None;
+                        for j in 0..factors.len() {
+                            at = Some(match (formed.get(&factors[..=j]), at) {
+                                (Some(&done), _) => done,
+                                (None, None) => factors[0],
+                                (None, Some(prefix)) => {
+                                    products.push([slots, prefix, factors[j]]);
+                                    formed.insert(factors[..=j].to_vec(), slots);
+                                    slots += 1;
+                                    slots - 1
+                                }
+                            });
+                        }
+                        (c.to_f64(), at)
                     })
                     .collect();
-                (k, terms)
+                QuadratureStep { k, products, terms }
             })
             .collect();
         Ok(Quadratures {
-            n: wn.v_vars().len(),
+            n,
             inputs: wn.inputs().to_vec(),
+            slots,
             steps,
         })
     }
@@ -1103,8 +1140,9 @@ impl Quadratures {
 
     /// The coefficient products (multiply-adds) of [`Quadratures::segment`]
     /// for inputs of the polynomial degrees `degrees` (in the order of the
-    /// controls): the products of every term counted on the degrees they
-    /// build, in the integration order (saturating; a degree beyond
+    /// controls): the products that form the monomials, counted on the
+    /// degrees they build, and the terms' coefficients times their
+    /// monomials, in the integration order (saturating; a degree beyond
     /// `degrees` counts as 0).
     ///
     /// # Examples
@@ -1122,24 +1160,23 @@ impl Quadratures {
     pub fn work_estimate(&self, degrees: &[usize]) -> u64 {
         let n = self.n;
         // The number of coefficients of each slot's polynomial.
-        let mut len = vec![0u64; 2 * n];
+        let mut len = vec![0u64; self.slots];
         for (idx, &k) in self.inputs.iter().enumerate() {
             len[n + k] = degrees.get(idx).map_or(1, |&d| d as u64 + 1);
         }
         let mut work = 0u64;
-        for (k, terms) in &self.steps {
-            let mut rate = 0u64;
-            for (_, factors) in terms {
-                let mut t = 1u64;
-                for &(i, e) in factors {
-                    for _ in 0..e {
-                        work = work.saturating_add(t.saturating_mul(len[i]));
-                        t = (t + len[i]).saturating_sub(1);
-                    }
-                }
-                rate = rate.max(t);
+        for step in &self.steps {
+            for &[d, a, b] in &step.products {
+                work = work.saturating_add(len[a].saturating_mul(len[b]));
+                len[d] = (len[a] + len[b]).saturating_sub(1);
             }
-            len[*k] = rate.saturating_add(1);
+            let mut rate = 0u64;
+            for &(_, m) in &step.terms {
+                let l = m.map_or(1, |m| len[m]);
+                work = work.saturating_add(l);
+                rate = rate.max(l);
+            }
+            len[step.k] = rate.saturating_add(1);
         }
         work
     }
@@ -1191,22 +1228,33 @@ impl Quadratures {
                 instead: "use controls of lower degree, more segments of lower degree, or --method direct",
             });
         }
-        let mut values = vec![UPoly::default(); 2 * n];
+        let mut values = vec![UPoly::default(); self.slots];
         for (idx, &k) in self.inputs.iter().enumerate() {
             values[n + k] = controls[idx].clone();
         }
-        for (k, terms) in &self.steps {
-            let mut rate = UPoly::default();
-            for (c, factors) in terms {
-                let mut t = UPoly::constant(*c);
-                for &(i, e) in factors {
-                    for _ in 0..e {
-                        t = t.mul(&values[i]);
+        for step in &self.steps {
+            for &[d, a, b] in &step.products {
+                values[d] = values[a].mul(&values[b]);
+            }
+            // The rate's coefficients, summed term by term.
+            let len = step
+                .terms
+                .iter()
+                .map(|&(_, m)| m.map_or(1, |m| values[m].coeffs().len()))
+                .max()
+                .unwrap_or(0);
+            let mut rate = vec![0.0; len];
+            for &(c, m) in &step.terms {
+                match m {
+                    None => rate[0] += c,
+                    Some(m) => {
+                        for (r, x) in rate.iter_mut().zip(values[m].coeffs()) {
+                            *r += c * x;
+                        }
                     }
                 }
-                rate = rate.add(&t);
             }
-            values[*k] = UPoly::constant(v0[*k]).add(&rate.integrate());
+            values[step.k] = UPoly::new(rate).integrate_from(v0[step.k]);
         }
         values.truncate(n);
         Ok(values)
@@ -1352,6 +1400,63 @@ mod tests {
         assert!(f.legendre);
         assert_eq!(prop.compiled().operation_count(), 535);
         assert_eq!(prop.compiled().lane_operation_count(), 189);
+    }
+
+    /// `chained:5`'s monomials `v_1 b_2`, `v_1^2 b_2`, `v_1^3 b_2` are each
+    /// formed from the one before: `(d + 1)(d + 2)` products for the
+    /// first, then `2 (d + 1)(d + 2)` and `3 (d + 1)(d + 2)` for inputs of
+    /// degree `d` (`v_1` has `d + 2` coefficients, `v_1^j b_2` has `(j +
+    /// 1)(d + 1)`), and the coefficients times the five monomials `b_1`,
+    /// `b_2` and those three `11 (d + 1)`: `(d + 1)(6 d + 23)` in all, 2
+    /// 023 at degree 16 (each monomial formed from scratch after its
+    /// coefficient took 3 151).
+    #[test]
+    fn a_monomial_is_formed_from_the_one_it_extends() {
+        let wn = WeiNorman::builder(&catalogue::by_name("chained:5").unwrap())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap();
+        let q = Quadratures::new(&wn).unwrap();
+        for d in [0u64, 1, 7, 16] {
+            let work = q.work_estimate(&[d as usize, d as usize]);
+            assert_eq!(work, (d + 1) * (6 * d + 23), "degree {d}");
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+        /// The quadratures of a segment, their monomials formed from one
+        /// another, are the compiled closed form's endpoint on random
+        /// starts and cubic controls of `chained:5` (monomials that extend
+        /// one another) and the rigid body.
+        #[test]
+        fn numeric_quadratures_are_the_closed_form_on_random_segments(
+            chained in proptest::bool::ANY,
+            v0 in proptest::collection::vec(-1.0..1.0f64, 5),
+            c in proptest::collection::vec(proptest::collection::vec(-2.0..2.0f64, 4), 2),
+            s in 0.05..1.0f64,
+        ) {
+            let algebra = if chained {
+                catalogue::by_name("chained:5").unwrap()
+            } else {
+                catalogue::rigid_body()
+            };
+            let wn = WeiNorman::builder(&algebra).inputs(&[0, 1]).build().unwrap();
+            let n = wn.v_vars().len();
+            let v0 = &v0[..n];
+            let exact = Propagator::new(&wn, 3).unwrap().propagate(v0, &c, s).unwrap();
+            let q = Quadratures::new(&wn).unwrap();
+            let polys = q
+                .segment(v0, &[UPoly::new(c[0].clone()), UPoly::new(c[1].clone())])
+                .unwrap();
+            for (e, p) in exact.iter().zip(&polys) {
+                proptest::prop_assert!(
+                    (e - p.eval(s)).abs() <= 1e-13 * (1.0 + e.abs()),
+                    "{} vs {}", e, p.eval(s)
+                );
+            }
+        }
     }
 
     #[test]
