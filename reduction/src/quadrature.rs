@@ -1267,16 +1267,22 @@ mod tests {
     use crate::upoly::UPoly;
     use lie_core::catalogue;
 
+    /// The Wei–Norman system of the catalogue's algebra `name` with its
+    /// first two basis elements as the inputs.
+    fn two_inputs(name: &str) -> WeiNorman {
+        WeiNorman::builder(&catalogue::by_name(name).unwrap())
+            .inputs(&[0, 1])
+            .build()
+            .unwrap()
+    }
+
     /// Quadratures of a high degree solve, beyond their work limit they are
     /// refused before any product, with what to do instead; the estimate
     /// grows with the degree as the products do (`chained:10`: `v_k` of
     /// degree about `k (d + 1)`).
     #[test]
     fn quadratures_beyond_their_work_limit_are_refused() {
-        let wn = WeiNorman::builder(&catalogue::by_name("chained:10").unwrap())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("chained:10");
         let q = Quadratures::new(&wn).unwrap();
         let of = |d: usize| vec![UPoly::new(vec![0.01; d + 1]); 2];
         let v = q.segment(&[0.0; 10], &of(200)).unwrap();
@@ -1301,10 +1307,7 @@ mod tests {
     fn the_propagator_limit_admits_by_its_bound_then_by_the_real_sizes() {
         // chained:6 from its chained inputs: the powers of v1 are bounded
         // by multisets of its terms, and the bound is the closed form's size.
-        let wn = WeiNorman::builder(&catalogue::by_name("chained:6").unwrap())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("chained:6");
         let p = Propagator::new_within(&wn, 3, 514).unwrap();
         let terms: u64 = p.closed_form().iter().map(|v| v.n_terms() as u64).sum();
         assert_eq!(
@@ -1314,10 +1317,7 @@ mod tests {
         // Free nilpotent of rank 4: products of different coordinates merge,
         // the bound (404) is over the real size (318). Refused by the bound
         // alone, admitted by the real sizes, step by step.
-        let wn = WeiNorman::builder(&catalogue::by_name("free-nilpotent:2,4").unwrap())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("free-nilpotent:2,4");
         let e = Propagator::work_estimate(&wn, 2).unwrap();
         let p = Propagator::new_within(&wn, 2, e - 1).unwrap();
         let terms: u64 = p.closed_form().iter().map(|v| v.n_terms() as u64).sum();
@@ -1333,10 +1333,7 @@ mod tests {
         // basis's rational operations, a billion (the closed form's bound, at
         // half a billion terms, would be too).
         for name in ["chained:4", "heisenberg"] {
-            let wn = WeiNorman::builder(&catalogue::by_name(name).unwrap())
-                .inputs(&[0, 1])
-                .build()
-                .unwrap();
+            let wn = two_inputs(name);
             let err = Propagator::new(&wn, 1000).unwrap_err();
             assert!(
                 matches!(err, ReductionError::WorkLimit { requested, .. } if requested == 2 * 1001 * 1001 * 1002 / 2),
@@ -1348,19 +1345,13 @@ mod tests {
             let p = Propagator::new(&wn, 12).unwrap();
             assert!(p.factored_form().unwrap().legendre, "{name}");
         }
-        let wn = WeiNorman::builder(&catalogue::by_name("chained:4").unwrap())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("chained:4");
         let big = Propagator::work_estimate(&wn, 1000).unwrap();
         assert_eq!(big, 2 * 1002 + 1_003_003 + 1 + 1001 * 502_503);
         // Rewriting the rigid body's increment in the Legendre basis makes
         // more terms than its closed form has (100): at that limit the
         // monomial basis is used.
-        let wn = WeiNorman::builder(&catalogue::rigid_body())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("rigid-body");
         assert_eq!(Propagator::work_estimate(&wn, 2).unwrap(), 100);
         let p = Propagator::new_within(&wn, 2, 100).unwrap();
         assert!(!p.factored_form().unwrap().legendre);
@@ -1384,10 +1375,7 @@ mod tests {
 
     #[test]
     fn operation_counts_of_the_module_docs() {
-        let wn = WeiNorman::builder(&catalogue::rigid_body())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("rigid-body");
         let prop = Propagator::new(&wn, 2).unwrap();
         let f = prop.factored.as_ref().unwrap();
         let counts = [
@@ -1412,10 +1400,7 @@ mod tests {
     /// coefficient took 3 151).
     #[test]
     fn a_monomial_is_formed_from_the_one_it_extends() {
-        let wn = WeiNorman::builder(&catalogue::by_name("chained:5").unwrap())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("chained:5");
         let q = Quadratures::new(&wn).unwrap();
         for d in [0u64, 1, 7, 16] {
             let work = q.work_estimate(&[d as usize, d as usize]);
@@ -1437,12 +1422,7 @@ mod tests {
             c in proptest::collection::vec(proptest::collection::vec(-2.0..2.0f64, 4), 2),
             s in 0.05..1.0f64,
         ) {
-            let algebra = if chained {
-                catalogue::by_name("chained:5").unwrap()
-            } else {
-                catalogue::rigid_body()
-            };
-            let wn = WeiNorman::builder(&algebra).inputs(&[0, 1]).build().unwrap();
+            let wn = two_inputs(if chained { "chained:5" } else { "rigid-body" });
             let n = wn.v_vars().len();
             let v0 = &v0[..n];
             let exact = Propagator::new(&wn, 3).unwrap().propagate(v0, &c, s).unwrap();
@@ -1461,10 +1441,7 @@ mod tests {
 
     #[test]
     fn numeric_quadratures_agree_with_the_compiled_closed_form() {
-        let wn = WeiNorman::builder(&catalogue::rigid_body())
-            .inputs(&[0, 1])
-            .build()
-            .unwrap();
+        let wn = two_inputs("rigid-body");
         let prop = Propagator::new(&wn, 2).unwrap();
         let v0 = [0.25, -0.5, 1.0, 2.0];
         let c = [vec![1.0, -0.5, 0.25], vec![-0.75, 0.5, 1.5]];
