@@ -271,7 +271,7 @@ impl LieSystem {
     /// The Wei–Norman `v` at the (sorted, within `[0, T]`) `times`:
     /// polynomial segments up to degree 10 by the compiled propagator of
     /// their degree ([`LieSystem::propagator`], derived on first use),
-    /// higher ones (the minimum-energy controls are of degree 16) and
+    /// higher ones (the minimum-energy controls are of degree 24) and
     /// Fourier ones
     /// (Taylor-expanded on short pieces) by polynomial quadratures.
     ///

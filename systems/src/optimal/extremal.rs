@@ -50,8 +50,12 @@ use crate::{ControlSegment, Controls, Input, InputKind};
 /// extremal, as it was, takes four times as many steps to rounding, and
 /// its exact propagation over those segments costs more than over the
 /// fewer segments of degree 16: an easy rigid-body solve spent 12.2 M
-/// instructions at degree 10, 8.6 M at 16.)
-pub(crate) const ORDER: usize = 16;
+/// instructions at degree 10, 8.6 M at 16. Since the variational columns
+/// run as lanes and the quadratures share their monomials, 24 takes
+/// fewer instructions than 16 on every system, the steps longer by more
+/// than their series cost: a median `chained:5` pair's three solves
+/// 83.0 M at 12, 66.3 M at 16, 62.2 M at 20, 61.9 M at 24, 62.6 M at 28.)
+pub(crate) const ORDER: usize = 24;
 
 /// The relative accuracy of the flow inside the shooting (the endpoint
 /// map and its Jacobian); the returned extremal is integrated to rounding
@@ -65,7 +69,7 @@ const SHOOTING_STEPS: usize = 120;
 /// Steps beyond which the flow to rounding (the polish, the returned
 /// extremal) abandons an iterate: the step scales as the tolerance to the
 /// power one over [`ORDER`], so an extremal the shooting integrates in
-/// [`SHOOTING_STEPS`] steps takes about `(1e-11 / 1e-16)^(1/16) = 2.05`
+/// [`SHOOTING_STEPS`] steps takes about `(1e-11 / 1e-16)^(1/24) = 1.6`
 /// times as many.
 const ROUNDING_STEPS: usize = 3 * SHOOTING_STEPS;
 

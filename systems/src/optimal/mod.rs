@@ -332,7 +332,7 @@ impl Shot {
 /// its variational equations, so that the Jacobian is the exact
 /// derivative of the discrete endpoint map; its root on the last stage is
 /// polished by Newton's method on the Taylor flow to rounding (series of
-/// degree 16), from a fresh Jacobian at that root of the flow it was
+/// degree 24), from a fresh Jacobian at that root of the flow it was
 /// solved on and
 /// the residual there on the Taylor flow of relative accuracy `1e-11`
 /// (the first step needs no more; the continuation's Taylor fallback and
@@ -340,7 +340,7 @@ impl Shot {
 /// taken unevaluated when the contraction of the one before predicts a
 /// residual a tenth of the tolerance (the final correction evaluates the
 /// endpoint exactly). The returned extremal is the same flow to rounding
-/// at the polished root, its polynomial controls of degree 16, one
+/// at the polished root, its polynomial controls of degree 24, one
 /// segment per step. Shooting solves `x(T; p0) = x1` by continuation in
 /// the goal: from the point a start reaches (on the cheap flow, the
 /// endpoint of the integration that chose its step count), the goal moves along the segment to
