@@ -377,15 +377,14 @@ impl Budget {
         }
     }
 
-    /// Spends one integration: false (and nothing spent) when the budget
-    /// is exhausted.
-    pub(crate) fn spend(&self) -> bool {
-        let used = self.used.get();
-        let ok = used < self.limit;
-        if ok {
-            self.used.set(used + 1);
+    /// One integration `work`, spent first: `None` (nothing spent, nothing
+    /// run) when the budget is exhausted.
+    pub(crate) fn spent<T>(&self, work: impl FnOnce() -> Option<T>) -> Option<T> {
+        if self.exhausted() {
+            return None;
         }
-        ok
+        self.used.set(self.used.get() + 1);
+        work()
     }
 
     /// Whether the budget is spent.
@@ -440,12 +439,7 @@ pub(crate) fn correct(
     let residual =
         |x: &[f64]| -> Vec<f64> { x[..n].iter().zip(goal).map(|(a, b)| a - b).collect() };
     let mut p = p.to_vec();
-    let endpoint_by = |p: &[f64], by: Integrator| {
-        budget
-            .spend()
-            .then(|| flow.endpoint(x0, p, t, by))
-            .flatten()
-    };
+    let endpoint_by = |p: &[f64], by: Integrator| budget.spent(|| flow.endpoint(x0, p, t, by));
     let endpoint = |p: &[f64]| endpoint_by(p, by);
     let jacobian = |p: &[f64]| corrector_jacobian(flow, x0, p, t, (by, jacobian_by), n, budget);
     // The residual at a start with a Jacobian (the polish's, at the cheap
@@ -587,9 +581,7 @@ fn spent_jacobian(
     budget: &Budget,
 ) -> Option<(Vec<f64>, DMatrix<f64>)> {
     budget
-        .spend()
-        .then(|| flow.endpoint_jacobian(x0, p, t, by))
-        .flatten()
+        .spent(|| flow.endpoint_jacobian(x0, p, t, by))
         .map(|(x, j)| (x, j.view((0, 0), (n, n)).into_owned()))
 }
 
@@ -609,10 +601,7 @@ fn corrector_jacobian(
     if jacobian_by == by {
         return spent_jacobian(flow, x0, p, t, by, n, budget);
     }
-    let x = budget
-        .spend()
-        .then(|| flow.endpoint(x0, p, t, by))
-        .flatten()?;
+    let x = budget.spent(|| flow.endpoint(x0, p, t, by))?;
     let (_, j) = spent_jacobian(flow, x0, p, t, jacobian_by, n, budget)?;
     Some((x, j))
 }

@@ -409,14 +409,9 @@ impl Program {
     #[inline(always)]
     fn lane_sweep<const W: usize>(&self, buf: &mut [f64], k1: usize, k: usize, full: bool) {
         let lanes = self.lanes;
-        let (muls, lins) = if full {
-            (&self.lane_muls[..], &self.lane_lins[..])
-        } else {
-            (
-                &self.lane_muls[..self.rhs_lane_muls],
-                &self.lane_lins[..self.rhs_lane_lins],
-            )
-        };
+        let pick = |all: usize, rhs: usize| if full { all } else { rhs };
+        let muls = &self.lane_muls[..pick(self.lane_muls.len(), self.rhs_lane_muls)];
+        let lins = &self.lane_lins[..pick(self.lane_lins.len(), self.rhs_lane_lins)];
         for off in (0..lanes).step_by(W) {
             let at = |d: u32| d as usize * k1 + k * lanes + off;
             for &[d, a, b] in muls {
@@ -726,6 +721,8 @@ impl TaylorOde {
         TaylorOde::compile((vars, rhs), (lane_vars, lane_rhs, lanes), &[], order)
     }
 
+    /// The program of [`TaylorOde::factored`] (no lanes: `lanes` 0) and
+    /// of [`TaylorOde::linear_lanes`].
     fn compile(
         (vars, rhs): (&[Var], &[Factored]),
         (lane_vars, lane_rhs, lanes): (&[Var], &[Factored], usize),
